@@ -1,0 +1,18 @@
+add_library(cellnet_core
+  src/diagnostic.cpp
+  src/net.cpp
+  src/gate.cpp
+  src/yaml_net_reader.cpp
+  src/net_validator.cpp
+  src/net_loader.cpp
+  src/compiled_net.cpp
+  src/engine.cpp
+)
+add_library(cellnet::core ALIAS cellnet_core)
+target_include_directories(cellnet_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cellnet_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json $<BUILD_INTERFACE:cellnet_warnings>)
+set_target_properties(cellnet_core PROPERTIES OUTPUT_NAME cellnet_core)
+install(TARGETS cellnet_core EXPORT cellnetTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

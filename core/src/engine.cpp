@@ -1,0 +1,362 @@
+// The firing cycle: event-driven re-testing, arbitration, commands, statuses and timeouts.
+#include "cellnet/core/engine.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace cellnet::core {
+
+Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), rng_(net_->seed) {
+  const CompiledNet& c = *net_;
+  const std::size_t nt = c.transition_count();
+  const std::size_t np = c.place_count();
+  rows_.reserve(nt);
+  std::size_t widest_conflict = 1;
+  for (TransitionId t = 0; t < nt; ++t) {
+    Row r{};
+    auto push_arcs = [&](const std::vector<WeightedPlace>& arcs) {
+      for (const auto& a : arcs) {
+        arc_place_.push_back(a.place);
+        arc_weight_.push_back(a.weight);
+      }
+    };
+    r.in = static_cast<std::uint32_t>(arc_place_.size());
+    push_arcs(c.inputs[t]);
+    r.read = static_cast<std::uint32_t>(arc_place_.size());
+    push_arcs(c.reads[t]);
+    r.out = static_cast<std::uint32_t>(arc_place_.size());
+    push_arcs(c.outputs[t]);
+    r.arcs_end = static_cast<std::uint32_t>(arc_place_.size());
+    r.perm = static_cast<std::uint32_t>(gates_.size());
+    gates_.insert(gates_.end(), c.permissive[t].begin(), c.permissive[t].end());
+    r.inhib = static_cast<std::uint32_t>(gates_.size());
+    gates_.insert(gates_.end(), c.inhibitive[t].begin(), c.inhibitive[t].end());
+    r.gates_end = static_cast<std::uint32_t>(gates_.size());
+    rows_.push_back(r);
+    std::size_t conflict = 1;
+    for (const auto& a : c.inputs[t]) conflict += c.place_consumers[a.place].size();
+    widest_conflict = std::max(widest_conflict, conflict);
+  }
+  for (const auto& action : c.actions) {
+    alarm_signal_.push_back(action.alarm.empty() ? -1 : c.find_signal(action.alarm));
+  }
+  done_signal_.assign(np, UINT32_MAX);
+  for (PlaceId p : c.action_place) done_signal_[p] = static_cast<SignalId>(c.find_signal("done:" + c.place_ids[p]));
+  tokens_ = c.initial;
+  signals_.assign(c.signals.size(), 0);
+  queued_.assign(nt, 0);
+  queue_.assign(std::max<std::size_t>(nt, 1), 0);
+  chosen_.assign(nt, 0);
+  waiting_choice_.assign(nt, 0);
+  round_robin_.assign(np, UINT32_MAX);
+  running_command_.assign(np, 0);
+  scratch_.reserve(widest_conflict);
+  deadlines_.reserve(c.actions.size());
+  for (TransitionId t = 0; t < nt; ++t) enqueue(t);
+  // Action places marked at the start send their command as soon as the engine runs.
+  for (PlaceId p = 0; p < np; ++p) {
+    if (c.place_action[p] >= 0 && tokens_[p] > 0) send_command(p);
+  }
+}
+
+void Engine::add_observer(EngineObserver* observer) {
+  assert(observer != nullptr);
+  observers_.push_back(observer);
+}
+
+void Engine::remove_observer(EngineObserver* observer) {
+  observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+}
+
+void Engine::enqueue(TransitionId t) noexcept {
+  if (queued_[t]) return;
+  queued_[t] = 1;
+  std::size_t slot = queue_head_ + queue_size_;
+  if (slot >= queue_.size()) slot -= queue_.size();
+  queue_[slot] = t;
+  ++queue_size_;
+}
+
+void Engine::touch_place(PlaceId p) noexcept {
+  for (TransitionId t : net_->place_touches[p]) enqueue(t);
+}
+
+void Engine::change_signal(SignalId s, bool value) noexcept {
+  const std::uint8_t v = value ? 1 : 0;
+  if (signals_[s] == v) return;
+  signals_[s] = v;
+  for (TransitionId t : net_->signal_touches[s]) enqueue(t);
+  for (auto* o : observers_) o->on_signal(SignalEvent{s, value, now_});
+}
+
+bool Engine::gate_true(const CompiledGate& gate) const noexcept {
+  return gate.kind == GateKind::PLACE ? tokens_[gate.index] > 0 : signals_[gate.index] != 0;
+}
+
+bool Engine::enabled(TransitionId t) const noexcept {
+  const Row& r = rows_[t];
+  for (std::uint32_t i = r.in; i < r.out; ++i) {  // inputs and read arcs both need the tokens
+    if (tokens_[arc_place_[i]] < arc_weight_[i]) return false;
+  }
+  const auto& cap = net_->capacity;
+  for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
+    const PlaceId p = arc_place_[i];
+    if (cap[p] != UNBOUNDED && tokens_[p] + arc_weight_[i] > cap[p]) return false;
+  }
+  for (std::uint32_t i = r.perm; i < r.inhib; ++i) {
+    if (!gate_true(gates_[i])) return false;
+  }
+  for (std::uint32_t i = r.inhib; i < r.gates_end; ++i) {
+    if (gate_true(gates_[i])) return false;
+  }
+  return true;
+}
+
+TransitionId Engine::arbitrate(TransitionId t, bool& wait) noexcept {
+  const CompiledNet& c = *net_;
+  const Row& r = rows_[t];
+  scratch_.clear();
+  scratch_.push_back(t);
+  for (std::uint32_t i = r.in; i < r.read; ++i) {
+    for (TransitionId u : c.place_consumers[arc_place_[i]]) {
+      if (u != t && std::find(scratch_.begin(), scratch_.end(), u) == scratch_.end() && enabled(u)) {
+        scratch_.push_back(u);
+      }
+    }
+  }
+  if (scratch_.size() == 1) return t;
+  int top = c.priority[t];
+  for (TransitionId u : scratch_) top = std::max(top, c.priority[u]);
+  scratch_.erase(std::remove_if(scratch_.begin(), scratch_.end(), [&](TransitionId u) { return c.priority[u] != top; }),
+                 scratch_.end());
+  std::sort(scratch_.begin(), scratch_.end());
+  if (scratch_.size() == 1) return scratch_.front();
+  switch (c.policy) {
+    case Policy::FIRST:
+      return scratch_.front();
+    case Policy::ROUND_ROBIN: {
+      // The rotation lives on the first consumed place, so every member of the conflict sees the same one.
+      const PlaceId anchor = r.in < r.read ? arc_place_[r.in] : 0;
+      const TransitionId last = round_robin_[anchor];
+      auto next = std::upper_bound(scratch_.begin(), scratch_.end(), last);
+      const TransitionId winner = (last == UINT32_MAX || next == scratch_.end()) ? scratch_.front() : *next;
+      round_robin_[anchor] = winner;
+      return winner;
+    }
+    case Policy::RANDOM:
+      return scratch_[rng_() % scratch_.size()];
+    case Policy::EXTERNAL:
+      for (TransitionId u : scratch_) {
+        if (chosen_[u]) {
+          chosen_[u] = 0;
+          for (TransitionId v : scratch_) waiting_choice_[v] = 0;
+          return u;
+        }
+      }
+      for (TransitionId u : scratch_) waiting_choice_[u] = 1;
+      wait = true;
+      return t;
+  }
+  return t;
+}
+
+void Engine::fire(TransitionId t) noexcept {
+  const Row& r = rows_[t];
+  const CompiledNet& c = *net_;
+  for (std::uint32_t i = r.in; i < r.read; ++i) {
+    const PlaceId p = arc_place_[i];
+    tokens_[p] -= arc_weight_[i];
+    if (tokens_[p] == 0 && c.place_action[p] >= 0) end_command(p);
+    touch_place(p);
+  }
+  for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
+    const PlaceId p = arc_place_[i];
+    tokens_[p] += arc_weight_[i];
+    touch_place(p);
+  }
+  ++firing_seq_;
+  for (auto* o : observers_) o->on_fire(FiringEvent{t, firing_seq_, now_});
+  // Commands go out after the firing that caused them, so a trace reads in causal order.
+  for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
+    const PlaceId p = arc_place_[i];
+    if (c.place_action[p] >= 0 && tokens_[p] == arc_weight_[i]) send_command(p);
+  }
+}
+
+void Engine::send_command(PlaceId p) noexcept {
+  const CompiledNet& c = *net_;
+  const auto action = static_cast<std::uint32_t>(c.place_action[p]);
+  running_command_[p] = ++command_seq_;
+  change_signal(done_signal_[p], false);
+  change_signal(done_signal_[p] + 1, false);  // failed:P follows done:P (compile adds them in order)
+  if (c.actions[action].timeout_s) {
+    deadlines_.push_back(Deadline{now_ + *c.actions[action].timeout_s, p, command_seq_});
+  }
+  for (auto* o : observers_) o->on_command(CommandEvent{p, action, command_seq_, now_});
+}
+
+void Engine::end_command(PlaceId p) noexcept {
+  // The place was emptied (its output transition fired, or an alarm transition took the token):
+  // a status still to come belongs to no command, and the next visit must wait for a new one.
+  running_command_[p] = 0;
+  change_signal(done_signal_[p], false);
+  deadlines_.erase(std::remove_if(deadlines_.begin(), deadlines_.end(), [&](const Deadline& d) { return d.place == p; }),
+                   deadlines_.end());
+}
+
+bool Engine::report_status(PlaceId place, CommandStatus status) noexcept {
+  if (place >= running_command_.size() || running_command_[place] == 0) return false;
+  running_command_[place] = 0;
+  deadlines_.erase(
+      std::remove_if(deadlines_.begin(), deadlines_.end(), [&](const Deadline& d) { return d.place == place; }),
+      deadlines_.end());
+  const SignalId done = done_signal_[place];
+  if (status == CommandStatus::DONE) {
+    change_signal(done, true);
+  } else {
+    raise_alarm(done + 1, place);
+  }
+  return true;
+}
+
+void Engine::raise_alarm(SignalId alarm, PlaceId place) noexcept {
+  change_signal(alarm, true);
+  for (auto* o : observers_) o->on_alarm(AlarmEvent{alarm, place, now_});
+}
+
+bool Engine::set_signal(SignalId signal, bool value) noexcept {
+  if (signal >= signals_.size() || (signals_[signal] != 0) == value) return false;
+  change_signal(signal, value);
+  return true;
+}
+
+void Engine::choose(TransitionId transition) noexcept {
+  if (transition >= chosen_.size()) return;
+  chosen_[transition] = 1;
+  enqueue(transition);
+}
+
+bool Engine::acknowledge(SignalId alarm) noexcept {
+  if (alarm >= signals_.size() || signals_[alarm] == 0) return false;
+  change_signal(alarm, false);
+  return true;
+}
+
+void Engine::advance_time(double now) noexcept {
+  if (now > now_) now_ = now;
+  for (std::size_t i = 0; i < deadlines_.size();) {
+    const Deadline d = deadlines_[i];
+    if (d.at > now_) {
+      ++i;
+      continue;
+    }
+    deadlines_.erase(deadlines_.begin() + static_cast<std::ptrdiff_t>(i));
+    if (running_command_[d.place] != d.command_seq) continue;
+    const auto action = static_cast<std::size_t>(net_->place_action[d.place]);
+    if (alarm_signal_[action] >= 0) raise_alarm(static_cast<SignalId>(alarm_signal_[action]), d.place);
+  }
+}
+
+double Engine::next_deadline() const noexcept {
+  double best = -1;
+  for (const auto& d : deadlines_) {
+    if (best < 0 || d.at < best) best = d.at;
+  }
+  return best < 0 ? -1 : std::max(0.0, best - now_);
+}
+
+bool Engine::step() noexcept {
+  while (queue_size_ > 0) {
+    const TransitionId t = queue_[queue_head_];
+    if (++queue_head_ == queue_.size()) queue_head_ = 0;
+    --queue_size_;
+    queued_[t] = 0;
+    if (!enabled(t)) continue;
+    bool wait = false;
+    const TransitionId winner = arbitrate(t, wait);
+    if (wait) continue;
+    fire(winner);
+    if (winner != t) enqueue(t);
+    return true;
+  }
+  return false;
+}
+
+std::uint64_t Engine::run(std::uint64_t max_firings) noexcept {
+  std::uint64_t fired = 0;
+  while (fired < max_firings && step()) ++fired;
+  return fired;
+}
+
+bool Engine::quiescent() const noexcept {
+  if (queue_size_ == 0) return true;
+  for (std::size_t i = 0; i < queue_size_; ++i) {
+    std::size_t slot = queue_head_ + i;
+    if (slot >= queue_.size()) slot -= queue_.size();
+    const TransitionId t = queue_[slot];
+    if (enabled(t) && !waiting_choice_[t]) return false;
+  }
+  return true;
+}
+
+std::vector<TransitionId> Engine::pending_choices() const {
+  std::vector<TransitionId> out;
+  for (TransitionId t = 0; t < waiting_choice_.size(); ++t) {
+    if (waiting_choice_[t] && enabled(t)) out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<PlaceId> Engine::running_commands() const {
+  std::vector<PlaceId> out;
+  for (PlaceId p = 0; p < running_command_.size(); ++p) {
+    if (running_command_[p] != 0) out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<Blocker> Engine::why(TransitionId t) const {
+  const CompiledNet& c = *net_;
+  std::vector<Blocker> out;
+  const Row& r = rows_[t];
+  for (std::uint32_t i = r.in; i < r.out; ++i) {
+    const PlaceId p = arc_place_[i];
+    if (tokens_[p] >= arc_weight_[i]) continue;
+    const bool is_read = i >= r.read;
+    out.push_back(Blocker{is_read ? Blocker::Kind::READ_EMPTY : Blocker::Kind::INPUT_EMPTY, p,
+                          std::string(is_read ? "read place '" : "input place '") + c.place_ids[p] + "' holds " +
+                              std::to_string(tokens_[p]) + " of the " + std::to_string(arc_weight_[i]) +
+                              " token(s) it needs"});
+  }
+  for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
+    const PlaceId p = arc_place_[i];
+    if (c.capacity[p] == UNBOUNDED || tokens_[p] + arc_weight_[i] <= c.capacity[p]) continue;
+    out.push_back(Blocker{Blocker::Kind::OUTPUT_FULL, p,
+                          "output place '" + c.place_ids[p] + "' is full (" + std::to_string(tokens_[p]) + " of " +
+                              std::to_string(c.capacity[p]) + ")"});
+  }
+  auto gate_name = [&](const CompiledGate& g) {
+    return g.kind == GateKind::PLACE ? "place:" + c.place_ids[g.index] : c.signals[g.index].name;
+  };
+  for (std::uint32_t i = r.perm; i < r.inhib; ++i) {
+    if (gate_true(gates_[i])) continue;
+    const auto& g = gates_[i];
+    std::string text = "permissive gate '" + gate_name(g) + "' is false";
+    if (g.kind == GateKind::DONE && running_command_[c.signals[g.index].place] != 0) {
+      text += " (waiting for the command of '" + c.place_ids[c.signals[g.index].place] + "' to end)";
+    }
+    out.push_back(Blocker{Blocker::Kind::PERMISSIVE_FALSE, g.index, text});
+  }
+  for (std::uint32_t i = r.inhib; i < r.gates_end; ++i) {
+    if (!gate_true(gates_[i])) continue;
+    out.push_back(Blocker{Blocker::Kind::INHIBITIVE_TRUE, gates_[i].index,
+                          "inhibitive gate '" + gate_name(gates_[i]) + "' is true"});
+  }
+  if (out.empty() && waiting_choice_[t]) {
+    out.push_back(Blocker{Blocker::Kind::CHOICE_PENDING, t,
+                          "enabled, in conflict under external arbitration: waiting for an operator choice"});
+  }
+  return out;
+}
+
+}  // namespace cellnet::core

@@ -1,0 +1,12 @@
+# The command-line logic is a library so that tests can call it; main.cpp only hands over argv.
+add_library(cellnet_cli STATIC
+  cli.cpp
+  commands.cpp
+  check_command.cpp
+)
+target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
+
+add_executable(cellnet main.cpp)
+target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)
+install(TARGETS cellnet)

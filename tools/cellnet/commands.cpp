@@ -1,0 +1,11 @@
+#include "commands.hpp"
+
+namespace cellnet::cli {
+
+std::vector<std::unique_ptr<Command>> all_commands() {
+  std::vector<std::unique_ptr<Command>> out;
+  out.push_back(make_check_command());
+  return out;
+}
+
+}  // namespace cellnet::cli

@@ -1,0 +1,27 @@
+#pragma once
+// The subcommands. Each lives in its own file and registers its own options.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <vector>
+
+namespace cellnet::cli {
+
+/// One subcommand of `cellnet`.
+class Command {
+ public:
+  virtual ~Command() = default;
+  /// Registers the subcommand and its options on `app`; returns the subcommand.
+  virtual CLI::App* add(CLI::App& app) = 0;
+  /// Runs after a successful parse; returns an ExitCode.
+  virtual int run() = 0;
+};
+
+std::unique_ptr<Command> make_check_command();
+std::unique_ptr<Command> make_export_command();
+std::unique_ptr<Command> make_sim_command();
+
+/// Every subcommand of this build, in the order `--help` lists them.
+std::vector<std::unique_ptr<Command>> all_commands();
+
+}  // namespace cellnet::cli
