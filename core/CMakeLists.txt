@@ -7,6 +7,11 @@ add_library(cellnet_core
   src/net_loader.cpp
   src/compiled_net.cpp
   src/engine.cpp
+  src/yaml_net_writer.cpp
+  src/dot_writer.cpp
+  src/table_writer.cpp
+  src/sim_script.cpp
+  src/simulator.cpp
 )
 add_library(cellnet::core ALIAS cellnet_core)
 target_include_directories(cellnet_core

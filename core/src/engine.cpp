@@ -204,8 +204,9 @@ void Engine::end_command(PlaceId p) noexcept {
                    deadlines_.end());
 }
 
-bool Engine::report_status(PlaceId place, CommandStatus status) noexcept {
+bool Engine::report_status(PlaceId place, CommandStatus status, std::uint64_t command_seq) noexcept {
   if (place >= running_command_.size() || running_command_[place] == 0) return false;
+  if (command_seq != 0 && running_command_[place] != command_seq) return false;
   running_command_[place] = 0;
   deadlines_.erase(
       std::remove_if(deadlines_.begin(), deadlines_.end(), [&](const Deadline& d) { return d.place == place; }),

@@ -75,8 +75,9 @@ class Engine {
   /// @note real-time safe: no allocation.
   bool set_signal(SignalId signal, bool value) noexcept;
   /// Reports the end of the command that action place `place` sent. Ignored (returns false) when the
-  /// place holds no running command, so a late or repeated status cannot fire anything twice.
-  bool report_status(PlaceId place, CommandStatus status) noexcept;
+  /// place holds no running command, or `command_seq` (when not 0) names an older one, so a late or
+  /// repeated status cannot fire anything twice.
+  bool report_status(PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
   /// Operator choice for `external` arbitration: lets `transition` win its conflict once.
   void choose(TransitionId transition) noexcept;
   /// Acknowledges an alarm: clears its signal. Returns false when it was not raised.
