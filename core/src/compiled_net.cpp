@@ -65,6 +65,8 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
     if (p.action) {
       c.place_action.push_back(static_cast<std::int32_t>(c.actions.size()));
       c.actions.push_back(*p.action);
+      // The default alarm uses the qualified place id, so it is named only once the net is flat.
+      if (c.actions.back().timeout_s && c.actions.back().alarm.empty()) c.actions.back().alarm = "timeout:" + p.id;
       c.action_place.push_back(static_cast<PlaceId>(c.place_ids.size() - 1));
     } else {
       c.place_action.push_back(-1);

@@ -169,10 +169,6 @@ LoadResult load_net(const std::string& path) {
   std::vector<std::string> stack{canonical_key(path)};
   Expander(result.diagnostics).expand(*result.net, stack);
   if (!result.diagnostics.ok()) return result;
-  // Default alarm names use the qualified place ids, so they are given only once the net is flat.
-  for (auto& p : result.net->places) {
-    if (p.action && p.action->alarm.empty() && p.action->timeout_s) p.action->alarm = "timeout:" + p.id;
-  }
   // The expanded whole must hold together too (a subnet may clash with a parent id).
   result.diagnostics.append(validate(*result.net));
   return result;

@@ -166,10 +166,11 @@ class YamlNetParser {
   }
 
   void parse_arbitration(const YAML::Node& n, Net& net) {
-    YAML::Node policy_node = n;
+    // yaml-cpp nodes are references: assigning one node to another overwrites the document, so the
+    // policy node is chosen once, never reassigned.
+    const YAML::Node policy_node = n.IsMap() ? n["policy"] : n;
     if (n.IsMap()) {
       check_keys(n, "`arbitration`", {"policy", "seed"});
-      policy_node = n["policy"];
       if (auto seed = n["seed"]) {
         if (auto v = count(seed, "`seed`")) net.seed = *v;
       }
