@@ -37,6 +37,17 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), r
     for (const auto& a : c.inputs[t]) conflict += c.place_consumers[a.place].size();
     widest_conflict = std::max(widest_conflict, conflict);
   }
+  auto flatten = [np](const std::vector<std::vector<TransitionId>>& lists, std::vector<std::uint32_t>& begin,
+                      std::vector<TransitionId>& flat) {
+    begin.reserve(np + 1);
+    for (const auto& list : lists) {
+      begin.push_back(static_cast<std::uint32_t>(flat.size()));
+      flat.insert(flat.end(), list.begin(), list.end());
+    }
+    begin.push_back(static_cast<std::uint32_t>(flat.size()));
+  };
+  flatten(c.place_touches, touch_begin_, touch_list_);
+  flatten(c.place_consumers, consumer_begin_, consumer_list_);
   for (const auto& action : c.actions) {
     alarm_signal_.push_back(action.alarm.empty() ? -1 : c.find_signal(action.alarm));
   }
@@ -78,7 +89,7 @@ void Engine::enqueue(TransitionId t) noexcept {
 }
 
 void Engine::touch_place(PlaceId p) noexcept {
-  for (TransitionId t : net_->place_touches[p]) enqueue(t);
+  for (std::uint32_t i = touch_begin_[p]; i < touch_begin_[p + 1]; ++i) enqueue(touch_list_[i]);
 }
 
 void Engine::change_signal(SignalId s, bool value) noexcept {
@@ -118,7 +129,9 @@ TransitionId Engine::arbitrate(TransitionId t, bool& wait) noexcept {
   scratch_.clear();
   scratch_.push_back(t);
   for (std::uint32_t i = r.in; i < r.read; ++i) {
-    for (TransitionId u : c.place_consumers[arc_place_[i]]) {
+    const PlaceId p = arc_place_[i];
+    for (std::uint32_t k = consumer_begin_[p]; k < consumer_begin_[p + 1]; ++k) {
+      const TransitionId u = consumer_list_[k];
       if (u != t && std::find(scratch_.begin(), scratch_.end(), u) == scratch_.end() && enabled(u)) {
         scratch_.push_back(u);
       }

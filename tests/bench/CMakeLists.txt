@@ -1,1 +1,11 @@
+find_package(benchmark REQUIRED)
 
+# One binary per part; tools/bench.sh runs every build/bin/bench_* with JSON output into build/bench/.
+function(cellnet_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark cellnet_warnings)
+  target_compile_definitions(${name} PRIVATE CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+
+cellnet_add_benchmark(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE cellnet::core)

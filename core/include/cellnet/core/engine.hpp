@@ -142,6 +142,10 @@ class Engine {
   std::vector<PlaceId> arc_place_;
   std::vector<std::uint32_t> arc_weight_;
   std::vector<CompiledGate> gates_;
+  std::vector<std::uint32_t> touch_begin_;     ///< per place, into touch_list_ (CSR of place_touches)
+  std::vector<TransitionId> touch_list_;
+  std::vector<std::uint32_t> consumer_begin_;  ///< per place, into consumer_list_ (CSR of place_consumers)
+  std::vector<TransitionId> consumer_list_;
   std::vector<std::int64_t> alarm_signal_;  ///< per action: signal raised on timeout, -1 when none
   std::vector<SignalId> done_signal_;       ///< per place: its `done:P` signal (`failed:P` is the next one)
 
