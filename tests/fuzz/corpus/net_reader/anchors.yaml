@@ -1,0 +1,4 @@
+places:
+  - &a {id: x}
+  - *a
+transitions: []

@@ -1,0 +1,27 @@
+// libFuzzer target: the YAML net reader, the validator, the compiler and the signals-script parser must
+// never crash, hang or leak on any input.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/engine.hpp"
+#include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/sim_script.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  auto result = cellnet::core::parse_net_yaml(text, "fuzz.yaml");
+  if (result.net) {
+    auto problems = cellnet::core::validate(*result.net);
+    // Only nets without subnets compile as they are; a valid one must also run a few steps.
+    bool flat = true;
+    for (const auto& p : result.net->places) flat = flat && p.subnet.empty();
+    if (problems.ok() && flat) {
+      cellnet::core::Engine engine(cellnet::core::compile(*result.net));
+      engine.run(64);
+    }
+  }
+  (void)cellnet::core::parse_sim_script(text, "fuzz.signals");
+  return 0;
+}
