@@ -27,7 +27,7 @@ inline std::size_t edit_distance(const std::string& a, const std::string& b) {
 inline std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
   if (word.size() > 200) return {};
   const std::string* best = nullptr;
-  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 3) + 1;
+  std::size_t best_distance = std::max<std::size_t>(1, (word.size() + 1) / 3) + 1;
   for (const auto& c : candidates) {
     if (c.size() > 200) continue;
     std::size_t d = edit_distance(word, c);
