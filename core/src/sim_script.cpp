@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cellnet/core/gate.hpp"
+#include "detail/suggest.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -194,12 +195,17 @@ SimScriptResult read_sim_script(const std::string& path) {
 
 Diagnostics check_sim_script(const SimScript& script, const CompiledNet& net) {
   Diagnostics diag;
+  std::vector<std::string> signal_names;
+  for (const auto& s : net.signals) signal_names.push_back(s.name);
+  auto no_signal = [&](const SourceLocation& where, const std::string& name) {
+    diag.error(where, "the net has no signal '" + name + "'" + detail::did_you_mean(name, signal_names));
+  };
   for (const auto& a : script.timed) {
     switch (a.kind) {
       case TimedAction::Kind::SET:
       case TimedAction::Kind::CLEAR:
       case TimedAction::Kind::ACK:
-        if (net.find_signal(a.name) < 0) diag.error(a.where, "the net has no signal '" + a.name + "'");
+        if (net.find_signal(a.name) < 0) no_signal(a.where, a.name);
         break;
       case TimedAction::Kind::CHOOSE:
         if (net.find_transition(a.name) < 0) diag.error(a.where, "the net has no transition '" + a.name + "'");
@@ -214,7 +220,7 @@ Diagnostics check_sim_script(const SimScript& script, const CompiledNet& net) {
     }
   }
   for (const auto& t : script.triggers) {
-    if (net.find_signal(t.signal) < 0) diag.error(t.where, "the net has no signal '" + t.signal + "'");
+    if (net.find_signal(t.signal) < 0) no_signal(t.where, t.signal);
   }
   return diag;
 }
