@@ -1,0 +1,23 @@
+# The plugin SDK (headers only, for plugin authors), the host-side loader, and the device plugins.
+add_library(cellnet_plugin_sdk INTERFACE)
+add_library(cellnet::plugin_sdk ALIAS cellnet_plugin_sdk)
+target_include_directories(cellnet_plugin_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(cellnet_plugin_sdk INTERFACE cxx_std_20)
+install(TARGETS cellnet_plugin_sdk EXPORT cellnetTargets)
+install(DIRECTORY sdk/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+add_library(cellnet_plugin_host STATIC sdk/src/plugin_library.cpp)
+add_library(cellnet::plugin_host ALIAS cellnet_plugin_host)
+target_link_libraries(cellnet_plugin_host PUBLIC cellnet_plugin_sdk PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:cellnet_warnings>)
+install(TARGETS cellnet_plugin_host EXPORT cellnetTargets)
+
+# A device plugin: a shared library named libcellnet_NAME.so in build/lib/, exporting only its entry.
+function(cellnet_add_device_plugin name)
+  add_library(cellnet_${name} MODULE ${ARGN})
+  target_link_libraries(cellnet_${name} PRIVATE cellnet::plugin_sdk $<BUILD_INTERFACE:cellnet_warnings>)
+  set_target_properties(cellnet_${name} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  install(TARGETS cellnet_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet/plugins)
+endfunction()
+
+add_subdirectory(timer)

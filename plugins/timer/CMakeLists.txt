@@ -1,0 +1,1 @@
+cellnet_add_device_plugin(timer timer_device.cpp)
