@@ -12,6 +12,7 @@ add_library(cellnet_core
   src/table_writer.cpp
   src/sim_script.cpp
   src/simulator.cpp
+  src/cell_config.cpp
 )
 add_library(cellnet::core ALIAS cellnet_core)
 target_include_directories(cellnet_core

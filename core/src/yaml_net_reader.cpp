@@ -10,7 +10,7 @@
 
 #include "cellnet/core/net_loader.hpp"
 #include "detail/paths.hpp"
-#include "detail/suggest.hpp"
+#include "detail/yaml_helpers.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -66,33 +66,10 @@ class YamlNetParser {
   }
 
  private:
-  SourceLocation loc(const YAML::Node& n) const {
-    const YAML::Mark m = n.Mark();
-    if (m.is_null()) return SourceLocation{file_, 0, 0};
-    return SourceLocation{file_, m.line + 1, m.column + 1};
-  }
-  static SourceLocation loc_of(const std::string& file, const YAML::Mark& m) {
-    if (m.is_null()) return SourceLocation{file, 0, 0};
-    return SourceLocation{file, m.line + 1, m.column + 1};
-  }
+  SourceLocation loc(const YAML::Node& n) const { return detail::yaml_location(file_, n); }
 
   void check_keys(const YAML::Node& map, const std::string& what, std::initializer_list<const char*> allowed) {
-    for (const auto& kv : map) {
-      std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string{};
-      bool known = false;
-      for (const char* a : allowed) known = known || key == a;
-      if (!known) {
-        std::string list;
-        std::vector<std::string> names;
-        for (const char* a : allowed) {
-          list += std::string(list.empty() ? "" : ", ") + a;
-          names.emplace_back(a);
-        }
-        const std::string hint = detail::did_you_mean(key, names);
-        diag_.error(loc(kv.first), "unknown key '" + key + "' in " + what +
-                                       (hint.empty() ? " (expected one of: " + list + ")" : hint));
-      }
-    }
+    detail::check_keys(file_, map, what, allowed, diag_);
   }
 
   std::optional<std::string> scalar(const YAML::Node& n, const std::string& what) {
@@ -413,9 +390,7 @@ LoadResult parse_net_yaml(std::string_view text, const std::string& file) {
     YamlNetParser parser(file, result.diagnostics);
     result.net = parser.parse_document(root);
   } catch (const YAML::Exception& e) {
-    SourceLocation where{file, 0, 0};
-    if (!e.mark.is_null()) where = SourceLocation{file, e.mark.line + 1, e.mark.column + 1};
-    result.diagnostics.error(where, "YAML: " + e.msg);
+    result.diagnostics.error(detail::exception_location(file, e), "YAML: " + e.msg);
     result.net.reset();
   }
   return result;
