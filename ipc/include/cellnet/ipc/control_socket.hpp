@@ -1,0 +1,103 @@
+#pragma once
+/// @file The cell's control socket: a Unix domain socket beside the segment, one JSON request and one JSON answer
+/// per connection, verbs looked up in a handler table that later code fills.
+///
+/// Framing: the client sends one JSON object, at most max_control_request bytes, ended by a newline or by
+/// shutting down its sending side; the server answers one JSON object and a newline, then closes.
+/// Request: {"verb": "status", "args": {...}}  (args optional, an object).
+/// Answer:  {"ok": true, "result": ...}  or  {"ok": false, "error": {"code": "...", "message": "..."}}
+/// with code one of malformed_request, unknown_verb, too_large, timeout, failed.
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cellnet/ipc/result.hpp"
+
+namespace cellnet::ipc {
+
+/// Longest request the server reads.
+inline constexpr std::size_t max_control_request = 64 * 1024;
+
+/// A verb's handler: gets the request's args (an object, empty when absent), returns the result.
+/// Throwing ControlError answers {"ok": false} with its code and message; any other exception answers "failed".
+using ControlHandler = std::function<nlohmann::json(const nlohmann::json& args)>;
+
+/// Thrown by a handler to refuse a request with a code and a message for the user.
+class ControlError : public std::runtime_error {
+ public:
+  /// A refusal; code is a short snake_case word such as "no_such_signal".
+  ControlError(std::string code, const std::string& message) : std::runtime_error(message), code_(std::move(code)) {}
+  /// The code of the refusal.
+  [[nodiscard]] const std::string& code() const noexcept { return code_; }
+
+ private:
+  std::string code_;
+};
+
+/// The error answer the server sends, as a value (for handlers and tests).
+nlohmann::json control_error_answer(std::string_view code, std::string_view message);
+
+/// Serves a control socket on its own thread.
+class ControlServer {
+ public:
+  /// Binds path with the given mode (the segment's), replacing a stale socket file; refuses when a live server
+  /// listens there.
+  static Result<std::unique_ptr<ControlServer>> start(const std::string& path, unsigned mode = 0600,
+                                                       std::chrono::milliseconds request_timeout =
+                                                           std::chrono::milliseconds(1000));
+  ControlServer(const ControlServer&) = delete;
+  ControlServer& operator=(const ControlServer&) = delete;
+  /// Stops serving and removes the socket file.
+  ~ControlServer();
+
+  /// Adds or replaces the handler of a verb.
+  /// @note Any thread, any time; handlers run on the server's thread, one request at a time.
+  void register_verb(const std::string& verb, ControlHandler handler);
+  /// Stops the server thread (the destructor calls it).
+  /// @note Any thread but the server's own; blocks until the thread ends.
+  void stop() noexcept;
+  /// Requests answered so far (any outcome).
+  [[nodiscard]] std::uint64_t answered() const noexcept { return answered_.load(); }
+  /// The socket path.
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+
+  /// Answers one request text as the server would (without a socket).
+  /// @note Any thread; calls the handler.
+  nlohmann::json answer(std::string_view request_text);
+
+ private:
+  ControlServer(std::string path, int listen_fd, int wake_fd, std::chrono::milliseconds request_timeout);
+  void run();
+  void serve_connection(int fd);
+
+  std::string path_;
+  int listen_fd_ = -1;
+  int wake_fd_ = -1;
+  std::chrono::milliseconds request_timeout_;
+  std::mutex handlers_mutex_;
+  std::map<std::string, ControlHandler, std::less<>> handlers_;
+  std::atomic<std::uint64_t> answered_{0};
+  std::thread thread_;
+};
+
+/// Sends one request to the control socket at path and returns the answer object (which may be an error answer).
+/// Errors: NO_SUCH_CELL when no socket is there or nobody listens (the CLI's exit code 5), TIMEOUT, PROTOCOL when the
+/// answer is not JSON, SYSTEM otherwise.
+/// @note Any thread; blocks up to timeout.
+Result<nlohmann::json> control_request(const std::string& path, const nlohmann::json& request,
+                                       std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+
+/// Sends raw bytes (for tests of malformed requests) and returns the raw answer text.
+/// @note Any thread; blocks up to timeout.
+Result<std::string> control_request_raw(const std::string& path, std::string_view bytes,
+                                        std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+
+}  // namespace cellnet::ipc

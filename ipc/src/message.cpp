@@ -1,0 +1,224 @@
+#include "cellnet/ipc/message.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace cellnet::ipc {
+namespace {
+
+// The wire structs: fixed layout, little-endian like every machine this runs on, checked below.
+struct CommandWire {
+  std::uint32_t command_id;
+  std::uint32_t place;
+  std::uint16_t program_size;
+  std::uint16_t position_size;
+};
+struct StatusWire {
+  std::uint32_t command_id;
+  std::uint8_t kind;
+  std::uint8_t reserved[3];
+  std::int32_t code;
+  float progress;
+};
+struct SignalWire {
+  std::uint32_t signal_id;
+  std::uint8_t kind;
+  std::uint8_t reserved[3];
+  double value;
+};
+struct SampleWire {
+  std::uint32_t sensor_id;
+  std::uint16_t count;
+  std::uint16_t reserved;
+  std::uint64_t time_ns;
+};
+struct HeartbeatWire {
+  std::uint64_t time_ns;
+  std::int32_t pid;
+  std::uint32_t endpoint;
+};
+static_assert(sizeof(CommandWire) == 12 && sizeof(StatusWire) == 16 && sizeof(SignalWire) == 16);
+static_assert(sizeof(SampleWire) == 16 && sizeof(HeartbeatWire) == 16);
+static_assert(sizeof(CommandWire) + 2 * max_command_path <= max_message_payload);
+static_assert(sizeof(SampleWire) + max_sample_values * sizeof(double) <= max_message_payload);
+
+template <class Wire>
+Wire load(std::span<const std::byte> payload) noexcept {
+  Wire wire;
+  std::memcpy(&wire, payload.data(), sizeof wire);
+  return wire;
+}
+
+template <class Wire>
+std::size_t store(const Wire& wire, std::span<std::byte> out) noexcept {
+  std::memcpy(out.data(), &wire, sizeof wire);
+  return sizeof wire;
+}
+
+DecodeResult refuse(DecodeError error) noexcept { return DecodeResult{error, Heartbeat{}}; }
+
+DecodeResult decode_command(std::span<const std::byte> payload) noexcept {
+  if (payload.size() < sizeof(CommandWire)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const auto wire = load<CommandWire>(payload);
+  if (wire.program_size > max_command_path || wire.position_size > max_command_path) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  if (payload.size() != sizeof(CommandWire) + wire.program_size + wire.position_size) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const char* text = reinterpret_cast<const char*>(payload.data() + sizeof(CommandWire));
+  Command command{wire.command_id, wire.place, std::string_view(text, wire.program_size),
+                  std::string_view(text + wire.program_size, wire.position_size)};
+  if (command.program.find('\0') != std::string_view::npos || command.position.find('\0') != std::string_view::npos) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  return DecodeResult{DecodeError::NONE, command};
+}
+
+DecodeResult decode_status(std::span<const std::byte> payload) noexcept {
+  if (payload.size() != sizeof(StatusWire)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const auto wire = load<StatusWire>(payload);
+  if (wire.kind < static_cast<std::uint8_t>(StatusKind::DONE) ||
+      wire.kind > static_cast<std::uint8_t>(StatusKind::PROGRESS) || !std::isfinite(wire.progress) ||
+      wire.progress < 0.0F || wire.progress > 1.0F) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  return DecodeResult{DecodeError::NONE,
+                      Status{wire.command_id, static_cast<StatusKind>(wire.kind), wire.code, wire.progress}};
+}
+
+DecodeResult decode_signal(std::span<const std::byte> payload) noexcept {
+  if (payload.size() != sizeof(SignalWire)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const auto wire = load<SignalWire>(payload);
+  const bool boolean_ok = wire.kind == static_cast<std::uint8_t>(SignalKind::BOOLEAN) &&
+                          (wire.value == 0.0 || wire.value == 1.0);
+  const bool number_ok = wire.kind == static_cast<std::uint8_t>(SignalKind::NUMBER) && std::isfinite(wire.value);
+  if (!boolean_ok && !number_ok) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  return DecodeResult{DecodeError::NONE, Signal{wire.signal_id, static_cast<SignalKind>(wire.kind), wire.value}};
+}
+
+DecodeResult decode_sample(std::span<const std::byte> payload) noexcept {
+  if (payload.size() < sizeof(SampleWire)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const auto wire = load<SampleWire>(payload);
+  if (wire.count > max_sample_values) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  if (payload.size() != sizeof(SampleWire) + wire.count * sizeof(double)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  // Ring payloads start 8-byte aligned (slot + 8-byte header + 16-byte wire), so the values may be viewed in place.
+  const std::byte* values = payload.data() + sizeof(SampleWire);
+  if (reinterpret_cast<std::uintptr_t>(values) % alignof(double) != 0) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  return DecodeResult{DecodeError::NONE,
+                      Sample{wire.sensor_id, wire.time_ns,
+                             std::span<const double>(reinterpret_cast<const double*>(values), wire.count)}};
+}
+
+DecodeResult decode_heartbeat(std::span<const std::byte> payload) noexcept {
+  if (payload.size() != sizeof(HeartbeatWire)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const auto wire = load<HeartbeatWire>(payload);
+  return DecodeResult{DecodeError::NONE, Heartbeat{wire.time_ns, wire.pid, wire.endpoint}};
+}
+
+}  // namespace
+
+std::string_view to_string(DecodeError error) noexcept {
+  switch (error) {
+    case DecodeError::NONE: return "none";
+    case DecodeError::UNKNOWN_TYPE: return "unknown message type";
+    case DecodeError::WRONG_VERSION: return "wrong message layout version";
+    case DecodeError::WRONG_SIZE: return "size does not match the message's fields";
+    case DecodeError::BAD_FIELD: return "a field is out of range";
+  }
+  return "unknown decode error";
+}
+
+DecodeResult decode(const FrameHeader& header, std::span<const std::byte> payload) noexcept {
+  if (payload.size() != header.size || payload.size() > max_message_payload) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  if (header.type < static_cast<std::uint16_t>(MessageType::COMMAND) ||
+      header.type > static_cast<std::uint16_t>(MessageType::HEARTBEAT)) {
+    return refuse(DecodeError::UNKNOWN_TYPE);
+  }
+  if (header.version != message_layout_version) {
+    return refuse(DecodeError::WRONG_VERSION);
+  }
+  switch (static_cast<MessageType>(header.type)) {
+    case MessageType::COMMAND: return decode_command(payload);
+    case MessageType::STATUS: return decode_status(payload);
+    case MessageType::SIGNAL: return decode_signal(payload);
+    case MessageType::SAMPLE: return decode_sample(payload);
+    case MessageType::HEARTBEAT: return decode_heartbeat(payload);
+  }
+  return refuse(DecodeError::UNKNOWN_TYPE);
+}
+
+EncodedMessage encode(const Message& message, std::span<std::byte, max_message_payload> out) noexcept {
+  struct Encoder {
+    std::span<std::byte> out;
+    EncodedMessage operator()(const Command& command) const noexcept {
+      if (command.program.size() > max_command_path || command.position.size() > max_command_path) {
+        return {};
+      }
+      const CommandWire wire{command.command_id, command.place, static_cast<std::uint16_t>(command.program.size()),
+                             static_cast<std::uint16_t>(command.position.size())};
+      std::size_t size = store(wire, out);
+      std::memcpy(out.data() + size, command.program.data(), command.program.size());
+      size += command.program.size();
+      std::memcpy(out.data() + size, command.position.data(), command.position.size());
+      size += command.position.size();
+      return {static_cast<std::uint16_t>(MessageType::COMMAND), size};
+    }
+    EncodedMessage operator()(const Status& status) const noexcept {
+      const StatusWire wire{status.command_id, static_cast<std::uint8_t>(status.kind), {}, status.code,
+                            status.progress};
+      return {static_cast<std::uint16_t>(MessageType::STATUS), store(wire, out)};
+    }
+    EncodedMessage operator()(const Signal& signal) const noexcept {
+      const SignalWire wire{signal.signal_id, static_cast<std::uint8_t>(signal.kind), {}, signal.value};
+      return {static_cast<std::uint16_t>(MessageType::SIGNAL), store(wire, out)};
+    }
+    EncodedMessage operator()(const Sample& sample) const noexcept {
+      if (sample.values.size() > max_sample_values) {
+        return {};
+      }
+      const SampleWire wire{sample.sensor_id, static_cast<std::uint16_t>(sample.values.size()), 0, sample.time_ns};
+      std::size_t size = store(wire, out);
+      std::memcpy(out.data() + size, sample.values.data(), sample.values.size_bytes());
+      return {static_cast<std::uint16_t>(MessageType::SAMPLE), size + sample.values.size_bytes()};
+    }
+    EncodedMessage operator()(const Heartbeat& beat) const noexcept {
+      const HeartbeatWire wire{beat.time_ns, beat.pid, beat.endpoint};
+      return {static_cast<std::uint16_t>(MessageType::HEARTBEAT), store(wire, out)};
+    }
+  };
+  return std::visit(Encoder{out}, message);
+}
+
+DecodeResult MessageDecoder::decode(const ReceivedFrame& frame) noexcept {
+  DecodeResult result = ipc::decode(frame.header, frame.bytes());
+  if (result.ok()) {
+    ++accepted_;
+  } else {
+    ++refused_;
+    ++refused_by_reason_[static_cast<std::size_t>(result.error)];
+  }
+  return result;
+}
+
+}  // namespace cellnet::ipc
