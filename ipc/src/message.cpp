@@ -211,7 +211,8 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
 }
 
 DecodeResult MessageDecoder::decode(const ReceivedFrame& frame) noexcept {
-  DecodeResult result = ipc::decode(frame.header, frame.bytes());
+  DecodeResult result = frame.header.size > max_message_payload ? refuse(DecodeError::WRONG_SIZE)
+                                                                : ipc::decode(frame.header, frame.bytes());
   if (result.ok()) {
     ++accepted_;
   } else {

@@ -1,0 +1,154 @@
+#include "cellnet/ipc/control_socket.hpp"
+
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+
+#include <gtest/gtest.h>
+
+#include "cellnet/ipc/cell_segment.hpp"
+#include "process_helpers.hpp"
+
+namespace cellnet::ipc {
+namespace {
+
+using testing::fork_child;
+using testing::unique_segment;
+using testing::wait_child;
+
+/// A server on a unique socket with a "status" verb.
+class ControlSocket : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = control_socket_path(unique_segment("control"));
+    auto started = ControlServer::start(path_);
+    ASSERT_TRUE(started.ok()) << started.error().message;
+    sut_ = std::move(started).value();
+    sut_->register_verb("status", [](const nlohmann::json& args) {
+      return nlohmann::json{{"marking", {"p1", "p3"}}, {"echo", args.value("echo", "")}};
+    });
+    sut_->register_verb("signal", [](const nlohmann::json& args) -> nlohmann::json {
+      if (!args.contains("name")) {
+        throw ControlError("no_such_signal", "signal needs a name");
+      }
+      throw std::runtime_error("device arm is offline");
+    });
+  }
+
+  nlohmann::json raw(std::string_view bytes) {
+    auto answer = control_request_raw(path_, bytes);
+    EXPECT_TRUE(answer.ok()) << answer.error().message;
+    return answer.ok() ? nlohmann::json::parse(answer.value(), nullptr, false) : nlohmann::json();
+  }
+
+  std::string path_;
+  std::unique_ptr<ControlServer> sut_;
+};
+
+TEST_F(ControlSocket, RegisteredVerbAnswersAClientInAnotherProcess) {
+  const pid_t client = fork_child([&] {
+    auto answer = control_request(path_, {{"verb", "status"}, {"args", {{"echo", "hi"}}}});
+    if (!answer.ok()) {
+      return 1;
+    }
+    return answer.value()["ok"] == true && answer.value()["result"]["echo"] == "hi" &&
+                   answer.value()["result"]["marking"][1] == "p3"
+               ? 0
+               : 2;
+  });
+  EXPECT_EQ(wait_child(client), 0);
+}
+
+TEST_F(ControlSocket, RequestThatIsNotJsonGetsAMalformedRequestAnswer) {
+  const auto answer = raw("{\"verb\": \"status\"\n");
+  EXPECT_EQ(answer["ok"], false);
+  EXPECT_EQ(answer["error"]["code"], "malformed_request");
+  EXPECT_EQ(answer["error"]["message"], "the request is not valid JSON");
+}
+
+TEST_F(ControlSocket, RequestWithoutAVerbOrWithBadArgsGetsAnErrorAnswer) {
+  EXPECT_EQ(raw("[1, 2]\n")["error"]["code"], "malformed_request");
+  EXPECT_EQ(raw("{\"args\": {}}\n")["error"]["code"], "malformed_request");
+  EXPECT_EQ(raw("{\"verb\": 3}\n")["error"]["code"], "malformed_request");
+  EXPECT_EQ(raw("{\"verb\": \"status\", \"args\": 5}\n")["error"]["code"], "malformed_request");
+  EXPECT_EQ(raw("\n")["error"]["code"], "malformed_request");
+  EXPECT_EQ(raw(std::string("\x00\xff\xfe", 3))["error"]["code"], "malformed_request");
+}
+
+TEST_F(ControlSocket, UnknownVerbGetsAnErrorAnswerListingTheKnownVerbs) {
+  const auto answer = raw("{\"verb\": \"explode\"}\n");
+  EXPECT_EQ(answer["error"]["code"], "unknown_verb");
+  EXPECT_NE(answer["error"]["message"].get<std::string>().find("signal, status"), std::string::npos);
+}
+
+TEST_F(ControlSocket, OversizedRequestGetsATooLargeAnswer) {
+  const std::string huge(max_control_request + 10, ' ');
+  EXPECT_EQ(raw(huge)["error"]["code"], "too_large");
+}
+
+TEST_F(ControlSocket, HandlerRefusalsAndFailuresBecomeErrorAnswers) {
+  EXPECT_EQ(raw("{\"verb\": \"signal\"}")["error"]["code"], "no_such_signal");
+  const auto failed = raw("{\"verb\": \"signal\", \"args\": {\"name\": \"x\"}}");
+  EXPECT_EQ(failed["error"]["code"], "failed");
+  EXPECT_EQ(failed["error"]["message"], "device arm is offline");
+}
+
+TEST_F(ControlSocket, ClientThatSendsNothingGetsATimeoutAnswer) {
+  sut_.reset();
+  auto started = ControlServer::start(path_, 0600, std::chrono::milliseconds(100));
+  ASSERT_TRUE(started.ok());
+  sut_ = std::move(started).value();
+  sut_->register_verb("status", [](const nlohmann::json&) { return nlohmann::json("idle"); });
+  const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::strncpy(address.sun_path, path_.c_str(), sizeof address.sun_path - 1);
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  char buffer[512] = {};
+  const ssize_t got = recv(fd, buffer, sizeof buffer - 1, 0);  // the server answers after its timeout
+  close(fd);
+  ASSERT_GT(got, 0);
+  EXPECT_EQ(nlohmann::json::parse(buffer)["error"]["code"], "timeout");
+  // and it still serves the next client
+  EXPECT_EQ(raw("{\"verb\": \"status\"}")["ok"], true);
+}
+
+TEST_F(ControlSocket, SocketHasTheSegmentsMode) {
+  struct stat info {};
+  ASSERT_EQ(stat(path_.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISSOCK(info.st_mode));
+  EXPECT_EQ(info.st_mode & 0777, 0600U);
+}
+
+TEST_F(ControlSocket, SecondServerOnALiveSocketIsRefused) {
+  auto second = ControlServer::start(path_);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.error().code, ErrorCode::ALREADY_RUNNING);
+}
+
+TEST(ControlClient, NoSocketIsReportedAsNoSuchCell) {
+  auto sut = control_request(control_socket_path(unique_segment("absent")), {{"verb", "status"}});
+  ASSERT_FALSE(sut.ok());
+  EXPECT_EQ(sut.error().code, ErrorCode::NO_SUCH_CELL);
+}
+
+TEST(ControlClient, StaleSocketFileWithNobodyListeningIsReportedAsNoSuchCellAndReplacedByANewServer) {
+  const std::string path = control_socket_path(unique_segment("stale_socket"));
+  {
+    const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+    ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    close(fd);  // the file stays, nobody listens: like a crashed cell
+  }
+  auto sut = control_request(path, {{"verb", "status"}});
+  ASSERT_FALSE(sut.ok());
+  EXPECT_EQ(sut.error().code, ErrorCode::NO_SUCH_CELL);
+  auto server = ControlServer::start(path);
+  ASSERT_TRUE(server.ok()) << server.error().message;
+  EXPECT_FALSE(control_request(path, {{"verb", "nothing"}}).value()["ok"].get<bool>());
+}
+
+}  // namespace
+}  // namespace cellnet::ipc
