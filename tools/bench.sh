@@ -6,6 +6,14 @@ cd "$root"
 tools/setup.sh
 tools/build.sh dev
 mkdir -p build/bench
+# BM_PingPong/iceoryx needs iceoryx's RouDi daemon, global to the machine: start one if none runs, stop it after.
+roudi_pid=""
+if command -v iox-roudi >/dev/null && ! pgrep -x iox-roudi >/dev/null; then
+  iox-roudi >build/bench/iox-roudi.log 2>&1 &
+  roudi_pid=$!
+  trap 'kill "$roudi_pid" 2>/dev/null; wait "$roudi_pid" 2>/dev/null' EXIT
+  sleep 1
+fi
 shopt -s nullglob
 ran=0
 for bin in build/bin/bench_*; do

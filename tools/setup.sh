@@ -7,6 +7,7 @@ packages=(
   clang libclang-rt-14-dev
   libeigen3-dev libboost-dev libspdlog-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libiceoryx-posh-dev iceoryx
 )
 
 missing=()

@@ -26,6 +26,16 @@
 #include <benchmark/benchmark.h>
 #include <boost/interprocess/ipc/message_queue.hpp>
 
+#ifdef CELLNET_BENCH_ICEORYX
+#include <dirent.h>
+
+#include <fstream>
+
+#include "iceoryx_posh/popo/publisher.hpp"
+#include "iceoryx_posh/popo/subscriber.hpp"
+#include "iceoryx_posh/runtime/posh_runtime.hpp"
+#endif
+
 #include "cellnet/ipc/cell_segment.hpp"
 
 namespace {
@@ -380,6 +390,134 @@ void throughput_boost_message_queue(benchmark::State& state) {
   bip::message_queue::remove(queue_name.c_str());
 }
 
+#ifdef CELLNET_BENCH_ICEORYX
+// iceoryx needs its RouDi daemon (global to the machine: tools/bench.sh starts one if none runs) and one runtime
+// per process, so its echo side is this binary exec'ed again with --iceoryx-echo, not a plain fork.
+
+struct IceoryxMessage {
+  std::byte bytes[message_size];
+};
+constexpr std::byte iceoryx_stop_marker{0xFF};
+
+bool roudi_running() {
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr) {
+    return false;
+  }
+  bool found = false;
+  while (const dirent* entry = readdir(proc)) {
+    if (entry->d_name[0] < '0' || entry->d_name[0] > '9') {
+      continue;
+    }
+    std::ifstream comm(std::string("/proc/") + entry->d_name + "/comm");
+    std::string command;
+    if (std::getline(comm, command) && command == "iox-roudi") {
+      found = true;
+      break;
+    }
+  }
+  closedir(proc);
+  return found;
+}
+
+void init_iceoryx_runtime(const std::string& name) {
+  iox::runtime::PoshRuntime::initRuntime(iox::RuntimeName_t(iox::cxx::TruncateToCapacity, name.c_str()));
+}
+
+iox::capro::ServiceDescription iceoryx_service(const char* direction, const std::string& suffix) {
+  return {iox::capro::IdString_t(iox::cxx::TruncateToCapacity, "cellnet_bench"),
+          iox::capro::IdString_t(iox::cxx::TruncateToCapacity, direction),
+          iox::capro::IdString_t(iox::cxx::TruncateToCapacity, suffix.c_str())};
+}
+
+int iceoryx_echo(const std::string& suffix) {
+  init_iceoryx_runtime("cellnet-bench-echo-" + std::to_string(getpid()));
+  iox::popo::SubscriberOptions options;
+  options.queueCapacity = 16;
+  iox::popo::Subscriber<IceoryxMessage> ping(iceoryx_service("ping", suffix), options);
+  iox::popo::Publisher<IceoryxMessage> pong(iceoryx_service("pong", suffix));
+  for (;;) {
+    auto taken = ping.take();
+    if (taken.has_error()) {
+      cpu_relax();
+      continue;
+    }
+    const IceoryxMessage& in = *taken.value();
+    if (in.bytes[0] == iceoryx_stop_marker) {
+      return 0;
+    }
+    auto loaned = pong.loan();
+    while (loaned.has_error()) {
+      cpu_relax();
+      loaned = pong.loan();
+    }
+    std::memcpy(loaned.value().get(), &in, sizeof in);
+    loaned.value().publish();
+  }
+}
+
+void ping_pong_iceoryx(benchmark::State& state) {
+  if (!roudi_running()) {
+    state.SkipWithError("iox-roudi is not running (tools/bench.sh starts one)");
+    return;
+  }
+  static bool runtime_ready = false;
+  if (!runtime_ready) {
+    init_iceoryx_runtime("cellnet-bench-" + std::to_string(getpid()));
+    runtime_ready = true;
+  }
+  static int run = 0;
+  const std::string suffix = std::to_string(getpid()) + "_" + std::to_string(run++);
+  iox::popo::Publisher<IceoryxMessage> ping(iceoryx_service("ping", suffix));
+  iox::popo::SubscriberOptions options;
+  options.queueCapacity = 16;
+  iox::popo::Subscriber<IceoryxMessage> pong(iceoryx_service("pong", suffix), options);
+  const pid_t child = fork();
+  if (child == 0) {
+    execl("/proc/self/exe", "bench_ipc", "--iceoryx-echo", suffix.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto connect_deadline = Clock::now() + std::chrono::seconds(20);
+  while ((!ping.hasSubscribers() || pong.getSubscriptionState() != iox::SubscribeState::SUBSCRIBED) &&
+         Clock::now() < connect_deadline) {
+    usleep(1000);
+  }
+  const auto send = [&](std::byte first) {
+    auto loaned = ping.loan();
+    while (loaned.has_error()) {
+      cpu_relax();
+      loaned = ping.loan();
+    }
+    std::memset(loaned.value().get(), 0, sizeof(IceoryxMessage));
+    loaned.value().get()->bytes[0] = first;
+    loaned.value().publish();
+  };
+  if (!ping.hasSubscribers()) {
+    state.SkipWithError("the iceoryx echo process did not connect");
+  } else {
+    LatencyRecorder recorder(state.max_iterations);
+    auto before = Clock::now();
+    for (auto _ : state) {
+      send(std::byte{1});
+      for (;;) {
+        auto taken = pong.take();
+        if (!taken.has_error()) {
+          break;
+        }
+        cpu_relax();
+      }
+      const auto after = Clock::now();
+      recorder.add(after - before);
+      before = after;
+    }
+    recorder.report(state);
+  }
+  send(iceoryx_stop_marker);
+  int status = 0;
+  waitpid(child, &status, 0);
+}
+#endif
+
 }  // namespace
 
 BENCHMARK(ping_pong_cellnet_ring<64>)->Name("BM_PingPong/cellnet_ring")->Iterations(ping_pong_iterations)->UseRealTime();
@@ -391,6 +529,9 @@ BENCHMARK(ping_pong_boost_message_queue)
     ->Name("BM_PingPong/boost_message_queue")
     ->Iterations(ping_pong_iterations)
     ->UseRealTime();
+#ifdef CELLNET_BENCH_ICEORYX
+BENCHMARK(ping_pong_iceoryx)->Name("BM_PingPong/iceoryx")->Iterations(ping_pong_iterations)->UseRealTime();
+#endif
 BENCHMARK(ping_pong_unix_socket)->Name("BM_PingPong/unix_socket")->Iterations(ping_pong_iterations)->UseRealTime();
 BENCHMARK(ping_pong_atomic_floor)->Name("BM_PingPong/atomic_floor")->Iterations(ping_pong_iterations)->UseRealTime();
 BENCHMARK(throughput_cellnet_ring)->Name("BM_Throughput/cellnet_ring")->Iterations(20'000'000)->UseRealTime();
@@ -399,4 +540,17 @@ BENCHMARK(throughput_boost_message_queue)
     ->Iterations(2'000'000)
     ->UseRealTime();
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+#ifdef CELLNET_BENCH_ICEORYX
+  if (argc == 3 && std::string(argv[1]) == "--iceoryx-echo") {
+    return iceoryx_echo(argv[2]);
+  }
+#endif
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
