@@ -1,11 +1,20 @@
 find_package(benchmark REQUIRED)
-# Debian's libiceoryx-posh-dev (tools/setup.sh installs it); without it BM_PingPong/iceoryx is left out.
-find_package(iceoryx_posh CONFIG QUIET)
 
-# bench_ipc: the cell ring against Boost.Interprocess message_queue, iceoryx, a Unix socket and the cache-line floor.
-add_executable(bench_ipc bench_ipc.cpp)
-target_link_libraries(bench_ipc PRIVATE cellnet::ipc benchmark::benchmark Threads::Threads
-                                        $<BUILD_INTERFACE:cellnet_warnings>)
+# One binary per part; tools/bench.sh runs every build/bin/bench_* with JSON output into build/bench/.
+function(cellnet_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark cellnet_warnings)
+  target_compile_definitions(${name} PRIVATE CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+
+cellnet_add_benchmark(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE cellnet::core)
+
+# bench_ipc: the cell ring against Boost.Interprocess message_queue, iceoryx, a Unix socket and the cache-line
+# floor. Debian's libiceoryx-posh-dev (tools/setup.sh installs it); without it BM_PingPong/iceoryx is left out.
+find_package(iceoryx_posh CONFIG QUIET)
+cellnet_add_benchmark(bench_ipc bench_ipc.cpp)
+target_link_libraries(bench_ipc PRIVATE cellnet::ipc Threads::Threads)
 if(iceoryx_posh_FOUND)
   target_compile_definitions(bench_ipc PRIVATE CELLNET_BENCH_ICEORYX)
   target_link_libraries(bench_ipc PRIVATE iceoryx_posh::iceoryx_posh)
