@@ -147,9 +147,7 @@ CellSegment& CellSegment::operator=(CellSegment&&) noexcept = default;
 
 CellSegment::~CellSegment() {
   if (mapping_ && owns_name_) {
-    bip::shared_memory_object::remove(name_.c_str());
-    const std::string socket = control_socket_path(name_);
-    (void)socket;  // the control server removes its own socket
+    bip::shared_memory_object::remove(name_.c_str());  // the control server removes its own socket
   }
 }
 
@@ -389,6 +387,12 @@ std::vector<PeerEvent> PeerMonitor::poll() {
       record.state.store(static_cast<std::uint32_t>(EndpointState::ATTACHED), std::memory_order_release);
       events.push_back({PeerEventKind::ATTACHED, id, record.pid.load(), generation, was_lost_[i], {}});
       was_lost_[i] = false;
+      was_attached_[i] = true;
+      continue;
+    }
+    if (state == EndpointState::FREE && was_attached_[i]) {
+      was_attached_[i] = false;
+      events.push_back({PeerEventKind::DETACHED, id, record.pid.load(), record.generation.load(), false, {}});
       continue;
     }
     if (state != EndpointState::ATTACHED) {
@@ -412,6 +416,7 @@ std::vector<PeerEvent> PeerMonitor::poll() {
       if (record.state.compare_exchange_strong(expected, static_cast<std::uint32_t>(EndpointState::LOST),
                                                std::memory_order_acq_rel)) {
         was_lost_[i] = true;
+        was_attached_[i] = false;
         events.push_back({PeerEventKind::LOST, id, pid, record.generation.load(), false, std::move(reason)});
       }
     }

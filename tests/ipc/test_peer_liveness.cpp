@@ -213,6 +213,21 @@ TEST(PeerLiveness, SecondAttachToALiveEndpointIsRefused) {
   EXPECT_EQ(wait_child(holder), 0);
 }
 
+TEST(PeerLiveness, CleanDetachIsReportedAsDetachedNotLost) {
+  const std::string name = unique_segment("detach");
+  CellSegment segment = make_segment(name);
+  PeerMonitor sut(segment, std::chrono::milliseconds(0));
+  const pid_t device = fork_child([&] {
+    auto attached = CellSegment::attach(name);
+    auto endpoint = EndpointHandle::attach(attached.value(), 4, "polite");
+    return endpoint.ok() ? 0 : 3;  // the handle detaches when it goes out of scope
+  });
+  ASSERT_TRUE(wait_for(sut, PeerEventKind::ATTACHED, 4).has_value());
+  EXPECT_EQ(wait_child(device), 0);
+  EXPECT_TRUE(wait_for(sut, PeerEventKind::DETACHED, 4).has_value());
+  EXPECT_FALSE(wait_for(sut, PeerEventKind::LOST, 4, std::chrono::milliseconds(50)).has_value());
+}
+
 TEST(PeerLiveness, AttachTimesOutWhenNoSupervisorAnswers) {
   const std::string name = unique_segment("noanswer");
   CellSegment segment = make_segment(name);

@@ -249,6 +249,7 @@ class EndpointHandle {
 enum class PeerEventKind {
   ATTACHED,  ///< a device attached (or came back); its rings were reset under a new generation
   LOST,      ///< its process died (lock released) or it stopped beating for longer than the limit
+  DETACHED,  ///< it detached cleanly (EndpointHandle destroyed)
 };
 
 /// One peer event.
@@ -269,7 +270,8 @@ class PeerMonitor {
                        std::chrono::milliseconds heartbeat_limit = std::chrono::milliseconds(100)) noexcept
       : segment_(&segment), heartbeat_limit_(heartbeat_limit) {}
 
-  /// Checks every endpoint once; returns what changed.
+  /// Checks every endpoint once; returns what changed. Drain a LOST endpoint's to_engine ring before the next
+  /// poll: a device that comes back gets both rings reset.
   /// @note The engine thread only (it is the rings' reset authority); a system call per attached endpoint.
   std::vector<PeerEvent> poll();
 
@@ -280,6 +282,7 @@ class PeerMonitor {
   CellSegment* segment_;
   std::chrono::milliseconds heartbeat_limit_;
   bool was_lost_[max_endpoints] = {};
+  bool was_attached_[max_endpoints] = {};
 };
 
 }  // namespace cellnet::ipc
