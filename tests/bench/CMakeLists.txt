@@ -9,3 +9,15 @@ endfunction()
 
 cellnet_add_benchmark(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE cellnet::core)
+
+# bench_ipc: the cell ring against Boost.Interprocess message_queue, iceoryx, a Unix socket and the cache-line
+# floor. Debian's libiceoryx-posh-dev (tools/setup.sh installs it); without it BM_PingPong/iceoryx is left out.
+find_package(iceoryx_posh CONFIG QUIET)
+cellnet_add_benchmark(bench_ipc bench_ipc.cpp)
+target_link_libraries(bench_ipc PRIVATE cellnet::ipc Threads::Threads)
+if(iceoryx_posh_FOUND)
+  target_compile_definitions(bench_ipc PRIVATE CELLNET_BENCH_ICEORYX)
+  target_link_libraries(bench_ipc PRIVATE iceoryx_posh::iceoryx_posh)
+else()
+  message(STATUS "iceoryx_posh not found: bench_ipc runs without BM_PingPong/iceoryx")
+endif()
