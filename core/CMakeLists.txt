@@ -22,3 +22,15 @@ target_link_libraries(cellnet_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json
 set_target_properties(cellnet_core PROPERTIES OUTPUT_NAME cellnet_core)
 install(TARGETS cellnet_core EXPORT cellnetTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The runtime: the supervisor and the in-process device host, on top of the engine, the rings and the plugin loader.
+add_library(cellnet_runtime
+  src/supervisor.cpp
+  src/device_host.cpp
+)
+add_library(cellnet::runtime ALIAS cellnet_runtime)
+target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cellnet_runtime
+  PUBLIC cellnet_core
+  PRIVATE cellnet_ipc cellnet_plugin_host nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:cellnet_warnings>)
+install(TARGETS cellnet_runtime EXPORT cellnetTargets)

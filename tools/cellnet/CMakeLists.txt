@@ -6,9 +6,12 @@ add_library(cellnet_cli STATIC
   export_command.cpp
   sim_command.cpp
   net_input.cpp
+  run_command.cpp
+  live_commands.cpp
+  cell_client.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
+target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE cellnet::runtime cellnet::ipc CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
 
 add_executable(cellnet main.cpp)
 target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)

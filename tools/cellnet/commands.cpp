@@ -7,6 +7,10 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_check_command());
   out.push_back(make_export_command());
   out.push_back(make_sim_command());
+  out.push_back(make_run_command());
+  out.push_back(make_status_command());
+  out.push_back(make_signal_command());
+  out.push_back(make_ack_command());
   return out;
 }
 

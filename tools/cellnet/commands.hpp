@@ -20,6 +20,10 @@ class Command {
 std::unique_ptr<Command> make_check_command();
 std::unique_ptr<Command> make_export_command();
 std::unique_ptr<Command> make_sim_command();
+std::unique_ptr<Command> make_run_command();
+std::unique_ptr<Command> make_status_command();
+std::unique_ptr<Command> make_signal_command();
+std::unique_ptr<Command> make_ack_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

@@ -1,0 +1,44 @@
+#pragma once
+/// @file The supervisor behind `cellnet run`: one engine, the cell's device plugins, the segment, the control socket.
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "cellnet/core/cell_config.hpp"
+
+namespace cellnet::core {
+
+/// What `cellnet run` was asked.
+struct RunOptions {
+  bool until_idle = false;  ///< exit once the net is quiescent and no device is busy
+  bool resume = false;      ///< take over a stale segment instead of recreating it
+};
+
+/// Asked from a signal handler: stop in order (SIGINT, SIGTERM) or stop every device at once (SIGUSR1).
+struct StopRequests {
+  std::atomic<bool> stop{false};
+  std::atomic<bool> estop{false};
+};
+
+/// The process-wide requests that `cellnet run`'s signal handlers set.
+StopRequests& stop_requests();
+
+/// Kinds of the events the supervisor writes to the cell's trace ring (ipc::TraceEvent::kind).
+enum class TraceKind : std::uint32_t {
+  FIRE = 1,     ///< subject: transition; values[0]: firing seq
+  COMMAND = 2,  ///< subject: place; values[0]: command seq; values[1]: device index
+  STATUS = 3,   ///< subject: place; values[0]: command seq; values[1]: 1 done, 2 failed
+  SIGNAL = 4,   ///< subject: signal; values[0]: new value
+  ALARM = 5,    ///< subject: alarm signal; values[0]: place
+  DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
+};
+
+/// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log`.
+/// Returns the exit code of DESIGN.md: 0, 1 (refused configuration, net or plugin), 3 (unhandled alarm,
+/// lost device at exit).
+int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log);
+
+}  // namespace cellnet::core

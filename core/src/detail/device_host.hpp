@@ -1,0 +1,85 @@
+#pragma once
+// Hosts one device plugin on its own thread, talking to the engine only through its endpoint rings.
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "cellnet/core/compiled_net.hpp"
+#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/plugin/plugin_library.hpp"
+
+namespace cellnet::core::detail {
+
+/// The cell's clock: seconds since the cell started, times the world's time scale.
+class CellClock {
+ public:
+  explicit CellClock(double scale) : start_(std::chrono::steady_clock::now()), scale_(scale) {}
+  [[nodiscard]] double now() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() * scale_;
+  }
+  [[nodiscard]] double scale() const { return scale_; }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+  double scale_;
+};
+
+/// One device: the plugin instance, its thread, its endpoint.
+/// @note Built and configured on the engine thread; its loop runs on its own thread; request_stop/estop from any.
+class DeviceHost {
+ public:
+  DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> library, std::map<std::string, std::string> params,
+             ipc::CellSegment& segment, ipc::EndpointId endpoint, std::shared_ptr<const CompiledNet> net,
+             const CellClock& clock, double step_period_s);
+  ~DeviceHost();
+  DeviceHost(const DeviceHost&) = delete;
+  DeviceHost& operator=(const DeviceHost&) = delete;
+
+  /// Creates, configures and activates the device; returns "" or why it was refused (naming the library).
+  std::string configure();
+  /// Starts the device's thread, which attaches to the endpoint and serves commands.
+  void start();
+  /// Asks the thread to deactivate the device and end.
+  void request_stop() noexcept { stopping_.store(true); }
+  /// Stops the device's motion at once (emergency stop), on its own thread's next turn.
+  void estop() noexcept { estop_.store(true); }
+  /// Waits for the thread.
+  void join();
+
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] ipc::EndpointId endpoint() const { return endpoint_; }
+  [[nodiscard]] std::uint64_t signals_dropped() const { return signals_dropped_.load(); }
+  /// Why the thread ended early ("" while it runs or after a clean stop).
+  [[nodiscard]] std::string failure() const;
+
+ private:
+  void loop();
+  void push(const ipc::Message& message);
+  void serve(const ipc::Command& command);
+
+  std::string name_;
+  std::unique_ptr<plugin::PluginLibrary> library_;
+  std::map<std::string, std::string> params_;
+  ipc::CellSegment& segment_;
+  ipc::EndpointId endpoint_;
+  std::shared_ptr<const CompiledNet> net_;
+  const CellClock& clock_;
+  std::chrono::microseconds step_period_;
+  cellnet_host host_{};
+  void* device_ = nullptr;
+  std::unique_ptr<ipc::EndpointHandle> handle_;
+  std::mutex push_mutex_;  ///< a plugin may report from its own threads; the ring has one producer
+  std::atomic<bool> stopping_{false};
+  std::atomic<bool> estop_{false};
+  std::atomic<std::uint64_t> signals_dropped_{0};
+  mutable std::mutex failure_mutex_;
+  std::string failure_;
+  std::thread thread_;
+};
+
+}  // namespace cellnet::core::detail

@@ -1,0 +1,161 @@
+// The in-process device host: plugin calls on one thread, commands in and statuses out through the rings.
+#include "detail/device_host.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <vector>
+
+namespace cellnet::core::detail {
+namespace {
+
+DeviceHost* self(void* context) { return static_cast<DeviceHost*>(context); }
+
+}  // namespace
+
+DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> library,
+                       std::map<std::string, std::string> params, ipc::CellSegment& segment, ipc::EndpointId endpoint,
+                       std::shared_ptr<const CompiledNet> net, const CellClock& clock, double step_period_s)
+    : name_(std::move(name)),
+      library_(std::move(library)),
+      params_(std::move(params)),
+      segment_(segment),
+      endpoint_(endpoint),
+      net_(std::move(net)),
+      clock_(clock),
+      step_period_(static_cast<std::int64_t>(step_period_s * 1e6)) {
+  host_.context = this;
+  host_.emit_status = [](void* c, std::uint64_t seq, cellnet_status_kind kind, double progress, const char*) {
+    ipc::Status status;
+    status.command_id = static_cast<std::uint32_t>(seq);
+    status.kind = kind == CELLNET_STATUS_DONE     ? ipc::StatusKind::DONE
+                  : kind == CELLNET_STATUS_FAILED ? ipc::StatusKind::FAILED
+                                                  : ipc::StatusKind::PROGRESS;
+    status.progress = static_cast<float>(progress);
+    self(c)->push(status);
+  };
+  host_.emit_signal = [](void* c, const char* signal, double value) {
+    DeviceHost& host = *self(c);
+    // A device names its signals locally; the net knows them as DEVICE.NAME.
+    const auto id = host.net_->find_signal(host.name_ + "." + (signal ? signal : ""));
+    if (id < 0) {
+      host.signals_dropped_.fetch_add(1);
+      return;
+    }
+    host.push(ipc::Signal{static_cast<std::uint32_t>(id), ipc::SignalKind::NUMBER, value});
+  };
+  host_.emit_sample = [](void*, const char*, const double*, std::size_t) {};
+  host_.read_variable = [](void* c, const char* variable, double* values, std::size_t count) -> int {
+    auto& vars = self(c)->segment_.layout().variables;
+    const int cell = vars.find(variable ? variable : "");
+    if (cell < 0) return -1;
+    // The cell copies at most its own size; the device knows its variable's shape.
+    vars.read(cell, std::span(reinterpret_cast<std::byte*>(values), count * sizeof(double)));
+    return static_cast<int>(count);
+  };
+  host_.write_variable = [](void* c, const char* variable, const double* values, std::size_t count) -> int {
+    DeviceHost& host = *self(c);
+    auto& vars = host.segment_.layout().variables;
+    const int cell = vars.find(variable ? variable : "");
+    if (cell < 0) return -1;
+    const auto status = vars.write(cell, host.endpoint_,
+                                   std::span(reinterpret_cast<const std::byte*>(values), count * sizeof(double)));
+    return status == ipc::VariableWriteStatus::OK ? 0 : -1;
+  };
+  host_.log = [](void* c, int level, const char* message) {
+    static const char* const LEVELS[] = {"debug", "info", "warning", "error"};
+    std::cerr << "device " << self(c)->name_ << " [" << LEVELS[std::clamp(level, 0, 3)] << "]: "
+              << (message ? message : "") << "\n";
+  };
+  host_.now = [](void* c) { return self(c)->clock_.now(); };
+}
+
+DeviceHost::~DeviceHost() {
+  request_stop();
+  join();
+  if (device_ != nullptr) library_->api().destroy(device_);
+}
+
+std::string DeviceHost::configure() {
+  const auto& api = library_->api();
+  device_ = api.create(&host_, name_.c_str());
+  if (device_ == nullptr) return library_->path() + ": create() failed for device '" + name_ + "'";
+  std::vector<cellnet_param> params;
+  for (const auto& [k, v] : params_) params.push_back(cellnet_param{k.c_str(), v.c_str()});
+  char error[512] = {};
+  if (api.configure(device_, params.data(), params.size(), error, sizeof error) != CELLNET_OK) {
+    return library_->path() + ": device '" + name_ + "' refused its configuration: " + error;
+  }
+  if (api.activate(device_) != CELLNET_OK) return library_->path() + ": device '" + name_ + "' failed to activate";
+  return {};
+}
+
+void DeviceHost::start() { thread_ = std::thread([this] { loop(); }); }
+
+void DeviceHost::join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+std::string DeviceHost::failure() const {
+  std::lock_guard lock(failure_mutex_);
+  return failure_;
+}
+
+void DeviceHost::push(const ipc::Message& message) {
+  std::lock_guard lock(push_mutex_);
+  if (!handle_) return;
+  // A full ring is back-pressure: wait for the engine to drain it rather than drop a status.
+  while (ipc::send(handle_->to_engine(), message) == ipc::PushStatus::FULL) {
+    if (stopping_.load()) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+}
+
+void DeviceHost::serve(const ipc::Command& command) {
+  const PlaceId place = command.place;
+  const auto action_index = net_->place_action[place];
+  if (action_index < 0) return;
+  const ActionBinding& action = net_->actions[static_cast<std::size_t>(action_index)];
+  std::vector<cellnet_param> params;
+  for (const auto& [k, v] : action.params) params.push_back(cellnet_param{k.c_str(), v.c_str()});
+  const cellnet_command c{command.command_id, net_->place_ids[place].c_str(), action.command.c_str(),
+                          action.program.c_str(), action.positions.c_str(), params.data(), params.size()};
+  if (library_->api().take_command(device_, &c) != CELLNET_OK) {
+    push(ipc::Status{command.command_id, ipc::StatusKind::FAILED, 1, 0.0F});
+  }
+}
+
+void DeviceHost::loop() {
+  auto attached = ipc::EndpointHandle::attach(segment_, endpoint_, name_, std::chrono::milliseconds(5000));
+  if (!attached) {
+    std::lock_guard lock(failure_mutex_);
+    failure_ = "device '" + name_ + "' could not attach: " + attached.error().message;
+    return;
+  }
+  {
+    std::lock_guard lock(push_mutex_);
+    handle_ = std::make_unique<ipc::EndpointHandle>(std::move(attached.value()));
+  }
+  const auto& api = library_->api();
+  ipc::MessageDecoder decoder;
+  auto frame = std::make_unique<ipc::ReceivedFrame>();
+  ipc::WaitPolicy wait;
+  wait.spin_iterations = 200;
+  while (!stopping_.load()) {
+    if (estop_.exchange(false)) api.stop(device_);
+    ipc::Message message;
+    while (ipc::receive(handle_->to_device(), *frame, decoder, message) == ipc::ReceiveStatus::OK) {
+      if (const auto* command = std::get_if<ipc::Command>(&message)) serve(*command);
+    }
+    if (api.step(device_, clock_.now()) == CELLNET_ERROR) {
+      std::cerr << "device " << name_ << ": step() failed\n";
+    }
+    handle_->beat();
+    handle_->to_device().wait_for_message(wait, std::chrono::steady_clock::now() + step_period_);
+  }
+  api.deactivate(device_);
+  std::lock_guard lock(push_mutex_);
+  handle_.reset();
+}
+
+}  // namespace cellnet::core::detail

@@ -1,0 +1,470 @@
+// The supervisor: loads a cell, hosts its devices, runs the engine, serves the control socket.
+#include "cellnet/core/supervisor.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <future>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <ostream>
+#include <queue>
+#include <sstream>
+#include <thread>
+
+#include "cellnet/core/engine.hpp"
+#include "cellnet/core/net_loader.hpp"
+#include "cellnet/ipc/control_socket.hpp"
+#include "detail/device_host.hpp"
+
+namespace cellnet::core {
+namespace {
+
+using nlohmann::json;
+
+StopRequests g_requests;
+
+constexpr auto ENGINE_IDLE_SLEEP = std::chrono::microseconds(500);
+constexpr auto CONTROL_ANSWER_LIMIT = std::chrono::milliseconds(1500);
+
+class Supervisor final : public EngineObserver {
+ public:
+  Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log)
+      : config_(config), options_(options), log_(log), clock_(config.time_scale) {}
+
+  ~Supervisor() override {
+    if (server_) server_->stop();
+    for (auto& d : devices_) d->request_stop();
+    for (auto& d : devices_) d->join();
+  }
+
+  int run() {
+    if (!load()) return 1;
+    if (!start_devices()) return 3;
+    return loop();
+  }
+
+  void on_fire(const FiringEvent& e) override { trace(TraceKind::FIRE, e.transition, {e.seq}); }
+
+  void on_command(const CommandEvent& e) override {
+    const ActionBinding& action = net_->actions[e.action];
+    const std::size_t device = device_of_action_[e.action];
+    const auto id = static_cast<std::uint32_t>(e.command_seq);
+    commands_[id] = Running{e.place, device, e.command_seq};
+    ++commands_per_device_[action.device];
+    trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
+    auto& ring = segment_->layout().endpoints[devices_[device]->endpoint()].to_device;
+    const ipc::Command command{id, e.place, action.program, action.positions};
+    // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
+    while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+  }
+
+  void on_signal(const SignalEvent& e) override { trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U}); }
+
+  void on_alarm(const AlarmEvent& e) override {
+    ++alarms_;
+    trace(TraceKind::ALARM, e.signal, {e.place});
+    const std::string& name = net_->signals[e.signal].name;
+    const bool handled = !net_->signal_touches[e.signal].empty();
+    log_ << stamp() << "ALARM " << name << " (place " << net_->place_ids[e.place] << ")"
+         << (handled ? "" : ": no transition of the net handles it") << "\n";
+    if (!handled) unhandled_alarms_.push_back(name);
+    // Paper Fig. 19: once the net handles an alarm, every active controller is told to stop.
+    for (auto& d : devices_) d->estop();
+  }
+
+ private:
+  struct Running {
+    PlaceId place;
+    std::size_t device;
+    std::uint64_t seq;
+  };
+
+  std::string stamp() const {
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(3) << std::setw(9) << clock_.now() << "  ";
+    return out.str();
+  }
+
+  void trace(TraceKind kind, std::uint32_t subject, std::initializer_list<std::uint64_t> values) {
+    ipc::TraceEvent event;
+    event.time_ns = ipc::monotonic_ns();
+    event.kind = static_cast<std::uint32_t>(kind);
+    event.subject = subject;
+    std::size_t i = 0;
+    for (auto v : values) event.values[i++] = v;
+    segment_->layout().trace.write(event);
+  }
+
+  bool load() {
+    auto loaded = load_net(config_.net);
+    if (!loaded.ok()) {
+      log_ << loaded.diagnostics.to_string();
+      return false;
+    }
+    net_ = compile(*loaded.net);
+    bool ok = true;
+    std::map<std::string, std::size_t> device_index;
+    for (std::size_t i = 0; i < config_.devices.size(); ++i) device_index[config_.devices[i].name] = i;
+    for (const auto& action : net_->actions) {
+      auto it = device_index.find(action.device);
+      if (it == device_index.end()) {
+        std::string names;
+        for (const auto& d : config_.devices) names += (names.empty() ? "" : ", ") + d.name;
+        log_ << format(Diagnostic{action.where, "action names device '" + action.device + "', which cell '" +
+                                                    config_.cell + "' does not have (devices: " +
+                                                    (names.empty() ? "none" : names) + ")"})
+             << "\n";
+        ok = false;
+        device_of_action_.push_back(0);
+      } else {
+        device_of_action_.push_back(it->second);
+      }
+    }
+    if (config_.devices.size() > ipc::max_endpoints) {
+      log_ << config_.file << ": " << config_.devices.size() << " devices; a cell serves at most "
+           << ipc::max_endpoints << "\n";
+      ok = false;
+    }
+    if (!ok) return false;
+    const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
+    auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, options_.resume});
+    if (!segment) {
+      log_ << config_.file << ": cell '" << config_.cell << "': " << segment.error().message << "\n";
+      return false;
+    }
+    segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
+    if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
+    for (std::size_t i = 0; i < config_.devices.size(); ++i) {
+      const DeviceConfig& d = config_.devices[i];
+      auto where = plugin::resolve_plugin(d.plugin, std::filesystem::path(config_.file).parent_path().string(),
+                                          config_.plugin_dirs);
+      if (!where.error.empty()) {
+        log_ << format(Diagnostic{d.where, "device '" + d.name + "': " + where.error}) << "\n";
+        return false;
+      }
+      if (d.mode == DeviceMode::PROCESS) {
+        log_ << format(Diagnostic{d.where, "device '" + d.name +
+                                               "': mode `process` is not available in this build yet; use in_process"})
+             << "\n";
+        return false;
+      }
+      auto library = plugin::open_plugin(where.path);
+      if (!library.library) {
+        log_ << format(Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
+        return false;
+      }
+      auto params = d.params;
+      for (const auto& [k, v] : config_.world) params.emplace("world." + k, v);
+      params.emplace("backend", d.backend);
+      auto host = std::make_unique<detail::DeviceHost>(d.name, std::move(library.library), params, *segment_,
+                                                       static_cast<ipc::EndpointId>(i), net_, clock_,
+                                                       config_.limits.step_period_s);
+      if (auto error = host->configure(); !error.empty()) {
+        log_ << format(Diagnostic{d.where, error}) << "\n";
+        return false;
+      }
+      devices_.push_back(std::move(host));
+    }
+    engine_ = std::make_unique<Engine>(net_);
+    engine_->add_observer(this);
+    monitor_ = std::make_unique<ipc::PeerMonitor>(
+        *segment_, std::chrono::milliseconds(static_cast<std::int64_t>(config_.limits.heartbeat_s * 1000)));
+    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode);
+    if (!server) {
+      log_ << config_.file << ": control socket: " << server.error().message << "\n";
+      return false;
+    }
+    server_ = std::move(server.value());
+    register_verbs();
+    return true;
+  }
+
+  bool start_devices() {
+    for (auto& d : devices_) d->start();
+    std::vector<bool> attached(devices_.size(), false);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    std::size_t count = 0;
+    while (count < devices_.size() && std::chrono::steady_clock::now() < deadline) {
+      for (const auto& event : monitor_->poll()) {
+        if (event.kind == ipc::PeerEventKind::ATTACHED && event.endpoint < attached.size() && !attached[event.endpoint]) {
+          attached[event.endpoint] = true;
+          ++count;
+          trace(TraceKind::DEVICE, event.endpoint, {1});
+        }
+      }
+      for (auto& d : devices_) {
+        if (!d->failure().empty()) {
+          log_ << d->failure() << "\n";
+          return false;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (count < devices_.size()) {
+      log_ << config_.file << ": not every device attached within 10 s\n";
+      return false;
+    }
+    log_ << stamp() << "cell '" << config_.cell << "' up: net " << net_->name << " (" << net_->place_count()
+         << " places, " << net_->transition_count() << " transitions), " << devices_.size() << " devices, control "
+         << server_->path() << "\n";
+    if (config_.autostart) {
+      const auto start = net_->find_signal("start");
+      if (start < 0) {
+        log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
+      } else {
+        engine_->set_signal(static_cast<SignalId>(start), true);
+      }
+    }
+    return true;
+  }
+
+  void drain_devices() {
+    ipc::Message message;
+    for (auto& d : devices_) {
+      auto& ring = segment_->layout().endpoints[d->endpoint()].to_engine;
+      while (ipc::receive(ring, *frame_, decoder_, message) == ipc::ReceiveStatus::OK) {
+        if (const auto* status = std::get_if<ipc::Status>(&message)) {
+          if (status->kind == ipc::StatusKind::PROGRESS) continue;
+          auto it = commands_.find(status->command_id);
+          if (it == commands_.end()) continue;  // a status of a command the net no longer waits for
+          const bool done = status->kind == ipc::StatusKind::DONE;
+          trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
+          engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
+          commands_.erase(it);
+        } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
+          if (signal->signal_id < net_->signals.size()) engine_->set_signal(signal->signal_id, signal->value != 0.0);
+        }
+      }
+    }
+  }
+
+  void handle_peer_events() {
+    for (const auto& event : monitor_->poll()) {
+      if (event.endpoint >= devices_.size()) continue;
+      const std::string& name = devices_[event.endpoint]->name();
+      if (event.kind == ipc::PeerEventKind::LOST) {
+        trace(TraceKind::DEVICE, event.endpoint, {2});
+        log_ << stamp() << "device " << name << " lost: " << event.reason << "\n";
+        ++lost_devices_;
+        drain_devices();
+        // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
+        for (auto it = commands_.begin(); it != commands_.end();) {
+          if (it->second.device == event.endpoint) {
+            engine_->report_status(it->second.place, CommandStatus::FAILED, it->second.seq);
+            it = commands_.erase(it);
+          } else {
+            ++it;
+          }
+        }
+        if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), true);
+      } else if (event.kind == ipc::PeerEventKind::ATTACHED) {
+        trace(TraceKind::DEVICE, event.endpoint, {1});
+        if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), false);
+      }
+    }
+  }
+
+  json post(std::function<json()> task) {
+    auto packaged = std::make_shared<std::packaged_task<json()>>(std::move(task));
+    auto answer = packaged->get_future();
+    {
+      std::lock_guard lock(tasks_mutex_);
+      tasks_.push([packaged] { (*packaged)(); });
+    }
+    if (answer.wait_for(CONTROL_ANSWER_LIMIT) != std::future_status::ready) {
+      throw ipc::ControlError("busy", "the engine did not answer in time");
+    }
+    return answer.get();
+  }
+
+  void run_tasks() {
+    std::queue<std::function<void()>> tasks;
+    {
+      std::lock_guard lock(tasks_mutex_);
+      std::swap(tasks, tasks_);
+    }
+    while (!tasks.empty()) {
+      tasks.front()();
+      tasks.pop();
+    }
+  }
+
+  SignalId signal_named(const json& args, const char* key, bool external_only) {
+    if (!args.contains(key) || !args[key].is_string()) {
+      throw ipc::ControlError("malformed_request", std::string("expected {\"") + key + "\": NAME}");
+    }
+    const std::string name = args[key];
+    const auto id = net_->find_signal(name);
+    if (id < 0 || (external_only && net_->signals[static_cast<std::size_t>(id)].kind != GateKind::SIGNAL)) {
+      throw ipc::ControlError("no_such_signal", "the net of cell '" + config_.cell + "' has no " +
+                                                    (external_only ? "external " : "") + "signal '" + name + "'");
+    }
+    return static_cast<SignalId>(id);
+  }
+
+  json status_json() const {
+    json marking = json::object();
+    for (PlaceId p = 0; p < net_->place_count(); ++p) marking[net_->place_ids[p]] = engine_->marking()[p];
+    json devices = json::array();
+    for (std::size_t i = 0; i < devices_.size(); ++i) {
+      json current = nullptr;
+      for (const auto& [id, running] : commands_) {
+        if (running.device == i) {
+          const auto& action = net_->actions[static_cast<std::size_t>(net_->place_action[running.place])];
+          current = {{"place", net_->place_ids[running.place]}, {"command", action.command}, {"seq", running.seq}};
+        }
+      }
+      devices.push_back({{"name", devices_[i]->name()},
+                         {"state", monitor_->attached(static_cast<ipc::EndpointId>(i)) ? "attached" : "lost"},
+                         {"command", current}});
+    }
+    json alarms = json::array();
+    for (SignalId s = 0; s < net_->signals.size(); ++s) {
+      const auto& info = net_->signals[s];
+      const bool alarm_kind = info.kind == GateKind::FAILED || info.kind == GateKind::TIMEOUT ||
+                              std::find_if(net_->actions.begin(), net_->actions.end(),
+                                           [&](const ActionBinding& a) { return a.alarm == info.name; }) != net_->actions.end();
+      if (alarm_kind && engine_->signal(s)) alarms.push_back(info.name);
+    }
+    return {{"cell", config_.cell},
+            {"net", {{"name", net_->name}, {"file", net_->file}}},
+            {"marking", marking},
+            {"devices", devices},
+            {"alarms", alarms},
+            {"forces", json::array()},
+            {"firings", engine_->firings()},
+            {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()}};
+  }
+
+  void register_verbs() {
+    server_->register_verb("status", [this](const json&) { return post([this] { return status_json(); }); });
+    server_->register_verb("signal", [this](const json& args) {
+      return post([this, args] {
+        if (args.contains("name") && args["name"] == "estop") {
+          const bool on = !args.contains("value") || (args["value"].is_boolean() ? args["value"].get<bool>()
+                                                                                  : args["value"].get<double>() != 0);
+          if (on) emergency_stop("operator");
+          if (auto s = net_->find_signal("estop"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), on);
+          return json{{"signal", "estop"}, {"value", on}};
+        }
+        const SignalId s = signal_named(args, "name", true);
+        bool value = true;
+        if (args.contains("value")) {
+          const auto& v = args["value"];
+          if (v.is_boolean()) {
+            value = v.get<bool>();
+          } else if (v.is_number()) {
+            value = v.get<double>() != 0;
+          } else {
+            throw ipc::ControlError("malformed_request", "`value` must be true, false or a number");
+          }
+        }
+        engine_->set_signal(s, value);
+        return json{{"signal", net_->signals[s].name}, {"value", value}};
+      });
+    });
+    server_->register_verb("ack", [this](const json& args) {
+      return post([this, args] {
+        const SignalId s = signal_named(args, "alarm", false);
+        if (!engine_->acknowledge(s)) {
+          throw ipc::ControlError("not_raised", "alarm '" + net_->signals[s].name + "' is not raised");
+        }
+        unhandled_alarms_.erase(std::remove(unhandled_alarms_.begin(), unhandled_alarms_.end(), net_->signals[s].name),
+                                unhandled_alarms_.end());
+        return json{{"acknowledged", net_->signals[s].name}};
+      });
+    });
+    server_->register_verb("stop", [this](const json&) {
+      g_requests.stop.store(true);
+      return json{{"stopping", config_.cell}};
+    });
+  }
+
+  void emergency_stop(const std::string& by) {
+    log_ << stamp() << "EMERGENCY STOP (" << by << "): every device told to stop\n";
+    for (auto& d : devices_) d->estop();
+  }
+
+  bool idle() const { return engine_->quiescent() && commands_.empty() && engine_->running_commands().empty(); }
+
+  int loop() {
+    started_ = std::chrono::steady_clock::now();
+    int exit_code = 0;
+    for (;;) {
+      if (g_requests.stop.load()) {
+        log_ << stamp() << "stopping on request\n";
+        break;
+      }
+      if (g_requests.estop.exchange(false)) emergency_stop("SIGUSR1");
+      handle_peer_events();
+      drain_devices();
+      run_tasks();
+      engine_->advance_time(clock_.now());
+      engine_->run();
+      if (options_.until_idle && !unhandled_alarms_.empty()) {
+        exit_code = 3;
+        break;
+      }
+      if (options_.until_idle && idle()) break;
+      std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+    }
+    for (auto& d : devices_) d->request_stop();
+    for (auto& d : devices_) d->join();
+    print_summary(exit_code);
+    return exit_code;
+  }
+
+  void print_summary(int exit_code) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    std::string per_device;
+    for (const auto& [d, n] : commands_per_device_) per_device += (per_device.empty() ? "" : ", ") + d + " " + std::to_string(n);
+    std::string marked;
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      if (engine_->marking()[p] > 0) marked += (marked.empty() ? "" : " ") + net_->place_ids[p];
+    }
+    log_ << "summary: cell " << config_.cell << ", " << engine_->firings() << " firings, commands: "
+         << (per_device.empty() ? "none" : per_device) << ", alarms: " << alarms_ << ", lost devices: " << lost_devices_
+         << ", wall time " << std::fixed << std::setprecision(2) << wall << " s (cell clock " << clock_.now() << " s)\n";
+    log_ << "summary: final marking: " << (marked.empty() ? "(empty)" : marked) << "\n";
+    if (exit_code == 3) {
+      std::string names;
+      for (const auto& n : unhandled_alarms_) names += (names.empty() ? "" : ", ") + n;
+      log_ << "summary: unhandled alarm: " << names << "\n";
+    }
+  }
+
+  const CellConfig& config_;
+  RunOptions options_;
+  std::ostream& log_;
+  detail::CellClock clock_;
+  std::shared_ptr<const CompiledNet> net_;
+  std::vector<std::size_t> device_of_action_;
+  std::unique_ptr<ipc::CellSegment> segment_;
+  std::vector<std::unique_ptr<detail::DeviceHost>> devices_;
+  std::unique_ptr<Engine> engine_;
+  std::unique_ptr<ipc::PeerMonitor> monitor_;
+  std::unique_ptr<ipc::ControlServer> server_;
+  std::unordered_map<std::uint32_t, Running> commands_;
+  std::map<std::string, std::uint64_t> commands_per_device_;
+  std::vector<std::string> unhandled_alarms_;
+  std::uint64_t alarms_ = 0;
+  std::uint64_t lost_devices_ = 0;
+  ipc::MessageDecoder decoder_;
+  std::unique_ptr<ipc::ReceivedFrame> frame_ = std::make_unique<ipc::ReceivedFrame>();
+  std::mutex tasks_mutex_;
+  std::queue<std::function<void()>> tasks_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+StopRequests& stop_requests() { return g_requests; }
+
+int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log) {
+  Supervisor supervisor(config, options, log);
+  return supervisor.run();
+}
+
+}  // namespace cellnet::core

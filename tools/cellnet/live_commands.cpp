@@ -1,0 +1,116 @@
+// `cellnet status`, `cellnet signal`, `cellnet ack`: requests to a running cell through its control socket.
+#include <cstdio>
+#include <iostream>
+
+#include "cell_client.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace cellnet::cli {
+namespace {
+
+using nlohmann::json;
+
+class StatusCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand("status", "Marking, devices and alarms of a running cell (exit 5 if none runs)");
+    sub->add_option("CELL", cell_, "cell name")->required();
+    sub->add_flag("--json", json_, "the status as one JSON object");
+    return sub;
+  }
+  int run() override {
+    json status;
+    if (int rc = ask_cell(cell_, "status", json::object(), status); rc != OK) return rc;
+    if (json_) {
+      std::cout << status.dump() << "\n";
+      return OK;
+    }
+    std::printf("cell %s  net %s  up %.1f s  %llu firings\n", status["cell"].get<std::string>().c_str(),
+                status["net"]["name"].get<std::string>().c_str(), status["uptime_s"].get<double>(),
+                static_cast<unsigned long long>(status["firings"].get<std::uint64_t>()));
+    std::string marked;
+    for (const auto& [place, tokens] : status["marking"].items()) {
+      if (tokens.get<std::uint64_t>() == 0) continue;
+      marked += " " + place + (tokens.get<std::uint64_t>() > 1 ? "*" + tokens.dump() : "");
+    }
+    std::printf("marked:%s\n", marked.empty() ? " (none)" : marked.c_str());
+    for (const auto& d : status["devices"]) {
+      const std::string command = d["command"].is_null() ? "idle"
+                                                         : d["command"]["command"].get<std::string>() + " (place " +
+                                                               d["command"]["place"].get<std::string>() + ")";
+      std::printf("device %-12s %-9s %s\n", d["name"].get<std::string>().c_str(),
+                  d["state"].get<std::string>().c_str(), command.c_str());
+    }
+    std::string alarms;
+    for (const auto& a : status["alarms"]) alarms += " " + a.get<std::string>();
+    std::printf("alarms:%s\n", alarms.empty() ? " none" : alarms.c_str());
+    return OK;
+  }
+
+ private:
+  std::string cell_;
+  bool json_ = false;
+};
+
+class SignalCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand("signal", "Set an operator signal of a running cell: NAME=VALUE (estop=1 stops every device)");
+    sub->add_option("CELL", cell_, "cell name")->required();
+    sub->add_option("ASSIGNMENT", assignment_, "NAME=VALUE, VALUE 1/0/true/false")->required();
+    return sub;
+  }
+  int run() override {
+    const auto eq = assignment_.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::cerr << "cellnet signal: expected NAME=VALUE, e.g. start=1\n";
+      return USAGE;
+    }
+    const std::string name = assignment_.substr(0, eq);
+    const std::string text = assignment_.substr(eq + 1);
+    bool value = false;
+    if (text == "1" || text == "true" || text == "on") {
+      value = true;
+    } else if (text != "0" && text != "false" && text != "off") {
+      std::cerr << "cellnet signal: value '" << text << "' must be 1, 0, true or false\n";
+      return USAGE;
+    }
+    json result;
+    if (int rc = ask_cell(cell_, "signal", {{"name", name}, {"value", value}}, result); rc != OK) return rc;
+    std::cout << cell_ << ": " << name << " = " << (value ? 1 : 0) << "\n";
+    return OK;
+  }
+
+ private:
+  std::string cell_;
+  std::string assignment_;
+};
+
+class AckCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand("ack", "Acknowledge and clear an alarm of a running cell");
+    sub->add_option("CELL", cell_, "cell name")->required();
+    sub->add_option("ALARM", alarm_, "alarm signal, e.g. timeout:move")->required();
+    return sub;
+  }
+  int run() override {
+    json result;
+    if (int rc = ask_cell(cell_, "ack", {{"alarm", alarm_}}, result); rc != OK) return rc;
+    std::cout << cell_ << ": " << alarm_ << " acknowledged\n";
+    return OK;
+  }
+
+ private:
+  std::string cell_;
+  std::string alarm_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_status_command() { return std::make_unique<StatusCommand>(); }
+std::unique_ptr<Command> make_signal_command() { return std::make_unique<SignalCommand>(); }
+std::unique_ptr<Command> make_ack_command() { return std::make_unique<AckCommand>(); }
+
+}  // namespace cellnet::cli

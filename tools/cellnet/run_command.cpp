@@ -1,0 +1,67 @@
+// `cellnet run CELL.yaml [--until-idle] [--resume] [--set KEY=VALUE ...]`: the supervisor.
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "cellnet/core/cell_config.hpp"
+#include "cellnet/core/supervisor.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace cellnet::cli {
+namespace {
+
+extern "C" void on_stop_signal(int) { core::stop_requests().stop.store(true); }
+extern "C" void on_estop_signal(int) { core::stop_requests().estop.store(true); }
+
+/// Where the plugins of this build or installation are: beside the binary's ../lib.
+std::vector<std::string> default_plugin_dirs() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const auto prefix = exe.parent_path().parent_path();
+  return {(prefix / "lib").string(), (prefix / "lib" / "cellnet" / "plugins").string()};
+}
+
+class RunCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand("run", "Run a cell: its net, its device plugins, its control socket");
+    sub->add_option("CELL", config_, "cell configuration (configs/*.yaml)")->required();
+    sub->add_flag("--until-idle", options_.until_idle,
+                  "exit 0 once the net is quiescent and no device is busy (3 on an unhandled alarm)");
+    sub->add_flag("--resume", options_.resume, "take over the segment of a crashed supervisor of this cell");
+    sub->add_option("--set", overrides_, "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5)");
+    return sub;
+  }
+
+  int run() override {
+    auto loaded = core::load_cell_config(config_, overrides_);
+    if (!loaded.ok()) {
+      std::cerr << loaded.diagnostics.to_string();
+      return REFUSED;
+    }
+    core::CellConfig config = std::move(*loaded.config);
+    if (config.plugin_dirs.empty()) config.plugin_dirs = default_plugin_dirs();
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    action.sa_handler = on_estop_signal;
+    sigaction(SIGUSR1, &action, nullptr);
+    return core::run_cell(config, options_, std::cout);
+  }
+
+ private:
+  std::string config_;
+  std::vector<std::string> overrides_;
+  core::RunOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_run_command() { return std::make_unique<RunCommand>(); }
+
+}  // namespace cellnet::cli
