@@ -30,8 +30,8 @@ constexpr auto CONTROL_ANSWER_LIMIT = std::chrono::milliseconds(1500);
 
 class Supervisor final : public EngineObserver {
  public:
-  Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log)
-      : config_(config), options_(options), log_(log), clock_(config.time_scale) {}
+  Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err)
+      : config_(config), options_(options), log_(log), err_(err), clock_(config.time_scale) {}
 
   ~Supervisor() override {
     if (server_) server_->stop();
@@ -100,7 +100,7 @@ class Supervisor final : public EngineObserver {
   bool load() {
     auto loaded = load_net(config_.net);
     if (!loaded.ok()) {
-      log_ << loaded.diagnostics.to_string();
+      err_ << loaded.diagnostics.to_string();
       return false;
     }
     net_ = compile(*loaded.net);
@@ -112,7 +112,7 @@ class Supervisor final : public EngineObserver {
       if (it == device_index.end()) {
         std::string names;
         for (const auto& d : config_.devices) names += (names.empty() ? "" : ", ") + d.name;
-        log_ << format(Diagnostic{action.where, "action names device '" + action.device + "', which cell '" +
+        err_ << format(Diagnostic{action.where, "action names device '" + action.device + "', which cell '" +
                                                     config_.cell + "' does not have (devices: " +
                                                     (names.empty() ? "none" : names) + ")"})
              << "\n";
@@ -123,7 +123,7 @@ class Supervisor final : public EngineObserver {
       }
     }
     if (config_.devices.size() > ipc::max_endpoints) {
-      log_ << config_.file << ": " << config_.devices.size() << " devices; a cell serves at most "
+      err_ << config_.file << ": " << config_.devices.size() << " devices; a cell serves at most "
            << ipc::max_endpoints << "\n";
       ok = false;
     }
@@ -131,7 +131,7 @@ class Supervisor final : public EngineObserver {
     const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
     auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, options_.resume});
     if (!segment) {
-      log_ << config_.file << ": cell '" << config_.cell << "': " << segment.error().message << "\n";
+      err_ << config_.file << ": cell '" << config_.cell << "': " << segment.error().message << "\n";
       return false;
     }
     segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
@@ -141,18 +141,18 @@ class Supervisor final : public EngineObserver {
       auto where = plugin::resolve_plugin(d.plugin, std::filesystem::path(config_.file).parent_path().string(),
                                           config_.plugin_dirs);
       if (!where.error.empty()) {
-        log_ << format(Diagnostic{d.where, "device '" + d.name + "': " + where.error}) << "\n";
+        err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + where.error}) << "\n";
         return false;
       }
       if (d.mode == DeviceMode::PROCESS) {
-        log_ << format(Diagnostic{d.where, "device '" + d.name +
+        err_ << format(Diagnostic{d.where, "device '" + d.name +
                                                "': mode `process` is not available in this build yet; use in_process"})
              << "\n";
         return false;
       }
       auto library = plugin::open_plugin(where.path);
       if (!library.library) {
-        log_ << format(Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
+        err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
         return false;
       }
       auto params = d.params;
@@ -162,7 +162,7 @@ class Supervisor final : public EngineObserver {
                                                        static_cast<ipc::EndpointId>(i), net_, clock_,
                                                        config_.limits.step_period_s);
       if (auto error = host->configure(); !error.empty()) {
-        log_ << format(Diagnostic{d.where, error}) << "\n";
+        err_ << format(Diagnostic{d.where, error}) << "\n";
         return false;
       }
       devices_.push_back(std::move(host));
@@ -173,7 +173,7 @@ class Supervisor final : public EngineObserver {
         *segment_, std::chrono::milliseconds(static_cast<std::int64_t>(config_.limits.heartbeat_s * 1000)));
     auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode);
     if (!server) {
-      log_ << config_.file << ": control socket: " << server.error().message << "\n";
+      err_ << config_.file << ": control socket: " << server.error().message << "\n";
       return false;
     }
     server_ = std::move(server.value());
@@ -196,14 +196,14 @@ class Supervisor final : public EngineObserver {
       }
       for (auto& d : devices_) {
         if (!d->failure().empty()) {
-          log_ << d->failure() << "\n";
+          err_ << d->failure() << "\n";
           return false;
         }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (count < devices_.size()) {
-      log_ << config_.file << ": not every device attached within 10 s\n";
+      err_ << config_.file << ": not every device attached within 10 s\n";
       return false;
     }
     log_ << stamp() << "cell '" << config_.cell << "' up: net " << net_->name << " (" << net_->place_count()
@@ -387,7 +387,22 @@ class Supervisor final : public EngineObserver {
     for (auto& d : devices_) d->estop();
   }
 
-  bool idle() const { return engine_->quiescent() && commands_.empty() && engine_->running_commands().empty(); }
+  /// Forgets commands the net no longer waits for (their place was emptied by an alarm transition), so a
+  /// device that never reports a stopped command cannot keep the cell busy.
+  void forget_abandoned_commands() {
+    for (auto it = commands_.begin(); it != commands_.end();) {
+      if (engine_->running_command(it->second.place) != it->second.seq) {
+        it = commands_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  bool idle() {
+    forget_abandoned_commands();
+    return engine_->quiescent() && commands_.empty();
+  }
 
   int loop() {
     started_ = std::chrono::steady_clock::now();
@@ -438,6 +453,7 @@ class Supervisor final : public EngineObserver {
   const CellConfig& config_;
   RunOptions options_;
   std::ostream& log_;
+  std::ostream& err_;
   detail::CellClock clock_;
   std::shared_ptr<const CompiledNet> net_;
   std::vector<std::size_t> device_of_action_;
@@ -462,8 +478,8 @@ class Supervisor final : public EngineObserver {
 
 StopRequests& stop_requests() { return g_requests; }
 
-int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log) {
-  Supervisor supervisor(config, options, log);
+int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
+  Supervisor supervisor(config, options, log, err);
   return supervisor.run();
 }
 

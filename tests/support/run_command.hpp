@@ -2,6 +2,9 @@
 // Runs the `cellnet` binary the way a user does and captures its exit code, stdout and stderr.
 
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <cstdlib>
 #include <filesystem>

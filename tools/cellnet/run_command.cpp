@@ -51,7 +51,7 @@ class RunCommand final : public Command {
     sigaction(SIGTERM, &action, nullptr);
     action.sa_handler = on_estop_signal;
     sigaction(SIGUSR1, &action, nullptr);
-    return core::run_cell(config, options_, std::cout);
+    return core::run_cell(config, options_, std::cout, std::cerr);
   }
 
  private:

@@ -105,6 +105,8 @@ class Engine {
   [[nodiscard]] bool quiescent() const noexcept;
   /// Transitions waiting for an operator choice (`external` arbitration).
   [[nodiscard]] std::vector<TransitionId> pending_choices() const;
+  /// The seq of the command action place `p` is waiting for, 0 when none.
+  [[nodiscard]] std::uint64_t running_command(PlaceId p) const { return running_command_[p]; }
   /// Action places whose command has been sent and not yet ended.
   [[nodiscard]] std::vector<PlaceId> running_commands() const;
   [[nodiscard]] double now() const { return now_; }

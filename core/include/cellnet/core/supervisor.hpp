@@ -36,9 +36,10 @@ enum class TraceKind : std::uint32_t {
   DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
 };
 
-/// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log`.
+/// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and
+/// the reasons it refuses to start (file:line:col) to `err`.
 /// Returns the exit code of DESIGN.md: 0, 1 (refused configuration, net or plugin), 3 (unhandled alarm,
 /// lost device at exit).
-int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log);
+int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err);
 
 }  // namespace cellnet::core

@@ -1,0 +1,163 @@
+// `cellnet run` with real plugins and real shared memory, and the live commands against it.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "run_command.hpp"
+
+namespace cellnet::test {
+namespace {
+
+const char* const TIMED_NET = R"(net: timed
+places:
+  - {id: idle, tokens: 1}
+  - id: first
+    action: {device: timer, command: wait, params: {interval: INTERVAL}, timeout: 2}
+  - id: second
+    action: {device: timer, command: wait, params: {interval: 0.05}}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [first], permissive: [start]}
+  - {id: next, in: [first], out: [second]}
+  - {id: finish, in: [second], out: [done]}
+HANDLER)";
+
+/// A unique cell name per test and process, so tests can run in parallel and after a crash.
+std::string cell_name() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return std::string("t") + std::to_string(getpid()) + "-" + info->name();
+}
+
+std::string write_cell(const std::filesystem::path& dir, const std::string& interval, bool autostart,
+                       const std::string& handler = "") {
+  std::string net = TIMED_NET;
+  net.replace(net.find("INTERVAL"), 8, interval);
+  net.replace(net.find("HANDLER"), 7, handler);
+  write_file(dir, "net.yaml", net);
+  const std::string cell = cell_name();
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: timer, plugin: timer}\nautostart: " + (autostart ? "true" : "false") +
+                 "\n");
+  return cell;
+}
+
+TEST(CliRun, UntilIdleRunsTheTimedNetToItsEndAndExitsZero) {
+  const auto dir = scratch_dir();
+  write_cell(dir, "0.1", true);
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("3 firings, commands: timer 2, alarms: 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: done"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, UnhandledTimeoutAlarmExitsThree) {
+  const auto dir = scratch_dir();
+  write_cell(dir, "30", true);
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("ALARM timeout:first (place first): no transition of the net handles it"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("unhandled alarm: timeout:first"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, HandledTimeoutAlarmLetsTheNetRecover) {
+  const auto dir = scratch_dir();
+  write_cell(dir, "30", true, "  - {id: recover, in: [first], out: [done], permissive: [\"timeout:first\"]}\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ALARM timeout:first"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: done"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, SetOverrideReachesTheConfiguration) {
+  const auto dir = scratch_dir();
+  write_cell(dir, "0.05", false);
+  // Without autostart nothing would fire; the override turns it on.
+  const auto r = run_cellnet("run cell.yaml --until-idle --set autostart=true", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("3 firings"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, DeviceMissingFromTheConfigurationIsRefused) {
+  const auto dir = scratch_dir();
+  write_cell(dir, "0.1", true);
+  write_file(dir, "cell.yaml", "cell: " + cell_name() + "\nnet: net.yaml\ndevices: []\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("net.yaml:5:13: action names device 'timer', which cell"), std::string::npos) << r.err;
+}
+
+TEST(CliRun, PluginPathOutsideThePluginDirectoriesIsRefused) {
+  const auto dir = scratch_dir();
+  write_cell(dir, "0.1", true);
+  write_file(dir, "cell.yaml",
+             "cell: " + cell_name() + "\nnet: net.yaml\nplugin_dirs: [plugins]\ndevices:\n  - {name: timer, plugin: " +
+                 std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_timer.so}\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("is outside the configured plugin directories"), std::string::npos) << r.err;
+}
+
+TEST(CliRun, BadConfigurationIsRefusedWithItsLine) {
+  const auto dir = scratch_dir();
+  write_file(dir, "cell.yaml", "cell: x\nnet: net.yaml\ndevices:\n  - {name: timer, mode: sideways}\n");
+  const auto r = run_cellnet("run cell.yaml", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "cell.yaml:4:25: unknown mode 'sideways' (expected in_process or process)\n");
+}
+
+TEST(CliLive, StatusOfACellThatDoesNotRunExitsFive) {
+  const auto r = run_cellnet("status nosuchcell" + std::to_string(getpid()), scratch_dir());
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_NE(r.err.find("no running cell named"), std::string::npos);
+}
+
+TEST(CliLive, OperatorSignalStartsTheCellAndStatusShowsIt) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_cell(dir, "0.05", false);
+  const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::chdir(dir.c_str());
+    std::freopen("run.log", "w", stdout);
+    execl(binary.c_str(), binary.c_str(), "run", "cell.yaml", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  CommandResult status;
+  for (int i = 0; i < 100; ++i) {  // wait until the cell is up
+    status = run_cellnet("status " + cell + " --json", dir);
+    if (status.exit_code == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  auto before = nlohmann::json::parse(status.out);
+  EXPECT_EQ(before["cell"], cell);
+  EXPECT_EQ(before["marking"]["idle"], 1);
+  EXPECT_EQ(before["devices"][0]["state"], "attached");
+  EXPECT_EQ(run_cellnet("signal " + cell + " strat=1", dir).exit_code, 1);
+  EXPECT_EQ(run_cellnet("signal " + cell + " start=maybe", dir).exit_code, 2);
+  ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
+  nlohmann::json after;
+  for (int i = 0; i < 100; ++i) {
+    after = nlohmann::json::parse(run_cellnet("status " + cell + " --json", dir).out);
+    if (after["marking"]["done"] == 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(after["marking"]["done"], 1);
+  EXPECT_EQ(after["firings"], 3);
+  EXPECT_EQ(run_cellnet("ack " + cell + " timeout:first", dir).exit_code, 1);
+  kill(child, SIGTERM);
+  int wstatus = 0;
+  waitpid(child, &wstatus, 0);
+  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0);
+  EXPECT_NE(read_all(dir / "run.log").find("stopping on request"), std::string::npos);
+  EXPECT_EQ(run_cellnet("status " + cell, dir).exit_code, 5) << "the control socket goes with the supervisor";
+}
+
+}  // namespace
+}  // namespace cellnet::test
