@@ -132,6 +132,12 @@ class Validator {
       return;
     }
     if (parsed->kind == GateKind::SIGNAL) return;
+    // `place:M/P` (or `done:M/P`, ...) names place P of macro M's subnet: it exists only once M is
+    // expanded, so it is checked by the validation load_net runs on the expanded net.
+    if (const auto slash = parsed->name.find('/'); slash != std::string::npos) {
+      const auto macro = first_place_.find(parsed->name.substr(0, slash));
+      if (macro != first_place_.end() && !macro->second->subnet.empty()) return;
+    }
     const Place* p = place_ref(parsed->name, g.where, role + " gate '" + g.text + "': place");
     if (!p) return;
     if (parsed->kind == GateKind::PLACE && !p->subnet.empty()) {

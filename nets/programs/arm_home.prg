@@ -1,0 +1,3 @@
+# Sequence program: arm back to its home position (placeholder syntax).
+DEPART 50
+MOVE home
