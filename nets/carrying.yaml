@@ -1,5 +1,5 @@
 # The two-robot carrying task: paper section 4 and Fig. 14, with "Movement to station" refined as in
-# Fig. 17 (section 4.3, subnets/to_station.yaml).
+# Fig. 17 (section 4.3, subnets/movement_to_station.yaml).
 #
 # An arm robot with a camera identifies parts at a machining station, grasps one and loads it onto a
 # mobile robot, which carries it to the depository. Reading of the text (its figures are lost):
@@ -50,7 +50,7 @@ places:
   # Mobile robot.
   - {id: mobile_idle, tokens: 1, label: "Mobile robot at home", controller: mobile}
   - {id: mobile_ready, label: "Mobile robot waiting for the arm's verdict", controller: mobile}
-  - {id: to_station, label: Movement to station, controller: mobile, subnet: subnets/to_station.yaml}
+  - {id: to_station, label: Movement to station, controller: mobile, subnet: subnets/movement_to_station.yaml}
   - {id: mobile_at_station, label: "Mobile robot at the station", controller: mobile}
   - {id: mobile_holding, label: "Mobile robot holds its position while loading", controller: mobile}
   - id: to_depository
