@@ -1,0 +1,856 @@
+// The nets of the design paper (nets/fig*.yaml) and the carrying task (nets/carrying.yaml), each loaded,
+// simulated and checked against the behaviour the paper describes for it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/sim_script.hpp"
+#include "cellnet/core/simulator.hpp"
+#include "test_paths.hpp"
+
+namespace cellnet::core {
+namespace {
+
+using test::source_path;
+
+/// Loads (expanding macros) and compiles a net of the source tree; nullptr, with a test failure, if invalid.
+std::shared_ptr<const CompiledNet> load_compiled(const std::string& relative) {
+  LoadResult result = load_net(source_path(relative));
+  if (!result.ok()) {
+    ADD_FAILURE() << relative << " does not load:\n" << result.diagnostics.to_string();
+    return nullptr;
+  }
+  return compile(*result.net);
+}
+
+/// A signals script written inline, checked against the net it is for.
+SimScript script_text(const std::string& text, const CompiledNet& net) {
+  SimScriptResult parsed = parse_sim_script(text, "inline.signals");
+  parsed.diagnostics.append(check_sim_script(parsed.script, net));
+  EXPECT_TRUE(parsed.diagnostics.ok()) << parsed.diagnostics.to_string();
+  return parsed.script;
+}
+
+/// A signals script of the source tree, checked against the net it is for.
+SimScript script_file(const std::string& relative, const CompiledNet& net) {
+  SimScriptResult parsed = read_sim_script(source_path(relative));
+  parsed.diagnostics.append(check_sim_script(parsed.script, net));
+  EXPECT_TRUE(parsed.diagnostics.ok()) << parsed.diagnostics.to_string();
+  return parsed.script;
+}
+
+/// A command as the device sees it.
+struct SentCommand {
+  std::string place;
+  std::string name;  ///< device.command
+  std::string code;  ///< params["code"], when given
+  double time;
+  bool operator==(const SentCommand& o) const { return name == o.name && time == o.time; }
+};
+
+/// One simulation run of a net with everything it did recorded.
+class Play final : public SimObserver {
+ public:
+  Play(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options = {})
+      : net_(std::move(net)), sim_(net_, std::move(script), options) {
+    sim_.add_observer(this);
+  }
+
+  /// Called after every firing with the new marking (the invariant checks of the tests).
+  std::function<void(const Play&)> each_firing;
+
+  SimSummary run() { return summary = sim_.run(); }
+
+  void on_fire(const FiringEvent& e) override {
+    fired.push_back(net_->transition_ids[e.transition]);
+    fire_times.push_back(e.time);
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      const std::uint32_t bound = net_->capacity[p];
+      if (tokens(p) > bound) unsafe.push_back(net_->place_ids[p] + " after " + fired.back());
+    }
+    if (each_firing) each_firing(*this);
+  }
+  void on_command(const CommandEvent& e) override {
+    const ActionBinding& a = net_->actions[e.action];
+    auto code = a.params.find("code");
+    commands.push_back(SentCommand{net_->place_ids[e.place], a.device + "." + a.command,
+                                   code == a.params.end() ? "" : code->second, e.time});
+  }
+  void on_alarm(const AlarmEvent& e) override {
+    alarms.push_back(net_->signals[e.signal].name);
+    alarm_times.push_back(e.time);
+  }
+  void on_status(PlaceId place, CommandStatus status, double time) override {
+    statuses.push_back(net_->place_ids[place] + (status == CommandStatus::DONE ? " done" : " failed"));
+    status_times[net_->place_ids[place]].push_back(time);
+  }
+
+  [[nodiscard]] const CompiledNet& net() const { return *net_; }
+  [[nodiscard]] const Engine& engine() const { return sim_.engine(); }
+  [[nodiscard]] std::uint32_t tokens(PlaceId p) const { return sim_.engine().marking()[p]; }
+  [[nodiscard]] std::uint32_t tokens(const std::string& place) const {
+    const std::int64_t p = net_->find_place(place);
+    EXPECT_GE(p, 0) << "no place " << place;
+    return p < 0 ? 0 : tokens(static_cast<PlaceId>(p));
+  }
+  /// Tokens in every place whose id starts with `prefix`.
+  [[nodiscard]] std::uint32_t tokens_under(const std::string& prefix) const {
+    std::uint32_t sum = 0;
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      if (net_->place_ids[p].rfind(prefix, 0) == 0) sum += tokens(p);
+    }
+    return sum;
+  }
+  [[nodiscard]] std::size_t times_fired(const std::string& transition) const {
+    return static_cast<std::size_t>(std::count(fired.begin(), fired.end(), transition));
+  }
+  [[nodiscard]] std::vector<double> firing_times(const std::string& transition) const {
+    std::vector<double> out;
+    for (std::size_t i = 0; i < fired.size(); ++i) {
+      if (fired[i] == transition) out.push_back(fire_times[i]);
+    }
+    return out;
+  }
+  /// Commands named `device.command` (or every command when empty), in the order sent.
+  [[nodiscard]] std::vector<SentCommand> sent(const std::string& name = "") const {
+    std::vector<SentCommand> out;
+    for (const auto& c : commands) {
+      if (name.empty() || c.name == name) out.push_back(c);
+    }
+    return out;
+  }
+  /// Commands to one device, as device.command strings in order.
+  [[nodiscard]] std::vector<std::string> sent_to(const std::string& device) const {
+    std::vector<std::string> out;
+    for (const auto& c : commands) {
+      if (c.name.rfind(device + ".", 0) == 0) out.push_back(c.name);
+    }
+    return out;
+  }
+  /// The places holding tokens, as `id` or `id*N`.
+  [[nodiscard]] std::set<std::string> marked() const {
+    std::set<std::string> out;
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      if (tokens(p) == 1) out.insert(net_->place_ids[p]);
+      if (tokens(p) > 1) out.insert(net_->place_ids[p] + "*" + std::to_string(tokens(p)));
+    }
+    return out;
+  }
+  /// The clauses that keep `transition` from firing.
+  [[nodiscard]] std::vector<Blocker> why(const std::string& transition) const {
+    const std::int64_t t = net_->find_transition(transition);
+    EXPECT_GE(t, 0) << "no transition " << transition;
+    return t < 0 ? std::vector<Blocker>{} : sim_.engine().why(static_cast<TransitionId>(t));
+  }
+  [[nodiscard]] bool any_enabled() const {
+    for (TransitionId t = 0; t < net_->transition_count(); ++t) {
+      if (sim_.engine().enabled(t)) return true;
+    }
+    return false;
+  }
+
+  SimSummary summary;
+  std::vector<std::string> fired;
+  std::vector<double> fire_times;
+  std::vector<SentCommand> commands;
+  std::vector<std::string> alarms;
+  std::vector<double> alarm_times;
+  std::vector<std::string> statuses;
+  std::map<std::string, std::vector<double>> status_times;
+  std::vector<std::string> unsafe;  ///< places found above their capacity, with the firing that did it
+
+ private:
+  std::shared_ptr<const CompiledNet> net_;
+  Simulator sim_;
+};
+
+/// True when some clause of `why` is of `kind` and names `what` (a place or signal, quoted in the text).
+bool blocked_by(const std::vector<Blocker>& why, Blocker::Kind kind, const std::string& what) {
+  return std::any_of(why.begin(), why.end(), [&](const Blocker& b) {
+    return b.kind == kind && b.text.find("'" + what + "'") != std::string::npos;
+  });
+}
+
+/// Transitions whose input or output places belong to another controller than the transition.
+std::vector<std::string> arcs_across_controllers(const CompiledNet& net) {
+  std::vector<std::string> out;
+  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    std::set<std::string> owners;
+    for (const auto* arcs : {&net.inputs[t], &net.outputs[t], &net.reads[t]}) {
+      for (const auto& a : *arcs) owners.insert(net.place_controller[a.place]);
+    }
+    if (owners.size() > 1 || (owners.size() == 1 && *owners.begin() != net.transition_controller[t])) {
+      out.push_back(net.transition_ids[t]);
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Every file
+
+TEST(PaperNets, AllNetsInNetsDirectoryAreValid) {
+  std::size_t count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(source_path("nets"))) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
+    ++count;
+    LoadResult result = load_net(entry.path().string());
+    EXPECT_TRUE(result.ok()) << entry.path() << ":\n" << result.diagnostics.to_string();
+    if (!result.ok()) continue;
+    auto compiled = compile(*result.net);
+    EXPECT_GT(compiled->place_count(), 0U) << entry.path();
+    EXPECT_GT(compiled->transition_count(), 0U) << entry.path();
+    for (const auto& p : result.net->places) EXPECT_TRUE(p.subnet.empty()) << entry.path() << ": " << p.id;
+  }
+  // 18 nets of the paper, the carrying task and 4 subnets; a missing file shows up here.
+  EXPECT_GE(count, 23U);
+}
+
+TEST(PaperNets, EverySignalsScriptFitsTheNetsItIsFor) {
+  const std::map<std::string, std::vector<std::string>> scripts = {
+      {"carrying.signals", {"carrying.yaml"}},
+      {"fig02a_robotic_action_macro.signals", {"fig02a_robotic_action_macro.yaml"}},
+      {"fig02b_robotic_action.signals", {"fig02b_robotic_action.yaml"}},
+      {"fig03_chucking.signals", {"fig03_chucking.yaml"}},
+      {"fig04_pick_and_place.signals",
+       {"fig04a_pick_and_place.yaml", "fig04b_pick_and_place_robot.yaml", "fig04c_pick_and_place_macro.yaml"}},
+      {"fig05_two_motion_units.signals", {"fig05_two_motion_units.yaml"}},
+      {"fig06_task_selection.signals", {"fig06_task_selection.yaml"}},
+      {"fig07_task_selection_val.signals", {"fig07_task_selection_val.yaml"}},
+      {"fig08_cooperation.signals", {"fig08a_cooperation_cyclic.yaml", "fig08b_cooperation_parallel.yaml"}},
+      {"fig09_loop.signals", {"fig09a_loop_without_token.yaml", "fig09b_loop_parallel.yaml"}},
+      {"fig10_gate_synchronization.signals", {"fig10_gate_synchronization.yaml"}},
+      {"fig11_decomposition.signals", {"fig11a_shared_transition.yaml", "fig11b_decomposed.yaml"}},
+      {"fig18_mutex.signals", {"fig18_mutex.yaml"}},
+      {"fig19_alarm.signals", {"fig19_alarm_signalling.yaml"}},
+      {"fig19_end.signals", {"fig19_alarm_signalling.yaml"}},
+  };
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("nets"))) {
+    if (entry.path().extension() != ".signals") continue;
+    EXPECT_TRUE(scripts.count(entry.path().filename().string()))
+        << entry.path() << " is not checked by this test: add it to the table";
+  }
+  for (const auto& [script, nets] : scripts) {
+    for (const auto& net : nets) {
+      SCOPED_TRACE(script + " on " + net);
+      auto compiled = load_compiled("nets/" + net);
+      ASSERT_NE(compiled, nullptr);
+      Play sut(compiled, script_file("nets/" + script, *compiled));
+      const SimSummary summary = sut.run();
+      EXPECT_EQ(summary.stop_reason, "quiescent");
+      EXPECT_GT(summary.firings, 0U);
+      EXPECT_TRUE(sut.unsafe.empty()) << sut.unsafe.front();
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 2: robotic action
+
+TEST(Fig02RoboticAction, CommandGoesOutAtStartAndEndWaitsForItsStatus) {
+  auto net = load_compiled("nets/fig02b_robotic_action.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig02b_robotic_action.signals", *net));
+  sut.run();
+  EXPECT_EQ(sut.fired, (std::vector<std::string>{"start", "end", "begin_wait", "interval_elapsed", "part_sensed"}));
+  ASSERT_EQ(sut.commands.size(), 2U);
+  EXPECT_EQ(sut.commands[0].name, "arm.MOVE");
+  EXPECT_EQ(sut.commands[0].time, 0.0);  // sent when Start fired
+  EXPECT_EQ(sut.firing_times("end"), std::vector<double>{2.0});  // when the arm reported its end
+  EXPECT_EQ(sut.commands[1].name, "timer.WAIT");
+  EXPECT_EQ(sut.firing_times("interval_elapsed"), std::vector<double>{3.5});  // the timer's 1.5 s
+  EXPECT_EQ(sut.firing_times("part_sensed"), std::vector<double>{6.0});       // the sensing module's gate
+  EXPECT_EQ(sut.marked(), std::set<std::string>{"finished"});
+}
+
+TEST(Fig02RoboticAction, ActionStaysInProgressWhileTheRobotHasNotEnded) {
+  auto net = load_compiled("nets/fig02b_robotic_action.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_text("at 0 set start\nnever arm\n", *net));
+  sut.run();
+  EXPECT_EQ(sut.fired, std::vector<std::string>{"start"});
+  EXPECT_EQ(sut.marked(), std::set<std::string>{"action"});
+  const auto why = sut.why("end");
+  ASSERT_EQ(why.size(), 1U);
+  EXPECT_EQ(why[0].kind, Blocker::Kind::PERMISSIVE_FALSE);
+  EXPECT_NE(why[0].text.find("waiting for the command of 'action' to end"), std::string::npos) << why[0].text;
+}
+
+TEST(Fig02RoboticAction, MacroPlaceExpandsToStartActionEndCompleted) {
+  auto net = load_compiled("nets/fig02a_robotic_action_macro.yaml");
+  ASSERT_NE(net, nullptr);
+  EXPECT_LT(net->find_place("move_home"), 0);
+  for (const char* p : {"move_home/requested", "move_home/action", "move_home/completed"}) {
+    EXPECT_GE(net->find_place(p), 0) << p;
+  }
+  Play sut(net, script_file("nets/fig02a_robotic_action_macro.signals", *net));
+  sut.run();
+  EXPECT_EQ(sut.fired, (std::vector<std::string>{"request", "move_home/start", "move_home/end", "release"}));
+  ASSERT_EQ(sut.commands.size(), 1U);
+  EXPECT_EQ(sut.commands[0].name, "arm.MOVE");
+  EXPECT_EQ(sut.commands[0].place, "move_home/action");
+  EXPECT_EQ(sut.firing_times("release"), std::vector<double>{2.0});
+  EXPECT_EQ(sut.marked(), std::set<std::string>{"finished"});
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 3: chucking with an external device
+
+TEST(Fig03Chucking, LoadingPathHoldsOneTokenAndCommandsGoC1ToC6) {
+  auto net = load_compiled("nets/fig03_chucking.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig03_chucking.signals", *net));
+  std::uint32_t most_on_path = 0;
+  sut.each_firing = [&](const Play& p) { most_on_path = std::max(most_on_path, p.tokens_under("loading/")); };
+  sut.run();
+  EXPECT_EQ(most_on_path, 1U);
+  std::vector<std::string> codes;
+  for (const auto& c : sut.commands) codes.push_back(c.code);
+  const std::vector<std::string> cycle = {"C1", "C2", "C3", "C4", "C5", "C6"};
+  std::vector<std::string> two_parts = cycle;
+  two_parts.insert(two_parts.end(), cycle.begin(), cycle.end());
+  EXPECT_EQ(codes, two_parts);
+  // C3 (chuck) and C6 (machining) go to the external device, the rest to the robot.
+  EXPECT_EQ(sut.sent_to("lathe"), (std::vector<std::string>{"lathe.CHUCK", "lathe.RUN", "lathe.CHUCK", "lathe.RUN"}));
+  EXPECT_EQ(net->place_controller[static_cast<PlaceId>(net->find_place("loading/chuck"))], "machine");
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"robot_idle", "machine_idle"}));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 4: pick-and-place
+
+const char* const PICK_PATH[] = {"approach", "grasp", "carry", "release"};
+
+std::uint32_t parts_on_path(const Play& p, const std::string& prefix) {
+  std::uint32_t n = 0;
+  for (const char* place : PICK_PATH) n += p.tokens(prefix + place);
+  return n;
+}
+
+TEST(Fig04PickAndPlace, DetailedNetAloneLetsSeveralPartsOntoTheRobotsPath) {
+  auto net = load_compiled("nets/fig04a_pick_and_place.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig04_pick_and_place.signals", *net));
+  std::uint32_t most = 0;
+  sut.each_firing = [&](const Play& p) { most = std::max(most, parts_on_path(p, "")); };
+  sut.run();
+  EXPECT_GT(most, 1U) << "without the Robot place the first transition fires again before the last";
+  EXPECT_EQ(sut.times_fired("take_away"), 3U);
+}
+
+TEST(Fig04PickAndPlace, RobotPlaceBoundsTheRobotToOnePartAtATime) {
+  auto net = load_compiled("nets/fig04b_pick_and_place_robot.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig04_pick_and_place.signals", *net));
+  std::uint32_t most = 0;
+  bool robot_tracks_path = true;
+  sut.each_firing = [&](const Play& p) {
+    most = std::max(most, parts_on_path(p, ""));
+    robot_tracks_path = robot_tracks_path && p.tokens("robot") == parts_on_path(p, "");
+  };
+  sut.run();
+  EXPECT_EQ(most, 1U);
+  EXPECT_TRUE(robot_tracks_path) << "a token in Robot means exactly: the robot is operating on a part";
+  EXPECT_EQ(sut.times_fired("take_away"), 3U);
+  // `pick` fires again only after `place`.
+  const auto picks = sut.firing_times("pick");
+  const auto places = sut.firing_times("place");
+  ASSERT_EQ(picks.size(), 3U);
+  ASSERT_EQ(places.size(), 3U);
+  for (std::size_t i = 1; i < picks.size(); ++i) EXPECT_GE(picks[i], places[i - 1]);
+}
+
+TEST(Fig04PickAndPlace, MacroFormExpandsToTheNetWithTheRobotPlace) {
+  auto macro = load_compiled("nets/fig04c_pick_and_place_macro.yaml");
+  auto detailed = load_compiled("nets/fig04b_pick_and_place_robot.yaml");
+  ASSERT_NE(macro, nullptr);
+  ASSERT_NE(detailed, nullptr);
+  EXPECT_EQ(macro->place_count(), detailed->place_count());
+  EXPECT_EQ(macro->transition_count(), detailed->transition_count());
+  Play sut(macro, script_file("nets/fig04_pick_and_place.signals", *macro));
+  Play reference(detailed, script_file("nets/fig04_pick_and_place.signals", *detailed));
+  std::uint32_t most = 0;
+  sut.each_firing = [&](const Play& p) { most = std::max(most, parts_on_path(p, "robot/")); };
+  sut.run();
+  reference.run();
+  EXPECT_EQ(most, 1U);
+  EXPECT_EQ(sut.commands, reference.commands);  // same device.command at the same times
+  EXPECT_EQ(sut.times_fired("take_away"), 3U);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 5: two motion units
+
+TEST(Fig05TwoMotionUnits, ResourcePlaceLetsAtMostTwoActionsRunAtOnce) {
+  auto net = load_compiled("nets/fig05_two_motion_units.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig05_two_motion_units.signals", *net));
+  std::uint32_t most = 0;
+  bool units_conserved = true;
+  sut.each_firing = [&](const Play& p) {
+    const std::uint32_t running = p.tokens("fetch_screw") + p.tokens("fetch_washer") + p.tokens("position_housing");
+    most = std::max(most, running);
+    units_conserved = units_conserved && running + p.tokens("units_free") == 2;
+  };
+  sut.run();
+  EXPECT_EQ(most, 2U);  // both units were used at once, never three actions
+  EXPECT_TRUE(units_conserved);
+  EXPECT_EQ(sut.commands.size(), 3U);
+  // The third action started only when a unit came back, at t = 2.
+  ASSERT_EQ(sut.commands.size(), 3U);
+  EXPECT_EQ(sut.commands[2].time, 2.0);
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"units_free*2", "ready"}));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 6 and 7: task selection
+
+TEST(Fig06TaskSelection, ConflictWaitsForTheUpperLevelChoice) {
+  auto net = load_compiled("nets/fig06_task_selection.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, SimScript{});
+  const SimSummary summary = sut.run();
+  EXPECT_EQ(summary.firings, 0U);
+  const auto pending = sut.engine().pending_choices();
+  ASSERT_EQ(pending.size(), 2U);
+  const auto why = sut.why("select_drilling");
+  ASSERT_EQ(why.size(), 1U);
+  EXPECT_EQ(why[0].kind, Blocker::Kind::CHOICE_PENDING);
+}
+
+TEST(Fig06TaskSelection, UpperLevelChoiceSelectsEachTask) {
+  auto net = load_compiled("nets/fig06_task_selection.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig06_task_selection.signals", *net));
+  sut.run();
+  EXPECT_EQ(sut.sent_to("arm"), (std::vector<std::string>{"arm.DRILL", "arm.DEBURR", "arm.DRILL"}));
+  EXPECT_EQ(sut.firing_times("select_deburring"), std::vector<double>{5.0});
+  EXPECT_EQ(sut.marked(), std::set<std::string>{"selecting"});
+}
+
+TEST(Fig07TaskSelection, InspectionGateSendsTheBadPartToTheRejectBin) {
+  auto net = load_compiled("nets/fig07_task_selection_val.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig07_task_selection_val.signals", *net));
+  sut.run();
+  std::vector<std::string> bins;
+  for (const auto& c : sut.sent("arm.PLACE")) bins.push_back(c.place);
+  EXPECT_EQ(bins, (std::vector<std::string>{"place_good", "place_reject", "place_good"}));
+  EXPECT_EQ(sut.times_fired("part_bad"), 1U);
+  EXPECT_EQ(sut.marked(), std::set<std::string>{"idle"});
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 8: cooperation of two robots
+
+TEST(Fig08Cooperation, CyclicAndParallelFormsGiveEachRobotTheSameCommands) {
+  auto cyclic = load_compiled("nets/fig08a_cooperation_cyclic.yaml");
+  auto parallel = load_compiled("nets/fig08b_cooperation_parallel.yaml");
+  ASSERT_NE(cyclic, nullptr);
+  ASSERT_NE(parallel, nullptr);
+  Play a(cyclic, script_file("nets/fig08_cooperation.signals", *cyclic));
+  Play b(parallel, script_file("nets/fig08_cooperation.signals", *parallel));
+  a.run();
+  b.run();
+  const std::vector<std::string> arm1 = {"arm1.FETCH", "arm1.HOLD", "arm1.PUT_DOWN"};
+  const std::vector<std::string> arm2 = {"arm2.FETCH", "arm2.ATTACH", "arm2.RETRACT"};
+  std::vector<std::string> arm1_twice = arm1, arm2_twice = arm2;
+  arm1_twice.insert(arm1_twice.end(), arm1.begin(), arm1.end());
+  arm2_twice.insert(arm2_twice.end(), arm2.begin(), arm2.end());
+  for (Play* sut : {&a, &b}) {
+    EXPECT_EQ(sut->sent_to("arm1"), arm1_twice);
+    EXPECT_EQ(sut->sent_to("arm2"), arm2_twice);
+    EXPECT_EQ(sut->times_fired("join_parts"), 2U);
+    EXPECT_EQ(sut->times_fired("release_assembly"), 2U);
+  }
+  // Both synchronize at the same moments: the slower robot 2 sets the pace in either form.
+  EXPECT_EQ(a.firing_times("join_parts"), b.firing_times("join_parts"));
+  EXPECT_EQ(a.firing_times("release_assembly"), b.firing_times("release_assembly"));
+  // The cyclic form lets robot 1 start its next fetch before robot 2 is back; the parallel one joins first.
+  EXPECT_LT(a.sent("arm1.FETCH")[1].time, b.sent("arm1.FETCH")[1].time);
+  EXPECT_EQ(a.marked(), (std::set<std::string>{"r1_idle", "r2_idle"}));
+  EXPECT_EQ(b.marked(), std::set<std::string>{"cell_idle"});
+}
+
+TEST(Fig08Cooperation, SharedTransitionWaitsForTheSlowerRobot) {
+  auto net = load_compiled("nets/fig08a_cooperation_cyclic.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig08_cooperation.signals", *net));
+  sut.run();
+  // Robot 1's fetch ends at 1.0, robot 2's at 2.5: holding and attaching start together at 2.5.
+  ASSERT_FALSE(sut.sent("arm1.HOLD").empty());
+  EXPECT_EQ(sut.sent("arm1.HOLD")[0].time, 2.5);
+  EXPECT_EQ(sut.sent("arm2.ATTACH")[0].time, 2.5);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 9: a loop with no token
+
+void expect_fixture_deadlock(const std::string& file) {
+  SCOPED_TRACE(file);
+  auto net = load_compiled(file);
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig09_loop.signals", *net));
+  const SimSummary summary = sut.run();
+  EXPECT_EQ(summary.stop_reason, "quiescent");
+  EXPECT_FALSE(sut.any_enabled());
+  EXPECT_TRUE(sut.engine().running_commands().empty());
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"r1_ready", "r2_ready"}));
+  EXPECT_EQ(sut.sent_to("arm1"), std::vector<std::string>{"arm1.FETCH"});  // never PLACE
+  EXPECT_EQ(sut.sent_to("arm2"), std::vector<std::string>{"arm2.FETCH"});  // never CLEAR
+  // Each stuck transition waits for the empty place of the loop that only the other can fill.
+  const auto place_part = sut.why("place_part");
+  ASSERT_EQ(place_part.size(), 1U);
+  EXPECT_TRUE(blocked_by(place_part, Blocker::Kind::INPUT_EMPTY, "fixture_cleared")) << place_part[0].text;
+  const auto clear_fixture = sut.why("clear_fixture");
+  ASSERT_EQ(clear_fixture.size(), 1U);
+  EXPECT_TRUE(blocked_by(clear_fixture, Blocker::Kind::INPUT_EMPTY, "part_placed")) << clear_fixture[0].text;
+}
+
+TEST(Fig09LoopWithoutToken, NetStopsWithBothRobotsStuck) { expect_fixture_deadlock("nets/fig09a_loop_without_token.yaml"); }
+
+TEST(Fig09LoopWithoutToken, ParallelRepresentationStopsTheSameWay) {
+  expect_fixture_deadlock("nets/fig09b_loop_parallel.yaml");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 10: synchronization by permissive and inhibitive gates
+
+TEST(Fig10GateSynchronization, EveryPartIsClampedByTheMillBeforeTheLatheLetsGo) {
+  auto net = load_compiled("nets/fig10_gate_synchronization.yaml");
+  ASSERT_NE(net, nullptr);
+  EXPECT_TRUE(arcs_across_controllers(*net).empty()) << "the machines meet through gates only";
+  Play sut(net, script_file("nets/fig10_gate_synchronization.signals", *net));
+  bool part_always_held = true;
+  sut.each_firing = [&](const Play& p) {
+    if (p.tokens("lathe_unchucking") == 1 && p.tokens("mill_clamping") == 0) part_always_held = false;
+    if (p.tokens("mill_milling") == 1 && (p.tokens("lathe_offering") + p.tokens("lathe_unchucking")) > 0) {
+      part_always_held = false;  // milling a part the lathe still holds
+    }
+  };
+  sut.run();
+  EXPECT_TRUE(part_always_held);
+  const auto clamps = sut.sent("mill.CLAMP");
+  const auto unchucks = sut.sent("lathe.UNCHUCK");
+  const auto mills = sut.sent("mill.MILL");
+  ASSERT_EQ(clamps.size(), 3U);
+  ASSERT_EQ(unchucks.size(), 3U);
+  ASSERT_EQ(mills.size(), 3U);
+  const auto& clamp_done = sut.status_times.at("mill_clamping");
+  const auto& unchuck_done = sut.status_times.at("lathe_unchucking");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GE(unchucks[i].time, clamp_done[i]) << "part " << i;
+    EXPECT_GE(mills[i].time, unchuck_done[i]) << "part " << i;
+  }
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"lathe_idle", "mill_idle"}));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 11: decomposition of a shared transition
+
+TEST(Fig11Decomposition, DecomposedNetsSendTheSameCommandsAsTheSharedTransition) {
+  auto complex = load_compiled("nets/fig11a_shared_transition.yaml");
+  auto decomposed = load_compiled("nets/fig11b_decomposed.yaml");
+  ASSERT_NE(complex, nullptr);
+  ASSERT_NE(decomposed, nullptr);
+  EXPECT_EQ(arcs_across_controllers(*complex), std::vector<std::string>{"handover"});
+  EXPECT_TRUE(arcs_across_controllers(*decomposed).empty());
+  Play a(complex, script_file("nets/fig11_decomposition.signals", *complex));
+  Play b(decomposed, script_file("nets/fig11_decomposition.signals", *decomposed));
+  a.run();
+  b.run();
+  EXPECT_EQ(b.commands, a.commands);
+  EXPECT_EQ(b.sent("mobile.CARRY").size(), 3U);
+  // The later hand-overs had to wait for the slow mobile robot in both nets.
+  ASSERT_EQ(b.sent("mobile.CARRY").size(), 3U);
+  EXPECT_EQ(b.sent("mobile.CARRY")[1].time, 8.0);
+  EXPECT_EQ(b.marked(), std::set<std::string>{"arm_idle"});
+}
+
+TEST(Fig11Decomposition, EachHandOverIsTakenOnce) {
+  auto net = load_compiled("nets/fig11b_decomposed.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig11_decomposition.signals", *net));
+  sut.run();
+  EXPECT_EQ(sut.times_fired("mobile_offer"), 3U);
+  EXPECT_EQ(sut.times_fired("arm_hand_over"), 3U);
+  EXPECT_EQ(sut.times_fired("mobile_take_over"), 3U);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 18: mutual exclusion
+
+TEST(Fig18Mutex, BothControllersNeverHoldTheSharedVariableAtOnce) {
+  auto net = load_compiled("nets/fig18_mutex.yaml");
+  ASSERT_NE(net, nullptr);
+  EXPECT_TRUE(net->place_mutex[static_cast<PlaceId>(net->find_place("subgoal_free"))]);
+  Play sut(net, script_file("nets/fig18_mutex.signals", *net));
+  bool exclusive = true;
+  bool semaphore_conserved = true;
+  bool contended = false;
+  sut.each_firing = [&](const Play& p) {
+    const std::uint32_t inside = p.tokens("write_subgoal") + p.tokens("read_subgoal");
+    exclusive = exclusive && inside <= 1;
+    semaphore_conserved = semaphore_conserved && inside + p.tokens("subgoal_free") == 1;
+    contended = contended || (p.tokens("traj_wants") == 1 && p.tokens("read_subgoal") == 1) ||
+                (p.tokens("track_wants") == 1 && p.tokens("write_subgoal") == 1);
+  };
+  sut.run();
+  EXPECT_TRUE(exclusive);
+  EXPECT_TRUE(semaphore_conserved);
+  EXPECT_TRUE(contended) << "the script should make one controller wait for the other";
+  EXPECT_GE(sut.times_fired("traj_p"), 4U);
+  EXPECT_GE(sut.times_fired("track_p"), 4U);
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"subgoal_free", "traj_idle", "track_idle"}));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Fig. 19: alarm, stop and end signals between controllers
+
+TEST(Fig19Signalling, TimeoutRaisesTheAlarmAndStopsTheActiveController) {
+  auto net = load_compiled("nets/fig19_alarm_signalling.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig19_alarm.signals", *net));
+  sut.run();
+  EXPECT_EQ(sut.alarms, std::vector<std::string>{"timeout:track"});
+  EXPECT_EQ(sut.alarm_times, std::vector<double>{5.0});
+  EXPECT_EQ(sut.times_fired("track_timed_out"), 1U);
+  EXPECT_EQ(sut.times_fired("goal_reached"), 0U);
+  EXPECT_EQ(sut.times_fired("wheels_stop"), 1U);  // by the stop signal, not the end signal
+  EXPECT_EQ(sut.times_fired("wheels_end"), 0U);
+  const auto stops = sut.sent("wheels.STOP");
+  ASSERT_EQ(stops.size(), 1U);
+  ASSERT_FALSE(sut.sent("mobile.HANDLE_ALARM").empty());
+  EXPECT_GT(stops[0].time, sut.sent("mobile.HANDLE_ALARM")[0].time);  // the alarm is processed first
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"traj_idle", "track_idle", "wheels_idle"}));
+  EXPECT_FALSE(sut.engine().signal(static_cast<SignalId>(net->find_signal("timeout:track"))));  // acknowledged
+}
+
+TEST(Fig19Signalling, MissionCannotRestartBeforeTheAlarmIsAcknowledged) {
+  auto net = load_compiled("nets/fig19_alarm_signalling.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_text("at 0 set start\nat 1 clear start\nnever place:track\nauto * 0.5\n"
+                            "at 10 set start\nat 20 ack timeout:track\n",
+                            *net));
+  sut.run();
+  EXPECT_EQ(sut.firing_times("mission_start"), (std::vector<double>{0.0, 20.0}));
+  EXPECT_EQ(sut.alarm_times, (std::vector<double>{5.0, 25.0}));  // the second mission times out too
+}
+
+TEST(Fig19Signalling, FinalGoalSendsEndSignalsAndStopsTheWheelsWithoutAlarm) {
+  auto net = load_compiled("nets/fig19_alarm_signalling.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/fig19_end.signals", *net));
+  sut.run();
+  EXPECT_TRUE(sut.alarms.empty());
+  EXPECT_EQ(sut.times_fired("goal_reached"), 1U);
+  EXPECT_EQ(sut.times_fired("trajectory_end"), 1U);
+  EXPECT_EQ(sut.times_fired("wheels_end"), 1U);
+  EXPECT_EQ(sut.times_fired("wheels_stop"), 0U);
+  EXPECT_TRUE(sut.sent("mobile.HANDLE_ALARM").empty());
+  EXPECT_EQ(sut.sent("wheels.STOP").size(), 1U);
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"traj_idle", "track_idle", "wheels_idle"}));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The carrying task (Fig. 14, 17)
+
+/// Durations of every command (as in nets/carrying.signals) and the goal sensing of the mobile robot.
+const char* const CARRYING_DEVICES = R"(
+on mobile.PLAN_ROUTE clear mobile.at_goal
+on mobile.WRITE_LOCATION set mobile.at_goal
+auto * 0.5
+auto vision.IDENTIFY 0.8
+auto arm.GRASP 3.0
+auto arm.LOAD 2.5
+auto arm.HOME 2.0
+auto mobile.TRACK 4.0
+auto mobile.MOVE_TO 6.0
+auto mobile.AVOID 2.5
+)";
+
+/// The places marked when the carrying cell is at rest: both robots home, mutexes and loops idle.
+const std::set<std::string> CARRYING_AT_REST = {"arm_idle",
+                                                "mobile_idle",
+                                                "avoidance_idle",
+                                                "to_station/subgoal_free",
+                                                "to_station/location_free",
+                                                "to_station/map_idle"};
+
+/// Checks every firing of the carrying net: 1-safe (by Play), mutexes conserved, one part per load.
+void watch_carrying(Play& sut, bool& mutexes_ok) {
+  mutexes_ok = true;
+  sut.each_firing = [&mutexes_ok](const Play& p) {
+    const std::uint32_t subgoal = p.tokens("to_station/subgoal_free") + p.tokens("to_station/write_subgoal") +
+                                  p.tokens("to_station/read_subgoal");
+    const std::uint32_t location = p.tokens("to_station/location_free") + p.tokens("to_station/update_location") +
+                                   p.tokens("to_station/check_location") + p.tokens("to_station/map_reading");
+    mutexes_ok = mutexes_ok && subgoal == 1 && location == 1;
+  };
+}
+
+class CarryingTaskWithParts : public ::testing::TestWithParam<int> {};
+
+TEST_P(CarryingTaskWithParts, CarryingTaskDeliversEachPartOnceAndEndsHome) {
+  const int parts = GetParam();
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  const std::string script = "at 0 set vision.parts_present\nat 0.5 set start\nat 1 clear start\n"
+                             "on vision.IDENTIFY #" +
+                             std::to_string(parts + 1) + " clear vision.parts_present\n" + CARRYING_DEVICES;
+  Play sut(net, script_text(script, *net));
+  bool mutexes_ok = false;
+  watch_carrying(sut, mutexes_ok);
+  const SimSummary summary = sut.run();
+  const auto n = static_cast<std::size_t>(parts);
+  EXPECT_EQ(summary.stop_reason, "quiescent");
+  EXPECT_TRUE(sut.unsafe.empty()) << sut.unsafe.front();
+  EXPECT_TRUE(mutexes_ok);
+  EXPECT_TRUE(sut.alarms.empty());
+  EXPECT_EQ(sut.times_fired("task_start"), 1U);
+  EXPECT_EQ(sut.sent("vision.IDENTIFY").size(), n + 1);
+  EXPECT_EQ(sut.sent("arm.GRASP").size(), n);
+  EXPECT_EQ(sut.times_fired("start_loading"), n);
+  EXPECT_EQ(sut.sent("arm.LOAD").size(), n);
+  EXPECT_EQ(sut.times_fired("go_to_station"), n);
+  EXPECT_EQ(sut.times_fired("part_delivered"), n);
+  EXPECT_EQ(sut.sent("mobile.UNLOAD").size(), n);
+  EXPECT_EQ(sut.times_fired("no_part_left"), 1U);
+  EXPECT_EQ(sut.times_fired("go_home"), 1U);
+  // Each part is delivered after it was loaded, and loaded before the next one.
+  const auto loaded = sut.firing_times("end_loading");
+  const auto delivered = sut.firing_times("part_delivered");
+  ASSERT_EQ(loaded.size(), n);
+  ASSERT_EQ(delivered.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_GT(delivered[i], loaded[i]);
+    if (i + 1 < n) {
+      EXPECT_LT(delivered[i], loaded[i + 1]);
+    }
+  }
+  // Both robots home, the net waiting for the next start.
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+  EXPECT_TRUE(sut.engine().running_commands().empty());
+  EXPECT_TRUE(blocked_by(sut.why("task_start"), Blocker::Kind::PERMISSIVE_FALSE, "start"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Parts, CarryingTaskWithParts, ::testing::Values(1, 3, 5),
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return std::to_string(param_info.param) + "Parts";
+                         });
+
+TEST(CarryingTask, WithNoPartBothRobotsGoHomeAtOnce) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_text(std::string("at 0.5 set start\nat 1 clear start\n") + CARRYING_DEVICES, *net));
+  sut.run();
+  EXPECT_EQ(sut.sent("vision.IDENTIFY").size(), 1U);
+  EXPECT_TRUE(sut.sent("arm.GRASP").empty());
+  EXPECT_EQ(sut.times_fired("go_to_station"), 0U);
+  EXPECT_EQ(sut.times_fired("go_home"), 1U);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+}
+
+TEST(CarryingTask, NothingMovesBeforeStart) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_text(std::string("at 0 set vision.parts_present\n") + CARRYING_DEVICES, *net));
+  const SimSummary summary = sut.run();
+  EXPECT_EQ(summary.firings, 0U);
+  EXPECT_TRUE(sut.commands.empty());
+  const auto why = sut.why("task_start");
+  ASSERT_EQ(why.size(), 1U);
+  EXPECT_TRUE(blocked_by(why, Blocker::Kind::PERMISSIVE_FALSE, "start"));
+}
+
+TEST(CarryingTask, SecondStartRunsTheTaskAgain) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  // Two parts, then (long after both robots are home) two more parts and a second start.
+  const std::string script = std::string(
+                                 "at 0 set vision.parts_present\nat 0.5 set start\nat 1 clear start\n"
+                                 "on vision.IDENTIFY #3 clear vision.parts_present\n"
+                                 "at 500 set vision.parts_present\nat 500.5 set start\nat 501 clear start\n"
+                                 "on vision.IDENTIFY #6 clear vision.parts_present\n") +
+                             CARRYING_DEVICES;
+  Play sut(net, script_text(script, *net));
+  bool mutexes_ok = false;
+  watch_carrying(sut, mutexes_ok);
+  sut.run();
+  EXPECT_TRUE(sut.unsafe.empty()) << sut.unsafe.front();
+  EXPECT_TRUE(mutexes_ok);
+  const auto starts = sut.firing_times("task_start");
+  ASSERT_EQ(starts.size(), 2U);
+  EXPECT_EQ(starts[1], 500.5);
+  EXPECT_EQ(sut.times_fired("part_delivered"), 4U);
+  EXPECT_EQ(sut.times_fired("go_home"), 2U);
+  // Between the two runs the cell was at rest: the first run ended well before the second start.
+  const auto homes = sut.firing_times("mobile_home");
+  ASSERT_EQ(homes.size(), 2U);
+  EXPECT_LT(homes[0], 500.0);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+}
+
+TEST(CarryingTask, DemoScriptShowsThreePartCyclesAndEndsHome) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/carrying.signals", *net));
+  bool mutexes_ok = false;
+  watch_carrying(sut, mutexes_ok);
+  const SimSummary summary = sut.run();
+  EXPECT_EQ(summary.stop_reason, "quiescent");
+  EXPECT_TRUE(mutexes_ok);
+  EXPECT_EQ(sut.times_fired("part_delivered"), 3U);
+  EXPECT_EQ(sut.sent("arm.LOAD").size(), 3U);
+  EXPECT_GE(sut.sent("mobile.AVOID").size(), 6U);  // obstacle avoidance repeats on every trip
+  // The first trip to the station takes two subgoals, later ones one (the script's goal sensing).
+  EXPECT_EQ(sut.sent("mobile.TRACK").size(), 4U);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+}
+
+TEST(CarryingTask, ArmIdentifiesTheNextPartWhileTheMobileRobotDelivers) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  Play sut(net, script_file("nets/carrying.signals", *net));
+  bool overlapped = false;
+  sut.each_firing = [&](const Play& p) {
+    overlapped = overlapped || ((p.tokens("identification") + p.tokens("grasp")) == 1 &&
+                                (p.tokens("to_depository") + p.tokens("unloading")) == 1);
+  };
+  sut.run();
+  EXPECT_TRUE(overlapped);
+}
+
+TEST(CarryingTask, StaysOneSafeAndNeverStopsUnderRandomSignals) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  for (std::uint64_t seed : {1U, 2U, 3U}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    SimOptions options;
+    options.random = true;
+    options.seed = seed;
+    options.max_firings = 4000;
+    options.max_time = 20000;
+    Play sut(net, SimScript{}, options);
+    bool mutexes_ok = false;
+    watch_carrying(sut, mutexes_ok);
+    const SimSummary summary = sut.run();
+    EXPECT_EQ(summary.stop_reason, "step limit") << "a deadlock would stop the firings before the limit";
+    EXPECT_TRUE(sut.unsafe.empty()) << sut.unsafe.front();
+    EXPECT_TRUE(mutexes_ok);
+    EXPECT_GE(sut.times_fired("task_start"), 2U);
+    EXPECT_GE(sut.times_fired("part_delivered"), 2U);
+    EXPECT_GE(sut.times_fired("no_part_left"), 2U);
+  }
+}
+
+}  // namespace
+}  // namespace cellnet::core
