@@ -1,8 +1,8 @@
 # Fig. 11 (left): a complex net before decomposition (paper section 3). One net drives both robots: the
 # arm fetches a part and holds it at the hand-over point (`arm_at_handover`); the shared transition
-# `handover` gives it to the mobile robot, which carries it away, while the arm returns. `handover`
-# touches places of both robots (its input is the arm's, its outputs are the arm's and the mobile's),
-# so it cannot be run by either controller alone. fig11b_decomposed.yaml is the decomposition.
+# `handover` gives it to the idle mobile robot, which carries it away, while the arm returns. `handover`
+# touches places of both robots (the arm's and the mobile's, on both sides), so it cannot be run by
+# either controller alone. fig11b_decomposed.yaml is the decomposition.
 net: fig11a_shared_transition
 places:
   - {id: arm_idle, tokens: 1, label: Arm idle, controller: arm}
@@ -15,6 +15,7 @@ places:
     label: Arm returns
     controller: arm
     action: {device: arm, command: RETURN}
+  - {id: mobile_idle, tokens: 1, label: Mobile robot idle, controller: mobile}
   - id: mobile_carry
     label: Mobile robot carries the part away
     controller: mobile
@@ -22,6 +23,6 @@ places:
 transitions:
   - {id: fetch, in: [arm_idle], out: [arm_fetch], permissive: [parts.available], controller: arm}
   - {id: arrive, in: [arm_fetch], out: [arm_at_handover], controller: arm}
-  - {id: handover, label: "Shared: the arm hands the part to the mobile robot", in: [arm_at_handover], out: [arm_return, mobile_carry]}
+  - {id: handover, label: "Shared: the arm hands the part to the mobile robot", in: [arm_at_handover, mobile_idle], out: [arm_return, mobile_carry]}
   - {id: returned, in: [arm_return], out: [arm_idle], controller: arm}
-  - {id: delivered, label: Part delivered, in: [mobile_carry], controller: mobile}
+  - {id: delivered, label: Part delivered, in: [mobile_carry], out: [mobile_idle], controller: mobile}

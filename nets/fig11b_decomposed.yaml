@@ -11,8 +11,9 @@
 #      `arm_hand_over` and holds back the arm's `arrive` (no new part at the hand-over point while a
 #      hand-over is pending).
 # The source transition also waits until the mobile robot is free (inhibitive place:mobile_carry), as
-# `handover` in the complex net waits for its output place to be empty; so both nets send the same
-# commands at the same times (the test checks it). Every arc now stays inside one controller; the gate
+# `handover` in the complex net waits for `mobile_idle`; so both nets send the same commands at the
+# same times (the test checks it). The mobile robot needs no idle place here: the source transition
+# makes its token and `delivered` consumes it. Every arc now stays inside one controller; the gate
 # arcs are carried by asynchronous messages between the robots.
 net: fig11b_decomposed
 places:

@@ -31,6 +31,24 @@ std::shared_ptr<const CompiledNet> load_compiled(const std::string& relative) {
   return compile(*result.net);
 }
 
+/// The same net compiled under `pt` semantics: capacities dropped, so a contact would overfill a place.
+std::shared_ptr<const CompiledNet> load_compiled_pt(const std::string& relative) {
+  LoadResult result = load_net(source_path(relative));
+  if (!result.ok()) {
+    ADD_FAILURE() << relative << " does not load:\n" << result.diagnostics.to_string();
+    return nullptr;
+  }
+  return compile(*result.net, Semantics::PT);
+}
+
+/// True when some transition has no input place (a source transition: only the `ce` rule bounds it).
+bool has_source_transition(const CompiledNet& net) {
+  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    if (net.inputs[t].empty() && net.reads[t].empty()) return true;
+  }
+  return false;
+}
+
 /// A signals script written inline, checked against the net it is for.
 SimScript script_text(const std::string& text, const CompiledNet& net) {
   SimScriptResult parsed = parse_sim_script(text, "inline.signals");
@@ -58,14 +76,21 @@ struct SentCommand {
 
 /// One simulation run of a net with everything it did recorded.
 class Play final : public SimObserver {
+  // First, so that they are made before the public members that read them.
+  std::shared_ptr<const CompiledNet> net_;
+  Simulator sim_;
+
  public:
   Play(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options = {})
-      : net_(std::move(net)), sim_(net_, std::move(script), options) {
+      : net_(std::move(net)), sim_(net_, std::move(script), options), bounds(net_->capacity) {
     sim_.add_observer(this);
   }
 
   /// Called after every firing with the new marking (the invariant checks of the tests).
   std::function<void(const Play&)> each_firing;
+  /// Tokens a place may hold; a firing that puts more is recorded in `unsafe`. The net's capacities by
+  /// default; a `pt` run is given the capacities of the `ce` net to find contacts.
+  std::vector<std::uint32_t> bounds;
 
   SimSummary run() { return summary = sim_.run(); }
 
@@ -73,8 +98,7 @@ class Play final : public SimObserver {
     fired.push_back(net_->transition_ids[e.transition]);
     fire_times.push_back(e.time);
     for (PlaceId p = 0; p < net_->place_count(); ++p) {
-      const std::uint32_t bound = net_->capacity[p];
-      if (tokens(p) > bound) unsafe.push_back(net_->place_ids[p] + " after " + fired.back());
+      if (bounds[p] != UNBOUNDED && tokens(p) > bounds[p]) unsafe.push_back(net_->place_ids[p] + " after " + fired.back());
     }
     if (each_firing) each_firing(*this);
   }
@@ -167,9 +191,6 @@ class Play final : public SimObserver {
   std::map<std::string, std::vector<double>> status_times;
   std::vector<std::string> unsafe;  ///< places found above their capacity, with the firing that did it
 
- private:
-  std::shared_ptr<const CompiledNet> net_;
-  Simulator sim_;
 };
 
 /// True when some clause of `why` is of `kind` and names `what` (a place or signal, quoted in the text).
@@ -247,7 +268,15 @@ TEST(PaperNets, EverySignalsScriptFitsTheNetsItIsFor) {
       const SimSummary summary = sut.run();
       EXPECT_EQ(summary.stop_reason, "quiescent");
       EXPECT_GT(summary.firings, 0U);
-      EXPECT_TRUE(sut.unsafe.empty()) << sut.unsafe.front();
+      if (has_source_transition(*compiled)) continue;
+      // Without a source transition the net is safe by its structure, not only by the `ce` rule: under
+      // `pt` semantics the same script fires the same way and no place ever holds more than its capacity.
+      auto as_pt = load_compiled_pt("nets/" + net);
+      Play pt(as_pt, script_file("nets/" + script, *as_pt));
+      pt.bounds = compiled->capacity;
+      pt.run();
+      EXPECT_TRUE(pt.unsafe.empty()) << "contact: " << pt.unsafe.front();
+      EXPECT_EQ(pt.fired, sut.fired);
     }
   }
 }
@@ -572,6 +601,7 @@ TEST(Fig11Decomposition, DecomposedNetsSendTheSameCommandsAsTheSharedTransition)
   // The later hand-overs had to wait for the slow mobile robot in both nets.
   ASSERT_EQ(b.sent("mobile.CARRY").size(), 3U);
   EXPECT_EQ(b.sent("mobile.CARRY")[1].time, 8.0);
+  EXPECT_EQ(a.marked(), (std::set<std::string>{"arm_idle", "mobile_idle"}));
   EXPECT_EQ(b.marked(), std::set<std::string>{"arm_idle"});
 }
 
@@ -849,6 +879,31 @@ TEST(CarryingTask, StaysOneSafeAndNeverStopsUnderRandomSignals) {
     EXPECT_GE(sut.times_fired("task_start"), 2U);
     EXPECT_GE(sut.times_fired("part_delivered"), 2U);
     EXPECT_GE(sut.times_fired("no_part_left"), 2U);
+  }
+}
+
+
+TEST(CarryingTask, HasNoContactAndFiresTheSameUnderPtSemantics) {
+  // A contact (a transition held back only because an output place is still marked) would let a `pt`
+  // run put two tokens into that place. Random signals and durations, several seeds.
+  auto ce = load_compiled("nets/carrying.yaml");
+  auto pt = load_compiled_pt("nets/carrying.yaml");
+  ASSERT_NE(ce, nullptr);
+  ASSERT_NE(pt, nullptr);
+  for (std::uint64_t seed : {4U, 5U, 6U}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    SimOptions options;
+    options.random = true;
+    options.seed = seed;
+    options.max_firings = 3000;
+    options.max_time = 20000;
+    Play as_ce(ce, SimScript{}, options);
+    Play as_pt(pt, SimScript{}, options);
+    as_pt.bounds = ce->capacity;
+    as_ce.run();
+    as_pt.run();
+    EXPECT_TRUE(as_pt.unsafe.empty()) << "contact: " << as_pt.unsafe.front();
+    EXPECT_EQ(as_pt.fired, as_ce.fired);
   }
 }
 
