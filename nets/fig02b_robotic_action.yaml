@@ -17,7 +17,7 @@ places:
   - id: waiting_time
     label: Waiting 1.5 s
     controller: arm
-    action: {device: timer, command: WAIT, params: {seconds: "1.5"}}
+    action: {device: timer, command: wait, params: {interval: 1.5}}
   - {id: waiting_signal, label: Waiting for a part at the sensor, controller: arm}
   - {id: finished, label: Finished, controller: arm}
 transitions:

@@ -294,7 +294,9 @@ TEST(Fig02RoboticAction, CommandGoesOutAtStartAndEndWaitsForItsStatus) {
   EXPECT_EQ(sut.commands[0].name, "arm.MOVE");
   EXPECT_EQ(sut.commands[0].time, 0.0);  // sent when Start fired
   EXPECT_EQ(sut.firing_times("end"), std::vector<double>{2.0});  // when the arm reported its end
-  EXPECT_EQ(sut.commands[1].name, "timer.WAIT");
+  EXPECT_EQ(sut.commands[1].name, "timer.wait");
+  const auto waiting = static_cast<PlaceId>(net->find_place("waiting_time"));
+  EXPECT_EQ(net->actions[static_cast<std::size_t>(net->place_action[waiting])].params.at("interval"), "1.5");
   EXPECT_EQ(sut.firing_times("interval_elapsed"), std::vector<double>{3.5});  // the timer's 1.5 s
   EXPECT_EQ(sut.firing_times("part_sensed"), std::vector<double>{6.0});       // the sensing module's gate
   EXPECT_EQ(sut.marked(), std::set<std::string>{"finished"});
