@@ -9,6 +9,10 @@
 # When the trajectory controller has read the location after a subgoal it decides: final goal reached
 # (gate `mobile.at_goal`, reported by the pose sensing) -> leave by `at_station`; otherwise the next
 # subgoal. Obstacle avoidance is gated by `place:track_subgoal` from the parent net.
+# Blockage: when the wheel velocity control fails to make progress the TRACK command ends `failed`; the
+# tracking controller turns the robot in position to find a way past the obstacle (`find_way_past`), and
+# the trajectory controller modifies the subgoal and hands it over again (back to `next_subgoal`).
+# `failed:track_subgoal` clears when the place is entered again, so each blockage is handled once.
 # The entry place is the route planning, the exit place `at_station`; the mutex and map-loop tokens stay
 # inside, so the macro place remains 1-safe.
 net: movement_to_station
@@ -43,6 +47,10 @@ places:
     label: Read current location, decide
     controller: trajectory
     action: {device: mobile, command: READ_LOCATION}
+  - id: find_way_past
+    label: Turn in position to find a way past the obstacle
+    controller: tracking
+    action: {device: mobile, command: TURN_IN_PLACE}
   - {id: at_station, label: "At the station", controller: trajectory}
   - {id: map_idle, tokens: 1, label: Local map up to date, controller: trajectory}
   - id: map_reading
@@ -56,6 +64,8 @@ transitions:
   - {id: unlock_subgoal_w, label: V(subgoal), in: [write_subgoal], out: [subgoal_free, subgoal_set], controller: trajectory}
   - {id: lock_subgoal_r, label: P(subgoal), in: [subgoal_set, subgoal_free], out: [read_subgoal], controller: tracking}
   - {id: unlock_subgoal_r, label: "V(subgoal), start tracking", in: [read_subgoal], out: [subgoal_free, track_subgoal], controller: tracking}
+  - {id: blocked, label: "Tracking failed: blocked", in: [track_subgoal], out: [find_way_past], permissive: ["failed:track_subgoal"], controller: tracking}
+  - {id: way_found, label: Trajectory controller modifies the subgoal, in: [find_way_past], out: [next_subgoal], controller: tracking}
   - {id: lock_location_w, label: P(location), in: [track_subgoal, location_free], out: [update_location], controller: tracking}
   - {id: unlock_location_w, label: V(location), in: [update_location], out: [location_free, subgoal_reached], controller: tracking}
   - {id: lock_location_r, label: P(location), in: [subgoal_reached, location_free], out: [check_location], controller: trajectory}

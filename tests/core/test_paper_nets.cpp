@@ -885,6 +885,31 @@ TEST(CarryingTask, StaysOneSafeAndNeverStopsUnderRandomSignals) {
 }
 
 
+TEST(CarryingTask, BlockedMobileRobotTurnsInPlaceAndStillDeliversEveryPart) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  // The second trip to the station is blocked: its TRACK command (18.3 to 22.3 s) fails at t = 20.
+  const std::string script = std::string(
+                                 "at 0 set vision.parts_present\nat 0.5 set start\nat 1 clear start\n"
+                                 "on vision.IDENTIFY #4 clear vision.parts_present\n"
+                                 "at 20 status to_station/track_subgoal failed\n") +
+                             CARRYING_DEVICES;
+  Play sut(net, script_text(script, *net));
+  bool mutexes_ok = false;
+  watch_carrying(sut, mutexes_ok);
+  sut.run();
+  EXPECT_TRUE(mutexes_ok);
+  EXPECT_EQ(sut.alarms, std::vector<std::string>{"failed:to_station/track_subgoal"});
+  EXPECT_EQ(sut.times_fired("to_station/blocked"), 1U);
+  ASSERT_EQ(sut.sent("mobile.TURN_IN_PLACE").size(), 1U);
+  // The subgoal is written again after the turn, then tracked again.
+  const double turned = sut.sent("mobile.TURN_IN_PLACE")[0].time;
+  const auto tracks = sut.sent("mobile.TRACK");
+  EXPECT_TRUE(std::any_of(tracks.begin(), tracks.end(), [&](const SentCommand& c) { return c.time > turned; }));
+  EXPECT_EQ(sut.times_fired("part_delivered"), 3U);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+}
+
 TEST(CarryingTask, HasNoContactAndFiresTheSameUnderPtSemantics) {
   // A contact (a transition held back only because an output place is still marked) would let a `pt`
   // run put two tokens into that place. Random signals and durations, several seeds.
