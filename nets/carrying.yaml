@@ -18,6 +18,10 @@
 # - No part: "End of task" (signal place to the mobile robot) and the arm returns home; the mobile robot
 #   returns home from wherever it waits; with both home the net waits for the next `start`.
 # - "Obstacle avoidance" runs repeatedly, gated by the places of the two movements.
+# - A blocked path (the TRACK command fails) is handled inside Movement to station: the robot turns in
+#   place and the trajectory controller modifies the subgoal. Time-outs on the action places raise
+#   alarms for the operator (the upper controller); stopping the active controllers on an alarm is
+#   shown on its own in fig19_alarm_signalling.yaml and not wired in here, so this net stays live.
 # With its gates free the net is live and deadlock-free and every place is 1-safe: the arm and the mobile
 # robot are each one token on a state machine, and part_found + (mobile on its way to the station, at the
 # station, or holding) = grasp + loading, so no output place is ever marked when its producer fires.
