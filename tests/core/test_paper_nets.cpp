@@ -229,7 +229,16 @@ TEST(PaperNets, AllNetsInNetsDirectoryAreValid) {
     auto compiled = compile(*result.net);
     EXPECT_GT(compiled->place_count(), 0U) << entry.path();
     EXPECT_GT(compiled->transition_count(), 0U) << entry.path();
-    for (const auto& p : result.net->places) EXPECT_TRUE(p.subnet.empty()) << entry.path() << ": " << p.id;
+    for (const auto& p : result.net->places) {
+      EXPECT_TRUE(p.subnet.empty()) << entry.path() << ": " << p.id;
+      if (!p.action) continue;
+      // The sequence program and position data an action names exist (paths are relative to the net file).
+      for (const std::string* file : {&p.action->program, &p.action->positions}) {
+        if (!file->empty()) {
+          EXPECT_TRUE(std::filesystem::exists(*file)) << entry.path() << ": " << p.id << ": " << *file;
+        }
+      }
+    }
   }
   // 18 nets of the paper, the carrying task and 4 subnets; a missing file shows up here.
   EXPECT_GE(count, 23U);
