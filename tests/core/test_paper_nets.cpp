@@ -919,6 +919,103 @@ TEST(CarryingTask, BlockedMobileRobotTurnsInPlaceAndStillDeliversEveryPart) {
   EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
 }
 
+/// The reachability graph of a `ce` net with its signal and status gates free (either value at any time)
+/// and its `place:` gates exact: the reading of "live and deadlock-free with its gates free".
+struct FreeGateGraph {
+  std::vector<std::string> markings;                      ///< one byte per place
+  std::vector<std::vector<std::pair<TransitionId, std::size_t>>> edges;
+  std::vector<std::string> contacts;                      ///< "transition at marking #i"
+  bool complete = true;
+};
+
+FreeGateGraph explore_with_free_gates(const CompiledNet& net, std::size_t max_states = 200000) {
+  FreeGateGraph g;
+  std::map<std::string, std::size_t> index;
+  std::string start(net.place_count(), '\0');
+  for (PlaceId p = 0; p < net.place_count(); ++p) start[p] = static_cast<char>(net.initial[p]);
+  index[start] = 0;
+  g.markings.push_back(start);
+  g.edges.emplace_back();
+  for (std::size_t i = 0; i < g.markings.size(); ++i) {
+    if (g.markings.size() > max_states) {
+      g.complete = false;
+      break;
+    }
+    for (TransitionId t = 0; t < net.transition_count(); ++t) {
+      const std::string m = g.markings[i];
+      bool ready = true;
+      for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
+        for (const auto& a : *arcs) ready = ready && m[a.place] != 0;
+      }
+      for (const auto& gate : net.permissive[t]) ready = ready && (gate.kind != GateKind::PLACE || m[gate.index] != 0);
+      for (const auto& gate : net.inhibitive[t]) ready = ready && (gate.kind != GateKind::PLACE || m[gate.index] == 0);
+      if (!ready) continue;
+      bool room = true;
+      for (const auto& a : net.outputs[t]) room = room && m[a.place] == 0;
+      if (!room) {
+        g.contacts.push_back(net.transition_ids[t] + " at marking #" + std::to_string(i));
+        continue;
+      }
+      std::string next = m;
+      for (const auto& a : net.inputs[t]) next[a.place] = 0;
+      for (const auto& a : net.outputs[t]) next[a.place] = 1;
+      auto [it, fresh] = index.emplace(next, g.markings.size());
+      if (fresh) {
+        g.markings.push_back(next);
+        g.edges.emplace_back();
+      }
+      g.edges[i].emplace_back(t, it->second);
+    }
+  }
+  return g;
+}
+
+TEST(CarryingTask, IsLiveDeadlockFreeAndContactFreeWithItsGatesFree) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  ASSERT_TRUE(net->is_condition_event());
+  const FreeGateGraph g = explore_with_free_gates(*net);
+  ASSERT_TRUE(g.complete);
+  EXPECT_GT(g.markings.size(), 50U);
+  EXPECT_TRUE(g.contacts.empty()) << "contact: " << g.contacts.front();
+  std::set<TransitionId> fired;
+  std::vector<std::vector<std::size_t>> back(g.markings.size());
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    EXPECT_FALSE(g.edges[i].empty()) << "dead marking #" << i;
+    for (const auto& [t, j] : g.edges[i]) {
+      fired.insert(t);
+      back[j].push_back(i);
+    }
+  }
+  EXPECT_EQ(fired.size(), net->transition_count()) << "every transition can fire";
+  // The initial marking (both robots home, waiting for start) can be reached again from every marking:
+  // with every transition firable somewhere, the net is live.
+  std::vector<bool> reaches_home(g.markings.size(), false);
+  std::vector<std::size_t> todo = {0};
+  reaches_home[0] = true;
+  while (!todo.empty()) {
+    const std::size_t j = todo.back();
+    todo.pop_back();
+    for (std::size_t i : back[j]) {
+      if (!reaches_home[i]) {
+        reaches_home[i] = true;
+        todo.push_back(i);
+      }
+    }
+  }
+  EXPECT_EQ(std::count(reaches_home.begin(), reaches_home.end(), true), static_cast<std::ptrdiff_t>(g.markings.size()));
+}
+
+TEST(Fig09LoopWithoutToken, EvenWithGatesFreeTheFixtureHandOverDeadlocks) {
+  auto net = load_compiled("nets/fig09a_loop_without_token.yaml");
+  ASSERT_NE(net, nullptr);
+  const FreeGateGraph g = explore_with_free_gates(*net);
+  std::size_t dead = 0;
+  for (const auto& e : g.edges) dead += e.empty() ? 1 : 0;
+  EXPECT_EQ(g.markings.size(), 9U);  // each robot idle, fetching or ready; both ready is the one dead end
+  EXPECT_EQ(dead, 1U);
+}
+
 TEST(CarryingTask, HasNoContactAndFiresTheSameUnderPtSemantics) {
   // A contact (a transition held back only because an output place is still marked) would let a `pt`
   // run put two tokens into that place. Random signals and durations, several seeds.
