@@ -15,6 +15,11 @@ echo "== cellnet check nets/carrying.yaml"
 "$cellnet" check nets/carrying.yaml
 
 echo "== cellnet sim nets/carrying.yaml --signals nets/carrying.signals"
-"$cellnet" sim nets/carrying.yaml --signals nets/carrying.signals
+trace=$(mktemp)
+trap 'rm -f "$trace"' EXIT
+"$cellnet" sim nets/carrying.yaml --signals nets/carrying.signals | tee "$trace"
+delivered=$(grep -c ' fire  *part_delivered ' "$trace" || true)
+echo "== demo: $delivered parts delivered (one 'part_delivered' firing per part cycle);" \
+  "the net ends with both robots home, waiting for the next start"
 
 echo "== done. Draw the net with: $cellnet export nets/carrying.yaml --to dot | dot -Tsvg > carrying.svg"

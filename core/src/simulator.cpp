@@ -133,6 +133,9 @@ void Simulator::apply(const Event& e) {
 
 SimSummary Simulator::run() {
   auto budget = [&] { return options_.max_firings - std::min(options_.max_firings, summary_.firings); };
+  // Random signals never run out; a net that no toggle can move any more is stalled, not busy.
+  constexpr std::uint64_t STALL_EVENTS = 500;
+  std::uint64_t events_since_firing = 0;
   summary_.stop_reason = "quiescent";
   engine_.run(budget());
   while (summary_.firings < options_.max_firings) {
@@ -150,10 +153,28 @@ SimSummary Simulator::run() {
       const Event e = events_.top();
       events_.pop();
       apply(e);
+      ++events_since_firing;
     }
-    engine_.run(budget());
+    if (engine_.run(budget()) > 0) events_since_firing = 0;
+    if (options_.random && events_since_firing >= STALL_EVENTS) {
+      summary_.stop_reason = "stalled";
+      summary_.stop_detail = "no firing in the last " + std::to_string(STALL_EVENTS) + " random events";
+      break;
+    }
   }
   if (summary_.firings >= options_.max_firings) summary_.stop_reason = "step limit";
+  if (summary_.stop_reason == "quiescent") {
+    // Say what the net is waiting for, so a deadlock, a pending choice and a finished task read differently.
+    std::string waiting;
+    for (TransitionId t : engine_.pending_choices()) waiting += (waiting.empty() ? "" : ", ") + net_->transition_ids[t];
+    std::string running;
+    for (PlaceId p : engine_.running_commands()) running += (running.empty() ? "" : ", ") + net_->place_ids[p];
+    if (!waiting.empty()) summary_.stop_detail = "waiting for an operator choice among " + waiting;
+    if (!running.empty()) {
+      summary_.stop_detail += (summary_.stop_detail.empty() ? "" : "; ") + std::string("commands that never ended: ") + running;
+    }
+    if (summary_.stop_detail.empty()) summary_.stop_detail = "no transition enabled, nothing scheduled";
+  }
   summary_.end_time = engine_.now();
   summary_.final_marking.assign(engine_.marking().begin(), engine_.marking().end());
   return summary_;

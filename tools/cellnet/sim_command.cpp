@@ -59,7 +59,16 @@ class Printer final : public core::SimObserver {
   }
   void on_signal(const core::SignalEvent& e) override {
     const auto& s = net_.signals[e.signal];
-    if (s.kind != core::GateKind::SIGNAL) return;  // status signals are shown as `status` lines
+    const bool alarm = s.kind == core::GateKind::TIMEOUT || s.kind == core::GateKind::FAILED;
+    if (alarm && !e.value) {  // raising is shown as an ALARM line; clearing (ack, or a new command) here
+      if (json_) {
+        emit({{"t", e.time}, {"type", "alarm_cleared"}, {"alarm", s.name}});
+      } else {
+        line(e.time, "cleared", s.name);
+      }
+      return;
+    }
+    if (s.kind != core::GateKind::SIGNAL) return;  // done:P is shown as a `status` line
     if (json_) {
       emit({{"t", e.time}, {"type", "signal"}, {"signal", s.name}, {"value", e.value}});
       return;
@@ -139,7 +148,8 @@ class SimCommand final : public Command {
     if (json_) {
       std::cout << json{{"type", "summary"}, {"t", summary.end_time}, {"firings", summary.firings},
                         {"commands", summary.commands}, {"commands_per_device", summary.commands_per_device},
-                        {"alarms", summary.alarms}, {"stop", summary.stop_reason}, {"marked", marked}}
+                        {"alarms", summary.alarms}, {"stop", summary.stop_reason}, {"stop_detail", summary.stop_detail},
+                        {"marked", marked}}
                        .dump()
                 << "\n";
       return OK;
@@ -151,7 +161,9 @@ class SimCommand final : public Command {
     std::printf("sim: %llu firings, %llu commands%s, %llu alarms; stopped at t=%.3f (%s)\nsim: final marking: %s\n",
                 static_cast<unsigned long long>(summary.firings), static_cast<unsigned long long>(summary.commands),
                 devices.empty() ? "" : (" (" + devices + ")").c_str(), static_cast<unsigned long long>(summary.alarms),
-                summary.end_time, summary.stop_reason.c_str(), list.empty() ? "(empty)" : list.c_str());
+                summary.end_time,
+                (summary.stop_reason + (summary.stop_detail.empty() ? "" : ": " + summary.stop_detail)).c_str(),
+                list.empty() ? "(empty)" : list.c_str());
     return OK;
   }
 

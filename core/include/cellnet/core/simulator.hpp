@@ -33,7 +33,8 @@ struct SimSummary {
   std::uint64_t alarms = 0;
   std::map<std::string, std::uint64_t> commands_per_device;
   double end_time = 0;
-  std::string stop_reason;  ///< "quiescent", "step limit", "time limit"
+  std::string stop_reason;  ///< "quiescent", "step limit", "time limit", "stalled" (random signals moved nothing)
+  std::string stop_detail;  ///< what a quiescent net waits for, or why it stalled
   std::vector<std::uint32_t> final_marking;
 };
 
