@@ -20,6 +20,7 @@ target_include_directories(cellnet_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cellnet_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json $<BUILD_INTERFACE:cellnet_warnings>)
 set_target_properties(cellnet_core PROPERTIES OUTPUT_NAME cellnet_core)
+set_target_properties(cellnet_core PROPERTIES EXPORT_NAME core)
 install(TARGETS cellnet_core EXPORT cellnetTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
@@ -33,4 +34,5 @@ target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(cellnet_runtime
   PUBLIC cellnet_core
   PRIVATE cellnet_ipc cellnet_plugin_host nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:cellnet_warnings>)
+set_target_properties(cellnet_runtime PROPERTIES EXPORT_NAME runtime)
 install(TARGETS cellnet_runtime EXPORT cellnetTargets)

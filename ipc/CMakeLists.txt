@@ -12,5 +12,6 @@ target_include_directories(cellnet_ipc
 target_link_libraries(cellnet_ipc PUBLIC nlohmann_json::nlohmann_json Threads::Threads
                                   PRIVATE $<BUILD_INTERFACE:cellnet_warnings>)
 set_target_properties(cellnet_ipc PROPERTIES OUTPUT_NAME cellnet_ipc)
+set_target_properties(cellnet_ipc PROPERTIES EXPORT_NAME ipc)
 install(TARGETS cellnet_ipc EXPORT cellnetTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -4,12 +4,14 @@ add_library(cellnet::plugin_sdk ALIAS cellnet_plugin_sdk)
 target_include_directories(cellnet_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cellnet_plugin_sdk INTERFACE cxx_std_20)
+set_target_properties(cellnet_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
 install(TARGETS cellnet_plugin_sdk EXPORT cellnetTargets)
 install(DIRECTORY sdk/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_library(cellnet_plugin_host STATIC sdk/src/plugin_library.cpp)
 add_library(cellnet::plugin_host ALIAS cellnet_plugin_host)
 target_link_libraries(cellnet_plugin_host PUBLIC cellnet_plugin_sdk PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:cellnet_warnings>)
+set_target_properties(cellnet_plugin_host PROPERTIES EXPORT_NAME plugin_host)
 install(TARGETS cellnet_plugin_host EXPORT cellnetTargets)
 
 # A device plugin: a shared library named libcellnet_NAME.so in build/lib/, exporting only its entry.
@@ -21,3 +23,4 @@ function(cellnet_add_device_plugin name)
 endfunction()
 
 add_subdirectory(timer)
+add_subdirectory(template)

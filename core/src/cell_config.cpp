@@ -98,8 +98,9 @@ class ConfigParser {
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
       diag_.error(loc(file_, root), "`cell:` is missing: name the cell (it names the segment and control socket)");
-    } else if (!is_signal_name(c.cell) || c.cell.find('/') != std::string::npos) {
-      diag_.error(loc(file_, root["cell"]), "cell name '" + c.cell + "' must be letters, digits, '_', '.' or '-'");
+    } else if (!std::regex_match(c.cell, std::regex("[A-Za-z0-9_-]{1,48}"))) {
+      // The name becomes the segment's and the control socket's file name.
+      diag_.error(loc(file_, root["cell"]), "cell name '" + c.cell + "' must be 1 to 48 letters, digits, '_' or '-'");
     }
     if (auto n = root["net"]) {
       c.net = path(n, "`net`");

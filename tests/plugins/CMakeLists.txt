@@ -18,3 +18,12 @@ target_compile_definitions(test_plugins PRIVATE
   CELLNET_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_plugins cellnet_timer fixture_no_entry fixture_wrong_abi)
 gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
+
+# The "add a device plugin" walk-through of plugins/README.md, end to end (not under the sanitizers: it installs
+# this tree and builds against it with the plain compiler).
+if(NOT CELLNET_ENABLE_ASAN)
+  add_test(NAME plugins.OutOfTreeTemplatePluginRunsACellToCompletion
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/out-of-tree)
+  set_tests_properties(plugins.OutOfTreeTemplatePluginRunsACellToCompletion PROPERTIES LABELS plugins TIMEOUT 300)
+endif()
