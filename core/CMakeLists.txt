@@ -28,6 +28,7 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 add_library(cellnet_runtime
   src/supervisor.cpp
   src/device_host.cpp
+  src/device_process.cpp
 )
 add_library(cellnet::runtime ALIAS cellnet_runtime)
 target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

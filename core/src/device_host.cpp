@@ -1,7 +1,11 @@
 // The in-process device host: plugin calls on one thread, commands in and statuses out through the rings.
 #include "detail/device_host.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <iostream>
 #include <vector>
@@ -92,6 +96,8 @@ std::string DeviceHost::configure() {
 
 void DeviceHost::start() { thread_ = std::thread([this] { loop(); }); }
 
+void DeviceHost::run() { loop(); }
+
 void DeviceHost::join() {
   if (thread_.joinable()) thread_.join();
 }
@@ -141,11 +147,26 @@ void DeviceHost::loop() {
   auto frame = std::make_unique<ipc::ReceivedFrame>();
   ipc::WaitPolicy wait;
   wait.spin_iterations = 200;
+  const pid_t supervisor = segment_.layout().header.creator_pid.load();
+  const bool own_process = supervisor != getpid();
+  auto next_check = std::chrono::steady_clock::now();
   while (!stopping_.load()) {
-    if (estop_.exchange(false)) api.stop(device_);
     ipc::Message message;
     while (ipc::receive(handle_->to_device(), *frame, decoder, message) == ipc::ReceiveStatus::OK) {
-      if (const auto* command = std::get_if<ipc::Command>(&message)) serve(*command);
+      if (const auto* command = std::get_if<ipc::Command>(&message)) {
+        serve(*command);
+      } else if (const auto* signal = std::get_if<ipc::Signal>(&message); signal && signal->signal_id == STOP_SIGNAL_ID) {
+        api.stop(device_);
+      }
+    }
+    // A device in its own process stops its motion on its own when the supervisor is gone.
+    if (own_process && std::chrono::steady_clock::now() >= next_check) {
+      next_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+      if (kill(supervisor, 0) != 0 && errno == ESRCH) {
+        std::cerr << "device " << name_ << ": supervisor (pid " << supervisor << ") is gone; stopping\n";
+        api.stop(device_);
+        break;
+      }
     }
     if (api.step(device_, clock_.now()) == CELLNET_ERROR) {
       std::cerr << "device " << name_ << ": step() failed\n";

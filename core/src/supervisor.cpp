@@ -1,7 +1,15 @@
 // The supervisor: loads a cell, hosts its devices, runs the engine, serves the control socket.
 #include "cellnet/core/supervisor.hpp"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
 #include <chrono>
 #include <future>
@@ -35,8 +43,7 @@ class Supervisor final : public EngineObserver {
 
   ~Supervisor() override {
     if (server_) server_->stop();
-    for (auto& d : devices_) d->request_stop();
-    for (auto& d : devices_) d->join();
+    stop_devices();
   }
 
   int run() {
@@ -54,7 +61,7 @@ class Supervisor final : public EngineObserver {
     commands_[id] = Running{e.place, device, e.command_seq};
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
-    auto& ring = segment_->layout().endpoints[devices_[device]->endpoint()].to_device;
+    auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
     const ipc::Command command{id, e.place, action.program, action.positions};
     // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
     while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
@@ -71,10 +78,22 @@ class Supervisor final : public EngineObserver {
          << (handled ? "" : ": no transition of the net handles it") << "\n";
     if (!handled) unhandled_alarms_.push_back(name);
     // Paper Fig. 19: once the net handles an alarm, every active controller is told to stop.
-    for (auto& d : devices_) d->estop();
+    stop_all_motion();
   }
 
  private:
+  /// A device of the cell: hosted on a thread of ours, or in its own `cellnet device` process.
+  struct DeviceSlot {
+    std::string name;
+    ipc::EndpointId endpoint = 0;
+    DeviceMode mode = DeviceMode::IN_PROCESS;
+    std::string plugin;  ///< resolved path
+    std::map<std::string, std::string> params;
+    std::unique_ptr<detail::DeviceHost> host;  ///< in-process only
+    pid_t pid = -1;                            ///< process only, -1 when not running
+    std::chrono::steady_clock::time_point respawn_at{};
+  };
+
   struct Running {
     PlaceId place;
     std::size_t device;
@@ -144,28 +163,34 @@ class Supervisor final : public EngineObserver {
         err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + where.error}) << "\n";
         return false;
       }
-      if (d.mode == DeviceMode::PROCESS) {
-        err_ << format(Diagnostic{d.where, "device '" + d.name +
-                                               "': mode `process` is not available in this build yet; use in_process"})
-             << "\n";
-        return false;
-      }
       auto library = plugin::open_plugin(where.path);
       if (!library.library) {
         err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
         return false;
       }
-      auto params = d.params;
-      for (const auto& [k, v] : config_.world) params.emplace("world." + k, v);
-      params.emplace("backend", d.backend);
-      auto host = std::make_unique<detail::DeviceHost>(d.name, std::move(library.library), params, *segment_,
-                                                       static_cast<ipc::EndpointId>(i), net_, clock_,
-                                                       config_.limits.step_period_s);
-      if (auto error = host->configure(); !error.empty()) {
-        err_ << format(Diagnostic{d.where, error}) << "\n";
-        return false;
+      DeviceSlot slot;
+      slot.name = d.name;
+      slot.endpoint = static_cast<ipc::EndpointId>(i);
+      slot.mode = d.mode;
+      slot.plugin = where.path;
+      slot.params = d.params;
+      for (const auto& [k, v] : config_.world) slot.params.emplace("world." + k, v);
+      slot.params.emplace("backend", d.backend);
+      if (d.mode == DeviceMode::PROCESS) {
+        // Checked here so a bad plugin stops the cell before anything starts; the device process opens its own.
+        if (options_.device_program.empty()) {
+          err_ << format(Diagnostic{d.where, "device '" + d.name + "': mode `process` needs the cellnet program"}) << "\n";
+          return false;
+        }
+      } else {
+        slot.host = std::make_unique<detail::DeviceHost>(d.name, std::move(library.library), slot.params, *segment_,
+                                                         slot.endpoint, net_, clock_, config_.limits.step_period_s);
+        if (auto error = slot.host->configure(); !error.empty()) {
+          err_ << format(Diagnostic{d.where, error}) << "\n";
+          return false;
+        }
       }
-      devices_.push_back(std::move(host));
+      devices_.push_back(std::move(slot));
     }
     engine_ = std::make_unique<Engine>(net_);
     engine_->add_observer(this);
@@ -181,8 +206,47 @@ class Supervisor final : public EngineObserver {
     return true;
   }
 
+  bool spawn(DeviceSlot& slot) {
+    const pid_t pid = fork();
+    if (pid < 0) {
+      err_ << "device '" << slot.name << "': fork failed: " << std::strerror(errno) << "\n";
+      return false;
+    }
+    if (pid == 0) {
+      execl(options_.device_program.c_str(), options_.device_program.c_str(), "device", "--cell", config_.cell.c_str(),
+            "--name", slot.name.c_str(), "--plugin", slot.plugin.c_str(), static_cast<char*>(nullptr));
+      std::fprintf(stderr, "device %s: cannot start %s: %s\n", slot.name.c_str(), options_.device_program.c_str(),
+                   std::strerror(errno));
+      _exit(127);
+    }
+    slot.pid = pid;
+    log_ << stamp() << "device " << slot.name << " started as process " << pid << "\n";
+    return true;
+  }
+
+  /// True (with the reason printed) when a device failed before attaching.
+  bool device_failed(DeviceSlot& slot) {
+    if (slot.host && !slot.host->failure().empty()) {
+      err_ << slot.host->failure() << "\n";
+      return true;
+    }
+    if (slot.pid > 0) {
+      int status = 0;
+      if (waitpid(slot.pid, &status, WNOHANG) == slot.pid) {
+        err_ << "device '" << slot.name << "': its process exited before attaching (status "
+             << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) << ")\n";
+        slot.pid = -1;
+        return true;
+      }
+    }
+    return false;
+  }
+
   bool start_devices() {
-    for (auto& d : devices_) d->start();
+    for (auto& d : devices_) {
+      if (d.host) d.host->start();
+      if (d.mode == DeviceMode::PROCESS && !spawn(d)) return false;
+    }
     std::vector<bool> attached(devices_.size(), false);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     std::size_t count = 0;
@@ -195,10 +259,7 @@ class Supervisor final : public EngineObserver {
         }
       }
       for (auto& d : devices_) {
-        if (!d->failure().empty()) {
-          err_ << d->failure() << "\n";
-          return false;
-        }
+        if (device_failed(d)) return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -223,7 +284,7 @@ class Supervisor final : public EngineObserver {
   void drain_devices() {
     ipc::Message message;
     for (auto& d : devices_) {
-      auto& ring = segment_->layout().endpoints[d->endpoint()].to_engine;
+      auto& ring = segment_->layout().endpoints[d.endpoint].to_engine;
       while (ipc::receive(ring, *frame_, decoder_, message) == ipc::ReceiveStatus::OK) {
         if (const auto* status = std::get_if<ipc::Status>(&message)) {
           if (status->kind == ipc::StatusKind::PROGRESS) continue;
@@ -243,10 +304,18 @@ class Supervisor final : public EngineObserver {
   void handle_peer_events() {
     for (const auto& event : monitor_->poll()) {
       if (event.endpoint >= devices_.size()) continue;
-      const std::string& name = devices_[event.endpoint]->name();
+      DeviceSlot& slot = devices_[event.endpoint];
+      const std::string& name = slot.name;
       if (event.kind == ipc::PeerEventKind::LOST) {
         trace(TraceKind::DEVICE, event.endpoint, {2});
         log_ << stamp() << "device " << name << " lost: " << event.reason << "\n";
+        if (slot.pid > 0) {
+          // Its process is gone or hung: make sure it is gone, then start a new one, which re-attaches.
+          kill(slot.pid, SIGKILL);
+          waitpid(slot.pid, nullptr, 0);
+          slot.pid = -1;
+          slot.respawn_at = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+        }
         ++lost_devices_;
         drain_devices();
         // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
@@ -316,7 +385,9 @@ class Supervisor final : public EngineObserver {
           current = {{"place", net_->place_ids[running.place]}, {"command", action.command}, {"seq", running.seq}};
         }
       }
-      devices.push_back({{"name", devices_[i]->name()},
+      devices.push_back({{"name", devices_[i].name},
+                         {"mode", devices_[i].mode == DeviceMode::PROCESS ? "process" : "in_process"},
+                         {"pid", devices_[i].pid > 0 ? devices_[i].pid : getpid()},
                          {"state", monitor_->attached(static_cast<ipc::EndpointId>(i)) ? "attached" : "lost"},
                          {"command", current}});
     }
@@ -376,6 +447,19 @@ class Supervisor final : public EngineObserver {
         return json{{"acknowledged", net_->signals[s].name}};
       });
     });
+    // Immutable after start, so answered on the server's thread: what a `cellnet device` process needs.
+    server_->register_verb("device_info", [this](const json& args) {
+      const std::string name = args.value("name", "");
+      for (const auto& d : devices_) {
+        if (d.name != name) continue;
+        return json{{"endpoint", d.endpoint},           {"plugin", d.plugin},
+                    {"params", d.params},               {"net", config_.net},
+                    {"plugin_dirs", config_.plugin_dirs}, {"clock_origin_ns", clock_.origin_ns()},
+                    {"time_scale", clock_.scale()},     {"step_period_s", config_.limits.step_period_s},
+                    {"config", config_.file}};
+      }
+      throw ipc::ControlError("no_such_device", "cell '" + config_.cell + "' has no device '" + name + "'");
+    });
     server_->register_verb("stop", [this](const json&) {
       g_requests.stop.store(true);
       return json{{"stopping", config_.cell}};
@@ -384,7 +468,51 @@ class Supervisor final : public EngineObserver {
 
   void emergency_stop(const std::string& by) {
     log_ << stamp() << "EMERGENCY STOP (" << by << "): every device told to stop\n";
-    for (auto& d : devices_) d->estop();
+    stop_all_motion();
+  }
+
+  /// Tells every attached device to stop its motion now, through its ring like any command.
+  void stop_all_motion() {
+    for (auto& d : devices_) {
+      if (!monitor_->attached(d.endpoint)) continue;
+      auto& ring = segment_->layout().endpoints[d.endpoint].to_device;
+      const ipc::Signal stop{detail::STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0};
+      for (int tries = 0; ipc::send(ring, stop) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
+        std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+      }
+    }
+  }
+
+  void respawn_lost_processes() {
+    const auto now = std::chrono::steady_clock::now();
+    for (auto& d : devices_) {
+      if (d.mode == DeviceMode::PROCESS && d.pid < 0 && d.respawn_at != std::chrono::steady_clock::time_point{} &&
+          now >= d.respawn_at) {
+        d.respawn_at = {};
+        spawn(d);
+      }
+    }
+  }
+
+  void stop_devices() {
+    for (auto& d : devices_) {
+      if (d.host) d.host->request_stop();
+      if (d.pid > 0) kill(d.pid, SIGTERM);
+    }
+    for (auto& d : devices_) {
+      if (d.host) d.host->join();
+      if (d.pid > 0) {
+        // A device process gets a moment to stop in order, then is killed.
+        for (int i = 0; i < 200 && waitpid(d.pid, nullptr, WNOHANG) == 0; ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        if (waitpid(d.pid, nullptr, WNOHANG) == 0) {
+          kill(d.pid, SIGKILL);
+          waitpid(d.pid, nullptr, 0);
+        }
+        d.pid = -1;
+      }
+    }
   }
 
   /// Forgets commands the net no longer waits for (their place was emptied by an alarm transition), so a
@@ -414,6 +542,7 @@ class Supervisor final : public EngineObserver {
       }
       if (g_requests.estop.exchange(false)) emergency_stop("SIGUSR1");
       handle_peer_events();
+      respawn_lost_processes();
       drain_devices();
       run_tasks();
       engine_->advance_time(clock_.now());
@@ -425,8 +554,7 @@ class Supervisor final : public EngineObserver {
       if (options_.until_idle && idle()) break;
       std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
     }
-    for (auto& d : devices_) d->request_stop();
-    for (auto& d : devices_) d->join();
+    stop_devices();
     print_summary(exit_code);
     return exit_code;
   }
@@ -458,7 +586,7 @@ class Supervisor final : public EngineObserver {
   std::shared_ptr<const CompiledNet> net_;
   std::vector<std::size_t> device_of_action_;
   std::unique_ptr<ipc::CellSegment> segment_;
-  std::vector<std::unique_ptr<detail::DeviceHost>> devices_;
+  std::vector<DeviceSlot> devices_;
   std::unique_ptr<Engine> engine_;
   std::unique_ptr<ipc::PeerMonitor> monitor_;
   std::unique_ptr<ipc::ControlServer> server_;

@@ -28,7 +28,7 @@ HANDLER)";
 /// A unique cell name per test and process, so tests can run in parallel and after a crash.
 std::string cell_name() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string("t") + std::to_string(getpid()) + "-" + info->name();
+  return std::string("t") + std::to_string(getpid()) + "-" + std::string(info->name()).substr(0, 30);
 }
 
 std::string write_cell(const std::filesystem::path& dir, const std::string& interval, bool autostart,
@@ -157,6 +157,97 @@ TEST(CliLive, OperatorSignalStartsTheCellAndStatusShowsIt) {
   EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0);
   EXPECT_NE(read_all(dir / "run.log").find("stopping on request"), std::string::npos);
   EXPECT_EQ(run_cellnet("status " + cell, dir).exit_code, 5) << "the control socket goes with the supervisor";
+}
+
+}  // namespace
+}  // namespace cellnet::test
+
+namespace cellnet::test {
+namespace {
+
+/// Starts `cellnet run cell.yaml` in dir; returns its pid.
+pid_t start_cell(const std::filesystem::path& dir) {
+  const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
+  const pid_t child = fork();
+  if (child == 0) {
+    ::chdir(dir.c_str());
+    std::freopen("run.log", "w", stdout);
+    std::freopen("run.err", "w", stderr);
+    execl(binary.c_str(), binary.c_str(), "run", "cell.yaml", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return child;
+}
+
+/// Polls `cellnet status --json` until `ready` holds or about 10 s pass; returns the last status.
+template <typename Ready>
+nlohmann::json wait_for_status(const std::string& cell, const std::filesystem::path& dir, Ready ready) {
+  nlohmann::json status;
+  for (int i = 0; i < 200; ++i) {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) {
+      status = nlohmann::json::parse(r.out);
+      if (ready(status)) return status;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return status;
+}
+
+TEST(CliRunProcess, KilledDeviceProcessRaisesTheAlarmAndTheCellContinuesAfterAck) {
+  const auto dir = scratch_dir();
+  write_file(dir, "net.yaml", R"(net: crash
+places:
+  - {id: idle, tokens: 1}
+  - id: first
+    action: {device: timer, command: wait, params: {interval: 60}}
+  - recovering
+  - id: second
+    action: {device: timer, command: wait, params: {interval: 0.05}}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [first], permissive: [start]}
+  - {id: next, in: [first], out: [second]}
+  - {id: recover, in: [first], out: [recovering], permissive: ["failed:first"]}
+  - {id: resume, in: [recovering], out: [second], inhibitive: ["failed:first"]}
+  - {id: finish, in: [second], out: [done]}
+)");
+  const std::string cell = cell_name();
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: timer, plugin: timer, mode: process}\nlimits: {heartbeat_s: 1.0}\n"
+                 "autostart: true\n");
+  const pid_t supervisor = start_cell(dir);
+  ASSERT_GT(supervisor, 0);
+  auto running = wait_for_status(cell, dir, [](const nlohmann::json& s) { return s["marking"]["first"] == 1; });
+  ASSERT_EQ(running["marking"]["first"], 1) << running.dump();
+  const pid_t device = running["devices"][0]["pid"];
+  ASSERT_NE(device, supervisor);
+  ASSERT_EQ(kill(device, SIGKILL), 0);
+
+  auto alarmed = wait_for_status(cell, dir, [](const nlohmann::json& s) {
+    return s["marking"]["recovering"] == 1 && s["devices"][0]["state"] == "attached" && s["devices"][0]["pid"] != 0;
+  });
+  EXPECT_EQ(alarmed["marking"]["recovering"], 1) << alarmed.dump();
+  EXPECT_EQ(alarmed["alarms"], nlohmann::json::array({"failed:first"}));
+  EXPECT_NE(alarmed["devices"][0]["pid"], device) << "a new device process re-attached";
+
+  ASSERT_EQ(run_cellnet("ack " + cell + " failed:first", dir).exit_code, 0);
+  auto finished = wait_for_status(cell, dir, [](const nlohmann::json& s) { return s["marking"]["done"] == 1; });
+  EXPECT_EQ(finished["marking"]["done"], 1) << finished.dump();
+  kill(supervisor, SIGTERM);
+  int status = 0;
+  waitpid(supervisor, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const std::string log = read_all(dir / "run.log");
+  EXPECT_NE(log.find("device timer lost"), std::string::npos) << log;
+  EXPECT_NE(log.find("commands: timer 2,"), std::string::npos) << "the killed command was not sent again\n" << log;
+}
+
+TEST(CliRunProcess, DeviceCommandForACellThatDoesNotRunExitsFive) {
+  const auto r = run_cellnet("device --cell nosuch" + std::to_string(getpid()) + " --name timer", scratch_dir());
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_NE(r.err.find("no running cell named"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ add_library(cellnet_cli STATIC
   run_command.cpp
   live_commands.cpp
   cell_client.cpp
+  device_command.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE cellnet::runtime cellnet::ipc CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)

@@ -11,6 +11,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_status_command());
   out.push_back(make_signal_command());
   out.push_back(make_ack_command());
+  out.push_back(make_device_command());
   return out;
 }
 

@@ -45,6 +45,8 @@ class RunCommand final : public Command {
     }
     core::CellConfig config = std::move(*loaded.config);
     if (config.plugin_dirs.empty()) config.plugin_dirs = default_plugin_dirs();
+    std::error_code ec;
+    options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     struct sigaction action {};
     action.sa_handler = on_stop_signal;
     sigaction(SIGINT, &action, nullptr);

@@ -19,15 +19,24 @@ namespace cellnet::core::detail {
 class CellClock {
  public:
   explicit CellClock(double scale) : start_(std::chrono::steady_clock::now()), scale_(scale) {}
+  /// The clock of a cell started at `origin_ns` on the steady clock (CLOCK_MONOTONIC: the same in every process).
+  CellClock(std::int64_t origin_ns, double scale)
+      : start_(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(origin_ns))), scale_(scale) {}
   [[nodiscard]] double now() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() * scale_;
   }
   [[nodiscard]] double scale() const { return scale_; }
+  [[nodiscard]] std::int64_t origin_ns() const {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(start_.time_since_epoch()).count();
+  }
 
  private:
   std::chrono::steady_clock::time_point start_;
   double scale_;
 };
+
+/// Signal id the engine sends a device to mean "stop all motion now" (emergency stop, alarm handling).
+inline constexpr std::uint32_t STOP_SIGNAL_ID = UINT32_MAX;
 
 /// One device: the plugin instance, its thread, its endpoint.
 /// @note Built and configured on the engine thread; its loop runs on its own thread; request_stop/estop from any.
@@ -44,10 +53,10 @@ class DeviceHost {
   std::string configure();
   /// Starts the device's thread, which attaches to the endpoint and serves commands.
   void start();
+  /// Serves on the calling thread until request_stop() or, in a device process, until the supervisor is gone.
+  void run();
   /// Asks the thread to deactivate the device and end.
   void request_stop() noexcept { stopping_.store(true); }
-  /// Stops the device's motion at once (emergency stop), on its own thread's next turn.
-  void estop() noexcept { estop_.store(true); }
   /// Waits for the thread.
   void join();
 
@@ -75,7 +84,6 @@ class DeviceHost {
   std::unique_ptr<ipc::EndpointHandle> handle_;
   std::mutex push_mutex_;  ///< a plugin may report from its own threads; the ring has one producer
   std::atomic<bool> stopping_{false};
-  std::atomic<bool> estop_{false};
   std::atomic<std::uint64_t> signals_dropped_{0};
   mutable std::mutex failure_mutex_;
   std::string failure_;

@@ -15,7 +15,22 @@ namespace cellnet::core {
 struct RunOptions {
   bool until_idle = false;  ///< exit once the net is quiescent and no device is busy
   bool resume = false;      ///< take over a stale segment instead of recreating it
+  std::string device_program;  ///< the `cellnet` executable, started as `cellnet device` for `mode: process`
 };
+
+/// What `cellnet device` was asked.
+struct DeviceOptions {
+  std::string cell;
+  std::string name;
+  std::string plugin;  ///< empty: the cell configuration's; a path must lie in the cell's plugin directories
+};
+
+/// Hosts one device of a running cell in this process until the cell stops it or goes away. Returns 0 after
+/// an orderly stop, 1 when the plugin is refused, 3 when it could not attach, 5 when no such cell runs.
+int run_device(const DeviceOptions& options, std::ostream& err);
+
+/// Asks a running `run_device` to stop (from a signal handler).
+void request_device_stop() noexcept;
 
 /// Asked from a signal handler: stop in order (SIGINT, SIGTERM) or stop every device at once (SIGUSR1).
 struct StopRequests {
