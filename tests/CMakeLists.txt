@@ -1,6 +1,17 @@
 if(CELLNET_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
+
+  # One gtest binary of every test_*.cpp in the calling folder; each case becomes its own ctest test.
+  function(cellnet_add_test_binary name label)
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+    add_executable(${name} ${sources})
+    target_link_libraries(${name} PRIVATE GTest::gtest_main cellnet_warnings ${ARGN})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+    target_compile_definitions(${name} PRIVATE CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  endfunction()
   add_subdirectory(core)
   add_subdirectory(tools)
   add_subdirectory(plugins)

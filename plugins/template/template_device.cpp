@@ -18,7 +18,7 @@ class TemplateDevice final : public cellnet::plugin::Device {
   // Called once with the `params:` of the device in the cell configuration (plus `backend` and `world.*`).
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
     if (auto it = params.find("default_duration"); it != params.end()) {
-      auto seconds = parse_seconds(it->second);
+      auto seconds = cellnet::plugin::parse_seconds(it->second);
       if (!seconds) {
         error = "default_duration must be a number of seconds >= 0, not '" + it->second + "'";
         return false;
@@ -36,7 +36,7 @@ class TemplateDevice final : public cellnet::plugin::Device {
     }
     double duration = default_duration_;
     if (auto it = command.params.find("duration"); it != command.params.end()) {
-      auto seconds = parse_seconds(it->second);
+      auto seconds = cellnet::plugin::parse_seconds(it->second);
       if (!seconds) {
         failed(command.seq, "duration must be a number of seconds >= 0");
         return CELLNET_OK;
@@ -70,13 +70,6 @@ class TemplateDevice final : public cellnet::plugin::Device {
   }
 
  private:
-  static std::optional<double> parse_seconds(const std::string& text) {
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || !(v >= 0)) return std::nullopt;
-    return v;
-  }
-
   double default_duration_ = 1.0;
   std::uint64_t running_ = 0;
   double due_ = 0;

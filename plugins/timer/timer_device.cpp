@@ -14,7 +14,7 @@ class TimerDevice final : public cellnet::plugin::Device {
 
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
     if (auto it = params.find("default_interval"); it != params.end()) {
-      auto v = parse_seconds(it->second);
+      auto v = cellnet::plugin::parse_seconds(it->second);
       if (!v) {
         error = "default_interval must be a number of seconds >= 0, not '" + it->second + "'";
         return false;
@@ -27,7 +27,7 @@ class TimerDevice final : public cellnet::plugin::Device {
   cellnet_result start(const cellnet::plugin::Command& command) override {
     double interval = default_interval_;
     if (auto it = command.params.find("interval"); it != command.params.end()) {
-      auto v = parse_seconds(it->second);
+      auto v = cellnet::plugin::parse_seconds(it->second);
       if (!v) {
         failed(command.seq, "interval must be a number of seconds >= 0, not '" + it->second + "'");
         return CELLNET_OK;
@@ -57,13 +57,6 @@ class TimerDevice final : public cellnet::plugin::Device {
   }
 
  private:
-  static std::optional<double> parse_seconds(const std::string& text) {
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || !(v >= 0)) return std::nullopt;
-    return v;
-  }
-
   double default_interval_ = 1.0;
   std::uint64_t running_ = 0;
   double due_ = 0;

@@ -7,17 +7,11 @@ foreach(fixture fixture_no_entry fixture_wrong_abi)
                                               CXX_VISIBILITY_PRESET hidden)
 endforeach()
 
-file(GLOB plugin_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(test_plugins ${plugin_test_sources})
-target_link_libraries(test_plugins PRIVATE cellnet::plugin_host GTest::gtest_main cellnet_warnings)
-target_include_directories(test_plugins PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+cellnet_add_test_binary(test_plugins plugins cellnet::plugin_host)
 target_compile_definitions(test_plugins PRIVATE
-  CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CELLNET_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}"
   CELLNET_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_plugins cellnet_timer fixture_no_entry fixture_wrong_abi)
-gtest_discover_tests(test_plugins DISCOVERY_TIMEOUT 60 PROPERTIES LABELS plugins)
 
 # The "add a device plugin" walk-through of plugins/README.md, end to end (not under the sanitizers: it installs
 # this tree and builds against it with the plain compiler).

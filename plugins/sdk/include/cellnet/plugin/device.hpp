@@ -2,6 +2,8 @@
 /// @file The C++ layer over device_abi.h: derive from Device, register with CELLNET_REGISTER_DEVICE.
 
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <map>
 #include <string>
 #include <vector>
@@ -12,6 +14,14 @@ namespace cellnet::plugin {
 
 /// Parameters of a device or a command, by name.
 using Params = std::map<std::string, std::string>;
+
+/// Parses a parameter holding a number of seconds >= 0 ("2.5"); nullopt for anything else.
+inline std::optional<double> parse_seconds(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !(v >= 0) || v > 1e12) return std::nullopt;
+  return v;
+}
 
 /// A command as the C++ layer sees it (a copy: it outlives take_command).
 struct Command {
