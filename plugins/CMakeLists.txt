@@ -23,4 +23,5 @@ function(cellnet_add_device_plugin name)
 endfunction()
 
 add_subdirectory(timer)
+add_subdirectory(scripted)
 add_subdirectory(template)

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "cellnet/core/cell_config.hpp"
+#include "cellnet/core/net_loader.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -248,6 +250,34 @@ TEST(CliRunProcess, DeviceCommandForACellThatDoesNotRunExitsFive) {
   const auto r = run_cellnet("device --cell nosuch" + std::to_string(getpid()) + " --name timer", scratch_dir());
   EXPECT_EQ(r.exit_code, 5);
   EXPECT_NE(r.err.find("no running cell named"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cellnet::test
+
+namespace cellnet::test {
+namespace {
+
+TEST(ConfigExamples, EveryConfigurationAndItsNetLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("configs"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    auto config = core::load_cell_config(entry.path().string());
+    ASSERT_TRUE(config.ok()) << config.diagnostics.to_string();
+    auto net = core::load_net(config.config->net);
+    EXPECT_TRUE(net.ok()) << net.diagnostics.to_string();
+  }
+  EXPECT_GT(count, 0);
+}
+
+TEST(ConfigExamples, Fig02bRunsToItsEndWithScriptedDevicesAndTheTimer) {
+  const auto r = run_cellnet("run " + source_path("configs/fig02b-scripted.yaml") + " --until-idle --set cell=" +
+                                 cell_name(),
+                             scratch_dir());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("5 firings, commands: arm 1, timer 1, alarms: 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out;
 }
 
 }  // namespace

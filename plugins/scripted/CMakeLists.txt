@@ -1,0 +1,1 @@
+cellnet_add_device_plugin(scripted scripted_device.cpp)
