@@ -240,10 +240,11 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
         channel.to_engine.reset();
         channel.to_device.reset();
         channel.record.generation.fetch_add(1, std::memory_order_acq_rel);
-        // A device still alive re-attaches through the monitor; a dead one is gone.
+        // A device still alive sees LOST (EndpointHandle::connected() turns false), drops its handle and attaches
+        // again, and the monitor resets its rings once more then; a push racing this reset is harmless for that
+        // reason. A dead device's endpoint is simply free.
         const bool alive = lock_holder(fd, endpoint_lock_byte(static_cast<EndpointId>(i))) != 0;
-        channel.record.state.store(static_cast<std::uint32_t>(alive ? EndpointState::ATTACH_REQUESTED
-                                                                    : EndpointState::FREE),
+        channel.record.state.store(static_cast<std::uint32_t>(alive ? EndpointState::LOST : EndpointState::FREE),
                                    std::memory_order_release);
       }
       for (int cell = 0; cell < static_cast<int>(shared_variable_cells); ++cell) {

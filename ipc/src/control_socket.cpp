@@ -272,6 +272,8 @@ nlohmann::json ControlServer::answer(std::string_view request_text) {
     return control_error_answer(error.code(), error.what());
   } catch (const std::exception& error) {
     return control_error_answer("failed", error.what());
+  } catch (...) {
+    return control_error_answer("failed", "the handler of \"" + verb->get<std::string>() + "\" failed");
   }
 }
 

@@ -11,21 +11,28 @@
 namespace cellnet::ipc {
 namespace {
 
+// The pid that registered; a forked child is another process and registers again (the registration belongs to
+// the address space, and a child gets a new one).
+std::atomic<pid_t> registered_pid{0};
 std::atomic<bool> membarrier_registered{false};
+std::mutex registration_mutex;
 
 }  // namespace
 
 void prepare_process_for_rings() noexcept {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    const long commands = syscall(SYS_membarrier, MEMBARRIER_CMD_QUERY, 0, 0);
-    if (commands < 0 || (commands & MEMBARRIER_CMD_GLOBAL_EXPEDITED) == 0) {
-      return;
-    }
-    if (syscall(SYS_membarrier, MEMBARRIER_CMD_REGISTER_GLOBAL_EXPEDITED, 0, 0) == 0) {
-      membarrier_registered.store(true, std::memory_order_release);
-    }
-  });
+  const std::lock_guard lock(registration_mutex);
+  if (registered_pid.load(std::memory_order_relaxed) == getpid()) {
+    return;
+  }
+  registered_pid.store(getpid(), std::memory_order_relaxed);
+  membarrier_registered.store(false, std::memory_order_release);
+  const long commands = syscall(SYS_membarrier, MEMBARRIER_CMD_QUERY, 0, 0);
+  if (commands < 0 || (commands & MEMBARRIER_CMD_GLOBAL_EXPEDITED) == 0) {
+    return;
+  }
+  if (syscall(SYS_membarrier, MEMBARRIER_CMD_REGISTER_GLOBAL_EXPEDITED, 0, 0) == 0) {
+    membarrier_registered.store(true, std::memory_order_release);
+  }
 }
 
 bool asymmetric_fence_available() noexcept { return membarrier_registered.load(std::memory_order_acquire); }

@@ -1,4 +1,5 @@
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -211,6 +212,84 @@ TEST(PeerLiveness, SecondAttachToALiveEndpointIsRefused) {
   EXPECT_EQ(wait_child(intruder), 0);
   shared[1].store(1);
   EXPECT_EQ(wait_child(holder), 0);
+}
+
+TEST(PeerLiveness, DeviceThatOutlivesItsSupervisorReattachesToTheResumedOne) {
+  const std::string name = unique_segment("outlive");
+  SharedWords shared;  // [0] first supervisor ready, [1] device attached, [2] device re-attached, [3] stop
+  const pid_t first_supervisor = fork_child([&] {
+    SegmentOptions options;
+    options.name = name;
+    auto segment = CellSegment::create(options);
+    if (!segment.ok()) {
+      return 2;
+    }
+    PeerMonitor monitor(segment.value(), std::chrono::milliseconds(0));
+    shared[0].store(1);
+    for (;;) {  // until killed
+      (void)monitor.poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  while (shared[0].load() == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const pid_t device = fork_child([&] {
+    auto segment = CellSegment::attach(name);
+    if (!segment.ok()) {
+      return 2;
+    }
+    std::optional<EndpointHandle> endpoint;
+    auto first = EndpointHandle::attach(segment.value(), 0, "survivor");
+    if (!first.ok()) {
+      return 3;
+    }
+    endpoint.emplace(std::move(first).value());
+    shared[1].store(1);
+    while (endpoint->connected()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    endpoint.reset();  // drop the old attachment (and its lock) before attaching again
+    auto second = EndpointHandle::attach(segment.value(), 0, "survivor", generous);
+    if (!second.ok()) {
+      return 4;
+    }
+    const std::uint64_t value = 77;
+    if (second->to_engine().try_push(1, 1, bytes_of(value)) != PushStatus::OK) {
+      return 5;
+    }
+    shared[2].store(1);
+    while (shared[3].load() == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return 0;
+  });
+  while (shared[1].load() == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(kill(first_supervisor, SIGKILL), 0);
+  EXPECT_EQ(wait_child(first_supervisor), 128 + SIGKILL);
+  SegmentOptions options;
+  options.name = name;
+  options.resume = true;
+  auto resumed = CellSegment::create(options);
+  ASSERT_TRUE(resumed.ok()) << resumed.error().message;
+  EXPECT_EQ(resumed->origin(), SegmentOrigin::RESUMED);
+  PeerMonitor sut(resumed.value(), std::chrono::milliseconds(0));
+  const auto reattached = wait_for(sut, PeerEventKind::ATTACHED, 0);
+  ASSERT_TRUE(reattached.has_value());
+  EXPECT_EQ(reattached->pid, device);
+  EndpointRing& ring = resumed->layout().endpoints[0].to_engine;
+  ReceivedFrame frame;
+  const auto deadline = std::chrono::steady_clock::now() + generous;
+  while (ring.try_pop(frame) != PopStatus::OK && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+  std::uint64_t value = 0;
+  std::memcpy(&value, frame.payload, sizeof value);
+  EXPECT_EQ(value, 77U);
+  shared[3].store(1);
+  EXPECT_EQ(wait_child(device), 0);
 }
 
 TEST(PeerLiveness, CleanDetachIsReportedAsDetachedNotLost) {

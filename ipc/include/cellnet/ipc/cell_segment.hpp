@@ -229,7 +229,8 @@ class EndpointHandle {
   void beat() noexcept {
     channel_->record.last_heartbeat_ns.store(monotonic_ns(), std::memory_order_relaxed);
   }
-  /// True while the engine still serves this attachment (same generation, ATTACHED).
+  /// True while the engine still serves this attachment (same generation, ATTACHED). When it turns false (the
+  /// engine lost us, or a resumed supervisor took over), destroy this handle and attach again.
   /// @note Any thread of the device.
   [[nodiscard]] bool connected() const noexcept;
   /// The generation the engine attached us under.
