@@ -26,7 +26,9 @@ struct CellSegment::Mapping {
 namespace {
 
 constexpr std::size_t creator_lock_byte = 0;
-constexpr std::size_t endpoint_lock_byte(EndpointId id) { return 1 + id; }
+constexpr std::size_t endpoint_lock_byte(EndpointId id) {
+  return 1 + id;
+}
 
 std::string hex(std::uint64_t value) {
   char text[24];
@@ -34,14 +36,17 @@ std::string hex(std::uint64_t value) {
   return text;
 }
 
-std::string errno_text(const char* what, int error) { return std::string(what) + ": " + std::strerror(error); }
+std::string errno_text(const char* what, int error) {
+  return std::string(what) + ": " + std::strerror(error);
+}
 
 bool valid_name_part(std::string_view part) {
   if (part.empty() || part.size() > 64) {
     return false;
   }
   for (const char c : part) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
     if (!ok) {
       return false;
     }
@@ -66,12 +71,13 @@ std::string check_header(const SegmentHeader& header, std::size_t mapped_size, s
     return prefix + "is " + std::to_string(mapped_size) + " bytes, too small to be a cellnet segment";
   }
   if (header.magic != segment_magic) {
-    return prefix + "is not a cellnet segment (magic " + hex(header.magic) + ", expected " + hex(segment_magic) + ")";
+    return prefix + "is not a cellnet segment (magic " + hex(header.magic) + ", expected " +
+           hex(segment_magic) + ")";
   }
   std::string differs;
   if (header.layout_version != segment_layout_version) {
-    differs += "layout version " + std::to_string(header.layout_version) + " (this build: " +
-               std::to_string(segment_layout_version) + ")";
+    differs += "layout version " + std::to_string(header.layout_version) +
+               " (this build: " + std::to_string(segment_layout_version) + ")";
   }
   if (header.layout_hash != layout_hash) {
     differs += std::string(differs.empty() ? "" : ", ") + "layout hash " + hex(header.layout_hash) +
@@ -121,7 +127,9 @@ std::string segment_name(std::string_view cell, std::string_view controller) {
   return name;
 }
 
-std::string control_socket_path(std::string_view segment) { return "/dev/shm/" + std::string(segment) + ".sock"; }
+std::string control_socket_path(std::string_view segment) {
+  return "/dev/shm/" + std::string(segment) + ".sock";
+}
 
 std::int32_t lock_holder(int fd, std::size_t byte_index) noexcept {
   struct flock lock {};
@@ -151,7 +159,9 @@ CellSegment::~CellSegment() {
   }
 }
 
-int CellSegment::fd() const noexcept { return mapping_ ? mapping_->object.get_mapping_handle().handle : -1; }
+int CellSegment::fd() const noexcept {
+  return mapping_ ? mapping_->object.get_mapping_handle().handle : -1;
+}
 
 bool CellSegment::remove(std::string_view name) noexcept {
   return bip::shared_memory_object::remove(std::string(name).c_str());
@@ -172,7 +182,8 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
                                                   bip::permissions(options.mode));
       const int fd = mapping->object.get_mapping_handle().handle;
       if (!take_lock(fd, creator_lock_byte)) {
-        return Error{ErrorCode::SYSTEM, errno_text(("segment '" + options.name + "': liveness lock").c_str(), errno)};
+        return Error{ErrorCode::SYSTEM,
+                     errno_text(("segment '" + options.name + "': liveness lock").c_str(), errno)};
       }
       mapping->object.truncate(static_cast<bip::offset_t>(sizeof(SegmentLayout)));
       mapping->region = bip::mapped_region(mapping->object, bip::read_write);
@@ -219,12 +230,14 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
     const std::int32_t recorded_pid =
         mapped >= sizeof(SegmentHeader) ? layout->header.creator_pid.load(std::memory_order_relaxed) : 0;
     if (lock_holder(fd, creator_lock_byte) != 0) {
-      return Error{ErrorCode::ALREADY_RUNNING, "cell segment '" + options.name + "' is in use by a running supervisor (pid " +
+      return Error{ErrorCode::ALREADY_RUNNING, "cell segment '" + options.name +
+                                                   "' is in use by a running supervisor (pid " +
                                                    std::to_string(recorded_pid) + ")"};
     }
     // 3. Stale. Take it over only when asked and when it is ours in every respect; otherwise make it anew.
     const std::string problem = check_header(layout->header, mapped, options.name);
-    const bool complete = mapped >= sizeof(SegmentHeader) && layout->header.ready.load(std::memory_order_acquire) == 1;
+    const bool complete =
+        mapped >= sizeof(SegmentHeader) && layout->header.ready.load(std::memory_order_acquire) == 1;
     if (options.resume && problem.empty() && complete) {
       if (!take_lock(fd, creator_lock_byte)) {
         return Error{ErrorCode::ALREADY_RUNNING,
@@ -240,12 +253,13 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
         channel.to_engine.reset();
         channel.to_device.reset();
         channel.record.generation.fetch_add(1, std::memory_order_acq_rel);
-        // A device still alive sees LOST (EndpointHandle::connected() turns false), drops its handle and attaches
-        // again, and the monitor resets its rings once more then; a push racing this reset is harmless for that
-        // reason. A dead device's endpoint is simply free.
+        // A device still alive sees LOST (EndpointHandle::connected() turns false), drops its handle and
+        // attaches again, and the monitor resets its rings once more then; a push racing this reset is
+        // harmless for that reason. A dead device's endpoint is simply free.
         const bool alive = lock_holder(fd, endpoint_lock_byte(static_cast<EndpointId>(i))) != 0;
-        channel.record.state.store(static_cast<std::uint32_t>(alive ? EndpointState::LOST : EndpointState::FREE),
-                                   std::memory_order_release);
+        channel.record.state.store(
+            static_cast<std::uint32_t>(alive ? EndpointState::LOST : EndpointState::FREE),
+            std::memory_order_release);
       }
       for (int cell = 0; cell < static_cast<int>(shared_variable_cells); ++cell) {
         writable->variables.clear_holder(cell);  // the engine sets holders again from the resumed marking
@@ -256,7 +270,8 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
                              std::to_string(recorded_pid) + " under generation " + std::to_string(generation);
       return segment;
     }
-    note = "removed stale segment '" + options.name + "' of dead supervisor pid " + std::to_string(recorded_pid);
+    note =
+        "removed stale segment '" + options.name + "' of dead supervisor pid " + std::to_string(recorded_pid);
     if (options.resume) {
       note += problem.empty() ? (complete ? "" : " (it was never completely made, cannot resume)")
                               : " (cannot resume: " + problem + ")";
@@ -271,7 +286,8 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
 Result<CellSegment> CellSegment::attach(std::string_view name, SegmentAccess access) {
   prepare_process_for_rings();
   const std::string segment_name_text(name);
-  auto existing = open_existing(segment_name_text, access == SegmentAccess::READ_ONLY ? bip::read_only : bip::read_write);
+  auto existing =
+      open_existing(segment_name_text, access == SegmentAccess::READ_ONLY ? bip::read_only : bip::read_write);
   if (!existing.ok()) {
     return existing.error();
   }
@@ -282,22 +298,26 @@ Result<CellSegment> CellSegment::attach(std::string_view name, SegmentAccess acc
     return Error{ErrorCode::MISMATCH, problem};
   }
   if (layout->header.ready.load(std::memory_order_acquire) != 1) {
-    return Error{ErrorCode::STALE, "segment '" + segment_name_text + "' is not ready (its supervisor is still making it, or died doing so)"};
+    return Error{ErrorCode::STALE,
+                 "segment '" + segment_name_text +
+                     "' is not ready (its supervisor is still making it, or died doing so)"};
   }
   if (lock_holder(mapping->object.get_mapping_handle().handle, creator_lock_byte) == 0) {
     return Error{ErrorCode::STALE, "segment '" + segment_name_text + "' is stale: its supervisor (pid " +
-                                       std::to_string(layout->header.creator_pid.load()) + ") is not running"};
+                                       std::to_string(layout->header.creator_pid.load()) +
+                                       ") is not running"};
   }
   return CellSegment(std::move(mapping), segment_name_text, false);
 }
 
-// --- endpoints -------------------------------------------------------------------------------------------------
+// --- endpoints
+// -------------------------------------------------------------------------------------------------
 
 Result<EndpointHandle> EndpointHandle::attach(CellSegment& segment, EndpointId id, std::string_view name,
                                               std::chrono::milliseconds timeout) {
   if (id >= max_endpoints) {
-    return Error{ErrorCode::INVALID_ARGUMENT,
-                 "endpoint " + std::to_string(id) + " out of range (at most " + std::to_string(max_endpoints) + ")"};
+    return Error{ErrorCode::INVALID_ARGUMENT, "endpoint " + std::to_string(id) + " out of range (at most " +
+                                                  std::to_string(max_endpoints) + ")"};
   }
   // Our own open file description, so that our lock is ours even when the segment's descriptor is shared.
   const std::string path = "/dev/shm/" + segment.name();
@@ -308,8 +328,8 @@ Result<EndpointHandle> EndpointHandle::attach(CellSegment& segment, EndpointId i
   EndpointChannel& channel = segment.layout().endpoints[id];
   if (!take_lock(lock_fd, endpoint_lock_byte(id))) {
     ::close(lock_fd);
-    return Error{ErrorCode::ALREADY_RUNNING, "endpoint " + std::to_string(id) + " of segment '" + segment.name() +
-                                                 "' is attached by a running process (pid " +
+    return Error{ErrorCode::ALREADY_RUNNING, "endpoint " + std::to_string(id) + " of segment '" +
+                                                 segment.name() + "' is attached by a running process (pid " +
                                                  std::to_string(channel.record.pid.load()) + ")"};
   }
   EndpointRecord& record = channel.record;
@@ -330,8 +350,9 @@ Result<EndpointHandle> EndpointHandle::attach(CellSegment& segment, EndpointId i
   }
   record.state.store(static_cast<std::uint32_t>(EndpointState::FREE), std::memory_order_release);
   ::close(lock_fd);
-  return Error{ErrorCode::TIMEOUT, "the supervisor of segment '" + segment.name() + "' did not accept endpoint " +
-                                       std::to_string(id) + " within " + std::to_string(timeout.count()) + " ms"};
+  return Error{ErrorCode::TIMEOUT, "the supervisor of segment '" + segment.name() +
+                                       "' did not accept endpoint " + std::to_string(id) + " within " +
+                                       std::to_string(timeout.count()) + " ms"};
 }
 
 EndpointHandle::EndpointHandle(EndpointHandle&& other) noexcept
@@ -349,11 +370,14 @@ EndpointHandle& EndpointHandle::operator=(EndpointHandle&& other) noexcept {
   return *this;
 }
 
-EndpointHandle::~EndpointHandle() { detach(); }
+EndpointHandle::~EndpointHandle() {
+  detach();
+}
 
 bool EndpointHandle::connected() const noexcept {
   return channel_ != nullptr &&
-         channel_->record.state.load(std::memory_order_acquire) == static_cast<std::uint32_t>(EndpointState::ATTACHED) &&
+         channel_->record.state.load(std::memory_order_acquire) ==
+             static_cast<std::uint32_t>(EndpointState::ATTACHED) &&
          channel_->record.generation.load(std::memory_order_acquire) == generation_;
 }
 
@@ -369,7 +393,8 @@ void EndpointHandle::detach() noexcept {
   lock_fd_ = -1;
 }
 
-// --- monitor ---------------------------------------------------------------------------------------------------
+// --- monitor
+// ---------------------------------------------------------------------------------------------------
 
 std::vector<PeerEvent> PeerMonitor::poll() {
   std::vector<PeerEvent> events;
@@ -426,8 +451,9 @@ std::vector<PeerEvent> PeerMonitor::poll() {
 }
 
 bool PeerMonitor::attached(EndpointId id) const noexcept {
-  return id < max_endpoints && segment_->layout().endpoints[id].record.state.load(std::memory_order_acquire) ==
-                                   static_cast<std::uint32_t>(EndpointState::ATTACHED);
+  return id < max_endpoints &&
+         segment_->layout().endpoints[id].record.state.load(std::memory_order_acquire) ==
+             static_cast<std::uint32_t>(EndpointState::ATTACHED);
 }
 
 }  // namespace cellnet::ipc

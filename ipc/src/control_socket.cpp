@@ -15,7 +15,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string errno_text(const std::string& what, int error) { return what + ": " + std::strerror(error); }
+std::string errno_text(const std::string& what, int error) {
+  return what + ": " + std::strerror(error);
+}
 
 bool make_address(const std::string& path, sockaddr_un& address) {
   std::memset(&address, 0, sizeof address);
@@ -163,7 +165,8 @@ Result<std::unique_ptr<ControlServer>> ControlServer::start(const std::string& p
   return server;
 }
 
-ControlServer::ControlServer(std::string path, int listen_fd, int wake_fd, std::chrono::milliseconds request_timeout)
+ControlServer::ControlServer(std::string path, int listen_fd, int wake_fd,
+                             std::chrono::milliseconds request_timeout)
     : path_(std::move(path)), listen_fd_(listen_fd), wake_fd_(wake_fd), request_timeout_(request_timeout) {}
 
 ControlServer::~ControlServer() {
@@ -217,12 +220,12 @@ void ControlServer::serve_connection(int fd) {
       reply = answer(text);
       break;
     case ReadOutcome::TOO_LARGE:
-      reply = control_error_answer("too_large", "request longer than " + std::to_string(max_control_request) +
-                                                    " bytes");
+      reply = control_error_answer("too_large",
+                                   "request longer than " + std::to_string(max_control_request) + " bytes");
       break;
     case ReadOutcome::TIMEOUT:
-      reply = control_error_answer("timeout", "no complete request within " +
-                                                  std::to_string(request_timeout_.count()) + " ms");
+      reply = control_error_answer(
+          "timeout", "no complete request within " + std::to_string(request_timeout_.count()) + " ms");
       break;
     case ReadOutcome::ERROR:
       return;
@@ -263,8 +266,9 @@ nlohmann::json ControlServer::answer(std::string_view request_text) {
     }
   }
   if (!handler) {
-    return control_error_answer("unknown_verb", "unknown verb \"" + verb->get<std::string>() + "\"" +
-                                                    (known.empty() ? std::string() : " (known: " + known + ")"));
+    return control_error_answer("unknown_verb",
+                                "unknown verb \"" + verb->get<std::string>() + "\"" +
+                                    (known.empty() ? std::string() : " (known: " + known + ")"));
   }
   try {
     return {{"ok", true}, {"result", handler(args)}};
@@ -294,11 +298,15 @@ Result<std::string> control_request_raw(const std::string& path, std::string_vie
   const ReadOutcome outcome = read_message(fd, text, 16 * max_control_request, deadline);
   ::close(fd);
   switch (outcome) {
-    case ReadOutcome::COMPLETE: return text;
-    case ReadOutcome::TIMEOUT: return Error{ErrorCode::TIMEOUT, "no answer from " + path + " within " +
-                                                                  std::to_string(timeout.count()) + " ms"};
-    case ReadOutcome::TOO_LARGE: return Error{ErrorCode::PROTOCOL, "answer from " + path + " is too large"};
-    case ReadOutcome::ERROR: break;
+    case ReadOutcome::COMPLETE:
+      return text;
+    case ReadOutcome::TIMEOUT:
+      return Error{ErrorCode::TIMEOUT,
+                   "no answer from " + path + " within " + std::to_string(timeout.count()) + " ms"};
+    case ReadOutcome::TOO_LARGE:
+      return Error{ErrorCode::PROTOCOL, "answer from " + path + " is too large"};
+    case ReadOutcome::ERROR:
+      break;
   }
   return Error{ErrorCode::SYSTEM, errno_text("cannot read the answer from " + path, errno)};
 }

@@ -55,7 +55,9 @@ std::size_t store(const Wire& wire, std::span<std::byte> out) noexcept {
   return sizeof wire;
 }
 
-DecodeResult refuse(DecodeError error) noexcept { return DecodeResult{error, Heartbeat{}}; }
+DecodeResult refuse(DecodeError error) noexcept {
+  return DecodeResult{error, Heartbeat{}};
+}
 
 DecodeResult decode_command(std::span<const std::byte> payload) noexcept {
   if (payload.size() < sizeof(CommandWire)) {
@@ -71,7 +73,8 @@ DecodeResult decode_command(std::span<const std::byte> payload) noexcept {
   const char* text = reinterpret_cast<const char*>(payload.data() + sizeof(CommandWire));
   Command command{wire.command_id, wire.place, std::string_view(text, wire.program_size),
                   std::string_view(text + wire.program_size, wire.position_size)};
-  if (command.program.find('\0') != std::string_view::npos || command.position.find('\0') != std::string_view::npos) {
+  if (command.program.find('\0') != std::string_view::npos ||
+      command.position.find('\0') != std::string_view::npos) {
     return refuse(DecodeError::BAD_FIELD);
   }
   return DecodeResult{DecodeError::NONE, command};
@@ -96,13 +99,15 @@ DecodeResult decode_signal(std::span<const std::byte> payload) noexcept {
     return refuse(DecodeError::WRONG_SIZE);
   }
   const auto wire = load<SignalWire>(payload);
-  const bool boolean_ok = wire.kind == static_cast<std::uint8_t>(SignalKind::BOOLEAN) &&
-                          (wire.value == 0.0 || wire.value == 1.0);
-  const bool number_ok = wire.kind == static_cast<std::uint8_t>(SignalKind::NUMBER) && std::isfinite(wire.value);
+  const bool boolean_ok =
+      wire.kind == static_cast<std::uint8_t>(SignalKind::BOOLEAN) && (wire.value == 0.0 || wire.value == 1.0);
+  const bool number_ok =
+      wire.kind == static_cast<std::uint8_t>(SignalKind::NUMBER) && std::isfinite(wire.value);
   if (!boolean_ok && !number_ok) {
     return refuse(DecodeError::BAD_FIELD);
   }
-  return DecodeResult{DecodeError::NONE, Signal{wire.signal_id, static_cast<SignalKind>(wire.kind), wire.value}};
+  return DecodeResult{DecodeError::NONE,
+                      Signal{wire.signal_id, static_cast<SignalKind>(wire.kind), wire.value}};
 }
 
 DecodeResult decode_sample(std::span<const std::byte> payload) noexcept {
@@ -116,7 +121,8 @@ DecodeResult decode_sample(std::span<const std::byte> payload) noexcept {
   if (payload.size() != sizeof(SampleWire) + wire.count * sizeof(double)) {
     return refuse(DecodeError::WRONG_SIZE);
   }
-  // Ring payloads start 8-byte aligned (slot + 8-byte header + 16-byte wire), so the values may be viewed in place.
+  // Ring payloads start 8-byte aligned (slot + 8-byte header + 16-byte wire), so the values may be viewed in
+  // place.
   const std::byte* values = payload.data() + sizeof(SampleWire);
   if (reinterpret_cast<std::uintptr_t>(values) % alignof(double) != 0) {
     return refuse(DecodeError::BAD_FIELD);
@@ -138,11 +144,16 @@ DecodeResult decode_heartbeat(std::span<const std::byte> payload) noexcept {
 
 std::string_view to_string(DecodeError error) noexcept {
   switch (error) {
-    case DecodeError::NONE: return "none";
-    case DecodeError::UNKNOWN_TYPE: return "unknown message type";
-    case DecodeError::WRONG_VERSION: return "wrong message layout version";
-    case DecodeError::WRONG_SIZE: return "size does not match the message's fields";
-    case DecodeError::BAD_FIELD: return "a field is out of range";
+    case DecodeError::NONE:
+      return "none";
+    case DecodeError::UNKNOWN_TYPE:
+      return "unknown message type";
+    case DecodeError::WRONG_VERSION:
+      return "wrong message layout version";
+    case DecodeError::WRONG_SIZE:
+      return "size does not match the message's fields";
+    case DecodeError::BAD_FIELD:
+      return "a field is out of range";
   }
   return "unknown decode error";
 }
@@ -159,11 +170,16 @@ DecodeResult decode(const FrameHeader& header, std::span<const std::byte> payloa
     return refuse(DecodeError::WRONG_VERSION);
   }
   switch (static_cast<MessageType>(header.type)) {
-    case MessageType::COMMAND: return decode_command(payload);
-    case MessageType::STATUS: return decode_status(payload);
-    case MessageType::SIGNAL: return decode_signal(payload);
-    case MessageType::SAMPLE: return decode_sample(payload);
-    case MessageType::HEARTBEAT: return decode_heartbeat(payload);
+    case MessageType::COMMAND:
+      return decode_command(payload);
+    case MessageType::STATUS:
+      return decode_status(payload);
+    case MessageType::SIGNAL:
+      return decode_signal(payload);
+    case MessageType::SAMPLE:
+      return decode_sample(payload);
+    case MessageType::HEARTBEAT:
+      return decode_heartbeat(payload);
   }
   return refuse(DecodeError::UNKNOWN_TYPE);
 }
@@ -175,7 +191,8 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
       if (command.program.size() > max_command_path || command.position.size() > max_command_path) {
         return {};
       }
-      const CommandWire wire{command.command_id, command.place, static_cast<std::uint16_t>(command.program.size()),
+      const CommandWire wire{command.command_id, command.place,
+                             static_cast<std::uint16_t>(command.program.size()),
                              static_cast<std::uint16_t>(command.position.size())};
       std::size_t size = store(wire, out);
       std::memcpy(out.data() + size, command.program.data(), command.program.size());
@@ -185,8 +202,8 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
       return {static_cast<std::uint16_t>(MessageType::COMMAND), size};
     }
     EncodedMessage operator()(const Status& status) const noexcept {
-      const StatusWire wire{status.command_id, static_cast<std::uint8_t>(status.kind), {}, status.code,
-                            status.progress};
+      const StatusWire wire{
+          status.command_id, static_cast<std::uint8_t>(status.kind), {}, status.code, status.progress};
       return {static_cast<std::uint16_t>(MessageType::STATUS), store(wire, out)};
     }
     EncodedMessage operator()(const Signal& signal) const noexcept {
@@ -197,7 +214,8 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
       if (sample.values.size() > max_sample_values) {
         return {};
       }
-      const SampleWire wire{sample.sensor_id, static_cast<std::uint16_t>(sample.values.size()), 0, sample.time_ns};
+      const SampleWire wire{sample.sensor_id, static_cast<std::uint16_t>(sample.values.size()), 0,
+                            sample.time_ns};
       std::size_t size = store(wire, out);
       std::memcpy(out.data() + size, sample.values.data(), sample.values.size_bytes());
       return {static_cast<std::uint16_t>(MessageType::SAMPLE), size + sample.values.size_bytes()};

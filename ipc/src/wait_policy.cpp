@@ -35,11 +35,14 @@ void prepare_process_for_rings() noexcept {
   }
 }
 
-bool asymmetric_fence_available() noexcept { return membarrier_registered.load(std::memory_order_acquire); }
+bool asymmetric_fence_available() noexcept {
+  return membarrier_registered.load(std::memory_order_acquire);
+}
 
 void heavy_fence() noexcept {
-  // The global expedited command reaches every process that registered, whether or not we did; when the kernel
-  // lacks it the waiter still bounds each sleep by WaitPolicy::max_sleep, so a missed wake costs latency, not data.
+  // The global expedited command reaches every process that registered, whether or not we did; when the
+  // kernel lacks it the waiter still bounds each sleep by WaitPolicy::max_sleep, so a missed wake costs
+  // latency, not data.
   std::atomic_thread_fence(std::memory_order_seq_cst);
   if (syscall(SYS_membarrier, MEMBARRIER_CMD_GLOBAL_EXPEDITED, 0, 0) != 0) {
     std::atomic_thread_fence(std::memory_order_seq_cst);
@@ -48,12 +51,14 @@ void heavy_fence() noexcept {
 
 void futex_wait(const std::atomic<std::uint32_t>* word, std::uint32_t expected,
                 std::chrono::microseconds timeout) noexcept {
-  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t), "a futex is a plain 32-bit word");
+  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t),
+                "a futex is a plain 32-bit word");
   timespec relative{};
   relative.tv_sec = static_cast<time_t>(timeout.count() / 1000000);
   relative.tv_nsec = static_cast<long>((timeout.count() % 1000000) * 1000);
   // Shared futex (no FUTEX_PRIVATE_FLAG): the word lives in memory mapped by several processes.
-  syscall(SYS_futex, reinterpret_cast<const std::uint32_t*>(word), FUTEX_WAIT, expected, &relative, nullptr, 0);
+  syscall(SYS_futex, reinterpret_cast<const std::uint32_t*>(word), FUTEX_WAIT, expected, &relative, nullptr,
+          0);
 }
 
 void futex_wake(const std::atomic<std::uint32_t>* word, int count) noexcept {

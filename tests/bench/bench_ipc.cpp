@@ -7,6 +7,7 @@
 // cellnet_ring carries a 64-byte payload (two 64-byte slots: header and payload do not fit one line);
 // cellnet_ring_one_slot carries the 48 bytes that fit one slot with the header, the ring's best case.
 
+#include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
@@ -17,14 +18,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <boost/interprocess/ipc/message_queue.hpp>
 #include <chrono>
 #include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
-#include <boost/interprocess/ipc/message_queue.hpp>
 
 #ifdef CELLNET_BENCH_ICEORYX
 #include <dirent.h>
@@ -56,11 +55,14 @@ struct SharedControl {
 };
 
 SharedControl* make_shared_control() {
-  void* memory = mmap(nullptr, sizeof(SharedControl), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  void* memory =
+      mmap(nullptr, sizeof(SharedControl), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   return new (memory) SharedControl();
 }
 
-void free_shared_control(SharedControl* control) { munmap(control, sizeof(SharedControl)); }
+void free_shared_control(SharedControl* control) {
+  munmap(control, sizeof(SharedControl));
+}
 
 pid_t fork_child(const std::function<void()>& body) {
   const pid_t pid = fork();
@@ -96,7 +98,8 @@ class LatencyRecorder {
     }
     std::sort(samples_.begin(), samples_.end());
     const auto at = [&](double q) {
-      return static_cast<double>(samples_[static_cast<std::size_t>(q * static_cast<double>(samples_.size() - 1))]);
+      return static_cast<double>(
+          samples_[static_cast<std::size_t>(q * static_cast<double>(samples_.size() - 1))]);
     };
     state.counters["p50_ns"] = at(0.50);
     state.counters["p99_ns"] = at(0.99);
@@ -110,7 +113,8 @@ std::string bench_segment(const char* what) {
   return cellnet::ipc::segment_name("bench_" + std::string(what) + "_" + std::to_string(getpid()));
 }
 
-// ---------------------------------------------------------------------------------------------------- ping-pong
+// ----------------------------------------------------------------------------------------------------
+// ping-pong
 
 template <std::size_t PayloadSize>
 void ping_pong_cellnet_ring(benchmark::State& state) {
@@ -304,7 +308,8 @@ void ping_pong_unix_socket(benchmark::State& state) {
   recorder.report(state);
 }
 
-// ---------------------------------------------------------------------------------------------------- throughput
+// ----------------------------------------------------------------------------------------------------
+// throughput
 
 /// Runs the loop, then waits for the consumer to have everything; msgs_per_s over that whole time.
 template <class Send>
@@ -391,8 +396,8 @@ void throughput_boost_message_queue(benchmark::State& state) {
 }
 
 #ifdef CELLNET_BENCH_ICEORYX
-// iceoryx needs its RouDi daemon (global to the machine: tools/bench.sh starts one if none runs) and one runtime
-// per process, so its echo side is this binary exec'ed again with --iceoryx-echo, not a plain fork.
+// iceoryx needs its RouDi daemon (global to the machine: tools/bench.sh starts one if none runs) and one
+// runtime per process, so its echo side is this binary exec'ed again with --iceoryx-echo, not a plain fork.
 
 struct IceoryxMessage {
   std::byte bytes[message_size];
@@ -520,7 +525,10 @@ void ping_pong_iceoryx(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(ping_pong_cellnet_ring<64>)->Name("BM_PingPong/cellnet_ring")->Iterations(ping_pong_iterations)->UseRealTime();
+BENCHMARK(ping_pong_cellnet_ring<64>)
+    ->Name("BM_PingPong/cellnet_ring")
+    ->Iterations(ping_pong_iterations)
+    ->UseRealTime();
 BENCHMARK(ping_pong_cellnet_ring<48>)
     ->Name("BM_PingPong/cellnet_ring_one_slot")
     ->Iterations(ping_pong_iterations)
@@ -532,8 +540,14 @@ BENCHMARK(ping_pong_boost_message_queue)
 #ifdef CELLNET_BENCH_ICEORYX
 BENCHMARK(ping_pong_iceoryx)->Name("BM_PingPong/iceoryx")->Iterations(ping_pong_iterations)->UseRealTime();
 #endif
-BENCHMARK(ping_pong_unix_socket)->Name("BM_PingPong/unix_socket")->Iterations(ping_pong_iterations)->UseRealTime();
-BENCHMARK(ping_pong_atomic_floor)->Name("BM_PingPong/atomic_floor")->Iterations(ping_pong_iterations)->UseRealTime();
+BENCHMARK(ping_pong_unix_socket)
+    ->Name("BM_PingPong/unix_socket")
+    ->Iterations(ping_pong_iterations)
+    ->UseRealTime();
+BENCHMARK(ping_pong_atomic_floor)
+    ->Name("BM_PingPong/atomic_floor")
+    ->Iterations(ping_pong_iterations)
+    ->UseRealTime();
 BENCHMARK(throughput_cellnet_ring)->Name("BM_Throughput/cellnet_ring")->Iterations(20'000'000)->UseRealTime();
 BENCHMARK(throughput_boost_message_queue)
     ->Name("BM_Throughput/boost_message_queue")

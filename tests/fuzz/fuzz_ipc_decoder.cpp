@@ -40,7 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   // The raw decode entry point with a payload that does not match the header must refuse.
-  const FrameHeader lying{frame->header.type, frame->header.version, static_cast<std::uint32_t>(payload_size + 1)};
+  const FrameHeader lying{frame->header.type, frame->header.version,
+                          static_cast<std::uint32_t>(payload_size + 1)};
   if (decode(lying, std::span<const std::byte>(frame->payload, payload_size)).ok()) {
     __builtin_trap();
   }

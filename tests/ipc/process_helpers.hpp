@@ -1,6 +1,7 @@
 #pragma once
 // Real processes for the ipc tests: fork a child that runs a function and _exits with its result.
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/wait.h>
@@ -11,8 +12,6 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "cellnet/ipc/cell_segment.hpp"
 
@@ -25,7 +24,9 @@ inline std::string unique_cell(const std::string& what) {
 }
 
 /// The segment name for a unique cell.
-inline std::string unique_segment(const std::string& what) { return segment_name(unique_cell(what)); }
+inline std::string unique_segment(const std::string& what) {
+  return segment_name(unique_cell(what));
+}
 
 /// Forks; the child runs body and _exits with its return value (never returns into gtest).
 inline pid_t fork_child(const std::function<int()>& body) {
@@ -81,7 +82,8 @@ inline CellSegment make_segment(const std::string& name, unsigned mode = 0600) {
   return std::move(created).value();
 }
 
-/// Scales long runs down under sanitizers (they are 10-50x slower; the property tested does not depend on count).
+/// Scales long runs down under sanitizers (they are 10-50x slower; the property tested does not depend on
+/// count).
 inline std::uint64_t scaled(std::uint64_t count) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   return count / 10;

@@ -1,9 +1,7 @@
-#include "cellnet/ipc/cell_segment.hpp"
-
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include <gtest/gtest.h>
-
+#include "cellnet/ipc/cell_segment.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {
@@ -26,7 +24,7 @@ void leave_stale_segment(const std::string& name, int variable_value = 0) {
     const int cell = created->layout().variables.define("mobile.location", 1, sizeof(int));
     created->layout().variables.set_holder(cell, engine_endpoint);
     (void)created->layout().variables.write(cell, engine_endpoint,
-                                             std::as_bytes(std::span<const int, 1>(&variable_value, 1)));
+                                            std::as_bytes(std::span<const int, 1>(&variable_value, 1)));
     created->release_name();
     kill(getpid(), SIGKILL);  // die without destructors, like a crash
     return 0;

@@ -1,12 +1,10 @@
-#include "cellnet/ipc/control_socket.hpp"
-
+#include <gtest/gtest.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 
-#include <gtest/gtest.h>
-
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/control_socket.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {

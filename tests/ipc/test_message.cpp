@@ -1,10 +1,10 @@
-#include "cellnet/ipc/message.hpp"
+#include <gtest/gtest.h>
 
 #include <cstring>
 #include <memory>
 #include <random>
 
-#include <gtest/gtest.h>
+#include "cellnet/ipc/message.hpp"
 
 namespace cellnet::ipc {
 namespace {
@@ -72,7 +72,8 @@ TEST(MessageEncode, CommandWithTooLongPathIsTooLarge) {
 }
 
 /// Builds a frame by hand.
-std::unique_ptr<ReceivedFrame> frame_of(std::uint16_t type, std::uint16_t version, std::span<const std::byte> bytes) {
+std::unique_ptr<ReceivedFrame> frame_of(std::uint16_t type, std::uint16_t version,
+                                        std::span<const std::byte> bytes) {
   auto frame = std::make_unique<ReceivedFrame>();
   frame->header = FrameHeader{type, version, static_cast<std::uint32_t>(bytes.size())};
   std::memcpy(frame->payload, bytes.data(), bytes.size());
@@ -100,7 +101,8 @@ TEST(MessageDecoder, WrongSizeIsRefusedForEveryType) {
   MessageDecoder sut;
   const std::byte bytes[15] = {};
   for (std::uint16_t type = 1; type <= 5; ++type) {
-    EXPECT_EQ(sut.decode(*frame_of(type, message_layout_version, bytes)).error, DecodeError::WRONG_SIZE) << type;
+    EXPECT_EQ(sut.decode(*frame_of(type, message_layout_version, bytes)).error, DecodeError::WRONG_SIZE)
+        << type;
   }
   EXPECT_EQ(sut.refused(DecodeError::WRONG_SIZE), 5U);
 }

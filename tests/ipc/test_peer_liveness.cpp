@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <cstring>
 #include <optional>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/message.hpp"
@@ -38,7 +38,8 @@ std::span<const std::byte> bytes_of(const std::uint64_t& value) {
   return std::as_bytes(std::span<const std::uint64_t, 1>(&value, 1));
 }
 
-/// A device process: attaches to endpoint 0, sends numbered heartbeats forever, counting each commit in shared[0].
+/// A device process: attaches to endpoint 0, sends numbered heartbeats forever, counting each commit in
+/// shared[0].
 int endless_producer(const std::string& name, SharedWords& shared) {
   auto segment = CellSegment::attach(name);
   if (!segment.ok()) {
@@ -82,7 +83,8 @@ TEST(PeerLiveness, KilledProducerIsDetectedAsLostAndEveryCommittedMessageIsKept)
   }
   ASSERT_EQ(kill(producer, SIGKILL), 0);
   EXPECT_EQ(wait_child(producer), 128 + SIGKILL);
-  const std::uint64_t reported = shared[0].load();  // commits the producer reported; at most one more happened
+  const std::uint64_t reported =
+      shared[0].load();  // commits the producer reported; at most one more happened
   const auto lost = wait_for(sut, PeerEventKind::LOST, 0);
   ASSERT_TRUE(lost.has_value());
   EXPECT_NE(lost->reason.find("exited"), std::string::npos) << lost->reason;

@@ -1,12 +1,11 @@
-#include "cellnet/ipc/shared_variable.hpp"
+#include <gtest/gtest.h>
 
 #include <array>
 #include <memory>
 #include <thread>
 
-#include <gtest/gtest.h>
-
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/shared_variable.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {
@@ -26,7 +25,9 @@ struct Pose {
   double stamp = 0;
 };
 
-std::span<const std::byte> bytes_of(const Pose& pose) { return std::as_bytes(std::span<const Pose, 1>(&pose, 1)); }
+std::span<const std::byte> bytes_of(const Pose& pose) {
+  return std::as_bytes(std::span<const Pose, 1>(&pose, 1));
+}
 
 constexpr EndpointId trajectory_controller = 1;
 constexpr EndpointId target_tracking_controller = 2;

@@ -1,5 +1,4 @@
-#include "cellnet/ipc/spsc_ring.hpp"
-
+#include <gtest/gtest.h>
 #include <sched.h>
 
 #include <array>
@@ -9,9 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/spsc_ring.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {
@@ -252,7 +250,8 @@ TEST(SpscRing, SleepingConsumerIsWokenByTheProducer) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const std::uint64_t value = 42;
-    return attached->layout().endpoints[3].to_engine.try_push(1, 1, as_bytes_of(value)) == PushStatus::OK ? 0 : 3;
+    return attached->layout().endpoints[3].to_engine.try_push(1, 1, as_bytes_of(value)) == PushStatus::OK ? 0
+                                                                                                          : 3;
   });
   WaitPolicy policy;
   policy.spin_iterations = 0;
@@ -272,7 +271,8 @@ TEST(SpscRing, WaitReturnsFalseAtTheDeadlineWhenNothingComes) {
   auto sut = std::make_unique<SpscRing<256>>();
   WaitPolicy policy;
   policy.spin_iterations = 10;
-  EXPECT_FALSE(sut->wait_for_message(policy, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
+  EXPECT_FALSE(
+      sut->wait_for_message(policy, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
 }
 
 }  // namespace

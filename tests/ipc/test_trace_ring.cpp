@@ -1,11 +1,10 @@
-#include "cellnet/ipc/trace_ring.hpp"
+#include <gtest/gtest.h>
 
 #include <memory>
 #include <thread>
 
-#include <gtest/gtest.h>
-
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/trace_ring.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {

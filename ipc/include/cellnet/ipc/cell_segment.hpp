@@ -1,12 +1,12 @@
 #pragma once
-/// @file The cell's shared-memory segment: a fixed layout made once by the supervisor, checked by everyone who
-/// attaches, recreated or taken over when its creator died.
+/// @file The cell's shared-memory segment: a fixed layout made once by the supervisor, checked by everyone
+/// who attaches, recreated or taken over when its creator died.
 ///
 /// Naming: the segment of cell C is `cellnet.C`, of controller K of a split cell `cellnet.C.K`
 /// (segment_name()); it lives in /dev/shm, and the control socket lies beside it (control_socket_path()).
-/// Liveness of the creator and of each endpoint is an open-file-description lock on one byte of the segment file
-/// (byte 0: the creator, byte 1 + i: endpoint i): the kernel drops it when the process dies, whatever the pid
-/// is reused for, and testing it with F_OFD_GETLK does not take it.
+/// Liveness of the creator and of each endpoint is an open-file-description lock on one byte of the segment
+/// file (byte 0: the creator, byte 1 + i: endpoint i): the kernel drops it when the process dies, whatever
+/// the pid is reused for, and testing it with F_OFD_GETLK does not take it.
 
 #include <atomic>
 #include <cstddef>
@@ -83,7 +83,7 @@ struct alignas(cache_line_size) SegmentHeader {
   char cell_name[64] = {};
 };
 static_assert(offsetof(SegmentHeader, magic) == 0 && offsetof(SegmentHeader, layout_version) == 8 &&
-              offsetof(SegmentHeader, layout_hash) == 16 && offsetof(SegmentHeader, total_size) == 24,
+                  offsetof(SegmentHeader, layout_hash) == 16 && offsetof(SegmentHeader, total_size) == 24,
               "the fields an attacher checks first never move");
 
 /// Everything in the segment; allocated whole at creation, nothing allocated later.
@@ -109,15 +109,17 @@ constexpr std::uint64_t fnv1a(std::uint64_t hash, std::uint64_t value) noexcept 
 }
 }  // namespace detail
 
-/// A hash of every size and offset the other process relies on; two builds with different layouts differ here.
+/// A hash of every size and offset the other process relies on; two builds with different layouts differ
+/// here.
 constexpr std::uint64_t compute_layout_hash() noexcept {
   std::uint64_t hash = 0xCBF29CE484222325ULL;
   for (const std::uint64_t value :
        {std::uint64_t{sizeof(SegmentLayout)}, std::uint64_t{sizeof(SegmentHeader)},
         std::uint64_t{offsetof(SegmentLayout, endpoints)}, std::uint64_t{offsetof(SegmentLayout, trace)},
         std::uint64_t{offsetof(SegmentLayout, variables)}, std::uint64_t{sizeof(EndpointChannel)},
-        std::uint64_t{offsetof(EndpointChannel, to_engine)}, std::uint64_t{offsetof(EndpointChannel, to_device)},
-        std::uint64_t{sizeof(RingSlot)}, std::uint64_t{sizeof(FrameHeader)}, std::uint64_t{sizeof(TraceEvent)},
+        std::uint64_t{offsetof(EndpointChannel, to_engine)},
+        std::uint64_t{offsetof(EndpointChannel, to_device)}, std::uint64_t{sizeof(RingSlot)},
+        std::uint64_t{sizeof(FrameHeader)}, std::uint64_t{sizeof(TraceEvent)},
         std::uint64_t{sizeof(SharedVariableCell)}, std::uint64_t{max_endpoints},
         std::uint64_t{endpoint_ring_capacity}, std::uint64_t{trace_ring_capacity},
         std::uint64_t{shared_variable_cells}, std::uint64_t{max_message_payload},
@@ -139,10 +141,11 @@ std::string control_socket_path(std::string_view segment);
 
 /// How a supervisor makes its segment.
 struct SegmentOptions {
-  std::string name;          ///< from segment_name()
-  std::string cell;          ///< recorded in the header, for messages
-  unsigned mode = 0600;      ///< file mode of the segment (and the control socket); a config may open it to a group
-  bool resume = false;       ///< take over a stale segment (after the checks) instead of recreating it
+  std::string name;  ///< from segment_name()
+  std::string cell;  ///< recorded in the header, for messages
+  unsigned mode =
+      0600;  ///< file mode of the segment (and the control socket); a config may open it to a group
+  bool resume = false;  ///< take over a stale segment (after the checks) instead of recreating it
 };
 
 /// What create() found.

@@ -1,6 +1,6 @@
 #pragma once
-/// @file The cell's control socket: a Unix domain socket beside the segment, one JSON request and one JSON answer
-/// per connection, verbs looked up in a handler table that later code fills.
+/// @file The cell's control socket: a Unix domain socket beside the segment, one JSON request and one JSON
+/// answer per connection, verbs looked up in a handler table that later code fills.
 ///
 /// Framing: the client sends one JSON object, at most max_control_request bytes, ended by a newline or by
 /// shutting down its sending side; the server answers one JSON object and a newline, then closes.
@@ -13,11 +13,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "cellnet/ipc/result.hpp"
 
@@ -27,14 +26,16 @@ namespace cellnet::ipc {
 inline constexpr std::size_t max_control_request = 64 * 1024;
 
 /// A verb's handler: gets the request's args (an object, empty when absent), returns the result.
-/// Throwing ControlError answers {"ok": false} with its code and message; any other exception answers "failed".
+/// Throwing ControlError answers {"ok": false} with its code and message; any other exception answers
+/// "failed".
 using ControlHandler = std::function<nlohmann::json(const nlohmann::json& args)>;
 
 /// Thrown by a handler to refuse a request with a code and a message for the user.
 class ControlError : public std::runtime_error {
  public:
   /// A refusal; code is a short snake_case word such as "no_such_signal".
-  ControlError(std::string code, const std::string& message) : std::runtime_error(message), code_(std::move(code)) {}
+  ControlError(std::string code, const std::string& message)
+      : std::runtime_error(message), code_(std::move(code)) {}
   /// The code of the refusal.
   [[nodiscard]] const std::string& code() const noexcept { return code_; }
 
@@ -48,11 +49,11 @@ nlohmann::json control_error_answer(std::string_view code, std::string_view mess
 /// Serves a control socket on its own thread.
 class ControlServer {
  public:
-  /// Binds path with the given mode (the segment's), replacing a stale socket file; refuses when a live server
-  /// listens there.
-  static Result<std::unique_ptr<ControlServer>> start(const std::string& path, unsigned mode = 0600,
-                                                       std::chrono::milliseconds request_timeout =
-                                                           std::chrono::milliseconds(1000));
+  /// Binds path with the given mode (the segment's), replacing a stale socket file; refuses when a live
+  /// server listens there.
+  static Result<std::unique_ptr<ControlServer>> start(
+      const std::string& path, unsigned mode = 0600,
+      std::chrono::milliseconds request_timeout = std::chrono::milliseconds(1000));
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
   /// Stops serving and removes the socket file.
@@ -88,9 +89,9 @@ class ControlServer {
   std::thread thread_;
 };
 
-/// Sends one request to the control socket at path and returns the answer object (which may be an error answer).
-/// Errors: NO_SUCH_CELL when no socket is there or nobody listens (the CLI's exit code 5), TIMEOUT, PROTOCOL when the
-/// answer is not JSON, SYSTEM otherwise.
+/// Sends one request to the control socket at path and returns the answer object (which may be an error
+/// answer). Errors: NO_SUCH_CELL when no socket is there or nobody listens (the CLI's exit code 5), TIMEOUT,
+/// PROTOCOL when the answer is not JSON, SYSTEM otherwise.
 /// @note Any thread; blocks up to timeout.
 Result<nlohmann::json> control_request(const std::string& path, const nlohmann::json& request,
                                        std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));

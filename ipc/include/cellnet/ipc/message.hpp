@@ -46,8 +46,8 @@ struct Command {
 struct Status {
   std::uint32_t command_id = 0;
   StatusKind kind = StatusKind::DONE;
-  std::int32_t code = 0;       ///< device-specific reason when FAILED
-  float progress = 0.0F;       ///< 0..1 when PROGRESS
+  std::int32_t code = 0;  ///< device-specific reason when FAILED
+  float progress = 0.0F;  ///< 0..1 when PROGRESS
 };
 
 /// A gate signal's new value.
@@ -77,10 +77,10 @@ using Message = std::variant<Command, Status, Signal, Sample, Heartbeat>;
 /// Why a frame was refused.
 enum class DecodeError : std::uint8_t {
   NONE = 0,
-  UNKNOWN_TYPE,     ///< the type is not a MessageType
-  WRONG_VERSION,    ///< the payload layout version is not ours
-  WRONG_SIZE,       ///< the size does not match what the type's fields say
-  BAD_FIELD,        ///< a field holds a value outside its range (a status kind, a NaN progress, ...)
+  UNKNOWN_TYPE,   ///< the type is not a MessageType
+  WRONG_VERSION,  ///< the payload layout version is not ours
+  WRONG_SIZE,     ///< the size does not match what the type's fields say
+  BAD_FIELD,      ///< a field holds a value outside its range (a status kind, a NaN progress, ...)
 };
 
 /// Number of DecodeError values, for counters.

@@ -1,6 +1,6 @@
 #pragma once
-/// @file Shared variables under mutex places (paper section 4.3, Fig. 18): named cells, seqlock snapshots, and
-/// writes only by the endpoint that holds the mutex place's token.
+/// @file Shared variables under mutex places (paper section 4.3, Fig. 18): named cells, seqlock snapshots,
+/// and writes only by the endpoint that holds the mutex place's token.
 
 #include <atomic>
 #include <cstddef>
@@ -27,16 +27,16 @@ inline constexpr std::size_t max_variable_name = 47;
 /// What a write did.
 enum class VariableWriteStatus {
   OK,
-  NOT_HOLDER,   ///< the writer does not hold the mutex place's token: refused and counted
-  BUSY,         ///< another write of the same cell is in progress (a protocol error): refused and counted
-  WRONG_SIZE,   ///< the value's size is not the cell's size
+  NOT_HOLDER,  ///< the writer does not hold the mutex place's token: refused and counted
+  BUSY,        ///< another write of the same cell is in progress (a protocol error): refused and counted
+  WRONG_SIZE,  ///< the value's size is not the cell's size
 };
 
 /// One named cell in shared memory.
 struct alignas(cache_line_size) SharedVariableCell {
   char name[max_variable_name + 1] = {};
-  std::uint32_t mutex_place = 0;        ///< the place whose token guards it (an index the engine defines)
-  std::uint32_t size = 0;               ///< bytes of the value
+  std::uint32_t mutex_place = 0;  ///< the place whose token guards it (an index the engine defines)
+  std::uint32_t size = 0;         ///< bytes of the value
   std::atomic<std::uint32_t> defined{0};
   std::atomic<EndpointId> holder{no_endpoint};
   std::atomic<std::uint64_t> refused_writes{0};
@@ -83,7 +83,8 @@ class SharedVariableTable {
   /// @note Any thread or process.
   [[nodiscard]] int find(std::string_view name) const noexcept {
     for (std::size_t i = 0; i < Cells; ++i) {
-      if (cells_[i].defined.load(std::memory_order_acquire) != 0 && name == std::string_view(cells_[i].name)) {
+      if (cells_[i].defined.load(std::memory_order_acquire) != 0 &&
+          name == std::string_view(cells_[i].name)) {
         return static_cast<int>(i);
       }
     }
@@ -116,7 +117,8 @@ class SharedVariableTable {
       cell.refused_writes.fetch_add(1, std::memory_order_relaxed);
       return VariableWriteStatus::NOT_HOLDER;
     }
-    // Claiming the seqlock with a CAS keeps it consistent even if a buggy second writer slipped past the check.
+    // Claiming the seqlock with a CAS keeps it consistent even if a buggy second writer slipped past the
+    // check.
     std::uint64_t sequence = cell.sequence.load(std::memory_order_relaxed);
     if ((sequence & 1U) != 0 ||
         !cell.sequence.compare_exchange_strong(sequence, sequence + 1, std::memory_order_relaxed)) {
@@ -134,8 +136,8 @@ class SharedVariableTable {
     return VariableWriteStatus::OK;
   }
 
-  /// Copies a consistent snapshot of the value into out (the cell's size); returns its version (writes so far),
-  /// retrying while a write is in progress.
+  /// Copies a consistent snapshot of the value into out (the cell's size); returns its version (writes so
+  /// far), retrying while a write is in progress.
   /// @note Any thread of any process, including read-only mappings; lock-free, never blocks the writer.
   std::uint64_t read(int cell_index, std::span<std::byte> out) const noexcept {
     const SharedVariableCell& cell = cells_[cell_index];

@@ -3,11 +3,12 @@
 ///
 /// Counters only increase (64 bits never wrap in practice), so full and empty are never confused and there is
 /// no ABA. The producer's counter and its cached copy of the consumer's counter share one cache line, the
-/// consumer's another, the sleeper handshake a third. Each slot carries its own sequence number (ring position
-/// + 1), so the consumer learns that a message is there from the slot itself: one cache-line transfer. A message
-/// larger than one slot spans consecutive slots and is committed by the release store of its first slot's
-/// sequence, after every continuation slot is written, so a consumer never sees half a message, even when the
-/// producer dies mid-write.
+/// consumer's another, the sleeper handshake a third. Each slot carries its own sequence number (ring
+/// position
+/// + 1), so the consumer learns that a message is there from the slot itself: one cache-line transfer. A
+/// message larger than one slot spans consecutive slots and is committed by the release store of its first
+/// slot's sequence, after every continuation slot is written, so a consumer never sees half a message, even
+/// when the producer dies mid-write.
 
 #include <algorithm>
 #include <atomic>
@@ -56,7 +57,8 @@ inline constexpr std::size_t continuation_slot_payload = sizeof(RingSlot::bytes)
 constexpr std::size_t slots_for_payload(std::size_t payload_bytes) noexcept {
   return payload_bytes <= first_slot_payload
              ? 1
-             : 1 + (payload_bytes - first_slot_payload + continuation_slot_payload - 1) / continuation_slot_payload;
+             : 1 + (payload_bytes - first_slot_payload + continuation_slot_payload - 1) /
+                       continuation_slot_payload;
 }
 
 /// Slots the largest message takes; every ring has at least this many.
@@ -104,7 +106,8 @@ class SpscRing {
   /// Writes one message of the given type and payload, or reports back-pressure.
   /// @note Producer only (one thread of one process); lock-free, no system call unless the consumer sleeps;
   ///       real-time safe.
-  PushStatus try_push(std::uint16_t type, std::uint16_t version, std::span<const std::byte> payload) noexcept {
+  PushStatus try_push(std::uint16_t type, std::uint16_t version,
+                      std::span<const std::byte> payload) noexcept {
     if (payload.size() > max_message_payload) {
       return PushStatus::TOO_LARGE;
     }
@@ -234,7 +237,9 @@ class SpscRing {
   }
   /// Malformed frames the consumer skipped.
   /// @note Any thread or process.
-  [[nodiscard]] std::uint64_t malformed_count() const noexcept { return consumer_.malformed.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t malformed_count() const noexcept {
+    return consumer_.malformed.load(std::memory_order_relaxed);
+  }
 
  private:
   void wake_consumer_if_sleeping() noexcept {

@@ -1,10 +1,11 @@
 #pragma once
-/// @file The trace ring: one writer that never waits, any number of read-only readers that count what they lost.
+/// @file The trace ring: one writer that never waits, any number of read-only readers that count what they
+/// lost.
 ///
-/// Overwrite-oldest. Event n lives in slot n mod Capacity, guarded by that slot's seqlock word: 2n+1 while the
-/// writer writes it, 2n+2 once written. A reader that expects event n and finds a larger word knows the writer
-/// lapped it; it jumps to the oldest event still in the ring and adds the events it skipped to its lost count,
-/// so events read + events lost = events written, exactly.
+/// Overwrite-oldest. Event n lives in slot n mod Capacity, guarded by that slot's seqlock word: 2n+1 while
+/// the writer writes it, 2n+2 once written. A reader that expects event n and finds a larger word knows the
+/// writer lapped it; it jumps to the oldest event still in the ring and adds the events it skipped to its
+/// lost count, so events read + events lost = events written, exactly.
 
 #include <atomic>
 #include <cstddef>
@@ -107,12 +108,19 @@ class TraceReader {
 
   /// Attaches to a ring.
   /// @note Any thread of any process; read-only access to the ring.
-  explicit TraceReader(const TraceRing<Capacity>& ring, Start start = Start::OLDEST_ALIVE) noexcept : ring_(&ring) {
+  explicit TraceReader(const TraceRing<Capacity>& ring, Start start = Start::OLDEST_ALIVE) noexcept
+      : ring_(&ring) {
     const std::uint64_t head = ring.written();
     switch (start) {
-      case Start::OLDEST_ALIVE: next_ = head > Capacity ? head - Capacity : 0; break;
-      case Start::BEGINNING: next_ = 0; break;
-      case Start::NOW: next_ = head; break;
+      case Start::OLDEST_ALIVE:
+        next_ = head > Capacity ? head - Capacity : 0;
+        break;
+      case Start::BEGINNING:
+        next_ = 0;
+        break;
+      case Start::NOW:
+        next_ = head;
+        break;
     }
   }
 
@@ -146,8 +154,10 @@ class TraceReader {
         lost_ += oldest - next_;
         next_ = oldest;
       } else {
-        // head not yet visible beyond the slot we saw overwritten; the slot's word tells us the event it holds.
-        const std::uint64_t newest_in_slot = (std::max(before, slot.sequence.load(std::memory_order_acquire)) - 1) / 2;
+        // head not yet visible beyond the slot we saw overwritten; the slot's word tells us the event it
+        // holds.
+        const std::uint64_t newest_in_slot =
+            (std::max(before, slot.sequence.load(std::memory_order_acquire)) - 1) / 2;
         const std::uint64_t skip_to = newest_in_slot + 1 > Capacity ? newest_in_slot + 1 - Capacity : 0;
         if (skip_to > next_) {
           lost_ += skip_to - next_;

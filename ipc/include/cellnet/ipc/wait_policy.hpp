@@ -18,7 +18,8 @@ struct WaitPolicy {
 };
 
 /// Registers this process for asymmetric fences (membarrier), so producers need no fence on their fast path.
-/// @note Call once per process before producing into a ring that has a sleeping consumer; thread-safe, idempotent.
+/// @note Call once per process before producing into a ring that has a sleeping consumer; thread-safe,
+/// idempotent.
 ///       CellSegment and SharedMemory call it for you.
 void prepare_process_for_rings() noexcept;
 
@@ -30,7 +31,9 @@ bool asymmetric_fence_available() noexcept;
 void heavy_fence() noexcept;
 
 /// The producer's matching light fence: a compiler barrier only.
-inline void light_fence() noexcept { std::atomic_signal_fence(std::memory_order_seq_cst); }
+inline void light_fence() noexcept {
+  std::atomic_signal_fence(std::memory_order_seq_cst);
+}
 
 /// Blocks while *word == expected, for at most timeout; a shared (not process-private) futex.
 /// @note Any thread of any process mapping word may call it; blocks; not real-time safe.
