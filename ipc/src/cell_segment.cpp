@@ -179,7 +179,7 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
     try {
       auto mapping = std::make_unique<Mapping>();
       mapping->object = bip::shared_memory_object(bip::create_only, options.name.c_str(), bip::read_write,
-                                                  bip::permissions(options.mode));
+                                                  bip::permissions(static_cast<int>(options.mode)));
       const int fd = mapping->object.get_mapping_handle().handle;
       if (!take_lock(fd, creator_lock_byte)) {
         return Error{ErrorCode::SYSTEM,
@@ -252,14 +252,18 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
         EndpointChannel& channel = writable->endpoints[i];
         channel.to_engine.reset();
         channel.to_device.reset();
-        channel.record.generation.fetch_add(1, std::memory_order_acq_rel);
         // A device still alive sees LOST (EndpointHandle::connected() turns false), drops its handle and
         // attaches again, and the monitor resets its rings once more then; a push racing this reset is
-        // harmless for that reason. A dead device's endpoint is simply free.
-        const bool alive = lock_holder(fd, endpoint_lock_byte(static_cast<EndpointId>(i))) != 0;
-        channel.record.state.store(
-            static_cast<std::uint32_t>(alive ? EndpointState::LOST : EndpointState::FREE),
-            std::memory_order_release);
+        // harmless for that reason. A dead device's endpoint is simply free. The state changes before the
+        // generation, and by compare-exchange, so that a device re-attaching meanwhile keeps its request.
+        std::uint32_t observed = channel.record.state.load(std::memory_order_acquire);
+        if (observed != static_cast<std::uint32_t>(EndpointState::ATTACH_REQUESTED)) {
+          const bool alive = lock_holder(fd, endpoint_lock_byte(static_cast<EndpointId>(i))) != 0;
+          channel.record.state.compare_exchange_strong(
+              observed, static_cast<std::uint32_t>(alive ? EndpointState::LOST : EndpointState::FREE),
+              std::memory_order_acq_rel);
+        }
+        channel.record.generation.fetch_add(1, std::memory_order_acq_rel);
       }
       for (int cell = 0; cell < static_cast<int>(shared_variable_cells); ++cell) {
         writable->variables.clear_holder(cell);  // the engine sets holders again from the resumed marking

@@ -23,7 +23,7 @@
 namespace cellnet::ipc {
 
 /// Longest request the server reads.
-inline constexpr std::size_t max_control_request = 64 * 1024;
+inline constexpr std::size_t max_control_request = std::size_t{64} * 1024;
 
 /// A verb's handler: gets the request's args (an object, empty when absent), returns the result.
 /// Throwing ControlError answers {"ok": false} with its code and message; any other exception answers

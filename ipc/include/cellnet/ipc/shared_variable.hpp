@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstring>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -32,18 +33,22 @@ enum class VariableWriteStatus {
   WRONG_SIZE,  ///< the value's size is not the cell's size
 };
 
-/// One named cell in shared memory.
+/// One named cell in shared memory: a line of metadata (set up once, holder changed by the engine), then the
+/// seqlock word, the value and the refusal counter on lines of their own, so that writes of the value do not
+/// disturb readers of the metadata.
 struct alignas(cache_line_size) SharedVariableCell {
   char name[max_variable_name + 1] = {};
   std::uint32_t mutex_place = 0;  ///< the place whose token guards it (an index the engine defines)
   std::uint32_t size = 0;         ///< bytes of the value
   std::atomic<std::uint32_t> defined{0};
   std::atomic<EndpointId> holder{no_endpoint};
-  std::atomic<std::uint64_t> refused_writes{0};
   alignas(cache_line_size) std::atomic<std::uint64_t> sequence{0};  ///< seqlock: odd while written
   std::atomic<std::uint64_t> words[max_variable_size / sizeof(std::uint64_t)];
+  std::atomic<std::uint64_t> refused_writes{0};
 };
 static_assert(std::atomic<EndpointId>::is_always_lock_free);
+static_assert(offsetof(SharedVariableCell, sequence) == cache_line_size, "the metadata fills exactly one line");
+static_assert(sizeof(SharedVariableCell) == 4 * cache_line_size);
 
 /// A fixed table of shared variables, allocated with the segment.
 template <std::size_t Cells>
