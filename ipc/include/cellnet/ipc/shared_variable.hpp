@@ -1,9 +1,10 @@
 #pragma once
-/// @file Shared variables under mutex places (paper section 4.3, Fig. 18): named cells, seqlock snapshots, and
-/// writes only by the endpoint that holds the mutex place's token.
+/// @file Shared variables under mutex places (paper section 4.3, Fig. 18): named cells, seqlock snapshots,
+/// and writes only by the endpoint that holds the mutex place's token.
 
 #include <atomic>
 #include <cstddef>
+#include <cstring>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -27,23 +28,27 @@ inline constexpr std::size_t max_variable_name = 47;
 /// What a write did.
 enum class VariableWriteStatus {
   OK,
-  NOT_HOLDER,   ///< the writer does not hold the mutex place's token: refused and counted
-  BUSY,         ///< another write of the same cell is in progress (a protocol error): refused and counted
-  WRONG_SIZE,   ///< the value's size is not the cell's size
+  NOT_HOLDER,  ///< the writer does not hold the mutex place's token: refused and counted
+  BUSY,        ///< another write of the same cell is in progress (a protocol error): refused and counted
+  WRONG_SIZE,  ///< the value's size is not the cell's size
 };
 
-/// One named cell in shared memory.
+/// One named cell in shared memory: a line of metadata (set up once, holder changed by the engine), then the
+/// seqlock word, the value and the refusal counter on lines of their own, so that writes of the value do not
+/// disturb readers of the metadata.
 struct alignas(cache_line_size) SharedVariableCell {
   char name[max_variable_name + 1] = {};
-  std::uint32_t mutex_place = 0;        ///< the place whose token guards it (an index the engine defines)
-  std::uint32_t size = 0;               ///< bytes of the value
+  std::uint32_t mutex_place = 0;  ///< the place whose token guards it (an index the engine defines)
+  std::uint32_t size = 0;         ///< bytes of the value
   std::atomic<std::uint32_t> defined{0};
   std::atomic<EndpointId> holder{no_endpoint};
-  std::atomic<std::uint64_t> refused_writes{0};
   alignas(cache_line_size) std::atomic<std::uint64_t> sequence{0};  ///< seqlock: odd while written
   std::atomic<std::uint64_t> words[max_variable_size / sizeof(std::uint64_t)];
+  std::atomic<std::uint64_t> refused_writes{0};
 };
 static_assert(std::atomic<EndpointId>::is_always_lock_free);
+static_assert(offsetof(SharedVariableCell, sequence) == cache_line_size, "the metadata fills exactly one line");
+static_assert(sizeof(SharedVariableCell) == 4 * cache_line_size);
 
 /// A fixed table of shared variables, allocated with the segment.
 template <std::size_t Cells>
@@ -83,7 +88,8 @@ class SharedVariableTable {
   /// @note Any thread or process.
   [[nodiscard]] int find(std::string_view name) const noexcept {
     for (std::size_t i = 0; i < Cells; ++i) {
-      if (cells_[i].defined.load(std::memory_order_acquire) != 0 && name == std::string_view(cells_[i].name)) {
+      if (cells_[i].defined.load(std::memory_order_acquire) != 0 &&
+          name == std::string_view(cells_[i].name)) {
         return static_cast<int>(i);
       }
     }
@@ -116,7 +122,8 @@ class SharedVariableTable {
       cell.refused_writes.fetch_add(1, std::memory_order_relaxed);
       return VariableWriteStatus::NOT_HOLDER;
     }
-    // Claiming the seqlock with a CAS keeps it consistent even if a buggy second writer slipped past the check.
+    // Claiming the seqlock with a CAS keeps it consistent even if a buggy second writer slipped past the
+    // check.
     std::uint64_t sequence = cell.sequence.load(std::memory_order_relaxed);
     if ((sequence & 1U) != 0 ||
         !cell.sequence.compare_exchange_strong(sequence, sequence + 1, std::memory_order_relaxed)) {
@@ -134,8 +141,8 @@ class SharedVariableTable {
     return VariableWriteStatus::OK;
   }
 
-  /// Copies a consistent snapshot of the value into out (the cell's size); returns its version (writes so far),
-  /// retrying while a write is in progress.
+  /// Copies a consistent snapshot of the value into out (the cell's size); returns its version (writes so
+  /// far), retrying while a write is in progress.
   /// @note Any thread of any process, including read-only mappings; lock-free, never blocks the writer.
   std::uint64_t read(int cell_index, std::span<std::byte> out) const noexcept {
     const SharedVariableCell& cell = cells_[cell_index];
