@@ -18,6 +18,6 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 echo "== fuzz tree (build/fuzz/)"
 tools/build.sh fuzz
-ctest --preset fuzz
+ctest --preset fuzz -j "$(nproc)"
 
 echo "test.sh: all trees passed in $(( $(date +%s) - start )) s"

@@ -21,3 +21,4 @@ function(cellnet_add_fuzzer name source corpus)
 endfunction()
 
 cellnet_add_fuzzer(fuzz_net_reader fuzz_net_reader.cpp corpus/net_reader cellnet::core)
+cellnet_add_fuzzer(fuzz_ipc_decoder fuzz_ipc_decoder.cpp corpus/ipc_decoder cellnet::ipc)
