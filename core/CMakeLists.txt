@@ -7,6 +7,14 @@ add_library(cellnet_core
   src/net_loader.cpp
   src/compiled_net.cpp
   src/engine.cpp
+  src/xml_reader.cpp
+  src/pnml_reader.cpp
+  src/pnml_writer.cpp
+  src/yaml_net_writer.cpp
+  src/state_space.cpp
+  src/structural_analysis.cpp
+  src/analysis.cpp
+  src/analysis_report.cpp
 )
 add_library(cellnet::core ALIAS cellnet_core)
 target_include_directories(cellnet_core

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cellnet/core/gate.hpp"
+#include "cellnet/core/pnml.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -158,6 +159,8 @@ LoadResult read_net_file(const std::string& path) {
     result.diagnostics.error(SourceLocation{path, 0, 0}, "net file is larger than 64 MiB");
     return result;
   }
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".pnml" || ext == ".PNML") return parse_pnml(text, path);
   return parse_net_yaml(text, path);
 }
 

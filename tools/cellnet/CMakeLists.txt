@@ -3,6 +3,8 @@ add_library(cellnet_cli STATIC
   cli.cpp
   commands.cpp
   check_command.cpp
+  analyze_command.cpp
+  import_command.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)

@@ -5,6 +5,8 @@ namespace cellnet::cli {
 std::vector<std::unique_ptr<Command>> all_commands() {
   std::vector<std::unique_ptr<Command>> out;
   out.push_back(make_check_command());
+  out.push_back(make_analyze_command());
+  out.push_back(make_import_command());
   return out;
 }
 

@@ -1,0 +1,591 @@
+// Breadth-first exploration over packed markings. The store is the queue: states are numbered in the order
+// they are found and expanded in that order, so the numbering is the BFS order and parents give shortest paths.
+//
+// Speed comes from three things: (1) enabledness is tested only for the transitions "watched" by a marked
+// place (each transition is watched by one of its input or read places, so an unmarked sentinel rules it out
+// without looking at the others), (2) markings are fixed-size words on the stack, never heap vectors, and
+// (3) a flat open-addressing table of 32-bit state numbers over a chunked array of packed markings.
+#include "cellnet/core/state_space.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <unordered_set>
+
+namespace cellnet::core {
+
+namespace {
+
+inline std::uint64_t mix(std::uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ULL;
+  h ^= h >> 33;
+  return h;
+}
+
+inline std::uint64_t hash_bytes(const std::uint8_t* p, std::uint32_t n) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ULL ^ n;
+  std::uint32_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, p + i, 8);
+    h = (h ^ w) * 0x9E3779B97F4A7C15ULL;
+    h ^= h >> 29;
+  }
+  if (i < n) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, p + i, n - i);
+    h = (h ^ w) * 0x9E3779B97F4A7C15ULL;
+    h ^= h >> 29;
+  }
+  return mix(h);
+}
+
+constexpr std::uint32_t CHUNK_SHIFT = 16;
+constexpr std::uint32_t CHUNK_STATES = 1U << CHUNK_SHIFT;
+
+}  // namespace
+
+/// Packed markings in chunks (no reallocation copies, little slack) and a linear-probing table of state+1.
+class StateSpace::Store {
+ public:
+  explicit Store(std::uint32_t stride) : stride_(stride == 0 ? 1 : stride), table_(1024, 0), mask_(1023) {}
+
+  [[nodiscard]] std::uint64_t size() const { return size_; }
+  [[nodiscard]] std::uint32_t stride() const { return stride_; }
+  [[nodiscard]] const std::uint8_t* at(StateId s) const {
+    return chunks_[s >> CHUNK_SHIFT].get() + std::size_t{s & (CHUNK_STATES - 1)} * stride_;
+  }
+  [[nodiscard]] std::size_t bytes() const {
+    return chunks_.size() * std::size_t{CHUNK_STATES} * stride_ + table_.size() * sizeof(std::uint32_t);
+  }
+
+  /// Finds the marking or, when `may_insert`, adds it. Returns {state, inserted}; state UINT32_MAX when absent.
+  std::pair<StateId, bool> find_or_insert(const std::uint8_t* bytes, bool may_insert) {
+    const std::uint64_t h = hash_bytes(bytes, stride_);
+    std::size_t slot = h & mask_;
+    while (true) {
+      const std::uint32_t v = table_[slot];
+      if (v == 0) break;
+      if (std::memcmp(at(v - 1), bytes, stride_) == 0) return {v - 1, false};
+      slot = (slot + 1) & mask_;
+    }
+    if (!may_insert) return {UINT32_MAX, false};
+    const auto s = static_cast<StateId>(size_);
+    if ((s >> CHUNK_SHIFT) >= chunks_.size()) {
+      chunks_.emplace_back(new std::uint8_t[std::size_t{CHUNK_STATES} * stride_]);
+    }
+    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
+    table_[slot] = s + 1;
+    ++size_;
+    if (size_ * 4 > table_.size() * 3) grow();
+    return {s, true};
+  }
+
+ private:
+  void grow() {
+    std::vector<std::uint32_t> bigger(table_.size() * 2, 0);
+    const std::size_t mask = bigger.size() - 1;
+    for (std::uint64_t s = 0; s < size_; ++s) {
+      std::size_t slot = hash_bytes(at(static_cast<StateId>(s)), stride_) & mask;
+      while (bigger[slot] != 0) slot = (slot + 1) & mask;
+      bigger[slot] = static_cast<std::uint32_t>(s + 1);
+    }
+    table_ = std::move(bigger);
+    mask_ = mask;
+  }
+
+  std::uint32_t stride_;
+  std::vector<std::unique_ptr<std::uint8_t[]>> chunks_;
+  std::vector<std::uint32_t> table_;
+  std::size_t mask_;
+  std::uint64_t size_ = 0;
+};
+
+StateSpace::StateSpace() = default;
+StateSpace::~StateSpace() = default;
+StateSpace::StateSpace(StateSpace&&) noexcept = default;
+StateSpace& StateSpace::operator=(StateSpace&&) noexcept = default;
+
+std::uint64_t StateSpace::state_count() const { return store_ ? store_->size() : 0; }
+std::size_t StateSpace::store_bytes() const { return store_ ? store_->bytes() : 0; }
+
+void StateSpace::marking(StateId state, std::vector<std::uint32_t>& out) const {
+  out.assign(places_, 0);
+  const std::uint8_t* bytes = store_->at(state);
+  if (bit_store_) {
+    for (std::uint32_t p = 0; p < places_; ++p) out[p] = (bytes[p / 8] >> (p % 8)) & 1U;
+  } else {
+    std::memcpy(out.data(), bytes, std::size_t{places_} * sizeof(std::uint32_t));
+  }
+}
+
+std::vector<TransitionId> StateSpace::witness(StateId state) const {
+  std::vector<TransitionId> out;
+  if (parent_.empty()) return out;
+  while (state != 0) {
+    out.push_back(parent_transition_[state]);
+    state = parent_[state];
+  }
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+namespace {
+
+/// Per-transition static data shared by both modes: which transitions can ever fire and who watches them.
+struct Watch {
+  std::vector<std::uint32_t> begin;  // per place, into list
+  std::vector<TransitionId> list;
+  std::vector<TransitionId> always;  // no input, read or place gate to watch
+};
+
+std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::string, bool>& fixed) {
+  std::vector<bool> blocked(net.transition_count(), false);
+  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    for (const auto& g : net.permissive[t]) {
+      if (g.kind == GateKind::PLACE) continue;
+      auto it = fixed.find(net.signals[g.index].name);
+      if (it != fixed.end() && !it->second) blocked[t] = true;
+      for (const auto& h : net.inhibitive[t]) {
+        if (h.kind == g.kind && h.index == g.index) blocked[t] = true;  // must be true and false at once
+      }
+    }
+    for (const auto& g : net.inhibitive[t]) {
+      if (g.kind == GateKind::PLACE) continue;
+      auto it = fixed.find(net.signals[g.index].name);
+      if (it != fixed.end() && it->second) blocked[t] = true;
+    }
+  }
+  return blocked;
+}
+
+Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
+  const std::size_t np = net.place_count();
+  std::vector<std::vector<TransitionId>> per(np);
+  Watch w;
+  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    if (blocked[t]) continue;
+    std::int64_t sentinel = -1;
+    if (!net.inputs[t].empty()) {
+      sentinel = net.inputs[t].front().place;
+    } else if (!net.reads[t].empty()) {
+      sentinel = net.reads[t].front().place;
+    } else {
+      for (const auto& g : net.permissive[t]) {
+        if (g.kind == GateKind::PLACE) {
+          sentinel = g.index;
+          break;
+        }
+      }
+    }
+    if (sentinel < 0) {
+      w.always.push_back(t);
+    } else {
+      per[static_cast<std::size_t>(sentinel)].push_back(t);
+    }
+  }
+  w.begin.resize(np + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    w.begin[p] = static_cast<std::uint32_t>(w.list.size());
+    w.list.insert(w.list.end(), per[p].begin(), per[p].end());
+  }
+  w.begin[np] = static_cast<std::uint32_t>(w.list.size());
+  return w;
+}
+
+/// True when every reachable marking can be a bit set as far as the static data goes.
+bool bit_store_possible(const CompiledNet& net) {
+  for (std::size_t p = 0; p < net.place_count(); ++p) {
+    if (net.initial[p] > 1) return false;
+    if (net.semantics == Semantics::CE && net.capacity[p] != 1) return false;
+  }
+  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    for (const auto* arcs : {&net.inputs[t], &net.outputs[t], &net.reads[t]}) {
+      for (const auto& a : *arcs) {
+        if (a.weight != 1) return false;
+      }
+    }
+    // A place both consumed and produced with another weight stays a plain input and output.
+    for (const auto& in : net.inputs[t]) {
+      for (const auto& out : net.outputs[t]) {
+        if (in.place == out.place) return false;
+      }
+    }
+  }
+  return true;
+}
+
+struct Overflow {};  // a firing would put a second token in a place: the bit store does not fit
+
+}  // namespace
+
+/// The exploration loop, specialised for the marking representation.
+template <typename Mode>
+class Explorer {
+ public:
+  Explorer(const CompiledNet& net, const ExploreOptions& options, StateSpace& out)
+      : net_(net), options_(options), out_(out), mode_(net) {}
+
+  void run() {
+    out_.places_ = static_cast<std::uint32_t>(net_.place_count());
+    out_.gate_blocked_ = blocked_by_gates(net_, options_.fixed_gates);
+    watch_ = make_watch(net_, out_.gate_blocked_);
+    out_.store_ = std::make_unique<StateSpace::Store>(mode_.stride());
+    StateSpace::Store& store = *out_.store_;
+    const bool parents = options_.keep_parents || Mode::NEEDS_PARENTS;
+    std::vector<std::uint8_t> initial(mode_.stride(), 0);
+    mode_.encode_initial(initial.data());
+    store.find_or_insert(initial.data(), true);
+    if (parents) {
+      out_.parent_.push_back(0);
+      out_.parent_transition_.push_back(0);
+    }
+    mode_.observe_new(initial.data());
+    const std::uint64_t limit = options_.max_states == 0 ? UINT32_MAX - 1 : options_.max_states;
+    std::uint64_t next_report = CHUNK_STATES;
+    bool stop = false;
+    typename Mode::Marking cur{};
+    typename Mode::Marking next{};
+    std::vector<std::uint8_t> packed(mode_.stride(), 0);
+    for (std::uint64_t s = 0; s < store.size() && !stop; ++s) {
+      mode_.load(store.at(static_cast<StateId>(s)), cur);
+      if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
+      auto try_fire = [&](TransitionId t) {
+        if (stop || !mode_.enabled(t, cur)) return;
+        mode_.fire(t, cur, next);
+        mode_.store(next, packed.data());
+        const bool room = store.size() < limit;
+        auto [target, inserted] = store.find_or_insert(packed.data(), room);
+        if (target == UINT32_MAX) {
+          out_.partial_ = true;
+          stop = true;
+          return;
+        }
+        ++out_.edges_;
+        if (options_.keep_graph) {
+          out_.edge_target_.push_back(target);
+          out_.edge_transition_.push_back(t);
+        }
+        if (inserted) {
+          if (parents) {
+            out_.parent_.push_back(static_cast<StateId>(s));
+            out_.parent_transition_.push_back(t);
+          }
+          if (mode_.observe_new(packed.data()) && check_unbounded(target)) stop = true;
+        }
+      };
+      mode_.for_each_marked(cur, [&](PlaceId p) {
+        for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
+      });
+      for (TransitionId t : watch_.always) try_fire(t);
+      if (options_.progress && store.size() >= next_report) {
+        next_report = store.size() + CHUNK_STATES;
+        options_.progress(store.size(), out_.edges_, store.bytes());
+      }
+    }
+    if (options_.keep_graph) {
+      // Close the CSR; a state cut off by the limit keeps the arcs found so far.
+      out_.edge_begin_.push_back(out_.edges_);
+    }
+  }
+
+ private:
+  /// Whether new state `s` strictly covers an ancestor on its BFS path (then the path between them pumps).
+  bool check_unbounded(StateId s) {
+    if constexpr (!Mode::NEEDS_PARENTS) {
+      (void)s;
+      return false;
+    } else {
+      std::vector<std::uint32_t> top;
+      std::vector<std::uint32_t> anc;
+      out_.marking(s, top);
+      StateId a = s;
+      std::vector<TransitionId> pump;
+      while (a != 0) {
+        pump.push_back(out_.parent_transition_[a]);
+        a = out_.parent_[a];
+        out_.marking(a, anc);
+        bool covers = true;
+        bool strict = false;
+        for (std::size_t p = 0; p < top.size(); ++p) {
+          if (top[p] < anc[p]) {
+            covers = false;
+            break;
+          }
+          strict = strict || top[p] > anc[p];
+        }
+        if (covers && strict) {
+          UnboundedWitness w;
+          for (std::size_t p = 0; p < top.size(); ++p) {
+            if (top[p] > anc[p]) w.places.push_back(static_cast<PlaceId>(p));
+          }
+          w.prefix = out_.witness(a);
+          std::reverse(pump.begin(), pump.end());
+          w.pump = std::move(pump);
+          out_.unbounded_ = std::move(w);
+          return true;
+        }
+      }
+      return false;
+    }
+  }
+
+  const CompiledNet& net_;
+  const ExploreOptions& options_;
+  StateSpace& out_;
+  Mode mode_;
+  Watch watch_;
+};
+
+namespace {
+
+constexpr std::size_t MAX_WORDS = 64;  // the bit store handles nets up to 4096 places
+
+/// 1-safe markings as bit sets; enabledness and firing are word operations on precomputed masks.
+class BitMode {
+ public:
+  static constexpr bool NEEDS_PARENTS = false;
+  struct Marking {
+    std::uint64_t w[MAX_WORDS];
+  };
+
+  explicit BitMode(const CompiledNet& net)
+      : words_(static_cast<std::uint32_t>((net.place_count() + 63) / 64)),
+        stride_(static_cast<std::uint32_t>((net.place_count() + 7) / 8)),
+        initial_(net.initial) {
+    const std::size_t nt = net.transition_count();
+    need_.assign(nt * words_, 0);
+    forbid_.assign(nt * words_, 0);
+    clear_.assign(nt * words_, ~std::uint64_t{0});
+    set_.assign(nt * words_, 0);
+    overflow_check_ = net.semantics == Semantics::PT;
+    auto bit = [](std::vector<std::uint64_t>& v, std::size_t t, std::uint32_t words, PlaceId p, bool on) {
+      if (on) {
+        v[t * words + p / 64] |= std::uint64_t{1} << (p % 64);
+      } else {
+        v[t * words + p / 64] &= ~(std::uint64_t{1} << (p % 64));
+      }
+    };
+    for (std::size_t t = 0; t < nt; ++t) {
+      for (const auto& a : net.inputs[t]) {
+        bit(need_, t, words_, a.place, true);
+        bit(clear_, t, words_, a.place, false);
+      }
+      for (const auto& a : net.reads[t]) bit(need_, t, words_, a.place, true);
+      for (const auto& a : net.outputs[t]) {
+        bit(set_, t, words_, a.place, true);
+        // ce: an output that is not also an input must be empty (paper eq. 1).
+        if (net.semantics == Semantics::CE) bit(forbid_, t, words_, a.place, true);
+      }
+      for (const auto& g : net.permissive[t]) {
+        if (g.kind == GateKind::PLACE) bit(need_, t, words_, g.index, true);
+      }
+      for (const auto& g : net.inhibitive[t]) {
+        if (g.kind == GateKind::PLACE) bit(forbid_, t, words_, g.index, true);
+      }
+    }
+  }
+
+  [[nodiscard]] std::uint32_t stride() const { return stride_; }
+  void encode_initial(std::uint8_t* out) const {
+    for (std::size_t p = 0; p < initial_.size(); ++p) {
+      if (initial_[p] != 0) out[p / 8] = static_cast<std::uint8_t>(out[p / 8] | (1U << (p % 8)));
+    }
+  }
+  static bool observe_new(const std::uint8_t* /*bytes*/) { return false; }
+  void load(const std::uint8_t* bytes, Marking& m) const {
+    for (std::uint32_t k = 0; k < words_; ++k) m.w[k] = 0;
+    std::memcpy(m.w, bytes, stride_);
+  }
+  void store(const Marking& m, std::uint8_t* bytes) const { std::memcpy(bytes, m.w, stride_); }
+  template <typename F>
+  void for_each_marked(const Marking& m, F&& f) const {
+    for (std::uint32_t k = 0; k < words_; ++k) {
+      std::uint64_t w = m.w[k];
+      while (w != 0) {
+        const int b = __builtin_ctzll(w);
+        w &= w - 1;
+        f(static_cast<PlaceId>(k * 64 + static_cast<std::uint32_t>(b)));
+      }
+    }
+  }
+  [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
+    const std::uint64_t* need = &need_[std::size_t{t} * words_];
+    const std::uint64_t* forbid = &forbid_[std::size_t{t} * words_];
+    for (std::uint32_t k = 0; k < words_; ++k) {
+      if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+    }
+    return true;
+  }
+  void fire(TransitionId t, const Marking& m, Marking& out) const {
+    const std::uint64_t* clear = &clear_[std::size_t{t} * words_];
+    const std::uint64_t* set = &set_[std::size_t{t} * words_];
+    std::uint64_t clash = 0;
+    for (std::uint32_t k = 0; k < words_; ++k) {
+      const std::uint64_t kept = m.w[k] & clear[k];
+      clash |= kept & set[k];
+      out.w[k] = kept | set[k];
+    }
+    if (overflow_check_ && clash != 0) throw Overflow{};
+  }
+
+ private:
+  std::uint32_t words_;
+  std::uint32_t stride_;
+  std::vector<std::uint32_t> initial_;
+  std::vector<std::uint64_t> need_, forbid_, clear_, set_;
+  bool overflow_check_ = false;
+};
+
+/// k-bounded markings as 32-bit counts per place.
+class CountMode {
+ public:
+  static constexpr bool NEEDS_PARENTS = true;
+  struct Marking {
+    std::vector<std::uint32_t> c;
+  };
+
+  explicit CountMode(const CompiledNet& net) : net_(net), max_seen_(net.place_count(), 0) {}
+
+  [[nodiscard]] std::uint32_t stride() const {
+    return static_cast<std::uint32_t>(net_.place_count() * sizeof(std::uint32_t));
+  }
+  void encode_initial(std::uint8_t* out) const {
+    std::memcpy(out, net_.initial.data(), net_.place_count() * sizeof(std::uint32_t));
+  }
+  /// Records the counts of a new state; true when some place reached a count never seen before.
+  bool observe_new(const std::uint8_t* bytes) {
+    bool fresh_max = false;
+    for (std::size_t p = 0; p < max_seen_.size(); ++p) {
+      std::uint32_t v = 0;
+      std::memcpy(&v, bytes + p * sizeof(std::uint32_t), sizeof v);
+      if (v > max_seen_[p]) {
+        max_seen_[p] = v;
+        fresh_max = true;
+      }
+    }
+    return fresh_max;
+  }
+  void load(const std::uint8_t* bytes, Marking& m) const {
+    m.c.resize(net_.place_count());
+    std::memcpy(m.c.data(), bytes, net_.place_count() * sizeof(std::uint32_t));
+  }
+  void store(const Marking& m, std::uint8_t* bytes) const {
+    std::memcpy(bytes, m.c.data(), m.c.size() * sizeof(std::uint32_t));
+  }
+  template <typename F>
+  void for_each_marked(const Marking& m, F&& f) const {
+    for (std::size_t p = 0; p < m.c.size(); ++p) {
+      if (m.c[p] != 0) f(static_cast<PlaceId>(p));
+    }
+  }
+  [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
+    for (const auto& a : net_.inputs[t]) {
+      if (m.c[a.place] < a.weight) return false;
+    }
+    for (const auto& a : net_.reads[t]) {
+      if (m.c[a.place] < a.weight) return false;
+    }
+    for (const auto& g : net_.permissive[t]) {
+      if (g.kind == GateKind::PLACE && m.c[g.index] == 0) return false;
+    }
+    for (const auto& g : net_.inhibitive[t]) {
+      if (g.kind == GateKind::PLACE && m.c[g.index] != 0) return false;
+    }
+    for (const auto& a : net_.outputs[t]) {
+      const std::uint64_t after = std::uint64_t{m.c[a.place]} + a.weight;
+      if (net_.capacity[a.place] != UNBOUNDED && !consumes(t, a.place) && after > net_.capacity[a.place]) {
+        return false;
+      }
+    }
+    return true;
+  }
+  void fire(TransitionId t, const Marking& m, Marking& out) const {
+    out.c = m.c;
+    for (const auto& a : net_.inputs[t]) out.c[a.place] -= a.weight;
+    for (const auto& a : net_.outputs[t]) {
+      const std::uint64_t after = std::uint64_t{out.c[a.place]} + a.weight;
+      // Far beyond any bound a cell needs; the pump check reports long before this on real nets.
+      out.c[a.place] = after >= (1ULL << 31) ? (1U << 31) : static_cast<std::uint32_t>(after);
+    }
+  }
+
+ private:
+  [[nodiscard]] bool consumes(TransitionId t, PlaceId p) const {
+    return std::any_of(net_.inputs[t].begin(), net_.inputs[t].end(),
+                       [&](const WeightedPlace& a) { return a.place == p; });
+  }
+
+  const CompiledNet& net_;
+  std::vector<std::uint32_t> max_seen_;
+};
+
+}  // namespace
+
+StateSpace StateSpace::explore(const CompiledNet& net, const ExploreOptions& options) {
+  if (bit_store_possible(net) && (net.place_count() + 63) / 64 <= MAX_WORDS) {
+    StateSpace out;
+    out.bit_store_ = true;
+    try {
+      Explorer<BitMode>(net, options, out).run();
+      return out;
+    } catch (const Overflow&) {
+      // A second token in a place: start again with counts.
+    }
+  }
+  StateSpace out;
+  out.bit_store_ = false;
+  Explorer<CountMode>(net, options, out).run();
+  return out;
+}
+
+std::pair<std::uint64_t, std::uint64_t> explore_baseline(const CompiledNet& net) {
+  const std::size_t np = net.place_count();
+  const std::size_t nt = net.transition_count();
+  const std::size_t words = (np + 63) / 64;
+  using Bits = std::vector<std::uint64_t>;
+  struct BitsHash {
+    std::size_t operator()(const Bits& b) const {
+      std::size_t h = 0;
+      for (auto w : b) h ^= std::hash<std::uint64_t>{}(w) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+      return h;
+    }
+  };
+  std::vector<Bits> need(nt, Bits(words, 0));
+  std::vector<Bits> pre(nt, Bits(words, 0));
+  std::vector<Bits> post(nt, Bits(words, 0));
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (const auto& a : net.inputs[t]) {
+      need[t][a.place / 64] |= 1ULL << (a.place % 64);
+      pre[t][a.place / 64] |= 1ULL << (a.place % 64);
+    }
+    for (const auto& a : net.reads[t]) need[t][a.place / 64] |= 1ULL << (a.place % 64);
+    for (const auto& a : net.outputs[t]) post[t][a.place / 64] |= 1ULL << (a.place % 64);
+  }
+  Bits initial(words, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    if (net.initial[p] != 0) initial[p / 64] |= 1ULL << (p % 64);
+  }
+  std::unordered_set<Bits, BitsHash> seen;
+  std::vector<Bits> queue;
+  seen.insert(initial);
+  queue.push_back(initial);
+  std::uint64_t edges = 0;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Bits m = queue[head];
+    for (std::size_t t = 0; t < nt; ++t) {
+      bool ok = true;
+      for (std::size_t k = 0; k < words && ok; ++k) ok = (m[k] & need[t][k]) == need[t][k];
+      if (!ok) continue;
+      Bits next(words);
+      for (std::size_t k = 0; k < words; ++k) next[k] = (m[k] & ~pre[t][k]) | post[t][k];
+      ++edges;
+      if (seen.insert(next).second) queue.push_back(std::move(next));
+    }
+  }
+  return {seen.size(), edges};
+}
+
+}  // namespace cellnet::core
