@@ -7,8 +7,11 @@
 // (3) a flat open-addressing table of 32-bit state numbers over a chunked array of packed markings.
 #include "cellnet/core/state_space.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cstring>
+#include <new>
 #include <unordered_set>
 
 namespace cellnet::core {
@@ -42,63 +45,150 @@ inline std::uint64_t hash_bytes(const std::uint8_t* p, std::uint32_t n) {
   return mix(h);
 }
 
+}  // namespace
+
+namespace detail {
+
+/// Zeroed memory straight from mmap, on transparent huge pages when large: the table and the markings are
+/// touched at random, and with 4 KiB pages nearly every probe would also miss the TLB.
+class PageBuffer {
+ public:
+  PageBuffer() = default;
+  explicit PageBuffer(std::size_t bytes) : bytes_(round_up(bytes)) {
+    void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc{};
+    if (bytes_ >= HUGE_PAGE) madvise(p, bytes_, MADV_HUGEPAGE);
+    data_ = static_cast<std::uint8_t*>(p);
+  }
+  ~PageBuffer() {
+    if (data_ != nullptr) munmap(data_, bytes_);
+  }
+  PageBuffer(const PageBuffer&) = delete;
+  PageBuffer& operator=(const PageBuffer&) = delete;
+  PageBuffer(PageBuffer&& o) noexcept : data_(o.data_), bytes_(o.bytes_) { o.data_ = nullptr; }
+  PageBuffer& operator=(PageBuffer&& o) noexcept {
+    std::swap(data_, o.data_);
+    std::swap(bytes_, o.bytes_);
+    return *this;
+  }
+  [[nodiscard]] std::uint8_t* data() const { return data_; }
+
+ private:
+  static constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
+  static std::size_t round_up(std::size_t bytes) {
+    const std::size_t unit = bytes >= HUGE_PAGE ? HUGE_PAGE : 4096;
+    return (bytes + unit - 1) / unit * unit;
+  }
+  std::uint8_t* data_ = nullptr;
+  std::size_t bytes_ = 0;
+};
+
+}  // namespace detail
+
+namespace {
+
+using detail::PageBuffer;
+
 constexpr std::uint32_t CHUNK_SHIFT = 16;
 constexpr std::uint32_t CHUNK_STATES = 1U << CHUNK_SHIFT;
 
 }  // namespace
 
-/// Packed markings in chunks (no reallocation copies, little slack) and a linear-probing table of state+1.
+/// Packed markings in chunks (no reallocation copies, little slack) and a linear-probing table of 32-bit
+/// slots: the low 26 bits hold state+1, the high 6 bits a tag from the hash, so a probe that meets another
+/// state's slot rarely has to read that state's marking (the cache miss that dominates exploration).
 class StateSpace::Store {
  public:
-  explicit Store(std::uint32_t stride) : stride_(stride == 0 ? 1 : stride), table_(1024, 0), mask_(1023) {}
+  static constexpr std::uint32_t ID_BITS = 26;
+  static constexpr std::uint32_t ID_MASK = (1U << ID_BITS) - 1;
+  /// States a store can hold (the tag shares the slot with the state number).
+  static constexpr std::uint64_t MAX_STATES = ID_MASK - 1;
+
+  explicit Store(std::uint32_t stride)
+      : stride_(stride == 0 ? 1 : stride), table_(1024 * sizeof(std::uint32_t)), slots_(1024), mask_(1023) {}
 
   [[nodiscard]] std::uint64_t size() const { return size_; }
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
   [[nodiscard]] const std::uint8_t* at(StateId s) const {
-    return chunks_[s >> CHUNK_SHIFT].get() + std::size_t{s & (CHUNK_STATES - 1)} * stride_;
+    return chunks_[s >> CHUNK_SHIFT].data() + std::size_t{s & (CHUNK_STATES - 1)} * stride_;
   }
   [[nodiscard]] std::size_t bytes() const {
-    return chunks_.size() * std::size_t{CHUNK_STATES} * stride_ + table_.size() * sizeof(std::uint32_t);
+    return chunks_.size() * std::size_t{CHUNK_STATES} * stride_ + slots_ * sizeof(std::uint32_t);
   }
+  [[nodiscard]] std::uint64_t hash(const std::uint8_t* bytes) const { return hash_bytes(bytes, stride_); }
+  void prefetch(std::uint64_t h) const { __builtin_prefetch(table() + (h & mask_)); }
 
   /// Finds the marking or, when `may_insert`, adds it. Returns {state, inserted}; state UINT32_MAX when absent.
-  std::pair<StateId, bool> find_or_insert(const std::uint8_t* bytes, bool may_insert) {
-    const std::uint64_t h = hash_bytes(bytes, stride_);
+  std::pair<StateId, bool> find_or_insert(const std::uint8_t* bytes, std::uint64_t h, bool may_insert) {
+    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 58) << ID_BITS;
+    std::uint32_t* slots = table();
     std::size_t slot = h & mask_;
     while (true) {
-      const std::uint32_t v = table_[slot];
+      const std::uint32_t v = slots[slot];
       if (v == 0) break;
-      if (std::memcmp(at(v - 1), bytes, stride_) == 0) return {v - 1, false};
+      if ((v & ~ID_MASK) == tag && equal(at((v & ID_MASK) - 1), bytes)) return {(v & ID_MASK) - 1, false};
       slot = (slot + 1) & mask_;
     }
-    if (!may_insert) return {UINT32_MAX, false};
+    if (!may_insert || size_ >= MAX_STATES) return {UINT32_MAX, false};
     const auto s = static_cast<StateId>(size_);
     if ((s >> CHUNK_SHIFT) >= chunks_.size()) {
-      chunks_.emplace_back(new std::uint8_t[std::size_t{CHUNK_STATES} * stride_]);
+      chunks_.emplace_back(std::size_t{CHUNK_STATES} * stride_);
     }
     std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
-    table_[slot] = s + 1;
+    slots[slot] = tag | (s + 1);
     ++size_;
-    if (size_ * 4 > table_.size() * 3) grow();
+    if (size_ * 4 > slots_ * 3) grow();
     return {s, true};
   }
 
  private:
-  void grow() {
-    std::vector<std::uint32_t> bigger(table_.size() * 2, 0);
-    const std::size_t mask = bigger.size() - 1;
-    for (std::uint64_t s = 0; s < size_; ++s) {
-      std::size_t slot = hash_bytes(at(static_cast<StateId>(s)), stride_) & mask;
-      while (bigger[slot] != 0) slot = (slot + 1) & mask;
-      bigger[slot] = static_cast<std::uint32_t>(s + 1);
+  [[nodiscard]] bool equal(const std::uint8_t* a, const std::uint8_t* b) const {
+    std::uint32_t i = 0;
+    for (; i + 8 <= stride_; i += 8) {
+      std::uint64_t x = 0;
+      std::uint64_t y = 0;
+      std::memcpy(&x, a + i, 8);
+      std::memcpy(&y, b + i, 8);
+      if (x != y) return false;
     }
-    table_ = std::move(bigger);
+    for (; i < stride_; ++i) {
+      if (a[i] != b[i]) return false;
+    }
+    return true;
+  }
+
+  void grow() {
+    const std::size_t slots = slots_ * 2;
+    PageBuffer bigger_buffer(slots * sizeof(std::uint32_t));
+    auto* bigger = reinterpret_cast<std::uint32_t*>(bigger_buffer.data());
+    const std::size_t mask = slots - 1;
+    // Rehash in small batches: hash and prefetch a batch's slots, then place them (hides the cache misses).
+    constexpr std::uint64_t BATCH = 16;
+    std::uint64_t hashes[BATCH];
+    for (std::uint64_t first = 0; first < size_; first += BATCH) {
+      const std::uint64_t count = std::min(BATCH, size_ - first);
+      for (std::uint64_t i = 0; i < count; ++i) {
+        hashes[i] = hash_bytes(at(static_cast<StateId>(first + i)), stride_);
+        __builtin_prefetch(&bigger[hashes[i] & mask], 1);
+      }
+      for (std::uint64_t i = 0; i < count; ++i) {
+        const std::uint64_t h = hashes[i];
+        std::size_t slot = h & mask;
+        while (bigger[slot] != 0) slot = (slot + 1) & mask;
+        bigger[slot] = (static_cast<std::uint32_t>(h >> 58) << ID_BITS) | static_cast<std::uint32_t>(first + i + 1);
+      }
+    }
+    table_ = std::move(bigger_buffer);
+    slots_ = slots;
     mask_ = mask;
   }
 
+  [[nodiscard]] std::uint32_t* table() const { return reinterpret_cast<std::uint32_t*>(table_.data()); }
+
   std::uint32_t stride_;
-  std::vector<std::unique_ptr<std::uint8_t[]>> chunks_;
-  std::vector<std::uint32_t> table_;
+  std::vector<PageBuffer> chunks_;
+  PageBuffer table_;
+  std::size_t slots_;
   std::size_t mask_;
   std::uint64_t size_ = 0;
 };
@@ -237,31 +327,53 @@ class Explorer {
     const bool parents = options_.keep_parents || Mode::NEEDS_PARENTS;
     std::vector<std::uint8_t> initial(mode_.stride(), 0);
     mode_.encode_initial(initial.data());
-    store.find_or_insert(initial.data(), true);
+    store.find_or_insert(initial.data(), store.hash(initial.data()), true);
     if (parents) {
       out_.parent_.push_back(0);
       out_.parent_transition_.push_back(0);
     }
     mode_.observe_new(initial.data());
-    const std::uint64_t limit = options_.max_states == 0 ? UINT32_MAX - 1 : options_.max_states;
+    const std::uint64_t limit = std::min<std::uint64_t>(options_.max_states == 0 ? UINT64_MAX : options_.max_states,
+                                                        StateSpace::Store::MAX_STATES);
     std::uint64_t next_report = CHUNK_STATES;
     bool stop = false;
     typename Mode::Marking cur{};
     typename Mode::Marking next{};
-    std::vector<std::uint8_t> packed(mode_.stride(), 0);
+    // Successors of one state are made first and looked up afterwards, so the table lines they need are
+    // prefetched while the others are computed.
+    std::vector<std::uint8_t> batch;
+    std::vector<std::uint64_t> hashes;
+    std::vector<TransitionId> fired;
     for (std::uint64_t s = 0; s < store.size() && !stop; ++s) {
       mode_.load(store.at(static_cast<StateId>(s)), cur);
       if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
+      fired.clear();
+      hashes.clear();
       auto try_fire = [&](TransitionId t) {
-        if (stop || !mode_.enabled(t, cur)) return;
+        if (!mode_.enabled(t, cur)) return;
         mode_.fire(t, cur, next);
-        mode_.store(next, packed.data());
+        const std::size_t k = fired.size();
+        if (batch.size() < (k + 1) * mode_.stride()) batch.resize((k + 1) * mode_.stride() * 2);
+        std::uint8_t* packed_next = batch.data() + k * mode_.stride();
+        mode_.store(next, packed_next);
+        const std::uint64_t h = store.hash(packed_next);
+        store.prefetch(h);
+        hashes.push_back(h);
+        fired.push_back(t);
+      };
+      mode_.for_each_marked(cur, [&](PlaceId p) {
+        for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
+      });
+      for (TransitionId t : watch_.always) try_fire(t);
+      for (std::size_t k = 0; k < fired.size(); ++k) {
+        const TransitionId t = fired[k];
+        const std::uint8_t* packed_next = batch.data() + k * mode_.stride();
         const bool room = store.size() < limit;
-        auto [target, inserted] = store.find_or_insert(packed.data(), room);
+        auto [target, inserted] = store.find_or_insert(packed_next, hashes[k], room);
         if (target == UINT32_MAX) {
           out_.partial_ = true;
           stop = true;
-          return;
+          break;
         }
         ++out_.edges_;
         if (options_.keep_graph) {
@@ -273,13 +385,12 @@ class Explorer {
             out_.parent_.push_back(static_cast<StateId>(s));
             out_.parent_transition_.push_back(t);
           }
-          if (mode_.observe_new(packed.data()) && check_unbounded(target)) stop = true;
+          if (mode_.observe_new(packed_next) && check_unbounded(target)) {
+            stop = true;
+            break;
+          }
         }
-      };
-      mode_.for_each_marked(cur, [&](PlaceId p) {
-        for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
-      });
-      for (TransitionId t : watch_.always) try_fire(t);
+      }
       if (options_.progress && store.size() >= next_report) {
         next_report = store.size() + CHUNK_STATES;
         options_.progress(store.size(), out_.edges_, store.bytes());

@@ -1,0 +1,92 @@
+// State-space exploration speed on the performance tier of ../shared/mcc (issue 3): BM_StateSpace is the
+// explorer `cellnet analyze` uses (counting only), BM_StateSpaceBaseline the plain search it is measured against.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/state_space.hpp"
+
+namespace {
+
+const char* const MODELS[] = {"Dekker-PT-015", "SharedMemory-PT-000010", "Railroad-PT-010", "Peterson-PT-3",
+                              "ResAllocation-PT-R020C002"};
+
+std::string mcc_dir() {
+  if (const char* env = std::getenv("CELLNET_MCC_DIR")) return env;
+  return CELLNET_MCC_DEFAULT_DIR;
+}
+
+std::shared_ptr<const cellnet::core::CompiledNet> load(const std::string& model) {
+  auto loaded = cellnet::core::load_net(mcc_dir() + "/models/" + model + ".pnml");
+  if (!loaded.ok()) return nullptr;
+  return cellnet::core::compile(*loaded.net, cellnet::core::Semantics::PT);
+}
+
+void set_counters(benchmark::State& state, std::uint64_t states, std::uint64_t edges, double bytes) {
+  state.counters["states"] = static_cast<double>(states);
+  state.counters["states_per_s"] =
+      benchmark::Counter(static_cast<double>(states), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["edges_per_s"] =
+      benchmark::Counter(static_cast<double>(edges), benchmark::Counter::kIsIterationInvariantRate);
+  if (bytes > 0) state.counters["bytes_per_state"] = bytes / static_cast<double>(states);
+}
+
+void state_space(benchmark::State& state, const std::string& model) {
+  auto net = load(model);
+  if (!net) {
+    state.SkipWithError(("model not found under " + mcc_dir()).c_str());
+    return;
+  }
+  std::uint64_t states = 0;
+  std::uint64_t edges = 0;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    auto space = cellnet::core::StateSpace::explore(*net, cellnet::core::ExploreOptions{});
+    states = space.state_count();
+    edges = space.edge_count();
+    bytes = space.store_bytes();
+    benchmark::DoNotOptimize(states);
+  }
+  set_counters(state, states, edges, static_cast<double>(bytes));
+  state.counters["places"] = static_cast<double>(net->place_count());
+  state.counters["bytes_goal"] = static_cast<double>((net->place_count() + 7) / 8 + 16);
+}
+
+void baseline(benchmark::State& state, const std::string& model) {
+  auto net = load(model);
+  if (!net) {
+    state.SkipWithError(("model not found under " + mcc_dir()).c_str());
+    return;
+  }
+  std::pair<std::uint64_t, std::uint64_t> result;
+  for (auto _ : state) {
+    result = cellnet::core::explore_baseline(*net);
+    benchmark::DoNotOptimize(result);
+  }
+  set_counters(state, result.first, result.second, 0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (const char* model : MODELS) {
+    benchmark::RegisterBenchmark((std::string("BM_StateSpace/") + model).c_str(), state_space, std::string(model))
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("BM_StateSpaceBaseline/") + model).c_str(), baseline,
+                                 std::string(model))
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
