@@ -7,10 +7,14 @@ add_library(cellnet_core
   src/net_loader.cpp
   src/compiled_net.cpp
   src/engine.cpp
+  src/yaml_net_writer.cpp
+  src/dot_writer.cpp
+  src/table_writer.cpp
+  src/sim_script.cpp
+  src/simulator.cpp
   src/xml_reader.cpp
   src/pnml_reader.cpp
   src/pnml_writer.cpp
-  src/yaml_net_writer.cpp
   src/state_space.cpp
   src/structural_analysis.cpp
   src/analysis.cpp

@@ -1,5 +1,6 @@
 // Writes a Net as PNML: the P/T structure for every tool, cellnet's own data in toolspecific blocks.
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -30,6 +31,18 @@ std::string number(double v) {
   return buf;
 }
 
+/// A path as stored (relative to the current directory) made relative to the file being written.
+std::string relative_to(const std::string& path, const std::string& output_file) {
+  if (path.empty()) return path;
+  const std::filesystem::path p(path);
+  const std::filesystem::path base = std::filesystem::path(output_file).parent_path();
+  if (p.is_absolute() || base.empty()) return p.lexically_normal().string();
+  std::error_code ec;
+  const auto rel = std::filesystem::absolute(p, ec).lexically_normal().lexically_relative(
+      std::filesystem::absolute(base, ec).lexically_normal());
+  return rel.empty() ? p.string() : rel.string();
+}
+
 void write_name(std::ostream& out, const std::string& indent, const std::string& text) {
   out << indent << "<name><text>" << escape(text) << "</text></name>\n";
 }
@@ -41,7 +54,8 @@ void write_position(std::ostream& out, const std::string& indent, const std::opt
 
 }  // namespace
 
-std::string to_pnml(const Net& net) {
+std::string to_pnml(const Net& net, const std::string& output_file) {
+  auto path = [&](const std::string& p) { return escape(relative_to(p, output_file)); };
   // PNML ids share one space: arcs and the page get ids no place or transition uses.
   std::set<std::string> used;
   for (const auto& p : net.places) used.insert(p.id);
@@ -85,12 +99,12 @@ std::string to_pnml(const Net& net) {
       }
       if (!p.controller.empty()) out << "          <controller>" << escape(p.controller) << "</controller>\n";
       if (p.mutex) out << "          <mutex>true</mutex>\n";
-      if (!p.subnet.empty()) out << "          <subnet>" << escape(p.subnet) << "</subnet>\n";
+      if (!p.subnet.empty()) out << "          <subnet>" << path(p.subnet) << "</subnet>\n";
       if (p.action) {
         const ActionBinding& a = *p.action;
         out << "          <action device=\"" << escape(a.device) << "\" command=\"" << escape(a.command) << "\"";
-        if (!a.program.empty()) out << " program=\"" << escape(a.program) << "\"";
-        if (!a.positions.empty()) out << " positions=\"" << escape(a.positions) << "\"";
+        if (!a.program.empty()) out << " program=\"" << path(a.program) << "\"";
+        if (!a.positions.empty()) out << " positions=\"" << path(a.positions) << "\"";
         if (a.timeout_s) out << " timeout=\"" << number(*a.timeout_s) << "\"";
         if (!a.alarm.empty()) out << " alarm=\"" << escape(a.alarm) << "\"";
         if (a.params.empty()) {

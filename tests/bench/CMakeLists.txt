@@ -1,6 +1,16 @@
-
-# bench_analysis: state-space exploration on the MCC performance tier (issue 3).
 find_package(benchmark REQUIRED)
-add_executable(bench_analysis bench_analysis.cpp)
-target_link_libraries(bench_analysis PRIVATE cellnet::core benchmark::benchmark cellnet_warnings)
-target_compile_definitions(bench_analysis PRIVATE CELLNET_MCC_DEFAULT_DIR="${CMAKE_SOURCE_DIR}/../shared/mcc")
+
+# One binary per part; tools/bench.sh runs every build/bin/bench_* with JSON output into build/bench/.
+function(cellnet_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark cellnet_warnings)
+  target_compile_definitions(${name} PRIVATE CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+
+cellnet_add_benchmark(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE cellnet::core)
+
+# bench_analysis: state-space exploration on the MCC performance tier (issue 3); the models are found through
+# CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
+cellnet_add_benchmark(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE cellnet::core)

@@ -17,7 +17,7 @@ const char* const MODELS[] = {"Dekker-PT-015", "SharedMemory-PT-000010", "Railro
 
 std::string mcc_dir() {
   if (const char* env = std::getenv("CELLNET_MCC_DIR")) return env;
-  return CELLNET_MCC_DEFAULT_DIR;
+  return std::string(CELLNET_SOURCE_DIR) + "/../shared/mcc";
 }
 
 std::shared_ptr<const cellnet::core::CompiledNet> load(const std::string& model) {

@@ -1,22 +1,9 @@
-# Analysis and PNML tests (issue 3). One executable per test file.
-function(cellnet_analysis_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE cellnet::core GTest::gtest_main cellnet_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-endfunction()
-
-cellnet_analysis_test(test_pnml)
-cellnet_analysis_test(test_analysis)
-
-# Drives the cellnet binary the way a user does; finds ../shared/mcc through CELLNET_MCC_DIR.
-add_executable(test_mcc_correctness test_mcc_correctness.cpp)
-target_link_libraries(test_mcc_correctness PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json cellnet_warnings)
-target_compile_definitions(test_mcc_correctness PRIVATE
-  CELLNET_BINARY="$<TARGET_FILE:cellnet>"
-  CELLNET_MCC_DEFAULT_DIR="${CMAKE_SOURCE_DIR}/../shared/mcc")
-if(CELLNET_ENABLE_ASAN)
-  # Under the sanitizers the models above 30,000 states are left to the main tree (reported as skipped).
-  target_compile_definitions(test_mcc_correctness PRIVATE CELLNET_MCC_MAX_STATES=30000)
-endif()
-add_dependencies(test_mcc_correctness cellnet)
-gtest_discover_tests(test_mcc_correctness DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mcc TIMEOUT 300)
+# Every tests/core/test_*.cpp goes into one binary, so adding a test file needs no edit here.
+file(GLOB core_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(test_core ${core_test_sources})
+target_link_libraries(test_core PRIVATE cellnet::core GTest::gtest_main cellnet_warnings)
+target_include_directories(test_core PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_core PRIVATE
+  CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)

@@ -4,7 +4,7 @@
 
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/core/pnml.hpp"
-#include "cellnet/core/yaml_net_writer.hpp"
+#include "cellnet/core/net_export.hpp"
 
 namespace cellnet::core {
 namespace {

@@ -3,6 +3,9 @@ add_library(cellnet_cli STATIC
   cli.cpp
   commands.cpp
   check_command.cpp
+  export_command.cpp
+  sim_command.cpp
+  net_input.cpp
   analyze_command.cpp
   import_command.cpp
 )

@@ -4,7 +4,7 @@
 
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/core/pnml.hpp"
-#include "cellnet/core/yaml_net_writer.hpp"
+#include "cellnet/core/net_export.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -29,7 +29,7 @@ class ImportCommand final : public Command {
     }
     // The YAML file must say what the PNML file left to its own default.
     if (!result.net->semantics_given) result.net->semantics_given = result.net->semantics == core::Semantics::PT;
-    const std::string text = core::to_yaml(*result.net);
+    const std::string text = core::to_yaml(*result.net, output_);
     if (output_.empty()) {
       std::cout << text;
       return OK;

@@ -75,8 +75,9 @@ class Engine {
   /// @note real-time safe: no allocation.
   bool set_signal(SignalId signal, bool value) noexcept;
   /// Reports the end of the command that action place `place` sent. Ignored (returns false) when the
-  /// place holds no running command, so a late or repeated status cannot fire anything twice.
-  bool report_status(PlaceId place, CommandStatus status) noexcept;
+  /// place holds no running command, or `command_seq` (when not 0) names an older one, so a late or
+  /// repeated status cannot fire anything twice.
+  bool report_status(PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
   /// Operator choice for `external` arbitration: lets `transition` win its conflict once.
   void choose(TransitionId transition) noexcept;
   /// Acknowledges an alarm: clears its signal. Returns false when it was not raised.
@@ -141,6 +142,10 @@ class Engine {
   std::vector<PlaceId> arc_place_;
   std::vector<std::uint32_t> arc_weight_;
   std::vector<CompiledGate> gates_;
+  std::vector<std::uint32_t> touch_begin_;     ///< per place, into touch_list_ (CSR of place_touches)
+  std::vector<TransitionId> touch_list_;
+  std::vector<std::uint32_t> consumer_begin_;  ///< per place, into consumer_list_ (CSR of place_consumers)
+  std::vector<TransitionId> consumer_list_;
   std::vector<std::int64_t> alarm_signal_;  ///< per action: signal raised on timeout, -1 when none
   std::vector<SignalId> done_signal_;       ///< per place: its `done:P` signal (`failed:P` is the next one)
 

@@ -17,7 +17,8 @@ LoadResult parse_pnml(std::string_view text, const std::string& file);
 LoadResult read_pnml_file(const std::string& path);
 
 /// Writes a net as PNML: P/T structure any tool reads, read arcs as side loops, gates, capacities and actions
-/// in a toolspecific block. parse_pnml(to_pnml(net)) gives back the same net.
-std::string to_pnml(const Net& net);
+/// in a toolspecific block. parse_pnml(to_pnml(net)) gives back the same net. File paths inside (programs,
+/// positions, subnets) are written relative to `output_file`'s directory (empty: the current directory).
+std::string to_pnml(const Net& net, const std::string& output_file = {});
 
 }  // namespace cellnet::core

@@ -21,7 +21,7 @@ struct Answer {
 
 std::string mcc_dir() {
   if (const char* env = std::getenv("CELLNET_MCC_DIR")) return env;
-  return CELLNET_MCC_DEFAULT_DIR;
+  return std::string(CELLNET_SOURCE_DIR) + "/../shared/mcc";
 }
 
 bool under_ci() {
@@ -80,7 +80,7 @@ TEST_P(MccCorrectness, AnalyzeAgreesWithTheContestAnswers) {
   if (std::stoull(a.fields.at("states")) > state_budget()) {
     GTEST_SKIP() << a.model << " has " << a.fields.at("states") << " states; checked in the main tree only";
   }
-  const std::string cmd = std::string("\"") + CELLNET_BINARY + "\" analyze --json --quiet --semantics pt \"" +
+  const std::string cmd = std::string("\"") + CELLNET_BINARY_DIR + "/bin/cellnet\" analyze --json --quiet --semantics pt \"" +
                           mcc_dir() + "/models/" + a.model + ".pnml\"";
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
