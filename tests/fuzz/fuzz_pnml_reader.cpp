@@ -1,0 +1,29 @@
+// libFuzzer target: the PNML reader (and its XML reader), the writer and a bounded analysis must never
+// crash, hang or leak on any input; what the reader accepts must survive a write-and-read round trip.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "cellnet/core/analysis.hpp"
+#include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/pnml.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  auto result = cellnet::core::parse_pnml(text, "fuzz.pnml");
+  if (!result.net) return 0;
+  const std::string written = cellnet::core::to_pnml(*result.net);
+  auto again = cellnet::core::parse_pnml(written, "again.pnml");
+  if (!again.ok()) std::abort();  // the writer produced something its own reader refuses
+  if (!cellnet::core::validate(*result.net).ok()) return 0;
+  bool flat = true;
+  for (const auto& p : result.net->places) flat = flat && p.subnet.empty();
+  if (!flat) return 0;
+  cellnet::core::AnalysisOptions options;
+  options.max_states = 256;
+  options.max_invariants = 16;
+  (void)cellnet::core::analyze(*cellnet::core::compile(*result.net), options);
+  return 0;
+}
