@@ -12,6 +12,7 @@ add_library(cellnet_core
   src/table_writer.cpp
   src/sim_script.cpp
   src/simulator.cpp
+  src/cell_config.cpp
   src/xml_reader.cpp
   src/pnml_reader.cpp
   src/pnml_writer.cpp
