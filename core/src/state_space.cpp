@@ -325,7 +325,9 @@ class Explorer {
     out_.store_ = std::make_unique<StateSpace::Store>(mode_.stride());
     StateSpace::Store& store = *out_.store_;
     const bool parents = options_.keep_parents || Mode::NEEDS_PARENTS;
-    std::vector<std::uint8_t> initial(mode_.stride(), 0);
+    // The store's stride is at least one byte (a net without places still has its one, empty marking).
+    const std::size_t stride = store.stride();
+    std::vector<std::uint8_t> initial(stride, 0);
     mode_.encode_initial(initial.data());
     store.find_or_insert(initial.data(), store.hash(initial.data()), true);
     if (parents) {
@@ -353,8 +355,8 @@ class Explorer {
         if (!mode_.enabled(t, cur)) return;
         mode_.fire(t, cur, next);
         const std::size_t k = fired.size();
-        if (batch.size() < (k + 1) * mode_.stride()) batch.resize((k + 1) * mode_.stride() * 2);
-        std::uint8_t* packed_next = batch.data() + k * mode_.stride();
+        if (batch.size() < (k + 1) * stride) batch.resize((k + 1) * stride * 2);
+        std::uint8_t* packed_next = batch.data() + k * stride;
         mode_.store(next, packed_next);
         const std::uint64_t h = store.hash(packed_next);
         store.prefetch(h);
@@ -367,7 +369,7 @@ class Explorer {
       for (TransitionId t : watch_.always) try_fire(t);
       for (std::size_t k = 0; k < fired.size(); ++k) {
         const TransitionId t = fired[k];
-        const std::uint8_t* packed_next = batch.data() + k * mode_.stride();
+        const std::uint8_t* packed_next = batch.data() + k * stride;
         const bool room = store.size() < limit;
         auto [target, inserted] = store.find_or_insert(packed_next, hashes[k], room);
         if (target == UINT32_MAX) {

@@ -32,6 +32,12 @@ class XmlParser {
 
   XmlParseResult run() {
     XmlParseResult result;
+    if (const std::size_t nul = text_.find('\0'); nul != std::string_view::npos) {
+      // XML has no NUL character anywhere; refuse it before it can reach a label or an attribute.
+      for (std::size_t i = 0; i < nul; ++i) line_ += text_[i] == '\n' ? 1 : 0;
+      error("NUL character in the document");
+      return fail(result);
+    }
     if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
     skip_misc(true);
     if (failed()) return fail(result);

@@ -294,6 +294,22 @@ TEST(Analysis, JsonHasTheKeysOfTheIssue) {
   }
 }
 
+TEST(Analysis, NetWithoutPlacesHasOneMarking) {
+  const Net net = net_from("net: empty\nplaces: []\ntransitions: []\n");
+  const auto sut = analyse(net, Semantics::PT);
+  EXPECT_EQ(sut.states, 1U);
+  EXPECT_EQ(sut.edges, 0U);
+  EXPECT_TRUE(*sut.deadlock);
+}
+
+TEST(Analysis, SourceTransitionWithoutPlacesIsAnEdgeBackToTheSameMarking) {
+  const Net net = net_from("semantics: pt\nplaces: []\ntransitions:\n  - {id: tick}\n");
+  const auto sut = analyse(net, Semantics::PT);
+  EXPECT_EQ(sut.states, 1U);
+  EXPECT_EQ(sut.edges, 1U);
+  EXPECT_TRUE(*sut.live);
+}
+
 TEST(StateSpace, BaselineAgreesWithTheExplorer) {
   const auto net = compile(net_from(FIG9), Semantics::PT);
   const auto sut = StateSpace::explore(*net, ExploreOptions{});
