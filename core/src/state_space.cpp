@@ -115,8 +115,29 @@ class StateSpace::Store {
   [[nodiscard]] std::size_t bytes() const {
     return chunks_.size() * std::size_t{CHUNK_STATES} * stride_ + slots_ * sizeof(std::uint32_t);
   }
-  [[nodiscard]] std::uint64_t hash(const std::uint8_t* bytes) const { return hash_bytes(bytes, stride_); }
+  [[nodiscard]] std::uint64_t hash(const std::uint8_t* bytes) const {
+    if (zobrist_.empty()) return hash_bytes(bytes, stride_);
+    // Bit-set markings hash as the XOR of one random key per marked place (Zobrist), so that a firing's
+    // hash is the parent's XOR a per-transition constant.
+    std::uint64_t h = 0;
+    for (std::uint32_t i = 0; i < stride_; ++i) {
+      std::uint32_t byte = bytes[i];
+      while (byte != 0) {
+        const int b = __builtin_ctz(byte);
+        byte &= byte - 1;
+        h ^= zobrist_[i * 8 + static_cast<std::uint32_t>(b)];
+      }
+    }
+    return h;
+  }
+  /// Switches to Zobrist hashing with one key per place (bit-set stores only; before the first insert).
+  void use_zobrist(std::vector<std::uint64_t> keys) { zobrist_ = std::move(keys); }
   void prefetch(std::uint64_t h) const { __builtin_prefetch(table() + (h & mask_)); }
+  /// Second stage: once the slot is cached, prefetch the marking a matching tag points at.
+  void prefetch_marking(std::uint64_t h) const {
+    const std::uint32_t v = table()[h & mask_];
+    if (v != 0 && (v >> ID_BITS) == static_cast<std::uint32_t>(h >> 58)) __builtin_prefetch(at((v & ID_MASK) - 1));
+  }
 
   /// Finds the marking or, when `may_insert`, adds it. Returns {state, inserted}; state UINT32_MAX when absent.
   std::pair<StateId, bool> find_or_insert(const std::uint8_t* bytes, std::uint64_t h, bool may_insert) {
@@ -168,7 +189,7 @@ class StateSpace::Store {
     for (std::uint64_t first = 0; first < size_; first += BATCH) {
       const std::uint64_t count = std::min(BATCH, size_ - first);
       for (std::uint64_t i = 0; i < count; ++i) {
-        hashes[i] = hash_bytes(at(static_cast<StateId>(first + i)), stride_);
+        hashes[i] = hash(at(static_cast<StateId>(first + i)));
         __builtin_prefetch(&bigger[hashes[i] & mask], 1);
       }
       for (std::uint64_t i = 0; i < count; ++i) {
@@ -186,6 +207,7 @@ class StateSpace::Store {
   [[nodiscard]] std::uint32_t* table() const { return reinterpret_cast<std::uint32_t*>(table_.data()); }
 
   std::uint32_t stride_;
+  std::vector<std::uint64_t> zobrist_;
   std::vector<PageBuffer> chunks_;
   PageBuffer table_;
   std::size_t slots_;
@@ -323,6 +345,7 @@ class Explorer {
     out_.gate_blocked_ = blocked_by_gates(net_, options_.fixed_gates);
     watch_ = make_watch(net_, out_.gate_blocked_);
     out_.store_ = std::make_unique<StateSpace::Store>(mode_.stride());
+    if constexpr (Mode::INCREMENTAL_HASH) out_.store_->use_zobrist(mode_.zobrist_keys());
     StateSpace::Store& store = *out_.store_;
     const bool parents = options_.keep_parents || Mode::NEEDS_PARENTS;
     // The store's stride is at least one byte (a net without places still has its one, empty marking).
@@ -348,17 +371,24 @@ class Explorer {
     std::vector<TransitionId> fired;
     for (std::uint64_t s = 0; s < store.size() && !stop; ++s) {
       mode_.load(store.at(static_cast<StateId>(s)), cur);
+      std::uint64_t cur_hash = 0;
+      if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(static_cast<StateId>(s)));
       if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
       fired.clear();
       hashes.clear();
-      auto try_fire = [&](TransitionId t) {
+      auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
         if (!mode_.enabled(t, cur)) return;
         mode_.fire(t, cur, next);
         const std::size_t k = fired.size();
-        if (batch.size() < (k + 1) * stride) batch.resize((k + 1) * stride * 2);
+        if (batch.size() < (k + 1) * stride + 8) batch.resize((k + 1) * stride * 2 + 8);
         std::uint8_t* packed_next = batch.data() + k * stride;
         mode_.store(next, packed_next);
-        const std::uint64_t h = store.hash(packed_next);
+        std::uint64_t h = 0;
+        if constexpr (Mode::INCREMENTAL_HASH) {
+          h = cur_hash ^ mode_.hash_delta(t);
+        } else {
+          h = store.hash(packed_next);
+        }
         store.prefetch(h);
         hashes.push_back(h);
         fired.push_back(t);
@@ -367,6 +397,7 @@ class Explorer {
         for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
       });
       for (TransitionId t : watch_.always) try_fire(t);
+      for (std::size_t k = 0; k < fired.size(); ++k) store.prefetch_marking(hashes[k]);
       for (std::size_t k = 0; k < fired.size(); ++k) {
         const TransitionId t = fired[k];
         const std::uint8_t* packed_next = batch.data() + k * stride;
@@ -460,6 +491,7 @@ constexpr std::size_t MAX_WORDS = 64;  // the bit store handles nets up to 4096 
 class BitMode {
  public:
   static constexpr bool NEEDS_PARENTS = false;
+  static constexpr bool INCREMENTAL_HASH = true;
   struct Marking {
     std::uint64_t w[MAX_WORDS];
   };
@@ -474,6 +506,18 @@ class BitMode {
     clear_.assign(nt * words_, ~std::uint64_t{0});
     set_.assign(nt * words_, 0);
     overflow_check_ = net.semantics == Semantics::PT;
+    std::uint64_t seed = 0x243F6A8885A308D3ULL;
+    keys_.resize(std::size_t{std::max<std::uint32_t>(stride_, 1)} * 8);  // never empty: the store hashes with it
+    for (auto& k : keys_) {
+      seed += 0x9E3779B97F4A7C15ULL;  // splitmix64
+      k = mix(seed);
+    }
+    delta_.assign(nt, 0);
+    for (std::size_t t = 0; t < nt; ++t) {
+      // A firing clears its inputs (marked) and sets its outputs (empty, or the bit store is abandoned).
+      for (const auto& a : net.inputs[t]) delta_[t] ^= keys_[a.place];
+      for (const auto& a : net.outputs[t]) delta_[t] ^= keys_[a.place];
+    }
     auto bit = [](std::vector<std::uint64_t>& v, std::size_t t, std::uint32_t words, PlaceId p, bool on) {
       if (on) {
         v[t * words + p / 64] |= std::uint64_t{1} << (p % 64);
@@ -502,6 +546,8 @@ class BitMode {
   }
 
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
+  [[nodiscard]] std::vector<std::uint64_t> zobrist_keys() const { return keys_; }
+  [[nodiscard]] std::uint64_t hash_delta(TransitionId t) const { return delta_[t]; }
   void encode_initial(std::uint8_t* out) const {
     for (std::size_t p = 0; p < initial_.size(); ++p) {
       if (initial_[p] != 0) out[p / 8] = static_cast<std::uint8_t>(out[p / 8] | (1U << (p % 8)));
@@ -512,7 +558,10 @@ class BitMode {
     for (std::uint32_t k = 0; k < words_; ++k) m.w[k] = 0;
     std::memcpy(m.w, bytes, stride_);
   }
-  void store(const Marking& m, std::uint8_t* bytes) const { std::memcpy(bytes, m.w, stride_); }
+  /// Writes the packed marking; may write up to 7 bytes past the stride (the batch buffer has slack).
+  void store(const Marking& m, std::uint8_t* bytes) const {
+    for (std::uint32_t k = 0; k < words_; ++k) std::memcpy(bytes + std::size_t{k} * 8, &m.w[k], 8);
+  }
   template <typename F>
   void for_each_marked(const Marking& m, F&& f) const {
     for (std::uint32_t k = 0; k < words_; ++k) {
@@ -549,6 +598,8 @@ class BitMode {
   std::uint32_t stride_;
   std::vector<std::uint32_t> initial_;
   std::vector<std::uint64_t> need_, forbid_, clear_, set_;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint64_t> delta_;
   bool overflow_check_ = false;
 };
 
@@ -556,6 +607,9 @@ class BitMode {
 class CountMode {
  public:
   static constexpr bool NEEDS_PARENTS = true;
+  static constexpr bool INCREMENTAL_HASH = false;
+  static std::vector<std::uint64_t> zobrist_keys() { return {}; }
+  static std::uint64_t hash_delta(TransitionId /*t*/) { return 0; }
   struct Marking {
     std::vector<std::uint32_t> c;
   };
