@@ -113,7 +113,7 @@ TEST(CliImport, PnmlToYamlAndBackKeepsTheNet) {
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   const auto a = run_cellnet("analyze fig9.yaml --json --quiet --semantics pt", dir);
   const auto b = run_cellnet("analyze back.yaml --json --quiet --semantics pt", dir);
-  const auto c = run_cellnet("analyze fig9.pnml --json --quiet", dir);
+  const auto c = run_cellnet("analyze fig9.pnml --json --quiet --semantics pt", dir);
   ASSERT_EQ(b.exit_code, 0) << b.err;
   auto ja = nlohmann::json::parse(a.out);
   auto jb = nlohmann::json::parse(b.out);
@@ -121,6 +121,8 @@ TEST(CliImport, PnmlToYamlAndBackKeepsTheNet) {
   for (auto* j : {&ja, &jb, &jc}) j->erase("net");
   EXPECT_EQ(ja, jb);
   EXPECT_EQ(ja, jc);
+  // The ce semantics of the YAML net travels in the PNML toolspecific block.
+  EXPECT_EQ(nlohmann::json::parse(run_cellnet("analyze fig9.pnml --json --quiet", dir).out)["semantics"], "ce");
   const auto again = run_cellnet("export back.yaml --to pnml -o again.pnml", dir);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(read_all(dir / "again.pnml"), read_all(dir / "fig9.pnml"));
