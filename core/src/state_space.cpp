@@ -497,7 +497,7 @@ class BitMode {
   };
 
   explicit BitMode(const CompiledNet& net)
-      : words_(static_cast<std::uint32_t>((net.place_count() + 63) / 64)),
+      : words_(static_cast<std::uint32_t>(std::max<std::size_t>((net.place_count() + 63) / 64, 1))),
         stride_(static_cast<std::uint32_t>((net.place_count() + 7) / 8)),
         initial_(net.initial) {
     const std::size_t nt = net.transition_count();
