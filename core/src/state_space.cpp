@@ -280,11 +280,16 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
   for (TransitionId t = 0; t < net.transition_count(); ++t) {
     if (blocked[t]) continue;
     std::int64_t sentinel = -1;
-    if (!net.inputs[t].empty()) {
-      sentinel = net.inputs[t].front().place;
-    } else if (!net.reads[t].empty()) {
-      sentinel = net.reads[t].front().place;
-    } else {
+    // The best sentinel is a place that is seldom marked. Shared variables and resources usually start
+    // marked and stay marked most of the time, local control states do not: prefer an initially empty place.
+    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
+      for (const auto& a : *arcs) {
+        if (sentinel < 0 || (net.initial[a.place] == 0 && net.initial[static_cast<std::size_t>(sentinel)] != 0)) {
+          sentinel = a.place;
+        }
+      }
+    }
+    if (sentinel < 0) {
       for (const auto& g : net.permissive[t]) {
         if (g.kind == GateKind::PLACE) {
           sentinel = g.index;

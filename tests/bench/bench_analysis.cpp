@@ -1,5 +1,7 @@
 // State-space exploration speed on the performance tier of ../shared/mcc (issue 3): BM_StateSpace is the
 // explorer `cellnet analyze` uses (counting only), BM_StateSpaceBaseline the plain search it is measured against.
+// Both are single-threaded and their rates are per CPU second: the machine is shared, and wall time there
+// measures the neighbours' builds as much as the search.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -76,13 +78,11 @@ int main(int argc, char** argv) {
   for (const char* model : MODELS) {
     benchmark::RegisterBenchmark((std::string("BM_StateSpace/") + model).c_str(), state_space, std::string(model))
         ->Unit(benchmark::kMillisecond)
-        ->Iterations(1)
-        ->UseRealTime();
+        ->Iterations(1);
     benchmark::RegisterBenchmark((std::string("BM_StateSpaceBaseline/") + model).c_str(), baseline,
                                  std::string(model))
         ->Unit(benchmark::kMillisecond)
-        ->Iterations(1)
-        ->UseRealTime();
+        ->Iterations(1);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -63,7 +63,8 @@ class AnalyzeCommand final : public Command {
     sub->add_option("--semantics", semantics_, "firing rule: ce (capacities, paper eq. 1) or pt")
         ->check(CLI::IsMember({"ce", "pt"}));
     sub->add_option("--max-states", max_states_, "stop and report partial beyond this many states (0: no limit)");
-    sub->add_option("--threads", threads_, "exploration threads")->check(CLI::Range(1U, 256U));
+    sub->add_option("--threads", threads_, "exploration threads (accepted; the explorer runs on one thread today)")
+        ->check(CLI::Range(1U, 256U));
     sub->add_option("--require", require_, "fail with exit 4 unless these hold: deadlock-free,live,safe,contact-free")
         ->delimiter(',')
         ->check(CLI::IsMember({"deadlock-free", "live", "safe", "contact-free"}));
