@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -308,6 +309,57 @@ TEST(Analysis, SourceTransitionWithoutPlacesIsAnEdgeBackToTheSameMarking) {
   EXPECT_EQ(sut.states, 1U);
   EXPECT_EQ(sut.edges, 1U);
   EXPECT_TRUE(*sut.live);
+}
+
+Net paper_net(const std::string& file) {
+  auto r = load_net(std::string(CELLNET_SOURCE_DIR) + "/nets/" + file);
+  EXPECT_TRUE(r.ok()) << r.diagnostics.to_string();
+  return r.ok() ? *r.net : Net{};
+}
+
+TEST(PaperNets, CarryingTaskIsDeadlockFreeAndLiveWithItsGatesFree) {
+  const Net net = paper_net("carrying.yaml");
+  const auto sut = analyse(net, Semantics::CE);
+  const auto brute = brute_force(net, Semantics::CE);
+  EXPECT_EQ(sut.states, brute.states);
+  EXPECT_EQ(sut.edges, brute.edges);
+  EXPECT_EQ(brute.dead, 0U);
+  EXPECT_FALSE(*sut.deadlock);
+  EXPECT_TRUE(*sut.live);
+  EXPECT_TRUE(*sut.reversible);
+  EXPECT_TRUE(*sut.safe);
+  EXPECT_TRUE(sut.contact.empty());
+  for (const auto& m : sut.mutex) EXPECT_TRUE(m.proved) << m.place;
+}
+
+TEST(PaperNets, Fig9LoopWithoutTokenDeadlocksAndShowsTheTokenFreeLoop) {
+  for (const char* file : {"fig09a_loop_without_token.yaml", "fig09b_loop_parallel.yaml"}) {
+    const Net net = paper_net(file);
+    const auto sut = analyse(net, Semantics::CE);
+    const auto brute = brute_force(net, Semantics::CE);
+    EXPECT_EQ(sut.states, brute.states) << file;
+    EXPECT_EQ(sut.edges, brute.edges) << file;
+    EXPECT_EQ(sut.deadlock_count, brute.dead) << file;
+    EXPECT_TRUE(*sut.deadlock) << file;
+    ASSERT_EQ(sut.token_free_loops.size(), 1U) << file;
+    EXPECT_EQ(sut.token_free_loops[0], (std::vector<std::string>{"part_placed", "fixture_cleared"})) << file;
+  }
+}
+
+TEST(PaperNets, EveryPaperNetAgreesWithBruteForce) {
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(CELLNET_SOURCE_DIR) + "/nets")) {
+    if (entry.path().extension() != ".yaml") continue;
+    auto r = load_net(entry.path().string());
+    if (!r.ok() || r.net->interface) continue;  // subnets are checked inside the nets that use them
+    for (Semantics sem : {Semantics::CE, Semantics::PT}) {
+      const auto sut = analyse(*r.net, sem);
+      if (sut.partial) continue;
+      const auto brute = brute_force(*r.net, sem);
+      EXPECT_EQ(sut.states, brute.states) << entry.path() << " " << to_string(sem);
+      EXPECT_EQ(sut.edges, brute.edges) << entry.path() << " " << to_string(sem);
+      EXPECT_EQ(sut.deadlock_count, brute.dead) << entry.path() << " " << to_string(sem);
+    }
+  }
 }
 
 TEST(StateSpace, BaselineAgreesWithTheExplorer) {
