@@ -9,6 +9,7 @@ add_library(cellnet_cli STATIC
   run_command.cpp
   live_commands.cpp
   cell_client.cpp
+  device_command.cpp
   analyze_command.cpp
   import_command.cpp
 )
