@@ -13,6 +13,13 @@ add_library(cellnet_core
   src/sim_script.cpp
   src/simulator.cpp
   src/cell_config.cpp
+  src/xml_reader.cpp
+  src/pnml_reader.cpp
+  src/pnml_writer.cpp
+  src/state_space.cpp
+  src/structural_analysis.cpp
+  src/analysis.cpp
+  src/analysis_report.cpp
 )
 add_library(cellnet::core ALIAS cellnet_core)
 target_include_directories(cellnet_core

@@ -21,3 +21,8 @@ if(iceoryx_posh_FOUND)
 else()
   message(STATUS "iceoryx_posh not found: bench_ipc runs without BM_PingPong/iceoryx")
 endif()
+
+# bench_analysis: state-space exploration on the MCC performance tier (issue 3); the models are found through
+# CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
+cellnet_add_benchmark(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE cellnet::core)

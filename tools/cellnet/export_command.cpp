@@ -1,8 +1,9 @@
-// `cellnet export NET --to dot|table|yaml [-o FILE]`: the expanded net in another form.
+// `cellnet export NET --to dot|pnml|table|yaml [-o FILE]`: the expanded net in another form.
 #include <iostream>
 
 #include "cellnet/core/compiled_net.hpp"
 #include "cellnet/core/net_export.hpp"
+#include "cellnet/core/pnml.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "net_input.hpp"
@@ -13,7 +14,7 @@ namespace {
 class ExportCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("export", "Write the expanded net as Graphviz DOT, the compiled table, or YAML");
+    auto* sub = app.add_subcommand("export", "Write the expanded net as Graphviz DOT, PNML, the compiled table, or YAML");
     sub->add_option("NET", net_, "net file")->required();
     sub->add_option("--to", format_, "output format")->required()->check(CLI::IsMember(formats()));
     sub->add_option("-o,--output", output_, "output file (default: standard output)");
@@ -26,6 +27,8 @@ class ExportCommand final : public Command {
     std::string text;
     if (format_ == "yaml") {
       text = core::to_yaml(*net, output_);
+    } else if (format_ == "pnml") {
+      text = core::to_pnml(*net, output_);
     } else if (format_ == "dot") {
       text = core::to_dot(*core::compile(*net));
     } else {
@@ -35,7 +38,7 @@ class ExportCommand final : public Command {
   }
 
  private:
-  static std::vector<std::string> formats() { return {"dot", "table", "yaml"}; }
+  static std::vector<std::string> formats() { return {"dot", "pnml", "table", "yaml"}; }
   std::string net_;
   std::string format_;
   std::string output_;
