@@ -3,6 +3,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
+# Paths relative to the checkout, so every clone (CI's too) shares the compiler cache.
+export CCACHE_BASEDIR="$root"
 preset=${1:-dev}
 (($# > 0)) && shift
 case "$preset" in
