@@ -31,16 +31,19 @@ set_target_properties(cellnet_core PROPERTIES EXPORT_NAME core)
 install(TARGETS cellnet_core EXPORT cellnetTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# The runtime: the supervisor and the in-process device host, on top of the engine, the rings and the plugin loader.
-add_library(cellnet_runtime
-  src/supervisor.cpp
-  src/device_host.cpp
-  src/device_process.cpp
-)
-add_library(cellnet::runtime ALIAS cellnet_runtime)
-target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cellnet_runtime
-  PUBLIC cellnet_core
-  PRIVATE cellnet_ipc cellnet_plugin_host nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:cellnet_warnings>)
-set_target_properties(cellnet_runtime PROPERTIES EXPORT_NAME runtime)
-install(TARGETS cellnet_runtime EXPORT cellnetTargets)
+# The runtime: the supervisor and the device hosts, on top of the engine, the rings and the plugin loader.
+# The fuzz tree builds only what its targets reach, and no plugins.
+if(NOT CELLNET_ENABLE_FUZZ)
+  add_library(cellnet_runtime
+    src/supervisor.cpp
+    src/device_host.cpp
+    src/device_process.cpp
+  )
+  add_library(cellnet::runtime ALIAS cellnet_runtime)
+  target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(cellnet_runtime
+    PUBLIC cellnet_core
+    PRIVATE cellnet_ipc cellnet_plugin_host nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:cellnet_warnings>)
+  set_target_properties(cellnet_runtime PROPERTIES EXPORT_NAME runtime)
+  install(TARGETS cellnet_runtime EXPORT cellnetTargets)
+endif()
