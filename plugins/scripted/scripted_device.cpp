@@ -52,9 +52,8 @@ class ScriptedDevice final : public cellnet::plugin::Device {
 
   cellnet_result start(const cellnet::plugin::Command& command) override {
     const auto it = durations_.find(command.command);
-    running_ = command.seq;
     fails_ = ++counts_[command.command] == failures_[command.command];
-    due_ = host().now() + (it == durations_.end() ? default_duration_ : it->second);
+    pending_.start(command.seq, host().now() + (it == durations_.end() ? default_duration_ : it->second));
     return CELLNET_OK;
   }
 
@@ -67,9 +66,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
         ++it;
       }
     }
-    if (running_ != 0 && now >= due_) {
-      const auto seq = running_;
-      running_ = 0;
+    if (const auto seq = pending_.take_due(now)) {
       if (fails_) {
         failed(seq, "scripted failure");
       } else {
@@ -80,10 +77,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   }
 
   void stop() override {
-    if (running_ == 0) return;
-    const auto seq = running_;
-    running_ = 0;
-    failed(seq, "stopped");
+    if (const auto seq = pending_.cancel()) failed(seq, "stopped");
   }
 
  private:
@@ -93,9 +87,8 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   std::map<std::string, unsigned long> counts_;
   std::map<std::string, double> pending_signals_;
   double started_ = 0;
-  std::uint64_t running_ = 0;
+  cellnet::plugin::TimedCommand pending_;
   bool fails_ = false;
-  double due_ = 0;
 };
 
 }  // namespace

@@ -43,17 +43,14 @@ class TemplateDevice final : public cellnet::plugin::Device {
       }
       duration = *seconds;
     }
-    running_ = command.seq;
-    due_ = host().now() + duration;
+    pending_.start(command.seq, host().now() + duration);
     host().signal("busy", 1);
     return CELLNET_OK;
   }
 
   // Called cyclically on the device's thread: advance the work, report the end.
   cellnet_result step(double now) override {
-    if (running_ != 0 && now >= due_) {
-      const auto seq = running_;
-      running_ = 0;
+    if (const auto seq = pending_.take_due(now)) {
       host().signal("busy", 0);
       done(seq);  // the place's output transition may fire now
     }
@@ -62,17 +59,15 @@ class TemplateDevice final : public cellnet::plugin::Device {
 
   // Emergency stop or alarm handling: stop at once; the unfinished command fails.
   void stop() override {
-    if (running_ == 0) return;
-    const auto seq = running_;
-    running_ = 0;
-    host().signal("busy", 0);
-    failed(seq, "stopped");
+    if (const auto seq = pending_.cancel()) {
+      host().signal("busy", 0);
+      failed(seq, "stopped");
+    }
   }
 
  private:
   double default_duration_ = 1.0;
-  std::uint64_t running_ = 0;
-  double due_ = 0;
+  cellnet::plugin::TimedCommand pending_;  // the running command and when it is due
 };
 
 }  // namespace

@@ -34,32 +34,23 @@ class TimerDevice final : public cellnet::plugin::Device {
       }
       interval = *v;
     }
-    running_ = command.seq;
-    due_ = host().now() + interval;
+    pending_.start(command.seq, host().now() + interval);
     return CELLNET_OK;
   }
 
   cellnet_result step(double now) override {
-    if (running_ != 0 && now >= due_) {
-      const auto seq = running_;
-      running_ = 0;
-      done(seq);
-    }
+    if (const auto seq = pending_.take_due(now)) done(seq);
     return CELLNET_OK;
   }
 
   void stop() override {
     // A stopped wait did not run to its end: the net sees failed:PLACE, never a late done.
-    if (running_ == 0) return;
-    const auto seq = running_;
-    running_ = 0;
-    failed(seq, "stopped");
+    if (const auto seq = pending_.cancel()) failed(seq, "stopped");
   }
 
  private:
   double default_interval_ = 1.0;
-  std::uint64_t running_ = 0;
-  double due_ = 0;
+  cellnet::plugin::TimedCommand pending_;
 };
 
 }  // namespace

@@ -23,6 +23,29 @@ inline std::optional<double> parse_seconds(const std::string& text) {
   return v;
 }
 
+/// One command that ends at a due time on the cell's clock: the shape of timers and of stand-in devices.
+class TimedCommand {
+ public:
+  /// Starts command `seq`, due at `due` (cell seconds).
+  void start(std::uint64_t seq, double due) {
+    seq_ = seq;
+    due_ = due;
+  }
+  [[nodiscard]] bool running() const { return seq_ != 0; }
+  /// When the command is due at `now`: forgets it and returns its seq; otherwise 0.
+  std::uint64_t take_due(double now) { return seq_ != 0 && now >= due_ ? cancel() : 0; }
+  /// Forgets the running command and returns its seq (0 when none ran).
+  std::uint64_t cancel() {
+    const std::uint64_t seq = seq_;
+    seq_ = 0;
+    return seq;
+  }
+
+ private:
+  std::uint64_t seq_ = 0;
+  double due_ = 0;
+};
+
 /// A command as the C++ layer sees it (a copy: it outlives take_command).
 struct Command {
   std::uint64_t seq = 0;
