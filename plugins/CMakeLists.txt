@@ -22,6 +22,7 @@ function(cellnet_add_device_plugin name)
   install(TARGETS cellnet_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet/plugins)
 endfunction()
 
+add_subdirectory(sim)
 add_subdirectory(timer)
 add_subdirectory(scripted)
 add_subdirectory(template)

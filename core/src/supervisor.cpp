@@ -2,6 +2,7 @@
 #include "cellnet/core/supervisor.hpp"
 
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -154,6 +155,8 @@ class Supervisor final : public EngineObserver {
       return false;
     }
     segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
+    // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
+    if (!options_.resume) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
     if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
       const DeviceConfig& d = config_.devices[i];
@@ -176,6 +179,9 @@ class Supervisor final : public EngineObserver {
       slot.params = d.params;
       for (const auto& [k, v] : config_.world) slot.params.emplace("world." + k, v);
       slot.params.emplace("backend", d.backend);
+      // Every device may need these: the world's name, and the folder its relative files are named from.
+      slot.params.emplace("cell", config_.cell);
+      slot.params.emplace("config_dir", std::filesystem::absolute(config_.file).parent_path().string());
       if (d.mode == DeviceMode::PROCESS) {
         // Checked here so a bad plugin stops the cell before anything starts; the device process opens its own.
         if (options_.device_program.empty()) {

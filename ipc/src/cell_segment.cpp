@@ -131,6 +131,8 @@ std::string control_socket_path(std::string_view segment) {
   return "/dev/shm/" + std::string(segment) + ".sock";
 }
 
+std::string world_object_name(std::string_view cell) { return "cellnet-world." + std::string(cell); }
+
 std::int32_t lock_holder(int fd, std::size_t byte_index) noexcept {
   struct flock lock {};
   lock.l_type = F_WRLCK;

@@ -139,6 +139,10 @@ std::string segment_name(std::string_view cell, std::string_view controller = {}
 /// The control socket path beside a segment: /dev/shm/<segment>.sock.
 std::string control_socket_path(std::string_view segment);
 
+/// The shared memory object of a cell's simulated world (plugins/sim), `cellnet-world.<cell>`: a prefix of
+/// its own, so that no controller name can collide with it. The supervisor removes it on a fresh start.
+std::string world_object_name(std::string_view cell);
+
 /// How a supervisor makes its segment.
 struct SegmentOptions {
   std::string name;  ///< from segment_name()

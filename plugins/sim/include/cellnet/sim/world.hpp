@@ -1,0 +1,110 @@
+#pragma once
+/// @file The simulated work cell that every simulation backend shares: the parts at the machining station,
+/// in the hand, on the mobile robot's tray and at the depository, and the mobile robot's pose.
+///
+/// The world lives in its own POSIX shared memory object, `/dev/shm/cellnet-world.CELL` (ipc::world_object_name), so devices hosted in
+/// different processes (`mode: process`) see one world, and it outlives a crashed supervisor as a real
+/// cell's parts would. The supervisor removes it on a fresh start (not on `--resume`). A real backend
+/// never touches it: this is physics, not control.
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "cellnet/plugin/device.hpp"
+
+namespace cellnet::sim {
+
+/// Where a part is.
+enum class PartState : std::uint32_t {
+  AT_STATION = 0,  ///< on the machining station's table, where the camera sees it
+  IN_HAND = 1,     ///< held by the arm's hand
+  ON_MOBILE = 2,   ///< on the mobile robot's tray
+  DELIVERED = 3,   ///< unloaded at the depository
+  DROPPED = 4,     ///< slipped from the hand (a fault scenario)
+};
+
+/// One part: a rectangular block lying on the station table.
+struct Part {
+  std::uint32_t id = 0;  ///< 1, 2, ... in the order they were placed
+  PartState state = PartState::AT_STATION;
+  double x_mm = 0;       ///< centre on the table, station frame (x right, y away from the camera's top edge)
+  double y_mm = 0;
+  double angle_deg = 0;  ///< the long edge's angle from +x towards +y, in [0, 180)
+  double length_mm = 0;  ///< long edge
+  double width_mm = 0;   ///< short edge
+};
+
+/// A pose on the floor.
+struct FloorPose {
+  double x_mm = 0;
+  double y_mm = 0;
+  double theta_rad = 0;
+};
+
+/// Largest number of parts a world holds.
+inline constexpr std::size_t max_parts = 64;
+/// The station table, in mm: the area the camera sees and parts are placed on.
+inline constexpr double table_width_mm = 400;
+inline constexpr double table_depth_mm = 300;
+
+/// Everything the simulated world holds. Trivially copyable: it lives in shared memory.
+struct WorldState {
+  std::uint32_t part_count = 0;
+  Part parts[max_parts];
+  FloorPose mobile;               ///< the mobile robot's true pose
+  std::uint32_t delivered = 0;    ///< parts unloaded at the depository
+  std::uint32_t dropped = 0;      ///< parts that slipped from the hand
+};
+
+/// Removes a cell's world, so the next attach seeds a new one (tests; the supervisor does it on a fresh start).
+void remove_world(const std::string& cell) noexcept;
+
+/// A mapping of the world. Moving it keeps the mapping; destroying it unmaps (the world stays).
+class World {
+ public:
+  /// Maps the cell's world, creating and seeding it when it does not exist yet. Reads the device
+  /// parameters `cell` (required), `world.parts` (default 3), `world.seed` (default 1). Returns an empty
+  /// World with `error` set when the parameters are wrong or the object cannot be mapped.
+  static World attach(const plugin::Params& params, std::string& error);
+
+  /// Seeds `state` with `parts` parts laid out without overlap on the table, rotations drawn from `seed`.
+  static void seed(WorldState& state, std::uint32_t parts, std::uint32_t seed);
+
+  World() = default;
+  World(World&& other) noexcept;
+  World& operator=(World&& other) noexcept;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  ~World();
+
+  [[nodiscard]] bool attached() const noexcept { return shared_ != nullptr; }
+
+  /// Runs `change` on the world under its process-shared lock (robust: a device process killed while
+  /// holding it does not wedge the others).
+  template <typename Change>
+  auto update(Change&& change) {
+    Lock lock(*this);
+    return change(state());
+  }
+  /// A consistent copy of the world.
+  [[nodiscard]] WorldState snapshot() const;
+
+ private:
+  struct Shared;
+  class Lock {
+   public:
+    explicit Lock(const World& world);
+    ~Lock();
+    Lock(const Lock&) = delete;
+    Lock& operator=(const Lock&) = delete;
+
+   private:
+    const World& world_;
+  };
+  [[nodiscard]] WorldState& state() const;
+
+  Shared* shared_ = nullptr;
+};
+
+}  // namespace cellnet::sim
