@@ -7,7 +7,7 @@ foreach(fixture fixture_no_entry fixture_wrong_abi)
                                               CXX_VISIBILITY_PRESET hidden)
 endforeach()
 
-cellnet_add_test_binary(test_plugins plugins cellnet::plugin_host)
+cellnet_add_test_binary(test_plugins plugins cellnet::plugin_host cellnet_sim_world)
 target_compile_definitions(test_plugins PRIVATE
   CELLNET_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}"
   CELLNET_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
