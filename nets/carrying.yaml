@@ -22,9 +22,15 @@
 #   place and the trajectory controller modifies the subgoal. Time-outs on the action places raise
 #   alarms for the operator (the upper controller); stopping the active controllers on an alarm is
 #   shown on its own in fig19_alarm_signalling.yaml and not wired in here, so this net stays live.
+# Faults (issue 6): a part that slips from the hand during Grasp makes the arm identify again, and with no
+# part left sends the mobile robot home (`loading_cancelled`); a slip during Loading returns the arm to
+# Identification and the mobile robot to waiting for its verdict; a radio link lost on the way to the
+# depository halts the mobile robot (`mobile_halted`) until the operator acknowledges the alarm and raises
+# `resume`. Each failure is an alarm (`failed:PLACE`) that stays raised until acknowledged.
 # With its gates free the net is live and deadlock-free and every place is 1-safe: the arm and the mobile
 # robot are each one token on a state machine, and part_found + (mobile on its way to the station, at the
-# station, or holding) = grasp + loading, so no output place is ever marked when its producer fires.
+# station, or holding) = grasp + loading + reidentify + loading_cancelled, so no output place is ever
+# marked when its producer fires.
 # Programs and position files under programs/ are placeholders until the robot language issue lands.
 net: carrying
 semantics: ce
@@ -69,6 +75,13 @@ places:
     label: Mobile robot returns home
     controller: mobile
     action: {device: mobile, command: MOVE_TO, program: programs/route_home.prg, positions: programs/mobile.pos, timeout: 60}
+  # Fault handling (issue 6's scenarios); each failure also stays raised as an alarm until acknowledged.
+  - id: reidentify
+    label: "The part slipped from the hand: look again"
+    controller: arm
+    action: {device: vision, command: IDENTIFY, params: {station: machining}, timeout: 10}
+  - {id: loading_cancelled, label: "No part to load after a loss: mobile robot, go home", controller: arm}
+  - {id: mobile_halted, label: "Radio link lost on the way to the depository: halted, waiting for the operator", controller: mobile}
   # Obstacle avoidance with the mobile robot's infrared range sensors.
   - {id: avoidance_idle, tokens: 1, label: "Obstacle avoidance idle", controller: mobile}
   - id: obstacle_avoidance
@@ -101,6 +114,16 @@ transitions:
   - {id: part_delivered, label: Part delivered, in: [unloading], out: [mobile_ready], controller: mobile}
   - {id: go_home, label: "End of task: mobile robot goes home", in: [mobile_ready, end_of_task], out: [mobile_return_home], controller: mobile}
   - {id: mobile_home, label: Mobile robot at home, in: [mobile_return_home], out: [mobile_idle], controller: mobile}
+  # A part that slips while grasped is lost: the arm looks again; with none left the mobile robot is sent home.
+  - {id: slipped_in_grasp, label: "Grasp failed: the part slipped", in: [grasp], out: [reidentify], permissive: ["failed:grasp"], controller: arm}
+  - {id: part_reidentified, label: "Another part found: grasp it", in: [reidentify], out: [grasp], permissive: [vision.parts_present], controller: arm}
+  - {id: none_after_loss, label: "No part left after the loss", in: [reidentify], out: [loading_cancelled, arm_return_home], inhibitive: [vision.parts_present], controller: arm}
+  - {id: mobile_released, label: "Nothing to load: mobile robot goes home", in: [mobile_at_station, loading_cancelled], out: [mobile_return_home], controller: mobile}
+  # A part that slips while being loaded: the mobile robot waits for the arm's next verdict at the station.
+  - {id: slipped_in_loading, label: "Loading failed: the part slipped", in: [loading, mobile_holding], out: [identification, mobile_ready], permissive: ["failed:loading"], controller: arm}
+  # Radio link lost on the way to the depository (paper Fig. 19): the robot halts until the operator resumes it.
+  - {id: link_lost_to_depository, label: "Movement to depository failed: radio link lost", in: [to_depository], out: [mobile_halted], permissive: ["failed:to_depository"], controller: mobile}
+  - {id: mobile_resumed, label: "Operator resumes the mobile robot", in: [mobile_halted], out: [to_depository], permissive: [resume], controller: mobile}
   - {id: avoid_to_station, label: "Avoid obstacles on the way to the station", in: [avoidance_idle], out: [obstacle_avoidance], permissive: ["place:to_station/track_subgoal"], controller: mobile}
   - {id: avoid_to_depository, label: "Avoid obstacles on the way to the depository", in: [avoidance_idle], out: [obstacle_avoidance], permissive: ["place:to_depository"], controller: mobile}
   - {id: avoidance_done, label: Obstacle check done, in: [obstacle_avoidance], out: [avoidance_idle], controller: mobile}

@@ -800,6 +800,63 @@ TEST(CarryingTask, WithNoPartBothRobotsGoHomeAtOnce) {
   EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
 }
 
+// The fault scenarios of issue 6 as the net prescribes them, played as a token game (the devices' own
+// simulations of the same faults are tested with the plugins).
+TEST(CarryingTask, APartThatSlipsInGraspIsLookedForAgainAndWithNoneLeftBothGoHome) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  const std::string script = std::string("at 0 set vision.parts_present\nat 0.5 set start\nat 1 clear start\n"
+                                         "on vision.IDENTIFY #2 clear vision.parts_present\n") +
+                             CARRYING_DEVICES + "auto place:grasp 3.0 failed\n";
+  Play sut(net, script_text(script, *net));
+  sut.run();
+  EXPECT_EQ(sut.alarms, std::vector<std::string>{"failed:grasp"});
+  EXPECT_EQ(sut.times_fired("slipped_in_grasp"), 1U);
+  EXPECT_EQ(sut.times_fired("none_after_loss"), 1U);
+  EXPECT_EQ(sut.times_fired("mobile_released"), 1U);
+  EXPECT_EQ(sut.times_fired("part_delivered"), 0U);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+  EXPECT_TRUE(sut.engine().running_commands().empty());
+}
+
+TEST(CarryingTask, APartThatSlipsInLoadingSendsTheArmBackToIdentification) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  // Two parts; the first slips while loaded, the second is delivered.
+  const std::string script = std::string("at 0 set vision.parts_present\nat 0.5 set start\nat 1 clear start\n"
+                                         "on vision.IDENTIFY #3 clear vision.parts_present\n") +
+                             CARRYING_DEVICES + "auto place:loading 2.5 failed\n";
+  Play sut(net, script_text(script, *net));
+  sut.run();
+  EXPECT_EQ(sut.times_fired("slipped_in_loading"), 2U) << "every loading fails in this script";
+  EXPECT_EQ(sut.times_fired("part_delivered"), 0U);
+  EXPECT_EQ(sut.times_fired("go_home"), 1U);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+}
+
+TEST(CarryingTask, ALostRadioLinkHaltsTheMobileRobotUntilTheOperatorResumesIt) {
+  auto net = load_compiled("nets/carrying.yaml");
+  ASSERT_NE(net, nullptr);
+  // One part. The first movement to the depository is cut off by the link loss; the operator resumes it.
+  const std::string script = std::string("at 0 set vision.parts_present\nat 0.5 set start\nat 1 clear start\n"
+                                         "on vision.IDENTIFY #2 clear vision.parts_present\n"
+                                         "at 20 status to_depository failed\n"
+                                         "at 30 ack failed:to_depository\nat 30 set resume\nat 31 clear resume\n") +
+                             CARRYING_DEVICES + "auto place:to_depository 15\n";
+  Play sut(net, script_text(script, *net));
+  sut.run();
+  EXPECT_EQ(sut.alarms, std::vector<std::string>{"failed:to_depository"});
+  EXPECT_EQ(sut.times_fired("link_lost_to_depository"), 1U);
+  EXPECT_EQ(sut.times_fired("mobile_resumed"), 1U);
+  const auto lost = sut.firing_times("link_lost_to_depository");
+  const auto resumed = sut.firing_times("mobile_resumed");
+  ASSERT_EQ(lost.size(), 1U);
+  ASSERT_EQ(resumed.size(), 1U);
+  EXPECT_GE(resumed[0], 30.0) << "the robot stays halted until the operator resumes it";
+  EXPECT_EQ(sut.times_fired("part_delivered"), 1U);
+  EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
+}
+
 TEST(CarryingTask, NothingMovesBeforeStart) {
   auto net = load_compiled("nets/carrying.yaml");
   ASSERT_NE(net, nullptr);
