@@ -48,7 +48,15 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
     }
     host.push(ipc::Signal{static_cast<std::uint32_t>(id), ipc::SignalKind::NUMBER, value});
   };
-  host_.emit_sample = [](void*, const char*, const double*, std::size_t) {};
+  host_.emit_sample = [](void* c, const char* sample, const double* values, std::size_t count) {
+    DeviceHost& host = *self(c);
+    const std::string_view sample_name = sample ? sample : "";
+    if (sample_name.size() > ipc::max_sample_name || count > ipc::max_sample_values || (values == nullptr && count > 0)) {
+      host.samples_dropped_.fetch_add(1);
+      return;
+    }
+    host.push(ipc::Sample{0, ipc::monotonic_ns(), std::span<const double>(values, count), sample_name});
+  };
   host_.read_variable = [](void* c, const char* variable, double* values, std::size_t count) -> int {
     auto& vars = self(c)->segment_.layout().variables;
     const int cell = vars.find(variable ? variable : "");
@@ -113,8 +121,11 @@ void DeviceHost::push(const ipc::Message& message) {
   // A full ring is back-pressure: wait for the engine to drain it rather than drop a status.
   while (ipc::send(handle_->to_engine(), message) == ipc::PushStatus::FULL) {
     if (stopping_.load()) return;
+    segment_.layout().engine_doorbell.ring();  // the engine drains faster when it is awake
     std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
+  // The engine sleeps on one doorbell for all its rings, not on this ring's own futex.
+  segment_.layout().engine_doorbell.ring();
 }
 
 void DeviceHost::serve(const ipc::Command& command) {
@@ -145,8 +156,6 @@ void DeviceHost::loop() {
   const auto& api = library_->api();
   ipc::MessageDecoder decoder;
   auto frame = std::make_unique<ipc::ReceivedFrame>();
-  ipc::WaitPolicy wait;
-  wait.spin_iterations = 200;
   const pid_t supervisor = segment_.layout().header.creator_pid.load();
   const bool own_process = supervisor != getpid();
   auto next_check = std::chrono::steady_clock::now();
@@ -172,7 +181,9 @@ void DeviceHost::loop() {
       std::cerr << "device " << name_ << ": step() failed\n";
     }
     handle_->beat();
-    handle_->to_device().wait_for_message(wait, std::chrono::steady_clock::now() + step_period_);
+    // Sleeps on the ring's own futex, which the engine's push wakes: a command is served at once, and the
+    // device is still stepped every step period while none comes.
+    handle_->to_device().wait_for_message(ipc::cell_wait_policy, std::chrono::steady_clock::now() + step_period_);
   }
   api.deactivate(device_);
   std::lock_guard lock(push_mutex_);

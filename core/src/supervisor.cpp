@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include <bit>
 #include <chrono>
 #include <future>
 #include <iomanip>
@@ -26,6 +27,7 @@
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"
+#include "detail/device_reports.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -34,7 +36,11 @@ using nlohmann::json;
 
 StopRequests g_requests;
 
-constexpr auto ENGINE_IDLE_SLEEP = std::chrono::microseconds(500);
+// A full ring is back-pressure: the pause before pushing again.
+constexpr auto BACK_PRESSURE_PAUSE = std::chrono::microseconds(500);
+// Peers are checked (attach requests, lost processes, heartbeats) at least this often; the engine's wait on its
+// doorbell never sleeps past it, which also bounds how late it sees a stop request from a signal handler.
+constexpr auto PEER_CHECK_PERIOD = std::chrono::milliseconds(10);
 constexpr auto CONTROL_ANSWER_LIMIT = std::chrono::milliseconds(1500);
 
 class Supervisor final : public EngineObserver {
@@ -65,7 +71,7 @@ class Supervisor final : public EngineObserver {
     auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
     const ipc::Command command{id, e.place, action.program, action.positions};
     // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
-    while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+    while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
   }
 
   void on_signal(const SignalEvent& e) override { trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U}); }
@@ -108,6 +114,7 @@ class Supervisor final : public EngineObserver {
   }
 
   void trace(TraceKind kind, std::uint32_t subject, std::initializer_list<std::uint64_t> values) {
+    if (!options_.trace_ring) return;
     ipc::TraceEvent event;
     event.time_ns = ipc::monotonic_ns();
     event.kind = static_cast<std::uint32_t>(kind);
@@ -302,9 +309,29 @@ class Supervisor final : public EngineObserver {
           commands_.erase(it);
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           if (signal->signal_id < net_->signals.size()) engine_->set_signal(signal->signal_id, signal->value != 0.0);
+        } else if (const auto* sample = std::get_if<ipc::Sample>(&message)) {
+          record_sample(d, *sample);
         }
       }
     }
+  }
+
+  /// Keeps a device's summary values and writes the sample to the trace (its first three values).
+  void record_sample(const DeviceSlot& device, const ipc::Sample& sample) {
+    const double time_s =
+        (static_cast<double>(sample.time_ns) - static_cast<double>(clock_.origin_ns())) * 1e-9 * clock_.scale();
+    const std::uint32_t id = reports_.record(device.name, std::string(sample.name), sample.values, time_s);
+    if (!options_.trace_ring) return;
+    ipc::TraceEvent event;
+    event.time_ns = sample.time_ns;
+    event.kind = static_cast<std::uint32_t>(TraceKind::SAMPLE);
+    event.subject = id;
+    event.values[0] = device.endpoint;
+    event.values[1] = sample.values.size();
+    for (std::size_t i = 0; i < 3 && i < sample.values.size(); ++i) {
+      event.values[2 + i] = std::bit_cast<std::uint64_t>(sample.values[i]);
+    }
+    segment_->layout().trace.write(event);
   }
 
   void handle_peer_events() {
@@ -348,6 +375,8 @@ class Supervisor final : public EngineObserver {
       std::lock_guard lock(tasks_mutex_);
       tasks_.push([packaged] { (*packaged)(); });
     }
+    tasks_pending_.store(true, std::memory_order_release);
+    segment_->layout().engine_doorbell.ring();
     if (answer.wait_for(CONTROL_ANSWER_LIMIT) != std::future_status::ready) {
       throw ipc::ControlError("busy", "the engine did not answer in time");
     }
@@ -356,6 +385,7 @@ class Supervisor final : public EngineObserver {
 
   void run_tasks() {
     std::queue<std::function<void()>> tasks;
+    tasks_pending_.store(false, std::memory_order_relaxed);
     {
       std::lock_guard lock(tasks_mutex_);
       std::swap(tasks, tasks_);
@@ -412,6 +442,8 @@ class Supervisor final : public EngineObserver {
             {"alarms", alarms},
             {"forces", json::array()},
             {"firings", engine_->firings()},
+            {"reports", reports_.reports_json()},
+            {"samples", reports_.samples_json()},
             {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()}};
   }
 
@@ -484,7 +516,7 @@ class Supervisor final : public EngineObserver {
       auto& ring = segment_->layout().endpoints[d.endpoint].to_device;
       const ipc::Signal stop{detail::STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0};
       for (int tries = 0; ipc::send(ring, stop) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
-        std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+        std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
       }
     }
   }
@@ -538,6 +570,35 @@ class Supervisor final : public EngineObserver {
     return engine_->quiescent() && commands_.empty();
   }
 
+  /// True when the engine has something to do now: a message from a device, a control task, a stop request.
+  /// @note The engine thread (the consumer of every to_engine ring).
+  bool work_waiting() {
+    if (tasks_pending_.load(std::memory_order_acquire) || g_requests.stop.load() || g_requests.estop.load()) return true;
+    for (const auto& d : devices_) {
+      const auto& channel = segment_->layout().endpoints[d.endpoint];
+      if (channel.to_engine.has_message()) return true;
+      if (channel.record.state.load(std::memory_order_acquire) ==
+          static_cast<std::uint32_t>(ipc::EndpointState::ATTACH_REQUESTED)) {
+        peer_check_due_ = true;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  /// Sleeps on the engine's doorbell until work arrives, the next timeout is due, or peers need a check.
+  void wait_for_work() {
+    const auto now = std::chrono::steady_clock::now();
+    auto deadline = next_peer_check_;
+    if (const double due = engine_->next_deadline(); due >= 0) {
+      // A command timeout is counted on the cell clock; the doorbell waits on the wall clock.
+      const auto wall = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(due / clock_.scale()));
+      deadline = std::min(deadline, now + wall);
+    }
+    segment_->layout().engine_doorbell.wait(ipc::cell_wait_policy, deadline, [this] { return work_waiting(); });
+  }
+
   int loop() {
     started_ = std::chrono::steady_clock::now();
     int exit_code = 0;
@@ -547,8 +608,12 @@ class Supervisor final : public EngineObserver {
         break;
       }
       if (g_requests.estop.exchange(false)) emergency_stop("SIGUSR1");
-      handle_peer_events();
-      respawn_lost_processes();
+      if (const auto now = std::chrono::steady_clock::now(); peer_check_due_ || now >= next_peer_check_) {
+        peer_check_due_ = false;
+        next_peer_check_ = now + PEER_CHECK_PERIOD;
+        handle_peer_events();
+        respawn_lost_processes();
+      }
       drain_devices();
       run_tasks();
       engine_->advance_time(clock_.now());
@@ -558,7 +623,7 @@ class Supervisor final : public EngineObserver {
         break;
       }
       if (options_.until_idle && idle()) break;
-      std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+      wait_for_work();
     }
     stop_devices();
     print_summary(exit_code);
@@ -577,6 +642,7 @@ class Supervisor final : public EngineObserver {
          << (per_device.empty() ? "none" : per_device) << ", alarms: " << alarms_ << ", lost devices: " << lost_devices_
          << ", wall time " << std::fixed << std::setprecision(2) << wall << " s (cell clock " << clock_.now() << " s)\n";
     log_ << "summary: final marking: " << (marked.empty() ? "(empty)" : marked) << "\n";
+    reports_.print_summary(log_);
     if (exit_code == 3) {
       std::string names;
       for (const auto& n : unhandled_alarms_) names += (names.empty() ? "" : ", ") + n;
@@ -600,11 +666,15 @@ class Supervisor final : public EngineObserver {
   std::map<std::string, std::uint64_t> commands_per_device_;
   std::vector<std::string> unhandled_alarms_;
   std::uint64_t alarms_ = 0;
+  detail::DeviceReports reports_;
   std::uint64_t lost_devices_ = 0;
   ipc::MessageDecoder decoder_;
   std::unique_ptr<ipc::ReceivedFrame> frame_ = std::make_unique<ipc::ReceivedFrame>();
   std::mutex tasks_mutex_;
   std::queue<std::function<void()>> tasks_;
+  std::atomic<bool> tasks_pending_{false};  ///< set by the control thread with the doorbell, cleared by run_tasks
+  std::chrono::steady_clock::time_point next_peer_check_{};
+  bool peer_check_due_ = false;  ///< an attach request is waiting: check peers without waiting for the period
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

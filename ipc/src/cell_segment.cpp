@@ -250,6 +250,7 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
       header.creator_pid.store(getpid(), std::memory_order_relaxed);
       const std::uint64_t generation = header.generation.fetch_add(1, std::memory_order_acq_rel) + 1;
       writable->trace.reset();
+      writable->engine_doorbell.sleeping.store(0, std::memory_order_relaxed);
       for (std::size_t i = 0; i < max_endpoints; ++i) {
         EndpointChannel& channel = writable->endpoints[i];
         channel.to_engine.reset();
@@ -346,6 +347,7 @@ Result<EndpointHandle> EndpointHandle::attach(CellSegment& segment, EndpointId i
   record.last_heartbeat_ns.store(monotonic_ns(), std::memory_order_relaxed);
   const std::uint64_t before = record.generation.load(std::memory_order_acquire);
   record.state.store(static_cast<std::uint32_t>(EndpointState::ATTACH_REQUESTED), std::memory_order_release);
+  segment.layout().engine_doorbell.ring();
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     if (record.state.load(std::memory_order_acquire) == static_cast<std::uint32_t>(EndpointState::ATTACHED) &&

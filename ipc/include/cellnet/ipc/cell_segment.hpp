@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cellnet/ipc/doorbell.hpp"
 #include "cellnet/ipc/message.hpp"
 #include "cellnet/ipc/result.hpp"
 #include "cellnet/ipc/shared_variable.hpp"
@@ -35,7 +36,7 @@ inline constexpr std::size_t shared_variable_cells = 32;
 /// "CELLNET1" little-endian: the first eight bytes of every segment.
 inline constexpr std::uint64_t segment_magic = 0x3154454E4C4C4543ULL;
 /// Bumped by hand when the layout changes meaning without changing size (the hash catches the rest).
-inline constexpr std::uint32_t segment_layout_version = 1;
+inline constexpr std::uint32_t segment_layout_version = 2;
 
 /// An endpoint's ring, either direction.
 using EndpointRing = SpscRing<endpoint_ring_capacity>;
@@ -92,11 +93,15 @@ struct SegmentLayout {
   EndpointChannel endpoints[max_endpoints];
   CellTraceRing trace;
   CellVariables variables;
+  /// Rung by every producer into the engine (each device after a push to to_engine, an attach request, the
+  /// control thread): the engine sleeps on it instead of polling its rings.
+  Doorbell engine_doorbell;
 };
 static_assert(std::is_standard_layout_v<SegmentLayout>);
 static_assert(offsetof(SegmentLayout, endpoints) % cache_line_size == 0);
 static_assert(offsetof(SegmentLayout, trace) % cache_line_size == 0);
 static_assert(offsetof(SegmentLayout, variables) % cache_line_size == 0);
+static_assert(offsetof(SegmentLayout, engine_doorbell) % cache_line_size == 0);
 static_assert(sizeof(EndpointChannel) % cache_line_size == 0);
 
 namespace detail {
@@ -116,7 +121,8 @@ constexpr std::uint64_t compute_layout_hash() noexcept {
   for (const std::uint64_t value :
        {std::uint64_t{sizeof(SegmentLayout)}, std::uint64_t{sizeof(SegmentHeader)},
         std::uint64_t{offsetof(SegmentLayout, endpoints)}, std::uint64_t{offsetof(SegmentLayout, trace)},
-        std::uint64_t{offsetof(SegmentLayout, variables)}, std::uint64_t{sizeof(EndpointChannel)},
+        std::uint64_t{offsetof(SegmentLayout, variables)}, std::uint64_t{offsetof(SegmentLayout, engine_doorbell)},
+        std::uint64_t{sizeof(EndpointChannel)},
         std::uint64_t{offsetof(EndpointChannel, to_engine)},
         std::uint64_t{offsetof(EndpointChannel, to_device)}, std::uint64_t{sizeof(RingSlot)},
         std::uint64_t{sizeof(FrameHeader)}, std::uint64_t{sizeof(TraceEvent)},

@@ -17,6 +17,10 @@ struct WaitPolicy {
   bool busy_poll = false;
 };
 
+/// How the supervisor's engine and its device hosts wait for messages: a short spin (an answer that comes
+/// back within microseconds is caught awake, without a system call), then futex sleeps of at most 10 ms.
+inline constexpr WaitPolicy cell_wait_policy{.spin_iterations = 200, .max_sleep = std::chrono::microseconds(10000)};
+
 /// Registers this process for asymmetric fences (membarrier), so producers need no fence on their fast path.
 /// @note Call once per process before producing into a ring that has a sleeping consumer; thread-safe,
 /// idempotent.
