@@ -38,6 +38,7 @@ if(NOT CELLNET_ENABLE_FUZZ)
     src/supervisor.cpp
     src/device_host.cpp
     src/device_process.cpp
+    src/device_reports.cpp
   )
   add_library(cellnet::runtime ALIAS cellnet_runtime)
   target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

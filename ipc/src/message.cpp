@@ -26,10 +26,11 @@ struct SignalWire {
   std::uint8_t reserved[3];
   double value;
 };
+// Followed by `count` doubles, then `name_size` bytes of name (after the values, which stay 8-byte aligned).
 struct SampleWire {
   std::uint32_t sensor_id;
   std::uint16_t count;
-  std::uint16_t reserved;
+  std::uint16_t name_size;
   std::uint64_t time_ns;
 };
 struct HeartbeatWire {
@@ -40,7 +41,7 @@ struct HeartbeatWire {
 static_assert(sizeof(CommandWire) == 12 && sizeof(StatusWire) == 16 && sizeof(SignalWire) == 16);
 static_assert(sizeof(SampleWire) == 16 && sizeof(HeartbeatWire) == 16);
 static_assert(sizeof(CommandWire) + 2 * max_command_path <= max_message_payload);
-static_assert(sizeof(SampleWire) + max_sample_values * sizeof(double) <= max_message_payload);
+static_assert(sizeof(SampleWire) + max_sample_values * sizeof(double) + max_sample_name <= max_message_payload);
 
 template <class Wire>
 Wire load(std::span<const std::byte> payload) noexcept {
@@ -115,11 +116,17 @@ DecodeResult decode_sample(std::span<const std::byte> payload) noexcept {
     return refuse(DecodeError::WRONG_SIZE);
   }
   const auto wire = load<SampleWire>(payload);
-  if (wire.count > max_sample_values) {
+  if (wire.count > max_sample_values || wire.name_size > max_sample_name) {
     return refuse(DecodeError::BAD_FIELD);
   }
-  if (payload.size() != sizeof(SampleWire) + wire.count * sizeof(double)) {
+  const std::size_t values_size = wire.count * sizeof(double);
+  if (payload.size() != sizeof(SampleWire) + values_size + wire.name_size) {
     return refuse(DecodeError::WRONG_SIZE);
+  }
+  const std::string_view name(reinterpret_cast<const char*>(payload.data() + sizeof(SampleWire) + values_size),
+                              wire.name_size);
+  if (name.find('\0') != std::string_view::npos) {
+    return refuse(DecodeError::BAD_FIELD);
   }
   // Ring payloads start 8-byte aligned (slot + 8-byte header + 16-byte wire), so the values may be viewed in
   // place.
@@ -129,7 +136,7 @@ DecodeResult decode_sample(std::span<const std::byte> payload) noexcept {
   }
   return DecodeResult{DecodeError::NONE,
                       Sample{wire.sensor_id, wire.time_ns,
-                             std::span<const double>(reinterpret_cast<const double*>(values), wire.count)}};
+                             std::span<const double>(reinterpret_cast<const double*>(values), wire.count), name}};
 }
 
 DecodeResult decode_heartbeat(std::span<const std::byte> payload) noexcept {
@@ -211,14 +218,16 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
       return {static_cast<std::uint16_t>(MessageType::SIGNAL), store(wire, out)};
     }
     EncodedMessage operator()(const Sample& sample) const noexcept {
-      if (sample.values.size() > max_sample_values) {
+      if (sample.values.size() > max_sample_values || sample.name.size() > max_sample_name) {
         return {};
       }
-      const SampleWire wire{sample.sensor_id, static_cast<std::uint16_t>(sample.values.size()), 0,
-                            sample.time_ns};
+      const SampleWire wire{sample.sensor_id, static_cast<std::uint16_t>(sample.values.size()),
+                            static_cast<std::uint16_t>(sample.name.size()), sample.time_ns};
       std::size_t size = store(wire, out);
       std::memcpy(out.data() + size, sample.values.data(), sample.values.size_bytes());
-      return {static_cast<std::uint16_t>(MessageType::SAMPLE), size + sample.values.size_bytes()};
+      size += sample.values.size_bytes();
+      std::memcpy(out.data() + size, sample.name.data(), sample.name.size());
+      return {static_cast<std::uint16_t>(MessageType::SAMPLE), size + sample.name.size()};
     }
     EncodedMessage operator()(const Heartbeat& beat) const noexcept {
       const HeartbeatWire wire{beat.time_ns, beat.pid, beat.endpoint};

@@ -5,6 +5,8 @@
 //   duration.GRASP: 2.5      ... one command name
 //   fail.GRASP: 3            the 3rd GRASP fails (failed:PLACE), the others end well
 //   set.part_present: 4.0    raises DEVICE.part_present 4 s (cell clock) after the device starts
+//   summary.GRASP: parts_delivered   reports how many GRASPs ended well as the sample
+//                            summary.parts_delivered, which the supervisor prints at exit
 #include <map>
 #include <string>
 
@@ -40,6 +42,12 @@ class ScriptedDevice final : public cellnet::plugin::Device {
           return false;
         }
         failures_[key.substr(5)] = nth;
+      } else if (key.rfind("summary.", 0) == 0) {
+        if (value.empty()) {
+          error = key + " must name the summary (e.g. parts_delivered)";
+          return false;
+        }
+        summaries_[key.substr(8)] = value;
       }
     }
     return true;
@@ -53,6 +61,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   cellnet_result start(const cellnet::plugin::Command& command) override {
     const auto it = durations_.find(command.command);
     fails_ = ++counts_[command.command] == failures_[command.command];
+    current_ = command.command;
     pending_.start(command.seq, host().now() + (it == durations_.end() ? default_duration_ : it->second));
     return CELLNET_OK;
   }
@@ -70,6 +79,10 @@ class ScriptedDevice final : public cellnet::plugin::Device {
       if (fails_) {
         failed(seq, "scripted failure");
       } else {
+        // The report goes first: after done() the net may go idle before a later sample arrives.
+        if (auto it = summaries_.find(current_); it != summaries_.end()) {
+          host().sample("summary." + it->second, {static_cast<double>(++completed_[current_])});
+        }
         done(seq);
       }
     }
@@ -86,6 +99,9 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   std::map<std::string, unsigned long> failures_;
   std::map<std::string, unsigned long> counts_;
   std::map<std::string, double> pending_signals_;
+  std::map<std::string, std::string> summaries_;  ///< command -> summary name
+  std::map<std::string, unsigned long> completed_;  ///< command -> commands that ended well
+  std::string current_;                           ///< the running command's name
   double started_ = 0;
   cellnet::plugin::TimedCommand pending_;
   bool fails_ = false;

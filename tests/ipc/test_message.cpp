@@ -44,10 +44,12 @@ TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
   EXPECT_DOUBLE_EQ(std::get<Signal>(signal.message).value, -2.25);
 
   const double values[] = {1.0, 2.0, 3.5};
-  auto sample = round_trip(Sample{5, 123456, values});
+  auto sample = round_trip(Sample{5, 123456, values, "summary.parts_delivered"});
   ASSERT_TRUE(sample.ok());
   ASSERT_EQ(std::get<Sample>(sample.message).values.size(), 3U);
   EXPECT_DOUBLE_EQ(std::get<Sample>(sample.message).values[2], 3.5);
+  EXPECT_EQ(std::get<Sample>(sample.message).name, "summary.parts_delivered");
+  EXPECT_EQ(std::get<Sample>(sample.message).time_ns, 123456U);
 
   auto beat = round_trip(Heartbeat{99, 1234, 2});
   ASSERT_TRUE(beat.ok());
@@ -112,7 +114,7 @@ TEST(MessageDecoder, CommandWhosePathSizesDisagreeWithTheFrameIsRefused) {
   std::byte bytes[20] = {};
   const std::uint16_t program_size = 100;  // but only 8 bytes follow
   std::memcpy(bytes + 8, &program_size, sizeof program_size);
-  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::COMMAND), 1, bytes)).error,
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::COMMAND), message_layout_version, bytes)).error,
             DecodeError::WRONG_SIZE);
 }
 
@@ -120,7 +122,7 @@ TEST(MessageDecoder, StatusWithUnknownKindIsRefused) {
   MessageDecoder sut;
   std::byte bytes[16] = {};
   bytes[4] = std::byte{9};
-  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::STATUS), 1, bytes)).error,
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::STATUS), message_layout_version, bytes)).error,
             DecodeError::BAD_FIELD);
 }
 
@@ -130,8 +132,29 @@ TEST(MessageDecoder, BooleanSignalThatIsNeitherZeroNorOneIsRefused) {
   bytes[4] = std::byte{1};
   const double value = 0.5;
   std::memcpy(bytes + 8, &value, sizeof value);
-  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::SIGNAL), 1, bytes)).error,
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::SIGNAL), message_layout_version, bytes)).error,
             DecodeError::BAD_FIELD);
+}
+
+TEST(MessageDecoder, SampleWhoseNameHoldsANulIsRefused) {
+  MessageDecoder sut;
+  std::byte bytes[16 + 8 + 3] = {};
+  const std::uint16_t count = 1;
+  const std::uint16_t name_size = 3;
+  std::memcpy(bytes + 4, &count, sizeof count);
+  std::memcpy(bytes + 6, &name_size, sizeof name_size);
+  bytes[24] = std::byte{'a'};  // then "\0" and "b"
+  bytes[26] = std::byte{'b'};
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::SAMPLE), message_layout_version, bytes)).error,
+            DecodeError::BAD_FIELD);
+  bytes[25] = std::byte{'c'};
+  EXPECT_TRUE(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::SAMPLE), message_layout_version, bytes)).ok());
+}
+
+TEST(MessageEncode, SampleWithTooLongNameIsTooLarge) {
+  auto ring = std::make_unique<SpscRing<256>>();
+  const std::string name(max_sample_name + 1, 'n');
+  EXPECT_EQ(send(*ring, Sample{1, 0, {}, name}), PushStatus::TOO_LARGE);
 }
 
 TEST(MessageDecoder, RandomFramesNeverCrashAndAreEitherAcceptedOrCounted) {
@@ -140,7 +163,7 @@ TEST(MessageDecoder, RandomFramesNeverCrashAndAreEitherAcceptedOrCounted) {
   auto frame = std::make_unique<ReceivedFrame>();
   for (int i = 0; i < 100000; ++i) {
     frame->header.type = static_cast<std::uint16_t>(random() % 7);
-    frame->header.version = static_cast<std::uint16_t>(random() % 2 == 0 ? 1 : random());
+    frame->header.version = static_cast<std::uint16_t>(random() % 2 == 0 ? message_layout_version : random());
     frame->header.size = static_cast<std::uint32_t>(random() % 64);
     for (std::size_t b = 0; b < frame->header.size; ++b) {
       frame->payload[b] = static_cast<std::byte>(random());

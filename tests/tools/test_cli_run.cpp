@@ -252,6 +252,74 @@ TEST(CliRunProcess, DeviceCommandForACellThatDoesNotRunExitsFive) {
   EXPECT_NE(r.err.find("no running cell named"), std::string::npos) << r.err;
 }
 
+/// A cell whose scripted arm reports its GRASPs as `summary.parts_delivered` (contract C3); `mode` in_process or process.
+std::string write_summary_cell(const std::filesystem::path& dir, const std::string& mode, const std::string& fail) {
+  write_file(dir, "net.yaml", R"(net: summary
+places:
+  - {id: idle, tokens: 1}
+  - id: first
+    action: {device: arm, command: GRASP}
+  - id: second
+    action: {device: arm, command: GRASP}
+  - id: third
+    action: {device: arm, command: GRASP}
+  - id: parked
+    action: {device: arm, command: PARK}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [first], permissive: [start]}
+  - {id: next, in: [first], out: [second]}
+  - {id: again, in: [second], out: [third]}
+  - {id: park, in: [third], out: [parked]}
+  - {id: finish, in: [parked], out: [done]}
+)");
+  const std::string cell = cell_name();
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: arm, plugin: scripted, mode: " + mode +
+                 ", params: {duration: 0.05, " + fail + "summary.GRASP: parts_delivered}}\nautostart: true\n");
+  return cell;
+}
+
+TEST(CliRunSummary, UntilIdlePrintsWhatTheDevicesReport) {
+  const auto dir = scratch_dir();
+  write_summary_cell(dir, "in_process", "");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto at = r.out.find("summary: 3 parts delivered (");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  // Three GRASPs of 0.05 s each: a part about every 0.05 s of the cell clock (generous for a loaded machine).
+  const double each = std::stod(r.out.substr(at + 28));
+  EXPECT_GT(each, 0.04) << r.out;
+  EXPECT_LT(each, 5.0) << r.out;
+  EXPECT_NE(r.out.find(" s each on the cell clock; device arm)"), std::string::npos) << r.out;
+}
+
+TEST(CliRunSummary, StatusShowsTheReportsOfAProcessDeviceAndTheExitSummaryKeepsTheLastValue) {
+  const auto dir = scratch_dir();
+  // The second GRASP fails and is not counted; the net has no failed:second branch, so it stays in `second`.
+  const std::string cell = write_summary_cell(dir, "process", "fail.GRASP: 2, ");
+  const pid_t supervisor = start_cell(dir);
+  ASSERT_GT(supervisor, 0);
+  auto status = wait_for_status(cell, dir, [](const nlohmann::json& s) {
+    return s.contains("reports") && !s["reports"].empty() && s["marking"]["second"] == 1 &&
+           s["alarms"] == nlohmann::json::array({"failed:second"});
+  });
+  ASSERT_EQ(status["reports"].size(), 1U) << status.dump();
+  EXPECT_EQ(status["reports"][0]["device"], "arm");
+  EXPECT_EQ(status["reports"][0]["name"], "parts_delivered");
+  EXPECT_EQ(status["reports"][0]["value"], 1.0) << "the failed GRASP is not a delivered part";
+  ASSERT_TRUE(status["reports"][0]["each_s"].is_number()) << status.dump();
+  bool named = false;
+  for (const auto& s : status["samples"]) named = named || (s["name"] == "summary.parts_delivered" && s["device"] == "arm");
+  EXPECT_TRUE(named) << status.dump();
+  kill(supervisor, SIGTERM);
+  int wstatus = 0;
+  waitpid(supervisor, &wstatus, 0);
+  const std::string log = read_all(dir / "run.log");
+  EXPECT_NE(log.find("summary: 1 parts delivered ("), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace cellnet::test
 

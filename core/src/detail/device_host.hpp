@@ -63,6 +63,8 @@ class DeviceHost {
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] ipc::EndpointId endpoint() const { return endpoint_; }
   [[nodiscard]] std::uint64_t signals_dropped() const { return signals_dropped_.load(); }
+  /// Samples refused for a name or a value count too large for the wire.
+  [[nodiscard]] std::uint64_t samples_dropped() const { return samples_dropped_.load(); }
   /// Why the thread ended early ("" while it runs or after a clean stop).
   [[nodiscard]] std::string failure() const;
 
@@ -85,6 +87,7 @@ class DeviceHost {
   std::mutex push_mutex_;  ///< a plugin may report from its own threads; the ring has one producer
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> signals_dropped_{0};
+  std::atomic<std::uint64_t> samples_dropped_{0};
   mutable std::mutex failure_mutex_;
   std::string failure_;
   std::thread thread_;

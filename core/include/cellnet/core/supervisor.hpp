@@ -16,6 +16,9 @@ struct RunOptions {
   bool until_idle = false;  ///< exit once the net is quiescent and no device is busy
   bool resume = false;      ///< take over a stale segment instead of recreating it
   std::string device_program;  ///< the `cellnet` executable, started as `cellnet device` for `mode: process`
+  /// Internal, not a user setting: false skips every trace ring write, so the benchmarks can measure what
+  /// tracing costs (issue 7: at most 10%).
+  bool trace_ring = true;
 };
 
 /// What `cellnet device` was asked.
@@ -49,6 +52,8 @@ enum class TraceKind : std::uint32_t {
   SIGNAL = 4,   ///< subject: signal; values[0]: new value
   ALARM = 5,    ///< subject: alarm signal; values[0]: place
   DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
+  SAMPLE = 7,   ///< subject: sample id (`status --json` "samples" names it); values[0]: device index;
+                ///< values[1]: value count; values[2..4]: the first three values (IEEE doubles as bits)
 };
 
 /// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and

@@ -17,17 +17,19 @@ enum class MessageType : std::uint16_t {
   COMMAND = 1,    ///< engine -> device: run a subtask with its program and position files
   STATUS = 2,     ///< device -> engine: a command is done, failed, or progressing
   SIGNAL = 3,     ///< either way: a gate signal changed (boolean or number)
-  SAMPLE = 4,     ///< device -> engine: sensor values, for tracing
+  SAMPLE = 4,     ///< device -> engine: named values (sensor readings, `summary.*` reports), for tracing
   HEARTBEAT = 5,  ///< either way: I am alive
 };
 
 /// The payload layout version of every type above; a change to any wire struct below bumps it.
-inline constexpr std::uint16_t message_layout_version = 1;
+inline constexpr std::uint16_t message_layout_version = 2;
 
 /// Longest program or position file name a command carries.
 inline constexpr std::size_t max_command_path = 2000;
 /// Most values one sample carries.
 inline constexpr std::size_t max_sample_values = 64;
+/// Longest name of a sample.
+inline constexpr std::size_t max_sample_name = 128;
 
 /// How a command ended, or that it progresses.
 enum class StatusKind : std::uint8_t { DONE = 1, FAILED = 2, PROGRESS = 3 };
@@ -57,11 +59,12 @@ struct Signal {
   double value = 0.0;  ///< 0 or 1 for BOOLEAN
 };
 
-/// Sensor values at one instant (a view into the frame, or into the caller's array when encoding).
+/// Named values at one instant (views into the frame, or into the caller's memory when encoding).
 struct Sample {
-  std::uint32_t sensor_id = 0;
-  std::uint64_t time_ns = 0;
+  std::uint32_t sensor_id = 0;  ///< free for the device's own numbering; the engine goes by name
+  std::uint64_t time_ns = 0;    ///< monotonic_ns() when the device took it
   std::span<const double> values;
+  std::string_view name;  ///< the device's local name, e.g. `summary.parts_delivered`; no NUL
 };
 
 /// A liveness beat.
