@@ -26,3 +26,15 @@ endif()
 # CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
 cellnet_add_benchmark(bench_analysis bench_analysis.cpp)
 target_link_libraries(bench_analysis PRIVATE cellnet::core)
+
+# bench_runtime: BM_GateToCommand (issue 5, issue 7's tracing overhead) with the real supervisor and a real relay
+# plugin built here (not installed), in-process and as `cellnet device` processes.
+add_library(cellnet_bench_relay MODULE bench_relay_device.cpp)
+target_link_libraries(cellnet_bench_relay PRIVATE cellnet::plugin_sdk cellnet_warnings rt)
+set_target_properties(cellnet_bench_relay PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+                                                     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+cellnet_add_benchmark(bench_runtime bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE cellnet::runtime cellnet::ipc Threads::Threads rt)
+target_compile_definitions(bench_runtime PRIVATE CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                                                 CELLNET_BENCH_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+add_dependencies(bench_runtime cellnet cellnet_bench_relay)
