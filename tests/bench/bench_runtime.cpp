@@ -8,9 +8,9 @@
 //   BM_GateToCommand/in_process_no_trace: the same with the supervisor's trace ring writes switched off.
 //   BM_GateToCommand/process: the same with each relay device in its own `cellnet device` process.
 //
-// Counters: p50_ns, p99_ns, hops; ratio_p50 (to ring_only's p50, measured in the same run) and, for
-// in_process, trace_cost (its p50 over in_process_no_trace's). The benchmarks run in this order, so each
-// ratio uses numbers of this run. The reported time is the p50.
+// Counters: p50_ns, p90_ns, p99_ns, hops; ratio_p50 (to ring_only's p50) and, for in_process, trace_cost (its
+// p50 over in_process_no_trace's). All four are measured once, in interleaved rounds (see measured()), so each
+// ratio compares numbers of one run taken under the same load. The reported time is the p50.
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -39,7 +39,8 @@ using Clock = std::chrono::steady_clock;
 // comes: the latency measured is the wake-up path, not a spin that happened to be running.
 constexpr double hold_s = 0.001;
 constexpr double step_period_s = 0.001;
-constexpr std::size_t hops = 2000;
+constexpr std::size_t hops = 2000;  // per variant, in `rounds` interleaved rounds
+constexpr std::size_t rounds = 4;
 
 struct Percentiles {
   double p50 = 0;
@@ -53,9 +54,6 @@ Percentiles percentiles(std::vector<std::uint64_t> v) {
           static_cast<double>(v[v.size() * 99 / 100])};
 }
 
-double g_ring_only_p50 = 0;
-double g_no_trace_p50 = 0;
-
 void report(benchmark::State& state, const std::vector<std::uint64_t>& latencies) {
   const Percentiles p = percentiles(latencies);
   state.SetIterationTime(p.p50 * 1e-9);
@@ -65,41 +63,36 @@ void report(benchmark::State& state, const std::vector<std::uint64_t>& latencies
   state.counters["hops"] = static_cast<double>(latencies.size());
 }
 
-void ring_only(benchmark::State& state) {
+/// Appends `count` one-way latencies of one ring, consumed the way a device host waits for its commands.
+void measure_ring_only(std::size_t count, std::vector<std::uint64_t>& latencies) {
   cellnet::ipc::prepare_process_for_rings();
   auto ring = std::make_unique<cellnet::ipc::EndpointRing>();
-  std::vector<std::uint64_t> latencies;
-  latencies.reserve(hops);
-  for (auto _ : state) {
-    latencies.clear();
-    std::atomic<bool> done{false};
-    std::thread consumer([&] {
-      cellnet::ipc::MessageDecoder decoder;
-      auto frame = std::make_unique<cellnet::ipc::ReceivedFrame>();
-      cellnet::ipc::Message message;
-      while (latencies.size() < hops) {
-        while (cellnet::ipc::receive(*ring, *frame, decoder, message) == cellnet::ipc::ReceiveStatus::OK) {
-          latencies.push_back(cellnet::ipc::monotonic_ns() - std::get<cellnet::ipc::Heartbeat>(message).time_ns);
-        }
-        ring->wait_for_message(cellnet::ipc::cell_wait_policy,
-                               Clock::now() + std::chrono::microseconds(static_cast<int>(step_period_s * 1e6)));
+  const std::size_t goal = latencies.size() + count;
+  std::atomic<bool> done{false};
+  std::thread consumer([&] {
+    cellnet::ipc::MessageDecoder decoder;
+    auto frame = std::make_unique<cellnet::ipc::ReceivedFrame>();
+    cellnet::ipc::Message message;
+    while (latencies.size() < goal) {
+      while (cellnet::ipc::receive(*ring, *frame, decoder, message) == cellnet::ipc::ReceiveStatus::OK) {
+        latencies.push_back(cellnet::ipc::monotonic_ns() - std::get<cellnet::ipc::Heartbeat>(message).time_ns);
       }
-      done = true;
-    });
-    while (!done) {
-      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(hold_s * 1e6)));
-      (void)cellnet::ipc::send(*ring, cellnet::ipc::Heartbeat{cellnet::ipc::monotonic_ns(), getpid(), 0});
+      ring->wait_for_message(cellnet::ipc::cell_wait_policy,
+                             Clock::now() + std::chrono::microseconds(static_cast<int>(step_period_s * 1e6)));
     }
-    consumer.join();
+    done = true;
+  });
+  while (!done) {
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(hold_s * 1e6)));
+    (void)cellnet::ipc::send(*ring, cellnet::ipc::Heartbeat{cellnet::ipc::monotonic_ns(), getpid(), 0});
   }
-  report(state, latencies);
-  g_ring_only_p50 = percentiles(latencies).p50;
+  consumer.join();
 }
 
 enum class Variant { IN_PROCESS, IN_PROCESS_NO_TRACE, PROCESS };
 
-/// Runs a two-device relay cell until `hops` gate-to-command latencies are logged; empty on failure (why in err).
-std::vector<std::uint64_t> run_relay_cell(Variant variant, std::string& err) {
+/// Runs a two-device relay cell until `count` gate-to-command latencies are logged; empty on failure (why in err).
+std::vector<std::uint64_t> run_relay_cell(Variant variant, std::size_t count, std::string& err) {
   const std::string tag = variant == Variant::PROCESS ? "proc" : variant == Variant::IN_PROCESS ? "inproc" : "notrace";
   const std::string cell = "b" + std::to_string(getpid()) + "-gate-" + tag;
   const std::string log_name = "/cellnet-bench-" + cell;
@@ -141,45 +134,83 @@ transitions:
   options.trace_ring = variant != Variant::IN_PROCESS_NO_TRACE;
   std::ostringstream out;
   std::ostringstream errors;
-  int exit_code = -1;
+  std::atomic<int> exit_code{-1};
   auto& requests = cellnet::core::stop_requests();
   requests.stop = false;
   std::thread supervisor([&] { exit_code = cellnet::core::run_cell(*loaded.config, options, out, errors); });
   // Slow on a loaded machine or under a debugger, never stuck: give up after a minute.
   const auto give_up = Clock::now() + std::chrono::seconds(60);
-  while (log->count.load(std::memory_order_acquire) < hops && Clock::now() < give_up && exit_code < 0) {
+  while (log->count.load(std::memory_order_acquire) < count && Clock::now() < give_up && exit_code < 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   requests.stop = true;
   supervisor.join();
   requests.stop = false;
-  std::vector<std::uint64_t> latencies(log->latency_ns, log->latency_ns + std::min(log->count.load(), hops));
+  std::vector<std::uint64_t> latencies(log->latency_ns, log->latency_ns + std::min<std::size_t>(log->count.load(), count));
   munmap(log, sizeof(cellnet::bench::GateLog));
   shm_unlink(log_name.c_str());
   std::filesystem::remove_all(dir);
-  if (latencies.size() < hops) {
-    err = "the relay cell logged " + std::to_string(latencies.size()) + " of " + std::to_string(hops) +
-          " hops (exit " + std::to_string(exit_code) + "): " + errors.str() + out.str();
+  if (latencies.size() < count) {
+    err = "the relay cell logged " + std::to_string(latencies.size()) + " of " + std::to_string(count) +
+          " hops (exit " + std::to_string(exit_code.load()) + "): " + errors.str() + out.str();
     return {};
   }
   return latencies;
 }
 
-void gate_to_command(benchmark::State& state, Variant variant) {
-  std::vector<std::uint64_t> latencies;
+/// Every variant's latencies, measured in interleaved rounds so that a change of the machine's load during the
+/// run falls on all of them alike and the ratios compare like with like.
+struct Measured {
+  std::vector<std::uint64_t> ring_only, in_process, in_process_no_trace, process;
+  std::string error;
+};
+
+const Measured& measured() {
+  static const Measured all = [] {
+    Measured m;
+    const std::size_t per_round = hops / rounds;
+    for (std::size_t round = 0; round < rounds && m.error.empty(); ++round) {
+      measure_ring_only(per_round, m.ring_only);
+      const Variant order[] = {Variant::IN_PROCESS_NO_TRACE, Variant::IN_PROCESS, Variant::PROCESS};
+      for (std::size_t i = 0; i < 3 && m.error.empty(); ++i) {
+        const Variant variant = order[(i + round) % 3];  // each variant runs first in some round
+        auto latencies = run_relay_cell(variant, per_round, m.error);
+        auto& into = variant == Variant::PROCESS      ? m.process
+                     : variant == Variant::IN_PROCESS ? m.in_process
+                                                      : m.in_process_no_trace;
+        into.insert(into.end(), latencies.begin(), latencies.end());
+      }
+    }
+    return m;
+  }();
+  return all;
+}
+
+void ring_only(benchmark::State& state) {
   for (auto _ : state) {
-    std::string err;
-    latencies = run_relay_cell(variant, err);
-    if (latencies.empty()) {
-      state.SkipWithError(err.c_str());
+    if (!measured().error.empty()) {
+      state.SkipWithError(measured().error.c_str());
       return;
     }
   }
+  report(state, measured().ring_only);
+}
+
+void gate_to_command(benchmark::State& state, Variant variant) {
+  for (auto _ : state) {
+    if (!measured().error.empty()) {
+      state.SkipWithError(measured().error.c_str());
+      return;
+    }
+  }
+  const Measured& m = measured();
+  const auto& latencies = variant == Variant::PROCESS      ? m.process
+                          : variant == Variant::IN_PROCESS ? m.in_process
+                                                           : m.in_process_no_trace;
   report(state, latencies);
   const double p50 = percentiles(latencies).p50;
-  if (g_ring_only_p50 > 0) state.counters["ratio_p50"] = p50 / g_ring_only_p50;
-  if (variant == Variant::IN_PROCESS_NO_TRACE) g_no_trace_p50 = p50;
-  if (variant == Variant::IN_PROCESS && g_no_trace_p50 > 0) state.counters["trace_cost"] = p50 / g_no_trace_p50;
+  state.counters["ratio_p50"] = p50 / percentiles(m.ring_only).p50;
+  if (variant == Variant::IN_PROCESS) state.counters["trace_cost"] = p50 / percentiles(m.in_process_no_trace).p50;
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # Integration tests: they drive build/bin/cellnet as a user does.
-cellnet_add_test_binary(test_cli cli cellnet::core nlohmann_json::nlohmann_json)
+cellnet_add_test_binary(test_cli cli cellnet::core cellnet::ipc nlohmann_json::nlohmann_json)
 add_dependencies(test_cli cellnet cellnet_timer cellnet_scripted)
 if(CELLNET_ENABLE_ASAN)
   # test_mcc_correctness: under the sanitizers the models above 30,000 states are left to the main tree

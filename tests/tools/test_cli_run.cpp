@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <bit>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "cellnet/core/cell_config.hpp"
 #include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/supervisor.hpp"
+#include "cellnet/ipc/cell_segment.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -313,6 +316,17 @@ TEST(CliRunSummary, StatusShowsTheReportsOfAProcessDeviceAndTheExitSummaryKeepsT
   bool named = false;
   for (const auto& s : status["samples"]) named = named || (s["name"] == "summary.parts_delivered" && s["device"] == "arm");
   EXPECT_TRUE(named) << status.dump();
+  // The sample is in the trace ring too, as a tracer sees it: a read-only mapping of the segment.
+  auto segment = ipc::CellSegment::attach(ipc::segment_name(cell), ipc::SegmentAccess::READ_ONLY);
+  ASSERT_TRUE(segment.ok()) << segment.error().message;
+  ipc::CellTraceReader reader(segment.value().layout().trace, ipc::CellTraceReader::Start::OLDEST_ALIVE);
+  ipc::TraceEvent event;
+  bool traced = false;
+  while (reader.try_read(event) == ipc::TraceReadStatus::OK) {
+    traced = traced || (event.kind == static_cast<std::uint32_t>(core::TraceKind::SAMPLE) && event.values[1] == 1 &&
+                        std::bit_cast<double>(event.values[2]) == 1.0);
+  }
+  EXPECT_TRUE(traced) << "a SAMPLE event with the value 1";
   kill(supervisor, SIGTERM);
   int wstatus = 0;
   waitpid(supervisor, &wstatus, 0);
