@@ -68,7 +68,9 @@ World World::attach(const plugin::Params& params, std::string& error) {
   }
   std::uint32_t parts = 3;
   std::uint32_t seed_value = 1;
-  for (auto [key, target, limit] : {std::tuple{"world.parts", &parts, max_parts}, std::tuple{"world.seed", &seed_value, 0UL}}) {
+  std::uint32_t feeder_parts = 0;
+  for (auto [key, target, limit] : {std::tuple{"world.parts", &parts, max_parts}, std::tuple{"world.seed", &seed_value, 0UL},
+                                    std::tuple{"world.feeder_parts", &feeder_parts, 0UL}}) {
     const auto it = params.find(key);
     if (it == params.end()) continue;
     char* end = nullptr;
@@ -118,6 +120,7 @@ World World::attach(const plugin::Params& params, std::string& error) {
     pthread_mutex_init(&shared->mutex, &attr);
     pthread_mutexattr_destroy(&attr);
     seed(shared->state, parts, seed_value);
+    shared->state.feeder_parts = feeder_parts;
     shared->magic = WORLD_MAGIC;
     shared->version = WORLD_VERSION;
     shared->ready.store(1, std::memory_order_release);

@@ -55,6 +55,8 @@ struct WorldState {
   FloorPose mobile;               ///< the mobile robot's true pose
   std::uint32_t delivered = 0;    ///< parts unloaded at the depository
   std::uint32_t dropped = 0;      ///< parts that slipped from the hand
+  std::uint32_t feeder_parts = 0; ///< raw parts waiting at the machining station's feeder (`world.feeder_parts`)
+  std::uint32_t machined = 0;     ///< parts the machine finished and put on the station table
 };
 
 /// Removes a cell's world, so the next attach seeds a new one (tests; the supervisor does it on a fresh start).
@@ -64,7 +66,8 @@ void remove_world(const std::string& cell) noexcept;
 class World {
  public:
   /// Maps the cell's world, creating and seeding it when it does not exist yet. Reads the device
-  /// parameters `cell` (required), `world.parts` (default 3), `world.seed` (default 1). Returns an empty
+  /// parameters `cell` (required), `world.parts` (default 3), `world.seed` (default 1),
+  /// `world.feeder_parts` (default 0). Returns an empty
   /// World with `error` set when the parameters are wrong or the object cannot be mapped.
   static World attach(const plugin::Params& params, std::string& error);
 

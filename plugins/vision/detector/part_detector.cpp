@@ -1,0 +1,178 @@
+// The part detector. The threshold (Otsu's, or a fixed level) only decides which pixels belong to which
+// blob; the pose comes from intensity-weighted moments of the grey image around each blob, so
+// anti-aliased edge pixels count with the fraction of the part they cover. That is what gives sub-pixel
+// centres and sub-degree angles, where a binary contour's minAreaRect is quantised to whole pixels.
+#include "cellnet/vision/part_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace cellnet::vision {
+namespace {
+
+cv::Mat to_grey(const cv::Mat& image) {
+  cv::Mat grey;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  } else if (image.channels() == 4) {
+    cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  } else {
+    grey = image;
+  }
+  if (grey.depth() != CV_8U) {
+    double lo = 0;
+    double hi = 0;
+    cv::minMaxLoc(grey, &lo, &hi);
+    grey.convertTo(grey, CV_8U, hi > lo ? 255.0 / (hi - lo) : 1.0, hi > lo ? -lo * 255.0 / (hi - lo) : 0.0);
+  }
+  return grey;
+}
+
+/// The grey level inside `mask`, away from its edges (where anti-aliasing mixes the two levels).
+double core_level(const cv::Mat& grey, const cv::Mat& mask) {
+  cv::Mat inner;
+  cv::erode(mask, inner, cv::Mat(), cv::Point(-1, -1), 2);
+  if (cv::countNonZero(inner) == 0) inner = mask;
+  return cv::mean(grey, inner)[0];
+}
+
+double normalized_degrees(double degrees, double period) {
+  double a = std::fmod(degrees, period);
+  if (a < 0) a += period;
+  return a >= period ? 0.0 : a;
+}
+
+struct Moments {
+  double m00 = 0, cx = 0, cy = 0, mu20 = 0, mu11 = 0, mu02 = 0;
+  std::complex<double> c40;
+};
+
+/// Moments of the weights (grey - table) / (part - table) over `region` (8-bit mask of `grey`'s size,
+/// restricted to `box`). Two passes: the centre first, then the central moments, for numerical precision.
+Moments weighted_moments(const cv::Mat& grey, const cv::Mat& region, const cv::Rect& box, double table, double part) {
+  const double scale = 1.0 / (part - table);
+  Moments m;
+  double sx = 0;
+  double sy = 0;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const auto* g = grey.ptr<std::uint8_t>(y);
+    const auto* r = region.ptr<std::uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (r[x] == 0) continue;
+      const double w = (g[x] - table) * scale;
+      m.m00 += w;
+      sx += w * x;
+      sy += w * y;
+    }
+  }
+  if (m.m00 <= 0) return m;
+  m.cx = sx / m.m00;
+  m.cy = sy / m.m00;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const auto* g = grey.ptr<std::uint8_t>(y);
+    const auto* r = region.ptr<std::uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (r[x] == 0) continue;
+      const double w = (g[x] - table) * scale;
+      const double dx = x - m.cx;
+      const double dy = y - m.cy;
+      m.mu20 += w * dx * dx;
+      m.mu11 += w * dx * dy;
+      m.mu02 += w * dy * dy;
+      const std::complex<double> z(dx, dy);
+      const std::complex<double> z2 = z * z;
+      m.c40 += w * z2 * z2;
+    }
+  }
+  m.mu20 /= m.m00;
+  m.mu11 /= m.m00;
+  m.mu02 /= m.m00;
+  return m;
+}
+
+}  // namespace
+
+PartDetections detect_parts(const cv::Mat& image, const DetectorOptions& options) {
+  PartDetections out;
+  if (image.empty()) return out;
+  const cv::Mat grey = to_grey(image);
+  // The blur only steadies the threshold against noise; the moments read the unblurred image.
+  cv::Mat smooth;
+  cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.0);
+  cv::Mat above;
+  const double level = options.threshold ? cv::threshold(smooth, above, *options.threshold, 255, cv::THRESH_BINARY)
+                                         : cv::threshold(smooth, above, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  bool bright = options.polarity == Polarity::BRIGHT;
+  if (options.polarity == Polarity::AUTO) bright = cv::countNonZero(above) * 2 <= static_cast<int>(above.total());
+  cv::Mat parts_mask = above;
+  if (!bright) cv::bitwise_not(above, parts_mask);
+  cv::Mat table_mask;
+  cv::bitwise_not(parts_mask, table_mask);
+  if (cv::countNonZero(parts_mask) == 0 || cv::countNonZero(table_mask) == 0) return out;
+  const double table = core_level(grey, table_mask);
+  const double part = core_level(grey, parts_mask);
+  if (std::abs(part - table) < 1.0) return out;
+  (void)level;
+
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(parts_mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  // Each blob's label, so the margin added around one blob never takes in a neighbour's pixels.
+  cv::Mat labels(grey.size(), CV_32S, cv::Scalar(0));
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    cv::drawContours(labels, contours, static_cast<int>(i), cv::Scalar(static_cast<double>(i + 1)), cv::FILLED);
+  }
+  const cv::Rect image_box(0, 0, grey.cols, grey.rows);
+  constexpr int MARGIN = 3;  // px around the blob that anti-aliased edge pixels may fall in
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    if (cv::contourArea(contours[i]) < options.min_area_px) continue;
+    const cv::Rect bounds = cv::boundingRect(contours[i]);
+    const bool touches = bounds.x <= 0 || bounds.y <= 0 || bounds.x + bounds.width >= grey.cols ||
+                         bounds.y + bounds.height >= grey.rows;
+    if (options.ignore_border && touches) continue;
+    const cv::Rect box = (bounds + cv::Size(2 * MARGIN, 2 * MARGIN) - cv::Point(MARGIN, MARGIN)) & image_box;
+    cv::Mat own(grey.size(), CV_8U, cv::Scalar(0));
+    cv::Mat own_box = own(box);
+    cv::compare(labels(box), cv::Scalar(static_cast<double>(i + 1)), own_box, cv::CMP_EQ);
+    cv::dilate(own_box, own_box, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * MARGIN + 1, 2 * MARGIN + 1)));
+    cv::Mat free_box;
+    cv::compare(labels(box), cv::Scalar(0), free_box, cv::CMP_EQ);
+    cv::Mat own_or_free;
+    cv::compare(labels(box), cv::Scalar(static_cast<double>(i + 1)), own_or_free, cv::CMP_EQ);
+    cv::bitwise_or(own_or_free, free_box, own_or_free);
+    cv::bitwise_and(own_box, own_or_free, own_box);
+
+    const Moments m = weighted_moments(grey, own, box, table, part);
+    if (m.m00 < options.min_area_px) continue;
+    const double mean = 0.5 * (m.mu20 + m.mu02);
+    const double spread = std::sqrt(0.25 * (m.mu20 - m.mu02) * (m.mu20 - m.mu02) + m.mu11 * m.mu11);
+    const double major = mean + spread;
+    const double minor = std::max(mean - spread, 0.0);
+    PartDetection d;
+    d.x_px = m.cx;
+    d.y_px = m.cy;
+    d.area_px = m.m00;
+    // A uniform rectangle of side L has variance L^2 / 12 along that side.
+    d.length_px = std::sqrt(12.0 * major);
+    d.width_px = std::sqrt(12.0 * minor);
+    d.square = d.width_px <= 0 || d.length_px / d.width_px < options.square_ratio;
+    if (d.square) {
+      // The second moments of a square are the same in every direction; its fourth-order complex moment
+      // turns four times as fast as the square and is real and negative when the edges lie along the axes.
+      d.angle_deg = normalized_degrees((std::arg(m.c40) - std::numbers::pi) / 4.0 * 180.0 / std::numbers::pi, 90.0);
+    } else {
+      d.angle_deg = normalized_degrees(0.5 * std::atan2(2.0 * m.mu11, m.mu20 - m.mu02) * 180.0 / std::numbers::pi, 180.0);
+    }
+    out.push_back(d);
+  }
+  std::sort(out.begin(), out.end(), [](const PartDetection& a, const PartDetection& b) {
+    return a.y_px != b.y_px ? a.y_px < b.y_px : a.x_px < b.x_px;
+  });
+  return out;
+}
+
+}  // namespace cellnet::vision

@@ -1,0 +1,134 @@
+// The vision device (paper section 4): on IDENTIFY it takes a frame, finds every part on the station
+// table, raises `parts_present` (1 or 0) and writes the pose of the part the arm should take next into the
+// shared variable `part_pose` = [x_mm, y_mm, angle_deg, part_id] (table frame), then reports done. The
+// next part is the one nearest the pick reference point `pick.x_mm`, `pick.y_mm` (default the table's
+// origin corner): the arm's shortest reach, and a rule that does not need part ids, which a camera does
+// not know. A camera that gives no frame fails the command (`failed:PLACE`).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "camera_calibration.hpp"
+#include "cellnet/plugin/device.hpp"
+#include "cellnet/vision/part_detector.hpp"
+#include "frame_source.hpp"
+
+namespace cellnet::vision {
+namespace {
+
+bool read_detector(const plugin::Params& params, DetectorOptions& options, std::string& error) {
+  if (params.count("detector.threshold") != 0) {
+    double level = 0;
+    if (!read_number(params, "detector.threshold", level, error, 0)) return false;
+    options.threshold = level;
+  }
+  if (!read_number(params, "detector.min_area_px", options.min_area_px, error, 0)) return false;
+  if (const auto it = params.find("detector.polarity"); it != params.end()) {
+    if (it->second == "auto") {
+      options.polarity = Polarity::AUTO;
+    } else if (it->second == "bright") {
+      options.polarity = Polarity::BRIGHT;
+    } else if (it->second == "dark") {
+      options.polarity = Polarity::DARK;
+    } else {
+      error = "`detector.polarity` must be auto, bright or dark, not '" + it->second + "'";
+      return false;
+    }
+  }
+  return true;
+}
+
+class VisionDevice final : public plugin::Device {
+ public:
+  using Device::Device;
+
+  bool configure(const plugin::Params& params, std::string& error) override {
+    if (!read_calibration(params, calibration_, error) || !read_detector(params, detector_, error) ||
+        !read_number(params, "pick.x_mm", pick_x_mm_, error) || !read_number(params, "pick.y_mm", pick_y_mm_, error) ||
+        !read_number(params, "identify_s", identify_s_, error, 0)) {
+      return false;
+    }
+    source_ = make_frame_source(params, calibration_, error);
+    return source_ != nullptr;
+  }
+
+  cellnet_result start(const plugin::Command& command) override {
+    if (command.command != "IDENTIFY") {
+      failed(command.seq, "unknown command '" + command.command + "' (the vision device knows: IDENTIFY)");
+      return CELLNET_OK;
+    }
+    if (const auto stale = pending_.cancel()) failed(stale, "superseded by a new IDENTIFY");
+    pending_.start(command.seq, host().now() + identify_s_);
+    return CELLNET_OK;
+  }
+
+  cellnet_result step(double now) override {
+    if (const auto seq = pending_.take_due(now)) identify(seq);
+    return CELLNET_OK;
+  }
+
+  void stop() override {
+    if (const auto seq = pending_.cancel()) failed(seq, "stopped");
+  }
+
+ private:
+  void identify(std::uint64_t seq) {
+    cv::Mat frame;
+    std::string error;
+    if (!source_->grab(frame, error)) {
+      host().log(2, error);
+      failed(seq, "camera: " + error);
+      return;
+    }
+    const PartDetections parts = detect_parts(frame, detector_);
+    host().sample("parts", {static_cast<double>(parts.size())});
+    const PartDetection* next = nullptr;
+    double next_distance = 0;
+    for (const auto& p : parts) {
+      const double x = calibration_.x_mm(p.x_px);
+      const double y = calibration_.y_mm(p.y_px);
+      host().sample("detection", {x, y, p.angle_deg, p.length_px / calibration_.px_per_mm,
+                                  p.width_px / calibration_.px_per_mm});
+      const double distance = std::hypot(x - pick_x_mm_, y - pick_y_mm_);
+      if (next == nullptr || distance < next_distance) {
+        next = &p;
+        next_distance = distance;
+      }
+    }
+    std::string next_text;
+    if (next != nullptr) {
+      const double x = calibration_.x_mm(next->x_px);
+      const double y = calibration_.y_mm(next->y_px);
+      const double pose[4] = {x, y, next->angle_deg, static_cast<double>(source_->part_id_at(x, y))};
+      host().sample("part_pose", {pose[0], pose[1], pose[2], pose[3]});
+      char text[128];
+      std::snprintf(text, sizeof text, "; part_pose %.3f %.3f %.3f %.0f", pose[0], pose[1], pose[2], pose[3]);
+      next_text = text;
+      // Without the shared variable (the net declares none, or this build has none yet) the pose still
+      // goes to the trace as a sample; say so once rather than fail every IDENTIFY.
+      if (!host().write("part_pose", pose, 4) && !write_refusal_logged_) {
+        write_refusal_logged_ = true;
+        host().log(2, "the shared variable part_pose was not written (not declared by the net, or "
+                               "not held by this device); the pose goes to the trace only");
+      }
+    }
+    host().log(1, "identified " + std::to_string(parts.size()) + " parts" + next_text);
+    host().signal("parts_present", parts.empty() ? 0 : 1);
+    done(seq);
+  }
+
+  CameraCalibration calibration_;
+  DetectorOptions detector_;
+  double pick_x_mm_ = 0;
+  double pick_y_mm_ = 0;
+  double identify_s_ = 0.2;
+  std::unique_ptr<FrameSource> source_;
+  plugin::TimedCommand pending_;
+  bool write_refusal_logged_ = false;
+};
+
+}  // namespace
+}  // namespace cellnet::vision
+
+CELLNET_REGISTER_DEVICE(cellnet::vision::VisionDevice, "vision")
