@@ -4,7 +4,10 @@
 // next part is the one nearest the pick reference point `pick.x_mm`, `pick.y_mm` (default the table's
 // origin corner): the arm's shortest reach, and a rule that does not need part ids, which a camera does
 // not know. A camera that gives no frame fails the command (`failed:PLACE`).
+#include <chrono>
 #include <cmath>
+#include <future>
+#include <utility>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -23,7 +26,10 @@ bool read_detector(const plugin::Params& params, DetectorOptions& options, std::
     if (!read_number(params, "detector.threshold", level, error, 0)) return false;
     options.threshold = level;
   }
-  if (!read_number(params, "detector.min_area_px", options.min_area_px, error, 0)) return false;
+  if (!read_number(params, "detector.min_area_px", options.min_area_px, error, 0) ||
+      !read_number(params, "detector.min_contrast", options.min_contrast, error, 0)) {
+    return false;
+  }
   if (const auto it = params.find("detector.polarity"); it != params.end()) {
     if (it->second == "auto") {
       options.polarity = Polarity::AUTO;
@@ -59,29 +65,56 @@ class VisionDevice final : public plugin::Device {
       return CELLNET_OK;
     }
     if (const auto stale = pending_.cancel()) failed(stale, "superseded by a new IDENTIFY");
+    if (const auto stale = std::exchange(looking_seq_, 0)) failed(stale, "superseded by a new IDENTIFY");
     pending_.start(command.seq, host().now() + identify_s_);
     return CELLNET_OK;
   }
 
   cellnet_result step(double now) override {
-    if (const auto seq = pending_.take_due(now)) identify(seq);
+    if (const auto seq = pending_.take_due(now)) {
+      // Grabbing and detecting take tens of milliseconds: off the device's thread, so its heartbeat and
+      // its other steps go on meanwhile. The source is used by one look at a time.
+      looking_seq_ = seq;
+      look_ = std::async(std::launch::async, [this] { return look(); });
+    }
+    if (looking_seq_ != 0 && look_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      publish(std::exchange(looking_seq_, 0), look_.get());
+    }
     return CELLNET_OK;
   }
 
   void stop() override {
     if (const auto seq = pending_.cancel()) failed(seq, "stopped");
+    // A look under way finishes on its own; its result is dropped.
+    if (const auto seq = std::exchange(looking_seq_, 0)) failed(seq, "stopped");
+  }
+
+  ~VisionDevice() override {
+    if (look_.valid()) look_.wait();
   }
 
  private:
-  void identify(std::uint64_t seq) {
-    cv::Mat frame;
+  struct Look {
+    bool grabbed = false;
     std::string error;
-    if (!source_->grab(frame, error)) {
-      host().log(2, error);
-      failed(seq, "camera: " + error);
+    PartDetections parts;
+  };
+
+  Look look() {
+    Look result;
+    cv::Mat frame;
+    result.grabbed = source_->grab(frame, result.error);
+    if (result.grabbed) result.parts = detect_parts(frame, detector_);
+    return result;
+  }
+
+  void publish(std::uint64_t seq, const Look& result) {
+    if (!result.grabbed) {
+      host().log(2, result.error);
+      failed(seq, "camera: " + result.error);
       return;
     }
-    const PartDetections parts = detect_parts(frame, detector_);
+    const PartDetections& parts = result.parts;
     host().sample("parts", {static_cast<double>(parts.size())});
     const PartDetection* next = nullptr;
     double next_distance = 0;
@@ -125,6 +158,8 @@ class VisionDevice final : public plugin::Device {
   double identify_s_ = 0.2;
   std::unique_ptr<FrameSource> source_;
   plugin::TimedCommand pending_;
+  std::future<Look> look_;
+  std::uint64_t looking_seq_ = 0;
   bool write_refusal_logged_ = false;
 };
 

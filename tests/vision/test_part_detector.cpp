@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include <opencv2/imgproc.hpp>
+
 #include "cellnet/vision/part_detector.hpp"
 #include "cellnet/vision/part_renderer.hpp"
 
@@ -127,7 +129,7 @@ TEST(PartDetector, IgnoresBlobsBelowTheMinimumArea) {
   DetectorOptions options;
   options.min_area_px = 50;
   EXPECT_EQ(detect_parts(image, options).size(), 1U);
-  options.min_area_px = 5;
+  options.min_area_px = 1;
   EXPECT_EQ(detect_parts(image, options).size(), 21U);
 }
 

@@ -28,6 +28,8 @@ class VisionCommand final : public Command {
         ->check(CLI::IsMember({"auto", "bright", "dark"}));
     detect_->add_option("--min-area", min_area_, "ignore blobs smaller than this many pixels")
         ->check(CLI::NonNegativeNumber);
+    detect_->add_option("--min-contrast", min_contrast_, "grey levels parts must differ from the table by")
+        ->check(CLI::NonNegativeNumber);
     return sub;
   }
 
@@ -38,6 +40,7 @@ class VisionCommand final : public Command {
                        : polarity_ == "dark" ? vision::Polarity::DARK
                                              : vision::Polarity::AUTO;
     options.min_area_px = min_area_;
+    options.min_contrast = min_contrast_;
     auto report = nlohmann::json::array();
     std::ostringstream text;
     text << std::fixed << std::setprecision(2);
@@ -72,6 +75,7 @@ class VisionCommand final : public Command {
   double threshold_ = -1;
   std::string polarity_ = "auto";
   double min_area_ = vision::DetectorOptions{}.min_area_px;
+  double min_contrast_ = vision::DetectorOptions{}.min_contrast;
 };
 
 }  // namespace

@@ -52,43 +52,44 @@ struct Moments {
   std::complex<double> c40;
 };
 
-/// Moments of the weights (grey - table) / (part - table) over `region` (8-bit mask of `grey`'s size,
-/// restricted to `box`). Two passes: the centre first, then the central moments, for numerical precision.
-Moments weighted_moments(const cv::Mat& grey, const cv::Mat& region, const cv::Rect& box, double table, double part) {
+/// Calls visit(x, y, w) for every pixel of `region` (an 8-bit mask of `grey`'s size), with the weight
+/// w = (grey - table) / (part - table): 1 inside a part, 0 on the table, the covered share between.
+template <typename Visit>
+void for_each_weight(const cv::Mat& grey, const cv::Mat& region, double table, double part, Visit visit) {
   const double scale = 1.0 / (part - table);
+  for (int y = 0; y < grey.rows; ++y) {
+    const auto* g = grey.ptr<std::uint8_t>(y);
+    const auto* r = region.ptr<std::uint8_t>(y);
+    for (int x = 0; x < grey.cols; ++x) {
+      if (r[x] != 0) visit(static_cast<double>(x), static_cast<double>(y), (g[x] - table) * scale);
+    }
+  }
+}
+
+/// The weights' moments over `region`, in `grey`'s pixel coordinates. Two passes: the centre first, then the central moments, for
+/// numerical precision.
+Moments weighted_moments(const cv::Mat& grey, const cv::Mat& region, double table, double part) {
   Moments m;
   double sx = 0;
   double sy = 0;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const auto* g = grey.ptr<std::uint8_t>(y);
-    const auto* r = region.ptr<std::uint8_t>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      if (r[x] == 0) continue;
-      const double w = (g[x] - table) * scale;
-      m.m00 += w;
-      sx += w * x;
-      sy += w * y;
-    }
-  }
+  for_each_weight(grey, region, table, part, [&](double x, double y, double w) {
+    m.m00 += w;
+    sx += w * x;
+    sy += w * y;
+  });
   if (m.m00 <= 0) return m;
   m.cx = sx / m.m00;
   m.cy = sy / m.m00;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const auto* g = grey.ptr<std::uint8_t>(y);
-    const auto* r = region.ptr<std::uint8_t>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      if (r[x] == 0) continue;
-      const double w = (g[x] - table) * scale;
-      const double dx = x - m.cx;
-      const double dy = y - m.cy;
-      m.mu20 += w * dx * dx;
-      m.mu11 += w * dx * dy;
-      m.mu02 += w * dy * dy;
-      const std::complex<double> z(dx, dy);
-      const std::complex<double> z2 = z * z;
-      m.c40 += w * z2 * z2;
-    }
-  }
+  for_each_weight(grey, region, table, part, [&](double x, double y, double w) {
+    const double dx = x - m.cx;
+    const double dy = y - m.cy;
+    m.mu20 += w * dx * dx;
+    m.mu11 += w * dx * dy;
+    m.mu02 += w * dy * dy;
+    const std::complex<double> z(dx, dy);
+    const std::complex<double> z2 = z * z;
+    m.c40 += w * z2 * z2;
+  });
   m.mu20 /= m.m00;
   m.mu11 /= m.m00;
   m.mu02 /= m.m00;
@@ -105,8 +106,11 @@ PartDetections detect_parts(const cv::Mat& image, const DetectorOptions& options
   cv::Mat smooth;
   cv::GaussianBlur(grey, smooth, cv::Size(5, 5), 1.0);
   cv::Mat above;
-  const double level = options.threshold ? cv::threshold(smooth, above, *options.threshold, 255, cv::THRESH_BINARY)
-                                         : cv::threshold(smooth, above, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  if (options.threshold) {
+    cv::threshold(smooth, above, *options.threshold, 255, cv::THRESH_BINARY);
+  } else {
+    cv::threshold(smooth, above, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  }
   bool bright = options.polarity == Polarity::BRIGHT;
   if (options.polarity == Polarity::AUTO) bright = cv::countNonZero(above) * 2 <= static_cast<int>(above.total());
   cv::Mat parts_mask = above;
@@ -116,8 +120,8 @@ PartDetections detect_parts(const cv::Mat& image, const DetectorOptions& options
   if (cv::countNonZero(parts_mask) == 0 || cv::countNonZero(table_mask) == 0) return out;
   const double table = core_level(grey, table_mask);
   const double part = core_level(grey, parts_mask);
-  if (std::abs(part - table) < 1.0) return out;
-  (void)level;
+  // Otsu splits even a bare table's noise in two; parts stand out from the table by far more.
+  if (std::abs(part - table) < options.min_contrast) return out;
 
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(parts_mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -128,26 +132,28 @@ PartDetections detect_parts(const cv::Mat& image, const DetectorOptions& options
   }
   const cv::Rect image_box(0, 0, grey.cols, grey.rows);
   constexpr int MARGIN = 3;  // px around the blob that anti-aliased edge pixels may fall in
+  const cv::Mat margin_kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * MARGIN + 1, 2 * MARGIN + 1));
   for (std::size_t i = 0; i < contours.size(); ++i) {
-    if (cv::contourArea(contours[i]) < options.min_area_px) continue;
     const cv::Rect bounds = cv::boundingRect(contours[i]);
+    if (bounds.area() < options.min_area_px) continue;  // cheap first cut; the weighted area decides below
     const bool touches = bounds.x <= 0 || bounds.y <= 0 || bounds.x + bounds.width >= grey.cols ||
                          bounds.y + bounds.height >= grey.rows;
     if (options.ignore_border && touches) continue;
     const cv::Rect box = (bounds + cv::Size(2 * MARGIN, 2 * MARGIN) - cv::Point(MARGIN, MARGIN)) & image_box;
-    cv::Mat own(grey.size(), CV_8U, cv::Scalar(0));
-    cv::Mat own_box = own(box);
-    cv::compare(labels(box), cv::Scalar(static_cast<double>(i + 1)), own_box, cv::CMP_EQ);
-    cv::dilate(own_box, own_box, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * MARGIN + 1, 2 * MARGIN + 1)));
-    cv::Mat free_box;
-    cv::compare(labels(box), cv::Scalar(0), free_box, cv::CMP_EQ);
+    // The blob grown by the margin, less what belongs to other blobs.
+    const cv::Mat label_box = labels(box);
+    cv::Mat own;
+    cv::compare(label_box, cv::Scalar(static_cast<double>(i + 1)), own, cv::CMP_EQ);
     cv::Mat own_or_free;
-    cv::compare(labels(box), cv::Scalar(static_cast<double>(i + 1)), own_or_free, cv::CMP_EQ);
-    cv::bitwise_or(own_or_free, free_box, own_or_free);
-    cv::bitwise_and(own_box, own_or_free, own_box);
+    cv::compare(label_box, cv::Scalar(0), own_or_free, cv::CMP_EQ);
+    cv::bitwise_or(own_or_free, own, own_or_free);
+    cv::dilate(own, own, margin_kernel);
+    cv::bitwise_and(own, own_or_free, own);
 
-    const Moments m = weighted_moments(grey, own, box, table, part);
+    Moments m = weighted_moments(grey(box), own, table, part);
     if (m.m00 < options.min_area_px) continue;
+    m.cx += box.x;
+    m.cy += box.y;
     const double mean = 0.5 * (m.mu20 + m.mu02);
     const double spread = std::sqrt(0.25 * (m.mu20 - m.mu02) * (m.mu20 - m.mu02) + m.mu11 * m.mu11);
     const double major = mean + spread;

@@ -19,6 +19,9 @@ struct DetectorOptions {
   std::optional<double> threshold;  ///< fixed grey level 0..255; Otsu's threshold when not set
   Polarity polarity = Polarity::AUTO;
   double min_area_px = 50;          ///< blobs smaller than this (noise, dust) are ignored
+  /// Grey levels by which parts must differ from the table; below it the image holds no part (Otsu's
+  /// threshold would split a bare table's noise into blobs).
+  double min_contrast = 25;
   /// Parts whose long and short side differ by less than this ratio are treated as squares (see Part::square).
   double square_ratio = 1.1;
   bool ignore_border = true;        ///< blobs touching the image border are cut off: their pose is unknown
