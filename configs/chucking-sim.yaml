@@ -12,5 +12,4 @@ devices:
   - {name: lathe, plugin: machine, params: {model: lathe, sim.chuck_s: 0.5, sim.cycle_s: 8}}
   - {name: arm, plugin: scripted, params: {duration: 2.0}}
   - {name: hand, plugin: scripted, params: {duration: 0.5}}
-autostart: true
 world: {parts: 0, feeder_parts: 2, time_scale: 8}

@@ -273,6 +273,16 @@ class Supervisor final : public EngineObserver {
       err_ << config_.file << ": not every device attached within 10 s\n";
       return false;
     }
+    // A device raises its first signals (a sensor's present state) in its first step and beats after it:
+    // wait for each one's first beat after all attached, so --until-idle never finds the net idle before
+    // the devices have said what they see.
+    const std::uint64_t all_attached_ns = ipc::monotonic_ns();
+    for (const auto& d : devices_) {
+      const auto& record = segment_->layout().endpoints[d.endpoint].record;
+      while (record.last_heartbeat_ns.load() <= all_attached_ns && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
     log_ << stamp() << "cell '" << config_.cell << "' up: net " << net_->name << " (" << net_->place_count()
          << " places, " << net_->transition_count() << " transitions), " << devices_.size() << " devices, control "
          << server_->path() << "\n";
