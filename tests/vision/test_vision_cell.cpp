@@ -39,11 +39,11 @@ struct Pose {
 
 /// Writes the net and a cell whose vision device has `params` (YAML flow mapping entries); runs it to idle.
 CommandResult run_vision_cell(const std::filesystem::path& dir, const std::string& tag, const std::string& params,
-                              const std::string& world) {
+                              const std::string& world, const std::string& mode = "in_process") {
   write_file(dir, "identify.yaml", IDENTIFY_NET);
   write_file(dir, "cell.yaml",
              "cell: " + unique_cell(tag) + "\nnet: identify.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
-                 "/lib]\ndevices:\n  - {name: vision, plugin: vision, params: {" + params +
+                 "/lib]\ndevices:\n  - {name: vision, plugin: vision, mode: " + mode + ", params: {" + params +
                  "}}\nautostart: true\nworld: {" + world + "}\n");
   auto result = run_cellnet("run cell.yaml --until-idle", dir);
   sim::remove_world(unique_cell(tag));
@@ -88,6 +88,13 @@ TEST(VisionCell, TheSimulatedCameraSeesTheWorldsPartsAndPicksTheOneNearestThePic
   EXPECT_LE(angle_error(pose->angle_deg, nearest->angle_deg), 1.0) << r.err;
 }
 
+TEST(VisionCell, InItsOwnProcessTheCameraSeesTheSameWorld) {
+  const auto r = run_vision_cell(scratch_dir(), "vis-proc", "", "parts: 2, seed: 4", "process");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("final marking: seen"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("identified 2 parts"), std::string::npos) << r.err;
+}
+
 TEST(VisionCell, AnEmptyStationTableMeansNoPartsPresent) {
   const auto r = run_vision_cell(scratch_dir(), "vis-empty", "", "parts: 0");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -106,7 +113,7 @@ TEST(VisionCell, FramesFromAFolderAreConvertedToTableMillimetres) {
   std::filesystem::create_directories(dir / "frames");
   // 4 px/mm, the table's origin at pixel (100, 50): a part at pixel (500.5, 250.25) is at (100.125, 50.0625) mm.
   ASSERT_TRUE(cv::imwrite((dir / "frames" / "a.png").string(),
-                          vision::render_parts({{500.5, 250.25, 33.0, 160, 60}, {900, 700, 120, 160, 60}})));
+                          vision::render_parts({{500.5, 250.25, 33.0, 160, 60}, {700, 500, 120, 160, 60}})));
   const auto r = run_vision_cell(dir, "vis-dir",
                                  "source: 'dir:frames', camera.px_per_mm: 4, camera.origin_x_px: 100, "
                                  "camera.origin_y_px: 50",
