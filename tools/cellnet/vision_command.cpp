@@ -16,7 +16,7 @@ namespace {
 class VisionCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("vision", "The vision device's tools");
+    auto* sub = app.add_subcommand("vision", "Tools of the vision device: detect runs its part detector on image files");
     sub->require_subcommand(1, 1);
     detect_ = sub->add_subcommand("detect", "Detect parts in image files: centre (px, x right, y down) and the "
                                             "angle of the long edge from +x towards +y in [0, 180)");
