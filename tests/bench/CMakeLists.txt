@@ -26,3 +26,7 @@ endif()
 # CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
 cellnet_add_benchmark(bench_analysis bench_analysis.cpp)
 target_link_libraries(bench_analysis PRIVATE cellnet::core)
+
+# bench_vision: one IDENTIFY's work, rendering the simulated camera's frame and detecting its parts (issue 6).
+cellnet_add_benchmark(bench_vision bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE cellnet::vision_detector)
