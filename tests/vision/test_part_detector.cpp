@@ -33,6 +33,15 @@ const PartDetection* nearest(const PartDetections& found, const RenderedPart& pa
   return best;
 }
 
+/// The parts found in a `width` x `height` image of `part` alone, with the default noise.
+PartDetections detect_alone(const RenderedPart& part, int width, int height, std::uint64_t seed = 1) {
+  RenderOptions options;
+  options.width = width;
+  options.height = height;
+  options.seed = seed;
+  return detect_parts(render_parts({part}, options));
+}
+
 TEST(PartDetector, FindsOnePartAtEveryRotationWithinOnePixelAndOneDegree) {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> jitter(-0.5, 0.5);
@@ -40,11 +49,7 @@ TEST(PartDetector, FindsOnePartAtEveryRotationWithinOnePixelAndOneDegree) {
   double worst_angle = 0;
   for (double angle = 0; angle < 180; angle += 2.5) {
     const RenderedPart part{320 + jitter(random), 240 + jitter(random), angle, 120, 60};
-    RenderOptions options;
-    options.width = 640;
-    options.height = 480;
-    options.seed = static_cast<std::uint64_t>(angle * 10) + 1;
-    const auto found = detect_parts(render_parts({part}, options));
+    const auto found = detect_alone(part, 640, 480, static_cast<std::uint64_t>(angle * 10) + 1);
     ASSERT_EQ(found.size(), 1U) << "angle " << angle;
     worst_centre = std::max(worst_centre, std::hypot(found[0].x_px - part.x_px, found[0].y_px - part.y_px));
     worst_angle = std::max(worst_angle, angle_error(found[0].angle_deg, angle));
@@ -96,10 +101,7 @@ TEST(PartDetector, SmallPartsStillMeetTheAccuracy) {
   // 2 px/mm: a 30 x 15 mm part is 60 x 30 px; test smaller still, 24 x 12 px.
   for (double angle = 1; angle < 180; angle += 13) {
     const RenderedPart part{200.3, 150.7, angle, 24, 12};
-    RenderOptions options;
-    options.width = 400;
-    options.height = 300;
-    const auto found = detect_parts(render_parts({part}, options));
+    const auto found = detect_alone(part, 400, 300);
     ASSERT_EQ(found.size(), 1U);
     EXPECT_LE(std::hypot(found[0].x_px - part.x_px, found[0].y_px - part.y_px), 1.0);
     EXPECT_LE(angle_error(found[0].angle_deg, angle), 1.0) << angle;
@@ -108,11 +110,7 @@ TEST(PartDetector, SmallPartsStillMeetTheAccuracy) {
 
 TEST(PartDetector, SquarePartsReportAnEdgeAngleModuloNinety) {
   for (double angle = 0; angle < 180; angle += 11) {
-    const RenderedPart part{320, 240, angle, 70, 70};
-    RenderOptions options;
-    options.width = 640;
-    options.height = 480;
-    const auto found = detect_parts(render_parts({part}, options));
+    const auto found = detect_alone({320, 240, angle, 70, 70}, 640, 480);
     ASSERT_EQ(found.size(), 1U);
     EXPECT_TRUE(found[0].square);
     EXPECT_GE(found[0].angle_deg, 0.0);
