@@ -136,6 +136,12 @@ TEST(VisionCell, ACameraWithoutFramesFailsTheCommand) {
   EXPECT_NE(r.err.find("no image in the folder"), std::string::npos) << r.err;
 }
 
+TEST(VisionCell, ACaptureSourceThatCannotBeOpenedFailsTheCommand) {
+  const auto r = run_vision_cell(scratch_dir(), "vis-cap", "source: 'capture:no_such_stream.avi'", "parts: 0");
+  EXPECT_NE(r.out.find("final marking: blind"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.err.find("capture:no_such_stream.avi"), std::string::npos) << r.err;
+}
+
 TEST(VisionCell, AWrongSourceIsRefusedAtStart) {
   const auto r = run_vision_cell(scratch_dir(), "vis-bad", "source: 'webcam'", "parts: 0");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
