@@ -38,3 +38,7 @@ target_link_libraries(bench_runtime PRIVATE cellnet::runtime cellnet::ipc Thread
 target_compile_definitions(bench_runtime PRIVATE CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}"
                                                  CELLNET_BENCH_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_dependencies(bench_runtime cellnet cellnet_bench_relay)
+
+# bench_vision: one IDENTIFY's work, rendering the simulated camera's frame and detecting its parts (issue 6).
+cellnet_add_benchmark(bench_vision bench_vision.cpp)
+target_link_libraries(bench_vision PRIVATE cellnet::vision_detector)
