@@ -75,6 +75,10 @@ places:
     label: Obstacle avoidance
     controller: mobile
     action: {device: mobile, command: AVOID, params: {sensors: infrared}}
+variables:
+  # The next part's pose found by the camera, for the arm: [x_mm, y_mm, angle_deg, part_id] in the world's
+  # table frame; only the vision device writes it.
+  - {name: part_pose, doubles: 4, writer: vision}
 transitions:
   - id: task_start
     label: "Start command received (shared: both robots leave home)"

@@ -39,6 +39,20 @@ std::int64_t CompiledNet::find_signal(const std::string& signal) const {
   return it == signal_index.end() ? -1 : static_cast<std::int64_t>(it->second);
 }
 
+std::int64_t CompiledNet::find_variable(const std::string& name) const {
+  std::int64_t found = -1;
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    const std::string& full = variables[i].name;
+    if (full == name) return static_cast<std::int64_t>(i);
+    const bool suffix = full.size() > name.size() && full[full.size() - name.size() - 1] == '/' &&
+                        full.compare(full.size() - name.size(), name.size(), name) == 0;
+    if (!suffix) continue;
+    if (found >= 0) return -1;  // ambiguous: the device must qualify it
+    found = static_cast<std::int64_t>(i);
+  }
+  return found;
+}
+
 std::shared_ptr<const CompiledNet> compile(const Net& net) { return compile(net, net.semantics); }
 
 std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) {
@@ -157,6 +171,32 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
             CompiledGate{GateKind::DONE, c.signal_index.at(std::string("done:") + c.place_ids[in.place])});
         c.implicit_done[ti].push_back(true);
       }
+    }
+  }
+
+  for (const auto& v : net.variables) {
+    const std::int64_t mutex = v.mutex.empty() ? -1 : static_cast<std::int64_t>(place_index.at(v.mutex));
+    c.variables.push_back(CompiledVariable{v.name, v.doubles, mutex, v.writer, v.where});
+  }
+  c.handovers.resize(nt);
+  for (std::uint32_t vi = 0; vi < c.variables.size(); ++vi) {
+    if (c.variables[vi].mutex_place < 0) continue;
+    const auto mutex = static_cast<PlaceId>(c.variables[vi].mutex_place);
+    auto has = [mutex](const std::vector<WeightedPlace>& arcs) {
+      return std::any_of(arcs.begin(), arcs.end(), [mutex](const WeightedPlace& a) { return a.place == mutex; });
+    };
+    for (TransitionId t = 0; t < nt; ++t) {
+      if (has(c.outputs[t])) c.handovers[t].insert(c.handovers[t].begin(), VariableHandover{vi, -1});
+      if (!has(c.inputs[t])) continue;
+      // P: the holder is the device of the first action place the transition marks; none marked, none holds.
+      std::int32_t action = -1;
+      for (const auto& out : c.outputs[t]) {
+        if (c.place_action[out.place] >= 0) {
+          action = c.place_action[out.place];
+          break;
+        }
+      }
+      c.handovers[t].push_back(VariableHandover{vi, action});
     }
   }
 

@@ -50,8 +50,9 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
   };
   host_.emit_sample = [](void*, const char*, const double*, std::size_t) {};
   host_.read_variable = [](void* c, const char* variable, double* values, std::size_t count) -> int {
-    auto& vars = self(c)->segment_.layout().variables;
-    const int cell = vars.find(variable ? variable : "");
+    DeviceHost& host = *self(c);
+    auto& vars = host.segment_.layout().variables;
+    const int cell = host.variable_cell(variable);
     if (cell < 0) return -1;
     // The cell copies at most its own size; the device knows its variable's shape.
     vars.read(cell, std::span(reinterpret_cast<std::byte*>(values), count * sizeof(double)));
@@ -60,7 +61,7 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
   host_.write_variable = [](void* c, const char* variable, const double* values, std::size_t count) -> int {
     DeviceHost& host = *self(c);
     auto& vars = host.segment_.layout().variables;
-    const int cell = vars.find(variable ? variable : "");
+    const int cell = host.variable_cell(variable);
     if (cell < 0) return -1;
     const auto status = vars.write(cell, host.endpoint_,
                                    std::span(reinterpret_cast<const std::byte*>(values), count * sizeof(double)));
@@ -72,6 +73,13 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
               << (message ? message : "") << "\n";
   };
   host_.now = [](void* c) { return self(c)->clock_.now(); };
+}
+
+int DeviceHost::variable_cell(const char* name) const {
+  // A device names a variable exactly or by its last part (`subgoal` for `to_station/subgoal`).
+  const auto index = net_->find_variable(name ? name : "");
+  if (index < 0) return -1;
+  return segment_.layout().variables.find(net_->variables[static_cast<std::size_t>(index)].name);
 }
 
 DeviceHost::~DeviceHost() {

@@ -133,6 +133,12 @@ class Expander {
     }
     for (auto& p : sub.places) places.push_back(std::move(p));
     for (auto& t : sub.transitions) transitions.push_back(std::move(t));
+    // A subnet's shared variables are qualified like its places, so two expansions never share one.
+    for (auto& v : sub.variables) {
+      v.name = prefix + v.name;
+      if (!v.mutex.empty()) v.mutex = prefix + v.mutex;
+      parent.variables.push_back(std::move(v));
+    }
   }
 
   Diagnostics& diag_;

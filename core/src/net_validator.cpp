@@ -1,5 +1,6 @@
 // Checks one net on its own: ids, references, weights, capacities and gates (DESIGN.md "Semantics").
 #include <algorithm>
+#include <cctype>
 #include <map>
 #include <set>
 
@@ -34,6 +35,14 @@ class Validator {
       check_transition(t);
     }
     if (net_.interface) check_interface(*net_.interface);
+    std::map<std::string, const SharedVariable*> variables;
+    for (const auto& v : net_.variables) {
+      check_variable(v);
+      if (auto [it, fresh] = variables.emplace(v.name, &v); !fresh) {
+        diag_.error(v.where, "duplicate shared variable '" + v.name + "' (first declared at line " +
+                                 std::to_string(it->second->where.line) + ")");
+      }
+    }
   }
 
  private:
@@ -146,6 +155,29 @@ class Validator {
     }
     if (parsed->kind != GateKind::PLACE && !p->action) {
       diag_.error(g.where, "gate '" + g.text + "' needs '" + p->id + "' to be an action place (it has no `action`)");
+    }
+  }
+
+  void check_variable(const SharedVariable& v) {
+    const bool name_ok = !v.name.empty() && std::all_of(v.name.begin(), v.name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '/' || c == '-' || c == '.';
+    });
+    if (!name_ok) {
+      diag_.error(v.where, "shared variable name '" + v.name + "' must be letters, digits, '_', '-', '.' or '/'");
+    }
+    if (v.name.size() > MAX_VARIABLE_NAME) {
+      diag_.error(v.where, "shared variable name '" + v.name + "' is longer than " +
+                               std::to_string(MAX_VARIABLE_NAME) + " characters (qualified by its macro places)");
+    }
+    if (v.doubles == 0 || v.doubles > MAX_VARIABLE_DOUBLES) {
+      diag_.error(v.where, "shared variable '" + v.name + "' holds " + std::to_string(v.doubles) +
+                               " doubles; a variable holds 1 to " + std::to_string(MAX_VARIABLE_DOUBLES));
+    }
+    if (v.mutex.empty()) return;
+    const Place* p = place_ref(v.mutex, v.where, "shared variable '" + v.name + "': mutex");
+    if (p && !p->mutex) {
+      diag_.error(v.where, "place '" + v.mutex + "' guards shared variable '" + v.name +
+                               "' but is not declared `mutex: true`");
     }
   }
 

@@ -53,7 +53,10 @@ class Supervisor final : public EngineObserver {
     return loop();
   }
 
-  void on_fire(const FiringEvent& e) override { trace(TraceKind::FIRE, e.transition, {e.seq}); }
+  void on_fire(const FiringEvent& e) override {
+    trace(TraceKind::FIRE, e.transition, {e.seq});
+    hand_over_variables(e.transition);
+  }
 
   void on_command(const CommandEvent& e) override {
     const ActionBinding& action = net_->actions[e.action];
@@ -147,6 +150,7 @@ class Supervisor final : public EngineObserver {
            << ipc::max_endpoints << "\n";
       ok = false;
     }
+    if (!check_variable_writers(device_index)) ok = false;
     if (!ok) return false;
     const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
     auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, options_.resume});
@@ -158,6 +162,7 @@ class Supervisor final : public EngineObserver {
     // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
     if (!options_.resume) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
     if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
+    if (!define_variables(device_index)) return false;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
       const DeviceConfig& d = config_.devices[i];
       auto where = plugin::resolve_plugin(d.plugin, std::filesystem::path(config_.file).parent_path().string(),
@@ -210,6 +215,66 @@ class Supervisor final : public EngineObserver {
     server_ = std::move(server.value());
     register_verbs();
     return true;
+  }
+
+  /// A variable with a fixed writer must name a device of the cell.
+  bool check_variable_writers(const std::map<std::string, std::size_t>& device_index) {
+    bool ok = true;
+    for (const auto& v : net_->variables) {
+      if (v.mutex_place >= 0 || device_index.count(v.writer) != 0) continue;
+      err_ << format(Diagnostic{v.where, "shared variable '" + v.name + "' names writer device '" + v.writer +
+                                             "', which cell '" + config_.cell + "' does not have"})
+           << "\n";
+      ok = false;
+    }
+    return ok;
+  }
+
+  /// Defines the net's shared variables in the segment (a resumed segment keeps its values) and gives each
+  /// fixed-writer variable to its device; mutex-guarded ones start with no holder (paper Fig. 18).
+  bool define_variables(const std::map<std::string, std::size_t>& device_index) {
+    auto& table = segment_->layout().variables;
+    for (const auto& v : net_->variables) {
+      const auto mutex = v.mutex_place < 0 ? ipc::no_endpoint : static_cast<std::uint32_t>(v.mutex_place);
+      int cell = table.find(v.name);
+      if (cell < 0) cell = table.define(v.name, mutex, v.doubles * sizeof(double));
+      if (cell < 0 || table.size(cell) != v.doubles * sizeof(double)) {
+        err_ << format(Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
+                                               std::to_string(ipc::CellVariables::capacity) +
+                                               " variables) cannot hold it"})
+             << "\n";
+        return false;
+      }
+      variable_cells_.push_back(cell);
+      if (v.mutex_place < 0) {
+        table.set_holder(cell, static_cast<ipc::EndpointId>(device_index.at(v.writer)));
+      } else {
+        table.clear_holder(cell);
+      }
+    }
+    return true;
+  }
+
+  /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device
+  /// of the action place it marks; one that puts the token back clears the holder.
+  void hand_over_variables(TransitionId t) {
+    auto& table = segment_->layout().variables;
+    for (const auto& h : net_->handovers[t]) {
+      const int cell = variable_cells_[h.variable];
+      if (h.action < 0) {
+        table.clear_holder(cell);
+      } else {
+        table.set_holder(cell, devices_[device_of_action_[static_cast<std::size_t>(h.action)]].endpoint);
+      }
+    }
+  }
+
+  void print_variable_summary() {
+    auto& table = segment_->layout().variables;
+    for (std::size_t i = 0; i < variable_cells_.size(); ++i) {
+      const auto refused = table.refused_writes(variable_cells_[i]);
+      if (refused > 0) log_ << "summary: shared variable " << net_->variables[i].name << ": " << refused << " writes refused\n";
+    }
   }
 
   bool spawn(DeviceSlot& slot) {
@@ -562,6 +627,7 @@ class Supervisor final : public EngineObserver {
     }
     stop_devices();
     print_summary(exit_code);
+    print_variable_summary();
     return exit_code;
   }
 
@@ -591,6 +657,7 @@ class Supervisor final : public EngineObserver {
   detail::CellClock clock_;
   std::shared_ptr<const CompiledNet> net_;
   std::vector<std::size_t> device_of_action_;
+  std::vector<int> variable_cells_;  ///< per net variable: its cell in the segment's table
   std::unique_ptr<ipc::CellSegment> segment_;
   std::vector<DeviceSlot> devices_;
   std::unique_ptr<Engine> engine_;

@@ -28,7 +28,7 @@ class YamlNetParser {
     net.file = file_;
     net.where = loc(root);
     net.name = std::filesystem::path(file_).stem().string();
-    check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "places", "transitions"});
+    check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "places", "transitions", "variables"});
     if (auto n = root["net"]) {
       if (auto s = scalar(n, "`net`")) net.name = *s;
     }
@@ -62,10 +62,49 @@ class YamlNetParser {
         }
       }
     }
+    if (auto n = root["variables"]) {
+      if (!n.IsSequence()) {
+        diag_.error(loc(n), "`variables` must be a list of {name, doubles, mutex | writer}");
+      } else {
+        for (const auto& item : n) {
+          if (auto v = parse_variable(item)) net.variables.push_back(std::move(*v));
+        }
+      }
+    }
     return net;
   }
 
  private:
+  std::optional<SharedVariable> parse_variable(const YAML::Node& n) {
+    if (!n.IsMap()) {
+      diag_.error(loc(n), "a shared variable is a mapping {name: N, doubles: K, mutex: PLACE} or {..., writer: DEVICE}");
+      return std::nullopt;
+    }
+    check_keys(n, "shared variable", {"name", "doubles", "mutex", "writer"});
+    SharedVariable v;
+    v.where = loc(n);
+    if (auto name = n["name"]) {
+      if (auto s = scalar(name, "variable `name`")) v.name = *s;
+    } else {
+      diag_.error(loc(n), "shared variable has no `name`");
+    }
+    if (auto d = n["doubles"]) {
+      if (auto k = count(d, "`doubles`")) v.doubles = *k;
+    } else {
+      diag_.error(loc(n), "shared variable '" + v.name + "' has no `doubles` (its size in numbers)");
+    }
+    if (auto m = n["mutex"]) {
+      if (auto s = scalar(m, "`mutex`")) v.mutex = *s;
+    }
+    if (auto w = n["writer"]) {
+      if (auto s = scalar(w, "`writer`")) v.writer = *s;
+    }
+    if (v.mutex.empty() == v.writer.empty()) {
+      diag_.error(loc(n), "shared variable '" + v.name + "' needs exactly one of `mutex: PLACE` or `writer: DEVICE`");
+    }
+    return v;
+  }
+
   SourceLocation loc(const YAML::Node& n) const { return detail::yaml_location(file_, n); }
 
   void check_keys(const YAML::Node& map, const std::string& what, std::initializer_list<const char*> allowed) {

@@ -127,6 +127,17 @@ std::string to_yaml(const Net& net, const std::string& output_file) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+  if (!net.variables.empty()) {
+    out << YAML::Key << "variables" << YAML::Value << YAML::BeginSeq;
+    for (const auto& v : net.variables) {
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << v.name << YAML::Key << "doubles"
+          << YAML::Value << v.doubles;
+      emit_string(out, "mutex", v.mutex);
+      emit_string(out, "writer", v.writer);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -13,6 +13,9 @@
 # tracking controller turns the robot in position to find a way past the obstacle (`find_way_past`), and
 # the trajectory controller modifies the subgoal and hands it over again (back to `next_subgoal`).
 # `failed:track_subgoal` clears when the place is entered again, so each blockage is handled once.
+# The two controllers are two endpoints of the cell: device `mobile` (trajectory controller) and device
+# `mobile_tracking` (target tracking controller). A P transition hands a variable to the device of the
+# action place it marks; only that device may write it until V puts the token back.
 # The entry place is the route planning, the exit place `at_station`; the mutex and map-loop tokens stay
 # inside, so the macro place remains 1-safe.
 net: movement_to_station
@@ -33,15 +36,15 @@ places:
   - id: read_subgoal
     label: Read current subgoal
     controller: tracking
-    action: {device: mobile, command: READ_SUBGOAL}
+    action: {device: mobile_tracking, command: READ_SUBGOAL}
   - id: track_subgoal
     label: Target tracking to the subgoal
     controller: tracking
-    action: {device: mobile, command: TRACK, params: {control: state_feedback}, timeout: 30}
+    action: {device: mobile_tracking, command: TRACK, params: {control: state_feedback}, timeout: 30}
   - id: update_location
     label: Write current location
     controller: tracking
-    action: {device: mobile, command: WRITE_LOCATION}
+    action: {device: mobile_tracking, command: WRITE_LOCATION}
   - {id: subgoal_reached, label: "Subgoal reached (to the trajectory controller)", controller: tracking}
   - id: check_location
     label: Read current location, decide
@@ -50,7 +53,7 @@ places:
   - id: find_way_past
     label: Turn in position to find a way past the obstacle
     controller: tracking
-    action: {device: mobile, command: TURN_IN_PLACE}
+    action: {device: mobile_tracking, command: TURN_IN_PLACE}
   - {id: at_station, label: "At the station", controller: trajectory}
   - {id: map_idle, tokens: 1, label: Local map up to date, controller: trajectory}
   - id: map_reading
@@ -58,6 +61,9 @@ places:
     controller: trajectory
     action: {device: mobile, command: READ_LOCATION, params: {purpose: map}}
   - {id: map_updated, label: Local map updated for this subgoal, controller: trajectory}
+variables:
+  - {name: subgoal, doubles: 2, mutex: subgoal_free}    # [x_mm, y_mm] on the floor
+  - {name: location, doubles: 3, mutex: location_free}  # [x_mm, y_mm, theta_rad]
 transitions:
   - {id: route_planned, in: [plan_route], out: [next_subgoal], controller: trajectory}
   - {id: lock_subgoal_w, label: P(subgoal), in: [next_subgoal, subgoal_free], out: [write_subgoal], controller: trajectory}

@@ -5,12 +5,50 @@
 //   duration.GRASP: 2.5      ... one command name
 //   fail.GRASP: 3            the 3rd GRASP fails (failed:PLACE), the others end well
 //   set.part_present: 4.0    raises DEVICE.part_present 4 s (cell clock) after the device starts
+//   write.IDENTIFY: part_pose=120,80,30,1   writes a shared variable when the command starts; refused -> fails
+//   expect.CHECK: pose=1,2   reads a shared variable when the command starts; another value -> fails
+// and, for stand-ins in a simulated cell (the world of plugins/sim):
+//   move.GRASP: AT_STATION>IN_HAND   when the command ends well, the first part AT_STATION is IN_HAND
+//   present.parts_present: AT_STATION   when any command ends, DEVICE.parts_present = any part AT_STATION
+#include <cstdlib>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cellnet/plugin/device.hpp"
+#include "cellnet/sim/world.hpp"
 
 namespace {
+
+using cellnet::sim::PartState;
+
+std::optional<PartState> parse_state(const std::string& text) {
+  static const std::pair<const char*, PartState> NAMES[] = {
+      {"AT_STATION", PartState::AT_STATION}, {"IN_HAND", PartState::IN_HAND},     {"ON_MOBILE", PartState::ON_MOBILE},
+      {"DELIVERED", PartState::DELIVERED},   {"DROPPED", PartState::DROPPED}};
+  for (const auto& [name, state] : NAMES) {
+    if (text == name) return state;
+  }
+  return std::nullopt;
+}
+
+/// `NAME=v1,v2,...` of write./expect. parameters.
+bool parse_assignment(const std::string& text, std::pair<std::string, std::vector<double>>& out) {
+  const auto eq = text.find('=');
+  if (eq == 0 || eq == std::string::npos) return false;
+  out.first = text.substr(0, eq);
+  std::istringstream in(text.substr(eq + 1));
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    out.second.push_back(std::strtod(item.c_str(), &end));
+    if (item.empty() || *end != '\0') return false;
+  }
+  return !out.second.empty();
+}
 
 class ScriptedDevice final : public cellnet::plugin::Device {
  public:
@@ -40,7 +78,35 @@ class ScriptedDevice final : public cellnet::plugin::Device {
           return false;
         }
         failures_[key.substr(5)] = nth;
+      } else if (key.rfind("write.", 0) == 0 || key.rfind("expect.", 0) == 0) {
+        std::pair<std::string, std::vector<double>> assignment;
+        if (!parse_assignment(value, assignment)) {
+          error = key + " must be VARIABLE=number,number,..., not '" + value + "'";
+          return false;
+        }
+        (key[0] == 'w' ? writes_ : expects_)[key.substr(key.find('.') + 1)] = std::move(assignment);
+      } else if (key.rfind("move.", 0) == 0) {
+        const auto arrow = value.find('>');
+        const auto from = parse_state(value.substr(0, arrow));
+        const auto to = arrow == std::string::npos ? std::nullopt : parse_state(value.substr(arrow + 1));
+        if (!from || !to) {
+          error = key + " must be FROM>TO with part states (AT_STATION, IN_HAND, ON_MOBILE, DELIVERED, DROPPED), not '" +
+                  value + "'";
+          return false;
+        }
+        moves_[key.substr(5)] = {*from, *to};
+      } else if (key.rfind("present.", 0) == 0) {
+        const auto state = parse_state(value);
+        if (!state) {
+          error = key + " must be a part state (AT_STATION, IN_HAND, ...), not '" + value + "'";
+          return false;
+        }
+        presence_[key.substr(8)] = *state;
       }
+    }
+    if (!moves_.empty() || !presence_.empty()) {
+      world_ = cellnet::sim::World::attach(params, error);
+      if (!world_.attached()) return false;
     }
     return true;
   }
@@ -53,6 +119,21 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   cellnet_result start(const cellnet::plugin::Command& command) override {
     const auto it = durations_.find(command.command);
     fails_ = ++counts_[command.command] == failures_[command.command];
+    why_ = "scripted failure";
+    if (const auto w = writes_.find(command.command); w != writes_.end()) {
+      if (!host().write(w->second.first, w->second.second.data(), w->second.second.size())) {
+        fails_ = true;
+        why_ = "write of shared variable '" + w->second.first + "' refused";
+      }
+    }
+    if (const auto e = expects_.find(command.command); e != expects_.end()) {
+      std::vector<double> seen(e->second.second.size(), 0.0);
+      if (host().read(e->second.first, seen.data(), seen.size()) < 0 || seen != e->second.second) {
+        fails_ = true;
+        why_ = "shared variable '" + e->second.first + "' does not hold the expected value";
+      }
+    }
+    command_ = command.command;
     pending_.start(command.seq, host().now() + (it == durations_.end() ? default_duration_ : it->second));
     return CELLNET_OK;
   }
@@ -67,13 +148,37 @@ class ScriptedDevice final : public cellnet::plugin::Device {
       }
     }
     if (const auto seq = pending_.take_due(now)) {
+      if (!fails_) move_part();
+      // Signals go out before the status, so the net sees them when it tests the place's output transitions.
+      for (const auto& [signal, state] : presence_) {
+        const bool any = world_.update([state = state](cellnet::sim::WorldState& w) {
+          for (std::uint32_t i = 0; i < w.part_count; ++i) {
+            if (w.parts[i].state == state) return true;
+          }
+          return false;
+        });
+        host().signal(signal, any ? 1 : 0);
+      }
       if (fails_) {
-        failed(seq, "scripted failure");
+        failed(seq, why_);
       } else {
         done(seq);
       }
     }
     return CELLNET_OK;
+  }
+
+  void move_part() {
+    const auto m = moves_.find(command_);
+    if (m == moves_.end()) return;
+    world_.update([&](cellnet::sim::WorldState& w) {
+      for (std::uint32_t i = 0; i < w.part_count; ++i) {
+        if (w.parts[i].state == m->second.first) {
+          w.parts[i].state = m->second.second;
+          return;
+        }
+      }
+    });
   }
 
   void stop() override {
@@ -89,6 +194,13 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   double started_ = 0;
   cellnet::plugin::TimedCommand pending_;
   bool fails_ = false;
+  std::string why_;
+  std::string command_;
+  std::map<std::string, std::pair<std::string, std::vector<double>>> writes_;
+  std::map<std::string, std::pair<std::string, std::vector<double>>> expects_;
+  std::map<std::string, std::pair<PartState, PartState>> moves_;
+  std::map<std::string, PartState> presence_;
+  cellnet::sim::World world_;
 };
 
 }  // namespace

@@ -707,13 +707,13 @@ TEST(Fig19Signalling, FinalGoalSendsEndSignalsAndStopsTheWheelsWithoutAlarm) {
 /// Durations of every command (as in nets/carrying.signals) and the goal sensing of the mobile robot.
 const char* const CARRYING_DEVICES = R"(
 on mobile.PLAN_ROUTE clear mobile.at_goal
-on mobile.WRITE_LOCATION set mobile.at_goal
+on mobile_tracking.WRITE_LOCATION set mobile.at_goal
 auto * 0.5
 auto vision.IDENTIFY 0.8
 auto arm.GRASP 3.0
 auto arm.LOAD 2.5
 auto arm.HOME 2.0
-auto mobile.TRACK 4.0
+auto mobile_tracking.TRACK 4.0
 auto mobile.MOVE_TO 6.0
 auto mobile.AVOID 2.5
 )";
@@ -853,7 +853,7 @@ TEST(CarryingTask, DemoScriptShowsThreePartCyclesAndEndsHome) {
   EXPECT_EQ(sut.sent("arm.LOAD").size(), 3U);
   EXPECT_GE(sut.sent("mobile.AVOID").size(), 6U);  // obstacle avoidance repeats on every trip
   // The first trip to the station takes two subgoals, later ones one (the script's goal sensing).
-  EXPECT_EQ(sut.sent("mobile.TRACK").size(), 4U);
+  EXPECT_EQ(sut.sent("mobile_tracking.TRACK").size(), 4U);
   EXPECT_EQ(sut.marked(), CARRYING_AT_REST);
 }
 
@@ -910,10 +910,10 @@ TEST(CarryingTask, BlockedMobileRobotTurnsInPlaceAndStillDeliversEveryPart) {
   EXPECT_TRUE(mutexes_ok);
   EXPECT_EQ(sut.alarms, std::vector<std::string>{"failed:to_station/track_subgoal"});
   EXPECT_EQ(sut.times_fired("to_station/blocked"), 1U);
-  ASSERT_EQ(sut.sent("mobile.TURN_IN_PLACE").size(), 1U);
+  ASSERT_EQ(sut.sent("mobile_tracking.TURN_IN_PLACE").size(), 1U);
   // The subgoal is written again after the turn, then tracked again.
-  const double turned = sut.sent("mobile.TURN_IN_PLACE")[0].time;
-  const auto tracks = sut.sent("mobile.TRACK");
+  const double turned = sut.sent("mobile_tracking.TURN_IN_PLACE")[0].time;
+  const auto tracks = sut.sent("mobile_tracking.TRACK");
   EXPECT_TRUE(std::any_of(tracks.begin(), tracks.end(), [&](const SentCommand& c) { return c.time > turned; }));
   EXPECT_EQ(sut.times_fired("part_delivered"), 3U);
   EXPECT_EQ(sut.marked(), CARRYING_AT_REST);

@@ -70,6 +70,8 @@ class DeviceHost {
   void loop();
   void push(const ipc::Message& message);
   void serve(const ipc::Command& command);
+  /// The segment cell of a variable named exactly or by its unique `/NAME` suffix, or -1.
+  [[nodiscard]] int variable_cell(const char* name) const;
 
   std::string name_;
   std::unique_ptr<plugin::PluginLibrary> library_;

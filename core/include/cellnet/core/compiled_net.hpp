@@ -51,6 +51,21 @@ struct SignalInfo {
   PlaceId place;  ///< for DONE/FAILED/TIMEOUT: the action place; unused for SIGNAL
 };
 
+/// A shared variable with its mutex place resolved.
+struct CompiledVariable {
+  std::string name;
+  std::uint32_t doubles = 0;
+  std::int64_t mutex_place = -1;  ///< PlaceId, or -1 for a variable with a fixed `writer`
+  std::string writer;             ///< the writing device when mutex_place is -1
+  SourceLocation where;
+};
+
+/// What firing a transition does to a shared variable's holder (P and V of paper Fig. 18).
+struct VariableHandover {
+  std::uint32_t variable;  ///< index into CompiledNet::variables
+  std::int32_t action;     ///< grant to the device of this action (index into actions), or -1: clear the holder
+};
+
 /// Immutable after compile(); shared by the engine, analysis and exporters.
 struct CompiledNet {
   std::string name;
@@ -85,6 +100,11 @@ struct CompiledNet {
   std::vector<BitSet> output_mask;  ///< bit per place: produced
   std::vector<BitSet> read_mask;    ///< bit per place: read arc
 
+  // Shared variables, and per transition the holder changes its firing makes: clears (V: it puts a mutex
+  // place's token back) before grants (P: it takes the token and marks an action place of the new holder).
+  std::vector<CompiledVariable> variables;
+  std::vector<std::vector<VariableHandover>> handovers;
+
   // Signals: external ones first, then status signals of action places.
   std::vector<SignalInfo> signals;
   std::unordered_map<std::string, SignalId> signal_index;
@@ -102,6 +122,8 @@ struct CompiledNet {
   [[nodiscard]] std::int64_t find_place(const std::string& id) const;
   /// Index of a transition id, or -1.
   [[nodiscard]] std::int64_t find_transition(const std::string& id) const;
+  /// Index of a shared variable by its exact name or the unique qualified name ending in `/name`, or -1.
+  [[nodiscard]] std::int64_t find_variable(const std::string& name) const;
   /// Index of a signal name, or -1.
   [[nodiscard]] std::int64_t find_signal(const std::string& name) const;
 };

@@ -87,6 +87,20 @@ struct Interface {
   SourceLocation where;
 };
 
+/// Largest value of a shared variable, in doubles (ipc::max_variable_size / 8).
+inline constexpr std::uint32_t MAX_VARIABLE_DOUBLES = 16;
+/// Longest shared variable name, qualified (ipc::max_variable_name).
+inline constexpr std::size_t MAX_VARIABLE_NAME = 47;
+
+/// A shared variable (paper Fig. 18): guarded by a mutex place, or written by one device only.
+struct SharedVariable {
+  std::string name;          ///< qualified like place ids after expansion (`to_station/subgoal`)
+  std::uint32_t doubles = 0;  ///< value size, 1..MAX_VARIABLE_DOUBLES
+  std::string mutex;         ///< the mutex place whose token grants writing, or "" when `writer` is set
+  std::string writer;        ///< the one device that may write, or "" when `mutex` is set
+  SourceLocation where;
+};
+
 /// A whole net file after reading (macros not yet expanded) or after expansion (no macro place left).
 struct Net {
   std::string name;
@@ -97,6 +111,7 @@ struct Net {
   std::uint64_t seed = 0;
   std::vector<Place> places;
   std::vector<Transition> transitions;
+  std::vector<SharedVariable> variables;
   std::optional<Interface> interface;  ///< present when the net is written to be used as a subnet
   SourceLocation where;
 

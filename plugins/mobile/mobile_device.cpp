@@ -1,0 +1,498 @@
+// The mobile robot (paper section 4.3, Fig. 17) as two endpoints of one plugin, chosen by `role`:
+//   trajectory (default): PLAN_ROUTE, WRITE_SUBGOAL, READ_LOCATION, MOVE_TO, UNLOAD, AVOID
+//   tracking:             READ_SUBGOAL, TRACK, WRITE_LOCATION, TURN_IN_PLACE, AVOID
+// The two share the current subgoal and location only through the net's shared variables, so the net's
+// mutex places arbitrate between them; both drive the one robot whose true pose is in the simulated world.
+// Each endpoint reaches the robot over its own RobotLink (a simulated radio in front of a simulated robot).
+// Parameters are listed in plugins/README.md.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "cellnet/mobile/motion_client.hpp"
+#include "cellnet/mobile/path_planner.hpp"
+#include "cellnet/mobile/route_files.hpp"
+#include "cellnet/mobile/simulated_radio.hpp"
+#include "cellnet/plugin/device.hpp"
+#include "cellnet/sim/world.hpp"
+
+namespace {
+
+using namespace cellnet::mobile;
+using cellnet::plugin::Command;
+using cellnet::plugin::Params;
+
+std::optional<double> number(const Params& params, const std::string& key, double fallback, std::string& error) {
+  const auto it = params.find(key);
+  if (it == params.end()) return fallback;
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || *end != '\0' || !std::isfinite(v)) {
+    error = key + " must be a number, not '" + it->second + "'";
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+class MobileDevice final : public cellnet::plugin::Device {
+ public:
+  using Device::Device;
+
+  bool configure(const Params& params, std::string& error) override {
+    const auto role = params.count("role") ? params.at("role") : "trajectory";
+    if (role != "trajectory" && role != "tracking") {
+      error = "role must be `trajectory` or `tracking`, not '" + role + "'";
+      return false;
+    }
+    tracking_role_ = role == "tracking";
+    if (params.count("backend") && params.at("backend") == "real") {
+      error = "backend `real`: no radio driver is built in; implement cellnet::mobile::RobotLink "
+              "(plugins/mobile/include/cellnet/mobile/robot_link.hpp) for the robot's modem";
+      return false;
+    }
+    const std::string config_dir = params.count("config_dir") ? params.at("config_dir") : ".";
+    OccupancyMap floor = OccupancyMap::default_floor();
+    if (const auto it = params.find("map"); it != params.end()) {
+      const std::string path = std::filesystem::path(it->second).is_absolute() ? it->second : config_dir + "/" + it->second;
+      if (!std::filesystem::exists(path)) {
+        error = "map file '" + path + "' does not exist";
+        return false;
+      }
+      if (!OccupancyMap::parse(read_text(path), path, floor, error)) return false;
+    }
+    std::vector<Rect> extra;
+    if (const auto it = params.find("map.obstacles"); it != params.end() && !OccupancyMap::parse_rects(it->second, extra)) {
+      error = "map.obstacles must be X0,Y0,X1,Y1;... with X0 < X1 and Y0 < Y1, not '" + it->second + "'";
+      return false;
+    }
+    for (const auto& r : extra) floor.add_obstacle(r);
+    known_ = std::make_unique<OccupancyMap>(floor);
+    // A blocked path: obstacles that are on the floor but not on the map the planner was given.
+    if (const auto it = params.find("fault.block_path"); it != params.end()) {
+      std::vector<Rect> blocks;
+      if (!OccupancyMap::parse_rects(it->second, blocks) || blocks.empty()) {
+        error = "fault.block_path must be X0,Y0,X1,Y1;... (mm), not '" + it->second + "'";
+        return false;
+      }
+      for (const auto& r : blocks) floor.add_obstacle(r);
+    }
+    RadioParams radio;
+    auto latency = number(params, "radio.latency_s", radio.latency_s, error);
+    auto loss = number(params, "radio.loss", radio.loss, error);
+    auto seed = number(params, "radio.seed", 1, error);
+    auto timeout = number(params, "radio.timeout_s", 1.0, error);
+    auto goal_tolerance = number(params, "goal_tolerance_mm", goal_tolerance_mm_, error);
+    auto unload = number(params, "unload_s", unload_s_, error);
+    auto avoid = number(params, "avoid_s", avoid_s_, error);
+    if (!latency || !loss || !seed || !timeout || !goal_tolerance || !unload || !avoid) return false;
+    if (*loss < 0 || *loss >= 1 || *latency < 0 || *timeout <= *latency) {
+      error = "radio needs 0 <= radio.loss < 1, radio.latency_s >= 0 and radio.timeout_s above the latency";
+      return false;
+    }
+    radio.latency_s = *latency;
+    radio.loss = *loss;
+    // The two endpoints have radios of their own: different seeds, so they do not lose the same messages.
+    radio.seed = static_cast<std::uint32_t>(*seed) + (tracking_role_ ? 7919U : 0U);
+    if (const auto it = params.find("fault.radio_dropout"); it != params.end()) {
+      std::istringstream in(it->second);
+      char comma = 0;
+      if (!(in >> dropout_at_ >> comma >> radio.dropout_s) || comma != ',' || dropout_at_ < 0 || radio.dropout_s <= 0) {
+        error = "fault.radio_dropout must be START_S,DURATION_S (cell clock after activation), not '" + it->second + "'";
+        return false;
+      }
+    }
+    radio_ = radio;
+    link_timeout_s_ = *timeout;
+    goal_tolerance_mm_ = *goal_tolerance;
+    unload_s_ = *unload;
+    avoid_s_ = *avoid;
+    floor_ = std::make_unique<OccupancyMap>(floor);
+    world_ = cellnet::sim::World::attach(params, error);
+    return world_.attached();
+  }
+
+  cellnet_result activate() override {
+    const double now = host().now();
+    RadioParams radio = radio_;
+    if (radio.dropout_s > 0) radio.dropout_start_s = now + dropout_at_;
+    auto pose = [this](const std::function<void(Pose&)>& change) {
+      world_.update([&](cellnet::sim::WorldState& s) {
+        Pose p{s.mobile.x_mm, s.mobile.y_mm, s.mobile.theta_rad};
+        change(p);
+        s.mobile = cellnet::sim::FloorPose{p.x, p.y, p.theta};
+      });
+    };
+    link_ = std::make_unique<SimulatedRadioLink>(radio, SimulatedRobot(*floor_), pose);
+    motion_ = std::make_unique<MotionClient>(*link_, link_timeout_s_);
+    return CELLNET_OK;
+  }
+
+  cellnet_result start(const Command& c) override {
+    const double now = host().now();
+    const std::string& cmd = c.command;
+    if (cmd == "AVOID") {
+      timed_.push_back(Timed{c.seq, now + avoid_s_, cmd});
+      return CELLNET_OK;
+    }
+    if (tracking_role_) {
+      if (cmd == "READ_SUBGOAL") return read_subgoal(c);
+      if (cmd == "TRACK") return start_motion(c, MotionKind::TRACK, now);
+      if (cmd == "WRITE_LOCATION") return write_location(c);
+      if (cmd == "TURN_IN_PLACE") return start_motion(c, MotionKind::TURN, now);
+    } else {
+      if (cmd == "PLAN_ROUTE") return plan_route(c);
+      if (cmd == "WRITE_SUBGOAL") return write_subgoal(c);
+      if (cmd == "READ_LOCATION") return read_location(c);
+      if (cmd == "MOVE_TO") return move_to(c, now);
+      if (cmd == "UNLOAD") {
+        timed_.push_back(Timed{c.seq, now + unload_s_, cmd});
+        return CELLNET_OK;
+      }
+    }
+    failed(c.seq, "the " + std::string(tracking_role_ ? "tracking" : "trajectory") + " controller has no command '" + cmd + "'");
+    return CELLNET_OK;
+  }
+
+  cellnet_result step(double now) override {
+    const MotionOutcome outcome = motion_->poll(now);
+    const bool up = motion_->link_up(now) || !motion_->last_report();
+    if (up != link_was_up_) {
+      link_was_up_ = up;
+      host().signal("link_lost", up ? 0 : 1);
+    }
+    if (motion_seq_ != 0) follow_motion(outcome, now);
+    for (auto it = timed_.begin(); it != timed_.end();) {
+      if (now < it->due) {
+        ++it;
+        continue;
+      }
+      const Timed t = *it;
+      it = timed_.erase(it);
+      if (t.command == "AVOID") {
+        avoid(t.seq);
+      } else {
+        unload(t.seq);
+      }
+    }
+    return CELLNET_OK;
+  }
+
+  /// Stops the robot: the motion under way fails. Sensing passes (AVOID) and the unloading go on: they do
+  /// not move the robot, and failing them would leave the net an alarm it does not handle.
+  void stop() override {
+    if (motion_) motion_->hold(host().now());
+    if (motion_seq_ != 0) failed(std::exchange(motion_seq_, 0), "stopped");
+  }
+
+ private:
+  enum class MotionKind { TRACK, TURN, MOVE_TO };
+  struct Timed {
+    std::uint64_t seq;
+    double due;
+    std::string command;
+  };
+
+  [[nodiscard]] Pose sensed_pose() const {
+    if (const auto& r = motion_->last_report()) return r->pose;
+    const auto s = world_.snapshot();
+    return Pose{s.mobile.x_mm, s.mobile.y_mm, s.mobile.theta_rad};
+  }
+
+  /// Puts what the infrared sensors see into the known map: each hit marks a short stretch of the
+  /// obstacle's face, across the ray. Returns how many new cells were marked.
+  int map_obstacles() {
+    const auto& report = motion_->last_report();
+    if (!report) return 0;
+    const double radius = TrackingParams{}.robot_radius_mm;
+    const double range = TrackingParams{}.infrared_range_mm;
+    int marked = 0;
+    for (int i = 0; i < infrared_count; ++i) {
+      if (report->infrared_mm[i] >= range) continue;
+      const double heading = report->pose.theta + infrared_angles[i];
+      const double reach = radius + report->infrared_mm[i] + known_->cell_mm() / 2;
+      const Point hit{report->pose.x + reach * std::cos(heading), report->pose.y + reach * std::sin(heading)};
+      for (double across = -150; across <= 150; across += known_->cell_mm() / 2) {
+        const Point p{hit.x - across * std::sin(heading), hit.y + across * std::cos(heading)};
+        if (!known_->occupied(p)) {
+          known_->mark(p);
+          ++marked;
+        }
+      }
+    }
+    return marked;
+  }
+
+  bool replan(Point goal) {
+    const Pose at = sensed_pose();
+    route_ = PathPlanner(*known_, PlannerClearance{}).plan(Point{at.x, at.y}, goal);
+    next_ = 0;
+    return !route_.empty();
+  }
+
+  bool load_goal(const Command& c, Point& goal) {
+    RouteProgram program;
+    std::map<std::string, Pose> positions;
+    std::string error;
+    if (!read_route_program(c.program, program, error) || !read_positions(c.positions, positions, error)) {
+      failed(c.seq, error);
+      return false;
+    }
+    const auto it = positions.find(program.goal);
+    if (it == positions.end()) {
+      failed(c.seq, c.positions + ": no position named '" + program.goal + "' (the goal of " + c.program + ")");
+      return false;
+    }
+    goal = Point{it->second.x, it->second.y};
+    return true;
+  }
+
+  cellnet_result plan_route(const Command& c) {
+    host().signal("at_goal", 0);
+    if (!load_goal(c, goal_)) return CELLNET_OK;
+    written_ = false;
+    if (!replan(goal_)) {
+      failed(c.seq, "no path to the goal on the map");
+      return CELLNET_OK;
+    }
+    host().log(0, "route planned: " + std::to_string(route_.size()) + " subgoals");
+    done(c.seq);
+    return CELLNET_OK;
+  }
+
+  cellnet_result write_subgoal(const Command& c) {
+    // The last subgoal handed over was never reached: the tracking controller was blocked. Map what the
+    // sensors see now and plan around it (the trajectory controller modifies the subgoals).
+    if (written_ || next_ >= route_.size()) {
+      const int marked = map_obstacles();
+      if (!replan(goal_)) {
+        failed(c.seq, "no way past the obstacle to the goal");
+        return CELLNET_OK;
+      }
+      host().log(1, "subgoals modified after a blockage (" + std::to_string(marked) + " map cells marked): " +
+                        std::to_string(route_.size()) + " subgoals");
+    }
+    const double value[2] = {route_[next_].x, route_[next_].y};
+    if (!host().write("subgoal", value, 2)) {
+      failed(c.seq, "write of `subgoal` refused (this endpoint does not hold its mutex place)");
+      return CELLNET_OK;
+    }
+    written_ = true;
+    done(c.seq);
+    return CELLNET_OK;
+  }
+
+  cellnet_result read_location(const Command& c) {
+    double location[3] = {0, 0, 0};
+    if (host().read("location", location, 3) < 0) {
+      failed(c.seq, "the net declares no shared variable `location`");
+      return CELLNET_OK;
+    }
+    map_obstacles();
+    if (c.params.count("purpose") && c.params.at("purpose") == "map") {
+      done(c.seq);
+      return CELLNET_OK;
+    }
+    const Point at{location[0], location[1]};
+    if (written_ && next_ < route_.size() && distance(at, route_[next_]) <= 2 * goal_tolerance_mm_) {
+      ++next_;
+      written_ = false;
+    }
+    // The pose sensing's verdict, a gate of the net: raised before the command ends, so the net sees it.
+    host().signal("at_goal", distance(at, goal_) <= goal_tolerance_mm_ ? 1 : 0);
+    done(c.seq);
+    return CELLNET_OK;
+  }
+
+  cellnet_result read_subgoal(const Command& c) {
+    double value[2] = {0, 0};
+    if (host().read("subgoal", value, 2) < 0) {
+      failed(c.seq, "the net declares no shared variable `subgoal`");
+      return CELLNET_OK;
+    }
+    target_ = Point{value[0], value[1]};
+    done(c.seq);
+    return CELLNET_OK;
+  }
+
+  cellnet_result write_location(const Command& c) {
+    const Pose at = sensed_pose();
+    const double value[3] = {at.x, at.y, at.theta};
+    if (!host().write("location", value, 3)) {
+      failed(c.seq, "write of `location` refused (this endpoint does not hold its mutex place)");
+      return CELLNET_OK;
+    }
+    done(c.seq);
+    return CELLNET_OK;
+  }
+
+  cellnet_result move_to(const Command& c, double now) {
+    if (!load_goal(c, goal_)) return CELLNET_OK;
+    if (!replan(goal_)) {
+      failed(c.seq, "no path to the goal on the map");
+      return CELLNET_OK;
+    }
+    replans_ = 0;
+    return start_motion(c, MotionKind::MOVE_TO, now);
+  }
+
+  /// The turn that looks freest: towards the side whose infrared sensors see farther.
+  [[nodiscard]] double free_turn(double magnitude) const {
+    const auto& r = motion_->last_report();
+    if (!r) return magnitude;
+    const double right = r->infrared_mm[0] + r->infrared_mm[1];
+    const double left = r->infrared_mm[3] + r->infrared_mm[4];
+    return left >= right ? magnitude : -magnitude;
+  }
+
+  cellnet_result start_motion(const Command& c, MotionKind kind, double now) {
+    if (motion_seq_ != 0) failed(std::exchange(motion_seq_, 0), "replaced by a new motion");
+    motion_seq_ = c.seq;
+    motion_kind_ = kind;
+    Setpoint sp;
+    if (kind == MotionKind::TURN) {
+      double degrees = 90;
+      if (const auto it = c.params.find("angle_deg"); it != c.params.end()) degrees = std::strtod(it->second.c_str(), nullptr);
+      turning_ = true;
+      sp.mode = MotionMode::TURN;
+      sp.turn_rad = free_turn(degrees * std::numbers::pi / 180);
+    } else {
+      turning_ = false;
+      sp.mode = MotionMode::TRACK;
+      sp.target = kind == MotionKind::TRACK ? target_ : route_[next_];
+      sp.tolerance_mm = goal_tolerance_mm_ / 2;
+    }
+    motion_->start(sp, now);
+    return CELLNET_OK;
+  }
+
+  void follow_motion(MotionOutcome outcome, double now) {
+    switch (outcome) {
+      case MotionOutcome::LINK_LOST:
+        motion_->hold(now);
+        failed(std::exchange(motion_seq_, 0), "radio link lost: no report from the robot for " +
+                                                  std::to_string(link_timeout_s_) + " s");
+        return;
+      case MotionOutcome::REACHED:
+        if (motion_kind_ == MotionKind::MOVE_TO && (turning_ || next_ + 1 < route_.size())) {
+          if (!turning_) ++next_;
+          continue_route(now);
+          return;
+        }
+        done(std::exchange(motion_seq_, 0));
+        return;
+      case MotionOutcome::BLOCKED:
+      case MotionOutcome::NO_PROGRESS: {
+        const std::string why = outcome == MotionOutcome::BLOCKED ? "path blocked: obstacle ahead" : "no progress";
+        if (motion_kind_ != MotionKind::MOVE_TO) {
+          failed(std::exchange(motion_seq_, 0), why);
+          return;
+        }
+        // On a route of its own the trajectory controller handles the blockage itself: map the obstacle,
+        // turn in place, plan again.
+        if (++replans_ > 8) {
+          failed(std::exchange(motion_seq_, 0), why + ", and no way past after 8 tries");
+          return;
+        }
+        map_obstacles();
+        Setpoint turn;
+        turn.mode = MotionMode::TURN;
+        turn.turn_rad = free_turn(std::numbers::pi / 2);
+        turning_ = true;
+        motion_->start(turn, now);
+        return;
+      }
+      default:
+        return;
+    }
+  }
+
+  void continue_route(double now) {
+    if (turning_) {
+      turning_ = false;
+      if (!replan(goal_)) {
+        failed(std::exchange(motion_seq_, 0), "no way past the obstacle to the goal");
+        return;
+      }
+    }
+    Setpoint sp;
+    sp.mode = MotionMode::TRACK;
+    sp.target = route_[next_];
+    sp.tolerance_mm = goal_tolerance_mm_ / 2;
+    motion_->start(sp, now);
+  }
+
+  void avoid(std::uint64_t seq) {
+    // One pass of obstacle avoidance: read the infrared ranges, map what is new, tell the net if close.
+    const auto& r = motion_->last_report();
+    double nearest = TrackingParams{}.infrared_range_mm;
+    if (r) nearest = *std::min_element(std::begin(r->infrared_mm), std::end(r->infrared_mm));
+    if (!tracking_role_) map_obstacles();
+    host().sample("infrared_min_mm", {nearest});
+    host().signal("obstacle_near", nearest < TrackingParams{}.slow_distance_mm ? 1 : 0);
+    done(seq);
+  }
+
+  void unload(std::uint64_t seq) {
+    const auto delivered = world_.update([](cellnet::sim::WorldState& s) -> std::int64_t {
+      for (std::uint32_t i = 0; i < s.part_count; ++i) {
+        if (s.parts[i].state == cellnet::sim::PartState::ON_MOBILE) {
+          s.parts[i].state = cellnet::sim::PartState::DELIVERED;
+          return ++s.delivered;
+        }
+      }
+      return -1;
+    });
+    if (delivered < 0) {
+      failed(seq, "no part on the tray to unload");
+      return;
+    }
+    host().sample("summary.parts_delivered", {static_cast<double>(delivered)});
+    host().log(1, "part unloaded at the depository (" + std::to_string(delivered) + " delivered)");
+    done(seq);
+  }
+
+  bool tracking_role_ = false;
+  RadioParams radio_;
+  double dropout_at_ = 0;
+  double link_timeout_s_ = 1.0;
+  double goal_tolerance_mm_ = 60;
+  double unload_s_ = 1.0;
+  double avoid_s_ = 0.5;
+  std::unique_ptr<OccupancyMap> floor_;  ///< the true floor (with faults), which the sensors see
+  std::unique_ptr<OccupancyMap> known_;  ///< what the trajectory controller knows and plans on
+  cellnet::sim::World world_;
+  std::unique_ptr<SimulatedRadioLink> link_;
+  std::unique_ptr<MotionClient> motion_;
+  bool link_was_up_ = true;
+  // Trajectory controller.
+  Point goal_;
+  std::vector<Point> route_;
+  std::size_t next_ = 0;
+  bool written_ = false;  ///< a subgoal was handed over and not yet seen reached
+  int replans_ = 0;
+  // Tracking controller.
+  Point target_;
+  // The one motion under way.
+  std::uint64_t motion_seq_ = 0;
+  MotionKind motion_kind_ = MotionKind::TRACK;
+  bool turning_ = false;
+  std::vector<Timed> timed_;
+};
+
+}  // namespace
+
+CELLNET_REGISTER_DEVICE(MobileDevice, "mobile")
