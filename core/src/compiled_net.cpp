@@ -39,13 +39,13 @@ std::int64_t CompiledNet::find_signal(const std::string& signal) const {
   return it == signal_index.end() ? -1 : static_cast<std::int64_t>(it->second);
 }
 
-std::int64_t CompiledNet::find_variable(const std::string& name) const {
+std::int64_t CompiledNet::find_variable(const std::string& wanted) const {
   std::int64_t found = -1;
   for (std::size_t i = 0; i < variables.size(); ++i) {
     const std::string& full = variables[i].name;
-    if (full == name) return static_cast<std::int64_t>(i);
-    const bool suffix = full.size() > name.size() && full[full.size() - name.size() - 1] == '/' &&
-                        full.compare(full.size() - name.size(), name.size(), name) == 0;
+    if (full == wanted) return static_cast<std::int64_t>(i);
+    const bool suffix = full.size() > wanted.size() && full[full.size() - wanted.size() - 1] == '/' &&
+                        full.compare(full.size() - wanted.size(), wanted.size(), wanted) == 0;
     if (!suffix) continue;
     if (found >= 0) return -1;  // ambiguous: the device must qualify it
     found = static_cast<std::int64_t>(i);
@@ -190,9 +190,9 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
       if (!has(c.inputs[t])) continue;
       // P: the holder is the device of the first action place the transition marks; none marked, none holds.
       std::int32_t action = -1;
-      for (const auto& out : c.outputs[t]) {
-        if (c.place_action[out.place] >= 0) {
-          action = c.place_action[out.place];
+      for (const auto& produced : c.outputs[t]) {
+        if (c.place_action[produced.place] >= 0) {
+          action = c.place_action[produced.place];
           break;
         }
       }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cellnet/mobile/motion_client.hpp"
+#include "cellnet/mobile/obstacle_mapping.hpp"
 #include "cellnet/mobile/path_planner.hpp"
 #include "cellnet/mobile/route_files.hpp"
 #include "cellnet/mobile/simulated_radio.hpp"
@@ -212,28 +213,10 @@ class MobileDevice final : public cellnet::plugin::Device {
     return Pose{s.mobile.x_mm, s.mobile.y_mm, s.mobile.theta_rad};
   }
 
-  /// Puts what the infrared sensors see into the known map: each hit marks a short stretch of the
-  /// obstacle's face, across the ray. Returns how many new cells were marked.
+  /// Puts what the infrared sensors report into the map the trajectory controller plans on.
   int map_obstacles() {
     const auto& report = motion_->last_report();
-    if (!report) return 0;
-    const double radius = TrackingParams{}.robot_radius_mm;
-    const double range = TrackingParams{}.infrared_range_mm;
-    int marked = 0;
-    for (int i = 0; i < infrared_count; ++i) {
-      if (report->infrared_mm[i] >= range) continue;
-      const double heading = report->pose.theta + infrared_angles[i];
-      const double reach = radius + report->infrared_mm[i] + known_->cell_mm() / 2;
-      const Point hit{report->pose.x + reach * std::cos(heading), report->pose.y + reach * std::sin(heading)};
-      for (double across = -150; across <= 150; across += known_->cell_mm() / 2) {
-        const Point p{hit.x - across * std::sin(heading), hit.y + across * std::cos(heading)};
-        if (!known_->occupied(p)) {
-          known_->mark(p);
-          ++marked;
-        }
-      }
-    }
-    return marked;
+    return report ? map_seen_obstacles(*known_, *report) : 0;
   }
 
   bool replan(Point goal) {

@@ -1,0 +1,121 @@
+// Shared variables in a running cell (paper Fig. 18) and the mobile robot plugin in the carrying cell, with
+// real plugins, real shared memory and, in process mode, real device processes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <regex>
+#include <string>
+
+#include "cellnet/sim/world.hpp"
+#include "run_command.hpp"
+
+namespace cellnet::test {
+namespace {
+
+std::string unique_cell(const std::string& what) { return "t" + std::to_string(getpid()) + "-" + what; }
+
+// Device a takes the mutex and writes; b's write while a holds it is refused (b's WRITE fails); b reads a's
+// value; once V has put the token back, a's own write is refused too.
+const char* const MUTEX_NET = R"(net: shared_pose
+places:
+  - {id: idle, tokens: 1}
+  - {id: pose_free, tokens: 1, mutex: true}
+  - id: a_write
+    action: {device: a, command: WRITE}
+  - a_holds
+  - id: b_try
+    action: {device: b, command: WRITE}
+  - id: b_check
+    action: {device: b, command: CHECK}
+  - id: a_late
+    action: {device: a, command: WRITE}
+  - finished
+transitions:
+  - {id: p, in: [idle, pose_free], out: [a_write]}
+  - {id: written, in: [a_write], out: [a_holds, b_try]}
+  - {id: refused_then_v, in: [b_try, a_holds], out: [pose_free, b_check], permissive: ["failed:b_try"]}
+  - {id: checked, in: [b_check], out: [a_late]}
+  - {id: late_refused, in: [a_late], out: [finished], permissive: ["failed:a_late"]}
+variables:
+  - {name: pose, doubles: 2, mutex: pose_free}
+)";
+
+std::string write_mutex_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& mode) {
+  write_file(dir, "net.yaml", MUTEX_NET);
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n"
+                 "  - {name: a, plugin: scripted, mode: " + mode + ", params: {duration: 0.05, write.WRITE: \"pose=1.5,2.5\"}}\n"
+                 "  - {name: b, plugin: scripted, mode: " + mode + ", params: {duration: 0.05, write.WRITE: \"pose=9,9\", "
+                 "expect.CHECK: \"pose=1.5,2.5\"}}\n"
+                 "autostart: true\n");
+  return cell;
+}
+
+void expect_mutex_run(const CommandResult& r) {
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  // a_write done, b_try failed (refused), b_check done (a's value), a_late failed (refused after V).
+  EXPECT_NE(r.out.find("5 firings, commands: a 2, b 2, alarms: 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: pose_free finished"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.out.find("summary: shared variable pose: 2 writes refused"), std::string::npos) << r.out;
+}
+
+TEST(SharedVariables, OnlyTheHolderOfTheMutexPlaceWritesAndOtherWritesAreRefusedAndCounted) {
+  const auto dir = scratch_dir();
+  write_mutex_cell(dir, unique_cell("svin"), "in_process");
+  expect_mutex_run(run_cellnet("run cell.yaml --until-idle", dir));
+}
+
+TEST(SharedVariables, MutexArbitratesBetweenDeviceProcesses) {
+  const auto dir = scratch_dir();
+  write_mutex_cell(dir, unique_cell("svproc"), "process");
+  expect_mutex_run(run_cellnet("run cell.yaml --until-idle", dir));
+}
+
+TEST(SharedVariables, WriterThatIsNotADeviceOfTheCellIsRefusedWithItsLine) {
+  const auto dir = scratch_dir();
+  write_file(dir, "net.yaml",
+             "net: w\nplaces:\n  - {id: idle, tokens: 1}\n  - done\ntransitions:\n"
+             "  - {id: go, in: [idle], out: [done], permissive: [start]}\nvariables:\n"
+             "  - {name: part_pose, doubles: 4, writer: camera}\n");
+  write_file(dir, "cell.yaml", "cell: " + unique_cell("svwriter") + "\nnet: net.yaml\ndevices: []\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("net.yaml:8:5: shared variable 'part_pose' names writer device 'camera'"), std::string::npos)
+      << r.err;
+}
+
+/// Runs configs/carrying-sim.yaml with extra --set overrides; the world is left for the test to inspect.
+CommandResult run_carrying(const std::string& cell, const std::string& sets) {
+  return run_cellnet("run " + source_path("configs/carrying-sim.yaml") + " --until-idle --set cell=" + cell + " " + sets,
+                     scratch_dir());
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
+  const std::string cell = unique_cell("carry");
+  const auto r = run_carrying(cell, "");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("final marking: arm_idle mobile_idle avoidance_idle to_station/subgoal_free "
+                       "to_station/location_free to_station/map_idle"),
+            std::string::npos)
+      << r.out << r.err;
+  EXPECT_EQ(count_of(r.err, "part unloaded at the depository"), 3U) << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto state = world.snapshot();
+  EXPECT_EQ(state.delivered, 3U);
+  for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
+  // Back home at the end of the task.
+  EXPECT_LT(std::hypot(state.mobile.x_mm, state.mobile.y_mm), 100.0);
+  sim::remove_world(cell);
+}
+
+}  // namespace
+}  // namespace cellnet::test
