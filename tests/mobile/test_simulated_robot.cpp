@@ -1,6 +1,8 @@
 // The robot over its radio: target tracking to subgoals, blockage, replanning, radio drop-out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "cellnet/mobile/motion_client.hpp"
@@ -19,7 +21,7 @@ struct Rig {
         client(link, 1.0) {}
 
   /// Tracks to `target` until the motion ends or `limit` s pass; records the closest approach to `floor`.
-  MotionOutcome track(Point target, double limit, const OccupancyMap* watch = nullptr) {
+  MotionOutcome track(Point target, double limit, const Rect* watch = nullptr) {
     Setpoint sp;
     sp.mode = MotionMode::TRACK;
     sp.target = target;
@@ -34,11 +36,16 @@ struct Rig {
     client.start(sp, now);
     return run(limit, nullptr);
   }
-  MotionOutcome run(double limit, const OccupancyMap* watch) {
+  MotionOutcome run(double limit, const Rect* watch) {
     const double end = now + limit;
     for (; now < end; now += 0.01) {
       const auto outcome = client.poll(now);
-      if (watch != nullptr && watch->occupied(Point{pose.x, pose.y})) touched = true;
+      if (watch != nullptr) {
+        // Exact distance from the robot's centre to the rectangle: the body must stay clear of it.
+        const double dx = std::max({watch->x0 - pose.x, 0.0, pose.x - watch->x1});
+        const double dy = std::max({watch->y0 - pose.y, 0.0, pose.y - watch->y1});
+        closest = std::min(closest, std::hypot(dx, dy));
+      }
       if (outcome != MotionOutcome::RUNNING) return outcome;
     }
     return MotionOutcome::RUNNING;
@@ -48,20 +55,21 @@ struct Rig {
   SimulatedRadioLink link;
   MotionClient client;
   double now = 0;
-  bool touched = false;
+  double closest = 1e9;
 };
 
 TEST(SimulatedRobot, ReachesAGoalAroundAnObstacleAlongThePlannedSubgoals) {
   OccupancyMap floor(Rect{0, 0, 4000, 3000}, 50);
-  floor.add_obstacle(Rect{1800, 600, 2200, 2400});
-  const OccupancyMap footprint = floor.inflated(TrackingParams{}.robot_radius_mm);
+  const Rect obstacle{1800, 600, 2200, 2400};
+  floor.add_obstacle(obstacle);
   Rig rig(floor, RadioParams{}, Pose{500, 1500, 0});
   const Point goal{3500, 1500};
   const auto subgoals = PathPlanner(floor, PlannerClearance{}).plan(Point{500, 1500}, goal);
   ASSERT_GE(subgoals.size(), 2U);
-  for (const auto& s : subgoals) ASSERT_EQ(rig.track(s, 30, &footprint), MotionOutcome::REACHED);
+  for (const auto& s : subgoals) ASSERT_EQ(rig.track(s, 30, &obstacle), MotionOutcome::REACHED);
   EXPECT_LT(distance(Point{rig.pose.x, rig.pose.y}, goal), 40.0);
-  EXPECT_FALSE(rig.touched) << "the robot's body touched the obstacle";
+  EXPECT_GT(rig.closest, TrackingParams{}.robot_radius_mm) << "the robot's body touched the obstacle";
+  EXPECT_LT(rig.closest, 600.0) << "the robot went round it in a wide berth";
 }
 
 TEST(SimulatedRobot, BlockedPathFailsTheTrackingThenANewSubgoalGetsAround) {

@@ -110,7 +110,8 @@ void SimulatedRobot::advance(double dt, double now, Pose& pose) {
   const double period = drive_.params().control_period_s;
   pending_s_ += dt;
   double t = now - pending_s_;
-  while (pending_s_ >= period) {
+  // Rounding must not drop a period: slices that add up to whole periods give every one of them.
+  while (pending_s_ >= period * (1 - 1e-9)) {
     pending_s_ -= period;
     t += period;
     control(t, pose);

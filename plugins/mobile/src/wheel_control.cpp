@@ -67,7 +67,8 @@ void DifferentialDrive::halt() {
 void DifferentialDrive::advance(double dt, Pose& pose) {
   const double period = params_.control_period_s;
   pending_s_ += dt;
-  while (pending_s_ >= period) {
+  // Rounding must not drop a period: slices that add up to whole periods give every one of them.
+  while (pending_s_ >= period * (1 - 1e-9)) {
     pending_s_ -= period;
     double turned[2];
     for (int i = 0; i < 2; ++i) {

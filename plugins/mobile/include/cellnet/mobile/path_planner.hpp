@@ -11,7 +11,7 @@ namespace cellnet::mobile {
 
 /// How close the robot's centre may come to an obstacle.
 struct PlannerClearance {
-  double hard_mm = 220;  ///< never closer (the robot's radius and a little)
+  double hard_mm = 260;  ///< never closer (the robot's radius, and the grid's rounding of up to a cell)
   double soft_mm = 450;  ///< preferred distance; closer only to leave or reach a tight spot
 };
 

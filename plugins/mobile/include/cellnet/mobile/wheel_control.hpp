@@ -49,7 +49,7 @@ class WheelMotor {
   void set_stalled(bool stalled) { stalled_ = stalled; }
 
  private:
-  const DriveParams& params_;
+  DriveParams params_;  // a copy: the drive that owns the motor may be moved
   double speed_ = 0;
   double angle_ = 0;
   std::int64_t ticks_ = 0;
