@@ -22,4 +22,6 @@ devices:
     plugin: mobile
     params: {role: tracking, radio.latency_s: 0.02, radio.loss: 0.05}
 autostart: true
+# Generous for a loaded machine: a device missing its heartbeat this long counts as lost.
+limits: {heartbeat_s: 1.0}
 world: {parts: 3, seed: 1, time_scale: 10}

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <regex>
+#include <cmath>
+#include <cstring>
 #include <string>
 
+#include "cellnet/mobile/path_planner.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 
@@ -114,6 +116,38 @@ TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
   // Back home at the end of the task.
   EXPECT_LT(std::hypot(state.mobile.x_mm, state.mobile.y_mm), 100.0);
+  sim::remove_world(cell);
+}
+
+TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheStation) {
+  // An obstacle the map does not show, across the middle of the last leg to the station.
+  const auto& floor = mobile::OccupancyMap::default_floor();
+  const auto route = mobile::PathPlanner(floor, mobile::PlannerClearance{}).plan({0, 0}, {2400, 800});
+  ASSERT_GE(route.size(), 2U);
+  const mobile::Point a = route[route.size() - 2];
+  const mobile::Point b = route.back();
+  const mobile::Point mid{(a.x + b.x) / 2, (a.y + b.y) / 2};
+  const std::string block = std::to_string(mid.x - 150) + "," + std::to_string(mid.y - 150) + "," +
+                            std::to_string(mid.x + 150) + "," + std::to_string(mid.y + 150);
+  std::string config = read_all(source_path("configs/carrying-sim.yaml"));
+  for (const char* role : {"role: trajectory", "role: tracking"}) {
+    const auto at = config.find(role);
+    ASSERT_NE(at, std::string::npos);
+    config.insert(at + std::strlen(role), ", fault.block_path: \"" + block + "\"");
+  }
+  config.replace(config.find("../nets/"), 8, source_path("nets/"));
+  const auto dir = scratch_dir();
+  write_file(dir, "blocked.yaml", config);
+  const std::string cell = unique_cell("carryblock");
+  const auto r = run_cellnet("run blocked.yaml --until-idle --set cell=" + cell + " --set world.parts=1", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ALARM failed:to_station/track_subgoal"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("subgoals modified after a blockage"), std::string::npos) << r.err;
+  EXPECT_EQ(count_of(r.err, "part unloaded at the depository"), 1U) << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  EXPECT_EQ(world.snapshot().delivered, 1U);
   sim::remove_world(cell);
 }
 

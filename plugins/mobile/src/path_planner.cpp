@@ -21,16 +21,13 @@ bool PathPlanner::leg_clear(Point a, Point b) const {
   const double length = distance(a, b);
   const double step = hard_.cell_mm() / 4;
   const int samples = std::max(1, static_cast<int>(std::ceil(length / step)));
-  // Soft cells are allowed only in a run at the start (leaving a tight spot) and one at the end.
-  int phase = 0;  // 0: leaving a's soft zone, 1: in the open, 2: entering b's soft zone
+  bool left_start = !hard_.occupied(a);
   for (int i = 0; i <= samples; ++i) {
     const double f = static_cast<double>(i) / samples;
-    const Point p{a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f};
-    if (hard_.occupied(p)) return false;
-    const bool soft = soft_.occupied(p);
-    if (phase == 0 && !soft) phase = 1;
-    if (phase == 1 && soft) phase = 2;
-    if (phase == 2 && !soft) return false;
+    const bool blocked = hard_.occupied(Point{a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f});
+    // A leg may start inside the hard margin (the robot stopped close to an obstacle) only to leave it.
+    if (blocked && left_start) return false;
+    if (!blocked) left_start = true;
   }
   return true;
 }
@@ -94,17 +91,13 @@ std::vector<Point> PathPlanner::plan(Point start, Point goal) const {
   std::reverse(cells.begin(), cells.end());
   cells.front() = start;
   cells.back() = goal;
-  // String pulling: from each corner, the farthest path point still reachable in a straight clear leg.
+  // String pulling: from each corner, along the path as far as a straight leg stays clear. The soft margin
+  // has kept the path away from obstacles; a leg may cut into it, down to the hard clearance.
   std::vector<Point> subgoals;
   std::size_t from = 0;
   while (from + 1 < cells.size()) {
     std::size_t to = from + 1;
-    for (std::size_t j = cells.size() - 1; j > from + 1; --j) {
-      if (leg_clear(cells[from], cells[j])) {
-        to = j;
-        break;
-      }
-    }
+    while (to + 1 < cells.size() && leg_clear(cells[from], cells[to + 1])) ++to;
     subgoals.push_back(cells[to]);
     from = to;
   }

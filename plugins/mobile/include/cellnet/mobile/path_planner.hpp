@@ -12,7 +12,7 @@ namespace cellnet::mobile {
 /// How close the robot's centre may come to an obstacle.
 struct PlannerClearance {
   double hard_mm = 260;  ///< never closer (the robot's radius, and the grid's rounding of up to a cell)
-  double soft_mm = 450;  ///< preferred distance; closer only to leave or reach a tight spot
+  double soft_mm = 450;  ///< preferred distance of the searched path; the legs between subgoals may cut it
 };
 
 /// Plans on a map of what the robot knows (the map it was given plus obstacles its sensors found).
@@ -22,8 +22,7 @@ class PathPlanner {
 
   /// The subgoals from `start` to `goal` (the last one is `goal`); empty when no way exists.
   [[nodiscard]] std::vector<Point> plan(Point start, Point goal) const;
-  /// True when the straight leg from a to b keeps the hard clearance, and the soft one except while
-  /// leaving a or reaching b.
+  /// True when the straight leg from a to b keeps the hard clearance (after leaving it, when a lies inside).
   [[nodiscard]] bool leg_clear(Point a, Point b) const;
 
  private:
