@@ -21,6 +21,7 @@
 #include <queue>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "cellnet/core/engine.hpp"
 #include "cellnet/core/net_loader.hpp"
@@ -56,6 +57,11 @@ class Supervisor final : public EngineObserver {
   void on_fire(const FiringEvent& e) override {
     trace(TraceKind::FIRE, e.transition, {e.seq});
     hand_over_variables(e.transition);
+    // Autostart is one start command, not a held switch: once a transition gated by `start` has fired it is
+    // lowered again, so a net that returns to waiting for `start` (the carrying task) waits.
+    for (const auto& g : net_->permissive[e.transition]) {
+      if (autostart_signal_ >= 0 && g.kind == GateKind::SIGNAL && g.index == autostart_signal_) lower_autostart_ = true;
+    }
   }
 
   void on_command(const CommandEvent& e) override {
@@ -347,6 +353,7 @@ class Supervisor final : public EngineObserver {
         log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
       } else {
         engine_->set_signal(static_cast<SignalId>(start), true);
+        autostart_signal_ = start;
       }
     }
     return true;
@@ -618,6 +625,10 @@ class Supervisor final : public EngineObserver {
       run_tasks();
       engine_->advance_time(clock_.now());
       engine_->run();
+      if (lower_autostart_) {
+        engine_->set_signal(static_cast<SignalId>(std::exchange(autostart_signal_, -1)), false);
+        lower_autostart_ = false;
+      }
       if (options_.until_idle && !unhandled_alarms_.empty()) {
         exit_code = 3;
         break;
@@ -658,6 +669,8 @@ class Supervisor final : public EngineObserver {
   std::shared_ptr<const CompiledNet> net_;
   std::vector<std::size_t> device_of_action_;
   std::vector<int> variable_cells_;  ///< per net variable: its cell in the segment's table
+  std::int64_t autostart_signal_ = -1;  ///< `start` while the autostart's pulse is up
+  bool lower_autostart_ = false;
   std::unique_ptr<ipc::CellSegment> segment_;
   std::vector<DeviceSlot> devices_;
   std::unique_ptr<Engine> engine_;
