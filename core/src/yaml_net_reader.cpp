@@ -44,37 +44,30 @@ class YamlNetParser {
     }
     if (auto n = root["arbitration"]) parse_arbitration(n, net);
     if (auto n = root["interface"]) net.interface = parse_interface(n);
-    if (auto n = root["places"]) {
-      if (!n.IsSequence()) {
-        diag_.error(loc(n), "`places` must be a list");
-      } else {
-        for (const auto& item : n) {
-          if (auto p = parse_place(item)) net.places.push_back(std::move(*p));
-        }
-      }
-    }
-    if (auto n = root["transitions"]) {
-      if (!n.IsSequence()) {
-        diag_.error(loc(n), "`transitions` must be a list");
-      } else {
-        for (const auto& item : n) {
-          if (auto t = parse_transition(item)) net.transitions.push_back(std::move(*t));
-        }
-      }
-    }
-    if (auto n = root["variables"]) {
-      if (!n.IsSequence()) {
-        diag_.error(loc(n), "`variables` must be a list of {name, doubles, mutex | writer}");
-      } else {
-        for (const auto& item : n) {
-          if (auto v = parse_variable(item)) net.variables.push_back(std::move(*v));
-        }
-      }
-    }
+    list(root["places"], "`places` must be a list", [&](const YAML::Node& item) {
+      if (auto p = parse_place(item)) net.places.push_back(std::move(*p));
+    });
+    list(root["transitions"], "`transitions` must be a list", [&](const YAML::Node& item) {
+      if (auto t = parse_transition(item)) net.transitions.push_back(std::move(*t));
+    });
+    list(root["variables"], "`variables` must be a list of {name, doubles, mutex | writer}", [&](const YAML::Node& item) {
+      if (auto v = parse_variable(item)) net.variables.push_back(std::move(*v));
+    });
     return net;
   }
 
  private:
+  /// Calls `each` for every item of an optional top-level list; a node that is not a list is an error.
+  template <typename Each>
+  void list(const YAML::Node& n, const char* not_a_list, Each each) {
+    if (!n) return;
+    if (!n.IsSequence()) {
+      diag_.error(loc(n), not_a_list);
+      return;
+    }
+    for (const auto& item : n) each(item);
+  }
+
   std::optional<SharedVariable> parse_variable(const YAML::Node& n) {
     if (!n.IsMap()) {
       diag_.error(loc(n), "a shared variable is a mapping {name: N, doubles: K, mutex: PLACE} or {..., writer: DEVICE}");

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "cellnet/mobile/text_lines.hpp"
+
 namespace cellnet::mobile {
 
 OccupancyMap::OccupancyMap(Rect bounds, double cell_mm)
@@ -43,31 +45,22 @@ bool OccupancyMap::parse(const std::string& text, const std::string& file, Occup
   double cell = 50;
   std::vector<Rect> obstacles;
   std::istringstream in(text);
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    std::istringstream fields(line);
-    std::string key;
-    if (!(fields >> key)) continue;
-    auto fail = [&](const std::string& why) {
-      error = file + ":" + std::to_string(number) + ": " + why;
-      return false;
-    };
+  const bool ok = for_each_line(in, file, error, [&](const std::string& key, std::istringstream& fields) -> std::string {
     std::string rest;
     if (key == "bounds" || key == "obstacle") {
       Rect r;
       if (!(fields >> r.x0 >> r.y0 >> r.x1 >> r.y1) || (fields >> rest) || r.x1 <= r.x0 || r.y1 <= r.y0) {
-        return fail("`" + key + "` needs four numbers X0 Y0 X1 Y1 with X0 < X1 and Y0 < Y1");
+        return "`" + key + "` needs four numbers X0 Y0 X1 Y1 with X0 < X1 and Y0 < Y1";
       }
       (key == "bounds" ? bounds : obstacles.emplace_back()) = r;
     } else if (key == "cell") {
-      if (!(fields >> cell) || (fields >> rest) || !(cell >= 10 && cell <= 500)) {
-        return fail("`cell` needs one size from 10 to 500 mm");
-      }
+      if (!(fields >> cell) || (fields >> rest) || !(cell >= 10 && cell <= 500)) return "`cell` needs one size from 10 to 500 mm";
     } else {
-      return fail("unknown key '" + key + "' (expected bounds, cell or obstacle)");
+      return "unknown key '" + key + "' (expected bounds, cell or obstacle)";
     }
-  }
+    return {};
+  });
+  if (!ok) return false;
   out = OccupancyMap(bounds, cell);
   for (const auto& r : obstacles) out.add_obstacle(r);
   return true;

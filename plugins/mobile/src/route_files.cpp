@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "cellnet/mobile/text_lines.hpp"
+
 namespace cellnet::mobile {
 namespace {
 
@@ -14,19 +16,7 @@ bool read_lines(const std::string& path, std::string& error, const auto& each) {
     error = path + ": cannot open";
     return false;
   }
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    std::istringstream fields(line);
-    std::string first;
-    if (!(fields >> first)) continue;
-    std::string why = each(first, fields);
-    if (!why.empty()) {
-      error = path + ":" + std::to_string(number) + ": " + why;
-      return false;
-    }
-  }
-  return true;
+  return for_each_line(in, path, error, each);
 }
 
 }  // namespace
