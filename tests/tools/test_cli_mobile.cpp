@@ -151,5 +151,37 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
   sim::remove_world(cell);
 }
 
+TEST(CarryingSim, EveryDeviceInItsOwnProcessDeliversEveryPart) {
+  const std::string cell = unique_cell("carryproc");
+  const auto r = run_cellnet("run " + source_path("configs/carrying-sim-process.yaml") + " --until-idle --set cell=" + cell,
+                             scratch_dir());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("lost devices: 0"), std::string::npos) << r.out;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  EXPECT_EQ(world.snapshot().delivered, 3U);
+  sim::remove_world(cell);
+}
+
+TEST(CarryingSim, RadioDropOutFailsTheTrackingAndTheUnhandledAlarmStopsTheCell) {
+  // The tracking controller's radio goes silent 3 s (cell clock) after the start, for 60 s: its TRACK fails
+  // (link time-out), the net treats it as a blockage, and turning in place fails too: this net has no
+  // handler for that, so `--until-idle` ends with exit 3 and the alarm named.
+  std::string config = read_all(source_path("configs/carrying-sim.yaml"));
+  const auto at = config.find("role: tracking");
+  ASSERT_NE(at, std::string::npos);
+  config.insert(at + std::strlen("role: tracking"), ", fault.radio_dropout: \"3,60\"");
+  config.replace(config.find("../nets/"), 8, source_path("nets/"));
+  const auto dir = scratch_dir();
+  write_file(dir, "dropout.yaml", config);
+  const std::string cell = unique_cell("carrydrop");
+  const auto r = run_cellnet("run dropout.yaml --until-idle --set cell=" + cell, dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("ALARM failed:to_station/track_subgoal"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unhandled alarm: failed:to_station/find_way_past"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
 }  // namespace
 }  // namespace cellnet::test
