@@ -1,3 +1,5 @@
-# Sequence program: arm back to its home position (placeholder syntax).
-DEPART 50
+# Sequence program: the arm back to its home position.
+DEPARTS 30
+SPEED 100
 MOVE home
+OPEN

@@ -1,5 +1,6 @@
-# Sequence program: drill the housing (placeholder syntax).
+# Sequence program: drill the housing (the spindle is the machine's; the arm feeds the tool).
 APPRO hole 30
+SPEED 10
 MOVES hole
-SPINDLE on
-DEPART 30
+DELAY 1.5
+DEPARTS 30

@@ -1,5 +1,8 @@
-# Sequence program: put the grasped part on the mobile robot's tray (placeholder syntax).
-APPRO mobile_tray 50
-MOVES mobile_tray
-RELEASE
-DEPART 50
+# Sequence program: put the grasped part on the mobile robot's tray (the arm only releases onto it).
+SPEED 100
+CONTINUE             # blend the lift into the transfer: no stop above the tray
+APPRO mobile_tray 40
+STOP
+SPEED 30
+RELEASE 60           # move down until the part touches the tray (slippage rises inversely), then open
+DEPARTS 60

@@ -23,7 +23,7 @@ namespace cellnet::sim {
 
 namespace {
 constexpr std::uint64_t WORLD_MAGIC = 0x63656c6c776f726cULL;  // "cellworl"
-constexpr std::uint32_t WORLD_VERSION = 1;
+constexpr std::uint32_t WORLD_VERSION = 2;  // 2: the hand
 }  // namespace
 
 struct World::Shared {

@@ -48,6 +48,28 @@ inline constexpr std::size_t max_parts = 64;
 inline constexpr double table_width_mm = 400;
 inline constexpr double table_depth_mm = 300;
 
+/// The arm's hand as the world knows it: written by whichever device moves or drives it (arm, hand), so a
+/// `hand` device sees where the `arm` device put the fingers. Poses in the station table's frame.
+struct HandWorld {
+  std::uint32_t tool_known = 0;      ///< 1 once an arm has written the tool pose
+  std::uint32_t held_part = 0;       ///< id of the part between the fingers, 0 for none
+  double tool_x_mm = 0;              ///< fingertips, table frame (z above the table surface)
+  double tool_y_mm = 0;
+  double tool_z_mm = 1000;
+  double tool_yaw_deg = 0;           ///< the fingers' planes from the table's +x towards +y
+  double up_acceleration_mm_s2 = 0;  ///< the tool's vertical acceleration
+  double surface_below_mm = 1e6;     ///< height of the fingertips above the surface under them
+  std::uint32_t surface_kind = 0;    ///< what that surface is: 0 floor, 1 station table, 2 mobile tray
+  std::uint32_t reserved = 0;
+  double grip_offset_mm = 0;         ///< how far the held part's bottom is below the fingertips
+  double opening_mm = 0;
+  double force_n = 0;
+  double slip = 0;                   ///< the slippage signal (HandModel::slip)
+};
+
+/// Height of every part (the world's blocks are all alike).
+inline constexpr double part_height_mm = 20;
+
 /// Everything the simulated world holds. Trivially copyable: it lives in shared memory.
 struct WorldState {
   std::uint32_t part_count = 0;
@@ -55,6 +77,7 @@ struct WorldState {
   FloorPose mobile;               ///< the mobile robot's true pose
   std::uint32_t delivered = 0;    ///< parts unloaded at the depository
   std::uint32_t dropped = 0;      ///< parts that slipped from the hand
+  HandWorld hand;                 ///< the arm's hand (appended for the arm and hand devices)
 };
 
 /// Removes a cell's world, so the next attach seeds a new one (tests; the supervisor does it on a fresh start).

@@ -1,0 +1,77 @@
+#pragma once
+/// @file Trajectory segments in the task coordinate system (paper section 4.2): free (point to point),
+/// straight, circular; each a time law along its path with the arm's velocity and acceleration limits.
+
+#include <Eigen/Core>
+
+#include "cellnet/arm/servo.hpp"
+
+namespace cellnet::arm {
+
+/// The three kinds of path.
+enum class PathKind { POINT_TO_POINT, STRAIGHT, CIRCULAR };
+
+/// Where the tool should be at one instant, and how fast it should move.
+struct Setpoint {
+  AxisVector position{};
+  AxisVector velocity{};
+};
+
+/// A trapezoidal (or triangular) time law over a distance.
+struct Profile {
+  double distance = 0;
+  double velocity = 1;
+  double acceleration = 1;
+  bool cruise_to_end = false;  ///< no braking at the end: the motion continues into the next one
+  /// Travel time.
+  [[nodiscard]] double duration() const;
+  /// Distance covered at `t` and the speed then.
+  void at(double t, double& s, double& v) const;
+};
+
+/// One motion from a start pose to an end pose (x, y, z mm; yaw degrees).
+class Segment {
+ public:
+  /// Every axis on its own time law at `speed` (0..1] of its limit: fast, the path is not straight.
+  static Segment point_to_point(const AxisVector& start, const AxisVector& end, const ArmLimits& limits, double speed);
+  /// A straight line; the speed along it is `speed` of what the slowest axis allows; yaw turns in step.
+  static Segment straight(const AxisVector& start, const AxisVector& end, const ArmLimits& limits, double speed);
+  /// A circular arc from start through via to end. With `face_centre` the wrist turns with the arc,
+  /// keeping the tool's angle to the centre; otherwise the yaw stays fixed at the start's.
+  /// False when the three points lie on one line.
+  static bool circular(const AxisVector& start, const AxisVector& via, const AxisVector& end, bool face_centre,
+                       const ArmLimits& limits, double speed, Segment& out);
+
+  /// This segment without braking at its end (CONTINUE): it hands over at full speed.
+  [[nodiscard]] Segment continuing() const;
+
+  [[nodiscard]] PathKind kind() const { return kind_; }
+  [[nodiscard]] double duration() const { return duration_; }
+  [[nodiscard]] const AxisVector& start() const { return start_; }
+  /// The pose at the end of the path.
+  [[nodiscard]] const AxisVector& end() const { return end_; }
+  /// The set-point at `t` (clamped to [0, duration]).
+  [[nodiscard]] Setpoint at(double t) const;
+  /// Unit tangent of a straight path (x, y, z), zero otherwise.
+  [[nodiscard]] const Eigen::Vector3d& direction() const { return direction_; }
+  /// Circle centre and radius of a circular path.
+  [[nodiscard]] const Eigen::Vector3d& centre() const { return centre_; }
+  [[nodiscard]] double radius() const { return radius_; }
+
+ private:
+  PathKind kind_ = PathKind::POINT_TO_POINT;
+  AxisVector start_{};
+  AxisVector end_{};
+  double duration_ = 0;
+  std::array<Profile, axis_count> axis_profiles_{};  // point to point
+  Profile path_profile_;                              // straight, circular: along the path
+  Eigen::Vector3d direction_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d u_ = Eigen::Vector3d::Zero();       // circle plane: start radius direction
+  Eigen::Vector3d w_ = Eigen::Vector3d::Zero();       // in plane, 90 degrees on towards the via point
+  double radius_ = 0;
+  double sweep_rad_ = 0;
+  bool face_centre_ = false;
+};
+
+}  // namespace cellnet::arm

@@ -1,0 +1,198 @@
+// Time laws and paths of the three kinds of segment.
+#include "cellnet/arm/trajectory.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace cellnet::arm {
+
+namespace {
+constexpr double RAD_TO_DEG = 180.0 / M_PI;
+
+Eigen::Vector3d xyz(const AxisVector& v) { return {v[0], v[1], v[2]}; }
+
+// The fastest speed along a path with unit tangent `dir` (and `yaw_per_mm` degrees of wrist per mm) that
+// keeps every axis within `pick(limit)`.
+template <typename Pick>
+double path_limit(const Eigen::Vector3d& dir, double yaw_per_mm, const ArmLimits& limits, Pick pick) {
+  double v = 1e18;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(dir[i]) > 1e-9) v = std::min(v, pick(limits.axes[i]) / std::abs(dir[i]));
+  }
+  if (std::abs(yaw_per_mm) > 1e-12) v = std::min(v, pick(limits.axes[3]) / std::abs(yaw_per_mm));
+  return v;
+}
+}  // namespace
+
+double Profile::duration() const {
+  if (distance <= 0) return 0;
+  const double ramp = velocity / acceleration;
+  if (cruise_to_end) {
+    if (0.5 * acceleration * ramp * ramp >= distance) return std::sqrt(2 * distance / acceleration);
+    return distance / velocity + ramp / 2;
+  }
+  if (acceleration * ramp * ramp >= distance) return 2 * std::sqrt(distance / acceleration);  // triangular
+  return distance / velocity + ramp;
+}
+
+void Profile::at(double t, double& s, double& v) const {
+  const double total = duration();
+  if (distance <= 0 || t >= total) {
+    s = std::max(0.0, distance);
+    v = 0;
+    return;
+  }
+  t = std::max(0.0, t);
+  if (cruise_to_end) {
+    const double ramp = velocity / acceleration;
+    if (t < ramp) {
+      v = acceleration * t;
+      s = 0.5 * acceleration * t * t;
+    } else {
+      v = velocity;
+      s = 0.5 * acceleration * ramp * ramp + velocity * (t - ramp);
+    }
+    s = std::min(s, distance);
+    return;
+  }
+  const double peak = std::min(velocity, std::sqrt(distance * acceleration));
+  const double ramp = peak / acceleration;
+  if (t < ramp) {
+    v = acceleration * t;
+    s = 0.5 * acceleration * t * t;
+  } else if (t > total - ramp) {
+    const double left = total - t;
+    v = acceleration * left;
+    s = distance - 0.5 * acceleration * left * left;
+  } else {
+    v = peak;
+    s = 0.5 * acceleration * ramp * ramp + peak * (t - ramp);
+  }
+}
+
+Segment Segment::point_to_point(const AxisVector& start, const AxisVector& end, const ArmLimits& limits,
+                                double speed) {
+  Segment s;
+  s.kind_ = PathKind::POINT_TO_POINT;
+  s.start_ = start;
+  s.end_ = end;
+  for (std::size_t i = 0; i < axis_count; ++i) {
+    s.axis_profiles_[i] = Profile{std::abs(end[i] - start[i]), speed * limits.axes[i].max_velocity,
+                                  limits.axes[i].max_acceleration};
+    s.duration_ = std::max(s.duration_, s.axis_profiles_[i].duration());
+  }
+  return s;
+}
+
+Segment Segment::straight(const AxisVector& start, const AxisVector& end, const ArmLimits& limits, double speed) {
+  Segment s;
+  s.kind_ = PathKind::STRAIGHT;
+  s.start_ = start;
+  s.end_ = end;
+  const Eigen::Vector3d delta = xyz(end) - xyz(start);
+  const double length = delta.norm();
+  const double yaw = end[3] - start[3];
+  if (length < 1e-6) {
+    // A turn of the wrist alone: the path coordinate is the yaw.
+    s.path_profile_ = Profile{std::abs(yaw), speed * limits.axes[3].max_velocity, limits.axes[3].max_acceleration};
+  } else {
+    s.direction_ = delta / length;
+    const double yaw_per_mm = yaw / length;
+    s.path_profile_ = Profile{length, speed * path_limit(s.direction_, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_velocity; }),
+                              path_limit(s.direction_, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_acceleration; })};
+  }
+  s.duration_ = s.path_profile_.duration();
+  return s;
+}
+
+bool Segment::circular(const AxisVector& start, const AxisVector& via, const AxisVector& end, bool face_centre,
+                       const ArmLimits& limits, double speed, Segment& out) {
+  const Eigen::Vector3d a = xyz(start);
+  const Eigen::Vector3d ab = xyz(via) - a;
+  const Eigen::Vector3d ac = xyz(end) - a;
+  const Eigen::Vector3d n = ab.cross(ac);
+  if (n.norm() < 1e-6 * std::max(1.0, ab.norm() * ac.norm())) return false;
+  Segment s;
+  s.kind_ = PathKind::CIRCULAR;
+  s.face_centre_ = face_centre;
+  s.centre_ = a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2 * n.squaredNorm());
+  s.radius_ = (a - s.centre_).norm();
+  s.u_ = (a - s.centre_) / s.radius_;
+  s.w_ = n.normalized().cross(s.u_);
+  const Eigen::Vector3d ce = xyz(end) - s.centre_;
+  s.sweep_rad_ = std::atan2(ce.dot(s.w_), ce.dot(s.u_));
+  if (s.sweep_rad_ <= 0) s.sweep_rad_ += 2 * M_PI;
+  s.start_ = start;
+  s.end_ = end;
+  // Facing the centre, the wrist turns with the radius about the vertical (the arc's normal's z part).
+  const double turn_sign = n.z() >= 0 ? 1.0 : -1.0;
+  s.end_[3] = face_centre ? start[3] + turn_sign * s.sweep_rad_ * RAD_TO_DEG : start[3];
+  const double yaw_per_mm = face_centre ? RAD_TO_DEG / s.radius_ : 0.0;
+  const Eigen::Vector3d every_axis(1, 1, 1);  // an arc's tangent runs along every axis somewhere: the slowest bounds it
+  s.path_profile_ = Profile{s.radius_ * s.sweep_rad_,
+                            speed * path_limit(every_axis, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_velocity; }),
+                            path_limit(every_axis, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_acceleration; })};
+  s.duration_ = s.path_profile_.duration();
+  out = s;
+  return true;
+}
+
+Segment Segment::continuing() const {
+  Segment s = *this;
+  s.path_profile_.cruise_to_end = true;
+  s.duration_ = s.path_profile_.duration();
+  for (auto& p : s.axis_profiles_) p.cruise_to_end = true;
+  if (s.kind_ == PathKind::POINT_TO_POINT) {
+    s.duration_ = 0;
+    for (const auto& p : s.axis_profiles_) s.duration_ = std::max(s.duration_, p.duration());
+  }
+  return s;
+}
+
+Setpoint Segment::at(double t) const {
+  Setpoint p;
+  switch (kind_) {
+    case PathKind::POINT_TO_POINT:
+      for (std::size_t i = 0; i < axis_count; ++i) {
+        double s = 0, v = 0;
+        axis_profiles_[i].at(t, s, v);
+        const double sign = end_[i] >= start_[i] ? 1.0 : -1.0;
+        p.position[i] = start_[i] + sign * s;
+        p.velocity[i] = sign * v;
+      }
+      return p;
+    case PathKind::STRAIGHT: {
+      double s = 0, v = 0;
+      path_profile_.at(t, s, v);
+      const double fraction = path_profile_.distance > 0 ? s / path_profile_.distance : 1.0;
+      const double rate = path_profile_.distance > 0 ? v / path_profile_.distance : 0.0;
+      for (std::size_t i = 0; i < axis_count; ++i) {
+        p.position[i] = start_[i] + fraction * (end_[i] - start_[i]);
+        p.velocity[i] = rate * (end_[i] - start_[i]);
+      }
+      return p;
+    }
+    case PathKind::CIRCULAR: {
+      double s = 0, v = 0;
+      path_profile_.at(t, s, v);
+      const double phi = s / radius_;
+      const Eigen::Vector3d pos = centre_ + radius_ * (std::cos(phi) * u_ + std::sin(phi) * w_);
+      const Eigen::Vector3d vel = v * (-std::sin(phi) * u_ + std::cos(phi) * w_);
+      for (int i = 0; i < 3; ++i) {
+        p.position[i] = pos[i];
+        p.velocity[i] = vel[i];
+      }
+      const double fraction = sweep_rad_ > 0 ? phi / sweep_rad_ : 1.0;
+      p.position[3] = start_[3] + fraction * (end_[3] - start_[3]);
+      p.velocity[3] = sweep_rad_ > 0 ? (end_[3] - start_[3]) * v / (radius_ * sweep_rad_) : 0.0;
+      if (t >= duration_) {
+        for (std::size_t i = 0; i < 3; ++i) p.position[i] = end_[i];
+      }
+      return p;
+    }
+  }
+  return p;
+}
+
+}  // namespace cellnet::arm

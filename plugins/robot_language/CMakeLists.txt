@@ -1,0 +1,14 @@
+# The robot language: sequence programs, position data, and the VAL II translator. No dependency on the
+# core: the arm plugin links it, and so does `cellnet translate`.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(cellnet_robot_language STATIC
+  src/problem.cpp
+  src/program_parser.cpp
+  src/position_data.cpp
+  src/val_translator.cpp
+)
+add_library(cellnet::robot_language ALIAS cellnet_robot_language)
+target_include_directories(cellnet_robot_language PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  # The did-you-mean hint of the net files (header only), so both speak alike.
+  PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(cellnet_robot_language PUBLIC Eigen3::Eigen PRIVATE cellnet_warnings)

@@ -1,0 +1,223 @@
+// Position data: taught positions read from a file, resolved through the frames they are relative to.
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "cellnet/robot_language/position_data.hpp"
+#include "detail/suggest.hpp"
+#include "line_scanner.hpp"
+
+namespace cellnet::robot {
+
+namespace {
+constexpr double DEG = M_PI / 180.0;
+// Frames nest a few levels in practice; a deeper chain is a loop.
+constexpr int MAX_FRAME_DEPTH = 32;
+}  // namespace
+
+Eigen::Isometry3d pose(double x, double y, double z, double roll_deg, double pitch_deg, double yaw_deg) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translate(Eigen::Vector3d(x, y, z));
+  t.rotate(Eigen::AngleAxisd(yaw_deg * DEG, Eigen::Vector3d::UnitZ()) *
+           Eigen::AngleAxisd(pitch_deg * DEG, Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(roll_deg * DEG, Eigen::Vector3d::UnitX()));
+  return t;
+}
+
+std::vector<double> pose_numbers(const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix3d r = transform.rotation();
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  double roll = std::atan2(r(2, 1), r(2, 2));
+  double yaw = std::atan2(r(1, 0), r(0, 0));
+  if (std::abs(std::cos(pitch)) < 1e-9) {  // gimbal lock: put the whole turn into yaw
+    roll = 0;
+    yaw = std::atan2(-r(0, 1), r(1, 1));
+  }
+  const Eigen::Vector3d p = transform.translation();
+  return {p.x(), p.y(), p.z(), roll / DEG, pitch / DEG, yaw / DEG};
+}
+
+void PositionTable::set(const std::string& name, const Eigen::Isometry3d& in_base) { in_base_[name] = in_base; }
+
+void PositionTable::teach(TaughtPosition position) {
+  const std::string name = position.name;
+  in_base_.erase(name);
+  taught_[name] = std::move(position);
+}
+
+bool PositionTable::has(const std::string& name) const { return in_base_.count(name) || taught_.count(name); }
+
+std::vector<std::string> PositionTable::names() const {
+  std::set<std::string> all;
+  for (const auto& [n, _] : taught_) all.insert(n);
+  for (const auto& [n, _] : in_base_) all.insert(n);
+  return {all.begin(), all.end()};
+}
+
+std::optional<Eigen::Isometry3d> PositionTable::resolve(const std::string& name, std::string& error) const {
+  return resolve_depth(name, 0, error);
+}
+
+std::optional<Eigen::Isometry3d> PositionTable::resolve_depth(const std::string& name, int depth,
+                                                              std::string& error) const {
+  if (depth > MAX_FRAME_DEPTH) {
+    error = "position '" + name + "' is relative to itself through its frames";
+    return std::nullopt;
+  }
+  if (auto it = in_base_.find(name); it != in_base_.end()) return it->second;
+  const auto it = taught_.find(name);
+  if (it == taught_.end()) {
+    error = "no position '" + name + "'" + core::detail::did_you_mean(name, names());
+    return std::nullopt;
+  }
+  if (it->second.frame.empty()) return it->second.relative;
+  const auto frame = resolve_depth(it->second.frame, depth + 1, error);
+  if (!frame) return std::nullopt;
+  return *frame * it->second.relative;
+}
+
+std::optional<Eigen::Isometry3d> PositionTable::resolve(const Term& term, std::string& error) const {
+  if (!term.literal.empty()) {
+    const auto& v = term.literal;
+    return pose(v[0], v[1], v[2], v[3], v[4], v[5]);
+  }
+  auto t = resolve(term.name, error);
+  if (t && term.inverse) return t->inverse();
+  return t;
+}
+
+std::optional<Eigen::Isometry3d> PositionTable::evaluate(const FrameExpr& expr, std::string& error) const {
+  if (expr.kind == FrameExpr::Kind::PRODUCT) {
+    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+    for (const auto& term : expr.terms) {
+      const auto t = resolve(term, error);
+      if (!t) return std::nullopt;
+      out = out * *t;
+    }
+    return out;
+  }
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& term : expr.terms) {
+    const auto t = resolve(term, error);
+    if (!t) return std::nullopt;
+    points.push_back(t->translation());
+  }
+  // Origin at the first point, x towards the second, the xy plane through the third (VAL II's FRAME).
+  const Eigen::Vector3d x = points[1] - points[0];
+  const Eigen::Vector3d in_plane = points[2] - points[0];
+  const Eigen::Vector3d z = x.cross(in_plane);
+  if (x.norm() < 1e-6 || z.norm() < 1e-6 * x.norm() * in_plane.norm() || in_plane.norm() < 1e-6) {
+    error = "FRAME(" + expr.terms[0].name + ", " + expr.terms[1].name + ", " + expr.terms[2].name +
+            "): the three points lie on one line";
+    return std::nullopt;
+  }
+  Eigen::Matrix3d r;
+  r.col(0) = x.normalized();
+  r.col(2) = z.normalized();
+  r.col(1) = r.col(2).cross(r.col(0));
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = r;
+  out.translation() = points[0];
+  return out;
+}
+
+PositionParse parse_positions(const std::string& text, const std::string& file) {
+  PositionParse result;
+  std::istringstream in(text);
+  std::string raw;
+  int line = 0;
+  std::vector<std::pair<std::string, detail::Word>> frames_named;  // checked once the whole file is read
+  while (std::getline(in, raw)) {
+    ++line;
+    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    const auto words = detail::split_words(detail::strip_comment(raw));
+    if (words.empty()) continue;
+    auto problem = [&](int column, const std::string& message) {
+      result.problems.push_back({file, line, column, message});
+    };
+    if (!detail::is_name(words[0].text)) {
+      problem(words[0].column, "expected a position name, got '" + words[0].text + "'");
+      continue;
+    }
+    if (words.size() < 7) {
+      problem(words.back().column + static_cast<int>(words.back().text.size()),
+              "position '" + words[0].text + "' needs x y z roll pitch yaw (mm, degrees), got " +
+                  std::to_string(words.size() - 1) + " number" + (words.size() == 2 ? "" : "s"));
+      continue;
+    }
+    double v[6];
+    bool good = true;
+    for (std::size_t i = 0; i < 6 && good; ++i) {
+      const auto n = detail::parse_number(words[i + 1].text);
+      if (!n) {
+        problem(words[i + 1].column, "expected a number, got '" + words[i + 1].text + "'");
+        good = false;
+      } else {
+        v[i] = *n;
+      }
+    }
+    if (!good) continue;
+    TaughtPosition taught;
+    taught.name = words[0].text;
+    taught.line = line;
+    taught.column = words[0].column;
+    taught.relative = pose(v[0], v[1], v[2], v[3], v[4], v[5]);
+    if (words.size() > 7) {
+      if (words.size() != 9 || detail::upper(words[7].text) != "IN" || !detail::is_name(words[8].text)) {
+        problem(words[7].column, "after the six numbers only 'in FRAME' may follow");
+        continue;
+      }
+      taught.frame = words[8].text;
+      frames_named.push_back({taught.name, words[8]});
+    }
+    if (result.table.taught().count(taught.name)) {
+      problem(words[0].column, "position '" + taught.name + "' is taught twice (first on line " +
+                                   std::to_string(result.table.taught().at(taught.name).line) + ")");
+      continue;
+    }
+    result.table.teach(taught);
+  }
+  for (const auto& [name, frame] : frames_named) {
+    const int at = result.table.taught().at(name).line;
+    std::string error;
+    if (!result.table.has(frame.text)) {
+      result.problems.push_back({file, at, frame.column, "no frame '" + frame.text + "' in this file" +
+                                                             core::detail::did_you_mean(frame.text, result.table.names())});
+    } else if (!result.table.resolve(name, error)) {
+      result.problems.push_back({file, at, frame.column, error});
+    }
+  }
+  return result;
+}
+
+PositionParse load_positions(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    PositionParse result;
+    result.problems.push_back({path, 0, 0, "cannot read the position data"});
+    return result;
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return parse_positions(buffer.str(), path);
+}
+
+std::vector<Problem> check_positions(const Program& program, const PositionTable& positions,
+                                     const std::vector<std::string>& online) {
+  std::vector<Problem> problems;
+  std::set<std::string> known(online.begin(), online.end());
+  for (const auto& n : positions.names()) known.insert(n);
+  for (const auto& s : program.statements) {
+    for (const Term* term : referenced_positions(s)) {
+      if (known.count(term->name)) continue;
+      problems.push_back({program.file, s.line, term->column,
+                          "no position '" + term->name + "' in the position data" +
+                              core::detail::did_you_mean(term->name, {known.begin(), known.end()})});
+    }
+    if (s.op == Op::FRAME) known.insert(s.frame_name);
+  }
+  return problems;
+}
+
+}  // namespace cellnet::robot

@@ -1,0 +1,103 @@
+// The arm plugin loaded as a real .so by `cellnet run`, running the nets' own programs against the
+// simulated world: it grasps a part at the station and loads it onto the mobile robot's tray.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "cellnet/sim/world.hpp"
+#include "run_command.hpp"
+#include "test_paths.hpp"
+
+namespace cellnet::test {
+namespace {
+
+std::string cell_name() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return "t" + std::to_string(getpid()) + "-" + std::string(info->name()).substr(0, 30);
+}
+
+// Grasp, load, go home; a failed LOAD (the part slipped) goes to part_lost and the arm still goes home.
+std::string net_text() {
+  const std::string programs = source_path("nets/programs");
+  auto action = [&](const char* command, const char* program) {
+    return std::string("{device: arm, command: ") + command + ", program: " + programs + "/" + program +
+           ", positions: " + programs + "/station.pos, timeout: 300}";
+  };
+  return "net: arm_cell\nplaces:\n"
+         "  - {id: ready, tokens: 1}\n"
+         "  - {id: grasp, action: " + action("GRASP", "grasp_part.prg") + "}\n"
+         "  - {id: load, action: " + action("LOAD", "load_part.prg") + "}\n"
+         "  - {id: home, action: " + action("HOME", "arm_home.prg") + "}\n"
+         "  - {id: part_lost}\n  - {id: finished}\n"
+         "transitions:\n"
+         "  - {id: go, in: [ready], out: [grasp], permissive: [start]}\n"
+         "  - {id: grasped, in: [grasp], out: [load]}\n"
+         "  - {id: loaded, in: [load], out: [home]}\n"
+         "  - {id: lost, in: [load], out: [part_lost], permissive: [\"failed:load\"]}\n"
+         "  - {id: homed, in: [home], out: [finished]}\n";
+}
+
+// With the mobile robot standing at its floor origin, the floor frame puts its tray where station.pos
+// taught `mobile_tray`.
+std::string write_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& extra_params) {
+  write_file(dir, "net.yaml", net_text());
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_PLUGIN_DIR) +
+                 "]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world, sim.floor: \"150 330 0 0 0 0\"" +
+                 extra_params + "}}\nautostart: true\nworld: {time_scale: 5, parts: 2}\n");
+  return cell;
+}
+
+TEST(ArmCell, ArmGraspsAPartFromTheWorldAndLoadsItOntoTheTray) {
+  const auto dir = scratch_dir();
+  const auto cell = write_cell(dir, cell_name(), "");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto s = world.snapshot();
+  EXPECT_EQ(s.parts[0].state, sim::PartState::ON_MOBILE);
+  EXPECT_EQ(s.parts[1].state, sim::PartState::AT_STATION);
+  EXPECT_EQ(s.hand.held_part, 0u);
+  EXPECT_NEAR(s.hand.tool_z_mm, 300, 1.0);  // home again
+  sim::remove_world(cell);
+}
+
+TEST(ArmCell, PartSlippingDuringTransportIsDroppedAndTheNetHandlesTheFailure) {
+  const auto dir = scratch_dir();
+  const auto cell = write_cell(dir, cell_name(), ", fault.slip_part: \"1\"");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_NE(r.out.find("final marking: finished, part_lost"), std::string::npos) << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto s = world.snapshot();
+  EXPECT_EQ(s.parts[0].state, sim::PartState::DROPPED);
+  EXPECT_EQ(s.dropped, 1u);
+  sim::remove_world(cell);
+}
+
+TEST(ArmCell, BadProgramFailsTheCommandWithItsFileAndLine) {
+  const auto dir = scratch_dir();
+  const auto cell = cell_name();
+  write_file(dir, "bad.prg", "APPRO part 50\nGRAP\n");
+  write_file(dir, "net.yaml",
+             "net: bad\nplaces:\n  - {id: ready, tokens: 1}\n"
+             "  - {id: grasp, action: {device: arm, command: GRASP, program: bad.prg, positions: " +
+                 source_path("nets/programs/station.pos") + "}}\n  - {id: recovered}\n  - {id: finished}\n"
+                 "transitions:\n  - {id: go, in: [ready], out: [grasp], permissive: [start]}\n"
+                 "  - {id: ok, in: [grasp], out: [finished]}\n"
+                 "  - {id: recover, in: [grasp], out: [recovered], permissive: [\"failed:grasp\"]}\n");
+  write_file(dir, "cell.yaml", "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_PLUGIN_DIR) +
+                                   "]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world}}\n"
+                                   "autostart: true\nworld: {time_scale: 5}\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_NE(r.out.find("final marking: recovered"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("bad.prg:2:1: unknown statement 'GRAP' (did you mean 'GRASP'?)"), std::string::npos)
+      << r.out << r.err;
+  sim::remove_world(cell);
+}
+
+}  // namespace
+}  // namespace cellnet::test

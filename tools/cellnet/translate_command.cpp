@@ -1,0 +1,48 @@
+// `cellnet translate PROGRAM --to val [-o FILE]`: a sequence program in a robot controller's own language.
+#include <filesystem>
+#include <iostream>
+
+#include "cellnet/robot_language/program.hpp"
+#include "cellnet/robot_language/val_translator.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+#include "net_input.hpp"
+
+namespace cellnet::cli {
+namespace {
+
+class TranslateCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand("translate", "Translate a sequence program (robot language) to VAL II");
+    sub->add_option("PROGRAM", program_, "sequence program file (.prg)")->required();
+    sub->add_option("--to", language_, "target language")->required()->check(CLI::IsMember({"val"}));
+    sub->add_option("-o,--output", output_, "output file (default: standard output)");
+    return sub;
+  }
+
+  int run() override {
+    const auto parse = robot::load_program(program_);
+    if (!parse.ok()) {
+      std::cerr << robot::format(parse.problems);
+      return REFUSED;
+    }
+    const auto translation = robot::to_val(*parse.program, std::filesystem::path(program_).stem().string());
+    if (!translation.ok()) {
+      std::cerr << robot::format(translation.problems);
+      return REFUSED;
+    }
+    return write_output(output_, translation.text) ? OK : REFUSED;
+  }
+
+ private:
+  std::string program_;
+  std::string language_;
+  std::string output_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_translate_command() { return std::make_unique<TranslateCommand>(); }
+
+}  // namespace cellnet::cli
