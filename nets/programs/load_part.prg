@@ -1,6 +1,7 @@
 # Sequence program: put the grasped part on the mobile robot's tray (the arm only releases onto it).
 SPEED 100
-CONTINUE             # blend the lift into the transfer: no stop above the tray
+CONTINUE             # the lift turns into the transfer without stopping
+DEPARTS 20
 APPRO mobile_tray 40
 STOP
 SPEED 30

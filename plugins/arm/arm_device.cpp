@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "cellnet/arm/arm_params.hpp"
 #include "cellnet/arm/motion_controller.hpp"

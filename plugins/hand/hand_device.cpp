@@ -3,6 +3,7 @@
 // where the arm device put the fingers. Signals: holding, slipping, dropped.
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "cellnet/hand/hand_sim.hpp"
 #include "cellnet/hand/slip_fault.hpp"

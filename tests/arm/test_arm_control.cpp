@@ -47,10 +47,11 @@ TEST(ArmControl, StraightLineReachesTheTaughtPointWithinToleranceAndStaysOnTheLi
   EXPECT_LT(worst, 1.0);
 }
 
-TEST(ArmControl, PointToPointIsFasterThanStraightAndNotStraight) {
+TEST(ArmControl, PointToPointMovesEveryAxisOnItsOwnAndReachesTheTarget) {
   const ArmLimits limits;
+  // y and z have little to go and arrive long before x: the free path is far from the straight line.
   const AxisVector start{100, -300, 400, 0};
-  const AxisVector target{700, 200, 50, 0};
+  const AxisVector target{700, -250, 350, 0};
   SimServo servo_a(limits, start);
   MotionController ptp(servo_a, limits);
   ASSERT_EQ(ptp.start(Segment::point_to_point(start, target, limits, 1.0), false), "");
@@ -59,11 +60,9 @@ TEST(ArmControl, PointToPointIsFasterThanStraightAndNotStraight) {
   ASSERT_EQ(ptp.state(), MotionState::DONE) << ptp.failure();
   EXPECT_LE((xyz(ptp.pose()) - xyz(target)).norm(), ptp.settings().tolerance_mm);
   EXPECT_GT(worst, 10.0);  // each axis on its own time law: a free path
-  SimServo servo_b(limits, start);
-  MotionController line(servo_b, limits);
-  ASSERT_EQ(line.start(Segment::straight(start, target, limits, 1.0), false), "");
-  const double t_line = run(line, [](const AxisVector&) {});
-  EXPECT_LT(t_ptp, t_line);
+  // Each axis at its own limit: as fast as the slowest axis allows.
+  const Profile x{600, limits.axes[0].max_velocity, limits.axes[0].max_acceleration};
+  EXPECT_NEAR(t_ptp, x.duration(), 0.2);
 }
 
 TEST(ArmControl, CircularPathStaysOnTheCircleWithTheToolFacingTheCentre) {

@@ -83,7 +83,9 @@ TEST(HandModel, MovingDownOntoASurfaceTheSlipSignalRisesInverselyAndTheHandOpens
     o.support_n = sut.params().contact_stiffness_n_mm * std::max(0.0, -below);
     sut.step(DT, o);
     lowest_slip = std::min(lowest_slip, sut.slip());
-    if (below > 0) ASSERT_TRUE(sut.holding()) << "opened before contact";
+    if (below > 0) {
+      ASSERT_TRUE(sut.holding()) << "opened before contact";
+    }
   }
   EXPECT_FALSE(sut.holding());
   EXPECT_LT(lowest_slip, -sut.params().release_slip);
@@ -216,12 +218,12 @@ TEST_F(HandSimInWorld, TheFaultyPartSlipsOutDuringTransportAndIsDropped) {
   sut.grasp(30);
   run(sut, 2);
   ASSERT_TRUE(sut.model().holding());
-  world_.update([](sim::WorldState& s) { s.hand.tool_z_mm = 10; });  // lifted a little: still holds
-  EXPECT_EQ(run(sut, 0.5).dropped, 0u);
   world_.update([](sim::WorldState& s) {
-    s.hand.tool_z_mm = 100;  // carried away
-    s.hand.surface_below_mm = 100;
+    s.hand.tool_z_mm = 80;  // lifted straight up: still holds
+    s.hand.surface_below_mm = 80;
   });
+  EXPECT_EQ(run(sut, 0.5).dropped, 0u);
+  world_.update([](sim::WorldState& s) { s.hand.tool_x_mm += 100; });  // carried away
   EXPECT_EQ(run(sut, 2).dropped, 1u);
   const auto s = world_.snapshot();
   EXPECT_EQ(s.parts[0].state, sim::PartState::DROPPED);

@@ -56,7 +56,7 @@ TEST(RobotLanguage, EveryStatementParses) {
 }
 
 TEST(RobotLanguage, UnknownStatementIsReportedWithItsColumnAndAHint) {
-  EXPECT_EQ(problems("MOVE a\n  MOVS part\n"), "p.prg:2:3: unknown statement 'MOVS' (did you mean 'MOVES'?)\n");
+  EXPECT_EQ(problems("MOVE a\n  DEPRT 30\n"), "p.prg:2:3: unknown statement 'DEPRT' (did you mean 'DEPART'?)\n");
 }
 
 TEST(RobotLanguage, EveryBadLineIsReportedAtOnce) {

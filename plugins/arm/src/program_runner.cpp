@@ -229,8 +229,11 @@ bool ProgramRunner::poll(const robot::Statement& s, double dt) {
       return state_ == RunState::RUNNING;
     case Op::RELEASE:
       if (!hand_.holding()) {
-        motion_.hold();  // contact: stop going down where the part was let go
-        reference_ = motion_.setpoint().position;
+        if (phase_ == 0) {
+          motion_.hold();  // contact: stop going down where the part was let go
+          reference_ = motion_.setpoint().position;
+          phase_ = 1;
+        }
         return hand_.settled();
       }
       if (motion_.state() == MotionState::FAILED) {

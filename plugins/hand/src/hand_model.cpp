@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace cellnet::hand {
 
@@ -24,7 +25,8 @@ double ray_to_rectangle(double ox, double oy, double dx, double dy, const GraspO
   const double uy = s * dx + c * dy;
   double t_near = -1e18;
   double t_far = 1e18;
-  for (auto [p, u, half] : {std::tuple{px, ux, o.length_mm / 2}, std::tuple{py, uy, o.width_mm / 2}}) {
+  for (auto [p, u, half] : {std::tuple<double, double, double>{px, ux, o.length_mm / 2},
+                            std::tuple<double, double, double>{py, uy, o.width_mm / 2}}) {
     if (std::abs(u) < 1e-12) {
       if (std::abs(p) > half) return -1;
       continue;

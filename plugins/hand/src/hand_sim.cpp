@@ -9,7 +9,7 @@ namespace cellnet::hand {
 namespace {
 constexpr double DEG = M_PI / 180.0;
 constexpr double FINGER_HALF_LENGTH_MM = 24;  // the pads (and the LED arrays) along the fingers
-constexpr double TRANSPORT_LIFT_MM = 30;      // lifted this far above the grasp, the part is in transport
+constexpr double TRANSPORT_MM = 50;           // carried this far from where it was grasped, the part is in transport
 constexpr double OILY_FRICTION = 0.05;        // the slip fault: the part's surface is oily
 constexpr double RESTING_MM = 2;              // a part this close to the tray rests on it
 
@@ -57,7 +57,8 @@ GraspObject HandSim::object_between_fingers(const sim::WorldState& world) const 
     o.present = true;
     o.length_mm = p.length_mm;
     o.width_mm = p.width_mm;
-    o.friction_scale = p.id == slip_part_ && hand.tool_z_mm > grasp_height_mm_ + TRANSPORT_LIFT_MM ? OILY_FRICTION : 1;
+    const bool in_transport = std::hypot(hand.tool_x_mm - grasp_x_mm_, hand.tool_y_mm - grasp_y_mm_) > TRANSPORT_MM;
+    o.friction_scale = held && p.id == slip_part_ && in_transport ? OILY_FRICTION : 1;
     if (held) {
       o.support_n = model_.params().contact_stiffness_n_mm *
                     std::max(0.0, hand.grip_offset_mm - hand.surface_below_mm);
@@ -122,7 +123,8 @@ HandEvents HandSim::step(double dt, sim::WorldState& world) {
     if (sim::Part* p = find_part(world, hand.held_part)) {
       p->state = sim::PartState::IN_HAND;
       hand.grip_offset_mm = std::max(0.0, hand.tool_z_mm);
-      grasp_height_mm_ = hand.tool_z_mm;
+      grasp_x_mm_ = hand.tool_x_mm;
+      grasp_y_mm_ = hand.tool_y_mm;
       events.taken = p->id;
     }
   }

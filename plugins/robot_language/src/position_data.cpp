@@ -56,7 +56,11 @@ std::vector<std::string> PositionTable::names() const {
 }
 
 std::optional<Eigen::Isometry3d> PositionTable::resolve(const std::string& name, std::string& error) const {
-  return resolve_depth(name, 0, error);
+  auto out = resolve_depth(name, 0, error);
+  if (!out && error.find("relative to itself") != std::string::npos) {
+    error = "position '" + name + "' is relative to itself through its frames";
+  }
+  return out;
 }
 
 std::optional<Eigen::Isometry3d> PositionTable::resolve_depth(const std::string& name, int depth,

@@ -47,7 +47,8 @@ class HandSim {
  private:
   HandModel model_;
   std::uint32_t slip_part_ = 0;
-  double grasp_height_mm_ = 0;  // tool height when the grasp closed, for "lifted for transport"
+  double grasp_x_mm_ = 0;  // where the grasp closed, for "carried away in transport"
+  double grasp_y_mm_ = 0;
 };
 
 }  // namespace cellnet::hand
