@@ -61,14 +61,15 @@ TEST(ArmControl, PointToPointMovesEveryAxisOnItsOwnAndReachesTheTarget) {
   EXPECT_LE((xyz(ptp.pose()) - xyz(target)).norm(), ptp.settings().tolerance_mm);
   EXPECT_GT(worst, 10.0);  // each axis on its own time law: a free path
   // Each axis at its own limit: as fast as the slowest axis allows.
-  const Profile x{600, limits.axes[0].max_velocity, limits.axes[0].max_acceleration};
+  const Profile x{600, planned_velocity_share * limits.axes[0].max_velocity,
+                  planned_acceleration_share * limits.axes[0].max_acceleration};
   EXPECT_NEAR(t_ptp, x.duration(), 0.2);
 }
 
 TEST(ArmControl, CircularPathStaysOnTheCircleWithTheToolFacingTheCentre) {
   const ArmLimits limits;
   // A half circle of radius 100 about (400, 100, 200) in the horizontal plane.
-  const AxisVector start{500, 100, 200, 180};
+  const AxisVector start{500, 100, 200, -180};
   const AxisVector via{400, 200, 200, 0};
   const AxisVector end{300, 100, 200, 0};
   Segment arc;
@@ -82,7 +83,7 @@ TEST(ArmControl, CircularPathStaysOnTheCircleWithTheToolFacingTheCentre) {
   double worst_facing = 0;
   run(sut, [&](const AxisVector& q) {
     worst_radius = std::max(worst_radius, std::abs((xyz(q) - centre).norm() - 100));
-    // The tool started at yaw 180 pointing at the centre from +x; it keeps pointing there.
+    // The tool started at yaw -180 pointing at the centre from +x; it keeps pointing there.
     const double to_centre = std::atan2(centre.y() - q[1], centre.x() - q[0]) * 180 / M_PI;
     double off = std::remainder(q[3] - to_centre, 360.0);
     worst_facing = std::max(worst_facing, std::abs(off));
@@ -91,7 +92,7 @@ TEST(ArmControl, CircularPathStaysOnTheCircleWithTheToolFacingTheCentre) {
   EXPECT_LE((xyz(sut.pose()) - xyz(end)).norm(), sut.settings().tolerance_mm);
   EXPECT_LT(worst_radius, 1.0);
   EXPECT_LT(worst_facing, 2.0);
-  EXPECT_NEAR(sut.pose()[3], 360, 1.0);  // turned half a circle with the arc
+  EXPECT_NEAR(sut.pose()[3], 0, 1.0);  // turned half a circle with the arc
 }
 
 TEST(ArmControl, CircularPathWithFixedOrientationKeepsTheYaw) {
@@ -171,11 +172,11 @@ TEST(ArmControl, ContinuingMotionTurnsIntoTheNextSegmentWithoutStopping) {
     MotionController sut(servo, limits);
     ASSERT_EQ(sut.start(Segment::straight(a, b, limits, 1.0), blend == 1), "");
     times[blend] = run(sut, [](const AxisVector&) {});
-    ASSERT_EQ(sut.state(), MotionState::DONE);
+    ASSERT_EQ(sut.state(), MotionState::DONE) << sut.failure();
     corner_speed[blend] = xyz(servo.velocities()).norm();
     ASSERT_EQ(sut.start(Segment::straight(b, c, limits, 1.0), false), "");
     times[blend] += run(sut, [](const AxisVector&) {});
-    ASSERT_EQ(sut.state(), MotionState::DONE);
+    ASSERT_EQ(sut.state(), MotionState::DONE) << sut.failure();
     EXPECT_LE((xyz(sut.pose()) - xyz(c)).norm(), sut.settings().tolerance_mm);
   }
   EXPECT_LE(corner_speed[0], 5.0);   // stopped at the corner

@@ -15,8 +15,8 @@ constexpr double DT = 0.001;
 GraspObject block(double angle_deg = 0, double y_mm = 0) {
   GraspObject o;
   o.present = true;
-  o.length_mm = 40;
-  o.width_mm = 20;
+  o.length_mm = 60;  // the world's parts
+  o.width_mm = 30;
   o.angle_deg = angle_deg;
   o.y_mm = y_mm;
   o.mass_kg = 0.2;
@@ -40,7 +40,7 @@ TEST(HandModel, GraspRaisesTheForceUntilTheSlippageSignalIsZero) {
   ASSERT_TRUE(sut.settled());
   EXPECT_EQ(sut.failure(), "");
   EXPECT_TRUE(sut.holding());
-  EXPECT_NEAR(sut.opening_mm(), 20, 1e-9);  // closed on the block's width
+  EXPECT_NEAR(sut.opening_mm(), 30, 1e-9);  // closed on the block's width
   EXPECT_GT(peak_slip, 0.5);                // it slipped while the force was low...
   EXPECT_EQ(sut.slip(), 0);                 // ...and no longer does
   // Friction 2 * mu * F holds the weight with the margin, and not much more force than that was used.

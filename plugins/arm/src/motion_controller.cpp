@@ -23,7 +23,11 @@ std::string MotionController::start(const Segment& segment, bool blend) {
       return failure_;
     }
   }
-  segment_ = blend ? segment.continuing() : segment;
+  // The corner speed: what the controller can brake, with the planned share of the slowest axis'
+  // acceleration, within blend_mm of the corner as it turns into the next segment.
+  double braking = 1e18;
+  for (const auto& l : limits_.axes) braking = std::min(braking, planned_acceleration_share * l.max_acceleration);
+  segment_ = blend ? segment.continuing(std::sqrt(2 * braking * settings_.blend_mm)) : segment;
   blend_ = blend;
   elapsed_ = 0;
   state_ = MotionState::MOVING;

@@ -25,49 +25,58 @@ double path_limit(const Eigen::Vector3d& dir, double yaw_per_mm, const ArmLimits
 }
 }  // namespace
 
+// The law's phases: accelerate to `peak`, cruise, brake to the end velocity.
+namespace {
+struct Phases {
+  double peak = 0, t_up = 0, t_cruise = 0, t_down = 0, end = 0;
+};
+Phases phases(const Profile& p) {
+  Phases out;
+  const double a = p.acceleration;
+  out.end = std::min(p.end_velocity, p.velocity);
+  if (out.end * out.end / (2 * a) >= p.distance) {
+    // Too short to reach the corner speed: accelerate all the way.
+    out.peak = std::sqrt(2 * a * p.distance);
+    out.end = out.peak;
+    out.t_up = out.peak / a;
+    return out;
+  }
+  out.peak = std::min(p.velocity, std::sqrt(a * p.distance + out.end * out.end / 2));
+  out.t_up = out.peak / a;
+  out.t_down = (out.peak - out.end) / a;
+  const double ramps = out.peak * out.peak / (2 * a) + (out.peak * out.peak - out.end * out.end) / (2 * a);
+  out.t_cruise = std::max(0.0, (p.distance - ramps) / out.peak);
+  return out;
+}
+}  // namespace
+
 double Profile::duration() const {
   if (distance <= 0) return 0;
-  const double ramp = velocity / acceleration;
-  if (cruise_to_end) {
-    if (0.5 * acceleration * ramp * ramp >= distance) return std::sqrt(2 * distance / acceleration);
-    return distance / velocity + ramp / 2;
-  }
-  if (acceleration * ramp * ramp >= distance) return 2 * std::sqrt(distance / acceleration);  // triangular
-  return distance / velocity + ramp;
+  const Phases f = phases(*this);
+  return f.t_up + f.t_cruise + f.t_down;
 }
 
 void Profile::at(double t, double& s, double& v) const {
-  const double total = duration();
-  if (distance <= 0 || t >= total) {
+  if (distance <= 0) {
     s = std::max(0.0, distance);
     v = 0;
     return;
   }
+  const Phases f = phases(*this);
   t = std::max(0.0, t);
-  if (cruise_to_end) {
-    const double ramp = velocity / acceleration;
-    if (t < ramp) {
-      v = acceleration * t;
-      s = 0.5 * acceleration * t * t;
-    } else {
-      v = velocity;
-      s = 0.5 * acceleration * ramp * ramp + velocity * (t - ramp);
-    }
-    s = std::min(s, distance);
-    return;
-  }
-  const double peak = std::min(velocity, std::sqrt(distance * acceleration));
-  const double ramp = peak / acceleration;
-  if (t < ramp) {
+  if (t >= f.t_up + f.t_cruise + f.t_down) {
+    s = distance;
+    v = 0;  // past the end the set-point rests there
+  } else if (t < f.t_up) {
     v = acceleration * t;
     s = 0.5 * acceleration * t * t;
-  } else if (t > total - ramp) {
-    const double left = total - t;
-    v = acceleration * left;
-    s = distance - 0.5 * acceleration * left * left;
+  } else if (t < f.t_up + f.t_cruise) {
+    v = f.peak;
+    s = f.peak * f.peak / (2 * acceleration) + f.peak * (t - f.t_up);
   } else {
-    v = peak;
-    s = 0.5 * acceleration * ramp * ramp + peak * (t - ramp);
+    const double left = f.t_up + f.t_cruise + f.t_down - t;  // time to the end
+    v = f.end + acceleration * left;
+    s = distance - (f.end * left + 0.5 * acceleration * left * left);
   }
 }
 
@@ -78,8 +87,8 @@ Segment Segment::point_to_point(const AxisVector& start, const AxisVector& end, 
   s.start_ = start;
   s.end_ = end;
   for (std::size_t i = 0; i < axis_count; ++i) {
-    s.axis_profiles_[i] = Profile{std::abs(end[i] - start[i]), speed * limits.axes[i].max_velocity,
-                                  limits.axes[i].max_acceleration};
+    s.axis_profiles_[i] = Profile{std::abs(end[i] - start[i]), speed * planned_velocity_share * limits.axes[i].max_velocity,
+                                  planned_acceleration_share * limits.axes[i].max_acceleration};
     s.duration_ = std::max(s.duration_, s.axis_profiles_[i].duration());
   }
   return s;
@@ -95,12 +104,13 @@ Segment Segment::straight(const AxisVector& start, const AxisVector& end, const 
   const double yaw = end[3] - start[3];
   if (length < 1e-6) {
     // A turn of the wrist alone: the path coordinate is the yaw.
-    s.path_profile_ = Profile{std::abs(yaw), speed * limits.axes[3].max_velocity, limits.axes[3].max_acceleration};
+    s.path_profile_ = Profile{std::abs(yaw), speed * planned_velocity_share * limits.axes[3].max_velocity,
+                              planned_acceleration_share * limits.axes[3].max_acceleration};
   } else {
     s.direction_ = delta / length;
     const double yaw_per_mm = yaw / length;
-    s.path_profile_ = Profile{length, speed * path_limit(s.direction_, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_velocity; }),
-                              path_limit(s.direction_, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_acceleration; })};
+    s.path_profile_ = Profile{length, speed * planned_velocity_share * path_limit(s.direction_, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_velocity; }),
+                              planned_acceleration_share * path_limit(s.direction_, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_acceleration; })};
   }
   s.duration_ = s.path_profile_.duration();
   return s;
@@ -131,21 +141,23 @@ bool Segment::circular(const AxisVector& start, const AxisVector& via, const Axi
   const double yaw_per_mm = face_centre ? RAD_TO_DEG / s.radius_ : 0.0;
   const Eigen::Vector3d every_axis(1, 1, 1);  // an arc's tangent runs along every axis somewhere: the slowest bounds it
   s.path_profile_ = Profile{s.radius_ * s.sweep_rad_,
-                            speed * path_limit(every_axis, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_velocity; }),
-                            path_limit(every_axis, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_acceleration; })};
+                            speed * planned_velocity_share * path_limit(every_axis, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_velocity; }),
+                            planned_acceleration_share * path_limit(every_axis, yaw_per_mm, limits, [](const AxisLimits& l) { return l.max_acceleration; })};
   s.duration_ = s.path_profile_.duration();
   out = s;
   return true;
 }
 
-Segment Segment::continuing() const {
+Segment Segment::continuing(double corner_speed) const {
   Segment s = *this;
-  s.path_profile_.cruise_to_end = true;
+  s.path_profile_.end_velocity = corner_speed;
   s.duration_ = s.path_profile_.duration();
-  for (auto& p : s.axis_profiles_) p.cruise_to_end = true;
   if (s.kind_ == PathKind::POINT_TO_POINT) {
     s.duration_ = 0;
-    for (const auto& p : s.axis_profiles_) s.duration_ = std::max(s.duration_, p.duration());
+    for (auto& p : s.axis_profiles_) {
+      p.end_velocity = corner_speed;
+      s.duration_ = std::max(s.duration_, p.duration());
+    }
   }
   return s;
 }

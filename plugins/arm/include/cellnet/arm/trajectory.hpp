@@ -17,12 +17,16 @@ struct Setpoint {
   AxisVector velocity{};
 };
 
-/// A trapezoidal (or triangular) time law over a distance.
+/// Share of the axes' limits a planned path uses: the rest is the tracking controller's room to correct.
+inline constexpr double planned_velocity_share = 0.9;
+inline constexpr double planned_acceleration_share = 0.5;
+
+/// A trapezoidal (or triangular) time law over a distance, from rest to `end_velocity`.
 struct Profile {
   double distance = 0;
   double velocity = 1;
   double acceleration = 1;
-  bool cruise_to_end = false;  ///< no braking at the end: the motion continues into the next one
+  double end_velocity = 0;     ///< speed left at the end: above 0 the motion continues into the next one
   /// Travel time.
   [[nodiscard]] double duration() const;
   /// Distance covered at `t` and the speed then.
@@ -42,8 +46,8 @@ class Segment {
   static bool circular(const AxisVector& start, const AxisVector& via, const AxisVector& end, bool face_centre,
                        const ArmLimits& limits, double speed, Segment& out);
 
-  /// This segment without braking at its end (CONTINUE): it hands over at full speed.
-  [[nodiscard]] Segment continuing() const;
+  /// This segment braking only down to `corner_speed` at its end (CONTINUE): it hands over moving.
+  [[nodiscard]] Segment continuing(double corner_speed) const;
 
   [[nodiscard]] PathKind kind() const { return kind_; }
   [[nodiscard]] double duration() const { return duration_; }
