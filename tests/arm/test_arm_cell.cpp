@@ -101,3 +101,26 @@ TEST(ArmCell, BadProgramFailsTheCommandWithItsFileAndLine) {
 
 }  // namespace
 }  // namespace cellnet::test
+
+namespace cellnet::test {
+namespace {
+
+TEST(ArmCell, ShippedArmConfigLoadsEveryPartAndEndsAtHome) {
+  const auto cell = cell_name();
+  const auto r = run_cellnet("run " + source_path("configs/arm-sim.yaml") + " --until-idle --set cell=" + cell +
+                                 " --set world.slip_part=2",
+                             scratch_dir());
+  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto s = world.snapshot();
+  ASSERT_EQ(s.part_count, 3u);
+  EXPECT_EQ(s.parts[0].state, sim::PartState::ON_MOBILE);
+  EXPECT_EQ(s.parts[1].state, sim::PartState::DROPPED);
+  EXPECT_EQ(s.parts[2].state, sim::PartState::ON_MOBILE);
+  sim::remove_world(cell);
+}
+
+}  // namespace
+}  // namespace cellnet::test

@@ -234,7 +234,7 @@ TEST_F(HandSimInWorld, TheFaultyPartSlipsOutDuringTransportAndIsDropped) {
 TEST(SlipFault, TheDeviceKeyWinsOverTheCellWideOne) {
   std::uint32_t part = 0;
   std::string error;
-  ASSERT_TRUE(read_slip_part({{"world.fault.slip_part", "2"}, {"fault.slip_part", "3"}}, part, error));
+  ASSERT_TRUE(read_slip_part({{"world.slip_part", "2"}, {"fault.slip_part", "3"}}, part, error));
   EXPECT_EQ(part, 3u);
   EXPECT_FALSE(read_slip_part({{"fault.slip_part", "two"}}, part, error));
   EXPECT_NE(error.find("fault.slip_part"), std::string::npos);

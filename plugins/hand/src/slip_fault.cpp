@@ -5,7 +5,7 @@
 namespace cellnet::hand {
 
 bool read_slip_part(const plugin::Params& params, std::uint32_t& out, std::string& error) {
-  for (const char* key : {"world.fault.slip_part", "fault.slip_part"}) {  // the device's own key wins
+  for (const char* key : {"world.slip_part", "fault.slip_part"}) {  // the device's own key wins
     const auto it = params.find(key);
     if (it == params.end()) continue;
     char* end = nullptr;

@@ -8,7 +8,7 @@
 
 namespace cellnet::hand {
 
-/// Reads `fault.slip_part` (or the cell-wide `world.fault.slip_part`): the id of the part that slips from
+/// Reads `fault.slip_part` (or the cell-wide `world.slip_part`): the id of the part that slips from
 /// the hand during transport, 0 for none. False with `error` set when it is not a whole number.
 bool read_slip_part(const plugin::Params& params, std::uint32_t& out, std::string& error);
 
