@@ -124,3 +124,41 @@ TEST(ArmCell, ShippedArmConfigLoadsEveryPartAndEndsAtHome) {
 
 }  // namespace
 }  // namespace cellnet::test
+
+namespace cellnet::test {
+namespace {
+
+// Fig. 4b's way: the net commands the arm's motions and the hand's grasp as places of their own.
+TEST(HandCell, HandDeviceGraspsWhereTheArmDevicePutTheFingers) {
+  const auto dir = scratch_dir();
+  const auto cell = cell_name();
+  const std::string positions = source_path("nets/programs/station.pos");
+  write_file(dir, "net.yaml",
+             "net: hand_cell\nplaces:\n  - {id: ready, tokens: 1}\n"
+             "  - {id: to_part, action: {device: arm, command: MOVE, positions: " + positions +
+                 ", params: {target: part}}}\n"
+                 "  - {id: grip, action: {device: hand, command: GRASP, params: {force: \"20\"}}}\n"
+                 "  - {id: lift, action: {device: arm, command: DEPARTS, params: {distance: \"80\"}}}\n"
+                 "  - {id: finished}\n"
+                 "transitions:\n  - {id: go, in: [ready], out: [to_part], permissive: [start]}\n"
+                 "  - {id: at_part, in: [to_part], out: [grip]}\n  - {id: gripped, in: [grip], out: [lift]}\n"
+                 "  - {id: lifted, in: [lift], out: [finished]}\n");
+  write_file(dir, "cell.yaml", "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_PLUGIN_DIR) +
+                                   "]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world}}\n"
+                                   "  - {name: hand, plugin: hand}\nautostart: true\nworld: {time_scale: 5}\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto s = world.snapshot();
+  EXPECT_EQ(s.parts[0].state, sim::PartState::IN_HAND);
+  EXPECT_EQ(s.hand.held_part, 1u);
+  EXPECT_NEAR(s.hand.tool_z_mm, 80, 1.0);
+  EXPECT_GT(s.hand.force_n, 0);
+  sim::remove_world(cell);
+}
+
+}  // namespace
+}  // namespace cellnet::test

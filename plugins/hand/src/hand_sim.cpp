@@ -121,6 +121,7 @@ HandEvents HandSim::step(double dt, sim::WorldState& world) {
       }
     }
     if (sim::Part* p = find_part(world, hand.held_part)) {
+      my_part_ = p->id;
       p->state = sim::PartState::IN_HAND;
       hand.grip_offset_mm = std::max(0.0, hand.tool_z_mm);
       grasp_x_mm_ = hand.tool_x_mm;
@@ -128,7 +129,7 @@ HandEvents HandSim::step(double dt, sim::WorldState& world) {
       events.taken = p->id;
     }
   }
-  if (hand.held_part != 0 && !model_.holding()) {
+  if (my_part_ != 0 && hand.held_part == my_part_ && !model_.holding()) {
     sim::Part* p = find_part(world, hand.held_part);
     if (p != nullptr && model_.dropped()) {
       p->state = sim::PartState::DROPPED;
@@ -139,7 +140,9 @@ HandEvents HandSim::step(double dt, sim::WorldState& world) {
       events.placed = p->id;
     }
     hand.held_part = 0;
+    my_part_ = 0;
   }
+  if (my_part_ == 0 && model_.settled()) return events;  // idle: the fingers may be another model's
   if (sim::Part* p = find_part(world, hand.held_part); p != nullptr && hand.held_part != 0) {
     p->x_mm = hand.tool_x_mm;
     p->y_mm = hand.tool_y_mm;

@@ -47,6 +47,7 @@ class HandSim {
  private:
   HandModel model_;
   std::uint32_t slip_part_ = 0;
+  std::uint32_t my_part_ = 0;  // the part this model took: another device's hand model may drive the fingers
   double grasp_x_mm_ = 0;  // where the grasp closed, for "carried away in transport"
   double grasp_y_mm_ = 0;
 };
