@@ -42,7 +42,9 @@ class MotionController {
   /// Advances by `dt` seconds of cell time, in fixed control periods (the rest carries over).
   void step(double dt);
 
+  /// What the motion is doing.
   [[nodiscard]] MotionState state() const { return state_; }
+  /// Why the motion failed ("" when it did not).
   [[nodiscard]] const std::string& failure() const { return failure_; }
   /// Measured pose.
   [[nodiscard]] AxisVector pose() const { return servo_.positions(); }
@@ -50,7 +52,9 @@ class MotionController {
   [[nodiscard]] const Setpoint& setpoint() const { return setpoint_; }
   /// Acceleration of the set-point's z (mm/s^2), for the hand's load.
   [[nodiscard]] double z_acceleration() const { return z_acceleration_; }
+  /// The limits the controller plans with.
   [[nodiscard]] const ArmLimits& limits() const { return limits_; }
+  /// Gains, tolerances, time limits.
   [[nodiscard]] const MotionSettings& settings() const { return settings_; }
 
  private:

@@ -17,12 +17,17 @@ class HandDriver {
   virtual ~HandDriver() = default;
   /// Starts opening; returns the refusal ("" when started).
   virtual std::string open() = 0;
+  /// Starts closing lightly.
   virtual void close() = 0;
+  /// Starts a grasp with at most `max_force_n`.
   virtual void grasp(double max_force_n) = 0;
   /// Arms release on contact; returns the refusal.
   virtual std::string arm_release() = 0;
+  /// True when the hand's activity has ended.
   [[nodiscard]] virtual bool settled() const = 0;
+  /// Why the last activity failed ("" when it did not).
   [[nodiscard]] virtual std::string failure() const = 0;
+  /// True while a part is held.
   [[nodiscard]] virtual bool holding() const = 0;
   /// The proximity arrays' estimate of the object between the fingers: offset across (mm) and edge
   /// angle (degrees) to the fingers' planes; nullopt when they do not see one.
@@ -44,6 +49,7 @@ class ProgramRunner {
 
   /// Advances by `dt` seconds (one control period is the natural step).
   void step(double dt);
+  /// What the run is doing.
   [[nodiscard]] RunState state() const { return state_; }
   /// `FILE:LINE: STATEMENT: why` when the run failed.
   [[nodiscard]] const std::string& failure() const { return failure_; }
@@ -51,6 +57,7 @@ class ProgramRunner {
   void abort(const std::string& why);
   /// The statement running now (its index), or the count when done.
   [[nodiscard]] std::size_t current() const { return index_; }
+  /// Statements in the program.
   [[nodiscard]] std::size_t statement_count() const { return program_.statements.size(); }
 
  private:

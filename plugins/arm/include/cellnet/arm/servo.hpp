@@ -56,10 +56,15 @@ struct SimServoParams {
 class SimServo final : public ServoBackend {
  public:
   SimServo(ArmLimits limits, AxisVector start, SimServoParams params = {});
+  /// Simulated axis positions.
   [[nodiscard]] AxisVector positions() const override { return position_; }
+  /// Simulated axis velocities.
   [[nodiscard]] AxisVector velocities() const override { return velocity_; }
+  /// Integrates the drives for `dt` s towards `velocity`.
   void command(const AxisVector& velocity, double dt) override;
+  /// The axis that hit its end stop, or -1.
   [[nodiscard]] int fault_axis() const override { return fault_axis_; }
+  /// Stops every drive at once.
   void halt() override { velocity_ = {}; }
   /// Clears an end-stop fault (the operator backed the axis off).
   void reset_fault() { fault_axis_ = -1; }

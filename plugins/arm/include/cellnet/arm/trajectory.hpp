@@ -49,8 +49,11 @@ class Segment {
   /// This segment braking only down to `corner_speed` at its end (CONTINUE): it hands over moving.
   [[nodiscard]] Segment continuing(double corner_speed) const;
 
+  /// The kind of path.
   [[nodiscard]] PathKind kind() const { return kind_; }
+  /// Planned travel time.
   [[nodiscard]] double duration() const { return duration_; }
+  /// The pose at the start of the path.
   [[nodiscard]] const AxisVector& start() const { return start_; }
   /// The pose at the end of the path.
   [[nodiscard]] const AxisVector& end() const { return end_; }
@@ -60,6 +63,7 @@ class Segment {
   [[nodiscard]] const Eigen::Vector3d& direction() const { return direction_; }
   /// Circle centre and radius of a circular path.
   [[nodiscard]] const Eigen::Vector3d& centre() const { return centre_; }
+  /// Circle radius of a circular path.
   [[nodiscard]] double radius() const { return radius_; }
 
  private:

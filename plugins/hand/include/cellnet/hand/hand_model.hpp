@@ -73,13 +73,17 @@ class HandModel {
   /// The proximity arrays' view of `object` at the current opening.
   [[nodiscard]] Proximity sense(const GraspObject& object) const;
 
+  /// What the hand is doing now.
   [[nodiscard]] HandActivity activity() const { return activity_; }
   /// True when the current activity has ended.
   [[nodiscard]] bool settled() const { return activity_ == HandActivity::IDLE; }
   /// Why the last activity failed ("" when it did not).
   [[nodiscard]] const std::string& failure() const { return failure_; }
+  /// True while the fingers hold an object.
   [[nodiscard]] bool holding() const { return holding_; }
+  /// Distance between the fingers.
   [[nodiscard]] double opening_mm() const { return opening_mm_; }
+  /// Grip force.
   [[nodiscard]] double force_n() const { return force_n_; }
   /// The slippage signal, in weights of the object: > 0 it slides out of the fingers, < 0 it is pushed
   /// up into them (contact below), 0 held still.
@@ -88,6 +92,7 @@ class HandModel {
   [[nodiscard]] bool dropped() const { return dropped_; }
   /// Forgets a held object without opening (it was taken away).
   void let_go() { holding_ = false; }
+  /// The hand's build.
   [[nodiscard]] const HandParams& params() const { return params_; }
 
  private:

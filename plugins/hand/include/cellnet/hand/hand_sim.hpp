@@ -42,6 +42,7 @@ class HandSim {
 
   /// The object between the fingers in the tool frame, as the simulation sees it.
   [[nodiscard]] GraspObject object_between_fingers(const sim::WorldState& world) const;
+  /// The hand model this backend steps.
   [[nodiscard]] const HandModel& model() const { return model_; }
 
  private:

@@ -58,6 +58,7 @@ class PositionTable {
 struct PositionParse {
   PositionTable table;
   std::vector<Problem> problems;
+  /// True when every line was understood.
   [[nodiscard]] bool ok() const { return problems.empty(); }
 };
 

@@ -75,6 +75,7 @@ struct Program {
 struct ProgramParse {
   std::optional<Program> program;
   std::vector<Problem> problems;
+  /// True when the program parsed.
   [[nodiscard]] bool ok() const { return program.has_value(); }
 };
 

@@ -12,6 +12,7 @@ namespace cellnet::robot {
 struct ValTranslation {
   std::string text;
   std::vector<Problem> problems;
+  /// True when every statement translated.
   [[nodiscard]] bool ok() const { return problems.empty(); }
 };
 
