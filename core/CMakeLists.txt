@@ -20,6 +20,7 @@ add_library(cellnet_core
   src/structural_analysis.cpp
   src/analysis.cpp
   src/analysis_report.cpp
+  src/hot_reload.cpp
 )
 add_library(cellnet::core ALIAS cellnet_core)
 target_include_directories(cellnet_core
@@ -38,6 +39,7 @@ if(NOT CELLNET_ENABLE_FUZZ)
     src/supervisor.cpp
     src/device_host.cpp
     src/device_process.cpp
+    src/live_ops.cpp
   )
   add_library(cellnet::runtime ALIAS cellnet_runtime)
   target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -19,13 +19,12 @@ DeviceHost* self(void* context) { return static_cast<DeviceHost*>(context); }
 
 DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> library,
                        std::map<std::string, std::string> params, ipc::CellSegment& segment, ipc::EndpointId endpoint,
-                       std::shared_ptr<const CompiledNet> net, const CellClock& clock, double step_period_s)
+                       const CellClock& clock, double step_period_s)
     : name_(std::move(name)),
       library_(std::move(library)),
       params_(std::move(params)),
       segment_(segment),
       endpoint_(endpoint),
-      net_(std::move(net)),
       clock_(clock),
       step_period_(static_cast<std::int64_t>(step_period_s * 1e6)) {
   host_.context = this;
@@ -40,13 +39,13 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
   };
   host_.emit_signal = [](void* c, const char* signal, double value) {
     DeviceHost& host = *self(c);
-    // A device names its signals locally; the net knows them as DEVICE.NAME.
-    const auto id = host.net_->find_signal(host.name_ + "." + (signal ? signal : ""));
-    if (id < 0) {
+    // A device names its signals locally; the supervisor looks up DEVICE.NAME in the net it runs now.
+    const std::string_view local = signal ? signal : "";
+    if (local.empty() || local.size() > ipc::max_command_name) {
       host.signals_dropped_.fetch_add(1);
       return;
     }
-    host.push(ipc::Signal{static_cast<std::uint32_t>(id), ipc::SignalKind::NUMBER, value});
+    host.push(ipc::Signal{0, ipc::SignalKind::NUMBER, value, local});
   };
   host_.emit_sample = [](void*, const char*, const double*, std::size_t) {};
   host_.read_variable = [](void* c, const char* variable, double* values, std::size_t count) -> int {
@@ -118,14 +117,20 @@ void DeviceHost::push(const ipc::Message& message) {
 }
 
 void DeviceHost::serve(const ipc::Command& command) {
-  const PlaceId place = command.place;
-  const auto action_index = net_->place_action[place];
-  if (action_index < 0) return;
-  const ActionBinding& action = net_->actions[static_cast<std::size_t>(action_index)];
+  // The views point into the ring's frame; the plugin gets NUL-terminated copies for the call.
+  const std::string place(command.place);
+  const std::string name(command.command);
+  const std::string program(command.program);
+  const std::string positions(command.position);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  std::string_view rest = command.params;
+  std::string_view key;
+  std::string_view value;
+  while (ipc::next_param(rest, key, value)) pairs.emplace_back(key, value);
   std::vector<cellnet_param> params;
-  for (const auto& [k, v] : action.params) params.push_back(cellnet_param{k.c_str(), v.c_str()});
-  const cellnet_command c{command.command_id, net_->place_ids[place].c_str(), action.command.c_str(),
-                          action.program.c_str(), action.positions.c_str(), params.data(), params.size()};
+  for (const auto& [k, v] : pairs) params.push_back(cellnet_param{k.c_str(), v.c_str()});
+  const cellnet_command c{command.command_id, place.c_str(),     name.c_str(),  program.c_str(),
+                          positions.c_str(),  params.data(), params.size()};
   if (library_->api().take_command(device_, &c) != CELLNET_OK) {
     push(ipc::Status{command.command_id, ipc::StatusKind::FAILED, 1, 0.0F});
   }

@@ -3,7 +3,7 @@
 #include <atomic>
 #include <ostream>
 
-#include "cellnet/core/net_loader.hpp"
+#include "cellnet/plugin/plugin_library.hpp"
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"
@@ -46,12 +46,6 @@ int run_device(const DeviceOptions& options, std::ostream& err) {
     }
     plugin_path = resolved.path;
   }
-  auto loaded = load_net(info["net"].get<std::string>());
-  if (!loaded.ok()) {
-    err << loaded.diagnostics.to_string();
-    return 1;
-  }
-  auto net = compile(*loaded.net);
   auto library = plugin::open_plugin(plugin_path);
   if (!library.library) {
     err << "cellnet device: " << library.error << "\n";
@@ -65,7 +59,7 @@ int run_device(const DeviceOptions& options, std::ostream& err) {
   const detail::CellClock clock(info["clock_origin_ns"].get<std::int64_t>(), info["time_scale"].get<double>());
   detail::DeviceHost host(options.name, std::move(library.library),
                           info["params"].get<std::map<std::string, std::string>>(), segment.value(),
-                          info["endpoint"].get<ipc::EndpointId>(), net, clock, info["step_period_s"].get<double>());
+                          info["endpoint"].get<ipc::EndpointId>(), clock, info["step_period_s"].get<double>());
   if (auto error = host.configure(); !error.empty()) {
     err << error << "\n";
     return 1;

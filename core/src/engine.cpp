@@ -6,7 +6,80 @@
 
 namespace cellnet::core {
 
+const char* to_string(Blocker::Kind kind) {
+  switch (kind) {
+    case Blocker::Kind::INPUT_EMPTY:
+      return "input_empty";
+    case Blocker::Kind::READ_EMPTY:
+      return "read_empty";
+    case Blocker::Kind::OUTPUT_FULL:
+      return "output_full";
+    case Blocker::Kind::PERMISSIVE_FALSE:
+      return "permissive_false";
+    case Blocker::Kind::INHIBITIVE_TRUE:
+      return "inhibitive_true";
+    case Blocker::Kind::WAITING_COMMAND:
+      return "waiting_command";
+    case Blocker::Kind::FORCED:
+      return "forced";
+    case Blocker::Kind::CHOICE_PENDING:
+      return "choice_pending";
+  }
+  return "unknown";
+}
+
 Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), rng_(net_->seed) {
+  build_tables();
+  const CompiledNet& c = *net_;
+  tokens_ = c.initial;
+  // Action places marked at the start send their command as soon as the engine runs.
+  for (PlaceId p = 0; p < c.place_count(); ++p) {
+    if (c.place_action[p] >= 0 && tokens_[p] > 0) {
+      send_command(p);
+      unannounced_.push_back(p);  // no observer can be attached yet: announced on the first step
+    }
+  }
+}
+
+Engine::Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous)
+    : net_(std::move(net)), rng_(net_->seed) {
+  build_tables();
+  const CompiledNet& c = *net_;
+  const CompiledNet& old = *previous.net_;
+  now_ = previous.now_;
+  firing_seq_ = previous.firing_seq_;
+  command_seq_ = previous.command_seq_;  // seqs stay unique, so a late status of an old command cannot match
+  for (SignalId s = 0; s < c.signals.size(); ++s) {
+    const auto o = old.find_signal(c.signals[s].name);
+    if (o < 0) continue;
+    signals_[s] = previous.signals_[static_cast<std::size_t>(o)];
+    forced_[s] = previous.forced_[static_cast<std::size_t>(o)];
+    held_[s] = previous.held_[static_cast<std::size_t>(o)];
+  }
+  tokens_ = c.initial;
+  for (PlaceId p = 0; p < c.place_count(); ++p) {
+    const auto o = old.find_place(c.place_ids[p]);
+    if (o < 0) continue;
+    const auto op = static_cast<PlaceId>(o);
+    tokens_[p] = previous.tokens_[op];
+    if (c.place_action[p] < 0 || tokens_[p] == 0) continue;
+    if (old.place_action[op] < 0) {
+      send_command(p);  // newly an action place: its subtask starts now
+      unannounced_.push_back(p);
+      continue;
+    }
+    // The same action place: its command (running or ended) is the one the new net waits on.
+    running_command_[p] = previous.running_command_[op];
+    const auto& action = c.actions[static_cast<std::size_t>(c.place_action[p])];
+    for (const auto& d : previous.deadlines_) {
+      if (d.place == op && d.command_seq == running_command_[p] && action.timeout_s) {
+        deadlines_.push_back(Deadline{d.at, p, d.command_seq});
+      }
+    }
+  }
+}
+
+void Engine::build_tables() {
   const CompiledNet& c = *net_;
   const std::size_t nt = c.transition_count();
   const std::size_t np = c.place_count();
@@ -53,8 +126,9 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), r
   }
   done_signal_.assign(np, UINT32_MAX);
   for (PlaceId p : c.action_place) done_signal_[p] = static_cast<SignalId>(c.find_signal("done:" + c.place_ids[p]));
-  tokens_ = c.initial;
   signals_.assign(c.signals.size(), 0);
+  forced_.assign(c.signals.size(), 0);
+  held_.assign(c.signals.size(), 0);
   queued_.assign(nt, 0);
   queue_.assign(std::max<std::size_t>(nt, 1), 0);
   chosen_.assign(nt, 0);
@@ -63,11 +137,8 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), r
   running_command_.assign(np, 0);
   scratch_.reserve(widest_conflict);
   deadlines_.reserve(c.actions.size());
+  unannounced_.reserve(c.action_place.size());
   for (TransitionId t = 0; t < nt; ++t) enqueue(t);
-  // Action places marked at the start send their command as soon as the engine runs.
-  for (PlaceId p = 0; p < np; ++p) {
-    if (c.place_action[p] >= 0 && tokens_[p] > 0) send_command(p);
-  }
 }
 
 void Engine::add_observer(EngineObserver* observer) {
@@ -94,10 +165,34 @@ void Engine::touch_place(PlaceId p) noexcept {
 
 void Engine::change_signal(SignalId s, bool value) noexcept {
   const std::uint8_t v = value ? 1 : 0;
+  if (forced_[s]) {
+    held_[s] = v;  // applied on release
+    return;
+  }
+  apply_signal(s, v);
+}
+
+void Engine::apply_signal(SignalId s, std::uint8_t v) noexcept {
   if (signals_[s] == v) return;
   signals_[s] = v;
   for (TransitionId t : net_->signal_touches[s]) enqueue(t);
-  for (auto* o : observers_) o->on_signal(SignalEvent{s, value, now_});
+  for (auto* o : observers_) o->on_signal(SignalEvent{s, v != 0, now_});
+}
+
+void Engine::force(SignalId signal, bool value) noexcept {
+  if (signal >= signals_.size()) return;
+  if (!forced_[signal]) {
+    held_[signal] = signals_[signal];
+    forced_[signal] = 1;
+  }
+  apply_signal(signal, value ? 1 : 0);
+}
+
+bool Engine::release(SignalId signal) noexcept {
+  if (signal >= signals_.size() || !forced_[signal]) return false;
+  forced_[signal] = 0;
+  apply_signal(signal, held_[signal]);
+  return true;
 }
 
 bool Engine::gate_true(const CompiledGate& gate) const noexcept {
@@ -208,6 +303,15 @@ void Engine::send_command(PlaceId p) noexcept {
   for (auto* o : observers_) o->on_command(CommandEvent{p, action, command_seq_, now_});
 }
 
+void Engine::announce_unsent() noexcept {
+  for (PlaceId p : unannounced_) {
+    if (running_command_[p] == 0) continue;  // ended before anyone heard of it
+    const auto action = static_cast<std::uint32_t>(net_->place_action[p]);
+    for (auto* o : observers_) o->on_command(CommandEvent{p, action, running_command_[p], now_});
+  }
+  unannounced_.clear();
+}
+
 void Engine::end_command(PlaceId p) noexcept {
   // The place was emptied (its output transition fired, or an alarm transition took the token):
   // a status still to come belongs to no command, and the next visit must wait for a new one.
@@ -280,6 +384,7 @@ double Engine::next_deadline() const noexcept {
 }
 
 bool Engine::step() noexcept {
+  if (!unannounced_.empty() && !observers_.empty()) announce_unsent();
   while (queue_size_ > 0) {
     const TransitionId t = queue_[queue_head_];
     if (++queue_head_ == queue_.size()) queue_head_ = 0;
@@ -352,19 +457,36 @@ std::vector<Blocker> Engine::why(TransitionId t) const {
   auto gate_name = [&](const CompiledGate& g) {
     return g.kind == GateKind::PLACE ? "place:" + c.place_ids[g.index] : c.signals[g.index].name;
   };
+  auto forced_gate = [&](const CompiledGate& g) { return g.kind != GateKind::PLACE && forced_[g.index] != 0; };
+  auto release_hint = [&](const CompiledGate& g) {
+    return std::string(" (held there by a force: it is ") + (held_[g.index] ? "true" : "false") +
+           " underneath; `cellnet signal CELL " + c.signals[g.index].name + " --release` ends the force)";
+  };
   for (std::uint32_t i = r.perm; i < r.inhib; ++i) {
     if (gate_true(gates_[i])) continue;
     const auto& g = gates_[i];
     std::string text = "permissive gate '" + gate_name(g) + "' is false";
-    if (g.kind == GateKind::DONE && running_command_[c.signals[g.index].place] != 0) {
-      text += " (waiting for the command of '" + c.place_ids[c.signals[g.index].place] + "' to end)";
+    if (forced_gate(g)) {
+      out.push_back(Blocker{Blocker::Kind::FORCED, g.index, text + release_hint(g)});
+    } else if (g.kind == GateKind::DONE && running_command_[c.signals[g.index].place] != 0) {
+      const PlaceId p = c.signals[g.index].place;
+      const auto& action = c.actions[static_cast<std::size_t>(c.place_action[p])];
+      out.push_back(Blocker{Blocker::Kind::WAITING_COMMAND, p,
+                            text + " (waiting for the command of '" + c.place_ids[p] + "' to end: " + action.command +
+                                " on device '" + action.device + "')"});
+    } else {
+      out.push_back(Blocker{Blocker::Kind::PERMISSIVE_FALSE, g.index, text});
     }
-    out.push_back(Blocker{Blocker::Kind::PERMISSIVE_FALSE, g.index, text});
   }
   for (std::uint32_t i = r.inhib; i < r.gates_end; ++i) {
     if (!gate_true(gates_[i])) continue;
-    out.push_back(Blocker{Blocker::Kind::INHIBITIVE_TRUE, gates_[i].index,
-                          "inhibitive gate '" + gate_name(gates_[i]) + "' is true"});
+    const auto& g = gates_[i];
+    const std::string text = "inhibitive gate '" + gate_name(g) + "' is true";
+    if (forced_gate(g)) {
+      out.push_back(Blocker{Blocker::Kind::FORCED, g.index, text + release_hint(g)});
+    } else {
+      out.push_back(Blocker{Blocker::Kind::INHIBITIVE_TRUE, g.index, text});
+    }
   }
   if (out.empty() && waiting_choice_[t]) {
     out.push_back(Blocker{Blocker::Kind::CHOICE_PENDING, t,

@@ -164,8 +164,10 @@ LoadResult read_net_file(const std::string& path) {
   return parse_net_yaml(text, path);
 }
 
-LoadResult load_net(const std::string& path) {
-  LoadResult result = read_net_file(path);
+namespace {
+
+/// Validates and expands what read_net_file or a given text produced.
+LoadResult expand_read_net(LoadResult result, const std::string& path) {
   if (!result.net) return result;
   result.diagnostics.append(validate(*result.net));
   if (!result.diagnostics.ok()) return result;
@@ -175,6 +177,21 @@ LoadResult load_net(const std::string& path) {
   // The expanded whole must hold together too (a subnet may clash with a parent id).
   result.diagnostics.append(validate(*result.net));
   return result;
+}
+
+}  // namespace
+
+LoadResult load_net(const std::string& path) { return expand_read_net(read_net_file(path), path); }
+
+LoadResult load_net_text(std::string_view text, const std::string& path) {
+  if (text.size() > MAX_NET_FILE_BYTES) {
+    LoadResult result;
+    result.diagnostics.error(SourceLocation{path, 0, 0}, "net text is larger than 64 MiB");
+    return result;
+  }
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const bool pnml = ext == ".pnml" || ext == ".PNML";
+  return expand_read_net(pnml ? parse_pnml(text, path) : parse_net_yaml(text, path), path);
 }
 
 }  // namespace cellnet::core

@@ -23,9 +23,11 @@
 #include <thread>
 
 #include "cellnet/core/engine.hpp"
+#include "cellnet/core/hot_reload.hpp"
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"
+#include "detail/live_ops.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -63,7 +65,9 @@ class Supervisor final : public EngineObserver {
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
     auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
-    const ipc::Command command{id, e.place, action.program, action.positions};
+    // By name: a device never looks into the net, so a hot reload needs nothing from it.
+    const ipc::Command command{id, net_->place_ids[e.place], action.command, action.program, action.positions,
+                               action_params_[e.action]};
     // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
     while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
   }
@@ -124,23 +128,12 @@ class Supervisor final : public EngineObserver {
       return false;
     }
     net_ = compile(*loaded.net);
+    identity_ = NetIdentity{net_->name, config_.net, content_hash(*loaded.net), 0};
+    bind_actions();
     bool ok = true;
-    std::map<std::string, std::size_t> device_index;
-    for (std::size_t i = 0; i < config_.devices.size(); ++i) device_index[config_.devices[i].name] = i;
-    for (const auto& action : net_->actions) {
-      auto it = device_index.find(action.device);
-      if (it == device_index.end()) {
-        std::string names;
-        for (const auto& d : config_.devices) names += (names.empty() ? "" : ", ") + d.name;
-        err_ << format(Diagnostic{action.where, "action names device '" + action.device + "', which cell '" +
-                                                    config_.cell + "' does not have (devices: " +
-                                                    (names.empty() ? "none" : names) + ")"})
-             << "\n";
-        ok = false;
-        device_of_action_.push_back(0);
-      } else {
-        device_of_action_.push_back(it->second);
-      }
+    for (const auto& line : detail::unknown_devices(*net_, config_.cell, device_names())) {
+      err_ << line << "\n";
+      ok = false;
     }
     if (config_.devices.size() > ipc::max_endpoints) {
       err_ << config_.file << ": " << config_.devices.size() << " devices; a cell serves at most "
@@ -190,7 +183,7 @@ class Supervisor final : public EngineObserver {
         }
       } else {
         slot.host = std::make_unique<detail::DeviceHost>(d.name, std::move(library.library), slot.params, *segment_,
-                                                         slot.endpoint, net_, clock_, config_.limits.step_period_s);
+                                                         slot.endpoint, clock_, config_.limits.step_period_s);
         if (auto error = slot.host->configure(); !error.empty()) {
           err_ << format(Diagnostic{d.where, error}) << "\n";
           return false;
@@ -301,7 +294,13 @@ class Supervisor final : public EngineObserver {
           engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
           commands_.erase(it);
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
-          if (signal->signal_id < net_->signals.size()) engine_->set_signal(signal->signal_id, signal->value != 0.0);
+          // A device names its signals locally; the net that runs now knows them as DEVICE.NAME.
+          signal_name_.assign(d.name).append(".").append(signal->name);
+          if (const auto s = net_->find_signal(signal_name_); s >= 0) {
+            engine_->set_signal(static_cast<SignalId>(s), signal->value != 0.0);
+          } else {
+            ++unknown_signals_;
+          }
         }
       }
     }
@@ -406,11 +405,16 @@ class Supervisor final : public EngineObserver {
       if (alarm_kind && engine_->signal(s)) alarms.push_back(info.name);
     }
     return {{"cell", config_.cell},
-            {"net", {{"name", net_->name}, {"file", net_->file}}},
+            {"net",
+             {{"name", identity_.name},
+              {"file", identity_.file},
+              {"hash", hash_text(identity_.hash)},
+              {"generation", identity_.generation}}},
             {"marking", marking},
             {"devices", devices},
             {"alarms", alarms},
-            {"forces", json::array()},
+            {"forces", detail::forces_json(*engine_)},
+            {"unknown_signals", unknown_signals_},
             {"firings", engine_->firings()},
             {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()}};
   }
@@ -439,9 +443,11 @@ class Supervisor final : public EngineObserver {
           }
         }
         engine_->set_signal(s, value);
-        return json{{"signal", net_->signals[s].name}, {"value", value}};
+        // A forced signal keeps its forced value; the write waits for the release.
+        return json{{"signal", net_->signals[s].name}, {"value", value}, {"held", engine_->forced(s)}};
       });
     });
+    register_live_ops_verbs();
     server_->register_verb("ack", [this](const json& args) {
       return post([this, args] {
         const SignalId s = signal_named(args, "alarm", false);
@@ -459,7 +465,7 @@ class Supervisor final : public EngineObserver {
       for (const auto& d : devices_) {
         if (d.name != name) continue;
         return json{{"endpoint", d.endpoint},           {"plugin", d.plugin},
-                    {"params", d.params},               {"net", config_.net},
+                    {"params", d.params},
                     {"plugin_dirs", config_.plugin_dirs}, {"clock_origin_ns", clock_.origin_ns()},
                     {"time_scale", clock_.scale()},     {"step_period_s", config_.limits.step_period_s},
                     {"config", config_.file}};
@@ -472,6 +478,105 @@ class Supervisor final : public EngineObserver {
     });
   }
 
+  /// force, release, why and reload (issue 7).
+  void register_live_ops_verbs() {
+    server_->register_verb("force", [this](const json& args) {
+      return post([this, args] {
+        const SignalId s = signal_named(args, "name", false);
+        if (!args.contains("value") || !(args["value"].is_boolean() || args["value"].is_number())) {
+          throw ipc::ControlError("malformed_request", "`value` must be true, false or a number");
+        }
+        const bool value = args["value"].is_boolean() ? args["value"].get<bool>() : args["value"].get<double>() != 0;
+        engine_->force(s, value);
+        trace(TraceKind::FORCE, s, {1, value ? 1U : 0U});
+        log_ << stamp() << "FORCE " << net_->signals[s].name << " = " << (value ? 1 : 0) << "\n";
+        return json{{"signal", net_->signals[s].name}, {"value", value}, {"held", engine_->held(s)}};
+      });
+    });
+    server_->register_verb("release", [this](const json& args) {
+      return post([this, args] {
+        const SignalId s = signal_named(args, "name", false);
+        if (!engine_->release(s)) {
+          throw ipc::ControlError("not_forced", "signal '" + net_->signals[s].name + "' is not forced");
+        }
+        trace(TraceKind::FORCE, s, {0, engine_->signal(s) ? 1U : 0U});
+        log_ << stamp() << "RELEASE " << net_->signals[s].name << " (now " << (engine_->signal(s) ? 1 : 0) << ")\n";
+        return json{{"signal", net_->signals[s].name}, {"value", engine_->signal(s)}};
+      });
+    });
+    server_->register_verb("why", [this](const json& args) {
+      if (!args.contains("transition") || !args["transition"].is_string()) {
+        throw ipc::ControlError("malformed_request", R"(expected {"transition": NAME})");
+      }
+      return post([this, args] { return detail::why_json(*engine_, args["transition"].get<std::string>()); });
+    });
+    // Loading and analysing happen here, on the server's thread, so the engine keeps firing meanwhile;
+    // only the swap itself is posted to the engine thread, where it falls between two firings.
+    server_->register_verb("reload", [this](const json& args) {
+      auto prepared = std::make_shared<detail::PreparedReload>(detail::prepare_reload(args, config_.cell, device_names()));
+      return post([this, prepared] { return swap_net(*prepared); });
+    });
+  }
+
+  std::vector<std::string> device_names() const {
+    std::vector<std::string> out;
+    for (const auto& d : config_.devices) out.push_back(d.name);
+    return out;
+  }
+
+  /// Per action of net_: its device's index and its parameters in wire form.
+  void bind_actions() {
+    device_of_action_.clear();
+    action_params_.clear();
+    for (const auto& action : net_->actions) {
+      std::size_t index = 0;
+      for (std::size_t i = 0; i < config_.devices.size(); ++i) {
+        if (config_.devices[i].name == action.device) index = i;
+      }
+      device_of_action_.push_back(index);
+      action_params_.push_back(ipc::encode_params(action.params));
+    }
+  }
+
+  /// The engine thread's half of a reload: refuses what would drop state, else swaps between two firings.
+  json swap_net(const detail::PreparedReload& prepared) {
+    if (auto refusals = reload_refusals(*engine_, *prepared.net); !refusals.empty()) {
+      std::string text;
+      for (const auto& r : refusals) text += (text.empty() ? "" : "\n") + prepared.identity.file + ": " + r;
+      throw ipc::ControlError("refused", text + "\n(the old net keeps running)");
+    }
+    auto next = std::make_unique<Engine>(prepared.net, *engine_);
+    // Commands in flight keep their ids; they now belong to the new net's place of the same name.
+    for (auto it = commands_.begin(); it != commands_.end();) {
+      const auto place = prepared.net->find_place(net_->place_ids[it->second.place]);
+      if (place < 0 || next->running_command(static_cast<PlaceId>(place)) != it->second.seq) {
+        it = commands_.erase(it);  // abandoned before the reload: the old net no longer waited for it
+      } else {
+        it->second.place = static_cast<PlaceId>(place);
+        ++it;
+      }
+    }
+    const NetIdentity old = identity_;
+    engine_->remove_observer(this);
+    engine_ = std::move(next);
+    net_ = prepared.net;
+    identity_ = prepared.identity;
+    identity_.generation = old.generation + 1;
+    bind_actions();
+    engine_->add_observer(this);
+    trace(TraceKind::RELOAD, static_cast<std::uint32_t>(identity_.generation),
+          {old.hash, identity_.hash, net_->place_count(), net_->transition_count()});
+    log_ << stamp() << "RELOAD generation " << identity_.generation << ": net " << old.name << " ("
+         << hash_text(old.hash) << ") -> " << identity_.name << " (" << hash_text(identity_.hash) << ") from "
+         << identity_.file << "\n";
+    return json{{"generation", identity_.generation},
+                {"old", {{"name", old.name}, {"hash", hash_text(old.hash)}}},
+                {"new", {{"name", identity_.name}, {"hash", hash_text(identity_.hash)}, {"file", identity_.file}}},
+                {"states", prepared.analysis.states},
+                {"partial", prepared.analysis.partial},
+                {"warnings", prepared.warnings}};
+  }
+
   void emergency_stop(const std::string& by) {
     log_ << stamp() << "EMERGENCY STOP (" << by << "): every device told to stop\n";
     stop_all_motion();
@@ -482,7 +587,7 @@ class Supervisor final : public EngineObserver {
     for (auto& d : devices_) {
       if (!monitor_->attached(d.endpoint)) continue;
       auto& ring = segment_->layout().endpoints[d.endpoint].to_device;
-      const ipc::Signal stop{detail::STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0};
+      const ipc::Signal stop{detail::STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
       for (int tries = 0; ipc::send(ring, stop) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
         std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
       }
@@ -590,7 +695,11 @@ class Supervisor final : public EngineObserver {
   std::ostream& err_;
   detail::CellClock clock_;
   std::shared_ptr<const CompiledNet> net_;
+  NetIdentity identity_;
   std::vector<std::size_t> device_of_action_;
+  std::vector<std::string> action_params_;  ///< per action: its parameters in wire form (ipc::encode_params)
+  std::string signal_name_;                 ///< scratch for DEVICE.NAME lookups
+  std::uint64_t unknown_signals_ = 0;       ///< device signals the running net has no gate for
   std::unique_ptr<ipc::CellSegment> segment_;
   std::vector<DeviceSlot> devices_;
   std::unique_ptr<Engine> engine_;

@@ -9,9 +9,12 @@ namespace {
 // The wire structs: fixed layout, little-endian like every machine this runs on, checked below.
 struct CommandWire {
   std::uint32_t command_id;
-  std::uint32_t place;
+  std::uint16_t place_size;
+  std::uint16_t command_size;
   std::uint16_t program_size;
   std::uint16_t position_size;
+  std::uint16_t params_size;
+  std::uint16_t reserved;
 };
 struct StatusWire {
   std::uint32_t command_id;
@@ -23,7 +26,8 @@ struct StatusWire {
 struct SignalWire {
   std::uint32_t signal_id;
   std::uint8_t kind;
-  std::uint8_t reserved[3];
+  std::uint8_t name_size;
+  std::uint8_t reserved[2];
   double value;
 };
 struct SampleWire {
@@ -37,9 +41,21 @@ struct HeartbeatWire {
   std::int32_t pid;
   std::uint32_t endpoint;
 };
-static_assert(sizeof(CommandWire) == 12 && sizeof(StatusWire) == 16 && sizeof(SignalWire) == 16);
+static_assert(sizeof(CommandWire) == 16 && sizeof(StatusWire) == 16 && sizeof(SignalWire) == 16);
 static_assert(sizeof(SampleWire) == 16 && sizeof(HeartbeatWire) == 16);
 static_assert(sizeof(CommandWire) + 2 * max_command_path <= max_message_payload);
+static_assert(max_command_name <= UINT8_MAX, "a signal's name size is one byte on the wire");
+
+bool has_nul(std::string_view text) noexcept { return text.find('\0') != std::string_view::npos; }
+
+/// The wire form of parameters is key NUL value NUL ...: empty, or ending in NUL with an even count.
+bool params_well_formed(std::string_view params) noexcept {
+  if (params.empty()) return true;
+  if (params.back() != '\0') return false;
+  std::size_t nuls = 0;
+  for (char c : params) nuls += c == '\0' ? 1U : 0U;
+  return nuls % 2 == 0;
+}
 static_assert(sizeof(SampleWire) + max_sample_values * sizeof(double) <= max_message_payload);
 
 template <class Wire>
@@ -64,17 +80,30 @@ DecodeResult decode_command(std::span<const std::byte> payload) noexcept {
     return refuse(DecodeError::WRONG_SIZE);
   }
   const auto wire = load<CommandWire>(payload);
-  if (wire.program_size > max_command_path || wire.position_size > max_command_path) {
+  if (wire.place_size > max_command_name || wire.command_size > max_command_name ||
+      wire.program_size > max_command_path || wire.position_size > max_command_path || wire.reserved != 0) {
     return refuse(DecodeError::BAD_FIELD);
   }
-  if (payload.size() != sizeof(CommandWire) + wire.program_size + wire.position_size) {
+  const std::size_t text_size = std::size_t{wire.place_size} + wire.command_size + wire.program_size +
+                                wire.position_size + wire.params_size;
+  if (payload.size() != sizeof(CommandWire) + text_size) {
     return refuse(DecodeError::WRONG_SIZE);
   }
   const char* text = reinterpret_cast<const char*>(payload.data() + sizeof(CommandWire));
-  Command command{wire.command_id, wire.place, std::string_view(text, wire.program_size),
-                  std::string_view(text + wire.program_size, wire.position_size)};
-  if (command.program.find('\0') != std::string_view::npos ||
-      command.position.find('\0') != std::string_view::npos) {
+  auto take = [&text](std::size_t size) {
+    const std::string_view view(text, size);
+    text += size;
+    return view;
+  };
+  Command command;
+  command.command_id = wire.command_id;
+  command.place = take(wire.place_size);
+  command.command = take(wire.command_size);
+  command.program = take(wire.program_size);
+  command.position = take(wire.position_size);
+  command.params = take(wire.params_size);
+  if (has_nul(command.place) || has_nul(command.command) || has_nul(command.program) || has_nul(command.position) ||
+      !params_well_formed(command.params)) {
     return refuse(DecodeError::BAD_FIELD);
   }
   return DecodeResult{DecodeError::NONE, command};
@@ -95,19 +124,23 @@ DecodeResult decode_status(std::span<const std::byte> payload) noexcept {
 }
 
 DecodeResult decode_signal(std::span<const std::byte> payload) noexcept {
-  if (payload.size() != sizeof(SignalWire)) {
+  if (payload.size() < sizeof(SignalWire)) {
     return refuse(DecodeError::WRONG_SIZE);
   }
   const auto wire = load<SignalWire>(payload);
+  if (payload.size() != sizeof(SignalWire) + wire.name_size) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
   const bool boolean_ok =
       wire.kind == static_cast<std::uint8_t>(SignalKind::BOOLEAN) && (wire.value == 0.0 || wire.value == 1.0);
   const bool number_ok =
       wire.kind == static_cast<std::uint8_t>(SignalKind::NUMBER) && std::isfinite(wire.value);
-  if (!boolean_ok && !number_ok) {
+  const std::string_view name(reinterpret_cast<const char*>(payload.data() + sizeof(SignalWire)), wire.name_size);
+  if ((!boolean_ok && !number_ok) || wire.reserved[0] != 0 || wire.reserved[1] != 0 || has_nul(name)) {
     return refuse(DecodeError::BAD_FIELD);
   }
   return DecodeResult{DecodeError::NONE,
-                      Signal{wire.signal_id, static_cast<SignalKind>(wire.kind), wire.value}};
+                      Signal{wire.signal_id, static_cast<SignalKind>(wire.kind), wire.value, name}};
 }
 
 DecodeResult decode_sample(std::span<const std::byte> payload) noexcept {
@@ -141,6 +174,26 @@ DecodeResult decode_heartbeat(std::span<const std::byte> payload) noexcept {
 }
 
 }  // namespace
+
+std::string encode_params(const std::map<std::string, std::string>& params) {
+  std::string out;
+  for (const auto& [key, value] : params) {
+    out.append(key).push_back('\0');
+    out.append(value).push_back('\0');
+  }
+  return out;
+}
+
+bool next_param(std::string_view& params, std::string_view& key, std::string_view& value) noexcept {
+  const std::size_t key_end = params.find('\0');
+  if (key_end == std::string_view::npos) return false;
+  const std::size_t value_end = params.find('\0', key_end + 1);
+  if (value_end == std::string_view::npos) return false;
+  key = params.substr(0, key_end);
+  value = params.substr(key_end + 1, value_end - key_end - 1);
+  params.remove_prefix(value_end + 1);
+  return true;
+}
 
 std::string_view to_string(DecodeError error) noexcept {
   switch (error) {
@@ -188,17 +241,26 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
   struct Encoder {
     std::span<std::byte> out;
     EncodedMessage operator()(const Command& command) const noexcept {
-      if (command.program.size() > max_command_path || command.position.size() > max_command_path) {
+      const std::size_t text_size = command.place.size() + command.command.size() + command.program.size() +
+                                    command.position.size() + command.params.size();
+      if (command.place.size() > max_command_name || command.command.size() > max_command_name ||
+          command.program.size() > max_command_path || command.position.size() > max_command_path ||
+          sizeof(CommandWire) + text_size > out.size()) {
         return {};
       }
-      const CommandWire wire{command.command_id, command.place,
+      const CommandWire wire{command.command_id,
+                             static_cast<std::uint16_t>(command.place.size()),
+                             static_cast<std::uint16_t>(command.command.size()),
                              static_cast<std::uint16_t>(command.program.size()),
-                             static_cast<std::uint16_t>(command.position.size())};
+                             static_cast<std::uint16_t>(command.position.size()),
+                             static_cast<std::uint16_t>(command.params.size()),
+                             0};
       std::size_t size = store(wire, out);
-      std::memcpy(out.data() + size, command.program.data(), command.program.size());
-      size += command.program.size();
-      std::memcpy(out.data() + size, command.position.data(), command.position.size());
-      size += command.position.size();
+      for (std::string_view field : {command.place, command.command, command.program, command.position, command.params}) {
+        if (field.empty()) continue;  // a default view's data() is null, which memcpy must not get
+        std::memcpy(out.data() + size, field.data(), field.size());
+        size += field.size();
+      }
       return {static_cast<std::uint16_t>(MessageType::COMMAND), size};
     }
     EncodedMessage operator()(const Status& status) const noexcept {
@@ -207,8 +269,14 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
       return {static_cast<std::uint16_t>(MessageType::STATUS), store(wire, out)};
     }
     EncodedMessage operator()(const Signal& signal) const noexcept {
-      const SignalWire wire{signal.signal_id, static_cast<std::uint8_t>(signal.kind), {}, signal.value};
-      return {static_cast<std::uint16_t>(MessageType::SIGNAL), store(wire, out)};
+      if (signal.name.size() > max_command_name) {
+        return {};
+      }
+      const SignalWire wire{signal.signal_id, static_cast<std::uint8_t>(signal.kind),
+                            static_cast<std::uint8_t>(signal.name.size()), {}, signal.value};
+      const std::size_t size = store(wire, out);
+      if (!signal.name.empty()) std::memcpy(out.data() + size, signal.name.data(), signal.name.size());
+      return {static_cast<std::uint16_t>(MessageType::SIGNAL), size + signal.name.size()};
     }
     EncodedMessage operator()(const Sample& sample) const noexcept {
       if (sample.values.size() > max_sample_values) {

@@ -320,7 +320,7 @@ TEST(Fig02RoboticAction, ActionStaysInProgressWhileTheRobotHasNotEnded) {
   EXPECT_EQ(sut.marked(), std::set<std::string>{"action"});
   const auto why = sut.why("end");
   ASSERT_EQ(why.size(), 1U);
-  EXPECT_EQ(why[0].kind, Blocker::Kind::PERMISSIVE_FALSE);
+  EXPECT_EQ(why[0].kind, Blocker::Kind::WAITING_COMMAND);
   EXPECT_NE(why[0].text.find("waiting for the command of 'action' to end"), std::string::npos) << why[0].text;
 }
 

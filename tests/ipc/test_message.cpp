@@ -22,15 +22,34 @@ class MessageRoundTrip : public ::testing::Test {
   MessageDecoder sut_;
 };
 
-TEST_F(MessageRoundTrip, CommandKeepsItsProgramAndPositionFiles) {
-  const auto result = round_trip(Command{7, 3, "programs/pick.val", "positions/station_a.pos"});
+TEST_F(MessageRoundTrip, CommandKeepsItsPlaceNameFilesAndParameters) {
+  const std::string params = encode_params({{"interval", "0.5"}, {"speed", ""}});
+  const auto result =
+      round_trip(Command{7, "to_station/grasp", "GRASP", "programs/pick.val", "positions/station_a.pos", params});
   ASSERT_TRUE(result.ok()) << to_string(result.error);
   const auto& command = std::get<Command>(result.message);
   EXPECT_EQ(command.command_id, 7U);
-  EXPECT_EQ(command.place, 3U);
+  EXPECT_EQ(command.place, "to_station/grasp");
+  EXPECT_EQ(command.command, "GRASP");
   EXPECT_EQ(command.program, "programs/pick.val");
   EXPECT_EQ(command.position, "positions/station_a.pos");
+  std::string_view rest = command.params;
+  std::string_view key;
+  std::string_view value;
+  ASSERT_TRUE(next_param(rest, key, value));
+  EXPECT_EQ(key, "interval");
+  EXPECT_EQ(value, "0.5");
+  ASSERT_TRUE(next_param(rest, key, value));
+  EXPECT_EQ(key, "speed");
+  EXPECT_EQ(value, "");
+  EXPECT_FALSE(next_param(rest, key, value));
   EXPECT_GT(frame_->header.size, first_slot_payload);  // it really spans slots
+}
+
+TEST_F(MessageRoundTrip, DeviceSignalKeepsItsName) {
+  const auto result = round_trip(Signal{0, SignalKind::NUMBER, 1.0, "parts_present"});
+  ASSERT_TRUE(result.ok()) << to_string(result.error);
+  EXPECT_EQ(std::get<Signal>(result.message).name, "parts_present");
 }
 
 TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
@@ -39,7 +58,7 @@ TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
   EXPECT_EQ(std::get<Status>(status.message).kind, StatusKind::PROGRESS);
   EXPECT_FLOAT_EQ(std::get<Status>(status.message).progress, 0.5F);
 
-  auto signal = round_trip(Signal{4, SignalKind::NUMBER, -2.25});
+  auto signal = round_trip(Signal{4, SignalKind::NUMBER, -2.25, {}});
   ASSERT_TRUE(signal.ok());
   EXPECT_DOUBLE_EQ(std::get<Signal>(signal.message).value, -2.25);
 
@@ -59,7 +78,7 @@ TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
 TEST_F(MessageRoundTrip, LargestCommandSpansManySlotsAndArrivesWhole) {
   const std::string program(max_command_path, 'p');
   const std::string position(max_command_path, 'q');
-  const auto result = round_trip(Command{1, 1, program, position});
+  const auto result = round_trip(Command{1, "p", "MOVE", program, position, ""});
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(std::get<Command>(result.message).program, program);
   EXPECT_EQ(std::get<Command>(result.message).position, position);
@@ -68,7 +87,19 @@ TEST_F(MessageRoundTrip, LargestCommandSpansManySlotsAndArrivesWhole) {
 TEST(MessageEncode, CommandWithTooLongPathIsTooLarge) {
   auto ring = std::make_unique<SpscRing<256>>();
   const std::string program(max_command_path + 1, 'p');
-  EXPECT_EQ(send(*ring, Command{1, 1, program, ""}), PushStatus::TOO_LARGE);
+  EXPECT_EQ(send(*ring, Command{1, "p", "MOVE", program, "", ""}), PushStatus::TOO_LARGE);
+  const std::string place(max_command_name + 1, 'x');
+  EXPECT_EQ(send(*ring, Command{1, place, "MOVE", "", "", ""}), PushStatus::TOO_LARGE);
+}
+
+TEST(MessageDecoder, CommandWithOddParameterFieldsIsRefused) {
+  auto ring = std::make_unique<SpscRing<256>>();
+  auto frame = std::make_unique<ReceivedFrame>();
+  const std::string three_fields("a\0b\0c\0", 6);  // a key without its value
+  ASSERT_EQ(send(*ring, Command{1, "p", "MOVE", "", "", three_fields}), PushStatus::OK);
+  ASSERT_EQ(ring->try_pop(*frame), PopStatus::OK);
+  MessageDecoder sut;
+  EXPECT_EQ(sut.decode(*frame).error, DecodeError::BAD_FIELD);
 }
 
 /// Builds a frame by hand.
@@ -109,10 +140,10 @@ TEST(MessageDecoder, WrongSizeIsRefusedForEveryType) {
 
 TEST(MessageDecoder, CommandWhosePathSizesDisagreeWithTheFrameIsRefused) {
   MessageDecoder sut;
-  std::byte bytes[20] = {};
+  std::byte bytes[24] = {};
   const std::uint16_t program_size = 100;  // but only 8 bytes follow
   std::memcpy(bytes + 8, &program_size, sizeof program_size);
-  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::COMMAND), 1, bytes)).error,
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::COMMAND), message_layout_version, bytes)).error,
             DecodeError::WRONG_SIZE);
 }
 
@@ -120,7 +151,7 @@ TEST(MessageDecoder, StatusWithUnknownKindIsRefused) {
   MessageDecoder sut;
   std::byte bytes[16] = {};
   bytes[4] = std::byte{9};
-  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::STATUS), 1, bytes)).error,
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::STATUS), message_layout_version, bytes)).error,
             DecodeError::BAD_FIELD);
 }
 
@@ -130,7 +161,7 @@ TEST(MessageDecoder, BooleanSignalThatIsNeitherZeroNorOneIsRefused) {
   bytes[4] = std::byte{1};
   const double value = 0.5;
   std::memcpy(bytes + 8, &value, sizeof value);
-  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::SIGNAL), 1, bytes)).error,
+  EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::SIGNAL), message_layout_version, bytes)).error,
             DecodeError::BAD_FIELD);
 }
 
@@ -140,7 +171,7 @@ TEST(MessageDecoder, RandomFramesNeverCrashAndAreEitherAcceptedOrCounted) {
   auto frame = std::make_unique<ReceivedFrame>();
   for (int i = 0; i < 100000; ++i) {
     frame->header.type = static_cast<std::uint16_t>(random() % 7);
-    frame->header.version = static_cast<std::uint16_t>(random() % 2 == 0 ? 1 : random());
+    frame->header.version = static_cast<std::uint16_t>(random() % 2 == 0 ? message_layout_version : random());
     frame->header.size = static_cast<std::uint32_t>(random() % 64);
     for (std::size_t b = 0; b < frame->header.size; ++b) {
       frame->payload[b] = static_cast<std::byte>(random());

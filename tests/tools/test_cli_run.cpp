@@ -8,6 +8,7 @@
 
 #include "cellnet/core/cell_config.hpp"
 #include "cellnet/core/net_loader.hpp"
+#include "live_cell.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -27,11 +28,7 @@ transitions:
   - {id: finish, in: [second], out: [done]}
 HANDLER)";
 
-/// A unique cell name per test and process, so tests can run in parallel and after a crash.
-std::string cell_name() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string("t") + std::to_string(getpid()) + "-" + std::string(info->name()).substr(0, 30);
-}
+std::string cell_name() { return unique_cell_name(); }
 
 std::string write_cell(const std::filesystem::path& dir, const std::string& interval, bool autostart,
                        const std::string& handler = "") {
@@ -166,35 +163,6 @@ TEST(CliLive, OperatorSignalStartsTheCellAndStatusShowsIt) {
 
 namespace cellnet::test {
 namespace {
-
-/// Starts `cellnet run cell.yaml` in dir; returns its pid.
-pid_t start_cell(const std::filesystem::path& dir) {
-  const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
-  const pid_t child = fork();
-  if (child == 0) {
-    ::chdir(dir.c_str());
-    std::freopen("run.log", "w", stdout);
-    std::freopen("run.err", "w", stderr);
-    execl(binary.c_str(), binary.c_str(), "run", "cell.yaml", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return child;
-}
-
-/// Polls `cellnet status --json` until `ready` holds or about 10 s pass; returns the last status.
-template <typename Ready>
-nlohmann::json wait_for_status(const std::string& cell, const std::filesystem::path& dir, Ready ready) {
-  nlohmann::json status;
-  for (int i = 0; i < 200; ++i) {
-    const auto r = run_cellnet("status " + cell + " --json", dir);
-    if (r.exit_code == 0) {
-      status = nlohmann::json::parse(r.out);
-      if (ready(status)) return status;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return status;
-}
 
 TEST(CliRunProcess, KilledDeviceProcessRaisesTheAlarmAndTheCellContinuesAfterAck) {
   const auto dir = scratch_dir();

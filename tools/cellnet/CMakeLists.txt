@@ -8,6 +8,8 @@ add_library(cellnet_cli STATIC
   net_input.cpp
   run_command.cpp
   live_commands.cpp
+  why_command.cpp
+  reload_command.cpp
   cell_client.cpp
   device_command.cpp
   analyze_command.cpp

@@ -8,13 +8,14 @@
 
 namespace cellnet::cli {
 
-int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::json& args, nlohmann::json& result) {
+int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::json& args, nlohmann::json& result,
+             std::chrono::milliseconds timeout) {
   const std::string segment = ipc::segment_name(cell);
   if (segment.empty()) {
     std::cerr << "cellnet: '" << cell << "' is not a cell name (letters, digits, '_' and '-')\n";
     return USAGE;
   }
-  auto answer = ipc::control_request(ipc::control_socket_path(segment), {{"verb", verb}, {"args", args}});
+  auto answer = ipc::control_request(ipc::control_socket_path(segment), {{"verb", verb}, {"args", args}}, timeout);
   if (!answer.ok()) {
     if (answer.error().code == ipc::ErrorCode::NO_SUCH_CELL) {
       std::cerr << "cellnet: no running cell named '" << cell << "'\n";

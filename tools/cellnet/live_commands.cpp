@@ -1,4 +1,5 @@
-// `cellnet status`, `cellnet signal`, `cellnet ack`: requests to a running cell through its control socket.
+// `cellnet status`, `cellnet signal` (with forcing), `cellnet ack`: requests to a running cell through its
+// control socket.
 #include <cstdio>
 #include <iostream>
 
@@ -14,7 +15,8 @@ using nlohmann::json;
 class StatusCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("status", "Marking, devices and alarms of a running cell (exit 5 if none runs)");
+    auto* sub = app.add_subcommand(
+        "status", "Marking, devices, alarms, forces and net identity of a running cell (exit 5 if none runs)");
     sub->add_option("CELL", cell_, "cell name")->required();
     sub->add_flag("--json", json_, "the status as one JSON object");
     return sub;
@@ -26,9 +28,13 @@ class StatusCommand final : public Command {
       std::cout << status.dump() << "\n";
       return OK;
     }
+    const auto& net = status["net"];
     std::printf("cell %s  net %s  up %.1f s  %llu firings\n", status["cell"].get<std::string>().c_str(),
-                status["net"]["name"].get<std::string>().c_str(), status["uptime_s"].get<double>(),
+                net["name"].get<std::string>().c_str(), status["uptime_s"].get<double>(),
                 static_cast<unsigned long long>(status["firings"].get<std::uint64_t>()));
+    std::printf("net file %s  hash %s  reload generation %llu\n", net["file"].get<std::string>().c_str(),
+                net["hash"].get<std::string>().c_str(),
+                static_cast<unsigned long long>(net["generation"].get<std::uint64_t>()));
     std::string marked;
     for (const auto& [place, tokens] : status["marking"].items()) {
       if (tokens.get<std::uint64_t>() == 0) continue;
@@ -45,6 +51,12 @@ class StatusCommand final : public Command {
     std::string alarms;
     for (const auto& a : status["alarms"]) alarms += " " + a.get<std::string>();
     std::printf("alarms:%s\n", alarms.empty() ? " none" : alarms.c_str());
+    std::string forces;
+    for (const auto& f : status["forces"]) {
+      forces += " " + f["signal"].get<std::string>() + "=" + (f["value"].get<bool>() ? "1" : "0") + " (underneath " +
+                (f["held"].get<bool>() ? "1" : "0") + ")";
+    }
+    std::printf("forces:%s\n", forces.empty() ? " none" : forces.c_str());
     return OK;
   }
 
@@ -56,15 +68,24 @@ class StatusCommand final : public Command {
 class SignalCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("signal", "Set an operator signal of a running cell: NAME=VALUE (estop=1 stops every device)");
+    auto* sub = app.add_subcommand(
+        "signal",
+        "Set an operator signal of a running cell: NAME=VALUE (estop=1 stops every device); --force holds any gate "
+        "at VALUE until `NAME --release`");
     sub->add_option("CELL", cell_, "cell name")->required();
-    sub->add_option("ASSIGNMENT", assignment_, "NAME=VALUE, VALUE 1/0/true/false")->required();
+    sub->add_option("ASSIGNMENT", assignment_, "NAME=VALUE, VALUE 1/0/true/false (just NAME with --release)")
+        ->required();
+    auto* force = sub->add_flag("--force", force_,
+                                "force the gate to VALUE: writes by devices and operators are held back until release");
+    sub->add_flag("--release", release_, "end the force of NAME; it takes the last value written meanwhile")
+        ->excludes(force);
     return sub;
   }
   int run() override {
+    if (release_) return release();
     const auto eq = assignment_.find('=');
     if (eq == std::string::npos || eq == 0) {
-      std::cerr << "cellnet signal: expected NAME=VALUE, e.g. start=1\n";
+      std::cerr << "cellnet signal: expected NAME=VALUE, e.g. start=1 (or NAME --release)\n";
       return USAGE;
     }
     const std::string name = assignment_.substr(0, eq);
@@ -77,14 +98,37 @@ class SignalCommand final : public Command {
       return USAGE;
     }
     json result;
-    if (int rc = ask_cell(cell_, "signal", {{"name", name}, {"value", value}}, result); rc != OK) return rc;
-    std::cout << cell_ << ": " << name << " = " << (value ? 1 : 0) << "\n";
+    if (int rc = ask_cell(cell_, force_ ? "force" : "signal", {{"name", name}, {"value", value}}, result); rc != OK) {
+      return rc;
+    }
+    if (force_) {
+      std::cout << cell_ << ": " << name << " forced to " << (value ? 1 : 0) << " (until `cellnet signal " << cell_
+                << " " << name << " --release`)\n";
+    } else if (result.value("held", false)) {
+      std::cout << cell_ << ": " << name << " = " << (value ? 1 : 0)
+                << " held back: the signal is forced; it applies on release\n";
+    } else {
+      std::cout << cell_ << ": " << name << " = " << (value ? 1 : 0) << "\n";
+    }
     return OK;
   }
 
  private:
+  int release() {
+    if (assignment_.find('=') != std::string::npos) {
+      std::cerr << "cellnet signal: --release takes just the NAME, not NAME=VALUE\n";
+      return USAGE;
+    }
+    json result;
+    if (int rc = ask_cell(cell_, "release", {{"name", assignment_}}, result); rc != OK) return rc;
+    std::cout << cell_ << ": " << assignment_ << " released, now " << (result.value("value", false) ? 1 : 0) << "\n";
+    return OK;
+  }
+
   std::string cell_;
   std::string assignment_;
+  bool force_ = false;
+  bool release_ = false;
 };
 
 class AckCommand final : public Command {

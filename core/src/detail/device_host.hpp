@@ -9,7 +9,6 @@
 #include <string>
 #include <thread>
 
-#include "cellnet/core/compiled_net.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/plugin/plugin_library.hpp"
 
@@ -38,13 +37,13 @@ class CellClock {
 /// Signal id the engine sends a device to mean "stop all motion now" (emergency stop, alarm handling).
 inline constexpr std::uint32_t STOP_SIGNAL_ID = UINT32_MAX;
 
-/// One device: the plugin instance, its thread, its endpoint.
+/// One device: the plugin instance, its thread, its endpoint. It knows nothing of the net: a command carries its
+/// names and parameters and a signal goes out by the device's own name, so a hot reload needs nothing from it.
 /// @note Built and configured on the engine thread; its loop runs on its own thread; request_stop/estop from any.
 class DeviceHost {
  public:
   DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> library, std::map<std::string, std::string> params,
-             ipc::CellSegment& segment, ipc::EndpointId endpoint, std::shared_ptr<const CompiledNet> net,
-             const CellClock& clock, double step_period_s);
+             ipc::CellSegment& segment, ipc::EndpointId endpoint, const CellClock& clock, double step_period_s);
   ~DeviceHost();
   DeviceHost(const DeviceHost&) = delete;
   DeviceHost& operator=(const DeviceHost&) = delete;
@@ -62,6 +61,7 @@ class DeviceHost {
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] ipc::EndpointId endpoint() const { return endpoint_; }
+  /// Signals the device emitted that could not be sent (a name longer than ipc::max_command_name).
   [[nodiscard]] std::uint64_t signals_dropped() const { return signals_dropped_.load(); }
   /// Why the thread ended early ("" while it runs or after a clean stop).
   [[nodiscard]] std::string failure() const;
@@ -76,7 +76,6 @@ class DeviceHost {
   std::map<std::string, std::string> params_;
   ipc::CellSegment& segment_;
   ipc::EndpointId endpoint_;
-  std::shared_ptr<const CompiledNet> net_;
   const CellClock& clock_;
   std::chrono::microseconds step_period_;
   cellnet_host host_{};

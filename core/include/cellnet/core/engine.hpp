@@ -56,17 +56,36 @@ class EngineObserver {
 
 /// One clause of the enabling rule that keeps a transition from firing (the answer to "why").
 struct Blocker {
-  enum class Kind { INPUT_EMPTY, READ_EMPTY, OUTPUT_FULL, PERMISSIVE_FALSE, INHIBITIVE_TRUE, CHOICE_PENDING };
+  enum class Kind {
+    INPUT_EMPTY,
+    READ_EMPTY,
+    OUTPUT_FULL,
+    PERMISSIVE_FALSE,
+    INHIBITIVE_TRUE,
+    WAITING_COMMAND,  ///< a permissive `done:P` is false because the command of P still runs (index: P)
+    FORCED,           ///< a gate holds the blocking value because an operator forced it (index: the signal)
+    CHOICE_PENDING,
+  };
   Kind kind;
   std::uint32_t index;  ///< PlaceId or SignalId (for PLACE gates the PlaceId), TransitionId for CHOICE_PENDING
   std::string text;     ///< the clause, phrased for a user
 };
+
+/// The clause's name for scripts: input_empty, read_empty, output_full, permissive_false, inhibitive_true,
+/// waiting_command, forced, choice_pending.
+const char* to_string(Blocker::Kind kind);
 
 /// Runs one compiled net. Not thread-safe: one thread drives it (the supervisor's engine thread, or a test).
 class Engine {
  public:
   /// Starts at the net's initial marking at time 0; every transition is tested once on the first step.
   explicit Engine(std::shared_ptr<const CompiledNet> net);
+  /// Continues `previous` on another net (hot reload): marking, signal values, forces, running commands (with
+  /// their timeouts) and the firing and command counters carry over by place and signal name; a place only
+  /// the new net has starts with its initial tokens. A carried running command is not sent again; an action
+  /// place that is marked but ran no command in the old net sends one on the first step. Check
+  /// reload_refusals() first: whatever it refuses would be dropped here.
+  Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous);
 
   /// The net being run.
   [[nodiscard]] const CompiledNet& net() const { return *net_; }
@@ -78,6 +97,17 @@ class Engine {
   /// place holds no running command, or `command_seq` (when not 0) names an older one, so a late or
   /// repeated status cannot fire anything twice.
   bool report_status(PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
+  /// Forces a signal to `value` until release(). Meanwhile every write of it (set_signal, a command's status,
+  /// acknowledge) is held back, not lost: the last one applies on release. Re-tests what the signal gates.
+  /// @note real-time safe: no allocation.
+  void force(SignalId signal, bool value) noexcept;
+  /// Ends the force of a signal, which then takes the last value written while it was forced (its value from
+  /// before the force when none was). Returns false when it was not forced.
+  bool release(SignalId signal) noexcept;
+  /// True while a signal is forced.
+  [[nodiscard]] bool forced(SignalId id) const { return forced_[id] != 0; }
+  /// The value a forced signal takes on release.
+  [[nodiscard]] bool held(SignalId id) const { return held_[id] != 0; }
   /// Operator choice for `external` arbitration: lets `transition` win its conflict once.
   void choose(TransitionId transition) noexcept;
   /// Acknowledges an alarm: clears its signal. Returns false when it was not raised.
@@ -129,7 +159,10 @@ class Engine {
     std::uint32_t perm, inhib, gates_end;   ///< [perm, inhib) permissive, [inhib, gates_end) inhibitive
   };
 
+  void build_tables();
   void enqueue(TransitionId t) noexcept;
+  void apply_signal(SignalId s, std::uint8_t value) noexcept;
+  void announce_unsent() noexcept;
   void touch_place(PlaceId p) noexcept;
   void change_signal(SignalId s, bool value) noexcept;
   [[nodiscard]] bool gate_true(const CompiledGate& gate) const noexcept;
@@ -153,6 +186,9 @@ class Engine {
 
   std::vector<std::uint32_t> tokens_;
   std::vector<std::uint8_t> signals_;
+  std::vector<std::uint8_t> forced_;  ///< per signal: 1 while an operator forces it
+  std::vector<std::uint8_t> held_;    ///< per forced signal: the value it takes on release
+  std::vector<PlaceId> unannounced_;  ///< commands sent while building, before any observer could hear them
   std::vector<std::uint8_t> queued_;
   std::vector<TransitionId> queue_;  ///< FIFO ring of transitions to re-test; each is in it at most once
   std::size_t queue_head_ = 0;

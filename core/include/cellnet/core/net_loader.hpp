@@ -31,4 +31,8 @@ Diagnostics validate(const Net& net);
 /// Subnet files are resolved against the file that names them; a missing or circular include is an error.
 LoadResult load_net(const std::string& path);
 
+/// load_net of a net whose text is given (a hot reload sends it): `path` names it in messages and is what its
+/// subnets and files resolve against.
+LoadResult load_net_text(std::string_view text, const std::string& path);
+
 }  // namespace cellnet::core

@@ -49,6 +49,9 @@ enum class TraceKind : std::uint32_t {
   SIGNAL = 4,   ///< subject: signal; values[0]: new value
   ALARM = 5,    ///< subject: alarm signal; values[0]: place
   DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
+  FORCE = 7,    ///< subject: signal; values[0]: 1 forced, 0 released; values[1]: the value it has now
+  RELOAD = 8,   ///< subject: new generation; values[0]: old content hash; values[1]: new content hash;
+                ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
 };
 
 /// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and

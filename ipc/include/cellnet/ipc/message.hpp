@@ -4,7 +4,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <span>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -22,10 +24,13 @@ enum class MessageType : std::uint16_t {
 };
 
 /// The payload layout version of every type above; a change to any wire struct below bumps it.
-inline constexpr std::uint16_t message_layout_version = 1;
+/// 2: a command carries its place, command name and parameters, a device signal its name (hot reload, issue 7).
+inline constexpr std::uint16_t message_layout_version = 2;
 
 /// Longest program or position file name a command carries.
 inline constexpr std::size_t max_command_path = 2000;
+/// Longest place id or command name a command carries, and longest signal name.
+inline constexpr std::size_t max_command_name = 255;
 /// Most values one sample carries.
 inline constexpr std::size_t max_sample_values = 64;
 
@@ -34,13 +39,23 @@ enum class StatusKind : std::uint8_t { DONE = 1, FAILED = 2, PROGRESS = 3 };
 /// What a signal's value means.
 enum class SignalKind : std::uint8_t { BOOLEAN = 1, NUMBER = 2 };
 
-/// Run a subtask: the place that asked, and the program and position data files (views into the frame).
+/// Run a subtask: everything the device needs, by name, so a device never looks into the net (which a hot
+/// reload may replace). The text fields are views into the frame (or the caller's strings when encoding).
 struct Command {
   std::uint32_t command_id = 0;
-  std::uint32_t place = 0;
-  std::string_view program;
-  std::string_view position;
+  std::string_view place;     ///< the action place's id
+  std::string_view command;   ///< the subtask: MOVE, GRASP, wait, ...
+  std::string_view program;   ///< sequence-program file, "" when none
+  std::string_view position;  ///< position-data file, "" when none
+  std::string_view params;    ///< the action's parameters as key NUL value NUL pairs (encode_params)
 };
+
+/// The parameters of a command in their wire form: key NUL value NUL per pair.
+std::string encode_params(const std::map<std::string, std::string>& params);
+
+/// Takes the first key/value pair off `params` (the wire form); false when none is left.
+/// @note Any thread; noexcept, allocation-free.
+bool next_param(std::string_view& params, std::string_view& key, std::string_view& value) noexcept;
 
 /// The end status (or progress) of one command.
 struct Status {
@@ -50,11 +65,13 @@ struct Status {
   float progress = 0.0F;  ///< 0..1 when PROGRESS
 };
 
-/// A gate signal's new value.
+/// A gate signal's new value. A device names its signals locally (`parts_present`); the engine sends the
+/// reserved ids of the host (stop) with no name.
 struct Signal {
   std::uint32_t signal_id = 0;
   SignalKind kind = SignalKind::BOOLEAN;
-  double value = 0.0;  ///< 0 or 1 for BOOLEAN
+  double value = 0.0;      ///< 0 or 1 for BOOLEAN
+  std::string_view name;   ///< device -> engine: the device's own name of the signal (a view, like Command's)
 };
 
 /// Sensor values at one instant (a view into the frame, or into the caller's array when encoding).

@@ -1,0 +1,64 @@
+#pragma once
+// A cell run by `cellnet run` as a child process of the test, and polling its status, for live tests.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "run_command.hpp"
+
+namespace cellnet::test {
+
+/// A unique cell name per test and process (<= 48 chars), so tests can run in parallel and after a crash.
+inline std::string unique_cell_name() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return std::string("t") + std::to_string(getpid()) + "-" + std::string(info->name()).substr(0, 30);
+}
+
+/// Starts `cellnet run cell.yaml` in dir (stdout to run.log, stderr to run.err); returns its pid.
+inline pid_t start_cell(const std::filesystem::path& dir) {
+  const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
+  const pid_t child = fork();
+  if (child == 0) {
+    if (::chdir(dir.c_str()) != 0) _exit(126);
+    std::freopen("run.log", "w", stdout);
+    std::freopen("run.err", "w", stderr);
+    execl(binary.c_str(), binary.c_str(), "run", "cell.yaml", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return child;
+}
+
+/// Stops a cell started by start_cell (SIGTERM) and returns its exit code (-1 when it did not exit).
+inline int stop_cell(pid_t cell) {
+  kill(cell, SIGTERM);
+  int status = 0;
+  waitpid(cell, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Polls `cellnet status --json` until `ready` holds or about 20 s pass (loaded machines, sanitizers);
+/// returns the last status (null when none answered).
+template <typename Ready>
+nlohmann::json wait_for_status(const std::string& cell, const std::filesystem::path& dir, Ready ready) {
+  nlohmann::json status;
+  for (int i = 0; i < 400; ++i) {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) {
+      status = nlohmann::json::parse(r.out);
+      if (ready(status)) return status;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return status;
+}
+
+}  // namespace cellnet::test

@@ -1,0 +1,70 @@
+// `cellnet reload CELL NET`: sends a new net to a running cell, which checks it and swaps it in between two
+// firings, or refuses it and keeps the old one.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cell_client.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+#include "cellnet/ipc/control_socket.hpp"
+
+namespace cellnet::cli {
+namespace {
+
+using nlohmann::json;
+
+/// The cell analyses the net before it answers; a net near the analysis's state limit takes a while.
+constexpr std::chrono::seconds RELOAD_ANSWER_LIMIT{60};
+
+class ReloadCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand("reload", "Hot-reload the net of a running cell (refused nets leave the old one running)");
+    sub->add_option("CELL", cell_, "cell name")->required();
+    sub->add_option("NET", net_, "the new net file (its subnets and files resolve against it)")->required();
+    sub->add_flag("--force", force_, "swap in a net whose analysis finds a reachable deadlock or contact situation");
+    sub->add_flag("--json", json_, "the cell's answer as one JSON object");
+    return sub;
+  }
+  int run() override {
+    std::error_code ec;
+    const auto path = std::filesystem::absolute(net_, ec);
+    std::ifstream in(net_, std::ios::binary);
+    if (ec || !in || std::filesystem::is_directory(net_, ec)) {
+      std::cerr << net_ << ": cannot open the net file\n";
+      return REFUSED;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    json args{{"path", path.lexically_normal().string()}, {"force", force_}};
+    // The text goes along so the cell checks exactly what was read here; one too large for a control request
+    // is read by the cell itself from the same path.
+    if (text.str().size() + 1024 < ipc::max_control_request / 2) args["text"] = text.str();
+    json answer;
+    if (int rc = ask_cell(cell_, "reload", args, answer, RELOAD_ANSWER_LIMIT); rc != OK) return rc;
+    if (json_) {
+      std::cout << answer.dump() << "\n";
+      return OK;
+    }
+    std::cout << cell_ << ": reloaded " << answer["old"]["name"].get<std::string>() << " ("
+              << answer["old"]["hash"].get<std::string>() << ") -> " << answer["new"]["name"].get<std::string>()
+              << " (" << answer["new"]["hash"].get<std::string>() << "), generation " << answer["generation"]
+              << (answer.value("partial", false) ? "; analysis partial (state limit reached)" : "") << "\n";
+    for (const auto& w : answer["warnings"]) std::cout << "warning (--force): " << w.get<std::string>() << "\n";
+    return OK;
+  }
+
+ private:
+  std::string cell_;
+  std::string net_;
+  bool force_ = false;
+  bool json_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_reload_command() { return std::make_unique<ReloadCommand>(); }
+
+}  // namespace cellnet::cli
