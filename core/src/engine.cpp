@@ -343,7 +343,12 @@ void Engine::raise_alarm(SignalId alarm, PlaceId place) noexcept {
 }
 
 bool Engine::set_signal(SignalId signal, bool value) noexcept {
-  if (signal >= signals_.size() || (signals_[signal] != 0) == value) return false;
+  if (signal >= signals_.size()) return false;
+  if (forced_[signal]) {
+    held_[signal] = value ? 1 : 0;  // the force wins until release; the write is kept for then
+    return false;
+  }
+  if ((signals_[signal] != 0) == value) return false;
   change_signal(signal, value);
   return true;
 }

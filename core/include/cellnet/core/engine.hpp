@@ -90,7 +90,8 @@ class Engine {
   /// The net being run.
   [[nodiscard]] const CompiledNet& net() const { return *net_; }
 
-  /// Sets an external signal; re-tests only the transitions it gates. Returns true if the value changed.
+  /// Sets an external signal; re-tests only the transitions it gates. Returns true if the value changed
+  /// (false for a forced signal, whose write is held until release).
   /// @note real-time safe: no allocation.
   bool set_signal(SignalId signal, bool value) noexcept;
   /// Reports the end of the command that action place `place` sent. Ignored (returns false) when the
