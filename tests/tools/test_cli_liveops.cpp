@@ -82,6 +82,12 @@ class LiveCellTest : public ::testing::Test {
     const auto up = wait_for_status(cell_, dir_, [](const json& s) { return s.contains("marking"); });
     ASSERT_TRUE(up.contains("marking")) << read_all(dir_ / "run.err");
   }
+  /// Stops the cell (it must exit 0) and returns its log, which it flushes on exit.
+  std::string stop_and_log() {
+    EXPECT_EQ(stop_cell(pid_), 0) << read_all(dir_ / "run.err");
+    pid_ = -1;
+    return read_all(dir_ / "run.log");
+  }
   json status() {
     const auto r = run_cellnet("status " + cell_ + " --json", dir_);
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -147,9 +153,11 @@ TEST_F(LiveCellTest, ForcedGateHoldsWritesBackUntilReleaseAndStatusShowsIt) {
   ASSERT_EQ(run_cellnet("signal " + cell_ + " go=1 --force", dir_).exit_code, 0);
   const auto fired = wait_for_status(cell_, dir_, [](const json& s) { return s["marking"]["busy"] == 1; });
   EXPECT_EQ(fired["marking"]["busy"], 1) << fired.dump();
-  EXPECT_NE(read_all(dir_ / "run.log").find("FORCE go2 = 0"), std::string::npos);
   EXPECT_EQ(run_cellnet("signal " + cell_ + " nosuch=1 --force", dir_).exit_code, 1);
   EXPECT_EQ(run_cellnet("signal " + cell_ + " go=1 --force --release", dir_).exit_code, 2);
+  const std::string log = stop_and_log();
+  EXPECT_NE(log.find("FORCE go2 = 0"), std::string::npos) << log;
+  EXPECT_NE(log.find("RELEASE go2 (now 1)"), std::string::npos) << log;
 }
 
 TEST_F(LiveCellTest, StatusJsonHasTheKeysScriptsRead) {
@@ -267,7 +275,8 @@ transitions:
   const auto s = wait_for_status(cell_, dir_, [](const json& j) { return j["marking"]["stuck"] == 1; });
   EXPECT_EQ(s["marking"]["stuck"], 1) << "the new net runs from the carried marking: " << s.dump();
   EXPECT_EQ(s["net"]["generation"], 1);
-  EXPECT_NE(read_all(dir_ / "run.log").find("RELOAD generation 1: net slow"), std::string::npos);
+  const std::string log = stop_and_log();
+  EXPECT_NE(log.find("RELOAD generation 1: net slow"), std::string::npos) << log;
 }
 
 TEST_F(LiveCellTest, RunningActionSurvivesAReloadAndItsEndFiresTheNewNetsTransition) {
@@ -330,8 +339,9 @@ transitions:
   const auto done = wait_for_status(cell_, dir_, [](const json& s) { return s["marking"]["finished"] == 1; });
   EXPECT_EQ(done["marking"]["finished"], 1) << done.dump() << read_all(dir_ / "run.err");
   EXPECT_EQ(done["marking"]["second"], 0);
-  const std::string log = read_all(dir_ / "run.log");
+  const std::string log = stop_and_log();
   EXPECT_EQ(log.find("ALARM"), std::string::npos) << log;
+  EXPECT_NE(log.find("commands: timer 2,"), std::string::npos) << "first was not sent again\n" << log;
 }
 
 /// Two independent rings, each one token and one timer: the token count stays 1 per ring whatever net runs.
