@@ -38,6 +38,9 @@ StopRequests g_requests;
 
 constexpr auto ENGINE_IDLE_SLEEP = std::chrono::microseconds(500);
 constexpr auto CONTROL_ANSWER_LIMIT = std::chrono::milliseconds(1500);
+// A reload's swap waits longer for the engine thread (the client waits a minute); if even that passes, the
+// swap is called off, so the client is never told "busy" about a net that then goes live.
+constexpr auto RELOAD_SWAP_LIMIT = std::chrono::milliseconds(20000);
 
 class Supervisor final : public EngineObserver {
  public:
@@ -340,14 +343,14 @@ class Supervisor final : public EngineObserver {
     }
   }
 
-  json post(std::function<json()> task) {
+  json post(std::function<json()> task, std::chrono::milliseconds limit = CONTROL_ANSWER_LIMIT) {
     auto packaged = std::make_shared<std::packaged_task<json()>>(std::move(task));
     auto answer = packaged->get_future();
     {
       std::lock_guard lock(tasks_mutex_);
       tasks_.push([packaged] { (*packaged)(); });
     }
-    if (answer.wait_for(CONTROL_ANSWER_LIMIT) != std::future_status::ready) {
+    if (answer.wait_for(limit) != std::future_status::ready) {
       throw ipc::ControlError("busy", "the engine did not answer in time");
     }
     return answer.get();
@@ -514,7 +517,23 @@ class Supervisor final : public EngineObserver {
     // only the swap itself is posted to the engine thread, where it falls between two firings.
     server_->register_verb("reload", [this](const json& args) {
       auto prepared = std::make_shared<detail::PreparedReload>(detail::prepare_reload(args, config_.cell, device_names()));
-      return post([this, prepared] { return swap_net(*prepared); });
+      auto called_off = std::make_shared<std::atomic<bool>>(false);
+      auto started = std::make_shared<std::atomic<bool>>(false);
+      try {
+        return post(
+            [this, prepared, called_off, started] {
+              started->store(true);
+              if (called_off->load()) throw ipc::ControlError("busy", "called off");
+              return swap_net(*prepared);
+            },
+            RELOAD_SWAP_LIMIT);
+      } catch (const ipc::ControlError& e) {
+        called_off->store(true);
+        if (e.code() == "busy" && started->load()) {
+          throw ipc::ControlError("busy", "the engine was slow to swap; check `cellnet status` for the net it runs");
+        }
+        throw;
+      }
     });
   }
 
