@@ -344,6 +344,28 @@ transitions:
   EXPECT_NE(log.find("commands: timer 2,"), std::string::npos) << "first was not sent again\n" << log;
 }
 
+TEST_F(LiveCellTest, DeviceSignalReachesTheReloadedNetByNameThoughItsIdChanged) {
+  // The sensor raises part_present 1.5 s after it starts; before or after the reload, the gate of that name
+  // in the net that runs then gets it (the new net numbers its signals differently).
+  start(R"(net: before
+places: [{id: waiting, tokens: 1}, seen]
+transitions: [{id: see, in: [waiting], out: [seen], permissive: [sensor.part_present, start]}]
+)",
+        "  - {name: sensor, plugin: scripted, params: {set.part_present: 1.5}}\n");
+  write_file(dir_, "after.yaml", R"(net: after
+places: [{id: waiting, tokens: 1}, seen]
+transitions:
+  - {id: early, in: [seen], out: [waiting], permissive: [alpha, beta]}
+  - {id: see, in: [waiting], out: [seen], permissive: [sensor.part_present]}
+)");
+  const auto r = run_cellnet("reload " + cell_ + " after.yaml", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto seen = wait_for_status(cell_, dir_, [](const json& s) { return s["marking"]["seen"] == 1; });
+  EXPECT_EQ(seen["marking"]["seen"], 1) << seen.dump();
+  EXPECT_EQ(seen["net"]["name"], "after");
+  EXPECT_EQ(seen["unknown_signals"], 0);
+}
+
 /// Two independent rings, each one token and one timer: the token count stays 1 per ring whatever net runs.
 std::string ring_net(const std::string& name, const std::string& prefix, const std::string& interval,
                      const std::string& extra_gate) {
