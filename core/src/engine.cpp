@@ -70,6 +70,10 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous)
     }
     // The same action place: its command (running or ended) is the one the new net waits on.
     running_command_[p] = previous.running_command_[op];
+    // A command the old engine sent but nobody heard of yet (a reload before its first step) still must be.
+    if (std::find(previous.unannounced_.begin(), previous.unannounced_.end(), op) != previous.unannounced_.end()) {
+      unannounced_.push_back(p);
+    }
     const auto& action = c.actions[static_cast<std::size_t>(c.place_action[p])];
     for (const auto& d : previous.deadlines_) {
       if (d.place == op && d.command_seq == running_command_[p] && action.timeout_s) {

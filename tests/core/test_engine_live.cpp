@@ -127,6 +127,19 @@ TEST(Reload, MarkingAndRunningCommandCarryOverByNameAndTheEndFiresTheNewTransiti
   EXPECT_EQ(sut.marking()[place(sut, "landed")], 1U);
 }
 
+TEST(Reload, CommandTheOldEngineNeverAnnouncedIsAnnouncedByTheNewOne) {
+  const char* const marked = R"(
+places: [{id: work, tokens: 1, action: {device: arm, command: MOVE}}, done]
+transitions: [{id: end, in: [work], out: [done]}]
+)";
+  Engine old(compile_text(marked));  // reloaded before it ever stepped
+  Engine sut(compile_text(marked), old);
+  Commands commands(sut);
+  sut.add_observer(&commands);
+  sut.run();
+  EXPECT_EQ(commands.places, std::vector<std::string>{"work"});
+}
+
 TEST(Reload, TimeoutOfACarriedCommandStillRaisesItsAlarm) {
   Engine old(compile_text(ACTION));
   old.run();
