@@ -26,7 +26,9 @@ std::string write_cell(const std::filesystem::path& dir, const std::string& net_
   const std::string cell = unique_cell_name();
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
-                 "/lib]\ndevices:\n" + devices + "autostart: false\n");
+                 "/lib]\ndevices:\n" + devices +
+                 // Generous: a device thread starved by a loaded machine must not count as lost here.
+                 "autostart: false\nlimits: {heartbeat_s: 5}\n");
   return cell;
 }
 
