@@ -22,15 +22,34 @@ class MessageRoundTrip : public ::testing::Test {
   MessageDecoder sut_;
 };
 
-TEST_F(MessageRoundTrip, CommandKeepsItsProgramAndPositionFiles) {
-  const auto result = round_trip(Command{7, 3, "programs/pick.val", "positions/station_a.pos"});
+TEST_F(MessageRoundTrip, CommandKeepsItsPlaceNameFilesAndParameters) {
+  const std::string params = encode_params({{"interval", "0.5"}, {"speed", ""}});
+  const auto result =
+      round_trip(Command{7, "to_station/grasp", "GRASP", "programs/pick.val", "positions/station_a.pos", params});
   ASSERT_TRUE(result.ok()) << to_string(result.error);
   const auto& command = std::get<Command>(result.message);
   EXPECT_EQ(command.command_id, 7U);
-  EXPECT_EQ(command.place, 3U);
+  EXPECT_EQ(command.place, "to_station/grasp");
+  EXPECT_EQ(command.command, "GRASP");
   EXPECT_EQ(command.program, "programs/pick.val");
   EXPECT_EQ(command.position, "positions/station_a.pos");
+  std::string_view rest = command.params;
+  std::string_view key;
+  std::string_view value;
+  ASSERT_TRUE(next_param(rest, key, value));
+  EXPECT_EQ(key, "interval");
+  EXPECT_EQ(value, "0.5");
+  ASSERT_TRUE(next_param(rest, key, value));
+  EXPECT_EQ(key, "speed");
+  EXPECT_EQ(value, "");
+  EXPECT_FALSE(next_param(rest, key, value));
   EXPECT_GT(frame_->header.size, first_slot_payload);  // it really spans slots
+}
+
+TEST_F(MessageRoundTrip, DeviceSignalKeepsItsName) {
+  const auto result = round_trip(Signal{0, SignalKind::NUMBER, 1.0, "parts_present"});
+  ASSERT_TRUE(result.ok()) << to_string(result.error);
+  EXPECT_EQ(std::get<Signal>(result.message).name, "parts_present");
 }
 
 TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
@@ -39,7 +58,7 @@ TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
   EXPECT_EQ(std::get<Status>(status.message).kind, StatusKind::PROGRESS);
   EXPECT_FLOAT_EQ(std::get<Status>(status.message).progress, 0.5F);
 
-  auto signal = round_trip(Signal{4, SignalKind::NUMBER, -2.25});
+  auto signal = round_trip(Signal{4, SignalKind::NUMBER, -2.25, {}});
   ASSERT_TRUE(signal.ok());
   EXPECT_DOUBLE_EQ(std::get<Signal>(signal.message).value, -2.25);
 
@@ -61,7 +80,7 @@ TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
 TEST_F(MessageRoundTrip, LargestCommandSpansManySlotsAndArrivesWhole) {
   const std::string program(max_command_path, 'p');
   const std::string position(max_command_path, 'q');
-  const auto result = round_trip(Command{1, 1, program, position});
+  const auto result = round_trip(Command{1, "p", "MOVE", program, position, ""});
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(std::get<Command>(result.message).program, program);
   EXPECT_EQ(std::get<Command>(result.message).position, position);
@@ -70,7 +89,19 @@ TEST_F(MessageRoundTrip, LargestCommandSpansManySlotsAndArrivesWhole) {
 TEST(MessageEncode, CommandWithTooLongPathIsTooLarge) {
   auto ring = std::make_unique<SpscRing<256>>();
   const std::string program(max_command_path + 1, 'p');
-  EXPECT_EQ(send(*ring, Command{1, 1, program, ""}), PushStatus::TOO_LARGE);
+  EXPECT_EQ(send(*ring, Command{1, "p", "MOVE", program, "", ""}), PushStatus::TOO_LARGE);
+  const std::string place(max_command_name + 1, 'x');
+  EXPECT_EQ(send(*ring, Command{1, place, "MOVE", "", "", ""}), PushStatus::TOO_LARGE);
+}
+
+TEST(MessageDecoder, CommandWithOddParameterFieldsIsRefused) {
+  auto ring = std::make_unique<SpscRing<256>>();
+  auto frame = std::make_unique<ReceivedFrame>();
+  const std::string three_fields("a\0b\0c\0", 6);  // a key without its value
+  ASSERT_EQ(send(*ring, Command{1, "p", "MOVE", "", "", three_fields}), PushStatus::OK);
+  ASSERT_EQ(ring->try_pop(*frame), PopStatus::OK);
+  MessageDecoder sut;
+  EXPECT_EQ(sut.decode(*frame).error, DecodeError::BAD_FIELD);
 }
 
 /// Builds a frame by hand.
@@ -111,7 +142,7 @@ TEST(MessageDecoder, WrongSizeIsRefusedForEveryType) {
 
 TEST(MessageDecoder, CommandWhosePathSizesDisagreeWithTheFrameIsRefused) {
   MessageDecoder sut;
-  std::byte bytes[20] = {};
+  std::byte bytes[24] = {};
   const std::uint16_t program_size = 100;  // but only 8 bytes follow
   std::memcpy(bytes + 8, &program_size, sizeof program_size);
   EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(MessageType::COMMAND), message_layout_version, bytes)).error,

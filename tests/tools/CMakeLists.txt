@@ -6,4 +6,6 @@ if(CELLNET_ENABLE_ASAN)
   # test_mcc_correctness: under the sanitizers the models above 30,000 states are left to the main tree
   # (reported as skipped there), which keeps the sanitizer run short.
   target_compile_definitions(test_cli PRIVATE CELLNET_MCC_MAX_STATES=30000)
+  # test_cli_liveops: 1000 reloads in the main tree, 200 under the sanitizers (each is a cellnet process).
+  target_compile_definitions(test_cli PRIVATE CELLNET_RELOAD_COUNT=200)
 endif()

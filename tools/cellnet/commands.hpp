@@ -29,6 +29,8 @@ std::unique_ptr<Command> make_ack_command();
 std::unique_ptr<Command> make_device_command();
 std::unique_ptr<Command> make_vision_command();
 std::unique_ptr<Command> make_translate_command();
+std::unique_ptr<Command> make_why_command();
+std::unique_ptr<Command> make_reload_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

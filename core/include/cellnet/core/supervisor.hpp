@@ -54,6 +54,9 @@ enum class TraceKind : std::uint32_t {
   DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
   SAMPLE = 7,   ///< subject: sample id (`status --json` "samples" names it); values[0]: device index;
                 ///< values[1]: value count; values[2..4]: the first three values (IEEE doubles as bits)
+  FORCE = 8,    ///< subject: signal; values[0]: 1 forced, 0 released; values[1]: the value it has now
+  RELOAD = 9,   ///< subject: new generation; values[0]: old content hash; values[1]: new content hash;
+                ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
 };
 
 /// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and
