@@ -12,6 +12,7 @@ add_library(cellnet_core
   src/table_writer.cpp
   src/sim_script.cpp
   src/simulator.cpp
+  src/replay.cpp
   src/cell_config.cpp
   src/xml_reader.cpp
   src/pnml_reader.cpp
@@ -45,5 +46,25 @@ if(NOT CELLNET_ENABLE_FUZZ)
     PUBLIC cellnet_core
     PRIVATE cellnet_ipc cellnet_plugin_host nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:cellnet_warnings>)
   set_target_properties(cellnet_runtime PROPERTIES EXPORT_NAME runtime)
+  # LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The
+  # provider is compiled into the runtime, so it is never unloaded while a session refers to it.
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(LTTNG_UST QUIET IMPORTED_TARGET lttng-ust)
+  endif()
+  option(CELLNET_WITH_LTTNG "Emit LTTng-UST tracepoints for firings, commands and statuses" ${LTTNG_UST_FOUND})
+  if(CELLNET_WITH_LTTNG)
+    if(NOT LTTNG_UST_FOUND)
+      message(FATAL_ERROR "CELLNET_WITH_LTTNG is on but lttng-ust was not found (Debian: liblttng-ust-dev)")
+    endif()
+    # C, and without cellnet_warnings: the project's C++ warning set does not apply to C, and the provider
+    # macros are LTTng's code, not ours.
+    add_library(cellnet_lttng_probes OBJECT src/lttng/lttng_probes.c)
+    target_include_directories(cellnet_lttng_probes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_link_libraries(cellnet_lttng_probes PRIVATE PkgConfig::LTTNG_UST)
+    target_sources(cellnet_runtime PRIVATE $<TARGET_OBJECTS:cellnet_lttng_probes>)
+    target_compile_definitions(cellnet_runtime PRIVATE CELLNET_WITH_LTTNG)
+    target_link_libraries(cellnet_runtime PRIVATE PkgConfig::LTTNG_UST ${CMAKE_DL_LIBS})
+  endif()
   install(TARGETS cellnet_runtime EXPORT cellnetTargets)
 endif()

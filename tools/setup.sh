@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libboost-dev libspdlog-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libiceoryx-posh-dev iceoryx
+  liblttng-ust-dev lttng-tools babeltrace2
 )
 
 missing=()

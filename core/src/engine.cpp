@@ -58,6 +58,7 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), r
   queued_.assign(nt, 0);
   queue_.assign(std::max<std::size_t>(nt, 1), 0);
   chosen_.assign(nt, 0);
+  breakpoint_.assign(nt, 0);
   waiting_choice_.assign(nt, 0);
   round_robin_.assign(np, UINT32_MAX);
   running_command_.assign(np, 0);
@@ -86,6 +87,44 @@ void Engine::enqueue(TransitionId t) noexcept {
   if (slot >= queue_.size()) slot -= queue_.size();
   queue_[slot] = t;
   ++queue_size_;
+}
+
+void Engine::enqueue_front(TransitionId t) noexcept {
+  if (queued_[t]) return;
+  queued_[t] = 1;
+  queue_head_ = queue_head_ == 0 ? queue_.size() - 1 : queue_head_ - 1;
+  queue_[queue_head_] = t;
+  ++queue_size_;
+}
+
+void Engine::set_breakpoint(TransitionId t, bool armed) noexcept {
+  if (t >= breakpoint_.size() || (breakpoint_[t] != 0) == armed) return;
+  breakpoint_[t] = armed ? 1 : 0;
+  if (armed) {
+    ++breakpoints_armed_;
+  } else {
+    --breakpoints_armed_;
+  }
+}
+
+bool Engine::resume() noexcept {
+  if (held_ < 0) return false;
+  const auto t = static_cast<TransitionId>(held_);
+  held_ = -1;
+  pass_once_ = t;
+  for (auto* o : observers_) o->on_hold(HoldEvent{t, false, now_});
+  return true;
+}
+
+bool Engine::hits_breakpoint(TransitionId t) noexcept {
+  if (!breakpoint_[t]) return false;
+  if (pass_once_ == static_cast<std::int64_t>(t)) {
+    pass_once_ = -1;
+    return false;
+  }
+  held_ = t;
+  for (auto* o : observers_) o->on_hold(HoldEvent{t, true, now_});
+  return true;
 }
 
 void Engine::touch_place(PlaceId p) noexcept {
@@ -280,6 +319,7 @@ double Engine::next_deadline() const noexcept {
 }
 
 bool Engine::step() noexcept {
+  if (held_ >= 0) return false;
   while (queue_size_ > 0) {
     const TransitionId t = queue_[queue_head_];
     if (++queue_head_ == queue_.size()) queue_head_ = 0;
@@ -289,6 +329,12 @@ bool Engine::step() noexcept {
     bool wait = false;
     const TransitionId winner = arbitrate(t, wait);
     if (wait) continue;
+    if (breakpoints_armed_ != 0 && hits_breakpoint(winner)) {
+      // Put the tested transition back first in line, so that after the resume the same arbitration runs
+      // and the firing order is the one the cell would have had without the breakpoint.
+      enqueue_front(t);
+      return false;
+    }
     fire(winner);
     if (winner != t) enqueue(t);
     return true;
@@ -303,6 +349,7 @@ std::uint64_t Engine::run(std::uint64_t max_firings) noexcept {
 }
 
 bool Engine::quiescent() const noexcept {
+  if (held_ >= 0) return false;  // held before a firing: there is work, waiting for the operator
   if (queue_size_ == 0) return true;
   for (std::size_t i = 0; i < queue_size_; ++i) {
     std::size_t slot = queue_head_ + i;

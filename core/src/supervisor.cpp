@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <cstring>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <future>
 #include <iomanip>
 #include <map>
@@ -26,6 +28,7 @@
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"
+#include "detail/lttng_trace.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -53,7 +56,16 @@ class Supervisor final : public EngineObserver {
     return loop();
   }
 
-  void on_fire(const FiringEvent& e) override { trace(TraceKind::FIRE, e.transition, {e.seq}); }
+  void on_fire(const FiringEvent& e) override {
+    trace(TraceKind::FIRE, e.transition, {e.seq});
+    detail::lttng_fire(config_.cell, net_->transition_ids[e.transition], e.seq);
+  }
+
+  void on_hold(const HoldEvent& e) override {
+    trace(TraceKind::HOLD, e.transition, {e.held ? 1U : 0U});
+    log_ << stamp() << (e.held ? "BREAK: held before " : "BREAK: continued at ") << net_->transition_ids[e.transition]
+         << "\n";
+  }
 
   void on_command(const CommandEvent& e) override {
     const ActionBinding& action = net_->actions[e.action];
@@ -62,6 +74,7 @@ class Supervisor final : public EngineObserver {
     commands_[id] = Running{e.place, device, e.command_seq};
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
+    detail::lttng_command(config_.cell, net_->place_ids[e.place], action.device, action.command, e.command_seq);
     auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
     const ipc::Command command{id, e.place, action.program, action.positions};
     // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
@@ -298,6 +311,7 @@ class Supervisor final : public EngineObserver {
           if (it == commands_.end()) continue;  // a status of a command the net no longer waits for
           const bool done = status->kind == ipc::StatusKind::DONE;
           trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
+          detail::lttng_status(config_.cell, net_->place_ids[it->second.place], it->second.seq, done);
           engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
           commands_.erase(it);
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
@@ -327,6 +341,7 @@ class Supervisor final : public EngineObserver {
         // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
         for (auto it = commands_.begin(); it != commands_.end();) {
           if (it->second.device == event.endpoint) {
+            trace(TraceKind::STATUS, it->second.place, {it->second.seq, 2U});  // replay needs every status
             engine_->report_status(it->second.place, CommandStatus::FAILED, it->second.seq);
             it = commands_.erase(it);
           } else {
@@ -466,9 +481,93 @@ class Supervisor final : public EngineObserver {
       }
       throw ipc::ControlError("no_such_device", "cell '" + config_.cell + "' has no device '" + name + "'");
     });
+    register_trace_verbs();
     server_->register_verb("stop", [this](const json&) {
       g_requests.stop.store(true);
       return json{{"stopping", config_.cell}};
+    });
+  }
+
+  /// What `cellnet trace` needs to name the events of the trace ring: the net's tables, and (taken on the
+  /// engine thread, the ring's one writer) the marking together with the ring position it belongs to.
+  json net_json() const {
+    json places = json::array();
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      const auto action = net_->place_action[p];
+      places.push_back({{"id", net_->place_ids[p]},
+                        {"initial", net_->initial[p]},
+                        {"device", action < 0 ? -1 : static_cast<std::int64_t>(device_of_action_[static_cast<std::size_t>(action)])},
+                        {"command", action < 0 ? "" : net_->actions[static_cast<std::size_t>(action)].command}});
+    }
+    auto arcs = [](const std::vector<WeightedPlace>& list) {
+      json out = json::array();
+      for (const auto& a : list) out.push_back({a.place, a.weight});
+      return out;
+    };
+    json transitions = json::array();
+    for (TransitionId t = 0; t < net_->transition_count(); ++t) {
+      transitions.push_back({{"id", net_->transition_ids[t]}, {"in", arcs(net_->inputs[t])}, {"out", arcs(net_->outputs[t])}});
+    }
+    json signals = json::array();
+    static constexpr const char* kinds[] = {"signal", "place", "done", "failed", "timeout"};
+    for (const auto& info : net_->signals) {
+      const bool action_alarm = std::find_if(net_->actions.begin(), net_->actions.end(), [&](const ActionBinding& a) {
+                                  return a.alarm == info.name;
+                                }) != net_->actions.end();
+      signals.push_back({{"name", info.name}, {"kind", kinds[static_cast<int>(info.kind)]}, {"alarm", action_alarm}});
+    }
+    json devices = json::array();
+    for (const auto& d : devices_) devices.push_back(d.name);
+    json marking = json::array();
+    for (PlaceId p = 0; p < net_->place_count(); ++p) marking.push_back(engine_->marking()[p]);
+    return {{"cell", config_.cell},
+            {"net", {{"name", net_->name}, {"file", net_->file}}},
+            {"config", std::filesystem::absolute(config_.file).string()},
+            {"places", places},
+            {"transitions", transitions},
+            {"signals", signals},
+            {"devices", devices},
+            {"clock_origin_ns", clock_.origin_ns()},
+            {"time_scale", clock_.scale()},
+            {"allow_breakpoints", config_.allow_breakpoints},
+            {"held", engine_->held() < 0 ? json(nullptr) : json(net_->transition_ids[static_cast<std::size_t>(engine_->held())])},
+            {"marking", marking},
+            {"firings", engine_->firings()},
+            {"trace", {{"written", segment_->layout().trace.written()}, {"capacity", ipc::trace_ring_capacity}}}};
+  }
+
+  void require_breakpoints() const {
+    if (!config_.allow_breakpoints) {
+      throw ipc::ControlError("breakpoints_not_allowed", "cell '" + config_.cell + "' does not allow breakpoints (" +
+                                                             config_.file + " needs `allow_breakpoints: true`)");
+    }
+  }
+
+  /// `net`, `break` and `continue`: the tracer's verbs. They run on the engine thread, between two firings.
+  void register_trace_verbs() {
+    server_->register_verb("net", [this](const json&) { return post([this] { return net_json(); }); });
+    server_->register_verb("break", [this](const json& args) {
+      return post([this, args] {
+        require_breakpoints();
+        const std::string name = args.value("transition", "");
+        const auto t = net_->find_transition(name);
+        if (t < 0) {
+          throw ipc::ControlError("no_such_transition", "the net of cell '" + config_.cell + "' has no transition '" + name + "'");
+        }
+        const bool on = args.value("on", true);
+        engine_->set_breakpoint(static_cast<TransitionId>(t), on);
+        // Removing the breakpoint the engine holds at must not leave it held with nobody to continue it.
+        if (!on && engine_->held() == t) engine_->resume();
+        return json{{"transition", name}, {"on", on}};
+      });
+    });
+    server_->register_verb("continue", [this](const json&) {
+      return post([this] {
+        require_breakpoints();
+        const auto held = engine_->held();
+        if (held < 0 || !engine_->resume()) throw ipc::ControlError("not_held", "the engine of cell '" + config_.cell + "' is not held at a breakpoint");
+        return json{{"continued", net_->transition_ids[static_cast<std::size_t>(held)]}};
+      });
     });
   }
 

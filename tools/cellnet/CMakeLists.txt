@@ -12,6 +12,12 @@ add_library(cellnet_cli STATIC
   device_command.cpp
   analyze_command.cpp
   import_command.cpp
+  trace_command.cpp
+  tracer.cpp
+  trace_decoder.cpp
+  trace_record.cpp
+  chrome_trace.cpp
+  replay_command.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE cellnet::runtime cellnet::ipc CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)

@@ -11,6 +11,8 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_status_command());
   out.push_back(make_signal_command());
   out.push_back(make_ack_command());
+  out.push_back(make_trace_command());
+  out.push_back(make_replay_command());
   out.push_back(make_device_command());
   out.push_back(make_analyze_command());
   out.push_back(make_import_command());

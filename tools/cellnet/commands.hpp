@@ -27,6 +27,8 @@ std::unique_ptr<Command> make_status_command();
 std::unique_ptr<Command> make_signal_command();
 std::unique_ptr<Command> make_ack_command();
 std::unique_ptr<Command> make_device_command();
+std::unique_ptr<Command> make_trace_command();
+std::unique_ptr<Command> make_replay_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

@@ -44,6 +44,13 @@ struct AlarmEvent {
   double time;
 };
 
+/// The engine stopped before firing a transition that carries a breakpoint (it holds until resume()).
+struct HoldEvent {
+  TransitionId transition;
+  bool held;  ///< true when the hold begins, false when resume() lets it go
+  double time;
+};
+
 /// Receives what the engine does. Called on the thread that drives the engine, inside the call that caused it.
 class EngineObserver {
  public:
@@ -52,6 +59,7 @@ class EngineObserver {
   virtual void on_command(const CommandEvent& /*event*/) {}
   virtual void on_signal(const SignalEvent& /*event*/) {}
   virtual void on_alarm(const AlarmEvent& /*event*/) {}
+  virtual void on_hold(const HoldEvent& /*event*/) {}
 };
 
 /// One clause of the enabling rule that keeps a transition from firing (the answer to "why").
@@ -93,6 +101,15 @@ class Engine {
   /// Fires until no transition is enabled or `max_firings` were fired; returns how many fired.
   std::uint64_t run(std::uint64_t max_firings = UINT64_MAX) noexcept;
 
+  /// Arms or disarms a breakpoint: the engine holds (fires nothing at all) just before `t` would fire,
+  /// until resume(). Signals and statuses still arrive while held; they are tested after the resume.
+  /// @note One branch on the firing path while no breakpoint is armed.
+  void set_breakpoint(TransitionId t, bool armed) noexcept;
+  /// The transition the engine is held before, or -1 when it runs.
+  [[nodiscard]] std::int64_t held() const noexcept { return held_; }
+  /// Lets a held engine go on: the held transition fires (if still enabled) on the next step. False when not held.
+  bool resume() noexcept;
+
   /// Tokens per place.
   [[nodiscard]] std::span<const std::uint32_t> marking() const { return tokens_; }
   /// Current value of a signal.
@@ -130,6 +147,8 @@ class Engine {
   };
 
   void enqueue(TransitionId t) noexcept;
+  void enqueue_front(TransitionId t) noexcept;
+  [[nodiscard]] bool hits_breakpoint(TransitionId t) noexcept;
   void touch_place(PlaceId p) noexcept;
   void change_signal(SignalId s, bool value) noexcept;
   [[nodiscard]] bool gate_true(const CompiledGate& gate) const noexcept;
@@ -168,6 +187,10 @@ class Engine {
   double now_ = 0;
   std::uint64_t firing_seq_ = 0;
   std::uint64_t command_seq_ = 0;
+  std::vector<std::uint8_t> breakpoint_;  ///< per transition, 1 when armed
+  std::uint32_t breakpoints_armed_ = 0;
+  std::int64_t held_ = -1;
+  std::int64_t pass_once_ = -1;  ///< resumed: this transition fires once despite its breakpoint
 };
 
 }  // namespace cellnet::core

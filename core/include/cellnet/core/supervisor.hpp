@@ -49,6 +49,8 @@ enum class TraceKind : std::uint32_t {
   SIGNAL = 4,   ///< subject: signal; values[0]: new value
   ALARM = 5,    ///< subject: alarm signal; values[0]: place
   DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
+  // 20 and up: breakpoints (kept apart from the kinds other parts append after 6).
+  HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
 };
 
 /// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and

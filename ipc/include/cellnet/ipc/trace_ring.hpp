@@ -124,6 +124,11 @@ class TraceReader {
     }
   }
 
+  /// Attaches to a ring at event number `position` (e.g. one a snapshot was taken at); events before it
+  /// are neither read nor counted as lost.
+  /// @note Any thread of any process; read-only access to the ring.
+  TraceReader(const TraceRing<Capacity>& ring, std::uint64_t position) noexcept : ring_(&ring), next_(position) {}
+
   /// Reads the next event, first skipping (and counting) any the writer has overwritten.
   /// @note The thread owning this reader; lock-free, never disturbs the writer.
   TraceReadStatus try_read(TraceEvent& out) noexcept {

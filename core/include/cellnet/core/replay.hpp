@@ -1,0 +1,38 @@
+#pragma once
+/// @file Replay: a recorded run's inputs (signals, end statuses, acknowledgements) fed to an engine again, for
+/// `cellnet replay`.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cellnet/core/engine.hpp"
+
+namespace cellnet::core {
+
+/// One input the cell received, in the order it received it.
+struct ReplayInput {
+  enum class Kind { SIGNAL, STATUS, ACK };
+  Kind kind = Kind::SIGNAL;
+  std::string name;  ///< signal (SIGNAL, ACK) or action place (STATUS)
+  bool value = false;                         ///< SIGNAL
+  CommandStatus status = CommandStatus::DONE;  ///< STATUS
+  double time = 0;         ///< cell clock, seconds
+  std::uint64_t batch = 0;  ///< inputs with the same batch reached the engine with no firing between them
+};
+
+/// What the engine did with the inputs.
+struct ReplayResult {
+  std::vector<TransitionId> firings;  ///< in firing order
+  std::vector<double> firing_times;   ///< cell clock of each firing
+  std::vector<std::string> notes;     ///< inputs the net has no use for (unknown names, no running command)
+  bool limit_reached = false;         ///< stopped at max_firings
+};
+
+/// Runs `net` from its initial marking: fires what is enabled, then for each batch moves the clock to the
+/// batch's time (timeouts fire there), applies its inputs and fires until quiescent.
+ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::vector<ReplayInput>& inputs,
+                           std::uint64_t max_firings);
+
+}  // namespace cellnet::core

@@ -1,0 +1,63 @@
+// Replay of recorded inputs against a net: the engine alone, no devices, in the recorded order and batches.
+#include "cellnet/core/replay.hpp"
+
+#include <algorithm>
+
+namespace cellnet::core {
+namespace {
+
+/// Collects the firings.
+class FiringLog final : public EngineObserver {
+ public:
+  explicit FiringLog(ReplayResult& result) : result_(result) {}
+  void on_fire(const FiringEvent& e) override {
+    result_.firings.push_back(e.transition);
+    result_.firing_times.push_back(e.time);
+  }
+
+ private:
+  ReplayResult& result_;
+};
+
+}  // namespace
+
+ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::vector<ReplayInput>& inputs,
+                           std::uint64_t max_firings) {
+  ReplayResult result;
+  FiringLog log(result);
+  Engine engine(net);
+  engine.add_observer(&log);
+  auto budget = [&] { return max_firings - std::min<std::uint64_t>(max_firings, result.firings.size()); };
+  engine.run(budget());
+  std::size_t i = 0;
+  while (i < inputs.size() && budget() > 0) {
+    const std::uint64_t batch = inputs[i].batch;
+    engine.advance_time(inputs[i].time);
+    for (; i < inputs.size() && inputs[i].batch == batch; ++i) {
+      const ReplayInput& input = inputs[i];
+      if (input.kind == ReplayInput::Kind::STATUS) {
+        const auto place = net->find_place(input.name);
+        if (place < 0 || !engine.report_status(static_cast<PlaceId>(place), input.status)) {
+          result.notes.push_back("status of '" + input.name + "' at " + std::to_string(input.time) +
+                                 " s: no command of that place was running; ignored");
+        }
+        continue;
+      }
+      const auto signal = net->find_signal(input.name);
+      if (signal < 0) {
+        result.notes.push_back("signal '" + input.name + "': not in this net; ignored");
+        continue;
+      }
+      if (input.kind == ReplayInput::Kind::ACK) {
+        engine.acknowledge(static_cast<SignalId>(signal));
+      } else {
+        engine.set_signal(static_cast<SignalId>(signal), input.value);
+      }
+    }
+    engine.run(budget());
+  }
+  result.limit_reached = budget() == 0;
+  return result;
+}
+
+}  // namespace cellnet::core

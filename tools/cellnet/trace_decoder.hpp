@@ -1,0 +1,63 @@
+#pragma once
+// Names for the trace ring's numbers: the net tables a cell sends (`net` verb), and the decoding of each
+// ipc::TraceEvent into one JSON object (the --json line and the record line) and one readable line.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cellnet/ipc/trace_ring.hpp"
+
+namespace cellnet::cli {
+
+/// A signal of the traced net.
+struct TracedSignal {
+  std::string name;
+  std::string kind;  ///< signal, place, done, failed, timeout
+  bool alarm = false;  ///< an action's alarm signal (raised by a timeout, cleared by ack)
+};
+
+/// The net of a running cell as its `net` answer describes it.
+struct NetTables {
+  nlohmann::json raw;  ///< the answer itself, kept whole for the record header
+  std::vector<std::string> places, transitions, devices;
+  std::vector<std::int64_t> place_device;  ///< -1 when the place has no action
+  std::vector<std::string> place_command;
+  std::vector<TracedSignal> signals;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> inputs, outputs;  ///< (place, weight)
+  std::int64_t clock_origin_ns = 0;
+  double time_scale = 1;
+
+  /// Reads a `net` answer; throws nlohmann::json::exception when it is malformed.
+  static NetTables from_json(const nlohmann::json& answer);
+  /// Cell-clock seconds of a trace time stamp.
+  [[nodiscard]] double cell_time(std::uint64_t time_ns) const;
+};
+
+/// Turns trace events into JSON objects, following the marking through the firings.
+class TraceDecoder {
+ public:
+  /// `marking` is the marking at the first event that will be decoded.
+  TraceDecoder(const NetTables& tables, std::vector<std::uint32_t> marking);
+  /// The objects for event number `n`: one, or for a firing two (`fire` and `marking`).
+  std::vector<nlohmann::json> decode(const ipc::TraceEvent& event, std::uint64_t n);
+
+ private:
+  [[nodiscard]] std::string name_of(const std::vector<std::string>& names, std::uint64_t index) const;
+  const NetTables& tables_;
+  std::vector<std::uint32_t> marking_;
+};
+
+/// The readable line of one decoded event (no newline).
+std::string event_line(const nlohmann::json& event);
+
+/// What `--device` and `--place` keep.
+struct TraceFilter {
+  std::string device;
+  std::string place;
+  /// True when the event concerns the device and the place asked for (an empty filter keeps everything).
+  [[nodiscard]] bool keeps(const nlohmann::json& event, const NetTables& tables) const;
+};
+
+}  // namespace cellnet::cli
