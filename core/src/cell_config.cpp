@@ -93,7 +93,7 @@ class ConfigParser {
     }
     check_keys(file_, root, "cell configuration",
                {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "segment", "autostart", "breakpoints",
-                "world"},
+                "allow_breakpoints", "world"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
@@ -132,6 +132,8 @@ class ConfigParser {
     }
     if (auto n = root["autostart"]) c.autostart = boolean(n, "`autostart`");
     if (auto n = root["breakpoints"]) c.allow_breakpoints = boolean(n, "`breakpoints`");
+    // The name DESIGN.md and `cellnet trace --break` use; `breakpoints` stays accepted.
+    if (auto n = root["allow_breakpoints"]) c.allow_breakpoints = boolean(n, "`allow_breakpoints`");
     if (auto n = root["world"]) {
       if (!n.IsMap()) {
         diag_.error(loc(file_, n), "`world` must be a mapping of simulation parameters");

@@ -6,3 +6,6 @@ if(CELLNET_ENABLE_ASAN)
   # (reported as skipped there), which keeps the sanitizer run short.
   target_compile_definitions(test_cli PRIVATE CELLNET_MCC_MAX_STATES=30000)
 endif()
+if(CELLNET_WITH_LTTNG)
+  target_compile_definitions(test_cli PRIVATE CELLNET_WITH_LTTNG)  # test_trace_lttng.cpp runs a session
+endif()

@@ -1,5 +1,7 @@
 #include "chrome_trace.hpp"
 
+#include <algorithm>
+
 namespace cellnet::cli {
 
 using nlohmann::json;

@@ -2,6 +2,7 @@
 // says where the firing sequences differ. Exit 0 when they are the same, 4 when they differ.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>

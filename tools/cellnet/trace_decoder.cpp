@@ -1,5 +1,6 @@
 #include "trace_decoder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cellnet/core/supervisor.hpp"

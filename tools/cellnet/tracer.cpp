@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -14,6 +15,7 @@
 
 #include "cell_client.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/control_socket.hpp"
 #include "chrome_trace.hpp"
 #include "cli.hpp"
 #include "trace_decoder.hpp"
@@ -30,6 +32,7 @@ extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 constexpr auto IDLE_SLEEP = std::chrono::microseconds(500);
 constexpr auto LIVENESS_PERIOD = std::chrono::milliseconds(20);
+constexpr auto NET_ANSWER_LIMIT = std::chrono::seconds(15);
 
 /// One tracing session: the mapping, the reader, the outputs.
 class Tracer {
@@ -46,9 +49,24 @@ class Tracer {
   }
 
  private:
+  /// Asks for the net tables; a cell still starting its devices answers "busy" (its engine loop has not
+  /// begun), so that is waited out, for as long as a cell may take to start.
+  int ask_net(json& answer) {
+    const auto deadline = std::chrono::steady_clock::now() + NET_ANSWER_LIMIT;
+    const std::string path = ipc::control_socket_path(ipc::segment_name(options_.cell));
+    for (;;) {
+      auto reply = ipc::control_request(path, {{"verb", "net"}, {"args", json::object()}});
+      const bool busy = reply.ok() && !reply.value().value("ok", false) && reply.value().contains("error") &&
+                        reply.value()["error"].value("code", "") == "busy";
+      if (!busy || std::chrono::steady_clock::now() >= deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return ask_cell(options_.cell, "net", json::object(), answer);
+  }
+
   int connect() {
     json answer;
-    if (int rc = ask_cell(options_.cell, "net", json::object(), answer); rc != OK) return rc;
+    if (int rc = ask_net(answer); rc != OK) return rc;
     try {
       tables_ = NetTables::from_json(answer);
     } catch (const json::exception& error) {
@@ -76,6 +94,8 @@ class Tracer {
     decoder_.emplace(tables_, std::move(marking));
     reader_.emplace(segment_->layout().trace, start_);
     if (answer.contains("held") && answer["held"].is_string()) held_ = answer["held"].get<std::string>();
+    err_ << "trace: following cell " << options_.cell << " (net " << answer.at("net").value("name", "") << ") from event "
+         << start_ << (start_ == 0 ? ", its start" : ", now") << "\n";
     return OK;
   }
 
