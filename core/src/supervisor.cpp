@@ -521,7 +521,7 @@ class Supervisor final : public EngineObserver {
     json marking = json::array();
     for (PlaceId p = 0; p < net_->place_count(); ++p) marking.push_back(engine_->marking()[p]);
     return {{"cell", config_.cell},
-            {"net", {{"name", net_->name}, {"file", net_->file}}},
+            {"net", {{"name", net_->name}, {"file", std::filesystem::absolute(net_->file).string()}}},
             {"config", std::filesystem::absolute(config_.file).string()},
             {"places", places},
             {"transitions", transitions},

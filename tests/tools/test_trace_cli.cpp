@@ -75,6 +75,16 @@ std::uint64_t firings_of(const std::string& cell, const std::filesystem::path& d
   return json::parse(r.out)["firings"].get<std::uint64_t>();
 }
 
+/// Waits until the cell has fired `firings` times, then stops it in order (SIGTERM); its exit code, or -2 when
+/// the firings never came.
+int finish_cell(BackgroundCellnet& run, const std::string& cell, const std::filesystem::path& dir,
+                std::uint64_t firings) {
+  const bool reached = eventually([&] { return firings_of(cell, dir) >= firings; }, std::chrono::seconds(120));
+  run.signal(SIGTERM);
+  const int rc = run.wait();
+  return reached ? rc : -2;
+}
+
 TEST(CliTrace, NoSuchCellExitsFive) {
   const auto dir = scratch_dir();
   const auto r = run_cellnet("trace " + cell_name("none"), dir);
@@ -85,7 +95,7 @@ TEST(CliTrace, NoSuchCellExitsFive) {
 TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
   const auto dir = scratch_dir();
   const std::string cell = write_loop_cell(dir, "sees", 20, false, false, "start");
-  BackgroundCellnet run({"run", "cell.yaml", "--until-idle"}, dir, "cell");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
   BackgroundCellnet text({"trace", cell}, dir, "text");
@@ -94,7 +104,7 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
     ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; })) << t->err();
   }
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
-  ASSERT_EQ(run.wait(), 0) << run.out() << run.err();
+  ASSERT_EQ(finish_cell(run, cell, dir, 60), 0) << run.out() << run.err();
   ASSERT_EQ(tracer.wait(), 0) << tracer.err();
   ASSERT_EQ(text.wait(), 0) << text.err();
   ASSERT_EQ(by_device.wait(), 0) << by_device.err();
@@ -135,20 +145,20 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   // Once without tracers, for the reference.
   std::string reference;
   {
-    BackgroundCellnet run({"run", "cell.yaml", "--until-idle"}, dir, "alone");
+    BackgroundCellnet run({"run", "cell.yaml"}, dir, "alone");
     ASSERT_TRUE(cell_up(cell, dir)) << run.err();
     ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
-    ASSERT_EQ(run.wait(), 0) << run.err();
+    ASSERT_EQ(finish_cell(run, cell, dir, 3 * fuel), 0) << run.err();
     reference = run.out();
   }
-  BackgroundCellnet run({"run", "cell.yaml", "--until-idle"}, dir, "cell");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet recorder({"trace", cell, "--json", "--record", "run.rec"}, dir, "recorder");
   ASSERT_TRUE(eventually([&] { return recorder.out().find("\"type\":\"device\"") != std::string::npos; }));
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   // Tracers come and go while the cell fires.
   int churned = 0;
-  while (run.wait(std::chrono::milliseconds(1)) < 0 && churned < 12) {
+  while (firings_of(cell, dir) < 3 * fuel && churned < 12) {
     std::vector<std::unique_ptr<BackgroundCellnet>> group;
     for (int i = 0; i < 3; ++i) {
       std::vector<std::string> args = {"trace", cell};
@@ -169,7 +179,7 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
     }
     ++churned;
   }
-  ASSERT_EQ(run.wait(), 0) << run.err();
+  ASSERT_EQ(finish_cell(run, cell, dir, 3 * fuel), 0) << run.err();
   ASSERT_EQ(recorder.wait(), 0) << recorder.err();
   EXPECT_GT(churned, 0);
   // "N firings" and the final marking of the supervisor's summary.
@@ -235,12 +245,12 @@ TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
 TEST(CliReplay, ARecordReplaysTheSameAgainstItsNetAndDiffersAtTheRightFiringAgainstAChangedOne) {
   const auto dir = scratch_dir();
   const std::string cell = write_loop_cell(dir, "replay", 10, false, false, "start");
-  BackgroundCellnet run({"run", "cell.yaml", "--until-idle"}, dir, "cell");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet recorder({"trace", cell, "--record", "run.rec", "--chrome", "run.json"}, dir, "recorder");
   ASSERT_TRUE(eventually([&] { return read_all(dir / "run.rec").find("\"type\":\"device\"") != std::string::npos; }));
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
-  ASSERT_EQ(run.wait(), 0) << run.err();
+  ASSERT_EQ(finish_cell(run, cell, dir, 30), 0) << run.err();
   ASSERT_EQ(recorder.wait(), 0) << recorder.err();
 
   const auto header = json::parse(read_all(dir / "run.rec").substr(0, read_all(dir / "run.rec").find('\n')));
@@ -300,7 +310,7 @@ TEST(CliReplay, ARecordThatIsNotOneIsRefused) {
 TEST(CliTrace, BreakpointHoldsTheEngineUntilContinuedByEnterOrByAnotherClient) {
   const auto dir = scratch_dir();
   const std::string cell = write_loop_cell(dir, "break", 3, false, true, "start");
-  BackgroundCellnet run({"run", "cell.yaml", "--until-idle"}, dir, "cell");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet tracer({"trace", cell, "--json", "--break", "back"}, dir, "tracer", true);
   ASSERT_TRUE(eventually([&] { return tracer.err().find("breakpoint at back") != std::string::npos; })) << tracer.err();
@@ -325,7 +335,7 @@ TEST(CliTrace, BreakpointHoldsTheEngineUntilContinuedByEnterOrByAnotherClient) {
   // A tracer that leaves takes its breakpoint with it and lets the held engine go.
   tracer.signal(SIGINT);
   EXPECT_EQ(tracer.wait(), 0) << tracer.err();
-  ASSERT_EQ(run.wait(), 0) << run.err();
+  ASSERT_EQ(finish_cell(run, cell, dir, 9), 0) << run.err();
   EXPECT_NE(run.out().find("9 firings"), std::string::npos) << run.out();
   const auto not_held = run_cellnet("trace " + cell + " --continue", dir);
   EXPECT_EQ(not_held.exit_code, 5);  // the cell is gone
@@ -334,7 +344,7 @@ TEST(CliTrace, BreakpointHoldsTheEngineUntilContinuedByEnterOrByAnotherClient) {
 TEST(CliTrace, BreakpointsAreRefusedUnlessTheCellAllowsThem) {
   const auto dir = scratch_dir();
   const std::string cell = write_loop_cell(dir, "nobreak", 3, false, false, "start");
-  BackgroundCellnet run({"run", "cell.yaml", "--until-idle"}, dir, "cell");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   const auto r = run_cellnet("trace " + cell + " --break back", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
@@ -342,7 +352,7 @@ TEST(CliTrace, BreakpointsAreRefusedUnlessTheCellAllowsThem) {
   const auto c = run_cellnet("trace " + cell + " --continue", dir);
   EXPECT_EQ(c.exit_code, 1) << c.err;
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
-  ASSERT_EQ(run.wait(), 0) << run.err();
+  ASSERT_EQ(finish_cell(run, cell, dir, 9), 0) << run.err();
   EXPECT_NE(run.out().find("9 firings"), std::string::npos) << run.out();
 }
 
