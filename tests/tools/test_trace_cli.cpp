@@ -248,7 +248,8 @@ TEST(CliReplay, ARecordReplaysTheSameAgainstItsNetAndDiffersAtTheRightFiringAgai
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet recorder({"trace", cell, "--record", "run.rec", "--chrome", "run.json"}, dir, "recorder");
-  ASSERT_TRUE(eventually([&] { return read_all(dir / "run.rec").find("\"type\":\"device\"") != std::string::npos; }));
+  ASSERT_TRUE(eventually([&] { return read_all(dir / "run.rec").find("\"type\":\"device\"") != std::string::npos; }))
+      << recorder.err();
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   ASSERT_EQ(finish_cell(run, cell, dir, 30), 0) << run.err();
   ASSERT_EQ(recorder.wait(), 0) << recorder.err();

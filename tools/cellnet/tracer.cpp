@@ -216,6 +216,7 @@ class Tracer {
     for (;;) {
       if (drain()) continue;
       out_.flush();
+      if (record_.is_open()) record_.flush();  // a record read while it is written (tail -f) is whole lines
       if (!out_) return "output closed";
       if (g_interrupted.load()) return "interrupted";
       poll_stdin();
