@@ -40,8 +40,16 @@ TEST(CliLttng, ASessionSeesTheFiringsCommandsAndStatusesOfACell) {
   if (shell("command -v lttng && command -v babeltrace2 && command -v lttng-sessiond").exit_code != 0) {
     GTEST_SKIP() << "lttng-tools or babeltrace2 is not installed (tools/setup.sh installs them)";
   }
-  // A session daemon may already run (one per machine for root); starting a second one fails harmlessly.
-  shell("lttng-sessiond --daemonize");
+  // A session daemon may already run (one per machine for root): then it is used and left alone. One this
+  // test starts, it stops again (its pid file is the daemon's own, in its run directory).
+  const bool already_running = shell("pgrep -x lttng-sessiond").exit_code == 0;
+  if (!already_running) shell("lttng-sessiond --daemonize");
+  struct StopOurDaemon {
+    bool ours;
+    ~StopOurDaemon() {
+      if (ours) shell("kill \"$(cat /var/run/lttng/lttng-sessiond.pid 2>/dev/null || cat \"$HOME/.lttng/lttng-sessiond.pid\")\"");
+    }
+  } stop_our_daemon{!already_running};
   const auto dir = scratch_dir();
   const std::string cell = "t" + std::to_string(getpid()) + "-lttng";
   const std::string session = "cellnet-" + cell;

@@ -22,6 +22,8 @@ using nlohmann::json;
 
 /// Firings shown on each side of the first difference.
 constexpr std::size_t CONTEXT = 3;
+/// Notes printed before the rest is summed up.
+constexpr std::size_t MAX_NOTES = 5;
 
 /// The inputs of a record (signals from outside the net, end statuses, acknowledgements) and its firings.
 struct RecordedRun {
@@ -140,7 +142,8 @@ class ReplayCommand final : public Command {
       std::cout << j.dump() << "\n";
       return same ? OK : REQUIREMENT;
     }
-    for (const auto& n : notes) std::cout << "replay: note: " << n << "\n";
+    for (std::size_t i = 0; i < notes.size() && i < MAX_NOTES; ++i) std::cout << "replay: note: " << notes[i] << "\n";
+    if (notes.size() > MAX_NOTES) std::cout << "replay: note: ... and " << notes.size() - MAX_NOTES << " more (--json lists all)\n";
     std::cout << "replay: " << record_file_ << " (" << run.firings.size() << " firings, " << run.inputs.size()
               << " inputs) against " << net_path << ": " << replayed.size() << " firings replayed\n";
     if (same) {
