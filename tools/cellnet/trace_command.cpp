@@ -22,7 +22,7 @@ class TraceCommand final : public Command {
     sub->add_option("--device", options_.device, "show only this device's commands, statuses, alarms and attachments");
     sub->add_option("--place", options_.place, "show only events of this place (firings that change it, its commands)");
     sub->add_option("--break", options_.breaks,
-                    "hold the engine before TRANSITION fires, until Enter (or --continue); needs allow_breakpoints")
+                    "hold the engine before TRANSITION fires, until Enter (or --continue); repeatable; needs allow_breakpoints")
         ->allow_extra_args(false);
     sub->add_flag("--continue", continue_, "let the held engine of CELL go on, then exit");
     return sub;
