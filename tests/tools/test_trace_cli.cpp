@@ -218,11 +218,19 @@ TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
   std::uint64_t lost = 0;
   std::int64_t previous_n = -1;
   std::uint64_t pending_loss = 0;
+  bool marking_after_loss = false;
   for (const auto& e : events) {
     if (e["type"] == "lost") {
       pending_loss += e["count"].get<std::uint64_t>();
       lost += e["count"].get<std::uint64_t>();
       continue;
+    }
+    if (e["type"] == "marking") {
+      // The loop holds exactly one token in idle, work or rest: a marking followed wrongly across the loss
+      // (instead of asked anew) would show none or two.
+      const auto& marked = e["marked"];
+      EXPECT_EQ(marked.contains("idle") + marked.contains("work") + marked.contains("rest"), 1) << e.dump();
+      if (lost > 0) marking_after_loss = true;
     }
     if (!e.contains("n")) continue;
     const auto n = e["n"].get<std::int64_t>();
@@ -237,6 +245,7 @@ TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
     previous_n = n;
   }
   EXPECT_GT(lost, 0U);
+  EXPECT_TRUE(marking_after_loss);
   EXPECT_EQ(events.back()["type"], "end");
   EXPECT_EQ(events.back()["lost"].get<std::uint64_t>(), lost);
   EXPECT_NE(tracer.err().find(std::to_string(lost) + " lost"), std::string::npos) << tracer.err();

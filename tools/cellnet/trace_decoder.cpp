@@ -46,6 +46,12 @@ TraceDecoder::TraceDecoder(const NetTables& tables, std::vector<std::uint32_t> m
   marking_.resize(tables_.places.size(), 0);
 }
 
+void TraceDecoder::set_marking(std::vector<std::uint32_t> marking) {
+  marking_ = std::move(marking);
+  marking_.resize(tables_.places.size(), 0);
+  marking_known_ = true;
+}
+
 std::string TraceDecoder::name_of(const std::vector<std::string>& names, std::uint64_t index) const {
   return index < names.size() ? names[index] : "#" + std::to_string(index);
 }
@@ -63,7 +69,7 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
       j["transition"] = name_of(tables_.transitions, e.subject);
       j["seq"] = e.values[0];
       out.push_back(j);
-      if (e.subject < tables_.transitions.size()) {
+      if (marking_known_ && e.subject < tables_.transitions.size()) {
         json changed = json::object();
         for (const auto& [p, w] : tables_.inputs[e.subject]) marking_[p] -= std::min(marking_[p], w);
         for (const auto& [p, w] : tables_.outputs[e.subject]) marking_[p] += w;

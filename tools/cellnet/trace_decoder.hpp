@@ -40,13 +40,18 @@ class TraceDecoder {
  public:
   /// `marking` is the marking at the first event that will be decoded.
   TraceDecoder(const NetTables& tables, std::vector<std::uint32_t> marking);
-  /// The objects for event number `n`: one, or for a firing two (`fire` and `marking`).
+  /// The objects for event number `n`: one, or for a firing whose marking is known two (`fire`, `marking`).
   std::vector<nlohmann::json> decode(const ipc::TraceEvent& event, std::uint64_t n);
+  /// Lost events make the marking unknown: no `marking` objects until set_marking().
+  void forget_marking() { marking_known_ = false; }
+  /// The marking at the next event to be decoded.
+  void set_marking(std::vector<std::uint32_t> marking);
 
  private:
   [[nodiscard]] std::string name_of(const std::vector<std::string>& names, std::uint64_t index) const;
   const NetTables& tables_;
   std::vector<std::uint32_t> marking_;
+  bool marking_known_ = true;
 };
 
 /// The readable line of one decoded event (no newline).

@@ -149,7 +149,20 @@ class Tracer {
     return rc == OK;
   }
 
+  /// After a loss the marking is known again from the cell's answer at ring position `written` on.
+  void ask_for_marking() {
+    decoder_->forget_marking();
+    json answer;
+    if (!ask_cell_quietly("net", json::object(), answer)) return;
+    resync_at_ = answer.at("trace").at("written").get<std::uint64_t>();
+    resync_marking_ = answer.at("marking").get<std::vector<std::uint32_t>>();
+  }
+
   void handle(const ipc::TraceEvent& event, std::uint64_t n) {
+    if (resync_at_ && n >= *resync_at_) {
+      decoder_->set_marking(std::move(resync_marking_));
+      resync_at_.reset();
+    }
     for (const json& decoded : decoder_->decode(event, n)) {
       if (record_.is_open()) record_ << decoded.dump() << "\n";
       if (chrome_) chrome_->add(decoded);
@@ -174,6 +187,7 @@ class Tracer {
     reported_lost_ = reader_->lost();
     const json line = {{"type", "lost"}, {"count", count}, {"total", reported_lost_}};
     if (record_.is_open()) record_ << line.dump() << "\n";
+    ask_for_marking();
     if (options_.json) {
       out_ << line.dump() << "\n";
     } else {
@@ -262,6 +276,8 @@ class Tracer {
   std::vector<std::string> armed_;
   std::string held_;
   bool stdin_closed_ = false;
+  std::optional<std::uint64_t> resync_at_;  ///< after a loss: where the marking below holds
+  std::vector<std::uint32_t> resync_marking_;
 };
 
 }  // namespace
