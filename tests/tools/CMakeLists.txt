@@ -9,3 +9,6 @@ if(CELLNET_ENABLE_ASAN)
   # test_cli_liveops: 1000 reloads in the main tree, 200 under the sanitizers (each is a cellnet process).
   target_compile_definitions(test_cli PRIVATE CELLNET_RELOAD_COUNT=200)
 endif()
+if(CELLNET_WITH_LTTNG)
+  target_compile_definitions(test_cli PRIVATE CELLNET_WITH_LTTNG)  # test_trace_lttng.cpp runs a session
+endif()

@@ -31,6 +31,8 @@ std::unique_ptr<Command> make_vision_command();
 std::unique_ptr<Command> make_translate_command();
 std::unique_ptr<Command> make_why_command();
 std::unique_ptr<Command> make_reload_command();
+std::unique_ptr<Command> make_trace_command();
+std::unique_ptr<Command> make_replay_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

@@ -57,6 +57,8 @@ enum class TraceKind : std::uint32_t {
   FORCE = 8,    ///< subject: signal; values[0]: 1 forced, 0 released; values[1]: the value it has now
   RELOAD = 9,   ///< subject: new generation; values[0]: old content hash; values[1]: new content hash;
                 ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
+  // 20 and up: breakpoints (kept apart from the kinds other parts append after 6).
+  HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
 };
 
 /// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and
