@@ -7,6 +7,10 @@ add_library(cellnet_core
   src/net_loader.cpp
   src/compiled_net.cpp
   src/engine.cpp
+  src/engine_state.cpp
+  src/journal_record.cpp
+  src/journal_writer.cpp
+  src/journal_reader.cpp
   src/yaml_net_writer.cpp
   src/dot_writer.cpp
   src/table_writer.cpp

@@ -92,8 +92,8 @@ class ConfigParser {
       return c;
     }
     check_keys(file_, root, "cell configuration",
-               {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "segment", "autostart", "breakpoints",
-                "world"},
+               {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment", "autostart",
+                "breakpoints", "world"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
@@ -117,6 +117,7 @@ class ConfigParser {
     if (auto n = root["devices"]) parse_devices(n, c);
     if (auto n = root["limits"]) parse_limits(n, c.limits);
     if (auto n = root["journal"]) c.journal = path(n, "`journal`");
+    if (auto n = root["journal_sync"]) parse_journal_sync(n, c.journal_sync);
     if (auto n = root["segment"]) {
       if (n.IsMap()) {
         check_keys(file_, n, "`segment`", {"mode"}, diag_);
@@ -235,6 +236,41 @@ class ConfigParser {
         }
       }
       c.devices.push_back(std::move(dev));
+    }
+  }
+
+  /// `journal_sync: every`, `journal_sync: batch`, or `journal_sync: {batch_records: 64, batch_ms: 50}`.
+  void parse_journal_sync(const YAML::Node& n, JournalSyncPolicy& policy) {
+    if (n.IsScalar()) {
+      const std::string mode = n.Scalar();
+      if (mode == "every" || mode == "batch") {
+        policy.every = mode == "every";
+      } else {
+        diag_.error(loc(file_, n), "unknown journal_sync '" + mode + "' (expected every, batch, or {batch_records: N, batch_ms: M})");
+      }
+      return;
+    }
+    if (!n.IsMap()) {
+      diag_.error(loc(file_, n), "`journal_sync` must be every, batch, or {batch_records: N, batch_ms: M}");
+      return;
+    }
+    check_keys(file_, n, "`journal_sync`", {"batch_records", "batch_ms"}, diag_);
+    policy.every = false;
+    if (auto v = n["batch_records"]) {
+      auto x = number(v, "`journal_sync.batch_records`");
+      if (x && (*x < 1 || *x > 1e6 || *x != static_cast<double>(static_cast<std::uint32_t>(*x)))) {
+        diag_.error(loc(file_, v), "`journal_sync.batch_records` must be a whole number from 1 to 1000000");
+      } else if (x) {
+        policy.batch_records = static_cast<std::uint32_t>(*x);
+      }
+    }
+    if (auto v = n["batch_ms"]) {
+      auto x = number(v, "`journal_sync.batch_ms`");
+      if (x && !(*x > 0 && *x <= 60000)) {
+        diag_.error(loc(file_, v), "`journal_sync.batch_ms` must be more than 0 and at most 60000");
+      } else if (x) {
+        policy.batch_ms = *x;
+      }
     }
   }
 

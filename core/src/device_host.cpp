@@ -1,7 +1,7 @@
 // The in-process device host: plugin calls on one thread, commands in and statuses out through the rings.
 #include "detail/device_host.hpp"
 
-#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -109,10 +109,13 @@ std::string DeviceHost::failure() const {
 
 void DeviceHost::push(const ipc::Message& message) {
   std::lock_guard lock(push_mutex_);
-  if (!handle_) return;
-  // A full ring is back-pressure: wait for the engine to drain it rather than drop a status.
+  if (const auto* signal = std::get_if<ipc::Signal>(&message)) last_signal_[signal->signal_id] = signal->value;
+  // Without a supervisor, a status is kept by the plugin's last command (asked after the re-attach) and a
+  // signal by last_signal_; nothing else would reach anyone.
+  if (!handle_ || (follow_limit_.count() > 0 && !handle_->connected())) return;
+  // A full ring is back-pressure: wait for the engine to drain it rather than drop a status, unless it is silent.
   while (ipc::send(handle_->to_engine(), message) == ipc::PushStatus::FULL) {
-    if (stopping_.load()) return;
+    if (stopping_.load() || supervisor_silent()) return;
     std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 }
@@ -131,6 +134,65 @@ void DeviceHost::serve(const ipc::Command& command) {
   }
 }
 
+void DeviceHost::answer_last_command() {
+  std::uint64_t seq = 0;
+  const auto state = library_->api().last_command(device_, &seq);
+  push(ipc::LastCommand{seq, static_cast<std::uint8_t>(state), attaches_ <= 1});
+}
+
+bool DeviceHost::supervisor_silent() const {
+  if (follow_limit_.count() <= 0) return false;
+  const std::uint64_t beat = segment_.layout().header.supervisor_beat_ns.load(std::memory_order_relaxed);
+  const std::uint64_t now = ipc::monotonic_ns();
+  return now > beat && now - beat > static_cast<std::uint64_t>(follow_limit_.count()) * 1000000ULL;
+}
+
+void DeviceHost::watch_supervisor() {
+  if (!supervisor_silent()) {
+    halted_ = false;
+    return;
+  }
+  if (halted_) return;
+  halted_ = true;
+  const std::uint64_t beat = segment_.layout().header.supervisor_beat_ns.load(std::memory_order_relaxed);
+  std::cerr << "device " << name_ << ": supervisor silent for " << (ipc::monotonic_ns() - beat) / 1000000ULL
+            << " ms (limit " << follow_limit_.count() << " ms): stopping its motion\n";
+  library_->api().stop(device_);
+}
+
+void DeviceHost::reattach() {
+  if (handle_) {
+    std::cerr << "device " << name_ << ": the supervisor let go of endpoint " << endpoint_
+              << "; waiting for a supervisor of the cell to attach to\n";
+    std::lock_guard lock(push_mutex_);
+    handle_.reset();
+  }
+  // Only a live supervisor answers an attach request; a resumed one took the segment over and holds its lock.
+  if (ipc::lock_holder(segment_.fd(), 0) == 0) return;
+  auto attached = ipc::EndpointHandle::attach(segment_, endpoint_, name_, std::chrono::milliseconds(2000));
+  if (!attached) return;  // tried again on the next turn
+  std::lock_guard lock(push_mutex_);
+  handle_ = std::make_unique<ipc::EndpointHandle>(std::move(attached.value()));
+  ++attaches_;
+  std::cerr << "device " << name_ << ": re-attached to the cell under generation " << handle_->generation() << "\n";
+  // The rings were reset: the engine hears every signal's latest value again.
+  for (const auto& [id, value] : last_signal_) {
+    (void)ipc::send(handle_->to_engine(), ipc::Signal{id, ipc::SignalKind::NUMBER, value});
+  }
+}
+
+bool DeviceHost::cell_gone() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_gone_check_) return false;
+  next_gone_check_ = now + std::chrono::milliseconds(200);
+  // A fresh start removes the stale segment and makes a new one; a clean stop removes it. Either way no
+  // supervisor will take ours over again.
+  struct stat named {};
+  struct stat ours {};
+  if (::stat(("/dev/shm/" + segment_.name()).c_str(), &named) != 0) return true;
+  return ::fstat(segment_.fd(), &ours) == 0 && (named.st_ino != ours.st_ino || named.st_dev != ours.st_dev);
+}
+
 void DeviceHost::loop() {
   auto attached = ipc::EndpointHandle::attach(segment_, endpoint_, name_, std::chrono::milliseconds(5000));
   if (!attached) {
@@ -141,38 +203,43 @@ void DeviceHost::loop() {
   {
     std::lock_guard lock(push_mutex_);
     handle_ = std::make_unique<ipc::EndpointHandle>(std::move(attached.value()));
+    ++attaches_;
   }
   const auto& api = library_->api();
   ipc::MessageDecoder decoder;
   auto frame = std::make_unique<ipc::ReceivedFrame>();
   ipc::WaitPolicy wait;
   wait.spin_iterations = 200;
-  const pid_t supervisor = segment_.layout().header.creator_pid.load();
-  const bool own_process = supervisor != getpid();
-  auto next_check = std::chrono::steady_clock::now();
+  const bool follows = follow_limit_.count() > 0;
   while (!stopping_.load()) {
-    ipc::Message message;
-    while (ipc::receive(handle_->to_device(), *frame, decoder, message) == ipc::ReceiveStatus::OK) {
-      if (const auto* command = std::get_if<ipc::Command>(&message)) {
-        serve(*command);
-      } else if (const auto* signal = std::get_if<ipc::Signal>(&message); signal && signal->signal_id == STOP_SIGNAL_ID) {
-        api.stop(device_);
+    if (follows) {
+      // A device in its own process outlives its supervisor, as a robot outlives a crashed cell controller:
+      // it stops its motion when the supervisor falls silent and serves the one that takes the cell over.
+      watch_supervisor();
+      if (!handle_ || !handle_->connected()) reattach();
+      if ((!handle_ || halted_) && cell_gone()) {
+        std::cerr << "device " << name_ << ": the cell's segment is gone (stopped, or started afresh); exiting\n";
+        break;
       }
     }
-    // A device in its own process stops its motion on its own when the supervisor is gone.
-    if (own_process && std::chrono::steady_clock::now() >= next_check) {
-      next_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
-      if (kill(supervisor, 0) != 0 && errno == ESRCH) {
-        std::cerr << "device " << name_ << ": supervisor (pid " << supervisor << ") is gone; stopping\n";
-        api.stop(device_);
-        break;
+    ipc::Message message;
+    while (handle_ && ipc::receive(handle_->to_device(), *frame, decoder, message) == ipc::ReceiveStatus::OK) {
+      if (const auto* command = std::get_if<ipc::Command>(&message)) {
+        serve(*command);
+      } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
+        if (signal->signal_id == STOP_SIGNAL_ID) api.stop(device_);
+        if (signal->signal_id == LAST_COMMAND_SIGNAL_ID) answer_last_command();
       }
     }
     if (api.step(device_, clock_.now()) == CELLNET_ERROR) {
       std::cerr << "device " << name_ << ": step() failed\n";
     }
-    handle_->beat();
-    handle_->to_device().wait_for_message(wait, std::chrono::steady_clock::now() + step_period_);
+    if (handle_) {
+      handle_->beat();
+      handle_->to_device().wait_for_message(wait, std::chrono::steady_clock::now() + step_period_);
+    } else {
+      std::this_thread::sleep_for(step_period_);
+    }
   }
   api.deactivate(device_);
   std::lock_guard lock(push_mutex_);

@@ -1,6 +1,8 @@
 // `cellnet device`: one device of a running cell in its own process, so a crashing plugin cannot take the
 // supervisor down. It asks the cell what to host, then serves through the same rings an in-process device uses.
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <ostream>
 
 #include "cellnet/core/net_loader.hpp"
@@ -70,6 +72,8 @@ int run_device(const DeviceOptions& options, std::ostream& err) {
     err << error << "\n";
     return 1;
   }
+  host.follow_supervisor(std::chrono::milliseconds(
+      static_cast<std::int64_t>(std::max(0.001, info.value("heartbeat_s", 0.1)) * 1000)));
   g_running_host.store(&host);
   host.run();
   g_running_host.store(nullptr);

@@ -12,20 +12,24 @@
 #include <cstdio>
 #include <cstring>
 
+#include <algorithm>
 #include <chrono>
 #include <future>
 #include <iomanip>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <queue>
 #include <sstream>
 #include <thread>
 
 #include "cellnet/core/engine.hpp"
+#include "cellnet/core/journal.hpp"
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"
+#include "detail/last_command.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -53,7 +57,10 @@ class Supervisor final : public EngineObserver {
     return loop();
   }
 
-  void on_fire(const FiringEvent& e) override { trace(TraceKind::FIRE, e.transition, {e.seq}); }
+  void on_fire(const FiringEvent& e) override {
+    trace(TraceKind::FIRE, e.transition, {e.seq});
+    if (journal_) journal_fired(e.transition);
+  }
 
   void on_command(const CommandEvent& e) override {
     const ActionBinding& action = net_->actions[e.action];
@@ -62,16 +69,19 @@ class Supervisor final : public EngineObserver {
     commands_[id] = Running{e.place, device, e.command_seq};
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
-    auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
-    const ipc::Command command{id, e.place, action.program, action.positions};
-    // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
-    while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+    // Write-ahead: a command no journal knows of never reaches a device, so a resume never sends one twice.
+    if (journal_) journal_->command_sent(e.place, e.command_seq, action.device, engine_->state());
+    send_command(device, id, e.place);
   }
 
-  void on_signal(const SignalEvent& e) override { trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U}); }
+  void on_signal(const SignalEvent& e) override {
+    trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U});
+    journal_dirty_ = true;
+  }
 
   void on_alarm(const AlarmEvent& e) override {
     ++alarms_;
+    journal_dirty_ = true;
     trace(TraceKind::ALARM, e.signal, {e.place});
     const std::string& name = net_->signals[e.signal].name;
     const bool handled = !net_->signal_touches[e.signal].empty();
@@ -92,6 +102,8 @@ class Supervisor final : public EngineObserver {
     std::map<std::string, std::string> params;
     std::unique_ptr<detail::DeviceHost> host;  ///< in-process only
     pid_t pid = -1;                            ///< process only, -1 when not running
+    bool adopted = false;  ///< a process that outlived the supervisor before us: not our child
+    bool answered = true;  ///< it told us the state of its last command since it attached
     std::chrono::steady_clock::time_point respawn_at{};
   };
 
@@ -99,6 +111,7 @@ class Supervisor final : public EngineObserver {
     PlaceId place;
     std::size_t device;
     std::uint64_t seq;
+    bool unconfirmed = false;  ///< restored from the journal: its device has not said yet what became of it
   };
 
   std::string stamp() const {
@@ -148,6 +161,7 @@ class Supervisor final : public EngineObserver {
       ok = false;
     }
     if (!ok) return false;
+    if (options_.resume && !read_journal_for_resume()) return false;
     const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
     auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, options_.resume});
     if (!segment) {
@@ -199,7 +213,9 @@ class Supervisor final : public EngineObserver {
       devices_.push_back(std::move(slot));
     }
     engine_ = std::make_unique<Engine>(net_);
+    if (resumed_) restore_from_journal();
     engine_->add_observer(this);
+    if (!config_.journal.empty() && !open_journal()) return false;
     monitor_ = std::make_unique<ipc::PeerMonitor>(
         *segment_, std::chrono::milliseconds(static_cast<std::int64_t>(config_.limits.heartbeat_s * 1000)));
     auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode);
@@ -210,6 +226,176 @@ class Supervisor final : public EngineObserver {
     server_ = std::move(server.value());
     register_verbs();
     return true;
+  }
+
+  // --- journal and resume ---------------------------------------------------------------------------------
+
+  /// Tells the devices the supervisor is alive (they stop their motion when it falls silent).
+  void beat() { segment_->layout().header.supervisor_beat_ns.store(ipc::monotonic_ns(), std::memory_order_relaxed); }
+
+  bool read_journal_for_resume() {
+    if (config_.journal.empty()) {
+      err_ << config_.file << ": --resume needs a journal: the cell configuration has no `journal:`\n";
+      return false;
+    }
+    auto read = read_journal(config_.journal, *net_, options_.resume_intact);
+    if (!read.image) {
+      err_ << read.error << "\n";
+      return false;
+    }
+    resumed_ = std::move(read.image);
+    if (!resumed_->damage.empty()) {
+      log_ << stamp() << "journal damaged: " << resumed_->damage << "; resuming from record "
+           << resumed_->records - 1 << ", the last intact one (--resume-intact)\n";
+    }
+    // The cell clock goes on from where it was, so that restored timeouts keep their meaning.
+    const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::steady_clock::now().time_since_epoch()).count();
+    clock_ = detail::CellClock(std::min<std::int64_t>(resumed_->clock_origin_ns, now), resumed_->time_scale);
+    return true;
+  }
+
+  void restore_from_journal() {
+    const JournalImage& image = *resumed_;
+    engine_->restore(image.engine);
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      const std::uint64_t seq = image.engine.running_command[p];
+      if (seq == 0) continue;
+      const auto device = device_of_action_[static_cast<std::size_t>(net_->place_action[p])];
+      commands_[static_cast<std::uint32_t>(seq)] = Running{p, device, seq, true};
+    }
+    commands_per_device_ = image.commands_per_device;
+    alarms_ = image.alarms;
+    std::string marked;
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      if (image.engine.tokens[p] > 0) marked += (marked.empty() ? "" : " ") + net_->place_ids[p];
+    }
+    for (SignalId s = 0; s < net_->signals.size(); ++s) {
+      const GateKind kind = net_->signals[s].kind;
+      if (engine_->signal(s) && (kind == GateKind::FAILED || kind == GateKind::TIMEOUT) &&
+          net_->signal_touches[s].empty()) {
+        unhandled_alarms_.push_back(net_->signals[s].name);
+      }
+    }
+    log_ << stamp() << "resumed from journal " << config_.journal << " (" << image.records << " records"
+         << (image.clean_stop ? ", ended by an orderly stop" : "") << "): " << image.engine.firing_seq
+         << " firings, marking: " << (marked.empty() ? "(empty)" : marked) << ", running commands: "
+         << commands_.size() << "\n";
+  }
+
+  bool open_journal() {
+    std::string error;
+    journal_ = resumed_ ? JournalWriter::resume(config_.journal, config_.journal_sync, net_, *resumed_, error)
+                        : JournalWriter::start(config_.journal, config_.journal_sync, net_, config_.cell,
+                                               clock_.origin_ns(), clock_.scale(), engine_->state(), error);
+    if (!journal_) err_ << error << "\n";
+    return journal_ != nullptr;
+  }
+
+  void journal_fired(TransitionId t) {
+    // The action places this firing marked: their commands follow at once (Engine::fire), journaled each.
+    std::vector<PlaceId> marked;
+    const auto tokens = engine_->marking();
+    for (const auto& out : net_->outputs[t]) {
+      if (net_->place_action[out.place] >= 0 && tokens[out.place] == out.weight) marked.push_back(out.place);
+    }
+    journal_->fired(t, engine_->state(), marked);
+  }
+
+  /// Puts a command on its device's ring; waits out back-pressure rather than lose it.
+  void send_command(std::size_t device, std::uint32_t id, PlaceId place) {
+    const ActionBinding& action = net_->actions[static_cast<std::size_t>(net_->place_action[place])];
+    auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
+    const ipc::Command command{id, place, action.program, action.positions};
+    while (ipc::send(ring, command) == ipc::PushStatus::FULL) {
+      beat();
+      std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+    }
+  }
+
+  /// After a device attached: ask it what became of its last command.
+  void ask_last_command(ipc::EndpointId endpoint) {
+    if (endpoint >= devices_.size()) return;
+    devices_[endpoint].answered = false;
+    auto& ring = segment_->layout().endpoints[endpoint].to_device;
+    const ipc::Signal ask{detail::LAST_COMMAND_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0};
+    for (int tries = 0; ipc::send(ring, ask) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
+      std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
+    }
+  }
+
+  /// The device's answer settles each command restored from the journal for it: never sent twice.
+  void settle_restored_commands(std::size_t device, const ipc::LastCommand& last) {
+    devices_[device].answered = true;
+    for (auto it = commands_.begin(); it != commands_.end();) {
+      Running& running = it->second;
+      if (running.device != device || !running.unconfirmed) {
+        ++it;
+        continue;
+      }
+      running.unconfirmed = false;
+      const auto verdict = detail::judge_restored_command(running.seq, last);
+      log_ << stamp() << "device " << devices_[device].name << " " << verdict.why << " (place "
+           << net_->place_ids[running.place] << ")\n";
+      using Kind = detail::CommandVerdict::Kind;
+      if (verdict.kind == Kind::SEND_AGAIN) send_command(device, it->first, running.place);
+      if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
+        const bool done = verdict.kind == Kind::DONE;
+        trace(TraceKind::STATUS, running.place, {running.seq, done ? 1U : 2U});
+        engine_->report_status(running.place, done ? CommandStatus::DONE : CommandStatus::FAILED, running.seq);
+        journal_dirty_ = true;
+        it = commands_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  /// Resume: the device processes that outlived the crashed supervisor keep their endpoints; they re-attach.
+  void adopt_surviving_processes() {
+    if (!resumed_ || segment_->origin() != ipc::SegmentOrigin::RESUMED) return;
+    for (auto& d : devices_) {
+      if (d.mode != DeviceMode::PROCESS) continue;
+      const auto& record = segment_->layout().endpoints[d.endpoint].record;
+      const auto state = static_cast<ipc::EndpointState>(record.state.load());
+      if (state == ipc::EndpointState::LOST || state == ipc::EndpointState::ATTACH_REQUESTED) {
+        d.pid = record.pid.load();
+        d.adopted = true;
+        log_ << stamp() << "device " << d.name << " (process " << d.pid << ") outlived the supervisor; waiting for it to re-attach\n";
+      }
+    }
+  }
+
+  /// True when an adopted process's liveness lock is gone (it is not our child: waitpid cannot tell).
+  bool adopted_gone(const DeviceSlot& d) const { return ipc::lock_holder(segment_->fd(), 1 + d.endpoint) == 0; }
+
+  /// Resume: waits (bounded) for every device's answer, then sends the commands no device was ever sent.
+  void finish_resume() {
+    if (!resumed_) return;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    auto all_answered = [&] {
+      return std::all_of(devices_.begin(), devices_.end(), [](const DeviceSlot& d) { return d.answered; });
+    };
+    while (!all_answered() && std::chrono::steady_clock::now() < deadline) {
+      beat();
+      handle_peer_events();
+      drain_devices();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    for (auto& [id, running] : commands_) {
+      if (!running.unconfirmed) continue;
+      // A device that does not answer cannot say what became of its command: the net's failed:PLACE decides.
+      log_ << stamp() << "device " << devices_[running.device].name << " did not say what became of command "
+           << running.seq << ": it fails\n";
+      running.unconfirmed = false;
+      engine_->report_status(running.place, CommandStatus::FAILED, running.seq);
+    }
+    forget_abandoned_commands();
+    for (PlaceId p : resumed_->unsent) {
+      log_ << stamp() << "place " << net_->place_ids[p] << " was marked but its command never went out: sending it\n";
+      engine_->start_command(p);
+    }
+    journal_dirty_ = true;
   }
 
   bool spawn(DeviceSlot& slot) {
@@ -249,23 +435,33 @@ class Supervisor final : public EngineObserver {
   }
 
   bool start_devices() {
+    adopt_surviving_processes();
     for (auto& d : devices_) {
       if (d.host) d.host->start();
-      if (d.mode == DeviceMode::PROCESS && !spawn(d)) return false;
+      if (d.mode == DeviceMode::PROCESS && !d.adopted && !spawn(d)) return false;
     }
     std::vector<bool> attached(devices_.size(), false);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    const auto started = std::chrono::steady_clock::now();
+    const auto deadline = started + std::chrono::seconds(10);
     std::size_t count = 0;
     while (count < devices_.size() && std::chrono::steady_clock::now() < deadline) {
+      beat();
       for (const auto& event : monitor_->poll()) {
         if (event.kind == ipc::PeerEventKind::ATTACHED && event.endpoint < attached.size() && !attached[event.endpoint]) {
           attached[event.endpoint] = true;
           ++count;
           trace(TraceKind::DEVICE, event.endpoint, {1});
+          ask_last_command(event.endpoint);
         }
       }
       for (auto& d : devices_) {
         if (device_failed(d)) return false;
+        if (d.adopted && !attached[d.endpoint] && std::chrono::steady_clock::now() > started + std::chrono::seconds(1) &&
+            adopted_gone(d)) {
+          log_ << stamp() << "device " << d.name << " (process " << d.pid << ") died before re-attaching\n";
+          d.adopted = false;
+          if (!spawn(d)) return false;
+        }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -276,7 +472,8 @@ class Supervisor final : public EngineObserver {
     log_ << stamp() << "cell '" << config_.cell << "' up: net " << net_->name << " (" << net_->place_count()
          << " places, " << net_->transition_count() << " transitions), " << devices_.size() << " devices, control "
          << server_->path() << "\n";
-    if (config_.autostart) {
+    finish_resume();
+    if (config_.autostart && !resumed_) {
       const auto start = net_->find_signal("start");
       if (start < 0) {
         log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
@@ -300,8 +497,11 @@ class Supervisor final : public EngineObserver {
           trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
           engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
           commands_.erase(it);
+          journal_dirty_ = true;
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           if (signal->signal_id < net_->signals.size()) engine_->set_signal(signal->signal_id, signal->value != 0.0);
+        } else if (const auto* last = std::get_if<ipc::LastCommand>(&message)) {
+          settle_restored_commands(d.endpoint, *last);
         }
       }
     }
@@ -336,6 +536,7 @@ class Supervisor final : public EngineObserver {
         if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), true);
       } else if (event.kind == ipc::PeerEventKind::ATTACHED) {
         trace(TraceKind::DEVICE, event.endpoint, {1});
+        ask_last_command(event.endpoint);
         if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), false);
       }
     }
@@ -462,6 +663,7 @@ class Supervisor final : public EngineObserver {
                     {"params", d.params},               {"net", config_.net},
                     {"plugin_dirs", config_.plugin_dirs}, {"clock_origin_ns", clock_.origin_ns()},
                     {"time_scale", clock_.scale()},     {"step_period_s", config_.limits.step_period_s},
+                    {"heartbeat_s", config_.limits.heartbeat_s},
                     {"config", config_.file}};
       }
       throw ipc::ControlError("no_such_device", "cell '" + config_.cell + "' has no device '" + name + "'");
@@ -507,7 +709,11 @@ class Supervisor final : public EngineObserver {
     }
     for (auto& d : devices_) {
       if (d.host) d.host->join();
-      if (d.pid > 0) {
+      if (d.pid > 0 && d.adopted) {
+        for (int i = 0; i < 200 && !adopted_gone(d); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!adopted_gone(d)) kill(d.pid, SIGKILL);
+        d.pid = -1;
+      } else if (d.pid > 0) {
         // A device process gets a moment to stop in order, then is killed.
         for (int i = 0; i < 200 && waitpid(d.pid, nullptr, WNOHANG) == 0; ++i) {
           std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -547,22 +753,44 @@ class Supervisor final : public EngineObserver {
         break;
       }
       if (g_requests.estop.exchange(false)) emergency_stop("SIGUSR1");
+      beat();
       handle_peer_events();
       respawn_lost_processes();
       drain_devices();
       run_tasks();
       engine_->advance_time(clock_.now());
       engine_->run();
+      if (journal_ && !journal_written()) {
+        exit_code = 3;
+        break;
+      }
       if (options_.until_idle && !unhandled_alarms_.empty()) {
         exit_code = 3;
         break;
       }
       if (options_.until_idle && idle()) break;
+      log_.flush();  // a log read while the cell runs (or after a SIGKILL) shows every line written so far
       std::this_thread::sleep_for(ENGINE_IDLE_SLEEP);
     }
     stop_devices();
+    if (journal_) {
+      journal_written();
+      journal_->stopped(engine_->state());
+    }
     print_summary(exit_code);
     return exit_code;
+  }
+
+  /// Journals what changed since the last record; false (with the reason logged) when the journal failed.
+  bool journal_written() {
+    if (journal_dirty_) {
+      journal_dirty_ = false;
+      journal_->changed(engine_->state(), alarms_);
+    }
+    journal_->tick();
+    if (journal_->failure().empty()) return true;
+    log_ << stamp() << "journal failed: " << journal_->failure() << "; stopping the cell (it could not be resumed)\n";
+    return false;
   }
 
   void print_summary(int exit_code) {
@@ -596,6 +824,9 @@ class Supervisor final : public EngineObserver {
   std::unique_ptr<Engine> engine_;
   std::unique_ptr<ipc::PeerMonitor> monitor_;
   std::unique_ptr<ipc::ControlServer> server_;
+  std::optional<JournalImage> resumed_;
+  std::unique_ptr<JournalWriter> journal_;
+  bool journal_dirty_ = false;
   std::unordered_map<std::uint32_t, Running> commands_;
   std::map<std::string, std::uint64_t> commands_per_device_;
   std::vector<std::string> unhandled_alarms_;

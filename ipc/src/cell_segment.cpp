@@ -197,6 +197,7 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
       header.total_size = sizeof(SegmentLayout);
       header.creator_pid.store(getpid(), std::memory_order_relaxed);
       header.generation.store(1, std::memory_order_relaxed);
+      header.supervisor_beat_ns.store(monotonic_ns(), std::memory_order_relaxed);
       options.cell.copy(header.cell_name, std::min(options.cell.size(), sizeof header.cell_name - 1));
       for (EndpointChannel& channel : layout->endpoints) {
         channel.record.generation.store(1, std::memory_order_relaxed);
@@ -248,6 +249,7 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
       auto* writable = static_cast<SegmentLayout*>(mapping->region.get_address());
       SegmentHeader& header = writable->header;
       header.creator_pid.store(getpid(), std::memory_order_relaxed);
+      header.supervisor_beat_ns.store(monotonic_ns(), std::memory_order_relaxed);
       const std::uint64_t generation = header.generation.fetch_add(1, std::memory_order_acq_rel) + 1;
       writable->trace.reset();
       for (std::size_t i = 0; i < max_endpoints; ++i) {

@@ -37,6 +37,13 @@ struct HeartbeatWire {
   std::int32_t pid;
   std::uint32_t endpoint;
 };
+struct LastCommandWire {
+  std::uint64_t seq;
+  std::uint8_t state;
+  std::uint8_t first_attach;
+  std::uint8_t reserved[6];
+};
+static_assert(sizeof(LastCommandWire) == 16);
 static_assert(sizeof(CommandWire) == 12 && sizeof(StatusWire) == 16 && sizeof(SignalWire) == 16);
 static_assert(sizeof(SampleWire) == 16 && sizeof(HeartbeatWire) == 16);
 static_assert(sizeof(CommandWire) + 2 * max_command_path <= max_message_payload);
@@ -140,6 +147,17 @@ DecodeResult decode_heartbeat(std::span<const std::byte> payload) noexcept {
   return DecodeResult{DecodeError::NONE, Heartbeat{wire.time_ns, wire.pid, wire.endpoint}};
 }
 
+DecodeResult decode_last_command(std::span<const std::byte> payload) noexcept {
+  if (payload.size() != sizeof(LastCommandWire)) {
+    return refuse(DecodeError::WRONG_SIZE);
+  }
+  const auto wire = load<LastCommandWire>(payload);
+  if (wire.state > 3 || wire.first_attach > 1) {
+    return refuse(DecodeError::BAD_FIELD);
+  }
+  return DecodeResult{DecodeError::NONE, LastCommand{wire.seq, wire.state, wire.first_attach == 1}};
+}
+
 }  // namespace
 
 std::string_view to_string(DecodeError error) noexcept {
@@ -163,7 +181,7 @@ DecodeResult decode(const FrameHeader& header, std::span<const std::byte> payloa
     return refuse(DecodeError::WRONG_SIZE);
   }
   if (header.type < static_cast<std::uint16_t>(MessageType::COMMAND) ||
-      header.type > static_cast<std::uint16_t>(MessageType::HEARTBEAT)) {
+      header.type > static_cast<std::uint16_t>(MessageType::LAST_COMMAND)) {
     return refuse(DecodeError::UNKNOWN_TYPE);
   }
   if (header.version != message_layout_version) {
@@ -180,6 +198,8 @@ DecodeResult decode(const FrameHeader& header, std::span<const std::byte> payloa
       return decode_sample(payload);
     case MessageType::HEARTBEAT:
       return decode_heartbeat(payload);
+    case MessageType::LAST_COMMAND:
+      return decode_last_command(payload);
   }
   return refuse(DecodeError::UNKNOWN_TYPE);
 }
@@ -223,6 +243,10 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
     EncodedMessage operator()(const Heartbeat& beat) const noexcept {
       const HeartbeatWire wire{beat.time_ns, beat.pid, beat.endpoint};
       return {static_cast<std::uint16_t>(MessageType::HEARTBEAT), store(wire, out)};
+    }
+    EncodedMessage operator()(const LastCommand& last) const noexcept {
+      const LastCommandWire wire{last.seq, last.state, static_cast<std::uint8_t>(last.first_attach ? 1 : 0), {}};
+      return {static_cast<std::uint16_t>(MessageType::LAST_COMMAND), store(wire, out)};
     }
   };
   return std::visit(Encoder{out}, message);

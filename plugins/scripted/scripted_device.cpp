@@ -5,6 +5,7 @@
 //   duration.GRASP: 2.5      ... one command name
 //   fail.GRASP: 3            the 3rd GRASP fails (failed:PLACE), the others end well
 //   set.part_present: 4.0    raises DEVICE.part_present 4 s (cell clock) after the device starts
+//   log_commands: true       logs a line for each command it starts (how tests see a command run once)
 #include <map>
 #include <string>
 
@@ -32,6 +33,12 @@ class ScriptedDevice final : public cellnet::plugin::Device {
         } else {
           pending_signals_[key.substr(4)] = *seconds;
         }
+      } else if (key == "log_commands") {
+        if (value != "true" && value != "false") {
+          error = "log_commands must be true or false, not '" + value + "'";
+          return false;
+        }
+        log_commands_ = value == "true";
       } else if (key.rfind("fail.", 0) == 0) {
         char* end = nullptr;
         const unsigned long nth = std::strtoul(value.c_str(), &end, 10);
@@ -51,6 +58,10 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   }
 
   cellnet_result start(const cellnet::plugin::Command& command) override {
+    if (log_commands_) {
+      host().log(1, "starts " + command.command + " (command " + std::to_string(command.seq) + ", place " +
+                        command.place + ")");
+    }
     const auto it = durations_.find(command.command);
     fails_ = ++counts_[command.command] == failures_[command.command];
     pending_.start(command.seq, host().now() + (it == durations_.end() ? default_duration_ : it->second));
@@ -89,6 +100,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   double started_ = 0;
   cellnet::plugin::TimedCommand pending_;
   bool fails_ = false;
+  bool log_commands_ = false;
 };
 
 }  // namespace

@@ -52,7 +52,13 @@ TEST_F(MessageRoundTrip, StatusSignalSampleAndHeartbeatKeepTheirFields) {
   auto beat = round_trip(Heartbeat{99, 1234, 2});
   ASSERT_TRUE(beat.ok());
   EXPECT_EQ(std::get<Heartbeat>(beat.message).pid, 1234);
-  EXPECT_EQ(sut_.accepted(), 4U);
+
+  auto last = round_trip(LastCommand{7, 2, false});
+  ASSERT_TRUE(last.ok());
+  EXPECT_EQ(std::get<LastCommand>(last.message).seq, 7U);
+  EXPECT_EQ(std::get<LastCommand>(last.message).state, 2U);
+  EXPECT_FALSE(std::get<LastCommand>(last.message).first_attach);
+  EXPECT_EQ(sut_.accepted(), 5U);
   EXPECT_EQ(sut_.refused(), 0U);
 }
 
@@ -100,11 +106,11 @@ TEST(MessageDecoder, WrongVersionIsRefusedAndCounted) {
 TEST(MessageDecoder, WrongSizeIsRefusedForEveryType) {
   MessageDecoder sut;
   const std::byte bytes[15] = {};
-  for (std::uint16_t type = 1; type <= 5; ++type) {
+  for (std::uint16_t type = 1; type <= 6; ++type) {
     EXPECT_EQ(sut.decode(*frame_of(type, message_layout_version, bytes)).error, DecodeError::WRONG_SIZE)
         << type;
   }
-  EXPECT_EQ(sut.refused(DecodeError::WRONG_SIZE), 5U);
+  EXPECT_EQ(sut.refused(DecodeError::WRONG_SIZE), 6U);
 }
 
 TEST(MessageDecoder, CommandWhosePathSizesDisagreeWithTheFrameIsRefused) {

@@ -1,4 +1,4 @@
-// `cellnet run CELL.yaml [--until-idle] [--resume] [--set KEY=VALUE ...]`: the supervisor.
+// `cellnet run CELL.yaml [--until-idle] [--resume [--resume-intact]] [--set KEY=VALUE ...]`: the supervisor.
 #include <unistd.h>
 
 #include <csignal>
@@ -32,7 +32,13 @@ class RunCommand final : public Command {
     sub->add_option("CELL", config_, "cell configuration (configs/*.yaml)")->required();
     sub->add_flag("--until-idle", options_.until_idle,
                   "exit 0 once the net is quiescent and no device is busy (3 on an unhandled alarm)");
-    sub->add_flag("--resume", options_.resume, "take over the segment of a crashed supervisor of this cell");
+    sub->add_flag("--resume", options_.resume,
+                  "go on after a crash from the cell's journal: its last marking, the stale segment, the device "
+                  "processes that outlived the supervisor");
+    sub->add_flag("--resume-intact", options_.resume_intact,
+                  "with --resume: when the journal is damaged, resume from its last intact record (the firings "
+                  "after it are lost; see README)")
+        ->needs("--resume");
     sub->add_option("--set", overrides_, "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5)");
     return sub;
   }

@@ -37,6 +37,8 @@ class CellClock {
 
 /// Signal id the engine sends a device to mean "stop all motion now" (emergency stop, alarm handling).
 inline constexpr std::uint32_t STOP_SIGNAL_ID = UINT32_MAX;
+/// Signal id the engine sends a device to ask for the state of its last command (answered with LastCommand).
+inline constexpr std::uint32_t LAST_COMMAND_SIGNAL_ID = UINT32_MAX - 1;
 
 /// One device: the plugin instance, its thread, its endpoint.
 /// @note Built and configured on the engine thread; its loop runs on its own thread; request_stop/estop from any.
@@ -53,8 +55,11 @@ class DeviceHost {
   std::string configure();
   /// Starts the device's thread, which attaches to the endpoint and serves commands.
   void start();
-  /// Serves on the calling thread until request_stop() or, in a device process, until the supervisor is gone.
+  /// Serves on the calling thread until request_stop() or, in a device process, until the cell's segment is gone.
   void run();
+  /// In a device process: stop the plugin's motion when the supervisor is silent longer than `limit`, and
+  /// outlive it, waiting for a supervisor of the cell to take the segment over (a resumed one) to re-attach.
+  void follow_supervisor(std::chrono::milliseconds limit) { follow_limit_ = limit; }
   /// Asks the thread to deactivate the device and end.
   void request_stop() noexcept { stopping_.store(true); }
   /// Waits for the thread.
@@ -70,6 +75,11 @@ class DeviceHost {
   void loop();
   void push(const ipc::Message& message);
   void serve(const ipc::Command& command);
+  void answer_last_command();
+  [[nodiscard]] bool supervisor_silent() const;
+  void watch_supervisor();
+  void reattach();
+  [[nodiscard]] bool cell_gone();
 
   std::string name_;
   std::unique_ptr<plugin::PluginLibrary> library_;
@@ -85,6 +95,11 @@ class DeviceHost {
   std::mutex push_mutex_;  ///< a plugin may report from its own threads; the ring has one producer
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> signals_dropped_{0};
+  std::chrono::milliseconds follow_limit_{0};  ///< 0: an in-process device, which shares its supervisor's fate
+  bool halted_ = false;                        ///< stop() was called for the supervisor's silence
+  std::uint64_t attaches_ = 0;
+  std::map<std::uint32_t, double> last_signal_;  ///< sent again after a re-attach: the rings were reset
+  std::chrono::steady_clock::time_point next_gone_check_{};
   mutable std::mutex failure_mutex_;
   std::string failure_;
   std::thread thread_;

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Cell configuration files (`configs/*.yaml`): which net, which device plugins, limits, the world.
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +30,13 @@ struct Limits {
   double step_period_s = 0.01;  ///< how often devices are stepped
 };
 
+/// When the journal forces its records to disk (every record is written to the file at once either way).
+struct JournalSyncPolicy {
+  bool every = true;                 ///< `journal_sync: every`: fdatasync after each record
+  std::uint32_t batch_records = 64;  ///< `batch`: fdatasync after this many records ...
+  double batch_ms = 50;              ///< ... or this many milliseconds, whichever comes first
+};
+
 /// A whole cell configuration.
 struct CellConfig {
   std::string file;
@@ -38,6 +46,7 @@ struct CellConfig {
   std::vector<DeviceConfig> devices;
   Limits limits;
   std::string journal;  ///< resolved; empty when none
+  JournalSyncPolicy journal_sync;
   std::string segment_mode = "0600";
   bool autostart = false;
   bool allow_breakpoints = false;

@@ -62,6 +62,25 @@ struct Blocker {
   std::string text;     ///< the clause, phrased for a user
 };
 
+/// Everything an engine needs to go on where another engine of the same net left off (journal and resume).
+struct EngineState {
+  /// A command's timeout still to come.
+  struct PendingTimeout {
+    double at;  ///< cell clock
+    PlaceId place;
+    std::uint64_t command_seq;
+  };
+  std::vector<std::uint32_t> tokens;           ///< per place
+  std::vector<std::uint8_t> signals;           ///< per signal, 0 or 1
+  std::vector<std::uint64_t> running_command;  ///< per place, 0 when none runs
+  std::vector<PendingTimeout> timeouts;
+  std::vector<TransitionId> round_robin;  ///< per place: the last winner among its consumers (UINT32_MAX: none)
+  std::uint64_t firing_seq = 0;
+  std::uint64_t command_seq = 0;
+  double now = 0;
+  bool operator==(const EngineState& other) const;
+};
+
 /// Runs one compiled net. Not thread-safe: one thread drives it (the supervisor's engine thread, or a test).
 class Engine {
  public:
@@ -111,6 +130,15 @@ class Engine {
   [[nodiscard]] std::vector<PlaceId> running_commands() const;
   [[nodiscard]] double now() const { return now_; }
   [[nodiscard]] std::uint64_t firings() const { return firing_seq_; }
+
+  /// A copy of everything the engine would need to go on elsewhere.
+  [[nodiscard]] EngineState state() const;
+  /// Continues from `state` (of an engine of the same net): no observer hears of it, no command is sent, and
+  /// every transition is tested again on the next step. A `random` policy's generator is seeded anew.
+  void restore(const EngineState& state);
+  /// Sends the command of marked action place `p` that no device was sent yet (a resumed journal's firing that
+  /// marked `p` was journaled, its command was not): as if the token had just arrived.
+  void start_command(PlaceId p) noexcept;
 
   /// Adds an observer; it must outlive the engine or be removed first.
   void add_observer(EngineObserver* observer);

@@ -14,7 +14,8 @@ namespace cellnet::core {
 /// What `cellnet run` was asked.
 struct RunOptions {
   bool until_idle = false;  ///< exit once the net is quiescent and no device is busy
-  bool resume = false;      ///< take over a stale segment instead of recreating it
+  bool resume = false;      ///< go on from the cell's journal, taking over the stale segment and surviving devices
+  bool resume_intact = false;  ///< with resume: from the last intact record of a damaged journal
   std::string device_program;  ///< the `cellnet` executable, started as `cellnet device` for `mode: process`
 };
 
@@ -25,7 +26,9 @@ struct DeviceOptions {
   std::string plugin;  ///< empty: the cell configuration's; a path must lie in the cell's plugin directories
 };
 
-/// Hosts one device of a running cell in this process until the cell stops it or goes away. Returns 0 after
+/// Hosts one device of a running cell in this process until the cell stops it or goes away; it outlives a crashed
+/// supervisor (stopping its motion once the supervisor is silent beyond the heartbeat limit) and re-attaches to
+/// the one that resumes the cell. Returns 0 after
 /// an orderly stop, 1 when the plugin is refused, 3 when it could not attach, 5 when no such cell runs.
 int run_device(const DeviceOptions& options, std::ostream& err);
 

@@ -81,6 +81,9 @@ struct alignas(cache_line_size) SegmentHeader {
   std::atomic<std::int32_t> creator_pid{0};
   std::atomic<std::uint64_t> generation{0};  ///< bumped when a supervisor takes the segment over
   char cell_name[64] = {};
+  /// monotonic_ns() of the supervisor's last beat: a device whose supervisor is silent beyond the cell's
+  /// heartbeat limit stops its motion (a hung supervisor holds its liveness lock, so the lock cannot tell).
+  std::atomic<std::uint64_t> supervisor_beat_ns{0};
 };
 static_assert(offsetof(SegmentHeader, magic) == 0 && offsetof(SegmentHeader, layout_version) == 8 &&
                   offsetof(SegmentHeader, layout_hash) == 16 && offsetof(SegmentHeader, total_size) == 24,

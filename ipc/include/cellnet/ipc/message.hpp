@@ -19,6 +19,7 @@ enum class MessageType : std::uint16_t {
   SIGNAL = 3,     ///< either way: a gate signal changed (boolean or number)
   SAMPLE = 4,     ///< device -> engine: sensor values, for tracing
   HEARTBEAT = 5,  ///< either way: I am alive
+  LAST_COMMAND = 6,  ///< device -> engine: what the device knows of its last command (asked after an attach)
 };
 
 /// The payload layout version of every type above; a change to any wire struct below bumps it.
@@ -71,8 +72,15 @@ struct Heartbeat {
   std::uint32_t endpoint = 0;
 };
 
+/// What a device knows of its last command, the answer to the engine's question after an attach.
+struct LastCommand {
+  std::uint64_t seq = 0;             ///< its command id, 0 when the device never received one
+  std::uint8_t state = 0;            ///< cellnet_command_state: 0 none, 1 running, 2 done, 3 failed
+  bool first_attach = true;          ///< this device process never served another supervisor: it knows nothing older
+};
+
 /// Any message.
-using Message = std::variant<Command, Status, Signal, Sample, Heartbeat>;
+using Message = std::variant<Command, Status, Signal, Sample, Heartbeat, LastCommand>;
 
 /// Why a frame was refused.
 enum class DecodeError : std::uint8_t {

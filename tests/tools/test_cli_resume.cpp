@@ -1,0 +1,386 @@
+// Journal and resume, driven through build/bin/cellnet as a user does: a supervisor that stops beating stops
+// its devices; device processes outlive a SIGKILLed supervisor and serve the resumed one; every resume restores
+// exactly the journaled marking and each command runs once; a damaged journal is refused, or resumed from its
+// last intact record on request.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <map>
+#include <numeric>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "run_command.hpp"
+
+namespace cellnet::test {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+/// A multi-step task over three scripted devices and the timer, with a parallel step: nine commands.
+const char* const RELAY_NET = R"(net: relay
+places:
+  - {id: idle, tokens: 1}
+  - {id: pick, action: {device: arm, command: PICK}}
+  - {id: grip, action: {device: hand, command: CLOSE}}
+  - {id: lift, action: {device: arm, command: LIFT}}
+  - {id: carry, action: {device: mobile, command: GO}}
+  - {id: arm_home, action: {device: arm, command: HOME}}
+  - {id: settle, action: {device: timer, command: wait, params: {interval: 0.2}}}
+  - {id: release, action: {device: hand, command: OPEN}}
+  - {id: back, action: {device: mobile, command: RETURN}}
+  - {id: report, action: {device: arm, command: REPORT}}
+  - done
+transitions:
+  - {id: begin, in: [idle], out: [pick], permissive: [start]}
+  - {id: picked, in: [pick], out: [grip]}
+  - {id: gripped, in: [grip], out: [lift]}
+  - {id: lifted, in: [lift], out: [carry, arm_home]}
+  - {id: arrived, in: [carry, arm_home], out: [settle]}
+  - {id: settled, in: [settle], out: [release]}
+  - {id: released, in: [release], out: [back]}
+  - {id: returned, in: [back], out: [report]}
+  - {id: reported, in: [report], out: [done]}
+)";
+
+const std::set<std::string> RELAY_COMMANDS = {"PICK", "CLOSE", "LIFT", "GO", "HOME", "OPEN", "RETURN", "REPORT"};
+
+std::string unique_cell(const std::string& tag) { return "t" + std::to_string(getpid()) + tag; }
+
+/// Writes the relay cell: every device in its own process, a journal, and a heartbeat limit long enough that a
+/// supervisor resumed at once finds its devices still moving.
+std::string write_relay_cell(const std::filesystem::path& dir, const std::string& cell, double heartbeat_s,
+                             const std::string& duration) {
+  write_file(dir, "net.yaml", RELAY_NET);
+  const std::string scripted = "plugin: scripted, mode: process, params: {duration: " + duration + ", log_commands: true}";
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: arm, " + scripted + "}\n  - {name: hand, " + scripted +
+                 "}\n  - {name: mobile, " + scripted + "}\n  - {name: timer, plugin: timer, mode: process}\n" +
+                 "journal: cell.journal\njournal_sync: every\nlimits: {heartbeat_s: " + std::to_string(heartbeat_s) +
+                 "}\nautostart: true\n");
+  return cell;
+}
+
+/// Starts `cellnet ARGS...` in dir, stdout to `log`, stderr appended to dir/devices.err, which the device
+/// processes inherit from the first supervisor and keep writing to after it is gone.
+pid_t start_cellnet(const std::filesystem::path& dir, const std::vector<std::string>& args, const std::string& log) {
+  const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
+  const pid_t child = fork();
+  if (child == 0) {
+    ::chdir(dir.c_str());
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open("devices.err", O_WRONLY | O_CREAT | O_APPEND, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    std::vector<char*> argv{const_cast<char*>(binary.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return child;
+}
+
+/// Waits up to `limit` for `pred`; true when it held.
+template <typename Pred>
+bool wait_until(Pred pred, std::chrono::milliseconds limit = std::chrono::seconds(20)) {
+  const auto deadline = Clock::now() + limit;
+  while (Clock::now() < deadline) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return pred();
+}
+
+/// The exit status of child, if it has ended (reaped here).
+std::optional<int> exited(pid_t child) {
+  int status = 0;
+  if (waitpid(child, &status, WNOHANG) != child) return std::nullopt;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// The marked places after the journal's last intact record, computed here from the records themselves (the
+/// journal's documented format), independently of the reader that `cellnet run --resume` uses.
+std::string journaled_marking(const std::filesystem::path& journal) {
+  std::map<std::string, std::uint64_t> tokens;
+  std::istringstream lines(read_all(journal));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.size() < 10) break;
+    const json record = json::parse(line.substr(9), nullptr, false);
+    if (record.is_discarded()) break;
+    if (record.contains("tokens")) {
+      for (const auto& [place, n] : record["tokens"].items()) tokens[place] = n.get<std::uint64_t>();
+    }
+  }
+  std::vector<std::string> marked;
+  for (const auto& [place, n] : tokens) {
+    if (n > 0) marked.push_back(place);
+  }
+  return std::accumulate(marked.begin(), marked.end(), std::string(),
+                         [](const std::string& a, const std::string& b) { return a.empty() ? b : a + " " + b; });
+}
+
+/// The marking a resumed supervisor logged as restored, sorted the same way.
+std::string restored_marking(const std::string& log) {
+  std::smatch m;
+  if (!std::regex_search(log, m, std::regex("firings, marking: ([^,]*), running commands"))) return "?";
+  std::istringstream words(m[1].str());
+  std::set<std::string> marked;
+  for (std::string w; words >> w;) {
+    if (w != "(empty)") marked.insert(w);
+  }
+  std::string out;
+  for (const auto& w : marked) out += (out.empty() ? "" : " ") + w;
+  return out;
+}
+
+/// Commands each device started, from the `log_commands` lines: command seq -> how often.
+std::map<std::string, int> started_commands(const std::string& devices_err) {
+  std::map<std::string, int> started;
+  const std::regex line("starts ([A-Z]+) \\(command ([0-9]+),");
+  for (auto it = std::sregex_iterator(devices_err.begin(), devices_err.end(), line); it != std::sregex_iterator(); ++it) {
+    ++started[(*it)[1].str() + "#" + (*it)[2].str()];
+  }
+  return started;
+}
+
+int kill_points() {
+  const char* text = std::getenv("CELLNET_KILL_POINTS");
+  return text ? std::max(1, std::atoi(text)) : 3;
+}
+
+/// Kills the supervisor of one relay task run at random points, resuming each time, until it completes.
+/// Returns the kills made; checks every resume's marking and, at the end, that each command ran once.
+int run_relay_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
+                         std::mt19937& random) {
+  write_relay_cell(dir, cell, 5.0, "0.25");
+  pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
+  // The first kill comes once the journal holds its first record, so there is something to resume.
+  EXPECT_TRUE(wait_until([&] { return std::filesystem::exists(dir / "cell.journal"); })) << "no journal";
+  int kills = 0;
+  std::optional<int> final_status;
+  for (int run = 1;; ++run) {
+    if (kills < kills_wanted) {
+      const int delay_ms = std::uniform_int_distribution<int>(0, 900)(random);
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    }
+    if (auto status = exited(supervisor)) {
+      final_status = status;
+      break;
+    }
+    if (kills >= kills_wanted) {
+      wait_until([&] { return (final_status = exited(supervisor)).has_value(); }, std::chrono::seconds(60));
+      break;
+    }
+    kill(supervisor, SIGKILL);
+    waitpid(supervisor, nullptr, 0);
+    ++kills;
+    const std::string expected = journaled_marking(dir / "cell.journal");
+    const std::string log = "run" + std::to_string(run) + ".log";
+    supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle", "--resume"}, log);
+    const bool resumed = wait_until([&] {
+      return read_all(dir / log).find("running commands:") != std::string::npos || exited(supervisor).has_value();
+    });
+    EXPECT_TRUE(resumed) << read_all(dir / log) << read_all(dir / "devices.err");
+    EXPECT_EQ(restored_marking(read_all(dir / log)), expected)
+        << "resume " << run << " did not restore the journaled marking\n"
+        << read_all(dir / log);
+  }
+  EXPECT_EQ(final_status, 0) << read_all(dir / "devices.err");
+  // The summary counts commands across every resume, from the journal.
+  std::string last_log;
+  for (int run = 0; std::filesystem::exists(dir / ("run" + std::to_string(run) + ".log")); ++run) {
+    last_log = read_all(dir / ("run" + std::to_string(run) + ".log"));
+  }
+  EXPECT_NE(last_log.find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"), std::string::npos) << last_log;
+  EXPECT_NE(last_log.find("final marking: done"), std::string::npos) << last_log;
+  const auto started = started_commands(read_all(dir / "devices.err"));
+  std::set<std::string> names;
+  for (const auto& [command, count] : started) {
+    EXPECT_EQ(count, 1) << command << " was started " << count << " times\n" << read_all(dir / "devices.err");
+    names.insert(command.substr(0, command.find('#')));
+  }
+  EXPECT_EQ(names, RELAY_COMMANDS) << read_all(dir / "devices.err");
+  EXPECT_EQ(started.size(), RELAY_COMMANDS.size()) << "each command of the task was started once";
+  return kills;
+}
+
+TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) {
+  // CELLNET_KILL_POINTS=100 (tools/kill_resume.sh) makes this the long test of issue 7.
+  const int wanted = kill_points();
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  std::mt19937 random(seed);
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  int kills = 0;
+  for (int task = 0; kills < wanted && task < 4 * wanted + 4; ++task) {
+    const auto dir = scratch_dir() / ("task" + std::to_string(task));
+    std::filesystem::create_directories(dir);
+    kills += run_relay_with_kills(dir, unique_cell("kr" + std::to_string(task)), wanted - kills, random);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_EQ(kills, wanted);
+}
+
+TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_relay_cell(dir, unique_cell("outlive"), 5.0, "1.0");
+  pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
+  ASSERT_TRUE(wait_until([&] { return read_all(dir / "devices.err").find("starts PICK") != std::string::npos; }))
+      << read_all(dir / "run0.log") << read_all(dir / "devices.err");
+  const json before = json::parse(run_cellnet("status " + cell + " --json", dir).out);
+  kill(supervisor, SIGKILL);
+  waitpid(supervisor, nullptr, 0);
+  // PICK (1 s) ends while no supervisor runs: the device keeps the outcome for the resumed one.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+  supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle", "--resume"}, "run1.log");
+  ASSERT_TRUE(wait_until([&] { return read_all(dir / "run1.log").find("finished command 1") != std::string::npos; }))
+      << read_all(dir / "run1.log") << read_all(dir / "devices.err");
+  const json after = json::parse(run_cellnet("status " + cell + " --json", dir).out);
+  EXPECT_EQ(after["devices"][0]["pid"], before["devices"][0]["pid"]) << "the arm's process is the same one";
+  const std::string log = read_all(dir / "run1.log");
+  EXPECT_NE(log.find("device arm (process " + std::to_string(before["devices"][0]["pid"].get<int>()) +
+                     ") outlived the supervisor"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("took over segment"), std::string::npos) << log;
+  ASSERT_TRUE(wait_until([&] { return exited(supervisor).has_value() || !read_all(dir / "run1.log").empty(); }));
+  std::optional<int> status;
+  ASSERT_TRUE(wait_until([&] { return (status = exited(supervisor)).has_value(); }, std::chrono::seconds(60)));
+  EXPECT_EQ(status, 0) << read_all(dir / "run1.log");
+  EXPECT_NE(read_all(dir / "run1.log").find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"),
+            std::string::npos)
+      << read_all(dir / "run1.log");
+  EXPECT_EQ(started_commands(read_all(dir / "devices.err")).size(), RELAY_COMMANDS.size());
+}
+
+TEST(CliResume, SilentSupervisorStopsItsDeviceProcesses) {
+  const auto dir = scratch_dir();
+  write_file(dir, "net.yaml", R"(net: long_move
+places:
+  - {id: idle, tokens: 1}
+  - {id: move, action: {device: arm, command: MOVE}}
+  - stopped
+  - done
+transitions:
+  - {id: go, in: [idle], out: [move], permissive: [start]}
+  - {id: moved, in: [move], out: [done]}
+  - {id: halted, in: [move], out: [stopped], permissive: ["failed:move"]}
+)");
+  const std::string cell = unique_cell("silent");
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: arm, plugin: scripted, mode: process, params: {duration: 60, "
+                 "log_commands: true}}\nlimits: {heartbeat_s: 0.5}\nautostart: true\n");
+  const pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml"}, "run.log");
+  ASSERT_TRUE(wait_until([&] { return read_all(dir / "devices.err").find("starts MOVE") != std::string::npos; }))
+      << read_all(dir / "run.log") << read_all(dir / "devices.err");
+  // A hung supervisor still holds its liveness lock: only its missing heartbeat tells the device.
+  ASSERT_EQ(kill(supervisor, SIGSTOP), 0);
+  const bool stopped = wait_until(
+      [&] { return read_all(dir / "devices.err").find("supervisor silent for") != std::string::npos; },
+      std::chrono::seconds(15));
+  ASSERT_EQ(kill(supervisor, SIGCONT), 0);
+  EXPECT_TRUE(stopped) << read_all(dir / "devices.err");
+  EXPECT_NE(read_all(dir / "devices.err").find("(limit 500 ms): stopping its motion"), std::string::npos);
+  // The stopped move failed; the net's failed:move branch takes the token.
+  json status;
+  wait_until([&] {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) status = json::parse(r.out);
+    return r.exit_code == 0 && status["marking"]["stopped"] == 1;
+  });
+  EXPECT_EQ(status["marking"]["stopped"], 1) << status.dump();
+  EXPECT_EQ(status["alarms"], json::array({"failed:move"})) << status.dump();
+  kill(supervisor, SIGTERM);
+  int wstatus = 0;
+  waitpid(supervisor, &wstatus, 0);
+  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << read_all(dir / "run.log");
+}
+
+/// A finished run of the relay task with in-process devices, its journal left behind.
+class DamagedJournalCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir();
+    cell_ = unique_cell(std::string("dj") + ::testing::UnitTest::GetInstance()->current_test_info()->name()).substr(0, 40);
+    write_relay_cell(dir_, cell_, 5.0, "0.02");
+    std::string text = read_all(dir_ / "cell.yaml");
+    for (auto at = text.find(", mode: process"); at != std::string::npos; at = text.find(", mode: process")) {
+      text.erase(at, 15);
+    }
+    write_file(dir_, "cell.yaml", text);
+    const auto r = run_cellnet("run cell.yaml --until-idle", dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    journal_ = read_all(dir_ / "cell.journal");
+    std::istringstream lines(journal_);
+    for (std::string line; std::getline(lines, line);) lines_.push_back(line);
+    ASSERT_GT(lines_.size(), 10U);
+  }
+  std::filesystem::path dir_;
+  std::string cell_;
+  std::string journal_;
+  std::vector<std::string> lines_;
+};
+
+TEST_F(DamagedJournalCli, TruncatedJournalIsRefusedWithFileAndRecordAndKeptAsItWas) {
+  write_file(dir_, "cell.journal", journal_.substr(0, journal_.size() - 5));
+  const auto r = run_cellnet("run cell.yaml --until-idle --resume", dir_);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  const std::string record = std::to_string(lines_.size() - 1);
+  EXPECT_NE(r.err.find("cell.journal:" + std::to_string(lines_.size()) + ": journal record " + record +
+                       " is truncated"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("refusing to resume from a damaged journal"), std::string::npos) << r.err;
+  EXPECT_EQ(read_all(dir_ / "cell.journal"), journal_.substr(0, journal_.size() - 5)) << "a refusal changes nothing";
+}
+
+TEST_F(DamagedJournalCli, FlippedByteIsRefusedAndResumeIntactGoesOnFromTheRecordBefore) {
+  const std::size_t victim = lines_.size() / 2;
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < victim; ++i) offset += lines_[i].size() + 1;
+  std::string damaged = journal_;
+  damaged[offset + 12] ^= 0x04;
+  write_file(dir_, "cell.journal", damaged);
+  const auto refused = run_cellnet("run cell.yaml --until-idle --resume", dir_);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("journal record " + std::to_string(victim) + " is damaged"), std::string::npos)
+      << refused.err;
+
+  std::string intact;
+  for (std::size_t i = 0; i < victim; ++i) intact += lines_[i] + "\n";
+  write_file(dir_, "intact.journal", intact);
+  const std::string expected = journaled_marking(dir_ / "intact.journal");
+  const auto resumed = run_cellnet("run cell.yaml --until-idle --resume --resume-intact", dir_);
+  // In-process devices died with the supervisor: a restored running command fails, which this net does not
+  // handle (exit 3); a resume between commands runs to the end (exit 0). Either way, the marking is the journal's.
+  EXPECT_TRUE(resumed.exit_code == 0 || resumed.exit_code == 3) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming from record " + std::to_string(victim - 1) + ", the last intact one"),
+            std::string::npos)
+      << resumed.out;
+  EXPECT_EQ(restored_marking(resumed.out), expected) << resumed.out;
+  EXPECT_EQ(read_all(dir_ / "cell.journal.damaged"), damaged) << "the damaged journal is kept for a post-mortem";
+}
+
+TEST(CliResume, ResumeWithoutAJournalIsRefused) {
+  const auto dir = scratch_dir();
+  write_file(dir, "net.yaml", "net: tiny\nplaces:\n  - {id: a, tokens: 1}\n  - b\ntransitions:\n  - {id: t, in: [a], out: [b]}\n");
+  write_file(dir, "cell.yaml", "cell: " + unique_cell("nojournal") + "\nnet: net.yaml\ndevices: []\n");
+  const auto r = run_cellnet("run cell.yaml --resume", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("--resume needs a journal"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cellnet::test
