@@ -412,6 +412,7 @@ class Supervisor final : public EngineObserver {
       _exit(127);
     }
     slot.pid = pid;
+    slot.adopted = false;
     log_ << stamp() << "device " << slot.name << " started as process " << pid << "\n";
     return true;
   }

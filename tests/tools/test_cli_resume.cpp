@@ -167,7 +167,10 @@ int run_relay_with_kills(const std::filesystem::path& dir, const std::string& ce
   write_relay_cell(dir, cell, 5.0, "0.25");
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
   // The first kill comes once the journal holds its first record, so there is something to resume.
-  EXPECT_TRUE(wait_until([&] { return std::filesystem::exists(dir / "cell.journal"); })) << "no journal";
+  EXPECT_TRUE(wait_until([&] {
+    const std::string text = read_all(dir / "cell.journal");
+    return !text.empty() && text.back() == '\n';
+  })) << "no journal";
   int kills = 0;
   std::optional<int> final_status;
   for (int run = 1;; ++run) {
