@@ -68,8 +68,9 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
   };
   host_.log = [](void* c, int level, const char* message) {
     static const char* const LEVELS[] = {"debug", "info", "warning", "error"};
-    std::cerr << "device " << self(c)->name_ << " [" << LEVELS[std::clamp(level, 0, 3)] << "]: "
-              << (message ? message : "") << "\n";
+    // One write per line: device processes share the supervisor's stderr, and their lines must not mix.
+    std::cerr << ("device " + self(c)->name_ + " [" + LEVELS[std::clamp(level, 0, 3)] + "]: " +
+                  (message ? message : "") + "\n");
   };
   host_.now = [](void* c) { return self(c)->clock_.now(); };
 }
@@ -155,15 +156,15 @@ void DeviceHost::watch_supervisor() {
   if (halted_) return;
   halted_ = true;
   const std::uint64_t beat = segment_.layout().header.supervisor_beat_ns.load(std::memory_order_relaxed);
-  std::cerr << "device " << name_ << ": supervisor silent for " << (ipc::monotonic_ns() - beat) / 1000000ULL
-            << " ms (limit " << follow_limit_.count() << " ms): stopping its motion\n";
+  std::cerr << ("device " + name_ + ": supervisor silent for " + std::to_string((ipc::monotonic_ns() - beat) / 1000000ULL) +
+                " ms (limit " + std::to_string(follow_limit_.count()) + " ms): stopping its motion\n");
   library_->api().stop(device_);
 }
 
 void DeviceHost::reattach() {
   if (handle_) {
-    std::cerr << "device " << name_ << ": the supervisor let go of endpoint " << endpoint_
-              << "; waiting for a supervisor of the cell to attach to\n";
+    std::cerr << ("device " + name_ + ": the supervisor let go of endpoint " + std::to_string(endpoint_) +
+                  "; waiting for a supervisor of the cell to attach to\n");
     std::lock_guard lock(push_mutex_);
     handle_.reset();
   }
@@ -174,7 +175,8 @@ void DeviceHost::reattach() {
   std::lock_guard lock(push_mutex_);
   handle_ = std::make_unique<ipc::EndpointHandle>(std::move(attached.value()));
   ++attaches_;
-  std::cerr << "device " << name_ << ": re-attached to the cell under generation " << handle_->generation() << "\n";
+  std::cerr << ("device " + name_ + ": re-attached to the cell under generation " + std::to_string(handle_->generation()) +
+                "\n");
   // The rings were reset: the engine hears every signal's latest value again.
   for (const auto& [id, value] : last_signal_) {
     (void)ipc::send(handle_->to_engine(), ipc::Signal{id, ipc::SignalKind::NUMBER, value});
@@ -218,7 +220,7 @@ void DeviceHost::loop() {
       watch_supervisor();
       if (!handle_ || !handle_->connected()) reattach();
       if ((!handle_ || halted_) && cell_gone()) {
-        std::cerr << "device " << name_ << ": the cell's segment is gone (stopped, or started afresh); exiting\n";
+        std::cerr << ("device " + name_ + ": the cell's segment is gone (stopped, or started afresh); exiting\n");
         break;
       }
     }

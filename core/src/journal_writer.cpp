@@ -129,6 +129,7 @@ void JournalWriter::command_sent(PlaceId place, std::uint64_t seq, const std::st
 }
 
 void JournalWriter::changed(const EngineState& after, std::uint64_t alarms) {
+  if (alarms == alarms_ && after == last_) return;  // a change undone before it was journaled
   json extra = json::object();
   if (alarms != alarms_) extra["alarms"] = alarms;
   alarms_ = alarms;
