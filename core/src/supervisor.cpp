@@ -474,7 +474,9 @@ class Supervisor final : public EngineObserver {
          << " places, " << net_->transition_count() << " transitions), " << devices_.size() << " devices, control "
          << server_->path() << "\n";
     finish_resume();
-    if (config_.autostart && !resumed_) {
+    // A resumed cell has its `start` as journaled, unless the crash came before anything fired: then the
+    // raise may never have been journaled, and raising it again changes nothing when it was.
+    if (config_.autostart && (!resumed_ || resumed_->engine.firing_seq == 0)) {
       const auto start = net_->find_signal("start");
       if (start < 0) {
         log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";

@@ -38,6 +38,20 @@ TEST(CellConfig, EveryFieldIsReadWithPathsRelativeToTheFile) {
   EXPECT_DOUBLE_EQ(c.time_scale, 20);
 }
 
+TEST(CellConfig, JournalSyncIsEveryRecordUnlessBatched) {
+  auto every = parse_cell_config(CELL, "c.yaml");
+  ASSERT_TRUE(every.ok()) << every.diagnostics.to_string();
+  EXPECT_TRUE(every.config->journal_sync.every);
+  auto batch = parse_cell_config(std::string(CELL) + "journal_sync: {batch_records: 10, batch_ms: 20}\n", "c.yaml");
+  ASSERT_TRUE(batch.ok()) << batch.diagnostics.to_string();
+  EXPECT_FALSE(batch.config->journal_sync.every);
+  EXPECT_EQ(batch.config->journal_sync.batch_records, 10U);
+  EXPECT_DOUBLE_EQ(batch.config->journal_sync.batch_ms, 20);
+  auto wrong = parse_cell_config(std::string(CELL) + "journal_sync: sometimes\n", "c.yaml");
+  EXPECT_EQ(wrong.diagnostics.to_string(),
+            "c.yaml:11:15: unknown journal_sync 'sometimes' (expected every, batch, or {batch_records: N, batch_ms: M})\n");
+}
+
 TEST(CellConfig, SetOverridesAValueByDottedPath) {
   auto sut = parse_cell_config(CELL, "c.yaml", {"world.parts=5", "devices.vision.mode=process", "limits.heartbeat_s=1"});
   ASSERT_TRUE(sut.ok()) << sut.diagnostics.to_string();
