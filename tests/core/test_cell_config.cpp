@@ -49,7 +49,7 @@ TEST(CellConfig, JournalSyncIsEveryRecordUnlessBatched) {
   EXPECT_DOUBLE_EQ(batch.config->journal_sync.batch_ms, 20);
   auto wrong = parse_cell_config(std::string(CELL) + "journal_sync: sometimes\n", "c.yaml");
   EXPECT_EQ(wrong.diagnostics.to_string(),
-            "c.yaml:11:15: unknown journal_sync 'sometimes' (expected every, batch, or {batch_records: N, batch_ms: M})\n");
+            "c.yaml:12:15: unknown journal_sync 'sometimes' (expected every, batch, or {batch_records: N, batch_ms: M})\n");
 }
 
 TEST(CellConfig, SetOverridesAValueByDottedPath) {

@@ -226,8 +226,9 @@ TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) 
   std::mt19937 random(seed);
   SCOPED_TRACE("seed " + std::to_string(seed));
   int kills = 0;
+  const auto scratch = scratch_dir();
   for (int task = 0; kills < wanted && task < 4 * wanted + 4; ++task) {
-    const auto dir = scratch_dir() / ("task" + std::to_string(task));
+    const auto dir = scratch / ("task" + std::to_string(task));
     std::filesystem::create_directories(dir);
     kills += run_relay_with_kills(dir, unique_cell("kr" + std::to_string(task)), wanted - kills, random);
     if (::testing::Test::HasFailure()) break;
