@@ -53,6 +53,8 @@ class Journaled : public core::EngineObserver {
     journal->command_sent(e.place, e.command_seq, net_->actions[e.action].device, sut.state());
   }
   void changed() { journal->changed(sut.state(), 0); }
+  /// The operator's `start`.
+  void start() { sut.set_signal(static_cast<core::SignalId>(net_->find_signal("start")), true); }
 
   std::shared_ptr<const core::CompiledNet> net_;
   core::Engine sut;
@@ -73,7 +75,7 @@ TEST(Journal, ReadBackGivesTheLastJournaledStateAndCommands) {
   const auto net = compile_text(TWO_STEP);
   const std::string path = (dir / "cell.journal").string();
   Journaled cell(net, path);
-  cell.sut.set_signal(static_cast<core::SignalId>(net->find_signal("start")), true);
+  cell.start();
   cell.sut.advance_time(1.5);
   cell.sut.run();
   cell.changed();
@@ -98,7 +100,7 @@ TEST(Journal, ARestoredEngineGoesOnExactlyAsTheOriginal) {
   const auto net = compile_text(TWO_STEP);
   const std::string path = (dir / "cell.journal").string();
   Journaled cell(net, path);
-  cell.sut.set_signal(static_cast<core::SignalId>(net->find_signal("start")), true);
+  cell.start();
   cell.sut.run();
   cell.changed();
   const auto read = core::read_journal(path, *net, false);
@@ -119,7 +121,7 @@ TEST(Journal, AFiringWhoseCommandWasNotJournaledLeavesItsPlaceUnsent) {
   const std::string path = (dir / "cell.journal").string();
   {
     Journaled cell(net, path);
-    cell.sut.set_signal(static_cast<core::SignalId>(net->find_signal("start")), true);
+    cell.start();
     cell.changed();
     cell.sut.run();
   }
@@ -141,7 +143,7 @@ class DamagedJournal : public ::testing::Test {
     net_ = compile_text(TWO_STEP);
     path_ = (dir_ / "cell.journal").string();
     Journaled cell(net_, path_);
-    cell.sut.set_signal(static_cast<core::SignalId>(net_->find_signal("start")), true);
+    cell.start();
     cell.changed();
     cell.sut.run();
     cell.sut.report_status(1, core::CommandStatus::DONE, 1);
