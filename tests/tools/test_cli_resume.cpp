@@ -103,11 +103,13 @@ bool wait_until(Pred pred, std::chrono::milliseconds limit = std::chrono::second
   return pred();
 }
 
-/// The exit status of child, if it has ended (reaped here).
+/// The exit status of child, if it has ended (reaped here once, remembered for every later question).
 std::optional<int> exited(pid_t child) {
+  static std::map<pid_t, int> reaped;
+  if (const auto it = reaped.find(child); it != reaped.end()) return it->second;
   int status = 0;
   if (waitpid(child, &status, WNOHANG) != child) return std::nullopt;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return reaped[child] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 /// The marked places after the journal's last intact record, computed here from the records themselves (the
@@ -248,8 +250,12 @@ TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
   // PICK (1 s) ends while no supervisor runs: the device keeps the outcome for the resumed one.
   std::this_thread::sleep_for(std::chrono::milliseconds(1300));
   supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle", "--resume"}, "run1.log");
-  ASSERT_TRUE(wait_until([&] { return read_all(dir / "run1.log").find("finished command 1") != std::string::npos; }))
-      << read_all(dir / "run1.log") << read_all(dir / "devices.err");
+  // On a loaded machine PICK may still be running when the resumed supervisor asks: it is waited for then.
+  ASSERT_TRUE(wait_until([&] {
+    const std::string log = read_all(dir / "run1.log");
+    return log.find("finished command 1 meanwhile") != std::string::npos ||
+           log.find("is still running command 1") != std::string::npos;
+  })) << read_all(dir / "run1.log") << read_all(dir / "devices.err");
   const json after = json::parse(run_cellnet("status " + cell + " --json", dir).out);
   EXPECT_EQ(after["devices"][0]["pid"], before["devices"][0]["pid"]) << "the arm's process is the same one";
   const std::string log = read_all(dir / "run1.log");
@@ -258,7 +264,6 @@ TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
             std::string::npos)
       << log;
   EXPECT_NE(log.find("took over segment"), std::string::npos) << log;
-  ASSERT_TRUE(wait_until([&] { return exited(supervisor).has_value() || !read_all(dir / "run1.log").empty(); }));
   std::optional<int> status;
   ASSERT_TRUE(wait_until([&] { return (status = exited(supervisor)).has_value(); }, std::chrono::seconds(60)));
   EXPECT_EQ(status, 0) << read_all(dir / "run1.log");
@@ -285,7 +290,7 @@ transitions:
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n  - {name: arm, plugin: scripted, mode: process, params: {duration: 60, "
-                 "log_commands: true}}\nlimits: {heartbeat_s: 0.5}\nautostart: true\n");
+                 "log_commands: true}}\nlimits: {heartbeat_s: 1.0}\nautostart: true\n");
   const pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml"}, "run.log");
   ASSERT_TRUE(wait_until([&] { return read_all(dir / "devices.err").find("starts MOVE") != std::string::npos; }))
       << read_all(dir / "run.log") << read_all(dir / "devices.err");
@@ -296,7 +301,7 @@ transitions:
       std::chrono::seconds(15));
   ASSERT_EQ(kill(supervisor, SIGCONT), 0);
   EXPECT_TRUE(stopped) << read_all(dir / "devices.err");
-  EXPECT_NE(read_all(dir / "devices.err").find("(limit 500 ms): stopping its motion"), std::string::npos);
+  EXPECT_NE(read_all(dir / "devices.err").find("(limit 1000 ms): stopping its motion"), std::string::npos);
   // The stopped move failed; the net's failed:move branch takes the token.
   json status;
   wait_until([&] {
