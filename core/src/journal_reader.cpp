@@ -1,4 +1,5 @@
 // Reads a journal back: checks every record's checksum and number, and replays the differences into a state.
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
