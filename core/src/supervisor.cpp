@@ -20,6 +20,7 @@
 #include <iomanip>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <queue>
 #include <sstream>
@@ -28,10 +29,12 @@
 
 #include "cellnet/core/engine.hpp"
 #include "cellnet/core/hot_reload.hpp"
+#include "cellnet/core/journal.hpp"
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"
 #include "detail/device_reports.hpp"
+#include "detail/last_command.hpp"
 #include "detail/live_ops.hpp"
 #include "detail/lttng_trace.hpp"
 
@@ -76,6 +79,7 @@ class Supervisor final : public EngineObserver {
     for (const auto& g : net_->permissive[e.transition]) {
       if (autostart_signal_ >= 0 && g.kind == GateKind::SIGNAL && g.index == autostart_signal_) lower_autostart_ = true;
     }
+    if (journal_) journal_fired(e.transition);
     detail::lttng_fire(config_.cell, net_->transition_ids[e.transition], e.seq);
   }
 
@@ -93,18 +97,19 @@ class Supervisor final : public EngineObserver {
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
     detail::lttng_command(config_.cell, net_->place_ids[e.place], action.device, action.command, e.command_seq);
-    auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
-    // By name: a device never looks into the net, so a hot reload needs nothing from it.
-    const ipc::Command command{id, net_->place_ids[e.place], action.command, action.program, action.positions,
-                               action_params_[e.action]};
-    // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
-    while (ipc::send(ring, command) == ipc::PushStatus::FULL) std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
+    // Write-ahead: a command no journal knows of never reaches a device, so a resume never sends one twice.
+    if (journal_) journal_->command_sent(e.place, e.command_seq, action.device, engine_->state());
+    send_command(device, id, e.place);
   }
 
-  void on_signal(const SignalEvent& e) override { trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U}); }
+  void on_signal(const SignalEvent& e) override {
+    trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U});
+    journal_dirty_ = true;
+  }
 
   void on_alarm(const AlarmEvent& e) override {
     ++alarms_;
+    journal_dirty_ = true;
     trace(TraceKind::ALARM, e.signal, {e.place});
     const std::string& name = net_->signals[e.signal].name;
     const bool handled = !net_->signal_touches[e.signal].empty();
@@ -125,6 +130,8 @@ class Supervisor final : public EngineObserver {
     std::map<std::string, std::string> params;
     std::unique_ptr<detail::DeviceHost> host;  ///< in-process only
     pid_t pid = -1;                            ///< process only, -1 when not running
+    bool adopted = false;  ///< a process that outlived the supervisor before us: not our child
+    bool answered = true;  ///< it told us the state of its last command since it attached
     std::chrono::steady_clock::time_point respawn_at{};
   };
 
@@ -132,6 +139,7 @@ class Supervisor final : public EngineObserver {
     PlaceId place;
     std::size_t device;
     std::uint64_t seq;
+    bool unconfirmed = false;  ///< restored from the journal: its device has not said yet what became of it
   };
 
   std::string stamp() const {
@@ -172,6 +180,7 @@ class Supervisor final : public EngineObserver {
     }
     if (!check_variable_writers(device_index)) ok = false;
     if (!ok) return false;
+    if (options_.resume && !read_journal_for_resume()) return false;
     const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
     auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, options_.resume});
     if (!segment) {
@@ -224,7 +233,9 @@ class Supervisor final : public EngineObserver {
       devices_.push_back(std::move(slot));
     }
     engine_ = std::make_unique<Engine>(net_);
+    if (resumed_) restore_from_journal();
     engine_->add_observer(this);
+    if (!config_.journal.empty() && !open_journal()) return false;
     monitor_ = std::make_unique<ipc::PeerMonitor>(
         *segment_, std::chrono::milliseconds(static_cast<std::int64_t>(config_.limits.heartbeat_s * 1000)));
     auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode);
@@ -289,12 +300,186 @@ class Supervisor final : public EngineObserver {
     }
   }
 
+  // --- journal and resume ---------------------------------------------------------------------------------
+
+  /// Tells the devices the supervisor is alive (they stop their motion when it falls silent).
+  void beat() { segment_->layout().header.supervisor_beat_ns.store(ipc::monotonic_ns(), std::memory_order_relaxed); }
+
+  bool read_journal_for_resume() {
+    if (config_.journal.empty()) {
+      err_ << config_.file << ": --resume needs a journal: the cell configuration has no `journal:`\n";
+      return false;
+    }
+    auto read = read_journal(config_.journal, *net_, options_.resume_intact);
+    if (!read.image) {
+      err_ << read.error << "\n";
+      return false;
+    }
+    resumed_ = std::move(read.image);
+    if (!resumed_->damage.empty()) {
+      log_ << stamp() << "journal damaged: " << resumed_->damage << "; resuming from record "
+           << resumed_->records - 1 << ", the last intact one (--resume-intact)\n";
+    }
+    // The cell clock goes on from where it was, so that restored timeouts keep their meaning.
+    const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::steady_clock::now().time_since_epoch()).count();
+    clock_ = detail::CellClock(std::min<std::int64_t>(resumed_->clock_origin_ns, now), resumed_->time_scale);
+    return true;
+  }
+
+  void restore_from_journal() {
+    const JournalImage& image = *resumed_;
+    engine_->restore(image.engine);
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      const std::uint64_t seq = image.engine.running_command[p];
+      if (seq == 0) continue;
+      const auto device = device_of_action_[static_cast<std::size_t>(net_->place_action[p])];
+      commands_[static_cast<std::uint32_t>(seq)] = Running{p, device, seq, true};
+    }
+    commands_per_device_ = image.commands_per_device;
+    alarms_ = image.alarms;
+    std::string marked;
+    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+      if (image.engine.tokens[p] > 0) marked += (marked.empty() ? "" : " ") + net_->place_ids[p];
+    }
+    for (SignalId s = 0; s < net_->signals.size(); ++s) {
+      const GateKind kind = net_->signals[s].kind;
+      if (engine_->signal(s) && (kind == GateKind::FAILED || kind == GateKind::TIMEOUT) &&
+          net_->signal_touches[s].empty()) {
+        unhandled_alarms_.push_back(net_->signals[s].name);
+      }
+    }
+    log_ << stamp() << "resumed from journal " << config_.journal << " (" << image.records << " records"
+         << (image.clean_stop ? ", ended by an orderly stop" : "") << "): " << image.engine.firing_seq
+         << " firings, marking: " << (marked.empty() ? "(empty)" : marked) << ", running commands: "
+         << commands_.size() << "\n";
+  }
+
+  bool open_journal() {
+    std::string error;
+    journal_ = resumed_ ? JournalWriter::resume(config_.journal, config_.journal_sync, net_, *resumed_, error)
+                        : JournalWriter::start(config_.journal, config_.journal_sync, net_, config_.cell,
+                                               clock_.origin_ns(), clock_.scale(), engine_->state(), error);
+    if (!journal_) err_ << error << "\n";
+    return journal_ != nullptr;
+  }
+
+  void journal_fired(TransitionId t) {
+    // The action places this firing marked: their commands follow at once (Engine::fire), journaled each.
+    std::vector<PlaceId> marked;
+    const auto tokens = engine_->marking();
+    for (const auto& out : net_->outputs[t]) {
+      if (net_->place_action[out.place] >= 0 && tokens[out.place] == out.weight) marked.push_back(out.place);
+    }
+    journal_->fired(t, engine_->state(), marked);
+  }
+
+  /// Puts a command on its device's ring; waits out back-pressure rather than lose it.
+  void send_command(std::size_t device, std::uint32_t id, PlaceId place) {
+    const auto action_index = static_cast<std::size_t>(net_->place_action[place]);
+    const ActionBinding& action = net_->actions[action_index];
+    auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
+    // By name: a device never looks into the net, so a hot reload needs nothing from it.
+    const ipc::Command command{id, net_->place_ids[place], action.command, action.program, action.positions,
+                               action_params_[action_index]};
+    // Back-pressure from a device that does not drain its ring: wait rather than lose the command.
+    while (ipc::send(ring, command) == ipc::PushStatus::FULL) {
+      beat();
+      std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
+    }
+  }
+
+  /// After a device attached: ask it what became of its last command.
+  void ask_last_command(ipc::EndpointId endpoint) {
+    if (endpoint >= devices_.size()) return;
+    devices_[endpoint].answered = false;
+    auto& ring = segment_->layout().endpoints[endpoint].to_device;
+    const ipc::Signal ask{detail::LAST_COMMAND_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
+    for (int tries = 0; ipc::send(ring, ask) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
+      std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
+    }
+  }
+
+  /// The device's answer settles each command restored from the journal for it: never sent twice.
+  void settle_restored_commands(std::size_t device, const ipc::LastCommand& last) {
+    devices_[device].answered = true;
+    for (auto it = commands_.begin(); it != commands_.end();) {
+      Running& running = it->second;
+      if (running.device != device || !running.unconfirmed) {
+        ++it;
+        continue;
+      }
+      running.unconfirmed = false;
+      const auto verdict = detail::judge_restored_command(running.seq, last);
+      log_ << stamp() << "device " << devices_[device].name << " " << verdict.why << " (place "
+           << net_->place_ids[running.place] << ")\n";
+      using Kind = detail::CommandVerdict::Kind;
+      if (verdict.kind == Kind::SEND_AGAIN) send_command(device, it->first, running.place);
+      if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
+        const bool done = verdict.kind == Kind::DONE;
+        trace(TraceKind::STATUS, running.place, {running.seq, done ? 1U : 2U});
+        engine_->report_status(running.place, done ? CommandStatus::DONE : CommandStatus::FAILED, running.seq);
+        journal_dirty_ = true;
+        it = commands_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
   void print_variable_summary() {
     auto& table = segment_->layout().variables;
     for (std::size_t i = 0; i < variable_cells_.size(); ++i) {
       const auto refused = table.refused_writes(variable_cells_[i]);
       if (refused > 0) log_ << "summary: shared variable " << net_->variables[i].name << ": " << refused << " writes refused\n";
     }
+  }
+
+  /// Resume: the device processes that outlived the crashed supervisor keep their endpoints; they re-attach.
+  void adopt_surviving_processes() {
+    if (!resumed_ || segment_->origin() != ipc::SegmentOrigin::RESUMED) return;
+    for (auto& d : devices_) {
+      if (d.mode != DeviceMode::PROCESS) continue;
+      const auto& record = segment_->layout().endpoints[d.endpoint].record;
+      const auto state = static_cast<ipc::EndpointState>(record.state.load());
+      if (state == ipc::EndpointState::LOST || state == ipc::EndpointState::ATTACH_REQUESTED) {
+        d.pid = record.pid.load();
+        d.adopted = true;
+        log_ << stamp() << "device " << d.name << " (process " << d.pid << ") outlived the supervisor; waiting for it to re-attach\n";
+      }
+    }
+  }
+
+  /// True when an adopted process's liveness lock is gone (it is not our child: waitpid cannot tell).
+  bool adopted_gone(const DeviceSlot& d) const { return ipc::lock_holder(segment_->fd(), 1 + d.endpoint) == 0; }
+
+  /// Resume: waits (bounded) for every device's answer, then sends the commands no device was ever sent.
+  void finish_resume() {
+    if (!resumed_) return;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    auto all_answered = [&] {
+      return std::all_of(devices_.begin(), devices_.end(), [](const DeviceSlot& d) { return d.answered; });
+    };
+    while (!all_answered() && std::chrono::steady_clock::now() < deadline) {
+      beat();
+      handle_peer_events();
+      drain_devices();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    for (auto& [id, running] : commands_) {
+      if (!running.unconfirmed) continue;
+      // A device that does not answer cannot say what became of its command: the net's failed:PLACE decides.
+      log_ << stamp() << "device " << devices_[running.device].name << " did not say what became of command "
+           << running.seq << ": it fails\n";
+      running.unconfirmed = false;
+      engine_->report_status(running.place, CommandStatus::FAILED, running.seq);
+    }
+    forget_abandoned_commands();
+    for (PlaceId p : resumed_->unsent) {
+      log_ << stamp() << "place " << net_->place_ids[p] << " was marked but its command never went out: sending it\n";
+      engine_->start_command(p);
+    }
+    journal_dirty_ = true;
   }
 
   bool spawn(DeviceSlot& slot) {
@@ -311,6 +496,7 @@ class Supervisor final : public EngineObserver {
       _exit(127);
     }
     slot.pid = pid;
+    slot.adopted = false;
     log_ << stamp() << "device " << slot.name << " started as process " << pid << "\n";
     return true;
   }
@@ -334,23 +520,33 @@ class Supervisor final : public EngineObserver {
   }
 
   bool start_devices() {
+    adopt_surviving_processes();
     for (auto& d : devices_) {
       if (d.host) d.host->start();
-      if (d.mode == DeviceMode::PROCESS && !spawn(d)) return false;
+      if (d.mode == DeviceMode::PROCESS && !d.adopted && !spawn(d)) return false;
     }
     std::vector<bool> attached(devices_.size(), false);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    const auto started = std::chrono::steady_clock::now();
+    const auto deadline = started + std::chrono::seconds(10);
     std::size_t count = 0;
     while (count < devices_.size() && std::chrono::steady_clock::now() < deadline) {
+      beat();
       for (const auto& event : monitor_->poll()) {
         if (event.kind == ipc::PeerEventKind::ATTACHED && event.endpoint < attached.size() && !attached[event.endpoint]) {
           attached[event.endpoint] = true;
           ++count;
           trace(TraceKind::DEVICE, event.endpoint, {1});
+          ask_last_command(event.endpoint);
         }
       }
       for (auto& d : devices_) {
         if (device_failed(d)) return false;
+        if (d.adopted && !attached[d.endpoint] && std::chrono::steady_clock::now() > started + std::chrono::seconds(1) &&
+            adopted_gone(d)) {
+          log_ << stamp() << "device " << d.name << " (process " << d.pid << ") died before re-attaching\n";
+          d.adopted = false;
+          if (!spawn(d)) return false;
+        }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -371,7 +567,10 @@ class Supervisor final : public EngineObserver {
     log_ << stamp() << "cell '" << config_.cell << "' up: net " << net_->name << " (" << net_->place_count()
          << " places, " << net_->transition_count() << " transitions), " << devices_.size() << " devices, control "
          << server_->path() << "\n";
-    if (config_.autostart) {
+    finish_resume();
+    // A resumed cell has its `start` as journaled, unless the crash came before anything fired: then the
+    // raise may never have been journaled, and raising it again changes nothing when it was.
+    if (config_.autostart && (!resumed_ || resumed_->engine.firing_seq == 0)) {
       const auto start = net_->find_signal("start");
       if (start < 0) {
         log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
@@ -397,6 +596,7 @@ class Supervisor final : public EngineObserver {
           detail::lttng_status(config_.cell, net_->place_ids[it->second.place], it->second.seq, done);
           engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
           commands_.erase(it);
+          journal_dirty_ = true;
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           // A device names its signals locally; the net that runs now knows them as DEVICE.NAME.
           signal_name_.assign(d.name).append(".").append(signal->name);
@@ -407,6 +607,8 @@ class Supervisor final : public EngineObserver {
           }
         } else if (const auto* sample = std::get_if<ipc::Sample>(&message)) {
           record_sample(d, *sample);
+        } else if (const auto* last = std::get_if<ipc::LastCommand>(&message)) {
+          settle_restored_commands(d.endpoint, *last);
         }
       }
     }
@@ -460,6 +662,7 @@ class Supervisor final : public EngineObserver {
         if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), true);
       } else if (event.kind == ipc::PeerEventKind::ATTACHED) {
         trace(TraceKind::DEVICE, event.endpoint, {1});
+        ask_last_command(event.endpoint);
         if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), false);
       }
     }
@@ -598,6 +801,7 @@ class Supervisor final : public EngineObserver {
                     {"params", d.params},
                     {"plugin_dirs", config_.plugin_dirs}, {"clock_origin_ns", clock_.origin_ns()},
                     {"time_scale", clock_.scale()},     {"step_period_s", config_.limits.step_period_s},
+                    {"heartbeat_s", config_.limits.heartbeat_s},
                     {"config", config_.file}};
       }
       throw ipc::ControlError("no_such_device", "cell '" + config_.cell + "' has no device '" + name + "'");
@@ -842,7 +1046,11 @@ class Supervisor final : public EngineObserver {
     }
     for (auto& d : devices_) {
       if (d.host) d.host->join();
-      if (d.pid > 0) {
+      if (d.pid > 0 && d.adopted) {
+        for (int i = 0; i < 200 && !adopted_gone(d); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!adopted_gone(d)) kill(d.pid, SIGKILL);
+        d.pid = -1;
+      } else if (d.pid > 0) {
         // A device process gets a moment to stop in order, then is killed.
         for (int i = 0; i < 200 && waitpid(d.pid, nullptr, WNOHANG) == 0; ++i) {
           std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -911,6 +1119,7 @@ class Supervisor final : public EngineObserver {
         break;
       }
       if (g_requests.estop.exchange(false)) emergency_stop("SIGUSR1");
+      beat();
       if (const auto now = std::chrono::steady_clock::now(); peer_check_due_ || now >= next_peer_check_) {
         peer_check_due_ = false;
         next_peer_check_ = now + PEER_CHECK_PERIOD;
@@ -925,17 +1134,38 @@ class Supervisor final : public EngineObserver {
         engine_->set_signal(static_cast<SignalId>(std::exchange(autostart_signal_, -1)), false);
         lower_autostart_ = false;
       }
+      if (journal_ && !journal_written()) {
+        exit_code = 3;
+        break;
+      }
       if (options_.until_idle && !unhandled_alarms_.empty()) {
         exit_code = 3;
         break;
       }
       if (options_.until_idle && idle()) break;
+      log_.flush();  // a log read while the cell runs (or after a SIGKILL) shows every line written so far
       wait_for_work();
     }
     stop_devices();
+    if (journal_) {
+      journal_written();
+      journal_->stopped(engine_->state());
+    }
     print_summary(exit_code);
     print_variable_summary();
     return exit_code;
+  }
+
+  /// Journals what changed since the last record; false (with the reason logged) when the journal failed.
+  bool journal_written() {
+    if (journal_dirty_) {
+      journal_dirty_ = false;
+      journal_->changed(engine_->state(), alarms_);
+    }
+    journal_->tick();
+    if (journal_->failure().empty()) return true;
+    log_ << stamp() << "journal failed: " << journal_->failure() << "; stopping the cell (it could not be resumed)\n";
+    return false;
   }
 
   void print_summary(int exit_code) {
@@ -977,6 +1207,9 @@ class Supervisor final : public EngineObserver {
   std::unique_ptr<Engine> engine_;
   std::unique_ptr<ipc::PeerMonitor> monitor_;
   std::unique_ptr<ipc::ControlServer> server_;
+  std::optional<JournalImage> resumed_;
+  std::unique_ptr<JournalWriter> journal_;
+  bool journal_dirty_ = false;
   std::unordered_map<std::uint32_t, Running> commands_;
   std::map<std::string, std::uint64_t> commands_per_device_;
   std::vector<std::string> unhandled_alarms_;

@@ -12,6 +12,7 @@
 // and, for stand-ins in a simulated cell (the world of plugins/sim):
 //   move.GRASP: AT_STATION>IN_HAND   when the command ends well, the first part AT_STATION is IN_HAND
 //   present.parts_present: AT_STATION   when any command ends, DEVICE.parts_present = any part AT_STATION
+//   log_commands: true       logs a line for each command it starts (how tests see a command run once)
 #include <cstdlib>
 #include <map>
 #include <optional>
@@ -72,6 +73,12 @@ class ScriptedDevice final : public cellnet::plugin::Device {
         } else {
           pending_signals_[key.substr(4)] = *seconds;
         }
+      } else if (key == "log_commands") {
+        if (value != "true" && value != "false") {
+          error = "log_commands must be true or false, not '" + value + "'";
+          return false;
+        }
+        log_commands_ = value == "true";
       } else if (key.rfind("fail.", 0) == 0) {
         char* end = nullptr;
         const unsigned long nth = std::strtoul(value.c_str(), &end, 10);
@@ -125,6 +132,10 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   }
 
   cellnet_result start(const cellnet::plugin::Command& command) override {
+    if (log_commands_) {
+      host().log(1, "starts " + command.command + " (command " + std::to_string(command.seq) + ", place " +
+                        command.place + ")");
+    }
     const auto it = durations_.find(command.command);
     fails_ = ++counts_[command.command] == failures_[command.command];
     why_ = "scripted failure";
@@ -215,6 +226,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   std::map<std::string, std::pair<PartState, PartState>> moves_;
   std::map<std::string, PartState> presence_;
   cellnet::sim::World world_;
+  bool log_commands_ = false;
 };
 
 }  // namespace
