@@ -20,6 +20,9 @@ add_library(cellnet_core
   src/structural_analysis.cpp
   src/analysis.cpp
   src/analysis_report.cpp
+  src/decomposition.cpp
+  src/composition.cpp
+  src/equivalence.cpp
 )
 add_library(cellnet::core ALIAS cellnet_core)
 target_include_directories(cellnet_core

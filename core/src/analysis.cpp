@@ -59,6 +59,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
 
   ExploreOptions eo;
   eo.max_states = options.max_states;
+  eo.threads = options.threads;
   eo.keep_graph = true;
   eo.keep_parents = true;
   eo.fixed_gates = options.fixed_gates;

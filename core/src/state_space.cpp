@@ -10,8 +10,11 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <atomic>
+#include <barrier>
 #include <cstring>
 #include <new>
+#include <thread>
 #include <unordered_set>
 
 namespace cellnet::core {
@@ -137,6 +140,19 @@ class StateSpace::Store {
   void prefetch_marking(std::uint64_t h) const {
     const std::uint32_t v = table()[h & mask_];
     if (v != 0 && (v >> ID_BITS) == static_cast<std::uint32_t>(h >> 58)) __builtin_prefetch(at((v & ID_MASK) - 1));
+  }
+
+  /// Finds the marking without changing the store. @note Safe from several threads while nobody inserts.
+  [[nodiscard]] StateId find(const std::uint8_t* bytes, std::uint64_t h) const {
+    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 58) << ID_BITS;
+    const std::uint32_t* slots = table();
+    std::size_t slot = h & mask_;
+    while (true) {
+      const std::uint32_t v = slots[slot];
+      if (v == 0) return UINT32_MAX;
+      if ((v & ~ID_MASK) == tag && equal(at((v & ID_MASK) - 1), bytes)) return (v & ID_MASK) - 1;
+      slot = (slot + 1) & mask_;
+    }
   }
 
   /// Finds the marking or, when `may_insert`, adds it. Returns {state, inserted}; state UINT32_MAX when absent.
@@ -365,6 +381,21 @@ class Explorer {
     mode_.observe_new(initial.data());
     const std::uint64_t limit = std::min<std::uint64_t>(options_.max_states == 0 ? UINT64_MAX : options_.max_states,
                                                         StateSpace::Store::MAX_STATES);
+    if (options_.threads > 1) {
+      run_parallel(limit, parents);
+    } else {
+      run_serial(limit, parents);
+    }
+    if (options_.keep_graph) {
+      // Close the CSR; a state cut off by the limit keeps the arcs found so far.
+      out_.edge_begin_.push_back(out_.edges_);
+    }
+  }
+
+ private:
+  void run_serial(std::uint64_t limit, bool parents) {
+    StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
     std::uint64_t next_report = CHUNK_STATES;
     bool stop = false;
     typename Mode::Marking cur{};
@@ -375,33 +406,10 @@ class Explorer {
     std::vector<std::uint64_t> hashes;
     std::vector<TransitionId> fired;
     for (std::uint64_t s = 0; s < store.size() && !stop; ++s) {
-      mode_.load(store.at(static_cast<StateId>(s)), cur);
-      std::uint64_t cur_hash = 0;
-      if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(static_cast<StateId>(s)));
       if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
       fired.clear();
       hashes.clear();
-      auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
-        if (!mode_.enabled(t, cur)) return;
-        mode_.fire(t, cur, next);
-        const std::size_t k = fired.size();
-        if (batch.size() < (k + 1) * stride + 8) batch.resize((k + 1) * stride * 2 + 8);
-        std::uint8_t* packed_next = batch.data() + k * stride;
-        mode_.store(next, packed_next);
-        std::uint64_t h = 0;
-        if constexpr (Mode::INCREMENTAL_HASH) {
-          h = cur_hash ^ mode_.hash_delta(t);
-        } else {
-          h = store.hash(packed_next);
-        }
-        store.prefetch(h);
-        hashes.push_back(h);
-        fired.push_back(t);
-      };
-      mode_.for_each_marked(cur, [&](PlaceId p) {
-        for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
-      });
-      for (TransitionId t : watch_.always) try_fire(t);
+      successors(static_cast<StateId>(s), cur, next, batch, hashes, fired);
       for (std::size_t k = 0; k < fired.size(); ++k) store.prefetch_marking(hashes[k]);
       for (std::size_t k = 0; k < fired.size(); ++k) {
         const TransitionId t = fired[k];
@@ -434,13 +442,174 @@ class Explorer {
         options_.progress(store.size(), out_.edges_, store.bytes());
       }
     }
-    if (options_.keep_graph) {
-      // Close the CSR; a state cut off by the limit keeps the arcs found so far.
-      out_.edge_begin_.push_back(out_.edges_);
-    }
   }
 
- private:
+  /// Appends the successors of state s: packed markings `stride` apart in `bytes` (with 8 bytes of slack),
+  /// their hashes (their table slots prefetched) and the transitions fired. @note Only reads the store.
+  void successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, std::vector<std::uint8_t>& bytes,
+                  std::vector<std::uint64_t>& hashes, std::vector<TransitionId>& fired) const {
+    const StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
+    mode_.load(store.at(s), cur);
+    std::uint64_t cur_hash = 0;
+    if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(s));
+    auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
+      if (!mode_.enabled(t, cur)) return;
+      mode_.fire(t, cur, next);
+      const std::size_t k = fired.size();
+      if (bytes.size() < (k + 1) * stride + 8) bytes.resize((k + 1) * stride * 2 + 8);
+      std::uint8_t* packed_next = bytes.data() + k * stride;
+      mode_.store(next, packed_next);
+      std::uint64_t h = 0;
+      if constexpr (Mode::INCREMENTAL_HASH) {
+        h = cur_hash ^ mode_.hash_delta(t);
+      } else {
+        h = store.hash(packed_next);
+      }
+      store.prefetch(h);
+      hashes.push_back(h);
+      fired.push_back(t);
+    };
+    mode_.for_each_marked(cur, [&](PlaceId p) {
+      for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
+    });
+    for (TransitionId t : watch_.always) try_fire(t);
+  }
+
+  /// The successors one worker made for a slice of states, with what it found of them in the store.
+  struct Slice {
+    std::vector<std::uint8_t> bytes;      // packed successor markings, `stride` apart
+    std::vector<std::uint64_t> hashes;
+    std::vector<TransitionId> fired;
+    std::vector<StateId> known;           // UINT32_MAX: not in the store when the block began
+    std::vector<std::uint32_t> begin;     // per state of the slice, into the lists above (plus one end)
+    bool overflow = false;
+  };
+
+  /// Expands states [first, last) into `out` without writing to the store.
+  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out) noexcept {
+    const StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
+    out.bytes.clear();
+    out.hashes.clear();
+    out.fired.clear();
+    out.known.clear();
+    out.begin.clear();
+    out.overflow = false;
+    typename Mode::Marking cur{};
+    typename Mode::Marking next{};
+    try {
+      for (std::uint64_t s = first; s < last; ++s) {
+        const std::size_t from = out.fired.size();
+        out.begin.push_back(static_cast<std::uint32_t>(from));
+        successors(static_cast<StateId>(s), cur, next, out.bytes, out.hashes, out.fired);
+        for (std::size_t k = from; k < out.fired.size(); ++k) store.prefetch_marking(out.hashes[k]);
+        for (std::size_t k = from; k < out.fired.size(); ++k) {
+          out.known.push_back(store.find(out.bytes.data() + k * stride, out.hashes[k]));
+        }
+      }
+    } catch (const Overflow&) {
+      out.overflow = true;
+    }
+    out.begin.push_back(static_cast<std::uint32_t>(out.fired.size()));
+  }
+
+  /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then merged
+  /// on this thread in state order: the successors the workers did not find are inserted exactly as the
+  /// serial loop would, so numbering, arcs and parents do not depend on the thread count.
+  void run_parallel(std::uint64_t limit, bool parents) {
+    StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
+    const unsigned n = options_.threads;
+    constexpr std::uint64_t PER_THREAD = 2048;
+    std::vector<Slice> slices(n);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(n);
+    std::atomic<bool> done{false};
+    std::barrier sync(static_cast<std::ptrdiff_t>(n));
+    std::vector<std::thread> workers;
+    workers.reserve(n - 1);
+    for (unsigned w = 1; w < n; ++w) {
+      workers.emplace_back([&, w] {
+        while (true) {
+          sync.arrive_and_wait();
+          if (done.load(std::memory_order_relaxed)) return;
+          expand_slice(ranges[w].first, ranges[w].second, slices[w]);
+          sync.arrive_and_wait();
+        }
+      });
+    }
+    bool overflow = false;
+    bool stop = false;
+    std::uint64_t next_report = CHUNK_STATES;
+    std::uint64_t s = 0;
+    while (s < store.size() && !stop) {
+      // A block no larger than what is already stored, so each thread gets a fair share.
+      const std::uint64_t block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
+      for (unsigned w = 0; w < n; ++w) {
+        ranges[w] = {s + block * w / n, s + block * (w + 1) / n};
+      }
+      sync.arrive_and_wait();
+      expand_slice(ranges[0].first, ranges[0].second, slices[0]);
+      sync.arrive_and_wait();
+      for (unsigned w = 0; w < n && !stop; ++w) {
+        Slice& slice = slices[w];
+        if (slice.overflow) {
+          overflow = true;
+          stop = true;
+          break;
+        }
+        for (std::uint64_t u = ranges[w].first; u < ranges[w].second && !stop; ++u) {
+          const std::size_t i = u - ranges[w].first;
+          if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
+          const std::uint32_t k0 = slice.begin[i];
+          const std::uint32_t k1 = slice.begin[i + 1];
+          for (std::uint32_t k = k0; k < k1; ++k) {
+            if (slice.known[k] == UINT32_MAX) store.prefetch(slice.hashes[k]);
+          }
+          for (std::uint32_t k = k0; k < k1; ++k) {
+            const TransitionId t = slice.fired[k];
+            StateId target = slice.known[k];
+            bool inserted = false;
+            if (target == UINT32_MAX) {
+              const bool room = store.size() < limit;
+              std::tie(target, inserted) = store.find_or_insert(slice.bytes.data() + std::size_t{k} * stride,
+                                                                slice.hashes[k], room);
+              if (target == UINT32_MAX) {
+                out_.partial_ = true;
+                stop = true;
+                break;
+              }
+            }
+            ++out_.edges_;
+            if (options_.keep_graph) {
+              out_.edge_target_.push_back(target);
+              out_.edge_transition_.push_back(t);
+            }
+            if (inserted) {
+              if (parents) {
+                out_.parent_.push_back(static_cast<StateId>(u));
+                out_.parent_transition_.push_back(t);
+              }
+              if (mode_.observe_new(slice.bytes.data() + std::size_t{k} * stride) && check_unbounded(target)) {
+                stop = true;
+                break;
+              }
+            }
+          }
+        }
+      }
+      s += block;
+      if (options_.progress && store.size() >= next_report) {
+        next_report = store.size() + CHUNK_STATES;
+        options_.progress(store.size(), out_.edges_, store.bytes());
+      }
+    }
+    done.store(true, std::memory_order_relaxed);
+    sync.arrive_and_wait();
+    for (auto& w : workers) w.join();
+    if (overflow) throw Overflow{};
+  }
+
   /// Whether new state `s` strictly covers an ancestor on its BFS path (then the path between them pumps).
   bool check_unbounded(StateId s) {
     if constexpr (!Mode::NEEDS_PARENTS) {

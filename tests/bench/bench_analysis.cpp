@@ -1,7 +1,8 @@
 // State-space exploration speed on the performance tier of ../shared/mcc (issue 3): BM_StateSpace is the
 // explorer `cellnet analyze` uses (counting only), BM_StateSpaceBaseline the plain search it is measured against.
 // Both are single-threaded and their rates are per CPU second: the machine is shared, and wall time there
-// measures the neighbours' builds as much as the search.
+// measures the neighbours' builds as much as the search. BM_StateSpaceThreads/<model>/<N> is the explorer
+// with N threads (`--threads N`) per wall second, with N = 1 beside it as its own reference.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -37,7 +38,7 @@ void set_counters(benchmark::State& state, std::uint64_t states, std::uint64_t e
   if (bytes > 0) state.counters["bytes_per_state"] = bytes / static_cast<double>(states);
 }
 
-void state_space(benchmark::State& state, const std::string& model) {
+void state_space_with(benchmark::State& state, const std::string& model, unsigned threads) {
   auto net = load(model);
   if (!net) {
     state.SkipWithError(("model not found under " + mcc_dir()).c_str());
@@ -46,8 +47,10 @@ void state_space(benchmark::State& state, const std::string& model) {
   std::uint64_t states = 0;
   std::uint64_t edges = 0;
   std::size_t bytes = 0;
+  cellnet::core::ExploreOptions options;
+  options.threads = threads;
   for (auto _ : state) {
-    auto space = cellnet::core::StateSpace::explore(*net, cellnet::core::ExploreOptions{});
+    auto space = cellnet::core::StateSpace::explore(*net, options);
     states = space.state_count();
     edges = space.edge_count();
     bytes = space.store_bytes();
@@ -56,6 +59,12 @@ void state_space(benchmark::State& state, const std::string& model) {
   set_counters(state, states, edges, static_cast<double>(bytes));
   state.counters["places"] = static_cast<double>(net->place_count());
   state.counters["bytes_goal"] = static_cast<double>((net->place_count() + 7) / 8 + 16);
+}
+
+void state_space(benchmark::State& state, const std::string& model) { state_space_with(state, model, 1); }
+
+void state_space_threads(benchmark::State& state, const std::string& model) {
+  state_space_with(state, model, static_cast<unsigned>(state.range(0)));
 }
 
 void baseline(benchmark::State& state, const std::string& model) {
@@ -81,6 +90,13 @@ int main(int argc, char** argv) {
         ->Iterations(1);
     benchmark::RegisterBenchmark((std::string("BM_StateSpaceBaseline/") + model).c_str(), baseline,
                                  std::string(model))
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+    benchmark::RegisterBenchmark((std::string("BM_StateSpaceThreads/") + model).c_str(), state_space_threads,
+                                 std::string(model))
+        ->Arg(1)
+        ->Arg(2)
+        ->UseRealTime()
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
   }

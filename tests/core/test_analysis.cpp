@@ -10,6 +10,7 @@
 #include "cellnet/core/analysis.hpp"
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/core/state_space.hpp"
+#include "two_robot_deadlock.hpp"
 
 namespace cellnet::core {
 namespace {
@@ -78,26 +79,8 @@ AnalysisReport analyse(const Net& net, Semantics sem, AnalysisOptions options = 
   return analyze(*compile(net, sem), options);
 }
 
-// Paper Fig. 9: two robots take two shared resources in opposite order; each ends holding one and waiting.
-constexpr const char* FIG9 = R"(
-net: fig9
-places:
-  - {id: r1_idle, tokens: 1}
-  - {id: r2_idle, tokens: 1}
-  - {id: A, tokens: 1, mutex: true}
-  - {id: B, tokens: 1}
-  - r1_hasA
-  - r1_hasAB
-  - r2_hasB
-  - r2_hasBA
-transitions:
-  - {id: r1_takeA, in: [r1_idle, A], out: [r1_hasA]}
-  - {id: r1_takeB, in: [r1_hasA, B], out: [r1_hasAB]}
-  - {id: r1_release, in: [r1_hasAB], out: [r1_idle, A, B]}
-  - {id: r2_takeB, in: [r2_idle, B], out: [r2_hasB]}
-  - {id: r2_takeA, in: [r2_hasB, A], out: [r2_hasBA]}
-  - {id: r2_release, in: [r2_hasBA], out: [r2_idle, A, B]}
-)";
+// Paper Fig. 9: two robots take two shared resources in opposite order (tests/support).
+constexpr const char* FIG9 = test::TWO_ROBOT_DEADLOCK;
 
 TEST(Analysis, Fig9DeadlocksWithTheShortestWitness) {
   const Net net = net_from(FIG9);

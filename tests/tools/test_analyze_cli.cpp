@@ -5,28 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
+#include "two_robot_deadlock.hpp"
 
 namespace cellnet::test {
 namespace {
-
-const char* const DEADLOCKING = R"(net: fig9
-places:
-  - {id: r1_idle, tokens: 1}
-  - {id: r2_idle, tokens: 1}
-  - {id: A, tokens: 1}
-  - {id: B, tokens: 1}
-  - r1_hasA
-  - r1_hasAB
-  - r2_hasB
-  - r2_hasBA
-transitions:
-  - {id: r1_takeA, in: [r1_idle, A], out: [r1_hasA]}
-  - {id: r1_takeB, in: [r1_hasA, B], out: [r1_hasAB]}
-  - {id: r1_release, in: [r1_hasAB], out: [r1_idle, A, B]}
-  - {id: r2_takeB, in: [r2_idle, B], out: [r2_hasB]}
-  - {id: r2_takeA, in: [r2_hasB, A], out: [r2_hasBA]}
-  - {id: r2_release, in: [r2_hasBA], out: [r2_idle, A, B]}
-)";
 
 const char* const CYCLE = R"(net: cycle
 places:
@@ -39,7 +21,7 @@ transitions:
 
 TEST(CliAnalyze, JsonReportsTheDeadlockWithItsWitness) {
   const auto dir = scratch_dir();
-  write_file(dir, "fig9.yaml", DEADLOCKING);
+  write_file(dir, "fig9.yaml", TWO_ROBOT_DEADLOCK);
   const auto r = run_cellnet("analyze fig9.yaml --json --quiet", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -55,7 +37,7 @@ TEST(CliAnalyze, JsonReportsTheDeadlockWithItsWitness) {
 
 TEST(CliAnalyze, RequireDeadlockFreeFailsWithExitFour) {
   const auto dir = scratch_dir();
-  write_file(dir, "fig9.yaml", DEADLOCKING);
+  write_file(dir, "fig9.yaml", TWO_ROBOT_DEADLOCK);
   const auto r = run_cellnet("analyze fig9.yaml --quiet --require deadlock-free,safe", dir);
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("required property 'deadlock-free' does not hold"), std::string::npos) << r.err;
@@ -88,7 +70,7 @@ TEST(CliAnalyze, UnknownRequirementIsAUsageError) {
 
 TEST(CliAnalyze, MaxStatesGivesPartialWithNullVerdicts) {
   const auto dir = scratch_dir();
-  write_file(dir, "fig9.yaml", DEADLOCKING);
+  write_file(dir, "fig9.yaml", TWO_ROBOT_DEADLOCK);
   const auto r = run_cellnet("analyze fig9.yaml --json --quiet --max-states 2", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -107,7 +89,7 @@ TEST(CliAnalyze, MalformedPnmlIsRefusedWithFileAndLine) {
 
 TEST(CliImport, PnmlToYamlAndBackKeepsTheNet) {
   const auto dir = scratch_dir();
-  write_file(dir, "fig9.yaml", DEADLOCKING);
+  write_file(dir, "fig9.yaml", TWO_ROBOT_DEADLOCK);
   ASSERT_EQ(run_cellnet("export fig9.yaml --to pnml -o fig9.pnml", dir).exit_code, 0);
   const auto imported = run_cellnet("import fig9.pnml -o back.yaml", dir);
   ASSERT_EQ(imported.exit_code, 0) << imported.err;

@@ -69,18 +69,19 @@ TEST(MccSuite, IsPresent) {
 
 class MccCorrectness : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(MccCorrectness, AnalyzeAgreesWithTheContestAnswers) {
+/// Runs `cellnet analyze --json --quiet --semantics pt EXTRA MODEL` and compares with the contest answers.
+void expect_contest_answers(const std::string& model, const std::string& extra) {
   const auto answers = correctness_answers();
-  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == GetParam(); });
+  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == model; });
   if (it == answers.end()) {
-    if (under_ci()) FAIL() << "model " << GetParam() << " not in " << mcc_dir();
-    GTEST_SKIP() << "model " << GetParam() << " not found under " << mcc_dir();
+    if (under_ci()) FAIL() << "model " << model << " not in " << mcc_dir();
+    GTEST_SKIP() << "model " << model << " not found under " << mcc_dir();
   }
   const Answer& a = *it;
   if (std::stoull(a.fields.at("states")) > state_budget()) {
     GTEST_SKIP() << a.model << " has " << a.fields.at("states") << " states; checked in the main tree only";
   }
-  const std::string cmd = std::string("\"") + CELLNET_BINARY_DIR + "/bin/cellnet\" analyze --json --quiet --semantics pt \"" +
+  const std::string cmd = std::string("\"") + CELLNET_BINARY_DIR + "/bin/cellnet\" analyze --json --quiet --semantics pt " + extra + " \"" +
                           mcc_dir() + "/models/" + a.model + ".pnml\"";
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
@@ -100,6 +101,13 @@ TEST_P(MccCorrectness, AnalyzeAgreesWithTheContestAnswers) {
   EXPECT_EQ(tf(j["quasi_live"]), a.fields.at("quasi_live"));
   EXPECT_EQ(tf(j["stable_marking"]), a.fields.at("stable_marking"));
   EXPECT_FALSE(j["partial"].get<bool>());
+}
+
+TEST_P(MccCorrectness, AnalyzeAgreesWithTheContestAnswers) { expect_contest_answers(GetParam(), ""); }
+
+// Parallel exploration must give the same answers, arc for arc.
+TEST_P(MccCorrectness, AnalyzeWithTwoThreadsAgreesWithTheContestAnswers) {
+  expect_contest_answers(GetParam(), "--threads 2");
 }
 
 // The model list is fixed here, not read from the suite, so that a missing suite shows up as skipped tests

@@ -4,7 +4,10 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cellnet/core/analysis.hpp"
+#include "cellnet/core/composition.hpp"
 #include "cellnet/core/net_loader.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -58,33 +61,56 @@ class AnalyzeCommand final : public Command {
   CLI::App* add(CLI::App& app) override {
     auto* sub = app.add_subcommand("analyze", "Explore the reachability graph; report deadlocks, liveness, safeness, "
                                               "contact, conflicts, token-free loops and invariants");
-    sub->add_option("NET", net_, "net file (.yaml, .pnml)")->required();
+    sub->add_option("NET", net_, "net file (.yaml, .pnml)");
+    sub->add_option("--composed", composed_,
+                    "analyse the composition of split nets (a folder or its composition.yaml, written by "
+                    "`cellnet export --split-by controller`) and compare it with the original net");
     sub->add_flag("--json", json_, "print one JSON object");
     sub->add_option("--semantics", semantics_, "firing rule: ce (capacities, paper eq. 1) or pt")
         ->check(CLI::IsMember({"ce", "pt"}));
     sub->add_option("--max-states", max_states_, "stop and report partial beyond this many states (0: no limit)");
-    sub->add_option("--threads", threads_, "exploration threads (accepted; the explorer runs on one thread today)")
+    sub->add_option("--threads", threads_, "exploration threads (the same answers for any count)")
         ->check(CLI::Range(1U, 256U));
-    sub->add_option("--require", require_, "fail with exit 4 unless these hold: deadlock-free,live,safe,contact-free")
+    sub->add_option("--require", require_, "fail with exit 4 unless these hold: deadlock-free,live,safe,contact-free,equivalent "
+                                      "(equivalent: with --composed)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"deadlock-free", "live", "safe", "contact-free"}));
+        ->check(CLI::IsMember({"deadlock-free", "live", "safe", "contact-free", "equivalent"}));
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
     sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
     return sub;
   }
 
   int run() override {
-    auto loaded = core::load_net(net_);
-    if (!loaded.ok()) {
-      std::cerr << loaded.diagnostics.to_string();
-      return REFUSED;
+    if (net_.empty() == composed_.empty()) {
+      std::cerr << "cellnet analyze: give either NET or --composed DIR\n";
+      return USAGE;
     }
-    core::Semantics semantics = loaded.net->semantics;
+    std::optional<core::Net> original;
+    std::optional<core::Net> net;
+    if (!composed_.empty()) {
+      auto loaded = core::load_composition(composed_);
+      if (!loaded.ok()) {
+        std::cerr << loaded.diagnostics.to_string();
+        return REFUSED;
+      }
+      net = std::move(loaded.composed);
+      original = std::move(loaded.original);
+      net_ = composed_;
+    } else {
+      auto loaded = core::load_net(net_);
+      if (!loaded.ok()) {
+        std::cerr << loaded.diagnostics.to_string();
+        return REFUSED;
+      }
+      net = std::move(loaded.net);
+    }
+    core::Semantics semantics = net->semantics;
     if (!semantics_.empty()) semantics = *core::parse_semantics(semantics_);
     core::AnalysisOptions options;
     options.max_states = max_states_;
+    options.threads = threads_;
     if (!gates_file_.empty() && !read_gates(gates_file_, options.fixed_gates)) return REFUSED;
-    auto compiled = core::compile(*loaded.net, semantics);
+    auto compiled = core::compile(*net, semantics);
     for (const auto& [name, value] : options.fixed_gates) {
       if (compiled->find_signal(name) < 0) {
         std::cerr << gates_file_ << ": gate '" << name << "' is no signal of " << net_ << "\n";
@@ -105,7 +131,19 @@ class AnalyzeCommand final : public Command {
       };
     }
     const core::AnalysisReport report = core::analyze(*compiled, options);
-    std::cout << (json_ ? core::to_json(report) : core::to_text(report));
+    std::optional<core::EquivalenceReport> equivalence;
+    if (original) equivalence = core::check_equivalence(*core::compile(*original, semantics), *compiled, max_states_);
+    if (json_) {
+      auto j = nlohmann::ordered_json::parse(core::to_json(report));
+      if (!composed_.empty()) {
+        j["composition"] = equivalence ? nlohmann::ordered_json::parse(core::to_json(*equivalence))
+                                       : nlohmann::ordered_json(nullptr);
+      }
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << core::to_text(report);
+      if (equivalence) std::cout << core::to_text(*equivalence);
+    }
     bool failed = false;
     for (const auto& property : require_) {
       bool holds = false;
@@ -113,6 +151,7 @@ class AnalyzeCommand final : public Command {
       if (property == "live") holds = report.live.value_or(false);
       if (property == "safe") holds = report.safe.value_or(false);
       if (property == "contact-free") holds = !report.partial && report.contact_count == 0;
+      if (property == "equivalent") holds = equivalence && equivalence->equivalent.value_or(false);
       if (!holds) {
         std::cerr << net_ << ": required property '" << property << "' does not hold"
                   << (report.partial ? " (or could not be shown: the search was partial)" : "") << "\n";
@@ -124,6 +163,7 @@ class AnalyzeCommand final : public Command {
 
  private:
   std::string net_;
+  std::string composed_;
   bool json_ = false;
   std::string semantics_;
   std::uint64_t max_states_ = 20'000'000;

@@ -1,7 +1,12 @@
-// `cellnet export NET --to dot|pnml|table|yaml [-o FILE]`: the expanded net in another form.
+// `cellnet export NET --to dot|pnml|table|yaml [-o FILE]`: the expanded net in another form; with
+// `--split-by controller`, one YAML net per controller and a composition index in the folder `-o DIR`.
+#include <filesystem>
+#include <iterator>
 #include <iostream>
 
 #include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/composition.hpp"
+#include "cellnet/core/decomposition.hpp"
 #include "cellnet/core/net_export.hpp"
 #include "cellnet/core/pnml.hpp"
 #include "cli.hpp"
@@ -11,19 +16,31 @@
 namespace cellnet::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 class ExportCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("export", "Write the expanded net as Graphviz DOT, PNML, the compiled table, or YAML");
+    auto* sub = app.add_subcommand("export", "Write the expanded net as Graphviz DOT, PNML, the compiled table, or YAML; "
+                                             "or split it into one net per controller");
     sub->add_option("NET", net_, "net file")->required();
     sub->add_option("--to", format_, "output format")->required()->check(CLI::IsMember(formats()));
-    sub->add_option("-o,--output", output_, "output file (default: standard output)");
+    sub->add_option("-o,--output", output_, "output file (default: standard output); with --split-by, the folder");
+    sub->add_option("--split-by", split_by_,
+                    "write one net per controller (paper Fig. 11) and composition.yaml into the folder -o DIR "
+                    "(needs --to yaml)")
+        ->check(CLI::IsMember({"controller"}));
     return sub;
   }
 
   int run() override {
+    if (!split_by_.empty() && (format_ != "yaml" || output_.empty() || output_ == "-")) {
+      std::cerr << "cellnet export: --split-by controller needs --to yaml and -o DIR\n";
+      return USAGE;
+    }
     auto net = load_net_or_report(net_);
     if (!net) return REFUSED;
+    if (!split_by_.empty()) return split(*net);
     std::string text;
     if (format_ == "yaml") {
       text = core::to_yaml(*net, output_);
@@ -38,10 +55,50 @@ class ExportCommand final : public Command {
   }
 
  private:
+  int split(const core::Net& net) {
+    auto result = core::decompose(net);
+    if (!result.ok()) {
+      std::cerr << result.diagnostics.to_string();
+      return REFUSED;
+    }
+    const auto& d = *result.decomposition;
+    std::error_code ec;
+    fs::create_directories(output_, ec);
+    if (ec) {
+      std::cerr << output_ << ": cannot make the folder: " << ec.message() << "\n";
+      return REFUSED;
+    }
+    std::vector<core::CompositionPart> parts;
+    for (std::size_t i = 0; i < d.parts.size(); ++i) {
+      std::string file = d.controllers[i];
+      for (char& c : file) {
+        if (c == '/' || c == '\\') c = '_';
+      }
+      file += ".yaml";
+      const std::string path = (fs::path(output_) / file).string();
+      if (!write_output(path, core::to_yaml(d.parts[i], path))) return REFUSED;
+      parts.push_back({d.controllers[i], file});
+    }
+    // Relative to the folder when both lie under one top folder, so a checkout can move; absolute otherwise.
+    const fs::path from = fs::absolute(output_).lexically_normal();
+    const fs::path to = fs::absolute(net_).lexically_normal();
+    const bool near = std::next(from.begin()) != from.end() && std::next(to.begin()) != to.end() &&
+                      *std::next(from.begin()) == *std::next(to.begin());
+    const std::string original = near ? to.lexically_relative(from).string() : to.string();
+    const std::string index = (fs::path(output_) / core::COMPOSITION_INDEX).string();
+    if (!write_output(index, core::to_composition_yaml(net.name, original, parts, d.gates))) {
+      return REFUSED;
+    }
+    std::cout << "split " << net_ << " into " << d.parts.size() << " nets (" << d.shared.size()
+              << " shared transitions made handshakes): " << index << "\n";
+    return OK;
+  }
+
   static std::vector<std::string> formats() { return {"dot", "pnml", "table", "yaml"}; }
   std::string net_;
   std::string format_;
   std::string output_;
+  std::string split_by_;
 };
 
 }  // namespace

@@ -17,6 +17,7 @@ namespace cellnet::core {
 struct AnalysisOptions {
   std::uint64_t max_states = 20'000'000;    ///< stop, and report partial, beyond this many states; 0: no limit
   std::map<std::string, bool> fixed_gates;  ///< `--gates FILE`: signals with a fixed value; all others are free
+  unsigned threads = 1;                     ///< exploration threads (`--threads`); the answers do not depend on it
   bool invariants = true;                   ///< compute p- and t-invariants
   std::size_t max_invariants = 1000;        ///< stop listing invariants beyond this many
   /// Progress: states, arcs, bytes of the store. @note called on the analysing thread.

@@ -1,0 +1,92 @@
+// `--threads N`: several threads expand the states, the numbering, arcs and witnesses stay those of one thread.
+#include <gtest/gtest.h>
+
+#include "cellnet/core/composition.hpp"
+#include "cellnet/core/decomposition.hpp"
+#include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/state_space.hpp"
+#include "test_paths.hpp"
+
+namespace cellnet::core {
+namespace {
+
+/// The carrying task split by controller and composed: a few thousand states with handshakes in flight.
+std::shared_ptr<const CompiledNet> composed_carrying() {
+  auto loaded = load_net(test::source_path("nets/carrying.yaml"));
+  EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  auto split = decompose(*loaded.net);
+  EXPECT_TRUE(split.ok()) << split.diagnostics.to_string();
+  Diagnostics diagnostics;
+  auto net = compose(split.decomposition->parts, split.decomposition->controllers, "carrying", diagnostics);
+  EXPECT_TRUE(net.has_value()) << diagnostics.to_string();
+  return compile(*net);
+}
+
+StateSpace explore_with(const CompiledNet& net, unsigned threads, std::uint64_t max_states = 0) {
+  ExploreOptions options;
+  options.threads = threads;
+  options.keep_graph = true;
+  options.keep_parents = true;
+  options.max_states = max_states;
+  return StateSpace::explore(net, options);
+}
+
+void expect_same_graph(const StateSpace& a, const StateSpace& b) {
+  ASSERT_EQ(a.state_count(), b.state_count());
+  ASSERT_EQ(a.edge_count(), b.edge_count());
+  ASSERT_EQ(a.expanded_count(), b.expanded_count());
+  EXPECT_EQ(a.partial(), b.partial());
+  std::vector<std::uint32_t> ma;
+  std::vector<std::uint32_t> mb;
+  for (StateId s = 0; s < a.state_count(); ++s) {
+    a.marking(s, ma);
+    b.marking(s, mb);
+    ASSERT_EQ(ma, mb) << "state " << s;
+    ASSERT_EQ(a.witness(s), b.witness(s)) << "state " << s;
+  }
+  for (StateId s = 0; s < a.expanded_count(); ++s) {
+    ASSERT_EQ(a.edge_begin(s), b.edge_begin(s));
+    for (auto e = a.edge_begin(s); e < a.edge_begin(s + 1); ++e) {
+      ASSERT_EQ(a.edge_target(e), b.edge_target(e));
+      ASSERT_EQ(a.edge_transition(e), b.edge_transition(e));
+    }
+  }
+}
+
+TEST(ParallelExploration, TwoAndThreeThreadsGiveTheGraphOfOneThread) {
+  const auto net = composed_carrying();
+  const StateSpace one = explore_with(*net, 1);
+  ASSERT_GT(one.state_count(), 1000U);
+  expect_same_graph(one, explore_with(*net, 2));
+  expect_same_graph(one, explore_with(*net, 3));
+}
+
+TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
+  const auto net = composed_carrying();
+  const StateSpace one = explore_with(*net, 1, 500);
+  EXPECT_TRUE(one.hit_limit());
+  expect_same_graph(one, explore_with(*net, 2, 500));
+}
+
+TEST(ParallelExploration, AnUnboundedNetIsFoundWithTheSamePump) {
+  auto loaded = parse_net_yaml(R"(net: pump
+semantics: pt
+places:
+  - {id: a, tokens: 1}
+  - b
+transitions:
+  - {id: grow, in: [a], out: [a, b]}
+)",
+                               "pump.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  const auto net = compile(*loaded.net);
+  const StateSpace one = explore_with(*net, 1);
+  const StateSpace two = explore_with(*net, 2);
+  ASSERT_TRUE(one.unbounded().has_value());
+  ASSERT_TRUE(two.unbounded().has_value());
+  EXPECT_EQ(one.unbounded()->pump, two.unbounded()->pump);
+  EXPECT_EQ(one.unbounded()->places, two.unbounded()->places);
+}
+
+}  // namespace
+}  // namespace cellnet::core

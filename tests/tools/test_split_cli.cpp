@@ -1,0 +1,88 @@
+// `cellnet export --split-by controller` and `cellnet analyze --composed` as a user runs them: the parts
+// check on their own, the composition is compared with the original, and `--require equivalent` gates on it.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
+
+namespace cellnet::test {
+namespace {
+
+TEST(CliSplit, Fig11aSplitsIntoPartsThatCheckAndComposeEquivalently) {
+  const auto dir = scratch_dir();
+  const auto split = run_cellnet("export '" + source_path("nets/fig11a_shared_transition.yaml") +
+                                     "' --to yaml --split-by controller -o parts", dir);
+  ASSERT_EQ(split.exit_code, 0) << split.err;
+  for (const char* part : {"parts/arm.yaml", "parts/mobile.yaml"}) {
+    const auto check = run_cellnet(std::string("check ") + part, dir);
+    EXPECT_EQ(check.exit_code, 0) << part << ": " << check.err;
+  }
+  const auto index = read_all(dir / "parts" / "composition.yaml");
+  EXPECT_NE(index.find("original: \"../"), std::string::npos) << index;
+  EXPECT_NE(index.find("place:handover/ready_mobile"), std::string::npos) << index;
+
+  const auto r = run_cellnet("analyze --composed parts --json --quiet --require equivalent,deadlock-free", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["composition"]["equivalent"], true);
+  EXPECT_EQ(j["composition"]["missing_count"], 0);
+  EXPECT_GT(j["states"].get<int>(), j["composition"]["original_states"].get<int>());
+  // The index file itself works as well as its folder.
+  EXPECT_EQ(run_cellnet("analyze --composed parts/composition.yaml --quiet --require equivalent", dir).exit_code, 0);
+}
+
+TEST(CliSplit, CarryingNetCompositionIsEquivalent) {
+  const auto dir = scratch_dir();
+  ASSERT_EQ(run_cellnet("export '" + source_path("nets/carrying.yaml") + "' --to yaml --split-by controller -o parts", dir)
+                .exit_code,
+            0);
+  const auto r = run_cellnet("analyze --composed parts --quiet --require equivalent", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("equivalent: yes"), std::string::npos) << r.out;
+}
+
+TEST(CliSplit, ACompositionThatCanGetStuckFailsRequireEquivalentWithExitFour) {
+  const auto dir = scratch_dir();
+  write_file(dir, "racy.yaml", R"(net: racy
+places:
+  - {id: a, tokens: 1, controller: A}
+  - {id: a_done, controller: A}
+  - {id: b, tokens: 1, controller: B}
+  - {id: y, tokens: 1, controller: B}
+  - {id: x, controller: B}
+transitions:
+  - {id: t, in: [a, b], out: [a_done, x]}
+  - {id: fill, in: [y], out: [x]}
+)");
+  ASSERT_EQ(run_cellnet("export racy.yaml --to yaml --split-by controller -o parts", dir).exit_code, 0);
+  const auto r = run_cellnet("analyze --composed parts --json --quiet --require equivalent", dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["composition"]["equivalent"], false);
+  EXPECT_GT(j["composition"]["stuck_count"].get<int>(), 0);
+  EXPECT_NE(r.err.find("required property 'equivalent' does not hold"), std::string::npos) << r.err;
+}
+
+TEST(CliSplit, SplitWithoutAnOutputFolderIsAUsageError) {
+  const auto dir = scratch_dir();
+  EXPECT_EQ(run_cellnet("export '" + source_path("nets/fig11a_shared_transition.yaml") + "' --to yaml --split-by controller", dir)
+                .exit_code,
+            2);
+}
+
+TEST(CliSplit, ANetWithAnUntaggedPlaceIsRefused) {
+  const auto dir = scratch_dir();
+  write_file(dir, "untagged.yaml", "net: u\nplaces:\n  - {id: a, tokens: 1}\ntransitions:\n  - {id: t, in: [a]}\n");
+  const auto r = run_cellnet("export untagged.yaml --to yaml --split-by controller -o parts", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("untagged.yaml:3:"), std::string::npos) << r.err;
+}
+
+TEST(CliSplit, AnalyzeWithBothNetAndComposedIsAUsageError) {
+  const auto dir = scratch_dir();
+  EXPECT_EQ(run_cellnet("analyze x.yaml --composed parts", dir).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace cellnet::test
