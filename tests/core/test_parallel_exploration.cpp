@@ -10,10 +10,13 @@
 namespace cellnet::core {
 namespace {
 
-/// The carrying task split by controller and composed: a few thousand states with handshakes in flight.
+/// The carrying task split between the arm and the mobile robot, composed: 63,504 states, handshakes in flight.
 std::shared_ptr<const CompiledNet> composed_carrying() {
   auto loaded = load_net(test::source_path("nets/carrying.yaml"));
   EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  for (auto& p : loaded.net->places) {
+    if (p.controller != "arm") p.controller = "mobile";
+  }
   auto split = decompose(*loaded.net);
   EXPECT_TRUE(split.ok()) << split.diagnostics.to_string();
   Diagnostics diagnostics;
@@ -56,7 +59,7 @@ void expect_same_graph(const StateSpace& a, const StateSpace& b) {
 TEST(ParallelExploration, TwoAndThreeThreadsGiveTheGraphOfOneThread) {
   const auto net = composed_carrying();
   const StateSpace one = explore_with(*net, 1);
-  ASSERT_GT(one.state_count(), 1000U);
+  ASSERT_GT(one.state_count(), 10000U);
   expect_same_graph(one, explore_with(*net, 2));
   expect_same_graph(one, explore_with(*net, 3));
 }

@@ -32,14 +32,21 @@ TEST(CliSplit, Fig11aSplitsIntoPartsThatCheckAndComposeEquivalently) {
   EXPECT_EQ(run_cellnet("analyze --composed parts/composition.yaml --quiet --require equivalent", dir).exit_code, 0);
 }
 
-TEST(CliSplit, CarryingNetCompositionIsEquivalent) {
+TEST(CliSplit, CarryingNetSplitsIntoFourPartsThatEachCheck) {
   const auto dir = scratch_dir();
   ASSERT_EQ(run_cellnet("export '" + source_path("nets/carrying.yaml") + "' --to yaml --split-by controller -o parts", dir)
                 .exit_code,
             0);
-  const auto r = run_cellnet("analyze --composed parts --quiet --require equivalent", dir);
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("equivalent: yes"), std::string::npos) << r.out;
+  for (const char* part : {"parts/arm.yaml", "parts/mobile.yaml", "parts/trajectory.yaml", "parts/tracking.yaml"}) {
+    const auto check = run_cellnet(std::string("check ") + part, dir);
+    EXPECT_EQ(check.exit_code, 0) << part << ": " << check.err;
+  }
+  // A bounded check of a composition too large for it says so instead of guessing.
+  const auto r = run_cellnet("analyze --composed parts --json --quiet --max-states 20000 --require equivalent", dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["composition"]["equivalent"].is_null());
+  EXPECT_EQ(j["partial"], true);
 }
 
 TEST(CliSplit, ACompositionThatCanGetStuckFailsRequireEquivalentWithExitFour) {
