@@ -11,20 +11,14 @@
 
 #include "cellnet/core/net_loader.hpp"
 #include "detail/paths.hpp"
+#include "detail/quote.hpp"
 #include "detail/yaml_helpers.hpp"
 
 namespace cellnet::core {
 namespace {
 
 /// A YAML scalar in double quotes (ids may hold '/', gates ':').
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
+std::string quoted(const std::string& s) { return detail::double_quoted(s); }
 
 }  // namespace
 

@@ -3,22 +3,12 @@
 #include <sstream>
 
 #include "cellnet/core/net_export.hpp"
+#include "detail/quote.hpp"
 
 namespace cellnet::core {
 namespace {
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
+std::string quoted(const std::string& s) { return detail::double_quoted(s); }
 
 std::string place_node(const CompiledNet& c, PlaceId p) { return quoted("p:" + c.place_ids[p]); }
 std::string transition_node(const CompiledNet& c, TransitionId t) { return quoted("t:" + c.transition_ids[t]); }

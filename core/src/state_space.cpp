@@ -421,20 +421,9 @@ class Explorer {
           stop = true;
           break;
         }
-        ++out_.edges_;
-        if (options_.keep_graph) {
-          out_.edge_target_.push_back(target);
-          out_.edge_transition_.push_back(t);
-        }
-        if (inserted) {
-          if (parents) {
-            out_.parent_.push_back(static_cast<StateId>(s));
-            out_.parent_transition_.push_back(t);
-          }
-          if (mode_.observe_new(packed_next) && check_unbounded(target)) {
-            stop = true;
-            break;
-          }
+        if (!record(static_cast<StateId>(s), t, target, inserted, packed_next, parents)) {
+          stop = true;
+          break;
         }
       }
       if (options_.progress && store.size() >= next_report) {
@@ -442,6 +431,22 @@ class Explorer {
         options_.progress(store.size(), out_.edges_, store.bytes());
       }
     }
+  }
+
+  /// Records the arc source -t-> target (and, for a new target, its parent); false when exploration must stop
+  /// because the new marking shows the net unbounded.
+  bool record(StateId source, TransitionId t, StateId target, bool inserted, const std::uint8_t* bytes, bool parents) {
+    ++out_.edges_;
+    if (options_.keep_graph) {
+      out_.edge_target_.push_back(target);
+      out_.edge_transition_.push_back(t);
+    }
+    if (!inserted) return true;
+    if (parents) {
+      out_.parent_.push_back(source);
+      out_.parent_transition_.push_back(t);
+    }
+    return !(mode_.observe_new(bytes) && check_unbounded(target));
   }
 
   /// Appends the successors of state s: packed markings `stride` apart in `bytes` (with 8 bytes of slack),
@@ -580,20 +585,10 @@ class Explorer {
                 break;
               }
             }
-            ++out_.edges_;
-            if (options_.keep_graph) {
-              out_.edge_target_.push_back(target);
-              out_.edge_transition_.push_back(t);
-            }
-            if (inserted) {
-              if (parents) {
-                out_.parent_.push_back(static_cast<StateId>(u));
-                out_.parent_transition_.push_back(t);
-              }
-              if (mode_.observe_new(slice.bytes.data() + std::size_t{k} * stride) && check_unbounded(target)) {
-                stop = true;
-                break;
-              }
+            if (!record(static_cast<StateId>(u), t, target, inserted, slice.bytes.data() + std::size_t{k} * stride,
+                        parents)) {
+              stop = true;
+              break;
             }
           }
         }
@@ -662,12 +657,15 @@ namespace {
 constexpr std::size_t MAX_WORDS = 64;  // the bit store handles nets up to 4096 places
 
 /// 1-safe markings as bit sets; enabledness and firing are word operations on precomputed masks.
+/// W > 0 fixes the number of 64-bit words at compile time (nets up to 64 or 128 places, the common case), so
+/// the word loops unroll and the enabled test runs without branches; W = 0 takes it from the net.
+template <std::uint32_t W>
 class BitMode {
  public:
   static constexpr bool NEEDS_PARENTS = false;
   static constexpr bool INCREMENTAL_HASH = true;
   struct Marking {
-    std::uint64_t w[MAX_WORDS];
+    std::uint64_t w[W == 0 ? MAX_WORDS : W];
   };
 
   explicit BitMode(const CompiledNet& net)
@@ -675,8 +673,8 @@ class BitMode {
         stride_(static_cast<std::uint32_t>((net.place_count() + 7) / 8)),
         initial_(net.initial) {
     const std::size_t nt = net.transition_count();
-    need_.assign(nt * words_, 0);
-    forbid_.assign(nt * words_, 0);
+    // need and forbid of one transition side by side: one cache line holds everything its test reads.
+    test_.assign(nt * 2 * words_, 0);
     clear_.assign(nt * words_, ~std::uint64_t{0});
     set_.assign(nt * words_, 0);
     overflow_check_ = net.semantics == Semantics::PT;
@@ -700,21 +698,23 @@ class BitMode {
       }
     };
     for (std::size_t t = 0; t < nt; ++t) {
+      auto need = [&](PlaceId p) { bit(test_, 2 * t, words_, p, true); };
+      auto forbid = [&](PlaceId p) { bit(test_, 2 * t + 1, words_, p, true); };
       for (const auto& a : net.inputs[t]) {
-        bit(need_, t, words_, a.place, true);
+        need(a.place);
         bit(clear_, t, words_, a.place, false);
       }
-      for (const auto& a : net.reads[t]) bit(need_, t, words_, a.place, true);
+      for (const auto& a : net.reads[t]) need(a.place);
       for (const auto& a : net.outputs[t]) {
         bit(set_, t, words_, a.place, true);
         // ce: an output that is not also an input must be empty (paper eq. 1).
-        if (net.semantics == Semantics::CE) bit(forbid_, t, words_, a.place, true);
+        if (net.semantics == Semantics::CE) forbid(a.place);
       }
       for (const auto& g : net.permissive[t]) {
-        if (g.kind == GateKind::PLACE) bit(need_, t, words_, g.index, true);
+        if (g.kind == GateKind::PLACE) need(g.index);
       }
       for (const auto& g : net.inhibitive[t]) {
-        if (g.kind == GateKind::PLACE) bit(forbid_, t, words_, g.index, true);
+        if (g.kind == GateKind::PLACE) forbid(g.index);
       }
     }
   }
@@ -729,16 +729,16 @@ class BitMode {
   }
   static bool observe_new(const std::uint8_t* /*bytes*/) { return false; }
   void load(const std::uint8_t* bytes, Marking& m) const {
-    for (std::uint32_t k = 0; k < words_; ++k) m.w[k] = 0;
+    for (std::uint32_t k = 0; k < words(); ++k) m.w[k] = 0;
     std::memcpy(m.w, bytes, stride_);
   }
   /// Writes the packed marking; may write up to 7 bytes past the stride (the batch buffer has slack).
   void store(const Marking& m, std::uint8_t* bytes) const {
-    for (std::uint32_t k = 0; k < words_; ++k) std::memcpy(bytes + std::size_t{k} * 8, &m.w[k], 8);
+    for (std::uint32_t k = 0; k < words(); ++k) std::memcpy(bytes + std::size_t{k} * 8, &m.w[k], 8);
   }
   template <typename F>
   void for_each_marked(const Marking& m, F&& f) const {
-    for (std::uint32_t k = 0; k < words_; ++k) {
+    for (std::uint32_t k = 0; k < words(); ++k) {
       std::uint64_t w = m.w[k];
       while (w != 0) {
         const int b = __builtin_ctzll(w);
@@ -748,18 +748,24 @@ class BitMode {
     }
   }
   [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
-    const std::uint64_t* need = &need_[std::size_t{t} * words_];
-    const std::uint64_t* forbid = &forbid_[std::size_t{t} * words_];
-    for (std::uint32_t k = 0; k < words_; ++k) {
-      if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+    const std::uint64_t* need = &test_[std::size_t{t} * 2 * words()];
+    const std::uint64_t* forbid = need + words();
+    if constexpr (W != 0) {
+      std::uint64_t bad = 0;
+      for (std::uint32_t k = 0; k < W; ++k) bad |= ((m.w[k] & need[k]) ^ need[k]) | (m.w[k] & forbid[k]);
+      return bad == 0;
+    } else {
+      for (std::uint32_t k = 0; k < words_; ++k) {
+        if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+      }
+      return true;
     }
-    return true;
   }
   void fire(TransitionId t, const Marking& m, Marking& out) const {
-    const std::uint64_t* clear = &clear_[std::size_t{t} * words_];
-    const std::uint64_t* set = &set_[std::size_t{t} * words_];
+    const std::uint64_t* clear = &clear_[std::size_t{t} * words()];
+    const std::uint64_t* set = &set_[std::size_t{t} * words()];
     std::uint64_t clash = 0;
-    for (std::uint32_t k = 0; k < words_; ++k) {
+    for (std::uint32_t k = 0; k < words(); ++k) {
       const std::uint64_t kept = m.w[k] & clear[k];
       clash |= kept & set[k];
       out.w[k] = kept | set[k];
@@ -771,7 +777,15 @@ class BitMode {
   std::uint32_t words_;
   std::uint32_t stride_;
   std::vector<std::uint32_t> initial_;
-  std::vector<std::uint64_t> need_, forbid_, clear_, set_;
+  [[nodiscard]] std::uint32_t words() const {
+    if constexpr (W != 0) {
+      return W;
+    } else {
+      return words_;
+    }
+  }
+
+  std::vector<std::uint64_t> test_, clear_, set_;
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint64_t> delta_;
   bool overflow_check_ = false;
@@ -870,7 +884,16 @@ StateSpace StateSpace::explore(const CompiledNet& net, const ExploreOptions& opt
     StateSpace out;
     out.bit_store_ = true;
     try {
-      Explorer<BitMode>(net, options, out).run();
+      switch (std::max<std::size_t>((net.place_count() + 63) / 64, 1)) {
+        case 1:
+          Explorer<BitMode<1>>(net, options, out).run();
+          break;
+        case 2:
+          Explorer<BitMode<2>>(net, options, out).run();
+          break;
+        default:
+          Explorer<BitMode<0>>(net, options, out).run();
+      }
       return out;
     } catch (const Overflow&) {
       // A second token in a place: start again with counts.

@@ -8,6 +8,7 @@
 #include "cellnet/core/decomposition.hpp"
 #include "cellnet/core/net_loader.hpp"
 #include "net_text.hpp"
+#include "racy_shared_transition.hpp"
 #include "test_paths.hpp"
 
 namespace cellnet::core {
@@ -145,22 +146,8 @@ TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) 
   EXPECT_EQ(report.quiescent_states, 128U);
 }
 
-// The leader commits while the follower's output `x` is empty, but the follower's own `fill` may mark x before
-// it takes its part: the handshake is stuck, which the single shared transition never was.
-constexpr const char* RACY = R"(net: racy
-places:
-  - {id: a, tokens: 1, controller: A}
-  - {id: a_done, controller: A}
-  - {id: b, tokens: 1, controller: B}
-  - {id: y, tokens: 1, controller: B}
-  - {id: x, controller: B}
-transitions:
-  - {id: t, in: [a, b], out: [a_done, x]}
-  - {id: fill, in: [y], out: [x]}
-)";
-
 TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {
-  const Net original = test::net_from_text(RACY);
+  const Net original = test::net_from_text(test::RACY_SHARED_TRANSITION);
   const auto report = equivalence(original, composed(split(original), "racy"));
   ASSERT_TRUE(report.equivalent.has_value());
   EXPECT_FALSE(*report.equivalent);

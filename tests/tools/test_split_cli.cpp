@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "racy_shared_transition.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -51,17 +52,7 @@ TEST(CliSplit, CarryingNetSplitsIntoFourPartsThatEachCheck) {
 
 TEST(CliSplit, ACompositionThatCanGetStuckFailsRequireEquivalentWithExitFour) {
   const auto dir = scratch_dir();
-  write_file(dir, "racy.yaml", R"(net: racy
-places:
-  - {id: a, tokens: 1, controller: A}
-  - {id: a_done, controller: A}
-  - {id: b, tokens: 1, controller: B}
-  - {id: y, tokens: 1, controller: B}
-  - {id: x, controller: B}
-transitions:
-  - {id: t, in: [a, b], out: [a_done, x]}
-  - {id: fill, in: [y], out: [x]}
-)");
+  write_file(dir, "racy.yaml", RACY_SHARED_TRANSITION);
   ASSERT_EQ(run_cellnet("export racy.yaml --to yaml --split-by controller -o parts", dir).exit_code, 0);
   const auto r = run_cellnet("analyze --composed parts --json --quiet --require equivalent", dir);
   EXPECT_EQ(r.exit_code, 4) << r.err;
