@@ -10,8 +10,11 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <atomic>
+#include <barrier>
 #include <cstring>
 #include <new>
+#include <thread>
 #include <unordered_set>
 
 namespace cellnet::core {
@@ -137,6 +140,19 @@ class StateSpace::Store {
   void prefetch_marking(std::uint64_t h) const {
     const std::uint32_t v = table()[h & mask_];
     if (v != 0 && (v >> ID_BITS) == static_cast<std::uint32_t>(h >> 58)) __builtin_prefetch(at((v & ID_MASK) - 1));
+  }
+
+  /// Finds the marking without changing the store. @note Safe from several threads while nobody inserts.
+  [[nodiscard]] StateId find(const std::uint8_t* bytes, std::uint64_t h) const {
+    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 58) << ID_BITS;
+    const std::uint32_t* slots = table();
+    std::size_t slot = h & mask_;
+    while (true) {
+      const std::uint32_t v = slots[slot];
+      if (v == 0) return UINT32_MAX;
+      if ((v & ~ID_MASK) == tag && equal(at((v & ID_MASK) - 1), bytes)) return (v & ID_MASK) - 1;
+      slot = (slot + 1) & mask_;
+    }
   }
 
   /// Finds the marking or, when `may_insert`, adds it. Returns {state, inserted}; state UINT32_MAX when absent.
@@ -365,6 +381,21 @@ class Explorer {
     mode_.observe_new(initial.data());
     const std::uint64_t limit = std::min<std::uint64_t>(options_.max_states == 0 ? UINT64_MAX : options_.max_states,
                                                         StateSpace::Store::MAX_STATES);
+    if (options_.threads > 1) {
+      run_parallel(limit, parents);
+    } else {
+      run_serial(limit, parents);
+    }
+    if (options_.keep_graph) {
+      // Close the CSR; a state cut off by the limit keeps the arcs found so far.
+      out_.edge_begin_.push_back(out_.edges_);
+    }
+  }
+
+ private:
+  void run_serial(std::uint64_t limit, bool parents) {
+    StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
     std::uint64_t next_report = CHUNK_STATES;
     bool stop = false;
     typename Mode::Marking cur{};
@@ -375,33 +406,10 @@ class Explorer {
     std::vector<std::uint64_t> hashes;
     std::vector<TransitionId> fired;
     for (std::uint64_t s = 0; s < store.size() && !stop; ++s) {
-      mode_.load(store.at(static_cast<StateId>(s)), cur);
-      std::uint64_t cur_hash = 0;
-      if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(static_cast<StateId>(s)));
       if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
       fired.clear();
       hashes.clear();
-      auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
-        if (!mode_.enabled(t, cur)) return;
-        mode_.fire(t, cur, next);
-        const std::size_t k = fired.size();
-        if (batch.size() < (k + 1) * stride + 8) batch.resize((k + 1) * stride * 2 + 8);
-        std::uint8_t* packed_next = batch.data() + k * stride;
-        mode_.store(next, packed_next);
-        std::uint64_t h = 0;
-        if constexpr (Mode::INCREMENTAL_HASH) {
-          h = cur_hash ^ mode_.hash_delta(t);
-        } else {
-          h = store.hash(packed_next);
-        }
-        store.prefetch(h);
-        hashes.push_back(h);
-        fired.push_back(t);
-      };
-      mode_.for_each_marked(cur, [&](PlaceId p) {
-        for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
-      });
-      for (TransitionId t : watch_.always) try_fire(t);
+      successors(static_cast<StateId>(s), cur, next, batch, hashes, fired);
       for (std::size_t k = 0; k < fired.size(); ++k) store.prefetch_marking(hashes[k]);
       for (std::size_t k = 0; k < fired.size(); ++k) {
         const TransitionId t = fired[k];
@@ -413,20 +421,9 @@ class Explorer {
           stop = true;
           break;
         }
-        ++out_.edges_;
-        if (options_.keep_graph) {
-          out_.edge_target_.push_back(target);
-          out_.edge_transition_.push_back(t);
-        }
-        if (inserted) {
-          if (parents) {
-            out_.parent_.push_back(static_cast<StateId>(s));
-            out_.parent_transition_.push_back(t);
-          }
-          if (mode_.observe_new(packed_next) && check_unbounded(target)) {
-            stop = true;
-            break;
-          }
+        if (!record(static_cast<StateId>(s), t, target, inserted, packed_next, parents)) {
+          stop = true;
+          break;
         }
       }
       if (options_.progress && store.size() >= next_report) {
@@ -434,13 +431,180 @@ class Explorer {
         options_.progress(store.size(), out_.edges_, store.bytes());
       }
     }
-    if (options_.keep_graph) {
-      // Close the CSR; a state cut off by the limit keeps the arcs found so far.
-      out_.edge_begin_.push_back(out_.edges_);
-    }
   }
 
- private:
+  /// Records the arc source -t-> target (and, for a new target, its parent); false when exploration must stop
+  /// because the new marking shows the net unbounded.
+  bool record(StateId source, TransitionId t, StateId target, bool inserted, const std::uint8_t* bytes, bool parents) {
+    ++out_.edges_;
+    if (options_.keep_graph) {
+      out_.edge_target_.push_back(target);
+      out_.edge_transition_.push_back(t);
+    }
+    if (!inserted) return true;
+    if (parents) {
+      out_.parent_.push_back(source);
+      out_.parent_transition_.push_back(t);
+    }
+    return !(mode_.observe_new(bytes) && check_unbounded(target));
+  }
+
+  /// Appends the successors of state s: packed markings `stride` apart in `bytes` (with 8 bytes of slack),
+  /// their hashes (their table slots prefetched) and the transitions fired. @note Only reads the store.
+  void successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, std::vector<std::uint8_t>& bytes,
+                  std::vector<std::uint64_t>& hashes, std::vector<TransitionId>& fired) const {
+    const StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
+    mode_.load(store.at(s), cur);
+    std::uint64_t cur_hash = 0;
+    if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(s));
+    auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
+      if (!mode_.enabled(t, cur)) return;
+      mode_.fire(t, cur, next);
+      const std::size_t k = fired.size();
+      if (bytes.size() < (k + 1) * stride + 8) bytes.resize((k + 1) * stride * 2 + 8);
+      std::uint8_t* packed_next = bytes.data() + k * stride;
+      mode_.store(next, packed_next);
+      std::uint64_t h = 0;
+      if constexpr (Mode::INCREMENTAL_HASH) {
+        h = cur_hash ^ mode_.hash_delta(t);
+      } else {
+        h = store.hash(packed_next);
+      }
+      store.prefetch(h);
+      hashes.push_back(h);
+      fired.push_back(t);
+    };
+    mode_.for_each_marked(cur, [&](PlaceId p) {
+      for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
+    });
+    for (TransitionId t : watch_.always) try_fire(t);
+  }
+
+  /// The successors one worker made for a slice of states, with what it found of them in the store.
+  struct Slice {
+    std::vector<std::uint8_t> bytes;      // packed successor markings, `stride` apart
+    std::vector<std::uint64_t> hashes;
+    std::vector<TransitionId> fired;
+    std::vector<StateId> known;           // UINT32_MAX: not in the store when the block began
+    std::vector<std::uint32_t> begin;     // per state of the slice, into the lists above (plus one end)
+    bool overflow = false;
+  };
+
+  /// Expands states [first, last) into `out` without writing to the store.
+  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out) noexcept {
+    const StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
+    out.bytes.clear();
+    out.hashes.clear();
+    out.fired.clear();
+    out.known.clear();
+    out.begin.clear();
+    out.overflow = false;
+    typename Mode::Marking cur{};
+    typename Mode::Marking next{};
+    try {
+      for (std::uint64_t s = first; s < last; ++s) {
+        const std::size_t from = out.fired.size();
+        out.begin.push_back(static_cast<std::uint32_t>(from));
+        successors(static_cast<StateId>(s), cur, next, out.bytes, out.hashes, out.fired);
+        for (std::size_t k = from; k < out.fired.size(); ++k) store.prefetch_marking(out.hashes[k]);
+        for (std::size_t k = from; k < out.fired.size(); ++k) {
+          out.known.push_back(store.find(out.bytes.data() + k * stride, out.hashes[k]));
+        }
+      }
+    } catch (const Overflow&) {
+      out.overflow = true;
+    }
+    out.begin.push_back(static_cast<std::uint32_t>(out.fired.size()));
+  }
+
+  /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then merged
+  /// on this thread in state order: the successors the workers did not find are inserted exactly as the
+  /// serial loop would, so numbering, arcs and parents do not depend on the thread count.
+  void run_parallel(std::uint64_t limit, bool parents) {
+    StateSpace::Store& store = *out_.store_;
+    const std::size_t stride = store.stride();
+    const unsigned n = options_.threads;
+    constexpr std::uint64_t PER_THREAD = 2048;
+    std::vector<Slice> slices(n);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(n);
+    std::atomic<bool> done{false};
+    std::barrier sync(static_cast<std::ptrdiff_t>(n));
+    std::vector<std::thread> workers;
+    workers.reserve(n - 1);
+    for (unsigned w = 1; w < n; ++w) {
+      workers.emplace_back([&, w] {
+        while (true) {
+          sync.arrive_and_wait();
+          if (done.load(std::memory_order_relaxed)) return;
+          expand_slice(ranges[w].first, ranges[w].second, slices[w]);
+          sync.arrive_and_wait();
+        }
+      });
+    }
+    bool overflow = false;
+    bool stop = false;
+    std::uint64_t next_report = CHUNK_STATES;
+    std::uint64_t s = 0;
+    while (s < store.size() && !stop) {
+      // A block no larger than what is already stored, so each thread gets a fair share.
+      const std::uint64_t block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
+      for (unsigned w = 0; w < n; ++w) {
+        ranges[w] = {s + block * w / n, s + block * (w + 1) / n};
+      }
+      sync.arrive_and_wait();
+      expand_slice(ranges[0].first, ranges[0].second, slices[0]);
+      sync.arrive_and_wait();
+      for (unsigned w = 0; w < n && !stop; ++w) {
+        Slice& slice = slices[w];
+        if (slice.overflow) {
+          overflow = true;
+          stop = true;
+          break;
+        }
+        for (std::uint64_t u = ranges[w].first; u < ranges[w].second && !stop; ++u) {
+          const std::size_t i = u - ranges[w].first;
+          if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
+          const std::uint32_t k0 = slice.begin[i];
+          const std::uint32_t k1 = slice.begin[i + 1];
+          for (std::uint32_t k = k0; k < k1; ++k) {
+            if (slice.known[k] == UINT32_MAX) store.prefetch(slice.hashes[k]);
+          }
+          for (std::uint32_t k = k0; k < k1; ++k) {
+            const TransitionId t = slice.fired[k];
+            StateId target = slice.known[k];
+            bool inserted = false;
+            if (target == UINT32_MAX) {
+              const bool room = store.size() < limit;
+              std::tie(target, inserted) = store.find_or_insert(slice.bytes.data() + std::size_t{k} * stride,
+                                                                slice.hashes[k], room);
+              if (target == UINT32_MAX) {
+                out_.partial_ = true;
+                stop = true;
+                break;
+              }
+            }
+            if (!record(static_cast<StateId>(u), t, target, inserted, slice.bytes.data() + std::size_t{k} * stride,
+                        parents)) {
+              stop = true;
+              break;
+            }
+          }
+        }
+      }
+      s += block;
+      if (options_.progress && store.size() >= next_report) {
+        next_report = store.size() + CHUNK_STATES;
+        options_.progress(store.size(), out_.edges_, store.bytes());
+      }
+    }
+    done.store(true, std::memory_order_relaxed);
+    sync.arrive_and_wait();
+    for (auto& w : workers) w.join();
+    if (overflow) throw Overflow{};
+  }
+
   /// Whether new state `s` strictly covers an ancestor on its BFS path (then the path between them pumps).
   bool check_unbounded(StateId s) {
     if constexpr (!Mode::NEEDS_PARENTS) {
@@ -493,12 +657,15 @@ namespace {
 constexpr std::size_t MAX_WORDS = 64;  // the bit store handles nets up to 4096 places
 
 /// 1-safe markings as bit sets; enabledness and firing are word operations on precomputed masks.
+/// W > 0 fixes the number of 64-bit words at compile time (nets up to 64 or 128 places, the common case), so
+/// the word loops unroll and the enabled test runs without branches; W = 0 takes it from the net.
+template <std::uint32_t W>
 class BitMode {
  public:
   static constexpr bool NEEDS_PARENTS = false;
   static constexpr bool INCREMENTAL_HASH = true;
   struct Marking {
-    std::uint64_t w[MAX_WORDS];
+    std::uint64_t w[W == 0 ? MAX_WORDS : W];
   };
 
   explicit BitMode(const CompiledNet& net)
@@ -506,8 +673,8 @@ class BitMode {
         stride_(static_cast<std::uint32_t>((net.place_count() + 7) / 8)),
         initial_(net.initial) {
     const std::size_t nt = net.transition_count();
-    need_.assign(nt * words_, 0);
-    forbid_.assign(nt * words_, 0);
+    // need and forbid of one transition side by side: one cache line holds everything its test reads.
+    test_.assign(nt * 2 * words_, 0);
     clear_.assign(nt * words_, ~std::uint64_t{0});
     set_.assign(nt * words_, 0);
     overflow_check_ = net.semantics == Semantics::PT;
@@ -531,21 +698,23 @@ class BitMode {
       }
     };
     for (std::size_t t = 0; t < nt; ++t) {
+      auto need = [&](PlaceId p) { bit(test_, 2 * t, words_, p, true); };
+      auto forbid = [&](PlaceId p) { bit(test_, 2 * t + 1, words_, p, true); };
       for (const auto& a : net.inputs[t]) {
-        bit(need_, t, words_, a.place, true);
+        need(a.place);
         bit(clear_, t, words_, a.place, false);
       }
-      for (const auto& a : net.reads[t]) bit(need_, t, words_, a.place, true);
+      for (const auto& a : net.reads[t]) need(a.place);
       for (const auto& a : net.outputs[t]) {
         bit(set_, t, words_, a.place, true);
         // ce: an output that is not also an input must be empty (paper eq. 1).
-        if (net.semantics == Semantics::CE) bit(forbid_, t, words_, a.place, true);
+        if (net.semantics == Semantics::CE) forbid(a.place);
       }
       for (const auto& g : net.permissive[t]) {
-        if (g.kind == GateKind::PLACE) bit(need_, t, words_, g.index, true);
+        if (g.kind == GateKind::PLACE) need(g.index);
       }
       for (const auto& g : net.inhibitive[t]) {
-        if (g.kind == GateKind::PLACE) bit(forbid_, t, words_, g.index, true);
+        if (g.kind == GateKind::PLACE) forbid(g.index);
       }
     }
   }
@@ -560,16 +729,16 @@ class BitMode {
   }
   static bool observe_new(const std::uint8_t* /*bytes*/) { return false; }
   void load(const std::uint8_t* bytes, Marking& m) const {
-    for (std::uint32_t k = 0; k < words_; ++k) m.w[k] = 0;
+    for (std::uint32_t k = 0; k < words(); ++k) m.w[k] = 0;
     std::memcpy(m.w, bytes, stride_);
   }
   /// Writes the packed marking; may write up to 7 bytes past the stride (the batch buffer has slack).
   void store(const Marking& m, std::uint8_t* bytes) const {
-    for (std::uint32_t k = 0; k < words_; ++k) std::memcpy(bytes + std::size_t{k} * 8, &m.w[k], 8);
+    for (std::uint32_t k = 0; k < words(); ++k) std::memcpy(bytes + std::size_t{k} * 8, &m.w[k], 8);
   }
   template <typename F>
   void for_each_marked(const Marking& m, F&& f) const {
-    for (std::uint32_t k = 0; k < words_; ++k) {
+    for (std::uint32_t k = 0; k < words(); ++k) {
       std::uint64_t w = m.w[k];
       while (w != 0) {
         const int b = __builtin_ctzll(w);
@@ -579,18 +748,24 @@ class BitMode {
     }
   }
   [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
-    const std::uint64_t* need = &need_[std::size_t{t} * words_];
-    const std::uint64_t* forbid = &forbid_[std::size_t{t} * words_];
-    for (std::uint32_t k = 0; k < words_; ++k) {
-      if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+    const std::uint64_t* need = &test_[std::size_t{t} * 2 * words()];
+    const std::uint64_t* forbid = need + words();
+    if constexpr (W != 0) {
+      std::uint64_t bad = 0;
+      for (std::uint32_t k = 0; k < W; ++k) bad |= ((m.w[k] & need[k]) ^ need[k]) | (m.w[k] & forbid[k]);
+      return bad == 0;
+    } else {
+      for (std::uint32_t k = 0; k < words_; ++k) {
+        if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+      }
+      return true;
     }
-    return true;
   }
   void fire(TransitionId t, const Marking& m, Marking& out) const {
-    const std::uint64_t* clear = &clear_[std::size_t{t} * words_];
-    const std::uint64_t* set = &set_[std::size_t{t} * words_];
+    const std::uint64_t* clear = &clear_[std::size_t{t} * words()];
+    const std::uint64_t* set = &set_[std::size_t{t} * words()];
     std::uint64_t clash = 0;
-    for (std::uint32_t k = 0; k < words_; ++k) {
+    for (std::uint32_t k = 0; k < words(); ++k) {
       const std::uint64_t kept = m.w[k] & clear[k];
       clash |= kept & set[k];
       out.w[k] = kept | set[k];
@@ -602,7 +777,15 @@ class BitMode {
   std::uint32_t words_;
   std::uint32_t stride_;
   std::vector<std::uint32_t> initial_;
-  std::vector<std::uint64_t> need_, forbid_, clear_, set_;
+  [[nodiscard]] std::uint32_t words() const {
+    if constexpr (W != 0) {
+      return W;
+    } else {
+      return words_;
+    }
+  }
+
+  std::vector<std::uint64_t> test_, clear_, set_;
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint64_t> delta_;
   bool overflow_check_ = false;
@@ -701,7 +884,16 @@ StateSpace StateSpace::explore(const CompiledNet& net, const ExploreOptions& opt
     StateSpace out;
     out.bit_store_ = true;
     try {
-      Explorer<BitMode>(net, options, out).run();
+      switch (std::max<std::size_t>((net.place_count() + 63) / 64, 1)) {
+        case 1:
+          Explorer<BitMode<1>>(net, options, out).run();
+          break;
+        case 2:
+          Explorer<BitMode<2>>(net, options, out).run();
+          break;
+        default:
+          Explorer<BitMode<0>>(net, options, out).run();
+      }
       return out;
     } catch (const Overflow&) {
       // A second token in a place: start again with counts.
