@@ -84,10 +84,23 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
 }
 
 int DeviceHost::variable_cell(const char* name) const {
-  // A device names a variable exactly or by its last part (`subgoal` for `to_station/subgoal`).
-  const auto index = net_->find_variable(name ? name : "");
-  if (index < 0) return -1;
-  return segment_.layout().variables.find(net_->variables[static_cast<std::size_t>(index)].name);
+  // A device names a variable exactly or by its last part (`subgoal` for `to_station/subgoal`). The segment's
+  // table is the one truth (a device holds no net), so the suffix is looked up there, and must be unique.
+  const auto& vars = segment_.layout().variables;
+  const std::string_view wanted = name ? name : "";
+  if (wanted.empty()) return -1;
+  if (const int exact = vars.find(wanted); exact >= 0) return exact;
+  int found = -1;
+  for (std::size_t i = 0; i < vars.capacity; ++i) {
+    const int cell = static_cast<int>(i);
+    const std::string_view full = vars.name(cell);
+    if (full.size() > wanted.size() && full.ends_with(wanted) && full[full.size() - wanted.size() - 1] == '/' &&
+        vars.find(full) == cell) {
+      if (found >= 0) return -1;  // ambiguous: two subnets' variables of that name
+      found = cell;
+    }
+  }
+  return found;
 }
 
 DeviceHost::~DeviceHost() {

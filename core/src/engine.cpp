@@ -183,9 +183,9 @@ void Engine::set_breakpoint(TransitionId t, bool armed) noexcept {
 }
 
 bool Engine::resume() noexcept {
-  if (held_ < 0) return false;
-  const auto t = static_cast<TransitionId>(held_);
-  held_ = -1;
+  if (held_transition_ < 0) return false;
+  const auto t = static_cast<TransitionId>(held_transition_);
+  held_transition_ = -1;
   pass_once_ = t;
   for (auto* o : observers_) o->on_hold(HoldEvent{t, false, now_});
   return true;
@@ -197,7 +197,7 @@ bool Engine::hits_breakpoint(TransitionId t) noexcept {
     pass_once_ = -1;
     return false;
   }
-  held_ = t;
+  held_transition_ = t;
   for (auto* o : observers_) o->on_hold(HoldEvent{t, true, now_});
   return true;
 }
@@ -433,7 +433,7 @@ double Engine::next_deadline() const noexcept {
 
 bool Engine::step() noexcept {
   if (!unannounced_.empty() && !observers_.empty()) announce_unsent();
-  if (held_ >= 0) return false;
+  if (held_transition_ >= 0) return false;
   while (queue_size_ > 0) {
     const TransitionId t = queue_[queue_head_];
     if (++queue_head_ == queue_.size()) queue_head_ = 0;
@@ -463,7 +463,7 @@ std::uint64_t Engine::run(std::uint64_t max_firings) noexcept {
 }
 
 bool Engine::quiescent() const noexcept {
-  if (held_ >= 0) return false;  // held before a firing: there is work, waiting for the operator
+  if (held_transition_ >= 0) return false;  // held before a firing: there is work, waiting for the operator
   if (queue_size_ == 0) return true;
   for (std::size_t i = 0; i < queue_size_; ++i) {
     std::size_t slot = queue_head_ + i;

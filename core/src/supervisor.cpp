@@ -168,6 +168,8 @@ class Supervisor final : public EngineObserver {
     net_ = compile(*loaded.net);
     identity_ = NetIdentity{net_->name, config_.net, content_hash(*loaded.net), 0};
     bind_actions();
+    std::map<std::string, std::size_t> device_index;
+    for (std::size_t i = 0; i < config_.devices.size(); ++i) device_index[config_.devices[i].name] = i;
     bool ok = true;
     for (const auto& line : detail::unknown_devices(*net_, config_.cell, device_names())) {
       err_ << line << "\n";

@@ -158,7 +158,8 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   // Tracers come and go while the cell fires.
   int churned = 0;
-  while (firings_of(cell, dir) < 3 * fuel && churned < 12) {
+  // At least three groups, while the cell fires (on a fast machine it may be done before the last).
+  while (churned < 3 || (firings_of(cell, dir) < 3 * fuel && churned < 12)) {
     std::vector<std::unique_ptr<BackgroundCellnet>> group;
     for (int i = 0; i < 3; ++i) {
       std::vector<std::string> args = {"trace", cell};

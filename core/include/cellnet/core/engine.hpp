@@ -155,7 +155,7 @@ class Engine {
   /// @note One branch on the firing path while no breakpoint is armed.
   void set_breakpoint(TransitionId t, bool armed) noexcept;
   /// The transition the engine is held before, or -1 when it runs.
-  [[nodiscard]] std::int64_t held() const noexcept { return held_; }
+  [[nodiscard]] std::int64_t held() const noexcept { return held_transition_; }
   /// Lets a held engine go on: the held transition fires (if still enabled) on the next step. False when not held.
   bool resume() noexcept;
 
@@ -253,7 +253,7 @@ class Engine {
   std::uint64_t command_seq_ = 0;
   std::vector<std::uint8_t> breakpoint_;  ///< per transition, 1 when armed
   std::uint32_t breakpoints_armed_ = 0;
-  std::int64_t held_ = -1;
+  std::int64_t held_transition_ = -1;  ///< the transition a breakpoint holds the engine before, -1 when none
   std::int64_t pass_once_ = -1;  ///< resumed: this transition fires once despite its breakpoint
 };
 
