@@ -4,15 +4,8 @@
 cell: carrying-process
 net: ../nets/carrying.yaml
 devices:
-  - name: vision
-    plugin: scripted
-    mode: process
-    params: {duration.IDENTIFY: 0.8, present.parts_present: AT_STATION}
-  - name: arm
-    plugin: scripted
-    mode: process
-    params: {duration.GRASP: 3.0, duration.LOAD: 2.5, duration.HOME: 2.0, move.GRASP: "AT_STATION>IN_HAND",
-             move.LOAD: "IN_HAND>ON_MOBILE"}
+  - {name: vision, plugin: vision, mode: process}
+  - {name: arm, plugin: arm, mode: process}
   - name: mobile
     plugin: mobile
     mode: process

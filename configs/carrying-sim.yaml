@@ -1,20 +1,19 @@
 # The two-robot carrying task (paper section 4) in simulation, the README's main job:
 #   cellnet run configs/carrying-sim.yaml --until-idle [--set world.parts=5]
-# The mobile robot is the real `mobile` plugin twice: its trajectory controller (`mobile`) and its target
-# tracking controller (`mobile_tracking`), which share the current subgoal and location through the net's
-# shared variables. The camera and the arm are scripted stand-ins until their plugins land: the stand-in
-# camera reports whether parts remain at the station, the stand-in arm moves a part from the station into
-# its hand (GRASP) and onto the mobile robot's tray (LOAD), all in the shared simulated world.
+# Every device is its real plugin with its simulation backend, all acting on one simulated world:
+# - `vision`: a simulated camera renders the station's parts; the OpenCV detector finds them, raises
+#   `vision.parts_present` and writes the next part's pose into the shared variable `part_pose`;
+# - `arm`: the Cartesian arm with its hand runs programs/grasp_part.prg, load_part.prg and arm_home.prg,
+#   taking the part where vision saw it and putting it on the mobile robot's tray;
+# - `mobile` and `mobile_tracking`: the mobile robot's trajectory and target tracking controllers, which
+#   share the current subgoal and location through the net's mutex places (paper Fig. 17, 18).
+# Faults to try: --set world.slip_part=2 (the second part slips from the hand), and the mobile plugin's
+# fault.* parameters (plugins/README.md).
 cell: carrying
 net: ../nets/carrying.yaml
 devices:
-  - name: vision
-    plugin: scripted
-    params: {duration.IDENTIFY: 0.8, present.parts_present: AT_STATION}
-  - name: arm
-    plugin: scripted
-    params: {duration.GRASP: 3.0, duration.LOAD: 2.5, duration.HOME: 2.0, move.GRASP: "AT_STATION>IN_HAND",
-             move.LOAD: "IN_HAND>ON_MOBILE"}
+  - {name: vision, plugin: vision}
+  - {name: arm, plugin: arm}
   - name: mobile
     plugin: mobile
     params: {role: trajectory, radio.latency_s: 0.02, radio.loss: 0.05}

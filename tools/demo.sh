@@ -1,25 +1,52 @@
 #!/usr/bin/env bash
-# The README's main job: install what is missing, build, then play the two-robot carrying task
-# (paper section 4) as a token game with scripted device statuses, showing each part cycle.
-# (When the device plugins land, this runs the simulated cell instead: see the runtime and devices issues.)
+# The README's main job: install what is missing, build, check the carrying task's net for deadlock, then run
+# the two-robot carrying cell (paper section 4) in simulation with every device's simulation backend, with a
+# tracer attached that records the run. Ends with the cell's summary: parts delivered, time per part, alarms.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
 tools/setup.sh
-echo "== building cellnet (build/)"
-tools/build.sh dev cellnet >/dev/null
+echo "== building cellnet and the cell's device plugins (build/)"
+tools/build.sh dev cellnet cellnet_vision cellnet_arm cellnet_mobile >/dev/null
 cellnet=build/bin/cellnet
+out=build/demo
+mkdir -p "$out"
 
-echo "== cellnet check nets/carrying.yaml"
-"$cellnet" check nets/carrying.yaml
+echo "== cellnet analyze nets/carrying.yaml --require deadlock-free,safe,contact-free (before anything moves)"
+"$cellnet" analyze nets/carrying.yaml --quiet --require deadlock-free,safe,contact-free >"$out/analyze.txt"
+head -4 "$out/analyze.txt"
 
-echo "== cellnet sim nets/carrying.yaml --signals nets/carrying.signals"
-trace=$(mktemp)
-trap 'rm -f "$trace"' EXIT
-"$cellnet" sim nets/carrying.yaml --signals nets/carrying.signals | tee "$trace"
-delivered=$(grep -c ' fire  *part_delivered ' "$trace" || true)
-echo "== demo: $delivered parts delivered (one 'part_delivered' firing per part cycle);" \
-  "the net ends with both robots home, waiting for the next start"
-
-echo "== done. Draw the net with: $cellnet export nets/carrying.yaml --to dot | dot -Tsvg > carrying.svg"
+echo "== cellnet run configs/carrying-sim.yaml --until-idle (the log: $out/run.log)"
+"$cellnet" run configs/carrying-sim.yaml --until-idle >"$out/run.log" 2>&1 &
+run=$!
+tracer=
+cleanup() {
+  [[ -n $tracer ]] && kill "$tracer" 2>/dev/null
+  kill "$run" 2>/dev/null || true
+}
+trap cleanup EXIT
+# `status` answers exit 5 until the cell is up.
+for _ in $(seq 1 200); do
+  "$cellnet" status carrying >/dev/null 2>&1 && break
+  kill -0 "$run" 2>/dev/null || break
+  sleep 0.05
+done
+"$cellnet" trace carrying --record "$out/carrying.record" --chrome "$out/carrying.chrome.json" >"$out/trace.log" 2>&1 &
+tracer=$!
+status=0
+wait "$run" || status=$?
+wait "$tracer" || true
+tracer=
+trap - EXIT
+grep -E "^ *[0-9.]+  (ALARM|cell )" "$out/run.log" || true
+grep "^summary:" "$out/run.log"
+if ((status != 0)); then
+  echo "== demo: the cell ended with exit $status; see $out/run.log" >&2
+  exit "$status"
+fi
+delivered=$(sed -n 's/^summary: \([0-9]*\) parts delivered.*/\1/p' "$out/run.log")
+alarms=$(sed -n 's/^summary: cell .*alarms: \([0-9]*\),.*/\1/p' "$out/run.log")
+echo "== demo: ${delivered:-0} parts delivered, ${alarms:-?} alarms; trace written to $out/trace.log," \
+  "record $out/carrying.record (cellnet replay), Chrome trace $out/carrying.chrome.json (Perfetto UI)"
+echo "== try: $cellnet run configs/carrying-sim.yaml --until-idle --set world.parts=5"
