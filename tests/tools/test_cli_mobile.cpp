@@ -119,6 +119,29 @@ TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   sim::remove_world(cell);
 }
 
+TEST(CarryingSim, APartThatSlipsFromTheHandIsLostAndTheOthersAreDelivered) {
+  // Part 2 slips while the arm carries it to the tray: the LOAD fails, the net's slipped_in_loading sends
+  // the arm back to Identification, and the task ends at rest with the alarm recorded.
+  const std::string cell = unique_cell("carryslip");
+  const auto r = run_carrying(cell, "--set world.slip_part=2");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ALARM failed:loading"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("alarms: 1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: arm_idle mobile_idle avoidance_idle to_station/subgoal_free "
+                       "to_station/location_free to_station/map_idle"),
+            std::string::npos)
+      << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto state = world.snapshot();
+  EXPECT_EQ(state.delivered, 2U);
+  EXPECT_EQ(state.parts[1].state, sim::PartState::DROPPED);
+  EXPECT_EQ(state.parts[0].state, sim::PartState::DELIVERED);
+  EXPECT_EQ(state.parts[2].state, sim::PartState::DELIVERED);
+  sim::remove_world(cell);
+}
+
 TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheStation) {
   // An obstacle the map does not show, across the middle of the last leg to the station.
   const auto& floor = mobile::OccupancyMap::default_floor();

@@ -46,6 +46,10 @@ void MotionController::fail(const std::string& why) {
   state_ = MotionState::FAILED;
   failure_ = why;
   servo_.halt();
+  // The next motion starts where the arm stopped, not where the set-point had run ahead to: planned from
+  // the old set-point, it would begin with the whole following error (found by a slip followed by HOME).
+  setpoint_.position = servo_.positions();
+  setpoint_.velocity = {};
   segment_.reset();
 }
 
