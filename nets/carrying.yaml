@@ -31,7 +31,8 @@
 # robot are each one token on a state machine, and part_found + (mobile on its way to the station, at the
 # station, or holding) = grasp + loading + reidentify + loading_cancelled, so no output place is ever
 # marked when its producer fires.
-# Programs and position files under programs/ are placeholders until the robot language issue lands.
+# The arm's programs and position data (programs/*.prg, *.pos) are in the robot language of
+# plugins/robot_language/LANGUAGE.md; configs/carrying-sim.yaml runs this net against the simulated cell.
 net: carrying
 semantics: ce
 arbitration: first
