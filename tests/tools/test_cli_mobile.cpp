@@ -99,6 +99,21 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
+// Runs the carrying cell with the radio of the device of `role` (a `role: ...` text of the config) silent for
+// `window` ("START_S,DURATION_S" of its cell clock).
+CommandResult run_with_radio_dropout(const std::string& role, const std::string& window, const std::string& cell,
+                                     const std::string& sets) {
+  std::string config = read_all(source_path("configs/carrying-sim.yaml"));
+  const auto at = config.find(role);
+  EXPECT_NE(at, std::string::npos) << role;
+  if (at == std::string::npos) return {};
+  config.insert(at + role.size(), ", fault.radio_dropout: \"" + window + "\"");
+  config.replace(config.find("../nets/"), 8, source_path("nets/"));
+  const auto dir = scratch_dir();
+  write_file(dir, "dropout.yaml", config);
+  return run_cellnet("run dropout.yaml --until-idle --set cell=" + cell + " " + sets, dir);
+}
+
 TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   const std::string cell = unique_cell("carry");
   const auto r = run_carrying(cell, "");
@@ -191,18 +206,28 @@ TEST(CarryingSim, RadioDropOutFailsTheTrackingAndTheUnhandledAlarmStopsTheCell) 
   // The tracking controller's radio goes silent 3 s (cell clock) after the start, for 60 s: its TRACK fails
   // (link time-out), the net treats it as a blockage, and turning in place fails too: this net has no
   // handler for that, so `--until-idle` ends with exit 3 and the alarm named.
-  std::string config = read_all(source_path("configs/carrying-sim.yaml"));
-  const auto at = config.find("role: tracking");
-  ASSERT_NE(at, std::string::npos);
-  config.insert(at + std::strlen("role: tracking"), ", fault.radio_dropout: \"3,60\"");
-  config.replace(config.find("../nets/"), 8, source_path("nets/"));
-  const auto dir = scratch_dir();
-  write_file(dir, "dropout.yaml", config);
   const std::string cell = unique_cell("carrydrop");
-  const auto r = run_cellnet("run dropout.yaml --until-idle --set cell=" + cell, dir);
+  const auto r = run_with_radio_dropout("role: tracking", "3,60", cell, "");
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("ALARM failed:to_station/track_subgoal"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("unhandled alarm: failed:to_station/find_way_past"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
+TEST(CarryingSim, RadioDropOutOnTheWayToTheDepositoryHaltsTheMobileRobotAsTheNetPrescribes) {
+  // One part; its movement to the depository runs from about 22 s to 37 s of the cell clock. The trajectory
+  // controller's radio goes silent from 26 s after its start: MOVE_TO times out, and the net's
+  // link_lost_to_depository halts the robot (paper Fig. 19) until the operator resumes it.
+  const std::string cell = unique_cell("carrydepot");
+  const auto r = run_with_radio_dropout("role: trajectory", "26,30", cell, "--set world.parts=1");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ALARM failed:to_depository"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("alarms: 1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: arm_idle end_of_task mobile_halted avoidance_idle"), std::string::npos) << r.out;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  EXPECT_EQ(world.snapshot().parts[0].state, sim::PartState::ON_MOBILE) << "the part stays on the halted robot";
   sim::remove_world(cell);
 }
 
