@@ -324,6 +324,11 @@ class MobileDevice final : public cellnet::plugin::Device {
 
   cellnet_result move_to(const Command& c, double now) {
     if (!load_goal(c, goal_)) return CELLNET_OK;
+    // Already there (the task ended before the robot left home): nothing to plan, and no route of one point.
+    if (const Pose at = sensed_pose(); distance(Point{at.x, at.y}, goal_) <= goal_tolerance_mm_) {
+      done(c.seq);
+      return CELLNET_OK;
+    }
     if (!replan(goal_)) {
       failed(c.seq, "no path to the goal on the map");
       return CELLNET_OK;

@@ -134,6 +134,19 @@ TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   sim::remove_world(cell);
 }
 
+TEST(CarryingSim, WhenVisionSeesNoPartAtTheStartBothRobotsGoHome) {
+  const std::string cell = unique_cell("carrynone");
+  const auto r = run_carrying(cell, "--set world.parts=0");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  // One IDENTIFY, the arm's HOME, the mobile robot's way home: no grasp, no movement to the station.
+  EXPECT_NE(r.out.find("commands: arm 1, mobile 1, vision 1, alarms: 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: arm_idle mobile_idle avoidance_idle to_station/subgoal_free "
+                       "to_station/location_free to_station/map_idle"),
+            std::string::npos)
+      << r.out << r.err;
+  sim::remove_world(cell);
+}
+
 TEST(CarryingSim, APartThatSlipsFromTheHandIsLostAndTheOthersAreDelivered) {
   // Part 2 slips while the arm carries it to the tray: the LOAD fails, the net's slipped_in_loading sends
   // the arm back to Identification, and the task ends at rest with the alarm recorded.
