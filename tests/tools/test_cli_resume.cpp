@@ -10,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <numeric>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -162,35 +164,41 @@ int kill_points() {
   return text ? std::max(1, std::atoi(text)) : 3;
 }
 
-/// Kills the supervisor of one relay task run at random points, resuming each time, until it completes.
-/// Returns the kills made; checks every resume's marking and, at the end, that each command ran once.
-int run_relay_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
-                         std::mt19937& random) {
-  write_relay_cell(dir, cell, 5.0, "0.25");
+/// What a run under random kills came to.
+struct KillRun {
+  int kills = 0;
+  std::optional<int> final_status;
+  std::string last_log;  ///< the last supervisor's log
+};
+
+/// Runs `cellnet run cell.yaml --until-idle` in dir (its journal `cell.journal`) and SIGKILLs the supervisor
+/// at up to `kills_wanted` random points (each 0 to max_delay_ms after the last start), resuming each time and
+/// checking that every resume restored exactly the journaled marking, until the task completes.
+KillRun run_with_kills(const std::filesystem::path& dir, int kills_wanted, std::mt19937& random, int max_delay_ms,
+                       std::chrono::seconds finish_limit) {
+  KillRun result;
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
   // The first kill comes once the journal holds its first record, so there is something to resume.
   EXPECT_TRUE(wait_until([&] {
     const std::string text = read_all(dir / "cell.journal");
     return !text.empty() && text.back() == '\n';
   })) << "no journal";
-  int kills = 0;
-  std::optional<int> final_status;
   for (int run = 1;; ++run) {
-    if (kills < kills_wanted) {
-      const int delay_ms = std::uniform_int_distribution<int>(0, 900)(random);
+    if (result.kills < kills_wanted) {
+      const int delay_ms = std::uniform_int_distribution<int>(0, max_delay_ms)(random);
       std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     }
     if (auto status = exited(supervisor)) {
-      final_status = status;
+      result.final_status = status;
       break;
     }
-    if (kills >= kills_wanted) {
-      wait_until([&] { return (final_status = exited(supervisor)).has_value(); }, std::chrono::seconds(60));
+    if (result.kills >= kills_wanted) {
+      wait_until([&] { return (result.final_status = exited(supervisor)).has_value(); }, finish_limit);
       break;
     }
     kill(supervisor, SIGKILL);
     waitpid(supervisor, nullptr, 0);
-    ++kills;
+    ++result.kills;
     const std::string expected = journaled_marking(dir / "cell.journal");
     const std::string log = "run" + std::to_string(run) + ".log";
     supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle", "--resume"}, log);
@@ -202,14 +210,23 @@ int run_relay_with_kills(const std::filesystem::path& dir, const std::string& ce
         << "resume " << run << " did not restore the journaled marking\n"
         << read_all(dir / log);
   }
-  EXPECT_EQ(final_status, 0) << read_all(dir / "devices.err");
-  // The summary counts commands across every resume, from the journal.
-  std::string last_log;
+  if (!result.final_status) kill(supervisor, SIGKILL);
   for (int run = 0; std::filesystem::exists(dir / ("run" + std::to_string(run) + ".log")); ++run) {
-    last_log = read_all(dir / ("run" + std::to_string(run) + ".log"));
+    result.last_log = read_all(dir / ("run" + std::to_string(run) + ".log"));
   }
-  EXPECT_NE(last_log.find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"), std::string::npos) << last_log;
-  EXPECT_NE(last_log.find("final marking: done"), std::string::npos) << last_log;
+  return result;
+}
+
+/// Kills the supervisor of one relay task run at random points, resuming each time, until it completes.
+/// Returns the kills made; checks every resume's marking and, at the end, that each command ran once.
+int run_relay_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
+                         std::mt19937& random) {
+  write_relay_cell(dir, cell, 5.0, "0.25");
+  const KillRun run = run_with_kills(dir, kills_wanted, random, 900, std::chrono::seconds(60));
+  EXPECT_EQ(run.final_status, 0) << read_all(dir / "devices.err");
+  // The summary counts commands across every resume, from the journal.
+  EXPECT_NE(run.last_log.find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"), std::string::npos) << run.last_log;
+  EXPECT_NE(run.last_log.find("final marking: done"), std::string::npos) << run.last_log;
   const auto started = started_commands(read_all(dir / "devices.err"));
   std::set<std::string> names;
   for (const auto& [command, count] : started) {
@@ -218,7 +235,7 @@ int run_relay_with_kills(const std::filesystem::path& dir, const std::string& ce
   }
   EXPECT_EQ(names, RELAY_COMMANDS) << read_all(dir / "devices.err");
   EXPECT_EQ(started.size(), RELAY_COMMANDS.size()) << "each command of the task was started once";
-  return kills;
+  return run.kills;
 }
 
 TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) {
@@ -236,6 +253,40 @@ TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) 
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_EQ(kills, wanted);
+}
+
+TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredOnce) {
+  // Issue 7's crash test on configs/carrying-sim-process.yaml (every device in its own process, the real
+  // vision, arm and mobile plugins): CELLNET_KILL_POINTS kills per task run (default 3).
+  const unsigned seed = static_cast<unsigned>(std::random_device{}());
+  std::mt19937 random(seed);
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const auto dir = scratch_dir();
+  const std::string cell = unique_cell("krcarry");
+  std::string config = read_all(source_path("configs/carrying-sim-process.yaml"));
+  config.replace(config.find("../nets/"), 8, source_path("nets/"));
+  config.replace(config.find("cell: carrying-process"), std::strlen("cell: carrying-process"),
+                 "cell: " + cell + "\njournal: cell.journal");
+  write_file(dir, "cell.yaml", config);
+  const KillRun run = run_with_kills(dir, kill_points(), random, 4000, std::chrono::seconds(120));
+  EXPECT_EQ(run.kills, kill_points());
+  EXPECT_EQ(run.final_status, 0) << run.last_log << read_all(dir / "devices.err");
+  EXPECT_NE(run.last_log.find("final marking: arm_idle mobile_idle avoidance_idle"), std::string::npos) << run.last_log;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto state = world.snapshot();
+  EXPECT_EQ(state.delivered, 3U);
+  for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
+  // Once each: the mobile robot unloaded three times in all, across every supervisor.
+  const std::string devices = read_all(dir / "devices.err");
+  std::size_t unloads = 0;
+  for (auto at = devices.find("part unloaded at the depository"); at != std::string::npos;
+       at = devices.find("part unloaded at the depository", at + 1)) {
+    ++unloads;
+  }
+  EXPECT_EQ(unloads, 3U) << devices;
+  sim::remove_world(cell);
 }
 
 TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/plugin/plugin_library.hpp"
@@ -103,6 +104,7 @@ class DeviceHost {
   bool halted_ = false;                        ///< stop() was called for the supervisor's silence
   std::uint64_t attaches_ = 0;
   std::map<std::string, double, std::less<>> last_signal_;  ///< by the device's name; sent again after a re-attach
+  std::vector<ipc::Status> held_statuses_;  ///< statuses emitted while no supervisor listened; sent after a re-attach
   std::chrono::steady_clock::time_point next_gone_check_{};
   mutable std::mutex failure_mutex_;
   std::string failure_;

@@ -25,8 +25,11 @@ inline CommandVerdict judge_restored_command(std::uint64_t seq, const ipc::LastC
   }
   if (last.seq < seq) return {Kind::SEND_AGAIN, "never received " + command + ": sent again"};
   if (last.seq > seq) {
-    return {Kind::FAILED, "went on to command " + std::to_string(last.seq) + " and cannot say how " + command +
-                              " ended: it fails"};
+    // Commands reach a device in order, so it received this one too; a device that runs several at once (the
+    // mobile robot moves while it avoids obstacles) reports each as it ends, and the host keeps the statuses
+    // of a time without supervisor for the one that takes over: wait for it.
+    return {Kind::KEEP_WAITING, "received " + command + " before its last one (" + std::to_string(last.seq) +
+                                    "): waiting for its status"};
   }
   switch (last.state) {
     case CELLNET_COMMAND_RUNNING:
