@@ -139,14 +139,15 @@ std::string DeviceHost::failure() const {
 void DeviceHost::push(const ipc::Message& message) {
   std::lock_guard lock(push_mutex_);
   if (const auto* signal = std::get_if<ipc::Signal>(&message)) last_signal_[std::string(signal->name)] = signal->value;
-  // Without a supervisor, a status is kept by the plugin's last command (asked after the re-attach) and a
-  // signal by last_signal_; nothing else would reach anyone.
-  if (!handle_ || (follow_limit_.count() > 0 && !handle_->connected())) {
-    // Kept for the supervisor that takes over: a device running several commands at once can name only its
-    // last one when asked, so the ends of the others must not be lost.
-    if (const auto* status = std::get_if<ipc::Status>(&message)) held_statuses_.push_back(*status);
-    return;
+  if (const auto* status = std::get_if<ipc::Status>(&message); status && status->kind != ipc::StatusKind::PROGRESS) {
+    // Kept for a supervisor that takes over: a device running several commands at once can name only its
+    // last one when asked, so the ends of the others must not be lost. Without a supervisor no command
+    // starts, so the few that end meanwhile fit.
+    recent_statuses_.push_back(*status);
+    if (recent_statuses_.size() > RECENT_STATUSES) recent_statuses_.pop_front();
   }
+  // Without a supervisor, statuses are kept above and signals by last_signal_; nothing else would reach anyone.
+  if (!handle_ || (follow_limit_.count() > 0 && !handle_->connected())) return;
   // A full ring is back-pressure: wait for the engine to drain it rather than drop a status, unless it is silent.
   while (ipc::send(handle_->to_engine(), message) == ipc::PushStatus::FULL) {
     if (stopping_.load() || supervisor_silent()) return;
@@ -224,8 +225,7 @@ void DeviceHost::reattach() {
     (void)ipc::send(handle_->to_engine(), ipc::Signal{0, ipc::SignalKind::NUMBER, value, name});
   }
   // The ends of commands that came while no supervisor listened, before the answer about the last command.
-  for (const auto& status : held_statuses_) (void)ipc::send(handle_->to_engine(), status);
-  held_statuses_.clear();
+  for (const auto& status : recent_statuses_) (void)ipc::send(handle_->to_engine(), status);
 }
 
 bool DeviceHost::cell_gone() {

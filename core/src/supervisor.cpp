@@ -331,7 +331,12 @@ class Supervisor final : public EngineObserver {
 
   void restore_from_journal() {
     const JournalImage& image = *resumed_;
-    engine_->restore(image.engine);
+    // A device stops its motion once the supervisor falls silent, so the time without a supervisor is not
+    // the device's: a restored command's timeout moves on by it (from the last record, so a little more).
+    EngineState state = image.engine;
+    const double downtime = std::max(0.0, clock_.now() - state.now);
+    for (auto& timeout : state.timeouts) timeout.at += downtime;
+    engine_->restore(state);
     for (PlaceId p = 0; p < net_->place_count(); ++p) {
       const std::uint64_t seq = image.engine.running_command[p];
       if (seq == 0) continue;
@@ -512,6 +517,16 @@ class Supervisor final : public EngineObserver {
     if (slot.pid > 0) {
       int status = 0;
       if (waitpid(slot.pid, &status, WNOHANG) == slot.pid) {
+        // A process the dead supervisor started may attach after our adoption check: then ours, finding the
+        // endpoint taken, exits, and the survivor is the device.
+        const pid_t holder = ipc::lock_holder(segment_->fd(), 1 + slot.endpoint);
+        if (resumed_ && holder > 0 && holder != slot.pid) {
+          log_ << stamp() << "device " << slot.name << " (process " << holder
+               << ") of the dead supervisor took the endpoint first; it serves the cell\n";
+          slot.pid = holder;
+          slot.adopted = true;
+          return false;
+        }
         err_ << "device '" << slot.name << "': its process exited before attaching (status "
              << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) << ")\n";
         slot.pid = -1;
@@ -594,6 +609,11 @@ class Supervisor final : public EngineObserver {
           auto it = commands_.find(status->command_id);
           if (it == commands_.end()) continue;  // a status of a command the net no longer waits for
           const bool done = status->kind == ipc::StatusKind::DONE;
+          if (it->second.unconfirmed) {
+            // A restored command whose end the device kept for us (it came while no supervisor listened).
+            log_ << stamp() << "device " << d.name << " " << (done ? "finished" : "failed") << " command "
+                 << it->second.seq << " meanwhile (place " << net_->place_ids[it->second.place] << ")\n";
+          }
           trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
           detail::lttng_status(config_.cell, net_->place_ids[it->second.place], it->second.seq, done);
           engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);

@@ -8,6 +8,8 @@ if(CELLNET_ENABLE_ASAN)
   target_compile_definitions(test_cli PRIVATE CELLNET_MCC_MAX_STATES=30000)
   # test_cli_liveops: 1000 reloads in the main tree, 200 under the sanitizers (each is a cellnet process).
   target_compile_definitions(test_cli PRIVATE CELLNET_RELOAD_COUNT=200)
+  # test_cli_resume: the carrying cell under kills runs on a slower cell clock with a longer heartbeat.
+  target_compile_definitions(test_cli PRIVATE CELLNET_SANITIZED)
 endif()
 if(CELLNET_WITH_LTTNG)
   target_compile_definitions(test_cli PRIVATE CELLNET_WITH_LTTNG)  # test_trace_lttng.cpp runs a session

@@ -281,11 +281,15 @@ transitions:
   EXPECT_NE(log.find("RELOAD generation 1: net slow"), std::string::npos) << log;
 }
 
-// Disabled: under ASan its supervisor was seen spinning at 100% CPU for 20 minutes after the reloads (a busy
-// engine loop to find; see the closing note of 2026-12-15). It passes in the main tree.
-TEST_F(LiveCellTest, DISABLED_RunningActionSurvivesAReloadAndItsEndFiresTheNewNetsTransition) {
-  // A process device: it gets the command by name, so it needs nothing from the net that is swapped.
-  start(slow_net("1.5"), "  - {name: timer, plugin: timer, mode: process}\n  - {name: other, plugin: timer}\n");
+TEST_F(LiveCellTest, RunningActionSurvivesAReloadAndItsEndFiresTheNewNetsTransition) {
+  // A process device: it gets the command by name, so it needs nothing from the net that is swapped. The
+  // action outlasts the three reloads (each a cellnet process that loads and analyses a net).
+#ifdef CELLNET_SANITIZED
+  const std::string interval = "15";
+#else
+  const std::string interval = "5";
+#endif
+  start(slow_net(interval), "  - {name: timer, plugin: timer, mode: process}\n  - {name: other, plugin: timer}\n");
   ASSERT_EQ(run_cellnet("signal " + cell_ + " start=1", dir_).exit_code, 0);
   const auto busy = wait_for_status(cell_, dir_, [](const json& s) { return s["marking"]["first"] == 1; });
   ASSERT_EQ(busy["marking"]["first"], 1);
@@ -305,7 +309,7 @@ transitions:
   write_file(dir_, "other.yaml", R"(net: other
 places:
   - {id: idle, tokens: 1}
-  - {id: first, action: {device: other, command: wait}}
+  - {id: first, action: {device: other, command: wait, params: {interval: 1}}}
   - second
 transitions:
   - {id: go, in: [idle], out: [first], permissive: [start]}
@@ -321,7 +325,7 @@ transitions:
   write_file(dir_, "renamed.yaml", R"(net: renamed
 places:
   - {id: idle, tokens: 1}
-  - {id: first, action: {device: timer, command: wait, params: {interval: 1.5}}}
+  - {id: first, action: {device: timer, command: wait}}
   - second
   - landed
   - {id: again, action: {device: timer, command: wait, params: {interval: 0.05}}}

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 
@@ -174,8 +175,8 @@ struct KillRun {
 /// Runs `cellnet run cell.yaml --until-idle` in dir (its journal `cell.journal`) and SIGKILLs the supervisor
 /// at up to `kills_wanted` random points (each 0 to max_delay_ms after the last start), resuming each time and
 /// checking that every resume restored exactly the journaled marking, until the task completes.
-KillRun run_with_kills(const std::filesystem::path& dir, int kills_wanted, std::mt19937& random, int max_delay_ms,
-                       std::chrono::seconds finish_limit) {
+KillRun run_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted, std::mt19937& random,
+                       int max_delay_ms, std::chrono::seconds finish_limit) {
   KillRun result;
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
   // The first kill comes once the journal holds its first record, so there is something to resume.
@@ -210,7 +211,13 @@ KillRun run_with_kills(const std::filesystem::path& dir, int kills_wanted, std::
         << "resume " << run << " did not restore the journaled marking\n"
         << read_all(dir / log);
   }
-  if (!result.final_status) kill(supervisor, SIGKILL);
+  if (!result.final_status) {
+    kill(supervisor, SIGKILL);
+    waitpid(supervisor, nullptr, 0);
+  }
+  // Device processes wait for a supervisor to take the cell over while its segment is there: once it is
+  // gone they leave, so no test leaves them behind (a failed run keeps it).
+  ipc::CellSegment::remove(ipc::segment_name(cell));
   for (int run = 0; std::filesystem::exists(dir / ("run" + std::to_string(run) + ".log")); ++run) {
     result.last_log = read_all(dir / ("run" + std::to_string(run) + ".log"));
   }
@@ -222,7 +229,7 @@ KillRun run_with_kills(const std::filesystem::path& dir, int kills_wanted, std::
 int run_relay_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
                          std::mt19937& random) {
   write_relay_cell(dir, cell, 5.0, "0.25");
-  const KillRun run = run_with_kills(dir, kills_wanted, random, 900, std::chrono::seconds(60));
+  const KillRun run = run_with_kills(dir, cell, kills_wanted, random, 900, std::chrono::seconds(60));
   EXPECT_EQ(run.final_status, 0) << read_all(dir / "devices.err");
   // The summary counts commands across every resume, from the journal.
   EXPECT_NE(run.last_log.find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"), std::string::npos) << run.last_log;
@@ -267,8 +274,14 @@ TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredO
   config.replace(config.find("../nets/"), 8, source_path("nets/"));
   config.replace(config.find("cell: carrying-process"), std::strlen("cell: carrying-process"),
                  "cell: " + cell + "\njournal: cell.journal");
+#ifdef CELLNET_SANITIZED
+  // Under the sanitizers the devices run a few times slower and a loaded machine starves them for a second
+  // at times: a slower cell clock keeps the net's timeouts meaningful, a longer heartbeat the devices.
+  config.replace(config.find("time_scale: 10"), std::strlen("time_scale: 10"), "time_scale: 5");
+  config.replace(config.find("heartbeat_s: 1.0"), std::strlen("heartbeat_s: 1.0"), "heartbeat_s: 3.0");
+#endif
   write_file(dir, "cell.yaml", config);
-  const KillRun run = run_with_kills(dir, kill_points(), random, 4000, std::chrono::seconds(120));
+  const KillRun run = run_with_kills(dir, cell, kill_points(), random, 4000, std::chrono::seconds(120));
   EXPECT_EQ(run.kills, kill_points());
   EXPECT_EQ(run.final_status, 0) << run.last_log << read_all(dir / "devices.err");
   EXPECT_NE(run.last_log.find("final marking: arm_idle mobile_idle avoidance_idle"), std::string::npos) << run.last_log;
@@ -295,24 +308,26 @@ TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
   ASSERT_TRUE(wait_until([&] { return read_all(dir / "devices.err").find("starts PICK") != std::string::npos; }))
       << read_all(dir / "run0.log") << read_all(dir / "devices.err");
-  const json before = json::parse(run_cellnet("status " + cell + " --json", dir).out);
+  // The arm's process, from the log (a `cellnet status` here would let PICK end first on a slow machine).
+  std::smatch arm;
+  const std::string first_log = read_all(dir / "run0.log");
+  ASSERT_TRUE(std::regex_search(first_log, arm, std::regex("device arm started as process ([0-9]+)"))) << first_log;
+  const int arm_pid = std::stoi(arm[1].str());
   kill(supervisor, SIGKILL);
   waitpid(supervisor, nullptr, 0);
   // PICK (1 s) ends while no supervisor runs: the device keeps the outcome for the resumed one.
   std::this_thread::sleep_for(std::chrono::milliseconds(1300));
   supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle", "--resume"}, "run1.log");
-  // On a loaded machine PICK may still be running when the resumed supervisor asks: it is waited for then.
+  // On a very slow machine PICK may still be running when the resumed supervisor asks: it is waited for then.
   ASSERT_TRUE(wait_until([&] {
     const std::string log = read_all(dir / "run1.log");
     return log.find("finished command 1 meanwhile") != std::string::npos ||
            log.find("is still running command 1") != std::string::npos;
   })) << read_all(dir / "run1.log") << read_all(dir / "devices.err");
   const json after = json::parse(run_cellnet("status " + cell + " --json", dir).out);
-  EXPECT_EQ(after["devices"][0]["pid"], before["devices"][0]["pid"]) << "the arm's process is the same one";
+  EXPECT_EQ(after["devices"][0]["pid"], arm_pid) << "the arm's process is the same one";
   const std::string log = read_all(dir / "run1.log");
-  EXPECT_NE(log.find("device arm (process " + std::to_string(before["devices"][0]["pid"].get<int>()) +
-                     ") outlived the supervisor"),
-            std::string::npos)
+  EXPECT_NE(log.find("device arm (process " + std::to_string(arm_pid) + ") outlived the supervisor"), std::string::npos)
       << log;
   EXPECT_NE(log.find("took over segment"), std::string::npos) << log;
   std::optional<int> status;

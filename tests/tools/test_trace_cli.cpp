@@ -17,12 +17,12 @@ namespace {
 using nlohmann::json;
 
 /// A token runs idle -> work (timer) -> rest (timer2) -> idle once per unit of fuel: 3 firings per round.
-std::string loop_net(int fuel, const std::string& gate = "") {
+std::string loop_net(int fuel, const std::string& gate = "", const std::string& interval = "0.0") {
   return "net: loop\nplaces:\n  - {id: idle, tokens: 1}\n  - {id: fuel, tokens: " + std::to_string(fuel) +
          ", capacity: " + std::to_string(fuel) +
-         "}\n  - id: work\n    action: {device: timer, command: wait, params: {interval: 0.0}}\n"
-         "  - id: rest\n    action: {device: timer2, command: wait, params: {interval: 0.0}}\n"
-         "transitions:\n  - {id: go, in: [idle, fuel], out: [work]" +
+         "}\n  - id: work\n    action: {device: timer, command: wait, params: {interval: " + interval +
+         "}}\n  - id: rest\n    action: {device: timer2, command: wait, params: {interval: " + interval +
+         "}}\ntransitions:\n  - {id: go, in: [idle, fuel], out: [work]" +
          (gate.empty() ? "" : ", permissive: [" + gate + "]") +
          "}\n  - {id: half, in: [work], out: [rest]}\n  - {id: back, in: [rest], out: [idle]}\n";
 }
@@ -34,8 +34,9 @@ std::string cell_name(const std::string& what) { return "t" + std::to_string(get
 
 /// Writes net.yaml and cell.yaml for the loop; returns the cell name.
 std::string write_loop_cell(const std::filesystem::path& dir, const std::string& what, int fuel, bool autostart,
-                            bool allow_breakpoints = false, const std::string& gate = "") {
-  write_file(dir, "net.yaml", loop_net(fuel, gate));
+                            bool allow_breakpoints = false, const std::string& gate = "",
+                            const std::string& interval = "0.0") {
+  write_file(dir, "net.yaml", loop_net(fuel, gate, interval));
   const std::string cell = cell_name(what);
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
@@ -141,7 +142,9 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
 TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   const auto dir = scratch_dir();
   const int fuel = 1000;
-  const std::string cell = write_loop_cell(dir, "load", fuel, false, false, "start");
+  // 2 ms actions: about 2500 events/s, which a recorder keeps up with even under the sanitizers on a loaded
+  // machine (with no wait at all it lags, and says so with a "lost" count).
+  const std::string cell = write_loop_cell(dir, "load", fuel, false, false, "start", "0.002");
   // Once without tracers, for the reference.
   std::string reference;
   {
@@ -194,7 +197,10 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   };
   EXPECT_EQ(summary(run.out()), summary(reference)) << run.out() << reference;
   EXPECT_EQ(summary(run.out()), std::to_string(3 * fuel) + "|final marking: idle");
-  const auto names = fired(json_lines(recorder.out()));
+  const auto recorded = json_lines(recorder.out());
+  const auto names = fired(recorded);
+  ASSERT_FALSE(recorded.empty());
+  EXPECT_EQ(recorded.back()["lost"], 0) << recorded.back().dump();
   ASSERT_EQ(names.size(), static_cast<std::size_t>(3 * fuel));
   for (std::size_t i = 0; i < names.size(); ++i) ASSERT_EQ(names[i], ROUND[i % 3]) << i;
 }

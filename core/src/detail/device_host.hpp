@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -37,6 +38,8 @@ class CellClock {
 
 /// Signal id the engine sends a device to mean "stop all motion now" (emergency stop, alarm handling).
 inline constexpr std::uint32_t STOP_SIGNAL_ID = UINT32_MAX;
+/// How many ends of commands a device keeps to send again after a re-attach.
+inline constexpr std::size_t RECENT_STATUSES = 64;
 /// Signal id the engine sends a device to ask for the state of its last command (answered with LastCommand).
 inline constexpr std::uint32_t LAST_COMMAND_SIGNAL_ID = UINT32_MAX - 1;
 
@@ -104,7 +107,10 @@ class DeviceHost {
   bool halted_ = false;                        ///< stop() was called for the supervisor's silence
   std::uint64_t attaches_ = 0;
   std::map<std::string, double, std::less<>> last_signal_;  ///< by the device's name; sent again after a re-attach
-  std::vector<ipc::Status> held_statuses_;  ///< statuses emitted while no supervisor listened; sent after a re-attach
+  /// The last ends of commands, sent again after every re-attach: one emitted while no supervisor listened,
+  /// or pushed into the rings of a supervisor that died (a take-over resets them), would reach no one else.
+  /// The supervisor ignores the end of a command it does not wait for, so a repeat is harmless.
+  std::deque<ipc::Status> recent_statuses_;
   std::chrono::steady_clock::time_point next_gone_check_{};
   mutable std::mutex failure_mutex_;
   std::string failure_;

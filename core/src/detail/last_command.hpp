@@ -26,8 +26,8 @@ inline CommandVerdict judge_restored_command(std::uint64_t seq, const ipc::LastC
   if (last.seq < seq) return {Kind::SEND_AGAIN, "never received " + command + ": sent again"};
   if (last.seq > seq) {
     // Commands reach a device in order, so it received this one too; a device that runs several at once (the
-    // mobile robot moves while it avoids obstacles) reports each as it ends, and the host keeps the statuses
-    // of a time without supervisor for the one that takes over: wait for it.
+    // mobile robot moves while it avoids obstacles) reports each as it ends, and the host sends its last ends
+    // again to the one that takes over: wait for it.
     return {Kind::KEEP_WAITING, "received " + command + " before its last one (" + std::to_string(last.seq) +
                                     "): waiting for its status"};
   }
