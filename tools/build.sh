@@ -5,6 +5,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 # Paths relative to the checkout, so every clone (CI's too) shares the compiler cache.
 export CCACHE_BASEDIR="$root"
+# -g would otherwise put the build directory's absolute path into every hash.
+export CCACHE_NOHASHDIR=1
 preset=${1:-dev}
 (($# > 0)) && shift
 case "$preset" in

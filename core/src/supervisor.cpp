@@ -14,6 +14,7 @@
 
 #include <bit>
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <filesystem>
 #include <future>
@@ -193,7 +194,7 @@ class Supervisor final : public EngineObserver {
     // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
     if (!options_.resume) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
     if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
-    if (!define_variables(device_index)) return false;
+    if (!define_variables()) return false;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
       const DeviceConfig& d = config_.devices[i];
       auto where = plugin::resolve_plugin(d.plugin, std::filesystem::path(config_.file).parent_path().string(),
@@ -263,10 +264,13 @@ class Supervisor final : public EngineObserver {
     return ok;
   }
 
-  /// Defines the net's shared variables in the segment (a resumed segment keeps its values) and gives each
-  /// fixed-writer variable to its device; mutex-guarded ones start with no holder (paper Fig. 18).
-  bool define_variables(const std::map<std::string, std::size_t>& device_index) {
+  /// Defines the net's shared variables in the segment and gives each fixed-writer variable to its device;
+  /// a new mutex-guarded one starts with no holder (paper Fig. 18). One already there (a resumed segment, or
+  /// the old net's on a reload) keeps its value and its holder: a resumed segment's holders were cleared and
+  /// are set again from the marking, and on a reload the mutex token's state carries over.
+  bool define_variables() {
     auto& table = segment_->layout().variables;
+    variable_cells_.clear();
     for (const auto& v : net_->variables) {
       const auto mutex = v.mutex_place < 0 ? ipc::no_endpoint : static_cast<std::uint32_t>(v.mutex_place);
       int cell = table.find(v.name);
@@ -279,13 +283,45 @@ class Supervisor final : public EngineObserver {
         return false;
       }
       variable_cells_.push_back(cell);
-      if (v.mutex_place < 0) {
-        table.set_holder(cell, static_cast<ipc::EndpointId>(device_index.at(v.writer)));
-      } else {
-        table.clear_holder(cell);
-      }
+      if (v.mutex_place < 0) table.set_holder(cell, device_endpoint(v.writer));
     }
     return true;
+  }
+
+  /// The endpoint of the device named `name` (one of the cell's; checked before).
+  ipc::EndpointId device_endpoint(const std::string& name) const {
+    for (std::size_t i = 0; i < config_.devices.size(); ++i) {
+      if (config_.devices[i].name == name) return static_cast<ipc::EndpointId>(i);
+    }
+    assert(false && "variable writer checked against the cell's devices");
+    return ipc::no_endpoint;
+  }
+
+  /// Why a reloaded net's shared variables cannot be served by the running cell (none: they can).
+  std::vector<std::string> variable_refusals(const CompiledNet& next) const {
+    std::vector<std::string> out;
+    const auto& table = segment_->layout().variables;
+    std::size_t fresh = 0;
+    for (const auto& v : next.variables) {
+      const bool writer_known = std::any_of(config_.devices.begin(), config_.devices.end(),
+                                            [&](const DeviceConfig& d) { return d.name == v.writer; });
+      if (v.mutex_place < 0 && !writer_known) {
+        out.push_back("shared variable '" + v.name + "' names writer device '" + v.writer + "', which cell '" +
+                      config_.cell + "' does not have");
+      }
+      const int cell = table.find(v.name);
+      if (cell < 0) {
+        ++fresh;
+      } else if (table.size(cell) != v.doubles * sizeof(double)) {
+        out.push_back("shared variable '" + v.name + "' holds " + std::to_string(table.size(cell) / sizeof(double)) +
+                      " numbers in the running cell and " + std::to_string(v.doubles) + " in the new net");
+      }
+    }
+    if (table.defined_count() + fresh > ipc::CellVariables::capacity) {
+      out.push_back("the new net's " + std::to_string(fresh) + " new shared variables do not fit the cell's table (" +
+                    std::to_string(ipc::CellVariables::capacity - table.defined_count()) + " free)");
+    }
+    return out;
   }
 
   /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device
@@ -913,7 +949,9 @@ class Supervisor final : public EngineObserver {
 
   /// The engine thread's half of a reload: refuses what would drop state, else swaps between two firings.
   json swap_net(const detail::PreparedReload& prepared) {
-    if (auto refusals = reload_refusals(*engine_, *prepared.net); !refusals.empty()) {
+    auto refusals = reload_refusals(*engine_, *prepared.net);
+    for (auto& r : variable_refusals(*prepared.net)) refusals.push_back(std::move(r));
+    if (!refusals.empty()) {
       std::string text;
       for (const auto& r : refusals) text += (text.empty() ? "" : "\n") + prepared.identity.file + ": " + r;
       throw ipc::ControlError("refused", text + "\n(the old net keeps running)");
@@ -936,6 +974,9 @@ class Supervisor final : public EngineObserver {
     identity_ = prepared.identity;
     identity_.generation = old.generation + 1;
     bind_actions();
+    const bool defined = define_variables();  // refused above when they could not be
+    assert(defined);
+    (void)defined;
     engine_->add_observer(this);
     trace(TraceKind::RELOAD, static_cast<std::uint32_t>(identity_.generation),
           {old.hash, identity_.hash, net_->place_count(), net_->transition_count()});
@@ -983,8 +1024,13 @@ class Supervisor final : public EngineObserver {
     json marking = json::array();
     for (PlaceId p = 0; p < net_->place_count(); ++p) marking.push_back(engine_->marking()[p]);
     return {{"cell", config_.cell},
-            {"net", {{"name", net_->name}, {"file", std::filesystem::absolute(net_->file).string()}}},
+            {"net",
+             {{"name", net_->name},
+              {"file", std::filesystem::absolute(net_->file).string()},
+              {"hash", hash_text(identity_.hash)},
+              {"generation", identity_.generation}}},
             {"config", std::filesystem::absolute(config_.file).string()},
+            {"samples", reports_.samples_json()},
             {"places", places},
             {"transitions", transitions},
             {"signals", signals},

@@ -374,6 +374,54 @@ transitions:
   EXPECT_EQ(seen["unknown_signals"], 0);
 }
 
+/// Device a writes `pose` when WRITE starts (a refused write fails the command); VARIABLES is the net's
+/// `variables:` section, empty in the net the cell starts with.
+const char* const POSE_NET = R"(net: NAME
+places:
+  - {id: idle, tokens: 1}
+  - {id: writing, action: {device: a, command: WRITE}}
+  - written
+  - refused
+transitions:
+  - {id: go, in: [idle], out: [writing], permissive: [start]}
+  - {id: ok, in: [writing], out: [written]}
+  - {id: bad, in: [writing], out: [refused], permissive: ["failed:writing"]}
+VARIABLES)";
+
+std::string pose_net(const std::string& name, const std::string& variables) {
+  std::string net = POSE_NET;
+  net.replace(net.find("NAME"), 4, name);
+  net.replace(net.find("VARIABLES"), 9, variables);
+  return net;
+}
+
+TEST_F(LiveCellTest, ReloadDefinesTheNewNetsSharedVariablesAndRefusesOneOfAnotherSize) {
+  start(pose_net("no_pose", ""),
+        "  - {name: a, plugin: scripted, params: {duration: 0.05, write.WRITE: \"pose=1.5,2.5\"}}\n");
+  // The new net's variable of the running cell's name but another size cannot be served.
+  write_file(dir_, "pose.yaml", pose_net("with_pose", "variables:\n  - {name: pose, doubles: 2, writer: a}\n"));
+  write_file(dir_, "pose3.yaml", pose_net("with_pose3", "variables:\n  - {name: pose, doubles: 3, writer: a}\n"));
+  write_file(dir_, "stranger.yaml", pose_net("stranger", "variables:\n  - {name: pose, doubles: 2, writer: camera}\n"));
+  const auto stranger = run_cellnet("reload " + cell_ + " stranger.yaml --force", dir_);
+  EXPECT_EQ(stranger.exit_code, 1) << stranger.out;
+  EXPECT_NE(stranger.err.find("shared variable 'pose' names writer device 'camera'"), std::string::npos) << stranger.err;
+  // Runs out in `written`, a dead marking: --force.
+  const auto reloaded = run_cellnet("reload " + cell_ + " pose.yaml --force", dir_);
+  ASSERT_EQ(reloaded.exit_code, 0) << reloaded.err;
+  const auto other_size = run_cellnet("reload " + cell_ + " pose3.yaml --force", dir_);
+  EXPECT_EQ(other_size.exit_code, 1) << other_size.out;
+  EXPECT_NE(other_size.err.find("shared variable 'pose' holds 2 numbers in the running cell and 3 in the new net"),
+            std::string::npos)
+      << other_size.err;
+  // The writer's write is accepted: the variable exists and a holds it.
+  ASSERT_EQ(run_cellnet("signal " + cell_ + " start=1", dir_).exit_code, 0);
+  const auto done = wait_for_status(cell_, dir_, [](const json& s) {
+    return s["marking"]["written"] == 1 || s["marking"]["refused"] == 1;
+  });
+  EXPECT_EQ(done["marking"]["written"], 1) << done.dump() << read_all(dir_ / "run.err");
+  EXPECT_EQ(done["net"]["name"], "with_pose");
+}
+
 /// Two independent rings, each one token and one timer: the token count stays 1 per ring whatever net runs.
 std::string ring_net(const std::string& name, const std::string& prefix, const std::string& interval,
                      const std::string& extra_gate) {

@@ -87,9 +87,18 @@ TEST(SharedVariables, WriterThatIsNotADeviceOfTheCellIsRefusedWithItsLine) {
       << r.err;
 }
 
+#ifdef CELLNET_SANITIZED
+// The sanitizers slow the simulated devices a few times: on the shipped cell clock (10 times real time) the
+// arm would still be moving when the net expects it home.
+const std::string SLOW_BUILD_SETS = " --set world.time_scale=4";
+#else
+const std::string SLOW_BUILD_SETS;
+#endif
+
 /// Runs configs/carrying-sim.yaml with extra --set overrides; the world is left for the test to inspect.
 CommandResult run_carrying(const std::string& cell, const std::string& sets) {
-  return run_cellnet("run " + source_path("configs/carrying-sim.yaml") + " --until-idle --set cell=" + cell + " " + sets,
+  return run_cellnet("run " + source_path("configs/carrying-sim.yaml") + " --until-idle --set cell=" + cell + " " + sets +
+                         SLOW_BUILD_SETS,
                      scratch_dir());
 }
 
@@ -111,7 +120,7 @@ CommandResult run_with_radio_dropout(const std::string& role, const std::string&
   config.replace(config.find("../nets/"), 8, source_path("nets/"));
   const auto dir = scratch_dir();
   write_file(dir, "dropout.yaml", config);
-  return run_cellnet("run dropout.yaml --until-idle --set cell=" + cell + " " + sets, dir);
+  return run_cellnet("run dropout.yaml --until-idle --set cell=" + cell + " " + sets + SLOW_BUILD_SETS, dir);
 }
 
 TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {

@@ -9,8 +9,10 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <nlohmann/json.hpp>
@@ -245,8 +247,14 @@ int run_relay_with_kills(const std::filesystem::path& dir, const std::string& ce
   return run.kills;
 }
 
-TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) {
-  // CELLNET_KILL_POINTS=100 (tools/kill_resume.sh) makes this the long test of issue 7.
+/// One task run under kills: makes at most `kills_wanted` of them in `dir` on cell `cell`, checks the outcome,
+/// and returns the kills it made.
+using TaskUnderKills = std::function<int(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
+                                         std::mt19937& random)>;
+
+/// Runs task after task, each on a fresh cell, until CELLNET_KILL_POINTS kills in all (a task may complete
+/// before it has had all the kills still wanted).
+void kill_across_task_runs(const std::string& prefix, const TaskUnderKills& task_run) {
   const int wanted = kill_points();
   const unsigned seed = static_cast<unsigned>(std::random_device{}());
   std::mt19937 random(seed);
@@ -256,20 +264,21 @@ TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) 
   for (int task = 0; kills < wanted && task < 4 * wanted + 4; ++task) {
     const auto dir = scratch / ("task" + std::to_string(task));
     std::filesystem::create_directories(dir);
-    kills += run_relay_with_kills(dir, unique_cell("kr" + std::to_string(task)), wanted - kills, random);
+    kills += task_run(dir, unique_cell(prefix + std::to_string(task)), wanted - kills, random);
     if (::testing::Test::HasFailure()) break;
+    if (wanted > 3) std::fprintf(stderr, "task %d done: %d of %d kills\n", task, kills, wanted);
   }
   EXPECT_EQ(kills, wanted);
 }
 
-TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredOnce) {
-  // Issue 7's crash test on configs/carrying-sim-process.yaml (every device in its own process, the real
-  // vision, arm and mobile plugins): CELLNET_KILL_POINTS kills per task run (default 3).
-  const unsigned seed = static_cast<unsigned>(std::random_device{}());
-  std::mt19937 random(seed);
-  SCOPED_TRACE("seed " + std::to_string(seed));
-  const auto dir = scratch_dir();
-  const std::string cell = unique_cell("krcarry");
+TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) {
+  // CELLNET_KILL_POINTS=100 (tools/kill_resume.sh) makes this one of the long tests of issue 7.
+  kill_across_task_runs("kr", run_relay_with_kills);
+}
+
+/// One task run of configs/carrying-sim-process.yaml (three parts) under kills: every part is delivered once.
+int run_carrying_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
+                            std::mt19937& random) {
   std::string config = read_all(source_path("configs/carrying-sim-process.yaml"));
   config.replace(config.find("../nets/"), 8, source_path("nets/"));
   config.replace(config.find("cell: carrying-process"), std::strlen("cell: carrying-process"),
@@ -281,16 +290,17 @@ TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredO
   config.replace(config.find("heartbeat_s: 1.0"), std::strlen("heartbeat_s: 1.0"), "heartbeat_s: 3.0");
 #endif
   write_file(dir, "cell.yaml", config);
-  const KillRun run = run_with_kills(dir, cell, kill_points(), random, 4000, std::chrono::seconds(120));
-  EXPECT_EQ(run.kills, kill_points());
+  const KillRun run = run_with_kills(dir, cell, kills_wanted, random, 4000, std::chrono::seconds(120));
   EXPECT_EQ(run.final_status, 0) << run.last_log << read_all(dir / "devices.err");
   EXPECT_NE(run.last_log.find("final marking: arm_idle mobile_idle avoidance_idle"), std::string::npos) << run.last_log;
   std::string error;
   auto world = sim::World::attach({{"cell", cell}}, error);
-  ASSERT_TRUE(world.attached()) << error;
-  const auto state = world.snapshot();
-  EXPECT_EQ(state.delivered, 3U);
-  for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
+  EXPECT_TRUE(world.attached()) << error;
+  if (world.attached()) {
+    const auto state = world.snapshot();
+    EXPECT_EQ(state.delivered, 3U);
+    for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
+  }
   // Once each: the mobile robot unloaded three times in all, across every supervisor.
   const std::string devices = read_all(dir / "devices.err");
   std::size_t unloads = 0;
@@ -300,6 +310,13 @@ TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredO
   }
   EXPECT_EQ(unloads, 3U) << devices;
   sim::remove_world(cell);
+  return run.kills;
+}
+
+TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredOnce) {
+  // Issue 7's crash test on configs/carrying-sim-process.yaml (every device in its own process, the real
+  // vision, arm and mobile plugins); CELLNET_KILL_POINTS=100 (tools/kill_resume.sh) is the long run.
+  kill_across_task_runs("krcarry", run_carrying_with_kills);
 }
 
 TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -314,6 +315,82 @@ TEST(CliReplay, ARecordReplaysTheSameAgainstItsNetAndDiffersAtTheRightFiringAgai
   EXPECT_EQ(tracks[2], "timer2");
   EXPECT_EQ(slices[1], 10);
   EXPECT_EQ(slices[2], 10);
+}
+
+TEST(CliTrace, TracerFollowsAReloadAndShowsForcesAndSamples) {
+  const auto dir = scratch_dir();
+  write_loop_cell(dir, "follow", 5, false, false, "start");
+  // timer2 is a scripted stand-in that reports each wait it ends as the sample summary.rounds.
+  std::string config = read_all(dir / "cell.yaml");
+  config.replace(config.find("{name: timer2, plugin: timer}"), std::strlen("{name: timer2, plugin: timer}"),
+                 "{name: timer2, plugin: scripted, params: {duration: 0.01, summary.wait: rounds}}");
+  write_file(dir, "cell.yaml", config);
+  const std::string cell = cell_name("follow");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_up(cell, dir)) << run.err();
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  BackgroundCellnet text({"trace", cell}, dir, "text");
+  for (auto* t : {&tracer, &text}) {
+    ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; })) << t->err();
+  }
+  // The new net lists its places and transitions in another order and renames two transitions: every id
+  // the trace carries after the reload means something else than before. (It runs out of fuel, a dead
+  // marking the reload would refuse without --force.)
+  write_file(dir, "next.yaml", R"(net: loop2
+places:
+  - {id: fuel, tokens: 5, capacity: 5}
+  - id: rest
+    action: {device: timer2, command: wait}
+  - id: work
+    action: {device: timer, command: wait, params: {interval: 0.0}}
+  - {id: idle, tokens: 1}
+transitions:
+  - {id: back, in: [rest], out: [idle]}
+  - {id: midway, in: [work], out: [rest]}
+  - {id: begin, in: [idle, fuel], out: [work], permissive: [start]}
+)");
+  const auto reload = run_cellnet("reload " + cell + " next.yaml --force", dir);
+  ASSERT_EQ(reload.exit_code, 0) << reload.out << reload.err;
+  ASSERT_EQ(run_cellnet("signal " + cell + " start=1 --force", dir).exit_code, 0);
+  ASSERT_EQ(finish_cell(run, cell, dir, 15), 0) << run.out() << run.err();
+  ASSERT_EQ(tracer.wait(), 0) << tracer.err();
+  ASSERT_EQ(text.wait(), 0) << text.err();
+  const auto events = json_lines(tracer.out());
+  std::vector<json> reloads, forces, samples;
+  for (const auto& e : events) {
+    if (e["type"] == "reload") reloads.push_back(e);
+    if (e["type"] == "force") forces.push_back(e);
+    if (e["type"] == "sample") samples.push_back(e);
+  }
+  ASSERT_EQ(reloads.size(), 1U) << tracer.out();
+  EXPECT_EQ(reloads[0]["generation"], 1);
+  EXPECT_EQ(reloads[0]["places"], 4);
+  EXPECT_EQ(reloads[0]["transitions"], 3);
+  EXPECT_EQ(reloads[0]["old_hash"].get<std::string>().size(), 16U);
+  EXPECT_NE(reloads[0]["old_hash"], reloads[0]["new_hash"]);
+  EXPECT_NE(tracer.err().find("trace: following net loop2 (generation 1)"), std::string::npos) << tracer.err();
+  // Every firing is named by the net that made it, and the marking the tracer follows is carried over by name.
+  const auto names = fired(events);
+  ASSERT_EQ(names.size(), 15U) << tracer.out();
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(names[i], (std::vector<std::string>{"begin", "midway", "back"}[i % 3]));
+  json last_marking;
+  for (const auto& e : events) {
+    if (e["type"] == "marking") last_marking = e["marked"];
+  }
+  EXPECT_EQ(last_marking, json({{"idle", 1}})) << tracer.out();
+  ASSERT_EQ(forces.size(), 1U) << tracer.out();
+  EXPECT_EQ(forces[0]["signal"], "start");
+  EXPECT_EQ(forces[0]["forced"], true);
+  EXPECT_EQ(forces[0]["value"], true);
+  ASSERT_EQ(samples.size(), 5U) << tracer.out();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    EXPECT_EQ(samples[i]["device"], "timer2");
+    EXPECT_EQ(samples[i]["sample"], "summary.rounds");
+    EXPECT_EQ(samples[i]["values"], json::array({static_cast<double>(i + 1)}));
+  }
+  EXPECT_NE(text.out().find("RELOAD   generation 1: net "), std::string::npos) << text.out();
+  EXPECT_NE(text.out().find("force    start forced to 1"), std::string::npos) << text.out();
+  EXPECT_NE(text.out().find("sample   timer2.summary.rounds = 5"), std::string::npos) << text.out();
 }
 
 TEST(CliReplay, ARecordThatIsNotOneIsRefused) {

@@ -1,8 +1,10 @@
 #include "trace_decoder.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdio>
 
+#include "cellnet/core/hot_reload.hpp"
 #include "cellnet/core/supervisor.hpp"
 
 namespace cellnet::cli {
@@ -34,7 +36,18 @@ NetTables NetTables::from_json(const json& answer) {
   for (const auto& d : answer.at("devices")) t.devices.push_back(d.get<std::string>());
   t.clock_origin_ns = answer.at("clock_origin_ns").get<std::int64_t>();
   t.time_scale = answer.at("time_scale").get<double>();
+  t.generation = answer.at("net").value("generation", std::uint64_t{0});
+  t.update_samples(answer);
   return t;
+}
+
+void NetTables::update_samples(const json& answer) {
+  if (!answer.contains("samples")) return;
+  for (const auto& s : answer.at("samples")) {
+    const auto id = s.at("id").get<std::size_t>();
+    if (id >= samples.size()) samples.resize(id + 1);
+    samples[id] = s.at("name").get<std::string>();
+  }
 }
 
 double NetTables::cell_time(std::uint64_t time_ns) const {
@@ -50,6 +63,20 @@ void TraceDecoder::set_marking(std::vector<std::uint32_t> marking) {
   marking_ = std::move(marking);
   marking_.resize(tables_.places.size(), 0);
   marking_known_ = true;
+}
+
+void TraceDecoder::follow_reload(const NetTables& previous, const std::vector<std::uint32_t>& initial) {
+  std::vector<std::uint32_t> carried(tables_.places.size(), 0);
+  for (std::size_t p = 0; p < carried.size(); ++p) {
+    const auto old = std::find(previous.places.begin(), previous.places.end(), tables_.places[p]);
+    if (old != previous.places.end()) {
+      const auto at = static_cast<std::size_t>(old - previous.places.begin());
+      carried[p] = at < marking_.size() ? marking_[at] : 0;
+    } else if (p < initial.size()) {
+      carried[p] = initial[p];
+    }
+  }
+  marking_ = std::move(carried);
 }
 
 std::string TraceDecoder::name_of(const std::vector<std::string>& names, std::uint64_t index) const {
@@ -116,6 +143,32 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
       j["state"] = e.values[0] <= 3 ? states[e.values[0]] : "?";
       break;
     }
+    case TraceKind::SAMPLE: {
+      j["type"] = "sample";
+      j["device"] = name_of(tables_.devices, e.values[0]);
+      j["sample"] = name_of(tables_.samples, e.subject);
+      json values = json::array();
+      for (std::uint64_t i = 0; i < std::min<std::uint64_t>(3, e.values[1]); ++i) {
+        values.push_back(std::bit_cast<double>(e.values[2 + i]));
+      }
+      j["values"] = values;
+      j["count"] = e.values[1];  // a sample may carry more values than the trace keeps (the first three)
+      break;
+    }
+    case TraceKind::FORCE:
+      j["type"] = "force";
+      j["signal"] = e.subject < tables_.signals.size() ? tables_.signals[e.subject].name : "#" + std::to_string(e.subject);
+      j["forced"] = e.values[0] != 0;
+      j["value"] = e.values[1] != 0;
+      break;
+    case TraceKind::RELOAD:
+      j["type"] = "reload";
+      j["generation"] = e.subject;
+      j["old_hash"] = core::hash_text(e.values[0]);
+      j["new_hash"] = core::hash_text(e.values[1]);
+      j["places"] = e.values[2];
+      j["transitions"] = e.values[3];
+      break;
     case TraceKind::HOLD:
       j["type"] = "break";
       j["transition"] = name_of(tables_.transitions, e.subject);
@@ -158,6 +211,20 @@ std::string event_line(const json& e) {
     text = "ALARM    " + str("alarm") + " (place " + str("place") + ")";
   } else if (type == "device") {
     text = "device   " + str("device") + " " + str("state");
+  } else if (type == "sample") {
+    text = "sample   " + str("device") + "." + str("sample") + " =";
+    for (const auto& v : e["values"]) {
+      char number[32];
+      std::snprintf(number, sizeof number, " %g", v.get<double>());
+      text += number;
+    }
+  } else if (type == "force") {
+    text = "force    " + str("signal") + (e.value("forced", false) ? " forced to " : " released, now ") +
+           (e.value("value", false) ? "1" : "0");
+  } else if (type == "reload") {
+    text = "RELOAD   generation " + std::to_string(e.value("generation", 0ULL)) + ": net " + str("old_hash") + " -> " +
+           str("new_hash") + " (" + std::to_string(e.value("places", 0ULL)) + " places, " +
+           std::to_string(e.value("transitions", 0ULL)) + " transitions)";
   } else if (type == "break") {
     text = std::string("BREAK    ") + (str("state") == "held" ? "held before " : "continued at ") + str("transition");
   } else {

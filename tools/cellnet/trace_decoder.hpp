@@ -26,11 +26,15 @@ struct NetTables {
   std::vector<std::string> place_command;
   std::vector<TracedSignal> signals;
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> inputs, outputs;  ///< (place, weight)
+  std::vector<std::string> samples;  ///< by sample id: the sample's name (its device is in the event)
+  std::uint64_t generation = 0;      ///< the reload generation of the net these tables describe
   std::int64_t clock_origin_ns = 0;
   double time_scale = 1;
 
   /// Reads a `net` answer; throws nlohmann::json::exception when it is malformed.
   static NetTables from_json(const nlohmann::json& answer);
+  /// Takes the sample names of a later `net` answer (a device names a new sample the first time it sends it).
+  void update_samples(const nlohmann::json& answer);
   /// Cell-clock seconds of a trace time stamp.
   [[nodiscard]] double cell_time(std::uint64_t time_ns) const;
 };
@@ -46,6 +50,9 @@ class TraceDecoder {
   void forget_marking() { marking_known_ = false; }
   /// The marking at the next event to be decoded.
   void set_marking(std::vector<std::uint32_t> marking);
+  /// The tables changed to those of a reloaded net, whose marking is `previous`'s carried over by place name
+  /// (a place only the new net has starts with its initial tokens, as the supervisor does).
+  void follow_reload(const NetTables& previous, const std::vector<std::uint32_t>& initial);
 
  private:
   [[nodiscard]] std::string name_of(const std::vector<std::string>& names, std::uint64_t index) const;

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cell_client.hpp"
+#include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "chrome_trace.hpp"
@@ -158,12 +159,44 @@ class Tracer {
     resync_marking_ = answer.at("marking").get<std::vector<std::uint32_t>>();
   }
 
+  /// A device names a sample the first time it sends it: the cell knows the name by now.
+  void learn_sample_name(const ipc::TraceEvent& event) {
+    if (event.kind != static_cast<std::uint32_t>(core::TraceKind::SAMPLE) || event.subject < tables_.samples.size()) return;
+    json answer;
+    if (ask_cell_quietly("net", json::object(), answer)) tables_.update_samples(answer);
+  }
+
+  /// After a reload the events name places and transitions of the new net: its tables are fetched.
+  void follow_reload(const json& reload) {
+    json answer;
+    if (!ask_cell_quietly("net", json::object(), answer)) return;  // the cell is gone: nothing more comes
+    NetTables next;
+    try {
+      next = NetTables::from_json(answer);
+    } catch (const json::exception& error) {
+      err_ << "cellnet trace: the reloaded net's tables cannot be read: " << error.what() << "\n";
+      return;
+    }
+    if (next.generation != reload.value("generation", std::uint64_t{0})) {
+      err_ << "trace: the cell reloaded again (now generation " << next.generation << ") before the tracer read reload "
+           << reload.value("generation", std::uint64_t{0}) << "; events in between are named by the newer net\n";
+    }
+    std::vector<std::uint32_t> initial;
+    for (const auto& p : answer.at("places")) initial.push_back(p.at("initial").get<std::uint32_t>());
+    NetTables previous = std::move(tables_);
+    tables_ = std::move(next);
+    decoder_->follow_reload(previous, initial);
+    err_ << "trace: following net " << answer.at("net").value("name", "") << " (generation " << tables_.generation << ")\n";
+  }
+
   void handle(const ipc::TraceEvent& event, std::uint64_t n) {
     if (resync_at_ && n >= *resync_at_) {
       decoder_->set_marking(std::move(resync_marking_));
       resync_at_.reset();
     }
+    learn_sample_name(event);
     for (const json& decoded : decoder_->decode(event, n)) {
+      if (decoded["type"] == "reload") follow_reload(decoded);
       if (record_.is_open()) record_ << decoded.dump() << "\n";
       if (chrome_) chrome_->add(decoded);
       if (decoded["type"] == "break") {

@@ -84,6 +84,14 @@ class SharedVariableTable {
     return -1;
   }
 
+  /// How many cells are defined.
+  /// @note Any thread or process.
+  [[nodiscard]] std::size_t defined_count() const noexcept {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < Cells; ++i) count += cells_[i].defined.load(std::memory_order_acquire) != 0 ? 1 : 0;
+    return count;
+  }
+
   /// The index of a cell by name, or -1.
   /// @note Any thread or process.
   [[nodiscard]] int find(std::string_view name) const noexcept {
