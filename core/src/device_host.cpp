@@ -220,12 +220,17 @@ void DeviceHost::reattach() {
   ++attaches_;
   std::cerr << ("device " + name_ + ": re-attached to the cell under generation " + std::to_string(handle_->generation()) +
                 "\n");
-  // The rings were reset: the engine hears every signal's latest value again.
+  send_kept();
+}
+
+void DeviceHost::send_kept() {
+  // The rings are new: the engine hears every signal's latest value (also those raised in activate(), before
+  // the first attach) and, before the answer about the last command, the last ends of commands.
   for (const auto& [name, value] : last_signal_) {
     (void)ipc::send(handle_->to_engine(), ipc::Signal{0, ipc::SignalKind::NUMBER, value, name});
   }
-  // The ends of commands that came while no supervisor listened, before the answer about the last command.
   for (const auto& status : recent_statuses_) (void)ipc::send(handle_->to_engine(), status);
+  segment_.layout().engine_doorbell.ring();
 }
 
 bool DeviceHost::cell_gone() {
@@ -251,6 +256,7 @@ void DeviceHost::loop() {
     std::lock_guard lock(push_mutex_);
     handle_ = std::make_unique<ipc::EndpointHandle>(std::move(attached.value()));
     ++attaches_;
+    send_kept();
   }
   const auto& api = library_->api();
   ipc::MessageDecoder decoder;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <ostream>
 
+#include "cellnet/core/cell_config.hpp"
 #include "cellnet/plugin/plugin_library.hpp"
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/control_socket.hpp"
@@ -67,7 +68,7 @@ int run_device(const DeviceOptions& options, std::ostream& err) {
     return 1;
   }
   host.follow_supervisor(std::chrono::milliseconds(
-      static_cast<std::int64_t>(std::max(0.001, info.value("heartbeat_s", 0.1)) * 1000)));
+      static_cast<std::int64_t>(std::max(0.001, info.value("heartbeat_s", Limits{}.heartbeat_s)) * 1000)));
   g_running_host.store(&host);
   host.run();
   g_running_host.store(nullptr);

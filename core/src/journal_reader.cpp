@@ -36,6 +36,20 @@ std::string hex8(std::uint32_t v) {
 
 }  // namespace
 
+std::string journal_net_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  if (!in || !std::getline(in, first)) return {};
+  std::uint32_t stored = 0;
+  if (first.size() < 10 || first[8] != ' ' || !hex_crc(std::string_view(first).substr(0, 8), stored) ||
+      detail::crc32(std::string_view(first).substr(9)) != stored) {
+    return {};  // read_journal says what is wrong with it
+  }
+  const json record = json::parse(first.substr(9), nullptr, false);
+  if (record.is_discarded() || !record.is_object() || record.value("kind", "") != "start") return {};
+  return record.value("net", "");
+}
+
 std::string journal_net_identity(const CompiledNet& net) {
   std::uint64_t hash = 0xCBF29CE484222325ULL;
   auto mix = [&](const std::string& s) {

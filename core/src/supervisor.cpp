@@ -161,13 +161,23 @@ class Supervisor final : public EngineObserver {
   }
 
   bool load() {
-    auto loaded = load_net(config_.net);
+    // A net reloaded on-line started the journal anew with its own file: a resume runs that net.
+    std::string net_file = config_.net;
+    if (options_.resume && !config_.journal.empty()) {
+      const std::string journaled = journal_net_file(config_.journal);
+      if (!journaled.empty() && journaled != config_.net) {
+        log_ << stamp() << "resuming net " << journaled << ", the one the journal was written for (reloaded on-line), "
+             << "not the configuration's " << config_.net << "\n";
+        net_file = journaled;
+      }
+    }
+    auto loaded = load_net(net_file);
     if (!loaded.ok()) {
       err_ << loaded.diagnostics.to_string();
       return false;
     }
     net_ = compile(*loaded.net);
-    identity_ = NetIdentity{net_->name, config_.net, content_hash(*loaded.net), 0};
+    identity_ = NetIdentity{net_->name, net_file, content_hash(*loaded.net), 0};
     bind_actions();
     std::map<std::string, std::size_t> device_index;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) device_index[config_.devices[i].name] = i;
@@ -405,6 +415,20 @@ class Supervisor final : public EngineObserver {
                                                clock_.origin_ns(), clock_.scale(), engine_->state(), error);
     if (!journal_) err_ << error << "\n";
     return journal_ != nullptr;
+  }
+
+  /// The journal's records name places of one net: after a reload it starts anew (the old one is kept as
+  /// JOURNAL.old) with the new net's file and the marking carried over, so a resume runs the new net.
+  void restart_journal_for_reload() {
+    if (!journal_) return;
+    journal_written();
+    std::string error;
+    journal_ = JournalWriter::start(config_.journal, config_.journal_sync, net_, config_.cell, clock_.origin_ns(),
+                                    clock_.scale(), engine_->state(), error);
+    if (!journal_) {
+      // The new net runs; only a crash from now on could not be resumed. Said loudly, not fatal.
+      log_ << stamp() << "journal: cannot start it anew for the reloaded net: " << error << "; the cell runs unjournaled\n";
+    }
   }
 
   void journal_fired(TransitionId t) {
@@ -977,6 +1001,7 @@ class Supervisor final : public EngineObserver {
     const bool defined = define_variables();  // refused above when they could not be
     assert(defined);
     (void)defined;
+    restart_journal_for_reload();
     engine_->add_observer(this);
     trace(TraceKind::RELOAD, static_cast<std::uint32_t>(identity_.generation),
           {old.hash, identity_.hash, net_->place_count(), net_->transition_count()});

@@ -319,6 +319,69 @@ TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredO
   kill_across_task_runs("krcarry", run_carrying_with_kills);
 }
 
+TEST(CliResume, ACellReloadedOnLineResumesTheReloadedNet) {
+  const auto dir = scratch_dir();
+  const std::string cell = unique_cell("reloadres");
+  const std::string before = R"(net: before
+places:
+  - {id: idle, tokens: 1}
+  - {id: busy, action: {device: timer, command: wait, params: {interval: 60}}}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [busy], permissive: [start]}
+  - {id: end, in: [busy], out: [done]}
+)";
+  // The reloaded net adds a marked place and renames the transition the running command ends in.
+  const std::string after = R"(net: after
+places:
+  - {id: idle, tokens: 1}
+  - {id: busy, action: {device: timer, command: wait, params: {interval: 60}}}
+  - done
+  - {id: spare, tokens: 1}
+transitions:
+  - {id: go, in: [idle], out: [busy], permissive: [start]}
+  - {id: finish, in: [busy, spare], out: [done]}
+)";
+  write_file(dir, "net.yaml", before);
+  write_file(dir, "after.yaml", after);
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\njournal: cell.journal\nplugin_dirs: [" +
+                 std::string(CELLNET_BINARY_DIR) + "/lib]\ndevices:\n  - {name: timer, plugin: timer, mode: process}\n"
+                 "limits: {heartbeat_s: 5}\n");
+  pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml"}, "run0.log");
+  ASSERT_TRUE(wait_until([&] { return run_cellnet("status " + cell, dir).exit_code == 0; })) << read_all(dir / "run0.log");
+  const auto reload = run_cellnet("reload " + cell + " after.yaml --force", dir);
+  ASSERT_EQ(reload.exit_code, 0) << reload.out << reload.err;
+  ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
+  ASSERT_TRUE(wait_until([&] { return read_all(dir / "cell.journal").find("\"busy\"") != std::string::npos; }))
+      << read_all(dir / "cell.journal");
+  EXPECT_TRUE(std::filesystem::exists(dir / "cell.journal.old")) << "the first net's journal is kept";
+  kill(supervisor, SIGKILL);
+  waitpid(supervisor, nullptr, 0);
+  supervisor = start_cellnet(dir, {"run", "cell.yaml", "--resume"}, "run1.log");
+  ASSERT_TRUE(wait_until([&] { return read_all(dir / "run1.log").find("running commands:") != std::string::npos; }))
+      << read_all(dir / "run1.log");
+  const std::string log = read_all(dir / "run1.log");
+  EXPECT_NE(log.find("the one the journal was written for (reloaded on-line)"), std::string::npos) << log;
+  EXPECT_EQ(restored_marking(log), "busy spare") << log;
+  EXPECT_NE(log.find("running commands: 1"), std::string::npos) << log;
+  json status;
+  ASSERT_TRUE(wait_until([&] {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) status = json::parse(r.out);
+    return r.exit_code == 0;
+  }));
+  EXPECT_EQ(status["net"]["name"], "after") << status.dump();
+  // The command the old net sent still ends in the new net's transition.
+  const auto why = run_cellnet("why " + cell + " finish --json", dir);
+  EXPECT_NE(why.out.find("waiting_command"), std::string::npos) << why.out << why.err;
+  kill(supervisor, SIGTERM);
+  std::optional<int> code;
+  EXPECT_TRUE(wait_until([&] { return (code = exited(supervisor)).has_value(); }));
+  EXPECT_EQ(code, 0) << read_all(dir / "run1.log");
+  ipc::CellSegment::remove(ipc::segment_name(cell));
+}
+
 TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
   const auto dir = scratch_dir();
   const std::string cell = write_relay_cell(dir, unique_cell("outlive"), 5.0, "1.0");

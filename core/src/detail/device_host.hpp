@@ -87,6 +87,9 @@ class DeviceHost {
   [[nodiscard]] bool supervisor_silent() const;
   void watch_supervisor();
   void reattach();
+  /// Sends what the host kept for the engine (signal values, last command ends) into fresh rings.
+  /// @note With push_mutex_ held.
+  void send_kept();
   [[nodiscard]] bool cell_gone();
 
   std::string name_;

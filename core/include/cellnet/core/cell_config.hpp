@@ -26,7 +26,9 @@ struct DeviceConfig {
 
 /// Timing limits of the supervisor.
 struct Limits {
-  double heartbeat_s = 0.1;  ///< a device (or the supervisor) silent this long is lost
+  /// A device (or the supervisor) silent this long is lost. A process that dies is seen at once (its liveness
+  /// lock goes); this catches a hung one, and a shorter default reported starved threads of a loaded machine.
+  double heartbeat_s = 1.0;
   double step_period_s = 0.01;  ///< how often devices are stepped
 };
 

@@ -56,6 +56,9 @@ struct JournalReadResult {
 /// `resume_intact`: then the image ends at the last intact record before the damage, and `damage` says what.
 JournalReadResult read_journal(const std::string& path, const CompiledNet& net, bool resume_intact);
 
+/// The net file journal `path` was written for (its first record's), or "" when it cannot be read.
+std::string journal_net_file(const std::string& path);
+
 /// The identity of a net for a journal: a hash of its place, transition and signal names.
 std::string journal_net_identity(const CompiledNet& net);
 
