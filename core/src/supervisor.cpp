@@ -579,8 +579,10 @@ class Supervisor final : public EngineObserver {
       if (waitpid(slot.pid, &status, WNOHANG) == slot.pid) {
         // A process the dead supervisor started may attach after our adoption check: then ours, finding the
         // endpoint taken, exits, and the survivor is the device.
-        const pid_t holder = ipc::lock_holder(segment_->fd(), 1 + slot.endpoint);
-        if (resumed_ && holder > 0 && holder != slot.pid) {
+        // (OFD locks name no owner: the holder's pid is the one it wrote into the endpoint's record.)
+        const bool held = ipc::lock_holder(segment_->fd(), 1 + slot.endpoint) != 0;
+        const pid_t holder = segment_->layout().endpoints[slot.endpoint].record.pid.load();
+        if (resumed_ && held && holder > 0 && holder != slot.pid) {
           log_ << stamp() << "device " << slot.name << " (process " << holder
                << ") of the dead supervisor took the endpoint first; it serves the cell\n";
           slot.pid = holder;

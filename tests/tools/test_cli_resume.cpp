@@ -162,10 +162,18 @@ std::map<std::string, int> started_commands(const std::string& devices_err) {
   return started;
 }
 
-int kill_points() {
+/// Kills a kill test makes in all: CELLNET_KILL_POINTS (tools/kill_resume.sh sets 100), else `fallback`.
+int kill_points(int fallback) {
   const char* text = std::getenv("CELLNET_KILL_POINTS");
-  return text ? std::max(1, std::atoi(text)) : 3;
+  return text ? std::max(1, std::atoi(text)) : fallback;
 }
+
+#ifdef CELLNET_SANITIZED
+constexpr int CARRYING_KILLS = 3;
+#else
+// About 3 s a kill: the main tree's run keeps well inside CI's time; tools/kill_resume.sh makes the 100.
+constexpr int CARRYING_KILLS = 30;
+#endif
 
 /// What a run under random kills came to.
 struct KillRun {
@@ -254,8 +262,8 @@ using TaskUnderKills = std::function<int(const std::filesystem::path& dir, const
 
 /// Runs task after task, each on a fresh cell, until CELLNET_KILL_POINTS kills in all (a task may complete
 /// before it has had all the kills still wanted).
-void kill_across_task_runs(const std::string& prefix, const TaskUnderKills& task_run) {
-  const int wanted = kill_points();
+void kill_across_task_runs(const std::string& prefix, int default_kills, const TaskUnderKills& task_run) {
+  const int wanted = kill_points(default_kills);
   const unsigned seed = static_cast<unsigned>(std::random_device{}());
   std::mt19937 random(seed);
   SCOPED_TRACE("seed " + std::to_string(seed));
@@ -266,14 +274,14 @@ void kill_across_task_runs(const std::string& prefix, const TaskUnderKills& task
     std::filesystem::create_directories(dir);
     kills += task_run(dir, unique_cell(prefix + std::to_string(task)), wanted - kills, random);
     if (::testing::Test::HasFailure()) break;
-    if (wanted > 3) std::fprintf(stderr, "task %d done: %d of %d kills\n", task, kills, wanted);
+    if (wanted > 10) std::fprintf(stderr, "task %d done: %d of %d kills\n", task, kills, wanted);
   }
   EXPECT_EQ(kills, wanted);
 }
 
 TEST(CliResume, KilledSupervisorIsResumedAtRandomPointsAndEveryCommandRunsOnce) {
   // CELLNET_KILL_POINTS=100 (tools/kill_resume.sh) makes this one of the long tests of issue 7.
-  kill_across_task_runs("kr", run_relay_with_kills);
+  kill_across_task_runs("kr", 3, run_relay_with_kills);
 }
 
 /// One task run of configs/carrying-sim-process.yaml (three parts) under kills: every part is delivered once.
@@ -316,7 +324,7 @@ int run_carrying_with_kills(const std::filesystem::path& dir, const std::string&
 TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredOnce) {
   // Issue 7's crash test on configs/carrying-sim-process.yaml (every device in its own process, the real
   // vision, arm and mobile plugins); CELLNET_KILL_POINTS=100 (tools/kill_resume.sh) is the long run.
-  kill_across_task_runs("krcarry", run_carrying_with_kills);
+  kill_across_task_runs("krcarry", CARRYING_KILLS, run_carrying_with_kills);
 }
 
 TEST(CliResume, ACellReloadedOnLineResumesTheReloadedNet) {
