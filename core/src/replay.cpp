@@ -6,35 +6,56 @@
 namespace cellnet::core {
 namespace {
 
-/// Collects the firings.
+/// Collects the firings, named by the net that runs.
 class FiringLog final : public EngineObserver {
  public:
   explicit FiringLog(ReplayResult& result) : result_(result) {}
+  void follow(const CompiledNet& net) { net_ = &net; }
   void on_fire(const FiringEvent& e) override {
-    result_.firings.push_back(e.transition);
+    result_.firings.push_back(net_->transition_ids[e.transition]);
     result_.firing_times.push_back(e.time);
   }
 
  private:
   ReplayResult& result_;
+  const CompiledNet* net_ = nullptr;
 };
 
 }  // namespace
 
 ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::vector<ReplayInput>& inputs,
-                           std::uint64_t max_firings) {
+                           std::uint64_t max_firings, const ReplayNetLoader& load) {
   ReplayResult result;
   FiringLog log(result);
-  Engine engine(net);
-  engine.add_observer(&log);
+  log.follow(*net);
+  auto running = std::make_unique<Engine>(net);
+  running->add_observer(&log);
   auto budget = [&] { return max_firings - std::min<std::uint64_t>(max_firings, result.firings.size()); };
-  engine.run(budget());
+  running->run(budget());
   std::size_t i = 0;
   while (i < inputs.size() && budget() > 0) {
     const std::uint64_t batch = inputs[i].batch;
-    engine.advance_time(inputs[i].time);
+    running->advance_time(inputs[i].time);
     for (; i < inputs.size() && inputs[i].batch == batch; ++i) {
       const ReplayInput& input = inputs[i];
+      Engine& engine = *running;
+      if (input.kind == ReplayInput::Kind::RELOAD) {
+        std::string error;
+        std::shared_ptr<const CompiledNet> next_net = load ? load(input.name, error) : nullptr;
+        if (!next_net) {
+          result.notes.push_back("reload to " + input.name + " at " + std::to_string(input.time) + " s: " +
+                                 (load ? error : "no net loader") + "; the replay stops there");
+          result.limit_reached = false;
+          return result;
+        }
+        auto next = std::make_unique<Engine>(next_net, engine);
+        engine.remove_observer(&log);
+        net = std::move(next_net);
+        log.follow(*net);
+        next->add_observer(&log);
+        running = std::move(next);
+        continue;
+      }
       if (input.kind == ReplayInput::Kind::STATUS) {
         const auto place = net->find_place(input.name);
         if (place < 0 || !engine.report_status(static_cast<PlaceId>(place), input.status)) {
@@ -54,7 +75,7 @@ ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::ve
         engine.set_signal(static_cast<SignalId>(signal), input.value);
       }
     }
-    engine.run(budget());
+    running->run(budget());
   }
   result.limit_reached = budget() == 0;
   return result;

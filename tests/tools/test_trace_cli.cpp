@@ -328,7 +328,7 @@ TEST(CliTrace, TracerFollowsAReloadAndShowsForcesAndSamples) {
   const std::string cell = cell_name("follow");
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
-  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  BackgroundCellnet tracer({"trace", cell, "--json", "--record", "run.rec"}, dir, "tracer");
   BackgroundCellnet text({"trace", cell}, dir, "text");
   for (auto* t : {&tracer, &text}) {
     ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; })) << t->err();
@@ -391,6 +391,12 @@ transitions:
   EXPECT_NE(text.out().find("RELOAD   generation 1: net "), std::string::npos) << text.out();
   EXPECT_NE(text.out().find("force    start forced to 1"), std::string::npos) << text.out();
   EXPECT_NE(text.out().find("sample   timer2.summary.rounds = 5"), std::string::npos) << text.out();
+  // The replay swaps the reloaded net in where the cell did, and the forced gate holds as it held.
+  EXPECT_EQ(reloads[0]["net"]["name"], "loop2");
+  const auto replay = run_cellnet("replay run.rec", dir);
+  EXPECT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+  EXPECT_NE(replay.out.find("15 firings replayed"), std::string::npos) << replay.out;
+  EXPECT_NE(replay.out.find("same firing sequence"), std::string::npos) << replay.out;
 }
 
 TEST(CliReplay, ARecordThatIsNotOneIsRefused) {

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/net_loader.hpp"
 #include "cellnet/core/replay.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -34,16 +35,29 @@ struct RecordedRun {
 
 RecordedRun recorded_run(const Record& record) {
   std::map<std::string, TracedSignal> signals;
-  for (const auto& s : record.header.at("net").at("signals")) {
-    signals[s.at("name").get<std::string>()] = {s.at("name").get<std::string>(), s.at("kind").get<std::string>(),
-                                                s.value("alarm", false)};
-  }
+  auto learn_signals = [&](const json& list) {
+    signals.clear();
+    for (const auto& s : list) {
+      signals[s.at("name").get<std::string>()] = {s.at("name").get<std::string>(), s.at("kind").get<std::string>(),
+                                                  s.value("alarm", false)};
+    }
+  };
+  learn_signals(record.header.at("net").at("signals"));
   RecordedRun run;
   for (const auto& e : record.events) {
     const std::string type = e.value("type", "");
     const double t = e.value("t", 0.0);
     const std::uint64_t batch = run.firings.size();
-    if (type == "fire") {
+    if (type == "reload" && e.contains("net") && e["net"].contains("file")) {
+      // The tracer wrote the reloaded net's file and signals beside the event.
+      run.inputs.push_back({core::ReplayInput::Kind::RELOAD, e["net"]["file"].get<std::string>(), false,
+                            core::CommandStatus::DONE, t, batch});
+      if (e.contains("signals")) learn_signals(e["signals"]);
+    } else if (type == "force") {
+      // A forced gate holds the value the event gives (forced, or what it fell back to on release).
+      run.inputs.push_back({core::ReplayInput::Kind::SIGNAL, e.value("signal", ""), e.value("value", false),
+                            core::CommandStatus::DONE, t, batch});
+    } else if (type == "fire") {
       run.firings.push_back(e.value("transition", ""));
       run.firing_times.push_back(t);
     } else if (type == "status") {
@@ -115,10 +129,19 @@ class ReplayCommand final : public Command {
     if (!net) return REFUSED;
     const auto compiled = core::compile(*net);
     const RecordedRun run = recorded_run(record);
-    const auto result = core::replay_inputs(compiled, run.inputs, 2 * run.firings.size() + 1000);
+    // A reload in the record swaps in the net the cell loaded then, as the cell did.
+    const auto load_reloaded = [](const std::string& file, std::string& why) -> std::shared_ptr<const core::CompiledNet> {
+      auto loaded = core::load_net(file);
+      if (!loaded.ok()) {
+        why = loaded.diagnostics.to_string();
+        if (!why.empty() && why.back() == '\n') why.pop_back();
+        return nullptr;
+      }
+      return core::compile(*loaded.net);
+    };
+    const auto result = core::replay_inputs(compiled, run.inputs, 2 * run.firings.size() + 1000, load_reloaded);
     for (const auto& n : result.notes) notes.push_back(n);
-    std::vector<std::string> replayed;
-    for (auto t : result.firings) replayed.push_back(compiled->transition_ids[t]);
+    const std::vector<std::string>& replayed = result.firings;
     // A record that ended before the cell did says nothing about what came after its last event.
     const bool whole_run = record.end_reason == "cell stopped";
     const std::size_t compared = whole_run ? std::max(run.firings.size(), replayed.size()) : run.firings.size();

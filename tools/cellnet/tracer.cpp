@@ -167,7 +167,7 @@ class Tracer {
   }
 
   /// After a reload the events name places and transitions of the new net: its tables are fetched.
-  void follow_reload(const json& reload) {
+  void follow_reload(json& reload) {
     json answer;
     if (!ask_cell_quietly("net", json::object(), answer)) return;  // the cell is gone: nothing more comes
     NetTables next;
@@ -183,6 +183,9 @@ class Tracer {
     }
     std::vector<std::uint32_t> initial;
     for (const auto& p : answer.at("places")) initial.push_back(p.at("initial").get<std::uint32_t>());
+    // What `cellnet replay` needs to swap the same net in: its file and its signals.
+    reload["net"] = {{"name", answer.at("net").value("name", "")}, {"file", answer.at("net").value("file", "")}};
+    reload["signals"] = answer.at("signals");
     NetTables previous = std::move(tables_);
     tables_ = std::move(next);
     decoder_->follow_reload(previous, initial);
@@ -195,7 +198,7 @@ class Tracer {
       resync_at_.reset();
     }
     learn_sample_name(event);
-    for (const json& decoded : decoder_->decode(event, n)) {
+    for (json& decoded : decoder_->decode(event, n)) {
       if (decoded["type"] == "reload") follow_reload(decoded);
       if (record_.is_open()) record_ << decoded.dump() << "\n";
       if (chrome_) chrome_->add(decoded);
