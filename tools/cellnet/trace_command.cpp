@@ -13,13 +13,13 @@ class TraceCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
     auto* sub = app.add_subcommand(
-        "trace", "Follow a running cell's firings, markings, commands, statuses, signals and alarms (exit 5 if none runs)");
+        "trace", "Follow a running cell's firings, markings, commands, statuses, signals, samples, forces, reloads and alarms (exit 5 if none runs)");
     sub->add_option("CELL", options_.cell, "cell name")->required();
     sub->add_flag("--json", options_.json, "one JSON object per event (a `type` field), instead of readable lines");
     sub->add_option("--record", options_.record, "also write every event to FILE, a record `cellnet replay` reads");
     sub->add_option("--chrome", options_.chrome,
                     "also write Chrome trace-event JSON to FILE (Perfetto UI, chrome://tracing): a track per device");
-    sub->add_option("--device", options_.device, "show only this device's commands, statuses, alarms and attachments");
+    sub->add_option("--device", options_.device, "show only this device's commands, statuses, samples, alarms and attachments");
     sub->add_option("--place", options_.place, "show only events of this place (firings that change it, its commands)");
     sub->add_option("--break", options_.breaks,
                     "hold the engine before TRANSITION fires, until Enter (or --continue); repeatable; needs allow_breakpoints")
