@@ -421,10 +421,10 @@ class Supervisor final : public EngineObserver {
   /// JOURNAL.old) with the new net's file and the marking carried over, so a resume runs the new net.
   void restart_journal_for_reload() {
     if (!journal_) return;
-    journal_written();
     std::string error;
     journal_ = JournalWriter::start(config_.journal, config_.journal_sync, net_, config_.cell, clock_.origin_ns(),
                                     clock_.scale(), engine_->state(), error);
+    journal_dirty_ = false;  // the start record holds the state as it is now
     if (!journal_) {
       // The new net runs; only a crash from now on could not be resumed. Said loudly, not fatal.
       log_ << stamp() << "journal: cannot start it anew for the reloaded net: " << error << "; the cell runs unjournaled\n";
@@ -994,6 +994,8 @@ class Supervisor final : public EngineObserver {
       }
     }
     const NetIdentity old = identity_;
+    // The old net's last changes go to its journal, in its own terms, before the new net's journal begins.
+    if (journal_) journal_written();
     engine_->remove_observer(this);
     engine_ = std::move(next);
     net_ = prepared.net;
