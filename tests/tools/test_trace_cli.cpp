@@ -218,7 +218,12 @@ TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
   const std::uint64_t before = firings_of(cell, dir);
   ASSERT_TRUE(eventually([&] { return firings_of(cell, dir) > before + 3000; }, std::chrono::seconds(120)));
   tracer.signal(SIGCONT);
-  ASSERT_TRUE(eventually([&] { return tracer.out().find("\"type\":\"lost\"") != std::string::npos; }));
+  // The cell goes on firing until the tracer, having asked for the marking anew, shows one again.
+  ASSERT_TRUE(eventually([&] {
+    const std::string out = tracer.out();
+    const auto lost_at = out.find("\"type\":\"lost\"");
+    return lost_at != std::string::npos && out.find("\"type\":\"marking\"", lost_at) != std::string::npos;
+  }, std::chrono::seconds(60))) << tracer.err();
   run.signal(SIGTERM);
   ASSERT_EQ(run.wait(), 0) << run.err();
   ASSERT_EQ(tracer.wait(), 0) << tracer.err();
