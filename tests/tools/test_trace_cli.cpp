@@ -208,7 +208,9 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
 
 TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
   const auto dir = scratch_dir();
-  const std::string cell = write_loop_cell(dir, "lost", 1000000, true);
+  // 2 ms actions: a stalled tracer is lapped within seconds, and once it runs again it catches up (with no
+  // wait at all a tracer under the sanitizers is slower than the cell, and is lapped again and again).
+  const std::string cell = write_loop_cell(dir, "lost", 1000000, true, false, "", "0.002");
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
