@@ -398,8 +398,11 @@ TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
       << read_all(dir / "run0.log") << read_all(dir / "devices.err");
   // The arm's process, from the log (a `cellnet status` here would let PICK end first on a slow machine).
   std::smatch arm;
-  const std::string first_log = read_all(dir / "run0.log");
-  ASSERT_TRUE(std::regex_search(first_log, arm, std::regex("device arm started as process ([0-9]+)"))) << first_log;
+  std::string first_log;
+  ASSERT_TRUE(wait_until([&] {
+    first_log = read_all(dir / "run0.log");
+    return std::regex_search(first_log, arm, std::regex("device arm started as process ([0-9]+)"));
+  })) << first_log;
   const int arm_pid = std::stoi(arm[1].str());
   kill(supervisor, SIGKILL);
   waitpid(supervisor, nullptr, 0);

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -59,6 +60,9 @@ class RunCommand final : public Command {
     sigaction(SIGTERM, &action, nullptr);
     action.sa_handler = on_estop_signal;
     sigaction(SIGUSR1, &action, nullptr);
+    // The log is what an operator tails (and what is left after a crash): each line goes out as it is written,
+    // also when stdout is a file. std::cout writes through stdio, so stdio's line buffering applies.
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
     return core::run_cell(config, options_, std::cout, std::cerr);
   }
 
