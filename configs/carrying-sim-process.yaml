@@ -10,6 +10,10 @@ devices:
     plugin: mobile
     mode: process
     params: {role: trajectory, radio.latency_s: 0.02, radio.loss: 0.05}
+  - name: mobile_trajectory
+    plugin: mobile
+    mode: process
+    params: {role: trajectory, radio.latency_s: 0.02, radio.loss: 0.05}
   - name: mobile_tracking
     plugin: mobile
     mode: process

@@ -5,8 +5,12 @@
 #   `vision.parts_present` and writes the next part's pose into the shared variable `part_pose`;
 # - `arm`: the Cartesian arm with its hand runs programs/grasp_part.prg, load_part.prg and arm_home.prg,
 #   taking the part where vision saw it and putting it on the mobile robot's tray;
-# - `mobile` and `mobile_tracking`: the mobile robot's trajectory and target tracking controllers, which
-#   share the current subgoal and location through the net's mutex places (paper Fig. 17, 18).
+# - `mobile`: the mobile robot's endpoint for its own controller: the moves to the depository and home, the
+#   unloading and the obstacle avoidance passes;
+# - `mobile_trajectory` and `mobile_tracking`: its trajectory and target tracking controllers (Movement to
+#   station), which share the current subgoal and location through the net's mutex places (paper Fig. 17, 18).
+# Each controller of the net has its endpoints of its own, so the cell also runs split by controller:
+#   cellnet run configs/carrying-sim.yaml --until-idle --split-by controller
 # Faults to try: --set world.slip_part=2 (the second part slips from the hand), and the mobile plugin's
 # fault.* parameters (plugins/README.md).
 cell: carrying
@@ -15,6 +19,9 @@ devices:
   - {name: vision, plugin: vision}
   - {name: arm, plugin: arm}
   - name: mobile
+    plugin: mobile
+    params: {role: trajectory, radio.latency_s: 0.02, radio.loss: 0.05}
+  - name: mobile_trajectory
     plugin: mobile
     params: {role: trajectory, radio.latency_s: 0.02, radio.loss: 0.05}
   - name: mobile_tracking

@@ -49,6 +49,10 @@ if(NOT CELLNET_ENABLE_FUZZ)
     src/device_process.cpp
     src/device_reports.cpp
     src/live_ops.cpp
+    src/cell_variables.cpp
+    src/split_cell.cpp
+    src/gate_exchange.cpp
+    src/split_launcher.cpp
   )
   add_library(cellnet::runtime ALIAS cellnet_runtime)
   target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -3,6 +3,7 @@ add_library(cellnet_ipc
   src/message.cpp
   src/cell_segment.cpp
   src/control_socket.cpp
+  src/gate_transport.cpp
 )
 add_library(cellnet::ipc ALIAS cellnet_ipc)
 target_include_directories(cellnet_ipc

@@ -24,6 +24,8 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
       library_(std::move(library)),
       params_(std::move(params)),
       segment_(segment),
+      variables_(&segment.layout().variables),
+      holder_id_(endpoint),
       endpoint_(endpoint),
       clock_(clock),
       step_period_(static_cast<std::int64_t>(step_period_s * 1e6)) {
@@ -58,7 +60,7 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
   };
   host_.read_variable = [](void* c, const char* variable, double* values, std::size_t count) -> int {
     DeviceHost& host = *self(c);
-    auto& vars = host.segment_.layout().variables;
+    auto& vars = *host.variables_;
     const int cell = host.variable_cell(variable);
     if (cell < 0) return -1;
     // The cell copies at most its own size; the device knows its variable's shape.
@@ -67,10 +69,10 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
   };
   host_.write_variable = [](void* c, const char* variable, const double* values, std::size_t count) -> int {
     DeviceHost& host = *self(c);
-    auto& vars = host.segment_.layout().variables;
+    auto& vars = *host.variables_;
     const int cell = host.variable_cell(variable);
     if (cell < 0) return -1;
-    const auto status = vars.write(cell, host.endpoint_,
+    const auto status = vars.write(cell, host.holder_id_,
                                    std::span(reinterpret_cast<const std::byte*>(values), count * sizeof(double)));
     return status == ipc::VariableWriteStatus::OK ? 0 : -1;
   };
@@ -86,7 +88,7 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
 int DeviceHost::variable_cell(const char* name) const {
   // A device names a variable exactly or by its last part (`subgoal` for `to_station/subgoal`). The segment's
   // table is the one truth (a device holds no net), so the suffix is looked up there, and must be unique.
-  const auto& vars = segment_.layout().variables;
+  const auto& vars = *variables_;
   const std::string_view wanted = name ? name : "";
   if (wanted.empty()) return -1;
   if (const int exact = vars.find(wanted); exact >= 0) return exact;

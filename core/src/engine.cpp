@@ -202,6 +202,14 @@ bool Engine::hits_breakpoint(TransitionId t) noexcept {
   return true;
 }
 
+bool Engine::set_mirror(PlaceId place, std::uint32_t tokens) noexcept {
+  assert(place < tokens_.size());
+  if (tokens_[place] == tokens) return false;
+  tokens_[place] = tokens;
+  touch_place(place);
+  return true;
+}
+
 void Engine::touch_place(PlaceId p) noexcept {
   for (std::uint32_t i = touch_begin_[p]; i < touch_begin_[p + 1]; ++i) enqueue(touch_list_[i]);
 }

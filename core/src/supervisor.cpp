@@ -32,9 +32,12 @@
 #include "cellnet/core/hot_reload.hpp"
 #include "cellnet/core/journal.hpp"
 #include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/split_cell.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "detail/cell_variables.hpp"
 #include "detail/device_host.hpp"
 #include "detail/device_reports.hpp"
+#include "detail/gate_exchange.hpp"
 #include "detail/last_command.hpp"
 #include "detail/live_ops.hpp"
 #include "detail/lttng_trace.hpp"
@@ -55,11 +58,26 @@ constexpr auto CONTROL_ANSWER_LIMIT = std::chrono::milliseconds(1500);
 // A reload's swap waits longer for the engine thread (the client waits a minute); if even that passes, the
 // swap is called off, so the client is never told "busy" about a net that then goes live.
 constexpr auto RELOAD_SWAP_LIMIT = std::chrono::milliseconds(20000);
+// A full gate ring is retried this often.
+constexpr auto GATE_RETRY_PERIOD = std::chrono::milliseconds(1);
+
+/// What a supervisor running one controller's part of a split cell knows beyond its part's configuration.
+struct PartContext {
+  SplitPlan plan;
+  std::size_t me = 0;
+  std::string cell;  ///< the whole cell's name (the world's, the shared variables' segment)
+  std::shared_ptr<const CompiledNet> whole;  ///< the undecomposed net: shared variables and their handovers
+  std::vector<std::string> all_devices;      ///< every device of the cell (mirror places name some of them)
+  std::map<std::string, ipc::EndpointId> endpoints;  ///< per device: its index in the whole cell, unique across parts
+  std::optional<ipc::CellSegment> shared;    ///< the cell's own segment, made by the launcher: the variables
+};
 
 class Supervisor final : public EngineObserver {
  public:
-  Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err)
-      : config_(config), options_(options), log_(log), err_(err), clock_(config.time_scale) {}
+  /// `part`: when set, this supervisor runs one controller's part of a split cell (config is the part's).
+  Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err,
+             PartContext* part = nullptr)
+      : config_(config), options_(options), log_(log), err_(err), clock_(config.time_scale), part_(part) {}
 
   ~Supervisor() override {
     if (server_) server_->stop();
@@ -94,6 +112,10 @@ class Supervisor final : public EngineObserver {
     const ActionBinding& action = net_->actions[e.action];
     const std::size_t device = device_of_action_[e.action];
     const auto id = static_cast<std::uint32_t>(e.command_seq);
+    if (options_.log_commands) {
+      log_ << stamp() << "command " << e.command_seq << " to " << action.device << ": " << action.command << " (place "
+           << net_->place_ids[e.place] << ")\n";
+    }
     commands_[id] = Running{e.place, device, e.command_seq};
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
@@ -171,18 +193,25 @@ class Supervisor final : public EngineObserver {
         net_file = journaled;
       }
     }
-    auto loaded = load_net(net_file);
-    if (!loaded.ok()) {
-      err_ << loaded.diagnostics.to_string();
-      return false;
+    if (part_) {
+      const Net& mine = part_->plan.parts[part_->me].net;
+      net_ = compile(mine);
+      identity_ = NetIdentity{net_->name, net_file, content_hash(mine), 0};
+    } else {
+      auto loaded = load_net(net_file);
+      if (!loaded.ok()) {
+        err_ << loaded.diagnostics.to_string();
+        return false;
+      }
+      net_ = compile(*loaded.net);
+      identity_ = NetIdentity{net_->name, net_file, content_hash(*loaded.net), 0};
     }
-    net_ = compile(*loaded.net);
-    identity_ = NetIdentity{net_->name, net_file, content_hash(*loaded.net), 0};
     bind_actions();
     std::map<std::string, std::size_t> device_index;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) device_index[config_.devices[i].name] = i;
     bool ok = true;
-    for (const auto& line : detail::unknown_devices(*net_, config_.cell, device_names())) {
+    // A part's mirror places keep the actions of devices other controllers host.
+    for (const auto& line : detail::unknown_devices(*net_, config_.cell, part_ ? part_->all_devices : device_names())) {
       err_ << line << "\n";
       ok = false;
     }
@@ -202,7 +231,8 @@ class Supervisor final : public EngineObserver {
     }
     segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
     // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
-    if (!options_.resume) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
+    // (A split cell's launcher does it once for all its controllers.)
+    if (!options_.resume && !part_) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
     if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
     if (!define_variables()) return false;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
@@ -227,7 +257,7 @@ class Supervisor final : public EngineObserver {
       for (const auto& [k, v] : config_.world) slot.params.emplace("world." + k, v);
       slot.params.emplace("backend", d.backend);
       // Every device may need these: the world's name, and the folder its relative files are named from.
-      slot.params.emplace("cell", config_.cell);
+      slot.params.emplace("cell", part_ ? part_->cell : config_.cell);
       slot.params.emplace("config_dir", std::filesystem::absolute(config_.file).parent_path().string());
       if (d.mode == DeviceMode::PROCESS) {
         // Checked here so a bad plugin stops the cell before anything starts; the device process opens its own.
@@ -238,6 +268,7 @@ class Supervisor final : public EngineObserver {
       } else {
         slot.host = std::make_unique<detail::DeviceHost>(d.name, std::move(library.library), slot.params, *segment_,
                                                          slot.endpoint, clock_, config_.limits.step_period_s);
+        if (part_) slot.host->use_variables(variables(), holder_id(d.name));
         if (auto error = slot.host->configure(); !error.empty()) {
           err_ << format(Diagnostic{d.where, error}) << "\n";
           return false;
@@ -258,8 +289,26 @@ class Supervisor final : public EngineObserver {
     }
     server_ = std::move(server.value());
     register_verbs();
+    return !part_ || connect_gates();
+  }
+
+  /// A part's end of the gate exchange with the other controllers of its cell.
+  bool connect_gates() {
+    std::vector<std::string> controllers;
+    for (const auto& p : part_->plan.parts) controllers.push_back(p.controller);
+    auto transport = ipc::ShmGateTransport::open(part_->cell, controllers, part_->me);
+    if (!transport) {
+      err_ << config_.file << ": cell '" << part_->cell << "': " << transport.error().message << "\n";
+      return false;
+    }
+    gates_ = std::make_unique<detail::GateExchange>(part_->plan, part_->me, *net_, std::move(transport.value()));
     return true;
   }
+
+  /// The table of shared variables the cell's devices use: a split cell's controllers share the cell's.
+  ipc::CellVariables& variables() { return part_ ? part_->shared->layout().variables : segment_->layout().variables; }
+  /// The net that declares the shared variables: a part's come from the whole net.
+  const CompiledNet& variables_net() const { return part_ ? *part_->whole : *net_; }
 
   /// A variable with a fixed writer must name a device of the cell.
   bool check_variable_writers(const std::map<std::string, std::size_t>& device_index) {
@@ -279,27 +328,33 @@ class Supervisor final : public EngineObserver {
   /// the old net's on a reload) keeps its value and its holder: a resumed segment's holders were cleared and
   /// are set again from the marking, and on a reload the mutex token's state carries over.
   bool define_variables() {
-    auto& table = segment_->layout().variables;
-    variable_cells_.clear();
-    for (const auto& v : net_->variables) {
-      const auto mutex = v.mutex_place < 0 ? ipc::no_endpoint : static_cast<std::uint32_t>(v.mutex_place);
-      int cell = table.find(v.name);
-      if (cell < 0) cell = table.define(v.name, mutex, v.doubles * sizeof(double));
-      if (cell < 0 || table.size(cell) != v.doubles * sizeof(double)) {
-        err_ << format(Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
-                                               std::to_string(ipc::CellVariables::capacity) +
-                                               " variables) cannot hold it"})
-             << "\n";
-        return false;
+    std::string error;
+    variable_cells_ = detail::define_net_variables(variables(), variables_net(),
+                                                   [this](const std::string& d) { return holder_id(d); }, error);
+    if (!error.empty()) {
+      err_ << error << "\n";
+      return false;
+    }
+    // Per transition of the running net, whom its firing hands which variable to (a part fires the whole net's
+    // transitions under their own ids: local ones, and the commit of a shared one).
+    const CompiledNet& declared = variables_net();
+    handovers_.assign(net_->transition_count(), {});
+    for (TransitionId t = 0; t < net_->transition_count(); ++t) {
+      const std::int64_t source = part_ ? declared.find_transition(net_->transition_ids[t]) : t;
+      if (source < 0) continue;
+      for (const auto& h : declared.handovers[static_cast<std::size_t>(source)]) {
+        const ipc::EndpointId to =
+            h.action < 0 ? ipc::no_endpoint : holder_id(declared.actions[static_cast<std::size_t>(h.action)].device);
+        handovers_[t].emplace_back(variable_cells_[h.variable], to);
       }
-      variable_cells_.push_back(cell);
-      if (v.mutex_place < 0) table.set_holder(cell, device_endpoint(v.writer));
     }
     return true;
   }
 
-  /// The endpoint of the device named `name` (one of the cell's; checked before).
-  ipc::EndpointId device_endpoint(const std::string& name) const {
+  /// The id the shared variables know the device named `name` by (one of the cell's; checked before): its
+  /// endpoint, and in a split cell its index in the whole cell, which no two controllers' devices share.
+  ipc::EndpointId holder_id(const std::string& name) const {
+    if (part_) return part_->endpoints.at(name);
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
       if (config_.devices[i].name == name) return static_cast<ipc::EndpointId>(i);
     }
@@ -337,15 +392,8 @@ class Supervisor final : public EngineObserver {
   /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device
   /// of the action place it marks; one that puts the token back clears the holder.
   void hand_over_variables(TransitionId t) {
-    auto& table = segment_->layout().variables;
-    for (const auto& h : net_->handovers[t]) {
-      const int cell = variable_cells_[h.variable];
-      if (h.action < 0) {
-        table.clear_holder(cell);
-      } else {
-        table.set_holder(cell, devices_[device_of_action_[static_cast<std::size_t>(h.action)]].endpoint);
-      }
-    }
+    auto& table = variables();
+    for (const auto& [cell, to] : handovers_[t]) table.set_holder(cell, to);
   }
 
   // --- journal and resume ---------------------------------------------------------------------------------
@@ -495,10 +543,12 @@ class Supervisor final : public EngineObserver {
   }
 
   void print_variable_summary() {
-    auto& table = segment_->layout().variables;
+    auto& table = variables();
     for (std::size_t i = 0; i < variable_cells_.size(); ++i) {
       const auto refused = table.refused_writes(variable_cells_[i]);
-      if (refused > 0) log_ << "summary: shared variable " << net_->variables[i].name << ": " << refused << " writes refused\n";
+      if (refused > 0) {
+        log_ << "summary: shared variable " << variables_net().variables[i].name << ": " << refused << " writes refused\n";
+      }
     }
   }
 
@@ -684,9 +734,10 @@ class Supervisor final : public EngineObserver {
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           // A device names its signals locally; the net that runs now knows them as DEVICE.NAME.
           signal_name_.assign(d.name).append(".").append(signal->name);
+          if (gates_) gates_->forward_device_signal(signal_name_, signal->value != 0.0);
           if (const auto s = net_->find_signal(signal_name_); s >= 0) {
             engine_->set_signal(static_cast<SignalId>(s), signal->value != 0.0);
-          } else {
+          } else if (!gates_) {
             ++unknown_signals_;
           }
         } else if (const auto* sample = std::get_if<ipc::Sample>(&message)) {
@@ -833,7 +884,19 @@ class Supervisor final : public EngineObserver {
             {"firings", engine_->firings()},
             {"reports", reports_.reports_json()},
             {"samples", reports_.samples_json()},
-            {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()}};
+            {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()},
+            {"split", split_json()}};
+  }
+
+  /// For a part of a split cell: whether it is idle and how many gate messages it exchanged (the launcher sees
+  /// the cell idle when every part is and the sums match: nothing in flight); null for a whole cell.
+  json split_json() const {
+    if (!part_) return nullptr;
+    return {{"cell", part_->cell},
+            {"controller", part_->plan.parts[part_->me].controller},
+            {"idle", part_idle_ && !gates_->pending() && !gates_->backlogged()},
+            {"gates_sent", gates_->sent()},
+            {"gates_received", gates_->received()}};
   }
 
   void register_verbs() {
@@ -932,6 +995,10 @@ class Supervisor final : public EngineObserver {
     // Loading and analysing happen here, on the server's thread, so the engine keeps firing meanwhile;
     // only the swap itself is posted to the engine thread, where it falls between two firings.
     server_->register_verb("reload", [this](const json& args) {
+      if (part_) {
+        throw ipc::ControlError("refused", "cell '" + config_.cell + "' is one controller of split cell '" + part_->cell +
+                                               "': a split cell is not reloaded on-line yet (run it whole to reload)");
+      }
       auto prepared = std::make_shared<detail::PreparedReload>(detail::prepare_reload(args, config_.cell, device_names()));
       auto called_off = std::make_shared<std::atomic<bool>>(false);
       auto started = std::make_shared<std::atomic<bool>>(false);
@@ -1182,6 +1249,7 @@ class Supervisor final : public EngineObserver {
   /// @note The engine thread (the consumer of every to_engine ring).
   bool work_waiting() {
     if (tasks_pending_.load(std::memory_order_acquire) || g_requests.stop.load() || g_requests.estop.load()) return true;
+    if (gates_ && gates_->pending()) return true;
     for (const auto& d : devices_) {
       const auto& channel = segment_->layout().endpoints[d.endpoint];
       if (channel.to_engine.has_message()) return true;
@@ -1204,6 +1272,7 @@ class Supervisor final : public EngineObserver {
           std::chrono::duration<double>(due / clock_.scale()));
       deadline = std::min(deadline, now + wall);
     }
+    if (gates_ && gates_->backlogged()) deadline = std::min(deadline, now + GATE_RETRY_PERIOD);
     segment_->layout().engine_doorbell.wait(ipc::cell_wait_policy, deadline, [this] { return work_waiting(); });
   }
 
@@ -1226,7 +1295,9 @@ class Supervisor final : public EngineObserver {
       drain_devices();
       run_tasks();
       engine_->advance_time(clock_.now());
+      if (gates_) gates_->apply(*engine_);
       engine_->run();
+      if (gates_) gates_->publish(*engine_);
       if (lower_autostart_) {
         engine_->set_signal(static_cast<SignalId>(std::exchange(autostart_signal_, -1)), false);
         lower_autostart_ = false;
@@ -1235,11 +1306,13 @@ class Supervisor final : public EngineObserver {
         exit_code = 3;
         break;
       }
-      if (options_.until_idle && !unhandled_alarms_.empty()) {
+      // A part stops its split cell on an unhandled alarm, as a whole cell run until idle does.
+      if ((options_.until_idle || part_) && !unhandled_alarms_.empty()) {
         exit_code = 3;
         break;
       }
       if (options_.until_idle && idle()) break;
+      if (part_) part_idle_ = idle();
       log_.flush();  // a log read while the cell runs (or after a SIGKILL) shows every line written so far
       wait_for_work();
     }
@@ -1293,7 +1366,12 @@ class Supervisor final : public EngineObserver {
   std::shared_ptr<const CompiledNet> net_;
   NetIdentity identity_;
   std::vector<std::size_t> device_of_action_;
-  std::vector<int> variable_cells_;  ///< per net variable: its cell in the segment's table
+  PartContext* part_ = nullptr;
+  std::unique_ptr<detail::GateExchange> gates_;  ///< a part's gate messages to and from the other controllers
+  bool part_idle_ = false;  ///< a part: idle() as of the last round of the loop
+  std::vector<int> variable_cells_;  ///< per variable of variables_net(): its cell in variables()
+  /// Per transition of net_: (variable cell, endpoint it goes to; no_endpoint: released) for each handover.
+  std::vector<std::vector<std::pair<int, ipc::EndpointId>>> handovers_;
   std::int64_t autostart_signal_ = -1;  ///< `start` while the autostart's pulse is up
   bool lower_autostart_ = false;
   std::vector<std::string> action_params_;  ///< per action: its parameters in wire form (ipc::encode_params)
@@ -1323,11 +1401,56 @@ class Supervisor final : public EngineObserver {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
+/// One controller's part of a split cell: its devices, its part of the net, the gates to the others.
+int run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
+  auto loaded = load_net(config.net);
+  if (!loaded.ok()) {
+    err << loaded.diagnostics.to_string();
+    return 1;
+  }
+  auto planned = plan_split(config, *loaded.net);
+  if (!planned.plan) {
+    for (const auto& e : planned.errors) err << e << "\n";
+    return 1;
+  }
+  PartContext part;
+  part.plan = std::move(*planned.plan);
+  const int me = part.plan.find(options.part);
+  if (me < 0) {
+    err << config.file << ": the net has no controller '" << options.part << "'\n";
+    return 2;
+  }
+  part.me = static_cast<std::size_t>(me);
+  part.cell = config.cell;
+  part.whole = compile(*loaded.net);
+  CellConfig mine = config;
+  mine.cell = part_cell_name(config.cell, options.part);
+  mine.journal.clear();
+  mine.devices.clear();
+  const auto& hosted = part.plan.parts[part.me].devices;
+  for (std::size_t i = 0; i < config.devices.size(); ++i) {
+    const DeviceConfig& d = config.devices[i];
+    part.all_devices.push_back(d.name);
+    part.endpoints[d.name] = static_cast<ipc::EndpointId>(i);
+    if (std::find(hosted.begin(), hosted.end(), d.name) != hosted.end()) mine.devices.push_back(d);
+  }
+  auto shared = ipc::CellSegment::attach(ipc::segment_name(config.cell));
+  if (!shared) {
+    err << config.file << ": cell '" << config.cell << "' (split, made by `cellnet run --split-by controller`): "
+        << shared.error().message << "\n";
+    return 3;
+  }
+  part.shared.emplace(std::move(shared.value()));
+  Supervisor supervisor(mine, options, log, err, &part);
+  return supervisor.run();
+}
+
 }  // namespace
 
 StopRequests& stop_requests() { return g_requests; }
 
 int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
+  if (!options.part.empty()) return run_part(config, options, log, err);
   Supervisor supervisor(config, options, log, err);
   return supervisor.run();
 }

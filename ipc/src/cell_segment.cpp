@@ -117,6 +117,9 @@ Result<std::unique_ptr<CellSegment::Mapping>> open_existing(const std::string& n
 }  // namespace
 
 std::string segment_name(std::string_view cell, std::string_view controller) {
+  if (const auto dot = cell.find('.'); controller.empty() && dot != std::string_view::npos) {
+    return segment_name(cell.substr(0, dot), cell.substr(dot + 1));  // `CELL.CONTROLLER`: one part of a split cell
+  }
   if (!valid_name_part(cell) || (!controller.empty() && !valid_name_part(controller))) {
     return {};
   }

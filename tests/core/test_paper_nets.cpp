@@ -706,8 +706,8 @@ TEST(Fig19Signalling, FinalGoalSendsEndSignalsAndStopsTheWheelsWithoutAlarm) {
 
 /// Durations of every command (as in nets/carrying.signals) and the goal sensing of the mobile robot.
 const char* const CARRYING_DEVICES = R"(
-on mobile.PLAN_ROUTE clear mobile.at_goal
-on mobile_tracking.WRITE_LOCATION set mobile.at_goal
+on mobile_trajectory.PLAN_ROUTE clear mobile_trajectory.at_goal
+on mobile_tracking.WRITE_LOCATION set mobile_trajectory.at_goal
 auto * 0.5
 auto vision.IDENTIFY 0.8
 auto arm.GRASP 3.0

@@ -35,6 +35,8 @@ void leave_stale_segment(const std::string& name, int variable_value = 0) {
 TEST(CellSegment, SegmentNameFollowsTheCellAndController) {
   EXPECT_EQ(segment_name("carry"), "cellnet.carry");
   EXPECT_EQ(segment_name("carry", "mobile"), "cellnet.carry.mobile");
+  EXPECT_EQ(segment_name("carry.mobile"), "cellnet.carry.mobile");
+  EXPECT_EQ(segment_name("carry.bad/name"), "");
   EXPECT_EQ(segment_name("bad/name"), "");
   EXPECT_EQ(segment_name(""), "");
   EXPECT_EQ(control_socket_path("cellnet.carry"), "/dev/shm/cellnet.carry.sock");

@@ -190,10 +190,12 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
   const std::string block = std::to_string(mid.x - 150) + "," + std::to_string(mid.y - 150) + "," +
                             std::to_string(mid.x + 150) + "," + std::to_string(mid.y + 150);
   std::string config = read_all(source_path("configs/carrying-sim.yaml"));
+  // Every endpoint of the robot sees the obstacle: it is on the floor, not in one controller.
   for (const char* role : {"role: trajectory", "role: tracking"}) {
-    const auto at = config.find(role);
-    ASSERT_NE(at, std::string::npos);
-    config.insert(at + std::strlen(role), ", fault.block_path: \"" + block + "\"");
+    ASSERT_NE(config.find(role), std::string::npos);
+    for (auto at = config.find(role); at != std::string::npos; at = config.find(role, at + 1)) {
+      config.insert(at + std::strlen(role), ", fault.block_path: \"" + block + "\"");
+    }
   }
   config.replace(config.find("../nets/"), 8, source_path("nets/"));
   const auto dir = scratch_dir();
@@ -237,8 +239,9 @@ TEST(CarryingSim, RadioDropOutFailsTheTrackingAndTheUnhandledAlarmStopsTheCell) 
 }
 
 TEST(CarryingSim, RadioDropOutOnTheWayToTheDepositoryHaltsTheMobileRobotAsTheNetPrescribes) {
-  // One part; its movement to the depository runs from about 22 s to 37 s of the cell clock. The trajectory
-  // controller's radio goes silent from 26 s after its start: MOVE_TO times out, and the net's
+  // One part; its movement to the depository runs from about 22 s to 37 s of the cell clock. The radio of
+  // `mobile` (the first `role: trajectory`: the robot's own endpoint, which runs MOVE_TO) goes silent from 26 s
+  // after its start: MOVE_TO times out, and the net's
   // link_lost_to_depository halts the robot (paper Fig. 19) until the operator resumes it.
   const std::string cell = unique_cell("carrydepot");
   const auto r = run_with_radio_dropout("role: trajectory", "26,30", cell, "--set world.parts=1");

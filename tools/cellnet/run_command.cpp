@@ -41,6 +41,14 @@ class RunCommand final : public Command {
                   "after it are lost; see README)")
         ->needs("--resume");
     sub->add_option("--set", overrides_, "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5)");
+    sub->add_option("--split-by", split_by_,
+                    "run one supervisor process per controller of the net (the `controller` tags of its places), "
+                    "their shared transitions carried out as gate messages; each is cell CELL.CONTROLLER for "
+                    "`cellnet status`")
+        ->check(CLI::IsMember({"controller"}));
+    sub->add_option("--part", options_.part,
+                    "internal (--split-by starts these): run only this controller's part of the split cell");
+    sub->add_flag("--log-commands", options_.log_commands, "log every command as it is sent: seq, device, command, place");
     return sub;
   }
 
@@ -63,12 +71,20 @@ class RunCommand final : public Command {
     // The log is what an operator tails (and what is left after a crash): each line goes out as it is written,
     // also when stdout is a file. std::cout writes through stdio, so stdio's line buffering applies.
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
+    if (!split_by_.empty() && options_.part.empty()) {
+      // Each controller's supervisor reads the same files with the same overrides.
+      std::vector<std::string> part_args{"run", config_};
+      for (const auto& o : overrides_) part_args.insert(part_args.end(), {"--set", o});
+      if (options_.log_commands) part_args.emplace_back("--log-commands");
+      return core::run_split_cell(config, options_, part_args, std::cout, std::cerr);
+    }
     return core::run_cell(config, options_, std::cout, std::cerr);
   }
 
  private:
   std::string config_;
   std::vector<std::string> overrides_;
+  std::string split_by_;
   core::RunOptions options_;
 };
 

@@ -63,6 +63,12 @@ class DeviceHost {
   /// In a device process: stop the plugin's motion when the supervisor is silent longer than `limit`, and
   /// outlive it, waiting for a supervisor of the cell to take the segment over (a resumed one) to re-attach.
   void follow_supervisor(std::chrono::milliseconds limit) { follow_limit_ = limit; }
+  /// Reads and writes the shared variables of `table`, as writer `holder_id`, instead of the segment's as its
+  /// endpoint: a split cell's controllers share one table (in the cell's own segment). Before start().
+  void use_variables(ipc::CellVariables& table, ipc::EndpointId holder_id) {
+    variables_ = &table;
+    holder_id_ = holder_id;
+  }
   /// Asks the thread to deactivate the device and end.
   void request_stop() noexcept { stopping_.store(true); }
   /// Waits for the thread.
@@ -96,6 +102,8 @@ class DeviceHost {
   std::unique_ptr<plugin::PluginLibrary> library_;
   std::map<std::string, std::string> params_;
   ipc::CellSegment& segment_;
+  ipc::CellVariables* variables_;  ///< the segment's, or a split cell's shared table
+  ipc::EndpointId holder_id_;      ///< who this device is to variables_: its endpoint, or its id in a split cell
   ipc::EndpointId endpoint_;
   const CellClock& clock_;
   std::chrono::microseconds step_period_;

@@ -120,6 +120,10 @@ class Engine {
   /// (false for a forced signal, whose write is held until release).
   /// @note real-time safe: no allocation.
   bool set_signal(SignalId signal, bool value) noexcept;
+  /// Sets the tokens of a mirror place (another controller's, read here only through `place:` gates) to what its
+  /// owner reported; re-tests only the transitions it gates. Returns true if the value changed.
+  /// @note real-time safe: no allocation.
+  bool set_mirror(PlaceId place, std::uint32_t tokens) noexcept;
   /// Reports the end of the command that action place `place` sent. Ignored (returns false) when the
   /// place holds no running command, or `command_seq` (when not 0) names an older one, so a late or
   /// repeated status cannot fire anything twice.

@@ -20,6 +20,11 @@ struct RunOptions {
   /// Internal, not a user setting: false skips every trace ring write, so the benchmarks can measure what
   /// tracing costs (issue 7: at most 10%).
   bool trace_ring = true;
+  /// Log each command as it is sent (`--log-commands`): time, seq, device, command, place.
+  bool log_commands = false;
+  /// Internal: run only this controller's part of the cell split by controller; the split launcher starts one
+  /// such supervisor per controller (`cellnet run --split-by controller`).
+  std::string part;
 };
 
 /// What `cellnet device` was asked.
@@ -69,5 +74,12 @@ enum class TraceKind : std::uint32_t {
 /// Returns the exit code of DESIGN.md: 0, 1 (refused configuration, net or plugin), 3 (unhandled alarm,
 /// lost device at exit).
 int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err);
+
+/// Runs a cell split by controller (paper Fig. 10, 11): makes the cell's shared variables and gate board, starts
+/// one `cellnet run ... --part CONTROLLER` supervisor per controller (`part_args` are the arguments before
+/// `--part`, options.device_program the program), and with until_idle stops them once every part is idle and no
+/// gate message is in flight. Returns the worst of their exit codes (0, 1, 3), as run_cell does.
+int run_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
+                   std::ostream& log, std::ostream& err);
 
 }  // namespace cellnet::core

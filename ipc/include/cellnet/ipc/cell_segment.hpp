@@ -141,8 +141,8 @@ constexpr std::uint64_t compute_layout_hash() noexcept {
 /// This build's layout hash.
 inline constexpr std::uint64_t layout_hash = compute_layout_hash();
 
-/// The segment name of a cell (and of one controller of a split cell); empty when a name has characters
-/// outside [A-Za-z0-9_-] or is empty.
+/// The segment name of a cell (and of one controller of a split cell, also written `CELL.CONTROLLER` as
+/// `cell`); empty when a name has characters outside [A-Za-z0-9_-] or is empty.
 std::string segment_name(std::string_view cell, std::string_view controller = {});
 
 /// The control socket path beside a segment: /dev/shm/<segment>.sock.
