@@ -168,6 +168,7 @@ class Supervisor final : public EngineObserver {
   std::string stamp() const {
     std::ostringstream out;
     out << std::fixed << std::setprecision(3) << std::setw(9) << clock_.now() << "  ";
+    if (part_) out << "[" << part_->plan.parts[part_->me].controller << "] ";  // the controllers share one log
     return out.str();
   }
 
@@ -702,7 +703,8 @@ class Supervisor final : public EngineObserver {
     if (config_.autostart && (!resumed_ || resumed_->engine.firing_seq == 0)) {
       const auto start = net_->find_signal("start");
       if (start < 0) {
-        log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
+        // (A split cell's start is one controller's: the others learn of it through gates.)
+        if (!part_) log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
       } else {
         engine_->set_signal(static_cast<SignalId>(start), true);
         autostart_signal_ = start;

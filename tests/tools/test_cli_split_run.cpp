@@ -1,0 +1,201 @@
+// `cellnet run --split-by controller` (paper Fig. 10, 11): one supervisor process per controller, their shared
+// transitions carried out as gate messages over shared-memory rings, with real plugins and real processes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "background_cellnet.hpp"
+#include "cellnet/sim/world.hpp"
+#include "run_command.hpp"
+
+namespace cellnet::test {
+namespace {
+
+using nlohmann::json;
+
+std::string unique_cell(const std::string& what) { return "t" + std::to_string(getpid()) + "-" + what; }
+
+#ifdef CELLNET_SANITIZED
+const std::string SLOW_BUILD_SETS = " --set world.time_scale=4";  // as the other carrying tests
+#else
+const std::string SLOW_BUILD_SETS;
+#endif
+
+/// Per device, the commands `--log-commands` logged, in order, as "COMMAND place".
+std::map<std::string, std::vector<std::string>> commands_per_device(const std::string& log) {
+  std::map<std::string, std::vector<std::string>> out;
+  static const std::regex line(R"(command [0-9]+ to ([A-Za-z0-9_-]+): ([A-Za-z0-9_]+) \(place ([^)]+)\))");
+  for (std::sregex_iterator it(log.begin(), log.end(), line), end; it != end; ++it) {
+    out[(*it)[1].str()].push_back((*it)[2].str() + " " + (*it)[3].str());
+  }
+  return out;
+}
+
+/// Leaves out the obstacle avoidance passes: they repeat while the robot moves, and how many fit into a move
+/// depends on the machine's timing, in a whole cell as much as in a split one.
+std::map<std::string, std::vector<std::string>> without_avoidance(std::map<std::string, std::vector<std::string>> in) {
+  for (auto& [device, list] : in) std::erase_if(list, [](const std::string& c) { return c.starts_with("AVOID "); });
+  return in;
+}
+
+std::size_t delivered(const std::string& cell) {
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  EXPECT_TRUE(world.attached()) << error;
+  const std::size_t n = world.attached() ? world.snapshot().delivered : 0;
+  sim::remove_world(cell);
+  return n;
+}
+
+TEST(CliSplitRun, CarryingTaskSplitByControllerSendsEveryDeviceTheSameCommandsAsTheWholeCell) {
+  const std::string config = source_path("configs/carrying-sim.yaml");
+  const std::string whole_cell = unique_cell("whole");
+  const auto whole = run_cellnet("run " + config + " --until-idle --log-commands --set cell=" + whole_cell + SLOW_BUILD_SETS,
+                                 scratch_dir());
+  ASSERT_EQ(whole.exit_code, 0) << whole.out << whole.err;
+  EXPECT_EQ(delivered(whole_cell), 3U);
+  const std::string split_cell = unique_cell("split");
+  const auto split = run_cellnet("run " + config + " --until-idle --log-commands --split-by controller --set cell=" +
+                                     split_cell + SLOW_BUILD_SETS,
+                                 scratch_dir());
+  ASSERT_EQ(split.exit_code, 0) << split.out << split.err;
+  EXPECT_EQ(delivered(split_cell), 3U);
+  EXPECT_NE(split.out.find("split cell '" + split_cell + "' into 4 controllers"), std::string::npos) << split.out;
+  EXPECT_NE(split.out.find("trajectory: cell " + split_cell + ".trajectory, devices: mobile_trajectory"),
+            std::string::npos)
+      << split.out;
+  EXPECT_NE(split.out.find("every controller is idle and no gate message is in flight"), std::string::npos) << split.out;
+  EXPECT_NE(split.out.find("exit codes: arm 0 mobile 0 trajectory 0 tracking 0"), std::string::npos) << split.out;
+  // One supervisor per controller, each with its own summary.
+  for (const char* c : {"arm", "mobile", "trajectory", "tracking"}) {
+    EXPECT_NE(split.out.find("summary: cell " + split_cell + "." + c + ","), std::string::npos) << c << "\n" << split.out;
+  }
+
+  const auto expected = commands_per_device(whole.out);
+  const auto got = commands_per_device(split.out);
+  for (const char* device : {"vision", "arm", "mobile", "mobile_trajectory", "mobile_tracking"}) {
+    ASSERT_TRUE(expected.count(device)) << device << " got no command in the whole cell";
+    ASSERT_TRUE(got.count(device)) << device << " got no command in the split cell";
+  }
+  EXPECT_EQ(without_avoidance(got), without_avoidance(expected));
+  EXPECT_GT(got.at("mobile").size(), without_avoidance(got).at("mobile").size()) << "obstacle avoidance ran";
+}
+
+// Two controllers and a shared transition: `left`'s device writes a shared variable and raises a signal that
+// `right` reads; `right`'s device checks the value. Each part is a cell of its own for `cellnet status`.
+std::string write_handover_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& extra) {
+  write_file(dir, "net.yaml", R"(net: handover
+places:
+  - {id: a_idle, tokens: 1, controller: left}
+  - {id: a_work, controller: left, action: {device: a, command: WORK}}
+  - {id: a_ready, controller: left}
+  - {id: a_done, controller: left}
+  - {id: b_idle, tokens: 1, controller: right}
+  - {id: b_work, controller: right, action: {device: b, command: CHECK}}
+  - {id: b_done, controller: right}
+transitions:
+  - {id: go, in: [a_idle], out: [a_work], permissive: [start], controller: left}
+  - {id: worked, in: [a_work], out: [a_ready], controller: left}
+  - {id: hand_over, in: [a_ready, b_idle], out: [a_done, b_work], permissive: [a.part_present]}
+  - {id: checked, in: [b_work], out: [b_done], permissive: [a.part_present], controller: right}
+variables:
+  - {name: pose, doubles: 2, writer: a}
+)");
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n"
+                 "  - {name: a, plugin: scripted, params: {duration: 0.2, write.WORK: \"pose=1.5,2.5\", "
+                 "set.part_present: 0.05}}\n"
+                 "  - {name: b, plugin: scripted, params: {duration: 0.2, expect.CHECK: \"pose=1.5,2.5\"" + extra + "}}\n"
+                 "autostart: true\n");
+  return cell;
+}
+
+TEST(CliSplitRun, SharedTransitionSignalAndVariableCrossTheControllersProcesses) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("handover"), "");
+  const auto r = run_cellnet("run cell.yaml --until-idle --split-by controller --log-commands", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("left: cell " + cell + ".left, devices: a"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("right: cell " + cell + ".right, devices: b"), std::string::npos) << r.out;
+  // b's CHECK ended well: it read a's value through the shared table, and the net ran to its end (right fires
+  // offer, take, reset of the handshake and its own `checked`).
+  EXPECT_NE(r.out.find("[right] command 1 to b: CHECK (place b_work)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("summary: cell " + cell + ".right, 4 firings, commands: b 1, alarms: 0"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("final marking: b_done"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("exit codes: left 0 right 0"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, EachControllerAnswersStatusAsCellDotControllerAndRefusesAReload) {
+  const auto dir = scratch_dir();
+  // b's CHECK takes long, so the cell is still busy while the test looks at it.
+  const std::string cell = write_handover_cell(dir, unique_cell("splitstatus"), ", duration.CHECK: 60");
+  BackgroundCellnet run({"run", "cell.yaml", "--split-by", "controller"}, dir, "run");
+  json status;
+  ASSERT_TRUE(eventually([&] {
+    const auto s = run_cellnet("status " + cell + ".right --json", dir);
+    if (s.exit_code != 0) return false;
+    status = json::parse(s.out);
+    return status["marking"].value("b_work", 0) == 1;
+  })) << run.out() << run.err();
+  EXPECT_EQ(status["cell"], cell + ".right");
+  EXPECT_EQ(status["split"]["cell"], cell);
+  EXPECT_EQ(status["split"]["controller"], "right");
+  EXPECT_EQ(status["split"]["idle"], false) << "its CHECK runs";
+  EXPECT_GT(status["split"]["gates_received"].get<int>(), 0);
+  const auto left = run_cellnet("status " + cell + ".left --json", dir);
+  ASSERT_EQ(left.exit_code, 0) << left.err;
+  EXPECT_EQ(json::parse(left.out)["split"]["controller"], "left");
+  const auto reload = run_cellnet("reload " + cell + ".left net.yaml", dir);
+  EXPECT_NE(reload.exit_code, 0);
+  EXPECT_NE(reload.err.find("not reloaded on-line yet"), std::string::npos) << reload.err;
+  EXPECT_EQ(run_cellnet("status " + cell + ".nobody", dir).exit_code, 5);
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
+  EXPECT_NE(run.out().find("stopping on request"), std::string::npos) << run.out();
+  EXPECT_FALSE(cell_socket_exists(cell + ".left")) << "every controller stopped with the launcher";
+  EXPECT_FALSE(cell_socket_exists(cell + ".right"));
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, AnUnhandledAlarmInOneControllerStopsTheSplitCellWithThree) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("splitalarm"), ", fail.CHECK: 1");
+  const auto r = run_cellnet("run cell.yaml --until-idle --split-by controller", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("[right] ALARM failed:b_work"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("exit codes: left 0 right 3"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, WhatASplitCellCannotRunIsRefusedWithItsLine) {
+  const auto dir = scratch_dir();
+  write_handover_cell(dir, unique_cell("splitrefused"), "");
+  // A device process: its variables would live in its controller's segment, not the cell's.
+  std::string config = read_all(dir / "cell.yaml");
+  config.replace(config.find("{name: b, plugin: scripted,"), 27, "{name: b, plugin: scripted, mode: process,");
+  write_file(dir, "process.yaml", config);
+  auto r = run_cellnet("run process.yaml --until-idle --split-by controller", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("process.yaml:6:5: device 'b': a split cell hosts its devices"), std::string::npos) << r.err;
+  // One device commanded by two controllers.
+  std::string net = read_all(dir / "net.yaml");
+  net.replace(net.find("device: b, command: CHECK"), 9, "device: a");
+  write_file(dir, "net.yaml", net);
+  r = run_cellnet("run cell.yaml --until-idle --split-by controller", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("net.yaml:8:5: device 'a' serves controllers 'left' and 'right'"), std::string::npos) << r.err;
+  r = run_cellnet("run cell.yaml --split-by robot", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+}
+
+}  // namespace
+}  // namespace cellnet::test
