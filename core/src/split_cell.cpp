@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <map>
+#include <ostream>
 
 #include "cellnet/core/gate.hpp"
+#include "cellnet/core/net_loader.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 
 namespace cellnet::core {
@@ -101,6 +103,20 @@ SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
   }
   result.plan = std::move(plan);
   return result;
+}
+
+std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& err) {
+  auto loaded = load_net(config.net);
+  if (!loaded.ok()) {
+    err << loaded.diagnostics.to_string();
+    return std::nullopt;
+  }
+  auto planned = plan_split(config, *loaded.net);
+  if (!planned.plan) {
+    for (const auto& e : planned.errors) err << e << "\n";
+    return std::nullopt;
+  }
+  return LoadedSplit{std::move(*loaded.net), std::move(*planned.plan)};
 }
 
 }  // namespace cellnet::core

@@ -15,7 +15,7 @@
 #include <ostream>
 #include <thread>
 
-#include "cellnet/core/net_loader.hpp"
+#include "cellnet/core/compiled_net.hpp"
 #include "cellnet/core/split_cell.hpp"
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
@@ -70,19 +70,11 @@ class SplitLauncher {
       : config_(config), options_(options), part_args_(part_args), log_(log), err_(err) {}
 
   int run() {
-    auto loaded = load_net(config_.net);
-    if (!loaded.ok()) {
-      err_ << loaded.diagnostics.to_string();
-      return 1;
-    }
-    auto planned = plan_split(config_, *loaded.net);
-    if (!planned.plan) {
-      for (const auto& e : planned.errors) err_ << e << "\n";
-      return 1;
-    }
+    const auto split = load_split(config_, err_);
+    if (!split) return 1;
     if (!refuse_what_a_split_cannot_do()) return 1;
-    const SplitPlan& plan = *planned.plan;
-    if (!make_shared_state(plan, *compile(*loaded.net))) return 1;
+    const SplitPlan& plan = split->plan;
+    if (!make_shared_state(plan, *compile(split->net))) return 1;
     started_ = std::chrono::steady_clock::now();
     log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, " << plan.links.size()
          << " gates between them:\n";

@@ -70,6 +70,7 @@ struct PartContext {
   std::vector<std::string> all_devices;      ///< every device of the cell (mirror places name some of them)
   std::map<std::string, ipc::EndpointId> endpoints;  ///< per device: its index in the whole cell, unique across parts
   std::optional<ipc::CellSegment> shared;    ///< the cell's own segment, made by the launcher: the variables
+  pid_t launcher = 0;                        ///< the split launcher, this process's parent
 };
 
 class Supervisor final : public EngineObserver {
@@ -1293,6 +1294,11 @@ class Supervisor final : public EngineObserver {
         next_peer_check_ = now + PEER_CHECK_PERIOD;
         handle_peer_events();
         respawn_lost_processes();
+        if (part_ && ::getppid() != part_->launcher) {
+          // Nobody would stop this controller, nor see the cell idle: it leaves in order.
+          log_ << stamp() << "the split cell's launcher (process " << part_->launcher << ") is gone: stopping\n";
+          break;
+        }
       }
       drain_devices();
       run_tasks();
@@ -1405,26 +1411,19 @@ class Supervisor final : public EngineObserver {
 
 /// One controller's part of a split cell: its devices, its part of the net, the gates to the others.
 int run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
-  auto loaded = load_net(config.net);
-  if (!loaded.ok()) {
-    err << loaded.diagnostics.to_string();
-    return 1;
-  }
-  auto planned = plan_split(config, *loaded.net);
-  if (!planned.plan) {
-    for (const auto& e : planned.errors) err << e << "\n";
-    return 1;
-  }
+  auto split = load_split(config, err);
+  if (!split) return 1;
   PartContext part;
-  part.plan = std::move(*planned.plan);
+  part.plan = std::move(split->plan);
   const int me = part.plan.find(options.part);
   if (me < 0) {
     err << config.file << ": the net has no controller '" << options.part << "'\n";
     return 2;
   }
   part.me = static_cast<std::size_t>(me);
+  part.launcher = ::getppid();
   part.cell = config.cell;
-  part.whole = compile(*loaded.net);
+  part.whole = compile(split->net);
   CellConfig mine = config;
   mine.cell = part_cell_name(config.cell, options.part);
   mine.journal.clear();

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "background_cellnet.hpp"
+#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 
@@ -163,6 +165,27 @@ TEST(CliSplitRun, EachControllerAnswersStatusAsCellDotControllerAndRefusesAReloa
   EXPECT_NE(run.out().find("stopping on request"), std::string::npos) << run.out();
   EXPECT_FALSE(cell_socket_exists(cell + ".left")) << "every controller stopped with the launcher";
   EXPECT_FALSE(cell_socket_exists(cell + ".right"));
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, ControllersOfAKilledLauncherStopInOrder) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("splitorphan"), ", duration.CHECK: 60");
+  BackgroundCellnet run({"run", "cell.yaml", "--split-by", "controller"}, dir, "run");
+  ASSERT_TRUE(eventually([&] {
+    const auto s = run_cellnet("status " + cell + ".right --json", dir);
+    return s.exit_code == 0 && json::parse(s.out)["marking"].value("b_work", 0) == 1;
+  })) << run.out() << run.err();
+  run.signal(SIGKILL);
+  EXPECT_EQ(run.wait(), 128 + SIGKILL);
+  EXPECT_TRUE(eventually([&] { return !cell_socket_exists(cell + ".left") && !cell_socket_exists(cell + ".right"); }))
+      << run.out();
+  EXPECT_NE(run.out().find("[right] the split cell's launcher (process " + std::to_string(run.pid()) + ") is gone"),
+            std::string::npos)
+      << run.out();
+  // What the killed launcher held stays behind, as after any crash; the next run replaces it.
+  ipc::CellSegment::remove(ipc::segment_name(cell));
+  ipc::ShmGateTransport::remove_board(cell);
   sim::remove_world(cell);
 }
 

@@ -3,6 +3,7 @@
 /// controller's supervisor runs, which devices it hosts, and which gates travel between them.
 
 #include <cstddef>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,15 @@ struct SplitPlanResult {
 /// reads its signals (else the first). Refused when the net cannot be split, a device serves two controllers,
 /// or there are more controllers than a gate board holds.
 SplitPlanResult plan_split(const CellConfig& config, const Net& net);
+
+/// A cell's net and its split.
+struct LoadedSplit {
+  Net net;
+  SplitPlan plan;
+};
+
+/// Loads the cell's net and splits it (plan_split); nullopt, with every reason written to `err`, when it cannot.
+std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& err);
 
 /// The name of one part's cell, `CELL.CONTROLLER` (its segment is ipc::segment_name(CELL, CONTROLLER)).
 std::string part_cell_name(const std::string& cell, const std::string& controller);
