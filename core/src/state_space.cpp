@@ -123,6 +123,11 @@ class StateSpace::Store {
     // Bit-set markings hash as the XOR of one random key per marked place (Zobrist), so that a firing's
     // hash is the parent's XOR a per-transition constant.
     std::uint64_t h = 0;
+    if (!byte_keys_.empty()) {
+      // The XOR of the keys of every bit pattern of each byte, precomputed: one lookup per byte.
+      for (std::uint32_t i = 0; i < stride_; ++i) h ^= byte_keys_[std::size_t{i} * 256 + bytes[i]];
+      return h;
+    }
     for (std::uint32_t i = 0; i < stride_; ++i) {
       std::uint32_t byte = bytes[i];
       while (byte != 0) {
@@ -134,7 +139,18 @@ class StateSpace::Store {
     return h;
   }
   /// Switches to Zobrist hashing with one key per place (bit-set stores only; before the first insert).
-  void use_zobrist(std::vector<std::uint64_t> keys) { zobrist_ = std::move(keys); }
+  void use_zobrist(std::vector<std::uint64_t> keys) {
+    zobrist_ = std::move(keys);
+    // Per byte position, the hash of each of its 256 values (2 KiB per byte: only for up to 512 places).
+    if (stride_ > 64) return;
+    byte_keys_.assign(std::size_t{stride_} * 256, 0);
+    for (std::uint32_t i = 0; i < stride_; ++i) {
+      for (std::uint32_t v = 1; v < 256; ++v) {
+        const std::uint32_t low = v & (v - 1);  // v without its lowest bit: already computed
+        byte_keys_[i * 256 + v] = byte_keys_[i * 256 + low] ^ zobrist_[i * 8 + static_cast<std::uint32_t>(__builtin_ctz(v))];
+      }
+    }
+  }
   void prefetch(std::uint64_t h) const { __builtin_prefetch(table() + (h & mask_)); }
   /// Second stage: once the slot is cached, prefetch the marking a matching tag points at.
   void prefetch_marking(std::uint64_t h) const {
@@ -180,6 +196,15 @@ class StateSpace::Store {
 
  private:
   [[nodiscard]] bool equal(const std::uint8_t* a, const std::uint8_t* b) const {
+    if (stride_ >= 8 && stride_ <= 16) {
+      // Two overlapping words cover the marking (up to 128 places): no byte loop on the hot path.
+      std::uint64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+      std::memcpy(&x0, a, 8);
+      std::memcpy(&y0, b, 8);
+      std::memcpy(&x1, a + stride_ - 8, 8);
+      std::memcpy(&y1, b + stride_ - 8, 8);
+      return ((x0 ^ y0) | (x1 ^ y1)) == 0;
+    }
     std::uint32_t i = 0;
     for (; i + 8 <= stride_; i += 8) {
       std::uint64_t x = 0;
@@ -224,6 +249,7 @@ class StateSpace::Store {
 
   std::uint32_t stride_;
   std::vector<std::uint64_t> zobrist_;
+  std::vector<std::uint64_t> byte_keys_;  ///< per byte position and value: the XOR of its marked places' keys
   std::vector<PageBuffer> chunks_;
   PageBuffer table_;
   std::size_t slots_;
@@ -400,22 +426,30 @@ class Explorer {
     bool stop = false;
     typename Mode::Marking cur{};
     typename Mode::Marking next{};
-    // Successors of one state are made first and looked up afterwards, so the table lines they need are
-    // prefetched while the others are computed.
-    std::vector<std::uint8_t> batch;
-    std::vector<std::uint64_t> hashes;
-    std::vector<TransitionId> fired;
+    // Successors of a state are made first and looked up afterwards, and those of the next state are made in
+    // between, so the table lines and markings a lookup needs are prefetched well before it reads them.
+    Batch now;
+    Batch ahead;
+    bool ahead_ready = false;
     for (std::uint64_t s = 0; s < store.size() && !stop; ++s) {
       if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
-      fired.clear();
-      hashes.clear();
-      successors(static_cast<StateId>(s), cur, next, batch, hashes, fired);
-      for (std::size_t k = 0; k < fired.size(); ++k) store.prefetch_marking(hashes[k]);
-      for (std::size_t k = 0; k < fired.size(); ++k) {
-        const TransitionId t = fired[k];
-        const std::uint8_t* packed_next = batch.data() + k * stride;
+      if (ahead_ready) {
+        std::swap(now, ahead);
+      } else {
+        now.count = 0;
+        successors(static_cast<StateId>(s), cur, next, now);
+      }
+      for (std::size_t k = 0; k < now.count; ++k) store.prefetch_marking(now.hashes[k]);
+      ahead_ready = s + 1 < store.size();
+      if (ahead_ready) {
+        ahead.count = 0;
+        successors(static_cast<StateId>(s + 1), cur, next, ahead);
+      }
+      for (std::size_t k = 0; k < now.count; ++k) {
+        const TransitionId t = now.fired[k];
+        const std::uint8_t* packed_next = now.bytes.data() + k * stride;
         const bool room = store.size() < limit;
-        auto [target, inserted] = store.find_or_insert(packed_next, hashes[k], room);
+        auto [target, inserted] = store.find_or_insert(packed_next, now.hashes[k], room);
         if (target == UINT32_MAX) {
           out_.partial_ = true;
           stop = true;
@@ -449,43 +483,66 @@ class Explorer {
     return !(mode_.observe_new(bytes) && check_unbounded(target));
   }
 
-  /// Appends the successors of state s: packed markings `stride` apart in `bytes` (with 8 bytes of slack),
-  /// their hashes (their table slots prefetched) and the transitions fired. @note Only reads the store.
-  void successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, std::vector<std::uint8_t>& bytes,
-                  std::vector<std::uint64_t>& hashes, std::vector<TransitionId>& fired) const {
+  /// Successor markings packed `stride` apart (with 8 bytes of slack), their hashes and the transitions fired;
+  /// the first `count` entries are valid. Grown, never shrunk: the search writes by index.
+  struct Batch {
+    std::vector<std::uint8_t> bytes;
+    std::vector<std::uint64_t> hashes;
+    std::vector<TransitionId> fired;
+    std::size_t count = 0;
+    /// Room for `more` successors after the first `count`.
+    void make_room(std::size_t more, std::size_t stride) {
+      if (count + more <= fired.size()) return;
+      const std::size_t n = std::max<std::size_t>(count + more, fired.size() * 2);
+      bytes.resize(n * stride + 8);
+      hashes.resize(n);
+      fired.resize(n);
+    }
+  };
+
+  /// Appends the successors of state s to `out` (their table slots prefetched). @note Only reads the store.
+  void successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, Batch& out) const {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     mode_.load(store.at(s), cur);
     std::uint64_t cur_hash = 0;
     if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(s));
+    // A state has at most one successor per transition: room for all, then plain pointers (the compiler cannot
+    // keep a vector's data pointer in a register across the byte stores).
+    out.make_room(net_.transition_count(), stride);
+    std::uint8_t* const bytes = out.bytes.data();
+    std::uint64_t* const hashes = out.hashes.data();
+    TransitionId* const fired = out.fired.data();
+    std::size_t k = out.count;
+    const auto kernel = mode_.kernel();
     auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
-      if (!mode_.enabled(t, cur)) return;
-      mode_.fire(t, cur, next);
-      const std::size_t k = fired.size();
-      if (bytes.size() < (k + 1) * stride + 8) bytes.resize((k + 1) * stride * 2 + 8);
-      std::uint8_t* packed_next = bytes.data() + k * stride;
+      if (!kernel.enabled(t, cur)) return;
+      kernel.fire(t, cur, next);
+      std::uint8_t* packed_next = bytes + k * stride;
       mode_.store(next, packed_next);
       std::uint64_t h = 0;
       if constexpr (Mode::INCREMENTAL_HASH) {
-        h = cur_hash ^ mode_.hash_delta(t);
+        h = cur_hash ^ kernel.hash_delta(t);
       } else {
         h = store.hash(packed_next);
       }
       store.prefetch(h);
-      hashes.push_back(h);
-      fired.push_back(t);
+      hashes[k] = h;
+      fired[k] = t;
+      ++k;
     };
+    const std::uint32_t* const watch_begin = watch_.begin.data();
+    const TransitionId* const watch_list = watch_.list.data();
     mode_.for_each_marked(cur, [&](PlaceId p) {
-      for (std::uint32_t i = watch_.begin[p]; i < watch_.begin[p + 1]; ++i) try_fire(watch_.list[i]);
+      for (std::uint32_t i = watch_begin[p]; i < watch_begin[p + 1]; ++i) try_fire(watch_list[i]);
     });
     for (TransitionId t : watch_.always) try_fire(t);
+    out.count = k;
   }
 
   /// The successors one worker made for a slice of states, with what it found of them in the store.
   struct Slice {
-    std::vector<std::uint8_t> bytes;      // packed successor markings, `stride` apart
-    std::vector<std::uint64_t> hashes;
-    std::vector<TransitionId> fired;
+    Batch successors;
     std::vector<StateId> known;           // UINT32_MAX: not in the store when the block began
     std::vector<std::uint32_t> begin;     // per state of the slice, into the lists above (plus one end)
     bool overflow = false;
@@ -495,28 +552,32 @@ class Explorer {
   void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out) noexcept {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
-    out.bytes.clear();
-    out.hashes.clear();
-    out.fired.clear();
+    Batch& batch = out.successors;
+    batch.count = 0;
     out.known.clear();
     out.begin.clear();
     out.overflow = false;
     typename Mode::Marking cur{};
     typename Mode::Marking next{};
     try {
+      // As in the serial search, the next state's successors are made between a state's prefetches and its
+      // lookups.
+      if (first < last) successors(static_cast<StateId>(first), cur, next, batch);
+      std::size_t from = 0;
       for (std::uint64_t s = first; s < last; ++s) {
-        const std::size_t from = out.fired.size();
+        const std::size_t to = batch.count;
         out.begin.push_back(static_cast<std::uint32_t>(from));
-        successors(static_cast<StateId>(s), cur, next, out.bytes, out.hashes, out.fired);
-        for (std::size_t k = from; k < out.fired.size(); ++k) store.prefetch_marking(out.hashes[k]);
-        for (std::size_t k = from; k < out.fired.size(); ++k) {
-          out.known.push_back(store.find(out.bytes.data() + k * stride, out.hashes[k]));
+        for (std::size_t k = from; k < to; ++k) store.prefetch_marking(batch.hashes[k]);
+        if (s + 1 < last) successors(static_cast<StateId>(s + 1), cur, next, batch);
+        for (std::size_t k = from; k < to; ++k) {
+          out.known.push_back(store.find(batch.bytes.data() + k * stride, batch.hashes[k]));
         }
+        from = to;
       }
     } catch (const Overflow&) {
       out.overflow = true;
     }
-    out.begin.push_back(static_cast<std::uint32_t>(out.fired.size()));
+    out.begin.push_back(static_cast<std::uint32_t>(batch.count));
   }
 
   /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then merged
@@ -568,24 +629,25 @@ class Explorer {
           if (options_.keep_graph) out_.edge_begin_.push_back(out_.edges_);
           const std::uint32_t k0 = slice.begin[i];
           const std::uint32_t k1 = slice.begin[i + 1];
+          const Batch& batch = slice.successors;
           for (std::uint32_t k = k0; k < k1; ++k) {
-            if (slice.known[k] == UINT32_MAX) store.prefetch(slice.hashes[k]);
+            if (slice.known[k] == UINT32_MAX) store.prefetch(batch.hashes[k]);
           }
           for (std::uint32_t k = k0; k < k1; ++k) {
-            const TransitionId t = slice.fired[k];
+            const TransitionId t = batch.fired[k];
             StateId target = slice.known[k];
             bool inserted = false;
             if (target == UINT32_MAX) {
               const bool room = store.size() < limit;
-              std::tie(target, inserted) = store.find_or_insert(slice.bytes.data() + std::size_t{k} * stride,
-                                                                slice.hashes[k], room);
+              std::tie(target, inserted) = store.find_or_insert(batch.bytes.data() + std::size_t{k} * stride,
+                                                                batch.hashes[k], room);
               if (target == UINT32_MAX) {
                 out_.partial_ = true;
                 stop = true;
                 break;
               }
             }
-            if (!record(static_cast<StateId>(u), t, target, inserted, slice.bytes.data() + std::size_t{k} * stride,
+            if (!record(static_cast<StateId>(u), t, target, inserted, batch.bytes.data() + std::size_t{k} * stride,
                         parents)) {
               stop = true;
               break;
@@ -721,7 +783,6 @@ class BitMode {
 
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
   [[nodiscard]] std::vector<std::uint64_t> zobrist_keys() const { return keys_; }
-  [[nodiscard]] std::uint64_t hash_delta(TransitionId t) const { return delta_[t]; }
   void encode_initial(std::uint8_t* out) const {
     for (std::size_t p = 0; p < initial_.size(); ++p) {
       if (initial_[p] != 0) out[p / 8] = static_cast<std::uint8_t>(out[p / 8] | (1U << (p % 8)));
@@ -747,30 +808,52 @@ class BitMode {
       }
     }
   }
-  [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
-    const std::uint64_t* need = &test_[std::size_t{t} * 2 * words()];
-    const std::uint64_t* forbid = need + words();
-    if constexpr (W != 0) {
-      std::uint64_t bad = 0;
-      for (std::uint32_t k = 0; k < W; ++k) bad |= ((m.w[k] & need[k]) ^ need[k]) | (m.w[k] & forbid[k]);
-      return bad == 0;
-    } else {
-      for (std::uint32_t k = 0; k < words_; ++k) {
-        if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+  /// What a successor computation reads, as plain pointers: a caller keeps them in registers across its byte
+  /// stores (which may alias anything, so a vector's data pointer would be loaded again after each).
+  struct Kernel {
+    const std::uint64_t* test;  ///< per transition: need, then forbid
+    const std::uint64_t* clear;
+    const std::uint64_t* set;
+    const std::uint64_t* delta;
+    std::uint32_t words_;
+    bool overflow_check;
+
+    [[nodiscard]] std::uint32_t words() const {
+      if constexpr (W != 0) {
+        return W;
+      } else {
+        return words_;
       }
-      return true;
     }
-  }
-  void fire(TransitionId t, const Marking& m, Marking& out) const {
-    const std::uint64_t* clear = &clear_[std::size_t{t} * words()];
-    const std::uint64_t* set = &set_[std::size_t{t} * words()];
-    std::uint64_t clash = 0;
-    for (std::uint32_t k = 0; k < words(); ++k) {
-      const std::uint64_t kept = m.w[k] & clear[k];
-      clash |= kept & set[k];
-      out.w[k] = kept | set[k];
+    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
+      const std::uint64_t* need = test + std::size_t{t} * 2 * words();
+      const std::uint64_t* forbid = need + words();
+      if constexpr (W != 0) {
+        std::uint64_t bad = 0;
+        for (std::uint32_t k = 0; k < W; ++k) bad |= ((m.w[k] & need[k]) ^ need[k]) | (m.w[k] & forbid[k]);
+        return bad == 0;
+      } else {
+        for (std::uint32_t k = 0; k < words_; ++k) {
+          if ((m.w[k] & need[k]) != need[k] || (m.w[k] & forbid[k]) != 0) return false;
+        }
+        return true;
+      }
     }
-    if (overflow_check_ && clash != 0) throw Overflow{};
+    void fire(TransitionId t, const Marking& m, Marking& out) const {
+      const std::uint64_t* c = clear + std::size_t{t} * words();
+      const std::uint64_t* s = set + std::size_t{t} * words();
+      std::uint64_t clash = 0;
+      for (std::uint32_t k = 0; k < words(); ++k) {
+        const std::uint64_t kept = m.w[k] & c[k];
+        clash |= kept & s[k];
+        out.w[k] = kept | s[k];
+      }
+      if (overflow_check && clash != 0) throw Overflow{};
+    }
+    [[nodiscard]] std::uint64_t hash_delta(TransitionId t) const { return delta[t]; }
+  };
+  [[nodiscard]] Kernel kernel() const {
+    return {test_.data(), clear_.data(), set_.data(), delta_.data(), words_, overflow_check_};
   }
 
  private:
@@ -797,7 +880,6 @@ class CountMode {
   static constexpr bool NEEDS_PARENTS = true;
   static constexpr bool INCREMENTAL_HASH = false;
   static std::vector<std::uint64_t> zobrist_keys() { return {}; }
-  static std::uint64_t hash_delta(TransitionId /*t*/) { return 0; }
   struct Marking {
     std::vector<std::uint32_t> c;
   };
@@ -857,6 +939,14 @@ class CountMode {
     }
     return true;
   }
+  /// The successor computation's view of this mode (BitMode's shape).
+  struct Kernel {
+    const CountMode* mode;
+    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const { return mode->enabled(t, m); }
+    void fire(TransitionId t, const Marking& m, Marking& out) const { mode->fire(t, m, out); }
+    [[nodiscard]] static std::uint64_t hash_delta(TransitionId /*t*/) { return 0; }
+  };
+  [[nodiscard]] Kernel kernel() const { return {this}; }
   void fire(TransitionId t, const Marking& m, Marking& out) const {
     out.c = m.c;
     for (const auto& a : net_.inputs[t]) out.c[a.place] -= a.weight;
