@@ -15,6 +15,7 @@
 #include <cstring>
 #include <new>
 #include <thread>
+#include <type_traits>
 #include <unordered_set>
 
 namespace cellnet::core {
@@ -152,6 +153,13 @@ class StateSpace::Store {
     }
   }
   void prefetch(std::uint64_t h) const { __builtin_prefetch(table() + (h & mask_)); }
+  /// The table as it is now, for prefetching many slots in a row (valid until the next insert).
+  struct Prefetcher {
+    const std::uint32_t* table;
+    std::size_t mask;
+    void operator()(std::uint64_t h) const { __builtin_prefetch(table + (h & mask)); }
+  };
+  [[nodiscard]] Prefetcher prefetcher() const { return {table(), mask_}; }
   /// Second stage: once the slot is cached, prefetch the marking a matching tag points at.
   void prefetch_marking(std::uint64_t h) const {
     const std::uint32_t v = table()[h & mask_];
@@ -515,28 +523,39 @@ class Explorer {
     TransitionId* const fired = out.fired.data();
     std::size_t k = out.count;
     const auto kernel = mode_.kernel();
-    auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
-      if (!kernel.enabled(t, cur)) return;
-      kernel.fire(t, cur, next);
-      std::uint8_t* packed_next = bytes + k * stride;
-      mode_.store(next, packed_next);
-      std::uint64_t h = 0;
-      if constexpr (Mode::INCREMENTAL_HASH) {
-        h = cur_hash ^ kernel.hash_delta(t);
-      } else {
-        h = store.hash(packed_next);
-      }
-      store.prefetch(h);
-      hashes[k] = h;
-      fired[k] = t;
-      ++k;
-    };
+    const auto prefetch = store.prefetcher();
     const std::uint32_t* const watch_begin = watch_.begin.data();
     const TransitionId* const watch_list = watch_.list.data();
-    mode_.for_each_marked(cur, [&](PlaceId p) {
-      for (std::uint32_t i = watch_begin[p]; i < watch_begin[p + 1]; ++i) try_fire(watch_list[i]);
-    });
-    for (TransitionId t : watch_.always) try_fire(t);
+    auto expand = [&](const typename Mode::Marking& c, typename Mode::Marking& n) __attribute__((always_inline)) {
+      auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
+        if (!kernel.enabled(t, c)) return;
+        kernel.fire(t, c, n);
+        std::uint8_t* packed_next = bytes + k * stride;
+        mode_.store(n, packed_next);
+        std::uint64_t h = 0;
+        if constexpr (Mode::INCREMENTAL_HASH) {
+          h = cur_hash ^ kernel.hash_delta(t);
+        } else {
+          h = store.hash(packed_next);
+        }
+        prefetch(h);
+        hashes[k] = h;
+        fired[k] = t;
+        ++k;
+      };
+      mode_.for_each_marked(c, [&](PlaceId p) {
+        for (std::uint32_t i = watch_begin[p]; i < watch_begin[p + 1]; ++i) try_fire(watch_list[i]);
+      });
+      for (TransitionId t : watch_.always) try_fire(t);
+    };
+    if constexpr (std::is_trivially_copyable_v<typename Mode::Marking>) {
+      // Copies whose address never escapes: the compiler keeps a bit-set marking in registers.
+      const typename Mode::Marking c = cur;
+      typename Mode::Marking n{};
+      expand(c, n);
+    } else {
+      expand(cur, next);
+    }
     out.count = k;
   }
 
