@@ -125,18 +125,21 @@ CommandResult run_with_radio_dropout(const std::string& role, const std::string&
 
 TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   const std::string cell = unique_cell("carry");
-  const auto r = run_carrying(cell, "");
+  const auto r = run_carrying(cell, "--set world.parts=5");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("summary: 5 parts delivered ("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("alarms: 0,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("final marking: arm_idle mobile_idle avoidance_idle to_station/subgoal_free "
                        "to_station/location_free to_station/map_idle"),
             std::string::npos)
       << r.out << r.err;
-  EXPECT_EQ(count_of(r.err, "part unloaded at the depository"), 3U) << r.err;
+  EXPECT_EQ(count_of(r.err, "part unloaded at the depository"), 5U) << r.err;
   std::string error;
   auto world = sim::World::attach({{"cell", cell}}, error);
   ASSERT_TRUE(world.attached()) << error;
   const auto state = world.snapshot();
-  EXPECT_EQ(state.delivered, 3U);
+  EXPECT_EQ(state.delivered, 5U);
+  EXPECT_EQ(state.part_count, 5U);
   for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
   // Back home at the end of the task.
   EXPECT_LT(std::hypot(state.mobile.x_mm, state.mobile.y_mm), 100.0);
@@ -206,6 +209,11 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
   EXPECT_NE(r.out.find("ALARM failed:to_station/track_subgoal"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("subgoals modified after a blockage"), std::string::npos) << r.err;
   EXPECT_EQ(count_of(r.err, "part unloaded at the depository"), 1U) << r.err;
+  // The blockage handled, no token is lost: the net is back at rest.
+  EXPECT_NE(r.out.find("final marking: arm_idle mobile_idle avoidance_idle to_station/subgoal_free "
+                       "to_station/location_free to_station/map_idle"),
+            std::string::npos)
+      << r.out;
   std::string error;
   auto world = sim::World::attach({{"cell", cell}}, error);
   ASSERT_TRUE(world.attached()) << error;
