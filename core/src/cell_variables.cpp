@@ -1,6 +1,8 @@
 // Shared variables of a net, defined in a cell's table (paper Fig. 18).
 #include "detail/cell_variables.hpp"
 
+#include <algorithm>
+
 namespace cellnet::core::detail {
 
 std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledNet& net,
@@ -20,6 +22,20 @@ std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledN
     if (v.mutex_place < 0) table.set_holder(cell, endpoint_of(v.writer));
   }
   return cells;
+}
+
+std::vector<Diagnostic> unknown_writers(const CompiledNet& net, const std::vector<DeviceConfig>& devices,
+                                        const std::string& cell) {
+  std::vector<Diagnostic> out;
+  for (const auto& v : net.variables) {
+    if (v.mutex_place >= 0 ||
+        std::any_of(devices.begin(), devices.end(), [&](const DeviceConfig& d) { return d.name == v.writer; })) {
+      continue;
+    }
+    out.push_back({v.where, "shared variable '" + v.name + "' names writer device '" + v.writer + "', which cell '" +
+                                cell + "' does not have"});
+  }
+  return out;
 }
 
 }  // namespace cellnet::core::detail

@@ -122,16 +122,9 @@ class SplitLauncher {
   /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell), the
   /// gate board, and a fresh simulated world.
   bool make_shared_state(const SplitPlan& plan, const CompiledNet& whole) {
-    for (const auto& v : whole.variables) {
-      const bool known = v.mutex_place >= 0 || std::any_of(config_.devices.begin(), config_.devices.end(),
-                                                           [&](const DeviceConfig& d) { return d.name == v.writer; });
-      if (!known) {
-        err_ << format(Diagnostic{v.where, "shared variable '" + v.name + "' names writer device '" + v.writer +
-                                               "', which cell '" + config_.cell + "' does not have"})
-             << "\n";
-        return false;
-      }
-    }
+    const auto unknown = detail::unknown_writers(whole, config_.devices, config_.cell);
+    for (const auto& d : unknown) err_ << format(d) << "\n";
+    if (!unknown.empty()) return false;
     const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
     auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, false});
     if (!segment) {

@@ -209,8 +209,6 @@ class Supervisor final : public EngineObserver {
       identity_ = NetIdentity{net_->name, net_file, content_hash(*loaded.net), 0};
     }
     bind_actions();
-    std::map<std::string, std::size_t> device_index;
-    for (std::size_t i = 0; i < config_.devices.size(); ++i) device_index[config_.devices[i].name] = i;
     bool ok = true;
     // A part's mirror places keep the actions of devices other controllers host.
     for (const auto& line : detail::unknown_devices(*net_, config_.cell, part_ ? part_->all_devices : device_names())) {
@@ -222,7 +220,10 @@ class Supervisor final : public EngineObserver {
            << ipc::max_endpoints << "\n";
       ok = false;
     }
-    if (!check_variable_writers(device_index)) ok = false;
+    for (const auto& d : detail::unknown_writers(*net_, config_.devices, config_.cell)) {
+      err_ << format(d) << "\n";
+      ok = false;
+    }
     if (!ok) return false;
     if (options_.resume && !read_journal_for_resume()) return false;
     const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
@@ -312,19 +313,6 @@ class Supervisor final : public EngineObserver {
   /// The net that declares the shared variables: a part's come from the whole net.
   const CompiledNet& variables_net() const { return part_ ? *part_->whole : *net_; }
 
-  /// A variable with a fixed writer must name a device of the cell.
-  bool check_variable_writers(const std::map<std::string, std::size_t>& device_index) {
-    bool ok = true;
-    for (const auto& v : net_->variables) {
-      if (v.mutex_place >= 0 || device_index.count(v.writer) != 0) continue;
-      err_ << format(Diagnostic{v.where, "shared variable '" + v.name + "' names writer device '" + v.writer +
-                                             "', which cell '" + config_.cell + "' does not have"})
-           << "\n";
-      ok = false;
-    }
-    return ok;
-  }
-
   /// Defines the net's shared variables in the segment and gives each fixed-writer variable to its device;
   /// a new mutex-guarded one starts with no holder (paper Fig. 18). One already there (a resumed segment, or
   /// the old net's on a reload) keeps its value and its holder: a resumed segment's holders were cleared and
@@ -369,13 +357,8 @@ class Supervisor final : public EngineObserver {
     std::vector<std::string> out;
     const auto& table = segment_->layout().variables;
     std::size_t fresh = 0;
+    for (const auto& d : detail::unknown_writers(next, config_.devices, config_.cell)) out.push_back(d.message);
     for (const auto& v : next.variables) {
-      const bool writer_known = std::any_of(config_.devices.begin(), config_.devices.end(),
-                                            [&](const DeviceConfig& d) { return d.name == v.writer; });
-      if (v.mutex_place < 0 && !writer_known) {
-        out.push_back("shared variable '" + v.name + "' names writer device '" + v.writer + "', which cell '" +
-                      config_.cell + "' does not have");
-      }
       const int cell = table.find(v.name);
       if (cell < 0) {
         ++fresh;

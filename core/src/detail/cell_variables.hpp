@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "cellnet/core/cell_config.hpp"
 #include "cellnet/core/compiled_net.hpp"
+#include "cellnet/core/diagnostic.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 
 namespace cellnet::core::detail {
@@ -16,5 +18,9 @@ namespace cellnet::core::detail {
 std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledNet& net,
                                       const std::function<ipc::EndpointId(const std::string&)>& endpoint_of,
                                       std::string& error);
+
+/// Each shared variable of `net` whose fixed writer is none of `devices` (of cell `cell`), at its line.
+std::vector<Diagnostic> unknown_writers(const CompiledNet& net, const std::vector<DeviceConfig>& devices,
+                                        const std::string& cell);
 
 }  // namespace cellnet::core::detail
