@@ -345,11 +345,17 @@ class Supervisor final : public EngineObserver {
   /// endpoint, and in a split cell its index in the whole cell, which no two controllers' devices share.
   ipc::EndpointId holder_id(const std::string& name) const {
     if (part_) return part_->endpoints.at(name);
+    const auto index = device_index(name);
+    assert(index && "variable writer checked against the cell's devices");
+    return index ? static_cast<ipc::EndpointId>(*index) : ipc::no_endpoint;
+  }
+
+  /// The index of the device named `name` in the configuration (and in devices_), if the cell has it.
+  std::optional<std::size_t> device_index(const std::string& name) const {
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
-      if (config_.devices[i].name == name) return static_cast<ipc::EndpointId>(i);
+      if (config_.devices[i].name == name) return i;
     }
-    assert(false && "variable writer checked against the cell's devices");
-    return ipc::no_endpoint;
+    return std::nullopt;
   }
 
   /// Why a reloaded net's shared variables cannot be served by the running cell (none: they can).
@@ -1017,11 +1023,9 @@ class Supervisor final : public EngineObserver {
     device_of_action_.clear();
     action_params_.clear();
     for (const auto& action : net_->actions) {
-      std::size_t index = 0;
-      for (std::size_t i = 0; i < config_.devices.size(); ++i) {
-        if (config_.devices[i].name == action.device) index = i;
-      }
-      device_of_action_.push_back(index);
+      // (Checked against the devices before anything runs; a part's mirror places name other parts' devices,
+      // and never send.)
+      device_of_action_.push_back(device_index(action.device).value_or(0));
       action_params_.push_back(ipc::encode_params(action.params));
     }
   }
