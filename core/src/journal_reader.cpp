@@ -28,6 +28,24 @@ bool hex_crc(std::string_view text, std::uint32_t& out) {
   return true;
 }
 
+/// One journal line split into its checksum and body (`CCCCCCCC {json}`), and whether they agree.
+struct CheckedLine {
+  bool has_checksum = false;
+  std::uint32_t stored = 0;
+  std::uint32_t computed = 0;
+  std::string_view body;
+  [[nodiscard]] bool ok() const { return has_checksum && stored == computed; }
+};
+
+CheckedLine check_line(std::string_view line) {
+  CheckedLine out;
+  if (line.size() < 10 || line[8] != ' ' || !hex_crc(line.substr(0, 8), out.stored)) return out;
+  out.has_checksum = true;
+  out.body = line.substr(9);
+  out.computed = detail::crc32(out.body);
+  return out;
+}
+
 std::string hex8(std::uint32_t v) {
   char text[16];
   std::snprintf(text, sizeof text, "%08x", v);
@@ -40,12 +58,9 @@ std::string journal_net_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string first;
   if (!in || !std::getline(in, first)) return {};
-  std::uint32_t stored = 0;
-  if (first.size() < 10 || first[8] != ' ' || !hex_crc(std::string_view(first).substr(0, 8), stored) ||
-      detail::crc32(std::string_view(first).substr(9)) != stored) {
-    return {};  // read_journal says what is wrong with it
-  }
-  const json record = json::parse(first.substr(9), nullptr, false);
+  const CheckedLine line = check_line(first);
+  if (!line.ok()) return {};  // read_journal says what is wrong with it
+  const json record = json::parse(line.body, nullptr, false);
   if (record.is_discarded() || !record.is_object() || record.value("kind", "") != "start") return {};
   return record.value("net", "");
 }
@@ -94,14 +109,15 @@ JournalReadResult read_journal(const std::string& path, const CompiledNet& net, 
       break;
     }
     const std::string_view record_text(text.data() + pos, end - pos);
-    std::uint32_t stored = 0;
-    if (record_text.size() < 10 || record_text[8] != ' ' || !hex_crc(record_text.substr(0, 8), stored)) {
+    const CheckedLine checked = check_line(record_text);
+    if (!checked.has_checksum) {
       damage = where + " is damaged: it does not start with a checksum";
       break;
     }
-    const std::string_view body = record_text.substr(9);
-    if (const std::uint32_t computed = detail::crc32(body); computed != stored) {
-      damage = where + " is damaged: checksum " + hex8(computed) + " does not match the stored " + hex8(stored);
+    const std::string_view body = checked.body;
+    if (!checked.ok()) {
+      damage = where + " is damaged: checksum " + hex8(checked.computed) + " does not match the stored " +
+               hex8(checked.stored);
       break;
     }
     const json record = json::parse(body, nullptr, false);
