@@ -1,18 +1,15 @@
 // The hand device (paper section 4.2): OPEN, CLOSE, GRASP [force], RELEASE (open on contact) for nets
-// that command the gripper on its own (Fig. 4b). Its simulation backend grips the simulated world's parts
-// where the arm device put the fingers. Signals: holding, slipping, dropped.
-#include <cmath>
+// that command the gripper on its own (Fig. 4b). It drives a GripperBackend: the simulation grips the
+// simulated world's parts where the arm device put the fingers. Signals: holding, slipping, dropped.
+#include <memory>
 #include <string>
 #include <utility>
 
+#include "cellnet/hand/gripper_backend.hpp"
 #include "cellnet/hand/hand_sim.hpp"
-#include "cellnet/hand/slip_fault.hpp"
 #include "cellnet/plugin/device.hpp"
-#include "cellnet/sim/world.hpp"
 
 namespace {
-
-constexpr double CONTROL_PERIOD_S = 0.001;  // the hand's servo rate
 
 class HandDevice final : public cellnet::plugin::Device {
  public:
@@ -20,25 +17,24 @@ class HandDevice final : public cellnet::plugin::Device {
 
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
     cellnet::hand::HandParams hand_params;
-    std::uint32_t slip_part = 0;
-    if (!cellnet::hand::read_hand_params(params, hand_params, error) ||
-        !cellnet::hand::read_slip_part(params, slip_part, error)) {
+    if (!cellnet::hand::read_hand_params(params, hand_params, error)) return false;
+    if (const auto it = params.find("backend"); it != params.end() && it->second != "sim") {
+      error = "backend `" + it->second + "`: no gripper driver is built in; implement cellnet::hand::GripperBackend "
+              "(plugins/hand/include/cellnet/hand/gripper_backend.hpp) for your gripper's line";
       return false;
     }
-    world_ = cellnet::sim::World::attach(params, error);
-    if (!world_.attached()) return false;
-    sim_.emplace(hand_params, slip_part);
+    gripper_ = cellnet::hand::make_sim_gripper(params, hand_params, error);
     default_force_ = hand_params.max_force_n;
-    return true;
+    return gripper_ != nullptr;
   }
 
   cellnet_result start(const cellnet::plugin::Command& command) override {
     seq_ = command.seq;
     std::string refused;
     if (command.command == "OPEN") {
-      refused = world_.update([&](cellnet::sim::WorldState& s) { return sim_->open(s); });
+      refused = gripper_->open();
     } else if (command.command == "CLOSE") {
-      sim_->close();
+      gripper_->close();
     } else if (command.command == "GRASP") {
       double force = default_force_;
       if (auto it = command.params.find("force"); it != command.params.end()) {
@@ -46,9 +42,9 @@ class HandDevice final : public cellnet::plugin::Device {
         if (!v || *v <= 0) refused = "force must be a number of newtons above 0, not '" + it->second + "'";
         if (v) force = *v;
       }
-      if (refused.empty()) sim_->grasp(force);
+      if (refused.empty()) gripper_->grasp(force);
     } else if (command.command == "RELEASE") {
-      refused = world_.update([&](cellnet::sim::WorldState& s) { return sim_->arm_release(s); });
+      refused = gripper_->arm_release();
     } else {
       refused = "the hand knows OPEN, CLOSE, GRASP and RELEASE, not '" + command.command + "'";
     }
@@ -62,32 +58,25 @@ class HandDevice final : public cellnet::plugin::Device {
   }
 
   cellnet_result step(double now) override {
-    if (!sim_ || (seq_ == 0 && !sim_->model().holding())) {
+    if (!gripper_ || (seq_ == 0 && !gripper_->needs_stepping())) {
       last_ = now;
       return CELLNET_OK;
     }
-    // Sub-step at the servo rate, so the result does not depend on how often the host calls.
-    cellnet::hand::HandEvents events;
-    world_.update([&](cellnet::sim::WorldState& s) {
-      for (; last_ + CONTROL_PERIOD_S <= now; last_ += CONTROL_PERIOD_S) {
-        const auto e = sim_->step(CONTROL_PERIOD_S, s);
-        events.dropped = events.dropped ? events.dropped : e.dropped;
-      }
-    });
-    const auto& model = sim_->model();
-    host().signal("holding", model.holding() ? 1 : 0);
-    host().signal("slipping", model.slip() > 0 ? 1 : 0);
-    host().sample("slip", {model.slip(), model.force_n(), model.opening_mm()});
-    if (events.dropped) {
-      host().signal("dropped", events.dropped);
-      if (seq_ != 0) failed(std::exchange(seq_, 0), "part " + std::to_string(events.dropped) + " slipped from the hand");
+    const auto state = gripper_->step(now - last_);
+    last_ = now;
+    host().signal("holding", state.holding ? 1 : 0);
+    host().signal("slipping", state.slip > 0 ? 1 : 0);
+    host().sample("slip", {state.slip, state.force_n, state.opening_mm});
+    if (state.dropped) {
+      host().signal("dropped", state.dropped);
+      if (seq_ != 0) failed(std::exchange(seq_, 0), "part " + std::to_string(state.dropped) + " slipped from the hand");
     }
-    if (seq_ != 0 && model.settled()) {
-      if (model.failure().empty()) {
+    if (seq_ != 0 && state.settled) {
+      if (state.failure.empty()) {
         done(std::exchange(seq_, 0));
       } else {
-        host().log(2, "command failed: " + model.failure());
-        failed(std::exchange(seq_, 0), model.failure());
+        host().log(2, "command failed: " + state.failure);
+        failed(std::exchange(seq_, 0), state.failure);
       }
     }
     return CELLNET_OK;
@@ -98,8 +87,7 @@ class HandDevice final : public cellnet::plugin::Device {
   }
 
  private:
-  cellnet::sim::World world_;
-  std::optional<cellnet::hand::HandSim> sim_;
+  std::unique_ptr<cellnet::hand::GripperBackend> gripper_;
   double default_force_ = 40;
   std::uint64_t seq_ = 0;
   double last_ = 0;

@@ -160,5 +160,20 @@ TEST(HandCell, HandDeviceGraspsWhereTheArmDevicePutTheFingers) {
   sim::remove_world(cell);
 }
 
+TEST(HandCell, ARealGripperBackendIsRefusedNamingTheSeamToImplement) {
+  const auto dir = scratch_dir();
+  const auto cell = cell_name();
+  write_file(dir, "net.yaml",
+             "net: hand_only\nplaces:\n  - {id: ready, tokens: 1}\n"
+             "  - {id: grip, action: {device: hand, command: GRASP}}\n  - finished\n"
+             "transitions:\n  - {id: go, in: [ready], out: [grip], permissive: [start]}\n"
+             "  - {id: gripped, in: [grip], out: [finished]}\n");
+  write_file(dir, "cell.yaml", "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_PLUGIN_DIR) +
+                                   "]\ndevices:\n  - {name: hand, plugin: hand, backend: real}\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("implement cellnet::hand::GripperBackend"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace cellnet::test

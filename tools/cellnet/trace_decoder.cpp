@@ -19,6 +19,7 @@ NetTables NetTables::from_json(const json& answer) {
     t.places.push_back(p.at("id").get<std::string>());
     t.place_device.push_back(p.at("device").get<std::int64_t>());
     t.place_command.push_back(p.at("command").get<std::string>());
+    t.initial.push_back(p.at("initial").get<std::uint32_t>());
   }
   auto arcs = [](const json& list) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
@@ -65,7 +66,8 @@ void TraceDecoder::set_marking(std::vector<std::uint32_t> marking) {
   marking_known_ = true;
 }
 
-void TraceDecoder::follow_reload(const NetTables& previous, const std::vector<std::uint32_t>& initial) {
+void TraceDecoder::follow_reload(const NetTables& previous) {
+  const auto& initial = tables_.initial;
   std::vector<std::uint32_t> carried(tables_.places.size(), 0);
   for (std::size_t p = 0; p < carried.size(); ++p) {
     const auto old = std::find(previous.places.begin(), previous.places.end(), tables_.places[p]);

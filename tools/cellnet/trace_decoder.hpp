@@ -24,6 +24,7 @@ struct NetTables {
   std::vector<std::string> places, transitions, devices;
   std::vector<std::int64_t> place_device;  ///< -1 when the place has no action
   std::vector<std::string> place_command;
+  std::vector<std::uint32_t> initial;  ///< per place: its tokens in the initial marking
   std::vector<TracedSignal> signals;
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> inputs, outputs;  ///< (place, weight)
   std::vector<std::string> samples;  ///< by sample id: the sample's name (its device is in the event)
@@ -52,7 +53,7 @@ class TraceDecoder {
   void set_marking(std::vector<std::uint32_t> marking);
   /// The tables changed to those of a reloaded net, whose marking is `previous`'s carried over by place name
   /// (a place only the new net has starts with its initial tokens, as the supervisor does).
-  void follow_reload(const NetTables& previous, const std::vector<std::uint32_t>& initial);
+  void follow_reload(const NetTables& previous);
 
  private:
   [[nodiscard]] std::string name_of(const std::vector<std::string>& names, std::uint64_t index) const;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <optional>
 #include <thread>
 
@@ -87,7 +88,7 @@ class Tracer {
     std::vector<std::uint32_t> marking;
     if (written <= ipc::trace_ring_capacity) {
       start_ = 0;
-      for (const auto& p : answer.at("places")) marking.push_back(p.at("initial").get<std::uint32_t>());
+      marking = tables_.initial;
     } else {
       start_ = written;
       marking = answer.at("marking").get<std::vector<std::uint32_t>>();
@@ -162,6 +163,9 @@ class Tracer {
   /// A device names a sample the first time it sends it: the cell knows the name by now.
   void learn_sample_name(const ipc::TraceEvent& event) {
     if (event.kind != static_cast<std::uint32_t>(core::TraceKind::SAMPLE) || event.subject < tables_.samples.size()) return;
+    // The cell names a sample before it writes its first event, so one question per id is enough; an id it does
+    // not name (an older cell) is not asked about again at every event.
+    if (!asked_samples_.insert(event.subject).second) return;
     json answer;
     if (ask_cell_quietly("net", json::object(), answer)) tables_.update_samples(answer);
   }
@@ -181,14 +185,12 @@ class Tracer {
       err_ << "trace: the cell reloaded again (now generation " << next.generation << ") before the tracer read reload "
            << reload.value("generation", std::uint64_t{0}) << "; events in between are named by the newer net\n";
     }
-    std::vector<std::uint32_t> initial;
-    for (const auto& p : answer.at("places")) initial.push_back(p.at("initial").get<std::uint32_t>());
     // What `cellnet replay` needs to swap the same net in: its file and its signals.
     reload["net"] = {{"name", answer.at("net").value("name", "")}, {"file", answer.at("net").value("file", "")}};
     reload["signals"] = answer.at("signals");
     NetTables previous = std::move(tables_);
     tables_ = std::move(next);
-    decoder_->follow_reload(previous, initial);
+    decoder_->follow_reload(previous);
     err_ << "trace: following net " << answer.at("net").value("name", "") << " (generation " << tables_.generation << ")\n";
   }
 
@@ -300,6 +302,7 @@ class Tracer {
   std::ostream& err_;
   TraceFilter filter_{options_.device, options_.place};
   NetTables tables_;
+  std::set<std::uint32_t> asked_samples_;  ///< sample ids whose name was asked for
   std::unique_ptr<ipc::CellSegment> segment_;
   std::optional<TraceDecoder> decoder_;
   std::optional<ipc::CellTraceReader> reader_;
