@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstring>
 #include <iomanip>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <thread>
@@ -92,7 +93,13 @@ class SplitLauncher {
         return 3;
       }
     }
+    if (!serve_control()) {
+      stop_parts();
+      remove_shared_state();
+      return 3;
+    }
     const int code = supervise();
+    if (server_) server_->stop();
     remove_shared_state();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     log_ << "summary: split cell " << config_.cell << ", " << parts_.size() << " controllers, exit codes:";
@@ -149,6 +156,50 @@ class SplitLauncher {
     }
     ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
     return true;
+  }
+
+  /// The split cell's own control socket: an operator's signal (`estop=1` above all) and ack reach every
+  /// controller, `stop` stops them all; `status` points at the controllers, each a cell of its own.
+  bool serve_control() {
+    const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
+    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode);
+    if (!server) {
+      err_ << config_.file << ": control socket: " << server.error().message << "\n";
+      return false;
+    }
+    server_ = std::move(server.value());
+    server_->register_verb("signal", [this](const json& args) { return broadcast("signal", args); });
+    server_->register_verb("ack", [this](const json& args) { return broadcast("ack", args); });
+    server_->register_verb("stop", [](const json&) {
+      stop_requests().stop.store(true);
+      return json{{"stopping", true}};
+    });
+    server_->register_verb("status", [this](const json&) -> json {
+      std::string cells;
+      for (const auto& p : parts_) cells += (cells.empty() ? "" : ", ") + p.cell;
+      throw ipc::ControlError("split", "cell '" + config_.cell + "' runs split by controller; ask one of them: " + cells);
+    });
+    return true;
+  }
+
+  /// Sends a verb to every controller; the answers of those that took it, or the refusals when none did.
+  json broadcast(const std::string& verb, const json& args) {
+    json took = json::array();
+    std::string refusals;
+    std::string code = "refused";
+    for (const auto& p : parts_) {
+      auto answer = ipc::control_request(ipc::control_socket_path(ipc::segment_name(p.cell)), {{"verb", verb}, {"args", args}});
+      if (answer && answer.value().value("ok", false)) {
+        took.push_back({{"controller", p.controller}, {"result", answer.value()["result"]}});
+        continue;
+      }
+      const json error = answer ? answer.value().value("error", json::object()) : json::object();
+      if (answer) code = error.value("code", code);
+      refusals += (refusals.empty() ? "" : "; ") + p.controller + ": " +
+                  (answer ? error.value("message", std::string("refused")) : answer.error().message);
+    }
+    if (took.empty()) throw ipc::ControlError(code, refusals);
+    return {{"controllers", took}};
   }
 
   void remove_shared_state() {
@@ -251,6 +302,7 @@ class SplitLauncher {
   std::ostream& log_;
   std::ostream& err_;
   std::optional<ipc::CellSegment> segment_;
+  std::unique_ptr<ipc::ControlServer> server_;
   std::vector<PartProcess> parts_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };

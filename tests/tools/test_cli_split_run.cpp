@@ -168,6 +168,47 @@ TEST(CliSplitRun, EachControllerAnswersStatusAsCellDotControllerAndRefusesAReloa
   sim::remove_world(cell);
 }
 
+TEST(CliSplitRun, TheSplitCellsOwnNameTakesOperatorSignalsForEveryController) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("splitops"), ", duration.CHECK: 60");
+  std::string config = read_all(dir / "cell.yaml");
+  config.erase(config.find("autostart: true\n"), 16);  // the operator starts it
+  write_file(dir, "cell.yaml", config);
+  BackgroundCellnet run({"run", "cell.yaml", "--split-by", "controller"}, dir, "run");
+  ASSERT_TRUE(eventually([&] {
+    return cell_socket_exists(cell) && run_cellnet("status " + cell + ".left", dir).exit_code == 0 &&
+           run_cellnet("status " + cell + ".right", dir).exit_code == 0;
+  })) << run.out() << run.err();
+  // `start` is left's signal: the split cell passes it to every controller, and the one whose net has it takes it.
+  const auto start = run_cellnet("signal " + cell + " start=1", dir);
+  EXPECT_EQ(start.exit_code, 0) << start.out << start.err;
+  ASSERT_TRUE(eventually([&] {
+    const auto s = run_cellnet("status " + cell + ".right --json", dir);
+    return s.exit_code == 0 && json::parse(s.out)["marking"].value("b_work", 0) == 1;
+  })) << run.out() << run.err();
+  // A signal no controller has is refused, with each controller's reason.
+  const auto unknown = run_cellnet("signal " + cell + " no_such=1", dir);
+  EXPECT_EQ(unknown.exit_code, 1) << unknown.out << unknown.err;
+  EXPECT_NE(unknown.err.find("left: "), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("right: "), std::string::npos) << unknown.err;
+  const auto status = run_cellnet("status " + cell, dir);
+  EXPECT_EQ(status.exit_code, 1) << status.out << status.err;
+  EXPECT_NE(status.err.find("ask one of them: " + cell + ".left, " + cell + ".right"), std::string::npos) << status.err;
+  // The emergency stop reaches every controller: b's long CHECK is stopped, which fails it (an alarm this net
+  // does not handle: that controller, and with it the split cell, ends with 3).
+  const auto estop = run_cellnet("signal " + cell + " estop=1", dir);
+  EXPECT_EQ(estop.exit_code, 0) << estop.out << estop.err;
+  EXPECT_TRUE(eventually([&] {
+    const std::string out = run.out();
+    return out.find("[left] EMERGENCY STOP (operator)") != std::string::npos &&
+           out.find("[right] EMERGENCY STOP (operator)") != std::string::npos;
+  })) << run.out();
+  EXPECT_EQ(run.wait(), 3) << run.out() << run.err();
+  EXPECT_NE(run.out().find("exit codes: left 0 right 3"), std::string::npos) << run.out();
+  EXPECT_FALSE(cell_socket_exists(cell));
+  sim::remove_world(cell);
+}
+
 TEST(CliSplitRun, ControllersOfAKilledLauncherStopInOrder) {
   const auto dir = scratch_dir();
   const std::string cell = write_handover_cell(dir, unique_cell("splitorphan"), ", duration.CHECK: 60");
