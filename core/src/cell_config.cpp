@@ -321,6 +321,13 @@ CellConfigResult parse_cell_config(const std::string& text, const std::string& f
   return result;
 }
 
+std::optional<std::size_t> find_device(const std::vector<DeviceConfig>& devices, const std::string& name) {
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    if (devices[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
 CellConfigResult load_cell_config(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -1,8 +1,6 @@
 // Shared variables of a net, defined in a cell's table (paper Fig. 18).
 #include "detail/cell_variables.hpp"
 
-#include <algorithm>
-
 namespace cellnet::core::detail {
 
 std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledNet& net,
@@ -28,10 +26,7 @@ std::vector<Diagnostic> unknown_writers(const CompiledNet& net, const std::vecto
                                         const std::string& cell) {
   std::vector<Diagnostic> out;
   for (const auto& v : net.variables) {
-    if (v.mutex_place >= 0 ||
-        std::any_of(devices.begin(), devices.end(), [&](const DeviceConfig& d) { return d.name == v.writer; })) {
-      continue;
-    }
+    if (v.mutex_place >= 0 || find_device(devices, v.writer)) continue;
     out.push_back({v.where, "shared variable '" + v.name + "' names writer device '" + v.writer + "', which cell '" +
                                 cell + "' does not have"});
   }

@@ -39,11 +39,12 @@ void GateExchange::publish(const Engine& engine) {
   backlogged_ = !transport_->flush();
 }
 
-void GateExchange::forward_device_signal(const std::string& name, bool value) {
+bool GateExchange::forward_device_signal(const std::string& name, bool value) {
   const auto it = device_signals_.find(name);
-  if (it == device_signals_.end()) return;
+  if (it == device_signals_.end()) return false;
   for (const auto& [link, to] : it->second) transport_->send(to, {link, value ? 1U : 0U});
   backlogged_ = !transport_->flush();
+  return true;
 }
 
 std::size_t GateExchange::apply(Engine& engine) {

@@ -32,9 +32,7 @@ std::string signal_device(const std::string& gate, const CellConfig& config) {
   const auto dot = gate.find('.');
   if (dot == std::string::npos) return {};
   const std::string device = gate.substr(0, dot);
-  const bool known = std::any_of(config.devices.begin(), config.devices.end(),
-                                 [&](const DeviceConfig& d) { return d.name == device; });
-  return known ? device : std::string{};
+  return find_device(config.devices, device) ? device : std::string{};
 }
 
 }  // namespace

@@ -50,10 +50,15 @@ struct Census {
   bool operator==(const Census&) const = default;
 };
 
+/// Sends one request to a controller's control socket.
+ipc::Result<json> ask_part(const PartProcess& part, const std::string& verb, const json& args) {
+  return ipc::control_request(ipc::control_socket_path(ipc::segment_name(part.cell)), {{"verb", verb}, {"args", args}});
+}
+
 std::optional<Census> take_census(const std::vector<PartProcess>& parts) {
   Census census;
   for (const auto& p : parts) {
-    auto answer = ipc::control_request(ipc::control_socket_path(ipc::segment_name(p.cell)), {{"verb", "status"}});
+    auto answer = ask_part(p, "status", json::object());
     if (!answer || !answer.value().value("ok", false)) return std::nullopt;  // not up yet, or stopping
     const json& split = answer.value()["result"]["split"];
     if (!split.is_object()) return std::nullopt;
@@ -140,11 +145,9 @@ class SplitLauncher {
     }
     segment_.emplace(std::move(segment.value()));
     std::string error;
+    // Every device is known to the shared variables by its index in the cell (writers were checked above).
     detail::define_net_variables(segment_->layout().variables, whole, [this](const std::string& name) {
-      for (std::size_t i = 0; i < config_.devices.size(); ++i) {
-        if (config_.devices[i].name == name) return static_cast<ipc::EndpointId>(i);
-      }
-      return ipc::no_endpoint;
+      return static_cast<ipc::EndpointId>(find_device(config_.devices, name).value_or(ipc::no_endpoint));
     }, error);
     if (!error.empty()) {
       err_ << error << "\n";
@@ -188,7 +191,7 @@ class SplitLauncher {
     std::string refusals;
     std::string code = "refused";
     for (const auto& p : parts_) {
-      auto answer = ipc::control_request(ipc::control_socket_path(ipc::segment_name(p.cell)), {{"verb", verb}, {"args", args}});
+      auto answer = ask_part(p, verb, args);
       if (answer && answer.value().value("ok", false)) {
         took.push_back({{"controller", p.controller}, {"result", answer.value()["result"]}});
         continue;

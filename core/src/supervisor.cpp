@@ -67,8 +67,9 @@ struct PartContext {
   std::size_t me = 0;
   std::string cell;  ///< the whole cell's name (the world's, the shared variables' segment)
   std::shared_ptr<const CompiledNet> whole;  ///< the undecomposed net: shared variables and their handovers
-  std::vector<std::string> all_devices;      ///< every device of the cell (mirror places name some of them)
-  std::map<std::string, ipc::EndpointId> endpoints;  ///< per device: its index in the whole cell, unique across parts
+  /// Every device of the whole cell, in its order: mirror places name some that other parts host, and a
+  /// device's index here is its id for the shared variables, which no two parts' devices share.
+  std::vector<DeviceConfig> cell_devices;
   std::optional<ipc::CellSegment> shared;    ///< the cell's own segment, made by the launcher: the variables
   pid_t launcher = 0;                        ///< the split launcher, this process's parent
 };
@@ -211,7 +212,7 @@ class Supervisor final : public EngineObserver {
     bind_actions();
     bool ok = true;
     // A part's mirror places keep the actions of devices other controllers host.
-    for (const auto& line : detail::unknown_devices(*net_, config_.cell, part_ ? part_->all_devices : device_names())) {
+    for (const auto& line : detail::unknown_devices(*net_, config_.cell, device_names())) {
       err_ << line << "\n";
       ok = false;
     }
@@ -344,19 +345,13 @@ class Supervisor final : public EngineObserver {
   /// The id the shared variables know the device named `name` by (one of the cell's; checked before): its
   /// endpoint, and in a split cell its index in the whole cell, which no two controllers' devices share.
   ipc::EndpointId holder_id(const std::string& name) const {
-    if (part_) return part_->endpoints.at(name);
-    const auto index = device_index(name);
+    const auto index = find_device(cell_devices(), name);
     assert(index && "variable writer checked against the cell's devices");
     return index ? static_cast<ipc::EndpointId>(*index) : ipc::no_endpoint;
   }
 
-  /// The index of the device named `name` in the configuration (and in devices_), if the cell has it.
-  std::optional<std::size_t> device_index(const std::string& name) const {
-    for (std::size_t i = 0; i < config_.devices.size(); ++i) {
-      if (config_.devices[i].name == name) return i;
-    }
-    return std::nullopt;
-  }
+  /// The devices of the whole cell: this supervisor's, or for a part of a split cell every part's.
+  const std::vector<DeviceConfig>& cell_devices() const { return part_ ? part_->cell_devices : config_.devices; }
 
   /// Why a reloaded net's shared variables cannot be served by the running cell (none: they can).
   std::vector<std::string> variable_refusals(const CompiledNet& next) const {
@@ -726,10 +721,10 @@ class Supervisor final : public EngineObserver {
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           // A device names its signals locally; the net that runs now knows them as DEVICE.NAME.
           signal_name_.assign(d.name).append(".").append(signal->name);
-          if (gates_) gates_->forward_device_signal(signal_name_, signal->value != 0.0);
+          const bool forwarded = gates_ && gates_->forward_device_signal(signal_name_, signal->value != 0.0);
           if (const auto s = net_->find_signal(signal_name_); s >= 0) {
             engine_->set_signal(static_cast<SignalId>(s), signal->value != 0.0);
-          } else if (!gates_) {
+          } else if (!forwarded) {
             ++unknown_signals_;
           }
         } else if (const auto* sample = std::get_if<ipc::Sample>(&message)) {
@@ -886,7 +881,7 @@ class Supervisor final : public EngineObserver {
     if (!part_) return nullptr;
     return {{"cell", part_->cell},
             {"controller", part_->plan.parts[part_->me].controller},
-            {"idle", part_idle_ && !gates_->pending() && !gates_->backlogged()},
+            {"idle", quiet() && !gates_->pending() && !gates_->backlogged()},
             {"gates_sent", gates_->sent()},
             {"gates_received", gates_->received()}};
   }
@@ -1014,7 +1009,7 @@ class Supervisor final : public EngineObserver {
 
   std::vector<std::string> device_names() const {
     std::vector<std::string> out;
-    for (const auto& d : config_.devices) out.push_back(d.name);
+    for (const auto& d : cell_devices()) out.push_back(d.name);
     return out;
   }
 
@@ -1025,7 +1020,7 @@ class Supervisor final : public EngineObserver {
     for (const auto& action : net_->actions) {
       // (Checked against the devices before anything runs; a part's mirror places name other parts' devices,
       // and never send.)
-      device_of_action_.push_back(device_index(action.device).value_or(0));
+      device_of_action_.push_back(find_device(config_.devices, action.device).value_or(0));
       action_params_.push_back(ipc::encode_params(action.params));
     }
   }
@@ -1232,7 +1227,14 @@ class Supervisor final : public EngineObserver {
 
   bool idle() {
     forget_abandoned_commands();
-    return engine_->quiescent() && commands_.empty();
+    return quiet();
+  }
+
+  /// True when the net is quiescent and no device runs a command the net still waits for.
+  bool quiet() const {
+    return engine_->quiescent() && std::none_of(commands_.begin(), commands_.end(), [this](const auto& c) {
+             return engine_->running_command(c.second.place) == c.second.seq;
+           });
   }
 
   /// True when the engine has something to do now: a message from a device, a control task, a stop request.
@@ -1307,7 +1309,6 @@ class Supervisor final : public EngineObserver {
         break;
       }
       if (options_.until_idle && idle()) break;
-      if (part_) part_idle_ = idle();
       log_.flush();  // a log read while the cell runs (or after a SIGKILL) shows every line written so far
       wait_for_work();
     }
@@ -1363,7 +1364,6 @@ class Supervisor final : public EngineObserver {
   std::vector<std::size_t> device_of_action_;
   PartContext* part_ = nullptr;
   std::unique_ptr<detail::GateExchange> gates_;  ///< a part's gate messages to and from the other controllers
-  bool part_idle_ = false;  ///< a part: idle() as of the last round of the loop
   std::vector<int> variable_cells_;  ///< per variable of variables_net(): its cell in variables()
   /// Per transition of net_: (variable cell, endpoint it goes to; no_endpoint: released) for each handover.
   std::vector<std::vector<std::pair<int, ipc::EndpointId>>> handovers_;
@@ -1416,10 +1416,8 @@ int run_part(const CellConfig& config, const RunOptions& options, std::ostream& 
   mine.journal.clear();
   mine.devices.clear();
   const auto& hosted = part.plan.parts[part.me].devices;
-  for (std::size_t i = 0; i < config.devices.size(); ++i) {
-    const DeviceConfig& d = config.devices[i];
-    part.all_devices.push_back(d.name);
-    part.endpoints[d.name] = static_cast<ipc::EndpointId>(i);
+  part.cell_devices = config.devices;
+  for (const DeviceConfig& d : config.devices) {
     if (std::find(hosted.begin(), hosted.end(), d.name) != hosted.end()) mine.devices.push_back(d);
   }
   auto shared = ipc::CellSegment::attach(ipc::segment_name(config.cell));

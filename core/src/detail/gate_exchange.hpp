@@ -24,8 +24,9 @@ class GateExchange {
   /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the first
   /// time), then retries what the transport could not take before.
   void publish(const Engine& engine);
-  /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`).
-  void forward_device_signal(const std::string& name, bool value);
+  /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
+  /// when none reads it.
+  bool forward_device_signal(const std::string& name, bool value);
   /// Applies every waiting update: a mirror place's tokens, or a signal's value. Returns how many.
   std::size_t apply(Engine& engine);
   /// True when an update waits to be applied.

@@ -63,6 +63,9 @@ struct CellConfigResult {
   [[nodiscard]] bool ok() const { return config.has_value() && diagnostics.ok(); }
 };
 
+/// The index of the device named `name` in `devices`, if there is one.
+std::optional<std::size_t> find_device(const std::vector<DeviceConfig>& devices, const std::string& name);
+
 /// Reads a config file; each `overrides` entry is `KEY=VALUE`, KEY a dotted path into the file
 /// (`world.parts=5`, `devices.vision.mode=process`, `limits.heartbeat_s=0.5`), applied before validation.
 CellConfigResult load_cell_config(const std::string& path, const std::vector<std::string>& overrides = {});
