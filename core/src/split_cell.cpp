@@ -78,11 +78,13 @@ SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
     }
   }
   if (!result.errors.empty()) return result;
+  std::vector<std::vector<std::string>> read;  // per part: the gates its transitions read
+  for (const auto& p : plan.parts) read.push_back(gates_read(p.net));
   for (const auto& d : config.devices) {
     if (host.count(d.name) != 0) continue;
     std::size_t reader = 0;
     for (std::size_t i = plan.parts.size(); i-- > 0;) {
-      for (const auto& g : gates_read(plan.parts[i].net)) {
+      for (const auto& g : read[i]) {
         if (signal_device(g, config) == d.name) reader = i;
       }
     }
@@ -94,7 +96,7 @@ SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
     plan.links.push_back({link.gate, static_cast<std::size_t>(plan.find(link.from)), static_cast<std::size_t>(plan.find(link.to))});
   }
   for (std::size_t i = 0; i < plan.parts.size(); ++i) {
-    for (const auto& g : gates_read(plan.parts[i].net)) {
+    for (const auto& g : read[i]) {
       const std::string device = signal_device(g, config);
       if (!device.empty() && host.at(device) != i) plan.links.push_back({g, host.at(device), i});
     }

@@ -73,7 +73,12 @@ class SplitLauncher {
  public:
   SplitLauncher(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
                 std::ostream& log, std::ostream& err)
-      : config_(config), options_(options), part_args_(part_args), log_(log), err_(err) {}
+      : config_(config),
+        options_(options),
+        part_args_(part_args),
+        log_(log),
+        err_(err),
+        mode_(static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8))) {}
 
   int run() {
     const auto split = load_split(config_, err_);
@@ -137,8 +142,7 @@ class SplitLauncher {
     const auto unknown = detail::unknown_writers(whole, config_.devices, config_.cell);
     for (const auto& d : unknown) err_ << format(d) << "\n";
     if (!unknown.empty()) return false;
-    const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
-    auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode, false});
+    auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode_, false});
     if (!segment) {
       err_ << config_.file << ": cell '" << config_.cell << "': " << segment.error().message << "\n";
       return false;
@@ -164,8 +168,7 @@ class SplitLauncher {
   /// The split cell's own control socket: an operator's signal (`estop=1` above all) and ack reach every
   /// controller, `stop` stops them all; `status` points at the controllers, each a cell of its own.
   bool serve_control() {
-    const unsigned mode = static_cast<unsigned>(std::stoul(config_.segment_mode, nullptr, 8));
-    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode);
+    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode_);
     if (!server) {
       err_ << config_.file << ": control socket: " << server.error().message << "\n";
       return false;
@@ -304,6 +307,7 @@ class SplitLauncher {
   const std::vector<std::string>& part_args_;
   std::ostream& log_;
   std::ostream& err_;
+  unsigned mode_;  ///< file mode of the cell's segment and control socket (validated as octal by the config)
   std::optional<ipc::CellSegment> segment_;
   std::unique_ptr<ipc::ControlServer> server_;
   std::vector<PartProcess> parts_;
