@@ -13,6 +13,8 @@
 #include <atomic>
 #include <barrier>
 #include <cstring>
+#include <map>
+#include <tuple>
 #include <new>
 #include <thread>
 #include <type_traits>
@@ -296,11 +298,16 @@ std::vector<TransitionId> StateSpace::witness(StateId state) const {
 
 namespace {
 
-/// Per-transition static data shared by both modes: which transitions can ever fire and who watches them.
+/// Which transitions a state tests, and which of them make the same successor. Transitions with the same inputs
+/// and outputs (a guard unfolded into one transition per value it reads, like Dekker's `withdraw_i_j` for every
+/// j) reach the same marking from any marking: a group of them makes one successor, looked up once, with an arc
+/// for each of its enabled members.
 struct Watch {
-  std::vector<std::uint32_t> begin;  // per place, into list
-  std::vector<TransitionId> list;
-  std::vector<TransitionId> always;  // no input, read or place gate to watch
+  std::vector<std::uint32_t> begin;   // per place, into list
+  std::vector<std::uint32_t> list;    // groups watched by the place
+  std::vector<std::uint32_t> always;  // groups with no input, read or place gate to watch
+  std::vector<std::uint32_t> member_begin;  // per group, into members (plus one end)
+  std::vector<TransitionId> members;        // a group's transitions in id order
 };
 
 std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::string, bool>& fixed) {
@@ -325,8 +332,18 @@ std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::s
 
 Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
   const std::size_t np = net.place_count();
-  std::vector<std::vector<TransitionId>> per(np);
-  Watch w;
+  constexpr std::uint32_t NO_SENTINEL = UINT32_MAX;
+  // A group's members share their sentinel as well as their effect, so a group is watched as one.
+  using Arcs = std::vector<std::pair<PlaceId, std::uint32_t>>;
+  auto arcs_of = [](const std::vector<WeightedPlace>& arcs) {
+    Arcs out;
+    for (const auto& a : arcs) out.emplace_back(a.place, a.weight);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  std::map<std::tuple<std::uint32_t, Arcs, Arcs>, std::uint32_t> group_of;
+  std::vector<std::vector<TransitionId>> groups;
+  std::vector<std::uint32_t> sentinel_of;
   for (TransitionId t = 0; t < net.transition_count(); ++t) {
     if (blocked[t]) continue;
     std::int64_t sentinel = -1;
@@ -347,12 +364,27 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
         }
       }
     }
-    if (sentinel < 0) {
-      w.always.push_back(t);
+    const std::uint32_t watched = sentinel < 0 ? NO_SENTINEL : static_cast<std::uint32_t>(sentinel);
+    auto [it, fresh] = group_of.try_emplace({watched, arcs_of(net.inputs[t]), arcs_of(net.outputs[t])},
+                                            static_cast<std::uint32_t>(groups.size()));
+    if (fresh) {
+      groups.emplace_back();
+      sentinel_of.push_back(watched);
+    }
+    groups[it->second].push_back(t);
+  }
+  Watch w;
+  std::vector<std::vector<std::uint32_t>> per(np);
+  for (std::uint32_t g = 0; g < groups.size(); ++g) {
+    w.member_begin.push_back(static_cast<std::uint32_t>(w.members.size()));
+    w.members.insert(w.members.end(), groups[g].begin(), groups[g].end());
+    if (sentinel_of[g] == NO_SENTINEL) {
+      w.always.push_back(g);
     } else {
-      per[static_cast<std::size_t>(sentinel)].push_back(t);
+      per[sentinel_of[g]].push_back(g);
     }
   }
+  w.member_begin.push_back(static_cast<std::uint32_t>(w.members.size()));
   w.begin.resize(np + 1, 0);
   for (std::size_t p = 0; p < np; ++p) {
     w.begin[p] = static_cast<std::uint32_t>(w.list.size());
@@ -384,7 +416,9 @@ bool bit_store_possible(const CompiledNet& net) {
   return true;
 }
 
-struct Overflow {};  // a firing would put a second token in a place: the bit store does not fit
+struct Overflow {};
+
+constexpr TransitionId NONE = UINT32_MAX;  // a firing would put a second token in a place: the bit store does not fit
 
 }  // namespace
 
@@ -399,6 +433,7 @@ class Explorer {
     out_.places_ = static_cast<std::uint32_t>(net_.place_count());
     out_.gate_blocked_ = blocked_by_gates(net_, options_.fixed_gates);
     watch_ = make_watch(net_, out_.gate_blocked_);
+    mode_.use_groups(watch_.member_begin, watch_.members);
     out_.store_ = std::make_unique<StateSpace::Store>(mode_.stride());
     if constexpr (Mode::INCREMENTAL_HASH) out_.store_->use_zobrist(mode_.zobrist_keys());
     StateSpace::Store& store = *out_.store_;
@@ -444,13 +479,13 @@ class Explorer {
       if (ahead_ready) {
         std::swap(now, ahead);
       } else {
-        now.count = 0;
+        now.clear();
         successors(static_cast<StateId>(s), cur, next, now);
       }
       for (std::size_t k = 0; k < now.count; ++k) store.prefetch_marking(now.hashes[k]);
       ahead_ready = s + 1 < store.size();
       if (ahead_ready) {
-        ahead.count = 0;
+        ahead.clear();
         successors(static_cast<StateId>(s + 1), cur, next, ahead);
       }
       for (std::size_t k = 0; k < now.count; ++k) {
@@ -463,7 +498,7 @@ class Explorer {
           stop = true;
           break;
         }
-        if (!record(static_cast<StateId>(s), t, target, inserted, packed_next, parents)) {
+        if (!record(static_cast<StateId>(s), t, now.also_of(k), target, inserted, packed_next, parents)) {
           stop = true;
           break;
         }
@@ -475,13 +510,19 @@ class Explorer {
     }
   }
 
-  /// Records the arc source -t-> target (and, for a new target, its parent); false when exploration must stop
-  /// because the new marking shows the net unbounded.
-  bool record(StateId source, TransitionId t, StateId target, bool inserted, const std::uint8_t* bytes, bool parents) {
-    ++out_.edges_;
+  /// Records the arc source -t-> target and those of the transitions `also` that make the same successor (and,
+  /// for a new target, its parent: t); false when exploration must stop because the new marking shows the net
+  /// unbounded.
+  bool record(StateId source, TransitionId t, std::pair<const TransitionId*, const TransitionId*> also, StateId target,
+              bool inserted, const std::uint8_t* bytes, bool parents) {
+    out_.edges_ += 1 + static_cast<std::uint64_t>(also.second - also.first);
     if (options_.keep_graph) {
       out_.edge_target_.push_back(target);
       out_.edge_transition_.push_back(t);
+      for (const TransitionId* u = also.first; u != also.second; ++u) {
+        out_.edge_target_.push_back(target);
+        out_.edge_transition_.push_back(*u);
+      }
     }
     if (!inserted) return true;
     if (parents) {
@@ -491,20 +532,34 @@ class Explorer {
     return !(mode_.observe_new(bytes) && check_unbounded(target));
   }
 
-  /// Successor markings packed `stride` apart (with 8 bytes of slack), their hashes and the transitions fired;
-  /// the first `count` entries are valid. Grown, never shrunk: the search writes by index.
+  /// Successor markings packed `stride` apart (with 8 bytes of slack), their hashes and the transitions fired
+  /// (the first member of a group, then in `also` its other enabled members); the first `count` entries are
+  /// valid. Grown, never shrunk: the search writes by index.
   struct Batch {
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> hashes;
     std::vector<TransitionId> fired;
+    std::vector<std::uint32_t> also_end;  // per entry: its members end at also[also_end]
+    std::vector<TransitionId> also;
     std::size_t count = 0;
-    /// Room for `more` successors after the first `count`.
+    std::size_t also_count = 0;
+    void clear() {
+      count = 0;
+      also_count = 0;
+    }
+    /// The other members that entry k stands for.
+    [[nodiscard]] std::pair<const TransitionId*, const TransitionId*> also_of(std::size_t k) const {
+      return {also.data() + (k == 0 ? 0 : also_end[k - 1]), also.data() + also_end[k]};
+    }
+    /// Room for `more` successors and as many other members after those held now.
     void make_room(std::size_t more, std::size_t stride) {
+      if (also_count + more > also.size()) also.resize(std::max(also_count + more, also.size() * 2));
       if (count + more <= fired.size()) return;
       const std::size_t n = std::max<std::size_t>(count + more, fired.size() * 2);
       bytes.resize(n * stride + 8);
       hashes.resize(n);
       fired.resize(n);
+      also_end.resize(n);
     }
   };
 
@@ -521,14 +576,29 @@ class Explorer {
     std::uint8_t* const bytes = out.bytes.data();
     std::uint64_t* const hashes = out.hashes.data();
     TransitionId* const fired = out.fired.data();
+    std::uint32_t* const also_end = out.also_end.data();
+    TransitionId* const also = out.also.data();
     std::size_t k = out.count;
+    auto a = static_cast<std::uint32_t>(out.also_count);
     const auto kernel = mode_.kernel();
     const auto prefetch = store.prefetcher();
     const std::uint32_t* const watch_begin = watch_.begin.data();
-    const TransitionId* const watch_list = watch_.list.data();
+    const std::uint32_t* const watch_list = watch_.list.data();
+    const std::uint32_t* const member_begin = watch_.member_begin.data();
+    const TransitionId* const members = watch_.members.data();
     auto expand = [&](const typename Mode::Marking& c, typename Mode::Marking& n) __attribute__((always_inline)) {
-      auto try_fire = [&](TransitionId t) __attribute__((always_inline)) {
-        if (!kernel.enabled(t, c)) return;
+      auto try_group = [&](std::uint32_t g) __attribute__((always_inline)) {
+        TransitionId t = NONE;
+        kernel.each_enabled(g, members + member_begin[g], members + member_begin[g + 1], c,
+                            [&](TransitionId u) __attribute__((always_inline)) {
+                              if (t == NONE) {
+                                t = u;
+                              } else {
+                                also[a++] = u;
+                              }
+                            });
+        if (t == NONE) return;
+        also_end[k] = a;
         kernel.fire(t, c, n);
         std::uint8_t* packed_next = bytes + k * stride;
         mode_.store(n, packed_next);
@@ -544,9 +614,9 @@ class Explorer {
         ++k;
       };
       mode_.for_each_marked(c, [&](PlaceId p) {
-        for (std::uint32_t i = watch_begin[p]; i < watch_begin[p + 1]; ++i) try_fire(watch_list[i]);
+        for (std::uint32_t i = watch_begin[p]; i < watch_begin[p + 1]; ++i) try_group(watch_list[i]);
       });
-      for (TransitionId t : watch_.always) try_fire(t);
+      for (std::uint32_t g : watch_.always) try_group(g);
     };
     if constexpr (std::is_trivially_copyable_v<typename Mode::Marking>) {
       // Copies whose address never escapes: the compiler keeps a bit-set marking in registers.
@@ -557,6 +627,7 @@ class Explorer {
       expand(cur, next);
     }
     out.count = k;
+    out.also_count = a;
   }
 
   /// The successors one worker made for a slice of states, with what it found of them in the store.
@@ -572,7 +643,7 @@ class Explorer {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     Batch& batch = out.successors;
-    batch.count = 0;
+    batch.clear();
     out.known.clear();
     out.begin.clear();
     out.overflow = false;
@@ -666,8 +737,8 @@ class Explorer {
                 break;
               }
             }
-            if (!record(static_cast<StateId>(u), t, target, inserted, batch.bytes.data() + std::size_t{k} * stride,
-                        parents)) {
+            if (!record(static_cast<StateId>(u), t, batch.also_of(k), target, inserted,
+                        batch.bytes.data() + std::size_t{k} * stride, parents)) {
               stop = true;
               break;
             }
@@ -802,6 +873,52 @@ class BitMode {
 
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
   [[nodiscard]] std::vector<std::uint64_t> zobrist_keys() const { return keys_; }
+  /// Per group of transitions, the places all of its members need marked and need empty, and, when each member
+  /// needs just one place more and no two the same (a guard unfolded per value it reads), which member that
+  /// place enables: the marked ones among those places then name the enabled members without testing each.
+  void use_groups(const std::vector<std::uint32_t>& member_begin, const std::vector<TransitionId>& members) {
+    const std::size_t groups = member_begin.size() - 1;
+    const std::size_t span = 2 * std::size_t{words_};
+    group_test_.assign(groups * span, ~std::uint64_t{0});
+    pick_mask_.assign(groups * words_, 0);
+    pick_low_.assign(groups, 0);
+    pick_offset_.assign(groups, NO_PICK);
+    for (std::size_t g = 0; g < groups; ++g) {
+      std::uint64_t* common = group_test_.data() + g * span;
+      for (std::uint32_t i = member_begin[g]; i < member_begin[g + 1]; ++i) {
+        for (std::size_t k = 0; k < span; ++k) common[k] &= test_[std::size_t{members[i]} * span + k];
+      }
+      if (member_begin[g + 1] - member_begin[g] < 2) continue;
+      std::vector<std::pair<PlaceId, TransitionId>> picked;
+      for (std::uint32_t i = member_begin[g]; i < member_begin[g + 1]; ++i) {
+        const std::uint64_t* own = test_.data() + std::size_t{members[i]} * span;
+        std::uint32_t extra = 0;
+        PlaceId place = 0;
+        for (std::uint32_t k = 0; k < words_; ++k) {
+          const std::uint64_t need = own[k] & ~common[k];
+          extra += static_cast<std::uint32_t>(__builtin_popcountll(need)) +
+                   static_cast<std::uint32_t>(__builtin_popcountll(own[words_ + k] & ~common[words_ + k]));
+          if (need != 0) place = k * 64 + static_cast<PlaceId>(__builtin_ctzll(need));
+        }
+        if (extra != 1 || (own[place / 64] & ~common[place / 64]) == 0) break;
+        picked.emplace_back(place, members[i]);
+      }
+      if (picked.size() != member_begin[g + 1] - member_begin[g]) continue;
+      std::sort(picked.begin(), picked.end());
+      const PlaceId low = picked.front().first;
+      const PlaceId high = picked.back().first;
+      bool distinct = high - low < 1024;
+      for (std::size_t i = 1; i < picked.size() && distinct; ++i) distinct = picked[i].first != picked[i - 1].first;
+      if (!distinct) continue;
+      pick_low_[g] = low;
+      pick_offset_[g] = static_cast<std::uint32_t>(pick_table_.size());
+      pick_table_.resize(pick_table_.size() + (high - low + 1), NONE);
+      for (const auto& [place, t] : picked) {
+        pick_table_[pick_offset_[g] + place - low] = t;
+        pick_mask_[g * words_ + place / 64] |= std::uint64_t{1} << (place % 64);
+      }
+    }
+  }
   void encode_initial(std::uint8_t* out) const {
     for (std::size_t p = 0; p < initial_.size(); ++p) {
       if (initial_[p] != 0) out[p / 8] = static_cast<std::uint8_t>(out[p / 8] | (1U << (p % 8)));
@@ -831,6 +948,11 @@ class BitMode {
   /// stores (which may alias anything, so a vector's data pointer would be loaded again after each).
   struct Kernel {
     const std::uint64_t* test;  ///< per transition: need, then forbid
+    const std::uint64_t* group_test;  ///< per group: what all of its members need, then forbid
+    const std::uint64_t* pick_mask;   ///< per group: the places that each enable one member (none: test each)
+    const PlaceId* pick_low;
+    const std::uint32_t* pick_offset;  ///< per group into pick_table, whose entry place - pick_low is the member
+    const TransitionId* pick_table;
     const std::uint64_t* clear;
     const std::uint64_t* set;
     const std::uint64_t* delta;
@@ -844,8 +966,35 @@ class BitMode {
         return words_;
       }
     }
-    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
-      const std::uint64_t* need = test + std::size_t{t} * 2 * words();
+    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const { return passes(test + std::size_t{t} * 2 * words(), m); }
+    /// Calls f with each enabled member of group g ([first, last)).
+    template <typename F>
+    void each_enabled(std::uint32_t g, const TransitionId* first, const TransitionId* last, const Marking& m,
+                      F&& f) const {
+      if (last - first == 1) {
+        if (enabled(*first, m)) f(*first);
+        return;
+      }
+      // What every member needs, tested once: the group of a process that is elsewhere fails here.
+      if (!passes(group_test + std::size_t{g} * 2 * words(), m)) return;
+      if (pick_offset[g] == NO_PICK) {
+        for (; first != last; ++first) {
+          if (enabled(*first, m)) f(*first);
+        }
+        return;
+      }
+      const std::uint64_t* mask = pick_mask + std::size_t{g} * words();
+      const TransitionId* table = pick_table + pick_offset[g] - pick_low[g];
+      for (std::uint32_t k = 0; k < words(); ++k) {
+        std::uint64_t hits = m.w[k] & mask[k];
+        while (hits != 0) {
+          const auto b = static_cast<std::uint32_t>(__builtin_ctzll(hits));
+          hits &= hits - 1;
+          f(table[k * 64 + b]);
+        }
+      }
+    }
+    [[nodiscard]] bool passes(const std::uint64_t* need, const Marking& m) const {
       const std::uint64_t* forbid = need + words();
       if constexpr (W != 0) {
         std::uint64_t bad = 0;
@@ -872,7 +1021,9 @@ class BitMode {
     [[nodiscard]] std::uint64_t hash_delta(TransitionId t) const { return delta[t]; }
   };
   [[nodiscard]] Kernel kernel() const {
-    return {test_.data(), clear_.data(), set_.data(), delta_.data(), words_, overflow_check_};
+    return {test_.data(),      group_test_.data(), pick_mask_.data(), pick_low_.data(), pick_offset_.data(),
+            pick_table_.data(), clear_.data(),      set_.data(),       delta_.data(),    words_,
+            overflow_check_};
   }
 
  private:
@@ -888,6 +1039,12 @@ class BitMode {
   }
 
   std::vector<std::uint64_t> test_, clear_, set_;
+  static constexpr std::uint32_t NO_PICK = UINT32_MAX;
+  std::vector<std::uint64_t> group_test_;
+  std::vector<std::uint64_t> pick_mask_;
+  std::vector<PlaceId> pick_low_;
+  std::vector<std::uint32_t> pick_offset_;
+  std::vector<TransitionId> pick_table_;
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint64_t> delta_;
   bool overflow_check_ = false;
@@ -899,6 +1056,7 @@ class CountMode {
   static constexpr bool NEEDS_PARENTS = true;
   static constexpr bool INCREMENTAL_HASH = false;
   static std::vector<std::uint64_t> zobrist_keys() { return {}; }
+  static void use_groups(const std::vector<std::uint32_t>& /*member_begin*/, const std::vector<TransitionId>& /*members*/) {}
   struct Marking {
     std::vector<std::uint32_t> c;
   };
@@ -962,6 +1120,13 @@ class CountMode {
   struct Kernel {
     const CountMode* mode;
     [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const { return mode->enabled(t, m); }
+    template <typename F>
+    void each_enabled(std::uint32_t /*g*/, const TransitionId* first, const TransitionId* last, const Marking& m,
+                      F&& f) const {
+      for (; first != last; ++first) {
+        if (enabled(*first, m)) f(*first);
+      }
+    }
     void fire(TransitionId t, const Marking& m, Marking& out) const { mode->fire(t, m, out); }
     [[nodiscard]] static std::uint64_t hash_delta(TransitionId /*t*/) { return 0; }
   };
