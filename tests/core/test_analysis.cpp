@@ -268,6 +268,64 @@ transitions:
   EXPECT_EQ(sut.max_tokens_per_place.at("a"), 4U);
 }
 
+// Transitions with the same inputs and outputs make one successor in the explorer, with an arc for each enabled
+// member: `go_*` each need one place more (their enabled members are read off the marking), `back_*` differ in
+// more than one (each is tested), `weighted_*` are a group of the count store, and `gated_*` differ by place gates.
+TEST(Analysis, TransitionsWithTheSameEffectGiveOneSuccessorAndAnArcEach) {
+  const std::string places = R"(
+places:
+  - {id: idle, tokens: 1}
+  - busy
+  - {id: r1, tokens: 1}
+  - r2
+  - {id: r3, tokens: 1}
+  - flip
+  - more
+transitions:
+  - {id: go_1, in: [idle], read: [r1], out: [busy]}
+  - {id: go_2, in: [idle], read: [r2], out: [busy]}
+  - {id: go_3, in: [idle], read: [r3], out: [busy]}
+  - {id: back_a, in: [busy], read: [r1, r3], out: [idle]}
+  - {id: back_b, in: [busy], read: [r3], out: [idle]}
+  - {id: back_c, in: [busy], out: [idle]}
+  - {id: to_r2, in: [r1], out: [r2]}
+  - {id: to_r1, in: [r2], out: [r1]}
+  - {id: gated_1, in: [r3], out: [flip], permissive: ["place:busy"]}
+  - {id: gated_2, in: [r3], out: [flip], inhibitive: ["place:r2"]}
+  - {id: unflip, in: [flip], out: [r3]}
+)";
+  for (const Semantics sem : {Semantics::CE, Semantics::PT}) {
+    const Net net = net_from(std::string(sem == Semantics::PT ? "semantics: pt\n" : "") + places);
+    const auto sut = analyse(net, sem);
+    const auto brute = brute_force(net, sem);
+    EXPECT_EQ(sut.states, brute.states) << to_string(sem);
+    EXPECT_EQ(sut.edges, brute.edges) << to_string(sem);
+    EXPECT_EQ(sut.deadlock_count, brute.dead) << to_string(sem);
+    // Every member fires somewhere, so each has arcs of its own in the graph.
+    EXPECT_TRUE(*sut.quasi_live) << to_string(sem);
+    EXPECT_EQ(*sut.dead_transitions, std::vector<std::string>{}) << to_string(sem);
+    EXPECT_TRUE(*sut.live) << to_string(sem);
+  }
+  const Net weighted = net_from(R"(
+semantics: pt
+places:
+  - {id: a, tokens: 2}
+  - {id: b, tokens: 1}
+  - c
+  - never
+transitions:
+  - {id: weighted_1, in: [{place: a, weight: 2}], read: [b], out: [c]}
+  - {id: weighted_2, in: [{place: a, weight: 2}], out: [c]}
+  - {id: weighted_3, in: [{place: a, weight: 2}], read: [never], out: [c]}
+  - {id: undo, in: [c], out: [{place: a, weight: 2}]}
+)");
+  const auto sut = analyse(weighted, Semantics::PT);
+  const auto brute = brute_force(weighted, Semantics::PT);
+  EXPECT_EQ(sut.states, brute.states);
+  EXPECT_EQ(sut.edges, brute.edges);
+  EXPECT_EQ(*sut.dead_transitions, (std::vector<std::string>{"weighted_3"}));
+}
+
 TEST(Analysis, JsonHasTheKeysOfTheIssue) {
   const std::string sut = to_json(analyse(net_from(FIG9), Semantics::CE));
   for (const char* key : {"states", "edges", "max_tokens_per_place", "max_tokens_per_marking", "safe", "partial",
