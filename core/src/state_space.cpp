@@ -1,10 +1,12 @@
 // Breadth-first exploration over packed markings. The store is the queue: states are numbered in the order
 // they are found and expanded in that order, so the numbering is the BFS order and parents give shortest paths.
 //
-// Speed comes from three things: (1) enabledness is tested only for the transitions "watched" by a marked
+// Speed comes from four things: (1) enabledness is tested only for the transitions "watched" by a marked
 // place (each transition is watched by one of its input or read places, so an unmarked sentinel rules it out
-// without looking at the others), (2) markings are fixed-size words on the stack, never heap vectors, and
-// (3) a flat open-addressing table of 32-bit state numbers over a chunked array of packed markings.
+// without looking at the others), (2) transitions with the same inputs and outputs make one successor, looked up
+// once, with an arc for each enabled member, (3) markings are fixed-size words on the stack, never heap vectors,
+// and (4) a flat open-addressing table of 32-bit state numbers over packed markings on huge pages, whose lookups
+// are prefetched one state ahead.
 #include "cellnet/core/state_space.hpp"
 
 #include <sys/mman.h>
@@ -15,9 +17,9 @@
 #include <barrier>
 #include <cstring>
 #include <map>
-#include <tuple>
 #include <new>
 #include <thread>
+#include <tuple>
 #include <type_traits>
 #include <unordered_set>
 
@@ -99,7 +101,9 @@ class MarkingArena {
   explicit MarkingArena(std::size_t wanted) {
     const long pages = sysconf(_SC_PHYS_PAGES);
     const long page = sysconf(_SC_PAGESIZE);
-    if (pages > 0 && page > 0) wanted = std::min(wanted, static_cast<std::size_t>(pages) * static_cast<std::size_t>(page));
+    if (pages > 0 && page > 0) {
+      wanted = std::min(wanted, static_cast<std::size_t>(pages) * static_cast<std::size_t>(page));
+    }
     for (std::size_t bytes = round_up(wanted); bytes >= MIN_RESERVE; bytes /= 2) {
       void* p = mmap(nullptr, bytes + HUGE_PAGE, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE,
                      -1, 0);
@@ -136,7 +140,9 @@ class MarkingArena {
   static constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
   static constexpr std::size_t MIN_RESERVE = 64U * HUGE_PAGE;
   static constexpr std::size_t SLACK = 8;
-  static std::size_t round_up(std::size_t bytes) { return std::max(MIN_RESERVE, (bytes + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE); }
+  static std::size_t round_up(std::size_t bytes) {
+    return std::max(MIN_RESERVE, (bytes + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE);
+  }
   std::uint8_t* mapping_ = nullptr;
   std::size_t mapped_ = 0;
   std::uint8_t* base_ = nullptr;
@@ -893,7 +899,8 @@ class BitMode {
   explicit BitMode(const CompiledNet& net)
       : words_(static_cast<std::uint32_t>(std::max<std::size_t>((net.place_count() + 63) / 64, 1))),
         stride_(static_cast<std::uint32_t>((net.place_count() + 7) / 8)),
-        last_word_(stride_ == 0 ? 0 : stride_ % 8 == 0 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * (stride_ % 8))) - 1),
+        last_word_(stride_ % 8 == 0 ? (stride_ == 0 ? 0 : ~std::uint64_t{0})
+                                    : (std::uint64_t{1} << (8 * (stride_ % 8))) - 1),
         initial_(net.initial) {
     const std::size_t nt = net.transition_count();
     // need and forbid of one transition side by side: one cache line holds everything its test reads.
@@ -1043,7 +1050,9 @@ class BitMode {
         return words_;
       }
     }
-    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const { return passes(test + std::size_t{t} * 2 * words(), m); }
+    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
+      return passes(test + std::size_t{t} * 2 * words(), m);
+    }
     /// Calls f with each enabled member of group g ([first, last)).
     template <typename F>
     __attribute__((always_inline)) void each_enabled(std::uint32_t g, const TransitionId* first,
@@ -1134,7 +1143,8 @@ class CountMode {
   static constexpr bool NEEDS_PARENTS = true;
   static constexpr bool INCREMENTAL_HASH = false;
   static std::vector<std::uint64_t> zobrist_keys() { return {}; }
-  static void use_groups(const std::vector<std::uint32_t>& /*member_begin*/, const std::vector<TransitionId>& /*members*/) {}
+  static void use_groups(const std::vector<std::uint32_t>& /*member_begin*/,
+                         const std::vector<TransitionId>& /*members*/) {}
   struct Marking {
     std::vector<std::uint32_t> c;
   };
