@@ -306,21 +306,22 @@ class StateSpace::Store {
     PageBuffer bigger_buffer(slots * sizeof(std::uint32_t));
     auto* bigger = reinterpret_cast<std::uint32_t*>(bigger_buffer.data());
     const std::size_t mask = slots - 1;
-    // Rehash in small batches: hash and prefetch a batch's slots, then place them (hides the cache misses).
-    constexpr std::uint64_t BATCH = 16;
-    std::uint64_t hashes[BATCH];
-    for (std::uint64_t first = 0; first < size_; first += BATCH) {
-      const std::uint64_t count = std::min(BATCH, size_ - first);
-      for (std::uint64_t i = 0; i < count; ++i) {
-        hashes[i] = hash(at(static_cast<StateId>(first + i)));
-        __builtin_prefetch(&bigger[hashes[i] & mask], 1);
-      }
-      for (std::uint64_t i = 0; i < count; ++i) {
-        const std::uint64_t h = hashes[i];
-        std::size_t slot = h & mask;
-        while (bigger[slot] != 0) slot = (slot + 1) & mask;
-        bigger[slot] = (static_cast<std::uint32_t>(h >> 58) << ID_BITS) | static_cast<std::uint32_t>(first + i + 1);
-      }
+    // Each state's slot is prefetched AHEAD states before it is placed: the random writes into the new table
+    // then overlap instead of waiting one after the other.
+    constexpr std::uint64_t AHEAD = 64;
+    std::uint64_t hashes[AHEAD];
+    auto hash_of = [&](std::uint64_t s) {
+      const std::uint64_t h = hash(at(static_cast<StateId>(s)));
+      __builtin_prefetch(&bigger[h & mask], 1);
+      hashes[s % AHEAD] = h;
+    };
+    for (std::uint64_t s = 0; s < std::min(AHEAD, size_); ++s) hash_of(s);
+    for (std::uint64_t s = 0; s < size_; ++s) {
+      const std::uint64_t h = hashes[s % AHEAD];
+      if (s + AHEAD < size_) hash_of(s + AHEAD);
+      std::size_t slot = h & mask;
+      while (bigger[slot] != 0) slot = (slot + 1) & mask;
+      bigger[slot] = (static_cast<std::uint32_t>(h >> 58) << ID_BITS) | static_cast<std::uint32_t>(s + 1);
     }
     table_ = std::move(bigger_buffer);
     slots_ = slots;
