@@ -92,21 +92,22 @@ class PageBuffer {
   std::size_t bytes_ = 0;
 };
 
-/// Address space for the stored markings, reserved once and backed only as it is written. Chunks taken from it
-/// lie end to end, so beyond its first 2 MiB huge pages cover them: a lookup's random read of a stored marking
-/// then seldom misses the TLB (10 to 20 % faster on the benchmark models than separately mapped chunks).
+/// Address space for the stored markings, reserved once (inaccessible, so it costs no commit charge even under
+/// strict overcommit) and made writable chunk by chunk; pages are backed only as they are written. Chunks taken
+/// from it lie end to end, so beyond its first 2 MiB huge pages cover them: a lookup's random read of a stored
+/// marking then seldom misses the TLB (10 to 20 % faster on the benchmark models than separately mapped chunks).
 class MarkingArena {
  public:
   /// Reserves up to `wanted` bytes (less when the system refuses that much; none at all is possible).
   explicit MarkingArena(std::size_t wanted) {
     const long pages = sysconf(_SC_PHYS_PAGES);
     const long page = sysconf(_SC_PAGESIZE);
+    if (page > 0) page_ = static_cast<std::size_t>(page);
     if (pages > 0 && page > 0) {
       wanted = std::min(wanted, static_cast<std::size_t>(pages) * static_cast<std::size_t>(page));
     }
     for (std::size_t bytes = round_up(wanted); bytes >= MIN_RESERVE; bytes /= 2) {
-      void* p = mmap(nullptr, bytes + HUGE_PAGE, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE,
-                     -1, 0);
+      void* p = mmap(nullptr, bytes + HUGE_PAGE, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
       if (p == MAP_FAILED) continue;
       mapping_ = static_cast<std::uint8_t*>(p);
       mapped_ = bytes + HUGE_PAGE;
@@ -123,14 +124,23 @@ class MarkingArena {
   MarkingArena(const MarkingArena&) = delete;
   MarkingArena& operator=(const MarkingArena&) = delete;
 
-  /// The next `bytes` of the reservation (readable 8 bytes past them), or nullptr when it is used up.
+  /// The next `bytes` of the reservation (readable 8 bytes past them), or nullptr when it is used up or the
+  /// system refuses to make them writable.
   std::uint8_t* take(std::size_t bytes) {
     if (mapping_ == nullptr || capacity_ - used_ < bytes + SLACK) return nullptr;
+    // Past the first huge page, whole huge pages: a fault fills one only when all of it is writable.
+    const std::size_t unit = used_ + bytes + SLACK > HUGE_PAGE ? HUGE_PAGE : page_;
+    const std::size_t end = std::min(capacity_, (used_ + bytes + SLACK + unit - 1) / unit * unit);
+    if (end > writable_) {
+      if (mprotect(base_ + writable_, end - writable_, PROT_READ | PROT_WRITE) != 0) return nullptr;
+      writable_ = end;
+    }
     std::uint8_t* p = base_ + used_;
     used_ += bytes;
     return p;
   }
-  /// Memory backing the first `written` bytes: whole 4 KiB pages, and whole huge pages past the first.
+  /// About the memory backing the first `written` bytes: whole 4 KiB pages, and whole huge pages past the first
+  /// (at most 2 MiB too many when the system gives no huge pages).
   [[nodiscard]] static std::size_t resident(std::size_t written) {
     const std::size_t unit = written > HUGE_PAGE ? HUGE_PAGE : 4096;
     return (written + unit - 1) / unit * unit;
@@ -148,6 +158,8 @@ class MarkingArena {
   std::uint8_t* base_ = nullptr;
   std::size_t capacity_ = 0;
   std::size_t used_ = 0;
+  std::size_t writable_ = 0;
+  std::size_t page_ = 4096;  // mprotect's unit
 };
 
 }  // namespace detail
@@ -382,7 +394,7 @@ struct Watch {
   std::vector<std::uint32_t> list;    // groups watched by the place
   std::vector<std::uint32_t> always;  // groups with no input, read or place gate to watch
   std::vector<std::uint32_t> member_begin;  // per group, into members (plus one end)
-  std::vector<TransitionId> members;        // a group's transitions in id order
+  std::vector<TransitionId> members;        // a group's transitions in id order (see each_enabled for theirs)
 };
 
 std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::string, bool>& fixed) {
@@ -408,24 +420,14 @@ std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::s
 Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
   const std::size_t np = net.place_count();
   constexpr std::uint32_t NO_SENTINEL = UINT32_MAX;
-  // A group's members share their sentinel as well as their effect, so a group is watched as one.
-  using Arcs = std::vector<std::pair<PlaceId, std::uint32_t>>;
-  auto arcs_of = [](const std::vector<WeightedPlace>& arcs) {
-    Arcs out;
-    for (const auto& a : arcs) out.emplace_back(a.place, a.weight);
-    std::sort(out.begin(), out.end());
-    return out;
-  };
-  std::map<std::tuple<std::uint32_t, Arcs, Arcs>, std::uint32_t> group_of;
-  std::vector<std::vector<TransitionId>> groups;
-  std::vector<std::uint32_t> sentinel_of;
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
-    if (blocked[t]) continue;
+  // The best sentinel is a place that is seldom marked. Shared variables and resources usually start marked
+  // and stay marked most of the time, local control states do not: prefer an initially empty place. Only places
+  // `usable` says every member of the group needs are candidates, so that one sentinel serves the whole group.
+  auto sentinel_of = [&](TransitionId t, const auto& usable) {
     std::int64_t sentinel = -1;
-    // The best sentinel is a place that is seldom marked. Shared variables and resources usually start
-    // marked and stay marked most of the time, local control states do not: prefer an initially empty place.
     for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
       for (const auto& a : *arcs) {
+        if (!usable(a.place)) continue;
         if (sentinel < 0 || (net.initial[a.place] == 0 && net.initial[static_cast<std::size_t>(sentinel)] != 0)) {
           sentinel = a.place;
         }
@@ -433,30 +435,80 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
     }
     if (sentinel < 0) {
       for (const auto& g : net.permissive[t]) {
-        if (g.kind == GateKind::PLACE) {
+        if (g.kind == GateKind::PLACE && usable(g.index)) {
           sentinel = g.index;
           break;
         }
       }
     }
-    const std::uint32_t watched = sentinel < 0 ? NO_SENTINEL : static_cast<std::uint32_t>(sentinel);
-    auto [it, fresh] = group_of.try_emplace({watched, arcs_of(net.inputs[t]), arcs_of(net.outputs[t])},
-                                            static_cast<std::uint32_t>(groups.size()));
-    if (fresh) {
-      groups.emplace_back();
-      sentinel_of.push_back(watched);
+    return sentinel < 0 ? NO_SENTINEL : static_cast<std::uint32_t>(sentinel);
+  };
+  // Transitions by effect (inputs and outputs), in the order of their first member.
+  using Arcs = std::vector<std::pair<PlaceId, std::uint32_t>>;
+  auto arcs_of = [](const std::vector<WeightedPlace>& arcs) {
+    Arcs out;
+    for (const auto& a : arcs) out.emplace_back(a.place, a.weight);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  std::map<std::pair<Arcs, Arcs>, std::uint32_t> effect_of;
+  std::vector<std::vector<TransitionId>> effects;
+  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    if (blocked[t]) continue;
+    auto [it, fresh] = effect_of.try_emplace({arcs_of(net.inputs[t]), arcs_of(net.outputs[t])},
+                                             static_cast<std::uint32_t>(effects.size()));
+    if (fresh) effects.emplace_back();
+    effects[it->second].push_back(t);
+  }
+  // One group per effect, watched on a place all its members need; an effect without one (members without a
+  // common input, say) makes a group per sentinel of its members.
+  std::vector<std::vector<TransitionId>> groups;
+  std::vector<std::uint32_t> watched;
+  std::vector<std::uint32_t> needed_by(np, 0);  // members of the effect at hand that need the place
+  std::vector<std::int64_t> counted(np, -1);    // the last member counted for the place
+  for (const auto& members : effects) {
+    std::vector<PlaceId> touched;
+    for (const TransitionId t : members) {
+      auto need = [&](PlaceId p) {
+        if (counted[p] == static_cast<std::int64_t>(t)) return;
+        counted[p] = t;
+        if (needed_by[p]++ == 0) touched.push_back(p);
+      };
+      for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
+        for (const auto& a : *arcs) need(a.place);
+      }
+      for (const auto& g : net.permissive[t]) {
+        if (g.kind == GateKind::PLACE) need(g.index);
+      }
     }
-    groups[it->second].push_back(t);
+    const std::uint32_t shared =
+        sentinel_of(members.front(), [&](PlaceId p) { return needed_by[p] == members.size(); });
+    if (shared != NO_SENTINEL || members.size() == 1) {
+      groups.push_back(members);
+      watched.push_back(shared);
+    } else {
+      std::map<std::uint32_t, std::size_t> group_on;
+      for (const TransitionId t : members) {
+        const std::uint32_t own = sentinel_of(t, [](PlaceId) { return true; });
+        auto [it, fresh] = group_on.try_emplace(own, groups.size());
+        if (fresh) {
+          groups.emplace_back();
+          watched.push_back(own);
+        }
+        groups[it->second].push_back(t);
+      }
+    }
+    for (const PlaceId p : touched) needed_by[p] = 0;
   }
   Watch w;
   std::vector<std::vector<std::uint32_t>> per(np);
   for (std::uint32_t g = 0; g < groups.size(); ++g) {
     w.member_begin.push_back(static_cast<std::uint32_t>(w.members.size()));
     w.members.insert(w.members.end(), groups[g].begin(), groups[g].end());
-    if (sentinel_of[g] == NO_SENTINEL) {
+    if (watched[g] == NO_SENTINEL) {
       w.always.push_back(g);
     } else {
-      per[sentinel_of[g]].push_back(g);
+      per[watched[g]].push_back(g);
     }
   }
   w.member_begin.push_back(static_cast<std::uint32_t>(w.members.size()));
@@ -491,9 +543,9 @@ bool bit_store_possible(const CompiledNet& net) {
   return true;
 }
 
-struct Overflow {};
+struct Overflow {};  // a firing would put a second token in a place: the bit store does not fit
 
-constexpr TransitionId NONE = UINT32_MAX;  // a firing would put a second token in a place: the bit store does not fit
+constexpr TransitionId NONE = UINT32_MAX;  // no transition (yet): a group without an enabled member, a gap in a table
 
 }  // namespace
 
@@ -610,8 +662,8 @@ class Explorer {
   }
 
   /// Successor markings packed `stride` apart (with 8 bytes of slack), their hashes and the transitions fired
-  /// (the first member of a group, then in `also` its other enabled members); the first `count` entries are
-  /// valid. Grown, never shrunk: the search writes by index.
+  /// (a group's first enabled member in `each_enabled`'s order, the parent of a new state; then in `also` its
+  /// other enabled members); the first `count` entries are valid. Grown, never shrunk: the search writes by index.
   struct Batch {
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> hashes;
@@ -1054,7 +1106,8 @@ class BitMode {
     [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
       return passes(test + std::size_t{t} * 2 * words(), m);
     }
-    /// Calls f with each enabled member of group g ([first, last)).
+    /// Calls f with each enabled member of group g ([first, last)): in id order, or for a group read off the
+    /// marking in the order of the places that enable its members.
     template <typename F>
     __attribute__((always_inline)) void each_enabled(std::uint32_t g, const TransitionId* first,
                                                      const TransitionId* last, const Marking& m, F&& f) const {
@@ -1071,13 +1124,14 @@ class BitMode {
         return;
       }
       const std::uint64_t* mask = pick_mask + std::size_t{g} * words();
-      const TransitionId* table = pick_table + pick_offset[g] - pick_low[g];
+      const TransitionId* table = pick_table + pick_offset[g];
+      const PlaceId low = pick_low[g];
       for (std::uint32_t k = 0; k < words(); ++k) {
         std::uint64_t hits = m.w[k] & mask[k];
         while (hits != 0) {
           const auto b = static_cast<std::uint32_t>(__builtin_ctzll(hits));
           hits &= hits - 1;
-          f(table[k * 64 + b]);
+          f(table[k * 64 + b - low]);
         }
       }
     }

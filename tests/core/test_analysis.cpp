@@ -269,8 +269,9 @@ transitions:
 }
 
 // Transitions with the same inputs and outputs make one successor in the explorer, with an arc for each enabled
-// member: `go_*` each need one place more (their enabled members are read off the marking), `back_*` differ in
-// more than one (each is tested), `weighted_*` are a group of the count store, and `gated_*` differ by place gates.
+// member: `go_*` each need one place more (their enabled members are read off the marking, though go_2's read
+// place starts empty), `back_*` differ in more than one (each is tested), `gated_*` differ by place gates, and
+// `weighted_*` are a group of the count store. Two threads give the same answers.
 TEST(Analysis, TransitionsWithTheSameEffectGiveOneSuccessorAndAnArcEach) {
   const std::string places = R"(
 places:
@@ -305,6 +306,12 @@ transitions:
     EXPECT_TRUE(*sut.quasi_live) << to_string(sem);
     EXPECT_EQ(*sut.dead_transitions, std::vector<std::string>{}) << to_string(sem);
     EXPECT_TRUE(*sut.live) << to_string(sem);
+    AnalysisOptions two;
+    two.threads = 2;
+    const auto parallel = analyse(net, sem, two);
+    EXPECT_EQ(parallel.states, sut.states) << to_string(sem);
+    EXPECT_EQ(parallel.edges, sut.edges) << to_string(sem);
+    EXPECT_EQ(*parallel.dead_transitions, std::vector<std::string>{}) << to_string(sem);
   }
   const Net weighted = net_from(R"(
 semantics: pt
