@@ -10,7 +10,8 @@
 namespace cellnet::core {
 namespace {
 
-/// The carrying task split between the arm and the mobile robot, composed: 63,504 states, handshakes in flight.
+/// The carrying task split between the arm and the mobile robot, composed: 2,170,368 states and 17 million arcs,
+/// handshakes in flight.
 std::shared_ptr<const CompiledNet> composed_carrying() {
   auto loaded = load_net(test::source_path("nets/carrying.yaml"));
   EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
@@ -45,7 +46,13 @@ void expect_same_graph(const StateSpace& a, const StateSpace& b) {
     a.marking(s, ma);
     b.marking(s, mb);
     ASSERT_EQ(ma, mb) << "state " << s;
-    ASSERT_EQ(a.witness(s), b.witness(s)) << "state " << s;
+    // The same tree gives every state the same witness; a few are rebuilt whole as well (each costs its depth).
+    if (s == 0) continue;
+    ASSERT_EQ(a.parent(s), b.parent(s)) << "state " << s;
+    ASSERT_EQ(a.parent_transition(s), b.parent_transition(s)) << "state " << s;
+    if (s % 1024 == 0 || s + 1 == a.state_count()) {
+      ASSERT_EQ(a.witness(s), b.witness(s)) << "state " << s;
+    }
   }
   for (StateId s = 0; s < a.expanded_count(); ++s) {
     ASSERT_EQ(a.edge_begin(s), b.edge_begin(s));
@@ -56,12 +63,13 @@ void expect_same_graph(const StateSpace& a, const StateSpace& b) {
   }
 }
 
+// Its first 200,000 states: the whole graph takes seconds per search, a minute under ASan, and adds no case.
 TEST(ParallelExploration, TwoAndThreeThreadsGiveTheGraphOfOneThread) {
   const auto net = composed_carrying();
-  const StateSpace one = explore_with(*net, 1);
-  ASSERT_GT(one.state_count(), 10000U);
-  expect_same_graph(one, explore_with(*net, 2));
-  expect_same_graph(one, explore_with(*net, 3));
+  const StateSpace one = explore_with(*net, 1, 200'000);
+  ASSERT_EQ(one.state_count(), 200'000U);
+  expect_same_graph(one, explore_with(*net, 2, 200'000));
+  expect_same_graph(one, explore_with(*net, 3, 200'000));
 }
 
 TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {

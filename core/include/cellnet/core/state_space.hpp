@@ -65,6 +65,10 @@ class StateSpace {
   void marking(StateId state, std::vector<std::uint32_t>& out) const;
   /// Shortest firing sequence from the initial marking (needs keep_parents).
   [[nodiscard]] std::vector<TransitionId> witness(StateId state) const;
+  /// The breadth-first tree behind the witnesses: state s (not 0) was first reached from parent(s) by firing
+  /// parent_transition(s) (needs keep_parents).
+  [[nodiscard]] StateId parent(StateId state) const { return parent_[state]; }
+  [[nodiscard]] TransitionId parent_transition(StateId state) const { return parent_transition_[state]; }
   /// True when the transition never can fire because fixed gates contradict it.
   [[nodiscard]] bool gate_blocked(TransitionId t) const { return gate_blocked_[t]; }
 
