@@ -18,6 +18,7 @@
 #include <cstring>
 #include <map>
 #include <new>
+#include <span>
 #include <thread>
 #include <tuple>
 #include <type_traits>
@@ -58,12 +59,24 @@ inline std::uint64_t hash_bytes(const std::uint8_t* p, std::uint32_t n) {
 
 namespace detail {
 
+constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
+/// A bit-set marking is read and written a word at a time, so buffers of markings stay accessible this many bytes
+/// past the last one.
+constexpr std::size_t MARKING_SLACK = 8;
+
+/// `bytes` rounded up to what the kernel backs them with: whole 4 KiB pages up to one huge page, whole huge pages
+/// beyond (where the memory is advised to be on them).
+inline std::size_t backed_bytes(std::size_t bytes) {
+  const std::size_t unit = bytes > HUGE_PAGE ? HUGE_PAGE : 4096;
+  return (bytes + unit - 1) / unit * unit;
+}
+
 /// Zeroed memory straight from mmap, on transparent huge pages when large: the table and the markings are
 /// touched at random, and with 4 KiB pages nearly every probe would also miss the TLB.
 class PageBuffer {
  public:
   PageBuffer() = default;
-  explicit PageBuffer(std::size_t bytes) : bytes_(round_up(bytes)) {
+  explicit PageBuffer(std::size_t bytes) : bytes_(backed_bytes(bytes)) {
     void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) throw std::bad_alloc{};
     if (bytes_ >= HUGE_PAGE) madvise(p, bytes_, MADV_HUGEPAGE);
@@ -83,11 +96,6 @@ class PageBuffer {
   [[nodiscard]] std::uint8_t* data() const { return data_; }
 
  private:
-  static constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
-  static std::size_t round_up(std::size_t bytes) {
-    const std::size_t unit = bytes >= HUGE_PAGE ? HUGE_PAGE : 4096;
-    return (bytes + unit - 1) / unit * unit;
-  }
   std::uint8_t* data_ = nullptr;
   std::size_t bytes_ = 0;
 };
@@ -127,10 +135,10 @@ class MarkingArena {
   /// The next `bytes` of the reservation (readable 8 bytes past them), or nullptr when it is used up or the
   /// system refuses to make them writable.
   std::uint8_t* take(std::size_t bytes) {
-    if (mapping_ == nullptr || capacity_ - used_ < bytes + SLACK) return nullptr;
+    if (mapping_ == nullptr || capacity_ - used_ < bytes + MARKING_SLACK) return nullptr;
     // Past the first huge page, whole huge pages: a fault fills one only when all of it is writable.
-    const std::size_t unit = used_ + bytes + SLACK > HUGE_PAGE ? HUGE_PAGE : page_;
-    const std::size_t end = std::min(capacity_, (used_ + bytes + SLACK + unit - 1) / unit * unit);
+    const std::size_t unit = used_ + bytes + MARKING_SLACK > HUGE_PAGE ? HUGE_PAGE : page_;
+    const std::size_t end = std::min(capacity_, (used_ + bytes + MARKING_SLACK + unit - 1) / unit * unit);
     if (end > writable_) {
       if (mprotect(base_ + writable_, end - writable_, PROT_READ | PROT_WRITE) != 0) return nullptr;
       writable_ = end;
@@ -139,17 +147,9 @@ class MarkingArena {
     used_ += bytes;
     return p;
   }
-  /// About the memory backing the first `written` bytes: whole 4 KiB pages, and whole huge pages past the first
-  /// (at most 2 MiB too many when the system gives no huge pages).
-  [[nodiscard]] static std::size_t resident(std::size_t written) {
-    const std::size_t unit = written > HUGE_PAGE ? HUGE_PAGE : 4096;
-    return (written + unit - 1) / unit * unit;
-  }
 
  private:
-  static constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
   static constexpr std::size_t MIN_RESERVE = 64U * HUGE_PAGE;
-  static constexpr std::size_t SLACK = 8;
   static std::size_t round_up(std::size_t bytes) {
     return std::max(MIN_RESERVE, (bytes + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE);
   }
@@ -166,6 +166,7 @@ class MarkingArena {
 
 namespace {
 
+using detail::MARKING_SLACK;
 using detail::MarkingArena;
 using detail::PageBuffer;
 
@@ -201,7 +202,8 @@ class StateSpace::Store {
     const std::size_t chunk = std::size_t{CHUNK_STATES} * stride_;
     const std::size_t in_arena = chunks_.size() - spare_chunks_.size();
     const std::size_t written = std::min<std::size_t>(size_ * stride_, in_arena * chunk);
-    return MarkingArena::resident(written) + spare_chunks_.size() * chunk + slots_ * sizeof(std::uint32_t);
+    // About what is backed: at most 2 MiB too many when the system gives no huge pages.
+    return detail::backed_bytes(written) + spare_chunks_.size() * chunk + slots_ * sizeof(std::uint32_t);
   }
   [[nodiscard]] std::uint64_t hash(const std::uint8_t* bytes) const {
     if (zobrist_.empty()) return hash_bytes(bytes, stride_);
@@ -278,7 +280,7 @@ class StateSpace::Store {
     const auto s = static_cast<StateId>(size_);
     if ((s >> CHUNK_SHIFT) >= chunks_.size()) {
       std::uint8_t* chunk = arena_.take(std::size_t{CHUNK_STATES} * stride_);
-      if (chunk == nullptr) chunk = spare_chunks_.emplace_back(std::size_t{CHUNK_STATES} * stride_ + 8).data();
+      if (chunk == nullptr) chunk = spare_chunks_.emplace_back(std::size_t{CHUNK_STATES} * stride_ + MARKING_SLACK).data();
       chunks_.push_back(chunk);
     }
     std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
@@ -642,15 +644,15 @@ class Explorer {
   /// Records the arc source -t-> target and those of the transitions `also` that make the same successor (and,
   /// for a new target, its parent: t); false when exploration must stop because the new marking shows the net
   /// unbounded.
-  bool record(StateId source, TransitionId t, std::pair<const TransitionId*, const TransitionId*> also, StateId target,
-              bool inserted, const std::uint8_t* bytes, bool parents) {
-    out_.edges_ += 1 + static_cast<std::uint64_t>(also.second - also.first);
+  bool record(StateId source, TransitionId t, std::span<const TransitionId> also, StateId target, bool inserted,
+              const std::uint8_t* bytes, bool parents) {
+    out_.edges_ += 1 + also.size();
     if (options_.keep_graph) {
       out_.edge_target_.push_back(target);
       out_.edge_transition_.push_back(t);
-      for (const TransitionId* u = also.first; u != also.second; ++u) {
+      for (const TransitionId u : also) {
         out_.edge_target_.push_back(target);
-        out_.edge_transition_.push_back(*u);
+        out_.edge_transition_.push_back(u);
       }
     }
     if (!inserted) return true;
@@ -661,7 +663,7 @@ class Explorer {
     return !(mode_.observe_new(bytes) && check_unbounded(target));
   }
 
-  /// Successor markings packed `stride` apart (with 8 bytes of slack), their hashes and the transitions fired
+  /// Successor markings packed `stride` apart (with MARKING_SLACK bytes past them), their hashes and the transitions fired
   /// (a group's first enabled member in `each_enabled`'s order, the parent of a new state; then in `also` its
   /// other enabled members); the first `count` entries are valid. Grown, never shrunk: the search writes by index.
   struct Batch {
@@ -677,15 +679,16 @@ class Explorer {
       also_count = 0;
     }
     /// The other members that entry k stands for.
-    [[nodiscard]] std::pair<const TransitionId*, const TransitionId*> also_of(std::size_t k) const {
-      return {also.data() + (k == 0 ? 0 : also_end[k - 1]), also.data() + also_end[k]};
+    [[nodiscard]] std::span<const TransitionId> also_of(std::size_t k) const {
+      const std::uint32_t first = k == 0 ? 0 : also_end[k - 1];
+      return {also.data() + first, also_end[k] - first};
     }
     /// Room for `more` successors and as many other members after those held now.
     void make_room(std::size_t more, std::size_t stride) {
       if (also_count + more > also.size()) also.resize(std::max(also_count + more, also.size() * 2));
       if (count + more <= fired.size()) return;
       const std::size_t n = std::max<std::size_t>(count + more, fired.size() * 2);
-      bytes.resize(n * stride + 8);
+      bytes.resize(n * stride + MARKING_SLACK);
       hashes.resize(n);
       fired.resize(n);
       also_end.resize(n);
@@ -1023,15 +1026,16 @@ class BitMode {
       std::vector<std::pair<PlaceId, TransitionId>> picked;
       for (std::uint32_t i = member_begin[g]; i < member_begin[g + 1]; ++i) {
         const std::uint64_t* own = test_.data() + std::size_t{members[i]} * span;
-        std::uint32_t extra = 0;
+        std::uint32_t needs = 0;    // places it needs marked that not every member needs
+        std::uint32_t forbids = 0;  // places it needs empty that not every member needs
         PlaceId place = 0;
         for (std::uint32_t k = 0; k < words_; ++k) {
           const std::uint64_t need = own[k] & ~common[k];
-          extra += static_cast<std::uint32_t>(__builtin_popcountll(need)) +
-                   static_cast<std::uint32_t>(__builtin_popcountll(own[words_ + k] & ~common[words_ + k]));
+          needs += static_cast<std::uint32_t>(__builtin_popcountll(need));
+          forbids += static_cast<std::uint32_t>(__builtin_popcountll(own[words_ + k] & ~common[words_ + k]));
           if (need != 0) place = k * 64 + static_cast<PlaceId>(__builtin_ctzll(need));
         }
-        if (extra != 1 || (own[place / 64] & ~common[place / 64]) == 0) break;
+        if (needs != 1 || forbids != 0) break;
         picked.emplace_back(place, members[i]);
       }
       if (picked.size() != member_begin[g + 1] - member_begin[g]) continue;
@@ -1111,13 +1115,10 @@ class BitMode {
     template <typename F>
     __attribute__((always_inline)) void each_enabled(std::uint32_t g, const TransitionId* first,
                                                      const TransitionId* last, const Marking& m, F&& f) const {
-      if (last - first == 1) {
-        if (enabled(*first, m)) f(*first);
-        return;
-      }
-      // What every member needs, tested once: the group of a process that is elsewhere fails here.
-      if (!passes(group_test + std::size_t{g} * 2 * words(), m)) return;
-      if (pick_offset[g] == NO_PICK) {
+      // What every member needs, tested once: the group of a process that is elsewhere fails here. (A single
+      // transition's own test is all there is to it.)
+      if (last - first > 1 && !passes(group_test + std::size_t{g} * 2 * words(), m)) return;
+      if (pick_offset[g] == NO_PICK) {  // so is every single transition
         for (; first != last; ++first) {
           if (enabled(*first, m)) f(*first);
         }

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <set>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "cell_client.hpp"
