@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/net_loader.hpp"
-#include "cellnet/core/state_space.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/analysis/state_space.hpp"
 
 namespace {
 

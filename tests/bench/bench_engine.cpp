@@ -2,8 +2,8 @@
 // against the same compiled tables run by re-testing every transition after each firing.
 #include <benchmark/benchmark.h>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/engine.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/engine/engine.hpp"
 
 namespace {
 

@@ -26,8 +26,8 @@
 #include <thread>
 #include <vector>
 
-#include "cellnet/core/cell_config.hpp"
-#include "cellnet/core/supervisor.hpp"
+#include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "gate_log.hpp"
 

@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <string_view>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/engine.hpp"
-#include "cellnet/core/net_loader.hpp"
-#include "cellnet/core/sim_script.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/engine/engine.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/engine/sim_script.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -5,10 +5,10 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "cellnet/core/analysis.hpp"
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/net_loader.hpp"
-#include "cellnet/core/pnml.hpp"
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/net/io/pnml_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

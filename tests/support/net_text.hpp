@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/net_loader.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/load.hpp"
 
 namespace cellnet::test {
 

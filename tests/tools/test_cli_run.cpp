@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "cellnet/core/cell_config.hpp"
-#include "cellnet/core/net_loader.hpp"
-#include "cellnet/core/supervisor.hpp"
+#include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "live_cell.hpp"
 #include "run_command.hpp"

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cellnet/core/analysis.hpp"
-#include "cellnet/core/composition.hpp"
-#include "cellnet/core/net_loader.hpp"
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/composition.hpp"
+#include "cellnet/net/load.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 

@@ -1,7 +1,7 @@
 // `cellnet check NET...`: validate nets, every error as FILE:LINE:COL: message.
 #include <iostream>
 
-#include "cellnet/core/net_loader.hpp"
+#include "cellnet/net/load.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 

@@ -2,7 +2,7 @@
 #include <csignal>
 #include <iostream>
 
-#include "cellnet/core/supervisor.hpp"
+#include "cellnet/runtime/run.hpp"
 #include "commands.hpp"
 
 namespace cellnet::cli {

@@ -4,11 +4,11 @@
 #include <iterator>
 #include <iostream>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/composition.hpp"
-#include "cellnet/core/decomposition.hpp"
-#include "cellnet/core/net_export.hpp"
-#include "cellnet/core/pnml.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/analysis/composition.hpp"
+#include "cellnet/analysis/decomposition.hpp"
+#include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/pnml_reader.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "net_input.hpp"

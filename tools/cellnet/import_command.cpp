@@ -2,9 +2,9 @@
 #include <fstream>
 #include <iostream>
 
-#include "cellnet/core/net_loader.hpp"
-#include "cellnet/core/pnml.hpp"
-#include "cellnet/core/net_export.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/net/io/pnml_reader.hpp"
+#include "cellnet/net/io/dot_writer.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "cellnet/core/net_loader.hpp"
+#include "cellnet/net/load.hpp"
 
 namespace cellnet::cli {
 

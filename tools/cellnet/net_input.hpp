@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "cellnet/core/net.hpp"
+#include "cellnet/net/net.hpp"
 
 namespace cellnet::cli {
 

@@ -8,9 +8,9 @@
 #include <iostream>
 #include <map>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/net_loader.hpp"
-#include "cellnet/core/replay.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/engine/replay.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "net_input.hpp"

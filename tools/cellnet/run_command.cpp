@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cellnet/core/cell_config.hpp"
-#include "cellnet/core/supervisor.hpp"
+#include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/run.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "cellnet/core/compiled_net.hpp"
-#include "cellnet/core/simulator.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/engine/simulator.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "net_input.hpp"

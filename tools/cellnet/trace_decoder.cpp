@@ -4,8 +4,8 @@
 #include <bit>
 #include <cstdio>
 
-#include "cellnet/core/hot_reload.hpp"
-#include "cellnet/core/supervisor.hpp"
+#include "cellnet/runtime/hot_reload.hpp"
+#include "cellnet/runtime/run.hpp"
 
 namespace cellnet::cli {
 

@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "cell_client.hpp"
-#include "cellnet/core/supervisor.hpp"
+#include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "chrome_trace.hpp"

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "cellnet/robot_language/position_data.hpp"
-#include "detail/suggest.hpp"
+#include "cellnet/base/suggest.hpp"
 #include "line_scanner.hpp"
 
 namespace cellnet::robot {

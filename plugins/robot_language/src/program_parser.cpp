@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "cellnet/robot_language/program.hpp"
-#include "detail/suggest.hpp"
+#include "cellnet/base/suggest.hpp"
 #include "line_scanner.hpp"
 
 namespace cellnet::robot {

@@ -1,0 +1,44 @@
+#pragma once
+/// @file Whether a composition of per-controller nets behaves like the original (paper section 3).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/net/compiled_net.hpp"
+
+namespace cellnet::core {
+
+/// Whether a composition behaves like the original, on the places they share. A marking of the
+/// composition is quiescent when no place the decomposition added (an auxiliary place) is marked, that
+/// is, no handshake is under way. Equivalent means: the quiescent markings, projected on the shared
+/// places, are exactly the original's reachable markings, projected the same way, and from every reachable
+/// marking of the composition a quiescent one can be reached (no handshake can get stuck).
+struct EquivalenceReport {
+  std::optional<bool> equivalent;  ///< null when either search was partial
+  std::uint64_t original_states = 0;
+  std::uint64_t composed_states = 0;
+  std::uint64_t quiescent_states = 0;
+  std::vector<std::string> auxiliary;       ///< places of the composition the original lacks
+  std::vector<std::string> missing_places;  ///< places of the original the composition lacks (projected away)
+  std::uint64_t missing_count = 0;          ///< original markings the composition never reaches
+  std::vector<WitnessedMarking> missing;    ///< at most 10, with witnesses in the original
+  std::uint64_t extra_count = 0;            ///< quiescent markings of the composition the original never reaches
+  std::vector<WitnessedMarking> extra;      ///< at most 10, with witnesses in the composition
+  std::uint64_t stuck_count = 0;            ///< composed markings from which no quiescent one is reachable
+  std::vector<WitnessedMarking> stuck;      ///< at most 10, with witnesses in the composition
+};
+
+/// Explores both nets (free gates, as analyze does) and compares them; `max_states` bounds each search.
+EquivalenceReport check_equivalence(const CompiledNet& original, const CompiledNet& composed,
+                                    std::uint64_t max_states);
+
+/// The report as one JSON object (keys as the struct's members).
+std::string to_json(const EquivalenceReport& report);
+
+/// The report for a person: a few lines.
+std::string to_text(const EquivalenceReport& report);
+
+}  // namespace cellnet::core

@@ -1,0 +1,106 @@
+#pragma once
+/// @file Explicit state-space exploration of a compiled net: breadth-first, markings packed as bit sets
+/// (1-safe nets) or token counts (k-bounded nets) in a compact open-addressing store.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cellnet/net/compiled_net.hpp"
+
+namespace cellnet::core {
+
+using StateId = std::uint32_t;
+
+/// What to explore and what to keep.
+struct ExploreOptions {
+  std::uint64_t max_states = 0;          ///< stop (partial) when this many states are stored; 0: no limit
+  bool keep_graph = false;               ///< keep every arc (for SCCs, deadlocks, conflicts)
+  bool keep_parents = false;             ///< keep the breadth-first tree (shortest witnesses)
+  std::map<std::string, bool> fixed_gates;  ///< signal name -> value; every other gate is free (environment)
+  /// Threads that expand states (1: the calling thread only). Any count gives the same numbering and arcs.
+  unsigned threads = 1;
+  /// Called about every 65,536 states with the states and arcs found so far. @note called on the exploring thread.
+  std::function<void(std::uint64_t states, std::uint64_t edges, std::size_t bytes)> progress;
+};
+
+/// A place whose count grows without bound: the firing sequence to a marking and the one that pumps it.
+struct UnboundedWitness {
+  std::vector<PlaceId> places;           ///< the places the pump strictly increases
+  std::vector<TransitionId> prefix;      ///< from the initial marking to the marking that is covered
+  std::vector<TransitionId> pump;        ///< repeating it adds tokens each time
+};
+
+/// The reachability graph (or its prefix when partial).
+class StateSpace {
+ public:
+  StateSpace();
+  ~StateSpace();
+  StateSpace(StateSpace&&) noexcept;
+  StateSpace& operator=(StateSpace&&) noexcept;
+
+  /// Explores the net from its initial marking. Chooses the bit-set store when the net is 1-safe under its
+  /// semantics and falls back to counts when a firing would put a second token in a place.
+  static StateSpace explore(const CompiledNet& net, const ExploreOptions& options);
+
+  /// Number of distinct reachable markings stored.
+  [[nodiscard]] std::uint64_t state_count() const;
+  /// Number of arcs (firings) found from the expanded states.
+  [[nodiscard]] std::uint64_t edge_count() const { return edges_; }
+  /// True when max_states stopped the search or the net was found unbounded.
+  [[nodiscard]] bool partial() const { return partial_ || unbounded_.has_value(); }
+  /// True when max_states was reached.
+  [[nodiscard]] bool hit_limit() const { return partial_; }
+  /// The pumping witness when a place was found unbounded.
+  [[nodiscard]] const std::optional<UnboundedWitness>& unbounded() const { return unbounded_; }
+  /// True when markings are stored as bit sets (every reachable marking is 1-safe).
+  [[nodiscard]] bool bit_store() const { return bit_store_; }
+  /// Bytes the state store holds (markings and hash table), for bytes-per-state.
+  [[nodiscard]] std::size_t store_bytes() const;
+  /// Token counts of one stored state.
+  void marking(StateId state, std::vector<std::uint32_t>& out) const;
+  /// Shortest firing sequence from the initial marking (needs keep_parents).
+  [[nodiscard]] std::vector<TransitionId> witness(StateId state) const;
+  /// The breadth-first tree behind the witnesses: state s (not 0) was first reached from parent(s) by firing
+  /// parent_transition(s) (needs keep_parents).
+  [[nodiscard]] StateId parent(StateId state) const { return parent_[state]; }
+  [[nodiscard]] TransitionId parent_transition(StateId state) const { return parent_transition_[state]; }
+  /// True when the transition never can fire because fixed gates contradict it.
+  [[nodiscard]] bool gate_blocked(TransitionId t) const { return gate_blocked_[t]; }
+
+  /// Arcs of state s are [edge_begin(s), edge_begin(s+1)) (needs keep_graph; only expanded states).
+  [[nodiscard]] std::uint64_t edge_begin(StateId s) const { return edge_begin_[s]; }
+  [[nodiscard]] StateId edge_target(std::uint64_t e) const { return edge_target_[e]; }
+  [[nodiscard]] TransitionId edge_transition(std::uint64_t e) const { return edge_transition_[e]; }
+  /// Number of states whose arcs are all known (all states unless partial).
+  [[nodiscard]] std::uint64_t expanded_count() const { return edge_begin_.empty() ? 0 : edge_begin_.size() - 1; }
+
+  class Store;
+
+ private:
+  template <typename Mode>
+  friend class Explorer;
+
+  std::unique_ptr<Store> store_;
+  bool bit_store_ = true;
+  bool partial_ = false;
+  std::uint64_t edges_ = 0;
+  std::uint32_t places_ = 0;
+  std::optional<UnboundedWitness> unbounded_;
+  std::vector<bool> gate_blocked_;
+  std::vector<std::uint64_t> edge_begin_;
+  std::vector<StateId> edge_target_;
+  std::vector<TransitionId> edge_transition_;
+  std::vector<StateId> parent_;
+  std::vector<TransitionId> parent_transition_;
+};
+
+/// The plain search the issue measures against: breadth-first, every transition tested at every state with
+/// bit masks, markings in a std::unordered_set of bit vectors. Returns {states, edges}; 1-safe nets only.
+std::pair<std::uint64_t, std::uint64_t> explore_baseline(const CompiledNet& net);
+
+}  // namespace cellnet::core

@@ -1,0 +1,85 @@
+#pragma once
+/// @file The token game of `cellnet sim`: an engine driven by a script or by random signals, in simulated time.
+
+#include <map>
+#include <optional>
+#include <queue>
+#include <random>
+#include <string>
+
+#include "cellnet/engine/engine.hpp"
+#include "cellnet/engine/sim_script.hpp"
+
+namespace cellnet::core {
+
+/// Limits and the source of signals.
+struct SimOptions {
+  std::uint64_t max_firings = 100000;
+  double max_time = 1e9;               ///< simulated seconds
+  std::optional<std::uint64_t> seed;   ///< random signals and durations (used when the script is empty)
+  bool random = false;                 ///< drive external signals and command ends at random
+};
+
+/// An observer that also sees the end statuses the simulator reports.
+class SimObserver : public EngineObserver {
+ public:
+  virtual void on_status(PlaceId /*place*/, CommandStatus /*status*/, double /*time*/) {}
+};
+
+/// What a run did.
+struct SimSummary {
+  std::uint64_t firings = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t alarms = 0;
+  std::map<std::string, std::uint64_t> commands_per_device;
+  double end_time = 0;
+  std::string stop_reason;  ///< "quiescent", "step limit", "time limit", "stalled" (random signals moved nothing)
+  std::string stop_detail;  ///< what a quiescent net waits for, or why it stalled
+  std::vector<std::uint32_t> final_marking;
+};
+
+/// Drives one engine in discrete simulated time.
+class Simulator {
+ public:
+  Simulator(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+  /// Adds an observer of firings, commands, signals, alarms and statuses.
+  void add_observer(SimObserver* observer);
+  /// Runs until quiescent with nothing scheduled, or a limit is reached.
+  SimSummary run();
+  /// The engine, for reading the marking after a run.
+  [[nodiscard]] const Engine& engine() const { return engine_; }
+
+ private:
+  struct Event {
+    double at;
+    std::uint64_t order;
+    enum class Kind { TIMED, STATUS, RANDOM_TOGGLE } kind;
+    std::size_t index;           ///< TimedAction index, or SignalId for RANDOM_TOGGLE
+    PlaceId place;               ///< STATUS
+    std::uint64_t command_seq;   ///< STATUS
+    CommandStatus status;        ///< STATUS
+    bool operator>(const Event& o) const { return at != o.at ? at > o.at : order > o.order; }
+  };
+  class Hook;
+
+  void schedule(Event e);
+  void apply(const Event& e);
+  void on_command(const CommandEvent& e);
+
+  std::shared_ptr<const CompiledNet> net_;
+  SimScript script_;
+  SimOptions options_;
+  Engine engine_;
+  std::unique_ptr<Hook> hook_;
+  std::vector<SimObserver*> observers_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;
+  std::vector<std::uint64_t> trigger_counts_;
+  std::mt19937_64 rng_;
+  std::uint64_t order_ = 0;
+  SimSummary summary_;
+};
+
+}  // namespace cellnet::core

@@ -1,0 +1,183 @@
+// Discrete-event token game: script and random events in simulated time around one Engine.
+#include "cellnet/engine/simulator.hpp"
+
+#include <cmath>
+
+namespace cellnet::core {
+
+/// Forwards engine events to the simulator and to its observers.
+class Simulator::Hook final : public EngineObserver {
+ public:
+  explicit Hook(Simulator& sim) : sim_(sim) {}
+  void on_fire(const FiringEvent& e) override {
+    ++sim_.summary_.firings;
+    for (auto* o : sim_.observers_) o->on_fire(e);
+  }
+  void on_command(const CommandEvent& e) override {
+    for (auto* o : sim_.observers_) o->on_command(e);
+    sim_.on_command(e);
+  }
+  void on_signal(const SignalEvent& e) override {
+    for (auto* o : sim_.observers_) o->on_signal(e);
+  }
+  void on_alarm(const AlarmEvent& e) override {
+    ++sim_.summary_.alarms;
+    for (auto* o : sim_.observers_) o->on_alarm(e);
+  }
+
+ private:
+  Simulator& sim_;
+};
+
+Simulator::Simulator(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options)
+    : net_(net),
+      script_(std::move(script)),
+      options_(options),
+      engine_(std::move(net)),
+      hook_(std::make_unique<Hook>(*this)),
+      trigger_counts_(script_.triggers.size(), 0),
+      rng_(options.seed.value_or(0)) {
+  engine_.add_observer(hook_.get());
+  for (std::size_t i = 0; i < script_.timed.size(); ++i) {
+    schedule(Event{script_.timed[i].at, 0, Event::Kind::TIMED, i, 0, 0, CommandStatus::DONE});
+  }
+  if (options_.random) {
+    for (SignalId s = 0; s < net_->signals.size(); ++s) {
+      if (net_->signals[s].kind != GateKind::SIGNAL) continue;
+      std::exponential_distribution<double> gap(1.0);
+      schedule(Event{gap(rng_), 0, Event::Kind::RANDOM_TOGGLE, s, 0, 0, CommandStatus::DONE});
+    }
+  }
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::add_observer(SimObserver* observer) { observers_.push_back(observer); }
+
+void Simulator::schedule(Event e) {
+  e.order = ++order_;
+  events_.push(e);
+}
+
+void Simulator::on_command(const CommandEvent& e) {
+  ++summary_.commands;
+  const ActionBinding& a = net_->actions[e.action];
+  ++summary_.commands_per_device[a.device];
+  const std::string& place = net_->place_ids[e.place];
+  for (std::size_t i = 0; i < script_.triggers.size(); ++i) {
+    const auto& t = script_.triggers[i];
+    if (t.pattern.match(a.device, a.command, place) < 0) continue;
+    ++trigger_counts_[i];
+    if (t.nth == 0 || t.nth == trigger_counts_[i]) {
+      engine_.set_signal(static_cast<SignalId>(net_->find_signal(t.signal)), t.set);
+    }
+  }
+  const AutoStatus* best = nullptr;
+  int best_rank = -1;
+  for (const auto& rule : script_.autos) {
+    const int rank = rule.pattern.match(a.device, a.command, place);
+    if (rank > best_rank) {
+      best_rank = rank;
+      best = &rule;
+    }
+  }
+  if (best != nullptr) {
+    if (best->delay) schedule(Event{e.time + *best->delay, 0, Event::Kind::STATUS, 0, e.place, e.command_seq, best->status});
+  } else if (options_.random) {
+    std::uniform_real_distribution<double> duration(0.1, 2.0);
+    schedule(Event{e.time + duration(rng_), 0, Event::Kind::STATUS, 0, e.place, e.command_seq, CommandStatus::DONE});
+  }
+}
+
+void Simulator::apply(const Event& e) {
+  switch (e.kind) {
+    case Event::Kind::TIMED: {
+      const TimedAction& a = script_.timed[e.index];
+      switch (a.kind) {
+        case TimedAction::Kind::SET:
+        case TimedAction::Kind::CLEAR:
+          engine_.set_signal(static_cast<SignalId>(net_->find_signal(a.name)), a.kind == TimedAction::Kind::SET);
+          break;
+        case TimedAction::Kind::CHOOSE:
+          engine_.choose(static_cast<TransitionId>(net_->find_transition(a.name)));
+          break;
+        case TimedAction::Kind::ACK:
+          engine_.acknowledge(static_cast<SignalId>(net_->find_signal(a.name)));
+          break;
+        case TimedAction::Kind::STATUS: {
+          const auto p = static_cast<PlaceId>(net_->find_place(a.name));
+          if (engine_.report_status(p, a.status)) {
+            for (auto* o : observers_) o->on_status(p, a.status, engine_.now());
+          }
+          break;
+        }
+      }
+      break;
+    }
+    case Event::Kind::STATUS: {
+      // Only the command that scheduled this status may end; a later visit of the place sent a new one.
+      if (engine_.report_status(e.place, e.status, e.command_seq)) {
+        for (auto* o : observers_) o->on_status(e.place, e.status, engine_.now());
+      }
+      break;
+    }
+    case Event::Kind::RANDOM_TOGGLE: {
+      const auto s = static_cast<SignalId>(e.index);
+      engine_.set_signal(s, !engine_.signal(s));
+      std::exponential_distribution<double> gap(1.0);
+      schedule(Event{e.at + gap(rng_), 0, Event::Kind::RANDOM_TOGGLE, e.index, 0, 0, CommandStatus::DONE});
+      break;
+    }
+  }
+}
+
+SimSummary Simulator::run() {
+  auto budget = [&] { return options_.max_firings - std::min(options_.max_firings, summary_.firings); };
+  // Random signals never run out; a net that no toggle can move any more is stalled, not busy.
+  constexpr std::uint64_t STALL_EVENTS = 500;
+  std::uint64_t events_since_firing = 0;
+  summary_.stop_reason = "quiescent";
+  engine_.run(budget());
+  while (summary_.firings < options_.max_firings) {
+    double next = -1;
+    if (!events_.empty()) next = events_.top().at;
+    const double deadline = engine_.next_deadline();
+    if (deadline >= 0 && (next < 0 || engine_.now() + deadline < next)) next = engine_.now() + deadline;
+    if (next < 0) break;
+    if (next > options_.max_time) {
+      summary_.stop_reason = "time limit";
+      break;
+    }
+    engine_.advance_time(next);
+    while (!events_.empty() && events_.top().at <= next) {
+      const Event e = events_.top();
+      events_.pop();
+      apply(e);
+      ++events_since_firing;
+    }
+    if (engine_.run(budget()) > 0) events_since_firing = 0;
+    if (options_.random && events_since_firing >= STALL_EVENTS) {
+      summary_.stop_reason = "stalled";
+      summary_.stop_detail = "no firing in the last " + std::to_string(STALL_EVENTS) + " random events";
+      break;
+    }
+  }
+  if (summary_.firings >= options_.max_firings) summary_.stop_reason = "step limit";
+  if (summary_.stop_reason == "quiescent") {
+    // Say what the net is waiting for, so a deadlock, a pending choice and a finished task read differently.
+    std::string waiting;
+    for (TransitionId t : engine_.pending_choices()) waiting += (waiting.empty() ? "" : ", ") + net_->transition_ids[t];
+    std::string running;
+    for (PlaceId p : engine_.running_commands()) running += (running.empty() ? "" : ", ") + net_->place_ids[p];
+    if (!waiting.empty()) summary_.stop_detail = "waiting for an operator choice among " + waiting;
+    if (!running.empty()) {
+      summary_.stop_detail += (summary_.stop_detail.empty() ? "" : "; ") + std::string("commands that never ended: ") + running;
+    }
+    if (summary_.stop_detail.empty()) summary_.stop_detail = "no transition enabled, nothing scheduled";
+  }
+  summary_.end_time = engine_.now();
+  summary_.final_marking.assign(engine_.marking().begin(), engine_.marking().end());
+  return summary_;
+}
+
+}  // namespace cellnet::core

@@ -1,0 +1,79 @@
+// Graphviz rendering of a compiled net, so `dot -Tsvg` draws what the engine runs.
+#include <set>
+#include <sstream>
+
+#include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/base/quote.hpp"
+
+namespace cellnet::core {
+namespace {
+
+std::string quoted(const std::string& s) { return detail::double_quoted(s); }
+
+std::string place_node(const CompiledNet& c, PlaceId p) { return quoted("p:" + c.place_ids[p]); }
+std::string transition_node(const CompiledNet& c, TransitionId t) { return quoted("t:" + c.transition_ids[t]); }
+
+std::string arc_label(std::uint32_t weight) {
+  return weight == 1 ? std::string{} : " [label=" + quoted(std::to_string(weight)) + "]";
+}
+
+}  // namespace
+
+std::string to_dot(const CompiledNet& c) {
+  std::ostringstream out;
+  out << "digraph " << quoted(c.name) << " {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
+  for (PlaceId p = 0; p < c.place_count(); ++p) {
+    std::string label = c.place_labels[p].empty() ? c.place_ids[p] : c.place_ids[p] + "\n" + c.place_labels[p];
+    if (c.place_action[p] >= 0) {
+      const auto& a = c.actions[static_cast<std::size_t>(c.place_action[p])];
+      label += "\n[" + a.device + "." + a.command + "]";
+    }
+    if (c.capacity[p] != 1 && c.capacity[p] != UNBOUNDED) label += "\ncap " + std::to_string(c.capacity[p]);
+    out << "  " << place_node(c, p) << " [shape=circle, label=" << quoted(label);
+    if (c.initial[p] > 0) {
+      out << ", style=filled, fillcolor=\"#9ecae1\", xlabel=" << quoted(std::string(c.initial[p], '*').substr(0, 8) +
+                                                                      (c.initial[p] > 1 ? " " + std::to_string(c.initial[p]) : ""));
+    }
+    if (c.place_mutex[p]) out << ", peripheries=2";
+    out << "];\n";
+  }
+  for (TransitionId t = 0; t < c.transition_count(); ++t) {
+    std::string label = c.transition_labels[t].empty() ? c.transition_ids[t]
+                                                       : c.transition_ids[t] + "\n" + c.transition_labels[t];
+    if (c.priority[t] != 0) label += "\nprio " + std::to_string(c.priority[t]);
+    out << "  " << transition_node(c, t) << " [shape=box, height=0.2, style=filled, fillcolor=\"#333333\", "
+        << "fontcolor=white, label=" << quoted(label) << "];\n";
+  }
+  std::set<SignalId> drawn_signals;
+  for (TransitionId t = 0; t < c.transition_count(); ++t) {
+    for (const auto& a : c.inputs[t]) {
+      out << "  " << place_node(c, a.place) << " -> " << transition_node(c, t) << arc_label(a.weight) << ";\n";
+    }
+    for (const auto& a : c.outputs[t]) {
+      out << "  " << transition_node(c, t) << " -> " << place_node(c, a.place) << arc_label(a.weight) << ";\n";
+    }
+    for (const auto& a : c.reads[t]) {
+      out << "  " << place_node(c, a.place) << " -> " << transition_node(c, t) << " [dir=both, color=\"#555555\"];\n";
+    }
+    auto gate_arc = [&](const CompiledGate& g, bool inhibitive, bool implicit) {
+      std::string from;
+      if (g.kind == GateKind::PLACE) {
+        from = place_node(c, g.index);
+      } else {
+        from = quoted("s:" + c.signals[g.index].name);
+        if (drawn_signals.insert(g.index).second) {
+          out << "  " << from << " [shape=plaintext, fontcolor=\"#08519c\", label=" << quoted(c.signals[g.index].name)
+              << "];\n";
+        }
+      }
+      out << "  " << from << " -> " << transition_node(c, t) << " [style=dashed, color=\"#08519c\""
+          << (inhibitive ? ", arrowhead=odot" : "") << (implicit ? ", constraint=false" : "") << "];\n";
+    };
+    for (std::size_t i = 0; i < c.permissive[t].size(); ++i) gate_arc(c.permissive[t][i], false, c.implicit_done[t][i]);
+    for (const auto& g : c.inhibitive[t]) gate_arc(g, true, false);
+  }
+  out << "}\n";
+  return out.str();
+}
+
+}  // namespace cellnet::core

@@ -1,0 +1,77 @@
+#pragma once
+/// @file Cell configuration files (`configs/*.yaml`): which net, which device plugins, limits, the world.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cellnet/base/diagnostic.hpp"
+
+namespace cellnet::core {
+
+/// Where a device runs: a thread of the supervisor, or its own `cellnet device` process.
+enum class DeviceMode { IN_PROCESS, PROCESS };
+
+/// One device of the cell.
+struct DeviceConfig {
+  std::string name;    ///< the `device:` that action places name
+  std::string plugin;  ///< a name looked up in plugin_dirs, or a path relative to the config file
+  std::string backend = "sim";  ///< `sim` or `real`
+  DeviceMode mode = DeviceMode::IN_PROCESS;
+  std::map<std::string, std::string> params;
+  SourceLocation where;
+};
+
+/// Timing limits of the supervisor.
+struct Limits {
+  /// A device (or the supervisor) silent this long is lost. A process that dies is seen at once (its liveness
+  /// lock goes); this catches a hung one, and a shorter default reported starved threads of a loaded machine.
+  double heartbeat_s = 1.0;
+  double step_period_s = 0.01;  ///< how often devices are stepped
+};
+
+/// When the journal forces its records to disk (every record is written to the file at once either way).
+struct JournalSyncPolicy {
+  bool every = true;                 ///< `journal_sync: every`: fdatasync after each record
+  std::uint32_t batch_records = 64;  ///< `batch`: fdatasync after this many records ...
+  double batch_ms = 50;              ///< ... or this many milliseconds, whichever comes first
+};
+
+/// A whole cell configuration.
+struct CellConfig {
+  std::string file;
+  std::string cell;  ///< the cell name: segment, control socket and `cellnet status CELL` use it
+  std::string net;   ///< resolved against the config file
+  std::vector<std::string> plugin_dirs;  ///< resolved against the config file
+  std::vector<DeviceConfig> devices;
+  Limits limits;
+  std::string journal;  ///< resolved; empty when none
+  JournalSyncPolicy journal_sync;
+  std::string segment_mode = "0600";
+  bool autostart = false;
+  bool allow_breakpoints = false;
+  std::map<std::string, std::string> world;  ///< simulation parameters, e.g. parts, time_scale
+  double time_scale = 1.0;                   ///< world.time_scale: simulated seconds per wall second
+};
+
+/// A config, when it could be read, and every problem found.
+struct CellConfigResult {
+  std::optional<CellConfig> config;
+  Diagnostics diagnostics;
+  [[nodiscard]] bool ok() const { return config.has_value() && diagnostics.ok(); }
+};
+
+/// The index of the device named `name` in `devices`, if there is one.
+std::optional<std::size_t> find_device(const std::vector<DeviceConfig>& devices, const std::string& name);
+
+/// Reads a config file; each `overrides` entry is `KEY=VALUE`, KEY a dotted path into the file
+/// (`world.parts=5`, `devices.vision.mode=process`, `limits.heartbeat_s=0.5`), applied before validation.
+CellConfigResult load_cell_config(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The same from text (for tests and fuzzing); `file` names it in messages and anchors relative paths.
+CellConfigResult parse_cell_config(const std::string& text, const std::string& file,
+                                   const std::vector<std::string>& overrides = {});
+
+}  // namespace cellnet::core

@@ -1,0 +1,44 @@
+#pragma once
+/// @file Hot reload of a running cell's net (issue 7): the net's identity, what a swap may not drop, and the
+/// analysis that refuses a net with a reachable deadlock or contact situation.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/engine/engine.hpp"
+
+namespace cellnet::core {
+
+/// Which net a cell runs: its name, file, content hash, and how many reloads brought it there.
+struct NetIdentity {
+  std::string name;
+  std::string file;
+  std::uint64_t hash = 0;        ///< content_hash() of the flat net
+  std::uint64_t generation = 0;  ///< 0 for the net the cell started with, +1 per reload
+};
+
+/// A content hash of a flat net (FNV-1a over its YAML form): formatting and comments do not change it.
+std::uint64_t content_hash(const Net& net);
+
+/// A hash as 16 hex digits.
+std::string hash_text(std::uint64_t hash);
+
+/// Why `next` cannot take over from `running` without dropping something: a marked place it lacks or cannot
+/// hold, a running command whose place it does not bind to the same device, a forced signal it lacks. Each
+/// entry names the place or signal and why. Empty when the swap keeps everything.
+std::vector<std::string> reload_refusals(const Engine& running, const CompiledNet& next);
+
+/// The verdict of the analysis a reload runs before the swap.
+struct ReloadAnalysis {
+  std::vector<std::string> refusals;  ///< a reachable deadlock or contact situation, with its witness
+  std::uint64_t states = 0;
+  bool partial = false;  ///< max_states stopped the search: what was not explored is not vouched for
+};
+
+/// Explores `next` from its initial marking with every gate free, at most `max_states` states.
+/// @note Any thread; the supervisor runs it off the engine thread, so a large net never stalls the firing.
+ReloadAnalysis analyse_for_reload(const CompiledNet& next, std::uint64_t max_states);
+
+}  // namespace cellnet::core

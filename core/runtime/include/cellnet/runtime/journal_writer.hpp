@@ -1,0 +1,82 @@
+#pragma once
+/// @file The marking journal: every firing, every command sent and every other change of a running cell's
+/// state, appended as numbered, checksummed records, so that `cellnet run --resume` goes on after a crash.
+///
+/// A record is one line: eight hex digits of the CRC-32 of the JSON text that follows, a space, the JSON
+/// object (`seq` counts records from 0, `kind` is start, fire, command, update, resume or stop), a newline.
+/// A record holds only what changed since the record before it; the `start` record holds the first state.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/engine/engine.hpp"
+
+namespace cellnet::core {
+
+namespace detail {
+class StateCodec;
+}
+
+/// Appends the records of one running cell.
+/// @note The engine thread only. Each record is one write(2), so a killed supervisor loses no record it
+/// wrote; the sync policy decides when they are forced to disk (what a power loss can take).
+class JournalWriter {
+ public:
+  /// Starts journal `path` for a fresh run (an existing file is renamed to PATH.old first) with its first state.
+  static std::unique_ptr<JournalWriter> start(const std::string& path, const JournalSyncPolicy& policy,
+                                              std::shared_ptr<const CompiledNet> net, const std::string& cell,
+                                              std::int64_t clock_origin_ns, double time_scale,
+                                              const EngineState& initial, std::string& error);
+  /// Continues journal `path` after `image` with a `resume` record; damage past the image's intact records is
+  /// cut off (the whole damaged file is kept as PATH.damaged).
+  static std::unique_ptr<JournalWriter> resume(const std::string& path, const JournalSyncPolicy& policy,
+                                               std::shared_ptr<const CompiledNet> net, const JournalImage& image,
+                                               std::string& error);
+  ~JournalWriter();
+  JournalWriter(const JournalWriter&) = delete;
+  JournalWriter& operator=(const JournalWriter&) = delete;
+
+  /// Transition `t` fired; `marked_actions` are the action places it marked, whose commands follow.
+  void fired(TransitionId t, const EngineState& after, std::span<const PlaceId> marked_actions);
+  /// Command `seq` of `place` is about to go to `device`: forced to disk whatever the policy (write-ahead).
+  void command_sent(PlaceId place, std::uint64_t seq, const std::string& device, const EngineState& after);
+  /// Anything else changed (a status, a signal, an alarm, an acknowledgement); `alarms` counts raised alarms.
+  void changed(const EngineState& after, std::uint64_t alarms);
+  /// The cell stops in order.
+  void stopped(const EngineState& last);
+  /// Batch policy: forces the records to disk once batch_ms have passed since the oldest unforced one.
+  void tick();
+  /// Why writing failed ("" while it works); after a failure nothing more is written.
+  [[nodiscard]] const std::string& failure() const { return failure_; }
+  /// Records written by this writer and before it (the next record's seq).
+  [[nodiscard]] std::uint64_t next_seq() const { return seq_; }
+
+ private:
+  JournalWriter(std::string path, int fd, const JournalSyncPolicy& policy, std::shared_ptr<const CompiledNet> net);
+  void append(const std::string& kind, const EngineState& after, nlohmann::json extra, bool force_sync);
+  void sync();
+
+  std::string path_;
+  int fd_ = -1;
+  JournalSyncPolicy policy_;
+  std::shared_ptr<const CompiledNet> net_;
+  std::unique_ptr<detail::StateCodec> codec_;
+  EngineState last_;
+  std::uint64_t seq_ = 0;
+  std::uint64_t alarms_ = 0;
+  std::uint32_t unsynced_ = 0;
+  std::int64_t oldest_unsynced_ns_ = 0;
+  std::string failure_;
+};
+
+}  // namespace cellnet::core

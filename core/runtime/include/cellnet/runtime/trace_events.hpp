@@ -1,0 +1,25 @@
+#pragma once
+/// @file The vocabulary of the cell's trace ring: what each event kind's subject and values mean.
+
+#include <cstdint>
+
+namespace cellnet::core {
+
+/// Kinds of the events the supervisor writes to the cell's trace ring (ipc::TraceEvent::kind).
+enum class TraceKind : std::uint32_t {
+  FIRE = 1,     ///< subject: transition; values[0]: firing seq
+  COMMAND = 2,  ///< subject: place; values[0]: command seq; values[1]: device index
+  STATUS = 3,   ///< subject: place; values[0]: command seq; values[1]: 1 done, 2 failed
+  SIGNAL = 4,   ///< subject: signal; values[0]: new value
+  ALARM = 5,    ///< subject: alarm signal; values[0]: place
+  DEVICE = 6,   ///< subject: device index; values[0]: 1 attached, 2 lost, 3 detached
+  SAMPLE = 7,   ///< subject: sample id (`status --json` "samples" names it); values[0]: device index;
+                ///< values[1]: value count; values[2..4]: the first three values (IEEE doubles as bits)
+  FORCE = 8,    ///< subject: signal; values[0]: 1 forced, 0 released; values[1]: the value it has now
+  RELOAD = 9,   ///< subject: new generation; values[0]: old content hash; values[1]: new content hash;
+                ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
+  // 20 and up: breakpoints (kept apart from the kinds other parts append after 6).
+  HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
+};
+
+}  // namespace cellnet::core

@@ -1,0 +1,343 @@
+// Reads and validates a cell configuration, with `--set KEY=VALUE` overrides applied to the YAML tree.
+#include "cellnet/runtime/cell_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "cellnet/net/gate.hpp"
+#include "cellnet/base/paths.hpp"
+#include "cellnet/base/yaml_marks.hpp"
+
+namespace cellnet::core {
+namespace {
+
+SourceLocation loc(const std::string& file, const YAML::Node& n) { return detail::yaml_location(file, n); }
+using detail::check_keys;
+
+std::optional<double> to_number(const std::string& text) {
+  std::istringstream in(text);
+  in.imbue(std::locale::classic());
+  double v = 0;
+  in >> v;
+  if (in.fail() || !in.eof() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// Applies KEY=VALUE to the tree. A sequence step is an index or, for lists of mappings with `name`, a name.
+bool apply_override(YAML::Node root, const std::string& assignment, std::string& error) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    error = "--set '" + assignment + "': expected KEY=VALUE, e.g. world.parts=5";
+    return false;
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  std::vector<std::string> steps;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) steps.push_back(part);
+  // yaml-cpp nodes are handles: walk with fresh handles, never by assigning one node to another.
+  std::vector<YAML::Node> path{root};
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    YAML::Node current = path.back();
+    const std::string& step = steps[i];
+    const bool last = i + 1 == steps.size();
+    if (current.IsSequence()) {
+      std::optional<std::size_t> index;
+      for (std::size_t k = 0; k < current.size(); ++k) {
+        if (current[k].IsMap() && current[k]["name"] && current[k]["name"].Scalar() == step) index = k;
+      }
+      if (!index && !step.empty() && std::all_of(step.begin(), step.end(), ::isdigit)) {
+        index = static_cast<std::size_t>(std::stoul(step));
+      }
+      if (!index || *index >= current.size()) {
+        error = "--set " + key + ": no entry '" + step + "' in the list";
+        return false;
+      }
+      if (last) {
+        error = "--set " + key + ": cannot replace a whole list entry";
+        return false;
+      }
+      path.push_back(current[*index]);
+      continue;
+    }
+    if (!current.IsMap() && !current.IsNull()) {
+      error = "--set " + key + ": '" + steps[i - 1] + "' is a value, not a section";
+      return false;
+    }
+    if (last) {
+      current[step] = value;
+      return true;
+    }
+    if (!current[step]) current[step] = YAML::Node(YAML::NodeType::Map);
+    path.push_back(current[step]);
+  }
+  return true;
+}
+
+class ConfigParser {
+ public:
+  ConfigParser(std::string file, Diagnostics& diag) : file_(std::move(file)), diag_(diag) {}
+
+  CellConfig parse(const YAML::Node& root) {
+    CellConfig c;
+    c.file = file_;
+    if (!root.IsMap()) {
+      diag_.error(loc(file_, root), "a cell configuration is a mapping with `cell:`, `net:` and `devices:`");
+      return c;
+    }
+    check_keys(file_, root, "cell configuration",
+               {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment", "autostart",
+                "breakpoints", "allow_breakpoints", "world"},
+               diag_);
+    if (auto n = root["cell"]) c.cell = text(n, "`cell`");
+    if (c.cell.empty()) {
+      diag_.error(loc(file_, root), "`cell:` is missing: name the cell (it names the segment and control socket)");
+    } else if (!std::regex_match(c.cell, std::regex("[A-Za-z0-9_-]{1,48}"))) {
+      // The name becomes the segment's and the control socket's file name.
+      diag_.error(loc(file_, root["cell"]), "cell name '" + c.cell + "' must be 1 to 48 letters, digits, '_' or '-'");
+    }
+    if (auto n = root["net"]) {
+      c.net = path(n, "`net`");
+    } else {
+      diag_.error(loc(file_, root), "`net:` is missing: name the net file the cell runs");
+    }
+    if (auto n = root["plugin_dirs"]) {
+      if (!n.IsSequence()) {
+        diag_.error(loc(file_, n), "`plugin_dirs` must be a list of directories");
+      } else {
+        for (const auto& d : n) c.plugin_dirs.push_back(path(d, "plugin directory"));
+      }
+    }
+    if (auto n = root["devices"]) parse_devices(n, c);
+    if (auto n = root["limits"]) parse_limits(n, c.limits);
+    if (auto n = root["journal"]) c.journal = path(n, "`journal`");
+    if (auto n = root["journal_sync"]) parse_journal_sync(n, c.journal_sync);
+    if (auto n = root["segment"]) {
+      if (n.IsMap()) {
+        check_keys(file_, n, "`segment`", {"mode"}, diag_);
+        if (auto m = n["mode"]) {
+          c.segment_mode = text(m, "`segment.mode`");
+          if (!std::regex_match(c.segment_mode, std::regex("0?[0-7]{3}"))) {
+            diag_.error(loc(file_, m), "`segment.mode` must be an octal file mode like 0600 or 0660");
+          }
+        }
+      } else {
+        diag_.error(loc(file_, n), "`segment` must be a mapping, e.g. {mode: \"0660\"}");
+      }
+    }
+    if (auto n = root["autostart"]) c.autostart = boolean(n, "`autostart`");
+    if (auto n = root["breakpoints"]) c.allow_breakpoints = boolean(n, "`breakpoints`");
+    // The name DESIGN.md and `cellnet trace --break` use; `breakpoints` stays accepted.
+    if (auto n = root["allow_breakpoints"]) c.allow_breakpoints = boolean(n, "`allow_breakpoints`");
+    if (auto n = root["world"]) {
+      if (!n.IsMap()) {
+        diag_.error(loc(file_, n), "`world` must be a mapping of simulation parameters");
+      } else {
+        for (const auto& kv : n) {
+          if (kv.second.IsScalar()) {
+            c.world[kv.first.Scalar()] = kv.second.Scalar();
+          } else {
+            diag_.error(loc(file_, kv.second), "world parameter '" + kv.first.Scalar() + "' must be a single value");
+          }
+        }
+        if (auto ts = n["time_scale"]) {
+          auto v = number(ts, "`world.time_scale`");
+          if (v && *v <= 0) diag_.error(loc(file_, ts), "`world.time_scale` must be positive");
+          if (v && *v > 0) c.time_scale = *v;
+        }
+      }
+    }
+    return c;
+  }
+
+ private:
+  std::string text(const YAML::Node& n, const std::string& what) {
+    if (!n.IsScalar()) {
+      diag_.error(loc(file_, n), what + " must be a single value");
+      return {};
+    }
+    return n.Scalar();
+  }
+  std::string path(const YAML::Node& n, const std::string& what) {
+    const std::string t = text(n, what);
+    if (t.empty()) return t;
+    return detail::resolve_relative(file_, t);
+  }
+  std::optional<double> number(const YAML::Node& n, const std::string& what) {
+    const std::string t = text(n, what);
+    auto v = to_number(t);
+    if (!v && !t.empty()) diag_.error(loc(file_, n), what + " must be a number, not '" + t + "'");
+    return v;
+  }
+  bool boolean(const YAML::Node& n, const std::string& what) {
+    const std::string t = text(n, what);
+    if (t == "true" || t == "yes" || t == "on" || t == "1") return true;
+    if (t == "false" || t == "no" || t == "off" || t == "0") return false;
+    diag_.error(loc(file_, n), what + " must be true or false, not '" + t + "'");
+    return false;
+  }
+
+  void parse_devices(const YAML::Node& n, CellConfig& c) {
+    if (!n.IsSequence()) {
+      diag_.error(loc(file_, n), "`devices` must be a list");
+      return;
+    }
+    std::set<std::string> names;
+    for (const auto& d : n) {
+      if (!d.IsMap()) {
+        diag_.error(loc(file_, d), "a device is a mapping with `name:` and `plugin:`");
+        continue;
+      }
+      check_keys(file_, d, "device", {"name", "plugin", "backend", "mode", "params"}, diag_);
+      DeviceConfig dev;
+      dev.where = loc(file_, d);
+      if (auto v = d["name"]) dev.name = text(v, "device `name`");
+      if (dev.name.empty()) {
+        diag_.error(dev.where, "device has no `name`");
+      } else if (!names.insert(dev.name).second) {
+        diag_.error(dev.where, "duplicate device name '" + dev.name + "'");
+      }
+      if (auto v = d["plugin"]) {
+        dev.plugin = text(v, "device `plugin`");
+      } else {
+        dev.plugin = dev.name;
+      }
+      if (auto v = d["backend"]) {
+        dev.backend = text(v, "`backend`");
+        if (dev.backend != "sim" && dev.backend != "real") {
+          diag_.error(loc(file_, v), "unknown backend '" + dev.backend + "' (expected sim or real)");
+        }
+      }
+      if (auto v = d["mode"]) {
+        const std::string m = text(v, "`mode`");
+        if (m == "in_process") {
+          dev.mode = DeviceMode::IN_PROCESS;
+        } else if (m == "process") {
+          dev.mode = DeviceMode::PROCESS;
+        } else {
+          diag_.error(loc(file_, v), "unknown mode '" + m + "' (expected in_process or process)");
+        }
+      }
+      if (auto v = d["params"]) {
+        if (!v.IsMap()) {
+          diag_.error(loc(file_, v), "`params` must be a mapping of names to values");
+        } else {
+          for (const auto& kv : v) {
+            if (kv.second.IsScalar()) {
+              dev.params[kv.first.Scalar()] = kv.second.Scalar();
+            } else {
+              diag_.error(loc(file_, kv.second), "parameter '" + kv.first.Scalar() + "' must be a single value");
+            }
+          }
+        }
+      }
+      c.devices.push_back(std::move(dev));
+    }
+  }
+
+  /// `journal_sync: every`, `journal_sync: batch`, or `journal_sync: {batch_records: 64, batch_ms: 50}`.
+  void parse_journal_sync(const YAML::Node& n, JournalSyncPolicy& policy) {
+    if (n.IsScalar()) {
+      const std::string mode = n.Scalar();
+      if (mode == "every" || mode == "batch") {
+        policy.every = mode == "every";
+      } else {
+        diag_.error(loc(file_, n), "unknown journal_sync '" + mode + "' (expected every, batch, or {batch_records: N, batch_ms: M})");
+      }
+      return;
+    }
+    if (!n.IsMap()) {
+      diag_.error(loc(file_, n), "`journal_sync` must be every, batch, or {batch_records: N, batch_ms: M}");
+      return;
+    }
+    check_keys(file_, n, "`journal_sync`", {"batch_records", "batch_ms"}, diag_);
+    policy.every = false;
+    if (auto v = n["batch_records"]) {
+      auto x = number(v, "`journal_sync.batch_records`");
+      if (x && (*x < 1 || *x > 1e6 || *x != static_cast<double>(static_cast<std::uint32_t>(*x)))) {
+        diag_.error(loc(file_, v), "`journal_sync.batch_records` must be a whole number from 1 to 1000000");
+      } else if (x) {
+        policy.batch_records = static_cast<std::uint32_t>(*x);
+      }
+    }
+    if (auto v = n["batch_ms"]) {
+      auto x = number(v, "`journal_sync.batch_ms`");
+      if (x && !(*x > 0 && *x <= 60000)) {
+        diag_.error(loc(file_, v), "`journal_sync.batch_ms` must be more than 0 and at most 60000");
+      } else if (x) {
+        policy.batch_ms = *x;
+      }
+    }
+  }
+
+  void parse_limits(const YAML::Node& n, Limits& limits) {
+    if (!n.IsMap()) {
+      diag_.error(loc(file_, n), "`limits` must be a mapping");
+      return;
+    }
+    check_keys(file_, n, "`limits`", {"heartbeat_s", "step_period_s"}, diag_);
+    auto positive = [&](const char* key, double& out) {
+      if (auto v = n[key]) {
+        auto x = number(v, std::string("`limits.") + key + "`");
+        if (x && *x <= 0) diag_.error(loc(file_, v), std::string("`limits.") + key + "` must be positive");
+        if (x && *x > 0) out = *x;
+      }
+    };
+    positive("heartbeat_s", limits.heartbeat_s);
+    positive("step_period_s", limits.step_period_s);
+  }
+
+  std::string file_;
+  Diagnostics& diag_;
+};
+
+}  // namespace
+
+CellConfigResult parse_cell_config(const std::string& text, const std::string& file,
+                                   const std::vector<std::string>& overrides) {
+  CellConfigResult result;
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root || root.IsNull()) {
+      result.diagnostics.error(SourceLocation{file, 1, 1}, "the file is empty; a cell needs `cell:`, `net:` and `devices:`");
+      return result;
+    }
+    for (const auto& o : overrides) {
+      std::string error;
+      if (!apply_override(root, o, error)) result.diagnostics.error(SourceLocation{"command line", 0, 0}, error);
+    }
+    if (!result.diagnostics.ok()) return result;
+    result.config = ConfigParser(file, result.diagnostics).parse(root);
+  } catch (const YAML::Exception& e) {
+    result.diagnostics.error(detail::exception_location(file, e), "YAML: " + e.msg);
+    result.config.reset();
+  }
+  return result;
+}
+
+std::optional<std::size_t> find_device(const std::vector<DeviceConfig>& devices, const std::string& name) {
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    if (devices[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+CellConfigResult load_cell_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    CellConfigResult result;
+    result.diagnostics.error(SourceLocation{path, 0, 0}, "cannot open the cell configuration");
+    return result;
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return parse_cell_config(buffer.str(), path, overrides);
+}
+
+}  // namespace cellnet::core

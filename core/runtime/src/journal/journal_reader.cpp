@@ -1,0 +1,198 @@
+// Reads a journal back: checks every record's checksum and number, and replays the differences into a state.
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "cellnet/runtime/journal.hpp"
+#include "journal/journal_record.hpp"
+
+namespace cellnet::core {
+namespace {
+
+using nlohmann::json;
+
+bool hex_crc(std::string_view text, std::uint32_t& out) {
+  if (text.size() != 8) return false;
+  out = 0;
+  for (const char c : text) {
+    out <<= 4;
+    if (c >= '0' && c <= '9') {
+      out |= static_cast<std::uint32_t>(c - '0');
+    } else if (c >= 'a' && c <= 'f') {
+      out |= static_cast<std::uint32_t>(c - 'a' + 10);
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// One journal line split into its checksum and body (`CCCCCCCC {json}`), and whether they agree.
+struct CheckedLine {
+  bool has_checksum = false;
+  std::uint32_t stored = 0;
+  std::uint32_t computed = 0;
+  std::string_view body;
+  [[nodiscard]] bool ok() const { return has_checksum && stored == computed; }
+};
+
+CheckedLine check_line(std::string_view line) {
+  CheckedLine out;
+  if (line.size() < 10 || line[8] != ' ' || !hex_crc(line.substr(0, 8), out.stored)) return out;
+  out.has_checksum = true;
+  out.body = line.substr(9);
+  out.computed = detail::crc32(out.body);
+  return out;
+}
+
+std::string hex8(std::uint32_t v) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%08x", v);
+  return text;
+}
+
+}  // namespace
+
+std::string journal_net_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  if (!in || !std::getline(in, first)) return {};
+  const CheckedLine line = check_line(first);
+  if (!line.ok()) return {};  // read_journal says what is wrong with it
+  const json record = json::parse(line.body, nullptr, false);
+  if (record.is_discarded() || !record.is_object() || record.value("kind", "") != "start") return {};
+  return record.value("net", "");
+}
+
+std::string journal_net_identity(const CompiledNet& net) {
+  std::uint64_t hash = 0xCBF29CE484222325ULL;
+  auto mix = [&](const std::string& s) {
+    for (const char c : s) {
+      hash ^= static_cast<unsigned char>(c);
+      hash *= 0x100000001B3ULL;
+    }
+    hash ^= 0xFF;  // a separator, so that ("ab", "c") and ("a", "bc") differ
+    hash *= 0x100000001B3ULL;
+  };
+  for (const auto& p : net.place_ids) mix("p" + p);
+  for (const auto& t : net.transition_ids) mix("t" + t);
+  for (const auto& s : net.signals) mix("s" + s.name);
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+JournalReadResult read_journal(const std::string& path, const CompiledNet& net, bool resume_intact) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {std::nullopt, path + ": cannot read the journal (nothing to resume from)"};
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  if (text.empty()) return {std::nullopt, path + ": the journal is empty (nothing to resume from)"};
+
+  const detail::StateCodec codec(net);
+  JournalImage image;
+  image.engine = detail::empty_state(net);
+  std::set<PlaceId> unsent;
+  std::size_t pos = 0;
+  std::uint64_t line = 0;
+  std::string damage;
+  while (pos < text.size()) {
+    ++line;
+    const std::uint64_t seq = line - 1;
+    const std::string where = path + ":" + std::to_string(line) + ": journal record " + std::to_string(seq);
+    const std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) {
+      damage = where + " is truncated (" + std::to_string(text.size() - pos) +
+               " bytes without an end of line: the write of it was cut short)";
+      break;
+    }
+    const std::string_view record_text(text.data() + pos, end - pos);
+    const CheckedLine checked = check_line(record_text);
+    if (!checked.has_checksum) {
+      damage = where + " is damaged: it does not start with a checksum";
+      break;
+    }
+    const std::string_view body = checked.body;
+    if (!checked.ok()) {
+      damage = where + " is damaged: checksum " + hex8(checked.computed) + " does not match the stored " +
+               hex8(checked.stored);
+      break;
+    }
+    const json record = json::parse(body, nullptr, false);
+    if (record.is_discarded() || !record.is_object() || !record.contains("seq") || !record["seq"].is_number_unsigned() ||
+        !record.contains("kind") || !record["kind"].is_string()) {
+      damage = where + " is damaged: not a journal record";
+      break;
+    }
+    if (record["seq"].get<std::uint64_t>() != seq) {
+      damage = where + " has sequence number " + std::to_string(record["seq"].get<std::uint64_t>()) +
+               ": a record is missing or repeated before it";
+      break;
+    }
+    const std::string kind = record["kind"];
+    if (seq == 0) {
+      if (kind != "start" || record.value("format", 0) != detail::JOURNAL_FORMAT) {
+        return {std::nullopt, where + " is not the start of a journal of this cellnet (format " +
+                                  std::to_string(detail::JOURNAL_FORMAT) + ")"};
+      }
+      if (record.value("net_id", "") != journal_net_identity(net)) {
+        // Not damage: resuming another net's marking would be wrong whatever the flags say.
+        return {std::nullopt, where + ": the journal was written for another net (" + record.value("net", "?") +
+                                  "), not for " + net.file + ": resume needs the net the journal was written for"};
+      }
+      image.clock_origin_ns = record.value("clock_origin_ns", std::int64_t{0});
+      image.time_scale = record.value("time_scale", 1.0);
+    } else if (kind != "fire" && kind != "command" && kind != "update" && kind != "resume" && kind != "stop") {
+      damage = where + " is damaged: unknown kind '" + kind + "'";
+      break;
+    }
+    EngineState next = image.engine;
+    if (auto why = codec.apply_difference(record, next); !why.empty()) {
+      damage = where + " is damaged: it " + why;
+      break;
+    }
+    image.engine = std::move(next);
+    if (kind == "fire" && record.contains("marked") && record["marked"].is_array()) {
+      for (const auto& p : record["marked"]) {
+        const auto place = p.is_string() ? codec.place(p.get<std::string>()) : -1;
+        if (place >= 0) unsent.insert(static_cast<PlaceId>(place));
+      }
+    } else if (kind == "command") {
+      const auto place = codec.place(record.value("place", ""));
+      const std::string device = record.value("device", "");
+      if (place >= 0) {
+        unsent.erase(static_cast<PlaceId>(place));
+        image.running_device[static_cast<PlaceId>(place)] = device;
+      }
+      ++image.commands_per_device[device];
+    } else if (kind == "resume") {
+      ++image.resumes;
+    }
+    if (record.contains("alarms") && record["alarms"].is_number_unsigned()) image.alarms = record["alarms"];
+    image.clean_stop = kind == "stop";
+    image.records = seq + 1;
+    image.intact_bytes = end + 1;
+    pos = end + 1;
+  }
+  if (!damage.empty()) {
+    if (!resume_intact || image.records == 0) {
+      return {std::nullopt, damage + "; refusing to resume from a damaged journal" +
+                                (image.records > 0 ? " (--resume-intact resumes from record " +
+                                                         std::to_string(image.records - 1) + ", the last intact one)"
+                                                   : "")};
+    }
+    image.damage = damage;
+  }
+  for (PlaceId p : unsent) {
+    // A place whose command was journaled later, or that was emptied meanwhile, waits for nothing.
+    if (image.engine.tokens[p] > 0 && image.engine.running_command[p] == 0) image.unsent.push_back(p);
+  }
+  for (auto it = image.running_device.begin(); it != image.running_device.end();) {
+    it = image.engine.running_command[it->first] == 0 ? image.running_device.erase(it) : std::next(it);
+  }
+  return {std::move(image), {}};
+}
+
+}  // namespace cellnet::core

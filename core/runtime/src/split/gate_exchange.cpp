@@ -1,0 +1,66 @@
+// A split cell's gate messages for one controller (paper Fig. 10, 11).
+#include "split/gate_exchange.hpp"
+
+#include <cassert>
+
+#include "cellnet/net/gate.hpp"
+
+namespace cellnet::core::detail {
+
+GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const CompiledNet& net,
+                           std::unique_ptr<ipc::GateTransport> transport)
+    : transport_(std::move(transport)), incoming_(plan.links.size()) {
+  for (std::uint32_t i = 0; i < plan.links.size(); ++i) {
+    const SplitLink& link = plan.links[i];
+    const auto parsed = parse_gate(link.gate);
+    assert(parsed && "the plan's gates come from a valid net");
+    const bool place = parsed->kind == GateKind::PLACE;
+    if (link.to == me) {
+      incoming_[i] = {place, place ? net.find_place(parsed->name) : net.find_signal(link.gate)};
+    }
+    if (link.from != me) continue;
+    if (parsed->kind == GateKind::SIGNAL) {
+      device_signals_[link.gate].emplace_back(i, link.to);
+      continue;
+    }
+    const std::int64_t index = place ? net.find_place(parsed->name) : net.find_signal(link.gate);
+    assert(index >= 0 && "an owner's part has the places and statuses it owns");
+    outgoing_.push_back({i, link.to, place, static_cast<std::uint32_t>(index)});
+  }
+}
+
+void GateExchange::publish(const Engine& engine) {
+  for (auto& o : outgoing_) {
+    const int value = o.place ? (engine.marking()[o.index] > 0 ? 1 : 0) : (engine.signal(o.index) ? 1 : 0);
+    if (value == o.last) continue;
+    o.last = value;
+    transport_->send(o.to, {o.link, static_cast<std::uint32_t>(value)});
+  }
+  backlogged_ = !transport_->flush();
+}
+
+bool GateExchange::forward_device_signal(const std::string& name, bool value) {
+  const auto it = device_signals_.find(name);
+  if (it == device_signals_.end()) return false;
+  for (const auto& [link, to] : it->second) transport_->send(to, {link, value ? 1U : 0U});
+  backlogged_ = !transport_->flush();
+  return true;
+}
+
+std::size_t GateExchange::apply(Engine& engine) {
+  std::size_t applied = 0;
+  ipc::GateUpdate update;
+  while (transport_->receive(update)) {
+    ++applied;
+    if (update.link >= incoming_.size() || incoming_[update.link].index < 0) continue;
+    const Incoming& in = incoming_[update.link];
+    if (in.place) {
+      engine.set_mirror(static_cast<PlaceId>(in.index), update.value);
+    } else {
+      engine.set_signal(static_cast<SignalId>(in.index), update.value != 0);
+    }
+  }
+  return applied;
+}
+
+}  // namespace cellnet::core::detail

@@ -1,0 +1,61 @@
+#pragma once
+// One controller's end of a split cell's gate exchange: what it sends and what it applies, over a GateTransport.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/engine/engine.hpp"
+#include "cellnet/runtime/split_plan.hpp"
+#include "cellnet/ipc/gate_transport.hpp"
+
+namespace cellnet::core::detail {
+
+/// Sends the gates this controller owns as their values change and applies the ones it reads to its engine.
+/// @note The engine thread only.
+class GateExchange {
+ public:
+  /// Connects controller `me` of `plan`, running `net` (its part, compiled), through `transport`.
+  GateExchange(const SplitPlan& plan, std::size_t me, const CompiledNet& net, std::unique_ptr<ipc::GateTransport> transport);
+
+  /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the first
+  /// time), then retries what the transport could not take before.
+  void publish(const Engine& engine);
+  /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
+  /// when none reads it.
+  bool forward_device_signal(const std::string& name, bool value);
+  /// Applies every waiting update: a mirror place's tokens, or a signal's value. Returns how many.
+  std::size_t apply(Engine& engine);
+  /// True when an update waits to be applied.
+  [[nodiscard]] bool pending() const { return transport_->pending(); }
+  /// True when updates wait to be sent (the transport was full).
+  [[nodiscard]] bool backlogged() const { return backlogged_; }
+  [[nodiscard]] std::uint64_t sent() const { return transport_->sent(); }
+  [[nodiscard]] std::uint64_t received() const { return transport_->received(); }
+
+ private:
+  /// An owned gate some controller reads.
+  struct Outgoing {
+    std::uint32_t link;
+    std::size_t to;
+    bool place;           ///< `place:P` (else a status signal)
+    std::uint32_t index;  ///< PlaceId or SignalId in this part's net
+    int last = -1;        ///< the value sent last; -1 before the first
+  };
+  /// How an update to this controller lands: on a mirror place or a signal (-1: this part's net lacks it).
+  struct Incoming {
+    bool place = false;
+    std::int64_t index = -1;
+  };
+
+  std::unique_ptr<ipc::GateTransport> transport_;
+  std::vector<Outgoing> outgoing_;
+  std::map<std::string, std::vector<std::pair<std::uint32_t, std::size_t>>> device_signals_;  ///< name -> (link, to)
+  std::vector<Incoming> incoming_;  ///< per link of the plan
+  bool backlogged_ = false;
+};
+
+}  // namespace cellnet::core::detail

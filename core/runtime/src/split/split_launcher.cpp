@@ -1,0 +1,324 @@
+// `cellnet run CELL.yaml --split-by controller`: one supervisor process per controller of the cell's net, joined
+// by gate messages (paper Fig. 10, 11); this process makes what they share, starts them and sees them idle.
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <iomanip>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <thread>
+
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/runtime/split_plan.hpp"
+#include "cellnet/runtime/run.hpp"
+#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/ipc/gate_transport.hpp"
+#include "supervisor/cell_variables.hpp"
+
+namespace cellnet::core {
+namespace {
+
+using nlohmann::json;
+
+constexpr auto POLL_PERIOD = std::chrono::milliseconds(100);
+constexpr auto PART_STOP_LIMIT = std::chrono::seconds(20);
+
+/// One controller's supervisor process.
+struct PartProcess {
+  std::string controller;
+  std::string cell;  ///< CELL.CONTROLLER
+  pid_t pid = -1;
+  std::optional<int> exit_code;
+};
+
+int exit_code_of(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+
+/// What the parts answered about idleness: every one idle, and the gate messages they sent and received.
+struct Census {
+  bool all_idle = true;
+  std::uint64_t sent = 0;
+  std::uint64_t received = 0;
+  bool operator==(const Census&) const = default;
+};
+
+/// Sends one request to a controller's control socket.
+ipc::Result<json> ask_part(const PartProcess& part, const std::string& verb, const json& args) {
+  return ipc::control_request(ipc::control_socket_path(ipc::segment_name(part.cell)), {{"verb", verb}, {"args", args}});
+}
+
+std::optional<Census> take_census(const std::vector<PartProcess>& parts) {
+  Census census;
+  for (const auto& p : parts) {
+    auto answer = ask_part(p, "status", json::object());
+    if (!answer || !answer.value().value("ok", false)) return std::nullopt;  // not up yet, or stopping
+    const json& split = answer.value()["result"]["split"];
+    if (!split.is_object()) return std::nullopt;
+    census.all_idle = census.all_idle && split.value("idle", false);
+    census.sent += split.value("gates_sent", std::uint64_t{0});
+    census.received += split.value("gates_received", std::uint64_t{0});
+  }
+  return census;
+}
+
+class SplitLauncher {
+ public:
+  SplitLauncher(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
+                std::ostream& log, std::ostream& err)
+      : config_(config),
+        options_(options),
+        part_args_(part_args),
+        log_(log),
+        err_(err),
+        mode_(static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8))) {}
+
+  int run() {
+    const auto split = load_split(config_, err_);
+    if (!split) return 1;
+    if (!refuse_what_a_split_cannot_do()) return 1;
+    const SplitPlan& plan = split->plan;
+    if (!make_shared_state(plan, *compile(split->net))) return 1;
+    started_ = std::chrono::steady_clock::now();
+    log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, " << plan.links.size()
+         << " gates between them:\n";
+    for (const auto& p : plan.parts) {
+      std::string devices;
+      for (const auto& d : p.devices) devices += (devices.empty() ? "" : ", ") + d;
+      log_ << "  " << p.controller << ": cell " << part_cell_name(config_.cell, p.controller) << ", devices: "
+           << (devices.empty() ? "none" : devices) << "\n";
+    }
+    log_.flush();
+    for (const auto& p : plan.parts) {
+      if (!start_part(p.controller)) {
+        stop_parts();
+        remove_shared_state();
+        return 3;
+      }
+    }
+    if (!serve_control()) {
+      stop_parts();
+      remove_shared_state();
+      return 3;
+    }
+    const int code = supervise();
+    if (server_) server_->stop();
+    remove_shared_state();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    log_ << "summary: split cell " << config_.cell << ", " << parts_.size() << " controllers, exit codes:";
+    for (const auto& p : parts_) log_ << " " << p.controller << " " << (p.exit_code ? *p.exit_code : -1);
+    log_ << ", wall time " << std::fixed << std::setprecision(2) << wall << " s\n";
+    return code;
+  }
+
+ private:
+  bool refuse_what_a_split_cannot_do() {
+    bool ok = true;
+    for (const auto& d : config_.devices) {
+      if (d.mode != DeviceMode::PROCESS) continue;
+      err_ << format(Diagnostic{d.where, "device '" + d.name + "': a split cell hosts its devices in its controllers' "
+                                         "processes; `mode: process` is not supported there yet"})
+           << "\n";
+      ok = false;
+    }
+    if (options_.resume) {
+      err_ << config_.file << ": a split cell keeps no journal yet, so it cannot be resumed\n";
+      ok = false;
+    }
+    if (!config_.journal.empty()) log_ << "note: a split cell keeps no journal yet; `journal:` is not used\n";
+    return ok;
+  }
+
+  /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell), the
+  /// gate board, and a fresh simulated world.
+  bool make_shared_state(const SplitPlan& plan, const CompiledNet& whole) {
+    const auto unknown = detail::unknown_writers(whole, config_.devices, config_.cell);
+    for (const auto& d : unknown) err_ << format(d) << "\n";
+    if (!unknown.empty()) return false;
+    auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode_, false});
+    if (!segment) {
+      err_ << config_.file << ": cell '" << config_.cell << "': " << segment.error().message << "\n";
+      return false;
+    }
+    segment_.emplace(std::move(segment.value()));
+    std::string error;
+    // Every device is known to the shared variables by its index in the cell (writers were checked above).
+    detail::define_net_variables(segment_->layout().variables, whole, [this](const std::string& name) {
+      return static_cast<ipc::EndpointId>(find_device(config_.devices, name).value_or(ipc::no_endpoint));
+    }, error);
+    if (!error.empty()) {
+      err_ << error << "\n";
+      return false;
+    }
+    if (auto board = ipc::ShmGateTransport::create_board(config_.cell, plan.parts.size()); !board) {
+      err_ << config_.file << ": cell '" << config_.cell << "': " << board.error().message << "\n";
+      return false;
+    }
+    ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
+    return true;
+  }
+
+  /// The split cell's own control socket: an operator's signal (`estop=1` above all) and ack reach every
+  /// controller, `stop` stops them all; `status` points at the controllers, each a cell of its own.
+  bool serve_control() {
+    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode_);
+    if (!server) {
+      err_ << config_.file << ": control socket: " << server.error().message << "\n";
+      return false;
+    }
+    server_ = std::move(server.value());
+    server_->register_verb("signal", [this](const json& args) { return broadcast("signal", args); });
+    server_->register_verb("ack", [this](const json& args) { return broadcast("ack", args); });
+    server_->register_verb("stop", [](const json&) {
+      stop_requests().stop.store(true);
+      return json{{"stopping", true}};
+    });
+    server_->register_verb("status", [this](const json&) -> json {
+      std::string cells;
+      for (const auto& p : parts_) cells += (cells.empty() ? "" : ", ") + p.cell;
+      throw ipc::ControlError("split", "cell '" + config_.cell + "' runs split by controller; ask one of them: " + cells);
+    });
+    return true;
+  }
+
+  /// Sends a verb to every controller; the answers of those that took it, or the refusals when none did.
+  json broadcast(const std::string& verb, const json& args) {
+    json took = json::array();
+    std::string refusals;
+    std::string code = "refused";
+    for (const auto& p : parts_) {
+      auto answer = ask_part(p, verb, args);
+      if (answer && answer.value().value("ok", false)) {
+        took.push_back({{"controller", p.controller}, {"result", answer.value()["result"]}});
+        continue;
+      }
+      const json error = answer ? answer.value().value("error", json::object()) : json::object();
+      if (answer) code = error.value("code", code);
+      refusals += (refusals.empty() ? "" : "; ") + p.controller + ": " +
+                  (answer ? error.value("message", std::string("refused")) : answer.error().message);
+    }
+    if (took.empty()) throw ipc::ControlError(code, refusals);
+    return {{"controllers", took}};
+  }
+
+  void remove_shared_state() {
+    ipc::ShmGateTransport::remove_board(config_.cell);
+    segment_.reset();
+  }
+
+  bool start_part(const std::string& controller) {
+    std::vector<std::string> args = part_args_;
+    args.insert(args.begin(), options_.device_program);
+    args.push_back("--part");
+    args.push_back(controller);
+    const pid_t pid = fork();
+    if (pid < 0) {
+      err_ << "cell '" << config_.cell << "': fork failed: " << std::strerror(errno) << "\n";
+      return false;
+    }
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(options_.device_program.c_str(), argv.data());
+      std::fprintf(stderr, "cellnet: cannot start %s: %s\n", options_.device_program.c_str(), std::strerror(errno));
+      _exit(127);
+    }
+    parts_.push_back({controller, part_cell_name(config_.cell, controller), pid, std::nullopt});
+    return true;
+  }
+
+  /// Reaps parts that ended; true when one ended with a failure (the others are then stopped).
+  bool reap() {
+    bool failed = false;
+    for (auto& p : parts_) {
+      int status = 0;
+      if (p.exit_code || waitpid(p.pid, &status, WNOHANG) != p.pid) continue;
+      p.exit_code = exit_code_of(status);
+      failed = failed || *p.exit_code != 0;
+      log_ << "controller " << p.controller << " (process " << p.pid << ") exited with status " << *p.exit_code << "\n";
+    }
+    return failed;
+  }
+
+  int supervise() {
+    std::optional<Census> last;
+    for (;;) {
+      std::this_thread::sleep_for(POLL_PERIOD);
+      if (reap()) break;
+      if (std::all_of(parts_.begin(), parts_.end(), [](const PartProcess& p) { return p.exit_code.has_value(); })) break;
+      if (stop_requests().stop.load()) {
+        log_ << "stopping on request\n";
+        break;
+      }
+      if (stop_requests().estop.exchange(false)) {
+        for (const auto& p : parts_) {
+          if (!p.exit_code) kill(p.pid, SIGUSR1);
+        }
+      }
+      if (!options_.until_idle) continue;
+      // Idle twice in a row with the same counts, and every sent message received: nothing left to happen.
+      const auto census = take_census(parts_);
+      if (census && census->all_idle && census->sent == census->received && last && *census == *last) {
+        log_ << "every controller is idle and no gate message is in flight (" << census->sent << " exchanged)\n";
+        break;
+      }
+      last = census;
+    }
+    stop_parts();
+    // A part that refused its input makes 1, one that failed otherwise 3 (which wins).
+    int worst = 0;
+    for (const auto& p : parts_) {
+      const int code = p.exit_code.value_or(3);
+      if (code != 0) worst = (code == 1 && worst != 3) ? 1 : 3;
+    }
+    return worst;
+  }
+
+  void stop_parts() {
+    for (const auto& p : parts_) {
+      if (!p.exit_code) kill(p.pid, SIGTERM);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + PART_STOP_LIMIT;
+    while (std::chrono::steady_clock::now() < deadline &&
+           !std::all_of(parts_.begin(), parts_.end(), [](const PartProcess& p) { return p.exit_code.has_value(); })) {
+      reap();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (auto& p : parts_) {
+      if (p.exit_code) continue;
+      kill(p.pid, SIGKILL);
+      int status = 0;
+      waitpid(p.pid, &status, 0);
+      p.exit_code = exit_code_of(status);
+      log_ << "controller " << p.controller << " did not stop within " << PART_STOP_LIMIT.count() << " s: killed\n";
+    }
+  }
+
+  const CellConfig& config_;
+  const RunOptions& options_;
+  const std::vector<std::string>& part_args_;
+  std::ostream& log_;
+  std::ostream& err_;
+  unsigned mode_;  ///< file mode of the cell's segment and control socket (validated as octal by the config)
+  std::optional<ipc::CellSegment> segment_;
+  std::unique_ptr<ipc::ControlServer> server_;
+  std::vector<PartProcess> parts_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int run_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
+                   std::ostream& log, std::ostream& err) {
+  return SplitLauncher(config, options, part_args, log, err).run();
+}
+
+}  // namespace cellnet::core

@@ -1,0 +1,122 @@
+// Which controller runs which part and hosts which device when a cell runs split (paper Fig. 10, 11).
+#include "cellnet/runtime/split_plan.hpp"
+
+#include <algorithm>
+#include <map>
+#include <ostream>
+
+#include "cellnet/net/gate.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/ipc/gate_transport.hpp"
+
+namespace cellnet::core {
+namespace {
+
+/// Every gate text the part's transitions read.
+std::vector<std::string> gates_read(const Net& part) {
+  std::vector<std::string> out;
+  for (const auto& t : part.transitions) {
+    for (const auto* list : {&t.permissive, &t.inhibitive}) {
+      for (const auto& g : *list) {
+        if (std::find(out.begin(), out.end(), g.text) == out.end()) out.push_back(g.text);
+      }
+    }
+  }
+  return out;
+}
+
+/// The device a signal gate `DEVICE.NAME` comes from, when DEVICE is one of the cell's.
+std::string signal_device(const std::string& gate, const CellConfig& config) {
+  const auto parsed = parse_gate(gate);
+  if (!parsed || parsed->kind != GateKind::SIGNAL) return {};
+  const auto dot = gate.find('.');
+  if (dot == std::string::npos) return {};
+  const std::string device = gate.substr(0, dot);
+  return find_device(config.devices, device) ? device : std::string{};
+}
+
+}  // namespace
+
+int SplitPlan::find(const std::string& controller) const {
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].controller == controller) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string part_cell_name(const std::string& cell, const std::string& controller) { return cell + "." + controller; }
+
+SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
+  SplitPlanResult result;
+  auto decomposed = decompose(net);
+  if (!decomposed.ok()) {
+    for (const auto& d : decomposed.diagnostics.items()) result.errors.push_back(format(d));
+    return result;
+  }
+  Decomposition& split = *decomposed.decomposition;
+  if (split.parts.size() > ipc::max_controllers) {
+    result.errors.push_back(format(Diagnostic{net.where, "the net has " + std::to_string(split.parts.size()) +
+                                                             " controllers; a split cell runs at most " +
+                                                             std::to_string(ipc::max_controllers)}));
+    return result;
+  }
+  SplitPlan plan;
+  for (std::size_t i = 0; i < split.parts.size(); ++i) plan.parts.push_back({split.controllers[i], std::move(split.parts[i]), {}});
+
+  // A device belongs to the controller whose own action places command it.
+  std::map<std::string, std::size_t> host;
+  for (std::size_t i = 0; i < plan.parts.size(); ++i) {
+    for (const auto& p : plan.parts[i].net.places) {
+      if (!p.action || is_mirror(p, plan.parts[i].controller)) continue;
+      auto [it, fresh] = host.emplace(p.action->device, i);
+      if (!fresh && it->second != i) {
+        result.errors.push_back(format(Diagnostic{
+            p.where, "device '" + p.action->device + "' serves controllers '" + plan.parts[it->second].controller +
+                         "' and '" + plan.parts[i].controller +
+                         "'; to run split, each device belongs to one controller (give it its own device entry)"}));
+      }
+    }
+  }
+  if (!result.errors.empty()) return result;
+  std::vector<std::vector<std::string>> read;  // per part: the gates its transitions read
+  for (const auto& p : plan.parts) read.push_back(gates_read(p.net));
+  for (const auto& d : config.devices) {
+    if (host.count(d.name) != 0) continue;
+    std::size_t reader = 0;
+    for (std::size_t i = plan.parts.size(); i-- > 0;) {
+      for (const auto& g : read[i]) {
+        if (signal_device(g, config) == d.name) reader = i;
+      }
+    }
+    host[d.name] = reader;
+  }
+  for (const auto& d : config.devices) plan.parts[host.at(d.name)].devices.push_back(d.name);
+
+  for (const auto& link : split.gates) {
+    plan.links.push_back({link.gate, static_cast<std::size_t>(plan.find(link.from)), static_cast<std::size_t>(plan.find(link.to))});
+  }
+  for (std::size_t i = 0; i < plan.parts.size(); ++i) {
+    for (const auto& g : read[i]) {
+      const std::string device = signal_device(g, config);
+      if (!device.empty() && host.at(device) != i) plan.links.push_back({g, host.at(device), i});
+    }
+  }
+  result.plan = std::move(plan);
+  return result;
+}
+
+std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& err) {
+  auto loaded = load_net(config.net);
+  if (!loaded.ok()) {
+    err << loaded.diagnostics.to_string();
+    return std::nullopt;
+  }
+  auto planned = plan_split(config, *loaded.net);
+  if (!planned.plan) {
+    for (const auto& e : planned.errors) err << e << "\n";
+    return std::nullopt;
+  }
+  return LoadedSplit{std::move(*loaded.net), std::move(*planned.plan)};
+}
+
+}  // namespace cellnet::core

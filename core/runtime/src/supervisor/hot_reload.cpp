@@ -1,0 +1,110 @@
+// What a hot reload checks before it swaps the net of a running cell.
+#include "cellnet/runtime/hot_reload.hpp"
+
+#include <cstdio>
+
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/net/io/dot_writer.hpp"
+
+namespace cellnet::core {
+namespace {
+
+std::string marking_text(const std::map<std::string, std::uint32_t>& marking) {
+  std::string out;
+  for (const auto& [place, tokens] : marking) {
+    out += (out.empty() ? "" : " ") + place + (tokens > 1 ? "*" + std::to_string(tokens) : "");
+  }
+  return out.empty() ? "(empty)" : out;
+}
+
+std::string sequence_text(const std::vector<std::string>& transitions) {
+  std::string out;
+  for (const auto& t : transitions) out += (out.empty() ? "" : " ") + t;
+  return out.empty() ? "the initial marking" : "after " + out;
+}
+
+}  // namespace
+
+std::uint64_t content_hash(const Net& net) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const char c : to_yaml(net)) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+std::string hash_text(std::uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+std::vector<std::string> reload_refusals(const Engine& running, const CompiledNet& next) {
+  const CompiledNet& now = running.net();
+  std::vector<std::string> out;
+  for (PlaceId p = 0; p < now.place_count(); ++p) {
+    const std::uint32_t tokens = running.marking()[p];
+    const std::string& id = now.place_ids[p];
+    const auto q = next.find_place(id);
+    if (tokens > 0 && q < 0) {
+      out.push_back("place '" + id + "' holds " + std::to_string(tokens) +
+                    " token(s) and the new net has no place '" + id + "', so they would be lost");
+      continue;
+    }
+    if (q < 0) continue;
+    const auto n = static_cast<PlaceId>(q);
+    if (next.capacity[n] != UNBOUNDED && tokens > next.capacity[n]) {
+      out.push_back("place '" + id + "' holds " + std::to_string(tokens) + " token(s), more than its capacity " +
+                    std::to_string(next.capacity[n]) + " in the new net");
+    }
+    if (running.running_command(p) == 0) continue;
+    const auto& action = now.actions[static_cast<std::size_t>(now.place_action[p])];
+    const std::string what = "place '" + id + "' runs command " + action.command + " on device '" + action.device + "'";
+    if (next.place_action[n] < 0) {
+      out.push_back(what + " and is no action place in the new net, so nothing would take its end status");
+    } else if (const auto& other = next.actions[static_cast<std::size_t>(next.place_action[n])];
+               other.device != action.device) {
+      out.push_back(what + " and the new net binds it to device '" + other.device + "'");
+    }
+  }
+  for (SignalId s = 0; s < now.signals.size(); ++s) {
+    if (running.forced(s) && next.find_signal(now.signals[s].name) < 0) {
+      out.push_back("signal '" + now.signals[s].name + "' is forced and the new net has no signal '" +
+                    now.signals[s].name + "' (release it first)");
+    }
+  }
+  return out;
+}
+
+ReloadAnalysis analyse_for_reload(const CompiledNet& next, std::uint64_t max_states) {
+  AnalysisOptions options;
+  options.max_states = max_states;
+  options.invariants = false;
+  const AnalysisReport report = analyze(next, options);
+  ReloadAnalysis out;
+  out.states = report.states;
+  out.partial = report.partial;
+  if (report.deadlock.value_or(false) || !report.deadlocks.empty()) {
+    std::string text = "the new net can reach a deadlock";
+    if (!report.deadlocks.empty()) {
+      const Deadlock& d = report.deadlocks.front();
+      text += ": marking " + marking_text(d.marking) + ", " + sequence_text(d.witness);
+    }
+    out.refusals.push_back(text);
+  }
+  if (!report.contact.empty()) {
+    const Contact& c = report.contact.front();
+    std::string full;
+    for (const auto& p : c.full_places) full += (full.empty() ? "'" : ", '") + p + "'";
+    out.refusals.push_back("the new net can reach a contact situation: transition '" + c.transition +
+                           "' has its inputs marked but output place " + full + " full, at marking " +
+                           marking_text(c.marking) + ", " + sequence_text(c.witness));
+  } else if (report.contact_count > 0) {
+    out.refusals.push_back("the new net can reach a contact situation (" + std::to_string(report.contact_count) +
+                           " markings)");
+  }
+  return out;
+}
+
+}  // namespace cellnet::core

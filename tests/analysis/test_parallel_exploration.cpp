@@ -1,0 +1,103 @@
+// `--threads N`: several threads expand the states, the numbering, arcs and witnesses stay those of one thread.
+#include <gtest/gtest.h>
+
+#include "cellnet/analysis/composition.hpp"
+#include "cellnet/analysis/decomposition.hpp"
+#include "cellnet/net/load.hpp"
+#include "cellnet/analysis/state_space.hpp"
+#include "test_paths.hpp"
+
+namespace cellnet::core {
+namespace {
+
+/// The carrying task split between the arm and the mobile robot, composed: 2,170,368 states and 17 million arcs,
+/// handshakes in flight.
+std::shared_ptr<const CompiledNet> composed_carrying() {
+  auto loaded = load_net(test::source_path("nets/carrying.yaml"));
+  EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  for (auto& p : loaded.net->places) {
+    if (p.controller != "arm") p.controller = "mobile";
+  }
+  auto split = decompose(*loaded.net);
+  EXPECT_TRUE(split.ok()) << split.diagnostics.to_string();
+  Diagnostics diagnostics;
+  auto net = compose(split.decomposition->parts, split.decomposition->controllers, "carrying", diagnostics);
+  EXPECT_TRUE(net.has_value()) << diagnostics.to_string();
+  return compile(*net);
+}
+
+StateSpace explore_with(const CompiledNet& net, unsigned threads, std::uint64_t max_states = 0) {
+  ExploreOptions options;
+  options.threads = threads;
+  options.keep_graph = true;
+  options.keep_parents = true;
+  options.max_states = max_states;
+  return StateSpace::explore(net, options);
+}
+
+void expect_same_graph(const StateSpace& a, const StateSpace& b) {
+  ASSERT_EQ(a.state_count(), b.state_count());
+  ASSERT_EQ(a.edge_count(), b.edge_count());
+  ASSERT_EQ(a.expanded_count(), b.expanded_count());
+  EXPECT_EQ(a.partial(), b.partial());
+  std::vector<std::uint32_t> ma;
+  std::vector<std::uint32_t> mb;
+  for (StateId s = 0; s < a.state_count(); ++s) {
+    a.marking(s, ma);
+    b.marking(s, mb);
+    ASSERT_EQ(ma, mb) << "state " << s;
+    // The same tree gives every state the same witness; a few are rebuilt whole as well (each costs its depth).
+    if (s == 0) continue;
+    ASSERT_EQ(a.parent(s), b.parent(s)) << "state " << s;
+    ASSERT_EQ(a.parent_transition(s), b.parent_transition(s)) << "state " << s;
+    if (s % 1024 == 0 || s + 1 == a.state_count()) {
+      ASSERT_EQ(a.witness(s), b.witness(s)) << "state " << s;
+    }
+  }
+  for (StateId s = 0; s < a.expanded_count(); ++s) {
+    ASSERT_EQ(a.edge_begin(s), b.edge_begin(s));
+    for (auto e = a.edge_begin(s); e < a.edge_begin(s + 1); ++e) {
+      ASSERT_EQ(a.edge_target(e), b.edge_target(e));
+      ASSERT_EQ(a.edge_transition(e), b.edge_transition(e));
+    }
+  }
+}
+
+// Its first 200,000 states: the whole graph takes seconds per search, a minute under ASan, and adds no case.
+TEST(ParallelExploration, TwoAndThreeThreadsGiveTheGraphOfOneThread) {
+  const auto net = composed_carrying();
+  const StateSpace one = explore_with(*net, 1, 200'000);
+  ASSERT_EQ(one.state_count(), 200'000U);
+  expect_same_graph(one, explore_with(*net, 2, 200'000));
+  expect_same_graph(one, explore_with(*net, 3, 200'000));
+}
+
+TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
+  const auto net = composed_carrying();
+  const StateSpace one = explore_with(*net, 1, 500);
+  EXPECT_TRUE(one.hit_limit());
+  expect_same_graph(one, explore_with(*net, 2, 500));
+}
+
+TEST(ParallelExploration, AnUnboundedNetIsFoundWithTheSamePump) {
+  auto loaded = parse_net_yaml(R"(net: pump
+semantics: pt
+places:
+  - {id: a, tokens: 1}
+  - b
+transitions:
+  - {id: grow, in: [a], out: [a, b]}
+)",
+                               "pump.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  const auto net = compile(*loaded.net);
+  const StateSpace one = explore_with(*net, 1);
+  const StateSpace two = explore_with(*net, 2);
+  ASSERT_TRUE(one.unbounded().has_value());
+  ASSERT_TRUE(two.unbounded().has_value());
+  EXPECT_EQ(one.unbounded()->pump, two.unbounded()->pump);
+  EXPECT_EQ(one.unbounded()->places, two.unbounded()->places);
+}
+
+}  // namespace
+}  // namespace cellnet::core
