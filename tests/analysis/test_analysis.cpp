@@ -10,13 +10,16 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/analysis/state_space.hpp"
+#include "cellnet/analysis/report.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
+#include "cellnet/net/validate.hpp"
 #include "two_robot_deadlock.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
-Net net_from(const std::string& yaml) {
-  auto r = parse_net_yaml(yaml, "test.yaml");
+net::Net net_from(const std::string& yaml) {
+  auto r = net::parse_net_yaml(yaml, "test.yaml");
   EXPECT_TRUE(r.ok()) << r.diagnostics.to_string();
   EXPECT_TRUE(validate(*r.net).ok()) << validate(*r.net).to_string();
   return *r.net;
@@ -29,7 +32,7 @@ struct Brute {
   std::uint64_t dead = 0;
 };
 
-Brute brute_force(const Net& net, Semantics sem) {
+Brute brute_force(const net::Net& net, net::Semantics sem) {
   using M = std::map<std::string, std::uint32_t>;
   auto tokens = [](const M& m, const std::string& p) {
     auto it = m.find(p);
@@ -54,10 +57,10 @@ Brute brute_force(const Net& net, Semantics sem) {
       for (const auto& g : t.inhibitive) {
         if (g.text.rfind("place:", 0) == 0) ok = ok && tokens(m, g.text.substr(6)) == 0;
       }
-      if (sem == Semantics::CE) {
+      if (sem == net::Semantics::CE) {
         for (const auto& a : t.outputs) {
           const bool also_input = std::any_of(t.inputs.begin(), t.inputs.end(),
-                                              [&](const Arc& i) { return i.place == a.place; });
+                                              [&](const net::Arc& i) { return i.place == a.place; });
           ok = ok && (also_input || tokens(m, a.place) + a.weight <= net.find_place(a.place)->capacity);
         }
       }
@@ -75,7 +78,7 @@ Brute brute_force(const Net& net, Semantics sem) {
   return b;
 }
 
-AnalysisReport analyse(const Net& net, Semantics sem, AnalysisOptions options = {}) {
+AnalysisReport analyse(const net::Net& net, net::Semantics sem, AnalysisOptions options = {}) {
   return analyze(*compile(net, sem), options);
 }
 
@@ -83,9 +86,9 @@ AnalysisReport analyse(const Net& net, Semantics sem, AnalysisOptions options = 
 constexpr const char* FIG9 = test::TWO_ROBOT_DEADLOCK;
 
 TEST(Analysis, Fig9DeadlocksWithTheShortestWitness) {
-  const Net net = net_from(FIG9);
-  const auto sut = analyse(net, Semantics::CE);
-  const auto brute = brute_force(net, Semantics::CE);
+  const net::Net net = net_from(FIG9);
+  const auto sut = analyse(net, net::Semantics::CE);
+  const auto brute = brute_force(net, net::Semantics::CE);
   EXPECT_EQ(sut.states, 6U);
   EXPECT_EQ(sut.edges, 8U);
   EXPECT_EQ(sut.states, brute.states);
@@ -105,7 +108,7 @@ TEST(Analysis, Fig9DeadlocksWithTheShortestWitness) {
 }
 
 TEST(Analysis, Fig9InvariantsProveTheMutexAndFindBothCycles) {
-  const auto sut = analyse(net_from(FIG9), Semantics::CE);
+  const auto sut = analyse(net_from(FIG9), net::Semantics::CE);
   EXPECT_TRUE(sut.p_invariants.complete);
   EXPECT_EQ(sut.p_invariants.invariants.size(), 4U);
   for (const auto& inv : sut.p_invariants.invariants) EXPECT_EQ(inv.tokens, 1);
@@ -117,7 +120,7 @@ TEST(Analysis, Fig9InvariantsProveTheMutexAndFindBothCycles) {
 }
 
 TEST(Analysis, BehaviouralConflictHasAWitness) {
-  const auto sut = analyse(net_from(FIG9), Semantics::CE);
+  const auto sut = analyse(net_from(FIG9), net::Semantics::CE);
   auto a = std::find_if(sut.conflicts.begin(), sut.conflicts.end(), [](const Conflict& c) { return c.place == "A"; });
   ASSERT_NE(a, sut.conflicts.end());
   EXPECT_EQ(a->transitions, (std::vector<std::string>{"r1_takeA", "r2_takeA"}));
@@ -143,7 +146,7 @@ transitions:
 )";
 
 TEST(Analysis, CarryingTaskIsLiveAndDeadlockFreeWithItsGatesFree) {
-  const auto sut = analyse(net_from(CARRY), Semantics::CE);
+  const auto sut = analyse(net_from(CARRY), net::Semantics::CE);
   EXPECT_EQ(sut.states, 4U);
   EXPECT_FALSE(*sut.deadlock);
   EXPECT_TRUE(*sut.live);
@@ -154,7 +157,7 @@ TEST(Analysis, CarryingTaskIsLiveAndDeadlockFreeWithItsGatesFree) {
 TEST(Analysis, AFixedGateMakesADeadlockThatNamesIt) {
   AnalysisOptions options;
   options.fixed_gates["alarm.obstacle"] = true;
-  const auto sut = analyse(net_from(CARRY), Semantics::CE, options);
+  const auto sut = analyse(net_from(CARRY), net::Semantics::CE, options);
   EXPECT_TRUE(*sut.deadlock);
   ASSERT_EQ(sut.deadlocks.size(), 1U);
   EXPECT_EQ(sut.deadlocks[0].witness, (std::vector<std::string>{"start", "grasped"}));
@@ -180,13 +183,13 @@ transitions:
 )";
 
 TEST(Analysis, CeRuleReportsContactWhenASecondPartMeetsAFullBuffer) {
-  const Net net = net_from(BUFFER);
-  const auto ce = analyse(net, Semantics::CE);
-  const auto pt = analyse(net, Semantics::PT);
-  EXPECT_EQ(ce.states, brute_force(net, Semantics::CE).states);
-  EXPECT_EQ(pt.states, brute_force(net, Semantics::PT).states);
-  EXPECT_EQ(ce.edges, brute_force(net, Semantics::CE).edges);
-  EXPECT_EQ(pt.edges, brute_force(net, Semantics::PT).edges);
+  const net::Net net = net_from(BUFFER);
+  const auto ce = analyse(net, net::Semantics::CE);
+  const auto pt = analyse(net, net::Semantics::PT);
+  EXPECT_EQ(ce.states, brute_force(net, net::Semantics::CE).states);
+  EXPECT_EQ(pt.states, brute_force(net, net::Semantics::PT).states);
+  EXPECT_EQ(ce.edges, brute_force(net, net::Semantics::CE).edges);
+  EXPECT_EQ(pt.edges, brute_force(net, net::Semantics::PT).edges);
   EXPECT_NE(ce.states, pt.states);
   EXPECT_GT(ce.contact_count, 0U);
   ASSERT_FALSE(ce.contact.empty());
@@ -199,7 +202,7 @@ TEST(Analysis, CeRuleReportsContactWhenASecondPartMeetsAFullBuffer) {
 }
 
 TEST(Analysis, UnboundedPlaceIsReportedWithItsPump) {
-  const Net net = net_from(R"(
+  const net::Net net = net_from(R"(
 semantics: pt
 places:
   - {id: on, tokens: 1}
@@ -208,7 +211,7 @@ transitions:
   - {id: start, in: [on], out: [on, q]}
   - {id: eat, in: [q], out: []}
 )");
-  const auto sut = analyse(net, Semantics::PT);
+  const auto sut = analyse(net, net::Semantics::PT);
   ASSERT_TRUE(sut.unbounded);
   EXPECT_EQ(sut.unbounded->places, (std::vector<std::string>{"q"}));
   EXPECT_TRUE(sut.unbounded->prefix.empty());
@@ -221,7 +224,7 @@ transitions:
 TEST(Analysis, MaxStatesGivesAPartialReportWithoutGuesses) {
   AnalysisOptions options;
   options.max_states = 3;
-  const auto sut = analyse(net_from(FIG9), Semantics::CE, options);
+  const auto sut = analyse(net_from(FIG9), net::Semantics::CE, options);
   EXPECT_TRUE(sut.partial);
   EXPECT_EQ(sut.states, 3U);
   EXPECT_FALSE(sut.live.has_value());
@@ -231,7 +234,7 @@ TEST(Analysis, MaxStatesGivesAPartialReportWithoutGuesses) {
 }
 
 TEST(Analysis, TokenFreeLoopIsFound) {
-  const Net net = net_from(R"(
+  const net::Net net = net_from(R"(
 places:
   - {id: run, tokens: 1}
   - wait_a
@@ -242,14 +245,14 @@ transitions:
   - {id: a_to_b, in: [wait_a], out: [wait_b]}
   - {id: b_to_a, in: [wait_b], out: [wait_a]}
 )");
-  const auto sut = analyse(net, Semantics::CE);
+  const auto sut = analyse(net, net::Semantics::CE);
   ASSERT_EQ(sut.token_free_loops.size(), 1U);
   EXPECT_EQ(sut.token_free_loops[0], (std::vector<std::string>{"wait_a", "wait_b"}));
   EXPECT_EQ(*sut.dead_transitions, (std::vector<std::string>{"a_to_b", "b_to_a"}));
 }
 
 TEST(Analysis, WeightedNetMatchesBruteForce) {
-  const Net net = net_from(R"(
+  const net::Net net = net_from(R"(
 semantics: pt
 places:
   - {id: a, tokens: 4}
@@ -260,8 +263,8 @@ transitions:
   - {id: t2, in: [b], read: [c], out: [{place: a, weight: 2}]}
   - {id: t3, in: [b, c], out: [c]}
 )");
-  const auto sut = analyse(net, Semantics::PT);
-  const auto brute = brute_force(net, Semantics::PT);
+  const auto sut = analyse(net, net::Semantics::PT);
+  const auto brute = brute_force(net, net::Semantics::PT);
   EXPECT_EQ(sut.states, brute.states);
   EXPECT_EQ(sut.edges, brute.edges);
   EXPECT_EQ(sut.deadlock_count, brute.dead);
@@ -295,8 +298,8 @@ transitions:
   - {id: gated_2, in: [r3], out: [flip], inhibitive: ["place:r2"]}
   - {id: unflip, in: [flip], out: [r3]}
 )";
-  for (const Semantics sem : {Semantics::CE, Semantics::PT}) {
-    const Net net = net_from(std::string(sem == Semantics::PT ? "semantics: pt\n" : "") + places);
+  for (const net::Semantics sem : {net::Semantics::CE, net::Semantics::PT}) {
+    const net::Net net = net_from(std::string(sem == net::Semantics::PT ? "semantics: pt\n" : "") + places);
     const auto sut = analyse(net, sem);
     const auto brute = brute_force(net, sem);
     EXPECT_EQ(sut.states, brute.states) << to_string(sem);
@@ -313,7 +316,7 @@ transitions:
     EXPECT_EQ(parallel.edges, sut.edges) << to_string(sem);
     EXPECT_EQ(*parallel.dead_transitions, std::vector<std::string>{}) << to_string(sem);
   }
-  const Net weighted = net_from(R"(
+  const net::Net weighted = net_from(R"(
 semantics: pt
 places:
   - {id: a, tokens: 2}
@@ -326,15 +329,15 @@ transitions:
   - {id: weighted_3, in: [{place: a, weight: 2}], read: [never], out: [c]}
   - {id: undo, in: [c], out: [{place: a, weight: 2}]}
 )");
-  const auto sut = analyse(weighted, Semantics::PT);
-  const auto brute = brute_force(weighted, Semantics::PT);
+  const auto sut = analyse(weighted, net::Semantics::PT);
+  const auto brute = brute_force(weighted, net::Semantics::PT);
   EXPECT_EQ(sut.states, brute.states);
   EXPECT_EQ(sut.edges, brute.edges);
   EXPECT_EQ(*sut.dead_transitions, (std::vector<std::string>{"weighted_3"}));
 }
 
 TEST(Analysis, JsonHasTheKeysOfTheIssue) {
-  const std::string sut = to_json(analyse(net_from(FIG9), Semantics::CE));
+  const std::string sut = to_json(analyse(net_from(FIG9), net::Semantics::CE));
   for (const char* key : {"states", "edges", "max_tokens_per_place", "max_tokens_per_marking", "safe", "partial",
                           "deadlock", "deadlock_count", "deadlocks", "live", "quasi_live", "dead_transitions",
                           "reversible", "stable_marking", "contact", "conflicts", "token_free_loops",
@@ -344,31 +347,31 @@ TEST(Analysis, JsonHasTheKeysOfTheIssue) {
 }
 
 TEST(Analysis, NetWithoutPlacesHasOneMarking) {
-  const Net net = net_from("net: empty\nplaces: []\ntransitions: []\n");
-  const auto sut = analyse(net, Semantics::PT);
+  const net::Net net = net_from("net: empty\nplaces: []\ntransitions: []\n");
+  const auto sut = analyse(net, net::Semantics::PT);
   EXPECT_EQ(sut.states, 1U);
   EXPECT_EQ(sut.edges, 0U);
   EXPECT_TRUE(*sut.deadlock);
 }
 
 TEST(Analysis, SourceTransitionWithoutPlacesIsAnEdgeBackToTheSameMarking) {
-  const Net net = net_from("semantics: pt\nplaces: []\ntransitions:\n  - {id: tick}\n");
-  const auto sut = analyse(net, Semantics::PT);
+  const net::Net net = net_from("semantics: pt\nplaces: []\ntransitions:\n  - {id: tick}\n");
+  const auto sut = analyse(net, net::Semantics::PT);
   EXPECT_EQ(sut.states, 1U);
   EXPECT_EQ(sut.edges, 1U);
   EXPECT_TRUE(*sut.live);
 }
 
-Net paper_net(const std::string& file) {
-  auto r = load_net(std::string(CELLNET_SOURCE_DIR) + "/nets/" + file);
+net::Net paper_net(const std::string& file) {
+  auto r = net::load_net(std::string(CELLNET_SOURCE_DIR) + "/nets/" + file);
   EXPECT_TRUE(r.ok()) << r.diagnostics.to_string();
-  return r.ok() ? *r.net : Net{};
+  return r.ok() ? *r.net : net::Net{};
 }
 
 TEST(PaperNets, CarryingTaskIsDeadlockFreeAndLiveWithItsGatesFree) {
-  const Net net = paper_net("carrying.yaml");
-  const auto sut = analyse(net, Semantics::CE);
-  const auto brute = brute_force(net, Semantics::CE);
+  const net::Net net = paper_net("carrying.yaml");
+  const auto sut = analyse(net, net::Semantics::CE);
+  const auto brute = brute_force(net, net::Semantics::CE);
   EXPECT_EQ(sut.states, brute.states);
   EXPECT_EQ(sut.edges, brute.edges);
   EXPECT_EQ(brute.dead, 0U);
@@ -382,9 +385,9 @@ TEST(PaperNets, CarryingTaskIsDeadlockFreeAndLiveWithItsGatesFree) {
 
 TEST(PaperNets, Fig9LoopWithoutTokenDeadlocksAndShowsTheTokenFreeLoop) {
   for (const char* file : {"fig09a_loop_without_token.yaml", "fig09b_loop_parallel.yaml"}) {
-    const Net net = paper_net(file);
-    const auto sut = analyse(net, Semantics::CE);
-    const auto brute = brute_force(net, Semantics::CE);
+    const net::Net net = paper_net(file);
+    const auto sut = analyse(net, net::Semantics::CE);
+    const auto brute = brute_force(net, net::Semantics::CE);
     EXPECT_EQ(sut.states, brute.states) << file;
     EXPECT_EQ(sut.edges, brute.edges) << file;
     EXPECT_EQ(sut.deadlock_count, brute.dead) << file;
@@ -397,9 +400,9 @@ TEST(PaperNets, Fig9LoopWithoutTokenDeadlocksAndShowsTheTokenFreeLoop) {
 TEST(PaperNets, EveryPaperNetAgreesWithBruteForce) {
   for (const auto& entry : std::filesystem::directory_iterator(std::string(CELLNET_SOURCE_DIR) + "/nets")) {
     if (entry.path().extension() != ".yaml") continue;
-    auto r = load_net(entry.path().string());
+    auto r = net::load_net(entry.path().string());
     if (!r.ok() || r.net->interface) continue;  // subnets are checked inside the nets that use them
-    for (Semantics sem : {Semantics::CE, Semantics::PT}) {
+    for (net::Semantics sem : {net::Semantics::CE, net::Semantics::PT}) {
       const auto sut = analyse(*r.net, sem);
       if (sut.partial) continue;
       const auto brute = brute_force(*r.net, sem);
@@ -411,7 +414,7 @@ TEST(PaperNets, EveryPaperNetAgreesWithBruteForce) {
 }
 
 TEST(StateSpace, BaselineAgreesWithTheExplorer) {
-  const auto net = compile(net_from(FIG9), Semantics::PT);
+  const auto net = compile(net_from(FIG9), net::Semantics::PT);
   const auto sut = StateSpace::explore(*net, ExploreOptions{});
   const auto [states, edges] = explore_baseline(*net);
   EXPECT_EQ(sut.state_count(), states);
@@ -420,4 +423,4 @@ TEST(StateSpace, BaselineAgreesWithTheExplorer) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -9,54 +9,56 @@
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/analysis/decomposition.hpp"
 #include "cellnet/net/load.hpp"
+#include "cellnet/analysis/equivalence.hpp"
+#include "cellnet/net/validate.hpp"
 #include "net_text.hpp"
 #include "racy_shared_transition.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
-Net load(const std::string& relative) {
-  auto result = load_net(test::source_path(relative));
+net::Net load(const std::string& relative) {
+  auto result = net::load_net(test::source_path(relative));
   EXPECT_TRUE(result.ok()) << result.diagnostics.to_string();
-  return result.net.value_or(Net{});
+  return result.net.value_or(net::Net{});
 }
 
-Decomposition split(const Net& net) {
+Decomposition split(const net::Net& net) {
   auto result = decompose(net);
   EXPECT_TRUE(result.ok()) << result.diagnostics.to_string();
   return result.decomposition.value_or(Decomposition{});
 }
 
-Net composed(const Decomposition& d, const std::string& name) {
-  Diagnostics diagnostics;
+net::Net composed(const Decomposition& d, const std::string& name) {
+  base::Diagnostics diagnostics;
   auto net = compose(d.parts, d.controllers, name, diagnostics);
   EXPECT_TRUE(net.has_value()) << diagnostics.to_string();
-  return net.value_or(Net{});
+  return net.value_or(net::Net{});
 }
 
-EquivalenceReport equivalence(const Net& original, const Net& composition) {
+EquivalenceReport equivalence(const net::Net& original, const net::Net& composition) {
   return check_equivalence(*compile(original), *compile(composition), 1'000'000);
 }
 
-const Transition* transition(const Net& net, const std::string& id) {
-  const Transition* t = net.find_transition(id);
+const net::Transition* transition(const net::Net& net, const std::string& id) {
+  const net::Transition* t = net.find_transition(id);
   EXPECT_NE(t, nullptr) << id;
   return t;
 }
 
-bool has_gate(const std::vector<GateRef>& gates, const std::string& text) {
-  return std::any_of(gates.begin(), gates.end(), [&](const GateRef& g) { return g.text == text; });
+bool has_gate(const std::vector<net::GateRef>& gates, const std::string& text) {
+  return std::any_of(gates.begin(), gates.end(), [&](const net::GateRef& g) { return g.text == text; });
 }
 
 /// Every arc of every part stays inside the part's own controller; only gates cross.
 void expect_local_arcs(const Decomposition& d) {
   for (std::size_t i = 0; i < d.parts.size(); ++i) {
-    const Net& part = d.parts[i];
+    const net::Net& part = d.parts[i];
     for (const auto& t : part.transitions) {
       for (const auto* arcs : {&t.inputs, &t.outputs, &t.reads}) {
         for (const auto& a : *arcs) {
-          const Place* p = part.find_place(a.place);
+          const net::Place* p = part.find_place(a.place);
           ASSERT_NE(p, nullptr) << a.place;
           EXPECT_EQ(p->controller, d.controllers[i]) << part.name << ": " << t.id << " -> " << a.place;
         }
@@ -67,7 +69,7 @@ void expect_local_arcs(const Decomposition& d) {
 }
 
 TEST(Decomposition, Fig11aSplitsIntoTheHandshakeOfFig11b) {
-  const Net original = load("nets/fig11a_shared_transition.yaml");
+  const net::Net original = load("nets/fig11a_shared_transition.yaml");
   const Decomposition sut = split(original);
   ASSERT_EQ(sut.controllers, (std::vector<std::string>{"arm", "mobile"}));
   ASSERT_EQ(sut.shared.size(), 1U);
@@ -76,23 +78,23 @@ TEST(Decomposition, Fig11aSplitsIntoTheHandshakeOfFig11b) {
   expect_local_arcs(sut);
   // As in fig11b: the mobile robot's new place in parallel to arm_at_handover is made by a transition that
   // waits for place:arm_at_handover, and the arm's half of the hand-over waits for that new place.
-  const Net& arm = sut.parts[0];
-  const Net& mobile = sut.parts[1];
-  const Transition* offer = transition(mobile, "handover/offer_mobile");
+  const net::Net& arm = sut.parts[0];
+  const net::Net& mobile = sut.parts[1];
+  const net::Transition* offer = transition(mobile, "handover/offer_mobile");
   ASSERT_NE(offer, nullptr);
   EXPECT_TRUE(has_gate(offer->permissive, "place:arm_at_handover"));
   ASSERT_EQ(offer->outputs.size(), 1U);
   const std::string ready = offer->outputs[0].place;
-  const Transition* commit = transition(arm, "handover");
+  const net::Transition* commit = transition(arm, "handover");
   ASSERT_NE(commit, nullptr);
   EXPECT_TRUE(has_gate(commit->permissive, "place:" + ready));
   EXPECT_EQ(commit->inputs.size(), 1U);
   EXPECT_EQ(commit->inputs[0].place, "arm_at_handover");
-  const Transition* take = transition(mobile, "handover/take_mobile");
+  const net::Transition* take = transition(mobile, "handover/take_mobile");
   ASSERT_NE(take, nullptr);
-  EXPECT_TRUE(std::any_of(take->outputs.begin(), take->outputs.end(), [](const Arc& a) { return a.place == "mobile_carry"; }));
+  EXPECT_TRUE(std::any_of(take->outputs.begin(), take->outputs.end(), [](const net::Arc& a) { return a.place == "mobile_carry"; }));
   // The arm's part mirrors the mobile's ready place so that it checks on its own.
-  const Place* mirror = arm.find_place(ready);
+  const net::Place* mirror = arm.find_place(ready);
   ASSERT_NE(mirror, nullptr);
   EXPECT_TRUE(is_mirror(*mirror, "arm"));
 
@@ -112,7 +114,7 @@ TEST(Decomposition, HandWrittenFig11bIsEquivalentToFig11aOnTheirCommonPlaces) {
 }
 
 TEST(Decomposition, CarryingNetSplitsIntoItsFourControllers) {
-  const Net original = load("nets/carrying.yaml");
+  const net::Net original = load("nets/carrying.yaml");
   const Decomposition sut = split(original);
   EXPECT_EQ(sut.controllers, (std::vector<std::string>{"arm", "mobile", "trajectory", "tracking"}));
   expect_local_arcs(sut);
@@ -132,7 +134,7 @@ TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) 
   // Movement to station becomes a handshake), too many for a unit test; the robots' level is checked
   // whole: the trajectory and tracking controllers run inside the mobile robot's part. The fault handling
   // (slips, the lost radio link) is left out too: with it the composition passes the test's million states.
-  Net original = load("nets/carrying.yaml");
+  net::Net original = load("nets/carrying.yaml");
   const std::set<std::string> faults = {"reidentify",       "loading_cancelled", "mobile_halted",
                                         "slipped_in_grasp", "part_reidentified", "none_after_loss",
                                         "mobile_released",  "slipped_in_loading", "link_lost_to_depository",
@@ -156,7 +158,7 @@ TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) 
 }
 
 TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {
-  const Net original = test::net_from_text(test::RACY_SHARED_TRANSITION);
+  const net::Net original = test::net_from_text(test::RACY_SHARED_TRANSITION);
   const auto report = equivalence(original, composed(split(original), "racy"));
   ASSERT_TRUE(report.equivalent.has_value());
   EXPECT_FALSE(*report.equivalent);
@@ -168,11 +170,11 @@ TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {
 TEST(Decomposition, AHandshakeThatLosesTheFollowersOutputReachesMarkingsTheOriginalNeverDoes) {
   // The generated split of fig11a, broken by hand: the mobile robot's take no longer marks mobile_carry,
   // so after a hand-over the mobile robot is neither idle nor carrying.
-  const Net original = load("nets/fig11a_shared_transition.yaml");
+  const net::Net original = load("nets/fig11a_shared_transition.yaml");
   Decomposition d = split(original);
   for (auto& t : d.parts[1].transitions) {
     if (t.id != "handover/take_mobile") continue;
-    std::erase_if(t.outputs, [](const Arc& a) { return a.place == "mobile_carry"; });
+    std::erase_if(t.outputs, [](const net::Arc& a) { return a.place == "mobile_carry"; });
   }
   const auto report = equivalence(original, composed(d, "lossy"));
   ASSERT_TRUE(report.equivalent.has_value());
@@ -184,7 +186,7 @@ TEST(Decomposition, AHandshakeThatLosesTheFollowersOutputReachesMarkingsTheOrigi
 }
 
 TEST(Decomposition, APlaceWithoutControllerIsRefusedWithItsLine) {
-  const Net net = test::net_from_text(R"(net: untagged
+  const net::Net net = test::net_from_text(R"(net: untagged
 places:
   - {id: a, tokens: 1, controller: A}
   - b
@@ -194,18 +196,18 @@ transitions:
   const auto sut = decompose(net);
   EXPECT_FALSE(sut.ok());
   ASSERT_EQ(sut.diagnostics.items().size(), 1U);
-  EXPECT_EQ(format(sut.diagnostics.items()[0]), "inline.yaml:4:5: place 'b' has no controller; tag it (controller: NAME) to split the net");
+  EXPECT_EQ(base::format(sut.diagnostics.items()[0]), "inline.yaml:4:5: place 'b' has no controller; tag it (controller: NAME) to split the net");
 }
 
 TEST(Decomposition, TwoPartsDefiningOnePlaceAreRefused) {
   Decomposition d = split(load("nets/fig11a_shared_transition.yaml"));
   d.parts[1].places.push_back(d.parts[0].places[0]);
   d.parts[1].places.back().controller = "mobile";
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
   EXPECT_FALSE(compose(d.parts, d.controllers, "twice", diagnostics).has_value());
   EXPECT_NE(diagnostics.to_string().find("place 'arm_idle' is defined by two parts"), std::string::npos)
       << diagnostics.to_string();
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -5,28 +5,29 @@
 #include "cellnet/analysis/decomposition.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/analysis/state_space.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
 /// The carrying task split between the arm and the mobile robot, composed: 2,170,368 states and 17 million arcs,
 /// handshakes in flight.
-std::shared_ptr<const CompiledNet> composed_carrying() {
-  auto loaded = load_net(test::source_path("nets/carrying.yaml"));
+std::shared_ptr<const net::CompiledNet> composed_carrying() {
+  auto loaded = net::load_net(test::source_path("nets/carrying.yaml"));
   EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
   for (auto& p : loaded.net->places) {
     if (p.controller != "arm") p.controller = "mobile";
   }
   auto split = decompose(*loaded.net);
   EXPECT_TRUE(split.ok()) << split.diagnostics.to_string();
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
   auto net = compose(split.decomposition->parts, split.decomposition->controllers, "carrying", diagnostics);
   EXPECT_TRUE(net.has_value()) << diagnostics.to_string();
   return compile(*net);
 }
 
-StateSpace explore_with(const CompiledNet& net, unsigned threads, std::uint64_t max_states = 0) {
+StateSpace explore_with(const net::CompiledNet& net, unsigned threads, std::uint64_t max_states = 0) {
   ExploreOptions options;
   options.threads = threads;
   options.keep_graph = true;
@@ -80,7 +81,7 @@ TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
 }
 
 TEST(ParallelExploration, AnUnboundedNetIsFoundWithTheSamePump) {
-  auto loaded = parse_net_yaml(R"(net: pump
+  auto loaded = net::parse_net_yaml(R"(net: pump
 semantics: pt
 places:
   - {id: a, tokens: 1}
@@ -100,4 +101,4 @@ transitions:
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -8,7 +8,7 @@ function(cellnet_add_benchmark name)
 endfunction()
 
 cellnet_add_benchmark(bench_engine bench_engine.cpp)
-target_link_libraries(bench_engine PRIVATE cellnet::core)
+target_link_libraries(bench_engine PRIVATE cellnet::engine)
 
 # bench_ipc: the cell ring against Boost.Interprocess message_queue, iceoryx, a Unix socket and the cache-line
 # floor. Debian's libiceoryx-posh-dev (tools/setup.sh installs it); without it BM_PingPong/iceoryx is left out.
@@ -25,7 +25,7 @@ endif()
 # bench_analysis: state-space exploration on the MCC performance tier (issue 3); the models are found through
 # CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
 cellnet_add_benchmark(bench_analysis bench_analysis.cpp)
-target_link_libraries(bench_analysis PRIVATE cellnet::core)
+target_link_libraries(bench_analysis PRIVATE cellnet::analysis)
 
 # bench_runtime: BM_GateToCommand (issue 5, issue 7's tracing overhead) with the real supervisor and a real relay
 # plugin built here (not installed), in-process and as `cellnet device` processes.

@@ -23,10 +23,10 @@ std::string mcc_dir() {
   return std::string(CELLNET_SOURCE_DIR) + "/../shared/mcc";
 }
 
-std::shared_ptr<const cellnet::core::CompiledNet> load(const std::string& model) {
-  auto loaded = cellnet::core::load_net(mcc_dir() + "/models/" + model + ".pnml");
+std::shared_ptr<const cellnet::net::CompiledNet> load(const std::string& model) {
+  auto loaded = cellnet::net::load_net(mcc_dir() + "/models/" + model + ".pnml");
   if (!loaded.ok()) return nullptr;
-  return cellnet::core::compile(*loaded.net, cellnet::core::Semantics::PT);
+  return cellnet::net::compile(*loaded.net, cellnet::net::Semantics::PT);
 }
 
 void set_counters(benchmark::State& state, std::uint64_t states, std::uint64_t edges, double bytes) {
@@ -47,10 +47,10 @@ void state_space_with(benchmark::State& state, const std::string& model, unsigne
   std::uint64_t states = 0;
   std::uint64_t edges = 0;
   std::size_t bytes = 0;
-  cellnet::core::ExploreOptions options;
+  cellnet::analysis::ExploreOptions options;
   options.threads = threads;
   for (auto _ : state) {
-    auto space = cellnet::core::StateSpace::explore(*net, options);
+    auto space = cellnet::analysis::StateSpace::explore(*net, options);
     states = space.state_count();
     edges = space.edge_count();
     bytes = space.store_bytes();
@@ -75,7 +75,7 @@ void baseline(benchmark::State& state, const std::string& model) {
   }
   std::pair<std::uint64_t, std::uint64_t> result;
   for (auto _ : state) {
-    result = cellnet::core::explore_baseline(*net);
+    result = cellnet::analysis::explore_baseline(*net);
     benchmark::DoNotOptimize(result);
   }
   set_counters(state, result.first, result.second, 0);

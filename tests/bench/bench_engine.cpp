@@ -7,7 +7,8 @@
 
 namespace {
 
-using namespace cellnet::core;
+using namespace cellnet::engine;
+using namespace cellnet::net;
 
 std::shared_ptr<const CompiledNet> ring(std::size_t n) {
   Net net;

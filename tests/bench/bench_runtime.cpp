@@ -124,20 +124,20 @@ transitions:
     err = "cannot create shm " + log_name;
     return {};
   }
-  auto loaded = cellnet::core::load_cell_config((dir / "cell.yaml").string());
+  auto loaded = cellnet::runtime::load_cell_config((dir / "cell.yaml").string());
   if (!loaded.ok()) {
     err = loaded.diagnostics.to_string();
     return {};
   }
-  cellnet::core::RunOptions options;
+  cellnet::runtime::RunOptions options;
   options.device_program = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
   options.trace_ring = variant != Variant::IN_PROCESS_NO_TRACE;
   std::ostringstream out;
   std::ostringstream errors;
   std::atomic<int> exit_code{-1};
-  auto& requests = cellnet::core::stop_requests();
+  auto& requests = cellnet::runtime::stop_requests();
   requests.stop = false;
-  std::thread supervisor([&] { exit_code = cellnet::core::run_cell(*loaded.config, options, out, errors); });
+  std::thread supervisor([&] { exit_code = cellnet::runtime::run_cell(*loaded.config, options, out, errors); });
   // Slow on a loaded machine or under a debugger, never stuck: give up after a minute.
   const auto give_up = Clock::now() + std::chrono::seconds(60);
   while (log->count.load(std::memory_order_acquire) < count && Clock::now() < give_up && exit_code < 0) {

@@ -5,27 +5,27 @@
 
 #include "net_text.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 using test::compile_text;
 
-PlaceId place(const Engine& e, const std::string& id) { return static_cast<PlaceId>(e.net().find_place(id)); }
-TransitionId transition(const Engine& e, const std::string& id) {
-  return static_cast<TransitionId>(e.net().find_transition(id));
+net::PlaceId place(const Engine& e, const std::string& id) { return static_cast<net::PlaceId>(e.net().find_place(id)); }
+net::TransitionId transition(const Engine& e, const std::string& id) {
+  return static_cast<net::TransitionId>(e.net().find_transition(id));
 }
-SignalId signal(const Engine& e, const std::string& id) { return static_cast<SignalId>(e.net().find_signal(id)); }
+net::SignalId signal(const Engine& e, const std::string& id) { return static_cast<net::SignalId>(e.net().find_signal(id)); }
 
 class Recorder final : public EngineObserver {
  public:
-  explicit Recorder(const CompiledNet& net) : net_(net) {}
+  explicit Recorder(const net::CompiledNet& net) : net_(net) {}
   void on_fire(const FiringEvent& e) override { fired.push_back(net_.transition_ids[e.transition]); }
   void on_command(const CommandEvent& e) override { commands.push_back(net_.place_ids[e.place]); }
   void on_alarm(const AlarmEvent& e) override { alarms.push_back(net_.signals[e.signal].name); }
   std::vector<std::string> fired, commands, alarms;
 
  private:
-  const CompiledNet& net_;
+  const net::CompiledNet& net_;
 };
 
 const char* const SIMPLE = R"(
@@ -179,7 +179,7 @@ transitions:
   Recorder rec(sut.net());
   sut.add_observer(&rec);
   EXPECT_EQ(sut.run(), 0U);
-  EXPECT_EQ(sut.net().signal_touches[signal(sut, "sb")], std::vector<TransitionId>{transition(sut, "tb")});
+  EXPECT_EQ(sut.net().signal_touches[signal(sut, "sb")], std::vector<net::TransitionId>{transition(sut, "tb")});
   sut.set_signal(signal(sut, "sb"), true);
   EXPECT_EQ(sut.run(), 1U);
   EXPECT_EQ(rec.fired, std::vector<std::string>{"tb"});
@@ -287,7 +287,7 @@ TEST(Actions, MarkingAnActionPlaceSendsItsCommand) {
   sut.set_signal(signal(sut, "go"), true);
   sut.run();
   EXPECT_EQ(rec.commands, std::vector<std::string>{"move"});
-  EXPECT_EQ(sut.running_commands(), std::vector<PlaceId>{place(sut, "move")});
+  EXPECT_EQ(sut.running_commands(), std::vector<net::PlaceId>{place(sut, "move")});
 }
 
 TEST(Actions, OutputTransitionWaitsForTheEndStatus) {
@@ -349,4 +349,4 @@ transitions:
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

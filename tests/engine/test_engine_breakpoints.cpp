@@ -7,7 +7,7 @@
 #include "cellnet/engine/engine.hpp"
 #include "net_text.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 using test::compile_text;
@@ -26,13 +26,13 @@ transitions:
 
 class Log final : public EngineObserver {
  public:
-  explicit Log(const CompiledNet& net) : net_(net) {}
+  explicit Log(const net::CompiledNet& net) : net_(net) {}
   void on_fire(const FiringEvent& e) override { fired.push_back(net_.transition_ids[e.transition]); }
   void on_hold(const HoldEvent& e) override { holds.push_back((e.held ? "held " : "continued ") + net_.transition_ids[e.transition]); }
   std::vector<std::string> fired, holds;
 
  private:
-  const CompiledNet& net_;
+  const net::CompiledNet& net_;
 };
 
 TEST(EngineBreakpoints, EngineHoldsBeforeTheTransitionAndFiresItAfterResume) {
@@ -47,7 +47,7 @@ TEST(EngineBreakpoints, EngineHoldsBeforeTheTransitionAndFiresItAfterResume) {
   Engine sut(net);
   Log log(*net);
   sut.add_observer(&log);
-  const auto from_c = static_cast<TransitionId>(net->find_transition("from_c"));
+  const auto from_c = static_cast<net::TransitionId>(net->find_transition("from_c"));
   sut.set_breakpoint(from_c, true);
   sut.run(20);
   EXPECT_EQ(log.fired, std::vector<std::string>(without.fired.begin(), first_from_c));  // all before from_c
@@ -72,7 +72,7 @@ TEST(EngineBreakpoints, FiringOrderIsTheSameWithAndWithoutABreakpoint) {
   Engine sut(net);
   Log with(*net);
   sut.add_observer(&with);
-  sut.set_breakpoint(static_cast<TransitionId>(net->find_transition("again")), true);
+  sut.set_breakpoint(static_cast<net::TransitionId>(net->find_transition("again")), true);
   while (with.fired.size() < 30) {
     sut.run(30 - with.fired.size());
     if (!sut.resume()) break;
@@ -84,7 +84,7 @@ TEST(EngineBreakpoints, FiringOrderIsTheSameWithAndWithoutABreakpoint) {
 TEST(EngineBreakpoints, DisarmedBreakpointNoLongerHolds) {
   auto net = compile_text(CONFLICT);
   Engine sut(net);
-  const auto left = static_cast<TransitionId>(net->find_transition("left"));
+  const auto left = static_cast<net::TransitionId>(net->find_transition("left"));
   sut.set_breakpoint(left, true);
   EXPECT_EQ(sut.run(5), 0U);
   EXPECT_TRUE(sut.resume());
@@ -94,4 +94,4 @@ TEST(EngineBreakpoints, DisarmedBreakpointNoLongerHolds) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

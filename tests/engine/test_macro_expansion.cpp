@@ -5,7 +5,7 @@
 #include "cellnet/net/load.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 using test::scratch_dir;
@@ -35,9 +35,9 @@ transitions:
 TEST(MacroExpansion, MacroPlaceIsReplacedByItsSubnetWithQualifiedNames) {
   const auto dir = scratch_dir();
   write_file(dir, "sub/loading.yaml", LOADING);
-  auto sut = load_net(write_file(dir, "top.yaml", TOP));
+  auto sut = net::load_net(write_file(dir, "top.yaml", TOP));
   ASSERT_TRUE(sut.ok()) << sut.diagnostics.to_string();
-  const Net& net = *sut.net;
+  const net::Net& net = *sut.net;
   EXPECT_EQ(net.find_place("loading"), nullptr);
   ASSERT_NE(net.find_place("loading/grasp"), nullptr);
   EXPECT_EQ(net.find_place("loading/grasp")->controller, "arm");
@@ -50,15 +50,15 @@ TEST(MacroExpansion, MacroPlaceIsReplacedByItsSubnetWithQualifiedNames) {
 TEST(MacroExpansion, ExpandedNetRunsTheSubnetBetweenTheMacrosTransitions) {
   const auto dir = scratch_dir();
   write_file(dir, "sub/loading.yaml", LOADING);
-  auto loaded = load_net(write_file(dir, "top.yaml", TOP));
+  auto loaded = net::load_net(write_file(dir, "top.yaml", TOP));
   ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
   Engine sut(compile(*loaded.net));
   sut.run();
-  const auto grasp = static_cast<PlaceId>(sut.net().find_place("loading/grasp"));
+  const auto grasp = static_cast<net::PlaceId>(sut.net().find_place("loading/grasp"));
   EXPECT_EQ(sut.marking()[grasp], 1U);
   sut.report_status(grasp, CommandStatus::DONE);
   sut.run();
-  EXPECT_EQ(sut.marking()[static_cast<PlaceId>(sut.net().find_place("finished"))], 1U);
+  EXPECT_EQ(sut.marking()[static_cast<net::PlaceId>(sut.net().find_place("finished"))], 1U);
   std::uint32_t total = 0;
   for (auto m : sut.marking()) total += m;
   EXPECT_EQ(total, 1U) << "expansion must keep the net safe: one token in, one token out";
@@ -67,7 +67,7 @@ TEST(MacroExpansion, ExpandedNetRunsTheSubnetBetweenTheMacrosTransitions) {
 TEST(MacroExpansion, MarkedMacroPlaceMarksTheEntryPlaces) {
   const auto dir = scratch_dir();
   write_file(dir, "s.yaml", "interface: {entry: [a], exit: [b]}\nplaces: [a, b]\ntransitions: [{id: t, in: [a], out: [b]}]\n");
-  auto loaded = load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: s.yaml, tokens: 1}]\ntransitions: []\n"));
+  auto loaded = net::load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: s.yaml, tokens: 1}]\ntransitions: []\n"));
   ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
   EXPECT_EQ(loaded.net->find_place("m/a")->tokens, 1U);
 }
@@ -78,7 +78,7 @@ TEST(MacroExpansion, NestedSubnetsGetNestedNames) {
   write_file(dir, "outer.yaml",
              "interface: {entry: [a], exit: [b]}\nplaces: [a, {id: mid, subnet: inner.yaml}, b]\n"
              "transitions: [{id: u, in: [a], out: [mid]}, {id: v, in: [mid], out: [b]}]\n");
-  auto loaded = load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: outer.yaml}]\ntransitions: []\n"));
+  auto loaded = net::load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: outer.yaml}]\ntransitions: []\n"));
   ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
   EXPECT_NE(loaded.net->find_place("m/mid/x"), nullptr);
   EXPECT_EQ(loaded.net->find_transition("m/u")->outputs[0].place, "m/mid/x");
@@ -87,7 +87,7 @@ TEST(MacroExpansion, NestedSubnetsGetNestedNames) {
 TEST(MacroExpansion, MissingSubnetFileIsRefusedAtTheMacroPlace) {
   const auto dir = scratch_dir();
   const auto top = write_file(dir, "top.yaml", "places:\n  - {id: m, subnet: gone.yaml}\ntransitions: []\n");
-  auto sut = load_net(top);
+  auto sut = net::load_net(top);
   EXPECT_FALSE(sut.ok());
   EXPECT_EQ(sut.diagnostics.to_string(),
             top + ":2:5: subnet file '" + (dir / "gone.yaml").string() + "' of macro place 'm' does not exist\n");
@@ -97,7 +97,7 @@ TEST(MacroExpansion, CircularIncludeIsRefused) {
   const auto dir = scratch_dir();
   write_file(dir, "a.yaml", "interface: {entry: [p], exit: [p]}\nplaces: [{id: p, subnet: b.yaml}]\ntransitions: []\n");
   write_file(dir, "b.yaml", "interface: {entry: [q], exit: [q]}\nplaces: [{id: q, subnet: a.yaml}]\ntransitions: []\n");
-  auto sut = load_net((dir / "a.yaml").string());
+  auto sut = net::load_net((dir / "a.yaml").string());
   EXPECT_FALSE(sut.ok());
   EXPECT_NE(sut.diagnostics.to_string().find("circular subnet include"), std::string::npos)
       << sut.diagnostics.to_string();
@@ -106,7 +106,7 @@ TEST(MacroExpansion, CircularIncludeIsRefused) {
 TEST(MacroExpansion, SubnetWithoutInterfaceIsRefused) {
   const auto dir = scratch_dir();
   write_file(dir, "s.yaml", "places: [a]\ntransitions: []\n");
-  auto sut = load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: s.yaml}]\ntransitions: []\n"));
+  auto sut = net::load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: s.yaml}]\ntransitions: []\n"));
   EXPECT_FALSE(sut.ok());
   EXPECT_NE(sut.diagnostics.to_string().find("has no `interface:`"), std::string::npos);
 }
@@ -114,7 +114,7 @@ TEST(MacroExpansion, SubnetWithoutInterfaceIsRefused) {
 TEST(MacroExpansion, ErrorsInsideASubnetNameTheSubnetFile) {
   const auto dir = scratch_dir();
   const auto sub = write_file(dir, "s.yaml", "interface: {entry: [a], exit: [a]}\nplaces: [a]\ntransitions: [{id: t, in: [zz]}]\n");
-  auto sut = load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: s.yaml}]\ntransitions: []\n"));
+  auto sut = net::load_net(write_file(dir, "top.yaml", "places: [{id: m, subnet: s.yaml}]\ntransitions: []\n"));
   EXPECT_FALSE(sut.ok());
   EXPECT_NE(sut.diagnostics.to_string().find(sub + ":3:28: transition 't' input 'zz'"), std::string::npos)
       << sut.diagnostics.to_string();
@@ -123,7 +123,7 @@ TEST(MacroExpansion, ErrorsInsideASubnetNameTheSubnetFile) {
 TEST(MacroExpansion, PlaceGateOnAMacroPlaceIsRefused) {
   const auto dir = scratch_dir();
   write_file(dir, "s.yaml", "interface: {entry: [a], exit: [a]}\nplaces: [a]\ntransitions: []\n");
-  auto sut = load_net(write_file(dir, "top.yaml",
+  auto sut = net::load_net(write_file(dir, "top.yaml",
                                  "places: [{id: m, subnet: s.yaml}, x]\n"
                                  "transitions: [{id: t, in: [x], permissive: [\"place:m\"]}]\n"));
   EXPECT_FALSE(sut.ok());
@@ -131,4 +131,4 @@ TEST(MacroExpansion, PlaceGateOnAMacroPlaceIsRefused) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

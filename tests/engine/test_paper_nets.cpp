@@ -16,14 +16,14 @@
 #include "cellnet/engine/simulator.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 using test::source_path;
 
 /// Loads (expanding macros) and compiles a net of the source tree; nullptr, with a test failure, if invalid.
-std::shared_ptr<const CompiledNet> load_compiled(const std::string& relative) {
-  LoadResult result = load_net(source_path(relative));
+std::shared_ptr<const net::CompiledNet> load_compiled(const std::string& relative) {
+  net::LoadResult result = net::load_net(source_path(relative));
   if (!result.ok()) {
     ADD_FAILURE() << relative << " does not load:\n" << result.diagnostics.to_string();
     return nullptr;
@@ -32,25 +32,25 @@ std::shared_ptr<const CompiledNet> load_compiled(const std::string& relative) {
 }
 
 /// The same net compiled under `pt` semantics: capacities dropped, so a contact would overfill a place.
-std::shared_ptr<const CompiledNet> load_compiled_pt(const std::string& relative) {
-  LoadResult result = load_net(source_path(relative));
+std::shared_ptr<const net::CompiledNet> load_compiled_pt(const std::string& relative) {
+  net::LoadResult result = net::load_net(source_path(relative));
   if (!result.ok()) {
     ADD_FAILURE() << relative << " does not load:\n" << result.diagnostics.to_string();
     return nullptr;
   }
-  return compile(*result.net, Semantics::PT);
+  return compile(*result.net, net::Semantics::PT);
 }
 
 /// True when some transition has no input place (a source transition: only the `ce` rule bounds it).
-bool has_source_transition(const CompiledNet& net) {
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+bool has_source_transition(const net::CompiledNet& net) {
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     if (net.inputs[t].empty() && net.reads[t].empty()) return true;
   }
   return false;
 }
 
 /// A signals script written inline, checked against the net it is for.
-SimScript script_text(const std::string& text, const CompiledNet& net) {
+SimScript script_text(const std::string& text, const net::CompiledNet& net) {
   SimScriptResult parsed = parse_sim_script(text, "inline.signals");
   parsed.diagnostics.append(check_sim_script(parsed.script, net));
   EXPECT_TRUE(parsed.diagnostics.ok()) << parsed.diagnostics.to_string();
@@ -58,7 +58,7 @@ SimScript script_text(const std::string& text, const CompiledNet& net) {
 }
 
 /// A signals script of the source tree, checked against the net it is for.
-SimScript script_file(const std::string& relative, const CompiledNet& net) {
+SimScript script_file(const std::string& relative, const net::CompiledNet& net) {
   SimScriptResult parsed = read_sim_script(source_path(relative));
   parsed.diagnostics.append(check_sim_script(parsed.script, net));
   EXPECT_TRUE(parsed.diagnostics.ok()) << parsed.diagnostics.to_string();
@@ -77,11 +77,11 @@ struct SentCommand {
 /// One simulation run of a net with everything it did recorded.
 class Play final : public SimObserver {
   // First, so that they are made before the public members that read them.
-  std::shared_ptr<const CompiledNet> net_;
+  std::shared_ptr<const net::CompiledNet> net_;
   Simulator sim_;
 
  public:
-  Play(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options = {})
+  Play(std::shared_ptr<const net::CompiledNet> net, SimScript script, SimOptions options = {})
       : net_(std::move(net)), sim_(net_, std::move(script), options), bounds(net_->capacity) {
     sim_.add_observer(this);
   }
@@ -97,13 +97,13 @@ class Play final : public SimObserver {
   void on_fire(const FiringEvent& e) override {
     fired.push_back(net_->transition_ids[e.transition]);
     fire_times.push_back(e.time);
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
-      if (bounds[p] != UNBOUNDED && tokens(p) > bounds[p]) unsafe.push_back(net_->place_ids[p] + " after " + fired.back());
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
+      if (bounds[p] != net::UNBOUNDED && tokens(p) > bounds[p]) unsafe.push_back(net_->place_ids[p] + " after " + fired.back());
     }
     if (each_firing) each_firing(*this);
   }
   void on_command(const CommandEvent& e) override {
-    const ActionBinding& a = net_->actions[e.action];
+    const net::ActionBinding& a = net_->actions[e.action];
     auto code = a.params.find("code");
     commands.push_back(SentCommand{net_->place_ids[e.place], a.device + "." + a.command,
                                    code == a.params.end() ? "" : code->second, e.time});
@@ -112,23 +112,23 @@ class Play final : public SimObserver {
     alarms.push_back(net_->signals[e.signal].name);
     alarm_times.push_back(e.time);
   }
-  void on_status(PlaceId place, CommandStatus status, double time) override {
+  void on_status(net::PlaceId place, CommandStatus status, double time) override {
     statuses.push_back(net_->place_ids[place] + (status == CommandStatus::DONE ? " done" : " failed"));
     status_times[net_->place_ids[place]].push_back(time);
   }
 
-  [[nodiscard]] const CompiledNet& net() const { return *net_; }
+  [[nodiscard]] const net::CompiledNet& net() const { return *net_; }
   [[nodiscard]] const Engine& engine() const { return sim_.engine(); }
-  [[nodiscard]] std::uint32_t tokens(PlaceId p) const { return sim_.engine().marking()[p]; }
+  [[nodiscard]] std::uint32_t tokens(net::PlaceId p) const { return sim_.engine().marking()[p]; }
   [[nodiscard]] std::uint32_t tokens(const std::string& place) const {
     const std::int64_t p = net_->find_place(place);
     EXPECT_GE(p, 0) << "no place " << place;
-    return p < 0 ? 0 : tokens(static_cast<PlaceId>(p));
+    return p < 0 ? 0 : tokens(static_cast<net::PlaceId>(p));
   }
   /// Tokens in every place whose id starts with `prefix`.
   [[nodiscard]] std::uint32_t tokens_under(const std::string& prefix) const {
     std::uint32_t sum = 0;
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
       if (net_->place_ids[p].rfind(prefix, 0) == 0) sum += tokens(p);
     }
     return sum;
@@ -162,7 +162,7 @@ class Play final : public SimObserver {
   /// The places holding tokens, as `id` or `id*N`.
   [[nodiscard]] std::set<std::string> marked() const {
     std::set<std::string> out;
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
       if (tokens(p) == 1) out.insert(net_->place_ids[p]);
       if (tokens(p) > 1) out.insert(net_->place_ids[p] + "*" + std::to_string(tokens(p)));
     }
@@ -172,10 +172,10 @@ class Play final : public SimObserver {
   [[nodiscard]] std::vector<Blocker> why(const std::string& transition) const {
     const std::int64_t t = net_->find_transition(transition);
     EXPECT_GE(t, 0) << "no transition " << transition;
-    return t < 0 ? std::vector<Blocker>{} : sim_.engine().why(static_cast<TransitionId>(t));
+    return t < 0 ? std::vector<Blocker>{} : sim_.engine().why(static_cast<net::TransitionId>(t));
   }
   [[nodiscard]] bool any_enabled() const {
-    for (TransitionId t = 0; t < net_->transition_count(); ++t) {
+    for (net::TransitionId t = 0; t < net_->transition_count(); ++t) {
       if (sim_.engine().enabled(t)) return true;
     }
     return false;
@@ -201,9 +201,9 @@ bool blocked_by(const std::vector<Blocker>& why, Blocker::Kind kind, const std::
 }
 
 /// Transitions whose input or output places belong to another controller than the transition.
-std::vector<std::string> arcs_across_controllers(const CompiledNet& net) {
+std::vector<std::string> arcs_across_controllers(const net::CompiledNet& net) {
   std::vector<std::string> out;
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     std::set<std::string> owners;
     for (const auto* arcs : {&net.inputs[t], &net.outputs[t], &net.reads[t]}) {
       for (const auto& a : *arcs) owners.insert(net.place_controller[a.place]);
@@ -223,7 +223,7 @@ TEST(PaperNets, AllNetsInNetsDirectoryAreValid) {
   for (const auto& entry : std::filesystem::recursive_directory_iterator(source_path("nets"))) {
     if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
     ++count;
-    LoadResult result = load_net(entry.path().string());
+    net::LoadResult result = net::load_net(entry.path().string());
     EXPECT_TRUE(result.ok()) << entry.path() << ":\n" << result.diagnostics.to_string();
     if (!result.ok()) continue;
     auto compiled = compile(*result.net);
@@ -304,7 +304,7 @@ TEST(Fig02RoboticAction, CommandGoesOutAtStartAndEndWaitsForItsStatus) {
   EXPECT_EQ(sut.commands[0].time, 0.0);  // sent when Start fired
   EXPECT_EQ(sut.firing_times("end"), std::vector<double>{2.0});  // when the arm reported its end
   EXPECT_EQ(sut.commands[1].name, "timer.wait");
-  const auto waiting = static_cast<PlaceId>(net->find_place("waiting_time"));
+  const auto waiting = static_cast<net::PlaceId>(net->find_place("waiting_time"));
   EXPECT_EQ(net->actions[static_cast<std::size_t>(net->place_action[waiting])].params.at("interval"), "1.5");
   EXPECT_EQ(sut.firing_times("interval_elapsed"), std::vector<double>{3.5});  // the timer's 1.5 s
   EXPECT_EQ(sut.firing_times("part_sensed"), std::vector<double>{6.0});       // the sensing module's gate
@@ -360,7 +360,7 @@ TEST(Fig03Chucking, LoadingPathHoldsOneTokenAndCommandsGoC1ToC6) {
   EXPECT_EQ(codes, two_parts);
   // C3 (chuck) and C6 (machining) go to the external device, the rest to the robot.
   EXPECT_EQ(sut.sent_to("lathe"), (std::vector<std::string>{"lathe.CHUCK", "lathe.RUN", "lathe.CHUCK", "lathe.RUN"}));
-  EXPECT_EQ(net->place_controller[static_cast<PlaceId>(net->find_place("loading/chuck"))], "machine");
+  EXPECT_EQ(net->place_controller[static_cast<net::PlaceId>(net->find_place("loading/chuck"))], "machine");
   EXPECT_EQ(sut.marked(), (std::set<std::string>{"robot_idle", "machine_idle"}));
 }
 
@@ -632,7 +632,7 @@ TEST(Fig11Decomposition, EachHandOverIsTakenOnce) {
 TEST(Fig18Mutex, BothControllersNeverHoldTheSharedVariableAtOnce) {
   auto net = load_compiled("nets/fig18_mutex.yaml");
   ASSERT_NE(net, nullptr);
-  EXPECT_TRUE(net->place_mutex[static_cast<PlaceId>(net->find_place("subgoal_free"))]);
+  EXPECT_TRUE(net->place_mutex[static_cast<net::PlaceId>(net->find_place("subgoal_free"))]);
   Play sut(net, script_file("nets/fig18_mutex.signals", *net));
   bool exclusive = true;
   bool semaphore_conserved = true;
@@ -672,7 +672,7 @@ TEST(Fig19Signalling, TimeoutRaisesTheAlarmAndStopsTheActiveController) {
   ASSERT_FALSE(sut.sent("mobile.HANDLE_ALARM").empty());
   EXPECT_GT(stops[0].time, sut.sent("mobile.HANDLE_ALARM")[0].time);  // the alarm is processed first
   EXPECT_EQ(sut.marked(), (std::set<std::string>{"traj_idle", "track_idle", "wheels_idle"}));
-  EXPECT_FALSE(sut.engine().signal(static_cast<SignalId>(net->find_signal("timeout:track"))));  // acknowledged
+  EXPECT_FALSE(sut.engine().signal(static_cast<net::SignalId>(net->find_signal("timeout:track"))));  // acknowledged
 }
 
 TEST(Fig19Signalling, MissionCannotRestartBeforeTheAlarmIsAcknowledged) {
@@ -980,16 +980,16 @@ TEST(CarryingTask, BlockedMobileRobotTurnsInPlaceAndStillDeliversEveryPart) {
 /// and its `place:` gates exact: the reading of "live and deadlock-free with its gates free".
 struct FreeGateGraph {
   std::vector<std::string> markings;                      ///< one byte per place
-  std::vector<std::vector<std::pair<TransitionId, std::size_t>>> edges;
+  std::vector<std::vector<std::pair<net::TransitionId, std::size_t>>> edges;
   std::vector<std::string> contacts;                      ///< "transition at marking #i"
   bool complete = true;
 };
 
-FreeGateGraph explore_with_free_gates(const CompiledNet& net, std::size_t max_states = 200000) {
+FreeGateGraph explore_with_free_gates(const net::CompiledNet& net, std::size_t max_states = 200000) {
   FreeGateGraph g;
   std::map<std::string, std::size_t> index;
   std::string start(net.place_count(), '\0');
-  for (PlaceId p = 0; p < net.place_count(); ++p) start[p] = static_cast<char>(net.initial[p]);
+  for (net::PlaceId p = 0; p < net.place_count(); ++p) start[p] = static_cast<char>(net.initial[p]);
   index[start] = 0;
   g.markings.push_back(start);
   g.edges.emplace_back();
@@ -998,14 +998,14 @@ FreeGateGraph explore_with_free_gates(const CompiledNet& net, std::size_t max_st
       g.complete = false;
       break;
     }
-    for (TransitionId t = 0; t < net.transition_count(); ++t) {
+    for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
       const std::string m = g.markings[i];
       bool ready = true;
       for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
         for (const auto& a : *arcs) ready = ready && m[a.place] != 0;
       }
-      for (const auto& gate : net.permissive[t]) ready = ready && (gate.kind != GateKind::PLACE || m[gate.index] != 0);
-      for (const auto& gate : net.inhibitive[t]) ready = ready && (gate.kind != GateKind::PLACE || m[gate.index] == 0);
+      for (const auto& gate : net.permissive[t]) ready = ready && (gate.kind != net::GateKind::PLACE || m[gate.index] != 0);
+      for (const auto& gate : net.inhibitive[t]) ready = ready && (gate.kind != net::GateKind::PLACE || m[gate.index] == 0);
       if (!ready) continue;
       bool room = true;
       for (const auto& a : net.outputs[t]) room = room && m[a.place] == 0;
@@ -1035,7 +1035,7 @@ TEST(CarryingTask, IsLiveDeadlockFreeAndContactFreeWithItsGatesFree) {
   ASSERT_TRUE(g.complete);
   EXPECT_GT(g.markings.size(), 50U);
   EXPECT_TRUE(g.contacts.empty()) << "contact: " << g.contacts.front();
-  std::set<TransitionId> fired;
+  std::set<net::TransitionId> fired;
   std::vector<std::vector<std::size_t>> back(g.markings.size());
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     EXPECT_FALSE(g.edges[i].empty()) << "dead marking #" << i;
@@ -1098,4 +1098,4 @@ TEST(CarryingTask, HasNoContactAndFiresTheSameUnderPtSemantics) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

@@ -5,7 +5,7 @@
 
 #include "net_text.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 TEST(SimScript, EveryDirectiveParses) {
@@ -54,13 +54,13 @@ transitions:
 
 class Log final : public SimObserver {
  public:
-  explicit Log(const CompiledNet& net) : net_(net) {}
+  explicit Log(const net::CompiledNet& net) : net_(net) {}
   void on_fire(const FiringEvent& e) override { lines.push_back(std::to_string(e.time) + " " + net_.transition_ids[e.transition]); }
   void on_alarm(const AlarmEvent& e) override { lines.push_back(std::to_string(e.time) + " alarm " + net_.signals[e.signal].name); }
   std::vector<std::string> lines;
 
  private:
-  const CompiledNet& net_;
+  const net::CompiledNet& net_;
 };
 
 TEST(Simulator, AutoStatusesEndCommandsAfterTheirDelay) {
@@ -130,4 +130,4 @@ TEST(Simulator, RandomRunsAreRepeatableForASeed) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

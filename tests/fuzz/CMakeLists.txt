@@ -20,6 +20,6 @@ function(cellnet_add_fuzzer name source corpus)
   endif()
 endfunction()
 
-cellnet_add_fuzzer(fuzz_net_reader fuzz_net_reader.cpp corpus/net_reader cellnet::core)
+cellnet_add_fuzzer(fuzz_net_reader fuzz_net_reader.cpp corpus/net_reader cellnet::engine)
 cellnet_add_fuzzer(fuzz_ipc_decoder fuzz_ipc_decoder.cpp corpus/ipc_decoder cellnet::ipc)
-cellnet_add_fuzzer(fuzz_pnml_reader fuzz_pnml_reader.cpp corpus/pnml_reader cellnet::core)
+cellnet_add_fuzzer(fuzz_pnml_reader fuzz_pnml_reader.cpp corpus/pnml_reader cellnet::analysis)

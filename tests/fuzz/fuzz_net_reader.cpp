@@ -8,20 +8,22 @@
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/engine/sim_script.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
+#include "cellnet/net/validate.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto result = cellnet::core::parse_net_yaml(text, "fuzz.yaml");
+  auto result = cellnet::net::parse_net_yaml(text, "fuzz.yaml");
   if (result.net) {
-    auto problems = cellnet::core::validate(*result.net);
+    auto problems = cellnet::net::validate(*result.net);
     // Only nets without subnets compile as they are; a valid one must also run a few steps.
     bool flat = true;
     for (const auto& p : result.net->places) flat = flat && p.subnet.empty();
     if (problems.ok() && flat) {
-      cellnet::core::Engine engine(cellnet::core::compile(*result.net));
+      cellnet::engine::Engine engine(cellnet::net::compile(*result.net));
       engine.run(64);
     }
   }
-  (void)cellnet::core::parse_sim_script(text, "fuzz.signals");
+  (void)cellnet::engine::parse_sim_script(text, "fuzz.signals");
   return 0;
 }

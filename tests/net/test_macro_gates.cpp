@@ -6,7 +6,7 @@
 #include "cellnet/net/load.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 const char* const SUBNET = R"(
@@ -63,4 +63,4 @@ transitions: [{id: go, in: [s], out: [e], permissive: ["place:s/a"]}]
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -3,10 +3,12 @@
 
 #include "cellnet/net/io/dot_writer.hpp"
 #include "cellnet/net/load.hpp"
+#include "cellnet/net/io/table_writer.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
 #include "net_text.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 const char* const RICH = R"(
@@ -69,4 +71,4 @@ TEST(NetExport, TableShowsMasksGatesAndTheImplicitEndStatus) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::net

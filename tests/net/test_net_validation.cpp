@@ -5,7 +5,7 @@
 #include "net_text.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 using test::problems_of;
@@ -136,4 +136,4 @@ TEST(NetValidation, MissingFileIsRefused) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::net

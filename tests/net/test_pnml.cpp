@@ -4,9 +4,12 @@
 
 #include "cellnet/net/load.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
-#include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/pnml_writer.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
+#include "cellnet/net/validate.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 constexpr const char* SMALL = R"(<?xml version="1.0"?>
@@ -34,7 +37,7 @@ constexpr const char* SMALL = R"(<?xml version="1.0"?>
 )";
 
 std::string first_error(const LoadResult& r) {
-  return r.diagnostics.items().empty() ? std::string{} : format(r.diagnostics.items().front());
+  return r.diagnostics.items().empty() ? std::string{} : base::format(r.diagnostics.items().front());
 }
 
 TEST(Pnml, ReadsPlacesTransitionsArcsAcrossNestedPages) {
@@ -190,4 +193,4 @@ TEST(Pnml, ReadNetFileDispatchesOnTheExtension) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -5,10 +5,12 @@
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/net/io/dot_writer.hpp"
 #include "cellnet/net/load.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
 #include "net_text.hpp"
 #include "test_paths.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 using test::problems_of;
@@ -140,4 +142,4 @@ TEST(SharedVariables, TheMovementToStationSubnetSharesSubgoalAndLocation) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::net

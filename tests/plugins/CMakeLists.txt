@@ -1,23 +1,9 @@
-# Plugin tests load real shared libraries: the timer plugin and fixtures built here.
-add_library(fixture_no_entry MODULE fixtures/no_entry_plugin.cpp)
-add_library(fixture_wrong_abi MODULE fixtures/wrong_abi_plugin.cpp)
-target_link_libraries(fixture_wrong_abi PRIVATE cellnet::plugin_sdk)
-foreach(fixture fixture_no_entry fixture_wrong_abi)
-  set_target_properties(${fixture} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures
-                                              CXX_VISIBILITY_PRESET hidden)
-endforeach()
-
-cellnet_add_test_binary(test_plugins plugins cellnet::plugin_host cellnet_sim_world)
-target_compile_definitions(test_plugins PRIVATE
-  CELLNET_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}"
-  CELLNET_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
-add_dependencies(test_plugins cellnet_timer fixture_no_entry fixture_wrong_abi)
-
-# The "add a device plugin" walk-through of plugins/README.md, end to end (not under the sanitizers: it installs
-# this tree and builds against it with the plain compiler).
-if(NOT CELLNET_ENABLE_ASAN)
-  add_test(NAME plugins.OutOfTreeTemplatePluginRunsACellToCompletion
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/out-of-tree)
-  set_tests_properties(plugins.OutOfTreeTemplatePluginRunsACellToCompletion PROPERTIES LABELS plugins TIMEOUT 300)
-endif()
+# One folder per plugin library, and host/ for the loader that the runtime uses.
+add_subdirectory(host)
+add_subdirectory(sim)
+add_subdirectory(robot_language)
+add_subdirectory(hand)
+add_subdirectory(arm)
+add_subdirectory(machine)
+add_subdirectory(mobile)
+add_subdirectory(vision)

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 const char* const CELL = R"(cell: carrying
@@ -102,4 +102,4 @@ TEST(CellConfig, UnknownKeyAndBadValuesHaveTheirPositions) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

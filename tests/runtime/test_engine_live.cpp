@@ -6,18 +6,18 @@
 #include "cellnet/runtime/hot_reload.hpp"
 #include "net_text.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 using test::compile_text;
 
-PlaceId place(const Engine& e, const std::string& id) { return static_cast<PlaceId>(e.net().find_place(id)); }
-SignalId signal(const Engine& e, const std::string& id) { return static_cast<SignalId>(e.net().find_signal(id)); }
+net::PlaceId place(const engine::Engine& e, const std::string& id) { return static_cast<net::PlaceId>(e.net().find_place(id)); }
+net::SignalId signal(const engine::Engine& e, const std::string& id) { return static_cast<net::SignalId>(e.net().find_signal(id)); }
 
-class Commands final : public EngineObserver {
+class Commands final : public engine::EngineObserver {
  public:
-  explicit Commands(const Engine& engine) : engine_(engine) {}
-  void on_command(const CommandEvent& e) override {
+  explicit Commands(const engine::Engine& engine) : engine_(engine) {}
+  void on_command(const engine::CommandEvent& e) override {
     places.push_back(engine_.net().place_ids[e.place]);
     seqs.push_back(e.command_seq);
   }
@@ -25,7 +25,7 @@ class Commands final : public EngineObserver {
   std::vector<std::uint64_t> seqs;
 
  private:
-  const Engine& engine_;
+  const engine::Engine& engine_;
 };
 
 const char* const GATED = R"(
@@ -34,14 +34,14 @@ transitions: [{id: t, in: [a], out: [b], permissive: [go]}]
 )";
 
 TEST(Forcing, ForcedSignalHoldsAWriteBackAndAppliesItOnRelease) {
-  Engine sut(compile_text(GATED));
-  const SignalId go = signal(sut, "go");
+  engine::Engine sut(compile_text(GATED));
+  const net::SignalId go = signal(sut, "go");
   sut.force(go, false);
   EXPECT_FALSE(sut.set_signal(go, true)) << "held, not applied";
   EXPECT_FALSE(sut.step());
   EXPECT_TRUE(sut.forced(go));
   EXPECT_TRUE(sut.held(go));
-  EXPECT_EQ(sut.why(0)[0].kind, Blocker::Kind::FORCED);
+  EXPECT_EQ(sut.why(0)[0].kind, engine::Blocker::Kind::FORCED);
   EXPECT_TRUE(sut.release(go));
   EXPECT_TRUE(sut.signal(go));
   EXPECT_TRUE(sut.step());
@@ -49,8 +49,8 @@ TEST(Forcing, ForcedSignalHoldsAWriteBackAndAppliesItOnRelease) {
 }
 
 TEST(Forcing, ReleaseWithoutAWriteRestoresTheValueFromBeforeTheForce) {
-  Engine sut(compile_text(GATED));
-  const SignalId go = signal(sut, "go");
+  engine::Engine sut(compile_text(GATED));
+  const net::SignalId go = signal(sut, "go");
   sut.force(go, true);
   EXPECT_TRUE(sut.signal(go));
   sut.release(go);
@@ -68,14 +68,14 @@ transitions:
 )";
 
 TEST(Forcing, StatusArrivingDuringAForceOfItsDoneSignalFiresOnRelease) {
-  Engine sut(compile_text(ACTION));
+  engine::Engine sut(compile_text(ACTION));
   Commands commands(sut);
   sut.add_observer(&commands);
   sut.run();
   ASSERT_EQ(commands.places, std::vector<std::string>{"work"});
-  const SignalId done = signal(sut, "done:work");
+  const net::SignalId done = signal(sut, "done:work");
   sut.force(done, false);
-  EXPECT_TRUE(sut.report_status(place(sut, "work"), CommandStatus::DONE, commands.seqs[0]));
+  EXPECT_TRUE(sut.report_status(place(sut, "work"), engine::CommandStatus::DONE, commands.seqs[0]));
   EXPECT_EQ(sut.run(), 0U);
   sut.release(done);
   EXPECT_EQ(sut.run(), 1U);
@@ -83,7 +83,7 @@ TEST(Forcing, StatusArrivingDuringAForceOfItsDoneSignalFiresOnRelease) {
 }
 
 TEST(EngineStart, ActionPlaceMarkedInTheInitialMarkingIsAnnouncedOnTheFirstStep) {
-  Engine sut(compile_text(R"(
+  engine::Engine sut(compile_text(R"(
 places: [{id: work, tokens: 1, action: {device: arm, command: MOVE}}, done]
 transitions: [{id: end, in: [work], out: [done]}]
 )"));
@@ -106,14 +106,14 @@ transitions:
 )";
 
 TEST(Reload, MarkingAndRunningCommandCarryOverByNameAndTheEndFiresTheNewTransition) {
-  Engine old(compile_text(ACTION));
+  engine::Engine old(compile_text(ACTION));
   Commands first(old);
   old.add_observer(&first);
   old.run();
   ASSERT_EQ(first.places.size(), 1U);
   const auto next_net = compile_text(ACTION_RENAMED);
   EXPECT_TRUE(reload_refusals(old, *next_net).empty());
-  Engine sut(next_net, old);
+  engine::Engine sut(next_net, old);
   Commands second(sut);
   sut.add_observer(&second);
   EXPECT_EQ(sut.marking()[place(sut, "work")], 1U);
@@ -122,7 +122,7 @@ TEST(Reload, MarkingAndRunningCommandCarryOverByNameAndTheEndFiresTheNewTransiti
   EXPECT_EQ(sut.firings(), old.firings());
   EXPECT_EQ(sut.run(), 0U);
   EXPECT_TRUE(second.places.empty()) << "a carried command is not sent again";
-  EXPECT_TRUE(sut.report_status(place(sut, "work"), CommandStatus::DONE, first.seqs[0]));
+  EXPECT_TRUE(sut.report_status(place(sut, "work"), engine::CommandStatus::DONE, first.seqs[0]));
   EXPECT_EQ(sut.run(), 1U);
   EXPECT_EQ(sut.marking()[place(sut, "landed")], 1U);
 }
@@ -132,8 +132,8 @@ TEST(Reload, CommandTheOldEngineNeverAnnouncedIsAnnouncedByTheNewOne) {
 places: [{id: work, tokens: 1, action: {device: arm, command: MOVE}}, done]
 transitions: [{id: end, in: [work], out: [done]}]
 )";
-  Engine old(compile_text(marked));  // reloaded before it ever stepped
-  Engine sut(compile_text(marked), old);
+  engine::Engine old(compile_text(marked));  // reloaded before it ever stepped
+  engine::Engine sut(compile_text(marked), old);
   Commands commands(sut);
   sut.add_observer(&commands);
   sut.run();
@@ -141,16 +141,16 @@ transitions: [{id: end, in: [work], out: [done]}]
 }
 
 TEST(Reload, TimeoutOfACarriedCommandStillRaisesItsAlarm) {
-  Engine old(compile_text(ACTION));
+  engine::Engine old(compile_text(ACTION));
   old.run();
-  Engine sut(compile_text(ACTION_RENAMED), old);
+  engine::Engine sut(compile_text(ACTION_RENAMED), old);
   sut.advance_time(6);
   EXPECT_TRUE(sut.signal(signal(sut, "timeout:work")));
 }
 
 TEST(Reload, RefusalsNameTheMarkedPlaceTheRunningActionAndTheForcedSignal) {
-  Engine old(compile_text(ACTION));
-  old.force(static_cast<SignalId>(old.net().find_signal("done:work")), false);
+  engine::Engine old(compile_text(ACTION));
+  old.force(static_cast<net::SignalId>(old.net().find_signal("done:work")), false);
   old.run();
   const auto unbound = compile_text(R"(
 places: [idle, work, done]
@@ -201,4 +201,4 @@ TEST(Reload, ContentHashIgnoresFormattingButNotContent) {
 }
 
 }  // namespace
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

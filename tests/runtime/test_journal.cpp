@@ -6,15 +6,16 @@
 #include <sstream>
 
 #include "cellnet/engine/engine.hpp"
-#include "cellnet/runtime/journal.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
+#include "cellnet/runtime/journal_writer.hpp"
 #include "net_text.hpp"
 #include "test_paths.hpp"
 
 namespace cellnet::test {
 namespace {
 
-using core::EngineState;
-using core::JournalWriter;
+using engine::EngineState;
+using runtime::JournalWriter;
 
 const char* const TWO_STEP = R"(net: two_step
 places:
@@ -31,33 +32,33 @@ transitions:
 )";
 
 /// An engine whose every firing, command and change is journaled the way the supervisor does it.
-class Journaled : public core::EngineObserver {
+class Journaled : public engine::EngineObserver {
  public:
-  Journaled(std::shared_ptr<const core::CompiledNet> net, const std::string& path, bool every = true)
+  Journaled(std::shared_ptr<const net::CompiledNet> net, const std::string& path, bool every = true)
       : net_(std::move(net)), sut(net_) {
-    core::JournalSyncPolicy policy;
+    runtime::JournalSyncPolicy policy;
     policy.every = every;
     std::string error;
     journal = JournalWriter::start(path, policy, net_, "cell", 42, 1.0, sut.state(), error);
     EXPECT_NE(journal, nullptr) << error;
     sut.add_observer(this);
   }
-  void on_fire(const core::FiringEvent& e) override {
-    std::vector<core::PlaceId> marked;
+  void on_fire(const engine::FiringEvent& e) override {
+    std::vector<net::PlaceId> marked;
     for (const auto& out : net_->outputs[e.transition]) {
       if (net_->place_action[out.place] >= 0) marked.push_back(out.place);
     }
     journal->fired(e.transition, sut.state(), marked);
   }
-  void on_command(const core::CommandEvent& e) override {
+  void on_command(const engine::CommandEvent& e) override {
     journal->command_sent(e.place, e.command_seq, net_->actions[e.action].device, sut.state());
   }
   void changed() { journal->changed(sut.state(), 0); }
   /// The operator's `start`.
-  void start() { sut.set_signal(static_cast<core::SignalId>(net_->find_signal("start")), true); }
+  void start() { sut.set_signal(static_cast<net::SignalId>(net_->find_signal("start")), true); }
 
-  std::shared_ptr<const core::CompiledNet> net_;
-  core::Engine sut;
+  std::shared_ptr<const net::CompiledNet> net_;
+  engine::Engine sut;
   std::unique_ptr<JournalWriter> journal;
 };
 
@@ -79,14 +80,14 @@ TEST(Journal, ReadBackGivesTheLastJournaledStateAndCommands) {
   cell.sut.advance_time(1.5);
   cell.sut.run();
   cell.changed();
-  const EngineState expected = cell.sut.state();
+  const engine::EngineState expected = cell.sut.state();
 
-  const auto read = core::read_journal(path, *net, false);
+  const auto read = runtime::read_journal(path, *net, false);
   ASSERT_TRUE(read.image) << read.error;
   EXPECT_TRUE(read.image->engine == expected);
   EXPECT_EQ(read.image->clock_origin_ns, 42);
   EXPECT_EQ(read.image->commands_per_device.at("arm"), 1U);
-  const auto move = static_cast<core::PlaceId>(std::find(net->place_ids.begin(), net->place_ids.end(), "move") -
+  const auto move = static_cast<net::PlaceId>(std::find(net->place_ids.begin(), net->place_ids.end(), "move") -
                                                net->place_ids.begin());
   EXPECT_EQ(read.image->engine.running_command[move], 1U);
   EXPECT_EQ(read.image->running_device.at(move), "arm");
@@ -103,12 +104,12 @@ TEST(Journal, ARestoredEngineGoesOnExactlyAsTheOriginal) {
   cell.start();
   cell.sut.run();
   cell.changed();
-  const auto read = core::read_journal(path, *net, false);
+  const auto read = runtime::read_journal(path, *net, false);
   ASSERT_TRUE(read.image) << read.error;
-  core::Engine resumed(net);
+  engine::Engine resumed(net);
   resumed.restore(read.image->engine);
-  for (core::Engine* e : {&cell.sut, &resumed}) {
-    e->report_status(1, core::CommandStatus::DONE, 1);
+  for (engine::Engine* e : {&cell.sut, &resumed}) {
+    e->report_status(1, engine::CommandStatus::DONE, 1);
     e->run();
   }
   EXPECT_TRUE(resumed.state() == cell.sut.state());
@@ -129,7 +130,7 @@ TEST(Journal, AFiringWhoseCommandWasNotJournaledLeavesItsPlaceUnsent) {
   std::string text = read_text(path);
   text.erase(text.rfind('\n', text.size() - 2) + 1);
   write_text(path, text);
-  const auto read = core::read_journal(path, *net, false);
+  const auto read = runtime::read_journal(path, *net, false);
   ASSERT_TRUE(read.image) << read.error;
   ASSERT_EQ(read.image->unsent.size(), 1U);
   EXPECT_EQ(net->place_ids[read.image->unsent[0]], "move");
@@ -146,7 +147,7 @@ class DamagedJournal : public ::testing::Test {
     cell.start();
     cell.changed();
     cell.sut.run();
-    cell.sut.report_status(1, core::CommandStatus::DONE, 1);
+    cell.sut.report_status(1, engine::CommandStatus::DONE, 1);
     cell.changed();
     cell.sut.run();
     cell.changed();
@@ -156,17 +157,17 @@ class DamagedJournal : public ::testing::Test {
     ASSERT_GE(lines_.size(), 6U);
   }
   /// The state after the first `n` records, read from an undamaged copy.
-  EngineState state_after(std::size_t n) {
+  engine::EngineState state_after(std::size_t n) {
     std::string prefix;
     for (std::size_t i = 0; i < n; ++i) prefix += lines_[i] + "\n";
     const std::string copy = (dir_ / "prefix.journal").string();
     write_text(copy, prefix);
-    auto read = core::read_journal(copy, *net_, false);
+    auto read = runtime::read_journal(copy, *net_, false);
     EXPECT_TRUE(read.image) << read.error;
-    return read.image ? read.image->engine : EngineState{};
+    return read.image ? read.image->engine : engine::EngineState{};
   }
   std::filesystem::path dir_;
-  std::shared_ptr<const core::CompiledNet> net_;
+  std::shared_ptr<const net::CompiledNet> net_;
   std::string path_;
   std::string text_;
   std::vector<std::string> lines_;
@@ -174,7 +175,7 @@ class DamagedJournal : public ::testing::Test {
 
 TEST_F(DamagedJournal, ATruncatedLastRecordIsRefusedNamingFileAndRecord) {
   write_text(path_, text_.substr(0, text_.size() - 7));
-  const auto read = core::read_journal(path_, *net_, false);
+  const auto read = runtime::read_journal(path_, *net_, false);
   EXPECT_FALSE(read.image);
   const std::string where = path_ + ":" + std::to_string(lines_.size()) + ": journal record " +
                             std::to_string(lines_.size() - 1) + " is truncated";
@@ -186,7 +187,7 @@ TEST_F(DamagedJournal, ATruncatedLastRecordIsRefusedNamingFileAndRecord) {
 
 TEST_F(DamagedJournal, WithResumeIntactATruncatedJournalEndsAtItsLastIntactRecord) {
   write_text(path_, text_.substr(0, text_.size() - 7));
-  const auto read = core::read_journal(path_, *net_, true);
+  const auto read = runtime::read_journal(path_, *net_, true);
   ASSERT_TRUE(read.image) << read.error;
   EXPECT_EQ(read.image->records, lines_.size() - 1);
   EXPECT_NE(read.image->damage.find("is truncated"), std::string::npos);
@@ -200,11 +201,11 @@ TEST_F(DamagedJournal, AFlippedByteFailsTheChecksumOfItsRecord) {
   std::string damaged = text_;
   damaged[offset + 20] ^= 0x01;
   write_text(path_, damaged);
-  const auto refused = core::read_journal(path_, *net_, false);
+  const auto refused = runtime::read_journal(path_, *net_, false);
   EXPECT_FALSE(refused.image);
   EXPECT_NE(refused.error.find(path_ + ":4: journal record 3 is damaged: checksum"), std::string::npos)
       << refused.error;
-  const auto intact = core::read_journal(path_, *net_, true);
+  const auto intact = runtime::read_journal(path_, *net_, true);
   ASSERT_TRUE(intact.image) << intact.error;
   EXPECT_EQ(intact.image->records, victim);
   EXPECT_TRUE(intact.image->engine == state_after(victim)) << "never a marking the journal did not hold";
@@ -216,7 +217,7 @@ TEST_F(DamagedJournal, AMissingRecordIsNoticedByItsSequenceNumber) {
     if (i != 2) gap += lines_[i] + "\n";
   }
   write_text(path_, gap);
-  const auto read = core::read_journal(path_, *net_, false);
+  const auto read = runtime::read_journal(path_, *net_, false);
   EXPECT_FALSE(read.image);
   EXPECT_NE(read.error.find("journal record 2 has sequence number 3: a record is missing or repeated"),
             std::string::npos)
@@ -227,7 +228,7 @@ TEST_F(DamagedJournal, AJournalOfAnotherNetIsRefusedEvenWithResumeIntact) {
   std::string renamed = TWO_STEP;
   for (auto at = renamed.find("done"); at != std::string::npos; at = renamed.find("done")) renamed.replace(at, 4, "over");
   const auto other = compile_text(renamed);
-  const auto read = core::read_journal(path_, *other, true);
+  const auto read = runtime::read_journal(path_, *other, true);
   EXPECT_FALSE(read.image);
   EXPECT_NE(read.error.find("the journal was written for another net"), std::string::npos) << read.error;
 }
@@ -239,7 +240,7 @@ TEST(Journal, AFreshStartKeepsThePreviousJournalAsOld) {
   write_text(path, "previous run\n");
   Journaled cell(net, path);
   EXPECT_EQ(read_text(path + ".old"), "previous run\n");
-  EXPECT_TRUE(core::read_journal(path, *net, false).image);
+  EXPECT_TRUE(runtime::read_journal(path, *net, false).image);
 }
 
 }  // namespace

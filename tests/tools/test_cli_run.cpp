@@ -11,6 +11,7 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/runtime/trace_events.hpp"
 #include "live_cell.hpp"
 #include "run_command.hpp"
 
@@ -291,7 +292,7 @@ TEST(CliRunSummary, StatusShowsTheReportsOfAProcessDeviceAndTheExitSummaryKeepsT
   ipc::TraceEvent event;
   bool traced = false;
   while (reader.try_read(event) == ipc::TraceReadStatus::OK) {
-    traced = traced || (event.kind == static_cast<std::uint32_t>(core::TraceKind::SAMPLE) && event.values[1] == 1 &&
+    traced = traced || (event.kind == static_cast<std::uint32_t>(runtime::TraceKind::SAMPLE) && event.values[1] == 1 &&
                         std::bit_cast<double>(event.values[2]) == 1.0);
   }
   EXPECT_TRUE(traced) << "a SAMPLE event with the value 1";
@@ -313,9 +314,9 @@ TEST(ConfigExamples, EveryConfigurationAndItsNetLoads) {
   for (const auto& entry : std::filesystem::directory_iterator(source_path("configs"))) {
     if (entry.path().extension() != ".yaml") continue;
     ++count;
-    auto config = core::load_cell_config(entry.path().string());
+    auto config = runtime::load_cell_config(entry.path().string());
     ASSERT_TRUE(config.ok()) << config.diagnostics.to_string();
-    auto net = core::load_net(config.config->net);
+    auto net = net::load_net(config.config->net);
     EXPECT_TRUE(net.ok()) << net.diagnostics.to_string();
   }
   EXPECT_GT(count, 0);

@@ -9,6 +9,8 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/net/load.hpp"
+#include "cellnet/analysis/equivalence.hpp"
+#include "cellnet/analysis/report.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -85,10 +87,10 @@ class AnalyzeCommand final : public Command {
       std::cerr << "cellnet analyze: give either NET or --composed DIR\n";
       return USAGE;
     }
-    std::optional<core::Net> original;
-    std::optional<core::Net> net;
+    std::optional<net::Net> original;
+    std::optional<net::Net> net;
     if (!composed_.empty()) {
-      auto loaded = core::load_composition(composed_);
+      auto loaded = analysis::load_composition(composed_);
       if (!loaded.ok()) {
         std::cerr << loaded.diagnostics.to_string();
         return REFUSED;
@@ -97,20 +99,20 @@ class AnalyzeCommand final : public Command {
       original = std::move(loaded.original);
       net_ = composed_;
     } else {
-      auto loaded = core::load_net(net_);
+      auto loaded = net::load_net(net_);
       if (!loaded.ok()) {
         std::cerr << loaded.diagnostics.to_string();
         return REFUSED;
       }
       net = std::move(loaded.net);
     }
-    core::Semantics semantics = net->semantics;
-    if (!semantics_.empty()) semantics = *core::parse_semantics(semantics_);
-    core::AnalysisOptions options;
+    net::Semantics semantics = net->semantics;
+    if (!semantics_.empty()) semantics = *net::parse_semantics(semantics_);
+    analysis::AnalysisOptions options;
     options.max_states = max_states_;
     options.threads = threads_;
     if (!gates_file_.empty() && !read_gates(gates_file_, options.fixed_gates)) return REFUSED;
-    auto compiled = core::compile(*net, semantics);
+    auto compiled = net::compile(*net, semantics);
     for (const auto& [name, value] : options.fixed_gates) {
       if (compiled->find_signal(name) < 0) {
         std::cerr << gates_file_ << ": gate '" << name << "' is no signal of " << net_ << "\n";
@@ -130,19 +132,19 @@ class AnalyzeCommand final : public Command {
                   << bytes / (1024 * 1024) << " MiB store\n";
       };
     }
-    const core::AnalysisReport report = core::analyze(*compiled, options);
-    std::optional<core::EquivalenceReport> equivalence;
-    if (original) equivalence = core::check_equivalence(*core::compile(*original, semantics), *compiled, max_states_);
+    const analysis::AnalysisReport report = analysis::analyze(*compiled, options);
+    std::optional<analysis::EquivalenceReport> equivalence;
+    if (original) equivalence = analysis::check_equivalence(*net::compile(*original, semantics), *compiled, max_states_);
     if (json_) {
-      auto j = nlohmann::ordered_json::parse(core::to_json(report));
+      auto j = nlohmann::ordered_json::parse(analysis::to_json(report));
       if (!composed_.empty()) {
-        j["composition"] = equivalence ? nlohmann::ordered_json::parse(core::to_json(*equivalence))
+        j["composition"] = equivalence ? nlohmann::ordered_json::parse(analysis::to_json(*equivalence))
                                        : nlohmann::ordered_json(nullptr);
       }
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << core::to_text(report);
-      if (equivalence) std::cout << core::to_text(*equivalence);
+      std::cout << analysis::to_text(report);
+      if (equivalence) std::cout << analysis::to_text(*equivalence);
     }
     bool failed = false;
     for (const auto& property : require_) {

@@ -20,7 +20,7 @@ class CheckCommand final : public Command {
   int run() override {
     bool all_ok = true;
     for (const auto& path : nets_) {
-      auto result = core::load_net(path);
+      auto result = net::load_net(path);
       if (result.ok()) {
         if (!quiet_) {
           std::cout << path << ": ok (" << result.net->places.size() << " places, "

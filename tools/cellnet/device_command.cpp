@@ -3,12 +3,13 @@
 #include <iostream>
 
 #include "cellnet/runtime/run.hpp"
+#include "cellnet/runtime/device_main.hpp"
 #include "commands.hpp"
 
 namespace cellnet::cli {
 namespace {
 
-extern "C" void on_device_stop(int) { core::request_device_stop(); }
+extern "C" void on_device_stop(int) { runtime::request_device_stop(); }
 
 class DeviceCommand final : public Command {
  public:
@@ -25,11 +26,11 @@ class DeviceCommand final : public Command {
     action.sa_handler = on_device_stop;
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
-    return core::run_device(options_, std::cerr);
+    return runtime::run_device(options_, std::cerr);
   }
 
  private:
-  core::DeviceOptions options_;
+  runtime::DeviceOptions options_;
 };
 
 }  // namespace

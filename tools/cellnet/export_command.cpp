@@ -9,6 +9,9 @@
 #include "cellnet/analysis/decomposition.hpp"
 #include "cellnet/net/io/dot_writer.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
+#include "cellnet/net/io/pnml_writer.hpp"
+#include "cellnet/net/io/table_writer.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "net_input.hpp"
@@ -43,20 +46,20 @@ class ExportCommand final : public Command {
     if (!split_by_.empty()) return split(*net);
     std::string text;
     if (format_ == "yaml") {
-      text = core::to_yaml(*net, output_);
+      text = net::to_yaml(*net, output_);
     } else if (format_ == "pnml") {
-      text = core::to_pnml(*net, output_);
+      text = net::to_pnml(*net, output_);
     } else if (format_ == "dot") {
-      text = core::to_dot(*core::compile(*net));
+      text = net::to_dot(*net::compile(*net));
     } else {
-      text = core::to_table(*core::compile(*net));
+      text = net::to_table(*net::compile(*net));
     }
     return write_output(output_, text) ? OK : REFUSED;
   }
 
  private:
-  int split(const core::Net& net) {
-    auto result = core::decompose(net);
+  int split(const net::Net& net) {
+    auto result = analysis::decompose(net);
     if (!result.ok()) {
       std::cerr << result.diagnostics.to_string();
       return REFUSED;
@@ -68,7 +71,7 @@ class ExportCommand final : public Command {
       std::cerr << output_ << ": cannot make the folder: " << ec.message() << "\n";
       return REFUSED;
     }
-    std::vector<core::CompositionPart> parts;
+    std::vector<analysis::CompositionPart> parts;
     for (std::size_t i = 0; i < d.parts.size(); ++i) {
       std::string file = d.controllers[i];
       for (char& c : file) {
@@ -76,7 +79,7 @@ class ExportCommand final : public Command {
       }
       file += ".yaml";
       const std::string path = (fs::path(output_) / file).string();
-      if (!write_output(path, core::to_yaml(d.parts[i], path))) return REFUSED;
+      if (!write_output(path, net::to_yaml(d.parts[i], path))) return REFUSED;
       parts.push_back({d.controllers[i], file});
     }
     // Relative to the folder when both lie under one top folder, so a checkout can move; absolute otherwise.
@@ -85,8 +88,8 @@ class ExportCommand final : public Command {
     const bool near = std::next(from.begin()) != from.end() && std::next(to.begin()) != to.end() &&
                       *std::next(from.begin()) == *std::next(to.begin());
     const std::string original = near ? to.lexically_relative(from).string() : to.string();
-    const std::string index = (fs::path(output_) / core::COMPOSITION_INDEX).string();
-    if (!write_output(index, core::to_composition_yaml(net.name, original, parts, d.gates))) {
+    const std::string index = (fs::path(output_) / analysis::COMPOSITION_INDEX).string();
+    if (!write_output(index, analysis::to_composition_yaml(net.name, original, parts, d.gates))) {
       return REFUSED;
     }
     std::cout << "split " << net_ << " into " << d.parts.size() << " nets (" << d.shared.size()

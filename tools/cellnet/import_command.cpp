@@ -5,6 +5,8 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
 #include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
+#include "cellnet/net/validate.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -21,15 +23,15 @@ class ImportCommand final : public Command {
   }
 
   int run() override {
-    auto result = core::read_pnml_file(input_);
-    if (result.net) result.diagnostics.append(core::validate(*result.net));
+    auto result = net::read_pnml_file(input_);
+    if (result.net) result.diagnostics.append(net::validate(*result.net));
     if (!result.ok()) {
       std::cerr << result.diagnostics.to_string();
       return REFUSED;
     }
     // The YAML file must say what the PNML file left to its own default.
-    if (!result.net->semantics_given) result.net->semantics_given = result.net->semantics == core::Semantics::PT;
-    const std::string text = core::to_yaml(*result.net, output_);
+    if (!result.net->semantics_given) result.net->semantics_given = result.net->semantics == net::Semantics::PT;
+    const std::string text = net::to_yaml(*result.net, output_);
     if (output_.empty()) {
       std::cout << text;
       return OK;

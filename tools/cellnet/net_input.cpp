@@ -9,8 +9,8 @@
 
 namespace cellnet::cli {
 
-std::optional<core::Net> load_net_or_report(const std::string& path) {
-  auto result = core::load_net(path);
+std::optional<net::Net> load_net_or_report(const std::string& path) {
+  auto result = net::load_net(path);
   if (!result.ok()) {
     std::cerr << result.diagnostics.to_string();
     return std::nullopt;

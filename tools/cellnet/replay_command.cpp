@@ -28,7 +28,7 @@ constexpr std::size_t MAX_NOTES = 5;
 
 /// The inputs of a record (signals from outside the net, end statuses, acknowledgements) and its firings.
 struct RecordedRun {
-  std::vector<core::ReplayInput> inputs;
+  std::vector<engine::ReplayInput> inputs;
   std::vector<std::string> firings;
   std::vector<double> firing_times;
 };
@@ -50,19 +50,19 @@ RecordedRun recorded_run(const Record& record) {
     const std::uint64_t batch = run.firings.size();
     if (type == "reload" && e.contains("net") && e["net"].contains("file")) {
       // The tracer wrote the reloaded net's file and signals beside the event.
-      run.inputs.push_back({core::ReplayInput::Kind::RELOAD, e["net"]["file"].get<std::string>(), false,
-                            core::CommandStatus::DONE, t, batch});
+      run.inputs.push_back({engine::ReplayInput::Kind::RELOAD, e["net"]["file"].get<std::string>(), false,
+                            engine::CommandStatus::DONE, t, batch});
       if (e.contains("signals")) learn_signals(e["signals"]);
     } else if (type == "force") {
       // A forced gate holds the value the event gives (forced, or what it fell back to on release).
-      run.inputs.push_back({core::ReplayInput::Kind::SIGNAL, e.value("signal", ""), e.value("value", false),
-                            core::CommandStatus::DONE, t, batch});
+      run.inputs.push_back({engine::ReplayInput::Kind::SIGNAL, e.value("signal", ""), e.value("value", false),
+                            engine::CommandStatus::DONE, t, batch});
     } else if (type == "fire") {
       run.firings.push_back(e.value("transition", ""));
       run.firing_times.push_back(t);
     } else if (type == "status") {
-      run.inputs.push_back({core::ReplayInput::Kind::STATUS, e.value("place", ""), false,
-                            e.value("status", "") == "done" ? core::CommandStatus::DONE : core::CommandStatus::FAILED, t,
+      run.inputs.push_back({engine::ReplayInput::Kind::STATUS, e.value("place", ""), false,
+                            e.value("status", "") == "done" ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, t,
                             batch});
     } else if (type == "signal") {
       // Signals the engine sets itself (done:P, failed:P, timeouts, raised alarms) follow from the other
@@ -74,9 +74,9 @@ RecordedRun recorded_run(const Record& record) {
       const TracedSignal& s = it->second;
       const bool alarm = s.alarm || s.kind == "failed" || s.kind == "timeout";
       if (alarm && !value) {
-        run.inputs.push_back({core::ReplayInput::Kind::ACK, name, false, core::CommandStatus::DONE, t, batch});
+        run.inputs.push_back({engine::ReplayInput::Kind::ACK, name, false, engine::CommandStatus::DONE, t, batch});
       } else if (s.kind == "signal" && !alarm) {
-        run.inputs.push_back({core::ReplayInput::Kind::SIGNAL, name, value, core::CommandStatus::DONE, t, batch});
+        run.inputs.push_back({engine::ReplayInput::Kind::SIGNAL, name, value, engine::CommandStatus::DONE, t, batch});
       }
     }
   }
@@ -127,19 +127,19 @@ class ReplayCommand final : public Command {
     }
     auto net = load_net_or_report(net_path);
     if (!net) return REFUSED;
-    const auto compiled = core::compile(*net);
+    const auto compiled = net::compile(*net);
     const RecordedRun run = recorded_run(record);
     // A reload in the record swaps in the net the cell loaded then, as the cell did.
-    const auto load_reloaded = [](const std::string& file, std::string& why) -> std::shared_ptr<const core::CompiledNet> {
-      auto loaded = core::load_net(file);
+    const auto load_reloaded = [](const std::string& file, std::string& why) -> std::shared_ptr<const net::CompiledNet> {
+      auto loaded = net::load_net(file);
       if (!loaded.ok()) {
         why = loaded.diagnostics.to_string();
         if (!why.empty() && why.back() == '\n') why.pop_back();
         return nullptr;
       }
-      return core::compile(*loaded.net);
+      return net::compile(*loaded.net);
     };
-    const auto result = core::replay_inputs(compiled, run.inputs, 2 * run.firings.size() + 1000, load_reloaded);
+    const auto result = engine::replay_inputs(compiled, run.inputs, 2 * run.firings.size() + 1000, load_reloaded);
     for (const auto& n : result.notes) notes.push_back(n);
     const std::vector<std::string>& replayed = result.firings;
     // A record that ended before the cell did says nothing about what came after its last event.

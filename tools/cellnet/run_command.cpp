@@ -14,8 +14,8 @@
 namespace cellnet::cli {
 namespace {
 
-extern "C" void on_stop_signal(int) { core::stop_requests().stop.store(true); }
-extern "C" void on_estop_signal(int) { core::stop_requests().estop.store(true); }
+extern "C" void on_stop_signal(int) { runtime::stop_requests().stop.store(true); }
+extern "C" void on_estop_signal(int) { runtime::stop_requests().estop.store(true); }
 
 /// Where the plugins of this build or installation are: beside the binary's ../lib.
 std::vector<std::string> default_plugin_dirs() {
@@ -53,12 +53,12 @@ class RunCommand final : public Command {
   }
 
   int run() override {
-    auto loaded = core::load_cell_config(config_, overrides_);
+    auto loaded = runtime::load_cell_config(config_, overrides_);
     if (!loaded.ok()) {
       std::cerr << loaded.diagnostics.to_string();
       return REFUSED;
     }
-    core::CellConfig config = std::move(*loaded.config);
+    runtime::CellConfig config = std::move(*loaded.config);
     if (config.plugin_dirs.empty()) config.plugin_dirs = default_plugin_dirs();
     std::error_code ec;
     options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
@@ -76,16 +76,16 @@ class RunCommand final : public Command {
       std::vector<std::string> part_args{"run", config_};
       for (const auto& o : overrides_) part_args.insert(part_args.end(), {"--set", o});
       if (options_.log_commands) part_args.emplace_back("--log-commands");
-      return core::run_split_cell(config, options_, part_args, std::cout, std::cerr);
+      return runtime::run_split_cell(config, options_, part_args, std::cout, std::cerr);
     }
-    return core::run_cell(config, options_, std::cout, std::cerr);
+    return runtime::run_cell(config, options_, std::cout, std::cerr);
   }
 
  private:
   std::string config_;
   std::vector<std::string> overrides_;
   std::string split_by_;
-  core::RunOptions options_;
+  runtime::RunOptions options_;
 };
 
 }  // namespace

@@ -15,9 +15,9 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::string> marked_places(const core::CompiledNet& net, std::span<const std::uint32_t> marking) {
+std::vector<std::string> marked_places(const net::CompiledNet& net, std::span<const std::uint32_t> marking) {
   std::vector<std::string> out;
-  for (core::PlaceId p = 0; p < marking.size(); ++p) {
+  for (net::PlaceId p = 0; p < marking.size(); ++p) {
     if (marking[p] == 0) continue;
     out.push_back(marking[p] == 1 ? net.place_ids[p] : net.place_ids[p] + "*" + std::to_string(marking[p]));
   }
@@ -25,12 +25,12 @@ std::vector<std::string> marked_places(const core::CompiledNet& net, std::span<c
 }
 
 /// Prints every event as a readable line or a JSON line.
-class Printer final : public core::SimObserver {
+class Printer final : public engine::SimObserver {
  public:
-  Printer(const core::CompiledNet& net, const core::Simulator& sim, bool as_json)
+  Printer(const net::CompiledNet& net, const engine::Simulator& sim, bool as_json)
       : net_(net), sim_(sim), json_(as_json) {}
 
-  void on_fire(const core::FiringEvent& e) override {
+  void on_fire(const engine::FiringEvent& e) override {
     const auto marked = marked_places(net_, sim_.engine().marking());
     if (json_) {
       emit({{"t", e.time}, {"type", "fire"}, {"seq", e.seq}, {"transition", net_.transition_ids[e.transition]},
@@ -42,7 +42,7 @@ class Printer final : public core::SimObserver {
     if (marked.size() > 12) list += " ... (+" + std::to_string(marked.size() - 12) + ")";
     line(e.time, "fire", pad(net_.transition_ids[e.transition], 28) + " marked: " + list);
   }
-  void on_command(const core::CommandEvent& e) override {
+  void on_command(const engine::CommandEvent& e) override {
     const auto& a = net_.actions[e.action];
     if (json_) {
       json j{{"t", e.time}, {"type", "command"}, {"command_seq", e.command_seq}, {"place", net_.place_ids[e.place]},
@@ -57,9 +57,9 @@ class Printer final : public core::SimObserver {
     if (!a.program.empty()) text += " program " + a.program;
     line(e.time, "command", text);
   }
-  void on_signal(const core::SignalEvent& e) override {
+  void on_signal(const engine::SignalEvent& e) override {
     const auto& s = net_.signals[e.signal];
-    const bool alarm = s.kind == core::GateKind::TIMEOUT || s.kind == core::GateKind::FAILED;
+    const bool alarm = s.kind == net::GateKind::TIMEOUT || s.kind == net::GateKind::FAILED;
     if (alarm && !e.value) {  // raising is shown as an ALARM line; clearing (ack, or a new command) here
       if (json_) {
         emit({{"t", e.time}, {"type", "alarm_cleared"}, {"alarm", s.name}});
@@ -68,22 +68,22 @@ class Printer final : public core::SimObserver {
       }
       return;
     }
-    if (s.kind != core::GateKind::SIGNAL) return;  // done:P is shown as a `status` line
+    if (s.kind != net::GateKind::SIGNAL) return;  // done:P is shown as a `status` line
     if (json_) {
       emit({{"t", e.time}, {"type", "signal"}, {"signal", s.name}, {"value", e.value}});
       return;
     }
     line(e.time, "signal", s.name + " = " + (e.value ? "1" : "0"));
   }
-  void on_alarm(const core::AlarmEvent& e) override {
+  void on_alarm(const engine::AlarmEvent& e) override {
     if (json_) {
       emit({{"t", e.time}, {"type", "alarm"}, {"alarm", net_.signals[e.signal].name}, {"place", net_.place_ids[e.place]}});
       return;
     }
     line(e.time, "ALARM", net_.signals[e.signal].name + " (place " + net_.place_ids[e.place] + ")");
   }
-  void on_status(core::PlaceId place, core::CommandStatus status, double time) override {
-    const char* word = status == core::CommandStatus::DONE ? "done" : "failed";
+  void on_status(net::PlaceId place, engine::CommandStatus status, double time) override {
+    const char* word = status == engine::CommandStatus::DONE ? "done" : "failed";
     if (json_) {
       emit({{"t", time}, {"type", "status"}, {"place", net_.place_ids[place]}, {"status", word}});
       return;
@@ -100,8 +100,8 @@ class Printer final : public core::SimObserver {
   }
   static void emit(const json& j) { std::cout << j.dump() << "\n"; }
 
-  const core::CompiledNet& net_;
-  const core::Simulator& sim_;
+  const net::CompiledNet& net_;
+  const engine::Simulator& sim_;
   bool json_;
 };
 
@@ -122,12 +122,12 @@ class SimCommand final : public Command {
     auto net = load_net_or_report(net_);
     if (!net) return REFUSED;
     if (seed_) net->seed = *seed_;
-    auto compiled = core::compile(*net);
-    core::SimScript script;
-    core::SimOptions options;
+    auto compiled = net::compile(*net);
+    engine::SimScript script;
+    engine::SimOptions options;
     if (!signals_.empty()) {
-      auto parsed = core::read_sim_script(signals_);
-      parsed.diagnostics.append(core::check_sim_script(parsed.script, *compiled));
+      auto parsed = engine::read_sim_script(signals_);
+      parsed.diagnostics.append(engine::check_sim_script(parsed.script, *compiled));
       if (!parsed.diagnostics.ok()) {
         std::cerr << parsed.diagnostics.to_string();
         return REFUSED;
@@ -140,10 +140,10 @@ class SimCommand final : public Command {
     }
     if (steps_) options.max_firings = *steps_;
     if (until_) options.max_time = *until_;
-    core::Simulator sim(compiled, std::move(script), options);
+    engine::Simulator sim(compiled, std::move(script), options);
     Printer printer(*compiled, sim, json_);
     sim.add_observer(&printer);
-    const core::SimSummary summary = sim.run();
+    const engine::SimSummary summary = sim.run();
     const auto marked = marked_places(*compiled, summary.final_marking);
     if (json_) {
       std::cout << json{{"type", "summary"}, {"t", summary.end_time}, {"firings", summary.firings},

@@ -5,12 +5,12 @@
 #include <cstdio>
 
 #include "cellnet/runtime/hot_reload.hpp"
-#include "cellnet/runtime/run.hpp"
+#include "cellnet/runtime/trace_events.hpp"
 
 namespace cellnet::cli {
 
 using nlohmann::json;
-using core::TraceKind;
+using runtime::TraceKind;
 
 NetTables NetTables::from_json(const json& answer) {
   NetTables t;
@@ -166,8 +166,8 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
     case TraceKind::RELOAD:
       j["type"] = "reload";
       j["generation"] = e.subject;
-      j["old_hash"] = core::hash_text(e.values[0]);
-      j["new_hash"] = core::hash_text(e.values[1]);
+      j["old_hash"] = runtime::hash_text(e.values[0]);
+      j["new_hash"] = runtime::hash_text(e.values[1]);
       j["places"] = e.values[2];
       j["transitions"] = e.values[3];
       break;

@@ -15,9 +15,9 @@
 #include <thread>
 
 #include "cell_client.hpp"
-#include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/runtime/trace_events.hpp"
 #include "chrome_trace.hpp"
 #include "cli.hpp"
 #include "trace_decoder.hpp"
@@ -162,7 +162,7 @@ class Tracer {
 
   /// A device names a sample the first time it sends it: the cell knows the name by now.
   void learn_sample_name(const ipc::TraceEvent& event) {
-    if (event.kind != static_cast<std::uint32_t>(core::TraceKind::SAMPLE) || event.subject < tables_.samples.size()) return;
+    if (event.kind != static_cast<std::uint32_t>(runtime::TraceKind::SAMPLE) || event.subject < tables_.samples.size()) return;
     // The cell names a sample before it writes its first event, so one question per id is enough; an id it does
     // not name (an older cell) is not asked about again at every event.
     if (!asked_samples_.insert(event.subject).second) return;

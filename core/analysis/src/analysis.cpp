@@ -5,15 +5,16 @@
 #include <algorithm>
 
 #include "cellnet/analysis/state_space.hpp"
+#include "cellnet/analysis/structural.hpp"
 #include "scc.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
 constexpr std::size_t MAX_LISTED = 10;
 
 /// The marking part of eq. 1 without capacities: inputs and reads hold their weights, place gates agree.
-bool marking_enabled(const CompiledNet& net, TransitionId t, const std::vector<std::uint32_t>& m) {
+bool marking_enabled(const net::CompiledNet& net, net::TransitionId t, const std::vector<std::uint32_t>& m) {
   for (const auto& a : net.inputs[t]) {
     if (m[a.place] < a.weight) return false;
   }
@@ -21,27 +22,27 @@ bool marking_enabled(const CompiledNet& net, TransitionId t, const std::vector<s
     if (m[a.place] < a.weight) return false;
   }
   for (const auto& g : net.permissive[t]) {
-    if (g.kind == GateKind::PLACE && m[g.index] == 0) return false;
+    if (g.kind == net::GateKind::PLACE && m[g.index] == 0) return false;
   }
   for (const auto& g : net.inhibitive[t]) {
-    if (g.kind == GateKind::PLACE && m[g.index] != 0) return false;
+    if (g.kind == net::GateKind::PLACE && m[g.index] != 0) return false;
   }
   return true;
 }
 
 /// Outputs (not also inputs) that have no room for what t would add under the ce rule.
-std::vector<PlaceId> full_outputs(const CompiledNet& net, TransitionId t, const std::vector<std::uint32_t>& m) {
-  std::vector<PlaceId> out;
+std::vector<net::PlaceId> full_outputs(const net::CompiledNet& net, net::TransitionId t, const std::vector<std::uint32_t>& m) {
+  std::vector<net::PlaceId> out;
   for (const auto& a : net.outputs[t]) {
-    if (net.capacity[a.place] == UNBOUNDED) continue;
+    if (net.capacity[a.place] == net::UNBOUNDED) continue;
     const bool consumed = std::any_of(net.inputs[t].begin(), net.inputs[t].end(),
-                                      [&](const WeightedPlace& i) { return i.place == a.place; });
+                                      [&](const net::WeightedPlace& i) { return i.place == a.place; });
     if (!consumed && std::uint64_t{m[a.place]} + a.weight > net.capacity[a.place]) out.push_back(a.place);
   }
   return out;
 }
 
-std::vector<std::string> names(const std::vector<std::string>& ids, const std::vector<TransitionId>& seq) {
+std::vector<std::string> names(const std::vector<std::string>& ids, const std::vector<net::TransitionId>& seq) {
   std::vector<std::string> out;
   out.reserve(seq.size());
   for (auto t : seq) out.push_back(ids[t]);
@@ -50,7 +51,7 @@ std::vector<std::string> names(const std::vector<std::string>& ids, const std::v
 
 }  // namespace
 
-AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
+AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& options) {
   AnalysisReport r;
   r.net = net.name;
   r.semantics = net.semantics;
@@ -93,7 +94,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
   std::vector<std::uint32_t> max_tokens(np, 0);
   std::vector<std::uint32_t> min_tokens(np, UINT32_MAX);
   std::vector<std::uint32_t> m;
-  const bool ce = net.semantics == Semantics::CE;
+  const bool ce = net.semantics == net::Semantics::CE;
   // Structural conflicts: places with several consuming transitions.
   std::vector<std::int64_t> conflict_of(np, -1);
   for (std::size_t p = 0; p < np; ++p) {
@@ -106,7 +107,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
   }
   std::size_t unresolved = r.conflicts.size();
   std::vector<std::uint64_t> stamp(np, UINT64_MAX);
-  std::vector<TransitionId> first_enabled(np, 0);
+  std::vector<net::TransitionId> first_enabled(np, 0);
   std::vector<bool> fired(nt, false);
 
   for (StateId s = 0; s < n; ++s) {
@@ -127,11 +128,11 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
       if (r.deadlocks.size() < MAX_LISTED) {
         Deadlock d;
         static_cast<WitnessedMarking&>(d) = witnessed(s, m);
-        for (TransitionId t = 0; t < nt; ++t) {
+        for (net::TransitionId t = 0; t < nt; ++t) {
           if (!marking_enabled(net, t, m)) continue;
           for (const auto* gates : {&net.permissive[t], &net.inhibitive[t]}) {
             for (const auto& g : *gates) {
-              if (g.kind == GateKind::PLACE) continue;
+              if (g.kind == net::GateKind::PLACE) continue;
               const std::string& name = net.signals[g.index].name;
               const bool inhibitive = gates == &net.inhibitive[t];
               auto it = options.fixed_gates.find(name);
@@ -156,7 +157,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
       }
     }
     if (ce) {
-      for (TransitionId t = 0; t < nt; ++t) {
+      for (net::TransitionId t = 0; t < nt; ++t) {
         if (space.gate_blocked(t) || !marking_enabled(net, t, m)) continue;
         auto full = full_outputs(net, t, m);
         if (full.empty()) continue;
@@ -172,7 +173,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
     }
     if (unresolved > 0) {
       for (std::uint64_t e = e0; e < e1; ++e) {
-        const TransitionId t = space.edge_transition(e);
+        const net::TransitionId t = space.edge_transition(e);
         for (const auto& a : net.inputs[t]) {
           const std::int64_t ci = conflict_of[a.place];
           if (ci < 0) continue;
@@ -213,7 +214,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
   if (whole || all_fired) {
     r.quasi_live = all_fired;
     std::vector<std::string> dead;
-    for (TransitionId t = 0; t < nt; ++t) {
+    for (net::TransitionId t = 0; t < nt; ++t) {
       if (!fired[t]) dead.push_back(net.transition_ids[t]);
     }
     r.dead_transitions = std::move(dead);
@@ -236,7 +237,7 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
             terminal = false;
             break;
           }
-          const TransitionId t = space.edge_transition(e);
+          const net::TransitionId t = space.edge_transition(e);
           if (seen[t] != c) {
             seen[t] = static_cast<std::uint32_t>(c);
             ++distinct;
@@ -282,4 +283,4 @@ AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options) {
   return r;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -13,12 +13,13 @@
 #include "cellnet/base/paths.hpp"
 #include "cellnet/base/quote.hpp"
 #include "cellnet/base/yaml_marks.hpp"
+#include "cellnet/net/validate.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
 /// A YAML scalar in double quotes (ids may hold '/', gates ':').
-std::string quoted(const std::string& s) { return detail::double_quoted(s); }
+std::string quoted(const std::string& s) { return base::double_quoted(s); }
 
 }  // namespace
 
@@ -40,9 +41,9 @@ std::string to_composition_yaml(const std::string& name, const std::string& orig
   return out.str();
 }
 
-std::optional<Net> compose(const std::vector<Net>& parts, const std::vector<std::string>& controllers,
-                           const std::string& name, Diagnostics& diagnostics) {
-  Net out;
+std::optional<net::Net> compose(const std::vector<net::Net>& parts, const std::vector<std::string>& controllers,
+                           const std::string& name, base::Diagnostics& diagnostics) {
+  net::Net out;
   out.name = name;
   if (!parts.empty()) {
     out.semantics = parts.front().semantics;
@@ -51,11 +52,11 @@ std::optional<Net> compose(const std::vector<Net>& parts, const std::vector<std:
     out.seed = parts.front().seed;
   }
   const std::set<std::string> known(controllers.begin(), controllers.end());
-  std::map<std::string, const Place*> owned;
-  std::map<std::string, const Transition*> transitions;
-  std::vector<const Place*> mirrors;
+  std::map<std::string, const net::Place*> owned;
+  std::map<std::string, const net::Transition*> transitions;
+  std::vector<const net::Place*> mirrors;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const Net& part = parts[i];
+    const net::Net& part = parts[i];
     const std::string& c = controllers[i];
     if (part.semantics != out.semantics) {
       diagnostics.error(part.where, "part '" + c + "' uses semantics " + to_string(part.semantics) + ", the first part " +
@@ -81,7 +82,7 @@ std::optional<Net> compose(const std::vector<Net>& parts, const std::vector<std:
       out.transitions.push_back(t);
     }
   }
-  for (const Place* m : mirrors) {
+  for (const net::Place* m : mirrors) {
     if (owned.count(m->id) != 0) continue;
     diagnostics.error(m->where, "place '" + m->id + "' belongs to controller '" + m->controller + "', but " +
                                     (known.count(m->controller) != 0 ? "that part does not define it"
@@ -106,33 +107,33 @@ CompositionLoad load_composition(const std::string& path) {
                                            "--split-by controller -o DIR`)");
     return result;
   } catch (const YAML::Exception& e) {
-    result.diagnostics.error(detail::exception_location(file, e), "YAML: " + e.msg);
+    result.diagnostics.error(base::exception_location(file, e), "YAML: " + e.msg);
     return result;
   }
   if (!root.IsMap()) {
     result.diagnostics.error({file, 1, 1}, "a composition index is a map with `composition:` and `parts:`");
     return result;
   }
-  detail::check_keys(file, root, "a composition index", {"composition", "original", "parts", "gates"},
+  base::check_keys(file, root, "a composition index", {"composition", "original", "parts", "gates"},
                      result.diagnostics);
   const std::string name = root["composition"] && root["composition"].IsScalar() ? root["composition"].Scalar()
                                                                                   : std::filesystem::path(file).stem().string();
   const YAML::Node parts = root["parts"];
   if (!parts || !parts.IsSequence() || parts.size() == 0) {
-    result.diagnostics.error(detail::yaml_location(file, parts ? parts : root),
+    result.diagnostics.error(base::yaml_location(file, parts ? parts : root),
                              "`parts:` must list the parts, each {controller: NAME, net: FILE}");
     return result;
   }
-  std::vector<Net> nets;
+  std::vector<net::Net> nets;
   std::vector<std::string> controllers;
   for (const auto& item : parts) {
     if (!item.IsMap() || !item["controller"] || !item["net"] || !item["controller"].IsScalar() || !item["net"].IsScalar()) {
-      result.diagnostics.error(detail::yaml_location(file, item), "a part is {controller: NAME, net: FILE}");
+      result.diagnostics.error(base::yaml_location(file, item), "a part is {controller: NAME, net: FILE}");
       continue;
     }
-    detail::check_keys(file, item, "a part", {"controller", "net"}, result.diagnostics);
+    base::check_keys(file, item, "a part", {"controller", "net"}, result.diagnostics);
     CompositionPart part{item["controller"].Scalar(), item["net"].Scalar()};
-    auto loaded = load_net(detail::resolve_relative(file, part.net));
+    auto loaded = net::load_net(base::resolve_relative(file, part.net));
     result.diagnostics.append(loaded.diagnostics);
     if (!loaded.net) continue;
     nets.push_back(std::move(*loaded.net));
@@ -141,9 +142,9 @@ CompositionLoad load_composition(const std::string& path) {
   }
   if (const YAML::Node original = root["original"]) {
     if (!original.IsScalar()) {
-      result.diagnostics.error(detail::yaml_location(file, original), "`original:` is the path of the net that was split");
+      result.diagnostics.error(base::yaml_location(file, original), "`original:` is the path of the net that was split");
     } else {
-      auto loaded = load_net(detail::resolve_relative(file, original.Scalar()));
+      auto loaded = net::load_net(base::resolve_relative(file, original.Scalar()));
       result.diagnostics.append(loaded.diagnostics);
       result.original = std::move(loaded.net);
     }
@@ -153,4 +154,4 @@ CompositionLoad load_composition(const std::string& path) {
   return result;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -24,26 +24,26 @@
 
 #include "cellnet/net/gate.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
-std::vector<GateRef> place_gates(const std::vector<std::string>& places, const SourceLocation& where) {
-  std::vector<GateRef> out;
+std::vector<net::GateRef> place_gates(const std::vector<std::string>& places, const base::SourceLocation& where) {
+  std::vector<net::GateRef> out;
   for (const auto& p : places) out.push_back({"place:" + p, where});
   return out;
 }
 
-std::vector<Arc> arcs_to(const std::vector<std::string>& places, const SourceLocation& where) {
-  std::vector<Arc> out;
+std::vector<net::Arc> arcs_to(const std::vector<std::string>& places, const base::SourceLocation& where) {
+  std::vector<net::Arc> out;
   for (const auto& p : places) out.push_back({p, 1, where});
   return out;
 }
 
-void append(std::vector<GateRef>& to, const std::vector<GateRef>& more) { to.insert(to.end(), more.begin(), more.end()); }
+void append(std::vector<net::GateRef>& to, const std::vector<net::GateRef>& more) { to.insert(to.end(), more.begin(), more.end()); }
 
 class Splitter {
  public:
-  explicit Splitter(const Net& net) : net_(net) {}
+  explicit Splitter(const net::Net& net) : net_(net) {}
 
   DecomposeResult run() {
     DecomposeResult result;
@@ -65,7 +65,7 @@ class Splitter {
     }
     out_.controllers = controllers_;
     for (const auto& c : controllers_) {
-      Net part;
+      net::Net part;
       part.name = net_.name + "." + c;
       part.semantics = net_.semantics;
       part.semantics_given = true;
@@ -94,7 +94,7 @@ class Splitter {
   }
 
   /// The controllers a transition's arcs reach, in the net's controller order.
-  std::vector<std::string> reached(const Transition& t) const {
+  std::vector<std::string> reached(const net::Transition& t) const {
     std::set<std::string> seen;
     for (const auto* arcs : {&t.inputs, &t.outputs, &t.reads}) {
       for (const auto& a : *arcs) seen.insert(owner_.at(a.place));
@@ -106,7 +106,7 @@ class Splitter {
     return out;
   }
 
-  void split(const Transition& t) {
+  void split(const net::Transition& t) {
     const auto cs = reached(t);
     if (cs.empty()) {
       if (t.controller.empty()) {
@@ -117,7 +117,7 @@ class Splitter {
       return;
     }
     if (cs.size() == 1) {
-      Transition local = t;
+      net::Transition local = t;
       local.controller = cs.front();
       parts_[cs.front()].transitions.push_back(std::move(local));
       return;
@@ -125,9 +125,9 @@ class Splitter {
     split_shared(t, cs);
   }
 
-  std::string leader_of(const Transition& t, const std::vector<std::string>& cs) const {
+  std::string leader_of(const net::Transition& t, const std::vector<std::string>& cs) const {
     auto has_input_in = [&](const std::string& c) {
-      return std::any_of(t.inputs.begin(), t.inputs.end(), [&](const Arc& a) { return owner_.at(a.place) == c; });
+      return std::any_of(t.inputs.begin(), t.inputs.end(), [&](const net::Arc& a) { return owner_.at(a.place) == c; });
     };
     if (!t.controller.empty() && std::find(cs.begin(), cs.end(), t.controller) != cs.end() &&
         (has_input_in(t.controller) || t.inputs.empty())) {
@@ -138,7 +138,7 @@ class Splitter {
   }
 
   /// A new element id for shared transition t; refused when the net already uses it.
-  std::string fresh(const Transition& t, const std::string& suffix) {
+  std::string fresh(const net::Transition& t, const std::string& suffix) {
     std::string id = t.id + "/" + suffix;
     if (place_by_id_.count(id) != 0 || net_.find_transition(id) != nullptr) {
       diag_.error(t.where, "cannot split shared transition '" + t.id + "': the net already has an element '" + id + "'");
@@ -146,9 +146,9 @@ class Splitter {
     return id;
   }
 
-  Place aux_place(const std::string& id, const std::string& controller, const std::string& label, SharedSplit& rec,
-                  const SourceLocation& where) {
-    Place p;
+  net::Place aux_place(const std::string& id, const std::string& controller, const std::string& label, SharedSplit& rec,
+                  const base::SourceLocation& where) {
+    net::Place p;
     p.id = id;
     p.label = label;
     p.controller = controller;
@@ -159,9 +159,9 @@ class Splitter {
     return p;
   }
 
-  Transition aux_transition(const Transition& t, const std::string& id, const std::string& controller,
+  net::Transition aux_transition(const net::Transition& t, const std::string& id, const std::string& controller,
                             const std::string& label, SharedSplit& rec) {
-    Transition n;
+    net::Transition n;
     n.id = id;
     n.label = label;
     n.controller = controller;
@@ -171,15 +171,15 @@ class Splitter {
     return n;
   }
 
-  void split_shared(const Transition& t, const std::vector<std::string>& cs) {
+  void split_shared(const net::Transition& t, const std::vector<std::string>& cs) {
     const std::string leader = leader_of(t, cs);
     SharedSplit rec;
     rec.transition = t.id;
     rec.leader = leader;
-    const bool pt = net_.semantics == Semantics::PT;
-    const SourceLocation& at = t.where;
+    const bool pt = net_.semantics == net::Semantics::PT;
+    const base::SourceLocation& at = t.where;
 
-    auto in_controller = [&](const std::vector<Arc>& arcs, const std::string& c) {
+    auto in_controller = [&](const std::vector<net::Arc>& arcs, const std::string& c) {
       std::vector<std::string> out;
       for (const auto& a : arcs) {
         if (owner_.at(a.place) == c) out.push_back(a.place);
@@ -191,14 +191,14 @@ class Splitter {
     for (const auto& r : in_controller(t.reads, leader)) leader_ready.push_back(r);
 
     // Status gates of a follower's input place travel with the transition that consumes that place.
-    auto status_place = [](const GateRef& g) -> std::string {
-      auto parsed = parse_gate(g.text);
-      if (!parsed || parsed->kind == GateKind::SIGNAL || parsed->kind == GateKind::PLACE) return {};
+    auto status_place = [](const net::GateRef& g) -> std::string {
+      auto parsed = net::parse_gate(g.text);
+      if (!parsed || parsed->kind == net::GateKind::SIGNAL || parsed->kind == net::GateKind::PLACE) return {};
       return parsed->name;
     };
 
     const std::string committed = fresh(t, "committed");
-    Transition commit = t;
+    net::Transition commit = t;
     commit.controller = leader;
     commit.inputs.clear();
     commit.outputs.clear();
@@ -218,7 +218,7 @@ class Splitter {
     commit.outputs.push_back({committed, 1, at});
     commit.inhibitive.push_back({"place:" + committed, at});
 
-    std::map<std::string, Transition> offers;
+    std::map<std::string, net::Transition> offers;
     for (const auto& f : cs) {
       if (f == leader) continue;
       rec.followers.push_back(f);
@@ -241,7 +241,7 @@ class Splitter {
         }
       }
 
-      Transition take = aux_transition(t, fresh(t, "take_" + f), f, "Take " + f + "'s part of '" + t.id + "'", rec);
+      net::Transition take = aux_transition(t, fresh(t, "take_" + f), f, "Take " + f + "'s part of '" + t.id + "'", rec);
       take.outputs = arcs_to(f_outputs, at);
       take.outputs.push_back({ack, 1, at});
       take.permissive = place_gates({committed}, at);
@@ -253,7 +253,7 @@ class Splitter {
         commit.permissive.push_back({"place:" + ready, at});
         take.inputs.push_back({ready, 1, at});
 
-        Transition offer = aux_transition(t, fresh(t, "offer_" + f), f, f + " offers '" + t.id + "'", rec);
+        net::Transition offer = aux_transition(t, fresh(t, "offer_" + f), f, f + " offers '" + t.id + "'", rec);
         offer.inputs = arcs_to(f_inputs, at);
         offer.reads = arcs_to(f_reads, at);
         offer.outputs = {{ready, 1, at}};
@@ -262,7 +262,7 @@ class Splitter {
         offers[f] = std::move(offer);
 
         // The leader went another way (its inputs are gone, nothing committed): give the inputs back.
-        Transition withdraw = aux_transition(t, fresh(t, "withdraw_" + f), f, f + " withdraws from '" + t.id + "'", rec);
+        net::Transition withdraw = aux_transition(t, fresh(t, "withdraw_" + f), f, f + " withdraws from '" + t.id + "'", rec);
         withdraw.inputs = {{ready, 1, at}};
         withdraw.outputs = arcs_to(f_inputs, at);
         withdraw.inhibitive = place_gates({committed}, at);
@@ -271,7 +271,7 @@ class Splitter {
       }
       parts_[f].transitions.push_back(std::move(take));
 
-      Transition reset = aux_transition(t, fresh(t, "reset_" + f), f, f + " ready for the next '" + t.id + "'", rec);
+      net::Transition reset = aux_transition(t, fresh(t, "reset_" + f), f, f + " ready for the next '" + t.id + "'", rec);
       reset.inputs = {{ack, 1, at}};
       reset.inhibitive = place_gates({committed}, at);
       parts_[f].transitions.push_back(std::move(reset));
@@ -283,8 +283,8 @@ class Splitter {
         const std::string p = status_place(g);
         auto owner = p.empty() ? owner_.end() : owner_.find(p);
         const bool follower_input = owner != owner_.end() && owner->second != leader &&
-                                    std::any_of(t.inputs.begin(), t.inputs.end(), [&](const Arc& a) { return a.place == p; });
-        Transition& target = follower_input ? offers.at(owner->second) : commit;
+                                    std::any_of(t.inputs.begin(), t.inputs.end(), [&](const net::Arc& a) { return a.place == p; });
+        net::Transition& target = follower_input ? offers.at(owner->second) : commit;
         (permissive ? target.permissive : target.inhibitive).push_back(g);
       }
     }
@@ -292,7 +292,7 @@ class Splitter {
 
     parts_[leader].places.push_back(aux_place(committed, leader, "'" + t.id + "' committed by " + leader, rec, at));
     parts_[leader].transitions.push_back(std::move(commit));
-    Transition clear = aux_transition(t, fresh(t, "clear"), leader, "Every controller took its part of '" + t.id + "'", rec);
+    net::Transition clear = aux_transition(t, fresh(t, "clear"), leader, "Every controller took its part of '" + t.id + "'", rec);
     clear.inputs = {{committed, 1, at}};
     for (const auto& f : rec.followers) clear.permissive.push_back({"place:" + t.id + "/ack_" + f, at});
     parts_[leader].transitions.push_back(std::move(clear));
@@ -301,24 +301,24 @@ class Splitter {
 
   /// Adds the foreign places part c's gates read, as mirrors, and records each crossing gate.
   void add_mirrors(const std::string& c) {
-    Net& part = parts_[c];
+    net::Net& part = parts_[c];
     std::set<std::string> mirrored;
     for (const auto& t : part.transitions) {
       for (const auto* list : {&t.permissive, &t.inhibitive}) {
         for (const auto& g : *list) {
-          auto parsed = parse_gate(g.text);
-          if (!parsed || parsed->kind == GateKind::SIGNAL) continue;
+          auto parsed = net::parse_gate(g.text);
+          if (!parsed || parsed->kind == net::GateKind::SIGNAL) continue;
           auto owner = owner_.find(parsed->name);
           if (owner == owner_.end() || owner->second == c) continue;
           const bool listed = std::any_of(out_.gates.begin(), out_.gates.end(),
                                           [&](const GateLink& l) { return l.gate == g.text && l.to == c; });
           if (!listed) out_.gates.push_back({g.text, parsed->name, owner->second, c});
           if (!mirrored.insert(parsed->name).second) continue;
-          Place mirror;
+          net::Place mirror;
           if (auto it = place_by_id_.find(parsed->name); it != place_by_id_.end()) {
             mirror = *it->second;
             // The owner sends the command; a mirror keeps its action only so that status gates name one.
-            if (parsed->kind == GateKind::PLACE && !mirrored_status(part, parsed->name)) mirror.action.reset();
+            if (parsed->kind == net::GateKind::PLACE && !mirrored_status(part, parsed->name)) mirror.action.reset();
           } else {
             mirror.id = parsed->name;
             mirror.where = t.where;
@@ -331,12 +331,12 @@ class Splitter {
     }
   }
 
-  static bool mirrored_status(const Net& part, const std::string& place) {
+  static bool mirrored_status(const net::Net& part, const std::string& place) {
     for (const auto& t : part.transitions) {
       for (const auto* list : {&t.permissive, &t.inhibitive}) {
         for (const auto& g : *list) {
-          auto parsed = parse_gate(g.text);
-          if (parsed && parsed->kind != GateKind::SIGNAL && parsed->kind != GateKind::PLACE && parsed->name == place) {
+          auto parsed = net::parse_gate(g.text);
+          if (parsed && parsed->kind != net::GateKind::SIGNAL && parsed->kind != net::GateKind::PLACE && parsed->name == place) {
             return true;
           }
         }
@@ -345,19 +345,19 @@ class Splitter {
     return false;
   }
 
-  const Net& net_;
-  Diagnostics diag_;
+  const net::Net& net_;
+  base::Diagnostics diag_;
   std::vector<std::string> controllers_;
   std::map<std::string, std::string> owner_;
-  std::map<std::string, const Place*> place_by_id_;
-  std::map<std::string, Net> parts_;
+  std::map<std::string, const net::Place*> place_by_id_;
+  std::map<std::string, net::Net> parts_;
   Decomposition out_;
 };
 
 }  // namespace
 
-DecomposeResult decompose(const Net& net) { return Splitter(net).run(); }
+DecomposeResult decompose(const net::Net& net) { return Splitter(net).run(); }
 
-bool is_mirror(const Place& place, const std::string& controller) { return place.controller != controller; }
+bool is_mirror(const net::Place& place, const std::string& controller) { return place.controller != controller; }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -9,20 +9,21 @@
 
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/analysis/state_space.hpp"
+#include "cellnet/analysis/equivalence.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
 constexpr std::size_t MAX_LISTED = 10;
 
 /// The counts of the chosen places, as a hashable string.
-std::string project(const std::vector<std::uint32_t>& m, const std::vector<PlaceId>& places) {
+std::string project(const std::vector<std::uint32_t>& m, const std::vector<net::PlaceId>& places) {
   std::string key(places.size() * sizeof(std::uint32_t), '\0');
   for (std::size_t i = 0; i < places.size(); ++i) std::memcpy(key.data() + i * 4, &m[places[i]], 4);
   return key;
 }
 
-WitnessedMarking witnessed(const CompiledNet& net, const StateSpace& space, StateId s) {
+WitnessedMarking witnessed(const net::CompiledNet& net, const StateSpace& space, StateId s) {
   std::vector<std::uint32_t> m;
   space.marking(s, m);
   WitnessedMarking w;
@@ -35,22 +36,22 @@ WitnessedMarking witnessed(const CompiledNet& net, const StateSpace& space, Stat
 
 }  // namespace
 
-EquivalenceReport check_equivalence(const CompiledNet& original, const CompiledNet& composed,
+EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
                                     std::uint64_t max_states) {
   EquivalenceReport r;
-  std::vector<PlaceId> in_original;  // shared places, by their index in each net, in the original's order
-  std::vector<PlaceId> in_composed;
-  for (PlaceId p = 0; p < original.place_count(); ++p) {
+  std::vector<net::PlaceId> in_original;  // shared places, by their index in each net, in the original's order
+  std::vector<net::PlaceId> in_composed;
+  for (net::PlaceId p = 0; p < original.place_count(); ++p) {
     const auto q = composed.find_place(original.place_ids[p]);
     if (q < 0) {
       r.missing_places.push_back(original.place_ids[p]);
       continue;
     }
     in_original.push_back(p);
-    in_composed.push_back(static_cast<PlaceId>(q));
+    in_composed.push_back(static_cast<net::PlaceId>(q));
   }
-  std::vector<PlaceId> auxiliary;
-  for (PlaceId q = 0; q < composed.place_count(); ++q) {
+  std::vector<net::PlaceId> auxiliary;
+  for (net::PlaceId q = 0; q < composed.place_count(); ++q) {
     if (original.find_place(composed.place_ids[q]) >= 0) continue;
     auxiliary.push_back(q);
     r.auxiliary.push_back(composed.place_ids[q]);
@@ -202,4 +203,4 @@ std::string to_text(const EquivalenceReport& r) {
   return out.str();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

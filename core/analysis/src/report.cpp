@@ -3,8 +3,10 @@
 #include <sstream>
 
 #include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/report.hpp"
+#include "cellnet/analysis/structural.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -148,7 +150,7 @@ std::string to_text(const AnalysisReport& r) {
   out << "\n";
   out << "  reversible: " << verdict(r.reversible) << "\n";
   out << "  stable marking: " << verdict(r.stable_marking) << "\n";
-  if (r.semantics == Semantics::CE) {
+  if (r.semantics == net::Semantics::CE) {
     out << "  contact: " << r.contact_count << " situations\n";
     for (const auto& c : r.contact) {
       out << "    " << c.transition << " blocked by full";
@@ -177,4 +179,4 @@ std::string to_text(const AnalysisReport& r) {
   return out.str();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

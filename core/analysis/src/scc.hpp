@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace cellnet::core::detail {
+namespace cellnet::analysis::detail {
 
 /// Components of a graph with `n` nodes: `component[v]` numbers them in the order Tarjan closes them (a
 /// component closes after every component it reaches), `members` lists nodes grouped by component,
@@ -73,4 +73,4 @@ Components strongly_connected(std::uint32_t n, Degree&& degree, Successor&& succ
   return out;
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::analysis::detail

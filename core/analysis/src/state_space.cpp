@@ -24,7 +24,7 @@
 #include <type_traits>
 #include <unordered_set>
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 namespace {
 
@@ -374,8 +374,8 @@ void StateSpace::marking(StateId state, std::vector<std::uint32_t>& out) const {
   }
 }
 
-std::vector<TransitionId> StateSpace::witness(StateId state) const {
-  std::vector<TransitionId> out;
+std::vector<net::TransitionId> StateSpace::witness(StateId state) const {
+  std::vector<net::TransitionId> out;
   if (parent_.empty()) return out;
   while (state != 0) {
     out.push_back(parent_transition_[state]);
@@ -396,14 +396,14 @@ struct Watch {
   std::vector<std::uint32_t> list;    // groups watched by the place
   std::vector<std::uint32_t> always;  // groups with no input, read or place gate to watch
   std::vector<std::uint32_t> member_begin;  // per group, into members (plus one end)
-  std::vector<TransitionId> members;        // a group's transitions in id order (see each_enabled for theirs)
+  std::vector<net::TransitionId> members;        // a group's transitions in id order (see each_enabled for theirs)
 };
 
-std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::string, bool>& fixed) {
+std::vector<bool> blocked_by_gates(const net::CompiledNet& net, const std::map<std::string, bool>& fixed) {
   std::vector<bool> blocked(net.transition_count(), false);
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     for (const auto& g : net.permissive[t]) {
-      if (g.kind == GateKind::PLACE) continue;
+      if (g.kind == net::GateKind::PLACE) continue;
       auto it = fixed.find(net.signals[g.index].name);
       if (it != fixed.end() && !it->second) blocked[t] = true;
       for (const auto& h : net.inhibitive[t]) {
@@ -411,7 +411,7 @@ std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::s
       }
     }
     for (const auto& g : net.inhibitive[t]) {
-      if (g.kind == GateKind::PLACE) continue;
+      if (g.kind == net::GateKind::PLACE) continue;
       auto it = fixed.find(net.signals[g.index].name);
       if (it != fixed.end() && it->second) blocked[t] = true;
     }
@@ -419,13 +419,13 @@ std::vector<bool> blocked_by_gates(const CompiledNet& net, const std::map<std::s
   return blocked;
 }
 
-Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
+Watch make_watch(const net::CompiledNet& net, const std::vector<bool>& blocked) {
   const std::size_t np = net.place_count();
   constexpr std::uint32_t NO_SENTINEL = UINT32_MAX;
   // The best sentinel is a place that is seldom marked. Shared variables and resources usually start marked
   // and stay marked most of the time, local control states do not: prefer an initially empty place. Only places
   // `usable` says every member of the group needs are candidates, so that one sentinel serves the whole group.
-  auto sentinel_of = [&](TransitionId t, const auto& usable) {
+  auto sentinel_of = [&](net::TransitionId t, const auto& usable) {
     std::int64_t sentinel = -1;
     for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
       for (const auto& a : *arcs) {
@@ -437,7 +437,7 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
     }
     if (sentinel < 0) {
       for (const auto& g : net.permissive[t]) {
-        if (g.kind == GateKind::PLACE && usable(g.index)) {
+        if (g.kind == net::GateKind::PLACE && usable(g.index)) {
           sentinel = g.index;
           break;
         }
@@ -446,16 +446,16 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
     return sentinel < 0 ? NO_SENTINEL : static_cast<std::uint32_t>(sentinel);
   };
   // Transitions by effect (inputs and outputs), in the order of their first member.
-  using Arcs = std::vector<std::pair<PlaceId, std::uint32_t>>;
-  auto arcs_of = [](const std::vector<WeightedPlace>& arcs) {
+  using Arcs = std::vector<std::pair<net::PlaceId, std::uint32_t>>;
+  auto arcs_of = [](const std::vector<net::WeightedPlace>& arcs) {
     Arcs out;
     for (const auto& a : arcs) out.emplace_back(a.place, a.weight);
     std::sort(out.begin(), out.end());
     return out;
   };
   std::map<std::pair<Arcs, Arcs>, std::uint32_t> effect_of;
-  std::vector<std::vector<TransitionId>> effects;
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+  std::vector<std::vector<net::TransitionId>> effects;
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     if (blocked[t]) continue;
     auto [it, fresh] = effect_of.try_emplace({arcs_of(net.inputs[t]), arcs_of(net.outputs[t])},
                                              static_cast<std::uint32_t>(effects.size()));
@@ -464,14 +464,14 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
   }
   // One group per effect, watched on a place all its members need; an effect without one (members without a
   // common input, say) makes a group per sentinel of its members.
-  std::vector<std::vector<TransitionId>> groups;
+  std::vector<std::vector<net::TransitionId>> groups;
   std::vector<std::uint32_t> watched;
   std::vector<std::uint32_t> needed_by(np, 0);  // members of the effect at hand that need the place
   std::vector<std::int64_t> counted(np, -1);    // the last member counted for the place
   for (const auto& members : effects) {
-    std::vector<PlaceId> touched;
-    for (const TransitionId t : members) {
-      auto need = [&](PlaceId p) {
+    std::vector<net::PlaceId> touched;
+    for (const net::TransitionId t : members) {
+      auto need = [&](net::PlaceId p) {
         if (counted[p] == static_cast<std::int64_t>(t)) return;
         counted[p] = t;
         if (needed_by[p]++ == 0) touched.push_back(p);
@@ -480,18 +480,18 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
         for (const auto& a : *arcs) need(a.place);
       }
       for (const auto& g : net.permissive[t]) {
-        if (g.kind == GateKind::PLACE) need(g.index);
+        if (g.kind == net::GateKind::PLACE) need(g.index);
       }
     }
     const std::uint32_t shared =
-        sentinel_of(members.front(), [&](PlaceId p) { return needed_by[p] == members.size(); });
+        sentinel_of(members.front(), [&](net::PlaceId p) { return needed_by[p] == members.size(); });
     if (shared != NO_SENTINEL || members.size() == 1) {
       groups.push_back(members);
       watched.push_back(shared);
     } else {
       std::map<std::uint32_t, std::size_t> group_on;
-      for (const TransitionId t : members) {
-        const std::uint32_t own = sentinel_of(t, [](PlaceId) { return true; });
+      for (const net::TransitionId t : members) {
+        const std::uint32_t own = sentinel_of(t, [](net::PlaceId) { return true; });
         auto [it, fresh] = group_on.try_emplace(own, groups.size());
         if (fresh) {
           groups.emplace_back();
@@ -500,7 +500,7 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
         groups[it->second].push_back(t);
       }
     }
-    for (const PlaceId p : touched) needed_by[p] = 0;
+    for (const net::PlaceId p : touched) needed_by[p] = 0;
   }
   Watch w;
   std::vector<std::vector<std::uint32_t>> per(np);
@@ -524,12 +524,12 @@ Watch make_watch(const CompiledNet& net, const std::vector<bool>& blocked) {
 }
 
 /// True when every reachable marking can be a bit set as far as the static data goes.
-bool bit_store_possible(const CompiledNet& net) {
+bool bit_store_possible(const net::CompiledNet& net) {
   for (std::size_t p = 0; p < net.place_count(); ++p) {
     if (net.initial[p] > 1) return false;
-    if (net.semantics == Semantics::CE && net.capacity[p] != 1) return false;
+    if (net.semantics == net::Semantics::CE && net.capacity[p] != 1) return false;
   }
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     for (const auto* arcs : {&net.inputs[t], &net.outputs[t], &net.reads[t]}) {
       for (const auto& a : *arcs) {
         if (a.weight != 1) return false;
@@ -547,7 +547,7 @@ bool bit_store_possible(const CompiledNet& net) {
 
 struct Overflow {};  // a firing would put a second token in a place: the bit store does not fit
 
-constexpr TransitionId NONE = UINT32_MAX;  // no transition (yet): a group without an enabled member, a gap in a table
+constexpr net::TransitionId NONE = UINT32_MAX;  // no transition (yet): a group without an enabled member, a gap in a table
 
 }  // namespace
 
@@ -555,7 +555,7 @@ constexpr TransitionId NONE = UINT32_MAX;  // no transition (yet): a group witho
 template <typename Mode>
 class Explorer {
  public:
-  Explorer(const CompiledNet& net, const ExploreOptions& options, StateSpace& out)
+  Explorer(const net::CompiledNet& net, const ExploreOptions& options, StateSpace& out)
       : net_(net), options_(options), out_(out), mode_(net) {}
 
   void run() {
@@ -620,7 +620,7 @@ class Explorer {
         successors(static_cast<StateId>(s + 1), cur, next, *ahead);
       }
       for (std::size_t k = 0; k < now->count; ++k) {
-        const TransitionId t = now->fired[k];
+        const net::TransitionId t = now->fired[k];
         const std::uint8_t* packed_next = now->bytes.data() + k * stride;
         const bool room = store.size() < limit;
         auto [target, inserted] = store.find_or_insert(packed_next, now->hashes[k], room);
@@ -644,13 +644,13 @@ class Explorer {
   /// Records the arc source -t-> target and those of the transitions `also` that make the same successor (and,
   /// for a new target, its parent: t); false when exploration must stop because the new marking shows the net
   /// unbounded.
-  bool record(StateId source, TransitionId t, std::span<const TransitionId> also, StateId target, bool inserted,
+  bool record(StateId source, net::TransitionId t, std::span<const net::TransitionId> also, StateId target, bool inserted,
               const std::uint8_t* bytes, bool parents) {
     out_.edges_ += 1 + also.size();
     if (options_.keep_graph) {
       out_.edge_target_.push_back(target);
       out_.edge_transition_.push_back(t);
-      for (const TransitionId u : also) {
+      for (const net::TransitionId u : also) {
         out_.edge_target_.push_back(target);
         out_.edge_transition_.push_back(u);
       }
@@ -669,9 +669,9 @@ class Explorer {
   struct Batch {
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> hashes;
-    std::vector<TransitionId> fired;
+    std::vector<net::TransitionId> fired;
     std::vector<std::uint32_t> also_end;  // per entry: its members end at also[also_end]
-    std::vector<TransitionId> also;
+    std::vector<net::TransitionId> also;
     std::size_t count = 0;
     std::size_t also_count = 0;
     void clear() {
@@ -679,7 +679,7 @@ class Explorer {
       also_count = 0;
     }
     /// The other members that entry k stands for.
-    [[nodiscard]] std::span<const TransitionId> also_of(std::size_t k) const {
+    [[nodiscard]] std::span<const net::TransitionId> also_of(std::size_t k) const {
       const std::uint32_t first = k == 0 ? 0 : also_end[k - 1];
       return {also.data() + first, also_end[k] - first};
     }
@@ -707,9 +707,9 @@ class Explorer {
     out.make_room(net_.transition_count(), stride);
     std::uint8_t* const bytes = out.bytes.data();
     std::uint64_t* const hashes = out.hashes.data();
-    TransitionId* const fired = out.fired.data();
+    net::TransitionId* const fired = out.fired.data();
     std::uint32_t* const also_end = out.also_end.data();
-    TransitionId* const also = out.also.data();
+    net::TransitionId* const also = out.also.data();
     std::size_t k = out.count;
     auto a = static_cast<std::uint32_t>(out.also_count);
     const auto kernel = mode_.kernel();
@@ -717,12 +717,12 @@ class Explorer {
     const std::uint32_t* const watch_begin = watch_.begin.data();
     const std::uint32_t* const watch_list = watch_.list.data();
     const std::uint32_t* const member_begin = watch_.member_begin.data();
-    const TransitionId* const members = watch_.members.data();
+    const net::TransitionId* const members = watch_.members.data();
     auto expand = [&](const typename Mode::Marking& c, typename Mode::Marking& n) __attribute__((always_inline)) {
       auto try_group = [&](std::uint32_t g) __attribute__((always_inline)) {
-        TransitionId t = NONE;
+        net::TransitionId t = NONE;
         kernel.each_enabled(g, members + member_begin[g], members + member_begin[g + 1], c,
-                            [&](TransitionId u) __attribute__((always_inline)) {
+                            [&](net::TransitionId u) __attribute__((always_inline)) {
                               if (t == NONE) {
                                 t = u;
                               } else {
@@ -745,7 +745,7 @@ class Explorer {
         fired[k] = t;
         ++k;
       };
-      mode_.for_each_marked(c, [&](PlaceId p) {
+      mode_.for_each_marked(c, [&](net::PlaceId p) {
         for (std::uint32_t i = watch_begin[p]; i < watch_begin[p + 1]; ++i) try_group(watch_list[i]);
       });
       for (std::uint32_t g : watch_.always) try_group(g);
@@ -856,7 +856,7 @@ class Explorer {
             if (slice.known[k] == UINT32_MAX) store.prefetch(batch.hashes[k]);
           }
           for (std::uint32_t k = k0; k < k1; ++k) {
-            const TransitionId t = batch.fired[k];
+            const net::TransitionId t = batch.fired[k];
             StateId target = slice.known[k];
             bool inserted = false;
             if (target == UINT32_MAX) {
@@ -899,7 +899,7 @@ class Explorer {
       std::vector<std::uint32_t> anc;
       out_.marking(s, top);
       StateId a = s;
-      std::vector<TransitionId> pump;
+      std::vector<net::TransitionId> pump;
       while (a != 0) {
         pump.push_back(out_.parent_transition_[a]);
         a = out_.parent_[a];
@@ -916,7 +916,7 @@ class Explorer {
         if (covers && strict) {
           UnboundedWitness w;
           for (std::size_t p = 0; p < top.size(); ++p) {
-            if (top[p] > anc[p]) w.places.push_back(static_cast<PlaceId>(p));
+            if (top[p] > anc[p]) w.places.push_back(static_cast<net::PlaceId>(p));
           }
           w.prefix = out_.witness(a);
           std::reverse(pump.begin(), pump.end());
@@ -929,7 +929,7 @@ class Explorer {
     }
   }
 
-  const CompiledNet& net_;
+  const net::CompiledNet& net_;
   const ExploreOptions& options_;
   StateSpace& out_;
   Mode mode_;
@@ -952,7 +952,7 @@ class BitMode {
     std::uint64_t w[W == 0 ? MAX_WORDS : W];
   };
 
-  explicit BitMode(const CompiledNet& net)
+  explicit BitMode(const net::CompiledNet& net)
       : words_(static_cast<std::uint32_t>(std::max<std::size_t>((net.place_count() + 63) / 64, 1))),
         stride_(static_cast<std::uint32_t>((net.place_count() + 7) / 8)),
         last_word_(stride_ % 8 == 0 ? (stride_ == 0 ? 0 : ~std::uint64_t{0})
@@ -963,7 +963,7 @@ class BitMode {
     test_.assign(nt * 2 * words_, 0);
     clear_.assign(nt * words_, ~std::uint64_t{0});
     set_.assign(nt * words_, 0);
-    overflow_check_ = net.semantics == Semantics::PT;
+    overflow_check_ = net.semantics == net::Semantics::PT;
     std::uint64_t seed = 0x243F6A8885A308D3ULL;
     keys_.resize(std::size_t{std::max<std::uint32_t>(stride_, 1)} * 8);  // never empty: the store hashes with it
     for (auto& k : keys_) {
@@ -976,7 +976,7 @@ class BitMode {
       for (const auto& a : net.inputs[t]) delta_[t] ^= keys_[a.place];
       for (const auto& a : net.outputs[t]) delta_[t] ^= keys_[a.place];
     }
-    auto bit = [](std::vector<std::uint64_t>& v, std::size_t t, std::uint32_t words, PlaceId p, bool on) {
+    auto bit = [](std::vector<std::uint64_t>& v, std::size_t t, std::uint32_t words, net::PlaceId p, bool on) {
       if (on) {
         v[t * words + p / 64] |= std::uint64_t{1} << (p % 64);
       } else {
@@ -984,8 +984,8 @@ class BitMode {
       }
     };
     for (std::size_t t = 0; t < nt; ++t) {
-      auto need = [&](PlaceId p) { bit(test_, 2 * t, words_, p, true); };
-      auto forbid = [&](PlaceId p) { bit(test_, 2 * t + 1, words_, p, true); };
+      auto need = [&](net::PlaceId p) { bit(test_, 2 * t, words_, p, true); };
+      auto forbid = [&](net::PlaceId p) { bit(test_, 2 * t + 1, words_, p, true); };
       for (const auto& a : net.inputs[t]) {
         need(a.place);
         bit(clear_, t, words_, a.place, false);
@@ -994,13 +994,13 @@ class BitMode {
       for (const auto& a : net.outputs[t]) {
         bit(set_, t, words_, a.place, true);
         // ce: an output that is not also an input must be empty (paper eq. 1).
-        if (net.semantics == Semantics::CE) forbid(a.place);
+        if (net.semantics == net::Semantics::CE) forbid(a.place);
       }
       for (const auto& g : net.permissive[t]) {
-        if (g.kind == GateKind::PLACE) need(g.index);
+        if (g.kind == net::GateKind::PLACE) need(g.index);
       }
       for (const auto& g : net.inhibitive[t]) {
-        if (g.kind == GateKind::PLACE) forbid(g.index);
+        if (g.kind == net::GateKind::PLACE) forbid(g.index);
       }
     }
   }
@@ -1010,7 +1010,7 @@ class BitMode {
   /// Per group of transitions, the places all of its members need marked and need empty, and, when each member
   /// needs just one place more and no two the same (a guard unfolded per value it reads), which member that
   /// place enables: the marked ones among those places then name the enabled members without testing each.
-  void use_groups(const std::vector<std::uint32_t>& member_begin, const std::vector<TransitionId>& members) {
+  void use_groups(const std::vector<std::uint32_t>& member_begin, const std::vector<net::TransitionId>& members) {
     const std::size_t groups = member_begin.size() - 1;
     const std::size_t span = 2 * std::size_t{words_};
     group_test_.assign(groups * span, ~std::uint64_t{0});
@@ -1023,25 +1023,25 @@ class BitMode {
         for (std::size_t k = 0; k < span; ++k) common[k] &= test_[std::size_t{members[i]} * span + k];
       }
       if (member_begin[g + 1] - member_begin[g] < 2) continue;
-      std::vector<std::pair<PlaceId, TransitionId>> picked;
+      std::vector<std::pair<net::PlaceId, net::TransitionId>> picked;
       for (std::uint32_t i = member_begin[g]; i < member_begin[g + 1]; ++i) {
         const std::uint64_t* own = test_.data() + std::size_t{members[i]} * span;
         std::uint32_t needs = 0;    // places it needs marked that not every member needs
         std::uint32_t forbids = 0;  // places it needs empty that not every member needs
-        PlaceId place = 0;
+        net::PlaceId place = 0;
         for (std::uint32_t k = 0; k < words_; ++k) {
           const std::uint64_t need = own[k] & ~common[k];
           needs += static_cast<std::uint32_t>(__builtin_popcountll(need));
           forbids += static_cast<std::uint32_t>(__builtin_popcountll(own[words_ + k] & ~common[words_ + k]));
-          if (need != 0) place = k * 64 + static_cast<PlaceId>(__builtin_ctzll(need));
+          if (need != 0) place = k * 64 + static_cast<net::PlaceId>(__builtin_ctzll(need));
         }
         if (needs != 1 || forbids != 0) break;
         picked.emplace_back(place, members[i]);
       }
       if (picked.size() != member_begin[g + 1] - member_begin[g]) continue;
       std::sort(picked.begin(), picked.end());
-      const PlaceId low = picked.front().first;
-      const PlaceId high = picked.back().first;
+      const net::PlaceId low = picked.front().first;
+      const net::PlaceId high = picked.back().first;
       bool distinct = high - low < 1024;
       for (std::size_t i = 1; i < picked.size() && distinct; ++i) distinct = picked[i].first != picked[i - 1].first;
       if (!distinct) continue;
@@ -1081,7 +1081,7 @@ class BitMode {
       while (w != 0) {
         const int b = __builtin_ctzll(w);
         w &= w - 1;
-        f(static_cast<PlaceId>(k * 64 + static_cast<std::uint32_t>(b)));
+        f(static_cast<net::PlaceId>(k * 64 + static_cast<std::uint32_t>(b)));
       }
     }
   }
@@ -1091,9 +1091,9 @@ class BitMode {
     const std::uint64_t* test;  ///< per transition: need, then forbid
     const std::uint64_t* group_test;  ///< per group: what all of its members need, then forbid
     const std::uint64_t* pick_mask;   ///< per group: the places that each enable one member (none: test each)
-    const PlaceId* pick_low;
+    const net::PlaceId* pick_low;
     const std::uint32_t* pick_offset;  ///< per group into pick_table, whose entry place - pick_low is the member
-    const TransitionId* pick_table;
+    const net::TransitionId* pick_table;
     const std::uint64_t* clear;
     const std::uint64_t* set;
     const std::uint64_t* delta;
@@ -1107,14 +1107,14 @@ class BitMode {
         return words_;
       }
     }
-    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
+    [[nodiscard]] bool enabled(net::TransitionId t, const Marking& m) const {
       return passes(test + std::size_t{t} * 2 * words(), m);
     }
     /// Calls f with each enabled member of group g ([first, last)): in id order, or for a group read off the
     /// marking in the order of the places that enable its members.
     template <typename F>
-    __attribute__((always_inline)) void each_enabled(std::uint32_t g, const TransitionId* first,
-                                                     const TransitionId* last, const Marking& m, F&& f) const {
+    __attribute__((always_inline)) void each_enabled(std::uint32_t g, const net::TransitionId* first,
+                                                     const net::TransitionId* last, const Marking& m, F&& f) const {
       // What every member needs, tested once: the group of a process that is elsewhere fails here. (A single
       // transition's own test is all there is to it.)
       if (last - first > 1 && !passes(group_test + std::size_t{g} * 2 * words(), m)) return;
@@ -1125,8 +1125,8 @@ class BitMode {
         return;
       }
       const std::uint64_t* mask = pick_mask + std::size_t{g} * words();
-      const TransitionId* table = pick_table + pick_offset[g];
-      const PlaceId low = pick_low[g];
+      const net::TransitionId* table = pick_table + pick_offset[g];
+      const net::PlaceId low = pick_low[g];
       for (std::uint32_t k = 0; k < words(); ++k) {
         std::uint64_t hits = m.w[k] & mask[k];
         while (hits != 0) {
@@ -1149,7 +1149,7 @@ class BitMode {
         return true;
       }
     }
-    void fire(TransitionId t, const Marking& m, Marking& out) const {
+    void fire(net::TransitionId t, const Marking& m, Marking& out) const {
       const std::uint64_t* c = clear + std::size_t{t} * words();
       const std::uint64_t* s = set + std::size_t{t} * words();
       std::uint64_t clash = 0;
@@ -1160,7 +1160,7 @@ class BitMode {
       }
       if (overflow_check && clash != 0) throw Overflow{};
     }
-    [[nodiscard]] std::uint64_t hash_delta(TransitionId t) const { return delta[t]; }
+    [[nodiscard]] std::uint64_t hash_delta(net::TransitionId t) const { return delta[t]; }
   };
   [[nodiscard]] Kernel kernel() const {
     return {test_.data(),      group_test_.data(), pick_mask_.data(), pick_low_.data(), pick_offset_.data(),
@@ -1185,9 +1185,9 @@ class BitMode {
   static constexpr std::uint32_t NO_PICK = UINT32_MAX;
   std::vector<std::uint64_t> group_test_;
   std::vector<std::uint64_t> pick_mask_;
-  std::vector<PlaceId> pick_low_;
+  std::vector<net::PlaceId> pick_low_;
   std::vector<std::uint32_t> pick_offset_;
-  std::vector<TransitionId> pick_table_;
+  std::vector<net::TransitionId> pick_table_;
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint64_t> delta_;
   bool overflow_check_ = false;
@@ -1200,12 +1200,12 @@ class CountMode {
   static constexpr bool INCREMENTAL_HASH = false;
   static std::vector<std::uint64_t> zobrist_keys() { return {}; }
   static void use_groups(const std::vector<std::uint32_t>& /*member_begin*/,
-                         const std::vector<TransitionId>& /*members*/) {}
+                         const std::vector<net::TransitionId>& /*members*/) {}
   struct Marking {
     std::vector<std::uint32_t> c;
   };
 
-  explicit CountMode(const CompiledNet& net) : net_(net), max_seen_(net.place_count(), 0) {}
+  explicit CountMode(const net::CompiledNet& net) : net_(net), max_seen_(net.place_count(), 0) {}
 
   [[nodiscard]] std::uint32_t stride() const {
     return static_cast<std::uint32_t>(net_.place_count() * sizeof(std::uint32_t));
@@ -1236,10 +1236,10 @@ class CountMode {
   template <typename F>
   void for_each_marked(const Marking& m, F&& f) const {
     for (std::size_t p = 0; p < m.c.size(); ++p) {
-      if (m.c[p] != 0) f(static_cast<PlaceId>(p));
+      if (m.c[p] != 0) f(static_cast<net::PlaceId>(p));
     }
   }
-  [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const {
+  [[nodiscard]] bool enabled(net::TransitionId t, const Marking& m) const {
     for (const auto& a : net_.inputs[t]) {
       if (m.c[a.place] < a.weight) return false;
     }
@@ -1247,14 +1247,14 @@ class CountMode {
       if (m.c[a.place] < a.weight) return false;
     }
     for (const auto& g : net_.permissive[t]) {
-      if (g.kind == GateKind::PLACE && m.c[g.index] == 0) return false;
+      if (g.kind == net::GateKind::PLACE && m.c[g.index] == 0) return false;
     }
     for (const auto& g : net_.inhibitive[t]) {
-      if (g.kind == GateKind::PLACE && m.c[g.index] != 0) return false;
+      if (g.kind == net::GateKind::PLACE && m.c[g.index] != 0) return false;
     }
     for (const auto& a : net_.outputs[t]) {
       const std::uint64_t after = std::uint64_t{m.c[a.place]} + a.weight;
-      if (net_.capacity[a.place] != UNBOUNDED && !consumes(t, a.place) && after > net_.capacity[a.place]) {
+      if (net_.capacity[a.place] != net::UNBOUNDED && !consumes(t, a.place) && after > net_.capacity[a.place]) {
         return false;
       }
     }
@@ -1263,19 +1263,19 @@ class CountMode {
   /// The successor computation's view of this mode (BitMode's shape).
   struct Kernel {
     const CountMode* mode;
-    [[nodiscard]] bool enabled(TransitionId t, const Marking& m) const { return mode->enabled(t, m); }
+    [[nodiscard]] bool enabled(net::TransitionId t, const Marking& m) const { return mode->enabled(t, m); }
     template <typename F>
-    void each_enabled(std::uint32_t /*g*/, const TransitionId* first, const TransitionId* last, const Marking& m,
+    void each_enabled(std::uint32_t /*g*/, const net::TransitionId* first, const net::TransitionId* last, const Marking& m,
                       F&& f) const {
       for (; first != last; ++first) {
         if (enabled(*first, m)) f(*first);
       }
     }
-    void fire(TransitionId t, const Marking& m, Marking& out) const { mode->fire(t, m, out); }
-    [[nodiscard]] static std::uint64_t hash_delta(TransitionId /*t*/) { return 0; }
+    void fire(net::TransitionId t, const Marking& m, Marking& out) const { mode->fire(t, m, out); }
+    [[nodiscard]] static std::uint64_t hash_delta(net::TransitionId /*t*/) { return 0; }
   };
   [[nodiscard]] Kernel kernel() const { return {this}; }
-  void fire(TransitionId t, const Marking& m, Marking& out) const {
+  void fire(net::TransitionId t, const Marking& m, Marking& out) const {
     out.c = m.c;
     for (const auto& a : net_.inputs[t]) out.c[a.place] -= a.weight;
     for (const auto& a : net_.outputs[t]) {
@@ -1286,18 +1286,18 @@ class CountMode {
   }
 
  private:
-  [[nodiscard]] bool consumes(TransitionId t, PlaceId p) const {
+  [[nodiscard]] bool consumes(net::TransitionId t, net::PlaceId p) const {
     return std::any_of(net_.inputs[t].begin(), net_.inputs[t].end(),
-                       [&](const WeightedPlace& a) { return a.place == p; });
+                       [&](const net::WeightedPlace& a) { return a.place == p; });
   }
 
-  const CompiledNet& net_;
+  const net::CompiledNet& net_;
   std::vector<std::uint32_t> max_seen_;
 };
 
 }  // namespace
 
-StateSpace StateSpace::explore(const CompiledNet& net, const ExploreOptions& options) {
+StateSpace StateSpace::explore(const net::CompiledNet& net, const ExploreOptions& options) {
   if (bit_store_possible(net) && (net.place_count() + 63) / 64 <= MAX_WORDS) {
     StateSpace out;
     out.bit_store_ = true;
@@ -1329,7 +1329,7 @@ StateSpace StateSpace::explore(const CompiledNet& net, const ExploreOptions& opt
   return out;
 }
 
-std::pair<std::uint64_t, std::uint64_t> explore_baseline(const CompiledNet& net) {
+std::pair<std::uint64_t, std::uint64_t> explore_baseline(const net::CompiledNet& net) {
   const std::size_t np = net.place_count();
   const std::size_t nt = net.transition_count();
   const std::size_t words = (np + 63) / 64;
@@ -1376,4 +1376,4 @@ std::pair<std::uint64_t, std::uint64_t> explore_baseline(const CompiledNet& net)
   return {seen.size(), edges};
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

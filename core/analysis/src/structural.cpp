@@ -4,9 +4,10 @@
 #include <numeric>
 
 #include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/structural.hpp"
 #include "scc.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 namespace {
 
 /// Rows of the Farkas tableau: the remaining matrix part and the combination of original rows.
@@ -167,9 +168,9 @@ std::pair<std::vector<std::vector<std::int64_t>>, bool> farkas(const std::vector
   return {out, complete};
 }
 
-std::vector<std::vector<std::int64_t>> incidence(const CompiledNet& net) {
+std::vector<std::vector<std::int64_t>> incidence(const net::CompiledNet& net) {
   std::vector<std::vector<std::int64_t>> c(net.place_count(), std::vector<std::int64_t>(net.transition_count(), 0));
-  for (TransitionId t = 0; t < net.transition_count(); ++t) {
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     for (const auto& a : net.inputs[t]) c[a.place][t] -= a.weight;
     for (const auto& a : net.outputs[t]) c[a.place][t] += a.weight;
   }
@@ -178,7 +179,7 @@ std::vector<std::vector<std::int64_t>> incidence(const CompiledNet& net) {
 
 }  // namespace
 
-InvariantSet p_invariants(const CompiledNet& net, std::size_t limit) {
+InvariantSet p_invariants(const net::CompiledNet& net, std::size_t limit) {
   auto [ys, complete] = farkas(incidence(net), net.transition_count(), limit);
   InvariantSet out;
   out.complete = complete;
@@ -194,7 +195,7 @@ InvariantSet p_invariants(const CompiledNet& net, std::size_t limit) {
   return out;
 }
 
-InvariantSet t_invariants(const CompiledNet& net, std::size_t limit) {
+InvariantSet t_invariants(const net::CompiledNet& net, std::size_t limit) {
   auto c = incidence(net);
   std::vector<std::vector<std::int64_t>> ct(net.transition_count(), std::vector<std::int64_t>(net.place_count(), 0));
   for (std::size_t p = 0; p < c.size(); ++p) {
@@ -213,14 +214,14 @@ InvariantSet t_invariants(const CompiledNet& net, std::size_t limit) {
   return out;
 }
 
-std::vector<std::vector<std::string>> token_free_loops(const CompiledNet& net) {
+std::vector<std::vector<std::string>> token_free_loops(const net::CompiledNet& net) {
   const std::size_t np = net.place_count();
   const std::size_t nt = net.transition_count();
   // The largest siphon inside the initially empty places: every transition that could put a token into it
   // needs a token from it first, so it stays empty for ever.
   std::vector<bool> in_siphon(np);
   for (std::size_t p = 0; p < np; ++p) in_siphon[p] = net.initial[p] == 0;
-  auto needs_siphon = [&](TransitionId t) {
+  auto needs_siphon = [&](net::TransitionId t) {
     for (const auto& a : net.inputs[t]) {
       if (in_siphon[a.place]) return true;
     }
@@ -228,13 +229,13 @@ std::vector<std::vector<std::string>> token_free_loops(const CompiledNet& net) {
       if (in_siphon[a.place]) return true;
     }
     for (const auto& g : net.permissive[t]) {
-      if (g.kind == GateKind::PLACE && in_siphon[g.index]) return true;
+      if (g.kind == net::GateKind::PLACE && in_siphon[g.index]) return true;
     }
     return false;
   };
   for (bool changed = true; changed;) {
     changed = false;
-    for (TransitionId t = 0; t < nt; ++t) {
+    for (net::TransitionId t = 0; t < nt; ++t) {
       if (needs_siphon(t)) continue;
       for (const auto& a : net.outputs[t]) {
         if (in_siphon[a.place]) {
@@ -246,7 +247,7 @@ std::vector<std::vector<std::string>> token_free_loops(const CompiledNet& net) {
   }
   // Place graph p -> q when a transition consumes or reads p and produces q, both in the siphon.
   std::vector<std::vector<std::uint32_t>> succ(np);
-  for (TransitionId t = 0; t < nt; ++t) {
+  for (net::TransitionId t = 0; t < nt; ++t) {
     for (const auto* from : {&net.inputs[t], &net.reads[t]}) {
       for (const auto& a : *from) {
         if (!in_siphon[a.place]) continue;
@@ -278,4 +279,4 @@ std::vector<std::vector<std::string>> token_free_loops(const CompiledNet& net) {
   return out;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -1,6 +1,6 @@
 #include "cellnet/base/diagnostic.hpp"
 
-namespace cellnet::core {
+namespace cellnet::base {
 
 std::string format(const Diagnostic& diagnostic) {
   std::string out = diagnostic.where.file;
@@ -30,4 +30,4 @@ std::string Diagnostics::to_string() const {
   return out;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::base

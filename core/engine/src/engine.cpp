@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cassert>
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 const char* to_string(Blocker::Kind kind) {
   switch (kind) {
@@ -28,12 +28,12 @@ const char* to_string(Blocker::Kind kind) {
   return "unknown";
 }
 
-Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), rng_(net_->seed) {
+Engine::Engine(std::shared_ptr<const net::CompiledNet> net) : net_(std::move(net)), rng_(net_->seed) {
   build_tables();
-  const CompiledNet& c = *net_;
+  const net::CompiledNet& c = *net_;
   tokens_ = c.initial;
   // Action places marked at the start send their command as soon as the engine runs.
-  for (PlaceId p = 0; p < c.place_count(); ++p) {
+  for (net::PlaceId p = 0; p < c.place_count(); ++p) {
     if (c.place_action[p] >= 0 && tokens_[p] > 0) {
       send_command(p);
       unannounced_.push_back(p);  // no observer can be attached yet: announced on the first step
@@ -41,15 +41,15 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net) : net_(std::move(net)), r
   }
 }
 
-Engine::Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous)
+Engine::Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previous)
     : net_(std::move(net)), rng_(net_->seed) {
   build_tables();
-  const CompiledNet& c = *net_;
-  const CompiledNet& old = *previous.net_;
+  const net::CompiledNet& c = *net_;
+  const net::CompiledNet& old = *previous.net_;
   now_ = previous.now_;
   firing_seq_ = previous.firing_seq_;
   command_seq_ = previous.command_seq_;  // seqs stay unique, so a late status of an old command cannot match
-  for (SignalId s = 0; s < c.signals.size(); ++s) {
+  for (net::SignalId s = 0; s < c.signals.size(); ++s) {
     const auto o = old.find_signal(c.signals[s].name);
     if (o < 0) continue;
     signals_[s] = previous.signals_[static_cast<std::size_t>(o)];
@@ -57,10 +57,10 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous)
     held_[s] = previous.held_[static_cast<std::size_t>(o)];
   }
   tokens_ = c.initial;
-  for (PlaceId p = 0; p < c.place_count(); ++p) {
+  for (net::PlaceId p = 0; p < c.place_count(); ++p) {
     const auto o = old.find_place(c.place_ids[p]);
     if (o < 0) continue;
-    const auto op = static_cast<PlaceId>(o);
+    const auto op = static_cast<net::PlaceId>(o);
     tokens_[p] = previous.tokens_[op];
     if (c.place_action[p] < 0 || tokens_[p] == 0) continue;
     if (old.place_action[op] < 0) {
@@ -84,14 +84,14 @@ Engine::Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous)
 }
 
 void Engine::build_tables() {
-  const CompiledNet& c = *net_;
+  const net::CompiledNet& c = *net_;
   const std::size_t nt = c.transition_count();
   const std::size_t np = c.place_count();
   rows_.reserve(nt);
   std::size_t widest_conflict = 1;
-  for (TransitionId t = 0; t < nt; ++t) {
+  for (net::TransitionId t = 0; t < nt; ++t) {
     Row r{};
-    auto push_arcs = [&](const std::vector<WeightedPlace>& arcs) {
+    auto push_arcs = [&](const std::vector<net::WeightedPlace>& arcs) {
       for (const auto& a : arcs) {
         arc_place_.push_back(a.place);
         arc_weight_.push_back(a.weight);
@@ -114,8 +114,8 @@ void Engine::build_tables() {
     for (const auto& a : c.inputs[t]) conflict += c.place_consumers[a.place].size();
     widest_conflict = std::max(widest_conflict, conflict);
   }
-  auto flatten = [np](const std::vector<std::vector<TransitionId>>& lists, std::vector<std::uint32_t>& begin,
-                      std::vector<TransitionId>& flat) {
+  auto flatten = [np](const std::vector<std::vector<net::TransitionId>>& lists, std::vector<std::uint32_t>& begin,
+                      std::vector<net::TransitionId>& flat) {
     begin.reserve(np + 1);
     for (const auto& list : lists) {
       begin.push_back(static_cast<std::uint32_t>(flat.size()));
@@ -129,7 +129,7 @@ void Engine::build_tables() {
     alarm_signal_.push_back(action.alarm.empty() ? -1 : c.find_signal(action.alarm));
   }
   done_signal_.assign(np, UINT32_MAX);
-  for (PlaceId p : c.action_place) done_signal_[p] = static_cast<SignalId>(c.find_signal("done:" + c.place_ids[p]));
+  for (net::PlaceId p : c.action_place) done_signal_[p] = static_cast<net::SignalId>(c.find_signal("done:" + c.place_ids[p]));
   signals_.assign(c.signals.size(), 0);
   forced_.assign(c.signals.size(), 0);
   held_.assign(c.signals.size(), 0);
@@ -143,7 +143,7 @@ void Engine::build_tables() {
   scratch_.reserve(widest_conflict);
   deadlines_.reserve(c.actions.size());
   unannounced_.reserve(c.action_place.size());
-  for (TransitionId t = 0; t < nt; ++t) enqueue(t);
+  for (net::TransitionId t = 0; t < nt; ++t) enqueue(t);
 }
 
 void Engine::add_observer(EngineObserver* observer) {
@@ -155,7 +155,7 @@ void Engine::remove_observer(EngineObserver* observer) {
   observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
 }
 
-void Engine::enqueue(TransitionId t) noexcept {
+void Engine::enqueue(net::TransitionId t) noexcept {
   if (queued_[t]) return;
   queued_[t] = 1;
   std::size_t slot = queue_head_ + queue_size_;
@@ -164,7 +164,7 @@ void Engine::enqueue(TransitionId t) noexcept {
   ++queue_size_;
 }
 
-void Engine::enqueue_front(TransitionId t) noexcept {
+void Engine::enqueue_front(net::TransitionId t) noexcept {
   if (queued_[t]) return;
   queued_[t] = 1;
   queue_head_ = queue_head_ == 0 ? queue_.size() - 1 : queue_head_ - 1;
@@ -172,7 +172,7 @@ void Engine::enqueue_front(TransitionId t) noexcept {
   ++queue_size_;
 }
 
-void Engine::set_breakpoint(TransitionId t, bool armed) noexcept {
+void Engine::set_breakpoint(net::TransitionId t, bool armed) noexcept {
   if (t >= breakpoint_.size() || (breakpoint_[t] != 0) == armed) return;
   breakpoint_[t] = armed ? 1 : 0;
   if (armed) {
@@ -184,14 +184,14 @@ void Engine::set_breakpoint(TransitionId t, bool armed) noexcept {
 
 bool Engine::resume() noexcept {
   if (held_transition_ < 0) return false;
-  const auto t = static_cast<TransitionId>(held_transition_);
+  const auto t = static_cast<net::TransitionId>(held_transition_);
   held_transition_ = -1;
   pass_once_ = t;
   for (auto* o : observers_) o->on_hold(HoldEvent{t, false, now_});
   return true;
 }
 
-bool Engine::hits_breakpoint(TransitionId t) noexcept {
+bool Engine::hits_breakpoint(net::TransitionId t) noexcept {
   if (!breakpoint_[t]) return false;
   if (pass_once_ == static_cast<std::int64_t>(t)) {
     pass_once_ = -1;
@@ -202,7 +202,7 @@ bool Engine::hits_breakpoint(TransitionId t) noexcept {
   return true;
 }
 
-bool Engine::set_mirror(PlaceId place, std::uint32_t tokens) noexcept {
+bool Engine::set_mirror(net::PlaceId place, std::uint32_t tokens) noexcept {
   assert(place < tokens_.size());
   if (tokens_[place] == tokens) return false;
   tokens_[place] = tokens;
@@ -210,11 +210,11 @@ bool Engine::set_mirror(PlaceId place, std::uint32_t tokens) noexcept {
   return true;
 }
 
-void Engine::touch_place(PlaceId p) noexcept {
+void Engine::touch_place(net::PlaceId p) noexcept {
   for (std::uint32_t i = touch_begin_[p]; i < touch_begin_[p + 1]; ++i) enqueue(touch_list_[i]);
 }
 
-void Engine::change_signal(SignalId s, bool value) noexcept {
+void Engine::change_signal(net::SignalId s, bool value) noexcept {
   const std::uint8_t v = value ? 1 : 0;
   if (forced_[s]) {
     held_[s] = v;  // applied on release
@@ -223,14 +223,14 @@ void Engine::change_signal(SignalId s, bool value) noexcept {
   apply_signal(s, v);
 }
 
-void Engine::apply_signal(SignalId s, std::uint8_t v) noexcept {
+void Engine::apply_signal(net::SignalId s, std::uint8_t v) noexcept {
   if (signals_[s] == v) return;
   signals_[s] = v;
-  for (TransitionId t : net_->signal_touches[s]) enqueue(t);
+  for (net::TransitionId t : net_->signal_touches[s]) enqueue(t);
   for (auto* o : observers_) o->on_signal(SignalEvent{s, v != 0, now_});
 }
 
-void Engine::force(SignalId signal, bool value) noexcept {
+void Engine::force(net::SignalId signal, bool value) noexcept {
   if (signal >= signals_.size()) return;
   if (!forced_[signal]) {
     held_[signal] = signals_[signal];
@@ -239,26 +239,26 @@ void Engine::force(SignalId signal, bool value) noexcept {
   apply_signal(signal, value ? 1 : 0);
 }
 
-bool Engine::release(SignalId signal) noexcept {
+bool Engine::release(net::SignalId signal) noexcept {
   if (signal >= signals_.size() || !forced_[signal]) return false;
   forced_[signal] = 0;
   apply_signal(signal, held_[signal]);
   return true;
 }
 
-bool Engine::gate_true(const CompiledGate& gate) const noexcept {
-  return gate.kind == GateKind::PLACE ? tokens_[gate.index] > 0 : signals_[gate.index] != 0;
+bool Engine::gate_true(const net::CompiledGate& gate) const noexcept {
+  return gate.kind == net::GateKind::PLACE ? tokens_[gate.index] > 0 : signals_[gate.index] != 0;
 }
 
-bool Engine::enabled(TransitionId t) const noexcept {
+bool Engine::enabled(net::TransitionId t) const noexcept {
   const Row& r = rows_[t];
   for (std::uint32_t i = r.in; i < r.out; ++i) {  // inputs and read arcs both need the tokens
     if (tokens_[arc_place_[i]] < arc_weight_[i]) return false;
   }
   const auto& cap = net_->capacity;
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const PlaceId p = arc_place_[i];
-    if (cap[p] != UNBOUNDED && tokens_[p] + arc_weight_[i] > cap[p]) return false;
+    const net::PlaceId p = arc_place_[i];
+    if (cap[p] != net::UNBOUNDED && tokens_[p] + arc_weight_[i] > cap[p]) return false;
   }
   for (std::uint32_t i = r.perm; i < r.inhib; ++i) {
     if (!gate_true(gates_[i])) return false;
@@ -269,15 +269,15 @@ bool Engine::enabled(TransitionId t) const noexcept {
   return true;
 }
 
-TransitionId Engine::arbitrate(TransitionId t, bool& wait) noexcept {
-  const CompiledNet& c = *net_;
+net::TransitionId Engine::arbitrate(net::TransitionId t, bool& wait) noexcept {
+  const net::CompiledNet& c = *net_;
   const Row& r = rows_[t];
   scratch_.clear();
   scratch_.push_back(t);
   for (std::uint32_t i = r.in; i < r.read; ++i) {
-    const PlaceId p = arc_place_[i];
+    const net::PlaceId p = arc_place_[i];
     for (std::uint32_t k = consumer_begin_[p]; k < consumer_begin_[p + 1]; ++k) {
-      const TransitionId u = consumer_list_[k];
+      const net::TransitionId u = consumer_list_[k];
       if (u != t && std::find(scratch_.begin(), scratch_.end(), u) == scratch_.end() && enabled(u)) {
         scratch_.push_back(u);
       }
@@ -285,51 +285,51 @@ TransitionId Engine::arbitrate(TransitionId t, bool& wait) noexcept {
   }
   if (scratch_.size() == 1) return t;
   int top = c.priority[t];
-  for (TransitionId u : scratch_) top = std::max(top, c.priority[u]);
-  scratch_.erase(std::remove_if(scratch_.begin(), scratch_.end(), [&](TransitionId u) { return c.priority[u] != top; }),
+  for (net::TransitionId u : scratch_) top = std::max(top, c.priority[u]);
+  scratch_.erase(std::remove_if(scratch_.begin(), scratch_.end(), [&](net::TransitionId u) { return c.priority[u] != top; }),
                  scratch_.end());
   std::sort(scratch_.begin(), scratch_.end());
   if (scratch_.size() == 1) return scratch_.front();
   switch (c.policy) {
-    case Policy::FIRST:
+    case net::Policy::FIRST:
       return scratch_.front();
-    case Policy::ROUND_ROBIN: {
+    case net::Policy::ROUND_ROBIN: {
       // The rotation lives on the first consumed place, so every member of the conflict sees the same one.
-      const PlaceId anchor = r.in < r.read ? arc_place_[r.in] : 0;
-      const TransitionId last = round_robin_[anchor];
+      const net::PlaceId anchor = r.in < r.read ? arc_place_[r.in] : 0;
+      const net::TransitionId last = round_robin_[anchor];
       auto next = std::upper_bound(scratch_.begin(), scratch_.end(), last);
-      const TransitionId winner = (last == UINT32_MAX || next == scratch_.end()) ? scratch_.front() : *next;
+      const net::TransitionId winner = (last == UINT32_MAX || next == scratch_.end()) ? scratch_.front() : *next;
       round_robin_[anchor] = winner;
       return winner;
     }
-    case Policy::RANDOM:
+    case net::Policy::RANDOM:
       return scratch_[rng_() % scratch_.size()];
-    case Policy::EXTERNAL:
-      for (TransitionId u : scratch_) {
+    case net::Policy::EXTERNAL:
+      for (net::TransitionId u : scratch_) {
         if (chosen_[u]) {
           chosen_[u] = 0;
-          for (TransitionId v : scratch_) waiting_choice_[v] = 0;
+          for (net::TransitionId v : scratch_) waiting_choice_[v] = 0;
           return u;
         }
       }
-      for (TransitionId u : scratch_) waiting_choice_[u] = 1;
+      for (net::TransitionId u : scratch_) waiting_choice_[u] = 1;
       wait = true;
       return t;
   }
   return t;
 }
 
-void Engine::fire(TransitionId t) noexcept {
+void Engine::fire(net::TransitionId t) noexcept {
   const Row& r = rows_[t];
-  const CompiledNet& c = *net_;
+  const net::CompiledNet& c = *net_;
   for (std::uint32_t i = r.in; i < r.read; ++i) {
-    const PlaceId p = arc_place_[i];
+    const net::PlaceId p = arc_place_[i];
     tokens_[p] -= arc_weight_[i];
     if (tokens_[p] == 0 && c.place_action[p] >= 0) end_command(p);
     touch_place(p);
   }
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const PlaceId p = arc_place_[i];
+    const net::PlaceId p = arc_place_[i];
     tokens_[p] += arc_weight_[i];
     touch_place(p);
   }
@@ -337,13 +337,13 @@ void Engine::fire(TransitionId t) noexcept {
   for (auto* o : observers_) o->on_fire(FiringEvent{t, firing_seq_, now_});
   // Commands go out after the firing that caused them, so a trace reads in causal order.
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const PlaceId p = arc_place_[i];
+    const net::PlaceId p = arc_place_[i];
     if (c.place_action[p] >= 0 && tokens_[p] == arc_weight_[i]) send_command(p);
   }
 }
 
-void Engine::send_command(PlaceId p) noexcept {
-  const CompiledNet& c = *net_;
+void Engine::send_command(net::PlaceId p) noexcept {
+  const net::CompiledNet& c = *net_;
   const auto action = static_cast<std::uint32_t>(c.place_action[p]);
   running_command_[p] = ++command_seq_;
   change_signal(done_signal_[p], false);
@@ -355,7 +355,7 @@ void Engine::send_command(PlaceId p) noexcept {
 }
 
 void Engine::announce_unsent() noexcept {
-  for (PlaceId p : unannounced_) {
+  for (net::PlaceId p : unannounced_) {
     if (running_command_[p] == 0) continue;  // ended before anyone heard of it
     const auto action = static_cast<std::uint32_t>(net_->place_action[p]);
     for (auto* o : observers_) o->on_command(CommandEvent{p, action, running_command_[p], now_});
@@ -363,7 +363,7 @@ void Engine::announce_unsent() noexcept {
   unannounced_.clear();
 }
 
-void Engine::end_command(PlaceId p) noexcept {
+void Engine::end_command(net::PlaceId p) noexcept {
   // The place was emptied (its output transition fired, or an alarm transition took the token):
   // a status still to come belongs to no command, and the next visit must wait for a new one.
   running_command_[p] = 0;
@@ -372,14 +372,14 @@ void Engine::end_command(PlaceId p) noexcept {
                    deadlines_.end());
 }
 
-bool Engine::report_status(PlaceId place, CommandStatus status, std::uint64_t command_seq) noexcept {
+bool Engine::report_status(net::PlaceId place, CommandStatus status, std::uint64_t command_seq) noexcept {
   if (place >= running_command_.size() || running_command_[place] == 0) return false;
   if (command_seq != 0 && running_command_[place] != command_seq) return false;
   running_command_[place] = 0;
   deadlines_.erase(
       std::remove_if(deadlines_.begin(), deadlines_.end(), [&](const Deadline& d) { return d.place == place; }),
       deadlines_.end());
-  const SignalId done = done_signal_[place];
+  const net::SignalId done = done_signal_[place];
   if (status == CommandStatus::DONE) {
     change_signal(done, true);
   } else {
@@ -388,12 +388,12 @@ bool Engine::report_status(PlaceId place, CommandStatus status, std::uint64_t co
   return true;
 }
 
-void Engine::raise_alarm(SignalId alarm, PlaceId place) noexcept {
+void Engine::raise_alarm(net::SignalId alarm, net::PlaceId place) noexcept {
   change_signal(alarm, true);
   for (auto* o : observers_) o->on_alarm(AlarmEvent{alarm, place, now_});
 }
 
-bool Engine::set_signal(SignalId signal, bool value) noexcept {
+bool Engine::set_signal(net::SignalId signal, bool value) noexcept {
   if (signal >= signals_.size()) return false;
   if (forced_[signal]) {
     held_[signal] = value ? 1 : 0;  // the force wins until release; the write is kept for then
@@ -404,13 +404,13 @@ bool Engine::set_signal(SignalId signal, bool value) noexcept {
   return true;
 }
 
-void Engine::choose(TransitionId transition) noexcept {
+void Engine::choose(net::TransitionId transition) noexcept {
   if (transition >= chosen_.size()) return;
   chosen_[transition] = 1;
   enqueue(transition);
 }
 
-bool Engine::acknowledge(SignalId alarm) noexcept {
+bool Engine::acknowledge(net::SignalId alarm) noexcept {
   if (alarm >= signals_.size() || signals_[alarm] == 0) return false;
   change_signal(alarm, false);
   return true;
@@ -427,7 +427,7 @@ void Engine::advance_time(double now) noexcept {
     deadlines_.erase(deadlines_.begin() + static_cast<std::ptrdiff_t>(i));
     if (running_command_[d.place] != d.command_seq) continue;
     const auto action = static_cast<std::size_t>(net_->place_action[d.place]);
-    if (alarm_signal_[action] >= 0) raise_alarm(static_cast<SignalId>(alarm_signal_[action]), d.place);
+    if (alarm_signal_[action] >= 0) raise_alarm(static_cast<net::SignalId>(alarm_signal_[action]), d.place);
   }
 }
 
@@ -443,13 +443,13 @@ bool Engine::step() noexcept {
   if (!unannounced_.empty() && !observers_.empty()) announce_unsent();
   if (held_transition_ >= 0) return false;
   while (queue_size_ > 0) {
-    const TransitionId t = queue_[queue_head_];
+    const net::TransitionId t = queue_[queue_head_];
     if (++queue_head_ == queue_.size()) queue_head_ = 0;
     --queue_size_;
     queued_[t] = 0;
     if (!enabled(t)) continue;
     bool wait = false;
-    const TransitionId winner = arbitrate(t, wait);
+    const net::TransitionId winner = arbitrate(t, wait);
     if (wait) continue;
     if (breakpoints_armed_ != 0 && hits_breakpoint(winner)) {
       // Put the tested transition back first in line, so that after the resume the same arbitration runs
@@ -476,34 +476,34 @@ bool Engine::quiescent() const noexcept {
   for (std::size_t i = 0; i < queue_size_; ++i) {
     std::size_t slot = queue_head_ + i;
     if (slot >= queue_.size()) slot -= queue_.size();
-    const TransitionId t = queue_[slot];
+    const net::TransitionId t = queue_[slot];
     if (enabled(t) && !waiting_choice_[t]) return false;
   }
   return true;
 }
 
-std::vector<TransitionId> Engine::pending_choices() const {
-  std::vector<TransitionId> out;
-  for (TransitionId t = 0; t < waiting_choice_.size(); ++t) {
+std::vector<net::TransitionId> Engine::pending_choices() const {
+  std::vector<net::TransitionId> out;
+  for (net::TransitionId t = 0; t < waiting_choice_.size(); ++t) {
     if (waiting_choice_[t] && enabled(t)) out.push_back(t);
   }
   return out;
 }
 
-std::vector<PlaceId> Engine::running_commands() const {
-  std::vector<PlaceId> out;
-  for (PlaceId p = 0; p < running_command_.size(); ++p) {
+std::vector<net::PlaceId> Engine::running_commands() const {
+  std::vector<net::PlaceId> out;
+  for (net::PlaceId p = 0; p < running_command_.size(); ++p) {
     if (running_command_[p] != 0) out.push_back(p);
   }
   return out;
 }
 
-std::vector<Blocker> Engine::why(TransitionId t) const {
-  const CompiledNet& c = *net_;
+std::vector<Blocker> Engine::why(net::TransitionId t) const {
+  const net::CompiledNet& c = *net_;
   std::vector<Blocker> out;
   const Row& r = rows_[t];
   for (std::uint32_t i = r.in; i < r.out; ++i) {
-    const PlaceId p = arc_place_[i];
+    const net::PlaceId p = arc_place_[i];
     if (tokens_[p] >= arc_weight_[i]) continue;
     const bool is_read = i >= r.read;
     out.push_back(Blocker{is_read ? Blocker::Kind::READ_EMPTY : Blocker::Kind::INPUT_EMPTY, p,
@@ -512,17 +512,17 @@ std::vector<Blocker> Engine::why(TransitionId t) const {
                               " token(s) it needs"});
   }
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const PlaceId p = arc_place_[i];
-    if (c.capacity[p] == UNBOUNDED || tokens_[p] + arc_weight_[i] <= c.capacity[p]) continue;
+    const net::PlaceId p = arc_place_[i];
+    if (c.capacity[p] == net::UNBOUNDED || tokens_[p] + arc_weight_[i] <= c.capacity[p]) continue;
     out.push_back(Blocker{Blocker::Kind::OUTPUT_FULL, p,
                           "output place '" + c.place_ids[p] + "' is full (" + std::to_string(tokens_[p]) + " of " +
                               std::to_string(c.capacity[p]) + ")"});
   }
-  auto gate_name = [&](const CompiledGate& g) {
-    return g.kind == GateKind::PLACE ? "place:" + c.place_ids[g.index] : c.signals[g.index].name;
+  auto gate_name = [&](const net::CompiledGate& g) {
+    return g.kind == net::GateKind::PLACE ? "place:" + c.place_ids[g.index] : c.signals[g.index].name;
   };
-  auto forced_gate = [&](const CompiledGate& g) { return g.kind != GateKind::PLACE && forced_[g.index] != 0; };
-  auto release_hint = [&](const CompiledGate& g) {
+  auto forced_gate = [&](const net::CompiledGate& g) { return g.kind != net::GateKind::PLACE && forced_[g.index] != 0; };
+  auto release_hint = [&](const net::CompiledGate& g) {
     return std::string(" (held there by a force: it is ") + (held_[g.index] ? "true" : "false") +
            " underneath; `cellnet signal CELL " + c.signals[g.index].name + " --release` ends the force)";
   };
@@ -532,8 +532,8 @@ std::vector<Blocker> Engine::why(TransitionId t) const {
     std::string text = "permissive gate '" + gate_name(g) + "' is false";
     if (forced_gate(g)) {
       out.push_back(Blocker{Blocker::Kind::FORCED, g.index, text + release_hint(g)});
-    } else if (g.kind == GateKind::DONE && running_command_[c.signals[g.index].place] != 0) {
-      const PlaceId p = c.signals[g.index].place;
+    } else if (g.kind == net::GateKind::DONE && running_command_[c.signals[g.index].place] != 0) {
+      const net::PlaceId p = c.signals[g.index].place;
       const auto& action = c.actions[static_cast<std::size_t>(c.place_action[p])];
       out.push_back(Blocker{Blocker::Kind::WAITING_COMMAND, p,
                             text + " (waiting for the command of '" + c.place_ids[p] + "' to end: " + action.command +
@@ -559,4 +559,4 @@ std::vector<Blocker> Engine::why(TransitionId t) const {
   return out;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

@@ -3,7 +3,7 @@
 
 #include "cellnet/engine/engine.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 bool EngineState::operator==(const EngineState& other) const {
   auto same_timeouts = [&] {
@@ -49,12 +49,12 @@ void Engine::restore(const EngineState& s) {
   rng_.seed(net_->seed + firing_seq_);
   std::fill(chosen_.begin(), chosen_.end(), 0);
   std::fill(waiting_choice_.begin(), waiting_choice_.end(), 0);
-  for (TransitionId t = 0; t < rows_.size(); ++t) enqueue(t);
+  for (net::TransitionId t = 0; t < rows_.size(); ++t) enqueue(t);
 }
 
-void Engine::start_command(PlaceId p) noexcept {
+void Engine::start_command(net::PlaceId p) noexcept {
   assert(p < tokens_.size() && net_->place_action[p] >= 0 && tokens_[p] > 0 && running_command_[p] == 0);
   send_command(p);
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

@@ -3,14 +3,14 @@
 
 #include <algorithm>
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 /// Collects the firings, named by the net that runs.
 class FiringLog final : public EngineObserver {
  public:
   explicit FiringLog(ReplayResult& result) : result_(result) {}
-  void follow(const CompiledNet& net) { net_ = &net; }
+  void follow(const net::CompiledNet& net) { net_ = &net; }
   void on_fire(const FiringEvent& e) override {
     result_.firings.push_back(net_->transition_ids[e.transition]);
     result_.firing_times.push_back(e.time);
@@ -18,12 +18,12 @@ class FiringLog final : public EngineObserver {
 
  private:
   ReplayResult& result_;
-  const CompiledNet* net_ = nullptr;
+  const net::CompiledNet* net_ = nullptr;
 };
 
 }  // namespace
 
-ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::vector<ReplayInput>& inputs,
+ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const std::vector<ReplayInput>& inputs,
                            std::uint64_t max_firings, const ReplayNetLoader& load) {
   ReplayResult result;
   FiringLog log(result);
@@ -41,7 +41,7 @@ ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::ve
       Engine& engine = *running;
       if (input.kind == ReplayInput::Kind::RELOAD) {
         std::string error;
-        std::shared_ptr<const CompiledNet> next_net = load ? load(input.name, error) : nullptr;
+        std::shared_ptr<const net::CompiledNet> next_net = load ? load(input.name, error) : nullptr;
         if (!next_net) {
           result.notes.push_back("reload to " + input.name + " at " + std::to_string(input.time) + " s: " +
                                  (load ? error : "no net loader") + "; the replay stops there");
@@ -58,7 +58,7 @@ ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::ve
       }
       if (input.kind == ReplayInput::Kind::STATUS) {
         const auto place = net->find_place(input.name);
-        if (place < 0 || !engine.report_status(static_cast<PlaceId>(place), input.status)) {
+        if (place < 0 || !engine.report_status(static_cast<net::PlaceId>(place), input.status)) {
           result.notes.push_back("status of '" + input.name + "' at " + std::to_string(input.time) +
                                  " s: no command of that place was running; ignored");
         }
@@ -70,9 +70,9 @@ ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::ve
         continue;
       }
       if (input.kind == ReplayInput::Kind::ACK) {
-        engine.acknowledge(static_cast<SignalId>(signal));
+        engine.acknowledge(static_cast<net::SignalId>(signal));
       } else {
-        engine.set_signal(static_cast<SignalId>(signal), input.value);
+        engine.set_signal(static_cast<net::SignalId>(signal), input.value);
       }
     }
     running->run(budget());
@@ -81,4 +81,4 @@ ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::ve
   return result;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

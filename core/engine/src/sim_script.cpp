@@ -8,7 +8,7 @@
 #include "cellnet/net/gate.hpp"
 #include "cellnet/base/suggest.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 namespace {
 
 std::vector<std::pair<std::string, int>> split_words(const std::string& line) {
@@ -57,7 +57,7 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
     auto words = split_words(line);
     if (words.empty()) continue;
     auto where = [&](std::size_t w) {
-      return SourceLocation{file, line_no, w < words.size() ? words[w].second : static_cast<int>(line.size()) + 1};
+      return base::SourceLocation{file, line_no, w < words.size() ? words[w].second : static_cast<int>(line.size()) + 1};
     };
     auto fail = [&](std::size_t w, const std::string& message) { result.diagnostics.error(where(w), message); };
     const std::string& verb = words[0].first;
@@ -98,7 +98,7 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
       action.where = where(3);
       if ((action.kind == TimedAction::Kind::SET || action.kind == TimedAction::Kind::CLEAR ||
            action.kind == TimedAction::Kind::ACK) &&
-          !parse_gate(action.name)) {
+          !net::parse_gate(action.name)) {
         fail(3, "'" + action.name + "' is not a signal name");
         continue;
       }
@@ -169,7 +169,7 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
       }
       trigger.set = words[w].first == "set";
       trigger.signal = words[w + 1].first;
-      if (!is_signal_name(trigger.signal)) {
+      if (!net::is_signal_name(trigger.signal)) {
         fail(w + 1, "'" + trigger.signal + "' is not a signal name");
         continue;
       }
@@ -185,7 +185,7 @@ SimScriptResult read_sim_script(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
     SimScriptResult result;
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "cannot open the signals script");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the signals script");
     return result;
   }
   std::ostringstream buffer;
@@ -193,12 +193,12 @@ SimScriptResult read_sim_script(const std::string& path) {
   return parse_sim_script(buffer.str(), path);
 }
 
-Diagnostics check_sim_script(const SimScript& script, const CompiledNet& net) {
-  Diagnostics diag;
+base::Diagnostics check_sim_script(const SimScript& script, const net::CompiledNet& net) {
+  base::Diagnostics diag;
   std::vector<std::string> signal_names;
   for (const auto& s : net.signals) signal_names.push_back(s.name);
-  auto no_signal = [&](const SourceLocation& where, const std::string& name) {
-    diag.error(where, "the net has no signal '" + name + "'" + detail::did_you_mean(name, signal_names));
+  auto no_signal = [&](const base::SourceLocation& where, const std::string& name) {
+    diag.error(where, "the net has no signal '" + name + "'" + base::did_you_mean(name, signal_names));
   };
   for (const auto& a : script.timed) {
     switch (a.kind) {
@@ -225,4 +225,4 @@ Diagnostics check_sim_script(const SimScript& script, const CompiledNet& net) {
   return diag;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

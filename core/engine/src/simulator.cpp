@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 /// Forwards engine events to the simulator and to its observers.
 class Simulator::Hook final : public EngineObserver {
@@ -29,7 +29,7 @@ class Simulator::Hook final : public EngineObserver {
   Simulator& sim_;
 };
 
-Simulator::Simulator(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options)
+Simulator::Simulator(std::shared_ptr<const net::CompiledNet> net, SimScript script, SimOptions options)
     : net_(net),
       script_(std::move(script)),
       options_(options),
@@ -42,8 +42,8 @@ Simulator::Simulator(std::shared_ptr<const CompiledNet> net, SimScript script, S
     schedule(Event{script_.timed[i].at, 0, Event::Kind::TIMED, i, 0, 0, CommandStatus::DONE});
   }
   if (options_.random) {
-    for (SignalId s = 0; s < net_->signals.size(); ++s) {
-      if (net_->signals[s].kind != GateKind::SIGNAL) continue;
+    for (net::SignalId s = 0; s < net_->signals.size(); ++s) {
+      if (net_->signals[s].kind != net::GateKind::SIGNAL) continue;
       std::exponential_distribution<double> gap(1.0);
       schedule(Event{gap(rng_), 0, Event::Kind::RANDOM_TOGGLE, s, 0, 0, CommandStatus::DONE});
     }
@@ -61,7 +61,7 @@ void Simulator::schedule(Event e) {
 
 void Simulator::on_command(const CommandEvent& e) {
   ++summary_.commands;
-  const ActionBinding& a = net_->actions[e.action];
+  const net::ActionBinding& a = net_->actions[e.action];
   ++summary_.commands_per_device[a.device];
   const std::string& place = net_->place_ids[e.place];
   for (std::size_t i = 0; i < script_.triggers.size(); ++i) {
@@ -69,7 +69,7 @@ void Simulator::on_command(const CommandEvent& e) {
     if (t.pattern.match(a.device, a.command, place) < 0) continue;
     ++trigger_counts_[i];
     if (t.nth == 0 || t.nth == trigger_counts_[i]) {
-      engine_.set_signal(static_cast<SignalId>(net_->find_signal(t.signal)), t.set);
+      engine_.set_signal(static_cast<net::SignalId>(net_->find_signal(t.signal)), t.set);
     }
   }
   const AutoStatus* best = nullptr;
@@ -96,16 +96,16 @@ void Simulator::apply(const Event& e) {
       switch (a.kind) {
         case TimedAction::Kind::SET:
         case TimedAction::Kind::CLEAR:
-          engine_.set_signal(static_cast<SignalId>(net_->find_signal(a.name)), a.kind == TimedAction::Kind::SET);
+          engine_.set_signal(static_cast<net::SignalId>(net_->find_signal(a.name)), a.kind == TimedAction::Kind::SET);
           break;
         case TimedAction::Kind::CHOOSE:
-          engine_.choose(static_cast<TransitionId>(net_->find_transition(a.name)));
+          engine_.choose(static_cast<net::TransitionId>(net_->find_transition(a.name)));
           break;
         case TimedAction::Kind::ACK:
-          engine_.acknowledge(static_cast<SignalId>(net_->find_signal(a.name)));
+          engine_.acknowledge(static_cast<net::SignalId>(net_->find_signal(a.name)));
           break;
         case TimedAction::Kind::STATUS: {
-          const auto p = static_cast<PlaceId>(net_->find_place(a.name));
+          const auto p = static_cast<net::PlaceId>(net_->find_place(a.name));
           if (engine_.report_status(p, a.status)) {
             for (auto* o : observers_) o->on_status(p, a.status, engine_.now());
           }
@@ -122,7 +122,7 @@ void Simulator::apply(const Event& e) {
       break;
     }
     case Event::Kind::RANDOM_TOGGLE: {
-      const auto s = static_cast<SignalId>(e.index);
+      const auto s = static_cast<net::SignalId>(e.index);
       engine_.set_signal(s, !engine_.signal(s));
       std::exponential_distribution<double> gap(1.0);
       schedule(Event{e.at + gap(rng_), 0, Event::Kind::RANDOM_TOGGLE, e.index, 0, 0, CommandStatus::DONE});
@@ -166,9 +166,9 @@ SimSummary Simulator::run() {
   if (summary_.stop_reason == "quiescent") {
     // Say what the net is waiting for, so a deadlock, a pending choice and a finished task read differently.
     std::string waiting;
-    for (TransitionId t : engine_.pending_choices()) waiting += (waiting.empty() ? "" : ", ") + net_->transition_ids[t];
+    for (net::TransitionId t : engine_.pending_choices()) waiting += (waiting.empty() ? "" : ", ") + net_->transition_ids[t];
     std::string running;
-    for (PlaceId p : engine_.running_commands()) running += (running.empty() ? "" : ", ") + net_->place_ids[p];
+    for (net::PlaceId p : engine_.running_commands()) running += (running.empty() ? "" : ", ") + net_->place_ids[p];
     if (!waiting.empty()) summary_.stop_detail = "waiting for an operator choice among " + waiting;
     if (!running.empty()) {
       summary_.stop_detail += (summary_.stop_detail.empty() ? "" : "; ") + std::string("commands that never ended: ") + running;
@@ -180,4 +180,4 @@ SimSummary Simulator::run() {
   return summary_;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cassert>
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 bool BitSet::any() const {
   return std::any_of(words_.begin(), words_.end(), [](std::uint64_t w) { return w != 0; });
@@ -232,4 +232,4 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
   return out;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -3,7 +3,7 @@
 #include <array>
 #include <utility>
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 bool is_ident_start(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
@@ -54,4 +54,4 @@ const char* gate_prefix(GateKind kind) {
   return "";
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

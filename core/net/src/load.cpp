@@ -9,8 +9,10 @@
 
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
+#include "cellnet/net/validate.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 constexpr std::size_t MAX_NET_FILE_BYTES = 64U * 1024U * 1024U;
@@ -24,7 +26,7 @@ std::string canonical_key(const std::string& path) {
 
 class Expander {
  public:
-  explicit Expander(Diagnostics& diag) : diag_(diag) {}
+  explicit Expander(base::Diagnostics& diag) : diag_(diag) {}
 
   /// Expands every macro place of `net` in place; `stack` holds the files being expanded (for cycles).
   void expand(Net& net, std::vector<std::string>& stack) {
@@ -141,7 +143,7 @@ class Expander {
     }
   }
 
-  Diagnostics& diag_;
+  base::Diagnostics& diag_;
 };
 
 }  // namespace
@@ -150,19 +152,19 @@ LoadResult read_net_file(const std::string& path) {
   LoadResult result;
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "is a directory, not a net file");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "is a directory, not a net file");
     return result;
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "cannot open the net file");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the net file");
     return result;
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (text.size() > MAX_NET_FILE_BYTES) {
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "net file is larger than 64 MiB");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "net file is larger than 64 MiB");
     return result;
   }
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -192,7 +194,7 @@ LoadResult load_net(const std::string& path) { return expand_read_net(read_net_f
 LoadResult load_net_text(std::string_view text, const std::string& path) {
   if (text.size() > MAX_NET_FILE_BYTES) {
     LoadResult result;
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "net text is larger than 64 MiB");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "net text is larger than 64 MiB");
     return result;
   }
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -200,4 +202,4 @@ LoadResult load_net_text(std::string_view text, const std::string& path) {
   return expand_read_net(pnml ? parse_pnml(text, path) : parse_net_yaml(text, path), path);
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

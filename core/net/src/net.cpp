@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 const Place* Net::find_place(const std::string& id) const {
   auto it = std::find_if(places.begin(), places.end(), [&](const Place& p) { return p.id == id; });
@@ -39,4 +39,4 @@ std::optional<Policy> parse_policy(const std::string& text) {
   return std::nullopt;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

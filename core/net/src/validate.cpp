@@ -7,8 +7,9 @@
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/base/suggest.hpp"
+#include "cellnet/net/validate.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 bool valid_id(const std::string& id) {
@@ -20,7 +21,7 @@ bool valid_id(const std::string& id) {
 
 class Validator {
  public:
-  Validator(const Net& net, Diagnostics& diag) : net_(net), diag_(diag) {}
+  Validator(const Net& net, base::Diagnostics& diag) : net_(net), diag_(diag) {}
 
   void run() {
     for (const auto& p : net_.places) check_place(p);
@@ -69,13 +70,13 @@ class Validator {
     }
   }
 
-  const Place* place_ref(const std::string& id, const SourceLocation& where, const std::string& role) {
+  const Place* place_ref(const std::string& id, const base::SourceLocation& where, const std::string& role) {
     auto it = first_place_.find(id);
     if (it != first_place_.end()) return it->second;
     std::vector<std::string> names;
     names.reserve(first_place_.size());
     for (const auto& kv : first_place_) names.push_back(kv.first);
-    diag_.error(where, role + " '" + id + "' is not a place of this net" + detail::did_you_mean(id, names));
+    diag_.error(where, role + " '" + id + "' is not a place of this net" + base::did_you_mean(id, names));
     return nullptr;
   }
 
@@ -187,17 +188,17 @@ class Validator {
   }
 
   const Net& net_;
-  Diagnostics& diag_;
+  base::Diagnostics& diag_;
   std::map<std::string, const Place*> first_place_;
   std::map<std::string, const Transition*> first_transition_;
 };
 
 }  // namespace
 
-Diagnostics validate(const Net& net) {
-  Diagnostics diag;
+base::Diagnostics validate(const Net& net) {
+  base::Diagnostics diag;
   Validator(net, diag).run();
   return diag;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

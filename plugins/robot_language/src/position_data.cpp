@@ -72,7 +72,7 @@ std::optional<Eigen::Isometry3d> PositionTable::resolve_depth(const std::string&
   if (auto it = in_base_.find(name); it != in_base_.end()) return it->second;
   const auto it = taught_.find(name);
   if (it == taught_.end()) {
-    error = "no position '" + name + "'" + core::detail::did_you_mean(name, names());
+    error = "no position '" + name + "'" + base::did_you_mean(name, names());
     return std::nullopt;
   }
   if (it->second.frame.empty()) return it->second.relative;
@@ -187,7 +187,7 @@ PositionParse parse_positions(const std::string& text, const std::string& file) 
     std::string error;
     if (!result.table.has(frame.text)) {
       result.problems.push_back({file, at, frame.column, "no frame '" + frame.text + "' in this file" +
-                                                             core::detail::did_you_mean(frame.text, result.table.names())});
+                                                             base::did_you_mean(frame.text, result.table.names())});
     } else if (!result.table.resolve(name, error)) {
       result.problems.push_back({file, at, frame.column, error});
     }
@@ -217,7 +217,7 @@ std::vector<Problem> check_positions(const Program& program, const PositionTable
       if (known.count(term->name)) continue;
       problems.push_back({program.file, s.line, term->column,
                           "no position '" + term->name + "' in the position data" +
-                              core::detail::did_you_mean(term->name, {known.begin(), known.end()})});
+                              base::did_you_mean(term->name, {known.begin(), known.end()})});
     }
     if (s.op == Op::FRAME) known.insert(s.frame_name);
   }

@@ -35,7 +35,7 @@ class LineParser {
     std::size_t index = 0;
     while (index < all.size() && all[index] != word) ++index;
     if (index == all.size()) {
-      return fail(head.column, "unknown statement '" + head.text + "'" + core::detail::did_you_mean(word, all));
+      return fail(head.column, "unknown statement '" + head.text + "'" + base::did_you_mean(word, all));
     }
     out.op = static_cast<Op>(index);
     out.line = line_;
@@ -117,7 +117,7 @@ class LineParser {
       out.orientation = ArcOrientation::CENTRE;
     } else {
       return fail(words_[3].column, "MOVEC orientation must be FIXED or CENTRE, got '" + words_[3].text + "'" +
-                                        core::detail::did_you_mean(w, {"FIXED", "CENTRE"}));
+                                        base::did_you_mean(w, {"FIXED", "CENTRE"}));
     }
     return true;
   }

@@ -5,10 +5,10 @@
 #include "cellnet/net/io/dot_writer.hpp"
 #include "cellnet/base/quote.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
-std::string quoted(const std::string& s) { return detail::double_quoted(s); }
+std::string quoted(const std::string& s) { return base::double_quoted(s); }
 
 std::string place_node(const CompiledNet& c, PlaceId p) { return quoted("p:" + c.place_ids[p]); }
 std::string transition_node(const CompiledNet& c, TransitionId t) { return quoted("t:" + c.transition_ids[t]); }
@@ -76,4 +76,4 @@ std::string to_dot(const CompiledNet& c) {
   return out.str();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

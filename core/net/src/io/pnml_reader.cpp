@@ -11,7 +11,7 @@
 #include "cellnet/base/paths.hpp"
 #include "io/xml_reader.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 using detail::XmlElement;
@@ -37,7 +37,7 @@ std::optional<std::string> label_text(const XmlElement* label) {
 
 class PnmlParser {
  public:
-  PnmlParser(std::string file, Diagnostics& diag) : file_(std::move(file)), diag_(diag) {}
+  PnmlParser(std::string file, base::Diagnostics& diag) : file_(std::move(file)), diag_(diag) {}
 
   std::optional<Net> parse(const XmlElement& root) {
     if (root.name != "pnml") {
@@ -103,7 +103,7 @@ class PnmlParser {
     std::uint32_t weight;
   };
 
-  SourceLocation where(const XmlElement& e) const { return SourceLocation{file_, e.line, 0}; }
+  base::SourceLocation where(const XmlElement& e) const { return base::SourceLocation{file_, e.line, 0}; }
   void error(const XmlElement& e, const std::string& message) { diag_.error(where(e), message); }
 
   std::optional<std::uint32_t> count(const XmlElement& e, const std::string& text, const std::string& what,
@@ -256,7 +256,7 @@ class PnmlParser {
       } else if (c.name == "mutex") {
         if (auto b = boolean(c, "<mutex>")) p.mutex = *b;
       } else if (c.name == "subnet") {
-        p.subnet = detail::resolve_relative(file_, trim(c.text));
+        p.subnet = base::resolve_relative(file_, trim(c.text));
       } else if (c.name == "action") {
         p.action = action(c);
       } else {
@@ -274,9 +274,9 @@ class PnmlParser {
       } else if (k == "command") {
         a.command = v;
       } else if (k == "program") {
-        a.program = detail::resolve_relative(file_, v);
+        a.program = base::resolve_relative(file_, v);
       } else if (k == "positions") {
-        a.positions = detail::resolve_relative(file_, v);
+        a.positions = base::resolve_relative(file_, v);
       } else if (k == "alarm") {
         a.alarm = v;
       } else if (k == "timeout") {
@@ -386,7 +386,7 @@ class PnmlParser {
     return cur;
   }
 
-  static void add_arc(std::vector<Arc>& arcs, const std::string& place, std::uint32_t weight, SourceLocation at) {
+  static void add_arc(std::vector<Arc>& arcs, const std::string& place, std::uint32_t weight, base::SourceLocation at) {
     for (auto& a : arcs) {
       if (a.place == place) {
         // Parallel arcs add up; keep the sum below UNBOUNDED.
@@ -490,7 +490,7 @@ class PnmlParser {
   }
 
   std::string file_;
-  Diagnostics& diag_;
+  base::Diagnostics& diag_;
   std::map<std::string, int> node_line_;
   std::map<std::string, std::size_t> places_;
   std::map<std::string, std::size_t> transitions_;
@@ -503,12 +503,12 @@ class PnmlParser {
 LoadResult parse_pnml(std::string_view text, const std::string& file) {
   LoadResult result;
   if (text.size() > MAX_PNML_BYTES) {
-    result.diagnostics.error(SourceLocation{file, 0, 0}, "PNML file is larger than 64 MiB");
+    result.diagnostics.error(base::SourceLocation{file, 0, 0}, "PNML file is larger than 64 MiB");
     return result;
   }
   detail::XmlParseResult xml = detail::parse_xml(text);
   if (!xml.root) {
-    result.diagnostics.error(SourceLocation{file, xml.error_line, 0}, "XML: " + xml.error);
+    result.diagnostics.error(base::SourceLocation{file, xml.error_line, 0}, "XML: " + xml.error);
     return result;
   }
   result.net = PnmlParser(file, result.diagnostics).parse(*xml.root);
@@ -520,7 +520,7 @@ LoadResult read_pnml_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     LoadResult result;
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "cannot open the PNML file");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the PNML file");
     return result;
   }
   std::ostringstream buffer;
@@ -528,4 +528,4 @@ LoadResult read_pnml_file(const std::string& path) {
   return parse_pnml(buffer.str(), path);
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -5,8 +5,9 @@
 #include <sstream>
 
 #include "cellnet/net/io/pnml_reader.hpp"
+#include "cellnet/net/io/pnml_writer.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 std::string escape(const std::string& s) {
@@ -153,4 +154,4 @@ std::string to_pnml(const Net& net, const std::string& output_file) {
   return out.str();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -3,8 +3,9 @@
 #include <sstream>
 
 #include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/table_writer.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 std::string mask_bits(const BitSet& mask, std::size_t size) {
@@ -75,4 +76,4 @@ std::string to_table(const CompiledNet& c) {
   return out.str();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

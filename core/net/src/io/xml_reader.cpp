@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace cellnet::core::detail {
+namespace cellnet::net::detail {
 
 const std::string* XmlElement::attribute(std::string_view key) const {
   for (const auto& [k, v] : attributes) {
@@ -359,4 +359,4 @@ class XmlParser {
 
 XmlParseResult parse_xml(std::string_view text) { return XmlParser(text).run(); }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::net::detail

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace cellnet::core::detail {
+namespace cellnet::net::detail {
 
 /// One element with its attributes, its own character data and its children, and the line it starts on.
 struct XmlElement {
@@ -37,4 +37,4 @@ inline constexpr int MAX_XML_DEPTH = 200;
 /// Parses a whole XML document.
 XmlParseResult parse_xml(std::string_view text);
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::net::detail

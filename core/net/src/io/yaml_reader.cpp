@@ -11,13 +11,14 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/base/paths.hpp"
 #include "cellnet/base/yaml_marks.hpp"
+#include "cellnet/net/io/yaml_reader.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 class YamlNetParser {
  public:
-  YamlNetParser(std::string file, Diagnostics& diagnostics) : file_(std::move(file)), diag_(diagnostics) {}
+  YamlNetParser(std::string file, base::Diagnostics& diagnostics) : file_(std::move(file)), diag_(diagnostics) {}
 
   std::optional<Net> parse_document(const YAML::Node& root) {
     if (!root.IsMap()) {
@@ -98,10 +99,10 @@ class YamlNetParser {
     return v;
   }
 
-  SourceLocation loc(const YAML::Node& n) const { return detail::yaml_location(file_, n); }
+  base::SourceLocation loc(const YAML::Node& n) const { return base::yaml_location(file_, n); }
 
   void check_keys(const YAML::Node& map, const std::string& what, std::initializer_list<const char*> allowed) {
-    detail::check_keys(file_, map, what, allowed, diag_);
+    base::check_keys(file_, map, what, allowed, diag_);
   }
 
   std::optional<std::string> scalar(const YAML::Node& n, const std::string& what) {
@@ -171,7 +172,7 @@ class YamlNetParser {
       diag_.error(loc(n), what + " is empty");
       return {};
     }
-    return detail::resolve_relative(file_, *s);
+    return base::resolve_relative(file_, *s);
   }
 
   void parse_arbitration(const YAML::Node& n, Net& net) {
@@ -406,7 +407,7 @@ class YamlNetParser {
   }
 
   std::string file_;
-  Diagnostics& diag_;
+  base::Diagnostics& diag_;
 };
 
 }  // namespace
@@ -416,16 +417,16 @@ LoadResult parse_net_yaml(std::string_view text, const std::string& file) {
   try {
     YAML::Node root = YAML::Load(std::string{text});
     if (!root || root.IsNull()) {
-      result.diagnostics.error(SourceLocation{file, 1, 1}, "the file is empty; a net needs `places:` and `transitions:`");
+      result.diagnostics.error(base::SourceLocation{file, 1, 1}, "the file is empty; a net needs `places:` and `transitions:`");
       return result;
     }
     YamlNetParser parser(file, result.diagnostics);
     result.net = parser.parse_document(root);
   } catch (const YAML::Exception& e) {
-    result.diagnostics.error(detail::exception_location(file, e), "YAML: " + e.msg);
+    result.diagnostics.error(base::exception_location(file, e), "YAML: " + e.msg);
     result.net.reset();
   }
   return result;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -5,8 +5,9 @@
 #include <sstream>
 
 #include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 namespace {
 
 std::string relative_to(const std::string& path, const std::string& output_file) {
@@ -142,4 +143,4 @@ std::string to_yaml(const Net& net, const std::string& output_file) {
   return std::string(out.c_str()) + "\n";
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

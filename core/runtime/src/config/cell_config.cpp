@@ -14,11 +14,11 @@
 #include "cellnet/base/paths.hpp"
 #include "cellnet/base/yaml_marks.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
-SourceLocation loc(const std::string& file, const YAML::Node& n) { return detail::yaml_location(file, n); }
-using detail::check_keys;
+base::SourceLocation loc(const std::string& file, const YAML::Node& n) { return base::yaml_location(file, n); }
+using base::check_keys;
 
 std::optional<double> to_number(const std::string& text) {
   std::istringstream in(text);
@@ -82,7 +82,7 @@ bool apply_override(YAML::Node root, const std::string& assignment, std::string&
 
 class ConfigParser {
  public:
-  ConfigParser(std::string file, Diagnostics& diag) : file_(std::move(file)), diag_(diag) {}
+  ConfigParser(std::string file, base::Diagnostics& diag) : file_(std::move(file)), diag_(diag) {}
 
   CellConfig parse(const YAML::Node& root) {
     CellConfig c;
@@ -167,7 +167,7 @@ class ConfigParser {
   std::string path(const YAML::Node& n, const std::string& what) {
     const std::string t = text(n, what);
     if (t.empty()) return t;
-    return detail::resolve_relative(file_, t);
+    return base::resolve_relative(file_, t);
   }
   std::optional<double> number(const YAML::Node& n, const std::string& what) {
     const std::string t = text(n, what);
@@ -294,7 +294,7 @@ class ConfigParser {
   }
 
   std::string file_;
-  Diagnostics& diag_;
+  base::Diagnostics& diag_;
 };
 
 }  // namespace
@@ -305,17 +305,17 @@ CellConfigResult parse_cell_config(const std::string& text, const std::string& f
   try {
     YAML::Node root = YAML::Load(text);
     if (!root || root.IsNull()) {
-      result.diagnostics.error(SourceLocation{file, 1, 1}, "the file is empty; a cell needs `cell:`, `net:` and `devices:`");
+      result.diagnostics.error(base::SourceLocation{file, 1, 1}, "the file is empty; a cell needs `cell:`, `net:` and `devices:`");
       return result;
     }
     for (const auto& o : overrides) {
       std::string error;
-      if (!apply_override(root, o, error)) result.diagnostics.error(SourceLocation{"command line", 0, 0}, error);
+      if (!apply_override(root, o, error)) result.diagnostics.error(base::SourceLocation{"command line", 0, 0}, error);
     }
     if (!result.diagnostics.ok()) return result;
     result.config = ConfigParser(file, result.diagnostics).parse(root);
   } catch (const YAML::Exception& e) {
-    result.diagnostics.error(detail::exception_location(file, e), "YAML: " + e.msg);
+    result.diagnostics.error(base::exception_location(file, e), "YAML: " + e.msg);
     result.config.reset();
   }
   return result;
@@ -332,7 +332,7 @@ CellConfigResult load_cell_config(const std::string& path, const std::vector<std
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     CellConfigResult result;
-    result.diagnostics.error(SourceLocation{path, 0, 0}, "cannot open the cell configuration");
+    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the cell configuration");
     return result;
   }
   std::ostringstream buffer;
@@ -340,4 +340,4 @@ CellConfigResult load_cell_config(const std::string& path, const std::vector<std
   return parse_cell_config(buffer.str(), path, overrides);
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <vector>
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 namespace {
 
 DeviceHost* self(void* context) { return static_cast<DeviceHost*>(context); }
@@ -301,4 +301,4 @@ void DeviceHost::loop() {
   handle_.reset();
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

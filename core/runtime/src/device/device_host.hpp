@@ -14,7 +14,7 @@
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/plugin/plugin_library.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
 /// The cell's clock: seconds since the cell started, times the world's time scale.
 class CellClock {
@@ -128,4 +128,4 @@ class DeviceHost {
   std::thread thread_;
 };
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

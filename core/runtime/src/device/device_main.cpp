@@ -9,9 +9,10 @@
 #include "cellnet/plugin/plugin_library.hpp"
 #include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/runtime/device_main.hpp"
 #include "device/device_host.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 std::atomic<detail::DeviceHost*> g_running_host{nullptr};
@@ -79,4 +80,4 @@ int run_device(const DeviceOptions& options, std::ostream& err) {
   return 0;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

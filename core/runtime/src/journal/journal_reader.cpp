@@ -4,10 +4,11 @@
 #include <set>
 #include <sstream>
 
-#include "cellnet/runtime/journal.hpp"
 #include "journal/journal_record.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
+#include "cellnet/runtime/journal_writer.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 using nlohmann::json;
@@ -65,7 +66,7 @@ std::string journal_net_file(const std::string& path) {
   return record.value("net", "");
 }
 
-std::string journal_net_identity(const CompiledNet& net) {
+std::string journal_net_identity(const net::CompiledNet& net) {
   std::uint64_t hash = 0xCBF29CE484222325ULL;
   auto mix = [&](const std::string& s) {
     for (const char c : s) {
@@ -83,7 +84,7 @@ std::string journal_net_identity(const CompiledNet& net) {
   return text;
 }
 
-JournalReadResult read_journal(const std::string& path, const CompiledNet& net, bool resume_intact) {
+JournalReadResult read_journal(const std::string& path, const net::CompiledNet& net, bool resume_intact) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return {std::nullopt, path + ": cannot read the journal (nothing to resume from)"};
   std::ostringstream buffer;
@@ -94,7 +95,7 @@ JournalReadResult read_journal(const std::string& path, const CompiledNet& net, 
   const detail::StateCodec codec(net);
   JournalImage image;
   image.engine = detail::empty_state(net);
-  std::set<PlaceId> unsent;
+  std::set<net::PlaceId> unsent;
   std::size_t pos = 0;
   std::uint64_t line = 0;
   std::string damage;
@@ -148,7 +149,7 @@ JournalReadResult read_journal(const std::string& path, const CompiledNet& net, 
       damage = where + " is damaged: unknown kind '" + kind + "'";
       break;
     }
-    EngineState next = image.engine;
+    engine::EngineState next = image.engine;
     if (auto why = codec.apply_difference(record, next); !why.empty()) {
       damage = where + " is damaged: it " + why;
       break;
@@ -157,14 +158,14 @@ JournalReadResult read_journal(const std::string& path, const CompiledNet& net, 
     if (kind == "fire" && record.contains("marked") && record["marked"].is_array()) {
       for (const auto& p : record["marked"]) {
         const auto place = p.is_string() ? codec.place(p.get<std::string>()) : -1;
-        if (place >= 0) unsent.insert(static_cast<PlaceId>(place));
+        if (place >= 0) unsent.insert(static_cast<net::PlaceId>(place));
       }
     } else if (kind == "command") {
       const auto place = codec.place(record.value("place", ""));
       const std::string device = record.value("device", "");
       if (place >= 0) {
-        unsent.erase(static_cast<PlaceId>(place));
-        image.running_device[static_cast<PlaceId>(place)] = device;
+        unsent.erase(static_cast<net::PlaceId>(place));
+        image.running_device[static_cast<net::PlaceId>(place)] = device;
       }
       ++image.commands_per_device[device];
     } else if (kind == "resume") {
@@ -185,7 +186,7 @@ JournalReadResult read_journal(const std::string& path, const CompiledNet& net, 
     }
     image.damage = damage;
   }
-  for (PlaceId p : unsent) {
+  for (net::PlaceId p : unsent) {
     // A place whose command was journaled later, or that was emptied meanwhile, waits for nothing.
     if (image.engine.tokens[p] > 0 && image.engine.running_command[p] == 0) image.unsent.push_back(p);
   }
@@ -195,4 +196,4 @@ JournalReadResult read_journal(const std::string& path, const CompiledNet& net, 
   return {std::move(image), {}};
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

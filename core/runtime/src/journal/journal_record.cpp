@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdio>
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 namespace {
 
 using nlohmann::json;
@@ -21,13 +21,13 @@ constexpr std::array<std::uint32_t, 256> make_crc_table() {
 
 constexpr auto CRC_TABLE = make_crc_table();
 
-json timeouts_json(const CompiledNet& net, const EngineState& s) {
+json timeouts_json(const net::CompiledNet& net, const engine::EngineState& s) {
   json out = json::array();
   for (const auto& t : s.timeouts) out.push_back(json::array({t.at, net.place_ids[t.place], t.command_seq}));
   return out;
 }
 
-bool same_timeouts(const EngineState& a, const EngineState& b) {
+bool same_timeouts(const engine::EngineState& a, const engine::EngineState& b) {
   if (a.timeouts.size() != b.timeouts.size()) return false;
   for (std::size_t i = 0; i < a.timeouts.size(); ++i) {
     if (a.timeouts[i].at != b.timeouts[i].at || a.timeouts[i].place != b.timeouts[i].place ||
@@ -53,8 +53,8 @@ std::string record_line(const json& record) {
   return crc + text + "\n";
 }
 
-EngineState empty_state(const CompiledNet& net) {
-  EngineState s;
+engine::EngineState empty_state(const net::CompiledNet& net) {
+  engine::EngineState s;
   s.tokens.assign(net.place_count(), 0);
   s.signals.assign(net.signals.size(), 0);
   s.running_command.assign(net.place_count(), 0);
@@ -62,10 +62,10 @@ EngineState empty_state(const CompiledNet& net) {
   return s;
 }
 
-StateCodec::StateCodec(const CompiledNet& net) : net_(net) {
-  for (PlaceId p = 0; p < net.place_count(); ++p) places_.emplace(net.place_ids[p], p);
-  for (SignalId s = 0; s < net.signals.size(); ++s) signals_.emplace(net.signals[s].name, s);
-  for (TransitionId t = 0; t < net.transition_count(); ++t) transitions_.emplace(net.transition_ids[t], t);
+StateCodec::StateCodec(const net::CompiledNet& net) : net_(net) {
+  for (net::PlaceId p = 0; p < net.place_count(); ++p) places_.emplace(net.place_ids[p], p);
+  for (net::SignalId s = 0; s < net.signals.size(); ++s) signals_.emplace(net.signals[s].name, s);
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) transitions_.emplace(net.transition_ids[t], t);
 }
 
 std::int64_t StateCodec::place(const std::string& id) const {
@@ -73,11 +73,11 @@ std::int64_t StateCodec::place(const std::string& id) const {
   return it == places_.end() ? -1 : static_cast<std::int64_t>(it->second);
 }
 
-void StateCodec::write_difference(const EngineState& before, const EngineState& after, json& record) const {
+void StateCodec::write_difference(const engine::EngineState& before, const engine::EngineState& after, json& record) const {
   json tokens = json::object();
   json running = json::object();
   json round_robin = json::object();
-  for (PlaceId p = 0; p < net_.place_count(); ++p) {
+  for (net::PlaceId p = 0; p < net_.place_count(); ++p) {
     if (before.tokens[p] != after.tokens[p]) tokens[net_.place_ids[p]] = after.tokens[p];
     if (before.running_command[p] != after.running_command[p]) running[net_.place_ids[p]] = after.running_command[p];
     if (before.round_robin[p] != after.round_robin[p]) {
@@ -86,7 +86,7 @@ void StateCodec::write_difference(const EngineState& before, const EngineState& 
     }
   }
   json signals = json::object();
-  for (SignalId s = 0; s < net_.signals.size(); ++s) {
+  for (net::SignalId s = 0; s < net_.signals.size(); ++s) {
     if (before.signals[s] != after.signals[s]) signals[net_.signals[s].name] = after.signals[s];
   }
   if (!tokens.empty()) record["tokens"] = std::move(tokens);
@@ -99,7 +99,7 @@ void StateCodec::write_difference(const EngineState& before, const EngineState& 
   if (before.now != after.now) record["now"] = after.now;
 }
 
-std::string StateCodec::apply_difference(const json& record, EngineState& state) const {
+std::string StateCodec::apply_difference(const json& record, engine::EngineState& state) const {
   auto each = [&](const char* key, auto&& apply) -> std::string {
     if (!record.contains(key)) return {};
     const json& map = record[key];
@@ -109,14 +109,14 @@ std::string StateCodec::apply_difference(const json& record, EngineState& state)
     }
     return {};
   };
-  auto place_of = [&](const std::string& name, PlaceId& p) {
+  auto place_of = [&](const std::string& name, net::PlaceId& p) {
     const auto it = places_.find(name);
     if (it == places_.end()) return false;
     p = it->second;
     return true;
   };
   std::string why = each("tokens", [&](const std::string& name, const json& v) -> std::string {
-    PlaceId p = 0;
+    net::PlaceId p = 0;
     if (!place_of(name, p)) return "names place '" + name + "', which the net does not have";
     if (!v.is_number_unsigned()) return "gives place '" + name + "' a token count that is not a number";
     state.tokens[p] = v.get<std::uint32_t>();
@@ -124,7 +124,7 @@ std::string StateCodec::apply_difference(const json& record, EngineState& state)
   });
   if (why.empty()) {
     why = each("running", [&](const std::string& name, const json& v) -> std::string {
-      PlaceId p = 0;
+      net::PlaceId p = 0;
       if (!place_of(name, p) || net_.place_action[p] < 0) return "names action place '" + name + "', which the net does not have";
       if (!v.is_number_unsigned()) return "gives place '" + name + "' a command that is not a number";
       state.running_command[p] = v.get<std::uint64_t>();
@@ -142,7 +142,7 @@ std::string StateCodec::apply_difference(const json& record, EngineState& state)
   }
   if (why.empty()) {
     why = each("round_robin", [&](const std::string& name, const json& v) -> std::string {
-      PlaceId p = 0;
+      net::PlaceId p = 0;
       if (!place_of(name, p)) return "names place '" + name + "', which the net does not have";
       if (v.is_null()) {
         state.round_robin[p] = UINT32_MAX;
@@ -160,7 +160,7 @@ std::string StateCodec::apply_difference(const json& record, EngineState& state)
     if (!list.is_array()) return "`timeouts` is not a list";
     state.timeouts.clear();
     for (const auto& t : list) {
-      PlaceId p = 0;
+      net::PlaceId p = 0;
       if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_string() || !t[2].is_number_unsigned() ||
           !place_of(t[1].get<std::string>(), p)) {
         return "has a timeout that is not [time, place, command] of this net";
@@ -180,4 +180,4 @@ std::string StateCodec::apply_difference(const json& record, EngineState& state)
   return {};
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

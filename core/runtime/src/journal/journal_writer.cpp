@@ -7,10 +7,11 @@
 #include <filesystem>
 #include <time.h>
 
-#include "cellnet/runtime/journal.hpp"
 #include "journal/journal_record.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
+#include "cellnet/runtime/journal_writer.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 using nlohmann::json;
@@ -36,7 +37,7 @@ void sync_folder(const std::string& path) {
 }  // namespace
 
 JournalWriter::JournalWriter(std::string path, int fd, const JournalSyncPolicy& policy,
-                             std::shared_ptr<const CompiledNet> net)
+                             std::shared_ptr<const net::CompiledNet> net)
     : path_(std::move(path)),
       fd_(fd),
       policy_(policy),
@@ -51,9 +52,9 @@ JournalWriter::~JournalWriter() {
 }
 
 std::unique_ptr<JournalWriter> JournalWriter::start(const std::string& path, const JournalSyncPolicy& policy,
-                                                    std::shared_ptr<const CompiledNet> net, const std::string& cell,
+                                                    std::shared_ptr<const net::CompiledNet> net, const std::string& cell,
                                                     std::int64_t clock_origin_ns, double time_scale,
-                                                    const EngineState& initial, std::string& error) {
+                                                    const engine::EngineState& initial, std::string& error) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     // The journal of the run before stays readable beside the new one, until the next fresh start.
@@ -84,7 +85,7 @@ std::unique_ptr<JournalWriter> JournalWriter::start(const std::string& path, con
 }
 
 std::unique_ptr<JournalWriter> JournalWriter::resume(const std::string& path, const JournalSyncPolicy& policy,
-                                                     std::shared_ptr<const CompiledNet> net,
+                                                     std::shared_ptr<const net::CompiledNet> net,
                                                      const JournalImage& image, std::string& error) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
@@ -113,22 +114,22 @@ std::unique_ptr<JournalWriter> JournalWriter::resume(const std::string& path, co
   return writer;
 }
 
-void JournalWriter::fired(TransitionId t, const EngineState& after, std::span<const PlaceId> marked_actions) {
+void JournalWriter::fired(net::TransitionId t, const engine::EngineState& after, std::span<const net::PlaceId> marked_actions) {
   json extra = {{"transition", net_->transition_ids[t]}};
   if (!marked_actions.empty()) {
     json marked = json::array();
-    for (PlaceId p : marked_actions) marked.push_back(net_->place_ids[p]);
+    for (net::PlaceId p : marked_actions) marked.push_back(net_->place_ids[p]);
     extra["marked"] = std::move(marked);
   }
   append("fire", after, std::move(extra), false);
 }
 
-void JournalWriter::command_sent(PlaceId place, std::uint64_t seq, const std::string& device,
-                                 const EngineState& after) {
+void JournalWriter::command_sent(net::PlaceId place, std::uint64_t seq, const std::string& device,
+                                 const engine::EngineState& after) {
   append("command", after, {{"place", net_->place_ids[place]}, {"command", seq}, {"device", device}}, true);
 }
 
-void JournalWriter::changed(const EngineState& after, std::uint64_t alarms) {
+void JournalWriter::changed(const engine::EngineState& after, std::uint64_t alarms) {
   if (alarms == alarms_ && after == last_) return;  // a change undone before it was journaled
   json extra = json::object();
   if (alarms != alarms_) extra["alarms"] = alarms;
@@ -136,9 +137,9 @@ void JournalWriter::changed(const EngineState& after, std::uint64_t alarms) {
   append("update", after, std::move(extra), false);
 }
 
-void JournalWriter::stopped(const EngineState& last) { append("stop", last, json::object(), true); }
+void JournalWriter::stopped(const engine::EngineState& last) { append("stop", last, json::object(), true); }
 
-void JournalWriter::append(const std::string& kind, const EngineState& after, json extra, bool force_sync) {
+void JournalWriter::append(const std::string& kind, const engine::EngineState& after, json extra, bool force_sync) {
   if (!failure_.empty()) return;
   extra["seq"] = seq_;
   extra["kind"] = kind;
@@ -170,4 +171,4 @@ void JournalWriter::sync() {
   unsynced_ = 0;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

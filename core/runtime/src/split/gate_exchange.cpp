@@ -5,21 +5,21 @@
 
 #include "cellnet/net/gate.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
-GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const CompiledNet& net,
+GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
                            std::unique_ptr<ipc::GateTransport> transport)
     : transport_(std::move(transport)), incoming_(plan.links.size()) {
   for (std::uint32_t i = 0; i < plan.links.size(); ++i) {
     const SplitLink& link = plan.links[i];
-    const auto parsed = parse_gate(link.gate);
+    const auto parsed = net::parse_gate(link.gate);
     assert(parsed && "the plan's gates come from a valid net");
-    const bool place = parsed->kind == GateKind::PLACE;
+    const bool place = parsed->kind == net::GateKind::PLACE;
     if (link.to == me) {
       incoming_[i] = {place, place ? net.find_place(parsed->name) : net.find_signal(link.gate)};
     }
     if (link.from != me) continue;
-    if (parsed->kind == GateKind::SIGNAL) {
+    if (parsed->kind == net::GateKind::SIGNAL) {
       device_signals_[link.gate].emplace_back(i, link.to);
       continue;
     }
@@ -29,7 +29,7 @@ GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const Compiled
   }
 }
 
-void GateExchange::publish(const Engine& engine) {
+void GateExchange::publish(const engine::Engine& engine) {
   for (auto& o : outgoing_) {
     const int value = o.place ? (engine.marking()[o.index] > 0 ? 1 : 0) : (engine.signal(o.index) ? 1 : 0);
     if (value == o.last) continue;
@@ -47,7 +47,7 @@ bool GateExchange::forward_device_signal(const std::string& name, bool value) {
   return true;
 }
 
-std::size_t GateExchange::apply(Engine& engine) {
+std::size_t GateExchange::apply(engine::Engine& engine) {
   std::size_t applied = 0;
   ipc::GateUpdate update;
   while (transport_->receive(update)) {
@@ -55,12 +55,12 @@ std::size_t GateExchange::apply(Engine& engine) {
     if (update.link >= incoming_.size() || incoming_[update.link].index < 0) continue;
     const Incoming& in = incoming_[update.link];
     if (in.place) {
-      engine.set_mirror(static_cast<PlaceId>(in.index), update.value);
+      engine.set_mirror(static_cast<net::PlaceId>(in.index), update.value);
     } else {
-      engine.set_signal(static_cast<SignalId>(in.index), update.value != 0);
+      engine.set_signal(static_cast<net::SignalId>(in.index), update.value != 0);
     }
   }
   return applied;
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

@@ -12,23 +12,23 @@
 #include "cellnet/runtime/split_plan.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
 /// Sends the gates this controller owns as their values change and applies the ones it reads to its engine.
 /// @note The engine thread only.
 class GateExchange {
  public:
   /// Connects controller `me` of `plan`, running `net` (its part, compiled), through `transport`.
-  GateExchange(const SplitPlan& plan, std::size_t me, const CompiledNet& net, std::unique_ptr<ipc::GateTransport> transport);
+  GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net, std::unique_ptr<ipc::GateTransport> transport);
 
   /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the first
   /// time), then retries what the transport could not take before.
-  void publish(const Engine& engine);
+  void publish(const engine::Engine& engine);
   /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
   /// when none reads it.
   bool forward_device_signal(const std::string& name, bool value);
   /// Applies every waiting update: a mirror place's tokens, or a signal's value. Returns how many.
-  std::size_t apply(Engine& engine);
+  std::size_t apply(engine::Engine& engine);
   /// True when an update waits to be applied.
   [[nodiscard]] bool pending() const { return transport_->pending(); }
   /// True when updates wait to be sent (the transport was full).
@@ -58,4 +58,4 @@ class GateExchange {
   bool backlogged_ = false;
 };
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

@@ -24,7 +24,7 @@
 #include "cellnet/ipc/gate_transport.hpp"
 #include "supervisor/cell_variables.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 using nlohmann::json;
@@ -123,7 +123,7 @@ class SplitLauncher {
     bool ok = true;
     for (const auto& d : config_.devices) {
       if (d.mode != DeviceMode::PROCESS) continue;
-      err_ << format(Diagnostic{d.where, "device '" + d.name + "': a split cell hosts its devices in its controllers' "
+      err_ << base::format(base::Diagnostic{d.where, "device '" + d.name + "': a split cell hosts its devices in its controllers' "
                                          "processes; `mode: process` is not supported there yet"})
            << "\n";
       ok = false;
@@ -138,9 +138,9 @@ class SplitLauncher {
 
   /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell), the
   /// gate board, and a fresh simulated world.
-  bool make_shared_state(const SplitPlan& plan, const CompiledNet& whole) {
+  bool make_shared_state(const SplitPlan& plan, const net::CompiledNet& whole) {
     const auto unknown = detail::unknown_writers(whole, config_.devices, config_.cell);
-    for (const auto& d : unknown) err_ << format(d) << "\n";
+    for (const auto& d : unknown) err_ << base::format(d) << "\n";
     if (!unknown.empty()) return false;
     auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode_, false});
     if (!segment) {
@@ -321,4 +321,4 @@ int run_split_cell(const CellConfig& config, const RunOptions& options, const st
   return SplitLauncher(config, options, part_args, log, err).run();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

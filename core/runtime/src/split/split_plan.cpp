@@ -9,11 +9,11 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 /// Every gate text the part's transitions read.
-std::vector<std::string> gates_read(const Net& part) {
+std::vector<std::string> gates_read(const net::Net& part) {
   std::vector<std::string> out;
   for (const auto& t : part.transitions) {
     for (const auto* list : {&t.permissive, &t.inhibitive}) {
@@ -27,8 +27,8 @@ std::vector<std::string> gates_read(const Net& part) {
 
 /// The device a signal gate `DEVICE.NAME` comes from, when DEVICE is one of the cell's.
 std::string signal_device(const std::string& gate, const CellConfig& config) {
-  const auto parsed = parse_gate(gate);
-  if (!parsed || parsed->kind != GateKind::SIGNAL) return {};
+  const auto parsed = net::parse_gate(gate);
+  if (!parsed || parsed->kind != net::GateKind::SIGNAL) return {};
   const auto dot = gate.find('.');
   if (dot == std::string::npos) return {};
   const std::string device = gate.substr(0, dot);
@@ -46,16 +46,16 @@ int SplitPlan::find(const std::string& controller) const {
 
 std::string part_cell_name(const std::string& cell, const std::string& controller) { return cell + "." + controller; }
 
-SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
+SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
   SplitPlanResult result;
-  auto decomposed = decompose(net);
+  auto decomposed = analysis::decompose(net);
   if (!decomposed.ok()) {
-    for (const auto& d : decomposed.diagnostics.items()) result.errors.push_back(format(d));
+    for (const auto& d : decomposed.diagnostics.items()) result.errors.push_back(base::format(d));
     return result;
   }
-  Decomposition& split = *decomposed.decomposition;
+  analysis::Decomposition& split = *decomposed.decomposition;
   if (split.parts.size() > ipc::max_controllers) {
-    result.errors.push_back(format(Diagnostic{net.where, "the net has " + std::to_string(split.parts.size()) +
+    result.errors.push_back(base::format(base::Diagnostic{net.where, "the net has " + std::to_string(split.parts.size()) +
                                                              " controllers; a split cell runs at most " +
                                                              std::to_string(ipc::max_controllers)}));
     return result;
@@ -67,10 +67,10 @@ SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
   std::map<std::string, std::size_t> host;
   for (std::size_t i = 0; i < plan.parts.size(); ++i) {
     for (const auto& p : plan.parts[i].net.places) {
-      if (!p.action || is_mirror(p, plan.parts[i].controller)) continue;
+      if (!p.action || analysis::is_mirror(p, plan.parts[i].controller)) continue;
       auto [it, fresh] = host.emplace(p.action->device, i);
       if (!fresh && it->second != i) {
-        result.errors.push_back(format(Diagnostic{
+        result.errors.push_back(base::format(base::Diagnostic{
             p.where, "device '" + p.action->device + "' serves controllers '" + plan.parts[it->second].controller +
                          "' and '" + plan.parts[i].controller +
                          "'; to run split, each device belongs to one controller (give it its own device entry)"}));
@@ -106,7 +106,7 @@ SplitPlanResult plan_split(const CellConfig& config, const Net& net) {
 }
 
 std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& err) {
-  auto loaded = load_net(config.net);
+  auto loaded = net::load_net(config.net);
   if (!loaded.ok()) {
     err << loaded.diagnostics.to_string();
     return std::nullopt;
@@ -119,4 +119,4 @@ std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& er
   return LoadedSplit{std::move(*loaded.net), std::move(*planned.plan)};
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

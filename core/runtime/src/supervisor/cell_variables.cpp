@@ -1,9 +1,9 @@
 // Shared variables of a net, defined in a cell's table (paper Fig. 18).
 #include "supervisor/cell_variables.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
-std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledNet& net,
+std::vector<int> define_net_variables(ipc::CellVariables& table, const net::CompiledNet& net,
                                       const std::function<ipc::EndpointId(const std::string&)>& endpoint_of,
                                       std::string& error) {
   std::vector<int> cells;
@@ -12,7 +12,7 @@ std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledN
     int cell = table.find(v.name);
     if (cell < 0) cell = table.define(v.name, mutex, v.doubles * sizeof(double));
     if (cell < 0 || table.size(cell) != v.doubles * sizeof(double)) {
-      error = format(Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
+      error = base::format(base::Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
                                              std::to_string(ipc::CellVariables::capacity) + " variables) cannot hold it"});
       return {};
     }
@@ -22,9 +22,9 @@ std::vector<int> define_net_variables(ipc::CellVariables& table, const CompiledN
   return cells;
 }
 
-std::vector<Diagnostic> unknown_writers(const CompiledNet& net, const std::vector<DeviceConfig>& devices,
+std::vector<base::Diagnostic> unknown_writers(const net::CompiledNet& net, const std::vector<DeviceConfig>& devices,
                                         const std::string& cell) {
-  std::vector<Diagnostic> out;
+  std::vector<base::Diagnostic> out;
   for (const auto& v : net.variables) {
     if (v.mutex_place >= 0 || find_device(devices, v.writer)) continue;
     out.push_back({v.where, "shared variable '" + v.name + "' names writer device '" + v.writer + "', which cell '" +
@@ -33,4 +33,4 @@ std::vector<Diagnostic> unknown_writers(const CompiledNet& net, const std::vecto
   return out;
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 namespace {
 
 constexpr std::string_view SUMMARY_PREFIX = "summary.";
@@ -75,4 +75,4 @@ void DeviceReports::print_summary(std::ostream& out) const {
   }
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

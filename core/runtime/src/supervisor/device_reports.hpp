@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
 /// The samples a cell has seen and the summaries its devices report.
 /// @note The engine thread only.
@@ -39,4 +39,4 @@ class DeviceReports {
   std::map<Key, Report> reports_;  ///< key: device, summary name without the `summary.` prefix
 };
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

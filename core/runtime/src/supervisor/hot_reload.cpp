@@ -5,8 +5,9 @@
 
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/yaml_writer.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 std::string marking_text(const std::map<std::string, std::uint32_t>& marking) {
@@ -25,7 +26,7 @@ std::string sequence_text(const std::vector<std::string>& transitions) {
 
 }  // namespace
 
-std::uint64_t content_hash(const Net& net) {
+std::uint64_t content_hash(const net::Net& net) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (const char c : to_yaml(net)) {
     hash ^= static_cast<unsigned char>(c);
@@ -40,10 +41,10 @@ std::string hash_text(std::uint64_t hash) {
   return text;
 }
 
-std::vector<std::string> reload_refusals(const Engine& running, const CompiledNet& next) {
-  const CompiledNet& now = running.net();
+std::vector<std::string> reload_refusals(const engine::Engine& running, const net::CompiledNet& next) {
+  const net::CompiledNet& now = running.net();
   std::vector<std::string> out;
-  for (PlaceId p = 0; p < now.place_count(); ++p) {
+  for (net::PlaceId p = 0; p < now.place_count(); ++p) {
     const std::uint32_t tokens = running.marking()[p];
     const std::string& id = now.place_ids[p];
     const auto q = next.find_place(id);
@@ -53,8 +54,8 @@ std::vector<std::string> reload_refusals(const Engine& running, const CompiledNe
       continue;
     }
     if (q < 0) continue;
-    const auto n = static_cast<PlaceId>(q);
-    if (next.capacity[n] != UNBOUNDED && tokens > next.capacity[n]) {
+    const auto n = static_cast<net::PlaceId>(q);
+    if (next.capacity[n] != net::UNBOUNDED && tokens > next.capacity[n]) {
       out.push_back("place '" + id + "' holds " + std::to_string(tokens) + " token(s), more than its capacity " +
                     std::to_string(next.capacity[n]) + " in the new net");
     }
@@ -68,7 +69,7 @@ std::vector<std::string> reload_refusals(const Engine& running, const CompiledNe
       out.push_back(what + " and the new net binds it to device '" + other.device + "'");
     }
   }
-  for (SignalId s = 0; s < now.signals.size(); ++s) {
+  for (net::SignalId s = 0; s < now.signals.size(); ++s) {
     if (running.forced(s) && next.find_signal(now.signals[s].name) < 0) {
       out.push_back("signal '" + now.signals[s].name + "' is forced and the new net has no signal '" +
                     now.signals[s].name + "' (release it first)");
@@ -77,24 +78,24 @@ std::vector<std::string> reload_refusals(const Engine& running, const CompiledNe
   return out;
 }
 
-ReloadAnalysis analyse_for_reload(const CompiledNet& next, std::uint64_t max_states) {
-  AnalysisOptions options;
+ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t max_states) {
+  analysis::AnalysisOptions options;
   options.max_states = max_states;
   options.invariants = false;
-  const AnalysisReport report = analyze(next, options);
+  const analysis::AnalysisReport report = analyze(next, options);
   ReloadAnalysis out;
   out.states = report.states;
   out.partial = report.partial;
   if (report.deadlock.value_or(false) || !report.deadlocks.empty()) {
     std::string text = "the new net can reach a deadlock";
     if (!report.deadlocks.empty()) {
-      const Deadlock& d = report.deadlocks.front();
+      const analysis::Deadlock& d = report.deadlocks.front();
       text += ": marking " + marking_text(d.marking) + ", " + sequence_text(d.witness);
     }
     out.refusals.push_back(text);
   }
   if (!report.contact.empty()) {
-    const Contact& c = report.contact.front();
+    const analysis::Contact& c = report.contact.front();
     std::string full;
     for (const auto& p : c.full_places) full += (full.empty() ? "'" : ", '") + p + "'";
     out.refusals.push_back("the new net can reach a contact situation: transition '" + c.transition +
@@ -107,4 +108,4 @@ ReloadAnalysis analyse_for_reload(const CompiledNet& next, std::uint64_t max_sta
   return out;
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -7,7 +7,7 @@
 #include "cellnet/ipc/message.hpp"
 #include "cellnet/plugin/device_abi.h"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
 /// The outcome for one restored command.
 struct CommandVerdict {
@@ -41,4 +41,4 @@ inline CommandVerdict judge_restored_command(std::uint64_t seq, const ipc::LastC
   }
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

@@ -7,23 +7,23 @@
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/base/suggest.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 namespace {
 
 using nlohmann::json;
 
-std::string subject_of(const CompiledNet& net, const Blocker& b) {
+std::string subject_of(const net::CompiledNet& net, const engine::Blocker& b) {
   switch (b.kind) {
-    case Blocker::Kind::INPUT_EMPTY:
-    case Blocker::Kind::READ_EMPTY:
-    case Blocker::Kind::OUTPUT_FULL:
-    case Blocker::Kind::WAITING_COMMAND:
+    case engine::Blocker::Kind::INPUT_EMPTY:
+    case engine::Blocker::Kind::READ_EMPTY:
+    case engine::Blocker::Kind::OUTPUT_FULL:
+    case engine::Blocker::Kind::WAITING_COMMAND:
       return net.place_ids[b.index];
-    case Blocker::Kind::CHOICE_PENDING:
+    case engine::Blocker::Kind::CHOICE_PENDING:
       return net.transition_ids[b.index];
-    case Blocker::Kind::PERMISSIVE_FALSE:
-    case Blocker::Kind::INHIBITIVE_TRUE:
-    case Blocker::Kind::FORCED:
+    case engine::Blocker::Kind::PERMISSIVE_FALSE:
+    case engine::Blocker::Kind::INHIBITIVE_TRUE:
+    case engine::Blocker::Kind::FORCED:
       break;
   }
   // A gate: a signal, or (place:P) a place; the text quotes it exactly.
@@ -40,40 +40,40 @@ std::string join(const std::vector<std::string>& lines) {
 
 }  // namespace
 
-json why_json(const Engine& engine, const std::string& transition) {
-  const CompiledNet& net = engine.net();
+json why_json(const engine::Engine& engine, const std::string& transition) {
+  const net::CompiledNet& net = engine.net();
   const auto t = net.find_transition(transition);
   if (t < 0) {
     throw ipc::ControlError("no_such_transition", "net '" + net.name + "' has no transition '" + transition + "'" +
-                                                      did_you_mean(transition, net.transition_ids));
+                                                      base::did_you_mean(transition, net.transition_ids));
   }
   json clauses = json::array();
-  for (const auto& b : engine.why(static_cast<TransitionId>(t))) {
+  for (const auto& b : engine.why(static_cast<net::TransitionId>(t))) {
     clauses.push_back({{"clause", to_string(b.kind)}, {"subject", subject_of(net, b)}, {"text", b.text}});
   }
   return {{"transition", transition},
-          {"enabled", engine.enabled(static_cast<TransitionId>(t))},
+          {"enabled", engine.enabled(static_cast<net::TransitionId>(t))},
           {"clauses", clauses}};
 }
 
-json forces_json(const Engine& engine) {
-  const CompiledNet& net = engine.net();
+json forces_json(const engine::Engine& engine) {
+  const net::CompiledNet& net = engine.net();
   json out = json::array();
-  for (SignalId s = 0; s < net.signals.size(); ++s) {
+  for (net::SignalId s = 0; s < net.signals.size(); ++s) {
     if (!engine.forced(s)) continue;
     out.push_back({{"signal", net.signals[s].name}, {"value", engine.signal(s)}, {"held", engine.held(s)}});
   }
   return out;
 }
 
-std::vector<std::string> unknown_devices(const CompiledNet& net, const std::string& cell,
+std::vector<std::string> unknown_devices(const net::CompiledNet& net, const std::string& cell,
                                          const std::vector<std::string>& devices) {
   std::vector<std::string> out;
   for (const auto& action : net.actions) {
     if (std::find(devices.begin(), devices.end(), action.device) != devices.end()) continue;
     std::string names;
     for (const auto& d : devices) names += (names.empty() ? "" : ", ") + d;
-    out.push_back(format(Diagnostic{action.where, "action names device '" + action.device + "', which cell '" + cell +
+    out.push_back(base::format(base::Diagnostic{action.where, "action names device '" + action.device + "', which cell '" + cell +
                                                       "' does not have (devices: " +
                                                       (names.empty() ? "none" : names) + ")"}));
   }
@@ -86,7 +86,7 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   }
   const std::string path = args["path"];
   const bool force = args.value("force", false);
-  LoadResult loaded = args.contains("text") ? load_net_text(args["text"].get<std::string>(), path) : load_net(path);
+  net::LoadResult loaded = args.contains("text") ? net::load_net_text(args["text"].get<std::string>(), path) : net::load_net(path);
   if (!loaded.ok()) {
     std::string text = loaded.diagnostics.to_string();
     while (!text.empty() && text.back() == '\n') text.pop_back();
@@ -109,4 +109,4 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   return out;
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

@@ -12,7 +12,7 @@
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
 /// Most states the analysis of a reloaded net explores before it gives a partial verdict.
 inline constexpr std::uint64_t RELOAD_MAX_STATES = 200'000;
@@ -20,15 +20,15 @@ inline constexpr std::uint64_t RELOAD_MAX_STATES = 200'000;
 /// `why`: {"transition", "enabled", "clauses": [{"clause", "subject", "text"}]}. An unknown transition throws
 /// ipc::ControlError("no_such_transition") with a did-you-mean.
 /// @note Engine thread.
-nlohmann::json why_json(const Engine& engine, const std::string& transition);
+nlohmann::json why_json(const engine::Engine& engine, const std::string& transition);
 
 /// The forces of the engine: [{"signal", "value", "held"}], held being the value a release restores.
 /// @note Engine thread.
-nlohmann::json forces_json(const Engine& engine);
+nlohmann::json forces_json(const engine::Engine& engine);
 
 /// A new net, loaded, compiled and analysed, ready to be swapped in on the engine thread.
 struct PreparedReload {
-  std::shared_ptr<const CompiledNet> net;
+  std::shared_ptr<const net::CompiledNet> net;
   NetIdentity identity;  ///< generation still 0: the swap sets it
   ReloadAnalysis analysis;
   std::vector<std::string> warnings;  ///< what --force let through
@@ -42,7 +42,7 @@ PreparedReload prepare_reload(const nlohmann::json& args, const std::string& cel
                               const std::vector<std::string>& devices);
 
 /// FILE:LINE:COL lines for each action of `net` that names a device the cell does not have.
-std::vector<std::string> unknown_devices(const CompiledNet& net, const std::string& cell,
+std::vector<std::string> unknown_devices(const net::CompiledNet& net, const std::string& cell,
                                          const std::vector<std::string>& devices);
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

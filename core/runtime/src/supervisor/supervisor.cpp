@@ -30,10 +30,12 @@
 
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
-#include "cellnet/runtime/journal.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
+#include "cellnet/runtime/journal_writer.hpp"
+#include "cellnet/runtime/trace_events.hpp"
 #include "supervisor/cell_variables.hpp"
 #include "device/device_host.hpp"
 #include "supervisor/device_reports.hpp"
@@ -42,7 +44,7 @@
 #include "supervisor/live_ops.hpp"
 #include "trace/lttng_trace.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 namespace {
 
 using nlohmann::json;
@@ -66,7 +68,7 @@ struct PartContext {
   SplitPlan plan;
   std::size_t me = 0;
   std::string cell;  ///< the whole cell's name (the world's, the shared variables' segment)
-  std::shared_ptr<const CompiledNet> whole;  ///< the undecomposed net: shared variables and their handovers
+  std::shared_ptr<const net::CompiledNet> whole;  ///< the undecomposed net: shared variables and their handovers
   /// Every device of the whole cell, in its order: mirror places name some that other parts host, and a
   /// device's index here is its id for the shared variables, which no two parts' devices share.
   std::vector<DeviceConfig> cell_devices;
@@ -74,7 +76,7 @@ struct PartContext {
   pid_t launcher = 0;                        ///< the split launcher, this process's parent
 };
 
-class Supervisor final : public EngineObserver {
+class Supervisor final : public engine::EngineObserver {
  public:
   /// `part`: when set, this supervisor runs one controller's part of a split cell (config is the part's).
   Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err,
@@ -92,26 +94,26 @@ class Supervisor final : public EngineObserver {
     return loop();
   }
 
-  void on_fire(const FiringEvent& e) override {
+  void on_fire(const engine::FiringEvent& e) override {
     trace(TraceKind::FIRE, e.transition, {e.seq});
     hand_over_variables(e.transition);
     // Autostart is one start command, not a held switch: once a transition gated by `start` has fired it is
     // lowered again, so a net that returns to waiting for `start` (the carrying task) waits.
     for (const auto& g : net_->permissive[e.transition]) {
-      if (autostart_signal_ >= 0 && g.kind == GateKind::SIGNAL && g.index == autostart_signal_) lower_autostart_ = true;
+      if (autostart_signal_ >= 0 && g.kind == net::GateKind::SIGNAL && g.index == autostart_signal_) lower_autostart_ = true;
     }
     if (journal_) journal_fired(e.transition);
     detail::lttng_fire(config_.cell, net_->transition_ids[e.transition], e.seq);
   }
 
-  void on_hold(const HoldEvent& e) override {
+  void on_hold(const engine::HoldEvent& e) override {
     trace(TraceKind::HOLD, e.transition, {e.held ? 1U : 0U});
     log_ << stamp() << (e.held ? "BREAK: held before " : "BREAK: continued at ") << net_->transition_ids[e.transition]
          << "\n";
   }
 
-  void on_command(const CommandEvent& e) override {
-    const ActionBinding& action = net_->actions[e.action];
+  void on_command(const engine::CommandEvent& e) override {
+    const net::ActionBinding& action = net_->actions[e.action];
     const std::size_t device = device_of_action_[e.action];
     const auto id = static_cast<std::uint32_t>(e.command_seq);
     if (options_.log_commands) {
@@ -127,12 +129,12 @@ class Supervisor final : public EngineObserver {
     send_command(device, id, e.place);
   }
 
-  void on_signal(const SignalEvent& e) override {
+  void on_signal(const engine::SignalEvent& e) override {
     trace(TraceKind::SIGNAL, e.signal, {e.value ? 1U : 0U});
     journal_dirty_ = true;
   }
 
-  void on_alarm(const AlarmEvent& e) override {
+  void on_alarm(const engine::AlarmEvent& e) override {
     ++alarms_;
     journal_dirty_ = true;
     trace(TraceKind::ALARM, e.signal, {e.place});
@@ -161,7 +163,7 @@ class Supervisor final : public EngineObserver {
   };
 
   struct Running {
-    PlaceId place;
+    net::PlaceId place;
     std::size_t device;
     std::uint64_t seq;
     bool unconfirmed = false;  ///< restored from the journal: its device has not said yet what became of it
@@ -197,11 +199,11 @@ class Supervisor final : public EngineObserver {
       }
     }
     if (part_) {
-      const Net& mine = part_->plan.parts[part_->me].net;
+      const net::Net& mine = part_->plan.parts[part_->me].net;
       net_ = compile(mine);
       identity_ = NetIdentity{net_->name, net_file, content_hash(mine), 0};
     } else {
-      auto loaded = load_net(net_file);
+      auto loaded = net::load_net(net_file);
       if (!loaded.ok()) {
         err_ << loaded.diagnostics.to_string();
         return false;
@@ -222,7 +224,7 @@ class Supervisor final : public EngineObserver {
       ok = false;
     }
     for (const auto& d : detail::unknown_writers(*net_, config_.devices, config_.cell)) {
-      err_ << format(d) << "\n";
+      err_ << base::format(d) << "\n";
       ok = false;
     }
     if (!ok) return false;
@@ -244,12 +246,12 @@ class Supervisor final : public EngineObserver {
       auto where = plugin::resolve_plugin(d.plugin, std::filesystem::path(config_.file).parent_path().string(),
                                           config_.plugin_dirs);
       if (!where.error.empty()) {
-        err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + where.error}) << "\n";
+        err_ << base::format(base::Diagnostic{d.where, "device '" + d.name + "': " + where.error}) << "\n";
         return false;
       }
       auto library = plugin::open_plugin(where.path);
       if (!library.library) {
-        err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
+        err_ << base::format(base::Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
         return false;
       }
       DeviceSlot slot;
@@ -266,7 +268,7 @@ class Supervisor final : public EngineObserver {
       if (d.mode == DeviceMode::PROCESS) {
         // Checked here so a bad plugin stops the cell before anything starts; the device process opens its own.
         if (options_.device_program.empty()) {
-          err_ << format(Diagnostic{d.where, "device '" + d.name + "': mode `process` needs the cellnet program"}) << "\n";
+          err_ << base::format(base::Diagnostic{d.where, "device '" + d.name + "': mode `process` needs the cellnet program"}) << "\n";
           return false;
         }
       } else {
@@ -274,13 +276,13 @@ class Supervisor final : public EngineObserver {
                                                          slot.endpoint, clock_, config_.limits.step_period_s);
         if (part_) slot.host->use_variables(variables(), holder_id(d.name));
         if (auto error = slot.host->configure(); !error.empty()) {
-          err_ << format(Diagnostic{d.where, error}) << "\n";
+          err_ << base::format(base::Diagnostic{d.where, error}) << "\n";
           return false;
         }
       }
       devices_.push_back(std::move(slot));
     }
-    engine_ = std::make_unique<Engine>(net_);
+    engine_ = std::make_unique<engine::Engine>(net_);
     if (resumed_) restore_from_journal();
     engine_->add_observer(this);
     if (!config_.journal.empty() && !open_journal()) return false;
@@ -312,7 +314,7 @@ class Supervisor final : public EngineObserver {
   /// The table of shared variables the cell's devices use: a split cell's controllers share the cell's.
   ipc::CellVariables& variables() { return part_ ? part_->shared->layout().variables : segment_->layout().variables; }
   /// The net that declares the shared variables: a part's come from the whole net.
-  const CompiledNet& variables_net() const { return part_ ? *part_->whole : *net_; }
+  const net::CompiledNet& variables_net() const { return part_ ? *part_->whole : *net_; }
 
   /// Defines the net's shared variables in the segment and gives each fixed-writer variable to its device;
   /// a new mutex-guarded one starts with no holder (paper Fig. 18). One already there (a resumed segment, or
@@ -328,9 +330,9 @@ class Supervisor final : public EngineObserver {
     }
     // Per transition of the running net, whom its firing hands which variable to (a part fires the whole net's
     // transitions under their own ids: local ones, and the commit of a shared one).
-    const CompiledNet& declared = variables_net();
+    const net::CompiledNet& declared = variables_net();
     handovers_.assign(net_->transition_count(), {});
-    for (TransitionId t = 0; t < net_->transition_count(); ++t) {
+    for (net::TransitionId t = 0; t < net_->transition_count(); ++t) {
       const std::int64_t source = part_ ? declared.find_transition(net_->transition_ids[t]) : t;
       if (source < 0) continue;
       for (const auto& h : declared.handovers[static_cast<std::size_t>(source)]) {
@@ -354,7 +356,7 @@ class Supervisor final : public EngineObserver {
   const std::vector<DeviceConfig>& cell_devices() const { return part_ ? part_->cell_devices : config_.devices; }
 
   /// Why a reloaded net's shared variables cannot be served by the running cell (none: they can).
-  std::vector<std::string> variable_refusals(const CompiledNet& next) const {
+  std::vector<std::string> variable_refusals(const net::CompiledNet& next) const {
     std::vector<std::string> out;
     const auto& table = segment_->layout().variables;
     std::size_t fresh = 0;
@@ -377,7 +379,7 @@ class Supervisor final : public EngineObserver {
 
   /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device
   /// of the action place it marks; one that puts the token back clears the holder.
-  void hand_over_variables(TransitionId t) {
+  void hand_over_variables(net::TransitionId t) {
     auto& table = variables();
     for (const auto& [cell, to] : handovers_[t]) table.set_holder(cell, to);
   }
@@ -413,11 +415,11 @@ class Supervisor final : public EngineObserver {
     const JournalImage& image = *resumed_;
     // A device stops its motion once the supervisor falls silent, so the time without a supervisor is not
     // the device's: a restored command's timeout moves on by it (from the last record, so a little more).
-    EngineState state = image.engine;
+    engine::EngineState state = image.engine;
     const double downtime = std::max(0.0, clock_.now() - state.now);
     for (auto& timeout : state.timeouts) timeout.at += downtime;
     engine_->restore(state);
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
       const std::uint64_t seq = image.engine.running_command[p];
       if (seq == 0) continue;
       const auto device = device_of_action_[static_cast<std::size_t>(net_->place_action[p])];
@@ -426,12 +428,12 @@ class Supervisor final : public EngineObserver {
     commands_per_device_ = image.commands_per_device;
     alarms_ = image.alarms;
     std::string marked;
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
       if (image.engine.tokens[p] > 0) marked += (marked.empty() ? "" : " ") + net_->place_ids[p];
     }
-    for (SignalId s = 0; s < net_->signals.size(); ++s) {
-      const GateKind kind = net_->signals[s].kind;
-      if (engine_->signal(s) && (kind == GateKind::FAILED || kind == GateKind::TIMEOUT) &&
+    for (net::SignalId s = 0; s < net_->signals.size(); ++s) {
+      const net::GateKind kind = net_->signals[s].kind;
+      if (engine_->signal(s) && (kind == net::GateKind::FAILED || kind == net::GateKind::TIMEOUT) &&
           net_->signal_touches[s].empty()) {
         unhandled_alarms_.push_back(net_->signals[s].name);
       }
@@ -465,9 +467,9 @@ class Supervisor final : public EngineObserver {
     }
   }
 
-  void journal_fired(TransitionId t) {
+  void journal_fired(net::TransitionId t) {
     // The action places this firing marked: their commands follow at once (Engine::fire), journaled each.
-    std::vector<PlaceId> marked;
+    std::vector<net::PlaceId> marked;
     const auto tokens = engine_->marking();
     for (const auto& out : net_->outputs[t]) {
       if (net_->place_action[out.place] >= 0 && tokens[out.place] == out.weight) marked.push_back(out.place);
@@ -476,9 +478,9 @@ class Supervisor final : public EngineObserver {
   }
 
   /// Puts a command on its device's ring; waits out back-pressure rather than lose it.
-  void send_command(std::size_t device, std::uint32_t id, PlaceId place) {
+  void send_command(std::size_t device, std::uint32_t id, net::PlaceId place) {
     const auto action_index = static_cast<std::size_t>(net_->place_action[place]);
-    const ActionBinding& action = net_->actions[action_index];
+    const net::ActionBinding& action = net_->actions[action_index];
     auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
     // By name: a device never looks into the net, so a hot reload needs nothing from it.
     const ipc::Command command{id, net_->place_ids[place], action.command, action.program, action.positions,
@@ -519,7 +521,7 @@ class Supervisor final : public EngineObserver {
       if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
         const bool done = verdict.kind == Kind::DONE;
         trace(TraceKind::STATUS, running.place, {running.seq, done ? 1U : 2U});
-        engine_->report_status(running.place, done ? CommandStatus::DONE : CommandStatus::FAILED, running.seq);
+        engine_->report_status(running.place, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, running.seq);
         journal_dirty_ = true;
         it = commands_.erase(it);
       } else {
@@ -575,10 +577,10 @@ class Supervisor final : public EngineObserver {
       log_ << stamp() << "device " << devices_[running.device].name << " did not say what became of command "
            << running.seq << ": it fails\n";
       running.unconfirmed = false;
-      engine_->report_status(running.place, CommandStatus::FAILED, running.seq);
+      engine_->report_status(running.place, engine::CommandStatus::FAILED, running.seq);
     }
     forget_abandoned_commands();
-    for (PlaceId p : resumed_->unsent) {
+    for (net::PlaceId p : resumed_->unsent) {
       log_ << stamp() << "place " << net_->place_ids[p] << " was marked but its command never went out: sending it\n";
       engine_->start_command(p);
     }
@@ -691,7 +693,7 @@ class Supervisor final : public EngineObserver {
         // (A split cell's start is one controller's: the others learn of it through gates.)
         if (!part_) log_ << stamp() << "autostart: the net has no `start` signal; nothing raised\n";
       } else {
-        engine_->set_signal(static_cast<SignalId>(start), true);
+        engine_->set_signal(static_cast<net::SignalId>(start), true);
         autostart_signal_ = start;
       }
     }
@@ -715,7 +717,7 @@ class Supervisor final : public EngineObserver {
           }
           trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
           detail::lttng_status(config_.cell, net_->place_ids[it->second.place], it->second.seq, done);
-          engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
+          engine_->report_status(it->second.place, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, it->second.seq);
           commands_.erase(it);
           journal_dirty_ = true;
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
@@ -723,7 +725,7 @@ class Supervisor final : public EngineObserver {
           signal_name_.assign(d.name).append(".").append(signal->name);
           const bool forwarded = gates_ && gates_->forward_device_signal(signal_name_, signal->value != 0.0);
           if (const auto s = net_->find_signal(signal_name_); s >= 0) {
-            engine_->set_signal(static_cast<SignalId>(s), signal->value != 0.0);
+            engine_->set_signal(static_cast<net::SignalId>(s), signal->value != 0.0);
           } else if (!forwarded) {
             ++unknown_signals_;
           }
@@ -775,17 +777,17 @@ class Supervisor final : public EngineObserver {
         for (auto it = commands_.begin(); it != commands_.end();) {
           if (it->second.device == event.endpoint) {
             trace(TraceKind::STATUS, it->second.place, {it->second.seq, 2U});  // replay needs every status
-            engine_->report_status(it->second.place, CommandStatus::FAILED, it->second.seq);
+            engine_->report_status(it->second.place, engine::CommandStatus::FAILED, it->second.seq);
             it = commands_.erase(it);
           } else {
             ++it;
           }
         }
-        if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), true);
+        if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<net::SignalId>(s), true);
       } else if (event.kind == ipc::PeerEventKind::ATTACHED) {
         trace(TraceKind::DEVICE, event.endpoint, {1});
         ask_last_command(event.endpoint);
-        if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), false);
+        if (auto s = net_->find_signal(name + ".lost"); s >= 0) engine_->set_signal(static_cast<net::SignalId>(s), false);
       }
     }
   }
@@ -818,22 +820,22 @@ class Supervisor final : public EngineObserver {
     }
   }
 
-  SignalId signal_named(const json& args, const char* key, bool external_only) {
+  net::SignalId signal_named(const json& args, const char* key, bool external_only) {
     if (!args.contains(key) || !args[key].is_string()) {
       throw ipc::ControlError("malformed_request", std::string("expected {\"") + key + "\": NAME}");
     }
     const std::string name = args[key];
     const auto id = net_->find_signal(name);
-    if (id < 0 || (external_only && net_->signals[static_cast<std::size_t>(id)].kind != GateKind::SIGNAL)) {
+    if (id < 0 || (external_only && net_->signals[static_cast<std::size_t>(id)].kind != net::GateKind::SIGNAL)) {
       throw ipc::ControlError("no_such_signal", "the net of cell '" + config_.cell + "' has no " +
                                                     (external_only ? "external " : "") + "signal '" + name + "'");
     }
-    return static_cast<SignalId>(id);
+    return static_cast<net::SignalId>(id);
   }
 
   json status_json() const {
     json marking = json::object();
-    for (PlaceId p = 0; p < net_->place_count(); ++p) marking[net_->place_ids[p]] = engine_->marking()[p];
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) marking[net_->place_ids[p]] = engine_->marking()[p];
     json devices = json::array();
     for (std::size_t i = 0; i < devices_.size(); ++i) {
       json current = nullptr;
@@ -850,11 +852,11 @@ class Supervisor final : public EngineObserver {
                          {"command", current}});
     }
     json alarms = json::array();
-    for (SignalId s = 0; s < net_->signals.size(); ++s) {
+    for (net::SignalId s = 0; s < net_->signals.size(); ++s) {
       const auto& info = net_->signals[s];
-      const bool alarm_kind = info.kind == GateKind::FAILED || info.kind == GateKind::TIMEOUT ||
+      const bool alarm_kind = info.kind == net::GateKind::FAILED || info.kind == net::GateKind::TIMEOUT ||
                               std::find_if(net_->actions.begin(), net_->actions.end(),
-                                           [&](const ActionBinding& a) { return a.alarm == info.name; }) != net_->actions.end();
+                                           [&](const net::ActionBinding& a) { return a.alarm == info.name; }) != net_->actions.end();
       if (alarm_kind && engine_->signal(s)) alarms.push_back(info.name);
     }
     return {{"cell", config_.cell},
@@ -894,10 +896,10 @@ class Supervisor final : public EngineObserver {
           const bool on = !args.contains("value") || (args["value"].is_boolean() ? args["value"].get<bool>()
                                                                                   : args["value"].get<double>() != 0);
           if (on) emergency_stop("operator");
-          if (auto s = net_->find_signal("estop"); s >= 0) engine_->set_signal(static_cast<SignalId>(s), on);
+          if (auto s = net_->find_signal("estop"); s >= 0) engine_->set_signal(static_cast<net::SignalId>(s), on);
           return json{{"signal", "estop"}, {"value", on}};
         }
-        const SignalId s = signal_named(args, "name", true);
+        const net::SignalId s = signal_named(args, "name", true);
         bool value = true;
         if (args.contains("value")) {
           const auto& v = args["value"];
@@ -917,7 +919,7 @@ class Supervisor final : public EngineObserver {
     register_live_ops_verbs();
     server_->register_verb("ack", [this](const json& args) {
       return post([this, args] {
-        const SignalId s = signal_named(args, "alarm", false);
+        const net::SignalId s = signal_named(args, "alarm", false);
         if (!engine_->acknowledge(s)) {
           throw ipc::ControlError("not_raised", "alarm '" + net_->signals[s].name + "' is not raised");
         }
@@ -951,7 +953,7 @@ class Supervisor final : public EngineObserver {
   void register_live_ops_verbs() {
     server_->register_verb("force", [this](const json& args) {
       return post([this, args] {
-        const SignalId s = signal_named(args, "name", false);
+        const net::SignalId s = signal_named(args, "name", false);
         if (!args.contains("value") || !(args["value"].is_boolean() || args["value"].is_number())) {
           throw ipc::ControlError("malformed_request", "`value` must be true, false or a number");
         }
@@ -964,7 +966,7 @@ class Supervisor final : public EngineObserver {
     });
     server_->register_verb("release", [this](const json& args) {
       return post([this, args] {
-        const SignalId s = signal_named(args, "name", false);
+        const net::SignalId s = signal_named(args, "name", false);
         if (!engine_->release(s)) {
           throw ipc::ControlError("not_forced", "signal '" + net_->signals[s].name + "' is not forced");
         }
@@ -1034,14 +1036,14 @@ class Supervisor final : public EngineObserver {
       for (const auto& r : refusals) text += (text.empty() ? "" : "\n") + prepared.identity.file + ": " + r;
       throw ipc::ControlError("refused", text + "\n(the old net keeps running)");
     }
-    auto next = std::make_unique<Engine>(prepared.net, *engine_);
+    auto next = std::make_unique<engine::Engine>(prepared.net, *engine_);
     // Commands in flight keep their ids; they now belong to the new net's place of the same name.
     for (auto it = commands_.begin(); it != commands_.end();) {
       const auto place = prepared.net->find_place(net_->place_ids[it->second.place]);
-      if (place < 0 || next->running_command(static_cast<PlaceId>(place)) != it->second.seq) {
+      if (place < 0 || next->running_command(static_cast<net::PlaceId>(place)) != it->second.seq) {
         it = commands_.erase(it);  // abandoned before the reload: the old net no longer waited for it
       } else {
-        it->second.place = static_cast<PlaceId>(place);
+        it->second.place = static_cast<net::PlaceId>(place);
         ++it;
       }
     }
@@ -1076,26 +1078,26 @@ class Supervisor final : public EngineObserver {
   /// engine thread, the ring's one writer) the marking together with the ring position it belongs to.
   json net_json() const {
     json places = json::array();
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
       const auto action = net_->place_action[p];
       places.push_back({{"id", net_->place_ids[p]},
                         {"initial", net_->initial[p]},
                         {"device", action < 0 ? -1 : static_cast<std::int64_t>(device_of_action_[static_cast<std::size_t>(action)])},
                         {"command", action < 0 ? "" : net_->actions[static_cast<std::size_t>(action)].command}});
     }
-    auto arcs = [](const std::vector<WeightedPlace>& list) {
+    auto arcs = [](const std::vector<net::WeightedPlace>& list) {
       json out = json::array();
       for (const auto& a : list) out.push_back({a.place, a.weight});
       return out;
     };
     json transitions = json::array();
-    for (TransitionId t = 0; t < net_->transition_count(); ++t) {
+    for (net::TransitionId t = 0; t < net_->transition_count(); ++t) {
       transitions.push_back({{"id", net_->transition_ids[t]}, {"in", arcs(net_->inputs[t])}, {"out", arcs(net_->outputs[t])}});
     }
     json signals = json::array();
     static constexpr const char* kinds[] = {"signal", "place", "done", "failed", "timeout"};
     for (const auto& info : net_->signals) {
-      const bool action_alarm = std::find_if(net_->actions.begin(), net_->actions.end(), [&](const ActionBinding& a) {
+      const bool action_alarm = std::find_if(net_->actions.begin(), net_->actions.end(), [&](const net::ActionBinding& a) {
                                   return a.alarm == info.name;
                                 }) != net_->actions.end();
       signals.push_back({{"name", info.name}, {"kind", kinds[static_cast<int>(info.kind)]}, {"alarm", action_alarm}});
@@ -1103,7 +1105,7 @@ class Supervisor final : public EngineObserver {
     json devices = json::array();
     for (const auto& d : devices_) devices.push_back(d.name);
     json marking = json::array();
-    for (PlaceId p = 0; p < net_->place_count(); ++p) marking.push_back(engine_->marking()[p]);
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) marking.push_back(engine_->marking()[p]);
     return {{"cell", config_.cell},
             {"net",
              {{"name", net_->name},
@@ -1144,7 +1146,7 @@ class Supervisor final : public EngineObserver {
           throw ipc::ControlError("no_such_transition", "the net of cell '" + config_.cell + "' has no transition '" + name + "'");
         }
         const bool on = args.value("on", true);
-        engine_->set_breakpoint(static_cast<TransitionId>(t), on);
+        engine_->set_breakpoint(static_cast<net::TransitionId>(t), on);
         // Removing the breakpoint the engine holds at must not leave it held with nobody to continue it.
         if (!on && engine_->held() == t) engine_->resume();
         return json{{"transition", name}, {"on", on}};
@@ -1296,7 +1298,7 @@ class Supervisor final : public EngineObserver {
       engine_->run();
       if (gates_) gates_->publish(*engine_);
       if (lower_autostart_) {
-        engine_->set_signal(static_cast<SignalId>(std::exchange(autostart_signal_, -1)), false);
+        engine_->set_signal(static_cast<net::SignalId>(std::exchange(autostart_signal_, -1)), false);
         lower_autostart_ = false;
       }
       if (journal_ && !journal_written()) {
@@ -1339,7 +1341,7 @@ class Supervisor final : public EngineObserver {
     std::string per_device;
     for (const auto& [d, n] : commands_per_device_) per_device += (per_device.empty() ? "" : ", ") + d + " " + std::to_string(n);
     std::string marked;
-    for (PlaceId p = 0; p < net_->place_count(); ++p) {
+    for (net::PlaceId p = 0; p < net_->place_count(); ++p) {
       if (engine_->marking()[p] > 0) marked += (marked.empty() ? "" : " ") + net_->place_ids[p];
     }
     log_ << "summary: cell " << config_.cell << ", " << engine_->firings() << " firings, commands: "
@@ -1359,7 +1361,7 @@ class Supervisor final : public EngineObserver {
   std::ostream& log_;
   std::ostream& err_;
   detail::CellClock clock_;
-  std::shared_ptr<const CompiledNet> net_;
+  std::shared_ptr<const net::CompiledNet> net_;
   NetIdentity identity_;
   std::vector<std::size_t> device_of_action_;
   PartContext* part_ = nullptr;
@@ -1374,7 +1376,7 @@ class Supervisor final : public EngineObserver {
   std::uint64_t unknown_signals_ = 0;       ///< device signals the running net has no gate for
   std::unique_ptr<ipc::CellSegment> segment_;
   std::vector<DeviceSlot> devices_;
-  std::unique_ptr<Engine> engine_;
+  std::unique_ptr<engine::Engine> engine_;
   std::unique_ptr<ipc::PeerMonitor> monitor_;
   std::unique_ptr<ipc::ControlServer> server_;
   std::optional<JournalImage> resumed_;
@@ -1441,4 +1443,4 @@ int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& 
   return supervisor.run();
 }
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -9,7 +9,7 @@
 #include "trace/lttng/lttng_calls.h"
 #endif
 
-namespace cellnet::core::detail {
+namespace cellnet::runtime::detail {
 
 #ifdef CELLNET_WITH_LTTNG
 inline void lttng_fire(const std::string& cell, const std::string& transition, std::uint64_t seq) noexcept {
@@ -29,4 +29,4 @@ inline void lttng_command(const std::string&, const std::string&, const std::str
 inline void lttng_status(const std::string&, const std::string&, std::uint64_t, bool) noexcept {}
 #endif
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::runtime::detail

@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/analysis/structural.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 /// What `cellnet analyze` is asked for.
 struct AnalysisOptions {
@@ -61,7 +62,7 @@ struct Unboundedness {
 /// needs the whole graph.
 struct AnalysisReport {
   std::string net;
-  Semantics semantics = Semantics::PT;
+  net::Semantics semantics = net::Semantics::PT;
   std::uint64_t states = 0;
   std::uint64_t edges = 0;
   bool partial = false;
@@ -88,6 +89,6 @@ struct AnalysisReport {
 };
 
 /// Analyses a compiled net (its `semantics` decides the firing rule). Gates are free unless fixed.
-AnalysisReport analyze(const CompiledNet& net, const AnalysisOptions& options);
+AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& options);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

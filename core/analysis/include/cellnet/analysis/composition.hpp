@@ -13,7 +13,7 @@
 #include "cellnet/base/diagnostic.hpp"
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 /// File name of the index `cellnet export --split-by controller` writes into its output folder.
 inline constexpr const char* COMPOSITION_INDEX = "composition.yaml";
@@ -31,10 +31,10 @@ std::string to_composition_yaml(const std::string& name, const std::string& orig
 
 /// A composition read from its index: the composed net and, when the index names one, the original.
 struct CompositionLoad {
-  std::optional<Net> composed;
-  std::optional<Net> original;
+  std::optional<net::Net> composed;
+  std::optional<net::Net> original;
   std::vector<CompositionPart> parts;
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
   /// True when the composed net was made and no problem was found.
   [[nodiscard]] bool ok() const { return composed.has_value() && diagnostics.ok(); }
 };
@@ -44,7 +44,7 @@ CompositionLoad load_composition(const std::string& path);
 
 /// One net from per-controller parts: each part's own places (mirrors dropped: their owner holds them) and
 /// every transition. Two parts defining one place or transition, or a mirror no part owns, is an error.
-std::optional<Net> compose(const std::vector<Net>& parts, const std::vector<std::string>& controllers,
-                           const std::string& name, Diagnostics& diagnostics);
+std::optional<net::Net> compose(const std::vector<net::Net>& parts, const std::vector<std::string>& controllers,
+                           const std::string& name, base::Diagnostics& diagnostics);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

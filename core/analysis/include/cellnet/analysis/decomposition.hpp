@@ -9,7 +9,7 @@
 #include "cellnet/base/diagnostic.hpp"
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 /// One `place:` (or status) gate read by a controller that does not own the place: a message to carry.
 struct GateLink {
@@ -33,7 +33,7 @@ struct Decomposition {
   std::vector<std::string> controllers;  ///< in the order they first appear in the net
   /// One net per controller, same order. A part also lists, as places without arcs whose `controller` is
   /// another one, the foreign places its gates read (mirrors), so each part loads and checks on its own.
-  std::vector<Net> parts;
+  std::vector<net::Net> parts;
   std::vector<GateLink> gates;
   std::vector<SharedSplit> shared;
   std::vector<std::string> auxiliary;  ///< every place the construction added (empty when no handshake runs)
@@ -42,7 +42,7 @@ struct Decomposition {
 /// A decomposition when the net could be split, and why not otherwise.
 struct DecomposeResult {
   std::optional<Decomposition> decomposition;
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
   /// True when the net was split.
   [[nodiscard]] bool ok() const { return decomposition.has_value() && diagnostics.ok(); }
 };
@@ -54,9 +54,9 @@ struct DecomposeResult {
 /// source-like `offer` transition and read by the leader through `place:` gates); each follower then takes
 /// its outputs and acknowledges. Refused (as diagnostics) when a place has no controller, a placeless
 /// transition names none, or a follower's output place of a shared ce transition has a capacity above 1.
-DecomposeResult decompose(const Net& net);
+DecomposeResult decompose(const net::Net& net);
 
 /// True when the place of a part is a mirror: it belongs to another controller and only gates read it.
-bool is_mirror(const Place& place, const std::string& controller);
+bool is_mirror(const net::Place& place, const std::string& controller);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

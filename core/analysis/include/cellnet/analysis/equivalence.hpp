@@ -9,7 +9,7 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/net/compiled_net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 /// Whether a composition behaves like the original, on the places they share. A marking of the
 /// composition is quiescent when no place the decomposition added (an auxiliary place) is marked, that
@@ -32,7 +32,7 @@ struct EquivalenceReport {
 };
 
 /// Explores both nets (free gates, as analyze does) and compares them; `max_states` bounds each search.
-EquivalenceReport check_equivalence(const CompiledNet& original, const CompiledNet& composed,
+EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
                                     std::uint64_t max_states);
 
 /// The report as one JSON object (keys as the struct's members).
@@ -41,4 +41,4 @@ std::string to_json(const EquivalenceReport& report);
 /// The report for a person: a few lines.
 std::string to_text(const EquivalenceReport& report);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -5,7 +5,7 @@
 
 #include "cellnet/analysis/analysis.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 /// The report as one JSON object with the keys of issue 3.
 std::string to_json(const AnalysisReport& report);
@@ -13,4 +13,4 @@ std::string to_json(const AnalysisReport& report);
 /// The report for a person: one line per property.
 std::string to_text(const AnalysisReport& report);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

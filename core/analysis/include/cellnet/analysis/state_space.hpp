@@ -12,7 +12,7 @@
 
 #include "cellnet/net/compiled_net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 using StateId = std::uint32_t;
 
@@ -30,9 +30,9 @@ struct ExploreOptions {
 
 /// A place whose count grows without bound: the firing sequence to a marking and the one that pumps it.
 struct UnboundedWitness {
-  std::vector<PlaceId> places;           ///< the places the pump strictly increases
-  std::vector<TransitionId> prefix;      ///< from the initial marking to the marking that is covered
-  std::vector<TransitionId> pump;        ///< repeating it adds tokens each time
+  std::vector<net::PlaceId> places;           ///< the places the pump strictly increases
+  std::vector<net::TransitionId> prefix;      ///< from the initial marking to the marking that is covered
+  std::vector<net::TransitionId> pump;        ///< repeating it adds tokens each time
 };
 
 /// The reachability graph (or its prefix when partial).
@@ -45,7 +45,7 @@ class StateSpace {
 
   /// Explores the net from its initial marking. Chooses the bit-set store when the net is 1-safe under its
   /// semantics and falls back to counts when a firing would put a second token in a place.
-  static StateSpace explore(const CompiledNet& net, const ExploreOptions& options);
+  static StateSpace explore(const net::CompiledNet& net, const ExploreOptions& options);
 
   /// Number of distinct reachable markings stored.
   [[nodiscard]] std::uint64_t state_count() const;
@@ -64,18 +64,18 @@ class StateSpace {
   /// Token counts of one stored state.
   void marking(StateId state, std::vector<std::uint32_t>& out) const;
   /// Shortest firing sequence from the initial marking (needs keep_parents).
-  [[nodiscard]] std::vector<TransitionId> witness(StateId state) const;
+  [[nodiscard]] std::vector<net::TransitionId> witness(StateId state) const;
   /// The breadth-first tree behind the witnesses: state s (not 0) was first reached from parent(s) by firing
   /// parent_transition(s) (needs keep_parents).
   [[nodiscard]] StateId parent(StateId state) const { return parent_[state]; }
-  [[nodiscard]] TransitionId parent_transition(StateId state) const { return parent_transition_[state]; }
+  [[nodiscard]] net::TransitionId parent_transition(StateId state) const { return parent_transition_[state]; }
   /// True when the transition never can fire because fixed gates contradict it.
-  [[nodiscard]] bool gate_blocked(TransitionId t) const { return gate_blocked_[t]; }
+  [[nodiscard]] bool gate_blocked(net::TransitionId t) const { return gate_blocked_[t]; }
 
   /// Arcs of state s are [edge_begin(s), edge_begin(s+1)) (needs keep_graph; only expanded states).
   [[nodiscard]] std::uint64_t edge_begin(StateId s) const { return edge_begin_[s]; }
   [[nodiscard]] StateId edge_target(std::uint64_t e) const { return edge_target_[e]; }
-  [[nodiscard]] TransitionId edge_transition(std::uint64_t e) const { return edge_transition_[e]; }
+  [[nodiscard]] net::TransitionId edge_transition(std::uint64_t e) const { return edge_transition_[e]; }
   /// Number of states whose arcs are all known (all states unless partial).
   [[nodiscard]] std::uint64_t expanded_count() const { return edge_begin_.empty() ? 0 : edge_begin_.size() - 1; }
 
@@ -94,13 +94,13 @@ class StateSpace {
   std::vector<bool> gate_blocked_;
   std::vector<std::uint64_t> edge_begin_;
   std::vector<StateId> edge_target_;
-  std::vector<TransitionId> edge_transition_;
+  std::vector<net::TransitionId> edge_transition_;
   std::vector<StateId> parent_;
-  std::vector<TransitionId> parent_transition_;
+  std::vector<net::TransitionId> parent_transition_;
 };
 
 /// The plain search the issue measures against: breadth-first, every transition tested at every state with
 /// bit masks, markings in a std::unordered_set of bit vectors. Returns {states, edges}; 1-safe nets only.
-std::pair<std::uint64_t, std::uint64_t> explore_baseline(const CompiledNet& net);
+std::pair<std::uint64_t, std::uint64_t> explore_baseline(const net::CompiledNet& net);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

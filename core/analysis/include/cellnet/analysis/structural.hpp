@@ -8,7 +8,7 @@
 
 #include "cellnet/net/compiled_net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::analysis {
 
 /// A semi-positive invariant: weights per place (p) or per transition (t).
 struct Invariant {
@@ -31,12 +31,12 @@ struct InvariantSet {
 };
 
 /// Minimal semi-positive p-invariants (y C = 0) by the Farkas algorithm; stops at `limit`.
-InvariantSet p_invariants(const CompiledNet& net, std::size_t limit);
+InvariantSet p_invariants(const net::CompiledNet& net, std::size_t limit);
 /// Minimal semi-positive t-invariants (C x = 0) by the Farkas algorithm; stops at `limit`.
-InvariantSet t_invariants(const CompiledNet& net, std::size_t limit);
+InvariantSet t_invariants(const net::CompiledNet& net, std::size_t limit);
 
 /// Cycles of places that hold no token initially and can never gain one (paper Fig. 9), as strongly
 /// connected groups of places inside the largest initially empty siphon.
-std::vector<std::vector<std::string>> token_free_loops(const CompiledNet& net);
+std::vector<std::vector<std::string>> token_free_loops(const net::CompiledNet& net);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::analysis

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace cellnet::core {
+namespace cellnet::base {
 
 /// Where something was written: file as the user named it, 1-based line and column (0 when unknown).
 struct SourceLocation {
@@ -40,4 +40,4 @@ class Diagnostics {
   std::vector<Diagnostic> items_;
 };
 
-}  // namespace cellnet::core
+}  // namespace cellnet::base

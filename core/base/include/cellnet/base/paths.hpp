@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-namespace cellnet::core::detail {
+namespace cellnet::base {
 
 /// `relative` as seen from the directory of `file`; absolute paths are kept.
 inline std::string resolve_relative(const std::string& file, const std::string& relative) {
@@ -13,4 +13,4 @@ inline std::string resolve_relative(const std::string& file, const std::string& 
   return (std::filesystem::path(file).parent_path() / p).lexically_normal().string();
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::base

@@ -3,7 +3,7 @@
 
 #include <string>
 
-namespace cellnet::core::detail {
+namespace cellnet::base {
 
 /// `s` in double quotes, with '"' and '\\' escaped and a newline written as \\n.
 inline std::string double_quoted(const std::string& s) {
@@ -19,4 +19,4 @@ inline std::string double_quoted(const std::string& s) {
   return out + "\"";
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::base

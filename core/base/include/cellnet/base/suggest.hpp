@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace cellnet::core::detail {
+namespace cellnet::base {
 
 /// Levenshtein distance, bounded work for the short ids of a net.
 inline std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -39,4 +39,4 @@ inline std::string did_you_mean(const std::string& word, const std::vector<std::
   return best ? " (did you mean '" + *best + "'?)" : std::string{};
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::base

@@ -11,7 +11,7 @@
 #include "cellnet/base/diagnostic.hpp"
 #include "cellnet/base/suggest.hpp"
 
-namespace cellnet::core::detail {
+namespace cellnet::base {
 
 /// The 1-based position of a node (0:0 when yaml-cpp has none, e.g. for a missing node).
 inline SourceLocation yaml_location(const std::string& file, const YAML::Node& node) {
@@ -41,4 +41,4 @@ inline SourceLocation exception_location(const std::string& file, const YAML::Ex
   return SourceLocation{file, e.mark.line + 1, e.mark.column + 1};
 }
 
-}  // namespace cellnet::core::detail
+}  // namespace cellnet::base

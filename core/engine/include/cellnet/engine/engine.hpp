@@ -10,21 +10,21 @@
 
 #include "cellnet/net/compiled_net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 /// How a device reports the end of a command.
 enum class CommandStatus { DONE, FAILED };
 
 /// A transition fired.
 struct FiringEvent {
-  TransitionId transition;
+  net::TransitionId transition;
   std::uint64_t seq;  ///< 1 for the first firing of this engine
   double time;
 };
 
 /// An action place became marked: its device must run the subtask (ActionBinding `net.actions[action]`).
 struct CommandEvent {
-  PlaceId place;
+  net::PlaceId place;
   std::uint32_t action;
   std::uint64_t command_seq;  ///< unique per command sent by this engine, starting at 1
   double time;
@@ -32,21 +32,21 @@ struct CommandEvent {
 
 /// A signal changed value (external, status, or alarm).
 struct SignalEvent {
-  SignalId signal;
+  net::SignalId signal;
   bool value;
   double time;
 };
 
 /// An alarm was raised: a command of `place` did not end within its timeout, or failed.
 struct AlarmEvent {
-  SignalId signal;
-  PlaceId place;
+  net::SignalId signal;
+  net::PlaceId place;
   double time;
 };
 
 /// The engine stopped before firing a transition that carries a breakpoint (it holds until resume()).
 struct HoldEvent {
-  TransitionId transition;
+  net::TransitionId transition;
   bool held;  ///< true when the hold begins, false when resume() lets it go
   double time;
 };
@@ -87,14 +87,14 @@ struct EngineState {
   /// A command's timeout still to come.
   struct PendingTimeout {
     double at;  ///< cell clock
-    PlaceId place;
+    net::PlaceId place;
     std::uint64_t command_seq;
   };
   std::vector<std::uint32_t> tokens;           ///< per place
   std::vector<std::uint8_t> signals;           ///< per signal, 0 or 1
   std::vector<std::uint64_t> running_command;  ///< per place, 0 when none runs
   std::vector<PendingTimeout> timeouts;
-  std::vector<TransitionId> round_robin;  ///< per place: the last winner among its consumers (UINT32_MAX: none)
+  std::vector<net::TransitionId> round_robin;  ///< per place: the last winner among its consumers (UINT32_MAX: none)
   std::uint64_t firing_seq = 0;
   std::uint64_t command_seq = 0;
   double now = 0;
@@ -105,44 +105,44 @@ struct EngineState {
 class Engine {
  public:
   /// Starts at the net's initial marking at time 0; every transition is tested once on the first step.
-  explicit Engine(std::shared_ptr<const CompiledNet> net);
+  explicit Engine(std::shared_ptr<const net::CompiledNet> net);
   /// Continues `previous` on another net (hot reload): marking, signal values, forces, running commands (with
   /// their timeouts) and the firing and command counters carry over by place and signal name; a place only
   /// the new net has starts with its initial tokens. A carried running command is not sent again; an action
   /// place that is marked but ran no command in the old net sends one on the first step. Check
   /// reload_refusals() first: whatever it refuses would be dropped here.
-  Engine(std::shared_ptr<const CompiledNet> net, const Engine& previous);
+  Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previous);
 
   /// The net being run.
-  [[nodiscard]] const CompiledNet& net() const { return *net_; }
+  [[nodiscard]] const net::CompiledNet& net() const { return *net_; }
 
   /// Sets an external signal; re-tests only the transitions it gates. Returns true if the value changed
   /// (false for a forced signal, whose write is held until release).
   /// @note real-time safe: no allocation.
-  bool set_signal(SignalId signal, bool value) noexcept;
+  bool set_signal(net::SignalId signal, bool value) noexcept;
   /// Sets the tokens of a mirror place (another controller's, read here only through `place:` gates) to what its
   /// owner reported; re-tests only the transitions it gates. Returns true if the value changed.
   /// @note real-time safe: no allocation.
-  bool set_mirror(PlaceId place, std::uint32_t tokens) noexcept;
+  bool set_mirror(net::PlaceId place, std::uint32_t tokens) noexcept;
   /// Reports the end of the command that action place `place` sent. Ignored (returns false) when the
   /// place holds no running command, or `command_seq` (when not 0) names an older one, so a late or
   /// repeated status cannot fire anything twice.
-  bool report_status(PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
+  bool report_status(net::PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
   /// Forces a signal to `value` until release(). Meanwhile every write of it (set_signal, a command's status,
   /// acknowledge) is held back, not lost: the last one applies on release. Re-tests what the signal gates.
   /// @note real-time safe: no allocation.
-  void force(SignalId signal, bool value) noexcept;
+  void force(net::SignalId signal, bool value) noexcept;
   /// Ends the force of a signal, which then takes the last value written while it was forced (its value from
   /// before the force when none was). Returns false when it was not forced.
-  bool release(SignalId signal) noexcept;
+  bool release(net::SignalId signal) noexcept;
   /// True while a signal is forced.
-  [[nodiscard]] bool forced(SignalId id) const { return forced_[id] != 0; }
+  [[nodiscard]] bool forced(net::SignalId id) const { return forced_[id] != 0; }
   /// The value a forced signal takes on release.
-  [[nodiscard]] bool held(SignalId id) const { return held_[id] != 0; }
+  [[nodiscard]] bool held(net::SignalId id) const { return held_[id] != 0; }
   /// Operator choice for `external` arbitration: lets `transition` win its conflict once.
-  void choose(TransitionId transition) noexcept;
+  void choose(net::TransitionId transition) noexcept;
   /// Acknowledges an alarm: clears its signal. Returns false when it was not raised.
-  bool acknowledge(SignalId alarm) noexcept;
+  bool acknowledge(net::SignalId alarm) noexcept;
   /// Moves the clock forward; raises the alarm of every command whose timeout has passed.
   void advance_time(double now) noexcept;
   /// Seconds until the earliest pending timeout, or a negative number when none is pending.
@@ -157,7 +157,7 @@ class Engine {
   /// Arms or disarms a breakpoint: the engine holds (fires nothing at all) just before `t` would fire,
   /// until resume(). Signals and statuses still arrive while held; they are tested after the resume.
   /// @note One branch on the firing path while no breakpoint is armed.
-  void set_breakpoint(TransitionId t, bool armed) noexcept;
+  void set_breakpoint(net::TransitionId t, bool armed) noexcept;
   /// The transition the engine is held before, or -1 when it runs.
   [[nodiscard]] std::int64_t held() const noexcept { return held_transition_; }
   /// Lets a held engine go on: the held transition fires (if still enabled) on the next step. False when not held.
@@ -166,19 +166,19 @@ class Engine {
   /// Tokens per place.
   [[nodiscard]] std::span<const std::uint32_t> marking() const { return tokens_; }
   /// Current value of a signal.
-  [[nodiscard]] bool signal(SignalId id) const { return signals_[id] != 0; }
+  [[nodiscard]] bool signal(net::SignalId id) const { return signals_[id] != 0; }
   /// Enabling rule without arbitration.
-  [[nodiscard]] bool enabled(TransitionId t) const noexcept;
+  [[nodiscard]] bool enabled(net::TransitionId t) const noexcept;
   /// Every clause that keeps `t` from firing now; empty when it may fire.
-  [[nodiscard]] std::vector<Blocker> why(TransitionId t) const;
+  [[nodiscard]] std::vector<Blocker> why(net::TransitionId t) const;
   /// True when no transition is enabled (a choice may still be pending for `external` conflicts).
   [[nodiscard]] bool quiescent() const noexcept;
   /// Transitions waiting for an operator choice (`external` arbitration).
-  [[nodiscard]] std::vector<TransitionId> pending_choices() const;
+  [[nodiscard]] std::vector<net::TransitionId> pending_choices() const;
   /// The seq of the command action place `p` is waiting for, 0 when none.
-  [[nodiscard]] std::uint64_t running_command(PlaceId p) const { return running_command_[p]; }
+  [[nodiscard]] std::uint64_t running_command(net::PlaceId p) const { return running_command_[p]; }
   /// Action places whose command has been sent and not yet ended.
-  [[nodiscard]] std::vector<PlaceId> running_commands() const;
+  [[nodiscard]] std::vector<net::PlaceId> running_commands() const;
   [[nodiscard]] double now() const { return now_; }
   [[nodiscard]] std::uint64_t firings() const { return firing_seq_; }
 
@@ -189,7 +189,7 @@ class Engine {
   void restore(const EngineState& state);
   /// Sends the command of marked action place `p` that no device was sent yet (a resumed journal's firing that
   /// marked `p` was journaled, its command was not): as if the token had just arrived.
-  void start_command(PlaceId p) noexcept;
+  void start_command(net::PlaceId p) noexcept;
 
   /// Adds an observer; it must outlive the engine or be removed first.
   void add_observer(EngineObserver* observer);
@@ -199,7 +199,7 @@ class Engine {
  private:
   struct Deadline {
     double at;
-    PlaceId place;
+    net::PlaceId place;
     std::uint64_t command_seq;
   };
   /// Offsets of one transition's arcs and gates in the flat arrays below (CSR, for cache-friendly tests).
@@ -209,47 +209,47 @@ class Engine {
   };
 
   void build_tables();
-  void enqueue(TransitionId t) noexcept;
-  void apply_signal(SignalId s, std::uint8_t value) noexcept;
+  void enqueue(net::TransitionId t) noexcept;
+  void apply_signal(net::SignalId s, std::uint8_t value) noexcept;
   void announce_unsent() noexcept;
-  void enqueue_front(TransitionId t) noexcept;
-  [[nodiscard]] bool hits_breakpoint(TransitionId t) noexcept;
-  void touch_place(PlaceId p) noexcept;
-  void change_signal(SignalId s, bool value) noexcept;
-  [[nodiscard]] bool gate_true(const CompiledGate& gate) const noexcept;
-  TransitionId arbitrate(TransitionId t, bool& wait) noexcept;
-  void fire(TransitionId t) noexcept;
-  void send_command(PlaceId p) noexcept;
-  void end_command(PlaceId p) noexcept;
-  void raise_alarm(SignalId alarm, PlaceId place) noexcept;
+  void enqueue_front(net::TransitionId t) noexcept;
+  [[nodiscard]] bool hits_breakpoint(net::TransitionId t) noexcept;
+  void touch_place(net::PlaceId p) noexcept;
+  void change_signal(net::SignalId s, bool value) noexcept;
+  [[nodiscard]] bool gate_true(const net::CompiledGate& gate) const noexcept;
+  net::TransitionId arbitrate(net::TransitionId t, bool& wait) noexcept;
+  void fire(net::TransitionId t) noexcept;
+  void send_command(net::PlaceId p) noexcept;
+  void end_command(net::PlaceId p) noexcept;
+  void raise_alarm(net::SignalId alarm, net::PlaceId place) noexcept;
 
-  std::shared_ptr<const CompiledNet> net_;
+  std::shared_ptr<const net::CompiledNet> net_;
   std::vector<Row> rows_;
-  std::vector<PlaceId> arc_place_;
+  std::vector<net::PlaceId> arc_place_;
   std::vector<std::uint32_t> arc_weight_;
-  std::vector<CompiledGate> gates_;
+  std::vector<net::CompiledGate> gates_;
   std::vector<std::uint32_t> touch_begin_;     ///< per place, into touch_list_ (CSR of place_touches)
-  std::vector<TransitionId> touch_list_;
+  std::vector<net::TransitionId> touch_list_;
   std::vector<std::uint32_t> consumer_begin_;  ///< per place, into consumer_list_ (CSR of place_consumers)
-  std::vector<TransitionId> consumer_list_;
+  std::vector<net::TransitionId> consumer_list_;
   std::vector<std::int64_t> alarm_signal_;  ///< per action: signal raised on timeout, -1 when none
-  std::vector<SignalId> done_signal_;       ///< per place: its `done:P` signal (`failed:P` is the next one)
+  std::vector<net::SignalId> done_signal_;       ///< per place: its `done:P` signal (`failed:P` is the next one)
 
   std::vector<std::uint32_t> tokens_;
   std::vector<std::uint8_t> signals_;
   std::vector<std::uint8_t> forced_;  ///< per signal: 1 while an operator forces it
   std::vector<std::uint8_t> held_;    ///< per forced signal: the value it takes on release
-  std::vector<PlaceId> unannounced_;  ///< commands sent while building, before any observer could hear them
+  std::vector<net::PlaceId> unannounced_;  ///< commands sent while building, before any observer could hear them
   std::vector<std::uint8_t> queued_;
-  std::vector<TransitionId> queue_;  ///< FIFO ring of transitions to re-test; each is in it at most once
+  std::vector<net::TransitionId> queue_;  ///< FIFO ring of transitions to re-test; each is in it at most once
   std::size_t queue_head_ = 0;
   std::size_t queue_size_ = 0;
   std::vector<std::uint8_t> chosen_;
   std::vector<std::uint8_t> waiting_choice_;
-  std::vector<TransitionId> round_robin_;       ///< per place: the last winner among its consumers
+  std::vector<net::TransitionId> round_robin_;       ///< per place: the last winner among its consumers
   std::vector<std::uint64_t> running_command_;  ///< per place: seq of the command it sent, 0 when none runs
   std::vector<Deadline> deadlines_;             ///< few at a time; scanned on advance_time
-  std::vector<TransitionId> scratch_;           ///< conflict set, reserved once so firing never allocates
+  std::vector<net::TransitionId> scratch_;           ///< conflict set, reserved once so firing never allocates
   std::vector<EngineObserver*> observers_;
   std::mt19937_64 rng_;
   double now_ = 0;
@@ -261,4 +261,4 @@ class Engine {
   std::int64_t pass_once_ = -1;  ///< resumed: this transition fires once despite its breakpoint
 };
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

@@ -10,7 +10,7 @@
 
 #include "cellnet/engine/engine.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 /// One input the cell received, in the order it received it.
 struct ReplayInput {
@@ -32,13 +32,13 @@ struct ReplayResult {
 };
 
 /// Loads the net of a RELOAD input: the compiled net, or null with `error` set.
-using ReplayNetLoader = std::function<std::shared_ptr<const CompiledNet>(const std::string& file, std::string& error)>;
+using ReplayNetLoader = std::function<std::shared_ptr<const net::CompiledNet>(const std::string& file, std::string& error)>;
 
 /// Runs `net` from its initial marking: fires what is enabled, then for each batch moves the clock to the
 /// batch's time (timeouts fire there), applies its inputs and fires until quiescent. A RELOAD input swaps in
 /// the net `load` gives, carrying the marking over as the cell's reload does (a net that does not load stops
 /// the replay there, with a note).
-ReplayResult replay_inputs(std::shared_ptr<const CompiledNet> net, const std::vector<ReplayInput>& inputs,
+ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const std::vector<ReplayInput>& inputs,
                            std::uint64_t max_firings, const ReplayNetLoader& load = {});
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

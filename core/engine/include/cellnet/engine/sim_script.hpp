@@ -9,7 +9,7 @@
 #include "cellnet/base/diagnostic.hpp"
 #include "cellnet/engine/engine.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 /// `at T set|clear SIGNAL`, `at T choose TRANSITION`, `at T ack ALARM`, `at T status PLACE done|failed`.
 struct TimedAction {
@@ -18,7 +18,7 @@ struct TimedAction {
   double at;
   std::string name;
   CommandStatus status = CommandStatus::DONE;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// Which commands a rule applies to: `*`, `DEVICE`, `DEVICE.COMMAND` or `place:PLACE` (most specific wins).
@@ -33,7 +33,7 @@ struct AutoStatus {
   CommandPattern pattern;
   std::optional<double> delay;  ///< nullopt for `never`
   CommandStatus status = CommandStatus::DONE;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// `on PATTERN [#N] set|clear SIGNAL`: when the Nth matching command is sent (every one without #N).
@@ -42,7 +42,7 @@ struct CommandTrigger {
   std::uint64_t nth = 0;
   bool set = true;
   std::string signal;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// A whole script.
@@ -55,7 +55,7 @@ struct SimScript {
 /// A script, when it parsed, and every problem found (FILE:LINE:COL).
 struct SimScriptResult {
   SimScript script;
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
 };
 
 /// Parses script text; `file` names it in messages.
@@ -63,6 +63,6 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
 /// Reads and parses a script file.
 SimScriptResult read_sim_script(const std::string& path);
 /// Checks the names a script uses against a net (unknown signals, transitions, places).
-Diagnostics check_sim_script(const SimScript& script, const CompiledNet& net);
+base::Diagnostics check_sim_script(const SimScript& script, const net::CompiledNet& net);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

@@ -10,7 +10,7 @@
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/engine/sim_script.hpp"
 
-namespace cellnet::core {
+namespace cellnet::engine {
 
 /// Limits and the source of signals.
 struct SimOptions {
@@ -23,7 +23,7 @@ struct SimOptions {
 /// An observer that also sees the end statuses the simulator reports.
 class SimObserver : public EngineObserver {
  public:
-  virtual void on_status(PlaceId /*place*/, CommandStatus /*status*/, double /*time*/) {}
+  virtual void on_status(net::PlaceId /*place*/, CommandStatus /*status*/, double /*time*/) {}
 };
 
 /// What a run did.
@@ -41,7 +41,7 @@ struct SimSummary {
 /// Drives one engine in discrete simulated time.
 class Simulator {
  public:
-  Simulator(std::shared_ptr<const CompiledNet> net, SimScript script, SimOptions options);
+  Simulator(std::shared_ptr<const net::CompiledNet> net, SimScript script, SimOptions options);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
@@ -58,7 +58,7 @@ class Simulator {
     std::uint64_t order;
     enum class Kind { TIMED, STATUS, RANDOM_TOGGLE } kind;
     std::size_t index;           ///< TimedAction index, or SignalId for RANDOM_TOGGLE
-    PlaceId place;               ///< STATUS
+    net::PlaceId place;               ///< STATUS
     std::uint64_t command_seq;   ///< STATUS
     CommandStatus status;        ///< STATUS
     bool operator>(const Event& o) const { return at != o.at ? at > o.at : order > o.order; }
@@ -69,7 +69,7 @@ class Simulator {
   void apply(const Event& e);
   void on_command(const CommandEvent& e);
 
-  std::shared_ptr<const CompiledNet> net_;
+  std::shared_ptr<const net::CompiledNet> net_;
   SimScript script_;
   SimOptions options_;
   Engine engine_;
@@ -82,4 +82,4 @@ class Simulator {
   SimSummary summary_;
 };
 
-}  // namespace cellnet::core
+}  // namespace cellnet::engine

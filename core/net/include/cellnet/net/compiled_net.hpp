@@ -11,7 +11,7 @@
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 using PlaceId = std::uint32_t;
 using TransitionId = std::uint32_t;
@@ -57,7 +57,7 @@ struct CompiledVariable {
   std::uint32_t doubles = 0;
   std::int64_t mutex_place = -1;  ///< PlaceId, or -1 for a variable with a fixed `writer`
   std::string writer;             ///< the writing device when mutex_place is -1
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// What firing a transition does to a shared variable's holder (P and V of paper Fig. 18).
@@ -135,4 +135,4 @@ std::shared_ptr<const CompiledNet> compile(const Net& net);
 /// Compiles with another semantics than the net's own (analysis `--semantics`).
 std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

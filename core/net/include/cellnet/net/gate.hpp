@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// What a gate listens to.
 enum class GateKind {
@@ -32,4 +32,4 @@ bool is_signal_name(std::string_view text);
 /// The prefix written for a kind ("", "place:", "done:", "failed:", "timeout:").
 const char* gate_prefix(GateKind kind);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -6,7 +6,7 @@
 
 #include "cellnet/net/load_result.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// Reads and parses one net file (YAML, or PNML by its `.pnml` ending); no expansion, no validation.
 LoadResult read_net_file(const std::string& path);
@@ -19,4 +19,4 @@ LoadResult load_net(const std::string& path);
 /// subnets and files resolve against.
 LoadResult load_net_text(std::string_view text, const std::string& path);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -6,14 +6,14 @@
 #include "cellnet/base/diagnostic.hpp"
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// A net, when one could be made, and everything wrong with the input.
 struct LoadResult {
   std::optional<Net> net;
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
   /// True when a net was made and no problem was found.
   [[nodiscard]] bool ok() const { return net.has_value() && diagnostics.ok(); }
 };
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -9,7 +9,7 @@
 
 #include "cellnet/base/diagnostic.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// Firing rule family (DESIGN.md "Semantics"): `CE` keeps capacities (paper eq. 1), `PT` drops them.
 enum class Semantics { CE, PT };
@@ -35,7 +35,7 @@ struct ActionBinding {
   std::map<std::string, std::string> params;  ///< free parameters passed through to the device
   std::optional<double> timeout_s;            ///< alarm when the command has not ended after this long
   std::string alarm;                          ///< alarm signal raised on timeout (default `timeout:PLACE`)
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// A place: a condition (capacity 1), a resource (capacity k), or a macro standing for a subnet.
@@ -49,20 +49,20 @@ struct Place {
   std::string controller;  ///< which controller owns it (for decomposition), empty when unassigned
   bool mutex = false;      ///< guards a shared variable (paper Fig. 18)
   std::optional<Position> position;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// One arc between a transition and a place, with its weight.
 struct Arc {
   std::string place;
   std::uint32_t weight = 1;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// A gate as written: a signal name, or `place:P`, `done:P`, `failed:P`, `timeout:P` (see gate.hpp).
 struct GateRef {
   std::string text;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// A transition: an event, with its input, output and read arcs and its permissive and inhibitive gates.
@@ -77,14 +77,14 @@ struct Transition {
   int priority = 0;  ///< higher wins a conflict
   std::string controller;
   std::optional<Position> position;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// Entry and exit places of a subnet that refines a macro place (paper Fig. 2, 4c).
 struct Interface {
   std::vector<std::string> entry;
   std::vector<std::string> exit;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// Largest value of a shared variable, in doubles (ipc::max_variable_size / 8).
@@ -98,7 +98,7 @@ struct SharedVariable {
   std::uint32_t doubles = 0;  ///< value size, 1..MAX_VARIABLE_DOUBLES
   std::string mutex;         ///< the mutex place whose token grants writing, or "" when `writer` is set
   std::string writer;        ///< the one device that may write, or "" when `mutex` is set
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// A whole net file after reading (macros not yet expanded) or after expansion (no macro place left).
@@ -113,7 +113,7 @@ struct Net {
   std::vector<Transition> transitions;
   std::vector<SharedVariable> variables;
   std::optional<Interface> interface;  ///< present when the net is written to be used as a subnet
-  SourceLocation where;
+  base::SourceLocation where;
 
   /// The place with this id, or nullptr.
   [[nodiscard]] const Place* find_place(const std::string& id) const;
@@ -130,4 +130,4 @@ std::optional<Semantics> parse_semantics(const std::string& text);
 /// Parses a policy name.
 std::optional<Policy> parse_policy(const std::string& text);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

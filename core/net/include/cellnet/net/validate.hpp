@@ -4,9 +4,9 @@
 #include "cellnet/base/diagnostic.hpp"
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// Checks one net on its own (references, ids, weights, capacities, gates) without opening subnets.
-Diagnostics validate(const Net& net);
+base::Diagnostics validate(const Net& net);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -9,7 +9,7 @@
 
 #include "cellnet/base/diagnostic.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// Where a device runs: a thread of the supervisor, or its own `cellnet device` process.
 enum class DeviceMode { IN_PROCESS, PROCESS };
@@ -21,7 +21,7 @@ struct DeviceConfig {
   std::string backend = "sim";  ///< `sim` or `real`
   DeviceMode mode = DeviceMode::IN_PROCESS;
   std::map<std::string, std::string> params;
-  SourceLocation where;
+  base::SourceLocation where;
 };
 
 /// Timing limits of the supervisor.
@@ -59,7 +59,7 @@ struct CellConfig {
 /// A config, when it could be read, and every problem found.
 struct CellConfigResult {
   std::optional<CellConfig> config;
-  Diagnostics diagnostics;
+  base::Diagnostics diagnostics;
   [[nodiscard]] bool ok() const { return config.has_value() && diagnostics.ok(); }
 };
 
@@ -74,4 +74,4 @@ CellConfigResult load_cell_config(const std::string& path, const std::vector<std
 CellConfigResult parse_cell_config(const std::string& text, const std::string& file,
                                    const std::vector<std::string>& overrides = {});
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -4,7 +4,7 @@
 #include <iosfwd>
 #include <string>
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// What `cellnet device` was asked.
 struct DeviceOptions {
@@ -22,4 +22,4 @@ int run_device(const DeviceOptions& options, std::ostream& err);
 /// Asks a running `run_device` to stop (from a signal handler).
 void request_device_stop() noexcept;
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

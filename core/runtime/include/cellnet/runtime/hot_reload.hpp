@@ -9,7 +9,7 @@
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/engine/engine.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// Which net a cell runs: its name, file, content hash, and how many reloads brought it there.
 struct NetIdentity {
@@ -20,7 +20,7 @@ struct NetIdentity {
 };
 
 /// A content hash of a flat net (FNV-1a over its YAML form): formatting and comments do not change it.
-std::uint64_t content_hash(const Net& net);
+std::uint64_t content_hash(const net::Net& net);
 
 /// A hash as 16 hex digits.
 std::string hash_text(std::uint64_t hash);
@@ -28,7 +28,7 @@ std::string hash_text(std::uint64_t hash);
 /// Why `next` cannot take over from `running` without dropping something: a marked place it lacks or cannot
 /// hold, a running command whose place it does not bind to the same device, a forced signal it lacks. Each
 /// entry names the place or signal and why. Empty when the swap keeps everything.
-std::vector<std::string> reload_refusals(const Engine& running, const CompiledNet& next);
+std::vector<std::string> reload_refusals(const engine::Engine& running, const net::CompiledNet& next);
 
 /// The verdict of the analysis a reload runs before the swap.
 struct ReloadAnalysis {
@@ -39,6 +39,6 @@ struct ReloadAnalysis {
 
 /// Explores `next` from its initial marking with every gate free, at most `max_states` states.
 /// @note Any thread; the supervisor runs it off the engine thread, so a large net never stalls the firing.
-ReloadAnalysis analyse_for_reload(const CompiledNet& next, std::uint64_t max_states);
+ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t max_states);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -10,16 +10,16 @@
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/net/compiled_net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// What a journal restores: the last journaled engine state and the supervisor's bookkeeping.
 struct JournalImage {
-  EngineState engine;
+  engine::EngineState engine;
   /// Action places that a journaled firing marked and whose command was never journaled as sent: no device
   /// got it (commands are journaled before they are sent), so the resumed cell sends it.
-  std::vector<PlaceId> unsent;
+  std::vector<net::PlaceId> unsent;
   /// The device of each running command, by place (from the `command` records).
-  std::map<PlaceId, std::string> running_device;
+  std::map<net::PlaceId, std::string> running_device;
   std::map<std::string, std::uint64_t> commands_per_device;
   std::uint64_t alarms = 0;
   std::int64_t clock_origin_ns = 0;  ///< the cell clock's origin, so the resumed cell's clock goes on
@@ -40,12 +40,12 @@ struct JournalReadResult {
 /// Reads journal `path` of a cell that runs `net`. Damage (a truncated, corrupt, missing or repeated record,
 /// or one that names what the net does not have) is an error naming the file and the record, unless
 /// `resume_intact`: then the image ends at the last intact record before the damage, and `damage` says what.
-JournalReadResult read_journal(const std::string& path, const CompiledNet& net, bool resume_intact);
+JournalReadResult read_journal(const std::string& path, const net::CompiledNet& net, bool resume_intact);
 
 /// The net file journal `path` was written for (its first record's), or "" when it cannot be read.
 std::string journal_net_file(const std::string& path);
 
 /// The identity of a net for a journal: a hash of its place, transition and signal names.
-std::string journal_net_identity(const CompiledNet& net);
+std::string journal_net_identity(const net::CompiledNet& net);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -21,7 +21,7 @@
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/engine/engine.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 namespace detail {
 class StateCodec;
@@ -34,26 +34,26 @@ class JournalWriter {
  public:
   /// Starts journal `path` for a fresh run (an existing file is renamed to PATH.old first) with its first state.
   static std::unique_ptr<JournalWriter> start(const std::string& path, const JournalSyncPolicy& policy,
-                                              std::shared_ptr<const CompiledNet> net, const std::string& cell,
+                                              std::shared_ptr<const net::CompiledNet> net, const std::string& cell,
                                               std::int64_t clock_origin_ns, double time_scale,
-                                              const EngineState& initial, std::string& error);
+                                              const engine::EngineState& initial, std::string& error);
   /// Continues journal `path` after `image` with a `resume` record; damage past the image's intact records is
   /// cut off (the whole damaged file is kept as PATH.damaged).
   static std::unique_ptr<JournalWriter> resume(const std::string& path, const JournalSyncPolicy& policy,
-                                               std::shared_ptr<const CompiledNet> net, const JournalImage& image,
+                                               std::shared_ptr<const net::CompiledNet> net, const JournalImage& image,
                                                std::string& error);
   ~JournalWriter();
   JournalWriter(const JournalWriter&) = delete;
   JournalWriter& operator=(const JournalWriter&) = delete;
 
   /// Transition `t` fired; `marked_actions` are the action places it marked, whose commands follow.
-  void fired(TransitionId t, const EngineState& after, std::span<const PlaceId> marked_actions);
+  void fired(net::TransitionId t, const engine::EngineState& after, std::span<const net::PlaceId> marked_actions);
   /// Command `seq` of `place` is about to go to `device`: forced to disk whatever the policy (write-ahead).
-  void command_sent(PlaceId place, std::uint64_t seq, const std::string& device, const EngineState& after);
+  void command_sent(net::PlaceId place, std::uint64_t seq, const std::string& device, const engine::EngineState& after);
   /// Anything else changed (a status, a signal, an alarm, an acknowledgement); `alarms` counts raised alarms.
-  void changed(const EngineState& after, std::uint64_t alarms);
+  void changed(const engine::EngineState& after, std::uint64_t alarms);
   /// The cell stops in order.
-  void stopped(const EngineState& last);
+  void stopped(const engine::EngineState& last);
   /// Batch policy: forces the records to disk once batch_ms have passed since the oldest unforced one.
   void tick();
   /// Why writing failed ("" while it works); after a failure nothing more is written.
@@ -62,16 +62,16 @@ class JournalWriter {
   [[nodiscard]] std::uint64_t next_seq() const { return seq_; }
 
  private:
-  JournalWriter(std::string path, int fd, const JournalSyncPolicy& policy, std::shared_ptr<const CompiledNet> net);
-  void append(const std::string& kind, const EngineState& after, nlohmann::json extra, bool force_sync);
+  JournalWriter(std::string path, int fd, const JournalSyncPolicy& policy, std::shared_ptr<const net::CompiledNet> net);
+  void append(const std::string& kind, const engine::EngineState& after, nlohmann::json extra, bool force_sync);
   void sync();
 
   std::string path_;
   int fd_ = -1;
   JournalSyncPolicy policy_;
-  std::shared_ptr<const CompiledNet> net_;
+  std::shared_ptr<const net::CompiledNet> net_;
   std::unique_ptr<detail::StateCodec> codec_;
-  EngineState last_;
+  engine::EngineState last_;
   std::uint64_t seq_ = 0;
   std::uint64_t alarms_ = 0;
   std::uint32_t unsynced_ = 0;
@@ -79,4 +79,4 @@ class JournalWriter {
   std::string failure_;
 };
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -9,7 +9,7 @@
 
 #include "cellnet/runtime/cell_config.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// What `cellnet run` was asked.
 struct RunOptions {
@@ -49,4 +49,4 @@ int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& 
 int run_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
                    std::ostream& log, std::ostream& err);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

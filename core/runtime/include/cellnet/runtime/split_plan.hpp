@@ -12,7 +12,7 @@
 #include "cellnet/analysis/decomposition.hpp"
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// One gate a controller reads that another owns: a `place:` or status gate of a mirror place, or a signal of a
 /// device another controller hosts. Its index in SplitPlan::links numbers it on the wire.
@@ -25,7 +25,7 @@ struct SplitLink {
 /// What one controller's supervisor runs.
 struct SplitPart {
   std::string controller;
-  Net net;                           ///< its part of the decomposed net (mirrors included)
+  net::Net net;                           ///< its part of the decomposed net (mirrors included)
   std::vector<std::string> devices;  ///< the cell's devices it hosts, in the configuration's order
 };
 
@@ -47,11 +47,11 @@ struct SplitPlanResult {
 /// to the controller whose action places command it; a device no action names goes to the first controller that
 /// reads its signals (else the first). Refused when the net cannot be split, a device serves two controllers,
 /// or there are more controllers than a gate board holds.
-SplitPlanResult plan_split(const CellConfig& config, const Net& net);
+SplitPlanResult plan_split(const CellConfig& config, const net::Net& net);
 
 /// A cell's net and its split.
 struct LoadedSplit {
-  Net net;
+  net::Net net;
   SplitPlan plan;
 };
 
@@ -61,4 +61,4 @@ std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& er
 /// The name of one part's cell, `CELL.CONTROLLER` (its segment is ipc::segment_name(CELL, CONTROLLER)).
 std::string part_cell_name(const std::string& cell, const std::string& controller);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

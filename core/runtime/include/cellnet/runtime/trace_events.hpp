@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace cellnet::core {
+namespace cellnet::runtime {
 
 /// Kinds of the events the supervisor writes to the cell's trace ring (ipc::TraceEvent::kind).
 enum class TraceKind : std::uint32_t {
@@ -22,4 +22,4 @@ enum class TraceKind : std::uint32_t {
   HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
 };
 
-}  // namespace cellnet::core
+}  // namespace cellnet::runtime

@@ -4,7 +4,7 @@
 #define LTTNG_UST_TRACEPOINT_PROVIDER cellnet
 
 #undef LTTNG_UST_TRACEPOINT_INCLUDE
-#define LTTNG_UST_TRACEPOINT_INCLUDE "lttng/cellnet_tracepoints.h"
+#define LTTNG_UST_TRACEPOINT_INCLUDE "trace/lttng/cellnet_tracepoints.h"
 
 #if !defined(CELLNET_TRACEPOINTS_H) || defined(LTTNG_UST_TRACEPOINT_HEADER_MULTI_READ)
 #define CELLNET_TRACEPOINTS_H

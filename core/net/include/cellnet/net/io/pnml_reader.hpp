@@ -6,7 +6,7 @@
 
 #include "cellnet/net/load_result.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// Parses a PNML document (P/T nets, nested pages); `file` names it in messages. Never throws.
 /// Side loops with equal weights become read arcs. The net is `semantics: pt` unless its toolspecific says ce.
@@ -15,4 +15,4 @@ LoadResult parse_pnml(std::string_view text, const std::string& file);
 /// Reads and parses one `.pnml` file; no validation, no expansion.
 LoadResult read_pnml_file(const std::string& path);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

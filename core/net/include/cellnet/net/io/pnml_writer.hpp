@@ -5,11 +5,11 @@
 
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// Writes a net as PNML: P/T structure any tool reads, read arcs as side loops, gates, capacities and actions
 /// in a toolspecific block. parse_pnml(to_pnml(net)) gives back the same net. File paths inside (programs,
 /// positions, subnets) are written relative to `output_file`'s directory (empty: the current directory).
 std::string to_pnml(const Net& net, const std::string& output_file = {});
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -5,9 +5,9 @@
 
 #include "cellnet/net/compiled_net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// The paper's tabular form: places, transitions with input/output/read masks and gates, signals, actions.
 std::string to_table(const CompiledNet& net);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

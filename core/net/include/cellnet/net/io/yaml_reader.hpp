@@ -6,9 +6,9 @@
 
 #include "cellnet/net/load_result.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// Parses one YAML net text without expanding macros or validating references; `file` names it in messages.
 LoadResult parse_net_yaml(std::string_view text, const std::string& file);
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

@@ -5,10 +5,10 @@
 
 #include "cellnet/net/net.hpp"
 
-namespace cellnet::core {
+namespace cellnet::net {
 
 /// The net in the YAML net format. File paths inside are written relative to `output_file`'s directory
 /// (empty: relative to the current directory), so the written file reads back to the same net.
 std::string to_yaml(const Net& net, const std::string& output_file = {});
 
-}  // namespace cellnet::core
+}  // namespace cellnet::net

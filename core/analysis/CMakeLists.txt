@@ -1,0 +1,12 @@
+# Reachability, properties, structure, decomposition and composition. Never uses the engine.
+cellnet_add_core_library(analysis
+  SOURCES
+    src/state_space.cpp
+    src/analysis.cpp
+    src/report.cpp
+    src/structural.cpp
+    src/decomposition.cpp
+    src/composition.cpp
+    src/equivalence.cpp
+  PUBLIC cellnet::net
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)

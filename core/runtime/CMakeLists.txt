@@ -1,0 +1,41 @@
+# A running cell: its configuration, the supervisor's parts, the journal, device hosting, split cells, the trace.
+# The only core library that uses ipc, the plugin host, processes and sockets.
+cellnet_add_core_library(runtime
+  SOURCES
+    src/config/cell_config.cpp
+    src/journal/journal_reader.cpp
+    src/journal/journal_writer.cpp
+    src/journal/journal_record.cpp
+    src/supervisor/supervisor.cpp
+    src/supervisor/hot_reload.cpp
+    src/supervisor/device_reports.cpp
+    src/supervisor/live_ops.cpp
+    src/supervisor/cell_variables.cpp
+    src/device/device_host.cpp
+    src/device/device_main.cpp
+    src/split/split_plan.cpp
+    src/split/gate_exchange.cpp
+    src/split/split_launcher.cpp
+  PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
+  PRIVATE cellnet::ipc cellnet::plugin_host yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+
+# LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The provider is
+# compiled into the runtime, so it is never unloaded while a session refers to it.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(LTTNG_UST QUIET IMPORTED_TARGET lttng-ust)
+endif()
+option(CELLNET_WITH_LTTNG "Emit LTTng-UST tracepoints for firings, commands and statuses" ${LTTNG_UST_FOUND})
+if(CELLNET_WITH_LTTNG)
+  if(NOT LTTNG_UST_FOUND)
+    message(FATAL_ERROR "CELLNET_WITH_LTTNG is on but lttng-ust was not found (Debian: liblttng-ust-dev)")
+  endif()
+  # C, and without cellnet_warnings: the project's C++ warning set does not apply to C, and the provider macros
+  # are LTTng's code, not ours.
+  add_library(cellnet_lttng_probes OBJECT src/trace/lttng/lttng_probes.c)
+  target_include_directories(cellnet_lttng_probes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(cellnet_lttng_probes PRIVATE PkgConfig::LTTNG_UST)
+  target_sources(cellnet_runtime PRIVATE $<TARGET_OBJECTS:cellnet_lttng_probes>)
+  target_compile_definitions(cellnet_runtime PRIVATE CELLNET_WITH_LTTNG)
+  target_link_libraries(cellnet_runtime PRIVATE PkgConfig::LTTNG_UST ${CMAKE_DL_LIBS})
+endif()

@@ -1,4 +1,0 @@
-# The robot language, the arm's control laws, the hand, and the arm and hand plugins in a real cell.
-cellnet_add_test_binary(test_arm arm cellnet_arm_control cellnet_hand_sim cellnet::robot_language)
-target_compile_definitions(test_arm PRIVATE CELLNET_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
-add_dependencies(test_arm cellnet_arm cellnet_hand cellnet)

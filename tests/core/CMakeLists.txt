@@ -1,2 +1,0 @@
-# Every tests/core/test_*.cpp goes into one binary, so adding a test file needs no edit here.
-cellnet_add_test_binary(test_core core cellnet::core)
