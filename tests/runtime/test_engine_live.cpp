@@ -2,6 +2,8 @@
 // (hot reload), and what a reload must refuse.
 #include <gtest/gtest.h>
 
+#include "cellnet/base/hash.hpp"
+#include "cellnet/net/identity.hpp"
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
 #include "net_text.hpp"
@@ -195,9 +197,9 @@ TEST(Reload, ContentHashIgnoresFormattingButNotContent) {
   const auto b = test::net_from_text(
       "# the same net\nplaces:\n  - {id: a, tokens: 1}\n  - b\ntransitions:\n  - {id: t, in: [a], out: [b]}\n");
   const auto c = test::net_from_text("places: [{id: a, tokens: 1}, b]\ntransitions: [{id: u, in: [a], out: [b]}]\n");
-  EXPECT_EQ(content_hash(a), content_hash(b));
-  EXPECT_NE(content_hash(a), content_hash(c));
-  EXPECT_EQ(hash_text(0x1234).size(), 16U);
+  EXPECT_EQ(net::content_hash(a), net::content_hash(b));
+  EXPECT_NE(net::content_hash(a), net::content_hash(c));
+  EXPECT_EQ(base::to_hex(0x1234).size(), 16U);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cellnet/runtime/hot_reload.hpp"
+#include "cellnet/base/hash.hpp"
 #include "cellnet/runtime/trace_events.hpp"
 
 namespace cellnet::cli {
@@ -166,8 +167,8 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
     case TraceKind::RELOAD:
       j["type"] = "reload";
       j["generation"] = e.subject;
-      j["old_hash"] = runtime::hash_text(e.values[0]);
-      j["new_hash"] = runtime::hash_text(e.values[1]);
+      j["old_hash"] = base::to_hex(e.values[0]);
+      j["new_hash"] = base::to_hex(e.values[1]);
       j["places"] = e.values[2];
       j["transitions"] = e.values[3];
       break;

@@ -1,9 +1,10 @@
 #include "trace_record.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
+
+#include "cellnet/base/hash.hpp"
 
 namespace cellnet::cli {
 
@@ -12,14 +13,8 @@ using nlohmann::json;
 std::string file_hash(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";
-  std::uint64_t hash = 0xCBF29CE484222325ULL;
-  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
-    hash ^= static_cast<unsigned char>(*it);
-    hash *= 0x100000001B3ULL;
-  }
-  char text[32];
-  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
-  return text;
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return "fnv1a64:" + base::to_hex(base::fnv1a64(bytes));
 }
 
 json record_header(const NetTables& tables, std::uint64_t start_event) {

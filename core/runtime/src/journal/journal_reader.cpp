@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "journal/journal_record.hpp"
+#include "cellnet/base/hash.hpp"
+#include "cellnet/net/identity.hpp"
 #include "cellnet/runtime/journal_reader.hpp"
 #include "cellnet/runtime/journal_writer.hpp"
 
@@ -66,23 +68,6 @@ std::string journal_net_file(const std::string& path) {
   return record.value("net", "");
 }
 
-std::string journal_net_identity(const net::CompiledNet& net) {
-  std::uint64_t hash = 0xCBF29CE484222325ULL;
-  auto mix = [&](const std::string& s) {
-    for (const char c : s) {
-      hash ^= static_cast<unsigned char>(c);
-      hash *= 0x100000001B3ULL;
-    }
-    hash ^= 0xFF;  // a separator, so that ("ab", "c") and ("a", "bc") differ
-    hash *= 0x100000001B3ULL;
-  };
-  for (const auto& p : net.place_ids) mix("p" + p);
-  for (const auto& t : net.transition_ids) mix("t" + t);
-  for (const auto& s : net.signals) mix("s" + s.name);
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
 
 JournalReadResult read_journal(const std::string& path, const net::CompiledNet& net, bool resume_intact) {
   std::ifstream in(path, std::ios::binary);
@@ -138,7 +123,7 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
         return {std::nullopt, where + " is not the start of a journal of this cellnet (format " +
                                   std::to_string(detail::JOURNAL_FORMAT) + ")"};
       }
-      if (record.value("net_id", "") != journal_net_identity(net)) {
+      if (record.value("net_id", "") != base::to_hex(net::structure_hash(net))) {
         // Not damage: resuming another net's marking would be wrong whatever the flags say.
         return {std::nullopt, where + ": the journal was written for another net (" + record.value("net", "?") +
                                   "), not for " + net.file + ": resume needs the net the journal was written for"};

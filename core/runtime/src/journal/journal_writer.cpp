@@ -8,6 +8,8 @@
 #include <time.h>
 
 #include "journal/journal_record.hpp"
+#include "cellnet/base/hash.hpp"
+#include "cellnet/net/identity.hpp"
 #include "cellnet/runtime/journal_reader.hpp"
 #include "cellnet/runtime/journal_writer.hpp"
 
@@ -72,7 +74,7 @@ std::unique_ptr<JournalWriter> JournalWriter::start(const std::string& path, con
   std::unique_ptr<JournalWriter> writer(new JournalWriter(path, fd, policy, net));
   writer->last_ = detail::empty_state(*net);
   json header = {{"format", detail::JOURNAL_FORMAT},   {"cell", cell},
-                 {"net", net->file},                   {"net_id", journal_net_identity(*net)},
+                 {"net", net->file},                   {"net_id", base::to_hex(net::structure_hash(*net))},
                  {"clock_origin_ns", clock_origin_ns}, {"time_scale", time_scale},
                  {"pid", ::getpid()}};
   writer->append("start", initial, std::move(header), true);

@@ -26,21 +26,6 @@ std::string sequence_text(const std::vector<std::string>& transitions) {
 
 }  // namespace
 
-std::uint64_t content_hash(const net::Net& net) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char c : to_yaml(net)) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
-std::string hash_text(std::uint64_t hash) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
-
 std::vector<std::string> reload_refusals(const engine::Engine& running, const net::CompiledNet& next) {
   const net::CompiledNet& now = running.net();
   std::vector<std::string> out;

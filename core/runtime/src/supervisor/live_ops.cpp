@@ -97,7 +97,7 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   if (auto missing = unknown_devices(*out.net, cell, devices); !missing.empty()) {
     throw ipc::ControlError("refused", join(missing));
   }
-  out.identity = NetIdentity{out.net->name, path, content_hash(*loaded.net), 0};
+  out.identity = NetIdentity{out.net->name, path, net::content_hash(*loaded.net), 0};
   out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES);
   if (!out.analysis.refusals.empty()) {
     if (!force) {

@@ -29,6 +29,7 @@
 #include <utility>
 
 #include "cellnet/engine/engine.hpp"
+#include "cellnet/base/hash.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/runtime/split_plan.hpp"
@@ -201,7 +202,7 @@ class Supervisor final : public engine::EngineObserver {
     if (part_) {
       const net::Net& mine = part_->plan.parts[part_->me].net;
       net_ = compile(mine);
-      identity_ = NetIdentity{net_->name, net_file, content_hash(mine), 0};
+      identity_ = NetIdentity{net_->name, net_file, net::content_hash(mine), 0};
     } else {
       auto loaded = net::load_net(net_file);
       if (!loaded.ok()) {
@@ -209,7 +210,7 @@ class Supervisor final : public engine::EngineObserver {
         return false;
       }
       net_ = compile(*loaded.net);
-      identity_ = NetIdentity{net_->name, net_file, content_hash(*loaded.net), 0};
+      identity_ = NetIdentity{net_->name, net_file, net::content_hash(*loaded.net), 0};
     }
     bind_actions();
     bool ok = true;
@@ -863,7 +864,7 @@ class Supervisor final : public engine::EngineObserver {
             {"net",
              {{"name", identity_.name},
               {"file", identity_.file},
-              {"hash", hash_text(identity_.hash)},
+              {"hash", base::to_hex(identity_.hash)},
               {"generation", identity_.generation}}},
             {"marking", marking},
             {"devices", devices},
@@ -1064,11 +1065,11 @@ class Supervisor final : public engine::EngineObserver {
     trace(TraceKind::RELOAD, static_cast<std::uint32_t>(identity_.generation),
           {old.hash, identity_.hash, net_->place_count(), net_->transition_count()});
     log_ << stamp() << "RELOAD generation " << identity_.generation << ": net " << old.name << " ("
-         << hash_text(old.hash) << ") -> " << identity_.name << " (" << hash_text(identity_.hash) << ") from "
+         << base::to_hex(old.hash) << ") -> " << identity_.name << " (" << base::to_hex(identity_.hash) << ") from "
          << identity_.file << "\n";
     return json{{"generation", identity_.generation},
-                {"old", {{"name", old.name}, {"hash", hash_text(old.hash)}}},
-                {"new", {{"name", identity_.name}, {"hash", hash_text(identity_.hash)}, {"file", identity_.file}}},
+                {"old", {{"name", old.name}, {"hash", base::to_hex(old.hash)}}},
+                {"new", {{"name", identity_.name}, {"hash", base::to_hex(identity_.hash)}, {"file", identity_.file}}},
                 {"states", prepared.analysis.states},
                 {"partial", prepared.analysis.partial},
                 {"warnings", prepared.warnings}};
@@ -1110,7 +1111,7 @@ class Supervisor final : public engine::EngineObserver {
             {"net",
              {{"name", net_->name},
               {"file", std::filesystem::absolute(net_->file).string()},
-              {"hash", hash_text(identity_.hash)},
+              {"hash", base::to_hex(identity_.hash)},
               {"generation", identity_.generation}}},
             {"config", std::filesystem::absolute(config_.file).string()},
             {"samples", reports_.samples_json()},

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/identity.hpp"
 #include "cellnet/engine/engine.hpp"
 
 namespace cellnet::runtime {
@@ -15,15 +16,9 @@ namespace cellnet::runtime {
 struct NetIdentity {
   std::string name;
   std::string file;
-  std::uint64_t hash = 0;        ///< content_hash() of the flat net
+  std::uint64_t hash = 0;        ///< net::content_hash() of the flat net
   std::uint64_t generation = 0;  ///< 0 for the net the cell started with, +1 per reload
 };
-
-/// A content hash of a flat net (FNV-1a over its YAML form): formatting and comments do not change it.
-std::uint64_t content_hash(const net::Net& net);
-
-/// A hash as 16 hex digits.
-std::string hash_text(std::uint64_t hash);
 
 /// Why `next` cannot take over from `running` without dropping something: a marked place it lacks or cannot
 /// hold, a running command whose place it does not bind to the same device, a forced signal it lacks. Each

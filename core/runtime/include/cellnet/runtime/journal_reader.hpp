@@ -45,7 +45,4 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
 /// The net file journal `path` was written for (its first record's), or "" when it cannot be read.
 std::string journal_net_file(const std::string& path);
 
-/// The identity of a net for a journal: a hash of its place, transition and signal names.
-std::string journal_net_identity(const net::CompiledNet& net);
-
 }  // namespace cellnet::runtime
