@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "cellnet/net/identity.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/plugin/plugin_library.hpp"
 
@@ -17,7 +18,7 @@ bool check_net(Cell& cell) {
   const std::string net_file = cell.journal.net_file(cell.options.resume);
   if (cell.part) {
     cell.net = net::compile(*cell.part->net);
-    cell.identity = NetIdentity{cell.net->name, net_file, content_hash(*cell.part->net), 0};
+    cell.identity = NetIdentity{cell.net->name, net_file, net::content_hash(*cell.part->net), 0};
   } else {
     auto loaded = net::load_net(net_file);
     if (!loaded.ok()) {
@@ -25,7 +26,7 @@ bool check_net(Cell& cell) {
       return false;
     }
     cell.net = net::compile(*loaded.net);
-    cell.identity = NetIdentity{cell.net->name, net_file, content_hash(*loaded.net), 0};
+    cell.identity = NetIdentity{cell.net->name, net_file, net::content_hash(*loaded.net), 0};
   }
   bool ok = true;
   // A part's mirror places keep the actions of devices other controllers host.

@@ -7,6 +7,7 @@
 #include <future>
 #include <memory>
 
+#include "cellnet/base/hash.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 
@@ -143,7 +144,7 @@ json ControlVerbs::status_json() const {
   }
   const NetIdentity& id = cell_.identity;
   return {{"cell", cell_.config.cell},
-          {"net", {{"name", id.name}, {"file", id.file}, {"hash", hash_text(id.hash)}, {"generation", id.generation}}},
+          {"net", {{"name", id.name}, {"file", id.file}, {"hash", base::to_hex(id.hash)}, {"generation", id.generation}}},
           {"marking", marking},
           {"devices", devices},
           {"alarms", alarms},
@@ -318,7 +319,7 @@ json ControlVerbs::net_json() const {
           {"net",
            {{"name", net.name},
             {"file", std::filesystem::absolute(net.file).string()},
-            {"hash", hash_text(cell_.identity.hash)},
+            {"hash", base::to_hex(cell_.identity.hash)},
             {"generation", cell_.identity.generation}}},
           {"config", std::filesystem::absolute(cell_.config.file).string()},
           {"samples", cell_.router->reports().samples_json()},

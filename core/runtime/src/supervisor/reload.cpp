@@ -3,6 +3,7 @@
 
 #include <cassert>
 
+#include "cellnet/base/hash.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/net/load.hpp"
 
@@ -36,7 +37,7 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   if (auto missing = unknown_devices(*out.net, cell, devices); !missing.empty()) {
     throw ipc::ControlError("refused", join(missing));
   }
-  out.identity = NetIdentity{out.net->name, path, content_hash(*loaded.net), 0};
+  out.identity = NetIdentity{out.net->name, path, net::content_hash(*loaded.net), 0};
   out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES);
   if (!out.analysis.refusals.empty()) {
     if (!force) {
@@ -74,11 +75,11 @@ json swap_net(Cell& cell, const PreparedReload& prepared) {
   const NetIdentity& now = cell.identity;
   cell.trace->write(TraceKind::RELOAD, static_cast<std::uint32_t>(now.generation),
                     {old.hash, now.hash, cell.net->place_count(), cell.net->transition_count()});
-  cell.log.line() << "RELOAD generation " << now.generation << ": net " << old.name << " (" << hash_text(old.hash)
-                  << ") -> " << now.name << " (" << hash_text(now.hash) << ") from " << now.file << "\n";
+  cell.log.line() << "RELOAD generation " << now.generation << ": net " << old.name << " (" << base::to_hex(old.hash)
+                  << ") -> " << now.name << " (" << base::to_hex(now.hash) << ") from " << now.file << "\n";
   return json{{"generation", now.generation},
-              {"old", {{"name", old.name}, {"hash", hash_text(old.hash)}}},
-              {"new", {{"name", now.name}, {"hash", hash_text(now.hash)}, {"file", now.file}}},
+              {"old", {{"name", old.name}, {"hash", base::to_hex(old.hash)}}},
+              {"new", {{"name", now.name}, {"hash", base::to_hex(now.hash)}, {"file", now.file}}},
               {"states", prepared.analysis.states},
               {"partial", prepared.analysis.partial},
               {"warnings", prepared.warnings}};
