@@ -80,6 +80,8 @@ class DeviceHost {
   [[nodiscard]] std::uint64_t signals_dropped() const { return signals_dropped_.load(); }
   /// Samples refused for a name or a value count too large for the wire.
   [[nodiscard]] std::uint64_t samples_dropped() const { return samples_dropped_.load(); }
+  /// Messages dropped because the engine drained nothing within the back-pressure limit.
+  [[nodiscard]] std::uint64_t messages_dropped() const { return messages_dropped_.load(); }
   /// Why the thread ended early ("" while it runs or after a clean stop).
   [[nodiscard]] std::string failure() const;
 
@@ -114,6 +116,7 @@ class DeviceHost {
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> signals_dropped_{0};
   std::atomic<std::uint64_t> samples_dropped_{0};
+  std::atomic<std::uint64_t> messages_dropped_{0};  ///< messages a full to_engine ring made us drop
   std::chrono::milliseconds follow_limit_{0};  ///< 0: an in-process device, which shares its supervisor's fate
   bool halted_ = false;                        ///< stop() was called for the supervisor's silence
   std::uint64_t attaches_ = 0;
