@@ -58,7 +58,8 @@ if(NOT CELLNET_ENABLE_FUZZ)
   target_include_directories(cellnet_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(cellnet_runtime
     PUBLIC cellnet_core
-    PRIVATE cellnet_ipc cellnet_plugin_host nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:cellnet_warnings>)
+    PRIVATE cellnet_ipc cellnet_plugin_host cellnet_sim_world nlohmann_json::nlohmann_json Threads::Threads
+            $<BUILD_INTERFACE:cellnet_warnings>)
   set_target_properties(cellnet_runtime PROPERTIES EXPORT_NAME runtime)
   # LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The
   # provider is compiled into the runtime, so it is never unloaded while a session refers to it.

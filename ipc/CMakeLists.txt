@@ -1,7 +1,9 @@
 add_library(cellnet_ipc
   src/wait_policy.cpp
   src/message.cpp
+  src/names.cpp
   src/cell_segment.cpp
+  src/endpoint.cpp
   src/control_socket.cpp
   src/gate_transport.cpp
 )

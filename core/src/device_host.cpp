@@ -10,6 +10,8 @@
 #include <iostream>
 #include <vector>
 
+#include "cellnet/ipc/names.hpp"
+
 namespace cellnet::core::detail {
 namespace {
 
@@ -30,13 +32,14 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
       clock_(clock),
       step_period_(static_cast<std::int64_t>(step_period_s * 1e6)) {
   host_.context = this;
-  host_.emit_status = [](void* c, std::uint64_t seq, cellnet_status_kind kind, double progress, const char*) {
+  host_.emit_status = [](void* c, std::uint64_t seq, cellnet_status_kind kind, double progress, const char* message) {
     ipc::Status status;
-    status.command_id = static_cast<std::uint32_t>(seq);
+    status.command_id = seq;
     status.kind = kind == CELLNET_STATUS_DONE     ? ipc::StatusKind::DONE
                   : kind == CELLNET_STATUS_FAILED ? ipc::StatusKind::FAILED
                                                   : ipc::StatusKind::PROGRESS;
     status.progress = static_cast<float>(progress);
+    status.message = message ? message : "";  // the encoder cuts it to what the wire carries
     self(c)->push(status);
   };
   host_.emit_signal = [](void* c, const char* signal, double value) {
@@ -44,19 +47,19 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
     // A device names its signals locally; the supervisor looks up DEVICE.NAME in the net it runs now.
     const std::string_view local = signal ? signal : "";
     if (local.empty() || local.size() > ipc::max_command_name) {
-      host.signals_dropped_.fetch_add(1);
+      host.record().signals_dropped.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    host.push(ipc::Signal{0, ipc::SignalKind::NUMBER, value, local});
+    host.push(ipc::Signal{ipc::SignalKind::NUMBER, value, local});
   };
   host_.emit_sample = [](void* c, const char* sample, const double* values, std::size_t count) {
     DeviceHost& host = *self(c);
     const std::string_view sample_name = sample ? sample : "";
     if (sample_name.size() > ipc::max_sample_name || count > ipc::max_sample_values || (values == nullptr && count > 0)) {
-      host.samples_dropped_.fetch_add(1);
+      host.record().samples_dropped.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    host.push(ipc::Sample{0, ipc::monotonic_ns(), std::span<const double>(values, count), sample_name});
+    host.push(ipc::Sample{ipc::monotonic_ns(), std::span<const double>(values, count), sample_name});
   };
   host_.read_variable = [](void* c, const char* variable, double* values, std::size_t count) -> int {
     DeviceHost& host = *self(c);
@@ -145,7 +148,7 @@ void DeviceHost::push(const ipc::Message& message) {
     // Kept for a supervisor that takes over: a device running several commands at once can name only its
     // last one when asked, so the ends of the others must not be lost. Without a supervisor no command
     // starts, so the few that end meanwhile fit.
-    recent_statuses_.push_back(*status);
+    recent_statuses_.push_back({status->command_id, status->kind, std::string(ipc::status_message_prefix(status->message))});
     if (recent_statuses_.size() > RECENT_STATUSES) recent_statuses_.pop_front();
   }
   // Without a supervisor, statuses are kept above and signals by last_signal_; nothing else would reach anyone.
@@ -176,7 +179,7 @@ void DeviceHost::serve(const ipc::Command& command) {
   const cellnet_command c{command.command_id, place.c_str(),     name.c_str(),  program.c_str(),
                           positions.c_str(),  params.data(), params.size()};
   if (library_->api().take_command(device_, &c) != CELLNET_OK) {
-    push(ipc::Status{command.command_id, ipc::StatusKind::FAILED, 1, 0.0F});
+    push(ipc::Status{command.command_id, ipc::StatusKind::FAILED, 0.0F, "the device refused the command"});
   }
 }
 
@@ -229,9 +232,9 @@ void DeviceHost::send_kept() {
   // The rings are new: the engine hears every signal's latest value (also those raised in activate(), before
   // the first attach) and, before the answer about the last command, the last ends of commands.
   for (const auto& [name, value] : last_signal_) {
-    (void)ipc::send(handle_->to_engine(), ipc::Signal{0, ipc::SignalKind::NUMBER, value, name});
+    (void)ipc::send(handle_->to_engine(), ipc::Signal{ipc::SignalKind::NUMBER, value, name});
   }
-  for (const auto& status : recent_statuses_) (void)ipc::send(handle_->to_engine(), status);
+  for (const auto& kept : recent_statuses_) (void)ipc::send(handle_->to_engine(), kept.status());
   segment_.layout().engine_doorbell.ring();
 }
 
@@ -243,7 +246,7 @@ bool DeviceHost::cell_gone() {
   // supervisor will take ours over again.
   struct stat named {};
   struct stat ours {};
-  if (::stat(("/dev/shm/" + segment_.name()).c_str(), &named) != 0) return true;
+  if (::stat(ipc::segment_path(segment_.name()).c_str(), &named) != 0) return true;
   return ::fstat(segment_.fd(), &ours) == 0 && (named.st_ino != ours.st_ino || named.st_dev != ours.st_dev);
 }
 
@@ -279,9 +282,10 @@ void DeviceHost::loop() {
     while (handle_ && ipc::receive(handle_->to_device(), *frame, decoder, message) == ipc::ReceiveStatus::OK) {
       if (const auto* command = std::get_if<ipc::Command>(&message)) {
         serve(*command);
-      } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
-        if (signal->signal_id == STOP_SIGNAL_ID) api.stop(device_);
-        if (signal->signal_id == LAST_COMMAND_SIGNAL_ID) answer_last_command();
+      } else if (std::holds_alternative<ipc::Stop>(message)) {
+        api.stop(device_);
+      } else if (std::holds_alternative<ipc::AskLastCommand>(message)) {
+        answer_last_command();
       }
     }
     if (api.step(device_, clock_.now()) == CELLNET_ERROR) {

@@ -9,6 +9,7 @@
 #include "cellnet/plugin/plugin_library.hpp"
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "detail/device_host.hpp"
 
 namespace cellnet::core {

@@ -22,6 +22,8 @@
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "cellnet/sim/world.hpp"
 #include "detail/cell_variables.hpp"
 
 namespace cellnet::core {
@@ -161,7 +163,7 @@ class SplitLauncher {
       err_ << config_.file << ": cell '" << config_.cell << "': " << board.error().message << "\n";
       return false;
     }
-    ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
+    sim::remove_world(config_.cell);
     return true;
   }
 

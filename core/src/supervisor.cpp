@@ -34,6 +34,8 @@
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/core/split_cell.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "cellnet/sim/world.hpp"
 #include "detail/cell_variables.hpp"
 #include "detail/device_host.hpp"
 #include "detail/device_reports.hpp"
@@ -113,18 +115,17 @@ class Supervisor final : public EngineObserver {
   void on_command(const CommandEvent& e) override {
     const ActionBinding& action = net_->actions[e.action];
     const std::size_t device = device_of_action_[e.action];
-    const auto id = static_cast<std::uint32_t>(e.command_seq);
     if (options_.log_commands) {
       log_ << stamp() << "command " << e.command_seq << " to " << action.device << ": " << action.command << " (place "
            << net_->place_ids[e.place] << ")\n";
     }
-    commands_[id] = Running{e.place, device, e.command_seq};
+    commands_[e.command_seq] = Running{e.place, device, e.command_seq};
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
     detail::lttng_command(config_.cell, net_->place_ids[e.place], action.device, action.command, e.command_seq);
     // Write-ahead: a command no journal knows of never reaches a device, so a resume never sends one twice.
     if (journal_) journal_->command_sent(e.place, e.command_seq, action.device, engine_->state());
-    send_command(device, id, e.place);
+    send_command(device, e.command_seq, e.place);
   }
 
   void on_signal(const SignalEvent& e) override {
@@ -138,7 +139,11 @@ class Supervisor final : public EngineObserver {
     trace(TraceKind::ALARM, e.signal, {e.place});
     const std::string& name = net_->signals[e.signal].name;
     const bool handled = !net_->signal_touches[e.signal].empty();
-    log_ << stamp() << "ALARM " << name << " (place " << net_->place_ids[e.place] << ")"
+    // report_end() raises a failed:PLACE through the engine, which calls back here: its message is the device's.
+    std::string& message = alarm_messages_[name];
+    message = ending_message_;
+    log_ << stamp() << "ALARM " << name << " (place " << net_->place_ids[e.place]
+         << (message.empty() ? "" : ", reason: " + message) << ")"
          << (handled ? "" : ": no transition of the net handles it") << "\n";
     if (!handled) unhandled_alarms_.push_back(name);
     // Paper Fig. 19: once the net handles an alarm, every active controller is told to stop.
@@ -183,6 +188,35 @@ class Supervisor final : public EngineObserver {
     std::size_t i = 0;
     for (auto v : values) event.values[i++] = v;
     segment_->layout().trace.write(event);
+  }
+
+  /// A command's end in the trace: its message first, in STATUS_TEXT events of its seq (a tracer puts them
+  /// together and names them in the STATUS event that follows), then the STATUS event.
+  void trace_status(PlaceId place, std::uint64_t seq, bool done, std::string_view message) {
+    if (!options_.trace_ring) return;
+    message = ipc::status_message_prefix(message);
+    constexpr std::size_t chunk = STATUS_TEXT_BYTES;
+    for (std::size_t offset = 0; offset < message.size(); offset += chunk) {
+      ipc::TraceEvent event;
+      event.time_ns = ipc::monotonic_ns();
+      event.kind = static_cast<std::uint32_t>(TraceKind::STATUS_TEXT);
+      event.subject = static_cast<std::uint32_t>(offset);
+      event.values[0] = seq;
+      const std::string_view part = message.substr(offset, chunk);
+      std::memcpy(&event.values[1], part.data(), part.size());
+      segment_->layout().trace.write(event);
+    }
+    trace(TraceKind::STATUS, place, {seq, done ? 1U : 2U});
+  }
+
+  /// A running command ended, as its device said or because it can no longer say: traced, reported to the
+  /// engine, its message kept for the alarm a failure raises. The caller forgets the command.
+  void report_end(const Running& running, bool done, std::string_view message) {
+    trace_status(running.place, running.seq, done, message);
+    ending_message_.assign(message);
+    engine_->report_status(running.place, done ? CommandStatus::DONE : CommandStatus::FAILED, running.seq);
+    ending_message_.clear();
+    journal_dirty_ = true;
   }
 
   bool load() {
@@ -236,7 +270,7 @@ class Supervisor final : public EngineObserver {
     segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
     // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
     // (A split cell's launcher does it once for all its controllers.)
-    if (!options_.resume && !part_) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
+    if (!options_.resume && !part_) sim::remove_world(config_.cell);
     if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
     if (!define_variables()) return false;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
@@ -421,7 +455,7 @@ class Supervisor final : public EngineObserver {
       const std::uint64_t seq = image.engine.running_command[p];
       if (seq == 0) continue;
       const auto device = device_of_action_[static_cast<std::size_t>(net_->place_action[p])];
-      commands_[static_cast<std::uint32_t>(seq)] = Running{p, device, seq, true};
+      commands_[seq] = Running{p, device, seq, true};
     }
     commands_per_device_ = image.commands_per_device;
     alarms_ = image.alarms;
@@ -476,7 +510,7 @@ class Supervisor final : public EngineObserver {
   }
 
   /// Puts a command on its device's ring; waits out back-pressure rather than lose it.
-  void send_command(std::size_t device, std::uint32_t id, PlaceId place) {
+  void send_command(std::size_t device, std::uint64_t id, PlaceId place) {
     const auto action_index = static_cast<std::size_t>(net_->place_action[place]);
     const ActionBinding& action = net_->actions[action_index];
     auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
@@ -490,15 +524,19 @@ class Supervisor final : public EngineObserver {
     }
   }
 
+  /// Sends a device a message of the protocol (stop, a question), waiting out back-pressure for a while.
+  void send_control(ipc::EndpointId endpoint, const ipc::Message& message) {
+    auto& ring = segment_->layout().endpoints[endpoint].to_device;
+    for (int tries = 0; ipc::send(ring, message) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
+      std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
+    }
+  }
+
   /// After a device attached: ask it what became of its last command.
   void ask_last_command(ipc::EndpointId endpoint) {
     if (endpoint >= devices_.size()) return;
     devices_[endpoint].answered = false;
-    auto& ring = segment_->layout().endpoints[endpoint].to_device;
-    const ipc::Signal ask{detail::LAST_COMMAND_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
-    for (int tries = 0; ipc::send(ring, ask) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
-      std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
-    }
+    send_control(endpoint, ipc::AskLastCommand{});
   }
 
   /// The device's answer settles each command restored from the journal for it: never sent twice.
@@ -517,10 +555,7 @@ class Supervisor final : public EngineObserver {
       using Kind = detail::CommandVerdict::Kind;
       if (verdict.kind == Kind::SEND_AGAIN) send_command(device, it->first, running.place);
       if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
-        const bool done = verdict.kind == Kind::DONE;
-        trace(TraceKind::STATUS, running.place, {running.seq, done ? 1U : 2U});
-        engine_->report_status(running.place, done ? CommandStatus::DONE : CommandStatus::FAILED, running.seq);
-        journal_dirty_ = true;
+        report_end(running, verdict.kind == Kind::DONE, "device " + devices_[device].name + " " + verdict.why);
         it = commands_.erase(it);
       } else {
         ++it;
@@ -713,11 +748,9 @@ class Supervisor final : public EngineObserver {
             log_ << stamp() << "device " << d.name << " " << (done ? "finished" : "failed") << " command "
                  << it->second.seq << " meanwhile (place " << net_->place_ids[it->second.place] << ")\n";
           }
-          trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
           detail::lttng_status(config_.cell, net_->place_ids[it->second.place], it->second.seq, done);
-          engine_->report_status(it->second.place, done ? CommandStatus::DONE : CommandStatus::FAILED, it->second.seq);
+          report_end(it->second, done, status->message);
           commands_.erase(it);
-          journal_dirty_ = true;
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           // A device names its signals locally; the net that runs now knows them as DEVICE.NAME.
           signal_name_.assign(d.name).append(".").append(signal->name);
@@ -774,8 +807,7 @@ class Supervisor final : public EngineObserver {
         // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
         for (auto it = commands_.begin(); it != commands_.end();) {
           if (it->second.device == event.endpoint) {
-            trace(TraceKind::STATUS, it->second.place, {it->second.seq, 2U});  // replay needs every status
-            engine_->report_status(it->second.place, CommandStatus::FAILED, it->second.seq);
+            report_end(it->second, false, "device " + name + " lost: " + event.reason);  // replay needs every status
             it = commands_.erase(it);
           } else {
             ++it;
@@ -835,7 +867,10 @@ class Supervisor final : public EngineObserver {
     json marking = json::object();
     for (PlaceId p = 0; p < net_->place_count(); ++p) marking[net_->place_ids[p]] = engine_->marking()[p];
     json devices = json::array();
+    ipc::EndpointCounters cell_counters;
     for (std::size_t i = 0; i < devices_.size(); ++i) {
+      const ipc::EndpointCounters counters = segment_->layout().endpoints[devices_[i].endpoint].counters();
+      cell_counters += counters;
       json current = nullptr;
       for (const auto& [id, running] : commands_) {
         if (running.device == i) {
@@ -847,7 +882,8 @@ class Supervisor final : public EngineObserver {
                          {"mode", devices_[i].mode == DeviceMode::PROCESS ? "process" : "in_process"},
                          {"pid", devices_[i].pid > 0 ? devices_[i].pid : getpid()},
                          {"state", monitor_->attached(static_cast<ipc::EndpointId>(i)) ? "attached" : "lost"},
-                         {"command", current}});
+                         {"command", current},
+                         {"counters", counters_json(counters)}});
     }
     json alarms = json::array();
     for (SignalId s = 0; s < net_->signals.size(); ++s) {
@@ -855,7 +891,7 @@ class Supervisor final : public EngineObserver {
       const bool alarm_kind = info.kind == GateKind::FAILED || info.kind == GateKind::TIMEOUT ||
                               std::find_if(net_->actions.begin(), net_->actions.end(),
                                            [&](const ActionBinding& a) { return a.alarm == info.name; }) != net_->actions.end();
-      if (alarm_kind && engine_->signal(s)) alarms.push_back(info.name);
+      if (alarm_kind && engine_->signal(s)) alarms.push_back({{"name", info.name}, {"message", alarm_message(info.name)}});
     }
     return {{"cell", config_.cell},
             {"net",
@@ -868,11 +904,26 @@ class Supervisor final : public EngineObserver {
             {"alarms", alarms},
             {"forces", detail::forces_json(*engine_)},
             {"unknown_signals", unknown_signals_},
+            {"counters", counters_json(cell_counters)},
             {"firings", engine_->firings()},
             {"reports", reports_.reports_json()},
             {"samples", reports_.samples_json()},
             {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()},
             {"split", split_json()}};
+  }
+
+  /// What an endpoint (or the sum of a cell's) counted of what went wrong without stopping anything.
+  static json counters_json(const ipc::EndpointCounters& counters) {
+    return {{"signals_dropped", counters.signals_dropped},
+            {"samples_dropped", counters.samples_dropped},
+            {"malformed_frames", counters.malformed_frames},
+            {"refused_messages", counters.refused_messages}};
+  }
+
+  /// The message of a raised alarm ("" when it has none).
+  [[nodiscard]] std::string alarm_message(std::string_view alarm) const {
+    const auto it = alarm_messages_.find(alarm);
+    return it == alarm_messages_.end() ? std::string() : it->second;
   }
 
   /// For a part of a split cell: whether it is idle and how many gate messages it exchanged (the launcher sees
@@ -1169,11 +1220,7 @@ class Supervisor final : public EngineObserver {
   void stop_all_motion() {
     for (auto& d : devices_) {
       if (!monitor_->attached(d.endpoint)) continue;
-      auto& ring = segment_->layout().endpoints[d.endpoint].to_device;
-      const ipc::Signal stop{detail::STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
-      for (int tries = 0; ipc::send(ring, stop) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
-        std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
-      }
+      send_control(d.endpoint, ipc::Stop{});
     }
   }
 
@@ -1349,7 +1396,10 @@ class Supervisor final : public EngineObserver {
     reports_.print_summary(log_);
     if (exit_code == 3) {
       std::string names;
-      for (const auto& n : unhandled_alarms_) names += (names.empty() ? "" : ", ") + n;
+      for (const auto& n : unhandled_alarms_) {
+        const std::string message = alarm_message(n);
+        names += (names.empty() ? "" : ", ") + n + (message.empty() ? "" : " (reason: " + message + ")");
+      }
       log_ << "summary: unhandled alarm: " << names << "\n";
     }
   }
@@ -1380,10 +1430,14 @@ class Supervisor final : public EngineObserver {
   std::optional<JournalImage> resumed_;
   std::unique_ptr<JournalWriter> journal_;
   bool journal_dirty_ = false;
-  std::unordered_map<std::uint32_t, Running> commands_;
+  std::unordered_map<std::uint64_t, Running> commands_;  ///< by command id (the engine's command seq)
   std::map<std::string, std::uint64_t> commands_per_device_;
   std::vector<std::string> unhandled_alarms_;
   std::uint64_t alarms_ = 0;
+  /// The message of each alarm at its last raise, by name: what a device said with a failed:PLACE, "" for the
+  /// others. Shown while the alarm is raised.
+  std::map<std::string, std::string, std::less<>> alarm_messages_;
+  std::string ending_message_;  ///< while report_end() reports a failure: its message, for on_alarm()
   detail::DeviceReports reports_;
   std::uint64_t lost_devices_ = 0;
   ipc::MessageDecoder decoder_;

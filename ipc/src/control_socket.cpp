@@ -10,14 +10,14 @@
 #include <cerrno>
 #include <cstring>
 
+#include "errno_text.hpp"
+
 namespace cellnet::ipc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string errno_text(const std::string& what, int error) {
-  return what + ": " + std::strerror(error);
-}
+using detail::errno_text;
 
 bool make_address(const std::string& path, sockaddr_un& address) {
   std::memset(&address, 0, sizeof address);

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/spsc_ring.hpp"
 
 namespace cellnet::ipc {

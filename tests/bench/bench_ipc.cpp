@@ -36,6 +36,7 @@
 #endif
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 
 namespace {
 

@@ -75,7 +75,7 @@ void measure_ring_only(std::size_t count, std::vector<std::uint64_t>& latencies)
     cellnet::ipc::Message message;
     while (latencies.size() < goal) {
       while (cellnet::ipc::receive(*ring, *frame, decoder, message) == cellnet::ipc::ReceiveStatus::OK) {
-        latencies.push_back(cellnet::ipc::monotonic_ns() - std::get<cellnet::ipc::Heartbeat>(message).time_ns);
+        latencies.push_back(cellnet::ipc::monotonic_ns() - std::get<cellnet::ipc::Sample>(message).time_ns);
       }
       ring->wait_for_message(cellnet::ipc::cell_wait_policy,
                              Clock::now() + std::chrono::microseconds(static_cast<int>(step_period_s * 1e6)));
@@ -84,7 +84,7 @@ void measure_ring_only(std::size_t count, std::vector<std::uint64_t>& latencies)
   });
   while (!done) {
     std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(hold_s * 1e6)));
-    (void)cellnet::ipc::send(*ring, cellnet::ipc::Heartbeat{cellnet::ipc::monotonic_ns(), getpid(), 0});
+    (void)cellnet::ipc::send(*ring, cellnet::ipc::Sample{cellnet::ipc::monotonic_ns(), {}, "beat"});
   }
   consumer.join();
 }

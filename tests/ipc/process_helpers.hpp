@@ -14,6 +14,7 @@
 #include <string>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 
 namespace cellnet::ipc::testing {
 

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <memory>
+
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {
@@ -40,13 +43,36 @@ TEST(CellSegment, SegmentNameFollowsTheCellAndController) {
   EXPECT_EQ(segment_name("bad/name"), "");
   EXPECT_EQ(segment_name(""), "");
   EXPECT_EQ(control_socket_path("cellnet.carry"), "/dev/shm/cellnet.carry.sock");
+  EXPECT_EQ(segment_path("cellnet.carry"), "/dev/shm/cellnet.carry");
+}
+
+TEST(CellSegment, EndpointCountersSumTheDevicesDropsAndBothRingsRefusals) {
+  const std::string name = unique_segment("counters");
+  CellSegment segment = make_segment(name);
+  EndpointChannel& sut = segment.layout().endpoints[2];
+  sut.record.signals_dropped.store(2);
+  sut.record.samples_dropped.store(1);
+  // One frame of an unknown type in each direction, received (and refused) by its consumer.
+  for (EndpointRing* ring : {&sut.to_engine, &sut.to_device}) {
+    ASSERT_EQ(ring->try_push(42, message_layout_version, {}), PushStatus::OK);
+    auto frame = std::make_unique<ReceivedFrame>();
+    MessageDecoder decoder;
+    Message message;
+    EXPECT_EQ(receive(*ring, *frame, decoder, message), ReceiveStatus::EMPTY);
+  }
+  const EndpointCounters expected{2, 1, 0, 2};
+  EXPECT_EQ(sut.counters(), expected);
+  EndpointCounters cell;
+  cell += sut.counters();
+  cell += segment.layout().endpoints[0].counters();
+  EXPECT_EQ(cell, expected);
 }
 
 TEST(CellSegment, CreatedSegmentHasModeSixHundredByDefault) {
   const std::string name = unique_segment("mode");
   CellSegment sut = make_segment(name);
   struct stat info {};
-  ASSERT_EQ(stat(("/dev/shm/" + name).c_str(), &info), 0);
+  ASSERT_EQ(stat(segment_path(name).c_str(), &info), 0);
   EXPECT_EQ(info.st_mode & 0777, 0600U);
   EXPECT_EQ(sut.layout().header.magic, segment_magic);
   EXPECT_EQ(sut.layout().header.creator_pid.load(), getpid());
@@ -57,7 +83,7 @@ TEST(CellSegment, GroupModeFromConfigIsApplied) {
   const std::string name = unique_segment("groupmode");
   CellSegment sut = make_segment(name, 0660);
   struct stat info {};
-  ASSERT_EQ(stat(("/dev/shm/" + name).c_str(), &info), 0);
+  ASSERT_EQ(stat(segment_path(name).c_str(), &info), 0);
   EXPECT_EQ(info.st_mode & 0777, 0660U);
 }
 

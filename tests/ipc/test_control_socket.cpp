@@ -4,6 +4,7 @@
 #include <sys/un.h>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "process_helpers.hpp"
 

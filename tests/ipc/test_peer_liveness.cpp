@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/endpoint.hpp"
 #include "cellnet/ipc/message.hpp"
 #include "process_helpers.hpp"
 

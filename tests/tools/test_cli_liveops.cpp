@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "live_cell.hpp"
 #include "run_command.hpp"

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 

@@ -11,6 +11,7 @@
 #include "cellnet/core/net_loader.hpp"
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "live_cell.hpp"
 #include "run_command.hpp"
 

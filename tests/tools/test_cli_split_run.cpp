@@ -12,6 +12,7 @@
 
 #include "background_cellnet.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cli.hpp"
 

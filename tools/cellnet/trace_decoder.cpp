@@ -85,6 +85,21 @@ std::string TraceDecoder::name_of(const std::vector<std::string>& names, std::ui
   return index < names.size() ? names[index] : "#" + std::to_string(index);
 }
 
+void TraceDecoder::add_status_text(const ipc::TraceEvent& e) {
+  // The parts come in order, right before their STATUS event; one that does not continue the text (the tracer lost
+  // events in between) starts it anew, or is dropped, so a message is never put together from two commands.
+  if (e.subject == 0) {
+    status_text_seq_ = e.values[0];
+    status_text_.clear();
+  } else if (e.values[0] != status_text_seq_ || e.subject != status_text_.size()) {
+    status_text_seq_ = 0;
+    status_text_.clear();
+    return;
+  }
+  const auto* bytes = reinterpret_cast<const char*>(&e.values[1]);
+  status_text_.append(bytes, std::find(bytes, bytes + core::STATUS_TEXT_BYTES, '\0'));
+}
+
 std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n) {
   json j = {{"n", n}, {"time_ns", e.time_ns}, {"t", tables_.cell_time(e.time_ns)}};
   std::vector<json> out;
@@ -126,7 +141,13 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
       j["device"] = device_of_place(e.subject);
       j["seq"] = e.values[0];
       j["status"] = e.values[1] == 1 ? "done" : "failed";
+      j["message"] = status_text_seq_ == e.values[0] ? status_text_ : "";
+      status_text_seq_ = 0;
+      status_text_.clear();
       break;
+    case TraceKind::STATUS_TEXT:
+      add_status_text(e);
+      return out;  // shown with its status
     case TraceKind::SIGNAL:
       j["type"] = "signal";
       j["signal"] = e.subject < tables_.signals.size() ? tables_.signals[e.subject].name : "#" + std::to_string(e.subject);
@@ -207,6 +228,7 @@ std::string event_line(const json& e) {
            std::to_string(e.value("seq", 0ULL)) + ")";
   } else if (type == "status") {
     text = "status   " + str("place") + ": " + str("status") + " (cmd " + std::to_string(e.value("seq", 0ULL)) + ")";
+    if (!e.value("message", "").empty()) text += ": " + str("message");
   } else if (type == "signal") {
     text = "signal   " + str("signal") + " = " + (e.value("value", false) ? "1" : "0");
   } else if (type == "alarm") {

@@ -57,9 +57,13 @@ class TraceDecoder {
 
  private:
   [[nodiscard]] std::string name_of(const std::vector<std::string>& names, std::uint64_t index) const;
+  /// Takes a STATUS_TEXT event's part of the message of the status that follows it.
+  void add_status_text(const ipc::TraceEvent& event);
   const NetTables& tables_;
   std::vector<std::uint32_t> marking_;
   bool marking_known_ = true;
+  std::uint64_t status_text_seq_ = 0;  ///< the command whose message status_text_ is, 0 when none
+  std::string status_text_;
 };
 
 /// The readable line of one decoded event (no newline).

@@ -18,6 +18,8 @@
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/ipc/endpoint.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "chrome_trace.hpp"
 #include "cli.hpp"
 #include "trace_decoder.hpp"

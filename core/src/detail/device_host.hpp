@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/endpoint.hpp"
 #include "cellnet/plugin/plugin_library.hpp"
 
 namespace cellnet::core::detail {
@@ -36,12 +37,8 @@ class CellClock {
   double scale_;
 };
 
-/// Signal id the engine sends a device to mean "stop all motion now" (emergency stop, alarm handling).
-inline constexpr std::uint32_t STOP_SIGNAL_ID = UINT32_MAX;
 /// How many ends of commands a device keeps to send again after a re-attach.
 inline constexpr std::size_t RECENT_STATUSES = 64;
-/// Signal id the engine sends a device to ask for the state of its last command (answered with LastCommand).
-inline constexpr std::uint32_t LAST_COMMAND_SIGNAL_ID = UINT32_MAX - 1;
 
 /// One device: the plugin instance, its thread, its endpoint. It knows nothing of the net: a command carries its
 /// names and parameters and a signal goes out by the device's own name, so a hot reload needs nothing from it.
@@ -76,10 +73,6 @@ class DeviceHost {
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] ipc::EndpointId endpoint() const { return endpoint_; }
-  /// Signals the device emitted that could not be sent (a name longer than ipc::max_command_name).
-  [[nodiscard]] std::uint64_t signals_dropped() const { return signals_dropped_.load(); }
-  /// Samples refused for a name or a value count too large for the wire.
-  [[nodiscard]] std::uint64_t samples_dropped() const { return samples_dropped_.load(); }
   /// Why the thread ended early ("" while it runs or after a clean stop).
   [[nodiscard]] std::string failure() const;
 
@@ -97,6 +90,17 @@ class DeviceHost {
   /// @note With push_mutex_ held.
   void send_kept();
   [[nodiscard]] bool cell_gone();
+  /// The endpoint's record in the segment, where the host counts what it drops (the supervisor reads it there,
+  /// also of a device in its own process).
+  [[nodiscard]] ipc::EndpointRecord& record() { return segment_.layout().endpoints[endpoint_].record; }
+
+  /// The end of a command as kept for a re-attach: the status with its own copy of the device's message.
+  struct KeptStatus {
+    std::uint64_t seq;
+    ipc::StatusKind kind;
+    std::string message;
+    [[nodiscard]] ipc::Status status() const { return {seq, kind, 0.0F, message}; }
+  };
 
   std::string name_;
   std::unique_ptr<plugin::PluginLibrary> library_;
@@ -112,8 +116,6 @@ class DeviceHost {
   std::unique_ptr<ipc::EndpointHandle> handle_;
   std::mutex push_mutex_;  ///< a plugin may report from its own threads; the ring has one producer
   std::atomic<bool> stopping_{false};
-  std::atomic<std::uint64_t> signals_dropped_{0};
-  std::atomic<std::uint64_t> samples_dropped_{0};
   std::chrono::milliseconds follow_limit_{0};  ///< 0: an in-process device, which shares its supervisor's fate
   bool halted_ = false;                        ///< stop() was called for the supervisor's silence
   std::uint64_t attaches_ = 0;
@@ -121,7 +123,7 @@ class DeviceHost {
   /// The last ends of commands, sent again after every re-attach: one emitted while no supervisor listened,
   /// or pushed into the rings of a supervisor that died (a take-over resets them), would reach no one else.
   /// The supervisor ignores the end of a command it does not wait for, so a repeat is harmless.
-  std::deque<ipc::Status> recent_statuses_;
+  std::deque<KeptStatus> recent_statuses_;
   std::chrono::steady_clock::time_point next_gone_check_{};
   mutable std::mutex failure_mutex_;
   std::string failure_;

@@ -3,8 +3,6 @@
 // test does that) must not leave the world locked, so this uses pthreads directly.
 #include "cellnet/sim/world.hpp"
 
-#include "cellnet/ipc/cell_segment.hpp"
-
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/mman.h>
@@ -18,12 +16,16 @@
 #include <cstring>
 #include <random>
 #include <thread>
+#include <utility>
 
 namespace cellnet::sim {
 
 namespace {
 constexpr std::uint64_t WORLD_MAGIC = 0x63656c6c776f726cULL;  // "cellworl"
 constexpr std::uint32_t WORLD_VERSION = 2;  // 2: the hand
+
+/// The world's shared memory object: a prefix of its own, so that no cell segment's name can collide with it.
+std::string world_object_name(const std::string& cell) { return "cellnet-world." + cell; }
 }  // namespace
 
 struct World::Shared {
@@ -34,7 +36,7 @@ struct World::Shared {
   WorldState state;
 };
 
-void remove_world(const std::string& cell) noexcept { shm_unlink(("/" + ipc::world_object_name(cell)).c_str()); }
+void remove_world(const std::string& cell) noexcept { shm_unlink(("/" + world_object_name(cell)).c_str()); }
 
 void World::seed(WorldState& state, std::uint32_t parts, std::uint32_t seed) {
   state = WorldState{};
@@ -82,7 +84,7 @@ World World::attach(const plugin::Params& params, std::string& error) {
     }
     *target = static_cast<std::uint32_t>(v);
   }
-  const std::string name = "/" + ipc::world_object_name(cell->second);
+  const std::string name = "/" + world_object_name(cell->second);
   bool creator = true;
   int fd = shm_open(name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
   if (fd < 0 && errno == EEXIST) {

@@ -2,6 +2,7 @@
 /// @file The supervisor behind `cellnet run`: one engine, the cell's device plugins, the segment, the control socket.
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -52,6 +53,9 @@ struct StopRequests {
 /// The process-wide requests that `cellnet run`'s signal handlers set.
 StopRequests& stop_requests();
 
+/// Bytes of a status's message one STATUS_TEXT trace event carries (in its values[1..4]).
+inline constexpr std::size_t STATUS_TEXT_BYTES = 4 * sizeof(std::uint64_t);
+
 /// Kinds of the events the supervisor writes to the cell's trace ring (ipc::TraceEvent::kind).
 enum class TraceKind : std::uint32_t {
   FIRE = 1,     ///< subject: transition; values[0]: firing seq
@@ -65,6 +69,8 @@ enum class TraceKind : std::uint32_t {
   FORCE = 8,    ///< subject: signal; values[0]: 1 forced, 0 released; values[1]: the value it has now
   RELOAD = 9,   ///< subject: new generation; values[0]: old content hash; values[1]: new content hash;
                 ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
+  STATUS_TEXT = 10,  ///< part of the message of the STATUS event that follows: subject: its byte offset;
+                     ///< values[0]: command seq; values[1..4]: up to STATUS_TEXT_BYTES bytes of text (0-padded)
   // 20 and up: breakpoints (kept apart from the kinds other parts append after 6).
   HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
 };

@@ -20,14 +20,18 @@ enum class MessageType : std::uint16_t {
   STATUS = 2,     ///< device -> engine: a command is done, failed, or progressing
   SIGNAL = 3,     ///< either way: a gate signal changed (boolean or number)
   SAMPLE = 4,     ///< device -> engine: named values (sensor readings, `summary.*` reports), for tracing
-  HEARTBEAT = 5,  ///< either way: I am alive
-  LAST_COMMAND = 6,  ///< device -> engine: what the device knows of its last command (asked after an attach)
+  // 5 was HEARTBEAT, never sent (a device beats in its EndpointRecord); a frame of type 5 is refused.
+  LAST_COMMAND = 6,      ///< device -> engine: what the device knows of its last command (asked after an attach)
+  STOP = 7,              ///< engine -> device: stop all motion now (emergency stop, alarm handling)
+  ASK_LAST_COMMAND = 8,  ///< engine -> device: answer with LAST_COMMAND (sent after every attach)
 };
 
 /// The payload layout version of every type above; a change to any wire struct below bumps it.
 /// 2: a sample carries its name; a command carries its place, command name and parameters, a device signal its
-/// name (hot reload, issue 7). 3: both of these together.
-inline constexpr std::uint16_t message_layout_version = 3;
+/// name (hot reload, issue 7). 3: both of these together. 4: command ids are 64 bits (the engine's command seq,
+/// one id end to end); a status carries the device's message; stop and ask-last-command are types of their own;
+/// a signal and a sample lost their unused ids (issue 12).
+inline constexpr std::uint16_t message_layout_version = 4;
 
 /// Longest program or position file name a command carries.
 inline constexpr std::size_t max_command_path = 2000;
@@ -37,6 +41,8 @@ inline constexpr std::size_t max_command_name = 255;
 inline constexpr std::size_t max_sample_values = 64;
 /// Longest name of a sample.
 inline constexpr std::size_t max_sample_name = 128;
+/// Longest message a status carries; a longer one is cut (status_message_prefix()).
+inline constexpr std::size_t max_status_message = 255;
 
 /// How a command ended, or that it progresses.
 enum class StatusKind : std::uint8_t { DONE = 1, FAILED = 2, PROGRESS = 3 };
@@ -46,7 +52,7 @@ enum class SignalKind : std::uint8_t { BOOLEAN = 1, NUMBER = 2 };
 /// Run a subtask: everything the device needs, by name, so a device never looks into the net (which a hot
 /// reload may replace). The text fields are views into the frame (or the caller's strings when encoding).
 struct Command {
-  std::uint32_t command_id = 0;
+  std::uint64_t command_id = 0;  ///< the engine's command seq: the plugin's `seq`, the status's id, the journal's
   std::string_view place;     ///< the action place's id
   std::string_view command;   ///< the subtask: MOVE, GRASP, wait, ...
   std::string_view program;   ///< sequence-program file, "" when none
@@ -63,16 +69,19 @@ bool next_param(std::string_view& params, std::string_view& key, std::string_vie
 
 /// The end status (or progress) of one command.
 struct Status {
-  std::uint32_t command_id = 0;
+  std::uint64_t command_id = 0;
   StatusKind kind = StatusKind::DONE;
-  std::int32_t code = 0;  ///< device-specific reason when FAILED
-  float progress = 0.0F;  ///< 0..1 when PROGRESS
+  float progress = 0.0F;     ///< 0..1 when PROGRESS
+  std::string_view message;  ///< what the device said (why it failed); encoded cut to max_status_message, no NUL
 };
 
-/// A gate signal's new value. A device names its signals locally (`parts_present`); the engine sends the
-/// reserved ids of the host (stop) with no name.
+/// The part of a device's message a status carries: up to its first NUL and at most max_status_message bytes,
+/// never ending inside a UTF-8 sequence.
+/// @note Any thread; noexcept, allocation-free.
+std::string_view status_message_prefix(std::string_view message) noexcept;
+
+/// A gate signal's new value, from a device, which names its signals locally (`parts_present`).
 struct Signal {
-  std::uint32_t signal_id = 0;
   SignalKind kind = SignalKind::BOOLEAN;
   double value = 0.0;      ///< 0 or 1 for BOOLEAN
   std::string_view name;   ///< device -> engine: the device's own name of the signal (a view, like Command's)
@@ -80,17 +89,9 @@ struct Signal {
 
 /// Named values at one instant (views into the frame, or into the caller's memory when encoding).
 struct Sample {
-  std::uint32_t sensor_id = 0;  ///< free for the device's own numbering; the engine goes by name
   std::uint64_t time_ns = 0;    ///< monotonic_ns() when the device took it
   std::span<const double> values;
   std::string_view name;  ///< the device's local name, e.g. `summary.parts_delivered`; no NUL
-};
-
-/// A liveness beat.
-struct Heartbeat {
-  std::uint64_t time_ns = 0;
-  std::int32_t pid = 0;
-  std::uint32_t endpoint = 0;
 };
 
 /// What a device knows of its last command, the answer to the engine's question after an attach.
@@ -100,8 +101,14 @@ struct LastCommand {
   bool first_attach = true;          ///< this device process never served another supervisor: it knows nothing older
 };
 
-/// Any message.
-using Message = std::variant<Command, Status, Signal, Sample, Heartbeat, LastCommand>;
+/// Stop all motion now; no fields.
+struct Stop {};
+
+/// Say what became of your last command (answered with LastCommand); no fields.
+struct AskLastCommand {};
+
+/// Any message; monostate is no message (what a refused frame decodes to; it cannot be encoded).
+using Message = std::variant<std::monostate, Command, Status, Signal, Sample, LastCommand, Stop, AskLastCommand>;
 
 /// Why a frame was refused.
 enum class DecodeError : std::uint8_t {
@@ -142,7 +149,8 @@ struct EncodedMessage {
 /// @note Any thread; noexcept, allocation-free.
 EncodedMessage encode(const Message& message, std::span<std::byte, max_message_payload> out) noexcept;
 
-/// Decodes frames and counts the ones it refuses, by reason.
+/// Decodes frames and counts the ones it refuses, by reason (receive() also counts them in the ring, where
+/// every process sees them).
 class MessageDecoder {
  public:
   /// Decodes one frame, counting it if refused.
@@ -164,7 +172,10 @@ class MessageDecoder {
 };
 
 /// What receive() did.
-enum class ReceiveStatus { OK, EMPTY, MALFORMED };
+enum class ReceiveStatus {
+  OK,     ///< a message was received
+  EMPTY,  ///< no good message is waiting (malformed and refused frames before it were skipped and counted)
+};
 
 /// Encodes a message and pushes it; FULL is back-pressure, TOO_LARGE a message that cannot be encoded.
 /// @note Producer thread of the ring only; lock-free; real-time safe.
@@ -178,25 +189,29 @@ PushStatus send(SpscRing<Capacity>& ring, const Message& message) noexcept {
   return ring.try_push(encoded.type, message_layout_version, std::span(buffer.data(), encoded.size));
 }
 
-/// Pops one frame into frame and decodes it into message (whose views point into frame).
-/// @note Consumer thread of the ring only; lock-free; real-time safe.
+/// Pops frames into frame until one decodes, into message (whose views point into frame). A malformed frame
+/// (ring.malformed_count()) or a refused one (ring.refused_count()) is counted and skipped, so that one bad frame
+/// does not hide the good ones behind it.
+/// @note Consumer thread of the ring only; lock-free; real-time safe (bounded by what the ring holds).
 template <std::size_t Capacity>
 ReceiveStatus receive(SpscRing<Capacity>& ring, ReceivedFrame& frame, MessageDecoder& decoder,
                       Message& message) noexcept {
-  switch (ring.try_pop(frame)) {
-    case PopStatus::EMPTY:
-      return ReceiveStatus::EMPTY;
-    case PopStatus::MALFORMED:
-      return ReceiveStatus::MALFORMED;
-    case PopStatus::OK:
-      break;
+  for (;;) {
+    switch (ring.try_pop(frame)) {
+      case PopStatus::EMPTY:
+        return ReceiveStatus::EMPTY;
+      case PopStatus::MALFORMED:
+        continue;  // the ring counted it
+      case PopStatus::OK:
+        break;
+    }
+    DecodeResult decoded = decoder.decode(frame);
+    if (decoded.ok()) {
+      message = decoded.message;
+      return ReceiveStatus::OK;
+    }
+    ring.count_refused();
   }
-  DecodeResult decoded = decoder.decode(frame);
-  if (!decoded.ok()) {
-    return ReceiveStatus::MALFORMED;
-  }
-  message = decoded.message;
-  return ReceiveStatus::OK;
 }
 
 }  // namespace cellnet::ipc

@@ -211,7 +211,8 @@ class SpscRing {
     }
   }
 
-  /// Empties the ring and zeroes every slot; the next message has sequence 1 again.
+  /// Empties the ring and zeroes every slot; the next message has sequence 1 again. The malformed and refused
+  /// counts are kept: they say what went wrong since the ring was made, across attachments.
   /// @note Only while neither side uses the ring (the engine does it under a new generation, peer detached).
   void reset() noexcept {
     for (RingSlot& slot : slots_) {
@@ -221,7 +222,6 @@ class SpscRing {
     producer_.cached_read_index = 0;
     consumer_.read_index.store(0, std::memory_order_relaxed);
     wait_.consumer_sleeping.store(0, std::memory_order_relaxed);
-    consumer_.malformed.store(0, std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_seq_cst);
   }
 
@@ -230,16 +230,20 @@ class SpscRing {
   [[nodiscard]] std::uint64_t written_slots() const noexcept {
     return producer_.write_index.load(std::memory_order_relaxed);
   }
-  /// Slots released by the consumer so far.
-  /// @note Any thread or process; a relaxed snapshot.
-  [[nodiscard]] std::uint64_t read_slots() const noexcept {
-    return consumer_.read_index.load(std::memory_order_relaxed);
-  }
-  /// Malformed frames the consumer skipped.
-  /// @note Any thread or process.
+  /// Malformed frames the consumer skipped (a header whose size is impossible).
+  /// @note Any thread or process, read-only mappings too; a relaxed snapshot.
   [[nodiscard]] std::uint64_t malformed_count() const noexcept {
     return consumer_.malformed.load(std::memory_order_relaxed);
   }
+  /// Frames the consumer popped and refused (they decode to no valid message: another build's type or version,
+  /// a size or field out of range). Counted here, in shared memory, so that any process can read it.
+  /// @note Any thread or process, read-only mappings too; a relaxed snapshot.
+  [[nodiscard]] std::uint64_t refused_count() const noexcept {
+    return consumer_.refused.load(std::memory_order_relaxed);
+  }
+  /// Counts one frame the consumer refused (receive() does it).
+  /// @note Consumer only; lock-free; real-time safe.
+  void count_refused() noexcept { consumer_.refused.fetch_add(1, std::memory_order_relaxed); }
 
  private:
   void wake_consumer_if_sleeping() noexcept {
@@ -257,6 +261,7 @@ class SpscRing {
   struct alignas(cache_line_size) ConsumerLine {
     std::atomic<std::uint64_t> read_index{0};
     std::atomic<std::uint64_t> malformed{0};
+    std::atomic<std::uint64_t> refused{0};
   };
   struct alignas(cache_line_size) WaitLine {
     std::atomic<std::uint32_t> consumer_sleeping{0};

@@ -2,7 +2,7 @@
 /// @file The simulated work cell that every simulation backend shares: the parts at the machining station,
 /// in the hand, on the mobile robot's tray and at the depository, and the mobile robot's pose.
 ///
-/// The world lives in its own POSIX shared memory object, `/dev/shm/cellnet-world.CELL` (ipc::world_object_name), so devices hosted in
+/// The world lives in its own POSIX shared memory object, `/dev/shm/cellnet-world.CELL`, so devices hosted in
 /// different processes (`mode: process`) see one world, and it outlives a crashed supervisor as a real
 /// cell's parts would. The supervisor removes it on a fresh start (not on `--resume`). A real backend
 /// never touches it: this is physics, not control.
