@@ -4,6 +4,7 @@
 //   duration: 1.0            seconds every command takes
 //   duration.GRASP: 2.5      ... one command name
 //   fail.GRASP: 3            the 3rd GRASP fails (failed:PLACE), the others end well
+//   fail_reason.GRASP: gripper jammed   what the device says when a GRASP fails ("scripted failure")
 //   set.part_present: 4.0    raises DEVICE.part_present 4 s (cell clock) after the device starts
 //   summary.GRASP: parts_delivered   reports how many GRASPs ended well as the sample
 //                            summary.parts_delivered, which the supervisor prints at exit
@@ -87,6 +88,8 @@ class ScriptedDevice final : public cellnet::plugin::Device {
           return false;
         }
         failures_[key.substr(5)] = nth;
+      } else if (key.rfind("fail_reason.", 0) == 0) {
+        reasons_[key.substr(12)] = value;
       } else if (key.rfind("summary.", 0) == 0) {
         if (value.empty()) {
           error = key + " must name the summary (e.g. parts_delivered)";
@@ -138,7 +141,8 @@ class ScriptedDevice final : public cellnet::plugin::Device {
     }
     const auto it = durations_.find(command.command);
     fails_ = ++counts_[command.command] == failures_[command.command];
-    why_ = "scripted failure";
+    const auto reason = reasons_.find(command.command);
+    why_ = reason == reasons_.end() ? "scripted failure" : reason->second;
     if (const auto w = writes_.find(command.command); w != writes_.end()) {
       if (!host().write(w->second.first, w->second.second.data(), w->second.second.size())) {
         fails_ = true;
@@ -212,6 +216,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   double default_duration_ = 1.0;
   std::map<std::string, double> durations_;
   std::map<std::string, unsigned long> failures_;
+  std::map<std::string, std::string> reasons_;  ///< command -> what its failure says
   std::map<std::string, unsigned long> counts_;
   std::map<std::string, double> pending_signals_;
   std::map<std::string, std::string> summaries_;  ///< command -> summary name

@@ -468,7 +468,9 @@ transitions:
     return r.exit_code == 0 && status["marking"]["stopped"] == 1;
   });
   EXPECT_EQ(status["marking"]["stopped"], 1) << status.dump();
-  EXPECT_EQ(status["alarms"], json::array({"failed:move"})) << status.dump();
+  ASSERT_EQ(status["alarms"].size(), 1U) << status.dump();
+  EXPECT_EQ(status["alarms"][0]["name"], "failed:move") << status.dump();
+  EXPECT_EQ(status["alarms"][0]["message"], "stopped") << "what the device said when it stopped the move";
   kill(supervisor, SIGTERM);
   int wstatus = 0;
   waitpid(supervisor, &wstatus, 0);

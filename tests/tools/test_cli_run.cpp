@@ -203,7 +203,10 @@ transitions:
     return s["marking"]["recovering"] == 1 && s["devices"][0]["state"] == "attached" && s["devices"][0]["pid"] != 0;
   });
   EXPECT_EQ(alarmed["marking"]["recovering"], 1) << alarmed.dump();
-  EXPECT_EQ(alarmed["alarms"], nlohmann::json::array({"failed:first"}));
+  ASSERT_EQ(alarmed["alarms"].size(), 1U) << alarmed.dump();
+  EXPECT_EQ(alarmed["alarms"][0]["name"], "failed:first");
+  EXPECT_NE(alarmed["alarms"][0]["message"].get<std::string>().find("device timer lost: process "), std::string::npos)
+      << alarmed.dump();
   EXPECT_NE(alarmed["devices"][0]["pid"], device) << "a new device process re-attached";
 
   ASSERT_EQ(run_cellnet("ack " + cell + " failed:first", dir).exit_code, 0);
@@ -275,7 +278,7 @@ TEST(CliRunSummary, StatusShowsTheReportsOfAProcessDeviceAndTheExitSummaryKeepsT
   ASSERT_GT(supervisor, 0);
   auto status = wait_for_status(cell, dir, [](const nlohmann::json& s) {
     return s.contains("reports") && !s["reports"].empty() && s["marking"]["second"] == 1 &&
-           s["alarms"] == nlohmann::json::array({"failed:second"});
+           s["alarms"] == nlohmann::json::array({{{"name", "failed:second"}, {"message", "scripted failure"}}});
   });
   ASSERT_EQ(status["reports"].size(), 1U) << status.dump();
   EXPECT_EQ(status["reports"][0]["device"], "arm");

@@ -140,6 +140,69 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
   EXPECT_EQ(by_device.out().find("fire "), std::string::npos) << by_device.out();
 }
 
+/// A scripted arm whose first GRASP fails with `reason`; the net has no failed:grasp branch (an unhandled alarm).
+std::string write_failing_cell(const std::filesystem::path& dir, const std::string& what, const std::string& reason,
+                               bool autostart) {
+  write_file(dir, "net.yaml", R"(net: failing
+places:
+  - {id: idle, tokens: 1}
+  - id: grasp
+    action: {device: arm, command: GRASP}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [grasp], permissive: [start]}
+  - {id: grasped, in: [grasp], out: [done]}
+)");
+  const std::string cell = cell_name(what);
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: arm, plugin: scripted, params: {duration: 0.05, fail.GRASP: 1, "
+                 "fail_reason.GRASP: '" + reason + "'}}\nautostart: " + (autostart ? "true" : "false") + "\n");
+  return cell;
+}
+
+TEST(CliTrace, AFailedCommandsReasonIsInTheTraceAndInTheStatusAlarm) {
+  const auto dir = scratch_dir();
+  const std::string reason = "gripper jammed: no part between the jaws after 3 tries, at station A (\xC3\xA9tage 2)";
+  const std::string cell = write_failing_cell(dir, "reason", reason, false);
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_up(cell, dir)) << run.err();
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  ASSERT_TRUE(eventually([&] { return tracer.err().find("trace: following") != std::string::npos; })) << tracer.err();
+  ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
+  json status;
+  ASSERT_TRUE(eventually([&] {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) status = json::parse(r.out);
+    return r.exit_code == 0 && !status["alarms"].empty();
+  })) << run.out() << run.err();
+  EXPECT_EQ(status["alarms"], json::array({{{"name", "failed:grasp"}, {"message", reason}}})) << status.dump();
+  EXPECT_EQ(status["counters"], json({{"signals_dropped", 0}, {"samples_dropped", 0}, {"malformed_frames", 0},
+                                      {"refused_messages", 0}}))
+      << status.dump();
+  EXPECT_EQ(status["devices"][0]["counters"], status["counters"]) << "one device: its counters are the cell's";
+  run.signal(SIGTERM);
+  ASSERT_EQ(run.wait(), 0) << run.out() << run.err();
+  ASSERT_EQ(tracer.wait(), 0) << tracer.err();
+  std::vector<json> statuses;
+  for (const auto& e : json_lines(tracer.out())) {
+    if (e["type"] == "status") statuses.push_back(e);
+  }
+  ASSERT_EQ(statuses.size(), 1U) << tracer.out();
+  EXPECT_EQ(statuses[0]["status"], "failed");
+  EXPECT_EQ(statuses[0]["place"], "grasp");
+  EXPECT_EQ(statuses[0]["message"], reason) << tracer.out();
+  EXPECT_NE(run.out().find("ALARM failed:grasp (place grasp, reason: " + reason + ")"), std::string::npos) << run.out();
+}
+
+TEST(CliTrace, TheSummaryNamesTheReasonOfAnUnhandledFailure) {
+  const auto dir = scratch_dir();
+  write_failing_cell(dir, "summary", "gripper jammed", true);
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("summary: unhandled alarm: failed:grasp (reason: gripper jammed)"), std::string::npos) << r.out;
+}
+
 TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   const auto dir = scratch_dir();
   const int fuel = 1000;

@@ -49,7 +49,10 @@ class StatusCommand final : public Command {
                   d["state"].get<std::string>().c_str(), command.c_str());
     }
     std::string alarms;
-    for (const auto& a : status["alarms"]) alarms += " " + a.get<std::string>();
+    for (const auto& a : status["alarms"]) {
+      const std::string message = a.value("message", "");
+      alarms += " " + a["name"].get<std::string>() + (message.empty() ? "" : " (" + message + ")");
+    }
     std::printf("alarms:%s\n", alarms.empty() ? " none" : alarms.c_str());
     std::string forces;
     for (const auto& f : status["forces"]) {
