@@ -163,6 +163,7 @@ class Supervisor final : public EngineObserver {
     bool adopted = false;  ///< a process that outlived the supervisor before us: not our child
     bool answered = true;  ///< it told us the state of its last command since it attached
     std::chrono::steady_clock::time_point respawn_at{};
+    ipc::EndpointCounters counted;  ///< its counters as last logged
   };
 
   struct Running {
@@ -1224,6 +1225,18 @@ class Supervisor final : public EngineObserver {
     }
   }
 
+  /// What went wrong without stopping anything (status --json's counters) is logged as a warning when it grows.
+  void warn_of_new_counts() {
+    for (auto& d : devices_) {
+      const ipc::EndpointCounters now = segment_->layout().endpoints[d.endpoint].counters();
+      if (now == d.counted) continue;
+      d.counted = now;
+      log_ << stamp() << "warning: device " << d.name << ": " << now.signals_dropped << " signals and "
+           << now.samples_dropped << " samples dropped (too large for the wire), " << now.malformed_frames
+           << " malformed frames and " << now.refused_messages << " refused messages on its rings so far\n";
+    }
+  }
+
   void respawn_lost_processes() {
     const auto now = std::chrono::steady_clock::now();
     for (auto& d : devices_) {
@@ -1330,6 +1343,7 @@ class Supervisor final : public EngineObserver {
         next_peer_check_ = now + PEER_CHECK_PERIOD;
         handle_peer_events();
         respawn_lost_processes();
+        warn_of_new_counts();
         if (part_ && ::getppid() != part_->launcher) {
           // Nobody would stop this controller, nor see the cell idle: it leaves in order.
           log_ << stamp() << "the split cell's launcher (process " << part_->launcher << ") is gone: stopping\n";

@@ -141,8 +141,9 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
 }
 
 /// A scripted arm whose first GRASP fails with `reason`; the net has no failed:grasp branch (an unhandled alarm).
+/// `params` go to the arm too.
 std::string write_failing_cell(const std::filesystem::path& dir, const std::string& what, const std::string& reason,
-                               bool autostart) {
+                               bool autostart, const std::string& params = "") {
   write_file(dir, "net.yaml", R"(net: failing
 places:
   - {id: idle, tokens: 1}
@@ -157,7 +158,7 @@ transitions:
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n  - {name: arm, plugin: scripted, params: {duration: 0.05, fail.GRASP: 1, "
-                 "fail_reason.GRASP: '" + reason + "'}}\nautostart: " + (autostart ? "true" : "false") + "\n");
+                 "fail_reason.GRASP: '" + reason + "'" + params + "}}\nautostart: " + (autostart ? "true" : "false") + "\n");
   return cell;
 }
 
@@ -193,6 +194,26 @@ TEST(CliTrace, AFailedCommandsReasonIsInTheTraceAndInTheStatusAlarm) {
   EXPECT_EQ(statuses[0]["place"], "grasp");
   EXPECT_EQ(statuses[0]["message"], reason) << tracer.out();
   EXPECT_NE(run.out().find("ALARM failed:grasp (place grasp, reason: " + reason + ")"), std::string::npos) << run.out();
+}
+
+TEST(CliRunCounters, ASignalTooLongForTheWireIsCountedInStatusAndWarnedOfInTheLog) {
+  const auto dir = scratch_dir();
+  const std::string long_name(300, 's');  // more than a signal's name may hold on the wire
+  const std::string cell = write_failing_cell(dir, "counted", "unused", false, ", set." + long_name + ": 0");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_up(cell, dir)) << run.err();
+  json status;
+  ASSERT_TRUE(eventually([&] {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) status = json::parse(r.out);
+    return r.exit_code == 0 && status["counters"]["signals_dropped"] == 1;
+  })) << status.dump();
+  EXPECT_EQ(status["devices"][0]["counters"]["signals_dropped"], 1) << status.dump();
+  EXPECT_EQ(status["counters"]["refused_messages"], 0) << status.dump();
+  ASSERT_TRUE(eventually([&] { return run.out().find("warning: device arm: 1 signals") != std::string::npos; }))
+      << run.out();
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
 }
 
 TEST(CliTrace, TheSummaryNamesTheReasonOfAnUnhandledFailure) {
