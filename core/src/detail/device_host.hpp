@@ -99,6 +99,7 @@ class DeviceHost {
     std::uint64_t seq;
     ipc::StatusKind kind;
     std::string message;
+    /// The status to send again (its message a view of ours).
     [[nodiscard]] ipc::Status status() const { return {seq, kind, 0.0F, message}; }
   };
 

@@ -62,6 +62,7 @@ struct EndpointCounters {
     refused_messages += other.refused_messages;
     return *this;
   }
+  /// Equal counts (what a warning compares against).
   friend bool operator==(const EndpointCounters&, const EndpointCounters&) = default;
 };
 
