@@ -10,7 +10,10 @@ if(CELLNET_BUILD_TESTS)
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
     target_compile_definitions(${name} PRIVATE CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                 CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    # Soak tests (suites named Soak*: a thousand reloads, a hundred kills) carry the label soak, which the
+    # default run leaves out and `tools/test.sh --soak` runs.
+    gtest_discover_tests(${name} TEST_FILTER "-Soak*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    gtest_discover_tests(${name} TEST_FILTER "Soak*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 3600)
   endfunction()
   add_subdirectory(net)
   add_subdirectory(engine)

@@ -17,7 +17,7 @@ cellnet_add_core_library(runtime
     src/split/gate_exchange.cpp
     src/split/split_launcher.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
-  PRIVATE cellnet::ipc cellnet::plugin_host yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE cellnet::ipc cellnet::plugin_host cellnet_sim_world yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 
 # LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The provider is
 # compiled into the runtime, so it is never unloaded while a session refers to it.

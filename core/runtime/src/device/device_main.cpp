@@ -11,6 +11,7 @@
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/runtime/device_main.hpp"
 #include "device/device_host.hpp"
+#include "cellnet/ipc/names.hpp"
 
 namespace cellnet::runtime {
 namespace {

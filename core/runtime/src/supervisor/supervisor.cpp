@@ -44,6 +44,8 @@
 #include "supervisor/last_command.hpp"
 #include "supervisor/live_ops.hpp"
 #include "trace/lttng_trace.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "cellnet/sim/world.hpp"
 
 namespace cellnet::runtime {
 namespace {
@@ -116,18 +118,17 @@ class Supervisor final : public engine::EngineObserver {
   void on_command(const engine::CommandEvent& e) override {
     const net::ActionBinding& action = net_->actions[e.action];
     const std::size_t device = device_of_action_[e.action];
-    const auto id = static_cast<std::uint32_t>(e.command_seq);
     if (options_.log_commands) {
       log_ << stamp() << "command " << e.command_seq << " to " << action.device << ": " << action.command << " (place "
            << net_->place_ids[e.place] << ")\n";
     }
-    commands_[id] = Running{e.place, device, e.command_seq};
+    commands_[e.command_seq] = Running{e.place, device, e.command_seq};
     ++commands_per_device_[action.device];
     trace(TraceKind::COMMAND, e.place, {e.command_seq, device});
     detail::lttng_command(config_.cell, net_->place_ids[e.place], action.device, action.command, e.command_seq);
     // Write-ahead: a command no journal knows of never reaches a device, so a resume never sends one twice.
     if (journal_) journal_->command_sent(e.place, e.command_seq, action.device, engine_->state());
-    send_command(device, id, e.place);
+    send_command(device, e.command_seq, e.place);
   }
 
   void on_signal(const engine::SignalEvent& e) override {
@@ -141,7 +142,11 @@ class Supervisor final : public engine::EngineObserver {
     trace(TraceKind::ALARM, e.signal, {e.place});
     const std::string& name = net_->signals[e.signal].name;
     const bool handled = !net_->signal_touches[e.signal].empty();
-    log_ << stamp() << "ALARM " << name << " (place " << net_->place_ids[e.place] << ")"
+    // report_end() raises a failed:PLACE through the engine, which calls back here: its message is the device's.
+    std::string& message = alarm_messages_[name];
+    message = ending_message_;
+    log_ << stamp() << "ALARM " << name << " (place " << net_->place_ids[e.place]
+         << (message.empty() ? "" : ", reason: " + message) << ")"
          << (handled ? "" : ": no transition of the net handles it") << "\n";
     if (!handled) unhandled_alarms_.push_back(name);
     // Paper Fig. 19: once the net handles an alarm, every active controller is told to stop.
@@ -161,6 +166,7 @@ class Supervisor final : public engine::EngineObserver {
     bool adopted = false;  ///< a process that outlived the supervisor before us: not our child
     bool answered = true;  ///< it told us the state of its last command since it attached
     std::chrono::steady_clock::time_point respawn_at{};
+    ipc::EndpointCounters counted;  ///< its counters as last logged
   };
 
   struct Running {
@@ -186,6 +192,35 @@ class Supervisor final : public engine::EngineObserver {
     std::size_t i = 0;
     for (auto v : values) event.values[i++] = v;
     segment_->layout().trace.write(event);
+  }
+
+  /// A command's end in the trace: its message first, in STATUS_TEXT events of its seq (a tracer puts them
+  /// together and names them in the STATUS event that follows), then the STATUS event.
+  void trace_status(net::PlaceId place, std::uint64_t seq, bool done, std::string_view message) {
+    if (!options_.trace_ring) return;
+    message = ipc::status_message_prefix(message);
+    constexpr std::size_t chunk = STATUS_TEXT_BYTES;
+    for (std::size_t offset = 0; offset < message.size(); offset += chunk) {
+      ipc::TraceEvent event;
+      event.time_ns = ipc::monotonic_ns();
+      event.kind = static_cast<std::uint32_t>(TraceKind::STATUS_TEXT);
+      event.subject = static_cast<std::uint32_t>(offset);
+      event.values[0] = seq;
+      const std::string_view part = message.substr(offset, chunk);
+      std::memcpy(&event.values[1], part.data(), part.size());
+      segment_->layout().trace.write(event);
+    }
+    trace(TraceKind::STATUS, place, {seq, done ? 1U : 2U});
+  }
+
+  /// A running command ended, as its device said or because it can no longer say: traced, reported to the
+  /// engine, its message kept for the alarm a failure raises. The caller forgets the command.
+  void report_end(const Running& running, bool done, std::string_view message) {
+    trace_status(running.place, running.seq, done, message);
+    ending_message_.assign(message);
+    engine_->report_status(running.place, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, running.seq);
+    ending_message_.clear();
+    journal_dirty_ = true;
   }
 
   bool load() {
@@ -239,7 +274,7 @@ class Supervisor final : public engine::EngineObserver {
     segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
     // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
     // (A split cell's launcher does it once for all its controllers.)
-    if (!options_.resume && !part_) ::shm_unlink(("/" + ipc::world_object_name(config_.cell)).c_str());
+    if (!options_.resume && !part_) sim::remove_world(config_.cell);
     if (!segment_->origin_note().empty()) log_ << stamp() << segment_->origin_note() << "\n";
     if (!define_variables()) return false;
     for (std::size_t i = 0; i < config_.devices.size(); ++i) {
@@ -424,7 +459,7 @@ class Supervisor final : public engine::EngineObserver {
       const std::uint64_t seq = image.engine.running_command[p];
       if (seq == 0) continue;
       const auto device = device_of_action_[static_cast<std::size_t>(net_->place_action[p])];
-      commands_[static_cast<std::uint32_t>(seq)] = Running{p, device, seq, true};
+      commands_[seq] = Running{p, device, seq, true};
     }
     commands_per_device_ = image.commands_per_device;
     alarms_ = image.alarms;
@@ -479,7 +514,7 @@ class Supervisor final : public engine::EngineObserver {
   }
 
   /// Puts a command on its device's ring; waits out back-pressure rather than lose it.
-  void send_command(std::size_t device, std::uint32_t id, net::PlaceId place) {
+  void send_command(std::size_t device, std::uint64_t id, net::PlaceId place) {
     const auto action_index = static_cast<std::size_t>(net_->place_action[place]);
     const net::ActionBinding& action = net_->actions[action_index];
     auto& ring = segment_->layout().endpoints[devices_[device].endpoint].to_device;
@@ -493,15 +528,19 @@ class Supervisor final : public engine::EngineObserver {
     }
   }
 
+  /// Sends a device a message of the protocol (stop, a question), waiting out back-pressure for a while.
+  void send_control(ipc::EndpointId endpoint, const ipc::Message& message) {
+    auto& ring = segment_->layout().endpoints[endpoint].to_device;
+    for (int tries = 0; ipc::send(ring, message) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
+      std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
+    }
+  }
+
   /// After a device attached: ask it what became of its last command.
   void ask_last_command(ipc::EndpointId endpoint) {
     if (endpoint >= devices_.size()) return;
     devices_[endpoint].answered = false;
-    auto& ring = segment_->layout().endpoints[endpoint].to_device;
-    const ipc::Signal ask{detail::LAST_COMMAND_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
-    for (int tries = 0; ipc::send(ring, ask) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
-      std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
-    }
+    send_control(endpoint, ipc::AskLastCommand{});
   }
 
   /// The device's answer settles each command restored from the journal for it: never sent twice.
@@ -520,10 +559,7 @@ class Supervisor final : public engine::EngineObserver {
       using Kind = detail::CommandVerdict::Kind;
       if (verdict.kind == Kind::SEND_AGAIN) send_command(device, it->first, running.place);
       if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
-        const bool done = verdict.kind == Kind::DONE;
-        trace(TraceKind::STATUS, running.place, {running.seq, done ? 1U : 2U});
-        engine_->report_status(running.place, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, running.seq);
-        journal_dirty_ = true;
+        report_end(running, verdict.kind == Kind::DONE, "device " + devices_[device].name + " " + verdict.why);
         it = commands_.erase(it);
       } else {
         ++it;
@@ -716,11 +752,9 @@ class Supervisor final : public engine::EngineObserver {
             log_ << stamp() << "device " << d.name << " " << (done ? "finished" : "failed") << " command "
                  << it->second.seq << " meanwhile (place " << net_->place_ids[it->second.place] << ")\n";
           }
-          trace(TraceKind::STATUS, it->second.place, {it->second.seq, done ? 1U : 2U});
           detail::lttng_status(config_.cell, net_->place_ids[it->second.place], it->second.seq, done);
-          engine_->report_status(it->second.place, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, it->second.seq);
+          report_end(it->second, done, status->message);
           commands_.erase(it);
-          journal_dirty_ = true;
         } else if (const auto* signal = std::get_if<ipc::Signal>(&message)) {
           // A device names its signals locally; the net that runs now knows them as DEVICE.NAME.
           signal_name_.assign(d.name).append(".").append(signal->name);
@@ -777,8 +811,7 @@ class Supervisor final : public engine::EngineObserver {
         // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
         for (auto it = commands_.begin(); it != commands_.end();) {
           if (it->second.device == event.endpoint) {
-            trace(TraceKind::STATUS, it->second.place, {it->second.seq, 2U});  // replay needs every status
-            engine_->report_status(it->second.place, engine::CommandStatus::FAILED, it->second.seq);
+            report_end(it->second, false, "device " + name + " lost: " + event.reason);  // replay needs every status
             it = commands_.erase(it);
           } else {
             ++it;
@@ -838,7 +871,10 @@ class Supervisor final : public engine::EngineObserver {
     json marking = json::object();
     for (net::PlaceId p = 0; p < net_->place_count(); ++p) marking[net_->place_ids[p]] = engine_->marking()[p];
     json devices = json::array();
+    ipc::EndpointCounters cell_counters;
     for (std::size_t i = 0; i < devices_.size(); ++i) {
+      const ipc::EndpointCounters counters = segment_->layout().endpoints[devices_[i].endpoint].counters();
+      cell_counters += counters;
       json current = nullptr;
       for (const auto& [id, running] : commands_) {
         if (running.device == i) {
@@ -850,7 +886,8 @@ class Supervisor final : public engine::EngineObserver {
                          {"mode", devices_[i].mode == DeviceMode::PROCESS ? "process" : "in_process"},
                          {"pid", devices_[i].pid > 0 ? devices_[i].pid : getpid()},
                          {"state", monitor_->attached(static_cast<ipc::EndpointId>(i)) ? "attached" : "lost"},
-                         {"command", current}});
+                         {"command", current},
+                         {"counters", counters_json(counters)}});
     }
     json alarms = json::array();
     for (net::SignalId s = 0; s < net_->signals.size(); ++s) {
@@ -858,7 +895,7 @@ class Supervisor final : public engine::EngineObserver {
       const bool alarm_kind = info.kind == net::GateKind::FAILED || info.kind == net::GateKind::TIMEOUT ||
                               std::find_if(net_->actions.begin(), net_->actions.end(),
                                            [&](const net::ActionBinding& a) { return a.alarm == info.name; }) != net_->actions.end();
-      if (alarm_kind && engine_->signal(s)) alarms.push_back(info.name);
+      if (alarm_kind && engine_->signal(s)) alarms.push_back({{"name", info.name}, {"message", alarm_message(info.name)}});
     }
     return {{"cell", config_.cell},
             {"net",
@@ -871,11 +908,26 @@ class Supervisor final : public engine::EngineObserver {
             {"alarms", alarms},
             {"forces", detail::forces_json(*engine_)},
             {"unknown_signals", unknown_signals_},
+            {"counters", counters_json(cell_counters)},
             {"firings", engine_->firings()},
             {"reports", reports_.reports_json()},
             {"samples", reports_.samples_json()},
             {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()},
             {"split", split_json()}};
+  }
+
+  /// What an endpoint (or the sum of a cell's) counted of what went wrong without stopping anything.
+  static json counters_json(const ipc::EndpointCounters& counters) {
+    return {{"signals_dropped", counters.signals_dropped},
+            {"samples_dropped", counters.samples_dropped},
+            {"malformed_frames", counters.malformed_frames},
+            {"refused_messages", counters.refused_messages}};
+  }
+
+  /// The message of a raised alarm ("" when it has none).
+  [[nodiscard]] std::string alarm_message(std::string_view alarm) const {
+    const auto it = alarm_messages_.find(alarm);
+    return it == alarm_messages_.end() ? std::string() : it->second;
   }
 
   /// For a part of a split cell: whether it is idle and how many gate messages it exchanged (the launcher sees
@@ -1172,11 +1224,19 @@ class Supervisor final : public engine::EngineObserver {
   void stop_all_motion() {
     for (auto& d : devices_) {
       if (!monitor_->attached(d.endpoint)) continue;
-      auto& ring = segment_->layout().endpoints[d.endpoint].to_device;
-      const ipc::Signal stop{detail::STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
-      for (int tries = 0; ipc::send(ring, stop) == ipc::PushStatus::FULL && tries < 1000; ++tries) {
-        std::this_thread::sleep_for(BACK_PRESSURE_PAUSE);
-      }
+      send_control(d.endpoint, ipc::Stop{});
+    }
+  }
+
+  /// What went wrong without stopping anything (status --json's counters) is logged as a warning when it grows.
+  void warn_of_new_counts() {
+    for (auto& d : devices_) {
+      const ipc::EndpointCounters now = segment_->layout().endpoints[d.endpoint].counters();
+      if (now == d.counted) continue;
+      d.counted = now;
+      log_ << stamp() << "warning: device " << d.name << ": " << now.signals_dropped << " signals and "
+           << now.samples_dropped << " samples dropped (too large for the wire), " << now.malformed_frames
+           << " malformed frames and " << now.refused_messages << " refused messages on its rings so far\n";
     }
   }
 
@@ -1286,6 +1346,7 @@ class Supervisor final : public engine::EngineObserver {
         next_peer_check_ = now + PEER_CHECK_PERIOD;
         handle_peer_events();
         respawn_lost_processes();
+        warn_of_new_counts();
         if (part_ && ::getppid() != part_->launcher) {
           // Nobody would stop this controller, nor see the cell idle: it leaves in order.
           log_ << stamp() << "the split cell's launcher (process " << part_->launcher << ") is gone: stopping\n";
@@ -1352,7 +1413,10 @@ class Supervisor final : public engine::EngineObserver {
     reports_.print_summary(log_);
     if (exit_code == 3) {
       std::string names;
-      for (const auto& n : unhandled_alarms_) names += (names.empty() ? "" : ", ") + n;
+      for (const auto& n : unhandled_alarms_) {
+        const std::string message = alarm_message(n);
+        names += (names.empty() ? "" : ", ") + n + (message.empty() ? "" : " (reason: " + message + ")");
+      }
       log_ << "summary: unhandled alarm: " << names << "\n";
     }
   }
@@ -1383,10 +1447,14 @@ class Supervisor final : public engine::EngineObserver {
   std::optional<JournalImage> resumed_;
   std::unique_ptr<JournalWriter> journal_;
   bool journal_dirty_ = false;
-  std::unordered_map<std::uint32_t, Running> commands_;
+  std::unordered_map<std::uint64_t, Running> commands_;  ///< by command id (the engine's command seq)
   std::map<std::string, std::uint64_t> commands_per_device_;
   std::vector<std::string> unhandled_alarms_;
   std::uint64_t alarms_ = 0;
+  /// The message of each alarm at its last raise, by name: what a device said with a failed:PLACE, "" for the
+  /// others. Shown while the alarm is raised.
+  std::map<std::string, std::string, std::less<>> alarm_messages_;
+  std::string ending_message_;  ///< while report_end() reports a failure: its message, for on_alarm()
   detail::DeviceReports reports_;
   std::uint64_t lost_devices_ = 0;
   ipc::MessageDecoder decoder_;

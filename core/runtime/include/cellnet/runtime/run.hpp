@@ -2,6 +2,7 @@
 /// @file `cellnet run`: a whole cell, or a cell split by controller, until it stops.
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
