@@ -155,11 +155,13 @@ std::vector<PeerEvent> PeerMonitor::poll() {
     if (lock_holder(segment_->fd(), endpoint_lock_byte(id)) == 0) {
       reason = "process " + std::to_string(pid) + " exited";
     } else if (heartbeat_limit_.count() > 0) {
+      // The process lives (it holds its lock), so silence means hung or merely slow: only a silence of several
+      // limits calls it hung. A death needs no heartbeat; it is seen at once through the lock above.
       const std::uint64_t beat = record.last_heartbeat_ns.load(std::memory_order_relaxed);
-      const std::uint64_t limit_ns = static_cast<std::uint64_t>(heartbeat_limit_.count()) * 1000000ULL;
-      if (now > beat && now - beat > limit_ns) {
-        reason = "no heartbeat for " + std::to_string((now - beat) / 1000000ULL) + " ms (limit " +
-                 std::to_string(heartbeat_limit_.count()) + " ms)";
+      const std::uint64_t hung_ns = static_cast<std::uint64_t>(hung_limit().count()) * 1000000ULL;
+      if (now > beat && now - beat > hung_ns) {
+        reason = "no heartbeat for " + std::to_string((now - beat) / 1000000ULL) + " ms (hung after " +
+                 std::to_string(hung_limit().count()) + " ms)";
       }
     }
     if (!reason.empty()) {

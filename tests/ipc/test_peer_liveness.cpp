@@ -101,31 +101,62 @@ TEST(PeerLiveness, KilledProducerIsDetectedAsLostAndEveryCommittedMessageIsKept)
   EXPECT_LE(expected, reported + 1);
 }
 
-TEST(PeerLiveness, PeerThatStopsBeatingIsLostAfterTheHeartbeatLimit) {
-  const std::string name = unique_segment("hang");
-  CellSegment segment = make_segment(name);
-  PeerMonitor sut(segment, std::chrono::milliseconds(testing::under_sanitizer() ? 500 : 100));
-  SharedWords shared;
-  const pid_t device = fork_child([&] {
+/// A device process attached to endpoint 5 that beats every `period` until shared[0] is set (never, for
+/// period 0: alive and hung).
+pid_t beating_device(const std::string& name, SharedWords& shared, std::chrono::milliseconds period) {
+  return fork_child([&] {
     auto attached = CellSegment::attach(name);
     if (!attached.ok()) {
       return 2;
     }
-    auto endpoint = EndpointHandle::attach(attached.value(), 5, "hangs");
+    auto endpoint = EndpointHandle::attach(attached.value(), 5, "beats");
     if (!endpoint.ok()) {
       return 3;
     }
-    while (shared[0].load() == 0) {  // hang: alive, never beating
+    auto last = std::chrono::steady_clock::now();
+    while (shared[0].load() == 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (period.count() > 0 && std::chrono::steady_clock::now() - last >= period) {
+        endpoint.value().beat();
+        last = std::chrono::steady_clock::now();
+      }
     }
     return 0;
   });
+}
+
+TEST(PeerLiveness, PeerThatStopsBeatingIsLostAfterSeveralHeartbeatLimits) {
+  const std::string name = unique_segment("hang");
+  CellSegment segment = make_segment(name);
+  PeerMonitor sut(segment, std::chrono::milliseconds(testing::under_sanitizer() ? 200 : 40));
+  SharedWords shared;
+  const pid_t device = beating_device(name, shared, std::chrono::milliseconds(0));
   ASSERT_TRUE(wait_for(sut, PeerEventKind::ATTACHED, 5).has_value());
   const auto start = std::chrono::steady_clock::now();
   const auto lost = wait_for(sut, PeerEventKind::LOST, 5);
   ASSERT_TRUE(lost.has_value());
-  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(50));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, sut.hung_limit());
   EXPECT_NE(lost->reason.find("no heartbeat"), std::string::npos) << lost->reason;
+  shared[0].store(1);
+  EXPECT_EQ(wait_child(device), 0);
+}
+
+TEST(PeerLiveness, PeerThatBeatsLaterThanTheLimitIsNotLost) {
+  const std::string name = unique_segment("slow");
+  CellSegment segment = make_segment(name);
+  const std::chrono::milliseconds limit(200);
+  PeerMonitor sut(segment, limit);
+  SharedWords shared;
+  // Every beat comes a fifth of a limit late: slow, not hung.
+  const pid_t device = beating_device(name, shared, limit * 6 / 5);
+  ASSERT_TRUE(wait_for(sut, PeerEventKind::ATTACHED, 5).has_value());
+  const auto end = std::chrono::steady_clock::now() + 4 * limit;
+  bool lost = false;
+  while (std::chrono::steady_clock::now() < end && !lost) {
+    for (const PeerEvent& e : sut.poll()) lost = lost || e.kind == PeerEventKind::LOST;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_FALSE(lost);
   shared[0].store(1);
   EXPECT_EQ(wait_child(device), 0);
 }

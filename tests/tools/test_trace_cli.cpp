@@ -282,12 +282,25 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   };
   EXPECT_EQ(summary(run.out()), summary(reference)) << run.out() << reference;
   EXPECT_EQ(summary(run.out()), std::to_string(3 * fuel) + "|final marking: idle");
+  // What the recorder saw is the cell's firing order, with gaps only where it says it lost events: whether a
+  // reader keeps up with the cell depends on the machine's load, which is no property of the cell.
   const auto recorded = json_lines(recorder.out());
-  const auto names = fired(recorded);
   ASSERT_FALSE(recorded.empty());
-  EXPECT_EQ(recorded.back()["lost"], 0) << recorded.back().dump();
-  ASSERT_EQ(names.size(), static_cast<std::size_t>(3 * fuel));
-  for (std::size_t i = 0; i < names.size(); ++i) ASSERT_EQ(names[i], ROUND[i % 3]) << i;
+  std::vector<json> firings;
+  for (const auto& e : recorded) {
+    if (e["type"] == "fire") firings.push_back(e);
+  }
+  ASSERT_FALSE(firings.empty());
+  const std::uint64_t first_seq = firings.front()["seq"].get<std::uint64_t>();
+  std::size_t offset = 0;  // the place in ROUND of the first firing the recorder saw
+  while (offset < 3 && firings.front()["transition"] != ROUND[offset]) ++offset;
+  ASSERT_LT(offset, 3U) << firings.front().dump();
+  for (std::size_t i = 1; i < firings.size(); ++i) {
+    const std::uint64_t seq = firings[i]["seq"].get<std::uint64_t>();
+    ASSERT_GT(seq, firings[i - 1]["seq"].get<std::uint64_t>()) << firings[i].dump();
+    ASSERT_EQ(firings[i]["transition"], ROUND[(offset + seq - first_seq) % 3]) << firings[i].dump();
+  }
+  if (recorded.back()["lost"] == 0) EXPECT_EQ(firings.size(), static_cast<std::size_t>(3 * fuel));
 }
 
 TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {

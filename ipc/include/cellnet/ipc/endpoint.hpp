@@ -86,13 +86,14 @@ struct PeerEvent {
   std::int32_t pid = 0;
   std::uint64_t generation = 0;
   bool returned = false;  ///< ATTACHED after an earlier LOST
-  std::string reason;     ///< for LOST: "process 123 exited" or "no heartbeat for 250 ms (limit 100 ms)"
+  std::string reason;     ///< for LOST: "process 123 exited" or "no heartbeat for 520 ms (hung after 500 ms)"
 };
 
 /// The engine side of peer liveness: answers attach requests, detects dead and hung peers.
 class PeerMonitor {
  public:
-  /// Watches every endpoint of the segment; heartbeat_limit 0 disables the heartbeat check.
+  /// Watches every endpoint of the segment; heartbeat_limit 0 disables the heartbeat check (a live peer is
+  /// lost as hung after hung_limit()).
   explicit PeerMonitor(CellSegment& segment,
                        std::chrono::milliseconds heartbeat_limit = std::chrono::milliseconds(100)) noexcept
       : segment_(&segment), heartbeat_limit_(heartbeat_limit) {}
@@ -104,6 +105,12 @@ class PeerMonitor {
 
   /// True when the endpoint is ATTACHED (the engine may send to it).
   [[nodiscard]] bool attached(EndpointId id) const noexcept;
+
+  /// Heartbeat limits a live peer may stay silent before it is called hung and lost: a loaded machine can
+  /// starve a device's thread for more than one limit, and on a shop floor that false alarm stops the cell.
+  static constexpr int HUNG_LIMITS = 5;
+  /// The silence after which a live peer is lost as hung (HUNG_LIMITS heartbeat limits).
+  [[nodiscard]] std::chrono::milliseconds hung_limit() const noexcept { return heartbeat_limit_ * HUNG_LIMITS; }
 
  private:
   CellSegment* segment_;
