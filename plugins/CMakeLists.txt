@@ -1,4 +1,4 @@
-# The plugin SDK (headers only, for plugin authors), the host-side loader, and the device plugins.
+# The plugin SDK (headers only: all a plugin author links), the host-side loader (host/), and the device plugins.
 add_library(cellnet_plugin_sdk INTERFACE)
 add_library(cellnet::plugin_sdk ALIAS cellnet_plugin_sdk)
 target_include_directories(cellnet_plugin_sdk INTERFACE
@@ -8,11 +8,7 @@ set_target_properties(cellnet_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
 install(TARGETS cellnet_plugin_sdk EXPORT cellnetTargets)
 install(DIRECTORY sdk/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-add_library(cellnet_plugin_host STATIC sdk/src/plugin_library.cpp)
-add_library(cellnet::plugin_host ALIAS cellnet_plugin_host)
-target_link_libraries(cellnet_plugin_host PUBLIC cellnet_plugin_sdk PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:cellnet_warnings>)
-set_target_properties(cellnet_plugin_host PROPERTIES EXPORT_NAME plugin_host)
-install(TARGETS cellnet_plugin_host EXPORT cellnetTargets)
+add_subdirectory(host)
 
 # A device plugin: a shared library named libcellnet_NAME.so in build/lib/, exporting only its entry.
 function(cellnet_add_device_plugin name)

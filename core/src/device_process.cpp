@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "cellnet/core/cell_config.hpp"
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 #include "cellnet/core/supervisor.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "detail/device_host.hpp"

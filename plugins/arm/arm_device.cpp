@@ -55,14 +55,17 @@ class ArmDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const cellnet::plugin::ParamSpec> parameters() {
+    static const auto table = cellnet::plugin::join_params(
+        {cellnet::arm::arm_parameters(), cellnet::hand::hand_parameters(), cellnet::hand::slip_parameters()});
+    return table;
+  }
+
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
-    cellnet::hand::HandParams hand_params;
-    std::uint32_t slip_part = 0;
-    if (!cellnet::arm::read_arm_params(params, params_, error) ||
-        !cellnet::hand::read_hand_params(params, hand_params, error) ||
-        !cellnet::hand::read_slip_part(params, slip_part, error)) {
-      return false;
-    }
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values || !cellnet::arm::read_arm_params(*values, params_, error)) return false;
+    const cellnet::hand::HandParams hand_params = cellnet::hand::read_hand_params(*values);
+    const std::uint32_t slip_part = cellnet::hand::read_slip_part(*values);
     world_ = cellnet::sim::World::attach(params, error);
     if (!world_.attached()) return false;
     servo_ = std::make_unique<cellnet::arm::SimServo>(params_.limits, params_.home, params_.servo);

@@ -2,28 +2,41 @@
 // that command the gripper on its own (Fig. 4b). It drives a GripperBackend: the simulation grips the
 // simulated world's parts where the arm device put the fingers. Signals: holding, slipping, dropped.
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 
 #include "cellnet/hand/gripper_backend.hpp"
 #include "cellnet/hand/hand_sim.hpp"
+#include "cellnet/hand/slip_fault.hpp"
 #include "cellnet/plugin/device.hpp"
 
 namespace {
+
+using cellnet::plugin::ParamSpec;
+
+/// GRASP's parameter `force`, in N.
+const ParamSpec FORCE{.name = "force", .type = cellnet::plugin::ParamType::NUMBER, .help = "N", .min = 0};
 
 class HandDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const ParamSpec> parameters() {
+    static const auto table = cellnet::plugin::join_params({cellnet::hand::hand_parameters(), cellnet::hand::slip_parameters()});
+    return table;
+  }
+
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
-    cellnet::hand::HandParams hand_params;
-    if (!cellnet::hand::read_hand_params(params, hand_params, error)) return false;
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    const cellnet::hand::HandParams hand_params = cellnet::hand::read_hand_params(*values);
     if (const auto it = params.find("backend"); it != params.end() && it->second != "sim") {
       error = "backend `" + it->second + "`: no gripper driver is built in; implement cellnet::hand::GripperBackend "
               "(plugins/hand/include/cellnet/hand/gripper_backend.hpp) for your gripper's line";
       return false;
     }
-    gripper_ = cellnet::hand::make_sim_gripper(params, hand_params, error);
+    gripper_ = cellnet::hand::make_sim_gripper(params, hand_params, cellnet::hand::read_slip_part(*values), error);
     default_force_ = hand_params.max_force_n;
     return gripper_ != nullptr;
   }
@@ -38,9 +51,9 @@ class HandDevice final : public cellnet::plugin::Device {
     } else if (command.command == "GRASP") {
       double force = default_force_;
       if (auto it = command.params.find("force"); it != command.params.end()) {
-        const auto v = cellnet::plugin::parse_seconds(it->second);  // a number >= 0
-        if (!v || *v <= 0) refused = "force must be a number of newtons above 0, not '" + it->second + "'";
-        if (v) force = *v;
+        const auto v = cellnet::plugin::parse_value(FORCE, it->first, it->second, refused);
+        if (v && v->number <= 0) refused = "force must be a number of newtons above 0, not '" + it->second + "'";
+        if (v) force = v->number;
       }
       if (refused.empty()) gripper_->grasp(force);
     } else if (command.command == "RELEASE") {

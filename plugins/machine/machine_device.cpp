@@ -3,15 +3,11 @@
 // end status is the moment the last wait is met. Every input is raised as the signal DEVICE.INPUT
 // whenever it changes, so nets use them as gates (`feeder.part_ready`).
 //
-// Parameters:
-//   model: lathe | feeder       what the simulation backend emulates (backend sim; default lathe)
-//   command.NAME: "SEQUENCE"    a command of this device, e.g. "chuck_close=1; wait chuck_closed"
-//                               (adds to or replaces the model's own commands)
-//   wait_limit_s: 30            a wait not met within this many cell seconds fails the command
-//   sim.chuck_s: 0.5, sim.cycle_s: 8    the simulated lathe's jaw and cycle times
+// Its parameters (model, command.NAME, wait_limit_s, sim.*) are the table in parameters() below.
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,56 +32,45 @@ const std::map<std::string, std::string>& lathe_commands() {
   return commands;
 }
 
-bool read_seconds(const plugin::Params& params, const std::string& key, double& value, std::string& error) {
-  const auto it = params.find(key);
-  if (it == params.end()) return true;
-  const auto seconds = plugin::parse_seconds(it->second);
-  if (!seconds) {
-    error = "`" + key + "` must be a number of seconds >= 0, not '" + it->second + "'";
-    return false;
-  }
-  value = *seconds;
-  return true;
-}
-
 class MachineDevice final : public plugin::Device {
  public:
   using Device::Device;
 
-  bool configure(const plugin::Params& params, std::string& error) override {
-    const auto get = [&](const std::string& key, const std::string& fallback) {
-      const auto it = params.find(key);
-      return it == params.end() ? fallback : it->second;
+  static std::span<const plugin::ParamSpec> parameters() {
+    using plugin::ParamType;
+    static const plugin::ParamSpec table[] = {
+        {.name = "model", .type = ParamType::CHOICE, .default_value = "lathe",
+         .help = "what the simulation backend emulates", .choices = "lathe|feeder"},
+        {.name = "command.*", .type = ParamType::STRING,
+         .help = "command.NAME: \"SEQUENCE\", e.g. \"chuck_close=1; wait chuck_closed\" (adds to the model's commands)"},
+        {.name = "wait_limit_s", .type = ParamType::SECONDS, .default_value = "30",
+         .help = "a wait not met within this many cell seconds fails the command"},
+        {.name = "sim.chuck_s", .type = ParamType::SECONDS, .default_value = "0.5", .help = "the simulated lathe's jaw time"},
+        {.name = "sim.cycle_s", .type = ParamType::SECONDS, .default_value = "8", .help = "the simulated lathe's cycle time"},
     };
-    if (get("backend", "sim") != "sim") {
+    return table;
+  }
+
+  bool configure(const plugin::Params& params, std::string& error) override {
+    const auto values = plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    if (const auto backend = params.find("backend"); backend != params.end() && backend->second != "sim") {
       error = "the machine device has no real I/O backend in this build: implement cellnet::machine::DigitalIo "
               "(plugins/machine/digital_io.hpp) for your fieldbus";
       return false;
     }
-    const std::string model = get("model", "lathe");
+    const std::string& model = values->text("model");
     std::map<std::string, std::string> texts;
+    sim::World world = sim::World::attach(params, error);
+    if (!world.attached()) return false;
     if (model == "lathe") {
-      LatheTimes times;
-      if (!read_seconds(params, "sim.chuck_s", times.chuck_s, error) ||
-          !read_seconds(params, "sim.cycle_s", times.cycle_s, error)) {
-        return false;
-      }
-      sim::World world = sim::World::attach(params, error);
-      if (!world.attached()) return false;
-      io_ = std::make_unique<SimLathe>(std::move(world), times);
+      io_ = std::make_unique<SimLathe>(std::move(world), LatheTimes{values->number("sim.chuck_s"), values->number("sim.cycle_s")});
       texts = lathe_commands();
-    } else if (model == "feeder") {
-      sim::World world = sim::World::attach(params, error);
-      if (!world.attached()) return false;
-      io_ = std::make_unique<SimFeeder>(std::move(world));
     } else {
-      error = "`model` must be lathe or feeder, not '" + model + "'";
-      return false;
+      io_ = std::make_unique<SimFeeder>(std::move(world));
     }
-    if (!read_seconds(params, "wait_limit_s", wait_limit_s_, error)) return false;
-    for (const auto& [key, value] : params) {
-      if (key.rfind("command.", 0) == 0 && key.size() > 8) texts[key.substr(8)] = value;
-    }
+    wait_limit_s_ = values->number("wait_limit_s");
+    for (const auto& command : values->members("command.*")) texts[command] = values->text("command." + command);
     for (const auto& [command, text] : texts) {
       std::string why;
       auto steps = parse_io_sequence(text, why);
@@ -176,7 +161,7 @@ class MachineDevice final : public plugin::Device {
 
   std::unique_ptr<DigitalIo> io_;
   std::map<std::string, std::vector<IoStep>> commands_;
-  double wait_limit_s_ = 30;
+  double wait_limit_s_ = 0;
   std::uint64_t running_ = 0;
   std::uint64_t finished_ = 0;
   std::string running_name_;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -30,17 +31,11 @@ using namespace cellnet::mobile;
 using cellnet::plugin::Command;
 using cellnet::plugin::Params;
 
-std::optional<double> number(const Params& params, const std::string& key, double fallback, std::string& error) {
-  const auto it = params.find(key);
-  if (it == params.end()) return fallback;
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (it->second.empty() || *end != '\0' || !std::isfinite(v)) {
-    error = key + " must be a number, not '" + it->second + "'";
-    return std::nullopt;
-  }
-  return v;
-}
+using cellnet::plugin::ParamSpec;
+using cellnet::plugin::ParamType;
+
+/// TURN_IN_PLACE's parameter `angle_deg`.
+const ParamSpec ANGLE{.name = "angle_deg", .type = ParamType::NUMBER, .help = "degrees to turn"};
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -53,22 +48,45 @@ class MobileDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const ParamSpec> parameters() {
+    static const ParamSpec table[] = {
+        {.name = "role", .type = ParamType::CHOICE, .default_value = "trajectory",
+         .help = "which controller of the robot this endpoint is", .choices = "trajectory|tracking"},
+        {.name = "map", .type = ParamType::PATH,
+         .help = "the occupancy map file (lines `bounds X0 Y0 X1 Y1`, `obstacle X0 Y0 X1 Y1`; default: the built-in floor)"},
+        {.name = "map.obstacles", .type = ParamType::STRING, .help = "X0,Y0,X1,Y1;... more obstacles on the map (mm)"},
+        {.name = "fault.block_path", .type = ParamType::STRING,
+         .help = "X0,Y0,X1,Y1;... obstacles on the floor that the map does not show (mm)"},
+        {.name = "fault.radio_dropout", .type = ParamType::NUMBERS,
+         .help = "START_S,DURATION_S: no radio message passes for a while (cell clock after activation)", .count = 2},
+        {.name = "radio.latency_s", .type = ParamType::SECONDS, .default_value = "0.02",
+         .help = "one-way delay of every radio message"},
+        {.name = "radio.loss", .type = ParamType::NUMBER, .default_value = "0",
+         .help = "probability that a radio message is lost, each way (below 1)", .min = 0, .max = 1},
+        {.name = "radio.seed", .type = ParamType::INTEGER, .default_value = "1", .help = "seed of the radio's losses",
+         .min = 0, .max = 4294967295.0},
+        {.name = "radio.timeout_s", .type = ParamType::SECONDS, .default_value = "1",
+         .help = "a radio request unanswered this long fails (above the latency)"},
+        {.name = "goal_tolerance_mm", .type = ParamType::NUMBER, .default_value = "60",
+         .help = "the robot is at its goal this close"},
+        {.name = "unload_s", .type = ParamType::SECONDS, .default_value = "1", .help = "how long UNLOAD takes"},
+        {.name = "avoid_s", .type = ParamType::SECONDS, .default_value = "0.5", .help = "how long AVOID takes"},
+    };
+    return table;
+  }
+
   bool configure(const Params& params, std::string& error) override {
-    const auto role = params.count("role") ? params.at("role") : "trajectory";
-    if (role != "trajectory" && role != "tracking") {
-      error = "role must be `trajectory` or `tracking`, not '" + role + "'";
-      return false;
-    }
-    tracking_role_ = role == "tracking";
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    tracking_role_ = values->text("role") == "tracking";
     if (params.count("backend") && params.at("backend") == "real") {
       error = "backend `real`: no radio driver is built in; implement cellnet::mobile::RobotLink "
               "(plugins/mobile/include/cellnet/mobile/robot_link.hpp) for the robot's modem";
       return false;
     }
-    const std::string config_dir = params.count("config_dir") ? params.at("config_dir") : ".";
     OccupancyMap floor = OccupancyMap::default_floor();
-    if (const auto it = params.find("map"); it != params.end()) {
-      const std::string path = std::filesystem::path(it->second).is_absolute() ? it->second : config_dir + "/" + it->second;
+    if (values->has("map")) {
+      const std::string& path = values->text("map");
       if (!std::filesystem::exists(path)) {
         error = "map file '" + path + "' does not exist";
         return false;
@@ -76,51 +94,45 @@ class MobileDevice final : public cellnet::plugin::Device {
       if (!OccupancyMap::parse(read_text(path), path, floor, error)) return false;
     }
     std::vector<Rect> extra;
-    if (const auto it = params.find("map.obstacles"); it != params.end() && !OccupancyMap::parse_rects(it->second, extra)) {
-      error = "map.obstacles must be X0,Y0,X1,Y1;... with X0 < X1 and Y0 < Y1, not '" + it->second + "'";
+    if (values->has("map.obstacles") && !OccupancyMap::parse_rects(values->text("map.obstacles"), extra)) {
+      error = "map.obstacles must be X0,Y0,X1,Y1;... with X0 < X1 and Y0 < Y1, not '" + values->text("map.obstacles") + "'";
       return false;
     }
     for (const auto& r : extra) floor.add_obstacle(r);
     known_ = std::make_unique<OccupancyMap>(floor);
     // A blocked path: obstacles that are on the floor but not on the map the planner was given.
-    if (const auto it = params.find("fault.block_path"); it != params.end()) {
+    if (values->has("fault.block_path")) {
       std::vector<Rect> blocks;
-      if (!OccupancyMap::parse_rects(it->second, blocks) || blocks.empty()) {
-        error = "fault.block_path must be X0,Y0,X1,Y1;... (mm), not '" + it->second + "'";
+      if (!OccupancyMap::parse_rects(values->text("fault.block_path"), blocks) || blocks.empty()) {
+        error = "fault.block_path must be X0,Y0,X1,Y1;... (mm), not '" + values->text("fault.block_path") + "'";
         return false;
       }
       for (const auto& r : blocks) floor.add_obstacle(r);
     }
     RadioParams radio;
-    auto latency = number(params, "radio.latency_s", radio.latency_s, error);
-    auto loss = number(params, "radio.loss", radio.loss, error);
-    auto seed = number(params, "radio.seed", 1, error);
-    auto timeout = number(params, "radio.timeout_s", 1.0, error);
-    auto goal_tolerance = number(params, "goal_tolerance_mm", goal_tolerance_mm_, error);
-    auto unload = number(params, "unload_s", unload_s_, error);
-    auto avoid = number(params, "avoid_s", avoid_s_, error);
-    if (!latency || !loss || !seed || !timeout || !goal_tolerance || !unload || !avoid) return false;
-    if (*loss < 0 || *loss >= 1 || *latency < 0 || *timeout <= *latency) {
+    radio.latency_s = values->number("radio.latency_s");
+    radio.loss = values->number("radio.loss");
+    link_timeout_s_ = values->number("radio.timeout_s");
+    if (radio.loss >= 1 || link_timeout_s_ <= radio.latency_s) {
       error = "radio needs 0 <= radio.loss < 1, radio.latency_s >= 0 and radio.timeout_s above the latency";
       return false;
     }
-    radio.latency_s = *latency;
-    radio.loss = *loss;
     // The two endpoints have radios of their own: different seeds, so they do not lose the same messages.
-    radio.seed = static_cast<std::uint32_t>(*seed) + (tracking_role_ ? 7919U : 0U);
-    if (const auto it = params.find("fault.radio_dropout"); it != params.end()) {
-      std::istringstream in(it->second);
-      char comma = 0;
-      if (!(in >> dropout_at_ >> comma >> radio.dropout_s) || comma != ',' || dropout_at_ < 0 || radio.dropout_s <= 0) {
-        error = "fault.radio_dropout must be START_S,DURATION_S (cell clock after activation), not '" + it->second + "'";
+    radio.seed = static_cast<std::uint32_t>(values->integer("radio.seed")) + (tracking_role_ ? 7919U : 0U);
+    if (values->has("fault.radio_dropout")) {
+      const auto& dropout = values->numbers("fault.radio_dropout");
+      dropout_at_ = dropout[0];
+      radio.dropout_s = dropout[1];
+      if (dropout_at_ < 0 || radio.dropout_s <= 0) {
+        error = "fault.radio_dropout must be START_S,DURATION_S (cell clock after activation), not '" +
+                values->text("fault.radio_dropout") + "'";
         return false;
       }
     }
     radio_ = radio;
-    link_timeout_s_ = *timeout;
-    goal_tolerance_mm_ = *goal_tolerance;
-    unload_s_ = *unload;
-    avoid_s_ = *avoid;
+    goal_tolerance_mm_ = values->number("goal_tolerance_mm");
+    unload_s_ = values->number("unload_s");
+    avoid_s_ = values->number("avoid_s");
     floor_ = std::make_unique<OccupancyMap>(floor);
     world_ = cellnet::sim::World::attach(params, error);
     return world_.attached();
@@ -353,7 +365,15 @@ class MobileDevice final : public cellnet::plugin::Device {
     Setpoint sp;
     if (kind == MotionKind::TURN) {
       double degrees = 90;
-      if (const auto it = c.params.find("angle_deg"); it != c.params.end()) degrees = std::strtod(it->second.c_str(), nullptr);
+      if (const auto it = c.params.find("angle_deg"); it != c.params.end()) {
+        std::string why;
+        const auto angle = cellnet::plugin::parse_value(ANGLE, it->first, it->second, why);
+        if (!angle) {
+          failed(std::exchange(motion_seq_, 0), why);
+          return CELLNET_OK;
+        }
+        degrees = angle->number;
+      }
       turning_ = true;
       sp.mode = MotionMode::TURN;
       sp.turn_rad = free_turn(degrees * std::numbers::pi / 180);

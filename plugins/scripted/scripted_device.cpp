@@ -1,22 +1,12 @@
 // The scripted device: stands in for a device that does not exist yet, so a net can run under
 // `cellnet run` before its hardware or simulator is written. Every command ends after a set duration;
-// chosen commands fail; signals rise at set times. Parameters (all optional):
-//   duration: 1.0            seconds every command takes
-//   duration.GRASP: 2.5      ... one command name
-//   fail.GRASP: 3            the 3rd GRASP fails (failed:PLACE), the others end well
-//   set.part_present: 4.0    raises DEVICE.part_present 4 s (cell clock) after the device starts
-//   summary.GRASP: parts_delivered   reports how many GRASPs ended well as the sample
-//                            summary.parts_delivered, which the supervisor prints at exit
-//   write.IDENTIFY: part_pose=120,80,30,1   writes a shared variable when the command starts; refused -> fails
-//   expect.CHECK: pose=1,2   reads a shared variable when the command starts; another value -> fails
-// and, for stand-ins in a simulated cell (the world of plugins/sim):
-//   move.GRASP: AT_STATION>IN_HAND   when the command ends well, the first part AT_STATION is IN_HAND
-//   present.parts_present: AT_STATION   when any command ends, DEVICE.parts_present = any part AT_STATION
-//   log_commands: true       logs a line for each command it starts (how tests see a command run once)
-#include <cstdlib>
+// chosen commands fail; signals rise at set times; in a simulated cell (the world of plugins/sim) a command may
+// move a part and report where parts are. Its parameters (all optional) are the table in parameters() below
+// (`cellnet device --plugin scripted --describe` prints it), e.g. `duration.GRASP: 2.5`, `fail.GRASP: 3`.
+// `log_commands: true` is how tests see a command run once.
 #include <map>
 #include <optional>
-#include <sstream>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,86 +28,98 @@ std::optional<PartState> parse_state(const std::string& text) {
   return std::nullopt;
 }
 
-/// `NAME=v1,v2,...` of write./expect. parameters.
+using cellnet::plugin::ParamSpec;
+using cellnet::plugin::ParamType;
+
+/// `NAME=v1,v2,...` of write./expect. parameters: the numbers are read as the SDK reads a list.
 bool parse_assignment(const std::string& text, std::pair<std::string, std::vector<double>>& out) {
+  static const ParamSpec VALUES{.name = "value", .type = ParamType::NUMBERS};
   const auto eq = text.find('=');
   if (eq == 0 || eq == std::string::npos) return false;
-  out.first = text.substr(0, eq);
-  std::istringstream in(text.substr(eq + 1));
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    out.second.push_back(std::strtod(item.c_str(), &end));
-    if (item.empty() || *end != '\0') return false;
-  }
-  return !out.second.empty();
+  std::string error;
+  const auto values = cellnet::plugin::parse_value(VALUES, "value", text.substr(eq + 1), error);
+  if (!values) return false;
+  out = {text.substr(0, eq), values->numbers};
+  return true;
 }
 
 class ScriptedDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const ParamSpec> parameters() {
+    static const ParamSpec table[] = {
+        {.name = "duration", .type = ParamType::SECONDS, .default_value = "1", .help = "seconds every command takes"},
+        {.name = "duration.*", .type = ParamType::SECONDS, .help = "duration.COMMAND: seconds one command takes"},
+        {.name = "fail.*", .type = ParamType::INTEGER, .help = "fail.COMMAND: N: the Nth such command fails", .min = 1},
+        {.name = "set.*", .type = ParamType::SECONDS,
+         .help = "set.SIGNAL: S raises DEVICE.SIGNAL S seconds after the device starts"},
+        {.name = "summary.*", .type = ParamType::STRING,
+         .help = "summary.COMMAND: NAME reports how many such commands ended well as summary.NAME"},
+        {.name = "write.*", .type = ParamType::STRING,
+         .help = "write.COMMAND: VARIABLE=n,n,... writes a shared variable when the command starts"},
+        {.name = "expect.*", .type = ParamType::STRING,
+         .help = "expect.COMMAND: VARIABLE=n,n,... fails the command unless the variable holds that"},
+        {.name = "move.*", .type = ParamType::STRING,
+         .help = "move.COMMAND: FROM>TO moves the first part in state FROM to TO when the command ends well"},
+        {.name = "present.*", .type = ParamType::STRING,
+         .help = "present.SIGNAL: STATE sets DEVICE.SIGNAL to whether any part is in STATE when a command ends"},
+        {.name = "log_commands", .type = ParamType::BOOL, .default_value = "false",
+         .help = "log a line for each command started"},
+    };
+    return table;
+  }
+
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
-    for (const auto& [key, value] : params) {
-      const bool timed = key == "duration" || key.rfind("duration.", 0) == 0 || key.rfind("set.", 0) == 0;
-      if (timed) {
-        auto seconds = cellnet::plugin::parse_seconds(value);
-        if (!seconds) {
-          error = key + " must be a number of seconds >= 0, not '" + value + "'";
-          return false;
-        }
-        if (key == "duration") {
-          default_duration_ = *seconds;
-        } else if (key.rfind("duration.", 0) == 0) {
-          durations_[key.substr(9)] = *seconds;
-        } else {
-          pending_signals_[key.substr(4)] = *seconds;
-        }
-      } else if (key == "log_commands") {
-        if (value != "true" && value != "false") {
-          error = "log_commands must be true or false, not '" + value + "'";
-          return false;
-        }
-        log_commands_ = value == "true";
-      } else if (key.rfind("fail.", 0) == 0) {
-        char* end = nullptr;
-        const unsigned long nth = std::strtoul(value.c_str(), &end, 10);
-        if (end == value.c_str() || *end != '\0' || nth == 0) {
-          error = key + " must name an occurrence (1, 2, ...), not '" + value + "'";
-          return false;
-        }
-        failures_[key.substr(5)] = nth;
-      } else if (key.rfind("summary.", 0) == 0) {
-        if (value.empty()) {
-          error = key + " must name the summary (e.g. parts_delivered)";
-          return false;
-        }
-        summaries_[key.substr(8)] = value;
-      } else if (key.rfind("write.", 0) == 0 || key.rfind("expect.", 0) == 0) {
-        std::pair<std::string, std::vector<double>> assignment;
-        if (!parse_assignment(value, assignment)) {
-          error = key + " must be VARIABLE=number,number,..., not '" + value + "'";
-          return false;
-        }
-        (key[0] == 'w' ? writes_ : expects_)[key.substr(key.find('.') + 1)] = std::move(assignment);
-      } else if (key.rfind("move.", 0) == 0) {
-        const auto arrow = value.find('>');
-        const auto from = parse_state(value.substr(0, arrow));
-        const auto to = arrow == std::string::npos ? std::nullopt : parse_state(value.substr(arrow + 1));
-        if (!from || !to) {
-          error = key + " must be FROM>TO with part states (AT_STATION, IN_HAND, ON_MOBILE, DELIVERED, DROPPED), not '" +
-                  value + "'";
-          return false;
-        }
-        moves_[key.substr(5)] = {*from, *to};
-      } else if (key.rfind("present.", 0) == 0) {
-        const auto state = parse_state(value);
-        if (!state) {
-          error = key + " must be a part state (AT_STATION, IN_HAND, ...), not '" + value + "'";
-          return false;
-        }
-        presence_[key.substr(8)] = *state;
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    default_duration_ = values->number("duration");
+    log_commands_ = values->flag("log_commands");
+    for (const auto& command : values->members("duration.*")) durations_[command] = values->number("duration." + command);
+    for (const auto& signal : values->members("set.*")) pending_signals_[signal] = values->number("set." + signal);
+    for (const auto& command : values->members("fail.*")) {
+      failures_[command] = static_cast<unsigned long>(values->integer("fail." + command));
+    }
+    for (const auto& command : values->members("summary.*")) {
+      const std::string& summary = values->text("summary." + command);
+      if (summary.empty()) {
+        error = "summary." + command + " must name the summary (e.g. parts_delivered)";
+        return false;
       }
+      summaries_[command] = summary;
+    }
+    for (const char* family : {"write.", "expect."}) {
+      for (const auto& command : values->members(std::string(family) + "*")) {
+        const std::string key = family + command;
+        std::pair<std::string, std::vector<double>> assignment;
+        if (!parse_assignment(values->text(key), assignment)) {
+          error = key + " must be VARIABLE=number,number,..., not '" + values->text(key) + "'";
+          return false;
+        }
+        (family[0] == 'w' ? writes_ : expects_)[command] = std::move(assignment);
+      }
+    }
+    for (const auto& command : values->members("move.*")) {
+      const std::string& value = values->text("move." + command);
+      const auto arrow = value.find('>');
+      const auto from = parse_state(value.substr(0, arrow));
+      const auto to = arrow == std::string::npos ? std::nullopt : parse_state(value.substr(arrow + 1));
+      if (!from || !to) {
+        error = "move." + command +
+                " must be FROM>TO with part states (AT_STATION, IN_HAND, ON_MOBILE, DELIVERED, DROPPED), not '" +
+                value + "'";
+        return false;
+      }
+      moves_[command] = {*from, *to};
+    }
+    for (const auto& signal : values->members("present.*")) {
+      const std::string& value = values->text("present." + signal);
+      const auto state = parse_state(value);
+      if (!state) {
+        error = "present." + signal + " must be a part state (AT_STATION, IN_HAND, ...), not '" + value + "'";
+        return false;
+      }
+      presence_[signal] = *state;
     }
     if (!moves_.empty() || !presence_.empty()) {
       world_ = cellnet::sim::World::attach(params, error);

@@ -3,28 +3,38 @@
 // It serves one command, `run`, which ends after the parameter `duration` seconds (default: the device
 // parameter `default_duration`, 1 s), and raises the signal DEVICE.busy while it runs, so a net can use
 // `permissive: [NAME.busy]` or `inhibitive: [NAME.busy]`.
-#include <cstdlib>
-#include <optional>
+#include <span>
 #include <string>
 
 #include "cellnet/plugin/device.hpp"
 
 namespace {
 
+using cellnet::plugin::ParamSpec;
+using cellnet::plugin::ParamType;
+
+// A parameter of the command `run` (a command's parameters come from the net's place).
+const ParamSpec DURATION{.name = "duration", .type = ParamType::SECONDS, .help = "how long this run lasts"};
+
 class TemplateDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  // The device's parameters, declared once: the host refuses a misspelt or ill-typed one in a cell file (with
+  // its line) before the cell starts, and `cellnet device --plugin template --describe` lists them.
+  static std::span<const ParamSpec> parameters() {
+    static const ParamSpec table[] = {
+        {.name = "default_duration", .type = ParamType::SECONDS, .default_value = "1",
+         .help = "how long a run lasts whose command gives no duration"},
+    };
+    return table;
+  }
+
   // Called once with the `params:` of the device in the cell configuration (plus `backend` and `world.*`).
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
-    if (auto it = params.find("default_duration"); it != params.end()) {
-      auto seconds = cellnet::plugin::parse_seconds(it->second);
-      if (!seconds) {
-        error = "default_duration must be a number of seconds >= 0, not '" + it->second + "'";
-        return false;
-      }
-      default_duration_ = *seconds;
-    }
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    default_duration_ = values->number("default_duration");
     return true;
   }
 
@@ -36,12 +46,13 @@ class TemplateDevice final : public cellnet::plugin::Device {
     }
     double duration = default_duration_;
     if (auto it = command.params.find("duration"); it != command.params.end()) {
-      auto seconds = cellnet::plugin::parse_seconds(it->second);
+      std::string why;
+      const auto seconds = cellnet::plugin::parse_value(DURATION, it->first, it->second, why);
       if (!seconds) {
-        failed(command.seq, "duration must be a number of seconds >= 0");
+        failed(command.seq, why);
         return CELLNET_OK;
       }
-      duration = *seconds;
+      duration = seconds->number;
     }
     pending_.start(command.seq, host().now() + duration);
     host().signal("busy", 1);

@@ -1,38 +1,47 @@
 // The timer device: serves timed waiting places (paper Fig. 2: "after the interval the end signal is sent
 // by the timer"). Command `wait` with parameter `interval` (seconds, on the cell's clock).
-#include <cstdlib>
-#include <optional>
+#include <span>
 #include <string>
 
 #include "cellnet/plugin/device.hpp"
 
 namespace {
 
+using cellnet::plugin::ParamSpec;
+using cellnet::plugin::ParamType;
+
+/// The command parameter `interval` of `wait`.
+const ParamSpec INTERVAL{.name = "interval", .type = ParamType::SECONDS, .help = "how long this wait lasts"};
+
 class TimerDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const ParamSpec> parameters() {
+    static const ParamSpec table[] = {
+        {.name = "default_interval", .type = ParamType::SECONDS, .default_value = "1",
+         .help = "how long a wait lasts whose command gives no interval"},
+    };
+    return table;
+  }
+
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
-    if (auto it = params.find("default_interval"); it != params.end()) {
-      auto v = cellnet::plugin::parse_seconds(it->second);
-      if (!v) {
-        error = "default_interval must be a number of seconds >= 0, not '" + it->second + "'";
-        return false;
-      }
-      default_interval_ = *v;
-    }
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    default_interval_ = values->number("default_interval");
     return true;
   }
 
   cellnet_result start(const cellnet::plugin::Command& command) override {
     double interval = default_interval_;
     if (auto it = command.params.find("interval"); it != command.params.end()) {
-      auto v = cellnet::plugin::parse_seconds(it->second);
+      std::string why;
+      const auto v = cellnet::plugin::parse_value(INTERVAL, it->first, it->second, why);
       if (!v) {
-        failed(command.seq, "interval must be a number of seconds >= 0, not '" + it->second + "'");
+        failed(command.seq, why);
         return CELLNET_OK;
       }
-      interval = *v;
+      interval = v->number;
     }
     pending_.start(command.seq, host().now() + interval);
     return CELLNET_OK;

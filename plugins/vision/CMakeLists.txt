@@ -11,7 +11,6 @@ target_link_libraries(cellnet_vision_detector PUBLIC opencv_core opencv_imgproc 
 
 cellnet_add_device_plugin(vision
   vision_device.cpp
-  camera_calibration.cpp
   frame_source.cpp
   sim_camera.cpp
   directory_source.cpp

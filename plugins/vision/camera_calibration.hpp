@@ -2,10 +2,6 @@
 // Pixels to millimetres on the station table: the camera looks straight down, its image axes along the
 // table's (x right, y down), so the map is a scale and an offset. Angles are the same in both frames.
 
-#include <string>
-
-#include "cellnet/plugin/device.hpp"
-
 namespace cellnet::vision {
 
 /// The camera's view of the table.
@@ -21,13 +17,5 @@ struct CameraCalibration {
   [[nodiscard]] double x_px(double x_mm) const { return x_mm * px_per_mm + origin_x_px; }
   [[nodiscard]] double y_px(double y_mm) const { return y_mm * px_per_mm + origin_y_px; }
 };
-
-/// Reads a number parameter `key` into `value` if present; false with `error` set when it is no number
-/// or below `minimum`.
-bool read_number(const plugin::Params& params, const std::string& key, double& value, std::string& error,
-                 double minimum = -1e300);
-
-/// Reads `camera.px_per_mm`, `camera.origin_x_px`, `camera.origin_y_px`.
-bool read_calibration(const plugin::Params& params, CameraCalibration& calibration, std::string& error);
 
 }  // namespace cellnet::vision

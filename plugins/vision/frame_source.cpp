@@ -8,33 +8,38 @@
 
 namespace cellnet::vision {
 
-std::unique_ptr<FrameSource> make_frame_source(const plugin::Params& params, const CameraCalibration& calibration,
-                                               std::string& error) {
-  const auto get = [&](const std::string& key, const std::string& fallback) {
-    const auto it = params.find(key);
-    return it == params.end() ? fallback : it->second;
+std::span<const plugin::ParamSpec> frame_source_parameters() {
+  using plugin::ParamType;
+  static const plugin::ParamSpec table[] = {
+      {.name = "source", .type = ParamType::STRING,
+       .help = "sim, dir:PATH (a folder of images) or capture:N|URL (default: sim with backend sim, capture:0 otherwise)"},
+      {.name = "camera.noise", .type = ParamType::NUMBER, .default_value = "3",
+       .help = "the simulated camera's sensor noise, grey levels", .min = 0},
+      {.name = "camera.supersample", .type = ParamType::NUMBER, .default_value = "4",
+       .help = "the simulated camera's samples per pixel along each axis", .min = 1},
+      {.name = "sim.empty_table", .type = ParamType::BOOL, .default_value = "false",
+       .help = "the simulated camera sees a bare table"},
   };
-  const std::string source = get("source", get("backend", "sim") == "sim" ? "sim" : "capture:0");
+  return table;
+}
+
+std::unique_ptr<FrameSource> make_frame_source(const plugin::Params& params, const plugin::ParamValues& values,
+                                               const CameraCalibration& calibration, std::string& error) {
+  const auto backend = params.find("backend");
+  const bool simulated = backend == params.end() || backend->second == "sim";
+  const std::string source = values.has("source") ? values.text("source") : simulated ? "sim" : "capture:0";
   if (source == "sim") {
     sim::World world = sim::World::attach(params, error);
     if (!world.attached()) return nullptr;
     RenderOptions look;
-    double supersample = look.supersample;
-    if (!read_number(params, "camera.noise", look.noise_sigma, error, 0) ||
-        !read_number(params, "camera.supersample", supersample, error, 1)) {
-      return nullptr;
-    }
-    look.supersample = static_cast<int>(supersample);
-    const std::string empty = get("sim.empty_table", "false");
-    if (empty != "true" && empty != "false") {
-      error = "`sim.empty_table` must be true or false, not '" + empty + "'";
-      return nullptr;
-    }
-    return std::make_unique<SimCamera>(std::move(world), calibration, look, empty == "true");
+    look.noise_sigma = values.number("camera.noise");
+    look.supersample = static_cast<int>(values.number("camera.supersample"));
+    return std::make_unique<SimCamera>(std::move(world), calibration, look, values.flag("sim.empty_table"));
   }
   if (source.rfind("dir:", 0) == 0 && source.size() > 4) {
     std::filesystem::path folder = source.substr(4);
-    if (folder.is_relative()) folder = std::filesystem::path(get("config_dir", ".")) / folder;
+    const auto config_dir = params.find("config_dir");
+    if (folder.is_relative()) folder = std::filesystem::path(config_dir == params.end() ? "." : config_dir->second) / folder;
     if (!std::filesystem::is_directory(folder)) {
       error = "`source`: " + folder.string() + " is no folder";
       return nullptr;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 
 #include <opencv2/core/mat.hpp>
@@ -25,9 +26,13 @@ class FrameSource {
   [[nodiscard]] virtual std::uint32_t part_id_at(double /*x_mm*/, double /*y_mm*/) const { return 0; }
 };
 
+/// The parameters make_frame_source reads (`source`, `camera.noise`, `camera.supersample`, `sim.empty_table`).
+std::span<const plugin::ParamSpec> frame_source_parameters();
+
 /// Makes the source the device parameters name (`source`: sim | dir:PATH | capture:N|URL, default sim for
-/// backend sim, capture:0 otherwise); nullptr with `error` set when they are wrong.
-std::unique_ptr<FrameSource> make_frame_source(const plugin::Params& params, const CameraCalibration& calibration,
-                                               std::string& error);
+/// backend sim, capture:0 otherwise); nullptr with `error` set when they are wrong. `params` are the device's
+/// own (the simulated world reads `cell` and `world.*` there), `values` them read against its table.
+std::unique_ptr<FrameSource> make_frame_source(const plugin::Params& params, const plugin::ParamValues& values,
+                                               const CameraCalibration& calibration, std::string& error);
 
 }  // namespace cellnet::vision

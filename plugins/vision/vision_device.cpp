@@ -10,6 +10,7 @@
 #include <utility>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "camera_calibration.hpp"
@@ -20,42 +21,54 @@
 namespace cellnet::vision {
 namespace {
 
-bool read_detector(const plugin::Params& params, DetectorOptions& options, std::string& error) {
-  if (params.count("detector.threshold") != 0) {
-    double level = 0;
-    if (!read_number(params, "detector.threshold", level, error, 0)) return false;
-    options.threshold = level;
-  }
-  if (!read_number(params, "detector.min_area_px", options.min_area_px, error, 0) ||
-      !read_number(params, "detector.min_contrast", options.min_contrast, error, 0)) {
-    return false;
-  }
-  if (const auto it = params.find("detector.polarity"); it != params.end()) {
-    if (it->second == "auto") {
-      options.polarity = Polarity::AUTO;
-    } else if (it->second == "bright") {
-      options.polarity = Polarity::BRIGHT;
-    } else if (it->second == "dark") {
-      options.polarity = Polarity::DARK;
-    } else {
-      error = "`detector.polarity` must be auto, bright or dark, not '" + it->second + "'";
-      return false;
-    }
-  }
-  return true;
-}
+using plugin::ParamSpec;
+using plugin::ParamType;
+
+/// The camera's calibration, the detector's options, the pick point and the time an IDENTIFY takes.
+constexpr ParamSpec VISION_PARAMS[] = {
+    {.name = "camera.px_per_mm", .type = ParamType::NUMBER, .default_value = "2", .help = "image pixels per table mm",
+     .min = 0.01},
+    {.name = "camera.origin_x_px", .type = ParamType::NUMBER, .default_value = "-0.5",
+     .help = "image x of the table's origin corner"},
+    {.name = "camera.origin_y_px", .type = ParamType::NUMBER, .default_value = "-0.5",
+     .help = "image y of the table's origin corner"},
+    {.name = "detector.threshold", .type = ParamType::NUMBER,
+     .help = "fixed grey level 0..255 (default: Otsu's threshold of each frame)", .min = 0},
+    {.name = "detector.min_area_px", .type = ParamType::NUMBER, .default_value = "50",
+     .help = "blobs smaller than this are ignored", .min = 0},
+    {.name = "detector.min_contrast", .type = ParamType::NUMBER, .default_value = "25",
+     .help = "grey levels between the parts and the table below which a frame shows no parts", .min = 0},
+    {.name = "detector.polarity", .type = ParamType::CHOICE, .default_value = "auto",
+     .help = "whether parts are brighter or darker than the table", .choices = "auto|bright|dark"},
+    {.name = "pick.x_mm", .type = ParamType::NUMBER, .default_value = "0", .help = "the pick reference point's x"},
+    {.name = "pick.y_mm", .type = ParamType::NUMBER, .default_value = "0", .help = "the pick reference point's y"},
+    {.name = "identify_s", .type = ParamType::SECONDS, .default_value = "0.2",
+     .help = "cell seconds an IDENTIFY waits before it takes its frame"},
+};
 
 class VisionDevice final : public plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const ParamSpec> parameters() {
+    static const auto table = plugin::join_params({VISION_PARAMS, frame_source_parameters()});
+    return table;
+  }
+
   bool configure(const plugin::Params& params, std::string& error) override {
-    if (!read_calibration(params, calibration_, error) || !read_detector(params, detector_, error) ||
-        !read_number(params, "pick.x_mm", pick_x_mm_, error) || !read_number(params, "pick.y_mm", pick_y_mm_, error) ||
-        !read_number(params, "identify_s", identify_s_, error, 0)) {
-      return false;
-    }
-    source_ = make_frame_source(params, calibration_, error);
+    const auto values = plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    calibration_ = CameraCalibration{values->number("camera.px_per_mm"), values->number("camera.origin_x_px"),
+                                     values->number("camera.origin_y_px")};
+    if (values->has("detector.threshold")) detector_.threshold = values->number("detector.threshold");
+    detector_.min_area_px = values->number("detector.min_area_px");
+    detector_.min_contrast = values->number("detector.min_contrast");
+    const std::string& polarity = values->text("detector.polarity");
+    detector_.polarity = polarity == "bright" ? Polarity::BRIGHT : polarity == "dark" ? Polarity::DARK : Polarity::AUTO;
+    pick_x_mm_ = values->number("pick.x_mm");
+    pick_y_mm_ = values->number("pick.y_mm");
+    identify_s_ = values->number("identify_s");
+    source_ = make_frame_source(params, *values, calibration_, error);
     return source_ != nullptr;
   }
 

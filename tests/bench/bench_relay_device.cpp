@@ -1,6 +1,7 @@
 // The relay device of BM_GateToCommand: holds each command for `hold_s` wall seconds, stamps the time it
 // emits the end status into the shared GateLog named by `log`, and, when it takes a command, records how long
 // ago the other device emitted its end status: the supervisor's gate-to-command latency.
+#include <span>
 #include <string>
 
 #include "cellnet/plugin/device.hpp"
@@ -12,20 +13,23 @@ class RelayDevice final : public cellnet::plugin::Device {
  public:
   using Device::Device;
 
+  static std::span<const cellnet::plugin::ParamSpec> parameters() {
+    using cellnet::plugin::ParamType;
+    static const cellnet::plugin::ParamSpec table[] = {
+        {.name = "log", .type = ParamType::STRING, .help = "the shm name of a GateLog the benchmark created"},
+        {.name = "hold_s", .type = ParamType::SECONDS, .default_value = "0.001", .help = "wall seconds a command is held"},
+    };
+    return table;
+  }
+
   bool configure(const cellnet::plugin::Params& params, std::string& error) override {
-    const auto log = params.find("log");
-    if (log == params.end() || (log_ = cellnet::bench::map_gate_log(log->second, false)) == nullptr) {
+    const auto values = cellnet::plugin::read_params(parameters(), params, error);
+    if (!values) return false;
+    if (!values->has("log") || (log_ = cellnet::bench::map_gate_log(values->text("log"), false)) == nullptr) {
       error = "needs `log`, the shm name of a GateLog the benchmark created";
       return false;
     }
-    if (const auto hold = params.find("hold_s"); hold != params.end()) {
-      auto seconds = cellnet::plugin::parse_seconds(hold->second);
-      if (!seconds) {
-        error = "hold_s must be a number of seconds >= 0";
-        return false;
-      }
-      hold_ns_ = static_cast<std::uint64_t>(*seconds * 1e9);
-    }
+    hold_ns_ = static_cast<std::uint64_t>(values->number("hold_s") * 1e9);
     return true;
   }
 

@@ -1,5 +1,5 @@
 // Loading real plugin libraries: the checks at the boundary, and a device driven through the C table.
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 
 #include <gtest/gtest.h>
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cellnet/ipc/cell_segment.hpp"
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 
 namespace cellnet::core::detail {
 

@@ -1,7 +1,5 @@
 #include "cellnet/arm/arm_params.hpp"
 
-#include <cstdlib>
-#include <sstream>
 #include <vector>
 
 #include "cellnet/robot_language/position_data.hpp"
@@ -10,93 +8,83 @@ namespace cellnet::arm {
 
 namespace {
 
-bool numbers(const plugin::Params& params, const std::string& key, std::size_t count, std::vector<double>& out,
-             std::string& error) {
-  const auto it = params.find(key);
-  if (it == params.end()) return true;
-  std::istringstream in(it->second);
-  std::vector<double> values;
-  std::string word;
-  while (in >> word) {
-    char* end = nullptr;
-    const double v = std::strtod(word.c_str(), &end);
-    if (*end != '\0' || !(v == v) || std::abs(v) > 1e7) {
-      values.clear();
-      break;
-    }
-    values.push_back(v);
-  }
-  if (values.size() != count) {
-    error = "`" + key + "` must be " + std::to_string(count) + " number" + (count == 1 ? "" : "s") +
-            " separated by spaces, not '" + it->second + "'";
-    return false;
-  }
-  out = values;
-  return true;
+using plugin::ParamSpec;
+using plugin::ParamType;
+
+/// A coordinate this large is a typo, not a position in a work cell.
+constexpr double FAR_MM = 1e7;
+
+/// A list of `count` coordinates.
+constexpr ParamSpec coordinates(const char* name, std::uint32_t count, const char* default_value, const char* help) {
+  return ParamSpec{.name = name, .type = ParamType::NUMBERS, .default_value = default_value, .help = help,
+                   .min = -FAR_MM, .max = FAR_MM, .count = count};
 }
 
-bool number(const plugin::Params& params, const std::string& key, double low, double high, double& out,
-            std::string& error) {
-  std::vector<double> v;
-  if (!numbers(params, key, 1, v, error)) return false;
-  if (v.empty()) return true;
-  if (v[0] < low || v[0] > high) {
-    error = "`" + key + "` must be from " + std::to_string(low) + " to " + std::to_string(high);
-    return false;
-  }
-  out = v[0];
-  return true;
-}
+static_assert(axis_count == 4, "one axis.NAME entry per axis below");
+// Defaults match nets/programs/station.pos and the mobile robot's station pose in mobile.pos.
+constexpr ParamSpec ARM_PARAMS[] = {
+    coordinates("axis.x", 4, nullptr, "min max max_velocity max_acceleration of axis x (default: the arm's own)"),
+    coordinates("axis.y", 4, nullptr, "min max max_velocity max_acceleration of axis y"),
+    coordinates("axis.z", 4, nullptr, "min max max_velocity max_acceleration of axis z"),
+    coordinates("axis.yaw", 4, nullptr, "min max max_velocity max_acceleration of axis yaw"),
+    coordinates("home", 4, "250 0 300 0", "x y z yaw where the simulated arm starts"),
+    coordinates("sim.tray", 3, "0 0 60", "the tray's centre on the mobile robot (its frame; z above the floor)"),
+    coordinates("sim.table", 6, "250 -200 0 0 0 0", "the station table's frame in the arm's base frame"),
+    coordinates("sim.floor", 6, "-650 2730 0 0 0 -90", "the floor's frame in the arm's base frame"),
+    {.name = "part_pose", .type = ParamType::CHOICE, .default_value = "variable",
+     .help = "where `part` comes from: the vision result (variable) or simulated vision (world)",
+     .choices = "variable|world"},
+    {.name = "part_variable", .type = ParamType::STRING, .default_value = "part_pose",
+     .help = "the shared variable the vision device writes"},
+    {.name = "grasp_force", .type = ParamType::NUMBER, .default_value = "20", .help = "N, GRASP's without a number",
+     .min = 0.1, .max = 500},
+    {.name = "tolerance_mm", .type = ParamType::NUMBER, .default_value = "0.5",
+     .help = "a stopping motion ends when the tool is this close", .min = 1e-6, .max = 50},
+    {.name = "tolerance_deg", .type = ParamType::NUMBER, .default_value = "0.5", .help = "... and the wrist this close",
+     .min = 1e-6, .max = 45},
+    {.name = "blend_mm", .type = ParamType::NUMBER, .default_value = "5",
+     .help = "a continuing motion hands over this close to its end", .min = 0, .max = 100},
+    {.name = "time_factor", .type = ParamType::NUMBER, .default_value = "2",
+     .help = "a motion may take this many times its planned duration", .min = 1, .max = 100},
+    {.name = "sim.stiction", .type = ParamType::NUMBER, .default_value = "0",
+     .help = "velocity commands below this (mm/s, deg/s) do not move an axis", .min = 0, .max = 1000},
+    {.name = "sim.lag_s", .type = ParamType::NUMBER, .default_value = "0.02",
+     .help = "first-order lag of each drive's velocity loop", .min = 1e-4, .max = 1},
+};
 
-bool pose(const plugin::Params& params, const std::string& key, Eigen::Isometry3d& out, std::string& error) {
-  std::vector<double> v;
-  if (!numbers(params, key, 6, v, error)) return false;
-  if (!v.empty()) out = robot::pose(v[0], v[1], v[2], v[3], v[4], v[5]);
-  return true;
-}
+Eigen::Isometry3d pose(const std::vector<double>& v) { return robot::pose(v[0], v[1], v[2], v[3], v[4], v[5]); }
 
 }  // namespace
 
-bool read_arm_params(const plugin::Params& params, ArmParams& out, std::string& error) {
-  // Defaults match nets/programs/station.pos and the mobile robot's station pose in mobile.pos.
-  out.sim_table = robot::pose(250, -200, 0, 0, 0, 0);
-  out.sim_floor = robot::pose(-650, 2730, 0, 0, 0, -90);
+std::span<const plugin::ParamSpec> arm_parameters() { return ARM_PARAMS; }
+
+bool read_arm_params(const plugin::ParamValues& values, ArmParams& out, std::string& error) {
   for (std::size_t i = 0; i < axis_count; ++i) {
-    std::vector<double> v;
     const std::string key = std::string("axis.") + axis_names[i];
-    if (!numbers(params, key, 4, v, error)) return false;
-    if (v.empty()) continue;
+    if (!values.has(key)) continue;
+    const auto& v = values.numbers(key);
     if (!(v[0] < v[1]) || v[2] <= 0 || v[3] <= 0) {
       error = "`" + key + "` is min max max_velocity max_acceleration, with min < max and positive rates";
       return false;
     }
     out.limits.axes[i] = AxisLimits{v[0], v[1], v[2], v[3]};
   }
-  std::vector<double> home;
-  if (!numbers(params, "home", 4, home, error)) return false;
-  if (!home.empty()) out.home = {home[0], home[1], home[2], home[3]};
-  std::vector<double> tray;
-  if (!numbers(params, "sim.tray", 3, tray, error)) return false;
-  if (!tray.empty()) out.sim_tray = {tray[0], tray[1], tray[2]};
-  if (const auto it = params.find("part_pose"); it != params.end()) {
-    if (it->second == "variable") {
-      out.part_source = PartSource::VARIABLE;
-    } else if (it->second == "world") {
-      out.part_source = PartSource::WORLD;
-    } else {
-      error = "`part_pose` must be 'variable' (the vision result) or 'world' (simulated vision), not '" + it->second + "'";
-      return false;
-    }
-  }
-  if (const auto it = params.find("part_variable"); it != params.end()) out.part_variable = it->second;
-  return pose(params, "sim.table", out.sim_table, error) && pose(params, "sim.floor", out.sim_floor, error) &&
-         number(params, "grasp_force", 0.1, 500, out.default_force_n, error) &&
-         number(params, "tolerance_mm", 1e-6, 50, out.motion.tolerance_mm, error) &&
-         number(params, "tolerance_deg", 1e-6, 45, out.motion.tolerance_deg, error) &&
-         number(params, "blend_mm", 0, 100, out.motion.blend_mm, error) &&
-         number(params, "time_factor", 1, 100, out.motion.time_factor, error) &&
-         number(params, "sim.stiction", 0, 1000, out.servo.stiction, error) &&
-         number(params, "sim.lag_s", 1e-4, 1, out.servo.lag_s, error);
+  const auto& home = values.numbers("home");
+  out.home = {home[0], home[1], home[2], home[3]};
+  const auto& tray = values.numbers("sim.tray");
+  out.sim_tray = {tray[0], tray[1], tray[2]};
+  out.sim_table = pose(values.numbers("sim.table"));
+  out.sim_floor = pose(values.numbers("sim.floor"));
+  out.part_source = values.text("part_pose") == "world" ? PartSource::WORLD : PartSource::VARIABLE;
+  out.part_variable = values.text("part_variable");
+  out.default_force_n = values.number("grasp_force");
+  out.motion.tolerance_mm = values.number("tolerance_mm");
+  out.motion.tolerance_deg = values.number("tolerance_deg");
+  out.motion.blend_mm = values.number("blend_mm");
+  out.motion.time_factor = values.number("time_factor");
+  out.servo.stiction = values.number("sim.stiction");
+  out.servo.lag_s = values.number("sim.lag_s");
+  return true;
 }
 
 }  // namespace cellnet::arm

@@ -13,21 +13,6 @@ constexpr double TRANSPORT_MM = 50;           // carried this far from where it 
 constexpr double OILY_FRICTION = 0.05;        // the slip fault: the part's surface is oily
 constexpr double RESTING_MM = 2;              // a part this close to the tray rests on it
 
-bool read_number(const plugin::Params& params, const std::string& key, double low, double high, double& out,
-                 std::string& error) {
-  const auto it = params.find(key);
-  if (it == params.end()) return true;
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (it->second.empty() || *end != '\0' || !(v >= low && v <= high)) {
-    error = "`" + key + "` must be a number from " + std::to_string(low) + " to " + std::to_string(high) +
-            ", not '" + it->second + "'";
-    return false;
-  }
-  out = v;
-  return true;
-}
-
 sim::Part* find_part(sim::WorldState& world, std::uint32_t id) {
   for (std::uint32_t i = 0; i < world.part_count; ++i) {
     if (world.parts[i].id == id) return &world.parts[i];
@@ -36,12 +21,31 @@ sim::Part* find_part(sim::WorldState& world, std::uint32_t id) {
 }
 }  // namespace
 
-bool read_hand_params(const plugin::Params& params, HandParams& out, std::string& error) {
-  return read_number(params, "hand.max_force", 1, 500, out.max_force_n, error) &&
-         read_number(params, "hand.friction", 0.01, 2, out.friction, error) &&
-         read_number(params, "hand.max_opening", 10, 300, out.max_opening_mm, error) &&
-         read_number(params, "hand.finger_speed", 1, 1000, out.finger_speed_mm_s, error) &&
-         read_number(params, "hand.force_rate", 0.1, 1000, out.force_rate_n_s, error);
+std::span<const plugin::ParamSpec> hand_parameters() {
+  using plugin::ParamType;
+  static const plugin::ParamSpec table[] = {
+      {.name = "hand.max_force", .type = ParamType::NUMBER, .default_value = "40",
+       .help = "N, the finger drive's limit (and GRASP's force when a command gives none)", .min = 1, .max = 500},
+      {.name = "hand.friction", .type = ParamType::NUMBER, .default_value = "0.5",
+       .help = "finger pad on a part (Coulomb)", .min = 0.01, .max = 2},
+      {.name = "hand.max_opening", .type = ParamType::NUMBER, .default_value = "80", .help = "mm, fingers fully open",
+       .min = 10, .max = 300},
+      {.name = "hand.finger_speed", .type = ParamType::NUMBER, .default_value = "120",
+       .help = "mm/s, opening and closing speed", .min = 1, .max = 1000},
+      {.name = "hand.force_rate", .type = ParamType::NUMBER, .default_value = "40",
+       .help = "N/s, how fast GRASP raises the grip force", .min = 0.1, .max = 1000},
+  };
+  return table;
+}
+
+HandParams read_hand_params(const plugin::ParamValues& values) {
+  HandParams out;
+  out.max_force_n = values.number("hand.max_force");
+  out.friction = values.number("hand.friction");
+  out.max_opening_mm = values.number("hand.max_opening");
+  out.finger_speed_mm_s = values.number("hand.finger_speed");
+  out.force_rate_n_s = values.number("hand.force_rate");
+  return out;
 }
 
 GraspObject HandSim::object_between_fingers(const sim::WorldState& world) const {

@@ -4,7 +4,6 @@
 
 #include "cellnet/hand/gripper_backend.hpp"
 #include "cellnet/hand/hand_sim.hpp"
-#include "cellnet/hand/slip_fault.hpp"
 #include "cellnet/sim/world.hpp"
 
 namespace cellnet::hand {
@@ -56,9 +55,8 @@ class SimGripper final : public GripperBackend {
 
 }  // namespace
 
-std::unique_ptr<GripperBackend> make_sim_gripper(const plugin::Params& params, const HandParams& hand, std::string& error) {
-  std::uint32_t slip_part = 0;
-  if (!read_slip_part(params, slip_part, error)) return nullptr;
+std::unique_ptr<GripperBackend> make_sim_gripper(const plugin::Params& params, const HandParams& hand,
+                                                 std::uint32_t slip_part, std::string& error) {
   sim::World world = sim::World::attach(params, error);
   if (!world.attached()) return nullptr;
   return std::make_unique<SimGripper>(std::move(world), hand, slip_part);

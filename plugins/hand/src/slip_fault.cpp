@@ -1,22 +1,23 @@
 #include "cellnet/hand/slip_fault.hpp"
 
-#include <cstdlib>
-
 namespace cellnet::hand {
 
-bool read_slip_part(const plugin::Params& params, std::uint32_t& out, std::string& error) {
-  for (const char* key : {"world.slip_part", "fault.slip_part"}) {  // the device's own key wins
-    const auto it = params.find(key);
-    if (it == params.end()) continue;
-    char* end = nullptr;
-    const unsigned long v = std::strtoul(it->second.c_str(), &end, 10);
-    if (it->second.empty() || *end != '\0' || it->second[0] == '-' || v > 1000000) {
-      error = std::string("`") + key + "` must be a part id (a whole number), not '" + it->second + "'";
-      return false;
-    }
-    out = static_cast<std::uint32_t>(v);
+std::span<const plugin::ParamSpec> slip_parameters() {
+  using plugin::ParamType;
+  static const plugin::ParamSpec table[] = {
+      {.name = "fault.slip_part", .type = ParamType::INTEGER,
+       .help = "id of the part that slips from the hand during transport (0: none)", .min = 0, .max = 1e6},
+      {.name = "world.slip_part", .type = ParamType::INTEGER,
+       .help = "the same for the whole cell (from `world:`; the device's own key wins)", .min = 0, .max = 1e6},
+  };
+  return table;
+}
+
+std::uint32_t read_slip_part(const plugin::ParamValues& values) {
+  for (const char* key : {"fault.slip_part", "world.slip_part"}) {
+    if (values.has(key)) return static_cast<std::uint32_t>(values.integer(key));
   }
-  return true;
+  return 0;
 }
 
 }  // namespace cellnet::hand

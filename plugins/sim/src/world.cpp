@@ -69,18 +69,18 @@ World World::attach(const plugin::Params& params, std::string& error) {
   std::uint32_t parts = 3;
   std::uint32_t seed_value = 1;
   std::uint32_t feeder_parts = 0;
-  for (auto [key, target, limit] : {std::tuple{"world.parts", &parts, max_parts}, std::tuple{"world.seed", &seed_value, 0UL},
-                                    std::tuple{"world.feeder_parts", &feeder_parts, 0UL}}) {
-    const auto it = params.find(key);
+  using plugin::ParamType;
+  // The world's own keys come from the cell's `world:` section, which no device declares: read here.
+  const std::tuple<plugin::ParamSpec, std::uint32_t*> counts[] = {
+      {{.name = "world.parts", .type = ParamType::INTEGER, .min = 0, .max = double{max_parts}}, &parts},
+      {{.name = "world.seed", .type = ParamType::INTEGER, .min = 0, .max = 4294967295.0}, &seed_value},
+      {{.name = "world.feeder_parts", .type = ParamType::INTEGER, .min = 0, .max = 4294967295.0}, &feeder_parts}};
+  for (const auto& [spec, target] : counts) {
+    const auto it = params.find(spec.name);
     if (it == params.end()) continue;
-    char* end = nullptr;
-    const unsigned long v = std::strtoul(it->second.c_str(), &end, 10);
-    if (it->second.empty() || *end != '\0' || it->second[0] == '-' || (limit != 0 && v > limit)) {
-      error = std::string("`") + key + "` must be a whole number" +
-              (limit != 0 ? " from 0 to " + std::to_string(limit) : "") + ", not '" + it->second + "'";
-      return world;
-    }
-    *target = static_cast<std::uint32_t>(v);
+    const auto value = plugin::parse_value(spec, it->first, it->second, error);
+    if (!value) return world;
+    *target = static_cast<std::uint32_t>(value->integer);
   }
   const std::string name = "/" + ipc::world_object_name(cell->second);
   bool creator = true;

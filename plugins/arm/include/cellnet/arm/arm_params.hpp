@@ -2,6 +2,7 @@
 /// @file The arm device's parameters (plugins/README.md, "arm"), read and checked in one place.
 
 #include <Eigen/Geometry>
+#include <span>
 #include <string>
 
 #include "cellnet/arm/motion_controller.hpp"
@@ -33,7 +34,11 @@ struct ArmParams {
   double tray_half_size_mm = 70;
 };
 
-/// Reads `params` into `out`; false with `error` naming the key and what is wrong.
-bool read_arm_params(const plugin::Params& params, ArmParams& out, std::string& error);
+/// The declarations of the arm's own parameters (the arm device adds the hand's and the slip fault's).
+std::span<const plugin::ParamSpec> arm_parameters();
+
+/// Reads values read against arm_parameters() into `out`; false with `error` naming the key and what is wrong
+/// (what the types alone do not say, e.g. an axis whose min is not below its max).
+bool read_arm_params(const plugin::ParamValues& values, ArmParams& out, std::string& error);
 
 }  // namespace cellnet::arm

@@ -41,7 +41,8 @@ class GripperBackend {
 };
 
 /// The simulation backend: the hand model gripping the simulated world's parts where the arm put the fingers.
-/// Reads `hand.*`, the slip fault and the world from `params`; nullptr with `error` set when refused.
-std::unique_ptr<GripperBackend> make_sim_gripper(const plugin::Params& params, const HandParams& hand, std::string& error);
+/// Attaches to the world named in `params` (`cell`, `world.*`); nullptr with `error` set when refused.
+std::unique_ptr<GripperBackend> make_sim_gripper(const plugin::Params& params, const HandParams& hand,
+                                                 std::uint32_t slip_part, std::string& error);
 
 }  // namespace cellnet::hand

@@ -3,6 +3,7 @@
 /// the hand's record in the world (where the arm put the fingers, what is below them).
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "cellnet/hand/hand_model.hpp"
@@ -11,8 +12,11 @@
 
 namespace cellnet::hand {
 
-/// Reads the hand's parameters (`hand.max_force`, `hand.friction`, ...) into `out`; false with `error` set.
-bool read_hand_params(const plugin::Params& params, HandParams& out, std::string& error);
+/// The declarations of the hand's parameters (`hand.max_force`, `hand.friction`, ...).
+std::span<const plugin::ParamSpec> hand_parameters();
+
+/// The hand's parameters from values read against hand_parameters().
+HandParams read_hand_params(const plugin::ParamValues& values);
 
 /// What a step of the simulated hand did to the world.
 struct HandEvents {

@@ -2,14 +2,17 @@
 /// @file The slip fault scenario's parameter, read alike by the arm and the hand devices.
 
 #include <cstdint>
-#include <string>
+#include <span>
 
-#include "cellnet/plugin/device.hpp"
+#include "cellnet/plugin/params.hpp"
 
 namespace cellnet::hand {
 
-/// Reads `fault.slip_part` (or the cell-wide `world.slip_part`): the id of the part that slips from
-/// the hand during transport, 0 for none. False with `error` set when it is not a whole number.
-bool read_slip_part(const plugin::Params& params, std::uint32_t& out, std::string& error);
+/// The declarations of `fault.slip_part` and of the cell-wide `world.slip_part`.
+std::span<const plugin::ParamSpec> slip_parameters();
+
+/// The id of the part that slips from the hand during transport, 0 for none: `fault.slip_part`, else
+/// `world.slip_part` (values read against slip_parameters()).
+std::uint32_t read_slip_part(const plugin::ParamValues& values);
 
 }  // namespace cellnet::hand

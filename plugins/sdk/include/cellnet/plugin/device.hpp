@@ -1,27 +1,16 @@
 #pragma once
 /// @file The C++ layer over device_abi.h: derive from Device, register with CELLNET_REGISTER_DEVICE.
 
+#include <concepts>
 #include <cstdio>
-#include <cstdlib>
-#include <optional>
-#include <map>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "cellnet/plugin/device_abi.h"
+#include "cellnet/plugin/params.hpp"
 
 namespace cellnet::plugin {
-
-/// Parameters of a device or a command, by name.
-using Params = std::map<std::string, std::string>;
-
-/// Parses a parameter holding a number of seconds >= 0 ("2.5"); nullopt for anything else.
-inline std::optional<double> parse_seconds(const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !(v >= 0) || v > 1e12) return std::nullopt;
-  return v;
-}
 
 /// One command that ends at a due time on the cell's clock: the shape of timers and of stand-in devices.
 class TimedCommand {
@@ -87,7 +76,9 @@ class Host {
 };
 
 /// Base class of a device written in C++. Exceptions never leave the plugin: the registration turns them
-/// into CELLNET_ERROR with the message logged.
+/// into CELLNET_ERROR with the message logged. A device declares its parameters with a static
+/// `std::span<const ParamSpec> parameters()`; the registration gives the table to the host (describe_params),
+/// which then refuses a misspelt or ill-typed parameter before configure is called.
 class Device {
  public:
   Device(Host host, std::string name) : host_(host), name_(std::move(name)) {}
@@ -146,7 +137,30 @@ class Device {
   cellnet_command_state last_state_ = CELLNET_COMMAND_NONE;
 };
 
+/// A device class that declares its parameter table.
+template <typename T>
+concept DeclaresParams = requires {
+  { T::parameters() } -> std::convertible_to<std::span<const ParamSpec>>;
+};
+
 namespace detail {
+
+/// T's declared parameters in the C ABI's form, built once; nullptr when it cannot be built.
+template <typename T>
+const cellnet_param_table* param_table() noexcept {
+  try {
+    static const std::vector<cellnet_param_spec> specs = [] {
+      std::vector<cellnet_param_spec> out;
+      for (const ParamSpec& spec : std::span<const ParamSpec>(T::parameters())) out.push_back(to_c_spec(spec));
+      return out;
+    }();
+    static const cellnet_param_table table{sizeof(cellnet_param_spec), static_cast<std::uint32_t>(specs.size()),
+                                           specs.data()};
+    return &table;
+  } catch (...) {
+    return nullptr;
+  }
+}
 
 inline Params to_params(const cellnet_param* params, std::size_t count) {
   Params out;
@@ -228,6 +242,7 @@ cellnet_device_api make_api(const char* kind) {
     if (seq) *seq = s;
     return state;
   };
+  if constexpr (DeclaresParams<T>) api.describe_params = &param_table<T>;
   return api;
 }
 

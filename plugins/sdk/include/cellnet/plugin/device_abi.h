@@ -63,6 +63,37 @@ typedef struct cellnet_command {
   size_t param_count;
 } cellnet_command;
 
+/** The type of a declared device parameter (how its text value is read). */
+typedef enum cellnet_param_type {
+  CELLNET_PARAM_NUMBER = 0,  /**< a finite number, e.g. "2.5" */
+  CELLNET_PARAM_INTEGER = 1, /**< a whole number, e.g. "3" */
+  CELLNET_PARAM_SECONDS = 2, /**< a duration in seconds >= 0, e.g. "0.5" */
+  CELLNET_PARAM_BOOL = 3,    /**< true/false (also yes/no, on/off, 1/0) */
+  CELLNET_PARAM_STRING = 4,  /**< any text */
+  CELLNET_PARAM_PATH = 5,    /**< a file or folder; a relative one is named from the cell configuration's folder */
+  CELLNET_PARAM_NUMBERS = 6, /**< numbers separated by spaces or commas, e.g. "150 330 0" */
+  CELLNET_PARAM_CHOICE = 7,  /**< one word of `choices`, e.g. "trajectory" of "trajectory|tracking" */
+} cellnet_param_type;
+
+/** One parameter a device declares. A name ending in ".*" declares a family ("duration.*": duration.GRASP, ...). */
+typedef struct cellnet_param_spec {
+  const char* name;
+  cellnet_param_type type;
+  const char* default_value; /**< as a cell file would write it; NULL when the parameter has none */
+  const char* help;          /**< one line */
+  double min;                /**< numbers, integers, seconds and each element of a list: the least value allowed */
+  double max;                /**< ... and the greatest */
+  uint32_t count;            /**< numbers: how many exactly (0: any number of them, at least one) */
+  const char* choices;       /**< choice: the words allowed, separated by '|'; NULL otherwise */
+} cellnet_param_spec;
+
+/** A device's declared parameters: `size` is sizeof(cellnet_param_spec) the plugin was built with. */
+typedef struct cellnet_param_table {
+  uint32_t size;
+  uint32_t count;
+  const cellnet_param_spec* specs;
+} cellnet_param_table;
+
 /** Functions the host gives a device. `context` is passed back unchanged. */
 typedef struct cellnet_host {
   void* context;
@@ -102,6 +133,9 @@ typedef struct cellnet_device_api {
   void (*stop)(void* device);
   /** The state of the last command received; writes its seq (0 when none). */
   cellnet_command_state (*last_command)(void* device, uint64_t* seq);
+  /* Appended after ABI 1's first release: present when `size` covers it (an older plugin's table ends above). */
+  /** The parameters the device declares, without creating one; NULL when it declares none (nothing is checked). */
+  const cellnet_param_table* (*describe_params)(void);
 } cellnet_device_api;
 
 /** The signature of the exported entry function. */

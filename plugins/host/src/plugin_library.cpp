@@ -1,5 +1,5 @@
 // dlopen, the entry symbol and the ABI checks; path resolution against the configured plugin directories.
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 
 #include <dlfcn.h>
 
@@ -8,8 +8,10 @@
 namespace cellnet::plugin {
 namespace {
 
-/// The table must hold at least the members of ABI version 1.
+/// The table must hold at least the members of ABI version 1's first release.
 constexpr std::uint32_t MIN_TABLE_SIZE = offsetof(cellnet_device_api, last_command) + sizeof(void*);
+/// A table at least this large has describe_params (appended later; an older plugin's table ends before it).
+constexpr std::uint32_t DESCRIBING_TABLE_SIZE = offsetof(cellnet_device_api, describe_params) + sizeof(void*);
 
 bool inside(const std::filesystem::path& file, const std::filesystem::path& dir) {
   auto rel = file.lexically_relative(dir);
@@ -58,6 +60,28 @@ OpenResult open_plugin(const std::string& path) {
   }
   result.library.reset(new PluginLibrary(handle, api, path));
   return result;
+}
+
+std::optional<std::vector<ParamSpec>> PluginLibrary::parameters() const {
+  if (api_->size < DESCRIBING_TABLE_SIZE || api_->describe_params == nullptr) return std::nullopt;
+  const cellnet_param_table* table = api_->describe_params();
+  // A spec smaller than ours is of a layout this host cannot read: the parameters go unchecked, as before.
+  if (table == nullptr || table->size < sizeof(cellnet_param_spec) || (table->specs == nullptr && table->count > 0)) {
+    return std::nullopt;
+  }
+  std::vector<ParamSpec> out;
+  // Stepped by the plugin's own spec size: a newer plugin's specs may have grown at their end.
+  const auto* bytes = reinterpret_cast<const unsigned char*>(table->specs);
+  for (std::uint32_t i = 0; i < table->count; ++i) {
+    out.push_back(from_c_spec(*reinterpret_cast<const cellnet_param_spec*>(bytes + std::size_t{i} * table->size)));
+  }
+  return out;
+}
+
+std::vector<ParamProblem> check_device_params(const PluginLibrary& library, const Params& params) {
+  const auto table = library.parameters();
+  if (!table) return {};
+  return check_params(*table, params).problems;
 }
 
 ResolveResult resolve_plugin(const std::string& spec, const std::string& base_dir, const std::vector<std::string>& dirs) {

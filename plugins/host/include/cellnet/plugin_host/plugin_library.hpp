@@ -1,11 +1,14 @@
 #pragma once
-/// @file The host side of the plugin boundary: finding, opening and checking a device plugin library.
+/// @file The host side of the plugin boundary: finding, opening and checking a device plugin library, and
+/// reading the parameter table it declares.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cellnet/plugin/device_abi.h"
+#include "cellnet/plugin/params.hpp"
 
 namespace cellnet::plugin {
 
@@ -20,6 +23,9 @@ class PluginLibrary {
   [[nodiscard]] const cellnet_device_api& api() const { return *api_; }
   /// The file it was loaded from.
   [[nodiscard]] const std::string& path() const { return path_; }
+  /// The parameters the plugin declares (read through describe_params, without creating a device); nullopt
+  /// when it declares none or was built before the ABI had the table. The strings live as long as this library.
+  [[nodiscard]] std::optional<std::vector<ParamSpec>> parameters() const;
 
  private:
   friend struct OpenResult open_plugin(const std::string& path);
@@ -38,6 +44,9 @@ struct OpenResult {
 
 /// Opens a plugin file and checks its entry symbol, ABI version, table size and functions.
 OpenResult open_plugin(const std::string& path);
+
+/// The problems of a device's `params` against the table its plugin declares (none when it declares none).
+std::vector<ParamProblem> check_device_params(const PluginLibrary& library, const Params& params);
 
 /// A path, or why none could be given.
 struct ResolveResult {
