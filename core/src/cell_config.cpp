@@ -231,6 +231,7 @@ class ConfigParser {
           for (const auto& kv : v) {
             if (kv.second.IsScalar()) {
               dev.params[kv.first.Scalar()] = kv.second.Scalar();
+              dev.param_where[kv.first.Scalar()] = loc(file_, kv.first);
             } else {
               diag_.error(loc(file_, kv.second), "parameter '" + kv.first.Scalar() + "' must be a single value");
             }

@@ -252,6 +252,14 @@ class Supervisor final : public EngineObserver {
         err_ << format(Diagnostic{d.where, "device '" + d.name + "': " + library.error}) << "\n";
         return false;
       }
+      // Against the table the plugin declares, before any device is made: the keys still have their lines.
+      const auto problems = plugin::check_device_params(*library.library, d.params);
+      for (const auto& problem : problems) {
+        const auto key = d.param_where.find(problem.key);
+        err_ << format(Diagnostic{key == d.param_where.end() ? d.where : key->second,
+                                  "device '" + d.name + "': " + problem.message}) << "\n";
+      }
+      if (!problems.empty()) return false;
       DeviceSlot slot;
       slot.name = d.name;
       slot.endpoint = static_cast<ipc::EndpointId>(i);

@@ -232,12 +232,16 @@ TEST_F(HandSimInWorld, TheFaultyPartSlipsOutDuringTransportAndIsDropped) {
 }
 
 TEST(SlipFault, TheDeviceKeyWinsOverTheCellWideOne) {
-  std::uint32_t part = 0;
-  std::string error;
-  ASSERT_TRUE(read_slip_part({{"world.slip_part", "2"}, {"fault.slip_part", "3"}}, part, error));
-  EXPECT_EQ(part, 3u);
-  EXPECT_FALSE(read_slip_part({{"fault.slip_part", "two"}}, part, error));
-  EXPECT_NE(error.find("fault.slip_part"), std::string::npos);
+  const auto sut = plugin::check_params(slip_parameters(), {{"world.slip_part", "2"}, {"fault.slip_part", "3"}});
+  ASSERT_TRUE(sut.ok()) << sut.message();
+  EXPECT_EQ(read_slip_part(sut.values), 3u);
+  EXPECT_EQ(read_slip_part(plugin::check_params(slip_parameters(), {{"world.slip_part", "2"}}).values), 2u);
+}
+
+TEST(SlipFault, PartIdThatIsNoWholeNumberIsRefusedByName) {
+  const auto sut = plugin::check_params(slip_parameters(), {{"fault.slip_part", "two"}});
+  ASSERT_EQ(sut.problems.size(), 1u);
+  EXPECT_EQ(sut.problems[0].key, "fault.slip_part");
 }
 
 }  // namespace

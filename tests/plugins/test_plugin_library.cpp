@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,46 @@ TEST(PluginLibrary, MissingFileIsRefused) {
   EXPECT_EQ(sut.error.rfind("/nonexistent/libx.so: cannot load the plugin", 0), 0U);
 }
 
+TEST(PluginLibrary, TimerPluginDescribesItsParametersThroughTheAbi) {
+  auto sut = open_plugin(TIMER);
+  ASSERT_TRUE(sut.library) << sut.error;
+  const auto table = sut.library->parameters();
+  ASSERT_TRUE(table);
+  ASSERT_EQ(table->size(), 1U);
+  EXPECT_STREQ((*table)[0].name, "default_interval");
+  EXPECT_EQ((*table)[0].type, ParamType::SECONDS);
+  EXPECT_STREQ((*table)[0].default_value, "1");
+  EXPECT_STRNE((*table)[0].help, "");
+}
+
+TEST(PluginLibrary, FamilyAndChoiceDeclarationsCrossTheAbiWhole) {
+  auto sut = open_plugin(std::string(CELLNET_PLUGIN_DIR) + "/libcellnet_scripted.so");
+  ASSERT_TRUE(sut.library) << sut.error;
+  const auto table = sut.library->parameters();
+  ASSERT_TRUE(table);
+  const auto fail = std::find_if(table->begin(), table->end(), [](const ParamSpec& p) { return p.name == std::string("fail.*"); });
+  ASSERT_NE(fail, table->end());
+  EXPECT_EQ(fail->type, ParamType::INTEGER);
+  EXPECT_EQ(fail->min, 1);
+  EXPECT_EQ(fail->default_value, nullptr);
+}
+
+TEST(PluginLibrary, PluginBuiltBeforeTheTableLoadsAndIsNotAskedForIt) {
+  auto sut = open_plugin(std::string(CELLNET_FIXTURE_DIR) + "/libfixture_older_table.so");
+  ASSERT_TRUE(sut.library) << sut.error;
+  EXPECT_FALSE(sut.library->parameters());
+  EXPECT_TRUE(check_device_params(*sut.library, {{"anything", "goes"}}).empty());
+}
+
+TEST(PluginLibrary, MisspeltDeviceParameterIsFoundWithoutCreatingADevice) {
+  auto lib = open_plugin(TIMER);
+  ASSERT_TRUE(lib.library) << lib.error;
+  const auto sut = check_device_params(*lib.library, {{"defualt_interval", "2"}, {"backend", "sim"}});
+  ASSERT_EQ(sut.size(), 1U);
+  EXPECT_EQ(sut[0].key, "defualt_interval");
+  EXPECT_EQ(sut[0].message, "unknown parameter 'defualt_interval' (did you mean 'default_interval'?)");
+}
+
 TEST(PluginResolve, NameIsFoundInThePluginDirectories) {
   auto sut = resolve_plugin("timer", "/", {CELLNET_PLUGIN_DIR});
   EXPECT_EQ(sut.error, "");
@@ -113,7 +154,7 @@ TEST(TimerDevice, BadParameterIsRefusedByConfigure) {
   const cellnet_param params[] = {{"default_interval", "soon"}};
   char error[256] = {};
   EXPECT_EQ(api.configure(sut, params, 1, error, sizeof error), CELLNET_ERROR);
-  EXPECT_STREQ(error, "default_interval must be a number of seconds >= 0, not 'soon'");
+  EXPECT_STREQ(error, "parameter 'default_interval' must be a number of seconds >= 0, not 'soon'");
   api.destroy(sut);
 }
 

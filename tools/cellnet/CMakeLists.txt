@@ -24,7 +24,7 @@ add_library(cellnet_cli STATIC
   replay_command.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE cellnet::runtime cellnet::vision_detector cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
+target_link_libraries(cellnet_cli PUBLIC cellnet::core PRIVATE cellnet::runtime cellnet::plugin_host cellnet::vision_detector cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
 
 add_executable(cellnet main.cpp)
 target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)

@@ -21,6 +21,8 @@ struct DeviceConfig {
   std::string backend = "sim";  ///< `sim` or `real`
   DeviceMode mode = DeviceMode::IN_PROCESS;
   std::map<std::string, std::string> params;
+  /// Where each of `params` was written (its key), so a parameter the plugin refuses is named by its line.
+  std::map<std::string, SourceLocation> param_where;
   SourceLocation where;
 };
 
