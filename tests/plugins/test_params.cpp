@@ -20,6 +20,13 @@ const ParamSpec TABLE[] = {
     {.name = "duration.*", .type = ParamType::SECONDS, .help = "duration.COMMAND"},
 };
 
+/// The message of the one problem `params` has against TABLE (a test failure when there is not exactly one).
+std::string the_problem(const Params& params) {
+  const auto read = check_params(TABLE, params);
+  EXPECT_EQ(read.problems.size(), 1U) << read.message();
+  return read.problems.empty() ? "" : read.problems[0].message;
+}
+
 TEST(ParamParser, UnknownParameterIsRefusedWithASuggestion) {
   const auto sut = check_params(TABLE, {{"intervall", "2"}});
   ASSERT_EQ(sut.problems.size(), 1U);
@@ -28,15 +35,12 @@ TEST(ParamParser, UnknownParameterIsRefusedWithASuggestion) {
 }
 
 TEST(ParamParser, MisspeltFamilyIsSuggestedWithTheMemberWritten) {
-  const auto sut = check_params(TABLE, {{"durashun.GRASP", "2"}});
-  ASSERT_EQ(sut.problems.size(), 1U);
-  EXPECT_EQ(sut.problems[0].message, "unknown parameter 'durashun.GRASP' (did you mean 'duration.GRASP'?)");
+  EXPECT_EQ(the_problem({{"durashun.GRASP", "2"}}),
+            "unknown parameter 'durashun.GRASP' (did you mean 'duration.GRASP'?)");
 }
 
 TEST(ParamParser, UnknownParameterNearNoNameSaysWhereTheyAreListed) {
-  const auto sut = check_params(TABLE, {{"zzz", "2"}});
-  ASSERT_EQ(sut.problems.size(), 1U);
-  EXPECT_EQ(sut.problems[0].message,
+  EXPECT_EQ(the_problem({{"zzz", "2"}}),
             "unknown parameter 'zzz' (`cellnet device --plugin LIB --describe` lists the parameters)");
 }
 
@@ -115,15 +119,13 @@ TEST(ParamParser, ValuesOfTheWrongShapeAreRefused) {
 }
 
 TEST(ParamParser, NumbersOfTheWrongCountAreRefusedWithTheCount) {
-  const auto sut = check_params(TABLE, {{"home", "1 2"}});
-  ASSERT_EQ(sut.problems.size(), 1U);
-  EXPECT_EQ(sut.problems[0].message, "parameter 'home' must be 3 numbers separated by spaces or commas, not '1 2'");
+  EXPECT_EQ(the_problem({{"home", "1 2"}}),
+            "parameter 'home' must be 3 numbers separated by spaces or commas, not '1 2'");
 }
 
 TEST(ParamParser, ChoiceOutsideItsWordsIsRefusedListingThem) {
-  const auto sut = check_params(TABLE, {{"role", "middle"}});
-  ASSERT_EQ(sut.problems.size(), 1U);
-  EXPECT_EQ(sut.problems[0].message, "parameter 'role' must be one of left, right, not 'middle'");
+  EXPECT_EQ(the_problem({{"role", "middle"}}),
+            "parameter 'role' must be one of left, right, not 'middle'");
 }
 
 TEST(ParamParser, FamilyMembersAreReadAsTheFamilyDeclares) {

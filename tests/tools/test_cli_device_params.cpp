@@ -21,19 +21,19 @@ transitions:
   - {id: finish, in: [waiting], out: [done]}
 )";
 
-/// A cell whose timer device has `params` (a YAML flow mapping's inside), on line 7 of cell.yaml.
-void write_timer_cell(const std::filesystem::path& dir, const std::string& params) {
+/// Runs a cell to its end whose timer device has `params` (a YAML flow mapping's inside, on line 7 of cell.yaml).
+CommandResult run_timer_cell(const std::string& params) {
+  const auto dir = scratch_dir();
   write_file(dir, "net.yaml", WAIT_NET);
   write_file(dir, "cell.yaml",
              "cell: " + unique_cell_name() + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n  - name: timer\n    plugin: timer\n    params: {" + params +
                  "}\nautostart: true\n");
+  return run_cellnet("run cell.yaml --until-idle", dir);
 }
 
 TEST(CliDeviceParams, MisspeltParameterIsRefusedWithItsLineAndASuggestion) {
-  const auto dir = scratch_dir();
-  write_timer_cell(dir, "defualt_interval: 0.05");
-  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  const auto r = run_timer_cell("defualt_interval: 0.05");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_EQ(r.err, "cell.yaml:7:14: device 'timer': unknown parameter 'defualt_interval' "
                    "(did you mean 'default_interval'?)\n");
@@ -41,18 +41,14 @@ TEST(CliDeviceParams, MisspeltParameterIsRefusedWithItsLineAndASuggestion) {
 }
 
 TEST(CliDeviceParams, IllTypedParameterIsRefusedNamingTheTypeAndTheValue) {
-  const auto dir = scratch_dir();
-  write_timer_cell(dir, "default_interval: soon");
-  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  const auto r = run_timer_cell("default_interval: soon");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_EQ(r.err, "cell.yaml:7:14: device 'timer': parameter 'default_interval' must be a number of seconds >= 0, "
                    "not 'soon'\n");
 }
 
 TEST(CliDeviceParams, DeclaredParameterRunsTheCellAsBefore) {
-  const auto dir = scratch_dir();
-  write_timer_cell(dir, "default_interval: 0.05");
-  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  const auto r = run_timer_cell("default_interval: 0.05");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("final marking: done"), std::string::npos) << r.out;
 }

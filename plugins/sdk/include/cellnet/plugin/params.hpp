@@ -224,8 +224,10 @@ inline bool read_typed(const ParamSpec& spec, const std::string& text, ParamValu
       return true;
     }
     case ParamType::BOOL:
-      for (const char* yes : {"true", "yes", "on", "1"}) value.flag = value.flag || text == yes;
-      if (value.flag) return true;
+      // The words the cell file's own switches take (`autostart: yes`).
+      for (const char* yes : {"true", "yes", "on", "1"}) {
+        if (text == yes) return value.flag = true;
+      }
       for (const char* no : {"false", "no", "off", "0"}) {
         if (text == no) return true;
       }
