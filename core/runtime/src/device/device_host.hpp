@@ -13,7 +13,7 @@
 
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/endpoint.hpp"
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 
 namespace cellnet::runtime::detail {
 

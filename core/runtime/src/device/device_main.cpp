@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "cellnet/runtime/cell_config.hpp"
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 #include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/runtime/device_main.hpp"
