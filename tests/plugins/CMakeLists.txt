@@ -1,4 +1,5 @@
-# One folder per plugin library, and host/ for the loader that the runtime uses.
+# One folder per plugin library: sdk/ (what an author links), host/ (the loader the runtime uses), the devices.
+add_subdirectory(sdk)
 add_subdirectory(host)
 add_subdirectory(sim)
 add_subdirectory(robot_language)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "net_text.hpp"
+#include "cellnet/plugin/device_abi.h"
 #include "supervisor/command_router.hpp"
 
 namespace cellnet::runtime::detail {
@@ -101,15 +102,16 @@ TEST_F(CommandRouterTest, EachCommandReachesItsDeviceByNameWithTheEnginesSeq) {
 
 TEST_F(CommandRouterTest, StatusEndsItsCommandOnceAndALateOrUnknownOneIsIgnored) {
   run();
-  const auto seq = static_cast<std::uint32_t>(engine.running_command(place("move")));
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0, 0.0F}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0, 0.0F}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{999, ipc::StatusKind::FAILED, 0, 0.0F}), ipc::PushStatus::OK);
+  const std::uint64_t seq = engine.running_command(place("move"));
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0.0F, {}}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0.0F, {}}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{999, ipc::StatusKind::FAILED, 0.0F, "no such command"}), ipc::PushStatus::OK);
   EXPECT_TRUE(sut.drain());
   const auto taken = statuses();
   ASSERT_EQ(taken.size(), 1U) << "the repeated and the unknown status end nothing";
   EXPECT_EQ(taken[0].place, place("move"));
   EXPECT_EQ(taken[0].command_seq, seq);
+  EXPECT_EQ(sut.take_ending_message(999), "") << "an unknown command's message is not kept";
   EXPECT_EQ(engine.running_command(place("move")), 0U);
   EXPECT_TRUE(signal("done:move"));
   EXPECT_NE(engine.running_command(place("grasp")), 0U) << "the other device's command still runs";
@@ -125,12 +127,13 @@ TEST_F(CommandRouterTest, DeviceSignalReachesTheEngineByItsDeviceName) {
 
 TEST_F(CommandRouterTest, LostDeviceFailsOnlyItsOwnCommandsAndRaisesItsLostSignal) {
   run();
-  sut.device_lost(0);
+  sut.device_lost(0, "no heartbeat");
   const auto taken = statuses();
   ASSERT_EQ(taken.size(), 1U);
   EXPECT_EQ(taken[0].place, place("move"));
   EXPECT_EQ(taken[0].status, engine::CommandStatus::FAILED);
   EXPECT_TRUE(signal("failed:move"));
+  EXPECT_EQ(sut.take_ending_message(taken[0].command_seq), "device arm lost: no heartbeat");
   EXPECT_TRUE(signal("arm.lost"));
   EXPECT_NE(engine.running_command(place("grasp")), 0U);
   sut.device_attached(0);
@@ -149,11 +152,10 @@ TEST_F(CommandRouterTest, RestoredCommandIsSentAgainOnlyWhenItsDeviceNeverReceiv
   router->device_attached(1);
   EXPECT_FALSE(router->all_answered());
   const auto ask = next_to(*arm);
-  ASSERT_TRUE(ask && std::holds_alternative<ipc::Signal>(*ask));
-  EXPECT_EQ(std::get<ipc::Signal>(*ask).signal_id, LAST_COMMAND_SIGNAL_ID);
+  ASSERT_TRUE(ask && std::holds_alternative<ipc::AskLastCommand>(*ask));
   // The arm never got its command; the gripper finished its own meanwhile.
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::LastCommand{move_seq - 1, CELLNET_COMMAND_DONE, false}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(gripper->to_engine, ipc::LastCommand{grasp_seq, CELLNET_COMMAND_DONE, false}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::LastCommand{move_seq - 1, static_cast<std::uint8_t>(CELLNET_COMMAND_DONE), false}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(gripper->to_engine, ipc::LastCommand{grasp_seq, static_cast<std::uint8_t>(CELLNET_COMMAND_DONE), false}), ipc::PushStatus::OK);
   EXPECT_TRUE(router->drain());
   EXPECT_TRUE(router->all_answered());
   const auto again = next_to(*arm);
@@ -176,7 +178,7 @@ TEST_F(CommandRouterTest, RestoredCommandWhoseDeviceNeverAnswersFails) {
 
 TEST_F(CommandRouterTest, CommandToADeviceThatDrainsNothingFailsAndIsCounted) {
   // Fill the arm's ring, as a device that hangs would leave it.
-  while (ipc::send(arm->to_device, ipc::Signal{STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}}) == ipc::PushStatus::OK) {
+  while (ipc::send(arm->to_device, ipc::Stop{}) == ipc::PushStatus::OK) {
   }
   run();
   EXPECT_EQ(sut.dropped(), 1U);

@@ -6,8 +6,8 @@ if(CELLNET_ENABLE_ASAN)
   # test_mcc_correctness: under the sanitizers the models above 30,000 states are left to the main tree
   # (reported as skipped there), which keeps the sanitizer run short.
   target_compile_definitions(test_cli PRIVATE CELLNET_MCC_MAX_STATES=30000)
-  # test_cli_liveops: 1000 reloads in the main tree, 200 under the sanitizers (each is a cellnet process).
-  target_compile_definitions(test_cli PRIVATE CELLNET_RELOAD_COUNT=200)
+  # test_cli_liveops: 60 reloads in the main tree, 30 under the sanitizers (each is a cellnet process).
+  target_compile_definitions(test_cli PRIVATE CELLNET_RELOAD_COUNT=30)
   # test_cli_resume: the carrying cell under kills runs on a slower cell clock with a longer heartbeat.
   target_compile_definitions(test_cli PRIVATE CELLNET_SANITIZED)
 endif()

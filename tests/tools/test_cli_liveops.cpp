@@ -7,12 +7,13 @@
 #include <thread>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "live_cell.hpp"
 #include "run_command.hpp"
 
 #ifndef CELLNET_RELOAD_COUNT
-#define CELLNET_RELOAD_COUNT 1000
+#define CELLNET_RELOAD_COUNT 60
 #endif
 
 namespace cellnet::test {
@@ -457,13 +458,18 @@ int tokens_in(const json& status, const std::string& ring) {
   return sum;
 }
 
-TEST_F(LiveCellTest, ThousandReloadsUnderLoadLoseNoTokenAndRefuseEveryInvalidNet) {
+/// Reloads a cell that fires all the while: every third net is invalid and refused, the others swap in.
+class ReloadsUnderLoad : public LiveCellTest {
+ protected:
+  void run(int count);
+};
+
+void ReloadsUnderLoad::run(int count) {
   start(ring_net("ring_one", "t", "0.001", ""),
         "  - {name: timer_a, plugin: timer}\n  - {name: timer_b, plugin: timer}\n");
   write_file(dir_, "one.yaml", ring_net("ring_one", "t", "0.001", ""));
   write_file(dir_, "two.yaml", ring_net("ring_two", "u", "0.002", ", inhibitive: [pause]"));
   write_file(dir_, "bad.yaml", ring_net("ring_bad", "t", "0.001", "") + "  - {id: lost, in: [a0], out: [nowhere]}\n");
-  const int count = CELLNET_RELOAD_COUNT;
   const auto begin = std::chrono::steady_clock::now();
   std::uint64_t firings_before = marking_of(cell_).value("firings", std::uint64_t{0});
   int accepted = 0;
@@ -496,6 +502,13 @@ TEST_F(LiveCellTest, ThousandReloadsUnderLoadLoseNoTokenAndRefuseEveryInvalidNet
   EXPECT_EQ(refused, count / 3);
   std::printf("%d reloads (%d accepted, %d refused) in %.1f s under load\n", count, accepted, refused, seconds);
 }
+
+TEST_F(ReloadsUnderLoad, ManyReloadsUnderLoadLoseNoTokenAndRefuseEveryInvalidNet) { run(CELLNET_RELOAD_COUNT); }
+
+/// The soak version (`tools/test.sh --soak`, ctest label soak).
+class SoakReloadsUnderLoad : public ReloadsUnderLoad {};
+
+TEST_F(SoakReloadsUnderLoad, ThousandReloadsUnderLoadLoseNoTokenAndRefuseEveryInvalidNet) { run(1000); }
 
 }  // namespace
 }  // namespace cellnet::test

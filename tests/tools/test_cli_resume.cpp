@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 
@@ -171,8 +172,8 @@ int kill_points(int fallback) {
 #ifdef CELLNET_SANITIZED
 constexpr int CARRYING_KILLS = 3;
 #else
-// About 3 s a kill: the main tree's run keeps well inside CI's time; tools/kill_resume.sh makes the 100.
-constexpr int CARRYING_KILLS = 30;
+// About 3 s a kill: the default run makes a few; the soak tests and tools/kill_resume.sh make 100.
+constexpr int CARRYING_KILLS = 6;
 #endif
 
 /// What a run under random kills came to.
@@ -327,6 +328,15 @@ TEST(CliResume, KilledSupervisorOfTheCarryingCellResumesAndEveryPartIsDeliveredO
   kill_across_task_runs("krcarry", CARRYING_KILLS, run_carrying_with_kills);
 }
 
+// The long runs of both kill tests (`tools/test.sh --soak`, ctest label soak).
+TEST(SoakCliResume, HundredKillsOfTheRelayCellRunEveryCommandOnce) {
+  kill_across_task_runs("ksr", 100, run_relay_with_kills);
+}
+
+TEST(SoakCliResume, HundredKillsOfTheCarryingCellDeliverEveryPartOnce) {
+  kill_across_task_runs("kscarry", 100, run_carrying_with_kills);
+}
+
 TEST(CliResume, ACellReloadedOnLineResumesTheReloadedNet) {
   const auto dir = scratch_dir();
   const std::string cell = unique_cell("reloadres");
@@ -467,7 +477,9 @@ transitions:
     return r.exit_code == 0 && status["marking"]["stopped"] == 1;
   });
   EXPECT_EQ(status["marking"]["stopped"], 1) << status.dump();
-  EXPECT_EQ(status["alarms"], json::array({"failed:move"})) << status.dump();
+  ASSERT_EQ(status["alarms"].size(), 1U) << status.dump();
+  EXPECT_EQ(status["alarms"][0]["name"], "failed:move") << status.dump();
+  EXPECT_EQ(status["alarms"][0]["message"], "stopped") << "what the device said when it stopped the move";
   kill(supervisor, SIGTERM);
   int wstatus = 0;
   waitpid(supervisor, &wstatus, 0);

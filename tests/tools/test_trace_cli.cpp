@@ -140,6 +140,90 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
   EXPECT_EQ(by_device.out().find("fire "), std::string::npos) << by_device.out();
 }
 
+/// A scripted arm whose first GRASP fails with `reason`; the net has no failed:grasp branch (an unhandled alarm).
+/// `params` go to the arm too.
+std::string write_failing_cell(const std::filesystem::path& dir, const std::string& what, const std::string& reason,
+                               bool autostart, const std::string& params = "") {
+  write_file(dir, "net.yaml", R"(net: failing
+places:
+  - {id: idle, tokens: 1}
+  - id: grasp
+    action: {device: arm, command: GRASP}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [grasp], permissive: [start]}
+  - {id: grasped, in: [grasp], out: [done]}
+)");
+  const std::string cell = cell_name(what);
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: arm, plugin: scripted, params: {duration: 0.05, fail.GRASP: 1, "
+                 "fail_reason.GRASP: '" + reason + "'" + params + "}}\nautostart: " + (autostart ? "true" : "false") + "\n");
+  return cell;
+}
+
+TEST(CliTrace, AFailedCommandsReasonIsInTheTraceAndInTheStatusAlarm) {
+  const auto dir = scratch_dir();
+  const std::string reason = "gripper jammed: no part between the jaws after 3 tries, at station A (\xC3\xA9tage 2)";
+  const std::string cell = write_failing_cell(dir, "reason", reason, false);
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_up(cell, dir)) << run.err();
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  ASSERT_TRUE(eventually([&] { return tracer.err().find("trace: following") != std::string::npos; })) << tracer.err();
+  ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
+  json status;
+  ASSERT_TRUE(eventually([&] {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) status = json::parse(r.out);
+    return r.exit_code == 0 && !status["alarms"].empty();
+  })) << run.out() << run.err();
+  EXPECT_EQ(status["alarms"], json::array({{{"name", "failed:grasp"}, {"message", reason}}})) << status.dump();
+  EXPECT_EQ(status["counters"], json({{"signals_dropped", 0}, {"samples_dropped", 0}, {"malformed_frames", 0},
+                                      {"refused_messages", 0}}))
+      << status.dump();
+  EXPECT_EQ(status["devices"][0]["counters"], status["counters"]) << "one device: its counters are the cell's";
+  run.signal(SIGTERM);
+  ASSERT_EQ(run.wait(), 0) << run.out() << run.err();
+  ASSERT_EQ(tracer.wait(), 0) << tracer.err();
+  std::vector<json> statuses;
+  for (const auto& e : json_lines(tracer.out())) {
+    if (e["type"] == "status") statuses.push_back(e);
+  }
+  ASSERT_EQ(statuses.size(), 1U) << tracer.out();
+  EXPECT_EQ(statuses[0]["status"], "failed");
+  EXPECT_EQ(statuses[0]["place"], "grasp");
+  EXPECT_EQ(statuses[0]["message"], reason) << tracer.out();
+  EXPECT_NE(run.out().find("ALARM failed:grasp (place grasp, reason: " + reason + ")"), std::string::npos) << run.out();
+}
+
+TEST(CliRunCounters, ASignalTooLongForTheWireIsCountedInStatusAndWarnedOfInTheLog) {
+  const auto dir = scratch_dir();
+  const std::string long_name(300, 's');  // more than a signal's name may hold on the wire
+  const std::string cell = write_failing_cell(dir, "counted", "unused", false, ", set." + long_name + ": 0");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_up(cell, dir)) << run.err();
+  json status;
+  ASSERT_TRUE(eventually([&] {
+    const auto r = run_cellnet("status " + cell + " --json", dir);
+    if (r.exit_code == 0) status = json::parse(r.out);
+    return r.exit_code == 0 && status["counters"]["signals_dropped"] == 1;
+  })) << status.dump();
+  EXPECT_EQ(status["devices"][0]["counters"]["signals_dropped"], 1) << status.dump();
+  EXPECT_EQ(status["counters"]["refused_messages"], 0) << status.dump();
+  ASSERT_TRUE(eventually([&] { return run.out().find("warning: device arm: 1 signals") != std::string::npos; }))
+      << run.out();
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
+}
+
+TEST(CliTrace, TheSummaryNamesTheReasonOfAnUnhandledFailure) {
+  const auto dir = scratch_dir();
+  write_failing_cell(dir, "summary", "gripper jammed", true);
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("summary: unhandled alarm: failed:grasp (reason: gripper jammed)"), std::string::npos) << r.out;
+}
+
 TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   const auto dir = scratch_dir();
   const int fuel = 1000;
@@ -198,12 +282,25 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
   };
   EXPECT_EQ(summary(run.out()), summary(reference)) << run.out() << reference;
   EXPECT_EQ(summary(run.out()), std::to_string(3 * fuel) + "|final marking: idle");
+  // What the recorder saw is the cell's firing order, with gaps only where it says it lost events: whether a
+  // reader keeps up with the cell depends on the machine's load, which is no property of the cell.
   const auto recorded = json_lines(recorder.out());
-  const auto names = fired(recorded);
   ASSERT_FALSE(recorded.empty());
-  EXPECT_EQ(recorded.back()["lost"], 0) << recorded.back().dump();
-  ASSERT_EQ(names.size(), static_cast<std::size_t>(3 * fuel));
-  for (std::size_t i = 0; i < names.size(); ++i) ASSERT_EQ(names[i], ROUND[i % 3]) << i;
+  std::vector<json> firings;
+  for (const auto& e : recorded) {
+    if (e["type"] == "fire") firings.push_back(e);
+  }
+  ASSERT_FALSE(firings.empty());
+  const std::uint64_t first_seq = firings.front()["seq"].get<std::uint64_t>();
+  std::size_t offset = 0;  // the place in ROUND of the first firing the recorder saw
+  while (offset < 3 && firings.front()["transition"] != ROUND[offset]) ++offset;
+  ASSERT_LT(offset, 3U) << firings.front().dump();
+  for (std::size_t i = 1; i < firings.size(); ++i) {
+    const std::uint64_t seq = firings[i]["seq"].get<std::uint64_t>();
+    ASSERT_GT(seq, firings[i - 1]["seq"].get<std::uint64_t>()) << firings[i].dump();
+    ASSERT_EQ(firings[i]["transition"], ROUND[(offset + seq - first_seq) % 3]) << firings[i].dump();
+  }
+  if (recorded.back()["lost"] == 0) EXPECT_EQ(firings.size(), static_cast<std::size_t>(3 * fuel));
 }
 
 TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {

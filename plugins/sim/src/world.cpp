@@ -3,8 +3,6 @@
 // test does that) must not leave the world locked, so this uses pthreads directly.
 #include "cellnet/sim/world.hpp"
 
-#include "cellnet/ipc/cell_segment.hpp"
-
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/mman.h>
@@ -18,12 +16,16 @@
 #include <cstring>
 #include <random>
 #include <thread>
+#include <utility>
 
 namespace cellnet::sim {
 
 namespace {
 constexpr std::uint64_t WORLD_MAGIC = 0x63656c6c776f726cULL;  // "cellworl"
 constexpr std::uint32_t WORLD_VERSION = 2;  // 2: the hand
+
+/// The world's shared memory object: a prefix of its own, so that no cell segment's name can collide with it.
+std::string world_object_name(const std::string& cell) { return "cellnet-world." + cell; }
 }  // namespace
 
 struct World::Shared {
@@ -34,7 +36,7 @@ struct World::Shared {
   WorldState state;
 };
 
-void remove_world(const std::string& cell) noexcept { shm_unlink(("/" + ipc::world_object_name(cell)).c_str()); }
+void remove_world(const std::string& cell) noexcept { shm_unlink(("/" + world_object_name(cell)).c_str()); }
 
 void World::seed(WorldState& state, std::uint32_t parts, std::uint32_t seed) {
   state = WorldState{};
@@ -69,20 +71,20 @@ World World::attach(const plugin::Params& params, std::string& error) {
   std::uint32_t parts = 3;
   std::uint32_t seed_value = 1;
   std::uint32_t feeder_parts = 0;
-  for (auto [key, target, limit] : {std::tuple{"world.parts", &parts, max_parts}, std::tuple{"world.seed", &seed_value, 0UL},
-                                    std::tuple{"world.feeder_parts", &feeder_parts, 0UL}}) {
-    const auto it = params.find(key);
+  using plugin::ParamType;
+  // The world's own keys come from the cell's `world:` section, which no device declares: read here.
+  const std::tuple<plugin::ParamSpec, std::uint32_t*> counts[] = {
+      {{.name = "world.parts", .type = ParamType::INTEGER, .min = 0, .max = double{max_parts}}, &parts},
+      {{.name = "world.seed", .type = ParamType::INTEGER, .min = 0, .max = 4294967295.0}, &seed_value},
+      {{.name = "world.feeder_parts", .type = ParamType::INTEGER, .min = 0, .max = 4294967295.0}, &feeder_parts}};
+  for (const auto& [spec, target] : counts) {
+    const auto it = params.find(spec.name);
     if (it == params.end()) continue;
-    char* end = nullptr;
-    const unsigned long v = std::strtoul(it->second.c_str(), &end, 10);
-    if (it->second.empty() || *end != '\0' || it->second[0] == '-' || (limit != 0 && v > limit)) {
-      error = std::string("`") + key + "` must be a whole number" +
-              (limit != 0 ? " from 0 to " + std::to_string(limit) : "") + ", not '" + it->second + "'";
-      return world;
-    }
-    *target = static_cast<std::uint32_t>(v);
+    const auto value = plugin::parse_value(spec, it->first, it->second, error);
+    if (!value) return world;
+    *target = static_cast<std::uint32_t>(value->integer);
   }
-  const std::string name = "/" + ipc::world_object_name(cell->second);
+  const std::string name = "/" + world_object_name(cell->second);
   bool creator = true;
   int fd = shm_open(name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
   if (fd < 0 && errno == EEXIST) {

@@ -6,10 +6,11 @@
 #include <ostream>
 
 #include "cellnet/runtime/cell_config.hpp"
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/runtime/device_main.hpp"
 #include "device/device_host.hpp"
+#include "cellnet/ipc/names.hpp"
 
 namespace cellnet::runtime {
 namespace {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "cellnet/ipc/gate_transport.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "split/gate_exchange.hpp"
 #include "supervisor/supervisor.hpp"

@@ -1,14 +1,14 @@
 // A cell's bootstrap, in the order it happens: the net, the segment, the plugins, the engine and its services.
 #include "supervisor/cell_assembly.hpp"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <filesystem>
 
 #include "cellnet/net/identity.hpp"
 #include "cellnet/net/load.hpp"
-#include "cellnet/plugin/plugin_library.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "cellnet/plugin_host/plugin_library.hpp"
+#include "cellnet/sim/world.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -58,7 +58,7 @@ bool make_segment(Cell& cell) {
   cell.segment = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
   // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
   // (A split cell's launcher does it once for all its controllers.)
-  if (!cell.options.resume && !cell.part) ::shm_unlink(("/" + ipc::world_object_name(config.cell)).c_str());
+  if (!cell.options.resume && !cell.part) sim::remove_world(config.cell);
   if (!cell.segment->origin_note().empty()) cell.log.line() << cell.segment->origin_note() << "\n";
   cell.trace = std::make_unique<CellTrace>(cell.options.trace_ring ? &cell.segment->layout().trace : nullptr, config.cell);
   // A split cell's controllers share the cell's variables, declared by the whole net.
@@ -87,6 +87,15 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
     if (!where.error.empty()) return refuse("device '" + d.name + "': " + where.error);
     auto library = plugin::open_plugin(where.path);
     if (!library.library) return refuse("device '" + d.name + "': " + library.error);
+    // Against the table the plugin declares, before any device is made: the keys still have their lines.
+    const auto problems = plugin::check_device_params(*library.library, d.params);
+    for (const auto& problem : problems) {
+      const auto key = d.param_where.find(problem.key);
+      cell.err << base::format(base::Diagnostic{key == d.param_where.end() ? d.where : key->second,
+                                                "device '" + d.name + "': " + problem.message})
+               << "\n";
+    }
+    if (!problems.empty()) return false;
     DeviceSlot slot;
     slot.name = d.name;
     slot.endpoint = static_cast<ipc::EndpointId>(i);
@@ -112,6 +121,24 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
   return true;
 }
 
+/// Resume: the router's restored commands and counts, the alarms, and the log line that says where the cell goes on.
+void restore_bookkeeping(Cell& cell) {
+  const JournalImage& image = *cell.journal.resumed();
+  const net::CompiledNet& net = *cell.net;
+  cell.router->restore_commands();
+  cell.router->restore_counts(image.commands_per_device);
+  cell.alarms = image.alarms;
+  for (net::SignalId s = 0; s < net.signals.size(); ++s) {
+    if (cell.engine->signal(s) && net.is_alarm(s) && net.signal_touches[s].empty()) {
+      cell.unhandled_alarms.push_back(net.signals[s].name);
+    }
+  }
+  cell.log.line() << "resumed from journal " << cell.config.journal << " (" << image.records << " records"
+                   << (image.clean_stop ? ", ended by an orderly stop" : "") << "): " << image.engine.firing_seq
+                   << " firings, marking: " << marked_places_text(net, image.engine.tokens)
+                   << ", running commands: " << cell.engine->running_commands().size() << "\n";
+}
+
 /// The engine (restored from the journal on resume), the device fleet, the router, the journal, the control socket
 /// and a part's gates.
 bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
@@ -122,6 +149,7 @@ bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
   for (const auto& slot : slots) routed.push_back({slot.name, &cell.segment->layout().endpoints[slot.endpoint]});
   cell.router = std::make_unique<CommandRouter>(*cell.engine, std::move(routed), cell.log, *cell.trace);
   cell.router->while_waiting([&cell] { cell.beat(); });
+  if (cell.journal.resumed()) restore_bookkeeping(cell);
   cell.fleet = std::make_unique<DeviceFleet>(
       *cell.segment, std::move(slots), cell.options.device_program, config.cell,
       std::chrono::milliseconds(static_cast<std::int64_t>(config.limits.heartbeat_s * 1000)),

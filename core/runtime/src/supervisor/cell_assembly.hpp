@@ -3,9 +3,11 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cellnet/engine/engine.hpp"
@@ -57,11 +59,19 @@ struct Cell {
   std::unique_ptr<GateSeam> gates;  ///< a part's gate messages to and from the other controllers
   std::unique_ptr<ipc::ControlServer> server;
   std::vector<std::string> unhandled_alarms;  ///< raised alarms no transition of the net handles
+  /// The message of each alarm at its last raise, by name: what a device said with a failed:PLACE, "" for the
+  /// others. Shown while the alarm is raised.
+  std::map<std::string, std::string, std::less<>> alarm_messages;
   std::uint64_t alarms = 0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
   /// The devices of the whole cell (every part's, for a part of a split cell).
   [[nodiscard]] const std::vector<DeviceConfig>& cell_devices() const { return part ? part->cell_devices : config.devices; }
+  /// The message of a raised alarm ("" when it has none).
+  [[nodiscard]] std::string alarm_message(std::string_view alarm) const {
+    const auto it = alarm_messages.find(alarm);
+    return it == alarm_messages.end() ? std::string() : it->second;
+  }
   /// Their names.
   [[nodiscard]] std::vector<std::string> device_names() const;
   /// Tells the devices the supervisor is alive (they stop their motion when it falls silent).

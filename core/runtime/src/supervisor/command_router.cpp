@@ -47,18 +47,30 @@ void CommandRouter::deliver(const engine::CommandEvent& command) {
   const net::ActionBinding& action = net.actions[command.action];
   const std::size_t device = device_of_action_[command.action];
   // By name: a device never looks into the net, so a hot reload needs nothing from it.
-  const ipc::Command wire{static_cast<std::uint32_t>(command.command_seq), net.place_ids[command.place], action.command,
+  const ipc::Command wire{command.command_seq, net.place_ids[command.place], action.command,
                           action.program, action.positions, action_params_[command.action]};
   if (send_to(static_cast<ipc::EndpointId>(device), wire)) return;
   log_.line() << "device " << devices_[device].name << " drains nothing: command " << command.command_seq
               << " could not be sent; it fails (place " << net.place_ids[command.place] << ")\n";
-  engine_->report_status(command.place, engine::CommandStatus::FAILED, command.command_seq);
+  end_command(command.place, command.command_seq, false, "device " + devices_[device].name + " drains nothing");
+}
+
+void CommandRouter::end_command(net::PlaceId p, std::uint64_t seq, bool done, std::string_view message) {
+  if (!engine_->report_status(p, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, seq)) return;
+  if (!message.empty()) ending_messages_[seq].assign(message);
+}
+
+std::string CommandRouter::take_ending_message(std::uint64_t seq) {
+  const auto it = ending_messages_.find(seq);
+  if (it == ending_messages_.end()) return {};
+  std::string message = std::move(it->second);
+  ending_messages_.erase(it);
+  return message;
 }
 
 void CommandRouter::stop_all_motion(const std::function<bool(ipc::EndpointId)>& attached) {
-  const ipc::Signal stop{STOP_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}};
   for (std::size_t i = 0; i < devices_.size(); ++i) {
-    if (attached(static_cast<ipc::EndpointId>(i))) send_to(static_cast<ipc::EndpointId>(i), stop);
+    if (attached(static_cast<ipc::EndpointId>(i))) send_to(static_cast<ipc::EndpointId>(i), ipc::Stop{});
   }
 }
 
@@ -96,7 +108,7 @@ void CommandRouter::apply_status(const Device& device, const ipc::Status& status
     log_.line() << "device " << device.name << " " << (done ? "finished" : "failed") << " command " << seq
                 << " meanwhile (place " << engine_->net().place_ids[p] << ")\n";
   }
-  engine_->report_status(p, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, seq);
+  end_command(p, seq, done, status.message);
 }
 
 void CommandRouter::apply_signal(const Device& device, const ipc::Signal& signal) {
@@ -148,8 +160,7 @@ void CommandRouter::settle_restored_commands(ipc::EndpointId endpoint, const ipc
       deliver(engine::CommandEvent{p, action, seq, engine_->now()});  // sent again, not a new command
     }
     if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
-      engine_->report_status(p, verdict.kind == Kind::DONE ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED,
-                             seq);
+      end_command(p, seq, verdict.kind == Kind::DONE, "device " + devices_[endpoint].name + " " + verdict.why);
     }
   }
 }
@@ -169,16 +180,17 @@ void CommandRouter::fail_unanswered() {
 void CommandRouter::device_attached(ipc::EndpointId endpoint) {
   if (endpoint >= devices_.size()) return;
   answered_[endpoint] = false;
-  send_to(endpoint, ipc::Signal{LAST_COMMAND_SIGNAL_ID, ipc::SignalKind::BOOLEAN, 1.0, {}});
+  send_to(endpoint, ipc::AskLastCommand{});
   set_lost_signal(endpoint, false);
 }
 
-void CommandRouter::device_lost(ipc::EndpointId endpoint) {
+void CommandRouter::device_lost(ipc::EndpointId endpoint, const std::string& reason) {
   if (endpoint >= devices_.size()) return;
   drain();
   // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
   for (const net::PlaceId p : engine_->running_commands()) {
-    if (device_of_place(p) == endpoint) engine_->report_status(p, engine::CommandStatus::FAILED);
+    if (device_of_place(p) != endpoint) continue;
+    end_command(p, engine_->running_command(p), false, "device " + devices_[endpoint].name + " lost: " + reason);
   }
   set_lost_signal(endpoint, true);
 }

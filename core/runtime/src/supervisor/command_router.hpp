@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cellnet/engine/engine.hpp"
-#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/layout.hpp"
 #include "cellnet/ipc/message.hpp"
 #include "supervisor/cell_log.hpp"
 #include "supervisor/device_reports.hpp"
@@ -60,8 +60,11 @@ class CommandRouter {
   void fail_unanswered();
   /// A device attached (again): asks it about its last command and lowers DEVICE.lost.
   void device_attached(ipc::EndpointId endpoint);
-  /// A device was lost: what it sent is taken, its running commands fail, DEVICE.lost is raised.
-  void device_lost(ipc::EndpointId endpoint);
+  /// A device was lost (`reason`): what it sent is taken, its running commands fail, DEVICE.lost is raised.
+  void device_lost(ipc::EndpointId endpoint, const std::string& reason);
+  /// What was said about the end of command `seq` (its device's message, or why it failed without one); ""
+  /// when nothing was. Taken once, by the write phase that traces its status.
+  [[nodiscard]] std::string take_ending_message(std::uint64_t seq);
 
   /// The device index of each action of the engine's net.
   [[nodiscard]] std::span<const std::size_t> device_of_action() const { return device_of_action_; }
@@ -81,6 +84,8 @@ class CommandRouter {
  private:
   void deliver(const engine::CommandEvent& command);
   void apply_status(const Device& device, const ipc::Status& status);
+  /// Ends command `seq` of place `p` as its device (or its loss) says, keeping what was said for the trace.
+  void end_command(net::PlaceId p, std::uint64_t seq, bool done, std::string_view message);
   void apply_signal(const Device& device, const ipc::Signal& signal);
   void record_sample(ipc::EndpointId endpoint, const ipc::Sample& sample);
   void settle_restored_commands(ipc::EndpointId endpoint, const ipc::LastCommand& last);
@@ -99,6 +104,7 @@ class CommandRouter {
   std::vector<bool> answered_;                 ///< per device: it told us about its last command since it attached
   std::vector<std::uint64_t> unconfirmed_;     ///< restored commands whose device has not said what became of them
   std::map<std::string, std::uint64_t> commands_per_device_;
+  std::map<std::uint64_t, std::string> ending_messages_;  ///< by command seq, until the write phase takes it
   std::uint64_t unknown_signals_ = 0;
   std::atomic<std::uint64_t> dropped_{0};
   DeviceReports reports_;

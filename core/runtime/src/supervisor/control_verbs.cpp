@@ -65,6 +65,14 @@ json why_json(const engine::Engine& engine, const std::string& transition) {
   return {{"transition", transition}, {"enabled", engine.enabled(static_cast<net::TransitionId>(t))}, {"clauses", clauses}};
 }
 
+/// What an endpoint (or the sum of a cell's) counted of what went wrong without stopping anything.
+json counters_json(const ipc::EndpointCounters& counters) {
+  return {{"signals_dropped", counters.signals_dropped},
+          {"samples_dropped", counters.samples_dropped},
+          {"malformed_frames", counters.malformed_frames},
+          {"refused_messages", counters.refused_messages}};
+}
+
 /// The forces of the engine: [{"signal", "value", "held"}], held being the value a release restores.
 json forces_json(const engine::Engine& engine) {
   const net::CompiledNet& net = engine.net();
@@ -126,7 +134,10 @@ json ControlVerbs::status_json() const {
   json marking = json::object();
   for (net::PlaceId p = 0; p < net.place_count(); ++p) marking[net.place_ids[p]] = engine.marking()[p];
   json devices = json::array();
+  ipc::EndpointCounters cell_counters;
   for (const auto& slot : cell_.fleet->slots()) {
+    const ipc::EndpointCounters counters = cell_.segment->layout().endpoints[slot.endpoint].counters();
+    cell_counters += counters;
     json current = nullptr;
     if (const auto command = cell_.router->command_of(slot.endpoint)) {
       const auto& action = net.actions[static_cast<std::size_t>(net.place_action[command->first])];
@@ -136,11 +147,13 @@ json ControlVerbs::status_json() const {
                        {"mode", slot.mode == DeviceMode::PROCESS ? "process" : "in_process"},
                        {"pid", slot.pid > 0 ? slot.pid : getpid()},
                        {"state", cell_.fleet->attached(slot.endpoint) ? "attached" : "lost"},
-                       {"command", current}});
+                       {"command", current},
+                       {"counters", counters_json(counters)}});
   }
   json alarms = json::array();
   for (net::SignalId s = 0; s < net.signals.size(); ++s) {
-    if (net.is_alarm(s) && engine.signal(s)) alarms.push_back(net.signals[s].name);
+    if (!net.is_alarm(s) || !engine.signal(s)) continue;
+    alarms.push_back({{"name", net.signals[s].name}, {"message", cell_.alarm_message(net.signals[s].name)}});
   }
   const NetIdentity& id = cell_.identity;
   return {{"cell", cell_.config.cell},
@@ -150,6 +163,7 @@ json ControlVerbs::status_json() const {
           {"alarms", alarms},
           {"forces", forces_json(engine)},
           {"unknown_signals", cell_.router->unknown_signals()},
+          {"counters", counters_json(cell_counters)},
           {"firings", engine.firings()},
           {"reports", cell_.router->reports().reports_json()},
           {"samples", cell_.router->reports().samples_json()},

@@ -174,6 +174,17 @@ void DeviceFleet::respawn_lost() {
   }
 }
 
+void DeviceFleet::warn_of_new_counts() {
+  for (auto& d : slots_) {
+    const ipc::EndpointCounters now = segment_.layout().endpoints[d.endpoint].counters();
+    if (now == d.counted) continue;
+    d.counted = now;
+    log_.line() << "warning: device " << d.name << ": " << now.signals_dropped << " signals and " << now.samples_dropped
+                << " samples dropped (too large for the wire), " << now.malformed_frames << " malformed frames and "
+                << now.refused_messages << " refused messages on its rings so far\n";
+  }
+}
+
 void DeviceFleet::stop() {
   for (auto& d : slots_) {
     if (d.host) d.host->request_stop();

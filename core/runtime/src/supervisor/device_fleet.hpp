@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/endpoint.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "device/device_host.hpp"
 #include "supervisor/cell_log.hpp"
@@ -30,6 +31,7 @@ struct DeviceSlot {
   pid_t pid = -1;                    ///< process only, -1 when not running
   bool adopted = false;  ///< a process that outlived the supervisor before us: not our child
   std::chrono::steady_clock::time_point respawn_at{};
+  ipc::EndpointCounters counted;  ///< its counters as last logged
 };
 
 /// Starts the cell's devices, watches them (attach, loss, a hung heartbeat), restarts a lost process and stops
@@ -56,6 +58,8 @@ class DeviceFleet {
   std::vector<ipc::PeerEvent> poll();
   /// Restarts the processes lost a moment ago.
   void respawn_lost();
+  /// What went wrong without stopping anything (status --json's counters) is logged as a warning when it grows.
+  void warn_of_new_counts();
   /// Stops every device: threads asked to end and joined, processes sent SIGTERM and killed after a grace period.
   /// @note Blocks up to 2 s per process.
   void stop();

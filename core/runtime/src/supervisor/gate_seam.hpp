@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cellnet/engine/engine.hpp"
-#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/layout.hpp"
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/net/net.hpp"
 #include "cellnet/runtime/cell_config.hpp"

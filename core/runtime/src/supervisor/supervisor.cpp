@@ -37,26 +37,8 @@ Supervisor::~Supervisor() {
 int Supervisor::run() {
   if (!assemble_cell(cell_)) return 1;
   verbs_.register_verbs();
-  if (cell_.journal.resumed()) restore_bookkeeping();
   if (!start()) return 3;
   return loop();
-}
-
-void Supervisor::restore_bookkeeping() {
-  const JournalImage& image = *cell_.journal.resumed();
-  const net::CompiledNet& net = *cell_.net;
-  cell_.router->restore_commands();
-  cell_.router->restore_counts(image.commands_per_device);
-  cell_.alarms = image.alarms;
-  for (net::SignalId s = 0; s < net.signals.size(); ++s) {
-    if (cell_.engine->signal(s) && net.is_alarm(s) && net.signal_touches[s].empty()) {
-      cell_.unhandled_alarms.push_back(net.signals[s].name);
-    }
-  }
-  cell_.log.line() << "resumed from journal " << cell_.config.journal << " (" << image.records << " records"
-                   << (image.clean_stop ? ", ended by an orderly stop" : "") << "): " << image.engine.firing_seq
-                   << " firings, marking: " << marked_places_text(net, image.engine.tokens)
-                   << ", running commands: " << cell_.engine->running_commands().size() << "\n";
 }
 
 bool Supervisor::start() {
@@ -120,7 +102,13 @@ void Supervisor::write_outbox() {
 
 void Supervisor::write(std::span<const engine::EngineEvent> events, std::size_t i) {
   const net::CompiledNet& net = *cell_.net;
-  cell_.trace->record(events[i], net, cell_.router->device_of_action());
+  // A failed status raises failed:PLACE right after it: the alarm carries what its device said.
+  if (const auto* status = std::get_if<engine::StatusEvent>(&events[i])) {
+    ending_ = {status->place, cell_.router->take_ending_message(status->command_seq)};
+  } else if (!std::holds_alternative<engine::SignalEvent>(events[i]) && !std::holds_alternative<engine::AlarmEvent>(events[i])) {
+    ending_ = {};
+  }
+  cell_.trace->record(events[i], net, cell_.router->device_of_action(), ending_.message);
   cell_.journal.record(events, i, *cell_.engine);  // write-ahead: before the command below reaches its device
   std::visit(base::Overloaded{
                  [&](const engine::FiringEvent& e) {
@@ -156,7 +144,10 @@ void Supervisor::on_alarm(const engine::AlarmEvent& e) {
   const net::CompiledNet& net = *cell_.net;
   const std::string& name = net.signals[e.signal].name;
   const bool handled = !net.signal_touches[e.signal].empty();
-  cell_.log.line() << "ALARM " << name << " (place " << net.place_ids[e.place] << ")"
+  const bool ending = static_cast<std::int64_t>(e.place) == ending_.place;
+  const std::string& message = cell_.alarm_messages[name] = ending ? ending_.message : std::string();
+  cell_.log.line() << "ALARM " << name << " (place " << net.place_ids[e.place]
+                   << (message.empty() ? "" : ", reason: " + message) << ")"
                    << (handled ? "" : ": no transition of the net handles it") << "\n";
   if (!handled) cell_.unhandled_alarms.push_back(name);
   stop_all_motion();  // paper Fig. 19: once the net handles an alarm, every active controller is told to stop
@@ -173,7 +164,7 @@ void Supervisor::stop_all_motion() {
 
 void Supervisor::check_peers() {
   for (const auto& event : cell_.fleet->poll()) {
-    if (event.kind == ipc::PeerEventKind::LOST) cell_.router->device_lost(event.endpoint);
+    if (event.kind == ipc::PeerEventKind::LOST) cell_.router->device_lost(event.endpoint, event.reason);
     if (event.kind == ipc::PeerEventKind::ATTACHED) cell_.router->device_attached(event.endpoint);
   }
 }
@@ -225,6 +216,7 @@ int Supervisor::loop() {
       next_peer_check_ = now + PEER_CHECK_PERIOD;
       check_peers();
       cell_.fleet->respawn_lost();
+      cell_.fleet->warn_of_new_counts();
       if (cell_.part && ::getppid() != cell_.part->launcher) {
         // Nobody would stop this controller, nor see the cell idle: it leaves in order.
         cell_.log.line() << "the split cell's launcher (process " << cell_.part->launcher << ") is gone: stopping\n";
@@ -286,7 +278,10 @@ void Supervisor::print_summary(int exit_code) const {
   cell_.router->reports().print_summary(out);
   if (exit_code == 3) {
     std::string names;
-    for (const auto& n : cell_.unhandled_alarms) names += (names.empty() ? "" : ", ") + n;
+    for (const auto& n : cell_.unhandled_alarms) {
+      const std::string message = cell_.alarm_message(n);
+      names += (names.empty() ? "" : ", ") + n + (message.empty() ? "" : " (reason: " + message + ")");
+    }
     out << "summary: unhandled alarm: " << names << "\n";
   }
 }

@@ -31,7 +31,6 @@ class Supervisor {
 
  private:
   bool start();
-  void restore_bookkeeping();
   void finish_resume();
   void raise_autostart();
   int loop();
@@ -54,6 +53,11 @@ class Supervisor {
   bool lower_autostart_ = false;
   std::chrono::steady_clock::time_point next_peer_check_{};
   bool peer_check_due_ = false;  ///< an attach request is waiting: check peers without waiting for the period
+  /// The command end the write phase is at: its place and what was said about it (for the alarm it raises).
+  struct Ending {
+    std::int64_t place = -1;
+    std::string message;
+  } ending_;
 };
 
 }  // namespace cellnet::runtime::detail

@@ -5,9 +5,10 @@
 #include <initializer_list>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "cellnet/engine/engine.hpp"
-#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/layout.hpp"
 #include "cellnet/runtime/trace_events.hpp"
 
 namespace cellnet::runtime::detail {
@@ -22,10 +23,14 @@ class CellTrace {
   void write(TraceKind kind, std::uint32_t subject, std::initializer_list<std::uint64_t> values) noexcept;
   /// A device's sample `id` taken at `time_ns` by `device`: its value count and first three values.
   void sample(std::uint32_t id, std::uint64_t time_ns, std::uint64_t device, std::span<const double> values) noexcept;
-  /// An event of the engine's outbox, in `net`'s terms (`device_of_action`: each action's device index).
-  void record(const engine::EngineEvent& event, const net::CompiledNet& net, std::span<const std::size_t> device_of_action);
+  /// An event of the engine's outbox, in `net`'s terms (`device_of_action`: each action's device index); a status
+  /// event carries what its device said, `status_message`.
+  void record(const engine::EngineEvent& event, const net::CompiledNet& net, std::span<const std::size_t> device_of_action,
+              std::string_view status_message = {});
 
  private:
+  void status(const engine::StatusEvent& e, std::string_view message) noexcept;
+
   ipc::CellTraceRing* ring_;
   std::string cell_;
 };

@@ -1,9 +1,13 @@
 #pragma once
 /// @file The vocabulary of the cell's trace ring: what each event kind's subject and values mean.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace cellnet::runtime {
+
+/// Bytes of a status's message one STATUS_TEXT trace event carries (in its values[1..4]).
+inline constexpr std::size_t STATUS_TEXT_BYTES = 4 * sizeof(std::uint64_t);
 
 /// Kinds of the events the supervisor writes to the cell's trace ring (ipc::TraceEvent::kind).
 enum class TraceKind : std::uint32_t {
@@ -18,6 +22,8 @@ enum class TraceKind : std::uint32_t {
   FORCE = 8,    ///< subject: signal; values[0]: 1 forced, 0 released; values[1]: the value it has now
   RELOAD = 9,   ///< subject: new generation; values[0]: old content hash; values[1]: new content hash;
                 ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
+  STATUS_TEXT = 10,  ///< part of the message of the STATUS event that follows: subject: its byte offset;
+                     ///< values[0]: command seq; values[1..4]: up to STATUS_TEXT_BYTES bytes of text (0-padded)
   // 20 and up: breakpoints (kept apart from the kinds other parts append after 6).
   HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
 };
