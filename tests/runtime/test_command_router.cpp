@@ -118,8 +118,8 @@ TEST_F(CommandRouterTest, StatusEndsItsCommandOnceAndALateOrUnknownOneIsIgnored)
 }
 
 TEST_F(CommandRouterTest, DeviceSignalReachesTheEngineByItsDeviceName) {
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{0, ipc::SignalKind::NUMBER, 1.0, "lost"}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{0, ipc::SignalKind::NUMBER, 1.0, "unknown"}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{ipc::SignalKind::NUMBER, 1.0, "lost"}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{ipc::SignalKind::NUMBER, 1.0, "unknown"}), ipc::PushStatus::OK);
   EXPECT_TRUE(sut.drain());
   EXPECT_TRUE(signal("arm.lost"));
   EXPECT_EQ(sut.unknown_signals(), 1U);
@@ -161,8 +161,8 @@ TEST_F(CommandRouterTest, RestoredCommandIsSentAgainOnlyWhenItsDeviceNeverReceiv
   const auto again = next_to(*arm);
   ASSERT_TRUE(again && std::holds_alternative<ipc::Command>(*again));
   EXPECT_EQ(std::get<ipc::Command>(*again).command_id, move_seq) << "the same command, not a new one";
-  EXPECT_EQ(restored.running_command(restored.net().find_place("move")), move_seq);
-  EXPECT_EQ(restored.running_command(restored.net().find_place("grasp")), 0U) << "done meanwhile";
+  EXPECT_EQ(restored.running_command(place("move")), move_seq);
+  EXPECT_EQ(restored.running_command(place("grasp")), 0U) << "done meanwhile";
   EXPECT_NE(out.str().find("never received command"), std::string::npos) << out.str();
 }
 
@@ -171,7 +171,7 @@ TEST_F(CommandRouterTest, RestoredCommandWhoseDeviceNeverAnswersFails) {
   engine::Engine restored(net);
   auto router = resumed(restored);
   router->fail_unanswered();
-  EXPECT_EQ(restored.running_command(restored.net().find_place("move")), 0U);
+  EXPECT_EQ(restored.running_command(place("move")), 0U);
   EXPECT_TRUE(restored.signal(static_cast<net::SignalId>(restored.net().find_signal("failed:move"))));
   EXPECT_NE(out.str().find("did not say what became of command"), std::string::npos) << out.str();
 }

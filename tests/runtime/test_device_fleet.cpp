@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cellnet/ipc/names.hpp"
 #include "device/child_process.hpp"
 #include "supervisor/device_fleet.hpp"
 #include "test_paths.hpp"

@@ -3,17 +3,20 @@
 
 #include <algorithm>
 
+#include "cellnet/base/overloaded.hpp"
+
 namespace cellnet::engine {
 namespace {
 
 /// Collects the firings of `engine`'s outbox, named by its net, and empties it.
 void record_firings(Engine& engine, ReplayResult& result) {
   const net::CompiledNet& net = engine.net();
-  engine.drain([&](const EngineEvent& event) {
-    if (const auto* fired = std::get_if<FiringEvent>(&event)) {
-      result.firings.push_back(net.transition_ids[fired->transition]);
-      result.firing_times.push_back(fired->time);
-    }
+  engine.drain(base::Overloaded{
+      [&](const FiringEvent& fired) {
+        result.firings.push_back(net.transition_ids[fired.transition]);
+        result.firing_times.push_back(fired.time);
+      },
+      [](const auto&) {},
   });
 }
 

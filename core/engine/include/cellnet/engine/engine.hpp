@@ -6,7 +6,6 @@
 #include <random>
 #include <span>
 #include <string>
-#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -227,17 +226,13 @@ class Engine {
   /// What happened since the last drain, in order.
   [[nodiscard]] std::span<const EngineEvent> outbox() const noexcept { return outbox_.events(); }
   /// Hands each event of the outbox to `visit`, oldest first, then empties it. Events that `visit`'s own calls
-  /// of the engine append are handed over too, in order. `visit` takes an EngineEvent, or each kind of event (a
-  /// visitor for std::visit).
+  /// of the engine append are handed over too, in order. `visit` takes each kind of event (a visitor for
+  /// std::visit, such as base::Overloaded).
   template <class Visit>
   void drain(Visit&& visit) {
     for (std::size_t i = 0; i < outbox_.size(); ++i) {
       const EngineEvent event = outbox_.events()[i];  // a copy: visit may append
-      if constexpr (std::is_invocable_v<Visit&, const EngineEvent&>) {
-        visit(event);
-      } else {
-        std::visit(visit, event);
-      }
+      std::visit(visit, event);
     }
     outbox_.clear();
   }
