@@ -300,7 +300,9 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
     ASSERT_GT(seq, firings[i - 1]["seq"].get<std::uint64_t>()) << firings[i].dump();
     ASSERT_EQ(firings[i]["transition"], ROUND[(offset + seq - first_seq) % 3]) << firings[i].dump();
   }
-  if (recorded.back()["lost"] == 0) EXPECT_EQ(firings.size(), static_cast<std::size_t>(3 * fuel));
+  if (recorded.back()["lost"] == 0) {
+    EXPECT_EQ(firings.size(), static_cast<std::size_t>(3 * fuel));
+  }
 }
 
 TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
