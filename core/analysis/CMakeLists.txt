@@ -1,7 +1,9 @@
 # Reachability, properties, structure, decomposition and composition. Never uses the engine.
 cellnet_add_core_library(analysis
   SOURCES
-    src/state_space.cpp
+    src/state_space/store.cpp
+    src/state_space/watch.cpp
+    src/state_space/explorer.cpp
     src/analysis.cpp
     src/report.cpp
     src/structural.cpp

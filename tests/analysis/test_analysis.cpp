@@ -13,6 +13,7 @@
 #include "cellnet/analysis/report.hpp"
 #include "cellnet/net/io/yaml_reader.hpp"
 #include "cellnet/net/validate.hpp"
+#include "baseline_search.hpp"
 #include "two_robot_deadlock.hpp"
 
 namespace cellnet::analysis {
@@ -416,7 +417,7 @@ TEST(PaperNets, EveryPaperNetAgreesWithBruteForce) {
 TEST(StateSpace, BaselineAgreesWithTheExplorer) {
   const auto net = compile(net_from(FIG9), net::Semantics::PT);
   const auto sut = StateSpace::explore(*net, ExploreOptions{});
-  const auto [states, edges] = explore_baseline(*net);
+  const auto [states, edges] = bench::explore_baseline(*net);
   EXPECT_EQ(sut.state_count(), states);
   EXPECT_EQ(sut.edge_count(), edges);
   EXPECT_TRUE(sut.bit_store());

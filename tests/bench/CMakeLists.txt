@@ -24,7 +24,8 @@ endif()
 
 # bench_analysis: state-space exploration on the MCC performance tier (issue 3); the models are found through
 # CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
-cellnet_add_benchmark(bench_analysis bench_analysis.cpp)
+# baseline_search.cpp is the plain search it is measured against (test code, also compiled into test_analysis).
+cellnet_add_benchmark(bench_analysis bench_analysis.cpp baseline_search.cpp)
 target_link_libraries(bench_analysis PRIVATE cellnet::analysis)
 
 # bench_runtime: BM_GateToCommand (issue 5, issue 7's tracing overhead) with the real supervisor and a real relay

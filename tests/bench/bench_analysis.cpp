@@ -13,6 +13,8 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/analysis/state_space.hpp"
 
+#include "baseline_search.hpp"
+
 namespace {
 
 const char* const MODELS[] = {"Dekker-PT-015", "SharedMemory-PT-000010", "Railroad-PT-010", "Peterson-PT-3",
@@ -75,7 +77,7 @@ void baseline(benchmark::State& state, const std::string& model) {
   }
   std::pair<std::uint64_t, std::uint64_t> result;
   for (auto _ : state) {
-    result = cellnet::analysis::explore_baseline(*net);
+    result = cellnet::bench::explore_baseline(*net);
     benchmark::DoNotOptimize(result);
   }
   set_counters(state, result.first, result.second, 0);

@@ -99,8 +99,4 @@ class StateSpace {
   std::vector<net::TransitionId> parent_transition_;
 };
 
-/// The plain search the issue measures against: breadth-first, every transition tested at every state with
-/// bit masks, markings in a std::unordered_set of bit vectors. Returns {states, edges}; 1-safe nets only.
-std::pair<std::uint64_t, std::uint64_t> explore_baseline(const net::CompiledNet& net);
-
 }  // namespace cellnet::analysis
