@@ -3,9 +3,11 @@
 #include "cellnet/analysis/analysis.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
+#include "cellnet/net/enabling.hpp"
 #include "scc.hpp"
 
 namespace cellnet::analysis {
@@ -13,33 +15,23 @@ namespace {
 
 constexpr std::size_t MAX_LISTED = 10;
 
-/// The marking part of eq. 1 without capacities: inputs and reads hold their weights, place gates agree.
-bool marking_enabled(const net::CompiledNet& net, net::TransitionId t, const std::vector<std::uint32_t>& m) {
-  for (const auto& a : net.inputs[t]) {
-    if (m[a.place] < a.weight) return false;
-  }
-  for (const auto& a : net.reads[t]) {
-    if (m[a.place] < a.weight) return false;
-  }
-  for (const auto& g : net.permissive[t]) {
-    if (g.kind == net::GateKind::PLACE && m[g.index] == 0) return false;
-  }
-  for (const auto& g : net.inhibitive[t]) {
-    if (g.kind == net::GateKind::PLACE && m[g.index] != 0) return false;
-  }
-  return true;
-}
-
-/// Outputs (not also inputs) that have no room for what t would add under the ce rule.
-std::vector<net::PlaceId> full_outputs(const net::CompiledNet& net, net::TransitionId t, const std::vector<std::uint32_t>& m) {
-  std::vector<net::PlaceId> out;
-  for (const auto& a : net.outputs[t]) {
-    if (net.capacity[a.place] == net::UNBOUNDED) continue;
-    const bool consumed = std::any_of(net.inputs[t].begin(), net.inputs[t].end(),
-                                      [&](const net::WeightedPlace& i) { return i.place == a.place; });
-    if (!consumed && std::uint64_t{m[a.place]} + a.weight > net.capacity[a.place]) out.push_back(a.place);
-  }
-  return out;
+/// The outputs of t without room for what it adds, when eq. 1's other clauses that a marking decides hold (its
+/// signal gates are the environment's); nullopt when one of those refuses.
+std::optional<std::vector<net::PlaceId>> full_outputs(const net::CompiledNet& net, net::TransitionId t,
+                                                      const std::vector<std::uint32_t>& m) {
+  const net::TransitionArcs arcs = net::arcs_of(net, t);
+  std::vector<net::PlaceId> full;
+  bool refused_otherwise = false;
+  net::each_refusal(arcs, m, net.capacity, net::FreeSignals{}, [&](net::Clause clause, std::uint32_t i) {
+    if (clause != net::Clause::OUTPUT_FULL) {
+      refused_otherwise = true;
+      return false;
+    }
+    full.push_back(arcs.outputs[i].place);
+    return true;
+  });
+  if (refused_otherwise) return std::nullopt;
+  return full;
 }
 
 std::vector<std::string> names(const std::vector<std::string>& ids, const std::vector<net::TransitionId>& seq) {
@@ -129,7 +121,8 @@ AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& optio
         Deadlock d;
         static_cast<WitnessedMarking&>(d) = witnessed(s, m);
         for (net::TransitionId t = 0; t < nt; ++t) {
-          if (!marking_enabled(net, t, m)) continue;
+          const auto full = full_outputs(net, t, m);
+          if (!full) continue;
           for (const auto* gates : {&net.permissive[t], &net.inhibitive[t]}) {
             for (const auto& g : *gates) {
               if (g.kind == net::GateKind::PLACE) continue;
@@ -145,7 +138,7 @@ AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& optio
             }
           }
           if (ce) {
-            for (auto p : full_outputs(net, t, m)) {
+            for (auto p : *full) {
               std::string what = "full:" + net.place_ids[p];
               if (std::find(d.waits_on.begin(), d.waits_on.end(), what) == d.waits_on.end()) {
                 d.waits_on.push_back(what);
@@ -158,15 +151,15 @@ AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& optio
     }
     if (ce) {
       for (net::TransitionId t = 0; t < nt; ++t) {
-        if (space.gate_blocked(t) || !marking_enabled(net, t, m)) continue;
-        auto full = full_outputs(net, t, m);
-        if (full.empty()) continue;
+        if (space.gate_blocked(t)) continue;
+        const auto full = full_outputs(net, t, m);
+        if (!full || full->empty()) continue;
         ++r.contact_count;
         if (r.contact.size() < MAX_LISTED) {
           Contact c;
           static_cast<WitnessedMarking&>(c) = witnessed(s, m);
           c.transition = net.transition_ids[t];
-          for (auto p : full) c.full_places.push_back(net.place_ids[p]);
+          for (auto p : *full) c.full_places.push_back(net.place_ids[p]);
           r.contact.push_back(std::move(c));
         }
       }

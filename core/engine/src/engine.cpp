@@ -5,6 +5,15 @@
 #include <cassert>
 
 namespace cellnet::engine {
+namespace {
+
+/// The enabling rule's view of the engine's signals: whether a signal gate has the value a transition wants.
+struct SignalValues {
+  const std::vector<std::uint8_t>& values;
+  bool operator()(const net::CompiledGate& gate, bool wanted) const { return (values[gate.index] != 0) == wanted; }
+};
+
+}  // namespace
 
 const char* to_string(Blocker::Kind kind) {
   switch (kind) {
@@ -91,19 +100,14 @@ void Engine::build_tables() {
   std::size_t widest_conflict = 1;
   for (net::TransitionId t = 0; t < nt; ++t) {
     Row r{};
-    auto push_arcs = [&](const std::vector<net::WeightedPlace>& arcs) {
-      for (const auto& a : arcs) {
-        arc_place_.push_back(a.place);
-        arc_weight_.push_back(a.weight);
-      }
-    };
-    r.in = static_cast<std::uint32_t>(arc_place_.size());
+    auto push_arcs = [&](const std::vector<net::WeightedPlace>& arcs) { arcs_.insert(arcs_.end(), arcs.begin(), arcs.end()); };
+    r.in = static_cast<std::uint32_t>(arcs_.size());
     push_arcs(c.inputs[t]);
-    r.read = static_cast<std::uint32_t>(arc_place_.size());
+    r.read = static_cast<std::uint32_t>(arcs_.size());
     push_arcs(c.reads[t]);
-    r.out = static_cast<std::uint32_t>(arc_place_.size());
+    r.out = static_cast<std::uint32_t>(arcs_.size());
     push_arcs(c.outputs[t]);
-    r.arcs_end = static_cast<std::uint32_t>(arc_place_.size());
+    r.arcs_end = static_cast<std::uint32_t>(arcs_.size());
     r.perm = static_cast<std::uint32_t>(gates_.size());
     gates_.insert(gates_.end(), c.permissive[t].begin(), c.permissive[t].end());
     r.inhib = static_cast<std::uint32_t>(gates_.size());
@@ -246,27 +250,20 @@ bool Engine::release(net::SignalId signal) noexcept {
   return true;
 }
 
-bool Engine::gate_true(const net::CompiledGate& gate) const noexcept {
-  return gate.kind == net::GateKind::PLACE ? tokens_[gate.index] > 0 : signals_[gate.index] != 0;
+net::TransitionArcs Engine::arcs_of(net::TransitionId t) const noexcept {
+  const Row& r = rows_[t];
+  const net::WeightedPlace* arcs = arcs_.data();
+  const net::CompiledGate* gates = gates_.data();
+  return {{arcs + r.in, arcs + r.read},
+          {arcs + r.read, arcs + r.out},
+          {arcs + r.out, arcs + r.arcs_end},
+          {gates + r.perm, gates + r.inhib},
+          {gates + r.inhib, gates + r.gates_end}};
 }
 
 bool Engine::enabled(net::TransitionId t) const noexcept {
-  const Row& r = rows_[t];
-  for (std::uint32_t i = r.in; i < r.out; ++i) {  // inputs and read arcs both need the tokens
-    if (tokens_[arc_place_[i]] < arc_weight_[i]) return false;
-  }
-  const auto& cap = net_->capacity;
-  for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const net::PlaceId p = arc_place_[i];
-    if (cap[p] != net::UNBOUNDED && tokens_[p] + arc_weight_[i] > cap[p]) return false;
-  }
-  for (std::uint32_t i = r.perm; i < r.inhib; ++i) {
-    if (!gate_true(gates_[i])) return false;
-  }
-  for (std::uint32_t i = r.inhib; i < r.gates_end; ++i) {
-    if (gate_true(gates_[i])) return false;
-  }
-  return true;
+  return net::enabled(arcs_of(t), tokens_, net_->capacity,
+                      SignalValues{signals_});
 }
 
 net::TransitionId Engine::arbitrate(net::TransitionId t, bool& wait) noexcept {
@@ -275,7 +272,7 @@ net::TransitionId Engine::arbitrate(net::TransitionId t, bool& wait) noexcept {
   scratch_.clear();
   scratch_.push_back(t);
   for (std::uint32_t i = r.in; i < r.read; ++i) {
-    const net::PlaceId p = arc_place_[i];
+    const net::PlaceId p = arcs_[i].place;
     for (std::uint32_t k = consumer_begin_[p]; k < consumer_begin_[p + 1]; ++k) {
       const net::TransitionId u = consumer_list_[k];
       if (u != t && std::find(scratch_.begin(), scratch_.end(), u) == scratch_.end() && enabled(u)) {
@@ -295,7 +292,7 @@ net::TransitionId Engine::arbitrate(net::TransitionId t, bool& wait) noexcept {
       return scratch_.front();
     case net::Policy::ROUND_ROBIN: {
       // The rotation lives on the first consumed place, so every member of the conflict sees the same one.
-      const net::PlaceId anchor = r.in < r.read ? arc_place_[r.in] : 0;
+      const net::PlaceId anchor = r.in < r.read ? arcs_[r.in].place : 0;
       const net::TransitionId last = round_robin_[anchor];
       auto next = std::upper_bound(scratch_.begin(), scratch_.end(), last);
       const net::TransitionId winner = (last == UINT32_MAX || next == scratch_.end()) ? scratch_.front() : *next;
@@ -323,22 +320,22 @@ void Engine::fire(net::TransitionId t) noexcept {
   const Row& r = rows_[t];
   const net::CompiledNet& c = *net_;
   for (std::uint32_t i = r.in; i < r.read; ++i) {
-    const net::PlaceId p = arc_place_[i];
-    tokens_[p] -= arc_weight_[i];
+    const net::PlaceId p = arcs_[i].place;
+    tokens_[p] -= arcs_[i].weight;
     if (tokens_[p] == 0 && c.place_action[p] >= 0) end_command(p);
     touch_place(p);
   }
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const net::PlaceId p = arc_place_[i];
-    tokens_[p] += arc_weight_[i];
+    const net::PlaceId p = arcs_[i].place;
+    tokens_[p] += arcs_[i].weight;
     touch_place(p);
   }
   ++firing_seq_;
   for (auto* o : observers_) o->on_fire(FiringEvent{t, firing_seq_, now_});
   // Commands go out after the firing that caused them, so a trace reads in causal order.
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const net::PlaceId p = arc_place_[i];
-    if (c.place_action[p] >= 0 && tokens_[p] == arc_weight_[i]) send_command(p);
+    const net::PlaceId p = arcs_[i].place;
+    if (c.place_action[p] >= 0 && tokens_[p] == arcs_[i].weight) send_command(p);
   }
 }
 
@@ -500,24 +497,8 @@ std::vector<net::PlaceId> Engine::running_commands() const {
 
 std::vector<Blocker> Engine::why(net::TransitionId t) const {
   const net::CompiledNet& c = *net_;
+  const net::TransitionArcs arcs = arcs_of(t);
   std::vector<Blocker> out;
-  const Row& r = rows_[t];
-  for (std::uint32_t i = r.in; i < r.out; ++i) {
-    const net::PlaceId p = arc_place_[i];
-    if (tokens_[p] >= arc_weight_[i]) continue;
-    const bool is_read = i >= r.read;
-    out.push_back(Blocker{is_read ? Blocker::Kind::READ_EMPTY : Blocker::Kind::INPUT_EMPTY, p,
-                          std::string(is_read ? "read place '" : "input place '") + c.place_ids[p] + "' holds " +
-                              std::to_string(tokens_[p]) + " of the " + std::to_string(arc_weight_[i]) +
-                              " token(s) it needs"});
-  }
-  for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
-    const net::PlaceId p = arc_place_[i];
-    if (c.capacity[p] == net::UNBOUNDED || tokens_[p] + arc_weight_[i] <= c.capacity[p]) continue;
-    out.push_back(Blocker{Blocker::Kind::OUTPUT_FULL, p,
-                          "output place '" + c.place_ids[p] + "' is full (" + std::to_string(tokens_[p]) + " of " +
-                              std::to_string(c.capacity[p]) + ")"});
-  }
   auto gate_name = [&](const net::CompiledGate& g) {
     return g.kind == net::GateKind::PLACE ? "place:" + c.place_ids[g.index] : c.signals[g.index].name;
   };
@@ -526,9 +507,13 @@ std::vector<Blocker> Engine::why(net::TransitionId t) const {
     return std::string(" (held there by a force: it is ") + (held_[g.index] ? "true" : "false") +
            " underneath; `cellnet signal CELL " + c.signals[g.index].name + " --release` ends the force)";
   };
-  for (std::uint32_t i = r.perm; i < r.inhib; ++i) {
-    if (gate_true(gates_[i])) continue;
-    const auto& g = gates_[i];
+  auto short_of = [&](Blocker::Kind kind, const char* what, const net::WeightedPlace& a) {
+    out.push_back(Blocker{kind, a.place,
+                          std::string(what) + " place '" + c.place_ids[a.place] + "' holds " +
+                              std::to_string(tokens_[a.place]) + " of the " + std::to_string(a.weight) +
+                              " token(s) it needs"});
+  };
+  auto permissive_false = [&](const net::CompiledGate& g) {
     std::string text = "permissive gate '" + gate_name(g) + "' is false";
     if (forced_gate(g)) {
       out.push_back(Blocker{Blocker::Kind::FORCED, g.index, text + release_hint(g)});
@@ -541,17 +526,39 @@ std::vector<Blocker> Engine::why(net::TransitionId t) const {
     } else {
       out.push_back(Blocker{Blocker::Kind::PERMISSIVE_FALSE, g.index, text});
     }
-  }
-  for (std::uint32_t i = r.inhib; i < r.gates_end; ++i) {
-    if (!gate_true(gates_[i])) continue;
-    const auto& g = gates_[i];
+  };
+  auto inhibitive_true = [&](const net::CompiledGate& g) {
     const std::string text = "inhibitive gate '" + gate_name(g) + "' is true";
-    if (forced_gate(g)) {
-      out.push_back(Blocker{Blocker::Kind::FORCED, g.index, text + release_hint(g)});
-    } else {
-      out.push_back(Blocker{Blocker::Kind::INHIBITIVE_TRUE, g.index, text});
-    }
-  }
+    out.push_back(Blocker{forced_gate(g) ? Blocker::Kind::FORCED : Blocker::Kind::INHIBITIVE_TRUE, g.index,
+                          forced_gate(g) ? text + release_hint(g) : text});
+  };
+  // Every clause that refuses, in the rule's order: inputs, reads, outputs, permissive, inhibitive gates.
+  net::each_refusal(
+      arcs, tokens_, c.capacity, SignalValues{signals_},
+      [&](net::Clause clause, std::uint32_t i) {
+        switch (clause) {
+          case net::Clause::INPUT_SHORT:
+            short_of(Blocker::Kind::INPUT_EMPTY, "input", arcs.inputs[i]);
+            break;
+          case net::Clause::READ_SHORT:
+            short_of(Blocker::Kind::READ_EMPTY, "read", arcs.reads[i]);
+            break;
+          case net::Clause::OUTPUT_FULL: {
+            const net::PlaceId p = arcs.outputs[i].place;
+            out.push_back(Blocker{Blocker::Kind::OUTPUT_FULL, p,
+                                  "output place '" + c.place_ids[p] + "' is full (" + std::to_string(tokens_[p]) +
+                                      " of " + std::to_string(c.capacity[p]) + ")"});
+            break;
+          }
+          case net::Clause::PERMISSIVE_FALSE:
+            permissive_false(arcs.permissive[i]);
+            break;
+          case net::Clause::INHIBITIVE_TRUE:
+            inhibitive_true(arcs.inhibitive[i]);
+            break;
+        }
+        return true;
+      });
   if (out.empty() && waiting_choice_[t]) {
     out.push_back(Blocker{Blocker::Kind::CHOICE_PENDING, t,
                           "enabled, in conflict under external arbitration: waiting for an operator choice"});

@@ -3,6 +3,12 @@
 // word operations on precomputed masks) and k-bounded markings as 32-bit counts (CountMode). Both give the
 // successor computation the same shape: load, store, for_each_marked, and a Kernel with each_enabled, fire and
 // hash_delta.
+//
+// Both decide enabledness by the one rule of net/enabling.hpp. CountMode calls it; BitMode is its
+// specialisation to the nets bit_store_possible admits (every weight 1, every capacity 1 under ce and none
+// under pt, no place both consumed and produced, signal gates free): an input, read or permissive place gate
+// needs its bit, an output under ce and an inhibitive place gate forbid theirs. tests/analysis checks that the
+// two agree on every reachable state of the paper nets and the MCC correctness models.
 
 #include <algorithm>
 #include <cstdint>
@@ -11,6 +17,7 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/enabling.hpp"
 #include "state_space/store.hpp"
 
 namespace cellnet::analysis::state_space {
@@ -323,25 +330,7 @@ class CountMode {
     }
   }
   [[nodiscard]] bool enabled(net::TransitionId t, const Marking& m) const {
-    for (const auto& a : net_.inputs[t]) {
-      if (m.c[a.place] < a.weight) return false;
-    }
-    for (const auto& a : net_.reads[t]) {
-      if (m.c[a.place] < a.weight) return false;
-    }
-    for (const auto& g : net_.permissive[t]) {
-      if (g.kind == net::GateKind::PLACE && m.c[g.index] == 0) return false;
-    }
-    for (const auto& g : net_.inhibitive[t]) {
-      if (g.kind == net::GateKind::PLACE && m.c[g.index] != 0) return false;
-    }
-    for (const auto& a : net_.outputs[t]) {
-      const std::uint64_t after = std::uint64_t{m.c[a.place]} + a.weight;
-      if (net_.capacity[a.place] != net::UNBOUNDED && !consumes(t, a.place) && after > net_.capacity[a.place]) {
-        return false;
-      }
-    }
-    return true;
+    return net::enabled(net::arcs_of(net_, t), m.c, net_.capacity, net::FreeSignals{});
   }
   /// The successor computation's view of this mode (BitMode's shape).
   struct Kernel {
@@ -373,11 +362,6 @@ class CountMode {
   }
 
  private:
-  [[nodiscard]] bool consumes(net::TransitionId t, net::PlaceId p) const {
-    return std::any_of(net_.inputs[t].begin(), net_.inputs[t].end(),
-                       [&](const net::WeightedPlace& a) { return a.place == p; });
-  }
-
   const net::CompiledNet& net_;
   std::vector<std::uint32_t> max_seen_;
 };

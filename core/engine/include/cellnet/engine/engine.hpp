@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/enabling.hpp"
 
 namespace cellnet::engine {
 
@@ -216,7 +217,8 @@ class Engine {
   [[nodiscard]] bool hits_breakpoint(net::TransitionId t) noexcept;
   void touch_place(net::PlaceId p) noexcept;
   void change_signal(net::SignalId s, bool value) noexcept;
-  [[nodiscard]] bool gate_true(const net::CompiledGate& gate) const noexcept;
+  /// The arcs and gates of t, as eq. 1 (net/enabling.hpp) reads them, from the flat arrays below.
+  [[nodiscard]] net::TransitionArcs arcs_of(net::TransitionId t) const noexcept;
   net::TransitionId arbitrate(net::TransitionId t, bool& wait) noexcept;
   void fire(net::TransitionId t) noexcept;
   void send_command(net::PlaceId p) noexcept;
@@ -225,8 +227,7 @@ class Engine {
 
   std::shared_ptr<const net::CompiledNet> net_;
   std::vector<Row> rows_;
-  std::vector<net::PlaceId> arc_place_;
-  std::vector<std::uint32_t> arc_weight_;
+  std::vector<net::WeightedPlace> arcs_;
   std::vector<net::CompiledGate> gates_;
   std::vector<std::uint32_t> touch_begin_;     ///< per place, into touch_list_ (CSR of place_touches)
   std::vector<net::TransitionId> touch_list_;
