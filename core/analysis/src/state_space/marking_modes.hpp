@@ -21,6 +21,11 @@
 #include "state_space/store.hpp"
 
 namespace cellnet::analysis::state_space {
+// Only explorer.cpp includes this header. The anonymous namespace gives the modes, and with them every
+// Explorer<Mode>, internal linkage, as when they were one file: GCC then inlines the search loop into run()
+// the same way. With external linkage it kept file() and more out of line, and the explorer ran 1.5 to 2
+// times slower on the benchmark models.
+namespace {
 
 /// No transition (yet): a group without an enabled member, a gap in a table.
 inline constexpr net::TransitionId NONE = UINT32_MAX;
@@ -366,5 +371,5 @@ class CountMode {
   std::vector<std::uint32_t> max_seen_;
 };
 
-
+}  // namespace
 }  // namespace cellnet::analysis::state_space
