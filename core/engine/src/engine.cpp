@@ -250,17 +250,6 @@ bool Engine::release(net::SignalId signal) noexcept {
   return true;
 }
 
-net::TransitionArcs Engine::arcs_of(net::TransitionId t) const noexcept {
-  const Row& r = rows_[t];
-  const net::WeightedPlace* arcs = arcs_.data();
-  const net::CompiledGate* gates = gates_.data();
-  return {{arcs + r.in, arcs + r.read},
-          {arcs + r.read, arcs + r.out},
-          {arcs + r.out, arcs + r.arcs_end},
-          {gates + r.perm, gates + r.inhib},
-          {gates + r.inhib, gates + r.gates_end}};
-}
-
 bool Engine::enabled(net::TransitionId t) const noexcept {
   return net::enabled(arcs_of(t), tokens_, net_->capacity,
                       SignalValues{signals_});

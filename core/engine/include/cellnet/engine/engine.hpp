@@ -217,8 +217,18 @@ class Engine {
   [[nodiscard]] bool hits_breakpoint(net::TransitionId t) noexcept;
   void touch_place(net::PlaceId p) noexcept;
   void change_signal(net::SignalId s, bool value) noexcept;
-  /// The arcs and gates of t, as eq. 1 (net/enabling.hpp) reads them, from the flat arrays below.
-  [[nodiscard]] net::TransitionArcs arcs_of(net::TransitionId t) const noexcept;
+  /// The arcs and gates of t, as eq. 1 (net/enabling.hpp) reads them, from the flat arrays below. Inline: it is
+  /// on the firing path of every test of a transition.
+  [[nodiscard]] net::TransitionArcs arcs_of(net::TransitionId t) const noexcept {
+    const Row& r = rows_[t];
+    const net::WeightedPlace* arcs = arcs_.data();
+    const net::CompiledGate* gates = gates_.data();
+    return {{arcs + r.in, arcs + r.read},
+            {arcs + r.read, arcs + r.out},
+            {arcs + r.out, arcs + r.arcs_end},
+            {gates + r.perm, gates + r.inhib},
+            {gates + r.inhib, gates + r.gates_end}};
+  }
   net::TransitionId arbitrate(net::TransitionId t, bool& wait) noexcept;
   void fire(net::TransitionId t) noexcept;
   void send_command(net::PlaceId p) noexcept;
