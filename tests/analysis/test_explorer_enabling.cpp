@@ -3,6 +3,7 @@
 // MCC correctness models.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -52,54 +53,34 @@ TEST(Enabling, TransitionIsEnabledWhenEveryClauseHolds) {
   EXPECT_TRUE(sut.refusals().empty());
 }
 
-TEST(Enabling, IsRefusedWhenAnInputHoldsFewerTokensThanItsWeight) {
+/// One clause broken, everything else as in World: the name, what breaks it, and the one refusal expected.
+struct BrokenClause {
+  const char* name;
+  void (*breaks)(World&);
+  Clause clause;
+  std::uint32_t index;
+};
+
+class EnablingClause : public ::testing::TestWithParam<BrokenClause> {};
+
+TEST_P(EnablingClause, RefusesTheTransitionOnItsOwn) {
   World sut;
-  sut.tokens[0] = 1;
+  GetParam().breaks(sut);
   EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::INPUT_SHORT, 0}}));
+  EXPECT_EQ(sut.refusals(), (Refusals{{GetParam().clause, GetParam().index}}));
 }
 
-TEST(Enabling, IsRefusedWhenAReadPlaceIsEmpty) {
-  World sut;
-  sut.tokens[1] = 0;
-  EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::READ_SHORT, 0}}));
-}
-
-TEST(Enabling, IsRefusedWhenAnOutputPlaceIsFull) {
-  World sut;
-  sut.tokens[2] = 1;
-  EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::OUTPUT_FULL, 0}}));
-}
-
-TEST(Enabling, IsRefusedWhenAPermissivePlaceGateIsEmpty) {
-  World sut;
-  sut.tokens[3] = 0;
-  EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::PERMISSIVE_FALSE, 0}}));
-}
-
-TEST(Enabling, IsRefusedWhenAPermissiveSignalIsFalse) {
-  World sut;
-  sut.signals[0] = false;
-  EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::PERMISSIVE_FALSE, 1}}));
-}
-
-TEST(Enabling, IsRefusedWhenAnInhibitivePlaceGateIsMarked) {
-  World sut;
-  sut.tokens[4] = 1;
-  EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::INHIBITIVE_TRUE, 0}}));
-}
-
-TEST(Enabling, IsRefusedWhenAnInhibitiveSignalIsTrue) {
-  World sut;
-  sut.signals[1] = true;
-  EXPECT_FALSE(sut.enabled());
-  EXPECT_EQ(sut.refusals(), (Refusals{{Clause::INHIBITIVE_TRUE, 1}}));
-}
+INSTANTIATE_TEST_SUITE_P(
+    EachClause, EnablingClause,
+    ::testing::Values(
+        BrokenClause{"InputHoldsFewerTokensThanItsWeight", [](World& w) { w.tokens[0] = 1; }, Clause::INPUT_SHORT, 0},
+        BrokenClause{"ReadPlaceIsEmpty", [](World& w) { w.tokens[1] = 0; }, Clause::READ_SHORT, 0},
+        BrokenClause{"OutputPlaceIsFull", [](World& w) { w.tokens[2] = 1; }, Clause::OUTPUT_FULL, 0},
+        BrokenClause{"PermissivePlaceGateIsEmpty", [](World& w) { w.tokens[3] = 0; }, Clause::PERMISSIVE_FALSE, 0},
+        BrokenClause{"PermissiveSignalIsFalse", [](World& w) { w.signals[0] = false; }, Clause::PERMISSIVE_FALSE, 1},
+        BrokenClause{"InhibitivePlaceGateIsMarked", [](World& w) { w.tokens[4] = 1; }, Clause::INHIBITIVE_TRUE, 0},
+        BrokenClause{"InhibitiveSignalIsTrue", [](World& w) { w.signals[1] = true; }, Clause::INHIBITIVE_TRUE, 1}),
+    [](const ::testing::TestParamInfo<BrokenClause>& clause) { return std::string(clause.param.name); });
 
 TEST(Enabling, AnOutputTheTransitionAlsoConsumesNeedsNoRoom) {
   World sut;
