@@ -177,10 +177,15 @@ void CommandRouter::fail_unanswered() {
   }
 }
 
-void CommandRouter::device_attached(ipc::EndpointId endpoint) {
+void CommandRouter::ask_last_command(ipc::EndpointId endpoint) {
   if (endpoint >= devices_.size()) return;
   answered_[endpoint] = false;
   send_to(endpoint, ipc::AskLastCommand{});
+}
+
+void CommandRouter::device_attached(ipc::EndpointId endpoint) {
+  if (endpoint >= devices_.size()) return;
+  ask_last_command(endpoint);
   set_lost_signal(endpoint, false);
 }
 

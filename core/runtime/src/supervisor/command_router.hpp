@@ -58,7 +58,9 @@ class CommandRouter {
   [[nodiscard]] bool all_answered() const;
   /// Resume: a restored command whose device never answered fails (failed:PLACE decides what follows).
   void fail_unanswered();
-  /// A device attached (again): asks it about its last command and lowers DEVICE.lost.
+  /// A device attached: asks it what became of its last command (answered with LastCommand).
+  void ask_last_command(ipc::EndpointId endpoint);
+  /// A device attached again after a loss: asks it about its last command and lowers DEVICE.lost.
   void device_attached(ipc::EndpointId endpoint);
   /// A device was lost (`reason`): what it sent is taken, its running commands fail, DEVICE.lost is raised.
   void device_lost(ipc::EndpointId endpoint, const std::string& reason);

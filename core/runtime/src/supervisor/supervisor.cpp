@@ -42,7 +42,7 @@ int Supervisor::run() {
 }
 
 bool Supervisor::start() {
-  auto attached = [this](ipc::EndpointId e) { cell_.router->device_attached(e); };
+  auto attached = [this](ipc::EndpointId e) { cell_.router->ask_last_command(e); };
   if (!cell_.fleet->start(attached, [this] { cell_.beat(); })) return false;
   const net::CompiledNet& net = *cell_.net;
   cell_.log.line() << "cell '" << cell_.config.cell << "' up: net " << net.name << " (" << net.place_count()
