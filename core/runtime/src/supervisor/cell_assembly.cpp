@@ -126,6 +126,7 @@ void restore_bookkeeping(Cell& cell) {
   const JournalImage& image = *cell.journal.resumed();
   const net::CompiledNet& net = *cell.net;
   cell.router->restore_commands();
+  cell.variables->restore_holders(cell.engine->marking());
   cell.router->restore_counts(image.commands_per_device);
   cell.alarms = image.alarms;
   for (net::SignalId s = 0; s < net.signals.size(); ++s) {

@@ -56,6 +56,21 @@ void CellVariables::hand_over(net::TransitionId t) noexcept {
   for (const auto& [cell, to] : handovers_[t]) table_.set_holder(cell, to);
 }
 
+void CellVariables::restore_holders(std::span<const std::uint32_t> marking) {
+  const net::CompiledNet& declared = declared_ ? *declared_ : *running_;
+  for (const auto& handovers : declared.handovers) {
+    for (const auto& h : handovers) {
+      if (h.action < 0) continue;
+      const auto action = static_cast<std::size_t>(h.action);
+      for (net::PlaceId p = 0; p < declared.place_count() && p < marking.size(); ++p) {
+        if (declared.place_action[p] == h.action && marking[p] > 0) {
+          table_.set_holder(cells_[h.variable], holder_id(declared.actions[action].device));
+        }
+      }
+    }
+  }
+}
+
 ipc::EndpointId CellVariables::holder_id(const std::string& name) const {
   const auto index = find_device(cell_devices_, name);
   return index ? static_cast<ipc::EndpointId>(*index) : ipc::no_endpoint;  // writers were checked at load

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <ostream>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,9 @@ class CellVariables {
   /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device of the
   /// action place it marks; one that puts the token back clears the holder.
   void hand_over(net::TransitionId t) noexcept;
+  /// Resume: a taken-over segment's holders were cleared; each mutex-guarded variable goes back to the device of
+  /// the marked action place a handover gave it to (the device of a restored command may write it again).
+  void restore_holders(std::span<const std::uint32_t> marking);
   /// Why the reloaded net `next` cannot have its variables served by the running cell's (none: it can).
   [[nodiscard]] std::vector<std::string> refusals(const net::CompiledNet& next, const std::vector<DeviceConfig>& devices,
                                                   const std::string& cell) const;
