@@ -6,15 +6,25 @@ cellnet_add_core_library(runtime
     src/journal/journal_reader.cpp
     src/journal/journal_writer.cpp
     src/journal/journal_record.cpp
+    src/run.cpp
+    src/run_options.cpp
     src/supervisor/supervisor.cpp
+    src/supervisor/cell_assembly.cpp
+    src/supervisor/command_router.cpp
+    src/supervisor/control_verbs.cpp
+    src/supervisor/device_fleet.cpp
+    src/supervisor/journal_keeper.cpp
+    src/supervisor/reload.cpp
     src/supervisor/hot_reload.cpp
     src/supervisor/device_reports.cpp
-    src/supervisor/live_ops.cpp
     src/supervisor/cell_variables.cpp
+    src/trace/cell_trace.cpp
+    src/device/child_process.cpp
     src/device/device_host.cpp
     src/device/device_main.cpp
     src/split/split_plan.cpp
     src/split/gate_exchange.cpp
+    src/split/part.cpp
     src/split/split_launcher.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
   PRIVATE cellnet::ipc cellnet::plugin_host cellnet_sim_world yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)

@@ -34,6 +34,7 @@ void BM_FireRing(benchmark::State& state) {
   Engine engine(net);
   for (auto _ : state) {
     benchmark::DoNotOptimize(engine.step());
+    engine.clear_outbox();  // the write phase's cheapest form: what happened is not looked at
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(engine.firings()));
   if (engine.firings() != static_cast<std::uint64_t>(state.iterations())) state.SkipWithError("a step did not fire");

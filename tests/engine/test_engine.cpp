@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine_events.hpp"
 #include "net_text.hpp"
 
 namespace cellnet::engine {
@@ -16,17 +17,7 @@ net::TransitionId transition(const Engine& e, const std::string& id) {
 }
 net::SignalId signal(const Engine& e, const std::string& id) { return static_cast<net::SignalId>(e.net().find_signal(id)); }
 
-class Recorder final : public EngineObserver {
- public:
-  explicit Recorder(const net::CompiledNet& net) : net_(net) {}
-  void on_fire(const FiringEvent& e) override { fired.push_back(net_.transition_ids[e.transition]); }
-  void on_command(const CommandEvent& e) override { commands.push_back(net_.place_ids[e.place]); }
-  void on_alarm(const AlarmEvent& e) override { alarms.push_back(net_.signals[e.signal].name); }
-  std::vector<std::string> fired, commands, alarms;
-
- private:
-  const net::CompiledNet& net_;
-};
+using Recorder = test::EngineEvents;
 
 const char* const SIMPLE = R"(
 places: [{id: a, tokens: 1}, b]
@@ -176,13 +167,12 @@ transitions:
   - {id: ta, in: [a], out: [x], permissive: [sa]}
   - {id: tb, in: [b], out: [y], permissive: [sb]}
 )"));
-  Recorder rec(sut.net());
-  sut.add_observer(&rec);
+  Recorder rec(sut);
   EXPECT_EQ(sut.run(), 0U);
   EXPECT_EQ(sut.net().signal_touches[signal(sut, "sb")], std::vector<net::TransitionId>{transition(sut, "tb")});
   sut.set_signal(signal(sut, "sb"), true);
   EXPECT_EQ(sut.run(), 1U);
-  EXPECT_EQ(rec.fired, std::vector<std::string>{"tb"});
+  EXPECT_EQ(rec.fired(), std::vector<std::string>{"tb"});
 }
 
 TEST(EventDriven, RunFiresUntilNoTransitionIsEnabled) {
@@ -215,8 +205,7 @@ std::string with_policy(const std::string& policy) {
 }
 
 std::vector<std::string> winners(Engine& sut, int rounds) {
-  Recorder rec(sut.net());
-  sut.add_observer(&rec);
+  Recorder rec(sut);
   std::vector<std::string> out;
   for (int i = 0; i < rounds; ++i) {
     sut.set_signal(signal(sut, "again"), false);
@@ -224,8 +213,7 @@ std::vector<std::string> winners(Engine& sut, int rounds) {
     sut.set_signal(signal(sut, "again"), true);
     sut.run(1);
   }
-  sut.remove_observer(&rec);
-  for (std::size_t i = 0; i < rec.fired.size(); i += 2) out.push_back(rec.fired[i]);
+  for (std::size_t i = 0; i < rec.fired().size(); i += 2) out.push_back(rec.fired()[i]);
   return out;
 }
 
@@ -282,11 +270,10 @@ transitions:
 
 TEST(Actions, MarkingAnActionPlaceSendsItsCommand) {
   Engine sut(compile_text(ACTION));
-  Recorder rec(sut.net());
-  sut.add_observer(&rec);
+  Recorder rec(sut);
   sut.set_signal(signal(sut, "go"), true);
   sut.run();
-  EXPECT_EQ(rec.commands, std::vector<std::string>{"move"});
+  EXPECT_EQ(rec.commands(), std::vector<std::string>{"move"});
   EXPECT_EQ(sut.running_commands(), std::vector<net::PlaceId>{place(sut, "move")});
 }
 
@@ -311,15 +298,14 @@ TEST(Actions, LateOrRepeatedStatusIsIgnored) {
 
 TEST(Actions, TimeoutRaisesAnAlarmThatStaysUntilAcknowledged) {
   Engine sut(compile_text(ACTION));
-  Recorder rec(sut.net());
-  sut.add_observer(&rec);
+  Recorder rec(sut);
   sut.set_signal(signal(sut, "go"), true);
   sut.run();
   sut.advance_time(1.0);
-  EXPECT_TRUE(rec.alarms.empty());
+  EXPECT_TRUE(rec.alarms().empty());
   EXPECT_DOUBLE_EQ(sut.next_deadline(), 1.0);
   sut.advance_time(2.5);
-  EXPECT_EQ(rec.alarms, std::vector<std::string>{"timeout:move"});
+  EXPECT_EQ(rec.alarms(), std::vector<std::string>{"timeout:move"});
   EXPECT_EQ(sut.run(), 1U);
   EXPECT_EQ(sut.marking()[place(sut, "recovered")], 1U);
   EXPECT_TRUE(sut.signal(signal(sut, "timeout:move")));
@@ -339,13 +325,12 @@ transitions:
   - {id: ok, in: [grasp], out: [held]}
   - {id: slip, in: [grasp], out: [dropped], permissive: ["failed:grasp"]}
 )"));
-  Recorder rec(sut.net());
-  sut.add_observer(&rec);
+  Recorder rec(sut);
   sut.run();
   sut.report_status(place(sut, "grasp"), CommandStatus::FAILED);
   EXPECT_EQ(sut.run(), 1U);
   EXPECT_EQ(sut.marking()[place(sut, "dropped")], 1U);
-  EXPECT_EQ(rec.alarms, std::vector<std::string>{"failed:grasp"});
+  EXPECT_EQ(rec.alarms(), std::vector<std::string>{"failed:grasp"});
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "cellnet/engine/engine.hpp"
+#include "engine_events.hpp"
 #include "net_text.hpp"
 
 namespace cellnet::engine {
@@ -24,61 +25,48 @@ transitions:
   - {id: again, in: [d], out: [a]}
 )";
 
-class Log final : public EngineObserver {
- public:
-  explicit Log(const net::CompiledNet& net) : net_(net) {}
-  void on_fire(const FiringEvent& e) override { fired.push_back(net_.transition_ids[e.transition]); }
-  void on_hold(const HoldEvent& e) override { holds.push_back((e.held ? "held " : "continued ") + net_.transition_ids[e.transition]); }
-  std::vector<std::string> fired, holds;
-
- private:
-  const net::CompiledNet& net_;
-};
+using Log = test::EngineEvents;
 
 TEST(EngineBreakpoints, EngineHoldsBeforeTheTransitionAndFiresItAfterResume) {
   auto net = compile_text(CONFLICT);
   Engine plain(net);
-  Log without(*net);
-  plain.add_observer(&without);
+  Log without(plain);
   plain.run(20);
-  const auto first_from_c = std::find(without.fired.begin(), without.fired.end(), "from_c");
-  ASSERT_NE(first_from_c, without.fired.end());
+  const auto first_from_c = std::find(without.fired().begin(), without.fired().end(), "from_c");
+  ASSERT_NE(first_from_c, without.fired().end());
 
   Engine sut(net);
-  Log log(*net);
-  sut.add_observer(&log);
+  Log log(sut);
   const auto from_c = static_cast<net::TransitionId>(net->find_transition("from_c"));
   sut.set_breakpoint(from_c, true);
   sut.run(20);
-  EXPECT_EQ(log.fired, std::vector<std::string>(without.fired.begin(), first_from_c));  // all before from_c
+  EXPECT_EQ(log.fired(), std::vector<std::string>(without.fired().begin(), first_from_c));  // all before from_c
   EXPECT_EQ(sut.held(), static_cast<std::int64_t>(from_c));
   EXPECT_FALSE(sut.step());
   EXPECT_FALSE(sut.quiescent());
-  EXPECT_EQ(log.holds, (std::vector<std::string>{"held from_c"}));
+  EXPECT_EQ(log.holds(), (std::vector<std::string>{"held from_c"}));
   EXPECT_TRUE(sut.resume());
   EXPECT_FALSE(sut.resume());
   EXPECT_TRUE(sut.step());
-  EXPECT_EQ(log.fired.back(), "from_c");
+  EXPECT_EQ(log.fired().back(), "from_c");
   EXPECT_EQ(sut.held(), -1);
 }
 
 TEST(EngineBreakpoints, FiringOrderIsTheSameWithAndWithoutABreakpoint) {
   auto net = compile_text(CONFLICT);
   Engine plain(net);
-  Log without(*net);
-  plain.add_observer(&without);
+  Log without(plain);
   plain.run(30);
 
   Engine sut(net);
-  Log with(*net);
-  sut.add_observer(&with);
+  Log with(sut);
   sut.set_breakpoint(static_cast<net::TransitionId>(net->find_transition("again")), true);
-  while (with.fired.size() < 30) {
-    sut.run(30 - with.fired.size());
+  while (with.fired().size() < 30) {
+    sut.run(30 - with.fired().size());
     if (!sut.resume()) break;
   }
-  EXPECT_EQ(with.fired, without.fired);
-  EXPECT_FALSE(with.holds.empty());
+  EXPECT_EQ(with.fired(), without.fired());
+  EXPECT_FALSE(with.holds().empty());
 }
 
 TEST(EngineBreakpoints, DisarmedBreakpointNoLongerHolds) {

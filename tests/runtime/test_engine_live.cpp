@@ -6,6 +6,7 @@
 #include "cellnet/net/identity.hpp"
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
+#include "engine_events.hpp"
 #include "net_text.hpp"
 
 namespace cellnet::runtime {
@@ -16,19 +17,7 @@ using test::compile_text;
 net::PlaceId place(const engine::Engine& e, const std::string& id) { return static_cast<net::PlaceId>(e.net().find_place(id)); }
 net::SignalId signal(const engine::Engine& e, const std::string& id) { return static_cast<net::SignalId>(e.net().find_signal(id)); }
 
-class Commands final : public engine::EngineObserver {
- public:
-  explicit Commands(const engine::Engine& engine) : engine_(engine) {}
-  void on_command(const engine::CommandEvent& e) override {
-    places.push_back(engine_.net().place_ids[e.place]);
-    seqs.push_back(e.command_seq);
-  }
-  std::vector<std::string> places;
-  std::vector<std::uint64_t> seqs;
-
- private:
-  const engine::Engine& engine_;
-};
+using Commands = test::EngineEvents;
 
 const char* const GATED = R"(
 places: [{id: a, tokens: 1}, b]
@@ -72,12 +61,11 @@ transitions:
 TEST(Forcing, StatusArrivingDuringAForceOfItsDoneSignalFiresOnRelease) {
   engine::Engine sut(compile_text(ACTION));
   Commands commands(sut);
-  sut.add_observer(&commands);
   sut.run();
-  ASSERT_EQ(commands.places, std::vector<std::string>{"work"});
+  ASSERT_EQ(commands.commands(), std::vector<std::string>{"work"});
   const net::SignalId done = signal(sut, "done:work");
   sut.force(done, false);
-  EXPECT_TRUE(sut.report_status(place(sut, "work"), engine::CommandStatus::DONE, commands.seqs[0]));
+  EXPECT_TRUE(sut.report_status(place(sut, "work"), engine::CommandStatus::DONE, commands.command_seqs()[0]));
   EXPECT_EQ(sut.run(), 0U);
   sut.release(done);
   EXPECT_EQ(sut.run(), 1U);
@@ -90,10 +78,9 @@ places: [{id: work, tokens: 1, action: {device: arm, command: MOVE}}, done]
 transitions: [{id: end, in: [work], out: [done]}]
 )"));
   Commands commands(sut);
-  sut.add_observer(&commands);
   sut.run();
-  EXPECT_EQ(commands.places, std::vector<std::string>{"work"});
-  EXPECT_EQ(commands.seqs, std::vector<std::uint64_t>{sut.running_command(place(sut, "work"))});
+  EXPECT_EQ(commands.commands(), std::vector<std::string>{"work"});
+  EXPECT_EQ(commands.command_seqs(), std::vector<std::uint64_t>{sut.running_command(place(sut, "work"))});
 }
 
 const char* const ACTION_RENAMED = R"(
@@ -110,21 +97,19 @@ transitions:
 TEST(Reload, MarkingAndRunningCommandCarryOverByNameAndTheEndFiresTheNewTransition) {
   engine::Engine old(compile_text(ACTION));
   Commands first(old);
-  old.add_observer(&first);
   old.run();
-  ASSERT_EQ(first.places.size(), 1U);
+  ASSERT_EQ(first.commands().size(), 1U);
   const auto next_net = compile_text(ACTION_RENAMED);
   EXPECT_TRUE(reload_refusals(old, *next_net).empty());
   engine::Engine sut(next_net, old);
   Commands second(sut);
-  sut.add_observer(&second);
   EXPECT_EQ(sut.marking()[place(sut, "work")], 1U);
   EXPECT_EQ(sut.marking()[place(sut, "idle")], 0U) << "carried, not the new file's initial token";
-  EXPECT_EQ(sut.running_command(place(sut, "work")), first.seqs[0]);
+  EXPECT_EQ(sut.running_command(place(sut, "work")), first.command_seqs()[0]);
   EXPECT_EQ(sut.firings(), old.firings());
   EXPECT_EQ(sut.run(), 0U);
-  EXPECT_TRUE(second.places.empty()) << "a carried command is not sent again";
-  EXPECT_TRUE(sut.report_status(place(sut, "work"), engine::CommandStatus::DONE, first.seqs[0]));
+  EXPECT_TRUE(second.commands().empty()) << "a carried command is not sent again";
+  EXPECT_TRUE(sut.report_status(place(sut, "work"), engine::CommandStatus::DONE, first.command_seqs()[0]));
   EXPECT_EQ(sut.run(), 1U);
   EXPECT_EQ(sut.marking()[place(sut, "landed")], 1U);
 }
@@ -137,9 +122,8 @@ transitions: [{id: end, in: [work], out: [done]}]
   engine::Engine old(compile_text(marked));  // reloaded before it ever stepped
   engine::Engine sut(compile_text(marked), old);
   Commands commands(sut);
-  sut.add_observer(&commands);
   sut.run();
-  EXPECT_EQ(commands.places, std::vector<std::string>{"work"});
+  EXPECT_EQ(commands.commands(), std::vector<std::string>{"work"});
 }
 
 TEST(Reload, TimeoutOfACarriedCommandStillRaisesItsAlarm) {

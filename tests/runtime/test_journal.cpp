@@ -31,8 +31,9 @@ transitions:
   - {id: finish, in: [wait], out: [done]}
 )";
 
-/// An engine whose every firing, command and change is journaled the way the supervisor does it.
-class Journaled : public engine::EngineObserver {
+/// An engine whose every firing, command and change is journaled the way the supervisor does it: from the
+/// outbox, after the engine ran.
+class Journaled {
  public:
   Journaled(std::shared_ptr<const net::CompiledNet> net, const std::string& path, bool every = true)
       : net_(std::move(net)), sut(net_) {
@@ -41,19 +42,28 @@ class Journaled : public engine::EngineObserver {
     std::string error;
     journal = JournalWriter::start(path, policy, net_, "cell", 42, 1.0, sut.state(), error);
     EXPECT_NE(journal, nullptr) << error;
-    sut.add_observer(this);
   }
-  void on_fire(const engine::FiringEvent& e) override {
-    std::vector<net::PlaceId> marked;
-    for (const auto& out : net_->outputs[e.transition]) {
-      if (net_->place_action[out.place] >= 0) marked.push_back(out.place);
+  /// Fires what is enabled and journals the outbox.
+  void run() {
+    sut.run();
+    write();
+  }
+  /// The write phase: a record per firing and per command, in the outbox's order.
+  void write() {
+    const auto events = sut.outbox();
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      if (const auto* fired = std::get_if<engine::FiringEvent>(&events[i])) {
+        journal->fired(fired->transition, sut.state(), engine::commands_of_firing(events.subspan(i + 1)));
+      } else if (const auto* command = std::get_if<engine::CommandEvent>(&events[i])) {
+        journal->command_sent(command->place, command->command_seq, net_->actions[command->action].device, sut.state());
+      }
     }
-    journal->fired(e.transition, sut.state(), marked);
+    sut.clear_outbox();
   }
-  void on_command(const engine::CommandEvent& e) override {
-    journal->command_sent(e.place, e.command_seq, net_->actions[e.action].device, sut.state());
+  void changed() {
+    write();
+    journal->changed(sut.state(), 0);
   }
-  void changed() { journal->changed(sut.state(), 0); }
   /// The operator's `start`.
   void start() { sut.set_signal(static_cast<net::SignalId>(net_->find_signal("start")), true); }
 
@@ -78,7 +88,7 @@ TEST(Journal, ReadBackGivesTheLastJournaledStateAndCommands) {
   Journaled cell(net, path);
   cell.start();
   cell.sut.advance_time(1.5);
-  cell.sut.run();
+  cell.run();
   cell.changed();
   const engine::EngineState expected = cell.sut.state();
 
@@ -102,7 +112,7 @@ TEST(Journal, ARestoredEngineGoesOnExactlyAsTheOriginal) {
   const std::string path = (dir / "cell.journal").string();
   Journaled cell(net, path);
   cell.start();
-  cell.sut.run();
+  cell.run();
   cell.changed();
   const auto read = runtime::read_journal(path, *net, false);
   ASSERT_TRUE(read.image) << read.error;
@@ -124,7 +134,7 @@ TEST(Journal, AFiringWhoseCommandWasNotJournaledLeavesItsPlaceUnsent) {
     Journaled cell(net, path);
     cell.start();
     cell.changed();
-    cell.sut.run();
+    cell.run();
   }
   // Cut the last record (the command of `move`): the crash came between the firing and the command.
   std::string text = read_text(path);
@@ -146,10 +156,10 @@ class DamagedJournal : public ::testing::Test {
     Journaled cell(net_, path_);
     cell.start();
     cell.changed();
-    cell.sut.run();
+    cell.run();
     cell.sut.report_status(1, engine::CommandStatus::DONE, 1);
     cell.changed();
-    cell.sut.run();
+    cell.run();
     cell.changed();
     text_ = read_text(path_);
     std::istringstream lines(text_);

@@ -37,6 +37,15 @@ const char* to_string(Blocker::Kind kind) {
   return "unknown";
 }
 
+std::vector<net::PlaceId> commands_of_firing(std::span<const EngineEvent> after) {
+  std::vector<net::PlaceId> out;
+  for (const auto& event : after) {
+    if (std::holds_alternative<FiringEvent>(event)) break;
+    if (const auto* command = std::get_if<CommandEvent>(&event)) out.push_back(command->place);
+  }
+  return out;
+}
+
 Engine::Engine(std::shared_ptr<const net::CompiledNet> net) : net_(std::move(net)), rng_(net_->seed) {
   build_tables();
   const net::CompiledNet& c = *net_;
@@ -44,8 +53,7 @@ Engine::Engine(std::shared_ptr<const net::CompiledNet> net) : net_(std::move(net
   // Action places marked at the start send their command as soon as the engine runs.
   for (net::PlaceId p = 0; p < c.place_count(); ++p) {
     if (c.place_action[p] >= 0 && tokens_[p] > 0) {
-      send_command(p);
-      unannounced_.push_back(p);  // no observer can be attached yet: announced on the first step
+      send_command(p);  // in the outbox: the caller sends it once it drains
     }
   }
 }
@@ -74,14 +82,17 @@ Engine::Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previo
     if (c.place_action[p] < 0 || tokens_[p] == 0) continue;
     if (old.place_action[op] < 0) {
       send_command(p);  // newly an action place: its subtask starts now
-      unannounced_.push_back(p);
       continue;
     }
     // The same action place: its command (running or ended) is the one the new net waits on.
     running_command_[p] = previous.running_command_[op];
-    // A command the old engine sent but nobody heard of yet (a reload before its first step) still must be.
-    if (std::find(previous.unannounced_.begin(), previous.unannounced_.end(), op) != previous.unannounced_.end()) {
-      unannounced_.push_back(p);
+    // A command the old engine sent whose event was not drained yet (a reload before its first drain) still
+    // must reach its device.
+    for (const auto& event : previous.outbox_.events()) {
+      const auto* command = std::get_if<CommandEvent>(&event);
+      if (command != nullptr && command->place == op && command->command_seq == running_command_[p]) {
+        emit(CommandEvent{p, static_cast<std::uint32_t>(c.place_action[p]), command->command_seq, now_});
+      }
     }
     const auto& action = c.actions[static_cast<std::size_t>(c.place_action[p])];
     for (const auto& d : previous.deadlines_) {
@@ -146,17 +157,23 @@ void Engine::build_tables() {
   running_command_.assign(np, 0);
   scratch_.reserve(widest_conflict);
   deadlines_.reserve(c.actions.size());
-  unannounced_.reserve(c.action_place.size());
-  for (net::TransitionId t = 0; t < nt; ++t) enqueue(t);
+  for (net::TransitionId t = 0; t < nt; ++t) {
+    enqueue(t);
+    firing_room_ = std::max(firing_room_, firing_events(c, t));
+  }
+  // Room for several of the busiest firings, for one input of each kind with what it raises (an advance of the
+  // clock may time out every running command: a signal and an alarm each), for the commands of the initial
+  // marking, and a margin: needs_drain() asks for a drain once half of it is used.
+  const std::size_t actions = c.action_place.size();
+  const std::size_t capacity = 2 * (4 * firing_room_ + 5 * actions + c.signals.size() + 256);
+  outbox_ = EngineOutbox(capacity);
 }
 
-void Engine::add_observer(EngineObserver* observer) {
-  assert(observer != nullptr);
-  observers_.push_back(observer);
-}
-
-void Engine::remove_observer(EngineObserver* observer) {
-  observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+std::size_t Engine::firing_events(const net::CompiledNet& net, net::TransitionId t) noexcept {
+  std::size_t events = 2;  // the firing, and a hold at a breakpoint before it
+  for (const auto& a : net.inputs[t]) events += net.place_action[a.place] >= 0 ? 1 : 0;   // done:P lowered
+  for (const auto& a : net.outputs[t]) events += net.place_action[a.place] >= 0 ? 3 : 0;  // done:P, failed:P, command
+  return events;
 }
 
 void Engine::enqueue(net::TransitionId t) noexcept {
@@ -191,7 +208,7 @@ bool Engine::resume() noexcept {
   const auto t = static_cast<net::TransitionId>(held_transition_);
   held_transition_ = -1;
   pass_once_ = t;
-  for (auto* o : observers_) o->on_hold(HoldEvent{t, false, now_});
+  emit(HoldEvent{t, false, now_});
   return true;
 }
 
@@ -202,7 +219,7 @@ bool Engine::hits_breakpoint(net::TransitionId t) noexcept {
     return false;
   }
   held_transition_ = t;
-  for (auto* o : observers_) o->on_hold(HoldEvent{t, true, now_});
+  emit(HoldEvent{t, true, now_});
   return true;
 }
 
@@ -231,7 +248,7 @@ void Engine::apply_signal(net::SignalId s, std::uint8_t v) noexcept {
   if (signals_[s] == v) return;
   signals_[s] = v;
   for (net::TransitionId t : net_->signal_touches[s]) enqueue(t);
-  for (auto* o : observers_) o->on_signal(SignalEvent{s, v != 0, now_});
+  emit(SignalEvent{s, v != 0, now_});
 }
 
 void Engine::force(net::SignalId signal, bool value) noexcept {
@@ -241,12 +258,14 @@ void Engine::force(net::SignalId signal, bool value) noexcept {
     forced_[signal] = 1;
   }
   apply_signal(signal, value ? 1 : 0);
+  emit(ForceEvent{signal, true, signals_[signal] != 0, now_});
 }
 
 bool Engine::release(net::SignalId signal) noexcept {
   if (signal >= signals_.size() || !forced_[signal]) return false;
   forced_[signal] = 0;
   apply_signal(signal, held_[signal]);
+  emit(ForceEvent{signal, false, signals_[signal] != 0, now_});
   return true;
 }
 
@@ -320,7 +339,7 @@ void Engine::fire(net::TransitionId t) noexcept {
     touch_place(p);
   }
   ++firing_seq_;
-  for (auto* o : observers_) o->on_fire(FiringEvent{t, firing_seq_, now_});
+  emit(FiringEvent{t, firing_seq_, now_});
   // Commands go out after the firing that caused them, so a trace reads in causal order.
   for (std::uint32_t i = r.out; i < r.arcs_end; ++i) {
     const net::PlaceId p = arcs_[i].place;
@@ -337,16 +356,7 @@ void Engine::send_command(net::PlaceId p) noexcept {
   if (c.actions[action].timeout_s) {
     deadlines_.push_back(Deadline{now_ + *c.actions[action].timeout_s, p, command_seq_});
   }
-  for (auto* o : observers_) o->on_command(CommandEvent{p, action, command_seq_, now_});
-}
-
-void Engine::announce_unsent() noexcept {
-  for (net::PlaceId p : unannounced_) {
-    if (running_command_[p] == 0) continue;  // ended before anyone heard of it
-    const auto action = static_cast<std::uint32_t>(net_->place_action[p]);
-    for (auto* o : observers_) o->on_command(CommandEvent{p, action, running_command_[p], now_});
-  }
-  unannounced_.clear();
+  emit(CommandEvent{p, action, command_seq_, now_});
 }
 
 void Engine::end_command(net::PlaceId p) noexcept {
@@ -361,10 +371,13 @@ void Engine::end_command(net::PlaceId p) noexcept {
 bool Engine::report_status(net::PlaceId place, CommandStatus status, std::uint64_t command_seq) noexcept {
   if (place >= running_command_.size() || running_command_[place] == 0) return false;
   if (command_seq != 0 && running_command_[place] != command_seq) return false;
+  const std::uint64_t ended = running_command_[place];
   running_command_[place] = 0;
   deadlines_.erase(
       std::remove_if(deadlines_.begin(), deadlines_.end(), [&](const Deadline& d) { return d.place == place; }),
       deadlines_.end());
+  // Before what it causes, so a trace reads in causal order.
+  emit(StatusEvent{place, ended, status, now_});
   const net::SignalId done = done_signal_[place];
   if (status == CommandStatus::DONE) {
     change_signal(done, true);
@@ -376,7 +389,7 @@ bool Engine::report_status(net::PlaceId place, CommandStatus status, std::uint64
 
 void Engine::raise_alarm(net::SignalId alarm, net::PlaceId place) noexcept {
   change_signal(alarm, true);
-  for (auto* o : observers_) o->on_alarm(AlarmEvent{alarm, place, now_});
+  emit(AlarmEvent{alarm, place, now_});
 }
 
 bool Engine::set_signal(net::SignalId signal, bool value) noexcept {
@@ -426,8 +439,13 @@ double Engine::next_deadline() const noexcept {
 }
 
 bool Engine::step() noexcept {
-  if (!unannounced_.empty() && !observers_.empty()) announce_unsent();
+  blocked_by_outbox_ = false;
   if (held_transition_ >= 0) return false;
+  if (outbox_.room() < firing_room_) {
+    // Firing now could lose what it does: the caller drains first.
+    blocked_by_outbox_ = queue_size_ > 0;
+    return false;
+  }
   while (queue_size_ > 0) {
     const net::TransitionId t = queue_[queue_head_];
     if (++queue_head_ == queue_.size()) queue_head_ = 0;
@@ -474,6 +492,19 @@ std::vector<net::TransitionId> Engine::pending_choices() const {
     if (waiting_choice_[t] && enabled(t)) out.push_back(t);
   }
   return out;
+}
+
+std::int64_t Engine::place_of_command(std::uint64_t command_seq) const noexcept {
+  if (command_seq == 0) return -1;
+  for (net::PlaceId p : net_->action_place) {
+    if (running_command_[p] == command_seq) return p;
+  }
+  return -1;
+}
+
+bool Engine::any_command_running() const noexcept {
+  return std::any_of(net_->action_place.begin(), net_->action_place.end(),
+                     [this](net::PlaceId p) { return running_command_[p] != 0; });
 }
 
 std::vector<net::PlaceId> Engine::running_commands() const {

@@ -50,6 +50,7 @@ void Engine::restore(const EngineState& s) {
   std::fill(chosen_.begin(), chosen_.end(), 0);
   std::fill(waiting_choice_.begin(), waiting_choice_.end(), 0);
   for (net::TransitionId t = 0; t < rows_.size(); ++t) enqueue(t);
+  outbox_.clear();  // the initial marking's commands were never sent: the state's own are the ones that run
 }
 
 void Engine::start_command(net::PlaceId p) noexcept {

@@ -3,35 +3,40 @@
 
 #include <algorithm>
 
+#include "cellnet/base/overloaded.hpp"
+
 namespace cellnet::engine {
 namespace {
 
-/// Collects the firings, named by the net that runs.
-class FiringLog final : public EngineObserver {
- public:
-  explicit FiringLog(ReplayResult& result) : result_(result) {}
-  void follow(const net::CompiledNet& net) { net_ = &net; }
-  void on_fire(const FiringEvent& e) override {
-    result_.firings.push_back(net_->transition_ids[e.transition]);
-    result_.firing_times.push_back(e.time);
-  }
+/// Collects the firings of `engine`'s outbox, named by its net, and empties it.
+void record_firings(Engine& engine, ReplayResult& result) {
+  const net::CompiledNet& net = engine.net();
+  engine.drain(base::Overloaded{
+      [&](const FiringEvent& fired) {
+        result.firings.push_back(net.transition_ids[fired.transition]);
+        result.firing_times.push_back(fired.time);
+      },
+      [](const auto&) {},
+  });
+}
 
- private:
-  ReplayResult& result_;
-  const net::CompiledNet* net_ = nullptr;
-};
+/// Fires what `engine` can within `budget()`, draining the outbox as often as it fills.
+template <class Budget>
+void fire(Engine& engine, ReplayResult& result, const Budget& budget) {
+  do {
+    engine.run(budget());
+    record_firings(engine, result);
+  } while (engine.blocked_by_outbox() && budget() > 0);
+}
 
 }  // namespace
 
 ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const std::vector<ReplayInput>& inputs,
                            std::uint64_t max_firings, const ReplayNetLoader& load) {
   ReplayResult result;
-  FiringLog log(result);
-  log.follow(*net);
   auto running = std::make_unique<Engine>(net);
-  running->add_observer(&log);
   auto budget = [&] { return max_firings - std::min<std::uint64_t>(max_firings, result.firings.size()); };
-  running->run(budget());
+  fire(*running, result, budget);
   std::size_t i = 0;
   while (i < inputs.size() && budget() > 0) {
     const std::uint64_t batch = inputs[i].batch;
@@ -39,6 +44,7 @@ ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const st
     for (; i < inputs.size() && inputs[i].batch == batch; ++i) {
       const ReplayInput& input = inputs[i];
       Engine& engine = *running;
+      record_firings(engine, result);  // what the inputs so far raised: none of it fired, the outbox only fills
       if (input.kind == ReplayInput::Kind::RELOAD) {
         std::string error;
         std::shared_ptr<const net::CompiledNet> next_net = load ? load(input.name, error) : nullptr;
@@ -49,10 +55,7 @@ ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const st
           return result;
         }
         auto next = std::make_unique<Engine>(next_net, engine);
-        engine.remove_observer(&log);
         net = std::move(next_net);
-        log.follow(*net);
-        next->add_observer(&log);
         running = std::move(next);
         continue;
       }
@@ -75,7 +78,7 @@ ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const st
         engine.set_signal(static_cast<net::SignalId>(signal), input.value);
       }
     }
-    running->run(budget());
+    fire(*running, result, budget);
   }
   result.limit_reached = budget() == 0;
   return result;

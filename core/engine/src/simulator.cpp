@@ -3,41 +3,17 @@
 
 #include <cmath>
 
+#include "cellnet/base/overloaded.hpp"
+
 namespace cellnet::engine {
-
-/// Forwards engine events to the simulator and to its observers.
-class Simulator::Hook final : public EngineObserver {
- public:
-  explicit Hook(Simulator& sim) : sim_(sim) {}
-  void on_fire(const FiringEvent& e) override {
-    ++sim_.summary_.firings;
-    for (auto* o : sim_.observers_) o->on_fire(e);
-  }
-  void on_command(const CommandEvent& e) override {
-    for (auto* o : sim_.observers_) o->on_command(e);
-    sim_.on_command(e);
-  }
-  void on_signal(const SignalEvent& e) override {
-    for (auto* o : sim_.observers_) o->on_signal(e);
-  }
-  void on_alarm(const AlarmEvent& e) override {
-    ++sim_.summary_.alarms;
-    for (auto* o : sim_.observers_) o->on_alarm(e);
-  }
-
- private:
-  Simulator& sim_;
-};
 
 Simulator::Simulator(std::shared_ptr<const net::CompiledNet> net, SimScript script, SimOptions options)
     : net_(net),
       script_(std::move(script)),
       options_(options),
       engine_(std::move(net)),
-      hook_(std::make_unique<Hook>(*this)),
       trigger_counts_(script_.triggers.size(), 0),
       rng_(options.seed.value_or(0)) {
-  engine_.add_observer(hook_.get());
   for (std::size_t i = 0; i < script_.timed.size(); ++i) {
     schedule(Event{script_.timed[i].at, 0, Event::Kind::TIMED, i, 0, 0, CommandStatus::DONE});
   }
@@ -57,6 +33,47 @@ void Simulator::add_observer(SimObserver* observer) { observers_.push_back(obser
 void Simulator::schedule(Event e) {
   e.order = ++order_;
   events_.push(e);
+}
+
+void Simulator::drain() {
+  engine_.drain(base::Overloaded{
+      [this](const FiringEvent& e) {
+        ++summary_.firings;
+        for (auto* o : observers_) o->on_fire(e);
+      },
+      [this](const CommandEvent& e) {
+        for (auto* o : observers_) o->on_command(e);
+        on_command(e);
+      },
+      [this](const SignalEvent& e) {
+        for (auto* o : observers_) o->on_signal(e);
+      },
+      [this](const AlarmEvent& e) {
+        ++summary_.alarms;
+        for (auto* o : observers_) o->on_alarm(e);
+      },
+      [this](const HoldEvent& e) {
+        for (auto* o : observers_) o->on_hold(e);
+      },
+      [](const StatusEvent&) {},  // told by report(), after what the status raised
+      [](const ForceEvent&) {},
+  });
+}
+
+std::uint64_t Simulator::fire(std::uint64_t max_firings) {
+  drain();
+  std::uint64_t fired = 0;
+  while (fired < max_firings && engine_.step()) {
+    ++fired;
+    drain();
+  }
+  return fired;
+}
+
+void Simulator::report(net::PlaceId place, CommandStatus status, std::uint64_t command_seq) {
+  if (!engine_.report_status(place, status, command_seq)) return;
+  drain();
+  for (auto* o : observers_) o->on_status(place, status, engine_.now());
 }
 
 void Simulator::on_command(const CommandEvent& e) {
@@ -104,21 +121,15 @@ void Simulator::apply(const Event& e) {
         case TimedAction::Kind::ACK:
           engine_.acknowledge(static_cast<net::SignalId>(net_->find_signal(a.name)));
           break;
-        case TimedAction::Kind::STATUS: {
-          const auto p = static_cast<net::PlaceId>(net_->find_place(a.name));
-          if (engine_.report_status(p, a.status)) {
-            for (auto* o : observers_) o->on_status(p, a.status, engine_.now());
-          }
+        case TimedAction::Kind::STATUS:
+          report(static_cast<net::PlaceId>(net_->find_place(a.name)), a.status, 0);
           break;
-        }
       }
       break;
     }
     case Event::Kind::STATUS: {
       // Only the command that scheduled this status may end; a later visit of the place sent a new one.
-      if (engine_.report_status(e.place, e.status, e.command_seq)) {
-        for (auto* o : observers_) o->on_status(e.place, e.status, engine_.now());
-      }
+      report(e.place, e.status, e.command_seq);
       break;
     }
     case Event::Kind::RANDOM_TOGGLE: {
@@ -137,7 +148,7 @@ SimSummary Simulator::run() {
   constexpr std::uint64_t STALL_EVENTS = 500;
   std::uint64_t events_since_firing = 0;
   summary_.stop_reason = "quiescent";
-  engine_.run(budget());
+  fire(budget());
   while (summary_.firings < options_.max_firings) {
     double next = -1;
     if (!events_.empty()) next = events_.top().at;
@@ -149,13 +160,15 @@ SimSummary Simulator::run() {
       break;
     }
     engine_.advance_time(next);
+    drain();
     while (!events_.empty() && events_.top().at <= next) {
       const Event e = events_.top();
       events_.pop();
       apply(e);
+      drain();
       ++events_since_firing;
     }
-    if (engine_.run(budget()) > 0) events_since_firing = 0;
+    if (fire(budget()) > 0) events_since_firing = 0;
     if (options_.random && events_since_firing >= STALL_EVENTS) {
       summary_.stop_reason = "stalled";
       summary_.stop_detail = "no firing in the last " + std::to_string(STALL_EVENTS) + " random events";

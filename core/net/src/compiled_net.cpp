@@ -34,6 +34,16 @@ void add_unique(std::vector<TransitionId>& list, TransitionId t) {
 
 std::int64_t CompiledNet::find_place(const std::string& id) const { return index_of(place_ids, id); }
 std::int64_t CompiledNet::find_transition(const std::string& id) const { return index_of(transition_ids, id); }
+bool CompiledNet::is_action_alarm(SignalId signal) const {
+  const std::string& alarm = signals[signal].name;
+  return std::any_of(actions.begin(), actions.end(), [&](const ActionBinding& a) { return a.alarm == alarm; });
+}
+
+bool CompiledNet::is_alarm(SignalId signal) const {
+  const GateKind kind = signals[signal].kind;
+  return kind == GateKind::FAILED || kind == GateKind::TIMEOUT || is_action_alarm(signal);
+}
+
 std::int64_t CompiledNet::find_signal(const std::string& signal) const {
   auto it = signal_index.find(signal);
   return it == signal_index.end() ? -1 : static_cast<std::int64_t>(it->second);

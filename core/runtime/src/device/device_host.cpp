@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cellnet/ipc/names.hpp"
+#include "device/back_pressure.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -153,12 +154,12 @@ void DeviceHost::push(const ipc::Message& message) {
   }
   // Without a supervisor, statuses are kept above and signals by last_signal_; nothing else would reach anyone.
   if (!handle_ || (follow_limit_.count() > 0 && !handle_->connected())) return;
-  // A full ring is back-pressure: wait for the engine to drain it rather than drop a status, unless it is silent.
-  while (ipc::send(handle_->to_engine(), message) == ipc::PushStatus::FULL) {
-    if (stopping_.load() || supervisor_silent()) return;
+  // A full ring is back-pressure: wait (bounded) for the engine to drain it, unless it is silent or we stop. A
+  // status dropped here is not lost for good: recent_statuses_ sends it again after the next attach.
+  send_or_drop(handle_->to_engine(), message, messages_dropped_, [this] {
     segment_.layout().engine_doorbell.ring();  // the engine drains faster when it is awake
-    std::this_thread::sleep_for(std::chrono::microseconds(100));
-  }
+    return !stopping_.load() && !supervisor_silent();
+  });
   // The engine sleeps on one doorbell for all its rings, not on this ring's own futex.
   segment_.layout().engine_doorbell.ring();
 }

@@ -73,6 +73,8 @@ class DeviceHost {
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] ipc::EndpointId endpoint() const { return endpoint_; }
+  /// Messages dropped because the engine drained nothing within the back-pressure limit.
+  [[nodiscard]] std::uint64_t messages_dropped() const { return messages_dropped_.load(); }
   /// Why the thread ended early ("" while it runs or after a clean stop).
   [[nodiscard]] std::string failure() const;
 
@@ -117,6 +119,7 @@ class DeviceHost {
   std::unique_ptr<ipc::EndpointHandle> handle_;
   std::mutex push_mutex_;  ///< a plugin may report from its own threads; the ring has one producer
   std::atomic<bool> stopping_{false};
+  std::atomic<std::uint64_t> messages_dropped_{0};  ///< messages a full to_engine ring made us drop
   std::chrono::milliseconds follow_limit_{0};  ///< 0: an in-process device, which shares its supervisor's fate
   bool halted_ = false;                        ///< stop() was called for the supervisor's silence
   std::uint64_t attaches_ = 0;

@@ -7,7 +7,6 @@
 
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/plugin_host/plugin_library.hpp"
-#include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/runtime/device_main.hpp"
 #include "device/device_host.hpp"

@@ -1,4 +1,5 @@
 // Reads a journal back: checks every record's checksum and number, and replays the differences into a state.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -81,6 +82,9 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
   JournalImage image;
   image.engine = detail::empty_state(net);
   std::set<net::PlaceId> unsent;
+  // Per place, the command the journal knows went to a device: one a `command` record names, or one the start
+  // record's state holds (carried over by a reload, or the initial marking's, which its device is asked about).
+  std::vector<std::uint64_t> journaled(net.place_count(), 0);
   std::size_t pos = 0;
   std::uint64_t line = 0;
   std::string damage;
@@ -140,6 +144,7 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
       break;
     }
     image.engine = std::move(next);
+    if (seq == 0) journaled = image.engine.running_command;
     if (kind == "fire" && record.contains("marked") && record["marked"].is_array()) {
       for (const auto& p : record["marked"]) {
         const auto place = p.is_string() ? codec.place(p.get<std::string>()) : -1;
@@ -151,6 +156,7 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
       if (place >= 0) {
         unsent.erase(static_cast<net::PlaceId>(place));
         image.running_device[static_cast<net::PlaceId>(place)] = device;
+        journaled[static_cast<std::size_t>(place)] = record.value("command", std::uint64_t{0});
       }
       ++image.commands_per_device[device];
     } else if (kind == "resume") {
@@ -170,6 +176,19 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
                                                    : "")};
     }
     image.damage = damage;
+  }
+  // A record's state may hold a command its firing sent after the record was written (the engine fires a batch,
+  // then the supervisor journals each firing and each command before it sends it): without its own `command`
+  // record it never reached a device, so the resumed cell sends it (write-ahead).
+  auto& state = image.engine;
+  for (net::PlaceId p = 0; p < net.place_count(); ++p) {
+    const std::uint64_t running = state.running_command[p];
+    if (running == 0 || journaled[p] == running) continue;
+    state.running_command[p] = 0;
+    state.timeouts.erase(std::remove_if(state.timeouts.begin(), state.timeouts.end(),
+                                        [&](const auto& t) { return t.command_seq == running; }),
+                         state.timeouts.end());
+    unsent.insert(p);
   }
   for (net::PlaceId p : unsent) {
     // A place whose command was journaled later, or that was emptied meanwhile, waits for nothing.

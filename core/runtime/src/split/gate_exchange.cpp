@@ -9,7 +9,7 @@ namespace cellnet::runtime::detail {
 
 GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
                            std::unique_ptr<ipc::GateTransport> transport)
-    : transport_(std::move(transport)), incoming_(plan.links.size()) {
+    : controller_(plan.parts[me].controller), transport_(std::move(transport)), incoming_(plan.links.size()) {
   for (std::uint32_t i = 0; i < plan.links.size(); ++i) {
     const SplitLink& link = plan.links[i];
     const auto parsed = net::parse_gate(link.gate);

@@ -11,30 +11,33 @@
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
+#include "supervisor/gate_seam.hpp"
 
 namespace cellnet::runtime::detail {
 
 /// Sends the gates this controller owns as their values change and applies the ones it reads to its engine.
 /// @note The engine thread only.
-class GateExchange {
+class GateExchange final : public GateSeam {
  public:
   /// Connects controller `me` of `plan`, running `net` (its part, compiled), through `transport`.
   GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net, std::unique_ptr<ipc::GateTransport> transport);
 
   /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the first
   /// time), then retries what the transport could not take before.
-  void publish(const engine::Engine& engine);
+  void publish(const engine::Engine& engine) override;
   /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
   /// when none reads it.
-  bool forward_device_signal(const std::string& name, bool value);
+  bool forward_device_signal(const std::string& name, bool value) override;
   /// Applies every waiting update: a mirror place's tokens, or a signal's value. Returns how many.
-  std::size_t apply(engine::Engine& engine);
+  std::size_t apply(engine::Engine& engine) override;
   /// True when an update waits to be applied.
-  [[nodiscard]] bool pending() const { return transport_->pending(); }
+  [[nodiscard]] bool pending() const override { return transport_->pending(); }
   /// True when updates wait to be sent (the transport was full).
-  [[nodiscard]] bool backlogged() const { return backlogged_; }
-  [[nodiscard]] std::uint64_t sent() const { return transport_->sent(); }
-  [[nodiscard]] std::uint64_t received() const { return transport_->received(); }
+  [[nodiscard]] bool backlogged() const override { return backlogged_; }
+  [[nodiscard]] std::uint64_t sent() const override { return transport_->sent(); }
+  [[nodiscard]] std::uint64_t received() const override { return transport_->received(); }
+  /// The controller this end belongs to.
+  [[nodiscard]] const std::string& label() const override { return controller_; }
 
  private:
   /// An owned gate some controller reads.
@@ -51,6 +54,7 @@ class GateExchange {
     std::int64_t index = -1;
   };
 
+  std::string controller_;
   std::unique_ptr<ipc::GateTransport> transport_;
   std::vector<Outgoing> outgoing_;
   std::map<std::string, std::vector<std::pair<std::uint32_t, std::size_t>>> device_signals_;  ///< name -> (link, to)

@@ -1,9 +1,9 @@
 // `cellnet run CELL.yaml --split-by controller`: one supervisor process per controller of the cell's net, joined
 // by gate messages (paper Fig. 10, 11); this process makes what they share, starts them and sees them idle.
+#include "split/split_launcher.hpp"
+
 #include <signal.h>
 #include <sys/mman.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -18,15 +18,15 @@
 
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/runtime/split_plan.hpp"
-#include "cellnet/runtime/run.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
+#include "device/child_process.hpp"
 #include "supervisor/cell_variables.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/sim/world.hpp"
 
-namespace cellnet::runtime {
+namespace cellnet::runtime::detail {
 namespace {
 
 using nlohmann::json;
@@ -41,8 +41,6 @@ struct PartProcess {
   pid_t pid = -1;
   std::optional<int> exit_code;
 };
-
-int exit_code_of(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
 
 /// What the parts answered about idleness: every one idle, and the gate messages they sent and received.
 struct Census {
@@ -220,18 +218,11 @@ class SplitLauncher {
     args.insert(args.begin(), options_.device_program);
     args.push_back("--part");
     args.push_back(controller);
-    const pid_t pid = fork();
+    std::string error;
+    const pid_t pid = spawn_child(args, error);
     if (pid < 0) {
-      err_ << "cell '" << config_.cell << "': fork failed: " << std::strerror(errno) << "\n";
+      err_ << "cell '" << config_.cell << "': " << error << "\n";
       return false;
-    }
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(options_.device_program.c_str(), argv.data());
-      std::fprintf(stderr, "cellnet: cannot start %s: %s\n", options_.device_program.c_str(), std::strerror(errno));
-      _exit(127);
     }
     parts_.push_back({controller, part_cell_name(config_.cell, controller), pid, std::nullopt});
     return true;
@@ -241,9 +232,9 @@ class SplitLauncher {
   bool reap() {
     bool failed = false;
     for (auto& p : parts_) {
-      int status = 0;
-      if (p.exit_code || waitpid(p.pid, &status, WNOHANG) != p.pid) continue;
-      p.exit_code = exit_code_of(status);
+      if (p.exit_code) continue;
+      p.exit_code = try_reap(p.pid);
+      if (!p.exit_code) continue;
       failed = failed || *p.exit_code != 0;
       log_ << "controller " << p.controller << " (process " << p.pid << ") exited with status " << *p.exit_code << "\n";
     }
@@ -296,10 +287,7 @@ class SplitLauncher {
     }
     for (auto& p : parts_) {
       if (p.exit_code) continue;
-      kill(p.pid, SIGKILL);
-      int status = 0;
-      waitpid(p.pid, &status, 0);
-      p.exit_code = exit_code_of(status);
+      p.exit_code = kill_and_reap(p.pid);
       log_ << "controller " << p.controller << " did not stop within " << PART_STOP_LIMIT.count() << " s: killed\n";
     }
   }
@@ -318,9 +306,9 @@ class SplitLauncher {
 
 }  // namespace
 
-int run_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
-                   std::ostream& log, std::ostream& err) {
+int launch_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
+                      std::ostream& log, std::ostream& err) {
   return SplitLauncher(config, options, part_args, log, err).run();
 }
 
-}  // namespace cellnet::runtime
+}  // namespace cellnet::runtime::detail

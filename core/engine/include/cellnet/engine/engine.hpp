@@ -6,6 +6,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
@@ -52,16 +53,72 @@ struct HoldEvent {
   double time;
 };
 
-/// Receives what the engine does. Called on the thread that drives the engine, inside the call that caused it.
-class EngineObserver {
- public:
-  virtual ~EngineObserver() = default;
-  virtual void on_fire(const FiringEvent& /*event*/) {}
-  virtual void on_command(const CommandEvent& /*event*/) {}
-  virtual void on_signal(const SignalEvent& /*event*/) {}
-  virtual void on_alarm(const AlarmEvent& /*event*/) {}
-  virtual void on_hold(const HoldEvent& /*event*/) {}
+/// A command ended: the engine took its device's status (a late, repeated or unknown status never appears).
+struct StatusEvent {
+  net::PlaceId place;
+  std::uint64_t command_seq;
+  CommandStatus status;
+  double time;
 };
+
+/// An operator forced a signal (`forced`) or released it; `value` is the signal's value now.
+struct ForceEvent {
+  net::SignalId signal;
+  bool forced;
+  bool value;
+  double time;
+};
+
+/// One thing the engine did, in the order it did it.
+using EngineEvent = std::variant<FiringEvent, CommandEvent, SignalEvent, AlarmEvent, HoldEvent, StatusEvent, ForceEvent>;
+
+/// What the engine did since the caller last drained it: a fixed-capacity list, reserved once, that the engine
+/// appends to and never grows, so that no call of the engine allocates, blocks or calls anyone.
+/// @note Owned by the engine and used on the thread that drives it.
+class EngineOutbox {
+ public:
+  /// An outbox that holds at most `capacity` events.
+  explicit EngineOutbox(std::size_t capacity) { events_.reserve(capacity); }
+  /// A copy keeps the capacity (a vector's copy would not, and the next append would allocate).
+  EngineOutbox(const EngineOutbox& other) : dropped_(other.dropped_) {
+    events_.reserve(other.events_.capacity());
+    events_.assign(other.events_.begin(), other.events_.end());
+  }
+  EngineOutbox& operator=(const EngineOutbox& other) {
+    if (this != &other) *this = EngineOutbox(other);
+    return *this;
+  }
+  EngineOutbox(EngineOutbox&&) noexcept = default;
+  EngineOutbox& operator=(EngineOutbox&&) noexcept = default;
+  ~EngineOutbox() = default;
+
+  /// Appends an event; when full, counts it as dropped instead (a caller that drains as Engine says never sees that).
+  void push(const EngineEvent& event) noexcept {
+    if (events_.size() == events_.capacity()) {
+      ++dropped_;
+      return;
+    }
+    events_.push_back(event);
+  }
+  /// The events, oldest first.
+  [[nodiscard]] std::span<const EngineEvent> events() const noexcept { return events_; }
+  [[nodiscard]] std::size_t size() const noexcept { return events_.size(); }
+  [[nodiscard]] std::size_t capacity() const noexcept { return events_.capacity(); }
+  /// Free slots.
+  [[nodiscard]] std::size_t room() const noexcept { return events_.capacity() - events_.size(); }
+  /// Events that found the outbox full and were lost.
+  [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_; }
+  /// Empties it (keeps the capacity).
+  void clear() noexcept { events_.clear(); }
+
+ private:
+  std::vector<EngineEvent> events_;
+  std::uint64_t dropped_ = 0;
+};
+
+/// The action places whose commands a firing sent: the places of the CommandEvents that follow it in `after` (the
+/// outbox past the firing), up to the next firing.
+std::vector<net::PlaceId> commands_of_firing(std::span<const EngineEvent> after);
 
 /// One clause of the enabling rule that keeps a transition from firing (the answer to "why").
 struct Blocker {
@@ -102,7 +159,17 @@ struct EngineState {
   bool operator==(const EngineState& other) const;
 };
 
-/// Runs one compiled net. Not thread-safe: one thread drives it (the supervisor's engine thread, or a test).
+/// Runs one compiled net.
+///
+/// The cycle is one-way (read, update, write): the caller feeds inputs (set_signal, report_status, advance_time,
+/// ...), lets the engine fire (run), then drains the outbox (drain) and acts on what happened: journals, traces,
+/// sends commands. Nothing inside the engine calls out, so its state is never seen half updated.
+/// Every input and every firing appends its events to the outbox, which is reserved at construction from the
+/// net's size: run() stops firing before a firing could find the outbox full (blocked_by_outbox() says so), and
+/// needs_drain() tells a caller feeding many inputs when to drain first. So no call allocates or throws.
+/// @note Not thread-safe: one thread drives it, the supervisor's engine thread or a test, and calls every
+/// member; other threads reach it only through that thread (the supervisor posts control tasks to it).
+/// Every `noexcept` member is real-time safe: no allocation, no lock, no I/O, no call into other code.
 class Engine {
  public:
   /// Starts at the net's initial marking at time 0; every transition is tested once on the first step.
@@ -110,8 +177,9 @@ class Engine {
   /// Continues `previous` on another net (hot reload): marking, signal values, forces, running commands (with
   /// their timeouts) and the firing and command counters carry over by place and signal name; a place only
   /// the new net has starts with its initial tokens. A carried running command is not sent again; an action
-  /// place that is marked but ran no command in the old net sends one on the first step. Check
-  /// reload_refusals() first: whatever it refuses would be dropped here.
+  /// place that is marked but ran no command in the old net sends one (in this engine's outbox). Drain
+  /// `previous` first (its events name the old net's places), and check reload_refusals(): whatever it refuses
+  /// would be dropped here.
   Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previous);
 
   /// The net being run.
@@ -125,9 +193,9 @@ class Engine {
   /// owner reported; re-tests only the transitions it gates. Returns true if the value changed.
   /// @note real-time safe: no allocation.
   bool set_mirror(net::PlaceId place, std::uint32_t tokens) noexcept;
-  /// Reports the end of the command that action place `place` sent. Ignored (returns false) when the
-  /// place holds no running command, or `command_seq` (when not 0) names an older one, so a late or
-  /// repeated status cannot fire anything twice.
+  /// Reports the end of the command that action place `place` sent (appends a StatusEvent). Ignored (returns
+  /// false) when the place holds no running command, or `command_seq` (when not 0) names an older one, so a late
+  /// or repeated status cannot fire anything twice.
   bool report_status(net::PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
   /// Forces a signal to `value` until release(). Meanwhile every write of it (set_signal, a command's status,
   /// acknowledge) is held back, not lost: the last one applies on release. Re-tests what the signal gates.
@@ -152,8 +220,31 @@ class Engine {
   /// Fires one enabled transition (after arbitration). False when none is enabled.
   /// @note real-time safe: no allocation on the firing path.
   bool step() noexcept;
-  /// Fires until no transition is enabled or `max_firings` were fired; returns how many fired.
+  /// Fires until no transition is enabled, `max_firings` were fired, or the outbox has no room for another
+  /// firing (then blocked_by_outbox(): drain and run again); returns how many fired.
   std::uint64_t run(std::uint64_t max_firings = UINT64_MAX) noexcept;
+
+  /// What happened since the last drain, in order.
+  [[nodiscard]] std::span<const EngineEvent> outbox() const noexcept { return outbox_.events(); }
+  /// Hands each event of the outbox to `visit`, oldest first, then empties it. Events that `visit`'s own calls
+  /// of the engine append are handed over too, in order. `visit` takes each kind of event (a visitor for
+  /// std::visit, such as base::Overloaded).
+  template <class Visit>
+  void drain(Visit&& visit) {
+    for (std::size_t i = 0; i < outbox_.size(); ++i) {
+      const EngineEvent event = outbox_.events()[i];  // a copy: visit may append
+      std::visit(visit, event);
+    }
+    outbox_.clear();
+  }
+  /// Forgets what the outbox holds (a caller that does not care what happened, like a benchmark).
+  void clear_outbox() noexcept { outbox_.clear(); }
+  /// True when the outbox is too full for the next input and its consequences: drain before feeding more.
+  [[nodiscard]] bool needs_drain() const noexcept { return outbox_.room() < outbox_.capacity() / 2; }
+  /// True when the last run() stopped with transitions still to test because the outbox had no room.
+  [[nodiscard]] bool blocked_by_outbox() const noexcept { return blocked_by_outbox_; }
+  /// Events lost to a full outbox (0 for a caller that drains as needs_drain() says).
+  [[nodiscard]] std::uint64_t outbox_dropped() const noexcept { return outbox_.dropped(); }
 
   /// Arms or disarms a breakpoint: the engine holds (fires nothing at all) just before `t` would fire,
   /// until resume(). Signals and statuses still arrive while held; they are tested after the resume.
@@ -176,6 +267,11 @@ class Engine {
   [[nodiscard]] bool quiescent() const noexcept;
   /// Transitions waiting for an operator choice (`external` arbitration).
   [[nodiscard]] std::vector<net::TransitionId> pending_choices() const;
+  /// The action place whose running command is `command_seq`, or -1 when no place waits for it (it ended, was
+  /// abandoned, or never was).
+  [[nodiscard]] std::int64_t place_of_command(std::uint64_t command_seq) const noexcept;
+  /// True while some action place waits for the end of its command.
+  [[nodiscard]] bool any_command_running() const noexcept;
   /// The seq of the command action place `p` is waiting for, 0 when none.
   [[nodiscard]] std::uint64_t running_command(net::PlaceId p) const { return running_command_[p]; }
   /// Action places whose command has been sent and not yet ended.
@@ -185,17 +281,12 @@ class Engine {
 
   /// A copy of everything the engine would need to go on elsewhere.
   [[nodiscard]] EngineState state() const;
-  /// Continues from `state` (of an engine of the same net): no observer hears of it, no command is sent, and
-  /// every transition is tested again on the next step. A `random` policy's generator is seeded anew.
+  /// Continues from `state` (of an engine of the same net): the outbox is emptied (the commands of the initial
+  /// marking were not sent), no command is sent, and every transition is tested again on the next step. A `random` policy's generator is seeded anew.
   void restore(const EngineState& state);
   /// Sends the command of marked action place `p` that no device was sent yet (a resumed journal's firing that
   /// marked `p` was journaled, its command was not): as if the token had just arrived.
   void start_command(net::PlaceId p) noexcept;
-
-  /// Adds an observer; it must outlive the engine or be removed first.
-  void add_observer(EngineObserver* observer);
-  /// Removes an observer added before.
-  void remove_observer(EngineObserver* observer);
 
  private:
   struct Deadline {
@@ -212,7 +303,8 @@ class Engine {
   void build_tables();
   void enqueue(net::TransitionId t) noexcept;
   void apply_signal(net::SignalId s, std::uint8_t value) noexcept;
-  void announce_unsent() noexcept;
+  void emit(const EngineEvent& event) noexcept { outbox_.push(event); }
+  [[nodiscard]] static std::size_t firing_events(const net::CompiledNet& net, net::TransitionId t) noexcept;
   void enqueue_front(net::TransitionId t) noexcept;
   [[nodiscard]] bool hits_breakpoint(net::TransitionId t) noexcept;
   void touch_place(net::PlaceId p) noexcept;
@@ -250,7 +342,6 @@ class Engine {
   std::vector<std::uint8_t> signals_;
   std::vector<std::uint8_t> forced_;  ///< per signal: 1 while an operator forces it
   std::vector<std::uint8_t> held_;    ///< per forced signal: the value it takes on release
-  std::vector<net::PlaceId> unannounced_;  ///< commands sent while building, before any observer could hear them
   std::vector<std::uint8_t> queued_;
   std::vector<net::TransitionId> queue_;  ///< FIFO ring of transitions to re-test; each is in it at most once
   std::size_t queue_head_ = 0;
@@ -261,7 +352,9 @@ class Engine {
   std::vector<std::uint64_t> running_command_;  ///< per place: seq of the command it sent, 0 when none runs
   std::vector<Deadline> deadlines_;             ///< few at a time; scanned on advance_time
   std::vector<net::TransitionId> scratch_;           ///< conflict set, reserved once so firing never allocates
-  std::vector<EngineObserver*> observers_;
+  std::size_t firing_room_ = 1;  ///< outbox slots the busiest firing needs (and a hold before it)
+  EngineOutbox outbox_{0};
+  bool blocked_by_outbox_ = false;
   std::mt19937_64 rng_;
   double now_ = 0;
   std::uint64_t firing_seq_ = 0;

@@ -20,9 +20,17 @@ struct SimOptions {
   bool random = false;                 ///< drive external signals and command ends at random
 };
 
-/// An observer that also sees the end statuses the simulator reports.
-class SimObserver : public EngineObserver {
+/// Hears what a simulation does, in order: the engine's events (handed on from its outbox after each input and
+/// each firing) and the end statuses the simulator reports.
+/// @note Called on the thread that runs the simulator, between two engine calls (never inside one).
+class SimObserver {
  public:
+  virtual ~SimObserver() = default;
+  virtual void on_fire(const FiringEvent& /*event*/) {}
+  virtual void on_command(const CommandEvent& /*event*/) {}
+  virtual void on_signal(const SignalEvent& /*event*/) {}
+  virtual void on_alarm(const AlarmEvent& /*event*/) {}
+  virtual void on_hold(const HoldEvent& /*event*/) {}
   virtual void on_status(net::PlaceId /*place*/, CommandStatus /*status*/, double /*time*/) {}
 };
 
@@ -63,17 +71,21 @@ class Simulator {
     CommandStatus status;        ///< STATUS
     bool operator>(const Event& o) const { return at != o.at ? at > o.at : order > o.order; }
   };
-  class Hook;
-
   void schedule(Event e);
   void apply(const Event& e);
+  /// Hands the engine's outbox to the observers (and to on_command).
+  void drain();
+  /// Fires one transition at a time, draining after each, so that a script's trigger acts before the next
+  /// firing; returns how many fired.
+  std::uint64_t fire(std::uint64_t max_firings);
   void on_command(const CommandEvent& e);
+  /// Hands a status the engine took to the observers.
+  void report(net::PlaceId place, CommandStatus status, std::uint64_t command_seq);
 
   std::shared_ptr<const net::CompiledNet> net_;
   SimScript script_;
   SimOptions options_;
   Engine engine_;
-  std::unique_ptr<Hook> hook_;
   std::vector<SimObserver*> observers_;
   std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;
   std::vector<std::uint64_t> trigger_counts_;

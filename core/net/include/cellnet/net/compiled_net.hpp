@@ -126,6 +126,10 @@ struct CompiledNet {
   [[nodiscard]] std::int64_t find_variable(const std::string& name) const;
   /// Index of a signal name, or -1.
   [[nodiscard]] std::int64_t find_signal(const std::string& name) const;
+  /// True when an action raises `signal` when its command times out (its `alarm:`).
+  [[nodiscard]] bool is_action_alarm(SignalId signal) const;
+  /// True when `signal` is an alarm: a `failed:P` or `timeout:P`, or an action's `alarm:`.
+  [[nodiscard]] bool is_alarm(SignalId signal) const;
 };
 
 /// Compiles a flat, valid net (as returned by load_net). An action place's output transitions that name no

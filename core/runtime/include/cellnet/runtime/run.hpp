@@ -1,41 +1,14 @@
 #pragma once
 /// @file `cellnet run`: a whole cell, or a cell split by controller, until it stops.
 
-#include <atomic>
-#include <cstddef>
-#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/run_options.hpp"
 
 namespace cellnet::runtime {
-
-/// What `cellnet run` was asked.
-struct RunOptions {
-  bool until_idle = false;  ///< exit once the net is quiescent and no device is busy
-  bool resume = false;      ///< go on from the cell's journal, taking over the stale segment and surviving devices
-  bool resume_intact = false;  ///< with resume: from the last intact record of a damaged journal
-  std::string device_program;  ///< the `cellnet` executable, started as `cellnet device` for `mode: process`
-  /// Internal, not a user setting: false skips every trace ring write, so the benchmarks can measure what
-  /// tracing costs (issue 7: at most 10%).
-  bool trace_ring = true;
-  /// Log each command as it is sent (`--log-commands`): time, seq, device, command, place.
-  bool log_commands = false;
-  /// Internal: run only this controller's part of the cell split by controller; the split launcher starts one
-  /// such supervisor per controller (`cellnet run --split-by controller`).
-  std::string part;
-};
-
-/// Asked from a signal handler: stop in order (SIGINT, SIGTERM) or stop every device at once (SIGUSR1).
-struct StopRequests {
-  std::atomic<bool> stop{false};
-  std::atomic<bool> estop{false};
-};
-
-/// The process-wide requests that `cellnet run`'s signal handlers set.
-StopRequests& stop_requests();
 
 /// Runs a cell until it is stopped (or, with until_idle, until it is idle). Prints its log to `log` and
 /// the reasons it refuses to start (file:line:col) to `err`.

@@ -1,5 +1,6 @@
 #pragma once
-// The answers of the supervisor's live-operation verbs (why, forces, reload) that need no supervisor state.
+// Hot reload of a running cell (issue 7): a new net loaded and analysed off the engine thread, then swapped in
+// between two firings.
 
 #include <nlohmann/json.hpp>
 
@@ -9,22 +10,13 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
-#include "cellnet/engine/engine.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
+#include "supervisor/cell_assembly.hpp"
 
 namespace cellnet::runtime::detail {
 
 /// Most states the analysis of a reloaded net explores before it gives a partial verdict.
 inline constexpr std::uint64_t RELOAD_MAX_STATES = 200'000;
-
-/// `why`: {"transition", "enabled", "clauses": [{"clause", "subject", "text"}]}. An unknown transition throws
-/// ipc::ControlError("no_such_transition") with a did-you-mean.
-/// @note Engine thread.
-nlohmann::json why_json(const engine::Engine& engine, const std::string& transition);
-
-/// The forces of the engine: [{"signal", "value", "held"}], held being the value a release restores.
-/// @note Engine thread.
-nlohmann::json forces_json(const engine::Engine& engine);
 
 /// A new net, loaded, compiled and analysed, ready to be swapped in on the engine thread.
 struct PreparedReload {
@@ -41,8 +33,10 @@ struct PreparedReload {
 PreparedReload prepare_reload(const nlohmann::json& args, const std::string& cell,
                               const std::vector<std::string>& devices);
 
-/// FILE:LINE:COL lines for each action of `net` that names a device the cell does not have.
-std::vector<std::string> unknown_devices(const net::CompiledNet& net, const std::string& cell,
-                                         const std::vector<std::string>& devices);
+/// The engine thread's half of a reload: refuses (ipc::ControlError "refused") what would drop state, else
+/// continues the engine on the new net, rebinds the router, redefines the variables, starts the journal anew.
+/// The caller has written the old engine's outbox out (its events name the old net). Returns the verb's answer.
+/// @note Engine thread, between two firings.
+nlohmann::json swap_net(Cell& cell, const PreparedReload& prepared);
 
 }  // namespace cellnet::runtime::detail

@@ -1,0 +1,394 @@
+// The control socket's verbs: what they accept, what they answer, and the engine thread they run on.
+#include "supervisor/control_verbs.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <future>
+#include <memory>
+
+#include "cellnet/base/hash.hpp"
+#include "cellnet/base/suggest.hpp"
+#include "cellnet/ipc/control_socket.hpp"
+
+namespace cellnet::runtime::detail {
+namespace {
+
+using nlohmann::json;
+
+constexpr auto CONTROL_ANSWER_LIMIT = std::chrono::milliseconds(1500);
+// A reload's swap waits longer for the engine thread (the client waits a minute); if even that passes, the
+// swap is called off, so the client is never told "busy" about a net that then goes live.
+constexpr auto RELOAD_SWAP_LIMIT = std::chrono::milliseconds(20000);
+
+/// A signal's value in a request: `true`, `false` or a number (0 is false); nullopt when `value` is absent.
+std::optional<bool> value_of(const json& args) {
+  if (!args.contains("value")) return std::nullopt;
+  const auto& v = args["value"];
+  if (v.is_boolean()) return v.get<bool>();
+  if (v.is_number()) return v.get<double>() != 0;
+  throw ipc::ControlError("malformed_request", "`value` must be true, false or a number");
+}
+
+std::string subject_of(const net::CompiledNet& net, const engine::Blocker& b) {
+  switch (b.kind) {
+    case engine::Blocker::Kind::INPUT_EMPTY:
+    case engine::Blocker::Kind::READ_EMPTY:
+    case engine::Blocker::Kind::OUTPUT_FULL:
+    case engine::Blocker::Kind::WAITING_COMMAND:
+      return net.place_ids[b.index];
+    case engine::Blocker::Kind::CHOICE_PENDING:
+      return net.transition_ids[b.index];
+    case engine::Blocker::Kind::PERMISSIVE_FALSE:
+    case engine::Blocker::Kind::INHIBITIVE_TRUE:
+    case engine::Blocker::Kind::FORCED:
+      break;
+  }
+  // A gate: a signal, or (place:P) a place; the text quotes it exactly.
+  const auto open = b.text.find('\'');
+  const auto close = open == std::string::npos ? open : b.text.find('\'', open + 1);
+  return close == std::string::npos ? std::string{} : b.text.substr(open + 1, close - open - 1);
+}
+
+/// `why`: {"transition", "enabled", "clauses": [{"clause", "subject", "text"}]}.
+json why_json(const engine::Engine& engine, const std::string& transition) {
+  const net::CompiledNet& net = engine.net();
+  const auto t = net.find_transition(transition);
+  if (t < 0) {
+    throw ipc::ControlError("no_such_transition", "net '" + net.name + "' has no transition '" + transition + "'" +
+                                                      base::did_you_mean(transition, net.transition_ids));
+  }
+  json clauses = json::array();
+  for (const auto& b : engine.why(static_cast<net::TransitionId>(t))) {
+    clauses.push_back({{"clause", to_string(b.kind)}, {"subject", subject_of(net, b)}, {"text", b.text}});
+  }
+  return {{"transition", transition}, {"enabled", engine.enabled(static_cast<net::TransitionId>(t))}, {"clauses", clauses}};
+}
+
+/// What an endpoint (or the sum of a cell's) counted of what went wrong without stopping anything.
+json counters_json(const ipc::EndpointCounters& counters) {
+  return {{"signals_dropped", counters.signals_dropped},
+          {"samples_dropped", counters.samples_dropped},
+          {"malformed_frames", counters.malformed_frames},
+          {"refused_messages", counters.refused_messages}};
+}
+
+/// The forces of the engine: [{"signal", "value", "held"}], held being the value a release restores.
+json forces_json(const engine::Engine& engine) {
+  const net::CompiledNet& net = engine.net();
+  json out = json::array();
+  for (net::SignalId s = 0; s < net.signals.size(); ++s) {
+    if (!engine.forced(s)) continue;
+    out.push_back({{"signal", net.signals[s].name}, {"value", engine.signal(s)}, {"held", engine.held(s)}});
+  }
+  return out;
+}
+
+}  // namespace
+
+json ControlVerbs::post(std::function<json()> task) { return post(std::move(task), CONTROL_ANSWER_LIMIT); }
+
+json ControlVerbs::post(std::function<json()> task, std::chrono::milliseconds limit) {
+  auto packaged = std::make_shared<std::packaged_task<json()>>(std::move(task));
+  auto answer = packaged->get_future();
+  {
+    std::lock_guard lock(tasks_mutex_);
+    tasks_.push([packaged] { (*packaged)(); });
+  }
+  tasks_pending_.store(true, std::memory_order_release);
+  cell_.segment->layout().engine_doorbell.ring();
+  if (answer.wait_for(limit) != std::future_status::ready) throw ipc::ControlError("busy", "the engine did not answer in time");
+  return answer.get();
+}
+
+void ControlVerbs::run_tasks() {
+  std::queue<std::function<void()>> tasks;
+  tasks_pending_.store(false, std::memory_order_relaxed);
+  {
+    std::lock_guard lock(tasks_mutex_);
+    std::swap(tasks, tasks_);
+  }
+  for (; !tasks.empty(); tasks.pop()) {
+    if (cell_.engine->needs_drain()) hooks_.write_outbox();  // a verb's change must find room in the outbox
+    tasks.front()();
+  }
+}
+
+net::SignalId ControlVerbs::signal_named(const json& args, const char* key, bool external_only) const {
+  if (!args.contains(key) || !args[key].is_string()) {
+    throw ipc::ControlError("malformed_request", std::string("expected {\"") + key + "\": NAME}");
+  }
+  const std::string name = args[key];
+  const net::CompiledNet& net = *cell_.net;
+  const auto id = net.find_signal(name);
+  if (id < 0 || (external_only && net.signals[static_cast<std::size_t>(id)].kind != net::GateKind::SIGNAL)) {
+    throw ipc::ControlError("no_such_signal", "the net of cell '" + cell_.config.cell + "' has no " +
+                                                  (external_only ? "external " : "") + "signal '" + name + "'");
+  }
+  return static_cast<net::SignalId>(id);
+}
+
+json ControlVerbs::status_json() const {
+  const net::CompiledNet& net = *cell_.net;
+  const engine::Engine& engine = *cell_.engine;
+  json marking = json::object();
+  for (net::PlaceId p = 0; p < net.place_count(); ++p) marking[net.place_ids[p]] = engine.marking()[p];
+  json devices = json::array();
+  ipc::EndpointCounters cell_counters;
+  for (const auto& slot : cell_.fleet->slots()) {
+    const ipc::EndpointCounters counters = cell_.segment->layout().endpoints[slot.endpoint].counters();
+    cell_counters += counters;
+    json current = nullptr;
+    if (const auto command = cell_.router->command_of(slot.endpoint)) {
+      const auto& action = net.actions[static_cast<std::size_t>(net.place_action[command->first])];
+      current = {{"place", net.place_ids[command->first]}, {"command", action.command}, {"seq", command->second}};
+    }
+    devices.push_back({{"name", slot.name},
+                       {"mode", slot.mode == DeviceMode::PROCESS ? "process" : "in_process"},
+                       {"pid", slot.pid > 0 ? slot.pid : getpid()},
+                       {"state", cell_.fleet->attached(slot.endpoint) ? "attached" : "lost"},
+                       {"command", current},
+                       {"counters", counters_json(counters)}});
+  }
+  json alarms = json::array();
+  for (net::SignalId s = 0; s < net.signals.size(); ++s) {
+    if (!net.is_alarm(s) || !engine.signal(s)) continue;
+    alarms.push_back({{"name", net.signals[s].name}, {"message", cell_.alarm_message(net.signals[s].name)}});
+  }
+  const NetIdentity& id = cell_.identity;
+  return {{"cell", cell_.config.cell},
+          {"net", {{"name", id.name}, {"file", id.file}, {"hash", base::to_hex(id.hash)}, {"generation", id.generation}}},
+          {"marking", marking},
+          {"devices", devices},
+          {"alarms", alarms},
+          {"forces", forces_json(engine)},
+          {"unknown_signals", cell_.router->unknown_signals()},
+          {"counters", counters_json(cell_counters)},
+          {"firings", engine.firings()},
+          {"reports", cell_.router->reports().reports_json()},
+          {"samples", cell_.router->reports().samples_json()},
+          {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count()},
+          {"split", split_json()}};
+}
+
+json ControlVerbs::split_json() const {
+  // The launcher sees the cell idle when every part is and the sums match: nothing in flight.
+  if (!cell_.part) return nullptr;
+  const GateSeam& gates = *cell_.gates;
+  return {{"cell", cell_.part->cell},
+          {"controller", gates.label()},
+          {"idle", hooks_.quiet() && !gates.pending() && !gates.backlogged()},
+          {"gates_sent", gates.sent()},
+          {"gates_received", gates.received()}};
+}
+
+json ControlVerbs::signal_verb(const json& args) {
+  engine::Engine& engine = *cell_.engine;
+  if (args.contains("name") && args["name"] == "estop") {
+    const bool on = value_of(args).value_or(true);
+    if (on) hooks_.emergency_stop("operator");
+    if (auto s = cell_.net->find_signal("estop"); s >= 0) engine.set_signal(static_cast<net::SignalId>(s), on);
+    return json{{"signal", "estop"}, {"value", on}};
+  }
+  const net::SignalId s = signal_named(args, "name", true);
+  const bool value = value_of(args).value_or(true);
+  engine.set_signal(s, value);
+  // A forced signal keeps its forced value; the write waits for the release.
+  return json{{"signal", cell_.net->signals[s].name}, {"value", value}, {"held", engine.forced(s)}};
+}
+
+void ControlVerbs::register_verbs() {
+  ipc::ControlServer& server = *cell_.server;
+  server.register_verb("status", [this](const json&) { return post([this] { return status_json(); }); });
+  server.register_verb("signal", [this](const json& args) { return post([this, args] { return signal_verb(args); }); });
+  register_live_ops_verbs();
+  server.register_verb("ack", [this](const json& args) {
+    return post([this, args] {
+      const net::SignalId s = signal_named(args, "alarm", false);
+      const std::string& name = cell_.net->signals[s].name;
+      if (!cell_.engine->acknowledge(s)) throw ipc::ControlError("not_raised", "alarm '" + name + "' is not raised");
+      auto& unhandled = cell_.unhandled_alarms;
+      unhandled.erase(std::remove(unhandled.begin(), unhandled.end(), name), unhandled.end());
+      return json{{"acknowledged", name}};
+    });
+  });
+  // Immutable after start, so answered on the server's thread: what a `cellnet device` process needs.
+  server.register_verb("device_info", [this](const json& args) {
+    const std::string name = args.value("name", "");
+    const CellConfig& config = cell_.config;
+    for (const auto& d : cell_.fleet->slots()) {
+      if (d.name != name) continue;
+      return json{{"endpoint", d.endpoint},
+                  {"plugin", d.plugin},
+                  {"params", d.params},
+                  {"plugin_dirs", config.plugin_dirs},
+                  {"clock_origin_ns", cell_.clock.origin_ns()},
+                  {"time_scale", cell_.clock.scale()},
+                  {"step_period_s", config.limits.step_period_s},
+                  {"heartbeat_s", config.limits.heartbeat_s},
+                  {"config", config.file}};
+    }
+    throw ipc::ControlError("no_such_device", "cell '" + config.cell + "' has no device '" + name + "'");
+  });
+  register_trace_verbs();
+  server.register_verb("stop", [this](const json&) {
+    stop_requests().stop.store(true);
+    return json{{"stopping", cell_.config.cell}};
+  });
+}
+
+void ControlVerbs::register_live_ops_verbs() {
+  ipc::ControlServer& server = *cell_.server;
+  server.register_verb("force", [this](const json& args) {
+    return post([this, args] {
+      const net::SignalId s = signal_named(args, "name", false);
+      const auto value = value_of(args);
+      if (!value) throw ipc::ControlError("malformed_request", "`value` must be true, false or a number");
+      cell_.engine->force(s, *value);
+      cell_.log.line() << "FORCE " << cell_.net->signals[s].name << " = " << (*value ? 1 : 0) << "\n";
+      return json{{"signal", cell_.net->signals[s].name}, {"value", *value}, {"held", cell_.engine->held(s)}};
+    });
+  });
+  server.register_verb("release", [this](const json& args) {
+    return post([this, args] {
+      const net::SignalId s = signal_named(args, "name", false);
+      engine::Engine& engine = *cell_.engine;
+      const std::string& name = cell_.net->signals[s].name;
+      if (!engine.release(s)) throw ipc::ControlError("not_forced", "signal '" + name + "' is not forced");
+      cell_.log.line() << "RELEASE " << name << " (now " << (engine.signal(s) ? 1 : 0) << ")\n";
+      return json{{"signal", name}, {"value", engine.signal(s)}};
+    });
+  });
+  server.register_verb("why", [this](const json& args) {
+    if (!args.contains("transition") || !args["transition"].is_string()) {
+      throw ipc::ControlError("malformed_request", R"(expected {"transition": NAME})");
+    }
+    return post([this, args] { return why_json(*cell_.engine, args["transition"].get<std::string>()); });
+  });
+  server.register_verb("reload", [this](const json& args) { return reload_verb(args); });
+}
+
+json ControlVerbs::reload_verb(const json& args) {
+  // Loading and analysing happen here, on the server's thread, so the engine keeps firing meanwhile; only the
+  // swap itself is posted to the engine thread, where it falls between two firings.
+  if (cell_.part) {
+    throw ipc::ControlError("refused", "cell '" + cell_.config.cell + "' is one controller of split cell '" + cell_.part->cell +
+                                           "': a split cell is not reloaded on-line yet (run it whole to reload)");
+  }
+  auto prepared = std::make_shared<PreparedReload>(prepare_reload(args, cell_.config.cell, cell_.device_names()));
+  auto called_off = std::make_shared<std::atomic<bool>>(false);
+  auto started = std::make_shared<std::atomic<bool>>(false);
+  try {
+    return post(
+        [this, prepared, called_off, started] {
+          started->store(true);
+          if (called_off->load()) throw ipc::ControlError("busy", "called off");
+          hooks_.write_outbox();  // the old engine's events name the old net's places
+          return swap_net(cell_, *prepared);
+        },
+        RELOAD_SWAP_LIMIT);
+  } catch (const ipc::ControlError& e) {
+    called_off->store(true);
+    if (e.code() == "busy" && started->load()) {
+      throw ipc::ControlError("busy", "the engine was slow to swap; check `cellnet status` for the net it runs");
+    }
+    throw;
+  }
+}
+
+json ControlVerbs::net_json() const {
+  // What `cellnet trace` needs to name the events of the trace ring: the net's tables, and (taken on the engine
+  // thread, the ring's one writer) the marking together with the ring position it belongs to.
+  const net::CompiledNet& net = *cell_.net;
+  const engine::Engine& engine = *cell_.engine;
+  const auto device_of_action = cell_.router->device_of_action();
+  json places = json::array();
+  for (net::PlaceId p = 0; p < net.place_count(); ++p) {
+    const auto action = net.place_action[p];
+    places.push_back({{"id", net.place_ids[p]},
+                      {"initial", net.initial[p]},
+                      {"device", action < 0 ? -1 : static_cast<std::int64_t>(device_of_action[static_cast<std::size_t>(action)])},
+                      {"command", action < 0 ? "" : net.actions[static_cast<std::size_t>(action)].command}});
+  }
+  auto arcs = [](const std::vector<net::WeightedPlace>& list) {
+    json out = json::array();
+    for (const auto& a : list) out.push_back({a.place, a.weight});
+    return out;
+  };
+  json transitions = json::array();
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
+    transitions.push_back({{"id", net.transition_ids[t]}, {"in", arcs(net.inputs[t])}, {"out", arcs(net.outputs[t])}});
+  }
+  json signals = json::array();
+  static constexpr const char* kinds[] = {"signal", "place", "done", "failed", "timeout"};
+  for (net::SignalId s = 0; s < net.signals.size(); ++s) {
+    const auto& info = net.signals[s];
+    signals.push_back({{"name", info.name}, {"kind", kinds[static_cast<int>(info.kind)]}, {"alarm", net.is_action_alarm(s)}});
+  }
+  json devices = json::array();
+  for (const auto& d : cell_.fleet->slots()) devices.push_back(d.name);
+  json marking = json::array();
+  for (net::PlaceId p = 0; p < net.place_count(); ++p) marking.push_back(engine.marking()[p]);
+  return {{"cell", cell_.config.cell},
+          {"net",
+           {{"name", net.name},
+            {"file", std::filesystem::absolute(net.file).string()},
+            {"hash", base::to_hex(cell_.identity.hash)},
+            {"generation", cell_.identity.generation}}},
+          {"config", std::filesystem::absolute(cell_.config.file).string()},
+          {"samples", cell_.router->reports().samples_json()},
+          {"places", places},
+          {"transitions", transitions},
+          {"signals", signals},
+          {"devices", devices},
+          {"clock_origin_ns", cell_.clock.origin_ns()},
+          {"time_scale", cell_.clock.scale()},
+          {"allow_breakpoints", cell_.config.allow_breakpoints},
+          {"held", engine.held() < 0 ? json(nullptr) : json(net.transition_ids[static_cast<std::size_t>(engine.held())])},
+          {"marking", marking},
+          {"firings", engine.firings()},
+          {"trace",
+           {{"written", cell_.segment->layout().trace.written()},
+            {"capacity", ipc::trace_ring_capacity}}}};
+}
+
+void ControlVerbs::require_breakpoints() const {
+  if (!cell_.config.allow_breakpoints) {
+    throw ipc::ControlError("breakpoints_not_allowed", "cell '" + cell_.config.cell + "' does not allow breakpoints (" +
+                                                           cell_.config.file + " needs `allow_breakpoints: true`)");
+  }
+}
+
+void ControlVerbs::register_trace_verbs() {
+  // `net`, `break` and `continue`: the tracer's verbs. They run on the engine thread, between two firings.
+  ipc::ControlServer& server = *cell_.server;
+  server.register_verb("net", [this](const json&) { return post([this] { return net_json(); }); });
+  server.register_verb("break", [this](const json& args) {
+    return post([this, args] {
+      require_breakpoints();
+      const std::string name = args.value("transition", "");
+      const auto t = cell_.net->find_transition(name);
+      if (t < 0) {
+        throw ipc::ControlError("no_such_transition", "the net of cell '" + cell_.config.cell + "' has no transition '" + name + "'");
+      }
+      const bool on = args.value("on", true);
+      engine::Engine& engine = *cell_.engine;
+      engine.set_breakpoint(static_cast<net::TransitionId>(t), on);
+      // Removing the breakpoint the engine holds at must not leave it held with nobody to continue it.
+      if (!on && engine.held() == t) engine.resume();
+      return json{{"transition", name}, {"on", on}};
+    });
+  });
+  server.register_verb("continue", [this](const json&) {
+    return post([this] {
+      require_breakpoints();
+      const auto held = cell_.engine->held();
+      if (held < 0 || !cell_.engine->resume()) {
+        throw ipc::ControlError("not_held", "the engine of cell '" + cell_.config.cell + "' is not held at a breakpoint");
+      }
+      return json{{"continued", cell_.net->transition_ids[static_cast<std::size_t>(held)]}};
+    });
+  });
+}
+
+}  // namespace cellnet::runtime::detail

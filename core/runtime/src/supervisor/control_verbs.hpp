@@ -1,0 +1,63 @@
+#pragma once
+// The cell's control socket verbs (status, signal, force, why, reload, net, break, ...) and their JSON views,
+// and the queue that runs them on the engine thread.
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <queue>
+#include <string>
+
+#include "supervisor/cell_assembly.hpp"
+#include "supervisor/reload.hpp"
+
+namespace cellnet::runtime::detail {
+
+/// Answers the control socket. A verb that reads or changes the running cell is posted to the engine thread and
+/// runs there between two cycles (run_tasks); the client's thread waits for the answer.
+class ControlVerbs {
+ public:
+  /// What only the supervisor's loop can do, asked for by a verb.
+  struct Hooks {
+    std::function<void(const std::string& by)> emergency_stop;  ///< estop: every device told to stop
+    std::function<bool()> quiet;                                ///< the net quiescent and no command running
+    std::function<void()> write_outbox;                         ///< the write phase, before a reload's swap
+  };
+
+  ControlVerbs(Cell& cell, Hooks hooks) : cell_(cell), hooks_(std::move(hooks)) {}
+  /// Registers every verb on the cell's control server.
+  /// @note Before the server's clients are let in (assembly), on the engine thread.
+  void register_verbs();
+  /// Runs the posted verbs.
+  /// @note The engine thread.
+  void run_tasks();
+  /// True when a verb waits to run.
+  /// @note Any thread.
+  [[nodiscard]] bool tasks_pending() const { return tasks_pending_.load(std::memory_order_acquire); }
+  /// A part's split view for `status`: idle, gate messages exchanged; null for a whole cell.
+  /// @note The engine thread.
+  [[nodiscard]] nlohmann::json split_json() const;
+
+ private:
+  nlohmann::json post(std::function<nlohmann::json()> task, std::chrono::milliseconds limit);
+  nlohmann::json post(std::function<nlohmann::json()> task);
+  [[nodiscard]] net::SignalId signal_named(const nlohmann::json& args, const char* key, bool external_only) const;
+  [[nodiscard]] nlohmann::json status_json() const;
+  [[nodiscard]] nlohmann::json net_json() const;
+  nlohmann::json signal_verb(const nlohmann::json& args);
+  nlohmann::json reload_verb(const nlohmann::json& args);
+  void register_live_ops_verbs();
+  void register_trace_verbs();
+  void require_breakpoints() const;
+
+  Cell& cell_;
+  Hooks hooks_;
+  std::mutex tasks_mutex_;
+  std::queue<std::function<void()>> tasks_;
+  std::atomic<bool> tasks_pending_{false};  ///< set by a control thread with the doorbell, cleared by run_tasks
+};
+
+}  // namespace cellnet::runtime::detail

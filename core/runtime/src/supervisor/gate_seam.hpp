@@ -1,0 +1,58 @@
+#pragma once
+// How a supervisor that runs one controller's part of a split cell reaches the other controllers: the one
+// interface the split part implements, so the supervisor never depends on the split (only the other way round).
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cellnet/engine/engine.hpp"
+#include "cellnet/ipc/layout.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/net.hpp"
+#include "cellnet/runtime/cell_config.hpp"
+
+namespace cellnet::runtime::detail {
+
+/// This controller's end of the gate messages between the controllers of a split cell.
+/// @note The engine thread only.
+class GateSeam {
+ public:
+  virtual ~GateSeam() = default;
+  /// Applies every waiting update from the other controllers to `engine`; returns how many.
+  virtual std::size_t apply(engine::Engine& engine) = 0;
+  /// Sends the owned gates whose value changed (all of them the first time).
+  virtual void publish(const engine::Engine& engine) = 0;
+  /// Sends a hosted device's signal `name` (`DEVICE.NAME`) to the controllers that read it; false when none does.
+  virtual bool forward_device_signal(const std::string& name, bool value) = 0;
+  /// True when an update waits to be applied.
+  [[nodiscard]] virtual bool pending() const = 0;
+  /// True when updates wait to be sent (the transport was full).
+  [[nodiscard]] virtual bool backlogged() const = 0;
+  /// Gate messages sent and received so far.
+  [[nodiscard]] virtual std::uint64_t sent() const = 0;
+  [[nodiscard]] virtual std::uint64_t received() const = 0;
+  /// This controller's name.
+  [[nodiscard]] virtual const std::string& label() const = 0;
+};
+
+/// What running one controller's part of a split cell changes for its supervisor.
+struct PartRole {
+  std::string controller;
+  std::string cell;  ///< the whole cell's name (the world's, the shared variables' segment)
+  const net::Net* net = nullptr;  ///< this controller's part of the net
+  std::shared_ptr<const net::CompiledNet> whole;  ///< the undecomposed net: shared variables and their handovers
+  /// Every device of the whole cell, in its order: a device's index here is its id for the shared variables.
+  std::vector<DeviceConfig> cell_devices;
+  ipc::CellVariables* variables = nullptr;  ///< the cell's shared variables (in the launcher's segment)
+  pid_t launcher = 0;                       ///< the split launcher, this process's parent
+  /// Connects the gates once the part's net is compiled; nullptr (with the reason written to `err`) on failure.
+  std::function<std::unique_ptr<GateSeam>(const net::CompiledNet& net, std::ostream& err)> connect;
+};
+
+}  // namespace cellnet::runtime::detail

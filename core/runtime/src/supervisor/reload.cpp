@@ -1,0 +1,88 @@
+// A reload: prepared (loaded, checked, analysed) on the control thread, swapped in on the engine thread.
+#include "supervisor/reload.hpp"
+
+#include <cassert>
+
+#include "cellnet/base/hash.hpp"
+#include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/net/load.hpp"
+
+namespace cellnet::runtime::detail {
+namespace {
+
+using nlohmann::json;
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += (out.empty() ? "" : "\n") + l;
+  return out;
+}
+
+}  // namespace
+
+PreparedReload prepare_reload(const json& args, const std::string& cell, const std::vector<std::string>& devices) {
+  if (!args.contains("path") || !args["path"].is_string() || (args.contains("text") && !args["text"].is_string())) {
+    throw ipc::ControlError("malformed_request", R"(expected {"path": NET, "text": TEXT, "force": BOOL})");
+  }
+  const std::string path = args["path"];
+  const bool force = args.value("force", false);
+  net::LoadResult loaded = args.contains("text") ? net::load_net_text(args["text"].get<std::string>(), path) : net::load_net(path);
+  if (!loaded.ok()) {
+    std::string text = loaded.diagnostics.to_string();
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    throw ipc::ControlError("refused", "the new net is invalid; the old net keeps running:\n" + text);
+  }
+  PreparedReload out;
+  out.net = compile(*loaded.net);
+  if (auto missing = unknown_devices(*out.net, cell, devices); !missing.empty()) {
+    throw ipc::ControlError("refused", join(missing));
+  }
+  out.identity = NetIdentity{out.net->name, path, net::content_hash(*loaded.net), 0};
+  out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES);
+  if (!out.analysis.refusals.empty()) {
+    if (!force) {
+      throw ipc::ControlError("refused", path + ": " + join(out.analysis.refusals) +
+                                             "\n(reload with --force to swap it in anyway)");
+    }
+    out.warnings = out.analysis.refusals;
+  }
+  return out;
+}
+
+json swap_net(Cell& cell, const PreparedReload& prepared) {
+  auto refusals = reload_refusals(*cell.engine, *prepared.net);
+  for (auto& r : cell.variables->refusals(*prepared.net, cell.config.devices, cell.config.cell)) refusals.push_back(std::move(r));
+  if (!refusals.empty()) {
+    std::string text;
+    for (const auto& r : refusals) text += (text.empty() ? "" : "\n") + prepared.identity.file + ": " + r;
+    throw ipc::ControlError("refused", text + "\n(the old net keeps running)");
+  }
+  // Commands in flight keep their ids; they now belong to the new net's place of the same name.
+  auto next = std::make_unique<engine::Engine>(prepared.net, *cell.engine);
+  const NetIdentity old = cell.identity;
+  // The old net's last changes go to its journal, in its own terms, before the new net's journal begins.
+  cell.journal.write_changes(*cell.engine, cell.alarms);
+  cell.router->rebind(*next);
+  cell.engine = std::move(next);
+  cell.net = prepared.net;
+  cell.identity = prepared.identity;
+  cell.identity.generation = old.generation + 1;
+  std::string error;
+  const bool defined = cell.variables->define(*cell.net, error);  // refused above when they could not be
+  assert(defined);
+  (void)defined;
+  cell.journal.restart(cell.net, *cell.engine, cell.clock);
+  const NetIdentity& now = cell.identity;
+  cell.trace->write(TraceKind::RELOAD, static_cast<std::uint32_t>(now.generation),
+                    {old.hash, now.hash, cell.net->place_count(), cell.net->transition_count()});
+  cell.log.line() << "RELOAD generation " << now.generation << ": net " << old.name << " (" << base::to_hex(old.hash)
+                  << ") -> " << now.name << " (" << base::to_hex(now.hash) << ") from " << now.file << "\n";
+  return json{{"generation", now.generation},
+              {"old", {{"name", old.name}, {"hash", base::to_hex(old.hash)}}},
+              {"new", {{"name", now.name}, {"hash", base::to_hex(now.hash)}, {"file", now.file}}},
+              {"states", prepared.analysis.states},
+              {"partial", prepared.analysis.partial},
+              {"warnings", prepared.warnings}};
+}
+
+}  // namespace cellnet::runtime::detail

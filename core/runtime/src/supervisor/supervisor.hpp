@@ -1,0 +1,63 @@
+#pragma once
+// The supervisor of one cell (or of one controller's part of a split cell): its loop, read -> update -> write.
+
+#include <chrono>
+#include <cstdint>
+#include <ostream>
+#include <span>
+
+#include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/run_options.hpp"
+#include "supervisor/cell_assembly.hpp"
+#include "supervisor/control_verbs.hpp"
+#include "supervisor/gate_seam.hpp"
+
+namespace cellnet::runtime::detail {
+
+/// Runs a cell: assembles it, starts its devices, then loops until it stops: read (the devices' rings, the
+/// control verbs, the clock, the other controllers' gates into the engine), update (the engine fires), write
+/// (journal, trace and send what the engine's outbox holds; publish the gates).
+/// @note One thread, the engine thread, runs it; the control server's thread only posts verbs to it.
+class Supervisor {
+ public:
+  /// `part`: when set, this supervisor runs one controller's part of a split cell (`config` is the part's).
+  Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err,
+             const PartRole* part = nullptr);
+  ~Supervisor();
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
+  /// Runs the cell to its end; returns its exit code (0, 1 refused, 3 failed or an unhandled alarm).
+  int run();
+
+ private:
+  bool start();
+  void finish_resume();
+  void raise_autostart();
+  int loop();
+  void read();
+  void write_outbox();
+  void write(std::span<const engine::EngineEvent> events, std::size_t i);
+  void on_alarm(const engine::AlarmEvent& e);
+  void make_room();
+  void check_peers();
+  void emergency_stop(const std::string& by);
+  void stop_all_motion();
+  [[nodiscard]] bool quiet() const;
+  [[nodiscard]] bool work_waiting();
+  void wait_for_work();
+  void print_summary(int exit_code) const;
+
+  Cell cell_;
+  ControlVerbs verbs_;
+  std::int64_t autostart_signal_ = -1;  ///< `start` while the autostart's pulse is up
+  bool lower_autostart_ = false;
+  std::chrono::steady_clock::time_point next_peer_check_{};
+  bool peer_check_due_ = false;  ///< an attach request is waiting: check peers without waiting for the period
+  /// The command end the write phase is at: its place and what was said about it (for the alarm it raises).
+  struct Ending {
+    std::int64_t place = -1;
+    std::string message;
+  } ending_;
+};
+
+}  // namespace cellnet::runtime::detail
