@@ -10,6 +10,7 @@ cellnet_add_core_library(runtime
     src/run_options.cpp
     src/supervisor/supervisor.cpp
     src/supervisor/cell_assembly.cpp
+    src/supervisor/cell_log.cpp
     src/supervisor/command_router.cpp
     src/supervisor/control_verbs.cpp
     src/supervisor/device_fleet.cpp
@@ -27,7 +28,7 @@ cellnet_add_core_library(runtime
     src/split/part.cpp
     src/split/split_launcher.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
-  PRIVATE cellnet::ipc cellnet::plugin_host cellnet_sim_world yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE cellnet::ipc cellnet::plugin_host cellnet_sim_world yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 
 # LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The provider is
 # compiled into the runtime, so it is never unloaded while a session refers to it.

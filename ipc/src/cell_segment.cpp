@@ -124,15 +124,16 @@ Result<CellSegment> CellSegment::create(const SegmentOptions& options) {
   return Error{ErrorCode::SYSTEM, "cannot make segment '" + options.name + "': it keeps changing under us"};
 }
 
-std::optional<Result<CellSegment>> CellSegment::make_fresh(const SegmentOptions& options, SegmentOrigin origin,
-                                                           const std::string& note) {
+std::optional<Result<CellSegment>> CellSegment::make_fresh(const SegmentOptions& options,
+                                                           SegmentOrigin origin, const std::string& note) {
   try {
     auto mapping = std::make_unique<Mapping>();
     mapping->object = bip::shared_memory_object(bip::create_only, options.name.c_str(), bip::read_write,
                                                 bip::permissions(static_cast<int>(options.mode)));
     const int fd = mapping->object.get_mapping_handle().handle;
     if (!take_lock(fd, creator_lock_byte)) {
-      return Error{ErrorCode::SYSTEM, detail::errno_text("segment '" + options.name + "': liveness lock", errno)};
+      return Error{ErrorCode::SYSTEM,
+                   detail::errno_text("segment '" + options.name + "': liveness lock", errno)};
     }
     mapping->object.truncate(static_cast<bip::offset_t>(sizeof(SegmentLayout)));
     mapping->region = bip::mapped_region(mapping->object, bip::read_write);
@@ -145,6 +146,7 @@ std::optional<Result<CellSegment>> CellSegment::make_fresh(const SegmentOptions&
     header.creator_pid.store(getpid(), std::memory_order_relaxed);
     header.generation.store(1, std::memory_order_relaxed);
     header.supervisor_beat_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    layout->trace.reset(options.trace_events);
     options.cell.copy(header.cell_name, std::min(options.cell.size(), sizeof header.cell_name - 1));
     for (EndpointChannel& channel : layout->endpoints) {
       channel.record.generation.store(1, std::memory_order_relaxed);
@@ -166,12 +168,12 @@ namespace {
 
 /// Takes a stale segment over for a resumed supervisor: rings reset under a new generation, variables kept;
 /// returns that generation.
-std::uint64_t take_over(SegmentLayout& layout, int fd) noexcept {
+std::uint64_t take_over(SegmentLayout& layout, int fd, std::uint64_t trace_events) noexcept {
   SegmentHeader& header = layout.header;
   header.creator_pid.store(getpid(), std::memory_order_relaxed);
   header.supervisor_beat_ns.store(monotonic_ns(), std::memory_order_relaxed);
   const std::uint64_t generation = header.generation.fetch_add(1, std::memory_order_acq_rel) + 1;
-  layout.trace.reset();
+  layout.trace.reset(trace_events);
   layout.engine_doorbell.sleeping.store(0, std::memory_order_relaxed);
   for (std::size_t i = 0; i < max_endpoints; ++i) {
     EndpointChannel& channel = layout.endpoints[i];
@@ -198,8 +200,8 @@ std::uint64_t take_over(SegmentLayout& layout, int fd) noexcept {
 
 }  // namespace
 
-std::optional<Result<CellSegment>> CellSegment::take_over_stale(const SegmentOptions& options, SegmentOrigin& origin,
-                                                                std::string& note) {
+std::optional<Result<CellSegment>> CellSegment::take_over_stale(const SegmentOptions& options,
+                                                                SegmentOrigin& origin, std::string& note) {
   auto existing = open_existing(options.name, bip::read_write);
   if (!existing.ok()) {
     if (existing.error().code == ErrorCode::NO_SUCH_CELL) {
@@ -233,14 +235,15 @@ std::optional<Result<CellSegment>> CellSegment::take_over_stale(const SegmentOpt
       return Error{ErrorCode::ALREADY_RUNNING,
                    "cell segment '" + options.name + "' was taken over by another supervisor just now"};
     }
-    const std::uint64_t generation = take_over(*layout, fd);
+    const std::uint64_t generation = take_over(*layout, fd, options.trace_events);
     CellSegment segment(std::move(mapping), options.name, true);
     segment.origin_ = SegmentOrigin::RESUMED;
     segment.origin_note_ = "took over segment '" + options.name + "' of dead supervisor pid " +
                            std::to_string(recorded_pid) + " under generation " + std::to_string(generation);
     return segment;
   }
-  note = "removed stale segment '" + options.name + "' of dead supervisor pid " + std::to_string(recorded_pid);
+  note =
+      "removed stale segment '" + options.name + "' of dead supervisor pid " + std::to_string(recorded_pid);
   if (options.resume) {
     note += problem.empty() ? (complete ? "" : " (it was never completely made, cannot resume)")
                             : " (cannot resume: " + problem + ")";

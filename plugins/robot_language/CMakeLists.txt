@@ -10,4 +10,4 @@ add_library(cellnet_robot_language STATIC
 add_library(cellnet::robot_language ALIAS cellnet_robot_language)
 target_include_directories(cellnet_robot_language PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # base for the did-you-mean hint of the net files, so both speak alike.
-target_link_libraries(cellnet_robot_language PUBLIC Eigen3::Eigen PRIVATE cellnet::base cellnet_warnings)
+target_link_libraries(cellnet_robot_language PUBLIC Eigen3::Eigen cellnet::base PRIVATE cellnet_warnings)

@@ -83,6 +83,31 @@ TEST(TraceRing, ReaderStartingNowSeesOnlyNewEvents) {
   EXPECT_EQ(event.values[0], 1U);
 }
 
+TEST(TraceRing, ARingResetToFewerSlotsKeepsOnlyThatManyEvents) {
+  auto ring = std::make_unique<TraceRing<256>>();
+  ring->reset(64);
+  EXPECT_EQ(ring->capacity(), 64U);
+  for (std::uint64_t n = 0; n < 1000; ++n) {
+    ring->write(event_number(n));
+  }
+  TraceReader<256> sut(*ring, TraceReader<256>::Start::BEGINNING);
+  TraceEvent event;
+  std::uint64_t expected = 1000 - 64;
+  while (sut.try_read(event) == TraceReadStatus::OK) {
+    ASSERT_EQ(event.values[0], expected++);
+  }
+  EXPECT_EQ(sut.read(), 64U);
+  EXPECT_EQ(sut.lost(), 1000U - 64U);
+}
+
+TEST(TraceRing, ACapacityThatIsNoPowerOfTwoOrTooLargeKeepsTheMost) {
+  auto ring = std::make_unique<TraceRing<256>>();
+  ring->reset(100);
+  EXPECT_EQ(ring->capacity(), 256U);
+  ring->reset(512);
+  EXPECT_EQ(ring->capacity(), 256U);
+}
+
 // A read-only reader in another process, slower than the writer: read + lost = written, and every event it
 // reads is whole (never torn) and in order.
 TEST(TraceRing, ReadOnlyReaderInAnotherProcessCountsLostEventsExactly) {

@@ -1,7 +1,7 @@
 // Cell configurations: every field, paths relative to the file, --set overrides, and precise errors.
-#include "cellnet/runtime/cell_config.hpp"
-
 #include <gtest/gtest.h>
+
+#include "cellnet/runtime/cell_config.hpp"
 
 namespace cellnet::runtime {
 namespace {
@@ -42,18 +42,40 @@ TEST(CellConfig, JournalSyncIsEveryRecordUnlessBatched) {
   auto every = parse_cell_config(CELL, "c.yaml");
   ASSERT_TRUE(every.ok()) << every.diagnostics.to_string();
   EXPECT_TRUE(every.config->journal_sync.every);
-  auto batch = parse_cell_config(std::string(CELL) + "journal_sync: {batch_records: 10, batch_ms: 20}\n", "c.yaml");
+  auto batch =
+      parse_cell_config(std::string(CELL) + "journal_sync: {batch_records: 10, batch_ms: 20}\n", "c.yaml");
   ASSERT_TRUE(batch.ok()) << batch.diagnostics.to_string();
   EXPECT_FALSE(batch.config->journal_sync.every);
   EXPECT_EQ(batch.config->journal_sync.batch_records, 10U);
   EXPECT_DOUBLE_EQ(batch.config->journal_sync.batch_ms, 20);
   auto wrong = parse_cell_config(std::string(CELL) + "journal_sync: sometimes\n", "c.yaml");
   EXPECT_EQ(wrong.diagnostics.to_string(),
-            "c.yaml:12:15: unknown journal_sync 'sometimes' (expected every, batch, or {batch_records: N, batch_ms: M})\n");
+            "c.yaml:12:15: unknown journal_sync 'sometimes' (expected every, batch, or {batch_records: N, "
+            "batch_ms: M})\n");
+}
+
+TEST(CellConfig, TraceRingKeeps4096EventsUnlessTheCellSaysAPowerOfTwoUpTo65536) {
+  auto plain = parse_cell_config(CELL, "c.yaml");
+  ASSERT_TRUE(plain.ok()) << plain.diagnostics.to_string();
+  EXPECT_EQ(plain.config->trace_ring_events, 4096U);
+  auto larger = parse_cell_config(std::string(CELL) + "trace: {ring_events: 16384}\n", "c.yaml");
+  ASSERT_TRUE(larger.ok()) << larger.diagnostics.to_string();
+  EXPECT_EQ(larger.config->trace_ring_events, 16384U);
+  for (const char* wrong : {"1000", "32", "131072", "many"}) {
+    auto refused = parse_cell_config(std::string(CELL) + "trace: {ring_events: " + wrong + "}\n", "c.yaml");
+    EXPECT_NE(refused.diagnostics.to_string().find("c.yaml:12:22: `trace.ring_events`"), std::string::npos)
+        << wrong << ": " << refused.diagnostics.to_string();
+  }
+  auto misspelt = parse_cell_config(std::string(CELL) + "trace: {ring: 1024}\n", "c.yaml");
+  EXPECT_NE(misspelt.diagnostics.to_string().find("c.yaml:12:"), std::string::npos)
+      << misspelt.diagnostics.to_string();
+  EXPECT_NE(misspelt.diagnostics.to_string().find("ring"), std::string::npos)
+      << misspelt.diagnostics.to_string();
 }
 
 TEST(CellConfig, SetOverridesAValueByDottedPath) {
-  auto sut = parse_cell_config(CELL, "c.yaml", {"world.parts=5", "devices.vision.mode=process", "limits.heartbeat_s=1"});
+  auto sut = parse_cell_config(CELL, "c.yaml",
+                               {"world.parts=5", "devices.vision.mode=process", "limits.heartbeat_s=1"});
   ASSERT_TRUE(sut.ok()) << sut.diagnostics.to_string();
   EXPECT_EQ(sut.config->world.at("parts"), "5");
   EXPECT_EQ(sut.config->devices[0].mode, DeviceMode::PROCESS);
@@ -68,12 +90,14 @@ TEST(CellConfig, SetCanAddAKeyThatTheFileLacks) {
 
 TEST(CellConfig, MalformedSetIsRefused) {
   auto sut = parse_cell_config(CELL, "c.yaml", {"parts"});
-  EXPECT_EQ(sut.diagnostics.to_string(), "command line: --set 'parts': expected KEY=VALUE, e.g. world.parts=5\n");
+  EXPECT_EQ(sut.diagnostics.to_string(),
+            "command line: --set 'parts': expected KEY=VALUE, e.g. world.parts=5\n");
 }
 
 TEST(CellConfig, SetNamingAMissingDeviceIsRefused) {
   auto sut = parse_cell_config(CELL, "c.yaml", {"devices.lidar.mode=process"});
-  EXPECT_EQ(sut.diagnostics.to_string(), "command line: --set devices.lidar.mode: no entry 'lidar' in the list\n");
+  EXPECT_EQ(sut.diagnostics.to_string(),
+            "command line: --set devices.lidar.mode: no entry 'lidar' in the list\n");
 }
 
 TEST(CellConfig, OverriddenValueIsValidatedLikeTheFile) {
@@ -91,9 +115,10 @@ TEST(CellConfig, MissingCellAndNetAreReported) {
 }
 
 TEST(CellConfig, UnknownKeyAndBadValuesHaveTheirPositions) {
-  auto sut = parse_cell_config("cell: c\nnet: n.yaml\nautostrat: true\nlimits: {heartbeat_s: -1}\n"
-                               "devices:\n  - {name: a}\n  - {name: a, backend: hardware}\n",
-                               "c.yaml");
+  auto sut = parse_cell_config(
+      "cell: c\nnet: n.yaml\nautostrat: true\nlimits: {heartbeat_s: -1}\n"
+      "devices:\n  - {name: a}\n  - {name: a, backend: hardware}\n",
+      "c.yaml");
   EXPECT_EQ(sut.diagnostics.to_string(),
             "c.yaml:3:1: unknown key 'autostrat' in cell configuration (did you mean 'autostart'?)\n"
             "c.yaml:7:5: duplicate device name 'a'\n"

@@ -4,8 +4,8 @@
 #include <memory>
 #include <sstream>
 
-#include "net_text.hpp"
 #include "cellnet/plugin/device_abi.h"
+#include "net_text.hpp"
 #include "supervisor/command_router.hpp"
 
 namespace cellnet::runtime::detail {
@@ -29,10 +29,17 @@ class CommandRouterTest : public ::testing::Test {
  protected:
   CommandRouterTest()
       : engine(net),
-        log(out, clock),
+        log(out, clock, LogLevel::INFO),
         sut(engine, {{"arm", arm.get()}, {"gripper", gripper.get()}}, log, trace) {}
 
-  net::PlaceId place(const std::string& id) const { return static_cast<net::PlaceId>(engine.net().find_place(id)); }
+  /// What the router logged so far.
+  std::string logged() const {
+    log.wait_written();
+    return out.str();
+  }
+  net::PlaceId place(const std::string& id) const {
+    return static_cast<net::PlaceId>(engine.net().find_place(id));
+  }
   bool signal(const std::string& name) const {
     return engine.signal(static_cast<net::SignalId>(engine.net().find_signal(name)));
   }
@@ -52,7 +59,8 @@ class CommandRouterTest : public ::testing::Test {
   /// The next message on a device's ring.
   std::optional<ipc::Message> next_to(ipc::EndpointChannel& device) {
     ipc::Message message;
-    if (ipc::receive(device.to_device, *frame, decoder, message) != ipc::ReceiveStatus::OK) return std::nullopt;
+    if (ipc::receive(device.to_device, *frame, decoder, message) != ipc::ReceiveStatus::OK)
+      return std::nullopt;
     return message;
   }
   /// The statuses the engine took since the last call.
@@ -67,7 +75,9 @@ class CommandRouterTest : public ::testing::Test {
   /// An engine that goes on from this one's state, as a resumed cell's does, with its router.
   std::unique_ptr<CommandRouter> resumed(engine::Engine& restored) {
     restored.restore(engine.state());
-    auto router = std::make_unique<CommandRouter>(restored, std::vector<CommandRouter::Device>{{"arm", arm.get()}, {"gripper", gripper.get()}}, log, trace);
+    auto router = std::make_unique<CommandRouter>(
+        restored, std::vector<CommandRouter::Device>{{"arm", arm.get()}, {"gripper", gripper.get()}}, log,
+        trace);
     router->restore_commands();
     return router;
   }
@@ -103,9 +113,12 @@ TEST_F(CommandRouterTest, EachCommandReachesItsDeviceByNameWithTheEnginesSeq) {
 TEST_F(CommandRouterTest, StatusEndsItsCommandOnceAndALateOrUnknownOneIsIgnored) {
   run();
   const std::uint64_t seq = engine.running_command(place("move"));
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0.0F, {}}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0.0F, {}}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{999, ipc::StatusKind::FAILED, 0.0F, "no such command"}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0.0F, {}}),
+            ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{seq, ipc::StatusKind::DONE, 0.0F, {}}),
+            ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Status{999, ipc::StatusKind::FAILED, 0.0F, "no such command"}),
+            ipc::PushStatus::OK);
   EXPECT_TRUE(sut.drain());
   const auto taken = statuses();
   ASSERT_EQ(taken.size(), 1U) << "the repeated and the unknown status end nothing";
@@ -118,8 +131,10 @@ TEST_F(CommandRouterTest, StatusEndsItsCommandOnceAndALateOrUnknownOneIsIgnored)
 }
 
 TEST_F(CommandRouterTest, DeviceSignalReachesTheEngineByItsDeviceName) {
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{ipc::SignalKind::NUMBER, 1.0, "lost"}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{ipc::SignalKind::NUMBER, 1.0, "unknown"}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{ipc::SignalKind::NUMBER, 1.0, "lost"}),
+            ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine, ipc::Signal{ipc::SignalKind::NUMBER, 1.0, "unknown"}),
+            ipc::PushStatus::OK);
   EXPECT_TRUE(sut.drain());
   EXPECT_TRUE(signal("arm.lost"));
   EXPECT_EQ(sut.unknown_signals(), 1U);
@@ -154,8 +169,12 @@ TEST_F(CommandRouterTest, RestoredCommandIsSentAgainOnlyWhenItsDeviceNeverReceiv
   const auto ask = next_to(*arm);
   ASSERT_TRUE(ask && std::holds_alternative<ipc::AskLastCommand>(*ask));
   // The arm never got its command; the gripper finished its own meanwhile.
-  ASSERT_EQ(ipc::send(arm->to_engine, ipc::LastCommand{move_seq - 1, static_cast<std::uint8_t>(CELLNET_COMMAND_DONE), false}), ipc::PushStatus::OK);
-  ASSERT_EQ(ipc::send(gripper->to_engine, ipc::LastCommand{grasp_seq, static_cast<std::uint8_t>(CELLNET_COMMAND_DONE), false}), ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(arm->to_engine,
+                      ipc::LastCommand{move_seq - 1, static_cast<std::uint8_t>(CELLNET_COMMAND_DONE), false}),
+            ipc::PushStatus::OK);
+  ASSERT_EQ(ipc::send(gripper->to_engine,
+                      ipc::LastCommand{grasp_seq, static_cast<std::uint8_t>(CELLNET_COMMAND_DONE), false}),
+            ipc::PushStatus::OK);
   EXPECT_TRUE(router->drain());
   EXPECT_TRUE(router->all_answered());
   const auto again = next_to(*arm);
@@ -163,7 +182,7 @@ TEST_F(CommandRouterTest, RestoredCommandIsSentAgainOnlyWhenItsDeviceNeverReceiv
   EXPECT_EQ(std::get<ipc::Command>(*again).command_id, move_seq) << "the same command, not a new one";
   EXPECT_EQ(restored.running_command(place("move")), move_seq);
   EXPECT_EQ(restored.running_command(place("grasp")), 0U) << "done meanwhile";
-  EXPECT_NE(out.str().find("never received command"), std::string::npos) << out.str();
+  EXPECT_NE(logged().find("never received command"), std::string::npos) << logged();
 }
 
 TEST_F(CommandRouterTest, RestoredCommandWhoseDeviceNeverAnswersFails) {
@@ -173,7 +192,7 @@ TEST_F(CommandRouterTest, RestoredCommandWhoseDeviceNeverAnswersFails) {
   router->fail_unanswered();
   EXPECT_EQ(restored.running_command(place("move")), 0U);
   EXPECT_TRUE(restored.signal(static_cast<net::SignalId>(restored.net().find_signal("failed:move"))));
-  EXPECT_NE(out.str().find("did not say what became of command"), std::string::npos) << out.str();
+  EXPECT_NE(logged().find("did not say what became of command"), std::string::npos) << logged();
 }
 
 TEST_F(CommandRouterTest, CommandToADeviceThatDrainsNothingFailsAndIsCounted) {

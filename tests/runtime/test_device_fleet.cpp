@@ -1,6 +1,5 @@
 // The device fleet alone: a private segment, real child processes and a device attached from a test thread.
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 
 #include <atomic>
@@ -33,14 +32,20 @@ class DeviceFleetTest : public ::testing::Test {
     segment = std::make_unique<ipc::CellSegment>(std::move(created.value()));
   }
 
+  /// What the fleet logged so far.
+  std::string logged() const {
+    log.wait_written();
+    return out.str();
+  }
+
   std::unique_ptr<DeviceFleet> fleet(DeviceMode mode, const std::string& program,
                                      std::chrono::milliseconds heartbeat = std::chrono::milliseconds(1000)) {
     std::vector<DeviceSlot> slots(1);
     slots[0].name = "arm";
     slots[0].mode = mode;
     slots[0].plugin = "libarm.so";
-    return std::make_unique<DeviceFleet>(*segment, std::move(slots), program, cell, heartbeat, false, log, err, trace,
-                                         "cell.yaml");
+    return std::make_unique<DeviceFleet>(*segment, std::move(slots), program, cell, heartbeat, false, log,
+                                         err, trace, "cell.yaml");
   }
 
   std::string cell = test::unique_cell("fleet");
@@ -48,7 +53,7 @@ class DeviceFleetTest : public ::testing::Test {
   std::ostringstream out;
   std::ostringstream err;
   CellClock clock{1.0};
-  CellLog log{out, clock};
+  CellLog log{out, clock, LogLevel::INFO};
   CellTrace trace{nullptr, "cell"};
 };
 
@@ -76,8 +81,9 @@ TEST(ChildProcess, ProgramThatCannotStartIsRefusedWithTheReason) {
 TEST_F(DeviceFleetTest, ProcessThatExitsBeforeAttachingStopsTheStartWithItsStatus) {
   auto sut = fleet(DeviceMode::PROCESS, script("device", "exit 3"));
   EXPECT_FALSE(sut->start([](ipc::EndpointId) {}, [] {}));
-  EXPECT_NE(err.str().find("device 'arm': its process exited before attaching (status 3)"), std::string::npos) << err.str();
-  EXPECT_NE(out.str().find("device arm started as process"), std::string::npos) << out.str();
+  EXPECT_NE(err.str().find("device 'arm': its process exited before attaching (status 3)"), std::string::npos)
+      << err.str();
+  EXPECT_NE(logged().find("device arm started as process"), std::string::npos) << logged();
 }
 
 TEST_F(DeviceFleetTest, DeviceThatStopsBeatingIsLostAndCounted) {
@@ -109,7 +115,7 @@ TEST_F(DeviceFleetTest, DeviceThatStopsBeatingIsLostAndCounted) {
   ASSERT_EQ(events.size(), 1U);
   EXPECT_EQ(events[0].kind, ipc::PeerEventKind::LOST);
   EXPECT_EQ(sut->lost(), 1U);
-  EXPECT_NE(out.str().find("device arm lost"), std::string::npos) << out.str();
+  EXPECT_NE(logged().find("device arm lost"), std::string::npos) << logged();
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <csignal>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -29,13 +28,16 @@ inline std::string read_all(const std::filesystem::path& path) {
   return buffer.str();
 }
 
-/// Runs `build/bin/cellnet ARGS` (ARGS already shell-quoted as needed) in `dir`.
-inline CommandResult run_cellnet(const std::string& args, const std::filesystem::path& dir) {
+/// Runs `build/bin/cellnet ARGS` (ARGS already shell-quoted as needed) in `dir`, with `env` (`NAME=VALUE
+/// ...`) added to its environment.
+inline CommandResult run_cellnet(const std::string& args, const std::filesystem::path& dir,
+                                 const std::string& env = {}) {
   const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
   const auto out = dir / "stdout.txt";
   const auto err = dir / "stderr.txt";
-  const std::string command = "cd '" + dir.string() + "' && '" + binary + "' " + args + " >'" + out.string() +
-                              "' 2>'" + err.string() + "' </dev/null";
+  const std::string command = "cd '" + dir.string() + "' && " + (env.empty() ? "" : "env " + env + " ") +
+                              "'" + binary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() +
+                              "' </dev/null";
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "background_cellnet.hpp"
+#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -31,11 +33,13 @@ std::string loop_net(int fuel, const std::string& gate = "", const std::string& 
 /// The firings of one round of the loop, in order.
 const char* const ROUND[] = {"go", "half", "back"};
 
-std::string cell_name(const std::string& what) { return "t" + std::to_string(getpid()) + "-" + what; }
+std::string cell_name(const std::string& what) {
+  return "t" + std::to_string(getpid()) + "-" + what;
+}
 
 /// Writes net.yaml and cell.yaml for the loop; returns the cell name.
-std::string write_loop_cell(const std::filesystem::path& dir, const std::string& what, int fuel, bool autostart,
-                            bool allow_breakpoints = false, const std::string& gate = "",
+std::string write_loop_cell(const std::filesystem::path& dir, const std::string& what, int fuel,
+                            bool autostart, bool allow_breakpoints = false, const std::string& gate = "",
                             const std::string& interval = "0.0") {
   write_file(dir, "net.yaml", loop_net(fuel, gate, interval));
   const std::string cell = cell_name(what);
@@ -43,8 +47,8 @@ std::string write_loop_cell(const std::filesystem::path& dir, const std::string&
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n  - {name: timer, plugin: timer}\n  - {name: timer2, plugin: timer}\n"
                  "limits: {step_period_s: 0.001, heartbeat_s: 2.0}\nautostart: " +
-                 (autostart ? "true" : "false") + "\nallow_breakpoints: " + (allow_breakpoints ? "true" : "false") +
-                 "\n");
+                 (autostart ? "true" : "false") +
+                 "\nallow_breakpoints: " + (allow_breakpoints ? "true" : "false") + "\n");
   return cell;
 }
 
@@ -68,7 +72,8 @@ std::vector<std::string> fired(const std::vector<json>& events) {
 
 /// Waits until `cellnet status CELL` answers (devices attached, engine loop running).
 bool cell_up(const std::string& cell, const std::filesystem::path& dir) {
-  return eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; }, std::chrono::seconds(60));
+  return eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; },
+                    std::chrono::seconds(60));
 }
 
 std::uint64_t firings_of(const std::string& cell, const std::filesystem::path& dir) {
@@ -77,11 +82,12 @@ std::uint64_t firings_of(const std::string& cell, const std::filesystem::path& d
   return json::parse(r.out)["firings"].get<std::uint64_t>();
 }
 
-/// Waits until the cell has fired `firings` times, then stops it in order (SIGTERM); its exit code, or -2 when
-/// the firings never came.
+/// Waits until the cell has fired `firings` times, then stops it in order (SIGTERM); its exit code, or -2
+/// when the firings never came.
 int finish_cell(BackgroundCellnet& run, const std::string& cell, const std::filesystem::path& dir,
                 std::uint64_t firings) {
-  const bool reached = eventually([&] { return firings_of(cell, dir) >= firings; }, std::chrono::seconds(120));
+  const bool reached =
+      eventually([&] { return firings_of(cell, dir) >= firings; }, std::chrono::seconds(120));
   run.signal(SIGTERM);
   const int rc = run.wait();
   return reached ? rc : -2;
@@ -94,6 +100,19 @@ TEST(CliTrace, NoSuchCellExitsFive) {
   EXPECT_NE(r.err.find("no running cell"), std::string::npos) << r.err;
 }
 
+TEST(CliTrace, TheTraceRingKeepsAsManyEventsAsTheCellFileSays) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_loop_cell(dir, "ring", 3, false);
+  write_file(dir, "cell.yaml", read_all(dir / "cell.yaml") + "trace: {ring_events: 64}\n");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; })) << run.err();
+  auto segment = ipc::CellSegment::attach(ipc::segment_name(cell), ipc::SegmentAccess::READ_ONLY);
+  ASSERT_TRUE(segment.ok()) << segment.error().message;
+  EXPECT_EQ(segment.value().layout().trace.capacity(), 64U);
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.err();
+}
+
 TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
   const auto dir = scratch_dir();
   const std::string cell = write_loop_cell(dir, "sees", 20, false, false, "start");
@@ -103,7 +122,8 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
   BackgroundCellnet text({"trace", cell}, dir, "text");
   BackgroundCellnet by_device({"trace", cell, "--device", "timer2"}, dir, "device");
   for (auto* t : {&tracer, &text, &by_device}) {
-    ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; })) << t->err();
+    ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; }))
+        << t->err();
   }
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   ASSERT_EQ(finish_cell(run, cell, dir, 60), 0) << run.out() << run.err();
@@ -140,10 +160,10 @@ TEST(CliTrace, TracerSeesEveryFiringCommandAndStatusOfARunningCell) {
   EXPECT_EQ(by_device.out().find("fire "), std::string::npos) << by_device.out();
 }
 
-/// A scripted arm whose first GRASP fails with `reason`; the net has no failed:grasp branch (an unhandled alarm).
-/// `params` go to the arm too.
-std::string write_failing_cell(const std::filesystem::path& dir, const std::string& what, const std::string& reason,
-                               bool autostart, const std::string& params = "") {
+/// A scripted arm whose first GRASP fails with `reason`; the net has no failed:grasp branch (an unhandled
+/// alarm). `params` go to the arm too.
+std::string write_failing_cell(const std::filesystem::path& dir, const std::string& what,
+                               const std::string& reason, bool autostart, const std::string& params = "") {
   write_file(dir, "net.yaml", R"(net: failing
 places:
   - {id: idle, tokens: 1}
@@ -158,30 +178,37 @@ transitions:
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n  - {name: arm, plugin: scripted, params: {duration: 0.05, fail.GRASP: 1, "
-                 "fail_reason.GRASP: '" + reason + "'" + params + "}}\nautostart: " + (autostart ? "true" : "false") + "\n");
+                 "fail_reason.GRASP: '" +
+                 reason + "'" + params + "}}\nautostart: " + (autostart ? "true" : "false") + "\n");
   return cell;
 }
 
 TEST(CliTrace, AFailedCommandsReasonIsInTheTraceAndInTheStatusAlarm) {
   const auto dir = scratch_dir();
-  const std::string reason = "gripper jammed: no part between the jaws after 3 tries, at station A (\xC3\xA9tage 2)";
+  const std::string reason =
+      "gripper jammed: no part between the jaws after 3 tries, at station A (\xC3\xA9tage 2)";
   const std::string cell = write_failing_cell(dir, "reason", reason, false);
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
-  ASSERT_TRUE(eventually([&] { return tracer.err().find("trace: following") != std::string::npos; })) << tracer.err();
+  ASSERT_TRUE(eventually([&] { return tracer.err().find("trace: following") != std::string::npos; }))
+      << tracer.err();
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   json status;
   ASSERT_TRUE(eventually([&] {
     const auto r = run_cellnet("status " + cell + " --json", dir);
     if (r.exit_code == 0) status = json::parse(r.out);
     return r.exit_code == 0 && !status["alarms"].empty();
-  })) << run.out() << run.err();
-  EXPECT_EQ(status["alarms"], json::array({{{"name", "failed:grasp"}, {"message", reason}}})) << status.dump();
-  EXPECT_EQ(status["counters"], json({{"signals_dropped", 0}, {"samples_dropped", 0}, {"malformed_frames", 0},
-                                      {"refused_messages", 0}}))
+  })) << run.out()
+      << run.err();
+  EXPECT_EQ(status["alarms"], json::array({{{"name", "failed:grasp"}, {"message", reason}}}))
       << status.dump();
-  EXPECT_EQ(status["devices"][0]["counters"], status["counters"]) << "one device: its counters are the cell's";
+  const json device_counters{
+      {"signals_dropped", 0}, {"samples_dropped", 0}, {"malformed_frames", 0}, {"refused_messages", 0}};
+  json cell_counters = device_counters;
+  cell_counters["log_lines_dropped"] = 0;
+  EXPECT_EQ(status["counters"], cell_counters) << status.dump();
+  EXPECT_EQ(status["devices"][0]["counters"], device_counters) << "one device: its counters are the cell's";
   run.signal(SIGTERM);
   ASSERT_EQ(run.wait(), 0) << run.out() << run.err();
   ASSERT_EQ(tracer.wait(), 0) << tracer.err();
@@ -193,7 +220,8 @@ TEST(CliTrace, AFailedCommandsReasonIsInTheTraceAndInTheStatusAlarm) {
   EXPECT_EQ(statuses[0]["status"], "failed");
   EXPECT_EQ(statuses[0]["place"], "grasp");
   EXPECT_EQ(statuses[0]["message"], reason) << tracer.out();
-  EXPECT_NE(run.out().find("ALARM failed:grasp (place grasp, reason: " + reason + ")"), std::string::npos) << run.out();
+  EXPECT_NE(run.out().find("ALARM failed:grasp (place grasp, reason: " + reason + ")"), std::string::npos)
+      << run.out();
 }
 
 TEST(CliRunCounters, ASignalTooLongForTheWireIsCountedInStatusAndWarnedOfInTheLog) {
@@ -210,8 +238,9 @@ TEST(CliRunCounters, ASignalTooLongForTheWireIsCountedInStatusAndWarnedOfInTheLo
   })) << status.dump();
   EXPECT_EQ(status["devices"][0]["counters"]["signals_dropped"], 1) << status.dump();
   EXPECT_EQ(status["counters"]["refused_messages"], 0) << status.dump();
-  ASSERT_TRUE(eventually([&] { return run.out().find("warning: device arm: 1 signals") != std::string::npos; }))
-      << run.out();
+  ASSERT_TRUE(eventually([&] {
+    return run.out().find("warning: device arm: 1 signals") != std::string::npos;
+  })) << run.out();
   run.signal(SIGTERM);
   EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
 }
@@ -221,7 +250,8 @@ TEST(CliTrace, TheSummaryNamesTheReasonOfAnUnhandledFailure) {
   write_failing_cell(dir, "summary", "gripper jammed", true);
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
-  EXPECT_NE(r.out.find("summary: unhandled alarm: failed:grasp (reason: gripper jammed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("summary: unhandled alarm: failed:grasp (reason: gripper jammed)"), std::string::npos)
+      << r.out;
 }
 
 TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
@@ -253,11 +283,15 @@ TEST(CliTrace, TracersAttachingAndLeavingUnderLoadDoNotChangeTheCell) {
       std::vector<std::string> args = {"trace", cell};
       if (i == 1) args.push_back("--json");
       if (i == 2) args.insert(args.end(), {"--place", "work"});
-      group.push_back(std::make_unique<BackgroundCellnet>(args, dir, "churn" + std::to_string(churned * 3 + i)));
+      group.push_back(
+          std::make_unique<BackgroundCellnet>(args, dir, "churn" + std::to_string(churned * 3 + i)));
     }
     for (auto& t : group) {
       // Interrupted once it follows the cell (or has found it gone), not while the program is still starting.
-      eventually([&] { return t->err().find("trace: following") != std::string::npos || t->wait(std::chrono::milliseconds(1)) >= 0; });
+      eventually([&] {
+        return t->err().find("trace: following") != std::string::npos ||
+               t->wait(std::chrono::milliseconds(1)) >= 0;
+      });
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (auto& t : group) {
@@ -320,11 +354,14 @@ TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
   ASSERT_TRUE(eventually([&] { return firings_of(cell, dir) > before + 3000; }, std::chrono::seconds(120)));
   tracer.signal(SIGCONT);
   // The cell goes on firing until the tracer, having asked for the marking anew, shows one again.
-  ASSERT_TRUE(eventually([&] {
-    const std::string out = tracer.out();
-    const auto lost_at = out.find("\"type\":\"lost\"");
-    return lost_at != std::string::npos && out.find("\"type\":\"marking\"", lost_at) != std::string::npos;
-  }, std::chrono::seconds(60))) << tracer.err();
+  ASSERT_TRUE(eventually(
+      [&] {
+        const std::string out = tracer.out();
+        const auto lost_at = out.find("\"type\":\"lost\"");
+        return lost_at != std::string::npos && out.find("\"type\":\"marking\"", lost_at) != std::string::npos;
+      },
+      std::chrono::seconds(60)))
+      << tracer.err();
   run.signal(SIGTERM);
   ASSERT_EQ(run.wait(), 0) << run.err();
   ASSERT_EQ(tracer.wait(), 0) << tracer.err();
@@ -348,7 +385,7 @@ TEST(CliTrace, AStalledTracerReportsHowManyEventsItLost) {
     }
     if (!e.contains("n")) continue;
     const auto n = e["n"].get<std::int64_t>();
-    if (e["type"] == "marking") continue;  // shares its firing's number
+    if (e["type"] == "marking") continue;       // shares its firing's number
     if (previous_n < 0 && pending_loss == 0) {  // the first event read: where the tracer started
       previous_n = n;
       continue;
@@ -371,8 +408,9 @@ TEST(CliReplay, ARecordReplaysTheSameAgainstItsNetAndDiffersAtTheRightFiringAgai
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet recorder({"trace", cell, "--record", "run.rec", "--chrome", "run.json"}, dir, "recorder");
-  ASSERT_TRUE(eventually([&] { return read_all(dir / "run.rec").find("\"type\":\"device\"") != std::string::npos; }))
-      << recorder.err();
+  ASSERT_TRUE(eventually([&] {
+    return read_all(dir / "run.rec").find("\"type\":\"device\"") != std::string::npos;
+  })) << recorder.err();
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   ASSERT_EQ(finish_cell(run, cell, dir, 30), 0) << run.err();
   ASSERT_EQ(recorder.wait(), 0) << recorder.err();
@@ -392,7 +430,8 @@ TEST(CliReplay, ARecordReplaysTheSameAgainstItsNetAndDiffersAtTheRightFiringAgai
   const auto changed = run_cellnet("replay run.rec --net changed.yaml", dir);
   EXPECT_EQ(changed.exit_code, 4) << changed.out << changed.err;
   EXPECT_NE(changed.out.find("differs at firing 13"), std::string::npos) << changed.out;
-  EXPECT_NE(changed.out.find(">> 13       go                           (none)"), std::string::npos) << changed.out;
+  EXPECT_NE(changed.out.find(">> 13       go                           (none)"), std::string::npos)
+      << changed.out;
   const auto as_json = run_cellnet("replay run.rec --net changed.yaml --json", dir);
   EXPECT_EQ(as_json.exit_code, 4);
   const auto j = json::parse(as_json.out);
@@ -437,7 +476,8 @@ TEST(CliTrace, TracerFollowsAReloadAndShowsForcesAndSamples) {
   BackgroundCellnet tracer({"trace", cell, "--json", "--record", "run.rec"}, dir, "tracer");
   BackgroundCellnet text({"trace", cell}, dir, "text");
   for (auto* t : {&tracer, &text}) {
-    ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; })) << t->err();
+    ASSERT_TRUE(eventually([&] { return t->err().find("trace: following") != std::string::npos; }))
+        << t->err();
   }
   // The new net lists its places and transitions in another order and renames two transitions: every id
   // the trace carries after the reload means something else than before. (It runs out of fuel, a dead
@@ -474,11 +514,14 @@ transitions:
   EXPECT_EQ(reloads[0]["transitions"], 3);
   EXPECT_EQ(reloads[0]["old_hash"].get<std::string>().size(), 16U);
   EXPECT_NE(reloads[0]["old_hash"], reloads[0]["new_hash"]);
-  EXPECT_NE(tracer.err().find("trace: following net loop2 (generation 1)"), std::string::npos) << tracer.err();
-  // Every firing is named by the net that made it, and the marking the tracer follows is carried over by name.
+  EXPECT_NE(tracer.err().find("trace: following net loop2 (generation 1)"), std::string::npos)
+      << tracer.err();
+  // Every firing is named by the net that made it, and the marking the tracer follows is carried over by
+  // name.
   const auto names = fired(events);
   ASSERT_EQ(names.size(), 15U) << tracer.out();
-  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(names[i], (std::vector<std::string>{"begin", "midway", "back"}[i % 3]));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    EXPECT_EQ(names[i], (std::vector<std::string>{"begin", "midway", "back"}[i % 3]));
   json last_marking;
   for (const auto& e : events) {
     if (e["type"] == "marking") last_marking = e["marked"];
@@ -519,11 +562,13 @@ TEST(CliTrace, BreakpointHoldsTheEngineUntilContinuedByEnterOrByAnotherClient) {
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_up(cell, dir)) << run.err();
   BackgroundCellnet tracer({"trace", cell, "--json", "--break", "back"}, dir, "tracer", true);
-  ASSERT_TRUE(eventually([&] { return tracer.err().find("breakpoint at back") != std::string::npos; })) << tracer.err();
+  ASSERT_TRUE(eventually([&] { return tracer.err().find("breakpoint at back") != std::string::npos; }))
+      << tracer.err();
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
   auto held_count = [&] {
     std::size_t n = 0;
-    for (std::size_t at = 0; (at = tracer.out().find("\"state\":\"held\"", at)) != std::string::npos; ++at) ++n;
+    for (std::size_t at = 0; (at = tracer.out().find("\"state\":\"held\"", at)) != std::string::npos; ++at)
+      ++n;
     return n;
   };
   ASSERT_TRUE(eventually([&] { return held_count() == 1; })) << tracer.out();

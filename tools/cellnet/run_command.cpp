@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -14,8 +15,12 @@
 namespace cellnet::cli {
 namespace {
 
-extern "C" void on_stop_signal(int) { runtime::stop_requests().stop.store(true); }
-extern "C" void on_estop_signal(int) { runtime::stop_requests().estop.store(true); }
+extern "C" void on_stop_signal(int) {
+  runtime::stop_requests().stop.store(true);
+}
+extern "C" void on_estop_signal(int) {
+  runtime::stop_requests().estop.store(true);
+}
 
 /// Where the plugins of this build or installation are: beside the binary's ../lib.
 std::vector<std::string> default_plugin_dirs() {
@@ -33,26 +38,48 @@ class RunCommand final : public Command {
     sub->add_option("CELL", config_, "cell configuration (configs/*.yaml)")->required();
     sub->add_flag("--until-idle", options_.until_idle,
                   "exit 0 once the net is quiescent and no device is busy (3 on an unhandled alarm)");
-    sub->add_flag("--resume", options_.resume,
-                  "go on after a crash from the cell's journal: its last marking, the stale segment, the device "
-                  "processes that outlived the supervisor");
-    sub->add_flag("--resume-intact", options_.resume_intact,
-                  "with --resume: when the journal is damaged, resume from its last intact record (the firings "
-                  "after it are lost; see README)")
+    sub->add_flag(
+        "--resume", options_.resume,
+        "go on after a crash from the cell's journal: its last marking, the stale segment, the device "
+        "processes that outlived the supervisor");
+    sub->add_flag(
+           "--resume-intact", options_.resume_intact,
+           "with --resume: when the journal is damaged, resume from its last intact record (the firings "
+           "after it are lost; see README)")
         ->needs("--resume");
-    sub->add_option("--set", overrides_, "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5)");
-    sub->add_option("--split-by", split_by_,
-                    "run one supervisor process per controller of the net (the `controller` tags of its places), "
-                    "their shared transitions carried out as gate messages; each is cell CELL.CONTROLLER for "
-                    "`cellnet status`")
+    sub->add_option("--set", overrides_,
+                    "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5)");
+    sub->add_option(
+           "--split-by", split_by_,
+           "run one supervisor process per controller of the net (the `controller` tags of its places), "
+           "their shared transitions carried out as gate messages; each is cell CELL.CONTROLLER for "
+           "`cellnet status`")
         ->check(CLI::IsMember({"controller"}));
     sub->add_option("--part", options_.part,
                     "internal (--split-by starts these): run only this controller's part of the split cell");
-    sub->add_flag("--log-commands", options_.log_commands, "log every command as it is sent: seq, device, command, place");
+    sub->add_flag("--log-commands", options_.log_commands,
+                  "log every command as it is sent: seq, device, command, place");
+    sub->add_option("--log-level", log_level_,
+                    "lowest level of the log lines shown: trace (each firing), debug (each command), info "
+                    "(default), warn, error; the summary always shows. Default from CELLNET_LOG_LEVEL")
+        ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
     return sub;
   }
 
   int run() override {
+    if (log_level_.empty()) {
+      if (const char* env = std::getenv("CELLNET_LOG_LEVEL"); env != nullptr && *env != '\0')
+        log_level_ = env;
+    }
+    if (!log_level_.empty()) {
+      const auto level = runtime::parse_log_level(log_level_);
+      if (!level) {
+        std::cerr << "CELLNET_LOG_LEVEL: '" << log_level_
+                  << "' is not a log level (trace, debug, info, warn, error)\n";
+        return USAGE;
+      }
+      options_.log_level = *level;
+    }
     auto loaded = runtime::load_cell_config(config_, overrides_);
     if (!loaded.ok()) {
       std::cerr << loaded.diagnostics.to_string();
@@ -68,14 +95,15 @@ class RunCommand final : public Command {
     sigaction(SIGTERM, &action, nullptr);
     action.sa_handler = on_estop_signal;
     sigaction(SIGUSR1, &action, nullptr);
-    // The log is what an operator tails (and what is left after a crash): each line goes out as it is written,
-    // also when stdout is a file. std::cout writes through stdio, so stdio's line buffering applies.
+    // The log is what an operator tails (and what is left after a crash): each line goes out as it is
+    // written, also when stdout is a file. std::cout writes through stdio, so stdio's line buffering applies.
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     if (!split_by_.empty() && options_.part.empty()) {
       // Each controller's supervisor reads the same files with the same overrides.
       std::vector<std::string> part_args{"run", config_};
       for (const auto& o : overrides_) part_args.insert(part_args.end(), {"--set", o});
       if (options_.log_commands) part_args.emplace_back("--log-commands");
+      part_args.insert(part_args.end(), {"--log-level", runtime::to_string(options_.log_level)});
       return runtime::run_split_cell(config, options_, part_args, std::cout, std::cerr);
     }
     return runtime::run_cell(config, options_, std::cout, std::cerr);
@@ -85,11 +113,14 @@ class RunCommand final : public Command {
   std::string config_;
   std::vector<std::string> overrides_;
   std::string split_by_;
+  std::string log_level_;
   runtime::RunOptions options_;
 };
 
 }  // namespace
 
-std::unique_ptr<Command> make_run_command() { return std::make_unique<RunCommand>(); }
+std::unique_ptr<Command> make_run_command() {
+  return std::make_unique<RunCommand>();
+}
 
 }  // namespace cellnet::cli

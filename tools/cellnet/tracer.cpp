@@ -17,9 +17,9 @@
 #include "cell_client.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
-#include "cellnet/runtime/trace_events.hpp"
 #include "cellnet/ipc/endpoint.hpp"
 #include "cellnet/ipc/names.hpp"
+#include "cellnet/runtime/trace_events.hpp"
 #include "chrome_trace.hpp"
 #include "cli.hpp"
 #include "trace_decoder.hpp"
@@ -32,7 +32,9 @@ using nlohmann::json;
 
 std::atomic<bool> g_interrupted{false};
 
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+extern "C" void on_interrupt(int) {
+  g_interrupted.store(true);
+}
 
 constexpr auto IDLE_SLEEP = std::chrono::microseconds(500);
 constexpr auto LIVENESS_PERIOD = std::chrono::milliseconds(20);
@@ -41,7 +43,8 @@ constexpr auto NET_ANSWER_LIMIT = std::chrono::seconds(15);
 /// One tracing session: the mapping, the reader, the outputs.
 class Tracer {
  public:
-  Tracer(const TraceOptions& options, std::ostream& out, std::ostream& err) : options_(options), out_(out), err_(err) {}
+  Tracer(const TraceOptions& options, std::ostream& out, std::ostream& err)
+      : options_(options), out_(out), err_(err) {}
 
   int run() {
     if (int rc = connect(); rc != OK) return rc;
@@ -74,7 +77,8 @@ class Tracer {
     try {
       tables_ = NetTables::from_json(answer);
     } catch (const json::exception& error) {
-      err_ << "cellnet trace: cell '" << options_.cell << "' sent net tables this build cannot read: " << error.what() << "\n";
+      err_ << "cellnet trace: cell '" << options_.cell
+           << "' sent net tables this build cannot read: " << error.what() << "\n";
       return RUNTIME_FAULT;
     }
     auto segment = ipc::CellSegment::attach(ipc::segment_name(options_.cell), ipc::SegmentAccess::READ_ONLY);
@@ -84,11 +88,12 @@ class Tracer {
       return code == ipc::ErrorCode::NO_SUCH_CELL || code == ipc::ErrorCode::STALE ? NO_CELL : RUNTIME_FAULT;
     }
     segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
-    // The answer's marking belongs to ring position `written` (taken on the engine thread, the ring's writer).
-    // While the ring still holds the cell's first event, start there from the initial marking: the whole run.
+    // The answer's marking belongs to ring position `written` (taken on the engine thread, the ring's
+    // writer). While the ring still holds the cell's first event, start there from the initial marking: the
+    // whole run.
     const std::uint64_t written = answer.at("trace").at("written").get<std::uint64_t>();
     std::vector<std::uint32_t> marking;
-    if (written <= ipc::trace_ring_capacity) {
+    if (written <= answer.at("trace").at("capacity").get<std::uint64_t>()) {
       start_ = 0;
       marking = tables_.initial;
     } else {
@@ -98,8 +103,8 @@ class Tracer {
     decoder_.emplace(tables_, std::move(marking));
     reader_.emplace(segment_->layout().trace, start_);
     if (answer.contains("held") && answer["held"].is_string()) held_ = answer["held"].get<std::string>();
-    err_ << "trace: following cell " << options_.cell << " (net " << answer.at("net").value("name", "") << ") from event "
-         << start_ << (start_ == 0 ? ", its start" : ", now") << "\n";
+    err_ << "trace: following cell " << options_.cell << " (net " << answer.at("net").value("name", "")
+         << ") from event " << start_ << (start_ == 0 ? ", its start" : ", now") << "\n";
     return OK;
   }
 
@@ -164,9 +169,11 @@ class Tracer {
 
   /// A device names a sample the first time it sends it: the cell knows the name by now.
   void learn_sample_name(const ipc::TraceEvent& event) {
-    if (event.kind != static_cast<std::uint32_t>(runtime::TraceKind::SAMPLE) || event.subject < tables_.samples.size()) return;
-    // The cell names a sample before it writes its first event, so one question per id is enough; an id it does
-    // not name (an older cell) is not asked about again at every event.
+    if (event.kind != static_cast<std::uint32_t>(runtime::TraceKind::SAMPLE) ||
+        event.subject < tables_.samples.size())
+      return;
+    // The cell names a sample before it writes its first event, so one question per id is enough; an id it
+    // does not name (an older cell) is not asked about again at every event.
     if (!asked_samples_.insert(event.subject).second) return;
     json answer;
     if (ask_cell_quietly("net", json::object(), answer)) tables_.update_samples(answer);
@@ -184,16 +191,19 @@ class Tracer {
       return;
     }
     if (next.generation != reload.value("generation", std::uint64_t{0})) {
-      err_ << "trace: the cell reloaded again (now generation " << next.generation << ") before the tracer read reload "
-           << reload.value("generation", std::uint64_t{0}) << "; events in between are named by the newer net\n";
+      err_ << "trace: the cell reloaded again (now generation " << next.generation
+           << ") before the tracer read reload " << reload.value("generation", std::uint64_t{0})
+           << "; events in between are named by the newer net\n";
     }
     // What `cellnet replay` needs to swap the same net in: its file and its signals.
-    reload["net"] = {{"name", answer.at("net").value("name", "")}, {"file", answer.at("net").value("file", "")}};
+    reload["net"] = {{"name", answer.at("net").value("name", "")},
+                     {"file", answer.at("net").value("file", "")}};
     reload["signals"] = answer.at("signals");
     NetTables previous = std::move(tables_);
     tables_ = std::move(next);
     decoder_->follow_reload(previous);
-    err_ << "trace: following net " << answer.at("net").value("name", "") << " (generation " << tables_.generation << ")\n";
+    err_ << "trace: following net " << answer.at("net").value("name", "") << " (generation "
+         << tables_.generation << ")\n";
   }
 
   void handle(const ipc::TraceEvent& event, std::uint64_t n) {
@@ -231,7 +241,8 @@ class Tracer {
     if (options_.json) {
       out_ << line.dump() << "\n";
     } else {
-      out_ << "LOST " << count << " events: the tracer fell behind the cell (" << reported_lost_ << " lost in all)\n";
+      out_ << "LOST " << count << " events: the tracer fell behind the cell (" << reported_lost_
+           << " lost in all)\n";
     }
   }
 
@@ -289,14 +300,16 @@ class Tracer {
   void finish(const std::string& reason) {
     disarm_breakpoints();
     if (chrome_) chrome_->finish(last_ns_);
-    const json end = {{"type", "end"}, {"reason", reason}, {"events", reader_->read()}, {"lost", reader_->lost()}};
+    const json end = {
+        {"type", "end"}, {"reason", reason}, {"events", reader_->read()}, {"lost", reader_->lost()}};
     if (record_.is_open()) {
       record_ << end.dump() << "\n";
       record_.flush();
     }
     if (options_.json) out_ << end.dump() << "\n";
     out_.flush();
-    err_ << "trace: " << reason << "; " << reader_->read() << " events read, " << reader_->lost() << " lost\n";
+    err_ << "trace: " << reason << "; " << reader_->read() << " events read, " << reader_->lost()
+         << " lost\n";
   }
 
   const TraceOptions& options_;

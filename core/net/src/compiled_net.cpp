@@ -6,15 +6,12 @@
 
 namespace cellnet::net {
 
-bool BitSet::any() const {
-  return std::any_of(words_.begin(), words_.end(), [](std::uint64_t w) { return w != 0; });
-}
-
 bool CompiledNet::is_condition_event() const {
   if (std::any_of(capacity.begin(), capacity.end(), [](std::uint32_t c) { return c != 1; })) return false;
   for (const auto* arcs : {&inputs, &outputs, &reads}) {
     for (const auto& list : *arcs) {
-      if (std::any_of(list.begin(), list.end(), [](const WeightedPlace& a) { return a.weight != 1; })) return false;
+      if (std::any_of(list.begin(), list.end(), [](const WeightedPlace& a) { return a.weight != 1; }))
+        return false;
     }
   }
   return true;
@@ -32,11 +29,16 @@ void add_unique(std::vector<TransitionId>& list, TransitionId t) {
 }
 }  // namespace
 
-std::int64_t CompiledNet::find_place(const std::string& id) const { return index_of(place_ids, id); }
-std::int64_t CompiledNet::find_transition(const std::string& id) const { return index_of(transition_ids, id); }
+std::int64_t CompiledNet::find_place(const std::string& id) const {
+  return index_of(place_ids, id);
+}
+std::int64_t CompiledNet::find_transition(const std::string& id) const {
+  return index_of(transition_ids, id);
+}
 bool CompiledNet::is_action_alarm(SignalId signal) const {
   const std::string& alarm = signals[signal].name;
-  return std::any_of(actions.begin(), actions.end(), [&](const ActionBinding& a) { return a.alarm == alarm; });
+  return std::any_of(actions.begin(), actions.end(),
+                     [&](const ActionBinding& a) { return a.alarm == alarm; });
 }
 
 bool CompiledNet::is_alarm(SignalId signal) const {
@@ -63,7 +65,9 @@ std::int64_t CompiledNet::find_variable(const std::string& wanted) const {
   return found;
 }
 
-std::shared_ptr<const CompiledNet> compile(const Net& net) { return compile(net, net.semantics); }
+std::shared_ptr<const CompiledNet> compile(const Net& net) {
+  return compile(net, net.semantics);
+}
 
 std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) {
   auto out = std::make_shared<CompiledNet>();
@@ -90,7 +94,8 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
       c.place_action.push_back(static_cast<std::int32_t>(c.actions.size()));
       c.actions.push_back(*p.action);
       // The default alarm uses the qualified place id, so it is named only once the net is flat.
-      if (c.actions.back().timeout_s && c.actions.back().alarm.empty()) c.actions.back().alarm = "timeout:" + p.id;
+      if (c.actions.back().timeout_s && c.actions.back().alarm.empty())
+        c.actions.back().alarm = "timeout:" + p.id;
       c.action_place.push_back(static_cast<PlaceId>(c.place_ids.size() - 1));
     } else {
       c.place_action.push_back(-1);
@@ -193,7 +198,8 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
     if (c.variables[vi].mutex_place < 0) continue;
     const auto mutex = static_cast<PlaceId>(c.variables[vi].mutex_place);
     auto has = [mutex](const std::vector<WeightedPlace>& arcs) {
-      return std::any_of(arcs.begin(), arcs.end(), [mutex](const WeightedPlace& a) { return a.place == mutex; });
+      return std::any_of(arcs.begin(), arcs.end(),
+                         [mutex](const WeightedPlace& a) { return a.place == mutex; });
     };
     for (TransitionId t = 0; t < nt; ++t) {
       if (has(c.outputs[t])) c.handovers[t].insert(c.handovers[t].begin(), VariableHandover{vi, -1});

@@ -1,10 +1,11 @@
 // Position data: taught positions read from a file, resolved through the frames they are relative to.
+#include "cellnet/robot_language/position_data.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include "cellnet/robot_language/position_data.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "line_scanner.hpp"
 
@@ -38,7 +39,9 @@ std::vector<double> pose_numbers(const Eigen::Isometry3d& transform) {
   return {p.x(), p.y(), p.z(), roll / DEG, pitch / DEG, yaw / DEG};
 }
 
-void PositionTable::set(const std::string& name, const Eigen::Isometry3d& in_base) { in_base_[name] = in_base; }
+void PositionTable::set(const std::string& name, const Eigen::Isometry3d& in_base) {
+  in_base_[name] = in_base;
+}
 
 void PositionTable::teach(TaughtPosition position) {
   const std::string name = position.name;
@@ -46,7 +49,9 @@ void PositionTable::teach(TaughtPosition position) {
   taught_[name] = std::move(position);
 }
 
-bool PositionTable::has(const std::string& name) const { return in_base_.count(name) || taught_.count(name); }
+bool PositionTable::has(const std::string& name) const {
+  return in_base_.count(name) || taught_.count(name);
+}
 
 std::vector<std::string> PositionTable::names() const {
   std::set<std::string> all;
@@ -138,7 +143,7 @@ PositionParse parse_positions(const std::string& text, const std::string& file) 
     const auto words = detail::split_words(detail::strip_comment(raw));
     if (words.empty()) continue;
     auto problem = [&](int column, const std::string& message) {
-      result.problems.push_back({file, line, column, message});
+      result.problems.push_back({{file, line, column}, message});
     };
     if (!detail::is_name(words[0].text)) {
       problem(words[0].column, "expected a position name, got '" + words[0].text + "'");
@@ -186,10 +191,11 @@ PositionParse parse_positions(const std::string& text, const std::string& file) 
     const int at = result.table.taught().at(name).line;
     std::string error;
     if (!result.table.has(frame.text)) {
-      result.problems.push_back({file, at, frame.column, "no frame '" + frame.text + "' in this file" +
-                                                             base::did_you_mean(frame.text, result.table.names())});
+      result.problems.push_back({{file, at, frame.column},
+                                 "no frame '" + frame.text + "' in this file" +
+                                     base::did_you_mean(frame.text, result.table.names())});
     } else if (!result.table.resolve(name, error)) {
-      result.problems.push_back({file, at, frame.column, error});
+      result.problems.push_back({{file, at, frame.column}, error});
     }
   }
   return result;
@@ -199,7 +205,7 @@ PositionParse load_positions(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     PositionParse result;
-    result.problems.push_back({path, 0, 0, "cannot read the position data"});
+    result.problems.push_back({{path, 0, 0}, "cannot read the position data"});
     return result;
   }
   std::ostringstream buffer;
@@ -215,7 +221,7 @@ std::vector<Problem> check_positions(const Program& program, const PositionTable
   for (const auto& s : program.statements) {
     for (const Term* term : referenced_positions(s)) {
       if (known.count(term->name)) continue;
-      problems.push_back({program.file, s.line, term->column,
+      problems.push_back({{program.file, s.line, term->column},
                           "no position '" + term->name + "' in the position data" +
                               base::did_you_mean(term->name, {known.begin(), known.end()})});
     }

@@ -2,8 +2,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "cellnet/robot_language/program.hpp"
 #include "cellnet/base/suggest.hpp"
+#include "cellnet/robot_language/program.hpp"
 #include "line_scanner.hpp"
 
 namespace cellnet::robot {
@@ -11,13 +11,15 @@ namespace cellnet::robot {
 using detail::Word;
 
 const std::vector<std::string>& keywords() {
-  static const std::vector<std::string> words = {"MOVE",    "MOVES", "MOVEC", "APPRO", "APPROS", "DEPART",
-                                                 "DEPARTS", "OPEN",  "CLOSE", "GRASP", "RELEASE", "FRAME",
+  static const std::vector<std::string> words = {"MOVE",    "MOVES", "MOVEC",    "APPRO", "APPROS",  "DEPART",
+                                                 "DEPARTS", "OPEN",  "CLOSE",    "GRASP", "RELEASE", "FRAME",
                                                  "SPEED",   "DELAY", "CONTINUE", "STOP"};
   return words;
 }
 
-const std::string& keyword(Op op) { return keywords().at(static_cast<std::size_t>(op)); }
+const std::string& keyword(Op op) {
+  return keywords().at(static_cast<std::size_t>(op));
+}
 
 namespace {
 
@@ -73,7 +75,7 @@ class LineParser {
 
  private:
   bool fail(int column, const std::string& message) {
-    problems_.push_back({file_, line_, column, message});
+    problems_.push_back({{file_, line_, column}, message});
     return false;
   }
 
@@ -86,8 +88,9 @@ class LineParser {
       return fail(column, detail::upper(head) + " needs " + std::to_string(least) + " argument" +
                               (least == 1 ? "" : "s") + ", got " + std::to_string(given));
     }
-    return fail(words_[most + 1].column, "unexpected '" + words_[most + 1].text + "' after " + detail::upper(head) +
-                                             " (it takes at most " + std::to_string(most) + ")");
+    return fail(words_[most + 1].column, "unexpected '" + words_[most + 1].text + "' after " +
+                                             detail::upper(head) + " (it takes at most " +
+                                             std::to_string(most) + ")");
   }
 
   bool position(std::size_t i, Statement& out) {
@@ -103,7 +106,8 @@ class LineParser {
   bool number(std::size_t i, Statement& out, const char* what, double low, double high) {
     const Word& w = words_[i];
     const auto v = detail::parse_number(w.text);
-    if (!v || *v < low || *v > high) return fail(w.column, std::string("expected ") + what + ", got '" + w.text + "'");
+    if (!v || *v < low || *v > high)
+      return fail(w.column, std::string("expected ") + what + ", got '" + w.text + "'");
     out.number = *v;
     return true;
   }
@@ -116,8 +120,8 @@ class LineParser {
     } else if (w == "CENTRE" || w == "CENTER") {
       out.orientation = ArcOrientation::CENTRE;
     } else {
-      return fail(words_[3].column, "MOVEC orientation must be FIXED or CENTRE, got '" + words_[3].text + "'" +
-                                        base::did_you_mean(w, {"FIXED", "CENTRE"}));
+      return fail(words_[3].column, "MOVEC orientation must be FIXED or CENTRE, got '" + words_[3].text +
+                                        "'" + base::did_you_mean(w, {"FIXED", "CENTRE"}));
     }
     return true;
   }
@@ -127,10 +131,13 @@ class LineParser {
     if (words_.size() < 2) return fail(words_[0].column + 5, "FRAME needs a name, '=' and a definition");
     const auto eq = text.find('=');
     const auto name_start = static_cast<std::size_t>(words_[1].column - 1);
-    const std::string name = text.substr(name_start, (eq == std::string::npos ? text.size() : eq) - name_start);
+    const std::string name =
+        text.substr(name_start, (eq == std::string::npos ? text.size() : eq) - name_start);
     const std::string trimmed = name.substr(0, name.find_last_not_of(" \t") + 1);
-    if (!detail::is_name(trimmed)) return fail(words_[1].column, "expected a frame name, got '" + trimmed + "'");
-    if (eq == std::string::npos) return fail(static_cast<int>(text.size()) + 1, "FRAME needs '=' after the name");
+    if (!detail::is_name(trimmed))
+      return fail(words_[1].column, "expected a frame name, got '" + trimmed + "'");
+    if (eq == std::string::npos)
+      return fail(static_cast<int>(text.size()) + 1, "FRAME needs '=' after the name");
     out.frame_name = trimmed;
     text_ = text;
     pos_ = eq + 1;
@@ -141,10 +148,12 @@ class LineParser {
       std::vector<std::string> args;
       std::vector<int> columns;
       if (!call_args(args, columns)) return false;
-      if (args.size() != 3) return fail(columns.front(), "FRAME(origin, on_x, in_xy) takes 3 positions, got " +
-                                                             std::to_string(args.size()));
+      if (args.size() != 3)
+        return fail(columns.front(),
+                    "FRAME(origin, on_x, in_xy) takes 3 positions, got " + std::to_string(args.size()));
       for (std::size_t i = 0; i < 3; ++i) {
-        if (!detail::is_name(args[i])) return fail(columns[i], "expected a position name, got '" + args[i] + "'");
+        if (!detail::is_name(args[i]))
+          return fail(columns[i], "expected a position name, got '" + args[i] + "'");
         out.frame.terms.push_back(Term{args[i], {}, false, columns[i]});
       }
       return at_end();
@@ -155,8 +164,9 @@ class LineParser {
       out.frame.terms.push_back(term);
       skip_space();
       if (pos_ >= text_.size()) return true;
-      if (text_[pos_] != '*') return fail(static_cast<int>(pos_) + 1, "expected '*' between frame terms, got '" +
-                                                                       std::string(1, text_[pos_]) + "'");
+      if (text_[pos_] != '*')
+        return fail(static_cast<int>(pos_) + 1,
+                    "expected '*' between frame terms, got '" + std::string(1, text_[pos_]) + "'");
       ++pos_;
       skip_space();
     }
@@ -168,8 +178,9 @@ class LineParser {
     std::vector<int> columns;
     if (peek_call("TRANS")) {
       if (!call_args(args, columns)) return false;
-      if (args.size() != 6) return fail(out.column, "TRANS(x, y, z, roll, pitch, yaw) takes 6 numbers, got " +
-                                                        std::to_string(args.size()));
+      if (args.size() != 6)
+        return fail(out.column,
+                    "TRANS(x, y, z, roll, pitch, yaw) takes 6 numbers, got " + std::to_string(args.size()));
       for (std::size_t i = 0; i < 6; ++i) {
         const auto v = detail::parse_number(args[i]);
         if (!v) return fail(columns[i], "expected a number, got '" + args[i] + "'");
@@ -179,15 +190,19 @@ class LineParser {
     }
     if (peek_call("INV")) {
       if (!call_args(args, columns)) return false;
-      if (args.size() != 1 || !detail::is_name(args[0])) return fail(out.column, "INV takes one position name");
+      if (args.size() != 1 || !detail::is_name(args[0]))
+        return fail(out.column, "INV takes one position name");
       out.name = args[0];
       out.inverse = true;
       return true;
     }
     const std::size_t start = pos_;
-    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_])) && text_[pos_] != '*') ++pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_])) &&
+           text_[pos_] != '*')
+      ++pos_;
     out.name = text_.substr(start, pos_ - start);
-    if (!detail::is_name(out.name)) return fail(out.column, "expected a position name, got '" + out.name + "'");
+    if (!detail::is_name(out.name))
+      return fail(out.column, "expected a position name, got '" + out.name + "'");
     return true;
   }
 
@@ -227,7 +242,8 @@ class LineParser {
 
   bool at_end() {
     skip_space();
-    if (pos_ < text_.size()) return fail(static_cast<int>(pos_) + 1, "unexpected '" + text_.substr(pos_) + "'");
+    if (pos_ < text_.size())
+      return fail(static_cast<int>(pos_) + 1, "unexpected '" + text_.substr(pos_) + "'");
     return true;
   }
 
@@ -248,7 +264,8 @@ std::string number_text(double v) {
 std::string term_text(const Term& term) {
   if (!term.literal.empty()) {
     std::string out = "TRANS(";
-    for (std::size_t i = 0; i < term.literal.size(); ++i) out += (i ? ", " : "") + number_text(term.literal[i]);
+    for (std::size_t i = 0; i < term.literal.size(); ++i)
+      out += (i ? ", " : "") + number_text(term.literal[i]);
     return out + ")";
   }
   return term.inverse ? "INV(" + term.name + ")" : term.name;
@@ -269,7 +286,8 @@ ProgramParse parse_program(const std::string& text, const std::string& file) {
     const std::string code = detail::strip_comment(raw);
     if (code.find_first_not_of(" \t") == std::string::npos) continue;
     Statement statement;
-    if (LineParser(file, line, result.problems).parse(code, statement)) program.statements.push_back(statement);
+    if (LineParser(file, line, result.problems).parse(code, statement))
+      program.statements.push_back(statement);
   }
   if (result.problems.empty()) result.program = std::move(program);
   return result;
@@ -279,7 +297,7 @@ ProgramParse load_program(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     ProgramParse result;
-    result.problems.push_back({path, 0, 0, "cannot read the sequence program"});
+    result.problems.push_back({{path, 0, 0}, "cannot read the sequence program"});
     return result;
   }
   std::ostringstream buffer;
@@ -305,9 +323,11 @@ std::string to_text(const Program& program) {
     if (s.op == Op::FRAME) {
       line += " " + s.frame_name + " = ";
       if (s.frame.kind == FrameExpr::Kind::THREE_POINTS) {
-        line += "FRAME(" + s.frame.terms[0].name + ", " + s.frame.terms[1].name + ", " + s.frame.terms[2].name + ")";
+        line += "FRAME(" + s.frame.terms[0].name + ", " + s.frame.terms[1].name + ", " +
+                s.frame.terms[2].name + ")";
       } else {
-        for (std::size_t i = 0; i < s.frame.terms.size(); ++i) line += (i ? " * " : "") + term_text(s.frame.terms[i]);
+        for (std::size_t i = 0; i < s.frame.terms.size(); ++i)
+          line += (i ? " * " : "") + term_text(s.frame.terms[i]);
       }
     }
     if (s.number) line += " " + number_text(*s.number);

@@ -1,11 +1,12 @@
 // Sequence program -> VAL II. One statement maps to one VAL II instruction where VAL II has one; the
 // mapping table is in plugins/robot_language/LANGUAGE.md.
+#include "cellnet/robot_language/val_translator.hpp"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <sstream>
 
 #include "cellnet/robot_language/position_data.hpp"
-#include "cellnet/robot_language/val_translator.hpp"
 
 namespace cellnet::robot {
 
@@ -82,7 +83,8 @@ ValTranslation to_val(const Program& program, const std::string& name) {
         break;
       case Op::RELEASE:
         line("; RELEASE" + (s.number ? " " + num(*s.number) : std::string()) +
-             " (move down until contact, then open): VAL II has no contact sensing; the hand opens where it is");
+             " (move down until contact, then open): VAL II has no contact sensing; the hand opens where it "
+             "is");
         line("OPENI");
         break;
       case Op::SPEED:
@@ -101,24 +103,26 @@ ValTranslation to_val(const Program& program, const std::string& name) {
         std::string rhs;
         if (s.frame.kind == FrameExpr::Kind::THREE_POINTS) {
           const auto& t = s.frame.terms;
-          rhs = "FRAME(" + val_name(t[0].name) + ", " + val_name(t[1].name) + ", " + val_name(t[2].name) + ", " +
-                val_name(t[0].name) + ")";
+          rhs = "FRAME(" + val_name(t[0].name) + ", " + val_name(t[1].name) + ", " + val_name(t[2].name) +
+                ", " + val_name(t[0].name) + ")";
         } else {
-          for (std::size_t i = 0; i < s.frame.terms.size(); ++i) rhs += (i ? ":" : "") + val_term(s.frame.terms[i]);
+          for (std::size_t i = 0; i < s.frame.terms.size(); ++i)
+            rhs += (i ? ":" : "") + val_term(s.frame.terms[i]);
         }
         line("SET " + val_name(s.frame_name) + " = " + rhs);
         break;
       }
       case Op::MOVEC:
-        out.problems.push_back({program.file, s.line, s.column,
-                                "MOVEC has no VAL II equivalent (VAL II moves only point to point or straight); "
-                                "split the arc into MOVES segments"});
+        out.problems.push_back(
+            {{program.file, s.line, s.column},
+             "MOVEC has no VAL II equivalent (VAL II moves only point to point or straight); "
+             "split the arc into MOVES segments"});
         break;
     }
   }
   out.text = ".PROGRAM " + val_name(name) + "()\n    ; translated by cellnet translate from " + program.file +
-             "\n    ; positions are taught on the controller under the same names ('_' becomes '.')\n" + body +
-             ".END\n";
+             "\n    ; positions are taught on the controller under the same names ('_' becomes '.')\n" +
+             body + ".END\n";
   return out;
 }
 

@@ -10,14 +10,16 @@
 #include <set>
 #include <sstream>
 
-#include "cellnet/net/gate.hpp"
 #include "cellnet/base/paths.hpp"
 #include "cellnet/base/yaml_marks.hpp"
+#include "cellnet/net/gate.hpp"
 
 namespace cellnet::runtime {
 namespace {
 
-base::SourceLocation loc(const std::string& file, const YAML::Node& n) { return base::yaml_location(file, n); }
+base::SourceLocation loc(const std::string& file, const YAML::Node& n) {
+  return base::yaml_location(file, n);
+}
 using base::check_keys;
 
 std::optional<double> to_number(const std::string& text) {
@@ -92,15 +94,17 @@ class ConfigParser {
       return c;
     }
     check_keys(file_, root, "cell configuration",
-               {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment", "autostart",
-                "breakpoints", "allow_breakpoints", "world"},
+               {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment",
+                "trace", "autostart", "breakpoints", "allow_breakpoints", "world"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
-      diag_.error(loc(file_, root), "`cell:` is missing: name the cell (it names the segment and control socket)");
+      diag_.error(loc(file_, root),
+                  "`cell:` is missing: name the cell (it names the segment and control socket)");
     } else if (!std::regex_match(c.cell, std::regex("[A-Za-z0-9_-]{1,48}"))) {
       // The name becomes the segment's and the control socket's file name.
-      diag_.error(loc(file_, root["cell"]), "cell name '" + c.cell + "' must be 1 to 48 letters, digits, '_' or '-'");
+      diag_.error(loc(file_, root["cell"]),
+                  "cell name '" + c.cell + "' must be 1 to 48 letters, digits, '_' or '-'");
     }
     if (auto n = root["net"]) {
       c.net = path(n, "`net`");
@@ -131,6 +135,7 @@ class ConfigParser {
         diag_.error(loc(file_, n), "`segment` must be a mapping, e.g. {mode: \"0660\"}");
       }
     }
+    if (auto n = root["trace"]) parse_trace(n, c);
     if (auto n = root["autostart"]) c.autostart = boolean(n, "`autostart`");
     if (auto n = root["breakpoints"]) c.allow_breakpoints = boolean(n, "`breakpoints`");
     // The name DESIGN.md and `cellnet trace --break` use; `breakpoints` stays accepted.
@@ -143,7 +148,8 @@ class ConfigParser {
           if (kv.second.IsScalar()) {
             c.world[kv.first.Scalar()] = kv.second.Scalar();
           } else {
-            diag_.error(loc(file_, kv.second), "world parameter '" + kv.first.Scalar() + "' must be a single value");
+            diag_.error(loc(file_, kv.second),
+                        "world parameter '" + kv.first.Scalar() + "' must be a single value");
           }
         }
         if (auto ts = n["time_scale"]) {
@@ -233,7 +239,8 @@ class ConfigParser {
               dev.params[kv.first.Scalar()] = kv.second.Scalar();
               dev.param_where[kv.first.Scalar()] = loc(file_, kv.first);
             } else {
-              diag_.error(loc(file_, kv.second), "parameter '" + kv.first.Scalar() + "' must be a single value");
+              diag_.error(loc(file_, kv.second),
+                          "parameter '" + kv.first.Scalar() + "' must be a single value");
             }
           }
         }
@@ -249,7 +256,8 @@ class ConfigParser {
       if (mode == "every" || mode == "batch") {
         policy.every = mode == "every";
       } else {
-        diag_.error(loc(file_, n), "unknown journal_sync '" + mode + "' (expected every, batch, or {batch_records: N, batch_ms: M})");
+        diag_.error(loc(file_, n), "unknown journal_sync '" + mode +
+                                       "' (expected every, batch, or {batch_records: N, batch_ms: M})");
       }
       return;
     }
@@ -273,6 +281,23 @@ class ConfigParser {
         diag_.error(loc(file_, v), "`journal_sync.batch_ms` must be more than 0 and at most 60000");
       } else if (x) {
         policy.batch_ms = *x;
+      }
+    }
+  }
+
+  void parse_trace(const YAML::Node& n, CellConfig& c) {
+    if (!n.IsMap()) {
+      diag_.error(loc(file_, n), "`trace` must be a mapping, e.g. {ring_events: 16384}");
+      return;
+    }
+    check_keys(file_, n, "`trace`", {"ring_events"}, diag_);
+    if (auto v = n["ring_events"]) {
+      const auto x = number(v, "`trace.ring_events`");
+      const auto events = x ? static_cast<std::uint64_t>(*x) : 0;
+      if (x && (*x < 64 || *x > 65536 || static_cast<double>(events) != *x || (events & (events - 1)) != 0)) {
+        diag_.error(loc(file_, v), "`trace.ring_events` must be a power of two from 64 to 65536");
+      } else if (x) {
+        c.trace_ring_events = events;
       }
     }
   }
@@ -306,12 +331,14 @@ CellConfigResult parse_cell_config(const std::string& text, const std::string& f
   try {
     YAML::Node root = YAML::Load(text);
     if (!root || root.IsNull()) {
-      result.diagnostics.error(base::SourceLocation{file, 1, 1}, "the file is empty; a cell needs `cell:`, `net:` and `devices:`");
+      result.diagnostics.error(base::SourceLocation{file, 1, 1},
+                               "the file is empty; a cell needs `cell:`, `net:` and `devices:`");
       return result;
     }
     for (const auto& o : overrides) {
       std::string error;
-      if (!apply_override(root, o, error)) result.diagnostics.error(base::SourceLocation{"command line", 0, 0}, error);
+      if (!apply_override(root, o, error))
+        result.diagnostics.error(base::SourceLocation{"command line", 0, 0}, error);
     }
     if (!result.diagnostics.ok()) return result;
     result.config = ConfigParser(file, result.diagnostics).parse(root);

@@ -1,12 +1,13 @@
-// A cell's bootstrap, in the order it happens: the net, the segment, the plugins, the engine and its services.
+// A cell's bootstrap, in the order it happens: the net, the segment, the plugins, the engine and its
+// services.
 #include "supervisor/cell_assembly.hpp"
 
 #include <algorithm>
 #include <filesystem>
 
+#include "cellnet/ipc/names.hpp"
 #include "cellnet/net/identity.hpp"
 #include "cellnet/net/load.hpp"
-#include "cellnet/ipc/names.hpp"
 #include "cellnet/plugin_host/plugin_library.hpp"
 #include "cellnet/sim/world.hpp"
 
@@ -43,14 +44,17 @@ bool check_net(Cell& cell) {
     cell.err << base::format(d) << "\n";
     ok = false;
   }
-  return ok && (!cell.options.resume || cell.journal.read_for_resume(*cell.net, cell.options.resume_intact, cell.clock));
+  return ok && (!cell.options.resume ||
+                cell.journal.read_for_resume(*cell.net, cell.options.resume_intact, cell.clock));
 }
 
 /// The cell's shared memory (a stale one taken over on resume), its trace and its shared variables.
 bool make_segment(Cell& cell) {
   const CellConfig& config = cell.config;
   const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
-  auto segment = ipc::CellSegment::create({ipc::segment_name(config.cell), config.cell, mode, cell.options.resume});
+  static_assert(ipc::max_trace_ring_events == 65536, "cell_config.cpp checks trace.ring_events against it");
+  auto segment = ipc::CellSegment::create(
+      {ipc::segment_name(config.cell), config.cell, mode, cell.options.resume, config.trace_ring_events});
   if (!segment) {
     cell.err << config.file << ": cell '" << config.cell << "': " << segment.error().message << "\n";
     return false;
@@ -60,11 +64,12 @@ bool make_segment(Cell& cell) {
   // (A split cell's launcher does it once for all its controllers.)
   if (!cell.options.resume && !cell.part) sim::remove_world(config.cell);
   if (!cell.segment->origin_note().empty()) cell.log.line() << cell.segment->origin_note() << "\n";
-  cell.trace = std::make_unique<CellTrace>(cell.options.trace_ring ? &cell.segment->layout().trace : nullptr, config.cell);
+  cell.trace = std::make_unique<CellTrace>(cell.options.trace_ring ? &cell.segment->layout().trace : nullptr,
+                                           config.cell);
   // A split cell's controllers share the cell's variables, declared by the whole net.
-  cell.variables = std::make_unique<CellVariables>(
-      cell.part ? *cell.part->variables : cell.segment->layout().variables, cell.cell_devices(),
-      cell.part ? cell.part->whole : nullptr);
+  cell.variables =
+      std::make_unique<CellVariables>(cell.part ? *cell.part->variables : cell.segment->layout().variables,
+                                      cell.cell_devices(), cell.part ? cell.part->whole : nullptr);
   std::string error;
   if (!cell.variables->define(*cell.net, error)) {
     cell.err << error << "\n";
@@ -109,7 +114,8 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
     slot.params.emplace("config_dir", std::filesystem::absolute(config.file).parent_path().string());
     if (d.mode == DeviceMode::PROCESS) {
       // Checked here so a bad plugin stops the cell before anything starts; the device process opens its own.
-      if (cell.options.device_program.empty()) return refuse("device '" + d.name + "': mode `process` needs the cellnet program");
+      if (cell.options.device_program.empty())
+        return refuse("device '" + d.name + "': mode `process` needs the cellnet program");
     } else {
       slot.host = std::make_unique<DeviceHost>(d.name, std::move(library.library), slot.params, *cell.segment,
                                                slot.endpoint, cell.clock, config.limits.step_period_s);
@@ -121,7 +127,8 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
   return true;
 }
 
-/// Resume: the router's restored commands and counts, the alarms, and the log line that says where the cell goes on.
+/// Resume: the router's restored commands and counts, the alarms, and the log line that says where the cell
+/// goes on.
 void restore_bookkeeping(Cell& cell) {
   const JournalImage& image = *cell.journal.resumed();
   const net::CompiledNet& net = *cell.net;
@@ -135,19 +142,21 @@ void restore_bookkeeping(Cell& cell) {
     }
   }
   cell.log.line() << "resumed from journal " << cell.config.journal << " (" << image.records << " records"
-                   << (image.clean_stop ? ", ended by an orderly stop" : "") << "): " << image.engine.firing_seq
-                   << " firings, marking: " << marked_places_text(net, image.engine.tokens)
-                   << ", running commands: " << cell.engine->running_commands().size() << "\n";
+                  << (image.clean_stop ? ", ended by an orderly stop" : "")
+                  << "): " << image.engine.firing_seq
+                  << " firings, marking: " << marked_places_text(net, image.engine.tokens)
+                  << ", running commands: " << cell.engine->running_commands().size() << "\n";
 }
 
-/// The engine (restored from the journal on resume), the device fleet, the router, the journal, the control socket
-/// and a part's gates.
+/// The engine (restored from the journal on resume), the device fleet, the router, the journal, the control
+/// socket and a part's gates.
 bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
   const CellConfig& config = cell.config;
   cell.engine = std::make_unique<engine::Engine>(cell.net);
   if (cell.journal.resumed()) cell.journal.restore(*cell.engine, cell.clock);
   std::vector<CommandRouter::Device> routed;
-  for (const auto& slot : slots) routed.push_back({slot.name, &cell.segment->layout().endpoints[slot.endpoint]});
+  for (const auto& slot : slots)
+    routed.push_back({slot.name, &cell.segment->layout().endpoints[slot.endpoint]});
   cell.router = std::make_unique<CommandRouter>(*cell.engine, std::move(routed), cell.log, *cell.trace);
   cell.router->while_waiting([&cell] { cell.beat(); });
   if (cell.journal.resumed()) restore_bookkeeping(cell);
@@ -179,7 +188,8 @@ std::vector<std::string> Cell::device_names() const {
 
 bool assemble_cell(Cell& cell) {
   std::vector<DeviceSlot> slots;
-  return check_net(cell) && make_segment(cell) && load_plugins(cell, slots) && start_services(cell, std::move(slots));
+  return check_net(cell) && make_segment(cell) && load_plugins(cell, slots) &&
+         start_services(cell, std::move(slots));
 }
 
 std::vector<std::string> unknown_devices(const net::CompiledNet& net, const std::string& cell,
@@ -189,9 +199,9 @@ std::vector<std::string> unknown_devices(const net::CompiledNet& net, const std:
     if (std::find(devices.begin(), devices.end(), action.device) != devices.end()) continue;
     std::string names;
     for (const auto& d : devices) names += (names.empty() ? "" : ", ") + d;
-    out.push_back(base::format(base::Diagnostic{action.where, "action names device '" + action.device + "', which cell '" +
-                                                                  cell + "' does not have (devices: " +
-                                                                  (names.empty() ? "none" : names) + ")"}));
+    out.push_back(base::format(base::Diagnostic{
+        action.where, "action names device '" + action.device + "', which cell '" + cell +
+                          "' does not have (devices: " + (names.empty() ? "none" : names) + ")"}));
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// Assembling a cell before it runs: its net checked, its segment made, its plugins loaded, its services started.
+// Assembling a cell before it runs: its net checked, its segment made, its plugins loaded, its services
+// started.
 
 #include <chrono>
 #include <cstdint>
@@ -31,13 +32,13 @@ namespace cellnet::runtime::detail {
 /// parts that never change after assembly: config, devices' names and parameters, the clock).
 struct Cell {
   /// A cell of `config` (a part's configuration when `part` is set) run as `options` asks.
-  Cell(const CellConfig& cell_config, const RunOptions& run_options, std::ostream& log_stream, std::ostream& err_stream,
-       const PartRole* part_role)
+  Cell(const CellConfig& cell_config, const RunOptions& run_options, std::ostream& log_stream,
+       std::ostream& err_stream, const PartRole* part_role)
       : config(cell_config),
         options(run_options),
         err(err_stream),
         clock(cell_config.time_scale),
-        log(log_stream, clock, part_role ? part_role->controller : std::string{}),
+        log(log_stream, clock, run_options.log_level, part_role ? part_role->controller : std::string{}),
         part(part_role),
         journal(cell_config, log, err_stream) {}
 
@@ -66,7 +67,9 @@ struct Cell {
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
   /// The devices of the whole cell (every part's, for a part of a split cell).
-  [[nodiscard]] const std::vector<DeviceConfig>& cell_devices() const { return part ? part->cell_devices : config.devices; }
+  [[nodiscard]] const std::vector<DeviceConfig>& cell_devices() const {
+    return part ? part->cell_devices : config.devices;
+  }
   /// The message of a raised alarm ("" when it has none).
   [[nodiscard]] std::string alarm_message(std::string_view alarm) const {
     const auto it = alarm_messages.find(alarm);
@@ -80,9 +83,9 @@ struct Cell {
   }
 };
 
-/// Loads and checks the net, makes the segment, loads the plugins, builds the engine (restored from the journal
-/// on a resume), opens the journal and the control socket. False (reasons written to cell.err) when the cell
-/// cannot start; nothing runs yet.
+/// Loads and checks the net, makes the segment, loads the plugins, builds the engine (restored from the
+/// journal on a resume), opens the journal and the control socket. False (reasons written to cell.err) when
+/// the cell cannot start; nothing runs yet.
 bool assemble_cell(Cell& cell);
 
 /// FILE:LINE:COL lines for each action of `net` that names a device the cell does not have.

@@ -8,8 +8,13 @@
 
 namespace cellnet::runtime::detail {
 
-CommandRouter::CommandRouter(engine::Engine& engine, std::vector<Device> devices, const CellLog& log, CellTrace& trace)
-    : engine_(&engine), devices_(std::move(devices)), log_(log), trace_(trace), answered_(devices_.size(), true) {
+CommandRouter::CommandRouter(engine::Engine& engine, std::vector<Device> devices, const CellLog& log,
+                             CellTrace& trace)
+    : engine_(&engine),
+      devices_(std::move(devices)),
+      log_(log),
+      trace_(trace),
+      answered_(devices_.size(), true) {
   rebind(engine);
 }
 
@@ -18,9 +23,10 @@ void CommandRouter::rebind(engine::Engine& engine) {
   device_of_action_.clear();
   action_params_.clear();
   for (const auto& action : engine.net().actions) {
-    // (Checked against the devices before anything runs; a part's mirror places name other parts' devices, and
-    // never send.)
-    const auto it = std::find_if(devices_.begin(), devices_.end(), [&](const Device& d) { return d.name == action.device; });
+    // (Checked against the devices before anything runs; a part's mirror places name other parts' devices,
+    // and never send.)
+    const auto it = std::find_if(devices_.begin(), devices_.end(),
+                                 [&](const Device& d) { return d.name == action.device; });
     device_of_action_.push_back(it == devices_.end() ? 0 : static_cast<std::size_t>(it - devices_.begin()));
     action_params_.push_back(ipc::encode_params(action.params));
   }
@@ -47,16 +53,19 @@ void CommandRouter::deliver(const engine::CommandEvent& command) {
   const net::ActionBinding& action = net.actions[command.action];
   const std::size_t device = device_of_action_[command.action];
   // By name: a device never looks into the net, so a hot reload needs nothing from it.
-  const ipc::Command wire{command.command_seq, net.place_ids[command.place], action.command,
-                          action.program, action.positions, action_params_[command.action]};
+  const ipc::Command wire{command.command_seq, net.place_ids[command.place],  action.command, action.program,
+                          action.positions,    action_params_[command.action]};
   if (send_to(static_cast<ipc::EndpointId>(device), wire)) return;
-  log_.line() << "device " << devices_[device].name << " drains nothing: command " << command.command_seq
-              << " could not be sent; it fails (place " << net.place_ids[command.place] << ")\n";
-  end_command(command.place, command.command_seq, false, "device " + devices_[device].name + " drains nothing");
+  log_.line(LogLevel::WARN) << "device " << devices_[device].name << " drains nothing: command "
+                            << command.command_seq << " could not be sent; it fails (place "
+                            << net.place_ids[command.place] << ")\n";
+  end_command(command.place, command.command_seq, false,
+              "device " + devices_[device].name + " drains nothing");
 }
 
 void CommandRouter::end_command(net::PlaceId p, std::uint64_t seq, bool done, std::string_view message) {
-  if (!engine_->report_status(p, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, seq)) return;
+  if (!engine_->report_status(p, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, seq))
+    return;
   if (!message.empty()) ending_messages_[seq].assign(message);
 }
 
@@ -127,12 +136,14 @@ void CommandRouter::record_sample(ipc::EndpointId endpoint, const ipc::Sample& s
   const CellClock& clock = log_.clock();
   const double time_s =
       (static_cast<double>(sample.time_ns) - static_cast<double>(clock.origin_ns())) * 1e-9 * clock.scale();
-  const std::uint32_t id = reports_.record(devices_[endpoint].name, std::string(sample.name), sample.values, time_s);
+  const std::uint32_t id =
+      reports_.record(devices_[endpoint].name, std::string(sample.name), sample.values, time_s);
   trace_.sample(id, sample.time_ns, endpoint, sample.values);
 }
 
 void CommandRouter::restore_commands() {
-  for (const net::PlaceId p : engine_->running_commands()) unconfirmed_.push_back(engine_->running_command(p));
+  for (const net::PlaceId p : engine_->running_commands())
+    unconfirmed_.push_back(engine_->running_command(p));
 }
 
 bool CommandRouter::all_answered() const {
@@ -153,14 +164,16 @@ void CommandRouter::settle_restored_commands(ipc::EndpointId endpoint, const ipc
     if (place < 0) continue;  // ended or abandoned meanwhile
     const auto p = static_cast<net::PlaceId>(place);
     const auto verdict = judge_restored_command(seq, last);
-    log_.line() << "device " << devices_[endpoint].name << " " << verdict.why << " (place " << net.place_ids[p] << ")\n";
+    log_.line() << "device " << devices_[endpoint].name << " " << verdict.why << " (place "
+                << net.place_ids[p] << ")\n";
     using Kind = CommandVerdict::Kind;
     if (verdict.kind == Kind::SEND_AGAIN) {
       const auto action = static_cast<std::uint32_t>(net.place_action[p]);
       deliver(engine::CommandEvent{p, action, seq, engine_->now()});  // sent again, not a new command
     }
     if (verdict.kind == Kind::DONE || verdict.kind == Kind::FAILED) {
-      end_command(p, seq, verdict.kind == Kind::DONE, "device " + devices_[endpoint].name + " " + verdict.why);
+      end_command(p, seq, verdict.kind == Kind::DONE,
+                  "device " + devices_[endpoint].name + " " + verdict.why);
     }
   }
 }
@@ -171,8 +184,8 @@ void CommandRouter::fail_unanswered() {
     if (place < 0) continue;
     const auto p = static_cast<net::PlaceId>(place);
     // A device that does not answer cannot say what became of its command: the net's failed:PLACE decides.
-    log_.line() << "device " << devices_[device_of_place(p)].name << " did not say what became of command " << seq
-                << ": it fails\n";
+    log_.line(LogLevel::WARN) << "device " << devices_[device_of_place(p)].name
+                              << " did not say what became of command " << seq << ": it fails\n";
     engine_->report_status(p, engine::CommandStatus::FAILED, seq);
   }
 }
@@ -195,7 +208,8 @@ void CommandRouter::device_lost(ipc::EndpointId endpoint, const std::string& rea
   // Its running commands will not end: they fail, so the net's failed:PLACE handling takes over.
   for (const net::PlaceId p : engine_->running_commands()) {
     if (device_of_place(p) != endpoint) continue;
-    end_command(p, engine_->running_command(p), false, "device " + devices_[endpoint].name + " lost: " + reason);
+    end_command(p, engine_->running_command(p), false,
+                "device " + devices_[endpoint].name + " lost: " + reason);
   }
   set_lost_signal(endpoint, true);
 }
@@ -206,7 +220,8 @@ void CommandRouter::set_lost_signal(ipc::EndpointId endpoint, bool lost) {
   }
 }
 
-std::optional<std::pair<net::PlaceId, std::uint64_t>> CommandRouter::command_of(ipc::EndpointId endpoint) const {
+std::optional<std::pair<net::PlaceId, std::uint64_t>> CommandRouter::command_of(
+    ipc::EndpointId endpoint) const {
   std::optional<std::pair<net::PlaceId, std::uint64_t>> found;
   for (const net::PlaceId p : engine_->running_commands()) {
     if (device_of_place(p) == endpoint) found = std::pair{p, engine_->running_command(p)};

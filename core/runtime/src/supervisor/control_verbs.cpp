@@ -55,14 +55,17 @@ json why_json(const engine::Engine& engine, const std::string& transition) {
   const net::CompiledNet& net = engine.net();
   const auto t = net.find_transition(transition);
   if (t < 0) {
-    throw ipc::ControlError("no_such_transition", "net '" + net.name + "' has no transition '" + transition + "'" +
+    throw ipc::ControlError("no_such_transition", "net '" + net.name + "' has no transition '" + transition +
+                                                      "'" +
                                                       base::did_you_mean(transition, net.transition_ids));
   }
   json clauses = json::array();
   for (const auto& b : engine.why(static_cast<net::TransitionId>(t))) {
     clauses.push_back({{"clause", to_string(b.kind)}, {"subject", subject_of(net, b)}, {"text", b.text}});
   }
-  return {{"transition", transition}, {"enabled", engine.enabled(static_cast<net::TransitionId>(t))}, {"clauses", clauses}};
+  return {{"transition", transition},
+          {"enabled", engine.enabled(static_cast<net::TransitionId>(t))},
+          {"clauses", clauses}};
 }
 
 /// What an endpoint (or the sum of a cell's) counted of what went wrong without stopping anything.
@@ -86,7 +89,9 @@ json forces_json(const engine::Engine& engine) {
 
 }  // namespace
 
-json ControlVerbs::post(std::function<json()> task) { return post(std::move(task), CONTROL_ANSWER_LIMIT); }
+json ControlVerbs::post(std::function<json()> task) {
+  return post(std::move(task), CONTROL_ANSWER_LIMIT);
+}
 
 json ControlVerbs::post(std::function<json()> task, std::chrono::milliseconds limit) {
   auto packaged = std::make_shared<std::packaged_task<json()>>(std::move(task));
@@ -97,7 +102,8 @@ json ControlVerbs::post(std::function<json()> task, std::chrono::milliseconds li
   }
   tasks_pending_.store(true, std::memory_order_release);
   cell_.segment->layout().engine_doorbell.ring();
-  if (answer.wait_for(limit) != std::future_status::ready) throw ipc::ControlError("busy", "the engine did not answer in time");
+  if (answer.wait_for(limit) != std::future_status::ready)
+    throw ipc::ControlError("busy", "the engine did not answer in time");
   return answer.get();
 }
 
@@ -123,7 +129,8 @@ net::SignalId ControlVerbs::signal_named(const json& args, const char* key, bool
   const auto id = net.find_signal(name);
   if (id < 0 || (external_only && net.signals[static_cast<std::size_t>(id)].kind != net::GateKind::SIGNAL)) {
     throw ipc::ControlError("no_such_signal", "the net of cell '" + cell_.config.cell + "' has no " +
-                                                  (external_only ? "external " : "") + "signal '" + name + "'");
+                                                  (external_only ? "external " : "") + "signal '" + name +
+                                                  "'");
   }
   return static_cast<net::SignalId>(id);
 }
@@ -141,7 +148,8 @@ json ControlVerbs::status_json() const {
     json current = nullptr;
     if (const auto command = cell_.router->command_of(slot.endpoint)) {
       const auto& action = net.actions[static_cast<std::size_t>(net.place_action[command->first])];
-      current = {{"place", net.place_ids[command->first]}, {"command", action.command}, {"seq", command->second}};
+      current = {
+          {"place", net.place_ids[command->first]}, {"command", action.command}, {"seq", command->second}};
     }
     devices.push_back({{"name", slot.name},
                        {"mode", slot.mode == DeviceMode::PROCESS ? "process" : "in_process"},
@@ -156,19 +164,29 @@ json ControlVerbs::status_json() const {
     alarms.push_back({{"name", net.signals[s].name}, {"message", cell_.alarm_message(net.signals[s].name)}});
   }
   const NetIdentity& id = cell_.identity;
-  return {{"cell", cell_.config.cell},
-          {"net", {{"name", id.name}, {"file", id.file}, {"hash", base::to_hex(id.hash)}, {"generation", id.generation}}},
-          {"marking", marking},
-          {"devices", devices},
-          {"alarms", alarms},
-          {"forces", forces_json(engine)},
-          {"unknown_signals", cell_.router->unknown_signals()},
-          {"counters", counters_json(cell_counters)},
-          {"firings", engine.firings()},
-          {"reports", cell_.router->reports().reports_json()},
-          {"samples", cell_.router->reports().samples_json()},
-          {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count()},
-          {"split", split_json()}};
+  return {
+      {"cell", cell_.config.cell},
+      {"net",
+       {{"name", id.name},
+        {"file", id.file},
+        {"hash", base::to_hex(id.hash)},
+        {"generation", id.generation}}},
+      {"marking", marking},
+      {"devices", devices},
+      {"alarms", alarms},
+      {"forces", forces_json(engine)},
+      {"unknown_signals", cell_.router->unknown_signals()},
+      {"counters",
+       [&] {
+         json counters = counters_json(cell_counters);
+         counters["log_lines_dropped"] = cell_.log.dropped();
+         return counters;
+       }()},
+      {"firings", engine.firings()},
+      {"reports", cell_.router->reports().reports_json()},
+      {"samples", cell_.router->reports().samples_json()},
+      {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count()},
+      {"split", split_json()}};
 }
 
 json ControlVerbs::split_json() const {
@@ -187,7 +205,8 @@ json ControlVerbs::signal_verb(const json& args) {
   if (args.contains("name") && args["name"] == "estop") {
     const bool on = value_of(args).value_or(true);
     if (on) hooks_.emergency_stop("operator");
-    if (auto s = cell_.net->find_signal("estop"); s >= 0) engine.set_signal(static_cast<net::SignalId>(s), on);
+    if (auto s = cell_.net->find_signal("estop"); s >= 0)
+      engine.set_signal(static_cast<net::SignalId>(s), on);
     return json{{"signal", "estop"}, {"value", on}};
   }
   const net::SignalId s = signal_named(args, "name", true);
@@ -200,13 +219,15 @@ json ControlVerbs::signal_verb(const json& args) {
 void ControlVerbs::register_verbs() {
   ipc::ControlServer& server = *cell_.server;
   server.register_verb("status", [this](const json&) { return post([this] { return status_json(); }); });
-  server.register_verb("signal", [this](const json& args) { return post([this, args] { return signal_verb(args); }); });
+  server.register_verb("signal",
+                       [this](const json& args) { return post([this, args] { return signal_verb(args); }); });
   register_live_ops_verbs();
   server.register_verb("ack", [this](const json& args) {
     return post([this, args] {
       const net::SignalId s = signal_named(args, "alarm", false);
       const std::string& name = cell_.net->signals[s].name;
-      if (!cell_.engine->acknowledge(s)) throw ipc::ControlError("not_raised", "alarm '" + name + "' is not raised");
+      if (!cell_.engine->acknowledge(s))
+        throw ipc::ControlError("not_raised", "alarm '" + name + "' is not raised");
       auto& unhandled = cell_.unhandled_alarms;
       unhandled.erase(std::remove(unhandled.begin(), unhandled.end(), name), unhandled.end());
       return json{{"acknowledged", name}};
@@ -272,10 +293,12 @@ json ControlVerbs::reload_verb(const json& args) {
   // Loading and analysing happen here, on the server's thread, so the engine keeps firing meanwhile; only the
   // swap itself is posted to the engine thread, where it falls between two firings.
   if (cell_.part) {
-    throw ipc::ControlError("refused", "cell '" + cell_.config.cell + "' is one controller of split cell '" + cell_.part->cell +
-                                           "': a split cell is not reloaded on-line yet (run it whole to reload)");
+    throw ipc::ControlError(
+        "refused", "cell '" + cell_.config.cell + "' is one controller of split cell '" + cell_.part->cell +
+                       "': a split cell is not reloaded on-line yet (run it whole to reload)");
   }
-  auto prepared = std::make_shared<PreparedReload>(prepare_reload(args, cell_.config.cell, cell_.device_names()));
+  auto prepared =
+      std::make_shared<PreparedReload>(prepare_reload(args, cell_.config.cell, cell_.device_names()));
   auto called_off = std::make_shared<std::atomic<bool>>(false);
   auto started = std::make_shared<std::atomic<bool>>(false);
   try {
@@ -290,25 +313,28 @@ json ControlVerbs::reload_verb(const json& args) {
   } catch (const ipc::ControlError& e) {
     called_off->store(true);
     if (e.code() == "busy" && started->load()) {
-      throw ipc::ControlError("busy", "the engine was slow to swap; check `cellnet status` for the net it runs");
+      throw ipc::ControlError("busy",
+                              "the engine was slow to swap; check `cellnet status` for the net it runs");
     }
     throw;
   }
 }
 
 json ControlVerbs::net_json() const {
-  // What `cellnet trace` needs to name the events of the trace ring: the net's tables, and (taken on the engine
-  // thread, the ring's one writer) the marking together with the ring position it belongs to.
+  // What `cellnet trace` needs to name the events of the trace ring: the net's tables, and (taken on the
+  // engine thread, the ring's one writer) the marking together with the ring position it belongs to.
   const net::CompiledNet& net = *cell_.net;
   const engine::Engine& engine = *cell_.engine;
   const auto device_of_action = cell_.router->device_of_action();
   json places = json::array();
   for (net::PlaceId p = 0; p < net.place_count(); ++p) {
     const auto action = net.place_action[p];
-    places.push_back({{"id", net.place_ids[p]},
-                      {"initial", net.initial[p]},
-                      {"device", action < 0 ? -1 : static_cast<std::int64_t>(device_of_action[static_cast<std::size_t>(action)])},
-                      {"command", action < 0 ? "" : net.actions[static_cast<std::size_t>(action)].command}});
+    places.push_back(
+        {{"id", net.place_ids[p]},
+         {"initial", net.initial[p]},
+         {"device",
+          action < 0 ? -1 : static_cast<std::int64_t>(device_of_action[static_cast<std::size_t>(action)])},
+         {"command", action < 0 ? "" : net.actions[static_cast<std::size_t>(action)].command}});
   }
   auto arcs = [](const std::vector<net::WeightedPlace>& list) {
     json out = json::array();
@@ -317,13 +343,16 @@ json ControlVerbs::net_json() const {
   };
   json transitions = json::array();
   for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
-    transitions.push_back({{"id", net.transition_ids[t]}, {"in", arcs(net.inputs[t])}, {"out", arcs(net.outputs[t])}});
+    transitions.push_back(
+        {{"id", net.transition_ids[t]}, {"in", arcs(net.inputs[t])}, {"out", arcs(net.outputs[t])}});
   }
   json signals = json::array();
   static constexpr const char* kinds[] = {"signal", "place", "done", "failed", "timeout"};
   for (net::SignalId s = 0; s < net.signals.size(); ++s) {
     const auto& info = net.signals[s];
-    signals.push_back({{"name", info.name}, {"kind", kinds[static_cast<int>(info.kind)]}, {"alarm", net.is_action_alarm(s)}});
+    signals.push_back({{"name", info.name},
+                       {"kind", kinds[static_cast<int>(info.kind)]},
+                       {"alarm", net.is_action_alarm(s)}});
   }
   json devices = json::array();
   for (const auto& d : cell_.fleet->slots()) devices.push_back(d.name);
@@ -344,18 +373,20 @@ json ControlVerbs::net_json() const {
           {"clock_origin_ns", cell_.clock.origin_ns()},
           {"time_scale", cell_.clock.scale()},
           {"allow_breakpoints", cell_.config.allow_breakpoints},
-          {"held", engine.held() < 0 ? json(nullptr) : json(net.transition_ids[static_cast<std::size_t>(engine.held())])},
+          {"held", engine.held() < 0 ? json(nullptr)
+                                     : json(net.transition_ids[static_cast<std::size_t>(engine.held())])},
           {"marking", marking},
           {"firings", engine.firings()},
           {"trace",
            {{"written", cell_.segment->layout().trace.written()},
-            {"capacity", ipc::trace_ring_capacity}}}};
+            {"capacity", cell_.segment->layout().trace.capacity()}}}};
 }
 
 void ControlVerbs::require_breakpoints() const {
   if (!cell_.config.allow_breakpoints) {
-    throw ipc::ControlError("breakpoints_not_allowed", "cell '" + cell_.config.cell + "' does not allow breakpoints (" +
-                                                           cell_.config.file + " needs `allow_breakpoints: true`)");
+    throw ipc::ControlError("breakpoints_not_allowed",
+                            "cell '" + cell_.config.cell + "' does not allow breakpoints (" +
+                                cell_.config.file + " needs `allow_breakpoints: true`)");
   }
 }
 
@@ -369,7 +400,8 @@ void ControlVerbs::register_trace_verbs() {
       const std::string name = args.value("transition", "");
       const auto t = cell_.net->find_transition(name);
       if (t < 0) {
-        throw ipc::ControlError("no_such_transition", "the net of cell '" + cell_.config.cell + "' has no transition '" + name + "'");
+        throw ipc::ControlError("no_such_transition", "the net of cell '" + cell_.config.cell +
+                                                          "' has no transition '" + name + "'");
       }
       const bool on = args.value("on", true);
       engine::Engine& engine = *cell_.engine;
@@ -384,7 +416,8 @@ void ControlVerbs::register_trace_verbs() {
       require_breakpoints();
       const auto held = cell_.engine->held();
       if (held < 0 || !cell_.engine->resume()) {
-        throw ipc::ControlError("not_held", "the engine of cell '" + cell_.config.cell + "' is not held at a breakpoint");
+        throw ipc::ControlError("not_held",
+                                "the engine of cell '" + cell_.config.cell + "' is not held at a breakpoint");
       }
       return json{{"continued", cell_.net->transition_ids[static_cast<std::size_t>(held)]}};
     });

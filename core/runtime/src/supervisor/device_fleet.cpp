@@ -18,9 +18,9 @@ constexpr auto STOP_GRACE = std::chrono::milliseconds(2000);
 
 }  // namespace
 
-DeviceFleet::DeviceFleet(ipc::CellSegment& segment, std::vector<DeviceSlot> slots, std::string program, std::string cell,
-                         std::chrono::milliseconds heartbeat_limit, bool resumed, const CellLog& log, std::ostream& err,
-                         CellTrace& trace, std::string where)
+DeviceFleet::DeviceFleet(ipc::CellSegment& segment, std::vector<DeviceSlot> slots, std::string program,
+                         std::string cell, std::chrono::milliseconds heartbeat_limit, bool resumed,
+                         const CellLog& log, std::ostream& err, CellTrace& trace, std::string where)
     : segment_(segment),
       slots_(std::move(slots)),
       program_(std::move(program)),
@@ -32,7 +32,9 @@ DeviceFleet::DeviceFleet(ipc::CellSegment& segment, std::vector<DeviceSlot> slot
       where_(std::move(where)),
       monitor_(segment, heartbeat_limit) {}
 
-DeviceFleet::~DeviceFleet() { stop(); }
+DeviceFleet::~DeviceFleet() {
+  stop();
+}
 
 bool DeviceFleet::spawn(DeviceSlot& slot) {
   std::string error;
@@ -63,7 +65,8 @@ void DeviceFleet::adopt_surviving_processes() {
     if (state == ipc::EndpointState::LOST || state == ipc::EndpointState::ATTACH_REQUESTED) {
       d.pid = record.pid.load();
       d.adopted = true;
-      log_.line() << "device " << d.name << " (process " << d.pid << ") outlived the supervisor; waiting for it to re-attach\n";
+      log_.line() << "device " << d.name << " (process " << d.pid
+                  << ") outlived the supervisor; waiting for it to re-attach\n";
     }
   }
 }
@@ -76,9 +79,9 @@ bool DeviceFleet::failed_before_attaching(DeviceSlot& slot) {
   if (slot.pid <= 0 || slot.adopted) return false;
   const auto code = try_reap(slot.pid);
   if (!code) return false;
-  // A process the dead supervisor started may attach after our adoption check: then ours, finding the endpoint
-  // taken, exits, and the survivor is the device. (OFD locks name no owner: the holder's pid is the one it wrote
-  // into the endpoint's record.)
+  // A process the dead supervisor started may attach after our adoption check: then ours, finding the
+  // endpoint taken, exits, and the survivor is the device. (OFD locks name no owner: the holder's pid is the
+  // one it wrote into the endpoint's record.)
   const bool held = ipc::lock_holder(segment_.fd(), 1 + slot.endpoint) != 0;
   const pid_t holder = segment_.layout().endpoints[slot.endpoint].record.pid.load();
   if (resumed_ && held && holder > 0 && holder != slot.pid) {
@@ -93,7 +96,8 @@ bool DeviceFleet::failed_before_attaching(DeviceSlot& slot) {
   return true;
 }
 
-bool DeviceFleet::start(const std::function<void(ipc::EndpointId)>& attached, const std::function<void()>& beat) {
+bool DeviceFleet::start(const std::function<void(ipc::EndpointId)>& attached,
+                        const std::function<void()>& beat) {
   adopt_surviving_processes();
   for (auto& d : slots_) {
     if (d.host) d.host->start();
@@ -106,7 +110,8 @@ bool DeviceFleet::start(const std::function<void(ipc::EndpointId)>& attached, co
   while (count < slots_.size() && std::chrono::steady_clock::now() < deadline) {
     beat();
     for (const auto& event : monitor_.poll()) {
-      if (event.kind == ipc::PeerEventKind::ATTACHED && event.endpoint < seen.size() && !seen[event.endpoint]) {
+      if (event.kind == ipc::PeerEventKind::ATTACHED && event.endpoint < seen.size() &&
+          !seen[event.endpoint]) {
         seen[event.endpoint] = true;
         ++count;
         trace_.write(TraceKind::DEVICE, event.endpoint, {1});
@@ -115,9 +120,10 @@ bool DeviceFleet::start(const std::function<void(ipc::EndpointId)>& attached, co
     }
     for (auto& d : slots_) {
       if (failed_before_attaching(d)) return false;
-      if (d.adopted && !seen[d.endpoint] && std::chrono::steady_clock::now() > started + std::chrono::seconds(1) &&
-          adopted_gone(d)) {
-        log_.line() << "device " << d.name << " (process " << d.pid << ") died before re-attaching\n";
+      if (d.adopted && !seen[d.endpoint] &&
+          std::chrono::steady_clock::now() > started + std::chrono::seconds(1) && adopted_gone(d)) {
+        log_.line(LogLevel::WARN) << "device " << d.name << " (process " << d.pid
+                                  << ") died before re-attaching\n";
         d.adopted = false;
         if (!spawn(d)) return false;
       }
@@ -128,13 +134,14 @@ bool DeviceFleet::start(const std::function<void(ipc::EndpointId)>& attached, co
     err_ << where_ << ": not every device attached within 10 s\n";
     return false;
   }
-  // A device raises its first signals (a sensor's present state) in its first step and beats after it: wait for
-  // each one's first beat after all attached, so --until-idle never finds the net idle before the devices have
-  // said what they see.
+  // A device raises its first signals (a sensor's present state) in its first step and beats after it: wait
+  // for each one's first beat after all attached, so --until-idle never finds the net idle before the devices
+  // have said what they see.
   const std::uint64_t all_attached_ns = ipc::monotonic_ns();
   for (const auto& d : slots_) {
     const auto& record = segment_.layout().endpoints[d.endpoint].record;
-    while (record.last_heartbeat_ns.load() <= all_attached_ns && std::chrono::steady_clock::now() < deadline) {
+    while (record.last_heartbeat_ns.load() <= all_attached_ns &&
+           std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
@@ -148,7 +155,7 @@ std::vector<ipc::PeerEvent> DeviceFleet::poll() {
     DeviceSlot& slot = slots_[event.endpoint];
     if (event.kind == ipc::PeerEventKind::LOST) {
       trace_.write(TraceKind::DEVICE, event.endpoint, {2});
-      log_.line() << "device " << slot.name << " lost: " << event.reason << "\n";
+      log_.line(LogLevel::WARN) << "device " << slot.name << " lost: " << event.reason << "\n";
       if (slot.pid > 0) {
         // Its process is gone or hung: make sure it is gone, then start a new one, which re-attaches.
         kill_and_reap(slot.pid);
@@ -166,8 +173,8 @@ std::vector<ipc::PeerEvent> DeviceFleet::poll() {
 void DeviceFleet::respawn_lost() {
   const auto now = std::chrono::steady_clock::now();
   for (auto& d : slots_) {
-    if (d.mode == DeviceMode::PROCESS && d.pid < 0 && d.respawn_at != std::chrono::steady_clock::time_point{} &&
-        now >= d.respawn_at) {
+    if (d.mode == DeviceMode::PROCESS && d.pid < 0 &&
+        d.respawn_at != std::chrono::steady_clock::time_point{} && now >= d.respawn_at) {
       d.respawn_at = {};
       spawn(d);
     }
@@ -179,9 +186,11 @@ void DeviceFleet::warn_of_new_counts() {
     const ipc::EndpointCounters now = segment_.layout().endpoints[d.endpoint].counters();
     if (now == d.counted) continue;
     d.counted = now;
-    log_.line() << "warning: device " << d.name << ": " << now.signals_dropped << " signals and " << now.samples_dropped
-                << " samples dropped (too large for the wire), " << now.malformed_frames << " malformed frames and "
-                << now.refused_messages << " refused messages on its rings so far\n";
+    log_.line(LogLevel::WARN) << "warning: device " << d.name << ": " << now.signals_dropped
+                              << " signals and " << now.samples_dropped
+                              << " samples dropped (too large for the wire), " << now.malformed_frames
+                              << " malformed frames and " << now.refused_messages
+                              << " refused messages on its rings so far\n";
   }
 }
 
@@ -194,7 +203,8 @@ void DeviceFleet::stop() {
     if (d.host) d.host->join();
     if (d.pid <= 0) continue;
     if (d.adopted) {
-      for (int i = 0; i < 200 && !adopted_gone(d); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      for (int i = 0; i < 200 && !adopted_gone(d); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
       if (!adopted_gone(d)) ::kill(d.pid, SIGKILL);
     } else {
       reap_within(d.pid, STOP_GRACE);

@@ -29,12 +29,13 @@ bool JournalKeeper::read_for_resume(const net::CompiledNet& net, bool intact, Ce
   }
   resumed_ = std::move(read.image);
   if (!resumed_->damage.empty()) {
-    log_.line() << "journal damaged: " << resumed_->damage << "; resuming from record " << resumed_->records - 1
-                << ", the last intact one (--resume-intact)\n";
+    log_.line(LogLevel::WARN) << "journal damaged: " << resumed_->damage << "; resuming from record "
+                              << resumed_->records - 1 << ", the last intact one (--resume-intact)\n";
   }
   // The cell clock goes on from where it was, so that restored timeouts keep their meaning.
-  const auto now =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::steady_clock::now().time_since_epoch())
+                       .count();
   clock = CellClock(std::min<std::int64_t>(resumed_->clock_origin_ns, now), resumed_->time_scale);
   return true;
 }
@@ -53,8 +54,8 @@ bool JournalKeeper::open(std::shared_ptr<const net::CompiledNet> net, const engi
   if (config_.journal.empty()) return true;
   std::string error;
   writer_ = resumed_ ? JournalWriter::resume(config_.journal, config_.journal_sync, net, *resumed_, error)
-                     : JournalWriter::start(config_.journal, config_.journal_sync, net, config_.cell, clock.origin_ns(),
-                                            clock.scale(), engine.state(), error);
+                     : JournalWriter::start(config_.journal, config_.journal_sync, net, config_.cell,
+                                            clock.origin_ns(), clock.scale(), engine.state(), error);
   if (!writer_) err_ << error << "\n";
   return writer_ != nullptr;
 }
@@ -63,29 +64,33 @@ void JournalKeeper::restart(std::shared_ptr<const net::CompiledNet> net, const e
                             const CellClock& clock) {
   if (!writer_) return;
   std::string error;
-  writer_ = JournalWriter::start(config_.journal, config_.journal_sync, std::move(net), config_.cell, clock.origin_ns(),
-                                 clock.scale(), engine.state(), error);
+  writer_ = JournalWriter::start(config_.journal, config_.journal_sync, std::move(net), config_.cell,
+                                 clock.origin_ns(), clock.scale(), engine.state(), error);
   dirty_ = false;  // the start record holds the state as it is now
   if (!writer_) {
     // The new net runs; only a crash from now on could not be resumed. Said loudly, not fatal.
-    log_.line() << "journal: cannot start it anew for the reloaded net: " << error << "; the cell runs unjournaled\n";
+    log_.line(LogLevel::ERROR) << "journal: cannot start it anew for the reloaded net: " << error
+                               << "; the cell runs unjournaled\n";
   }
 }
 
-void JournalKeeper::record(std::span<const engine::EngineEvent> events, std::size_t i, const engine::Engine& engine) {
+void JournalKeeper::record(std::span<const engine::EngineEvent> events, std::size_t i,
+                           const engine::Engine& engine) {
   if (!writer_) return;
   const net::CompiledNet& net = engine.net();
-  std::visit(base::Overloaded{
-                 [&](const engine::FiringEvent& e) {
-                   writer_->fired(e.transition, engine.state(), engine::commands_of_firing(events.subspan(i + 1)));
-                 },
-                 // Write-ahead: a command no journal knows of never reaches a device, so a resume never sends one twice.
-                 [&](const engine::CommandEvent& e) {
-                   writer_->command_sent(e.place, e.command_seq, net.actions[e.action].device, engine.state());
-                 },
-                 [&](const auto&) { dirty_ = true; },
-             },
-             events[i]);
+  std::visit(
+      base::Overloaded{
+          [&](const engine::FiringEvent& e) {
+            writer_->fired(e.transition, engine.state(), engine::commands_of_firing(events.subspan(i + 1)));
+          },
+          // Write-ahead: a command no journal knows of never reaches a device, so a resume never sends one
+          // twice.
+          [&](const engine::CommandEvent& e) {
+            writer_->command_sent(e.place, e.command_seq, net.actions[e.action].device, engine.state());
+          },
+          [&](const auto&) { dirty_ = true; },
+      },
+      events[i]);
 }
 
 bool JournalKeeper::write_changes(const engine::Engine& engine, std::uint64_t alarms) {
@@ -96,7 +101,8 @@ bool JournalKeeper::write_changes(const engine::Engine& engine, std::uint64_t al
   }
   writer_->tick();
   if (writer_->failure().empty()) return true;
-  log_.line() << "journal failed: " << writer_->failure() << "; stopping the cell (it could not be resumed)\n";
+  log_.line(LogLevel::ERROR) << "journal failed: " << writer_->failure()
+                             << "; stopping the cell (it could not be resumed)\n";
   return false;
 }
 

@@ -1,11 +1,12 @@
-// The supervisor's loop: read the devices, the verbs and the clock into the engine, let it fire, write out what
-// it did (journal, trace, commands), and sleep until there is work.
+// The supervisor's loop: read the devices, the verbs and the clock into the engine, let it fire, write out
+// what it did (journal, trace, commands), and sleep until there is work.
 #include "supervisor/supervisor.hpp"
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <iomanip>
+#include <sstream>
 #include <thread>
 #include <utility>
 
@@ -14,18 +15,21 @@
 namespace cellnet::runtime::detail {
 namespace {
 
-// Peers are checked (attach requests, lost processes, heartbeats) at least this often; the doorbell wait never sleeps
-// past it, which also bounds how late the engine sees a stop request from a signal handler.
+// Peers are checked (attach requests, lost processes, heartbeats) at least this often; the doorbell wait
+// never sleeps past it, which also bounds how late the engine sees a stop request from a signal handler.
 constexpr auto PEER_CHECK_PERIOD = std::chrono::milliseconds(10);
 // A full gate ring is retried this often.
 constexpr auto GATE_RETRY_PERIOD = std::chrono::milliseconds(1);
+// Firings per pass of the loop: a net that never comes to rest (a token going round with no device to wait
+// for) still lets stop requests, control verbs and peers in between passes.
+constexpr std::uint64_t FIRINGS_PER_PASS = 4096;
 // A resumed cell waits this long for every device to say what became of its last command.
 constexpr auto RESUME_ANSWER_LIMIT = std::chrono::seconds(10);
 
 }  // namespace
 
-Supervisor::Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err,
-                       const PartRole* part)
+Supervisor::Supervisor(const CellConfig& config, const RunOptions& options, std::ostream& log,
+                       std::ostream& err, const PartRole* part)
     : cell_(config, options, log, err, part),
       verbs_(cell_, {[this](const std::string& by) { emergency_stop(by); }, [this] { return quiet(); },
                      [this] { write_outbox(); }}) {}
@@ -46,8 +50,8 @@ bool Supervisor::start() {
   if (!cell_.fleet->start(attached, [this] { cell_.beat(); })) return false;
   const net::CompiledNet& net = *cell_.net;
   cell_.log.line() << "cell '" << cell_.config.cell << "' up: net " << net.name << " (" << net.place_count()
-                   << " places, " << net.transition_count() << " transitions), " << cell_.fleet->slots().size()
-                   << " devices, control " << cell_.server->path() << "\n";
+                   << " places, " << net.transition_count() << " transitions), "
+                   << cell_.fleet->slots().size() << " devices, control " << cell_.server->path() << "\n";
   finish_resume();
   raise_autostart();
   return true;
@@ -66,14 +70,15 @@ void Supervisor::finish_resume() {
   }
   cell_.router->fail_unanswered();
   for (net::PlaceId p : resumed->unsent) {
-    cell_.log.line() << "place " << cell_.net->place_ids[p] << " was marked but its command never went out: sending it\n";
+    cell_.log.line() << "place " << cell_.net->place_ids[p]
+                     << " was marked but its command never went out: sending it\n";
     cell_.engine->start_command(p);
   }
 }
 
 void Supervisor::raise_autostart() {
-  // A resumed cell has its `start` as journaled, unless the crash came before anything fired: then the raise may
-  // never have been journaled, and raising it again changes nothing when it was.
+  // A resumed cell has its `start` as journaled, unless the crash came before anything fired: then the raise
+  // may never have been journaled, and raising it again changes nothing when it was.
   const auto& resumed = cell_.journal.resumed();
   if (!cell_.config.autostart || (resumed && resumed->engine.firing_seq != 0)) return;
   const auto start = cell_.net->find_signal("start");
@@ -91,7 +96,8 @@ void Supervisor::make_room() {
 }
 
 void Supervisor::read() {
-  while (!cell_.router->drain()) write_outbox();  // a burst that could overfill the outbox is written out first
+  while (!cell_.router->drain())
+    write_outbox();  // a burst that could overfill the outbox is written out first
 }
 
 void Supervisor::write_outbox() {
@@ -105,38 +111,46 @@ void Supervisor::write(std::span<const engine::EngineEvent> events, std::size_t 
   // A failed status raises failed:PLACE right after it: the alarm carries what its device said.
   if (const auto* status = std::get_if<engine::StatusEvent>(&events[i])) {
     ending_ = {status->place, cell_.router->take_ending_message(status->command_seq)};
-  } else if (!std::holds_alternative<engine::SignalEvent>(events[i]) && !std::holds_alternative<engine::AlarmEvent>(events[i])) {
+  } else if (!std::holds_alternative<engine::SignalEvent>(events[i]) &&
+             !std::holds_alternative<engine::AlarmEvent>(events[i])) {
     ending_ = {};
   }
   cell_.trace->record(events[i], net, cell_.router->device_of_action(), ending_.message);
   cell_.journal.record(events, i, *cell_.engine);  // write-ahead: before the command below reaches its device
-  std::visit(base::Overloaded{
-                 [&](const engine::FiringEvent& e) {
-                   cell_.variables->hand_over(e.transition);
-                   // Autostart is one start command, not a held switch: once a transition gated by `start` has
-                   // fired it is lowered again, so a net that returns to waiting for `start` waits.
-                   for (const auto& g : net.permissive[e.transition]) {
-                     if (autostart_signal_ >= 0 && g.kind == net::GateKind::SIGNAL && g.index == autostart_signal_) {
-                       lower_autostart_ = true;
-                     }
-                   }
-                 },
-                 [&](const engine::CommandEvent& e) {
-                   if (cell_.options.log_commands) {
-                     const net::ActionBinding& action = net.actions[e.action];
-                     cell_.log.line() << "command " << e.command_seq << " to " << action.device << ": " << action.command
-                                      << " (place " << net.place_ids[e.place] << ")\n";
-                   }
-                   cell_.router->send(e);
-                 },
-                 [&](const engine::AlarmEvent& e) { on_alarm(e); },
-                 [&](const engine::HoldEvent& e) {
-                   cell_.log.line() << (e.held ? "BREAK: held before " : "BREAK: continued at ")
-                                    << net.transition_ids[e.transition] << "\n";
-                 },
-                 [](const auto&) {},
-             },
-             events[i]);
+  std::visit(
+      base::Overloaded{
+          [&](const engine::FiringEvent& e) {
+            if (cell_.log.shows(LogLevel::TRACE)) {
+              cell_.log.line(LogLevel::TRACE)
+                  << "fire " << net.transition_ids[e.transition] << " (firing " << e.seq << ")";
+            }
+            cell_.variables->hand_over(e.transition);
+            // Autostart is one start command, not a held switch: once a transition gated by `start` has
+            // fired it is lowered again, so a net that returns to waiting for `start` waits.
+            for (const auto& g : net.permissive[e.transition]) {
+              if (autostart_signal_ >= 0 && g.kind == net::GateKind::SIGNAL && g.index == autostart_signal_) {
+                lower_autostart_ = true;
+              }
+            }
+          },
+          [&](const engine::CommandEvent& e) {
+            // Asked for with --log-commands, each command shows at info; otherwise at debug.
+            if (const LogLevel level = cell_.options.log_commands ? LogLevel::INFO : LogLevel::DEBUG;
+                cell_.log.shows(level)) {
+              const net::ActionBinding& action = net.actions[e.action];
+              cell_.log.line(level) << "command " << e.command_seq << " to " << action.device << ": "
+                                    << action.command << " (place " << net.place_ids[e.place] << ")\n";
+            }
+            cell_.router->send(e);
+          },
+          [&](const engine::AlarmEvent& e) { on_alarm(e); },
+          [&](const engine::HoldEvent& e) {
+            cell_.log.line() << (e.held ? "BREAK: held before " : "BREAK: continued at ")
+                             << net.transition_ids[e.transition] << "\n";
+          },
+          [](const auto&) {},
+      },
+      events[i]);
 }
 
 void Supervisor::on_alarm(const engine::AlarmEvent& e) {
@@ -146,15 +160,16 @@ void Supervisor::on_alarm(const engine::AlarmEvent& e) {
   const bool handled = !net.signal_touches[e.signal].empty();
   const bool ending = static_cast<std::int64_t>(e.place) == ending_.place;
   const std::string& message = cell_.alarm_messages[name] = ending ? ending_.message : std::string();
-  cell_.log.line() << "ALARM " << name << " (place " << net.place_ids[e.place]
-                   << (message.empty() ? "" : ", reason: " + message) << ")"
-                   << (handled ? "" : ": no transition of the net handles it") << "\n";
+  cell_.log.line(handled ? LogLevel::WARN : LogLevel::ERROR)
+      << "ALARM " << name << " (place " << net.place_ids[e.place]
+      << (message.empty() ? "" : ", reason: " + message) << ")"
+      << (handled ? "" : ": no transition of the net handles it") << "\n";
   if (!handled) cell_.unhandled_alarms.push_back(name);
   stop_all_motion();  // paper Fig. 19: once the net handles an alarm, every active controller is told to stop
 }
 
 void Supervisor::emergency_stop(const std::string& by) {
-  cell_.log.line() << "EMERGENCY STOP (" << by << "): every device told to stop\n";
+  cell_.log.line(LogLevel::ERROR) << "EMERGENCY STOP (" << by << "): every device told to stop\n";
   stop_all_motion();
 }
 
@@ -169,7 +184,9 @@ void Supervisor::check_peers() {
   }
 }
 
-bool Supervisor::quiet() const { return cell_.engine->quiescent() && !cell_.engine->any_command_running(); }
+bool Supervisor::quiet() const {
+  return cell_.engine->quiescent() && !cell_.engine->any_command_running();
+}
 
 bool Supervisor::work_waiting() {
   const StopRequests& requests = stop_requests();
@@ -188,6 +205,7 @@ bool Supervisor::work_waiting() {
 }
 
 void Supervisor::wait_for_work() {
+  if (more_to_fire_) return;  // the last pass stopped at its bound, not because the net came to rest
   const auto now = std::chrono::steady_clock::now();
   auto deadline = next_peer_check_;
   if (const double due = cell_.engine->next_deadline(); due >= 0) {
@@ -197,7 +215,8 @@ void Supervisor::wait_for_work() {
     deadline = std::min(deadline, now + wall);
   }
   if (cell_.gates && cell_.gates->backlogged()) deadline = std::min(deadline, now + GATE_RETRY_PERIOD);
-  cell_.segment->layout().engine_doorbell.wait(ipc::cell_wait_policy, deadline, [this] { return work_waiting(); });
+  cell_.segment->layout().engine_doorbell.wait(ipc::cell_wait_policy, deadline,
+                                               [this] { return work_waiting(); });
 }
 
 int Supervisor::loop() {
@@ -219,7 +238,8 @@ int Supervisor::loop() {
       cell_.fleet->warn_of_new_counts();
       if (cell_.part && ::getppid() != cell_.part->launcher) {
         // Nobody would stop this controller, nor see the cell idle: it leaves in order.
-        cell_.log.line() << "the split cell's launcher (process " << cell_.part->launcher << ") is gone: stopping\n";
+        cell_.log.line() << "the split cell's launcher (process " << cell_.part->launcher
+                         << ") is gone: stopping\n";
         break;
       }
     }
@@ -233,10 +253,12 @@ int Supervisor::loop() {
     make_room();
     if (cell_.gates) cell_.gates->apply(engine);
     // Update, then write: the engine fires and calls no one; what it did is journaled, traced and sent.
+    std::uint64_t fired = 0;
     do {
-      engine.run();
+      fired += engine.run(FIRINGS_PER_PASS - fired);
       write_outbox();
-    } while (engine.blocked_by_outbox());
+    } while (engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
+    more_to_fire_ = fired == FIRINGS_PER_PASS;
     if (cell_.gates) cell_.gates->publish(engine);
     if (lower_autostart_) {
       engine.set_signal(static_cast<net::SignalId>(std::exchange(autostart_signal_, -1)), false);
@@ -252,19 +274,17 @@ int Supervisor::loop() {
       break;
     }
     if (cell_.options.until_idle && quiet()) break;
-    cell_.log.out().flush();  // a log read while the cell runs (or after a SIGKILL) shows every line written so far
     wait_for_work();
   }
   write_outbox();
   cell_.fleet->stop();
   cell_.journal.stopped(*cell_.engine, cell_.alarms);
   print_summary(exit_code);
-  cell_.variables->print_summary(cell_.log.out());
   return exit_code;
 }
 
 void Supervisor::print_summary(int exit_code) const {
-  std::ostream& out = cell_.log.out();
+  std::ostringstream out;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count();
   std::string per_device;
   for (const auto& [d, n] : cell_.router->commands_per_device()) {
@@ -272,8 +292,8 @@ void Supervisor::print_summary(int exit_code) const {
   }
   out << "summary: cell " << cell_.config.cell << ", " << cell_.engine->firings()
       << " firings, commands: " << (per_device.empty() ? "none" : per_device) << ", alarms: " << cell_.alarms
-      << ", lost devices: " << cell_.fleet->lost() << ", wall time " << std::fixed << std::setprecision(2) << wall
-      << " s (cell clock " << cell_.clock.now() << " s)\n";
+      << ", lost devices: " << cell_.fleet->lost() << ", wall time " << std::fixed << std::setprecision(2)
+      << wall << " s (cell clock " << cell_.clock.now() << " s)\n";
   out << "summary: final marking: " << marked_places_text(*cell_.net, cell_.engine->marking()) << "\n";
   cell_.router->reports().print_summary(out);
   if (exit_code == 3) {
@@ -284,6 +304,11 @@ void Supervisor::print_summary(int exit_code) const {
     }
     out << "summary: unhandled alarm: " << names << "\n";
   }
+  cell_.variables->print_summary(out);
+  if (const std::uint64_t dropped = cell_.log.dropped(); dropped > 0) {
+    out << "summary: " << dropped << " log lines dropped (the log's reader fell behind)\n";
+  }
+  cell_.log.plain() << out.str();
 }
 
 }  // namespace cellnet::runtime::detail

@@ -1,5 +1,6 @@
 #pragma once
-// The supervisor of one cell (or of one controller's part of a split cell): its loop, read -> update -> write.
+// The supervisor of one cell (or of one controller's part of a split cell): its loop, read -> update ->
+// write.
 
 #include <chrono>
 #include <cstdint>
@@ -51,6 +52,7 @@ class Supervisor {
   ControlVerbs verbs_;
   std::int64_t autostart_signal_ = -1;  ///< `start` while the autostart's pulse is up
   bool lower_autostart_ = false;
+  bool more_to_fire_ = false;  ///< the last pass fired FIRINGS_PER_PASS: go on without waiting
   std::chrono::steady_clock::time_point next_peer_check_{};
   bool peer_check_due_ = false;  ///< an attach request is waiting: check peers without waiting for the period
   /// The command end the write phase is at: its place and what was said about it (for the alarm it raises).

@@ -1,10 +1,10 @@
 #pragma once
-/// @file The cell's shared-memory segment: a fixed layout (layout.hpp) made once by the supervisor, checked by
-/// everyone who attaches, recreated or taken over when its creator died.
+/// @file The cell's shared-memory segment: a fixed layout (layout.hpp) made once by the supervisor, checked
+/// by everyone who attaches, recreated or taken over when its creator died.
 ///
 /// Liveness of the creator and of each endpoint is an open-file-description lock on one byte of the segment
-/// file (byte 0: the creator, byte 1 + i: endpoint i; endpoint.hpp): the kernel drops it when the process dies,
-/// whatever the pid is reused for, and testing it with F_OFD_GETLK does not take it.
+/// file (byte 0: the creator, byte 1 + i: endpoint i; endpoint.hpp): the kernel drops it when the process
+/// dies, whatever the pid is reused for, and testing it with F_OFD_GETLK does not take it.
 
 #include <memory>
 #include <optional>
@@ -23,6 +23,8 @@ struct SegmentOptions {
   unsigned mode =
       0600;  ///< file mode of the segment (and the control socket); a config may open it to a group
   bool resume = false;  ///< take over a stale segment (after the checks) instead of recreating it
+  /// Events the trace ring keeps: a power of two up to max_trace_ring_events (another value keeps the most).
+  std::uint64_t trace_events = default_trace_ring_events;
 };
 
 /// What create() found.
@@ -80,8 +82,8 @@ class CellSegment {
   /// create()'s second phase, for a segment that exists: refuses a live owner, takes a stale one over (with
   /// options.resume, when it is ours in every respect), or removes it and returns nullopt, saying why in
   /// origin and note, so that the next make_fresh() makes it anew.
-  static std::optional<Result<CellSegment>> take_over_stale(const SegmentOptions& options, SegmentOrigin& origin,
-                                                            std::string& note);
+  static std::optional<Result<CellSegment>> take_over_stale(const SegmentOptions& options,
+                                                            SegmentOrigin& origin, std::string& note);
 
   std::unique_ptr<Mapping> mapping_;
   SegmentLayout* layout_ = nullptr;

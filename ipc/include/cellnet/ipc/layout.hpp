@@ -19,22 +19,25 @@ namespace cellnet::ipc {
 inline constexpr std::size_t max_endpoints = 16;
 /// Slots of each endpoint ring (engine -> device and device -> engine).
 inline constexpr std::size_t endpoint_ring_capacity = 256;
-/// Events the trace ring keeps.
-inline constexpr std::size_t trace_ring_capacity = 4096;
+/// Events the trace ring has room for (4 MiB of slots): the most a cell's `trace.ring_events` may ask.
+inline constexpr std::size_t max_trace_ring_events = 65536;
+/// Events the trace ring keeps when the cell does not say.
+inline constexpr std::size_t default_trace_ring_events = 4096;
 /// Shared variable cells.
 inline constexpr std::size_t shared_variable_cells = 32;
 /// "CELLNET1" little-endian: the first eight bytes of every segment.
 inline constexpr std::uint64_t segment_magic = 0x3154454E4C4C4543ULL;
 /// Bumped by hand when the layout changes meaning without changing size (the hash catches the rest).
-/// 3: the endpoint record counts what its device dropped, the rings what their consumer refused; message layout 4.
-inline constexpr std::uint32_t segment_layout_version = 3;
+/// 3: the endpoint record counts what its device dropped, the rings what their consumer refused; message
+/// layout 4. 4: the trace ring's capacity is the creator's choice, recorded in the ring.
+inline constexpr std::uint32_t segment_layout_version = 4;
 
 /// An endpoint's ring, either direction.
 using EndpointRing = SpscRing<endpoint_ring_capacity>;
 /// The cell's trace ring.
-using CellTraceRing = TraceRing<trace_ring_capacity>;
+using CellTraceRing = TraceRing<max_trace_ring_events>;
 /// A reader of the cell's trace ring.
-using CellTraceReader = TraceReader<trace_ring_capacity>;
+using CellTraceReader = TraceReader<max_trace_ring_events>;
 /// The cell's shared variables.
 using CellVariables = SharedVariableTable<shared_variable_cells>;
 
@@ -49,10 +52,12 @@ enum class EndpointState : std::uint32_t {
 /// What went wrong without stopping anything on one endpoint, both directions summed: a snapshot for
 /// `cellnet status` and the log.
 struct EndpointCounters {
-  std::uint64_t signals_dropped = 0;   ///< signals the device emitted under a name the wire cannot carry
-  std::uint64_t samples_dropped = 0;   ///< samples whose name or value count the wire cannot carry
-  std::uint64_t malformed_frames = 0;  ///< frames a consumer skipped because their header's size was impossible
-  std::uint64_t refused_messages = 0;  ///< frames that decoded to no valid message (type, version, size, field)
+  std::uint64_t signals_dropped = 0;  ///< signals the device emitted under a name the wire cannot carry
+  std::uint64_t samples_dropped = 0;  ///< samples whose name or value count the wire cannot carry
+  std::uint64_t malformed_frames =
+      0;  ///< frames a consumer skipped because their header's size was impossible
+  std::uint64_t refused_messages =
+      0;  ///< frames that decoded to no valid message (type, version, size, field)
 
   /// Adds another endpoint's counts (a cell's sum).
   EndpointCounters& operator+=(const EndpointCounters& other) noexcept {
@@ -73,8 +78,8 @@ struct alignas(cache_line_size) EndpointRecord {
   std::atomic<std::uint64_t> generation{0};         ///< bumped by each ring reset
   std::atomic<std::uint64_t> last_heartbeat_ns{0};  ///< monotonic_ns() of the device's last beat
   char name[32] = {};
-  /// Written by the device's host only, read by anyone; they outlive attachments (counted since the segment was
-  /// made), so a device process that re-attaches does not hide what it dropped before.
+  /// Written by the device's host only, read by anyone; they outlive attachments (counted since the segment
+  /// was made), so a device process that re-attaches does not hide what it dropped before.
   std::atomic<std::uint64_t> signals_dropped{0};
   std::atomic<std::uint64_t> samples_dropped{0};
 };
@@ -146,18 +151,27 @@ constexpr std::uint64_t fnv1a(std::uint64_t hash, std::uint64_t value) noexcept 
 /// here.
 constexpr std::uint64_t compute_layout_hash() noexcept {
   std::uint64_t hash = 0xCBF29CE484222325ULL;
-  for (const std::uint64_t value :
-       {std::uint64_t{sizeof(SegmentLayout)}, std::uint64_t{sizeof(SegmentHeader)},
-        std::uint64_t{offsetof(SegmentLayout, endpoints)}, std::uint64_t{offsetof(SegmentLayout, trace)},
-        std::uint64_t{offsetof(SegmentLayout, variables)}, std::uint64_t{offsetof(SegmentLayout, engine_doorbell)},
-        std::uint64_t{sizeof(EndpointChannel)}, std::uint64_t{sizeof(EndpointRecord)},
-        std::uint64_t{offsetof(EndpointChannel, to_engine)},
-        std::uint64_t{offsetof(EndpointChannel, to_device)}, std::uint64_t{sizeof(RingSlot)},
-        std::uint64_t{sizeof(FrameHeader)}, std::uint64_t{sizeof(TraceEvent)},
-        std::uint64_t{sizeof(SharedVariableCell)}, std::uint64_t{max_endpoints},
-        std::uint64_t{endpoint_ring_capacity}, std::uint64_t{trace_ring_capacity},
-        std::uint64_t{shared_variable_cells}, std::uint64_t{max_message_payload},
-        std::uint64_t{message_layout_version}, std::uint64_t{max_variable_size}}) {
+  for (const std::uint64_t value : {std::uint64_t{sizeof(SegmentLayout)},
+                                    std::uint64_t{sizeof(SegmentHeader)},
+                                    std::uint64_t{offsetof(SegmentLayout, endpoints)},
+                                    std::uint64_t{offsetof(SegmentLayout, trace)},
+                                    std::uint64_t{offsetof(SegmentLayout, variables)},
+                                    std::uint64_t{offsetof(SegmentLayout, engine_doorbell)},
+                                    std::uint64_t{sizeof(EndpointChannel)},
+                                    std::uint64_t{sizeof(EndpointRecord)},
+                                    std::uint64_t{offsetof(EndpointChannel, to_engine)},
+                                    std::uint64_t{offsetof(EndpointChannel, to_device)},
+                                    std::uint64_t{sizeof(RingSlot)},
+                                    std::uint64_t{sizeof(FrameHeader)},
+                                    std::uint64_t{sizeof(TraceEvent)},
+                                    std::uint64_t{sizeof(SharedVariableCell)},
+                                    std::uint64_t{max_endpoints},
+                                    std::uint64_t{endpoint_ring_capacity},
+                                    std::uint64_t{max_trace_ring_events},
+                                    std::uint64_t{shared_variable_cells},
+                                    std::uint64_t{max_message_payload},
+                                    std::uint64_t{message_layout_version},
+                                    std::uint64_t{max_variable_size}}) {
     hash = detail::fnv1a(hash, value);
   }
   return hash;

@@ -2,10 +2,11 @@
 /// @file The trace ring: one writer that never waits, any number of read-only readers that count what they
 /// lost.
 ///
-/// Overwrite-oldest. Event n lives in slot n mod Capacity, guarded by that slot's seqlock word: 2n+1 while
-/// the writer writes it, 2n+2 once written. A reader that expects event n and finds a larger word knows the
-/// writer lapped it; it jumps to the oldest event still in the ring and adds the events it skipped to its
-/// lost count, so events read + events lost = events written, exactly.
+/// Overwrite-oldest. The ring has room for MaxCapacity slots and uses the first capacity() of them, a power
+/// of two its creator chose (a cell's `trace.ring_events`). Event n lives in slot n mod capacity(), guarded
+/// by that slot's seqlock word: 2n+1 while the writer writes it, 2n+2 once written. A reader that expects
+/// event n and finds a larger word knows the writer lapped it; it jumps to the oldest event still in the ring
+/// and adds the events it skipped to its lost count, so events read + events lost = events written, exactly.
 
 #include <atomic>
 #include <cstddef>
@@ -33,15 +34,21 @@ struct alignas(cache_line_size) TraceSlot {
 };
 static_assert(sizeof(TraceSlot) == cache_line_size);
 
+/// True for a capacity a trace ring may use: a power of two from 1 to `max`.
+constexpr bool valid_trace_capacity(std::uint64_t capacity, std::uint64_t max) noexcept {
+  return capacity > 0 && capacity <= max && (capacity & (capacity - 1)) == 0;
+}
+
 /// The ring; lives in shared memory, constructed by the segment's creator.
-template <std::size_t Capacity>
+template <std::size_t MaxCapacity>
 class TraceRing {
-  static_assert(Capacity > 0 && (Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
+  static_assert(valid_trace_capacity(MaxCapacity, MaxCapacity), "capacity must be a power of two");
 
  public:
-  /// Number of slots.
-  static constexpr std::size_t capacity = Capacity;
+  /// Slots it has room for.
+  static constexpr std::size_t max_capacity = MaxCapacity;
 
+  /// A ring using all its slots.
   TraceRing() noexcept {
     for (TraceSlot& slot : slots_) {
       for (auto& word : slot.words) {
@@ -56,7 +63,7 @@ class TraceRing {
   /// @note The one writer thread only; wait-free, never blocks on readers; real-time safe.
   void write(const TraceEvent& event) noexcept {
     const std::uint64_t n = head_.load(std::memory_order_relaxed);
-    TraceSlot& slot = slots_[n & (Capacity - 1)];
+    TraceSlot& slot = slots_[n & (capacity_ - 1)];
     std::uint64_t words[sizeof(TraceEvent) / sizeof(std::uint64_t)];
     std::memcpy(words, &event, sizeof words);
     slot.sequence.store(2 * n + 1, std::memory_order_relaxed);
@@ -72,12 +79,17 @@ class TraceRing {
   /// @note Any thread of any process, including read-only mappings.
   [[nodiscard]] std::uint64_t written() const noexcept { return head_.load(std::memory_order_acquire); }
 
-  /// Empties the ring (a new generation).
+  /// Slots in use: the events a reader can still find.
+  /// @note Any thread of any process; fixed between resets.
+  [[nodiscard]] std::uint64_t capacity() const noexcept { return capacity_; }
+
+  /// Empties the ring (a new generation) and uses `capacity` slots from now on (valid_trace_capacity()).
   /// @note Only while no reader is attached and the writer is stopped.
-  void reset() noexcept {
+  void reset(std::uint64_t capacity = MaxCapacity) noexcept {
     for (TraceSlot& slot : slots_) {
       slot.sequence.store(0, std::memory_order_relaxed);
     }
+    capacity_ = valid_trace_capacity(capacity, MaxCapacity) ? capacity : MaxCapacity;
     head_.store(0, std::memory_order_release);
   }
 
@@ -86,7 +98,8 @@ class TraceRing {
   friend class TraceReader;
 
   alignas(cache_line_size) std::atomic<std::uint64_t> head_{0};
-  TraceSlot slots_[Capacity];
+  std::uint64_t capacity_ = MaxCapacity;  ///< written before a reader attaches, then only read
+  TraceSlot slots_[MaxCapacity];
 };
 
 /// What TraceReader::try_read did.
@@ -96,7 +109,7 @@ enum class TraceReadStatus {
 };
 
 /// A reader's cursor over a (possibly read-only mapped) trace ring; each reader has its own.
-template <std::size_t Capacity>
+template <std::size_t MaxCapacity>
 class TraceReader {
  public:
   /// Where a new reader starts.
@@ -108,12 +121,12 @@ class TraceReader {
 
   /// Attaches to a ring.
   /// @note Any thread of any process; read-only access to the ring.
-  explicit TraceReader(const TraceRing<Capacity>& ring, Start start = Start::OLDEST_ALIVE) noexcept
-      : ring_(&ring) {
+  explicit TraceReader(const TraceRing<MaxCapacity>& ring, Start start = Start::OLDEST_ALIVE) noexcept
+      : ring_(&ring), capacity_(ring.capacity()) {
     const std::uint64_t head = ring.written();
     switch (start) {
       case Start::OLDEST_ALIVE:
-        next_ = head > Capacity ? head - Capacity : 0;
+        next_ = head > capacity_ ? head - capacity_ : 0;
         break;
       case Start::BEGINNING:
         next_ = 0;
@@ -127,13 +140,14 @@ class TraceReader {
   /// Attaches to a ring at event number `position` (e.g. one a snapshot was taken at); events before it
   /// are neither read nor counted as lost.
   /// @note Any thread of any process; read-only access to the ring.
-  TraceReader(const TraceRing<Capacity>& ring, std::uint64_t position) noexcept : ring_(&ring), next_(position) {}
+  TraceReader(const TraceRing<MaxCapacity>& ring, std::uint64_t position) noexcept
+      : ring_(&ring), capacity_(ring.capacity()), next_(position) {}
 
   /// Reads the next event, first skipping (and counting) any the writer has overwritten.
   /// @note The thread owning this reader; lock-free, never disturbs the writer.
   TraceReadStatus try_read(TraceEvent& out) noexcept {
     for (;;) {
-      const TraceSlot& slot = ring_->slots_[next_ & (Capacity - 1)];
+      const TraceSlot& slot = ring_->slots_[next_ & (capacity_ - 1)];
       const std::uint64_t expected = 2 * next_ + 2;
       const std::uint64_t before = slot.sequence.load(std::memory_order_acquire);
       if (before == expected) {
@@ -154,7 +168,7 @@ class TraceReader {
       }
       // The writer has lapped us: everything before the oldest event still in the ring is lost.
       const std::uint64_t head = ring_->written();
-      const std::uint64_t oldest = head > Capacity ? head - Capacity : 0;
+      const std::uint64_t oldest = head > capacity_ ? head - capacity_ : 0;
       if (oldest > next_) {
         lost_ += oldest - next_;
         next_ = oldest;
@@ -163,7 +177,7 @@ class TraceReader {
         // holds.
         const std::uint64_t newest_in_slot =
             (std::max(before, slot.sequence.load(std::memory_order_acquire)) - 1) / 2;
-        const std::uint64_t skip_to = newest_in_slot + 1 > Capacity ? newest_in_slot + 1 - Capacity : 0;
+        const std::uint64_t skip_to = newest_in_slot + 1 > capacity_ ? newest_in_slot + 1 - capacity_ : 0;
         if (skip_to > next_) {
           lost_ += skip_to - next_;
           next_ = skip_to;
@@ -183,7 +197,8 @@ class TraceReader {
   [[nodiscard]] std::uint64_t next() const noexcept { return next_; }
 
  private:
-  const TraceRing<Capacity>* ring_;
+  const TraceRing<MaxCapacity>* ring_;
+  std::uint64_t capacity_;  ///< the ring's, read once: fixed while anyone reads
   std::uint64_t next_ = 0;
   std::uint64_t read_ = 0;
   std::uint64_t lost_ = 0;

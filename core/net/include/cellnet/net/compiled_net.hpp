@@ -38,7 +38,6 @@ class BitSet {
   void set(std::size_t i) { words_[i / 64] |= std::uint64_t{1} << (i % 64); }
   [[nodiscard]] bool test(std::size_t i) const { return (words_[i / 64] >> (i % 64)) & 1U; }
   [[nodiscard]] std::span<const std::uint64_t> words() const { return words_; }
-  [[nodiscard]] bool any() const;
 
  private:
   std::vector<std::uint64_t> words_;
@@ -63,7 +62,7 @@ struct CompiledVariable {
 /// What firing a transition does to a shared variable's holder (P and V of paper Fig. 18).
 struct VariableHandover {
   std::uint32_t variable;  ///< index into CompiledNet::variables
-  std::int32_t action;     ///< grant to the device of this action (index into actions), or -1: clear the holder
+  std::int32_t action;  ///< grant to the device of this action (index into actions), or -1: clear the holder
 };
 
 /// Immutable after compile(); shared by the engine, analysis and exporters.
@@ -95,7 +94,8 @@ struct CompiledNet {
   std::vector<std::vector<WeightedPlace>> reads;    ///< tested, never changed
   std::vector<std::vector<CompiledGate>> permissive;
   std::vector<std::vector<CompiledGate>> inhibitive;
-  std::vector<std::vector<bool>> implicit_done;  ///< per permissive gate: added by compile for an action place
+  std::vector<std::vector<bool>>
+      implicit_done;                ///< per permissive gate: added by compile for an action place
   std::vector<BitSet> input_mask;   ///< bit per place: consumed
   std::vector<BitSet> output_mask;  ///< bit per place: produced
   std::vector<BitSet> read_mask;    ///< bit per place: read arc
@@ -110,9 +110,9 @@ struct CompiledNet {
   std::unordered_map<std::string, SignalId> signal_index;
 
   // Reverse incidence for the event-driven engine.
-  std::vector<std::vector<TransitionId>> place_touches;      ///< transitions whose enabling reads the place
-  std::vector<std::vector<TransitionId>> place_consumers;    ///< transitions consuming from the place
-  std::vector<std::vector<TransitionId>> signal_touches;     ///< transitions gated by the signal
+  std::vector<std::vector<TransitionId>> place_touches;    ///< transitions whose enabling reads the place
+  std::vector<std::vector<TransitionId>> place_consumers;  ///< transitions consuming from the place
+  std::vector<std::vector<TransitionId>> signal_touches;   ///< transitions gated by the signal
 
   [[nodiscard]] std::size_t place_count() const { return place_ids.size(); }
   [[nodiscard]] std::size_t transition_count() const { return transition_ids.size(); }

@@ -16,8 +16,8 @@ enum class DeviceMode { IN_PROCESS, PROCESS };
 
 /// One device of the cell.
 struct DeviceConfig {
-  std::string name;    ///< the `device:` that action places name
-  std::string plugin;  ///< a name looked up in plugin_dirs, or a path relative to the config file
+  std::string name;             ///< the `device:` that action places name
+  std::string plugin;           ///< a name looked up in plugin_dirs, or a path relative to the config file
   std::string backend = "sim";  ///< `sim` or `real`
   DeviceMode mode = DeviceMode::IN_PROCESS;
   std::map<std::string, std::string> params;
@@ -52,6 +52,9 @@ struct CellConfig {
   std::string journal;  ///< resolved; empty when none
   JournalSyncPolicy journal_sync;
   std::string segment_mode = "0600";
+  /// `trace.ring_events`: how many events the trace ring keeps for tracers that fall behind, a power of two
+  /// from 64 to 65536 (each takes 64 bytes of the cell's shared memory).
+  std::uint64_t trace_ring_events = 4096;
   bool autostart = false;
   bool allow_breakpoints = false;
   std::map<std::string, std::string> world;  ///< simulation parameters, e.g. parts, time_scale

@@ -9,17 +9,16 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
+#include "cellnet/engine/engine.hpp"
+#include "cellnet/net/compiled_net.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/journal_reader.hpp"
-#include "cellnet/net/compiled_net.hpp"
-#include "cellnet/engine/engine.hpp"
 
 namespace cellnet::runtime {
 
@@ -32,24 +31,28 @@ class StateCodec;
 /// wrote; the sync policy decides when they are forced to disk (what a power loss can take).
 class JournalWriter {
  public:
-  /// Starts journal `path` for a fresh run (an existing file is renamed to PATH.old first) with its first state.
+  /// Starts journal `path` for a fresh run (an existing file is renamed to PATH.old first) with its first
+  /// state.
   static std::unique_ptr<JournalWriter> start(const std::string& path, const JournalSyncPolicy& policy,
-                                              std::shared_ptr<const net::CompiledNet> net, const std::string& cell,
-                                              std::int64_t clock_origin_ns, double time_scale,
-                                              const engine::EngineState& initial, std::string& error);
+                                              std::shared_ptr<const net::CompiledNet> net,
+                                              const std::string& cell, std::int64_t clock_origin_ns,
+                                              double time_scale, const engine::EngineState& initial,
+                                              std::string& error);
   /// Continues journal `path` after `image` with a `resume` record; damage past the image's intact records is
   /// cut off (the whole damaged file is kept as PATH.damaged).
   static std::unique_ptr<JournalWriter> resume(const std::string& path, const JournalSyncPolicy& policy,
-                                               std::shared_ptr<const net::CompiledNet> net, const JournalImage& image,
-                                               std::string& error);
+                                               std::shared_ptr<const net::CompiledNet> net,
+                                               const JournalImage& image, std::string& error);
   ~JournalWriter();
   JournalWriter(const JournalWriter&) = delete;
   JournalWriter& operator=(const JournalWriter&) = delete;
 
   /// Transition `t` fired; `marked_actions` are the action places it marked, whose commands follow.
-  void fired(net::TransitionId t, const engine::EngineState& after, std::span<const net::PlaceId> marked_actions);
+  void fired(net::TransitionId t, const engine::EngineState& after,
+             std::span<const net::PlaceId> marked_actions);
   /// Command `seq` of `place` is about to go to `device`: forced to disk whatever the policy (write-ahead).
-  void command_sent(net::PlaceId place, std::uint64_t seq, const std::string& device, const engine::EngineState& after);
+  void command_sent(net::PlaceId place, std::uint64_t seq, const std::string& device,
+                    const engine::EngineState& after);
   /// Anything else changed (a status, a signal, an alarm, an acknowledgement); `alarms` counts raised alarms.
   void changed(const engine::EngineState& after, std::uint64_t alarms);
   /// The cell stops in order.
@@ -58,12 +61,12 @@ class JournalWriter {
   void tick();
   /// Why writing failed ("" while it works); after a failure nothing more is written.
   [[nodiscard]] const std::string& failure() const { return failure_; }
-  /// Records written by this writer and before it (the next record's seq).
-  [[nodiscard]] std::uint64_t next_seq() const { return seq_; }
 
  private:
-  JournalWriter(std::string path, int fd, const JournalSyncPolicy& policy, std::shared_ptr<const net::CompiledNet> net);
-  void append(const std::string& kind, const engine::EngineState& after, nlohmann::json extra, bool force_sync);
+  JournalWriter(std::string path, int fd, const JournalSyncPolicy& policy,
+                std::shared_ptr<const net::CompiledNet> net);
+  void append(const std::string& kind, const engine::EngineState& after, nlohmann::json extra,
+              bool force_sync);
   void sync();
 
   std::string path_;

@@ -4,20 +4,14 @@
 #include <string>
 #include <vector>
 
+#include "cellnet/base/diagnostic.hpp"
+
 namespace cellnet::robot {
 
-/// One thing wrong with a line, phrased for the user; line and column are 1-based (0 when unknown).
-struct Problem {
-  std::string file;
-  int line = 0;
-  int column = 0;
-  std::string message;
-};
+/// One thing wrong with a line, phrased for the user (where: file, 1-based line and column, 0 when unknown).
+using Problem = base::Diagnostic;
 
-/// `FILE:LINE:COL: message` (line and column left out when unknown).
-std::string format(const Problem& problem);
-
-/// Every problem of `problems`, one per line, each ending in a newline.
+/// Every problem of `problems`, one per line (`FILE:LINE:COL: message`), each ending in a newline.
 std::string format(const std::vector<Problem>& problems);
 
 }  // namespace cellnet::robot
