@@ -21,6 +21,7 @@ cellnet_add_core_library(runtime
     src/supervisor/cell_variables.cpp
     src/trace/cell_trace.cpp
     src/device/child_process.cpp
+    src/device/run_objects.cpp
     src/device/device_host.cpp
     src/device/device_main.cpp
     src/split/split_plan.cpp
@@ -28,7 +29,7 @@ cellnet_add_core_library(runtime
     src/split/part.cpp
     src/split/split_launcher.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
-  PRIVATE cellnet::ipc cellnet::plugin_host cellnet_sim_world yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
+  PRIVATE cellnet::ipc cellnet::plugin_host yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 
 # LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The provider is
 # compiled into the runtime, so it is never unloaded while a session refers to it.

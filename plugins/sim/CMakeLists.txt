@@ -1,5 +1,5 @@
 # The simulated world the devices' simulation backends share (parts, the mobile robot's pose).
-# Installed and exported because the runtime links it: a fresh start of a cell removes its world.
+# A run object of its cell (cellnet/plugin/run_objects.hpp): a fresh start of the cell removes it.
 add_library(cellnet_sim_world STATIC src/world.cpp)
 target_include_directories(cellnet_sim_world
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -18,14 +18,16 @@
 #include <thread>
 #include <utility>
 
+#include "cellnet/plugin/run_objects.hpp"
+
 namespace cellnet::sim {
 
 namespace {
 constexpr std::uint64_t WORLD_MAGIC = 0x63656c6c776f726cULL;  // "cellworl"
 constexpr std::uint32_t WORLD_VERSION = 2;  // 2: the hand
 
-/// The world's shared memory object: a prefix of its own, so that no cell segment's name can collide with it.
-std::string world_object_name(const std::string& cell) { return "cellnet-world." + cell; }
+/// The world's shared memory object: one of the cell's run objects, so a fresh start of the cell removes it.
+std::string world_object_name(const std::string& cell) { return plugin::run_object_name(cell, "world"); }
 }  // namespace
 
 struct World::Shared {

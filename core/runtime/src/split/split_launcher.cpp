@@ -22,9 +22,9 @@
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 #include "device/child_process.hpp"
+#include "device/run_objects.hpp"
 #include "supervisor/cell_variables.hpp"
 #include "cellnet/ipc/names.hpp"
-#include "cellnet/sim/world.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -161,7 +161,7 @@ class SplitLauncher {
       err_ << config_.file << ": cell '" << config_.cell << "': " << board.error().message << "\n";
       return false;
     }
-    sim::remove_world(config_.cell);
+    remove_run_objects(config_.cell);
     return true;
   }
 

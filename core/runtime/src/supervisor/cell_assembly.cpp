@@ -9,7 +9,7 @@
 #include "cellnet/net/identity.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/plugin_host/plugin_library.hpp"
-#include "cellnet/sim/world.hpp"
+#include "device/run_objects.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -60,9 +60,9 @@ bool make_segment(Cell& cell) {
     return false;
   }
   cell.segment = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
-  // A fresh start begins with a fresh simulated world; a resume keeps the parts where they are.
-  // (A split cell's launcher does it once for all its controllers.)
-  if (!cell.options.resume && !cell.part) sim::remove_world(config.cell);
+  // A fresh start begins with fresh plugin run objects (the simulated world); a resume keeps the parts where they
+  // are. (A split cell's launcher does it once for all its controllers.)
+  if (!cell.options.resume && !cell.part) remove_run_objects(config.cell);
   if (!cell.segment->origin_note().empty()) cell.log.line() << cell.segment->origin_note() << "\n";
   cell.trace = std::make_unique<CellTrace>(cell.options.trace_ring ? &cell.segment->layout().trace : nullptr,
                                            config.cell);
