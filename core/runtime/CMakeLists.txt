@@ -8,6 +8,7 @@ cellnet_add_core_library(runtime
     src/journal/journal_record.cpp
     src/run.cpp
     src/run_options.cpp
+    src/outcome.cpp
     src/supervisor/supervisor.cpp
     src/supervisor/cell_assembly.cpp
     src/supervisor/cell_log.cpp

@@ -9,8 +9,8 @@
 //   BM_GateToCommand/process: the same with each relay device in its own `cellnet device` process.
 //
 // Counters: p50_ns, p90_ns, p99_ns, hops; ratio_p50 (to ring_only's p50) and, for in_process, trace_cost (its
-// p50 over in_process_no_trace's). All four are measured once, in interleaved rounds (see measured()), so each
-// ratio compares numbers of one run taken under the same load. The reported time is the p50.
+// p50 over in_process_no_trace's). All four are measured once, in interleaved rounds (see measured()), so
+// each ratio compares numbers of one run taken under the same load. The reported time is the p50.
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -26,9 +26,9 @@
 #include <thread>
 #include <vector>
 
+#include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/run.hpp"
-#include "cellnet/ipc/cell_segment.hpp"
 #include "gate_log.hpp"
 
 namespace {
@@ -91,9 +91,12 @@ void measure_ring_only(std::size_t count, std::vector<std::uint64_t>& latencies)
 
 enum class Variant { IN_PROCESS, IN_PROCESS_NO_TRACE, PROCESS };
 
-/// Runs a two-device relay cell until `count` gate-to-command latencies are logged; empty on failure (why in err).
+/// Runs a two-device relay cell until `count` gate-to-command latencies are logged; empty on failure (why in
+/// err).
 std::vector<std::uint64_t> run_relay_cell(Variant variant, std::size_t count, std::string& err) {
-  const std::string tag = variant == Variant::PROCESS ? "proc" : variant == Variant::IN_PROCESS ? "inproc" : "notrace";
+  const std::string tag = variant == Variant::PROCESS      ? "proc"
+                          : variant == Variant::IN_PROCESS ? "inproc"
+                                                           : "notrace";
   const std::string cell = "b" + std::to_string(getpid()) + "-gate-" + tag;
   const std::string log_name = "/cellnet-bench-" + cell;
   const auto dir = std::filesystem::temp_directory_path() / ("cellnet-" + cell);
@@ -114,7 +117,8 @@ transitions:
   const std::string plugin = std::string(CELLNET_BENCH_PLUGIN_DIR) + "/libcellnet_bench_relay.so";
   std::ostringstream params;
   params << "{log: " << log_name << ", hold_s: " << hold_s << "}";
-  std::ofstream(dir / "cell.yaml") << "cell: " << cell << "\nnet: net.yaml\nplugin_dirs: [" << CELLNET_BENCH_PLUGIN_DIR
+  std::ofstream(dir / "cell.yaml") << "cell: " << cell << "\nnet: net.yaml\nplugin_dirs: ["
+                                   << CELLNET_BENCH_PLUGIN_DIR
                                    << "]\nlimits: {step_period_s: " << step_period_s << ", heartbeat_s: 5}\n"
                                    << "devices:\n  - {name: a, plugin: " << plugin << ", mode: " << mode
                                    << ", params: " << params.str() << "}\n  - {name: b, plugin: " << plugin
@@ -134,32 +138,38 @@ transitions:
   options.trace_ring = variant != Variant::IN_PROCESS_NO_TRACE;
   std::ostringstream out;
   std::ostringstream errors;
-  std::atomic<int> exit_code{-1};
+  std::atomic<bool> ended{false};
+  cellnet::runtime::Outcome outcome = cellnet::runtime::Outcome::OK;
   auto& requests = cellnet::runtime::stop_requests();
   requests.stop = false;
-  std::thread supervisor([&] { exit_code = cellnet::runtime::run_cell(*loaded.config, options, out, errors); });
+  std::thread supervisor([&] {
+    outcome = cellnet::runtime::run_cell(*loaded.config, options, out, errors);
+    ended = true;
+  });
   // Slow on a loaded machine or under a debugger, never stuck: give up after a minute.
   const auto give_up = Clock::now() + std::chrono::seconds(60);
-  while (log->count.load(std::memory_order_acquire) < count && Clock::now() < give_up && exit_code < 0) {
+  while (log->count.load(std::memory_order_acquire) < count && Clock::now() < give_up && !ended) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   requests.stop = true;
   supervisor.join();
   requests.stop = false;
-  std::vector<std::uint64_t> latencies(log->latency_ns, log->latency_ns + std::min<std::size_t>(log->count.load(), count));
+  std::vector<std::uint64_t> latencies(log->latency_ns,
+                                       log->latency_ns + std::min<std::size_t>(log->count.load(), count));
   munmap(log, sizeof(cellnet::bench::GateLog));
   shm_unlink(log_name.c_str());
   std::filesystem::remove_all(dir);
   if (latencies.size() < count) {
     err = "the relay cell logged " + std::to_string(latencies.size()) + " of " + std::to_string(count) +
-          " hops (exit " + std::to_string(exit_code.load()) + "): " + errors.str() + out.str();
+          " hops (" + (outcome == cellnet::runtime::Outcome::OK ? "stopped" : "failed") +
+          "): " + errors.str() + out.str();
     return {};
   }
   return latencies;
 }
 
-/// Every variant's latencies, measured in interleaved rounds so that a change of the machine's load during the
-/// run falls on all of them alike and the ratios compare like with like.
+/// Every variant's latencies, measured in interleaved rounds so that a change of the machine's load during
+/// the run falls on all of them alike and the ratios compare like with like.
 struct Measured {
   std::vector<std::uint64_t> ring_only, in_process, in_process_no_trace, process;
   std::string error;
@@ -210,12 +220,17 @@ void gate_to_command(benchmark::State& state, Variant variant) {
   report(state, latencies);
   const double p50 = percentiles(latencies).p50;
   state.counters["ratio_p50"] = p50 / percentiles(m.ring_only).p50;
-  if (variant == Variant::IN_PROCESS) state.counters["trace_cost"] = p50 / percentiles(m.in_process_no_trace).p50;
+  if (variant == Variant::IN_PROCESS)
+    state.counters["trace_cost"] = p50 / percentiles(m.in_process_no_trace).p50;
 }
 
 }  // namespace
 
-BENCHMARK(ring_only)->Name("BM_GateToCommand/ring_only")->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(ring_only)
+    ->Name("BM_GateToCommand/ring_only")
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(gate_to_command, in_process_no_trace, Variant::IN_PROCESS_NO_TRACE)
     ->Name("BM_GateToCommand/in_process_no_trace")
     ->Iterations(1)

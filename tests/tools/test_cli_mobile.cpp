@@ -14,7 +14,9 @@
 namespace cellnet::test {
 namespace {
 
-std::string unique_cell(const std::string& what) { return "t" + std::to_string(getpid()) + "-" + what; }
+std::string unique_cell(const std::string& what) {
+  return "t" + std::to_string(getpid()) + "-" + what;
+}
 
 // Device a takes the mutex and writes; b's write while a holds it is refused (b's WRITE fails); b reads a's
 // value; once V has put the token back, a's own write is refused too.
@@ -42,13 +44,18 @@ variables:
   - {name: pose, doubles: 2, mutex: pose_free}
 )";
 
-std::string write_mutex_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& mode) {
+std::string write_mutex_cell(const std::filesystem::path& dir, const std::string& cell,
+                             const std::string& mode) {
   write_file(dir, "net.yaml", MUTEX_NET);
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n"
-                 "  - {name: a, plugin: scripted, mode: " + mode + ", params: {duration: 0.05, write.WRITE: \"pose=1.5,2.5\"}}\n"
-                 "  - {name: b, plugin: scripted, mode: " + mode + ", params: {duration: 0.05, write.WRITE: \"pose=9,9\", "
+                 "  - {name: a, plugin: scripted, mode: " +
+                 mode +
+                 ", params: {duration: 0.05, write.WRITE: \"pose=1.5,2.5\"}}\n"
+                 "  - {name: b, plugin: scripted, mode: " +
+                 mode +
+                 ", params: {duration: 0.05, write.WRITE: \"pose=9,9\", "
                  "expect.CHECK: \"pose=1.5,2.5\"}}\n"
                  "autostart: true\n");
   return cell;
@@ -83,7 +90,8 @@ TEST(SharedVariables, WriterThatIsNotADeviceOfTheCellIsRefusedWithItsLine) {
   write_file(dir, "cell.yaml", "cell: " + unique_cell("svwriter") + "\nnet: net.yaml\ndevices: []\n");
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("net.yaml:8:5: shared variable 'part_pose' names writer device 'camera'"), std::string::npos)
+  EXPECT_NE(r.err.find("net.yaml:8:5: shared variable 'part_pose' names writer device 'camera'"),
+            std::string::npos)
       << r.err;
 }
 
@@ -97,8 +105,8 @@ const std::string SLOW_BUILD_SETS;
 
 /// Runs configs/carrying-sim.yaml with extra --set overrides; the world is left for the test to inspect.
 CommandResult run_carrying(const std::string& cell, const std::string& sets) {
-  return run_cellnet("run " + source_path("configs/carrying-sim.yaml") + " --until-idle --set cell=" + cell + " " + sets +
-                         SLOW_BUILD_SETS,
+  return run_cellnet("run " + source_path("configs/carrying-sim.yaml") + " --until-idle --set cell=" + cell +
+                         " " + sets + SLOW_BUILD_SETS,
                      scratch_dir());
 }
 
@@ -110,8 +118,8 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 
 // Runs the carrying cell with the radio of the device of `role` (a `role: ...` text of the config) silent for
 // `window` ("START_S,DURATION_S" of its cell clock).
-CommandResult run_with_radio_dropout(const std::string& role, const std::string& window, const std::string& cell,
-                                     const std::string& sets) {
+CommandResult run_with_radio_dropout(const std::string& role, const std::string& window,
+                                     const std::string& cell, const std::string& sets) {
   std::string config = read_all(source_path("configs/carrying-sim.yaml"));
   const auto at = config.find(role);
   EXPECT_NE(at, std::string::npos) << role;
@@ -140,7 +148,8 @@ TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   const auto state = world.snapshot();
   EXPECT_EQ(state.delivered, 5U);
   EXPECT_EQ(state.part_count, 5U);
-  for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
+  for (std::uint32_t i = 0; i < state.part_count; ++i)
+    EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
   // Back home at the end of the task.
   EXPECT_LT(std::hypot(state.mobile.x_mm, state.mobile.y_mm), 100.0);
   sim::remove_world(cell);
@@ -204,7 +213,8 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
   const auto dir = scratch_dir();
   write_file(dir, "blocked.yaml", config);
   const std::string cell = unique_cell("carryblock");
-  const auto r = run_cellnet("run blocked.yaml --until-idle --set cell=" + cell + " --set world.parts=1", dir);
+  const auto r =
+      run_cellnet("run blocked.yaml --until-idle --set cell=" + cell + " --set world.parts=1", dir);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("ALARM failed:to_station/track_subgoal"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("subgoals modified after a blockage"), std::string::npos) << r.err;
@@ -223,7 +233,8 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
 
 TEST(CarryingSim, EveryDeviceInItsOwnProcessDeliversEveryPart) {
   const std::string cell = unique_cell("carryproc");
-  const auto r = run_cellnet("run " + source_path("configs/carrying-sim-process.yaml") + " --until-idle --set cell=" + cell,
+  const auto r = run_cellnet("run " + source_path("configs/carrying-sim-process.yaml") +
+                                 " --until-idle --set cell=" + cell + SLOW_BUILD_SETS,
                              scratch_dir());
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("lost devices: 0"), std::string::npos) << r.out;
@@ -248,19 +259,21 @@ TEST(CarryingSim, RadioDropOutFailsTheTrackingAndTheUnhandledAlarmStopsTheCell) 
 
 TEST(CarryingSim, RadioDropOutOnTheWayToTheDepositoryHaltsTheMobileRobotAsTheNetPrescribes) {
   // One part; its movement to the depository runs from about 22 s to 37 s of the cell clock. The radio of
-  // `mobile` (the first `role: trajectory`: the robot's own endpoint, which runs MOVE_TO) goes silent from 26 s
-  // after its start: MOVE_TO times out, and the net's
-  // link_lost_to_depository halts the robot (paper Fig. 19) until the operator resumes it.
+  // `mobile` (the first `role: trajectory`: the robot's own endpoint, which runs MOVE_TO) goes silent from 26
+  // s after its start: MOVE_TO times out, and the net's link_lost_to_depository halts the robot (paper Fig.
+  // 19) until the operator resumes it.
   const std::string cell = unique_cell("carrydepot");
   const auto r = run_with_radio_dropout("role: trajectory", "26,30", cell, "--set world.parts=1");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("ALARM failed:to_depository"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("alarms: 1,"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("final marking: arm_idle end_of_task mobile_halted avoidance_idle"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: arm_idle end_of_task mobile_halted avoidance_idle"), std::string::npos)
+      << r.out;
   std::string error;
   auto world = sim::World::attach({{"cell", cell}}, error);
   ASSERT_TRUE(world.attached()) << error;
-  EXPECT_EQ(world.snapshot().parts[0].state, sim::PartState::ON_MOBILE) << "the part stays on the halted robot";
+  EXPECT_EQ(world.snapshot().parts[0].state, sim::PartState::ON_MOBILE)
+      << "the part stays on the halted robot";
   sim::remove_world(cell);
 }
 

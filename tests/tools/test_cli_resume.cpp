@@ -1,7 +1,7 @@
 // Journal and resume, driven through build/bin/cellnet as a user does: a supervisor that stops beating stops
-// its devices; device processes outlive a SIGKILLed supervisor and serve the resumed one; every resume restores
-// exactly the journaled marking and each command runs once; a damaged journal is refused, or resumed from its
-// last intact record on request.
+// its devices; device processes outlive a SIGKILLed supervisor and serve the resumed one; every resume
+// restores exactly the journaled marking and each command runs once; a damaged journal is refused, or resumed
+// from its last intact record on request.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -14,8 +14,8 @@
 #include <cstring>
 #include <functional>
 #include <map>
-#include <numeric>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <random>
 #include <regex>
 #include <set>
@@ -59,28 +59,34 @@ transitions:
   - {id: reported, in: [report], out: [done]}
 )";
 
-const std::set<std::string> RELAY_COMMANDS = {"PICK", "CLOSE", "LIFT", "GO", "HOME", "OPEN", "RETURN", "REPORT"};
+const std::set<std::string> RELAY_COMMANDS = {"PICK", "CLOSE", "LIFT",   "GO",
+                                              "HOME", "OPEN",  "RETURN", "REPORT"};
 
-std::string unique_cell(const std::string& tag) { return "t" + std::to_string(getpid()) + tag; }
+std::string unique_cell(const std::string& tag) {
+  return "t" + std::to_string(getpid()) + tag;
+}
 
-/// Writes the relay cell: every device in its own process, a journal, and a heartbeat limit long enough that a
-/// supervisor resumed at once finds its devices still moving.
+/// Writes the relay cell: every device in its own process, a journal, and a heartbeat limit long enough that
+/// a supervisor resumed at once finds its devices still moving.
 std::string write_relay_cell(const std::filesystem::path& dir, const std::string& cell, double heartbeat_s,
                              const std::string& duration) {
   write_file(dir, "net.yaml", RELAY_NET);
-  const std::string scripted = "plugin: scripted, mode: process, params: {duration: " + duration + ", log_commands: true}";
-  write_file(dir, "cell.yaml",
-             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
-                 "/lib]\ndevices:\n  - {name: arm, " + scripted + "}\n  - {name: hand, " + scripted +
-                 "}\n  - {name: mobile, " + scripted + "}\n  - {name: timer, plugin: timer, mode: process}\n" +
-                 "journal: cell.journal\njournal_sync: every\nlimits: {heartbeat_s: " + std::to_string(heartbeat_s) +
-                 "}\nautostart: true\n");
+  const std::string scripted =
+      "plugin: scripted, mode: process, params: {duration: " + duration + ", log_commands: true}";
+  write_file(
+      dir, "cell.yaml",
+      "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+          "/lib]\ndevices:\n  - {name: arm, " + scripted + "}\n  - {name: hand, " + scripted +
+          "}\n  - {name: mobile, " + scripted + "}\n  - {name: timer, plugin: timer, mode: process}\n" +
+          "journal: cell.journal\njournal_sync: every\nlimits: {heartbeat_s: " + std::to_string(heartbeat_s) +
+          "}\nautostart: true\n");
   return cell;
 }
 
 /// Starts `cellnet ARGS...` in dir, stdout to `log`, stderr appended to dir/devices.err, which the device
 /// processes inherit from the first supervisor and keep writing to after it is gone.
-pid_t start_cellnet(const std::filesystem::path& dir, const std::vector<std::string>& args, const std::string& log) {
+pid_t start_cellnet(const std::filesystem::path& dir, const std::vector<std::string>& args,
+                    const std::string& log) {
   const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
   const pid_t child = fork();
   if (child == 0) {
@@ -135,8 +141,9 @@ std::string journaled_marking(const std::filesystem::path& journal) {
   for (const auto& [place, n] : tokens) {
     if (n > 0) marked.push_back(place);
   }
-  return std::accumulate(marked.begin(), marked.end(), std::string(),
-                         [](const std::string& a, const std::string& b) { return a.empty() ? b : a + " " + b; });
+  return std::accumulate(
+      marked.begin(), marked.end(), std::string(),
+      [](const std::string& a, const std::string& b) { return a.empty() ? b : a + " " + b; });
 }
 
 /// The marking a resumed supervisor logged as restored, sorted the same way.
@@ -157,7 +164,8 @@ std::string restored_marking(const std::string& log) {
 std::map<std::string, int> started_commands(const std::string& devices_err) {
   std::map<std::string, int> started;
   const std::regex line("starts ([A-Z]+) \\(command ([0-9]+),");
-  for (auto it = std::sregex_iterator(devices_err.begin(), devices_err.end(), line); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(devices_err.begin(), devices_err.end(), line);
+       it != std::sregex_iterator(); ++it) {
     ++started[(*it)[1].str() + "#" + (*it)[2].str()];
   }
   return started;
@@ -184,10 +192,10 @@ struct KillRun {
 };
 
 /// Runs `cellnet run cell.yaml --until-idle` in dir (its journal `cell.journal`) and SIGKILLs the supervisor
-/// at up to `kills_wanted` random points (each 0 to max_delay_ms after the last start), resuming each time and
-/// checking that every resume restored exactly the journaled marking, until the task completes.
-KillRun run_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted, std::mt19937& random,
-                       int max_delay_ms, std::chrono::seconds finish_limit) {
+/// at up to `kills_wanted` random points (each 0 to max_delay_ms after the last start), resuming each time
+/// and checking that every resume restored exactly the journaled marking, until the task completes.
+KillRun run_with_kills(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
+                       std::mt19937& random, int max_delay_ms, std::chrono::seconds finish_limit) {
   KillRun result;
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
   // The first kill comes once the journal holds its first record, so there is something to resume.
@@ -215,7 +223,8 @@ KillRun run_with_kills(const std::filesystem::path& dir, const std::string& cell
     const std::string log = "run" + std::to_string(run) + ".log";
     supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle", "--resume"}, log);
     const bool resumed = wait_until([&] {
-      return read_all(dir / log).find("running commands:") != std::string::npos || exited(supervisor).has_value();
+      return read_all(dir / log).find("running commands:") != std::string::npos ||
+             exited(supervisor).has_value();
     });
     EXPECT_TRUE(resumed) << read_all(dir / log) << read_all(dir / "devices.err");
     EXPECT_EQ(restored_marking(read_all(dir / log)), expected)
@@ -243,7 +252,8 @@ int run_relay_with_kills(const std::filesystem::path& dir, const std::string& ce
   const KillRun run = run_with_kills(dir, cell, kills_wanted, random, 900, std::chrono::seconds(60));
   EXPECT_EQ(run.final_status, 0) << read_all(dir / "devices.err");
   // The summary counts commands across every resume, from the journal.
-  EXPECT_NE(run.last_log.find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"), std::string::npos) << run.last_log;
+  EXPECT_NE(run.last_log.find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"), std::string::npos)
+      << run.last_log;
   EXPECT_NE(run.last_log.find("final marking: done"), std::string::npos) << run.last_log;
   const auto started = started_commands(read_all(dir / "devices.err"));
   std::set<std::string> names;
@@ -256,10 +266,10 @@ int run_relay_with_kills(const std::filesystem::path& dir, const std::string& ce
   return run.kills;
 }
 
-/// One task run under kills: makes at most `kills_wanted` of them in `dir` on cell `cell`, checks the outcome,
-/// and returns the kills it made.
-using TaskUnderKills = std::function<int(const std::filesystem::path& dir, const std::string& cell, int kills_wanted,
-                                         std::mt19937& random)>;
+/// One task run under kills: makes at most `kills_wanted` of them in `dir` on cell `cell`, checks the
+/// outcome, and returns the kills it made.
+using TaskUnderKills = std::function<int(const std::filesystem::path& dir, const std::string& cell,
+                                         int kills_wanted, std::mt19937& random)>;
 
 /// Runs task after task, each on a fresh cell, until CELLNET_KILL_POINTS kills in all (a task may complete
 /// before it has had all the kills still wanted).
@@ -292,23 +302,25 @@ int run_carrying_with_kills(const std::filesystem::path& dir, const std::string&
   config.replace(config.find("../nets/"), 8, source_path("nets/"));
   config.replace(config.find("cell: carrying-process"), std::strlen("cell: carrying-process"),
                  "cell: " + cell + "\njournal: cell.journal");
-#ifdef CELLNET_SANITIZED
-  // Under the sanitizers the devices run a few times slower and a loaded machine starves them for a second
-  // at times: a slower cell clock keeps the net's timeouts meaningful, a longer heartbeat the devices.
+  // What this test checks is the resume, not how fast a loaded machine starts the next supervisor: a busy
+  // machine (another build beside it, the sanitizers) can take over a second to, and on the shipped 1 s
+  // heartbeat the devices would rightly stop their motion meanwhile. A longer heartbeat keeps them going, a
+  // slower cell clock keeps the net's timeouts from counting the outage as the devices' slowness.
   config.replace(config.find("time_scale: 10"), std::strlen("time_scale: 10"), "time_scale: 5");
   config.replace(config.find("heartbeat_s: 1.0"), std::strlen("heartbeat_s: 1.0"), "heartbeat_s: 3.0");
-#endif
   write_file(dir, "cell.yaml", config);
   const KillRun run = run_with_kills(dir, cell, kills_wanted, random, 4000, std::chrono::seconds(120));
   EXPECT_EQ(run.final_status, 0) << run.last_log << read_all(dir / "devices.err");
-  EXPECT_NE(run.last_log.find("final marking: arm_idle mobile_idle avoidance_idle"), std::string::npos) << run.last_log;
+  EXPECT_NE(run.last_log.find("final marking: arm_idle mobile_idle avoidance_idle"), std::string::npos)
+      << run.last_log;
   std::string error;
   auto world = sim::World::attach({{"cell", cell}}, error);
   EXPECT_TRUE(world.attached()) << error;
   if (world.attached()) {
     const auto state = world.snapshot();
     EXPECT_EQ(state.delivered, 3U);
-    for (std::uint32_t i = 0; i < state.part_count; ++i) EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
+    for (std::uint32_t i = 0; i < state.part_count; ++i)
+      EXPECT_EQ(state.parts[i].state, sim::PartState::DELIVERED);
   }
   // Once each: the mobile robot unloaded three times in all, across every supervisor.
   const std::string devices = read_all(dir / "devices.err");
@@ -364,21 +376,25 @@ transitions:
   write_file(dir, "after.yaml", after);
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\njournal: cell.journal\nplugin_dirs: [" +
-                 std::string(CELLNET_BINARY_DIR) + "/lib]\ndevices:\n  - {name: timer, plugin: timer, mode: process}\n"
+                 std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: timer, plugin: timer, mode: process}\n"
                  "limits: {heartbeat_s: 5}\n");
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml"}, "run0.log");
-  ASSERT_TRUE(wait_until([&] { return run_cellnet("status " + cell, dir).exit_code == 0; })) << read_all(dir / "run0.log");
+  ASSERT_TRUE(wait_until([&] { return run_cellnet("status " + cell, dir).exit_code == 0; }))
+      << read_all(dir / "run0.log");
   const auto reload = run_cellnet("reload " + cell + " after.yaml --force", dir);
   ASSERT_EQ(reload.exit_code, 0) << reload.out << reload.err;
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
-  ASSERT_TRUE(wait_until([&] { return read_all(dir / "cell.journal").find("\"busy\"") != std::string::npos; }))
-      << read_all(dir / "cell.journal");
+  ASSERT_TRUE(wait_until([&] {
+    return read_all(dir / "cell.journal").find("\"busy\"") != std::string::npos;
+  })) << read_all(dir / "cell.journal");
   EXPECT_TRUE(std::filesystem::exists(dir / "cell.journal.old")) << "the first net's journal is kept";
   kill(supervisor, SIGKILL);
   waitpid(supervisor, nullptr, 0);
   supervisor = start_cellnet(dir, {"run", "cell.yaml", "--resume"}, "run1.log");
-  ASSERT_TRUE(wait_until([&] { return read_all(dir / "run1.log").find("running commands:") != std::string::npos; }))
-      << read_all(dir / "run1.log");
+  ASSERT_TRUE(wait_until([&] {
+    return read_all(dir / "run1.log").find("running commands:") != std::string::npos;
+  })) << read_all(dir / "run1.log");
   const std::string log = read_all(dir / "run1.log");
   EXPECT_NE(log.find("the one the journal was written for (reloaded on-line)"), std::string::npos) << log;
   EXPECT_EQ(restored_marking(log), "busy spare") << log;
@@ -404,8 +420,10 @@ TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
   const auto dir = scratch_dir();
   const std::string cell = write_relay_cell(dir, unique_cell("outlive"), 5.0, "1.0");
   pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml", "--until-idle"}, "run0.log");
-  ASSERT_TRUE(wait_until([&] { return read_all(dir / "devices.err").find("starts PICK") != std::string::npos; }))
-      << read_all(dir / "run0.log") << read_all(dir / "devices.err");
+  ASSERT_TRUE(wait_until([&] {
+    return read_all(dir / "devices.err").find("starts PICK") != std::string::npos;
+  })) << read_all(dir / "run0.log")
+      << read_all(dir / "devices.err");
   // The arm's process, from the log (a `cellnet status` here would let PICK end first on a slow machine).
   std::smatch arm;
   std::string first_log;
@@ -424,15 +442,18 @@ TEST(CliResume, DeviceProcessOutlivesAKilledSupervisorAndServesTheResumedOne) {
     const std::string log = read_all(dir / "run1.log");
     return log.find("finished command 1 meanwhile") != std::string::npos ||
            log.find("is still running command 1") != std::string::npos;
-  })) << read_all(dir / "run1.log") << read_all(dir / "devices.err");
+  })) << read_all(dir / "run1.log")
+      << read_all(dir / "devices.err");
   const json after = json::parse(run_cellnet("status " + cell + " --json", dir).out);
   EXPECT_EQ(after["devices"][0]["pid"], arm_pid) << "the arm's process is the same one";
   const std::string log = read_all(dir / "run1.log");
-  EXPECT_NE(log.find("device arm (process " + std::to_string(arm_pid) + ") outlived the supervisor"), std::string::npos)
+  EXPECT_NE(log.find("device arm (process " + std::to_string(arm_pid) + ") outlived the supervisor"),
+            std::string::npos)
       << log;
   EXPECT_NE(log.find("took over segment"), std::string::npos) << log;
   std::optional<int> status;
-  ASSERT_TRUE(wait_until([&] { return (status = exited(supervisor)).has_value(); }, std::chrono::seconds(60)));
+  ASSERT_TRUE(
+      wait_until([&] { return (status = exited(supervisor)).has_value(); }, std::chrono::seconds(60)));
   EXPECT_EQ(status, 0) << read_all(dir / "run1.log");
   EXPECT_NE(read_all(dir / "run1.log").find("commands: arm 4, hand 2, mobile 2, timer 1, alarms: 0"),
             std::string::npos)
@@ -459,8 +480,10 @@ transitions:
                  "/lib]\ndevices:\n  - {name: arm, plugin: scripted, mode: process, params: {duration: 60, "
                  "log_commands: true}}\nlimits: {heartbeat_s: 1.0}\nautostart: true\n");
   const pid_t supervisor = start_cellnet(dir, {"run", "cell.yaml"}, "run.log");
-  ASSERT_TRUE(wait_until([&] { return read_all(dir / "devices.err").find("starts MOVE") != std::string::npos; }))
-      << read_all(dir / "run.log") << read_all(dir / "devices.err");
+  ASSERT_TRUE(wait_until([&] {
+    return read_all(dir / "devices.err").find("starts MOVE") != std::string::npos;
+  })) << read_all(dir / "run.log")
+      << read_all(dir / "devices.err");
   // A hung supervisor still holds its liveness lock: only its missing heartbeat tells the device.
   ASSERT_EQ(kill(supervisor, SIGSTOP), 0);
   const bool stopped = wait_until(
@@ -491,7 +514,8 @@ class DamagedJournalCli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = scratch_dir();
-    cell_ = unique_cell(std::string("dj") + ::testing::UnitTest::GetInstance()->current_test_info()->name()).substr(0, 40);
+    cell_ = unique_cell(std::string("dj") + ::testing::UnitTest::GetInstance()->current_test_info()->name())
+                .substr(0, 40);
     write_relay_cell(dir_, cell_, 5.0, "0.02");
     std::string text = read_all(dir_ / "cell.yaml");
     for (auto at = text.find(", mode: process"); at != std::string::npos; at = text.find(", mode: process")) {
@@ -521,7 +545,8 @@ TEST_F(DamagedJournalCli, TruncatedJournalIsRefusedWithFileAndRecordAndKeptAsItW
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("refusing to resume from a damaged journal"), std::string::npos) << r.err;
-  EXPECT_EQ(read_all(dir_ / "cell.journal"), journal_.substr(0, journal_.size() - 5)) << "a refusal changes nothing";
+  EXPECT_EQ(read_all(dir_ / "cell.journal"), journal_.substr(0, journal_.size() - 5))
+      << "a refusal changes nothing";
 }
 
 TEST_F(DamagedJournalCli, FlippedByteIsRefusedAndResumeIntactGoesOnFromTheRecordBefore) {
@@ -542,18 +567,22 @@ TEST_F(DamagedJournalCli, FlippedByteIsRefusedAndResumeIntactGoesOnFromTheRecord
   const std::string expected = journaled_marking(dir_ / "intact.journal");
   const auto resumed = run_cellnet("run cell.yaml --until-idle --resume --resume-intact", dir_);
   // In-process devices died with the supervisor: a restored running command fails, which this net does not
-  // handle (exit 3); a resume between commands runs to the end (exit 0). Either way, the marking is the journal's.
+  // handle (exit 3); a resume between commands runs to the end (exit 0). Either way, the marking is the
+  // journal's.
   EXPECT_TRUE(resumed.exit_code == 0 || resumed.exit_code == 3) << resumed.out << resumed.err;
   EXPECT_NE(resumed.out.find("resuming from record " + std::to_string(victim - 1) + ", the last intact one"),
             std::string::npos)
       << resumed.out;
   EXPECT_EQ(restored_marking(resumed.out), expected) << resumed.out;
-  EXPECT_EQ(read_all(dir_ / "cell.journal.damaged"), damaged) << "the damaged journal is kept for a post-mortem";
+  EXPECT_EQ(read_all(dir_ / "cell.journal.damaged"), damaged)
+      << "the damaged journal is kept for a post-mortem";
 }
 
 TEST(CliResume, ResumeWithoutAJournalIsRefused) {
   const auto dir = scratch_dir();
-  write_file(dir, "net.yaml", "net: tiny\nplaces:\n  - {id: a, tokens: 1}\n  - b\ntransitions:\n  - {id: t, in: [a], out: [b]}\n");
+  write_file(
+      dir, "net.yaml",
+      "net: tiny\nplaces:\n  - {id: a, tokens: 1}\n  - b\ntransitions:\n  - {id: t, in: [a], out: [b]}\n");
   write_file(dir, "cell.yaml", "cell: " + unique_cell("nojournal") + "\nnet: net.yaml\ndevices: []\n");
   const auto r = run_cellnet("run cell.yaml --resume", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;

@@ -7,6 +7,7 @@ add_library(cellnet_cli STATIC
   sim_command.cpp
   net_input.cpp
   run_command.cpp
+  run_outcome.cpp
   live_commands.cpp
   why_command.cpp
   reload_command.cpp

@@ -7,16 +7,19 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cellnet/runtime/run.hpp"
-#include "cellnet/runtime/device_main.hpp"
 #include "cellnet/plugin_host/plugin_library.hpp"
+#include "cellnet/runtime/device_main.hpp"
+#include "cellnet/runtime/run.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "run_outcome.hpp"
 
 namespace cellnet::cli {
 namespace {
 
-extern "C" void on_device_stop(int) { runtime::request_device_stop(); }
+extern "C" void on_device_stop(int) {
+  runtime::request_device_stop();
+}
 
 /// The plugin a user names: a path as given, or a name looked up beside this program's build or install.
 plugin::ResolveResult find_plugin(const std::string& spec) {
@@ -24,23 +27,28 @@ plugin::ResolveResult find_plugin(const std::string& spec) {
   if (spec.find('/') != std::string::npos || fs::path(spec).extension() == ".so") return {spec, ""};
   std::error_code ec;
   const fs::path program = fs::read_symlink("/proc/self/exe", ec);
-  // build/bin/cellnet finds build/lib/libcellnet_NAME.so; PREFIX/bin/cellnet finds PREFIX/lib/cellnet/plugins/.
+  // build/bin/cellnet finds build/lib/libcellnet_NAME.so; PREFIX/bin/cellnet finds
+  // PREFIX/lib/cellnet/plugins/.
   const fs::path prefix = program.parent_path().parent_path();
-  return plugin::resolve_plugin(spec, ".", {(prefix / "lib").string(), (prefix / "lib" / "cellnet" / "plugins").string()});
+  return plugin::resolve_plugin(
+      spec, ".", {(prefix / "lib").string(), (prefix / "lib" / "cellnet" / "plugins").string()});
 }
 
 /// "number(1..500)", "choice(lathe|feeder)", "numbers(4)", "seconds": the type and what it allows.
 std::string type_words(const plugin::ParamSpec& spec) {
   std::string out = plugin::param_type_name(spec.type);
-  if (spec.type == plugin::ParamType::CHOICE && spec.choices != nullptr) return out + "(" + spec.choices + ")";
-  if (spec.type == plugin::ParamType::NUMBERS && spec.count > 0) out += "(" + std::to_string(spec.count) + ")";
+  if (spec.type == plugin::ParamType::CHOICE && spec.choices != nullptr)
+    return out + "(" + spec.choices + ")";
+  if (spec.type == plugin::ParamType::NUMBERS && spec.count > 0)
+    out += "(" + std::to_string(spec.count) + ")";
   const auto bound = [](double v) {
     if (!std::isfinite(v)) return std::string();
     char text[32];
     std::snprintf(text, sizeof text, "%.12g", v);
     return std::string(text);
   };
-  if (std::isfinite(spec.min) || std::isfinite(spec.max)) out += "[" + bound(spec.min) + ".." + bound(spec.max) + "]";
+  if (std::isfinite(spec.min) || std::isfinite(spec.max))
+    out += "[" + bound(spec.min) + ".." + bound(spec.max) + "]";
   return out;
 }
 
@@ -59,9 +67,11 @@ int describe(const std::string& spec, bool json) {
   if (json) {
     nlohmann::ordered_json out = nlohmann::ordered_json::array();
     for (const auto& p : table.value_or(std::vector<plugin::ParamSpec>{})) {
-      nlohmann::ordered_json row = {{"name", p.name}, {"type", plugin::param_type_name(p.type)},
-                            {"default", p.default_value ? nlohmann::ordered_json(p.default_value) : nlohmann::ordered_json(nullptr)},
-                            {"help", p.help}};
+      nlohmann::ordered_json row = {{"name", p.name},
+                                    {"type", plugin::param_type_name(p.type)},
+                                    {"default", p.default_value ? nlohmann::ordered_json(p.default_value)
+                                                                : nlohmann::ordered_json(nullptr)},
+                                    {"help", p.help}};
       if (std::isfinite(p.min)) row["min"] = p.min;
       if (std::isfinite(p.max)) row["max"] = p.max;
       if (p.count > 0) row["count"] = p.count;
@@ -86,7 +96,8 @@ int describe(const std::string& spec, bool json) {
   for (const auto& p : *table) {
     const std::string fields[] = {p.name, type_words(p), p.default_value ? p.default_value : "-"};
     const std::size_t widths[] = {name_width, type_width, default_width};
-    for (std::size_t i = 0; i < 3; ++i) std::cout << fields[i] << std::string(widths[i] - fields[i].size() + 2, ' ');
+    for (std::size_t i = 0; i < 3; ++i)
+      std::cout << fields[i] << std::string(widths[i] - fields[i].size() + 2, ' ');
     std::cout << p.help << "\n";
   }
   return OK;
@@ -95,17 +106,21 @@ int describe(const std::string& spec, bool json) {
 class DeviceCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("device", "Host one device plugin of a running cell in this process "
-                                             "(the supervisor starts these for `mode: process`), or, with "
-                                             "--describe, list the parameters a plugin takes");
+    auto* sub = app.add_subcommand("device",
+                                   "Host one device plugin of a running cell in this process "
+                                   "(the supervisor starts these for `mode: process`), or, with "
+                                   "--describe, list the parameters a plugin takes");
     sub->add_option("--cell", options_.cell, "cell name (required unless --describe)");
-    sub->add_option("--name", options_.name, "device name in the cell configuration (required unless --describe)");
-    sub->add_option("--plugin", options_.plugin,
-                    "plugin library (default: the configuration's); with --describe a path, or a name such as "
-                    "`timer` found beside this program");
+    sub->add_option("--name", options_.name,
+                    "device name in the cell configuration (required unless --describe)");
+    sub->add_option(
+        "--plugin", options_.plugin,
+        "plugin library (default: the configuration's); with --describe a path, or a name such as "
+        "`timer` found beside this program");
     sub->add_flag("--describe", describe_,
                   "print the plugin's parameters, one per line: name, type, default (- for none), help");
-    sub->add_flag("--json", json_, R"(with --describe: a JSON array of {"name", "type", "default", "help", ...})");
+    sub->add_flag("--json", json_,
+                  R"(with --describe: a JSON array of {"name", "type", "default", "help", ...})");
     return sub;
   }
   int run() override {
@@ -124,7 +139,7 @@ class DeviceCommand final : public Command {
     action.sa_handler = on_device_stop;
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
-    return runtime::run_device(options_, std::cerr);
+    return exit_code(runtime::run_device(options_, std::cerr));
   }
 
  private:
@@ -135,6 +150,8 @@ class DeviceCommand final : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> make_device_command() { return std::make_unique<DeviceCommand>(); }
+std::unique_ptr<Command> make_device_command() {
+  return std::make_unique<DeviceCommand>();
+}
 
 }  // namespace cellnet::cli

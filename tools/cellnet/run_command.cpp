@@ -11,6 +11,7 @@
 #include "cellnet/runtime/run.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "run_outcome.hpp"
 
 namespace cellnet::cli {
 namespace {
@@ -104,9 +105,10 @@ class RunCommand final : public Command {
       for (const auto& o : overrides_) part_args.insert(part_args.end(), {"--set", o});
       if (options_.log_commands) part_args.emplace_back("--log-commands");
       part_args.insert(part_args.end(), {"--log-level", runtime::to_string(options_.log_level)});
-      return runtime::run_split_cell(config, options_, part_args, std::cout, std::cerr);
+      return exit_code(
+          runtime::run_split_cell(config, options_, part_args, outcome_of, std::cout, std::cerr));
     }
-    return runtime::run_cell(config, options_, std::cout, std::cerr);
+    return exit_code(runtime::run_cell(config, options_, std::cout, std::cerr));
   }
 
  private:

@@ -7,15 +7,16 @@
 
 namespace cellnet::runtime {
 
-int run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
+Outcome run_cell(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
   if (!options.part.empty()) return detail::run_part(config, options, log, err);
   detail::Supervisor supervisor(config, options, log, err);
   return supervisor.run();
 }
 
-int run_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
-                   std::ostream& log, std::ostream& err) {
-  return detail::launch_split_cell(config, options, part_args, log, err);
+Outcome run_split_cell(const CellConfig& config, const RunOptions& options,
+                       const std::vector<std::string>& part_args, const ExitStatusReader& read_exit,
+                       std::ostream& log, std::ostream& err) {
+  return detail::launch_split_cell(config, options, part_args, read_exit, log, err);
 }
 
 }  // namespace cellnet::runtime

@@ -1,5 +1,6 @@
 #pragma once
-// One controller's end of a split cell's gate exchange: what it sends and what it applies, over a GateTransport.
+// One controller's end of a split cell's gate exchange: what it sends and what it applies, over a
+// GateTransport.
 
 #include <cstdint>
 #include <map>
@@ -7,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "cellnet/net/compiled_net.hpp"
 #include "cellnet/engine/engine.hpp"
-#include "cellnet/runtime/split_plan.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/runtime/split_plan.hpp"
 #include "supervisor/gate_seam.hpp"
 
 namespace cellnet::runtime::detail {
@@ -20,10 +21,11 @@ namespace cellnet::runtime::detail {
 class GateExchange final : public GateSeam {
  public:
   /// Connects controller `me` of `plan`, running `net` (its part, compiled), through `transport`.
-  GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net, std::unique_ptr<ipc::GateTransport> transport);
+  GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
+               std::unique_ptr<ipc::GateTransport> transport);
 
-  /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the first
-  /// time), then retries what the transport could not take before.
+  /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the
+  /// first time), then retries what the transport could not take before.
   void publish(const engine::Engine& engine) override;
   /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
   /// when none reads it.
@@ -57,7 +59,8 @@ class GateExchange final : public GateSeam {
   std::string controller_;
   std::unique_ptr<ipc::GateTransport> transport_;
   std::vector<Outgoing> outgoing_;
-  std::map<std::string, std::vector<std::pair<std::uint32_t, std::size_t>>> device_signals_;  ///< name -> (link, to)
+  std::map<std::string, std::vector<std::pair<std::uint32_t, std::size_t>>>
+      device_signals_;              ///< name -> (link, to)
   std::vector<Incoming> incoming_;  ///< per link of the plan
   bool backlogged_ = false;
 };

@@ -14,21 +14,21 @@
 
 namespace cellnet::runtime::detail {
 
-int run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
+Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
   auto split = load_split(config, err);
-  if (!split) return 1;
+  if (!split) return Outcome::REFUSED;
   const SplitPlan& plan = split->plan;
   const int found = plan.find(options.part);
   if (found < 0) {
     err << config.file << ": the net has no controller '" << options.part << "'\n";
-    return 2;
+    return Outcome::USAGE;
   }
   const auto me = static_cast<std::size_t>(found);
   auto shared = ipc::CellSegment::attach(ipc::segment_name(config.cell));
   if (!shared) {
-    err << config.file << ": cell '" << config.cell << "' (split, made by `cellnet run --split-by controller`): "
-        << shared.error().message << "\n";
-    return 3;
+    err << config.file << ": cell '" << config.cell
+        << "' (split, made by `cellnet run --split-by controller`): " << shared.error().message << "\n";
+    return Outcome::FAULT;
   }
   PartRole role;
   role.controller = options.part;

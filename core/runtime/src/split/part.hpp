@@ -4,13 +4,14 @@
 #include <ostream>
 
 #include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/outcome.hpp"
 #include "cellnet/runtime/run_options.hpp"
 
 namespace cellnet::runtime::detail {
 
-/// Runs the part `options.part` of the cell `config` split by controller: its devices, its part of the net, the
-/// gates to the other controllers (started by the split launcher as `cellnet run ... --part CONTROLLER`).
-/// Returns the exit code run_cell gives (1 refused, 2 no such controller, 3 failed).
-int run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err);
+/// Runs the part `options.part` of the cell `config` split by controller: its devices, its part of the net,
+/// the gates to the other controllers (started by the split launcher as `cellnet run ... --part CONTROLLER`).
+/// Returns what run_cell does (REFUSED, USAGE for no such controller, FAULT).
+Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err);
 
 }  // namespace cellnet::runtime::detail

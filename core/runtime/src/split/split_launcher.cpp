@@ -1,30 +1,30 @@
-// `cellnet run CELL.yaml --split-by controller`: one supervisor process per controller of the cell's net, joined
-// by gate messages (paper Fig. 10, 11); this process makes what they share, starts them and sees them idle.
+// `cellnet run CELL.yaml --split-by controller`: one supervisor process per controller of the cell's net,
+// joined by gate messages (paper Fig. 10, 11); this process makes what they share, starts them and sees them
+// idle.
 #include "split/split_launcher.hpp"
 
 #include <signal.h>
 #include <sys/mman.h>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <iomanip>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <thread>
 
-#include "cellnet/net/compiled_net.hpp"
-#include "cellnet/runtime/split_plan.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/runtime/split_plan.hpp"
 #include "device/child_process.hpp"
 #include "device/run_objects.hpp"
 #include "supervisor/cell_variables.hpp"
-#include "cellnet/ipc/names.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -52,7 +52,8 @@ struct Census {
 
 /// Sends one request to a controller's control socket.
 ipc::Result<json> ask_part(const PartProcess& part, const std::string& verb, const json& args) {
-  return ipc::control_request(ipc::control_socket_path(ipc::segment_name(part.cell)), {{"verb", verb}, {"args", args}});
+  return ipc::control_request(ipc::control_socket_path(ipc::segment_name(part.cell)),
+                              {{"verb", verb}, {"args", args}});
 }
 
 std::optional<Census> take_census(const std::vector<PartProcess>& parts) {
@@ -71,51 +72,53 @@ std::optional<Census> take_census(const std::vector<PartProcess>& parts) {
 
 class SplitLauncher {
  public:
-  SplitLauncher(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
+  SplitLauncher(const CellConfig& config, const RunOptions& options,
+                const std::vector<std::string>& part_args, const ExitStatusReader& read_exit,
                 std::ostream& log, std::ostream& err)
       : config_(config),
         options_(options),
         part_args_(part_args),
+        read_exit_(read_exit),
         log_(log),
         err_(err),
         mode_(static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8))) {}
 
-  int run() {
+  Outcome run() {
     const auto split = load_split(config_, err_);
-    if (!split) return 1;
-    if (!refuse_what_a_split_cannot_do()) return 1;
+    if (!split) return Outcome::REFUSED;
+    if (!refuse_what_a_split_cannot_do()) return Outcome::REFUSED;
     const SplitPlan& plan = split->plan;
-    if (!make_shared_state(plan, *compile(split->net))) return 1;
+    if (!make_shared_state(plan, *compile(split->net))) return Outcome::REFUSED;
     started_ = std::chrono::steady_clock::now();
-    log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, " << plan.links.size()
-         << " gates between them:\n";
+    log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, "
+         << plan.links.size() << " gates between them:\n";
     for (const auto& p : plan.parts) {
       std::string devices;
       for (const auto& d : p.devices) devices += (devices.empty() ? "" : ", ") + d;
-      log_ << "  " << p.controller << ": cell " << part_cell_name(config_.cell, p.controller) << ", devices: "
-           << (devices.empty() ? "none" : devices) << "\n";
+      log_ << "  " << p.controller << ": cell " << part_cell_name(config_.cell, p.controller)
+           << ", devices: " << (devices.empty() ? "none" : devices) << "\n";
     }
     log_.flush();
     for (const auto& p : plan.parts) {
       if (!start_part(p.controller)) {
         stop_parts();
         remove_shared_state();
-        return 3;
+        return Outcome::FAULT;
       }
     }
     if (!serve_control()) {
       stop_parts();
       remove_shared_state();
-      return 3;
+      return Outcome::FAULT;
     }
-    const int code = supervise();
+    const Outcome outcome = supervise();
     if (server_) server_->stop();
     remove_shared_state();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     log_ << "summary: split cell " << config_.cell << ", " << parts_.size() << " controllers, exit codes:";
     for (const auto& p : parts_) log_ << " " << p.controller << " " << (p.exit_code ? *p.exit_code : -1);
     log_ << ", wall time " << std::fixed << std::setprecision(2) << wall << " s\n";
-    return code;
+    return outcome;
   }
 
  private:
@@ -123,8 +126,10 @@ class SplitLauncher {
     bool ok = true;
     for (const auto& d : config_.devices) {
       if (d.mode != DeviceMode::PROCESS) continue;
-      err_ << base::format(base::Diagnostic{d.where, "device '" + d.name + "': a split cell hosts its devices in its controllers' "
-                                         "processes; `mode: process` is not supported there yet"})
+      err_ << base::format(
+                  base::Diagnostic{d.where, "device '" + d.name +
+                                                "': a split cell hosts its devices in its controllers' "
+                                                "processes; `mode: process` is not supported there yet"})
            << "\n";
       ok = false;
     }
@@ -136,8 +141,8 @@ class SplitLauncher {
     return ok;
   }
 
-  /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell), the
-  /// gate board, and a fresh simulated world.
+  /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell),
+  /// the gate board, and a fresh simulated world.
   bool make_shared_state(const SplitPlan& plan, const net::CompiledNet& whole) {
     const auto unknown = detail::unknown_writers(whole, config_.devices, config_.cell);
     for (const auto& d : unknown) err_ << base::format(d) << "\n";
@@ -150,9 +155,12 @@ class SplitLauncher {
     segment_.emplace(std::move(segment.value()));
     std::string error;
     // Every device is known to the shared variables by its index in the cell (writers were checked above).
-    detail::define_net_variables(segment_->layout().variables, whole, [this](const std::string& name) {
-      return static_cast<ipc::EndpointId>(find_device(config_.devices, name).value_or(ipc::no_endpoint));
-    }, error);
+    detail::define_net_variables(
+        segment_->layout().variables, whole,
+        [this](const std::string& name) {
+          return static_cast<ipc::EndpointId>(find_device(config_.devices, name).value_or(ipc::no_endpoint));
+        },
+        error);
     if (!error.empty()) {
       err_ << error << "\n";
       return false;
@@ -183,7 +191,8 @@ class SplitLauncher {
     server_->register_verb("status", [this](const json&) -> json {
       std::string cells;
       for (const auto& p : parts_) cells += (cells.empty() ? "" : ", ") + p.cell;
-      throw ipc::ControlError("split", "cell '" + config_.cell + "' runs split by controller; ask one of them: " + cells);
+      throw ipc::ControlError(
+          "split", "cell '" + config_.cell + "' runs split by controller; ask one of them: " + cells);
     });
     return true;
   }
@@ -235,18 +244,21 @@ class SplitLauncher {
       if (p.exit_code) continue;
       p.exit_code = try_reap(p.pid);
       if (!p.exit_code) continue;
-      failed = failed || *p.exit_code != 0;
-      log_ << "controller " << p.controller << " (process " << p.pid << ") exited with status " << *p.exit_code << "\n";
+      failed = failed || read_exit_(*p.exit_code) != Outcome::OK;
+      log_ << "controller " << p.controller << " (process " << p.pid << ") exited with status "
+           << *p.exit_code << "\n";
     }
     return failed;
   }
 
-  int supervise() {
+  Outcome supervise() {
     std::optional<Census> last;
     for (;;) {
       std::this_thread::sleep_for(POLL_PERIOD);
       if (reap()) break;
-      if (std::all_of(parts_.begin(), parts_.end(), [](const PartProcess& p) { return p.exit_code.has_value(); })) break;
+      if (std::all_of(parts_.begin(), parts_.end(),
+                      [](const PartProcess& p) { return p.exit_code.has_value(); }))
+        break;
       if (stop_requests().stop.load()) {
         log_ << "stopping on request\n";
         break;
@@ -260,18 +272,17 @@ class SplitLauncher {
       // Idle twice in a row with the same counts, and every sent message received: nothing left to happen.
       const auto census = take_census(parts_);
       if (census && census->all_idle && census->sent == census->received && last && *census == *last) {
-        log_ << "every controller is idle and no gate message is in flight (" << census->sent << " exchanged)\n";
+        log_ << "every controller is idle and no gate message is in flight (" << census->sent
+             << " exchanged)\n";
         break;
       }
       last = census;
     }
     stop_parts();
-    // A part that refused its input makes 1, one that failed otherwise 3 (which wins).
-    int worst = 0;
-    for (const auto& p : parts_) {
-      const int code = p.exit_code.value_or(3);
-      if (code != 0) worst = (code == 1 && worst != 3) ? 1 : 3;
-    }
+    // A part that refused its input makes a refusal, one that failed otherwise (or never ended) a fault.
+    Outcome worst = Outcome::OK;
+    for (const auto& p : parts_)
+      worst = worse(worst, p.exit_code ? read_exit_(*p.exit_code) : Outcome::FAULT);
     return worst;
   }
 
@@ -281,20 +292,23 @@ class SplitLauncher {
     }
     const auto deadline = std::chrono::steady_clock::now() + PART_STOP_LIMIT;
     while (std::chrono::steady_clock::now() < deadline &&
-           !std::all_of(parts_.begin(), parts_.end(), [](const PartProcess& p) { return p.exit_code.has_value(); })) {
+           !std::all_of(parts_.begin(), parts_.end(),
+                        [](const PartProcess& p) { return p.exit_code.has_value(); })) {
       reap();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     for (auto& p : parts_) {
       if (p.exit_code) continue;
       p.exit_code = kill_and_reap(p.pid);
-      log_ << "controller " << p.controller << " did not stop within " << PART_STOP_LIMIT.count() << " s: killed\n";
+      log_ << "controller " << p.controller << " did not stop within " << PART_STOP_LIMIT.count()
+           << " s: killed\n";
     }
   }
 
   const CellConfig& config_;
   const RunOptions& options_;
   const std::vector<std::string>& part_args_;
+  const ExitStatusReader& read_exit_;
   std::ostream& log_;
   std::ostream& err_;
   unsigned mode_;  ///< file mode of the cell's segment and control socket (validated as octal by the config)
@@ -306,9 +320,10 @@ class SplitLauncher {
 
 }  // namespace
 
-int launch_split_cell(const CellConfig& config, const RunOptions& options, const std::vector<std::string>& part_args,
-                      std::ostream& log, std::ostream& err) {
-  return SplitLauncher(config, options, part_args, log, err).run();
+Outcome launch_split_cell(const CellConfig& config, const RunOptions& options,
+                          const std::vector<std::string>& part_args, const ExitStatusReader& read_exit,
+                          std::ostream& log, std::ostream& err) {
+  return SplitLauncher(config, options, part_args, read_exit, log, err).run();
 }
 
 }  // namespace cellnet::runtime::detail

@@ -5,9 +5,9 @@
 #include <map>
 #include <ostream>
 
+#include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/load.hpp"
-#include "cellnet/ipc/gate_transport.hpp"
 
 namespace cellnet::runtime {
 namespace {
@@ -44,7 +44,9 @@ int SplitPlan::find(const std::string& controller) const {
   return -1;
 }
 
-std::string part_cell_name(const std::string& cell, const std::string& controller) { return cell + "." + controller; }
+std::string part_cell_name(const std::string& cell, const std::string& controller) {
+  return cell + "." + controller;
+}
 
 SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
   SplitPlanResult result;
@@ -55,13 +57,14 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
   }
   analysis::Decomposition& split = *decomposed.decomposition;
   if (split.parts.size() > ipc::max_controllers) {
-    result.errors.push_back(base::format(base::Diagnostic{net.where, "the net has " + std::to_string(split.parts.size()) +
-                                                             " controllers; a split cell runs at most " +
-                                                             std::to_string(ipc::max_controllers)}));
+    result.errors.push_back(base::format(base::Diagnostic{
+        net.where, "the net has " + std::to_string(split.parts.size()) +
+                       " controllers; a split cell runs at most " + std::to_string(ipc::max_controllers)}));
     return result;
   }
   SplitPlan plan;
-  for (std::size_t i = 0; i < split.parts.size(); ++i) plan.parts.push_back({split.controllers[i], std::move(split.parts[i]), {}});
+  for (std::size_t i = 0; i < split.parts.size(); ++i)
+    plan.parts.push_back({split.controllers[i], std::move(split.parts[i]), {}});
 
   // A device belongs to the controller whose own action places command it.
   std::map<std::string, std::size_t> host;
@@ -71,9 +74,10 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
       auto [it, fresh] = host.emplace(p.action->device, i);
       if (!fresh && it->second != i) {
         result.errors.push_back(base::format(base::Diagnostic{
-            p.where, "device '" + p.action->device + "' serves controllers '" + plan.parts[it->second].controller +
-                         "' and '" + plan.parts[i].controller +
-                         "'; to run split, each device belongs to one controller (give it its own device entry)"}));
+            p.where,
+            "device '" + p.action->device + "' serves controllers '" + plan.parts[it->second].controller +
+                "' and '" + plan.parts[i].controller +
+                "'; to run split, each device belongs to one controller (give it its own device entry)"}));
       }
     }
   }
@@ -93,7 +97,8 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
   for (const auto& d : config.devices) plan.parts[host.at(d.name)].devices.push_back(d.name);
 
   for (const auto& link : split.gates) {
-    plan.links.push_back({link.gate, static_cast<std::size_t>(plan.find(link.from)), static_cast<std::size_t>(plan.find(link.to))});
+    plan.links.push_back({link.gate, static_cast<std::size_t>(plan.find(link.from)),
+                          static_cast<std::size_t>(plan.find(link.to))});
   }
   for (std::size_t i = 0; i < plan.parts.size(); ++i) {
     for (const auto& g : read[i]) {

@@ -38,10 +38,10 @@ Supervisor::~Supervisor() {
   if (cell_.server) cell_.server->stop();  // no verb may reach what goes below (the fleet stops itself)
 }
 
-int Supervisor::run() {
-  if (!assemble_cell(cell_)) return 1;
+Outcome Supervisor::run() {
+  if (!assemble_cell(cell_)) return Outcome::REFUSED;
   verbs_.register_verbs();
-  if (!start()) return 3;
+  if (!start()) return Outcome::FAULT;
   return loop();
 }
 
@@ -219,9 +219,9 @@ void Supervisor::wait_for_work() {
                                                [this] { return work_waiting(); });
 }
 
-int Supervisor::loop() {
+Outcome Supervisor::loop() {
   cell_.started = std::chrono::steady_clock::now();
-  int exit_code = 0;
+  Outcome outcome = Outcome::OK;
   for (;;) {
     StopRequests& requests = stop_requests();
     if (requests.stop.load()) {
@@ -265,12 +265,12 @@ int Supervisor::loop() {
       lower_autostart_ = false;
     }
     if (!cell_.journal.write_changes(engine, cell_.alarms)) {
-      exit_code = 3;
+      outcome = Outcome::FAULT;
       break;
     }
     // A part stops its split cell on an unhandled alarm, as a whole cell run until idle does.
     if ((cell_.options.until_idle || cell_.part) && !cell_.unhandled_alarms.empty()) {
-      exit_code = 3;
+      outcome = Outcome::FAULT;
       break;
     }
     if (cell_.options.until_idle && quiet()) break;
@@ -279,11 +279,11 @@ int Supervisor::loop() {
   write_outbox();
   cell_.fleet->stop();
   cell_.journal.stopped(*cell_.engine, cell_.alarms);
-  print_summary(exit_code);
-  return exit_code;
+  print_summary(outcome);
+  return outcome;
 }
 
-void Supervisor::print_summary(int exit_code) const {
+void Supervisor::print_summary(Outcome outcome) const {
   std::ostringstream out;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count();
   std::string per_device;
@@ -296,7 +296,7 @@ void Supervisor::print_summary(int exit_code) const {
       << wall << " s (cell clock " << cell_.clock.now() << " s)\n";
   out << "summary: final marking: " << marked_places_text(*cell_.net, cell_.engine->marking()) << "\n";
   cell_.router->reports().print_summary(out);
-  if (exit_code == 3) {
+  if (outcome == Outcome::FAULT) {
     std::string names;
     for (const auto& n : cell_.unhandled_alarms) {
       const std::string message = cell_.alarm_message(n);

@@ -8,6 +8,7 @@
 #include <span>
 
 #include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/outcome.hpp"
 #include "cellnet/runtime/run_options.hpp"
 #include "supervisor/cell_assembly.hpp"
 #include "supervisor/control_verbs.hpp"
@@ -27,14 +28,14 @@ class Supervisor {
   ~Supervisor();
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
-  /// Runs the cell to its end; returns its exit code (0, 1 refused, 3 failed or an unhandled alarm).
-  int run();
+  /// Runs the cell to its end: OK, REFUSED (its inputs) or FAULT (an unhandled alarm, devices that never came).
+  Outcome run();
 
  private:
   bool start();
   void finish_resume();
   void raise_autostart();
-  int loop();
+  Outcome loop();
   void read();
   void write_outbox();
   void write(std::span<const engine::EngineEvent> events, std::size_t i);
@@ -46,7 +47,7 @@ class Supervisor {
   [[nodiscard]] bool quiet() const;
   [[nodiscard]] bool work_waiting();
   void wait_for_work();
-  void print_summary(int exit_code) const;
+  void print_summary(Outcome outcome) const;
 
   Cell cell_;
   ControlVerbs verbs_;

@@ -4,6 +4,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "cellnet/runtime/outcome.hpp"
+
 namespace cellnet::runtime {
 
 /// What `cellnet device` was asked.
@@ -13,11 +15,12 @@ struct DeviceOptions {
   std::string plugin;  ///< empty: the cell configuration's; a path must lie in the cell's plugin directories
 };
 
-/// Hosts one device of a running cell in this process until the cell stops it or goes away; it outlives a crashed
-/// supervisor (stopping its motion once the supervisor is silent beyond the heartbeat limit) and re-attaches to
-/// the one that resumes the cell. Returns 0 after
-/// an orderly stop, 1 when the plugin is refused, 3 when it could not attach, 5 when no such cell runs.
-int run_device(const DeviceOptions& options, std::ostream& err);
+/// Hosts one device of a running cell in this process until the cell stops it or goes away; it outlives a
+/// crashed supervisor (stopping its motion once the supervisor is silent beyond the heartbeat limit) and
+/// re-attaches to the one that resumes the cell. Returns OK after an orderly stop, REFUSED when the plugin is
+/// refused, USAGE for a name that is no cell name, FAULT when it could not attach, NO_CELL when no such cell
+/// runs.
+Outcome run_device(const DeviceOptions& options, std::ostream& err);
 
 /// Asks a running `run_device` to stop (from a signal handler).
 void request_device_stop() noexcept;
