@@ -1,11 +1,14 @@
 #pragma once
 /// @file The event-driven firing engine (paper eq. 1 and 2, DESIGN.md "Semantics").
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <random>
 #include <span>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -70,54 +73,72 @@ struct ForceEvent {
 };
 
 /// One thing the engine did, in the order it did it.
-using EngineEvent = std::variant<FiringEvent, CommandEvent, SignalEvent, AlarmEvent, HoldEvent, StatusEvent, ForceEvent>;
+using EngineEvent =
+    std::variant<FiringEvent, CommandEvent, SignalEvent, AlarmEvent, HoldEvent, StatusEvent, ForceEvent>;
 
-/// What the engine did since the caller last drained it: a fixed-capacity list, reserved once, that the engine
-/// appends to and never grows, so that no call of the engine allocates, blocks or calls anyone.
+/// What the engine did since the caller last drained it: a fixed-capacity list, allocated once, that the
+/// engine appends to and never grows, so that no call of the engine allocates, blocks or calls anyone.
 /// @note Owned by the engine and used on the thread that drives it.
 class EngineOutbox {
  public:
   /// An outbox that holds at most `capacity` events.
-  explicit EngineOutbox(std::size_t capacity) { events_.reserve(capacity); }
-  /// A copy keeps the capacity (a vector's copy would not, and the next append would allocate).
-  EngineOutbox(const EngineOutbox& other) : dropped_(other.dropped_) {
-    events_.reserve(other.events_.capacity());
-    events_.assign(other.events_.begin(), other.events_.end());
+  explicit EngineOutbox(std::size_t capacity)
+      : events_(capacity > 0 ? std::make_unique<EngineEvent[]>(capacity) : nullptr), capacity_(capacity) {}
+  EngineOutbox(const EngineOutbox& other) : EngineOutbox(other.capacity_) {
+    std::copy(other.events().begin(), other.events().end(), events_.get());
+    size_ = other.size_;
+    dropped_ = other.dropped_;
   }
   EngineOutbox& operator=(const EngineOutbox& other) {
     if (this != &other) *this = EngineOutbox(other);
     return *this;
   }
-  EngineOutbox(EngineOutbox&&) noexcept = default;
-  EngineOutbox& operator=(EngineOutbox&&) noexcept = default;
+  EngineOutbox(EngineOutbox&& other) noexcept
+      : events_(std::move(other.events_)),
+        capacity_(std::exchange(other.capacity_, 0)),
+        size_(std::exchange(other.size_, 0)),
+        dropped_(std::exchange(other.dropped_, 0)) {}
+  EngineOutbox& operator=(EngineOutbox&& other) noexcept {
+    events_ = std::move(other.events_);
+    capacity_ = std::exchange(other.capacity_, 0);
+    size_ = std::exchange(other.size_, 0);
+    dropped_ = std::exchange(other.dropped_, 0);
+    return *this;
+  }
   ~EngineOutbox() = default;
 
-  /// Appends an event; when full, counts it as dropped instead (a caller that drains as Engine says never sees that).
-  void push(const EngineEvent& event) noexcept {
-    if (events_.size() == events_.capacity()) {
+  /// Appends an event (any alternative of EngineEvent, written in place); when full, counts it as dropped
+  /// instead (a caller that drains as Engine says never sees that). Inline: it is on the path of every
+  /// firing.
+  template <class Event>
+  void push(const Event& event) noexcept {
+    if (size_ == capacity_) {
       ++dropped_;
       return;
     }
-    events_.push_back(event);
+    events_[size_++] = event;
   }
   /// The events, oldest first.
-  [[nodiscard]] std::span<const EngineEvent> events() const noexcept { return events_; }
-  [[nodiscard]] std::size_t size() const noexcept { return events_.size(); }
-  [[nodiscard]] std::size_t capacity() const noexcept { return events_.capacity(); }
+  [[nodiscard]] std::span<const EngineEvent> events() const noexcept { return {events_.get(), size_}; }
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }
   /// Free slots.
-  [[nodiscard]] std::size_t room() const noexcept { return events_.capacity() - events_.size(); }
+  [[nodiscard]] std::size_t room() const noexcept { return capacity_ - size_; }
   /// Events that found the outbox full and were lost.
   [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_; }
   /// Empties it (keeps the capacity).
-  void clear() noexcept { events_.clear(); }
+  void clear() noexcept { size_ = 0; }
 
  private:
-  std::vector<EngineEvent> events_;
+  static_assert(std::is_trivially_copyable_v<EngineEvent>, "appending is a plain copy");
+  std::unique_ptr<EngineEvent[]> events_;
+  std::size_t capacity_ = 0;
+  std::size_t size_ = 0;
   std::uint64_t dropped_ = 0;
 };
 
-/// The action places whose commands a firing sent: the places of the CommandEvents that follow it in `after` (the
-/// outbox past the firing), up to the next firing.
+/// The action places whose commands a firing sent: the places of the CommandEvents that follow it in `after`
+/// (the outbox past the firing), up to the next firing.
 std::vector<net::PlaceId> commands_of_firing(std::span<const EngineEvent> after);
 
 /// One clause of the enabling rule that keeps a transition from firing (the answer to "why").
@@ -133,8 +154,9 @@ struct Blocker {
     CHOICE_PENDING,
   };
   Kind kind;
-  std::uint32_t index;  ///< PlaceId or SignalId (for PLACE gates the PlaceId), TransitionId for CHOICE_PENDING
-  std::string text;     ///< the clause, phrased for a user
+  std::uint32_t
+      index;         ///< PlaceId or SignalId (for PLACE gates the PlaceId), TransitionId for CHOICE_PENDING
+  std::string text;  ///< the clause, phrased for a user
 };
 
 /// The clause's name for scripts: input_empty, read_empty, output_full, permissive_false, inhibitive_true,
@@ -152,7 +174,8 @@ struct EngineState {
   std::vector<std::uint8_t> signals;           ///< per signal, 0 or 1
   std::vector<std::uint64_t> running_command;  ///< per place, 0 when none runs
   std::vector<PendingTimeout> timeouts;
-  std::vector<net::TransitionId> round_robin;  ///< per place: the last winner among its consumers (UINT32_MAX: none)
+  std::vector<net::TransitionId>
+      round_robin;  ///< per place: the last winner among its consumers (UINT32_MAX: none)
   std::uint64_t firing_seq = 0;
   std::uint64_t command_seq = 0;
   double now = 0;
@@ -161,12 +184,13 @@ struct EngineState {
 
 /// Runs one compiled net.
 ///
-/// The cycle is one-way (read, update, write): the caller feeds inputs (set_signal, report_status, advance_time,
-/// ...), lets the engine fire (run), then drains the outbox (drain) and acts on what happened: journals, traces,
-/// sends commands. Nothing inside the engine calls out, so its state is never seen half updated.
+/// The cycle is one-way (read, update, write): the caller feeds inputs (set_signal, report_status,
+/// advance_time,
+/// ...), lets the engine fire (run), then drains the outbox (drain) and acts on what happened: journals,
+/// traces, sends commands. Nothing inside the engine calls out, so its state is never seen half updated.
 /// Every input and every firing appends its events to the outbox, which is reserved at construction from the
-/// net's size: run() stops firing before a firing could find the outbox full (blocked_by_outbox() says so), and
-/// needs_drain() tells a caller feeding many inputs when to drain first. So no call allocates or throws.
+/// net's size: run() stops firing before a firing could find the outbox full (blocked_by_outbox() says so),
+/// and needs_drain() tells a caller feeding many inputs when to drain first. So no call allocates or throws.
 /// @note Not thread-safe: one thread drives it, the supervisor's engine thread or a test, and calls every
 /// member; other threads reach it only through that thread (the supervisor posts control tasks to it).
 /// Every `noexcept` member is real-time safe: no allocation, no lock, no I/O, no call into other code.
@@ -178,8 +202,8 @@ class Engine {
   /// their timeouts) and the firing and command counters carry over by place and signal name; a place only
   /// the new net has starts with its initial tokens. A carried running command is not sent again; an action
   /// place that is marked but ran no command in the old net sends one (in this engine's outbox). Drain
-  /// `previous` first (its events name the old net's places), and check reload_refusals(): whatever it refuses
-  /// would be dropped here.
+  /// `previous` first (its events name the old net's places), and check reload_refusals(): whatever it
+  /// refuses would be dropped here.
   Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previous);
 
   /// The net being run.
@@ -189,13 +213,13 @@ class Engine {
   /// (false for a forced signal, whose write is held until release).
   /// @note real-time safe: no allocation.
   bool set_signal(net::SignalId signal, bool value) noexcept;
-  /// Sets the tokens of a mirror place (another controller's, read here only through `place:` gates) to what its
-  /// owner reported; re-tests only the transitions it gates. Returns true if the value changed.
+  /// Sets the tokens of a mirror place (another controller's, read here only through `place:` gates) to what
+  /// its owner reported; re-tests only the transitions it gates. Returns true if the value changed.
   /// @note real-time safe: no allocation.
   bool set_mirror(net::PlaceId place, std::uint32_t tokens) noexcept;
   /// Reports the end of the command that action place `place` sent (appends a StatusEvent). Ignored (returns
-  /// false) when the place holds no running command, or `command_seq` (when not 0) names an older one, so a late
-  /// or repeated status cannot fire anything twice.
+  /// false) when the place holds no running command, or `command_seq` (when not 0) names an older one, so a
+  /// late or repeated status cannot fire anything twice.
   bool report_status(net::PlaceId place, CommandStatus status, std::uint64_t command_seq = 0) noexcept;
   /// Forces a signal to `value` until release(). Meanwhile every write of it (set_signal, a command's status,
   /// acknowledge) is held back, not lost: the last one applies on release. Re-tests what the signal gates.
@@ -226,9 +250,9 @@ class Engine {
 
   /// What happened since the last drain, in order.
   [[nodiscard]] std::span<const EngineEvent> outbox() const noexcept { return outbox_.events(); }
-  /// Hands each event of the outbox to `visit`, oldest first, then empties it. Events that `visit`'s own calls
-  /// of the engine append are handed over too, in order. `visit` takes each kind of event (a visitor for
-  /// std::visit, such as base::Overloaded).
+  /// Hands each event of the outbox to `visit`, oldest first, then empties it. Events that `visit`'s own
+  /// calls of the engine append are handed over too, in order. `visit` takes each kind of event (a visitor
+  /// for std::visit, such as base::Overloaded).
   template <class Visit>
   void drain(Visit&& visit) {
     for (std::size_t i = 0; i < outbox_.size(); ++i) {
@@ -252,7 +276,8 @@ class Engine {
   void set_breakpoint(net::TransitionId t, bool armed) noexcept;
   /// The transition the engine is held before, or -1 when it runs.
   [[nodiscard]] std::int64_t held() const noexcept { return held_transition_; }
-  /// Lets a held engine go on: the held transition fires (if still enabled) on the next step. False when not held.
+  /// Lets a held engine go on: the held transition fires (if still enabled) on the next step. False when not
+  /// held.
   bool resume() noexcept;
 
   /// Tokens per place.
@@ -281,11 +306,12 @@ class Engine {
 
   /// A copy of everything the engine would need to go on elsewhere.
   [[nodiscard]] EngineState state() const;
-  /// Continues from `state` (of an engine of the same net): the outbox is emptied (the commands of the initial
-  /// marking were not sent), no command is sent, and every transition is tested again on the next step. A `random` policy's generator is seeded anew.
+  /// Continues from `state` (of an engine of the same net): the outbox is emptied (the commands of the
+  /// initial marking were not sent), no command is sent, and every transition is tested again on the next
+  /// step. A `random` policy's generator is seeded anew.
   void restore(const EngineState& state);
-  /// Sends the command of marked action place `p` that no device was sent yet (a resumed journal's firing that
-  /// marked `p` was journaled, its command was not): as if the token had just arrived.
+  /// Sends the command of marked action place `p` that no device was sent yet (a resumed journal's firing
+  /// that marked `p` was journaled, its command was not): as if the token had just arrived.
   void start_command(net::PlaceId p) noexcept;
 
  private:
@@ -296,21 +322,25 @@ class Engine {
   };
   /// Offsets of one transition's arcs and gates in the flat arrays below (CSR, for cache-friendly tests).
   struct Row {
-    std::uint32_t in, read, out, arcs_end;  ///< [in, read) consumed, [read, out) read, [out, arcs_end) produced
-    std::uint32_t perm, inhib, gates_end;   ///< [perm, inhib) permissive, [inhib, gates_end) inhibitive
+    std::uint32_t in, read, out,
+        arcs_end;  ///< [in, read) consumed, [read, out) read, [out, arcs_end) produced
+    std::uint32_t perm, inhib, gates_end;  ///< [perm, inhib) permissive, [inhib, gates_end) inhibitive
   };
 
   void build_tables();
   void enqueue(net::TransitionId t) noexcept;
   void apply_signal(net::SignalId s, std::uint8_t value) noexcept;
-  void emit(const EngineEvent& event) noexcept { outbox_.push(event); }
+  template <class Event>
+  void emit(const Event& event) noexcept {
+    outbox_.push(event);
+  }
   [[nodiscard]] static std::size_t firing_events(const net::CompiledNet& net, net::TransitionId t) noexcept;
   void enqueue_front(net::TransitionId t) noexcept;
   [[nodiscard]] bool hits_breakpoint(net::TransitionId t) noexcept;
   void touch_place(net::PlaceId p) noexcept;
   void change_signal(net::SignalId s, bool value) noexcept;
-  /// The arcs and gates of t, as eq. 1 (net/enabling.hpp) reads them, from the flat arrays below. Inline: it is
-  /// on the firing path of every test of a transition.
+  /// The arcs and gates of t, as eq. 1 (net/enabling.hpp) reads them, from the flat arrays below. Inline: it
+  /// is on the firing path of every test of a transition.
   [[nodiscard]] net::TransitionArcs arcs_of(net::TransitionId t) const noexcept {
     const Row& r = rows_[t];
     const net::WeightedPlace* arcs = arcs_.data();
@@ -331,12 +361,12 @@ class Engine {
   std::vector<Row> rows_;
   std::vector<net::WeightedPlace> arcs_;
   std::vector<net::CompiledGate> gates_;
-  std::vector<std::uint32_t> touch_begin_;     ///< per place, into touch_list_ (CSR of place_touches)
+  std::vector<std::uint32_t> touch_begin_;  ///< per place, into touch_list_ (CSR of place_touches)
   std::vector<net::TransitionId> touch_list_;
   std::vector<std::uint32_t> consumer_begin_;  ///< per place, into consumer_list_ (CSR of place_consumers)
   std::vector<net::TransitionId> consumer_list_;
   std::vector<std::int64_t> alarm_signal_;  ///< per action: signal raised on timeout, -1 when none
-  std::vector<net::SignalId> done_signal_;       ///< per place: its `done:P` signal (`failed:P` is the next one)
+  std::vector<net::SignalId> done_signal_;  ///< per place: its `done:P` signal (`failed:P` is the next one)
 
   std::vector<std::uint32_t> tokens_;
   std::vector<std::uint8_t> signals_;
@@ -348,10 +378,10 @@ class Engine {
   std::size_t queue_size_ = 0;
   std::vector<std::uint8_t> chosen_;
   std::vector<std::uint8_t> waiting_choice_;
-  std::vector<net::TransitionId> round_robin_;       ///< per place: the last winner among its consumers
+  std::vector<net::TransitionId> round_robin_;  ///< per place: the last winner among its consumers
   std::vector<std::uint64_t> running_command_;  ///< per place: seq of the command it sent, 0 when none runs
   std::vector<Deadline> deadlines_;             ///< few at a time; scanned on advance_time
-  std::vector<net::TransitionId> scratch_;           ///< conflict set, reserved once so firing never allocates
+  std::vector<net::TransitionId> scratch_;      ///< conflict set, reserved once so firing never allocates
   std::size_t firing_room_ = 1;  ///< outbox slots the busiest firing needs (and a hold before it)
   EngineOutbox outbox_{0};
   bool blocked_by_outbox_ = false;
@@ -362,7 +392,7 @@ class Engine {
   std::vector<std::uint8_t> breakpoint_;  ///< per transition, 1 when armed
   std::uint32_t breakpoints_armed_ = 0;
   std::int64_t held_transition_ = -1;  ///< the transition a breakpoint holds the engine before, -1 when none
-  std::int64_t pass_once_ = -1;  ///< resumed: this transition fires once despite its breakpoint
+  std::int64_t pass_once_ = -1;        ///< resumed: this transition fires once despite its breakpoint
 };
 
 }  // namespace cellnet::engine
