@@ -132,8 +132,22 @@ TEST(CliLog, ACellWhoseStdoutNobodyReadsKeepsFiringAndLosesNoJournalRecord) {
       << text.substr(text.size() > 2000 ? text.size() - 2000 : 0);
   const std::uint64_t fired = std::stoull(summary[1]);
   EXPECT_EQ(journaled_firings(dir), fired) << "every firing is in the journal";
-  EXPECT_TRUE(std::regex_search(text, std::regex("summary: [0-9]+ log lines dropped")))
-      << "a log nobody read for 10 s dropped lines, and says so";
+  // Every firing's line was written or counted as dropped: nothing is lost without a word.
+  std::smatch dropped_line;
+  const std::uint64_t dropped =
+      std::regex_search(text, dropped_line, std::regex("summary: ([0-9]+) log lines dropped"))
+          ? std::stoull(dropped_line[1])
+          : 0;
+  std::uint64_t fire_lines = 0;
+  for (auto at = text.find("  fire "); at != std::string::npos; at = text.find("  fire ", at + 1))
+    ++fire_lines;
+  EXPECT_GE(fire_lines + dropped, fired) << fire_lines << " lines written, " << dropped << " dropped";
+  EXPECT_LE(fire_lines + dropped, fired + 10) << "the other lines are the few of starting and stopping";
+  // The writer's queue holds 16,384 lines and the pipe a few thousand more: a cell that fired well past both
+  // while nobody read must have dropped some (on a slow machine it may not have fired that often).
+  if (fired > 16384 + 65536 / 10 + 1000) {
+    EXPECT_GT(dropped, 0U) << "a log nobody read dropped lines, and says so";
+  }
   std::filesystem::remove(dir / "cell.journal");  // tens of megabytes
 }
 
