@@ -57,8 +57,8 @@ class CellLog::CountingSink final : public spdlog::sinks::base_sink<spdlog::deta
 };
 
 CellLog::Line::Line(const CellLog& log, LogLevel level, bool stamped)
-    : log_(log), level_(level), stamped_(stamped), shown_(!stamped || log.shows(level)) {
-  if (shown_ && stamped_) text_ << log.stamp();
+    : log_(log), level_(level), shown_(!stamped || log.shows(level)) {
+  if (shown_ && stamped) text_ << log.stamp();
 }
 
 CellLog::Line::~Line() {

@@ -51,7 +51,6 @@ class CellLog {
    private:
     const CellLog& log_;
     LogLevel level_;
-    bool stamped_;
     bool shown_;
     std::ostringstream text_;
   };
