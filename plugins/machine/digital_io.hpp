@@ -23,6 +23,8 @@ class DigitalIo {
   [[nodiscard]] virtual std::optional<bool> input(const std::string& name) const = 0;
   /// Advances the I/O to cell time `now` (the simulation's physics; a real backend refreshes its image).
   virtual void step(double now) = 0;
+  /// Whether the inputs reflect every output set so far (a fieldbus reads them one poll after a write).
+  [[nodiscard]] virtual bool settled() const { return true; }
 };
 
 }  // namespace cellnet::machine

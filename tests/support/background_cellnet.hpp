@@ -18,16 +18,17 @@
 
 namespace cellnet::test {
 
-/// One background `cellnet` process.
+/// One background `cellnet` process (or another program's: a test's server).
 class BackgroundCellnet {
  public:
-  /// Starts `cellnet args...` in `dir`, stdout and stderr to dir/NAME.out and dir/NAME.err.
+  /// Starts `cellnet args...` in `dir` (`program args...` when `program` is given), stdout and stderr to
+  /// dir/NAME.out and dir/NAME.err.
   BackgroundCellnet(const std::vector<std::string>& args, const std::filesystem::path& dir, const std::string& name,
-                    bool stdin_pipe = false)
+                    bool stdin_pipe = false, const std::string& program = {})
       : out_(dir / (name + ".out")), err_(dir / (name + ".err")) {
     int pipe_fds[2] = {-1, -1};
     if (stdin_pipe && ::pipe(pipe_fds) != 0) return;
-    const std::string binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
+    const std::string binary = program.empty() ? std::string(CELLNET_BINARY_DIR) + "/bin/cellnet" : program;
     pid_ = ::fork();
     if (pid_ == 0) {
       if (::chdir(dir.c_str()) != 0) _exit(126);

@@ -72,7 +72,7 @@ TEST(ChuckingCell, AMalformedCommandSequenceIsRefusedAtStart) {
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   sim::remove_world(unique_cell("chuck-bad"));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("command CLAMP: the lathe has no input 'no_such_input'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("parameter 'command.CLAMP': the lathe has no input 'no_such_input'"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/net/identity.hpp"
@@ -78,6 +80,19 @@ bool make_segment(Cell& cell) {
   return true;
 }
 
+/// Where a device's refusal of its configuration points: the line of the parameter it names as
+/// `parameter 'KEY'` (the SDK's wording), else the device's entry.
+base::SourceLocation refusal_location(const DeviceConfig& device, const std::string& error) {
+  static constexpr std::string_view marker = "parameter '";
+  const auto start = error.find(marker);
+  if (start == std::string::npos) return device.where;
+  const auto key_start = start + marker.size();
+  const auto key_end = error.find('\'', key_start);
+  if (key_end == std::string::npos) return device.where;
+  const auto key = device.param_where.find(error.substr(key_start, key_end - key_start));
+  return key == device.param_where.end() ? device.where : key->second;
+}
+
 /// One slot per device: its plugin found and opened; an in-process device configured on its host.
 bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
   const CellConfig& config = cell.config;
@@ -120,7 +135,10 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
       slot.host = std::make_unique<DeviceHost>(d.name, std::move(library.library), slot.params, *cell.segment,
                                                slot.endpoint, cell.clock, config.limits.step_period_s);
       if (cell.part) slot.host->use_variables(cell.variables->table(), cell.variables->holder_id(d.name));
-      if (auto error = slot.host->configure(); !error.empty()) return refuse(error);
+      if (auto error = slot.host->configure(); !error.empty()) {
+        cell.err << base::format(base::Diagnostic{refusal_location(d, error), error}) << "\n";
+        return false;
+      }
     }
     slots.push_back(std::move(slot));
   }
