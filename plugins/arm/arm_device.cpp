@@ -147,6 +147,8 @@ class ArmDevice final : public cellnet::plugin::Device {
   }
 
   // The on-line position `part`: the vision result [x_mm, y_mm, angle_deg, id] relative to the taught table.
+  // The id is only a label: a real camera cannot know it and reports 0, and the pose alone says where to grasp
+  // (whether there is a part at all is the vision device's parts_present, which the net gates the grasp on).
   bool set_part(cellnet::robot::PositionTable& positions, std::string& why) {
     double pose[4] = {0, 0, 0, 0};
     if (params_.part_source == cellnet::arm::PartSource::WORLD) {
@@ -169,10 +171,6 @@ class ArmDevice final : public cellnet::plugin::Device {
       why = "no shared variable '" + params_.part_variable +
             "' for the on-line position 'part' (the vision device writes it; in simulation `part_pose: world` "
             "stands in for vision)";
-      return false;
-    }
-    if (!(pose[3] >= 1)) {
-      why = "the vision result names no part (part_pose id " + std::to_string(pose[3]) + ")";
       return false;
     }
     std::string error;

@@ -19,7 +19,7 @@ bool CaptureSource::open(std::string& error) {
     return false;
   }
   if (!capture_.isOpened()) {
-    error = "capture:" + target_ + ": the camera cannot be opened";
+    error = "capture:" + target_ + (file_ ? ": the video file cannot be opened" : ": the camera cannot be opened");
     return false;
   }
   return true;
@@ -27,12 +27,16 @@ bool CaptureSource::open(std::string& error) {
 
 bool CaptureSource::grab(cv::Mat& frame, std::string& error) {
   if (!open(error)) return false;
-  if (!capture_.read(frame) || frame.empty()) {
+  if (capture_.read(frame) && !frame.empty()) return true;
+  capture_.release();
+  if (file_) {
+    // The end of the file: play it again from its first frame, as dir: starts over after its last image.
+    if (!open(error)) return false;
+    if (capture_.read(frame) && !frame.empty()) return true;
     capture_.release();
-    error = "capture:" + target_ + ": no frame";
-    return false;
   }
-  return true;
+  error = "capture:" + target_ + ": no frame";
+  return false;
 }
 
 }  // namespace cellnet::vision

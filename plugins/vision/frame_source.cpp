@@ -1,5 +1,7 @@
 #include "frame_source.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 
 #include "capture_source.hpp"
@@ -12,7 +14,7 @@ std::span<const plugin::ParamSpec> frame_source_parameters() {
   using plugin::ParamType;
   static const plugin::ParamSpec table[] = {
       {.name = "source", .type = ParamType::STRING,
-       .help = "sim, dir:PATH (a folder of images) or capture:N|URL (default: sim with backend sim, capture:0 otherwise)"},
+       .help = "sim, dir:PATH (a folder of images) or capture:N|URL|FILE (a camera, a stream, a video file; default: sim with backend sim, capture:0 otherwise)"},
       {.name = "camera.noise", .type = ParamType::NUMBER, .default_value = "3",
        .help = "the simulated camera's sensor noise, grey levels", .min = 0},
       {.name = "camera.supersample", .type = ParamType::NUMBER, .default_value = "4",
@@ -41,13 +43,27 @@ std::unique_ptr<FrameSource> make_frame_source(const plugin::Params& params, con
     const auto config_dir = params.find("config_dir");
     if (folder.is_relative()) folder = std::filesystem::path(config_dir == params.end() ? "." : config_dir->second) / folder;
     if (!std::filesystem::is_directory(folder)) {
-      error = "`source`: " + folder.string() + " is no folder";
+      error = "parameter 'source': " + folder.string() + " is no folder";
       return nullptr;
     }
     return std::make_unique<DirectorySource>(folder);
   }
-  if (source.rfind("capture:", 0) == 0 && source.size() > 8) return std::make_unique<CaptureSource>(source.substr(8));
-  error = "`source` must be sim, dir:PATH or capture:N|URL, not '" + source + "'";
+  if (source.rfind("capture:", 0) == 0 && source.size() > 8) {
+    const std::string target = source.substr(8);
+    const bool device = std::all_of(target.begin(), target.end(), [](unsigned char c) { return std::isdigit(c); });
+    if (device || target.find("://") != std::string::npos) return std::make_unique<CaptureSource>(target);
+    // Anything else is a video file, named like every path in a cell file: relative to the file.
+    std::filesystem::path file = target;
+    const auto config_dir = params.find("config_dir");
+    if (file.is_relative()) file = std::filesystem::path(config_dir == params.end() ? "." : config_dir->second) / file;
+    if (!std::filesystem::is_regular_file(file)) {
+      error = "parameter 'source': capture:" + target + ": no video file " + file.string() +
+              " (capture:N is a camera, capture:URL a stream)";
+      return nullptr;
+    }
+    return std::make_unique<CaptureSource>(file.string(), true);
+  }
+  error = "parameter 'source': `source` must be sim, dir:PATH or capture:N|URL|FILE, not '" + source + "'";
   return nullptr;
 }
 

@@ -29,7 +29,7 @@ class FrameSource {
 /// The parameters make_frame_source reads (`source`, `camera.noise`, `camera.supersample`, `sim.empty_table`).
 std::span<const plugin::ParamSpec> frame_source_parameters();
 
-/// Makes the source the device parameters name (`source`: sim | dir:PATH | capture:N|URL, default sim for
+/// Makes the source the device parameters name (`source`: sim | dir:PATH | capture:N|URL|FILE, default sim for
 /// backend sim, capture:0 otherwise); nullptr with `error` set when they are wrong. `params` are the device's
 /// own (the simulated world reads `cell` and `world.*` there), `values` them read against its table.
 std::unique_ptr<FrameSource> make_frame_source(const plugin::Params& params, const plugin::ParamValues& values,

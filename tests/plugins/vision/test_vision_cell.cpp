@@ -4,7 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <regex>
+#include <optional>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -13,6 +13,7 @@
 #include "run_command.hpp"
 #include "test_paths.hpp"
 #include "unique_cell.hpp"
+#include "vision_log.hpp"
 
 namespace cellnet::test {
 namespace {
@@ -33,10 +34,6 @@ transitions:
   - {id: camera_fault, in: [identify], out: [blind], permissive: ["failed:identify"]}
 )";
 
-struct Pose {
-  double x_mm = 0, y_mm = 0, angle_deg = 0, id = 0;
-};
-
 /// Writes the net and a cell whose vision device has `params` (YAML flow mapping entries); runs it to idle.
 CommandResult run_vision_cell(const std::filesystem::path& dir, const std::string& tag, const std::string& params,
                               const std::string& world, const std::string& mode = "in_process") {
@@ -51,18 +48,10 @@ CommandResult run_vision_cell(const std::filesystem::path& dir, const std::strin
 }
 
 /// The part_pose the vision device logged for its last IDENTIFY.
-std::optional<Pose> logged_pose(const std::string& log) {
-  static const std::regex pattern(R"(part_pose (-?[0-9.]+) (-?[0-9.]+) ([0-9.]+) ([0-9]+))");
-  std::optional<Pose> last;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), pattern); it != std::sregex_iterator(); ++it) {
-    last = Pose{std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4])};
-  }
-  return last;
-}
-
-double angle_error(double a, double b) {
-  const double d = std::fmod(std::abs(a - b), 180.0);
-  return std::min(d, 180.0 - d);
+std::optional<LoggedPose> logged_pose(const std::string& log) {
+  const auto poses = logged_poses(log);
+  if (poses.empty()) return std::nullopt;
+  return poses.back();
 }
 
 TEST(VisionCell, TheSimulatedCameraSeesTheWorldsPartsAndPicksTheOneNearestThePickPoint) {
@@ -137,9 +126,21 @@ TEST(VisionCell, ACameraWithoutFramesFailsTheCommand) {
 }
 
 TEST(VisionCell, ACaptureSourceThatCannotBeOpenedFailsTheCommand) {
-  const auto r = run_vision_cell(scratch_dir(), "vis-cap", "source: 'capture:no_such_stream.avi'", "parts: 0");
+  const auto dir = scratch_dir();
+  write_file(dir, "not_a_video.avi", "these bytes are no video\n");
+  const auto r = run_vision_cell(dir, "vis-cap", "source: 'capture:not_a_video.avi'", "parts: 0");
   EXPECT_NE(r.out.find("final marking: blind"), std::string::npos) << r.out << r.err;
-  EXPECT_NE(r.err.find("capture:no_such_stream.avi"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("capture:" + (dir / "not_a_video.avi").string() + ": the video file cannot be opened"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(VisionCell, AMissingVideoFileIsRefusedAtStartWithItsLine) {
+  const auto r = run_vision_cell(scratch_dir(), "vis-novideo", "source: 'capture:no_such_video.avi'", "parts: 0");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  // The device's entry is line 5 of the cell file; `source` is its parameter there.
+  EXPECT_NE(r.err.find("cell.yaml:5:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("parameter 'source': capture:no_such_video.avi: no video file "), std::string::npos) << r.err;
 }
 
 TEST(VisionCell, AWrongSourceIsRefusedAtStart) {
