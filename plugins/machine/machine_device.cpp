@@ -57,7 +57,7 @@ class MachineDevice final : public plugin::Device {
          .help = "io modbus: map.NAME: \"coil N\" (output), \"input N\" (discrete input), \"holding N\" or "
                  "\"register N\" (sampled), 0-based protocol addresses"},
         {.name = "modbus.host", .type = ParamType::STRING, .default_value = "127.0.0.1",
-         .help = "io modbus: the server's address"},
+         .help = "io modbus: the server's address or host name"},
         {.name = "modbus.port", .type = ParamType::INTEGER, .default_value = "502", .help = "io modbus: the server's TCP port",
          .min = 1, .max = 65535},
         {.name = "modbus.unit", .type = ParamType::INTEGER, .default_value = "1", .help = "io modbus: the unit id requests carry",

@@ -132,7 +132,8 @@ std::map<std::string, double> ModbusIo::registers() const {
 std::string ModbusIo::where() const { return link_.host + ":" + std::to_string(link_.port); }
 
 void ModbusIo::run() {
-  modbus_t* context = modbus_new_tcp(link_.host.c_str(), link_.port);
+  // The protocol-independent constructor resolves a host name (`plc-lathe.local`) as well as an address.
+  modbus_t* context = modbus_new_tcp_pi(link_.host.c_str(), std::to_string(link_.port).c_str());
   if (context == nullptr) {
     fault("Modbus " + where() + ": " + modbus_strerror(errno));
     std::lock_guard lock(mutex_);

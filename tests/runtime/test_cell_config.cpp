@@ -1,6 +1,9 @@
 // Cell configurations: every field, paths relative to the file, --set overrides, and precise errors.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "cellnet/runtime/cell_config.hpp"
 
 namespace cellnet::runtime {
@@ -86,6 +89,23 @@ TEST(CellConfig, SetCanAddAKeyThatTheFileLacks) {
   auto sut = parse_cell_config(CELL, "c.yaml", {"world.seed=9"});
   ASSERT_TRUE(sut.ok()) << sut.diagnostics.to_string();
   EXPECT_EQ(sut.config->world.at("seed"), "9");
+}
+
+TEST(CellConfig, SetTakesAParameterKeyThatHoldsDotsWhole) {
+  const char* const modbus = R"(cell: lathe
+net: net.yaml
+devices:
+  - {name: lathe, plugin: machine, params: {modbus.port: 1502, map.chuck_close: coil 3}}
+)";
+  auto sut = parse_cell_config(modbus, "c.yaml",
+                               {"devices.lathe.params.modbus.port=1600", "devices.lathe.params.map.chuck_close=coil 4"});
+  ASSERT_TRUE(sut.ok()) << sut.diagnostics.to_string();
+  EXPECT_EQ(sut.config->devices[0].params,
+            (std::map<std::string, std::string>{{"modbus.port", "1600"}, {"map.chuck_close", "coil 4"}}));
+  // One the file lacks is added whole too.
+  auto added = parse_cell_config(modbus, "c.yaml", {"devices.lathe.params.modbus.host=10.0.0.2"});
+  ASSERT_TRUE(added.ok()) << added.diagnostics.to_string();
+  EXPECT_EQ(added.config->devices[0].params.at("modbus.host"), "10.0.0.2");
 }
 
 TEST(CellConfig, MalformedSetIsRefused) {

@@ -12,6 +12,14 @@ namespace cellnet::test {
 /// A file of the source tree, e.g. source_path("nets/fig02_robotic_action.yaml").
 inline std::string source_path(const std::string& relative) { return std::string(CELLNET_SOURCE_DIR) + "/" + relative; }
 
+/// The action (a YAML flow mapping) of an arm place running the nets' program PROGRAM (nets/programs/) with the
+/// station's position data.
+inline std::string station_arm_action(const std::string& command, const std::string& program) {
+  const std::string programs = source_path("nets/programs");
+  return "{device: arm, command: " + command + ", program: " + programs + "/" + program + ", positions: " + programs +
+         "/station.pos, timeout: 300}";
+}
+
 /// A fresh directory for the running test, removed and re-made on each call.
 inline std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -17,16 +17,11 @@ std::string cell_name() {
 
 // Grasp, load, go home; a failed LOAD (the part slipped) goes to part_lost.
 std::string net_text() {
-  const std::string programs = source_path("nets/programs");
-  auto action = [&](const char* command, const char* program) {
-    return std::string("{device: arm, command: ") + command + ", program: " + programs + "/" + program +
-           ", positions: " + programs + "/station.pos, timeout: 300}";
-  };
   return "net: arm_cell\nplaces:\n"
          "  - {id: ready, tokens: 1}\n"
-         "  - {id: grasp, action: " + action("GRASP", "grasp_part.prg") + "}\n"
-         "  - {id: load, action: " + action("LOAD", "load_part.prg") + "}\n"
-         "  - {id: home, action: " + action("HOME", "arm_home.prg") + "}\n"
+         "  - {id: grasp, action: " + station_arm_action("GRASP", "grasp_part.prg") + "}\n"
+         "  - {id: load, action: " + station_arm_action("LOAD", "load_part.prg") + "}\n"
+         "  - {id: home, action: " + station_arm_action("HOME", "arm_home.prg") + "}\n"
          "  - {id: part_lost}\n  - {id: finished}\n"
          "transitions:\n"
          "  - {id: go, in: [ready], out: [grasp], permissive: [start]}\n"

@@ -178,33 +178,36 @@ TEST(ModbusMachine, AServerKilledMidCommandFailsItWithTheModbusErrorAndTheDevice
   EXPECT_EQ(link_lost, (std::vector<bool>{true, false})) << tracer.out();
 }
 
+/// Runs the lathe's `command` once, to idle, against the server on `port`: the net ends in `refused` on
+/// failed:work (and the gates `also`), in `ended` when the command is done.
+CommandResult run_one_command(const std::filesystem::path& dir, int port, const std::string& command,
+                              const std::string& also, const std::string& extra_params) {
+  write_file(dir, "net.yaml",
+             "net: one_command\nplaces:\n  - {id: ready, tokens: 1}\n  - id: work\n"
+             "    action: {device: lathe, command: " + command + ", timeout: 60}\n  - ended\n  - refused\n"
+             "transitions:\n  - {id: go, in: [ready], out: [work]}\n"
+             "  - {id: done, in: [work], out: [ended]}\n"
+             "  - {id: no, in: [work], out: [refused], permissive: [\"failed:work\"" + also + "]}\n");
+  write_file(dir, "cell.yaml", lathe_cell(unique_cell("mb-one"), port, extra_params));
+  auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  r.out += r.err;  // the device's log lines, on whichever stream its level goes to
+  return r;
+}
+
 TEST(ModbusMachine, AnExceptionResponseFailsTheCommandWithTheModbusErrorText) {
   const auto dir = scratch_dir();
   const WorldCleanup world{unique_cell("mb-exception")};
   LatheServer server(dir, world.name, "server");
   ASSERT_NE(server.port(), 0) << server.err();
-  write_file(dir, "net.yaml", R"(net: clamp
-places:
-  - {id: ready, tokens: 1}
-  - id: clamp
-    action: {device: lathe, command: CLAMP, timeout: 60}
-  - clamped
-  - refused
-transitions:
-  - {id: go, in: [ready], out: [clamp]}
-  - {id: done, in: [clamp], out: [clamped]}
-  - {id: no, in: [clamp], out: [refused], permissive: ["failed:clamp", lathe.link_lost]}
-)");
   // The server's coils end at 15: coil 40 is answered with an exception.
-  write_file(dir, "cell.yaml", lathe_cell(unique_cell("mb-exc"), server.port(),
-                                          "      map.clamp: coil 40\n      command.CLAMP: \"clamp=1; wait chuck_closed\"\n"));
-  const auto r = run_cellnet("run cell.yaml --until-idle --log-level debug", dir);
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("final marking: refused"), std::string::npos) << r.out << r.err;
+  const auto r = run_one_command(dir, server.port(), "CLAMP", ", lathe.link_lost",
+                                 "      map.clamp: coil 40\n      command.CLAMP: \"clamp=1; wait chuck_closed\"\n");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("final marking: refused"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("CLAMP: Modbus 127.0.0.1:" + std::to_string(server.port()) +
                        ": writing coil 40 (clamp): Illegal data address"),
             std::string::npos)
-      << r.out << r.err;
+      << r.out;
 }
 
 TEST(ModbusMachine, ACommandStartedWhileNoServerAnswersFailsWithTheConnectionError) {
@@ -218,26 +221,13 @@ TEST(ModbusMachine, ACommandStartedWhileNoServerAnswersFailsWithTheConnectionErr
     ASSERT_NE(port, 0) << server.err();
     server.kill();
   }
-  write_file(dir, "net.yaml", R"(net: chuck_once
-places:
-  - {id: ready, tokens: 1}
-  - id: chuck
-    action: {device: lathe, command: CHUCK, timeout: 60}
-  - chucked
-  - refused
-transitions:
-  - {id: go, in: [ready], out: [chuck]}
-  - {id: done, in: [chuck], out: [chucked]}
-  - {id: no, in: [chuck], out: [refused], permissive: ["failed:chuck"]}
-)");
-  write_file(dir, "cell.yaml", lathe_cell(unique_cell("mb-none"), port, ""));
-  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("final marking: refused"), std::string::npos) << r.out << r.err;
+  const auto r = run_one_command(dir, port, "CHUCK", "", "");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("final marking: refused"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("CHUCK: the Modbus link is down: Modbus 127.0.0.1:" + std::to_string(port) +
                        ": Connection refused"),
             std::string::npos)
-      << r.out << r.err;
+      << r.out;
 }
 
 TEST(ModbusMachine, RegistersAreReadAndAWrittenCoilActsOnTheServer) {

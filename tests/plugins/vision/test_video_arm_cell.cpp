@@ -23,17 +23,12 @@ namespace {
 
 // Identify; grasp and load while vision sees a part; go home when it sees none.
 std::string net_text() {
-  const std::string programs = source_path("nets/programs");
-  auto arm = [&](const char* command, const char* program) {
-    return std::string("{device: arm, command: ") + command + ", program: " + programs + "/" + program +
-           ", positions: " + programs + "/station.pos, timeout: 300}";
-  };
   return "net: video_pick\nplaces:\n"
          "  - {id: ready, tokens: 1}\n"
          "  - {id: identify, action: {device: vision, command: IDENTIFY, timeout: 60}}\n"
-         "  - {id: grasp, action: " + arm("GRASP", "grasp_part.prg") + "}\n"
-         "  - {id: load, action: " + arm("LOAD", "load_part.prg") + "}\n"
-         "  - {id: home, action: " + arm("HOME", "arm_home.prg") + "}\n"
+         "  - {id: grasp, action: " + station_arm_action("GRASP", "grasp_part.prg") + "}\n"
+         "  - {id: load, action: " + station_arm_action("LOAD", "load_part.prg") + "}\n"
+         "  - {id: home, action: " + station_arm_action("HOME", "arm_home.prg") + "}\n"
          "  - {id: missed}\n  - {id: finished}\n"
          "transitions:\n"
          "  - {id: go, in: [ready], out: [identify], permissive: [start]}\n"

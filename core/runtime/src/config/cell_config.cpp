@@ -48,19 +48,11 @@ bool apply_override(YAML::Node root, const std::string& assignment, std::string&
   for (std::size_t i = 0; i < steps.size(); ++i) {
     YAML::Node current = path.back();
     std::string step = steps[i];
-    // A key that itself holds dots (a device parameter such as `modbus.port`) is taken whole when the
-    // mapping has it: `devices.lathe.params.modbus.port=1502`.
-    if (current.IsMap()) {
-      const YAML::Node& lookup = current;
-      for (std::size_t end = steps.size(); end > i + 1; --end) {
-        std::string joined = steps[i];
-        for (std::size_t k = i + 1; k < end; ++k) joined += "." + steps[k];
-        if (lookup[joined]) {
-          step = joined;
-          i = end - 1;
-          break;
-        }
-      }
+    // A device's parameters are one flat mapping whose keys hold dots (`modbus.port`): after `params` the
+    // rest of the key is one name, `devices.lathe.params.modbus.port=1502`.
+    if (i > 0 && steps[i - 1] == "params") {
+      for (std::size_t k = i + 1; k < steps.size(); ++k) step += "." + steps[k];
+      i = steps.size() - 1;
     }
     const bool last = i + 1 == steps.size();
     if (current.IsSequence()) {
