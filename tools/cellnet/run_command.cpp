@@ -49,7 +49,8 @@ class RunCommand final : public Command {
            "after it are lost; see README)")
         ->needs("--resume");
     sub->add_option("--set", overrides_,
-                    "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5)");
+                    "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5; a device's parameter: "
+                    "devices.NAME.params.PARAM, PARAM whole with its dots)");
     sub->add_option(
            "--split-by", split_by_,
            "run one supervisor process per controller of the net (the `controller` tags of its places), "
