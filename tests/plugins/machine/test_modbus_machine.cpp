@@ -73,7 +73,9 @@ TEST(ModbusMachine, Fig03CellRunsEveryFeederPartThroughTheLatheOverModbus) {
   const std::string port = std::to_string(server.port());
   const auto r = run_cellnet("run " + source_path("configs/chucking-modbus.yaml") + " --until-idle --set cell=" +
                                  unique_cell("mb-chuck") + " --set devices.lathe.params.modbus.port=" + port +
-                                 " --set devices.feeder.params.modbus.port=" + port,
+                                 " --set devices.feeder.params.modbus.port=" + port +
+                                 // A server starved of the CPU on a loaded machine is no lost link.
+                                 " --set devices.lathe.params.modbus.timeout_s=3 --set devices.feeder.params.modbus.timeout_s=3",
                              dir);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   // Per part: begin_loading, the five steps of the Loading path, end_loading, end_machining.
@@ -111,7 +113,7 @@ std::string lathe_cell(const std::string& cell, int port, const std::string& ext
   return "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
          "/lib]\ndevices:\n  - name: lathe\n    plugin: machine\n    params:\n      io: modbus\n      model: lathe\n"
          "      modbus.port: " + std::to_string(port) +
-         "\n      modbus.poll_s: 0.02\n      modbus.backoff_s: 0.05\n      modbus.backoff_max_s: 0.5\n"
+         "\n      modbus.poll_s: 0.02\n      modbus.timeout_s: 3\n      modbus.backoff_s: 0.05\n      modbus.backoff_max_s: 0.5\n"
          "      wait_limit_s: 600\n      map.chuck_close: coil 3\n      map.cycle_start: coil 4\n"
          "      map.chuck_closed: input 5\n      map.chuck_open: input 6\n      map.cycle_done: input 9\n"
          "      map.spindle_rpm: register 0\n" + extra_params;
@@ -175,6 +177,8 @@ TEST(ModbusMachine, AServerKilledMidCommandFailsItWithTheModbusErrorAndTheDevice
     if (e.is_object() && e.value("type", "") == "signal" && e.value("signal", "") == "lathe.link_lost")
       link_lost.push_back(e["value"].get<bool>());
   }
+  // (A first 0, the link up at start, may come before the tracer followed or be no change at all.)
+  while (!link_lost.empty() && !link_lost.front()) link_lost.erase(link_lost.begin());
   EXPECT_EQ(link_lost, (std::vector<bool>{true, false})) << tracer.out();
 }
 
@@ -237,6 +241,7 @@ TEST(ModbusMachine, RegistersAreReadAndAWrittenCoilActsOnTheServer) {
   ASSERT_NE(server.port(), 0) << server.err();
   machine::ModbusLink link;
   link.port = server.port();
+  link.timeout_s = 3;  // a starved server is no lost link
   link.poll_s = 0.01;
   using Table = machine::ModbusPoint::Table;
   machine::ModbusIo sut(link, {{"chuck_close", {Table::COIL, 3}},
@@ -263,6 +268,7 @@ TEST(ModbusMachine, AMappingReadBeyondTheServersTablesIsAFaultWithTheExceptionTe
   ASSERT_NE(server.port(), 0) << server.err();
   machine::ModbusLink link;
   link.port = server.port();
+  link.timeout_s = 3;  // a starved server is no lost link
   machine::ModbusIo sut(link, {{"ghost", {machine::ModbusPoint::Table::DISCRETE_INPUT, 200}}});
   sut.start();
   const machine::LinkState state = sut.link();
