@@ -45,12 +45,13 @@ inline int stop_cell(pid_t cell) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/// Polls `cellnet status --json` until `ready` holds or about 20 s pass (loaded machines, sanitizers);
-/// returns the last status (null when none answered).
+/// Polls `cellnet status --json` until `ready` holds or 120 s pass (a loaded machine, the sanitizers, a test whose
+/// action lasts 30 s); returns the last status (null when none answered).
 template <typename Ready>
 nlohmann::json wait_for_status(const std::string& cell, const std::filesystem::path& dir, Ready ready) {
   nlohmann::json status;
-  for (int i = 0; i < 400; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
     const auto r = run_cellnet("status " + cell + " --json", dir);
     if (r.exit_code == 0) {
       status = nlohmann::json::parse(r.out);

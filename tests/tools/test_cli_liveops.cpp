@@ -284,11 +284,12 @@ transitions:
 
 TEST_F(LiveCellTest, RunningActionSurvivesAReloadAndItsEndFiresTheNewNetsTransition) {
   // A process device: it gets the command by name, so it needs nothing from the net that is swapped. The
-  // action outlasts the three reloads (each a cellnet process that loads and analyses a net).
+  // action outlasts the three reloads (each a cellnet process that loads and analyses a net): at a load of 10 on
+  // two cores, 5 s were not enough, so the action lasts far longer than the reloads ever take.
 #ifdef CELLNET_SANITIZED
-  const std::string interval = "15";
+  const std::string interval = "45";
 #else
-  const std::string interval = "5";
+  const std::string interval = "30";
 #endif
   start(slow_net(interval), "  - {name: timer, plugin: timer, mode: process}\n  - {name: other, plugin: timer}\n");
   ASSERT_EQ(run_cellnet("signal " + cell_ + " start=1", dir_).exit_code, 0);
