@@ -36,6 +36,8 @@
 net: carrying
 semantics: ce
 arbitration: first
+# The cycle time is the time per part: between two successive deliveries (`cellnet stats`, the exit summary).
+cycle: part_delivered
 places:
   # Arm robot (with its hand and its camera).
   - {id: arm_idle, tokens: 1, label: "Arm at home, waiting for start", controller: arm}

@@ -2,13 +2,17 @@
 # Parts arrive at a feeder (source transition `arrive`, gate `feeder.part_present`) and leave from the
 # place position (sink transition `take_away`). Between the first transition (`pick`) and the last
 # (`place`) runs the detailed path Approach, Grasp, Carry, Release.
-# The paper asks that once the first transition fires it does not fire again until the last one has
-# fired, "because a real robot may load or unload only one part at a time". This detailed net alone
-# does not guarantee it: with parts arriving fast, `pick` fires again while the previous part is still
-# on the path, so the path holds several parts (the test shows it). Fig. 4(b) adds the dummy place.
+# The text: "if the first transition fires it never fires until the last transition fires". The robot's
+# task is a sequential net that closes into a cycle through `robot_waiting` (the robot waits for a part):
+# `pick` takes that token and only `place` gives it back, so the cycle holds one token and `pick` cannot fire
+# again before `place` has ("if there is a loop with no conflict place in a net, the number of tokens in the
+# loop is unchanged"). The analyser proves it: in every reachable marking, with every gate free,
+# robot_waiting + approach + grasp + carry + release = 1 (tests/analysis/test_paper_net_properties.cpp).
+# Fig. 4(b) adds the dummy place "Robot" that shows the robot operating; Fig. 4(c) folds the path into it.
 net: fig04a_pick_and_place
 places:
   - {id: part_at_feeder, label: Part at the feeder}
+  - {id: robot_waiting, tokens: 1, label: Robot waiting for a part, controller: arm}
   - id: approach
     label: Approach the part
     controller: arm
@@ -28,9 +32,9 @@ places:
   - {id: part_placed, label: Part placed}
 transitions:
   - {id: arrive, label: A part arrives, out: [part_at_feeder], permissive: [feeder.part_present]}
-  - {id: pick, label: "Pick (first transition)", in: [part_at_feeder], out: [approach], controller: arm}
+  - {id: pick, label: "Pick (first transition)", in: [part_at_feeder, robot_waiting], out: [approach], controller: arm}
   - {id: approached, in: [approach], out: [grasp], controller: arm}
   - {id: grasped, in: [grasp], out: [carry], controller: arm}
   - {id: carried, in: [carry], out: [release], controller: arm}
-  - {id: place, label: "Place (last transition)", in: [release], out: [part_placed], controller: arm}
+  - {id: place, label: "Place (last transition)", in: [release], out: [part_placed, robot_waiting], controller: arm}
   - {id: take_away, label: The conveyor takes the part, in: [part_placed]}

@@ -1,35 +1,48 @@
-# Fig. 5: a robotic system composed of two motion units (paper section 2). The coordinator decomposes
-# the overall action (prepare an assembly: fetch a screw, fetch a washer, position the housing) into
-# three detailed actions, any of which either motion unit can execute. The resource place `units_free`
-# (capacity 2, two tokens) is the dummy place of the text: its tokens are the motion units, so at most
-# two detailed actions run at once and the third waits for a unit to come free. The overall action ends
-# when all three are done (the join `assembly_ready`).
+# Fig. 5: a robotic system composed of two motion units (paper section 2): "the number of tokens in the
+# dummy place indicates the maximum number of processing or parts processed by each motion unit. The
+# overall action is decomposed into detailed actions of constituent motion units by the coordinator."
+# Three parts wait at the feeder (`parts_waiting`, capacity 3). The coordinator decomposes the
+# overall action on each part (`decompose`) into the detailed actions of the two units, each its own device:
+# unit 1 (the arm's positioning axes) reaches for the part and transfers it, then unit 2 (the wrist with its
+# screwdriver) inserts and fastens it. Each unit has its own dummy place in the direct path from its first
+# transition to its last, parallel to its detailed path: `unit1_free` and `unit2_free`, one token each, so
+# each unit works on at most one part at a time while the two work on different parts at once (unit 1 takes
+# the next part while unit 2 fastens the last). Without its dummy place a unit's two-place path could hold
+# two parts, sending the unit a second command while it runs the first. The analyser proves the bound: in
+# every reachable marking, with every gate free, unit1_free + unit1_reach + unit1_transfer = 1 and the same
+# for unit 2 (tests/analysis/test_paper_net_properties.cpp). A dummy place of k tokens would let k parts in.
+# Runs against scripted units: cellnet run configs/fig05-scripted.yaml --until-idle
 net: fig05_two_motion_units
+cycle: assembled
 places:
-  - {id: request, tokens: 1, label: Assembly requested}
-  - {id: units_free, tokens: 2, capacity: 2, label: Free motion units, controller: coordinator}
-  - {id: screw_waiting, label: Fetch screw (waiting for a unit)}
-  - {id: washer_waiting, label: Fetch washer (waiting for a unit)}
-  - {id: housing_waiting, label: Position housing (waiting for a unit)}
-  - id: fetch_screw
-    label: Fetch screw
-    action: {device: motion_units, command: FETCH, params: {item: screw}}
-  - id: fetch_washer
-    label: Fetch washer
-    action: {device: motion_units, command: FETCH, params: {item: washer}}
-  - id: position_housing
-    label: Position housing
-    action: {device: motion_units, command: POSITION, params: {item: housing}}
-  - {id: screw_done, label: Screw fetched}
-  - {id: washer_done, label: Washer fetched}
-  - {id: housing_done, label: Housing positioned}
-  - {id: ready, label: Ready for assembly}
+  - {id: parts_waiting, tokens: 3, capacity: 3, label: Parts at the feeder, controller: coordinator}
+  - {id: unit1_todo, label: "Unit 1's share of the action", controller: coordinator}
+  - {id: unit1_free, tokens: 1, label: "Motion unit 1 (dummy place: parts it may process)", controller: unit1}
+  - id: unit1_reach
+    label: Unit 1 reaches for the part
+    controller: unit1
+    action: {device: unit1, command: REACH}
+  - id: unit1_transfer
+    label: Unit 1 transfers it to the fixture
+    controller: unit1
+    action: {device: unit1, command: TRANSFER}
+  - {id: in_fixture, label: Part in the fixture, controller: coordinator}
+  - {id: unit2_free, tokens: 1, label: "Motion unit 2 (dummy place: parts it may process)", controller: unit2}
+  - id: unit2_insert
+    label: Unit 2 inserts the screw
+    controller: unit2
+    action: {device: unit2, command: INSERT}
+  - id: unit2_fasten
+    label: Unit 2 fastens it
+    controller: unit2
+    action: {device: unit2, command: FASTEN}
+  - {id: part_done, label: Part assembled, controller: coordinator}
 transitions:
-  - {id: decompose, label: Coordinator decomposes the action, in: [request], out: [screw_waiting, washer_waiting, housing_waiting], controller: coordinator}
-  - {id: assign_screw, label: Take a motion unit, in: [screw_waiting, units_free], out: [fetch_screw], controller: coordinator}
-  - {id: assign_washer, label: Take a motion unit, in: [washer_waiting, units_free], out: [fetch_washer], controller: coordinator}
-  - {id: assign_housing, label: Take a motion unit, in: [housing_waiting, units_free], out: [position_housing], controller: coordinator}
-  - {id: free_screw, label: Give the unit back, in: [fetch_screw], out: [units_free, screw_done], controller: coordinator}
-  - {id: free_washer, label: Give the unit back, in: [fetch_washer], out: [units_free, washer_done], controller: coordinator}
-  - {id: free_housing, label: Give the unit back, in: [position_housing], out: [units_free, housing_done], controller: coordinator}
-  - {id: assembly_ready, label: All detailed actions done, in: [screw_done, washer_done, housing_done], out: [ready], controller: coordinator}
+  - {id: decompose, label: Coordinator decomposes the overall action, in: [parts_waiting], out: [unit1_todo], controller: coordinator}
+  - {id: unit1_start, label: "Unit 1's first transition", in: [unit1_todo, unit1_free], out: [unit1_reach], controller: unit1}
+  - {id: unit1_reached, in: [unit1_reach], out: [unit1_transfer], controller: unit1}
+  - {id: unit1_end, label: "Unit 1's last transition", in: [unit1_transfer], out: [in_fixture, unit1_free], controller: unit1}
+  - {id: unit2_start, label: "Unit 2's first transition", in: [in_fixture, unit2_free], out: [unit2_insert], controller: unit2}
+  - {id: unit2_inserted, in: [unit2_insert], out: [unit2_fasten], controller: unit2}
+  - {id: unit2_end, label: "Unit 2's last transition", in: [unit2_fasten], out: [part_done, unit2_free], controller: unit2}
+  - {id: assembled, label: The assembled part leaves, in: [part_done], controller: coordinator}

@@ -1,10 +1,19 @@
 # Fig. 8(a): cooperation between two robots, cyclic representation (paper section 2). Each robot's task
-# is a cyclic sequential net; the composite net is their union, synchronized by two shared transitions:
-# `join_parts` (both have fetched their part: robot 1 holds the base while robot 2 attaches the cover)
-# and `release_assembly` (both finished: robot 1 puts the assembly down, both go back to idle).
-# "One holding some part while the other attaches some other part to it" (section 1).
-# The gate `parts.available` lets each robot start a cycle.
+# is a cyclic sequential net (idle, fetch, hold or attach, put down or retract, idle again); the composite
+# net is their union, synchronized by three shared transitions: `start` (both robots idle and parts there:
+# each fetches its part), `join_parts` (both have fetched: robot 1 holds the base while robot 2 attaches the
+# cover, "one holding some part while the other attaches some other part to it", section 1) and
+# `release_assembly` (the cover is attached: robot 1 puts the assembly down, robot 2 retracts).
+# The paper calls (a) and (b) "two equivalent net representations". The exact sense, which
+# tests/analysis/test_paper_net_properties.cpp proves with the analyser (every gate free): the two nets'
+# reachable markings projected on the six action places (what the robots do) are the same set, and so are
+# the steps between those projections, so under the same gates each robot is sent the same commands in the
+# same order in both. They differ only in the places that say "idle": here one per robot, in (b) the
+# cell's `cell_idle` and the robots' `r1_done`, `r2_done`.
+# `arm1.parts_available` is robot 1's sensor seeing parts in the tray.
+# Runs against scripted robots: cellnet run configs/fig08a-scripted.yaml --until-idle
 net: fig08a_cooperation_cyclic
+cycle: release_assembly
 places:
   - {id: r1_idle, tokens: 1, label: Robot 1 idle, controller: robot1}
   - id: r1_fetch
@@ -33,8 +42,7 @@ places:
     controller: robot2
     action: {device: arm2, command: RETRACT}
 transitions:
-  - {id: r1_start, in: [r1_idle], out: [r1_fetch], permissive: [parts.available], controller: robot1}
-  - {id: r2_start, in: [r2_idle], out: [r2_fetch], permissive: [parts.available], controller: robot2}
+  - {id: start, label: "Shared: both robots idle, parts there", in: [r1_idle, r2_idle], out: [r1_fetch, r2_fetch], permissive: [arm1.parts_available]}
   - {id: join_parts, label: "Shared: both parts fetched", in: [r1_fetch, r2_fetch], out: [r1_hold, r2_attach]}
   - {id: release_assembly, label: "Shared: cover attached", in: [r1_hold, r2_attach], out: [r1_put_down, r2_retract]}
   - {id: r1_done, in: [r1_put_down], out: [r1_idle], controller: robot1}

@@ -1,11 +1,11 @@
 # Fig. 8(b): the same cooperation as Fig. 8(a) in parallel representation (paper section 2): one start
 # transition forks into the two robots' paths, the shared transitions synchronize them, and one end
-# transition joins them back into a single idle place of the cell. Under the same signals each robot
-# receives the same commands in the same order as in Fig. 8(a), and the shared transitions fire the same
-# number of times (the test checks it): the two nets describe the same cooperation. They differ only in
-# that here a new cycle starts when both robots are done, while in Fig. 8(a) each robot may start its
-# next fetch as soon as it is free.
+# transition joins them back into a single idle place of the cell. Equivalent to Fig. 8(a) in the sense
+# its header states (the same reachable markings and steps projected on the six action places), which
+# tests/analysis/test_paper_net_properties.cpp proves with the analyser.
+# Runs against scripted robots: cellnet run configs/fig08b-scripted.yaml --until-idle
 net: fig08b_cooperation_parallel
+cycle: release_assembly
 places:
   - {id: cell_idle, tokens: 1, label: Both robots idle}
   - id: r1_fetch
@@ -35,7 +35,7 @@ places:
     action: {device: arm2, command: RETRACT}
   - {id: r2_done, label: Robot 2 finished, controller: robot2}
 transitions:
-  - {id: start, label: "Fork: both robots start", in: [cell_idle], out: [r1_fetch, r2_fetch], permissive: [parts.available]}
+  - {id: start, label: "Fork: both robots start", in: [cell_idle], out: [r1_fetch, r2_fetch], permissive: [arm1.parts_available]}
   - {id: join_parts, label: "Shared: both parts fetched", in: [r1_fetch, r2_fetch], out: [r1_hold, r2_attach]}
   - {id: release_assembly, label: "Shared: cover attached", in: [r1_hold, r2_attach], out: [r1_put_down, r2_retract]}
   - {id: r1_finished, in: [r1_put_down], out: [r1_done], controller: robot1}

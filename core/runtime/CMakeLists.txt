@@ -9,6 +9,7 @@ cellnet_add_core_library(runtime
     src/run.cpp
     src/run_options.cpp
     src/outcome.cpp
+    src/cell_statistics.cpp
     src/supervisor/supervisor.cpp
     src/supervisor/cell_assembly.cpp
     src/supervisor/cell_log.cpp

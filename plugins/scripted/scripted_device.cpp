@@ -56,6 +56,8 @@ class ScriptedDevice final : public cellnet::plugin::Device {
          .help = "fail_reason.COMMAND: what a failed COMMAND says (default: scripted failure)"},
         {.name = "set.*", .type = ParamType::SECONDS,
          .help = "set.SIGNAL: S raises DEVICE.SIGNAL S seconds after the device starts"},
+        {.name = "clear.*", .type = ParamType::STRING,
+         .help = "clear.SIGNAL: COMMAND#N lowers DEVICE.SIGNAL when the Nth COMMAND starts (a feeder that runs empty)"},
         {.name = "summary.*", .type = ParamType::STRING,
          .help = "summary.COMMAND: NAME reports how many such commands ended well as summary.NAME"},
         {.name = "write.*", .type = ParamType::STRING,
@@ -115,6 +117,20 @@ class ScriptedDevice final : public cellnet::plugin::Device {
       }
       moves_[command] = {*from, *to};
     }
+    for (const auto& signal : values->members("clear.*")) {
+      const std::string& value = values->text("clear." + signal);
+      const auto hash = value.find('#');
+      unsigned long nth = 0;
+      if (hash != std::string::npos && hash > 0 && hash + 1 < value.size() &&
+          value.find_first_not_of("0123456789", hash + 1) == std::string::npos) {
+        nth = std::stoul(value.substr(hash + 1));
+      }
+      if (nth == 0) {
+        error = "clear." + signal + " must be COMMAND#N with N from 1 (e.g. TURN#3), not '" + value + "'";
+        return false;
+      }
+      clears_[value.substr(0, hash)].push_back({signal, nth});
+    }
     for (const auto& signal : values->members("present.*")) {
       const std::string& value = values->text("present." + signal);
       const auto state = parse_state(value);
@@ -143,6 +159,11 @@ class ScriptedDevice final : public cellnet::plugin::Device {
     }
     const auto it = durations_.find(command.command);
     fails_ = ++counts_[command.command] == failures_[command.command];
+    if (const auto c = clears_.find(command.command); c != clears_.end()) {
+      for (const auto& [signal, nth] : c->second) {
+        if (counts_[command.command] == nth) host().signal(signal, 0);
+      }
+    }
     const auto reason = reasons_.find(command.command);
     why_ = reason == reasons_.end() ? "scripted failure" : reason->second;
     if (const auto w = writes_.find(command.command); w != writes_.end()) {
@@ -221,6 +242,7 @@ class ScriptedDevice final : public cellnet::plugin::Device {
   std::map<std::string, std::string> reasons_;  ///< command -> what its failure says
   std::map<std::string, unsigned long> counts_;
   std::map<std::string, double> pending_signals_;
+  std::map<std::string, std::vector<std::pair<std::string, unsigned long>>> clears_;  ///< command -> (signal, Nth)
   std::map<std::string, std::string> summaries_;  ///< command -> summary name
   std::map<std::string, unsigned long> completed_;  ///< command -> commands that ended well
   std::string command_;                           ///< the running command's name

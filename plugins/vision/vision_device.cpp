@@ -4,6 +4,9 @@
 // next part is the one nearest the pick reference point `pick.x_mm`, `pick.y_mm` (default the table's
 // origin corner): the arm's shortest reach, and a rule that does not need part ids, which a camera does
 // not know. A camera that gives no frame fails the command (`failed:PLACE`).
+// On INSPECT (paper Fig. 7, the sensing module's gate) it takes a frame the same way, measures the part nearest the
+// pick point and raises `part_ok` (1 or 0): 1 when a part is seen and its length and width are within
+// `inspect.tolerance_mm` of `inspect.length_mm` and `inspect.width_mm` (a nominal of 0 is not checked).
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -43,7 +46,13 @@ constexpr ParamSpec VISION_PARAMS[] = {
     {.name = "pick.x_mm", .type = ParamType::NUMBER, .default_value = "0", .help = "the pick reference point's x"},
     {.name = "pick.y_mm", .type = ParamType::NUMBER, .default_value = "0", .help = "the pick reference point's y"},
     {.name = "identify_s", .type = ParamType::SECONDS, .default_value = "0.2",
-     .help = "cell seconds an IDENTIFY waits before it takes its frame"},
+     .help = "cell seconds an IDENTIFY or INSPECT waits before it takes its frame"},
+    {.name = "inspect.length_mm", .type = ParamType::NUMBER, .default_value = "0",
+     .help = "INSPECT: the part's nominal length (long edge); 0: not checked", .min = 0},
+    {.name = "inspect.width_mm", .type = ParamType::NUMBER, .default_value = "0",
+     .help = "INSPECT: the part's nominal width (short edge); 0: not checked", .min = 0},
+    {.name = "inspect.tolerance_mm", .type = ParamType::NUMBER, .default_value = "2",
+     .help = "INSPECT: how far a measured edge may be from its nominal", .min = 0},
 };
 
 class VisionDevice final : public plugin::Device {
@@ -68,17 +77,21 @@ class VisionDevice final : public plugin::Device {
     pick_x_mm_ = values->number("pick.x_mm");
     pick_y_mm_ = values->number("pick.y_mm");
     identify_s_ = values->number("identify_s");
+    nominal_length_mm_ = values->number("inspect.length_mm");
+    nominal_width_mm_ = values->number("inspect.width_mm");
+    tolerance_mm_ = values->number("inspect.tolerance_mm");
     source_ = make_frame_source(params, *values, calibration_, error);
     return source_ != nullptr;
   }
 
   cellnet_result start(const plugin::Command& command) override {
-    if (command.command != "IDENTIFY") {
-      failed(command.seq, "unknown command '" + command.command + "' (the vision device knows: IDENTIFY)");
+    if (command.command != "IDENTIFY" && command.command != "INSPECT") {
+      failed(command.seq, "unknown command '" + command.command + "' (the vision device knows: IDENTIFY, INSPECT)");
       return CELLNET_OK;
     }
-    if (const auto stale = pending_.cancel()) failed(stale, "superseded by a new IDENTIFY");
-    if (const auto stale = std::exchange(looking_seq_, 0)) failed(stale, "superseded by a new IDENTIFY");
+    if (const auto stale = pending_.cancel()) failed(stale, "superseded by a new " + command.command);
+    if (const auto stale = std::exchange(looking_seq_, 0)) failed(stale, "superseded by a new " + command.command);
+    inspecting_ = command.command == "INSPECT";
     pending_.start(command.seq, host().now() + identify_s_);
     return CELLNET_OK;
   }
@@ -91,7 +104,11 @@ class VisionDevice final : public plugin::Device {
       look_ = std::async(std::launch::async, [this] { return look(); });
     }
     if (looking_seq_ != 0 && look_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      publish(std::exchange(looking_seq_, 0), look_.get());
+      if (inspecting_) {
+        inspect(std::exchange(looking_seq_, 0), look_.get());
+      } else {
+        publish(std::exchange(looking_seq_, 0), look_.get());
+      }
     }
     return CELLNET_OK;
   }
@@ -121,13 +138,8 @@ class VisionDevice final : public plugin::Device {
     return result;
   }
 
-  void publish(std::uint64_t seq, const Look& result) {
-    if (!result.grabbed) {
-      host().log(2, result.error);
-      failed(seq, "camera: " + result.error);
-      return;
-    }
-    const PartDetections& parts = result.parts;
+  /// The part nearest the pick point (each detection recorded as a sample), or nullptr when none is seen.
+  const PartDetection* nearest_part(const PartDetections& parts) {
     host().sample("parts", {static_cast<double>(parts.size())});
     const PartDetection* next = nullptr;
     double next_distance = 0;
@@ -142,6 +154,46 @@ class VisionDevice final : public plugin::Device {
         next_distance = distance;
       }
     }
+    return next;
+  }
+
+  /// False (the command failed) when the camera gave no frame.
+  bool grabbed(std::uint64_t seq, const Look& result) {
+    if (result.grabbed) return true;
+    host().log(2, result.error);
+    failed(seq, "camera: " + result.error);
+    return false;
+  }
+
+  void inspect(std::uint64_t seq, const Look& result) {
+    if (!grabbed(seq, result)) return;
+    const PartDetection* part = nearest_part(result.parts);
+    bool ok = part != nullptr;
+    std::string text = "inspected: no part in view";
+    if (part != nullptr) {
+      const double length = part->length_px / calibration_.px_per_mm;
+      const double width = part->width_px / calibration_.px_per_mm;
+      const auto within = [this](double measured, double nominal) {
+        return nominal <= 0 || std::abs(measured - nominal) <= tolerance_mm_;
+      };
+      ok = within(length, nominal_length_mm_) && within(width, nominal_width_mm_);
+      host().sample("inspection", {length, width, ok ? 1.0 : 0.0});
+      char line[160];
+      std::snprintf(line, sizeof line, "inspected: part %.1f x %.1f mm (nominal %.1f x %.1f, tolerance %.1f): %s",
+                    length, width, nominal_length_mm_, nominal_width_mm_, tolerance_mm_, ok ? "ok" : "not ok");
+      text = line;
+    }
+    host().log(1, text);
+    // The gates go out before the status, so the net sees them when it tests the place's output transitions.
+    host().signal("parts_present", part != nullptr ? 1 : 0);
+    host().signal("part_ok", ok ? 1 : 0);
+    done(seq);
+  }
+
+  void publish(std::uint64_t seq, const Look& result) {
+    if (!grabbed(seq, result)) return;
+    const PartDetections& parts = result.parts;
+    const PartDetection* next = nearest_part(parts);
     std::string next_text;
     if (next != nullptr) {
       const double x = calibration_.x_mm(next->x_px);
@@ -169,6 +221,10 @@ class VisionDevice final : public plugin::Device {
   double pick_x_mm_ = 0;
   double pick_y_mm_ = 0;
   double identify_s_ = 0.2;
+  double nominal_length_mm_ = 0;
+  double nominal_width_mm_ = 0;
+  double tolerance_mm_ = 2;
+  bool inspecting_ = false;  ///< the command under way is an INSPECT
   std::unique_ptr<FrameSource> source_;
   plugin::TimedCommand pending_;
   std::future<Look> look_;

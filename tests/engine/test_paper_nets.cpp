@@ -375,15 +375,22 @@ std::uint32_t parts_on_path(const Play& p, const std::string& prefix) {
   return n;
 }
 
-TEST(Fig04PickAndPlace, DetailedNetAloneLetsSeveralPartsOntoTheRobotsPath) {
+TEST(Fig04PickAndPlace, FirstTransitionNeverFiresAgainUntilTheLastHasFired) {
+  // The text's property of Fig. 4(a) itself (tests/analysis/test_paper_net_properties.cpp proves it for every
+  // reachable marking); here the parts come as fast as the feeder can deliver them.
   auto net = load_compiled("nets/fig04a_pick_and_place.yaml");
   ASSERT_NE(net, nullptr);
   Play sut(net, script_file("nets/fig04_pick_and_place.signals", *net));
   std::uint32_t most = 0;
   sut.each_firing = [&](const Play& p) { most = std::max(most, parts_on_path(p, "")); };
   sut.run();
-  EXPECT_GT(most, 1U) << "without the Robot place the first transition fires again before the last";
+  EXPECT_EQ(most, 1U);
   EXPECT_EQ(sut.times_fired("take_away"), 3U);
+  const auto picks = sut.firing_times("pick");
+  const auto places = sut.firing_times("place");
+  ASSERT_EQ(picks.size(), 3U);
+  ASSERT_EQ(places.size(), 3U);
+  for (std::size_t i = 1; i < picks.size(); ++i) EXPECT_GE(picks[i], places[i - 1]);
 }
 
 TEST(Fig04PickAndPlace, RobotPlaceBoundsTheRobotToOnePartAtATime) {
@@ -429,25 +436,29 @@ TEST(Fig04PickAndPlace, MacroFormExpandsToTheNetWithTheRobotPlace) {
 // ---------------------------------------------------------------------------------------------------
 // Fig. 5: two motion units
 
-TEST(Fig05TwoMotionUnits, ResourcePlaceLetsAtMostTwoActionsRunAtOnce) {
+TEST(Fig05TwoMotionUnits, EachUnitWorksOnOnePartAtATimeWhileBothWorkAtOnce) {
   auto net = load_compiled("nets/fig05_two_motion_units.yaml");
   ASSERT_NE(net, nullptr);
   Play sut(net, script_file("nets/fig05_two_motion_units.signals", *net));
-  std::uint32_t most = 0;
-  bool units_conserved = true;
+  std::uint32_t most1 = 0, most2 = 0;
+  bool both_busy = false;
   sut.each_firing = [&](const Play& p) {
-    const std::uint32_t running = p.tokens("fetch_screw") + p.tokens("fetch_washer") + p.tokens("position_housing");
-    most = std::max(most, running);
-    units_conserved = units_conserved && running + p.tokens("units_free") == 2;
+    const std::uint32_t unit1 = p.tokens("unit1_reach") + p.tokens("unit1_transfer");
+    const std::uint32_t unit2 = p.tokens("unit2_insert") + p.tokens("unit2_fasten");
+    most1 = std::max(most1, unit1);
+    most2 = std::max(most2, unit2);
+    both_busy = both_busy || (unit1 == 1 && unit2 == 1);
   };
   sut.run();
-  EXPECT_EQ(most, 2U);  // both units were used at once, never three actions
-  EXPECT_TRUE(units_conserved);
-  EXPECT_EQ(sut.commands.size(), 3U);
-  // The third action started only when a unit came back, at t = 2.
-  ASSERT_EQ(sut.commands.size(), 3U);
-  EXPECT_EQ(sut.commands[2].time, 2.0);
-  EXPECT_EQ(sut.marked(), (std::set<std::string>{"units_free*2", "ready"}));
+  EXPECT_EQ(most1, 1U);
+  EXPECT_EQ(most2, 1U);
+  EXPECT_TRUE(both_busy) << "unit 1 takes the next part while unit 2 works on the last";
+  EXPECT_EQ(sut.sent_to("unit1"), (std::vector<std::string>{"unit1.REACH", "unit1.TRANSFER", "unit1.REACH",
+                                                             "unit1.TRANSFER", "unit1.REACH", "unit1.TRANSFER"}));
+  EXPECT_EQ(sut.times_fired("assembled"), 3U);
+  // Unit 1 ends its first part at 2 s, unit 2 its first at 5 s, its last at 2 + 3 * 3 = 11 s.
+  EXPECT_EQ(sut.firing_times("assembled"), (std::vector<double>{5.0, 8.0, 11.0}));
+  EXPECT_EQ(sut.marked(), (std::set<std::string>{"unit1_free", "unit2_free"}));
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -514,8 +525,8 @@ TEST(Fig08Cooperation, CyclicAndParallelFormsGiveEachRobotTheSameCommands) {
   // Both synchronize at the same moments: the slower robot 2 sets the pace in either form.
   EXPECT_EQ(a.firing_times("join_parts"), b.firing_times("join_parts"));
   EXPECT_EQ(a.firing_times("release_assembly"), b.firing_times("release_assembly"));
-  // The cyclic form lets robot 1 start its next fetch before robot 2 is back; the parallel one joins first.
-  EXPECT_LT(a.sent("arm1.FETCH")[1].time, b.sent("arm1.FETCH")[1].time);
+  // Equivalent forms (tests/analysis/test_paper_net_properties.cpp): every command goes out at the same time.
+  EXPECT_EQ(a.commands, b.commands);
   EXPECT_EQ(a.marked(), (std::set<std::string>{"r1_idle", "r2_idle"}));
   EXPECT_EQ(b.marked(), std::set<std::string>{"cell_idle"});
 }

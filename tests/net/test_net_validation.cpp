@@ -137,3 +137,40 @@ TEST(NetValidation, MissingFileIsRefused) {
 
 }  // namespace
 }  // namespace cellnet::net
+
+namespace cellnet::net {
+namespace {
+
+TEST(NetValidation, CycleNamesATransitionOfTheNet) {
+  const auto net = test::compile_text("cycle: t\nplaces: [{id: a, tokens: 1}, b]\ntransitions: [{id: t, in: [a], out: [b]}]\n");
+  EXPECT_EQ(net->cycle, 0);
+  EXPECT_EQ(test::compile_text("places: [a]\ntransitions: []\n")->cycle, -1);
+}
+
+TEST(NetValidation, CycleThatIsNoTransitionIsRefusedWithASuggestion) {
+  expect_single("cycle: bak\nplaces: [{id: a, tokens: 1}, b]\ntransitions: [{id: back, in: [a], out: [b]}]\n", "1:8",
+                "`cycle` names 'bak', which is not a transition of this net (did you mean 'back'?)");
+  expect_single("cycle: [a]\nplaces: [a]\ntransitions: []\n", "1:8", "`cycle` (the id of a transition)");
+  expect_single("interface: {entry: [a], exit: [a]}\ncycle: t\nplaces: [a]\ntransitions: [{id: t, in: [a]}]\n", "2:8",
+                "`cycle` belongs to the top-level net, not to a subnet");
+}
+
+TEST(NetValidation, CycleMayNameATransitionInsideAMacroPlace) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir, "sub.yaml", "interface: {entry: [s], exit: [e]}\nplaces: [s, e]\ntransitions: [{id: t, in: [s], out: [e]}]\n");
+  const auto top = test::write_file(dir, "top.yaml",
+                                    "cycle: m/t\nplaces: [{id: a, tokens: 1}, {id: m, subnet: sub.yaml}, b]\n"
+                                    "transitions: [{id: in, in: [a], out: [m]}, {id: out, in: [m], out: [b]}]\n");
+  const auto loaded = load_net(top);
+  ASSERT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  EXPECT_EQ(compile(*loaded.net)->transition_ids[static_cast<std::size_t>(compile(*loaded.net)->cycle)], "m/t");
+  test::write_file(dir, "top2.yaml", "cycle: m/x\nplaces: [{id: a, tokens: 1}, {id: m, subnet: sub.yaml}, b]\n"
+                                     "transitions: [{id: in, in: [a], out: [m]}, {id: out, in: [m], out: [b]}]\n");
+  const auto refused = load_net((dir / "top2.yaml").string());
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.diagnostics.to_string().find("top2.yaml:1:8: `cycle` names 'm/x'"), std::string::npos)
+      << refused.diagnostics.to_string();
+}
+
+}  // namespace
+}  // namespace cellnet::net

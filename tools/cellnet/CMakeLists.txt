@@ -23,6 +23,7 @@ add_library(cellnet_cli STATIC
   trace_record.cpp
   chrome_trace.cpp
   replay_command.cpp
+  stats_command.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellnet_cli PUBLIC cellnet::runtime PRIVATE cellnet::plugin_host cellnet::vision_detector cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)

@@ -67,6 +67,7 @@ bool read_record(std::istream& in, const std::string& file, Record& record, std:
       record.end_reason = j.value("reason", "");
     } else {
       record.events.push_back(std::move(j));
+      record.event_lines.push_back(number);
     }
   }
   if (number == 0) {

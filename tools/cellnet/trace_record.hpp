@@ -24,6 +24,7 @@ nlohmann::json record_header(const NetTables& tables, std::uint64_t start_event)
 struct Record {
   nlohmann::json header;
   std::vector<nlohmann::json> events;  ///< every line after the header that is an event
+  std::vector<std::size_t> event_lines;  ///< the line of each event in the file (for FILE:LINE:COL messages)
   std::uint64_t lost = 0;              ///< events the tracer lost while recording
   bool ended = false;                  ///< the `end` line was there (the tracer finished in order)
   std::string end_reason;              ///< its reason: "cell stopped", "interrupted"

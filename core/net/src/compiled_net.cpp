@@ -138,6 +138,7 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
   c.place_consumers.resize(np);
   for (std::size_t ti = 0; ti < nt; ++ti) {
     const Transition& t = net.transitions[ti];
+    if (t.id == net.cycle) c.cycle = static_cast<std::int64_t>(ti);
     c.transition_ids.push_back(t.id);
     c.transition_labels.push_back(t.label);
     c.priority.push_back(t.priority);

@@ -36,6 +36,7 @@ class Validator {
       check_transition(t);
     }
     if (net_.interface) check_interface(*net_.interface);
+    check_cycle();
     std::map<std::string, const SharedVariable*> variables;
     for (const auto& v : net_.variables) {
       check_variable(v);
@@ -180,6 +181,22 @@ class Validator {
       diag_.error(v.where, "place '" + v.mutex + "' guards shared variable '" + v.name +
                                "' but is not declared `mutex: true`");
     }
+  }
+
+  /// `cycle:` names a transition of the whole net; one inside a macro place exists only once it is expanded.
+  void check_cycle() {
+    if (net_.cycle.empty()) return;
+    if (net_.interface) {
+      diag_.error(net_.cycle_where, "`cycle` belongs to the top-level net, not to a subnet");
+      return;
+    }
+    const bool expanded = std::none_of(net_.places.begin(), net_.places.end(),
+                                       [](const Place& p) { return !p.subnet.empty(); });
+    if (!expanded || first_transition_.count(net_.cycle) > 0) return;
+    std::vector<std::string> names;
+    for (const auto& t : net_.transitions) names.push_back(t.id);
+    diag_.error(net_.cycle_where,
+                "`cycle` names '" + net_.cycle + "', which is not a transition of this net" + base::did_you_mean(net_.cycle, names));
   }
 
   void check_interface(const Interface& iface) {

@@ -29,7 +29,8 @@ class YamlNetParser {
     net.file = file_;
     net.where = loc(root);
     net.name = std::filesystem::path(file_).stem().string();
-    check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "places", "transitions", "variables"});
+    check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "cycle", "places", "transitions",
+                                    "variables"});
     if (auto n = root["net"]) {
       if (auto s = scalar(n, "`net`")) net.name = *s;
     }
@@ -45,6 +46,12 @@ class YamlNetParser {
     }
     if (auto n = root["arbitration"]) parse_arbitration(n, net);
     if (auto n = root["interface"]) net.interface = parse_interface(n);
+    if (auto n = root["cycle"]) {
+      if (auto s = scalar(n, "`cycle` (the id of a transition)")) {
+        net.cycle = *s;
+        net.cycle_where = loc(n);
+      }
+    }
     list(root["places"], "`places` must be a list", [&](const YAML::Node& item) {
       if (auto p = parse_place(item)) net.places.push_back(std::move(*p));
     });

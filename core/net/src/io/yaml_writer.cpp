@@ -72,6 +72,7 @@ std::string to_yaml(const Net& net, const std::string& output_file) {
     out << YAML::Key << "exit" << YAML::Value << YAML::Flow << net.interface->exit;
     out << YAML::EndMap;
   }
+  emit_string(out, "cycle", net.cycle);
   out << YAML::Key << "places" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : net.places) {
     const bool simple = !p.action && p.subnet.empty() && !p.position && p.label.empty() && p.controller.empty() &&

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -81,6 +82,9 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
   const detail::StateCodec codec(net);
   JournalImage image;
   image.engine = detail::empty_state(net);
+  image.statistics = CellStatistics(cycle_of(net));
+  // The commands the statistics saw start, by place: one ends when the journaled state no longer runs it.
+  std::map<net::PlaceId, std::uint64_t> timed;
   std::set<net::PlaceId> unsent;
   // Per place, the command the journal knows went to a device: one a `command` record names, or one the start
   // record's state holds (carried over by a reload, or the initial marking's, which its device is asked about).
@@ -145,6 +149,20 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
     }
     image.engine = std::move(next);
     if (seq == 0) journaled = image.engine.running_command;
+    const double now = image.engine.now;
+    for (auto it = timed.begin(); it != timed.end();) {
+      if (image.engine.running_command[it->first] == it->second) {
+        ++it;
+        continue;
+      }
+      image.statistics.command_ended(net.place_ids[it->first], it->second, now);
+      it = timed.erase(it);
+    }
+    if (kind == "fire" && record.contains("transition") && record["transition"].is_string()) {
+      image.statistics.fired(record["transition"].get<std::string>(), now);
+    }
+    if (record.contains("reports") && record["reports"].is_array()) image.reports = record["reports"];
+    image.statistics.saw_time(now);
     if (kind == "fire" && record.contains("marked") && record["marked"].is_array()) {
       for (const auto& p : record["marked"]) {
         const auto place = p.is_string() ? codec.place(p.get<std::string>()) : -1;
@@ -157,6 +175,11 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
         unsent.erase(static_cast<net::PlaceId>(place));
         image.running_device[static_cast<net::PlaceId>(place)] = device;
         journaled[static_cast<std::size_t>(place)] = record.value("command", std::uint64_t{0});
+        const std::uint64_t command = journaled[static_cast<std::size_t>(place)];
+        if (command != 0 && image.engine.running_command[static_cast<std::size_t>(place)] == command) {
+          image.statistics.command_started(net.place_ids[static_cast<std::size_t>(place)], device, command, now);
+          timed[static_cast<net::PlaceId>(place)] = command;
+        }
       }
       ++image.commands_per_device[device];
     } else if (kind == "resume") {

@@ -139,6 +139,10 @@ void JournalWriter::changed(const engine::EngineState& after, std::uint64_t alar
   append("update", after, std::move(extra), false);
 }
 
+void JournalWriter::reported(const json& reports, const engine::EngineState& after) {
+  append("update", after, {{"reports", reports}}, false);
+}
+
 void JournalWriter::stopped(const engine::EngineState& last) { append("stop", last, json::object(), true); }
 
 void JournalWriter::append(const std::string& kind, const engine::EngineState& after, json extra, bool force_sync) {

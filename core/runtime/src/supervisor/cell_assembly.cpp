@@ -135,6 +135,7 @@ void restore_bookkeeping(Cell& cell) {
   cell.router->restore_commands();
   cell.variables->restore_holders(cell.engine->marking());
   cell.router->restore_counts(image.commands_per_device);
+  cell.router->restore_reports(image.reports);
   cell.alarms = image.alarms;
   for (net::SignalId s = 0; s < net.signals.size(); ++s) {
     if (cell.engine->signal(s) && net.is_alarm(s) && net.signal_touches[s].empty()) {
@@ -154,6 +155,8 @@ bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
   const CellConfig& config = cell.config;
   cell.engine = std::make_unique<engine::Engine>(cell.net);
   if (cell.journal.resumed()) cell.journal.restore(*cell.engine, cell.clock);
+  cell.statistics = cell.journal.resumed() ? cell.journal.resumed()->statistics : CellStatistics(cycle_of(*cell.net));
+  cell.statistics.use_net(*cell.net);
   std::vector<CommandRouter::Device> routed;
   for (const auto& slot : slots)
     routed.push_back({slot.name, &cell.segment->layout().endpoints[slot.endpoint]});

@@ -15,6 +15,7 @@
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/cell_statistics.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
 #include "cellnet/runtime/run_options.hpp"
 #include "supervisor/cell_log.hpp"
@@ -57,6 +58,7 @@ struct Cell {
   std::unique_ptr<DeviceFleet> fleet;
   std::unique_ptr<CommandRouter> router;
   JournalKeeper journal;
+  CellStatistics statistics;  ///< cycle times and utilisation, fed by the write phase (rebuilt on a resume)
   std::unique_ptr<GateSeam> gates;  ///< a part's gate messages to and from the other controllers
   std::unique_ptr<ipc::ControlServer> server;
   std::vector<std::string> unhandled_alarms;  ///< raised alarms no transition of the net handles

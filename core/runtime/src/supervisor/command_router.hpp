@@ -82,6 +82,8 @@ class CommandRouter {
   [[nodiscard]] std::uint64_t dropped() const { return dropped_.load(); }
   /// Samples and summaries the devices reported.
   [[nodiscard]] const DeviceReports& reports() const { return reports_; }
+  /// Resume: the devices' summaries as the journal kept them.
+  void restore_reports(const nlohmann::json& reports) { reports_.restore(reports); }
 
  private:
   void deliver(const engine::CommandEvent& command);

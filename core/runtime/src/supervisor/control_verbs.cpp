@@ -185,6 +185,7 @@ json ControlVerbs::status_json() const {
       {"firings", engine.firings()},
       {"reports", cell_.router->reports().reports_json()},
       {"samples", cell_.router->reports().samples_json()},
+      {"stats", cell_.statistics.to_json(engine.now())},
       {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count()},
       {"split", split_json()}};
 }
@@ -363,7 +364,8 @@ json ControlVerbs::net_json() const {
            {{"name", net.name},
             {"file", std::filesystem::absolute(net.file).string()},
             {"hash", base::to_hex(cell_.identity.hash)},
-            {"generation", cell_.identity.generation}}},
+            {"generation", cell_.identity.generation},
+            {"cycle", cycle_of(net)}}},
           {"config", std::filesystem::absolute(cell_.config.file).string()},
           {"samples", cell_.router->reports().samples_json()},
           {"places", places},

@@ -36,6 +36,7 @@ std::uint32_t DeviceReports::record(const std::string& device, const std::string
   if (added) names_.push_back(key);
   if (name.rfind(SUMMARY_PREFIX, 0) == 0 && !values.empty()) {
     reports_[{device, name.substr(SUMMARY_PREFIX.size())}] = Report{values.back(), time_s};
+    ++changes_;
   }
   return it->second;
 }
@@ -60,6 +61,19 @@ nlohmann::json DeviceReports::reports_json() const {
                    {"each_s", each}});
   }
   return out;
+}
+
+void DeviceReports::restore(const nlohmann::json& reports) {
+  if (!reports.is_array()) return;
+  for (const auto& r : reports) {
+    if (!r.is_object() || !r.contains("device") || !r["device"].is_string() || !r.contains("name") ||
+        !r["name"].is_string() || !r.contains("value") || !r["value"].is_number() || !r.contains("time_s") ||
+        !r["time_s"].is_number()) {
+      continue;
+    }
+    reports_[{r["device"].get<std::string>(), r["name"].get<std::string>()}] =
+        Report{r["value"].get<double>(), r["time_s"].get<double>()};
+  }
 }
 
 void DeviceReports::print_summary(std::ostream& out) const {

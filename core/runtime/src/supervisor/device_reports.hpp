@@ -27,6 +27,10 @@ class DeviceReports {
   [[nodiscard]] nlohmann::json reports_json() const;
   /// One `summary: 3 parts delivered (1.50 s each on the cell clock; device mobile)` line per report.
   void print_summary(std::ostream& out) const;
+  /// Resume: the summaries a journal kept (`reports_json()` as it was journaled); malformed entries are skipped.
+  void restore(const nlohmann::json& reports);
+  /// Goes up by one whenever a summary changes (the journal keeps them when it moved).
+  [[nodiscard]] std::uint64_t changes() const { return changes_; }
 
  private:
   struct Report {
@@ -37,6 +41,7 @@ class DeviceReports {
   std::map<Key, std::uint32_t> ids_;
   std::vector<Key> names_;  ///< by id
   std::map<Key, Report> reports_;  ///< key: device, summary name without the `summary.` prefix
+  std::uint64_t changes_ = 0;
 };
 
 }  // namespace cellnet::runtime::detail

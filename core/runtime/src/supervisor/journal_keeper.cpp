@@ -67,6 +67,7 @@ void JournalKeeper::restart(std::shared_ptr<const net::CompiledNet> net, const e
   writer_ = JournalWriter::start(config_.journal, config_.journal_sync, std::move(net), config_.cell,
                                  clock.origin_ns(), clock.scale(), engine.state(), error);
   dirty_ = false;  // the start record holds the state as it is now
+  reports_journaled_ = 0;  // nor the devices' summaries: the next write_reports journals them again
   if (!writer_) {
     // The new net runs; only a crash from now on could not be resumed. Said loudly, not fatal.
     log_.line(LogLevel::ERROR) << "journal: cannot start it anew for the reloaded net: " << error
@@ -104,6 +105,12 @@ bool JournalKeeper::write_changes(const engine::Engine& engine, std::uint64_t al
   log_.line(LogLevel::ERROR) << "journal failed: " << writer_->failure()
                              << "; stopping the cell (it could not be resumed)\n";
   return false;
+}
+
+void JournalKeeper::write_reports(const DeviceReports& reports, const engine::Engine& engine) {
+  if (!writer_ || reports.changes() == reports_journaled_) return;
+  reports_journaled_ = reports.changes();
+  writer_->reported(reports.reports_json(), engine.state());
 }
 
 void JournalKeeper::stopped(const engine::Engine& engine, std::uint64_t alarms) {

@@ -13,6 +13,7 @@
 #include "cellnet/runtime/journal_reader.hpp"
 #include "cellnet/runtime/journal_writer.hpp"
 #include "supervisor/cell_log.hpp"
+#include "supervisor/device_reports.hpp"
 
 namespace cellnet::runtime::detail {
 
@@ -42,6 +43,8 @@ class JournalKeeper {
   void record(std::span<const engine::EngineEvent> events, std::size_t i, const engine::Engine& engine);
   /// Journals what changed since the last record and forces a due batch to disk; false (logged) when it failed.
   bool write_changes(const engine::Engine& engine, std::uint64_t alarms);
+  /// Journals the devices' summaries when they changed since the last call, so a resume prints them again.
+  void write_reports(const DeviceReports& reports, const engine::Engine& engine);
   /// The cell stops in order.
   void stopped(const engine::Engine& engine, std::uint64_t alarms);
   /// True when the cell has a journal.
@@ -54,6 +57,7 @@ class JournalKeeper {
   std::optional<JournalImage> resumed_;
   std::unique_ptr<JournalWriter> writer_;
   bool dirty_ = false;
+  std::uint64_t reports_journaled_ = 0;  ///< DeviceReports::changes() at the last write_reports
 };
 
 }  // namespace cellnet::runtime::detail

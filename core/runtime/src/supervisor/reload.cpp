@@ -65,6 +65,8 @@ json swap_net(Cell& cell, const PreparedReload& prepared) {
   cell.router->rebind(*next);
   cell.engine = std::move(next);
   cell.net = prepared.net;
+  if (const std::string cycle = cycle_of(*cell.net); cycle != cell.statistics.cycle()) cell.statistics.set_cycle(cycle);
+  cell.statistics.use_net(*cell.net);
   cell.identity = prepared.identity;
   cell.identity.generation = old.generation + 1;
   std::string error;

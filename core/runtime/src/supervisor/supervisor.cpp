@@ -116,6 +116,7 @@ void Supervisor::write(std::span<const engine::EngineEvent> events, std::size_t 
     ending_ = {};
   }
   cell_.trace->record(events[i], net, cell_.router->device_of_action(), ending_.message);
+  cell_.statistics.record(events[i]);
   cell_.journal.record(events, i, *cell_.engine);  // write-ahead: before the command below reaches its device
   std::visit(
       base::Overloaded{
@@ -264,6 +265,7 @@ Outcome Supervisor::loop() {
       engine.set_signal(static_cast<net::SignalId>(std::exchange(autostart_signal_, -1)), false);
       lower_autostart_ = false;
     }
+    cell_.journal.write_reports(cell_.router->reports(), engine);
     if (!cell_.journal.write_changes(engine, cell_.alarms)) {
       outcome = Outcome::FAULT;
       break;
@@ -278,6 +280,7 @@ Outcome Supervisor::loop() {
   }
   write_outbox();
   cell_.fleet->stop();
+  cell_.journal.write_reports(cell_.router->reports(), *cell_.engine);
   cell_.journal.stopped(*cell_.engine, cell_.alarms);
   print_summary(outcome);
   return outcome;
@@ -296,6 +299,7 @@ void Supervisor::print_summary(Outcome outcome) const {
       << wall << " s (cell clock " << cell_.clock.now() << " s)\n";
   out << "summary: final marking: " << marked_places_text(*cell_.net, cell_.engine->marking()) << "\n";
   cell_.router->reports().print_summary(out);
+  cell_.statistics.print_summary(out);
   if (outcome == Outcome::FAULT) {
     std::string names;
     for (const auto& n : cell_.unhandled_alarms) {

@@ -72,6 +72,7 @@ struct CompiledNet {
   Semantics semantics = Semantics::CE;
   Policy policy = Policy::FIRST;
   std::uint64_t seed = 0;
+  std::int64_t cycle = -1;  ///< TransitionId of the net's `cycle:` transition, or -1 when it declares none
 
   // Places.
   std::vector<std::string> place_ids;

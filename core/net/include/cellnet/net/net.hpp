@@ -113,6 +113,9 @@ struct Net {
   std::vector<Transition> transitions;
   std::vector<SharedVariable> variables;
   std::optional<Interface> interface;  ///< present when the net is written to be used as a subnet
+  /// The transition whose successive firings measure the cell's cycle time (`cycle:`), or "" when none.
+  std::string cycle;
+  base::SourceLocation cycle_where;
   base::SourceLocation where;
 
   /// The place with this id, or nullptr.

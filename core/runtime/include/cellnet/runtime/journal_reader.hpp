@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cellnet/engine/engine.hpp"
+#include "cellnet/runtime/cell_statistics.hpp"
 #include "cellnet/net/compiled_net.hpp"
 
 namespace cellnet::runtime {
@@ -29,6 +30,11 @@ struct JournalImage {
   std::uint64_t resumes = 0;       ///< how often this journal was resumed before
   bool clean_stop = false;         ///< the last record is an orderly stop
   std::string damage;              ///< with resume_intact: what was wrong after the last intact record, else ""
+  /// The figures of the journaled run (firings, commands and their ends at the journal's clock), so that the
+  /// resumed cell's statistics and exit summary count what came before the crash.
+  CellStatistics statistics;
+  /// The devices' last journaled summaries (`[{device, name, value, time_s, each_s}]`), or an empty list.
+  nlohmann::json reports = nlohmann::json::array();
 };
 
 /// A read journal, or why it cannot be used.

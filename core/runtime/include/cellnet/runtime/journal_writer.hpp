@@ -55,6 +55,9 @@ class JournalWriter {
                     const engine::EngineState& after);
   /// Anything else changed (a status, a signal, an alarm, an acknowledgement); `alarms` counts raised alarms.
   void changed(const engine::EngineState& after, std::uint64_t alarms);
+  /// The devices' summaries changed (`reports`: what DeviceReports::reports_json() gives), so a resume keeps
+  /// them for the exit summary.
+  void reported(const nlohmann::json& reports, const engine::EngineState& after);
   /// The cell stops in order.
   void stopped(const engine::EngineState& last);
   /// Batch policy: forces the records to disk once batch_ms have passed since the oldest unforced one.
