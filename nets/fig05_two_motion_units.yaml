@@ -2,7 +2,7 @@
 # dummy place indicates the maximum number of processing or parts processed by each motion unit. The
 # overall action is decomposed into detailed actions of constituent motion units by the coordinator."
 # Three parts wait at the feeder (`parts_waiting`, capacity 3). The coordinator decomposes the
-# overall action on each part (`decompose`) into the detailed actions of the two units, each its own device:
+# overall action on each part into the detailed actions of the two units, each its own device:
 # unit 1 (the arm's positioning axes) reaches for the part and transfers it, then unit 2 (the wrist with its
 # screwdriver) inserts and fastens it. Each unit has its own dummy place in the direct path from its first
 # transition to its last, parallel to its detailed path: `unit1_free` and `unit2_free`, one token each, so
@@ -16,7 +16,6 @@ net: fig05_two_motion_units
 cycle: assembled
 places:
   - {id: parts_waiting, tokens: 3, capacity: 3, label: Parts at the feeder, controller: coordinator}
-  - {id: unit1_todo, label: "Unit 1's share of the action", controller: coordinator}
   - {id: unit1_free, tokens: 1, label: "Motion unit 1 (dummy place: parts it may process)", controller: unit1}
   - id: unit1_reach
     label: Unit 1 reaches for the part
@@ -38,8 +37,7 @@ places:
     action: {device: unit2, command: FASTEN}
   - {id: part_done, label: Part assembled, controller: coordinator}
 transitions:
-  - {id: decompose, label: Coordinator decomposes the overall action, in: [parts_waiting], out: [unit1_todo], controller: coordinator}
-  - {id: unit1_start, label: "Unit 1's first transition", in: [unit1_todo, unit1_free], out: [unit1_reach], controller: unit1}
+  - {id: unit1_start, label: "Coordinator decomposes the action on the next part: unit 1's first transition", in: [parts_waiting, unit1_free], out: [unit1_reach], controller: coordinator}
   - {id: unit1_reached, in: [unit1_reach], out: [unit1_transfer], controller: unit1}
   - {id: unit1_end, label: "Unit 1's last transition", in: [unit1_transfer], out: [in_fixture, unit1_free], controller: unit1}
   - {id: unit2_start, label: "Unit 2's first transition", in: [in_fixture, unit2_free], out: [unit2_insert], controller: unit2}
