@@ -95,14 +95,8 @@ class ReplayCommand final : public Command {
   }
 
   int run() override {
-    std::ifstream in(record_file_);
-    if (!in) {
-      std::cerr << record_file_ << ":1:1: cannot read the record\n";
-      return REFUSED;
-    }
     Record record;
-    std::string error;
-    if (!read_record(in, record_file_, record, error)) {
+    if (std::string error; !read_record_file(record_file_, record, error)) {
       std::cerr << error << "\n";
       return REFUSED;
     }

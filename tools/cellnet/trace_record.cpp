@@ -36,6 +36,15 @@ json record_header(const NetTables& tables, std::uint64_t start_event) {
           {"net", tables.raw}};
 }
 
+bool read_record_file(const std::string& path, Record& record, std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = path + ":1:1: cannot read the record";
+    return false;
+  }
+  return read_record(in, path, record, error);
+}
+
 bool read_record(std::istream& in, const std::string& file, Record& record, std::string& error) {
   std::string line;
   std::size_t number = 0;

@@ -33,4 +33,7 @@ struct Record {
 /// Reads a record; on a problem returns false with `error` as FILE:LINE:COL: message.
 bool read_record(std::istream& in, const std::string& file, Record& record, std::string& error);
 
+/// read_record of the file `path` (a file that cannot be opened is an error too).
+bool read_record_file(const std::string& path, Record& record, std::string& error);
+
 }  // namespace cellnet::cli
