@@ -49,6 +49,8 @@ if(CELLNET_ENABLE_ASAN)
 endif()
 
 find_package(yaml-cpp REQUIRED)
+# PNML's XML parser (Debian libexpat1-dev).
+find_package(EXPAT REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)

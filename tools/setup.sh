@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libiceoryx-posh-dev iceoryx
   liblttng-ust-dev lttng-tools babeltrace2
+  libexpat1-dev
 )
 
 missing=()

@@ -15,4 +15,4 @@ cellnet_add_core_library(net
     src/io/dot_writer.cpp
     src/io/table_writer.cpp
   PUBLIC cellnet::base
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp EXPAT::EXPAT)

@@ -28,6 +28,10 @@ endif()
 cellnet_add_benchmark(bench_analysis bench_analysis.cpp baseline_search.cpp)
 target_link_libraries(bench_analysis PRIVATE cellnet::analysis)
 
+# bench_net: PNML load speed on the largest MCC models (issue 17: the XML parser).
+cellnet_add_benchmark(bench_net bench_net.cpp)
+target_link_libraries(bench_net PRIVATE cellnet::net)
+
 # bench_runtime: BM_GateToCommand (issue 5, issue 7's tracing overhead) with the real supervisor and a real relay
 # plugin built here (not installed), in-process and as `cellnet device` processes.
 add_library(cellnet_bench_relay MODULE bench_relay_device.cpp)

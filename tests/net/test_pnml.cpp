@@ -1,5 +1,5 @@
 // PNML in and out (issue 3): the P/T subset, nested pages, read arcs, cellnet's toolspecific data, and
-// FILE:LINE messages for malformed input.
+// FILE:LINE:COL messages for malformed input.
 #include <gtest/gtest.h>
 
 #include "cellnet/net/load.hpp"
@@ -128,10 +128,10 @@ TEST(Pnml, ImportToYamlAndBackGivesTheSameNet) {
   EXPECT_EQ(to_pnml(*sut.net), to_pnml(*first.net));
 }
 
-TEST(Pnml, BadXmlIsRefusedWithItsLine) {
+TEST(Pnml, BadXmlIsRefusedWithItsLineAndColumn) {
   auto sut = parse_pnml("<pnml>\n<net type=\"ptnet\">\n<page id=\"x\">\n</net>\n</pnml>\n", "bad.pnml");
   EXPECT_FALSE(sut.net);
-  EXPECT_EQ(first_error(sut).rfind("bad.pnml:4:", 0), 0U) << first_error(sut);
+  EXPECT_EQ(first_error(sut).rfind("bad.pnml:4:1: XML: mismatched tag", 0), 0U) << first_error(sut);
 }
 
 TEST(Pnml, ArcToAnUnknownNodeIsRefused) {
@@ -141,7 +141,7 @@ TEST(Pnml, ArcToAnUnknownNodeIsRefused) {
 </page></net></pnml>)",
                         "arc.pnml");
   EXPECT_FALSE(sut.net);
-  EXPECT_NE(first_error(sut).find("arc.pnml:3: arc 'a' ends at 'ghost'"), std::string::npos) << first_error(sut);
+  EXPECT_NE(first_error(sut).find("arc.pnml:3:1: arc 'a' ends at 'ghost'"), std::string::npos) << first_error(sut);
 }
 
 TEST(Pnml, NegativeMarkingIsRefused) {
@@ -150,7 +150,7 @@ TEST(Pnml, NegativeMarkingIsRefused) {
 </page></net></pnml>)",
                         "neg.pnml");
   EXPECT_FALSE(sut.net);
-  EXPECT_NE(first_error(sut).find("neg.pnml:2: negative initial marking"), std::string::npos) << first_error(sut);
+  EXPECT_NE(first_error(sut).find("neg.pnml:2:15: negative initial marking"), std::string::npos) << first_error(sut);
 }
 
 TEST(Pnml, ColouredNetIsRefused) {
@@ -158,7 +158,7 @@ TEST(Pnml, ColouredNetIsRefused) {
 <net id="n" type="http://www.pnml.org/version-2009/grammar/symmetricnet"><page id="pg"/></net></pnml>)",
                         "col.pnml");
   EXPECT_FALSE(sut.net);
-  EXPECT_NE(first_error(sut).find("col.pnml:2: coloured"), std::string::npos) << first_error(sut);
+  EXPECT_NE(first_error(sut).find("col.pnml:2:1: coloured"), std::string::npos) << first_error(sut);
 }
 
 TEST(Pnml, ArcBetweenTwoPlacesAndDuplicateIdsAreRefused) {

@@ -84,7 +84,7 @@ TEST(CliAnalyze, MalformedPnmlIsRefusedWithFileAndLine) {
   write_file(dir, "bad.pnml", "<pnml>\n<net id=\"n\" type=\"ptnet\"><page id=\"p\">\n<place id=\"a\">\n</page></net></pnml>\n");
   const auto r = run_cellnet("analyze bad.pnml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("bad.pnml:4: XML: ", 0), 0U) << r.err;
+  EXPECT_EQ(r.err.rfind("bad.pnml:4:1: XML: mismatched tag", 0), 0U) << r.err;
 }
 
 TEST(CliImport, PnmlToYamlAndBackKeepsTheNet) {
@@ -116,7 +116,7 @@ TEST(CliImport, ColouredNetIsRefused) {
              "<pnml>\n<net id=\"n\" type=\"http://www.pnml.org/version-2009/grammar/symmetricnet\"/>\n</pnml>\n");
   const auto r = run_cellnet("import col.pnml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("col.pnml:2: coloured", 0), 0U) << r.err;
+  EXPECT_EQ(r.err.rfind("col.pnml:2:1: coloured", 0), 0U) << r.err;
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
-// Reads PNML place/transition nets (ISO/IEC 15909-2) into a Net; every problem as FILE:LINE: message.
+// Reads PNML place/transition nets (ISO/IEC 15909-2) into a Net; every problem as FILE:LINE:COL: message.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <locale>
 #include <map>
+#include <unordered_map>
 #include <sstream>
 
 #include "cellnet/net/io/pnml_reader.hpp"
@@ -103,7 +104,7 @@ class PnmlParser {
     std::uint32_t weight;
   };
 
-  base::SourceLocation where(const XmlElement& e) const { return base::SourceLocation{file_, e.line, 0}; }
+  base::SourceLocation where(const XmlElement& e) const { return base::SourceLocation{file_, e.line, e.column}; }
   void error(const XmlElement& e, const std::string& message) { diag_.error(where(e), message); }
 
   std::optional<std::uint32_t> count(const XmlElement& e, const std::string& text, const std::string& what,
@@ -491,10 +492,11 @@ class PnmlParser {
 
   std::string file_;
   base::Diagnostics& diag_;
-  std::map<std::string, int> node_line_;
-  std::map<std::string, std::size_t> places_;
-  std::map<std::string, std::size_t> transitions_;
-  std::map<std::string, std::pair<std::string, int>> references_;
+  // Looked up once per arc end and per node: hashed, since a large model has tens of thousands of each.
+  std::unordered_map<std::string, int> node_line_;
+  std::unordered_map<std::string, std::size_t> places_;
+  std::unordered_map<std::string, std::size_t> transitions_;
+  std::unordered_map<std::string, std::pair<std::string, int>> references_;
   std::vector<PendingArc> arcs_;
 };
 
@@ -508,7 +510,7 @@ LoadResult parse_pnml(std::string_view text, const std::string& file) {
   }
   detail::XmlParseResult xml = detail::parse_xml(text);
   if (!xml.root) {
-    result.diagnostics.error(base::SourceLocation{file, xml.error_line, 0}, "XML: " + xml.error);
+    result.diagnostics.error(base::SourceLocation{file, xml.error_line, xml.error_column}, "XML: " + xml.error);
     return result;
   }
   result.net = PnmlParser(file, result.diagnostics).parse(*xml.root);

@@ -1,7 +1,17 @@
-// A hand-written XML reader sized for PNML (see detail/xml_reader.hpp). Every error carries the line.
+// PNML's XML through expat (Debian libexpat1-dev; see io/xml_reader.hpp). Expat owns well-formedness, UTF-8
+// validation, character references and line/column counting; this file builds the element tree the PNML reader
+// walks, and refuses what PNML has no use for: a DOCTYPE (so no entity is ever declared: "billion laughs" and
+// external entities are refused at the '<!DOCTYPE', before any of it is read), encodings other than UTF-8,
+// US-ASCII and ISO-8859-1, and nesting deeper than MAX_XML_DEPTH.
 #include "io/xml_reader.hpp"
 
+#include <expat.h>
+
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
+#include <limits>
+#include <new>
 
 namespace cellnet::net::detail {
 
@@ -21,342 +31,372 @@ const XmlElement* XmlElement::child(std::string_view key) const {
 
 namespace {
 
-struct XmlError {
-  int line;
-  std::string message;
-};
-
-class XmlParser {
- public:
-  explicit XmlParser(std::string_view text) : text_(text) {}
-
-  XmlParseResult run() {
-    XmlParseResult result;
-    if (const std::size_t nul = text_.find('\0'); nul != std::string_view::npos) {
-      // XML has no NUL character anywhere; refuse it before it can reach a label or an attribute.
-      for (std::size_t i = 0; i < nul; ++i) line_ += text_[i] == '\n' ? 1 : 0;
-      error("NUL character in the document");
-      return fail(result);
-    }
-    if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
-    skip_misc(true);
-    if (failed()) return fail(result);
-    if (at_end() || peek() != '<') {
-      error("expected the root element");
-      return fail(result);
-    }
-    XmlElement root;
-    if (!element(root, 1)) return fail(result);
-    skip_misc(false);
-    if (failed()) return fail(result);
-    if (!at_end()) {
-      error("unexpected content after the root element");
-      return fail(result);
-    }
-    result.root = std::move(root);
-    return result;
+bool same_name(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
+    if (lower(a[i]) != lower(b[i])) return false;
   }
+  return true;
+}
+
+bool one_of(std::string_view name, std::initializer_list<std::string_view> names) {
+  for (auto n : names) {
+    if (same_name(name, n)) return true;
+  }
+  return false;
+}
+
+/// What a declared encoding means here (its IANA names and aliases, and the usual misspelling UTF8).
+enum class Encoding { UTF8, ASCII, LATIN1, REFUSED };
+
+Encoding encoding_named(std::string_view declared) {
+  if (one_of(declared, {"UTF-8", "UTF8", "csUTF8"})) return Encoding::UTF8;
+  if (one_of(declared, {"US-ASCII", "ASCII", "ANSI_X3.4-1968", "ANSI_X3.4-1986", "ISO646-US", "ISO_646.irv:1991",
+                        "iso-ir-6", "us", "IBM367", "cp367", "csASCII"}))
+    return Encoding::ASCII;
+  if (one_of(declared, {"ISO-8859-1", "ISO_8859-1", "ISO_8859-1:1987", "ISO8859-1", "iso-ir-100", "latin1", "l1",
+                        "IBM819", "CP819", "csISOLatin1"}))
+    return Encoding::LATIN1;
+  return Encoding::REFUSED;
+}
+
+std::string local(const char* qualified) {
+  const std::string_view q(qualified);
+  const auto colon = q.rfind(':');
+  return std::string(colon == std::string_view::npos ? q : q.substr(colon + 1));
+}
+
+template <typename Count>
+int clamp_int(Count n) {
+  return n > static_cast<Count>(std::numeric_limits<int>::max()) ? std::numeric_limits<int>::max()
+                                                                 : static_cast<int>(n);
+}
+
+/// One pass of expat over the document, building the tree; `encoding` is the one expat decodes with (the
+/// document's declaration is checked, not obeyed: a UTF-16 file cannot slip in through it).
+class TreeBuilder {
+ public:
+  TreeBuilder(std::string_view text, const char* encoding) : text_(text), parser_(XML_ParserCreate(encoding)) {}
+  TreeBuilder(const TreeBuilder&) = delete;
+  TreeBuilder& operator=(const TreeBuilder&) = delete;
+  ~TreeBuilder() {
+    if (parser_ != nullptr) XML_ParserFree(parser_);
+  }
+
+  /// Parses; afterwards result() or wants_latin1().
+  void run() {
+    if (parser_ == nullptr) {
+      fail_at(0, 0, "out of memory");
+      return;
+    }
+    XML_SetUserData(parser_, this);
+    XML_SetElementHandler(parser_, &TreeBuilder::on_start, &TreeBuilder::on_end);
+    XML_SetCharacterDataHandler(parser_, &TreeBuilder::on_text);
+    XML_SetXmlDeclHandler(parser_, &TreeBuilder::on_xml_decl);
+    XML_SetStartDoctypeDeclHandler(parser_, &TreeBuilder::on_doctype);
+    // Never reached while a DOCTYPE is refused at its start; kept so that relaxing that refusal cannot let an
+    // entity declaration through unnoticed.
+    XML_SetEntityDeclHandler(parser_, &TreeBuilder::on_entity_decl);
+    XML_SetParamEntityParsing(parser_, XML_PARAM_ENTITY_PARSING_NEVER);
+    const auto status = XML_Parse(parser_, text_.data(), static_cast<int>(text_.size()), XML_TRUE);
+    if (error_ || latin1_wanted_) return;
+    if (status != XML_STATUS_OK) {
+      expat_error();
+      return;
+    }
+    if (ascii_declared_) refuse_non_ascii();
+  }
+
+  /// True when the document declared ISO-8859-1 and must be parsed again with that encoding.
+  [[nodiscard]] bool wants_latin1() const { return latin1_wanted_ && !error_; }
+
+  XmlParseResult result() {
+    XmlParseResult r;
+    if (error_) {
+      r.error_line = error_line_;
+      r.error_column = error_column_;
+      r.error = std::move(*error_);
+      return r;
+    }
+    r.root = std::move(root_);
+    return r;
+  }
+
+  /// Parses a second time as ISO-8859-1 (its declaration is then taken as it is).
+  void decode_as_latin1() { decoding_latin1_ = true; }
 
  private:
-  bool at_end() const { return pos_ >= text_.size(); }
-  char peek() const { return text_[pos_]; }
-  bool starts_with(std::string_view s) const { return text_.substr(pos_, s.size()) == s; }
-  bool failed() const { return error_.has_value(); }
-  void error(std::string message) {
-    if (!error_) error_ = XmlError{line_, std::move(message)};
-  }
-  XmlParseResult fail(XmlParseResult& r) {
-    r.root.reset();
-    r.error_line = error_ ? error_->line : line_;
-    r.error = error_ ? error_->message : "malformed XML";
-    return std::move(r);
-  }
-  void advance(std::size_t n = 1) {
-    for (std::size_t i = 0; i < n && pos_ < text_.size(); ++i) {
-      if (text_[pos_] == '\n') ++line_;
-      ++pos_;
-    }
-  }
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-  void skip_space() {
-    while (!at_end() && is_space(peek())) advance();
-  }
-  static bool is_name_char(char c) {
-    return !(is_space(c) || c == '/' || c == '>' || c == '<' || c == '=' || c == '"' || c == '\'' || c == '&' ||
-             c == '?' || c == '!' || c == '\0');
+  static TreeBuilder& self(void* data) { return *static_cast<TreeBuilder*>(data); }
+
+  [[nodiscard]] int line() const { return clamp_int(XML_GetCurrentLineNumber(parser_)); }
+  [[nodiscard]] int column() const { return clamp_int(XML_GetCurrentColumnNumber(parser_)) + 1; }
+
+  /// Brings position_line_/position_column_ to the start of the construct expat reports now, counting as expat
+  /// does (CR LF, CR and LF each end a line; a column is a character) but only over the bytes since the last call,
+  /// and line ends with memchr: expat's own XML_GetCurrentLineNumber costs a twelfth of a large model's load.
+  void advance_position() {
+    const XML_Index at = XML_GetCurrentByteIndex(parser_);
+    if (at >= 0) advance_position_to(static_cast<std::size_t>(at));
   }
 
-  /// Skips up to and past `end`; false (with an error) when the input ends first.
-  bool skip_past(std::string_view end, const char* what) {
-    const int start_line = line_;
-    const std::size_t found = text_.find(end, pos_);
-    if (found == std::string_view::npos) {
-      line_ = start_line;
-      error(std::string("unterminated ") + what);
-      return false;
+  /// advance_position() to byte offset `to` (never backwards).
+  void advance_position_to(std::size_t to) {
+    const std::size_t target = std::min(to, text_.size());
+    if (target <= position_offset_) return;
+    if (has_cr_) {
+      advance_position_bytewise(target);
+      return;
     }
-    advance(found + end.size() - pos_);
-    return true;
+    const char* const begin = text_.data();
+    std::size_t from = position_offset_;
+    while (const void* found = std::memchr(begin + from, '\n', target - from)) {
+      ++position_line_;
+      position_column_ = 1;
+      from = static_cast<std::size_t>(static_cast<const char*>(found) - begin) + 1;
+    }
+    position_column_ += characters(from, target);
+    position_offset_ = target;
   }
 
-  /// Whitespace, comments and processing instructions between top-level constructs.
-  void skip_misc(bool prolog) {
-    while (!failed()) {
-      skip_space();
-      if (starts_with("<?")) {
-        skip_past("?>", "processing instruction");
-      } else if (starts_with("<!--")) {
-        skip_past("-->", "comment");
-      } else if (starts_with("<!DOCTYPE") || starts_with("<!doctype")) {
-        if (!prolog) {
-          error("DOCTYPE after the root element");
-          return;
-        }
-        error("DOCTYPE declarations are not supported in PNML");
-        return;
-      } else {
-        return;
+  /// Characters in the bytes [from, to) of one line.
+  [[nodiscard]] std::uint64_t characters(std::size_t from, std::size_t to) const {
+    if (decoding_latin1_) return to - from;  // one byte a character
+    std::uint64_t n = 0;
+    for (std::size_t i = from; i < to; ++i) n += (static_cast<unsigned char>(text_[i]) & 0xC0U) != 0x80U ? 1 : 0;
+    return n;
+  }
+
+  /// advance_position() for a document with CRs in it, one byte at a time.
+  void advance_position_bytewise(std::size_t target) {
+    for (; position_offset_ < target; ++position_offset_) {
+      const auto c = static_cast<unsigned char>(text_[position_offset_]);
+      const bool ends_line = c == '\r' || (c == '\n' && !after_cr_);
+      after_cr_ = c == '\r';
+      if (ends_line) {
+        ++position_line_;
+        position_column_ = 1;
+      } else if (c != '\n') {
+        position_column_ += characters(position_offset_, position_offset_ + 1);
       }
     }
   }
 
-  std::string name() {
-    const std::size_t start = pos_;
-    while (!at_end() && is_name_char(peek())) advance();
-    return std::string(text_.substr(start, pos_ - start));
+  void fail_at(int at_line, int at_column, std::string message) {
+    if (error_) return;
+    error_line_ = at_line;
+    error_column_ = at_column;
+    error_ = std::move(message);
+  }
+  /// Refuses at the construct being reported and stops expat.
+  void refuse(std::string message) {
+    fail_at(line(), column(), std::move(message));
+    XML_StopParser(parser_, XML_FALSE);
   }
 
-  static std::string local(const std::string& qualified) {
-    const auto colon = qualified.rfind(':');
-    return colon == std::string::npos ? qualified : qualified.substr(colon + 1);
+  static void XMLCALL on_start(void* data, const XML_Char* name, const XML_Char** attributes) noexcept {
+    TreeBuilder& b = self(data);
+    try {
+      b.start(name, attributes);
+    } catch (const std::bad_alloc&) {
+      b.refuse("out of memory");
+    }
+  }
+  static void XMLCALL on_end(void* data, const XML_Char*) noexcept {
+    TreeBuilder& b = self(data);
+    if (!b.open_.empty()) b.open_.pop_back();
+  }
+  static void XMLCALL on_text(void* data, const XML_Char* s, int len) noexcept {
+    TreeBuilder& b = self(data);
+    if (b.open_.empty() || len <= 0) return;
+    try {
+      b.open_.back()->text.append(s, static_cast<std::size_t>(len));
+    } catch (const std::bad_alloc&) {
+      b.refuse("out of memory");
+    }
+  }
+  static void XMLCALL on_xml_decl(void* data, const XML_Char*, const XML_Char* encoding, int) noexcept {
+    TreeBuilder& b = self(data);
+    if (encoding == nullptr) return;  // no declaration of its own: UTF-8, as XML says
+    try {
+      b.declared(encoding);
+    } catch (const std::bad_alloc&) {
+      b.refuse("out of memory");
+    }
+  }
+  static void XMLCALL on_doctype(void* data, const XML_Char*, const XML_Char*, const XML_Char*, int) noexcept {
+    self(data).refuse_at_markup("<!DOCTYPE",
+        "DOCTYPE declarations are not supported in PNML (they could declare entities, whose expansion is how "
+        "'billion laughs' and external-entity attacks work)");
+  }
+  static void XMLCALL on_entity_decl(void* data, const XML_Char*, int, const XML_Char*, int, const XML_Char*,
+                                     const XML_Char*, const XML_Char*, const XML_Char*) noexcept {
+    self(data).refuse("entity declarations are not supported in PNML");
   }
 
-  static void append_utf8(std::string& out, std::uint32_t cp) {
-    if (cp < 0x80) {
-      out += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      out += static_cast<char>(0xC0 | (cp >> 6));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      out += static_cast<char>(0xE0 | (cp >> 12));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
+  /// Refuses at the `<!...` that expat is inside of now (it reports a declaration once it has read its name).
+  void refuse_at_markup(std::string_view opening, std::string message) {
+    const XML_Index at = XML_GetCurrentByteIndex(parser_);
+    const std::size_t here = at < 0 ? 0 : std::min(static_cast<std::size_t>(at), text_.size());
+    const std::size_t open = text_.substr(0, here + 1).rfind(opening);
+    if (open == std::string_view::npos || open < position_offset_) {
+      refuse(std::move(message));
+      return;
+    }
+    advance_position_to(open);
+    fail_at(clamp_int(position_line_), clamp_int(position_column_), std::move(message));
+    XML_StopParser(parser_, XML_FALSE);
+  }
+
+  void start(const XML_Char* name, const XML_Char** attributes) {
+    if (static_cast<int>(open_.size()) >= MAX_XML_DEPTH) {
+      refuse("elements nested deeper than " + std::to_string(MAX_XML_DEPTH) + " levels");
+      return;
+    }
+    XmlElement* element = nullptr;
+    if (open_.empty()) {
+      root_.emplace();
+      element = &*root_;
     } else {
-      out += static_cast<char>(0xF0 | (cp >> 18));
-      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
+      // Only the innermost open element's children grow, so the pointers to its ancestors stay valid.
+      element = &open_.back()->children.emplace_back();
     }
+    element->name = local(name);
+    advance_position();
+    element->line = clamp_int(position_line_);
+    element->column = clamp_int(position_column_);
+    std::size_t count = 0;
+    while (attributes[2 * count] != nullptr) ++count;
+    element->attributes.reserve(count);
+    for (const XML_Char** a = attributes; *a != nullptr; a += 2) {
+      const std::string_view qualified(a[0]);
+      // Namespace declarations keep their prefix; other attributes are known by their local name.
+      std::string key = qualified.rfind("xmlns", 0) == 0 ? std::string(qualified) : local(a[0]);
+      if (element->attribute(key) != nullptr) {
+        refuse("attribute '" + key + "' given twice in <" + std::string(name) + ">");
+        return;
+      }
+      element->attributes.emplace_back(std::move(key), std::string(a[1]));
+    }
+    open_.push_back(element);
   }
 
-  /// Decodes one entity at '&' into `out`.
-  bool entity(std::string& out) {
-    const std::size_t semi = text_.find(';', pos_);
-    if (semi == std::string_view::npos || semi - pos_ > 12) {
-      error("'&' that does not start an entity (write &amp;)");
-      return false;
-    }
-    const std::string_view body = text_.substr(pos_ + 1, semi - pos_ - 1);
-    if (body == "lt") {
-      out += '<';
-    } else if (body == "gt") {
-      out += '>';
-    } else if (body == "amp") {
-      out += '&';
-    } else if (body == "quot") {
-      out += '"';
-    } else if (body == "apos") {
-      out += '\'';
-    } else if (body.size() >= 2 && body[0] == '#') {
-      std::uint32_t cp = 0;
-      const bool hex = body[1] == 'x' || body[1] == 'X';
-      const std::string_view digits = body.substr(hex ? 2 : 1);
-      if (digits.empty()) {
-        error("empty character reference");
-        return false;
-      }
-      for (char c : digits) {
-        std::uint32_t d = 0;
-        if (c >= '0' && c <= '9') {
-          d = static_cast<std::uint32_t>(c - '0');
-        } else if (hex && c >= 'a' && c <= 'f') {
-          d = static_cast<std::uint32_t>(c - 'a' + 10);
-        } else if (hex && c >= 'A' && c <= 'F') {
-          d = static_cast<std::uint32_t>(c - 'A' + 10);
-        } else {
-          error("bad character reference '&" + std::string(body) + ";'");
-          return false;
+  void declared(std::string_view name) {
+    switch (encoding_named(name)) {
+      case Encoding::UTF8:
+        return;
+      case Encoding::ASCII:
+        ascii_declared_ = true;
+        return;
+      case Encoding::LATIN1:
+        if (!decoding_latin1_) {
+          latin1_wanted_ = true;
+          XML_StopParser(parser_, XML_FALSE);
         }
-        cp = cp * (hex ? 16U : 10U) + d;
-        if (cp > 0x10FFFF) break;
-      }
-      if (cp == 0 || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
-        error("character reference '&" + std::string(body) + ";' is not a valid character");
-        return false;
-      }
-      append_utf8(out, cp);
-    } else {
-      error("unknown entity '&" + std::string(body) + ";'");
-      return false;
-    }
-    advance(semi + 1 - pos_);
-    return true;
-  }
-
-  bool attribute_value(std::string& out) {
-    if (at_end() || (peek() != '"' && peek() != '\'')) {
-      error("attribute value must be quoted");
-      return false;
-    }
-    const char quote = peek();
-    advance();
-    while (true) {
-      if (at_end()) {
-        error("unterminated attribute value");
-        return false;
-      }
-      const char c = peek();
-      if (c == quote) {
-        advance();
-        return true;
-      }
-      if (c == '<') {
-        error("'<' inside an attribute value");
-        return false;
-      }
-      if (c == '&') {
-        if (!entity(out)) return false;
-        continue;
-      }
-      out += c;
-      advance();
-    }
-  }
-
-  bool element(XmlElement& out, int depth) {
-    if (depth > MAX_XML_DEPTH) {
-      error("elements nested deeper than " + std::to_string(MAX_XML_DEPTH) + " levels");
-      return false;
-    }
-    out.line = line_;
-    advance();  // '<'
-    const std::string qualified = name();
-    if (qualified.empty()) {
-      error("expected an element name after '<'");
-      return false;
-    }
-    out.name = local(qualified);
-    while (true) {
-      const bool had_space = !at_end() && is_space(peek());
-      skip_space();
-      if (at_end()) {
-        error("unterminated start tag <" + qualified + ">");
-        return false;
-      }
-      if (starts_with("/>")) {
-        advance(2);
-        return true;
-      }
-      if (peek() == '>') {
-        advance();
+        return;
+      case Encoding::REFUSED:
         break;
-      }
-      if (!had_space) {
-        error("expected whitespace, '>' or '/>' in tag <" + qualified + ">");
-        return false;
-      }
-      std::string key = name();
-      if (key.empty()) {
-        error("unexpected character '" + std::string(1, peek()) + "' in tag <" + qualified + ">");
-        return false;
-      }
-      skip_space();
-      if (at_end() || peek() != '=') {
-        error("attribute '" + key + "' has no value");
-        return false;
-      }
-      advance();
-      skip_space();
-      std::string value;
-      if (!attribute_value(value)) return false;
-      key = local(key) == key || key.rfind("xmlns", 0) == 0 ? key : local(key);
-      if (out.attribute(key) != nullptr) {
-        error("attribute '" + key + "' given twice");
-        return false;
-      }
-      out.attributes.emplace_back(std::move(key), std::move(value));
     }
-    // Content.
-    while (true) {
-      if (at_end()) {
-        error("element <" + qualified + "> (line " + std::to_string(out.line) + ") is not closed");
-        return false;
+    refuse("encoding '" + std::string(name) +
+           "' is not supported: cellnet reads PNML in UTF-8 (US-ASCII and ISO-8859-1 too); convert the file, "
+           "e.g. iconv -f " +
+           std::string(name) + " -t UTF-8");
+  }
+
+  /// Expat's own refusal, with what the tree being built knows about it.
+  void expat_error() {
+    const XML_Error code = XML_GetErrorCode(parser_);
+    const XML_Index at = XML_GetCurrentByteIndex(parser_);
+    std::size_t offset = at < 0 ? text_.size() : std::min(static_cast<std::size_t>(at), text_.size());
+    // Expat points at the name of a mismatched end tag; the tag starts two bytes before.
+    const bool end_tag = code == XML_ERROR_TAG_MISMATCH && offset >= 2 && text_.substr(offset - 2, 2) == "</";
+    if (end_tag) offset -= 2;
+    std::string message = XML_ErrorString(code);
+    const std::string_view rest = text_.substr(offset);
+    if (end_tag && !open_.empty()) {
+      std::size_t end = 2;
+      while (end < rest.size() && rest[end] != '>' && rest[end] != ' ' && rest[end] != '\t' && rest[end] != '\n' &&
+             rest[end] != '\r')
+        ++end;
+      const XmlElement& open = *open_.back();
+      message += ": " + std::string(rest.substr(0, end)) + "> closes <" + open.name + "> opened on line " +
+                 std::to_string(open.line);
+    } else if (code == XML_ERROR_NO_ELEMENTS && !open_.empty()) {
+      const XmlElement& open = *open_.back();
+      message += ": element <" + open.name + "> opened on line " + std::to_string(open.line) + " is not closed";
+    } else if (code == XML_ERROR_UNDEFINED_ENTITY) {
+      message += " (PNML knows &lt; &gt; &amp; &quot; &apos; and character references; write '&' as &amp;)";
+    } else if (code == XML_ERROR_INVALID_TOKEN && !rest.empty() && rest.front() == '\0') {
+      message += ": a NUL character";
+    } else if (code == XML_ERROR_INVALID_TOKEN && !rest.empty() && !decoding_latin1_ &&
+               static_cast<unsigned char>(rest.front()) >= 0x80) {
+      message += ": invalid UTF-8";
+    }
+    if (end_tag && offset >= position_offset_) {
+      advance_position_to(offset);
+      fail_at(clamp_int(position_line_), clamp_int(position_column_), std::move(message));
+      return;
+    }
+    fail_at(line(), column(), std::move(message));
+  }
+
+  /// A document declared US-ASCII holds only bytes below 0x80 (expat read it as UTF-8, a superset).
+  void refuse_non_ascii() {
+    int at_line = 1;
+    int at_column = 1;
+    for (const char c : text_) {
+      if (static_cast<unsigned char>(c) >= 0x80) {
+        fail_at(at_line, at_column, "a byte above 0x7F in a document declared US-ASCII (declare UTF-8)");
+        root_.reset();
+        return;
       }
-      const char c = peek();
-      if (c == '<') {
-        if (starts_with("</")) {
-          advance(2);
-          const std::string closing = name();
-          if (closing != qualified) {
-            error("</" + closing + "> closes <" + qualified + "> opened on line " + std::to_string(out.line));
-            return false;
-          }
-          skip_space();
-          if (at_end() || peek() != '>') {
-            error("expected '>' after </" + closing);
-            return false;
-          }
-          advance();
-          return true;
-        }
-        if (starts_with("<!--")) {
-          if (!skip_past("-->", "comment")) return false;
-          continue;
-        }
-        if (starts_with("<![CDATA[")) {
-          advance(9);
-          const std::size_t end = text_.find("]]>", pos_);
-          if (end == std::string_view::npos) {
-            error("unterminated CDATA section");
-            return false;
-          }
-          out.text.append(text_.substr(pos_, end - pos_));
-          advance(end + 3 - pos_);
-          continue;
-        }
-        if (starts_with("<?")) {
-          if (!skip_past("?>", "processing instruction")) return false;
-          continue;
-        }
-        if (starts_with("<!")) {
-          error("unsupported markup declaration inside <" + qualified + ">");
-          return false;
-        }
-        out.children.emplace_back();
-        if (!element(out.children.back(), depth + 1)) return false;
-        continue;
+      if (c == '\n') {
+        ++at_line;
+        at_column = 1;
+      } else {
+        ++at_column;
       }
-      if (c == '&') {
-        if (!entity(out.text)) return false;
-        continue;
-      }
-      if (c == '\0') {
-        error("NUL character in the document");
-        return false;
-      }
-      out.text += c;
-      advance();
     }
   }
 
   std::string_view text_;
-  std::size_t pos_ = 0;
-  int line_ = 1;
-  std::optional<XmlError> error_;
+  XML_Parser parser_;
+  std::optional<XmlElement> root_;
+  std::vector<XmlElement*> open_;
+  std::optional<std::string> error_;
+  int error_line_ = 0;
+  int error_column_ = 0;
+  std::size_t position_offset_ = 0;  ///< the byte advance_position() counted up to
+  std::uint64_t position_line_ = 1;
+  std::uint64_t position_column_ = 1;
+  bool after_cr_ = false;
+  bool has_cr_ = text_.find('\r') != std::string_view::npos;
+  bool ascii_declared_ = false;
+  bool latin1_wanted_ = false;
+  bool decoding_latin1_ = false;
 };
+
+bool starts_with(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
 
 }  // namespace
 
-XmlParseResult parse_xml(std::string_view text) { return XmlParser(text).run(); }
+XmlParseResult parse_xml(std::string_view text) {
+  if (text.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    return XmlParseResult{std::nullopt, 0, 0, "the document is larger than 2 GiB"};
+  }
+  // A byte order mark of UTF-16 or UTF-32: expat would decode it, cellnet promises UTF-8 text.
+  if (starts_with(text, "\xFE\xFF") || starts_with(text, "\xFF\xFE") || starts_with(text, std::string_view("\0\0\xFE\xFF", 4))) {
+    return XmlParseResult{std::nullopt, 1, 1,
+                          "the document is UTF-16 or UTF-32 (byte order mark): cellnet reads PNML in UTF-8; convert "
+                          "it, e.g. iconv -f UTF-16 -t UTF-8"};
+  }
+  TreeBuilder utf8(text, "UTF-8");
+  utf8.run();
+  if (!utf8.wants_latin1()) return utf8.result();
+  TreeBuilder latin1(text, "ISO-8859-1");
+  latin1.decode_as_latin1();
+  latin1.run();
+  return latin1.result();
+}
 
 }  // namespace cellnet::net::detail
