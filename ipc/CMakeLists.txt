@@ -5,6 +5,7 @@ add_library(cellnet_ipc
   src/cell_segment.cpp
   src/endpoint.cpp
   src/control_socket.cpp
+  src/cell_directory.cpp
   src/gate_transport.cpp
 )
 add_library(cellnet::ipc ALIAS cellnet_ipc)

@@ -32,7 +32,7 @@ TEST(CliCheck, BadNetExitsOneWithFileLineColumn) {
   write_file(dir, "bad.yaml", "places: [a]\ntransitions:\n  - {id: t, in: [b]}\n");
   const auto r = run_cellnet("check good.yaml bad.yaml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "bad.yaml:3:18: transition 't' input 'b' is not a place of this net\n");
+  EXPECT_EQ(r.err, "bad.yaml:3:18: error: transition 't' input 'b' is not a place of this net\n");
 }
 
 TEST(CliCheck, MissingArgumentIsAUsageError) {

@@ -1,5 +1,29 @@
+# `cellnet --version`: the project version and the git revision of the checkout, taken when the build is
+# configured. A tree that is not a git checkout of its own (an unpacked source archive) says `unknown`.
+set(CELLNET_GIT_REVISION unknown)
+find_package(Git QUIET)
+if(Git_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --show-toplevel
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE toplevel
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE toplevel_rc)
+  if(toplevel_rc EQUAL 0 AND toplevel)
+    file(REAL_PATH "${toplevel}" toplevel)
+    file(REAL_PATH "${PROJECT_SOURCE_DIR}" source_root)
+  endif()
+  if(toplevel_rc EQUAL 0 AND toplevel STREQUAL source_root)
+    execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE revision
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE revision_rc)
+    if(revision_rc EQUAL 0 AND revision)
+      set(CELLNET_GIT_REVISION ${revision})
+    endif()
+  endif()
+endif()
+configure_file(cellnet_version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cellnet_version.hpp @ONLY)
+
 # The command-line logic is a library so that tests can call it; main.cpp only hands over argv.
 add_library(cellnet_cli STATIC
+  version.cpp
   cli.cpp
   commands.cpp
   check_command.cpp
@@ -9,6 +33,8 @@ add_library(cellnet_cli STATIC
   run_command.cpp
   run_outcome.cpp
   live_commands.cpp
+  list_command.cpp
+  stop_command.cpp
   why_command.cpp
   reload_command.cpp
   cell_client.cpp
@@ -24,7 +50,8 @@ add_library(cellnet_cli STATIC
   chrome_trace.cpp
   replay_command.cpp
 )
-target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                       PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cellnet_cli PUBLIC cellnet::runtime PRIVATE cellnet::plugin_host cellnet::vision_detector cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
 
 add_executable(cellnet main.cpp)

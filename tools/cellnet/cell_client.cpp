@@ -27,13 +27,31 @@ int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::j
   }
   const auto& a = answer.value();
   if (!a.value("ok", false)) {
-    const auto& error = a.contains("error") ? a["error"] : nlohmann::json::object();
+    const auto& error = a.contains("error") && a["error"].is_object() ? a["error"] : nlohmann::json::object();
+    result = error;
     std::cerr << "cellnet: cell '" << cell << "' refused " << verb << ": " << error.value("message", "no reason given")
               << "\n";
     return REFUSED;
   }
   result = a.contains("result") ? a["result"] : nlohmann::json{};
   return OK;
+}
+
+int print_json_answer(int rc, const std::string& cell, const nlohmann::json& result) {
+  if (rc == OK) {
+    std::cout << result.dump() << "\n";
+  } else if (rc == REFUSED) {
+    std::cout << nlohmann::json{{"error", result}}.dump() << "\n";
+  } else if (rc == NO_CELL) {
+    std::cout << nlohmann::json{{"error", {{"code", "no_such_cell"}, {"message", "no running cell named '" + cell + "'"}}}}
+                     .dump()
+              << "\n";
+  } else if (rc == RUNTIME_FAULT) {
+    std::cout << nlohmann::json{{"error", {{"code", "not_answering"}, {"message", "cell '" + cell + "' did not answer"}}}}
+                     .dump()
+              << "\n";
+  }
+  return rc;
 }
 
 }  // namespace cellnet::cli

@@ -8,8 +8,13 @@
 namespace cellnet::cli {
 
 /// Sends {"verb": VERB, "args": ARGS} to cell CELL. On success stores the result and returns OK; otherwise prints
-/// the reason and returns NO_CELL (no such cell running) or REFUSED (the cell refused the request).
+/// the reason and returns NO_CELL (no such cell running) or REFUSED (the cell refused the request, whose error
+/// object {"code", "message"} is then stored in result).
 int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::json& args, nlohmann::json& result,
              std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+
+/// The answer of a live verb on stdout for `--json`: the result when rc is OK, else {"error": {"code", "message"}}
+/// (the cell's refusal, or no_such_cell / not_answering); returns rc.
+int print_json_answer(int rc, const std::string& cell, const nlohmann::json& result);
 
 }  // namespace cellnet::cli

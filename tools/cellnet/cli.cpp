@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "version.hpp"
 
 namespace cellnet::cli {
 
@@ -12,7 +13,7 @@ int run(int argc, char** argv) {
   CLI::App app{"cellnet: a supervisory controller for multi-robot work cells, programmed as Petri nets.\n"
                "Exit codes: 0 ok, 1 input refused, 2 usage, 3 runtime fault, 4 --require failed, 5 no such cell."};
   app.require_subcommand(1, 1);
-  app.set_version_flag("--version", "cellnet 0.1.0");
+  app.set_version_flag("--version", version_text(), "the project version and the git revision it was built from");
   auto commands = all_commands();
   std::vector<CLI::App*> subs;
   for (auto& cmd : commands) subs.push_back(cmd->add(app));

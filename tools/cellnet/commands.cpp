@@ -9,6 +9,8 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_sim_command());
   out.push_back(make_run_command());
   out.push_back(make_status_command());
+  out.push_back(make_list_command());
+  out.push_back(make_stop_command());
   out.push_back(make_signal_command());
   out.push_back(make_ack_command());
   out.push_back(make_why_command());

@@ -33,6 +33,8 @@ std::unique_ptr<Command> make_why_command();
 std::unique_ptr<Command> make_reload_command();
 std::unique_ptr<Command> make_trace_command();
 std::unique_ptr<Command> make_replay_command();
+std::unique_ptr<Command> make_list_command();
+std::unique_ptr<Command> make_stop_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

@@ -82,6 +82,7 @@ class SignalCommand final : public Command {
                                 "force the gate to VALUE: writes by devices and operators are held back until release");
     sub->add_flag("--release", release_, "end the force of NAME; it takes the last value written meanwhile")
         ->excludes(force);
+    sub->add_flag("--json", json_, "the cell's answer as one JSON object ({\"error\": {code, message}} when refused)");
     return sub;
   }
   int run() override {
@@ -101,9 +102,9 @@ class SignalCommand final : public Command {
       return USAGE;
     }
     json result;
-    if (int rc = ask_cell(cell_, force_ ? "force" : "signal", {{"name", name}, {"value", value}}, result); rc != OK) {
-      return rc;
-    }
+    const int rc = ask_cell(cell_, force_ ? "force" : "signal", {{"name", name}, {"value", value}}, result);
+    if (json_) return print_json_answer(rc, cell_, result);
+    if (rc != OK) return rc;
     if (force_) {
       std::cout << cell_ << ": " << name << " forced to " << (value ? 1 : 0) << " (until `cellnet signal " << cell_
                 << " " << name << " --release`)\n";
@@ -123,7 +124,9 @@ class SignalCommand final : public Command {
       return USAGE;
     }
     json result;
-    if (int rc = ask_cell(cell_, "release", {{"name", assignment_}}, result); rc != OK) return rc;
+    const int rc = ask_cell(cell_, "release", {{"name", assignment_}}, result);
+    if (json_) return print_json_answer(rc, cell_, result);
+    if (rc != OK) return rc;
     std::cout << cell_ << ": " << assignment_ << " released, now " << (result.value("value", false) ? 1 : 0) << "\n";
     return OK;
   }
@@ -132,6 +135,7 @@ class SignalCommand final : public Command {
   std::string assignment_;
   bool force_ = false;
   bool release_ = false;
+  bool json_ = false;
 };
 
 class AckCommand final : public Command {
@@ -140,11 +144,14 @@ class AckCommand final : public Command {
     auto* sub = app.add_subcommand("ack", "Acknowledge and clear an alarm of a running cell");
     sub->add_option("CELL", cell_, "cell name")->required();
     sub->add_option("ALARM", alarm_, "alarm signal, e.g. timeout:move")->required();
+    sub->add_flag("--json", json_, "the cell's answer as one JSON object ({\"error\": {code, message}} when refused)");
     return sub;
   }
   int run() override {
     json result;
-    if (int rc = ask_cell(cell_, "ack", {{"alarm", alarm_}}, result); rc != OK) return rc;
+    const int rc = ask_cell(cell_, "ack", {{"alarm", alarm_}}, result);
+    if (json_) return print_json_answer(rc, cell_, result);
+    if (rc != OK) return rc;
     std::cout << cell_ << ": " << alarm_ << " acknowledged\n";
     return OK;
   }
@@ -152,6 +159,7 @@ class AckCommand final : public Command {
  private:
   std::string cell_;
   std::string alarm_;
+  bool json_ = false;
 };
 
 }  // namespace

@@ -25,7 +25,7 @@ class ReloadCommand final : public Command {
     sub->add_option("CELL", cell_, "cell name")->required();
     sub->add_option("NET", net_, "the new net file (its subnets and files resolve against it)")->required();
     sub->add_flag("--force", force_, "swap in a net whose analysis finds a reachable deadlock or contact situation");
-    sub->add_flag("--json", json_, "the cell's answer as one JSON object");
+    sub->add_flag("--json", json_, "the cell's answer as one JSON object ({\"error\": {code, message}} when refused)");
     return sub;
   }
   int run() override {
@@ -43,11 +43,9 @@ class ReloadCommand final : public Command {
     // is read by the cell itself from the same path.
     if (text.str().size() + 1024 < ipc::max_control_request / 2) args["text"] = text.str();
     json answer;
-    if (int rc = ask_cell(cell_, "reload", args, answer, RELOAD_ANSWER_LIMIT); rc != OK) return rc;
-    if (json_) {
-      std::cout << answer.dump() << "\n";
-      return OK;
-    }
+    const int rc = ask_cell(cell_, "reload", args, answer, RELOAD_ANSWER_LIMIT);
+    if (json_) return print_json_answer(rc, cell_, answer);
+    if (rc != OK) return rc;
     std::cout << cell_ << ": reloaded " << answer["old"]["name"].get<std::string>() << " ("
               << answer["old"]["hash"].get<std::string>() << ") -> " << answer["new"]["name"].get<std::string>()
               << " (" << answer["new"]["hash"].get<std::string>() << "), generation " << answer["generation"]

@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -88,6 +89,7 @@ class SplitLauncher {
     if (!split) return Outcome::REFUSED;
     if (!refuse_what_a_split_cannot_do()) return Outcome::REFUSED;
     const SplitPlan& plan = split->plan;
+    net_name_ = split->net.name;
     if (!make_shared_state(plan, *compile(split->net))) return Outcome::REFUSED;
     started_ = std::chrono::steady_clock::now();
     log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, "
@@ -184,10 +186,11 @@ class SplitLauncher {
     server_ = std::move(server.value());
     server_->register_verb("signal", [this](const json& args) { return broadcast("signal", args); });
     server_->register_verb("ack", [this](const json& args) { return broadcast("ack", args); });
-    server_->register_verb("stop", [](const json&) {
+    server_->register_verb("stop", [this](const json&) {
       stop_requests().stop.store(true);
-      return json{{"stopping", true}};
+      return json{{"stopping", config_.cell}, {"pid", getpid()}};
     });
+    server_->register_verb("identify", [this](const json&) { return identify(); });
     server_->register_verb("status", [this](const json&) -> json {
       std::string cells;
       for (const auto& p : parts_) cells += (cells.empty() ? "" : ", ") + p.cell;
@@ -195,6 +198,20 @@ class SplitLauncher {
           "split", "cell '" + config_.cell + "' runs split by controller; ask one of them: " + cells);
     });
     return true;
+  }
+
+  /// `identify` (for `cellnet list`): the launcher and the controllers it started, read on the server's thread
+  /// (what it reads is fixed once the parts are started, before the server is).
+  json identify() const {
+    json parts = json::array();
+    for (const auto& p : parts_) parts.push_back(p.cell);
+    return {{"cell", config_.cell},
+            {"pid", getpid()},
+            {"config", config_.file},
+            {"net", {{"name", net_name_}, {"file", config_.net}, {"generation", 0}}},
+            {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()},
+            {"part_of", nullptr},
+            {"parts", parts}};
   }
 
   /// Sends a verb to every controller; the answers of those that took it, or the refusals when none did.
@@ -316,6 +333,7 @@ class SplitLauncher {
   std::unique_ptr<ipc::ControlServer> server_;
   std::vector<PartProcess> parts_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::string net_name_;
 };
 
 }  // namespace

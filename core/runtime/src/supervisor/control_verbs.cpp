@@ -252,9 +252,28 @@ void ControlVerbs::register_verbs() {
     throw ipc::ControlError("no_such_device", "cell '" + config.cell + "' has no device '" + name + "'");
   });
   register_trace_verbs();
+  register_lifecycle_verbs();
+}
+
+void ControlVerbs::register_lifecycle_verbs() {
+  // `identify` and `stop`: what `cellnet list` and `cellnet stop` ask.
+  ipc::ControlServer& server = *cell_.server;
+  server.register_verb("identify", [this](const json&) {
+    return post([this] {
+      const NetIdentity& id = cell_.identity;
+      return json{{"cell", cell_.config.cell},
+                  {"pid", getpid()},
+                  {"config", cell_.config.file},
+                  {"net", {{"name", id.name}, {"file", id.file}, {"generation", id.generation}}},
+                  {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - cell_.started).count()},
+                  {"part_of", cell_.part ? json(cell_.part->cell) : json(nullptr)},
+                  {"parts", json::array()}};
+    });
+  });
   server.register_verb("stop", [this](const json&) {
     stop_requests().stop.store(true);
-    return json{{"stopping", cell_.config.cell}};
+    cell_.segment->layout().engine_doorbell.ring();  // a sleeping engine sees the request at once
+    return json{{"stopping", cell_.config.cell}, {"pid", getpid()}};
   });
 }
 

@@ -51,6 +51,7 @@ class ControlVerbs {
   nlohmann::json reload_verb(const nlohmann::json& args);
   void register_live_ops_verbs();
   void register_trace_verbs();
+  void register_lifecycle_verbs();
   void require_breakpoints() const;
 
   Cell& cell_;
