@@ -227,6 +227,7 @@ TEST(CliSplitRun, ControllersOfAKilledLauncherStopInOrder) {
       << run.out();
   // What the killed launcher held stays behind, as after any crash; the next run replaces it.
   ipc::CellSegment::remove(ipc::segment_name(cell));
+  std::filesystem::remove(ipc::control_socket_path(ipc::segment_name(cell)));  // else `cellnet list` shows it stale
   ipc::ShmGateTransport::remove_board(cell);
   sim::remove_world(cell);
 }
