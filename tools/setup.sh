@@ -10,6 +10,7 @@ packages=(
   libiceoryx-posh-dev iceoryx
   liblttng-ust-dev lttng-tools babeltrace2
   libmodbus-dev
+  libexpat1-dev
 )
 
 missing=()
