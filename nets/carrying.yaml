@@ -132,3 +132,14 @@ transitions:
   - {id: avoid_to_station, label: "Avoid obstacles on the way to the station", in: [avoidance_idle], out: [obstacle_avoidance], permissive: ["place:to_station/track_subgoal"], controller: mobile}
   - {id: avoid_to_depository, label: "Avoid obstacles on the way to the depository", in: [avoidance_idle], out: [obstacle_avoidance], permissive: ["place:to_depository"], controller: mobile}
   - {id: avoidance_done, label: Obstacle check done, in: [obstacle_avoidance], out: [avoidance_idle], controller: mobile}
+# What this cell promises, checked by `cellnet analyze` and by every reload (nets/README.md "Properties").
+properties:
+  # The shared workspace at the station: the arm reaches over the mobile robot only while it holds still there.
+  - {name: shared_workspace, never: "loading and not mobile_holding"}
+  # The mutexes of Fig. 18: the current subgoal and the current location are each used by one side at a time.
+  - {name: subgoal_mutex, never: "to_station/write_subgoal and to_station/read_subgoal"}
+  - {name: location_mutex, never: "to_station/update_location + to_station/check_location + to_station/map_reading >= 2"}
+  # The arm is always in exactly one of its states.
+  - {name: arm_in_one_state, always: "arm_idle + identification + grasp + loading + reidentify + arm_return_home == 1"}
+  # Every part can be delivered: the mobile robot can always come to unload one.
+  - {name: part_can_be_delivered, reachable: "enabled(part_delivered)"}

@@ -4,6 +4,7 @@ cellnet_add_core_library(net
     src/net.cpp
     src/gate.cpp
     src/compiled_net.cpp
+    src/condition.cpp
     src/identity.cpp
     src/validate.cpp
     src/load.cpp

@@ -5,3 +5,5 @@ cellnet_add_test_binary(test_analysis analysis cellnet::analysis)
 target_sources(test_analysis PRIVATE ${CMAKE_SOURCE_DIR}/tests/bench/baseline_search.cpp)
 target_include_directories(test_analysis PRIVATE ${CMAKE_SOURCE_DIR}/tests/bench)
 target_link_libraries(test_analysis PRIVATE cellnet::engine)
+# The state store's widening is tested on the store itself, an internal class of the analysis library.
+target_include_directories(test_analysis PRIVATE ${CMAKE_SOURCE_DIR}/core/analysis/src)

@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <csignal>
+
+#include "background_cellnet.hpp"
 #include "run_command.hpp"
 #include "two_robot_deadlock.hpp"
 
@@ -77,6 +80,132 @@ TEST(CliAnalyze, MaxStatesGivesPartialWithNullVerdicts) {
   EXPECT_EQ(j["partial"], true);
   EXPECT_TRUE(j["live"].is_null());
   EXPECT_TRUE(j["reversible"].is_null());
+}
+
+/// `n` switches that toggle while `alive` is marked, and `die`, which stops them all: 2^(n+1) states, the first
+/// dead marking one firing away.
+std::string switches(int n) {
+  std::string places = "places:\n  - {id: alive, tokens: 1}\n  - dead\n";
+  std::string transitions = "transitions:\n  - {id: die, in: [alive], out: [dead]}\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i);
+    places += "  - {id: off" + k + ", tokens: 1}\n  - on" + k + "\n";
+    transitions += "  - {id: up" + k + ", in: [off" + k + "], out: [on" + k + "], read: [alive]}\n";
+    transitions += "  - {id: down" + k + ", in: [on" + k + "], out: [off" + k + "], read: [alive]}\n";
+  }
+  return "net: switches\n" + places + transitions;
+}
+
+const std::string PROPERTIES = "properties:\n"
+                               "  - {name: two_on, never: \"on0 and on1\"}\n"
+                               "  - {name: conserved, always: \"on0 + off0 == 1\"}\n"
+                               "  - {name: can_die, reachable: \"dead\"}\n";
+
+TEST(CliAnalyze, RequireDeadlockFreeStopsAtTheFirstDeadMarking) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(16));  // 131,072 states in all
+  const auto r = run_cellnet("analyze s.yaml --json --quiet --require deadlock-free", dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["deadlock"], true);
+  EXPECT_EQ(j["partial_reason"], "answered");
+  EXPECT_LT(j["states"].get<int>(), 1000);
+  EXPECT_EQ(j["deadlocks"][0]["witness"], nlohmann::json::array({"die"}));
+  EXPECT_TRUE(j["live"].is_null());
+  EXPECT_EQ(j["asked"], nlohmann::json::array({"deadlock"}));
+}
+
+TEST(CliAnalyze, OnlyPrintsTheAskedQuestions) {
+  const auto dir = scratch_dir();
+  write_file(dir, "cycle.yaml", CYCLE);
+  const auto r = run_cellnet("analyze cycle.yaml --quiet --only deadlock,safe", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("deadlock: no"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("safe: yes"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("live:"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("invariants"), std::string::npos) << r.out;
+  EXPECT_EQ(run_cellnet("analyze cycle.yaml --only deadlok", dir).exit_code, 2);
+}
+
+TEST(CliAnalyze, PropertiesOfTheNetFileAreAnsweredWithWitnesses) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(3) + PROPERTIES);
+  const auto r = run_cellnet("analyze s.yaml --json --quiet", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["properties"].size(), 3U);
+  EXPECT_EQ(j["properties"][0]["name"], "two_on");
+  EXPECT_EQ(j["properties"][0]["kind"], "never");
+  EXPECT_EQ(j["properties"][0]["holds"], false);
+  EXPECT_EQ(j["properties"][0]["witness"].size(), 2U);
+  EXPECT_EQ(j["properties"][1]["holds"], true);
+  EXPECT_TRUE(j["properties"][1]["witness"].is_null());
+  EXPECT_EQ(j["properties"][2]["holds"], true);
+  EXPECT_EQ(j["properties"][2]["witness"], nlohmann::json::array({"die"}));
+  const auto text = run_cellnet("analyze s.yaml --quiet --property two_on", dir);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("property two_on (never): does not hold; broken at {"), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("conserved"), std::string::npos) << text.out;
+}
+
+TEST(CliAnalyze, RequireTakesPropertyNames) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(3) + PROPERTIES);
+  EXPECT_EQ(run_cellnet("analyze s.yaml --quiet --require conserved,can_die", dir).exit_code, 0);
+  const auto broken = run_cellnet("analyze s.yaml --quiet --require two_on", dir);
+  EXPECT_EQ(broken.exit_code, 4);
+  EXPECT_NE(broken.err.find("required property 'two_on' does not hold"), std::string::npos) << broken.err;
+  const auto unknown = run_cellnet("analyze s.yaml --quiet --property two_of", dir);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("'two_of' is no property of s.yaml (did you mean 'two_on'?)"), std::string::npos)
+      << unknown.err;
+}
+
+TEST(CliAnalyze, ABadConditionIsRefusedWithFileLineAndColumn) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(1) + "properties:\n  - {name: p, never: \"on0 and (dead\"}\n");
+  const auto r = run_cellnet("analyze s.yaml", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("s.yaml:12:36: expected `)`", 0), 0U) << r.err;
+  const auto check = run_cellnet("check s.yaml", dir);
+  EXPECT_EQ(check.exit_code, 1);
+}
+
+TEST(CliAnalyze, LimitsStopWithTheirReason) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(40));  // far more states than any limit lets through
+  const auto timed = run_cellnet("analyze s.yaml --json --quiet --only deadlock --time-limit 0.3 --max-memory 1G", dir);
+  ASSERT_EQ(timed.exit_code, 0) << timed.err;
+  // Stops at the first dead marking or the time limit, whichever comes first; never "no deadlock".
+  const auto t = nlohmann::json::parse(timed.out);
+  EXPECT_TRUE(t["partial"].get<bool>());
+  const auto many = run_cellnet("analyze s.yaml --json --quiet --only safe --max-states 5000", dir);
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  const auto m = nlohmann::json::parse(many.out);
+  EXPECT_EQ(m["partial_reason"], "max-states");
+  EXPECT_TRUE(m["safe"].is_null());
+  const auto slow = run_cellnet("analyze s.yaml --json --quiet --only safe --time-limit 0.3 --max-memory 1G", dir);
+  EXPECT_EQ(nlohmann::json::parse(slow.out)["partial_reason"], "time-limit") << slow.out;
+  EXPECT_EQ(run_cellnet("analyze s.yaml --max-memory lots", dir).exit_code, 2);
+}
+
+TEST(CliAnalyze, InterruptPrintsWhatIsKnown) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(40));
+  BackgroundCellnet sut({"analyze", "s.yaml", "--json", "--only", "safe,quasi-live", "--max-memory", "1G",
+                         "--max-states", "100000000"},
+                        dir, "analyze");
+  // The progress line shows the search is running (and the handler is in place).
+  ASSERT_TRUE(eventually([&] { return sut.err().find("states/s") != std::string::npos; }, std::chrono::seconds(120)))
+      << sut.err();
+  EXPECT_NE(sut.err().find("MiB in use"), std::string::npos) << sut.err();
+  sut.signal(SIGINT);
+  ASSERT_EQ(sut.wait(std::chrono::seconds(60)), 0) << sut.err();
+  const auto j = nlohmann::json::parse(sut.out());
+  EXPECT_EQ(j["partial"], true);
+  EXPECT_EQ(j["partial_reason"], "interrupted");
+  EXPECT_GT(j["states"].get<std::uint64_t>(), 0U);
+  EXPECT_EQ(j["quasi_live"], true);  // every transition fired early on
 }
 
 TEST(CliAnalyze, MalformedPnmlIsRefusedWithFileAndLine) {

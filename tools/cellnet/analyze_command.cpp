@@ -1,5 +1,11 @@
 // `cellnet analyze NET`: reachability, deadlocks with witnesses, liveness, contact, conflicts, invariants.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -11,6 +17,8 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/analysis/equivalence.hpp"
 #include "cellnet/analysis/report.hpp"
+#include "cellnet/base/suggest.hpp"
+#include "cellnet/net/condition.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -58,11 +66,103 @@ bool read_gates(const std::string& path, std::map<std::string, bool>& out) {
   return ok;
 }
 
+/// Set by SIGINT/SIGTERM while a search runs: the search stops and what it knows is printed.
+std::atomic<bool> interrupted{false};
+
+void stop_the_search(int signal) {
+  interrupted.store(true, std::memory_order_relaxed);
+  // A second Ctrl-C ends the program the ordinary way.
+  std::signal(signal, SIG_DFL);
+}
+
+/// Catches SIGINT and SIGTERM for its lifetime, restoring what was there before.
+class InterruptScope {
+ public:
+  InterruptScope() {
+    interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = stop_the_search;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~InterruptScope() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+/// The machine's memory in bytes (0 when unknown).
+std::size_t physical_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) : 0;
+}
+
+/// Parses `--max-memory`: bytes with an optional K, M, G or T suffix (powers of 1024), or a percentage of the
+/// machine's memory ("80%"). nullopt when malformed.
+std::optional<std::size_t> parse_memory(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  std::size_t digits = 0;
+  while (digits < text.size() && (std::isdigit(static_cast<unsigned char>(text[digits])) != 0 || text[digits] == '.')) {
+    ++digits;
+  }
+  if (digits == 0) return std::nullopt;
+  double value = 0;
+  try {
+    std::size_t used = 0;
+    value = std::stod(text.substr(0, digits), &used);
+    if (used != digits) return std::nullopt;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  std::string unit = text.substr(digits);
+  for (auto& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (unit == "B") unit.clear();
+  if (!unit.empty() && unit.back() == 'B' && unit.size() == 2) unit.pop_back();  // "MB", "GB"
+  double bytes = value;
+  if (unit == "%") {
+    if (value <= 0 || value > 100) return std::nullopt;
+    bytes = static_cast<double>(physical_memory()) * value / 100;
+  } else if (unit == "K") {
+    bytes *= 1024.0;
+  } else if (unit == "M") {
+    bytes *= 1024.0 * 1024;
+  } else if (unit == "G") {
+    bytes *= 1024.0 * 1024 * 1024;
+  } else if (unit == "T") {
+    bytes *= 1024.0 * 1024 * 1024 * 1024;
+  } else if (!unit.empty()) {
+    return std::nullopt;
+  }
+  if (bytes < 1 || bytes > 1e18) return std::nullopt;
+  return static_cast<std::size_t>(bytes);
+}
+
+/// What `--require NAME` asks of the search (0 for `equivalent`, which the composition check answers).
+std::uint32_t required_question(const std::string& name) {
+  if (name == "deadlock-free") return analysis::question::DEADLOCK;
+  if (name == "live") return analysis::question::LIVE;
+  if (name == "safe") return analysis::question::SAFE;
+  if (name == "contact-free") return analysis::question::CONTACT;
+  return 0;
+}
+
+const std::vector<std::string> BUILT_IN_REQUIREMENTS = {"deadlock-free", "live", "safe", "contact-free", "equivalent"};
+
 class AnalyzeCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
     auto* sub = app.add_subcommand("analyze", "Explore the reachability graph; report deadlocks, liveness, safeness, "
-                                              "contact, conflicts, token-free loops and invariants");
+                                              "contact, conflicts, token-free loops, invariants and the net's "
+                                              "properties. With --require, --property or --only it computes only "
+                                              "what those need and stops as soon as they are decided");
     sub->add_option("NET", net_, "net file (.yaml, .pnml)");
     sub->add_option("--composed", composed_,
                     "analyse the composition of split nets (a folder or its composition.yaml, written by "
@@ -70,13 +170,28 @@ class AnalyzeCommand final : public Command {
     sub->add_flag("--json", json_, "print one JSON object");
     sub->add_option("--semantics", semantics_, "firing rule: ce (capacities, paper eq. 1) or pt")
         ->check(CLI::IsMember({"ce", "pt"}));
-    sub->add_option("--max-states", max_states_, "stop and report partial beyond this many states (0: no limit)");
+    sub->add_option("--only", only_,
+                    "answer only these (comma-separated): deadlock, safe, live, quasi-live, reversible, "
+                    "stable-marking, contact, conflicts, properties, invariants")
+        ->delimiter(',')
+        ->check(CLI::IsMember(analysis::question_names()));
+    sub->add_option("--property", property_names_,
+                    "answer only these properties of the net file's `properties:` section (comma-separated names)")
+        ->delimiter(',');
+    sub->add_option("--max-states", max_states_,
+                    "stop, and report partial, once this many states are stored (default 0: no limit; the "
+                    "memory and time limits still apply)");
+    sub->add_option("--max-memory", max_memory_text_,
+                    "stop, and report partial, once the process holds this much memory: bytes with K, M, G or T, "
+                    "or a share of the machine's memory like 50% (default 80%)");
+    sub->add_option("--time-limit", time_limit_, "stop, and report partial, after this many seconds")
+        ->check(CLI::PositiveNumber);
     sub->add_option("--threads", threads_, "exploration threads (the same answers for any count)")
         ->check(CLI::Range(1U, 256U));
-    sub->add_option("--require", require_, "fail with exit 4 unless these hold: deadlock-free,live,safe,contact-free,equivalent "
-                                      "(equivalent: with --composed)")
-        ->delimiter(',')
-        ->check(CLI::IsMember({"deadlock-free", "live", "safe", "contact-free", "equivalent"}));
+    sub->add_option("--require", require_,
+                    "fail with exit 4 unless these hold: deadlock-free, live, safe, contact-free, equivalent "
+                    "(with --composed) or the name of a property of the net file")
+        ->delimiter(',');
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
     sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
     return sub;
@@ -86,6 +201,16 @@ class AnalyzeCommand final : public Command {
     if (net_.empty() == composed_.empty()) {
       std::cerr << "cellnet analyze: give either NET or --composed DIR\n";
       return USAGE;
+    }
+    std::size_t max_memory = physical_memory() / 10 * 8;
+    if (!max_memory_text_.empty()) {
+      const auto parsed = parse_memory(max_memory_text_);
+      if (!parsed) {
+        std::cerr << "cellnet analyze: --max-memory '" << max_memory_text_
+                  << "' is no amount of memory (write e.g. 4G, 512M or 50%)\n";
+        return USAGE;
+      }
+      max_memory = *parsed;
     }
     std::optional<net::Net> original;
     std::optional<net::Net> net;
@@ -110,6 +235,13 @@ class AnalyzeCommand final : public Command {
     if (!semantics_.empty()) semantics = *net::parse_semantics(semantics_);
     analysis::AnalysisOptions options;
     options.max_states = max_states_;
+    options.max_memory = max_memory;
+    options.interrupt = &interrupted;
+    if (time_limit_ > 0) {
+      options.deadline = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(time_limit_));
+    }
     options.threads = threads_;
     if (!gates_file_.empty() && !read_gates(gates_file_, options.fixed_gates)) return REFUSED;
     auto compiled = net::compile(*net, semantics);
@@ -119,44 +251,60 @@ class AnalyzeCommand final : public Command {
         return REFUSED;
       }
     }
+    base::Diagnostics property_problems;
+    std::vector<net::Property> properties = net::bind_properties(*net, *compiled, property_problems);
+    if (!property_problems.ok()) {
+      std::cerr << property_problems.to_string();
+      return REFUSED;
+    }
+    if (const int chosen = choose_questions(properties, options); chosen != OK) return chosen;
     const auto start = std::chrono::steady_clock::now();
     auto last = start;
     if (!quiet_) {
-      options.progress = [&](std::uint64_t states, std::uint64_t edges, std::size_t bytes) {
+      options.progress = [&](std::uint64_t states, std::uint64_t edges, std::size_t) {
         const auto now = std::chrono::steady_clock::now();
         if (now - last < std::chrono::seconds(2)) return;
         last = now;
         const double secs = std::chrono::duration<double>(now - start).count();
         std::cerr << "analyze: " << states << " states, " << edges << " edges, "
                   << static_cast<std::uint64_t>(static_cast<double>(states) / secs) << " states/s, "
-                  << bytes / (1024 * 1024) << " MiB store\n";
+                  << analysis::resident_bytes() / (1024 * 1024) << " MiB in use\n";
       };
     }
-    const analysis::AnalysisReport report = analysis::analyze(*compiled, options);
+    std::optional<analysis::AnalysisReport> report;
     std::optional<analysis::EquivalenceReport> equivalence;
-    if (original) equivalence = analysis::check_equivalence(*net::compile(*original, semantics), *compiled, max_states_);
+    {
+      const InterruptScope catching;
+      report = analysis::analyze(*compiled, options);
+      if (original && !interrupted.load()) {
+        equivalence = analysis::check_equivalence(*net::compile(*original, semantics), *compiled, max_states_);
+      }
+    }
     if (json_) {
-      auto j = nlohmann::ordered_json::parse(analysis::to_json(report));
+      auto j = nlohmann::ordered_json::parse(analysis::to_json(*report));
       if (!composed_.empty()) {
         j["composition"] = equivalence ? nlohmann::ordered_json::parse(analysis::to_json(*equivalence))
                                        : nlohmann::ordered_json(nullptr);
       }
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << analysis::to_text(report);
+      if (report->questions != 0) std::cout << analysis::to_text(*report);
       if (equivalence) std::cout << analysis::to_text(*equivalence);
     }
     bool failed = false;
     for (const auto& property : require_) {
-      bool holds = false;
-      if (property == "deadlock-free") holds = report.deadlock.has_value() && !*report.deadlock;
-      if (property == "live") holds = report.live.value_or(false);
-      if (property == "safe") holds = report.safe.value_or(false);
-      if (property == "contact-free") holds = !report.partial && report.contact_count == 0;
-      if (property == "equivalent") holds = equivalence && equivalence->equivalent.value_or(false);
-      if (!holds) {
-        std::cerr << net_ << ": required property '" << property << "' does not hold"
-                  << (report.partial ? " (or could not be shown: the search was partial)" : "") << "\n";
+      std::optional<bool> holds;
+      if (property == "deadlock-free" && report->deadlock) holds = !*report->deadlock;
+      if (property == "live") holds = report->live;
+      if (property == "safe") holds = report->safe;
+      if (property == "contact-free") holds = report->contact_free;
+      if (property == "equivalent" && equivalence) holds = equivalence->equivalent;
+      for (const auto& p : report->properties) {
+        if (p.name == property) holds = p.holds;
+      }
+      if (!holds.value_or(false)) {
+        std::cerr << net_ << ": required property '" << property << "' "
+                  << (holds ? "does not hold" : "could not be shown: the search was partial") << "\n";
         failed = true;
       }
     }
@@ -164,11 +312,66 @@ class AnalyzeCommand final : public Command {
   }
 
  private:
+  /// Sets what the search answers from --only, --require and --property (everything when none is given);
+  /// USAGE when a name is no property of the net.
+  int choose_questions(std::vector<net::Property>& properties, analysis::AnalysisOptions& options) {
+    if (only_.empty() && require_.empty() && property_names_.empty()) {
+      options.properties = std::move(properties);
+      return OK;
+    }
+    std::vector<std::string> property_ids;
+    for (const auto& p : properties) property_ids.push_back(p.name);
+    std::vector<std::string> known = BUILT_IN_REQUIREMENTS;
+    known.insert(known.end(), property_ids.begin(), property_ids.end());
+    std::uint32_t questions = 0;
+    std::vector<std::string> wanted;
+    for (const auto& name : only_) questions |= analysis::parse_question(name);
+    const bool all_properties = (questions & analysis::question::PROPERTIES) != 0;
+    auto want_property = [&](const std::string& name, const std::vector<std::string>& candidates,
+                             const char* option) {
+      if (std::find(property_ids.begin(), property_ids.end(), name) == property_ids.end()) {
+        std::cerr << "cellnet analyze: " << option << " '" << name << "' is "
+                  << (property_ids.empty() ? std::string("no property: ") + net_ + " states none"
+                                           : "no property of " + net_)
+                  << base::did_you_mean(name, candidates) << "\n";
+        return false;
+      }
+      wanted.push_back(name);
+      questions |= analysis::question::PROPERTIES;
+      return true;
+    };
+    for (const auto& name : require_) {
+      if (std::find(BUILT_IN_REQUIREMENTS.begin(), BUILT_IN_REQUIREMENTS.end(), name) != BUILT_IN_REQUIREMENTS.end()) {
+        if (name == "equivalent" && composed_.empty()) {
+          std::cerr << "cellnet analyze: --require equivalent needs --composed\n";
+          return USAGE;
+        }
+        questions |= required_question(name);
+      } else if (!want_property(name, known, "--require")) {
+        return USAGE;
+      }
+    }
+    for (const auto& name : property_names_) {
+      if (!want_property(name, property_ids, "--property")) return USAGE;
+    }
+    for (auto& p : properties) {
+      if (all_properties || std::find(wanted.begin(), wanted.end(), p.name) != wanted.end()) {
+        options.properties.push_back(std::move(p));
+      }
+    }
+    options.questions = questions;
+    return OK;
+  }
+
   std::string net_;
   std::string composed_;
   bool json_ = false;
   std::string semantics_;
-  std::uint64_t max_states_ = 20'000'000;
+  std::vector<std::string> only_;
+  std::vector<std::string> property_names_;
+  std::uint64_t max_states_ = 0;
+  std::string max_memory_text_;
+  double time_limit_ = 0;
   unsigned threads_ = 1;
   std::vector<std::string> require_;
   std::string gates_file_;

@@ -3,7 +3,9 @@
 #include "cellnet/analysis/analysis.hpp"
 
 #include <algorithm>
+#include <map>
 #include <optional>
+#include <span>
 
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
@@ -43,206 +45,367 @@ std::vector<std::string> names(const std::vector<std::string>& ids, const std::v
 
 }  // namespace
 
+std::uint32_t parse_question(const std::string& name) {
+  static const std::map<std::string, std::uint32_t> bits = {
+      {"deadlock", question::DEADLOCK},       {"safe", question::SAFE},
+      {"live", question::LIVE},               {"quasi-live", question::QUASI_LIVE},
+      {"reversible", question::REVERSIBLE},   {"stable-marking", question::STABLE},
+      {"contact", question::CONTACT},         {"conflicts", question::CONFLICTS},
+      {"properties", question::PROPERTIES},   {"invariants", question::STRUCTURE}};
+  const auto it = bits.find(name);
+  return it == bits.end() ? 0 : it->second;
+}
+
+const std::vector<std::string>& question_names() {
+  static const std::vector<std::string> names = {"deadlock", "safe",     "live",      "quasi-live", "reversible",
+                                                 "stable-marking", "contact", "conflicts", "properties", "invariants"};
+  return names;
+}
+
+namespace {
+
+/// Questions whose answer needs a state search.
+constexpr std::uint32_t SEARCHED = question::ALL & ~question::STRUCTURE;
+/// Questions that show a witness (the breadth-first tree is kept for them).
+constexpr std::uint32_t WITNESSED = question::DEADLOCK | question::CONTACT | question::CONFLICTS | question::PROPERTIES;
+
+/// What the search has found so far, one expanded state at a time (so it can stop as soon as every question
+/// asked is decided). Rebuilt when the explorer starts over with token counts.
+class Findings {
+ public:
+  Findings(const net::CompiledNet& net, const AnalysisOptions& options, AnalysisReport& r)
+      : net_(net), options_(options), r_(r), np_(net.place_count()), nt_(net.transition_count()) {
+    r_.deadlock_count = 0;
+    r_.deadlocks.clear();
+    r_.contact_count = 0;
+    r_.contact.clear();
+    r_.conflicts.clear();
+    r_.properties.clear();
+    r_.max_tokens_per_marking = 0;
+    max_tokens_.assign(np_, 0);
+    min_tokens_.assign(np_, UINT32_MAX);
+    fired_.assign(nt_, false);
+    enabled_at_.assign(nt_, UINT32_MAX);
+    conflict_of_.assign(np_, -1);
+    stamp_.assign(np_, UINT64_MAX);
+    first_enabled_.assign(np_, 0);
+    if (asked(question::CONFLICTS)) {
+      for (std::size_t p = 0; p < np_; ++p) {
+        if (net.place_consumers[p].size() < 2) continue;
+        conflict_of_[p] = static_cast<std::int64_t>(r_.conflicts.size());
+        Conflict c;
+        c.place = net.place_ids[p];
+        for (auto t : net.place_consumers[p]) c.transitions.push_back(net.transition_ids[t]);
+        r_.conflicts.push_back(std::move(c));
+      }
+    }
+    unresolved_ = r_.conflicts.size();
+    if (asked(question::PROPERTIES)) {
+      for (const auto& p : options.properties) {
+        r_.properties.push_back(PropertyResult{p.name, p.kind, std::nullopt, std::nullopt});
+        uses_enabling_ = uses_enabling_ || net::uses_enabling(p.condition);
+      }
+    }
+    undecided_properties_ = r_.properties.size();
+  }
+
+  /// Takes in one expanded state; false when every question asked is decided.
+  bool visit(const StateSpace& space, StateId s, std::span<const net::TransitionId> enabled) {
+    space_ = &space;
+    ++seen_;
+    bool loaded = false;
+    auto marking = [&]() -> const std::vector<std::uint32_t>& {
+      if (!loaded) space.marking(s, m_);
+      loaded = true;
+      return m_;
+    };
+    for (const net::TransitionId t : enabled) {
+      if (!fired_[t]) {
+        fired_[t] = true;
+        ++fired_count_;
+      }
+    }
+    if (asked(question::SAFE | question::STABLE)) {
+      const auto& m = marking();
+      std::uint64_t sum = 0;
+      for (std::size_t p = 0; p < np_; ++p) {
+        max_tokens_[p] = std::max(max_tokens_[p], m[p]);
+        min_tokens_[p] = std::min(min_tokens_[p], m[p]);
+        sum += m[p];
+        unsafe_ = unsafe_ || m[p] > 1;
+      }
+      r_.max_tokens_per_marking = static_cast<std::uint32_t>(std::max<std::uint64_t>(r_.max_tokens_per_marking, sum));
+    }
+    if (enabled.empty() && asked(question::DEADLOCK | question::LIVE)) dead(s, marking());
+    if (ce() && asked(question::CONTACT)) contact(s, marking());
+    if (unresolved_ > 0) conflicts(s, enabled, marking);
+    if (undecided_properties_ > 0) properties(s, enabled, marking());
+    return !(targeted() && decided());
+  }
+
+  /// Fills the report from what was found; `whole`: every reachable state was expanded.
+  void finish(bool whole) {
+    for (auto& c : r_.conflicts) {
+      if (!c.behavioural && whole) c.behavioural = false;
+    }
+    if (asked(question::SAFE)) {
+      for (std::size_t p = 0; p < np_; ++p) r_.max_tokens_per_place[net_.place_ids[p]] = max_tokens_[p];
+      if (unsafe_ || r_.unbounded) {
+        r_.safe = false;
+      } else if (whole) {
+        r_.safe = true;
+      }
+    }
+    if (asked(question::DEADLOCK)) {
+      if (r_.deadlock_count > 0) {
+        r_.deadlock = true;
+      } else if (whole) {
+        r_.deadlock = false;
+      }
+    }
+    if (asked(question::STABLE)) {
+      const bool stable = stable_places() > 0;
+      if (whole || !stable) r_.stable_marking = stable;
+    }
+    const bool all_fired = fired_count_ == nt_;
+    if (asked(question::QUASI_LIVE) && (whole || all_fired)) {
+      r_.quasi_live = all_fired;
+      std::vector<std::string> dead;
+      for (net::TransitionId t = 0; t < nt_; ++t) {
+        if (!fired_[t]) dead.push_back(net_.transition_ids[t]);
+      }
+      r_.dead_transitions = std::move(dead);
+    }
+    if (asked(question::CONTACT) && ce()) {
+      if (r_.contact_count > 0) {
+        r_.contact_free = false;
+      } else if (whole) {
+        r_.contact_free = true;
+      }
+    } else if (asked(question::CONTACT)) {
+      r_.contact_free = true;  // pt has no capacities to be full
+    }
+    for (auto& p : r_.properties) {
+      if (!p.holds && whole) p.holds = p.kind != net::PropertyKind::REACHABLE;
+    }
+  }
+
+  [[nodiscard]] bool all_fired() const { return fired_count_ == nt_; }
+
+ private:
+  [[nodiscard]] bool asked(std::uint32_t bits) const { return (options_.questions & bits) != 0; }
+  [[nodiscard]] bool targeted() const { return options_.questions != question::ALL; }
+  [[nodiscard]] bool ce() const { return net_.semantics == net::Semantics::CE; }
+
+  [[nodiscard]] std::size_t stable_places() const {
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < np_; ++p) n += seen_ > 0 && min_tokens_[p] == max_tokens_[p] ? 1 : 0;
+    return n;
+  }
+
+  /// Whether every question asked has its answer (only a whole search decides the rest).
+  [[nodiscard]] bool decided() const {
+    if (asked(question::REVERSIBLE)) return false;  // needs the whole graph
+    if (asked(question::LIVE) && !(r_.deadlock_count > 0 && nt_ > 0)) return false;  // a dead marking says "no"
+    if (asked(question::DEADLOCK) && r_.deadlock_count == 0) return false;
+    if (asked(question::SAFE) && !unsafe_) return false;
+    if (asked(question::QUASI_LIVE) && fired_count_ < nt_) return false;
+    if (asked(question::STABLE) && stable_places() > 0) return false;
+    if (asked(question::CONTACT) && ce() && r_.contact_count == 0) return false;
+    if (unresolved_ > 0 || undecided_properties_ > 0) return false;
+    return true;
+  }
+
+  WitnessedMarking witnessed(StateId s, const std::vector<std::uint32_t>& m) const {
+    WitnessedMarking w;
+    for (std::size_t p = 0; p < np_; ++p) {
+      if (m[p] != 0) w.marking[net_.place_ids[p]] = m[p];
+    }
+    w.witness = names(net_.transition_ids, space_->witness(s));
+    return w;
+  }
+
+  void dead(StateId s, const std::vector<std::uint32_t>& m) {
+    ++r_.deadlock_count;
+    if (r_.deadlocks.size() >= MAX_LISTED) return;
+    Deadlock d;
+    static_cast<WitnessedMarking&>(d) = witnessed(s, m);
+    auto wait_on = [&](std::string what) {
+      if (std::find(d.waits_on.begin(), d.waits_on.end(), what) == d.waits_on.end()) d.waits_on.push_back(what);
+    };
+    for (net::TransitionId t = 0; t < nt_; ++t) {
+      const auto full = full_outputs(net_, t, m);
+      if (!full) continue;
+      for (const auto* gates : {&net_.permissive[t], &net_.inhibitive[t]}) {
+        for (const auto& g : *gates) {
+          if (g.kind == net::GateKind::PLACE) continue;
+          const std::string& name = net_.signals[g.index].name;
+          const bool inhibitive = gates == &net_.inhibitive[t];
+          auto it = options_.fixed_gates.find(name);
+          if (it != options_.fixed_gates.end() && it->second == inhibitive) wait_on((inhibitive ? "!" : "") + name);
+        }
+      }
+      if (ce()) {
+        for (auto p : *full) wait_on("full:" + net_.place_ids[p]);
+      }
+    }
+    r_.deadlocks.push_back(std::move(d));
+  }
+
+  void contact(StateId s, const std::vector<std::uint32_t>& m) {
+    for (net::TransitionId t = 0; t < nt_; ++t) {
+      if (space_->gate_blocked(t)) continue;
+      const auto full = full_outputs(net_, t, m);
+      if (!full || full->empty()) continue;
+      ++r_.contact_count;
+      if (r_.contact.size() < MAX_LISTED) {
+        Contact c;
+        static_cast<WitnessedMarking&>(c) = witnessed(s, m);
+        c.transition = net_.transition_ids[t];
+        for (auto p : *full) c.full_places.push_back(net_.place_ids[p]);
+        r_.contact.push_back(std::move(c));
+      }
+    }
+  }
+
+  template <typename Marking>
+  void conflicts(StateId s, std::span<const net::TransitionId> enabled, Marking& marking) {
+    for (const net::TransitionId t : enabled) {
+      for (const auto& a : net_.inputs[t]) {
+        const std::int64_t ci = conflict_of_[a.place];
+        if (ci < 0) continue;
+        Conflict& c = r_.conflicts[static_cast<std::size_t>(ci)];
+        if (c.behavioural) continue;
+        if (stamp_[a.place] != s) {
+          stamp_[a.place] = s;
+          first_enabled_[a.place] = t;
+        } else if (first_enabled_[a.place] != t) {
+          c.behavioural = true;
+          c.enabled_together = {net_.transition_ids[first_enabled_[a.place]], net_.transition_ids[t]};
+          c.witness = witnessed(s, marking());
+          --unresolved_;
+        }
+      }
+    }
+  }
+
+  void properties(StateId s, std::span<const net::TransitionId> enabled, const std::vector<std::uint32_t>& m) {
+    if (uses_enabling_) {
+      for (const net::TransitionId t : enabled) enabled_at_[t] = s;
+    }
+    const auto is_enabled = [&](net::TransitionId t) { return enabled_at_[t] == s; };
+    for (std::size_t i = 0; i < r_.properties.size(); ++i) {
+      PropertyResult& p = r_.properties[i];
+      if (p.holds) continue;
+      const bool value = net::evaluate(options_.properties[i].condition, m.data(), is_enabled);
+      // never: a marking where it holds breaks it; always: one where it does not; reachable: one where it does.
+      const bool found = p.kind == net::PropertyKind::ALWAYS ? !value : value;
+      if (!found) continue;
+      p.holds = p.kind == net::PropertyKind::REACHABLE;
+      p.witness = witnessed(s, m);
+      --undecided_properties_;
+    }
+  }
+
+  const net::CompiledNet& net_;
+  const AnalysisOptions& options_;
+  AnalysisReport& r_;
+  const std::size_t np_;
+  const std::size_t nt_;
+  const StateSpace* space_ = nullptr;
+  std::vector<std::uint32_t> m_;
+  std::uint64_t seen_ = 0;
+  std::vector<std::uint32_t> max_tokens_;
+  std::vector<std::uint32_t> min_tokens_;
+  bool unsafe_ = false;
+  std::vector<bool> fired_;
+  std::size_t fired_count_ = 0;
+  std::vector<std::uint32_t> enabled_at_;
+  bool uses_enabling_ = false;
+  std::size_t undecided_properties_ = 0;
+  std::vector<std::int64_t> conflict_of_;
+  std::size_t unresolved_ = 0;
+  std::vector<std::uint64_t> stamp_;
+  std::vector<net::TransitionId> first_enabled_;
+};
+
+}  // namespace
+
 AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& options) {
   AnalysisReport r;
   r.net = net.name;
   r.semantics = net.semantics;
+  r.questions = options.questions;
   const std::size_t np = net.place_count();
   const std::size_t nt = net.transition_count();
+  const std::uint32_t asked = options.questions;
 
-  ExploreOptions eo;
-  eo.max_states = options.max_states;
-  eo.threads = options.threads;
-  eo.keep_graph = true;
-  eo.keep_parents = true;
-  eo.fixed_gates = options.fixed_gates;
-  eo.progress = options.progress;
-  StateSpace space = StateSpace::explore(net, eo);
-  r.states = space.state_count();
-  r.edges = space.edge_count();
-  r.partial = space.partial();
-  r.store_bytes = space.store_bytes();
-  if (const auto& u = space.unbounded()) {
-    Unboundedness ub;
-    for (auto p : u->places) ub.places.push_back(net.place_ids[p]);
-    ub.prefix = names(net.transition_ids, u->prefix);
-    ub.pump = names(net.transition_ids, u->pump);
-    r.unbounded = std::move(ub);
-  }
-  const bool whole = !r.partial;
-  const auto n = static_cast<StateId>(r.states);
-  const auto expanded = static_cast<StateId>(space.expanded_count());
-
-  auto witnessed = [&](StateId s, const std::vector<std::uint32_t>& m) {
-    WitnessedMarking w;
-    for (std::size_t p = 0; p < np; ++p) {
-      if (m[p] != 0) w.marking[net.place_ids[p]] = m[p];
+  std::optional<Findings> findings;
+  findings.emplace(net, options, r);
+  if ((asked & SEARCHED) != 0) {
+    ExploreOptions eo;
+    eo.max_states = options.max_states;
+    eo.max_memory = options.max_memory;
+    eo.deadline = options.deadline;
+    eo.interrupt = options.interrupt;
+    eo.threads = options.threads;
+    // Only liveness and reversibility need the arcs (for the strongly connected components).
+    eo.keep_graph = (asked & (question::LIVE | question::REVERSIBLE)) != 0;
+    eo.keep_parents = (asked & WITNESSED) != 0;
+    eo.fixed_gates = options.fixed_gates;
+    eo.progress = options.progress;
+    eo.on_expanded = [&](const StateSpace& space, StateId s, std::span<const net::TransitionId> enabled) {
+      return findings->visit(space, s, enabled);
+    };
+    eo.on_restart = [&] { findings.emplace(net, options, r); };
+    StateSpace space = StateSpace::explore(net, eo);
+    r.states = space.state_count();
+    r.edges = space.edge_count();
+    r.partial = space.partial();
+    r.partial_reason = space.unbounded() ? StopReason::UNBOUNDED : space.stop_reason();
+    r.store_bytes = space.store_bytes();
+    if (const auto& u = space.unbounded()) {
+      Unboundedness ub;
+      for (auto p : u->places) ub.places.push_back(net.place_ids[p]);
+      ub.prefix = names(net.transition_ids, u->prefix);
+      ub.pump = names(net.transition_ids, u->pump);
+      r.unbounded = std::move(ub);
     }
-    w.witness = names(net.transition_ids, space.witness(s));
-    return w;
-  };
-
-  // Token bounds and stable places.
-  std::vector<std::uint32_t> max_tokens(np, 0);
-  std::vector<std::uint32_t> min_tokens(np, UINT32_MAX);
-  std::vector<std::uint32_t> m;
-  const bool ce = net.semantics == net::Semantics::CE;
-  // Structural conflicts: places with several consuming transitions.
-  std::vector<std::int64_t> conflict_of(np, -1);
-  for (std::size_t p = 0; p < np; ++p) {
-    if (net.place_consumers[p].size() < 2) continue;
-    conflict_of[p] = static_cast<std::int64_t>(r.conflicts.size());
-    Conflict c;
-    c.place = net.place_ids[p];
-    for (auto t : net.place_consumers[p]) c.transitions.push_back(net.transition_ids[t]);
-    r.conflicts.push_back(std::move(c));
-  }
-  std::size_t unresolved = r.conflicts.size();
-  std::vector<std::uint64_t> stamp(np, UINT64_MAX);
-  std::vector<net::TransitionId> first_enabled(np, 0);
-  std::vector<bool> fired(nt, false);
-
-  for (StateId s = 0; s < n; ++s) {
-    space.marking(s, m);
-    std::uint64_t sum = 0;
-    for (std::size_t p = 0; p < np; ++p) {
-      max_tokens[p] = std::max(max_tokens[p], m[p]);
-      min_tokens[p] = std::min(min_tokens[p], m[p]);
-      sum += m[p];
-    }
-    r.max_tokens_per_marking = static_cast<std::uint32_t>(std::max<std::uint64_t>(r.max_tokens_per_marking, sum));
-    if (s >= expanded) continue;
-    const std::uint64_t e0 = space.edge_begin(s);
-    const std::uint64_t e1 = space.edge_begin(s + 1);
-    for (std::uint64_t e = e0; e < e1; ++e) fired[space.edge_transition(e)] = true;
-    if (e0 == e1 && (whole || s + 1 < expanded)) {
-      ++r.deadlock_count;
-      if (r.deadlocks.size() < MAX_LISTED) {
-        Deadlock d;
-        static_cast<WitnessedMarking&>(d) = witnessed(s, m);
-        for (net::TransitionId t = 0; t < nt; ++t) {
-          const auto full = full_outputs(net, t, m);
-          if (!full) continue;
-          for (const auto* gates : {&net.permissive[t], &net.inhibitive[t]}) {
-            for (const auto& g : *gates) {
-              if (g.kind == net::GateKind::PLACE) continue;
-              const std::string& name = net.signals[g.index].name;
-              const bool inhibitive = gates == &net.inhibitive[t];
-              auto it = options.fixed_gates.find(name);
-              if (it != options.fixed_gates.end() && it->second == inhibitive) {
-                std::string what = (inhibitive ? "!" : "") + name;
-                if (std::find(d.waits_on.begin(), d.waits_on.end(), what) == d.waits_on.end()) {
-                  d.waits_on.push_back(what);
-                }
-              }
+    const bool whole = !r.partial;
+    findings->finish(whole);
+    const auto n = static_cast<StateId>(r.states);
+    if (whole && eo.keep_graph) {
+      auto comps = detail::strongly_connected(
+          n, [&](StateId v) { return space.edge_begin(v + 1) - space.edge_begin(v); },
+          [&](StateId v, std::uint64_t i) { return space.edge_target(space.edge_begin(v) + i); });
+      if ((asked & question::REVERSIBLE) != 0) r.reversible = comps.count() == 1;
+      bool live = findings->all_fired();
+      std::vector<std::uint32_t> seen(nt, UINT32_MAX);
+      for (std::size_t c = 0; c < comps.count() && live; ++c) {
+        bool terminal = true;
+        std::size_t distinct = 0;
+        for (auto i = comps.begin[c]; i < comps.begin[c + 1] && terminal; ++i) {
+          const StateId v = comps.members[i];
+          for (auto e = space.edge_begin(v); e < space.edge_begin(v + 1); ++e) {
+            if (comps.component[space.edge_target(e)] != c) {
+              terminal = false;
+              break;
             }
-          }
-          if (ce) {
-            for (auto p : *full) {
-              std::string what = "full:" + net.place_ids[p];
-              if (std::find(d.waits_on.begin(), d.waits_on.end(), what) == d.waits_on.end()) {
-                d.waits_on.push_back(what);
-              }
+            const net::TransitionId t = space.edge_transition(e);
+            if (seen[t] != c) {
+              seen[t] = static_cast<std::uint32_t>(c);
+              ++distinct;
             }
           }
         }
-        r.deadlocks.push_back(std::move(d));
+        if (terminal && distinct < nt) live = false;
       }
-    }
-    if (ce) {
-      for (net::TransitionId t = 0; t < nt; ++t) {
-        if (space.gate_blocked(t)) continue;
-        const auto full = full_outputs(net, t, m);
-        if (!full || full->empty()) continue;
-        ++r.contact_count;
-        if (r.contact.size() < MAX_LISTED) {
-          Contact c;
-          static_cast<WitnessedMarking&>(c) = witnessed(s, m);
-          c.transition = net.transition_ids[t];
-          for (auto p : *full) c.full_places.push_back(net.place_ids[p]);
-          r.contact.push_back(std::move(c));
-        }
-      }
-    }
-    if (unresolved > 0) {
-      for (std::uint64_t e = e0; e < e1; ++e) {
-        const net::TransitionId t = space.edge_transition(e);
-        for (const auto& a : net.inputs[t]) {
-          const std::int64_t ci = conflict_of[a.place];
-          if (ci < 0) continue;
-          Conflict& c = r.conflicts[static_cast<std::size_t>(ci)];
-          if (c.behavioural) continue;
-          if (stamp[a.place] != s) {
-            stamp[a.place] = s;
-            first_enabled[a.place] = t;
-          } else if (first_enabled[a.place] != t) {
-            c.behavioural = true;
-            c.enabled_together = {net.transition_ids[first_enabled[a.place]], net.transition_ids[t]};
-            c.witness = witnessed(s, m);
-            --unresolved;
-          }
-        }
-      }
+      if ((asked & question::LIVE) != 0) r.live = live;
+    } else if ((asked & question::LIVE) != 0 && r.deadlock_count > 0 && nt > 0) {
+      r.live = false;  // a dead marking is a terminal component without any transition
     }
   }
-  for (auto& c : r.conflicts) {
-    if (!c.behavioural && whole) c.behavioural = false;
-  }
-  for (std::size_t p = 0; p < np; ++p) r.max_tokens_per_place[net.place_ids[p]] = max_tokens[p];
-  const bool unsafe = std::any_of(max_tokens.begin(), max_tokens.end(), [](std::uint32_t v) { return v > 1; });
-  if (unsafe || r.unbounded) {
-    r.safe = false;
-  } else if (whole) {
-    r.safe = true;
-  }
-  if (r.deadlock_count > 0) {
-    r.deadlock = true;
-  } else if (whole) {
-    r.deadlock = false;
-  }
-  bool stable = false;
-  for (std::size_t p = 0; p < np; ++p) stable = stable || (n > 0 && min_tokens[p] == max_tokens[p]);
-  if (whole || !stable) r.stable_marking = stable;
-  const bool all_fired = std::all_of(fired.begin(), fired.end(), [](bool f) { return f; });
-  if (whole || all_fired) {
-    r.quasi_live = all_fired;
-    std::vector<std::string> dead;
-    for (net::TransitionId t = 0; t < nt; ++t) {
-      if (!fired[t]) dead.push_back(net.transition_ids[t]);
-    }
-    r.dead_transitions = std::move(dead);
-  }
-
-  if (whole) {
-    auto comps = detail::strongly_connected(
-        n, [&](StateId v) { return space.edge_begin(v + 1) - space.edge_begin(v); },
-        [&](StateId v, std::uint64_t i) { return space.edge_target(space.edge_begin(v) + i); });
-    r.reversible = comps.count() == 1;
-    bool live = all_fired;
-    std::vector<std::uint32_t> seen(nt, UINT32_MAX);
-    for (std::size_t c = 0; c < comps.count() && live; ++c) {
-      bool terminal = true;
-      std::size_t distinct = 0;
-      for (auto i = comps.begin[c]; i < comps.begin[c + 1] && terminal; ++i) {
-        const StateId v = comps.members[i];
-        for (auto e = space.edge_begin(v); e < space.edge_begin(v + 1); ++e) {
-          if (comps.component[space.edge_target(e)] != c) {
-            terminal = false;
-            break;
-          }
-          const net::TransitionId t = space.edge_transition(e);
-          if (seen[t] != c) {
-            seen[t] = static_cast<std::uint32_t>(c);
-            ++distinct;
-          }
-        }
-      }
-      if (terminal && distinct < nt) live = false;
-    }
-    r.live = live;
-  } else if (r.deadlock_count > 0 && nt > 0) {
-    r.live = false;  // a dead marking is a terminal component without any transition
-  }
+  if ((asked & question::STRUCTURE) == 0) return r;
 
   r.token_free_loops = token_free_loops(net);
   if (options.invariants) {

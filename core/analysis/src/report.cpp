@@ -41,6 +41,52 @@ const char* verdict(const std::optional<bool>& v) {
   return *v ? "yes" : "no";
 }
 
+bool asked(const AnalysisReport& r, std::uint32_t bits) { return (r.questions & bits) != 0; }
+
+/// The asked questions' names, as `--only` spells them.
+Json asked_json(const AnalysisReport& r) {
+  Json list = Json::array();
+  for (const auto& name : question_names()) {
+    if (asked(r, parse_question(name))) list.push_back(name);
+  }
+  return list;
+}
+
+std::string sequence_text(const std::vector<std::string>& witness) {
+  std::string out = "[";
+  for (const auto& t : witness) out += " " + t;
+  return out + " ]";
+}
+
+std::string marking_text(const std::map<std::string, std::uint32_t>& marking) {
+  std::string out = "{";
+  for (const auto& [p, k] : marking) out += " " + p + (k > 1 ? "=" + std::to_string(k) : "");
+  return out + " }";
+}
+
+/// Why a search stopped early, for a person.
+std::string reason_text(StopReason reason) {
+  switch (reason) {
+    case StopReason::MAX_STATES:
+      return "--max-states reached";
+    case StopReason::MAX_MEMORY:
+      return "--max-memory reached";
+    case StopReason::TIME_LIMIT:
+      return "--time-limit reached";
+    case StopReason::INTERRUPTED:
+      return "interrupted";
+    case StopReason::ANSWERED:
+      return "every question asked was answered";
+    case StopReason::STATE_NUMBERS:
+      return "the store holds at most 2^32 - 3 states";
+    case StopReason::UNBOUNDED:
+      return "the net is unbounded";
+    case StopReason::NONE:
+      break;
+  }
+  return "the search stopped before the whole graph";
+}
+
 }  // namespace
 
 std::string to_json(const AnalysisReport& r) {
@@ -54,6 +100,8 @@ std::string to_json(const AnalysisReport& r) {
   j["max_tokens_per_marking"] = r.max_tokens_per_marking;
   j["safe"] = optional_json(r.safe);
   j["partial"] = r.partial;
+  j["partial_reason"] = r.partial ? Json(to_string(r.partial_reason)) : Json(nullptr);
+  j["asked"] = asked_json(r);
   if (r.unbounded) {
     j["unbounded"] = {{"places", r.unbounded->places}, {"prefix", r.unbounded->prefix}, {"pump", r.unbounded->pump}};
   } else {
@@ -80,6 +128,7 @@ std::string to_json(const AnalysisReport& r) {
     j["contact"].push_back(std::move(cj));
   }
   j["contact_count"] = r.contact_count;
+  j["contact_free"] = optional_json(r.contact_free);
   j["conflicts"] = Json::array();
   for (const auto& c : r.conflicts) {
     Json cj;
@@ -94,6 +143,21 @@ std::string to_json(const AnalysisReport& r) {
       cj["witness"] = nullptr;
     }
     j["conflicts"].push_back(std::move(cj));
+  }
+  j["properties"] = Json::array();
+  for (const auto& p : r.properties) {
+    Json pj;
+    pj["name"] = p.name;
+    pj["kind"] = net::to_string(p.kind);
+    pj["holds"] = optional_json(p.holds);
+    pj["witness"] = p.witness ? Json(p.witness->witness) : Json(nullptr);
+    pj["marking"] = Json::object();
+    if (p.witness) {
+      for (const auto& [place, k] : p.witness->marking) pj["marking"][place] = k;
+    } else {
+      pj["marking"] = nullptr;
+    }
+    j["properties"].push_back(std::move(pj));
   }
   j["token_free_loops"] = r.token_free_loops;
   j["p_invariants"] = invariants_json(r.p_invariants, true);
@@ -114,55 +178,74 @@ std::string to_json(const AnalysisReport& r) {
 
 std::string to_text(const AnalysisReport& r) {
   std::ostringstream out;
-  out << r.net << " (" << to_string(r.semantics) << "): " << r.states << " states, " << r.edges << " edges";
-  if (r.partial) out << " (partial: the search stopped before the whole graph)";
-  out << "\n";
+  out << r.net << " (" << to_string(r.semantics) << "): ";
+  if ((r.questions & ~question::STRUCTURE) == 0) {
+    out << "structure only, no state search\n";
+  } else {
+    out << r.states << " states, " << r.edges << " edges";
+    if (r.partial) out << " (partial: " << reason_text(r.partial_reason) << ")";
+    out << "\n";
+  }
   if (r.unbounded) {
     out << "  unbounded: places";
     for (const auto& p : r.unbounded->places) out << ' ' << p;
-    out << " grow; after [";
-    for (const auto& t : r.unbounded->prefix) out << ' ' << t;
-    out << " ] repeat [";
-    for (const auto& t : r.unbounded->pump) out << ' ' << t;
-    out << " ]\n";
+    out << " grow; after " << sequence_text(r.unbounded->prefix) << " repeat " << sequence_text(r.unbounded->pump)
+        << "\n";
   }
-  out << "  safe: " << verdict(r.safe) << " (at most " << r.max_tokens_per_marking << " tokens in a marking)\n";
-  out << "  deadlock: " << verdict(r.deadlock) << " (" << r.deadlock_count << " dead markings)\n";
-  for (const auto& d : r.deadlocks) {
-    out << "    dead marking {";
-    for (const auto& [p, k] : d.marking) out << ' ' << p << (k > 1 ? "=" + std::to_string(k) : "");
-    out << " } after [";
-    for (const auto& t : d.witness) out << ' ' << t;
-    out << " ]";
-    if (!d.waits_on.empty()) {
-      out << " waits on";
-      for (const auto& g : d.waits_on) out << ' ' << g;
+  if (asked(r, question::SAFE)) {
+    out << "  safe: " << verdict(r.safe) << " (at most " << r.max_tokens_per_marking << " tokens in a marking)\n";
+  }
+  if (asked(r, question::DEADLOCK)) {
+    out << "  deadlock: " << verdict(r.deadlock) << " (" << r.deadlock_count << " dead markings"
+        << (r.partial && r.deadlock_count > 0 ? " found" : "") << ")\n";
+    for (const auto& d : r.deadlocks) {
+      out << "    dead marking " << marking_text(d.marking) << " after " << sequence_text(d.witness);
+      if (!d.waits_on.empty()) {
+        out << " waits on";
+        for (const auto& g : d.waits_on) out << ' ' << g;
+      }
+      out << "\n";
+    }
+  }
+  if (asked(r, question::LIVE)) out << "  live: " << verdict(r.live) << "\n";
+  if (asked(r, question::QUASI_LIVE)) {
+    out << "  quasi-live: " << verdict(r.quasi_live);
+    if (r.dead_transitions && !r.dead_transitions->empty()) {
+      out << " (dead:";
+      for (const auto& t : *r.dead_transitions) out << ' ' << t;
+      out << ")";
     }
     out << "\n";
   }
-  out << "  live: " << verdict(r.live) << "\n";
-  out << "  quasi-live: " << verdict(r.quasi_live);
-  if (r.dead_transitions && !r.dead_transitions->empty()) {
-    out << " (dead:";
-    for (const auto& t : *r.dead_transitions) out << ' ' << t;
-    out << ")";
-  }
-  out << "\n";
-  out << "  reversible: " << verdict(r.reversible) << "\n";
-  out << "  stable marking: " << verdict(r.stable_marking) << "\n";
-  if (r.semantics == net::Semantics::CE) {
+  if (asked(r, question::REVERSIBLE)) out << "  reversible: " << verdict(r.reversible) << "\n";
+  if (asked(r, question::STABLE)) out << "  stable marking: " << verdict(r.stable_marking) << "\n";
+  if (asked(r, question::CONTACT) && r.semantics == net::Semantics::CE) {
     out << "  contact: " << r.contact_count << " situations\n";
     for (const auto& c : r.contact) {
       out << "    " << c.transition << " blocked by full";
       for (const auto& p : c.full_places) out << ' ' << p;
-      out << " after [";
-      for (const auto& t : c.witness) out << ' ' << t;
-      out << " ]\n";
+      out << " after " << sequence_text(c.witness) << "\n";
     }
   }
-  std::size_t behavioural = 0;
-  for (const auto& c : r.conflicts) behavioural += c.behavioural.value_or(false) ? 1 : 0;
-  out << "  conflicts: " << r.conflicts.size() << " structural, " << behavioural << " behavioural\n";
+  if (asked(r, question::CONFLICTS)) {
+    std::size_t behavioural = 0;
+    for (const auto& c : r.conflicts) behavioural += c.behavioural.value_or(false) ? 1 : 0;
+    out << "  conflicts: " << r.conflicts.size() << " structural, " << behavioural << " behavioural\n";
+  }
+  for (const auto& p : r.properties) {
+    out << "  property " << p.name << " (" << net::to_string(p.kind) << "): ";
+    if (!p.holds) {
+      out << "unknown (partial search)\n";
+      continue;
+    }
+    out << (*p.holds ? "holds" : "does not hold");
+    if (p.witness) {
+      out << (p.kind == net::PropertyKind::REACHABLE ? "; reached at " : "; broken at ") << marking_text(p.witness->marking)
+          << " after " << sequence_text(p.witness->witness);
+    }
+    out << "\n";
+  }
+  if (!asked(r, question::STRUCTURE)) return out.str();
   out << "  token-free loops: " << r.token_free_loops.size() << "\n";
   for (const auto& loop : r.token_free_loops) {
     out << "   ";

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "cellnet/net/condition.hpp"
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
 #include "cellnet/net/io/yaml_reader.hpp"
@@ -184,6 +185,10 @@ LoadResult expand_read_net(LoadResult result, const std::string& path) {
   if (!result.diagnostics.ok()) return result;
   // The expanded whole must hold together too (a subnet may clash with a parent id).
   result.diagnostics.append(validate(*result.net));
+  // Properties name places and transitions as expanded (`to_station/subgoal`), so they are bound only now.
+  if (result.diagnostics.ok() && !result.net->properties.empty()) {
+    bind_properties(*result.net, *compile(*result.net), result.diagnostics);
+  }
   return result;
 }
 

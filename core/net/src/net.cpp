@@ -26,6 +26,15 @@ const char* to_string(Policy policy) {
   return "first";
 }
 
+const char* to_string(PropertyKind kind) {
+  switch (kind) {
+    case PropertyKind::NEVER: return "never";
+    case PropertyKind::ALWAYS: return "always";
+    case PropertyKind::REACHABLE: return "reachable";
+  }
+  return "never";
+}
+
 std::optional<Semantics> parse_semantics(const std::string& text) {
   if (text == "ce") return Semantics::CE;
   if (text == "pt") return Semantics::PT;

@@ -9,6 +9,8 @@
 // packed markings on huge pages, whose lookups are prefetched one state ahead (store.hpp).
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <new>
 #include <barrier>
 #include <functional>
 #include <span>
@@ -103,7 +105,13 @@ class Explorer {
     mode_.observe_new(initial.data());
     const std::uint64_t limit = std::min<std::uint64_t>(options_.max_states == 0 ? UINT64_MAX : options_.max_states,
                                                         StateSpace::Store::MAX_STATES);
-    const Outcome outcome = options_.threads > 1 ? run_parallel(limit, parents) : run_serial(limit, parents);
+    Outcome outcome = Outcome::EXPLORED;
+    try {
+      outcome = options_.threads > 1 ? run_parallel(limit, parents) : run_serial(limit, parents);
+    } catch (const std::bad_alloc&) {
+      // The system refused memory before --max-memory was reached: what is stored so far is still the answer.
+      out_.stop_ = StopReason::MAX_MEMORY;
+    }
     if (options_.keep_graph) {
       // Close the CSR; a state cut off by the limit keeps the arcs found so far.
       out_.edge_begin_.push_back(out_.edges_);
@@ -173,6 +181,7 @@ class Explorer {
       for (std::size_t k = 0; k < now->count; ++k) {
         if (!file(static_cast<StateId>(s), *now, k, UINT32_MAX, limit, parents)) return Outcome::EXPLORED;
       }
+      if (!expanded(static_cast<StateId>(s), *now, 0, now->count)) return Outcome::EXPLORED;
       report_progress(next_report);
     }
     return Outcome::EXPLORED;
@@ -189,7 +198,7 @@ class Explorer {
     if (target == UINT32_MAX) {
       std::tie(target, inserted) = store.find_or_insert(bytes, batch.hashes[k], store.size() < limit);
       if (target == UINT32_MAX) {
-        out_.partial_ = true;
+        out_.stop_ = store.size() >= StateSpace::Store::MAX_STATES ? StopReason::STATE_NUMBERS : StopReason::MAX_STATES;
         return false;
       }
     }
@@ -216,6 +225,39 @@ class Explorer {
       out_.parent_transition_.push_back(t);
     }
     return !(mode_.observe_new(bytes) && check_unbounded(target));
+  }
+
+  /// After the successors of state s (entries [k0, k1) of `batch`) are all filed: tells on_expanded, and every
+  /// 1024 states checks the interrupt and the time (the memory every 64 Ki states: it reads /proc); false when
+  /// the search stops there.
+  bool expanded(StateId s, const Batch& batch, std::size_t k0, std::size_t k1) {
+    if (options_.on_expanded) {
+      enabled_.clear();
+      for (std::size_t k = k0; k < k1; ++k) {
+        enabled_.push_back(batch.fired[k]);
+        for (const net::TransitionId u : batch.also_of(k)) enabled_.push_back(u);
+      }
+      if (!options_.on_expanded(out_, s, enabled_)) {
+        // Answered; unless nothing was left to explore anyway.
+        if (std::uint64_t{s} + 1 < out_.store_->size()) out_.stop_ = StopReason::ANSWERED;
+        return false;
+      }
+    }
+    if ((s & 1023U) != 0) return true;
+    if (options_.interrupt != nullptr && options_.interrupt->load(std::memory_order_relaxed)) {
+      out_.stop_ = StopReason::INTERRUPTED;
+      return false;
+    }
+    if (options_.deadline != std::chrono::steady_clock::time_point::max() &&
+        std::chrono::steady_clock::now() >= options_.deadline) {
+      out_.stop_ = StopReason::TIME_LIMIT;
+      return false;
+    }
+    if (options_.max_memory != 0 && (s & 0xFFFFU) == 0 && resident_bytes() > options_.max_memory) {
+      out_.stop_ = StopReason::MAX_MEMORY;
+      return false;
+    }
+    return true;
   }
 
   /// Calls the progress callback about every CHUNK_STATES states.
@@ -348,6 +390,7 @@ class Explorer {
       for (std::uint32_t k = k0; k < k1; ++k) {
         if (!file(static_cast<StateId>(u), batch, k, slice.known[k], limit, parents)) return false;
       }
+      if (!expanded(static_cast<StateId>(u), batch, k0, k1)) return false;
     }
     return true;
   }
@@ -423,6 +466,7 @@ class Explorer {
   StateSpace& out_;
   Mode mode_;
   state_space::Watch watch_;
+  std::vector<net::TransitionId> enabled_;  // the transitions enabled in the state just expanded, for on_expanded
 };
 
 namespace {
@@ -452,6 +496,7 @@ StateSpace StateSpace::explore(const net::CompiledNet& net, const ExploreOptions
     out.bit_store_ = true;
     if (explore_bits(net, options, out, words) == Outcome::EXPLORED) return out;
     // A second token in a place: start again with counts.
+    if (options.on_restart) options.on_restart();
   }
   StateSpace out;
   out.bit_store_ = false;

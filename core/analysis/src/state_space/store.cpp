@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <new>
 
 namespace cellnet::analysis {
@@ -81,12 +82,14 @@ std::uint8_t* MarkingArena::take(std::size_t bytes) {
 
 using state_space::CHUNK_STATES;
 
-StateSpace::Store::Store(std::uint32_t stride)
+StateSpace::Store::Store(std::uint32_t stride, std::uint32_t id_bits)
     : stride_(stride == 0 ? 1 : stride),
       arena_(std::size_t{MAX_STATES} * stride_),
       table_(1024 * sizeof(std::uint32_t)),
       slots_(1024),
-      mask_(1023) {}
+      mask_(1023),
+      id_bits_(id_bits),
+      id_mask_(id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1) {}
 
 std::size_t StateSpace::Store::bytes() const {
   const std::size_t chunk = std::size_t{CHUNK_STATES} * stride_;
@@ -117,8 +120,8 @@ void StateSpace::Store::add_chunk() {
   chunks_.push_back(chunk);
 }
 
-void StateSpace::Store::grow() {
-  const std::size_t slots = slots_ * 2;
+void StateSpace::Store::refile(std::size_t slots, std::uint32_t id_bits) {
+  const std::uint32_t id_mask = id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1;
   state_space::PageBuffer bigger_buffer(slots * sizeof(std::uint32_t));
   auto* bigger = reinterpret_cast<std::uint32_t*>(bigger_buffer.data());
   const std::size_t mask = slots - 1;
@@ -137,17 +140,54 @@ void StateSpace::Store::grow() {
     if (s + AHEAD < size_) hash_of(s + AHEAD);
     std::size_t slot = h & mask;
     while (bigger[slot] != 0) slot = (slot + 1) & mask;
-    bigger[slot] = (static_cast<std::uint32_t>(h >> 58) << ID_BITS) | static_cast<std::uint32_t>(s + 1);
+    bigger[slot] = (static_cast<std::uint32_t>(h >> 32) & ~id_mask) | static_cast<std::uint32_t>(s + 1);
   }
   table_ = std::move(bigger_buffer);
   slots_ = slots;
   mask_ = mask;
+  id_bits_ = id_bits;
+  id_mask_ = id_mask;
 }
 
 StateSpace::StateSpace() = default;
 StateSpace::~StateSpace() = default;
 StateSpace::StateSpace(StateSpace&&) noexcept = default;
 StateSpace& StateSpace::operator=(StateSpace&&) noexcept = default;
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::NONE:
+      return "";
+    case StopReason::MAX_STATES:
+      return "max-states";
+    case StopReason::MAX_MEMORY:
+      return "max-memory";
+    case StopReason::TIME_LIMIT:
+      return "time-limit";
+    case StopReason::INTERRUPTED:
+      return "interrupted";
+    case StopReason::ANSWERED:
+      return "answered";
+    case StopReason::STATE_NUMBERS:
+      return "state-numbers";
+    case StopReason::UNBOUNDED:
+      return "unbounded";
+  }
+  return "";
+}
+
+std::size_t resident_bytes() {
+  // statm's second field: resident pages. A read of /proc costs microseconds; callers keep it off hot loops.
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) return 0;
+  unsigned long size = 0;
+  unsigned long resident = 0;
+  const int got = std::fscanf(f, "%lu %lu", &size, &resident);
+  std::fclose(f);
+  const long page = sysconf(_SC_PAGESIZE);
+  if (got != 2 || page <= 0) return 0;
+  return static_cast<std::size_t>(resident) * static_cast<std::size_t>(page);
+}
 
 std::uint64_t StateSpace::state_count() const { return store_ ? store_->size() : 0; }
 std::size_t StateSpace::store_bytes() const { return store_ ? store_->bytes() : 0; }

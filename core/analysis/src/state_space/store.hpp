@@ -105,17 +105,22 @@ class MarkingArena {
 namespace cellnet::analysis {
 
 /// Packed markings in chunks (no reallocation copies, little slack) and a linear-probing table of 32-bit
-/// slots: the low 26 bits hold state+1, the high 6 bits a tag from the hash, so a probe that meets another
-/// state's slot rarely has to read that state's marking (the cache miss that dominates exploration).
+/// slots: the low `id_bits` bits hold state+1, the others a tag from the hash, so a probe that meets another
+/// state's slot rarely has to read that state's marking (the cache miss that dominates exploration). State
+/// numbers start 26 bits wide and widen, two bits at a time, as the store fills: the tag shrinks and the
+/// table is filed again, so the store holds up to 2^32 - 3 states (memory permitting) with no cap of its own.
 class StateSpace::Store {
  public:
-  static constexpr std::uint32_t ID_BITS = 26;
-  static constexpr std::uint32_t ID_MASK = (1U << ID_BITS) - 1;
-  /// States a store can hold (the tag shares the slot with the state number).
-  static constexpr std::uint64_t MAX_STATES = ID_MASK - 1;
+  /// The width of state numbers in a new store (64 Mi states; then they widen).
+  static constexpr std::uint32_t FIRST_ID_BITS = 26;
+  /// States a store can hold at most: 32-bit state numbers, less the empty slot and the UINT32_MAX sentinel.
+  static constexpr std::uint64_t MAX_STATES = 0xFFFFFFFFULL - 2;
 
-  /// An empty store of markings `stride` bytes long (at least one).
-  explicit Store(std::uint32_t stride);
+  /// An empty store of markings `stride` bytes long (at least one), numbering states `id_bits` wide at first
+  /// (narrower only to test the widening).
+  explicit Store(std::uint32_t stride, std::uint32_t id_bits = FIRST_ID_BITS);
+  /// The width of state numbers in the table now.
+  [[nodiscard]] std::uint32_t id_bits() const { return id_bits_; }
 
   [[nodiscard]] std::uint64_t size() const { return size_; }
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
@@ -160,31 +165,31 @@ class StateSpace::Store {
   /// Second stage: once the slot is cached, prefetch the marking a matching tag points at.
   void prefetch_marking(std::uint64_t h) const {
     const std::uint32_t v = table()[h & mask_];
-    if (v != 0 && (v >> ID_BITS) == static_cast<std::uint32_t>(h >> 58)) __builtin_prefetch(at((v & ID_MASK) - 1));
+    if (v != 0 && (v & ~id_mask_) == tag_of(h)) __builtin_prefetch(at((v & id_mask_) - 1));
   }
 
   /// Finds the marking without changing the store. @note Safe from several threads while nobody inserts.
   [[nodiscard]] StateId find(const std::uint8_t* bytes, std::uint64_t h) const {
-    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 58) << ID_BITS;
+    const std::uint32_t tag = tag_of(h);
     const std::uint32_t* slots = table();
     std::size_t slot = h & mask_;
     while (true) {
       const std::uint32_t v = slots[slot];
       if (v == 0) return UINT32_MAX;
-      if ((v & ~ID_MASK) == tag && equal(at((v & ID_MASK) - 1), bytes)) return (v & ID_MASK) - 1;
+      if ((v & ~id_mask_) == tag && equal(at((v & id_mask_) - 1), bytes)) return (v & id_mask_) - 1;
       slot = (slot + 1) & mask_;
     }
   }
 
   /// Finds the marking or, when `may_insert`, adds it. Returns {state, inserted}; state UINT32_MAX when absent.
   std::pair<StateId, bool> find_or_insert(const std::uint8_t* bytes, std::uint64_t h, bool may_insert) {
-    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 58) << ID_BITS;
+    const std::uint32_t tag = tag_of(h);
     std::uint32_t* slots = table();
     std::size_t slot = h & mask_;
     while (true) {
       const std::uint32_t v = slots[slot];
       if (v == 0) break;
-      if ((v & ~ID_MASK) == tag && equal(at((v & ID_MASK) - 1), bytes)) return {(v & ID_MASK) - 1, false};
+      if ((v & ~id_mask_) == tag && equal(at((v & id_mask_) - 1), bytes)) return {(v & id_mask_) - 1, false};
       slot = (slot + 1) & mask_;
     }
     if (!may_insert || size_ >= MAX_STATES) return {UINT32_MAX, false};
@@ -193,7 +198,11 @@ class StateSpace::Store {
     std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
     slots[slot] = tag | (s + 1);
     ++size_;
-    if (size_ * 4 > slots_ * 3) grow();
+    if (size_ * 4 > slots_ * 3) {
+      refile(slots_ * 2, id_bits_);
+    } else if (size_ + 2 > id_mask_) {
+      refile(slots_, id_bits_ + 2);  // the next state+1 would not fit: wider numbers, a shorter tag
+    }
     return {s, true};
   }
 
@@ -221,10 +230,12 @@ class StateSpace::Store {
     }
     return true;
   }
+  /// The tag bits of hash `h` where a slot keeps them (above the state number; none once numbers are 32 bits).
+  [[nodiscard]] std::uint32_t tag_of(std::uint64_t h) const { return static_cast<std::uint32_t>(h >> 32) & ~id_mask_; }
   /// Room for the next CHUNK_STATES markings: from the arena, or a buffer of its own once that is used up.
   void add_chunk();
-  /// Doubles the table and files every state again.
-  void grow();
+  /// Files every state again into a table of `slots` slots with `id_bits`-bit state numbers.
+  void refile(std::size_t slots, std::uint32_t id_bits);
 
   [[nodiscard]] std::uint32_t* table() const { return reinterpret_cast<std::uint32_t*>(table_.data()); }
 
@@ -237,6 +248,8 @@ class StateSpace::Store {
   state_space::PageBuffer table_;
   std::size_t slots_;
   std::size_t mask_;
+  std::uint32_t id_bits_;
+  std::uint32_t id_mask_;  ///< the state-number bits of a slot
   std::uint64_t size_ = 0;
 };
 

@@ -11,6 +11,7 @@
 #include "cellnet/net/load.hpp"
 #include "cellnet/base/paths.hpp"
 #include "cellnet/base/yaml_marks.hpp"
+#include "cellnet/net/condition.hpp"
 #include "cellnet/net/io/yaml_reader.hpp"
 
 namespace cellnet::net {
@@ -29,7 +30,8 @@ class YamlNetParser {
     net.file = file_;
     net.where = loc(root);
     net.name = std::filesystem::path(file_).stem().string();
-    check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "places", "transitions", "variables"});
+    check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "places", "transitions", "variables",
+                                     "properties"});
     if (auto n = root["net"]) {
       if (auto s = scalar(n, "`net`")) net.name = *s;
     }
@@ -54,6 +56,10 @@ class YamlNetParser {
     list(root["variables"], "`variables` must be a list of {name, doubles, mutex | writer}", [&](const YAML::Node& item) {
       if (auto v = parse_variable(item)) net.variables.push_back(std::move(*v));
     });
+    list(root["properties"], "`properties` must be a list of {name: N, never|always|reachable: CONDITION}",
+         [&](const YAML::Node& item) {
+           if (auto p = parse_property(item)) net.properties.push_back(std::move(*p));
+         });
     return net;
   }
 
@@ -97,6 +103,41 @@ class YamlNetParser {
       diag_.error(loc(n), "shared variable '" + v.name + "' needs exactly one of `mutex: PLACE` or `writer: DEVICE`");
     }
     return v;
+  }
+
+  /// One entry of `properties:`; its condition is parsed here (syntax), its names bound after expansion (load.cpp).
+  std::optional<PropertyDecl> parse_property(const YAML::Node& n) {
+    if (!n.IsMap()) {
+      diag_.error(loc(n), "a property is a mapping {name: N, never|always|reachable: CONDITION}");
+      return std::nullopt;
+    }
+    check_keys(n, "property", {"name", "never", "always", "reachable"});
+    PropertyDecl p;
+    p.where = loc(n);
+    if (auto name = n["name"]) {
+      if (auto s = scalar(name, "property `name`")) p.name = *s;
+    } else {
+      diag_.error(loc(n), "property has no `name`");
+    }
+    int kinds = 0;
+    for (const PropertyKind kind : {PropertyKind::NEVER, PropertyKind::ALWAYS, PropertyKind::REACHABLE}) {
+      const YAML::Node c = n[to_string(kind)];
+      if (!c) continue;
+      ++kinds;
+      p.kind = kind;
+      auto text = scalar(c, std::string("`") + to_string(kind) + "`");
+      if (!text) return std::nullopt;
+      p.condition = *text;
+      p.text_at = loc(c);
+      // A quoted scalar's mark is its opening quote; the text starts one column later.
+      if (c.Tag() == "!") ++p.text_at.column;
+    }
+    if (kinds != 1) {
+      diag_.error(loc(n), "property '" + p.name + "' needs exactly one of `never:`, `always:` or `reachable:`");
+      return std::nullopt;
+    }
+    if (!parse_condition(p.condition, p.text_at, diag_)) return std::nullopt;
+    return p;
   }
 
   base::SourceLocation loc(const YAML::Node& n) const { return base::yaml_location(file_, n); }

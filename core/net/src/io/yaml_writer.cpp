@@ -139,6 +139,14 @@ std::string to_yaml(const Net& net, const std::string& output_file) {
     }
     out << YAML::EndSeq;
   }
+  if (!net.properties.empty()) {
+    out << YAML::Key << "properties" << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : net.properties) {
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name << YAML::Key
+          << to_string(p.kind) << YAML::Value << YAML::DoubleQuoted << p.condition << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

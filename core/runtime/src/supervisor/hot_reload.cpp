@@ -63,10 +63,14 @@ std::vector<std::string> reload_refusals(const engine::Engine& running, const ne
   return out;
 }
 
-ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t max_states) {
+ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t max_states,
+                                  std::vector<net::Property> properties) {
   analysis::AnalysisOptions options;
   options.max_states = max_states;
   options.invariants = false;
+  // Only what can refuse the swap; the search stops once each is decided.
+  options.questions = analysis::question::DEADLOCK | analysis::question::CONTACT | analysis::question::PROPERTIES;
+  options.properties = std::move(properties);
   const analysis::AnalysisReport report = analyze(next, options);
   ReloadAnalysis out;
   out.states = report.states;
@@ -89,6 +93,12 @@ ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t ma
   } else if (report.contact_count > 0) {
     out.refusals.push_back("the new net can reach a contact situation (" + std::to_string(report.contact_count) +
                            " markings)");
+  }
+  for (const auto& p : report.properties) {
+    if (p.holds.value_or(true)) continue;
+    std::string text = std::string("the new net breaks its property '") + p.name + "' (" + net::to_string(p.kind) + ")";
+    if (p.witness) text += ": marking " + marking_text(p.witness->marking) + ", " + sequence_text(p.witness->witness);
+    out.refusals.push_back(text);
   }
   return out;
 }

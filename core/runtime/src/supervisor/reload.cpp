@@ -5,6 +5,7 @@
 
 #include "cellnet/base/hash.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/net/condition.hpp"
 #include "cellnet/net/load.hpp"
 
 namespace cellnet::runtime::detail {
@@ -38,7 +39,8 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
     throw ipc::ControlError("refused", join(missing));
   }
   out.identity = NetIdentity{out.net->name, path, net::content_hash(*loaded.net), 0};
-  out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES);
+  base::Diagnostics unbound;  // none: load_net bound every property already
+  out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES, net::bind_properties(*loaded.net, *out.net, unbound));
   if (!out.analysis.refusals.empty()) {
     if (!force) {
       throw ipc::ControlError("refused", path + ": " + join(out.analysis.refusals) +

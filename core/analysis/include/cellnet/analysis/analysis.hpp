@@ -2,6 +2,8 @@
 /// @file Behavioural and structural analysis of a net (issue 3): reachability, deadlocks with witnesses,
 /// liveness, reversibility, stable places, contact, conflicts, token-free loops and invariants.
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -10,13 +12,44 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/condition.hpp"
+#include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
 
 namespace cellnet::analysis {
 
+/// The questions `cellnet analyze` answers, as bits: a search computes only what the asked ones need, and
+/// stops once each is decided (only LIVE and REVERSIBLE keep the reachability graph).
+namespace question {
+inline constexpr std::uint32_t DEADLOCK = 1U << 0;
+inline constexpr std::uint32_t SAFE = 1U << 1;        ///< and the token bounds
+inline constexpr std::uint32_t LIVE = 1U << 2;
+inline constexpr std::uint32_t QUASI_LIVE = 1U << 3;  ///< and the dead transitions
+inline constexpr std::uint32_t REVERSIBLE = 1U << 4;
+inline constexpr std::uint32_t STABLE = 1U << 5;
+inline constexpr std::uint32_t CONTACT = 1U << 6;
+inline constexpr std::uint32_t CONFLICTS = 1U << 7;
+inline constexpr std::uint32_t PROPERTIES = 1U << 8;  ///< the net's properties (AnalysisOptions::properties)
+inline constexpr std::uint32_t STRUCTURE = 1U << 9;   ///< invariants, mutex proofs, token-free loops (no search)
+inline constexpr std::uint32_t ALL = (1U << 10) - 1;
+}  // namespace question
+
+/// The bit of a question as `--only` names it (deadlock, safe, live, quasi-live, reversible, stable-marking,
+/// contact, conflicts, properties, invariants); 0 when unknown.
+std::uint32_t parse_question(const std::string& name);
+/// Every name parse_question knows, for usage text and did-you-mean.
+const std::vector<std::string>& question_names();
+
 /// What `cellnet analyze` is asked for.
 struct AnalysisOptions {
+  std::uint32_t questions = question::ALL;  ///< what to answer (bits of `question`)
+  /// Properties to decide (with question::PROPERTIES): from the net file, bound to the compiled net analysed.
+  std::vector<net::Property> properties;
   std::uint64_t max_states = 20'000'000;    ///< stop, and report partial, beyond this many states; 0: no limit
+  std::size_t max_memory = 0;               ///< stop, partial, when resident memory passes this many bytes; 0: none
+  /// Stop, partial, at this time (`--time-limit`).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  const std::atomic<bool>* interrupt = nullptr;  ///< stop, partial, once true (SIGINT, SIGTERM)
   std::map<std::string, bool> fixed_gates;  ///< `--gates FILE`: signals with a fixed value; all others are free
   unsigned threads = 1;                     ///< exploration threads (`--threads`); the answers do not depend on it
   bool invariants = true;                   ///< compute p- and t-invariants
@@ -58,14 +91,26 @@ struct Unboundedness {
   std::vector<std::string> pump;
 };
 
-/// Everything `cellnet analyze` reports; an optional is null when the search was partial and the verdict
-/// needs the whole graph.
+/// One property of the net file decided: whether it holds, and the shortest firing sequence to a marking that
+/// breaks a `never`/`always` or reaches a `reachable` (null when the search was partial and found none).
+struct PropertyResult {
+  std::string name;
+  net::PropertyKind kind = net::PropertyKind::NEVER;
+  std::optional<bool> holds;
+  std::optional<WitnessedMarking> witness;
+};
+
+/// Everything `cellnet analyze` reports; an optional is null when the question was not asked, or the search
+/// was partial and the verdict needs the whole graph.
 struct AnalysisReport {
   std::string net;
   net::Semantics semantics = net::Semantics::PT;
+  std::uint32_t questions = question::ALL;  ///< what was asked
   std::uint64_t states = 0;
   std::uint64_t edges = 0;
   bool partial = false;
+  StopReason partial_reason = StopReason::NONE;  ///< why the search stopped before the whole graph
+  std::vector<PropertyResult> properties;
   std::optional<Unboundedness> unbounded;
   std::map<std::string, std::uint32_t> max_tokens_per_place;
   std::uint32_t max_tokens_per_marking = 0;
@@ -78,6 +123,7 @@ struct AnalysisReport {
   std::optional<std::vector<std::string>> dead_transitions;
   std::optional<bool> reversible;
   std::optional<bool> stable_marking;
+  std::optional<bool> contact_free;  ///< no contact situation (ce); null when partial and none found
   std::uint64_t contact_count = 0;
   std::vector<Contact> contact;
   std::vector<Conflict> conflicts;

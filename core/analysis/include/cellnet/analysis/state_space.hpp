@@ -2,11 +2,14 @@
 /// @file Explicit state-space exploration of a compiled net: breadth-first, markings packed as bit sets
 /// (1-safe nets) or token counts (k-bounded nets) in a compact open-addressing store.
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,9 +19,34 @@ namespace cellnet::analysis {
 
 using StateId = std::uint32_t;
 
+class StateSpace;
+
+/// Why a search stopped before it had seen the whole reachability graph (NONE: it did not).
+/// UNBOUNDED is the analysis's own: the explorer reports it through StateSpace::unbounded().
+enum class StopReason { NONE, MAX_STATES, MAX_MEMORY, TIME_LIMIT, INTERRUPTED, ANSWERED, STATE_NUMBERS, UNBOUNDED };
+
+/// The reason as `analyze --json` writes it: "max-states", "max-memory", "time-limit", "interrupted", "answered",
+/// "state-numbers", "unbounded" ("" for NONE).
+const char* to_string(StopReason reason);
+
+/// Resident memory of this process in bytes (0 when the system does not tell).
+std::size_t resident_bytes();
+
 /// What to explore and what to keep.
 struct ExploreOptions {
   std::uint64_t max_states = 0;          ///< stop (partial) when this many states are stored; 0: no limit
+  std::size_t max_memory = 0;            ///< stop (partial) when the process's resident memory passes this; 0: none
+  /// Stop (partial) once this time has passed.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Stop (partial) once this becomes true (a signal handler sets it). @note read on the exploring thread.
+  const std::atomic<bool>* interrupt = nullptr;
+  /// Called once per state whose successors are all known, in state order, with the transitions enabled in
+  /// it (free gates count as enabled); returning false stops the search (every question asked is answered).
+  /// The state's marking can be read from the space. @note called on the exploring thread.
+  std::function<bool(const StateSpace& space, StateId state, std::span<const net::TransitionId> enabled)> on_expanded;
+  /// Called when the search starts over with token counts (a firing put a second token in a place of the
+  /// bit-set store): what on_expanded saw so far is to be forgotten.
+  std::function<void()> on_restart;
   bool keep_graph = false;               ///< keep every arc (for SCCs, deadlocks, conflicts)
   bool keep_parents = false;             ///< keep the breadth-first tree (shortest witnesses)
   std::map<std::string, bool> fixed_gates;  ///< signal name -> value; every other gate is free (environment)
@@ -51,10 +79,12 @@ class StateSpace {
   [[nodiscard]] std::uint64_t state_count() const;
   /// Number of arcs (firings) found from the expanded states.
   [[nodiscard]] std::uint64_t edge_count() const { return edges_; }
-  /// True when max_states stopped the search or the net was found unbounded.
-  [[nodiscard]] bool partial() const { return partial_ || unbounded_.has_value(); }
+  /// True when the search stopped early (a limit, an interrupt, every question answered) or found the net unbounded.
+  [[nodiscard]] bool partial() const { return stop_ != StopReason::NONE || unbounded_.has_value(); }
   /// True when max_states was reached.
-  [[nodiscard]] bool hit_limit() const { return partial_; }
+  [[nodiscard]] bool hit_limit() const { return stop_ == StopReason::MAX_STATES; }
+  /// Why the search stopped early (NONE when it did not, or when only unboundedness stopped it).
+  [[nodiscard]] StopReason stop_reason() const { return stop_; }
   /// The pumping witness when a place was found unbounded.
   [[nodiscard]] const std::optional<UnboundedWitness>& unbounded() const { return unbounded_; }
   /// True when markings are stored as bit sets (every reachable marking is 1-safe).
@@ -87,7 +117,7 @@ class StateSpace {
 
   std::unique_ptr<Store> store_;
   bool bit_store_ = true;
-  bool partial_ = false;
+  StopReason stop_ = StopReason::NONE;
   std::uint64_t edges_ = 0;
   std::uint32_t places_ = 0;
   std::optional<UnboundedWitness> unbounded_;

@@ -101,6 +101,19 @@ struct SharedVariable {
   base::SourceLocation where;
 };
 
+/// How a property of the `properties:` section is meant: its condition never holds, always holds, or holds in
+/// some reachable marking.
+enum class PropertyKind { NEVER, ALWAYS, REACHABLE };
+
+/// A named property as written; the condition's text is parsed by net/condition.hpp (issue 18).
+struct PropertyDecl {
+  std::string name;
+  PropertyKind kind = PropertyKind::NEVER;
+  std::string condition;        ///< the text, in the grammar of nets/README.md "Properties"
+  base::SourceLocation where;   ///< of the property's entry
+  base::SourceLocation text_at; ///< of the condition text's first character
+};
+
 /// A whole net file after reading (macros not yet expanded) or after expansion (no macro place left).
 struct Net {
   std::string name;
@@ -112,6 +125,7 @@ struct Net {
   std::vector<Place> places;
   std::vector<Transition> transitions;
   std::vector<SharedVariable> variables;
+  std::vector<PropertyDecl> properties;  ///< the `properties:` section (issue 18); a subnet's are not carried over
   std::optional<Interface> interface;  ///< present when the net is written to be used as a subnet
   base::SourceLocation where;
 
@@ -127,6 +141,8 @@ const char* to_string(Semantics semantics);
 const char* to_string(Policy policy);
 /// Parses "ce" or "pt".
 std::optional<Semantics> parse_semantics(const std::string& text);
+/// Name of a property kind as written in files ("never", "always", "reachable").
+const char* to_string(PropertyKind kind);
 /// Parses a policy name.
 std::optional<Policy> parse_policy(const std::string& text);
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/condition.hpp"
 #include "cellnet/net/identity.hpp"
 #include "cellnet/engine/engine.hpp"
 
@@ -27,13 +28,15 @@ std::vector<std::string> reload_refusals(const engine::Engine& running, const ne
 
 /// The verdict of the analysis a reload runs before the swap.
 struct ReloadAnalysis {
-  std::vector<std::string> refusals;  ///< a reachable deadlock or contact situation, with its witness
+  std::vector<std::string> refusals;  ///< a reachable deadlock, contact situation or broken property, with its witness
   std::uint64_t states = 0;
   bool partial = false;  ///< max_states stopped the search: what was not explored is not vouched for
 };
 
-/// Explores `next` from its initial marking with every gate free, at most `max_states` states.
+/// Explores `next` from its initial marking with every gate free, at most `max_states` states, for a deadlock, a
+/// contact situation and a marking that breaks one of `properties` (the new net file's, bound to `next`).
 /// @note Any thread; the supervisor runs it off the engine thread, so a large net never stalls the firing.
-ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t max_states);
+ReloadAnalysis analyse_for_reload(const net::CompiledNet& next, std::uint64_t max_states,
+                                  std::vector<net::Property> properties = {});
 
 }  // namespace cellnet::runtime
