@@ -176,6 +176,24 @@ transitions: [{id: t, in: [a], out: [b]}, {id: u, in: [b], out: [a]}]
   EXPECT_TRUE(analyse_for_reload(*cycle, 1000).refusals.empty());
 }
 
+TEST(Reload, AnalysisRefusesANetThatBreaksItsProperty) {
+  const std::string text = R"(
+places: [{id: a, tokens: 1}, b]
+transitions: [{id: t, in: [a], out: [b]}, {id: u, in: [b], out: [a]}]
+properties:
+  - {name: never_b, never: "b"}
+  - {name: one_token, always: "a + b == 1"}
+)";
+  const auto net = test::net_from_text(text);
+  const auto compiled = net::compile(net);
+  base::Diagnostics problems;
+  auto properties = net::bind_properties(net, *compiled, problems);
+  ASSERT_TRUE(problems.ok()) << problems.to_string();
+  const auto verdict = analyse_for_reload(*compiled, 1000, std::move(properties));
+  ASSERT_EQ(verdict.refusals.size(), 1U);
+  EXPECT_EQ(verdict.refusals[0], "the new net breaks its property 'never_b' (never): marking b, after t");
+}
+
 TEST(Reload, ContentHashIgnoresFormattingButNotContent) {
   const auto a = test::net_from_text("places: [{id: a, tokens: 1}, b]\ntransitions: [{id: t, in: [a], out: [b]}]\n");
   const auto b = test::net_from_text(

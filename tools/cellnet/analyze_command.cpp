@@ -154,6 +154,9 @@ std::uint32_t required_question(const std::string& name) {
   return 0;
 }
 
+/// States each side of `--composed`'s equivalence check explores at most when --max-states is not given.
+constexpr std::uint64_t EQUIVALENCE_MAX_STATES = 20'000'000;
+
 const std::vector<std::string> BUILT_IN_REQUIREMENTS = {"deadlock-free", "live", "safe", "contact-free", "equivalent"};
 
 class AnalyzeCommand final : public Command {
@@ -277,7 +280,10 @@ class AnalyzeCommand final : public Command {
       const InterruptScope catching;
       report = analysis::analyze(*compiled, options);
       if (original && !interrupted.load()) {
-        equivalence = analysis::check_equivalence(*net::compile(*original, semantics), *compiled, max_states_);
+        // The equivalence check has no memory limit of its own yet: it keeps its earlier bound of 20 million
+        // states unless --max-states says otherwise.
+        equivalence = analysis::check_equivalence(*net::compile(*original, semantics), *compiled,
+                                                  max_states_ == 0 ? EQUIVALENCE_MAX_STATES : max_states_);
       }
     }
     if (json_) {

@@ -24,7 +24,7 @@ class ReloadCommand final : public Command {
     auto* sub = app.add_subcommand("reload", "Hot-reload the net of a running cell (refused nets leave the old one running)");
     sub->add_option("CELL", cell_, "cell name")->required();
     sub->add_option("NET", net_, "the new net file (its subnets and files resolve against it)")->required();
-    sub->add_flag("--force", force_, "swap in a net whose analysis finds a reachable deadlock or contact situation");
+    sub->add_flag("--force", force_, "swap in a net whose analysis finds a reachable deadlock, contact situation or broken property");
     sub->add_flag("--json", json_, "the cell's answer as one JSON object");
     return sub;
   }
