@@ -20,8 +20,10 @@
 # - "Obstacle avoidance" runs repeatedly, gated by the places of the two movements.
 # - A blocked path (the TRACK command fails) is handled inside Movement to station: the robot turns in
 #   place and the trajectory controller modifies the subgoal. Time-outs on the action places raise
-#   alarms for the operator (the upper controller); stopping the active controllers on an alarm is
-#   shown on its own in fig19_alarm_signalling.yaml and not wired in here, so this net stays live.
+#   alarms for the operator (the upper controller). An alarm this net has a branch for (the faults below)
+#   is processed by the net and stops no device; one it has none for stops every device of the cell,
+#   which waits for `cellnet ack` (paper Fig. 19; README "Alarms"; the stop signals as places are shown on
+#   their own in fig19_alarm_signalling.yaml, so this net stays live).
 # Faults (issue 6): a part that slips from the hand during Grasp makes the arm identify again, and with no
 # part left sends the mobile robot home (`loading_cancelled`); a slip during Loading returns the arm to
 # Identification and the mobile robot to waiting for its verdict; a radio link lost on the way to the

@@ -1,9 +1,10 @@
 # Fig. 6: basic structure of a macro net model with task selection (paper section 2). A decision place
 # (`selecting`) has two output transitions in conflict; here the choice is not made by the net but by
 # the upper-level controller: `arbitration: external` makes the engine wait until an operator or upper
-# controller chooses `select_drilling` or `select_deburring` (`choose` in a signals script, `cellnet
-# signal` on a live cell). Each selected task is one robot subtask; when it ends the robot is back at
-# the decision place.
+# controller chooses `select_drilling` or `select_deburring`: `at T choose TRANSITION` in a signals script
+# of `cellnet sim`, `cellnet choose CELL TRANSITION` on a live cell (`cellnet status` lists the pending
+# choice; configs/fig06-scripted.yaml runs this net). Each selected task is one robot subtask; when it ends
+# the robot is back at the decision place.
 net: fig06_task_selection
 arbitration: external
 places:

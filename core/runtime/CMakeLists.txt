@@ -20,6 +20,8 @@ cellnet_add_core_library(runtime
     src/supervisor/hot_reload.cpp
     src/supervisor/device_reports.cpp
     src/supervisor/cell_variables.cpp
+    src/supervisor/alarm_handling.cpp
+    src/supervisor/choices.cpp
     src/trace/cell_trace.cpp
     src/device/child_process.cpp
     src/device/run_objects.cpp

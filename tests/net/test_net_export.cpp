@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "cellnet/net/io/dot_writer.hpp"
+#include "cellnet/net/io/pnml_reader.hpp"
+#include "cellnet/net/io/pnml_writer.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/net/io/table_writer.hpp"
 #include "cellnet/net/io/yaml_writer.hpp"
@@ -19,6 +21,7 @@ places:
   - {id: robot, tokens: 2, capacity: 2, controller: arm}
   - id: grasp
     action: {device: hand, command: GRASP, program: progs/g.prg, params: {force: "12"}, timeout: 1.5, alarm: alarm.grasp}
+    on_alarm: stop_cell
   - {id: m, tokens: 1, mutex: true}
   - done
 transitions:
@@ -44,6 +47,11 @@ TEST(NetExport, YamlExportReadsBackToTheSameNet) {
             std::filesystem::path(original.net->find_place("grasp")->action->program).lexically_normal());
   EXPECT_EQ(grasp->action->params.at("force"), "12");
   EXPECT_EQ(*grasp->action->timeout_s, 1.5);
+  EXPECT_EQ(grasp->action->on_alarm, OnAlarm::STOP_CELL);
+  // PNML carries it too.
+  const auto pnml = parse_pnml(to_pnml(*original.net), "rich.pnml");
+  ASSERT_TRUE(pnml.ok()) << pnml.diagnostics.to_string();
+  EXPECT_EQ(pnml.net->find_place("grasp")->action->on_alarm, OnAlarm::STOP_CELL);
   EXPECT_EQ(again.net->find_place("ready")->position->x, 10.5);
   EXPECT_EQ(again.net->policy, Policy::ROUND_ROBIN);
   EXPECT_EQ(again.net->seed, 4U);

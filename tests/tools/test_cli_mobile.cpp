@@ -277,5 +277,51 @@ TEST(CarryingSim, RadioDropOutOnTheWayToTheDepositoryHaltsTheMobileRobotAsTheNet
   sim::remove_world(cell);
 }
 
+TEST(CarryingSim, ARadioDropOutTheNetHandlesKeepsTheArmsGraspRunningToItsEnd) {
+  // Two parts. While the mobile robot carries the first to the depository the arm grasps the second; the
+  // robot's radio goes silent in the middle of that grasp (26 s after the device starts, on a cell clock 4 times
+  // real time; a slow grip makes the grasp last about 11 s). MOVE_TO fails, and the net has a branch for it
+  // (link_lost_to_depository): the supervisor stops no device (paper Fig. 19), so the grasp runs to its end
+  // and the part is in the hand.
+  std::string config = read_all(source_path("configs/carrying-sim.yaml"));
+  const std::string arm = "{name: arm, plugin: arm}";
+  const std::string role = "role: trajectory";
+  ASSERT_NE(config.find(arm), std::string::npos);
+  ASSERT_NE(config.find(role), std::string::npos);
+  config.replace(config.find(arm), arm.size(), "{name: arm, plugin: arm, params: {hand.force_rate: 0.25}}");
+  config.insert(config.find(role) + role.size(), ", fault.radio_dropout: \"26,30\"");
+  config.replace(config.find("../nets/"), 8, source_path("nets/"));
+  const auto dir = scratch_dir();
+  write_file(dir, "dropout.yaml", config);
+  const std::string cell = unique_cell("carrygrasp");
+  const auto r = run_cellnet("run dropout.yaml --until-idle --log-commands --set cell=" + cell +
+                                 " --set world.parts=2 --set world.time_scale=4",
+                             dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto alarm = r.out.find(
+      "ALARM failed:to_depository (place to_depository, reason: radio link lost: no report from the robot for ");
+  ASSERT_NE(alarm, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the net processes it (transition link_lost_to_depository)", alarm), std::string::npos)
+      << r.out;
+  // The second GRASP went out before the alarm, and it ended well: no failed:grasp, nothing stopped.
+  const auto first_grasp = r.out.find("to arm: GRASP (place grasp)");
+  ASSERT_NE(first_grasp, std::string::npos) << r.out;
+  const auto second_grasp = r.out.find("to arm: GRASP (place grasp)", first_grasp + 1);
+  ASSERT_NE(second_grasp, std::string::npos) << r.out;
+  EXPECT_LT(second_grasp, alarm) << "the drop-out came before the second grasp began: " << r.out;
+  EXPECT_EQ(r.out.find("ALARM failed:grasp"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("STOP CELL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("alarms: 1,"), std::string::npos) << r.out;
+  // The arm holds the second part at the station, waiting for the halted robot.
+  EXPECT_NE(r.out.find("final marking: grasp part_found mobile_halted"), std::string::npos) << r.out;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto state = world.snapshot();
+  EXPECT_EQ(state.parts[0].state, sim::PartState::ON_MOBILE);
+  EXPECT_EQ(state.parts[1].state, sim::PartState::IN_HAND) << "the grasp ran to its end";
+  sim::remove_world(cell);
+}
+
 }  // namespace
 }  // namespace cellnet::test

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "background_cellnet.hpp"
+#include "live_cell.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
@@ -196,16 +197,25 @@ TEST(CliSplitRun, TheSplitCellsOwnNameTakesOperatorSignalsForEveryController) {
   EXPECT_EQ(status.exit_code, 1) << status.out << status.err;
   EXPECT_NE(status.err.find("ask one of them: " + cell + ".left, " + cell + ".right"), std::string::npos) << status.err;
   // The emergency stop reaches every controller: b's long CHECK is stopped, which fails it (an alarm this net
-  // does not handle: that controller, and with it the split cell, ends with 3).
+  // does not handle: the whole split cell holds until it is acknowledged).
   const auto estop = run_cellnet("signal " + cell + " estop=1", dir);
   EXPECT_EQ(estop.exit_code, 0) << estop.out << estop.err;
   EXPECT_TRUE(eventually([&] {
     const std::string out = run.out();
     return out.find("[left] EMERGENCY STOP (operator)") != std::string::npos &&
-           out.find("[right] EMERGENCY STOP (operator)") != std::string::npos;
+           out.find("[right] EMERGENCY STOP (operator)") != std::string::npos &&
+           out.find("[left] STOP CELL: controller right raised unhandled alarm failed:b_work") != std::string::npos;
   })) << run.out();
-  EXPECT_EQ(run.wait(), 3) << run.out() << run.err();
-  EXPECT_NE(run.out().find("exit codes: left 0 right 3"), std::string::npos) << run.out();
+  const auto ack = run_cellnet("ack " + cell + " failed:b_work", dir);
+  EXPECT_EQ(ack.exit_code, 0) << ack.out << ack.err;
+  for (const char* part : {".left", ".right"}) {
+    const auto s = run_cellnet("status " + cell + part + " --json", dir);
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    EXPECT_TRUE(json::parse(s.out)["held_by_alarms"].empty()) << part << " " << s.out;
+  }
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
+  EXPECT_NE(run.out().find("exit codes: left 0 right 0"), std::string::npos) << run.out();
   EXPECT_FALSE(cell_socket_exists(cell));
   sim::remove_world(cell);
 }
@@ -238,6 +248,83 @@ TEST(CliSplitRun, AnUnhandledAlarmInOneControllerStopsTheSplitCellWithThree) {
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("[right] ALARM failed:b_work"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("exit codes: left 0 right 3"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
+// Two controllers that run at once, each with a long command; right's CHECK times out after 1 s, an alarm no
+// transition handles.
+std::string write_two_robot_cell(const std::filesystem::path& dir, const std::string& cell) {
+  write_file(dir, "net.yaml", R"(net: two_robots
+places:
+  - {id: a_idle, tokens: 1, controller: left}
+  - {id: a_work, controller: left, action: {device: a, command: WORK}}
+  - {id: a_done, controller: left}
+  - {id: b_idle, tokens: 1, controller: right}
+  - {id: b_work, controller: right, action: {device: b, command: CHECK, timeout: 1}}
+  - {id: b_done, controller: right}
+transitions:
+  - {id: a_go, in: [a_idle], out: [a_work], permissive: [start]}
+  - {id: a_end, in: [a_work], out: [a_done]}
+  - {id: b_go, in: [b_idle], out: [b_work], permissive: [start]}
+  - {id: b_end, in: [b_work], out: [b_done]}
+)");
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n"
+                 "  - {name: a, plugin: scripted, params: {duration: 60}}\n"
+                 "  - {name: b, plugin: scripted, params: {duration: 60}}\n"
+                 "autostart: true\nlimits: {heartbeat_s: 5}\n");
+  return cell;
+}
+
+TEST(CliSplitRun, AnUnhandledTimeoutInOneControllerStopsTheDevicesOfEveryController) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_two_robot_cell(dir, unique_cell("splitstop"));
+  BackgroundCellnet run({"run", "cell.yaml", "--split-by", "controller"}, dir, "run");
+  // Paper Fig. 19: the alarm goes up, and every active controller is stopped: a's WORK in the other controller
+  // too, which its scripted device fails as "stopped".
+  ASSERT_TRUE(eventually(
+      [&] {
+        const std::string out = run.out();
+        return out.find("[left] ALARM failed:a_work (place a_work, reason: stopped)") != std::string::npos &&
+               out.find("[right] ALARM failed:b_work (place b_work, reason: stopped)") != std::string::npos;
+      },
+      std::chrono::seconds(60)))
+      << run.out() << run.err();
+  const std::string out = run.out();
+  EXPECT_NE(out.find("[right] ALARM timeout:b_work (place b_work): no transition of the net handles it"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("controller right raised unhandled alarm timeout:b_work: every controller's devices told "
+                     "to stop"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("[left] STOP CELL: controller right raised unhandled alarm timeout:b_work"), std::string::npos)
+      << out;
+  // Without --until-idle the cell holds (nothing fires) until the operator acknowledges, through the split cell's
+  // name, every alarm that stopped it.
+  auto left = wait_for_status(cell + ".left", dir, [](const json& s) { return s["held_by_alarms"].size() == 3; });
+  EXPECT_EQ(left["held_by_alarms"].size(), 3U) << left.dump();
+  EXPECT_EQ(left["marking"]["a_work"], 1) << "nothing fired: " << left.dump();
+  for (const char* alarm : {"timeout:b_work", "failed:b_work", "failed:a_work"}) {
+    const auto ack = run_cellnet("ack " + cell + " " + alarm, dir);
+    EXPECT_EQ(ack.exit_code, 0) << alarm << ack.err;
+  }
+  left = wait_for_status(cell + ".left", dir, [](const json& s) { return s["held_by_alarms"].empty(); });
+  EXPECT_TRUE(left["held_by_alarms"].empty()) << left.dump();
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, AnUnhandledTimeoutRunUntilIdleStopsEveryControllerAndExitsThree) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_two_robot_cell(dir, unique_cell("splitstop3"));
+  const auto r = run_cellnet("run cell.yaml --until-idle --split-by controller", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("[left] STOP CELL: controller right raised unhandled alarm timeout:b_work"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("summary: unhandled alarm: timeout:b_work"), std::string::npos) << r.out;
   sim::remove_world(cell);
 }
 

@@ -10,6 +10,7 @@ add_library(cellnet_cli STATIC
   run_outcome.cpp
   live_commands.cpp
   why_command.cpp
+  choose_command.cpp
   reload_command.cpp
   cell_client.cpp
   device_command.cpp

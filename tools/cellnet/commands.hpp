@@ -30,6 +30,7 @@ std::unique_ptr<Command> make_device_command();
 std::unique_ptr<Command> make_vision_command();
 std::unique_ptr<Command> make_translate_command();
 std::unique_ptr<Command> make_why_command();
+std::unique_ptr<Command> make_choose_command();
 std::unique_ptr<Command> make_reload_command();
 std::unique_ptr<Command> make_trace_command();
 std::unique_ptr<Command> make_replay_command();

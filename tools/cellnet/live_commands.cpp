@@ -16,7 +16,9 @@ class StatusCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
     auto* sub = app.add_subcommand(
-        "status", "Marking, devices, alarms, forces and net identity of a running cell (exit 5 if none runs)");
+        "status",
+        "Marking, devices, alarms, pending choices, forces and net identity of a running cell (exit 5 if none "
+        "runs)");
     sub->add_option("CELL", cell_, "cell name")->required();
     sub->add_flag("--json", json_, "the status as one JSON object");
     return sub;
@@ -51,9 +53,21 @@ class StatusCommand final : public Command {
     std::string alarms;
     for (const auto& a : status["alarms"]) {
       const std::string message = a.value("message", "");
-      alarms += " " + a["name"].get<std::string>() + (message.empty() ? "" : " (" + message + ")");
+      alarms += " " + a["name"].get<std::string>() + (message.empty() ? "" : " (" + message + ")") +
+                (a.value("handled", true) ? "" : " [unhandled]");
     }
     std::printf("alarms:%s\n", alarms.empty() ? " none" : alarms.c_str());
+    if (const auto& held = status.value("held_by_alarms", json::array()); !held.empty()) {
+      std::string names;
+      for (const auto& a : held) names += (names.empty() ? "" : ", ") + a.get<std::string>();
+      std::printf("held: nothing fires until `cellnet ack` of %s\n", names.c_str());
+    }
+    for (const auto& c : status.value("choices", json::array())) {
+      std::string candidates;
+      for (const auto& t : c["candidates"]) candidates += " " + t.get<std::string>();
+      std::printf("choice at %s, waiting for `cellnet choose %s TRANSITION`:%s\n",
+                  c["conflict"].get<std::string>().c_str(), cell_.c_str(), candidates.c_str());
+    }
     std::string forces;
     for (const auto& f : status["forces"]) {
       forces += " " + f["signal"].get<std::string>() + "=" + (f["value"].get<bool>() ? "1" : "0") + " (underneath " +
@@ -137,7 +151,9 @@ class SignalCommand final : public Command {
 class AckCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("ack", "Acknowledge and clear an alarm of a running cell");
+    auto* sub = app.add_subcommand("ack",
+                                   "Acknowledge and clear an alarm of a running cell (a cell held by unhandled "
+                                   "alarms fires again once every one is acknowledged)");
     sub->add_option("CELL", cell_, "cell name")->required();
     sub->add_option("ALARM", alarm_, "alarm signal, e.g. timeout:move")->required();
     return sub;

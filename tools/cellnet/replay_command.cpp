@@ -57,6 +57,10 @@ RecordedRun recorded_run(const Record& record) {
       // A forced gate holds the value the event gives (forced, or what it fell back to on release).
       run.inputs.push_back({engine::ReplayInput::Kind::SIGNAL, e.value("signal", ""), e.value("value", false),
                             engine::CommandStatus::DONE, t, batch});
+    } else if (type == "choice") {
+      // The upper level's choice in an external conflict: it lets that transition win once.
+      run.inputs.push_back({engine::ReplayInput::Kind::CHOICE, e.value("transition", ""), false,
+                            engine::CommandStatus::DONE, t, batch});
     } else if (type == "fire") {
       run.firings.push_back(e.value("transition", ""));
       run.firing_times.push_back(t);

@@ -104,6 +104,8 @@ class RunCommand final : public Command {
       std::vector<std::string> part_args{"run", config_};
       for (const auto& o : overrides_) part_args.insert(part_args.end(), {"--set", o});
       if (options_.log_commands) part_args.emplace_back("--log-commands");
+      // A part run until idle ends on an unhandled alarm; without it, it holds for the operator's ack.
+      if (options_.until_idle) part_args.emplace_back("--until-idle");
       part_args.insert(part_args.end(), {"--log-level", runtime::to_string(options_.log_level)});
       return exit_code(
           runtime::run_split_cell(config, options_, part_args, outcome_of, std::cout, std::cerr));

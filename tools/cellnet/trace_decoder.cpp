@@ -193,6 +193,11 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
       j["places"] = e.values[2];
       j["transitions"] = e.values[3];
       break;
+    case TraceKind::CHOICE:
+      j["type"] = "choice";
+      j["transition"] = name_of(tables_.transitions, e.subject);
+      j["conflict"] = name_of(tables_.places, e.values[0]);
+      break;
     case TraceKind::HOLD:
       j["type"] = "break";
       j["transition"] = name_of(tables_.transitions, e.subject);
@@ -250,6 +255,8 @@ std::string event_line(const json& e) {
     text = "RELOAD   generation " + std::to_string(e.value("generation", 0ULL)) + ": net " + str("old_hash") + " -> " +
            str("new_hash") + " (" + std::to_string(e.value("places", 0ULL)) + " places, " +
            std::to_string(e.value("transitions", 0ULL)) + " transitions)";
+  } else if (type == "choice") {
+    text = "CHOICE   " + str("transition") + " (conflict at " + str("conflict") + ")";
   } else if (type == "break") {
     text = std::string("BREAK    ") + (str("state") == "held" ? "held before " : "continued at ") + str("transition");
   } else {

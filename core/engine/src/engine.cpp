@@ -73,6 +73,11 @@ Engine::Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previo
     forced_[s] = previous.forced_[static_cast<std::size_t>(o)];
     held_[s] = previous.held_[static_cast<std::size_t>(o)];
   }
+  // An operator's choice not yet fired stays made (the conflict itself is found again on the first step).
+  for (net::TransitionId t = 0; t < c.transition_count(); ++t) {
+    const auto o = old.find_transition(c.transition_ids[t]);
+    if (o >= 0) chosen_[t] = previous.chosen_[static_cast<std::size_t>(o)];
+  }
   tokens_ = c.initial;
   for (net::PlaceId p = 0; p < c.place_count(); ++p) {
     const auto o = old.find_place(c.place_ids[p]);
@@ -338,6 +343,9 @@ void Engine::fire(net::TransitionId t) noexcept {
     tokens_[p] += arcs_[i].weight;
     touch_place(p);
   }
+  // A choice is spent by the firing it chose (or by the transition firing alone once its rivals left).
+  chosen_[t] = 0;
+  waiting_choice_[t] = 0;
   ++firing_seq_;
   emit(FiringEvent{t, firing_seq_, now_});
   // Commands go out after the firing that caused them, so a trace reads in causal order.
@@ -581,7 +589,8 @@ std::vector<Blocker> Engine::why(net::TransitionId t) const {
       });
   if (out.empty() && waiting_choice_[t]) {
     out.push_back(Blocker{Blocker::Kind::CHOICE_PENDING, t,
-                          "enabled, in conflict under external arbitration: waiting for an operator choice"});
+                          "enabled, in conflict under external arbitration: waiting for the upper level's choice (`cellnet "
+                          "choose CELL " + c.transition_ids[t] + "`)"});
   }
   return out;
 }

@@ -67,6 +67,15 @@ ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const st
         }
         continue;
       }
+      if (input.kind == ReplayInput::Kind::CHOICE) {
+        const auto t = net->find_transition(input.name);
+        if (t < 0) {
+          result.notes.push_back("choice of '" + input.name + "': not a transition of this net; ignored");
+        } else {
+          engine.choose(static_cast<net::TransitionId>(t));
+        }
+        continue;
+      }
       const auto signal = net->find_signal(input.name);
       if (signal < 0) {
         result.notes.push_back("signal '" + input.name + "': not in this net; ignored");

@@ -279,6 +279,14 @@ class PnmlParser {
         a.positions = base::resolve_relative(file_, v);
       } else if (k == "alarm") {
         a.alarm = v;
+      } else if (k == "on_alarm") {
+        if (v == "net") {
+          a.on_alarm = OnAlarm::NET;
+        } else if (v == "stop_cell") {
+          a.on_alarm = OnAlarm::STOP_CELL;
+        } else {
+          error(e, "unknown on_alarm '" + v + "' of <action> (expected net or stop_cell)");
+        }
       } else if (k == "timeout") {
         auto t = number(e, &v, "action timeout");
         if (t && *t <= 0) {

@@ -108,6 +108,9 @@ std::string to_pnml(const Net& net, const std::string& output_file) {
         if (!a.positions.empty()) out << " positions=\"" << path(a.positions) << "\"";
         if (a.timeout_s) out << " timeout=\"" << number(*a.timeout_s) << "\"";
         if (!a.alarm.empty()) out << " alarm=\"" << escape(a.alarm) << "\"";
+        if (a.on_alarm != OnAlarm::DEFAULT) {
+          out << " on_alarm=\"" << (a.on_alarm == OnAlarm::NET ? "net" : "stop_cell") << "\"";
+        }
         if (a.params.empty()) {
           out << "/>\n";
         } else {

@@ -284,7 +284,8 @@ class YamlNetParser {
       return std::nullopt;
     }
     check_keys(n, "place",
-               {"id", "label", "tokens", "capacity", "action", "subnet", "controller", "mutex", "position"});
+               {"id", "label", "tokens", "capacity", "action", "subnet", "controller", "mutex", "position",
+                "on_alarm"});
     auto id = n["id"];
     if (!id) {
       diag_.error(loc(n), "place has no `id`");
@@ -313,7 +314,29 @@ class YamlNetParser {
       if (auto v = boolean(m, "`mutex`")) p.mutex = *v;
     }
     if (auto pos = n["position"]) p.position = position(pos);
+    if (auto o = n["on_alarm"]) on_alarm(o, p);
     return p;
+  }
+
+  /// `on_alarm: net | stop_cell` of a place: only an action place raises alarms, so only it takes one.
+  void on_alarm(const YAML::Node& n, Place& p) {
+    const auto s = scalar(n, "`on_alarm`");
+    if (!s) return;
+    OnAlarm value = OnAlarm::DEFAULT;
+    if (*s == "net") {
+      value = OnAlarm::NET;
+    } else if (*s == "stop_cell") {
+      value = OnAlarm::STOP_CELL;
+    } else {
+      diag_.error(loc(n), "unknown `on_alarm` '" + *s + "' (expected net or stop_cell)");
+      return;
+    }
+    if (!p.action) {
+      diag_.error(loc(n), "`on_alarm` on place '" + p.id +
+                              "', which has no `action`: only an action place raises alarms (failed:, timeout:)");
+      return;
+    }
+    p.action->on_alarm = value;
   }
 
   std::vector<Arc> arcs(const YAML::Node& n, const std::string& what) {

@@ -108,6 +108,9 @@ std::string to_yaml(const Net& net, const std::string& output_file) {
       if (a.timeout_s) out << YAML::Key << "timeout" << YAML::Value << *a.timeout_s;
       if (!a.alarm.empty() && a.alarm != "timeout:" + p.id) out << YAML::Key << "alarm" << YAML::Value << a.alarm;
       out << YAML::EndMap;
+      if (a.on_alarm != OnAlarm::DEFAULT) {
+        out << YAML::Key << "on_alarm" << YAML::Value << (a.on_alarm == OnAlarm::NET ? "net" : "stop_cell");
+      }
     }
     out << YAML::EndMap;
   }

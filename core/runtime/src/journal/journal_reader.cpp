@@ -134,7 +134,7 @@ JournalReadResult read_journal(const std::string& path, const net::CompiledNet& 
       }
       image.clock_origin_ns = record.value("clock_origin_ns", std::int64_t{0});
       image.time_scale = record.value("time_scale", 1.0);
-    } else if (kind != "fire" && kind != "command" && kind != "update" && kind != "resume" && kind != "stop") {
+    } else if (kind != "fire" && kind != "command" && kind != "choice" && kind != "update" && kind != "resume" && kind != "stop") {
       damage = where + " is damaged: unknown kind '" + kind + "'";
       break;
     }

@@ -131,6 +131,10 @@ void JournalWriter::command_sent(net::PlaceId place, std::uint64_t seq, const st
   append("command", after, {{"place", net_->place_ids[place]}, {"command", seq}, {"device", device}}, true);
 }
 
+void JournalWriter::chose(net::TransitionId t, const std::string& conflict, const engine::EngineState& after) {
+  append("choice", after, {{"transition", net_->transition_ids[t]}, {"conflict", conflict}}, false);
+}
+
 void JournalWriter::changed(const engine::EngineState& after, std::uint64_t alarms) {
   if (alarms == alarms_ && after == last_) return;  // a change undone before it was journaled
   json extra = json::object();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/runtime/split_plan.hpp"
@@ -47,6 +48,13 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
       return nullptr;
     }
     return std::make_unique<GateExchange>(plan, me, net, std::move(transport.value()));
+  };
+  role.stop_cell = [&config, controller = options.part](const std::string& alarm) {
+    // The launcher answers at once and passes it on from its own loop, so no controller waits on another.
+    const auto answer =
+        ipc::control_request(ipc::control_socket_path(ipc::segment_name(config.cell)),
+                             {{"verb", "stop_cell"}, {"args", {{"alarm", alarm}, {"controller", controller}}}});
+    (void)answer;  // a launcher that is gone cannot pass it on; this controller stopped its own devices already
   };
   CellConfig mine = config;
   mine.cell = part_cell_name(config.cell, options.part);

@@ -11,11 +11,13 @@
 #include <cstring>
 #include <iomanip>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <thread>
 
+#include "cellnet/base/suggest.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
@@ -88,6 +90,7 @@ class SplitLauncher {
     if (!split) return Outcome::REFUSED;
     if (!refuse_what_a_split_cannot_do()) return Outcome::REFUSED;
     const SplitPlan& plan = split->plan;
+    for (const auto& t : split->net.transitions) transitions_.push_back(t.id);
     if (!make_shared_state(plan, *compile(split->net))) return Outcome::REFUSED;
     started_ = std::chrono::steady_clock::now();
     log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, "
@@ -184,6 +187,13 @@ class SplitLauncher {
     server_ = std::move(server.value());
     server_->register_verb("signal", [this](const json& args) { return broadcast("signal", args); });
     server_->register_verb("ack", [this](const json& args) { return broadcast("ack", args); });
+    server_->register_verb("choose", [this](const json& args) { return choose(args); });
+    // A controller raised an unhandled alarm: the loop below has the others stop their devices.
+    server_->register_verb("stop_cell", [this](const json& args) {
+      std::lock_guard lock(stops_mutex_);
+      stops_.push_back({args.value("alarm", ""), args.value("controller", "")});
+      return json{{"stopping", config_.cell}};
+    });
     server_->register_verb("stop", [](const json&) {
       stop_requests().stop.store(true);
       return json{{"stopping", true}};
@@ -215,6 +225,50 @@ class SplitLauncher {
     }
     if (took.empty()) throw ipc::ControlError(code, refusals);
     return {{"controllers", took}};
+  }
+
+  /// The upper level's choice reaches the controller whose part holds the conflict: the first that takes it.
+  json choose(const json& args) {
+    std::string refusals;
+    bool known = false;
+    for (const auto& p : parts_) {
+      auto answer = ask_part(p, "choose", args);
+      if (answer && answer.value().value("ok", false)) {
+        return {{"controller", p.controller}, {"result", answer.value()["result"]}};
+      }
+      const json error = answer ? answer.value().value("error", json::object()) : json::object();
+      if (error.value("code", "") == "no_such_transition") continue;
+      known = known || error.value("code", "") == "not_pending";
+      refusals += (refusals.empty() ? "" : "; ") + p.controller + ": " +
+                  (answer ? error.value("message", std::string("refused")) : answer.error().message);
+    }
+    if (!known && refusals.empty()) {
+      const std::string name = args.value("transition", "");
+      throw ipc::ControlError("no_such_transition", "split cell '" + config_.cell + "' has no transition '" + name +
+                                                        "'" + base::did_you_mean(name, transitions_));
+    }
+    throw ipc::ControlError(known ? "not_pending" : "refused", refusals);
+  }
+
+  /// Has every controller but the one that raised it stop its devices and hold, for each unhandled alarm reported.
+  void pass_on_stops() {
+    std::vector<std::pair<std::string, std::string>> stops;
+    {
+      std::lock_guard lock(stops_mutex_);
+      std::swap(stops, stops_);
+    }
+    for (const auto& [alarm, controller] : stops) {
+      log_ << "controller " << controller << " raised unhandled alarm " << alarm
+           << ": every controller's devices told to stop\n";
+      for (const auto& p : parts_) {
+        if (p.exit_code || p.controller == controller) continue;
+        if (auto answer = ask_part(p, "stop_devices", {{"alarm", alarm}, {"controller", controller}});
+            !answer || !answer.value().value("ok", false)) {
+          log_ << "controller " << p.controller << " did not take the stop"
+               << (answer ? "" : ": " + answer.error().message) << "\n";
+        }
+      }
+    }
   }
 
   void remove_shared_state() {
@@ -255,7 +309,12 @@ class SplitLauncher {
     std::optional<Census> last;
     for (;;) {
       std::this_thread::sleep_for(POLL_PERIOD);
-      if (reap()) break;
+      pass_on_stops();
+      if (reap()) {
+        // A controller that ended on an unhandled alarm asked for the stop before it ended.
+        pass_on_stops();
+        break;
+      }
       if (std::all_of(parts_.begin(), parts_.end(),
                       [](const PartProcess& p) { return p.exit_code.has_value(); }))
         break;
@@ -315,6 +374,9 @@ class SplitLauncher {
   std::optional<ipc::CellSegment> segment_;
   std::unique_ptr<ipc::ControlServer> server_;
   std::vector<PartProcess> parts_;
+  std::vector<std::string> transitions_;  ///< the whole net's, for a did-you-mean
+  std::mutex stops_mutex_;
+  std::vector<std::pair<std::string, std::string>> stops_;  ///< (alarm, controller) not yet passed on
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -59,7 +59,9 @@ struct Cell {
   JournalKeeper journal;
   std::unique_ptr<GateSeam> gates;  ///< a part's gate messages to and from the other controllers
   std::unique_ptr<ipc::ControlServer> server;
-  std::vector<std::string> unhandled_alarms;  ///< raised alarms no transition of the net handles
+  std::vector<std::string> unhandled_alarms;  ///< raised alarms that stop the cell (judge_alarm): it holds
+  /// A part of a split cell: the unhandled alarms of other controllers it holds for until they are acknowledged.
+  std::vector<std::string> remote_alarms;
   /// The message of each alarm at its last raise, by name: what a device said with a failed:PLACE, "" for the
   /// others. Shown while the alarm is raised.
   std::map<std::string, std::string, std::less<>> alarm_messages;

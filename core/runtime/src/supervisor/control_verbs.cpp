@@ -10,6 +10,7 @@
 #include "cellnet/base/hash.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "cellnet/ipc/control_socket.hpp"
+#include "supervisor/choices.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -159,9 +160,13 @@ json ControlVerbs::status_json() const {
                        {"counters", counters_json(counters)}});
   }
   json alarms = json::array();
+  const auto& unhandled = cell_.unhandled_alarms;
   for (net::SignalId s = 0; s < net.signals.size(); ++s) {
     if (!net.is_alarm(s) || !engine.signal(s)) continue;
-    alarms.push_back({{"name", net.signals[s].name}, {"message", cell_.alarm_message(net.signals[s].name)}});
+    const std::string& name = net.signals[s].name;
+    alarms.push_back({{"name", name},
+                      {"message", cell_.alarm_message(name)},
+                      {"handled", std::find(unhandled.begin(), unhandled.end(), name) == unhandled.end()}});
   }
   const NetIdentity& id = cell_.identity;
   return {
@@ -175,6 +180,13 @@ json ControlVerbs::status_json() const {
       {"devices", devices},
       {"alarms", alarms},
       {"forces", forces_json(engine)},
+      {"choices", choices_json(pending_choices(engine))},
+      {"held_by_alarms",
+       [&] {
+         json held = json(unhandled);
+         for (const auto& a : cell_.remote_alarms) held.push_back(a);
+         return held;
+       }()},
       {"unknown_signals", cell_.router->unknown_signals()},
       {"counters",
        [&] {
@@ -222,15 +234,20 @@ void ControlVerbs::register_verbs() {
   server.register_verb("signal",
                        [this](const json& args) { return post([this, args] { return signal_verb(args); }); });
   register_live_ops_verbs();
-  server.register_verb("ack", [this](const json& args) {
+  server.register_verb("ack", [this](const json& args) { return post([this, args] { return ack_verb(args); }); });
+  server.register_verb("choose", [this](const json& args) {
+    if (!args.contains("transition") || !args["transition"].is_string()) {
+      throw ipc::ControlError("malformed_request", R"(expected {"transition": NAME})");
+    }
+    return post([this, args] { return choose_verb(args["transition"].get<std::string>()); });
+  });
+  // A split cell's launcher passes on another controller's unhandled alarm (paper Fig. 19).
+  server.register_verb("stop_devices", [this](const json& args) {
     return post([this, args] {
-      const net::SignalId s = signal_named(args, "alarm", false);
-      const std::string& name = cell_.net->signals[s].name;
-      if (!cell_.engine->acknowledge(s))
-        throw ipc::ControlError("not_raised", "alarm '" + name + "' is not raised");
-      auto& unhandled = cell_.unhandled_alarms;
-      unhandled.erase(std::remove(unhandled.begin(), unhandled.end(), name), unhandled.end());
-      return json{{"acknowledged", name}};
+      const std::string alarm = args.value("alarm", "");
+      if (alarm.empty()) throw ipc::ControlError("malformed_request", R"(expected {"alarm": NAME})");
+      hooks_.remote_alarm(alarm, args.value("controller", ""));
+      return json{{"stopped", cell_.config.cell}};
     });
   });
   // Immutable after start, so answered on the server's thread: what a `cellnet device` process needs.
@@ -287,6 +304,43 @@ void ControlVerbs::register_live_ops_verbs() {
     return post([this, args] { return why_json(*cell_.engine, args["transition"].get<std::string>()); });
   });
   server.register_verb("reload", [this](const json& args) { return reload_verb(args); });
+}
+
+json ControlVerbs::ack_verb(const json& args) {
+  if (!args.contains("alarm") || !args["alarm"].is_string()) {
+    throw ipc::ControlError("malformed_request", R"(expected {"alarm": NAME})");
+  }
+  const std::string name = args["alarm"];
+  // Another controller's alarm this part holds for is acknowledged here too (the split cell's `ack` reaches all).
+  auto& remote = cell_.remote_alarms;
+  const bool held_for = std::find(remote.begin(), remote.end(), name) != remote.end();
+  remote.erase(std::remove(remote.begin(), remote.end(), name), remote.end());
+  const auto id = cell_.net->find_signal(name);
+  if (id < 0 && held_for) return json{{"acknowledged", name}};
+  const net::SignalId s = signal_named(args, "alarm", false);
+  if (!cell_.engine->acknowledge(s) && !held_for) {
+    throw ipc::ControlError("not_raised", "alarm '" + name + "' is not raised");
+  }
+  auto& unhandled = cell_.unhandled_alarms;
+  unhandled.erase(std::remove(unhandled.begin(), unhandled.end(), name), unhandled.end());
+  return json{{"acknowledged", name}};
+}
+
+json ControlVerbs::choose_verb(const std::string& transition) {
+  hooks_.write_outbox();  // what came in before the choice is traced and journaled before it
+  const PendingChoice settled = choose(*cell_.engine, transition);
+  const net::CompiledNet& net = *cell_.net;
+  const auto t = static_cast<net::TransitionId>(net.find_transition(transition));
+  const auto place = net.find_place(settled.conflict);
+  cell_.trace->write(TraceKind::CHOICE, t, {place < 0 ? UINT64_MAX : static_cast<std::uint64_t>(place)});
+  cell_.journal.chose(t, settled.conflict, *cell_.engine);
+  std::string others;
+  for (const auto& c : settled.candidates) {
+    if (c != transition) others += (others.empty() ? "" : ", ") + c;
+  }
+  cell_.log.line() << "CHOICE " << transition << " (conflict at " << settled.conflict << ", not "
+                   << (others.empty() ? "-" : others) << ")\n";
+  return json{{"chosen", transition}, {"conflict", settled.conflict}, {"candidates", settled.candidates}};
 }
 
 json ControlVerbs::reload_verb(const json& args) {

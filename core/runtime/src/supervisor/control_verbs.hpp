@@ -24,7 +24,10 @@ class ControlVerbs {
   struct Hooks {
     std::function<void(const std::string& by)> emergency_stop;  ///< estop: every device told to stop
     std::function<bool()> quiet;                                ///< the net quiescent and no command running
-    std::function<void()> write_outbox;                         ///< the write phase, before a reload's swap
+    std::function<void()> write_outbox;  ///< the write phase, before a reload's swap and a choice
+    /// Another controller of the split cell raised unhandled alarm `alarm`: every device here stops and the
+    /// part holds until it is acknowledged.
+    std::function<void(const std::string& alarm, const std::string& controller)> remote_alarm;
   };
 
   ControlVerbs(Cell& cell, Hooks hooks) : cell_(cell), hooks_(std::move(hooks)) {}
@@ -49,6 +52,8 @@ class ControlVerbs {
   [[nodiscard]] nlohmann::json net_json() const;
   nlohmann::json signal_verb(const nlohmann::json& args);
   nlohmann::json reload_verb(const nlohmann::json& args);
+  nlohmann::json choose_verb(const std::string& transition);
+  nlohmann::json ack_verb(const nlohmann::json& args);
   void register_live_ops_verbs();
   void register_trace_verbs();
   void require_breakpoints() const;

@@ -51,6 +51,9 @@ struct PartRole {
   std::vector<DeviceConfig> cell_devices;
   ipc::CellVariables* variables = nullptr;  ///< the cell's shared variables (in the launcher's segment)
   pid_t launcher = 0;                       ///< the split launcher, this process's parent
+  /// Tells the launcher that this controller raised unhandled alarm `alarm`: it has every other controller stop
+  /// its devices and hold until the alarm is acknowledged (paper Fig. 19: every active controller stops).
+  std::function<void(const std::string& alarm)> stop_cell;
   /// Connects the gates once the part's net is compiled; nullptr (with the reason written to `err`) on failure.
   std::function<std::unique_ptr<GateSeam>(const net::CompiledNet& net, std::ostream& err)> connect;
 };

@@ -93,6 +93,12 @@ void JournalKeeper::record(std::span<const engine::EngineEvent> events, std::siz
       events[i]);
 }
 
+void JournalKeeper::chose(net::TransitionId t, const std::string& conflict, const engine::Engine& engine) {
+  if (!writer_) return;
+  writer_->chose(t, conflict, engine.state());
+  dirty_ = false;  // the record holds the state as it is now
+}
+
 bool JournalKeeper::write_changes(const engine::Engine& engine, std::uint64_t alarms) {
   if (!writer_) return true;
   if (dirty_) {

@@ -40,6 +40,8 @@ class JournalKeeper {
 
   /// The write phase's record of `events[i]` (a firing or a command; the rest only make the state dirty).
   void record(std::span<const engine::EngineEvent> events, std::size_t i, const engine::Engine& engine);
+  /// The upper level chose `t` in the external conflict at place `conflict` (a `choice` record).
+  void chose(net::TransitionId t, const std::string& conflict, const engine::Engine& engine);
   /// Journals what changed since the last record and forces a due batch to disk; false (logged) when it failed.
   bool write_changes(const engine::Engine& engine, std::uint64_t alarms);
   /// The cell stops in order.

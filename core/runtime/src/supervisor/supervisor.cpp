@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "cellnet/base/overloaded.hpp"
+#include "supervisor/alarm_handling.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -32,7 +33,10 @@ Supervisor::Supervisor(const CellConfig& config, const RunOptions& options, std:
                        std::ostream& err, const PartRole* part)
     : cell_(config, options, log, err, part),
       verbs_(cell_, {[this](const std::string& by) { emergency_stop(by); }, [this] { return quiet(); },
-                     [this] { write_outbox(); }}) {}
+                     [this] { write_outbox(); },
+                     [this](const std::string& alarm, const std::string& controller) {
+                       hold_for_remote_alarm(alarm, controller);
+                     }}) {}
 
 Supervisor::~Supervisor() {
   if (cell_.server) cell_.server->stop();  // no verb may reach what goes below (the fleet stops itself)
@@ -157,15 +161,40 @@ void Supervisor::on_alarm(const engine::AlarmEvent& e) {
   ++cell_.alarms;
   const net::CompiledNet& net = *cell_.net;
   const std::string& name = net.signals[e.signal].name;
-  const bool handled = !net.signal_touches[e.signal].empty();
+  // A part judges by the whole cell's net: the branch for an alarm may be another controller's transition.
+  const AlarmHandling handling = judge_alarm(cell_.part ? *cell_.part->whole : net, name, net.place_ids[e.place]);
   const bool ending = static_cast<std::int64_t>(e.place) == ending_.place;
   const std::string& message = cell_.alarm_messages[name] = ending ? ending_.message : std::string();
-  cell_.log.line(handled ? LogLevel::WARN : LogLevel::ERROR)
+  cell_.log.line(handling.stop_cell ? LogLevel::ERROR : LogLevel::WARN)
       << "ALARM " << name << " (place " << net.place_ids[e.place]
-      << (message.empty() ? "" : ", reason: " + message) << ")"
-      << (handled ? "" : ": no transition of the net handles it") << "\n";
-  if (!handled) cell_.unhandled_alarms.push_back(name);
-  stop_all_motion();  // paper Fig. 19: once the net handles an alarm, every active controller is told to stop
+      << (message.empty() ? "" : ", reason: " + message) << "): " << handling.reason << "\n";
+  // Paper Fig. 19: an alarm the net has a branch for is processed by the net, whose own stop signals (places)
+  // do what it says; any other alarm stops every active device of the cell, which waits for the operator.
+  if (!handling.stop_cell) return;
+  auto& unhandled = cell_.unhandled_alarms;
+  if (std::find(unhandled.begin(), unhandled.end(), name) == unhandled.end()) unhandled.push_back(name);
+  cell_.log.line(LogLevel::ERROR) << "STOP CELL: every device told to stop"
+                                  << (cell_.part ? ", in every controller" : "") << "; "
+                                  << (cell_.options.until_idle
+                                          ? std::string("the run ends (--until-idle)")
+                                          : "nothing fires until `cellnet ack " +
+                                                (cell_.part ? cell_.part->cell : cell_.config.cell) + " " + name +
+                                                "`")
+                                  << "\n";
+  stop_all_motion();
+  if (cell_.part && cell_.part->stop_cell) cell_.part->stop_cell(name);
+}
+
+void Supervisor::hold_for_remote_alarm(const std::string& alarm, const std::string& controller) {
+  auto& remote = cell_.remote_alarms;
+  if (std::find(remote.begin(), remote.end(), alarm) == remote.end()) remote.push_back(alarm);
+  cell_.log.line(LogLevel::ERROR) << "STOP CELL: controller " << controller << " raised unhandled alarm " << alarm
+                                  << ": every device told to stop; nothing fires until it is acknowledged\n";
+  stop_all_motion();
+}
+
+bool Supervisor::held_by_alarm() const {
+  return !cell_.unhandled_alarms.empty() || !cell_.remote_alarms.empty();
 }
 
 void Supervisor::emergency_stop(const std::string& by) {
@@ -252,12 +281,15 @@ Outcome Supervisor::loop() {
     engine.advance_time(cell_.clock.now());
     make_room();
     if (cell_.gates) cell_.gates->apply(engine);
-    // Update, then write: the engine fires and calls no one; what it did is journaled, traced and sent.
+    // What the inputs raised is written first, so an alarm that stops the cell holds it before anything fires.
+    write_outbox();
+    // Update, then write: the engine fires and calls no one; what it did is journaled, traced and sent. An
+    // unhandled alarm holds the cell until it is acknowledged: inputs still come in, nothing fires.
     std::uint64_t fired = 0;
     do {
-      fired += engine.run(FIRINGS_PER_PASS - fired);
+      if (!held_by_alarm()) fired += engine.run(FIRINGS_PER_PASS - fired);
       write_outbox();
-    } while (engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
+    } while (!held_by_alarm() && engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
     more_to_fire_ = fired == FIRINGS_PER_PASS;
     if (cell_.gates) cell_.gates->publish(engine);
     if (lower_autostart_) {
@@ -268,12 +300,13 @@ Outcome Supervisor::loop() {
       outcome = Outcome::FAULT;
       break;
     }
-    // A part stops its split cell on an unhandled alarm, as a whole cell run until idle does.
-    if ((cell_.options.until_idle || cell_.part) && !cell_.unhandled_alarms.empty()) {
+    // Run until idle, an unhandled alarm ends the run (a part's ends its split cell: the launcher stops the rest).
+    if (cell_.options.until_idle && !cell_.unhandled_alarms.empty()) {
       outcome = Outcome::FAULT;
       break;
     }
-    if (cell_.options.until_idle && quiet()) break;
+    // (A part runs until its launcher sees the whole split cell idle.)
+    if (cell_.options.until_idle && !cell_.part && quiet()) break;
     wait_for_work();
   }
   write_outbox();

@@ -40,6 +40,8 @@ class Supervisor {
   void write_outbox();
   void write(std::span<const engine::EngineEvent> events, std::size_t i);
   void on_alarm(const engine::AlarmEvent& e);
+  void hold_for_remote_alarm(const std::string& alarm, const std::string& controller);
+  [[nodiscard]] bool held_by_alarm() const;
   void make_room();
   void check_peers();
   void emergency_stop(const std::string& by);

@@ -1,6 +1,6 @@
 #pragma once
-/// @file Replay: a recorded run's inputs (signals, end statuses, acknowledgements) fed to an engine again, for
-/// `cellnet replay`.
+/// @file Replay: a recorded run's inputs (signals, end statuses, acknowledgements, choices) fed to an engine
+/// again, for `cellnet replay`.
 
 #include <cstdint>
 #include <functional>
@@ -14,9 +14,11 @@ namespace cellnet::engine {
 
 /// One input the cell received, in the order it received it.
 struct ReplayInput {
-  enum class Kind { SIGNAL, STATUS, ACK, RELOAD };
+  enum class Kind { SIGNAL, STATUS, ACK, RELOAD, CHOICE };
   Kind kind = Kind::SIGNAL;
-  std::string name;  ///< signal (SIGNAL, ACK), action place (STATUS) or the reloaded net's file (RELOAD)
+  /// signal (SIGNAL, ACK), action place (STATUS), the reloaded net's file (RELOAD) or the transition the upper
+  /// level chose in an external conflict (CHOICE)
+  std::string name;
   bool value = false;                         ///< SIGNAL
   CommandStatus status = CommandStatus::DONE;  ///< STATUS
   double time = 0;         ///< cell clock, seconds

@@ -26,6 +26,13 @@ struct Position {
   double y = 0;
 };
 
+/// What the supervisor does with the alarms of an action place (`on_alarm:` of the place; paper Fig. 19).
+enum class OnAlarm {
+  DEFAULT,    ///< the net processes an alarm it has a branch for (a permissive gate), else STOP_CELL
+  NET,        ///< the net processes it whatever it has: the supervisor stops no device
+  STOP_CELL,  ///< every active device of the cell is stopped and the cell waits for `cellnet ack`
+};
+
 /// What the engine tells a device when a token enters an action place.
 struct ActionBinding {
   std::string device;                         ///< device name in the cell (arm, hand, vision, mobile, timer, ...)
@@ -35,6 +42,7 @@ struct ActionBinding {
   std::map<std::string, std::string> params;  ///< free parameters passed through to the device
   std::optional<double> timeout_s;            ///< alarm when the command has not ended after this long
   std::string alarm;                          ///< alarm signal raised on timeout (default `timeout:PLACE`)
+  OnAlarm on_alarm = OnAlarm::DEFAULT;        ///< the place's `on_alarm:`, for its failed:/timeout: alarms
   base::SourceLocation where;
 };
 

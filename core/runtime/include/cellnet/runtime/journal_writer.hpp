@@ -3,7 +3,7 @@
 /// state, appended as numbered, checksummed records, so that `cellnet run --resume` goes on after a crash.
 ///
 /// A record is one line: eight hex digits of the CRC-32 of the JSON text that follows, a space, the JSON
-/// object (`seq` counts records from 0, `kind` is start, fire, command, update, resume or stop), a newline.
+/// object (`seq` counts records from 0, `kind` is start, fire, command, choice, update, resume or stop), a newline.
 /// A record holds only what changed since the record before it; the `start` record holds the first state.
 
 #include <cstdint>
@@ -53,6 +53,8 @@ class JournalWriter {
   /// Command `seq` of `place` is about to go to `device`: forced to disk whatever the policy (write-ahead).
   void command_sent(net::PlaceId place, std::uint64_t seq, const std::string& device,
                     const engine::EngineState& after);
+  /// The upper level chose transition `t` in the external conflict at place `conflict` (it fires next).
+  void chose(net::TransitionId t, const std::string& conflict, const engine::EngineState& after);
   /// Anything else changed (a status, a signal, an alarm, an acknowledgement); `alarms` counts raised alarms.
   void changed(const engine::EngineState& after, std::uint64_t alarms);
   /// The cell stops in order.

@@ -24,6 +24,8 @@ enum class TraceKind : std::uint32_t {
                 ///< values[2]: places, values[3]: transitions of the new net (ids of later events refer to it)
   STATUS_TEXT = 10,  ///< part of the message of the STATUS event that follows: subject: its byte offset;
                      ///< values[0]: command seq; values[1..4]: up to STATUS_TEXT_BYTES bytes of text (0-padded)
+  CHOICE = 11,  ///< the upper level chose a transition of an external conflict (it fires next): subject: the
+                ///< transition; values[0]: its decision place
   // 20 and up: breakpoints (kept apart from the kinds other parts append after 6).
   HOLD = 20,    ///< subject: transition; values[0]: 1 the engine holds before it, 0 it was continued
 };
