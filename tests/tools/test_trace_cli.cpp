@@ -201,7 +201,7 @@ TEST(CliTrace, AFailedCommandsReasonIsInTheTraceAndInTheStatusAlarm) {
     return r.exit_code == 0 && !status["alarms"].empty();
   })) << run.out()
       << run.err();
-  EXPECT_EQ(status["alarms"], json::array({{{"name", "failed:grasp"}, {"message", reason}}}))
+  EXPECT_EQ(status["alarms"], json::array({{{"name", "failed:grasp"}, {"message", reason}, {"handled", false}}}))
       << status.dump();
   const json device_counters{
       {"signals_dropped", 0}, {"samples_dropped", 0}, {"malformed_frames", 0}, {"refused_messages", 0}};
