@@ -36,6 +36,7 @@ add_library(cellnet_cli STATIC
   list_command.cpp
   stop_command.cpp
   why_command.cpp
+  choose_command.cpp
   reload_command.cpp
   cell_client.cpp
   device_command.cpp
