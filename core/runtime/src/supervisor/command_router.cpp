@@ -83,6 +83,12 @@ void CommandRouter::stop_all_motion(const std::function<bool(ipc::EndpointId)>& 
   }
 }
 
+void CommandRouter::stop_device_of(net::PlaceId p, const std::function<bool(ipc::EndpointId)>& attached) {
+  if (engine_->net().place_action[p] < 0) return;
+  const auto device = static_cast<ipc::EndpointId>(device_of_place(p));
+  if (attached(device)) send_to(device, ipc::Stop{});
+}
+
 bool CommandRouter::drain() {
   ipc::Message message;
   for (std::size_t i = 0; i < devices_.size(); ++i) {

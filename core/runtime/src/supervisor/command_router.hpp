@@ -48,6 +48,9 @@ class CommandRouter {
   void send(const engine::CommandEvent& command);
   /// Tells every device `attached` says may be sent to, to stop its motion now (estop, a handled alarm).
   void stop_all_motion(const std::function<bool(ipc::EndpointId)>& attached);
+  /// Tells the device of action place `p` to stop its motion: its command failed, and it is brought to rest
+  /// before the net's next command reaches it.
+  void stop_device_of(net::PlaceId p, const std::function<bool(ipc::EndpointId)>& attached);
 
   /// The read phase: takes what every device sent into the engine, until the rings are empty (true) or the
   /// engine's outbox needs a drain first (false: call again after writing it out).

@@ -170,7 +170,14 @@ void Supervisor::on_alarm(const engine::AlarmEvent& e) {
       << (message.empty() ? "" : ", reason: " + message) << "): " << handling.reason << "\n";
   // Paper Fig. 19: an alarm the net has a branch for is processed by the net, whose own stop signals (places)
   // do what it says; any other alarm stops every active device of the cell, which waits for the operator.
-  if (!handling.stop_cell) return;
+  if (!handling.stop_cell) {
+    // Only the device whose command failed is brought to rest (it may have failed mid-motion), so the net's
+    // branch starts it from standstill; every other device goes on.
+    if (ending && net.signals[e.signal].kind == net::GateKind::FAILED) {
+      cell_.router->stop_device_of(e.place, [this](ipc::EndpointId d) { return cell_.fleet->attached(d); });
+    }
+    return;
+  }
   auto& unhandled = cell_.unhandled_alarms;
   if (std::find(unhandled.begin(), unhandled.end(), name) == unhandled.end()) unhandled.push_back(name);
   cell_.log.line(LogLevel::ERROR) << "STOP CELL: every device told to stop"
