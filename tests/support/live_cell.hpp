@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +24,19 @@ namespace cellnet::test {
 inline std::string unique_cell_name() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   return std::string("t") + std::to_string(getpid()) + "-" + std::string(info->name()).substr(0, 30);
+}
+
+/// Leaves a control socket at `path` that nobody listens on, with no segment beside it: what a cell killed with
+/// SIGKILL leaves behind. Call it under ASSERT_NO_FATAL_FAILURE.
+inline void leave_stale_socket(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  ASSERT_LT(path.size(), sizeof address.sun_path);
+  std::copy(path.begin(), path.end(), address.sun_path);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  ::close(fd);
 }
 
 /// Starts `cellnet run cell.yaml` in dir (stdout to run.log, stderr to run.err); returns its pid.

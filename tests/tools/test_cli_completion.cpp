@@ -1,7 +1,5 @@
 // Bash completion and man pages (issue 17): both come from the program's own help text, so they stay true.
 #include <gtest/gtest.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -61,13 +59,7 @@ TEST(CliCompletion, CompletesTheNamesOfCellsOnThisMachine) {
   const auto dir = scratch_dir();
   const std::string cell = unique_cell_name();
   const std::string path = "/dev/shm/cellnet." + cell + ".sock";
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_un address{};
-  address.sun_family = AF_UNIX;
-  std::copy(path.begin(), path.end(), address.sun_path);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
-  ::close(fd);
+  ASSERT_NO_FATAL_FAILURE(leave_stale_socket(path));
   const std::string prefix = cell.substr(0, cell.size() - 3);
   for (const std::string& words : {"cellnet stop " + prefix, "cellnet signal --json " + prefix,
                                    "cellnet device --cell " + prefix}) {

@@ -1,8 +1,6 @@
 // The verbs people reach for (issue 17): `cellnet list` (running and stale cells), `cellnet stop`, `--json`
 // of check, signal, ack and reload, diagnostics in the compilers' form, and `--version`.
 #include <gtest/gtest.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -153,15 +151,7 @@ TEST(CliLifecycle, ListReportsAStaleSocketAndCleanRemovesIt) {
   const auto dir = scratch_dir();
   const std::string cell = unique_cell_name();
   const std::string path = "/dev/shm/cellnet." + cell + ".sock";
-  // A socket file nobody listens on and no segment beside it: what a cell killed with SIGKILL leaves.
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_un address{};
-  address.sun_family = AF_UNIX;
-  ASSERT_LT(path.size(), sizeof address.sun_path);
-  std::copy(path.begin(), path.end(), address.sun_path);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
-  ::close(fd);
+  ASSERT_NO_FATAL_FAILURE(leave_stale_socket(path));
   ASSERT_TRUE(std::filesystem::exists(path));
   auto find = [&](const std::string& flags) {
     const auto r = run_cellnet("list --json " + flags, dir);
