@@ -10,6 +10,7 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "net_text.hpp"
 #include "state_space/store.hpp"
+#include "switches_net.hpp"
 
 namespace cellnet::test {
 namespace {
@@ -18,20 +19,6 @@ using analysis::question::DEADLOCK;
 using analysis::question::LIVE;
 using analysis::question::PROPERTIES;
 using analysis::StopReason;
-
-/// `toggles` independent switches that work while `alive` is marked, and `die`, which ends everything: 2^toggles
-/// live states and as many dead ones, the first dead marking one firing away.
-std::string switches(int toggles) {
-  std::string places = "places:\n  - {id: alive, tokens: 1}\n  - dead\n";
-  std::string transitions = "transitions:\n  - {id: die, in: [alive], out: [dead]}\n";
-  for (int i = 0; i < toggles; ++i) {
-    const std::string n = std::to_string(i);
-    places += "  - {id: off" + n + ", tokens: 1}\n  - on" + n + "\n";
-    transitions += "  - {id: up" + n + ", in: [off" + n + "], out: [on" + n + "], read: [alive]}\n";
-    transitions += "  - {id: down" + n + ", in: [on" + n + "], out: [off" + n + "], read: [alive]}\n";
-  }
-  return "net: switches\n" + places + transitions;
-}
 
 analysis::AnalysisOptions asking(std::uint32_t questions) {
   analysis::AnalysisOptions options;

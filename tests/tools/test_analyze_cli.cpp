@@ -8,6 +8,7 @@
 
 #include "background_cellnet.hpp"
 #include "run_command.hpp"
+#include "switches_net.hpp"
 #include "two_robot_deadlock.hpp"
 
 namespace cellnet::test {
@@ -80,20 +81,6 @@ TEST(CliAnalyze, MaxStatesGivesPartialWithNullVerdicts) {
   EXPECT_EQ(j["partial"], true);
   EXPECT_TRUE(j["live"].is_null());
   EXPECT_TRUE(j["reversible"].is_null());
-}
-
-/// `n` switches that toggle while `alive` is marked, and `die`, which stops them all: 2^(n+1) states, the first
-/// dead marking one firing away.
-std::string switches(int n) {
-  std::string places = "places:\n  - {id: alive, tokens: 1}\n  - dead\n";
-  std::string transitions = "transitions:\n  - {id: die, in: [alive], out: [dead]}\n";
-  for (int i = 0; i < n; ++i) {
-    const std::string k = std::to_string(i);
-    places += "  - {id: off" + k + ", tokens: 1}\n  - on" + k + "\n";
-    transitions += "  - {id: up" + k + ", in: [off" + k + "], out: [on" + k + "], read: [alive]}\n";
-    transitions += "  - {id: down" + k + ", in: [on" + k + "], out: [off" + k + "], read: [alive]}\n";
-  }
-  return "net: switches\n" + places + transitions;
 }
 
 const std::string PROPERTIES = "properties:\n"
