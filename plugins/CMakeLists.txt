@@ -8,6 +8,8 @@ set_target_properties(cellnet_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
 install(TARGETS cellnet_plugin_sdk EXPORT cellnetTargets)
 install(DIRECTORY sdk/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+# Where the plugins are installed: GNUInstallDirs' libdir (lib/x86_64-linux-gnu under a /usr prefix on Debian).
+set(CELLNET_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/cellnet)
 add_subdirectory(host)
 
 # A device plugin: a shared library named libcellnet_NAME.so in build/lib/, exporting only its entry.
@@ -15,7 +17,7 @@ function(cellnet_add_device_plugin name)
   add_library(cellnet_${name} MODULE ${ARGN})
   target_link_libraries(cellnet_${name} PRIVATE cellnet::plugin_sdk $<BUILD_INTERFACE:cellnet_warnings>)
   set_target_properties(cellnet_${name} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  install(TARGETS cellnet_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet/plugins)
+  install(TARGETS cellnet_${name} LIBRARY DESTINATION ${CELLNET_INSTALL_PLUGINDIR})
 endfunction()
 
 add_subdirectory(sim)

@@ -13,3 +13,9 @@ install(DIRECTORY ${CELLNET_MAN_DIR}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 F
 # Bash completion, where bash-completion loads it on demand.
 install(FILES completion/cellnet.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
         RENAME cellnet)
+
+# The systemd unit template cellnet@.service, for the Debian package's /usr/bin/cellnet (tools/package.sh).
+install(FILES systemd/cellnet@.service DESTINATION lib/systemd/system)
+
+# JSON Schemas of the net and cell files, for editors with a YAML language server (README.md, "Schemas").
+install(FILES schema/net.schema.json schema/cell.schema.json DESTINATION ${CMAKE_INSTALL_DATADIR}/cellnet/schema)

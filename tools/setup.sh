@@ -11,6 +11,8 @@ packages=(
   liblttng-ust-dev lttng-tools babeltrace2
   libmodbus-dev
   libexpat1-dev
+  libsystemd-dev  # sd_notify readiness and watchdog, and spdlog's journal sink (cellnet@.service)
+  libvalijson-dev  # JSON Schema validation of the shipped net and cell files against share/cellnet/schema
 )
 
 missing=()

@@ -23,6 +23,8 @@ cellnet_add_core_library(runtime
     src/supervisor/cell_variables.cpp
     src/supervisor/alarm_handling.cpp
     src/supervisor/choices.cpp
+    src/supervisor/service_notifier.cpp
+    src/supervisor/journal_stream.cpp
     src/trace/cell_trace.cpp
     src/device/child_process.cpp
     src/device/run_objects.cpp
@@ -35,12 +37,14 @@ cellnet_add_core_library(runtime
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
   PRIVATE cellnet::ipc cellnet::plugin_host yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 
+# sd_notify for a cell run as a systemd service (Type=notify, the watchdog), and spdlog's journal sink.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_link_libraries(cellnet_runtime PRIVATE PkgConfig::LIBSYSTEMD)
+
 # LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The provider is
 # compiled into the runtime, so it is never unloaded while a session refers to it.
-find_package(PkgConfig QUIET)
-if(PkgConfig_FOUND)
-  pkg_check_modules(LTTNG_UST QUIET IMPORTED_TARGET lttng-ust)
-endif()
+pkg_check_modules(LTTNG_UST QUIET IMPORTED_TARGET lttng-ust)
 option(CELLNET_WITH_LTTNG "Emit LTTng-UST tracepoints for firings, commands and statuses" ${LTTNG_UST_FOUND})
 if(CELLNET_WITH_LTTNG)
   if(NOT LTTNG_UST_FOUND)

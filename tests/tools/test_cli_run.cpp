@@ -98,9 +98,13 @@ TEST(CliRun, DeviceMissingFromTheConfigurationIsRefused) {
 TEST(CliRun, PluginPathOutsideThePluginDirectoriesIsRefused) {
   const auto dir = scratch_dir();
   write_cell(dir, "0.1", true);
+  // A real plugin, but in a directory that is neither the cell's nor one of the program's own.
+  std::filesystem::create_directories(dir / "elsewhere");
+  std::filesystem::copy_file(std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_timer.so",
+                             dir / "elsewhere" / "libcellnet_timer.so");
   write_file(dir, "cell.yaml",
-             "cell: " + cell_name() + "\nnet: net.yaml\nplugin_dirs: [plugins]\ndevices:\n  - {name: timer, plugin: " +
-                 std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_timer.so}\n");
+             "cell: " + cell_name() +
+                 "\nnet: net.yaml\nplugin_dirs: [plugins]\ndevices:\n  - {name: timer, plugin: elsewhere/libcellnet_timer.so}\n");
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("is outside the configured plugin directories"), std::string::npos) << r.err;

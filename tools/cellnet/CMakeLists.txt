@@ -31,6 +31,7 @@ add_library(cellnet_cli STATIC
   sim_command.cpp
   net_input.cpp
   run_command.cpp
+  plugin_dirs.cpp
   run_outcome.cpp
   live_commands.cpp
   list_command.cpp

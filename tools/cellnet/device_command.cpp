@@ -12,6 +12,7 @@
 #include "cellnet/runtime/run.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "plugin_dirs.hpp"
 #include "run_outcome.hpp"
 
 namespace cellnet::cli {
@@ -25,13 +26,7 @@ extern "C" void on_device_stop(int) {
 plugin::ResolveResult find_plugin(const std::string& spec) {
   namespace fs = std::filesystem;
   if (spec.find('/') != std::string::npos || fs::path(spec).extension() == ".so") return {spec, ""};
-  std::error_code ec;
-  const fs::path program = fs::read_symlink("/proc/self/exe", ec);
-  // build/bin/cellnet finds build/lib/libcellnet_NAME.so; PREFIX/bin/cellnet finds
-  // PREFIX/lib/cellnet/plugins/.
-  const fs::path prefix = program.parent_path().parent_path();
-  return plugin::resolve_plugin(
-      spec, ".", {(prefix / "lib").string(), (prefix / "lib" / "cellnet" / "plugins").string()});
+  return plugin::resolve_plugin(spec, ".", plugin_dirs({}));
 }
 
 /// "number(1..500)", "choice(lathe|feeder)", "numbers(4)", "seconds": the type and what it allows.

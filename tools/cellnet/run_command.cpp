@@ -11,6 +11,7 @@
 #include "cellnet/runtime/run.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "plugin_dirs.hpp"
 #include "run_outcome.hpp"
 
 namespace cellnet::cli {
@@ -23,13 +24,10 @@ extern "C" void on_estop_signal(int) {
   runtime::stop_requests().estop.store(true);
 }
 
-/// Where the plugins of this build or installation are: beside the binary's ../lib.
-std::vector<std::string> default_plugin_dirs() {
+/// True when `journal` names a file with something in it: a run before this one left records to resume from.
+bool journal_holds_records(const std::string& journal) {
   std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  const auto prefix = exe.parent_path().parent_path();
-  return {(prefix / "lib").string(), (prefix / "lib" / "cellnet" / "plugins").string()};
+  return !journal.empty() && std::filesystem::file_size(journal, ec) > 0 && !ec;
 }
 
 class RunCommand final : public Command {
@@ -48,6 +46,10 @@ class RunCommand final : public Command {
            "with --resume: when the journal is damaged, resume from its last intact record (the firings "
            "after it are lost; see README)")
         ->needs("--resume");
+    sub->add_flag("--resume-or-fresh", resume_or_fresh_,
+                  "resume (as --resume) when the cell's journal holds records, else start fresh: what a service "
+                  "manager's restart wants after a crash or a power cut (cellnet@.service)")
+        ->excludes("--resume");
     sub->add_option("--set", overrides_,
                     "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5; a device's parameter: "
                     "devices.NAME.params.PARAM, PARAM whole with its dots)");
@@ -88,7 +90,8 @@ class RunCommand final : public Command {
       return REFUSED;
     }
     runtime::CellConfig config = std::move(*loaded.config);
-    if (config.plugin_dirs.empty()) config.plugin_dirs = default_plugin_dirs();
+    config.plugin_dirs = plugin_dirs(config.plugin_dirs);
+    if (resume_or_fresh_) options_.resume = journal_holds_records(config.journal);
     std::error_code ec;
     options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     struct sigaction action {};
@@ -117,6 +120,7 @@ class RunCommand final : public Command {
  private:
   std::string config_;
   std::vector<std::string> overrides_;
+  bool resume_or_fresh_ = false;
   std::string split_by_;
   std::string log_level_;
   runtime::RunOptions options_;

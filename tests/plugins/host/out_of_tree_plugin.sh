@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # What plugins/README.md tells a new user to do: install cellnet into a prefix, build the template plugin out of
 # tree with find_package(cellnet), wire it into a cell, and run the cell to completion.
-# Usage: out_of_tree_plugin.sh BUILD_DIR SOURCE_DIR WORK_DIR
+# Usage: out_of_tree_plugin.sh BUILD_DIR SOURCE_DIR WORK_DIR [PREFIX]
+#   PREFIX: an installed cellnet (e.g. the unpacked .deb's usr/) to use instead of installing BUILD_DIR.
 set -euo pipefail
 build_dir=$1
 source_dir=$2
 work=$3
+prefix=${4:-$work/prefix}
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
-cmake --install "$build_dir" --prefix "$work/prefix" >install.log
-cmake -S "$source_dir/plugins/template" -B plugin-build -DCMAKE_PREFIX_PATH="$work/prefix" >configure.log
+[[ $# -ge 4 ]] || cmake --install "$build_dir" --prefix "$prefix" >install.log
+cmake -S "$source_dir/plugins/template" -B plugin-build -DCMAKE_PREFIX_PATH="$prefix" >configure.log
 cmake --build plugin-build >build.log
 test -f plugin-build/libcellnet_template.so
 
@@ -35,7 +37,7 @@ devices:
   - {name: worker, plugin: template, params: {default_duration: 0.5}}
 autostart: true
 CELL
-"$work/prefix/bin/cellnet" run cell.yaml --until-idle >run.log 2>&1 || { cat run.log; exit 1; }
+"$prefix/bin/cellnet" run cell.yaml --until-idle >run.log 2>&1 || { cat run.log; exit 1; }
 grep -q "summary: final marking: done" run.log || { cat run.log; exit 1; }
 grep -q "commands: worker 1" run.log || { cat run.log; exit 1; }
 echo "out-of-tree plugin: installed, built, and ran a cell to completion"

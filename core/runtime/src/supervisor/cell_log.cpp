@@ -5,10 +5,16 @@
 #include <spdlog/details/null_mutex.h>
 #include <spdlog/details/thread_pool.h>
 #include <spdlog/sinks/base_sink.h>
+#include <spdlog/sinks/systemd_sink.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <iomanip>
+#include <iostream>
 #include <thread>
+
+#include "supervisor/journal_stream.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -36,23 +42,28 @@ spdlog::level::level_enum to_spdlog(LogLevel level) {
 }  // namespace
 
 /// Writes each line to the log's stream and flushes it (an operator tails the log, and a SIGKILL leaves every
-/// line written so far), counting what it wrote. Only the writer thread calls it.
+/// line written so far), counting what it wrote; with no stream it only counts (the journal sink before it
+/// wrote the line). Only the writer thread calls it.
 class CellLog::CountingSink final : public spdlog::sinks::base_sink<spdlog::details::null_mutex> {
  public:
-  explicit CountingSink(std::ostream& out) : out_(out) {}
+  explicit CountingSink(std::ostream* out) : out_(out) {}
   [[nodiscard]] std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
 
  protected:
   void sink_it_(const spdlog::details::log_msg& msg) override {
-    out_.write(msg.payload.data(), static_cast<std::streamsize>(msg.payload.size()));
-    out_.put('\n');
-    out_.flush();
+    if (out_ != nullptr) {
+      out_->write(msg.payload.data(), static_cast<std::streamsize>(msg.payload.size()));
+      out_->put('\n');
+      out_->flush();
+    }
     written_.fetch_add(1, std::memory_order_release);
   }
-  void flush_() override { out_.flush(); }
+  void flush_() override {
+    if (out_ != nullptr) out_->flush();
+  }
 
  private:
-  std::ostream& out_;
+  std::ostream* out_;
   std::atomic<std::uint64_t> written_{0};
 };
 
@@ -72,9 +83,15 @@ CellLog::CellLog(std::ostream& out, const CellClock& clock, LogLevel level, std:
     : clock_(clock),
       level_(level),
       label_(std::move(label)),
-      sink_(std::make_shared<CountingSink>(out)),
       writer_(std::make_shared<spdlog::details::thread_pool>(QUEUE_LINES, 1)) {
-  logger_ = std::make_shared<spdlog::async_logger>("cell", sink_, writer_,
+  // Under systemd, stdout is the journal's stream: the lines go to the journal natively, each with its level.
+  const bool to_journal =
+      out.rdbuf() == std::cout.rdbuf() && is_journal_stream(STDOUT_FILENO, std::getenv("JOURNAL_STREAM"));
+  sink_ = std::make_shared<CountingSink>(to_journal ? nullptr : &out);
+  std::vector<spdlog::sink_ptr> sinks;
+  if (to_journal) sinks.push_back(std::make_shared<spdlog::sinks::systemd_sink_st>("cellnet"));
+  sinks.push_back(sink_);
+  logger_ = std::make_shared<spdlog::async_logger>("cell", sinks.begin(), sinks.end(), writer_,
                                                    spdlog::async_overflow_policy::overrun_oldest);
   logger_->set_level(spdlog::level::trace);  // the levels are filtered by Line, before a line is built
 }

@@ -58,6 +58,7 @@ bool Supervisor::start() {
                    << cell_.fleet->slots().size() << " devices, control " << cell_.server->path() << "\n";
   finish_resume();
   raise_autostart();
+  if (!cell_.part) service_.ready("cell '" + cell_.config.cell + "' up, control " + cell_.server->path());
   return true;
 }
 
@@ -68,6 +69,7 @@ void Supervisor::finish_resume() {
   const auto deadline = std::chrono::steady_clock::now() + RESUME_ANSWER_LIMIT;
   while (!cell_.router->all_answered() && std::chrono::steady_clock::now() < deadline) {
     cell_.beat();
+    if (!cell_.part) service_.alive();
     check_peers();
     read();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -267,6 +269,7 @@ Outcome Supervisor::loop() {
     }
     if (requests.estop.exchange(false)) emergency_stop("SIGUSR1");
     cell_.beat();
+    if (!cell_.part) service_.alive();
     if (const auto now = std::chrono::steady_clock::now(); peer_check_due_ || now >= next_peer_check_) {
       peer_check_due_ = false;
       next_peer_check_ = now + PEER_CHECK_PERIOD;
@@ -318,6 +321,7 @@ Outcome Supervisor::loop() {
     if (cell_.options.until_idle && !cell_.part && quiet()) break;
     wait_for_work();
   }
+  if (!cell_.part) service_.stopping();
   write_outbox();
   cell_.fleet->stop();
   cell_.journal.write_reports(cell_.router->reports(), *cell_.engine);

@@ -13,6 +13,7 @@
 #include "supervisor/cell_assembly.hpp"
 #include "supervisor/control_verbs.hpp"
 #include "supervisor/gate_seam.hpp"
+#include "supervisor/service_notifier.hpp"
 
 namespace cellnet::runtime::detail {
 
@@ -53,6 +54,7 @@ class Supervisor {
 
   Cell cell_;
   ControlVerbs verbs_;
+  ServiceNotifier service_;  ///< systemd's view of a whole cell (a split cell's parts tell it nothing)
   std::int64_t autostart_signal_ = -1;  ///< `start` while the autostart's pulse is up
   bool lower_autostart_ = false;
   bool more_to_fire_ = false;  ///< the last pass fired FIRINGS_PER_PASS: go on without waiting

@@ -1,0 +1,3 @@
+# A cell names the net it runs.
+cell: lonely
+devices: []

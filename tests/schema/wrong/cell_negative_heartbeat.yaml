@@ -1,0 +1,4 @@
+# Limits are positive.
+cell: limits
+net: net.yaml
+limits: {heartbeat_s: -1}

@@ -1,0 +1,4 @@
+# A misspelt top-level key.
+cell: keys
+net: net.yaml
+devcies: []

@@ -1,0 +1,4 @@
+# An arbitration policy that does not exist.
+arbitration: lottery
+places: [a]
+transitions: []

@@ -1,0 +1,4 @@
+# Semantics is ce or pt.
+semantics: colored
+places: [a]
+transitions: []

@@ -1,0 +1,4 @@
+# A token count below zero.
+places:
+  - {id: a, tokens: -1}
+transitions: []

@@ -1,0 +1,4 @@
+# A place mapping without its id.
+places:
+  - {tokens: 1}
+transitions: []

@@ -1,0 +1,4 @@
+# A misspelt top-level key.
+places: [a]
+transitions: []
+placez: [b]

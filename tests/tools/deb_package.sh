@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The Debian package as a user gets it: made by tools/package.sh from this (built) tree, its dependencies
+# declared, unpacked into a scratch root (dpkg-deb -x), the carrying cell run there with the unpacked binary
+# and plugins only, and the plugin template built against the unpacked CMake package.
+# Usage: deb_package.sh BUILD_DIR SOURCE_DIR WORK_DIR
+set -euo pipefail
+build_dir=$1
+source_dir=$2
+work=$3
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "deb_package: $*" >&2; exit 1; }
+
+deb=$("$source_dir/tools/package.sh" --no-build "$build_dir" "$work/out")
+[[ -f $deb ]] || fail "tools/package.sh made no .deb"
+depends=$(dpkg-deb -f "$deb" Depends)
+for needed in libc6 libstdc++6 libyaml-cpp; do
+  [[ $depends == *"$needed"* ]] || fail "Depends lacks $needed: $depends"
+done
+[[ $(dpkg-deb -f "$deb" Recommends) == *libyaml-cpp-dev* ]] || fail "Recommends lacks the CMake package's needs"
+
+root=$work/root
+dpkg-deb -x "$deb" "$root"
+usr=$root/usr
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build_dir/CMakeCache.txt")
+for file in bin/cellnet "$libdir/cellnet/libcellnet_timer.so" "$libdir/cellnet/libcellnet_arm.so" \
+            "$libdir/cmake/cellnet/cellnetConfig.cmake" include/cellnet/plugin/device_abi.h \
+            share/cellnet/nets/carrying.yaml share/cellnet/configs/carrying-sim.yaml share/man/man1/cellnet.1 \
+            share/man/man1/cellnet-run.1 share/bash-completion/completions/cellnet; do
+  [[ -e $usr/$file ]] || fail "the package lacks usr/$file"
+done
+
+# The unpacked tree is on its own: no build directory, no plugin path from the environment.
+cell=deb-$$
+(cd "$work" && env -u CELLNET_PLUGIN_PATH "$usr/bin/cellnet" run "$usr/share/cellnet/configs/carrying-sim.yaml" \
+   --until-idle --set cell=$cell >run.log 2>&1) || { cat "$work/run.log"; fail "the carrying cell failed"; }
+rm -f /dev/shm/cellnet-run."$cell".*  # the simulated world the cell leaves for inspection
+grep -q "final marking" "$work/run.log" || { cat "$work/run.log"; fail "no summary"; }
+"$usr/bin/cellnet" --version | grep -q "^cellnet " || fail "--version of the unpacked binary"
+
+"$source_dir/tests/plugins/host/out_of_tree_plugin.sh" "$build_dir" "$source_dir" "$work/plugin" "$usr"
+echo "deb package: $(basename "$deb") unpacked, ran the carrying cell, built the template plugin against it"

@@ -1,0 +1,188 @@
+// A cell as a systemd service, tested without systemd: the sd_notify messages on a NOTIFY_SOCKET the test
+// listens on (readiness, the watchdog's pings, none while the supervisor is stopped, the stop), the start that
+// resumes from a journal or starts fresh, and the unit template checked by systemd-analyze.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "background_cellnet.hpp"
+#include "live_cell.hpp"
+
+namespace cellnet::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// A datagram socket where a service manager would listen for sd_notify messages.
+class NotifyListener {
+ public:
+  NotifyListener() : path_("/tmp/cellnet-notify-" + std::to_string(getpid()) + ".sock") {
+    ::unlink(path_.c_str());
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    path_.copy(address.sun_path, sizeof address.sun_path - 1);
+    bound_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  }
+  ~NotifyListener() {
+    if (fd_ >= 0) ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  NotifyListener(const NotifyListener&) = delete;
+  NotifyListener& operator=(const NotifyListener&) = delete;
+
+  [[nodiscard]] bool bound() const { return bound_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+  /// The next message, or nullopt when none comes within `limit`.
+  std::optional<std::string> next(std::chrono::milliseconds limit) const {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(limit.count())) != 1) return std::nullopt;
+    char buffer[4096];
+    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+    if (n < 0) return std::nullopt;
+    return std::string(buffer, static_cast<std::size_t>(n));
+  }
+  /// Waits up to `limit` for a message that contains `text`, passing over the others.
+  bool wait_for(const std::string& text, std::chrono::milliseconds limit) const {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < deadline) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto message = next(std::max(left, 1ms));
+      if (message && message->find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
+  /// Reads every message already waiting.
+  void drain() const {
+    while (next(0ms)) {
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  bool bound_ = false;
+};
+
+/// A net that waits for an operator's `start` and never gets it: the cell just runs.
+std::string write_waiting_cell(const std::filesystem::path& dir, const std::string& extra = {}) {
+  write_file(dir, "net.yaml",
+             "net: waiting\nplaces:\n  - {id: idle, tokens: 1}\n  - id: busy\n    action: {device: timer, command: wait, "
+             "params: {interval: 0.05}}\n  - done\ntransitions:\n  - {id: go, in: [idle], out: [busy], permissive: "
+             "[start]}\n  - {id: finish, in: [busy], out: [done]}\n");
+  const std::string cell = unique_cell_name();
+  write_file(dir, "cell.yaml", "cell: " + cell + "\nnet: net.yaml\ndevices:\n  - {name: timer, plugin: timer}\n" + extra);
+  return cell;
+}
+
+/// The process's state letter from /proc (T: stopped), or '?' when it cannot be read.
+char process_state(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  return close == std::string::npos || close + 2 >= text.size() ? '?' : text[close + 2];
+}
+
+/// Sets NOTIFY_SOCKET and WATCHDOG_USEC for the cellnet started while it lives (a child inherits them).
+class ServiceEnvironment {
+ public:
+  ServiceEnvironment(const std::string& socket, const std::string& watchdog_usec) {
+    ::setenv("NOTIFY_SOCKET", socket.c_str(), 1);
+    ::setenv("WATCHDOG_USEC", watchdog_usec.c_str(), 1);
+  }
+  ~ServiceEnvironment() {
+    ::unsetenv("NOTIFY_SOCKET");
+    ::unsetenv("WATCHDOG_USEC");
+  }
+  ServiceEnvironment(const ServiceEnvironment&) = delete;
+  ServiceEnvironment& operator=(const ServiceEnvironment&) = delete;
+};
+
+TEST(CliService, ReadyThenWatchdogPingsThenStoppingArriveOnTheNotifySocket) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_waiting_cell(dir);
+  NotifyListener listener;
+  ASSERT_TRUE(listener.bound()) << listener.path();
+  std::optional<BackgroundCellnet> sut;
+  {
+    ServiceEnvironment env(listener.path(), "200000");
+    sut.emplace(std::vector<std::string>{"run", "cell.yaml"}, dir, "cell");
+  }
+  const auto ready = listener.next(60s);
+  ASSERT_TRUE(ready) << sut->err();
+  EXPECT_NE(ready->find("READY=1"), std::string::npos) << *ready;
+  EXPECT_NE(ready->find("STATUS=cell '" + cell + "' up, control "), std::string::npos) << *ready;
+  // Ready means answering: the live verbs work from the first message on.
+  EXPECT_EQ(run_cellnet("status " + cell, dir).exit_code, 0);
+  EXPECT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
+  EXPECT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
+  sut->signal(SIGTERM);
+  EXPECT_TRUE(listener.wait_for("STOPPING=1", 60s));
+  EXPECT_EQ(sut->wait(), 0) << sut->err();
+}
+
+TEST(CliService, SupervisorStoppedWithSigstopSendsNoWatchdogPingsAndResumesThemWhenContinued) {
+  const auto dir = scratch_dir();
+  write_waiting_cell(dir);
+  NotifyListener listener;
+  ASSERT_TRUE(listener.bound()) << listener.path();
+  std::optional<BackgroundCellnet> sut;
+  {
+    ServiceEnvironment env(listener.path(), "100000");  // a ping at least every 50 ms while it runs
+    sut.emplace(std::vector<std::string>{"run", "cell.yaml"}, dir, "cell");
+  }
+  ASSERT_TRUE(listener.wait_for("READY=1", 60s)) << sut->err();
+  ASSERT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
+  sut->signal(SIGSTOP);
+  ASSERT_TRUE(eventually([&] { return process_state(sut->pid()) == 'T'; }, 30s));
+  listener.drain();  // what it sent before it stopped
+  // Twenty watchdog intervals: a running loop would have pinged forty times; a hung one (this) sends nothing.
+  EXPECT_EQ(listener.next(2s), std::nullopt);
+  sut->signal(SIGCONT);
+  EXPECT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
+  sut->signal(SIGTERM);
+  EXPECT_EQ(sut->wait(), 0) << sut->err();
+}
+
+TEST(CliService, WithoutANotifySocketTheCellSendsNothingAndRunsAsBefore) {
+  const auto dir = scratch_dir();
+  write_waiting_cell(dir);
+  NotifyListener listener;  // bound, but nobody names it to the cell
+  ASSERT_TRUE(listener.bound());
+  BackgroundCellnet sut({"run", "cell.yaml"}, dir, "cell");
+  EXPECT_EQ(listener.next(2s), std::nullopt);
+  sut.signal(SIGTERM);
+  EXPECT_EQ(sut.wait(), 0) << sut.err();
+}
+
+TEST(CliService, ResumeOrFreshStartsFreshWithoutAJournalAndResumesFromOne) {
+  const auto dir = scratch_dir();
+  write_waiting_cell(dir, "journal: cell.journal\nautostart: true\n");
+  const auto fresh = run_cellnet("run cell.yaml --until-idle --resume-or-fresh", dir);
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.out << fresh.err;
+  EXPECT_EQ(fresh.out.find("resumed from journal"), std::string::npos) << fresh.out;
+  EXPECT_NE(fresh.out.find("final marking: done"), std::string::npos) << fresh.out;
+  ASSERT_TRUE(std::filesystem::file_size(dir / "cell.journal") > 0);
+  const auto resumed = run_cellnet("run cell.yaml --until-idle --resume-or-fresh", dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find("resumed from journal"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("final marking: done"), std::string::npos) << resumed.out;
+}
+
+TEST(CliService, ResumeOrFreshAndResumeTogetherAreAUsageError) {
+  const auto r = run_cellnet("run cell.yaml --resume --resume-or-fresh", scratch_dir());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cellnet::test
