@@ -13,6 +13,8 @@ install(DIRECTORY ${CELLNET_MAN_DIR}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 F
 # Bash completion, where bash-completion loads it on demand.
 install(FILES completion/cellnet.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
         RENAME cellnet)
+# zsh completion (it runs the bash one through bashcompinit), where Debian's zsh looks.
+install(FILES completion/_cellnet DESTINATION ${CMAKE_INSTALL_DATADIR}/zsh/vendor-completions)
 
 # The systemd unit template cellnet@.service, for the Debian package's /usr/bin/cellnet (tools/package.sh).
 install(FILES systemd/cellnet@.service DESTINATION lib/systemd/system)

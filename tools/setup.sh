@@ -13,6 +13,7 @@ packages=(
   libexpat1-dev
   libsystemd-dev  # sd_notify readiness and watchdog, and spdlog's journal sink (cellnet@.service)
   libvalijson-dev  # JSON Schema validation of the shipped net and cell files against share/cellnet/schema
+  zsh  # the test of the zsh completion (tools/completion/_cellnet) loads it in zsh
 )
 
 missing=()

@@ -14,17 +14,3 @@ endif()
 if(CELLNET_WITH_LTTNG)
   target_compile_definitions(test_cli PRIVATE CELLNET_WITH_LTTNG)  # test_trace_lttng.cpp runs a session
 endif()
-
-# The .deb of tools/package.sh, unpacked and used (not under the sanitizers: it packages the main tree).
-if(NOT CELLNET_ENABLE_ASAN)
-  add_test(NAME cli.DebPackageUnpackedRunsTheCarryingCellAndBuildsAPlugin
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/deb-package)
-  set_tests_properties(cli.DebPackageUnpackedRunsTheCarryingCellAndBuildsAPlugin PROPERTIES LABELS cli TIMEOUT 600)
-endif()
-
-# The systemd unit template, checked by systemd-analyze verify (skipped where that is not installed).
-add_test(NAME cli.SystemdUnitVerifies
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/systemd-unit)
-set_tests_properties(cli.SystemdUnitVerifies PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 120)

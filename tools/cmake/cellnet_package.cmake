@@ -2,6 +2,10 @@
 # share/cellnet), and the Debian package CPack makes of it (tools/package.sh: cpack -G DEB).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/nets ${PROJECT_SOURCE_DIR}/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/cellnet)
 
+# `install` (and cpack, which runs it) packs what is built and builds nothing first: tools/package.sh builds the
+# tree itself, and the package test must not start a build of every test and benchmark inside a test run.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 set(CPACK_PACKAGE_NAME cellnet)
 set(CPACK_PACKAGE_VENDOR cellnet)
 set(CPACK_PACKAGE_CONTACT "cellnet maintainers <cellnet@localhost>")

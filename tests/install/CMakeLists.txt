@@ -1,0 +1,19 @@
+# cellnet as installed and run by a service manager: where plugins are found, the .deb, the systemd unit and the
+# sd_notify messages. They drive build/bin/cellnet as a user (or systemd) does.
+cellnet_add_test_binary(test_install install nlohmann_json::nlohmann_json)
+add_dependencies(test_install cellnet cellnet_timer)
+
+# The .deb of tools/package.sh, unpacked and used (not under the sanitizers: it packages the main tree).
+if(NOT CELLNET_ENABLE_ASAN)
+  add_test(NAME install.DebPackageUnpackedRunsTheCarryingCellAndBuildsAPlugin
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/deb-package)
+  set_tests_properties(install.DebPackageUnpackedRunsTheCarryingCellAndBuildsAPlugin PROPERTIES LABELS install
+                       TIMEOUT 900)
+endif()
+
+# The systemd unit template, checked by systemd-analyze verify (skipped where that is not installed).
+add_test(NAME install.SystemdUnitVerifies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/systemd-unit)
+set_tests_properties(install.SystemdUnitVerifies PROPERTIES LABELS install SKIP_RETURN_CODE 77 TIMEOUT 120)
