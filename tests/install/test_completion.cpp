@@ -62,7 +62,10 @@ TEST(CliCompletion, RunningCellsTransitionsPlacesAndSignalsAreCompletedFromItsNe
     EXPECT_EQ(why.find("\nidle\n"), std::string::npos) << shell << why;
     const std::string choose = complete(shell, "cellnet choose " + cell + " re", elsewhere);
     EXPECT_NE(choose.find("\nreached\n"), std::string::npos) << shell << choose;
-    EXPECT_EQ(choose.find("\nwarm_up\n"), std::string::npos) << shell << choose;
+    // bash filters by the word's start; zsh's compgen leaves that to compadd, which filters as it adds.
+    if (shell == "bash") {
+      EXPECT_EQ(choose.find("\nwarm_up\n"), std::string::npos) << choose;
+    }
     const std::string signal = complete(shell, "cellnet signal " + cell + " ''", elsewhere);
     EXPECT_NE(signal.find("\nstart=\n"), std::string::npos) << shell << signal;
     EXPECT_NE(signal.find("\ndoor_open=\n"), std::string::npos) << shell << signal;

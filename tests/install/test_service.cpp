@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 
@@ -146,7 +147,7 @@ TEST(CliService, SupervisorStoppedWithSigstopSendsNoWatchdogPingsAndResumesThemW
   ASSERT_TRUE(eventually([&] { return process_state(sut->pid()) == 'T'; }, 30s));
   listener.drain();  // what it sent before it stopped
   // Twenty watchdog intervals: a running loop would have pinged forty times; a hung one (this) sends nothing.
-  EXPECT_EQ(listener.next(2s), std::nullopt);
+  EXPECT_FALSE(listener.next(2s).has_value());
   sut->signal(SIGCONT);
   EXPECT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
   sut->signal(SIGTERM);
@@ -159,7 +160,7 @@ TEST(CliService, WithoutANotifySocketTheCellSendsNothingAndRunsAsBefore) {
   NotifyListener listener;  // bound, but nobody names it to the cell
   ASSERT_TRUE(listener.bound());
   BackgroundCellnet sut({"run", "cell.yaml"}, dir, "cell");
-  EXPECT_EQ(listener.next(2s), std::nullopt);
+  EXPECT_FALSE(listener.next(2s).has_value());
   sut.signal(SIGTERM);
   EXPECT_EQ(sut.wait(), 0) << sut.err();
 }
