@@ -7,7 +7,12 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -22,7 +27,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// A datagram socket where a service manager would listen for sd_notify messages.
+/// A datagram socket where a service manager would listen for sd_notify messages. A thread of its own reads it
+/// all the time, as systemd does: a socket nobody reads fills up (ten datagrams) and sd_notify then waits.
 class NotifyListener {
  public:
   NotifyListener() : path_("/tmp/cellnet-notify-" + std::to_string(getpid()) + ".sock") {
@@ -32,8 +38,11 @@ class NotifyListener {
     address.sun_family = AF_UNIX;
     path_.copy(address.sun_path, sizeof address.sun_path - 1);
     bound_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+    if (bound_) reader_ = std::thread([this] { read_all(); });
   }
   ~NotifyListener() {
+    stop_ = true;
+    if (reader_.joinable()) reader_.join();
     if (fd_ >= 0) ::close(fd_);
     ::unlink(path_.c_str());
   }
@@ -44,16 +53,15 @@ class NotifyListener {
   [[nodiscard]] const std::string& path() const { return path_; }
 
   /// The next message, or nullopt when none comes within `limit`.
-  std::optional<std::string> next(std::chrono::milliseconds limit) const {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(limit.count())) != 1) return std::nullopt;
-    char buffer[4096];
-    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
-    if (n < 0) return std::nullopt;
-    return std::string(buffer, static_cast<std::size_t>(n));
+  std::optional<std::string> next(std::chrono::milliseconds limit) {
+    std::unique_lock lock(mutex_);
+    if (!arrived_.wait_for(lock, limit, [this] { return !messages_.empty(); })) return std::nullopt;
+    std::string message = std::move(messages_.front());
+    messages_.pop_front();
+    return message;
   }
   /// Waits up to `limit` for a message that contains `text`, passing over the others.
-  bool wait_for(const std::string& text, std::chrono::milliseconds limit) const {
+  bool wait_for(const std::string& text, std::chrono::milliseconds limit) {
     const auto deadline = std::chrono::steady_clock::now() + limit;
     while (std::chrono::steady_clock::now() < deadline) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
@@ -62,16 +70,34 @@ class NotifyListener {
     }
     return false;
   }
-  /// Reads every message already waiting.
-  void drain() const {
-    while (next(0ms)) {
-    }
+  /// Forgets every message read so far.
+  void drain() {
+    std::lock_guard lock(mutex_);
+    messages_.clear();
   }
 
  private:
+  void read_all() {
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 50) != 1) continue;
+      char buffer[4096];
+      const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+      if (n < 0) continue;
+      std::lock_guard lock(mutex_);
+      messages_.emplace_back(buffer, static_cast<std::size_t>(n));
+      arrived_.notify_all();
+    }
+  }
+
   std::string path_;
   int fd_ = -1;
   bool bound_ = false;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::deque<std::string> messages_;
+  std::thread reader_;
 };
 
 /// A net that waits for an operator's `start` and never gets it: the cell just runs.
@@ -123,7 +149,8 @@ TEST(CliService, ReadyThenWatchdogPingsThenStoppingArriveOnTheNotifySocket) {
   EXPECT_NE(ready->find("READY=1"), std::string::npos) << *ready;
   EXPECT_NE(ready->find("STATUS=cell '" + cell + "' up, control "), std::string::npos) << *ready;
   // Ready means answering: the live verbs work from the first message on.
-  EXPECT_EQ(run_cellnet("status " + cell, dir).exit_code, 0);
+  const auto status = run_cellnet("status " + cell, dir);
+  EXPECT_EQ(status.exit_code, 0) << status.out << status.err;
   EXPECT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
   EXPECT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
   sut->signal(SIGTERM);
@@ -145,7 +172,10 @@ TEST(CliService, SupervisorStoppedWithSigstopSendsNoWatchdogPingsAndResumesThemW
   ASSERT_TRUE(listener.wait_for("WATCHDOG=1", 30s));
   sut->signal(SIGSTOP);
   ASSERT_TRUE(eventually([&] { return process_state(sut->pid()) == 'T'; }, 30s));
-  listener.drain();  // what it sent before it stopped
+  // What it sent before it stopped, also what the reader had yet to take from the socket.
+  listener.drain();
+  std::this_thread::sleep_for(200ms);
+  listener.drain();
   // Twenty watchdog intervals: a running loop would have pinged forty times; a hung one (this) sends nothing.
   EXPECT_FALSE(listener.next(2s).has_value());
   sut->signal(SIGCONT);
