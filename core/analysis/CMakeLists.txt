@@ -6,6 +6,8 @@ cellnet_add_core_library(analysis
     src/state_space/explorer.cpp
     src/analysis.cpp
     src/report.cpp
+    src/stubborn_set.cpp
+    src/contest_formulas.cpp
     src/structural.cpp
     src/decomposition.cpp
     src/composition.cpp

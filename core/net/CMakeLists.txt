@@ -11,6 +11,7 @@ cellnet_add_core_library(net
     src/io/yaml_reader.cpp
     src/io/yaml_writer.cpp
     src/io/pnml_reader.cpp
+    src/io/mcc_formula_reader.cpp
     src/io/pnml_writer.cpp
     src/io/xml_reader.cpp
     src/io/dot_writer.cpp

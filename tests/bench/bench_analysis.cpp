@@ -3,15 +3,22 @@
 // Both are single-threaded and their rates are per CPU second: the machine is shared, and wall time there
 // measures the neighbours' builds as much as the search. BM_StateSpaceThreads/<model>/<N> is the explorer
 // with N threads (`--threads N`) per wall second, with N = 1 beside it as its own reference.
+// BM_Deadlock/<model>/{full,por} is `analyze --only deadlock` with `--por off` and with the stubborn sets (issue
+// 18): CPU time to the answer and states stored. BM_Formulas/<model> decides all 48 contest formulas of the model
+// in one search (the upper bounds need every marking, so no reduction applies), total CPU time.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/net/load.hpp"
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/contest_formulas.hpp"
 #include "cellnet/analysis/state_space.hpp"
+#include "cellnet/net/io/mcc_formula_reader.hpp"
 
 #include "baseline_search.hpp"
 
@@ -83,6 +90,65 @@ void baseline(benchmark::State& state, const std::string& model) {
   set_counters(state, result.first, result.second, 0);
 }
 
+/// `analyze --only deadlock`, with the stubborn sets when `por`.
+void deadlock(benchmark::State& state, const std::string& model, bool por) {
+  auto net = load(model);
+  if (!net) {
+    state.SkipWithError(("model not found under " + mcc_dir()).c_str());
+    return;
+  }
+  cellnet::analysis::AnalysisOptions options;
+  options.questions = cellnet::analysis::question::DEADLOCK;
+  options.max_states = 0;
+  options.partial_order = por;
+  cellnet::analysis::AnalysisReport report;
+  for (auto _ : state) {
+    report = cellnet::analysis::analyze(*net, options);
+    benchmark::DoNotOptimize(report.states);
+  }
+  state.counters["states"] = static_cast<double>(report.states);
+  state.counters["deadlock"] = report.deadlock.value_or(false) ? 1 : 0;
+  state.counters["reduced"] = report.reductions.empty() ? 0 : 1;
+}
+
+/// All three formula files of a model decided in one search.
+void formulas(benchmark::State& state, const std::string& model) {
+  auto net = load(model);
+  if (!net) {
+    state.SkipWithError(("model not found under " + mcc_dir()).c_str());
+    return;
+  }
+  std::vector<cellnet::net::ContestFormula> all;
+  cellnet::base::Diagnostics problems;
+  for (const char* category : {"ReachabilityCardinality", "ReachabilityFireability", "UpperBounds"}) {
+    auto read = cellnet::net::read_contest_formulas_file(mcc_dir() + "/formulas/" + model + "/" + category + ".xml");
+    problems.append(read.diagnostics);
+    if (read.ok() && cellnet::net::bind_contest_formulas(read.formulas, *net, problems)) {
+      all.insert(all.end(), read.formulas.begin(), read.formulas.end());
+    }
+  }
+  if (!problems.ok()) {
+    state.SkipWithError(problems.to_string().c_str());
+    return;
+  }
+  cellnet::analysis::AnalysisOptions options;
+  options.questions = 0;
+  options.max_states = 0;
+  cellnet::analysis::ask_formulas(all, options);
+  std::size_t decided = 0;
+  std::uint64_t states = 0;
+  for (auto _ : state) {
+    const auto report = cellnet::analysis::analyze(*net, options);
+    const auto answers = cellnet::analysis::formula_answers(all, report);
+    decided = static_cast<std::size_t>(
+        std::count_if(answers.begin(), answers.end(), [](const auto& a) { return a.answer.has_value(); }));
+    states = report.states;
+  }
+  state.counters["formulas"] = static_cast<double>(all.size());
+  state.counters["decided"] = static_cast<double>(decided);
+  state.counters["states"] = static_cast<double>(states);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,6 +165,17 @@ int main(int argc, char** argv) {
         ->Arg(1)
         ->Arg(2)
         ->UseRealTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  }
+  for (const char* model : MODELS) {
+    for (const bool por : {false, true}) {
+      benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + (por ? "/por" : "/full")).c_str(), deadlock,
+                                   std::string(model), por)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
+    }
+    benchmark::RegisterBenchmark((std::string("BM_Formulas/") + model).c_str(), formulas, std::string(model))
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
   }

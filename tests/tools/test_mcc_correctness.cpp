@@ -4,60 +4,27 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cctype>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+
+#include "mcc_suite.hpp"
 
 namespace {
+
+using cellnet::test::mcc_dir;
+using cellnet::test::under_ci;
 
 struct Answer {
   std::string model;
   std::map<std::string, std::string> fields;
 };
 
-std::string mcc_dir() {
-  if (const char* env = std::getenv("CELLNET_MCC_DIR")) return env;
-  return std::string(CELLNET_SOURCE_DIR) + "/../shared/mcc";
-}
-
-bool under_ci() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
-
 std::vector<Answer> correctness_answers() {
   std::vector<Answer> out;
-  std::ifstream in(mcc_dir() + "/answers.tsv");
-  std::string line;
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, '\t')) cells.push_back(cell);
-    if (header.empty()) {
-      header = cells;
-      continue;
-    }
-    Answer a;
-    for (std::size_t i = 0; i < cells.size() && i < header.size(); ++i) a.fields[header[i]] = cells[i];
-    a.model = a.fields["model"];
-    if (a.fields["tier"] == "correctness") out.push_back(a);
+  for (auto& row : cellnet::test::mcc_table("answers.tsv")) {
+    if (row["tier"] == "correctness") out.push_back(Answer{row["model"], row});
   }
   return out;
-}
-
-/// Models above this many states run only in the main tree (the sanitizer tree keeps CI short).
-std::uint64_t state_budget() {
-#ifdef CELLNET_MCC_MAX_STATES
-  return CELLNET_MCC_MAX_STATES;
-#else
-  return UINT64_MAX;
-#endif
 }
 
 TEST(MccSuite, IsPresent) {
@@ -78,20 +45,12 @@ void expect_contest_answers(const std::string& model, const std::string& extra) 
     GTEST_SKIP() << "model " << model << " not found under " << mcc_dir();
   }
   const Answer& a = *it;
-  if (std::stoull(a.fields.at("states")) > state_budget()) {
+  if (std::stoull(a.fields.at("states")) > cellnet::test::mcc_state_budget()) {
     GTEST_SKIP() << a.model << " has " << a.fields.at("states") << " states; checked in the main tree only";
   }
-  const std::string cmd = std::string("\"") + CELLNET_BINARY_DIR + "/bin/cellnet\" analyze --json --quiet --semantics pt " + extra + " \"" +
-                          mcc_dir() + "/models/" + a.model + ".pnml\"";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buf[65536];
-  std::size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  ASSERT_EQ(status, 0) << cmd;
-  const auto j = nlohmann::json::parse(out);
+  const auto run = cellnet::test::run_analyze_json(extra + " " + cellnet::test::mcc_model_arg(a.model));
+  ASSERT_EQ(run.status, 0) << run.command;
+  const auto j = nlohmann::json::parse(run.out);
   auto tf = [](const nlohmann::json& v) { return v.is_boolean() ? (v.get<bool>() ? "T" : "F") : "null"; };
   EXPECT_EQ(std::to_string(j["states"].get<std::uint64_t>()), a.fields.at("states"));
   EXPECT_EQ(std::to_string(j["edges"].get<std::uint64_t>()), a.fields.at("edges"));
@@ -110,38 +69,39 @@ TEST_P(MccCorrectness, AnalyzeWithTwoThreadsAgreesWithTheContestAnswers) {
   expect_contest_answers(GetParam(), "--threads 2");
 }
 
-// The model list is fixed here, not read from the suite, so that a missing suite shows up as skipped tests
-// rather than as no tests at all.
-const char* const MODELS[] = {
-    "AirplaneLD-PT-0010", "Anderson-PT-04", "AutoFlight-PT-01a", "AutoFlight-PT-02a", "AutonomousCar-PT-02a",
-    "AutonomousCar-PT-03a", "CircadianClock-PT-000001", "CloudDeployment-PT-2a", "Dekker-PT-010",
-    "DrinkVendingMachine-PT-02", "ERK-PT-000001", "EisenbergMcGuire-PT-03", "Eratosthenes-PT-020",
-    "FlexibleBarrier-PT-04a", "IBM319-PT-none", "IBM703-PT-none", "LamportFastMutEx-PT-2", "LamportFastMutEx-PT-3",
-    "NeoElection-PT-2", "ParamProductionCell-PT-1", "PermAdmissibility-PT-01", "Peterson-PT-2",
-    "Philosophers-PT-000010", "PhilosophersDyn-PT-03", "Raft-PT-02", "Railroad-PT-005", "ResAllocation-PT-R002C002",
-    "ResAllocation-PT-R003C002", "ResAllocation-PT-R003C005", "ResAllocation-PT-R005C002", "RwMutex-PT-r0010w0010",
-    "RwMutex-PT-r0010w0020", "RwMutex-PT-r0010w0100", "RwMutex-PT-r0010w0500", "SharedMemory-PT-000005",
-    "ShieldIIPs-PT-001A", "ShieldPPPs-PT-001A", "ShieldPPPt-PT-001A", "ShieldRVs-PT-001B", "ShieldRVs-PT-002A",
-    "ShieldRVt-PT-001B", "ShieldRVt-PT-002A", "SimpleLoadBal-PT-02", "SmartHome-PT-01", "StigmergyCommit-PT-03a",
-    "StigmergyCommit-PT-04a", "StigmergyElection-PT-03a", "StigmergyElection-PT-04a", "StigmergyElection-PT-06a",
-    "Sudoku-PT-AN01", "Sudoku-PT-AN03", "Sudoku-PT-BN01", "TokenRing-PT-010"};
+/// `analyze --only deadlock` with the stubborn sets (and `--por off`) must find the contest's deadlock answer;
+/// the reduced search stores no more states than the full one.
+TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
+  const auto answers = correctness_answers();
+  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == GetParam(); });
+  if (it == answers.end()) GTEST_SKIP() << "model " << GetParam() << " not found under " << mcc_dir();
+  if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) GTEST_SKIP() << "main tree only";
+  const auto model = cellnet::test::mcc_model_arg(GetParam());
+  const auto reduced = cellnet::test::run_analyze_json("--only deadlock " + model);
+  const auto full = cellnet::test::run_analyze_json("--only deadlock --por off " + model);
+  ASSERT_EQ(reduced.status, 0) << reduced.command;
+  ASSERT_EQ(full.status, 0) << full.command;
+  const auto r = nlohmann::json::parse(reduced.out);
+  const auto f = nlohmann::json::parse(full.out);
+  const std::string expected = it->fields.at("deadlock") == "T" ? "true" : "false";
+  EXPECT_EQ(r["deadlock"].dump(), expected);
+  EXPECT_EQ(f["deadlock"].dump(), expected);
+  EXPECT_EQ(r["reductions"], nlohmann::json::array({"stubborn-sets"}));
+  EXPECT_TRUE(f["reductions"].empty());
+  EXPECT_LE(r["states"].get<std::uint64_t>(), std::stoull(it->fields.at("states")));
+  if (expected == "true") EXPECT_FALSE(r["deadlocks"].at(0)["witness"].is_null());
+}
 
 TEST(MccSuite, EveryCorrectnessModelIsListed) {
   const auto answers = correctness_answers();
   if (answers.empty()) GTEST_SKIP() << "MCC suite not found at " << mcc_dir();
   for (const auto& a : answers) {
-    EXPECT_NE(std::find(std::begin(MODELS), std::end(MODELS), a.model), std::end(MODELS)) << a.model;
+    const auto& models = cellnet::test::mcc_correctness_models();
+    EXPECT_NE(std::find(models.begin(), models.end(), a.model), models.end()) << a.model;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, MccCorrectness,
-                         ::testing::ValuesIn(std::vector<std::string>(std::begin(MODELS), std::end(MODELS))),
-                         [](const ::testing::TestParamInfo<std::string>& param) {
-                           std::string name = param.param;
-                           for (char& c : name) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Models, MccCorrectness, ::testing::ValuesIn(cellnet::test::mcc_correctness_models()),
+                         cellnet::test::mcc_test_name);
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/composition.hpp"
+#include "cellnet/analysis/contest_formulas.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/analysis/equivalence.hpp"
 #include "cellnet/analysis/report.hpp"
@@ -181,6 +182,11 @@ class AnalyzeCommand final : public Command {
     sub->add_option("--property", property_names_,
                     "answer only these properties of the net file's `properties:` section (comma-separated names)")
         ->delimiter(',');
+    sub->add_option("--formulas", formula_files_,
+                    "decide the Model Checking Contest formulas of these files (ReachabilityCardinality, "
+                    "ReachabilityFireability, UpperBounds .xml; comma-separated or repeated) and print one "
+                    "`FORMULA <id> TRUE|FALSE|<bound> TECHNIQUES ...` line each (in --json: `formulas`)")
+        ->delimiter(',');
     sub->add_option("--max-states", max_states_,
                     "stop, and report partial, once this many states are stored (default 0: no limit; the "
                     "memory and time limits still apply)");
@@ -195,6 +201,10 @@ class AnalyzeCommand final : public Command {
                     "fail with exit 4 unless these hold: deadlock-free, live, safe, contact-free, equivalent "
                     "(with --composed) or the name of a property of the net file")
         ->delimiter(',');
+    sub->add_option("--por", por_,
+                    "stubborn-set partial-order reduction where it keeps the answers asked (deadlocks and "
+                    "properties only): on (default) or off")
+        ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
     sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
     return sub;
@@ -246,6 +256,7 @@ class AnalyzeCommand final : public Command {
                              std::chrono::duration<double>(time_limit_));
     }
     options.threads = threads_;
+    options.partial_order = por_ == "on";
     if (!gates_file_.empty() && !read_gates(gates_file_, options.fixed_gates)) return REFUSED;
     auto compiled = net::compile(*net, semantics);
     for (const auto& [name, value] : options.fixed_gates) {
@@ -261,6 +272,9 @@ class AnalyzeCommand final : public Command {
       return REFUSED;
     }
     if (const int chosen = choose_questions(properties, options); chosen != OK) return chosen;
+    std::vector<net::ContestFormula> formulas;
+    if (const int read = read_formulas(*compiled, formulas); read != OK) return read;
+    analysis::ask_formulas(formulas, options);
     const auto start = std::chrono::steady_clock::now();
     auto last = start;
     if (!quiet_) {
@@ -286,15 +300,22 @@ class AnalyzeCommand final : public Command {
                                                   max_states_ == 0 ? EQUIVALENCE_MAX_STATES : max_states_);
       }
     }
+    const auto answers = analysis::formula_answers(formulas, *report);
+    analysis::drop_formulas(formulas, *report);
     if (json_) {
       auto j = nlohmann::ordered_json::parse(analysis::to_json(*report));
+      if (!formula_files_.empty()) j["formulas"] = nlohmann::ordered_json::parse(analysis::formulas_json(answers));
       if (!composed_.empty()) {
         j["composition"] = equivalence ? nlohmann::ordered_json::parse(analysis::to_json(*equivalence))
                                        : nlohmann::ordered_json(nullptr);
       }
       std::cout << j.dump(2) << "\n";
     } else {
-      if (report->questions != 0) std::cout << analysis::to_text(*report);
+      std::cout << analysis::formulas_text(answers);
+      // --formulas alone prints the contest's lines only.
+      const bool only_formulas = !formula_files_.empty() && report->questions == analysis::question::PROPERTIES &&
+                                 report->properties.empty() && report->bounds.empty();
+      if (report->questions != 0 && !only_formulas) std::cout << analysis::to_text(*report);
       if (equivalence) std::cout << analysis::to_text(*equivalence);
     }
     bool failed = false;
@@ -322,7 +343,7 @@ class AnalyzeCommand final : public Command {
   /// USAGE when a name is no property of the net.
   int choose_questions(std::vector<net::Property>& properties, analysis::AnalysisOptions& options) {
     // `--require equivalent` alone asks nothing of the composed net's own search: the full report, as before.
-    const bool narrowed = !only_.empty() || !property_names_.empty() ||
+    const bool narrowed = !only_.empty() || !property_names_.empty() || !formula_files_.empty() ||
                           std::any_of(require_.begin(), require_.end(), [](const std::string& r) { return r != "equivalent"; });
     if (!narrowed) {
       if (std::find(require_.begin(), require_.end(), "equivalent") != require_.end() && composed_.empty()) {
@@ -376,18 +397,35 @@ class AnalyzeCommand final : public Command {
     return OK;
   }
 
+  /// Reads and binds the --formulas files; REFUSED (with every problem printed) when one is wrong.
+  int read_formulas(const net::CompiledNet& compiled, std::vector<net::ContestFormula>& out) const {
+    base::Diagnostics problems;
+    for (const auto& file : formula_files_) {
+      auto read = net::read_contest_formulas_file(file);
+      problems.append(read.diagnostics);
+      if (read.ok() && net::bind_contest_formulas(read.formulas, compiled, problems)) {
+        out.insert(out.end(), read.formulas.begin(), read.formulas.end());
+      }
+    }
+    if (problems.ok()) return OK;
+    std::cerr << problems.to_string();
+    return REFUSED;
+  }
+
   std::string net_;
   std::string composed_;
   bool json_ = false;
   std::string semantics_;
   std::vector<std::string> only_;
   std::vector<std::string> property_names_;
+  std::vector<std::string> formula_files_;
   std::uint64_t max_states_ = 0;
   std::string max_memory_text_;
   double time_limit_ = 0;
   unsigned threads_ = 1;
   std::vector<std::string> require_;
   std::string gates_file_;
+  std::string por_ = "on";
   bool quiet_ = false;
 };
 

@@ -9,6 +9,7 @@
 
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
+#include "cellnet/analysis/stubborn_set.hpp"
 #include "cellnet/net/enabling.hpp"
 #include "scc.hpp"
 
@@ -81,6 +82,7 @@ class Findings {
     r_.contact.clear();
     r_.conflicts.clear();
     r_.properties.clear();
+    r_.bounds.clear();
     r_.max_tokens_per_marking = 0;
     max_tokens_.assign(np_, 0);
     min_tokens_.assign(np_, UINT32_MAX);
@@ -107,6 +109,11 @@ class Findings {
       }
     }
     undecided_properties_ = r_.properties.size();
+    if (asked(question::PROPERTIES)) {
+      for (const auto& b : options.bounds) {
+        r_.bounds.push_back(BoundResult{b.name, std::nullopt, 0});
+      }
+    }
   }
 
   /// Takes in one expanded state; false when every question asked is decided.
@@ -140,6 +147,7 @@ class Findings {
     if (ce() && asked(question::CONTACT)) contact(s, marking());
     if (unresolved_ > 0) conflicts(s, enabled, marking);
     if (undecided_properties_ > 0) properties(s, enabled, marking());
+    if (!r_.bounds.empty()) bounds(marking());
     return !(targeted() && decided());
   }
 
@@ -188,9 +196,25 @@ class Findings {
     for (auto& p : r_.properties) {
       if (!p.holds && whole) p.holds = p.kind != net::PropertyKind::REACHABLE;
     }
+    for (auto& b : r_.bounds) {
+      if (!b.value && whole) b.value = b.at_least;
+    }
   }
 
   [[nodiscard]] bool all_fired() const { return fired_count_ == nt_; }
+
+  /// The properties not decided yet, as goals of a reduction: the marking that decides each.
+  std::span<const Goal> goals() {
+    if (goals_for_ != undecided_properties_) {
+      goals_.clear();
+      for (std::size_t i = 0; i < r_.properties.size(); ++i) {
+        if (r_.properties[i].holds) continue;
+        goals_.push_back(Goal{&options_.properties[i].condition, r_.properties[i].kind == net::PropertyKind::ALWAYS});
+      }
+      goals_for_ = undecided_properties_;
+    }
+    return goals_;
+  }
 
  private:
   [[nodiscard]] bool asked(std::uint32_t bits) const { return (options_.questions & bits) != 0; }
@@ -212,7 +236,8 @@ class Findings {
     if (asked(question::QUASI_LIVE) && fired_count_ < nt_) return false;
     if (asked(question::STABLE) && stable_places() > 0) return false;
     if (asked(question::CONTACT) && ce() && r_.contact_count == 0) return false;
-    if (unresolved_ > 0 || undecided_properties_ > 0) return false;
+    // A bound is known only once every marking was seen (nothing here caps a place's count).
+    if (unresolved_ > 0 || undecided_properties_ > 0 || !r_.bounds.empty()) return false;
     return true;
   }
 
@@ -307,6 +332,14 @@ class Findings {
     }
   }
 
+  void bounds(const std::vector<std::uint32_t>& m) {
+    for (std::size_t i = 0; i < r_.bounds.size(); ++i) {
+      BoundResult& b = r_.bounds[i];
+      const std::int64_t value = net::evaluate(options_.bounds[i].places, m.data());
+      b.at_least = std::max(b.at_least, static_cast<std::uint64_t>(std::max<std::int64_t>(0, value)));
+    }
+  }
+
   const net::CompiledNet& net_;
   const AnalysisOptions& options_;
   AnalysisReport& r_;
@@ -323,11 +356,21 @@ class Findings {
   std::vector<std::uint32_t> enabled_at_;
   bool uses_enabling_ = false;
   std::size_t undecided_properties_ = 0;
+  std::vector<Goal> goals_;
+  std::size_t goals_for_ = SIZE_MAX;  // undecided_properties_ when goals_ was made
   std::vector<std::int64_t> conflict_of_;
   std::size_t unresolved_ = 0;
   std::vector<std::uint64_t> stamp_;
   std::vector<net::TransitionId> first_enabled_;
 };
+
+/// Whether the stubborn sets keep every answer asked: only deadlocks and properties (a bound, safeness or
+/// liveness needs every marking), and a net the rules hold for.
+bool partial_order_keeps_answers(const net::CompiledNet& net, const AnalysisOptions& options) {
+  const std::uint32_t searched = options.questions & SEARCHED;
+  return options.partial_order && (searched & ~(question::DEADLOCK | question::PROPERTIES)) == 0 &&
+         options.bounds.empty() && StubbornSets::applies_to(net);
+}
 
 }  // namespace
 
@@ -358,6 +401,14 @@ AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& optio
       return findings->visit(space, s, enabled);
     };
     eo.on_restart = [&] { findings.emplace(net, options, r); };
+    std::optional<StubbornSets> stubborn;
+    if (partial_order_keeps_answers(net, options)) {
+      stubborn.emplace(net);
+      r.reductions.push_back("stubborn-sets");
+      const bool deadlocks = (asked & question::DEADLOCK) != 0;
+      eo.reduce = [&, deadlocks](const std::uint32_t* m, std::span<const net::TransitionId> enabled,
+                                 std::vector<char>& fire) { stubborn->choose(m, enabled, findings->goals(), deadlocks, fire); };
+    }
     StateSpace space = StateSpace::explore(net, eo);
     r.states = space.state_count();
     r.edges = space.edge_count();

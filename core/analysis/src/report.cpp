@@ -95,6 +95,7 @@ std::string to_json(const AnalysisReport& r) {
   j["semantics"] = to_string(r.semantics);
   j["states"] = r.states;
   j["edges"] = r.edges;
+  j["reductions"] = r.reductions;
   j["max_tokens_per_place"] = Json::object();
   for (const auto& [p, k] : r.max_tokens_per_place) j["max_tokens_per_place"][p] = k;
   j["max_tokens_per_marking"] = r.max_tokens_per_marking;
@@ -159,6 +160,16 @@ std::string to_json(const AnalysisReport& r) {
     }
     j["properties"].push_back(std::move(pj));
   }
+  if (!r.bounds.empty()) {
+    j["bounds"] = Json::array();
+    for (const auto& b : r.bounds) {
+      Json bj;
+      bj["name"] = b.name;
+      bj["bound"] = optional_json(b.value);
+      bj["at_least"] = b.at_least;
+      j["bounds"].push_back(std::move(bj));
+    }
+  }
   j["token_free_loops"] = r.token_free_loops;
   j["p_invariants"] = invariants_json(r.p_invariants, true);
   j["p_invariants_complete"] = r.p_invariants.complete;
@@ -183,6 +194,7 @@ std::string to_text(const AnalysisReport& r) {
     out << "structure only, no state search\n";
   } else {
     out << r.states << " states, " << r.edges << " edges";
+    for (const auto& reduction : r.reductions) out << " (reduced by " << reduction << ")";
     if (r.partial) out << " (partial: " << reason_text(r.partial_reason) << ")";
     out << "\n";
   }

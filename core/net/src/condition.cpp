@@ -293,6 +293,11 @@ class Binder {
     return ok_;
   }
 
+  bool bind(TokenSum& sum) {
+    for (auto& p : sum.places) bind_place(p);
+    return ok_;
+  }
+
  private:
   std::int64_t find(const std::string& name, bool place) const {
     return place ? net_.find_place(name) : net_.find_transition(name);
@@ -341,6 +346,11 @@ std::optional<Condition> parse_condition(std::string_view text, const base::Sour
 bool bind_condition(Condition& condition, const CompiledNet& net, const std::string& property,
                     base::Diagnostics& diagnostics) {
   return Binder(net, property, diagnostics).bind(condition);
+}
+
+bool bind_token_sum(TokenSum& sum, const CompiledNet& net, const std::string& property,
+                    base::Diagnostics& diagnostics) {
+  return Binder(net, property, diagnostics).bind(sum);
 }
 
 std::vector<Property> bind_properties(const Net& net, const CompiledNet& compiled, base::Diagnostics& diagnostics) {

@@ -178,7 +178,9 @@ class Explorer {
         ahead->clear();
         if (!successors(static_cast<StateId>(s + 1), cur, next, *ahead)) return Outcome::NOT_ONE_SAFE;
       }
+      reduce(static_cast<StateId>(s), *now, 0, now->count);
       for (std::size_t k = 0; k < now->count; ++k) {
+        if (!followed(*now, k)) continue;
         if (!file(static_cast<StateId>(s), *now, k, UINT32_MAX, limit, parents)) return Outcome::EXPLORED;
       }
       if (!expanded(static_cast<StateId>(s), *now, 0, now->count)) return Outcome::EXPLORED;
@@ -232,11 +234,7 @@ class Explorer {
   /// the search stops there.
   bool expanded(StateId s, const Batch& batch, std::size_t k0, std::size_t k1) {
     if (options_.on_expanded) {
-      enabled_.clear();
-      for (std::size_t k = k0; k < k1; ++k) {
-        enabled_.push_back(batch.fired[k]);
-        for (const net::TransitionId u : batch.also_of(k)) enabled_.push_back(u);
-      }
+      if (!options_.reduce) collect_enabled(batch, k0, k1);  // else reduce() collected them
       if (!options_.on_expanded(out_, s, enabled_)) {
         // Answered; unless nothing was left to explore anyway.
         if (std::uint64_t{s} + 1 < out_.store_->size()) out_.stop_ = StopReason::ANSWERED;
@@ -258,6 +256,32 @@ class Explorer {
       return false;
     }
     return true;
+  }
+
+  /// The transitions enabled in the state whose successors are entries [k0, k1) of `batch`, into enabled_.
+  void collect_enabled(const Batch& batch, std::size_t k0, std::size_t k1) {
+    enabled_.clear();
+    for (std::size_t k = k0; k < k1; ++k) {
+      enabled_.push_back(batch.fired[k]);
+      for (const net::TransitionId u : batch.also_of(k)) enabled_.push_back(u);
+    }
+  }
+
+  /// With a reduction: asks it which of state s's successors (entries [k0, k1) of `batch`) to follow.
+  void reduce(StateId s, const Batch& batch, std::size_t k0, std::size_t k1) {
+    if (!options_.reduce) return;
+    collect_enabled(batch, k0, k1);
+    out_.marking(s, reduce_marking_);
+    options_.reduce(reduce_marking_.data(), enabled_, fire_);
+  }
+
+  /// Whether entry k of `batch` is followed: always without a reduction, else when one of the transitions that
+  /// make it is to be fired.
+  [[nodiscard]] bool followed(const Batch& batch, std::size_t k) const {
+    if (!options_.reduce) return true;
+    if (fire_[batch.fired[k]] != 0) return true;
+    const auto also = batch.also_of(k);
+    return std::any_of(also.begin(), also.end(), [&](net::TransitionId u) { return fire_[u] != 0; });
   }
 
   /// Calls the progress callback about every CHUNK_STATES states.
@@ -387,7 +411,9 @@ class Explorer {
       for (std::uint32_t k = k0; k < k1; ++k) {
         if (slice.known[k] == UINT32_MAX) store.prefetch(batch.hashes[k]);
       }
+      reduce(static_cast<StateId>(u), batch, k0, k1);
       for (std::uint32_t k = k0; k < k1; ++k) {
+        if (!followed(batch, k)) continue;
         if (!file(static_cast<StateId>(u), batch, k, slice.known[k], limit, parents)) return false;
       }
       if (!expanded(static_cast<StateId>(u), batch, k0, k1)) return false;
@@ -467,6 +493,8 @@ class Explorer {
   Mode mode_;
   state_space::Watch watch_;
   std::vector<net::TransitionId> enabled_;  // the transitions enabled in the state just expanded, for on_expanded
+  std::vector<std::uint32_t> reduce_marking_;  // the marking of the state being reduced
+  std::vector<char> fire_;                     // per transition: followed in the state being reduced
 };
 
 namespace {

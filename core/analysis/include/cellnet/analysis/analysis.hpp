@@ -29,7 +29,7 @@ inline constexpr std::uint32_t REVERSIBLE = 1U << 4;
 inline constexpr std::uint32_t STABLE = 1U << 5;
 inline constexpr std::uint32_t CONTACT = 1U << 6;
 inline constexpr std::uint32_t CONFLICTS = 1U << 7;
-inline constexpr std::uint32_t PROPERTIES = 1U << 8;  ///< the net's properties (AnalysisOptions::properties)
+inline constexpr std::uint32_t PROPERTIES = 1U << 8;  ///< AnalysisOptions::properties and ::bounds
 inline constexpr std::uint32_t STRUCTURE = 1U << 9;   ///< invariants, mutex proofs, token-free loops (no search)
 inline constexpr std::uint32_t ALL = (1U << 10) - 1;
 }  // namespace question
@@ -40,11 +40,19 @@ std::uint32_t parse_question(const std::string& name);
 /// Every name parse_question knows, for usage text and did-you-mean.
 const std::vector<std::string>& question_names();
 
+/// A sum of token counts whose greatest value over the reachable markings is asked (the contest's UpperBounds).
+struct Bound {
+  std::string name;
+  net::TokenSum places;  ///< bound to the compiled net analysed
+};
+
 /// What `cellnet analyze` is asked for.
 struct AnalysisOptions {
   std::uint32_t questions = question::ALL;  ///< what to answer (bits of `question`)
   /// Properties to decide (with question::PROPERTIES): from the net file, bound to the compiled net analysed.
   std::vector<net::Property> properties;
+  /// Token sums to bound (with question::PROPERTIES).
+  std::vector<Bound> bounds;
   std::uint64_t max_states = 20'000'000;    ///< stop, and report partial, beyond this many states; 0: no limit
   std::size_t max_memory = 0;               ///< stop, partial, when resident memory passes this many bytes; 0: none
   /// Stop, partial, at this time (`--time-limit`).
@@ -52,6 +60,9 @@ struct AnalysisOptions {
   const std::atomic<bool>* interrupt = nullptr;  ///< stop, partial, once true (SIGINT, SIGTERM)
   std::map<std::string, bool> fixed_gates;  ///< `--gates FILE`: signals with a fixed value; all others are free
   unsigned threads = 1;                     ///< exploration threads (`--threads`); the answers do not depend on it
+  /// Stubborn-set reduction (`--por`) where it keeps the answers: only deadlocks and properties asked (no
+  /// bounds), pt semantics, no place gates (README, "Partial-order reduction").
+  bool partial_order = true;
   bool invariants = true;                   ///< compute p- and t-invariants
   std::size_t max_invariants = 1000;        ///< stop listing invariants beyond this many
   /// Progress: states, arcs, bytes of the store. @note called on the analysing thread.
@@ -100,17 +111,26 @@ struct PropertyResult {
   std::optional<WitnessedMarking> witness;
 };
 
+/// The greatest value of a Bound: `value` once the whole space was seen, `at_least` the greatest seen so far.
+struct BoundResult {
+  std::string name;
+  std::optional<std::uint64_t> value;
+  std::uint64_t at_least = 0;
+};
+
 /// Everything `cellnet analyze` reports; an optional is null when the question was not asked, or the search
 /// was partial and the verdict needs the whole graph.
 struct AnalysisReport {
   std::string net;
   net::Semantics semantics = net::Semantics::PT;
   std::uint32_t questions = question::ALL;  ///< what was asked
-  std::uint64_t states = 0;
+  std::uint64_t states = 0;  ///< stored (of the reduced space when `reductions` says so)
   std::uint64_t edges = 0;
+  std::vector<std::string> reductions;  ///< what reduced the search: "stubborn-sets"
   bool partial = false;
   StopReason partial_reason = StopReason::NONE;  ///< why the search stopped before the whole graph
   std::vector<PropertyResult> properties;
+  std::vector<BoundResult> bounds;
   std::optional<Unboundedness> unbounded;
   std::map<std::string, std::uint32_t> max_tokens_per_place;
   std::uint32_t max_tokens_per_marking = 0;

@@ -47,6 +47,12 @@ struct ExploreOptions {
   /// Called when the search starts over with token counts (a firing put a second token in a place of the
   /// bit-set store): what on_expanded saw so far is to be forgotten.
   std::function<void()> on_restart;
+  /// Partial-order reduction: called for each state, before its successors are stored, with its marking and the
+  /// transitions enabled in it; sets fire[t] for the transitions to follow (the successors of the others are left
+  /// out, and so are their arcs). Unset: every successor is followed. on_expanded still sees every enabled
+  /// transition. @note called on the exploring thread.
+  std::function<void(const std::uint32_t* marking, std::span<const net::TransitionId> enabled, std::vector<char>& fire)>
+      reduce;
   bool keep_graph = false;               ///< keep every arc (for SCCs, deadlocks, conflicts)
   bool keep_parents = false;             ///< keep the breadth-first tree (shortest witnesses)
   std::map<std::string, bool> fixed_gates;  ///< signal name -> value; every other gate is free (environment)

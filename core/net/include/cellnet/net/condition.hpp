@@ -56,6 +56,10 @@ std::optional<Condition> parse_condition(std::string_view text, const base::Sour
 bool bind_condition(Condition& condition, const CompiledNet& net, const std::string& property,
                     base::Diagnostics& diagnostics);
 
+/// Resolves the place names of a sum like bind_condition does.
+bool bind_token_sum(TokenSum& sum, const CompiledNet& net, const std::string& property,
+                    base::Diagnostics& diagnostics);
+
 /// The value of a sum in a marking (token counts indexed by place number).
 inline std::int64_t evaluate(const TokenSum& sum, const std::uint32_t* marking) {
   std::int64_t v = sum.constant;

@@ -1,0 +1,63 @@
+#pragma once
+/// @file Stubborn sets (issue 18 item 3): partial-order reduction of a place/transition net's state space. In
+/// each marking only the enabled transitions of a stubborn set are fired; the reduced space keeps every dead
+/// marking and every marking that satisfies a goal condition reachable (Valmari's rules for deadlocks, with the
+/// "interesting transitions" of a goal for reachability, as in TAPAAL and LoLA).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/condition.hpp"
+
+namespace cellnet::analysis {
+
+/// A condition whose reachability the reduction must keep: `condition`, or its negation when `negated` (the
+/// counterexample of an `always`).
+struct Goal {
+  const net::Condition* condition = nullptr;
+  bool negated = false;
+};
+
+/// Computes stubborn sets of one net. @note Not thread-safe: one per exploring thread (it keeps scratch space).
+class StubbornSets {
+ public:
+  /// Whether the rules hold for the net: pt semantics (no capacity blocks a firing) and no place gates (whose
+  /// inhibitive form is an inhibitor arc).
+  static bool applies_to(const net::CompiledNet& net);
+
+  explicit StubbornSets(const net::CompiledNet& net);
+
+  /// Sets `fire[t]` (sized to the transitions, all false on return except these) for the enabled transitions of
+  /// a stubborn set of `marking`: one that keeps every dead marking when `deadlocks`, and the reachability of
+  /// each goal. `enabled` lists the transitions enabled in `marking`. Fewer enabled transitions marked is a
+  /// smaller reduced space; none marked means no goal is reachable from here and, with `deadlocks`, that the
+  /// marking is dead.
+  void choose(const std::uint32_t* marking, std::span<const net::TransitionId> enabled, std::span<const Goal> goals,
+              bool deadlocks, std::vector<char>& fire);
+
+ private:
+  /// Adds the transitions any path from `marking` to one where the goal holds must fire one of (nothing when it
+  /// holds already: then the marking itself is the one looked for).
+  void interesting(const net::Condition& c, bool negated, const std::uint32_t* marking);
+  void add(net::TransitionId t);
+  void add_changing(const net::TokenSum& sum, bool raise);
+  void add_enabling(net::TransitionId t, const std::uint32_t* marking);
+  void add_disabling(net::TransitionId t);
+  /// Closes the set under the rules: an enabled member brings every transition it can disable or be disabled by,
+  /// a disabled one the producers of a place that holds it back.
+  void close(const std::uint32_t* marking);
+  [[nodiscard]] bool is_enabled(net::TransitionId t) const { return enabled_mark_[t] == stamp_; }
+
+  const net::CompiledNet& net_;
+  std::vector<std::vector<net::TransitionId>> producers_;  // per place: transitions that put tokens on it
+  std::vector<std::vector<net::TransitionId>> users_;      // per place: transitions that consume or read it
+  std::vector<std::uint32_t> member_;                      // == stamp_: in the set being built
+  std::vector<std::uint32_t> enabled_mark_;                // == stamp_: enabled in the marking at hand
+  std::vector<net::TransitionId> work_;
+  std::vector<net::TransitionId> members_;
+  std::uint32_t stamp_ = 0;
+};
+
+}  // namespace cellnet::analysis

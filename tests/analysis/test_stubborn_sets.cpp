@@ -1,0 +1,169 @@
+// Stubborn-set reduction (issue 18 item 3): the reduced search keeps every dead marking and every reachable goal,
+// stores fewer states where transitions are independent, gives witnesses that fire on the full net, and is off
+// where it would not keep the answer.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/stubborn_set.hpp"
+#include "net_text.hpp"
+#include "switches_net.hpp"
+
+namespace cellnet::test {
+namespace {
+
+using analysis::question::DEADLOCK;
+using analysis::question::PROPERTIES;
+using analysis::question::SAFE;
+
+/// `n` independent workers that each go idle -> busy -> done, and a `finish` that needs them all done: 3^n
+/// markings in all, a dead one at the end; with `cycle`, each done worker may go back to idle (no deadlock).
+std::string workers(int n, bool cycle) {
+  std::string places = "places:\n  - end\n";
+  std::string transitions = "transitions:\n  - {id: finish, in: [";
+  std::string body;
+  for (int i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i);
+    places += "  - {id: idle" + k + ", tokens: 1}\n  - busy" + k + "\n  - done" + k + "\n";
+    transitions += (i == 0 ? "" : ", ") + std::string("done") + k;
+    body += "  - {id: start" + k + ", in: [idle" + k + "], out: [busy" + k + "]}\n";
+    body += "  - {id: stop" + k + ", in: [busy" + k + "], out: [done" + k + "]}\n";
+    if (cycle) body += "  - {id: again" + k + ", in: [done" + k + "], out: [idle" + k + "]}\n";
+  }
+  transitions += "], out: [end]}\n";
+  return "net: workers\n" + places + transitions + body;
+}
+
+std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
+  return net::compile(net_from_text(yaml), net::Semantics::PT);
+}
+
+analysis::AnalysisOptions asking(std::uint32_t questions, bool por) {
+  analysis::AnalysisOptions options;
+  options.questions = questions;
+  options.max_states = 0;
+  options.partial_order = por;
+  return options;
+}
+
+/// The marking after firing `witness` from the initial marking under pt; fails the test when a transition of
+/// it is not enabled on the way.
+std::vector<std::uint32_t> replay(const net::CompiledNet& net, const std::vector<std::string>& witness) {
+  std::vector<std::uint32_t> m = net.initial;
+  for (const auto& id : witness) {
+    const auto t = net.find_transition(id);
+    EXPECT_GE(t, 0) << id;
+    if (t < 0) return m;
+    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
+      for (const auto& a : *arcs) EXPECT_GE(m[a.place], a.weight) << id << " is not enabled on the way";
+    }
+    for (const auto& a : net.inputs[t]) m[a.place] -= std::min(m[a.place], a.weight);
+    for (const auto& a : net.outputs[t]) m[a.place] += a.weight;
+  }
+  return m;
+}
+
+/// One property `name` of `kind` over `condition`, bound to `net`.
+net::Property property(const std::string& condition, net::PropertyKind kind, const net::CompiledNet& net) {
+  base::Diagnostics d;
+  auto c = net::parse_condition(condition, base::SourceLocation{"t", 1, 1}, d);
+  EXPECT_TRUE(c && net::bind_condition(*c, net, "p", d)) << d.to_string();
+  return net::Property{"p", kind, c.value_or(net::Condition{}), {}};
+}
+
+TEST(StubbornSets, DeadlockOfIndependentWorkersIsFoundInFewerStates) {
+  const auto net = pt(workers(8, false));
+  const auto full = analysis::analyze(*net, asking(DEADLOCK, false));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  ASSERT_EQ(full.deadlock, true);
+  ASSERT_EQ(sut.deadlock, true);
+  EXPECT_EQ(sut.reductions, std::vector<std::string>{"stubborn-sets"});
+  EXPECT_TRUE(full.reductions.empty());
+  EXPECT_LT(sut.states * 10, full.states) << sut.states << " against " << full.states;
+  ASSERT_FALSE(sut.deadlocks.empty());
+  const auto end = replay(*net, sut.deadlocks.front().witness);
+  EXPECT_EQ(end[static_cast<std::size_t>(net->find_place("end"))], 1U);
+}
+
+TEST(StubbornSets, DeadlockFreedomIsKept) {
+  const auto net = pt(workers(6, true));
+  const auto full = analysis::analyze(*net, asking(DEADLOCK, false));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  // `finish` fires once every worker is done, and after it nothing can: the dead marking is kept.
+  EXPECT_EQ(full.deadlock, true);
+  EXPECT_EQ(sut.deadlock, true);
+  EXPECT_EQ(sut.deadlock_count, full.deadlock_count);
+  EXPECT_FALSE(sut.partial);
+}
+
+TEST(StubbornSets, ACycleOfWorkersIsDeadlockFreeInTheReducedSpaceToo) {
+  const auto net = pt("net: ring\nplaces:\n  - {id: a0, tokens: 1}\n  - b0\n  - {id: a1, tokens: 1}\n  - b1\n"
+                      "  - {id: a2, tokens: 1}\n  - b2\ntransitions:\n"
+                      "  - {id: go0, in: [a0], out: [b0]}\n  - {id: back0, in: [b0], out: [a0]}\n"
+                      "  - {id: go1, in: [a1], out: [b1]}\n  - {id: back1, in: [b1], out: [a1]}\n"
+                      "  - {id: go2, in: [a2], out: [b2]}\n  - {id: back2, in: [b2], out: [a2]}\n");
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  EXPECT_EQ(sut.deadlock, false);
+  EXPECT_FALSE(sut.partial);
+  EXPECT_LT(sut.states, 8U);
+}
+
+TEST(StubbornSets, AReachableGoalIsReachedWithAWitnessOfTheFullNet) {
+  const auto net = pt(workers(8, false));
+  auto options = asking(PROPERTIES, true);
+  options.properties.push_back(property("done3 and done5 and idle0", net::PropertyKind::REACHABLE, *net));
+  const auto sut = analysis::analyze(*net, options);
+  ASSERT_EQ(sut.properties.size(), 1U);
+  ASSERT_EQ(sut.properties[0].holds, true);
+  ASSERT_TRUE(sut.properties[0].witness);
+  const auto m = replay(*net, sut.properties[0].witness->witness);
+  EXPECT_EQ(m[static_cast<std::size_t>(net->find_place("done3"))], 1U);
+  EXPECT_EQ(m[static_cast<std::size_t>(net->find_place("done5"))], 1U);
+  EXPECT_EQ(m[static_cast<std::size_t>(net->find_place("idle0"))], 1U);
+}
+
+TEST(StubbornSets, AnAlwaysAndAnUnreachableGoalAreDecidedLikeTheFullSearch) {
+  const auto net = pt(workers(6, false));
+  for (const auto& [text, kind] : std::vector<std::pair<std::string, net::PropertyKind>>{
+           {"idle0 + busy0 + done0 == 1", net::PropertyKind::ALWAYS},
+           {"end and idle2", net::PropertyKind::REACHABLE},
+           {"enabled(finish) and busy1", net::PropertyKind::REACHABLE},
+           {"not enabled(start4) or idle4", net::PropertyKind::ALWAYS},
+           {"done0 + done1 != 2 or busy2", net::PropertyKind::ALWAYS},
+           {"busy0 + busy1 + busy2 >= 3", net::PropertyKind::NEVER}}) {
+    auto reduced = asking(PROPERTIES, true);
+    reduced.properties.push_back(property(text, kind, *net));
+    auto full = asking(PROPERTIES, false);
+    full.properties.push_back(property(text, kind, *net));
+    const auto r = analysis::analyze(*net, reduced);
+    const auto f = analysis::analyze(*net, full);
+    ASSERT_TRUE(f.properties[0].holds.has_value()) << text;
+    EXPECT_EQ(r.properties[0].holds, f.properties[0].holds) << text;
+    EXPECT_EQ(r.reductions.size(), 1U) << text;
+  }
+}
+
+TEST(StubbornSets, QuestionsThatNeedEveryMarkingTurnTheReductionOff) {
+  const auto net = pt(workers(3, false));
+  EXPECT_TRUE(analysis::analyze(*net, asking(DEADLOCK | SAFE, true)).reductions.empty());
+  auto bounded = asking(PROPERTIES, true);
+  bounded.bounds.push_back(analysis::Bound{"b", net::TokenSum{}});
+  EXPECT_TRUE(analysis::analyze(*net, bounded).reductions.empty());
+  // Under ce a full output place blocks a firing: the rules do not cover it.
+  EXPECT_FALSE(analysis::StubbornSets::applies_to(*net::compile(net_from_text(workers(3, false)), net::Semantics::CE)));
+}
+
+TEST(StubbornSets, AnEnabledMemberBringsTheTransitionsItConflictsWith) {
+  const auto net = pt("net: choice\nplaces:\n  - {id: p, tokens: 1}\n  - {id: q, tokens: 1}\n  - a\n  - b\n  - c\n"
+                      "transitions:\n  - {id: left, in: [p], out: [a]}\n  - {id: right, in: [p], out: [b]}\n"
+                      "  - {id: other, in: [q], out: [c]}\n");
+  analysis::StubbornSets sut(*net);
+  const std::vector<net::TransitionId> enabled = {0, 1, 2};
+  std::vector<char> fire;
+  sut.choose(net->initial.data(), enabled, {}, true, fire);
+  EXPECT_EQ(fire, (std::vector<char>{1, 1, 0}));  // left and right conflict; other is independent of both
+}
+
+}  // namespace
+}  // namespace cellnet::test
