@@ -86,15 +86,31 @@ TEST(StubbornSets, DeadlockOfIndependentWorkersIsFoundInFewerStates) {
   EXPECT_EQ(end[static_cast<std::size_t>(net->find_place("end"))], 1U);
 }
 
-TEST(StubbornSets, DeadlockFreedomIsKept) {
-  const auto net = pt(workers(6, true));
-  const auto full = analysis::analyze(*net, asking(DEADLOCK, false));
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
-  // `finish` fires once every worker is done, and after it nothing can: the dead marking is kept.
-  EXPECT_EQ(full.deadlock, true);
-  EXPECT_EQ(sut.deadlock, true);
-  EXPECT_EQ(sut.deadlock_count, full.deadlock_count);
+TEST(StubbornSets, EveryDeadMarkingIsKept) {
+  // Six workers that each end left or right: 3^6 markings, 2^6 of them dead.
+  std::string yaml = "net: choices\nplaces:\n";
+  std::string transitions = "transitions:\n";
+  for (int i = 0; i < 6; ++i) {
+    const std::string k = std::to_string(i);
+    yaml += "  - {id: idle" + k + ", tokens: 1}\n  - left" + k + "\n  - right" + k + "\n";
+    transitions += "  - {id: l" + k + ", in: [idle" + k + "], out: [left" + k + "]}\n";
+    transitions += "  - {id: r" + k + ", in: [idle" + k + "], out: [right" + k + "]}\n";
+  }
+  const auto net = pt(yaml + transitions);
+  // An unreachable `reachable` property keeps the search going to the end, so every dead marking is counted.
+  auto reduced = asking(DEADLOCK | PROPERTIES, true);
+  reduced.properties.push_back(property("left0 and right0", net::PropertyKind::REACHABLE, *net));
+  auto full = reduced;
+  full.partial_order = false;
+  const auto sut = analysis::analyze(*net, reduced);
+  const auto whole = analysis::analyze(*net, full);
   EXPECT_FALSE(sut.partial);
+  EXPECT_EQ(whole.states, 729U);
+  EXPECT_EQ(whole.deadlock_count, 64U);
+  EXPECT_EQ(sut.deadlock_count, 64U);
+  EXPECT_EQ(sut.properties.at(0).holds, false);
+  EXPECT_LT(sut.states, whole.states);
+  EXPECT_EQ(sut.reductions.size(), 1U);
 }
 
 TEST(StubbornSets, ACycleOfWorkersIsDeadlockFreeInTheReducedSpaceToo) {

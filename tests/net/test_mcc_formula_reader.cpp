@@ -3,19 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "cellnet/net/io/mcc_formula_reader.hpp"
+#include "cycle_net.hpp"
 #include "net_text.hpp"
 
 namespace cellnet::test {
 namespace {
-
-const char* const NET = R"(net: props
-places:
-  - {id: idle, tokens: 1}
-  - busy
-transitions:
-  - {id: go, in: [idle], out: [busy]}
-  - {id: back, in: [busy], out: [idle]}
-)";
 
 /// A property-set of one property whose <formula> holds `formula`, each element on a line of its own.
 std::string property_set(const std::string& formula) {
@@ -72,7 +64,7 @@ TEST(ContestFormulas, NamesBindToTheNetWithDidYouMean) {
       "f.xml");
   ASSERT_TRUE(sut.ok()) << sut.diagnostics.to_string();
   base::Diagnostics d;
-  EXPECT_FALSE(net::bind_contest_formulas(sut.formulas, *compile_text(NET), d));
+  EXPECT_FALSE(net::bind_contest_formulas(sut.formulas, *compile_text(CYCLE_NET), d));
   const std::string message = d.to_string();
   EXPECT_NE(message.find("f.xml:9:1"), std::string::npos) << message;
   EXPECT_NE(message.find("no transition 'goo'"), std::string::npos) << message;
@@ -81,7 +73,7 @@ TEST(ContestFormulas, NamesBindToTheNetWithDidYouMean) {
   auto bound = net::parse_contest_formulas(property_set("<place-bound>\n<place>idle</place>\n</place-bound>\n"),
                                            "f.xml");
   base::Diagnostics none;
-  ASSERT_TRUE(net::bind_contest_formulas(bound.formulas, *compile_text(NET), none)) << none.to_string();
+  ASSERT_TRUE(net::bind_contest_formulas(bound.formulas, *compile_text(CYCLE_NET), none)) << none.to_string();
   EXPECT_EQ(bound.formulas[0].bound.places[0].id, 0U);
 }
 

@@ -4,19 +4,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cycle_net.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
 namespace {
-
-const char* const CYCLE = R"(net: cycle
-places:
-  - {id: idle, tokens: 1}
-  - busy
-transitions:
-  - {id: go, in: [idle], out: [busy]}
-  - {id: back, in: [busy], out: [idle]}
-)";
 
 const char* const FORMULAS = R"(<?xml version="1.0"?>
 <property-set xmlns="http://mcc.lip6.fr/">
@@ -34,11 +26,16 @@ const char* const FORMULAS = R"(<?xml version="1.0"?>
 </property-set>
 )";
 
-TEST(CliFormulas, TextIsOneContestLinePerFormula) {
+/// Runs `cellnet analyze cycle.yaml --quiet ARGS` beside the cycle net and the formula file `formulas`.
+CommandResult analyze_cycle(const std::string& args, const std::string& formulas = FORMULAS) {
   const auto dir = scratch_dir();
-  write_file(dir, "cycle.yaml", CYCLE);
-  write_file(dir, "f.xml", FORMULAS);
-  const auto r = run_cellnet("analyze cycle.yaml --quiet --formulas f.xml", dir);
+  write_file(dir, "cycle.yaml", CYCLE_NET);
+  write_file(dir, "f.xml", formulas);
+  return run_cellnet("analyze cycle.yaml --quiet " + args, dir);
+}
+
+TEST(CliFormulas, TextIsOneContestLinePerFormula) {
+  const auto r = analyze_cycle("--formulas f.xml");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out,
             "FORMULA cycle-ReachabilityCardinality-2025-00 TRUE TECHNIQUES EXPLICIT\n"
@@ -47,10 +44,7 @@ TEST(CliFormulas, TextIsOneContestLinePerFormula) {
 }
 
 TEST(CliFormulas, JsonListsTheAnswersAndStatesStored) {
-  const auto dir = scratch_dir();
-  write_file(dir, "cycle.yaml", CYCLE);
-  write_file(dir, "f.xml", FORMULAS);
-  const auto r = run_cellnet("analyze cycle.yaml --quiet --json --formulas f.xml", dir);
+  const auto r = analyze_cycle("--json --formulas f.xml");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["formulas"].size(), 3U);
@@ -62,30 +56,22 @@ TEST(CliFormulas, JsonListsTheAnswersAndStatesStored) {
 }
 
 TEST(CliFormulas, AnUndecidedFormulaSaysCannotCompute) {
-  const auto dir = scratch_dir();
-  write_file(dir, "cycle.yaml", CYCLE);
-  write_file(dir, "f.xml", FORMULAS);
-  const auto r = run_cellnet("analyze cycle.yaml --quiet --max-states 1 --formulas f.xml", dir);
+  const auto r = analyze_cycle("--max-states 1 --formulas f.xml");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("FORMULA cycle-UpperBounds-02 CANNOT_COMPUTE\n"), std::string::npos) << r.out;
 }
 
 TEST(CliFormulas, AnUnknownPlaceIsRefusedWithFileLineAndColumn) {
-  const auto dir = scratch_dir();
-  write_file(dir, "cycle.yaml", CYCLE);
   std::string wrong = FORMULAS;
   wrong.replace(wrong.find("<place>busy</place></tokens-count>"), 19, "<place>bussy</place>");
-  write_file(dir, "f.xml", wrong);
-  const auto r = run_cellnet("analyze cycle.yaml --quiet --formulas f.xml", dir);
+  const auto r = analyze_cycle("--formulas f.xml", wrong);
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.err.find("f.xml:5:21:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no place 'bussy' (did you mean 'busy'?)"), std::string::npos) << r.err;
 }
 
 TEST(CliFormulas, AMissingFormulaFileIsRefused) {
-  const auto dir = scratch_dir();
-  write_file(dir, "cycle.yaml", CYCLE);
-  const auto r = run_cellnet("analyze cycle.yaml --quiet --formulas nothing.xml", dir);
+  const auto r = analyze_cycle("--formulas nothing.xml");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("nothing.xml: cannot open the formula file"), std::string::npos) << r.err;
 }

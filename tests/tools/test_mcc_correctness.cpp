@@ -86,7 +86,8 @@ TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
   const std::string expected = it->fields.at("deadlock") == "T" ? "true" : "false";
   EXPECT_EQ(r["deadlock"].dump(), expected);
   EXPECT_EQ(f["deadlock"].dump(), expected);
-  EXPECT_EQ(r["reductions"], nlohmann::json::array({"stubborn-sets"}));
+  // The sets give up (and say so by an empty list) only after 4,096 markings where they kept nine in ten.
+  if (f["states"].get<std::uint64_t>() <= 4096) EXPECT_EQ(r["reductions"], nlohmann::json::array({"stubborn-sets"}));
   EXPECT_TRUE(f["reductions"].empty());
   EXPECT_LE(r["states"].get<std::uint64_t>(), std::stoull(it->fields.at("states")));
   if (expected == "true") EXPECT_FALSE(r["deadlocks"].at(0)["witness"].is_null());

@@ -186,7 +186,8 @@ class AnalyzeCommand final : public Command {
                     "decide the Model Checking Contest formulas of these files (ReachabilityCardinality, "
                     "ReachabilityFireability, UpperBounds .xml; comma-separated or repeated) and print one "
                     "`FORMULA <id> TRUE|FALSE|<bound> TECHNIQUES ...` line each (in --json: `formulas`)")
-        ->delimiter(',');
+        ->delimiter(',')
+        ->allow_extra_args(false);  // `--formulas F.xml MODEL.pnml`: the model is not a second formula file
     sub->add_option("--max-states", max_states_,
                     "stop, and report partial, once this many states are stored (default 0: no limit; the "
                     "memory and time limits still apply)");

@@ -410,6 +410,7 @@ AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& optio
                                  std::vector<char>& fire) { stubborn->choose(m, enabled, findings->goals(), deadlocks, fire); };
     }
     StateSpace space = StateSpace::explore(net, eo);
+    if (stubborn && stubborn->given_up()) r.reductions.clear();  // it reduced too little to keep on
     r.states = space.state_count();
     r.edges = space.edge_count();
     r.partial = space.partial();

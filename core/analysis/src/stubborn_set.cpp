@@ -173,26 +173,75 @@ void StubbornSets::close(const std::uint32_t* marking) {
   }
 }
 
+void StubbornSets::start() {
+  if (++stamp_ == 0) {
+    // The stamp wrapped: forget every old mark.
+    std::fill(member_.begin(), member_.end(), 0);
+    stamp_ = 1;
+  }
+  members_.clear();
+  work_.clear();
+}
+
+std::size_t StubbornSets::enabled_members() const {
+  return static_cast<std::size_t>(
+      std::count_if(members_.begin(), members_.end(), [&](net::TransitionId t) { return is_enabled(t); }));
+}
+
 void StubbornSets::choose(const std::uint32_t* marking, std::span<const net::TransitionId> enabled,
                           std::span<const Goal> goals, bool deadlocks, std::vector<char>& fire) {
   fire.assign(net_.transition_count(), 0);
   if (enabled.empty()) return;
-  if (++stamp_ == 0) {
-    // The stamp wrapped: forget every old mark.
-    std::fill(member_.begin(), member_.end(), 0);
+  if (given_up_) {
+    // Every enabled transition is a stubborn set too: the reduction goes on being sound, only without cost.
+    for (const net::TransitionId t : enabled) fire[t] = 1;
+    return;
+  }
+  if (++enabled_stamp_ == 0) {
     std::fill(enabled_mark_.begin(), enabled_mark_.end(), 0);
-    stamp_ = 1;
+    enabled_stamp_ = 1;
   }
-  for (const net::TransitionId t : enabled) enabled_mark_[t] = stamp_;
-  members_.clear();
-  work_.clear();
+  for (const net::TransitionId t : enabled) enabled_mark_[t] = enabled_stamp_;
+  start();
   for (const Goal& g : goals) interesting(*g.condition, g.negated, marking);
-  bool has_enabled = std::any_of(members_.begin(), members_.end(), [&](net::TransitionId t) { return is_enabled(t); });
-  if (deadlocks && !has_enabled) add(enabled.front());
-  close(marking);
-  for (const net::TransitionId t : members_) {
-    if (is_enabled(t)) fire[t] = 1;
+  if (!deadlocks || enabled_members() > 0 || !members_.empty()) {
+    if (deadlocks && enabled_members() == 0) add(enabled.front());
+    close(marking);
+  } else {
+    // Deadlocks alone: the seed decides the set's size, so try a few and keep the set with the fewest enabled
+    // transitions (each is a successor stored).
+    std::vector<net::TransitionId>& best = best_;
+    std::size_t best_enabled = SIZE_MAX;
+    const std::size_t tries = std::min<std::size_t>(enabled.size(), MAX_SEEDS);
+    for (std::size_t i = 0; i < tries && best_enabled > 1; ++i) {
+      start();
+      add(enabled[i * enabled.size() / tries]);
+      close(marking);
+      const std::size_t n = enabled_members();
+      if (n < best_enabled) {
+        best_enabled = n;
+        best = members_;
+      }
+    }
+    members_ = best;
   }
+  std::size_t fired = 0;
+  for (const net::TransitionId t : members_) {
+    if (is_enabled(t)) {
+      fire[t] = 1;
+      ++fired;
+    }
+  }
+  weigh(enabled.size(), fired);
+}
+
+void StubbornSets::weigh(std::size_t enabled, std::size_t fired) {
+  enabled_seen_ += enabled;
+  fired_seen_ += fired;
+  if (++chosen_ != TRIAL_STATES) return;
+  // Sets that keep nine successors in ten save little and cost a closure per state (many goals at once make
+  // such sets): then every enabled transition is fired from here on.
+  given_up_ = fired_seen_ * 10 > enabled_seen_ * 9;
 }
 
 }  // namespace cellnet::analysis

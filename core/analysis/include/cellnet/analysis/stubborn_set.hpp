@@ -23,6 +23,10 @@ struct Goal {
 /// Computes stubborn sets of one net. @note Not thread-safe: one per exploring thread (it keeps scratch space).
 class StubbornSets {
  public:
+  /// True once the sets were found to keep nearly every successor (then each marking fires all it enables:
+  /// still sound, without the sets' cost); the reduced space is then about the full one.
+  [[nodiscard]] bool given_up() const { return given_up_; }
+
   /// Whether the rules hold for the net: pt semantics (no capacity blocks a firing) and no place gates (whose
   /// inhibitive form is an inhibitor arc).
   static bool applies_to(const net::CompiledNet& net);
@@ -48,7 +52,18 @@ class StubbornSets {
   /// Closes the set under the rules: an enabled member brings every transition it can disable or be disabled by,
   /// a disabled one the producers of a place that holds it back.
   void close(const std::uint32_t* marking);
-  [[nodiscard]] bool is_enabled(net::TransitionId t) const { return enabled_mark_[t] == stamp_; }
+  [[nodiscard]] bool is_enabled(net::TransitionId t) const { return enabled_mark_[t] == enabled_stamp_; }
+  /// Starts an empty set.
+  void start();
+  [[nodiscard]] std::size_t enabled_members() const;
+
+  /// Counts what the sets keep, and gives up after TRIAL_STATES markings when they keep nine in ten.
+  void weigh(std::size_t enabled, std::size_t fired);
+
+  /// Markings after which the sets' worth is judged.
+  static constexpr std::uint64_t TRIAL_STATES = 4096;
+  /// Seeds tried for a set that only keeps deadlocks.
+  static constexpr std::size_t MAX_SEEDS = 4;
 
   const net::CompiledNet& net_;
   std::vector<std::vector<net::TransitionId>> producers_;  // per place: transitions that put tokens on it
@@ -57,7 +72,13 @@ class StubbornSets {
   std::vector<std::uint32_t> enabled_mark_;                // == stamp_: enabled in the marking at hand
   std::vector<net::TransitionId> work_;
   std::vector<net::TransitionId> members_;
+  std::vector<net::TransitionId> best_;
   std::uint32_t stamp_ = 0;
+  std::uint32_t enabled_stamp_ = 0;
+  std::uint64_t chosen_ = 0;
+  std::uint64_t enabled_seen_ = 0;
+  std::uint64_t fired_seen_ = 0;
+  bool given_up_ = false;
 };
 
 }  // namespace cellnet::analysis
