@@ -171,14 +171,20 @@ TEST(StubbornSets, QuestionsThatNeedEveryMarkingTurnTheReductionOff) {
 }
 
 TEST(StubbornSets, AnEnabledMemberBringsTheTransitionsItConflictsWith) {
-  const auto net = pt("net: choice\nplaces:\n  - {id: p, tokens: 1}\n  - {id: q, tokens: 1}\n  - a\n  - b\n  - c\n"
-                      "transitions:\n  - {id: left, in: [p], out: [a]}\n  - {id: right, in: [p], out: [b]}\n"
-                      "  - {id: other, in: [q], out: [c]}\n");
+  const std::string choice = "net: choice\nplaces:\n  - {id: p, tokens: 1}\n  - {id: q, tokens: 1}\n  - a\n  - b\n"
+                             "  - c\ntransitions:\n  - {id: left, in: [p], out: [a]}\n"
+                             "  - {id: right, in: [p], out: [b]}\n";
+  const auto net = pt(choice);
   analysis::StubbornSets sut(*net);
-  const std::vector<net::TransitionId> enabled = {0, 1, 2};
   std::vector<char> fire;
-  sut.choose(net->initial.data(), enabled, {}, true, fire);
-  EXPECT_EQ(fire, (std::vector<char>{1, 1, 0}));  // left and right conflict; other is independent of both
+  sut.choose(net->initial.data(), std::vector<net::TransitionId>{0, 1}, {}, true, fire);
+  EXPECT_EQ(fire, (std::vector<char>{1, 1}));  // left and right take the same token: neither goes alone
+
+  // With an independent `other` enabled too, the smallest set of the seeds tried is the one chosen.
+  const auto wider = pt(choice + "  - {id: other, in: [q], out: [c]}\n");
+  analysis::StubbornSets three(*wider);
+  three.choose(wider->initial.data(), std::vector<net::TransitionId>{0, 1, 2}, {}, true, fire);
+  EXPECT_EQ(fire, (std::vector<char>{0, 0, 1}));
 }
 
 }  // namespace

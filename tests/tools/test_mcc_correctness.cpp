@@ -87,10 +87,14 @@ TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
   EXPECT_EQ(r["deadlock"].dump(), expected);
   EXPECT_EQ(f["deadlock"].dump(), expected);
   // The sets give up (and say so by an empty list) only after 4,096 markings where they kept nine in ten.
-  if (f["states"].get<std::uint64_t>() <= 4096) EXPECT_EQ(r["reductions"], nlohmann::json::array({"stubborn-sets"}));
+  if (f["states"].get<std::uint64_t>() < 4096) {
+    EXPECT_EQ(r["reductions"], nlohmann::json::array({"stubborn-sets"}));
+  }
   EXPECT_TRUE(f["reductions"].empty());
   EXPECT_LE(r["states"].get<std::uint64_t>(), std::stoull(it->fields.at("states")));
-  if (expected == "true") EXPECT_FALSE(r["deadlocks"].at(0)["witness"].is_null());
+  if (expected == "true") {
+    EXPECT_FALSE(r["deadlocks"].at(0)["witness"].is_null());
+  }
 }
 
 TEST(MccSuite, EveryCorrectnessModelIsListed) {

@@ -30,6 +30,7 @@ std::vector<std::string> techniques_of(const AnalysisReport& report) {
 }  // namespace
 
 void ask_formulas(const std::vector<net::ContestFormula>& formulas, AnalysisOptions& options) {
+  if (formulas.empty()) return;
   for (const auto& f : formulas) {
     if (f.kind == Kind::PLACE_BOUND) {
       options.bounds.push_back(Bound{f.id, f.bound});

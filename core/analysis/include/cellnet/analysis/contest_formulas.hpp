@@ -19,7 +19,7 @@ struct FormulaAnswer {
 };
 
 /// Adds the (bound) formulas to `options` as properties (`EF φ`: reachable φ, `AG φ`: always φ) and bounds named
-/// by their ids, and asks question::PROPERTIES.
+/// by their ids, and asks question::PROPERTIES (nothing when there are none).
 void ask_formulas(const std::vector<net::ContestFormula>& formulas, AnalysisOptions& options);
 
 /// The answer of each formula from a report of an analysis that ask_formulas prepared.
