@@ -77,8 +77,9 @@ TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
   if (it == answers.end()) GTEST_SKIP() << "model " << GetParam() << " not found under " << mcc_dir();
   if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) GTEST_SKIP() << "main tree only";
   const auto model = cellnet::test::mcc_model_arg(GetParam());
-  const auto reduced = cellnet::test::run_analyze_json("--only deadlock " + model);
-  const auto full = cellnet::test::run_analyze_json("--only deadlock --por off " + model);
+  // The model first: --only takes every word after it.
+  const auto reduced = cellnet::test::run_analyze_json(model + " --only deadlock");
+  const auto full = cellnet::test::run_analyze_json(model + " --por off --only deadlock");
   ASSERT_EQ(reduced.status, 0) << reduced.command;
   ASSERT_EQ(full.status, 0) << full.command;
   const auto r = nlohmann::json::parse(reduced.out);
