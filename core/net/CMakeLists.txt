@@ -5,6 +5,8 @@ cellnet_add_core_library(net
     src/gate.cpp
     src/compiled_net.cpp
     src/condition.cpp
+    src/derived_signal.cpp
+    src/workflow.cpp
     src/identity.cpp
     src/validate.cpp
     src/load.cpp

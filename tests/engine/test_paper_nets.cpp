@@ -222,6 +222,7 @@ TEST(PaperNets, AllNetsInNetsDirectoryAreValid) {
   std::size_t count = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(source_path("nets"))) {
     if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
+    if (entry.path().stem().extension() == ".flow") continue;  // a work flow (`cellnet workflow`), not a net
     ++count;
     net::LoadResult result = net::load_net(entry.path().string());
     EXPECT_TRUE(result.ok()) << entry.path() << ":\n" << result.diagnostics.to_string();
@@ -262,6 +263,7 @@ TEST(PaperNets, EverySignalsScriptFitsTheNetsItIsFor) {
       {"fig18_mutex.signals", {"fig18_mutex.yaml"}},
       {"fig19_alarm.signals", {"fig19_alarm_signalling.yaml"}},
       {"fig19_end.signals", {"fig19_alarm_signalling.yaml"}},
+      {"sensing_pick.signals", {"sensing_pick.yaml"}},
   };
   for (const auto& entry : std::filesystem::directory_iterator(source_path("nets"))) {
     if (entry.path().extension() != ".signals") continue;

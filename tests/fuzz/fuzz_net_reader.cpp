@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/derived_signal.hpp"
 #include "cellnet/engine/engine.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/engine/sim_script.hpp"
@@ -16,6 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto result = cellnet::net::parse_net_yaml(text, "fuzz.yaml");
   if (result.net) {
     auto problems = cellnet::net::validate(*result.net);
+    cellnet::net::validate_derived(*result.net, problems);
     // Only nets without subnets compile as they are; a valid one must also run a few steps.
     bool flat = true;
     for (const auto& p : result.net->places) flat = flat && p.subnet.empty();

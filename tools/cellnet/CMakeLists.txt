@@ -51,6 +51,7 @@ add_library(cellnet_cli STATIC
   chrome_trace.cpp
   replay_command.cpp
   stats_command.cpp
+  workflow_command.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -22,6 +22,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_device_command());
   out.push_back(make_analyze_command());
   out.push_back(make_import_command());
+  out.push_back(make_workflow_command());
   out.push_back(make_vision_command());
   out.push_back(make_translate_command());
   return out;

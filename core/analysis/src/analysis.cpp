@@ -9,6 +9,7 @@
 
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
+#include "cellnet/net/derived_signal.hpp"
 #include "cellnet/net/enabling.hpp"
 #include "scc.hpp"
 
@@ -331,7 +332,10 @@ class Findings {
 
 }  // namespace
 
-AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& options) {
+AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& given) {
+  // A derived signal whose inputs --gates fixes is fixed too; every other one is a free gate.
+  AnalysisOptions options = given;
+  options.fixed_gates = net::fix_derived(net, given.fixed_gates);
   AnalysisReport r;
   r.net = net.name;
   r.semantics = net.semantics;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include "cellnet/net/derived_signal.hpp"
+
 namespace cellnet::engine {
 namespace {
 
@@ -50,6 +52,7 @@ Engine::Engine(std::shared_ptr<const net::CompiledNet> net) : net_(std::move(net
   build_tables();
   const net::CompiledNet& c = *net_;
   tokens_ = c.initial;
+  refresh_all_derived();  // `not hand.slip` holds before any signal arrives
   // Action places marked at the start send their command as soon as the engine runs.
   for (net::PlaceId p = 0; p < c.place_count(); ++p) {
     if (c.place_action[p] >= 0 && tokens_[p] > 0) {
@@ -73,6 +76,14 @@ Engine::Engine(std::shared_ptr<const net::CompiledNet> net, const Engine& previo
     forced_[s] = previous.forced_[static_cast<std::size_t>(o)];
     held_[s] = previous.held_[static_cast<std::size_t>(o)];
   }
+  for (std::uint32_t i = 0; i < c.samples.size(); ++i) {
+    const auto it = old.sample_index.find(c.samples[i].name);
+    if (it == old.sample_index.end()) continue;
+    for (const std::uint32_t o : it->second) {
+      if (old.samples[o].index == c.samples[i].index) samples_[i] = previous.samples_[o];
+    }
+  }
+  refresh_all_derived();  // the new net's expressions over the values carried over
   // An operator's choice not yet fired stays made (the conflict itself is found again on the first step).
   for (net::TransitionId t = 0; t < c.transition_count(); ++t) {
     const auto o = old.find_transition(c.transition_ids[t]);
@@ -153,6 +164,7 @@ void Engine::build_tables() {
   signals_.assign(c.signals.size(), 0);
   forced_.assign(c.signals.size(), 0);
   held_.assign(c.signals.size(), 0);
+  samples_.assign(c.samples.size(), 0.0);
   queued_.assign(nt, 0);
   queue_.assign(std::max<std::size_t>(nt, 1), 0);
   chosen_.assign(nt, 0);
@@ -178,6 +190,7 @@ std::size_t Engine::firing_events(const net::CompiledNet& net, net::TransitionId
   std::size_t events = 2;  // the firing, and a hold at a breakpoint before it
   for (const auto& a : net.inputs[t]) events += net.place_action[a.place] >= 0 ? 1 : 0;   // done:P lowered
   for (const auto& a : net.outputs[t]) events += net.place_action[a.place] >= 0 ? 3 : 0;  // done:P, failed:P, command
+  events += 2 * net.derived.size();  // each status signal lowered may flip a derived signal that reads it
   return events;
 }
 
@@ -254,6 +267,23 @@ void Engine::apply_signal(net::SignalId s, std::uint8_t v) noexcept {
   signals_[s] = v;
   for (net::TransitionId t : net_->signal_touches[s]) enqueue(t);
   emit(SignalEvent{s, v != 0, now_});
+  for (const std::uint32_t d : net_->signal_readers[s]) refresh_derived(d);
+}
+
+void Engine::refresh_derived(std::uint32_t d) noexcept {
+  const net::DerivedSignal& derived = net_->derived[d];
+  change_signal(derived.signal, net::evaluate_derived(derived.expression, signals_, samples_));
+}
+
+void Engine::refresh_all_derived() noexcept {
+  for (std::uint32_t d = 0; d < net_->derived.size(); ++d) refresh_derived(d);
+}
+
+bool Engine::set_sample(std::uint32_t sample, double value) noexcept {
+  if (sample >= samples_.size() || samples_[sample] == value) return false;
+  samples_[sample] = value;
+  for (const std::uint32_t d : net_->sample_readers[sample]) refresh_derived(d);
+  return true;
 }
 
 void Engine::force(net::SignalId signal, bool value) noexcept {
@@ -401,7 +431,7 @@ void Engine::raise_alarm(net::SignalId alarm, net::PlaceId place) noexcept {
 }
 
 bool Engine::set_signal(net::SignalId signal, bool value) noexcept {
-  if (signal >= signals_.size()) return false;
+  if (signal >= signals_.size() || net_->is_derived(signal)) return false;
   if (forced_[signal]) {
     held_[signal] = value ? 1 : 0;  // the force wins until release; the write is kept for then
     return false;

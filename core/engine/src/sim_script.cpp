@@ -1,6 +1,7 @@
 // Parses the line-based signals script of `cellnet sim` (format documented in nets/README.md).
 #include "cellnet/engine/sim_script.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -28,13 +29,42 @@ std::vector<std::pair<std::string, int>> split_words(const std::string& line) {
   return words;
 }
 
-std::optional<double> parse_seconds(const std::string& word) {
+std::optional<double> parse_number(const std::string& word) {
   std::istringstream in(word);
   in.imbue(std::locale::classic());
   double v = 0;
   in >> v;
-  if (in.fail() || !in.eof() || !std::isfinite(v) || v < 0) return std::nullopt;
+  if (in.fail() || !in.eof() || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+std::optional<double> parse_seconds(const std::string& word) {
+  const auto v = parse_number(word);
+  if (!v || *v < 0) return std::nullopt;
+  return v;
+}
+
+/// The values of `at T sample NAME V0 [V1 ...]` (words 4 on); false, with the problem told to `fail`, when one is
+/// no number or none is given.
+template <class Fail>
+bool sample_values(const std::vector<std::pair<std::string, int>>& words, std::vector<double>& values, const Fail& fail) {
+  if (!net::is_signal_name(words[3].first) || words[3].first.find('.') == std::string::npos) {
+    fail(3, "'" + words[3].first + "' is not a sample name (DEVICE.SAMPLE)");
+    return false;
+  }
+  if (words.size() < 5) {
+    fail(4, "expected the sample's values after its name");
+    return false;
+  }
+  for (std::size_t w = 4; w < words.size(); ++w) {
+    const auto v = parse_number(words[w].first);
+    if (!v) {
+      fail(w, "'" + words[w].first + "' is not a number");
+      return false;
+    }
+    values.push_back(*v);
+  }
+  return true;
 }
 
 }  // namespace
@@ -72,7 +102,7 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
         continue;
       }
       const std::string& what = words[2].first;
-      TimedAction action{TimedAction::Kind::SET, *at, {}, CommandStatus::DONE, where(2)};
+      TimedAction action{TimedAction::Kind::SET, *at, {}, CommandStatus::DONE, where(2), {}};
       std::size_t expected = 4;
       if (what == "set") {
         action.kind = TimedAction::Kind::SET;
@@ -85,8 +115,11 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
       } else if (what == "status") {
         action.kind = TimedAction::Kind::STATUS;
         expected = 5;
+      } else if (what == "sample") {
+        action.kind = TimedAction::Kind::SAMPLE;
+        expected = std::max<std::size_t>(4, words.size());
       } else {
-        fail(2, "unknown action '" + what + "' (expected set, clear, choose, ack or status)");
+        fail(2, "unknown action '" + what + "' (expected set, clear, choose, ack, status or sample)");
         continue;
       }
       if (words.size() != expected) {
@@ -102,6 +135,7 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
         fail(3, "'" + action.name + "' is not a signal name");
         continue;
       }
+      if (action.kind == TimedAction::Kind::SAMPLE && !sample_values(words, action.values, fail)) continue;
       if (action.kind == TimedAction::Kind::STATUS) {
         if (words[4].first == "done") {
           action.status = CommandStatus::DONE;
@@ -205,10 +239,19 @@ base::Diagnostics check_sim_script(const SimScript& script, const net::CompiledN
       case TimedAction::Kind::SET:
       case TimedAction::Kind::CLEAR:
       case TimedAction::Kind::ACK:
-        if (net.find_signal(a.name) < 0) no_signal(a.where, a.name);
+        if (net.find_signal(a.name) < 0) {
+          no_signal(a.where, a.name);
+        } else if (a.kind != TimedAction::Kind::ACK && net.is_derived(static_cast<net::SignalId>(net.find_signal(a.name)))) {
+          diag.error(a.where, "'" + a.name + "' is a derived signal: set its inputs (or `sample` what it compares)");
+        }
         break;
       case TimedAction::Kind::CHOOSE:
         if (net.find_transition(a.name) < 0) diag.error(a.where, "the net has no transition '" + a.name + "'");
+        break;
+      case TimedAction::Kind::SAMPLE:
+        if (net.sample_index.count(a.name) == 0) {
+          diag.error(a.where, "no derived signal of the net compares sample '" + a.name + "' (DEVICE.SAMPLE)");
+        }
         break;
       case TimedAction::Kind::STATUS: {
         const auto p = net.find_place(a.name);

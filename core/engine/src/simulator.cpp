@@ -124,6 +124,12 @@ void Simulator::apply(const Event& e) {
         case TimedAction::Kind::STATUS:
           report(static_cast<net::PlaceId>(net_->find_place(a.name)), a.status, 0);
           break;
+        case TimedAction::Kind::SAMPLE:
+          for (const std::uint32_t entry : net_->sample_index.at(a.name)) {
+            const std::uint32_t k = net_->samples[entry].index;
+            if (k < a.values.size()) engine_.set_sample(entry, a.values[k]);
+          }
+          break;
       }
       break;
     }

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include "cellnet/net/derived_signal.hpp"
+
 namespace cellnet::net {
 
 bool CompiledNet::is_condition_event() const {
@@ -217,6 +219,7 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
     }
   }
 
+  compile_derived(net, c);
   c.signal_touches.resize(c.signals.size());
   for (TransitionId t = 0; t < nt; ++t) {
     c.input_mask.emplace_back(np);

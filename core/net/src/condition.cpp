@@ -6,6 +6,7 @@
 #include <map>
 
 #include "cellnet/base/suggest.hpp"
+#include "cellnet/net/compiled_net.hpp"
 
 namespace cellnet::net {
 namespace {
@@ -13,6 +14,17 @@ namespace {
 /// Characters that end a name: blanks and the operators.
 bool name_char(char c) {
   return std::strchr(" \t\r\n()+,<>=!&|", c) == nullptr;
+}
+
+/// `[-]DIGITS[.DIGITS]`: a number (a fraction only counts in a derived signal's comparison).
+bool is_number(std::string_view word) {
+  if (!word.empty() && word.front() == '-') word.remove_prefix(1);
+  const std::size_t dot = word.find('.');
+  const std::string_view whole = word.substr(0, dot);
+  const bool digits = !whole.empty() && whole.find_first_not_of("0123456789") == std::string_view::npos;
+  if (dot == std::string_view::npos) return digits;
+  const std::string_view fraction = word.substr(dot + 1);
+  return digits && !fraction.empty() && fraction.find_first_not_of("0123456789") == std::string_view::npos;
 }
 
 struct Token {
@@ -116,7 +128,7 @@ class Parser {
     if (word == "and") kind = Token::Kind::AND;
     if (word == "or") kind = Token::Kind::OR;
     if (word == "not") kind = Token::Kind::NOT;
-    if (word.find_first_not_of("0123456789") == std::string_view::npos) kind = Token::Kind::NUMBER;
+    if (is_number(word)) kind = Token::Kind::NUMBER;
     take(kind, j - i);
   }
 
@@ -215,6 +227,8 @@ class Parser {
       }
       c.compare = Condition::Compare::GE;
       c.right.constant = 1;
+      c.right.real = 1;
+      c.bare = true;
       return c;
     }
     c.compare = token_.compare;
@@ -233,15 +247,7 @@ class Parser {
     TokenSum sum;
     while (true) {
       if (token_.kind == Token::Kind::NUMBER) {
-        std::int64_t v = 0;
-        const auto* first = token_.text.data();
-        const auto* last = first + token_.text.size();
-        const auto [ptr, ec] = std::from_chars(first, last, v);
-        if (ec != std::errc{} || ptr != last || v > (INT64_MAX >> 2) - sum.constant) {
-          error(token_, "the number '" + std::string(token_.text) + "' is too large");
-          return std::nullopt;
-        }
-        sum.constant += v;
+        if (!add_number(sum)) return std::nullopt;
       } else if (token_.kind == Token::Kind::NAME) {
         sum.places.push_back(NameRef{std::string(token_.text), where(token_.offset), 0});
       } else {
@@ -253,6 +259,30 @@ class Parser {
       if (token_.kind != Token::Kind::PLUS) return sum;
       advance();
     }
+  }
+
+  /// Adds the current NUMBER token to `sum`: whole numbers exactly (token counts), every number as a real too.
+  bool add_number(TokenSum& sum) {
+    const auto* first = token_.text.data();
+    const auto* last = first + token_.text.size();
+    double real = 0;
+    if (const auto [ptr, ec] = std::from_chars(first, last, real); ec != std::errc{} || ptr != last) {
+      error(token_, "the number '" + std::string(token_.text) + "' is too large");
+      return false;
+    }
+    sum.real += real;
+    if (token_.text.find('.') != std::string_view::npos) {
+      sum.whole = false;
+      return true;
+    }
+    std::int64_t v = 0;
+    const auto [ptr, ec] = std::from_chars(first, last, v);
+    if (ec != std::errc{} || ptr != last || v > (INT64_MAX >> 2) - sum.constant || v < -(INT64_MAX >> 2)) {
+      error(token_, "the number '" + std::string(token_.text) + "' is too large");
+      return false;
+    }
+    sum.constant += v;
+    return true;
   }
 
   bool expect(Token::Kind kind, const char* what) {
@@ -288,6 +318,7 @@ class Binder {
     for (auto& o : c.operands) bind(o);
     for (auto* sum : {&c.left, &c.right}) {
       for (auto& p : sum->places) bind_place(p);
+      if (!sum->whole) fail(c.where, "property '" + property_ + "': token counts are whole numbers, not fractions");
     }
     for (auto& t : c.transitions) bind_transition(t);
     return ok_;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cellnet/net/condition.hpp"
+#include "cellnet/net/derived_signal.hpp"
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
 #include "cellnet/net/io/yaml_reader.hpp"
@@ -136,6 +137,17 @@ class Expander {
     }
     for (auto& p : sub.places) places.push_back(std::move(p));
     for (auto& t : sub.transitions) transitions.push_back(std::move(t));
+    // Signals are global, so a subnet's derived signals join its parent's; one name means one expression.
+    for (auto& d : sub.derived) {
+      const auto same = std::find_if(parent.derived.begin(), parent.derived.end(),
+                                     [&](const DerivedSignalDecl& o) { return o.name == d.name; });
+      if (same == parent.derived.end()) {
+        parent.derived.push_back(std::move(d));
+      } else if (same->expression != d.expression) {
+        diag_.error(d.where, "derived signal '" + d.name + "' of subnet " + sub.file + " differs from the one at " +
+                                 same->where.file + ":" + std::to_string(same->where.line));
+      }
+    }
     // A subnet's shared variables are qualified like its places, so two expansions never share one.
     for (auto& v : sub.variables) {
       v.name = prefix + v.name;
@@ -185,6 +197,7 @@ LoadResult expand_read_net(LoadResult result, const std::string& path) {
   if (!result.diagnostics.ok()) return result;
   // The expanded whole must hold together too (a subnet may clash with a parent id).
   result.diagnostics.append(validate(*result.net));
+  if (result.diagnostics.ok() && !result.net->derived.empty()) validate_derived(*result.net, result.diagnostics);
   // Properties name places and transitions as expanded (`to_station/subgoal`), so they are bound only now.
   if (result.diagnostics.ok() && !result.net->properties.empty()) {
     bind_properties(*result.net, *compile(*result.net), result.diagnostics);

@@ -19,6 +19,7 @@
 #include <type_traits>
 
 #include "cellnet/analysis/state_space.hpp"
+#include "cellnet/net/derived_signal.hpp"
 #include "state_space/marking_modes.hpp"
 #include "state_space/store.hpp"
 #include "state_space/watch.hpp"
@@ -86,7 +87,7 @@ class Explorer {
 
   Outcome run() {
     out_.places_ = static_cast<std::uint32_t>(net_.place_count());
-    out_.gate_blocked_ = state_space::blocked_by_gates(net_, options_.fixed_gates);
+    out_.gate_blocked_ = state_space::blocked_by_gates(net_, net::fix_derived(net_, options_.fixed_gates));
     watch_ = state_space::make_watch(net_, out_.gate_blocked_);
     mode_.use_groups(watch_.member_begin, watch_.members);
     out_.store_ = std::make_unique<StateSpace::Store>(mode_.stride());

@@ -31,7 +31,7 @@ class YamlNetParser {
     net.where = loc(root);
     net.name = std::filesystem::path(file_).stem().string();
     check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "cycle", "places", "transitions",
-                                    "variables", "properties"});
+                                    "variables", "properties", "derived"});
     if (auto n = root["net"]) {
       if (auto s = scalar(n, "`net`")) net.name = *s;
     }
@@ -66,10 +66,32 @@ class YamlNetParser {
          [&](const YAML::Node& item) {
            if (auto p = parse_property(item)) net.properties.push_back(std::move(*p));
          });
+    if (auto n = root["derived"]) parse_derived(n, net);
     return net;
   }
 
  private:
+  /// `derived: {NAME: EXPRESSION, ...}`: each expression's syntax is checked here, its names after expansion.
+  void parse_derived(const YAML::Node& n, Net& net) {
+    if (!n.IsMap()) {
+      diag_.error(loc(n), "`derived` must be a mapping of signal names to expressions (NAME: \"a and not b\")");
+      return;
+    }
+    for (const auto& kv : n) {
+      DerivedSignalDecl d;
+      d.where = loc(kv.first);
+      const auto name = scalar(kv.first, "derived signal name");
+      const auto text = scalar(kv.second, "the expression of a derived signal");
+      if (!name || !text) continue;
+      d.name = *name;
+      d.expression = *text;
+      d.text_at = loc(kv.second);
+      if (kv.second.Tag() == "!") ++d.text_at.column;  // a quoted scalar's mark is its opening quote
+      if (!parse_condition(d.expression, d.text_at, diag_)) continue;
+      net.derived.push_back(std::move(d));
+    }
+  }
+
   /// Calls `each` for every item of an optional top-level list; a node that is not a list is an error.
   template <typename Each>
   void list(const YAML::Node& n, const char* not_a_list, Each each) {

@@ -151,6 +151,11 @@ std::string to_yaml(const Net& net, const std::string& output_file) {
     }
     out << YAML::EndSeq;
   }
+  if (!net.derived.empty()) {
+    out << YAML::Key << "derived" << YAML::Value << YAML::BeginMap;
+    for (const auto& d : net.derived) out << YAML::Key << d.name << YAML::Value << YAML::DoubleQuoted << d.expression;
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

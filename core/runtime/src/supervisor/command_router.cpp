@@ -145,6 +145,19 @@ void CommandRouter::record_sample(ipc::EndpointId endpoint, const ipc::Sample& s
   const std::uint32_t id =
       reports_.record(devices_[endpoint].name, std::string(sample.name), sample.values, time_s);
   trace_.sample(id, sample.time_ns, endpoint, sample.values);
+  feed_derived_signals(devices_[endpoint], sample);
+}
+
+void CommandRouter::feed_derived_signals(const Device& device, const ipc::Sample& sample) {
+  const net::CompiledNet& net = engine_->net();
+  if (net.samples.empty()) return;
+  signal_name_.assign(device.name).append(".").append(sample.name);
+  const auto it = net.sample_index.find(signal_name_);
+  if (it == net.sample_index.end()) return;
+  for (const std::uint32_t entry : it->second) {
+    const std::uint32_t k = net.samples[entry].index;
+    if (k < sample.values.size()) engine_->set_sample(entry, sample.values[k]);
+  }
 }
 
 void CommandRouter::restore_commands() {

@@ -95,6 +95,8 @@ class CommandRouter {
   void end_command(net::PlaceId p, std::uint64_t seq, bool done, std::string_view message);
   void apply_signal(const Device& device, const ipc::Signal& signal);
   void record_sample(ipc::EndpointId endpoint, const ipc::Sample& sample);
+  /// The values of `sample` that derived signals of the net compare go to the engine (DEVICE.SAMPLE[K]).
+  void feed_derived_signals(const Device& device, const ipc::Sample& sample);
   void settle_restored_commands(ipc::EndpointId endpoint, const ipc::LastCommand& last);
   [[nodiscard]] std::size_t device_of_place(net::PlaceId p) const;
   bool send_to(ipc::EndpointId endpoint, const ipc::Message& message);

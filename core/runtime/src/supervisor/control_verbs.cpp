@@ -223,6 +223,11 @@ json ControlVerbs::signal_verb(const json& args) {
     return json{{"signal", "estop"}, {"value", on}};
   }
   const net::SignalId s = signal_named(args, "name", true);
+  if (cell_.net->is_derived(s)) {
+    const auto& derived = cell_.net->derived[static_cast<std::size_t>(cell_.net->derived_of[s])];
+    throw ipc::ControlError("derived_signal", "signal '" + derived.name + "' is derived (" + derived.text +
+                                                  "): set its inputs, or --force it");
+  }
   const bool value = value_of(args).value_or(true);
   engine.set_signal(s, value);
   // A forced signal keeps its forced value; the write waits for the release.

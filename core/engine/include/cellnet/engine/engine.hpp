@@ -209,10 +209,17 @@ class Engine {
   /// The net being run.
   [[nodiscard]] const net::CompiledNet& net() const { return *net_; }
 
-  /// Sets an external signal; re-tests only the transitions it gates. Returns true if the value changed
-  /// (false for a forced signal, whose write is held until release).
+  /// Sets an external signal; re-tests only the transitions it gates and re-evaluates only the derived signals
+  /// that read it. Returns true if the value changed (false for a forced signal, whose write is held until
+  /// release, and for a derived signal, which only its inputs set).
   /// @note real-time safe: no allocation.
   bool set_signal(net::SignalId signal, bool value) noexcept;
+  /// Sets the latest value of a sample a derived signal compares (index into net().samples); re-evaluates only
+  /// the derived signals that read it. Returns true if the value changed.
+  /// @note real-time safe: no allocation.
+  bool set_sample(std::uint32_t sample, double value) noexcept;
+  /// The latest value of a compared sample (0 until one arrives).
+  [[nodiscard]] double sample(std::uint32_t sample) const { return samples_[sample]; }
   /// Sets the tokens of a mirror place (another controller's, read here only through `place:` gates) to what
   /// its owner reported; re-tests only the transitions it gates. Returns true if the value changed.
   /// @note real-time safe: no allocation.
@@ -339,6 +346,9 @@ class Engine {
   [[nodiscard]] bool hits_breakpoint(net::TransitionId t) noexcept;
   void touch_place(net::PlaceId p) noexcept;
   void change_signal(net::SignalId s, bool value) noexcept;
+  /// Sets derived signal `d` (index into net().derived) to its expression's value now.
+  void refresh_derived(std::uint32_t d) noexcept;
+  void refresh_all_derived() noexcept;
   /// The arcs and gates of t, as eq. 1 (net/enabling.hpp) reads them, from the flat arrays below. Inline: it
   /// is on the firing path of every test of a transition.
   [[nodiscard]] net::TransitionArcs arcs_of(net::TransitionId t) const noexcept {
@@ -372,6 +382,7 @@ class Engine {
   std::vector<std::uint8_t> signals_;
   std::vector<std::uint8_t> forced_;  ///< per signal: 1 while an operator forces it
   std::vector<std::uint8_t> held_;    ///< per forced signal: the value it takes on release
+  std::vector<double> samples_;       ///< per compared sample (net().samples): its latest value
   std::vector<std::uint8_t> queued_;
   std::vector<net::TransitionId> queue_;  ///< FIFO ring of transitions to re-test; each is in it at most once
   std::size_t queue_head_ = 0;

@@ -11,14 +11,16 @@
 
 namespace cellnet::engine {
 
-/// `at T set|clear SIGNAL`, `at T choose TRANSITION`, `at T ack ALARM`, `at T status PLACE done|failed`.
+/// `at T set|clear SIGNAL`, `at T choose TRANSITION`, `at T ack ALARM`, `at T status PLACE done|failed`,
+/// `at T sample DEVICE.SAMPLE V0 [V1 ...]` (a device's sample, as derived signals compare it).
 struct TimedAction {
-  enum class Kind { SET, CLEAR, CHOOSE, ACK, STATUS };
+  enum class Kind { SET, CLEAR, CHOOSE, ACK, STATUS, SAMPLE };
   Kind kind;
   double at;
   std::string name;
   CommandStatus status = CommandStatus::DONE;
   base::SourceLocation where;
+  std::vector<double> values;  ///< SAMPLE: the sample's values
 };
 
 /// Which commands a rule applies to: `*`, `DEVICE`, `DEVICE.COMMAND` or `place:PLACE` (most specific wins).

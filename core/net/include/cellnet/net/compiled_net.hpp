@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "cellnet/net/condition.hpp"
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/net.hpp"
 
@@ -65,6 +66,24 @@ struct VariableHandover {
   std::int32_t action;  ///< grant to the device of this action (index into actions), or -1: clear the holder
 };
 
+/// A sample value a derived signal compares: value `index` of sample `name` (`DEVICE.SAMPLE[index]`).
+struct SampleInput {
+  std::string name;  ///< DEVICE.SAMPLE, as the supervisor names a device's sample
+  std::uint32_t index = 0;
+};
+
+/// A derived signal (net/derived_signal.hpp) with its expression bound: a bare name's id is a SignalId, a
+/// compared name's an index into CompiledNet::samples.
+struct DerivedSignal {
+  std::string name;
+  SignalId signal = 0;
+  std::string text;
+  Condition expression;
+  std::vector<SignalId> signal_inputs;
+  std::vector<std::uint32_t> sample_inputs;
+  base::SourceLocation where;
+};
+
 /// Immutable after compile(); shared by the engine, analysis and exporters.
 struct CompiledNet {
   std::string name;
@@ -110,6 +129,14 @@ struct CompiledNet {
   std::vector<SignalInfo> signals;
   std::unordered_map<std::string, SignalId> signal_index;
 
+  // Derived signals (`derived:`), in declaration order: each reads only signals and derived signals before it.
+  std::vector<DerivedSignal> derived;
+  std::vector<SampleInput> samples;  ///< the sample values derived signals compare
+  std::unordered_map<std::string, std::vector<std::uint32_t>> sample_index;  ///< DEVICE.SAMPLE -> its `samples`
+  std::vector<std::vector<std::uint32_t>> signal_readers;  ///< per signal: the derived signals that read it
+  std::vector<std::vector<std::uint32_t>> sample_readers;  ///< per entry of `samples`: the derived signals reading it
+  std::vector<std::int32_t> derived_of;  ///< per signal: its index in `derived`, or -1 (set from outside)
+
   // Reverse incidence for the event-driven engine.
   std::vector<std::vector<TransitionId>> place_touches;    ///< transitions whose enabling reads the place
   std::vector<std::vector<TransitionId>> place_consumers;  ///< transitions consuming from the place
@@ -127,6 +154,8 @@ struct CompiledNet {
   [[nodiscard]] std::int64_t find_variable(const std::string& name) const;
   /// Index of a signal name, or -1.
   [[nodiscard]] std::int64_t find_signal(const std::string& name) const;
+  /// True when `signal` is a derived signal (computed from others; nothing outside sets it).
+  [[nodiscard]] bool is_derived(SignalId signal) const { return derived_of[signal] >= 0; }
   /// True when an action raises `signal` when its command times out (its `alarm:`).
   [[nodiscard]] bool is_action_alarm(SignalId signal) const;
   /// True when `signal` is an alarm: a `failed:P` or `timeout:P`, or an action's `alarm:`.

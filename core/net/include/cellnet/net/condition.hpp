@@ -11,9 +11,13 @@
 #include <vector>
 
 #include "cellnet/base/diagnostic.hpp"
-#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/net.hpp"
 
 namespace cellnet::net {
+
+// compiled_net.hpp includes this header (a derived signal's expression is a Condition), so it is only named here.
+struct CompiledNet;
+using TransitionId = std::uint32_t;
 
 /// A name written in a condition, with where it was written and, once bound, its number.
 struct NameRef {
@@ -22,10 +26,13 @@ struct NameRef {
   std::uint32_t id = 0;
 };
 
-/// A sum of token counts and a constant: `a + b + 2`.
+/// A sum of token counts and a constant: `a + b + 2`. In a derived signal's expression the names are sample
+/// values and the constant may have a fraction (`hand.slip[1] > 2.5`): `real` holds it, `whole` says it has none.
 struct TokenSum {
   std::vector<NameRef> places;
   std::int64_t constant = 0;
+  double real = 0;
+  bool whole = true;
 };
 
 /// A condition as a tree. NOT has one operand, AND and OR two or more; COMPARE compares two sums; ENABLED holds
@@ -39,6 +46,7 @@ struct Condition {
   TokenSum left;
   TokenSum right;
   std::vector<NameRef> transitions;
+  bool bare = false;  ///< a COMPARE written as a name alone (`P`, meaning `P >= 1`): a signal's truth in a derived one
   base::SourceLocation where;
 };
 

@@ -122,6 +122,15 @@ struct PropertyDecl {
   base::SourceLocation text_at; ///< of the condition text's first character
 };
 
+/// A derived signal as written (`derived:` of a net file, the paper's sensing function): a name and a boolean
+/// expression over signals and sample values, in the condition grammar (nets/README.md "Derived signals").
+struct DerivedSignalDecl {
+  std::string name;
+  std::string expression;
+  base::SourceLocation where;     ///< of the name
+  base::SourceLocation text_at;   ///< of the expression's first character
+};
+
 /// A whole net file after reading (macros not yet expanded) or after expansion (no macro place left).
 struct Net {
   std::string name;
@@ -134,6 +143,7 @@ struct Net {
   std::vector<Transition> transitions;
   std::vector<SharedVariable> variables;
   std::vector<PropertyDecl> properties;  ///< the `properties:` section (issue 18); a subnet's are not carried over
+  std::vector<DerivedSignalDecl> derived;  ///< the `derived:` section; a subnet's join its parent's (signals are global)
   std::optional<Interface> interface;  ///< present when the net is written to be used as a subnet
   /// The transition whose successive firings measure the cell's cycle time (`cycle:`), or "" when none.
   std::string cycle;
