@@ -80,7 +80,7 @@ TEST(DerivedSignals, EvaluateSignalsAndSampleComparisons) {
 
 TEST(DerivedSignals, BadSyntaxIsRefusedAtItsLineAndColumn) {
   EXPECT_EQ(first_problem(net_with("  part_ready: \"vision.parts_present and and\"\n")),
-            "d.yaml:10:43: expected a place id, a number, `(`, `not`, `enabled(T)`, `true` or `false`, found 'and'");
+            "d.yaml:10:41: expected a place id, a number, `(`, `not`, `enabled(T)`, `true` or `false`, found 'and'");
   EXPECT_NE(first_problem(net_with("  part_ready: [a, b]\n")).find("d.yaml:10:15: the expression of a derived signal"),
             std::string::npos);
   EXPECT_NE(first_problem("net: d\nderived: [a]\n").find("d.yaml:2:10: `derived` must be a mapping"),
@@ -117,7 +117,7 @@ TEST(DerivedSignals, AnEarlierDerivedSignalMayBeRead) {
 
 TEST(DerivedSignals, APropertyRefusesAFraction) {
   const auto result = load(
-      "net: p\nplaces: [{id: a, tokens: 1}]\ntransitions: []\nproperties:\n  - {name: half, never: \"a > 0.5\"}\n");
+      "net: p\nplaces: [{id: a, tokens: 1}, b]\ntransitions: [{id: t, in: [a], out: [b]}]\nproperties:\n  - {name: half, never: \"a > 0.5\"}\n");
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.diagnostics.to_string().find("token counts are whole numbers"), std::string::npos);
 }

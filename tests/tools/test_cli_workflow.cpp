@@ -29,10 +29,10 @@ TEST(CliWorkflow, WithoutOutputTheNetGoesToStdout) {
 
 TEST(CliWorkflow, ABadWorkFlowExitsOneWithFileLineColumn) {
   const auto dir = scratch_dir();
-  write_file(dir, "bad.flow.yaml", "machines: [{id: arm}]\nsteps:\n  - {id: pick, machine: amr}\n");
+  write_file(dir, "bad.flow.yaml", "machines: [{id: arm}]\nsteps:\n  - {id: pick, machine: arn}\n");
   const auto r = run_cellnet("workflow bad.flow.yaml -o out.yaml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "bad.flow.yaml:3:5: error: step 'pick': no machine 'amr' (did you mean 'arm'?)\n");
+  EXPECT_EQ(r.err, "bad.flow.yaml:3:5: error: step 'pick': no machine 'arn' (did you mean 'arm'?)\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "out.yaml"));
   EXPECT_EQ(run_cellnet("workflow missing.flow.yaml", dir).exit_code, 1);
   EXPECT_EQ(run_cellnet("workflow", dir).exit_code, 2);

@@ -1,5 +1,4 @@
 // `cellnet workflow FLOW.yaml [-o NET.yaml]`: a work-flow graph (paper Fig. 13) as its conceptual net.
-#include <fstream>
 #include <iostream>
 
 #include "cellnet/base/compiler_style.hpp"
@@ -7,6 +6,7 @@
 #include "cellnet/net/workflow.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "net_input.hpp"
 
 namespace cellnet::cli {
 namespace {
@@ -34,17 +34,7 @@ class WorkflowCommand final : public Command {
     const std::string text = "# The conceptual net of the work flow " + input_ +
                              ", made by `cellnet workflow`: change the work flow and make it again.\n" +
                              net::to_yaml(*result.net, output_);
-    if (output_.empty()) {
-      std::cout << text;
-      return OK;
-    }
-    std::ofstream out(output_, std::ios::binary);
-    out << text;
-    if (!out) {
-      std::cerr << output_ << ": cannot write the net file\n";
-      return REFUSED;
-    }
-    return OK;
+    return write_output(output_, text) ? OK : REFUSED;
   }
 
  private:

@@ -220,17 +220,7 @@ bool evaluate_derived(const Condition& c, std::span<const std::uint8_t> signals,
     for (const auto& n : sum.places) v += c.bare ? static_cast<double>(signals[n.id] != 0) : samples[n.id];
     return v;
   };
-  const double a = value(c.left);
-  const double b = value(c.right);
-  switch (c.compare) {
-    case Condition::Compare::LT: return a < b;
-    case Condition::Compare::LE: return a <= b;
-    case Condition::Compare::EQ: return a == b;
-    case Condition::Compare::NE: return a != b;
-    case Condition::Compare::GE: return a >= b;
-    case Condition::Compare::GT: return a > b;
-  }
-  return false;
+  return compare(c.compare, value(c.left), value(c.right));
 }
 
 std::map<std::string, bool> fix_derived(const CompiledNet& net, const std::map<std::string, bool>& fixed) {

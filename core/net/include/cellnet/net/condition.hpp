@@ -64,6 +64,20 @@ std::optional<Condition> parse_condition(std::string_view text, const base::Sour
 bool bind_condition(Condition& condition, const CompiledNet& net, const std::string& property,
                     base::Diagnostics& diagnostics);
 
+/// Whether `a` compares to `b` as `op` says (token counts, or a derived signal's sample values).
+template <typename Value>
+bool compare(Condition::Compare op, Value a, Value b) {
+  switch (op) {
+    case Condition::Compare::LT: return a < b;
+    case Condition::Compare::LE: return a <= b;
+    case Condition::Compare::EQ: return a == b;
+    case Condition::Compare::NE: return a != b;
+    case Condition::Compare::GE: return a >= b;
+    case Condition::Compare::GT: return a > b;
+  }
+  return false;
+}
+
 /// The value of a sum in a marking (token counts indexed by place number).
 inline std::int64_t evaluate(const TokenSum& sum, const std::uint32_t* marking) {
   std::int64_t v = sum.constant;
@@ -96,19 +110,8 @@ bool evaluate(const Condition& c, const std::uint32_t* marking, const Enabled& e
         if (enabled(static_cast<TransitionId>(t.id))) return true;
       }
       return false;
-    case Condition::Op::COMPARE: {
-      const std::int64_t a = evaluate(c.left, marking);
-      const std::int64_t b = evaluate(c.right, marking);
-      switch (c.compare) {
-        case Condition::Compare::LT: return a < b;
-        case Condition::Compare::LE: return a <= b;
-        case Condition::Compare::EQ: return a == b;
-        case Condition::Compare::NE: return a != b;
-        case Condition::Compare::GE: return a >= b;
-        case Condition::Compare::GT: return a > b;
-      }
-      return false;
-    }
+    case Condition::Op::COMPARE:
+      return compare(c.compare, evaluate(c.left, marking), evaluate(c.right, marking));
   }
   return false;
 }
