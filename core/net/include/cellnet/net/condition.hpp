@@ -11,9 +11,13 @@
 #include <vector>
 
 #include "cellnet/base/diagnostic.hpp"
-#include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/net.hpp"
 
 namespace cellnet::net {
+
+// compiled_net.hpp includes this header (a derived signal's expression is a Condition), so it is only named here.
+struct CompiledNet;
+using TransitionId = std::uint32_t;
 
 /// A name written in a condition, with where it was written and, once bound, its number.
 struct NameRef {
@@ -22,10 +26,13 @@ struct NameRef {
   std::uint32_t id = 0;
 };
 
-/// A sum of token counts and a constant: `a + b + 2`.
+/// A sum of token counts and a constant: `a + b + 2`. In a derived signal's expression the names are sample
+/// values and the constant may have a fraction (`hand.slip[1] > 2.5`): `real` holds it, `whole` says it has none.
 struct TokenSum {
   std::vector<NameRef> places;
   std::int64_t constant = 0;
+  double real = 0;
+  bool whole = true;
 };
 
 /// A condition as a tree. NOT has one operand, AND and OR two or more; COMPARE compares two sums; ENABLED holds
@@ -39,6 +46,7 @@ struct Condition {
   TokenSum left;
   TokenSum right;
   std::vector<NameRef> transitions;
+  bool bare = false;  ///< a COMPARE written as a name alone (`P`, meaning `P >= 1`): a signal's truth in a derived one
   base::SourceLocation where;
 };
 
@@ -59,6 +67,20 @@ bool bind_condition(Condition& condition, const CompiledNet& net, const std::str
 /// Resolves the place names of a sum like bind_condition does.
 bool bind_token_sum(TokenSum& sum, const CompiledNet& net, const std::string& property,
                     base::Diagnostics& diagnostics);
+
+/// Whether `a` compares to `b` as `op` says (token counts, or a derived signal's sample values).
+template <typename Value>
+bool compare(Condition::Compare op, Value a, Value b) {
+  switch (op) {
+    case Condition::Compare::LT: return a < b;
+    case Condition::Compare::LE: return a <= b;
+    case Condition::Compare::EQ: return a == b;
+    case Condition::Compare::NE: return a != b;
+    case Condition::Compare::GE: return a >= b;
+    case Condition::Compare::GT: return a > b;
+  }
+  return false;
+}
 
 /// The value of a sum in a marking (token counts indexed by place number).
 inline std::int64_t evaluate(const TokenSum& sum, const std::uint32_t* marking) {
@@ -92,19 +114,8 @@ bool evaluate(const Condition& c, const std::uint32_t* marking, const Enabled& e
         if (enabled(static_cast<TransitionId>(t.id))) return true;
       }
       return false;
-    case Condition::Op::COMPARE: {
-      const std::int64_t a = evaluate(c.left, marking);
-      const std::int64_t b = evaluate(c.right, marking);
-      switch (c.compare) {
-        case Condition::Compare::LT: return a < b;
-        case Condition::Compare::LE: return a <= b;
-        case Condition::Compare::EQ: return a == b;
-        case Condition::Compare::NE: return a != b;
-        case Condition::Compare::GE: return a >= b;
-        case Condition::Compare::GT: return a > b;
-      }
-      return false;
-    }
+    case Condition::Op::COMPARE:
+      return compare(c.compare, evaluate(c.left, marking), evaluate(c.right, marking));
   }
   return false;
 }
