@@ -1,4 +1,5 @@
-// The arm device (paper section 4.2, Fig. 15): a 3-axis Cartesian arm with a wrist yaw and its hand. A
+// The arm device (paper section 4.2, Fig. 15): a 3-axis Cartesian arm with a wrist yaw, or a six-axis
+// articulated arm (`model`, paper Fig. 16) behind the same task axes, and its hand. A
 // command runs the place's sequence program with the place's position data; it is done when the last
 // statement is, and fails (with FILE:LINE and why) on a bad program, a limit, a time-out, or a part that
 // slips. The simulation backend acts on the simulated world: the hand takes parts from the station table
@@ -10,6 +11,7 @@
 #include <utility>
 
 #include "cellnet/arm/arm_params.hpp"
+#include "cellnet/arm/articulated_servo.hpp"
 #include "cellnet/arm/motion_controller.hpp"
 #include "cellnet/arm/program_runner.hpp"
 #include "cellnet/arm/servo.hpp"
@@ -68,7 +70,15 @@ class ArmDevice final : public cellnet::plugin::Device {
     const std::uint32_t slip_part = cellnet::hand::read_slip_part(*values);
     world_ = cellnet::sim::World::attach(params, error);
     if (!world_.attached()) return false;
-    servo_ = std::make_unique<cellnet::arm::SimServo>(params_.limits, params_.home, params_.servo);
+    if (params_.articulated) {
+      auto servo = cellnet::arm::ArticulatedServo::make(*params_.articulated, params_.articulated->base, params_.home,
+                                                        params_.servo, error);
+      if (!servo) return false;
+      articulated_ = servo.get();
+      servo_ = std::move(servo);
+    } else {
+      servo_ = std::make_unique<cellnet::arm::SimServo>(params_.limits, params_.home, params_.servo);
+    }
     motion_ = std::make_unique<cellnet::arm::MotionController>(*servo_, params_.limits, params_.motion);
     hand_sim_ = std::make_unique<cellnet::hand::HandSim>(hand_params, slip_part);
     hand_ = std::make_unique<WorldHand>(world_, *hand_sim_);
@@ -261,6 +271,10 @@ class ArmDevice final : public cellnet::plugin::Device {
     }
     const AxisVector q = motion_->pose();
     host().sample("pose", {q[0], q[1], q[2], q[3]});
+    if (articulated_) {
+      const auto& j = articulated_->joints();
+      host().sample("joints", {j[0], j[1], j[2], j[3], j[4], j[5]});
+    }
   }
 
   void emit(const char* name, double value, double& sent) {
@@ -271,7 +285,8 @@ class ArmDevice final : public cellnet::plugin::Device {
 
   cellnet::arm::ArmParams params_;
   cellnet::sim::World world_;
-  std::unique_ptr<cellnet::arm::SimServo> servo_;
+  std::unique_ptr<cellnet::arm::ServoBackend> servo_;
+  const cellnet::arm::ArticulatedServo* articulated_ = nullptr;  // servo_ when the arm is articulated
   std::unique_ptr<cellnet::arm::MotionController> motion_;
   std::unique_ptr<cellnet::hand::HandSim> hand_sim_;
   std::unique_ptr<WorldHand> hand_;

@@ -5,6 +5,7 @@ add_library(cellnet_robot_language STATIC
   src/problem.cpp
   src/program_parser.cpp
   src/position_data.cpp
+  src/position_writer.cpp
   src/val_translator.cpp
 )
 add_library(cellnet::robot_language ALIAS cellnet_robot_language)

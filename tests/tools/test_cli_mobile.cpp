@@ -155,6 +155,25 @@ TEST(CarryingSim, TheMobileRobotDeliversEveryPartAndTheNetReturnsToRest) {
   sim::remove_world(cell);
 }
 
+// The same cell with an articulated arm (paper Fig. 16) behind the arm's programs and positions.
+class CarryingSimArticulated : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CarryingSimArticulated, TheArticulatedArmLoadsEveryPartAndTheMobileRobotDeliversThem) {
+  const std::string cell = unique_cell(std::string("carry") + GetParam());
+  const auto r = run_carrying(cell, std::string("--set devices.arm.params.model=") + GetParam());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("summary: 3 parts delivered ("), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.out.find("alarms: 0,"), std::string::npos) << r.out;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto state = world.snapshot();
+  EXPECT_EQ(state.delivered, 3U);
+  sim::remove_world(cell);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, CarryingSimArticulated, ::testing::Values("puma560", "kr6_r900"));
+
 TEST(CarryingSim, WhenVisionSeesNoPartAtTheStartBothRobotsGoHome) {
   const std::string cell = unique_cell("carrynone");
   const auto r = run_carrying(cell, "--set world.parts=0");

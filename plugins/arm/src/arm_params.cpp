@@ -28,6 +28,13 @@ constexpr ParamSpec ARM_PARAMS[] = {
     coordinates("axis.z", 4, nullptr, "min max max_velocity max_acceleration of axis z"),
     coordinates("axis.yaw", 4, nullptr, "min max max_velocity max_acceleration of axis yaw"),
     coordinates("home", 4, "250 0 300 0", "x y z yaw where the simulated arm starts"),
+    {.name = "model", .type = ParamType::CHOICE, .default_value = "cartesian",
+     .help = "the arm: Cartesian x y z and a wrist yaw, or a six-axis articulated preset on simulated joints",
+     .choices = "cartesian|puma560|kr6_r900"},
+    coordinates("kinematics.base", 6, nullptr,
+                "x y z roll pitch yaw of the articulated arm's base in the task frame (default: the preset's)"),
+    {.name = "kinematics.tool_mm", .type = ParamType::NUMBER, .default_value = nullptr,
+     .help = "flange to tool point along the last joint's axis (default: the preset's)", .min = 0, .max = 1000},
     coordinates("sim.tray", 3, "0 0 60", "the tray's centre on the mobile robot (its frame; z above the floor)"),
     coordinates("sim.table", 6, "250 -200 0 0 0 0", "the station table's frame in the arm's base frame"),
     coordinates("sim.floor", 6, "-650 2730 0 0 0 -90", "the floor's frame in the arm's base frame"),
@@ -71,6 +78,14 @@ bool read_arm_params(const plugin::ParamValues& values, ArmParams& out, std::str
   }
   const auto& home = values.numbers("home");
   out.home = {home[0], home[1], home[2], home[3]};
+  if (const auto& model = values.text("model"); model != "cartesian") {
+    out.articulated = arm_model(model);
+    if (values.has("kinematics.base")) out.articulated->base = pose(values.numbers("kinematics.base"));
+    if (values.has("kinematics.tool_mm")) out.articulated->tool_mm = values.number("kinematics.tool_mm");
+  } else if (values.has("kinematics.base") || values.has("kinematics.tool_mm")) {
+    error = "`kinematics.*` is for an articulated arm: set `model` to one of " + std::string(arm_model_names());
+    return false;
+  }
   const auto& tray = values.numbers("sim.tray");
   out.sim_tray = {tray[0], tray[1], tray[2]};
   out.sim_table = pose(values.numbers("sim.table"));

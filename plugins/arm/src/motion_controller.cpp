@@ -1,6 +1,7 @@
 #include "cellnet/arm/motion_controller.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -23,6 +24,11 @@ std::string MotionController::start(const Segment& segment, bool blend) {
       return failure_;
     }
   }
+  if (const std::string refused = check_path(segment); !refused.empty()) {
+    state_ = MotionState::FAILED;
+    failure_ = refused;
+    return failure_;
+  }
   // The corner speed: what the controller can brake, with the planned share of the slowest axis'
   // acceleration, within blend_mm of the corner as it turns into the next segment.
   double braking = 1e18;
@@ -32,6 +38,27 @@ std::string MotionController::start(const Segment& segment, bool blend) {
   elapsed_ = 0;
   state_ = MotionState::MOVING;
   failure_.clear();
+  return {};
+}
+
+std::string MotionController::check_path(const Segment& segment) const {
+  // Samples a few millimetres apart: an articulated arm's singularity or reach boundary is refused before
+  // the arm moves, not found on the way.
+  constexpr double sample_mm = 5;
+  constexpr int max_samples = 400;
+  const Eigen::Vector3d span(segment.end()[0] - segment.start()[0], segment.end()[1] - segment.start()[1],
+                             segment.end()[2] - segment.start()[2]);
+  const double length = segment.kind() == PathKind::CIRCULAR ? M_PI * segment.radius() * 2 : span.norm();
+  const int samples = std::clamp(static_cast<int>(length / sample_mm), 8, max_samples);
+  for (int k = 1; k <= samples; ++k) {
+    const AxisVector p = segment.at(segment.duration() * k / samples).position;
+    if (std::string why = servo_.check_pose(p); !why.empty()) {
+      std::ostringstream out;
+      out << (k == samples ? "target" : "the path at") << " (" << p[0] << ", " << p[1] << ", " << p[2] << ", "
+          << p[3] << ") is " << why;
+      return out.str();
+    }
+  }
   return {};
 }
 
@@ -98,7 +125,7 @@ void MotionController::control_tick() {
   u[3] = setpoint_.velocity[3] + settings_.gain_across * e[3];
   servo_.command(u, dt);
   if (servo_.fault_axis() >= 0) {
-    return fail(std::string("axis ") + axis_names[servo_.fault_axis()] + " hit its end stop");
+    return fail(servo_.fault_text());
   }
   const AxisVector now = servo_.positions();
   const AxisVector v = servo_.velocities();

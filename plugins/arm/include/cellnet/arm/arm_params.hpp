@@ -2,9 +2,11 @@
 /// @file The arm device's parameters (plugins/README.md, "arm"), read and checked in one place.
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <span>
 #include <string>
 
+#include "cellnet/arm/kinematics.hpp"
 #include "cellnet/arm/motion_controller.hpp"
 #include "cellnet/arm/servo.hpp"
 #include "cellnet/plugin/device.hpp"
@@ -23,6 +25,8 @@ struct ArmParams {
   MotionSettings motion;
   SimServoParams servo;
   AxisVector home{250, 0, 300, 0};        ///< where the simulated arm starts
+  /// The articulated arm (its preset, with kinematics.base and kinematics.tool_mm applied); none: Cartesian.
+  std::optional<ArmModel> articulated;
   PartSource part_source = PartSource::VARIABLE;
   std::string part_variable = "part_pose";
   double default_force_n = 20;

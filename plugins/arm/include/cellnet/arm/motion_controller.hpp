@@ -35,7 +35,7 @@ class MotionController {
 
   /// Starts `segment`; with `blend` it ends as soon as the tool is within `blend_mm` of the end (the next
   /// segment continues from there, turning into its direction). Returns the refusal ("" when started):
-  /// a target outside the axes' travel.
+  /// a target outside the axes' travel, or a point of the path the servo cannot reach (ServoBackend::check_pose).
   std::string start(const Segment& segment, bool blend);
   /// Stops following the segment and holds the tool where it is (RELEASE found contact).
   void hold();
@@ -59,6 +59,7 @@ class MotionController {
 
  private:
   void control_tick();
+  [[nodiscard]] std::string check_path(const Segment& segment) const;
   void fail(const std::string& why);
 
   ServoBackend& servo_;

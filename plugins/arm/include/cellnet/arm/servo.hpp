@@ -42,6 +42,13 @@ class ServoBackend {
   virtual void command(const AxisVector& velocity, double dt) = 0;
   /// The axis that ran into an end stop (or whose drive faulted), or -1.
   [[nodiscard]] virtual int fault_axis() const = 0;
+  /// What faulted, for the command's reason (only when fault_axis() >= 0).
+  [[nodiscard]] virtual std::string fault_text() const {
+    return std::string("axis ") + axis_names[static_cast<std::size_t>(fault_axis())] + " hit its end stop";
+  }
+  /// "" when the drives can take the tool to `pose`; otherwise why not (an articulated arm: out of reach,
+  /// singular, beyond a joint's travel). The Cartesian axes' travel is the MotionController's own check.
+  [[nodiscard]] virtual std::string check_pose(const AxisVector& /*pose*/) const { return {}; }
   /// Stops every axis at once (emergency stop).
   virtual void halt() = 0;
 };

@@ -1,0 +1,83 @@
+#include "cellnet/arm/articulated_servo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cellnet::arm {
+
+namespace {
+constexpr double DEG = M_PI / 180;
+}
+
+Eigen::Isometry3d tool_pose(const AxisVector& axes) {
+  // The positions' z axis points up and the tool approaches along it from above (station.pos): the tool's
+  // own z axis, the last joint's, points down.
+  return Eigen::Translation3d(axes[0], axes[1], axes[2]) * Eigen::AngleAxisd(axes[3] * DEG, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+}
+
+std::unique_ptr<ArticulatedServo> ArticulatedServo::make(const ArmModel& model, const Eigen::Isometry3d& base,
+                                                         const AxisVector& start, SimServoParams params,
+                                                         std::string& error) {
+  Kinematics kinematics(model);
+  std::string why;
+  const auto q = kinematics.nearest(base.inverse() * tool_pose(start), model.ready, why);
+  if (!q) {
+    error = "the arm's home cannot be reached by " + model.name + ": " + why;
+    return nullptr;
+  }
+  return std::unique_ptr<ArticulatedServo>(new ArticulatedServo(std::move(kinematics), base, *q, params));
+}
+
+ArticulatedServo::ArticulatedServo(Kinematics kinematics, const Eigen::Isometry3d& base, const JointVector& start,
+                                   SimServoParams params)
+    : kinematics_(std::move(kinematics)), base_(base), params_(params), joints_(start) {
+  position_ = axes_of(joints_, 0);
+}
+
+Eigen::Isometry3d ArticulatedServo::in_base(const AxisVector& axes) const { return base_.inverse() * tool_pose(axes); }
+
+AxisVector ArticulatedServo::axes_of(const JointVector& q, double near_yaw) const {
+  const Eigen::Isometry3d tool = base_ * kinematics_.forward(q) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  const Eigen::Vector3d p = tool.translation();
+  const double yaw = std::atan2(tool.linear()(1, 0), tool.linear()(0, 0)) / DEG;
+  return {p.x(), p.y(), p.z(), near_yaw + std::remainder(yaw - near_yaw, 360.0)};
+}
+
+std::string ArticulatedServo::check_pose(const AxisVector& pose) const {
+  std::string error;
+  if (kinematics_.nearest(in_base(pose), joints_, error)) return {};
+  return error;
+}
+
+void ArticulatedServo::command(const AxisVector& velocity, double dt) {
+  if (!fault_.empty()) return;
+  AxisVector target = position_;
+  for (std::size_t i = 0; i < axis_count; ++i) target[i] += velocity[i] * dt;
+  std::string error;
+  const auto wanted_joints = kinematics_.nearest(in_base(target), joints_, error);
+  if (!wanted_joints) {
+    joint_velocity_ = {};
+    fault_ = "the set-point left the arm's working space: " + error;
+    return;
+  }
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    const DhJoint& j = kinematics_.model().joints[i];
+    double wanted = std::clamp(((*wanted_joints)[i] - joints_[i]) / dt, -j.max_velocity, j.max_velocity);
+    if (std::abs(wanted) < params_.stiction) wanted = 0;
+    // Each joint's velocity loop: a first-order lag, limited in acceleration (as SimServo's axes).
+    const double change = (wanted - joint_velocity_[i]) * std::min(1.0, dt / params_.lag_s);
+    joint_velocity_[i] += std::clamp(change, -j.max_acceleration * dt, j.max_acceleration * dt);
+    joints_[i] += joint_velocity_[i] * dt;
+    if (joints_[i] < j.min_deg || joints_[i] > j.max_deg) {
+      joints_[i] = std::clamp(joints_[i], j.min_deg, j.max_deg);
+      joint_velocity_[i] = 0;
+      fault_ = "joint " + std::to_string(i + 1) + " hit its end stop";
+    }
+  }
+  const AxisVector before = position_;
+  position_ = axes_of(joints_, before[3]);
+  for (std::size_t i = 0; i < axis_count; ++i) velocity_[i] = (position_[i] - before[i]) / dt;
+}
+
+}  // namespace cellnet::arm

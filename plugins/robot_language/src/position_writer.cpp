@@ -1,0 +1,83 @@
+#include "cellnet/robot_language/position_writer.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "cellnet/robot_language/position_data.hpp"
+#include "line_scanner.hpp"
+
+namespace cellnet::robot {
+
+namespace {
+
+/// `name x y z roll pitch yaw [in FRAME]`, in the shipped files' columns.
+std::string position_line(const std::string& name, const Eigen::Isometry3d& relative, const std::string& frame) {
+  const auto v = pose_numbers(relative);
+  char numbers[128];
+  std::snprintf(numbers, sizeof numbers, " %8.2f %8.2f %8.2f %6.2f %6.2f %7.2f", v[0], v[1], v[2], v[3], v[4], v[5]);
+  std::string line = name;
+  if (line.size() < 12) line.resize(12, ' ');
+  line += numbers;
+  if (!frame.empty()) line += "  in " + frame;
+  return line;
+}
+
+}  // namespace
+
+std::string with_position(const std::string& text, const std::string& name, const Eigen::Isometry3d& relative,
+                          const std::string& frame) {
+  const std::string taught = position_line(name, relative, frame);
+  std::istringstream in(text);
+  std::string out;
+  std::string raw;
+  bool replaced = false;
+  while (std::getline(in, raw)) {
+    const bool crlf = !raw.empty() && raw.back() == '\r';
+    if (crlf) raw.pop_back();
+    const std::string code = detail::strip_comment(raw);
+    const auto words = detail::split_words(code);
+    if (!replaced && !words.empty() && words[0].text == name) {
+      // The comment stays in its column, or one space after the new numbers when they are longer.
+      const std::string comment = raw.substr(code.size());
+      std::string line = taught;
+      if (!comment.empty()) line.resize(std::max(line.size() + 1, code.size()), ' ');
+      raw = line + comment;
+      replaced = true;
+    }
+    out += raw + (crlf ? "\r\n" : "\n");
+  }
+  if (!replaced) out += taught + "\n";
+  return out;
+}
+
+std::string record_position(const std::string& path, const std::string& name, const Eigen::Isometry3d& relative,
+                            const std::string& frame) {
+  std::string text;
+  if (std::filesystem::exists(path)) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return "cannot read " + path;
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    text = buffer.str();
+  }
+  const std::string updated = with_position(text, name, relative, frame);
+  // A teaching session interrupted half-way must not leave half a file behind.
+  const std::string temporary = path + ".teach-" + std::to_string(getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!(out << updated) || !out.flush()) return "cannot write " + temporary;
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary, ec);
+    return "cannot replace " + path + ": " + ec.message();
+  }
+  return {};
+}
+
+}  // namespace cellnet::robot
