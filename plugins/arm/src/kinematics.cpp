@@ -23,7 +23,7 @@ Eigen::Isometry3d link(const DhJoint& j, double theta_deg) {
 
 /// +1 or -1 for a twist of +-90 degrees (the closed form holds for these only).
 double quarter_sign(double alpha_deg) { return alpha_deg > 0 ? 1.0 : -1.0; }
-bool is_quarter(double alpha_deg) { return std::abs(std::abs(alpha_deg) - 90) < 1e-12; }
+[[maybe_unused]] bool is_quarter(double alpha_deg) { return std::abs(std::abs(alpha_deg) - 90) < 1e-12; }
 
 /// `q` moved by whole turns into [min, max], as near to `near` as possible; nullopt when no turn fits.
 std::optional<double> fit_turn(double q, const DhJoint& j, double near) {

@@ -50,7 +50,9 @@ std::string MotionController::check_path(const Segment& segment) const {
                              segment.end()[2] - segment.start()[2]);
   const double length = segment.kind() == PathKind::CIRCULAR ? M_PI * segment.radius() * 2 : span.norm();
   const int samples = std::clamp(static_cast<int>(length / sample_mm), 8, max_samples);
-  for (int k = 1; k <= samples; ++k) {
+  // The target first: a target out of reach is refused as such, not for the singularity on the way to it.
+  for (int i = 0; i < samples; ++i) {
+    const int k = i == 0 ? samples : i;
     const AxisVector p = segment.at(segment.duration() * k / samples).position;
     if (std::string why = servo_.check_pose(p); !why.empty()) {
       std::ostringstream out;

@@ -73,23 +73,57 @@ TEST(ArmCell, PartSlippingDuringTransportIsDroppedAndTheNetHandlesTheFailure) {
   sim::remove_world(cell);
 }
 
-TEST(ArmCell, BadProgramFailsTheCommandWithItsFileAndLine) {
-  const auto dir = scratch_dir();
-  const auto cell = cell_name();
-  write_file(dir, "bad.prg", "APPRO part 50\nGRAP\n");
+// One GRASP place running `program` (written as prog.prg) with `positions`; a failure goes to recovered.
+void write_one_command_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& program,
+                            const std::string& positions, const std::string& arm_params) {
+  write_file(dir, "prog.prg", program);
   write_file(dir, "net.yaml",
-             "net: bad\nplaces:\n  - {id: ready, tokens: 1}\n"
-             "  - {id: grasp, action: {device: arm, command: GRASP, program: bad.prg, positions: " +
-                 source_path("nets/programs/station.pos") + "}}\n  - {id: recovered}\n  - {id: finished}\n"
+             "net: one\nplaces:\n  - {id: ready, tokens: 1}\n"
+             "  - {id: grasp, action: {device: arm, command: GRASP, program: prog.prg, positions: " +
+                 positions + "}}\n  - {id: recovered}\n  - {id: finished}\n"
                  "transitions:\n  - {id: go, in: [ready], out: [grasp], permissive: [start]}\n"
                  "  - {id: ok, in: [grasp], out: [finished]}\n"
                  "  - {id: recover, in: [grasp], out: [recovered], permissive: [\"failed:grasp\"]}\n");
   write_file(dir, "cell.yaml", "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_PLUGIN_DIR) +
-                                   "]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world}}\n"
-                                   "autostart: true\nworld: {time_scale: 5}\n");
+                                   "]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world" + arm_params +
+                                   "}}\nautostart: true\nworld: {time_scale: 5}\n");
+}
+
+TEST(ArmCell, BadProgramFailsTheCommandWithItsFileAndLine) {
+  const auto dir = scratch_dir();
+  const auto cell = cell_name();
+  write_one_command_cell(dir, cell, "APPRO part 50\nGRAP\n", source_path("nets/programs/station.pos"), "");
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_NE(r.out.find("final marking: recovered"), std::string::npos) << r.out << r.err;
-  EXPECT_NE((r.out + r.err).find("bad.prg:2:1: unknown statement 'GRAP' (did you mean 'GRASP'?)"), std::string::npos)
+  EXPECT_NE((r.out + r.err).find("prog.prg:2:1: unknown statement 'GRAP' (did you mean 'GRASP'?)"), std::string::npos)
+      << r.out << r.err;
+  sim::remove_world(cell);
+}
+
+TEST(ArmCell, ArticulatedArmGraspsAPartAndLoadsItOntoTheTray) {
+  const auto dir = scratch_dir();
+  const auto cell = write_cell(dir, cell_name(), ", model: puma560");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto s = world.snapshot();
+  EXPECT_EQ(s.parts[0].state, sim::PartState::ON_MOBILE);
+  EXPECT_NEAR(s.hand.tool_z_mm, 300, 1.0);  // home again
+  sim::remove_world(cell);
+}
+
+TEST(ArmCell, ArticulatedArmRefusesATargetOutOfReachWithTheProgramsFileAndLine) {
+  const auto dir = scratch_dir();
+  const auto cell = cell_name();
+  write_file(dir, "far.pos", "far 250.0 0.0 1400.0 0.0 0.0 0.0\n");
+  write_one_command_cell(dir, cell, "SPEED 50\nMOVES far\n", (dir / "far.pos").string(), ", model: kr6_r900, axis.z: \"-50 2000 300 1500\"");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_NE(r.out.find("final marking: recovered"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("prog.prg:2: MOVES: "), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("unreachable: the wrist centre is out of the arm's reach"), std::string::npos)
       << r.out << r.err;
   sim::remove_world(cell);
 }
