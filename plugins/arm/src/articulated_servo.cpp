@@ -63,11 +63,9 @@ void ArticulatedServo::command(const AxisVector& velocity, double dt) {
   }
   for (std::size_t i = 0; i < joint_count; ++i) {
     const DhJoint& j = kinematics_.model().joints[i];
-    double wanted = std::clamp(((*wanted_joints)[i] - joints_[i]) / dt, -j.max_velocity, j.max_velocity);
-    if (std::abs(wanted) < params_.stiction) wanted = 0;
-    // Each joint's velocity loop: a first-order lag, limited in acceleration (as SimServo's axes).
-    const double change = (wanted - joint_velocity_[i]) * std::min(1.0, dt / params_.lag_s);
-    joint_velocity_[i] += std::clamp(change, -j.max_acceleration * dt, j.max_acceleration * dt);
+    const AxisLimits drive{j.min_deg, j.max_deg, j.max_velocity, j.max_acceleration};
+    const double wanted = ((*wanted_joints)[i] - joints_[i]) / dt;
+    joint_velocity_[i] = drive_velocity(wanted, joint_velocity_[i], drive, params_, dt);
     joints_[i] += joint_velocity_[i] * dt;
     if (joints_[i] < j.min_deg || joints_[i] > j.max_deg) {
       joints_[i] = std::clamp(joints_[i], j.min_deg, j.max_deg);

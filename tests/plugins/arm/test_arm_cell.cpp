@@ -42,9 +42,10 @@ std::string write_cell(const std::filesystem::path& dir, const std::string& cell
   return cell;
 }
 
-TEST(ArmCell, ArmGraspsAPartFromTheWorldAndLoadsItOntoTheTray) {
+// Grasp, load, home with the arm `extra_params` make: the first part is on the tray, the arm home and empty.
+void expect_first_part_loaded(const std::string& extra_params) {
   const auto dir = scratch_dir();
-  const auto cell = write_cell(dir, cell_name(), "");
+  const auto cell = write_cell(dir, cell_name(), extra_params);
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
@@ -58,6 +59,8 @@ TEST(ArmCell, ArmGraspsAPartFromTheWorldAndLoadsItOntoTheTray) {
   EXPECT_NEAR(s.hand.tool_z_mm, 300, 1.0);  // home again
   sim::remove_world(cell);
 }
+
+TEST(ArmCell, ArmGraspsAPartFromTheWorldAndLoadsItOntoTheTray) { expect_first_part_loaded(""); }
 
 TEST(ArmCell, PartSlippingDuringTransportIsDroppedAndTheNetHandlesTheFailure) {
   const auto dir = scratch_dir();
@@ -100,20 +103,7 @@ TEST(ArmCell, BadProgramFailsTheCommandWithItsFileAndLine) {
   sim::remove_world(cell);
 }
 
-TEST(ArmCell, ArticulatedArmGraspsAPartAndLoadsItOntoTheTray) {
-  const auto dir = scratch_dir();
-  const auto cell = write_cell(dir, cell_name(), ", model: puma560");
-  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
-  std::string error;
-  auto world = sim::World::attach({{"cell", cell}}, error);
-  ASSERT_TRUE(world.attached()) << error;
-  const auto s = world.snapshot();
-  EXPECT_EQ(s.parts[0].state, sim::PartState::ON_MOBILE);
-  EXPECT_NEAR(s.hand.tool_z_mm, 300, 1.0);  // home again
-  sim::remove_world(cell);
-}
+TEST(ArmCell, ArticulatedArmGraspsAPartAndLoadsItOntoTheTray) { expect_first_part_loaded(", model: puma560"); }
 
 TEST(ArmCell, ArticulatedArmRefusesATargetOutOfReachWithTheProgramsFileAndLine) {
   const auto dir = scratch_dir();

@@ -59,6 +59,11 @@ struct SimServoParams {
   double stiction = 0;         ///< velocity commands below this (mm/s, deg/s) do not move an axis
 };
 
+/// One simulated drive's velocity after `dt` s of a velocity loop asked for `wanted`: a first-order lag,
+/// limited in velocity and acceleration, deaf below the stiction (SimServo's axes, ArticulatedServo's joints).
+double drive_velocity(double wanted, double velocity, const AxisLimits& limits, const SimServoParams& params,
+                      double dt);
+
 /// Simulated drives: a velocity loop with lag, acceleration and velocity limits, and hard end stops.
 class SimServo final : public ServoBackend {
  public:
