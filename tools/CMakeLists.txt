@@ -1,4 +1,5 @@
 add_subdirectory(cellnet)
+add_subdirectory(web)
 
 # Man pages, generated at build time from the program's own help text (tools/man_pages.sh): cellnet.1 and
 # cellnet-VERB.1 in build/share/man/man1, installed under share/man/man1.

@@ -11,6 +11,10 @@ packages=(
   liblttng-ust-dev lttng-tools babeltrace2
   libmodbus-dev
   libexpat1-dev
+  # the live page (cellnet web): its npm packages, and the browser its tests drive headless
+  nodejs
+  npm
+  chromium
 )
 
 missing=()
@@ -18,14 +22,21 @@ for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 
-if ((${#missing[@]} == 0)); then
-  exit 0
+if ((${#missing[@]} > 0)); then
+  echo "setup: installing ${missing[*]}"
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup: missing packages and not root; run as root or: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-echo "setup: installing ${missing[*]}"
-if [[ $(id -u) -ne 0 ]]; then
-  echo "setup: missing packages and not root; run as root or: apt-get install ${missing[*]}" >&2
-  exit 1
+
+# The live page's front-end libraries and its tests' browser driver, exactly as tools/web/package-lock.json pins
+# them (npm ci); again only when the lock file changed since the last install.
+web="$(cd "$(dirname "$0")" && pwd)/web"
+if [[ ! "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]]; then
+  echo "setup: npm ci in tools/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -48,6 +48,13 @@ add_library(cellnet_cli STATIC
   tracer.cpp
   trace_decoder.cpp
   trace_record.cpp
+  trace_follower.cpp
+  web_command.cpp
+  web_server.cpp
+  web_live_cell.cpp
+  web_client_queue.cpp
+  web_static_files.cpp
+  web_token.cpp
   chrome_trace.cpp
   replay_command.cpp
   stats_command.cpp

@@ -17,6 +17,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_choose_command());
   out.push_back(make_reload_command());
   out.push_back(make_trace_command());
+  out.push_back(make_web_command());
   out.push_back(make_replay_command());
   out.push_back(make_stats_command());
   out.push_back(make_device_command());

@@ -37,6 +37,7 @@ std::unique_ptr<Command> make_replay_command();
 std::unique_ptr<Command> make_stats_command();
 std::unique_ptr<Command> make_list_command();
 std::unique_ptr<Command> make_stop_command();
+std::unique_ptr<Command> make_web_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

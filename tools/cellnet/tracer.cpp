@@ -9,20 +9,14 @@
 #include <csignal>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <optional>
-#include <set>
 #include <thread>
 
 #include "cell_client.hpp"
-#include "cellnet/ipc/cell_segment.hpp"
-#include "cellnet/ipc/control_socket.hpp"
-#include "cellnet/ipc/endpoint.hpp"
 #include "cellnet/ipc/names.hpp"
-#include "cellnet/runtime/trace_events.hpp"
 #include "chrome_trace.hpp"
 #include "cli.hpp"
-#include "trace_decoder.hpp"
+#include "trace_follower.hpp"
 #include "trace_record.hpp"
 
 namespace cellnet::cli {
@@ -38,16 +32,18 @@ extern "C" void on_interrupt(int) {
 
 constexpr auto IDLE_SLEEP = std::chrono::microseconds(500);
 constexpr auto LIVENESS_PERIOD = std::chrono::milliseconds(20);
-constexpr auto NET_ANSWER_LIMIT = std::chrono::seconds(15);
 
-/// One tracing session: the mapping, the reader, the outputs.
+/// One tracing session: the follower, the outputs.
 class Tracer {
  public:
   Tracer(const TraceOptions& options, std::ostream& out, std::ostream& err)
-      : options_(options), out_(out), err_(err) {}
+      : options_(options), out_(out), err_(err), follower_(options.cell, "trace", err) {}
 
   int run() {
-    if (int rc = connect(); rc != OK) return rc;
+    if (int rc = follower_.connect(); rc != OK) return rc;
+    held_ = follower_.held_at_connect();
+    err_ << "trace: following cell " << options_.cell << " (net " << follower_.net_answer().at("net").value("name", "")
+         << ") from event " << follower_.start() << (follower_.start() == 0 ? ", its start" : ", now") << "\n";
     if (int rc = open_outputs(); rc != OK) return rc;
     if (int rc = arm_breakpoints(); rc != OK) return rc;
     const std::string reason = follow();
@@ -56,58 +52,6 @@ class Tracer {
   }
 
  private:
-  /// Asks for the net tables; a cell still starting its devices answers "busy" (its engine loop has not
-  /// begun), so that is waited out, for as long as a cell may take to start.
-  int ask_net(json& answer) {
-    const auto deadline = std::chrono::steady_clock::now() + NET_ANSWER_LIMIT;
-    const std::string path = ipc::control_socket_path(ipc::segment_name(options_.cell));
-    for (;;) {
-      auto reply = ipc::control_request(path, {{"verb", "net"}, {"args", json::object()}});
-      const bool busy = reply.ok() && !reply.value().value("ok", false) && reply.value().contains("error") &&
-                        reply.value()["error"].value("code", "") == "busy";
-      if (!busy || std::chrono::steady_clock::now() >= deadline) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return ask_cell(options_.cell, "net", json::object(), answer);
-  }
-
-  int connect() {
-    json answer;
-    if (int rc = ask_net(answer); rc != OK) return rc;
-    try {
-      tables_ = NetTables::from_json(answer);
-    } catch (const json::exception& error) {
-      err_ << "cellnet trace: cell '" << options_.cell
-           << "' sent net tables this build cannot read: " << error.what() << "\n";
-      return RUNTIME_FAULT;
-    }
-    auto segment = ipc::CellSegment::attach(ipc::segment_name(options_.cell), ipc::SegmentAccess::READ_ONLY);
-    if (!segment) {
-      const auto code = segment.error().code;
-      err_ << "cellnet trace: " << segment.error().message << "\n";
-      return code == ipc::ErrorCode::NO_SUCH_CELL || code == ipc::ErrorCode::STALE ? NO_CELL : RUNTIME_FAULT;
-    }
-    segment_ = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
-    // The answer's marking belongs to ring position `written` (taken on the engine thread, the ring's
-    // writer). While the ring still holds the cell's first event, start there from the initial marking: the
-    // whole run.
-    const std::uint64_t written = answer.at("trace").at("written").get<std::uint64_t>();
-    std::vector<std::uint32_t> marking;
-    if (written <= answer.at("trace").at("capacity").get<std::uint64_t>()) {
-      start_ = 0;
-      marking = tables_.initial;
-    } else {
-      start_ = written;
-      marking = answer.at("marking").get<std::vector<std::uint32_t>>();
-    }
-    decoder_.emplace(tables_, std::move(marking));
-    reader_.emplace(segment_->layout().trace, start_);
-    if (answer.contains("held") && answer["held"].is_string()) held_ = answer["held"].get<std::string>();
-    err_ << "trace: following cell " << options_.cell << " (net " << answer.at("net").value("name", "")
-         << ") from event " << start_ << (start_ == 0 ? ", its start" : ", now") << "\n";
-    return OK;
-  }
-
   int open_outputs() {
     if (!options_.record.empty()) {
       record_.open(options_.record, std::ios::trunc);
@@ -115,7 +59,7 @@ class Tracer {
         err_ << "cellnet trace: cannot write record file '" << options_.record << "'\n";
         return REFUSED;
       }
-      record_ << record_header(tables_, start_).dump() << "\n";
+      record_ << record_header(follower_.tables(), follower_.start()).dump() << "\n";
     }
     if (!options_.chrome.empty()) {
       chrome_file_.open(options_.chrome, std::ios::trunc);
@@ -123,7 +67,7 @@ class Tracer {
         err_ << "cellnet trace: cannot write Chrome trace file '" << options_.chrome << "'\n";
         return REFUSED;
       }
-      chrome_.emplace(chrome_file_, tables_);
+      chrome_.emplace(chrome_file_, follower_.tables());
     }
     return OK;
   }
@@ -158,106 +102,36 @@ class Tracer {
     return rc == OK;
   }
 
-  /// After a loss the marking is known again from the cell's answer at ring position `written` on.
-  void ask_for_marking() {
-    decoder_->forget_marking();
-    json answer;
-    if (!ask_cell_quietly("net", json::object(), answer)) return;
-    resync_at_ = answer.at("trace").at("written").get<std::uint64_t>();
-    resync_marking_ = answer.at("marking").get<std::vector<std::uint32_t>>();
-  }
-
-  /// A device names a sample the first time it sends it: the cell knows the name by now.
-  void learn_sample_name(const ipc::TraceEvent& event) {
-    if (event.kind != static_cast<std::uint32_t>(runtime::TraceKind::SAMPLE) ||
-        event.subject < tables_.samples.size())
-      return;
-    // The cell names a sample before it writes its first event, so one question per id is enough; an id it
-    // does not name (an older cell) is not asked about again at every event.
-    if (!asked_samples_.insert(event.subject).second) return;
-    json answer;
-    if (ask_cell_quietly("net", json::object(), answer)) tables_.update_samples(answer);
-  }
-
-  /// After a reload the events name places and transitions of the new net: its tables are fetched.
-  void follow_reload(json& reload) {
-    json answer;
-    if (!ask_cell_quietly("net", json::object(), answer)) return;  // the cell is gone: nothing more comes
-    NetTables next;
-    try {
-      next = NetTables::from_json(answer);
-    } catch (const json::exception& error) {
-      err_ << "cellnet trace: the reloaded net's tables cannot be read: " << error.what() << "\n";
-      return;
-    }
-    if (next.generation != reload.value("generation", std::uint64_t{0})) {
-      err_ << "trace: the cell reloaded again (now generation " << next.generation
-           << ") before the tracer read reload " << reload.value("generation", std::uint64_t{0})
-           << "; events in between are named by the newer net\n";
-    }
-    // What `cellnet replay` needs to swap the same net in: its file and its signals.
-    reload["net"] = {{"name", answer.at("net").value("name", "")},
-                     {"file", answer.at("net").value("file", "")}};
-    reload["signals"] = answer.at("signals");
-    NetTables previous = std::move(tables_);
-    tables_ = std::move(next);
-    decoder_->follow_reload(previous);
-    err_ << "trace: following net " << answer.at("net").value("name", "") << " (generation "
-         << tables_.generation << ")\n";
-  }
-
-  void handle(const ipc::TraceEvent& event, std::uint64_t n) {
-    if (resync_at_ && n >= *resync_at_) {
-      decoder_->set_marking(std::move(resync_marking_));
-      resync_at_.reset();
-    }
-    learn_sample_name(event);
-    for (json& decoded : decoder_->decode(event, n)) {
-      if (decoded["type"] == "reload") follow_reload(decoded);
-      if (record_.is_open()) record_ << decoded.dump() << "\n";
-      if (chrome_) chrome_->add(decoded);
-      if (decoded["type"] == "break") {
-        const bool held = decoded["state"] == "held";
-        held_ = held ? decoded["transition"].get<std::string>() : std::string();
-        if (held) err_ << "trace: engine held before " << held_ << "; press Enter to continue\n";
-      }
-      last_ns_ = std::max(last_ns_, decoded.value("time_ns", std::uint64_t{0}));
-      if (!filter_.keeps(decoded, tables_)) continue;
-      if (options_.json) {
-        out_ << decoded.dump() << "\n";
-      } else {
-        out_ << event_line(decoded) << "\n";
-      }
-    }
-  }
-
-  void report_loss() {
-    if (reader_->lost() == reported_lost_) return;
-    const std::uint64_t count = reader_->lost() - reported_lost_;
-    reported_lost_ = reader_->lost();
-    const json line = {{"type", "lost"}, {"count", count}, {"total", reported_lost_}};
+  void report_loss(const json& line) {
     if (record_.is_open()) record_ << line.dump() << "\n";
-    ask_for_marking();
     if (options_.json) {
       out_ << line.dump() << "\n";
     } else {
-      out_ << "LOST " << count << " events: the tracer fell behind the cell (" << reported_lost_
+      out_ << "LOST " << line["count"] << " events: the tracer fell behind the cell (" << line["total"]
            << " lost in all)\n";
     }
   }
 
-  /// Reads what there is; true when something was read.
-  bool drain() {
-    bool any = false;
-    ipc::TraceEvent event;
-    for (;;) {
-      if (reader_->try_read(event) != ipc::TraceReadStatus::OK) break;
-      report_loss();  // the loss happened before this event
-      handle(event, reader_->next() - 1);
-      any = true;
+  void handle(json& decoded) {
+    if (decoded["type"] == "lost") return report_loss(decoded);
+    if (record_.is_open()) record_ << decoded.dump() << "\n";
+    if (chrome_) chrome_->add(decoded);
+    if (decoded["type"] == "break") {
+      const bool held = decoded["state"] == "held";
+      held_ = held ? decoded["transition"].get<std::string>() : std::string();
+      if (held) err_ << "trace: engine held before " << held_ << "; press Enter to continue\n";
     }
-    report_loss();
-    return any;
+    last_ns_ = std::max(last_ns_, decoded.value("time_ns", std::uint64_t{0}));
+    if (!filter_.keeps(decoded, follower_.tables())) return;
+    if (options_.json) {
+      out_ << decoded.dump() << "\n";
+    } else {
+      out_ << event_line(decoded) << "\n";
+    }
+  }
+
+  bool drain() {
+    return follower_.drain([this](json& decoded) { handle(decoded); });
   }
 
   /// Enter on stdin continues a held engine.
@@ -288,7 +162,7 @@ class Tracer {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_check) {
         next_check = now + LIVENESS_PERIOD;
-        if (ipc::lock_holder(segment_->fd(), 0) == 0) {
+        if (!follower_.cell_alive()) {
           drain();  // what the supervisor wrote before it went
           return "cell stopped";
         }
@@ -301,28 +175,22 @@ class Tracer {
     disarm_breakpoints();
     if (chrome_) chrome_->finish(last_ns_);
     const json end = {
-        {"type", "end"}, {"reason", reason}, {"events", reader_->read()}, {"lost", reader_->lost()}};
+        {"type", "end"}, {"reason", reason}, {"events", follower_.read()}, {"lost", follower_.lost()}};
     if (record_.is_open()) {
       record_ << end.dump() << "\n";
       record_.flush();
     }
     if (options_.json) out_ << end.dump() << "\n";
     out_.flush();
-    err_ << "trace: " << reason << "; " << reader_->read() << " events read, " << reader_->lost()
+    err_ << "trace: " << reason << "; " << follower_.read() << " events read, " << follower_.lost()
          << " lost\n";
   }
 
   const TraceOptions& options_;
   std::ostream& out_;
   std::ostream& err_;
+  TraceFollower follower_;
   TraceFilter filter_{options_.device, options_.place};
-  NetTables tables_;
-  std::set<std::uint32_t> asked_samples_;  ///< sample ids whose name was asked for
-  std::unique_ptr<ipc::CellSegment> segment_;
-  std::optional<TraceDecoder> decoder_;
-  std::optional<ipc::CellTraceReader> reader_;
-  std::uint64_t start_ = 0;
-  std::uint64_t reported_lost_ = 0;
   std::uint64_t last_ns_ = 0;
   std::ofstream record_;
   std::ofstream chrome_file_;
@@ -330,8 +198,6 @@ class Tracer {
   std::vector<std::string> armed_;
   std::string held_;
   bool stdin_closed_ = false;
-  std::optional<std::uint64_t> resync_at_;  ///< after a loss: where the marking below holds
-  std::vector<std::uint32_t> resync_marking_;
 };
 
 }  // namespace

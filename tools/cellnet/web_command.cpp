@@ -1,0 +1,99 @@
+// `cellnet web CELL`: the live page of a running cell, served from beside the cell like `cellnet trace`.
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "cellnet/ipc/names.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+#include "web_live_cell.hpp"
+#include "web_server.hpp"
+#include "web_token.hpp"
+
+namespace cellnet::cli {
+namespace {
+
+/// One frame of the feed: events are coalesced this long (the page keeps up however fast the cell fires).
+constexpr auto FRAME_PERIOD = std::chrono::milliseconds(50);
+
+/// The page's folder: share/cellnet/web beside the program's bin/ (the build tree and the install tree alike).
+std::filesystem::path page_folder() {
+  std::error_code error;
+  const auto program = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return {};
+  return program.parent_path().parent_path() / "share" / "cellnet" / "web";
+}
+
+class WebCommand final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    auto* sub = app.add_subcommand(
+        "web",
+        "Serve the live page of a running cell: its net with the marking, the event log and the operator actions, "
+        "in a browser (exit 5 if none runs)");
+    sub->add_option("CELL", cell_, "cell name")->required();
+    sub->add_option("--port", options_.port, "TCP port of the page and its WebSocket (0: any free port)")
+        ->capture_default_str();
+    sub->add_option("--bind", options_.bind,
+                    "address to listen on; any but a loopback address needs a token (given, or generated and printed)")
+        ->capture_default_str();
+    sub->add_option("--token", options_.token,
+                    "require TOKEN of the page, the WebSocket and every action (401 without it)");
+    sub->add_flag("--read-only", read_only_, "show the cell only: no operator actions on the page");
+    return sub;
+  }
+
+  int run() override {
+    if (ipc::segment_name(cell_).empty()) {
+      std::cerr << "cellnet web: '" << cell_ << "' is not a cell name (letters, digits, '_' and '-')\n";
+      return USAGE;
+    }
+    bool generated = false;
+    if (options_.token.empty() && !is_loopback_address(options_.bind)) {
+      options_.token = generate_token();
+      generated = true;
+    }
+    options_.root = page_folder();
+    if (!std::filesystem::is_regular_file(options_.root / "index.html")) {
+      std::cerr << "cellnet web: the page is not installed at " << options_.root.string()
+                << " (build the target cellnet_web_page)\n";
+      return RUNTIME_FAULT;
+    }
+    std::signal(SIGPIPE, SIG_IGN);
+    WebLiveCell live(cell_, read_only_, options_.token, std::cerr);
+    if (int rc = live.attach(); rc != OK) return rc;
+    WebServer server(options_, {[&] { return live.snapshot(); },
+                                [&](const std::string& message, const std::string& client) {
+                                  return live.answer(message, client);
+                                }});
+    if (auto error = server.listen()) {
+      std::cerr << "cellnet web: " << *error << "\n";
+      return RUNTIME_FAULT;
+    }
+    std::string url = "http://" + (options_.bind.find(':') != std::string::npos ? "[" + options_.bind + "]"
+                                                                                 : options_.bind) +
+                      ":" + std::to_string(server.port()) + "/";
+    if (!options_.token.empty()) url += "?token=" + options_.token;
+    std::cout << "web: cell " << cell_ << " at " << url
+              << (generated ? "  (token generated for this run: it is printed only here)" : "")
+              << (read_only_ ? "  (read-only)" : "") << std::endl;
+    server.run(FRAME_PERIOD, [&] {
+      for (const auto& frame : live.tick(server.clients() > 0)) server.broadcast(frame);
+    });
+    std::cerr << "web: stopped\n";
+    return OK;
+  }
+
+ private:
+  std::string cell_;
+  bool read_only_ = false;
+  WebServerOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_web_command() { return std::make_unique<WebCommand>(); }
+
+}  // namespace cellnet::cli

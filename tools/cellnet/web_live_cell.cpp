@@ -1,0 +1,236 @@
+#include "web_live_cell.hpp"
+
+#include <array>
+#include <iostream>
+#include <sstream>
+#include <string_view>
+
+#include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "cellnet/ipc/wait_policy.hpp"
+#include "cli.hpp"
+#include "web_token.hpp"
+
+namespace cellnet::cli {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t LOG_LENGTH = 500;
+constexpr auto STATUS_PERIOD = std::chrono::milliseconds(250);
+constexpr auto REATTACH_PERIOD = std::chrono::seconds(1);
+constexpr auto ACTION_TIMEOUT = std::chrono::milliseconds(5000);
+
+/// A page action and the control verb it is.
+struct PageAction {
+  std::string_view action;
+  std::string_view verb;
+  bool changes_cell;  ///< refused with --read-only
+};
+
+constexpr std::array<PageAction, 10> PAGE_ACTIONS{{
+    {"why", "why", false},
+    {"status", "status", false},
+    {"signal", "signal", true},
+    {"force", "force", true},
+    {"release", "release", true},
+    {"ack", "ack", true},
+    {"choose", "choose", true},
+    {"break", "break", true},
+    {"continue", "continue", true},
+    {"reload", "reload", true},
+}};
+
+json refusal(const json& id, const std::string& action, const std::string& code, const std::string& message) {
+  return {{"type", "reply"}, {"id", id},    {"action", action},
+          {"ok", false},     {"error", {{"code", code}, {"message", message}}}};
+}
+
+/// Asks the cell without a word on stderr: the caller reports.
+ipc::Result<json> ask(const std::string& cell, const std::string& verb, const json& args,
+                      std::chrono::milliseconds timeout) {
+  return ipc::control_request(ipc::control_socket_path(ipc::segment_name(cell)), {{"verb", verb}, {"args", args}},
+                              timeout);
+}
+
+}  // namespace
+
+WebLiveCell::WebLiveCell(std::string cell, bool read_only, std::string token, std::ostream& err)
+    : cell_(std::move(cell)), read_only_(read_only), token_(std::move(token)), err_(err) {}
+
+int WebLiveCell::attach() {
+  follower_ = std::make_unique<TraceFollower>(cell_, "web", err_);
+  if (int rc = follower_->connect(); rc != OK) {
+    follower_.reset();
+    return rc;
+  }
+  alive_ = true;
+  reset_model();
+  poll_status();
+  return OK;
+}
+
+void WebLiveCell::reset_model() {
+  // The follower starts at the cell's first event when the ring still holds it (then the counters count the whole
+  // run), else now, from the marking of the cell's answer.
+  const NetTables& tables = follower_->tables();
+  const json& net = follower_->net_answer();
+  const auto marking = follower_->start() == 0 ? tables.initial : net.at("marking").get<std::vector<std::uint32_t>>();
+  marked_ = json::object();
+  for (std::size_t p = 0; p < marking.size() && p < tables.places.size(); ++p) {
+    if (marking[p] > 0) marked_[tables.places[p]] = marking[p];
+  }
+  firings_.clear();
+  last_status_ = json::object();
+  samples_ = json::object();
+  log_.clear();
+}
+
+double WebLiveCell::now() const {
+  return follower_ ? follower_->tables().cell_time(ipc::monotonic_ns()) : 0.0;
+}
+
+void WebLiveCell::take(json& event, json& batch) {
+  const std::string type = event.value("type", "");
+  if (type == "fire") {
+    ++firings_[event.value("transition", "")];
+  } else if (type == "marking") {
+    marked_ = event["marked"];
+  } else if (type == "status") {
+    last_status_[event.value("place", "")] = {{"status", event["status"]}, {"message", event["message"]},
+                                              {"seq", event["seq"]}, {"t", event["t"]}};
+  } else if (type == "sample") {
+    // Samples are coalesced per frame: the page draws the latest.
+    const std::string key = event.value("device", "") + "." + event.value("sample", "");
+    samples_[key] = {{"values", event["values"]}, {"t", event["t"]}};
+    return;
+  }
+  log_.push_back(event);
+  if (log_.size() > LOG_LENGTH) log_.pop_front();
+  batch.push_back(std::move(event));
+}
+
+void WebLiveCell::poll_status() {
+  auto reply = ask(cell_, "status", json::object(), std::chrono::milliseconds(1000));
+  if (reply.ok() && reply.value().value("ok", false)) status_ = reply.value()["result"];
+  next_status_ = std::chrono::steady_clock::now() + STATUS_PERIOD;
+}
+
+json WebLiveCell::cell_state_frame() const {
+  return {{"type", "cell"}, {"state", alive_ ? "running" : "stopped"}, {"cell", cell_}, {"t", now()}};
+}
+
+void WebLiveCell::try_reattach(std::vector<std::string>& frames) {
+  const auto clock = std::chrono::steady_clock::now();
+  if (clock < next_attach_) return;
+  next_attach_ = clock + REATTACH_PERIOD;
+  // A cell that is not (yet) there is the expected case here: the follower's messages are not wanted.
+  std::ostringstream quiet;
+  std::streambuf* saved = std::cerr.rdbuf(quiet.rdbuf());
+  auto follower = std::make_unique<TraceFollower>(cell_, "web", quiet);
+  const int rc = follower->connect();
+  std::cerr.rdbuf(saved);
+  if (rc != OK) return;
+  follower_ = std::move(follower);
+  alive_ = true;
+  reset_model();
+  poll_status();
+  err_ << "web: cell " << cell_ << " is running again (net " << follower_->net_answer().at("net").value("name", "")
+       << ")\n";
+  frames.push_back(snapshot());
+}
+
+std::vector<std::string> WebLiveCell::tick(bool clients_connected) {
+  std::vector<std::string> frames;
+  if (!alive_) {
+    try_reattach(frames);
+    return frames;
+  }
+  json batch = json::array();
+  bool reloaded = false;
+  follower_->drain([&](json& event) {
+    if (event.value("type", "") == "reload") reloaded = true;
+    take(event, batch);
+  });
+  if (reloaded) {
+    // The page redraws the new net: a snapshot, whose log carries the reload itself.
+    poll_status();
+    frames.push_back(snapshot());
+  } else if (!batch.empty()) {
+    frames.push_back(json{{"type", "events"}, {"t", now()}, {"events", batch}, {"samples", samples_}}.dump());
+  }
+  if (clients_connected && std::chrono::steady_clock::now() >= next_status_) {
+    poll_status();
+    frames.push_back(json{{"type", "status"}, {"t", now()}, {"status", status_}}.dump());
+  }
+  if (!follower_->cell_alive()) {
+    follower_->drain([&](json& event) { take(event, batch); });
+    alive_ = false;
+    next_attach_ = std::chrono::steady_clock::now() + REATTACH_PERIOD;
+    err_ << "web: cell " << cell_ << " stopped; still serving, waiting for it to run again\n";
+    frames.push_back(cell_state_frame().dump());
+  }
+  return frames;
+}
+
+std::string WebLiveCell::snapshot() const {
+  json counts = json::object();
+  for (const auto& [transition, n] : firings_) counts[transition] = n;
+  json log = json::array();
+  for (const auto& e : log_) log.push_back(e);
+  return json{{"type", "snapshot"},
+              {"cell", cell_},
+              {"state", alive_ ? "running" : "stopped"},
+              {"read_only", read_only_},
+              {"t", now()},
+              {"net", follower_ ? follower_->net_answer() : json(nullptr)},
+              {"marked", marked_},
+              {"firings", counts},
+              {"last_status", last_status_},
+              {"samples", samples_},
+              {"log", log},
+              {"status", status_}}
+      .dump();
+}
+
+std::string WebLiveCell::answer(const std::string& message, const std::string& client) {
+  const json request = json::parse(message, nullptr, false);
+  if (request.is_discarded() || !request.is_object()) {
+    return refusal(nullptr, "", "malformed_request", "expected one JSON object {id, action, args}").dump();
+  }
+  const json id = request.contains("id") ? request["id"] : json(nullptr);
+  const std::string action = request.value("action", "");
+  const json args = request.contains("args") && request["args"].is_object() ? request["args"] : json::object();
+  if (!token_.empty() && !tokens_equal(request.value("token", ""), token_)) {
+    return refusal(id, action, "unauthorized", "the action carries no valid token").dump();
+  }
+  const PageAction* known = nullptr;
+  for (const auto& a : PAGE_ACTIONS) {
+    if (a.action == action) known = &a;
+  }
+  if (known == nullptr) return refusal(id, action, "unknown_action", "no page action '" + action + "'").dump();
+  if (known->changes_cell && read_only_) {
+    return refusal(id, action, "read_only", "this page is read-only (cellnet web --read-only)").dump();
+  }
+  auto reply = ask(cell_, std::string(known->verb), args, ACTION_TIMEOUT);
+  if (known->changes_cell) {
+    err_ << "web: " << client << " " << action << " " << args.dump() << " -> "
+         << (reply.ok() ? (reply.value().value("ok", false) ? "ok" : "refused") : "no answer") << "\n";
+  }
+  if (!reply.ok()) {
+    const bool gone = reply.error().code == ipc::ErrorCode::NO_SUCH_CELL;
+    return refusal(id, action, gone ? "no_such_cell" : "not_answering", reply.error().message).dump();
+  }
+  const json& a = reply.value();
+  if (!a.value("ok", false)) {
+    const json error = a.contains("error") && a["error"].is_object() ? a["error"] : json::object();
+    return refusal(id, action, error.value("code", "refused"), error.value("message", "no reason given")).dump();
+  }
+  if (known->changes_cell) poll_status();  // the page sees the action's effect with its answer
+  return json{{"type", "reply"}, {"id", id}, {"action", action}, {"ok", true},
+              {"result", a.contains("result") ? a["result"] : json(nullptr)}}
+      .dump();
+}
+
+}  // namespace cellnet::cli

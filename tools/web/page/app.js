@@ -1,0 +1,452 @@
+// The live page of `cellnet web`: one WebSocket to the server that attaches to the cell; everything drawn here
+// comes from its frames (snapshot, events, status, cell, reply). No other host is ever asked for anything.
+'use strict';
+
+const state = {
+  net: null, // the cell's `net` answer
+  marked: {}, // place -> tokens
+  firings: {}, // transition -> count
+  lastStatus: {}, // place -> {status, message, seq, t}
+  commandStart: {}, // place -> cell time of its running command
+  status: null, // the cell's last `status` answer
+  readOnly: true,
+  cellTime: 0, // cell time of the last frame
+  frameAt: 0, // Date.now() of the last frame
+  selected: null, // {kind: 'transition'|'place', id}
+  log: [],
+  nextId: 1,
+  pending: {}, // action id -> what was asked
+  replies: [], // every reply, for the tests
+};
+const LOG_SHOWN = 400;
+const params = new URLSearchParams(location.search);
+const token = params.get('token') || (document.cookie.match(/(?:^|; )cellnet_token=([^;]*)/) || [])[1] || '';
+let socket = null;
+let cy = null;
+
+const $ = (id) => document.getElementById(id);
+const placeNode = (id) => 'p:' + id;
+const transitionNode = (id) => 't:' + id;
+
+function text(tag, content, cls) {
+  const e = document.createElement(tag);
+  e.textContent = content;
+  if (cls) e.className = cls;
+  return e;
+}
+
+function nowCellTime() {
+  const scale = state.net ? state.net.time_scale || 1 : 1;
+  return state.cellTime + ((Date.now() - state.frameAt) / 1000) * scale;
+}
+
+// ---- the net ------------------------------------------------------------------------------------------------
+
+function deviceName(index) {
+  return index >= 0 && state.net ? state.net.devices[index] : null;
+}
+
+function placeLabel(p) {
+  const tokens = state.marked[p.id] || 0;
+  let label = p.id + (tokens > 0 ? '\n' + (tokens > 1 ? '● ×' + tokens : '●') : '');
+  if (p.device >= 0) {
+    label += '\n' + deviceName(p.device) + ' ' + p.command;
+    if (state.commandStart[p.id] !== undefined && tokens > 0) {
+      label += ' ' + Math.max(0, nowCellTime() - state.commandStart[p.id]).toFixed(1) + ' s';
+    }
+  }
+  return label;
+}
+
+function transitionLabel(t) {
+  return t.id + ' (' + (state.firings[t.id] || 0) + ')';
+}
+
+/// Marking-enabled: every input holds its weight (the gates are the cell's; `why` tells them).
+function markingEnabled(t) {
+  return t.in.every(([p, w]) => (state.marked[state.net.places[p].id] || 0) >= w);
+}
+
+function buildGraph() {
+  const net = state.net;
+  const elements = [];
+  net.places.forEach((p) => elements.push({ data: { id: placeNode(p.id), kind: 'place', ref: p.id, label: '' } }));
+  net.transitions.forEach((t, ti) => {
+    elements.push({ data: { id: transitionNode(t.id), kind: 'transition', ref: t.id, label: '' } });
+    t.in.forEach(([p, w], k) => elements.push({ data: { id: 'i' + ti + '_' + k, source: placeNode(net.places[p].id),
+      target: transitionNode(t.id), label: w > 1 ? String(w) : '' } }));
+    t.out.forEach(([p, w], k) => elements.push({ data: { id: 'o' + ti + '_' + k, source: transitionNode(t.id),
+      target: placeNode(net.places[p].id), label: w > 1 ? String(w) : '' } }));
+  });
+  if (cy) cy.destroy();
+  cy = cytoscape({
+    container: $('graph'),
+    elements,
+    wheelSensitivity: 0.3,
+    textureOnViewport: true,
+    style: [
+      { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
+        'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e' } },
+      { selector: 'node[kind="place"]', style: { shape: 'ellipse', width: 30, height: 30 } },
+      { selector: 'node[kind="transition"]', style: { shape: 'rectangle', width: 10, height: 34,
+        'background-color': '#44505e' } },
+      { selector: 'node.marked', style: { 'background-color': '#1f5fa8', 'border-color': '#0d3566' } },
+      { selector: 'node.running', style: { 'border-color': '#e08a00', 'border-width': 4 } },
+      { selector: 'node.alarm', style: { 'border-color': '#b03a2e', 'border-width': 5 } },
+      { selector: 'node.enabled', style: { 'background-color': '#2e8b57' } },
+      { selector: 'node.firing', style: { 'background-color': '#f2b705', width: 16 } },
+      { selector: 'node.match', style: { 'overlay-color': '#f2b705', 'overlay-opacity': 0.35, 'overlay-padding': 6 } },
+      { selector: 'node:selected', style: { 'overlay-color': '#1f5fa8', 'overlay-opacity': 0.25, 'overlay-padding': 6 } },
+      { selector: 'edge', style: { width: 1.5, 'curve-style': 'bezier', 'target-arrow-shape': 'triangle',
+        'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } },
+    ],
+  });
+  cy.layout({ name: 'dagre', rankDir: 'LR', nodeSep: 18, rankSep: 45, animate: false }).run();
+  cy.on('tap', 'node', (event) => select(event.target.data('kind'), event.target.data('ref')));
+  refreshGraph();
+  cy.fit(undefined, 20);
+}
+
+function alarmPlaces() {
+  const out = new Set();
+  if (!state.status || !state.net) return out;
+  for (const a of state.status.alarms || []) {
+    const place = a.name.includes(':') ? a.name.slice(a.name.indexOf(':') + 1) : '';
+    if (place) out.add(place);
+  }
+  return out;
+}
+
+function refreshGraph() {
+  if (!cy || !state.net) return;
+  const running = new Set();
+  for (const d of (state.status && state.status.devices) || []) if (d.command) running.add(d.command.place);
+  const alarms = alarmPlaces();
+  cy.batch(() => {
+    for (const p of state.net.places) {
+      const node = cy.getElementById(placeNode(p.id));
+      node.data('label', placeLabel(p));
+      node.toggleClass('marked', (state.marked[p.id] || 0) > 0);
+      node.toggleClass('running', running.has(p.id));
+      node.toggleClass('alarm', alarms.has(p.id));
+    }
+    for (const t of state.net.transitions) {
+      const node = cy.getElementById(transitionNode(t.id));
+      node.data('label', transitionLabel(t));
+      node.toggleClass('enabled', markingEnabled(t));
+    }
+  });
+  let total = 0;
+  for (const n of Object.values(state.firings)) total += n;
+  $('firings').textContent = total + ' firings seen';
+}
+
+function flash(transition) {
+  if (!cy) return;
+  const node = cy.getElementById(transitionNode(transition));
+  node.addClass('firing');
+  setTimeout(() => node.removeClass('firing'), 600);
+}
+
+// ---- details: why a transition waits, what a place is ---------------------------------------------------------
+
+function select(kind, id) {
+  state.selected = { kind, id };
+  showDetails();
+  if (kind === 'transition') askWhy();
+}
+
+function askWhy() {
+  if (state.selected && state.selected.kind === 'transition') send('why', { transition: state.selected.id });
+}
+
+function showWhy(result) {
+  if (!state.selected || state.selected.kind !== 'transition' || result.transition !== state.selected.id) return;
+  const body = $('details-body');
+  body.replaceChildren(text('div', 'transition ' + result.transition + ' · fired ' + (state.firings[result.transition] || 0)
+    + ' times'));
+  if (result.clauses.length === 0) {
+    body.append(text('div', 'may fire now', 'clause why-free'));
+  } else {
+    body.append(text('div', result.enabled ? 'enabled but waits:' : 'cannot fire now:'));
+    for (const c of result.clauses) body.append(text('div', '• ' + c.text, 'clause why-clause'));
+  }
+}
+
+function showDetails() {
+  const body = $('details-body');
+  const sel = state.selected;
+  if (!sel || !state.net) return;
+  if (sel.kind === 'transition') {
+    if (!body.querySelector('.clause')) body.replaceChildren(text('div', 'transition ' + sel.id + ': asking the cell…'));
+    return;
+  }
+  const p = state.net.places.find((x) => x.id === sel.id);
+  if (!p) return;
+  const dl = document.createElement('dl');
+  const row = (k, v) => { dl.append(text('dt', k), text('dd', v)); };
+  row('place', p.id);
+  row('tokens', String(state.marked[p.id] || 0));
+  if (p.device >= 0) {
+    row('device', deviceName(p.device));
+    row('command', p.command);
+    const running = ((state.status && state.status.devices) || []).find((d) => d.command && d.command.place === p.id);
+    row('running', running ? 'yes (cmd ' + running.command.seq + ')' : 'no');
+    const last = state.lastStatus[p.id];
+    row('last end', last ? last.status + (last.message ? ': ' + last.message : '') + ' at ' + last.t.toFixed(2) + ' s'
+      : '—');
+  } else {
+    row('action', 'none (a condition)');
+  }
+  body.replaceChildren(dl);
+  body.dataset.place = p.id;
+}
+
+// ---- the operator's actions -------------------------------------------------------------------------------------
+
+function send(action, args) {
+  if (!socket || socket.readyState !== WebSocket.OPEN) return;
+  const id = state.nextId++;
+  state.pending[id] = { action, args };
+  socket.send(JSON.stringify({ id, action, args, token }));
+}
+
+function showAnswer(reply) {
+  const asked = state.pending[reply.id] || { action: reply.action, args: {} };
+  delete state.pending[reply.id];
+  state.replies.push(reply);
+  if (reply.action === 'why') {
+    if (reply.ok) showWhy(reply.result);
+    return;
+  }
+  const line = $('op-answer');
+  const what = reply.action + ' ' + JSON.stringify(asked.args);
+  line.className = 'answer ' + (reply.ok ? 'ok' : 'refused');
+  line.textContent = reply.ok ? what + ' → ' + JSON.stringify(reply.result)
+    : what + ' refused: ' + reply.error.message;
+}
+
+function signalValue() {
+  return $('op-value').value === '1';
+}
+
+function wireOperator() {
+  $('op-start').onclick = () => send('signal', { name: 'start', value: true });
+  $('op-estop').onclick = () => send('signal', { name: 'estop', value: true });
+  $('op-set').onclick = () => send('signal', { name: $('op-signal').value, value: signalValue() });
+  $('op-force').onclick = () => send('force', { name: $('op-signal').value, value: signalValue() });
+  $('op-release').onclick = () => send('release', { name: $('op-signal').value });
+  $('op-break').onclick = () => send('break', { transition: $('op-break-transition').value, on: true });
+  $('op-unbreak').onclick = () => send('break', { transition: $('op-break-transition').value, on: false });
+  $('op-continue').onclick = () => send('continue', {});
+}
+
+function fillSignals() {
+  const select = $('op-signal');
+  select.replaceChildren();
+  for (const s of state.net.signals) {
+    if (s.kind === 'place') continue;
+    const o = text('option', s.name);
+    o.value = s.name;
+    select.append(o);
+  }
+}
+
+function button(label, onclick, cls) {
+  const b = text('button', label, cls);
+  b.type = 'button';
+  b.onclick = onclick;
+  return b;
+}
+
+function refreshOperator() {
+  const s = state.status;
+  if (!s) return;
+  const alarms = $('op-alarms');
+  alarms.replaceChildren();
+  for (const a of s.alarms || []) {
+    const row = document.createElement('div');
+    row.className = 'row alarm-row';
+    row.append(text('span', 'ALARM ' + a.name + (a.message ? ' (' + a.message + ')' : '') + (a.handled ? '' : ' [unhandled]')),
+      button('ack', () => send('ack', { alarm: a.name })));
+    row.dataset.alarm = a.name;
+    alarms.append(row);
+  }
+  const choices = $('op-choices');
+  choices.replaceChildren();
+  for (const c of s.choices || []) {
+    const row = document.createElement('div');
+    row.className = 'row';
+    row.append(text('span', 'choice at ' + c.conflict + ':'));
+    for (const t of c.candidates) row.append(button(t, () => send('choose', { transition: t })));
+    choices.append(row);
+  }
+  const forces = $('op-forces');
+  forces.replaceChildren();
+  for (const f of s.forces || []) {
+    const row = document.createElement('div');
+    row.className = 'row';
+    row.dataset.forced = f.signal;
+    row.append(text('span', 'FORCED ' + f.signal + ' = ' + (f.value ? 1 : 0) + ' (underneath ' + (f.held ? 1 : 0) + ')',
+      'forced'), button('release', () => send('release', { name: f.signal })));
+    forces.append(row);
+  }
+  $('op-breaks').style.display = state.net && state.net.allow_breakpoints ? '' : 'none';
+}
+
+// ---- the event log ------------------------------------------------------------------------------------------
+
+function eventText(e) {
+  const t = (typeof e.t === 'number' ? e.t.toFixed(3) : '').padStart(9) + '  ';
+  switch (e.type) {
+    case 'fire': return t + 'fire     ' + e.transition;
+    case 'marking': return t + 'marking  ' + Object.keys(e.marked).join(' ');
+    case 'command': return t + 'command  ' + e.place + ' -> ' + e.device + ' ' + e.command;
+    case 'status': return t + 'status   ' + e.place + ': ' + e.status + (e.message ? ': ' + e.message : '');
+    case 'signal': return t + 'signal   ' + e.signal + ' = ' + (e.value ? 1 : 0);
+    case 'alarm': return t + 'ALARM    ' + e.alarm + ' (place ' + e.place + ')';
+    case 'force': return t + 'force    ' + e.signal + (e.forced ? ' forced to ' : ' released, now ') + (e.value ? 1 : 0);
+    case 'device': return t + 'device   ' + e.device + ' ' + e.state;
+    case 'reload': return t + 'RELOAD   generation ' + e.generation;
+    case 'choice': return t + 'CHOICE   ' + e.transition + ' at ' + e.conflict;
+    case 'break': return t + 'BREAK    ' + e.state + ' ' + e.transition;
+    case 'lost': return 'LOST     ' + e.count + ' events';
+    default: return t + e.type + ' ' + JSON.stringify(e);
+  }
+}
+
+function logKeeps(e, filter) {
+  if (!filter) return e.type !== 'marking';
+  return eventText(e).toLowerCase().includes(filter);
+}
+
+function renderLog() {
+  const filter = $('log-filter').value.trim().toLowerCase();
+  const list = $('log');
+  const items = [];
+  for (let i = state.log.length - 1; i >= 0 && items.length < LOG_SHOWN; --i) {
+    const e = state.log[i];
+    if (!logKeeps(e, filter)) continue;
+    const li = text('li', (e.n !== undefined ? '#' + e.n + ' ' : '') + eventText(e), e.type);
+    items.push(li);
+  }
+  list.replaceChildren(...items);
+}
+
+// ---- frames from the server ---------------------------------------------------------------------------------
+
+function takeEvent(e) {
+  state.log.push(e);
+  if (e.type === 'fire') {
+    state.firings[e.transition] = (state.firings[e.transition] || 0) + 1;
+    flash(e.transition);
+  } else if (e.type === 'marking') {
+    state.marked = e.marked;
+  } else if (e.type === 'command') {
+    state.commandStart[e.place] = e.t;
+  } else if (e.type === 'status') {
+    state.lastStatus[e.place] = { status: e.status, message: e.message, seq: e.seq, t: e.t };
+    delete state.commandStart[e.place];
+  }
+}
+
+function setCellState(running) {
+  const badge = $('cell-state');
+  badge.textContent = running ? 'running' : 'stopped';
+  badge.className = 'badge ' + (running ? 'running' : 'stopped');
+}
+
+function takeSnapshot(frame) {
+  state.net = frame.net;
+  state.readOnly = frame.read_only;
+  state.marked = frame.marked;
+  state.firings = frame.firings;
+  state.lastStatus = frame.last_status;
+  state.status = frame.status;
+  state.log = [];
+  state.commandStart = {};
+  for (const e of frame.log) if (e.type === 'command') state.commandStart[e.place] = e.t;
+  for (const e of frame.log) if (e.type === 'status') delete state.commandStart[e.place];
+  state.log = frame.log.slice();
+  document.body.classList.toggle('read-only', frame.read_only);
+  $('cell-name').textContent = 'cell ' + frame.cell;
+  setCellState(frame.state === 'running');
+  if (state.net) {
+    $('net-name').textContent = 'net ' + state.net.net.name + ' (generation ' + state.net.net.generation + ')';
+    buildGraph();
+    fillSignals();
+  }
+  refreshOperator();
+  renderLog();
+}
+
+function onFrame(frame) {
+  if (typeof frame.t === 'number') {
+    state.cellTime = frame.t;
+    state.frameAt = Date.now();
+  }
+  switch (frame.type) {
+    case 'snapshot': takeSnapshot(frame); break;
+    case 'events':
+      for (const e of frame.events) takeEvent(e);
+      if (state.log.length > 2 * LOG_SHOWN) state.log.splice(0, state.log.length - LOG_SHOWN);
+      refreshGraph();
+      renderLog();
+      if (state.selected) { showDetails(); askWhy(); }
+      break;
+    case 'status':
+      state.status = frame.status;
+      refreshGraph();
+      refreshOperator();
+      if (state.selected && state.selected.kind === 'place') showDetails();
+      break;
+    case 'cell': setCellState(frame.state === 'running'); break;
+    case 'reply': showAnswer(frame); break;
+    default: break;
+  }
+}
+
+function connect() {
+  const url = 'ws://' + location.host + '/ws' + (token ? '?token=' + encodeURIComponent(token) : '');
+  socket = new WebSocket(url);
+  socket.onmessage = (message) => onFrame(JSON.parse(message.data));
+  socket.onopen = () => $('clock').classList.remove('muted');
+  socket.onclose = () => {
+    $('cell-state').textContent = 'disconnected';
+    $('cell-state').className = 'badge stopped';
+    setTimeout(connect, 1000);
+  };
+}
+
+// ---- search and view ------------------------------------------------------------------------------------------
+
+function search() {
+  if (!cy) return;
+  const q = $('search').value.trim().toLowerCase();
+  cy.nodes().removeClass('match');
+  if (!q) return;
+  const found = cy.nodes().filter((n) => n.data('ref').toLowerCase().includes(q));
+  found.addClass('match');
+  if (found.length > 0) cy.animate({ fit: { eles: found, padding: 60 } }, { duration: 200 });
+}
+
+function jumpToActive() {
+  if (!cy) return;
+  const active = cy.nodes('.marked');
+  if (active.length > 0) cy.animate({ fit: { eles: active, padding: 80 } }, { duration: 200 });
+}
+
+function tickClock() {
+  $('clock').textContent = state.net ? 't = ' + nowCellTime().toFixed(1) + ' s' : '';
+  if (state.status && state.status.devices.some((d) => d.command)) refreshGraph();
+}
+
+cytoscape.use(cytoscapeDagre);
+wireOperator();
+$('search').addEventListener('input', search);
+$('jump-active').onclick = jumpToActive;
+$('fit').onclick = () => cy && cy.fit(undefined, 20);
+$('log-filter').addEventListener('input', renderLog);
+setInterval(tickClock, 250);
+connect();
+window.cellnetPage = { state, graph: () => cy, send };
