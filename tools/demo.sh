@@ -8,7 +8,7 @@ cd "$root"
 
 tools/setup.sh
 echo "== building cellnet and the cell's device plugins (build/)"
-tools/build.sh dev cellnet cellnet_vision cellnet_arm cellnet_mobile >/dev/null
+tools/build.sh dev cellnet cellnet_web_page cellnet_vision cellnet_arm cellnet_mobile >/dev/null
 cellnet=build/bin/cellnet
 out=build/demo
 mkdir -p "$out"
@@ -21,8 +21,10 @@ echo "== cellnet run configs/carrying-sim.yaml --until-idle (the log: $out/run.l
 "$cellnet" run configs/carrying-sim.yaml --until-idle >"$out/run.log" 2>&1 &
 run=$!
 tracer=
+web=
 cleanup() {
   [[ -n $tracer ]] && kill "$tracer" 2>/dev/null
+  [[ -n $web ]] && kill "$web" 2>/dev/null
   kill "$run" 2>/dev/null || true
 }
 trap cleanup EXIT
@@ -34,10 +36,22 @@ for _ in $(seq 1 200); do
 done
 "$cellnet" trace carrying --record "$out/carrying.record" --chrome "$out/carrying.chrome.json" >"$out/trace.log" 2>&1 &
 tracer=$!
+# The live page while the cell runs (loopback only; any free port unless CELLNET_WEB_PORT names one).
+"$cellnet" web carrying --port "${CELLNET_WEB_PORT:-0}" >"$out/web.log" 2>&1 &
+web=$!
+for _ in $(seq 1 100); do
+  url=$(sed -n 's/^web: cell carrying at \(http[^ ]*\).*/\1/p' "$out/web.log")
+  [[ -n $url ]] && { echo "== live page: $url (open it while the cell runs)"; break; }
+  kill -0 "$web" 2>/dev/null || break
+  sleep 0.05
+done
 status=0
 wait "$run" || status=$?
 wait "$tracer" || true
 tracer=
+kill "$web" 2>/dev/null || true
+wait "$web" 2>/dev/null || true
+web=
 trap - EXIT
 grep -E "^ *[0-9.]+  (ALARM|cell )" "$out/run.log" || true
 grep "^summary:" "$out/run.log"

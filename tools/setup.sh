@@ -15,6 +15,7 @@ packages=(
   nodejs
   npm
   chromium
+  iproute2
 )
 
 missing=()

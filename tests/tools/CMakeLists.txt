@@ -14,3 +14,5 @@ endif()
 if(CELLNET_WITH_LTTNG)
   target_compile_definitions(test_cli PRIVATE CELLNET_WITH_LTTNG)  # test_trace_lttng.cpp runs a session
 endif()
+
+add_subdirectory(web)

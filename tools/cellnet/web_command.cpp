@@ -55,15 +55,15 @@ class WebCommand final : public Command {
       options_.token = generate_token();
       generated = true;
     }
+    std::signal(SIGPIPE, SIG_IGN);
+    WebLiveCell live(cell_, read_only_, options_.token, std::cerr);
+    if (int rc = live.attach(); rc != OK) return rc;
     options_.root = page_folder();
     if (!std::filesystem::is_regular_file(options_.root / "index.html")) {
       std::cerr << "cellnet web: the page is not installed at " << options_.root.string()
                 << " (build the target cellnet_web_page)\n";
       return RUNTIME_FAULT;
     }
-    std::signal(SIGPIPE, SIG_IGN);
-    WebLiveCell live(cell_, read_only_, options_.token, std::cerr);
-    if (int rc = live.attach(); rc != OK) return rc;
     WebServer server(options_, {[&] { return live.snapshot(); },
                                 [&](const std::string& message, const std::string& client) {
                                   return live.answer(message, client);

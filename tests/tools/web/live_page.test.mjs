@@ -1,0 +1,323 @@
+// The live page of `cellnet web` in a real browser: Debian's chromium, headless, driven by playwright-core (no
+// browser download). Each test runs real cells (`cellnet run`) and a real `cellnet web` beside them.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync } from 'node:child_process';
+import { createRequire } from 'node:module';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+
+const SOURCE = process.env.CELLNET_SOURCE_DIR;
+const BINARY = process.env.CELLNET_BINARY_DIR;
+const CELLNET = path.join(BINARY, 'bin', 'cellnet');
+const SHOTS = path.join(BINARY, 'web-screenshots');
+const { chromium } = createRequire(path.join(SOURCE, 'tools/web/package.json'))('playwright-core');
+const LIMIT_MS = 120_000; // every wait is bounded, and generous: the machine is busy
+
+const children = [];
+let browser;
+const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'cellnet-web-'));
+fs.mkdirSync(SHOTS, { recursive: true });
+
+function start(args, name, cwd = scratch) {
+  const out = fs.openSync(path.join(cwd, name + '.out'), 'w');
+  const err = fs.openSync(path.join(cwd, name + '.err'), 'w');
+  const child = spawn(CELLNET, args, { cwd, stdio: ['ignore', out, err] });
+  child.logs = { out: path.join(cwd, name + '.out'), err: path.join(cwd, name + '.err') };
+  child.exited = new Promise((resolve) => child.on('exit', (code) => resolve(code)));
+  children.push(child);
+  return child;
+}
+
+function cellnet(...args) {
+  return execFileSync(CELLNET, args, { cwd: scratch, encoding: 'utf8' });
+}
+
+async function until(what, check, limit = LIMIT_MS) {
+  const deadline = Date.now() + limit;
+  let last;
+  while (Date.now() < deadline) {
+    try {
+      last = await check();
+      if (last) return last;
+    } catch (error) {
+      last = error;
+    }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error('timed out waiting for ' + what + ' (last: ' + String(last) + ')');
+}
+
+function status(cell) {
+  return JSON.parse(cellnet('status', cell, '--json'));
+}
+
+/// Starts `cellnet web ARGS` and waits for the URL it prints.
+async function serve(cell, extra = [], name = 'web') {
+  const web = start(['web', cell, '--port', '0', ...extra], name + '-' + cell);
+  const url = await until('the URL of cellnet web ' + cell, () => {
+    const m = fs.readFileSync(web.logs.out, 'utf8').match(/ at (http:\/\/\S+)/);
+    return m && m[1];
+  });
+  return { web, url, origin: new URL(url).origin };
+}
+
+/// A page that records its errors and every request it makes.
+async function open(url) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  page.errors = [];
+  page.requests = [];
+  page.on('pageerror', (error) => page.errors.push(String(error)));
+  page.on('console', (m) => { if (m.type() === 'error') page.errors.push(m.text()); });
+  page.on('request', (r) => page.requests.push(r.url()));
+  await page.goto(url);
+  return page;
+}
+
+function onlyTo(page, origin) {
+  for (const u of page.requests) {
+    assert.ok(u.startsWith(origin + '/') || u.startsWith(origin.replace('http:', 'ws:') + '/'),
+      'the page asked another host: ' + u);
+  }
+}
+
+/// Clicks a node of the net where the page drew it.
+async function clickNode(page, id) {
+  const box = await page.locator('#graph').boundingBox();
+  const at = await page.evaluate((node) => window.cellnetPage.graph().getElementById(node).renderedPosition(), id);
+  await page.mouse.click(box.x + at.x, box.y + at.y);
+}
+
+/// One raw HTTP request, so that nothing normalises the target on the way.
+function raw(origin, lines) {
+  const { hostname, port } = new URL(origin);
+  return new Promise((resolve, reject) => {
+    const socket = net.connect(Number(port), hostname, () => socket.write(lines.join('\r\n') + '\r\n\r\n'));
+    let data = '';
+    socket.on('data', (d) => { data += d; });
+    socket.on('end', () => resolve(data));
+    socket.on('error', reject);
+    socket.setTimeout(20_000, () => { socket.destroy(); resolve(data); });
+  });
+}
+
+function rawGet(origin, target, headers = []) {
+  return raw(origin, ['GET ' + target + ' HTTP/1.1', 'Host: ' + new URL(origin).host, 'Connection: close', ...headers]);
+}
+
+const statusCode = (response) => Number(response.split(' ')[1]);
+const bodyOf = (response) => response.slice(response.indexOf('\r\n\r\n') + 4);
+
+/// A small cell of scripted devices: `go` waits for the operator's start, the hand's CLOSE fails (an alarm no
+/// transition handles, which holds the cell until acknowledged), `again` waits on the gate `gate`.
+function writeOperatorCell(cell) {
+  const dir = path.join(scratch, cell);
+  fs.mkdirSync(dir, { recursive: true });
+  fs.writeFileSync(path.join(dir, 'net.yaml'), `net: web_operator
+places:
+  - {id: idle, tokens: 1}
+  - id: move
+    action: {device: arm, command: MOVE, timeout: 300}
+  - {id: moved}
+  - id: grip
+    action: {device: hand, command: CLOSE}
+  - {id: gripped}
+transitions:
+  - {id: go, in: [idle], out: [move], permissive: [start]}
+  - {id: arrive, in: [move], out: [moved]}
+  - {id: close, in: [moved], out: [grip]}
+  - {id: closed, in: [grip], out: [gripped]}
+  - {id: again, in: [gripped], out: [idle], permissive: [gate]}
+`);
+  fs.writeFileSync(path.join(dir, 'cell.yaml'), `cell: ${cell}
+net: net.yaml
+plugin_dirs: [${BINARY}/lib]
+devices:
+  - {name: arm, plugin: scripted, params: {duration: 1.0}}
+  - {name: hand, plugin: scripted, params: {duration: 0.5, fail.CLOSE: 1, fail_reason.CLOSE: "gripper jammed"}}
+limits: {heartbeat_s: 5}
+`);
+  return dir;
+}
+
+before(async () => {
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    chromiumSandbox: false,
+    // Outside a network namespace these keep the browser itself from any other host too.
+    args: ['--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1', '--no-proxy-server', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync', '--no-first-run'],
+  });
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  for (const c of children) if (c.exitCode === null) c.kill('SIGKILL');
+});
+
+test('the carrying cell: the page shows its net and the tokens move as it fires', async () => {
+  const cell = 'webc' + process.pid;
+  const run = start(['run', path.join(SOURCE, 'configs/carrying-sim.yaml'), '--set', 'cell=' + cell,
+    '--set', 'world.parts=2'], 'run-' + cell);
+  await until('the carrying cell', () => status(cell));
+  const { url, origin } = await serve(cell);
+  const page = await open(url);
+  const places = JSON.parse(cellnet('status', cell, '--json')).marking;
+  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes('[kind="place"]').length),
+    LIMIT_MS).then((n) => assert.equal(n, Object.keys(places).length));
+  const first = await page.evaluate(() => JSON.stringify(window.cellnetPage.state.marked));
+  await until('tokens to move', async () => (await page.evaluate(() => JSON.stringify(window.cellnetPage.state.marked)))
+    !== first);
+  await until('a firing counter to count', () => page.evaluate(() =>
+    Object.values(window.cellnetPage.state.firings).some((n) => n > 0)));
+  await until('a command running in an action place', () => page.evaluate(() =>
+    window.cellnetPage.graph().nodes('.running').length > 0));
+  await page.screenshot({ path: path.join(SHOTS, 'carrying.png') });
+  assert.match(await page.locator('#cell-state').textContent(), /running/);
+  assert.deepEqual(page.errors, []);
+  onlyTo(page, origin);
+  await page.close();
+  cellnet('stop', cell);
+  await run.exited;
+});
+
+test('operator actions from the page reach the cell, and a blocked transition says why', async () => {
+  const cell = 'webo' + process.pid;
+  const dir = writeOperatorCell(cell);
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('the operator cell', () => status(cell));
+  const { web, url, origin } = await serve(cell);
+  const page = await open(url);
+  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+
+  // `go` is blocked by the start gate: clicking it shows the clause of `cellnet why`.
+  await clickNode(page, 't:go');
+  await until('why go waits', async () => /start/.test(await page.locator('#details-body .why-clause').first()
+    .textContent()));
+
+  // start from the page: the cell fires go, the token moves into the action place.
+  await page.click('#op-start');
+  await until('the answer to start', async () => /signal .*start.* →/.test(await page.locator('#op-answer').textContent()));
+  await until('go fired', () => page.evaluate(() => window.cellnetPage.state.firings.go === 1));
+  await until('the token in move or later', () => page.evaluate(() => {
+    const m = window.cellnetPage.state.marked;
+    return (m.move || m.moved || m.grip) === 1 && !m.idle;
+  }));
+  // The jammed gripper raises an alarm no transition handles: acknowledged from the page, it reaches the cell.
+  const ack = page.locator('[data-alarm="failed:grip"] button');
+  await until('the alarm on the page', () => ack.count());
+  assert.ok(status(cell).held_by_alarms.includes('failed:grip'));
+  await ack.click();
+  await until('the cell to have the ack', () => status(cell).held_by_alarms.length === 0);
+  await until('the alarm gone from the page', async () => (await ack.count()) === 0);
+
+  // A forced gate shows as forced, in the cell and on the page.
+  await page.selectOption('#op-signal', 'gate');
+  await page.selectOption('#op-value', '1');
+  await page.click('#op-force');
+  await until('the force in the cell', () => status(cell).forces.some((f) => f.signal === 'gate' && f.value));
+  await until('the force on the page', async () => /FORCED gate = 1/.test(
+    await page.locator('[data-forced="gate"]').textContent()));
+  await page.screenshot({ path: path.join(SHOTS, 'operator.png') });
+
+  // A place's details.
+  await clickNode(page, 'p:grip');
+  await until('the place details', async () => /gripper jammed/.test(await page.locator('#details-body').textContent()));
+
+  assert.deepEqual(page.errors, []);
+  onlyTo(page, origin);
+
+  // The server logs who did what.
+  const log = fs.readFileSync(web.logs.err, 'utf8');
+  assert.match(log, /web: 127\.0\.0\.1:\d+ signal \{"name":"start","value":true\} -> ok/);
+
+  // When the cell stops, the server says so and keeps serving.
+  cellnet('stop', cell);
+  await run.exited;
+  await until('the page to say stopped', async () => /stopped/.test(await page.locator('#cell-state').textContent()));
+  await until('the server to say stopped', () => /cell .* stopped; still serving/.test(fs.readFileSync(web.logs.err, 'utf8')));
+  assert.equal(web.exitCode, null, 'cellnet web goes on serving');
+  assert.equal(statusCode(await rawGet(origin, '/')), 200);
+  await page.close();
+});
+
+test('read-only: no operator actions on the page, and none accepted', async () => {
+  const cell = 'webr' + process.pid;
+  const dir = writeOperatorCell(cell);
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('the cell', () => status(cell));
+  const { url } = await serve(cell, ['--read-only']);
+  const page = await open(url);
+  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+  assert.equal(await page.locator('#operator').isVisible(), false);
+  await page.evaluate(() => window.cellnetPage.send('signal', { name: 'start', value: true }));
+  const reply = await until('the refusal', () => page.evaluate(() =>
+    window.cellnetPage.state.replies.find((r) => r.action === 'signal')));
+  assert.equal(reply.ok, false);
+  assert.equal(reply.error.code, 'read_only');
+  assert.equal(status(cell).firings, 0, 'the cell never got it');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+  cellnet('stop', cell);
+  await run.exited;
+});
+
+test('security: the token, the Origin, and nothing outside the page folder', async () => {
+  const cell = 'webs' + process.pid;
+  const dir = writeOperatorCell(cell);
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('the cell', () => status(cell));
+  const { url, origin } = await serve(cell, ['--token', 's3cret-token']);
+  // Without the token, or with a wrong one: 401 and nothing else.
+  for (const target of ['/', '/app.js', '/ws', '/?token=wrong']) {
+    const r = await rawGet(origin, target);
+    assert.equal(statusCode(r), 401, target + ': ' + r);
+    assert.equal(bodyOf(r), '', target);
+  }
+  assert.equal(statusCode(await rawGet(origin, '/', ['Authorization: Bearer s3cret-token'])), 200);
+  // The page with the token in its URL works, its scripts and WebSocket carried by the cookie.
+  const page = await open(url);
+  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+  assert.deepEqual(page.errors, []);
+  onlyTo(page, origin);
+  await page.close();
+  // A WebSocket upgrade from another page's origin is refused, with the token or not.
+  const upgrade = (originHeader) => raw(origin, ['GET /ws?token=s3cret-token HTTP/1.1', 'Host: ' + new URL(origin).host,
+    'Upgrade: websocket', 'Connection: Upgrade', 'Sec-WebSocket-Version: 13', 'Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==',
+    'Origin: ' + originHeader]);
+  assert.equal(statusCode(await upgrade('http://evil.example')), 403);
+  assert.equal(statusCode(await upgrade(origin)), 101);
+  // Path escapes get nothing, whatever they encode.
+  const secret = ['Authorization: Bearer s3cret-token'];
+  for (const target of ['/../../../../etc/passwd', '/%2e%2e/%2e%2e/%2e%2e/etc/passwd', '/lib/..%2f..%2f..%2f..%2fetc%2fpasswd',
+    '/..%5c..%5c..%5cetc%5cpasswd', '//etc/passwd', '/%2fetc%2fpasswd']) {
+    const r = await rawGet(origin, target, secret);
+    assert.equal(statusCode(r), 404, target + ': ' + r.slice(0, 200));
+    assert.doesNotMatch(r, /root:/, target);
+  }
+  cellnet('stop', cell);
+  await run.exited;
+});
+
+test('a non-loopback bind needs a token: one is generated and printed', { skip: process.env.CELLNET_NETNS !== '1' &&
+  'only inside the test network namespace (nothing listens beyond loopback otherwise)' }, async () => {
+  const cell = 'webt' + process.pid;
+  const dir = writeOperatorCell(cell);
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('the cell', () => status(cell));
+  const { url } = await serve(cell, ['--bind', '0.0.0.0']);
+  const token = new URL(url).searchParams.get('token');
+  assert.match(token, /^[0-9a-f]{32}$/);
+  const origin = 'http://127.0.0.1:' + new URL(url).port;
+  assert.equal(statusCode(await rawGet(origin, '/')), 401);
+  assert.equal(statusCode(await rawGet(origin, '/?token=' + token)), 200);
+  cellnet('stop', cell);
+  await run.exited;
+});
+
+test('cellnet web of no running cell exits 5', async () => {
+  const web = start(['web', 'nosuchcell' + process.pid, '--port', '0'], 'web-none');
+  assert.equal(await web.exited, 5);
+});
