@@ -149,10 +149,13 @@ std::vector<std::string> WebLiveCell::tick(bool clients_connected) {
   }
   json batch = json::array();
   bool reloaded = false;
-  follower_->drain([&](json& event) {
+  const auto take_all = [&](json& event) {
     if (event.value("type", "") == "reload") reloaded = true;
     take(event, batch);
-  });
+  };
+  follower_->drain(take_all);
+  const bool stopped = !follower_->cell_alive();
+  if (stopped) follower_->drain(take_all);  // what the supervisor wrote before it went
   if (reloaded) {
     // The page redraws the new net: a snapshot, whose log carries the reload itself.
     poll_status();
@@ -160,16 +163,14 @@ std::vector<std::string> WebLiveCell::tick(bool clients_connected) {
   } else if (!batch.empty()) {
     frames.push_back(json{{"type", "events"}, {"t", now()}, {"events", batch}, {"samples", samples_}}.dump());
   }
-  if (clients_connected && std::chrono::steady_clock::now() >= next_status_) {
-    poll_status();
-    frames.push_back(json{{"type", "status"}, {"t", now()}, {"status", status_}}.dump());
-  }
-  if (!follower_->cell_alive()) {
-    follower_->drain([&](json& event) { take(event, batch); });
+  if (stopped) {
     alive_ = false;
     next_attach_ = std::chrono::steady_clock::now() + REATTACH_PERIOD;
     err_ << "web: cell " << cell_ << " stopped; still serving, waiting for it to run again\n";
     frames.push_back(cell_state_frame().dump());
+  } else if (clients_connected && std::chrono::steady_clock::now() >= next_status_) {
+    poll_status();
+    frames.push_back(json{{"type", "status"}, {"t", now()}, {"status", status_}}.dump());
   }
   return frames;
 }

@@ -96,7 +96,14 @@ function raw(origin, lines) {
   return new Promise((resolve, reject) => {
     const socket = net.connect(Number(port), hostname, () => socket.write(lines.join('\r\n') + '\r\n\r\n'));
     let data = '';
-    socket.on('data', (d) => { data += d; });
+    socket.on('data', (d) => {
+      data += d;
+      // An accepted upgrade stays open: its head is the whole answer.
+      if (data.startsWith('HTTP/1.1 101') && data.includes('\r\n\r\n')) {
+        socket.destroy();
+        resolve(data);
+      }
+    });
     socket.on('end', () => resolve(data));
     socket.on('error', reject);
     socket.setTimeout(20_000, () => { socket.destroy(); resolve(data); });
@@ -160,7 +167,7 @@ after(async () => {
 test('the carrying cell: the page shows its net and the tokens move as it fires', async () => {
   const cell = 'webc' + process.pid;
   const run = start(['run', path.join(SOURCE, 'configs/carrying-sim.yaml'), '--set', 'cell=' + cell,
-    '--set', 'world.parts=2'], 'run-' + cell);
+    '--set', 'world.parts=3', '--set', 'world.time_scale=3'], 'run-' + cell);
   await until('the carrying cell', () => status(cell));
   const { url, origin } = await serve(cell);
   const page = await open(url);
