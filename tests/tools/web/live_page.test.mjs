@@ -72,6 +72,7 @@ async function open(url) {
   page.on('pageerror', (error) => page.errors.push(String(error)));
   page.on('console', (m) => { if (m.type() === 'error') page.errors.push(m.text()); });
   page.on('request', (r) => page.requests.push(r.url()));
+  page.on('response', (r) => { if (r.status() >= 400) page.errors.push(r.status() + ' ' + r.url()); });
   await page.goto(url);
   return page;
 }
