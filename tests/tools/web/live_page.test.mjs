@@ -150,6 +150,24 @@ limits: {heartbeat_s: 5}
   return dir;
 }
 
+/// Runs the operator cell named PREFIX + pid; returns {cell, run}.
+async function runOperatorCell(prefix) {
+  const cell = prefix + process.pid;
+  const dir = writeOperatorCell(cell);
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('cell ' + cell, () => status(cell));
+  return { cell, run };
+}
+
+async function stopCell(cell, run) {
+  cellnet('stop', cell);
+  await run.exited;
+}
+
+function netDrawn(page) {
+  return until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+}
+
 before(async () => {
   browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
@@ -187,18 +205,14 @@ test('the carrying cell: the page shows its net and the tokens move as it fires'
   assert.deepEqual(page.errors, []);
   onlyTo(page, origin);
   await page.close();
-  cellnet('stop', cell);
-  await run.exited;
+  await stopCell(cell, run);
 });
 
 test('operator actions from the page reach the cell, and a blocked transition says why', async () => {
-  const cell = 'webo' + process.pid;
-  const dir = writeOperatorCell(cell);
-  const run = start(['run', 'cell.yaml'], 'run', dir);
-  await until('the operator cell', () => status(cell));
+  const { cell, run } = await runOperatorCell('webo');
   const { web, url, origin } = await serve(cell);
   const page = await open(url);
-  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+  await netDrawn(page);
 
   // `go` is blocked by the start gate: clicking it shows the clause of `cellnet why`.
   await clickNode(page, 't:go');
@@ -242,8 +256,7 @@ test('operator actions from the page reach the cell, and a blocked transition sa
   assert.match(log, /web: 127\.0\.0\.1:\d+ signal \{"name":"start","value":true\} -> ok/);
 
   // When the cell stops, the server says so and keeps serving.
-  cellnet('stop', cell);
-  await run.exited;
+  await stopCell(cell, run);
   await until('the page to say stopped', async () => /stopped/.test(await page.locator('#cell-state').textContent()));
   await until('the server to say stopped', () => /cell .* stopped; still serving/.test(fs.readFileSync(web.logs.err, 'utf8')));
   assert.equal(web.exitCode, null, 'cellnet web goes on serving');
@@ -252,13 +265,10 @@ test('operator actions from the page reach the cell, and a blocked transition sa
 });
 
 test('read-only: no operator actions on the page, and none accepted', async () => {
-  const cell = 'webr' + process.pid;
-  const dir = writeOperatorCell(cell);
-  const run = start(['run', 'cell.yaml'], 'run', dir);
-  await until('the cell', () => status(cell));
+  const { cell, run } = await runOperatorCell('webr');
   const { url } = await serve(cell, ['--read-only']);
   const page = await open(url);
-  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+  await netDrawn(page);
   assert.equal(await page.locator('#operator').isVisible(), false);
   await page.evaluate(() => window.cellnetPage.send('signal', { name: 'start', value: true }));
   const reply = await until('the refusal', () => page.evaluate(() =>
@@ -266,17 +276,19 @@ test('read-only: no operator actions on the page, and none accepted', async () =
   assert.equal(reply.ok, false);
   assert.equal(reply.error.code, 'read_only');
   assert.equal(status(cell).firings, 0, 'the cell never got it');
+  // A reload: the page redraws the new net, and the server goes on following it.
+  const netFile = path.join(scratch, cell, 'net.yaml');
+  fs.writeFileSync(netFile, fs.readFileSync(netFile, 'utf8').replace('  - {id: gripped}\n', '  - {id: gripped}\n  - {id: spare}\n'));
+  cellnet('reload', cell, netFile);
+  await until('the reloaded net on the page', () => page.evaluate(() =>
+    window.cellnetPage.state.net.net.generation === 1 && window.cellnetPage.graph().getElementById('p:spare').length === 1));
   assert.deepEqual(page.errors, []);
   await page.close();
-  cellnet('stop', cell);
-  await run.exited;
+  await stopCell(cell, run);
 });
 
 test('security: the token, the Origin, and nothing outside the page folder', async () => {
-  const cell = 'webs' + process.pid;
-  const dir = writeOperatorCell(cell);
-  const run = start(['run', 'cell.yaml'], 'run', dir);
-  await until('the cell', () => status(cell));
+  const { cell, run } = await runOperatorCell('webs');
   const { url, origin } = await serve(cell, ['--token', 's3cret-token']);
   // Without the token, or with a wrong one: 401 and nothing else.
   for (const target of ['/', '/app.js', '/ws', '/?token=wrong']) {
@@ -287,7 +299,7 @@ test('security: the token, the Origin, and nothing outside the page folder', asy
   assert.equal(statusCode(await rawGet(origin, '/', ['Authorization: Bearer s3cret-token'])), 200);
   // The page with the token in its URL works, its scripts and WebSocket carried by the cookie.
   const page = await open(url);
-  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
+  await netDrawn(page);
   assert.deepEqual(page.errors, []);
   onlyTo(page, origin);
   await page.close();
@@ -305,24 +317,19 @@ test('security: the token, the Origin, and nothing outside the page folder', asy
     assert.equal(statusCode(r), 404, target + ': ' + r.slice(0, 200));
     assert.doesNotMatch(r, /root:/, target);
   }
-  cellnet('stop', cell);
-  await run.exited;
+  await stopCell(cell, run);
 });
 
 test('a non-loopback bind needs a token: one is generated and printed', { skip: process.env.CELLNET_NETNS !== '1' &&
   'only inside the test network namespace (nothing listens beyond loopback otherwise)' }, async () => {
-  const cell = 'webt' + process.pid;
-  const dir = writeOperatorCell(cell);
-  const run = start(['run', 'cell.yaml'], 'run', dir);
-  await until('the cell', () => status(cell));
+  const { cell, run } = await runOperatorCell('webt');
   const { url } = await serve(cell, ['--bind', '0.0.0.0']);
   const token = new URL(url).searchParams.get('token');
   assert.match(token, /^[0-9a-f]{32}$/);
   const origin = 'http://127.0.0.1:' + new URL(url).port;
   assert.equal(statusCode(await rawGet(origin, '/')), 401);
   assert.equal(statusCode(await rawGet(origin, '/?token=' + token)), 200);
-  cellnet('stop', cell);
-  await run.exited;
+  await stopCell(cell, run);
 });
 
 test('cellnet web of no running cell exits 5', async () => {
