@@ -14,12 +14,15 @@ packages=(
   libsystemd-dev  # sd_notify readiness and watchdog, and spdlog's journal sink (cellnet@.service)
   libvalijson-dev  # JSON Schema validation of the shipped net and cell files against share/cellnet/schema
   zsh  # the test of the zsh completion (tools/completion/_cellnet) loads it in zsh
-  # the live page (cellnet web): its npm packages, and the browser its tests drive headless
-  nodejs
-  npm
-  chromium
+  chromium  # the browser the live page's tests (cellnet web) drive headless
   iproute2
 )
+
+# The live page's npm packages need node and npm; a machine may already have them from another source (NodeSource's
+# nodejs carries its own npm and conflicts with Debian's npm package), so Debian's are asked for only when missing.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
