@@ -1,3 +1,10 @@
+# The gate messages' DDS types (idl/gate_message.idl), compiled to C by Cyclone's idlc into a library of their
+# own: generated code is not held to our warnings. Its objects go into cellnet_ipc.
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET cellnet_dds_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gate_message.idl)
+add_library(cellnet_dds_types OBJECT)
+target_link_libraries(cellnet_dds_types PUBLIC cellnet_dds_idl CycloneDDS::ddsc)
+
 add_library(cellnet_ipc
   src/wait_policy.cpp
   src/message.cpp
@@ -7,6 +14,7 @@ add_library(cellnet_ipc
   src/control_socket.cpp
   src/cell_directory.cpp
   src/gate_transport.cpp
+  src/dds_gate_transport.cpp
 )
 add_library(cellnet::ipc ALIAS cellnet_ipc)
 target_include_directories(cellnet_ipc
@@ -14,7 +22,7 @@ target_include_directories(cellnet_ipc
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # nlohmann_json is in control_socket.hpp's API; Boost.Interprocess stays inside src/.
 target_link_libraries(cellnet_ipc PUBLIC nlohmann_json::nlohmann_json Threads::Threads
-                                  PRIVATE $<BUILD_INTERFACE:cellnet_warnings>)
+                                  PRIVATE $<BUILD_INTERFACE:cellnet_warnings> $<BUILD_INTERFACE:cellnet_dds_types> CycloneDDS::ddsc)
 set_target_properties(cellnet_ipc PROPERTIES OUTPUT_NAME cellnet_ipc)
 set_target_properties(cellnet_ipc PROPERTIES EXPORT_NAME ipc)
 install(TARGETS cellnet_ipc EXPORT cellnetTargets)

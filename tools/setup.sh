@@ -11,6 +11,10 @@ packages=(
   liblttng-ust-dev lttng-tools babeltrace2
   libmodbus-dev
   libexpat1-dev
+  cyclonedds-dev  # issue 15: the DDS gate transport between machines
+  cyclonedds-tools  # issue 15: idlc, which compiles the gate messages' IDL
+  iproute2  # issue 15: `ip netns` hosts of the multi-host tests
+  nftables  # issue 15: packet loss and cuts inside those hosts
 )
 
 missing=()

@@ -22,6 +22,11 @@ else()
   message(STATUS "iceoryx_posh not found: bench_ipc runs without BM_PingPong/iceoryx")
 endif()
 
+# bench_gate: BM_GateMessage/{shm,dds,dds_raw}, a split cell's gate message between two processes (issue 15).
+cellnet_add_benchmark(bench_gate bench_gate.cpp)
+target_link_libraries(bench_gate PRIVATE cellnet::ipc CycloneDDS::ddsc)
+target_include_directories(bench_gate PRIVATE $<TARGET_PROPERTY:cellnet_dds_idl,INTERFACE_INCLUDE_DIRECTORIES>)
+
 # bench_analysis: state-space exploration on the MCC performance tier (issue 3); the models are found through
 # CELLNET_MCC_DIR, default ../shared/mcc beside the checkout.
 # baseline_search.cpp is the plain search it is measured against (test code, also compiled into test_analysis).

@@ -37,6 +37,7 @@
 
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/names.hpp"
+#include "latency_recorder.hpp"
 
 namespace {
 
@@ -86,22 +87,6 @@ void finish_child(SharedControl& control, pid_t child) {
   waitpid(child, &status, 0);
 }
 
-/// Records round trips and reports the percentiles.
-class LatencyRecorder {
- public:
-  explicit LatencyRecorder(std::int64_t expected) { samples_.reserve(static_cast<std::size_t>(expected)); }
-  void add(Clock::duration round_trip) {
-    samples_.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(round_trip).count());
-  }
-  void report(benchmark::State& state) {
-    if (samples_.empty()) {
-      return;
-    }
-    std::sort(samples_.begin(), samples_.end());
-    const auto at = [&](double q) {
-      return static_cast<double>(
-          samples_[static_cast<std::size_t>(q * static_cast<double>(samples_.size() - 1))]);
-    };
     state.counters["p50_ns"] = at(0.50);
     state.counters["p99_ns"] = at(0.99);
   }

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "gate_checks.hpp"
 #include "process_helpers.hpp"
 
 namespace cellnet::ipc {
@@ -28,34 +29,13 @@ TEST(GateTransport, UpdatesCrossProcessesInOrderAndNoneIsLostWhenARingIsFull) {
     senders.push_back(fork_child([&, me] {
       auto transport = ShmGateTransport::open(cell, controllers, me);
       if (!transport) return 2;
-      for (std::uint32_t i = 0; i < UPDATES; ++i) transport.value()->send(0, {static_cast<std::uint32_t>(me), i});
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-      while (!transport.value()->flush()) {
-        if (std::chrono::steady_clock::now() > deadline) return 3;
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-      }
-      return transport.value()->sent() == UPDATES ? 0 : 4;
+      return testing::send_counting_updates(*transport.value(), static_cast<std::uint32_t>(me), UPDATES);
     }));
   }
   auto receiver = ShmGateTransport::open(cell, controllers, 0);
   ASSERT_TRUE(receiver.ok()) << receiver.error().message;
-  std::uint32_t next[3] = {0, 0, 0};
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while ((next[1] < UPDATES || next[2] < UPDATES) && std::chrono::steady_clock::now() < deadline) {
-    GateUpdate u;
-    if (!receiver.value()->receive(u)) {
-      std::this_thread::sleep_for(std::chrono::microseconds(100));  // let the senders fill the rings
-      continue;
-    }
-    ASSERT_TRUE(u.link == 1 || u.link == 2) << u.link;
-    ASSERT_EQ(u.value, next[u.link]) << "controller " << u.link << "'s updates arrive in the order sent";
-    ++next[u.link];
-  }
+  testing::expect_counting_updates_in_order(*receiver.value(), UPDATES);
   for (pid_t p : senders) EXPECT_EQ(wait_child(p), 0);
-  EXPECT_EQ(next[1], UPDATES);
-  EXPECT_EQ(next[2], UPDATES);
-  EXPECT_EQ(receiver.value()->received(), 2 * UPDATES);
-  EXPECT_FALSE(receiver.value()->pending());
   EXPECT_TRUE(ShmGateTransport::remove_board(cell));
 }
 

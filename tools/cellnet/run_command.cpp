@@ -1,4 +1,5 @@
-// `cellnet run CELL.yaml [--until-idle] [--resume [--resume-intact]] [--set KEY=VALUE ...]`: the supervisor.
+// `cellnet run CELL.yaml [--until-idle] [--resume [--resume-intact]] [--set KEY=VALUE ...] [--split-by controller |
+// --part CONTROLLER] [--transport shm|dds]`: the supervisor.
 #include <unistd.h>
 
 #include <csignal>
@@ -58,7 +59,12 @@ class RunCommand final : public Command {
            "`cellnet status`")
         ->check(CLI::IsMember({"controller"}));
     sub->add_option("--part", options_.part,
-                    "internal (--split-by starts these): run only this controller's part of the split cell");
+                    "run only this controller's part of the cell split by controller (--split-by starts one per "
+                    "controller; on several machines, start one on each, over --transport dds)");
+    sub->add_option("--transport", transport_,
+                    "what carries the gate messages of a split cell: shm (shared memory, one machine; the "
+                    "default) or dds (Cyclone DDS; the cell file's split.dds names domain and configuration)")
+        ->check(CLI::IsMember({"shm", "dds"}));
     sub->add_flag("--log-commands", options_.log_commands,
                   "log every command as it is sent: seq, device, command, place");
     sub->add_option("--log-level", log_level_,
@@ -82,6 +88,12 @@ class RunCommand final : public Command {
       }
       options_.log_level = *level;
     }
+    if (!transport_.empty() && split_by_.empty() && options_.part.empty()) {
+      std::cerr << "cellnet run: --transport is for a split cell: add --split-by controller or --part CONTROLLER\n";
+      return USAGE;
+    }
+    // The same as the cell file's `split.transport`, and passed on to every part with the other overrides.
+    if (!transport_.empty()) overrides_.push_back("split.transport=" + transport_);
     auto loaded = runtime::load_cell_config(config_, overrides_);
     if (!loaded.ok()) {
       std::cerr << loaded.diagnostics.to_string();
@@ -118,6 +130,7 @@ class RunCommand final : public Command {
   std::string config_;
   std::vector<std::string> overrides_;
   std::string split_by_;
+  std::string transport_;
   std::string log_level_;
   runtime::RunOptions options_;
 };

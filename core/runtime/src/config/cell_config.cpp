@@ -101,7 +101,7 @@ class ConfigParser {
     }
     check_keys(file_, root, "cell configuration",
                {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment",
-                "trace", "autostart", "breakpoints", "allow_breakpoints", "world"},
+                "trace", "autostart", "breakpoints", "allow_breakpoints", "world", "split"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
@@ -142,6 +142,7 @@ class ConfigParser {
       }
     }
     if (auto n = root["trace"]) parse_trace(n, c);
+    if (auto n = root["split"]) parse_split(n, c.split);
     if (auto n = root["autostart"]) c.autostart = boolean(n, "`autostart`");
     if (auto n = root["breakpoints"]) c.allow_breakpoints = boolean(n, "`breakpoints`");
     // The name DESIGN.md and `cellnet trace --break` use; `breakpoints` stays accepted.
@@ -306,6 +307,45 @@ class ConfigParser {
         c.trace_ring_events = events;
       }
     }
+  }
+
+  /// `split: {transport: shm|dds, dds: {domain: N, config: FILE}, lease_s: S}`.
+  void parse_split(const YAML::Node& n, SplitSettings& split) {
+    if (!n.IsMap()) {
+      diag_.error(loc(file_, n), "`split` must be a mapping, e.g. {transport: dds, dds: {domain: 7}}");
+      return;
+    }
+    check_keys(file_, n, "`split`", {"transport", "dds", "lease_s"}, diag_);
+    if (auto v = n["transport"]) {
+      const std::string t = text(v, "`split.transport`");
+      if (t == "dds") {
+        split.transport = GateTransportKind::DDS;
+      } else if (t != "shm") {
+        diag_.error(loc(file_, v), "unknown `split.transport` '" + t + "' (expected shm or dds)");
+      }
+    }
+    if (auto v = n["lease_s"]) {
+      const auto x = number(v, "`split.lease_s`");
+      if (x && (*x < 0.05 || *x > 3600)) diag_.error(loc(file_, v), "`split.lease_s` must be from 0.05 to 3600");
+      if (x && *x >= 0.05 && *x <= 3600) split.lease_s = *x;
+    }
+    const YAML::Node dds = n["dds"];
+    if (!dds) return;
+    if (!dds.IsMap()) {
+      diag_.error(loc(file_, dds), "`split.dds` must be a mapping, e.g. {domain: 7, config: dds.xml}");
+      return;
+    }
+    check_keys(file_, dds, "`split.dds`", {"domain", "config"}, diag_);
+    if (auto v = dds["domain"]) {
+      // Cyclone maps a domain to UDP ports 7400 + 250 * domain, which must stay below 65536.
+      const auto x = number(v, "`split.dds.domain`");
+      if (x && (*x < 0 || *x > 230 || std::floor(*x) != *x)) {
+        diag_.error(loc(file_, v), "`split.dds.domain` must be a whole number from 0 to 230");
+      } else if (x) {
+        split.dds_domain = static_cast<std::uint32_t>(*x);
+      }
+    }
+    if (auto v = dds["config"]) split.dds_config = path(v, "`split.dds.config`");
   }
 
   void parse_limits(const YAML::Node& n, Limits& limits) {

@@ -38,6 +38,7 @@ class GateExchange final : public GateSeam {
   [[nodiscard]] bool backlogged() const override { return backlogged_; }
   [[nodiscard]] std::uint64_t sent() const override { return transport_->sent(); }
   [[nodiscard]] std::uint64_t received() const override { return transport_->received(); }
+  std::vector<std::string> take_lost() override { return transport_->take_lost(); }
   /// The controller this end belongs to.
   [[nodiscard]] const std::string& label() const override { return controller_; }
 

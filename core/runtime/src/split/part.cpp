@@ -4,16 +4,72 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
+#include <sstream>
+#include <thread>
 
 #include "cellnet/ipc/control_socket.hpp"
+#include "cellnet/ipc/dds_gate_transport.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "split/gate_exchange.hpp"
+#include "split/split_segment.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace cellnet::runtime::detail {
+namespace {
+
+/// Tries this often to find or make the shared segment of a cell whose parts start one by one.
+constexpr int SEGMENT_TRIES = 50;
+
+/// The segment of the whole cell: the launcher's; or, for a part started on its own (`--part` over DDS, one
+/// machine's hosts as network namespaces), the one the first part made, which this one makes if none did.
+std::optional<ipc::CellSegment> attach_or_make_segment(const CellConfig& config, const net::Net& whole,
+                                                       std::ostream& err) {
+  std::string last;
+  for (int i = 0; i < SEGMENT_TRIES; ++i) {
+    auto attached = ipc::CellSegment::attach(ipc::segment_name(config.cell));
+    if (attached) return std::move(attached.value());
+    last = attached.error().message;
+    if (config.split.transport != GateTransportKind::DDS) break;  // over shm only the launcher makes it
+    std::ostringstream why;
+    ipc::ErrorCode code = ipc::ErrorCode::SYSTEM;
+    auto made = make_split_segment(config, *compile(whole), why, &code);
+    if (made) return made;
+    // Another part made it between our attach and our create: attach to it on the next try.
+    if (code != ipc::ErrorCode::ALREADY_RUNNING && code != ipc::ErrorCode::STALE) {
+      err << why.str();
+      return std::nullopt;
+    }
+    last = why.str();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  err << config.file << ": cell '" << config.cell << "' (split, made by `cellnet run --split-by controller`): "
+      << last << "\n";
+  return std::nullopt;
+}
+
+/// The gate transport the cell file names (`split.transport`), joined as controller `me`.
+ipc::Result<std::unique_ptr<ipc::GateTransport>> open_transport(const CellConfig& config,
+                                                               const std::vector<std::string>& controllers,
+                                                               std::size_t me) {
+  if (config.split.transport == GateTransportKind::DDS) {
+    ipc::DdsSettings settings;
+    settings.domain = config.split.dds_domain;
+    settings.config_file = config.split.dds_config;
+    settings.lease = std::chrono::milliseconds(static_cast<std::int64_t>(config.split.lease_s * 1000));
+    auto dds = ipc::DdsGateTransport::open_for_part(config.cell, controllers, me, settings);
+    if (!dds) return dds.error();
+    return std::unique_ptr<ipc::GateTransport>(std::move(dds).value());
+  }
+  auto shm = ipc::ShmGateTransport::open(config.cell, controllers, me);
+  if (!shm) return shm.error();
+  return std::unique_ptr<ipc::GateTransport>(std::move(shm).value());
+}
+
+}  // namespace
 
 Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
   auto split = load_split(config, err);
@@ -25,29 +81,25 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
     return Outcome::USAGE;
   }
   const auto me = static_cast<std::size_t>(found);
-  auto shared = ipc::CellSegment::attach(ipc::segment_name(config.cell));
-  if (!shared) {
-    err << config.file << ": cell '" << config.cell
-        << "' (split, made by `cellnet run --split-by controller`): " << shared.error().message << "\n";
-    return Outcome::FAULT;
-  }
+  auto shared = attach_or_make_segment(config, split->net, err);
+  if (!shared) return Outcome::FAULT;
   PartRole role;
   role.controller = options.part;
   role.cell = config.cell;
   role.net = &plan.parts[me].net;
   role.whole = compile(split->net);
   role.cell_devices = config.devices;
-  role.variables = &shared.value().layout().variables;
+  role.variables = &shared->layout().variables;
   role.launcher = ::getppid();
   role.connect = [&](const net::CompiledNet& net, std::ostream& out) -> std::unique_ptr<GateSeam> {
     std::vector<std::string> controllers;
     for (const auto& p : plan.parts) controllers.push_back(p.controller);
-    auto transport = ipc::ShmGateTransport::open(config.cell, controllers, me);
+    auto transport = open_transport(config, controllers, me);
     if (!transport) {
       out << config.file << ": cell '" << config.cell << "': " << transport.error().message << "\n";
       return nullptr;
     }
-    return std::make_unique<GateExchange>(plan, me, net, std::move(transport.value()));
+    return std::make_unique<GateExchange>(plan, me, net, std::move(transport).value());
   };
   role.stop_cell = [&config, controller = options.part](const std::string& alarm) {
     // The launcher answers at once and passes it on from its own loop, so no controller waits on another.

@@ -27,7 +27,7 @@
 #include "cellnet/runtime/split_plan.hpp"
 #include "device/child_process.hpp"
 #include "device/run_objects.hpp"
-#include "supervisor/cell_variables.hpp"
+#include "split/split_segment.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -96,7 +96,11 @@ class SplitLauncher {
     if (!make_shared_state(plan, *compile(split->net))) return Outcome::REFUSED;
     started_ = std::chrono::steady_clock::now();
     log_ << "split cell '" << config_.cell << "' into " << plan.parts.size() << " controllers, "
-         << plan.links.size() << " gates between them:\n";
+         << plan.links.size() << " gates between them"
+         << (config_.split.transport == GateTransportKind::DDS
+                 ? " over DDS (domain " + std::to_string(config_.split.dds_domain) + ")"
+                 : std::string())
+         << ":\n";
     for (const auto& p : plan.parts) {
       std::string devices;
       for (const auto& d : p.devices) devices += (devices.empty() ? "" : ", ") + d;
@@ -147,32 +151,16 @@ class SplitLauncher {
   }
 
   /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell),
-  /// the gate board, and a fresh simulated world.
+  /// the gate board (over shared memory), and a fresh simulated world.
   bool make_shared_state(const SplitPlan& plan, const net::CompiledNet& whole) {
-    const auto unknown = detail::unknown_writers(whole, config_.devices, config_.cell);
-    for (const auto& d : unknown) err_ << base::format(d) << "\n";
-    if (!unknown.empty()) return false;
-    auto segment = ipc::CellSegment::create({ipc::segment_name(config_.cell), config_.cell, mode_, false});
-    if (!segment) {
-      err_ << config_.file << ": cell '" << config_.cell << "': " << segment.error().message << "\n";
-      return false;
-    }
-    segment_.emplace(std::move(segment.value()));
-    std::string error;
-    // Every device is known to the shared variables by its index in the cell (writers were checked above).
-    detail::define_net_variables(
-        segment_->layout().variables, whole,
-        [this](const std::string& name) {
-          return static_cast<ipc::EndpointId>(find_device(config_.devices, name).value_or(ipc::no_endpoint));
-        },
-        error);
-    if (!error.empty()) {
-      err_ << error << "\n";
-      return false;
-    }
-    if (auto board = ipc::ShmGateTransport::create_board(config_.cell, plan.parts.size()); !board) {
-      err_ << config_.file << ": cell '" << config_.cell << "': " << board.error().message << "\n";
-      return false;
+    auto segment = make_split_segment(config_, whole, err_);
+    if (!segment) return false;
+    segment_.emplace(std::move(*segment));
+    if (config_.split.transport == GateTransportKind::SHM) {
+      if (auto board = ipc::ShmGateTransport::create_board(config_.cell, plan.parts.size()); !board) {
+        err_ << config_.file << ": cell '" << config_.cell << "': " << board.error().message << "\n";
+        return false;
+      }
     }
     remove_run_objects(config_.cell);
     return true;

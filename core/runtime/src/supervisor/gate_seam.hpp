@@ -37,6 +37,8 @@ class GateSeam {
   /// Gate messages sent and received so far.
   [[nodiscard]] virtual std::uint64_t sent() const = 0;
   [[nodiscard]] virtual std::uint64_t received() const = 0;
+  /// The other controllers found lost since the last call (GateTransport::take_lost).
+  virtual std::vector<std::string> take_lost() = 0;
   /// This controller's name.
   [[nodiscard]] virtual const std::string& label() const = 0;
 };

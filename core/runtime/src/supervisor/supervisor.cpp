@@ -201,6 +201,18 @@ void Supervisor::hold_for_remote_alarm(const std::string& alarm, const std::stri
   stop_all_motion();
 }
 
+void Supervisor::on_controller_lost(const std::string& controller) {
+  const std::string alarm = "controller_lost." + controller;
+  auto& remote = cell_.remote_alarms;
+  if (std::find(remote.begin(), remote.end(), alarm) == remote.end()) remote.push_back(alarm);
+  ++cell_.alarms;
+  cell_.log.line(LogLevel::ERROR) << "ALARM " << alarm << ": controller " << controller
+                                  << " is lost (its DDS liveliness lapsed); STOP CELL: every device told to stop; "
+                                  << "nothing fires until `cellnet ack " << cell_.config.cell << " " << alarm
+                                  << "`\n";
+  stop_all_motion();
+}
+
 bool Supervisor::held_by_alarm() const {
   return !cell_.unhandled_alarms.empty() || !cell_.remote_alarms.empty();
 }
@@ -273,6 +285,9 @@ Outcome Supervisor::loop() {
       check_peers();
       cell_.fleet->respawn_lost();
       cell_.fleet->warn_of_new_counts();
+      if (cell_.gates) {
+        for (const auto& lost : cell_.gates->take_lost()) on_controller_lost(lost);
+      }
       if (cell_.part && ::getppid() != cell_.part->launcher) {
         // Nobody would stop this controller, nor see the cell idle: it leaves in order.
         cell_.log.line() << "the split cell's launcher (process " << cell_.part->launcher

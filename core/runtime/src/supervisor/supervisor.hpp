@@ -41,6 +41,9 @@ class Supervisor {
   void write(std::span<const engine::EngineEvent> events, std::size_t i);
   void on_alarm(const engine::AlarmEvent& e);
   void hold_for_remote_alarm(const std::string& alarm, const std::string& controller);
+  /// Another controller of the split cell is lost (its DDS liveliness lapsed): raises `controller_lost.NAME`,
+  /// which stops every device of this controller until it is acknowledged.
+  void on_controller_lost(const std::string& controller);
   [[nodiscard]] bool held_by_alarm() const;
   void make_room();
   void check_peers();

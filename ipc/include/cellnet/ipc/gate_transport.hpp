@@ -3,8 +3,8 @@
 /// sends the gates it owns (its places' marks, its devices' signals) to the controllers that read them.
 ///
 /// GateTransport is the interface a controller's supervisor uses; ShmGateTransport carries the messages
-/// through lock-free rings in one shared memory board per cell. A network transport (DESIGN.md: later, over
-/// an existing middleware) implements the same interface.
+/// through lock-free rings in one shared memory board per cell; DdsGateTransport (dds_gate_transport.hpp)
+/// carries them over Cyclone DDS between machines.
 
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +40,9 @@ class GateTransport {
   /// Updates sent and received so far: with every controller idle, equal sums mean nothing is in flight.
   [[nodiscard]] virtual std::uint64_t sent() const = 0;
   [[nodiscard]] virtual std::uint64_t received() const = 0;
+  /// The controllers found lost since the last call (their liveliness lapsed: killed, or cut off); a
+  /// transport of one machine finds none (the launcher sees its processes end).
+  virtual std::vector<std::string> take_lost() { return {}; }
 };
 
 /// Most controllers one cell can be split into.

@@ -41,6 +41,18 @@ struct JournalSyncPolicy {
   double batch_ms = 50;              ///< ... or this many milliseconds, whichever comes first
 };
 
+/// What carries a split cell's gate messages: shared-memory rings on one machine, or Cyclone DDS between machines.
+enum class GateTransportKind { SHM, DDS };
+
+/// `split:`: how the controllers of a cell run split by controller reach each other.
+struct SplitSettings {
+  GateTransportKind transport = GateTransportKind::SHM;
+  std::uint32_t dds_domain = 0;  ///< `dds.domain`
+  std::string dds_config;        ///< `dds.config`, resolved; empty for the loopback-only default
+  /// A controller whose DDS liveliness lapses this long is lost (`controller_lost.NAME` on the others).
+  double lease_s = 1.0;
+};
+
 /// A whole cell configuration.
 struct CellConfig {
   std::string file;
@@ -59,6 +71,7 @@ struct CellConfig {
   bool allow_breakpoints = false;
   std::map<std::string, std::string> world;  ///< simulation parameters, e.g. parts, time_scale
   double time_scale = 1.0;                   ///< world.time_scale: simulated seconds per wall second
+  SplitSettings split;
 };
 
 /// A config, when it could be read, and every problem found.

@@ -1,0 +1,37 @@
+// A split cell's shared segment, made by its launcher, or by the first of its parts started one by one.
+#include "split/split_segment.hpp"
+
+#include <string>
+
+#include "cellnet/ipc/names.hpp"
+#include "supervisor/cell_variables.hpp"
+
+namespace cellnet::runtime::detail {
+
+std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, const net::CompiledNet& whole,
+                                                   std::ostream& err, ipc::ErrorCode* code_out) {
+  const auto unknown = unknown_writers(whole, config.devices, config.cell);
+  for (const auto& d : unknown) err << base::format(d) << "\n";
+  if (!unknown.empty()) return std::nullopt;
+  const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
+  auto segment = ipc::CellSegment::create({ipc::segment_name(config.cell), config.cell, mode, false});
+  if (!segment) {
+    if (code_out != nullptr) *code_out = segment.error().code;
+    err << config.file << ": cell '" << config.cell << "': " << segment.error().message << "\n";
+    return std::nullopt;
+  }
+  std::string error;
+  define_net_variables(
+      segment.value().layout().variables, whole,
+      [&config](const std::string& name) {
+        return static_cast<ipc::EndpointId>(find_device(config.devices, name).value_or(ipc::no_endpoint));
+      },
+      error);
+  if (!error.empty()) {
+    err << error << "\n";
+    return std::nullopt;
+  }
+  return std::move(segment.value());
+}
+
+}  // namespace cellnet::runtime::detail

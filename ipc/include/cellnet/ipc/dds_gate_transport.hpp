@@ -1,0 +1,99 @@
+#pragma once
+/// @file The gate messages of a split cell over Eclipse Cyclone DDS, so its controllers can run on several
+/// machines (issue 15). Cyclone's headers stay inside src/: this header names no DDS type.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cellnet/ipc/gate_transport.hpp"
+#include "cellnet/ipc/result.hpp"
+
+namespace cellnet::ipc {
+
+/// Where a split cell's controllers meet: the DDS domain, the Cyclone configuration, the liveliness lease.
+struct DdsSettings {
+  std::uint32_t domain = 0;  ///< DDS domain id (0 to 230)
+  /// A Cyclone configuration file; empty for the project's loopback-only one (dds_loopback_config()).
+  std::string config_file;
+  std::chrono::milliseconds lease{1000};  ///< a controller silent this long is lost (`split.lease_s`)
+};
+
+/// The project's default Cyclone configuration: the loopback interface only, no multicast, unicast discovery
+/// of the participants on this machine, so no DDS packet leaves it.
+const std::string& dds_loopback_config();
+
+/// The DDS topic that carries the gate messages to `controller` of `cell`: `cellnet/CELL/gates/CONTROLLER`.
+std::string dds_gate_topic(std::string_view cell, std::string_view controller);
+/// The DDS topic whose writer stands for `controller` being alive: `cellnet/CELL/alive/CONTROLLER`.
+std::string dds_alive_topic(std::string_view cell, std::string_view controller);
+
+/// Gate messages over DDS: one topic per receiving controller (reliable, keep-all, volatile), written by
+/// every other controller; one presence topic per controller (reliable, transient-local, keep-last 1, with
+/// automatic liveliness of `lease`) that says it is up and tells the others when it is lost. An update waits
+/// in this process until its receiver has said it is ready (its reader matched every other controller's
+/// writer), so none is written before the receiver can take it, and none is dropped: a write DDS refuses
+/// (its history full) waits here for the next flush(), behind every later update.
+class DdsGateTransport final : public GateTransport {
+ public:
+  /// Joins `settings.domain` as controller `me` of `controllers` of `cell`; `wake` is called (on a DDS
+  /// thread) when an update arrives, so the engine's wait ends.
+  /// @note Blocks only to create the DDS entities (no wait for the others).
+  static Result<std::unique_ptr<DdsGateTransport>> open(std::string_view cell, std::vector<std::string> controllers,
+                                                        std::size_t me, const DdsSettings& settings,
+                                                        std::function<void()> wake);
+  /// The same, with the engine doorbell of this controller's own segment (segment_name(cell, controller)) as
+  /// `wake`; the segment must exist.
+  static Result<std::unique_ptr<DdsGateTransport>> open_for_part(std::string_view cell,
+                                                                 std::vector<std::string> controllers, std::size_t me,
+                                                                 const DdsSettings& settings);
+
+  ~DdsGateTransport() override;
+  DdsGateTransport(const DdsGateTransport&) = delete;
+  DdsGateTransport& operator=(const DdsGateTransport&) = delete;
+
+  void send(std::size_t to, const GateUpdate& update) override;
+  bool flush() override;
+  bool receive(GateUpdate& update) override;
+  [[nodiscard]] bool pending() const override;
+  [[nodiscard]] std::uint64_t sent() const override { return sent_; }
+  [[nodiscard]] std::uint64_t received() const override { return received_; }
+  std::vector<std::string> take_lost() override;
+
+  /// True once controller `to` has said it is ready and this controller's writer to it is matched.
+  [[nodiscard]] bool ready(std::size_t to);
+
+  struct Entities;
+
+ private:
+  DdsGateTransport(std::string cell, std::vector<std::string> controllers, std::size_t me);
+  bool write(std::size_t to, const GateUpdate& update);
+  void announce_when_ready();
+  void on_data();
+  void on_liveliness(std::size_t peer, std::uint32_t not_alive_change);
+  friend struct DdsCallbacks;
+
+  std::string cell_;
+  std::vector<std::string> controllers_;
+  std::size_t me_;
+  std::unique_ptr<Entities> dds_;
+  std::vector<bool> ready_;  ///< per controller: it said ready, and our writer to it matched
+  bool announced_ = false;
+  std::deque<std::pair<std::size_t, GateUpdate>> waiting_;
+  std::uint64_t sent_ = 0;
+  std::uint64_t received_ = 0;
+  // Filled by the DDS listener thread, emptied by the engine thread.
+  mutable std::mutex inbox_mutex_;
+  std::deque<GateUpdate> inbox_;
+  std::atomic<std::size_t> inbox_size_{0};
+  std::vector<std::string> lost_;  ///< guarded by inbox_mutex_
+};
+
+}  // namespace cellnet::ipc

@@ -1,0 +1,302 @@
+// A split cell's gate messages over Cyclone DDS's C API (issue 15): the same GateTransport as the shared-memory
+// rings, so the controllers' supervisors do not know which one carries their gates.
+#include "cellnet/ipc/dds_gate_transport.hpp"
+
+#include <dds/dds.h>
+
+#include <cassert>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+#include "cellnet/ipc/cell_segment.hpp"
+#include "cellnet/ipc/names.hpp"
+#include "gate_message.h"
+
+namespace cellnet::ipc {
+namespace {
+
+/// Samples taken per dds_take call; the listener takes until none is left.
+constexpr std::uint32_t take_batch = 64;
+
+Error dds_error(const std::string& what, dds_return_t rc) {
+  return Error{ErrorCode::SYSTEM, what + ": " + dds_strretcode(rc)};
+}
+
+/// The gate topics: every update must arrive, in its sender's order (reliable, keep-all), and an update is
+/// only ever written to a receiver that is ready for it, so nothing is kept for late joiners (volatile).
+dds_qos_t* gate_qos() {
+  dds_qos_t* qos = dds_create_qos();
+  // A full history refuses a write at once (no blocking in the engine thread); the update waits and is retried.
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, 0);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  return qos;
+}
+
+/// The presence topics: one sample per controller that a late joiner must still see (transient-local,
+/// keep-last 1), whose writer's liveliness (automatic, asserted by the participant) tells the others when the
+/// controller is gone.
+dds_qos_t* presence_qos(std::chrono::milliseconds lease) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(lease.count()));
+  return qos;
+}
+
+/// The configuration text for dds_create_domain: the named file's contents, else the loopback-only one.
+Result<std::string> config_text(const DdsSettings& settings) {
+  if (settings.config_file.empty()) return dds_loopback_config();
+  std::ifstream in(settings.config_file);
+  if (!in) return Error{ErrorCode::INVALID_ARGUMENT, "cannot read the DDS configuration " + settings.config_file};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Creates the domain once per process with its configuration. A second transport in the same process (a test,
+/// a benchmark) joins the domain the first one made.
+Result<bool> ensure_domain(const DdsSettings& settings) {
+  auto text = config_text(settings);
+  if (!text) return text.error();
+  const dds_entity_t domain = dds_create_domain(settings.domain, text.value().c_str());
+  if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
+    return dds_error("DDS domain " + std::to_string(settings.domain) +
+                         (settings.config_file.empty() ? "" : " (configuration " + settings.config_file + ")"),
+                     domain);
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::string& dds_loopback_config() {
+  // Unicast discovery on lo: each participant probes the ports of the participant indices on 127.0.0.1.
+  static const std::string config = R"(<CycloneDDS><Domain Id="any">
+  <General>
+    <Interfaces><NetworkInterface name="lo"/></Interfaces>
+    <AllowMulticast>false</AllowMulticast>
+  </General>
+  <Discovery>
+    <ParticipantIndex>auto</ParticipantIndex>
+    <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
+    <Peers><Peer Address="127.0.0.1"/></Peers>
+  </Discovery>
+</Domain></CycloneDDS>)";
+  return config;
+}
+
+std::string dds_gate_topic(std::string_view cell, std::string_view controller) {
+  return "cellnet/" + std::string(cell) + "/gates/" + std::string(controller);
+}
+
+std::string dds_alive_topic(std::string_view cell, std::string_view controller) {
+  return "cellnet/" + std::string(cell) + "/alive/" + std::string(controller);
+}
+
+struct DdsGateTransport::Entities {
+  dds_entity_t participant = 0;
+  dds_entity_t gate_reader = 0;
+  std::vector<dds_entity_t> gate_writers;     ///< per controller (0 for this one)
+  dds_entity_t presence_writer = 0;
+  std::vector<dds_entity_t> presence_readers;  ///< per controller (0 for this one)
+  std::function<void()> wake;
+  /// What the listeners need to find their way back: the transport and, for a presence reader, the peer.
+  struct Cookie {
+    DdsGateTransport* transport;
+    std::size_t peer;
+  };
+  std::vector<std::unique_ptr<Cookie>> cookies;
+};
+
+/// The C callbacks of the DDS listeners (on a DDS thread).
+struct DdsCallbacks {
+  static void data_available(dds_entity_t, void* arg) {
+    static_cast<DdsGateTransport::Entities::Cookie*>(arg)->transport->on_data();
+  }
+  static void liveliness_changed(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
+    const auto* cookie = static_cast<DdsGateTransport::Entities::Cookie*>(arg);
+    if (status.not_alive_count_change > 0) {
+      cookie->transport->on_liveliness(cookie->peer, static_cast<std::uint32_t>(status.not_alive_count_change));
+    }
+  }
+};
+
+DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> controllers, std::size_t me)
+    : cell_(std::move(cell)),
+      controllers_(std::move(controllers)),
+      me_(me),
+      dds_(std::make_unique<Entities>()),
+      ready_(controllers_.size(), false) {}
+
+DdsGateTransport::~DdsGateTransport() {
+  // Deleting the participant deletes every entity under it and waits for listeners that are running.
+  if (dds_->participant > 0) dds_delete(dds_->participant);
+}
+
+Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_view cell,
+                                                                 std::vector<std::string> controllers,
+                                                                 std::size_t me, const DdsSettings& settings,
+                                                                 std::function<void()> wake) {
+  assert(me < controllers.size());
+  if (auto domain = ensure_domain(settings); !domain) return domain.error();
+  std::unique_ptr<DdsGateTransport> sut(new DdsGateTransport(std::string(cell), std::move(controllers), me));
+  Entities& dds = *sut->dds_;
+  dds.wake = std::move(wake);
+  dds.participant = dds_create_participant(settings.domain, nullptr, nullptr);
+  if (dds.participant < 0) return dds_error("DDS participant", dds.participant);
+  const auto& names = sut->controllers_;
+  auto topic = [&](const dds_topic_descriptor_t* type, const std::string& name) -> Result<dds_entity_t> {
+    const dds_entity_t t = dds_create_topic(dds.participant, type, name.c_str(), nullptr, nullptr);
+    if (t < 0) return dds_error("DDS topic " + name, t);
+    return t;
+  };
+  auto cookie = [&](std::size_t peer) {
+    dds.cookies.push_back(std::make_unique<Entities::Cookie>(Entities::Cookie{sut.get(), peer}));
+    return dds.cookies.back().get();
+  };
+
+  dds_qos_t* gates = gate_qos();
+  dds_qos_t* presence = presence_qos(settings.lease);
+  auto made = [&]() -> Result<bool> {
+    dds.gate_writers.assign(names.size(), 0);
+    dds.presence_readers.assign(names.size(), 0);
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      auto gate_topic = topic(&cellnet_dds_GateMessage_desc, dds_gate_topic(sut->cell_, names[c]));
+      if (!gate_topic) return gate_topic.error();
+      auto alive_topic = topic(&cellnet_dds_Presence_desc, dds_alive_topic(sut->cell_, names[c]));
+      if (!alive_topic) return alive_topic.error();
+      if (c == me) {
+        dds_listener_t* on_data = dds_create_listener(cookie(c));
+        dds_lset_data_available(on_data, DdsCallbacks::data_available);
+        dds.gate_reader = dds_create_reader(dds.participant, gate_topic.value(), gates, on_data);
+        dds_delete_listener(on_data);
+        if (dds.gate_reader < 0) return dds_error("DDS gate reader", dds.gate_reader);
+        dds.presence_writer = dds_create_writer(dds.participant, alive_topic.value(), presence, nullptr);
+        if (dds.presence_writer < 0) return dds_error("DDS presence writer", dds.presence_writer);
+        const cellnet_dds_Presence hello{false};
+        if (const auto rc = dds_write(dds.presence_writer, &hello); rc < 0) return dds_error("DDS presence", rc);
+        continue;
+      }
+      dds.gate_writers[c] = dds_create_writer(dds.participant, gate_topic.value(), gates, nullptr);
+      if (dds.gate_writers[c] < 0) return dds_error("DDS gate writer to " + names[c], dds.gate_writers[c]);
+      dds_listener_t* on_lost = dds_create_listener(cookie(c));
+      dds_lset_liveliness_changed(on_lost, DdsCallbacks::liveliness_changed);
+      dds.presence_readers[c] = dds_create_reader(dds.participant, alive_topic.value(), presence, on_lost);
+      dds_delete_listener(on_lost);
+      if (dds.presence_readers[c] < 0) return dds_error("DDS presence reader of " + names[c], dds.presence_readers[c]);
+    }
+    return true;
+  }();
+  dds_delete_qos(gates);
+  dds_delete_qos(presence);
+  if (!made) return made.error();
+  // The data that came before the listener was set is taken now.
+  sut->on_data();
+  return sut;
+}
+
+Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open_for_part(std::string_view cell,
+                                                                          std::vector<std::string> controllers,
+                                                                          std::size_t me,
+                                                                          const DdsSettings& settings) {
+  auto segment = CellSegment::attach(segment_name(cell, controllers[me]));
+  if (!segment) return segment.error();
+  auto own = std::make_shared<CellSegment>(std::move(segment.value()));
+  return open(cell, std::move(controllers), me, settings, [own] { own->layout().engine_doorbell.ring(); });
+}
+
+bool DdsGateTransport::ready(std::size_t to) {
+  if (ready_[to]) return true;
+  dds_publication_matched_status_t matched{};
+  if (dds_get_publication_matched_status(dds_->gate_writers[to], &matched) < 0 || matched.current_count == 0) {
+    return false;
+  }
+  cellnet_dds_Presence presence{};
+  void* samples[1] = {&presence};
+  dds_sample_info_t info{};
+  const dds_return_t n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  ready_[to] = n > 0 && info.valid_data && presence.ready;
+  return ready_[to];
+}
+
+void DdsGateTransport::announce_when_ready() {
+  if (announced_) return;
+  // Ready once our gate reader matched a writer of every other controller: what they write after they read
+  // this reaches us.
+  dds_subscription_matched_status_t matched{};
+  if (dds_get_subscription_matched_status(dds_->gate_reader, &matched) < 0) return;
+  if (matched.current_count + 1 < controllers_.size()) return;
+  const cellnet_dds_Presence presence{true};
+  announced_ = dds_write(dds_->presence_writer, &presence) >= 0;
+}
+
+bool DdsGateTransport::write(std::size_t to, const GateUpdate& update) {
+  if (!ready(to)) return false;
+  const cellnet_dds_GateMessage message{update.link, update.value};
+  if (dds_write(dds_->gate_writers[to], &message) < 0) return false;
+  ++sent_;
+  return true;
+}
+
+void DdsGateTransport::send(std::size_t to, const GateUpdate& update) {
+  assert(to < controllers_.size() && to != me_);
+  // Behind a waiting update, this one waits too: a gate's values arrive in order.
+  if (!waiting_.empty() || !write(to, update)) waiting_.emplace_back(to, update);
+}
+
+bool DdsGateTransport::flush() {
+  announce_when_ready();
+  while (!waiting_.empty() && write(waiting_.front().first, waiting_.front().second)) waiting_.pop_front();
+  return waiting_.empty() && announced_;
+}
+
+void DdsGateTransport::on_data() {
+  cellnet_dds_GateMessage messages[take_batch];
+  void* samples[take_batch];
+  dds_sample_info_t infos[take_batch];
+  for (std::uint32_t i = 0; i < take_batch; ++i) samples[i] = &messages[i];
+  bool any = false;
+  for (;;) {
+    const dds_return_t n = dds_take(dds_->gate_reader, samples, infos, take_batch, take_batch);
+    if (n <= 0) break;
+    std::lock_guard lock(inbox_mutex_);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      inbox_.push_back({messages[i].link, messages[i].value});
+      any = true;
+    }
+    inbox_size_.store(inbox_.size(), std::memory_order_release);
+  }
+  if (any && dds_->wake) dds_->wake();
+}
+
+void DdsGateTransport::on_liveliness(std::size_t peer, std::uint32_t) {
+  {
+    std::lock_guard lock(inbox_mutex_);
+    lost_.push_back(controllers_[peer]);
+  }
+  if (dds_->wake) dds_->wake();
+}
+
+std::vector<std::string> DdsGateTransport::take_lost() {
+  std::lock_guard lock(inbox_mutex_);
+  return std::exchange(lost_, {});
+}
+
+bool DdsGateTransport::receive(GateUpdate& update) {
+  std::lock_guard lock(inbox_mutex_);
+  if (inbox_.empty()) return false;
+  update = inbox_.front();
+  inbox_.pop_front();
+  inbox_size_.store(inbox_.size(), std::memory_order_release);
+  ++received_;
+  return true;
+}
+
+bool DdsGateTransport::pending() const { return inbox_size_.load(std::memory_order_acquire) > 0; }
+
+}  // namespace cellnet::ipc
