@@ -55,6 +55,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+# The DDS gate transport of a split cell (ipc) and its benchmark: Debian cyclonedds-dev, idlc from cyclonedds-tools.
+find_package(CycloneDDS REQUIRED)
 
 add_subdirectory(core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ipc/CMakeLists.txt)

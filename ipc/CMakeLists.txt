@@ -1,6 +1,5 @@
 # The gate messages' DDS types (idl/gate_message.idl), compiled to C by Cyclone's idlc into a library of their
 # own: generated code is not held to our warnings. Its objects go into cellnet_ipc.
-find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET cellnet_dds_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gate_message.idl)
 add_library(cellnet_dds_types OBJECT)
 target_link_libraries(cellnet_dds_types PUBLIC cellnet_dds_idl CycloneDDS::ddsc)

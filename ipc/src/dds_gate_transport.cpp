@@ -6,6 +6,7 @@
 
 #include <cassert>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -57,18 +58,46 @@ Result<std::string> config_text(const DdsSettings& settings) {
   return text.str();
 }
 
+/// The domain this process made, and how many transports use it: the last one to go deletes it, so Cyclone stops
+/// its threads (a process that forks later, a test, gives its child a clean start).
+struct ProcessDomain {
+  std::mutex mutex;
+  dds_entity_t entity = 0;
+  std::size_t users = 0;
+};
+
+ProcessDomain& process_domain() {
+  static ProcessDomain domain;
+  return domain;
+}
+
 /// Creates the domain once per process with its configuration. A second transport in the same process (a test,
 /// a benchmark) joins the domain the first one made.
-Result<bool> ensure_domain(const DdsSettings& settings) {
+Result<bool> join_domain(const DdsSettings& settings) {
   auto text = config_text(settings);
   if (!text) return text.error();
-  const dds_entity_t domain = dds_create_domain(settings.domain, text.value().c_str());
-  if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
-    return dds_error("DDS domain " + std::to_string(settings.domain) +
-                         (settings.config_file.empty() ? "" : " (configuration " + settings.config_file + ")"),
-                     domain);
+  ProcessDomain& shared = process_domain();
+  std::lock_guard lock(shared.mutex);
+  if (shared.users == 0) {
+    const dds_entity_t domain = dds_create_domain(settings.domain, text.value().c_str());
+    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
+      return dds_error("DDS domain " + std::to_string(settings.domain) +
+                           (settings.config_file.empty() ? "" : " (configuration " + settings.config_file + ")"),
+                       domain);
+    }
+    shared.entity = domain > 0 ? domain : 0;
   }
+  ++shared.users;
   return true;
+}
+
+void leave_domain() {
+  ProcessDomain& shared = process_domain();
+  std::lock_guard lock(shared.mutex);
+  if (--shared.users == 0 && shared.entity > 0) {
+    dds_delete(shared.entity);
+    shared.entity = 0;
+  }
 }
 
 }  // namespace
@@ -89,12 +118,26 @@ const std::string& dds_loopback_config() {
   return config;
 }
 
+std::string dds_topic_name_part(std::string_view name) {
+  std::string part;
+  for (const char c : name) {
+    if (c == '_') {
+      part += "__";
+    } else if (c == '-') {
+      part += "_h";
+    } else {
+      part += c;
+    }
+  }
+  return part;
+}
+
 std::string dds_gate_topic(std::string_view cell, std::string_view controller) {
-  return "cellnet/" + std::string(cell) + "/gates/" + std::string(controller);
+  return "cellnet/" + dds_topic_name_part(cell) + "/gates/" + dds_topic_name_part(controller);
 }
 
 std::string dds_alive_topic(std::string_view cell, std::string_view controller) {
-  return "cellnet/" + std::string(cell) + "/alive/" + std::string(controller);
+  return "cellnet/" + dds_topic_name_part(cell) + "/alive/" + dds_topic_name_part(controller);
 }
 
 struct DdsGateTransport::Entities {
@@ -135,6 +178,7 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
 DdsGateTransport::~DdsGateTransport() {
   // Deleting the participant deletes every entity under it and waits for listeners that are running.
   if (dds_->participant > 0) dds_delete(dds_->participant);
+  if (joined_) leave_domain();
 }
 
 Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_view cell,
@@ -142,8 +186,9 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
                                                                  std::size_t me, const DdsSettings& settings,
                                                                  std::function<void()> wake) {
   assert(me < controllers.size());
-  if (auto domain = ensure_domain(settings); !domain) return domain.error();
+  if (auto domain = join_domain(settings); !domain) return domain.error();
   std::unique_ptr<DdsGateTransport> sut(new DdsGateTransport(std::string(cell), std::move(controllers), me));
+  sut->joined_ = true;
   Entities& dds = *sut->dds_;
   dds.wake = std::move(wake);
   dds.participant = dds_create_participant(settings.domain, nullptr, nullptr);

@@ -93,6 +93,9 @@ TEST(DdsGateTransport, TheDefaultConfigurationKeepsTrafficOnLoopbackAndTopicsNam
   EXPECT_NE(config.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos) << config;
   EXPECT_EQ(dds_gate_topic("carrying", "arm"), "cellnet/carrying/gates/arm");
   EXPECT_EQ(dds_alive_topic("carrying", "arm"), "cellnet/carrying/alive/arm");
+  // DDS allows no '-' in a topic name; the escape keeps different cells apart.
+  EXPECT_EQ(dds_gate_topic("cell-1", "left_arm"), "cellnet/cell_h1/gates/left__arm");
+  EXPECT_NE(dds_topic_name_part("a-b"), dds_topic_name_part("a_hb"));
 }
 
 TEST(DdsGateTransport, AMissingConfigurationFileIsRefusedByName) {

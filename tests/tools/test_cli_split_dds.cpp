@@ -18,7 +18,9 @@ namespace {
 
 /// A DDS domain of its own for each test process, so tests run side by side do not discover each other.
 std::string dds_domain() { return std::to_string(1 + getpid() % 200); }
-std::string dds_sets() { return " --transport dds --set split.dds.domain=" + dds_domain(); }
+/// Over DDS; a lease longer than the default 1 s, so a controller starved for a second on this shared machine is
+/// not taken for lost (the kill test below keeps the default).
+std::string dds_sets() { return " --transport dds --set split.lease_s=5 --set split.dds.domain=" + dds_domain(); }
 
 TEST(CliSplitDds, CarryingTaskSplitOverDdsSendsEveryDeviceTheSameCommandsAsTheWholeCell) {
   expect_split_carrying_cell_does_what_the_whole_does("ddscarry", dds_sets());

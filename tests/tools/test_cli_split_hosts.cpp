@@ -60,7 +60,7 @@ std::string run_carrying_cell_on_hosts(const NetnsHosts& hosts, const std::strin
     std::vector<std::string> args{"netns", "exec", hosts.host(i), std::string(CELLNET_BINARY_DIR) + "/bin/cellnet",
                                   "run", source_path("configs/carrying-sim.yaml"), "--part", CONTROLLERS[i],
                                   "--transport", "dds", "--log-commands", "--set", "cell=" + cell, "--set",
-                                  "split.dds.config=" + dds_xml};
+                                  "split.dds.config=" + dds_xml, "--set", "split.lease_s=5"};
     std::istringstream slow(SLOW_BUILD_SETS);
     for (std::string word; slow >> word;) args.push_back(word);
     parts.push_back(std::make_unique<BackgroundCellnet>(args, dir, CONTROLLERS[i], false, "/usr/sbin/ip"));

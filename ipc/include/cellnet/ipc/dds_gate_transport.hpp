@@ -30,6 +30,9 @@ struct DdsSettings {
 /// of the participants on this machine, so no DDS packet leaves it.
 const std::string& dds_loopback_config();
 
+/// A cell's or a controller's name as a part of a DDS topic name, which allows no '-': '-' is written "_h" and
+/// '_' "__", so two names never give the same topic.
+std::string dds_topic_name_part(std::string_view name);
 /// The DDS topic that carries the gate messages to `controller` of `cell`: `cellnet/CELL/gates/CONTROLLER`.
 std::string dds_gate_topic(std::string_view cell, std::string_view controller);
 /// The DDS topic whose writer stands for `controller` being alive: `cellnet/CELL/alive/CONTROLLER`.
@@ -86,6 +89,7 @@ class DdsGateTransport final : public GateTransport {
   std::unique_ptr<Entities> dds_;
   std::vector<bool> ready_;  ///< per controller: it said ready, and our writer to it matched
   bool announced_ = false;
+  bool joined_ = false;  ///< counted among the users of the process's DDS domain
   std::deque<std::pair<std::size_t, GateUpdate>> waiting_;
   std::uint64_t sent_ = 0;
   std::uint64_t received_ = 0;
