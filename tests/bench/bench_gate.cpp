@@ -94,7 +94,10 @@ std::unique_ptr<GateTransport> open_transport(const std::string& kind, const std
 void gate_message(benchmark::State& state, const std::string& kind) {
   const std::string cell = "bench" + std::to_string(getpid()) + kind;
   const std::uint32_t domain = bench_settings().domain;
-  if (kind == "shm") cellnet::ipc::ShmGateTransport::create_board(cell, 2);
+  if (kind == "shm" && !cellnet::ipc::ShmGateTransport::create_board(cell, 2)) {
+    state.SkipWithError("no gate board");
+    return;
+  }
   const pid_t echo = start_echo(kind, cell, domain);
   auto transport = open_transport(kind, cell, 0, domain);
   GateUpdate update;

@@ -87,14 +87,6 @@ void finish_child(SharedControl& control, pid_t child) {
   waitpid(child, &status, 0);
 }
 
-    state.counters["p50_ns"] = at(0.50);
-    state.counters["p99_ns"] = at(0.99);
-  }
-
- private:
-  std::vector<std::int64_t> samples_;
-};
-
 std::string bench_segment(const char* what) {
   return cellnet::ipc::segment_name("bench_" + std::string(what) + "_" + std::to_string(getpid()));
 }

@@ -24,4 +24,10 @@ class LatencyRecorder {
       return static_cast<double>(
           samples_[static_cast<std::size_t>(q * static_cast<double>(samples_.size() - 1))]);
     };
+    state.counters["p50_ns"] = at(0.50);
+    state.counters["p99_ns"] = at(0.99);
+  }
 
+ private:
+  std::vector<std::int64_t> samples_;
+};
