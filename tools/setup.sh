@@ -15,7 +15,10 @@ packages=(
   libvalijson-dev  # JSON Schema validation of the shipped net and cell files against share/cellnet/schema
   zsh  # the test of the zsh completion (tools/completion/_cellnet) loads it in zsh
   chromium  # the browser the live page's tests (cellnet web) drive headless
-  iproute2
+  cyclonedds-dev  # issue 15: the DDS gate transport between machines
+  cyclonedds-tools  # issue 15: idlc, which compiles the gate messages' IDL
+  iproute2  # `ip netns`: the multi-host DDS tests (issue 15) and the browser tests run in namespaces
+  nftables  # issue 15: packet loss and cuts inside those hosts
 )
 
 # The live page's npm packages need node and npm; a machine may already have them from another source (NodeSource's
