@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/net/gate.hpp"
 #include "cellnet/base/suggest.hpp"
 
@@ -216,15 +216,7 @@ SimScriptResult parse_sim_script(std::string_view text, const std::string& file)
 }
 
 SimScriptResult read_sim_script(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    SimScriptResult result;
-    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the signals script");
-    return result;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_sim_script(buffer.str(), path);
+  return base::parse_text_file<SimScriptResult>(path, "signals script", parse_sim_script);
 }
 
 base::Diagnostics check_sim_script(const SimScript& script, const net::CompiledNet& net) {

@@ -3,10 +3,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <optional>
 
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/net/condition.hpp"
 #include "cellnet/net/derived_signal.hpp"
 #include "cellnet/net/gate.hpp"
@@ -168,14 +168,12 @@ LoadResult read_net_file(const std::string& path) {
     result.diagnostics.error(base::SourceLocation{path, 0, 0}, "is a directory, not a net file");
     return result;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::optional<std::string> read = base::read_text_file(path);
+  if (!read) {
     result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the net file");
     return result;
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
+  std::string text = std::move(*read);
   if (text.size() > MAX_NET_FILE_BYTES) {
     result.diagnostics.error(base::SourceLocation{path, 0, 0}, "net file is larger than 64 MiB");
     return result;

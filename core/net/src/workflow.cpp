@@ -5,12 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "cellnet/base/suggest.hpp"
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/base/yaml_marks.hpp"
 #include "cellnet/net/validate.hpp"
 
@@ -327,15 +326,7 @@ WorkflowResult parse_workflow(std::string_view text, const std::string& file) {
 }
 
 WorkflowResult read_workflow_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    WorkflowResult result;
-    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the work-flow file");
-    return result;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_workflow(buffer.str(), path);
+  return base::parse_text_file<WorkflowResult>(path, "work-flow file", parse_workflow);
 }
 
 Net conceptual_net(const Workflow& workflow) { return ConceptualNet(workflow).build(); }

@@ -4,11 +4,10 @@
 #include "cellnet/net/io/mcc_formula_reader.hpp"
 
 #include <charconv>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
+#include "cellnet/base/text_file.hpp"
 #include "io/xml_reader.hpp"
 
 namespace cellnet::net {
@@ -204,15 +203,7 @@ ContestFormulasResult parse_contest_formulas(std::string_view text, const std::s
 }
 
 ContestFormulasResult read_contest_formulas_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    ContestFormulasResult result;
-    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the formula file");
-    return result;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_contest_formulas(buffer.str(), path);
+  return base::parse_text_file<ContestFormulasResult>(path, "formula file", parse_contest_formulas);
 }
 
 bool bind_contest_formulas(std::vector<ContestFormula>& formulas, const CompiledNet& net,

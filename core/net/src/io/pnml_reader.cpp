@@ -2,12 +2,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <locale>
 #include <map>
 #include <unordered_map>
 #include <sstream>
 
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
 #include "cellnet/base/paths.hpp"
 #include "io/xml_reader.hpp"
@@ -527,15 +527,7 @@ LoadResult parse_pnml(std::string_view text, const std::string& file) {
 }
 
 LoadResult read_pnml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    LoadResult result;
-    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the PNML file");
-    return result;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_pnml(buffer.str(), path);
+  return base::parse_text_file<LoadResult>(path, "PNML file", parse_pnml);
 }
 
 }  // namespace cellnet::net

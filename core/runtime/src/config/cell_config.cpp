@@ -4,13 +4,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "cellnet/base/paths.hpp"
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/base/yaml_marks.hpp"
 #include "cellnet/net/gate.hpp"
 
@@ -403,15 +403,9 @@ std::optional<std::size_t> find_device(const std::vector<DeviceConfig>& devices,
 }
 
 CellConfigResult load_cell_config(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    CellConfigResult result;
-    result.diagnostics.error(base::SourceLocation{path, 0, 0}, "cannot open the cell configuration");
-    return result;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_cell_config(buffer.str(), path, overrides);
+  return base::parse_text_file<CellConfigResult>(
+      path, "cell configuration",
+      [&](const std::string& text, const std::string& file) { return parse_cell_config(text, file, overrides); });
 }
 
 }  // namespace cellnet::runtime
