@@ -281,10 +281,15 @@ TEST(CliRunSummary, StatusShowsTheReportsOfAProcessDeviceAndTheExitSummaryKeepsT
   const std::string cell = write_summary_cell(dir, "process", "fail.GRASP: 2, ");
   const pid_t supervisor = start_cell(dir);
   ASSERT_GT(supervisor, 0);
-  auto status = wait_for_status(cell, dir, [](const nlohmann::json& s) {
-    return s.contains("reports") && !s["reports"].empty() && s["marking"]["second"] == 1 &&
-           s["alarms"] == nlohmann::json::array({{{"name", "failed:second"}, {"message", "scripted failure"}}});
+  // The alarm is compared by name and message: `status --json` gives each alarm more keys (`handled`).
+  const auto failed_second = [](const nlohmann::json& s) {
+    return s.contains("alarms") && s["alarms"].size() == 1 && s["alarms"][0]["name"] == "failed:second" &&
+           s["alarms"][0]["message"] == "scripted failure";
+  };
+  auto status = wait_for_status(cell, dir, [&](const nlohmann::json& s) {
+    return s.contains("reports") && !s["reports"].empty() && s["marking"]["second"] == 1 && failed_second(s);
   });
+  ASSERT_TRUE(failed_second(status)) << status.dump();
   ASSERT_EQ(status["reports"].size(), 1U) << status.dump();
   EXPECT_EQ(status["reports"][0]["device"], "arm");
   EXPECT_EQ(status["reports"][0]["name"], "parts_delivered");
