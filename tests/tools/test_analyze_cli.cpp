@@ -102,6 +102,18 @@ TEST(CliAnalyze, RequireDeadlockFreeStopsAtTheFirstDeadMarking) {
   EXPECT_EQ(j["asked"], nlohmann::json::array({"deadlock"}));
 }
 
+TEST(CliAnalyze, TheNetMayFollowTheListOptions) {
+  // A list option takes one comma-separated word: the net file after it is the net, not a second entry.
+  const auto dir = scratch_dir();
+  write_file(dir, "fig9.yaml", TWO_ROBOT_DEADLOCK);
+  const auto required = run_cellnet("analyze --quiet --require deadlock-free fig9.yaml", dir);
+  EXPECT_EQ(required.exit_code, 4) << required.err;
+  EXPECT_NE(required.err.find("required property 'deadlock-free' does not hold"), std::string::npos) << required.err;
+  const auto only = run_cellnet("analyze --quiet --only deadlock,safe fig9.yaml", dir);
+  EXPECT_EQ(only.exit_code, 0) << only.err;
+  EXPECT_NE(only.out.find("deadlock: yes"), std::string::npos) << only.out;
+}
+
 TEST(CliAnalyze, OnlyPrintsTheAskedQuestions) {
   const auto dir = scratch_dir();
   write_file(dir, "cycle.yaml", CYCLE);

@@ -178,10 +178,12 @@ class AnalyzeCommand final : public Command {
                     "answer only these (comma-separated): deadlock, safe, live, quasi-live, reversible, "
                     "stable-marking, contact, conflicts, properties, invariants")
         ->delimiter(',')
+        ->allow_extra_args(false)  // `--only deadlock NET`: the net is not a second question
         ->check(CLI::IsMember(analysis::question_names()));
     sub->add_option("--property", property_names_,
                     "answer only these properties of the net file's `properties:` section (comma-separated names)")
-        ->delimiter(',');
+        ->delimiter(',')
+        ->allow_extra_args(false);
     sub->add_option("--formulas", formula_files_,
                     "decide the Model Checking Contest formulas of these files (ReachabilityCardinality, "
                     "ReachabilityFireability, UpperBounds .xml; comma-separated or repeated) and print one "
@@ -201,7 +203,8 @@ class AnalyzeCommand final : public Command {
     sub->add_option("--require", require_,
                     "fail with exit 4 unless these hold: deadlock-free, live, safe, contact-free, equivalent "
                     "(with --composed) or the name of a property of the net file")
-        ->delimiter(',');
+        ->delimiter(',')
+        ->allow_extra_args(false);
     sub->add_option("--por", por_,
                     "stubborn-set partial-order reduction where it keeps the answers asked (deadlocks and "
                     "properties only): on (default) or off")
