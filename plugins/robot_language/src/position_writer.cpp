@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/robot_language/position_data.hpp"
 #include "line_scanner.hpp"
 
@@ -58,11 +60,9 @@ std::string record_position(const std::string& path, const std::string& name, co
                             const std::string& frame) {
   std::string text;
   if (std::filesystem::exists(path)) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return "cannot read " + path;
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    text = buffer.str();
+    std::optional<std::string> read = base::read_text_file(path);
+    if (!read) return "cannot read " + path;
+    text = std::move(*read);
   }
   const std::string updated = with_position(text, name, relative, frame);
   // A teaching session interrupted half-way must not leave half a file behind.
