@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # core/ is five libraries, lowest first. Each links only the libraries it may use, and a library's public headers
 # are on the include path only of what links it, so an include that breaks the layering fails the build:
 #   base  <- net  <- engine    <- runtime

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The gate messages' DDS types (idl/gate_message.idl), compiled to C by Cyclone's idlc into a library of their
 # own: generated code is not held to our warnings. Its objects go into cellnet_ipc.
 idlc_generate(TARGET cellnet_dds_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gate_message.idl)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The plugin SDK (headers only: all a plugin author links), the host-side loader (host/), and the device plugins.
 add_library(cellnet_plugin_sdk INTERFACE)
 add_library(cellnet::plugin_sdk ALIAS cellnet_plugin_sdk)

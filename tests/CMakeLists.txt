@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 if(CELLNET_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds the main tree and runs every benchmark binary, one JSON file per binary under build/bench/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

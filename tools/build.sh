@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Configures (once) and builds one tree of CMakePresets.json: tools/build.sh [dev|asan-ubsan|fuzz|release] [target...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The README's main job: install what is missing, build, check the carrying task's net for deadlock, then run
 # the two-robot carrying cell (paper section 4) in simulation with every device's simulation backend, with a
 # tracer attached that records the run. Ends with the cell's summary: parts delivered, time per part, alarms.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The long kill tests of journal and resume (issue 7): SIGKILL the supervisor at N random points in all
 # (default 100), resuming each time, task run after task run, and check that every resume restores exactly
 # the journaled marking, that each command runs once, and that every part of the carrying cell is delivered

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Writes the man pages of cellnet from its own help text, at build time: man_pages.sh CELLNET OUTDIR writes
 # OUTDIR/cellnet.1 (`cellnet --help`) and OUTDIR/cellnet-VERB.1 for every verb (`cellnet VERB --help`), so the
 # pages say exactly what the program says.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Makes the Debian package of a build tree: tools/package.sh [--no-build] [TREE [OUT_DIR]]
 #   TREE defaults to build (the dev tree), OUT_DIR to TREE/package; prints the path of the .deb made.
 # The tree is built first (and its libdir set to Debian's multiarch one) unless --no-build says it already is.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the Debian packages cellnet needs, only those that are missing, so a second run costs nothing.
 set -euo pipefail
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs what is missing, builds the main, sanitizer and fuzz trees, and runs every test with ctest.
 #   tools/test.sh           every tree, soak tests left out (ctest label soak: a thousand reloads, a hundred kills)
 #   tools/test.sh --soak    the same, then the soak tests in the main tree

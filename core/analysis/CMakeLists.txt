@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Reachability, properties, structure, decomposition and composition. Never uses the engine.
 cellnet_add_core_library(analysis
   SOURCES

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Paper eq. 1 and 2, event-driven, and its drivers without devices: the simulator, signal scripts, replay.
 cellnet_add_core_library(engine
   SOURCES

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The net as written and as compiled, its validation, macro expansion and loading, its file formats (src/io).
 cellnet_add_core_library(net
   SOURCES

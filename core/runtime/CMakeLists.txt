@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A running cell: its configuration, the supervisor's parts, the journal, device hosting, split cells, the trace.
 # The only core library that uses ipc, the plugin host, processes and sockets.
 cellnet_add_core_library(runtime

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/ipc/control_socket.hpp"
 
 #include <poll.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A split cell's gate messages over Cyclone DDS's C API (issue 15): the same GateTransport as the shared-memory
 // rings, so the controllers' supervisors do not know which one carries their gates.
 #include "cellnet/ipc/dds_gate_transport.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Gate rings of a split cell in one POSIX shared memory board (paper Fig. 10, 11: internal gate signals).
 #include "cellnet/ipc/gate_transport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/ipc/wait_policy.hpp"
 
 #include <linux/futex.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The arm: its control (servo seam and simulated drives, the articulated arm's kinematics, trajectories,
 # tracking controller, program runner) as a library the tests drive directly, and the arm device plugin.
 add_library(cellnet_arm_control STATIC

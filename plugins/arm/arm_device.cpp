@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The arm device (paper section 4.2, Fig. 15): a 3-axis Cartesian arm with a wrist yaw, or a six-axis
 // articulated arm (`model`, paper Fig. 16) behind the same task axes, and its hand. A
 // command runs the place's sequence program with the place's position data; it is done when the last

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hand: its model and simulation backend (a library the arm links too, so the arm's OPEN, CLOSE and
 # GRASP statements drive the same model), and the hand device plugin.
 add_library(cellnet_hand_sim STATIC src/hand_model.cpp src/hand_sim.cpp src/slip_fault.cpp src/sim_gripper.cpp)

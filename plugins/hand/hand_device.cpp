@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hand device (paper section 4.2): OPEN, CLOSE, GRASP [force], RELEASE (open on contact) for nets
 // that command the gripper on its own (Fig. 4b). It drives a GripperBackend: the simulation grips the
 // simulated world's parts where the arm device put the fingers. Signals: holding, slipping, dropped.

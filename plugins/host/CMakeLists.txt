@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The host side of the plugin boundary: opening and checking plugin libraries. The supervisor and the
 # command line link it; a plugin never does (it links only cellnet::plugin_sdk).
 add_library(cellnet_plugin_host STATIC src/plugin_library.cpp src/plugin_search_path.cpp)

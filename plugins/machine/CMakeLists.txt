@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The machine device: digital I/O of a machine (the lathe and feeder of paper Fig. 3), simulated or over
 # Modbus TCP (libmodbus). The I/O sequences, the simulated station and the Modbus backend are a static
 # library so tests (and the Modbus lathe server the tests run) use them without a cell.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The machine device's seam: a machine's digital inputs and outputs. The simulation backends (SimLathe,
 // SimFeeder) emulate a machining station behind it; a real backend (a fieldbus coupler, a PLC's I/O image,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a machine command does, written as a sequence of output writes and input waits, the way a
 // machine's interface is described by its builder: "CHUCK: chuck_close=1; wait chuck_closed".

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The machine device: a machine's digital I/O as a cellnet device (paper Fig. 3: the lathe that chucks
 // and machines the part the robot brings). A command is a sequence of output writes and input waits; its
 // end status is the moment the last wait is met. Every input is raised as the signal DEVICE.INPUT

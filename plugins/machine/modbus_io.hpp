@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The machine device's Modbus TCP backend (libmodbus): the cell file maps each I/O name to a coil, a discrete
 // input or a register of the machine's controller (a PLC, a machine tool's interface). A thread of its own

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The simulated feeder of raw parts: one input, part_ready, true while the world's feeder holds a part.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The simulated machining station: a lathe with a power chuck behind digital I/O.
 //   outputs: chuck_close (1 close the jaws, 0 open them), cycle_start (rising edge starts the program)

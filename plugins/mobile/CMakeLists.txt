@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The mobile robot: its control laws and simulation as a library (tests use it on its own), and the plugin.
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(cellnet_mobile_control STATIC

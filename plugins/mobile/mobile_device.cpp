@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The mobile robot (paper section 4.3, Fig. 17) as two endpoints of one plugin, chosen by `role`:
 //   trajectory (default): PLAN_ROUTE, WRITE_SUBGOAL, READ_LOCATION, MOVE_TO, UNLOAD, AVOID
 //   tracking:             READ_SUBGOAL, TRACK, WRITE_LOCATION, TURN_IN_PLACE, AVOID

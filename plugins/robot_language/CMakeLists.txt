@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The robot language: sequence programs, position data, and the VAL II translator. Of the core it uses only
 # base: the arm plugin links it, and so does `cellnet translate`.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scripted device: stands in for a device that does not exist yet, so a net can run under
 // `cellnet run` before its hardware or simulator is written. Every command ends after a set duration;
 // chosen commands fail; signals rise at set times; in a simulated cell (the world of plugins/sim) a command may

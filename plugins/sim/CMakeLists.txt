@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated world the devices' simulation backends share (parts, the mobile robot's pose).
 # A run object of its cell (cellnet/plugin/run_objects.hpp): a fresh start of the cell removes it.
 add_library(cellnet_sim_world STATIC src/world.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A device plugin, buildable out of tree against an installed cellnet:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/opt/cellnet && cmake --build build
 # Inside the cellnet tree it is built like the other plugins.

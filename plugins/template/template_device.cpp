@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A template device plugin: copy this folder, rename the class and the kind, and fill in start() and step().
 //
 // It serves one command, `run`, which ends after the parameter `duration` seconds (default: the device

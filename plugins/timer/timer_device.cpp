@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The timer device: serves timed waiting places (paper Fig. 2: "after the interval the end signal is sent
 // by the timer"). Command `wait` with parameter `interval` (seconds, on the cell's clock).
 #include <span>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The part detector (a static library the vision plugin and `cellnet vision detect` share) and the vision plugin.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Pixels to millimetres on the station table: the camera looks straight down, its image axes along the
 // table's (x right, y down), so the map is a scale and an offset. Angles are the same in both frames.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Frames from a real camera: a device number (V4L2), a URL, or a video file cv::VideoCapture opens.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Frames from a folder of image files, in file-name order, starting over after the last: a camera
 // stand-in at a test rig, or recorded frames played back.

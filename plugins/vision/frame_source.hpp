@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Where the vision device's frames come from: the seam between the device and a camera. A real camera is
 // a CaptureSource (anything cv::VideoCapture opens); a folder of images stands in for one at a test rig;

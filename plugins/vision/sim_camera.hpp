@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The simulated camera: renders the parts lying on the simulated world's station table.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The vision device (paper section 4): on IDENTIFY it takes a frame, finds every part on the station
 // table, raises `parts_present` (1 or 0) and writes the pose of the part the arm should take next into the
 // shared variable `part_pose` = [x_mm, y_mm, angle_deg, part_id] (table frame), then reports done. The

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Every tests/analysis/test_*.cpp goes into one binary, so adding a test file needs no edit here.
 cellnet_add_test_binary(test_analysis analysis cellnet::analysis)
 # The baseline search lives with the benchmarks that measure against it; one test checks it agrees with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Analysis (issue 3) on small nets whose answers are derived by hand and cross-checked by a brute-force
 // enumeration written straight from DESIGN.md's firing rule, independent of the compiled net and the explorer.
 #include <gtest/gtest.h>

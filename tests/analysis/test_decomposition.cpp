@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decomposition by controller (paper section 3, Fig. 11) and the check that the composition of the parts
 // reaches the same markings as the original.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The analyser's view of derived signals (issue 13 item 4): a free gate, unless --gates fixes every input, then
 // its value.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The explorer's kernels (bit sets with their read-off groups, counts) enable exactly what the one rule of
 // net/enabling.hpp enables, and so does the engine: on every reachable state of the paper nets and of the small
 // MCC correctness models.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the paper's text says of its nets, proved on their whole state spaces (every gate free): Fig. 4(a)'s first
 // transition never fires again before its last, Fig. 5's dummy places bound each motion unit's work, and Fig. 8's
 // two representations are equivalent on the places they share.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `--threads N`: several threads expand the states, the numbering, arcs and witnesses stay those of one thread.
 #include <gtest/gtest.h>
 

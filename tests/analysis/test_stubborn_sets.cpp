@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stubborn-set reduction (issue 18 item 3): the reduced search keeps every dead marking and every reachable goal,
 // stores fewer states where transitions are independent, gives witnesses that fire on the full net, and is off
 // where it would not keep the answer.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Answering only what is asked (issue 18, items 0, 1 and 5): a search stops once every asked question is
 // decided, keeps no graph unless liveness asks for it, decides the net's properties with shortest witnesses,
 // stops cleanly on its limits, and its store widens its state numbers instead of capping them.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The vocabulary under everything: diagnostics, suggestions, quoting, paths, the one hash.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Diagnostics in the compilers' form (issue 17), which editors' problem matchers read.
 #include <gtest/gtest.h>
 

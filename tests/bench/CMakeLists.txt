@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(benchmark REQUIRED)
 
 # One binary per part; tools/bench.sh runs every build/bin/bench_* with JSON output into build/bench/.

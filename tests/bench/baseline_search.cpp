@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plain search: written for clarity, not speed, and independent of the explorer's store and kernels.
 #include "baseline_search.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The plain search the explorer is measured against (issue 3): test and benchmark code, not part of the
 // production library. bench_analysis and tests/analysis compile it in.

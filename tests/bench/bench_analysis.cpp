@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // State-space exploration speed on the performance tier of ../shared/mcc (issue 3): BM_StateSpace is the
 // explorer `cellnet analyze` uses (counting only), BM_StateSpaceBaseline the plain search it is measured against.
 // Both are single-threaded and their rates are per CPU second: the machine is shared, and wall time there

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Firing rate of the event-driven engine on a ring of N places and N transitions holding one token,
 // against the same compiled tables run by re-testing every transition after each firing.
 #include <benchmark/benchmark.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One-way latency of a split cell's gate message between two processes (issue 15), ping-pong halved:
 //
 //   BM_GateMessage/shm:     through ShmGateTransport (the shared-memory rings);

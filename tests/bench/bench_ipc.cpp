@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Round-trip latency and throughput of the cell's ring against other transports, two processes each,
 // 64-byte messages, every variant busy-polling (no sleeping), all in one binary so one run compares them.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PNML load speed (issue 17): BM_ParsePnml/<model> times parse_pnml on a file already in memory (the XML
 // parser and the PNML reader, no disk), per CPU second, on the largest models of ../shared/mcc.
 #include <benchmark/benchmark.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The relay device of BM_GateToCommand: holds each command for `hold_s` wall seconds, stamps the time it
 // emits the end status into the shared GateLog named by `log`, and, when it takes a command, records how long
 // ago the other device emitted its end status: the supervisor's gate-to-command latency.

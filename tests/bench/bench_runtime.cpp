@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Gate to command through the real supervisor (issue 5), and what tracing costs (issue 7).
 //
 //   BM_GateToCommand/ring_only: one ring, one-way: a thread pushes a stamped message every hold period; the

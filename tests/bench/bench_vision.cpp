@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The vision device's cost per IDENTIFY: rendering a simulated camera frame and detecting its parts, at
 // the simulated camera's default 800 x 600 (the 400 x 300 mm table at 2 px/mm).
 #include <benchmark/benchmark.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The memory bench_runtime shares with its relay devices (in its own process or in `cellnet device` processes):
 // when a device emitted its last end status, and the gate-to-command latencies the receiving devices measured.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The latency percentiles the ping-pong benchmarks report (bench_ipc, bench_gate).
 

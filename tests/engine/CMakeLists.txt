@@ -1,2 +1,3 @@
+# SPDX-License-Identifier: Apache-2.0
 # Every tests/engine/test_*.cpp goes into one binary, so adding a test file needs no edit here.
 cellnet_add_test_binary(test_engine engine cellnet::engine)

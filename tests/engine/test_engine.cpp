@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The enabling rule (paper eq. 1 with capacities), firing (eq. 2), event-driven re-testing and arbitration.
 #include "cellnet/engine/engine.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine's breakpoint hook: it holds before the chosen transition fires, fires it after resume(), and the
 // firing order is the one without the breakpoint.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Derived signals in the engine (issue 13 item 4): evaluated when an input changes, read by gates like any
 // signal, traced as signal changes, carried over a reload; and the simulator's `sample` line.
 #include <gtest/gtest.h>

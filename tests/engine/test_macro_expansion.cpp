@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Macro places are replaced by their subnets at load time, with qualified names (paper Fig. 2, 4c, 17).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The nets of the design paper (nets/fig*.yaml) and the carrying task (nets/carrying.yaml), each loaded,
 // simulated and checked against the behaviour the paper describes for it.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The signals script and the discrete-event token game of `cellnet sim`.
 #include "cellnet/engine/simulator.hpp"
 

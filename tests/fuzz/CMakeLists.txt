@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Each fuzz target is built two ways: with libFuzzer in the fuzz tree (clang; run with a fixed seed and a
 # bounded number of runs), and elsewhere as a replay of its seed corpus, so the corpus is a regression test.
 function(cellnet_add_fuzzer name source corpus)

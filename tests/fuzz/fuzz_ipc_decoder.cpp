@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target over the message decoder and the ring's consumer side: arbitrary bytes as a frame must be
 // accepted or refused (and counted), never crash, never read outside the frame.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the YAML net reader, the validator, the compiler and the signals-script parser must
 // never crash, hang or leak on any input.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: the PNML reader (and its XML reader), the writer and a bounded analysis must never
 // crash, hang or leak on any input; what the reader accepts must survive a write-and-read round trip.
 #include <cstddef>

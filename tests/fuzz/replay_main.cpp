@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs a fuzz target over every file of the given directories, for builds without libFuzzer: the seed
 // corpus then stays a regression test in the main and sanitizer trees.
 #include <cstdint>

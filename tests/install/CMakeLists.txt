@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cellnet as installed and run by a service manager: where plugins are found, the .deb, the systemd unit and the
 # sd_notify messages. They drive build/bin/cellnet as a user (or systemd) does.
 cellnet_add_test_binary(test_install install nlohmann_json::nlohmann_json)
@@ -17,3 +18,9 @@ add_test(NAME install.SystemdUnitVerifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/systemd-unit)
 set_tests_properties(install.SystemdUnitVerifies PROPERTIES LABELS install SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The licence line in every tracked source file (skipped outside a git checkout).
+add_test(NAME install.EverySourceFileCarriesAnSpdxLine
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/spdx_headers.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.EverySourceFileCarriesAnSpdxLine PROPERTIES LABELS install SKIP_RETURN_CODE 77
+                     TIMEOUT 120)

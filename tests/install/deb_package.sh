@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The Debian package as a user gets it: made by tools/package.sh from this (built) tree, its dependencies
 # declared, unpacked into a scratch root (dpkg-deb -x), the carrying cell run there with the unpacked binary
 # and plugins only, and the plugin template built against the unpacked CMake package.

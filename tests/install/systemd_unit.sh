@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The unit template cellnet@.service as systemd reads it: `systemd-analyze verify` (no systemd need run) on an
 # instance of it whose ExecStart names this build's binary, and the settings README.md promises.
 # Usage: systemd_unit.sh BUILD_DIR SOURCE_DIR WORK_DIR   (exit 77, skipped, without systemd-analyze)

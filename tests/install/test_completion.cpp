@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shell completion as installed: zsh loads tools/completion/_cellnet and completes as bash does, and both complete
 // the transitions, places and signals of a running cell's net file (why, choose, signal, trace --break/--place).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where `cellnet run` finds plugins: CELLNET_PLUGIN_PATH first, plugin_dirs added to the program's own.
 #include <gtest/gtest.h>
 

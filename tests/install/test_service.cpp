@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A cell as a systemd service, tested without systemd: the sd_notify messages on a NOTIFY_SOCKET the test
 // listens on (readiness, the watchdog's pings, none while the supervisor is stopped, the stop), the start that
 // resumes from a journal or starts fresh, and the unit template checked by systemd-analyze.

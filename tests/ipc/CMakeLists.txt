@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # One executable per unit; every test case is its own ctest test, so ctest -j runs them side by side
 # (each uses segment names that contain its pid).
 foreach(unit spsc_ring message trace_ring cell_segment peer_liveness shared_variable control_socket doorbell

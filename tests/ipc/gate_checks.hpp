@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What every GateTransport must do, checked the same way for each: updates from two senders (controllers 1
 // and 2, the link naming the sender, the value counting up) arrive at controller 0 in order and all of them.

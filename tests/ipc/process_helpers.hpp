@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Real processes for the ipc tests: fork a child that runs a function and _exits with its result.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The cells of this machine as their control sockets show them, and whether a segment's creator lives
 // (`cellnet list`, issue 17).
 #include <gtest/gtest.h>

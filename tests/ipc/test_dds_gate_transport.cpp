@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DDS gate transport: real Cyclone DDS participants in real processes, on the loopback-only configuration.
 #include "cellnet/ipc/dds_gate_transport.hpp"
 

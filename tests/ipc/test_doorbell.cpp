@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine's doorbell across real processes: a waiter in one process sleeps on the futex word in shared
 // memory and a ring from another process wakes it (FUTEX_WAKE on shared memory, not a private futex).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The gate board of a split cell: real shared memory, the controllers in real processes.
 #include "cellnet/ipc/gate_transport.hpp"
 

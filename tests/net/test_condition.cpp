@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The condition language of `properties:` (issue 18): parsing with FILE:LINE:COL errors, binding with
 // did-you-mean, evaluation on markings and enabled sets, and the section in the YAML reader and writer.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Derived signals (issue 13 item 4, the paper's sensing functions): the `derived:` section read with
 // FILE:LINE:COL errors, what an expression may read, binding into the compiled net, evaluation, and the
 // analyser's view (free, or fixed by --gates).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one enabling rule (paper eq. 1 with capacities, weights, read arcs and gates): each clause refuses on its
 // own, and the refusals name the clause and the arc or gate.
 #include "cellnet/net/enabling.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Gates that name a place inside a macro place's subnet (`place:M/P`, `timeout:M/P`): accepted before
 // expansion, checked against the expanded net.
 #include <gtest/gtest.h>

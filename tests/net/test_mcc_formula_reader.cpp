@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The contest's formula files (issue 18 item 2): the three categories read into conditions, names bound with
 // did-you-mean, and every construct outside the reachability fragment refused at its FILE:LINE:COL.
 #include <gtest/gtest.h>

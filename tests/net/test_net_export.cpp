@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // YAML export reads back to the same net; DOT and the table show what the engine runs.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every validation error a user can cause, with its message and its line and column.
 #include <gtest/gtest.h>
 

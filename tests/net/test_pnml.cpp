@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PNML in and out (issue 3): the P/T subset, nested pages, read arcs, cellnet's toolspecific data, and
 // FILE:LINE:COL messages for malformed input.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PNML's XML through expat (issue 17): encodings, invalid UTF-8, well-formedness errors and entity attacks are
 // refused with FILE:LINE:COL, and whatever the reader says can be written as JSON.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The net format's shared variables (paper Fig. 18): reading, validation, qualification in subnets, the
 // compiled holder handovers of P and V, and the `/NAME` lookup a device uses.
 #include <gtest/gtest.h>

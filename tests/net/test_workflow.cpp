@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Work-flow graphs (issue 13 item 6, paper Fig. 13): the file read with FILE:LINE:COL errors, and the conceptual
 // net it becomes, compared with Fig. 14 (nets/carrying.yaml).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # One folder per plugin library: sdk/ (what an author links), host/ (the loader the runtime uses), the devices.
 add_subdirectory(sdk)
 add_subdirectory(host)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The handled/unhandled rule of alarms (paper Fig. 19), judged on a net alone.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cell configurations: every field, paths relative to the file, --set overrides, and precise errors.
 #include <gtest/gtest.h>
 

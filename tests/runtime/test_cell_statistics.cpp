@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The statistics unit: activity durations, utilisation, firings and cycle time from events whose times are known.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command router alone: an engine and real rings (EndpointChannels on the heap), no cell around them.
 #include <gtest/gtest.h>
 

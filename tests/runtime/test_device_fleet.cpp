@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The device fleet alone: a private segment, real child processes and a device attached from a test thread.
 #include <gtest/gtest.h>
 #include <sys/stat.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The engine's side of live operations: forcing and release, carrying a running engine over to a new net
 // (hot reload), and what a reload must refuse.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The marking journal: what is written reads back as the same engine state; damage is named, never replayed.
 #include <gtest/gtest.h>
 

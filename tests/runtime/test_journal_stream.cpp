@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // JOURNAL_STREAM against a file descriptor: the cell logs to the journal natively only when stdout is the stream
 // systemd named.
 #include "supervisor/journal_stream.hpp"

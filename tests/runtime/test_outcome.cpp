@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A split cell's outcome from its parts'.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A fresh start removes the plugins' run objects of its cell, whichever plugin made them, and nobody else's.
 #include "device/run_objects.hpp"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The editors' JSON Schemas (tools/schema) against every net and cell file the project ships, and against a
 # corpus of wrong files that cellnet refuses (valijson, Debian libvalijson-dev: header-only).
 find_path(CELLNET_VALIJSON_INCLUDE valijson/validator.hpp REQUIRED)

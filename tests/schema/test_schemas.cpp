@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The JSON Schemas an editor uses (tools/schema, installed under share/cellnet/schema) agree with cellnet: every
 // net and cell file the project ships is valid, and every wrong file of the corpus (tests/schema/wrong) that
 // cellnet refuses is refused by the schema too, except the differences listed here on purpose.

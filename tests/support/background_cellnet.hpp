@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runs `build/bin/cellnet ARGS` in the background (a cell, a tracer), its output in files, optionally with a
 // pipe to its stdin; the test signals it, waits for it with a generous limit, and reads what it wrote.

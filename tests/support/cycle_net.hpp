@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The smallest live net: one token going round two places, for tests of what is read beside a net.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What an engine did, read off its outbox by name: the tests' view of the one-way cycle.
 

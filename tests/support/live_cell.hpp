@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A cell run by `cellnet run` as a child process of the test, and polling its status, for live tests.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The Model Checking Contest suite beside the checkout (../shared/mcc, or CELLNET_MCC_DIR): its tables, its
 // correctness-tier models, and `cellnet analyze` run on one of them.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Hosts of a multi-host test as network namespaces of this machine (issue 15): each host has `eth0`, joined to
 // the others by veth pairs on a bridge in a switch namespace of its own, so nothing of the root namespace's

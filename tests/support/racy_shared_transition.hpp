@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A net whose split by controller is not equivalent, shared by the decomposition tests of core and of the CLI.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runs the `cellnet` binary the way a user does and captures its exit code, stdout and stderr.
 

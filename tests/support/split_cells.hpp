@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The split cells the split-run tests share (paper Fig. 10, 11): the carrying cell run whole and split, with the
 // checks that the split one does what the whole one does, and the two-controller handover cell.

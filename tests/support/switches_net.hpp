@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A net whose state space doubles with each switch and whose first dead marking is one firing away, shared by the
 // analysis tests of core and of the command line (an analysis that stops once it is answered stops at once).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The two-robot deadlock of paper Fig. 9, shared by the analysis tests of core and of the command line.
 

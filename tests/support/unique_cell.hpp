@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A cell name no other test (or concurrent test run) uses: "t" + pid + a short tag (<= 48 characters).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Integration tests: they drive build/bin/cellnet as a user does.
 cellnet_add_test_binary(test_cli cli cellnet::runtime cellnet::ipc nlohmann_json::nlohmann_json)
 target_link_libraries(test_cli PRIVATE cellnet_sim_world cellnet_mobile_control)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet analyze`, `import` and `export --to pnml` as a user runs them (issue 3): JSON keys, --require and
 // its exit code 4, --gates, refused PNML with FILE:LINE, and the PNML/YAML round trip.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet analyze --formulas` as a user runs it (issue 18 item 2): the contest's FORMULA lines in text, the
 // `formulas` key in JSON, and a wrong formula file refused with FILE:LINE:COL.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Alarm processing on a whole cell (paper Fig. 19): an alarm the net has a branch for stops nothing; one it has
 // none for (or a place's `on_alarm: stop_cell`) stops every device and holds the cell until `cellnet ack`.
 #include <gtest/gtest.h>

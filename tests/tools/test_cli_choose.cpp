@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet choose` (paper Fig. 6, 7): the upper level chooses the task of an `external` conflict on a live cell,
 // from another process; the choice is listed by status, named by why, journaled, traced and replayed, and it
 // survives a reload. A split cell passes it to the controller that holds the conflict.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bash completion and man pages (issue 17): both come from the program's own help text, so they stay true.
 #include <gtest/gtest.h>
 #include <unistd.h>

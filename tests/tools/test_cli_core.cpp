@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet check`, `export` and `sim` as a user runs them: exit codes, messages, output formats.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Device parameters as a user meets them: a misspelt or ill-typed one in a cell file is refused before the cell
 // starts, with the file's line and column; `cellnet device --plugin LIB --describe` lists what a plugin takes.
 #include <gtest/gtest.h>

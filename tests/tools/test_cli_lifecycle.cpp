@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The verbs people reach for (issue 17): `cellnet list` (running and stale cells), `cellnet stop`, `--json`
 // of check, signal, ack and reload, diagnostics in the compilers' form, and `--version`.
 #include <gtest/gtest.h>

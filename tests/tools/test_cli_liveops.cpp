@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Live operations against a running cell, driving build/bin/cellnet as a user does: forcing and release,
 // `why` for each clause of the enabling rule, `status`, and hot reload (refusals, running actions, under load).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet run`'s log: its levels, and a reader that does not read never holding up the cell.
 #include <fcntl.h>
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared variables in a running cell (paper Fig. 18) and the mobile robot plugin in the carrying cell, with
 // real plugins, real shared memory and, in process mode, real device processes.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Journal and resume, driven through build/bin/cellnet as a user does: a supervisor that stops beating stops
 // its devices; device processes outlive a SIGKILLed supervisor and serve the resumed one; every resume
 // restores exactly the journaled marking and each command runs once; a damaged journal is refused, or resumed

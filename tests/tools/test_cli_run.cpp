@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet run` with real plugins and real shared memory, and the live commands against it.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A split cell over Cyclone DDS (issue 15): `--split-by controller --transport dds`, and controllers started one
 // by one with `--part CONTROLLER`, on the loopback-only DDS configuration, with real plugins and processes.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The carrying cell split into its four controllers on four hosts (issue 15): network namespaces of this
 // machine on one bridge, one `cellnet run --part CONTROLLER --transport dds` in each, Cyclone DDS configured for
 // the hosts' own interface and unicast peers. Skipped, with the reason, where namespaces cannot be made.

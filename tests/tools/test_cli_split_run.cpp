@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet run --split-by controller` (paper Fig. 10, 11): one supervisor process per controller, their shared
 // transitions carried out as gate messages over shared-memory rings, with real plugins and real processes.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet stats RECORD`, the live `status --json` key `stats` and the exit summary's cycle line, checked against a
 // scripted cell whose durations are known, across a kill and a resume, and on bad input.
 #include <gtest/gtest.h>

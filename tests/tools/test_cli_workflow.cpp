@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet workflow` (issue 13 item 6) and derived signals on the command line (item 4), as a user runs them.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The correctness tier of ../shared/mcc (issue 3): `cellnet analyze --json --semantics pt` must agree exactly
 // with the Model Checking Contest's answers on states, edges, deadlock, live, quasi_live and stable_marking.
 // The suite is found through CELLNET_MCC_DIR; missing, it fails under CI=true and is skipped otherwise.

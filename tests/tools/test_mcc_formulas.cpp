@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The contest's formulas on the correctness tier of ../shared/mcc (issue 18 item 2): `cellnet analyze
 // --formulas` must give the contest's answer to every one of the 48 formulas of each model (formulas.tsv), in
 // one search of all three files and with the reachability files alone (where the search stops once each is

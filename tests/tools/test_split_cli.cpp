@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet export --split-by controller` and `cellnet analyze --composed` as a user runs them: the parts
 // check on their own, the composition is compared with the original, and `--require equivalent` gates on it.
 #include <gtest/gtest.h>

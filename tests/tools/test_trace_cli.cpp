@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet trace`, `cellnet replay` and breakpoints against real cells: real processes, real shared memory,
 // the timer plugin as a real .so.
 #include <gtest/gtest.h>

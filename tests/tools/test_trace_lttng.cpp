@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The LTTng-UST tracepoints of a running cell, read by a real lttng session and babeltrace2. Skipped, with the
 // reason, when the build has no LTTng or no session daemon can run here.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # `cellnet --version`: the project version and the git revision of the checkout, taken when the build is
 # configured. A tree that is not a git checkout of its own (an unpacked source archive) says `unknown`.
 set(CELLNET_GIT_REVISION unknown)

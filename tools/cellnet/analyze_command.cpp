@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet analyze NET`: reachability, deadlocks with witnesses, liveness, contact, conflicts, invariants.
 #include <unistd.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Talking to a running cell through its control socket, with the exit codes of DESIGN.md.
 

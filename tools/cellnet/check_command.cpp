@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet check NET...`: validate nets, every problem as FILE:LINE:COL: error: message (the compilers' form,
 // which editors' problem matchers read), or with --json as a list of diagnostics.
 #include <iostream>

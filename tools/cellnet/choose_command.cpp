@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet choose CELL TRANSITION [--json]`: the upper level's choice in an `external` conflict of a live cell
 // (paper Fig. 6, 7).
 #include <iostream>

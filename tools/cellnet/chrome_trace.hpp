@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Chrome trace-event JSON (chrome://tracing, Perfetto UI) of a traced cell: one track per device with one slice
 // per action (command to end status), and a `net` track with an instant per firing, alarm and breakpoint.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Parses argv and hands over to the one subcommand named; maps errors to the exit codes of DESIGN.md.
 #include "cli.hpp"
 

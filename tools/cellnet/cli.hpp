@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The `cellnet` command line: parses argv, runs one subcommand, returns the exit code of DESIGN.md.
 

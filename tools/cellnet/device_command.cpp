@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet device --cell NAME --name DEV [--plugin LIB]`: host one device plugin in its own process.
 // `cellnet device --plugin LIB --describe [--json]`: the parameters a plugin declares, without a cell.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet export NET --to dot|pnml|table|yaml [-o FILE]`: the expanded net in another form; with
 // `--split-by controller`, one YAML net per controller and a composition index in the folder `-o DIR`.
 #include <filesystem>

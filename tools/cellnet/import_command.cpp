@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet import FILE.pnml [-o NET.yaml]`: a PNML net as a cellnet YAML net.
 #include <fstream>
 #include <iostream>

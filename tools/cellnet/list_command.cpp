@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet list [--json] [--clean]`: the cells running on this machine, found from their control sockets; a
 // socket whose cell died is reported as stale, and --clean removes it.
 #include <unistd.h>

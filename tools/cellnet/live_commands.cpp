@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet status`, `cellnet signal` (with forcing), `cellnet ack`: requests to a running cell through its
 // control socket.
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Loading the NET argument of a subcommand, printing every problem the way `cellnet check` does.
 

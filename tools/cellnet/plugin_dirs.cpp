@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plugin search path of this process: its environment and the file it runs from.
 #include "plugin_dirs.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet reload CELL NET`: sends a new net to a running cell, which checks it and swaps it in between two
 // firings, or refuses it and keeps the old one.
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet replay RECORD [--net NET] [--json]`: re-runs a record's inputs against its net (or a changed one) and
 // says where the firing sequences differ. Exit 0 when they are the same, 4 when they differ.
 #include <nlohmann/json.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet run CELL.yaml [--until-idle] [--resume [--resume-intact]] [--set KEY=VALUE ...] [--split-by controller |
 // --part CONTROLLER] [--transport shm|dds]`: the supervisor.
 #include <unistd.h>

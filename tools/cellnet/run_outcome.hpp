@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The one mapping between how a run ended (runtime::Outcome) and the exit codes of DESIGN.md.
 

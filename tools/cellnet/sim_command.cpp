@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet sim NET [--signals FILE] [--seed N] [--steps N] [--until T] [--json]`: the token game, no devices.
 #include <nlohmann/json.hpp>
 

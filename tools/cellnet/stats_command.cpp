@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet stats RECORD [--json] [--cycle T]`: activity durations, device utilisation, firings and cycle time of a
 // record of `cellnet trace --record`, computed by the same unit as a live cell's `status --json` key `stats`.
 #include <nlohmann/json.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet stop CELL [--timeout S]`: an orderly stop through the control socket (the `stop` verb, as SIGTERM
 // would do it), then waits until the cell's process has ended.
 #include <signal.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet trace`: follow a running cell's events; `--continue` lets a held engine go on.
 #include <iostream>
 

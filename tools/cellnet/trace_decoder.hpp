@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Names for the trace ring's numbers: the net tables a cell sends (`net` verb), and the decoding of each
 // ipc::TraceEvent into one JSON object (the --json line and the record line) and one readable line.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Following a running cell's trace ring from outside: the cell's net tables, a read-only mapping of its segment,
 // and the events decoded to JSON, across losses, new sample names and reloads. `cellnet trace` and `cellnet web`

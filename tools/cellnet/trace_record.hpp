@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The record `cellnet trace --record` writes and `cellnet replay` reads: JSON lines. Line 1 is the header
 // (`type: header`, format `cellnet-record`, version 1, the net file and its content hash, the config file and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet trace`: follows a running cell's trace ring from outside, through a read-only mapping.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet translate PROGRAM --to val [-o FILE]`: a sequence program in a robot controller's own language.
 #include <filesystem>
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The only file that includes the generated cellnet_version.hpp, so a new revision recompiles just this one.
 #include "version.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file What `cellnet --version` prints: the project version and the git revision the build was configured from.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet vision detect IMAGE... [--json]`: the vision device's part detector on image files, so a user can
 // check a camera set-up (lighting, threshold, minimum area) before the cell runs.
 #include <iomanip>

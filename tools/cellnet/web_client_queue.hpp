@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet web`: the frames waiting for one WebSocket client, bounded so that a client that does not read
 // never holds memory without bound nor slows anyone else.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet web CELL`: the live page of a running cell, served from beside the cell like `cellnet trace`.
 #include <unistd.h>
 

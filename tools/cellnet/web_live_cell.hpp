@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet web`: what the page is told about one running cell. Follows the cell's trace ring, polls its status,
 // keeps the page's model (marking, firing counters, last end status per place, the recent event log), and

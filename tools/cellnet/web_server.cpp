@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Boost 1.74's Asio needs <utility> before it with g++ 12 in C++20.
 #include <utility>
 

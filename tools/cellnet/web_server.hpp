@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet web`: one port serving the page's static files over HTTP and the live feed over a WebSocket
 // (Boost.Beast), with the token, Host and Origin checks of the security section.

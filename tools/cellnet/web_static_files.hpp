@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet web`: which file of the page's folder a request names, and the parts of a request target.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet web`: the access token, and which addresses may serve without one.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet why CELL TRANSITION`: which clause of the enabling rule keeps a transition of a live cell from firing.
 #include <iostream>
 

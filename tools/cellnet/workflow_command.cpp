@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet workflow FLOW.yaml [-o NET.yaml]`: a work-flow graph (paper Fig. 13) as its conceptual net.
 #include <iostream>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # What the install tree holds besides the targets (the nets, cell files and their data, as examples under
 # share/cellnet), and the Debian package CPack makes of it (tools/package.sh: cpack -G DEB).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/nets ${PROJECT_SOURCE_DIR}/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/cellnet)

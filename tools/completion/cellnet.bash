@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Bash completion for cellnet: the verbs, each verb's flags (read from its own --help, so they never drift from
 # the program), the names of the cells running on this machine (their control sockets in /dev/shm) where a
 # verb takes a CELL, and the transitions, places and signals of that cell's net file (why, choose, signal,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The live page of `cellnet web`: its own files (page/) and its front-end libraries from npm (package-lock.json,
 # installed into node_modules/ by tools/setup.sh), copied into build/share/cellnet/web, where `cellnet web` looks
 # beside its bin/, and installed under share/cellnet/web. Nothing is fetched at build or run time.

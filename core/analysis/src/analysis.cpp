@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Behavioural analysis on the reachability graph (issue 3). Gates are the environment: a transition whose
 // marking condition holds may fire unless a gate fixed by --gates forbids it.
 #include "cellnet/analysis/analysis.hpp"

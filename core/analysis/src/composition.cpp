@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The composition index (what `cellnet export --split-by controller` writes beside the parts) and the
 // composition of the parts into one net.
 #include "cellnet/analysis/composition.hpp"

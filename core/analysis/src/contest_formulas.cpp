@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The contest's formulas as properties and bounds of one search: `EF φ` holds when φ is reachable, `AG φ` when
 // ¬φ is not; an upper bound is the greatest token sum over the reachable markings.
 #include "cellnet/analysis/contest_formulas.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decomposition of a net by controller (paper section 3, Fig. 11).
 //
 // The paper's procedure for a shared transition t: add a place in parallel to t's input, add transitions at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Does a composition of per-controller nets behave like the net it was split from? Both reachability
 // graphs are explored; the composition's quiescent markings (no handshake under way) must project onto
 // exactly the original's markings, and every handshake must be able to finish.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Renders an AnalysisReport as the JSON object of issue 3 or as text for a person.
 #include <nlohmann/json.hpp>
 #include <sstream>

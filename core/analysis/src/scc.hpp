@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Strongly connected components of a graph given as a successor callback, iteratively (no recursion, so
 // a reachability graph of millions of states cannot overflow the stack).

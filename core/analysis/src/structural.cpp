@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Structural analysis on the incidence matrix: Farkas invariants and token-free loops (paper Fig. 9).
 #include <algorithm>
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stubborn sets for place/transition nets with read arcs. A set S is stubborn in a marking M when
 //  (1) an enabled t in S brings every transition that consumes or reads a place t consumes, and every one that
 //      consumes a place t reads: no transition outside S can disable t, nor be disabled by it, so t commutes with

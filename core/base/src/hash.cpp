@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The text form of a hash.
 #include "cellnet/base/hash.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firing cycle: event-driven re-testing, arbitration, commands, statuses and timeouts.
 #include "cellnet/engine/engine.hpp"
 

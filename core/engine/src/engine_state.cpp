@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Copying an engine's state out and back in: what journal and resume need, kept apart from the firing cycle.
 #include <cassert>
 

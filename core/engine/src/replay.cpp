@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replay of recorded inputs against a net: the engine alone, no devices, in the recorded order and batches.
 #include "cellnet/engine/replay.hpp"
 

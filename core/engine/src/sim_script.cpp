@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Parses the line-based signals script of `cellnet sim` (format documented in nets/README.md).
 #include "cellnet/engine/sim_script.hpp"
 

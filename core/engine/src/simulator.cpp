@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Discrete-event token game: script and random events in simulated time around one Engine.
 #include "cellnet/engine/simulator.hpp"
 

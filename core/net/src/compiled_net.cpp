@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Turns a flat Net into dense tables (the paper's "tabular form", section 5).
 #include "cellnet/net/compiled_net.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The condition language of `properties:`: a recursive-descent parser over a small tokenizer, and name binding.
 #include "cellnet/net/condition.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Derived signals: what their expressions may read, binding them into the compiled net, evaluating them.
 #include "cellnet/net/derived_signal.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A net's two identities, both over base's FNV-1a 64.
 #include "cellnet/net/identity.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading a net file and expanding its macro places into their subnets (paper Fig. 2, 3, 4c, 17).
 #include "cellnet/net/load.hpp"
 

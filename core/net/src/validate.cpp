@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Checks one net on its own: ids, references, weights, capacities and gates (DESIGN.md "Semantics").
 #include <algorithm>
 #include <cctype>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Work-flow graphs (paper Fig. 13): reading their files with FILE:LINE:COL, and the conceptual net they become.
 #include "cellnet/net/workflow.hpp"
 

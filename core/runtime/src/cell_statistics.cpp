@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A cell's performance figures, one definition for a live cell, a resumed journal and a record.
 #include "cellnet/runtime/cell_statistics.hpp"
 

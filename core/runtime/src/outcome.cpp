@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Combining outcomes.
 #include "cellnet/runtime/outcome.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet run`'s entry: a whole cell, one controller's part of a split cell, or the split cell's launcher.
 #include "cellnet/runtime/run.hpp"
 

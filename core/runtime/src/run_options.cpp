@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The process-wide stop requests of `cellnet run`, and the names of the log levels.
 #include "cellnet/runtime/run_options.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/arm/arm_params.hpp"
 
 #include <vector>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/arm/motion_controller.hpp"
 
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The interpreter of sequence programs: one statement at a time, each a small state machine polled at
 // the control rate.
 #include "cellnet/arm/program_runner.hpp"

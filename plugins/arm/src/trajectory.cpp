@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Time laws and paths of the three kinds of segment.
 #include "cellnet/arm/trajectory.hpp"
 

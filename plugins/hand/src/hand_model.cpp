@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hand's physics: finger travel, Coulomb friction against the object's weight and the arm's
 // acceleration, a slippage sensor, and LED proximity arrays seen as rays against a rectangle.
 #include "cellnet/hand/hand_model.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated hand in the simulated world: which part is between the fingers, what holds it, and
 // where it goes when the fingers open or it slips out.
 #include "cellnet/hand/hand_sim.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hand's simulation backend behind the GripperBackend seam: HandSim on the cell's simulated world,
 // sub-stepped at the hand's servo rate.
 #include <utility>

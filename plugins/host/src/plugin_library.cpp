@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // dlopen, the entry symbol and the ABI checks; path resolution against the configured plugin directories.
 #include "cellnet/plugin_host/plugin_library.hpp"
 

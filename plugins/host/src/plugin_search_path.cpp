@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plugin search path: the environment's directories, the cell file's, and the program's own.
 #include "cellnet/plugin_host/plugin_search_path.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One motion over an unreliable link: repeat the setpoint, read reports, time the link out.
 #include "cellnet/mobile/motion_client.hpp"
 

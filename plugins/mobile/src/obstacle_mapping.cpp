@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Infrared hits into the trajectory controller's map.
 #include "cellnet/mobile/obstacle_mapping.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The occupancy grid of the floor and the range sensors' ray casting.
 #include "cellnet/mobile/occupancy_map.hpp"
 

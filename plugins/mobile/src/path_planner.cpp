@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A* over the inflated grid and string pulling into subgoals.
 #include "cellnet/mobile/path_planner.hpp"
 

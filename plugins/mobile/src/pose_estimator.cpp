@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/mobile/pose_estimator.hpp"
 
 #include <Eigen/Dense>

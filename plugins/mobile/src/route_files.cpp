@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Route programs and position data of the mobile robot.
 #include "cellnet/mobile/route_files.hpp"
 

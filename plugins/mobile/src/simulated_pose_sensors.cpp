@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/mobile/simulated_pose_sensors.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated radio: messages delayed, some lost, none during a drop-out; the robot stepped behind it.
 #include "cellnet/mobile/simulated_radio.hpp"
 

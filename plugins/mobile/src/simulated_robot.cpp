@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot's on-board controllers in simulation: target tracking, turning in place, sensing, stopping.
 #include "cellnet/mobile/simulated_robot.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Wheel motors, encoders, the PI wheel-velocity loop and the differential-drive kinematics.
 #include "cellnet/mobile/wheel_control.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Splits one line of a program or position file into words with their columns, and reads numbers.
 

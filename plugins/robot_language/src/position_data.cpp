@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Position data: taught positions read from a file, resolved through the frames they are relative to.
 #include "cellnet/robot_language/position_data.hpp"
 

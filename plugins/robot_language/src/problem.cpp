@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "cellnet/robot_language/problem.hpp"
 
 namespace cellnet::robot {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sequence-program parser: every bad line becomes a Problem with its column; nothing throws on input.
 #include <fstream>
 #include <sstream>

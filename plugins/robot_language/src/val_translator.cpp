@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sequence program -> VAL II. One statement maps to one VAL II instruction where VAL II has one; the
 // mapping table is in plugins/robot_language/LANGUAGE.md.
 #include "cellnet/robot_language/val_translator.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shared simulated world: one POSIX shared memory object per cell, guarded by a robust process-shared
 // mutex. Boost.Interprocess has no robust mutex, and a device process killed with SIGKILL (a reliability
 // test does that) must not leave the world locked, so this uses pthreads directly.

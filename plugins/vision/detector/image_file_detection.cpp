@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The detector on a file: what `cellnet vision detect` runs, so a user checks a camera set-up with the
 // same code the vision device uses.
 #include "cellnet/vision/image_file_detection.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The part detector. The threshold (Otsu's, or a fixed level) only decides which pixels belong to which
 // blob; the pose comes from intensity-weighted moments of the grey image around each blob, so
 // anti-aliased edge pixels count with the fraction of the part they cover. That is what gives sub-pixel

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Renders parts by drawing them at `supersample` times the resolution and averaging each block of
 // samples into one pixel: every edge pixel gets the fraction of it the part covers, as a lens and a
 // sensor's pixel area do.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The arm plugin loaded as a real .so by `cellnet run`, running the nets' own programs against the
 // simulated world: it grasps a part at the station and loads it onto the mobile robot's tray.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The arm's control laws on their own: simulated drives, the tracking controller, each kind of path.
 #include <gtest/gtest.h>
 

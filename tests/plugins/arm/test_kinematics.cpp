@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The articulated arm's kinematics against known poses and itself: forward kinematics of the PUMA 560's
 // textbook poses, forward(inverse(pose)) over random reachable poses of both presets, joint limits, targets
 // out of reach and singular ones; and the arm on its simulated joints keeping a straight MOVES on the line.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hand: grasp until nothing slips, release on contact, proximity arrays, and the slip fault in the
 // simulated world.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Plugin tests load real shared libraries: the timer plugin and fixtures built here.
 add_library(fixture_no_entry MODULE fixtures/no_entry_plugin.cpp)
 add_library(fixture_wrong_abi MODULE fixtures/wrong_abi_plugin.cpp)

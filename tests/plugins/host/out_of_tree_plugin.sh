@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # What plugins/README.md tells a new user to do: install cellnet into a prefix, build the template plugin out of
 # tree with find_package(cellnet), wire it into a cell, and run the cell to completion.
 # Usage: out_of_tree_plugin.sh BUILD_DIR SOURCE_DIR WORK_DIR [PREFIX]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loading real plugin libraries: the checks at the boundary, and a device driven through the C table.
 #include "cellnet/plugin_host/plugin_library.hpp"
 

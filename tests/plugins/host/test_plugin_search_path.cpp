@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plugin search path: CELLNET_PLUGIN_PATH first, a cell file's plugin_dirs next, the program's own last.
 #include "cellnet/plugin_host/plugin_search_path.hpp"
 

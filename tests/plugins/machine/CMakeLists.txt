@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The machine plugin: the chucking cell of paper Fig. 3 against the simulated machining station.
 cellnet_add_test_binary(test_machine machine cellnet_machine_io nlohmann_json::nlohmann_json)
 add_dependencies(test_machine cellnet cellnet_machine cellnet_scripted)

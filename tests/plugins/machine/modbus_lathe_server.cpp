@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A Modbus TCP server that plays the machining station of paper Fig. 3 (the lathe with its power chuck and the
 // feeder of raw parts), for the machine plugin's Modbus backend to be tested against a real server in another
 // process, and for trying configs/chucking-modbus.yaml without a PLC. Built on libmodbus's server side; the

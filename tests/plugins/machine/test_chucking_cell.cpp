@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The machine plugin loaded by `cellnet run`: the chucking net of Fig. 3 runs to completion against the
 // simulated lathe and feeder, and a lathe command whose input never comes fails.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The machine plugin's Modbus TCP backend against a real Modbus server in another process
 // (modbus_lathe_server: libmodbus's server side playing the lathe and feeder of paper Fig. 3), on a port the
 // server's kernel picks: the Fig. 3 cell of configs/chucking-modbus.yaml, the server killed and restarted in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated lathe and the I/O sequences on their own, driven step by step on a made-up clock.
 #include <gtest/gtest.h>
 

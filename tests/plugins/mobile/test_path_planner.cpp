@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The global path planner: subgoals around obstacles, none through them.
 #include <gtest/gtest.h>
 

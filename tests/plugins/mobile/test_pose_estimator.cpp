@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The mobile robot's pose estimate (paper section 4.3) on a seeded simulated run of the carrying route:
 // dead reckoning alone drifts with the distance driven; corrected by landmarks the estimate stays within a
 // bound, and its drift estimate finds the gyro's. The robot steers by its estimate, never by the truth.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot over its radio: target tracking to subgoals, blockage, replanning, radio drop-out.
 #include <gtest/gtest.h>
 

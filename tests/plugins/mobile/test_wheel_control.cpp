@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The PI wheel-velocity loop on simulated encoders, and the differential drive's kinematics.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Teach-in's writer: a taught position replaces its line or is appended, and the file keeps its comments,
 // its other positions and its layout; what it writes reads back as the pose taught.
 #include <gtest/gtest.h>

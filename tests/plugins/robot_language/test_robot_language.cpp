@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot language: every statement, every error, position data and frames, and the programs in nets/.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sequence programs to VAL II, and `cellnet translate` as a user runs it.
 #include <gtest/gtest.h>
 

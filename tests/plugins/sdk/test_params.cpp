@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDK's parameter table and its one parser: unknown keys, ill-typed values, defaults, every type.
 #include "cellnet/plugin/params.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated world: seeded layout, one world across real processes, and a lock that survives a holder
 // killed mid-update.
 #include <signal.h>

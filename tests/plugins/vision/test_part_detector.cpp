@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The part detector on rendered images whose poses are known: several parts, every rotation, sensor noise,
 // anti-aliased edges. Requirement (issue 6): centre within 1 px, angle within 1 degree.
 #include <gtest/gtest.h>

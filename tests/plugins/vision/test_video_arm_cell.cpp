@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A camera that knows no part ids, with the arm: the vision device plays a video file through OpenCV's capture
 // (`source: capture:FILE`), the arm grasps where the video shows each part (a pose with id 0) and loads it onto
 // the mobile robot's tray, in a cell against the simulated world. The video is rendered here (OpenCV's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The vision plugin loaded as a real .so by `cellnet run`, in a cell of its own: it sees the simulated
 // world's parts (or none), frames from a folder, and fails IDENTIFY when the camera gives no frame.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet vision detect` on image files written to disk, driven as a user drives it.
 #include <gtest/gtest.h>
 

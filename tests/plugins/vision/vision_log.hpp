@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the vision device's log says it found: the part_pose of each IDENTIFY, and the angle distance the
 // tests compare poses with.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # `cellnet web`: its parts in gtest, and the page in a real browser (Debian's chromium, headless, driven by
 # playwright-core with `node --test`).
 cellnet_add_test_binary(test_web web cellnet_cli)

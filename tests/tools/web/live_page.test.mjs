@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The live page of `cellnet web` in a real browser: Debian's chromium, headless, driven by playwright-core (no
 // browser download). Each test runs real cells (`cellnet run`) and a real `cellnet web` beside them.
 import { test, before, after } from 'node:test';

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs the page's browser tests (node --test FILE...) inside a network namespace of their own with only a loopback
 # interface, so neither the page nor the browser can reach another host; where no namespace can be made (no user
 # namespaces), runs them as they are: the tests then check every request the page made anyway.

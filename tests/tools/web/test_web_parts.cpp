@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The parts of `cellnet web` a browser cannot see at work: which file a URL names, the token, the bounded client
 // queue, the Host and Origin rules; and `cellnet web` of a cell that does not run.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The live page of `cellnet web`: one WebSocket to the server that attaches to the cell; everything drawn here
 // comes from its frames (snapshot, events, status, cell, reply). No other host is ever asked for anything.
 'use strict';

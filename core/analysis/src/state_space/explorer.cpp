@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Breadth-first exploration over packed markings. The store is the queue: states are numbered in the order
 // they are found and expanded in that order, so the numbering is the BFS order and parents give shortest paths.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The two marking representations the explorer is specialised for: 1-safe markings as bit sets (BitMode<W>,
 // word operations on precomputed masks) and k-bounded markings as 32-bit counts (CountMode). Both give the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The packed marking store's memory (mmap, huge pages, a reserved arena) and its slow paths: growing the table,
 // adding a chunk, the Zobrist tables. Also what StateSpace answers from the store alone.
 #include "state_space/store.hpp"

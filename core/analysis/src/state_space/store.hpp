@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The packed marking store: markings of one fixed size in chunks of an address-space arena, and a tagged
 // open-addressing table of 32-bit state numbers over them, on huge pages where the system gives them. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The explorer's static preparation. A state tests only the groups watched by its marked places: each group is
 // watched on a place all its members need (an unmarked sentinel rules the whole group out without looking at
 // anything else), preferably one that is seldom marked.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The explorer's static preparation: which transitions fixed gates rule out, which transitions a state tests
 // (those watched by its marked places) and which of them make the same successor, and whether markings fit a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Graphviz rendering of a compiled net, so `dot -Tsvg` draws what the engine runs.
 #include <set>
 #include <sstream>

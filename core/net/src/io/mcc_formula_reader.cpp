@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads the contest's formula files: a <property-set> of <property> elements, each an id and a <formula> that is
 // `all-paths/globally φ`, `exists-path/finally φ` or `place-bound`. φ is built on net/condition.hpp's tree, so the
 // analysis evaluates a contest formula exactly like a property of a net file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads PNML place/transition nets (ISO/IEC 15909-2) into a Net; every problem as FILE:LINE:COL: message.
 #include <algorithm>
 #include <charconv>

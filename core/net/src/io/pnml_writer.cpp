@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes a Net as PNML: the P/T structure for every tool, cellnet's own data in toolspecific blocks.
 #include <cstdio>
 #include <filesystem>

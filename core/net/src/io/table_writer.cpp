@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The compiled net as text tables: what the controller actually loads (paper section 5, "tabular form").
 #include <iomanip>
 #include <sstream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // PNML's XML through expat (Debian libexpat1-dev; see io/xml_reader.hpp). Expat owns well-formedness, UTF-8
 // validation, character references and line/column counting; this file builds the element tree the PNML reader
 // walks, and refuses what PNML has no use for: a DOCTYPE (so no entity is ever declared: "billion laughs" and

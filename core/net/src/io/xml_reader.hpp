@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // PNML's XML, parsed by expat into a small element tree: elements, attributes, character data (CDATA included),
 // the predefined and numeric entities. No DTD: a DOCTYPE is refused, so no entity can be declared and none can

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads the YAML net format (documented in nets/README.md) into a Net, keeping every node's line and column.
 #include <yaml-cpp/yaml.h>
 

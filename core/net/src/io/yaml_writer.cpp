@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes a Net in the YAML net format, in the same shape a person writes it (flow style for short lists).
 #include <yaml-cpp/yaml.h>
 

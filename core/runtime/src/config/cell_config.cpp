@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads and validates a cell configuration, with `--set KEY=VALUE` overrides applied to the YAML tree.
 #include "cellnet/runtime/cell_config.hpp"
 

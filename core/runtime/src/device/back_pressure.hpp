@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one way the cell sends into a ring that may be full: wait a bounded time, then drop and count.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // posix_spawn and waitpid for the cell's child processes.
 #include "device/child_process.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Child processes of a cell (device processes, a split cell's controllers): started with posix_spawn, reaped,
 // stopped after a grace period, their exit status decoded in one place.

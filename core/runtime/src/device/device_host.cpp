@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The in-process device host: plugin calls on one thread, commands in and statuses out through the rings.
 #include "device/device_host.hpp"
 

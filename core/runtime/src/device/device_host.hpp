@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Hosts one device plugin on its own thread, talking to the engine only through its endpoint rings.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet device`: one device of a running cell in its own process, so a crashing plugin cannot take the
 // supervisor down. It asks the cell what to host, then serves through the same rings an in-process device
 // uses.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Removing a cell's run objects: whatever /dev/shm holds under the cell's run prefix.
 #include "device/run_objects.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The plugins' run objects of a cell (cellnet/plugin/run_objects.hpp): removed when the cell starts fresh.
 

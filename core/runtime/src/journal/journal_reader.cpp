@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads a journal back: checks every record's checksum and number, and replays the differences into a state.
 #include <algorithm>
 #include <cstdio>

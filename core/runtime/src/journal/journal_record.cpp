@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The journal's record line and the state differences it carries.
 #include "journal/journal_record.hpp"
 

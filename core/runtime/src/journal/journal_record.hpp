@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The journal's record line (CRC-32, JSON) and the state differences a record carries.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Appends a running cell's journal records: one write(2) each, forced to disk as the sync policy says.
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A split cell's gate messages for one controller (paper Fig. 10, 11).
 #include "split/gate_exchange.hpp"
 

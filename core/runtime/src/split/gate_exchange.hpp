@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One controller's end of a split cell's gate exchange: what it sends and what it applies, over a
 // GateTransport.

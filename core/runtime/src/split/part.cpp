@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A split cell's controller: the supervisor of its part, joined to the others through its gates (GateSeam).
 #include "split/part.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One controller's part of a split cell: its share of the net and devices, run by a supervisor of its own.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `cellnet run CELL.yaml --split-by controller`: one supervisor process per controller of the cell's net,
 // joined by gate messages (paper Fig. 10, 11); this process makes what they share, starts them and sees them
 // idle.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `cellnet run CELL.yaml --split-by controller`: the process that makes what a split cell's controllers
 // share, starts one supervisor process per controller and sees them idle.

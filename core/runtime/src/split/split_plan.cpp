@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Which controller runs which part and hosts which device when a cell runs split (paper Fig. 10, 11).
 #include "cellnet/runtime/split_plan.hpp"
 

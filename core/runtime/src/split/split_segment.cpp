@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A split cell's shared segment, made by its launcher, or by the first of its parts started one by one.
 #include "split/split_segment.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The segment a split cell's controllers share on one machine: the shared variables under mutex places (Fig. 18).
 

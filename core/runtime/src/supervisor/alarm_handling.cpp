@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The handled/unhandled rule of alarms: the place's on_alarm, else whether a transition has a branch for it.
 #include "supervisor/alarm_handling.hpp"
 

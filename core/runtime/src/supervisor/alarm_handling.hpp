@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Which alarms the net processes itself and which stop the whole cell (paper Fig. 19): the one rule a whole cell
 // and every controller of a split cell judge an alarm by.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A cell's bootstrap, in the order it happens: the net, the segment, the plugins, the engine and its
 // services.
 #include "supervisor/cell_assembly.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Assembling a cell before it runs: its net checked, its segment made, its plugins loaded, its services
 // started.

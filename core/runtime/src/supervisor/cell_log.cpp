@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The cell's log through an asynchronous spdlog logger with a writer thread of its own.
 #include "supervisor/cell_log.hpp"
 

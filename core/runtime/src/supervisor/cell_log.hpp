@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The cell's log: lines stamped with the cell clock (and with the controller in a split cell's shared log),
 // written by a thread of their own so that no slow or blocked reader of the log ever holds up the engine.

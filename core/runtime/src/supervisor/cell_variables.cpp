@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared variables of a net, defined in a cell's table (paper Fig. 18).
 #include "supervisor/cell_variables.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A cell's shared variables (paper Fig. 18): defined in a cell's table (the supervisor's, a split cell's
 // launcher's), handed over by firings, checked before a reload.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pending external choices grouped by their decision place, and the upper level's choice of one.
 #include "supervisor/choices.hpp"
 

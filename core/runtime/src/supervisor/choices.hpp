@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The choices an `external` conflict waits for (paper Fig. 6, 7): which conflicts are pending, and taking one.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Commands out to the devices' rings, statuses, signals and samples back into the engine.
 #include "supervisor/command_router.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one place where the engine's commands meet the devices' rings, and their statuses come back.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control socket's verbs: what they accept, what they answer, and the engine thread they run on.
 #include "supervisor/control_verbs.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The cell's control socket verbs (status, signal, force, why, reload, net, break, ...) and their JSON views,
 // and the queue that runs them on the engine thread.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Device threads and processes: started, adopted after a crash, lost, restarted, stopped.
 #include "supervisor/device_fleet.hpp"
 

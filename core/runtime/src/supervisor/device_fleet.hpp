@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The cell's device processes and threads (iceoryx's ProcessManager): spawn, adopt, lose, respawn, stop.
 

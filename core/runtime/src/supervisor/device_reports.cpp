@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sample ids for the trace, and the summaries devices report (`summary.NAME` samples).
 #include "supervisor/device_reports.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What devices report through samples: the id each (device, sample name) gets in the trace, and the last value
 // of every `summary.NAME` sample, which the supervisor prints at exit and shows in `status` (contract C3).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How a supervisor that runs one controller's part of a split cell reaches the other controllers: the one
 // interface the split part implements, so the supervisor never depends on the split (only the other way round).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a hot reload checks before it swaps the net of a running cell.
 #include "cellnet/runtime/hot_reload.hpp"
 

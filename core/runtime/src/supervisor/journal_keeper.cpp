@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Journal and resume of a cell: what the supervisor's write phase records, and what a resume starts from.
 #include "supervisor/journal_keeper.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The cell's journal: read for a resume, written from the engine's outbox (write-ahead), started anew on reload.
 

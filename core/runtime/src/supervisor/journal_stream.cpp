@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // JOURNAL_STREAM against fstat(2), as systemd.exec(5) describes it.
 #include "supervisor/journal_stream.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Whether a file descriptor is systemd's journal stream: a service's stdout, when systemd connects it to the
 // journal, is named by JOURNAL_STREAM ("DEVICE:INODE"), so a program can log natively, with each line's level.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a supervisor does with a command it restored from the journal once the device says what it knows.
 

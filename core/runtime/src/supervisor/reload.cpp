@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A reload: prepared (loaded, checked, analysed) on the control thread, swapped in on the engine thread.
 #include "supervisor/reload.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Hot reload of a running cell (issue 7): a new net loaded and analysed off the engine thread, then swapped in
 // between two firings.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sd_notify through libsystemd (Debian libsystemd-dev): readiness, the watchdog's pings and the stop.
 #include "supervisor/service_notifier.hpp"
 

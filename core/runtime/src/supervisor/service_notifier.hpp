@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What a cell run as a systemd service tells its service manager (sd_notify): ready, alive, stopping.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The supervisor's loop: read the devices, the verbs and the clock into the engine, let it fire, write out
 // what it did (journal, trace, commands), and sleep until there is work.
 #include "supervisor/supervisor.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The supervisor of one cell (or of one controller's part of a split cell): its loop, read -> update ->
 // write.

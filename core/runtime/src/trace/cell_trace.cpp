@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Trace ring events and LTTng tracepoints of a cell.
 #include "trace/cell_trace.hpp"
 

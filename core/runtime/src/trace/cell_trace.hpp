@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The cell's trace: events in the segment's trace ring (what `cellnet trace` reads) and LTTng tracepoints.
 

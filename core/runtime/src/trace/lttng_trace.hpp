@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The supervisor's LTTng-UST tracepoints (firings, commands, statuses); nothing at all when the build has no
 // LTTng (CELLNET_WITH_LTTNG off).

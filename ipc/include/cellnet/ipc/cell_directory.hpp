@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The cells of this machine, as their control sockets in shm_directory show them (`cellnet list`), and
 /// whether the process that made a cell's segment still lives.

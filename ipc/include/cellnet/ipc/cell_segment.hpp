@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The cell's shared-memory segment: a fixed layout (layout.hpp) made once by the supervisor, checked
 /// by everyone who attaches, recreated or taken over when its creator died.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The cell's control socket: a Unix domain socket beside the segment, one JSON request and one JSON
 /// answer per connection, verbs looked up in a handler table that later code fills.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The gate messages of a split cell over Eclipse Cyclone DDS, so its controllers can run on several
 /// machines (issue 15). Cyclone's headers stay inside src/: this header names no DDS type.

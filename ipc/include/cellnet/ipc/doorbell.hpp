@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file A doorbell in shared memory: many producers (devices, the control thread) ring it after pushing
 /// into their own rings; one consumer (the engine) waits on it for all of them at once.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file One attach and liveness protocol, both halves: a device attaches to an endpoint (EndpointHandle) and the
 /// engine answers, watches and loses it (PeerMonitor).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The gate-signal seam between the controllers of a split cell (paper Fig. 10, 11): each controller
 /// sends the gates it owns (its places' marks, its devices' signals) to the controllers that read them.

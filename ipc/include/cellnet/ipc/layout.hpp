@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The cell segment's fixed layout: what lies where in the shared memory every process of a cell maps,
 /// and the hash of every size and offset that two builds must agree on.

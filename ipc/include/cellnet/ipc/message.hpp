@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Typed messages between engine and devices, their wire layout, and a decoder that refuses bad ones.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The names of a cell's shared objects: its segment, where that lies, and the control socket beside it.
 ///

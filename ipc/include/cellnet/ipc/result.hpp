@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Errors a user can cause (a wrong segment, a dead cell, a bad request) as values with messages.
 

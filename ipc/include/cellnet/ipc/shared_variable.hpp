@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Shared variables under mutex places (paper section 4.3, Fig. 18): named cells, seqlock snapshots,
 /// and writes only by the endpoint that holds the mutex place's token.

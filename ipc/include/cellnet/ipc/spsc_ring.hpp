@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Lock-free single-producer single-consumer ring of 64-byte slots, placed in shared memory.
 ///

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The trace ring: one writer that never waits, any number of read-only readers that count what they
 /// lost.

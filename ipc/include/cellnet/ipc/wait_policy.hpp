@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file How a consumer waits for data: spin briefly, then sleep on a futex the producer wakes.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Behavioural and structural analysis of a net (issue 3): reachability, deadlocks with witnesses,
 /// liveness, reversibility, stable places, contact, conflicts, token-free loops and invariants.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Per-controller nets put back together: the index file that lists them, their composition into one
 /// net, and the check that the composition reaches the same markings as the original (paper section 3).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The Model Checking Contest's formulas (issue 18 item 2) as questions of `analyze`, and their answers in
 /// the contest's format: `FORMULA <id> TRUE|FALSE|<bound> TECHNIQUES <what decided it>`.

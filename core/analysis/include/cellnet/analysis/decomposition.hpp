@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Splitting one net into one net per controller (paper section 3, Fig. 11): every shared transition
 /// becomes a handshake of internal gate signals (`place:` gates) between the controllers it touches.

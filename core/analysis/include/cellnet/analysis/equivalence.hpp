@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Whether a composition of per-controller nets behaves like the original (paper section 3).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The analysis report as JSON (issue 3's keys) and as text for a person.
 

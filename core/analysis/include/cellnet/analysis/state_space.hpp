@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Explicit state-space exploration of a compiled net: breadth-first, markings packed as bit sets
 /// (1-safe nets) or token counts (k-bounded nets) in a compact open-addressing store.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Structural analysis of a net: minimal invariants (Farkas) and token-free loops (paper Fig. 9).
 

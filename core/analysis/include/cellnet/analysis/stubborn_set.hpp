@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Stubborn sets (issue 18 item 3): partial-order reduction of a place/transition net's state space. In
 /// each marking only the enabled transitions of a stubborn set are fired; the reduced space keeps every dead

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Diagnostics in the form compilers print them, which editors' problem matchers (VS Code's $gcc, Emacs'
 /// compilation mode, Vim's quickfix) already read: `FILE:LINE:COL: error: message`.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Errors a user can cause in an input file, as values with file, line and column.
 

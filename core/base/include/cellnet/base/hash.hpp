@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The one hash of cellnet: FNV-1a 64, and its text form. Fast, stable across builds and machines, and
 /// not cryptographic: it names things (a net, a file), it does not guard them.

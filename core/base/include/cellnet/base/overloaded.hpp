@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Several lambdas as one visitor of a std::variant (the std::visit idiom).
 

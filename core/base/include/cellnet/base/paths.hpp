@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Path helpers shared by the readers: a path written in a file is relative to that file.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Double-quoted strings with backslash escapes: the same form for Graphviz and for YAML scalars.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Whole-file reading for the readers, so that each says only what it parses and what its file is called.
 

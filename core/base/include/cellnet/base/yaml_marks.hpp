@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Shared by the YAML readers (nets, cell configurations): positions and key checks with file:line:col.
 

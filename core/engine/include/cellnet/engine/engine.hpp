@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The event-driven firing engine (paper eq. 1 and 2, DESIGN.md "Semantics").
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Replay: a recorded run's inputs (signals, end statuses, acknowledgements, choices) fed to an engine
 /// again, for `cellnet replay`.

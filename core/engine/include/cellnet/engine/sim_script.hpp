@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The signals script of `cellnet sim`: timed signal changes and automatic command end statuses.
 

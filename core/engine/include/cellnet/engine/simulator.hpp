@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The token game of `cellnet sim`: an engine driven by a script or by random signals, in simulated time.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The compiled net: the paper's "tabular form" with dense indices and bit-set incidence.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Conditions over a marking and over which transitions it enables: the language of the net file's
 /// `properties:` section (issue 18, nets/README.md "Properties"). Parsed into a tree, bound to a compiled net's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Derived signals, the paper's sensing functions (section 2: "the sensing module tests a logical function of
 /// sensor values and sends the result as a gate"): a named boolean expression over signals and the latest sample

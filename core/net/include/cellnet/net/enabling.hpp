@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The enabling rule of paper eq. 1 with capacities, weights, read arcs and place gates (nets/README.md
 /// "Rules"), written once for the engine, the explorer, analysis and `why`. Header-only and templated over the

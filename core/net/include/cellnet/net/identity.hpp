@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Which net this is, by hash. Two identities, each for one question: the content (does this net behave
 /// as that one: reload, status, trace) and the structure (do a journal's place, transition and signal numbers

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Reading net files: parse, validate, expand macro places. Every problem comes back with file:line:col.
 

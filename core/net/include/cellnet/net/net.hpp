@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The net as written by a user: places, transitions, arcs, gates and action bindings (paper section 2).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Checking one net on its own: references, ids, weights, capacities, gates.
 

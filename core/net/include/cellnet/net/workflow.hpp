@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Work-flow graphs (paper section 4.1, Fig. 13): the steps a part goes through, the machine in charge of
 /// each, the flows between them and the shared resources, and the conceptual net they become ("the work flow

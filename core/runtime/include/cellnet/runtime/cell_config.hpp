@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Cell configuration files (`configs/*.yaml`): which net, which device plugins, limits, the world.
 

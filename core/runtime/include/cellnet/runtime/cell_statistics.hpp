@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file A cell's performance figures: activity durations, device utilisation, firings and the cycle time.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The `cellnet device` program: one device plugin hosted in its own process.
 

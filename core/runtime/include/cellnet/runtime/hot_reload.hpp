@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Hot reload of a running cell's net (issue 7): the net's identity, what a swap may not drop, and the
 /// analysis that refuses a net with a reachable deadlock or contact situation.

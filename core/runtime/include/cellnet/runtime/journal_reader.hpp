@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Reading the marking journal back: the image `cellnet run --resume` goes on from.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The marking journal: every firing, every command sent and every other change of a running cell's
 /// state, appended as numbered, checksummed records, so that `cellnet run --resume` goes on after a crash.

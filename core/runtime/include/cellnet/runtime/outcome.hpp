@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file How a run ended, as the runtime says it. tools/cellnet alone turns an outcome into an exit code
 /// (DESIGN.md "Command line"), and reads a split cell part's exit status back into one.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file `cellnet run`: a whole cell, or a cell split by controller, until it stops.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file What `cellnet run` was asked, and the requests its signal handlers make: what every part of a
 /// running cell may read (run.hpp, which starts the cell, sits above them all).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file A cell run split by controller (paper Fig. 10, 11): which part of the decomposed net each
 /// controller's supervisor runs, which devices it hosts, and which gates travel between them.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The vocabulary of the cell's trace ring: what each event kind's subject and values mean.
 

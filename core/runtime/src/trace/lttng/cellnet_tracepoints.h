@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The LTTng-UST tracepoint provider `cellnet`: firings, commands and statuses of a running cell.
  * Read by lttng_probes.c (which instantiates the probes) only; C++ code calls detail/lttng_trace.hpp. */
 #undef LTTNG_UST_TRACEPOINT_PROVIDER

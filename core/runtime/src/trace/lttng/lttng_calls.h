@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The C functions the runtime calls to emit the `cellnet` LTTng tracepoints (lttng_probes.c). */
 #ifndef CELLNET_LTTNG_CALLS_H
 #define CELLNET_LTTNG_CALLS_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The arm device's parameters (plugins/README.md, "arm"), read and checked in one place.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Simulated drives of an articulated arm behind the arm's task axes (x, y, z, yaw; the tool pointing
 /// down): each control period the task velocity set-point becomes joint set-points through the inverse

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Kinematics of a six-axis articulated arm with a spherical wrist (paper Fig. 16, section 5's "joint
 /// angles"): Denavit-Hartenberg parameters, forward kinematics, every closed-form inverse solution (shoulder,

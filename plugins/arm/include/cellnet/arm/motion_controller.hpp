@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Trajectory tracking in the task coordinate system (paper Fig. 15): feed-forward of the path's
 /// speed along its main coordinate, errors in the other coordinates compensated, at a fixed control rate;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Runs a sequence program on the arm: motions through the MotionController, hand statements
 /// through a HandDriver, FRAME, SPEED, DELAY, CONTINUE and STOP on the runner's own state.

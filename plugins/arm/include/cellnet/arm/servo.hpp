@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The arm's axes: x, y, z of a Cartesian arm and the wrist's yaw, their limits, and the seam where
 /// a real servo amplifier plugs in (ServoBackend), with the simulated one (SimServo).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Trajectory segments in the task coordinate system (paper section 4.2): free (point to point),
 /// straight, circular; each a time law along its path with the arm's velocity and acceleration limits.

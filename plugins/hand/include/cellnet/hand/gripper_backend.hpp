@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The seam between the hand device and a gripper: the simulation (SimGripper, on the cell's simulated
 /// world) or a real one (a driver for the gripper's serial line or fieldbus implements GripperBackend).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The gripper of the paper's arm robot (section 4.2): two parallel fingers with proximity LED arrays
 /// and a slippage sensor. One model, driven by the `hand` device and by the `arm` device's OPEN, CLOSE,

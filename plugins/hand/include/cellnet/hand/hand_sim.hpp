@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The hand's simulation backend: the HandModel acting on the simulated world's parts (C1), through
 /// the hand's record in the world (where the arm put the fingers, what is below them).

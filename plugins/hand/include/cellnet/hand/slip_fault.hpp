@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The slip fault scenario's parameter, read alike by the arm and the hand devices.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The host side of the plugin boundary: finding, opening and checking a device plugin library, and
 /// reading the parameter table it declares.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Where plugins are looked for: CELLNET_PLUGIN_PATH, then a cell file's `plugin_dirs`, then the
 /// directories of this build or installation, found relative to the program so an install tree can move.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Floor geometry of the mobile robot: points and poses in mm and radians (x right, y down the floor map).
 

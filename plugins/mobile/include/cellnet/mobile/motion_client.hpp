@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The supervisor side of one motion over a RobotLink: the setpoint repeated until the robot echoes
 /// it, the robot's reports read, and the link declared lost when reports stop coming (paper Fig. 19).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The trajectory controller's local map update: what the infrared sensors report goes into the map
 /// it plans on.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The floor as an occupancy grid: rectangular obstacles, inflation by the robot's size, and the
 /// infrared range sensors' ray casting.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The trajectory controller's global path planner (paper section 4.3): A* over the occupancy grid,
 /// then the path pulled taut into a few straight legs whose corners are the subgoals.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The mobile robot's own estimate of its pose (paper section 4.3): dead reckoning from its wheel
 /// encoders and gyro, corrected by landmarks its camera recognises, in an extended Kalman filter whose state

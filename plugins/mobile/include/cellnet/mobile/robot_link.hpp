@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The seam between the supervisor side of the mobile robot (its trajectory and tracking controllers'
 /// endpoints) and the robot itself: setpoints go up, pose reports come down. The simulation backend is a

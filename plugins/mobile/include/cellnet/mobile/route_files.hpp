@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The mobile robot's sequence programs (`GOAL name`, `SUBGOALS auto`, `STOP name`) and its
 /// position data (`name x y z roll pitch yaw`, mm and degrees), as in nets/programs/route_*.prg, mobile.pos.

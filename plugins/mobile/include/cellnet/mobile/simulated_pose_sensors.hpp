@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The mobile robot's pose sensors in simulation: wheel encoders with a scale error and noise, a gyro
 /// with drift and noise, and a camera that recognises landmarks within its range and field of view. They

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The simulation backend of RobotLink: a radio with latency and loss (and scripted drop-outs) in
 /// front of a SimulatedRobot whose true pose lives wherever `with_pose` keeps it (the shared world).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The robot's on-board side in simulation: the target tracking controller (distance and angle to the
 /// subgoal, tangent and angular velocity by state feedback), inverse kinematics to the wheel loop, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The line reader of the mobile robot's small text formats (map, route program, position data).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The lowest loop of the mobile robot (paper section 4.3): each wheel's motor with its encoder, the
 /// PI wheel-velocity controller on the encoder's measurement, and the differential-drive kinematics.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Position data: taught reference positions (`name x y z roll pitch yaw [in FRAME]`, mm and
 /// degrees) and the positions a program computes from them, as Eigen transforms.

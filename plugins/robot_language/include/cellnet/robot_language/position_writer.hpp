@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Writes taught positions into a position-data file (teach-in, paper section 4.2: "reference
 /// positions set by a separate teaching method"), keeping its comments, its layout and the other positions.

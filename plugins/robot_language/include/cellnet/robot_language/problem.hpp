@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Mistakes in a sequence program or a position-data file, as values with file, line and column.
 

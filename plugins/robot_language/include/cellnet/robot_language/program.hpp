@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Sequence programs of the robot language (plugins/robot_language/LANGUAGE.md): one statement a
 /// line, robot-independent, read by the arm device and by `cellnet translate`.

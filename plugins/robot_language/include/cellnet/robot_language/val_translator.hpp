@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Translation of a sequence program to VAL II (Unimation's robot language, the paper's ref. 18).
 

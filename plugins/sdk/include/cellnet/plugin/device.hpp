@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The C++ layer over device_abi.h: derive from Device, register with CELLNET_REGISTER_DEVICE.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* The one C header a cellnet device plugin needs.
  *
  * A plugin is a shared library that exports one function, `cellnet_device_entry`, returning a table of

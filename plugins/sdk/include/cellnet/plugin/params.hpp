@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file A device's parameters, declared once (name, type, default, help), and the one parser of a cell's
 /// `params:` for them. The host reads the same table through the C ABI (describe_params) and refuses a misspelt

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Shared-memory objects a plugin keeps for its cell's run (a simulated world, a learnt model): named so that
 /// the supervisor, which knows nothing of any plugin, can remove them all when the cell starts fresh, and keep

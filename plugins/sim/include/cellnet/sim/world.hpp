@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The simulated work cell that every simulation backend shares: the parts at the machining station,
 /// in the hand, on the mobile robot's tray and at the depository, and the mobile robot's pose.

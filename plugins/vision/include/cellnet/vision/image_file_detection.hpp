@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The part detector on an image file, for callers that do not use OpenCV themselves.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file What the part detector finds and how it is tuned; plain types, no OpenCV, so the command line
 /// and the plugin's callers need no OpenCV headers.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The part detector on an OpenCV image: threshold, contours, intensity-weighted moments.
 

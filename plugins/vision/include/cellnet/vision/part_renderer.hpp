@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Renders rectangular parts lying on a table as a camera would see them: anti-aliased edges (by
 /// supersampling), sensor noise. The simulated camera and the detector's tests draw with it.

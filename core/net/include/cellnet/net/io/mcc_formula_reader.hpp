@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Reading the Model Checking Contest's formula files (ReachabilityCardinality, ReachabilityFireability,
 /// UpperBounds: the contest's XML property language, http://mcc.lip6.fr/) into the conditions of

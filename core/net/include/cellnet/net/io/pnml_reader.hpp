@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Reading PNML (ISO/IEC 15909-2) place/transition nets; cellnet's own data in `<toolspecific tool="cellnet">`.
 

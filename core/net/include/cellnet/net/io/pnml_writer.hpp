@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Writing a net as PNML (ISO/IEC 15909-2); cellnet's own data in `<toolspecific tool="cellnet">`.
 

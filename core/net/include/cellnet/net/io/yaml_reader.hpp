@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Reading the YAML net format: one text to a net, without expansion or validation.
 

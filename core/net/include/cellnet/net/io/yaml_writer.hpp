@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Writing a net in the YAML net format (read back by io/yaml_reader.hpp to the same net).
 
