@@ -13,5 +13,7 @@ cellnet_add_core_library(analysis
     src/decomposition.cpp
     src/composition.cpp
     src/equivalence.cpp
+    src/refinement.cpp
+    src/compositional.cpp
   PUBLIC cellnet::net
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)

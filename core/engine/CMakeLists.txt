@@ -7,5 +7,6 @@ cellnet_add_core_library(engine
     src/simulator.cpp
     src/sim_script.cpp
     src/replay.cpp
+    src/sample_feed.cpp
   PUBLIC cellnet::net
   PRIVATE yaml-cpp)

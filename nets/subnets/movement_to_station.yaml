@@ -17,7 +17,9 @@
 # `mobile_tracking` (target tracking controller). A P transition hands a variable to the device of the
 # action place it marks; only that device may write it until V puts the token back.
 # The entry place is the route planning, the exit place `at_station`; the mutex and map-loop tokens stay
-# inside, so the macro place remains 1-safe.
+# inside, so the macro place remains 1-safe. The final goal is reported only with the local map loop back at
+# `map_idle` (the read arc of `goal_reached`), so when `at_station` is marked the block holds nothing else:
+# it is a proper refinement (`cellnet analyze` checks it; README "Refinement").
 net: movement_to_station
 interface: {entry: [plan_route], exit: [at_station]}
 places:
@@ -76,7 +78,7 @@ transitions:
   - {id: unlock_location_w, label: V(location), in: [update_location], out: [location_free, subgoal_reached], controller: tracking}
   - {id: lock_location_r, label: P(location), in: [subgoal_reached, location_free], out: [check_location], controller: trajectory}
   - {id: next_subgoal_needed, label: "V(location), goal not yet reached", in: [check_location], out: [location_free, next_subgoal], inhibitive: [mobile_trajectory.at_goal], controller: trajectory}
-  - {id: goal_reached, label: "V(location), final goal reached", in: [check_location], out: [location_free, at_station], permissive: [mobile_trajectory.at_goal], controller: trajectory}
+  - {id: goal_reached, label: "V(location), final goal reached", in: [check_location], read: [map_idle], out: [location_free, at_station], permissive: [mobile_trajectory.at_goal], controller: trajectory}
   - {id: map_lock, label: P(location) for the map, in: [map_idle, location_free], out: [map_reading], permissive: ["place:track_subgoal"], controller: trajectory}
   - {id: map_unlock, label: V(location), in: [map_reading], out: [location_free, map_updated], controller: trajectory}
   - {id: map_rearm, label: Ready for the next subgoal, in: [map_updated], out: [map_idle], inhibitive: ["place:track_subgoal"], controller: trajectory}

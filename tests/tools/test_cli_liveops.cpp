@@ -102,6 +102,20 @@ class LiveCellTest : public ::testing::Test {
   pid_t pid_ = -1;
 };
 
+TEST_F(LiveCellTest, ADerivedSignalIsRefusedAsAnOperatorSignalAndFollowsItsInputs) {
+  start("net: derived\nplaces: [{id: waiting, tokens: 1}, started]\n"
+        "transitions: [{id: begin, in: [waiting], out: [started], permissive: [ready]}]\n"
+        "derived:\n  ready: \"go and not hold\"\n",
+        "  - {name: timer, plugin: timer}\n");
+  const auto refused = run_cellnet("signal " + cell_ + " ready=1", dir_);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("signal 'ready' is derived (go and not hold)"), std::string::npos) << refused.err;
+  EXPECT_EQ(status()["marking"]["waiting"], 1) << "the refused write fired nothing";
+  ASSERT_EQ(run_cellnet("signal " + cell_ + " go=1", dir_).exit_code, 0);
+  const auto after = wait_for_status(cell_, dir_, [](const json& s) { return s["marking"]["started"] == 1; });
+  EXPECT_EQ(after["marking"]["started"], 1) << after.dump();
+}
+
 TEST_F(LiveCellTest, WhyNamesEachClauseOfTheEnablingRule) {
   start(WHY_NET, "  - {name: timer, plugin: timer}\n");
   EXPECT_EQ(only_clause(why(cell_, "from_empty", dir_)), "input_empty empty");

@@ -2,6 +2,8 @@
 // `cellnet workflow` (issue 13 item 6) and derived signals on the command line (item 4), as a user runs them.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -64,6 +66,32 @@ TEST(CliDerivedSignals, SimPlaysTheSampleScript) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("weak_grip"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("lifted"), std::string::npos) << r.out;
+}
+
+TEST(CliDerivedSignals, ReplayFeedsTheRecordedSamplesToTheDerivedSignals) {
+  // A record as `cellnet trace --record` writes it: the hand's slip sample (values slip, force N, opening
+  // mm) makes grip_ok true, and `grip` fires. The replay must feed the sample again to fire it.
+  const auto dir = scratch_dir();
+  write_file(dir, "grip.yaml",
+             "net: grip\nplaces: [{id: waiting, tokens: 1}, gripped]\n"
+             "transitions: [{id: grip, in: [waiting], out: [gripped], permissive: [grip_ok]}]\n"
+             "derived:\n  grip_ok: \"hand.slip[1] > 2.5\"\n");
+  const std::string header =
+      R"({"type":"header","format":"cellnet-record","version":1,"from_start":true,"net_file":"grip.yaml",)"
+      R"("net_hash":"","net":{"signals":[{"name":"grip_ok","kind":"signal"}]}})";
+  write_file(dir, "run.rec",
+             header + "\n" +
+                 R"({"type":"sample","t":0.5,"device":"hand","sample":"slip","values":[0,1.0,40],"count":3})" "\n"
+                 R"({"type":"sample","t":1.0,"device":"hand","sample":"slip","values":[0,3.2,40],"count":3})" "\n"
+                 R"({"type":"signal","t":1.0,"signal":"grip_ok","value":true})" "\n"
+                 R"({"type":"fire","t":1.0,"transition":"grip"})" "\n"
+                 R"({"type":"end","reason":"cell stopped"})" "\n");
+  const auto r = run_cellnet("replay run.rec --json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["same"], true) << r.out;
+  EXPECT_EQ(j["replayed"], 1);
+  EXPECT_EQ(j["inputs"], 3);  // two samples and the derived signal's own change (which the engine refuses)
 }
 
 }  // namespace

@@ -15,10 +15,13 @@
 
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/composition.hpp"
+#include "cellnet/analysis/compositional.hpp"
 #include "cellnet/analysis/contest_formulas.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/analysis/equivalence.hpp"
+#include "cellnet/analysis/refinement.hpp"
 #include "cellnet/analysis/report.hpp"
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "cellnet/net/condition.hpp"
 #include "cli.hpp"
@@ -159,7 +162,21 @@ std::uint32_t required_question(const std::string& name) {
 /// States each side of `--composed`'s equivalence check explores at most when --max-states is not given.
 constexpr std::uint64_t EQUIVALENCE_MAX_STATES = 20'000'000;
 
-const std::vector<std::string> BUILT_IN_REQUIREMENTS = {"deadlock-free", "live", "safe", "contact-free", "equivalent"};
+const std::vector<std::string> BUILT_IN_REQUIREMENTS = {"deadlock-free", "live", "safe", "contact-free", "equivalent",
+                                                         "refinement"};
+
+/// What `--require` may name with `--compositional`.
+const std::vector<std::string> COMPOSITIONAL_REQUIREMENTS = {"deadlock-free", "live", "safe", "refinement"};
+
+/// States each macro's block explores at most when --max-states is not given.
+constexpr std::uint64_t REFINEMENT_MAX_STATES = 1'000'000;
+
+/// Prints every macro that is no proper refinement as FILE:LINE:COL: message on stderr.
+void print_improper(const std::vector<analysis::RefinementCheck>& checks) {
+  for (const auto& c : checks) {
+    if (!c.proper.value_or(false)) std::cerr << base::format(base::Diagnostic{c.where, analysis::describe(c)}) << "\n";
+  }
+}
 
 class AnalyzeCommand final : public Command {
  public:
@@ -203,13 +220,18 @@ class AnalyzeCommand final : public Command {
         ->check(CLI::Range(1U, 256U));
     sub->add_option("--require", require_,
                     "fail with exit 4 unless these hold: deadlock-free, live, safe, contact-free, equivalent "
-                    "(with --composed) or the name of a property of the net file")
+                    "(with --composed), refinement (every macro place's subnet is a proper refinement) or the "
+                    "name of a property of the net file")
         ->delimiter(',')
         ->allow_extra_args(false);
     sub->add_option("--por", por_,
                     "stubborn-set partial-order reduction where it keeps the answers asked (deadlocks and "
                     "properties only): on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
+    sub->add_flag("--compositional", compositional_,
+                  "analyse the net with its macro places kept as places and each subnet on its own, and conclude "
+                  "safe, deadlock and live for the expanded net (when every macro is a proper refinement that "
+                  "meets the net only at its entry and exit); --require takes deadlock-free, live, safe, refinement");
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
     sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
     return sub;
@@ -219,6 +241,9 @@ class AnalyzeCommand final : public Command {
     if (net_.empty() == composed_.empty()) {
       std::cerr << "cellnet analyze: give either NET or --composed DIR\n";
       return USAGE;
+    }
+    if (compositional_) {
+      if (const int refused = compositional_usage(); refused != OK) return refused;
     }
     std::size_t max_memory = physical_memory() / 10 * 8;
     if (!max_memory_text_.empty()) {
@@ -232,6 +257,7 @@ class AnalyzeCommand final : public Command {
     }
     std::optional<net::Net> original;
     std::optional<net::Net> net;
+    std::optional<net::Net> as_written;
     if (!composed_.empty()) {
       auto loaded = analysis::load_composition(composed_);
       if (!loaded.ok()) {
@@ -248,6 +274,8 @@ class AnalyzeCommand final : public Command {
         return REFUSED;
       }
       net = std::move(loaded.net);
+      // The refinement check needs the macro places, which expansion removed.
+      as_written = net::read_net_file(net_).net;
     }
     net::Semantics semantics = net->semantics;
     if (!semantics_.empty()) semantics = *net::parse_semantics(semantics_);
@@ -270,6 +298,12 @@ class AnalyzeCommand final : public Command {
         return REFUSED;
       }
     }
+    std::vector<analysis::RefinementCheck> refinements;
+    if (as_written) {
+      refinements = analysis::check_refinements(
+          *as_written, {max_states_ == 0 ? REFINEMENT_MAX_STATES : max_states_, options.fixed_gates, semantics});
+    }
+    if (compositional_) return run_compositional(*as_written, std::move(refinements), semantics, options);
     base::Diagnostics property_problems;
     std::vector<net::Property> properties = net::bind_properties(*net, *compiled, property_problems);
     if (!property_problems.ok()) {
@@ -310,6 +344,7 @@ class AnalyzeCommand final : public Command {
     if (json_) {
       auto j = nlohmann::ordered_json::parse(analysis::to_json(*report));
       if (!formula_files_.empty()) j["formulas"] = nlohmann::ordered_json::parse(analysis::formulas_json(answers));
+      if (as_written) j["refinement"] = nlohmann::ordered_json::parse(analysis::to_json(refinements));
       if (!composed_.empty()) {
         j["composition"] = equivalence ? nlohmann::ordered_json::parse(analysis::to_json(*equivalence))
                                        : nlohmann::ordered_json(nullptr);
@@ -322,6 +357,7 @@ class AnalyzeCommand final : public Command {
                                  report->properties.empty() && report->bounds.empty();
       if (report->questions != 0 && !only_formulas) std::cout << analysis::to_text(*report);
       if (equivalence) std::cout << analysis::to_text(*equivalence);
+      std::cout << analysis::to_text(refinements);
     }
     bool failed = false;
     for (const auto& property : require_) {
@@ -331,6 +367,7 @@ class AnalyzeCommand final : public Command {
       if (property == "safe") holds = report->safe;
       if (property == "contact-free") holds = report->contact_free;
       if (property == "equivalent" && equivalence) holds = equivalence->equivalent;
+      if (property == "refinement") holds = refinement_holds(refinements);
       for (const auto& p : report->properties) {
         if (p.name == property) holds = p.holds;
       }
@@ -344,6 +381,71 @@ class AnalyzeCommand final : public Command {
   }
 
  private:
+  /// USAGE when an option is given that `--compositional` does not answer.
+  int compositional_usage() const {
+    if (!composed_.empty()) {
+      std::cerr << "cellnet analyze: --compositional analyses one net file with macro places, not --composed\n";
+      return USAGE;
+    }
+    if (!only_.empty() || !property_names_.empty() || !formula_files_.empty()) {
+      std::cerr << "cellnet analyze: --compositional answers safe, deadlock and live only (no --only, --property "
+                   "or --formulas)\n";
+      return USAGE;
+    }
+    for (const auto& name : require_) {
+      if (std::find(COMPOSITIONAL_REQUIREMENTS.begin(), COMPOSITIONAL_REQUIREMENTS.end(), name) ==
+          COMPOSITIONAL_REQUIREMENTS.end()) {
+        std::cerr << "cellnet analyze: --require " << name << " is no answer of --compositional (it gives "
+                  << "deadlock-free, live, safe, refinement)" << base::did_you_mean(name, COMPOSITIONAL_REQUIREMENTS)
+                  << "\n";
+        return USAGE;
+      }
+    }
+    return OK;
+  }
+
+  /// Whether every macro is a proper refinement; prints the ones that are not (for --require refinement).
+  static std::optional<bool> refinement_holds(const std::vector<analysis::RefinementCheck>& refinements) {
+    print_improper(refinements);
+    if (std::any_of(refinements.begin(), refinements.end(),
+                    [](const analysis::RefinementCheck& c) { return c.proper == false; })) {
+      return false;
+    }
+    if (!analysis::all_proper(refinements)) return std::nullopt;
+    return true;
+  }
+
+  /// `--compositional`: the abstract net and the blocks, the conclusion printed, --require checked on it.
+  int run_compositional(const net::Net& as_written, std::vector<analysis::RefinementCheck> refinements,
+                        net::Semantics semantics, const analysis::AnalysisOptions& options) const {
+    std::optional<analysis::CompositionalReport> report;
+    {
+      const InterruptScope catching;
+      report = analysis::analyze_compositionally(as_written, std::move(refinements), semantics, options);
+    }
+    if (json_) {
+      auto j = nlohmann::ordered_json::parse(analysis::to_json(*report));
+      j["refinement"] = nlohmann::ordered_json::parse(analysis::to_json(report->blocks));
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << analysis::to_text(*report) << analysis::to_text(report->blocks);
+    }
+    bool failed = false;
+    for (const auto& property : require_) {
+      std::optional<bool> holds;
+      if (property == "deadlock-free" && report->deadlock) holds = !*report->deadlock;
+      if (property == "live") holds = report->live;
+      if (property == "safe") holds = report->safe;
+      if (property == "refinement") holds = refinement_holds(report->blocks);
+      if (!holds.value_or(false)) {
+        std::cerr << net_ << ": required property '" << property << "' "
+                  << (holds ? "does not hold" : "could not be shown compositionally") << "\n";
+        failed = true;
+      }
+    }
+    return failed ? REQUIREMENT : OK;
+  }
+
   /// Sets what the search answers from --only, --require and --property (everything when none is given);
   /// USAGE when a name is no property of the net.
   int choose_questions(std::vector<net::Property>& properties, analysis::AnalysisOptions& options) {
@@ -432,6 +534,7 @@ class AnalyzeCommand final : public Command {
   std::string gates_file_;
   std::string por_ = "on";
   bool quiet_ = false;
+  bool compositional_ = false;
 };
 
 }  // namespace

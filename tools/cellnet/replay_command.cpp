@@ -27,7 +27,8 @@ constexpr std::size_t CONTEXT = 3;
 /// Notes printed before the rest is summed up.
 constexpr std::size_t MAX_NOTES = 5;
 
-/// The inputs of a record (signals from outside the net, end statuses, acknowledgements) and its firings.
+/// The inputs of a record (signals from outside the net, end statuses, acknowledgements, choices, samples) and
+/// its firings.
 struct RecordedRun {
   std::vector<engine::ReplayInput> inputs;
   std::vector<std::string> firings;
@@ -52,23 +53,27 @@ RecordedRun recorded_run(const Record& record) {
     if (type == "reload" && e.contains("net") && e["net"].contains("file")) {
       // The tracer wrote the reloaded net's file and signals beside the event.
       run.inputs.push_back({engine::ReplayInput::Kind::RELOAD, e["net"]["file"].get<std::string>(), false,
-                            engine::CommandStatus::DONE, t, batch});
+                            engine::CommandStatus::DONE, t, batch, {}});
       if (e.contains("signals")) learn_signals(e["signals"]);
     } else if (type == "force") {
       // A forced gate holds the value the event gives (forced, or what it fell back to on release).
       run.inputs.push_back({engine::ReplayInput::Kind::SIGNAL, e.value("signal", ""), e.value("value", false),
-                            engine::CommandStatus::DONE, t, batch});
+                            engine::CommandStatus::DONE, t, batch, {}});
     } else if (type == "choice") {
       // The upper level's choice in an external conflict: it lets that transition win once.
       run.inputs.push_back({engine::ReplayInput::Kind::CHOICE, e.value("transition", ""), false,
-                            engine::CommandStatus::DONE, t, batch});
+                            engine::CommandStatus::DONE, t, batch, {}});
     } else if (type == "fire") {
       run.firings.push_back(e.value("transition", ""));
       run.firing_times.push_back(t);
     } else if (type == "status") {
       run.inputs.push_back({engine::ReplayInput::Kind::STATUS, e.value("place", ""), false,
                             e.value("status", "") == "done" ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, t,
-                            batch});
+                            batch, {}});
+    } else if (type == "sample" && e.contains("values")) {
+      // What a derived signal compares: the trace keeps a sample's first values (replay notes a missing one).
+      run.inputs.push_back({engine::ReplayInput::Kind::SAMPLE, e.value("device", "") + "." + e.value("sample", ""),
+                            false, engine::CommandStatus::DONE, t, batch, e["values"].get<std::vector<double>>()});
     } else if (type == "signal") {
       // Signals the engine sets itself (done:P, failed:P, timeouts, raised alarms) follow from the other
       // inputs; what comes from outside is an external or device signal, or an alarm being acknowledged.
@@ -79,9 +84,9 @@ RecordedRun recorded_run(const Record& record) {
       const TracedSignal& s = it->second;
       const bool alarm = s.alarm || s.kind == "failed" || s.kind == "timeout";
       if (alarm && !value) {
-        run.inputs.push_back({engine::ReplayInput::Kind::ACK, name, false, engine::CommandStatus::DONE, t, batch});
+        run.inputs.push_back({engine::ReplayInput::Kind::ACK, name, false, engine::CommandStatus::DONE, t, batch, {}});
       } else if (s.kind == "signal" && !alarm) {
-        run.inputs.push_back({engine::ReplayInput::Kind::SIGNAL, name, value, engine::CommandStatus::DONE, t, batch});
+        run.inputs.push_back({engine::ReplayInput::Kind::SIGNAL, name, value, engine::CommandStatus::DONE, t, batch, {}});
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "cellnet/base/overloaded.hpp"
+#include "cellnet/engine/sample_feed.hpp"
 
 namespace cellnet::engine {
 namespace {
@@ -28,6 +29,20 @@ void fire(Engine& engine, ReplayResult& result, const Budget& budget) {
     engine.run(budget());
     record_firings(engine, result);
   } while (engine.blocked_by_outbox() && budget() > 0);
+}
+
+/// A note (once per sample name) when a derived signal compares a value the record does not hold: the trace
+/// keeps only the first values of a sample.
+void note_missing_sample_values(const net::CompiledNet& net, const ReplayInput& input, ReplayResult& result) {
+  const auto it = net.sample_index.find(input.name);
+  if (it == net.sample_index.end()) return;
+  for (const std::uint32_t entry : it->second) {
+    if (net.samples[entry].index < input.values.size()) continue;
+    const std::string note = "sample '" + input.name + "': the record holds " + std::to_string(input.values.size()) +
+                             " of its values, a derived signal compares value " +
+                             std::to_string(net.samples[entry].index) + "; that value stays as it was";
+    if (std::find(result.notes.begin(), result.notes.end(), note) == result.notes.end()) result.notes.push_back(note);
+  }
 }
 
 }  // namespace
@@ -75,6 +90,11 @@ ReplayResult replay_inputs(std::shared_ptr<const net::CompiledNet> net, const st
         } else {
           engine.choose(static_cast<net::TransitionId>(t));
         }
+        continue;
+      }
+      if (input.kind == ReplayInput::Kind::SAMPLE) {
+        feed_sample(engine, input.name, input.values);
+        note_missing_sample_values(*net, input, result);
         continue;
       }
       const auto signal = net->find_signal(input.name);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cellnet/base/overloaded.hpp"
+#include "cellnet/engine/sample_feed.hpp"
 
 namespace cellnet::engine {
 
@@ -126,10 +127,7 @@ void Simulator::apply(const Event& e) {
           report(static_cast<net::PlaceId>(net_->find_place(a.name)), a.status, 0);
           break;
         case TimedAction::Kind::SAMPLE:
-          for (const std::uint32_t entry : net_->sample_index.at(a.name)) {
-            const std::uint32_t k = net_->samples[entry].index;
-            if (k < a.values.size()) engine_.set_sample(entry, a.values[k]);
-          }
+          feed_sample(engine_, a.name, a.values);
           break;
       }
       break;

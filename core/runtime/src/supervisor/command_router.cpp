@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "cellnet/engine/sample_feed.hpp"
 #include "device/back_pressure.hpp"
 #include "supervisor/last_command.hpp"
 
@@ -150,15 +151,9 @@ void CommandRouter::record_sample(ipc::EndpointId endpoint, const ipc::Sample& s
 }
 
 void CommandRouter::feed_derived_signals(const Device& device, const ipc::Sample& sample) {
-  const net::CompiledNet& net = engine_->net();
-  if (net.samples.empty()) return;
+  if (engine_->net().samples.empty()) return;
   signal_name_.assign(device.name).append(".").append(sample.name);
-  const auto it = net.sample_index.find(signal_name_);
-  if (it == net.sample_index.end()) return;
-  for (const std::uint32_t entry : it->second) {
-    const std::uint32_t k = net.samples[entry].index;
-    if (k < sample.values.size()) engine_->set_sample(entry, sample.values[k]);
-  }
+  engine::feed_sample(*engine_, signal_name_, sample.values);
 }
 
 void CommandRouter::restore_commands() {

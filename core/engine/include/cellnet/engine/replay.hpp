@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-/// @file Replay: a recorded run's inputs (signals, end statuses, acknowledgements, choices) fed to an engine
+/// @file Replay: a recorded run's inputs (signals, end statuses, acknowledgements, choices, samples) fed to an engine
 /// again, for `cellnet replay`.
 
 #include <cstdint>
@@ -15,15 +15,16 @@ namespace cellnet::engine {
 
 /// One input the cell received, in the order it received it.
 struct ReplayInput {
-  enum class Kind { SIGNAL, STATUS, ACK, RELOAD, CHOICE };
+  enum class Kind { SIGNAL, STATUS, ACK, RELOAD, CHOICE, SAMPLE };
   Kind kind = Kind::SIGNAL;
   /// signal (SIGNAL, ACK), action place (STATUS), the reloaded net's file (RELOAD) or the transition the upper
-  /// level chose in an external conflict (CHOICE)
+  /// level chose in an external conflict (CHOICE), or the sample `DEVICE.SAMPLE` (SAMPLE)
   std::string name;
   bool value = false;                         ///< SIGNAL
   CommandStatus status = CommandStatus::DONE;  ///< STATUS
   double time = 0;         ///< cell clock, seconds
   std::uint64_t batch = 0;  ///< inputs with the same batch reached the engine with no firing between them
+  std::vector<double> values;  ///< SAMPLE: the sample's values (what derived signals compare)
 };
 
 /// What the engine did with the inputs.
