@@ -154,8 +154,10 @@ TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) 
   const auto report = equivalence(original, composed(sut, "carrying"));
   ASSERT_TRUE(report.equivalent.has_value());
   EXPECT_TRUE(*report.equivalent) << to_text(report);
-  EXPECT_EQ(report.original_states, 128U);
-  EXPECT_EQ(report.quiescent_states, 128U);
+  // 88 since Movement to station reports its goal only with its map loop at rest (a proper refinement, issue 13
+  // item 5); 128 before, with the map loop's last step interleaved after the exit.
+  EXPECT_EQ(report.original_states, 88U);
+  EXPECT_EQ(report.quiescent_states, 88U);
 }
 
 TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {

@@ -161,9 +161,17 @@ std::string to_json(const CompositionalReport& report) {
 std::string to_text(const CompositionalReport& report) {
   std::ostringstream out;
   auto verdict = [](const std::optional<bool>& b) { return b ? (*b ? "yes" : "no") : "unknown (partial)"; };
-  out << "compositional: abstract net " << report.abstract_states << " states, " << report.abstract_edges
-      << " edges";
-  for (const auto& b : report.blocks) out << "; " << b.macro << " " << b.states << " states";
+  out << "compositional:";
+  // A refusal before the abstract net's search leaves no state of it to tell.
+  const char* separator = " ";
+  if (report.abstract_states > 0) {
+    out << " abstract net " << report.abstract_states << " states, " << report.abstract_edges << " edges";
+    separator = "; ";
+  }
+  for (const auto& b : report.blocks) {
+    out << separator << b.macro << " " << b.states << " states";
+    separator = "; ";
+  }
   out << "\n";
   if (!report.refused.empty()) {
     out << "  no conclusion for the expanded net: " << report.refused << "\n";
