@@ -171,6 +171,16 @@ const std::vector<std::string> COMPOSITIONAL_REQUIREMENTS = {"deadlock-free", "l
 /// States each macro's block explores at most when --max-states is not given.
 constexpr std::uint64_t REFINEMENT_MAX_STATES = 1'000'000;
 
+/// What `--require deadlock-free`, `live` or `safe` finds in a search's answers (nullopt for other names, or
+/// when the answer is unknown).
+std::optional<bool> search_requirement(const std::string& property, const std::optional<bool>& deadlock,
+                                       const std::optional<bool>& live, const std::optional<bool>& safe) {
+  if (property == "deadlock-free") return deadlock ? std::optional<bool>(!*deadlock) : std::nullopt;
+  if (property == "live") return live;
+  if (property == "safe") return safe;
+  return std::nullopt;
+}
+
 /// Prints every macro that is no proper refinement as FILE:LINE:COL: message on stderr.
 void print_improper(const std::vector<analysis::RefinementCheck>& checks) {
   for (const auto& c : checks) {
@@ -361,10 +371,7 @@ class AnalyzeCommand final : public Command {
     }
     bool failed = false;
     for (const auto& property : require_) {
-      std::optional<bool> holds;
-      if (property == "deadlock-free" && report->deadlock) holds = !*report->deadlock;
-      if (property == "live") holds = report->live;
-      if (property == "safe") holds = report->safe;
+      std::optional<bool> holds = search_requirement(property, report->deadlock, report->live, report->safe);
       if (property == "contact-free") holds = report->contact_free;
       if (property == "equivalent" && equivalence) holds = equivalence->equivalent;
       if (property == "refinement") holds = refinement_holds(refinements);
@@ -432,10 +439,7 @@ class AnalyzeCommand final : public Command {
     }
     bool failed = false;
     for (const auto& property : require_) {
-      std::optional<bool> holds;
-      if (property == "deadlock-free" && report->deadlock) holds = !*report->deadlock;
-      if (property == "live") holds = report->live;
-      if (property == "safe") holds = report->safe;
+      std::optional<bool> holds = search_requirement(property, report->deadlock, report->live, report->safe);
       if (property == "refinement") holds = refinement_holds(report->blocks);
       if (!holds.value_or(false)) {
         std::cerr << net_ << ": required property '" << property << "' "
