@@ -169,7 +169,7 @@ namespace {
 
 /// Takes a stale segment over for a resumed supervisor: rings reset under a new generation, variables kept;
 /// returns that generation.
-std::uint64_t take_over(SegmentLayout& layout, int fd, std::uint64_t trace_events) noexcept {
+std::uint64_t take_over(SegmentLayout& layout, int fd, std::uint64_t trace_events, bool keep_holders) noexcept {
   SegmentHeader& header = layout.header;
   header.creator_pid.store(getpid(), std::memory_order_relaxed);
   header.supervisor_beat_ns.store(monotonic_ns(), std::memory_order_relaxed);
@@ -193,7 +193,7 @@ std::uint64_t take_over(SegmentLayout& layout, int fd, std::uint64_t trace_event
     }
     channel.record.generation.fetch_add(1, std::memory_order_acq_rel);
   }
-  for (int cell = 0; cell < static_cast<int>(shared_variable_cells); ++cell) {
+  for (int cell = 0; !keep_holders && cell < static_cast<int>(shared_variable_cells); ++cell) {
     layout.variables.clear_holder(cell);  // the engine sets holders again from the resumed marking
   }
   return generation;
@@ -236,7 +236,7 @@ std::optional<Result<CellSegment>> CellSegment::take_over_stale(const SegmentOpt
       return Error{ErrorCode::ALREADY_RUNNING,
                    "cell segment '" + options.name + "' was taken over by another supervisor just now"};
     }
-    const std::uint64_t generation = take_over(*layout, fd, options.trace_events);
+    const std::uint64_t generation = take_over(*layout, fd, options.trace_events, options.keep_holders);
     CellSegment segment(std::move(mapping), options.name, true);
     segment.origin_ = SegmentOrigin::RESUMED;
     segment.origin_note_ = "took over segment '" + options.name + "' of dead supervisor pid " +

@@ -5,8 +5,10 @@
 
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <cassert>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -174,7 +176,10 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
       controllers_(std::move(controllers)),
       me_(me),
       dds_(std::make_unique<Entities>()),
-      ready_(controllers_.size(), false) {}
+      ready_(controllers_.size(), false),
+      was_lost_(controllers_.size(), false),
+      presence_writer_(controllers_.size(), 0),
+      stale_readers_(controllers_.size()) {}
 
 DdsGateTransport::~DdsGateTransport() {
   // Deleting the participant deletes every entity under it and waits for listeners that are running.
@@ -265,8 +270,47 @@ bool DdsGateTransport::ready(std::size_t to) {
   void* samples[1] = {&presence};
   dds_sample_info_t info{};
   const dds_return_t n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
-  ready_[to] = n > 0 && info.valid_data && presence.ready;
-  return ready_[to];
+  if (n <= 0 || !info.valid_data || !presence.ready) return false;
+  if (was_lost_[to]) {
+    // A restarted controller (another presence writer) must have its new gate reader matched by our writer, or
+    // what we write goes only to the reader of its run that died.
+    const auto stale = stale_readers_[to];
+    const auto now = matched_readers(to);
+    const bool new_reader = std::any_of(now.begin(), now.end(), [&](std::uint64_t r) {
+      return std::find(stale.begin(), stale.end(), r) == stale.end();
+    });
+    if (info.publication_handle != presence_writer_[to] && !new_reader) return false;
+    was_lost_[to] = false;
+    rejoined_.push_back(to);
+  }
+  presence_writer_[to] = info.publication_handle;
+  ready_[to] = true;
+  return true;
+}
+
+std::vector<std::uint64_t> DdsGateTransport::matched_readers(std::size_t to) const {
+  dds_instance_handle_t handles[max_controllers * 4];
+  const dds_return_t n = dds_get_matched_subscriptions(dds_->gate_writers[to], handles, std::size(handles));
+  std::vector<std::uint64_t> out;
+  for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(std::size(handles)); ++i) out.push_back(handles[i]);
+  return out;
+}
+
+void DdsGateTransport::forget_lost(std::size_t peer) {
+  // Its last `ready` is of the run that was lost: a controller back (restarted, or reachable again after a cut)
+  // says ready anew, and only then are its gates written again, all of them (take_rejoined).
+  ready_[peer] = false;
+  was_lost_[peer] = true;
+  stale_readers_[peer] = matched_readers(peer);
+  // Keep-last 1 holds one sample: the lost run's is dropped; a new run's (restarted before its old one's lease
+  // ran out) stays for ready() to find.
+  cellnet_dds_Presence presence{};
+  void* samples[1] = {&presence};
+  dds_sample_info_t info{};
+  if (dds_read(dds_->presence_readers[peer], samples, &info, 1, 1) > 0 &&
+      info.publication_handle == presence_writer_[peer]) {
+    (void)dds_take(dds_->presence_readers[peer], samples, &info, 1, 1);
+  }
 }
 
 void DdsGateTransport::announce_when_ready() {
@@ -296,6 +340,11 @@ void DdsGateTransport::send(std::size_t to, const GateUpdate& update) {
 
 bool DdsGateTransport::flush() {
   announce_when_ready();
+  // A lost controller is looked for on every pass, not only when an update waits for it: once back it is sent
+  // every gate again (take_rejoined), whether or not one changed meanwhile.
+  for (std::size_t c = 0; c < controllers_.size(); ++c) {
+    if (was_lost_[c]) (void)ready(c);
+  }
   while (!waiting_.empty() && write(waiting_.front().first, waiting_.front().second)) waiting_.pop_front();
   return waiting_.empty() && announced_;
 }
@@ -329,9 +378,22 @@ void DdsGateTransport::on_liveliness(std::size_t peer, std::uint32_t) {
 }
 
 std::vector<std::string> DdsGateTransport::take_lost() {
-  std::lock_guard lock(inbox_mutex_);
-  return std::exchange(lost_, {});
+  std::vector<std::string> lost;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    lost = std::exchange(lost_, {});
+  }
+  for (const auto& name : lost) {
+    const auto peer = static_cast<std::size_t>(std::find(controllers_.begin(), controllers_.end(), name) -
+                                               controllers_.begin());
+    if (peer < controllers_.size() && peer != me_) forget_lost(peer);
+  }
+  // We say ready again too: the one that was lost takes a new `ready` from us as its sign that we are back.
+  if (!lost.empty()) announced_ = false;
+  return lost;
 }
+
+std::vector<std::size_t> DdsGateTransport::take_rejoined() { return std::exchange(rejoined_, {}); }
 
 bool DdsGateTransport::receive(GateUpdate& update) {
   std::lock_guard lock(inbox_mutex_);

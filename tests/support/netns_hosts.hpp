@@ -101,6 +101,20 @@ class NetnsHosts {
                        std::to_string(percent) + " drop");
   }
 
+  /// Cuts host `i` off the network: every packet in and out of its `eth0` dropped (nftables), until reconnect().
+  bool cut(std::size_t i) const {
+    const std::string nft = "ip netns exec " + host(i) + " nft ";
+    return run_quietly(nft + "add table inet cellnet_cut") &&
+           run_quietly(nft + "'add chain inet cellnet_cut input { type filter hook input priority 0; }'") &&
+           run_quietly(nft + "'add chain inet cellnet_cut output { type filter hook output priority 0; }'") &&
+           run_quietly(nft + "add rule inet cellnet_cut input iifname eth0 drop") &&
+           run_quietly(nft + "add rule inet cellnet_cut output oifname eth0 drop");
+  }
+  /// Ends the cut of host `i`.
+  bool reconnect(std::size_t i) const {
+    return run_quietly("ip netns exec " + host(i) + " nft delete table inet cellnet_cut");
+  }
+
  private:
   [[nodiscard]] std::string switch_name() const { return prefix_ + "sw"; }
 

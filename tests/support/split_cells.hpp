@@ -5,13 +5,22 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "background_cellnet.hpp"
 #include "cellnet/sim/world.hpp"
+#include "live_cell.hpp"
 #include "run_command.hpp"
 #include "unique_cell.hpp"
 
@@ -124,6 +133,97 @@ variables:
                  "  - {name: b, plugin: scripted, params: {duration: 0.2, expect.CHECK: \"pose=1.5,2.5\"" + extra + "}}\n"
                  "autostart: true\n");
   return cell;
+}
+
+/// How often `text` holds `what`.
+inline std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+/// How one part of a split cell is started: `cellnet` arguments, and the program when not cellnet itself
+/// (`ip netns exec HOST cellnet ...` on a host of a multi-host test).
+struct PartCommand {
+  std::vector<std::string> args;
+  std::string program;
+};
+
+/// The handover cell (write_handover_cell) with a journal (each part journals its own net part), a's WORK long
+/// (5 s) so a fault can come while it runs, and a branch for WORK's failure that does it again as a new command:
+/// a device stopped mid-command (controller_lost stops every device) or gone with its controller fails it.
+inline std::string write_retrying_handover_cell(const std::filesystem::path& dir, const std::string& cell_name) {
+  const std::string cell = write_handover_cell(dir, cell_name, "");
+  std::string config = read_all(dir / "cell.yaml");
+  config.replace(config.find("duration: 0.2, write.WORK"), std::strlen("duration: 0.2"), "duration: 5");
+  write_file(dir, "cell.yaml", config + "journal: cell.journal\n");
+  std::string net = read_all(dir / "net.yaml");
+  net.insert(net.find("transitions:\n"), "  - {id: a_retry, controller: left}\n");
+  net.insert(net.find("variables:\n"),
+             "  - {id: work_failed, in: [a_work], out: [a_retry], permissive: [\"failed:a_work\"], controller: left}\n"
+             "  - {id: work_again, in: [a_retry], out: [a_work], controller: left}\n");
+  write_file(dir, "net.yaml", net);
+  return cell;
+}
+
+/// The retrying handover cell (write_retrying_handover_cell), its two parts started one by one as `start_part`
+/// says; `left` is killed with -9 at a random moment of its device's WORK and restarted with `--resume`:
+/// `right` raises controller_lost.left, the resumed part rejoins from its own journal (WORK, whose device died
+/// with it, fails and the net does it again), the operator acks, and the shared transition and b's check
+/// complete, each command made once across the kill.
+inline void expect_killed_part_resumes_and_cell_completes(
+    const std::filesystem::path& dir, const std::string& cell_name,
+    const std::function<PartCommand(const std::string& part)>& start_part) {
+  const std::string cell = write_retrying_handover_cell(dir, cell_name);
+  sim::remove_world(cell);
+  auto start = [&](const std::string& part, const std::string& log, bool resume) {
+    PartCommand command = start_part(part);
+    if (resume) command.args.emplace_back("--resume");
+    return std::make_unique<BackgroundCellnet>(command.args, dir, log, false, command.program);
+  };
+  auto left = start("left", "left", false);
+  auto right = start("right", "right", false);
+  ASSERT_TRUE(eventually([&] { return left->out().find("command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << left->out() << left->err() << right->out() << right->err();
+  std::mt19937 random(std::random_device{}());
+  const int delay_ms = std::uniform_int_distribution<int>(0, 2000)(random);
+  SCOPED_TRACE("killed " + std::to_string(delay_ms) + " ms into WORK");
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  left->signal(SIGKILL);
+  left->wait();
+  const std::string first_left = left->out();
+  ASSERT_TRUE(eventually([&] { return right->out().find("ALARM controller_lost.left") != std::string::npos; },
+                         std::chrono::seconds(60)))
+      << right->out() << right->err();
+  EXPECT_TRUE(std::filesystem::exists(dir / "cell.left.journal"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "cell.right.journal"));
+  auto resumed = start("left", "left-resumed", true);
+  ASSERT_TRUE(eventually([&] { return resumed->out().find("cell.left.journal (") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << resumed->out() << resumed->err();
+  const auto ack = run_cellnet("ack " + cell + ".right controller_lost.left", dir);
+  EXPECT_EQ(ack.exit_code, 0) << ack.out << ack.err;
+  const auto done =
+      wait_for_status(cell + ".right", dir, [](const nlohmann::json& s) { return s["marking"]["b_done"] == 1; });
+  EXPECT_EQ(done["marking"]["b_done"], 1) << done.dump() << "\n" << right->out() << resumed->out() << resumed->err();
+  resumed->signal(SIGTERM);
+  right->signal(SIGTERM);
+  EXPECT_EQ(resumed->wait(), 0) << resumed->out() << resumed->err();
+  EXPECT_EQ(right->wait(), 0) << right->out() << right->err();
+  const std::string left_logs = first_left + resumed->out();
+  // Each command made once across the kill: WORK's command 1 is not sent again (it fails: the device that had
+  // it is gone), the net's branch makes command 2; b's check found what a wrote.
+  EXPECT_EQ(occurrences(left_logs, "command 1 to a: WORK"), 1U) << left_logs;
+  EXPECT_NE(resumed->out().find("cannot say what became of command 1: it fails"), std::string::npos)
+      << resumed->out();
+  EXPECT_EQ(occurrences(left_logs, "command 2 to a: WORK"), 1U) << left_logs;
+  EXPECT_EQ(left_logs.find("command 3 to a"), std::string::npos) << left_logs;
+  EXPECT_EQ(occurrences(right->out(), "command 1 to b: CHECK"), 1U) << right->out();
+  EXPECT_EQ(right->out().find("command 2 to b"), std::string::npos) << right->out();
+  EXPECT_EQ(right->out().find("failed:b_work"), std::string::npos) << right->out();
+  EXPECT_NE(right->out().find("final marking: b_done"), std::string::npos) << right->out();
+  sim::remove_world(cell);
 }
 
 }  // namespace cellnet::test

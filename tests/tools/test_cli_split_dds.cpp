@@ -77,6 +77,15 @@ TEST(CliSplitDds, AControllerKilledRaisesControllerLostOnTheOtherWhichStopsUntil
   sim::remove_world(cell);
 }
 
+TEST(CliSplitDds, AControllerKilledMidCommandResumesFromItsOwnJournalRejoinsAndTheCellCompletes) {
+  const auto dir = scratch_dir();
+  expect_killed_part_resumes_and_cell_completes(dir, unique_cell("ddsresume"), [](const std::string& part) {
+    return PartCommand{{"run", "cell.yaml", "--part", part, "--transport", "dds", "--log-commands", "--set",
+                        "split.dds.domain=" + dds_domain(), "--set", "split.lease_s=2"},
+                       {}};
+  });
+}
+
 TEST(CliSplitDds, ABadSplitSectionIsRefusedWithItsLineAndTransportNeedsASplit) {
   const auto dir = scratch_dir();
   write_handover_cell(dir, unique_cell("ddsrefused"), "");

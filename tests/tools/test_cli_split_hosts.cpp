@@ -7,10 +7,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "background_cellnet.hpp"
@@ -110,6 +113,88 @@ TEST(CliSplitHosts, CarryingCellOnFourHostsLosingTenPercentOfPacketsStillDoesWha
   const std::string whole_log = run_whole_carrying_cell(unique_cell("loss-whole"));
   const std::string split_log = run_carrying_cell_on_hosts(hosts, unique_cell("loss"));
   expect_same_commands_per_device(whole_log, split_log);
+}
+
+TEST(CliSplitHosts, AControllerKilledOnItsHostResumesFromItsJournalAndTheCellCompletes) {
+  NetnsHosts hosts(2);
+  if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
+  const auto dir = scratch_dir();
+  const std::string dds_xml = write_file(dir, "dds.xml", hosts.dds_config());
+  const std::vector<std::string> parts{"left", "right"};
+  expect_killed_part_resumes_and_cell_completes(dir, unique_cell("hostresume"), [&](const std::string& part) {
+    const std::size_t host = part == parts[0] ? 0 : 1;
+    return PartCommand{{"netns", "exec", hosts.host(host), std::string(CELLNET_BINARY_DIR) + "/bin/cellnet", "run",
+                        "cell.yaml", "--part", part, "--transport", "dds", "--log-commands", "--set",
+                        "split.dds.config=" + dds_xml, "--set", "split.lease_s=2"},
+                       "/usr/sbin/ip"};
+  });
+}
+
+/// The gate messages `cell` (a part) has received so far, from its status (0 while it is not up).
+std::uint64_t gates_received(const std::string& cell, const std::filesystem::path& dir) {
+  const auto s = run_cellnet("status " + cell + " --json", dir);
+  if (s.exit_code != 0) return 0;
+  return json::parse(s.out, nullptr, false).value("split", json::object()).value("gates_received", std::uint64_t{0});
+}
+
+TEST(CliSplitHosts, AHostCutOffForThreeSecondsIsLostToTheOthersWhichStopAndAfterTheAckTheTaskFinishes) {
+  NetnsHosts hosts(2);
+  if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
+  const auto dir = scratch_dir();
+  const std::string dds_xml = write_file(dir, "dds.xml", hosts.dds_config());
+  // Cut while a's WORK runs: the stop fails it, and the net's branch does it again once the alarm is acked.
+  const std::string cell = write_retrying_handover_cell(dir, unique_cell("hostcut"));
+  sim::remove_world(cell);
+  const std::vector<std::string> parts{"left", "right"};
+  std::vector<std::unique_ptr<BackgroundCellnet>> run;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    run.push_back(std::make_unique<BackgroundCellnet>(
+        std::vector<std::string>{"netns", "exec", hosts.host(i), std::string(CELLNET_BINARY_DIR) + "/bin/cellnet",
+                                 "run", "cell.yaml", "--part", parts[i], "--transport", "dds", "--log-commands",
+                                 "--set", "split.dds.config=" + dds_xml, "--set", "split.lease_s=2"},
+        dir, parts[i], false, "/usr/sbin/ip"));
+  }
+  const auto logs = [&] { return run[0]->out() + run[0]->err() + run[1]->out() + run[1]->err(); };
+  // Up, each has had the other's gates (the DDS transport is ready both ways), and WORK runs.
+  ASSERT_TRUE(eventually(
+      [&] {
+        return run[0]->out().find("command 1 to a: WORK") != std::string::npos &&
+               gates_received(cell + ".left", dir) > 0 && gates_received(cell + ".right", dir) > 0;
+      },
+      std::chrono::seconds(120)))
+      << logs();
+  ASSERT_TRUE(hosts.cut(1)) << "nftables in " << hosts.host(1);
+  const auto cut_at = std::chrono::steady_clock::now();
+  const bool lost = eventually(
+      [&] {
+        return run[0]->out().find("ALARM controller_lost.right") != std::string::npos &&
+               run[1]->out().find("ALARM controller_lost.left") != std::string::npos;
+      },
+      std::chrono::seconds(60));
+  const double detected = std::chrono::duration<double>(std::chrono::steady_clock::now() - cut_at).count();
+  std::cout << "controller_lost raised on both sides " << detected << " s after the cut (lease 2 s)\n";
+  std::this_thread::sleep_until(cut_at + std::chrono::seconds(3));
+  EXPECT_TRUE(hosts.reconnect(1));
+  ASSERT_TRUE(lost) << logs();
+  EXPECT_NE(run[0]->out().find("STOP CELL: every device told to stop"), std::string::npos) << run[0]->out();
+  EXPECT_NE(run[1]->out().find("STOP CELL: every device told to stop"), std::string::npos) << run[1]->out();
+  ASSERT_TRUE(eventually(
+      [&] {
+        return run[0]->out().find("controller right is back") != std::string::npos &&
+               run[1]->out().find("controller left is back") != std::string::npos;
+      },
+      std::chrono::seconds(120)))
+      << logs();
+  EXPECT_EQ(run_cellnet("ack " + cell + ".left controller_lost.right", dir).exit_code, 0);
+  EXPECT_EQ(run_cellnet("ack " + cell + ".right controller_lost.left", dir).exit_code, 0);
+  const auto done =
+      wait_for_status(cell + ".right", dir, [](const json& s) { return s["marking"]["b_done"] == 1; });
+  EXPECT_EQ(done["marking"]["b_done"], 1) << done.dump() << "\n" << logs();
+  for (auto& p : run) p->signal(SIGTERM);
+  for (std::size_t i = 0; i < run.size(); ++i) EXPECT_EQ(run[i]->wait(), 0) << parts[i] << "\n" << logs();
+  EXPECT_NE(run[1]->out().find("command 1 to b: CHECK (place b_work)"), std::string::npos) << run[1]->out();
+  EXPECT_EQ(run[1]->out().find("failed:b_work"), std::string::npos) << run[1]->out();
+  sim::remove_world(cell);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/run.hpp"
+#include "cellnet/runtime/split_plan.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "plugin_dirs.hpp"
@@ -104,7 +105,10 @@ class RunCommand final : public Command {
     }
     runtime::CellConfig config = std::move(*loaded.config);
     config.plugin_dirs = plugin_dirs(config.plugin_dirs);
-    if (resume_or_fresh_) options_.resume = journal_holds_records(config.journal);
+    if (resume_or_fresh_) {
+      options_.resume = journal_holds_records(
+          options_.part.empty() ? config.journal : runtime::part_journal_path(config.journal, options_.part));
+    }
     std::error_code ec;
     options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     struct sigaction action {};
@@ -123,6 +127,9 @@ class RunCommand final : public Command {
       if (options_.log_commands) part_args.emplace_back("--log-commands");
       // A part run until idle ends on an unhandled alarm; without it, it holds for the operator's ack.
       if (options_.until_idle) part_args.emplace_back("--until-idle");
+      // Each part resumes from its own journal (runtime::part_journal_path).
+      if (options_.resume) part_args.emplace_back("--resume");
+      if (options_.resume_intact) part_args.emplace_back("--resume-intact");
       part_args.insert(part_args.end(), {"--log-level", runtime::to_string(options_.log_level)});
       return exit_code(
           runtime::run_split_cell(config, options_, part_args, outcome_of, std::cout, std::cerr));

@@ -11,6 +11,7 @@ namespace cellnet::runtime::detail {
 GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
                            std::unique_ptr<ipc::GateTransport> transport)
     : controller_(plan.parts[me].controller), transport_(std::move(transport)), incoming_(plan.links.size()) {
+  for (const auto& part : plan.parts) controllers_.push_back(part.controller);
   for (std::uint32_t i = 0; i < plan.links.size(); ++i) {
     const SplitLink& link = plan.links[i];
     const auto parsed = net::parse_gate(link.gate);
@@ -30,6 +31,24 @@ GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::Com
   }
 }
 
+std::vector<std::string> GateExchange::take_rejoined() {
+  std::vector<std::string> names;
+  // A controller back after it was lost may have missed what we sent meanwhile: it gets every value again
+  // (a gate message carries a value, not a change, so one it had already is applied to no effect).
+  for (const std::size_t back : transport_->take_rejoined()) {
+    names.push_back(controllers_.at(back));
+    for (auto& o : outgoing_) {
+      if (o.to == back) o.last = -1;
+    }
+    for (const auto& [name, value] : forwarded_) {
+      for (const auto& [link, to] : device_signals_.at(name)) {
+        if (to == back) transport_->send(to, {link, value ? 1U : 0U});
+      }
+    }
+  }
+  return names;
+}
+
 void GateExchange::publish(const engine::Engine& engine) {
   for (auto& o : outgoing_) {
     const int value = o.place ? (engine.marking()[o.index] > 0 ? 1 : 0) : (engine.signal(o.index) ? 1 : 0);
@@ -43,6 +62,7 @@ void GateExchange::publish(const engine::Engine& engine) {
 bool GateExchange::forward_device_signal(const std::string& name, bool value) {
   const auto it = device_signals_.find(name);
   if (it == device_signals_.end()) return false;
+  forwarded_[name] = value;
   for (const auto& [link, to] : it->second) transport_->send(to, {link, value ? 1U : 0U});
   backlogged_ = !transport_->flush();
   return true;

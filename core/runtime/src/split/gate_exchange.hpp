@@ -26,7 +26,7 @@ class GateExchange final : public GateSeam {
                std::unique_ptr<ipc::GateTransport> transport);
 
   /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the
-  /// first time), then retries what the transport could not take before.
+  /// first time, and to a controller back after it was lost), then retries what the transport could not take.
   void publish(const engine::Engine& engine) override;
   /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
   /// when none reads it.
@@ -40,6 +40,7 @@ class GateExchange final : public GateSeam {
   [[nodiscard]] std::uint64_t sent() const override { return transport_->sent(); }
   [[nodiscard]] std::uint64_t received() const override { return transport_->received(); }
   std::vector<std::string> take_lost() override { return transport_->take_lost(); }
+  std::vector<std::string> take_rejoined() override;
   /// The controller this end belongs to.
   [[nodiscard]] const std::string& label() const override { return controller_; }
 
@@ -59,11 +60,13 @@ class GateExchange final : public GateSeam {
   };
 
   std::string controller_;
+  std::vector<std::string> controllers_;  ///< every controller of the plan, by index
   std::unique_ptr<ipc::GateTransport> transport_;
   std::vector<Outgoing> outgoing_;
   std::map<std::string, std::vector<std::pair<std::uint32_t, std::size_t>>>
       device_signals_;              ///< name -> (link, to)
   std::vector<Incoming> incoming_;  ///< per link of the plan
+  std::map<std::string, bool> forwarded_;  ///< each forwarded device signal's last value, for a rejoined reader
   bool backlogged_ = false;
 };
 

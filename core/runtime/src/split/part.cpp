@@ -28,7 +28,7 @@ constexpr int SEGMENT_TRIES = 50;
 /// The segment of the whole cell: the launcher's; or, for a part started on its own (`--part` over DDS, one
 /// machine's hosts as network namespaces), the one the first part made, which this one makes if none did.
 std::optional<ipc::CellSegment> attach_or_make_segment(const CellConfig& config, const net::Net& whole,
-                                                       std::ostream& err) {
+                                                       bool resume, std::ostream& err) {
   std::string last;
   for (int i = 0; i < SEGMENT_TRIES; ++i) {
     auto attached = ipc::CellSegment::attach(ipc::segment_name(config.cell));
@@ -37,7 +37,8 @@ std::optional<ipc::CellSegment> attach_or_make_segment(const CellConfig& config,
     if (config.split.transport != GateTransportKind::DDS) break;  // over shm only the launcher makes it
     std::ostringstream why;
     ipc::ErrorCode code = ipc::ErrorCode::SYSTEM;
-    auto made = make_split_segment(config, *compile(whole), why, &code);
+    // A resumed part takes over the segment its maker left when killed (maybe itself), values kept.
+    auto made = make_split_segment(config, *compile(whole), resume, why, &code);
     if (made) return made;
     // Another part made it between our attach and our create: attach to it on the next try.
     if (code != ipc::ErrorCode::ALREADY_RUNNING && code != ipc::ErrorCode::STALE) {
@@ -82,7 +83,7 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
     return Outcome::USAGE;
   }
   const auto me = static_cast<std::size_t>(found);
-  auto shared = attach_or_make_segment(config, split->net, err);
+  auto shared = attach_or_make_segment(config, split->net, options.resume, err);
   if (!shared) return Outcome::FAULT;
   PartRole role;
   role.controller = options.part;
@@ -111,7 +112,7 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
   };
   CellConfig mine = config;
   mine.cell = part_cell_name(config.cell, options.part);
-  mine.journal.clear();
+  mine.journal = part_journal_path(config.journal, options.part);  // each part journals its own net part
   mine.devices.clear();
   const auto& hosted = plan.parts[me].devices;
   for (const DeviceConfig& d : config.devices) {

@@ -102,11 +102,14 @@ class SplitLauncher {
                  ? " over DDS (domain " + std::to_string(config_.split.dds_domain) + ")"
                  : std::string())
          << ":\n";
+    if (options_.resume) log_ << "resuming every controller from its own journal\n";
     for (const auto& p : plan.parts) {
       std::string devices;
       for (const auto& d : p.devices) devices += (devices.empty() ? "" : ", ") + d;
       log_ << "  " << p.controller << ": cell " << part_cell_name(config_.cell, p.controller)
-           << ", devices: " << (devices.empty() ? "none" : devices) << "\n";
+           << ", devices: " << (devices.empty() ? "none" : devices)
+           << (config_.journal.empty() ? "" : ", journal " + part_journal_path(config_.journal, p.controller))
+           << "\n";
     }
     log_.flush();
     for (const auto& p : plan.parts) {
@@ -143,18 +146,13 @@ class SplitLauncher {
            << "\n";
       ok = false;
     }
-    if (options_.resume) {
-      err_ << config_.file << ": a split cell keeps no journal yet, so it cannot be resumed\n";
-      ok = false;
-    }
-    if (!config_.journal.empty()) log_ << "note: a split cell keeps no journal yet; `journal:` is not used\n";
     return ok;
   }
 
   /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell),
   /// the gate board (over shared memory), and a fresh simulated world.
   bool make_shared_state(const SplitPlan& plan, const net::CompiledNet& whole) {
-    auto segment = make_split_segment(config_, whole, err_);
+    auto segment = make_split_segment(config_, whole, options_.resume, err_);
     if (!segment) return false;
     segment_.emplace(std::move(*segment));
     if (config_.split.transport == GateTransportKind::SHM) {
@@ -163,7 +161,8 @@ class SplitLauncher {
         return false;
       }
     }
-    remove_run_objects(config_.cell);
+    // A resume keeps the world where the parts left it; every part goes on from its own journal.
+    if (!options_.resume) remove_run_objects(config_.cell);
     return true;
   }
 

@@ -3,6 +3,7 @@
 #include "cellnet/runtime/split_plan.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <ostream>
 
@@ -47,6 +48,12 @@ int SplitPlan::find(const std::string& controller) const {
 
 std::string part_cell_name(const std::string& cell, const std::string& controller) {
   return cell + "." + controller;
+}
+
+std::string part_journal_path(const std::string& journal, const std::string& controller) {
+  if (journal.empty()) return journal;
+  const std::filesystem::path path(journal);
+  return (path.parent_path() / (path.stem().string() + "." + controller + path.extension().string())).string();
 }
 
 SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {

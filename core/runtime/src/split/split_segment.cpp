@@ -10,12 +10,14 @@
 namespace cellnet::runtime::detail {
 
 std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, const net::CompiledNet& whole,
-                                                   std::ostream& err, ipc::ErrorCode* code_out) {
+                                                   bool resume, std::ostream& err, ipc::ErrorCode* code_out) {
   const auto unknown = unknown_writers(whole, config.devices, config.cell);
   for (const auto& d : unknown) err << base::format(d) << "\n";
   if (!unknown.empty()) return std::nullopt;
   const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
-  auto segment = ipc::CellSegment::create({ipc::segment_name(config.cell), config.cell, mode, false});
+  ipc::SegmentOptions options{ipc::segment_name(config.cell), config.cell, mode, resume};
+  options.keep_holders = true;
+  auto segment = ipc::CellSegment::create(options);
   if (!segment) {
     if (code_out != nullptr) *code_out = segment.error().code;
     err << config.file << ": cell '" << config.cell << "': " << segment.error().message << "\n";

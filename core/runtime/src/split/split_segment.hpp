@@ -15,7 +15,10 @@ namespace cellnet::runtime::detail {
 /// (the undecomposed net), each writer known by its device's index in the cell. nullopt, with the reason
 /// written to `err`, when a writer is no device of the cell or the segment cannot be made (ALREADY_RUNNING:
 /// `code_out` tells a live owner apart, so a part of a cell started part by part can attach to it instead).
+/// `resume`: a stale one (its maker killed) is taken over with its variables' values and holders, which the
+/// controllers still running go on using.
 std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, const net::CompiledNet& whole,
-                                                   std::ostream& err, ipc::ErrorCode* code_out = nullptr);
+                                                   bool resume, std::ostream& err,
+                                                   ipc::ErrorCode* code_out = nullptr);
 
 }  // namespace cellnet::runtime::detail

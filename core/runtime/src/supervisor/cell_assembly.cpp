@@ -152,7 +152,8 @@ void restore_bookkeeping(Cell& cell) {
   const JournalImage& image = *cell.journal.resumed();
   const net::CompiledNet& net = *cell.net;
   cell.router->restore_commands();
-  cell.variables->restore_holders(cell.engine->marking());
+  // A part's variables live in the split cell's segment, which kept its holders (the others went on running).
+  if (!cell.part) cell.variables->restore_holders(cell.engine->marking());
   cell.router->restore_counts(image.commands_per_device);
   cell.router->restore_reports(image.reports);
   cell.alarms = image.alarms;

@@ -40,6 +40,9 @@ class GateSeam {
   [[nodiscard]] virtual std::uint64_t received() const = 0;
   /// The other controllers found lost since the last call (GateTransport::take_lost).
   virtual std::vector<std::string> take_lost() = 0;
+  /// The other controllers back since the last call after they were lost (GateTransport::take_rejoined): the
+  /// next publish() sends them every gate they read again.
+  virtual std::vector<std::string> take_rejoined() = 0;
   /// This controller's name.
   [[nodiscard]] virtual const std::string& label() const = 0;
 };

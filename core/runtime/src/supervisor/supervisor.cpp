@@ -291,6 +291,15 @@ Outcome Supervisor::loop() {
       cell_.fleet->warn_of_new_counts();
       if (cell_.gates) {
         for (const auto& lost : cell_.gates->take_lost()) on_controller_lost(lost);
+        for (const auto& back : cell_.gates->take_rejoined()) {
+          const bool held = std::find(cell_.remote_alarms.begin(), cell_.remote_alarms.end(),
+                                      "controller_lost." + back) != cell_.remote_alarms.end();
+          cell_.log.line() << "controller " << back << " is back: every gate it reads is sent to it again"
+                           << (held ? "; `cellnet ack " + cell_.config.cell + " controller_lost." + back +
+                                          "` to go on"
+                                    : std::string())
+                           << "\n";
+        }
       }
       if (cell_.part && ::getppid() != cell_.part->launcher) {
         // Nobody would stop this controller, nor see the cell idle: it leaves in order.

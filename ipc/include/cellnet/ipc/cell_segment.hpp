@@ -26,6 +26,9 @@ struct SegmentOptions {
   bool resume = false;  ///< take over a stale segment (after the checks) instead of recreating it
   /// Events the trace ring keeps: a power of two up to max_trace_ring_events (another value keeps the most).
   std::uint64_t trace_events = default_trace_ring_events;
+  /// With resume: the variables' holders stay as they are (a split cell's shared segment, whose other
+  /// controllers' devices go on holding what their firings gave them), instead of being cleared.
+  bool keep_holders = false;
 };
 
 /// What create() found.

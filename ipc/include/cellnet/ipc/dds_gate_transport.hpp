@@ -44,7 +44,9 @@ std::string dds_alive_topic(std::string_view cell, std::string_view controller);
 /// automatic liveliness of `lease`) that says it is up and tells the others when it is lost. An update waits
 /// in this process until its receiver has said it is ready (its reader matched every other controller's
 /// writer), so none is written before the receiver can take it, and none is dropped: a write DDS refuses
-/// (its history full) waits here for the next flush(), behind every later update.
+/// (its history full) waits here for the next flush(), behind every later update. A controller found lost is
+/// written nothing until it says ready again (a new `ready` sample; from a restarted run, with its new gate
+/// reader matched); it is then reported by take_rejoined(), so the sender sends it every gate again.
 class DdsGateTransport final : public GateTransport {
  public:
   /// Joins `settings.domain` as controller `me` of `controllers` of `cell`; `wake` is called (on a DDS
@@ -69,7 +71,9 @@ class DdsGateTransport final : public GateTransport {
   [[nodiscard]] bool pending() const override;
   [[nodiscard]] std::uint64_t sent() const override { return sent_; }
   [[nodiscard]] std::uint64_t received() const override { return received_; }
+  /// Also marks each lost controller not ready: nothing more is written to it until it says ready again.
   std::vector<std::string> take_lost() override;
+  std::vector<std::size_t> take_rejoined() override;
 
   /// True once controller `to` has said it is ready and this controller's writer to it is matched.
   [[nodiscard]] bool ready(std::size_t to);
@@ -79,6 +83,8 @@ class DdsGateTransport final : public GateTransport {
  private:
   DdsGateTransport(std::string cell, std::vector<std::string> controllers, std::size_t me);
   bool write(std::size_t to, const GateUpdate& update);
+  [[nodiscard]] std::vector<std::uint64_t> matched_readers(std::size_t to) const;
+  void forget_lost(std::size_t peer);
   void announce_when_ready();
   void on_data();
   void on_liveliness(std::size_t peer, std::uint32_t not_alive_change);
@@ -89,6 +95,13 @@ class DdsGateTransport final : public GateTransport {
   std::size_t me_;
   std::unique_ptr<Entities> dds_;
   std::vector<bool> ready_;  ///< per controller: it said ready, and our writer to it matched
+  std::vector<bool> was_lost_;  ///< per controller: lost, and not ready again since
+  /// Per controller: the DDS handle of the presence writer whose `ready` we took last (its run).
+  std::vector<std::uint64_t> presence_writer_;
+  /// Per lost controller: the gate readers of it our writer had matched when it was lost (a restarted one's
+  /// new reader is none of them).
+  std::vector<std::vector<std::uint64_t>> stale_readers_;
+  std::vector<std::size_t> rejoined_;  ///< ready again after it was lost, not yet taken
   bool announced_ = false;
   bool joined_ = false;  ///< counted among the users of the process's DDS domain
   std::deque<std::pair<std::size_t, GateUpdate>> waiting_;

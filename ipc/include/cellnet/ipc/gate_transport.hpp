@@ -44,6 +44,10 @@ class GateTransport {
   /// The controllers found lost since the last call (their liveliness lapsed: killed, or cut off); a
   /// transport of one machine finds none (the launcher sees its processes end).
   virtual std::vector<std::string> take_lost() { return {}; }
+  /// The controllers (indices of the split plan) that are back since the last call after they were lost
+  /// (restarted with --resume, or reachable again after a cut): what was written to them meanwhile may never
+  /// have arrived, so the sender sends them every gate's value again. A transport of one machine has none.
+  virtual std::vector<std::size_t> take_rejoined() { return {}; }
 };
 
 /// Most controllers one cell can be split into.

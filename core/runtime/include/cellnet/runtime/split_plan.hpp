@@ -62,4 +62,8 @@ std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& er
 /// The name of one part's cell, `CELL.CONTROLLER` (its segment is ipc::segment_name(CELL, CONTROLLER)).
 std::string part_cell_name(const std::string& cell, const std::string& controller);
 
+/// The journal of one part of a split cell whose configuration names `journal`: the controller's name before
+/// the extension (`cell.journal` -> `cell.arm.journal`, `log` -> `log.arm`); empty when `journal` is.
+std::string part_journal_path(const std::string& journal, const std::string& controller);
+
 }  // namespace cellnet::runtime
