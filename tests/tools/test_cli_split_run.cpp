@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -234,6 +235,45 @@ TEST(CliSplitRun, AnUnhandledTimeoutRunUntilIdleStopsEveryControllerAndExitsThre
   EXPECT_NE(r.out.find("[left] STOP CELL: controller right raised unhandled alarm timeout:b_work"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("summary: unhandled alarm: timeout:b_work"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
+/// The process of cell `name` as `cellnet list --json` gives it (0 when it is not listed).
+pid_t pid_of(const std::string& name, const std::filesystem::path& dir) {
+  const auto listed = run_cellnet("list --json", dir);
+  const json cells = json::parse(listed.out, nullptr, false);
+  if (!cells.is_array()) return 0;
+  for (const auto& c : cells) {
+    if (c.value("name", "") == name && c["pid"].is_number()) return c["pid"].get<pid_t>();
+  }
+  return 0;
+}
+
+TEST(CliSplitRun, AControllerKilledEndsTheSplitCellWhichResumesEveryControllerFromItsOwnJournal) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitresume"));
+  BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--log-commands"}, dir, "launcher");
+  ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << launcher.out() << launcher.err();
+  const pid_t left = pid_of(cell + ".left", dir);
+  ASSERT_GT(left, 0);
+  ::kill(left, SIGKILL);
+  EXPECT_EQ(launcher.wait(std::chrono::seconds(120)), 3) << launcher.out() << launcher.err();
+  EXPECT_NE(launcher.out().find("left: cell " + cell + ".left, devices: a, journal "), std::string::npos) << launcher.out();
+  const auto resumed = run_cellnet("run cell.yaml --split-by controller --resume --until-idle --log-commands", dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming every controller from its own journal"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("[left] resumed from journal"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("[right] resumed from journal"), std::string::npos) << resumed.out;
+  // WORK's device died with its controller: command 1 fails, the net's branch makes command 2; nothing twice.
+  EXPECT_NE(resumed.out.find("cannot say what became of command 1: it fails"), std::string::npos) << resumed.out;
+  const std::string both = launcher.out() + resumed.out;
+  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
+  EXPECT_EQ(occurrences(both, "command 2 to a: WORK"), 1U) << both;
+  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
+  EXPECT_NE(resumed.out.find("final marking: b_done"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("exit codes: left 0 right 0"), std::string::npos) << resumed.out;
   sim::remove_world(cell);
 }
 
