@@ -150,7 +150,7 @@ class SplitLauncher {
   }
 
   /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell),
-  /// the gate board (over shared memory), and a fresh simulated world.
+  /// the gate board (over shared memory), and a fresh simulated world (a resume keeps the one there is).
   bool make_shared_state(const SplitPlan& plan, const net::CompiledNet& whole) {
     auto segment = make_split_segment(config_, whole, options_.resume, err_);
     if (!segment) return false;
