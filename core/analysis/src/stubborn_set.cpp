@@ -56,6 +56,11 @@ StubbornSets::StubbornSets(const net::CompiledNet& net)
       for (const auto& a : *arcs) users_[a.place].push_back(t);
     }
   }
+  cluster_.assign(net.transition_count(), 0);
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
+    for (const auto& a : net.inputs[t]) cluster_[t] += users_[a.place].size();
+    for (const auto& a : net.reads[t]) cluster_[t] += net.place_consumers[a.place].size();
+  }
 }
 
 void StubbornSets::add(net::TransitionId t) {
@@ -63,6 +68,7 @@ void StubbornSets::add(net::TransitionId t) {
   member_[t] = stamp_;
   members_.push_back(t);
   work_.push_back(t);
+  if (is_enabled(t)) ++enabled_members_;
 }
 
 void StubbornSets::add_changing(const net::TokenSum& sum, bool raise) {
@@ -157,8 +163,11 @@ void StubbornSets::interesting(const net::Condition& c, bool negated, const std:
   }
 }
 
-void StubbornSets::close(const std::uint32_t* marking) {
+bool StubbornSets::close(const std::uint32_t* marking, std::size_t cap) {
   while (!work_.empty()) {
+    // A set with `cap` enabled members is no better than one already known: the rest of its closure is waste.
+    if (enabled_members_ >= cap) return false;
+    ++steps_;
     const net::TransitionId t = work_.back();
     work_.pop_back();
     if (!is_enabled(t)) {
@@ -172,6 +181,20 @@ void StubbornSets::close(const std::uint32_t* marking) {
       for (const net::TransitionId u : net_.place_consumers[a.place]) add(u);
     }
   }
+  return enabled_members_ < cap;
+}
+
+void StubbornSets::pick_seeds(std::span<const net::TransitionId> enabled) {
+  // The MAX_SEEDS enabled transitions with the smallest conflict clusters, smallest first (insertion into a
+  // short sorted list).
+  seeds_.clear();
+  for (const net::TransitionId t : enabled) {
+    if (seeds_.size() == MAX_SEEDS && cluster_[t] >= cluster_[seeds_.back()]) continue;
+    if (seeds_.size() == MAX_SEEDS) seeds_.pop_back();
+    auto at = seeds_.end();
+    while (at != seeds_.begin() && cluster_[*(at - 1)] > cluster_[t]) --at;
+    seeds_.insert(at, t);
+  }
 }
 
 void StubbornSets::start() {
@@ -182,11 +205,7 @@ void StubbornSets::start() {
   }
   members_.clear();
   work_.clear();
-}
-
-std::size_t StubbornSets::enabled_members() const {
-  return static_cast<std::size_t>(
-      std::count_if(members_.begin(), members_.end(), [&](net::TransitionId t) { return is_enabled(t); }));
+  enabled_members_ = 0;
 }
 
 void StubbornSets::choose(const std::uint32_t* marking, std::span<const net::TransitionId> enabled,
@@ -203,28 +222,31 @@ void StubbornSets::choose(const std::uint32_t* marking, std::span<const net::Tra
     enabled_stamp_ = 1;
   }
   for (const net::TransitionId t : enabled) enabled_mark_[t] = enabled_stamp_;
+  const auto fire_all = [&] {
+    for (const net::TransitionId t : enabled) fire[t] = 1;
+    weigh(enabled.size(), enabled.size());
+  };
   start();
   for (const Goal& g : goals) interesting(*g.condition, g.negated, marking);
-  if (!deadlocks || enabled_members() > 0 || !members_.empty()) {
-    if (deadlocks && enabled_members() == 0) add(enabled.front());
-    close(marking);
+  if (!deadlocks || enabled_members_ > 0 || !members_.empty()) {
+    if (deadlocks && enabled_members_ == 0) add(enabled.front());
+    // A closure that reaches every enabled transition is the plain expansion: stop there.
+    if (!close(marking, enabled.size())) return fire_all();
   } else {
     // Deadlocks alone: the seed decides the set's size, so try a few and keep the set with the fewest enabled
-    // transitions (each is a successor stored).
-    std::vector<net::TransitionId>& best = best_;
-    std::size_t best_enabled = SIZE_MAX;
-    const std::size_t tries = std::min<std::size_t>(enabled.size(), MAX_SEEDS);
-    for (std::size_t i = 0; i < tries && best_enabled > 1; ++i) {
+    // transitions (each is a successor stored). A seed's closure stops once it is no better than the best.
+    if (enabled.size() == 1) return fire_all();  // the only seed: its set fires it
+    std::size_t best_enabled = enabled.size();
+    pick_seeds(enabled);
+    for (std::size_t i = 0; i < seeds_.size() && best_enabled > 1; ++i) {
       start();
-      add(enabled[i * enabled.size() / tries]);
-      close(marking);
-      const std::size_t n = enabled_members();
-      if (n < best_enabled) {
-        best_enabled = n;
-        best = members_;
-      }
+      add(seeds_[i]);
+      if (!close(marking, best_enabled)) continue;
+      best_enabled = enabled_members_;
+      best_ = members_;
     }
-    members_ = best;
+    if (best_enabled == enabled.size()) return fire_all();
+    members_.swap(best_);
   }
   std::size_t fired = 0;
   for (const net::TransitionId t : members_) {

@@ -27,6 +27,8 @@ class StubbornSets {
   /// True once the sets were found to keep nearly every successor (then each marking fires all it enables:
   /// still sound, without the sets' cost); the reduced space is then about the full one.
   [[nodiscard]] bool given_up() const { return given_up_; }
+  /// Members closed so far over all markings (each costs a pass over its places' transitions): the sets' work.
+  [[nodiscard]] std::uint64_t steps() const { return steps_; }
 
   /// Whether the rules hold for the net: pt semantics (no capacity blocks a firing) and no place gates (whose
   /// inhibitive form is an inhibitor arc).
@@ -51,12 +53,15 @@ class StubbornSets {
   void add_enabling(net::TransitionId t, const std::uint32_t* marking);
   void add_disabling(net::TransitionId t);
   /// Closes the set under the rules: an enabled member brings every transition it can disable or be disabled by,
-  /// a disabled one the producers of a place that holds it back.
-  void close(const std::uint32_t* marking);
+  /// a disabled one the producers of a place that holds it back. Stops, false, once `cap` enabled transitions are
+  /// members (the set is then no better than one already known, or than firing everything).
+  bool close(const std::uint32_t* marking, std::size_t cap);
   [[nodiscard]] bool is_enabled(net::TransitionId t) const { return enabled_mark_[t] == enabled_stamp_; }
+  /// Into seeds_: the enabled transitions a deadlock-only set starts from, those of the fewest conflicts first
+  /// (a small first set lets the later closures stop early).
+  void pick_seeds(std::span<const net::TransitionId> enabled);
   /// Starts an empty set.
   void start();
-  [[nodiscard]] std::size_t enabled_members() const;
 
   /// Counts what the sets keep, and gives up after TRIAL_STATES markings when they keep nine in ten.
   void weigh(std::size_t enabled, std::size_t fired);
@@ -74,6 +79,10 @@ class StubbornSets {
   std::vector<net::TransitionId> work_;
   std::vector<net::TransitionId> members_;
   std::vector<net::TransitionId> best_;
+  std::vector<net::TransitionId> seeds_;
+  std::vector<std::size_t> cluster_;  // per transition: the transitions its firing conflicts with, statically
+  std::size_t enabled_members_ = 0;  // enabled transitions in members_
+  std::uint64_t steps_ = 0;          // members closed, over all markings: the sets' work
   std::uint32_t stamp_ = 0;
   std::uint32_t enabled_stamp_ = 0;
   std::uint64_t chosen_ = 0;
