@@ -10,6 +10,7 @@ cellnet_add_core_library(analysis
     src/stubborn_set.cpp
     src/contest_formulas.cpp
     src/structural.cpp
+    src/structural_reduction.cpp
     src/decomposition.cpp
     src/composition.cpp
     src/equivalence.cpp

@@ -45,6 +45,7 @@ analysis::AnalysisOptions asking(std::uint32_t questions, bool por) {
   options.questions = questions;
   options.max_states = 0;
   options.partial_order = por;
+  options.structural = false;  // the stubborn sets alone
   return options;
 }
 

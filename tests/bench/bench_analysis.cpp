@@ -4,8 +4,9 @@
 // Both are single-threaded and their rates are per CPU second: the machine is shared, and wall time there
 // measures the neighbours' builds as much as the search. BM_StateSpaceThreads/<model>/<N> is the explorer
 // with N threads (`--threads N`) per wall second, with N = 1 beside it as its own reference.
-// BM_Deadlock/<model>/{full,por} is `analyze --only deadlock` with `--por off` and with the stubborn sets (issue
-// 18): CPU time to the answer and states stored. BM_Formulas/<model> decides all 48 contest formulas of the model
+// BM_Deadlock/<model>/{full,por,por_reduce} is `analyze --only deadlock` with `--por off --reduce off`, with the
+// stubborn sets alone (`--reduce off`), and with the structural reduction before them (the default; issue 18):
+// CPU time to the answer and states stored. BM_Formulas/<model> decides all 48 contest formulas of the model
 // in one search (the upper bounds need every marking, so no reduction applies), total CPU time.
 #include <benchmark/benchmark.h>
 
@@ -91,8 +92,8 @@ void baseline(benchmark::State& state, const std::string& model) {
   set_counters(state, result.first, result.second, 0);
 }
 
-/// `analyze --only deadlock`, with the stubborn sets when `por`.
-void deadlock(benchmark::State& state, const std::string& model, bool por) {
+/// `analyze --only deadlock`, with the stubborn sets when `por` and the structural reduction when `reduce`.
+void deadlock(benchmark::State& state, const std::string& model, bool por, bool reduce) {
   auto net = load(model);
   if (!net) {
     state.SkipWithError(("model not found under " + mcc_dir()).c_str());
@@ -102,6 +103,7 @@ void deadlock(benchmark::State& state, const std::string& model, bool por) {
   options.questions = cellnet::analysis::question::DEADLOCK;
   options.max_states = 0;
   options.partial_order = por;
+  options.structural = reduce;
   cellnet::analysis::AnalysisReport report;
   for (auto _ : state) {
     report = cellnet::analysis::analyze(*net, options);
@@ -110,6 +112,7 @@ void deadlock(benchmark::State& state, const std::string& model, bool por) {
   state.counters["states"] = static_cast<double>(report.states);
   state.counters["deadlock"] = report.deadlock.value_or(false) ? 1 : 0;
   state.counters["reduced"] = report.reductions.empty() ? 0 : 1;
+  state.counters["removed_places"] = report.removed ? static_cast<double>(report.removed->places.size()) : 0;
 }
 
 /// All three formula files of a model decided in one search.
@@ -170,9 +173,11 @@ int main(int argc, char** argv) {
         ->Iterations(1);
   }
   for (const char* model : MODELS) {
-    for (const bool por : {false, true}) {
-      benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + (por ? "/por" : "/full")).c_str(), deadlock,
-                                   std::string(model), por)
+    const std::pair<const char*, std::pair<bool, bool>> variants[] = {
+        {"/full", {false, false}}, {"/por", {true, false}}, {"/por_reduce", {true, true}}};
+    for (const auto& [suffix, por_reduce] : variants) {
+      benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + suffix).c_str(), deadlock,
+                                   std::string(model), por_reduce.first, por_reduce.second)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
     }

@@ -79,8 +79,8 @@ TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
   if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) GTEST_SKIP() << "main tree only";
   const auto model = cellnet::test::mcc_model_arg(GetParam());
   // The model first: --only takes every word after it.
-  const auto reduced = cellnet::test::run_analyze_json(model + " --only deadlock");
-  const auto full = cellnet::test::run_analyze_json(model + " --por off --only deadlock");
+  const auto reduced = cellnet::test::run_analyze_json(model + " --reduce off --only deadlock");
+  const auto full = cellnet::test::run_analyze_json(model + " --por off --reduce off --only deadlock");
   ASSERT_EQ(reduced.status, 0) << reduced.command;
   ASSERT_EQ(full.status, 0) << full.command;
   const auto r = nlohmann::json::parse(reduced.out);
@@ -96,6 +96,29 @@ TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
   EXPECT_LE(r["states"].get<std::uint64_t>(), std::stoull(it->fields.at("states")));
   if (expected == "true") {
     EXPECT_FALSE(r["deadlocks"].at(0)["witness"].is_null());
+  }
+}
+
+/// `analyze --only deadlock` with the structural reduction, alone and with the stubborn sets, must find the
+/// contest's deadlock answer, with a witness when there is a deadlock.
+TEST_P(MccCorrectness, DeadlockWithStructuralReductionAgreesWithTheContest) {
+  const auto answers = correctness_answers();
+  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == GetParam(); });
+  if (it == answers.end()) GTEST_SKIP() << "model " << GetParam() << " not found under " << mcc_dir();
+  if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) GTEST_SKIP() << "main tree only";
+  const auto model = cellnet::test::mcc_model_arg(GetParam());
+  const std::string expected = it->fields.at("deadlock") == "T" ? "true" : "false";
+  for (const char* por : {"off", "on"}) {
+    const auto run = cellnet::test::run_analyze_json(model + " --por " + por + " --only deadlock");
+    ASSERT_EQ(run.status, 0) << run.command;
+    const auto j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j["deadlock"].dump(), expected) << run.command;
+    EXPECT_FALSE(j["partial"].get<bool>()) << run.command;
+    // What the reduction removed is listed exactly when it says it applied.
+    const auto& reductions = j["reductions"];
+    const bool structural = std::find(reductions.begin(), reductions.end(), "structural") != reductions.end();
+    EXPECT_EQ(structural, !j["removed"].is_null()) << run.command;
+    if (expected == "true") EXPECT_FALSE(j["deadlocks"].at(0)["witness"].is_null()) << run.command;
   }
 }
 

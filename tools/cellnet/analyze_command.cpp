@@ -210,6 +210,10 @@ class AnalyzeCommand final : public Command {
                     "stubborn-set partial-order reduction where it keeps the answers asked (deadlocks and "
                     "properties only): on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
+    sub->add_option("--reduce", reduce_,
+                    "structural reduction (dead transitions, post-agglomeration) where it keeps the answers asked "
+                    "(deadlocks only): on (default) or off")
+        ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
     sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
     return sub;
@@ -262,6 +266,7 @@ class AnalyzeCommand final : public Command {
     }
     options.threads = threads_;
     options.partial_order = por_ == "on";
+    options.structural = reduce_ == "on";
     if (!gates_file_.empty() && !read_gates(gates_file_, options.fixed_gates)) return REFUSED;
     auto compiled = net::compile(*net, semantics);
     for (const auto& [name, value] : options.fixed_gates) {
@@ -431,6 +436,7 @@ class AnalyzeCommand final : public Command {
   std::vector<std::string> require_;
   std::string gates_file_;
   std::string por_ = "on";
+  std::string reduce_ = "on";
   bool quiet_ = false;
 };
 

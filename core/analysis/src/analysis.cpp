@@ -374,9 +374,36 @@ bool partial_order_keeps_answers(const net::CompiledNet& net, const AnalysisOpti
          options.bounds.empty() && StubbornSets::applies_to(net);
 }
 
+/// Whether the structural rules keep every answer asked: the deadlock question alone, on a net they hold for.
+bool structural_keeps_answers(const net::CompiledNet& net, const AnalysisOptions& options) {
+  return options.structural && options.questions == question::DEADLOCK && options.properties.empty() &&
+         options.bounds.empty() && structural_reduction_applies(net);
+}
+
+/// The report of the reduced net read on the original: witnesses become firing sequences of the original.
+void read_back(const ReducedNet& reduced, const std::string& name, AnalysisReport& r) {
+  r.net = name;
+  for (auto& d : r.deadlocks) d.witness = reduced.original_witness(d.witness);
+  if (r.unbounded) {
+    r.unbounded->prefix = reduced.original_witness(r.unbounded->prefix);
+    r.unbounded->pump = reduced.original_witness(r.unbounded->pump);
+  }
+  r.reductions.insert(r.reductions.begin(), "structural");
+  r.removed = reduced.removed;
+}
+
 }  // namespace
 
 AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& given) {
+  if (structural_keeps_answers(net, given)) {
+    if (const auto reduced = reduce_for_deadlocks(net)) {
+      AnalysisOptions inner = given;
+      inner.structural = false;
+      AnalysisReport r = analyze(*reduced->net, inner);
+      read_back(*reduced, net.name, r);
+      return r;
+    }
+  }
   // A derived signal whose inputs --gates fixes is fixed too; every other one is a free gate.
   AnalysisOptions options = given;
   options.fixed_gates = net::fix_derived(net, given.fixed_gates);

@@ -97,6 +97,14 @@ std::string to_json(const AnalysisReport& r) {
   j["states"] = r.states;
   j["edges"] = r.edges;
   j["reductions"] = r.reductions;
+  if (r.removed) {
+    j["removed"] = {{"dead_transitions", r.removed->dead_transitions},
+                    {"places", r.removed->places},
+                    {"transitions_before", r.removed->transitions_before},
+                    {"transitions_after", r.removed->transitions_after}};
+  } else {
+    j["removed"] = nullptr;
+  }
   j["max_tokens_per_place"] = Json::object();
   for (const auto& [p, k] : r.max_tokens_per_place) j["max_tokens_per_place"][p] = k;
   j["max_tokens_per_marking"] = r.max_tokens_per_marking;
@@ -198,6 +206,11 @@ std::string to_text(const AnalysisReport& r) {
     for (const auto& reduction : r.reductions) out << " (reduced by " << reduction << ")";
     if (r.partial) out << " (partial: " << reason_text(r.partial_reason) << ")";
     out << "\n";
+    if (r.removed) {
+      out << "  structural reduction: " << r.removed->places.size() << " places agglomerated, "
+          << r.removed->dead_transitions.size() << " dead transitions removed (" << r.removed->transitions_before
+          << " -> " << r.removed->transitions_after << " transitions)\n";
+    }
   }
   if (r.unbounded) {
     out << "  unbounded: places";

@@ -16,6 +16,7 @@
 #include "cellnet/net/condition.hpp"
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
+#include "cellnet/analysis/structural_reduction.hpp"
 
 namespace cellnet::analysis {
 
@@ -64,6 +65,9 @@ struct AnalysisOptions {
   /// Stubborn-set reduction (`--por`) where it keeps the answers: only deadlocks and properties asked (no
   /// bounds), pt semantics, no place gates (README, "Partial-order reduction").
   bool partial_order = true;
+  /// Structural reduction (`--reduce`) where it keeps the answers: only deadlocks asked, pt semantics, no gates
+  /// (README, "Structural reduction").
+  bool structural = true;
   bool invariants = true;                   ///< compute p- and t-invariants
   std::size_t max_invariants = 1000;        ///< stop listing invariants beyond this many
   /// Progress: states, arcs, bytes of the store. @note called on the analysing thread.
@@ -127,7 +131,8 @@ struct AnalysisReport {
   std::uint32_t questions = question::ALL;  ///< what was asked
   std::uint64_t states = 0;  ///< stored (of the reduced space when `reductions` says so)
   std::uint64_t edges = 0;
-  std::vector<std::string> reductions;  ///< what reduced the search: "stubborn-sets"
+  std::vector<std::string> reductions;  ///< what reduced the search: "structural", "stubborn-sets"
+  std::optional<StructuralRemoval> removed;  ///< what the structural reduction removed, when it applied
   bool partial = false;
   StopReason partial_reason = StopReason::NONE;  ///< why the search stopped before the whole graph
   std::vector<PropertyResult> properties;

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file Structural reduction of a place/transition net before its state space is searched (issue 18 item 4):
+/// rules that keep every reachable dead marking, applied to a copy, with the way back from the reduced net's
+/// answers to the original's.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cellnet/net/compiled_net.hpp"
+
+namespace cellnet::analysis {
+
+/// What the rules removed from the original net.
+struct StructuralRemoval {
+  std::vector<std::string> dead_transitions;  ///< can never fire: an input place is never marked
+  std::vector<std::string> places;            ///< agglomerated away (each with the transitions around it)
+  std::size_t transitions_before = 0;
+  std::size_t transitions_after = 0;
+};
+
+/// A net reduced for the deadlock question, and how to read its answers on the original.
+struct ReducedNet {
+  std::shared_ptr<const net::CompiledNet> net;  ///< pt semantics; its places are a subset of the original's
+  /// Per transition of `net`: the original transitions its firing stands for, in firing order.
+  std::vector<std::vector<std::string>> fires;
+  StructuralRemoval removed;
+
+  /// The firing sequence of the original net that `witness` (transition ids of `net`) stands for.
+  [[nodiscard]] std::vector<std::string> original_witness(const std::vector<std::string>& witness) const;
+};
+
+/// Whether the rules hold for the net: pt semantics and no gates at all (a gate may hold a transition back
+/// whatever the marking, which the agglomeration rule does not allow for).
+bool structural_reduction_applies(const net::CompiledNet& net);
+
+/// Reduces `net` by two rules that keep its dead markings exactly (the reduced net's reachable dead markings are
+/// the original's, with the removed places empty) and map each firing back to a firing sequence of the original:
+///  - dead transitions: one with an input or read place that no firing can ever mark is removed;
+///  - post-agglomeration (Berthelot): an initially empty place p with one producer h (which neither takes nor
+///    reads p, and puts one token on it) whose consumers f each take only p's one token and put none back is
+///    removed; h and each f become one transition h.f.
+/// Only deadlocks are kept: markings in which p holds a token are skipped, so a property over markings may
+/// change. Returns nullopt when no rule applies. @note Pure: allocates the copy, no other effect.
+std::optional<ReducedNet> reduce_for_deadlocks(const net::CompiledNet& net);
+
+}  // namespace cellnet::analysis

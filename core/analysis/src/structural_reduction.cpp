@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: Apache-2.0
+// Structural reduction for the deadlock question. The net is copied into pre/post incidence maps (a read arc is
+// a side loop: the place in both), the rules rewrite the copy, and the copy is compiled again.
+//
+// Why post-agglomeration keeps dead markings (p, h, F as in the header): a marking with a token on p enables
+// every f in F, so no dead marking marks p; in a marking with p empty, h is enabled exactly when some h.f is,
+// and every other transition is unchanged, so a marking is dead in the reduced net exactly when it is dead in
+// the original. Every run of the original to a dead marking can be reordered so that each f fires right after
+// the h whose token it takes: f takes nothing anyone else needs (only p, which only F takes) and under pt
+// firing f earlier only adds tokens sooner, which disables nothing. So the reduced net reaches the same dead
+// markings.
+#include "cellnet/analysis/structural_reduction.hpp"
+
+#include <cassert>
+#include <map>
+#include <set>
+
+#include "cellnet/net/net.hpp"
+
+namespace cellnet::analysis {
+namespace {
+
+using Arcs = std::map<net::PlaceId, std::uint32_t>;  // place -> weight
+
+/// The net being reduced: transitions by index, removed ones marked dead.
+struct Incidence {
+  std::vector<Arcs> pre;   // per transition: what it needs (consumed or read)
+  std::vector<Arcs> post;  // per transition: what it puts back or adds
+  std::vector<std::string> id;
+  std::vector<std::vector<std::string>> fires;  // the original transitions it stands for
+  std::vector<bool> alive;
+  std::vector<bool> place_alive;
+};
+
+Incidence incidence_of(const net::CompiledNet& net) {
+  Incidence in;
+  const std::size_t nt = net.transition_count();
+  in.pre.resize(nt);
+  in.post.resize(nt);
+  for (net::TransitionId t = 0; t < nt; ++t) {
+    for (const auto& a : net.inputs[t]) in.pre[t][a.place] += a.weight;
+    for (const auto& a : net.outputs[t]) in.post[t][a.place] += a.weight;
+    for (const auto& a : net.reads[t]) {
+      in.pre[t][a.place] += a.weight;
+      in.post[t][a.place] += a.weight;
+    }
+    in.id.push_back(net.transition_ids[t]);
+    in.fires.push_back({net.transition_ids[t]});
+  }
+  in.alive.assign(nt, true);
+  in.place_alive.assign(net.place_count(), true);
+  return in;
+}
+
+/// Removes the transitions that can never fire: some place they need is never marked by any firing
+/// sequence (an over-approximation of the markable places: weights ignored, so what it removes is dead).
+void remove_dead_transitions(const net::CompiledNet& net, Incidence& in, StructuralRemoval& removed) {
+  std::vector<bool> markable(net.place_count());
+  for (std::size_t p = 0; p < net.place_count(); ++p) markable[p] = net.initial[p] > 0;
+  std::vector<bool> can_fire(in.pre.size(), false);
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t t = 0; t < in.pre.size(); ++t) {
+      if (can_fire[t]) continue;
+      bool all = true;
+      for (const auto& [p, w] : in.pre[t]) all = all && markable[p];
+      if (!all) continue;
+      can_fire[t] = true;
+      grew = true;
+      for (const auto& [p, w] : in.post[t]) markable[p] = true;
+    }
+  }
+  for (std::size_t t = 0; t < in.pre.size(); ++t) {
+    if (can_fire[t]) continue;
+    in.alive[t] = false;
+    removed.dead_transitions.push_back(in.id[t]);
+  }
+}
+
+/// Whether transition f can be fused after h over place p: it takes only p's one token and puts none back.
+bool takes_only(const Incidence& in, std::size_t f, net::PlaceId p) {
+  const Arcs& pre = in.pre[f];
+  return pre.size() == 1 && pre.begin()->first == p && pre.begin()->second == 1 && in.post[f].count(p) == 0;
+}
+
+/// Applies post-agglomeration to one place if its rule holds; true when it did.
+bool agglomerate(const net::CompiledNet& net, net::PlaceId p, Incidence& in, std::set<std::string>& ids) {
+  if (!in.place_alive[p] || net.initial[p] != 0) return false;
+  std::size_t producer = SIZE_MAX;
+  std::vector<std::size_t> consumers;
+  for (std::size_t t = 0; t < in.pre.size(); ++t) {
+    if (!in.alive[t]) continue;
+    if (in.post[t].count(p) != 0) {
+      if (producer != SIZE_MAX) return false;  // a second producer (a read arc counts: it puts the token back)
+      producer = t;
+    }
+    if (in.pre[t].count(p) != 0) consumers.push_back(t);
+  }
+  if (producer == SIZE_MAX || consumers.empty()) return false;
+  const std::size_t h = producer;
+  if (in.pre[h].count(p) != 0 || in.post[h].at(p) != 1) return false;
+  for (const std::size_t f : consumers) {
+    if (!takes_only(in, f, p)) return false;
+  }
+  for (const std::size_t f : consumers) {
+    Arcs post = in.post[h];
+    post.erase(p);
+    for (const auto& [q, w] : in.post[f]) post[q] += w;
+    std::string id = in.id[h] + "." + in.id[f];
+    for (int n = 2; ids.count(id) != 0; ++n) id = in.id[h] + "." + in.id[f] + "#" + std::to_string(n);
+    ids.insert(id);
+    std::vector<std::string> fires = in.fires[h];
+    fires.insert(fires.end(), in.fires[f].begin(), in.fires[f].end());
+    in.pre.push_back(in.pre[h]);
+    in.post.push_back(std::move(post));
+    in.id.push_back(std::move(id));
+    in.fires.push_back(std::move(fires));
+    in.alive.push_back(true);
+    in.alive[f] = false;
+  }
+  in.alive[h] = false;
+  in.place_alive[p] = false;
+  return true;
+}
+
+/// The incidence as a pt net (the compiler turns equal side loops back into read arcs).
+net::Net net_of(const net::CompiledNet& original, const Incidence& in) {
+  net::Net out;
+  out.name = original.name;
+  out.file = original.file;
+  out.semantics = net::Semantics::PT;
+  out.semantics_given = true;
+  for (std::size_t p = 0; p < original.place_count(); ++p) {
+    if (!in.place_alive[p]) continue;
+    net::Place place;
+    place.id = original.place_ids[p];
+    place.tokens = original.initial[p];
+    place.capacity = net::UNBOUNDED;
+    out.places.push_back(std::move(place));
+  }
+  for (std::size_t t = 0; t < in.pre.size(); ++t) {
+    if (!in.alive[t]) continue;
+    net::Transition tr;
+    tr.id = in.id[t];
+    for (const auto& [p, w] : in.pre[t]) tr.inputs.push_back(net::Arc{original.place_ids[p], w, {}});
+    for (const auto& [p, w] : in.post[t]) tr.outputs.push_back(net::Arc{original.place_ids[p], w, {}});
+    out.transitions.push_back(std::move(tr));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> ReducedNet::original_witness(const std::vector<std::string>& witness) const {
+  std::vector<std::string> out;
+  for (const auto& id : witness) {
+    const auto t = net->find_transition(id);
+    assert(t >= 0 && "a witness of the reduced net names its transitions");
+    const auto& seq = fires[static_cast<std::size_t>(t)];
+    out.insert(out.end(), seq.begin(), seq.end());
+  }
+  return out;
+}
+
+bool structural_reduction_applies(const net::CompiledNet& net) {
+  if (net.semantics != net::Semantics::PT) return false;
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
+    if (!net.permissive[t].empty() || !net.inhibitive[t].empty()) return false;
+  }
+  return true;
+}
+
+std::optional<ReducedNet> reduce_for_deadlocks(const net::CompiledNet& net) {
+  assert(structural_reduction_applies(net));
+  Incidence in = incidence_of(net);
+  ReducedNet reduced;
+  reduced.removed.transitions_before = net.transition_count();
+  remove_dead_transitions(net, in, reduced.removed);
+  std::set<std::string> ids(net.transition_ids.begin(), net.transition_ids.end());
+  // Each agglomeration removes a place and one transition net (h and F go, |F| fused ones come), so this ends.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (net::PlaceId p = 0; p < net.place_count(); ++p) {
+      if (!agglomerate(net, p, in, ids)) continue;
+      reduced.removed.places.push_back(net.place_ids[p]);
+      changed = true;
+    }
+  }
+  if (reduced.removed.places.empty() && reduced.removed.dead_transitions.empty()) return std::nullopt;
+  reduced.net = net::compile(net_of(net, in), net::Semantics::PT);
+  for (std::size_t t = 0; t < in.pre.size(); ++t) {
+    if (in.alive[t]) reduced.fires.push_back(in.fires[t]);
+  }
+  reduced.removed.transitions_after = reduced.net->transition_count();
+  return reduced;
+}
+
+}  // namespace cellnet::analysis

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: Apache-2.0
+// Structural reduction (issue 18 item 4): dead transitions and post-agglomeration keep the deadlock answer and
+// its dead markings, witnesses fire on the original net, and the reduction is off where it would not keep the
+// answer. The MCC correctness models with a deadlock check every witness on the contest's own nets.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/structural_reduction.hpp"
+#include "cellnet/net/load.hpp"
+#include "mcc_suite.hpp"
+#include "net_text.hpp"
+
+namespace cellnet::test {
+namespace {
+
+using analysis::question::DEADLOCK;
+using analysis::question::SAFE;
+
+std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
+  return net::compile(net_from_text(yaml), net::Semantics::PT);
+}
+
+analysis::AnalysisOptions asking(std::uint32_t questions, bool structural) {
+  analysis::AnalysisOptions options;
+  options.questions = questions;
+  options.max_states = 0;
+  options.partial_order = false;
+  options.structural = structural;
+  return options;
+}
+
+/// The marking after firing `witness` under pt from the initial marking; fails the test when a transition of it
+/// is not enabled on the way.
+std::vector<std::uint32_t> replay(const net::CompiledNet& net, const std::vector<std::string>& witness) {
+  std::vector<std::uint32_t> m = net.initial;
+  for (const auto& id : witness) {
+    const auto t = net.find_transition(id);
+    EXPECT_GE(t, 0) << id;
+    if (t < 0) return m;
+    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
+      for (const auto& a : *arcs) EXPECT_GE(m[a.place], a.weight) << id << " is not enabled on the way";
+    }
+    for (const auto& a : net.inputs[t]) m[a.place] -= std::min(m[a.place], a.weight);
+    for (const auto& a : net.outputs[t]) m[a.place] += a.weight;
+  }
+  return m;
+}
+
+/// Whether no transition is enabled in `m` under pt.
+bool dead(const net::CompiledNet& net, const std::vector<std::uint32_t>& m) {
+  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
+    bool enabled = true;
+    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
+      for (const auto& a : *arcs) enabled = enabled && m[a.place] >= a.weight;
+    }
+    if (enabled) return false;
+  }
+  return true;
+}
+
+/// Three workers idle -> busy -> done, each choosing at `busy` to finish or to fail into a place that only a
+/// missing `repair` token would clear; `finish` needs all of them done.
+const char* const WORKERS =
+    "net: workers\nplaces:\n  - end\n  - repair\n"
+    "  - {id: idle0, tokens: 1}\n  - busy0\n  - done0\n  - broken0\n"
+    "  - {id: idle1, tokens: 1}\n  - busy1\n  - done1\n  - broken1\n"
+    "  - {id: idle2, tokens: 1}\n  - busy2\n  - done2\n  - broken2\n"
+    "transitions:\n  - {id: finish, in: [done0, done1, done2], out: [end]}\n"
+    "  - {id: start0, in: [idle0], out: [busy0]}\n  - {id: stop0, in: [busy0], out: [done0]}\n"
+    "  - {id: fail0, in: [busy0], out: [broken0]}\n  - {id: fix0, in: [broken0, repair], out: [idle0]}\n"
+    "  - {id: start1, in: [idle1], out: [busy1]}\n  - {id: stop1, in: [busy1], out: [done1]}\n"
+    "  - {id: fail1, in: [busy1], out: [broken1]}\n  - {id: fix1, in: [broken1, repair], out: [idle1]}\n"
+    "  - {id: start2, in: [idle2], out: [busy2]}\n  - {id: stop2, in: [busy2], out: [done2]}\n"
+    "  - {id: fail2, in: [busy2], out: [broken2]}\n  - {id: fix2, in: [broken2, repair], out: [idle2]}\n";
+
+TEST(StructuralReduction, ASequenceIsAgglomeratedAndNeverMarkedPlacesKillTheirTransitions) {
+  const auto net = pt(WORKERS);
+  const auto sut = analysis::reduce_for_deadlocks(*net);
+  ASSERT_TRUE(sut.has_value());
+  // `repair` is never marked: the fixes are dead; then each busy place sits between its start and its two ends.
+  EXPECT_EQ(sut->removed.dead_transitions, (std::vector<std::string>{"fix0", "fix1", "fix2"}));
+  EXPECT_EQ(sut->removed.places, (std::vector<std::string>{"busy0", "busy1", "busy2"}));
+  EXPECT_EQ(sut->removed.transitions_before, 13U);
+  EXPECT_EQ(sut->removed.transitions_after, 7U);  // finish, and start.stop, start.fail per worker
+  EXPECT_LT(sut->net->place_count(), net->place_count());
+  EXPECT_EQ(sut->original_witness({"start0.fail0"}), (std::vector<std::string>{"start0", "fail0"}));
+}
+
+TEST(StructuralReduction, EveryDeadMarkingIsKeptAndItsWitnessFiresOnTheOriginal) {
+  const auto net = pt(WORKERS);
+  const auto whole = analysis::analyze(*net, asking(DEADLOCK, false));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  ASSERT_EQ(whole.deadlock, true);
+  ASSERT_EQ(sut.deadlock, true);
+  // Each worker ends done or broken: 2^3 dead markings (all done ends with `finish` fired), in both spaces.
+  EXPECT_EQ(whole.deadlock_count, 8U);
+  EXPECT_EQ(sut.deadlock_count, 8U);
+  EXPECT_LT(sut.states, whole.states);
+  EXPECT_EQ(sut.reductions, std::vector<std::string>{"structural"});
+  ASSERT_TRUE(sut.removed.has_value());
+  EXPECT_FALSE(whole.removed.has_value());
+  ASSERT_FALSE(sut.deadlocks.empty());
+  for (const auto& d : sut.deadlocks) {
+    const auto end = replay(*net, d.witness);
+    EXPECT_TRUE(dead(*net, end));
+    for (const auto& [place, tokens] : d.marking) {
+      EXPECT_EQ(end[static_cast<std::size_t>(net->find_place(place))], tokens) << place;
+    }
+  }
+}
+
+TEST(StructuralReduction, APlaceWithASecondProducerOrAReaderStays) {
+  // `mid` has two producers; `flag` is read by `use`: neither rule holds, and nothing is dead.
+  const auto net = pt("net: kept\nplaces:\n  - {id: a, tokens: 1}\n  - {id: b, tokens: 1}\n  - mid\n  - out\n"
+                      "  - {id: flag, tokens: 1}\ntransitions:\n"
+                      "  - {id: fromA, in: [a], out: [mid]}\n  - {id: fromB, in: [b], out: [mid]}\n"
+                      "  - {id: use, in: [mid], read: [flag], out: [out]}\n");
+  EXPECT_FALSE(analysis::reduce_for_deadlocks(*net).has_value());
+}
+
+TEST(StructuralReduction, IsOffWhenMoreThanTheDeadlockQuestionIsAsked) {
+  const auto net = pt(WORKERS);
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK | SAFE, true));
+  EXPECT_FALSE(sut.removed.has_value());
+  EXPECT_TRUE(sut.reductions.empty());
+  EXPECT_FALSE(analysis::structural_reduction_applies(*net::compile(net_from_text(WORKERS), net::Semantics::CE)));
+  const auto gated = pt("net: gated\nplaces:\n  - {id: a, tokens: 1}\n  - b\n  - c\ntransitions:\n"
+                        "  - {id: go, in: [a], out: [b]}\n  - {id: on, in: [b], out: [c], permissive: [start]}\n");
+  EXPECT_FALSE(analysis::structural_reduction_applies(*gated));
+}
+
+TEST(StructuralReduction, TheDeadMarkingsOfTheMccModelsAreDeadOnTheOriginalNet) {
+  std::size_t checked = 0;
+  for (auto& row : mcc_table("answers.tsv")) {
+    if (row["tier"] != "correctness" || row["deadlock"] != "T") continue;
+    auto loaded = net::load_net(mcc_dir() + "/models/" + row["model"] + ".pnml");
+    ASSERT_TRUE(loaded.ok()) << row["model"];
+    const auto net = net::compile(*loaded.net, net::Semantics::PT);
+    for (const bool por : {false, true}) {
+      auto options = asking(DEADLOCK, true);
+      options.partial_order = por;
+      const auto sut = analysis::analyze(*net, options);
+      ASSERT_EQ(sut.deadlock, true) << row["model"];
+      ASSERT_FALSE(sut.deadlocks.empty()) << row["model"];
+      const auto end = replay(*net, sut.deadlocks.front().witness);
+      EXPECT_TRUE(dead(*net, end)) << row["model"] << (por ? " with stubborn sets" : "");
+    }
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "MCC suite not found at " << mcc_dir();
+}
+
+}  // namespace
+}  // namespace cellnet::test
