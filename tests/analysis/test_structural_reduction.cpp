@@ -11,6 +11,7 @@
 #include "cellnet/net/load.hpp"
 #include "mcc_suite.hpp"
 #include "net_text.hpp"
+#include "pt_replay.hpp"
 
 namespace cellnet::test {
 namespace {
@@ -29,35 +30,6 @@ analysis::AnalysisOptions asking(std::uint32_t questions, bool structural) {
   options.partial_order = false;
   options.structural = structural;
   return options;
-}
-
-/// The marking after firing `witness` under pt from the initial marking; fails the test when a transition of it
-/// is not enabled on the way.
-std::vector<std::uint32_t> replay(const net::CompiledNet& net, const std::vector<std::string>& witness) {
-  std::vector<std::uint32_t> m = net.initial;
-  for (const auto& id : witness) {
-    const auto t = net.find_transition(id);
-    EXPECT_GE(t, 0) << id;
-    if (t < 0) return m;
-    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
-      for (const auto& a : *arcs) EXPECT_GE(m[a.place], a.weight) << id << " is not enabled on the way";
-    }
-    for (const auto& a : net.inputs[t]) m[a.place] -= std::min(m[a.place], a.weight);
-    for (const auto& a : net.outputs[t]) m[a.place] += a.weight;
-  }
-  return m;
-}
-
-/// Whether no transition is enabled in `m` under pt.
-bool dead(const net::CompiledNet& net, const std::vector<std::uint32_t>& m) {
-  for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
-    bool enabled = true;
-    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
-      for (const auto& a : *arcs) enabled = enabled && m[a.place] >= a.weight;
-    }
-    if (enabled) return false;
-  }
-  return true;
 }
 
 /// Three workers idle -> busy -> done, each choosing at `busy` to finish or to fail into a place that only a
@@ -104,7 +76,7 @@ TEST(StructuralReduction, EveryDeadMarkingIsKeptAndItsWitnessFiresOnTheOriginal)
   ASSERT_FALSE(sut.deadlocks.empty());
   for (const auto& d : sut.deadlocks) {
     const auto end = replay(*net, d.witness);
-    EXPECT_TRUE(dead(*net, end));
+    EXPECT_TRUE(pt_dead(*net, end));
     for (const auto& [place, tokens] : d.marking) {
       EXPECT_EQ(end[static_cast<std::size_t>(net->find_place(place))], tokens) << place;
     }
@@ -145,7 +117,7 @@ TEST(StructuralReduction, TheDeadMarkingsOfTheMccModelsAreDeadOnTheOriginalNet) 
       ASSERT_EQ(sut.deadlock, true) << row["model"];
       ASSERT_FALSE(sut.deadlocks.empty()) << row["model"];
       const auto end = replay(*net, sut.deadlocks.front().witness);
-      EXPECT_TRUE(dead(*net, end)) << row["model"] << (por ? " with stubborn sets" : "");
+      EXPECT_TRUE(pt_dead(*net, end)) << row["model"] << (por ? " with stubborn sets" : "");
     }
     ++checked;
   }

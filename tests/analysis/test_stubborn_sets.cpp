@@ -9,6 +9,7 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/stubborn_set.hpp"
 #include "net_text.hpp"
+#include "pt_replay.hpp"
 #include "switches_net.hpp"
 
 namespace cellnet::test {
@@ -47,23 +48,6 @@ analysis::AnalysisOptions asking(std::uint32_t questions, bool por) {
   options.partial_order = por;
   options.structural = false;  // the stubborn sets alone
   return options;
-}
-
-/// The marking after firing `witness` from the initial marking under pt; fails the test when a transition of
-/// it is not enabled on the way.
-std::vector<std::uint32_t> replay(const net::CompiledNet& net, const std::vector<std::string>& witness) {
-  std::vector<std::uint32_t> m = net.initial;
-  for (const auto& id : witness) {
-    const auto t = net.find_transition(id);
-    EXPECT_GE(t, 0) << id;
-    if (t < 0) return m;
-    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
-      for (const auto& a : *arcs) EXPECT_GE(m[a.place], a.weight) << id << " is not enabled on the way";
-    }
-    for (const auto& a : net.inputs[t]) m[a.place] -= std::min(m[a.place], a.weight);
-    for (const auto& a : net.outputs[t]) m[a.place] += a.weight;
-  }
-  return m;
 }
 
 /// One property `name` of `kind` over `condition`, bound to `net`.

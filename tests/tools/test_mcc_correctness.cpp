@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "mcc_suite.hpp"
@@ -36,6 +37,21 @@ TEST(MccSuite, IsPresent) {
 }
 
 class MccCorrectness : public ::testing::TestWithParam<std::string> {};
+
+/// The contest's answers for `model` when it is there and within the state budget of this tree; else why not.
+std::optional<Answer> answer_to_check(const std::string& model, std::string& why_not) {
+  const auto answers = correctness_answers();
+  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == model; });
+  if (it == answers.end()) {
+    why_not = "model " + model + " not found under " + mcc_dir();
+    return std::nullopt;
+  }
+  if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) {
+    why_not = "main tree only";
+    return std::nullopt;
+  }
+  return *it;
+}
 
 /// Runs `cellnet analyze --json --quiet --semantics pt EXTRA MODEL` and compares with the contest answers.
 void expect_contest_answers(const std::string& model, const std::string& extra) {
@@ -73,10 +89,9 @@ TEST_P(MccCorrectness, AnalyzeWithTwoThreadsAgreesWithTheContestAnswers) {
 /// `analyze --only deadlock` with the stubborn sets (and `--por off`) must find the contest's deadlock answer;
 /// the reduced search stores no more states than the full one.
 TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
-  const auto answers = correctness_answers();
-  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == GetParam(); });
-  if (it == answers.end()) GTEST_SKIP() << "model " << GetParam() << " not found under " << mcc_dir();
-  if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) GTEST_SKIP() << "main tree only";
+  std::string why_not;
+  const auto it = answer_to_check(GetParam(), why_not);
+  if (!it) GTEST_SKIP() << why_not;
   const auto model = cellnet::test::mcc_model_arg(GetParam());
   // The model first: --only takes every word after it.
   const auto reduced = cellnet::test::run_analyze_json(model + " --reduce off --only deadlock");
@@ -102,10 +117,9 @@ TEST_P(MccCorrectness, DeadlockWithAndWithoutStubbornSetsAgreesWithTheContest) {
 /// `analyze --only deadlock` with the structural reduction, alone and with the stubborn sets, must find the
 /// contest's deadlock answer, with a witness when there is a deadlock.
 TEST_P(MccCorrectness, DeadlockWithStructuralReductionAgreesWithTheContest) {
-  const auto answers = correctness_answers();
-  auto it = std::find_if(answers.begin(), answers.end(), [&](const Answer& a) { return a.model == GetParam(); });
-  if (it == answers.end()) GTEST_SKIP() << "model " << GetParam() << " not found under " << mcc_dir();
-  if (std::stoull(it->fields.at("states")) > cellnet::test::mcc_state_budget()) GTEST_SKIP() << "main tree only";
+  std::string why_not;
+  const auto it = answer_to_check(GetParam(), why_not);
+  if (!it) GTEST_SKIP() << why_not;
   const auto model = cellnet::test::mcc_model_arg(GetParam());
   const std::string expected = it->fields.at("deadlock") == "T" ? "true" : "false";
   for (const char* por : {"off", "on"}) {
