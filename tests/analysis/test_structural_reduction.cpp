@@ -66,10 +66,11 @@ TEST(StructuralReduction, EveryDeadMarkingIsKeptAndItsWitnessFiresOnTheOriginal)
   const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
   ASSERT_EQ(whole.deadlock, true);
   ASSERT_EQ(sut.deadlock, true);
-  // Each worker ends done or broken: 2^3 dead markings (all done ends with `finish` fired), in both spaces.
-  EXPECT_EQ(whole.deadlock_count, 8U);
-  EXPECT_EQ(sut.deadlock_count, 8U);
-  EXPECT_LT(sut.states, whole.states);
+  // Each worker ends done or broken: 2^3 dead markings (all done ends with `finish` fired), in both nets. The
+  // safeness question keeps the search going past the first one.
+  const auto counting = asking(DEADLOCK | SAFE, false);
+  EXPECT_EQ(analysis::analyze(*net, counting).deadlock_count, 8U);
+  EXPECT_EQ(analysis::analyze(*analysis::reduce_for_deadlocks(*net)->net, counting).deadlock_count, 8U);
   EXPECT_EQ(sut.reductions, std::vector<std::string>{"structural"});
   ASSERT_TRUE(sut.removed.has_value());
   EXPECT_FALSE(whole.removed.has_value());

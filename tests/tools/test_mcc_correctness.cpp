@@ -127,7 +127,10 @@ TEST_P(MccCorrectness, DeadlockWithStructuralReductionAgreesWithTheContest) {
     ASSERT_EQ(run.status, 0) << run.command;
     const auto j = nlohmann::json::parse(run.out);
     EXPECT_EQ(j["deadlock"].dump(), expected) << run.command;
-    EXPECT_FALSE(j["partial"].get<bool>()) << run.command;
+    // A dead marking answers the question at once (partial, "answered"); "no" needs the whole reduced space.
+    if (expected == "false") {
+      EXPECT_FALSE(j["partial"].get<bool>()) << run.command;
+    }
     // What the reduction removed is listed exactly when it says it applied.
     const auto& reductions = j["reductions"];
     const bool structural = std::find(reductions.begin(), reductions.end(), "structural") != reductions.end();
