@@ -11,7 +11,7 @@
 #include "cellnet/net/load.hpp"
 #include "mcc_suite.hpp"
 #include "net_text.hpp"
-#include "pt_replay.hpp"
+#include "reduction_tests.hpp"
 
 namespace cellnet::test {
 namespace {
@@ -21,15 +21,6 @@ using analysis::question::SAFE;
 
 std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
   return net::compile(net_from_text(yaml), net::Semantics::PT);
-}
-
-analysis::AnalysisOptions asking(std::uint32_t questions, bool structural) {
-  analysis::AnalysisOptions options;
-  options.questions = questions;
-  options.max_states = 0;
-  options.partial_order = false;
-  options.structural = structural;
-  return options;
 }
 
 /// Three workers idle -> busy -> done, each choosing at `busy` to finish or to fail into a place that only a
@@ -62,13 +53,13 @@ TEST(StructuralReduction, ASequenceIsAgglomeratedAndNeverMarkedPlacesKillTheirTr
 
 TEST(StructuralReduction, EveryDeadMarkingIsKeptAndItsWitnessFiresOnTheOriginal) {
   const auto net = pt(WORKERS);
-  const auto whole = analysis::analyze(*net, asking(DEADLOCK, false));
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  const auto whole = analysis::analyze(*net, asking(DEADLOCK, false, false));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, false, true));
   ASSERT_EQ(whole.deadlock, true);
   ASSERT_EQ(sut.deadlock, true);
   // Each worker ends done or broken: 2^3 dead markings (all done ends with `finish` fired), in both nets. The
   // safeness question keeps the search going past the first one.
-  const auto counting = asking(DEADLOCK | SAFE, false);
+  const auto counting = asking(DEADLOCK | SAFE, false, false);
   EXPECT_EQ(analysis::analyze(*net, counting).deadlock_count, 8U);
   EXPECT_EQ(analysis::analyze(*analysis::reduce_for_deadlocks(*net)->net, counting).deadlock_count, 8U);
   EXPECT_EQ(sut.reductions, std::vector<std::string>{"structural"});
@@ -95,7 +86,7 @@ TEST(StructuralReduction, APlaceWithASecondProducerOrAReaderStays) {
 
 TEST(StructuralReduction, IsOffWhenMoreThanTheDeadlockQuestionIsAsked) {
   const auto net = pt(WORKERS);
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK | SAFE, true));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK | SAFE, false, true));
   EXPECT_FALSE(sut.removed.has_value());
   EXPECT_TRUE(sut.reductions.empty());
   EXPECT_FALSE(analysis::structural_reduction_applies(*net::compile(net_from_text(WORKERS), net::Semantics::CE)));
@@ -112,7 +103,7 @@ TEST(StructuralReduction, TheDeadMarkingsOfTheMccModelsAreDeadOnTheOriginalNet) 
     ASSERT_TRUE(loaded.ok()) << row["model"];
     const auto net = net::compile(*loaded.net, net::Semantics::PT);
     for (const bool por : {false, true}) {
-      auto options = asking(DEADLOCK, true);
+      auto options = asking(DEADLOCK, false, true);
       options.partial_order = por;
       const auto sut = analysis::analyze(*net, options);
       ASSERT_EQ(sut.deadlock, true) << row["model"];

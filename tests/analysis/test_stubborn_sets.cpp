@@ -9,7 +9,7 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/stubborn_set.hpp"
 #include "net_text.hpp"
-#include "pt_replay.hpp"
+#include "reduction_tests.hpp"
 #include "switches_net.hpp"
 
 namespace cellnet::test {
@@ -41,15 +41,6 @@ std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
   return net::compile(net_from_text(yaml), net::Semantics::PT);
 }
 
-analysis::AnalysisOptions asking(std::uint32_t questions, bool por) {
-  analysis::AnalysisOptions options;
-  options.questions = questions;
-  options.max_states = 0;
-  options.partial_order = por;
-  options.structural = false;  // the stubborn sets alone
-  return options;
-}
-
 /// One property `name` of `kind` over `condition`, bound to `net`.
 net::Property property(const std::string& condition, net::PropertyKind kind, const net::CompiledNet& net) {
   base::Diagnostics d;
@@ -60,8 +51,8 @@ net::Property property(const std::string& condition, net::PropertyKind kind, con
 
 TEST(StubbornSets, DeadlockOfIndependentWorkersIsFoundInFewerStates) {
   const auto net = pt(workers(8, false));
-  const auto full = analysis::analyze(*net, asking(DEADLOCK, false));
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  const auto full = analysis::analyze(*net, asking(DEADLOCK, false, false));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true, false));
   ASSERT_EQ(full.deadlock, true);
   ASSERT_EQ(sut.deadlock, true);
   EXPECT_EQ(sut.reductions, std::vector<std::string>{"stubborn-sets"});
@@ -84,7 +75,7 @@ TEST(StubbornSets, EveryDeadMarkingIsKept) {
   }
   const auto net = pt(yaml + transitions);
   // An unreachable `reachable` property keeps the search going to the end, so every dead marking is counted.
-  auto reduced = asking(DEADLOCK | PROPERTIES, true);
+  auto reduced = asking(DEADLOCK | PROPERTIES, true, false);
   reduced.properties.push_back(property("left0 and right0", net::PropertyKind::REACHABLE, *net));
   auto full = reduced;
   full.partial_order = false;
@@ -105,7 +96,7 @@ TEST(StubbornSets, ACycleOfWorkersIsDeadlockFreeInTheReducedSpaceToo) {
                       "  - {id: go0, in: [a0], out: [b0]}\n  - {id: back0, in: [b0], out: [a0]}\n"
                       "  - {id: go1, in: [a1], out: [b1]}\n  - {id: back1, in: [b1], out: [a1]}\n"
                       "  - {id: go2, in: [a2], out: [b2]}\n  - {id: back2, in: [b2], out: [a2]}\n");
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true, false));
   EXPECT_EQ(sut.deadlock, false);
   EXPECT_FALSE(sut.partial);
   EXPECT_LT(sut.states, 8U);
@@ -113,7 +104,7 @@ TEST(StubbornSets, ACycleOfWorkersIsDeadlockFreeInTheReducedSpaceToo) {
 
 TEST(StubbornSets, AReachableGoalIsReachedWithAWitnessOfTheFullNet) {
   const auto net = pt(workers(8, false));
-  auto options = asking(PROPERTIES, true);
+  auto options = asking(PROPERTIES, true, false);
   options.properties.push_back(property("done3 and done5 and idle0", net::PropertyKind::REACHABLE, *net));
   const auto sut = analysis::analyze(*net, options);
   ASSERT_EQ(sut.properties.size(), 1U);
@@ -134,9 +125,9 @@ TEST(StubbornSets, AnAlwaysAndAnUnreachableGoalAreDecidedLikeTheFullSearch) {
            {"not enabled(start4) or idle4", net::PropertyKind::ALWAYS},
            {"done0 + done1 != 2 or busy2", net::PropertyKind::ALWAYS},
            {"busy0 + busy1 + busy2 >= 3", net::PropertyKind::NEVER}}) {
-    auto reduced = asking(PROPERTIES, true);
+    auto reduced = asking(PROPERTIES, true, false);
     reduced.properties.push_back(property(text, kind, *net));
-    auto full = asking(PROPERTIES, false);
+    auto full = asking(PROPERTIES, false, false);
     full.properties.push_back(property(text, kind, *net));
     const auto r = analysis::analyze(*net, reduced);
     const auto f = analysis::analyze(*net, full);
@@ -148,8 +139,8 @@ TEST(StubbornSets, AnAlwaysAndAnUnreachableGoalAreDecidedLikeTheFullSearch) {
 
 TEST(StubbornSets, QuestionsThatNeedEveryMarkingTurnTheReductionOff) {
   const auto net = pt(workers(3, false));
-  EXPECT_TRUE(analysis::analyze(*net, asking(DEADLOCK | SAFE, true)).reductions.empty());
-  auto bounded = asking(PROPERTIES, true);
+  EXPECT_TRUE(analysis::analyze(*net, asking(DEADLOCK | SAFE, true, false)).reductions.empty());
+  auto bounded = asking(PROPERTIES, true, false);
   bounded.bounds.push_back(analysis::Bound{"b", net::TokenSum{}});
   EXPECT_TRUE(analysis::analyze(*net, bounded).reductions.empty());
   // Under ce a full output place blocks a firing: the rules do not cover it.

@@ -1,16 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Replays a witness on a compiled net under the pt rule, for the tests of the reductions (their witnesses must
-// be firing sequences of the original net).
+// What the tests of the reductions share: the options that turn each reduction on or off, and the replay of a
+// witness on a compiled net under the pt rule (a witness must be a firing sequence of the original net).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
+#include "cellnet/analysis/analysis.hpp"
 #include "cellnet/net/compiled_net.hpp"
 
 namespace cellnet::test {
+
+/// `questions` without a state limit, with the stubborn sets when `por` and the structural rules when
+/// `structural`.
+inline analysis::AnalysisOptions asking(std::uint32_t questions, bool por, bool structural) {
+  analysis::AnalysisOptions options;
+  options.questions = questions;
+  options.max_states = 0;
+  options.partial_order = por;
+  options.structural = structural;
+  return options;
+}
 
 /// Whether every input and read place of `t` holds its arc's weight in `m`.
 inline bool pt_enabled(const net::CompiledNet& net, net::TransitionId t, const std::vector<std::uint32_t>& m) {
