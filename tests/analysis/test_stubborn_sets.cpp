@@ -9,6 +9,7 @@
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/stubborn_set.hpp"
 #include "net_text.hpp"
+#include "reduction_tests.hpp"
 #include "switches_net.hpp"
 
 namespace cellnet::test {
@@ -40,31 +41,6 @@ std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
   return net::compile(net_from_text(yaml), net::Semantics::PT);
 }
 
-analysis::AnalysisOptions asking(std::uint32_t questions, bool por) {
-  analysis::AnalysisOptions options;
-  options.questions = questions;
-  options.max_states = 0;
-  options.partial_order = por;
-  return options;
-}
-
-/// The marking after firing `witness` from the initial marking under pt; fails the test when a transition of
-/// it is not enabled on the way.
-std::vector<std::uint32_t> replay(const net::CompiledNet& net, const std::vector<std::string>& witness) {
-  std::vector<std::uint32_t> m = net.initial;
-  for (const auto& id : witness) {
-    const auto t = net.find_transition(id);
-    EXPECT_GE(t, 0) << id;
-    if (t < 0) return m;
-    for (const auto* arcs : {&net.inputs[t], &net.reads[t]}) {
-      for (const auto& a : *arcs) EXPECT_GE(m[a.place], a.weight) << id << " is not enabled on the way";
-    }
-    for (const auto& a : net.inputs[t]) m[a.place] -= std::min(m[a.place], a.weight);
-    for (const auto& a : net.outputs[t]) m[a.place] += a.weight;
-  }
-  return m;
-}
-
 /// One property `name` of `kind` over `condition`, bound to `net`.
 net::Property property(const std::string& condition, net::PropertyKind kind, const net::CompiledNet& net) {
   base::Diagnostics d;
@@ -75,8 +51,8 @@ net::Property property(const std::string& condition, net::PropertyKind kind, con
 
 TEST(StubbornSets, DeadlockOfIndependentWorkersIsFoundInFewerStates) {
   const auto net = pt(workers(8, false));
-  const auto full = analysis::analyze(*net, asking(DEADLOCK, false));
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  const auto full = analysis::analyze(*net, asking(DEADLOCK, false, false));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true, false));
   ASSERT_EQ(full.deadlock, true);
   ASSERT_EQ(sut.deadlock, true);
   EXPECT_EQ(sut.reductions, std::vector<std::string>{"stubborn-sets"});
@@ -99,7 +75,7 @@ TEST(StubbornSets, EveryDeadMarkingIsKept) {
   }
   const auto net = pt(yaml + transitions);
   // An unreachable `reachable` property keeps the search going to the end, so every dead marking is counted.
-  auto reduced = asking(DEADLOCK | PROPERTIES, true);
+  auto reduced = asking(DEADLOCK | PROPERTIES, true, false);
   reduced.properties.push_back(property("left0 and right0", net::PropertyKind::REACHABLE, *net));
   auto full = reduced;
   full.partial_order = false;
@@ -120,7 +96,7 @@ TEST(StubbornSets, ACycleOfWorkersIsDeadlockFreeInTheReducedSpaceToo) {
                       "  - {id: go0, in: [a0], out: [b0]}\n  - {id: back0, in: [b0], out: [a0]}\n"
                       "  - {id: go1, in: [a1], out: [b1]}\n  - {id: back1, in: [b1], out: [a1]}\n"
                       "  - {id: go2, in: [a2], out: [b2]}\n  - {id: back2, in: [b2], out: [a2]}\n");
-  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true));
+  const auto sut = analysis::analyze(*net, asking(DEADLOCK, true, false));
   EXPECT_EQ(sut.deadlock, false);
   EXPECT_FALSE(sut.partial);
   EXPECT_LT(sut.states, 8U);
@@ -128,7 +104,7 @@ TEST(StubbornSets, ACycleOfWorkersIsDeadlockFreeInTheReducedSpaceToo) {
 
 TEST(StubbornSets, AReachableGoalIsReachedWithAWitnessOfTheFullNet) {
   const auto net = pt(workers(8, false));
-  auto options = asking(PROPERTIES, true);
+  auto options = asking(PROPERTIES, true, false);
   options.properties.push_back(property("done3 and done5 and idle0", net::PropertyKind::REACHABLE, *net));
   const auto sut = analysis::analyze(*net, options);
   ASSERT_EQ(sut.properties.size(), 1U);
@@ -149,9 +125,9 @@ TEST(StubbornSets, AnAlwaysAndAnUnreachableGoalAreDecidedLikeTheFullSearch) {
            {"not enabled(start4) or idle4", net::PropertyKind::ALWAYS},
            {"done0 + done1 != 2 or busy2", net::PropertyKind::ALWAYS},
            {"busy0 + busy1 + busy2 >= 3", net::PropertyKind::NEVER}}) {
-    auto reduced = asking(PROPERTIES, true);
+    auto reduced = asking(PROPERTIES, true, false);
     reduced.properties.push_back(property(text, kind, *net));
-    auto full = asking(PROPERTIES, false);
+    auto full = asking(PROPERTIES, false, false);
     full.properties.push_back(property(text, kind, *net));
     const auto r = analysis::analyze(*net, reduced);
     const auto f = analysis::analyze(*net, full);
@@ -163,8 +139,8 @@ TEST(StubbornSets, AnAlwaysAndAnUnreachableGoalAreDecidedLikeTheFullSearch) {
 
 TEST(StubbornSets, QuestionsThatNeedEveryMarkingTurnTheReductionOff) {
   const auto net = pt(workers(3, false));
-  EXPECT_TRUE(analysis::analyze(*net, asking(DEADLOCK | SAFE, true)).reductions.empty());
-  auto bounded = asking(PROPERTIES, true);
+  EXPECT_TRUE(analysis::analyze(*net, asking(DEADLOCK | SAFE, true, false)).reductions.empty());
+  auto bounded = asking(PROPERTIES, true, false);
   bounded.bounds.push_back(analysis::Bound{"b", net::TokenSum{}});
   EXPECT_TRUE(analysis::analyze(*net, bounded).reductions.empty());
   // Under ce a full output place blocks a firing: the rules do not cover it.

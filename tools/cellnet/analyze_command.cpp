@@ -242,6 +242,10 @@ class AnalyzeCommand final : public Command {
                   "analyse the net with its macro places kept as places and each subnet on its own, and conclude "
                   "safe, deadlock and live for the expanded net (when every macro is a proper refinement that "
                   "meets the net only at its entry and exit); --require takes deadlock-free, live, safe, refinement");
+    sub->add_option("--reduce", reduce_,
+                    "structural reduction (dead transitions, post-agglomeration) where it keeps the answers asked "
+                    "(deadlocks only): on (default) or off")
+        ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
     sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
     return sub;
@@ -300,6 +304,7 @@ class AnalyzeCommand final : public Command {
     }
     options.threads = threads_;
     options.partial_order = por_ == "on";
+    options.structural = reduce_ == "on";
     if (!gates_file_.empty() && !read_gates(gates_file_, options.fixed_gates)) return REFUSED;
     auto compiled = net::compile(*net, semantics);
     for (const auto& [name, value] : options.fixed_gates) {
@@ -537,6 +542,7 @@ class AnalyzeCommand final : public Command {
   std::vector<std::string> require_;
   std::string gates_file_;
   std::string por_ = "on";
+  std::string reduce_ = "on";
   bool quiet_ = false;
   bool compositional_ = false;
 };
