@@ -57,6 +57,7 @@ add_library(cellnet_cli STATIC
   web_client_queue.cpp
   web_static_files.cpp
   web_token.cpp
+  web_replay.cpp
   chrome_trace.cpp
   replay_command.cpp
   stats_command.cpp

@@ -2,10 +2,12 @@
 #include "web_live_cell.hpp"
 
 #include <array>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string_view>
 
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/wait_policy.hpp"
@@ -22,6 +24,8 @@ constexpr std::size_t LOG_LENGTH = 500;
 constexpr auto STATUS_PERIOD = std::chrono::milliseconds(250);
 constexpr auto REATTACH_PERIOD = std::chrono::seconds(1);
 constexpr auto ACTION_TIMEOUT = std::chrono::milliseconds(5000);
+/// A reload analyses the new net before it answers.
+constexpr auto RELOAD_TIMEOUT = std::chrono::milliseconds(60000);
 
 /// A page action and the control verb it is.
 struct PageAction {
@@ -53,6 +57,23 @@ ipc::Result<json> ask(const std::string& cell, const std::string& verb, const js
                       std::chrono::milliseconds timeout) {
   return ipc::control_request(ipc::control_socket_path(ipc::segment_name(cell)), {{"verb", verb}, {"args", args}},
                               timeout);
+}
+
+/// A reload from the page names a file on the server's disk: its text goes along, as `cellnet reload` sends
+/// it, so the cell checks what the server read (one too large for a request the cell reads from the same
+/// path).
+json reload_args(json args) {
+  const std::string path = args.value("path", "");
+  if (path.empty() || args.contains("text")) return args;
+  std::error_code error;
+  const auto absolute = std::filesystem::absolute(path, error);
+  if (error) return args;
+  args["path"] = absolute.lexically_normal().string();
+  if (auto text = base::read_text_file(args["path"]);
+      text && text->size() + 1024 < ipc::max_control_request / 2) {
+    args["text"] = std::move(*text);
+  }
+  return args;
 }
 
 }  // namespace
@@ -215,7 +236,10 @@ std::string WebLiveCell::answer(const std::string& message, const std::string& c
   if (known->changes_cell && read_only_) {
     return refusal(id, action, "read_only", "this page is read-only (cellnet web --read-only)").dump();
   }
-  auto reply = ask(cell_, std::string(known->verb), args, ACTION_TIMEOUT);
+  json asked = action == "reload" ? reload_args(args) : args;
+  if (known->changes_cell) asked["client"] = "web " + client;  // the cell's log names who did it
+  auto reply =
+      ask(cell_, std::string(known->verb), asked, action == "reload" ? RELOAD_TIMEOUT : ACTION_TIMEOUT);
   if (known->changes_cell) {
     err_ << "web: " << client << " " << action << " " << args.dump() << " -> "
          << (reply.ok() ? (reply.value().value("ok", false) ? "ok" : "refused") : "no answer") << "\n";

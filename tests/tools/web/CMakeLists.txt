@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # `cellnet web`: its parts in gtest, and the page in a real browser (Debian's chromium, headless, driven by
 # playwright-core with `node --test`).
-cellnet_add_test_binary(test_web web cellnet_cli)
+cellnet_add_test_binary(test_web web cellnet_cli cellnet::ipc nlohmann_json::nlohmann_json)
 add_dependencies(test_web cellnet cellnet_web_page cellnet_scripted cellnet_vision cellnet_arm cellnet_mobile)
 
 set(browser_tests ${CMAKE_CURRENT_SOURCE_DIR}/live_page.test.mjs)

@@ -55,9 +55,9 @@ function status(cell) {
   return JSON.parse(cellnet('status', cell, '--json'));
 }
 
-/// Starts `cellnet web ARGS` and waits for the URL it prints.
+/// Starts `cellnet web CELL ARGS` and waits for the URL it prints (CELL may be `--replay=RECORD`).
 async function serve(cell, extra = [], name = 'web') {
-  const web = start(['web', cell, '--port', '0', ...extra], name + '-' + cell);
+  const web = start(['web', cell, '--port', '0', ...extra], (name + '-' + cell).replace(/[^\w-]/g, '_'));
   const url = await until('the URL of cellnet web ' + cell, () => {
     const m = fs.readFileSync(web.logs.out, 'utf8').match(/ at (http:\/\/\S+)/);
     return m && m[1];
@@ -236,6 +236,12 @@ test('operator actions from the page reach the cell, and a blocked transition sa
   await until('the cell to have the ack', () => status(cell).held_by_alarms.length === 0);
   await until('the alarm gone from the page', async () => (await ack.count()) === 0);
 
+  // The timeline: the arm's MOVE as a bar that ended done, the hand's CLOSE as one that failed.
+  await until('the arm\'s bar, done', () => page.locator('.tl-bar[data-device="arm"][data-outcome="done"]').count());
+  await until('the hand\'s bar, failed', () => page.locator('.tl-bar[data-device="hand"][data-outcome="failed"]')
+    .count());
+  assert.match(await page.locator('.tl-bar[data-device="hand"]').first().getAttribute('title'), /grip CLOSE: failed/);
+
   // A forced gate shows as forced, in the cell and on the page.
   await page.selectOption('#op-signal', 'gate');
   await page.selectOption('#op-value', '1');
@@ -252,9 +258,26 @@ test('operator actions from the page reach the cell, and a blocked transition sa
   assert.deepEqual(page.errors, []);
   onlyTo(page, origin);
 
-  // The server logs who did what.
+  // A reload of a net file on the server's disk, from the page: its answer there, the new net drawn.
+  const netFile = path.join(scratch, cell, 'net.yaml');
+  fs.writeFileSync(netFile, fs.readFileSync(netFile, 'utf8').replace('  - {id: gripped}\n', '  - {id: gripped}\n  - {id: spare}\n'));
+  assert.match(await page.locator('#op-reload-path').inputValue(), /net\.yaml$/, 'the field holds the net\'s file');
+  await page.fill('#op-reload-path', netFile);
+  await page.click('#op-reload');
+  await until('the reload answer', async () => /reloaded web_operator .* generation 1; analysis: \d+ states/.test(
+    await page.locator('#op-answer').textContent()));
+  await until('the reloaded net drawn', () => page.evaluate(() =>
+    window.cellnetPage.graph().getElementById('p:spare').length === 1));
+
+  // The server logs who did what, and so does the cell.
   const log = fs.readFileSync(web.logs.err, 'utf8');
   assert.match(log, /web: 127\.0\.0\.1:\d+ signal \{"name":"start","value":true\} -> ok/);
+  const cellLog = () => fs.readFileSync(run.logs.out, 'utf8') + fs.readFileSync(run.logs.err, 'utf8');
+  for (const line of [/OPERATOR signal \{"name":"start","value":true\} from web 127\.0\.0\.1:\d+/,
+    /OPERATOR ack \{"alarm":"failed:grip"\} from web 127\.0\.0\.1:\d+/,
+    /OPERATOR reload \{"force":false,"path":"[^"]*net\.yaml"\} from web 127\.0\.0\.1:\d+/]) {
+    await until('the cell\'s log: ' + line, () => line.test(cellLog()));
+  }
 
   // When the cell stops, the server says so and keeps serving.
   await stopCell(cell, run);
@@ -331,6 +354,128 @@ test('a non-loopback bind needs a token: one is generated and printed', { skip: 
   assert.equal(statusCode(await rawGet(origin, '/')), 401);
   assert.equal(statusCode(await rawGet(origin, '/?token=' + token)), 200);
   await stopCell(cell, run);
+});
+
+/// The events of a record file (every line after the header that is an event).
+function recordEvents(file) {
+  return fs.readFileSync(file, 'utf8').split('\n').filter((l) => l).map((l) => JSON.parse(l))
+    .filter((e) => !['header', 'lost', 'end'].includes(e.type));
+}
+
+test('a record played on the page: the slider, next firing, play and speed step through its firings', async () => {
+  const { cell, run } = await runOperatorCell('webp');
+  const dir = path.join(scratch, cell);
+  const recorder = start(['trace', cell, '--record', 'run.rec'], 'recorder', dir);
+  await until('the recorder following', () => /trace: following/.test(fs.readFileSync(recorder.logs.err, 'utf8')));
+  cellnet('signal', cell, 'start=1');
+  await until('the failed grip held', () => status(cell).held_by_alarms.includes('failed:grip'));
+  cellnet('ack', cell, 'failed:grip');
+  await stopCell(cell, run);
+  await recorder.exited;
+  const file = path.join(dir, 'run.rec');
+  const events = recordEvents(file);
+  const fired = events.filter((e) => e.type === 'fire').map((e) => e.transition);
+  assert.ok(fired.length >= 3, 'the record holds firings: ' + fired);
+  const lastMarking = events.filter((e) => e.type === 'marking').at(-1).marked;
+
+  const { web, url, origin } = await serve('--replay=' + file, [], 'replay');
+  assert.match(fs.readFileSync(web.logs.out, 'utf8'), /web: replay of .*run\.rec at http/);
+  const page = await open(url);
+  await netDrawn(page);
+  await until('the replay bar', () => page.locator('#replay-slider').isVisible());
+  assert.match(await page.locator('#cell-state').textContent(), /replay/);
+  assert.equal(await page.locator('#operator').isVisible(), false);
+  const model = () => page.evaluate(() => {
+    const s = window.cellnetPage.state;
+    return { marked: s.marked, firings: s.firings, t: s.replay.t, applied: s.replay.applied };
+  });
+  assert.deepEqual((await model()).marked, { idle: 1 }, 'the record starts at the initial marking');
+
+  // Next firing: one step, the token where the first firing put it.
+  await page.click('#replay-step');
+  await until('the first firing', async () => (await model()).firings[fired[0]] === 1);
+  assert.equal(Object.values((await model()).firings).reduce((a, b) => a + b, 0), 1);
+  assert.equal((await model()).marked.move, 1);
+
+  // The slider to its end: every firing counted, the last marking drawn, the timeline's bars there.
+  await page.focus('#replay-slider');
+  await page.keyboard.press('End');
+  await until('the end of the record', async () => (await model()).applied === events.length);
+  const end = await model();
+  assert.equal(Object.values(end.firings).reduce((a, b) => a + b, 0), fired.length);
+  assert.deepEqual(end.marked, lastMarking);
+  assert.ok(await page.locator('.tl-bar[data-device="arm"][data-outcome="done"]').count() >= 1);
+  assert.ok(await page.locator('.tl-bar[data-device="hand"][data-outcome="failed"]').count() >= 1);
+  await page.screenshot({ path: path.join(SHOTS, 'replay.png') });
+
+  // Back to the start, then play at 20x: the time runs and the firings come again, in order.
+  await page.keyboard.press('Home');
+  await until('the start again', async () => Object.keys((await model()).firings).length === 0);
+  assert.deepEqual((await model()).marked, { idle: 1 });
+  await page.selectOption('#replay-speed', '20');
+  await page.click('#replay-play');
+  await until('the play to reach the end', async () => (await model()).applied === events.length);
+  assert.equal(Object.values((await model()).firings).reduce((a, b) => a + b, 0), fired.length);
+  await until('the play to stop at the end', async () => (await page.locator('#replay-play').textContent()) === 'play');
+
+  // A record has no cell: an action is refused, and says why.
+  await page.evaluate(() => window.cellnetPage.send('signal', { name: 'start', value: true }));
+  const reply = await until('the refusal', () => page.evaluate(() =>
+    window.cellnetPage.state.replies.find((r) => r.action === 'signal')));
+  assert.equal(reply.error.code, 'replay');
+  assert.deepEqual(page.errors, []);
+  onlyTo(page, origin);
+  await page.close();
+});
+
+/// A record of a made-up net of `n` places and `n` transitions (a ring with a cross arc every tenth transition)
+/// with one firing, for the layout check.
+function writeLargeRecord(file, n) {
+  const places = [];
+  const transitions = [];
+  for (let i = 0; i < n; ++i) {
+    places.push({ id: 'p' + i, device: -1, command: '', initial: i % 100 === 0 ? 1 : 0 });
+    const out = [[(i + 1) % n, 1]];
+    if (i % 10 === 0) out.push([(i + 37) % n, 1]);
+    transitions.push({ id: 't' + i, in: [[i, 1]], out });
+  }
+  const marking = places.map((p) => p.initial);
+  const net = { cell: 'large', net: { name: 'large', file: 'large.yaml', generation: 0 }, places, transitions,
+    signals: [], devices: [], clock_origin_ns: 0, time_scale: 1, marking };
+  const header = { type: 'header', format: 'cellnet-record', version: 1, cell: 'large', from_start: true, net };
+  const marked = {};
+  places.forEach((p) => { if (p.initial) marked[p.id] = 1; });
+  delete marked.p0;
+  marked.p1 = 1;
+  const lines = [header, { n: 0, t: 1, type: 'fire', transition: 't0', seq: 1 },
+    { n: 0, t: 1, type: 'marking', marked, changed: { p0: 0, p1: 1 } }, { type: 'end', reason: 'cell stopped' }];
+  fs.writeFileSync(file, lines.map((l) => JSON.stringify(l)).join('\n') + '\n');
+}
+
+test('a net of 2,000 places and 2,000 transitions is laid out and drawn', async (t) => {
+  const file = path.join(scratch, 'large.rec');
+  writeLargeRecord(file, 2000);
+  const { url } = await serve('--replay=' + file, [], 'large');
+  const page = await open(url);
+  await until('the large net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length === 4000),
+    4 * LIMIT_MS);
+  const layoutMs = await page.evaluate(() => window.cellnetPage.state.layoutMs);
+  // Measured, not asserted (the machine is shared): the figure goes to the test's output and beside the shots.
+  t.diagnostic('layout of 2000 places + 2000 transitions: ' + layoutMs.toFixed(0) + ' ms');
+  fs.writeFileSync(path.join(SHOTS, 'layout-2000.txt'), layoutMs.toFixed(0) + ' ms\n');
+  await page.click('#replay-step');
+  await until('the firing', () => page.evaluate(() => window.cellnetPage.state.marked.p1 === 1));
+  // Panning: a few drags of the view, each answered by the page.
+  const box = await page.locator('#graph').boundingBox();
+  for (let i = 0; i < 5; ++i) {
+    await page.mouse.move(box.x + 300, box.y + 200);
+    await page.mouse.down();
+    await page.mouse.move(box.x + 500, box.y + 260, { steps: 5 });
+    await page.mouse.up();
+  }
+  await page.screenshot({ path: path.join(SHOTS, 'large.png') });
+  assert.deepEqual(page.errors, []);
+  await page.close();
 });
 
 test('cellnet web of no running cell exits 5', async () => {

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
-// The parts of `cellnet web` a browser cannot see at work: which file a URL names, the token, the bounded client
-// queue, the Host and Origin rules; and `cellnet web` of a cell that does not run.
+// The parts of `cellnet web` a browser cannot see at work: which file a URL names, the token, the bounded
+// client queue, the Host and Origin rules, what a replay serves; and `cellnet web` of a cell that does not
+// run.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "run_command.hpp"
 #include "test_paths.hpp"
 #include "web_client_queue.hpp"
+#include "web_replay.hpp"
 #include "web_server.hpp"
 #include "web_static_files.hpp"
 #include "web_token.hpp"
@@ -174,6 +177,112 @@ TEST(WebCommand, ExitsWith5WhenNoSuchCellRuns) {
 TEST(WebCommand, RefusesAName) {
   const auto r = test::run_cellnet("web 'no/such' --port 0", test::scratch_dir());
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+}
+
+TEST(WebCommand, WantsACellOrARecordButNotBoth) {
+  EXPECT_EQ(test::run_cellnet("web --port 0", test::scratch_dir()).exit_code, 2);
+  const auto both = test::run_cellnet("web somecell --replay run.rec --port 0", test::scratch_dir());
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("either CELL or --replay"), std::string::npos) << both.err;
+}
+
+TEST(WebCommand, ReplayOfAFileThatIsNoRecordSaysWhereAndExits2) {
+  const auto dir = test::scratch_dir();
+  std::ofstream(dir / "notes.txt") << "{\"type\": \"header\", \"format\": \"something-else\"}\n";
+  const auto r = test::run_cellnet("web --replay notes.txt --port 0", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("notes.txt:1:1: not a cellnet record"), std::string::npos) << r.err;
+}
+
+/// A record of a two-place net: one firing of `go`, a command of the arm and its end status.
+class WebReplayOfARecord : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (test::scratch_dir() / "run.rec").string();
+    const nlohmann::json net = {{"cell", "demo"},
+                                {"net", {{"name", "n"}, {"file", "net.yaml"}, {"generation", 0}}},
+                                {"places",
+                                 {{{"id", "idle"}, {"device", -1}, {"command", ""}, {"initial", 1}},
+                                  {{"id", "move"}, {"device", 0}, {"command", "MOVE"}, {"initial", 0}}}},
+                                {"transitions", {{{"id", "go"}, {"in", {{0, 1}}}, {"out", {{1, 1}}}}}},
+                                {"signals", nlohmann::json::array()},
+                                {"devices", {"arm"}},
+                                {"clock_origin_ns", 0},
+                                {"time_scale", 1.0},
+                                {"marking", {0, 1}}};
+    std::ofstream out(path_);
+    out << nlohmann::json{{"type", "header"}, {"format", "cellnet-record"}, {"version", 1},
+                          {"cell", "demo"},   {"from_start", from_start_},  {"net", net}}
+               .dump()
+        << "\n"
+        << R"({"n":0,"t":0.5,"type":"fire","transition":"go","seq":1})"
+        << "\n"
+        << R"({"n":0,"t":0.5,"type":"marking","marked":{"move":1},"changed":{"idle":0,"move":1}})"
+        << "\n"
+        << R"({"n":1,"t":0.5,"type":"command","place":"move","seq":1,"device":"arm","command":"MOVE"})"
+        << "\n"
+        << R"({"type":"lost","count":2,"total":2})"
+        << "\n"
+        << R"({"n":4,"t":1.5,"type":"status","place":"move","device":"arm","seq":1,"status":"done","message":""})"
+        << "\n"
+        << R"({"type":"end","reason":"cell stopped"})"
+        << "\n";
+  }
+  std::string path_;
+  bool from_start_ = true;
+};
+
+TEST_F(WebReplayOfARecord, TheSnapshotCarriesTheNetTheStartMarkingAndEveryEvent) {
+  WebReplay sut;
+  std::string error;
+  ASSERT_TRUE(sut.load(path_, error)) << error;
+  EXPECT_EQ(sut.cell(), "demo");
+  EXPECT_EQ(sut.events(), 4U);
+  const auto frame = nlohmann::json::parse(sut.snapshot());
+  EXPECT_EQ(frame["type"], "snapshot");
+  EXPECT_EQ(frame["mode"], "replay");
+  EXPECT_EQ(frame["read_only"], true);
+  EXPECT_EQ(frame["marked"], (nlohmann::json{{"idle", 1}}));  // from the start: the initial marking
+  EXPECT_EQ(frame["net"]["devices"][0], "arm");
+  EXPECT_EQ(frame["record"]["events"].size(), 4U);
+  EXPECT_EQ(frame["record"]["events"][3]["status"], "done");
+  EXPECT_EQ(frame["record"]["lost"], 2);
+  EXPECT_EQ(frame["record"]["ended"], true);
+  EXPECT_EQ(frame["record"]["end_reason"], "cell stopped");
+  EXPECT_DOUBLE_EQ(frame["t"].get<double>(), 0.5);
+}
+
+TEST_F(WebReplayOfARecord, ARecordJoinedLateStartsAtTheMarkingTheCellAnswered) {
+  from_start_ = false;
+  SetUp();
+  WebReplay sut;
+  std::string error;
+  ASSERT_TRUE(sut.load(path_, error)) << error;
+  EXPECT_EQ(nlohmann::json::parse(sut.snapshot())["marked"], (nlohmann::json{{"move", 1}}));
+}
+
+TEST_F(WebReplayOfARecord, EveryActionIsRefusedWithReplay) {
+  WebReplay sut;
+  std::string error;
+  ASSERT_TRUE(sut.load(path_, error)) << error;
+  for (const char* message : {R"({"id": 3, "action": "signal", "args": {"name": "start", "value": true}})",
+                              R"({"id": 4, "action": "why", "args": {"transition": "go"}})", "not json"}) {
+    const auto reply = nlohmann::json::parse(sut.answer(message));
+    EXPECT_EQ(reply["type"], "reply");
+    EXPECT_EQ(reply["ok"], false) << message;
+    EXPECT_EQ(reply["error"]["code"], "replay") << message;
+  }
+  EXPECT_EQ(nlohmann::json::parse(sut.answer(R"({"id": 3, "action": "ack"})"))["id"], 3);
+}
+
+TEST(WebReplay, AHeaderWithoutANetIsAnErrorAtItsLine) {
+  const auto path = (test::scratch_dir() / "bare.rec").string();
+  std::ofstream(path) << R"({"type":"header","format":"cellnet-record","version":1})"
+                      << "\n";
+  WebReplay sut;
+  std::string error;
+  EXPECT_FALSE(sut.load(path, error));
+  EXPECT_EQ(error, path + ":1:1: the record's header carries no net");
 }
 
 }  // namespace

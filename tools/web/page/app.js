@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The live page of `cellnet web`: one WebSocket to the server that attaches to the cell; everything drawn here
 // comes from its frames (snapshot, events, status, cell, reply). No other host is ever asked for anything.
+// With `cellnet web --replay RECORD` the snapshot carries a whole record and the page plays it itself.
 'use strict';
 
 const state = {
@@ -18,8 +19,18 @@ const state = {
   nextId: 1,
   pending: {}, // action id -> what was asked
   replies: [], // every reply, for the tests
+  bars: [], // the timeline: {device, place, command, seq, start, end, outcome}, oldest first
+  openBars: {}, // place -> its bar while the command runs
+  cycles: [], // cell times at which the marking came back to the initial one
+  away: false, // the marking left the initial one since the last cycle
+  mode: 'live', // or 'replay'
+  replay: null, // {events, initial, t0, t1, applied, t, playing, timer}
+  layoutMs: 0, // how long the last layout of the net took
 };
 const LOG_SHOWN = 400;
+const BARS_KEPT = 2000;
+const TIMELINE_WINDOW_S = 60; // the live timeline shows the last minute
+const REPLAY_TICK_MS = 50;
 const params = new URLSearchParams(location.search);
 const token = params.get('token') || (document.cookie.match(/(?:^|; )cellnet_token=([^;]*)/) || [])[1] || '';
 let socket = null;
@@ -37,6 +48,7 @@ function text(tag, content, cls) {
 }
 
 function nowCellTime() {
+  if (state.replay) return state.replay.t;
   const scale = state.net ? state.net.time_scale || 1 : 1;
   return state.cellTime + ((Date.now() - state.frameAt) / 1000) * scale;
 }
@@ -102,7 +114,9 @@ function buildGraph() {
         'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } },
     ],
   });
+  const started = performance.now();
   cy.layout({ name: 'dagre', rankDir: 'LR', nodeSep: 18, rankSep: 45, animate: false }).run();
+  state.layoutMs = performance.now() - started; // what the 2,000-place check reads
   cy.on('tap', 'node', (event) => select(event.target.data('kind'), event.target.data('ref')));
   refreshGraph();
   cy.fit(undefined, 20);
@@ -122,6 +136,8 @@ function refreshGraph() {
   if (!cy || !state.net) return;
   const running = new Set();
   for (const d of (state.status && state.status.devices) || []) if (d.command) running.add(d.command.place);
+  // A record has no status answers: what runs is what was commanded and has not ended yet.
+  if (state.replay) for (const place of Object.keys(state.commandStart)) running.add(place);
   const alarms = alarmPlaces();
   cy.batch(() => {
     for (const p of state.net.places) {
@@ -223,8 +239,17 @@ function showAnswer(reply) {
   const line = $('op-answer');
   const what = reply.action + ' ' + JSON.stringify(asked.args);
   line.className = 'answer ' + (reply.ok ? 'ok' : 'refused');
-  line.textContent = reply.ok ? what + ' → ' + JSON.stringify(reply.result)
+  line.textContent = reply.ok ? what + ' → ' + answerText(reply.action, reply.result)
     : what + ' refused: ' + reply.error.message;
+}
+
+/// A reload's answer says what was swapped for what, with the analysis of the new net; others as they came.
+function answerText(action, result) {
+  if (action !== 'reload' || !result || !result.old || !result.new) return JSON.stringify(result);
+  return 'reloaded ' + result.old.name + ' (' + result.old.hash + ') → ' + result.new.name + ' (' + result.new.hash
+    + '), generation ' + result.generation
+    + ((result.warnings || []).length ? '; warnings: ' + result.warnings.join('; ') : '')
+    + '; analysis: ' + result.states + ' states' + (result.partial ? ' (partial)' : '');
 }
 
 function signalValue() {
@@ -240,6 +265,7 @@ function wireOperator() {
   $('op-break').onclick = () => send('break', { transition: $('op-break-transition').value, on: true });
   $('op-unbreak').onclick = () => send('break', { transition: $('op-break-transition').value, on: false });
   $('op-continue').onclick = () => send('continue', {});
+  $('op-reload').onclick = () => send('reload', { path: $('op-reload-path').value, force: $('op-reload-force').checked });
 }
 
 function fillSignals() {
@@ -295,6 +321,95 @@ function refreshOperator() {
   $('op-breaks').style.display = state.net && state.net.allow_breakpoints ? '' : 'none';
 }
 
+// ---- the timeline: one bar per command, from command to end status, coloured by outcome ------------------------
+
+function openBar(e) {
+  const bar = { device: e.device, place: e.place, command: e.command, seq: e.seq, start: e.t, end: null, outcome: 'running' };
+  state.bars.push(bar);
+  if (state.bars.length > BARS_KEPT) state.bars.splice(0, state.bars.length - BARS_KEPT);
+  state.openBars[e.place] = bar;
+}
+
+function closeBar(e) {
+  const bar = state.openBars[e.place];
+  if (!bar || bar.seq !== e.seq) return;
+  bar.end = e.t;
+  bar.outcome = e.status;
+  delete state.openBars[e.place];
+}
+
+function initialMarking() {
+  const m = {};
+  if (state.net) for (const p of state.net.places) if (p.initial > 0) m[p.id] = p.initial;
+  return m;
+}
+
+function sameMarking(a, b) {
+  const ka = Object.keys(a).filter((k) => a[k] > 0);
+  return ka.length === Object.keys(b).filter((k) => b[k] > 0).length && ka.every((k) => a[k] === b[k]);
+}
+
+/// A part's cycle ends where the marking is back to the initial one (the cells here are cyclic nets).
+function noteCycle(t) {
+  const home = sameMarking(state.marked, initialMarking());
+  if (home && state.away) state.cycles.push(t);
+  state.away = !home;
+}
+
+function cycleText() {
+  const c = state.cycles;
+  if (c.length < 2) return c.length === 1 ? '1 cycle' : '';
+  const last = c[c.length - 1] - c[c.length - 2];
+  const mean = (c[c.length - 1] - c[0]) / (c.length - 1);
+  return c.length + ' cycles · last ' + last.toFixed(1) + ' s · mean ' + mean.toFixed(1) + ' s';
+}
+
+function timelineSpan() {
+  if (state.replay) return [state.replay.t0, Math.max(state.replay.t1, state.replay.t0 + 0.001)];
+  const now = nowCellTime();
+  return [now - TIMELINE_WINDOW_S, now];
+}
+
+function renderTimeline() {
+  const rows = $('timeline-rows');
+  if (!state.net) return;
+  const [from, to] = timelineSpan();
+  const now = nowCellTime();
+  const x = (t) => (100 * (Math.min(Math.max(t, from), to) - from) / (to - from)).toFixed(3) + '%';
+  const devices = state.net.devices.filter((d, i) => state.net.places.some((p) => p.device === i));
+  const lanes = {};
+  const out = devices.map((d) => {
+    const row = text('div', '', 'tl-row');
+    row.dataset.device = d;
+    const lane = text('div', '', 'tl-lane');
+    lanes[d] = lane;
+    row.append(text('span', d, 'tl-name'), lane);
+    return row;
+  });
+  for (const b of state.bars) {
+    const end = b.end === null ? now : b.end;
+    if (end < from || b.start > to || !lanes[b.device]) continue;
+    const bar = text('div', '', 'tl-bar');
+    bar.dataset.device = b.device;
+    bar.dataset.place = b.place;
+    bar.dataset.outcome = b.outcome;
+    bar.style.left = x(b.start);
+    bar.style.width = 'calc(' + x(end) + ' - ' + x(b.start) + ')';
+    bar.title = b.place + ' ' + b.command + ': ' + b.outcome + ' (' + (end - b.start).toFixed(2) + ' s)';
+    lanes[b.device].append(bar);
+  }
+  if (state.replay) {
+    for (const lane of Object.values(lanes)) {
+      const cursor = text('div', '', 'tl-cursor');
+      cursor.style.left = x(now);
+      lane.append(cursor);
+    }
+  }
+  rows.replaceChildren(...out);
+  $('timeline-span').textContent = state.replay ? 'the whole record' : 'the last ' + TIMELINE_WINDOW_S + ' s';
+  $('cycle-time').textContent = cycleText();
+}
+
 // ---- the event log ------------------------------------------------------------------------------------------
 
 function eventText(e) {
@@ -336,25 +451,33 @@ function renderLog() {
 
 // ---- frames from the server ---------------------------------------------------------------------------------
 
-function takeEvent(e) {
+/// One event into the page's model; `quiet` when many are taken at once (a jump in a record): no flashing.
+function takeEvent(e, quiet) {
   state.log.push(e);
   if (e.type === 'fire') {
     state.firings[e.transition] = (state.firings[e.transition] || 0) + 1;
-    flash(e.transition);
+    if (!quiet) flash(e.transition);
   } else if (e.type === 'marking') {
     state.marked = e.marked;
+    noteCycle(e.t);
   } else if (e.type === 'command') {
     state.commandStart[e.place] = e.t;
+    openBar(e);
   } else if (e.type === 'status') {
     state.lastStatus[e.place] = { status: e.status, message: e.message, seq: e.seq, t: e.t };
     delete state.commandStart[e.place];
+    closeBar(e);
   }
 }
 
-function setCellState(running) {
+function boundLog() {
+  if (state.log.length > 2 * LOG_SHOWN) state.log.splice(0, state.log.length - LOG_SHOWN);
+}
+
+function setCellState(state) {
   const badge = $('cell-state');
-  badge.textContent = running ? 'running' : 'stopped';
-  badge.className = 'badge ' + (running ? 'running' : 'stopped');
+  badge.textContent = state;
+  badge.className = 'badge ' + state;
 }
 
 function takeSnapshot(frame) {
@@ -366,19 +489,115 @@ function takeSnapshot(frame) {
   state.status = frame.status;
   state.log = [];
   state.commandStart = {};
-  for (const e of frame.log) if (e.type === 'command') state.commandStart[e.place] = e.t;
-  for (const e of frame.log) if (e.type === 'status') delete state.commandStart[e.place];
+  state.bars = [];
+  state.openBars = {};
+  state.cycles = [];
+  state.away = false;
+  for (const e of frame.log) {
+    if (e.type === 'command') { state.commandStart[e.place] = e.t; openBar(e); }
+    if (e.type === 'status') { delete state.commandStart[e.place]; closeBar(e); }
+  }
   state.log = frame.log.slice();
   document.body.classList.toggle('read-only', frame.read_only);
   $('cell-name').textContent = 'cell ' + frame.cell;
-  setCellState(frame.state === 'running');
+  setCellState(frame.state);
   if (state.net) {
     $('net-name').textContent = 'net ' + state.net.net.name + ' (generation ' + state.net.net.generation + ')';
     buildGraph();
     fillSignals();
+    if (!$('op-reload-path').value) $('op-reload-path').value = state.net.net.file || '';
   }
   refreshOperator();
   renderLog();
+  if (frame.mode === 'replay') startReplay(frame);
+  renderTimeline();
+}
+
+// ---- a record played back (cellnet web --replay) ----------------------------------------------------------------
+
+function startReplay(frame) {
+  const events = frame.record.events;
+  const t0 = events.length > 0 ? events[0].t : 0;
+  const t1 = events.length > 0 ? events[events.length - 1].t : 0;
+  if (state.replay) pause();
+  state.replay = { events, initial: frame.marked, t0, t1, applied: 0, t: t0, playing: false, timer: null };
+  $('replay').hidden = false;
+  const slider = $('replay-slider');
+  slider.min = String(t0);
+  slider.max = String(t1);
+  slider.value = String(t0);
+  $('cell-name').textContent = 'record of cell ' + frame.cell + (frame.record.lost > 0 ? ' (' + frame.record.lost
+    + ' events lost while recording)' : '');
+  seek(t0);
+}
+
+/// The model back at the record's start.
+function rewind() {
+  const r = state.replay;
+  state.marked = Object.assign({}, r.initial);
+  state.firings = {};
+  state.lastStatus = {};
+  state.commandStart = {};
+  state.bars = [];
+  state.openBars = {};
+  state.cycles = [];
+  state.away = false;
+  state.log = [];
+  r.applied = 0;
+}
+
+/// Shows the record at cell time `t`: every event up to it taken (from the start again when going back).
+function seek(t) {
+  const r = state.replay;
+  const target = Math.min(Math.max(t, r.t0), r.t1);
+  if (target < r.t || r.applied === 0) rewind();
+  const quiet = !r.playing;
+  while (r.applied < r.events.length && r.events[r.applied].t <= target) takeEvent(r.events[r.applied++], quiet);
+  boundLog();
+  r.t = target;
+  $('replay-slider').value = String(target);
+  $('replay-time').textContent = (target - r.t0).toFixed(2) + ' / ' + (r.t1 - r.t0).toFixed(2) + ' s · event '
+    + r.applied + ' of ' + r.events.length;
+  refreshGraph();
+  renderLog();
+  renderTimeline();
+  if (state.selected && state.selected.kind === 'place') showDetails();
+}
+
+function pause() {
+  const r = state.replay;
+  clearInterval(r.timer);
+  r.playing = false;
+  r.timer = null;
+  $('replay-play').textContent = 'play';
+}
+
+function play() {
+  const r = state.replay;
+  if (r.t >= r.t1) seek(r.t0);
+  r.playing = true;
+  $('replay-play').textContent = 'pause';
+  let last = Date.now();
+  r.timer = setInterval(() => {
+    const now = Date.now();
+    const step = ((now - last) / 1000) * Number($('replay-speed').value);
+    last = now;
+    seek(r.t + step);
+    if (r.t >= r.t1) pause();
+  }, REPLAY_TICK_MS);
+}
+
+function nextFiring() {
+  const r = state.replay;
+  let i = r.applied;
+  while (i < r.events.length && r.events[i].type !== 'fire') ++i;
+  if (i < r.events.length) seek(r.events[i].t);
+}
+
+function wireReplay() {
+  $('replay-play').onclick = () => (state.replay.playing ? pause() : play());
+  $('replay-step').onclick = nextFiring;
+  $('replay-slider').addEventListener('input', () => seek(Number($('replay-slider').value)));
 }
 
 function onFrame(frame) {
@@ -390,9 +609,10 @@ function onFrame(frame) {
     case 'snapshot': takeSnapshot(frame); break;
     case 'events':
       for (const e of frame.events) takeEvent(e);
-      if (state.log.length > 2 * LOG_SHOWN) state.log.splice(0, state.log.length - LOG_SHOWN);
+      boundLog();
       refreshGraph();
       renderLog();
+      renderTimeline();
       if (state.selected) { showDetails(); askWhy(); }
       break;
     case 'status':
@@ -401,7 +621,7 @@ function onFrame(frame) {
       refreshOperator();
       if (state.selected && state.selected.kind === 'place') showDetails();
       break;
-    case 'cell': setCellState(frame.state === 'running'); break;
+    case 'cell': setCellState(frame.state); break;
     case 'reply': showAnswer(frame); break;
     default: break;
   }
@@ -413,8 +633,7 @@ function connect() {
   socket.onmessage = (message) => onFrame(JSON.parse(message.data));
   socket.onopen = () => $('clock').classList.remove('muted');
   socket.onclose = () => {
-    $('cell-state').textContent = 'disconnected';
-    $('cell-state').className = 'badge stopped';
+    setCellState('disconnected');
     setTimeout(connect, 1000);
   };
 }
@@ -439,11 +658,14 @@ function jumpToActive() {
 
 function tickClock() {
   $('clock').textContent = state.net ? 't = ' + nowCellTime().toFixed(1) + ' s' : '';
+  if (state.replay) return;
   if (state.status && state.status.devices.some((d) => d.command)) refreshGraph();
+  renderTimeline();
 }
 
 cytoscape.use(cytoscapeDagre);
 wireOperator();
+wireReplay();
 $('search').addEventListener('input', search);
 $('jump-active').onclick = jumpToActive;
 $('fit').onclick = () => cy && cy.fit(undefined, 20);

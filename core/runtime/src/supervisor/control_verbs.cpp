@@ -238,11 +238,12 @@ json ControlVerbs::signal_verb(const json& args) {
 void ControlVerbs::register_verbs() {
   ipc::ControlServer& server = *cell_.server;
   server.register_verb("status", [this](const json&) { return post([this] { return status_json(); }); });
-  server.register_verb("signal",
-                       [this](const json& args) { return post([this, args] { return signal_verb(args); }); });
+  register_operator_verb(
+      "signal", [this](const json& args) { return post([this, args] { return signal_verb(args); }); });
   register_live_ops_verbs();
-  server.register_verb("ack", [this](const json& args) { return post([this, args] { return ack_verb(args); }); });
-  server.register_verb("choose", [this](const json& args) {
+  register_operator_verb("ack",
+                         [this](const json& args) { return post([this, args] { return ack_verb(args); }); });
+  register_operator_verb("choose", [this](const json& args) {
     if (!args.contains("transition") || !args["transition"].is_string()) {
       throw ipc::ControlError("malformed_request", R"(expected {"transition": NAME})");
     }
@@ -279,6 +280,20 @@ void ControlVerbs::register_verbs() {
   register_lifecycle_verbs();
 }
 
+void ControlVerbs::register_operator_verb(const std::string& verb,
+                                          std::function<json(const json& args)> handler) {
+  cell_.server->register_verb(verb, [this, verb, handler = std::move(handler)](const json& args) {
+    if (args.is_object() && args.contains("client") && args["client"].is_string()) {
+      json asked = args;
+      asked.erase("client");
+      asked.erase("text");  // a reload's net text: the path names it
+      cell_.log.line() << "OPERATOR " << verb << " " << asked.dump() << " from "
+                       << args["client"].get<std::string>() << "\n";
+    }
+    return handler(args);
+  });
+}
+
 void ControlVerbs::register_lifecycle_verbs() {
   // `identify` and `stop`: what `cellnet list` and `cellnet stop` ask.
   ipc::ControlServer& server = *cell_.server;
@@ -303,7 +318,7 @@ void ControlVerbs::register_lifecycle_verbs() {
 
 void ControlVerbs::register_live_ops_verbs() {
   ipc::ControlServer& server = *cell_.server;
-  server.register_verb("force", [this](const json& args) {
+  register_operator_verb("force", [this](const json& args) {
     return post([this, args] {
       const net::SignalId s = signal_named(args, "name", false);
       const auto value = value_of(args);
@@ -313,7 +328,7 @@ void ControlVerbs::register_live_ops_verbs() {
       return json{{"signal", cell_.net->signals[s].name}, {"value", *value}, {"held", cell_.engine->held(s)}};
     });
   });
-  server.register_verb("release", [this](const json& args) {
+  register_operator_verb("release", [this](const json& args) {
     return post([this, args] {
       const net::SignalId s = signal_named(args, "name", false);
       engine::Engine& engine = *cell_.engine;
@@ -329,7 +344,7 @@ void ControlVerbs::register_live_ops_verbs() {
     }
     return post([this, args] { return why_json(*cell_.engine, args["transition"].get<std::string>()); });
   });
-  server.register_verb("reload", [this](const json& args) { return reload_verb(args); });
+  register_operator_verb("reload", [this](const json& args) { return reload_verb(args); });
 }
 
 json ControlVerbs::ack_verb(const json& args) {
@@ -475,7 +490,7 @@ void ControlVerbs::register_trace_verbs() {
   // `net`, `break` and `continue`: the tracer's verbs. They run on the engine thread, between two firings.
   ipc::ControlServer& server = *cell_.server;
   server.register_verb("net", [this](const json&) { return post([this] { return net_json(); }); });
-  server.register_verb("break", [this](const json& args) {
+  register_operator_verb("break", [this](const json& args) {
     return post([this, args] {
       require_breakpoints();
       const std::string name = args.value("transition", "");
@@ -492,7 +507,7 @@ void ControlVerbs::register_trace_verbs() {
       return json{{"transition", name}, {"on", on}};
     });
   });
-  server.register_verb("continue", [this](const json&) {
+  register_operator_verb("continue", [this](const json&) {
     return post([this] {
       require_breakpoints();
       const auto held = cell_.engine->held();

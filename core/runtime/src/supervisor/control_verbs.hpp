@@ -56,6 +56,10 @@ class ControlVerbs {
   nlohmann::json choose_verb(const std::string& transition);
   nlohmann::json ack_verb(const nlohmann::json& args);
   void register_live_ops_verbs();
+  /// Registers a verb that changes the cell: a request carrying `client` (who asked, e.g. "web
+  /// 127.0.0.1:41234") is logged with it before it runs.
+  void register_operator_verb(const std::string& verb,
+                              std::function<nlohmann::json(const nlohmann::json& args)> handler);
   void register_trace_verbs();
   void register_lifecycle_verbs();
   void require_breakpoints() const;
