@@ -459,10 +459,12 @@ test('a net of 2,000 places and 2,000 transitions is laid out and drawn', async 
   const page = await open(url);
   await until('the large net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length === 4000),
     4 * LIMIT_MS);
-  const layoutMs = await page.evaluate(() => window.cellnetPage.state.layoutMs);
-  // Measured, not asserted (the machine is shared): the figure goes to the test's output and beside the shots.
-  t.diagnostic('layout of 2000 places + 2000 transitions: ' + layoutMs.toFixed(0) + ' ms');
-  fs.writeFileSync(path.join(SHOTS, 'layout-2000.txt'), layoutMs.toFixed(0) + ' ms\n');
+  const { layoutMs, drawMs } = await page.evaluate(() => window.cellnetPage.state);
+  // Measured, not asserted (the machine is shared): the figures go to the test's output and beside the shots.
+  const figures = '2000 places + 2000 transitions: layout ' + layoutMs.toFixed(0) + ' ms, whole drawing '
+    + drawMs.toFixed(0) + ' ms (load average ' + os.loadavg()[0].toFixed(1) + ')';
+  t.diagnostic(figures);
+  fs.writeFileSync(path.join(SHOTS, 'layout-2000.txt'), figures + '\n');
   await page.click('#replay-step');
   await until('the firing', () => page.evaluate(() => window.cellnetPage.state.marked.p1 === 1));
   // Panning: a few drags of the view, each answered by the page.

@@ -26,11 +26,13 @@ const state = {
   mode: 'live', // or 'replay'
   replay: null, // {events, initial, t0, t1, applied, t, playing, timer}
   layoutMs: 0, // how long the last layout of the net took
+  drawMs: 0, // and the whole drawing of it (elements, layout, labels, fit)
 };
 const LOG_SHOWN = 400;
 const BARS_KEPT = 2000;
 const TIMELINE_WINDOW_S = 60; // the live timeline shows the last minute
 const REPLAY_TICK_MS = 50;
+const DAGRE_NODES = 400; // above this many places and transitions the page lays the net out itself
 const params = new URLSearchParams(location.search);
 const token = params.get('token') || (document.cookie.match(/(?:^|; )cellnet_token=([^;]*)/) || [])[1] || '';
 let socket = null;
@@ -80,6 +82,47 @@ function markingEnabled(t) {
   return t.in.every(([p, w]) => (state.marked[state.net.places[p].id] || 0) >= w);
 }
 
+/// A layered layout, left to right, in linear time for nets too large for dagre (which takes minutes at 2,000
+/// places): a node's layer is its distance along the arcs from the marked places (then from any node not reached),
+/// nodes in a layer in the order they were reached, so neighbours stay near each other.
+function layeredPositions(net) {
+  const next = new Map(); // node -> the nodes its arcs lead to
+  const add = (from, to) => { if (!next.has(from)) next.set(from, []); next.get(from).push(to); };
+  net.transitions.forEach((t) => {
+    t.in.forEach(([p]) => add(placeNode(net.places[p].id), transitionNode(t.id)));
+    t.out.forEach(([p]) => add(transitionNode(t.id), placeNode(net.places[p].id)));
+  });
+  const layer = new Map();
+  const order = [];
+  const reach = (starts) => {
+    let frontier = starts.filter((n) => !layer.has(n));
+    frontier.forEach((n) => { layer.set(n, 0); order.push(n); });
+    while (frontier.length > 0) {
+      const after = [];
+      for (const n of frontier) {
+        for (const m of next.get(n) || []) {
+          if (layer.has(m)) continue;
+          layer.set(m, layer.get(n) + 1);
+          order.push(m);
+          after.push(m);
+        }
+      }
+      frontier = after;
+    }
+  };
+  reach(net.places.filter((p) => (state.marked[p.id] || 0) > 0).map((p) => placeNode(p.id)));
+  for (const p of net.places) reach([placeNode(p.id)]);
+  for (const t of net.transitions) reach([transitionNode(t.id)]);
+  const filled = [];
+  const at = new Map();
+  for (const n of order) {
+    const l = layer.get(n);
+    filled[l] = (filled[l] || 0) + 1;
+    at.set(n, { x: l * 70, y: filled[l] * 55 });
+  }
+  return at;
+}
+
 function buildGraph() {
   const net = state.net;
   const elements = [];
@@ -92,11 +135,22 @@ function buildGraph() {
       target: placeNode(net.places[p].id), label: w > 1 ? String(w) : '' } }));
   });
   if (cy) cy.destroy();
+  const begun = performance.now();
+  // A large net is placed before the elements are made (no throw-away first layout) and drawn lighter: straight
+  // arcs, hidden while the view moves, so that it pans smoothly.
+  const large = net.places.length + net.transitions.length > DAGRE_NODES;
+  if (large) {
+    const at = layeredPositions(net);
+    for (const e of elements) if (!e.data.source) e.position = at.get(e.data.id);
+    state.layoutMs = performance.now() - begun;
+  }
   cy = cytoscape({
     container: $('graph'),
     elements,
+    layout: { name: 'preset' },
     wheelSensitivity: 0.3,
     textureOnViewport: true,
+    hideEdgesOnViewport: large,
     style: [
       { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
         'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e' } },
@@ -110,16 +164,22 @@ function buildGraph() {
       { selector: 'node.firing', style: { 'background-color': '#f2b705', width: 16 } },
       { selector: 'node.match', style: { 'overlay-color': '#f2b705', 'overlay-opacity': 0.35, 'overlay-padding': 6 } },
       { selector: 'node:selected', style: { 'overlay-color': '#1f5fa8', 'overlay-opacity': 0.25, 'overlay-padding': 6 } },
-      { selector: 'edge', style: { width: 1.5, 'curve-style': 'bezier', 'target-arrow-shape': 'triangle',
+      { selector: 'edge', style: { width: 1.5, 'curve-style': large ? 'straight' : 'bezier', 'target-arrow-shape': 'triangle',
         'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } },
     ],
   });
-  const started = performance.now();
-  cy.layout({ name: 'dagre', rankDir: 'LR', nodeSep: 18, rankSep: 45, animate: false }).run();
-  state.layoutMs = performance.now() - started; // what the 2,000-place check reads
+  state.constructMs = performance.now() - begun;
+  if (!large) {
+    const started = performance.now();
+    cy.layout({ name: 'dagre', rankDir: 'LR', nodeSep: 18, rankSep: 45, animate: false }).run();
+    state.layoutMs = performance.now() - started;
+  }
   cy.on('tap', 'node', (event) => select(event.target.data('kind'), event.target.data('ref')));
+  const refreshing = performance.now();
   refreshGraph();
+  state.refreshMs = performance.now() - refreshing;
   cy.fit(undefined, 20);
+  state.drawMs = performance.now() - begun;
 }
 
 function alarmPlaces() {
@@ -522,10 +582,12 @@ function startReplay(frame) {
   if (state.replay) pause();
   state.replay = { events, initial: frame.marked, t0, t1, applied: 0, t: t0, playing: false, timer: null };
   $('replay').hidden = false;
+  // The slider counts seconds from the record's start, its end rounded up to its step (so End reaches the last
+  // event, which seek() clamps to).
   const slider = $('replay-slider');
-  slider.min = String(t0);
-  slider.max = String(t1);
-  slider.value = String(t0);
+  slider.min = '0';
+  slider.max = String(Math.ceil((t1 - t0) * 100) / 100);
+  slider.value = '0';
   $('cell-name').textContent = 'record of cell ' + frame.cell + (frame.record.lost > 0 ? ' (' + frame.record.lost
     + ' events lost while recording)' : '');
   seek(t0);
@@ -555,7 +617,7 @@ function seek(t) {
   while (r.applied < r.events.length && r.events[r.applied].t <= target) takeEvent(r.events[r.applied++], quiet);
   boundLog();
   r.t = target;
-  $('replay-slider').value = String(target);
+  $('replay-slider').value = String(target - r.t0);
   $('replay-time').textContent = (target - r.t0).toFixed(2) + ' / ' + (r.t1 - r.t0).toFixed(2) + ' s · event '
     + r.applied + ' of ' + r.events.length;
   refreshGraph();
@@ -597,7 +659,7 @@ function nextFiring() {
 function wireReplay() {
   $('replay-play').onclick = () => (state.replay.playing ? pause() : play());
   $('replay-step').onclick = nextFiring;
-  $('replay-slider').addEventListener('input', () => seek(Number($('replay-slider').value)));
+  $('replay-slider').addEventListener('input', () => seek(state.replay.t0 + Number($('replay-slider').value)));
 }
 
 function onFrame(frame) {
