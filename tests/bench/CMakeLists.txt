@@ -53,3 +53,10 @@ add_dependencies(bench_runtime cellnet cellnet_bench_relay)
 # bench_vision: one IDENTIFY's work, rendering the simulated camera's frame and detecting its parts (issue 6).
 cellnet_add_benchmark(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE cellnet::vision_detector)
+
+# bench_web: BM_WebEventToClient (issue 16), a firing of a real cell to its frame at a `cellnet web` client, beside
+# `cellnet trace`'s latency in the same run.
+cellnet_add_benchmark(bench_web bench_web.cpp)
+target_link_libraries(bench_web PRIVATE cellnet::ipc nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(bench_web PRIVATE CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(bench_web cellnet cellnet_scripted)
