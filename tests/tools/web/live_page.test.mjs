@@ -467,14 +467,20 @@ test('a net of 2,000 places and 2,000 transitions is laid out and drawn', async 
   fs.writeFileSync(path.join(SHOTS, 'layout-2000.txt'), figures + '\n');
   await page.click('#replay-step');
   await until('the firing', () => page.evaluate(() => window.cellnetPage.state.marked.p1 === 1));
-  // Panning: a few drags of the view, each answered by the page.
+  // Panning: drags of the view there and back, each moving it.
   const box = await page.locator('#graph').boundingBox();
-  for (let i = 0; i < 5; ++i) {
-    await page.mouse.move(box.x + 300, box.y + 200);
+  const pan = () => page.evaluate(() => window.cellnetPage.graph().pan().x);
+  for (let i = 0; i < 4; ++i) {
+    const before = await pan();
+    const dx = i % 2 === 0 ? 200 : -200;
+    // Near the top edge: the fitted net is a wide, low band in the middle, and a drag on a node moves the node.
+    await page.mouse.move(box.x + 400, box.y + 12);
     await page.mouse.down();
-    await page.mouse.move(box.x + 500, box.y + 260, { steps: 5 });
+    await page.mouse.move(box.x + 400 + dx, box.y + 16, { steps: 5 });
     await page.mouse.up();
+    await until('the view to move', async () => Math.sign((await pan()) - before) === Math.sign(dx));
   }
+  await page.click('#jump-active');
   await page.screenshot({ path: path.join(SHOTS, 'large.png') });
   assert.deepEqual(page.errors, []);
   await page.close();
