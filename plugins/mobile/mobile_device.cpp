@@ -4,10 +4,13 @@
 //   tracking:             READ_SUBGOAL, TRACK, WRITE_LOCATION, TURN_IN_PLACE, AVOID
 // The two share the current subgoal and location only through the net's shared variables, so the net's
 // mutex places arbitrate between them; both drive the one robot whose true pose is in the simulated world.
+// The robot steers by its own estimate of its pose (encoders, gyro, landmarks its camera recognises); the
+// truth is only for its sensors and the tests.
 // Each endpoint reaches the robot over its own RobotLink (a simulated radio in front of a simulated robot).
 // Parameters are listed in plugins/README.md.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -20,6 +23,7 @@
 
 #include "cellnet/mobile/motion_client.hpp"
 #include "cellnet/mobile/obstacle_mapping.hpp"
+#include "cellnet/mobile/onboard_pose.hpp"
 #include "cellnet/mobile/path_planner.hpp"
 #include "cellnet/mobile/route_files.hpp"
 #include "cellnet/mobile/simulated_radio.hpp"
@@ -131,6 +135,17 @@ class MobileDevice final : public cellnet::plugin::Device {
       }
     }
     radio_ = radio;
+    // The landmarks are the world's (the cell file's `world.landmarks`), so every endpoint knows the same.
+    sensing_.landmarks = default_landmarks();
+    if (const auto it = params.find("world.landmarks"); it != params.end() &&
+                                                         !parse_landmarks(it->second, sensing_.landmarks, error)) {
+      error = "world.landmarks: " + error;
+      return false;
+    }
+    // Every endpoint simulates the one robot's sensors: the same seed, so they agree on its gyro's drift.
+    if (const auto it = params.find("world.seed"); it != params.end()) {
+      sensing_.seed = static_cast<std::uint32_t>(std::strtoul(it->second.c_str(), nullptr, 10));
+    }
     goal_tolerance_mm_ = values->number("goal_tolerance_mm");
     unload_s_ = values->number("unload_s");
     avoid_s_ = values->number("avoid_s");
@@ -143,14 +158,17 @@ class MobileDevice final : public cellnet::plugin::Device {
     const double now = host().now();
     RadioParams radio = radio_;
     if (radio.dropout_s > 0) radio.dropout_start_s = now + dropout_at_;
-    auto pose = [this](const std::function<void(Pose&)>& change) {
+    auto robot = [this](const std::function<void(RobotState&)>& change) {
       world_.update([&](cellnet::sim::WorldState& s) {
-        Pose p{s.mobile.x_mm, s.mobile.y_mm, s.mobile.theta_rad};
-        change(p);
-        s.mobile = cellnet::sim::FloorPose{p.x, p.y, p.theta};
+        RobotState r = robot_state(s);
+        change(r);
+        s.mobile = cellnet::sim::FloorPose{r.truth.x, r.truth.y, r.truth.theta};
+        s.mobile_estimate.valid = r.estimate.valid ? 1 : 0;
+        std::copy(std::begin(r.estimate.state), std::end(r.estimate.state), s.mobile_estimate.state);
+        std::copy(std::begin(r.estimate.covariance), std::end(r.estimate.covariance), s.mobile_estimate.covariance);
       });
     };
-    link_ = std::make_unique<SimulatedRadioLink>(radio, SimulatedRobot(*floor_), pose);
+    link_ = std::make_unique<SimulatedRadioLink>(radio, SimulatedRobot(*floor_, {}, {}, sensing_), robot);
     motion_ = std::make_unique<MotionClient>(*link_, link_timeout_s_);
     return CELLNET_OK;
   }
@@ -188,6 +206,7 @@ class MobileDevice final : public cellnet::plugin::Device {
       link_was_up_ = up;
       host().signal("link_lost", up ? 0 : 1);
     }
+    sample_estimate(now);
     if (motion_seq_ != 0) follow_motion(outcome, now);
     for (auto it = timed_.begin(); it != timed_.end();) {
       if (now < it->due) {
@@ -220,10 +239,32 @@ class MobileDevice final : public cellnet::plugin::Device {
     std::string command;
   };
 
+  static RobotState robot_state(const cellnet::sim::WorldState& s) {
+    RobotState r;
+    r.truth = Pose{s.mobile.x_mm, s.mobile.y_mm, s.mobile.theta_rad};
+    r.estimate.valid = s.mobile_estimate.valid != 0;
+    std::copy(std::begin(s.mobile_estimate.state), std::end(s.mobile_estimate.state), r.estimate.state);
+    std::copy(std::begin(s.mobile_estimate.covariance), std::end(s.mobile_estimate.covariance),
+              r.estimate.covariance);
+    return r;
+  }
+
+  /// Where the robot says it is: its last report, or before any its estimate as it stands (a robot that has
+  /// not moved yet knows where it was put).
   [[nodiscard]] Pose sensed_pose() const {
     if (const auto& r = motion_->last_report()) return r->pose;
-    const auto s = world_.snapshot();
-    return Pose{s.mobile.x_mm, s.mobile.y_mm, s.mobile.theta_rad};
+    const RobotState r = robot_state(world_.snapshot());
+    return OnBoardPose::believed(r.estimate, r.truth);
+  }
+
+  /// The estimate and its uncertainty as trace samples, twice a second of cell time while this endpoint moves
+  /// the robot.
+  void sample_estimate(double now) {
+    const auto& r = motion_->last_report();
+    if (!r || motion_seq_ == 0 || now < next_estimate_sample_) return;
+    next_estimate_sample_ = now + 0.5;
+    host().sample("pose_estimate", {r->pose.x, r->pose.y, r->pose.theta});
+    host().sample("pose_uncertainty", {r->position_sigma_mm, r->heading_sigma_rad});
   }
 
   /// Puts what the infrared sensors report into the map the trajectory controller plans on.
@@ -405,7 +446,7 @@ class MobileDevice final : public cellnet::plugin::Device {
         return;
       case MotionOutcome::BLOCKED:
       case MotionOutcome::NO_PROGRESS: {
-        const std::string why = outcome == MotionOutcome::BLOCKED ? "path blocked: obstacle ahead" : "no progress";
+        const std::string why = outcome == MotionOutcome::BLOCKED ? blocked_reason() : "no progress";
         if (motion_kind_ != MotionKind::MOVE_TO) {
           failed(std::exchange(motion_seq_, 0), why);
           return;
@@ -427,6 +468,15 @@ class MobileDevice final : public cellnet::plugin::Device {
       default:
         return;
     }
+  }
+
+  /// Which of the robot's sensors saw the blockage.
+  [[nodiscard]] std::string blocked_reason() const {
+    const auto& r = motion_->last_report();
+    if (!r) return "path blocked: obstacle ahead";
+    const double infrared = std::min({r->infrared_mm[1], r->infrared_mm[2], r->infrared_mm[3]});
+    return "path blocked: obstacle ahead (camera: clear for " + std::to_string(static_cast<int>(r->camera_clear_mm)) +
+           " mm, infrared: " + std::to_string(static_cast<int>(infrared)) + " mm)";
   }
 
   void continue_route(double now) {
@@ -451,6 +501,7 @@ class MobileDevice final : public cellnet::plugin::Device {
     if (r) nearest = *std::min_element(std::begin(r->infrared_mm), std::end(r->infrared_mm));
     if (!tracking_role_) map_obstacles();
     host().sample("infrared_min_mm", {nearest});
+    if (r) host().sample("camera_clear_mm", {r->camera_clear_mm});
     host().signal("obstacle_near", nearest < TrackingParams{}.slow_distance_mm ? 1 : 0);
     done(seq);
   }
@@ -487,6 +538,8 @@ class MobileDevice final : public cellnet::plugin::Device {
   std::unique_ptr<SimulatedRadioLink> link_;
   std::unique_ptr<MotionClient> motion_;
   bool link_was_up_ = true;
+  PoseSensing sensing_;
+  double next_estimate_sample_ = 0;
   // Trajectory controller.
   Point goal_;
   std::vector<Point> route_;

@@ -4,12 +4,19 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cellnet/mobile/path_planner.hpp"
 #include "cellnet/sim/world.hpp"
+#include "background_cellnet.hpp"
 #include "run_command.hpp"
 
 namespace cellnet::test {
@@ -174,6 +181,65 @@ TEST_P(CarryingSimArticulated, TheArticulatedArmLoadsEveryPartAndTheMobileRobotD
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, CarryingSimArticulated, ::testing::Values("puma560", "kr6_r900"));
+
+// The robot steers by its own estimate (paper section 4.3): the trace carries the estimate and its uncertainty,
+// and at the end the estimate the robot keeps is within the bound of where the world has it.
+TEST(CarryingSim, TheMobileRobotDrivesOnItsEstimateAndTracesItAndItsUncertainty) {
+  const std::string cell = unique_cell("carryest");
+  const auto dir = scratch_dir();
+  std::vector<std::string> args{"run", source_path("configs/carrying-sim.yaml"), "--until-idle", "--set",
+                                "cell=" + cell, "--set", "world.seed=3"};
+  if (!SLOW_BUILD_SETS.empty()) args.insert(args.end(), {"--set", "world.time_scale=4"});
+  BackgroundCellnet run(args, dir, "cell");
+  ASSERT_TRUE(eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; },
+                         std::chrono::seconds(60)))
+      << run.err();
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  ASSERT_EQ(run.wait(std::chrono::seconds(300)), 0) << run.out() << run.err();
+  ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
+  EXPECT_NE(run.out().find("summary: 3 parts delivered ("), std::string::npos) << run.out();
+  std::size_t estimates = 0;
+  double worst_sigma = 0;
+  std::istringstream lines(tracer.out());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    const auto e = nlohmann::json::parse(line);
+    if (e["type"] != "sample") continue;
+    if (e["sample"] == "pose_estimate") {
+      ASSERT_EQ(e["values"].size(), 3U) << line;
+      ++estimates;
+    }
+    if (e["sample"] == "pose_uncertainty") {
+      ASSERT_EQ(e["values"].size(), 2U) << line;
+      worst_sigma = std::max(worst_sigma, e["values"][0].get<double>());
+    }
+  }
+  EXPECT_GT(estimates, 10U) << tracer.out();
+  EXPECT_GT(worst_sigma, 0.5);
+  EXPECT_LT(worst_sigma, 40.0);
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto state = world.snapshot();
+  EXPECT_EQ(state.delivered, 3U);
+  ASSERT_EQ(state.mobile_estimate.valid, 1U);
+  const double error_mm = std::hypot(state.mobile_estimate.state[0] - state.mobile.x_mm,
+                                     state.mobile_estimate.state[1] - state.mobile.y_mm);
+  std::printf("estimate at the end: %.1f mm from the truth\n", error_mm);
+  EXPECT_GT(error_mm, 0.0) << "the robot's estimate is not the world's truth";
+  EXPECT_LT(error_mm, 40.0);
+  sim::remove_world(cell);
+}
+
+TEST(CarryingSim, LandmarksThatAreNotPointsAreRefusedWithTheParameterNamed) {
+  const std::string cell = unique_cell("carrymarks");
+  const auto r = run_carrying(cell, "--set world.landmarks=100,200;300");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("world.landmarks: landmarks must be X,Y;X,Y;... (mm) or none"),
+            std::string::npos)
+      << r.out << r.err;
+  sim::remove_world(cell);
+}
 
 TEST(CarryingSim, WhenVisionSeesNoPartAtTheStartBothRobotsGoHome) {
   const std::string cell = unique_cell("carrynone");

@@ -2,6 +2,7 @@
 #include "cellnet/mobile/pose_estimator.hpp"
 
 #include <Eigen/Dense>
+#include <cassert>
 #include <cmath>
 
 namespace cellnet::mobile {
@@ -16,6 +17,20 @@ PoseEstimator::PoseEstimator(Pose start, EstimatorNoise noise) : noise_(noise) {
   p_ = Eigen::Vector4d(noise.start_mm * noise.start_mm, noise.start_mm * noise.start_mm,
                        noise.start_rad * noise.start_rad, noise.start_drift_rad_s * noise.start_drift_rad_s)
            .asDiagonal();
+}
+
+PoseEstimator::PoseEstimator(const EstimateMemory& memory, EstimatorNoise noise) : noise_(noise) {
+  assert(memory.valid);
+  x_ = Eigen::Map<const Eigen::Vector4d>(memory.state);
+  p_ = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(memory.covariance);
+}
+
+EstimateMemory PoseEstimator::memory() const {
+  EstimateMemory out;
+  out.valid = true;
+  Eigen::Map<Eigen::Vector4d>(out.state) = x_;
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.covariance) = p_;
+  return out;
 }
 
 void PoseEstimator::predict(double left_mm, double right_mm, double gyro_rad_s, double dt) {

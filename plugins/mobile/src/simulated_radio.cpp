@@ -25,7 +25,7 @@ void SimulatedRadioLink::advance(double now) {
     double until = std::min(now, next_report_);
     if (!up_.empty()) until = std::min(until, std::max(robot_time_, up_.front().arrives));
     const double dt = until - robot_time_;
-    if (dt > 0) pose_([&](Pose& pose) { robot_.advance(dt, until, pose); });
+    if (dt > 0) pose_([&](RobotState& robot) { robot_.advance(dt, until, robot); });
     robot_time_ = until;
     while (!up_.empty() && up_.front().arrives <= robot_time_) {
       robot_.command(up_.front().message);
@@ -34,7 +34,7 @@ void SimulatedRadioLink::advance(double now) {
     if (robot_time_ >= next_report_) {
       next_report_ = robot_time_ + radio_.report_period_s;
       Report report;
-      pose_([&](Pose& pose) { report = robot_.report(robot_time_, pose); });
+      pose_([&](RobotState& robot) { report = robot_.report(robot_time_, robot); });
       if (passes(robot_time_)) down_.push_back({robot_time_ + radio_.latency_s, report});
     }
   }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The robot's on-board controllers in simulation: target tracking, turning in place, sensing, stopping.
+// The robot's on-board controllers in simulation: target tracking and turning in place on the estimated pose,
+// sensing the true floor, stopping.
 #include "cellnet/mobile/simulated_robot.hpp"
 
 #include <algorithm>
@@ -17,8 +18,9 @@ void TrackingLaw::velocities(const Pose& pose, Point target, double& v, double& 
   w = std::clamp(params.k_alpha * alpha, -params.max_turn_rad_s, params.max_turn_rad_s);
 }
 
-SimulatedRobot::SimulatedRobot(const OccupancyMap& true_floor, DriveParams drive, TrackingParams tracking)
-    : floor_(true_floor), drive_(drive), law_{tracking} {}
+SimulatedRobot::SimulatedRobot(const OccupancyMap& true_floor, DriveParams drive, TrackingParams tracking,
+                               PoseSensing sensing)
+    : floor_(true_floor), onboard_(std::move(sensing)), drive_(drive), law_{tracking} {}
 
 void SimulatedRobot::command(const Setpoint& setpoint) {
   if (setpoint.id == setpoint_.id && fresh_) return;  // a repeat of the one we follow
@@ -38,17 +40,35 @@ void SimulatedRobot::sense(const Pose& pose, double (&ranges)[infrared_count]) c
   }
 }
 
-Report SimulatedRobot::report(double now, const Pose& pose) const {
+double SimulatedRobot::camera_clear(const Pose& pose) const {
+  const double radius = law_.params.robot_radius_mm;
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  double clear = law_.params.camera_lookahead_mm;
+  for (const double side : {-0.5, 0.0, 0.5}) {
+    const Point from{pose.x + radius * c - side * radius * s, pose.y + radius * s + side * radius * c};
+    clear = std::min(clear, floor_.cast_ray(from, pose.theta, law_.params.camera_lookahead_mm));
+  }
+  return clear;
+}
+
+Report SimulatedRobot::report(double now, const RobotState& robot) const {
   Report r;
   r.time = now;
-  r.pose = pose;
+  r.pose = OnBoardPose::believed(robot.estimate, robot.truth);
+  if (robot.estimate.valid) {
+    const PoseEstimator estimate(robot.estimate, onboard_.sensing().filter);
+    r.position_sigma_mm = estimate.position_sigma_mm();
+    r.heading_sigma_rad = estimate.heading_sigma_rad();
+  }
   r.setpoint_id = setpoint_.id;
   r.state = state_;
-  sense(pose, r.infrared_mm);
+  sense(robot.truth, r.infrared_mm);
+  r.camera_clear_mm = camera_clear(robot.truth);
   return r;
 }
 
-void SimulatedRobot::control(double now, Pose& pose) {
+void SimulatedRobot::control(double now, const Pose& pose, const Pose& truth) {
   const TrackingParams& p = law_.params;
   if (state_ != MotionState::MOVING) {
     drive_.halt();
@@ -66,9 +86,10 @@ void SimulatedRobot::control(double now, Pose& pose) {
     }
     law_.velocities(pose, setpoint_.target, v, w);
     double ranges[infrared_count];
-    sense(pose, ranges);
+    sense(truth, ranges);
     const double ahead = std::min({ranges[1], ranges[2], ranges[3]});
-    if (v > 0 && ahead < p.stop_distance_mm) {
+    // The paper's blockage comes from the visual sensor: the camera's view of the path, next to the infrared.
+    if (v > 0 && std::min(ahead, camera_clear(truth)) < p.stop_distance_mm) {
       state_ = MotionState::BLOCKED;
       drive_.halt();
       return;
@@ -106,7 +127,7 @@ void SimulatedRobot::control(double now, Pose& pose) {
   drive_.set_targets(left_speed / scale, right_speed / scale);
 }
 
-void SimulatedRobot::advance(double dt, double now, Pose& pose) {
+void SimulatedRobot::advance(double dt, double now, RobotState& robot) {
   // The tracking loop runs at the wheel loop's rate; each period first decides, then drives.
   const double period = drive_.params().control_period_s;
   pending_s_ += dt;
@@ -115,8 +136,10 @@ void SimulatedRobot::advance(double dt, double now, Pose& pose) {
   while (pending_s_ >= period * (1 - 1e-9)) {
     pending_s_ -= period;
     t += period;
-    control(t, pose);
-    drive_.advance(period, pose);
+    control(t, OnBoardPose::believed(robot.estimate, robot.truth), robot.truth);
+    const Pose before = robot.truth;
+    drive_.advance(period, robot.truth);
+    onboard_.update(before, robot.truth, period, t, robot.estimate);
   }
 }
 

@@ -8,8 +8,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
+#include "cellnet/mobile/onboard_pose.hpp"
 #include "cellnet/mobile/pose_estimator.hpp"
 #include "cellnet/mobile/simulated_pose_sensors.hpp"
 
@@ -18,9 +20,7 @@ namespace {
 
 // The carrying route of mobile.pos: home, station, depository, home.
 const std::array<Point, 4> ROUTE = {Point{2400, 800}, Point{5200, -1500}, Point{0, 0}, Point{0, 0}};
-const std::vector<Landmark> LANDMARKS = {{1, {1200, 1100}}, {2, {2600, 1600}}, {3, {3600, -200}},
-                                         {4, {5600, -2200}}, {5, {4400, -2000}}, {6, {2000, -900}},
-                                         {7, {-600, 400}},   {8, {600, -700}},   {9, {3300, 900}}};
+const std::vector<Landmark>& LANDMARKS = default_landmarks();
 
 struct RunResult {
   double worst_error_mm = 0;        ///< after the first second
@@ -109,6 +109,33 @@ TEST(PoseEstimator, AMisrecognisedLandmarkIsLeftOut) {
   EXPECT_FALSE(estimator.correct({1, {1000, 0}}, {1, 3000, 1.2}));
   EXPECT_NEAR(estimator.pose().x, 0, 1e-12);
   EXPECT_TRUE(estimator.correct({1, {1000, 0}}, {1, 1003, 0.001}));
+}
+
+TEST(PoseEstimator, ItsMemoryGoesOnWhereItLeftOff) {
+  PoseEstimator first({100, 200, 0.3});
+  first.predict(50, 60, 0.01, 0.1);
+  first.correct(LANDMARKS[0], {1, 1500, 0.2});
+  const PoseEstimator sut(first.memory(), EstimatorNoise{});
+  EXPECT_EQ(sut.pose().x, first.pose().x);
+  EXPECT_EQ(sut.pose().theta, first.pose().theta);
+  EXPECT_EQ(sut.gyro_drift(), first.gyro_drift());
+  EXPECT_EQ(sut.covariance(), first.covariance());
+}
+
+TEST(Landmarks, AreReadAsPointsNumberedInOrderOrNone) {
+  std::vector<Landmark> marks;
+  std::string error;
+  ASSERT_TRUE(parse_landmarks("100,200; -50.5,7", marks, error)) << error;
+  ASSERT_EQ(marks.size(), 2U);
+  EXPECT_EQ(marks[1].id, 2);
+  EXPECT_EQ(marks[1].at.x, -50.5);
+  ASSERT_TRUE(parse_landmarks("none", marks, error));
+  EXPECT_TRUE(marks.empty());
+  EXPECT_FALSE(parse_landmarks("100,200;300", marks, error));
+  EXPECT_NE(error.find("landmarks must be X,Y;X,Y;... (mm) or none, not '100,200;300' (landmark 2)"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(parse_landmarks("", marks, error));
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "cellnet/mobile/motion_client.hpp"
 #include "cellnet/mobile/obstacle_mapping.hpp"
@@ -14,11 +16,35 @@
 namespace cellnet::mobile {
 namespace {
 
-/// A robot on `floor` behind a radio, its pose kept here, driven by a MotionClient.
+/// Landmarks every metre along the walls of a floor (X0,Y0)-(X1,Y1): the robot estimates its pose by them.
+std::vector<Landmark> wall_marks(double x0, double y0, double x1, double y1) {
+  std::vector<Landmark> marks;
+  const auto add = [&](double x, double y) { marks.push_back({static_cast<int>(marks.size()) + 1, {x, y}}); };
+  for (double x = x0; x <= x1; x += 1000) {
+    add(x, y0);
+    add(x, y1);
+  }
+  for (double y = y0 + 1000; y < y1; y += 1000) {
+    add(x0, y);
+    add(x1, y);
+  }
+  return marks;
+}
+
+PoseSensing sensing(std::vector<Landmark> marks, std::uint32_t seed) {
+  PoseSensing out;
+  out.landmarks = std::move(marks);
+  out.seed = seed;
+  return out;
+}
+
+/// A robot on `floor` behind a radio, its state kept here, driven by a MotionClient.
 struct Rig {
-  Rig(const OccupancyMap& floor, RadioParams radio = {}, Pose start = {})
-      : pose(start),
-        link(radio, SimulatedRobot(floor), [this](const std::function<void(Pose&)>& change) { change(pose); }),
+  Rig(const OccupancyMap& floor, RadioParams radio = {}, Pose start = {},
+      std::vector<Landmark> marks = wall_marks(0, 0, 8000, 3000), std::uint32_t seed = 1)
+      : body{start, {}},
+        link(radio, SimulatedRobot(floor, {}, {}, sensing(std::move(marks), seed)),
+             [this](const std::function<void(RobotState&)>& change) { change(body); }),
         client(link, 1.0) {}
 
   /// Tracks to `target` until the motion ends or `limit` s pass; records the closest approach to `floor`.
@@ -52,7 +78,8 @@ struct Rig {
     return MotionOutcome::RUNNING;
   }
 
-  Pose pose;
+  RobotState body;
+  Pose& pose = body.truth;  ///< the true pose
   SimulatedRadioLink link;
   MotionClient client;
   double now = 0;
@@ -140,6 +167,91 @@ TEST(SimulatedRobot, TurnInPlaceTurnsByTheAngleWithoutMoving) {
   EXPECT_NEAR(rig.pose.theta, 0.2 - 1.2, 0.05);
   EXPECT_NEAR(rig.pose.x, 2000, 1.0);
   EXPECT_NEAR(rig.pose.y, 1500, 1.0);
+}
+
+TEST(SimulatedRobot, TheCameraSeesHowFarThePathAheadIsClear) {
+  OccupancyMap floor(Rect{0, 0, 4000, 3000}, 50);
+  floor.add_obstacle(Rect{1500, 1300, 1600, 1700});
+  const SimulatedRobot sut(floor);
+  // The obstacle's face is 1000 mm ahead of the centre, 800 mm ahead of the robot's edge.
+  EXPECT_NEAR(sut.camera_clear(Pose{500, 1500, 0}), 800, 51);
+  // Turned away, the path is clear as far as the camera looks.
+  EXPECT_EQ(sut.camera_clear(Pose{500, 1500, 1.57}), TrackingParams{}.camera_lookahead_mm);
+  // The robot reports it next to the infrared ranges.
+  RobotState robot{Pose{500, 1500, 0}, {}};
+  EXPECT_NEAR(sut.report(0, robot).camera_clear_mm, 800, 51);
+}
+
+/// Drives the carrying route (home, station, depository, home) on the built-in floor along the planner's
+/// subgoals, steering by the reports (the estimate); the worst and final distance of the robot's estimate
+/// from the truth.
+struct RouteRun {
+  double worst_error_mm = 0;
+  double error_after_4m_mm = 0;
+  double final_error_mm = 0;
+  double final_sigma_mm = 0;
+  double driven_mm = 0;
+  bool finished = false;
+};
+
+RouteRun drive_carrying_route(std::vector<Landmark> marks, std::uint32_t seed) {
+  const auto& floor = OccupancyMap::default_floor();
+  Rig rig(floor, RadioParams{}, Pose{0, 0, 0}, std::move(marks), seed);
+  RouteRun out;
+  Point last{0, 0};
+  for (const Point goal : {Point{2400, 800}, Point{5200, -1500}, Point{0, 0}}) {
+    const Pose at = rig.client.last_report() ? rig.client.last_report()->pose : rig.pose;
+    for (const Point subgoal : PathPlanner(floor, PlannerClearance{}).plan({at.x, at.y}, goal)) {
+      Setpoint sp;
+      sp.mode = MotionMode::TRACK;
+      sp.target = subgoal;
+      sp.tolerance_mm = 30;
+      rig.client.start(sp, rig.now);
+      const double end = rig.now + 60;
+      MotionOutcome outcome = MotionOutcome::RUNNING;
+      for (; rig.now < end && outcome == MotionOutcome::RUNNING; rig.now += 0.01) {
+        outcome = rig.client.poll(rig.now);
+        out.driven_mm += distance(last, {rig.pose.x, rig.pose.y});
+        last = {rig.pose.x, rig.pose.y};
+        // The robot's estimate now against the truth now (a report is up to 70 ms old when it arrives).
+        const Pose believed = OnBoardPose::believed(rig.body.estimate, rig.pose);
+        if (const auto& report = rig.client.last_report()) {
+          const double error = distance({believed.x, believed.y}, {rig.pose.x, rig.pose.y});
+          out.worst_error_mm = std::max(out.worst_error_mm, error);
+          if (out.error_after_4m_mm == 0 && out.driven_mm > 4000) out.error_after_4m_mm = error;
+          out.final_error_mm = error;
+          out.final_sigma_mm = report->position_sigma_mm;
+        }
+      }
+      if (outcome != MotionOutcome::REACHED) return out;
+    }
+  }
+  out.finished = true;
+  return out;
+}
+
+TEST(SimulatedRobot, SteeringByItsEstimateTheRobotStaysWithinTheBoundOverTheCarryingRoute) {
+  for (const std::uint32_t seed : {1U, 2U, 3U}) {
+    const RouteRun r = drive_carrying_route(default_landmarks(), seed);
+    std::printf("seed %u: %.0f mm driven, worst error of the estimate %.1f mm, final %.1f mm (sigma %.1f mm)\n",
+                seed, r.driven_mm, r.worst_error_mm, r.final_error_mm, r.final_sigma_mm);
+    ASSERT_TRUE(r.finished) << "seed " << seed;
+    EXPECT_GT(r.driven_mm, 10000);
+    EXPECT_LT(r.worst_error_mm, 40.0) << "seed " << seed;
+    // The robot's pose is its estimate, not the truth.
+    EXPECT_GT(r.worst_error_mm, 0.5) << "seed " << seed;
+    EXPECT_GT(r.final_sigma_mm, 0.5) << "seed " << seed;
+  }
+}
+
+TEST(SimulatedRobot, WithoutLandmarksItsEstimateDriftsWithTheDistanceDriven) {
+  const RouteRun r = drive_carrying_route({}, 4);
+  std::printf("no landmarks: %.0f mm driven, error %.1f mm after 4 m, %.1f mm at the end (sigma %.1f mm)\n",
+              r.driven_mm, r.error_after_4m_mm, r.final_error_mm, r.final_sigma_mm);
+  ASSERT_TRUE(r.finished);
+  EXPECT_GT(r.final_error_mm, 2 * r.error_after_4m_mm);
+  EXPECT_GT(r.final_error_mm, 60.0);
+  EXPECT_GT(r.final_sigma_mm, 30.0) << "the robot knows it is uncertain";
 }
 
 }  // namespace

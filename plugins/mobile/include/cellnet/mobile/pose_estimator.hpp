@@ -35,11 +35,22 @@ struct Sighting {
   double bearing_rad = 0;
 };
 
+/// An estimator's state as plain numbers, to keep it where the robot's memory is (the simulated world).
+struct EstimateMemory {
+  bool valid = false;           ///< false: nothing estimated yet
+  double state[4] = {};         ///< x mm, y mm, theta rad, gyro drift rad/s
+  double covariance[16] = {};   ///< row-major
+};
+
 /// State (x mm, y mm, theta rad, gyro drift rad/s) and its covariance.
 class PoseEstimator {
  public:
   /// Starts at `start` with the uncertainty `noise` gives.
   explicit PoseEstimator(Pose start, EstimatorNoise noise = {});
+  /// Goes on from `memory` (which must be valid).
+  PoseEstimator(const EstimateMemory& memory, EstimatorNoise noise);
+  /// The state to go on from later.
+  [[nodiscard]] EstimateMemory memory() const;
 
   /// Dead reckoning over `dt` s: the wheels' travel (mm, encoders) and the gyro's rate (rad/s).
   void predict(double left_mm, double right_mm, double gyro_rad_s, double dt);

@@ -40,10 +40,13 @@ enum class MotionState : std::uint8_t {
 /// Number of infrared range sensors around the robot's front.
 inline constexpr int infrared_count = 5;
 
-/// A report from the robot: its pose from the pose sensors and the state of the setpoint it follows.
+/// A report from the robot: its pose as it estimates it and the state of the setpoint it follows.
 struct Report {
   double time = 0;  ///< the robot's clock when measured
-  Pose pose;
+  Pose pose;        ///< the robot's estimate (never the truth: a real robot does not know it)
+  double position_sigma_mm = 0;  ///< the estimate's uncertainty: one standard deviation, worst direction
+  double heading_sigma_rad = 0;  ///< and its heading's
+  double camera_clear_mm = 0;    ///< how far ahead the camera sees the path clear (the visual blockage sensor)
   std::uint32_t setpoint_id = 0;
   MotionState state = MotionState::IDLE;
   double infrared_mm[infrared_count] = {};  ///< ranges from the robot's edge, at infrared_angles

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The simulation backend of RobotLink: a radio with latency and loss (and scripted drop-outs) in
-/// front of a SimulatedRobot whose true pose lives wherever `with_pose` keeps it (the shared world).
+/// front of a SimulatedRobot whose state (true pose, estimate) lives wherever `PoseAccess` keeps it (the
+/// shared world).
 
 #include <deque>
 #include <functional>
@@ -23,8 +24,8 @@ struct RadioParams {
   double dropout_s = 0;           ///< ... for this long (cell clock)
 };
 
-/// Runs `change` on the robot's true pose (under whatever lock guards it).
-using PoseAccess = std::function<void(const std::function<void(Pose&)>& change)>;
+/// Runs `change` on the robot's state (under whatever lock guards it).
+using PoseAccess = std::function<void(const std::function<void(RobotState&)>& change)>;
 
 /// A simulated radio link to a simulated robot.
 class SimulatedRadioLink final : public RobotLink {

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The robot's on-board side in simulation: the target tracking controller (distance and angle to the
-/// subgoal, tangent and angular velocity by state feedback), inverse kinematics to the wheel loop, the
-/// infrared range sensors on the true floor, and the checks that stop it (blocked, no progress).
+/// subgoal, tangent and angular velocity by state feedback) on the robot's estimate of its pose, inverse
+/// kinematics to the wheel loop, the infrared range sensors and the camera on the true floor, and the checks
+/// that stop it (blocked, no progress).
 
 #include "cellnet/mobile/occupancy_map.hpp"
+#include "cellnet/mobile/onboard_pose.hpp"
 #include "cellnet/mobile/robot_link.hpp"
 #include "cellnet/mobile/wheel_control.hpp"
 
@@ -23,6 +25,13 @@ struct TrackingParams {
   double slow_distance_mm = 400;  ///< closer than this the robot slows down
   double progress_window_s = 2.0; ///< no progress for this long ends the motion
   double progress_mm = 15;        ///< ... progress meaning this much closer (or this much turned, in mm of arc)
+  double camera_lookahead_mm = 1000;  ///< the camera sees a blocked path this far ahead of the robot's edge
+};
+
+/// The robot as the world keeps it: its true pose (physics) and its own estimate of it (its memory).
+struct RobotState {
+  Pose truth;
+  EstimateMemory estimate;
 };
 
 /// State feedback of the target tracking controller: (v, w) from the distance rho and the bearing error alpha.
@@ -32,28 +41,35 @@ struct TrackingLaw {
   void velocities(const Pose& pose, Point target, double& v, double& w) const;
 };
 
-/// The simulated robot: follows setpoints, senses, reports. Its pose is passed in (the world holds it).
+/// The simulated robot: follows setpoints, senses, estimates its pose, reports. Its state is passed in (the
+/// world holds it).
 class SimulatedRobot {
  public:
-  SimulatedRobot(const OccupancyMap& true_floor, DriveParams drive = {}, TrackingParams tracking = {});
+  SimulatedRobot(const OccupancyMap& true_floor, DriveParams drive = {}, TrackingParams tracking = {},
+                 PoseSensing sensing = {});
 
   /// Takes a setpoint (a newer id replaces the current motion).
   void command(const Setpoint& setpoint);
-  /// Runs the on-board loops for dt seconds (fixed control periods), moving `pose`.
-  void advance(double dt, double now, Pose& pose);
-  /// A report of the robot's state at `pose`.
-  [[nodiscard]] Report report(double now, const Pose& pose) const;
+  /// Runs the on-board loops for dt seconds (fixed control periods), moving `robot.truth` and estimating it.
+  void advance(double dt, double now, RobotState& robot);
+  /// A report of the robot's state: its estimated pose and what its sensors see from the true one.
+  [[nodiscard]] Report report(double now, const RobotState& robot) const;
   /// Infrared ranges at `pose` on the true floor, from the robot's edge.
   void sense(const Pose& pose, double (&ranges)[infrared_count]) const;
+  /// How far ahead of the robot's edge the camera sees its path clear (a corridor half the robot's width),
+  /// up to camera_lookahead_mm.
+  [[nodiscard]] double camera_clear(const Pose& pose) const;
 
   [[nodiscard]] MotionState state() const { return state_; }
   [[nodiscard]] DifferentialDrive& drive() { return drive_; }
   [[nodiscard]] const TrackingParams& tracking() const { return law_.params; }
 
  private:
-  void control(double now, Pose& pose);
+  /// One control period's decision: the law on the `believed` pose, the sensors on the `truth`.
+  void control(double now, const Pose& believed, const Pose& truth);
 
   OccupancyMap floor_;
+  OnBoardPose onboard_;
   DifferentialDrive drive_;
   TrackingLaw law_;
   Setpoint setpoint_;

@@ -68,6 +68,15 @@ struct HandWorld {
   double slip = 0;                   ///< the slippage signal (HandModel::slip)
 };
 
+/// The mobile robot's on-board pose estimate: the robot's own memory, not physics, kept in the world because
+/// every endpoint of the robot (trajectory, tracking) simulates the same one robot.
+struct MobileEstimateWorld {
+  std::uint32_t valid = 0;      ///< 0 until the robot first estimated its pose (it starts where it stands)
+  std::uint32_t reserved = 0;
+  double state[4] = {};         ///< x mm, y mm, theta rad, the gyro's drift rad/s
+  double covariance[16] = {};   ///< row-major
+};
+
 /// Height of every part (the world's blocks are all alike).
 inline constexpr double part_height_mm = 20;
 
@@ -81,6 +90,7 @@ struct WorldState {
   std::uint32_t feeder_parts = 0; ///< raw parts waiting at the machining station's feeder (`world.feeder_parts`)
   std::uint32_t machined = 0;     ///< parts the machine finished and put on the station table
   HandWorld hand;                 ///< the arm's hand (appended for the arm and hand devices)
+  MobileEstimateWorld mobile_estimate;  ///< the mobile robot's own estimate of `mobile` (appended)
 };
 
 /// Removes a cell's world, so the next attach seeds a new one (tests; the supervisor does it on a fresh start).
