@@ -61,6 +61,8 @@ add_library(cellnet_cli STATIC
   replay_command.cpp
   stats_command.cpp
   workflow_command.cpp
+  teach_command.cpp
+  teach_actions.cpp
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

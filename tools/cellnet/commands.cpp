@@ -16,6 +16,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(make_ack_command());
   out.push_back(make_why_command());
   out.push_back(make_choose_command());
+  out.push_back(make_teach_command());
   out.push_back(make_reload_command());
   out.push_back(make_trace_command());
   out.push_back(make_web_command());

@@ -40,6 +40,7 @@ std::unique_ptr<Command> make_list_command();
 std::unique_ptr<Command> make_stop_command();
 std::unique_ptr<Command> make_workflow_command();
 std::unique_ptr<Command> make_web_command();
+std::unique_ptr<Command> make_teach_command();
 
 /// Every subcommand of this build, in the order `--help` lists them.
 std::vector<std::unique_ptr<Command>> all_commands();

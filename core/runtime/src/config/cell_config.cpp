@@ -102,7 +102,8 @@ class ConfigParser {
     }
     check_keys(file_, root, "cell configuration",
                {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment",
-                "trace", "autostart", "breakpoints", "allow_breakpoints", "world", "split"},
+                "trace", "autostart", "breakpoints", "allow_breakpoints", "world", "split",
+                "allow_teach"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
@@ -148,6 +149,7 @@ class ConfigParser {
     if (auto n = root["breakpoints"]) c.allow_breakpoints = boolean(n, "`breakpoints`");
     // The name DESIGN.md and `cellnet trace --break` use; `breakpoints` stays accepted.
     if (auto n = root["allow_breakpoints"]) c.allow_breakpoints = boolean(n, "`allow_breakpoints`");
+    if (auto n = root["allow_teach"]) c.allow_teach = boolean(n, "`allow_teach`");
     if (auto n = root["world"]) {
       if (!n.IsMap()) {
         diag_.error(loc(file_, n), "`world` must be a mapping of simulation parameters");

@@ -64,6 +64,33 @@ void CommandRouter::deliver(const engine::CommandEvent& command) {
               "device " + devices_[device].name + " drains nothing");
 }
 
+namespace {
+/// Outside commands count down from the top of the seq range: the engine counts up from 1 and never gets there.
+constexpr std::uint64_t OUTSIDE_SEQ_TOP = ~std::uint64_t{0};
+}  // namespace
+
+std::uint64_t CommandRouter::send_outside(std::size_t device, const ipc::Command& command) {
+  ipc::Command wire = command;
+  wire.command_id = OUTSIDE_SEQ_TOP - outside_seq_++;
+  if (!send_to(static_cast<ipc::EndpointId>(device), wire)) return 0;
+  outside_[wire.command_id] = OutsideResult{};
+  return wire.command_id;
+}
+
+std::optional<CommandRouter::OutsideResult> CommandRouter::outside_result(std::uint64_t seq) {
+  const auto it = outside_.find(seq);
+  if (it == outside_.end()) return std::nullopt;
+  OutsideResult result = it->second;
+  if (result.ended) outside_.erase(it);
+  return result;
+}
+
+std::optional<std::size_t> CommandRouter::device_named(const std::string& name) const {
+  const auto it = std::find_if(devices_.begin(), devices_.end(), [&](const Device& d) { return d.name == name; });
+  if (it == devices_.end()) return std::nullopt;
+  return static_cast<std::size_t>(it - devices_.begin());
+}
+
 void CommandRouter::end_command(net::PlaceId p, std::uint64_t seq, bool done, std::string_view message) {
   if (!engine_->report_status(p, done ? engine::CommandStatus::DONE : engine::CommandStatus::FAILED, seq))
     return;
@@ -114,6 +141,10 @@ bool CommandRouter::drain() {
 void CommandRouter::apply_status(const Device& device, const ipc::Status& status) {
   if (status.kind == ipc::StatusKind::PROGRESS) return;
   const std::uint64_t seq = status.command_id;
+  if (const auto outside = outside_.find(seq); outside != outside_.end()) {
+    outside->second = OutsideResult{true, status.kind == ipc::StatusKind::DONE, std::string(status.message)};
+    return;
+  }
   const auto place = engine_->place_of_command(seq);
   if (place < 0) return;  // a status of a command the net no longer waits for (late, repeated, abandoned)
   const auto p = static_cast<net::PlaceId>(place);

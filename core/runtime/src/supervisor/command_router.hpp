@@ -53,6 +53,21 @@ class CommandRouter {
   /// before the net's next command reaches it.
   void stop_device_of(net::PlaceId p, const std::function<bool(ipc::EndpointId)>& attached);
 
+  /// How a command sent outside the net stands.
+  struct OutsideResult {
+    bool ended = false;
+    bool done = false;    ///< when ended: it ended well
+    std::string message;  ///< when ended: what the device said
+  };
+  /// Sends device `device` a command outside the net (`cellnet teach`): its status never reaches the engine
+  /// but is kept for outside_result. Returns its seq (from a range the engine never uses), 0 when the ring
+  /// would not take it.
+  std::uint64_t send_outside(std::size_t device, const ipc::Command& command);
+  /// How outside command `seq` stands; null when it is not one (or was taken after it ended).
+  [[nodiscard]] std::optional<OutsideResult> outside_result(std::uint64_t seq);
+  /// The device index of `name`, if the cell has it.
+  [[nodiscard]] std::optional<std::size_t> device_named(const std::string& name) const;
+
   /// The read phase: takes what every device sent into the engine, until the rings are empty (true) or the
   /// engine's outbox needs a drain first (false: call again after writing it out).
   bool drain();
@@ -115,6 +130,8 @@ class CommandRouter {
   std::vector<std::uint64_t> unconfirmed_;     ///< restored commands whose device has not said what became of them
   std::map<std::string, std::uint64_t> commands_per_device_;
   std::map<std::uint64_t, std::string> ending_messages_;  ///< by command seq, until the write phase takes it
+  std::map<std::uint64_t, OutsideResult> outside_;       ///< commands outside the net, by seq
+  std::uint64_t outside_seq_ = 0;
   std::uint64_t unknown_signals_ = 0;
   std::atomic<std::uint64_t> dropped_{0};
   DeviceReports reports_;

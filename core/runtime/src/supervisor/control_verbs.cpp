@@ -218,6 +218,7 @@ json ControlVerbs::signal_verb(const json& args) {
   engine::Engine& engine = *cell_.engine;
   if (args.contains("name") && args["name"] == "estop") {
     const bool on = value_of(args).value_or(true);
+    estop_ = on;
     if (on) hooks_.emergency_stop("operator");
     if (auto s = cell_.net->find_signal("estop"); s >= 0)
       engine.set_signal(static_cast<net::SignalId>(s), on);
@@ -277,6 +278,76 @@ void ControlVerbs::register_verbs() {
   });
   register_trace_verbs();
   register_lifecycle_verbs();
+  register_teach_verbs();
+}
+
+void ControlVerbs::require_teach() const {
+  if (!cell_.config.allow_teach) {
+    throw ipc::ControlError("teach_not_allowed", "cell '" + cell_.config.cell + "' does not allow teach-in (" +
+                                                     cell_.config.file + " needs `allow_teach: true`)");
+  }
+}
+
+json ControlVerbs::teach_verb(const json& args) {
+  const CellConfig& config = cell_.config;
+  require_teach();
+  const std::string name = args.value("device", "");
+  const auto device = cell_.router->device_named(name);
+  if (!device) throw ipc::ControlError("no_such_device", "cell '" + config.cell + "' has no device '" + name + "'");
+  const auto e = cell_.net->find_signal("estop");
+  if (estop_ || (e >= 0 && cell_.engine->signal(static_cast<net::SignalId>(e)))) {
+    throw ipc::ControlError("estop", "the emergency stop of cell '" + config.cell + "' is on: nothing moves");
+  }
+  if (!cell_.fleet->attached(static_cast<ipc::EndpointId>(*device))) {
+    throw ipc::ControlError("device_lost", "device '" + name + "' is not attached");
+  }
+  if (const auto running = cell_.router->command_of(static_cast<ipc::EndpointId>(*device))) {
+    throw ipc::ControlError("device_busy", "device '" + name + "' runs the net's command of place " +
+                                               cell_.net->place_ids[running->first] + "; teach it when idle");
+  }
+  const std::string command = args.value("command", "");
+  if (command.empty()) throw ipc::ControlError("malformed_request", R"(expected {"device": NAME, "command": C})");
+  const std::string program = args.value("program", "");
+  const std::string positions = args.value("positions", "");
+  std::map<std::string, std::string> params;
+  if (const auto it = args.find("params"); it != args.end() && it->is_object()) {
+    for (const auto& [k, v] : it->items()) params[k] = v.is_string() ? v.get<std::string>() : v.dump();
+  }
+  const std::string wire_params = ipc::encode_params(params);
+  const auto seq = cell_.router->send_outside(*device, ipc::Command{0, "teach", command, program, positions, wire_params});
+  if (seq == 0) throw ipc::ControlError("busy", "device '" + name + "' takes no command now (its ring is full)");
+  cell_.log.line() << "teach: " << name << " " << command << (params.empty() ? "" : " " + json(params).dump())
+                   << " (outside the net)\n";
+  return json{{"seq", seq}};
+}
+
+void ControlVerbs::register_teach_verbs() {
+  // `teach` sends a device a command outside the net; `teach_status` says how it stands and where the device
+  // is (its last `pose` and `joints` samples).
+  ipc::ControlServer& server = *cell_.server;
+  server.register_verb("teach", [this](const json& args) { return post([this, args] { return teach_verb(args); }); });
+  server.register_verb("teach_status", [this](const json& args) {
+    return post([this, args] {
+      require_teach();
+      const std::string name = args.value("device", "");
+      if (!cell_.router->device_named(name)) {
+        throw ipc::ControlError("no_such_device", "cell '" + cell_.config.cell + "' has no device '" + name + "'");
+      }
+      json out{{"device", name}};
+      if (args.contains("seq")) {
+        const auto result = cell_.router->outside_result(args["seq"].get<std::uint64_t>());
+        if (!result) throw ipc::ControlError("no_such_command", "no command outside the net with that seq");
+        out["ended"] = result->ended;
+        out["done"] = result->done;
+        out["message"] = result->message;
+      }
+      for (const char* sample : {"pose", "joints"}) {
+        const auto* values = cell_.router->reports().last_values(name, sample);
+        out[sample] = values ? json(*values) : json(nullptr);
+      }
+      return out;
+    });
+  });
 }
 
 void ControlVerbs::register_lifecycle_verbs() {

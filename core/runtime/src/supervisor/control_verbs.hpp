@@ -58,13 +58,18 @@ class ControlVerbs {
   void register_live_ops_verbs();
   void register_trace_verbs();
   void register_lifecycle_verbs();
+  void register_teach_verbs();
   void require_breakpoints() const;
+  void require_teach() const;
+  /// `teach`: a command to a device outside the net (`cellnet teach`'s jog), refused unless the cell allows it.
+  nlohmann::json teach_verb(const nlohmann::json& args);
 
   Cell& cell_;
   Hooks hooks_;
   std::mutex tasks_mutex_;
   std::queue<std::function<void()>> tasks_;
-  std::atomic<bool> tasks_pending_{false};  ///< set by a control thread with the doorbell, cleared by run_tasks
+  std::atomic<bool> tasks_pending_{false};
+  bool estop_ = false;  ///< the operator's emergency stop is on (`signal estop`): nothing is jogged  ///< set by a control thread with the doorbell, cleared by run_tasks
 };
 
 }  // namespace cellnet::runtime::detail

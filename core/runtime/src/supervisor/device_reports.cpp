@@ -34,12 +34,21 @@ std::uint32_t DeviceReports::record(const std::string& device, const std::string
                                     double time_s) {
   Key key{device, name};
   auto [it, added] = ids_.try_emplace(key, static_cast<std::uint32_t>(names_.size()));
-  if (added) names_.push_back(key);
+  if (added) {
+    names_.push_back(key);
+    last_.emplace_back();
+  }
+  last_[it->second].assign(values.begin(), values.end());
   if (name.rfind(SUMMARY_PREFIX, 0) == 0 && !values.empty()) {
     reports_[{device, name.substr(SUMMARY_PREFIX.size())}] = Report{values.back(), time_s};
     ++changes_;
   }
   return it->second;
+}
+
+const std::vector<double>* DeviceReports::last_values(const std::string& device, const std::string& name) const {
+  const auto it = ids_.find(Key{device, name});
+  return it == ids_.end() ? nullptr : &last_[it->second];
 }
 
 nlohmann::json DeviceReports::samples_json() const {

@@ -22,6 +22,8 @@ class DeviceReports {
   /// Records one sample of `device` taken at cell time `time_s`; returns its sample id for the trace.
   std::uint32_t record(const std::string& device, const std::string& name, std::span<const double> values,
                        double time_s);
+  /// The last values of sample `name` of `device`; null when it never reported one.
+  [[nodiscard]] const std::vector<double>* last_values(const std::string& device, const std::string& name) const;
   /// `[{id, device, name}]`: how a tracer names the ids of TraceKind::SAMPLE events.
   [[nodiscard]] nlohmann::json samples_json() const;
   /// `[{device, name, value, time_s, each_s}]`: the last value of every `summary.NAME` sample.
@@ -41,6 +43,7 @@ class DeviceReports {
   using Key = std::pair<std::string, std::string>;  ///< device, sample name
   std::map<Key, std::uint32_t> ids_;
   std::vector<Key> names_;  ///< by id
+  std::vector<std::vector<double>> last_;  ///< by id: the values last reported
   std::map<Key, Report> reports_;  ///< key: device, summary name without the `summary.` prefix
   std::uint64_t changes_ = 0;
 };

@@ -70,6 +70,8 @@ struct CellConfig {
   std::uint64_t trace_ring_events = 4096;
   bool autostart = false;
   bool allow_breakpoints = false;
+  /// `allow_teach`: `cellnet teach` may send the devices commands outside the net (jogging an arm).
+  bool allow_teach = false;
   std::map<std::string, std::string> world;  ///< simulation parameters, e.g. parts, time_scale
   double time_scale = 1.0;                   ///< world.time_scale: simulated seconds per wall second
   SplitSettings split;

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: Apache-2.0
+// Teach-in of positions (paper section 4.2) against a running simulated cell: `cellnet teach --script` jogs
+// the arm through its normal command path, records three positions into the position file (its comments and
+// other positions kept), and a program of the net that uses them takes the arm to each.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "background_cellnet.hpp"
+#include "cellnet/robot_language/position_data.hpp"
+#include "cellnet/sim/world.hpp"
+#include "run_command.hpp"
+#include "test_paths.hpp"
+
+namespace cellnet::test {
+namespace {
+
+using nlohmann::json;
+
+std::string teach_cell_name(const std::string& what) { return "t" + std::to_string(getpid()) + "-teach" + what; }
+
+/// A cell with one arm, idle until the operator signal `visit`: then one place runs visit.prg, which moves
+/// to the three taught positions of taught.pos.
+void write_teach_cell(const std::filesystem::path& dir, const std::string& cell, bool allow_teach) {
+  write_file(dir, "visit.prg", "SPEED 50\nMOVE p1\nMOVES p2\nMOVES p3\n");
+  write_file(dir, "net.yaml",
+             "net: teach\nplaces:\n  - {id: ready, tokens: 1}\n"
+             "  - {id: visiting, action: {device: arm, command: VISIT, program: visit.prg, positions: taught.pos}}\n"
+             "  - {id: finished}\n  - {id: refused}\n"
+             "transitions:\n  - {id: go, in: [ready], out: [visiting], permissive: [visit]}\n"
+             "  - {id: visited, in: [visiting], out: [finished]}\n"
+             "  - {id: failed, in: [visiting], out: [refused], permissive: [\"failed:visiting\"]}\n");
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world}}\nautostart: true\n"
+                 "world: {time_scale: 5}\n" + (allow_teach ? "allow_teach: true\n" : ""));
+  write_file(dir, "taught.pos",
+             "# Positions of the teach test (taught with cellnet teach)\n"
+             "table 250.0 -200.0 0.0 0.0 0.0 0.0\n"
+             "p2 1.0 2.0 3.0 0.0 0.0 0.0   # an old p2, taught again in place\n");
+}
+
+bool cell_answers(const std::string& cell, const std::filesystem::path& dir) {
+  return eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; }, std::chrono::seconds(60));
+}
+
+/// The numbers of taught position `name` of `file` (x y z roll pitch yaw in the base frame).
+std::vector<double> taught(const std::filesystem::path& file, const std::string& name) {
+  const auto loaded = robot::load_positions(file.string());
+  std::string error;
+  const auto pose = loaded.table.resolve(name, error);
+  return pose ? robot::pose_numbers(*pose) : std::vector<double>{};
+}
+
+TEST(CliTeach, ScriptTeachesThreePositionsAndTheNetsProgramTakesTheArmToEach) {
+  const auto dir = scratch_dir();
+  const std::string cell = teach_cell_name("three");
+  write_teach_cell(dir, cell, true);
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_answers(cell, dir)) << run.err();
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  ASSERT_TRUE(eventually([&] { return tracer.err().find("trace: following") != std::string::npos; }))
+      << tracer.err();
+
+  write_file(dir, "teach.txt",
+             "where\nstep 20\nx+\nx+   # 40 mm forward\nr p1\nz-\ny-\nr p2\nstep 5\nyaw+\nx-\nr p3\n"
+             "open\nclose\nopen\nq\nx+  # after q: not run\n");
+  const auto r = run_cellnet("teach " + cell + " arm --positions taught.pos --script teach.txt --json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::vector<json> lines;
+  std::istringstream out(r.out);
+  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  ASSERT_EQ(lines.size(), 15U) << r.out;
+  for (const auto& l : lines) EXPECT_TRUE(l["ok"].get<bool>()) << l.dump();
+  const auto home = lines[0]["pose"].get<std::vector<double>>();
+  ASSERT_EQ(home.size(), 4U);
+
+  // Where the jogs took the tool: the recorded positions, each within a millimetre of it.
+  const std::vector<std::vector<double>> expected = {{home[0] + 40, home[1], home[2], home[3]},
+                                                     {home[0] + 40, home[1] - 20, home[2] - 20, home[3]},
+                                                     {home[0] + 35, home[1] - 20, home[2] - 20, home[3] + 5}};
+  const char* names[] = {"p1", "p2", "p3"};
+  for (int i = 0; i < 3; ++i) {
+    const auto p = taught(dir / "taught.pos", names[i]);
+    ASSERT_EQ(p.size(), 6U) << names[i];
+    EXPECT_NEAR(p[0], expected[i][0], 1.0) << names[i];
+    EXPECT_NEAR(p[1], expected[i][1], 1.0) << names[i];
+    EXPECT_NEAR(p[2], expected[i][2], 1.0) << names[i];
+    EXPECT_NEAR(p[5], expected[i][3], 0.2) << names[i];
+  }
+  // The file keeps its comment, its other position and p2's line where it stood.
+  const std::string file = read_all(dir / "taught.pos");
+  EXPECT_EQ(file.find("# Positions of the teach test (taught with cellnet teach)\ntable 250.0 -200.0 0.0 0.0 0.0 0.0\np2 "),
+            0U)
+      << file;
+  EXPECT_NE(file.find("# an old p2, taught again in place"), std::string::npos) << file;
+  EXPECT_LT(file.find("p2 "), file.find("p1 ")) << file;
+
+  // The net's program uses them: the arm passes through each.
+  ASSERT_EQ(run_cellnet("signal " + cell + " visit=1", dir).exit_code, 0);
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto status = run_cellnet("status " + cell + " --json", dir);
+        return status.exit_code == 0 && json::parse(status.out)["firings"].get<int>() >= 2;
+      },
+      std::chrono::seconds(120)));
+  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
+  EXPECT_EQ(run.wait(std::chrono::seconds(60)), 0) << run.err();
+  ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
+  EXPECT_NE(run.out().find("final marking: finished"), std::string::npos) << run.out();
+  EXPECT_NE((run.out() + run.err()).find("teach: arm MOVES"), std::string::npos) << run.err();
+  double closest[3] = {1e9, 1e9, 1e9};
+  bool seen_visit = false;
+  std::istringstream events(tracer.out());
+  for (std::string line; std::getline(events, line);) {
+    const auto e = json::parse(line);
+    if (e["type"] == "fire" && e.value("transition", "") == "go") seen_visit = true;
+    if (!seen_visit || e["type"] != "sample" || e["sample"] != "pose") continue;
+    const auto v = e["values"].get<std::vector<double>>();
+    for (int i = 0; i < 3; ++i) {
+      const auto p = taught(dir / "taught.pos", names[i]);
+      closest[i] = std::min(closest[i], std::hypot(v[0] - p[0], v[1] - p[1], v[2] - p[2]));
+    }
+  }
+  EXPECT_TRUE(seen_visit) << tracer.out().substr(0, 2000);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(closest[i], 1.0) << names[i];
+  sim::remove_world(cell);
+}
+
+TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) {
+  const auto dir = scratch_dir();
+  const std::string cell = teach_cell_name("refuse");
+  write_teach_cell(dir, cell, false);
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_answers(cell, dir)) << run.err();
+  write_file(dir, "jog.txt", "x+\n");
+  const auto refused = run_cellnet("teach " + cell + " arm --positions taught.pos --script jog.txt", dir);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE((refused.out + refused.err).find("does not allow teach-in (cell.yaml needs `allow_teach: true`)"),
+            std::string::npos)
+      << refused.out << refused.err;
+  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
+  EXPECT_EQ(run.wait(std::chrono::seconds(60)), 0) << run.err();
+  sim::remove_world(cell);
+
+  write_teach_cell(dir, cell, true);
+  BackgroundCellnet again({"run", "cell.yaml"}, dir, "cell2");
+  ASSERT_TRUE(cell_answers(cell, dir)) << again.err();
+  write_file(dir, "far.txt", "step 1000\nz+\nwhere\n");
+  const auto far = run_cellnet("teach " + cell + " arm --positions taught.pos --script far.txt", dir);
+  EXPECT_EQ(far.exit_code, 3) << far.out << far.err;
+  EXPECT_NE(far.out.find("z+: FAILED: "), std::string::npos) << far.out;
+  const auto bad = run_cellnet("teach " + cell + " arm --positions taught.pos --script jog.txt --frame nowhere", dir);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("taught.pos: no frame 'nowhere' to jog in"), std::string::npos) << bad.err;
+  write_file(dir, "typo.txt", "x+\nrecrod p1\n");
+  const auto typo = run_cellnet("teach " + cell + " arm --positions taught.pos --script typo.txt", dir);
+  EXPECT_EQ(typo.exit_code, 1);
+  EXPECT_NE(typo.err.find("typo.txt:2:1: unknown teach action 'recrod'"), std::string::npos) << typo.err;
+  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
+  EXPECT_EQ(again.wait(std::chrono::seconds(60)), 0) << again.err();
+  sim::remove_world(cell);
+}
+
+}  // namespace
+}  // namespace cellnet::test

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// What an operator asks of `cellnet teach`: the keys of the interactive session and the lines of a
+// `--script` file, read into one kind of action.
+
+#include <optional>
+#include <string>
+
+namespace cellnet::cli {
+
+/// One teach-in action.
+struct TeachAction {
+  enum class Op { JOG, STEP, OPEN, CLOSE, RECORD, WHERE, QUIT } op = Op::WHERE;
+  int axis = 0;        ///< JOG: 0 x, 1 y, 2 z (mm), 3 yaw (degrees), in the chosen frame
+  double sign = 1;     ///< JOG: +1 or -1
+  double value = 0;    ///< STEP: the new step (mm, and degrees for yaw)
+  std::string name;    ///< RECORD: the position's name
+  std::string text;    ///< how it was written (for the session's log)
+};
+
+/// Reads one script line: `x+`, `x-`, `y+`, `y-`, `z+`, `z-`, `yaw+`, `yaw-` (or the keys' names `right`,
+/// `left`, `up`, `down`, `pageup`, `pagedown`), `step MM`, `open`, `close`, `r NAME` (or `record NAME`),
+/// `where`, `q` (or `quit`). Blank lines and `#` comments give nullopt with `error` empty; anything else
+/// gives nullopt with `error` saying what is wrong.
+std::optional<TeachAction> parse_teach_line(const std::string& line, std::string& error);
+
+/// The action of one key of the interactive session (arrow keys as their escape sequences: "\x1b[A", ...;
+/// page keys "\x1b[5~", "\x1b[6~"); `<` and `>` turn the tool, `+` and `-` double and halve the step.
+/// nullopt for a key with no action; `r` is returned as RECORD with an empty name (the session asks it).
+std::optional<TeachAction> teach_key(const std::string& key, double step);
+
+}  // namespace cellnet::cli
