@@ -27,18 +27,13 @@ OccupancyMap OccupancyMap::default_floor() {
 }
 
 bool OccupancyMap::parse_rects(const std::string& text, std::vector<Rect>& out) {
-  std::istringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ';')) {
-    if (item.find_first_not_of(" \t") == std::string::npos) continue;
-    std::replace(item.begin(), item.end(), ',', ' ');
-    std::istringstream fields(item);
+  return for_each_item(text, [&](std::istringstream& fields) {
     Rect r;
     std::string rest;
     if (!(fields >> r.x0 >> r.y0 >> r.x1 >> r.y1) || (fields >> rest) || r.x1 <= r.x0 || r.y1 <= r.y0) return false;
     out.push_back(r);
-  }
-  return true;
+    return true;
+  });
 }
 
 bool OccupancyMap::parse(const std::string& text, const std::string& file, OccupancyMap& out, std::string& error) {

@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <sstream>
+#include <utility>
+
+#include "cellnet/mobile/text_lines.hpp"
 
 namespace cellnet::mobile {
 
@@ -17,12 +20,7 @@ const std::vector<Landmark>& default_landmarks() {
 bool parse_landmarks(const std::string& text, std::vector<Landmark>& out, std::string& error) {
   out.clear();
   if (text == "none") return true;
-  std::istringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ';')) {
-    if (item.find_first_not_of(" \t") == std::string::npos) continue;
-    std::replace(item.begin(), item.end(), ',', ' ');
-    std::istringstream fields(item);
+  const bool read = for_each_item(text, [&](std::istringstream& fields) {
     Landmark mark{static_cast<int>(out.size()) + 1, {}};
     std::string rest;
     if (!(fields >> mark.at.x >> mark.at.y) || (fields >> rest)) {
@@ -31,12 +29,10 @@ bool parse_landmarks(const std::string& text, std::vector<Landmark>& out, std::s
       return false;
     }
     out.push_back(mark);
-  }
-  if (out.empty()) {
-    error = "landmarks must be X,Y;X,Y;... (mm) or none, not '" + text + "'";
-    return false;
-  }
-  return true;
+    return true;
+  });
+  if (read && out.empty()) error = "landmarks must be X,Y;X,Y;... (mm) or none, not '" + text + "'";
+  return read && !out.empty();
 }
 
 OnBoardPose::OnBoardPose(PoseSensing sensing) : sensing_(std::move(sensing)), sensors_(sensing_.sensors, sensing_.seed) {}
