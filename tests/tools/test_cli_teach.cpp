@@ -51,6 +51,12 @@ bool cell_answers(const std::string& cell, const std::filesystem::path& dir) {
   return eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; }, std::chrono::seconds(60));
 }
 
+/// Stops the cell in order; its run ends well.
+void expect_stops(BackgroundCellnet& run, const std::string& cell, const std::filesystem::path& dir) {
+  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
+  EXPECT_EQ(run.wait(std::chrono::seconds(60)), 0) << run.err();
+}
+
 /// The numbers of taught position `name` of `file` (x y z roll pitch yaw in the base frame).
 std::vector<double> taught(const std::filesystem::path& file, const std::string& name) {
   const auto loaded = robot::load_positions(file.string());
@@ -111,8 +117,7 @@ TEST(CliTeach, ScriptTeachesThreePositionsAndTheNetsProgramTakesTheArmToEach) {
         return status.exit_code == 0 && json::parse(status.out)["firings"].get<int>() >= 2;
       },
       std::chrono::seconds(120)));
-  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
-  EXPECT_EQ(run.wait(std::chrono::seconds(60)), 0) << run.err();
+  ASSERT_NO_FATAL_FAILURE(expect_stops(run, cell, dir));
   ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
   EXPECT_NE(run.out().find("final marking: finished"), std::string::npos) << run.out();
   EXPECT_NE((run.out() + run.err()).find("teach: arm MOVES"), std::string::npos) << run.err();
@@ -146,8 +151,8 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   EXPECT_NE((refused.out + refused.err).find("does not allow teach-in (cell.yaml needs `allow_teach: true`)"),
             std::string::npos)
       << refused.out << refused.err;
-  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
-  EXPECT_EQ(run.wait(std::chrono::seconds(60)), 0) << run.err();
+  EXPECT_EQ(refused.out.find("x+"), std::string::npos) << "the session ends before any jog: " << refused.out;
+  ASSERT_NO_FATAL_FAILURE(expect_stops(run, cell, dir));
   sim::remove_world(cell);
 
   write_teach_cell(dir, cell, true);
@@ -164,8 +169,7 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   const auto typo = run_cellnet("teach " + cell + " arm --positions taught.pos --script typo.txt", dir);
   EXPECT_EQ(typo.exit_code, 1);
   EXPECT_NE(typo.err.find("typo.txt:2:1: unknown teach action 'recrod'"), std::string::npos) << typo.err;
-  ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
-  EXPECT_EQ(again.wait(std::chrono::seconds(60)), 0) << again.err();
+  ASSERT_NO_FATAL_FAILURE(expect_stops(again, cell, dir));
   sim::remove_world(cell);
 }
 
