@@ -169,6 +169,12 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   const auto typo = run_cellnet("teach " + cell + " arm --positions taught.pos --script typo.txt", dir);
   EXPECT_EQ(typo.exit_code, 1);
   EXPECT_NE(typo.err.find("typo.txt:2:1: unknown teach action 'recrod'"), std::string::npos) << typo.err;
+  // The e-stop holds every jog.
+  ASSERT_EQ(run_cellnet("signal " + cell + " estop=1", dir).exit_code, 0);
+  const auto held = run_cellnet("teach " + cell + " arm --positions taught.pos --script jog.txt", dir);
+  EXPECT_EQ(held.exit_code, 1);
+  EXPECT_NE(held.err.find("the emergency stop of cell '" + cell + "' is on: nothing moves"), std::string::npos)
+      << held.err;
   ASSERT_NO_FATAL_FAILURE(expect_stops(again, cell, dir));
   sim::remove_world(cell);
 }
