@@ -233,7 +233,7 @@ TEST(CarryingSim, TheMobileRobotDrivesOnItsEstimateAndTracesItAndItsUncertainty)
 
 TEST(CarryingSim, LandmarksThatAreNotPointsAreRefusedWithTheParameterNamed) {
   const std::string cell = unique_cell("carrymarks");
-  const auto r = run_carrying(cell, "--set world.landmarks=100,200;300");
+  const auto r = run_carrying(cell, "--set 'world.landmarks=100,200;300'");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("world.landmarks: landmarks must be X,Y;X,Y;... (mm) or none"),
             std::string::npos)
