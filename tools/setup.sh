@@ -14,6 +14,7 @@ packages=(
   libexpat1-dev
   libsystemd-dev  # sd_notify readiness and watchdog, and spdlog's journal sink (cellnet@.service)
   libvalijson-dev  # JSON Schema validation of the shipped net and cell files against share/cellnet/schema
+  libgraphviz-dev  # issue 17: `cellnet export --to svg` lays the net out with Graphviz's library (gvc, cgraph)
   zsh  # the test of the zsh completion (tools/completion/_cellnet) loads it in zsh
   chromium  # the browser the live page's tests (cellnet web) drive headless
   cyclonedds-dev  # issue 15: the DDS gate transport between machines

@@ -16,6 +16,7 @@ cellnet_add_core_library(runtime
     src/supervisor/cell_log.cpp
     src/supervisor/command_router.cpp
     src/supervisor/control_verbs.cpp
+    src/supervisor/control_access.cpp
     src/supervisor/device_fleet.cpp
     src/supervisor/journal_keeper.cpp
     src/supervisor/reload.cpp

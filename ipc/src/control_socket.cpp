@@ -2,12 +2,14 @@
 #include "cellnet/ipc/control_socket.hpp"
 
 #include <poll.h>
+#include <pwd.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -50,6 +52,11 @@ Result<int> connect_to(const std::string& path) {
     ::close(fd);
     if (error == ENOENT || error == ECONNREFUSED || error == ENOTDIR) {
       return Error{ErrorCode::NO_SUCH_CELL, "no running cell at " + path + " (" + std::strerror(error) + ")"};
+    }
+    if (error == EACCES) {
+      return Error{ErrorCode::PERMISSION_DENIED,
+                   "permission denied on " + path +
+                       ": only root, the cell's user and the members of its control_group may use it"};
     }
     return Error{ErrorCode::SYSTEM, errno_text("cannot connect to " + path, error)};
   }
@@ -115,13 +122,46 @@ ReadOutcome read_message(int fd, std::string& text, std::size_t limit, Clock::ti
   }
 }
 
+/// The supplementary groups of the peer on fd (empty when the kernel cannot say).
+std::vector<unsigned> peer_groups(int fd) {
+  std::vector<gid_t> groups(64);
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    auto size = static_cast<socklen_t>(groups.size() * sizeof(gid_t));
+    if (::getsockopt(fd, SOL_SOCKET, SO_PEERGROUPS, groups.data(), &size) == 0) {
+      groups.resize(size / sizeof(gid_t));
+      return {groups.begin(), groups.end()};
+    }
+    if (errno != ERANGE) break;
+    groups.resize(size / sizeof(gid_t) + 1);  // the kernel said how many there are
+  }
+  return {};
+}
+
+/// "name" for a uid, or "uid N" when it has no passwd entry.
+std::string user_name(uid_t uid) {
+  passwd entry{};
+  passwd* found = nullptr;
+  char buffer[1024];
+  if (::getpwuid_r(uid, &entry, buffer, sizeof buffer, &found) == 0 && found != nullptr) {
+    return std::string(found->pw_name);
+  }
+  return "uid " + std::to_string(uid);
+}
+
 }  // namespace
+
+bool control_peer_allowed(unsigned uid, unsigned gid, const std::vector<unsigned>& groups, unsigned owner,
+                          std::optional<unsigned> group) {
+  if (uid == 0 || uid == owner) return true;
+  if (!group) return false;
+  return gid == *group || std::find(groups.begin(), groups.end(), *group) != groups.end();
+}
 
 nlohmann::json control_error_answer(std::string_view code, std::string_view message) {
   return {{"ok", false}, {"error", {{"code", code}, {"message", message}}}};
 }
 
-Result<std::unique_ptr<ControlServer>> ControlServer::start(const std::string& path, unsigned mode,
+Result<std::unique_ptr<ControlServer>> ControlServer::start(const std::string& path, ControlAccess access,
                                                             std::chrono::milliseconds request_timeout) {
   sockaddr_un address{};
   if (!make_address(path, address)) {
@@ -148,12 +188,26 @@ Result<std::unique_ptr<ControlServer>> ControlServer::start(const std::string& p
     ::close(fd);
     return Error{ErrorCode::SYSTEM, errno_text("cannot bind " + path, error)};
   }
-  if (::chmod(path.c_str(), static_cast<mode_t>(mode)) != 0 || ::listen(fd, 64) != 0) {
+  if (access.group && ::chown(path.c_str(), static_cast<uid_t>(-1), static_cast<gid_t>(*access.group)) != 0) {
+    const int error = errno;
+    ::close(fd);
+    ::unlink(path.c_str());
+    return Error{ErrorCode::SYSTEM,
+                 errno_text("cannot give " + path + " to group " + std::to_string(*access.group) +
+                                " (the cell's user must be root or a member of it)",
+                            error)};
+  }
+  struct stat bound {};
+  if (::chmod(path.c_str(), static_cast<mode_t>(access.mode)) != 0 || ::stat(path.c_str(), &bound) != 0 ||
+      ::listen(fd, 64) != 0) {
     const int error = errno;
     ::close(fd);
     ::unlink(path.c_str());
     return Error{ErrorCode::SYSTEM, errno_text("cannot listen on " + path, error)};
   }
+  // Connecting needs write permission: the group is let in only when the mode gives it that.
+  const std::optional<unsigned> group =
+      (access.mode & 0020U) != 0 ? std::optional<unsigned>(bound.st_gid) : std::nullopt;
   const int wake = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   if (wake < 0) {
     const int error = errno;
@@ -161,14 +215,19 @@ Result<std::unique_ptr<ControlServer>> ControlServer::start(const std::string& p
     ::unlink(path.c_str());
     return Error{ErrorCode::SYSTEM, errno_text("eventfd", error)};
   }
-  std::unique_ptr<ControlServer> server(new ControlServer(path, fd, wake, request_timeout));
+  std::unique_ptr<ControlServer> server(new ControlServer(path, fd, wake, request_timeout, group));
   server->thread_ = std::thread([raw = server.get()] { raw->run(); });
   return server;
 }
 
 ControlServer::ControlServer(std::string path, int listen_fd, int wake_fd,
-                             std::chrono::milliseconds request_timeout)
-    : path_(std::move(path)), listen_fd_(listen_fd), wake_fd_(wake_fd), request_timeout_(request_timeout) {}
+                             std::chrono::milliseconds request_timeout, std::optional<unsigned> group)
+    : path_(std::move(path)),
+      listen_fd_(listen_fd),
+      wake_fd_(wake_fd),
+      request_timeout_(request_timeout),
+      owner_(::geteuid()),
+      group_(group) {}
 
 ControlServer::~ControlServer() {
   stop();
@@ -180,6 +239,33 @@ ControlServer::~ControlServer() {
 void ControlServer::register_verb(const std::string& verb, ControlHandler handler) {
   const std::lock_guard lock(handlers_mutex_);
   handlers_[verb] = std::move(handler);
+}
+
+void ControlServer::on_refused(ControlRefusalHandler handler) {
+  const std::lock_guard lock(handlers_mutex_);
+  refused_ = std::move(handler);
+}
+
+std::string ControlServer::refusal(int fd) {
+  ucred peer{};
+  socklen_t size = sizeof peer;
+  std::string why;
+  if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &peer, &size) != 0) {
+    why = errno_text("a client whose credentials cannot be read (SO_PEERCRED)", errno);
+  } else if (!control_peer_allowed(peer.uid, peer.gid, peer_groups(fd), owner_, group_)) {
+    why = "refused a client of user " + user_name(peer.uid) + " (uid " + std::to_string(peer.uid) + ", pid " +
+          std::to_string(peer.pid) + "): not root, not the cell's user (uid " + std::to_string(owner_) + ")" +
+          (group_ ? ", not in the control group (gid " + std::to_string(*group_) + ")" : std::string());
+  } else {
+    return {};
+  }
+  ControlRefusalHandler told;
+  {
+    const std::lock_guard lock(handlers_mutex_);
+    told = refused_;
+  }
+  if (told) told(path_ + ": " + why);
+  return why;
 }
 
 void ControlServer::stop() noexcept {
@@ -214,11 +300,14 @@ void ControlServer::run() {
 
 void ControlServer::serve_connection(int fd) {
   const auto deadline = Clock::now() + request_timeout_;
+  const std::string refused = refusal(fd);
   std::string text;
   nlohmann::json reply;
+  // A refused client's request is read too (closing on unread bytes would reset the connection before it reads
+  // the answer), but never reaches a handler.
   switch (read_message(fd, text, max_control_request, deadline)) {
     case ReadOutcome::COMPLETE:
-      reply = answer(text);
+      reply = refused.empty() ? answer(text) : control_error_answer("permission_denied", refused);
       break;
     case ReadOutcome::TOO_LARGE:
       reply = control_error_answer("too_large",

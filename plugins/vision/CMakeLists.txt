@@ -5,7 +5,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 add_library(cellnet_vision_detector STATIC
   detector/part_detector.cpp
   detector/part_renderer.cpp
-  detector/image_file_detection.cpp)
+  detector/image_file_detection.cpp
+  detector/part_annotation.cpp)
 add_library(cellnet::vision_detector ALIAS cellnet_vision_detector)
 target_include_directories(cellnet_vision_detector PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cellnet_vision_detector PUBLIC opencv_core opencv_imgproc PRIVATE opencv_imgcodecs cellnet_warnings)

@@ -23,5 +23,13 @@ TEST(CompilerStyle, UnknownLineAndColumnAreLeftOutAsFormatLeavesThemOut) {
   EXPECT_EQ(format_compiler_style({{"x.pnml", 4, 0}, "m"}), "x.pnml:4: error: m");
 }
 
+TEST(CompilerStyle, AListIsOneLinePerDiagnosticInTheOrderFound) {
+  Diagnostics sut;
+  sut.error({"cell.yaml", 3, 1}, "unknown key 'autostrat'");
+  sut.error({"net.yaml", 0, 0}, "cannot open the net file");
+  EXPECT_EQ(format_compiler_style(sut), "cell.yaml:3:1: error: unknown key 'autostrat'\nnet.yaml: error: cannot open the net file\n");
+  EXPECT_EQ(format_compiler_style(Diagnostics{}), "");
+}
+
 }  // namespace
 }  // namespace cellnet::base

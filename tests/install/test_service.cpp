@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // A cell as a systemd service, tested without systemd: the sd_notify messages on a NOTIFY_SOCKET the test
 // listens on (readiness, the watchdog's pings, none while the supervisor is stopped, the stop), the start that
-// resumes from a journal or starts fresh, and the unit template checked by systemd-analyze.
+// resumes from a journal or starts fresh, the control group that lets operators use a cell without root (with
+// users the test makes), and the unit template checked by systemd-analyze.
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -214,6 +216,133 @@ TEST(CliService, ResumeOrFreshAndResumeTogetherAreAUsageError) {
   const auto r = run_cellnet("run cell.yaml --resume --resume-or-fresh", scratch_dir());
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
+}
+
+/// A group and two users of it and not of it, made for one test with groupadd and useradd and removed when it
+/// ends, passed or failed. Both users' primary group is `users`: the member is in the group as a supplementary
+/// one, as `usermod -aG` makes an operator.
+class TestUsers {
+ public:
+  TestUsers() {
+    const std::string id = std::to_string(getpid());
+    group_ = "cnt" + id + "g";
+    member_ = "cnt" + id + "m";
+    outsider_ = "cnt" + id + "o";
+    if (::geteuid() != 0 || !std::filesystem::exists("/usr/sbin/useradd") ||
+        !std::filesystem::exists("/usr/sbin/groupadd") || !std::filesystem::exists("/usr/bin/setpriv")) {
+      why_not_ = "making test users needs root, useradd, groupadd and setpriv";
+      return;
+    }
+    remove();  // what a test killed before its cleanup left, under a reused pid
+    made_ = admin("groupadd " + group_) && admin("useradd -M -N -g users -G " + group_ + " -s /usr/sbin/nologin " + member_) &&
+            admin("useradd -M -N -g users -s /usr/sbin/nologin " + outsider_);
+  }
+  ~TestUsers() { remove(); }
+  TestUsers(const TestUsers&) = delete;
+  TestUsers& operator=(const TestUsers&) = delete;
+
+  /// Empty when the users are there, else why not (for GTEST_SKIP).
+  [[nodiscard]] std::string why_not() const { return made_ ? std::string() : why_not_; }
+  [[nodiscard]] const std::string& group() const { return group_; }
+  [[nodiscard]] const std::string& member() const { return member_; }
+  [[nodiscard]] const std::string& outsider() const { return outsider_; }
+
+  /// Runs `cellnet ARGS` as `user` (its own groups, nothing of root's), from /, output captured in dir.
+  CommandResult cellnet_as(const std::string& user, const std::string& args, const std::filesystem::path& dir) const {
+    const auto out = dir / (user + ".stdout");
+    const auto err = dir / (user + ".stderr");
+    const std::string command = "cd / && setpriv --reuid=" + user + " --regid=users --init-groups '" +
+                                std::string(CELLNET_BINARY_DIR) + "/bin/cellnet' " + args + " >'" + out.string() +
+                                "' 2>'" + err.string() + "' </dev/null";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(out), read_all(err)};
+  }
+
+ private:
+  /// Runs an admin command, again while another process holds the passwd or group file's lock (the machine is
+  /// shared), at most 40 times.
+  bool admin(const std::string& command) {
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      const std::string quiet = command + " 2>/tmp/" + group_ + ".err";
+      if (std::system(quiet.c_str()) == 0) return true;
+      std::this_thread::sleep_for(250ms);
+    }
+    std::ifstream in("/tmp/" + group_ + ".err");
+    why_not_ = "'" + command + "' failed: " + std::string((std::istreambuf_iterator<char>(in)), {});
+    return false;
+  }
+  /// Removes what there is of them (nothing is there the first time: the failures are expected).
+  void remove() const {
+    for (const auto& user : {member_, outsider_}) {
+      [[maybe_unused]] const int gone = std::system(("userdel " + user + " 2>/dev/null").c_str());
+    }
+    [[maybe_unused]] const int gone = std::system(("groupdel " + group_ + " 2>/dev/null").c_str());
+    ::unlink(("/tmp/" + group_ + ".err").c_str());
+  }
+
+  std::string group_, member_, outsider_;
+  bool made_ = false;
+  std::string why_not_;
+};
+
+/// Waits up to 120 s for the control socket of `cell` to be there (the cell listens once it is).
+bool control_socket_appears(const std::string& cell) {
+  return eventually([&] { return std::filesystem::exists("/dev/shm/cellnet." + cell + ".sock"); }, 120s);
+}
+
+TEST(CliService, ControlGroupMembersUseTheLiveVerbsAndOtherUsersAreKeptOut) {
+  const TestUsers users;
+  if (!users.why_not().empty()) GTEST_SKIP() << users.why_not();
+  const auto dir = scratch_dir();
+  const std::string cell = write_waiting_cell(dir, "control_group: " + users.group() + "\n");
+  BackgroundCellnet sut({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(control_socket_appears(cell)) << sut.err();
+  struct stat info {};
+  ASSERT_EQ(::stat(("/dev/shm/cellnet." + cell + ".sock").c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0660U);
+
+  const auto status = users.cellnet_as(users.member(), "status " + cell + " --json", dir);
+  EXPECT_EQ(status.exit_code, 0) << status.out << status.err;
+  EXPECT_NE(status.out.find("\"marking\""), std::string::npos) << status.out;
+  const auto signal = users.cellnet_as(users.member(), "signal " + cell + " start=1", dir);
+  EXPECT_EQ(signal.exit_code, 0) << signal.out << signal.err;
+  EXPECT_TRUE(eventually([&] { return run_cellnet("status " + cell, dir).out.find("done") != std::string::npos; }, 120s));
+
+  const auto refused = users.cellnet_as(users.outsider(), "status " + cell, dir);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("permission denied"), std::string::npos) << refused.err;
+  const auto refused_json = users.cellnet_as(users.outsider(), "signal " + cell + " start=0 --json", dir);
+  EXPECT_EQ(refused_json.exit_code, 1) << refused_json.err;
+  EXPECT_NE(refused_json.out.find("\"permission_denied\""), std::string::npos) << refused_json.out;
+  sut.signal(SIGTERM);
+  EXPECT_EQ(sut.wait(), 0) << sut.err();
+}
+
+TEST(CliService, ClientOfAnotherUserThatTheModeLetsConnectIsRefusedAndLogged) {
+  const TestUsers users;
+  if (!users.why_not().empty()) GTEST_SKIP() << users.why_not();
+  const auto dir = scratch_dir();
+  const std::string cell = write_waiting_cell(dir, "segment: {mode: \"0666\"}\n");
+  BackgroundCellnet sut({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(control_socket_appears(cell)) << sut.err();
+  const auto refused = users.cellnet_as(users.outsider(), "status " + cell, dir);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("refused a client of user " + users.outsider()), std::string::npos) << refused.err;
+  EXPECT_TRUE(eventually([&] { return sut.out().find("refused a client of user " + users.outsider()) != std::string::npos; },
+                         60s))
+      << sut.out();
+  EXPECT_EQ(run_cellnet("status " + cell, dir).exit_code, 0);  // its own user still is served
+  sut.signal(SIGTERM);
+  EXPECT_EQ(sut.wait(), 0) << sut.err();
+}
+
+TEST(CliService, UnknownControlGroupIsRefusedAtItsLine) {
+  const auto dir = scratch_dir();
+  write_waiting_cell(dir, "control_group: no-such-group-cellnet\n");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("cell.yaml:5:16: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no group 'no-such-group-cellnet' on this machine"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -166,7 +166,7 @@ TEST(CliAnalyze, ABadConditionIsRefusedWithFileLineAndColumn) {
   write_file(dir, "s.yaml", switches(1) + "properties:\n  - {name: p, never: \"on0 and (dead\"}\n");
   const auto r = run_cellnet("analyze s.yaml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("s.yaml:12:36: expected `)`", 0), 0U) << r.err;
+  EXPECT_EQ(r.err.rfind("s.yaml:12:36: error: expected `)`", 0), 0U) << r.err;
   const auto check = run_cellnet("check s.yaml", dir);
   EXPECT_EQ(check.exit_code, 1);
 }
@@ -213,7 +213,7 @@ TEST(CliAnalyze, MalformedPnmlIsRefusedWithFileAndLine) {
   write_file(dir, "bad.pnml", "<pnml>\n<net id=\"n\" type=\"ptnet\"><page id=\"p\">\n<place id=\"a\">\n</page></net></pnml>\n");
   const auto r = run_cellnet("analyze bad.pnml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("bad.pnml:4:1: XML: mismatched tag", 0), 0U) << r.err;
+  EXPECT_EQ(r.err.rfind("bad.pnml:4:1: error: XML: mismatched tag", 0), 0U) << r.err;
 }
 
 TEST(CliImport, PnmlToYamlAndBackKeepsTheNet) {
@@ -245,7 +245,7 @@ TEST(CliImport, ColouredNetIsRefused) {
              "<pnml>\n<net id=\"n\" type=\"http://www.pnml.org/version-2009/grammar/symmetricnet\"/>\n</pnml>\n");
   const auto r = run_cellnet("import col.pnml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("col.pnml:2:1: coloured", 0), 0U) << r.err;
+  EXPECT_EQ(r.err.rfind("col.pnml:2:1: error: coloured", 0), 0U) << r.err;
 }
 
 }  // namespace

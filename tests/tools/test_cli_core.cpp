@@ -94,7 +94,7 @@ TEST(CliSim, BadScriptIsRefusedWithItsLine) {
   write_file(dir, "bad.signals", "at 0 set start\nat 1 set strat\n");
   const auto r = run_cellnet("sim good.yaml --signals bad.signals", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "bad.signals:2:10: the net has no signal 'strat' (did you mean 'start'?)\n");
+  EXPECT_EQ(r.err, "bad.signals:2:10: error: the net has no signal 'strat' (did you mean 'start'?)\n");
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ CommandResult run_timer_cell(const std::string& params) {
 TEST(CliDeviceParams, MisspeltParameterIsRefusedWithItsLineAndASuggestion) {
   const auto r = run_timer_cell("defualt_interval: 0.05");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_EQ(r.err, "cell.yaml:7:14: device 'timer': unknown parameter 'defualt_interval' "
+  EXPECT_EQ(r.err, "cell.yaml:7:14: error: device 'timer': unknown parameter 'defualt_interval' "
                    "(did you mean 'default_interval'?)\n");
   EXPECT_EQ(r.out.find("up:"), std::string::npos) << "the cell must not start: " << r.out;
 }
@@ -44,7 +44,7 @@ TEST(CliDeviceParams, MisspeltParameterIsRefusedWithItsLineAndASuggestion) {
 TEST(CliDeviceParams, IllTypedParameterIsRefusedNamingTheTypeAndTheValue) {
   const auto r = run_timer_cell("default_interval: soon");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_EQ(r.err, "cell.yaml:7:14: device 'timer': parameter 'default_interval' must be a number of seconds >= 0, "
+  EXPECT_EQ(r.err, "cell.yaml:7:14: error: device 'timer': parameter 'default_interval' must be a number of seconds >= 0, "
                    "not 'soon'\n");
 }
 

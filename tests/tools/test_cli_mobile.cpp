@@ -91,7 +91,7 @@ TEST(SharedVariables, WriterThatIsNotADeviceOfTheCellIsRefusedWithItsLine) {
   write_file(dir, "cell.yaml", "cell: " + unique_cell("svwriter") + "\nnet: net.yaml\ndevices: []\n");
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("net.yaml:8:5: shared variable 'part_pose' names writer device 'camera'"),
+  EXPECT_NE(r.err.find("net.yaml:8:5: error: shared variable 'part_pose' names writer device 'camera'"),
             std::string::npos)
       << r.err;
 }

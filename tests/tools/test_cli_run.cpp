@@ -93,7 +93,7 @@ TEST(CliRun, DeviceMissingFromTheConfigurationIsRefused) {
   write_file(dir, "cell.yaml", "cell: " + cell_name() + "\nnet: net.yaml\ndevices: []\n");
   const auto r = run_cellnet("run cell.yaml --until-idle", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("net.yaml:5:13: action names device 'timer', which cell"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("net.yaml:5:13: error: action names device 'timer', which cell"), std::string::npos) << r.err;
 }
 
 TEST(CliRun, PluginPathOutsideThePluginDirectoriesIsRefused) {
@@ -116,7 +116,7 @@ TEST(CliRun, BadConfigurationIsRefusedWithItsLine) {
   write_file(dir, "cell.yaml", "cell: x\nnet: net.yaml\ndevices:\n  - {name: timer, mode: sideways}\n");
   const auto r = run_cellnet("run cell.yaml", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "cell.yaml:4:25: unknown mode 'sideways' (expected in_process or process)\n");
+  EXPECT_EQ(r.err, "cell.yaml:4:25: error: unknown mode 'sideways' (expected in_process or process)\n");
 }
 
 TEST(CliLive, StatusOfACellThatDoesNotRunExitsFive) {

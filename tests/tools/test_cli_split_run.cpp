@@ -246,14 +246,14 @@ TEST(CliSplitRun, WhatASplitCellCannotRunIsRefusedWithItsLine) {
   write_file(dir, "process.yaml", config);
   auto r = run_cellnet("run process.yaml --until-idle --split-by controller", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("process.yaml:6:5: device 'b': a split cell hosts its devices"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("process.yaml:6:5: error: device 'b': a split cell hosts its devices"), std::string::npos) << r.err;
   // One device commanded by two controllers.
   std::string net = read_all(dir / "net.yaml");
   net.replace(net.find("device: b, command: CHECK"), 9, "device: a");
   write_file(dir, "net.yaml", net);
   r = run_cellnet("run cell.yaml --until-idle --split-by controller", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("net.yaml:8:5: device 'a' serves controllers 'left' and 'right'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("net.yaml:8:5: error: device 'a' serves controllers 'left' and 'right'"), std::string::npos) << r.err;
   r = run_cellnet("run cell.yaml --split-by robot", dir);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
 }

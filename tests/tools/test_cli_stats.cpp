@@ -165,7 +165,7 @@ TEST(CliStats, BadInputIsRefusedWithFileLineAndColumn) {
   EXPECT_NE(r.err.find("bad.rec:1:1: "), std::string::npos) << r.err;
   r = run_cellnet("stats missing.rec", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("missing.rec:1:1: cannot read the record"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.rec:1:1: error: cannot read the record"), std::string::npos) << r.err;
   const std::string header =
       R"({"type":"header","format":"cellnet-record","version":1,"cell":"c","net":{"net":{"cycle":""},)"
       R"("transitions":[{"id":"go"},{"id":"back"}]}})";
@@ -173,11 +173,11 @@ TEST(CliStats, BadInputIsRefusedWithFileLineAndColumn) {
                                  R"({"type":"fire","t":2.0})" + "\n");
   r = run_cellnet("stats cut.rec", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("cut.rec:3:1: a `fire` event without its `transition`"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cut.rec:3:1: error: a `fire` event without its `transition`"), std::string::npos) << r.err;
   write_file(dir, "ok.rec", header + "\n" + R"({"type":"fire","transition":"go","t":1.0})" + "\n");
   r = run_cellnet("stats ok.rec --cycle bak", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("ok.rec:1:1: --cycle 'bak' is not a transition of the recorded net (did you mean 'back'?)"),
+  EXPECT_NE(r.err.find("ok.rec:1:1: error: --cycle 'bak' is not a transition of the recorded net (did you mean 'back'?)"),
             std::string::npos)
       << r.err;
   r = run_cellnet("stats ok.rec", dir);

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
+
 #include "racy_shared_transition.hpp"
 #include "run_command.hpp"
 
@@ -32,6 +34,34 @@ TEST(CliSplit, Fig11aSplitsIntoPartsThatCheckAndComposeEquivalently) {
   EXPECT_GT(j["states"].get<int>(), j["composition"]["original_states"].get<int>());
   // The index file itself works as well as its folder.
   EXPECT_EQ(run_cellnet("analyze --composed parts/composition.yaml --quiet --require equivalent", dir).exit_code, 0);
+}
+
+/// What `cellnet ARGS` in dir writes to a terminal (stdout and stderr together): run under script(1), which
+/// gives it a pseudo-terminal.
+std::string on_a_terminal(const std::string& args, const std::filesystem::path& dir) {
+  const auto out = dir / "terminal.txt";
+  const std::string inner = "cd '" + dir.string() + "' && '" + std::string(CELLNET_BINARY_DIR) + "/bin/cellnet' " + args;
+  const std::string command = "script -qec \"" + inner + "\" /dev/null >'" + out.string() + "' 2>&1 </dev/null";
+  [[maybe_unused]] const int status = std::system(command.c_str());  // the output says what happened
+  return read_all(out);
+}
+
+TEST(CliSplit, EquivalenceCheckShowsItsPhasesOnATerminalAndNowhereElse) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) (util-linux) is not installed";
+  const auto dir = scratch_dir();
+  ASSERT_EQ(run_cellnet("export '" + source_path("nets/fig11a_shared_transition.yaml") +
+                            "' --to yaml --split-by controller -o parts",
+                        dir)
+                .exit_code,
+            0);
+  const std::string shown = on_a_terminal("analyze --composed parts", dir);
+  EXPECT_NE(shown.find("analyze: equivalence: exploring the original net, 0 states"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("analyze: equivalence: exploring the composed net, 0 states"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("analyze: equivalence: comparing the two state spaces ("), std::string::npos) << shown;
+  EXPECT_EQ(on_a_terminal("analyze --composed parts --quiet", dir).find("analyze: "), std::string::npos);
+  const auto piped = run_cellnet("analyze --composed parts", dir);
+  EXPECT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.err.find("analyze: "), std::string::npos) << piped.err;
 }
 
 TEST(CliSplit, CarryingNetSplitsIntoFourPartsThatEachCheck) {

@@ -452,13 +452,17 @@ TEST(CliReplay, ARecordReplaysTheSameAgainstItsNetAndDiffersAtTheRightFiringAgai
   const auto chrome = json::parse(read_all(dir / "run.json"));
   std::map<std::int64_t, std::string> tracks;
   std::map<std::int64_t, int> slices;
+  int start_signals = 0;
   for (const auto& e : chrome["traceEvents"]) {
     if (e["ph"] == "M" && e["name"] == "thread_name") tracks[e["tid"]] = e["args"]["name"];
     if (e["ph"] == "X") ++slices[e["tid"]];
+    if (e["ph"] == "i" && e["cat"] == "signal" && e["name"] == "start=1" && e["tid"] == 3) ++start_signals;
   }
-  ASSERT_EQ(tracks.size(), 3U);  // net, timer, timer2
+  EXPECT_EQ(start_signals, 1);  // the operator's start, on the signals track
+  ASSERT_EQ(tracks.size(), 4U);  // net, timer, timer2, signals
   EXPECT_EQ(tracks[1], "timer");
   EXPECT_EQ(tracks[2], "timer2");
+  EXPECT_EQ(tracks[3], "signals");
   EXPECT_EQ(slices[1], 10);
   EXPECT_EQ(slices[2], 10);
 }
@@ -554,7 +558,7 @@ TEST(CliReplay, ARecordThatIsNotOneIsRefused) {
   write_file(dir, "bad.rec", "{\"type\":\"fire\"}\n");
   const auto r = run_cellnet("replay bad.rec", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("bad.rec:1:1: not a cellnet record"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.rec:1:1: error: not a cellnet record"), std::string::npos) << r.err;
 }
 
 TEST(CliTrace, BreakpointHoldsTheEngineUntilContinuedByEnterOrByAnotherClient) {

@@ -43,6 +43,7 @@ add_library(cellnet_cli STATIC
   cell_client.cpp
   device_command.cpp
   analyze_command.cpp
+  progress_line.cpp
   import_command.cpp
   vision_command.cpp
   translate_command.cpp
@@ -58,6 +59,7 @@ add_library(cellnet_cli STATIC
   web_static_files.cpp
   web_token.cpp
   chrome_trace.cpp
+  svg_render.cpp
   replay_command.cpp
   stats_command.cpp
   workflow_command.cpp
@@ -65,6 +67,20 @@ add_library(cellnet_cli STATIC
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cellnet_cli PUBLIC cellnet::runtime PRIVATE cellnet::plugin_host cellnet::vision_detector cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
+
+# `export --to svg` draws with Graphviz's library where it is installed (Debian libgraphviz-dev); without it the
+# command says to use --to dot. Only svg_render.cpp sees the define and the headers (under /usr/include), so the
+# other files' compiler-cache entries stay the same either way.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(GRAPHVIZ QUIET libgvc)
+endif()
+if(GRAPHVIZ_FOUND)
+  set_source_files_properties(svg_render.cpp PROPERTIES COMPILE_DEFINITIONS CELLNET_WITH_GRAPHVIZ)
+  target_link_libraries(cellnet_cli PRIVATE ${GRAPHVIZ_LINK_LIBRARIES})
+else()
+  message(STATUS "cellnet: Graphviz's library (libgraphviz-dev) not found: `export --to svg` will name --to dot")
+endif()
 
 add_executable(cellnet main.cpp)
 target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)

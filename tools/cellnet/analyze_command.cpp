@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/analysis/contest_formulas.hpp"
@@ -21,8 +22,11 @@
 #include "cellnet/analysis/report.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "cellnet/net/condition.hpp"
+#include "cellnet/net/io/dot_writer.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "net_input.hpp"
+#include "progress_line.hpp"
 
 namespace cellnet::cli {
 namespace {
@@ -31,7 +35,7 @@ namespace {
 bool read_gates(const std::string& path, std::map<std::string, bool>& out) {
   std::ifstream in(path);
   if (!in) {
-    std::cerr << path << ": cannot open the gates file\n";
+    std::cerr << base::format_compiler_style({{path}, "cannot open the gates file"}) << "\n";
     return false;
   }
   std::string line;
@@ -52,14 +56,15 @@ bool read_gates(const std::string& path, std::map<std::string, bool>& out) {
     // A gate name may itself hold ':' (done:P); the value follows the last separator.
     sep = line.find_last_of(":=");
     if (sep == std::string::npos) {
-      std::cerr << path << ":" << number << ": expected SIGNAL: true|false\n";
+      std::cerr << base::format_compiler_style({{path, number}, "expected SIGNAL: true|false"}) << "\n";
       ok = false;
       continue;
     }
     const std::string name = trim(line.substr(0, sep));
     const std::string value = trim(line.substr(sep + 1));
     if (name.empty() || (value != "true" && value != "false")) {
-      std::cerr << path << ":" << number << ": expected SIGNAL: true|false, not '" << line << "'\n";
+      std::cerr << base::format_compiler_style({{path, number}, "expected SIGNAL: true|false, not '" + line + "'"})
+                << "\n";
       ok = false;
       continue;
     }
@@ -211,7 +216,13 @@ class AnalyzeCommand final : public Command {
                     "properties only): on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
-    sub->add_flag("-q,--quiet", quiet_, "no progress line on stderr");
+    sub->add_option("--witness-dot", witness_dot_,
+                    "write the net as Graphviz DOT to FILE with the first deadlock drawn in: its witness's "
+                    "transitions numbered in firing order, the arcs they use bold, the dead marking's places red "
+                    "(asks for deadlocks even when --only leaves them out)");
+    sub->add_flag("-q,--quiet", quiet_,
+                  "no progress lines on stderr (they are shown only when stderr is a terminal: the state space "
+                  "search, and with --composed each phase of the equivalence check)");
     return sub;
   }
 
@@ -235,7 +246,7 @@ class AnalyzeCommand final : public Command {
     if (!composed_.empty()) {
       auto loaded = analysis::load_composition(composed_);
       if (!loaded.ok()) {
-        std::cerr << loaded.diagnostics.to_string();
+        std::cerr << base::format_compiler_style(loaded.diagnostics);
         return REFUSED;
       }
       net = std::move(loaded.composed);
@@ -244,7 +255,7 @@ class AnalyzeCommand final : public Command {
     } else {
       auto loaded = net::load_net(net_);
       if (!loaded.ok()) {
-        std::cerr << loaded.diagnostics.to_string();
+        std::cerr << base::format_compiler_style(loaded.diagnostics);
         return REFUSED;
       }
       net = std::move(loaded.net);
@@ -266,31 +277,26 @@ class AnalyzeCommand final : public Command {
     auto compiled = net::compile(*net, semantics);
     for (const auto& [name, value] : options.fixed_gates) {
       if (compiled->find_signal(name) < 0) {
-        std::cerr << gates_file_ << ": gate '" << name << "' is no signal of " << net_ << "\n";
+        std::cerr << base::format_compiler_style({{gates_file_}, "gate '" + name + "' is no signal of " + net_}) << "\n";
         return REFUSED;
       }
     }
     base::Diagnostics property_problems;
     std::vector<net::Property> properties = net::bind_properties(*net, *compiled, property_problems);
     if (!property_problems.ok()) {
-      std::cerr << property_problems.to_string();
+      std::cerr << base::format_compiler_style(property_problems);
       return REFUSED;
     }
     if (const int chosen = choose_questions(properties, options); chosen != OK) return chosen;
     std::vector<net::ContestFormula> formulas;
     if (const int read = read_formulas(*compiled, formulas); read != OK) return read;
     analysis::ask_formulas(formulas, options);
-    const auto start = std::chrono::steady_clock::now();
-    auto last = start;
-    if (!quiet_) {
+    ProgressLine progress("analyze", quiet_);
+    if (progress.shown()) {
       options.progress = [&](std::uint64_t states, std::uint64_t edges, std::size_t) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last < std::chrono::seconds(2)) return;
-        last = now;
-        const double secs = std::chrono::duration<double>(now - start).count();
-        std::cerr << "analyze: " << states << " states, " << edges << " edges, "
-                  << static_cast<std::uint64_t>(static_cast<double>(states) / secs) << " states/s, "
-                  << analysis::resident_bytes() / (1024 * 1024) << " MiB in use\n";
+        progress.tick(std::to_string(states) + " states, " + std::to_string(edges) + " edges, " +
+                      std::to_string(static_cast<std::uint64_t>(static_cast<double>(states) / progress.seconds())) +
+                      " states/s, " + std::to_string(analysis::resident_bytes() / (1024 * 1024)) + " MiB in use");
       };
     }
     std::optional<analysis::AnalysisReport> report;
@@ -301,10 +307,25 @@ class AnalyzeCommand final : public Command {
       if (original && !interrupted.load()) {
         // The equivalence check has no memory limit of its own yet: it keeps its earlier bound of 20 million
         // states unless --max-states says otherwise.
-        equivalence = analysis::check_equivalence(*net::compile(*original, semantics), *compiled,
-                                                  max_states_ == 0 ? EQUIVALENCE_MAX_STATES : max_states_);
+        equivalence = analysis::check_equivalence(
+            *net::compile(*original, semantics), *compiled, max_states_ == 0 ? EQUIVALENCE_MAX_STATES : max_states_,
+            [&progress](std::string_view phase, std::uint64_t states) {
+              if (phase == "comparing") {
+                progress.begin("equivalence: comparing the two state spaces (" + std::to_string(states) +
+                               " composed states)");
+                return;
+              }
+              const std::string what =
+                  "equivalence: exploring the " + std::string(phase) + " net, " + std::to_string(states) + " states";
+              if (states == 0) {
+                progress.begin(what);
+              } else {
+                progress.tick(what);
+              }
+            });
       }
     }
+    if (!witness_dot_.empty() && !write_witness_dot(*compiled, *report)) return REFUSED;
     const auto answers = analysis::formula_answers(formulas, *report);
     analysis::drop_formulas(formulas, *report);
     if (json_) {
@@ -398,8 +419,29 @@ class AnalyzeCommand final : public Command {
         options.properties.push_back(std::move(p));
       }
     }
+    // The drawing needs a deadlock's witness, whatever else was asked.
+    if (!witness_dot_.empty()) questions |= analysis::question::DEADLOCK;
     options.questions = questions;
     return OK;
+  }
+
+  /// --witness-dot: the net with the first deadlock's witness and dead marking drawn in (plain, with a caption
+  /// saying why, when there is none).
+  bool write_witness_dot(const net::CompiledNet& net, const analysis::AnalysisReport& report) const {
+    net::DotHighlight highlight;
+    if (!report.deadlocks.empty()) {
+      const auto& dead = report.deadlocks.front();
+      highlight.path = dead.witness;
+      highlight.marking = dead.marking;
+      std::string steps;
+      for (const auto& t : dead.witness) steps += (steps.empty() ? "" : ", ") + t;
+      highlight.caption = "dead marking after " + std::to_string(dead.witness.size()) + " firings" +
+                          (steps.empty() ? std::string(" (the initial marking)") : ": " + steps);
+    } else {
+      highlight.caption = report.deadlock.has_value() ? "no deadlock: nothing to highlight"
+                                                      : "no deadlock found, but the search was partial";
+    }
+    return write_output(witness_dot_, net::to_dot(net, highlight));
   }
 
   /// Reads and binds the --formulas files; REFUSED (with every problem printed) when one is wrong.
@@ -413,7 +455,7 @@ class AnalyzeCommand final : public Command {
       }
     }
     if (problems.ok()) return OK;
-    std::cerr << problems.to_string();
+    std::cerr << base::format_compiler_style(problems);
     return REFUSED;
   }
 
@@ -432,6 +474,7 @@ class AnalyzeCommand final : public Command {
   std::string gates_file_;
   std::string por_ = "on";
   bool quiet_ = false;
+  std::string witness_dot_;
 };
 
 }  // namespace

@@ -23,6 +23,12 @@ int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::j
       std::cerr << "cellnet: no running cell named '" << cell << "'\n";
       return NO_CELL;
     }
+    if (answer.error().code == ipc::ErrorCode::PERMISSION_DENIED) {
+      // The kernel refused the connection; said the same way as the cell's own refusal of a user.
+      result = {{"code", "permission_denied"}, {"message", answer.error().message}};
+      std::cerr << "cellnet: cell '" << cell << "': " << answer.error().message << "\n";
+      return REFUSED;
+    }
     std::cerr << "cellnet: cell '" << cell << "': " << answer.error().message << "\n";
     return RUNTIME_FAULT;
   }

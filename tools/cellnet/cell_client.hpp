@@ -9,8 +9,8 @@
 namespace cellnet::cli {
 
 /// Sends {"verb": VERB, "args": ARGS} to cell CELL. On success stores the result and returns OK; otherwise prints
-/// the reason and returns NO_CELL (no such cell running) or REFUSED (the cell refused the request, whose error
-/// object {"code", "message"} is then stored in result).
+/// the reason and returns NO_CELL (no such cell running) or REFUSED (the cell refused the request, or this user
+/// may not use its socket: code permission_denied; the error object {"code", "message"} is then stored in result).
 int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::json& args, nlohmann::json& result,
              std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
 

@@ -9,7 +9,20 @@ using nlohmann::json;
 
 namespace {
 constexpr int PID = 1;
-constexpr std::int64_t NET_TRACK = 0;  // devices are tracks 1..N in the cell's order
+constexpr std::int64_t NET_TRACK = 0;  // devices are tracks 1..N in the cell's order, then the signals'
+
+/// A sample's values as counter arguments: `value` for one, `0`, `1`, `2` for the components of more (the trace
+/// keeps the first three), each a series of its own in the viewer.
+json counter_args(const json& values) {
+  json args = json::object();
+  if (!values.is_array()) return args;
+  if (values.size() == 1) {
+    args["value"] = values[0];
+    return args;
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) args[std::to_string(i)] = values[i];
+  return args;
+}
 }  // namespace
 
 ChromeTraceWriter::ChromeTraceWriter(std::ostream& out, const NetTables& tables) : out_(out), tables_(tables) {
@@ -22,7 +35,12 @@ ChromeTraceWriter::ChromeTraceWriter(std::ostream& out, const NetTables& tables)
     emit({{"ph", "M"}, {"pid", PID}, {"tid", tid}, {"name", "thread_name"}, {"args", {{"name", tables_.devices[i]}}}});
     emit({{"ph", "M"}, {"pid", PID}, {"tid", tid}, {"name", "thread_sort_index"}, {"args", {{"sort_index", tid}}}});
   }
+  emit({{"ph", "M"}, {"pid", PID}, {"tid", signals_track()}, {"name", "thread_name"}, {"args", {{"name", "signals"}}}});
+  emit({{"ph", "M"}, {"pid", PID}, {"tid", signals_track()}, {"name", "thread_sort_index"},
+        {"args", {{"sort_index", signals_track()}}}});
 }
+
+std::int64_t ChromeTraceWriter::signals_track() const { return static_cast<std::int64_t>(tables_.devices.size()) + 1; }
 
 double ChromeTraceWriter::micros(std::uint64_t time_ns) const {
   return (static_cast<double>(time_ns) - static_cast<double>(tables_.clock_origin_ns)) / 1000.0;
@@ -60,6 +78,15 @@ void ChromeTraceWriter::add(const json& e) {
   } else if (type == "alarm") {
     emit({{"ph", "i"}, {"s", "p"}, {"pid", PID}, {"tid", track_of(e["device"])}, {"name", e.value("alarm", "")},
           {"cat", "alarm"}, {"ts", ts}, {"args", {{"place", e.value("place", "")}}}});
+  } else if (type == "signal") {
+    const bool value = e.value("value", false);
+    emit({{"ph", "i"}, {"s", "t"}, {"pid", PID}, {"tid", signals_track()},
+          {"name", e.value("signal", "") + (value ? "=1" : "=0")}, {"cat", "signal"}, {"ts", ts},
+          {"args", {{"signal", e.value("signal", "")}, {"value", value}}}});
+  } else if (type == "sample") {
+    // A counter track is per process and named: one per device sample.
+    emit({{"ph", "C"}, {"pid", PID}, {"name", e.value("device", "") + "." + e.value("sample", "")}, {"cat", "sample"},
+          {"ts", ts}, {"args", counter_args(e.value("values", json::array()))}});
   } else if (type == "break") {
     emit({{"ph", "i"}, {"s", "p"}, {"pid", PID}, {"tid", NET_TRACK},
           {"name", "break " + e.value("state", "") + " " + e.value("transition", "")}, {"cat", "break"}, {"ts", ts}});

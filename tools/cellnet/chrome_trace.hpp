@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Chrome trace-event JSON (chrome://tracing, Perfetto UI) of a traced cell: one track per device with one slice
-// per action (command to end status), and a `net` track with an instant per firing, alarm and breakpoint.
+// per action (command to end status), a `net` track with an instant per firing, alarm and breakpoint, a
+// `signals` track with an instant per signal change, and a counter track per device sample (`arm.tool`,
+// `hand.force`, `mobile.pose`, ...) plotting its values under the slices.
 
 #include <map>
 #include <nlohmann/json.hpp>
@@ -17,7 +19,7 @@ class ChromeTraceWriter {
  public:
   /// Writes the header and the track names.
   ChromeTraceWriter(std::ostream& out, const NetTables& tables);
-  /// Adds one decoded event (`marking`, `signal` and `device` events add nothing).
+  /// Adds one decoded event (`marking` and `device` events add nothing).
   void add(const nlohmann::json& event);
   /// Ends the slices still open at `end_ns` (marked unfinished) and closes the JSON.
   void finish(std::uint64_t end_ns);
@@ -32,6 +34,7 @@ class ChromeTraceWriter {
   void emit(const nlohmann::json& event);
   [[nodiscard]] double micros(std::uint64_t time_ns) const;
   [[nodiscard]] std::int64_t track_of(const nlohmann::json& device) const;
+  [[nodiscard]] std::int64_t signals_track() const;
 
   std::ostream& out_;
   const NetTables& tables_;

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// `cellnet export NET --to dot|pnml|table|yaml [-o FILE]`: the expanded net in another form; with
+// `cellnet export NET --to dot|svg|pnml|table|yaml [-o FILE]`: the expanded net in another form; with
 // `--split-by controller`, one YAML net per controller and a composition index in the folder `-o DIR`.
 #include <filesystem>
 #include <iterator>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/analysis/decomposition.hpp"
@@ -16,6 +17,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "net_input.hpp"
+#include "svg_render.hpp"
 
 namespace cellnet::cli {
 namespace {
@@ -25,8 +27,8 @@ namespace fs = std::filesystem;
 class ExportCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* sub = app.add_subcommand("export", "Write the expanded net as Graphviz DOT, PNML, the compiled table, or YAML; "
-                                             "or split it into one net per controller");
+    auto* sub = app.add_subcommand("export", "Write the expanded net as Graphviz DOT, SVG (drawn by Graphviz's library), "
+                                             "PNML, the compiled table, or YAML; or split it into one net per controller");
     sub->add_option("NET", net_, "net file")->required();
     sub->add_option("--to", format_, "output format")->required()->check(CLI::IsMember(formats()));
     sub->add_option("-o,--output", output_, "output file (default: standard output); with --split-by, the folder");
@@ -52,6 +54,14 @@ class ExportCommand final : public Command {
       text = net::to_pnml(*net, output_);
     } else if (format_ == "dot") {
       text = net::to_dot(*net::compile(*net));
+    } else if (format_ == "svg") {
+      std::string error;
+      auto svg = render_svg(net::to_dot(*net::compile(*net)), error);
+      if (!svg) {
+        std::cerr << "cellnet export: --to svg: " << error << "\n";
+        return svg_available() ? RUNTIME_FAULT : USAGE;
+      }
+      text = std::move(*svg);
     } else {
       text = net::to_table(*net::compile(*net));
     }
@@ -62,14 +72,14 @@ class ExportCommand final : public Command {
   int split(const net::Net& net) {
     auto result = analysis::decompose(net);
     if (!result.ok()) {
-      std::cerr << result.diagnostics.to_string();
+      std::cerr << base::format_compiler_style(result.diagnostics);
       return REFUSED;
     }
     const auto& d = *result.decomposition;
     std::error_code ec;
     fs::create_directories(output_, ec);
     if (ec) {
-      std::cerr << output_ << ": cannot make the folder: " << ec.message() << "\n";
+      std::cerr << base::format_compiler_style({{output_}, "cannot make the folder: " + ec.message()}) << "\n";
       return REFUSED;
     }
     std::vector<analysis::CompositionPart> parts;
@@ -98,7 +108,7 @@ class ExportCommand final : public Command {
     return OK;
   }
 
-  static std::vector<std::string> formats() { return {"dot", "pnml", "table", "yaml"}; }
+  static std::vector<std::string> formats() { return {"dot", "pnml", "svg", "table", "yaml"}; }
   std::string net_;
   std::string format_;
   std::string output_;

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/net/io/pnml_reader.hpp"
 #include "cellnet/net/io/dot_writer.hpp"
@@ -27,7 +28,7 @@ class ImportCommand final : public Command {
     auto result = net::read_pnml_file(input_);
     if (result.net) result.diagnostics.append(net::validate(*result.net));
     if (!result.ok()) {
-      std::cerr << result.diagnostics.to_string();
+      std::cerr << base::format_compiler_style(result.diagnostics);
       return REFUSED;
     }
     // The YAML file must say what the PNML file left to its own default.
@@ -40,7 +41,7 @@ class ImportCommand final : public Command {
     std::ofstream out(output_, std::ios::binary);
     out << text;
     if (!out) {
-      std::cerr << output_ << ": cannot write the YAML file\n";
+      std::cerr << base::format_compiler_style({{output_}, "cannot write the YAML file"}) << "\n";
       return REFUSED;
     }
     return OK;

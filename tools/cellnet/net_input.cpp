@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/net/load.hpp"
 
 namespace cellnet::cli {
@@ -13,7 +14,7 @@ namespace cellnet::cli {
 std::optional<net::Net> load_net_or_report(const std::string& path) {
   auto result = net::load_net(path);
   if (!result.ok()) {
-    std::cerr << result.diagnostics.to_string();
+    std::cerr << base::format_compiler_style(result.diagnostics);
     return std::nullopt;
   }
   return std::move(*result.net);
@@ -27,7 +28,7 @@ bool write_output(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (out) out << text;
   if (!out) {
-    std::cerr << path << ": cannot write: " << std::strerror(errno) << "\n";
+    std::cerr << base::format_compiler_style({{path}, std::string("cannot write: ") + std::strerror(errno)}) << "\n";
     return false;
   }
   return true;

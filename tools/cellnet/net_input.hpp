@@ -9,7 +9,7 @@
 
 namespace cellnet::cli {
 
-/// Loads and expands a net; on failure prints FILE:LINE:COL: message lines to stderr and returns nullopt.
+/// Loads and expands a net; on failure prints FILE:LINE:COL: error: message lines to stderr and returns nullopt.
 std::optional<net::Net> load_net_or_report(const std::string& path);
 
 /// Writes `text` to `path`, or to stdout when `path` is empty or "-". False (with a message) on failure.

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cell_client.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -34,7 +35,7 @@ class ReloadCommand final : public Command {
     const auto path = std::filesystem::absolute(net_, ec);
     std::ifstream in(net_, std::ios::binary);
     if (ec || !in || std::filesystem::is_directory(net_, ec)) {
-      std::cerr << net_ << ": cannot open the net file\n";
+      std::cerr << base::format_compiler_style({{net_}, "cannot open the net file"}) << "\n";
       return REFUSED;
     }
     std::ostringstream text;

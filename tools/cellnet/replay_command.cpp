@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/engine/replay.hpp"
@@ -106,15 +107,21 @@ class ReplayCommand final : public Command {
       return REFUSED;
     }
     if (!record.header.value("from_start", false)) {
-      std::cerr << record_file_ << ":1:1: the record starts at event " << record.header.value("start_event", 0ULL)
-                << " of a cell that had run a while; replay needs a record from the cell's start (start the "
-                   "tracer within the first "
-                << record.header.at("net").at("trace").value("capacity", 0ULL) << " events)\n";
+      std::cerr << base::format_compiler_style(
+                       {{record_file_, 1, 1},
+                        "the record starts at event " + std::to_string(record.header.value("start_event", 0ULL)) +
+                            " of a cell that had run a while; replay needs a record from the cell's start (start "
+                            "the tracer within the first " +
+                            std::to_string(record.header.at("net").at("trace").value("capacity", 0ULL)) + " events)"})
+                << "\n";
       return REFUSED;
     }
     if (record.lost > 0) {
-      std::cerr << record_file_ << ": the tracer lost " << record.lost
-                << " events while recording; a replay of an incomplete record would mislead\n";
+      std::cerr << base::format_compiler_style({{record_file_},
+                                                "the tracer lost " + std::to_string(record.lost) +
+                                                    " events while recording; a replay of an incomplete record "
+                                                    "would mislead"})
+                << "\n";
       return REFUSED;
     }
     const std::string recorded_net = record.header.value("net_file", "");
@@ -132,7 +139,7 @@ class ReplayCommand final : public Command {
     const auto load_reloaded = [](const std::string& file, std::string& why) -> std::shared_ptr<const net::CompiledNet> {
       auto loaded = net::load_net(file);
       if (!loaded.ok()) {
-        why = loaded.diagnostics.to_string();
+        why = base::format_compiler_style(loaded.diagnostics);
         if (!why.empty() && why.back() == '\n') why.pop_back();
         return nullptr;
       }

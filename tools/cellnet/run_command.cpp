@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/run.hpp"
 #include "cli.hpp"
@@ -99,7 +100,7 @@ class RunCommand final : public Command {
     if (!transport_.empty()) overrides_.push_back("split.transport=" + transport_);
     auto loaded = runtime::load_cell_config(config_, overrides_);
     if (!loaded.ok()) {
-      std::cerr << loaded.diagnostics.to_string();
+      std::cerr << base::format_compiler_style(loaded.diagnostics);
       return REFUSED;
     }
     runtime::CellConfig config = std::move(*loaded.config);

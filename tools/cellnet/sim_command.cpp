@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/engine/simulator.hpp"
 #include "cli.hpp"
@@ -130,7 +131,7 @@ class SimCommand final : public Command {
       auto parsed = engine::read_sim_script(signals_);
       parsed.diagnostics.append(engine::check_sim_script(parsed.script, *compiled));
       if (!parsed.diagnostics.ok()) {
-        std::cerr << parsed.diagnostics.to_string();
+        std::cerr << base::format_compiler_style(parsed.diagnostics);
         return REFUSED;
       }
       script = std::move(parsed.script);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "cellnet/runtime/cell_statistics.hpp"
 #include "cli.hpp"
@@ -89,8 +90,10 @@ class StatsCommand final : public Command {
       cycle = net["net"]["cycle"];
     }
     if (!cycle_.empty() && std::find(transitions.begin(), transitions.end(), cycle_) == transitions.end()) {
-      std::cerr << record_file_ << ":1:1: --cycle '" << cycle_ << "' is not a transition of the recorded net"
-                << base::did_you_mean(cycle_, transitions) << "\n";
+      std::cerr << base::format_compiler_style({{record_file_, 1, 1}, "--cycle '" + cycle_ +
+                                                                        "' is not a transition of the recorded net" +
+                                                                        base::did_you_mean(cycle_, transitions)})
+                << "\n";
       return REFUSED;
     }
     double from = 0;
@@ -104,7 +107,8 @@ class StatsCommand final : public Command {
     for (std::size_t i = 0; i < record.events.size(); ++i) {
       std::string why;
       if (!feed(record.events[i], stats, why)) {
-        std::cerr << record_file_ << ":" << record.event_lines[i] << ":1: " << why << "\n";
+        std::cerr << base::format_compiler_style({{record_file_, static_cast<int>(record.event_lines[i]), 1}, why})
+                  << "\n";
         return REFUSED;
       }
     }

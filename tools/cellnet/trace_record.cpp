@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/hash.hpp"
 
 namespace cellnet::cli {
@@ -40,7 +41,7 @@ json record_header(const NetTables& tables, std::uint64_t start_event) {
 bool read_record_file(const std::string& path, Record& record, std::string& error) {
   std::ifstream in(path);
   if (!in) {
-    error = path + ":1:1: cannot read the record";
+    error = base::format_compiler_style({{path, 1, 1}, "cannot read the record"});
     return false;
   }
   return read_record(in, path, record, error);
@@ -54,17 +55,20 @@ bool read_record(std::istream& in, const std::string& file, Record& record, std:
     if (line.empty()) continue;
     json j = json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object()) {
-      error = file + ":" + std::to_string(number) + ":1: not a JSON object (is this a cellnet record?)";
+      error = base::format_compiler_style(
+          {{file, static_cast<int>(number), 1}, "not a JSON object (is this a cellnet record?)"});
       return false;
     }
     const std::string type = j.value("type", "");
     if (number == 1) {
       if (type != "header" || j.value("format", "") != "cellnet-record") {
-        error = file + ":1:1: not a cellnet record (the first line must be the `header` of format cellnet-record)";
+        error = base::format_compiler_style(
+            {{file, 1, 1}, "not a cellnet record (the first line must be the `header` of format cellnet-record)"});
         return false;
       }
       if (j.value("version", 0) != 1) {
-        error = file + ":1:1: record version " + j.value("version", json(0)).dump() + "; this build reads version 1";
+        error = base::format_compiler_style(
+            {{file, 1, 1}, "record version " + j.value("version", json(0)).dump() + "; this build reads version 1"});
         return false;
       }
       record.header = std::move(j);
@@ -81,7 +85,7 @@ bool read_record(std::istream& in, const std::string& file, Record& record, std:
     }
   }
   if (number == 0) {
-    error = file + ":1:1: empty file, not a cellnet record";
+    error = base::format_compiler_style({{file, 1, 1}, "empty file, not a cellnet record"});
     return false;
   }
   return true;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/robot_language/program.hpp"
 #include "cellnet/robot_language/val_translator.hpp"
 #include "cli.hpp"
@@ -25,12 +26,12 @@ class TranslateCommand final : public Command {
   int run() override {
     const auto parse = robot::load_program(program_);
     if (!parse.ok()) {
-      std::cerr << robot::format(parse.problems);
+      for (const auto& p : parse.problems) std::cerr << base::format_compiler_style(p) << "\n";
       return REFUSED;
     }
     const auto translation = robot::to_val(*parse.program, std::filesystem::path(program_).stem().string());
     if (!translation.ok()) {
-      std::cerr << robot::format(translation.problems);
+      for (const auto& p : translation.problems) std::cerr << base::format_compiler_style(p) << "\n";
       return REFUSED;
     }
     return write_output(output_, translation.text) ? OK : REFUSED;

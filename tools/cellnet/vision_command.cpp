@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// `cellnet vision detect IMAGE... [--json]`: the vision device's part detector on image files, so a user can
-// check a camera set-up (lighting, threshold, minimum area) before the cell runs.
+// `cellnet vision detect IMAGE... [--json] [--annotate OUT.png]`: the vision device's part detector on image
+// files, so a user can check a camera set-up (lighting, threshold, minimum area) before the cell runs, and see
+// what it found drawn on the image.
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/vision/image_file_detection.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -31,10 +33,17 @@ class VisionCommand final : public Command {
         ->check(CLI::NonNegativeNumber);
     detect_->add_option("--min-contrast", min_contrast_, "grey levels parts must differ from the table by")
         ->check(CLI::NonNegativeNumber);
+    detect_->add_option("--annotate", annotate_,
+                        "draw each part's contour (green), centre (red cross) and angle (cyan line along the long "
+                        "edge, labelled) on the image and write it to OUT.png (one IMAGE only)");
     return sub;
   }
 
   int run() override {
+    if (!annotate_.empty() && images_.size() != 1) {
+      std::cerr << "cellnet vision detect: --annotate draws on one image; give exactly one IMAGE\n";
+      return USAGE;
+    }
     vision::DetectorOptions options;
     if (threshold_ >= 0) options.threshold = threshold_;
     options.polarity = polarity_ == "bright" ? vision::Polarity::BRIGHT
@@ -50,7 +59,7 @@ class VisionCommand final : public Command {
       std::string error;
       const auto found = vision::detect_parts_in_file(image, options, error);
       if (!found) {
-        std::cerr << error << "\n";
+        std::cerr << base::format_compiler_style({{image}, error}) << "\n";
         exit_code = REFUSED;
         continue;
       }
@@ -63,6 +72,14 @@ class VisionCommand final : public Command {
              << "  size " << p.length_px << " x " << p.width_px << "\n";
       }
       report.push_back({{"image", image}, {"parts", parts}});
+      if (!annotate_.empty()) {
+        if (!vision::write_annotated_image(image, *found, annotate_, error)) {
+          std::cerr << base::format_compiler_style({{annotate_}, error}) << "\n";
+          exit_code = REFUSED;
+        } else {
+          text << "  drawn on " << annotate_ << "\n";
+        }
+      }
     }
     // An unreadable image refuses the whole run (exit 1), but what could be read is still reported.
     std::cout << (json_ ? report.dump(2) + "\n" : text.str());
@@ -77,6 +94,7 @@ class VisionCommand final : public Command {
   std::string polarity_ = "auto";
   double min_area_ = vision::DetectorOptions{}.min_area_px;
   double min_contrast_ = vision::DetectorOptions{}.min_contrast;
+  std::string annotate_;
 };
 
 }  // namespace

@@ -29,7 +29,7 @@ class WorkflowCommand final : public Command {
   int run() override {
     auto result = net::workflow_net(input_);
     if (!result.ok()) {
-      for (const auto& d : result.diagnostics.items()) std::cerr << base::format_compiler_style(d) << "\n";
+      std::cerr << base::format_compiler_style(result.diagnostics);
       return REFUSED;
     }
     const std::string text = "# The conceptual net of the work flow " + input_ +

@@ -38,7 +38,7 @@ WitnessedMarking witnessed(const net::CompiledNet& net, const StateSpace& space,
 }  // namespace
 
 EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
-                                    std::uint64_t max_states) {
+                                    std::uint64_t max_states, const EquivalenceProgress& progress) {
   EquivalenceReport r;
   std::vector<net::PlaceId> in_original;  // shared places, by their index in each net, in the original's order
   std::vector<net::PlaceId> in_composed;
@@ -61,11 +61,20 @@ EquivalenceReport check_equivalence(const net::CompiledNet& original, const net:
   ExploreOptions options;
   options.max_states = max_states;
   options.keep_parents = true;
+  // Each phase is announced as it begins (a small net never reaches the explorer's first progress tick).
+  const auto phase = [&](std::string_view name) {
+    if (!progress) return;
+    progress(name, 0);
+    options.progress = [&progress, name](std::uint64_t states, std::uint64_t, std::size_t) { progress(name, states); };
+  };
+  phase("original");
   const StateSpace before = StateSpace::explore(original, options);
   options.keep_graph = true;
+  phase("composed");
   const StateSpace after = StateSpace::explore(composed, options);
   r.original_states = before.state_count();
   r.composed_states = after.state_count();
+  if (progress) progress("comparing", after.state_count());
 
   std::vector<std::uint32_t> m;
   std::unordered_map<std::string, StateId> original_markings;

@@ -11,4 +11,13 @@ std::string format_compiler_style(const Diagnostic& diagnostic, Severity severit
   return format(placed);
 }
 
+std::string format_compiler_style(const Diagnostics& diagnostics, Severity severity) {
+  std::string out;
+  for (const auto& item : diagnostics.items()) {
+    out += format_compiler_style(item, severity);
+    out += '\n';
+  }
+  return out;
+}
+
 }  // namespace cellnet::base

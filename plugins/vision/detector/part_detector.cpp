@@ -174,7 +174,9 @@ PartDetections detect_parts(const cv::Mat& image, const DetectorOptions& options
     } else {
       d.angle_deg = normalized_degrees(0.5 * std::atan2(2.0 * m.mu11, m.mu20 - m.mu02) * 180.0 / std::numbers::pi, 180.0);
     }
-    out.push_back(d);
+    d.contour.reserve(contours[i].size());
+    for (const cv::Point& p : contours[i]) d.contour.push_back({p.x, p.y});
+    out.push_back(std::move(d));
   }
   std::sort(out.begin(), out.end(), [](const PartDetection& a, const PartDetection& b) {
     return a.y_px != b.y_px ? a.y_px < b.y_px : a.x_px < b.x_px;

@@ -73,7 +73,7 @@ TEST(TranslateCli, BadProgramExitsOneWithFileAndLine) {
   test::write_file(dir, "bad.prg", "MOVE home\nGRAP\n");
   const auto r = test::run_cellnet("translate bad.prg --to val", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "bad.prg:2:1: unknown statement 'GRAP' (did you mean 'GRASP'?)\n");
+  EXPECT_EQ(r.err, "bad.prg:2:1: error: unknown statement 'GRAP' (did you mean 'GRASP'?)\n");
   test::write_file(dir, "arc.prg", "MOVEC a b\n");
   EXPECT_EQ(test::run_cellnet("translate arc.prg --to val", dir).exit_code, 1);
 }

@@ -71,8 +71,28 @@ TEST(VisionDetectCli, AnUnreadableImageIsRefusedNamingTheFile) {
   const std::string bad = write_file(dir, "not_an_image.png", "this is text, not a PNG\n");
   const auto r = run_cellnet("vision detect '" + bad + "' missing.png", dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("not_an_image.png"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("missing.png"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(bad + ": error: not an image OpenCV can read"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.png: error: no such image file"), std::string::npos) << r.err;
+}
+
+TEST(VisionDetectCli, AnnotateWritesTheImageWithWhatWasFoundDrawnOnIt) {
+  const auto dir = scratch_dir();
+  const std::string path = (dir / "one.png").string();
+  ASSERT_TRUE(cv::imwrite(path, vision::render_parts({{300, 200, 45, 90, 30}})));
+  const auto r = run_cellnet("vision detect one.png --annotate seen.png", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("drawn on seen.png"), std::string::npos) << r.out;
+  const cv::Mat seen = cv::imread((dir / "seen.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(seen.empty());
+  ASSERT_EQ(seen.channels(), 3);
+  EXPECT_EQ(seen.cols, 800);
+  const auto& centre = seen.at<cv::Vec3b>(200, 300);
+  EXPECT_TRUE(centre[0] == 0 && centre[1] == 0 && centre[2] == 255) << "the red cross on the centre";
+  // Two images, or a file OpenCV cannot write, are refused.
+  EXPECT_EQ(run_cellnet("vision detect one.png one.png --annotate seen.png", dir).exit_code, 2);
+  const auto bad = run_cellnet("vision detect one.png --annotate seen.nothing", dir);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("seen.nothing: error: cannot write the annotated image"), std::string::npos) << bad.err;
 }
 
 TEST(VisionDetectCli, UsageErrorsExitTwo) {

@@ -2,6 +2,7 @@
 // Reads and validates a cell configuration, with `--set KEY=VALUE` overrides applied to the YAML tree.
 #include "cellnet/runtime/cell_config.hpp"
 
+#include <grp.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -102,7 +103,7 @@ class ConfigParser {
     }
     check_keys(file_, root, "cell configuration",
                {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment",
-                "trace", "autostart", "breakpoints", "allow_breakpoints", "world", "split"},
+                "trace", "autostart", "breakpoints", "allow_breakpoints", "world", "split", "control_group"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
@@ -142,6 +143,7 @@ class ConfigParser {
         diag_.error(loc(file_, n), "`segment` must be a mapping, e.g. {mode: \"0660\"}");
       }
     }
+    if (auto n = root["control_group"]) parse_control_group(n, c);
     if (auto n = root["trace"]) parse_trace(n, c);
     if (auto n = root["split"]) parse_split(n, c.split);
     if (auto n = root["autostart"]) c.autostart = boolean(n, "`autostart`");
@@ -195,6 +197,22 @@ class ConfigParser {
     if (t == "false" || t == "no" || t == "off" || t == "0") return false;
     diag_.error(loc(file_, n), what + " must be true or false, not '" + t + "'");
     return false;
+  }
+
+  /// The group is looked up now, so a name this machine does not know is refused at its line.
+  void parse_control_group(const YAML::Node& n, CellConfig& c) {
+    c.control_group = text(n, "`control_group`");
+    if (c.control_group.empty()) return;
+    struct group entry {};
+    struct group* found = nullptr;
+    std::vector<char> buffer(16384);
+    if (::getgrnam_r(c.control_group.c_str(), &entry, buffer.data(), buffer.size(), &found) != 0 ||
+        found == nullptr) {
+      diag_.error(loc(file_, n), "`control_group`: no group '" + c.control_group +
+                                     "' on this machine (make it with groupadd, or leave the key out)");
+      return;
+    }
+    c.control_gid = static_cast<unsigned>(found->gr_gid);
   }
 
   void parse_devices(const YAML::Node& n, CellConfig& c) {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/dds_gate_transport.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
@@ -47,8 +48,9 @@ std::optional<ipc::CellSegment> attach_or_make_segment(const CellConfig& config,
     last = why.str();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  err << config.file << ": cell '" << config.cell << "' (split, made by `cellnet run --split-by controller`): "
-      << last << "\n";
+  err << base::format_compiler_style(
+             {{config.file}, "cell '" + config.cell + "' (split, made by `cellnet run --split-by controller`): " + last})
+      << "\n";
   return std::nullopt;
 }
 
@@ -78,7 +80,7 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
   const SplitPlan& plan = split->plan;
   const int found = plan.find(options.part);
   if (found < 0) {
-    err << config.file << ": the net has no controller '" << options.part << "'\n";
+    err << base::format_compiler_style({{config.file}, "the net has no controller '" + options.part + "'"}) << "\n";
     return Outcome::USAGE;
   }
   const auto me = static_cast<std::size_t>(found);
@@ -97,7 +99,8 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
     for (const auto& p : plan.parts) controllers.push_back(p.controller);
     auto transport = open_transport(config, controllers, me);
     if (!transport) {
-      out << config.file << ": cell '" << config.cell << "': " << transport.error().message << "\n";
+      out << base::format_compiler_style({{config.file}, "cell '" + config.cell + "': " + transport.error().message})
+          << "\n";
       return nullptr;
     }
     return std::make_unique<GateExchange>(plan, me, net, std::move(transport).value());

@@ -19,6 +19,7 @@
 #include <ostream>
 #include <thread>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/suggest.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/control_socket.hpp"
@@ -29,6 +30,7 @@
 #include "device/child_process.hpp"
 #include "device/run_objects.hpp"
 #include "split/split_segment.hpp"
+#include "supervisor/control_access.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -84,8 +86,7 @@ class SplitLauncher {
         part_args_(part_args),
         read_exit_(read_exit),
         log_(log),
-        err_(err),
-        mode_(static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8))) {}
+        err_(err) {}
 
   Outcome run() {
     const auto split = load_split(config_, err_);
@@ -136,7 +137,7 @@ class SplitLauncher {
     bool ok = true;
     for (const auto& d : config_.devices) {
       if (d.mode != DeviceMode::PROCESS) continue;
-      err_ << base::format(
+      err_ << base::format_compiler_style(
                   base::Diagnostic{d.where, "device '" + d.name +
                                                 "': a split cell hosts its devices in its controllers' "
                                                 "processes; `mode: process` is not supported there yet"})
@@ -144,7 +145,8 @@ class SplitLauncher {
       ok = false;
     }
     if (options_.resume) {
-      err_ << config_.file << ": a split cell keeps no journal yet, so it cannot be resumed\n";
+      err_ << base::format_compiler_style({{config_.file}, "a split cell keeps no journal yet, so it cannot be resumed"})
+           << "\n";
       ok = false;
     }
     if (!config_.journal.empty()) log_ << "note: a split cell keeps no journal yet; `journal:` is not used\n";
@@ -159,7 +161,8 @@ class SplitLauncher {
     segment_.emplace(std::move(*segment));
     if (config_.split.transport == GateTransportKind::SHM) {
       if (auto board = ipc::ShmGateTransport::create_board(config_.cell, plan.parts.size()); !board) {
-        err_ << config_.file << ": cell '" << config_.cell << "': " << board.error().message << "\n";
+        err_ << base::format_compiler_style({{config_.file}, "cell '" + config_.cell + "': " + board.error().message})
+             << "\n";
         return false;
       }
     }
@@ -170,9 +173,9 @@ class SplitLauncher {
   /// The split cell's own control socket: an operator's signal (`estop=1` above all) and ack reach every
   /// controller, `stop` stops them all; `status` points at the controllers, each a cell of its own.
   bool serve_control() {
-    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), mode_);
+    auto server = ipc::ControlServer::start(ipc::control_socket_path(segment_->name()), control_access(config_));
     if (!server) {
-      err_ << config_.file << ": control socket: " << server.error().message << "\n";
+      err_ << base::format_compiler_style({{config_.file}, "control socket: " + server.error().message}) << "\n";
       return false;
     }
     server_ = std::move(server.value());
@@ -376,7 +379,6 @@ class SplitLauncher {
   const ExitStatusReader& read_exit_;
   std::ostream& log_;
   std::ostream& err_;
-  unsigned mode_;  ///< file mode of the cell's segment and control socket (validated as octal by the config)
   std::optional<ipc::CellSegment> segment_;
   std::unique_ptr<ipc::ControlServer> server_;
   std::vector<PartProcess> parts_;

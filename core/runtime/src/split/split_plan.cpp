@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Which controller runs which part and hosts which device when a cell runs split (paper Fig. 10, 11).
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 
 #include <algorithm>
@@ -53,12 +54,12 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
   SplitPlanResult result;
   auto decomposed = analysis::decompose(net);
   if (!decomposed.ok()) {
-    for (const auto& d : decomposed.diagnostics.items()) result.errors.push_back(base::format(d));
+    for (const auto& d : decomposed.diagnostics.items()) result.errors.push_back(base::format_compiler_style(d));
     return result;
   }
   analysis::Decomposition& split = *decomposed.decomposition;
   if (split.parts.size() > ipc::max_controllers) {
-    result.errors.push_back(base::format(base::Diagnostic{
+    result.errors.push_back(base::format_compiler_style(base::Diagnostic{
         net.where, "the net has " + std::to_string(split.parts.size()) +
                        " controllers; a split cell runs at most " + std::to_string(ipc::max_controllers)}));
     return result;
@@ -74,7 +75,7 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
       if (!p.action || analysis::is_mirror(p, plan.parts[i].controller)) continue;
       auto [it, fresh] = host.emplace(p.action->device, i);
       if (!fresh && it->second != i) {
-        result.errors.push_back(base::format(base::Diagnostic{
+        result.errors.push_back(base::format_compiler_style(base::Diagnostic{
             p.where,
             "device '" + p.action->device + "' serves controllers '" + plan.parts[it->second].controller +
                 "' and '" + plan.parts[i].controller +
@@ -114,7 +115,7 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
 std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& err) {
   auto loaded = net::load_net(config.net);
   if (!loaded.ok()) {
-    err << loaded.diagnostics.to_string();
+    err << base::format_compiler_style(loaded.diagnostics);
     return std::nullopt;
   }
   auto planned = plan_split(config, *loaded.net);

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "supervisor/cell_variables.hpp"
 
@@ -12,13 +13,14 @@ namespace cellnet::runtime::detail {
 std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, const net::CompiledNet& whole,
                                                    std::ostream& err, ipc::ErrorCode* code_out) {
   const auto unknown = unknown_writers(whole, config.devices, config.cell);
-  for (const auto& d : unknown) err << base::format(d) << "\n";
+  for (const auto& d : unknown) err << base::format_compiler_style(d) << "\n";
   if (!unknown.empty()) return std::nullopt;
   const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
   auto segment = ipc::CellSegment::create({ipc::segment_name(config.cell), config.cell, mode, false});
   if (!segment) {
     if (code_out != nullptr) *code_out = segment.error().code;
-    err << config.file << ": cell '" << config.cell << "': " << segment.error().message << "\n";
+    err << base::format_compiler_style({{config.file}, "cell '" + config.cell + "': " + segment.error().message})
+        << "\n";
     return std::nullopt;
   }
   std::string error;

@@ -8,11 +8,13 @@
 #include <string>
 #include <string_view>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/net/identity.hpp"
 #include "cellnet/net/load.hpp"
 #include "cellnet/plugin_host/plugin_library.hpp"
 #include "device/run_objects.hpp"
+#include "supervisor/control_access.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -26,7 +28,7 @@ bool check_net(Cell& cell) {
   } else {
     auto loaded = net::load_net(net_file);
     if (!loaded.ok()) {
-      cell.err << loaded.diagnostics.to_string();
+      cell.err << base::format_compiler_style(loaded.diagnostics);
       return false;
     }
     cell.net = net::compile(*loaded.net);
@@ -39,12 +41,14 @@ bool check_net(Cell& cell) {
     ok = false;
   }
   if (cell.config.devices.size() > ipc::max_endpoints) {
-    cell.err << cell.config.file << ": " << cell.config.devices.size() << " devices; a cell serves at most "
-             << ipc::max_endpoints << "\n";
+    cell.err << base::format_compiler_style({{cell.config.file}, std::to_string(cell.config.devices.size()) +
+                                                                     " devices; a cell serves at most " +
+                                                                     std::to_string(ipc::max_endpoints)})
+             << "\n";
     ok = false;
   }
   for (const auto& d : unknown_writers(*cell.net, cell.config.devices, cell.config.cell)) {
-    cell.err << base::format(d) << "\n";
+    cell.err << base::format_compiler_style(d) << "\n";
     ok = false;
   }
   return ok && (!cell.options.resume ||
@@ -59,7 +63,8 @@ bool make_segment(Cell& cell) {
   auto segment = ipc::CellSegment::create(
       {ipc::segment_name(config.cell), config.cell, mode, cell.options.resume, config.trace_ring_events});
   if (!segment) {
-    cell.err << config.file << ": cell '" << config.cell << "': " << segment.error().message << "\n";
+    cell.err << base::format_compiler_style({{config.file}, "cell '" + config.cell + "': " + segment.error().message})
+             << "\n";
     return false;
   }
   cell.segment = std::make_unique<ipc::CellSegment>(std::move(segment.value()));
@@ -100,7 +105,7 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
   for (std::size_t i = 0; i < config.devices.size(); ++i) {
     const DeviceConfig& d = config.devices[i];
     auto refuse = [&](const std::string& why) {
-      cell.err << base::format(base::Diagnostic{d.where, why}) << "\n";
+      cell.err << base::format_compiler_style(base::Diagnostic{d.where, why}) << "\n";
       return false;
     };
     auto where = plugin::resolve_plugin(d.plugin, std::filesystem::path(config.file).parent_path().string(),
@@ -112,7 +117,7 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
     const auto problems = plugin::check_device_params(*library.library, d.params);
     for (const auto& problem : problems) {
       const auto key = d.param_where.find(problem.key);
-      cell.err << base::format(base::Diagnostic{key == d.param_where.end() ? d.where : key->second,
+      cell.err << base::format_compiler_style(base::Diagnostic{key == d.param_where.end() ? d.where : key->second,
                                                 "device '" + d.name + "': " + problem.message})
                << "\n";
     }
@@ -137,7 +142,7 @@ bool load_plugins(Cell& cell, std::vector<DeviceSlot>& slots) {
                                                slot.endpoint, cell.clock, config.limits.step_period_s);
       if (cell.part) slot.host->use_variables(cell.variables->table(), cell.variables->holder_id(d.name));
       if (auto error = slot.host->configure(); !error.empty()) {
-        cell.err << base::format(base::Diagnostic{refusal_location(d, error), error}) << "\n";
+        cell.err << base::format_compiler_style(base::Diagnostic{refusal_location(d, error), error}) << "\n";
         return false;
       }
     }
@@ -187,13 +192,15 @@ bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
       std::chrono::milliseconds(static_cast<std::int64_t>(config.limits.heartbeat_s * 1000)),
       cell.journal.resumed().has_value(), cell.log, cell.err, *cell.trace, config.file);
   if (!cell.journal.open(cell.net, *cell.engine, cell.clock)) return false;
-  const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
-  auto server = ipc::ControlServer::start(ipc::control_socket_path(cell.segment->name()), mode);
+  auto server = ipc::ControlServer::start(ipc::control_socket_path(cell.segment->name()), control_access(config));
   if (!server) {
-    cell.err << config.file << ": control socket: " << server.error().message << "\n";
+    cell.err << base::format_compiler_style({{config.file}, "control socket: " + server.error().message}) << "\n";
     return false;
   }
   cell.server = std::move(server.value());
+  // On the server's thread: the cell log takes lines from any thread.
+  cell.server->on_refused(
+      [&log = cell.log](const std::string& message) { log.line(LogLevel::WARN) << "control socket: " << message; });
   if (!cell.part) return true;
   cell.gates = cell.part->connect(*cell.net, cell.err);
   cell.router->use_gates(cell.gates.get());
@@ -221,7 +228,7 @@ std::vector<std::string> unknown_devices(const net::CompiledNet& net, const std:
     if (std::find(devices.begin(), devices.end(), action.device) != devices.end()) continue;
     std::string names;
     for (const auto& d : devices) names += (names.empty() ? "" : ", ") + d;
-    out.push_back(base::format(base::Diagnostic{
+    out.push_back(base::format_compiler_style(base::Diagnostic{
         action.where, "action names device '" + action.device + "', which cell '" + cell +
                           "' does not have (devices: " + (names.empty() ? "none" : names) + ")"}));
   }

@@ -2,6 +2,8 @@
 // Shared variables of a net, defined in a cell's table (paper Fig. 18).
 #include "supervisor/cell_variables.hpp"
 
+#include "cellnet/base/compiler_style.hpp"
+
 namespace cellnet::runtime::detail {
 
 std::vector<int> define_net_variables(ipc::CellVariables& table, const net::CompiledNet& net,
@@ -13,7 +15,7 @@ std::vector<int> define_net_variables(ipc::CellVariables& table, const net::Comp
     int cell = table.find(v.name);
     if (cell < 0) cell = table.define(v.name, mutex, v.doubles * sizeof(double));
     if (cell < 0 || table.size(cell) != v.doubles * sizeof(double)) {
-      error = base::format(base::Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
+      error = base::format_compiler_style(base::Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
                                              std::to_string(ipc::CellVariables::capacity) + " variables) cannot hold it"});
       return {};
     }

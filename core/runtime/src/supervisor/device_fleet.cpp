@@ -6,6 +6,7 @@
 
 #include <thread>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "device/child_process.hpp"
 
 namespace cellnet::runtime::detail {
@@ -132,7 +133,7 @@ bool DeviceFleet::start(const std::function<void(ipc::EndpointId)>& attached,
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   if (count < slots_.size()) {
-    err_ << where_ << ": not every device attached within 10 s\n";
+    err_ << base::format_compiler_style({{where_}, "not every device attached within 10 s"}) << "\n";
     return false;
   }
   // A device raises its first signals (a sensor's present state) in its first step and beats after it: wait

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/overloaded.hpp"
 
 namespace cellnet::runtime::detail {
@@ -20,7 +21,9 @@ std::string JournalKeeper::net_file(bool resume) const {
 
 bool JournalKeeper::read_for_resume(const net::CompiledNet& net, bool intact, CellClock& clock) {
   if (config_.journal.empty()) {
-    err_ << config_.file << ": --resume needs a journal: the cell configuration has no `journal:`\n";
+    err_ << base::format_compiler_style(
+                {{config_.file}, "--resume needs a journal: the cell configuration has no `journal:`"})
+         << "\n";
     return false;
   }
   auto read = read_journal(config_.journal, net, intact);

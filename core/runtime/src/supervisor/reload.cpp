@@ -4,6 +4,7 @@
 
 #include <cassert>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/hash.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/net/condition.hpp"
@@ -30,7 +31,7 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   const bool force = args.value("force", false);
   net::LoadResult loaded = args.contains("text") ? net::load_net_text(args["text"].get<std::string>(), path) : net::load_net(path);
   if (!loaded.ok()) {
-    std::string text = loaded.diagnostics.to_string();
+    std::string text = base::format_compiler_style(loaded.diagnostics);
     while (!text.empty() && text.back() == '\n') text.pop_back();
     throw ipc::ControlError("refused", "the new net is invalid; the old net keeps running:\n" + text);
   }
@@ -44,7 +45,7 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES, net::bind_properties(*loaded.net, *out.net, unbound));
   if (!out.analysis.refusals.empty()) {
     if (!force) {
-      throw ipc::ControlError("refused", path + ": " + join(out.analysis.refusals) +
+      throw ipc::ControlError("refused", base::format_compiler_style({{path}, join(out.analysis.refusals)}) +
                                              "\n(reload with --force to swap it in anyway)");
     }
     out.warnings = out.analysis.refusals;
@@ -57,7 +58,9 @@ json swap_net(Cell& cell, const PreparedReload& prepared) {
   for (auto& r : cell.variables->refusals(*prepared.net, cell.config.devices, cell.config.cell)) refusals.push_back(std::move(r));
   if (!refusals.empty()) {
     std::string text;
-    for (const auto& r : refusals) text += (text.empty() ? "" : "\n") + prepared.identity.file + ": " + r;
+    for (const auto& r : refusals) {
+      text += (text.empty() ? "" : "\n") + base::format_compiler_style({{prepared.identity.file}, r});
+    }
     throw ipc::ControlError("refused", text + "\n(the old net keeps running)");
   }
   // Commands in flight keep their ids; they now belong to the new net's place of the same name.

@@ -7,7 +7,11 @@
 /// shutting down its sending side; the server answers one JSON object and a newline, then closes.
 /// Request: {"verb": "status", "args": {...}}  (args optional, an object).
 /// Answer:  {"ok": true, "result": ...}  or  {"ok": false, "error": {"code": "...", "message": "..."}}
-/// with code one of malformed_request, unknown_verb, too_large, timeout, failed.
+/// with code one of malformed_request, unknown_verb, too_large, timeout, failed, permission_denied.
+///
+/// Who may connect: the file mode lets the kernel refuse most, and the server checks each client's credentials
+/// (SO_PEERCRED) again, so a socket whose mode lets others in still answers only root, its own user and the
+/// members of its group; the others get permission_denied and are reported to the refusal handler.
 
 #include <chrono>
 #include <functional>
@@ -15,9 +19,11 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cellnet/ipc/result.hpp"
 
@@ -47,13 +53,33 @@ class ControlError : public std::runtime_error {
 /// The error answer the server sends, as a value (for handlers and tests).
 nlohmann::json control_error_answer(std::string_view code, std::string_view message);
 
+/// Who may use a control socket: its file mode and, when set, the group that owns it (`control_group:`).
+struct ControlAccess {
+  /// Just a mode: the socket keeps the group the server's process creates files with.
+  ControlAccess(unsigned file_mode = 0600,  // NOLINT(google-explicit-constructor): a mode alone is the common case
+                std::optional<unsigned> owning_group = std::nullopt)
+      : mode(file_mode), group(owning_group) {}
+  unsigned mode;
+  std::optional<unsigned> group;  ///< gid the socket file is given (the server's user must be in it, or root)
+};
+
+/// Told of each refused client, with a message naming its user, uid and pid.
+/// @note Runs on the server's thread; must not block for long.
+using ControlRefusalHandler = std::function<void(const std::string& message)>;
+
+/// Whether a peer with these credentials may use a socket owned by `owner` whose group is `group` (none when
+/// the mode gives the group nothing): root, the owner, or a member of the group (`gid` is the peer's effective
+/// group, `groups` its supplementary ones).
+bool control_peer_allowed(unsigned uid, unsigned gid, const std::vector<unsigned>& groups, unsigned owner,
+                          std::optional<unsigned> group);
+
 /// Serves a control socket on its own thread.
 class ControlServer {
  public:
-  /// Binds path with the given mode (the segment's), replacing a stale socket file; refuses when a live
-  /// server listens there.
+  /// Binds path with the given access (the segment's mode, or 0660 and a control group), replacing a stale
+  /// socket file; refuses when a live server listens there, or when the group cannot be given to the file.
   static Result<std::unique_ptr<ControlServer>> start(
-      const std::string& path, unsigned mode = 0600,
+      const std::string& path, ControlAccess access = {},
       std::chrono::milliseconds request_timeout = std::chrono::milliseconds(1000));
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
@@ -63,6 +89,9 @@ class ControlServer {
   /// Adds or replaces the handler of a verb.
   /// @note Any thread, any time; handlers run on the server's thread, one request at a time.
   void register_verb(const std::string& verb, ControlHandler handler);
+  /// Sets who is told of refused clients (nobody by default).
+  /// @note Any thread, any time.
+  void on_refused(ControlRefusalHandler handler);
   /// Stops the server thread (the destructor calls it).
   /// @note Any thread but the server's own; blocks until the thread ends.
   void stop() noexcept;
@@ -76,16 +105,22 @@ class ControlServer {
   nlohmann::json answer(std::string_view request_text);
 
  private:
-  ControlServer(std::string path, int listen_fd, int wake_fd, std::chrono::milliseconds request_timeout);
+  ControlServer(std::string path, int listen_fd, int wake_fd, std::chrono::milliseconds request_timeout,
+                std::optional<unsigned> group);
   void run();
   void serve_connection(int fd);
+  /// Empty when the client on fd may be served, else why not (also sent to the refusal handler).
+  std::string refusal(int fd);
 
   std::string path_;
   int listen_fd_ = -1;
   int wake_fd_ = -1;
   std::chrono::milliseconds request_timeout_;
+  unsigned owner_;                 ///< the server's effective uid, the socket file's owner
+  std::optional<unsigned> group_;  ///< the socket file's group when its mode lets the group in
   std::mutex handlers_mutex_;
   std::map<std::string, ControlHandler, std::less<>> handlers_;
+  ControlRefusalHandler refused_;
   std::atomic<std::uint64_t> answered_{0};
   std::thread thread_;
 };

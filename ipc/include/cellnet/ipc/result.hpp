@@ -17,6 +17,7 @@ enum class ErrorCode {
   INVALID_ARGUMENT,  ///< a name or size the caller chose is not allowed
   PROTOCOL,          ///< the other side answered something that is not our protocol
   TIMEOUT,           ///< the other side did not answer in time
+  PERMISSION_DENIED, ///< the file mode, or the server's check of the client's user, keeps this user out
   SYSTEM,            ///< a system call failed; the message names it and errno
 };
 

@@ -3,8 +3,10 @@
 /// @file Whether a composition of per-controller nets behaves like the original (paper section 3).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cellnet/analysis/analysis.hpp"
@@ -32,9 +34,14 @@ struct EquivalenceReport {
   std::vector<WitnessedMarking> stuck;      ///< at most 10, with witnesses in the composition
 };
 
+/// Told where a check is: phase "original" or "composed" (exploring that net; `states` found so far, 0 as the
+/// phase begins, then about every hundred thousand) or "comparing" (`states`: the composition's).
+/// @note Called on the checking thread; it should return quickly.
+using EquivalenceProgress = std::function<void(std::string_view phase, std::uint64_t states)>;
+
 /// Explores both nets (free gates, as analyze does) and compares them; `max_states` bounds each search.
 EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
-                                    std::uint64_t max_states);
+                                    std::uint64_t max_states, const EquivalenceProgress& progress = {});
 
 /// The report as one JSON object (keys as the struct's members).
 std::string to_json(const EquivalenceReport& report);

@@ -19,4 +19,8 @@ const char* to_string(Severity severity);
 /// as format() leaves them out.
 std::string format_compiler_style(const Diagnostic& diagnostic, Severity severity = Severity::ERROR);
 
+/// Every diagnostic of a list in that form, one per line, each ending in a newline: what every command prints
+/// for a file it refuses.
+std::string format_compiler_style(const Diagnostics& diagnostics, Severity severity = Severity::ERROR);
+
 }  // namespace cellnet::base

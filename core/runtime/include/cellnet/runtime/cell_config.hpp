@@ -65,6 +65,10 @@ struct CellConfig {
   std::string journal;  ///< resolved; empty when none
   JournalSyncPolicy journal_sync;
   std::string segment_mode = "0600";
+  /// `control_group:`: the group that owns the control socket (then mode 0660), so its members use the live
+  /// verbs without root; empty: the socket has the segment's mode and the cell's group.
+  std::string control_group;
+  unsigned control_gid = 0;  ///< control_group's gid, looked up when the file is read
   /// `trace.ring_events`: how many events the trace ring keeps for tracers that fall behind, a power of two
   /// from 64 to 65536 (each takes 64 bytes of the cell's shared memory).
   std::uint64_t trace_ring_events = 4096;

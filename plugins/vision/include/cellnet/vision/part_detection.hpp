@@ -28,6 +28,12 @@ struct DetectorOptions {
   bool ignore_border = true;        ///< blobs touching the image border are cut off: their pose is unknown
 };
 
+/// A pixel of a part's outline.
+struct OutlinePoint {
+  int x = 0;
+  int y = 0;
+};
+
 /// One part seen in an image. Pixel coordinates: x right, y down, the top-left pixel's centre is (0, 0).
 struct PartDetection {
   double x_px = 0;          ///< centre (intensity-weighted centroid, sub-pixel)
@@ -39,6 +45,7 @@ struct PartDetection {
   double width_px = 0;      ///< short side
   double area_px = 0;       ///< area of the blob
   bool square = false;      ///< sides within DetectorOptions::square_ratio of each other
+  std::vector<OutlinePoint> contour;  ///< the blob's outer contour, every boundary pixel in order
 };
 
 /// Parts in one image, in the order of their centre's y, then x (reading order).
