@@ -285,9 +285,10 @@ class TestUsers {
   std::string why_not_;
 };
 
-/// Waits up to 120 s for the control socket of `cell` to be there (the cell listens once it is).
-bool control_socket_appears(const std::string& cell) {
-  return eventually([&] { return std::filesystem::exists("/dev/shm/cellnet." + cell + ".sock"); }, 120s);
+/// Waits up to 120 s for the cell to answer on its control socket (its mode and group are set by then: the
+/// socket file appears at bind, with the default mode, a moment before).
+bool control_socket_appears(const std::string& cell, const std::filesystem::path& dir) {
+  return eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; }, 120s);
 }
 
 TEST(CliService, ControlGroupMembersUseTheLiveVerbsAndOtherUsersAreKeptOut) {
@@ -296,7 +297,7 @@ TEST(CliService, ControlGroupMembersUseTheLiveVerbsAndOtherUsersAreKeptOut) {
   const auto dir = scratch_dir();
   const std::string cell = write_waiting_cell(dir, "control_group: " + users.group() + "\n");
   BackgroundCellnet sut({"run", "cell.yaml"}, dir, "cell");
-  ASSERT_TRUE(control_socket_appears(cell)) << sut.err();
+  ASSERT_TRUE(control_socket_appears(cell, dir)) << sut.err();
   struct stat info {};
   ASSERT_EQ(::stat(("/dev/shm/cellnet." + cell + ".sock").c_str(), &info), 0);
   EXPECT_EQ(info.st_mode & 0777, 0660U);
@@ -324,7 +325,7 @@ TEST(CliService, ClientOfAnotherUserThatTheModeLetsConnectIsRefusedAndLogged) {
   const auto dir = scratch_dir();
   const std::string cell = write_waiting_cell(dir, "segment: {mode: \"0666\"}\n");
   BackgroundCellnet sut({"run", "cell.yaml"}, dir, "cell");
-  ASSERT_TRUE(control_socket_appears(cell)) << sut.err();
+  ASSERT_TRUE(control_socket_appears(cell, dir)) << sut.err();
   const auto refused = users.cellnet_as(users.outsider(), "status " + cell, dir);
   EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
   EXPECT_NE(refused.err.find("refused a client of user " + users.outsider()), std::string::npos) << refused.err;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Integration tests: they drive build/bin/cellnet as a user does.
 cellnet_add_test_binary(test_cli cli cellnet::runtime cellnet::ipc nlohmann_json::nlohmann_json)
-target_link_libraries(test_cli PRIVATE cellnet_sim_world cellnet_mobile_control cellnet_cli)  # cellnet_cli: the Chrome trace writer's unit test
+target_link_libraries(test_cli PRIVATE cellnet_sim_world cellnet_mobile_control)
 add_dependencies(test_cli cellnet cellnet_man_pages cellnet_timer cellnet_scripted cellnet_mobile cellnet_vision cellnet_arm)
 if(CELLNET_ENABLE_ASAN)
   # test_mcc_correctness: under the sanitizers the models above 30,000 states are left to the main tree

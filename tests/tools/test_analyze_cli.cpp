@@ -193,7 +193,7 @@ TEST(CliAnalyze, InterruptPrintsWhatIsKnown) {
   const auto dir = scratch_dir();
   write_file(dir, "s.yaml", switches(40));
   BackgroundCellnet sut({"analyze", "s.yaml", "--json", "--only", "safe,quasi-live", "--max-memory", "1G",
-                         "--max-states", "100000000"},
+                         "--max-states", "100000000", "--progress"},
                         dir, "analyze");
   // The progress line shows the search is running (and the handler is in place).
   ASSERT_TRUE(eventually([&] { return sut.err().find("states/s") != std::string::npos; }, std::chrono::seconds(120)))

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Every command that reads a user's file reports what is wrong with it in the form compilers use
 // (`FILE:LINE:COL: error: message`), so an editor's problem matcher ($gcc in VS Code, Emacs' compilation mode,
-// Vim's quickfix) jumps to the place. One test per command, each on a file wrong in a way that command sees.
+// Vim's quickfix) jumps to the place. One case per command and file, each wrong in a way that command sees.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -36,61 +36,49 @@ void expect_compiler_form(const std::filesystem::path& dir, const std::string& a
   EXPECT_EQ(first.rfind(prefix, 0), 0U) << args << ": the first line should begin with " << prefix << ": " << first;
 }
 
-class CliCompilerStyle : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = scratch_dir();
-    write_file(dir_, "bad.yaml", BAD_NET);
-    write_file(dir_, "good.yaml", GOOD_NET);
-  }
-  std::filesystem::path dir_;
+/// One command on one wrong file: what to write, what to run, which file and line the first error names.
+struct WrongFile {
+  const char* name;       ///< the test's name
+  const char* file;       ///< the wrong file written beside the nets (empty: none, it is missing)
+  const char* text;
+  const char* args;       ///< the command line
+  const char* named;      ///< the file the first error names
+  int line;               ///< and its line (0: none is known)
 };
 
-TEST_F(CliCompilerStyle, CheckAnalyzeExportAndSimReportABadNetAtItsLine) {
-  for (const char* command : {"check", "analyze", "export --to dot", "sim"}) {
-    const std::string verb = command;
-    const auto space = verb.find(' ');
-    const std::string args = verb.substr(0, space) + " bad.yaml" + (space == std::string::npos ? "" : verb.substr(space));
-    expect_compiler_form(dir_, args, "bad.yaml", 3);
-  }
+const WrongFile WRONG_FILES[] = {
+    {"Check", "", "", "check bad.yaml", "bad.yaml", 3},
+    {"Analyze", "", "", "analyze bad.yaml", "bad.yaml", 3},
+    {"Export", "", "", "export bad.yaml --to dot", "bad.yaml", 3},
+    {"Sim", "", "", "sim bad.yaml", "bad.yaml", 3},
+    {"AnalyzeGates", "bad.gates", "# fixed gates\nstart maybe\n", "analyze good.yaml --gates bad.gates", "bad.gates", 2},
+    {"AnalyzeMissingGates", "", "", "analyze good.yaml --gates missing.gates", "missing.gates", 0},
+    {"SimSignals", "bad.signals", "at 0 set nothing_here\n", "sim good.yaml --signals bad.signals", "bad.signals", 1},
+    {"RunCellFile", "cell.yaml", "cell: style\nnet: good.yaml\nautostrat: true\n", "run cell.yaml --until-idle",
+     "cell.yaml", 3},
+    {"RunNet", "badnet.cell.yaml", "cell: style\nnet: bad.yaml\n", "run badnet.cell.yaml --until-idle", "bad.yaml", 3},
+    {"Import", "bad.pnml", "<pnml>\n  <net id=\"n\">\n</pnml>\n", "import bad.pnml", "bad.pnml", 3},
+    {"Workflow", "bad.flow.yaml", "machines: [{id: arm}]\nsteps:\n  - {id: pick, machine: arn}\n",
+     "workflow bad.flow.yaml", "bad.flow.yaml", 3},
+    {"Translate", "bad.prg", "MOVE home\nGRAP\n", "translate bad.prg --to val", "bad.prg", 2},
+    {"Stats", "bad.rec", "{\"type\": \"fire\"}\n", "stats bad.rec", "bad.rec", 1},
+    {"Replay", "bad.rec", "{\"type\": \"fire\"}\n", "replay bad.rec", "bad.rec", 1},
+    {"VisionDetect", "", "", "vision detect missing.png", "missing.png", 0},
+};
+
+class CliCompilerStyle : public ::testing::TestWithParam<WrongFile> {};
+
+TEST_P(CliCompilerStyle, EveryErrorLineIsInTheCompilersFormAndTheFirstNamesTheFile) {
+  const WrongFile& wrong = GetParam();
+  const auto dir = scratch_dir();
+  write_file(dir, "bad.yaml", BAD_NET);
+  write_file(dir, "good.yaml", GOOD_NET);
+  if (*wrong.file != '\0') write_file(dir, wrong.file, wrong.text);
+  expect_compiler_form(dir, wrong.args, wrong.named, wrong.line);
 }
 
-TEST_F(CliCompilerStyle, AnalyzeReportsABadGatesFileAtItsLine) {
-  write_file(dir_, "bad.gates", "# fixed gates\nstart maybe\n");
-  expect_compiler_form(dir_, "analyze good.yaml --gates bad.gates", "bad.gates", 2);
-  expect_compiler_form(dir_, "analyze good.yaml --gates missing.gates", "missing.gates");
-}
-
-TEST_F(CliCompilerStyle, SimReportsABadSignalsScriptAtItsLine) {
-  write_file(dir_, "bad.signals", "at 0 set nothing_here\n");
-  expect_compiler_form(dir_, "sim good.yaml --signals bad.signals", "bad.signals", 1);
-}
-
-TEST_F(CliCompilerStyle, RunReportsABadCellFileAndABadNetAtTheirLines) {
-  write_file(dir_, "cell.yaml", "cell: style\nnet: good.yaml\nautostrat: true\n");
-  expect_compiler_form(dir_, "run cell.yaml --until-idle", "cell.yaml", 3);
-  write_file(dir_, "badnet.cell.yaml", "cell: style\nnet: bad.yaml\n");
-  expect_compiler_form(dir_, "run badnet.cell.yaml --until-idle", "bad.yaml", 3);
-}
-
-TEST_F(CliCompilerStyle, ImportReportsAPnmlFileThatIsNotWellFormedAtItsLine) {
-  write_file(dir_, "bad.pnml", "<pnml>\n  <net id=\"n\">\n</pnml>\n");
-  expect_compiler_form(dir_, "import bad.pnml", "bad.pnml", 3);
-}
-
-TEST_F(CliCompilerStyle, WorkflowAndTranslateReportTheirFilesAtTheirLines) {
-  write_file(dir_, "bad.flow.yaml", "machines: [{id: arm}]\nsteps:\n  - {id: pick, machine: arn}\n");
-  expect_compiler_form(dir_, "workflow bad.flow.yaml", "bad.flow.yaml", 3);
-  write_file(dir_, "bad.prg", "MOVE home\nGRAP\n");
-  expect_compiler_form(dir_, "translate bad.prg --to val", "bad.prg", 2);
-}
-
-TEST_F(CliCompilerStyle, StatsReplayAndVisionReportFilesTheyCannotRead) {
-  write_file(dir_, "bad.rec", "{\"type\": \"fire\"}\n");
-  expect_compiler_form(dir_, "stats bad.rec", "bad.rec", 1);
-  expect_compiler_form(dir_, "replay bad.rec", "bad.rec", 1);
-  expect_compiler_form(dir_, "vision detect missing.png", "missing.png");
-}
+INSTANTIATE_TEST_SUITE_P(EveryCommand, CliCompilerStyle, ::testing::ValuesIn(WRONG_FILES),
+                         [](const ::testing::TestParamInfo<WrongFile>& tested) { return std::string(tested.param.name); });
 
 }  // namespace
 }  // namespace cellnet::test

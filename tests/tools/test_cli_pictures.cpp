@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include "run_command.hpp"
-#include "svg_render.hpp"
 #include "test_paths.hpp"
 #include "two_robot_deadlock.hpp"
 
@@ -48,7 +47,7 @@ TEST(CliPictures, ExportToSvgDrawsTheNetOrNamesDotWhenGraphvizIsMissing) {
   const auto dir = scratch_dir();
   write_file(dir, "fig9.yaml", TWO_ROBOT_DEADLOCK);
   const auto r = run_cellnet("export fig9.yaml --to svg -o fig9.svg", dir);
-  if (!cli::svg_available()) {
+  if (r.err.find("built without Graphviz's library") != std::string::npos) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("use --to dot"), std::string::npos) << r.err;
     GTEST_SKIP() << "this build has no Graphviz library: checked only that the message names --to dot";

@@ -223,6 +223,7 @@ class AnalyzeCommand final : public Command {
     sub->add_flag("-q,--quiet", quiet_,
                   "no progress lines on stderr (they are shown only when stderr is a terminal: the state space "
                   "search, and with --composed each phase of the equivalence check)");
+    sub->add_flag("--progress", progress_always_, "progress lines on stderr even when it is not a terminal (a log)");
     return sub;
   }
 
@@ -291,7 +292,7 @@ class AnalyzeCommand final : public Command {
     std::vector<net::ContestFormula> formulas;
     if (const int read = read_formulas(*compiled, formulas); read != OK) return read;
     analysis::ask_formulas(formulas, options);
-    ProgressLine progress("analyze", quiet_);
+    ProgressLine progress("analyze", quiet_, progress_always_);
     if (progress.shown()) {
       options.progress = [&](std::uint64_t states, std::uint64_t edges, std::size_t) {
         progress.tick(std::to_string(states) + " states, " + std::to_string(edges) + " edges, " +
@@ -475,6 +476,7 @@ class AnalyzeCommand final : public Command {
   std::string por_ = "on";
   bool quiet_ = false;
   std::string witness_dot_;
+  bool progress_always_ = false;
 };
 
 }  // namespace

@@ -8,9 +8,9 @@
 
 namespace cellnet::cli {
 
-ProgressLine::ProgressLine(std::string label, bool quiet)
+ProgressLine::ProgressLine(std::string label, bool quiet, bool always)
     : label_(std::move(label)),
-      shown_(!quiet && ::isatty(STDERR_FILENO) == 1),
+      shown_(!quiet && (always || ::isatty(STDERR_FILENO) == 1)),
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 

@@ -8,12 +8,13 @@
 namespace cellnet::cli {
 
 /// Writes progress lines to stderr while a job runs: a phase's first line at once, then at most one line every
-/// two seconds. Silent when `quiet` or when stderr is not a terminal (a script or a log file reads it).
+/// two seconds. Silent when `quiet`, and when stderr is not a terminal (a script or a log file reads it) unless
+/// `always` (`--progress`).
 /// @note One thread; writes to std::cerr.
 class ProgressLine {
  public:
   /// `label` starts every line ("analyze").
-  ProgressLine(std::string label, bool quiet);
+  ProgressLine(std::string label, bool quiet, bool always = false);
   /// True when lines are written at all.
   [[nodiscard]] bool shown() const { return shown_; }
   /// A line now: a phase begins.

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-# `cellnet web`: its parts in gtest, and the page in a real browser (Debian's chromium, headless, driven by
+# `cellnet web`: its parts in gtest (and the Chrome trace writer's, another part of cellnet_cli), and the page in a real browser (Debian's chromium, headless, driven by
 # playwright-core with `node --test`).
 cellnet_add_test_binary(test_web web cellnet_cli)
 add_dependencies(test_web cellnet cellnet_web_page cellnet_scripted cellnet_vision cellnet_arm cellnet_mobile)
