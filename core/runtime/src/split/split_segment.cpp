@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "supervisor/cell_variables.hpp"
 
@@ -12,7 +13,7 @@ namespace cellnet::runtime::detail {
 std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, const net::CompiledNet& whole,
                                                    bool resume, std::ostream& err, ipc::ErrorCode* code_out) {
   const auto unknown = unknown_writers(whole, config.devices, config.cell);
-  for (const auto& d : unknown) err << base::format(d) << "\n";
+  for (const auto& d : unknown) err << base::format_compiler_style(d) << "\n";
   if (!unknown.empty()) return std::nullopt;
   const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
   ipc::SegmentOptions options{ipc::segment_name(config.cell), config.cell, mode, resume};
@@ -20,7 +21,8 @@ std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, con
   auto segment = ipc::CellSegment::create(options);
   if (!segment) {
     if (code_out != nullptr) *code_out = segment.error().code;
-    err << config.file << ": cell '" << config.cell << "': " << segment.error().message << "\n";
+    err << base::format_compiler_style({{config.file}, "cell '" + config.cell + "': " + segment.error().message})
+        << "\n";
     return std::nullopt;
   }
   std::string error;
