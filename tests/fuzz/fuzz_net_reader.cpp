@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// libFuzzer target: the YAML net reader, the validator, the compiler and the signals-script parser must
-// never crash, hang or leak on any input.
+// libFuzzer target: the YAML net reader, the validator, the compiler, the signals-script parser and the work-flow
+// reader (with the conceptual net it makes) must never crash, hang or leak on any input.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -12,6 +12,7 @@
 #include "cellnet/engine/sim_script.hpp"
 #include "cellnet/net/io/yaml_reader.hpp"
 #include "cellnet/net/validate.hpp"
+#include "cellnet/net/workflow.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -28,5 +29,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   (void)cellnet::engine::parse_sim_script(text, "fuzz.signals");
+  // A work flow the reader accepts must become a net the validator can judge.
+  if (auto flow = cellnet::net::parse_workflow(text, "fuzz.flow.yaml"); flow.workflow && flow.diagnostics.ok()) {
+    const auto conceptual = cellnet::net::conceptual_net(*flow.workflow);
+    (void)cellnet::net::validate(conceptual);
+  }
   return 0;
 }

@@ -74,7 +74,7 @@ TEST(CliFormulas, AnUnknownPlaceIsRefusedWithFileLineAndColumn) {
 TEST(CliFormulas, AMissingFormulaFileIsRefused) {
   const auto r = analyze_cycle("--formulas nothing.xml");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("nothing.xml: cannot open the formula file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing.xml: error: cannot open the formula file"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ TEST(CliExport, DotIsWrittenToTheOutputFile) {
 TEST(CliExport, UnknownFormatIsAUsageError) {
   const auto dir = scratch_dir();
   write_file(dir, "good.yaml", GOOD);
-  EXPECT_EQ(run_cellnet("export good.yaml --to svg", dir).exit_code, 2);
+  EXPECT_EQ(run_cellnet("export good.yaml --to png", dir).exit_code, 2);
 }
 
 TEST(CliSim, JsonLinesCarryATypeAndEndWithASummary) {

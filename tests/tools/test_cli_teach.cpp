@@ -78,7 +78,8 @@ TEST(CliTeach, ScriptTeachesThreePositionsAndTheNetsProgramTakesTheArmToEach) {
   write_file(dir, "teach.txt",
              "where\nstep 20\nx+\nx+   # 40 mm forward\nr p1\nz-\ny-\nr p2\nstep 5\nyaw+\nx-\nr p3\n"
              "open\nclose\nopen\nq\nx+  # after q: not run\n");
-  const auto r = run_cellnet("teach " + cell + " arm --positions taught.pos --script teach.txt --json", dir);
+  // No --positions: the position file the net's action place of the arm names (taught.pos) is the one written.
+  const auto r = run_cellnet("teach " + cell + " arm --script teach.txt --json", dir);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   std::vector<json> lines;
   std::istringstream out(r.out);
@@ -168,7 +169,7 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   write_file(dir, "typo.txt", "x+\nrecrod p1\n");
   const auto typo = run_cellnet("teach " + cell + " arm --positions taught.pos --script typo.txt", dir);
   EXPECT_EQ(typo.exit_code, 1);
-  EXPECT_NE(typo.err.find("typo.txt:2:1: unknown teach action 'recrod'"), std::string::npos) << typo.err;
+  EXPECT_NE(typo.err.find("typo.txt:2:1: error: unknown teach action 'recrod'"), std::string::npos) << typo.err;
   // The e-stop holds every jog.
   ASSERT_EQ(run_cellnet("signal " + cell + " estop=1", dir).exit_code, 0);
   const auto held = run_cellnet("teach " + cell + " arm --positions taught.pos --script jog.txt", dir);

@@ -185,10 +185,10 @@ std::optional<bool> search_requirement(const std::string& property, const std::o
   return std::nullopt;
 }
 
-/// Prints every macro that is no proper refinement as FILE:LINE:COL: message on stderr.
+/// Prints every macro that is no proper refinement as `FILE:LINE:COL: warning: message` on stderr, as check does.
 void print_improper(const std::vector<analysis::RefinementCheck>& checks) {
   for (const auto& c : checks) {
-    if (!c.proper.value_or(false)) std::cerr << base::format(base::Diagnostic{c.where, analysis::describe(c)}) << "\n";
+    if (!c.proper.value_or(false)) std::cerr << base::format_compiler_style({c.where, analysis::describe(c)}, base::Severity::WARNING) << "\n";
   }
 }
 

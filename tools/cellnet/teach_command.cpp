@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// `cellnet teach CELL DEVICE --positions FILE [--script FILE] [--frame NAME] [--step MM] [--json]`: teach-in
+// `cellnet teach CELL DEVICE [--positions FILE] [--script FILE] [--frame NAME] [--step MM] [--json]`: teach-in
 // of positions (paper section 4.2, "reference positions set by a separate teaching method"). The tool is
 // jogged through the device's normal command path (a one-statement MOVES to the jogged pose, sent by the
 // cell's `teach` verb outside the net: the arm's reach, joint limits and singularity checks, its alarms
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cell_client.hpp"
+#include "cellnet/base/compiler_style.hpp"
 #include "cellnet/robot_language/position_data.hpp"
 #include "cellnet/robot_language/position_writer.hpp"
 #include "cli.hpp"
@@ -80,11 +81,13 @@ class TeachCommand final : public Command {
         "teach",
         "Teach-in of positions on a running cell started with `allow_teach: true`: jog DEVICE's tool (arrow keys "
         "x/y, page keys z, < > yaw, + - the step), o/c open/close the gripper, r NAME records where the tool is "
-        "into --positions FILE (its comments and other positions kept), q quits. Jogs go through the device's "
+        "into the position file (its comments and other positions kept), q quits. Jogs go through the device's "
         "normal command path, so its limits, alarms and the e-stop apply");
     sub->add_option("CELL", cell_, "the running cell")->required();
     sub->add_option("DEVICE", device_, "the arm to jog")->required();
-    sub->add_option("--positions", positions_, "the position file to write (created when missing)")->required();
+    sub->add_option("--positions", positions_,
+                    "the position file to write (created when missing); by default the one the net's action places "
+                    "of DEVICE use");
     sub->add_option("--script", script_,
                     "the same actions as text, one a line: x+ x- y+ y- z+ z- yaw+ yaw-, step MM, open, close, "
                     "r NAME, where, q (# starts a comment)");
@@ -96,9 +99,10 @@ class TeachCommand final : public Command {
   }
 
   int run() override {
-    if (const int rc = load_frame(); rc != OK) return rc;
     json status;
     if (const int rc = ask_cell(cell_, "teach_status", {{"device", device_}}, status); rc != OK) return rc;
+    if (const int rc = choose_positions(status); rc != OK) return rc;
+    if (const int rc = load_frame(); rc != OK) return rc;
     if (status["pose"].is_null()) {
       std::cerr << "cellnet teach: device '" << device_ << "' reports no tool pose (the `pose` sample of an arm)\n";
       return REFUSED;
@@ -112,6 +116,22 @@ class TeachCommand final : public Command {
   }
 
  private:
+  /// Without --positions, the one position file the net's action places of the device use.
+  int choose_positions(const json& status) {
+    if (!positions_.empty()) return OK;
+    const auto files = status.value("position_files", std::vector<std::string>{});
+    if (files.size() == 1) {
+      positions_ = files.front();
+      return OK;
+    }
+    std::cerr << "cellnet teach: " << (files.empty() ? "no action place of device '" + device_ + "' names a position file"
+                                                     : "the action places of device '" + device_ + "' use " +
+                                                           std::to_string(files.size()) + " position files")
+              << "; say which to write with --positions FILE\n";
+    for (const auto& file : files) std::cerr << "  " << file << "\n";
+    return REFUSED;
+  }
+
   /// The frame's pose in the base frame (identity for none).
   int load_frame() {
     if (frame_.empty()) return OK;
@@ -141,7 +161,7 @@ class TeachCommand final : public Command {
       std::string error;
       const auto action = parse_teach_line(line, error);
       if (!action && !error.empty()) {
-        std::cerr << script_ << ":" << line_no << ":1: " << error << "\n";
+        std::cerr << base::format_compiler_style({{script_, line_no, 1}, error}) << "\n";
         return REFUSED;
       }
       if (action) actions.push_back(*action);

@@ -88,7 +88,7 @@ class WebCommand final : public Command {
     WebReplay replay;
     std::string error;
     if (!replay.load(replay_, error)) {
-      std::cerr << "cellnet web: " << error << "\n";
+      std::cerr << error << "\n";  // FILE:LINE:COL: error: ..., as compilers say it
       return USAGE;
     }
     const bool generated = need_token();

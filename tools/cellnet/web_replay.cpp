@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cellnet/base/compiler_style.hpp"
+
 namespace cellnet::cli {
 
 using nlohmann::json;
@@ -10,13 +12,13 @@ using nlohmann::json;
 bool WebReplay::load(const std::string& path, std::string& error) {
   if (!read_record_file(path, record_, error)) return false;
   if (!record_.header.contains("net") || !record_.header["net"].is_object()) {
-    error = path + ":1:1: the record's header carries no net";
+    error = base::format_compiler_style({{path, 1, 1}, "the record's header carries no net"});
     return false;
   }
   try {
     (void)NetTables::from_json(record_.header["net"]);
   } catch (const json::exception& e) {
-    error = path + ":1:1: the record's net cannot be read: " + e.what();
+    error = base::format_compiler_style({{path, 1, 1}, std::string("the record's net cannot be read: ") + e.what()});
     return false;
   }
   file_ = path;

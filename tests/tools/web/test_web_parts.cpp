@@ -191,7 +191,7 @@ TEST(WebCommand, ReplayOfAFileThatIsNoRecordSaysWhereAndExits2) {
   std::ofstream(dir / "notes.txt") << "{\"type\": \"header\", \"format\": \"something-else\"}\n";
   const auto r = test::run_cellnet("web --replay notes.txt --port 0", dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("notes.txt:1:1: not a cellnet record"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("notes.txt:1:1: error: not a cellnet record"), std::string::npos) << r.err;
 }
 
 /// A record of a two-place net: one firing of `go`, a command of the arm and its end status.
@@ -282,7 +282,7 @@ TEST(WebReplay, AHeaderWithoutANetIsAnErrorAtItsLine) {
   WebReplay sut;
   std::string error;
   EXPECT_FALSE(sut.load(path, error));
-  EXPECT_EQ(error, path + ":1:1: the record's header carries no net");
+  EXPECT_EQ(error, path + ":1:1: error: the record's header carries no net");
 }
 
 }  // namespace

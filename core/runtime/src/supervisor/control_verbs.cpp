@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <set>
 
 #include "cellnet/base/hash.hpp"
 #include "cellnet/base/suggest.hpp"
@@ -342,6 +343,12 @@ void ControlVerbs::register_teach_verbs() {
         out["done"] = result->done;
         out["message"] = result->message;
       }
+      // The position files the net's action places of this device use: where `cellnet teach` writes by default.
+      std::set<std::string> position_files;
+      for (const auto& action : cell_.net->actions) {
+        if (action.device == name && !action.positions.empty()) position_files.insert(action.positions);
+      }
+      out["position_files"] = position_files;
       for (const char* sample : {"pose", "joints"}) {
         const auto* values = cell_.router->reports().last_values(name, sample);
         out[sample] = values ? json(*values) : json(nullptr);
