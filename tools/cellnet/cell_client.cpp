@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cell_client.hpp"
 
+#include <filesystem>
 #include <iostream>
 
+#include "cellnet/base/text_file.hpp"
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/control_socket.hpp"
@@ -59,6 +61,16 @@ int print_json_answer(int rc, const std::string& cell, const nlohmann::json& res
               << "\n";
   }
   return rc;
+}
+
+bool add_reload_net(nlohmann::json& args, const std::string& net_file) {
+  std::error_code error;
+  const auto absolute = std::filesystem::absolute(net_file, error);
+  args["path"] = error ? net_file : absolute.lexically_normal().string();
+  auto text = base::read_text_file(net_file);
+  if (!text) return false;
+  if (text->size() + 1024 < ipc::max_control_request / 2) args["text"] = std::move(*text);
+  return true;
 }
 
 }  // namespace cellnet::cli

@@ -18,4 +18,9 @@ int ask_cell(const std::string& cell, const std::string& verb, const nlohmann::j
 /// (the cell's refusal, or no_such_cell / not_answering); returns rc.
 int print_json_answer(int rc, const std::string& cell, const nlohmann::json& result);
 
+/// Puts a net file into the `reload` verb's arguments: its absolute path, and its text when it fits a control
+/// request, so the cell checks exactly what was read here (a larger one the cell reads itself from the path).
+/// Returns false when the file cannot be read (the path is set all the same). Blocks on the read.
+bool add_reload_net(nlohmann::json& args, const std::string& net_file);
+
 }  // namespace cellnet::cli

@@ -2,15 +2,12 @@
 // `cellnet reload CELL NET`: sends a new net to a running cell, which checks it and swaps it in between two
 // firings, or refuses it and keeps the old one.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "cellnet/base/compiler_style.hpp"
 #include "cell_client.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "cellnet/ipc/control_socket.hpp"
 
 namespace cellnet::cli {
 namespace {
@@ -31,19 +28,12 @@ class ReloadCommand final : public Command {
     return sub;
   }
   int run() override {
+    json args{{"force", force_}};
     std::error_code ec;
-    const auto path = std::filesystem::absolute(net_, ec);
-    std::ifstream in(net_, std::ios::binary);
-    if (ec || !in || std::filesystem::is_directory(net_, ec)) {
+    if (std::filesystem::is_directory(net_, ec) || !add_reload_net(args, net_)) {
       std::cerr << base::format_compiler_style({{net_}, "cannot open the net file"}) << "\n";
       return REFUSED;
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    json args{{"path", path.lexically_normal().string()}, {"force", force_}};
-    // The text goes along so the cell checks exactly what was read here; one too large for a control request
-    // is read by the cell itself from the same path.
-    if (text.str().size() + 1024 < ipc::max_control_request / 2) args["text"] = text.str();
     json answer;
     const int rc = ask_cell(cell_, "reload", args, answer, RELOAD_ANSWER_LIMIT);
     if (json_) return print_json_answer(rc, cell_, answer);

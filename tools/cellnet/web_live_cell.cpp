@@ -7,10 +7,10 @@
 #include <sstream>
 #include <string_view>
 
-#include "cellnet/base/text_file.hpp"
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/wait_policy.hpp"
+#include "cell_client.hpp"
 #include "cli.hpp"
 #include "web_token.hpp"
 
@@ -65,14 +65,7 @@ ipc::Result<json> ask(const std::string& cell, const std::string& verb, const js
 json reload_args(json args) {
   const std::string path = args.value("path", "");
   if (path.empty() || args.contains("text")) return args;
-  std::error_code error;
-  const auto absolute = std::filesystem::absolute(path, error);
-  if (error) return args;
-  args["path"] = absolute.lexically_normal().string();
-  if (auto text = base::read_text_file(args["path"]);
-      text && text->size() + 1024 < ipc::max_control_request / 2) {
-    args["text"] = std::move(*text);
-  }
+  (void)add_reload_net(args, path);  // an unreadable file: the cell reads the path and says why it cannot
   return args;
 }
 
