@@ -27,6 +27,9 @@ namespace {
 
 using cellnet::arm::AxisVector;
 
+/// Longest stretch of cell clock the arm's physics replays after a stall, in seconds (500 Hz ticks: 30,000).
+constexpr double MAX_CATCH_UP_S = 60.0;
+
 /// The arm's hand statements on the simulated hand, in the shared world.
 class WorldHand final : public cellnet::arm::HandDriver {
  public:
@@ -103,7 +106,10 @@ class ArmDevice final : public cellnet::plugin::Device {
   cellnet_result step(double now) override {
     if (!motion_) return CELLNET_OK;
     const double period = params_.motion.control_period_s;
-    if (now - last_ > 5.0) last_ = now - 5.0;  // after a pause (a debugger), do not replay minutes of physics
+    // A stalled process (a loaded machine) must not cost the arm its motion time: the cell clock and the
+    // command's timeout ran on, so the physics catches up. Only a pause longer than any command's timeout (a
+    // debugger) is dropped rather than replayed.
+    if (now - last_ > MAX_CATCH_UP_S) last_ = now - MAX_CATCH_UP_S;
     for (; last_ + period <= now; last_ += period) tick(period);
     report();
     return CELLNET_OK;
