@@ -13,8 +13,14 @@ if(CELLNET_BUILD_TESTS)
                                                 CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
     # Soak tests (suites named Soak*: a thousand reloads, a hundred kills) carry the label soak, which the
     # default run leaves out and `tools/test.sh --soak` runs.
-    gtest_discover_tests(${name} TEST_FILTER "-Soak*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
-    gtest_discover_tests(${name} TEST_FILTER "Soak*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 3600)
+    set(soak "Soak*")
+    if(CELLNET_ENABLE_ASAN)
+      # Under the sanitizers the carrying cell split over several controllers takes 70-85 s a test; the main
+      # tree runs them by default, and the short split tests (two controllers, the same transports) stay here.
+      string(APPEND soak ":CliSplitHosts.CarryingCellOnFourHosts*:CliSplitRun.CarryingTask*:CliSplitDds.CarryingTask*")
+    endif()
+    gtest_discover_tests(${name} TEST_FILTER "-${soak}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    gtest_discover_tests(${name} TEST_FILTER "${soak}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 3600)
   endfunction()
   add_subdirectory(base)
   add_subdirectory(net)

@@ -7,7 +7,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=1
 if [[ ${1:-} == --no-build ]]; then build=0; shift; fi
-if [[ ${1:-} == -h || ${1:-} == --help ]]; then sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then sed -n '3,5p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 tree=$(realpath -m "${1:-$root/build}")
 out=$(realpath -m "${2:-$tree/package}")
 if [[ ! -f $tree/CPackConfig.cmake ]]; then

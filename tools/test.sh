@@ -2,13 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 # Installs what is missing, builds the main, sanitizer and fuzz trees, and runs every test with ctest.
 #   tools/test.sh           every tree, soak tests left out (ctest label soak: a thousand reloads, a hundred kills)
-#   tools/test.sh --soak    the same, then the soak tests in the main tree
+#   tools/test.sh --soak    the same, then the soak tests (in the sanitizer tree also the split carrying cell)
 set -euo pipefail
 soak=0
 for arg in "$@"; do
   case "$arg" in
     --soak) soak=1 ;;
-    -h|--help) sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '3,5p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test.sh: unknown argument '$arg' (--soak)" >&2; exit 2 ;;
   esac
 done
@@ -32,8 +32,10 @@ tools/build.sh fuzz
 ctest --preset fuzz -j "$(nproc)"
 
 if ((soak)); then
-  echo "== soak tests (build/)"
+  echo "== soak tests (build/, build/asan/)"
   ctest --preset dev -L soak
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --preset asan-ubsan -L soak
 fi
 
 echo "test.sh: all trees passed in $(( $(date +%s) - start )) s"
