@@ -4,13 +4,14 @@ if(CELLNET_BUILD_TESTS)
   include(GoogleTest)
 
   # One gtest binary of every test_*.cpp in the calling folder; each case becomes its own ctest test.
+  configure_file(support/tree_dirs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/tree_dirs.cpp @ONLY)
   function(cellnet_add_test_binary name label)
     file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-    add_executable(${name} ${sources})
+    add_executable(${name} ${sources} ${CMAKE_BINARY_DIR}/tests/tree_dirs.cpp)
     target_link_libraries(${name} PRIVATE GTest::gtest_main cellnet_warnings ${ARGN})
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-    target_compile_definitions(${name} PRIVATE CELLNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                                                CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    # CELLNET_SOURCE_DIR and CELLNET_BINARY_DIR, kept out of the command line (see tree_dirs.hpp).
+    target_compile_options(${name} PRIVATE "SHELL:-include ${CMAKE_SOURCE_DIR}/tests/support/tree_dirs.hpp")
     # Soak tests (suites named Soak*: a thousand reloads, a hundred kills) carry the label soak, which the
     # default run leaves out and `tools/test.sh --soak` runs.
     set(soak "Soak*")
