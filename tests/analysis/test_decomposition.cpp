@@ -160,6 +160,40 @@ TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) 
   EXPECT_EQ(report.quiescent_states, 88U);
 }
 
+TEST(Decomposition, AFollowerWithdrawsWhenAPlaceGateOfTheCommitTurnsAgainstIt) {
+  // B offers r to t while g is marked; then B's own `leave` takes g, so A can no longer commit while a stays
+  // marked. Before the gated withdrawal B held r for ever (the four-controller carrying net's map_lock
+  // deadlocked the same way, with track_subgoal as the gate).
+  const net::Net original = test::net_from_text(R"(net: gated
+places:
+  - {id: a, tokens: 1, controller: A}
+  - {id: a_done, controller: A}
+  - {id: r, tokens: 1, controller: B}
+  - {id: g, tokens: 1, controller: B}
+  - {id: h, controller: B}
+  - {id: done, controller: B}
+transitions:
+  - {id: t, in: [a, r], out: [a_done], permissive: ["place:g"]}
+  - {id: leave, in: [g], out: [h]}
+  - {id: use, in: [r, h], out: [done]}
+)");
+  const Decomposition sut = split(original);
+  ASSERT_EQ(sut.shared.size(), 1U);
+  const net::Net& b = sut.parts[1];
+  const net::Transition* offer = transition(b, "t/offer_B");
+  ASSERT_NE(offer, nullptr);
+  EXPECT_TRUE(has_gate(offer->permissive, "place:g"));
+  const net::Transition* withdraw = transition(b, "t/withdraw_B_1");
+  ASSERT_NE(withdraw, nullptr);
+  EXPECT_TRUE(has_gate(withdraw->inhibitive, "place:g"));
+  EXPECT_TRUE(has_gate(withdraw->inhibitive, "place:t/committed"));
+  const auto report = equivalence(original, composed(sut, "gated"));
+  ASSERT_TRUE(report.equivalent.has_value());
+  EXPECT_TRUE(*report.equivalent) << to_text(report);
+  EXPECT_EQ(report.stuck_count, 0U);
+  EXPECT_EQ(report.original_states, 5U);
+}
+
 TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {
   const net::Net original = test::net_from_text(test::RACY_SHARED_TRANSITION);
   const auto report = equivalence(original, composed(split(original), "racy"));

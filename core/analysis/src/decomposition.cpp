@@ -7,7 +7,10 @@
 // any number of controllers, with a leader L (owns the commit) and followers f:
 //
 //   offer_f:    I_f -> ready_f        permissive place:(L's inputs)  inhibitive place:ack_f
+//   offer_f also waits for t's own place gates (the leader's commit needs them)
 //   withdraw_f: ready_f -> I_f        inhibitive place:committed, place:(L's inputs)   (L went another way)
+//   withdraw_f_k: ready_f -> I_f      inhibitive place:committed, the k-th place gate of t negated
+//                                     (the gate went against the commit while L's inputs stay marked)
 //   t (commit): I_L -> O_L+committed  permissive place:ready_f ...   inhibitive place:ack_f, place:(f's outputs)
 //   take_f:     ready_f -> O_f+ack_f  permissive place:committed
 //   clear:      committed -> .        permissive place:ack_f for every f
@@ -41,6 +44,12 @@ std::vector<net::Arc> arcs_to(const std::vector<std::string>& places, const base
 }
 
 void append(std::vector<net::GateRef>& to, const std::vector<net::GateRef>& more) { to.insert(to.end(), more.begin(), more.end()); }
+
+/// A `place:` gate: the marking decides it, so a follower can wait for it to change (a signal is the environment's).
+bool is_place_gate(const net::GateRef& g) {
+  auto parsed = net::parse_gate(g.text);
+  return parsed && parsed->kind == net::GateKind::PLACE;
+}
 
 class Splitter {
  public:
@@ -260,15 +269,36 @@ class Splitter {
         offer.outputs = {{ready, 1, at}};
         offer.permissive = place_gates(leader_ready, at);
         offer.inhibitive = place_gates({ack, ready}, at);
+        for (const auto& g : t.permissive) {
+          if (is_place_gate(g)) offer.permissive.push_back(g);
+        }
+        for (const auto& g : t.inhibitive) {
+          if (is_place_gate(g)) offer.inhibitive.push_back(g);
+        }
         offers[f] = std::move(offer);
 
         // The leader went another way (its inputs are gone, nothing committed): give the inputs back.
+        std::size_t withdrawals = 0;
         net::Transition withdraw = aux_transition(t, fresh(t, "withdraw_" + f), f, f + " withdraws from '" + t.id + "'", rec);
         withdraw.inputs = {{ready, 1, at}};
         withdraw.outputs = arcs_to(f_inputs, at);
         withdraw.inhibitive = place_gates({committed}, at);
         append(withdraw.inhibitive, place_gates(leader_inputs, at));
-        parts_[f].transitions.push_back(std::move(withdraw));
+        parts_[f].transitions.push_back(withdraw);
+        // Or a place gate of the commit says no while the leader's inputs stay marked: without these the
+        // offered tokens could wait forever (map_lock of the carrying net offered `location_free` and then
+        // `track_subgoal` went out). One per gate, since a transition's gates are a conjunction.
+        withdraw.inhibitive = place_gates({committed}, at);
+        for (const auto* list : {&t.permissive, &t.inhibitive}) {
+          for (const auto& g : *list) {
+            if (!is_place_gate(g)) continue;
+            net::Transition unless = withdraw;
+            unless.id = fresh(t, "withdraw_" + f + "_" + std::to_string(++withdrawals));
+            rec.added_transitions.push_back(unless.id);
+            (list == &t.permissive ? unless.inhibitive : unless.permissive).push_back(g);
+            parts_[f].transitions.push_back(std::move(unless));
+          }
+        }
       }
       parts_[f].transitions.push_back(std::move(take));
 
