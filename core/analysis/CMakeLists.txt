@@ -14,6 +14,7 @@ cellnet_add_core_library(analysis
     src/decomposition.cpp
     src/composition.cpp
     src/equivalence.cpp
+    src/quiescence_search.cpp
     src/refinement.cpp
     src/compositional.cpp
   PUBLIC cellnet::net

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <set>
 #include <string>
 
@@ -130,11 +131,9 @@ TEST(Decomposition, CarryingNetSplitsIntoItsFourControllers) {
   }));
 }
 
-TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) {
-  // The four-controller composition has millions of markings (every P and V on the two mutexes of
-  // Movement to station becomes a handshake), too many for a unit test; the robots' level is checked
-  // whole: the trajectory and tracking controllers run inside the mobile robot's part. The fault handling
-  // (slips, the lost radio link) is left out too: with it the composition passes the test's million states.
+/// The carrying net with the trajectory and tracking controllers inside the mobile robot's part and without
+/// its fault handling (slips, the lost radio link): a composition the full search still covers.
+net::Net carrying_of_two_robots() {
   net::Net original = load("nets/carrying.yaml");
   const std::set<std::string> faults = {"reidentify",       "loading_cancelled", "mobile_halted",
                                         "slipped_in_grasp", "part_reidentified", "none_after_loss",
@@ -148,6 +147,11 @@ TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) 
   for (auto& t : original.transitions) {
     if (t.controller == "trajectory" || t.controller == "tracking") t.controller = "mobile";
   }
+  return original;
+}
+
+TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) {
+  const net::Net original = carrying_of_two_robots();
   const Decomposition sut = split(original);
   EXPECT_EQ(sut.controllers, (std::vector<std::string>{"arm", "mobile"}));
   expect_local_arcs(sut);
@@ -192,6 +196,37 @@ transitions:
   EXPECT_TRUE(*report.equivalent) << to_text(report);
   EXPECT_EQ(report.stuck_count, 0U);
   EXPECT_EQ(report.original_states, 5U);
+}
+
+/// The reduced and the full search of one composition give the same answer and the same markings.
+void expect_reduced_agrees(const net::Net& original, const net::Net& composition) {
+  const auto full = check_equivalence(*compile(original), *compile(composition), 5'000'000, {}, false);
+  const auto reduced = check_equivalence(*compile(original), *compile(composition), 5'000'000, {}, true);
+  ASSERT_TRUE(full.equivalent.has_value());
+  ASSERT_TRUE(reduced.equivalent.has_value());
+  EXPECT_EQ(*reduced.equivalent, *full.equivalent) << to_text(full) << to_text(reduced);
+  EXPECT_EQ(reduced.quiescent_states, full.quiescent_states);
+  EXPECT_EQ(reduced.missing_count, full.missing_count);
+  EXPECT_EQ(reduced.extra_count, full.extra_count);
+  EXPECT_EQ(reduced.stuck_count == 0, full.stuck_count == 0);
+  EXPECT_LE(reduced.composed_states, full.composed_states);
+  std::cout << composition.name << ": " << full.composed_states << " states in full, " << reduced.composed_states
+            << " reduced\n";
+}
+
+TEST(Decomposition, TheReducedSearchAgreesWithTheFullOne) {
+  for (const auto& original : {load("nets/fig11a_shared_transition.yaml"), carrying_of_two_robots(),
+                               test::net_from_text(test::RACY_SHARED_TRANSITION)}) {
+    SCOPED_TRACE(original.name);
+    expect_reduced_agrees(original, composed(split(original), original.name));
+  }
+  // A broken handshake (its take loses the follower's output): markings the original never reaches.
+  const net::Net fig11a = load("nets/fig11a_shared_transition.yaml");
+  Decomposition lossy = split(fig11a);
+  for (auto& t : lossy.parts[1].transitions) {
+    if (t.id == "handover/take_mobile") std::erase_if(t.outputs, [](const net::Arc& a) { return a.place == "mobile_carry"; });
+  }
+  expect_reduced_agrees(fig11a, composed(lossy, "lossy"));
 }
 
 TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {

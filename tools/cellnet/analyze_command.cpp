@@ -479,13 +479,19 @@ class AnalyzeCommand final : public Command {
   /// Sets what the search answers from --only, --require and --property (everything when none is given);
   /// USAGE when a name is no property of the net.
   int choose_questions(std::vector<net::Property>& properties, analysis::AnalysisOptions& options) {
-    // `--require equivalent` alone asks nothing of the composed net's own search: the full report, as before.
     const bool narrowed = !only_.empty() || !property_names_.empty() || !formula_files_.empty() ||
                           std::any_of(require_.begin(), require_.end(), [](const std::string& r) { return r != "equivalent"; });
     if (!narrowed) {
-      if (std::find(require_.begin(), require_.end(), "equivalent") != require_.end() && composed_.empty()) {
+      const bool equivalent = std::find(require_.begin(), require_.end(), "equivalent") != require_.end();
+      if (equivalent && composed_.empty()) {
         std::cerr << "cellnet analyze: --require equivalent needs --composed\n";
         return USAGE;
+      }
+      // `--require equivalent` alone asks nothing of the composed net's own search (the equivalence check
+      // answers it, on a reduced space; the full one of a big composition need not fit).
+      if (equivalent) {
+        options.questions = 0;
+        return OK;
       }
       options.properties = std::move(properties);
       return OK;

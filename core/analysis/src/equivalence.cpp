@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "cellnet/analysis/composition.hpp"
+#include "cellnet/analysis/quiescence_search.hpp"
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/equivalence.hpp"
 
@@ -24,7 +25,8 @@ std::string project(const std::vector<std::uint32_t>& m, const std::vector<net::
   return key;
 }
 
-WitnessedMarking witnessed(const net::CompiledNet& net, const StateSpace& space, StateId s) {
+template <typename Space>
+WitnessedMarking witnessed(const net::CompiledNet& net, const Space& space, StateId s) {
   std::vector<std::uint32_t> m;
   space.marking(s, m);
   WitnessedMarking w;
@@ -35,46 +37,42 @@ WitnessedMarking witnessed(const net::CompiledNet& net, const StateSpace& space,
   return w;
 }
 
-}  // namespace
-
-EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
-                                    std::uint64_t max_states, const EquivalenceProgress& progress) {
-  EquivalenceReport r;
+/// The places both nets have, and the composition's own (auxiliary) ones.
+struct SharedPlaces {
   std::vector<net::PlaceId> in_original;  // shared places, by their index in each net, in the original's order
   std::vector<net::PlaceId> in_composed;
+  std::vector<net::PlaceId> auxiliary;
+};
+
+SharedPlaces shared_places(const net::CompiledNet& original, const net::CompiledNet& composed, EquivalenceReport& r) {
+  SharedPlaces out;
   for (net::PlaceId p = 0; p < original.place_count(); ++p) {
     const auto q = composed.find_place(original.place_ids[p]);
     if (q < 0) {
       r.missing_places.push_back(original.place_ids[p]);
       continue;
     }
-    in_original.push_back(p);
-    in_composed.push_back(static_cast<net::PlaceId>(q));
+    out.in_original.push_back(p);
+    out.in_composed.push_back(static_cast<net::PlaceId>(q));
   }
-  std::vector<net::PlaceId> auxiliary;
   for (net::PlaceId q = 0; q < composed.place_count(); ++q) {
     if (original.find_place(composed.place_ids[q]) >= 0) continue;
-    auxiliary.push_back(q);
+    out.auxiliary.push_back(q);
     r.auxiliary.push_back(composed.place_ids[q]);
   }
+  return out;
+}
 
-  ExploreOptions options;
-  options.max_states = max_states;
-  options.keep_parents = true;
-  // Each phase is announced as it begins (a small net never reaches the explorer's first progress tick).
-  const auto phase = [&](std::string_view name) {
-    if (!progress) return;
-    progress(name, 0);
-    options.progress = [&progress, name](std::uint64_t states, std::uint64_t, std::size_t) { progress(name, states); };
-  };
-  phase("original");
-  const StateSpace before = StateSpace::explore(original, options);
-  options.keep_graph = true;
-  phase("composed");
-  const StateSpace after = StateSpace::explore(composed, options);
+/// Compares the two spaces: the composition's is the full graph or the reduced one of quiescence_search.hpp,
+/// which keep the same quiescent markings and the same answer to whether one cannot finish.
+template <typename Space>
+void compare(const net::CompiledNet& original, const StateSpace& before, const net::CompiledNet& composed,
+             const Space& after, const SharedPlaces& shared, EquivalenceReport& r) {
+  const auto& in_original = shared.in_original;
+  const auto& in_composed = shared.in_composed;
+  const auto& auxiliary = shared.auxiliary;
   r.original_states = before.state_count();
   r.composed_states = after.state_count();
-  if (progress) progress("comparing", after.state_count());
 
   std::vector<std::uint32_t> m;
   std::unordered_map<std::string, StateId> original_markings;
@@ -140,6 +138,39 @@ EquivalenceReport check_equivalence(const net::CompiledNet& original, const net:
     }
     r.equivalent = r.missing_count == 0 && r.extra_count == 0 && r.stuck_count == 0;
   }
+}
+
+}  // namespace
+
+EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
+                                    std::uint64_t max_states, const EquivalenceProgress& progress, bool reduced) {
+  EquivalenceReport r;
+  const SharedPlaces shared = shared_places(original, composed, r);
+  ExploreOptions options;
+  options.max_states = max_states;
+  options.keep_parents = true;
+  // Each phase is announced as it begins (a small net never reaches the explorer's first progress tick).
+  const auto phase = [&](std::string_view name) {
+    if (!progress) return;
+    progress(name, 0);
+    options.progress = [&progress, name](std::uint64_t states, std::uint64_t, std::size_t) { progress(name, states); };
+  };
+  phase("original");
+  const StateSpace before = StateSpace::explore(original, options);
+  phase("composed");
+  r.reduced = reduced;
+  if (reduced) {
+    const auto after = QuiescenceSpace::explore(composed, shared.auxiliary, max_states, [&progress](std::uint64_t states) {
+      if (progress) progress("composed", states);
+    });
+    if (progress) progress("comparing", after.state_count());
+    compare(original, before, composed, after, shared, r);
+  } else {
+    options.keep_graph = true;
+    const StateSpace after = StateSpace::explore(composed, options);
+    if (progress) progress("comparing", after.state_count());
+    compare(original, before, composed, after, shared, r);
+  }
   return r;
 }
 
@@ -167,6 +198,7 @@ std::string to_json(const EquivalenceReport& r) {
   j["original_states"] = r.original_states;
   j["composed_states"] = r.composed_states;
   j["quiescent_states"] = r.quiescent_states;
+  j["reduced"] = r.reduced;
   j["auxiliary"] = r.auxiliary;
   j["missing_places"] = r.missing_places;
   j["missing_count"] = r.missing_count;
@@ -180,7 +212,8 @@ std::string to_json(const EquivalenceReport& r) {
 
 std::string to_text(const EquivalenceReport& r) {
   std::ostringstream out;
-  out << "composition: " << r.composed_states << " states (" << r.quiescent_states << " with no handshake under way), "
+  out << "composition: " << r.composed_states << (r.reduced ? " states stored (stubborn sets), " : " states (")
+      << r.quiescent_states << " with no handshake under way" << (r.reduced ? ", " : "), ")
       << "original: " << r.original_states << " states\n";
   if (!r.missing_places.empty()) {
     out << "  compared without " << r.missing_places.size() << " place(s) the composition lacks:";

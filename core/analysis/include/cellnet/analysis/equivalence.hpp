@@ -24,6 +24,7 @@ struct EquivalenceReport {
   std::uint64_t original_states = 0;
   std::uint64_t composed_states = 0;
   std::uint64_t quiescent_states = 0;
+  bool reduced = false;  ///< the composition's space was the reduced one of quiescence_search.hpp (composed_states counts it)
   std::vector<std::string> auxiliary;       ///< places of the composition the original lacks
   std::vector<std::string> missing_places;  ///< places of the original the composition lacks (projected away)
   std::uint64_t missing_count = 0;          ///< original markings the composition never reaches
@@ -39,9 +40,12 @@ struct EquivalenceReport {
 /// @note Called on the checking thread; it should return quickly.
 using EquivalenceProgress = std::function<void(std::string_view phase, std::uint64_t states)>;
 
-/// Explores both nets (free gates, as analyze does) and compares them; `max_states` bounds each search.
+/// Explores both nets (free gates, as analyze does) and compares them; `max_states` bounds each search. With
+/// `reduced` the composition's space is the reduced one of quiescence_search.hpp (same answer, far fewer
+/// states: the handshakes of independent controllers are not interleaved), else its full reachability graph.
 EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
-                                    std::uint64_t max_states, const EquivalenceProgress& progress = {});
+                                    std::uint64_t max_states, const EquivalenceProgress& progress = {},
+                                    bool reduced = true);
 
 /// The report as one JSON object (keys as the struct's members).
 std::string to_json(const EquivalenceReport& report);
