@@ -78,7 +78,10 @@ TEST(CliSplit, CarryingNetSplitsIntoFourPartsThatEachCheck) {
   EXPECT_EQ(r.exit_code, 4) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["composition"]["equivalent"].is_null());
-  EXPECT_EQ(j["partial"], true);
+  // `--require equivalent` alone runs no search of the composed net's own: the check's is the one that stopped.
+  EXPECT_EQ(j["composition"]["composed_states"], 20000);
+  EXPECT_EQ(j["composition"]["reduced"], true);
+  EXPECT_EQ(j["states"], 0);
 }
 
 TEST(CliSplit, ACompositionThatCanGetStuckFailsRequireEquivalentWithExitFour) {
