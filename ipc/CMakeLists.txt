@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
-# The gate messages' DDS types (idl/gate_message.idl), compiled to C by Cyclone's idlc into a library of their
-# own: generated code is not held to our warnings. Its objects go into cellnet_ipc.
-idlc_generate(TARGET cellnet_dds_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gate_message.idl)
+# The gate messages' DDS types (idl/gate_message.idl) and the ROS 2 topics' (idl/std_msgs.idl), compiled to C by
+# Cyclone's idlc into a library of their own: generated code is not held to our warnings. Its objects go into
+# cellnet_ipc.
+idlc_generate(TARGET cellnet_dds_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/gate_message.idl
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/idl/std_msgs.idl)
 add_library(cellnet_dds_types OBJECT)
 target_link_libraries(cellnet_dds_types PUBLIC cellnet_dds_idl CycloneDDS::ddsc)
 
@@ -14,7 +16,9 @@ add_library(cellnet_ipc
   src/control_socket.cpp
   src/cell_directory.cpp
   src/gate_transport.cpp
+  src/dds_domain.cpp
   src/dds_gate_transport.cpp
+  src/ros_topics.cpp
 )
 add_library(cellnet::ipc ALIAS cellnet_ipc)
 target_include_directories(cellnet_ipc

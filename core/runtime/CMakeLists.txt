@@ -27,6 +27,7 @@ cellnet_add_core_library(runtime
     src/supervisor/choices.cpp
     src/supervisor/service_notifier.cpp
     src/supervisor/journal_stream.cpp
+    src/supervisor/ros_bridge.cpp
     src/trace/cell_trace.cpp
     src/device/child_process.cpp
     src/device/run_objects.cpp

@@ -7,26 +7,23 @@
 
 #include <algorithm>
 #include <cassert>
-#include <fstream>
 #include <iterator>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/names.hpp"
+#include "dds_domain.hpp"
 #include "gate_message.h"
 
 namespace cellnet::ipc {
 namespace {
 
+using detail::dds_error;
+
 /// Samples taken per dds_take call; the listener takes until none is left.
 constexpr std::uint32_t take_batch = 64;
-
-Error dds_error(const std::string& what, dds_return_t rc) {
-  return Error{ErrorCode::SYSTEM, what + ": " + dds_strretcode(rc)};
-}
 
 /// The gate topics: every update must arrive, in its sender's order (reliable, keep-all), and an update is
 /// only ever written to a receiver that is ready for it, so nothing is kept for late joiners (volatile).
@@ -49,58 +46,6 @@ dds_qos_t* presence_qos(std::chrono::milliseconds lease) {
   dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(lease.count()));
   return qos;
-}
-
-/// The configuration text for dds_create_domain: the named file's contents, else the loopback-only one.
-Result<std::string> config_text(const DdsSettings& settings) {
-  if (settings.config_file.empty()) return dds_loopback_config();
-  std::ifstream in(settings.config_file);
-  if (!in) return Error{ErrorCode::INVALID_ARGUMENT, "cannot read the DDS configuration " + settings.config_file};
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-/// The domain this process made, and how many transports use it: the last one to go deletes it, so Cyclone stops
-/// its threads (a process that forks later, a test, gives its child a clean start).
-struct ProcessDomain {
-  std::mutex mutex;
-  dds_entity_t entity = 0;
-  std::size_t users = 0;
-};
-
-ProcessDomain& process_domain() {
-  static ProcessDomain domain;
-  return domain;
-}
-
-/// Creates the domain once per process with its configuration. A second transport in the same process (a test,
-/// a benchmark) joins the domain the first one made.
-Result<bool> join_domain(const DdsSettings& settings) {
-  auto text = config_text(settings);
-  if (!text) return text.error();
-  ProcessDomain& shared = process_domain();
-  std::lock_guard lock(shared.mutex);
-  if (shared.users == 0) {
-    const dds_entity_t domain = dds_create_domain(settings.domain, text.value().c_str());
-    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
-      return dds_error("DDS domain " + std::to_string(settings.domain) +
-                           (settings.config_file.empty() ? "" : " (configuration " + settings.config_file + ")"),
-                       domain);
-    }
-    shared.entity = domain > 0 ? domain : 0;
-  }
-  ++shared.users;
-  return true;
-}
-
-void leave_domain() {
-  ProcessDomain& shared = process_domain();
-  std::lock_guard lock(shared.mutex);
-  if (--shared.users == 0 && shared.entity > 0) {
-    dds_delete(shared.entity);
-    shared.entity = 0;
-  }
 }
 
 }  // namespace
@@ -184,7 +129,7 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
 DdsGateTransport::~DdsGateTransport() {
   // Deleting the participant deletes every entity under it and waits for listeners that are running.
   if (dds_->participant > 0) dds_delete(dds_->participant);
-  if (joined_) leave_domain();
+  if (joined_) detail::leave_dds_domain(domain_);
 }
 
 Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_view cell,
@@ -192,9 +137,10 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
                                                                  std::size_t me, const DdsSettings& settings,
                                                                  std::function<void()> wake) {
   assert(me < controllers.size());
-  if (auto domain = join_domain(settings); !domain) return domain.error();
+  if (auto domain = detail::join_dds_domain(settings); !domain) return domain.error();
   std::unique_ptr<DdsGateTransport> sut(new DdsGateTransport(std::string(cell), std::move(controllers), me));
   sut->joined_ = true;
+  sut->domain_ = settings.domain;
   Entities& dds = *sut->dds_;
   dds.wake = std::move(wake);
   dds.participant = dds_create_participant(settings.domain, nullptr, nullptr);

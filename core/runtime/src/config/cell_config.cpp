@@ -104,7 +104,7 @@ class ConfigParser {
     check_keys(file_, root, "cell configuration",
                {"cell", "net", "plugin_dirs", "devices", "limits", "journal", "journal_sync", "segment",
                 "trace", "autostart", "breakpoints", "allow_breakpoints", "world", "split",
-                "allow_teach", "control_group"},
+                "allow_teach", "control_group", "ros"},
                diag_);
     if (auto n = root["cell"]) c.cell = text(n, "`cell`");
     if (c.cell.empty()) {
@@ -147,6 +147,7 @@ class ConfigParser {
     if (auto n = root["control_group"]) parse_control_group(n, c);
     if (auto n = root["trace"]) parse_trace(n, c);
     if (auto n = root["split"]) parse_split(n, c.split);
+    if (auto n = root["ros"]) parse_ros(n, c.ros);
     if (auto n = root["autostart"]) c.autostart = boolean(n, "`autostart`");
     if (auto n = root["breakpoints"]) c.allow_breakpoints = boolean(n, "`breakpoints`");
     // The name DESIGN.md and `cellnet trace --break` use; `breakpoints` stays accepted.
@@ -357,16 +358,39 @@ class ConfigParser {
       return;
     }
     check_keys(file_, dds, "`split.dds`", {"domain", "config"}, diag_);
-    if (auto v = dds["domain"]) {
-      // Cyclone maps a domain to UDP ports 7400 + 250 * domain, which must stay below 65536.
-      const auto x = number(v, "`split.dds.domain`");
-      if (x && (*x < 0 || *x > 230 || std::floor(*x) != *x)) {
-        diag_.error(loc(file_, v), "`split.dds.domain` must be a whole number from 0 to 230");
-      } else if (x) {
-        split.dds_domain = static_cast<std::uint32_t>(*x);
-      }
-    }
+    if (auto v = dds["domain"]) dds_domain(v, "`split.dds.domain`", split.dds_domain);
     if (auto v = dds["config"]) split.dds_config = path(v, "`split.dds.config`");
+  }
+
+  /// A DDS domain id into `out`.
+  void dds_domain(const YAML::Node& v, const std::string& what, std::uint32_t& out) {
+    // Cyclone maps a domain to UDP ports 7400 + 250 * domain, which must stay below 65536.
+    const auto x = number(v, what);
+    if (x && (*x < 0 || *x > 230 || std::floor(*x) != *x)) {
+      diag_.error(loc(file_, v), what + " must be a whole number from 0 to 230");
+    } else if (x) {
+      out = static_cast<std::uint32_t>(*x);
+    }
+  }
+
+  /// `ros: {topics: true, domain: N, config: FILE, ros_writable: [SIGNAL, ...]}`.
+  void parse_ros(const YAML::Node& n, RosSettings& ros) {
+    ros.where = loc(file_, n);
+    if (!n.IsMap()) {
+      diag_.error(loc(file_, n), "`ros` must be a mapping, e.g. {topics: true, ros_writable: [start]}");
+      return;
+    }
+    check_keys(file_, n, "`ros`", {"topics", "domain", "config", "ros_writable"}, diag_);
+    if (auto v = n["topics"]) ros.topics = boolean(v, "`ros.topics`");
+    if (auto v = n["domain"]) dds_domain(v, "`ros.domain`", ros.domain);
+    if (auto v = n["config"]) ros.config = path(v, "`ros.config`");
+    if (auto v = n["ros_writable"]) {
+      if (!v.IsSequence()) {
+        diag_.error(loc(file_, v), "`ros.ros_writable` must be a list of signal names, e.g. [start, reset]");
+        return;
+      }
+      for (const auto& s : v) ros.writable.push_back(text(s, "a `ros.ros_writable` entry"));
+    }
   }
 
   void parse_limits(const YAML::Node& n, Limits& limits) {

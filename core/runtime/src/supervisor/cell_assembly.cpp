@@ -174,8 +174,24 @@ void restore_bookkeeping(Cell& cell) {
                   << ", running commands: " << cell.engine->running_commands().size() << "\n";
 }
 
+/// `ros: {topics: true}`: the ROS 2 topics, once the `ros_writable` signals are found in the (whole) net.
+bool open_ros_topics(Cell& cell) {
+  const auto refusals = ros_writable_refusals(cell.config.ros, cell.part ? *cell.part->whole : *cell.net);
+  for (const auto& r : refusals) cell.err << r << "\n";
+  if (!refusals.empty()) return false;
+  const std::string& name = cell.part ? cell.part->cell : cell.config.cell;
+  ipc::CellSegment* segment = cell.segment.get();  // outlives the topics (Cell's member order)
+  cell.ros = RosBridge::open(cell.config, name, cell.part ? cell.part->controller : std::string(), cell.net,
+                             [segment] { segment->layout().engine_doorbell.ring(); }, cell.err);
+  if (cell.ros) {
+    cell.log.line() << "ROS 2 topics under " << ipc::ros_topic_root(name)
+                    << " (DDS domain " << cell.config.ros.domain << ")\n";
+  }
+  return cell.ros != nullptr;
+}
+
 /// The engine (restored from the journal on resume), the device fleet, the router, the journal, the control
-/// socket and a part's gates.
+/// socket, the ROS 2 topics and a part's gates.
 bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
   const CellConfig& config = cell.config;
   cell.engine = std::make_unique<engine::Engine>(cell.net);
@@ -202,6 +218,7 @@ bool start_services(Cell& cell, std::vector<DeviceSlot> slots) {
   // On the server's thread: the cell log takes lines from any thread.
   cell.server->on_refused(
       [&log = cell.log](const std::string& message) { log.line(LogLevel::WARN) << "control socket: " << message; });
+  if (config.ros.topics && !open_ros_topics(cell)) return false;
   if (!cell.part) return true;
   cell.gates = cell.part->connect(*cell.net, cell.err);
   cell.router->use_gates(cell.gates.get());

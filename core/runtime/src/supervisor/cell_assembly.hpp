@@ -25,6 +25,7 @@
 #include "supervisor/device_fleet.hpp"
 #include "supervisor/gate_seam.hpp"
 #include "supervisor/journal_keeper.hpp"
+#include "supervisor/ros_bridge.hpp"
 #include "trace/cell_trace.hpp"
 
 namespace cellnet::runtime::detail {
@@ -62,6 +63,7 @@ struct Cell {
   CellStatistics statistics;  ///< cycle times and utilisation, fed by the write phase (rebuilt on a resume)
   std::unique_ptr<GateSeam> gates;  ///< a part's gate messages to and from the other controllers
   std::unique_ptr<ipc::ControlServer> server;
+  std::unique_ptr<RosBridge> ros;  ///< `ros: {topics: true}`: the topics a ROS 2 node reads
   std::vector<std::string> unhandled_alarms;  ///< raised alarms that stop the cell (judge_alarm): it holds
   /// A part of a split cell: the unhandled alarms of other controllers it holds for until they are acknowledged.
   std::vector<std::string> remote_alarms;

@@ -123,6 +123,7 @@ void Supervisor::write(std::span<const engine::EngineEvent> events, std::size_t 
     ending_ = {};
   }
   cell_.trace->record(events[i], net, cell_.router->device_of_action(), ending_.message);
+  if (cell_.ros) cell_.ros->record(events[i], net, ending_.message);
   cell_.statistics.record(events[i]);
   cell_.journal.record(events, i, *cell_.engine);  // write-ahead: before the command below reaches its device
   std::visit(
@@ -244,6 +245,7 @@ bool Supervisor::work_waiting() {
   const StopRequests& requests = stop_requests();
   if (verbs_.tasks_pending() || requests.stop.load() || requests.estop.load()) return true;
   if (cell_.gates && cell_.gates->pending()) return true;
+  if (cell_.ros && cell_.ros->pending()) return true;
   for (const auto& d : cell_.fleet->slots()) {
     const auto& channel = cell_.segment->layout().endpoints[d.endpoint];
     if (channel.to_engine.has_message()) return true;
@@ -317,6 +319,7 @@ Outcome Supervisor::loop() {
     engine.advance_time(cell_.clock.now());
     make_room();
     if (cell_.gates) cell_.gates->apply(engine);
+    if (cell_.ros) cell_.ros->apply(engine, cell_.log);
     // What the inputs raised is written first, so an alarm that stops the cell holds it before anything fires.
     write_outbox();
     // Update, then write: the engine fires and calls no one; what it did is journaled, traced and sent. An
@@ -328,6 +331,7 @@ Outcome Supervisor::loop() {
     } while (!held_by_alarm() && engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
     more_to_fire_ = fired == FIRINGS_PER_PASS;
     if (cell_.gates) cell_.gates->publish(engine);
+    if (cell_.ros) cell_.ros->publish_marking(engine, cell_.net);
     if (lower_autostart_) {
       engine.set_signal(static_cast<net::SignalId>(std::exchange(autostart_signal_, -1)), false);
       lower_autostart_ = false;

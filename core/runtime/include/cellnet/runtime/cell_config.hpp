@@ -54,6 +54,15 @@ struct SplitSettings {
   double lease_s = 1.0;
 };
 
+/// `ros:`: the topics a ROS 2 node can read (marking, alarms, firings) and the signals it may write.
+struct RosSettings {
+  bool topics = false;           ///< `topics`: publish them (each controller of a split cell its own part)
+  std::uint32_t domain = 0;      ///< `domain`: the DDS domain, ROS 2's ROS_DOMAIN_ID (0 by default, as ROS 2)
+  std::string config;            ///< `config`, resolved; empty for the loopback-only default
+  std::vector<std::string> writable;  ///< `ros_writable`: the external signals `rt/cellnet/CELL/signal` may set
+  base::SourceLocation where;    ///< the `ros:` section, for messages about it
+};
+
 /// A whole cell configuration.
 struct CellConfig {
   std::string file;
@@ -79,6 +88,7 @@ struct CellConfig {
   std::map<std::string, std::string> world;  ///< simulation parameters, e.g. parts, time_scale
   double time_scale = 1.0;                   ///< world.time_scale: simulated seconds per wall second
   SplitSettings split;
+  RosSettings ros;
 };
 
 /// A config, when it could be read, and every problem found.

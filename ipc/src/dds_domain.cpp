@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+// The process's DDS domains, one per domain id, each made once with its configuration.
+#include "dds_domain.hpp"
+
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace cellnet::ipc::detail {
+namespace {
+
+/// The configuration text for dds_create_domain: the named file's contents, else the loopback-only one.
+Result<std::string> config_text(const DdsSettings& settings) {
+  if (settings.config_file.empty()) return dds_loopback_config();
+  std::ifstream in(settings.config_file);
+  if (!in) return Error{ErrorCode::INVALID_ARGUMENT, "cannot read the DDS configuration " + settings.config_file};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A domain this process made, and how many users it has.
+struct ProcessDomain {
+  dds_entity_t entity = 0;
+  std::size_t users = 0;
+};
+
+struct ProcessDomains {
+  std::mutex mutex;
+  std::map<std::uint32_t, ProcessDomain> by_id;
+};
+
+ProcessDomains& process_domains() {
+  static ProcessDomains domains;
+  return domains;
+}
+
+}  // namespace
+
+Error dds_error(const std::string& what, dds_return_t rc) {
+  return Error{ErrorCode::SYSTEM, what + ": " + dds_strretcode(rc)};
+}
+
+Result<bool> join_dds_domain(const DdsSettings& settings) {
+  auto text = config_text(settings);
+  if (!text) return text.error();
+  ProcessDomains& domains = process_domains();
+  std::lock_guard lock(domains.mutex);
+  ProcessDomain& shared = domains.by_id[settings.domain];
+  if (shared.users == 0) {
+    const dds_entity_t domain = dds_create_domain(settings.domain, text.value().c_str());
+    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
+      return dds_error("DDS domain " + std::to_string(settings.domain) +
+                           (settings.config_file.empty() ? "" : " (configuration " + settings.config_file + ")"),
+                       domain);
+    }
+    shared.entity = domain > 0 ? domain : 0;
+  }
+  ++shared.users;
+  return true;
+}
+
+void leave_dds_domain(std::uint32_t domain) {
+  ProcessDomains& domains = process_domains();
+  std::lock_guard lock(domains.mutex);
+  ProcessDomain& shared = domains.by_id[domain];
+  if (--shared.users == 0 && shared.entity > 0) {
+    dds_delete(shared.entity);
+    shared.entity = 0;
+  }
+}
+
+}  // namespace cellnet::ipc::detail
