@@ -35,6 +35,7 @@ cellnet_add_core_library(runtime
     src/device/device_main.cpp
     src/split/split_plan.cpp
     src/split/gate_exchange.cpp
+    src/split/variable_handover.cpp
     src/split/part.cpp
     src/split/split_segment.cpp
     src/split/split_launcher.cpp

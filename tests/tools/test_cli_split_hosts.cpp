@@ -197,5 +197,71 @@ TEST(CliSplitHosts, AHostCutOffForThreeSecondsIsLostToTheOthersWhichStopAndAfter
   sim::remove_world(cell);
 }
 
+/// Fig. 18 across two controllers: the mutex place `m` is left's; a's WORK writes `pose` while left holds it,
+/// then right's shared transition takes it for b, whose CHECK expects the value a wrote.
+std::string write_mutex_handover_cell(const std::filesystem::path& dir, const std::string& cell) {
+  write_file(dir, "net.yaml", R"(net: mutex_handover
+places:
+  - {id: m, tokens: 1, mutex: true, controller: left}
+  - {id: a_idle, tokens: 1, controller: left}
+  - {id: a_write, controller: left, action: {device: a, command: WORK}}
+  - {id: a_done, controller: left}
+  - {id: b_idle, tokens: 1, controller: right}
+  - {id: b_wait, controller: right}
+  - {id: b_read, controller: right, action: {device: b, command: CHECK}}
+  - {id: b_done, controller: right}
+transitions:
+  - {id: a_take, in: [a_idle, m], out: [a_write], permissive: [start], controller: left}
+  - {id: a_give, in: [a_write], out: [a_done, m], controller: left}
+  - {id: b_go, in: [b_idle], out: [b_wait], permissive: [place:a_done], controller: right}
+  - {id: b_take, in: [b_wait, m], out: [b_read], controller: right}
+  - {id: b_give, in: [b_read], out: [b_done, m], controller: right}
+variables:
+  - {name: pose, doubles: 2, mutex: m}
+)");
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n"
+                 "  - {name: a, plugin: scripted, params: {duration: 0.2, write.WORK: \"pose=1.5,2.5\"}}\n"
+                 "  - {name: b, plugin: scripted, params: {duration: 0.2, expect.CHECK: \"pose=1.5,2.5\"}}\n"
+                 "autostart: true\n");
+  return cell;
+}
+
+TEST(CliSplitHosts, AVariableWrittenUnderAMutexOnOneHostIsReadByTheNextHolderOnAnotherHost) {
+  NetnsHosts hosts(2);
+  if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
+  const auto dir = scratch_dir();
+  const std::string dds_xml = write_file(dir, "dds.xml", hosts.dds_config());
+  const std::string cell = write_mutex_handover_cell(dir, unique_cell("hostmutex"));
+  const std::vector<std::string> parts{"left", "right"};
+  std::vector<std::unique_ptr<BackgroundCellnet>> run;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    // Each host gets a /dev/shm of its own (a tmpfs in the mount namespace `ip netns exec` makes), as two
+    // machines have: the cell's shared variables cannot pass between them through shared memory.
+    const std::string part = "mount -t tmpfs cellnet_host /dev/shm && exec " + std::string(CELLNET_BINARY_DIR) +
+                             "/bin/cellnet run cell.yaml --part " + parts[i] +
+                             " --transport dds --log-commands --log-level trace --set split.dds.config=" + dds_xml +
+                             " --set split.lease_s=5";
+    run.push_back(std::make_unique<BackgroundCellnet>(
+        std::vector<std::string>{"netns", "exec", hosts.host(i), "sh", "-c", part}, dir, parts[i], false,
+        "/usr/sbin/ip"));
+  }
+  const auto logs = [&] { return run[0]->out() + run[0]->err() + run[1]->out() + run[1]->err(); };
+  const bool ended = eventually(
+      [&] {
+        const std::string right = run[1]->out();
+        return right.find("fire b_give") != std::string::npos || right.find("ALARM") != std::string::npos;
+      },
+      std::chrono::seconds(120));
+  for (auto& p : run) p->signal(SIGTERM);
+  for (std::size_t i = 0; i < run.size(); ++i) EXPECT_EQ(run[i]->wait(), 0) << parts[i] << "\n" << logs();
+  ASSERT_TRUE(ended) << logs();
+  EXPECT_NE(run[1]->out().find("command 1 to b: CHECK (place b_read)"), std::string::npos) << run[1]->out();
+  EXPECT_EQ(run[1]->out().find("ALARM failed:b_read"), std::string::npos)
+      << "b read another value than a wrote on the other host\n" << logs();
+  EXPECT_NE(run[1]->out().find("fire b_give"), std::string::npos) << "b checked the value and gave m back\n" << logs();
+}
+
 }  // namespace
 }  // namespace cellnet::test

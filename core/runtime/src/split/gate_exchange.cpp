@@ -9,8 +9,12 @@
 namespace cellnet::runtime::detail {
 
 GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
-                           std::unique_ptr<ipc::GateTransport> transport)
-    : controller_(plan.parts[me].controller), transport_(std::move(transport)), incoming_(plan.links.size()) {
+                           std::unique_ptr<ipc::GateTransport> transport,
+                           std::unique_ptr<VariableHandover> variables)
+    : controller_(plan.parts[me].controller),
+      transport_(std::move(transport)),
+      incoming_(plan.links.size()),
+      variables_(std::move(variables)) {
   for (const auto& part : plan.parts) controllers_.push_back(part.controller);
   for (std::uint32_t i = 0; i < plan.links.size(); ++i) {
     const SplitLink& link = plan.links[i];
@@ -68,11 +72,24 @@ bool GateExchange::forward_device_signal(const std::string& name, bool value) {
   return true;
 }
 
+void GateExchange::release_variable(int cell) {
+  if (!variables_) return;
+  for (const auto& [to, update] : variables_->release(cell)) transport_->send(to, update);
+  backlogged_ = !transport_->flush();
+}
+
 std::size_t GateExchange::apply(engine::Engine& engine) {
   std::size_t applied = 0;
   ipc::GateUpdate update;
+  std::vector<VariableHandover::Message> forward;
   while (transport_->receive(update)) {
     ++applied;
+    if (variables_ && variables_->take(update, forward)) {
+      // Passed on before anything this controller sends after it (the owner's gates that let others take it).
+      for (const auto& [to, word] : forward) transport_->send(to, word);
+      forward.clear();
+      continue;
+    }
     if (update.link >= incoming_.size() || incoming_[update.link].index < 0) continue;
     const Incoming& in = incoming_[update.link];
     if (in.place) {

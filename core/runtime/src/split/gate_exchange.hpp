@@ -13,6 +13,7 @@
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/runtime/split_plan.hpp"
+#include "split/variable_handover.hpp"
 #include "supervisor/gate_seam.hpp"
 
 namespace cellnet::runtime::detail {
@@ -21,9 +22,10 @@ namespace cellnet::runtime::detail {
 /// @note The engine thread only.
 class GateExchange final : public GateSeam {
  public:
-  /// Connects controller `me` of `plan`, running `net` (its part, compiled), through `transport`.
+  /// Connects controller `me` of `plan`, running `net` (its part, compiled), through `transport`; `variables`
+  /// (none: the cell has no variable under a mutex place) hands shared variables' values over.
   GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
-               std::unique_ptr<ipc::GateTransport> transport);
+               std::unique_ptr<ipc::GateTransport> transport, std::unique_ptr<VariableHandover> variables = nullptr);
 
   /// Sends every owned `place:` and status gate whose value changed since it was last sent (all of them the
   /// first time, and to a controller back after it was lost), then retries what the transport could not take.
@@ -31,7 +33,9 @@ class GateExchange final : public GateSeam {
   /// Sends a signal of a device this controller hosts to the controllers that read it (`DEVICE.NAME`); false
   /// when none reads it.
   bool forward_device_signal(const std::string& name, bool value) override;
-  /// Applies every waiting update: a mirror place's tokens, or a signal's value. Returns how many.
+  void release_variable(int cell) override;
+  /// Applies every waiting update: a mirror place's tokens, a signal's value, or a word of a shared variable's
+  /// value. Returns how many.
   std::size_t apply(engine::Engine& engine) override;
   /// True when an update waits to be applied.
   [[nodiscard]] bool pending() const override { return transport_->pending(); }
@@ -67,6 +71,7 @@ class GateExchange final : public GateSeam {
       device_signals_;              ///< name -> (link, to)
   std::vector<Incoming> incoming_;  ///< per link of the plan
   std::map<std::string, bool> forwarded_;  ///< each forwarded device signal's last value, for a rejoined reader
+  std::unique_ptr<VariableHandover> variables_;
   bool backlogged_ = false;
 };
 

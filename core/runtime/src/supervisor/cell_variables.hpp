@@ -46,6 +46,10 @@ class CellVariables {
   /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device of the
   /// action place it marks; one that puts the token back clears the holder.
   void hand_over(net::TransitionId t) noexcept;
+  /// The handovers a firing of `t` makes: (table cell, the endpoint it goes to; ipc::no_endpoint: released).
+  [[nodiscard]] std::span<const std::pair<int, ipc::EndpointId>> handovers(net::TransitionId t) const {
+    return handovers_[t];
+  }
   /// Resume: a taken-over segment's holders were cleared; each mutex-guarded variable goes back to the device of
   /// the marked action place a handover gave it to (the device of a restored command may write it again).
   void restore_holders(std::span<const std::uint32_t> marking);

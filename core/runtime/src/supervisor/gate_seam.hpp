@@ -31,6 +31,9 @@ class GateSeam {
   virtual void publish(const engine::Engine& engine) = 0;
   /// Sends a hosted device's signal `name` (`DEVICE.NAME`) to the controllers that read it; false when none does.
   virtual bool forward_device_signal(const std::string& name, bool value) = 0;
+  /// Shared variable `cell` (of the cell's table) was released by a firing here: its value goes to the
+  /// controllers that may take its mutex next, ahead of the gates that let them.
+  virtual void release_variable(int cell) = 0;
   /// True when an update waits to be applied.
   [[nodiscard]] virtual bool pending() const = 0;
   /// True when updates wait to be sent (the transport was full).

@@ -134,6 +134,12 @@ void Supervisor::write(std::span<const engine::EngineEvent> events, std::size_t 
                   << "fire " << net.transition_ids[e.transition] << " (firing " << e.seq << ")";
             }
             cell_.variables->hand_over(e.transition);
+            if (cell_.gates) {
+              // Fig. 18 across machines: a released value goes ahead of the gates that let another take it.
+              for (const auto& [variable, to] : cell_.variables->handovers(e.transition)) {
+                if (to == ipc::no_endpoint) cell_.gates->release_variable(variable);
+              }
+            }
             // Autostart is one start command, not a held switch: once a transition gated by `start` has
             // fired it is lowered again, so a net that returns to waiting for `start` waits.
             for (const auto& g : net.permissive[e.transition]) {

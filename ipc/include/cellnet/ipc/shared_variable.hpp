@@ -46,6 +46,9 @@ struct alignas(cache_line_size) SharedVariableCell {
   alignas(cache_line_size) std::atomic<std::uint64_t> sequence{0};  ///< seqlock: odd while written
   std::atomic<std::uint64_t> words[max_variable_size / sizeof(std::uint64_t)];
   std::atomic<std::uint64_t> refused_writes{0};
+  /// How many times the value was handed over with its mutex between controllers of a split cell: its version
+  /// across machines, so a value that comes late over the network never replaces a newer one.
+  std::atomic<std::uint64_t> handovers{0};
 };
 static_assert(std::atomic<EndpointId>::is_always_lock_free);
 static_assert(offsetof(SharedVariableCell, sequence) == cache_line_size, "the metadata fills exactly one line");
@@ -131,23 +134,29 @@ class SharedVariableTable {
       cell.refused_writes.fetch_add(1, std::memory_order_relaxed);
       return VariableWriteStatus::NOT_HOLDER;
     }
-    // Claiming the seqlock with a CAS keeps it consistent even if a buggy second writer slipped past the
-    // check.
-    std::uint64_t sequence = cell.sequence.load(std::memory_order_relaxed);
-    if ((sequence & 1U) != 0 ||
-        !cell.sequence.compare_exchange_strong(sequence, sequence + 1, std::memory_order_relaxed)) {
-      cell.refused_writes.fetch_add(1, std::memory_order_relaxed);
-      return VariableWriteStatus::BUSY;
-    }
-    std::atomic_thread_fence(std::memory_order_release);
-    std::uint64_t words[max_variable_size / sizeof(std::uint64_t)] = {};
-    std::memcpy(words, value.data(), value.size());
-    const std::size_t count = (value.size() + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t);
-    for (std::size_t i = 0; i < count; ++i) {
-      cell.words[i].store(words[i], std::memory_order_relaxed);
-    }
-    cell.sequence.store(sequence + 2, std::memory_order_release);
-    return VariableWriteStatus::OK;
+    return write_value(cell, value) ? VariableWriteStatus::OK : VariableWriteStatus::BUSY;
+  }
+
+  /// Stores a value another controller's table had at hand-over number `handovers` (a split cell's controller
+  /// on another machine released it), whoever holds it here; false, and nothing stored, when this table's value
+  /// is that hand-over's or a later one's.
+  /// @note The engine thread only; lock-free, never blocks.
+  bool store(int cell_index, std::uint64_t handovers, std::span<const std::byte> value) noexcept {
+    SharedVariableCell& cell = cells_[cell_index];
+    if (value.size() != cell.size || handovers <= cell.handovers.load(std::memory_order_acquire)) return false;
+    if (!write_value(cell, value)) return false;  // a holder here writes: this table's value is newer
+    cell.handovers.store(handovers, std::memory_order_release);
+    return true;
+  }
+  /// The cell's hand-over number (SharedVariableCell::handovers).
+  /// @note Any thread or process.
+  [[nodiscard]] std::uint64_t handovers(int cell) const noexcept {
+    return cells_[cell].handovers.load(std::memory_order_acquire);
+  }
+  /// Counts one more hand-over (this controller released the mutex) and returns its number.
+  /// @note The engine thread only.
+  std::uint64_t count_handover(int cell) noexcept {
+    return cells_[cell].handovers.fetch_add(1, std::memory_order_acq_rel) + 1;
   }
 
   /// Copies a consistent snapshot of the value into out (the cell's size); returns its version (writes so
@@ -187,6 +196,27 @@ class SharedVariableTable {
   [[nodiscard]] std::uint32_t mutex_place(int cell) const noexcept { return cells_[cell].mutex_place; }
 
  private:
+  /// Writes the value under the cell's seqlock; false when another write holds it.
+  static bool write_value(SharedVariableCell& cell, std::span<const std::byte> value) noexcept {
+    // Claiming the seqlock with a CAS keeps it consistent even if a buggy second writer slipped past the
+    // check.
+    std::uint64_t sequence = cell.sequence.load(std::memory_order_relaxed);
+    if ((sequence & 1U) != 0 ||
+        !cell.sequence.compare_exchange_strong(sequence, sequence + 1, std::memory_order_relaxed)) {
+      cell.refused_writes.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    std::atomic_thread_fence(std::memory_order_release);
+    std::uint64_t words[max_variable_size / sizeof(std::uint64_t)] = {};
+    std::memcpy(words, value.data(), value.size());
+    const std::size_t count = (value.size() + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t);
+    for (std::size_t i = 0; i < count; ++i) {
+      cell.words[i].store(words[i], std::memory_order_relaxed);
+    }
+    cell.sequence.store(sequence + 2, std::memory_order_release);
+    return true;
+  }
+
   SharedVariableCell cells_[Cells];
 };
 
