@@ -53,6 +53,23 @@ TEST(SharedVariable, WriteByTheHolderIsVisibleToReaders) {
   EXPECT_EQ(sut->refused_writes(cell), 0U);
 }
 
+TEST(SharedVariable, StoreOfAHandedOverValueTakesOnlyANewerHandoverWhoeverHolds) {
+  auto sut = std::make_unique<CellVariables>();
+  const int cell = sut->define("mobile.subgoal", 4, sizeof(Pose));
+  sut->set_holder(cell, target_tracking_controller);
+  EXPECT_TRUE(sut->store(cell, 2, bytes_of(Pose{5, 6, 7, 8})));
+  EXPECT_EQ(sut->handovers(cell), 2U);
+  // A copy of an older hand-over (late over the network) or of this one again changes nothing.
+  EXPECT_FALSE(sut->store(cell, 1, bytes_of(Pose{1, 1, 1, 1})));
+  EXPECT_FALSE(sut->store(cell, 2, bytes_of(Pose{1, 1, 1, 1})));
+  EXPECT_FALSE(sut->store(cell, 3, bytes_of(Pose{}).first(8)));
+  Pose read_back;
+  (void)sut->read(cell, std::as_writable_bytes(std::span<Pose, 1>(&read_back, 1)));
+  EXPECT_EQ(read_back.x, 5);
+  EXPECT_EQ(sut->count_handover(cell), 3U);
+  EXPECT_EQ(sut->handovers(cell), 3U);
+}
+
 TEST(SharedVariable, WriteWithoutTheMutexTokenIsRefusedAndCounted) {
   auto sut = std::make_unique<CellVariables>();
   const int cell = sut->define("mobile.location", 4, sizeof(Pose));
