@@ -106,6 +106,44 @@ TEST(CliRosTopics, ARos2ReaderGetsTheMarkingFiringsAndAlarmsAndOnlyRosWritableSi
   sim::remove_world(cell);
 }
 
+TEST(CliRosTopics, EachControllerOfASplitCellPublishesItsOwnPlacesAndEventsUnderTheCellsName) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_ros_cell(dir, unique_cell("rossplit"),
+                                          "ros: {topics: true, domain: " + std::to_string(ros_domain()) +
+                                              ", ros_writable: [start]}\n");
+  sim::remove_world(cell);
+  BackgroundCellnet run({"run", "cell.yaml", "--split-by", "controller"}, dir, "run");
+  Ros2Node node(ros_domain());
+  ASSERT_TRUE(node.ok());
+  const std::string a_idle = ipc::ros_marking_topic(cell, "a_idle");  // left's place
+  const std::string b_work = ipc::ros_marking_topic(cell, "b_work");  // right's
+  const std::string firings = ipc::ros_firings_topic(cell);
+  const std::string signal = ipc::ros_signal_topic(cell);
+  node.subscribe_bool(a_idle);
+  node.subscribe_bool(b_work);
+  node.subscribe_string(firings);
+  node.advertise_string(signal);
+  ASSERT_TRUE(eventually([&] {
+    return node.matched(a_idle) && node.matched(b_work) && node.matched(firings) && node.matched(signal) &&
+           run.out().find("[right] ROS 2 topics under") != std::string::npos &&
+           run.out().find("[left] ROS 2 topics under") != std::string::npos;
+  }, std::chrono::seconds(60))) << run.out() << run.err();
+  node.publish(signal, "start=1");
+  ASSERT_TRUE(eventually([&] { return has(node.bools(b_work), true); }, std::chrono::seconds(60)))
+      << "right's b_work marked after the shared transition\n" << run.out() << run.err();
+  EXPECT_TRUE(eventually([&] { return has(node.bools(a_idle), false); }));
+  EXPECT_TRUE(eventually([&] {
+    const std::string& fired = node.strings(firings);
+    return fired.find("\"controller\":\"left\"") != std::string::npos &&
+           fired.find("\"controller\":\"right\"") != std::string::npos;
+  })) << node.strings(firings);
+  EXPECT_NE(run.out().find("[left] ROS signal start = 1"), std::string::npos) << run.out();
+  EXPECT_EQ(run.out().find("refused"), std::string::npos) << "right has no `start`: it lets it pass\n" << run.out();
+  run.signal(SIGTERM);
+  run.wait();
+  sim::remove_world(cell);
+}
+
 TEST(CliRosTopics, ARosWritableNameThatIsNoExternalSignalIsRefusedWithTheSectionsLine) {
   const auto dir = scratch_dir();
   const std::string cell = write_ros_cell(dir, unique_cell("roswrong"),
