@@ -41,7 +41,7 @@ std::vector<std::string> ros_writable_refusals(const RosSettings& settings, cons
 }
 
 RosBridge::RosBridge(const CellConfig& config, std::string cell, std::string controller)
-    : writable_(config.ros.writable), cell_(std::move(cell)), controller_(std::move(controller)) {
+    : file_(config.file), writable_(config.ros.writable), cell_(std::move(cell)), controller_(std::move(controller)) {
   settings_.domain = config.ros.domain;
   settings_.config_file = config.ros.config;
 }
@@ -60,8 +60,7 @@ bool RosBridge::connect(std::shared_ptr<const net::CompiledNet> net, std::ostrea
   topics_.reset();  // a reload's new topics replace the old net's (one participant at a time)
   auto topics = ipc::RosTopics::open(cell_, net->place_ids, settings_, wake_);
   if (!topics) {
-    err << base::format_compiler_style({{settings_.config_file.empty() ? std::string("ros") : settings_.config_file},
-                                        "ROS 2 topics of cell '" + cell_ + "': " + topics.error().message})
+    err << base::format_compiler_style({{file_}, "ROS 2 topics of cell '" + cell_ + "': " + topics.error().message})
         << "\n";
     return false;
   }
@@ -72,6 +71,7 @@ bool RosBridge::connect(std::shared_ptr<const net::CompiledNet> net, std::ostrea
 }
 
 void RosBridge::record(const engine::EngineEvent& event, const net::CompiledNet& net, const std::string& message) {
+  if (!topics_) return;
   std::visit(base::Overloaded{
                  [&](const engine::FiringEvent& e) {
                    json line{{"cell", cell_}, {"transition", net.transition_ids[e.transition]},
@@ -90,11 +90,16 @@ void RosBridge::record(const engine::EngineEvent& event, const net::CompiledNet&
              event);
 }
 
-void RosBridge::publish_marking(const engine::Engine& engine, const std::shared_ptr<const net::CompiledNet>& net) {
+void RosBridge::publish_marking(const engine::Engine& engine, const std::shared_ptr<const net::CompiledNet>& net,
+                                const CellLog& log) {
   if (net != net_) {
+    net_ = net;  // tried once per reload
     std::ostringstream why;
-    if (!connect(net, why)) return;  // the old topics are gone; the cell runs on without them
+    if (!connect(net, why)) {
+      log.line(LogLevel::ERROR) << why.str() << "the cell runs on without its ROS 2 topics\n";
+    }
   }
+  if (!topics_) return;
   const auto marking = engine.marking();
   for (std::size_t p = 0; p < published_.size() && p < marking.size(); ++p) {
     const int marked = marking[p] > 0 ? 1 : 0;
@@ -119,15 +124,15 @@ RosBridge::Judged RosBridge::judge(const std::string& text, const net::CompiledN
   return {"", static_cast<net::SignalId>(s), *value};
 }
 
-void RosBridge::apply(engine::Engine& engine, const CellLog& log) {
-  for (std::string text; topics_->take_signal(text);) {
-    const Judged judged = judge(text, *net_);
+void RosBridge::apply(engine::Engine& engine, const net::CompiledNet& net, const CellLog& log) {
+  for (std::string text; topics_ && topics_->take_signal(text);) {
+    const Judged judged = judge(text, net);
     if (!judged.refused.empty()) {
       log.line(LogLevel::WARN) << "ROS signal '" << text << "' refused: " << judged.refused << "\n";
     } else if (judged.signal) {
       // A forced signal keeps its forced value, as with `cellnet signal`.
       engine.set_signal(*judged.signal, judged.value);
-      log.line() << "ROS signal " << net_->signals[*judged.signal].name << " = " << (judged.value ? 1 : 0) << "\n";
+      log.line() << "ROS signal " << net.signals[*judged.signal].name << " = " << (judged.value ? 1 : 0) << "\n";
     }
   }
 }

@@ -34,12 +34,15 @@ class RosBridge {
   /// Publishes a firing or an alarm of `net` (`message`: what a device said, for a failed:PLACE) as one JSON line.
   void record(const engine::EngineEvent& event, const net::CompiledNet& net, const std::string& message);
   /// Publishes the marking of every place whose marked state changed (every place the first time). After a
-  /// reload (`net` another net) the topics are made anew for its places.
-  void publish_marking(const engine::Engine& engine, const std::shared_ptr<const net::CompiledNet>& net);
-  /// Sets each signal that came in and is `ros_writable`; logs each one refused (and why).
-  void apply(engine::Engine& engine, const CellLog& log);
+  /// reload (`net` another net) the topics are made anew for its places (a failure is logged to `log`, and the
+  /// cell runs on without them).
+  void publish_marking(const engine::Engine& engine, const std::shared_ptr<const net::CompiledNet>& net,
+                       const CellLog& log);
+  /// Sets each signal that came in and is `ros_writable` in `engine`, which runs `net`; logs each one refused
+  /// (and why).
+  void apply(engine::Engine& engine, const net::CompiledNet& net, const CellLog& log);
   /// True when a signal waits.
-  [[nodiscard]] bool pending() const { return topics_->pending(); }
+  [[nodiscard]] bool pending() const { return topics_ && topics_->pending(); }
 
  private:
   RosBridge(const CellConfig& config, std::string cell, std::string controller);
@@ -53,6 +56,7 @@ class RosBridge {
   static Judged refused(std::string why);
   [[nodiscard]] Judged judge(const std::string& text, const net::CompiledNet& net) const;
 
+  std::string file_;  ///< the cell file, for messages
   ipc::DdsSettings settings_;
   std::vector<std::string> writable_;
   std::string cell_;

@@ -325,7 +325,7 @@ Outcome Supervisor::loop() {
     engine.advance_time(cell_.clock.now());
     make_room();
     if (cell_.gates) cell_.gates->apply(engine);
-    if (cell_.ros) cell_.ros->apply(engine, cell_.log);
+    if (cell_.ros) cell_.ros->apply(engine, *cell_.net, cell_.log);
     // What the inputs raised is written first, so an alarm that stops the cell holds it before anything fires.
     write_outbox();
     // Update, then write: the engine fires and calls no one; what it did is journaled, traced and sent. An
@@ -337,7 +337,7 @@ Outcome Supervisor::loop() {
     } while (!held_by_alarm() && engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
     more_to_fire_ = fired == FIRINGS_PER_PASS;
     if (cell_.gates) cell_.gates->publish(engine);
-    if (cell_.ros) cell_.ros->publish_marking(engine, cell_.net);
+    if (cell_.ros) cell_.ros->publish_marking(engine, cell_.net, cell_.log);
     if (lower_autostart_) {
       engine.set_signal(static_cast<net::SignalId>(std::exchange(autostart_signal_, -1)), false);
       lower_autostart_ = false;
