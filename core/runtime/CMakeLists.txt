@@ -27,6 +27,7 @@ cellnet_add_core_library(runtime
     src/supervisor/choices.cpp
     src/supervisor/service_notifier.cpp
     src/supervisor/journal_stream.cpp
+    src/supervisor/ros_bridge.cpp
     src/trace/cell_trace.cpp
     src/device/child_process.cpp
     src/device/run_objects.cpp
@@ -34,6 +35,7 @@ cellnet_add_core_library(runtime
     src/device/device_main.cpp
     src/split/split_plan.cpp
     src/split/gate_exchange.cpp
+    src/split/variable_handover.cpp
     src/split/part.cpp
     src/split/split_segment.cpp
     src/split/split_launcher.cpp
