@@ -12,8 +12,9 @@
 #include <atomic>
 #include <chrono>
 #include <new>
-#include <barrier>
+#include <condition_variable>
 #include <functional>
+#include <mutex>
 #include <span>
 #include <thread>
 #include <tuple>
@@ -38,42 +39,72 @@ using state_space::NONE;
 /// in a place of a bit-set store (the search must start again with counts).
 enum class Outcome { EXPLORED, NOT_ONE_SAFE };
 
-/// Threads that run job(w), each its own w, every time run() is called; the calling thread is w = 0 and run()
-/// returns when every job is done. The destructor stops and joins the others.
+/// Threads that share the parts of a job: run(parts, job) calls job(i) once for each i in [0, parts), on whichever
+/// thread takes it first (the calling thread too), and returns when every part is done. A thread the system has
+/// not scheduled holds up no one unless it is inside a part: the others take the parts it would have (the machine
+/// is shared, and a barrier would wait a whole time slice for it). The destructor stops and joins the others.
 class Crew {
  public:
-  Crew(unsigned threads, std::function<void(unsigned)> job)
-      : job_(std::move(job)), sync_(static_cast<std::ptrdiff_t>(threads)) {
+  explicit Crew(unsigned threads) {
     others_.reserve(threads - 1);
-    for (unsigned w = 1; w < threads; ++w) {
-      others_.emplace_back([this, w] {
-        while (true) {
-          sync_.arrive_and_wait();
-          if (done_.load(std::memory_order_relaxed)) return;
-          job_(w);
-          sync_.arrive_and_wait();
-        }
-      });
-    }
+    for (unsigned w = 1; w < threads; ++w) others_.emplace_back([this] { work(); });
   }
   ~Crew() {
-    done_.store(true, std::memory_order_relaxed);
-    sync_.arrive_and_wait();
+    {
+      const std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
     for (auto& t : others_) t.join();
   }
   Crew(const Crew&) = delete;
   Crew& operator=(const Crew&) = delete;
 
-  void run() {
-    sync_.arrive_and_wait();
-    job_(0);
-    sync_.arrive_and_wait();
+  /// Runs job(i) for every i in [0, parts) on the crew's threads. @note Called from one thread only.
+  void run(std::size_t parts, const std::function<void(std::size_t)>& job) {
+    std::unique_lock lock(mutex_);
+    job_ = &job;
+    parts_ = parts;
+    next_ = 0;
+    done_ = 0;
+    ++round_;
+    wake_.notify_all();
+    take_parts(lock);
+    finished_.wait(lock, [&] { return done_ == parts_; });
   }
 
  private:
-  std::function<void(unsigned)> job_;
-  std::barrier<> sync_;
-  std::atomic<bool> done_{false};
+  /// Runs parts of the current round until none is left (the lock held between parts).
+  void take_parts(std::unique_lock<std::mutex>& lock) {
+    while (next_ < parts_) {
+      const std::size_t part = next_++;
+      const auto* job = job_;
+      lock.unlock();
+      (*job)(part);
+      lock.lock();
+      if (++done_ == parts_) finished_.notify_one();
+    }
+  }
+  void work() {
+    std::unique_lock lock(mutex_);
+    std::uint64_t seen = 0;
+    while (true) {
+      wake_.wait(lock, [&] { return stop_ || round_ != seen; });
+      if (stop_) return;
+      seen = round_;
+      take_parts(lock);
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;      // a new round, or stop
+  std::condition_variable finished_;  // the last part of the round is done
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t parts_ = 0;
+  std::size_t next_ = 0;
+  std::size_t done_ = 0;
+  std::uint64_t round_ = 0;
+  bool stop_ = false;
   std::vector<std::thread> others_;
 };
 
@@ -244,20 +275,26 @@ class Explorer {
       }
     }
     if ((s & 1023U) != 0) return true;
+    return !must_stop((s & 0xFFFFU) == 0);
+  }
+
+  /// Whether the search must stop now: interrupted or past the deadline, or (when `memory`) past max_memory;
+  /// sets the reason.
+  bool must_stop(bool memory) {
     if (options_.interrupt != nullptr && options_.interrupt->load(std::memory_order_relaxed)) {
       out_.stop_ = StopReason::INTERRUPTED;
-      return false;
+      return true;
     }
     if (options_.deadline != std::chrono::steady_clock::time_point::max() &&
         std::chrono::steady_clock::now() >= options_.deadline) {
       out_.stop_ = StopReason::TIME_LIMIT;
-      return false;
+      return true;
     }
-    if (options_.max_memory != 0 && (s & 0xFFFFU) == 0 && resident_bytes() > options_.max_memory) {
+    if (memory && options_.max_memory != 0 && resident_bytes() > options_.max_memory) {
       out_.stop_ = StopReason::MAX_MEMORY;
-      return false;
+      return true;
     }
-    return true;
+    return false;
   }
 
   /// The transitions enabled in the state whose successors are entries [k0, k1) of `batch`, into enabled_.
@@ -371,10 +408,18 @@ class Explorer {
     std::vector<StateId> known;        // UINT32_MAX: not in the store when the block began
     std::vector<std::uint32_t> begin;  // per state of the slice, into the lists above (plus one end)
     bool fits = true;                  // false: a successor does not fit the marking mode
+    // For filing in parallel (see file_block):
+    std::vector<std::vector<std::uint32_t>> by_shard;  // the successors not known, per shard of their hash, in order
+    std::vector<std::uint64_t> first;  // per successor not known: where the block first made it (Sighting)
   };
 
-  /// Expands states [first, last) into `out` without writing to the store.
-  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out) noexcept {
+  /// Where a successor was made in a block: slice << 32 | its index in that slice.
+  using Sighting = std::uint64_t;
+  static Sighting sighting(std::size_t slice, std::size_t k) { return std::uint64_t{slice} << 32 | k; }
+
+  /// Expands states [first, last) into `out` without writing to the store; with `shards`, also sorts the
+  /// successors not found by the shard of their hash (for file_block).
+  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out, std::size_t shards) noexcept {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     Batch& batch = out.successors;
@@ -398,7 +443,17 @@ class Explorer {
       from = to;
     }
     out.begin.push_back(static_cast<std::uint32_t>(batch.count));
+    if (shards == 0) return;
+    out.by_shard.resize(shards);
+    for (auto& list : out.by_shard) list.clear();
+    out.first.resize(batch.count);
+    for (std::size_t k = 0; k < batch.count; ++k) {
+      if (out.known[k] == UINT32_MAX) out.by_shard[shard_of(batch.hashes[k], shards)].push_back(static_cast<std::uint32_t>(k));
+    }
   }
+
+  /// The shard of a successor's hash when `shards` threads file a block (bits the table's slot does not use).
+  static std::size_t shard_of(std::uint64_t h, std::size_t shards) { return (h >> 40) % shards; }
 
   /// Files what a worker made for states [first, last) in state order, exactly as the serial loop would; false
   /// when the search stops there.
@@ -423,30 +478,202 @@ class Explorer {
     return true;
   }
 
-  /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then merged
-  /// on this thread in state order: the successors the workers did not find are inserted exactly as the
-  /// serial loop would, so numbering, arcs and parents do not depend on the thread count.
+  /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then filed:
+  /// by all threads too where nothing decides state by state what is filed (file_block), else on this thread in
+  /// state order (merge_slice). Either way the successors the workers did not find are numbered exactly as the
+  /// serial loop would number them, so numbering, arcs and parents do not depend on the thread count.
   Outcome run_parallel(std::uint64_t limit, bool parents) {
     const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;
     constexpr std::uint64_t PER_THREAD = 2048;
-    std::vector<Slice> slices(n);
-    std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(n);
-    Crew crew(n, [&](unsigned w) { expand_slice(ranges[w].first, ranges[w].second, slices[w]); });
+    // Each thread's share of a block is cut into this many slices, taken by whichever thread is free: on a
+    // busy machine one thread may get no processor for a while, and the others then expand its slices.
+    constexpr std::size_t SLICES_PER_THREAD = 8;
+    const std::size_t parts = std::size_t{n} * SLICES_PER_THREAD;
+    // A reduction and on_expanded decide, state by state in state order, what is filed and whether to go on; a
+    // new count marking is checked for unboundedness against its BFS path. Those merge on this thread.
+    const bool in_parallel = !options_.reduce && !options_.on_expanded && !Mode::NEEDS_PARENTS;
+    std::vector<Slice> slices(parts);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(parts);
+    Crew crew(n);
+    const std::function<void(std::size_t)> expand = [&](std::size_t v) {
+      expand_slice(ranges[v].first, ranges[v].second, slices[v], in_parallel ? parts : 0);
+    };
+    BlockFiling filing{&crew,
+                       &slices,
+                       &ranges,
+                       std::vector<std::uint64_t>(parts * parts),
+                       std::vector<std::uint64_t>(parts),
+                       std::vector<std::uint64_t>(parts),
+                       std::vector<std::vector<Sighting>>(parts)};
     std::uint64_t next_report = CHUNK_STATES;
     for (std::uint64_t s = 0; s < store.size();) {
-      // A block no larger than what is already stored, so each thread gets a fair share.
+      // A block no larger than what is already stored, so each slice gets a fair share.
       const std::uint64_t block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
-      for (unsigned w = 0; w < n; ++w) ranges[w] = {s + block * w / n, s + block * (w + 1) / n};
-      crew.run();
-      for (unsigned w = 0; w < n; ++w) {
-        if (!slices[w].fits) return Outcome::NOT_ONE_SAFE;
-        if (!merge_slice(slices[w], ranges[w].first, ranges[w].second, limit, parents)) return Outcome::EXPLORED;
+      for (std::size_t v = 0; v < parts; ++v) ranges[v] = {s + block * v / parts, s + block * (v + 1) / parts};
+      crew.run(parts, expand);
+      for (const Slice& slice : slices) {
+        if (!slice.fits) return Outcome::NOT_ONE_SAFE;
+      }
+      if (in_parallel && file_block(filing, limit, parents)) {
+        if (must_stop(true)) return Outcome::EXPLORED;
+      } else {
+        for (std::size_t v = 0; v < parts; ++v) {
+          if (!merge_slice(slices[v], ranges[v].first, ranges[v].second, limit, parents)) return Outcome::EXPLORED;
+        }
       }
       s += block;
       report_progress(next_report);
     }
     return Outcome::EXPLORED;
+  }
+
+  /// What the threads share while they file one block: the slices, and per slice (and shard) what is new. There
+  /// are as many shards as slices.
+  struct BlockFiling {
+    Crew* crew;
+    std::vector<Slice>* slices;
+    const std::vector<std::pair<std::uint64_t, std::uint64_t>>* ranges;  // per slice: its states
+    std::vector<std::uint64_t> fresh;     // [shard * n + slice]: the new states of the slice that the shard holds
+    std::vector<std::uint64_t> base;      // per slice: the number its first new state gets
+    std::vector<std::uint64_t> arc_base;  // per slice: the index of its first arc
+    std::vector<std::vector<Sighting>> seen;  // per shard: an open-addressing table of sightings (+1; 0: free)
+  };
+
+  /// Files the successors of a block of expanded slices with every thread, numbered as the serial loop would
+  /// number them: per shard of the hashes, where the block first made each new marking (find_firsts); the new
+  /// states of each slice are counted, so each slice knows its first number; then per slice, its new states are
+  /// stored (place_new) and its arcs recorded (record_arcs). False (and the
+  /// store untouched) when the block would pass the state limit: then the serial merge finds where it stops.
+  bool file_block(BlockFiling& f, std::uint64_t limit, bool parents) {
+    StateSpace::Store& store = *out_.store_;
+    std::vector<Slice>& slices = *f.slices;
+    const auto& ranges = *f.ranges;
+    const std::size_t n = slices.size();
+    f.crew->run(n, [&](std::size_t w) { find_firsts(w, f); });
+    std::uint64_t fresh = 0;
+    std::uint64_t arcs = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      f.base[v] = store.size() + fresh;
+      for (std::size_t w = 0; w < n; ++w) fresh += f.fresh[w * n + v];
+      f.arc_base[v] = out_.edges_ + arcs;
+      arcs += slices[v].successors.count + slices[v].successors.also_count;
+    }
+    if (store.size() + fresh > limit) return false;
+    const std::uint64_t size = store.size() + fresh;
+    if (const auto [slots, id_bits] = store.shape_for(size); slots != store.slots() || id_bits != store.id_bits()) {
+      store.begin_refile(slots, id_bits);
+      const std::uint64_t stored = store.size();
+      f.crew->run(n, [&](std::size_t w) { store.refile_part(stored * w / n, stored * (w + 1) / n, true); });
+      store.end_refile();
+    }
+    store.reserve(fresh);
+    if (parents) {
+      out_.parent_.resize(size);
+      out_.parent_transition_.resize(size);
+    }
+    f.crew->run(n, [&](std::size_t v) { place_new(v, f, parents); });
+    store.commit(size);
+    if (options_.keep_graph) {
+      out_.edge_begin_.resize(ranges.back().second);
+      out_.edge_target_.resize(out_.edges_ + arcs);
+      out_.edge_transition_.resize(out_.edges_ + arcs);
+      f.crew->run(n, [&](std::size_t v) { record_arcs(v, f); });
+    }
+    out_.edges_ += arcs;
+    return true;
+  }
+
+  /// Successor k of a slice's batch, packed.
+  const std::uint8_t* packed(const Slice& slice, std::size_t k) const {
+    return slice.successors.bytes.data() + k * out_.store_->stride();
+  }
+
+  /// For each successor of shard w not known to the store, in block order (slice, then index): where the block
+  /// first made its marking (itself when that is here); counts the slices' new states of the shard. @note Runs on
+  /// several threads at once, each its own shard: it writes only `first` entries of its shard and its own counts.
+  void find_firsts(std::size_t w, BlockFiling& f) const {
+    const StateSpace::Store& store = *out_.store_;
+    std::vector<Slice>& slices = *f.slices;
+    const std::size_t n = slices.size();
+    std::size_t wanted = 0;
+    for (const Slice& slice : slices) wanted += slice.by_shard[w].size();
+    std::size_t size = 16;
+    while (size < 2 * wanted) size *= 2;
+    std::vector<Sighting>& seen = f.seen[w];
+    seen.assign(size, 0);
+    const std::size_t mask = size - 1;
+    for (std::size_t v = 0; v < n; ++v) {
+      Slice& slice = slices[v];
+      std::uint64_t fresh = 0;
+      for (const std::uint32_t k : slice.by_shard[w]) {
+        const std::uint64_t h = slice.successors.hashes[k];
+        const std::uint8_t* bytes = packed(slice, k);
+        for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+          if (seen[i] == 0) {
+            seen[i] = sighting(v, k) + 1;
+            slice.first[k] = sighting(v, k);
+            ++fresh;
+            break;
+          }
+          const Sighting other = seen[i] - 1;
+          const Slice& there = slices[other >> 32];
+          const std::size_t j = other & 0xFFFFFFFFU;
+          if (there.successors.hashes[j] == h && store.equal(packed(there, j), bytes)) {
+            slice.first[k] = other;
+            break;
+          }
+        }
+      }
+      f.fresh[w * n + v] = fresh;
+    }
+  }
+
+  /// Stores the new states slice v first made, numbered from its base in its order, with their parents.
+  /// @note Runs on several threads at once, each its own slice (the store's place() is safe so).
+  void place_new(std::size_t v, BlockFiling& f, bool parents) {
+    StateSpace::Store& store = *out_.store_;
+    Slice& slice = (*f.slices)[v];
+    const std::uint64_t first_state = (*f.ranges)[v].first;
+    std::uint64_t next = f.base[v];
+    for (std::size_t i = 0; i + 1 < slice.begin.size(); ++i) {
+      for (std::uint32_t k = slice.begin[i]; k < slice.begin[i + 1]; ++k) {
+        if (slice.known[k] != UINT32_MAX || slice.first[k] != sighting(v, k)) continue;
+        const auto id = static_cast<StateId>(next++);
+        store.place(id, packed(slice, k), slice.successors.hashes[k]);
+        slice.known[k] = id;
+        if (parents) {
+          out_.parent_[id] = static_cast<StateId>(first_state + i);
+          out_.parent_transition_[id] = slice.successors.fired[k];
+        }
+      }
+    }
+  }
+
+  /// Writes the arcs of slice v's states from its arc base (every new state numbered by now).
+  /// @note Runs on several threads at once, each its own slice.
+  void record_arcs(std::size_t v, const BlockFiling& f) {
+    const std::vector<Slice>& slices = *f.slices;
+    const Slice& slice = slices[v];
+    const Batch& batch = slice.successors;
+    const std::uint64_t first_state = (*f.ranges)[v].first;
+    std::uint64_t e = f.arc_base[v];
+    for (std::size_t i = 0; i + 1 < slice.begin.size(); ++i) {
+      out_.edge_begin_[first_state + i] = e;
+      for (std::uint32_t k = slice.begin[i]; k < slice.begin[i + 1]; ++k) {
+        StateId target = slice.known[k];
+        if (target == UINT32_MAX) {
+          const Sighting first = slice.first[k];
+          target = slices[first >> 32].known[first & 0xFFFFFFFFU];
+        }
+        out_.edge_target_[e] = target;
+        out_.edge_transition_[e++] = batch.fired[k];
+        for (const net::TransitionId u : batch.also_of(k)) {
+          out_.edge_target_[e] = target;
+          out_.edge_transition_[e++] = u;
+        }
+      }
+    }
   }
 
   /// Whether new state `s` strictly covers an ancestor on its BFS path (then the path between them pumps).

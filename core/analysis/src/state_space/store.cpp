@@ -122,10 +122,21 @@ void StateSpace::Store::add_chunk() {
 }
 
 void StateSpace::Store::refile(std::size_t slots, std::uint32_t id_bits) {
-  const std::uint32_t id_mask = id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1;
-  state_space::PageBuffer bigger_buffer(slots * sizeof(std::uint32_t));
-  auto* bigger = reinterpret_cast<std::uint32_t*>(bigger_buffer.data());
-  const std::size_t mask = slots - 1;
+  begin_refile(slots, id_bits);
+  refile_part(0, size_, false);
+  end_refile();
+}
+
+void StateSpace::Store::begin_refile(std::size_t slots, std::uint32_t id_bits) {
+  next_table_ = state_space::PageBuffer(slots * sizeof(std::uint32_t));
+  next_slots_ = slots;
+  next_id_bits_ = id_bits;
+}
+
+void StateSpace::Store::refile_part(std::uint64_t first, std::uint64_t last, bool concurrent) {
+  const std::uint32_t id_mask = next_id_bits_ >= 32 ? UINT32_MAX : (1U << next_id_bits_) - 1;
+  auto* bigger = reinterpret_cast<std::uint32_t*>(next_table_.data());
+  const std::size_t mask = next_slots_ - 1;
   // Each state's slot is prefetched AHEAD states before it is placed: the random writes into the new table
   // then overlap instead of waiting one after the other.
   constexpr std::uint64_t AHEAD = 64;
@@ -135,19 +146,22 @@ void StateSpace::Store::refile(std::size_t slots, std::uint32_t id_bits) {
     __builtin_prefetch(&bigger[h & mask], 1);
     hashes[s % AHEAD] = h;
   };
-  for (std::uint64_t s = 0; s < std::min(AHEAD, size_); ++s) hash_of(s);
-  for (std::uint64_t s = 0; s < size_; ++s) {
+  for (std::uint64_t s = first; s < std::min(first + AHEAD, last); ++s) hash_of(s);
+  for (std::uint64_t s = first; s < last; ++s) {
     const std::uint64_t h = hashes[s % AHEAD];
-    if (s + AHEAD < size_) hash_of(s + AHEAD);
-    std::size_t slot = h & mask;
-    while (bigger[slot] != 0) slot = (slot + 1) & mask;
-    bigger[slot] = (static_cast<std::uint32_t>(h >> 32) & ~id_mask) | static_cast<std::uint32_t>(s + 1);
+    if (s + AHEAD < last) hash_of(s + AHEAD);
+    claim(bigger, mask, h & mask, (static_cast<std::uint32_t>(h >> 32) & ~id_mask) | static_cast<std::uint32_t>(s + 1),
+          concurrent);
   }
-  table_ = std::move(bigger_buffer);
-  slots_ = slots;
-  mask_ = mask;
-  id_bits_ = id_bits;
-  id_mask_ = id_mask;
+}
+
+void StateSpace::Store::end_refile() {
+  table_ = std::move(next_table_);
+  next_table_ = state_space::PageBuffer();
+  slots_ = next_slots_;
+  mask_ = next_slots_ - 1;
+  id_bits_ = next_id_bits_;
+  id_mask_ = id_bits_ >= 32 ? UINT32_MAX : (1U << id_bits_) - 1;
 }
 
 StateSpace::StateSpace() = default;

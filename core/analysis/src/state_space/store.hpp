@@ -4,6 +4,7 @@
 // open-addressing table of 32-bit state numbers over them, on huge pages where the system gives them. The
 // lookups are inline here: the explorer calls them once per successor.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -122,6 +123,8 @@ class StateSpace::Store {
   explicit Store(std::uint32_t stride, std::uint32_t id_bits = FIRST_ID_BITS);
   /// The width of state numbers in the table now.
   [[nodiscard]] std::uint32_t id_bits() const { return id_bits_; }
+  /// The slots of the table now.
+  [[nodiscard]] std::size_t slots() const { return slots_; }
 
   [[nodiscard]] std::uint64_t size() const { return size_; }
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
@@ -207,7 +210,42 @@ class StateSpace::Store {
     return {s, true};
   }
 
- private:
+  // Filing many new states at once, from several threads (the parallel search): reserve() then place() for each
+  // new state, then commit(). A reserve() that must grow the table is begun by begin_refile(), done by
+  // refile_part() over every stored state (the parts from several threads at once) and ended by end_refile().
+
+  /// The table shape that holds `count` states as find_or_insert would have grown it: {slots, id_bits}, equal to
+  /// the present one when no refile is needed (`count` at most MAX_STATES).
+  [[nodiscard]] std::pair<std::size_t, std::uint32_t> shape_for(std::uint64_t count) const {
+    std::size_t slots = slots_;
+    std::uint32_t id_bits = id_bits_;
+    while (count * 4 > slots * 3) slots *= 2;
+    while (id_bits < 32 && count + 2 > (1ULL << id_bits) - 1) id_bits += 2;
+    return {slots, id_bits};
+  }
+  /// Starts filing the stored states into a new table of `slots` slots with `id_bits`-bit numbers (the old one
+  /// stays in use until end_refile). @note Not concurrent with anything.
+  void begin_refile(std::size_t slots, std::uint32_t id_bits);
+  /// Files states [first, last) into the new table. @note Several threads may file disjoint ranges at once
+  /// (`concurrent`: slots are claimed by compare-and-swap), while nobody inserts or ends the refile.
+  void refile_part(std::uint64_t first, std::uint64_t last, bool concurrent);
+  /// Makes the new table the store's. @note Not concurrent with anything.
+  void end_refile();
+  /// Room for states [size(), size() + more): their chunks (the table must already have the shape_for them).
+  /// @note Not concurrent with anything.
+  void reserve(std::uint64_t more) {
+    while (((size_ + more + state_space::CHUNK_STATES - 1) >> state_space::CHUNK_SHIFT) > chunks_.size()) add_chunk();
+  }
+  /// Stores `bytes` (hash `h`, not in the store) as state `s` of the reserved range. @note Several threads may
+  /// place distinct states at once, while nobody reads the table or inserts otherwise.
+  void place(StateId s, const std::uint8_t* bytes, std::uint64_t h) {
+    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
+    claim(table(), mask_, h & mask_, tag_of(h) | (s + 1), true);
+  }
+  /// Ends a round of place(): the store now holds `size` states. @note Not concurrent with anything.
+  void commit(std::uint64_t size) { size_ = size; }
+
+  /// Whether two markings of this store's stride are the same.
   [[nodiscard]] bool equal(const std::uint8_t* a, const std::uint8_t* b) const {
     if (stride_ >= 8 && stride_ <= 16) {
       // Two overlapping words cover the marking (up to 128 places): no byte loop on the hot path.
@@ -231,6 +269,24 @@ class StateSpace::Store {
     }
     return true;
   }
+
+ private:
+  /// Puts `value` into the first free slot from `slot` on (with compare-and-swap when `concurrent`).
+  static void claim(std::uint32_t* slots, std::size_t mask, std::size_t slot, std::uint32_t value, bool concurrent) {
+    while (true) {
+      if (concurrent) {
+        std::uint32_t expected = 0;
+        if (std::atomic_ref<std::uint32_t>(slots[slot]).compare_exchange_strong(expected, value,
+                                                                               std::memory_order_relaxed)) {
+          return;
+        }
+      } else if (slots[slot] == 0) {
+        slots[slot] = value;
+        return;
+      }
+      slot = (slot + 1) & mask;
+    }
+  }
   /// The tag bits of hash `h` where a slot keeps them (above the state number; none once numbers are 32 bits).
   [[nodiscard]] std::uint32_t tag_of(std::uint64_t h) const { return static_cast<std::uint32_t>(h >> 32) & ~id_mask_; }
   /// Room for the next CHUNK_STATES markings: from the arena, or a buffer of its own once that is used up.
@@ -247,6 +303,9 @@ class StateSpace::Store {
   std::vector<std::uint8_t*> chunks_;  // the arena's, then (when it is used up) the spare ones
   std::vector<state_space::PageBuffer> spare_chunks_;
   state_space::PageBuffer table_;
+  state_space::PageBuffer next_table_;  ///< being filed between begin_refile and end_refile
+  std::size_t next_slots_ = 0;
+  std::uint32_t next_id_bits_ = 0;
   std::size_t slots_;
   std::size_t mask_;
   std::uint32_t id_bits_;
