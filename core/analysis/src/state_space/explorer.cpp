@@ -41,8 +41,10 @@ enum class Outcome { EXPLORED, NOT_ONE_SAFE };
 
 /// Threads that share the parts of a job: run(parts, job) calls job(i) once for each i in [0, parts), on whichever
 /// thread takes it first (the calling thread too), and returns when every part is done. A thread the system has
-/// not scheduled holds up no one unless it is inside a part: the others take the parts it would have (the machine
-/// is shared, and a barrier would wait a whole time slice for it). The destructor stops and joins the others.
+/// not scheduled holds up no one unless it is inside a part: the others take the parts it would have. Idle threads
+/// wait for the next round spinning (yielding the processor) for a few milliseconds before they sleep: on a busy
+/// machine a sleeping thread, once woken, waits for a processor behind everyone else. The destructor stops and
+/// joins the others.
 class Crew {
  public:
   explicit Crew(unsigned threads) {
@@ -50,61 +52,76 @@ class Crew {
     for (unsigned w = 1; w < threads; ++w) others_.emplace_back([this] { work(); });
   }
   ~Crew() {
-    {
-      const std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
+    stop_.store(true);
+    wake_sleepers();
     for (auto& t : others_) t.join();
   }
   Crew(const Crew&) = delete;
   Crew& operator=(const Crew&) = delete;
 
-  /// Runs job(i) for every i in [0, parts) on the crew's threads. @note Called from one thread only.
+  /// Runs job(i) for every i in [0, parts) (fewer than 2^32) on the crew's threads. @note Called from one
+  /// thread only.
   void run(std::size_t parts, const std::function<void(std::size_t)>& job) {
-    std::unique_lock lock(mutex_);
-    job_ = &job;
-    parts_ = parts;
-    next_ = 0;
-    done_ = 0;
-    ++round_;
-    wake_.notify_all();
-    take_parts(lock);
-    finished_.wait(lock, [&] { return done_ == parts_; });
+    job_.store(&job, std::memory_order_relaxed);
+    parts_.store(parts, std::memory_order_relaxed);
+    done_.store(0, std::memory_order_relaxed);
+    round_ += 1;
+    ticket_.store(round_ << 32);  // publishes the job: a taker reads it after it has seen this round
+    wake_sleepers();
+    take_parts(round_);
+    while (done_.load(std::memory_order_acquire) != parts) std::this_thread::yield();
   }
 
  private:
-  /// Runs parts of the current round until none is left (the lock held between parts).
-  void take_parts(std::unique_lock<std::mutex>& lock) {
-    while (next_ < parts_) {
-      const std::size_t part = next_++;
-      const auto* job = job_;
-      lock.unlock();
+  /// Takes and runs parts of round `round` until none is left (or a later round has begun).
+  void take_parts(std::uint64_t round) {
+    std::uint64_t ticket = ticket_.load(std::memory_order_acquire);
+    while ((ticket >> 32) == round) {
+      const std::size_t part = ticket & 0xFFFFFFFFU;
+      // Read before the claim: a claim that succeeds proves the round was still open, so these were its own.
+      const auto* job = job_.load(std::memory_order_relaxed);
+      const std::size_t parts = parts_.load(std::memory_order_relaxed);
+      if (part >= parts) return;
+      if (!ticket_.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel)) continue;
       (*job)(part);
-      lock.lock();
-      if (++done_ == parts_) finished_.notify_one();
+      done_.fetch_add(1, std::memory_order_release);
+      ticket = ticket_.load(std::memory_order_acquire);
     }
   }
   void work() {
-    std::unique_lock lock(mutex_);
     std::uint64_t seen = 0;
     while (true) {
-      wake_.wait(lock, [&] { return stop_ || round_ != seen; });
-      if (stop_) return;
-      seen = round_;
-      take_parts(lock);
+      const auto spin_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
+      while ((ticket_.load() >> 32) == seen && !stop_.load() && std::chrono::steady_clock::now() < spin_until) {
+        std::this_thread::yield();
+      }
+      if ((ticket_.load() >> 32) == seen && !stop_.load()) {
+        std::unique_lock lock(mutex_);
+        sleepers_.fetch_add(1);
+        wake_.wait(lock, [&] { return (ticket_.load() >> 32) != seen || stop_.load(); });
+        sleepers_.fetch_sub(1);
+      }
+      if (stop_.load()) return;
+      seen = ticket_.load() >> 32;
+      take_parts(seen);
     }
   }
+  /// Wakes the threads that sleep (sequentially consistent with their check of the ticket: none is missed).
+  void wake_sleepers() {
+    if (sleepers_.load() == 0) return;
+    const std::lock_guard lock(mutex_);
+    wake_.notify_all();
+  }
 
+  std::atomic<std::uint64_t> ticket_{0};  ///< round << 32 | the next part to take
+  std::atomic<const std::function<void(std::size_t)>*> job_{nullptr};
+  std::atomic<std::size_t> parts_{0};
+  std::atomic<std::size_t> done_{0};
+  std::uint64_t round_ = 0;  ///< the calling thread's
+  std::atomic<bool> stop_{false};
+  std::atomic<unsigned> sleepers_{0};
   std::mutex mutex_;
-  std::condition_variable wake_;      // a new round, or stop
-  std::condition_variable finished_;  // the last part of the round is done
-  const std::function<void(std::size_t)>* job_ = nullptr;
-  std::size_t parts_ = 0;
-  std::size_t next_ = 0;
-  std::size_t done_ = 0;
-  std::uint64_t round_ = 0;
-  bool stop_ = false;
+  std::condition_variable wake_;
   std::vector<std::thread> others_;
 };
 
@@ -415,6 +432,11 @@ class Explorer {
 
   /// Where a successor was made in a block: slice << 32 | its index in that slice.
   using Sighting = std::uint64_t;
+  /// A slot of a shard's table of first sightings: the marking's hash and its sighting + 1 (0: a free slot).
+  struct Seen {
+    std::uint64_t hash;
+    Sighting sighting_1;
+  };
   static Sighting sighting(std::size_t slice, std::size_t k) { return std::uint64_t{slice} << 32 | k; }
 
   /// Expands states [first, last) into `out` without writing to the store; with `shards`, also sorts the
@@ -485,14 +507,14 @@ class Explorer {
   Outcome run_parallel(std::uint64_t limit, bool parents) {
     const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;
-    constexpr std::uint64_t PER_THREAD = 2048;
+    constexpr std::uint64_t PER_THREAD = 4096;
     // Each thread's share of a block is cut into this many slices, taken by whichever thread is free: on a
     // busy machine one thread may get no processor for a while, and the others then expand its slices.
-    constexpr std::size_t SLICES_PER_THREAD = 8;
+    constexpr std::size_t SLICES_PER_THREAD = 16;
     const std::size_t parts = std::size_t{n} * SLICES_PER_THREAD;
-    // A reduction and on_expanded decide, state by state in state order, what is filed and whether to go on; a
-    // new count marking is checked for unboundedness against its BFS path. Those merge on this thread.
-    const bool in_parallel = !options_.reduce && !options_.on_expanded && !Mode::NEEDS_PARENTS;
+    // A reduction decides, state by state in state order, what is filed; a new count marking is checked for
+    // unboundedness against its BFS path. Those merge on this thread.
+    const bool in_parallel = !options_.reduce && !Mode::NEEDS_PARENTS;
     std::vector<Slice> slices(parts);
     std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(parts);
     Crew crew(n);
@@ -505,7 +527,7 @@ class Explorer {
                        std::vector<std::uint64_t>(parts * parts),
                        std::vector<std::uint64_t>(parts),
                        std::vector<std::uint64_t>(parts),
-                       std::vector<std::vector<Sighting>>(parts)};
+                       std::vector<std::vector<Seen>>(parts)};
     std::uint64_t next_report = CHUNK_STATES;
     for (std::uint64_t s = 0; s < store.size();) {
       // A block no larger than what is already stored, so each slice gets a fair share.
@@ -516,7 +538,7 @@ class Explorer {
         if (!slice.fits) return Outcome::NOT_ONE_SAFE;
       }
       if (in_parallel && file_block(filing, limit, parents)) {
-        if (must_stop(true)) return Outcome::EXPLORED;
+        if (!tell_expanded(filing) || must_stop(true)) return Outcome::EXPLORED;
       } else {
         for (std::size_t v = 0; v < parts; ++v) {
           if (!merge_slice(slices[v], ranges[v].first, ranges[v].second, limit, parents)) return Outcome::EXPLORED;
@@ -537,7 +559,7 @@ class Explorer {
     std::vector<std::uint64_t> fresh;     // [shard * n + slice]: the new states of the slice that the shard holds
     std::vector<std::uint64_t> base;      // per slice: the number its first new state gets
     std::vector<std::uint64_t> arc_base;  // per slice: the index of its first arc
-    std::vector<std::vector<Sighting>> seen;  // per shard: an open-addressing table of sightings (+1; 0: free)
+    std::vector<std::vector<Seen>> seen;  // per shard: an open-addressing table of first sightings
   };
 
   /// Files the successors of a block of expanded slices with every thread, numbered as the serial loop would
@@ -584,6 +606,53 @@ class Explorer {
     return true;
   }
 
+  /// After file_block: tells on_expanded of each state of the block, in state order; when it answers, cuts the
+  /// search back to where the serial loop stops (what the block filed after that state goes) and returns false.
+  bool tell_expanded(const BlockFiling& f) {
+    if (!options_.on_expanded) return true;
+    const std::vector<Slice>& slices = *f.slices;
+    const auto& ranges = *f.ranges;
+    for (std::size_t v = 0; v < slices.size(); ++v) {
+      const Slice& slice = slices[v];
+      for (std::uint64_t u = ranges[v].first; u < ranges[v].second; ++u) {
+        const std::size_t i = u - ranges[v].first;
+        const std::uint32_t k1 = slice.begin[i + 1];
+        collect_enabled(slice.successors, slice.begin[i], k1);
+        if (options_.on_expanded(out_, static_cast<StateId>(u), enabled_)) continue;
+        cut_after(slice, f.base[v], f.arc_base[v], u, k1);
+        // Answered; unless nothing was left to explore anyway.
+        if (u + 1 < out_.store_->size()) out_.stop_ = StopReason::ANSWERED;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Drops the states and arcs a block filed after state u, whose successors end at entry k1 of its slice (that
+  /// slice's new states numbered from `base`, its arcs from `arc_base`).
+  void cut_after(const Slice& slice, std::uint64_t base, std::uint64_t arc_base, std::uint64_t u, std::uint32_t k1) {
+    std::uint64_t states = base;
+    for (std::uint32_t k = k1; k-- > 0;) {
+      // The slice numbers its new states in order: the last one before k1 is the last to keep.
+      const StateId id = slice.known[k];
+      if (id != UINT32_MAX && id >= base) {
+        states = std::uint64_t{id} + 1;
+        break;
+      }
+    }
+    out_.store_->truncate(states);
+    out_.edges_ = arc_base + k1 + (k1 == 0 ? 0 : slice.successors.also_end[k1 - 1]);
+    if (options_.keep_graph) {
+      out_.edge_begin_.resize(u + 1);
+      out_.edge_target_.resize(out_.edges_);
+      out_.edge_transition_.resize(out_.edges_);
+    }
+    if (options_.keep_parents) {
+      out_.parent_.resize(states);
+      out_.parent_transition_.resize(states);
+    }
+  }
+
   /// Successor k of a slice's batch, packed.
   const std::uint8_t* packed(const Slice& slice, std::size_t k) const {
     return slice.successors.bytes.data() + k * out_.store_->stride();
@@ -600,8 +669,8 @@ class Explorer {
     for (const Slice& slice : slices) wanted += slice.by_shard[w].size();
     std::size_t size = 16;
     while (size < 2 * wanted) size *= 2;
-    std::vector<Sighting>& seen = f.seen[w];
-    seen.assign(size, 0);
+    std::vector<Seen>& seen = f.seen[w];
+    seen.assign(size, Seen{0, 0});
     const std::size_t mask = size - 1;
     for (std::size_t v = 0; v < n; ++v) {
       Slice& slice = slices[v];
@@ -610,16 +679,15 @@ class Explorer {
         const std::uint64_t h = slice.successors.hashes[k];
         const std::uint8_t* bytes = packed(slice, k);
         for (std::size_t i = h & mask;; i = (i + 1) & mask) {
-          if (seen[i] == 0) {
-            seen[i] = sighting(v, k) + 1;
+          if (seen[i].sighting_1 == 0) {
+            seen[i] = {h, sighting(v, k) + 1};
             slice.first[k] = sighting(v, k);
             ++fresh;
             break;
           }
-          const Sighting other = seen[i] - 1;
-          const Slice& there = slices[other >> 32];
-          const std::size_t j = other & 0xFFFFFFFFU;
-          if (there.successors.hashes[j] == h && store.equal(packed(there, j), bytes)) {
+          if (seen[i].hash != h) continue;
+          const Sighting other = seen[i].sighting_1 - 1;
+          if (store.equal(packed(slices[other >> 32], other & 0xFFFFFFFFU), bytes)) {
             slice.first[k] = other;
             break;
           }
@@ -636,16 +704,21 @@ class Explorer {
     Slice& slice = (*f.slices)[v];
     const std::uint64_t first_state = (*f.ranges)[v].first;
     std::uint64_t next = f.base[v];
-    for (std::size_t i = 0; i + 1 < slice.begin.size(); ++i) {
-      for (std::uint32_t k = slice.begin[i]; k < slice.begin[i + 1]; ++k) {
-        if (slice.known[k] != UINT32_MAX || slice.first[k] != sighting(v, k)) continue;
-        const auto id = static_cast<StateId>(next++);
-        store.place(id, packed(slice, k), slice.successors.hashes[k]);
-        slice.known[k] = id;
-        if (parents) {
-          out_.parent_[id] = static_cast<StateId>(first_state + i);
-          out_.parent_transition_[id] = slice.successors.fired[k];
-        }
+    const std::size_t count = slice.successors.count;
+    // The table slots are prefetched AHEAD successors before they are claimed (each is a cache miss).
+    constexpr std::size_t AHEAD = 8;
+    for (std::size_t k = 0; k < std::min(AHEAD, count); ++k) store.prefetch(slice.successors.hashes[k]);
+    std::size_t i = 0;  // the state of the slice whose successor k is
+    for (std::uint32_t k = 0; k < count; ++k) {
+      if (k + AHEAD < count) store.prefetch(slice.successors.hashes[k + AHEAD]);
+      while (slice.begin[i + 1] <= k) ++i;
+      if (slice.known[k] != UINT32_MAX || slice.first[k] != sighting(v, k)) continue;
+      const auto id = static_cast<StateId>(next++);
+      store.place(id, packed(slice, k), slice.successors.hashes[k]);
+      slice.known[k] = id;
+      if (parents) {
+        out_.parent_[id] = static_cast<StateId>(first_state + i);
+        out_.parent_transition_[id] = slice.successors.fired[k];
       }
     }
   }

@@ -244,6 +244,11 @@ class StateSpace::Store {
   }
   /// Ends a round of place(): the store now holds `size` states. @note Not concurrent with anything.
   void commit(std::uint64_t size) { size_ = size; }
+  /// Forgets every state from `size` on (a search cut back to where it stopped). @note Not concurrent with anything.
+  void truncate(std::uint64_t size) {
+    size_ = size;
+    refile(slots_, id_bits_);
+  }
 
   /// Whether two markings of this store's stride are the same.
   [[nodiscard]] bool equal(const std::uint8_t* a, const std::uint8_t* b) const {
@@ -275,9 +280,10 @@ class StateSpace::Store {
   static void claim(std::uint32_t* slots, std::size_t mask, std::size_t slot, std::uint32_t value, bool concurrent) {
     while (true) {
       if (concurrent) {
+        std::atomic_ref<std::uint32_t> claimed(slots[slot]);
         std::uint32_t expected = 0;
-        if (std::atomic_ref<std::uint32_t>(slots[slot]).compare_exchange_strong(expected, value,
-                                                                               std::memory_order_relaxed)) {
+        // A slot seen taken needs no locked instruction.
+        if (claimed.load(std::memory_order_relaxed) == 0 && claimed.compare_exchange_strong(expected, value, std::memory_order_relaxed)) {
           return;
         }
       } else if (slots[slot] == 0) {
