@@ -81,6 +81,59 @@ TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
   expect_same_graph(one, explore_with(*net, 2, 500));
 }
 
+/// What on_expanded saw: the states in the order it was told of them, and a digest of their enabled transitions.
+struct Expanded {
+  std::vector<StateId> states;
+  std::uint64_t digest = 0;
+};
+
+/// Explores until on_expanded has been told of `stop_at` (it then answers), recording what it was told.
+StateSpace explore_until(const net::CompiledNet& net, unsigned threads, StateId stop_at, bool keep, Expanded& seen) {
+  ExploreOptions options;
+  options.threads = threads;
+  options.keep_graph = keep;
+  options.keep_parents = keep;
+  options.on_expanded = [&](const StateSpace&, StateId s, std::span<const net::TransitionId> enabled) {
+    seen.states.push_back(s);
+    for (const net::TransitionId t : enabled) seen.digest = seen.digest * 1'000'003U + t + 1;
+    return s != stop_at;
+  };
+  return StateSpace::explore(net, options);
+}
+
+// The threads file whole blocks of new states; an answer in the middle of one (state 123,457: not a block's
+// end) must leave the states, arcs and parents one thread has when it stops there.
+TEST(ParallelExploration, AnAnswerStopsTwoThreadsWhereItStopsOne) {
+  const auto net = composed_carrying();
+  constexpr StateId STOP_AT = 123'457;
+  for (const bool keep : {true, false}) {
+    SCOPED_TRACE(keep ? "with arcs and parents" : "states only");
+    Expanded seen_one;
+    Expanded seen_two;
+    const StateSpace one = explore_until(*net, 1, STOP_AT, keep, seen_one);
+    const StateSpace two = explore_until(*net, 2, STOP_AT, keep, seen_two);
+    ASSERT_EQ(one.stop_reason(), StopReason::ANSWERED);
+    EXPECT_EQ(two.stop_reason(), StopReason::ANSWERED);
+    ASSERT_EQ(seen_one.states.size(), std::size_t{STOP_AT} + 1);
+    EXPECT_EQ(seen_one.states, seen_two.states);
+    EXPECT_EQ(seen_one.digest, seen_two.digest);
+    ASSERT_GT(one.state_count(), std::uint64_t{STOP_AT} + 1);
+    if (keep) {
+      expect_same_graph(one, two);
+    } else {
+      ASSERT_EQ(one.state_count(), two.state_count());
+      EXPECT_EQ(one.edge_count(), two.edge_count());
+      std::vector<std::uint32_t> ma;
+      std::vector<std::uint32_t> mb;
+      for (StateId s = 0; s < one.state_count(); ++s) {
+        one.marking(s, ma);
+        two.marking(s, mb);
+        ASSERT_EQ(ma, mb) << "state " << s;
+      }
+    }
+  }
+}
+
 TEST(ParallelExploration, AnUnboundedNetIsFoundWithTheSamePump) {
   auto loaded = net::parse_net_yaml(R"(net: pump
 semantics: pt
