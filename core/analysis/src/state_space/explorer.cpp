@@ -42,9 +42,11 @@ enum class Outcome { EXPLORED, NOT_ONE_SAFE };
 /// Threads that share the parts of a job: run(parts, job) calls job(i) once for each i in [0, parts), on whichever
 /// thread takes it first (the calling thread too), and returns when every part is done. A thread the system has
 /// not scheduled holds up no one unless it is inside a part: the others take the parts it would have. Idle threads
-/// wait for the next round spinning (yielding the processor) for a few milliseconds before they sleep: on a busy
-/// machine a sleeping thread, once woken, waits for a processor behind everyone else. The destructor stops and
-/// joins the others.
+/// wait for the next round spinning (yielding the processor) for 100 microseconds, which on an idle machine
+/// covers the calling thread's work between two rounds, and then sleep: on a busy machine a thread that spins
+/// longer only spends the share of processor time it needs when the round comes (measured: with 5 ms of
+/// spinning, the other thread did 3 % of the parts at load 13; sleeping, about 30 %). The destructor stops
+/// and joins the others.
 class Crew {
  public:
   explicit Crew(unsigned threads) {
@@ -91,7 +93,7 @@ class Crew {
   void work() {
     std::uint64_t seen = 0;
     while (true) {
-      const auto spin_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
+      const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
       while ((ticket_.load() >> 32) == seen && !stop_.load() && std::chrono::steady_clock::now() < spin_until) {
         std::this_thread::yield();
       }
@@ -507,10 +509,10 @@ class Explorer {
   Outcome run_parallel(std::uint64_t limit, bool parents) {
     const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;
-    constexpr std::uint64_t PER_THREAD = 4096;
+    constexpr std::uint64_t PER_THREAD = 1024;
     // Each thread's share of a block is cut into this many slices, taken by whichever thread is free: on a
     // busy machine one thread may get no processor for a while, and the others then expand its slices.
-    constexpr std::size_t SLICES_PER_THREAD = 16;
+    constexpr std::size_t SLICES_PER_THREAD = 8;
     const std::size_t parts = std::size_t{n} * SLICES_PER_THREAD;
     // A reduction decides, state by state in state order, what is filed; a new count marking is checked for
     // unboundedness against its BFS path. Those merge on this thread.
