@@ -37,10 +37,10 @@ StateSpace explore_with(const net::CompiledNet& net, unsigned threads, std::uint
   return StateSpace::explore(net, options);
 }
 
-void expect_same_graph(const StateSpace& a, const StateSpace& b) {
+/// The same states, numbered alike, and as many arcs (searches that kept neither arcs nor parents).
+void expect_same_states(const StateSpace& a, const StateSpace& b) {
   ASSERT_EQ(a.state_count(), b.state_count());
   ASSERT_EQ(a.edge_count(), b.edge_count());
-  ASSERT_EQ(a.expanded_count(), b.expanded_count());
   EXPECT_EQ(a.partial(), b.partial());
   std::vector<std::uint32_t> ma;
   std::vector<std::uint32_t> mb;
@@ -48,6 +48,13 @@ void expect_same_graph(const StateSpace& a, const StateSpace& b) {
     a.marking(s, ma);
     b.marking(s, mb);
     ASSERT_EQ(ma, mb) << "state " << s;
+  }
+}
+
+void expect_same_graph(const StateSpace& a, const StateSpace& b) {
+  ASSERT_NO_FATAL_FAILURE(expect_same_states(a, b));
+  ASSERT_EQ(a.expanded_count(), b.expanded_count());
+  for (StateId s = 0; s < a.state_count(); ++s) {
     // The same tree gives every state the same witness; a few are rebuilt whole as well (each costs its depth).
     if (s == 0) continue;
     ASSERT_EQ(a.parent(s), b.parent(s)) << "state " << s;
@@ -121,15 +128,7 @@ TEST(ParallelExploration, AnAnswerStopsTwoThreadsWhereItStopsOne) {
     if (keep) {
       expect_same_graph(one, two);
     } else {
-      ASSERT_EQ(one.state_count(), two.state_count());
-      EXPECT_EQ(one.edge_count(), two.edge_count());
-      std::vector<std::uint32_t> ma;
-      std::vector<std::uint32_t> mb;
-      for (StateId s = 0; s < one.state_count(); ++s) {
-        one.marking(s, ma);
-        two.marking(s, mb);
-        ASSERT_EQ(ma, mb) << "state " << s;
-      }
+      expect_same_states(one, two);
     }
   }
 }

@@ -57,7 +57,7 @@ struct ExploreOptions {
   bool keep_graph = false;               ///< keep every arc (for SCCs, deadlocks, conflicts)
   bool keep_parents = false;             ///< keep the breadth-first tree (shortest witnesses)
   std::map<std::string, bool> fixed_gates;  ///< signal name -> value; every other gate is free (environment)
-  /// Threads that expand states (1: the calling thread only). Any count gives the same numbering and arcs.
+  /// Threads that expand and file states (1: the calling thread only). Any count gives the same numbering and arcs.
   unsigned threads = 1;
   /// Called about every 65,536 states with the states and arcs found so far. @note called on the exploring thread.
   std::function<void(std::uint64_t states, std::uint64_t edges, std::size_t bytes)> progress;
