@@ -112,6 +112,7 @@ class ArmDevice final : public cellnet::plugin::Device {
     if (now - last_ > MAX_CATCH_UP_S) last_ = now - MAX_CATCH_UP_S;
     for (; last_ + period <= now; last_ += period) tick(period);
     report();
+    sample_tool(now);
     return CELLNET_OK;
   }
 
@@ -240,10 +241,14 @@ class ArmDevice final : public cellnet::plugin::Device {
 
   // The tool's pose and what lies below it, in the world's terms (the table's frame; the tray on the
   // mobile robot wherever the robot really is).
+  [[nodiscard]] std::vector<double> tool_in_table(const AxisVector& q) const {
+    const Eigen::Isometry3d tool = cellnet::robot::pose(q[0], q[1], q[2], 0, 0, q[3]);
+    return cellnet::robot::pose_numbers(params_.sim_table.inverse() * tool);
+  }
+
   void write_tool(cellnet::sim::WorldState& s, const AxisVector& q) const {
     const Eigen::Isometry3d tool = cellnet::robot::pose(q[0], q[1], q[2], 0, 0, q[3]);
-    const Eigen::Isometry3d in_table = params_.sim_table.inverse() * tool;
-    const auto numbers = cellnet::robot::pose_numbers(in_table);
+    const auto numbers = tool_in_table(q);
     auto& hand = s.hand;
     hand.tool_known = 1;
     hand.tool_x_mm = numbers[0];
@@ -284,6 +289,15 @@ class ArmDevice final : public cellnet::plugin::Device {
     }
   }
 
+  /// The fingertips over the station table (x, y, z mm in the table's frame) for whoever draws the station (the
+  /// live page): five times a second of cell time.
+  void sample_tool(double now) {
+    if (now < next_tool_sample_) return;
+    next_tool_sample_ = now + 0.2;
+    const auto at = tool_in_table(motion_->pose());
+    host().sample("tool_on_table", {at[0], at[1], at[2]});
+  }
+
   void emit(const char* name, double value, double& sent) {
     if (value == sent) return;
     sent = value;
@@ -300,6 +314,7 @@ class ArmDevice final : public cellnet::plugin::Device {
   std::unique_ptr<cellnet::arm::ProgramRunner> runner_;
   std::uint64_t seq_ = 0;
   double last_ = 0;
+  double next_tool_sample_ = 0;
   std::uint32_t loaded_ = 0;
   std::uint32_t loaded_sent_ = 0;
   double dropped_part_ = 0;

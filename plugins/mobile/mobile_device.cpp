@@ -277,7 +277,25 @@ class MobileDevice final : public cellnet::plugin::Device {
     const Pose at = sensed_pose();
     route_ = PathPlanner(*known_, PlannerClearance{}).plan(Point{at.x, at.y}, goal);
     next_ = 0;
+    sample_route();
     return !route_.empty();
+  }
+
+  /// The planned path for whoever draws the world (the live page): `route` {subgoals, goal x, goal y}, then
+  /// one `route_point` {x, y, index} per subgoal, at most MAX_ROUTE_SAMPLES of them (a plan is pulled taut into
+  /// a few), once per plan.
+  void sample_route() {
+    static constexpr std::size_t MAX_ROUTE_SAMPLES = 64;
+    host().sample("route", {static_cast<double>(route_.size()), goal_.x, goal_.y});
+    for (std::size_t i = 0; i < route_.size() && i < MAX_ROUTE_SAMPLES; ++i) {
+      host().sample("route_point", {route_[i].x, route_[i].y, static_cast<double>(i)});
+    }
+  }
+
+  /// The subgoal the robot is on its way to now: `subgoal` {x, y, index}, when it changes.
+  void sample_subgoal() {
+    if (next_ >= route_.size()) return;
+    host().sample("subgoal", {route_[next_].x, route_[next_].y, static_cast<double>(next_)});
   }
 
   bool load_goal(const Command& c, Point& goal) {
@@ -328,6 +346,7 @@ class MobileDevice final : public cellnet::plugin::Device {
       return CELLNET_OK;
     }
     written_ = true;
+    sample_subgoal();
     done(c.seq);
     return CELLNET_OK;
   }
@@ -424,6 +443,7 @@ class MobileDevice final : public cellnet::plugin::Device {
       sp.mode = MotionMode::TRACK;
       sp.target = kind == MotionKind::TRACK ? target_ : route_[next_];
       sp.tolerance_mm = goal_tolerance_mm_ / 2;
+      if (kind == MotionKind::MOVE_TO) sample_subgoal();
     }
     motion_->start(sp, now);
     return CELLNET_OK;
@@ -491,6 +511,7 @@ class MobileDevice final : public cellnet::plugin::Device {
     sp.mode = MotionMode::TRACK;
     sp.target = route_[next_];
     sp.tolerance_mm = goal_tolerance_mm_ / 2;
+    sample_subgoal();
     motion_->start(sp, now);
   }
 

@@ -135,7 +135,12 @@ class VisionDevice final : public plugin::Device {
     Look result;
     cv::Mat frame;
     result.grabbed = source_->grab(frame, result.error);
-    if (result.grabbed) result.parts = detect_parts(frame, detector_);
+    if (result.grabbed) {
+      result.parts = detect_parts(frame, detector_);
+      // What the camera sees, in table mm, for whoever draws the station (the live page): once per look.
+      host().sample("view_min", {calibration_.x_mm(0), calibration_.y_mm(0)});
+      host().sample("view_max", {calibration_.x_mm(frame.cols), calibration_.y_mm(frame.rows)});
+    }
     return result;
   }
 

@@ -21,6 +21,9 @@ using nlohmann::json;
 namespace {
 
 constexpr std::size_t LOG_LENGTH = 500;
+/// Sample events passed on per frame (the world panel draws each detection, route point, pose); past that a
+/// frame carries only each sample's latest value (`samples`), so a device sampling fast cannot flood a client.
+constexpr std::size_t SAMPLES_PER_FRAME = 256;
 constexpr auto STATUS_PERIOD = std::chrono::milliseconds(250);
 constexpr auto REATTACH_PERIOD = std::chrono::seconds(1);
 constexpr auto ACTION_TIMEOUT = std::chrono::milliseconds(5000);
@@ -119,6 +122,8 @@ void WebLiveCell::take(json& event, json& batch) {
     // Samples are coalesced per frame: the page draws the latest.
     const std::string key = event.value("device", "") + "." + event.value("sample", "");
     samples_[key] = {{"values", event["values"]}, {"t", event["t"]}};
+    // Not in the log (they would crowd out the rest), but each goes to the page while the frame has room.
+    if (frame_samples_++ < SAMPLES_PER_FRAME) batch.push_back(std::move(event));
     return;
   }
   log_.push_back(event);
@@ -163,6 +168,7 @@ std::vector<std::string> WebLiveCell::tick(bool clients_connected) {
     return frames;
   }
   json batch = json::array();
+  frame_samples_ = 0;
   bool reloaded = false;
   const auto take_all = [&](json& event) {
     if (event.value("type", "") == "reload") reloaded = true;

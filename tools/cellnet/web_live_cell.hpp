@@ -55,6 +55,7 @@ class WebLiveCell {
   std::map<std::string, std::uint64_t> firings_;         ///< per transition, since the web server attached
   nlohmann::json last_status_ = nlohmann::json::object();  ///< place -> its last end status
   nlohmann::json samples_ = nlohmann::json::object();      ///< "device.sample" -> its last values
+  std::size_t frame_samples_ = 0;                          ///< sample events in the frame being made
   std::deque<nlohmann::json> log_;                         ///< the most recent events
   nlohmann::json status_;                                  ///< the cell's last `status` answer
   std::chrono::steady_clock::time_point next_status_{};

@@ -3,7 +3,7 @@
 # installed into node_modules/ by tools/setup.sh), copied into build/share/cellnet/web, where `cellnet web` looks
 # beside its bin/, and installed under share/cellnet/web. Nothing is fetched at build or run time.
 set(CELLNET_WEB_DIR ${CMAKE_BINARY_DIR}/share/cellnet/web)
-set(page_files index.html app.js style.css)
+set(page_files index.html app.js world.js style.css)
 set(library_files
   cytoscape/dist/cytoscape.min.js
   dagre/dist/dagre.min.js

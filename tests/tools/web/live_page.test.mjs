@@ -203,6 +203,31 @@ test('the carrying cell: the page shows its net and the tokens move as it fires'
     window.cellnetPage.graph().nodes('.running').length > 0));
   await page.screenshot({ path: path.join(SHOTS, 'carrying.png') });
   assert.match(await page.locator('#cell-state').textContent(), /running/);
+
+  // The world panel, from the devices' samples: the station with the parts the camera saw and the arm's tool,
+  // then the mobile robot moving along its planned path.
+  await until('the station panel', () => page.locator('[data-panel="station"] rect.table').isVisible());
+  await until('the parts the camera sees', () => page.locator('[data-panel="station"] rect.part').count());
+  await until('the arm\'s tool over the table', () => page.locator('[data-panel="station"] circle.tool').count());
+  await until('the planned path', () => page.locator('[data-panel="floor"] circle.route-point').count()
+    .then((n) => n >= 2));
+  const robotAt = () => page.evaluate(() => {
+    const r = document.querySelector('[data-panel="floor"] g.robot');
+    return r && [Number(r.dataset.x), Number(r.dataset.y)];
+  });
+  const robotStart = await until('the robot drawn', robotAt);
+  await until('the robot to move', async () => {
+    const now = await robotAt();
+    return now && Math.hypot(now[0] - robotStart[0], now[1] - robotStart[1]) > 100;
+  });
+  await until('the robot to pass a few poses on its path', () => page.evaluate(() =>
+    window.cellnetPage.world().track.length >= 4));
+  // Along the path: every pose taken while a path was planned lies near it (the tracking controller's
+  // tolerance, and a blockage's detour before the subgoals are modified).
+  const track = await page.evaluate(() => window.cellnetPage.world().track);
+  const off = track.map((p) => p.off).sort((a, b) => a - b);
+  assert.ok(off[Math.floor(off.length / 2)] < 150, 'the robot keeps near its planned path: ' + JSON.stringify(track));
+  await page.screenshot({ path: path.join(SHOTS, 'carrying-world.png') });
   assert.deepEqual(page.errors, []);
   onlyTo(page, origin);
   await page.close();

@@ -513,6 +513,10 @@ function renderLog() {
 
 /// One event into the page's model; `quiet` when many are taken at once (a jump in a record): no flashing.
 function takeEvent(e, quiet) {
+  if (e.type === 'sample') {
+    cellnetWorld.take(e); // drawn in the world panel, not logged (there are many)
+    return;
+  }
   state.log.push(e);
   if (e.type === 'fire') {
     state.firings[e.transition] = (state.firings[e.transition] || 0) + 1;
@@ -527,7 +531,13 @@ function takeEvent(e, quiet) {
     state.lastStatus[e.place] = { status: e.status, message: e.message, seq: e.seq, t: e.t };
     delete state.commandStart[e.place];
     closeBar(e);
+  } else if (e.type === 'signal') {
+    cellnetWorld.takeSignal(e);
   }
+}
+
+function renderWorld() {
+  cellnetWorld.render($('world'));
 }
 
 function boundLog() {
@@ -553,9 +563,12 @@ function takeSnapshot(frame) {
   state.openBars = {};
   state.cycles = [];
   state.away = false;
+  cellnetWorld.reset();
+  cellnetWorld.takeLatest(frame.samples);
   for (const e of frame.log) {
     if (e.type === 'command') { state.commandStart[e.place] = e.t; openBar(e); }
     if (e.type === 'status') { delete state.commandStart[e.place]; closeBar(e); }
+    if (e.type === 'signal') cellnetWorld.takeSignal(e);
   }
   state.log = frame.log.slice();
   document.body.classList.toggle('read-only', frame.read_only);
@@ -571,6 +584,7 @@ function takeSnapshot(frame) {
   renderLog();
   if (frame.mode === 'replay') startReplay(frame);
   renderTimeline();
+  renderWorld();
 }
 
 // ---- a record played back (cellnet web --replay) ----------------------------------------------------------------
@@ -605,6 +619,7 @@ function rewind() {
   state.cycles = [];
   state.away = false;
   state.log = [];
+  cellnetWorld.reset();
   r.applied = 0;
 }
 
@@ -623,6 +638,7 @@ function seek(t) {
   refreshGraph();
   renderLog();
   renderTimeline();
+  renderWorld();
   if (state.selected && state.selected.kind === 'place') showDetails();
 }
 
@@ -675,6 +691,7 @@ function onFrame(frame) {
       refreshGraph();
       renderLog();
       renderTimeline();
+      renderWorld();
       if (state.selected) { showDetails(); askWhy(); }
       break;
     case 'status':
@@ -734,4 +751,4 @@ $('fit').onclick = () => cy && cy.fit(undefined, 20);
 $('log-filter').addEventListener('input', renderLog);
 setInterval(tickClock, 250);
 connect();
-window.cellnetPage = { state, graph: () => cy, send };
+window.cellnetPage = { state, graph: () => cy, send, world: () => cellnetWorld.state() };
