@@ -58,6 +58,7 @@ add_library(cellnet_cli STATIC
   web_client_queue.cpp
   web_static_files.cpp
   web_token.cpp
+  net_layout_file.cpp
   web_replay.cpp
   chrome_trace.cpp
   svg_render.cpp

@@ -5,13 +5,16 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <set>
 #include <string_view>
+#include <variant>
 
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/ipc/wait_policy.hpp"
 #include "cell_client.hpp"
 #include "cli.hpp"
+#include "net_layout_file.hpp"
 #include "web_token.hpp"
 
 namespace cellnet::cli {
@@ -70,6 +73,26 @@ json reload_args(json args) {
   if (path.empty() || args.contains("text")) return args;
   (void)add_reload_net(args, path);  // an unreadable file: the cell reads the path and says why it cannot
   return args;
+}
+
+/// The positions of a `save_layout` request ({ID: [x, y]} of places and transitions of `net`), or what is wrong.
+std::variant<LayoutPositions, std::string> layout_positions(const json& args, const json& net) {
+  if (!args.contains("positions") || !args["positions"].is_object()) {
+    return std::string("save_layout wants {positions: {ID: [x, y], ...}}");
+  }
+  std::set<std::string> ids;
+  for (const auto* list : {&net["places"], &net["transitions"]}) {
+    for (const auto& e : *list) ids.insert(e.value("id", ""));
+  }
+  LayoutPositions out;
+  for (const auto& [id, at] : args["positions"].items()) {
+    if (!ids.contains(id)) return "'" + id + "' is no place or transition of the running net";
+    if (!at.is_array() || at.size() != 2 || !at[0].is_number() || !at[1].is_number()) {
+      return "the position of '" + id + "' is not [x, y]";
+    }
+    out[id] = {at[0].get<double>(), at[1].get<double>()};
+  }
+  return out;
 }
 
 }  // namespace
@@ -227,6 +250,7 @@ std::string WebLiveCell::answer(const std::string& message, const std::string& c
   if (!token_.empty() && !tokens_equal(request.value("token", ""), token_)) {
     return refusal(id, action, "unauthorized", "the action carries no valid token").dump();
   }
+  if (action == "save_layout") return save_layout_reply(id, args, client);
   const PageAction* known = nullptr;
   for (const auto& a : PAGE_ACTIONS) {
     if (a.action == action) known = &a;
@@ -255,6 +279,23 @@ std::string WebLiveCell::answer(const std::string& message, const std::string& c
   if (known->changes_cell) poll_status();  // the page sees the action's effect with its answer
   return json{{"type", "reply"}, {"id", id}, {"action", action}, {"ok", true},
               {"result", a.contains("result") ? a["result"] : json(nullptr)}}
+      .dump();
+}
+
+std::string WebLiveCell::save_layout_reply(const json& id, const json& args, const std::string& client) {
+  if (read_only_) return refusal(id, "save_layout", "read_only", "this page is read-only (cellnet web --read-only)").dump();
+  if (!follower_) return refusal(id, "save_layout", "no_such_cell", "cell '" + cell_ + "' is not running").dump();
+  const json& net = follower_->net_answer();
+  auto positions = layout_positions(args, net);
+  if (const auto* wrong = std::get_if<std::string>(&positions)) return refusal(id, "save_layout", "bad_request", *wrong).dump();
+  const auto& layout = std::get<LayoutPositions>(positions);
+  const std::string file = net.at("net").value("file", "");
+  const std::string failed = save_layout(file, layout);
+  err_ << "web: " << client << " save_layout of " << layout.size() << " positions into " << file << " -> "
+       << (failed.empty() ? "ok" : failed) << "\n";
+  if (!failed.empty()) return refusal(id, "save_layout", "write_failed", failed).dump();
+  return json{{"type", "reply"}, {"id", id}, {"action", "save_layout"}, {"ok", true},
+              {"result", {{"file", file}, {"positions", layout.size()}}}}
       .dump();
 }
 

@@ -39,6 +39,8 @@ class WebLiveCell {
 
  private:
   void reset_model();
+  /// `save_layout` {positions: {ID: [x, y]}}: into the running net file's `layout:` section.
+  std::string save_layout_reply(const nlohmann::json& id, const nlohmann::json& args, const std::string& client);
   void take(nlohmann::json& event, nlohmann::json& batch);
   void poll_status();
   [[nodiscard]] double now() const;

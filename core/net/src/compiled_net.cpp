@@ -80,6 +80,7 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
   c.semantics = semantics;
   c.policy = net.policy;
   c.seed = net.seed;
+  for (const auto& m : net.macros) c.macros.push_back(m.id);
 
   std::unordered_map<std::string, PlaceId> place_index;
   const std::size_t np = net.places.size();
@@ -89,6 +90,7 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
     place_index.emplace(p.id, static_cast<PlaceId>(c.place_ids.size()));
     c.place_ids.push_back(p.id);
     c.place_labels.push_back(p.label);
+    c.place_position.push_back(p.position);
     c.initial.push_back(p.tokens);
     c.capacity.push_back(semantics == Semantics::PT ? UNBOUNDED : p.capacity);
     c.place_controller.push_back(p.controller);
@@ -144,6 +146,7 @@ std::shared_ptr<const CompiledNet> compile(const Net& net, Semantics semantics) 
     if (t.id == net.cycle) c.cycle = static_cast<std::int64_t>(ti);
     c.transition_ids.push_back(t.id);
     c.transition_labels.push_back(t.label);
+    c.transition_position.push_back(t.position);
     c.priority.push_back(t.priority);
     c.transition_controller.push_back(t.controller);
     auto resolve = [&](const Arc& a) { return WeightedPlace{place_index.at(a.place), a.weight}; };

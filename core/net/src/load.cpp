@@ -97,6 +97,9 @@ class Expander {
   void splice(Net& parent, const Place& macro, Net& sub, std::vector<Place>& places,
               std::vector<Transition>& transitions) {
     const std::string prefix = macro.id + "/";
+    parent.macros.push_back({macro.id, macro.subnet});
+    for (auto& e : sub.layout) parent.layout.push_back({prefix + e.id, e.at, e.where});
+    for (const auto& inner : sub.macros) parent.macros.push_back({prefix + inner.id, inner.subnet});
     std::map<std::string, std::string> renamed;
     for (auto& p : sub.places) {
       renamed[p.id] = prefix + p.id;
@@ -186,6 +189,21 @@ LoadResult read_net_file(const std::string& path) {
 
 namespace {
 
+/// Puts the `layout:` section's positions on the expanded net's places and transitions.
+void apply_layout(Net& net, base::Diagnostics& diag) {
+  std::map<std::string, std::optional<Position>*> by_id;
+  for (auto& p : net.places) by_id[p.id] = &p.position;
+  for (auto& t : net.transitions) by_id[t.id] = &t.position;
+  for (const auto& e : net.layout) {
+    const auto it = by_id.find(e.id);
+    if (it == by_id.end()) {
+      diag.error(e.where, "`layout` names '" + e.id + "', which is no place or transition of the net");
+      continue;
+    }
+    *it->second = e.at;
+  }
+}
+
 /// Validates and expands what read_net_file or a given text produced.
 LoadResult expand_read_net(LoadResult result, const std::string& path) {
   if (!result.net) return result;
@@ -196,6 +214,7 @@ LoadResult expand_read_net(LoadResult result, const std::string& path) {
   if (!result.diagnostics.ok()) return result;
   // The expanded whole must hold together too (a subnet may clash with a parent id).
   result.diagnostics.append(validate(*result.net));
+  if (result.diagnostics.ok()) apply_layout(*result.net, result.diagnostics);
   if (result.diagnostics.ok() && !result.net->derived.empty()) validate_derived(*result.net, result.diagnostics);
   // Properties name places and transitions as expanded (`to_station/subgoal`), so they are bound only now.
   if (result.diagnostics.ok() && !result.net->properties.empty()) {

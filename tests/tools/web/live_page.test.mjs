@@ -381,6 +381,168 @@ test('a non-loopback bind needs a token: one is generated and printed', { skip: 
   await stopCell(cell, run);
 });
 
+/// A cell whose net has a macro place `work` (a subnet with a macro place `inner` of its own), scripted devices.
+async function runMacroCell(prefix) {
+  const cell = prefix + process.pid;
+  const dir = path.join(scratch, cell);
+  fs.mkdirSync(path.join(dir, 'subnets'), { recursive: true });
+  fs.writeFileSync(path.join(dir, 'subnets', 'step.yaml'), `net: step
+interface: {entry: [asked], exit: [done]}
+places:
+  - {id: asked}
+  - id: moving
+    action: {device: arm, command: MOVE, timeout: 300}
+  - {id: done}
+transitions:
+  - {id: go, in: [asked], out: [moving]}
+  - {id: arrived, in: [moving], out: [done]}
+`);
+  fs.writeFileSync(path.join(dir, 'subnets', 'work.yaml'), `net: work
+interface: {entry: [begin], exit: [end]}
+places:
+  - {id: begin}
+  - {id: inner, subnet: step.yaml}
+  - {id: end}
+transitions:
+  - {id: enter, in: [begin], out: [inner]}
+  - {id: leave, in: [inner], out: [end]}
+`);
+  fs.writeFileSync(path.join(dir, 'net.yaml'), `net: web_macro
+places:
+  - {id: idle, tokens: 1}
+  - {id: work, subnet: subnets/work.yaml}
+  - {id: finished}
+transitions:
+  - {id: start_work, in: [idle], out: [work], permissive: [start]}
+  - {id: finish, in: [work], out: [finished]}
+  - {id: again, in: [finished], out: [idle], permissive: [gate]}
+`);
+  fs.writeFileSync(path.join(dir, 'cell.yaml'), `cell: ${cell}
+net: net.yaml
+plugin_dirs: [${BINARY}/lib]
+devices:
+  - {name: arm, plugin: scripted, params: {duration: 600}}
+limits: {heartbeat_s: 5}
+`);
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('cell ' + cell, () => status(cell));
+  return { cell, run, dir };
+}
+
+test('macro places collapse into one node and expand again', async () => {
+  const { cell, run } = await runMacroCell('webm');
+  const { url, origin } = await serve(cell);
+  const page = await open(url);
+  await netDrawn(page);
+  const macros = await page.evaluate(() => window.cellnetPage.state.net.macros);
+  assert.deepEqual(macros.map((m) => m.id), ['work', 'work/inner']);
+  const names = await page.evaluate(() => {
+    const n = window.cellnetPage.state.net;
+    return n.macros.map((m) => m.places.map((i) => n.places[i].id).concat(m.transitions.map((i) => n.transitions[i].id)));
+  });
+  assert.deepEqual(names[1].sort(), ['work/inner/arrived', 'work/inner/asked', 'work/inner/done', 'work/inner/go',
+    'work/inner/moving'].sort());
+  assert.ok(names[0].includes('work/begin') && names[0].includes('work/inner/moving') && names[0].includes('work/enter'));
+  const has = (id) => page.evaluate((node) => window.cellnetPage.graph().getElementById(node).length === 1, id);
+
+  // All collapsed: `work` is one node, with the arcs of start_work and finish, and nothing of its inside.
+  await page.click('#macros-toggle');
+  await until('the macro drawn as one node', () => has('m:work'));
+  assert.equal(await has('p:work/begin'), false);
+  assert.equal(await has('m:work/inner'), false, 'the inner macro lies inside the collapsed outer one');
+  const arcs = await page.evaluate(() => window.cellnetPage.graph().getElementById('m:work').connectedEdges()
+    .map((e) => e.source().id() + '>' + e.target().id()).sort());
+  assert.deepEqual(arcs, ['m:work>t:finish', 't:start_work>m:work']);
+  // The token enters the macro: the collapsed node shows it, and the command running inside.
+  cellnet('signal', cell, 'start=1');
+  await until('the token inside the collapsed macro', () => page.evaluate(() =>
+    window.cellnetPage.graph().getElementById('m:work').hasClass('marked')));
+  await until('the command inside it running', () => page.evaluate(() =>
+    window.cellnetPage.graph().getElementById('m:work').hasClass('running')));
+  await page.screenshot({ path: path.join(SHOTS, 'macro-collapsed.png') });
+
+  // A tap expands it: the outer one's places are back, the inner macro still one node.
+  await clickNode(page, 'm:work');
+  await until('the outer macro expanded', () => has('p:work/begin'));
+  assert.equal(await has('m:work'), false);
+  assert.equal(await has('m:work/inner'), true);
+  // A place's details collapse the macro it lies in.
+  await clickNode(page, 'p:work/begin');
+  await page.click('#details-body .collapse-macro');
+  await until('collapsed from the details', () => has('m:work'));
+  // Expand all.
+  await page.click('#macros-toggle');
+  await until('everything expanded', () => has('p:work/inner/moving'));
+  assert.equal(await has('m:work/inner'), false);
+  assert.deepEqual(page.errors, []);
+  onlyTo(page, origin);
+  await page.close();
+  await stopCell(cell, run);
+});
+
+test('dragged nodes are saved into the net file\'s layout section and drawn there after a reload', async () => {
+  const { cell, run } = await runOperatorCell('webl');
+  const netFile = path.join(scratch, cell, 'net.yaml');
+  const { web, url, origin } = await serve(cell);
+  const page = await open(url);
+  await netDrawn(page);
+  const position = (id) => page.evaluate((node) => window.cellnetPage.graph().getElementById(node).position(), id);
+  const before = await position('p:idle');
+  // Drag the place `idle` 60 pixels down and to the right.
+  const box = await page.locator('#graph').boundingBox();
+  const at = await page.evaluate(() => window.cellnetPage.graph().getElementById('p:idle').renderedPosition());
+  await page.mouse.move(box.x + at.x, box.y + at.y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + at.x + 60, box.y + at.y + 60, { steps: 6 });
+  await page.mouse.up();
+  await until('the save button to count the drag', async () => /1 moved/.test(await page.locator('#save-layout')
+    .textContent()));
+  const moved = await position('p:idle');
+  assert.ok(moved.x > before.x + 5 && moved.y > before.y + 5, 'dragged: ' + JSON.stringify([before, moved]));
+
+  await page.click('#save-layout');
+  await until('the save answer', async () => /layout of 10 places and transitions saved into .*net\.yaml/.test(
+    await page.locator('#op-answer').textContent()));
+  const text = fs.readFileSync(netFile, 'utf8');
+  assert.match(text, /^net: web_operator$/m, 'the rest of the file is kept');
+  const line = text.match(/^ {2}"idle": \[(-?[\d.]+), (-?[\d.]+)\]$/m);
+  assert.ok(line, 'the layout section holds idle: ' + text);
+  assert.ok(Math.abs(Number(line[1]) - moved.x) < 0.2 && Math.abs(Number(line[2]) - moved.y) < 0.2);
+  assert.match(fs.readFileSync(web.logs.err, 'utf8'), /save_layout of 10 positions into .*net\.yaml -> ok/);
+
+  // The cell reloads the file: its net answer carries the positions, and the page draws every node there.
+  cellnet('reload', cell, netFile);
+  await until('the reloaded net drawn', () => page.evaluate(() => window.cellnetPage.state.net.net.generation === 1));
+  const after = await until('idle where it was saved', async () => {
+    const p = await position('p:idle');
+    return Math.abs(p.x - moved.x) < 0.2 && Math.abs(p.y - moved.y) < 0.2 && p;
+  });
+  assert.ok(after);
+  const answerIdle = await page.evaluate(() => window.cellnetPage.state.net.places.find((p) => p.id === 'idle').position);
+  assert.equal(answerIdle.length, 2);
+
+  // Only ids of the net, and no save from a read-only page.
+  await page.evaluate(() => window.cellnetPage.send('save_layout', { positions: { nowhere: [1, 2] } }));
+  const refused = await until('the refusal', () => page.evaluate(() =>
+    window.cellnetPage.state.replies.find((r) => r.action === 'save_layout' && !r.ok)));
+  assert.equal(refused.error.code, 'bad_request');
+  assert.match(refused.error.message, /'nowhere' is no place or transition/);
+  const ro = await serve(cell, ['--read-only'], 'web-ro');
+  const roPage = await open(ro.url);
+  await netDrawn(roPage);
+  assert.equal(await roPage.locator('#save-layout').isVisible(), false);
+  await roPage.evaluate(() => window.cellnetPage.send('save_layout', { positions: { idle: [1, 2] } }));
+  const roRefused = await until('the read-only refusal', () => roPage.evaluate(() =>
+    window.cellnetPage.state.replies.find((r) => r.action === 'save_layout')));
+  assert.equal(roRefused.error.code, 'read_only');
+  assert.deepEqual(page.errors, []);
+  assert.deepEqual(roPage.errors, []);
+  onlyTo(page, origin);
+  await roPage.close();
+  await page.close();
+  await stopCell(cell, run);
+});
+
 /// The events of a record file (every line after the header that is an event).
 function recordEvents(file) {
   return fs.readFileSync(file, 'utf8').split('\n').filter((l) => l).map((l) => JSON.parse(l))
@@ -482,12 +644,40 @@ test('a net of 2,000 places and 2,000 transitions is laid out and drawn', async 
   writeLargeRecord(file, 2000);
   const { url } = await serve('--replay=' + file, [], 'large');
   const page = await open(url);
-  await until('the large net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length === 4000),
-    4 * LIMIT_MS);
+  await until('the large net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length === 4000
+    && window.cellnetPage.state.drawMs > 0), 4 * LIMIT_MS);
   const { layoutMs, drawMs } = await page.evaluate(() => window.cellnetPage.state);
+  // Beside it, in the same browser and run, the same elements drawn the way the page drew them before (all given
+  // to cytoscape's constructor, straight arcs with arrowheads, every label drawn, device pixels): from the
+  // making of the elements to the first frame painted, as the page's drawMs.
+  const beforeMs = await page.evaluate(() => new Promise((resolve) => {
+    const live = window.cellnetPage.graph();
+    const elements = live.elements().map((e) => (e.isNode() ? { data: { ...e.data() }, position: { ...e.position() } }
+      : { data: { ...e.data() } }));
+    const box = document.createElement('div');
+    box.style.cssText = 'position:fixed;left:0;top:0;width:900px;height:500px;z-index:-1';
+    document.body.append(box);
+    const begun = performance.now();
+    const old = cytoscape({ container: box, elements, layout: { name: 'preset' }, textureOnViewport: true,
+      hideEdgesOnViewport: true, style: [
+        { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
+          'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e' } },
+        { selector: 'node[kind="place"]', style: { shape: 'ellipse', width: 30, height: 30 } },
+        { selector: 'node[kind="transition"]', style: { shape: 'rectangle', width: 10, height: 34, 'background-color': '#44505e' } },
+        { selector: 'edge', style: { width: 1.5, 'curve-style': 'straight', 'target-arrow-shape': 'triangle',
+          'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } }] });
+    old.fit(undefined, 20);
+    requestAnimationFrame(() => requestAnimationFrame(() => {
+      const ms = performance.now() - begun;
+      old.destroy();
+      box.remove();
+      resolve(ms);
+    }));
+  }));
   // Measured, not asserted (the machine is shared): the figures go to the test's output and beside the shots.
-  const figures = '2000 places + 2000 transitions: layout ' + layoutMs.toFixed(0) + ' ms, whole drawing '
-    + drawMs.toFixed(0) + ' ms (load average ' + os.loadavg()[0].toFixed(1) + ')';
+  const figures = '2000 places + 2000 transitions: layout ' + layoutMs.toFixed(0) + ' ms, whole drawing (to the first '
+    + 'frame painted) ' + drawMs.toFixed(0) + ' ms; drawn as before: ' + beforeMs.toFixed(0) + ' ms (load average '
+    + os.loadavg()[0].toFixed(1) + ')';
   t.diagnostic(figures);
   fs.writeFileSync(path.join(SHOTS, 'layout-2000.txt'), figures + '\n');
   await page.click('#replay-step');

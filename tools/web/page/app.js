@@ -27,6 +27,8 @@ const state = {
   replay: null, // {events, initial, t0, t1, applied, t, playing, timer}
   layoutMs: 0, // how long the last layout of the net took
   drawMs: 0, // and the whole drawing of it (elements, layout, labels, fit)
+  collapsed: new Set(), // macro places drawn as one node (their ids, from the net answer's `macros`)
+  dragged: 0, // nodes the user moved since the net was drawn (or its layout saved)
 };
 const LOG_SHOWN = 400;
 const BARS_KEPT = 2000;
@@ -40,6 +42,7 @@ let cy = null;
 
 const $ = (id) => document.getElementById(id);
 const placeNode = (id) => 'p:' + id;
+const macroNode = (id) => 'm:' + id;
 const transitionNode = (id) => 't:' + id;
 
 function text(tag, content, cls) {
@@ -123,63 +126,183 @@ function layeredPositions(net) {
   return at;
 }
 
+/// For each place and transition (by index) the outermost collapsed macro it lies in, or null: the net answer
+/// lists each macro before its inner ones, so the first collapsed one that holds an element is the outermost.
+function collapsedOwners(net) {
+  const places = new Array(net.places.length).fill(null);
+  const transitions = new Array(net.transitions.length).fill(null);
+  for (const m of net.macros || []) {
+    if (!state.collapsed.has(m.id)) continue;
+    for (const i of m.places) if (places[i] === null) places[i] = m.id;
+    for (const i of m.transitions) if (transitions[i] === null) transitions[i] = m.id;
+  }
+  return { places, transitions };
+}
+
+/// The macro a place lies in directly (the innermost), or null.
+function macroOfPlace(id) {
+  const index = state.net.places.findIndex((p) => p.id === id);
+  let found = null;
+  for (const m of state.net.macros || []) if (m.places.includes(index)) found = m.id;
+  return found;
+}
+
+/// The net's elements: a collapsed macro is one node, arcs into and out of it kept once, arcs inside dropped.
+function graphElements(net) {
+  const owners = collapsedOwners(net);
+  const placeAt = (i) => (owners.places[i] !== null ? macroNode(owners.places[i]) : placeNode(net.places[i].id));
+  const elements = [];
+  const macros = new Set();
+  net.places.forEach((p, i) => {
+    if (owners.places[i] === null) {
+      elements.push({ data: { id: placeNode(p.id), kind: 'place', ref: p.id, label: '' } });
+    } else if (!macros.has(owners.places[i])) {
+      macros.add(owners.places[i]);
+      elements.push({ data: { id: macroNode(owners.places[i]), kind: 'macro', ref: owners.places[i], label: '' },
+        first: placeNode(p.id) });
+    }
+  });
+  const arcs = new Set();
+  const arc = (id, source, target, w) => {
+    if (source === target || arcs.has(source + '>' + target)) return;
+    arcs.add(source + '>' + target);
+    elements.push({ data: { id, source, target, label: w > 1 ? String(w) : '' } });
+  };
+  net.transitions.forEach((t, ti) => {
+    const inside = owners.transitions[ti];
+    const node = inside !== null ? macroNode(inside) : transitionNode(t.id);
+    if (inside === null) elements.push({ data: { id: node, kind: 'transition', ref: t.id, label: '' } });
+    t.in.forEach(([p, w], k) => arc('i' + ti + '_' + k, placeAt(p), node, w));
+    t.out.forEach(([p, w], k) => arc('o' + ti + '_' + k, node, placeAt(p), w));
+  });
+  return elements;
+}
+
+/// The net's look; a large net's labels are not drawn while they would be too small to read.
+function graphStyle(large) {
+  const small = large ? { 'min-zoomed-font-size': 8 } : {};
+  return [
+    { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
+      'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e', ...small } },
+    { selector: 'node[kind="place"]', style: { shape: 'ellipse', width: 30, height: 30 } },
+    { selector: 'node[kind="macro"]', style: { shape: 'round-rectangle', width: 44, height: 30, 'border-width': 4,
+      'border-style': 'double' } },
+    { selector: 'node[kind="transition"]', style: { shape: 'rectangle', width: 10, height: 34,
+      'background-color': '#44505e' } },
+    { selector: 'node.marked', style: { 'background-color': '#1f5fa8', 'border-color': '#0d3566' } },
+    { selector: 'node.running', style: { 'border-color': '#e08a00', 'border-width': 4 } },
+    { selector: 'node.alarm', style: { 'border-color': '#b03a2e', 'border-width': 5 } },
+    { selector: 'node.enabled', style: { 'background-color': '#2e8b57' } },
+    { selector: 'node.firing', style: { 'background-color': '#f2b705', width: 16 } },
+    { selector: 'node.match', style: { 'overlay-color': '#f2b705', 'overlay-opacity': 0.35, 'overlay-padding': 6 } },
+    { selector: 'node:selected', style: { 'overlay-color': '#1f5fa8', 'overlay-opacity': 0.25, 'overlay-padding': 6 } },
+    large
+      // Haystack arcs (straight, no arrowhead: the layers run left to right) are the cheapest cytoscape draws.
+      ? { selector: 'edge', style: { width: 1.5, 'curve-style': 'haystack', 'haystack-radius': 0, 'line-color': '#8a96a3' } }
+      : { selector: 'edge', style: { width: 1.5, 'curve-style': 'bezier', 'target-arrow-shape': 'triangle',
+        'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } },
+  ];
+}
+
 function buildGraph() {
   const net = state.net;
-  const elements = [];
-  net.places.forEach((p) => elements.push({ data: { id: placeNode(p.id), kind: 'place', ref: p.id, label: '' } }));
-  net.transitions.forEach((t, ti) => {
-    elements.push({ data: { id: transitionNode(t.id), kind: 'transition', ref: t.id, label: '' } });
-    t.in.forEach(([p, w], k) => elements.push({ data: { id: 'i' + ti + '_' + k, source: placeNode(net.places[p].id),
-      target: transitionNode(t.id), label: w > 1 ? String(w) : '' } }));
-    t.out.forEach(([p, w], k) => elements.push({ data: { id: 'o' + ti + '_' + k, source: transitionNode(t.id),
-      target: placeNode(net.places[p].id), label: w > 1 ? String(w) : '' } }));
-  });
+  const known = new Set((net.macros || []).map((m) => m.id));
+  for (const id of state.collapsed) if (!known.has(id)) state.collapsed.delete(id);
+  $('macros-toggle').hidden = known.size === 0;
+  $('macros-toggle').textContent = state.collapsed.size > 0 ? 'expand macros' : 'collapse macros';
+  const elements = graphElements(net);
   if (cy) cy.destroy();
   const begun = performance.now();
-  // A large net is placed before the elements are made (no throw-away first layout) and drawn lighter: straight
-  // arcs, hidden while the view moves, so that it pans smoothly.
+  state.drawMs = 0;
+  state.layoutMs = 0;
+  // A large net is placed before the elements are made (no throw-away first layout) and drawn lighter (see
+  // graphStyle), its elements added in one batch.
   const large = net.places.length + net.transitions.length > DAGRE_NODES;
-  if (large) {
+  // The net file's own positions (`layout:` or `position:`): with one for every node no layout runs at all.
+  const given = filePositions(net);
+  const placed = elements.filter((e) => !e.data.source);
+  const allGiven = placed.every((e) => given.has(e.first || e.data.id));
+  if (large && !allGiven) {
     const at = layeredPositions(net);
-    for (const e of elements) if (!e.data.source) e.position = at.get(e.data.id);
+    for (const e of placed) e.position = at.get(e.first || e.data.id);
     state.layoutMs = performance.now() - begun;
   }
+  if (allGiven) for (const e of placed) e.position = Object.assign({}, given.get(e.first || e.data.id));
+  for (const e of placed) delete e.first;
   cy = cytoscape({
     container: $('graph'),
-    elements,
-    layout: { name: 'preset' },
     wheelSensitivity: 0.3,
     textureOnViewport: true,
     hideEdgesOnViewport: large,
-    style: [
-      { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
-        'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e' } },
-      { selector: 'node[kind="place"]', style: { shape: 'ellipse', width: 30, height: 30 } },
-      { selector: 'node[kind="transition"]', style: { shape: 'rectangle', width: 10, height: 34,
-        'background-color': '#44505e' } },
-      { selector: 'node.marked', style: { 'background-color': '#1f5fa8', 'border-color': '#0d3566' } },
-      { selector: 'node.running', style: { 'border-color': '#e08a00', 'border-width': 4 } },
-      { selector: 'node.alarm', style: { 'border-color': '#b03a2e', 'border-width': 5 } },
-      { selector: 'node.enabled', style: { 'background-color': '#2e8b57' } },
-      { selector: 'node.firing', style: { 'background-color': '#f2b705', width: 16 } },
-      { selector: 'node.match', style: { 'overlay-color': '#f2b705', 'overlay-opacity': 0.35, 'overlay-padding': 6 } },
-      { selector: 'node:selected', style: { 'overlay-color': '#1f5fa8', 'overlay-opacity': 0.25, 'overlay-padding': 6 } },
-      { selector: 'edge', style: { width: 1.5, 'curve-style': large ? 'straight' : 'bezier', 'target-arrow-shape': 'triangle',
-        'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } },
-    ],
+    // Device pixels past one cost a large net's first frame dearly and show little at its zoom.
+    pixelRatio: large ? 1 : 'auto',
+    style: graphStyle(large),
   });
+  cy.startBatch();
+  cy.add(elements);
+  cy.endBatch();
   state.constructMs = performance.now() - begun;
-  if (!large) {
+  if (!large && !allGiven) {
     const started = performance.now();
     cy.layout({ name: 'dagre', rankDir: 'LR', nodeSep: 18, rankSep: 45, animate: false }).run();
     state.layoutMs = performance.now() - started;
+    // Nodes the file places go where it says; the layout placed the rest around them.
+    cy.batch(() => cy.nodes().forEach((n) => { if (given.has(n.id())) n.position(Object.assign({}, given.get(n.id()))); }));
   }
-  cy.on('tap', 'node', (event) => select(event.target.data('kind'), event.target.data('ref')));
+  state.dragged = 0;
+  showLayoutButton();
+  cy.on('dragfree', 'node', () => { state.dragged += 1; showLayoutButton(); });
+  cy.on('tap', 'node', (event) => {
+    if (event.target.data('kind') === 'macro') setCollapsed(event.target.data('ref'), false);
+    else select(event.target.data('kind'), event.target.data('ref'));
+  });
   const refreshing = performance.now();
   refreshGraph();
   state.refreshMs = performance.now() - refreshing;
   cy.fit(undefined, 20);
-  state.drawMs = performance.now() - begun;
+  // Drawn is when the browser has painted it: cytoscape renders on the next animation frames.
+  requestAnimationFrame(() => requestAnimationFrame(() => { state.drawMs = performance.now() - begun; }));
+}
+
+/// Node id -> {x, y} of every place and transition the net file positions (`layout:`, `position:`).
+function filePositions(net) {
+  const at = new Map();
+  for (const p of net.places) if (p.position) at.set(placeNode(p.id), { x: p.position[0], y: p.position[1] });
+  for (const t of net.transitions) if (t.position) at.set(transitionNode(t.id), { x: t.position[0], y: t.position[1] });
+  return at;
+}
+
+function showLayoutButton() {
+  const b = $('save-layout');
+  b.hidden = state.readOnly || Boolean(state.replay) || !cy;
+  b.textContent = 'save layout' + (state.dragged > 0 ? ' (' + state.dragged + ' moved)' : '');
+}
+
+/// Every drawn place and transition's position into the net file's `layout:` section, on the server's disk.
+function saveLayout() {
+  const positions = {};
+  cy.nodes().forEach((n) => {
+    const kind = n.data('kind');
+    if (kind !== 'place' && kind !== 'transition') return;
+    const p = n.position();
+    positions[n.data('ref')] = [Math.round(p.x * 10) / 10, Math.round(p.y * 10) / 10];
+  });
+  send('save_layout', { positions });
+}
+
+/// Collapses or expands one macro place (and redraws the net).
+function setCollapsed(id, on) {
+  if (on) state.collapsed.add(id); else state.collapsed.delete(id);
+  buildGraph();
+  if (state.selected) showDetails();
+}
+
+/// Collapses every macro place (an inner one inside its outer one), or expands all when any is collapsed.
+function toggleMacros() {
+  const macros = (state.net && state.net.macros) || [];
+  if (state.collapsed.size > 0) state.collapsed.clear();
+  else for (const m of macros) state.collapsed.add(m.id);
+  buildGraph();
 }
 
 function alarmPlaces() {
@@ -211,6 +334,16 @@ function refreshGraph() {
       const node = cy.getElementById(transitionNode(t.id));
       node.data('label', transitionLabel(t));
       node.toggleClass('enabled', markingEnabled(t));
+    }
+    for (const m of state.net.macros || []) {
+      const node = cy.getElementById(macroNode(m.id));
+      if (node.length === 0) continue;
+      const members = m.places.map((i) => state.net.places[i].id);
+      const tokens = members.reduce((n, id) => n + (state.marked[id] || 0), 0);
+      node.data('label', m.id + ' ▸' + (tokens > 0 ? '\n' + (tokens > 1 ? '● ×' + tokens : '●') : ''));
+      node.toggleClass('marked', tokens > 0);
+      node.toggleClass('running', members.some((id) => running.has(id)));
+      node.toggleClass('alarm', members.some((id) => alarms.has(id)));
     }
   });
   let total = 0;
@@ -276,6 +409,8 @@ function showDetails() {
     row('action', 'none (a condition)');
   }
   body.replaceChildren(dl);
+  const macro = macroOfPlace(p.id);
+  if (macro) body.append(button('collapse ' + macro, () => setCollapsed(macro, true), 'collapse-macro'));
   body.dataset.place = p.id;
 }
 
@@ -305,6 +440,11 @@ function showAnswer(reply) {
 
 /// A reload's answer says what was swapped for what, with the analysis of the new net; others as they came.
 function answerText(action, result) {
+  if (action === 'save_layout' && result) {
+    state.dragged = 0;
+    showLayoutButton();
+    return 'layout of ' + result.positions + ' places and transitions saved into ' + result.file;
+  }
   if (action !== 'reload' || !result || !result.old || !result.new) return JSON.stringify(result);
   return 'reloaded ' + result.old.name + ' (' + result.old.hash + ') → ' + result.new.name + ' (' + result.new.hash
     + '), generation ' + result.generation
@@ -583,6 +723,7 @@ function takeSnapshot(frame) {
   refreshOperator();
   renderLog();
   if (frame.mode === 'replay') startReplay(frame);
+  showLayoutButton();
   renderTimeline();
   renderWorld();
 }
@@ -748,6 +889,8 @@ wireReplay();
 $('search').addEventListener('input', search);
 $('jump-active').onclick = jumpToActive;
 $('fit').onclick = () => cy && cy.fit(undefined, 20);
+$('macros-toggle').onclick = toggleMacros;
+$('save-layout').onclick = saveLayout;
 $('log-filter').addEventListener('input', renderLog);
 setInterval(tickClock, 250);
 connect();

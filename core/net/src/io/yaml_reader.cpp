@@ -32,7 +32,7 @@ class YamlNetParser {
     net.where = loc(root);
     net.name = std::filesystem::path(file_).stem().string();
     check_keys(root, "net file", {"net", "semantics", "arbitration", "interface", "cycle", "places", "transitions",
-                                    "variables", "properties", "derived"});
+                                    "variables", "properties", "derived", "layout"});
     if (auto n = root["net"]) {
       if (auto s = scalar(n, "`net`")) net.name = *s;
     }
@@ -68,10 +68,24 @@ class YamlNetParser {
            if (auto p = parse_property(item)) net.properties.push_back(std::move(*p));
          });
     if (auto n = root["derived"]) parse_derived(n, net);
+    if (auto n = root["layout"]) parse_layout(n, net);
     return net;
   }
 
  private:
+  /// `layout: {ID: [x, y], ...}`: the names are checked after expansion (they may name a subnet's elements).
+  void parse_layout(const YAML::Node& n, Net& net) {
+    if (!n.IsMap()) {
+      diag_.error(loc(n), "`layout` must be a mapping of place and transition ids to positions (ID: [x, y])");
+      return;
+    }
+    for (const auto& kv : n) {
+      const auto id = scalar(kv.first, "layout id");
+      const auto at = position(kv.second);
+      if (id && at) net.layout.push_back({*id, *at, loc(kv.first)});
+    }
+  }
+
   /// `derived: {NAME: EXPRESSION, ...}`: each expression's syntax is checked here, its names after expansion.
   void parse_derived(const YAML::Node& n, Net& net) {
     if (!n.IsMap()) {

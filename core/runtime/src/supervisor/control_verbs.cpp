@@ -493,6 +493,27 @@ json ControlVerbs::reload_verb(const json& args) {
   }
 }
 
+namespace {
+
+/// The macro places the net was expanded from, with the places and transitions (indices) named inside each.
+json macros_json(const net::CompiledNet& net) {
+  json out = json::array();
+  for (const auto& id : net.macros) {
+    const std::string prefix = id + "/";
+    const auto members = [&](const std::vector<std::string>& ids) {
+      json in = json::array();
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        if (ids[i].starts_with(prefix)) in.push_back(i);
+      }
+      return in;
+    };
+    out.push_back({{"id", id}, {"places", members(net.place_ids)}, {"transitions", members(net.transition_ids)}});
+  }
+  return out;
+}
+
+}  // namespace
+
 json ControlVerbs::net_json() const {
   // What `cellnet trace` needs to name the events of the trace ring: the net's tables, and (taken on the
   // engine thread, the ring's one writer) the marking together with the ring position it belongs to.
@@ -508,6 +529,7 @@ json ControlVerbs::net_json() const {
          {"device",
           action < 0 ? -1 : static_cast<std::int64_t>(device_of_action[static_cast<std::size_t>(action)])},
          {"command", action < 0 ? "" : net.actions[static_cast<std::size_t>(action)].command}});
+    if (const auto& at = net.place_position[p]) places.back()["position"] = {at->x, at->y};
   }
   auto arcs = [](const std::vector<net::WeightedPlace>& list) {
     json out = json::array();
@@ -518,6 +540,7 @@ json ControlVerbs::net_json() const {
   for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
     transitions.push_back(
         {{"id", net.transition_ids[t]}, {"in", arcs(net.inputs[t])}, {"out", arcs(net.outputs[t])}});
+    if (const auto& at = net.transition_position[t]) transitions.back()["position"] = {at->x, at->y};
   }
   json signals = json::array();
   static constexpr const char* kinds[] = {"signal", "place", "done", "failed", "timeout"};
@@ -532,6 +555,7 @@ json ControlVerbs::net_json() const {
   json marking = json::array();
   for (net::PlaceId p = 0; p < net.place_count(); ++p) marking.push_back(engine.marking()[p]);
   return {{"cell", cell_.config.cell},
+          {"macros", macros_json(net)},
           {"net",
            {{"name", net.name},
             {"file", std::filesystem::absolute(net.file).string()},

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -93,10 +94,14 @@ struct CompiledNet {
   Policy policy = Policy::FIRST;
   std::uint64_t seed = 0;
   std::int64_t cycle = -1;  ///< TransitionId of the net's `cycle:` transition, or -1 when it declares none
+  /// The macro places the net was expanded from (qualified ids, each before its inner ones): the elements of
+  /// macro M are those named `M/...`.
+  std::vector<std::string> macros;
 
   // Places.
   std::vector<std::string> place_ids;
   std::vector<std::string> place_labels;
+  std::vector<std::optional<Position>> place_position;  ///< where to draw it (`position:` or `layout:`), if known
   std::vector<std::uint32_t> initial;   ///< tokens in the initial marking
   std::vector<std::uint32_t> capacity;  ///< UNBOUNDED under PT
   std::vector<std::string> place_controller;
@@ -108,6 +113,7 @@ struct CompiledNet {
   // Transitions.
   std::vector<std::string> transition_ids;
   std::vector<std::string> transition_labels;
+  std::vector<std::optional<Position>> transition_position;
   std::vector<int> priority;
   std::vector<std::string> transition_controller;
   std::vector<std::vector<WeightedPlace>> inputs;   ///< consumed places (not read arcs)

@@ -132,6 +132,19 @@ struct DerivedSignalDecl {
   base::SourceLocation text_at;   ///< of the expression's first character
 };
 
+/// One entry of a net file's `layout:` section: where to draw a place or transition (its id as expanded).
+struct LayoutEntry {
+  std::string id;
+  Position at;
+  base::SourceLocation where;
+};
+
+/// A macro place that was expanded into its subnet: its elements are named `ID/...`.
+struct ExpandedMacro {
+  std::string id;      ///< qualified like its elements: `loading`, `loading/grasp` for one inside a subnet
+  std::string subnet;  ///< the subnet file it was expanded from
+};
+
 /// A whole net file after reading (macros not yet expanded) or after expansion (no macro place left).
 struct Net {
   std::string name;
@@ -146,6 +159,10 @@ struct Net {
   std::vector<PropertyDecl> properties;  ///< the `properties:` section (issue 18); a subnet's are not carried over
   std::vector<DerivedSignalDecl> derived;  ///< the `derived:` section; a subnet's join its parent's (signals are global)
   std::optional<Interface> interface;  ///< present when the net is written to be used as a subnet
+  std::vector<ExpandedMacro> macros;   ///< after expansion: the macro places it replaced, each before its inner ones
+  /// The `layout:` section (a subnet's qualified into its parent's): applied to the elements' `position` after
+  /// expansion, where it overrides a `position:` of the element's own.
+  std::vector<LayoutEntry> layout;
   /// The transition whose successive firings measure the cell's cycle time (`cycle:`), or "" when none.
   std::string cycle;
   base::SourceLocation cycle_where;
