@@ -79,7 +79,7 @@ layout:
 )");
   LoadResult sut = load_net(top);
   EXPECT_FALSE(sut.ok());
-  EXPECT_NE(sut.diagnostics.to_string().find(":5:3: error: `layout` names 'nowhere', which is no place or transition"),
+  EXPECT_NE(sut.diagnostics.to_string().find("top.yaml:5:3: `layout` names 'nowhere', which is no place or transition"),
             std::string::npos)
       << sut.diagnostics.to_string();
 }
