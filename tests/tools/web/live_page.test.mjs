@@ -140,23 +140,28 @@ transitions:
   - {id: closed, in: [grip], out: [gripped]}
   - {id: again, in: [gripped], out: [idle], permissive: [gate]}
 `);
-  fs.writeFileSync(path.join(dir, 'cell.yaml'), `cell: ${cell}
-net: net.yaml
-plugin_dirs: [${BINARY}/lib]
-devices:
-  - {name: arm, plugin: scripted, params: {duration: 1.0}}
-  - {name: hand, plugin: scripted, params: {duration: 0.5, fail.CLOSE: 1, fail_reason.CLOSE: "gripper jammed"}}
-limits: {heartbeat_s: 5}
-`);
+  writeCellFile(dir, cell, ['{name: arm, plugin: scripted, params: {duration: 1.0}}',
+    '{name: hand, plugin: scripted, params: {duration: 0.5, fail.CLOSE: 1, fail_reason.CLOSE: "gripper jammed"}}']);
   return dir;
+}
+
+/// The cell file of a test cell in DIR: its net.yaml beside it, these devices (each a YAML flow mapping).
+function writeCellFile(dir, cell, devices) {
+  fs.writeFileSync(path.join(dir, 'cell.yaml'), `cell: ${cell}\nnet: net.yaml\nplugin_dirs: [${BINARY}/lib]\ndevices:\n`
+    + devices.map((d) => '  - ' + d + '\n').join('') + 'limits: {heartbeat_s: 5}\n');
+}
+
+/// Runs the cell of DIR (cell.yaml) and waits until it answers.
+async function runCellIn(dir, cell) {
+  const run = start(['run', 'cell.yaml'], 'run', dir);
+  await until('cell ' + cell, () => status(cell));
+  return run;
 }
 
 /// Runs the operator cell named PREFIX + pid; returns {cell, run}.
 async function runOperatorCell(prefix) {
   const cell = prefix + process.pid;
-  const dir = writeOperatorCell(cell);
-  const run = start(['run', 'cell.yaml'], 'run', dir);
-  await until('cell ' + cell, () => status(cell));
+  const run = await runCellIn(writeOperatorCell(cell), cell);
   return { cell, run };
 }
 
@@ -417,16 +422,8 @@ transitions:
   - {id: finish, in: [work], out: [finished]}
   - {id: again, in: [finished], out: [idle], permissive: [gate]}
 `);
-  fs.writeFileSync(path.join(dir, 'cell.yaml'), `cell: ${cell}
-net: net.yaml
-plugin_dirs: [${BINARY}/lib]
-devices:
-  - {name: arm, plugin: scripted, params: {duration: 600}}
-limits: {heartbeat_s: 5}
-`);
-  const run = start(['run', 'cell.yaml'], 'run', dir);
-  await until('cell ' + cell, () => status(cell));
-  return { cell, run, dir };
+  writeCellFile(dir, cell, ['{name: arm, plugin: scripted, params: {duration: 600}}']);
+  return { cell, run: await runCellIn(dir, cell), dir };
 }
 
 test('macro places collapse into one node and expand again', async () => {
