@@ -192,13 +192,17 @@ after(async () => {
 test('the carrying cell: the page shows its net and the tokens move as it fires', async () => {
   const cell = 'webc' + process.pid;
   const run = start(['run', path.join(SOURCE, 'configs/carrying-sim.yaml'), '--set', 'cell=' + cell,
-    '--set', 'world.parts=3', '--set', 'world.time_scale=3'], 'run-' + cell);
+    '--set', 'world.parts=5', '--set', 'world.time_scale=3'], 'run-' + cell);
   await until('the carrying cell', () => status(cell));
   const { url, origin } = await serve(cell);
   const page = await open(url);
   const places = JSON.parse(cellnet('status', cell, '--json')).marking;
   await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes('[kind="place"]').length),
     LIMIT_MS).then((n) => assert.equal(n, Object.keys(places).length));
+  // The world panel's station, first: the camera's last look sees no part once the last one is taken.
+  await until('the station panel', () => page.locator('[data-panel="station"] rect.table').isVisible());
+  await until('the parts the camera sees', () => page.locator('[data-panel="station"] rect.part').count());
+  await until('the arm\'s tool over the table', () => page.locator('[data-panel="station"] circle.tool').count());
   const first = await page.evaluate(() => JSON.stringify(window.cellnetPage.state.marked));
   await until('tokens to move', async () => (await page.evaluate(() => JSON.stringify(window.cellnetPage.state.marked)))
     !== first);
@@ -209,11 +213,7 @@ test('the carrying cell: the page shows its net and the tokens move as it fires'
   await page.screenshot({ path: path.join(SHOTS, 'carrying.png') });
   assert.match(await page.locator('#cell-state').textContent(), /running/);
 
-  // The world panel, from the devices' samples: the station with the parts the camera saw and the arm's tool,
-  // then the mobile robot moving along its planned path.
-  await until('the station panel', () => page.locator('[data-panel="station"] rect.table').isVisible());
-  await until('the parts the camera sees', () => page.locator('[data-panel="station"] rect.part').count());
-  await until('the arm\'s tool over the table', () => page.locator('[data-panel="station"] circle.tool').count());
+  // The world panel, from the devices' samples: the mobile robot moving along its planned path.
   await until('the planned path', () => page.locator('[data-panel="floor"] circle.route-point').count()
     .then((n) => n >= 2));
   const robotAt = () => page.evaluate(() => {
