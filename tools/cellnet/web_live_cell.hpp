@@ -39,6 +39,8 @@ class WebLiveCell {
 
  private:
   void reset_model();
+  /// `save_layout` {positions: {ID: [x, y]}}: into the running net file's `layout:` section.
+  std::string save_layout_reply(const nlohmann::json& id, const nlohmann::json& args, const std::string& client);
   void take(nlohmann::json& event, nlohmann::json& batch);
   void poll_status();
   [[nodiscard]] double now() const;
@@ -55,6 +57,7 @@ class WebLiveCell {
   std::map<std::string, std::uint64_t> firings_;         ///< per transition, since the web server attached
   nlohmann::json last_status_ = nlohmann::json::object();  ///< place -> its last end status
   nlohmann::json samples_ = nlohmann::json::object();      ///< "device.sample" -> its last values
+  std::size_t frame_samples_ = 0;                          ///< sample events in the frame being made
   std::deque<nlohmann::json> log_;                         ///< the most recent events
   nlohmann::json status_;                                  ///< the cell's last `status` answer
   std::chrono::steady_clock::time_point next_status_{};
