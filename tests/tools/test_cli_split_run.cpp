@@ -277,6 +277,55 @@ TEST(CliSplitRun, AControllerKilledEndsTheSplitCellWhichResumesEveryControllerFr
   sim::remove_world(cell);
 }
 
+TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshResumesEveryControllerFromItsOwnJournal) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitrof"));
+  BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--log-commands"}, dir, "launcher");
+  ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << launcher.out() << launcher.err();
+  launcher.signal(SIGKILL);
+  EXPECT_EQ(launcher.wait(), 128 + SIGKILL);
+  // Its controllers see it gone and stop; a split cell writes only its parts' journals, never cell.journal.
+  ASSERT_TRUE(eventually([&] { return !cell_socket_exists(cell + ".left") && !cell_socket_exists(cell + ".right"); }))
+      << launcher.out();
+  EXPECT_FALSE(std::filesystem::exists(dir / "cell.journal"));
+  ASSERT_GT(std::filesystem::file_size(dir / "cell.left.journal"), 0U);
+  const auto resumed =
+      run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle --log-commands", dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming every controller from its own journal"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("[left] resumed from journal"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("[right] resumed from journal"), std::string::npos) << resumed.out;
+  const std::string both = launcher.out() + resumed.out;
+  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
+  EXPECT_LE(occurrences(both, "command 2 to a: WORK"), 1U) << both;
+  EXPECT_EQ(both.find("command 3 to a"), std::string::npos) << both;
+  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
+  EXPECT_EQ(both.find("command 2 to b"), std::string::npos) << both;
+  EXPECT_NE(resumed.out.find("final marking: b_done"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("exit codes: left 0 right 0"), std::string::npos) << resumed.out;
+  // Started again on the finished cell's journals, it resumes (at the end: nothing left to do) rather than
+  // starting the task over.
+  const auto again = run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle --log-commands", dir);
+  EXPECT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_NE(again.out.find("resuming every controller from its own journal"), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find("command 1 to b"), std::string::npos) << again.out;
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, ResumeOrFreshStartsASplitCellFreshWhenNoPartJournalHoldsRecords) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("splitfresh"), "");
+  write_file(dir, "cell.yaml", read_all(dir / "cell.yaml") + "journal: cell.journal\n");
+  const auto r = run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.find("resuming every controller"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: b_done"), std::string::npos) << r.out;
+  EXPECT_GT(std::filesystem::file_size(dir / "cell.right.journal"), 0U);
+  sim::remove_world(cell);
+}
+
 TEST(CliSplitRun, WhatASplitCellCannotRunIsRefusedWithItsLine) {
   const auto dir = scratch_dir();
   write_handover_cell(dir, unique_cell("splitrefused"), "");

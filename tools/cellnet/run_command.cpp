@@ -3,11 +3,13 @@
 // --part CONTROLLER] [--transport shm|dds]`: the supervisor.
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "cellnet/base/compiler_style.hpp"
 #include "cellnet/runtime/cell_config.hpp"
@@ -34,6 +36,18 @@ bool journal_holds_records(const std::string& journal) {
   return !journal.empty() && std::filesystem::file_size(journal, ec) > 0 && !ec;
 }
 
+/// True when a cell split by controller left records to resume from: any of its parts' journals (a split cell
+/// never writes the cell's own `journal:` file). A cell that cannot be split answers false; the launcher then
+/// refuses it with every reason.
+bool part_journals_hold_records(const runtime::CellConfig& config) {
+  std::ostringstream ignored;
+  const auto split = runtime::load_split(config, ignored);
+  if (!split) return false;
+  return std::any_of(split->plan.parts.begin(), split->plan.parts.end(), [&config](const runtime::SplitPart& p) {
+    return journal_holds_records(runtime::part_journal_path(config.journal, p.controller));
+  });
+}
+
 class RunCommand final : public Command {
  public:
   CLI::App* add(CLI::App& app) override {
@@ -51,8 +65,9 @@ class RunCommand final : public Command {
            "after it are lost; see README)")
         ->needs("--resume");
     sub->add_flag("--resume-or-fresh", resume_or_fresh_,
-                  "resume (as --resume) when the cell's journal holds records, else start fresh: what a service "
-                  "manager's restart wants after a crash or a power cut (cellnet@.service)")
+                  "resume (as --resume) when the cell's journal holds records (split by controller: any of its "
+                  "parts' journals), else start fresh: what a service manager's restart wants after a crash or a "
+                  "power cut (cellnet@.service)")
         ->excludes("--resume");
     sub->add_option("--set", overrides_,
                     "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5; a device's parameter: "
@@ -107,8 +122,12 @@ class RunCommand final : public Command {
     runtime::CellConfig config = std::move(*loaded.config);
     config.plugin_dirs = plugin_dirs(config.plugin_dirs);
     if (resume_or_fresh_) {
-      options_.resume = journal_holds_records(
-          options_.part.empty() ? config.journal : runtime::part_journal_path(config.journal, options_.part));
+      if (!options_.part.empty())
+        options_.resume = journal_holds_records(runtime::part_journal_path(config.journal, options_.part));
+      else if (!split_by_.empty())
+        options_.resume = part_journals_hold_records(config);
+      else
+        options_.resume = journal_holds_records(config.journal);
     }
     std::error_code ec;
     options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
