@@ -20,6 +20,7 @@ cellnet_add_core_library(runtime
     src/supervisor/device_fleet.cpp
     src/supervisor/journal_keeper.cpp
     src/supervisor/reload.cpp
+    src/supervisor/part_reload.cpp
     src/supervisor/hot_reload.cpp
     src/supervisor/device_reports.cpp
     src/supervisor/cell_variables.cpp
@@ -37,6 +38,7 @@ cellnet_add_core_library(runtime
     src/split/part.cpp
     src/split/split_segment.cpp
     src/split/split_launcher.cpp
+    src/split/split_reload.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
   PRIVATE cellnet::ipc cellnet::plugin_host yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -105,6 +106,76 @@ inline void expect_split_carrying_cell_does_what_the_whole_does(const std::strin
   expect_same_commands_per_device(whole_log, split.out);
 }
 
+/// `text` with every `from` replaced by `to`.
+inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// The generation of the net each controller of split cell `cell` runs, "CONTROLLER GEN" joined by spaces.
+inline std::string part_generations(const std::string& cell, const std::filesystem::path& dir) {
+  std::string out;
+  for (const char* c : {"arm", "mobile", "trajectory", "tracking"}) {
+    const auto r = run_cellnet("status " + cell + "." + c + " --json", dir);
+    const auto status = nlohmann::json::parse(r.out, nullptr, false);
+    out += (out.empty() ? "" : " ") + std::string(c) + " " +
+           (status.is_object() ? std::to_string(status["net"].value("generation", -1)) : std::string("?"));
+  }
+  return out;
+}
+
+/// Runs the carrying cell whole, then split by controller with `split_args` (` --transport dds`) and reloaded
+/// while it runs: after the first part is delivered, with a net that only relabels a place (every controller
+/// swaps; the task goes on and every device gets the same commands as in the whole cell); at rest, with a net
+/// that renames `avoidance_idle`, which holds the mobile controller's token (mobile refuses, so none swaps).
+inline void expect_split_carrying_cell_reloads_while_it_runs(const std::string& tag, const std::string& split_args) {
+  const std::string whole_log = run_whole_carrying_cell(unique_cell(tag + "-whole"));
+  const auto dir = scratch_dir();
+  // The nets beside their subnets and programs, which they name relative to themselves.
+  std::filesystem::copy(source_path("nets"), dir / "nets", std::filesystem::copy_options::recursive);
+  const std::string net = read_all(dir / "nets/carrying.yaml");
+  write_file(dir / "nets", "relabelled.yaml",
+             replaced(net, "label: \"Mobile robot at home\"", "label: \"Mobile robot parked at home\""));
+  write_file(dir / "nets", "renamed.yaml", replaced(net, "avoidance_idle", "avoidance_waiting"));
+  const std::string cell = unique_cell(tag + "-reload");
+  std::vector<std::string> args{"run", source_path("configs/carrying-sim.yaml"), "--log-commands", "--split-by",
+                                "controller", "--set", "cell=" + cell};
+  std::istringstream extra(split_args + SLOW_BUILD_SETS);
+  for (std::string word; extra >> word;) args.push_back(word);
+  BackgroundCellnet run(args, dir, "split");
+  ASSERT_TRUE(eventually([&] { return (run.out() + run.err()).find("(1 delivered)") != std::string::npos; },
+                         std::chrono::seconds(120)))
+      << run.out() << run.err();
+  const auto accepted = run_cellnet("reload " + cell + " nets/relabelled.yaml", dir);
+  EXPECT_EQ(accepted.exit_code, 0) << accepted.out << accepted.err << run.out();
+  EXPECT_NE(accepted.out.find("generation 1"), std::string::npos) << accepted.out;
+  EXPECT_EQ(part_generations(cell, dir), "arm 1 mobile 1 trajectory 1 tracking 1");
+  EXPECT_NE(run.out().find("RELOAD generation 1 of the split cell"), std::string::npos) << run.out();
+  EXPECT_EQ((run.out() + run.err()).find("(3 delivered)"), std::string::npos) << "reloaded before the task's end";
+  // The task goes on to its end on the new nets: back at rest, avoidance idle, arm home.
+  ASSERT_TRUE(eventually([&] { return (run.out() + run.err()).find("(3 delivered)") != std::string::npos; },
+                         std::chrono::seconds(180)))
+      << run.out() << run.err();
+  const auto rest = wait_for_status(cell + ".mobile", dir, [](const nlohmann::json& s) {
+    return s["marking"].value("avoidance_idle", 0) == 1 && s["marking"].value("mobile_return_home", 0) == 0 &&
+           s["marking"].value("arm_idle", 0) == 1;
+  });
+  ASSERT_EQ(rest["marking"].value("avoidance_idle", 0), 1) << rest.dump();
+  const auto refused = run_cellnet("reload " + cell + " nets/renamed.yaml", dir);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("no controller swapped"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("controller mobile refused:"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("place 'avoidance_idle' holds 1 token(s)"), std::string::npos) << refused.err;
+  for (const char* other : {"arm", "trajectory", "tracking"}) {
+    EXPECT_EQ(refused.err.find("controller " + std::string(other) + " refused"), std::string::npos) << refused.err;
+  }
+  EXPECT_EQ(part_generations(cell, dir), "arm 1 mobile 1 trajectory 1 tracking 1") << "none swapped";
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(std::chrono::seconds(90)), 0) << run.out() << run.err();
+  EXPECT_EQ(delivered(cell), 3U);
+  expect_same_commands_per_device(whole_log, run.out());
+}
+
 // Two controllers and a shared transition: `left`'s device writes a shared variable and raises a signal that
 // `right` reads; `right`'s device checks the value. Each part is a cell of its own for `cellnet status`.
 inline std::string write_handover_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& extra) {
@@ -133,6 +204,68 @@ variables:
                  "  - {name: b, plugin: scripted, params: {duration: 0.2, expect.CHECK: \"pose=1.5,2.5\"" + extra + "}}\n"
                  "autostart: true\n");
   return cell;
+}
+
+/// The handover cell (write_handover_cell, b's CHECK long) split with `split_args` and reloaded while b checks:
+/// a net that only labels a place swaps both controllers; one that renames the marked b_work is refused by
+/// right (none swaps); one with other controllers, and an invalid one, are refused before any controller is
+/// asked; a controller asked on its own points at the split cell.
+inline void expect_split_handover_cell_reloads_while_it_runs(const std::string& tag, const std::string& split_args) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell(tag), ", duration.CHECK: 60");
+  const std::string net = read_all(dir / "net.yaml");
+  write_file(dir, "labelled.yaml", replaced(net, "{id: a_done, controller: left}", "{id: a_done, label: Done, controller: left}"));
+  write_file(dir, "renamed.yaml", replaced(net, "b_work", "b_checking"));
+  write_file(dir, "others.yaml", replaced(net, "controller: right", "controller: checker"));
+  write_file(dir, "invalid.yaml", replaced(net, "out: [b_done]", "out: [b_gone]"));
+  std::vector<std::string> args{"run", "cell.yaml", "--split-by", "controller"};
+  std::istringstream extra(split_args);
+  for (std::string word; extra >> word;) args.push_back(word);
+  BackgroundCellnet run(args, dir, "run");
+  auto generation = [&](const std::string& part) {
+    const auto s = wait_for_status(cell + "." + part, dir, [](const nlohmann::json&) { return true; });
+    return s.is_object() ? s["net"].value("generation", -1) : -1;
+  };
+  ASSERT_TRUE(eventually([&] {
+    const auto s = run_cellnet("status " + cell + ".right --json", dir);
+    return s.exit_code == 0 && nlohmann::json::parse(s.out)["marking"].value("b_work", 0) == 1;
+  })) << run.out() << run.err();
+  // (--force: this net ends, in a dead marking, which the analysis of a reload refuses otherwise.)
+  const auto accepted = run_cellnet("reload " + cell + " labelled.yaml --force --json", dir);
+  ASSERT_EQ(accepted.exit_code, 0) << accepted.out << accepted.err << run.out();
+  const auto answer = nlohmann::json::parse(accepted.out);
+  EXPECT_EQ(answer["generation"], 1) << answer.dump();
+  EXPECT_FALSE(answer["warnings"].empty()) << "the dead end --force let through: " << answer.dump();
+  ASSERT_EQ(answer["controllers"].size(), 2U) << answer.dump();
+  EXPECT_EQ(answer["controllers"][1]["swap"]["generation"], 1) << answer.dump();
+  EXPECT_EQ(generation("left"), 1);
+  EXPECT_EQ(generation("right"), 1);
+  EXPECT_NE(run.out().find("[left] RELOAD generation 1"), std::string::npos) << run.out();
+  EXPECT_NE(run.out().find("[right] RELOAD generation 1"), std::string::npos) << run.out();
+  const auto renamed = run_cellnet("reload " + cell + " renamed.yaml --force", dir);
+  EXPECT_EQ(renamed.exit_code, 1) << renamed.out << renamed.err;
+  EXPECT_NE(renamed.err.find("controller right refused:"), std::string::npos) << renamed.err;
+  EXPECT_NE(renamed.err.find("place 'b_work' holds 1 token(s)"), std::string::npos) << renamed.err;
+  EXPECT_NE(renamed.err.find("no controller swapped"), std::string::npos) << renamed.err;
+  const auto others = run_cellnet("reload " + cell + " others.yaml", dir);
+  EXPECT_EQ(others.exit_code, 1) << others.out << others.err;
+  EXPECT_NE(others.err.find("the new net's controllers are left, checker, the running cell's left, right"),
+            std::string::npos)
+      << others.err;
+  const auto invalid = run_cellnet("reload " + cell + " invalid.yaml", dir);
+  EXPECT_EQ(invalid.exit_code, 1) << invalid.out << invalid.err;
+  EXPECT_NE(invalid.err.find("invalid.yaml:"), std::string::npos) << invalid.err;
+  const auto part = run_cellnet("reload " + cell + ".left labelled.yaml --force", dir);
+  EXPECT_EQ(part.exit_code, 1) << part.out << part.err;
+  EXPECT_NE(part.err.find("reload the split cell (`cellnet reload " + cell + " NET`)"), std::string::npos) << part.err;
+  EXPECT_EQ(generation("left"), 1) << "nothing refused swapped";
+  EXPECT_EQ(generation("right"), 1);
+  // The cell goes on on the new net: b's CHECK still runs, the handshake done before the swap stays done.
+  const auto right = wait_for_status(cell + ".right", dir, [](const nlohmann::json&) { return true; });
+  EXPECT_EQ(right["marking"].value("b_work", 0), 1) << right.dump();
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
+  sim::remove_world(cell);
 }
 
 /// How often `text` holds `what`.

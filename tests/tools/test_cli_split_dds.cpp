@@ -27,6 +27,14 @@ TEST(CliSplitDds, CarryingTaskSplitOverDdsSendsEveryDeviceTheSameCommandsAsTheWh
   expect_split_carrying_cell_does_what_the_whole_does("ddscarry", dds_sets());
 }
 
+TEST(CliSplitDds, CarryingTaskSplitOverDdsReloadsWhileItRunsAndARefusalByOneControllerSwapsNone) {
+  expect_split_carrying_cell_reloads_while_it_runs("ddsreload", dds_sets());
+}
+
+TEST(CliSplitDds, AReloadOfTheSplitCellOverDdsSwapsEveryControllerOrIsRefusedWithEachReason) {
+  expect_split_handover_cell_reloads_while_it_runs("ddssplitreload", dds_sets());
+}
+
 TEST(CliSplitDds, SharedTransitionSignalAndVariableCrossOverDdsAndAnOrderlyEndRaisesNoLoss) {
   const auto dir = scratch_dir();
   const std::string cell = write_handover_cell(dir, unique_cell("ddshandover"), "");

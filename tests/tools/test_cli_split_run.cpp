@@ -47,7 +47,7 @@ TEST(CliSplitRun, SharedTransitionSignalAndVariableCrossTheControllersProcesses)
   sim::remove_world(cell);
 }
 
-TEST(CliSplitRun, EachControllerAnswersStatusAsCellDotControllerAndRefusesAReload) {
+TEST(CliSplitRun, EachControllerAnswersStatusAsCellDotControllerAndSendsAReloadToTheSplitCell) {
   const auto dir = scratch_dir();
   // b's CHECK takes long, so the cell is still busy while the test looks at it.
   const std::string cell = write_handover_cell(dir, unique_cell("splitstatus"), ", duration.CHECK: 60");
@@ -69,7 +69,8 @@ TEST(CliSplitRun, EachControllerAnswersStatusAsCellDotControllerAndRefusesAReloa
   EXPECT_EQ(json::parse(left.out)["split"]["controller"], "left");
   const auto reload = run_cellnet("reload " + cell + ".left net.yaml", dir);
   EXPECT_NE(reload.exit_code, 0);
-  EXPECT_NE(reload.err.find("not reloaded on-line yet"), std::string::npos) << reload.err;
+  EXPECT_NE(reload.err.find("reload the split cell (`cellnet reload " + cell + " NET`)"), std::string::npos)
+      << reload.err;
   EXPECT_EQ(run_cellnet("status " + cell + ".nobody", dir).exit_code, 5);
   run.signal(SIGTERM);
   EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
@@ -324,6 +325,14 @@ TEST(CliSplitRun, ResumeOrFreshStartsASplitCellFreshWhenNoPartJournalHoldsRecord
   EXPECT_NE(r.out.find("final marking: b_done"), std::string::npos) << r.out;
   EXPECT_GT(std::filesystem::file_size(dir / "cell.right.journal"), 0U);
   sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, CarryingTaskSplitByControllerReloadsWhileItRunsAndARefusalByOneControllerSwapsNone) {
+  expect_split_carrying_cell_reloads_while_it_runs("reload", "");
+}
+
+TEST(CliSplitRun, AReloadOfTheSplitCellSwapsEveryControllerOrIsRefusedWithEachReason) {
+  expect_split_handover_cell_reloads_while_it_runs("splitreload", "");
 }
 
 TEST(CliSplitRun, WhatASplitCellCannotRunIsRefusedWithItsLine) {

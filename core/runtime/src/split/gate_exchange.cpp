@@ -10,7 +10,16 @@ namespace cellnet::runtime::detail {
 
 GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net,
                            std::unique_ptr<ipc::GateTransport> transport)
-    : controller_(plan.parts[me].controller), transport_(std::move(transport)), incoming_(plan.links.size()) {
+    : transport_(std::move(transport)) {
+  rebind(plan, me, net);
+}
+
+void GateExchange::rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) {
+  controller_ = plan.parts[me].controller;
+  controllers_.clear();
+  outgoing_.clear();
+  device_signals_.clear();
+  incoming_.assign(plan.links.size(), Incoming{});
   for (const auto& part : plan.parts) controllers_.push_back(part.controller);
   for (std::uint32_t i = 0; i < plan.links.size(); ++i) {
     const SplitLink& link = plan.links[i];
@@ -29,6 +38,22 @@ GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::Com
     assert(index >= 0 && "an owner's part has the places and statuses it owns");
     outgoing_.push_back({i, link.to, place, static_cast<std::uint32_t>(index)});
   }
+  // A device signal the new plan no longer sends anywhere is forgotten.
+  std::erase_if(forwarded_, [this](const auto& f) { return !device_signals_.contains(f.first); });
+}
+
+void GateExchange::hold_sends(bool held) {
+  const bool released = held_ && !held;
+  held_ = held;
+  if (released) send_all_again();
+}
+
+void GateExchange::send_all_again() {
+  for (auto& o : outgoing_) o.last = -1;
+  for (const auto& [name, value] : forwarded_) {
+    for (const auto& [link, to] : device_signals_.at(name)) transport_->send(to, {link, value ? 1U : 0U});
+  }
+  backlogged_ = !transport_->flush();
 }
 
 std::vector<std::string> GateExchange::take_rejoined() {
@@ -51,6 +76,7 @@ std::vector<std::string> GateExchange::take_rejoined() {
 
 void GateExchange::publish(const engine::Engine& engine) {
   for (auto& o : outgoing_) {
+    if (held_) break;
     const int value = o.place ? (engine.marking()[o.index] > 0 ? 1 : 0) : (engine.signal(o.index) ? 1 : 0);
     if (value == o.last) continue;
     o.last = value;
@@ -63,6 +89,7 @@ bool GateExchange::forward_device_signal(const std::string& name, bool value) {
   const auto it = device_signals_.find(name);
   if (it == device_signals_.end()) return false;
   forwarded_[name] = value;
+  if (held_) return true;  // sent with every other gate on release
   for (const auto& [link, to] : it->second) transport_->send(to, {link, value ? 1U : 0U});
   backlogged_ = !transport_->flush();
   return true;

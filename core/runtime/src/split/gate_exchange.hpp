@@ -43,6 +43,8 @@ class GateExchange final : public GateSeam {
   std::vector<std::string> take_rejoined() override;
   /// The controller this end belongs to.
   [[nodiscard]] const std::string& label() const override { return controller_; }
+  void hold_sends(bool held) override;
+  void rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) override;
 
  private:
   /// An owned gate some controller reads.
@@ -59,6 +61,9 @@ class GateExchange final : public GateSeam {
     std::int64_t index = -1;
   };
 
+  /// Sends every gate again: each owned one on the next publish(), each forwarded device signal now.
+  void send_all_again();
+
   std::string controller_;
   std::vector<std::string> controllers_;  ///< every controller of the plan, by index
   std::unique_ptr<ipc::GateTransport> transport_;
@@ -68,6 +73,7 @@ class GateExchange final : public GateSeam {
   std::vector<Incoming> incoming_;  ///< per link of the plan
   std::map<std::string, bool> forwarded_;  ///< each forwarded device signal's last value, for a rejoined reader
   bool backlogged_ = false;
+  bool held_ = false;  ///< hold_sends: nothing new goes out
 };
 
 }  // namespace cellnet::runtime::detail

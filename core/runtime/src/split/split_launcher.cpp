@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <iomanip>
@@ -26,9 +27,11 @@
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/net/compiled_net.hpp"
+#include "cellnet/net/identity.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "device/child_process.hpp"
 #include "device/run_objects.hpp"
+#include "split/split_reload.hpp"
 #include "split/split_segment.hpp"
 #include "supervisor/control_access.hpp"
 
@@ -93,7 +96,9 @@ class SplitLauncher {
     if (!split) return Outcome::REFUSED;
     if (!refuse_what_a_split_cannot_do()) return Outcome::REFUSED;
     const SplitPlan& plan = split->plan;
-    net_name_ = split->net.name;
+    running_.config = &config_;
+    running_.plan = plan;
+    running_.identity = NetIdentity{split->net.name, config_.net, net::content_hash(split->net), 0};
     for (const auto& t : split->net.transitions) transitions_.push_back(t.id);
     if (!make_shared_state(plan, *compile(split->net))) return Outcome::REFUSED;
     started_ = std::chrono::steady_clock::now();
@@ -191,6 +196,15 @@ class SplitLauncher {
       return json{{"stopping", config_.cell}, {"pid", getpid()}};
     });
     server_->register_verb("identify", [this](const json&) { return identify(); });
+    // The whole split cell's net, every controller's part swapped at one point (split_reload.hpp).
+    server_->register_verb("reload", [this](const json& args) {
+      reloading_.store(true);
+      struct Done {
+        std::atomic<bool>& flag;
+        ~Done() { flag.store(false); }
+      } done{reloading_};
+      return reload_split_cell(running_, args, log_);
+    });
     server_->register_verb("status", [this](const json&) -> json {
       std::string cells;
       for (const auto& p : parts_) cells += (cells.empty() ? "" : ", ") + p.cell;
@@ -208,7 +222,10 @@ class SplitLauncher {
     return {{"cell", config_.cell},
             {"pid", getpid()},
             {"config", config_.file},
-            {"net", {{"name", net_name_}, {"file", config_.net}, {"generation", 0}}},
+            {"net",
+             {{"name", running_.identity.name},
+              {"file", running_.identity.file},
+              {"generation", running_.identity.generation}}},
             {"uptime_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()},
             {"part_of", nullptr},
             {"parts", parts}};
@@ -295,6 +312,7 @@ class SplitLauncher {
       return false;
     }
     parts_.push_back({controller, part_cell_name(config_.cell, controller), pid, std::nullopt});
+    running_.part_cells.push_back(parts_.back().cell);
     return true;
   }
 
@@ -335,9 +353,15 @@ class SplitLauncher {
         }
       }
       if (!options_.until_idle) continue;
+      // A reload holds every part, which looks idle: not the end of the run.
+      if (reloading_.load()) {
+        last.reset();
+        continue;
+      }
       // Idle twice in a row with the same counts, and every sent message received: nothing left to happen.
       const auto census = take_census(parts_);
-      if (census && census->all_idle && census->sent == census->received && last && *census == *last) {
+      if (census && census->all_idle && census->sent == census->received && last && *census == *last &&
+          !reloading_.load()) {
         log_ << "every controller is idle and no gate message is in flight (" << census->sent
              << " exchanged)\n";
         break;
@@ -384,7 +408,8 @@ class SplitLauncher {
   std::mutex stops_mutex_;
   std::vector<std::pair<std::string, std::string>> stops_;  ///< (alarm, controller) not yet passed on
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
-  std::string net_name_;
+  RunningSplit running_;  ///< the net the parts run and its split; changed by a reload (server thread)
+  std::atomic<bool> reloading_{false};
 };
 
 }  // namespace

@@ -23,6 +23,7 @@ namespace {
 bool check_net(Cell& cell) {
   const std::string net_file = cell.journal.net_file(cell.options.resume);
   if (cell.part) {
+    cell.whole = cell.part->whole;
     cell.net = net::compile(*cell.part->net);
     cell.identity = NetIdentity{cell.net->name, net_file, net::content_hash(*cell.part->net), 0};
   } else {

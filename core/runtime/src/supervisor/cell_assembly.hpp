@@ -50,6 +50,10 @@ struct Cell {
   CellClock clock;  ///< before log, which stamps with it
   CellLog log;
   const PartRole* part;  ///< set when this supervisor runs one controller's part of a split cell
+  /// A part's whole split net (part->whole, then what a reload of the split cell brought): alarms are judged by it.
+  std::shared_ptr<const net::CompiledNet> whole;
+  /// A split cell's reload holds this part between its phases (split_reload): nothing fires.
+  bool reload_held = false;
   std::shared_ptr<const net::CompiledNet> net;
   NetIdentity identity;
   std::unique_ptr<ipc::CellSegment> segment;  ///< destroyed after everything that uses it

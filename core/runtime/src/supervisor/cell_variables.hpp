@@ -43,6 +43,8 @@ class CellVariables {
   /// its value and holder) and works out whom each transition of `running` hands which variable to. False with
   /// `error` (FILE:LINE:COL) when one does not fit the table.
   bool define(const net::CompiledNet& running, std::string& error);
+  /// A split cell's reload: the variables are declared by `declared`, its new whole net, from the next define().
+  void declare(std::shared_ptr<const net::CompiledNet> declared) { declared_ = std::move(declared); }
   /// P and V of paper Fig. 18: a firing that takes a mutex place's token hands its variables to the device of the
   /// action place it marks; one that puts the token back clears the holder.
   void hand_over(net::TransitionId t) noexcept;

@@ -423,6 +423,9 @@ void ControlVerbs::register_live_ops_verbs() {
     return post([this, args] { return why_json(*cell_.engine, args["transition"].get<std::string>()); });
   });
   register_operator_verb("reload", [this](const json& args) { return reload_verb(args); });
+  if (cell_.part) {
+    cell_.server->register_verb("split_reload", [this](const json& args) { return split_reload_verb(args); });
+  }
 }
 
 json ControlVerbs::ack_verb(const json& args) {
@@ -468,7 +471,8 @@ json ControlVerbs::reload_verb(const json& args) {
   if (cell_.part) {
     throw ipc::ControlError(
         "refused", "cell '" + cell_.config.cell + "' is one controller of split cell '" + cell_.part->cell +
-                       "': a split cell is not reloaded on-line yet (run it whole to reload)");
+                       "': reload the split cell (`cellnet reload " + cell_.part->cell +
+                       " NET`), which swaps every controller's part at one point or none");
   }
   auto prepared =
       std::make_shared<PreparedReload>(prepare_reload(args, cell_.config.cell, cell_.device_names()));
@@ -491,6 +495,20 @@ json ControlVerbs::reload_verb(const json& args) {
     }
     throw;
   }
+}
+
+json ControlVerbs::split_reload_verb(const json& args) {
+  const std::string phase = args.value("phase", "");
+  if (phase == "prepare") return part_reload_.prepare(args);  // here: the engine fires on meanwhile
+  if (phase == "hold") return post([this] { return part_reload_.hold(); });
+  if (phase == "census") return post([this] { return part_reload_.census(); });
+  if (phase == "check") return post([this] { return part_reload_.check(); });
+  if (phase == "commit") return post([this] { return part_reload_.commit(); }, RELOAD_SWAP_LIMIT);
+  if (phase == "send") return post([this] { return part_reload_.send(); });
+  if (phase == "release") return post([this] { return part_reload_.release(); });
+  if (phase == "abort") return post([this] { return part_reload_.abort(); });
+  throw ipc::ControlError("malformed_request",
+                          R"(expected {"phase": "prepare|hold|census|check|commit|send|release|abort", ...})");
 }
 
 json ControlVerbs::net_json() const {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "supervisor/cell_assembly.hpp"
+#include "supervisor/part_reload.hpp"
 #include "supervisor/reload.hpp"
 
 namespace cellnet::runtime::detail {
@@ -31,7 +32,8 @@ class ControlVerbs {
     std::function<void(const std::string& alarm, const std::string& controller)> remote_alarm;
   };
 
-  ControlVerbs(Cell& cell, Hooks hooks) : cell_(cell), hooks_(std::move(hooks)) {}
+  ControlVerbs(Cell& cell, Hooks hooks)
+      : cell_(cell), hooks_(std::move(hooks)), part_reload_(cell, [this] { hooks_.write_outbox(); }) {}
   /// Registers every verb on the cell's control server.
   /// @note Before the server's clients are let in (assembly), on the engine thread.
   void register_verbs();
@@ -53,6 +55,8 @@ class ControlVerbs {
   [[nodiscard]] nlohmann::json net_json() const;
   nlohmann::json signal_verb(const nlohmann::json& args);
   nlohmann::json reload_verb(const nlohmann::json& args);
+  /// `split_reload` {"phase", ...}: one phase of the split launcher's reload of the whole split cell (PartReload).
+  nlohmann::json split_reload_verb(const nlohmann::json& args);
   nlohmann::json choose_verb(const std::string& transition);
   nlohmann::json ack_verb(const nlohmann::json& args);
   void register_live_ops_verbs();
@@ -70,6 +74,7 @@ class ControlVerbs {
 
   Cell& cell_;
   Hooks hooks_;
+  PartReload part_reload_;  ///< used by a part of a split cell only
   std::mutex tasks_mutex_;
   std::queue<std::function<void()>> tasks_;
   std::atomic<bool> tasks_pending_{false};

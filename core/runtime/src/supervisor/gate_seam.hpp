@@ -17,6 +17,7 @@
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/net/net.hpp"
 #include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/split_plan.hpp"
 
 namespace cellnet::runtime::detail {
 
@@ -45,6 +46,13 @@ class GateSeam {
   virtual std::vector<std::string> take_rejoined() = 0;
   /// This controller's name.
   [[nodiscard]] virtual const std::string& label() const = 0;
+  /// A split cell's reload (split_reload): while held, nothing new is sent (what waits in the transport still
+  /// goes out), so the gate messages between the controllers come to rest; on release every owned gate and
+  /// forwarded device signal is sent again, numbered as the plan bound last.
+  virtual void hold_sends(bool held) = 0;
+  /// Binds the gates anew to controller `me` of `plan`, running `net` (the reloaded part). Only while sends
+  /// are held and no update is in flight: an update numbers its gate by the plan it was sent under.
+  virtual void rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) = 0;
 };
 
 /// What running one controller's part of a split cell changes for its supervisor.

@@ -23,29 +23,34 @@ std::string join(const std::vector<std::string>& lines) {
 
 }  // namespace
 
-PreparedReload prepare_reload(const json& args, const std::string& cell, const std::vector<std::string>& devices) {
+ReloadRequest read_reload_request(const json& args) {
   if (!args.contains("path") || !args["path"].is_string() || (args.contains("text") && !args["text"].is_string())) {
     throw ipc::ControlError("malformed_request", R"(expected {"path": NET, "text": TEXT, "force": BOOL})");
   }
   const std::string path = args["path"];
-  const bool force = args.value("force", false);
   net::LoadResult loaded = args.contains("text") ? net::load_net_text(args["text"].get<std::string>(), path) : net::load_net(path);
   if (!loaded.ok()) {
     std::string text = base::format_compiler_style(loaded.diagnostics);
     while (!text.empty() && text.back() == '\n') text.pop_back();
     throw ipc::ControlError("refused", "the new net is invalid; the old net keeps running:\n" + text);
   }
+  return {std::move(*loaded.net), path, args.value("force", false)};
+}
+
+PreparedReload prepare_reload(const ReloadRequest& request, const net::Net& runs, const std::string& cell,
+                              const std::vector<std::string>& devices) {
   PreparedReload out;
-  out.net = compile(*loaded.net);
+  out.net = compile(runs);
   if (auto missing = unknown_devices(*out.net, cell, devices); !missing.empty()) {
     throw ipc::ControlError("refused", join(missing));
   }
-  out.identity = NetIdentity{out.net->name, path, net::content_hash(*loaded.net), 0};
+  out.identity = NetIdentity{out.net->name, request.path, net::content_hash(runs), 0};
+  const auto whole = &runs == &request.net ? out.net : compile(request.net);
   base::Diagnostics unbound;  // none: load_net bound every property already
-  out.analysis = analyse_for_reload(*out.net, RELOAD_MAX_STATES, net::bind_properties(*loaded.net, *out.net, unbound));
+  out.analysis = analyse_for_reload(*whole, RELOAD_MAX_STATES, net::bind_properties(request.net, *whole, unbound));
   if (!out.analysis.refusals.empty()) {
-    if (!force) {
-      throw ipc::ControlError("refused", base::format_compiler_style({{path}, join(out.analysis.refusals)}) +
+    if (!request.force) {
+      throw ipc::ControlError("refused", base::format_compiler_style({{request.path}, join(out.analysis.refusals)}) +
                                              "\n(reload with --force to swap it in anyway)");
     }
     out.warnings = out.analysis.refusals;
@@ -53,15 +58,25 @@ PreparedReload prepare_reload(const json& args, const std::string& cell, const s
   return out;
 }
 
-json swap_net(Cell& cell, const PreparedReload& prepared) {
+PreparedReload prepare_reload(const json& args, const std::string& cell, const std::vector<std::string>& devices) {
+  const ReloadRequest request = read_reload_request(args);
+  return prepare_reload(request, request.net, cell, devices);
+}
+
+std::string swap_refusals(const Cell& cell, const PreparedReload& prepared) {
   auto refusals = reload_refusals(*cell.engine, *prepared.net);
   for (auto& r : cell.variables->refusals(*prepared.net, cell.config.devices, cell.config.cell)) refusals.push_back(std::move(r));
-  if (!refusals.empty()) {
-    std::string text;
-    for (const auto& r : refusals) {
-      text += (text.empty() ? "" : "\n") + base::format_compiler_style({{prepared.identity.file}, r});
-    }
-    throw ipc::ControlError("refused", text + "\n(the old net keeps running)");
+  if (refusals.empty()) return {};
+  std::string text;
+  for (const auto& r : refusals) {
+    text += (text.empty() ? "" : "\n") + base::format_compiler_style({{prepared.identity.file}, r});
+  }
+  return text + "\n(the old net keeps running)";
+}
+
+json swap_net(Cell& cell, const PreparedReload& prepared) {
+  if (std::string refused = swap_refusals(cell, prepared); !refused.empty()) {
+    throw ipc::ControlError("refused", refused);
   }
   // Commands in flight keep their ids; they now belong to the new net's place of the same name.
   auto next = std::make_unique<engine::Engine>(prepared.net, *cell.engine);

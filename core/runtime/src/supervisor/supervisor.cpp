@@ -166,7 +166,7 @@ void Supervisor::on_alarm(const engine::AlarmEvent& e) {
   const net::CompiledNet& net = *cell_.net;
   const std::string& name = net.signals[e.signal].name;
   // A part judges by the whole cell's net: the branch for an alarm may be another controller's transition.
-  const AlarmHandling handling = judge_alarm(cell_.part ? *cell_.part->whole : net, name, net.place_ids[e.place]);
+  const AlarmHandling handling = judge_alarm(cell_.part ? *cell_.whole : net, name, net.place_ids[e.place]);
   const bool ending = static_cast<std::int64_t>(e.place) == ending_.place;
   const std::string& message = cell_.alarm_messages[name] = ending ? ending_.message : std::string();
   cell_.log.line(handling.stop_cell ? LogLevel::ERROR : LogLevel::WARN)
@@ -322,10 +322,12 @@ Outcome Supervisor::loop() {
     // Update, then write: the engine fires and calls no one; what it did is journaled, traced and sent. An
     // unhandled alarm holds the cell until it is acknowledged: inputs still come in, nothing fires.
     std::uint64_t fired = 0;
+    // A split cell's reload holds every part between its phases the same way.
+    const auto held = [this] { return held_by_alarm() || cell_.reload_held; };
     do {
-      if (!held_by_alarm()) fired += engine.run(FIRINGS_PER_PASS - fired);
+      if (!held()) fired += engine.run(FIRINGS_PER_PASS - fired);
       write_outbox();
-    } while (!held_by_alarm() && engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
+    } while (!held() && engine.blocked_by_outbox() && fired < FIRINGS_PER_PASS);
     more_to_fire_ = fired == FIRINGS_PER_PASS;
     if (cell_.gates) cell_.gates->publish(engine);
     if (lower_autostart_) {

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// `cellnet reload SPLITCELL NET`: the split launcher's two-phase reload of every controller's part (prepare in
+// every part, then hold, check and commit them all at one consistent point, or call it off in all).
+
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/hot_reload.hpp"
+#include "cellnet/runtime/split_plan.hpp"
+
+namespace cellnet::runtime::detail {
+
+/// A running split cell as its reload sees it.
+struct RunningSplit {
+  const CellConfig* config = nullptr;  ///< the whole cell's
+  SplitPlan plan;                      ///< the split of the net it runs
+  NetIdentity identity;                ///< of the whole net it runs
+  std::vector<std::string> part_cells;  ///< each controller's cell (`CELL.CONTROLLER`), in plan order
+};
+
+/// Reloads every part of `running` with the net of the `reload` request `args`: refused (ipc::ControlError
+/// "refused", each controller's reason listed) when the new net does not split into the same controllers with
+/// the same devices, or when any controller refuses its part; then no part swaps. On success `running` holds
+/// the new plan and identity, and the answer is a reload's ({"generation", "old", "new", "partial",
+/// "warnings"}) with each controller's answer under "controllers".
+/// @note The launcher's control server thread; blocks while the parts answer (bounded).
+nlohmann::json reload_split_cell(RunningSplit& running, const nlohmann::json& args, std::ostream& log);
+
+}  // namespace cellnet::runtime::detail
