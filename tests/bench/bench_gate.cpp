@@ -11,7 +11,6 @@
 
 #include <benchmark/benchmark.h>
 #include <dds/dds.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,8 +25,7 @@
 #include "cellnet/ipc/gate_transport.hpp"
 #include "gate_message.h"
 #include "latency_recorder.hpp"
-
-extern char** environ;
+#include "spawn_self.hpp"
 
 namespace {
 
@@ -47,16 +45,7 @@ cellnet::ipc::DdsSettings bench_settings() {
 
 /// Starts this binary as the echoing side; its pid.
 pid_t start_echo(const std::string& kind, const std::string& cell, std::uint32_t domain) {
-  std::string self(4096, '\0');
-  const auto n = readlink("/proc/self/exe", self.data(), self.size());
-  self.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
-  std::vector<std::string> args{self, "--gate-echo", kind, cell, std::to_string(domain)};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  posix_spawn(&pid, self.c_str(), nullptr, nullptr, argv.data(), environ);
-  return pid;
+  return spawn_self({"--gate-echo", kind, cell, std::to_string(domain)});
 }
 
 /// Waits (busy) for the next update; false after 10 s without one.

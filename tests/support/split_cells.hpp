@@ -106,6 +106,13 @@ inline void expect_split_carrying_cell_does_what_the_whole_does(const std::strin
   expect_same_commands_per_device(whole_log, split.out);
 }
 
+/// How often `text` holds `what`.
+inline std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
 /// `text` with every `from` replaced by `to`.
 inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
   for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
@@ -143,17 +150,21 @@ inline void expect_split_carrying_cell_reloads_while_it_runs(const std::string& 
   std::istringstream extra(split_args + SLOW_BUILD_SETS);
   for (std::string word; extra >> word;) args.push_back(word);
   BackgroundCellnet run(args, dir, "split");
-  ASSERT_TRUE(eventually([&] { return (run.out() + run.err()).find("(1 delivered)") != std::string::npos; },
+  // (Counted by the UNLOAD commands in the log: the device's own lines on stderr may come late.)
+  const std::string unload = "to mobile: UNLOAD (";
+  ASSERT_TRUE(eventually([&] { return occurrences(run.out(), unload) >= 1; },
                          std::chrono::seconds(120)))
       << run.out() << run.err();
   const auto accepted = run_cellnet("reload " + cell + " nets/relabelled.yaml", dir);
   EXPECT_EQ(accepted.exit_code, 0) << accepted.out << accepted.err << run.out();
   EXPECT_NE(accepted.out.find("generation 1"), std::string::npos) << accepted.out;
   EXPECT_EQ(part_generations(cell, dir), "arm 1 mobile 1 trajectory 1 tracking 1");
-  EXPECT_NE(run.out().find("RELOAD generation 1 of the split cell"), std::string::npos) << run.out();
-  EXPECT_EQ((run.out() + run.err()).find("(3 delivered)"), std::string::npos) << "reloaded before the task's end";
+  const std::string log = run.out();
+  const auto swapped = log.find("RELOAD generation 1 of the split cell");
+  ASSERT_NE(swapped, std::string::npos) << log;
+  EXPECT_LT(occurrences(log.substr(0, swapped), unload), 3U) << "reloaded before the task's end\n" << log;
   // The task goes on to its end on the new nets: back at rest, avoidance idle, arm home.
-  ASSERT_TRUE(eventually([&] { return (run.out() + run.err()).find("(3 delivered)") != std::string::npos; },
+  ASSERT_TRUE(eventually([&] { return occurrences(run.out(), unload) == 3; },
                          std::chrono::seconds(180)))
       << run.out() << run.err();
   const auto rest = wait_for_status(cell + ".mobile", dir, [](const nlohmann::json& s) {
@@ -266,13 +277,6 @@ inline void expect_split_handover_cell_reloads_while_it_runs(const std::string& 
   run.signal(SIGTERM);
   EXPECT_EQ(run.wait(), 0) << run.out() << run.err();
   sim::remove_world(cell);
-}
-
-/// How often `text` holds `what`.
-inline std::size_t occurrences(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
-  return n;
 }
 
 /// How one part of a split cell is started: `cellnet` arguments, and the program when not cellnet itself

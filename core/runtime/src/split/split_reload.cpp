@@ -8,6 +8,7 @@
 #include "split/split_reload.hpp"
 
 #include <chrono>
+#include <future>
 #include <thread>
 
 #include "cellnet/base/hash.hpp"
@@ -56,10 +57,17 @@ class SplitReload {
     ReloadRequest request = read_reload_request(args);
     SplitPlan next = split_like_the_running_one(request);
     // Phase 1: every part prepares (loads, splits, checks and analyses) while the cell goes on running.
+    // All at once: each analyses the whole net, which takes a while, in a process of its own.
+    std::vector<std::future<PhaseAnswer>> prepared;
+    for (const auto& cell : running_.part_cells) {
+      prepared.push_back(std::async(std::launch::async, [&cell, &args] {
+        return ask_phase(cell, "prepare", args, PREPARE_LIMIT);
+      }));
+    }
     json answers = json::array();
     std::string refusals;
     for (std::size_t i = 0; i < parts(); ++i) {
-      PhaseAnswer a = ask_phase(running_.part_cells[i], "prepare", args, PREPARE_LIMIT);
+      PhaseAnswer a = prepared[i].get();
       if (a.refusal.empty()) {
         answers.push_back(std::move(a.result));
       } else {
