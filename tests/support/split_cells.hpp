@@ -223,7 +223,8 @@ variables:
 /// asked; a controller asked on its own points at the split cell.
 inline void expect_split_handover_cell_reloads_while_it_runs(const std::string& tag, const std::string& split_args) {
   const auto dir = scratch_dir();
-  const std::string cell = write_handover_cell(dir, unique_cell(tag), ", duration.CHECK: 60");
+  // (b's CHECK outlasts the test, also under the sanitizers: it is still running at the end.)
+  const std::string cell = write_handover_cell(dir, unique_cell(tag), ", duration.CHECK: 600");
   const std::string net = read_all(dir / "net.yaml");
   write_file(dir, "labelled.yaml", replaced(net, "{id: a_done, controller: left}", "{id: a_done, label: Done, controller: left}"));
   write_file(dir, "renamed.yaml", replaced(net, "b_work", "b_checking"));
