@@ -51,6 +51,26 @@ std::string ArticulatedServo::check_pose(const AxisVector& pose) const {
   return error;
 }
 
+std::optional<JointVector> ArticulatedServo::joints_at(const AxisVector& pose, std::string& error) const {
+  return kinematics_.nearest(in_base(pose), joints_, error);
+}
+
+std::string ArticulatedServo::check_joints(const JointVector& q) const {
+  if (std::string why = kinematics_.check_limits(q); !why.empty()) return why;
+  std::string error;
+  const auto on_branch = kinematics_.nearest(kinematics_.forward(q), joints_, error);
+  if (!on_branch) return error;
+  // The servo follows a set-point through the inverse nearest its joints: joints of another configuration
+  // (elbow down for an arm elbow up) would be reached the other way round, so they are refused.
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    if (std::abs(std::remainder((*on_branch)[i] - q[i], 360.0)) > 1e-6) {
+      return "on another configuration (shoulder, elbow or wrist) than the arm's present one: joint " +
+             std::to_string(i + 1) + " would be " + std::to_string((*on_branch)[i]) + " there";
+    }
+  }
+  return {};
+}
+
 void ArticulatedServo::command(const AxisVector& velocity, double dt) {
   if (!fault_.empty()) return;
   AxisVector target = position_;

@@ -50,7 +50,9 @@ std::string MotionController::check_path(const Segment& segment) const {
   const Eigen::Vector3d span(segment.end()[0] - segment.start()[0], segment.end()[1] - segment.start()[1],
                              segment.end()[2] - segment.start()[2]);
   const double length = segment.kind() == PathKind::CIRCULAR ? M_PI * segment.radius() * 2 : span.norm();
-  const int samples = std::clamp(static_cast<int>(length / sample_mm), 8, max_samples);
+  // A joint-interpolated path bows away from its chord: sample it densely whatever the chord's length.
+  const int samples = segment.kind() == PathKind::JOINT ? max_samples / 2
+                                                        : std::clamp(static_cast<int>(length / sample_mm), 8, max_samples);
   // The target first: a target out of reach is refused as such, not for the singularity on the way to it.
   for (int i = 0; i < samples; ++i) {
     const int k = i == 0 ? samples : i;

@@ -4,6 +4,7 @@
 #include "cellnet/arm/program_runner.hpp"
 
 #include <cmath>
+#include <sstream>
 
 namespace cellnet::arm {
 
@@ -73,6 +74,30 @@ bool ProgramRunner::start_motion(const Segment& segment) {
   return true;
 }
 
+bool ProgramRunner::start_free_motion(const AxisVector& target) {
+  const JointSpace* space = motion_.joint_space();
+  if (space == nullptr) return start_motion(Segment::point_to_point(reference_, target, motion_.limits(), speed_));
+  std::string error;
+  const auto to = space->joints_at(target, error);
+  if (!to) {
+    std::ostringstream out;
+    out << "target (" << target[0] << ", " << target[1] << ", " << target[2] << ", " << target[3] << ") is " << error;
+    fail(out.str());
+    return false;
+  }
+  return start_joint_motion(*space, *to);
+}
+
+bool ProgramRunner::start_joint_motion(const JointSpace& space, const JointVector& to) {
+  std::string error;
+  const auto from = space.joints_at(reference_, error);
+  if (!from) {
+    fail("the arm's joints at the start cannot be found: " + error);
+    return false;
+  }
+  return start_motion(Segment::joint_interpolated(space, *from, to, reference_[3], speed_));
+}
+
 void ProgramRunner::step(double dt) {
   if (state_ != RunState::RUNNING) return;
   // Statements that take no time run back to back within one step.
@@ -100,7 +125,7 @@ bool ProgramRunner::begin(const robot::Statement& s) {
   AxisVector target{};
   switch (s.op) {
     case Op::MOVE:
-      return resolve(s.positions[0], target) && start_motion(Segment::point_to_point(reference_, target, limits, speed_));
+      return resolve(s.positions[0], target) && start_free_motion(target);
     case Op::MOVES:
       return resolve(s.positions[0], target) && start_motion(Segment::straight(reference_, target, limits, speed_));
     case Op::APPRO:
@@ -113,15 +138,15 @@ bool ProgramRunner::begin(const robot::Statement& s) {
       }
       // Above the position along its own z axis (up, for positions taught with the tool pointing down).
       target = to_axes(*pose * Eigen::Translation3d(0, 0, *s.number), reference_[3]);
-      return start_motion(s.op == Op::APPRO ? Segment::point_to_point(reference_, target, limits, speed_)
-                                            : Segment::straight(reference_, target, limits, speed_));
+      return s.op == Op::APPRO ? start_free_motion(target)
+                               : start_motion(Segment::straight(reference_, target, limits, speed_));
     }
     case Op::DEPART:
     case Op::DEPARTS:
       target = reference_;
       target[2] += *s.number;  // back along the tool's axis, which this arm keeps vertical
-      return start_motion(s.op == Op::DEPART ? Segment::point_to_point(reference_, target, limits, speed_)
-                                             : Segment::straight(reference_, target, limits, speed_));
+      return s.op == Op::DEPART ? start_free_motion(target)
+                                : start_motion(Segment::straight(reference_, target, limits, speed_));
     case Op::MOVEC: {
       AxisVector via{};
       if (!resolve(s.positions[0], via) || !resolve(s.positions[1], target)) return false;

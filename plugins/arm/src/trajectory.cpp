@@ -95,6 +95,53 @@ Segment Segment::point_to_point(const AxisVector& start, const AxisVector& end, 
   return s;
 }
 
+Segment Segment::joint_interpolated(const JointSpace& space, const JointVector& from, const JointVector& to,
+                                    double near_yaw, double speed) {
+  Segment s;
+  s.kind_ = PathKind::JOINT;
+  s.space_ = &space;
+  s.joint_from_ = from;
+  s.joint_to_ = to;
+  // One time law for the fraction of the way: a joint's rate is its distance times the fraction's, so the
+  // fraction's limits are the tightest joint's and every joint starts, brakes and ends with the others.
+  double velocity = 1e18;
+  double acceleration = 1e18;
+  bool moves = false;
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    const double distance = std::abs(to[i] - from[i]);
+    if (distance < 1e-9) continue;
+    moves = true;
+    const DhJoint& limit = space.joint_limits()[i];
+    velocity = std::min(velocity, speed * planned_velocity_share * limit.max_velocity / distance);
+    acceleration = std::min(acceleration, planned_acceleration_share * limit.max_acceleration / distance);
+  }
+  s.path_profile_ = moves ? Profile{1.0, velocity, acceleration} : Profile{0.0, 1.0, 1.0};
+  // The wrist's yaw, followed along the path so that a turn of more than half a revolution keeps counting.
+  s.yaw_hints_.resize(yaw_hint_count);
+  double yaw = near_yaw;
+  for (std::size_t k = 0; k < yaw_hint_count; ++k) {
+    yaw = space.axes_at(s.joints_of(static_cast<double>(k) / (yaw_hint_count - 1)), yaw)[3];
+    s.yaw_hints_[k] = yaw;
+  }
+  s.start_ = space.axes_at(from, s.yaw_hints_.front());
+  s.end_ = space.axes_at(to, s.yaw_hints_.back());
+  s.duration_ = s.path_profile_.duration();
+  return s;
+}
+
+JointVector Segment::joints_of(double fraction) const {
+  JointVector q{};
+  for (std::size_t i = 0; i < joint_count; ++i) q[i] = joint_from_[i] + fraction * (joint_to_[i] - joint_from_[i]);
+  return q;
+}
+
+JointVector Segment::joints_at(double t) const {
+  if (kind_ != PathKind::JOINT) return {};
+  double fraction = 0, rate = 0;
+  path_profile_.at(t, fraction, rate);
+  return joints_of(path_profile_.distance > 0 ? fraction : 1.0);
+}
+
 Segment Segment::straight(const AxisVector& start, const AxisVector& end, const ArmLimits& limits, double speed) {
   Segment s;
   s.kind_ = PathKind::STRAIGHT;
@@ -150,6 +197,9 @@ bool Segment::circular(const AxisVector& start, const AxisVector& via, const Axi
 }
 
 Segment Segment::continuing(double corner_speed) const {
+  // The joints' law is in fractions of the way, not mm/s: a joint-interpolated motion comes to rest and
+  // hands over within the blend distance like a stopping one.
+  if (kind_ == PathKind::JOINT) return *this;
   Segment s = *this;
   s.path_profile_.end_velocity = corner_speed;
   s.duration_ = s.path_profile_.duration();
@@ -201,6 +251,20 @@ Setpoint Segment::at(double t) const {
       p.velocity[3] = sweep_rad_ > 0 ? (end_[3] - start_[3]) * v / (radius_ * sweep_rad_) : 0.0;
       if (t >= duration_) {
         for (std::size_t i = 0; i < 3; ++i) p.position[i] = end_[i];
+      }
+      return p;
+    }
+    case PathKind::JOINT: {
+      double fraction = 0, rate = 0;
+      path_profile_.at(t, fraction, rate);
+      if (path_profile_.distance <= 0) fraction = 1.0;
+      const auto hint = static_cast<std::size_t>(std::lround(fraction * (yaw_hint_count - 1)));
+      p.position = space_->axes_at(joints_of(fraction), yaw_hints_[hint]);
+      // The tool's velocity is the kinematics' Jacobian times the joints' rates, taken numerically.
+      constexpr double h = 1e-4;
+      if (rate > 0) {
+        const AxisVector ahead = space_->axes_at(joints_of(fraction + rate * h), p.position[3]);
+        for (std::size_t i = 0; i < axis_count; ++i) p.velocity[i] = (ahead[i] - p.position[i]) / h;
       }
       return p;
     }

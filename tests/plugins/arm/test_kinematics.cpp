@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // The articulated arm's kinematics against known poses and itself: forward kinematics of the PUMA 560's
 // textbook poses, forward(inverse(pose)) over random reachable poses of both presets, joint limits, targets
-// out of reach and singular ones; and the arm on its simulated joints keeping a straight MOVES on the line.
+// out of reach and singular ones; and the arm on its simulated joints keeping a straight MOVES on the line,
+// a MOVEC on its circle, and moving every joint together on a joint-interpolated MOVE.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
+#include <algorithm>
 
 #include "cellnet/arm/articulated_servo.hpp"
 #include "cellnet/arm/kinematics.hpp"
@@ -185,6 +188,128 @@ TEST_P(ArticulatedArm, ATargetOutOfReachIsRefusedBeforeTheArmMoves) {
   EXPECT_NE(refused.find("unreachable"), std::string::npos) << refused;
   EXPECT_EQ(sut.state(), MotionState::FAILED);
   EXPECT_EQ(servo->joints(), ArticulatedServo::make(model, model.base, start, {}, error)->joints());
+}
+
+TEST_P(ArticulatedArm, CircularMovecStaysWithinHalfAMillimetreOfTheCircle) {
+  const auto model = *arm_model(GetParam());
+  const ArmLimits limits;
+  const AxisVector start{400, -150, 200, 0};
+  const AxisVector via{550, 0, 200, 0};
+  const AxisVector target{400, 150, 200, 0};
+  std::string error;
+  auto servo = ArticulatedServo::make(model, model.base, start, {}, error);
+  ASSERT_TRUE(servo) << error;
+  MotionController sut(*servo, limits);
+  Segment arc;
+  ASSERT_TRUE(Segment::circular(start, via, target, false, limits, 1.0, arc));
+  ASSERT_EQ(sut.start(arc, false), "");
+  double worst = 0;
+  for (int tick = 0; tick < 30000 && sut.state() == MotionState::MOVING; ++tick) {
+    sut.step(sut.settings().control_period_s);
+    const AxisVector q = sut.pose();
+    worst = std::max(worst, std::abs((Eigen::Vector3d(q[0], q[1], q[2]) - arc.centre()).norm() - arc.radius()));
+  }
+  ASSERT_EQ(sut.state(), MotionState::DONE) << sut.failure();
+  const AxisVector end = sut.pose();
+  EXPECT_LE((Eigen::Vector3d(end[0], end[1], end[2]) - Eigen::Vector3d(target[0], target[1], target[2])).norm(),
+            sut.settings().tolerance_mm);
+  EXPECT_LT(worst, 0.5);
+  std::printf("%s: MOVEC at full speed, worst distance from the circle %.3f mm\n", GetParam(), worst);
+}
+
+// The time at which each joint of `history` that turns by a degree or more first covered `share` of its way
+// from the first to the last entry (a joint that stays put has no way to share).
+std::vector<double> times_to_cover(const std::vector<JointVector>& history, double share, double period) {
+  std::vector<double> out;
+  const JointVector& from = history.front();
+  const JointVector& to = history.back();
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    if (std::abs(to[i] - from[i]) < 1) continue;
+    std::size_t k = 0;
+    while (k + 1 < history.size() && std::abs(history[k][i] - from[i]) < share * std::abs(to[i] - from[i])) ++k;
+    out.push_back(static_cast<double>(k) * period);
+  }
+  return out;
+}
+
+TEST_P(ArticulatedArm, JointInterpolatedMoveTurnsEveryJointMonotonelyAndTogetherToTheTarget) {
+  const auto model = *arm_model(GetParam());
+  const ArmLimits limits;
+  const AxisVector start{250, 0, 300, 0};
+  const AxisVector target{300, 320, 120, -70};
+  std::string error;
+  auto servo = ArticulatedServo::make(model, model.base, start, {}, error);
+  ASSERT_TRUE(servo) << error;
+  const auto to = servo->joints_at(target, error);
+  ASSERT_TRUE(to) << error;
+  MotionController sut(*servo, limits);
+  ASSERT_EQ(sut.joint_space(), servo.get());
+  const Segment move = Segment::joint_interpolated(*servo, servo->joints(), *to, start[3], 1.0);
+  ASSERT_EQ(move.kind(), PathKind::JOINT);
+  ASSERT_EQ(sut.start(move, false), "");
+  // The plan: no joint faster than its planned share of its drive's limit.
+  const double period = sut.settings().control_period_s;
+  for (double t = 0; t < move.duration(); t += period) {
+    const JointVector a = move.joints_at(t);
+    const JointVector b = move.joints_at(t + period);
+    for (std::size_t i = 0; i < joint_count; ++i) {
+      ASSERT_LE(std::abs(b[i] - a[i]) / period, planned_velocity_share * model.joints[i].max_velocity * 1.001)
+          << "joint " << i + 1 << " at " << t << " s";
+    }
+  }
+  std::vector<JointVector> history{servo->joints()};
+  double worst_backwards = 0;
+  for (int tick = 0; tick < 30000 && sut.state() == MotionState::MOVING; ++tick) {
+    sut.step(period);
+    const JointVector& q = servo->joints();
+    for (std::size_t i = 0; i < joint_count; ++i) {
+      const double direction = (*to)[i] >= history.front()[i] ? 1.0 : -1.0;
+      worst_backwards = std::max(worst_backwards, direction * (history.back()[i] - q[i]));
+    }
+    history.push_back(q);
+  }
+  ASSERT_EQ(sut.state(), MotionState::DONE) << sut.failure();
+  // The tool at the target, every joint at its target angle.
+  const AxisVector end = sut.pose();
+  EXPECT_LE((Eigen::Vector3d(end[0], end[1], end[2]) - Eigen::Vector3d(target[0], target[1], target[2])).norm(),
+            sut.settings().tolerance_mm);
+  EXPECT_LE(std::abs(end[3] - target[3]), sut.settings().tolerance_deg);
+  EXPECT_LT(joint_distance(servo->joints(), *to), 0.1);
+  // Monotone: no joint turns back by more than the drives' settling (five hundredths of a degree).
+  EXPECT_LT(worst_backwards, 0.05);
+  // Together: every joint is halfway, and nine tenths of the way, at the same instant within 2 % of the motion.
+  for (const double share : {0.5, 0.9}) {
+    const auto times = times_to_cover(history, share, period);
+    const auto [first, last] = std::minmax_element(times.begin(), times.end());
+    EXPECT_LE(*last - *first, 0.02 * move.duration()) << share << " of the way";
+    EXPECT_GE(times.size(), 4U);
+  }
+  std::printf("%s: joint-interpolated MOVE in %.3f s (planned %.3f s), end %.3f mm from the target, joints %.4f deg "
+              "from theirs, worst turn back %.4f deg\n",
+              GetParam(), static_cast<double>(history.size() - 1) * period, move.duration(),
+              (Eigen::Vector3d(end[0], end[1], end[2]) - Eigen::Vector3d(target[0], target[1], target[2])).norm(),
+              joint_distance(servo->joints(), *to), worst_backwards);
+}
+
+TEST_P(ArticulatedArm, AJointTargetOnAnotherConfigurationIsRefused) {
+  const auto model = *arm_model(GetParam());
+  const AxisVector start{250, 0, 300, 0};
+  std::string error;
+  auto servo = ArticulatedServo::make(model, model.base, start, {}, error);
+  ASSERT_TRUE(servo) << error;
+  EXPECT_EQ(servo->check_joints(servo->joints()), "");
+  const auto all = servo->kinematics().inverse(model.base.inverse() * tool_pose(start), servo->joints());
+  int refused = 0;
+  for (const auto& q : all.solutions) {
+    if (joint_distance(q, servo->joints()) < 1e-6) continue;
+    const std::string why = servo->check_joints(q);
+    EXPECT_NE(why, "");
+    refused += why.find("another configuration") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_GT(refused, 0);
+  JointVector beyond = servo->joints();
+  beyond[1] = model.joints[1].max_deg + 5;
+  EXPECT_NE(servo->check_joints(beyond).find("joint 2"), std::string::npos) << servo->check_joints(beyond);
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ArticulatedArm, ::testing::Values("puma560", "kr6_r900"));

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "cellnet/arm/joint_space.hpp"
 #include "cellnet/arm/kinematics.hpp"
 #include "cellnet/arm/servo.hpp"
 
@@ -18,7 +19,7 @@ namespace cellnet::arm {
 Eigen::Isometry3d tool_pose(const AxisVector& axes);
 
 /// The simulated articulated arm. Not thread-safe: the device's step thread owns it.
-class ArticulatedServo final : public ServoBackend {
+class ArticulatedServo final : public ServoBackend, public JointSpace {
  public:
   /// An arm standing at `base` (its base in the task frame) with the tool at `start`, on the inverse solution
   /// nearest the model's ready joints; nullptr with `error` set when `start` cannot be reached.
@@ -39,6 +40,18 @@ class ArticulatedServo final : public ServoBackend {
   [[nodiscard]] std::string check_pose(const AxisVector& pose) const override;
   /// Stops every joint at once.
   void halt() override { joint_velocity_ = {}; }
+  /// Free motions interpolate in this arm's joints.
+  [[nodiscard]] const JointSpace* joint_space() const override { return this; }
+  /// The joints for the tool at `pose` on the present branch.
+  [[nodiscard]] std::optional<JointVector> joints_at(const AxisVector& pose, std::string& error) const override;
+  /// The tool's task axes at `q`.
+  [[nodiscard]] AxisVector axes_at(const JointVector& q, double near_yaw) const override { return axes_of(q, near_yaw); }
+  /// "" when `q` is within the travel and on the present branch (the arm does not swing over to another).
+  [[nodiscard]] std::string check_joints(const JointVector& q) const override;
+  /// The model's joints.
+  [[nodiscard]] const std::array<DhJoint, joint_count>& joint_limits() const override {
+    return kinematics_.model().joints;
+  }
   /// The joint angles (degrees).
   [[nodiscard]] const JointVector& joints() const { return joints_; }
   /// The arm's kinematics.

@@ -55,6 +55,8 @@ class MotionController {
   [[nodiscard]] double z_acceleration() const { return z_acceleration_; }
   /// The limits the controller plans with.
   [[nodiscard]] const ArmLimits& limits() const { return limits_; }
+  /// The arm's joints for joint-interpolated motions, or nullptr (a Cartesian arm).
+  [[nodiscard]] const JointSpace* joint_space() const { return servo_.joint_space(); }
   /// Gains, tolerances, time limits.
   [[nodiscard]] const MotionSettings& settings() const { return settings_; }
 

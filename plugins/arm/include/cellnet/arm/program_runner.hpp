@@ -65,6 +65,9 @@ class ProgramRunner {
   bool begin(const robot::Statement& s);
   bool poll(const robot::Statement& s, double dt);
   bool start_motion(const Segment& segment);
+  /// MOVE, APPRO, DEPART: joint-interpolated on an articulated arm, each axis on its own law on a Cartesian one.
+  bool start_free_motion(const AxisVector& target);
+  bool start_joint_motion(const JointSpace& space, const JointVector& to);
   bool resolve(const robot::Term& term, AxisVector& out);
   bool next_is_motion() const;
   void fail(const std::string& why);

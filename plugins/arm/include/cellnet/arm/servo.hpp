@@ -9,6 +9,8 @@
 
 namespace cellnet::arm {
 
+class JointSpace;
+
 /// Axes of the arm: x, y, z (mm) and the wrist's yaw (degrees).
 inline constexpr std::size_t axis_count = 4;
 /// One value per axis.
@@ -52,6 +54,8 @@ class ServoBackend {
   [[nodiscard]] virtual std::string check_pose(const AxisVector& /*pose*/) const { return {}; }
   /// Stops every axis at once (emergency stop).
   virtual void halt() = 0;
+  /// The arm's joints when free motions interpolate in them (an articulated arm); nullptr otherwise.
+  [[nodiscard]] virtual const JointSpace* joint_space() const { return nullptr; }
 };
 
 /// Physics of the simulated drives.
