@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// `cellnet translate PROGRAM --to val [-o FILE]`: a sequence program in a robot controller's own language.
+// `cellnet translate PROGRAM --to val [--positions FILE] [-o FILE]`: a sequence program in a robot
+// controller's own language.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "cellnet/base/compiler_style.hpp"
+#include "cellnet/robot_language/position_data.hpp"
 #include "cellnet/robot_language/program.hpp"
 #include "cellnet/robot_language/val_translator.hpp"
 #include "cli.hpp"
@@ -19,6 +22,8 @@ class TranslateCommand final : public Command {
     auto* sub = app.add_subcommand("translate", "Translate a sequence program (robot language) to VAL II");
     sub->add_option("PROGRAM", program_, "sequence program file (.prg)")->required();
     sub->add_option("--to", language_, "target language")->required()->check(CLI::IsMember({"val"}));
+    sub->add_option("--positions", positions_,
+                    "the program's position data: positions given in joint angles become precision points (#name)");
     sub->add_option("-o,--output", output_, "output file (default: standard output)");
     return sub;
   }
@@ -29,7 +34,16 @@ class TranslateCommand final : public Command {
       for (const auto& p : parse.problems) std::cerr << base::format_compiler_style(p) << "\n";
       return REFUSED;
     }
-    const auto translation = robot::to_val(*parse.program, std::filesystem::path(program_).stem().string());
+    std::optional<robot::PositionParse> positions;
+    if (!positions_.empty()) {
+      positions = robot::load_positions(positions_);
+      if (!positions->ok()) {
+        for (const auto& p : positions->problems) std::cerr << base::format_compiler_style(p) << "\n";
+        return REFUSED;
+      }
+    }
+    const auto translation = robot::to_val(*parse.program, std::filesystem::path(program_).stem().string(),
+                                           positions ? &positions->table : nullptr);
     if (!translation.ok()) {
       for (const auto& p : translation.problems) std::cerr << base::format_compiler_style(p) << "\n";
       return REFUSED;
@@ -40,6 +54,7 @@ class TranslateCommand final : public Command {
  private:
   std::string program_;
   std::string language_;
+  std::string positions_;
   std::string output_;
 };
 

@@ -38,8 +38,12 @@ ArticulatedServo::ArticulatedServo(Kinematics kinematics, const Eigen::Isometry3
 
 Eigen::Isometry3d ArticulatedServo::in_base(const AxisVector& axes) const { return base_.inverse() * tool_pose(axes); }
 
+Eigen::Isometry3d ArticulatedServo::pose_at(const JointVector& q) const {
+  return base_ * kinematics_.forward(q) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+}
+
 AxisVector ArticulatedServo::axes_of(const JointVector& q, double near_yaw) const {
-  const Eigen::Isometry3d tool = base_ * kinematics_.forward(q) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  const Eigen::Isometry3d tool = pose_at(q);
   const Eigen::Vector3d p = tool.translation();
   const double yaw = std::atan2(tool.linear()(1, 0), tool.linear()(0, 0)) / DEG;
   return {p.x(), p.y(), p.z(), near_yaw + std::remainder(yaw - near_yaw, 360.0)};
@@ -60,6 +64,11 @@ std::string ArticulatedServo::check_joints(const JointVector& q) const {
   std::string error;
   const auto on_branch = kinematics_.nearest(kinematics_.forward(q), joints_, error);
   if (!on_branch) return error;
+  const double tilt = std::acos(std::clamp(pose_at(q).linear()(2, 2), -1.0, 1.0)) / DEG;
+  if (tilt > 0.01) {
+    return "the tool does not point down there (tilted by " + std::to_string(tilt) +
+           " degrees): this arm's task axes keep it vertical";
+  }
   // The servo follows a set-point through the inverse nearest its joints: joints of another configuration
   // (elbow down for an arm elbow up) would be reached the other way round, so they are refused.
   for (std::size_t i = 0; i < joint_count; ++i) {

@@ -3,6 +3,7 @@
 // the control rate.
 #include "cellnet/arm/program_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -38,6 +39,20 @@ ProgramRunner::ProgramRunner(robot::Program program, robot::PositionTable positi
       default_force_n_(default_force_n),
       reference_(motion.setpoint().position) {
   if (program_.statements.empty()) state_ = RunState::DONE;
+  if (const JointSpace* space = motion_.joint_space()) {
+    // Precision points become poses through the arm's own kinematics, so every statement can name them.
+    positions_.set_joints_to_pose([space](const std::vector<double>& angles, std::string& error) {
+      std::optional<Eigen::Isometry3d> pose;
+      if (angles.size() != joint_count) {
+        error = "the arm has " + std::to_string(joint_count) + " joints, the position " + std::to_string(angles.size());
+        return pose;
+      }
+      JointVector q{};
+      std::copy(angles.begin(), angles.end(), q.begin());
+      pose = space->pose_at(q);
+      return pose;
+    });
+  }
 }
 
 void ProgramRunner::fail(const std::string& why) {
@@ -85,10 +100,24 @@ bool ProgramRunner::start_free_motion(const AxisVector& target) {
     fail(out.str());
     return false;
   }
-  return start_joint_motion(*space, *to);
+  return start_joint_motion(*to);
 }
 
-bool ProgramRunner::start_joint_motion(const JointSpace& space, const JointVector& to) {
+const JointVector* ProgramRunner::precision_point(const robot::Term& term) {
+  const JointSpace* space = motion_.joint_space();
+  const robot::JointPosition* point = term.literal.empty() && !term.inverse ? positions_.joints(term.name) : nullptr;
+  if (space == nullptr || point == nullptr || point->angles_deg.size() != joint_count) return nullptr;
+  std::copy(point->angles_deg.begin(), point->angles_deg.end(), precision_target_.begin());
+  // Joint angles as given: the arm turns to exactly these, so they must be ones it can follow to.
+  if (std::string why = space->check_joints(precision_target_); !why.empty()) {
+    fail("precision point '" + term.name + "': " + why);
+    return nullptr;
+  }
+  return &precision_target_;
+}
+
+bool ProgramRunner::start_joint_motion(const JointVector& to) {
+  const JointSpace& space = *motion_.joint_space();
   std::string error;
   const auto from = space.joints_at(reference_, error);
   if (!from) {
@@ -125,7 +154,8 @@ bool ProgramRunner::begin(const robot::Statement& s) {
   AxisVector target{};
   switch (s.op) {
     case Op::MOVE:
-      return resolve(s.positions[0], target) && start_free_motion(target);
+      if (const JointVector* joints = precision_point(s.positions[0])) return start_joint_motion(*joints);
+      return state_ == RunState::RUNNING && resolve(s.positions[0], target) && start_free_motion(target);
     case Op::MOVES:
       return resolve(s.positions[0], target) && start_motion(Segment::straight(reference_, target, limits, speed_));
     case Op::APPRO:

@@ -47,16 +47,30 @@ void PositionTable::set(const std::string& name, const Eigen::Isometry3d& in_bas
 void PositionTable::teach(TaughtPosition position) {
   const std::string name = position.name;
   in_base_.erase(name);
+  joint_positions_.erase(name);
   taught_[name] = std::move(position);
 }
 
+void PositionTable::teach_joints(JointPosition position) {
+  const std::string name = position.name;
+  in_base_.erase(name);
+  taught_.erase(name);
+  joint_positions_[name] = std::move(position);
+}
+
+const JointPosition* PositionTable::joints(const std::string& name) const {
+  const auto it = joint_positions_.find(name);
+  return it == joint_positions_.end() ? nullptr : &it->second;
+}
+
 bool PositionTable::has(const std::string& name) const {
-  return in_base_.count(name) || taught_.count(name);
+  return in_base_.count(name) || taught_.count(name) || joint_positions_.count(name);
 }
 
 std::vector<std::string> PositionTable::names() const {
   std::set<std::string> all;
   for (const auto& [n, _] : taught_) all.insert(n);
+  for (const auto& [n, _] : joint_positions_) all.insert(n);
   for (const auto& [n, _] : in_base_) all.insert(n);
   return {all.begin(), all.end()};
 }
@@ -76,6 +90,16 @@ std::optional<Eigen::Isometry3d> PositionTable::resolve_depth(const std::string&
     return std::nullopt;
   }
   if (auto it = in_base_.find(name); it != in_base_.end()) return it->second;
+  if (const JointPosition* point = joints(name)) {
+    if (!joints_to_pose_) {
+      error = "position '" + name + "' is given in joint angles, and this arm has no joints to turn them into a "
+              "pose (a Cartesian arm)";
+      return std::nullopt;
+    }
+    auto out = joints_to_pose_(point->angles_deg, error);
+    if (!out) error = "position '" + name + "' (joint angles): " + error;
+    return out;
+  }
   const auto it = taught_.find(name);
   if (it == taught_.end()) {
     error = "no position '" + name + "'" + base::did_you_mean(name, names());
@@ -132,6 +156,40 @@ std::optional<Eigen::Isometry3d> PositionTable::evaluate(const FrameExpr& expr, 
   return out;
 }
 
+namespace {
+// The line a position of the file was first taught on, or 0.
+int first_line(const PositionTable& table, const std::string& name) {
+  if (const auto it = table.taught().find(name); it != table.taught().end()) return it->second.line;
+  if (const JointPosition* point = table.joints(name)) return point->line;
+  return 0;
+}
+
+// `name joints j1 j2 j3 j4 j5 j6`: a precision point; nullopt after reporting what is wrong.
+template <typename Problem>
+std::optional<JointPosition> parse_joint_line(const std::vector<detail::Word>& words, Problem& problem) {
+  constexpr std::size_t angles = 6;
+  if (words.size() != 2 + angles) {
+    const auto& last = words.back();
+    problem(words.size() < 2 + angles ? last.column + static_cast<int>(last.text.size()) : words[2 + angles].column,
+            "position '" + words[0].text + "' in joints needs six joint angles j1 ... j6 (degrees), got " +
+                std::to_string(words.size() - 2));
+    return std::nullopt;
+  }
+  JointPosition point;
+  point.name = words[0].text;
+  point.column = words[0].column;
+  for (std::size_t i = 2; i < words.size(); ++i) {
+    const auto n = detail::parse_number(words[i].text);
+    if (!n) {
+      problem(words[i].column, "expected a joint angle in degrees, got '" + words[i].text + "'");
+      return std::nullopt;
+    }
+    point.angles_deg.push_back(*n);
+  }
+  return point;
+}
+}  // namespace
+
 PositionParse parse_positions(const std::string& text, const std::string& file) {
   PositionParse result;
   std::istringstream in(text);
@@ -148,6 +206,18 @@ PositionParse parse_positions(const std::string& text, const std::string& file) 
     };
     if (!detail::is_name(words[0].text)) {
       problem(words[0].column, "expected a position name, got '" + words[0].text + "'");
+      continue;
+    }
+    if (words.size() >= 2 && detail::upper(words[1].text) == "JOINTS") {
+      if (auto point = parse_joint_line(words, problem)) {
+        if (const int first = first_line(result.table, point->name); first > 0) {
+          problem(words[0].column, "position '" + point->name + "' is taught twice (first on line " +
+                                       std::to_string(first) + ")");
+        } else {
+          point->line = line;
+          result.table.teach_joints(std::move(*point));
+        }
+      }
       continue;
     }
     if (words.size() < 7) {
@@ -181,9 +251,9 @@ PositionParse parse_positions(const std::string& text, const std::string& file) 
       taught.frame = words[8].text;
       frames_named.push_back({taught.name, words[8]});
     }
-    if (result.table.taught().count(taught.name)) {
+    if (const int first = first_line(result.table, taught.name); first > 0) {
       problem(words[0].column, "position '" + taught.name + "' is taught twice (first on line " +
-                                   std::to_string(result.table.taught().at(taught.name).line) + ")");
+                                   std::to_string(first) + ")");
       continue;
     }
     result.table.teach(taught);
@@ -195,6 +265,10 @@ PositionParse parse_positions(const std::string& text, const std::string& file) 
       result.problems.push_back({{file, at, frame.column},
                                  "no frame '" + frame.text + "' in this file" +
                                      base::did_you_mean(frame.text, result.table.names())});
+    } else if (result.table.joints(frame.text) != nullptr) {
+      result.problems.push_back({{file, at, frame.column},
+                                 "frame '" + frame.text + "' is given in joint angles: positions can be relative "
+                                 "only to positions in x y z roll pitch yaw"});
     } else if (!result.table.resolve(name, error)) {
       result.problems.push_back({{file, at, frame.column}, error});
     }

@@ -4,6 +4,7 @@
 #include "cellnet/robot_language/val_translator.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -51,14 +52,46 @@ std::string val_term(const Term& term) {
   return term.inverse ? "INVERSE(" + val_name(term.name) + ")" : val_name(term.name);
 }
 
+// The precision points of `positions` a program's statements name, in order of first use.
+class PrecisionPoints {
+ public:
+  explicit PrecisionPoints(const PositionTable* positions) : positions_(positions) {}
+  /// VAL II's name for the motion target `term`: `#name` for a precision point, which it remembers.
+  std::string target(const Term& term) {
+    const JointPosition* point = find(term);
+    if (point == nullptr) return val_name(term.name);
+    if (std::find(used_.begin(), used_.end(), point) == used_.end()) used_.push_back(point);
+    return "#" + val_name(term.name);
+  }
+  /// The precision point `term` names, or nullptr.
+  [[nodiscard]] const JointPosition* find(const Term& term) const {
+    return positions_ != nullptr && term.literal.empty() ? positions_->joints(term.name) : nullptr;
+  }
+  /// `POINT #name = #PPOINT(j1, ..., j6)` for each precision point used.
+  [[nodiscard]] std::string definitions() const {
+    std::string out;
+    for (const JointPosition* point : used_) {
+      out += "    POINT #" + val_name(point->name) + " = #PPOINT(";
+      for (std::size_t i = 0; i < point->angles_deg.size(); ++i) out += (i ? ", " : "") + num(point->angles_deg[i]);
+      out += ")\n";
+    }
+    return out;
+  }
+
+ private:
+  const PositionTable* positions_;
+  std::vector<const JointPosition*> used_;
+};
+
 }  // namespace
 
-ValTranslation to_val(const Program& program, const std::string& name) {
+ValTranslation to_val(const Program& program, const std::string& name, const PositionTable* positions) {
   ValTranslation out;
   std::string body;
+  PrecisionPoints points(positions);
   auto line = [&](const std::string& text) { body += "    " + text + "\n"; };
   for (const auto& s : program.statements) {
-    const std::string p = s.positions.empty() ? "" : val_name(s.positions[0].name);
+    const std::string p = s.positions.empty() ? "" : points.target(s.positions[0]);
     switch (s.op) {
       case Op::MOVE:
       case Op::MOVES:
@@ -101,6 +134,12 @@ ValTranslation to_val(const Program& program, const std::string& name) {
         line("DISABLE CP");
         break;
       case Op::FRAME: {
+        for (const auto& term : s.frame.terms) {
+          if (points.find(term) == nullptr) continue;
+          out.problems.push_back({{program.file, s.line, term.column},
+                                  "'" + term.name + "' is given in joint angles (a VAL II precision point): a frame "
+                                  "is made of transformations; teach it in x y z roll pitch yaw"});
+        }
         std::string rhs;
         if (s.frame.kind == FrameExpr::Kind::THREE_POINTS) {
           const auto& t = s.frame.terms;
@@ -123,7 +162,7 @@ ValTranslation to_val(const Program& program, const std::string& name) {
   }
   out.text = ".PROGRAM " + val_name(name) + "()\n    ; translated by cellnet translate from " + program.file +
              "\n    ; positions are taught on the controller under the same names ('_' becomes '.')\n" +
-             body + ".END\n";
+             points.definitions() + body + ".END\n";
   return out;
 }
 

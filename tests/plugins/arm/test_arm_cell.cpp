@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
+
+#include "cellnet/arm/articulated_servo.hpp"
 #include "cellnet/sim/world.hpp"
 #include "run_command.hpp"
 #include "test_paths.hpp"
@@ -117,6 +120,67 @@ TEST(ArmCell, ArticulatedArmRefusesATargetOutOfReachWithTheProgramsFileAndLine) 
   EXPECT_NE((r.out + r.err).find("unreachable: the wrist centre is out of the arm's reach"), std::string::npos)
       << r.out << r.err;
   sim::remove_world(cell);
+}
+
+// `name joints j1 ... j6` for the PUMA 560 standing at its default base with the tool at `tool`, on the
+// configuration the simulated arm starts in (from home) or, with `other`, on another one.
+std::string precision_point(const std::string& name, const arm::AxisVector& tool, bool other = false) {
+  const auto model = *arm::arm_model("puma560");
+  std::string error;
+  auto servo = arm::ArticulatedServo::make(model, model.base, {250, 0, 300, 0}, {}, error);
+  EXPECT_TRUE(servo) << error;
+  auto q = servo->joints_at(tool, error);
+  EXPECT_TRUE(q) << error;
+  if (other) {
+    for (const auto& solution : servo->kinematics().inverse(model.base.inverse() * arm::tool_pose(tool), *q).solutions) {
+      if (!servo->check_joints(solution).empty()) q = solution;
+    }
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "%s joints %.6f %.6f %.6f %.6f %.6f %.6f\n", name.c_str(), (*q)[0], (*q)[1],
+                (*q)[2], (*q)[3], (*q)[4], (*q)[5]);
+  return line;
+}
+
+TEST(ArmCell, ArticulatedArmTurnsToAPrecisionPointGivenInJointAnglesAndMovesStraightFromIt) {
+  const auto dir = scratch_dir();
+  const auto cell = cell_name();
+  write_file(dir, "joints.pos", precision_point("lift", {420, 120, 180, 35}) + "over 380.0 -90.0 220.0 0 0 -20\n");
+  write_one_command_cell(dir, cell, "MOVE lift\nMOVES over\nMOVE lift\n", (dir / "joints.pos").string(),
+                         ", model: puma560, sim.table: \"0 0 0 0 0 0\"");
+  const auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_NE(r.out.find("final marking: finished"), std::string::npos) << r.out << r.err;
+  std::string error;
+  auto world = sim::World::attach({{"cell", cell}}, error);
+  ASSERT_TRUE(world.attached()) << error;
+  const auto s = world.snapshot();
+  // The table frame is the arm's base frame here: the tool is where the joints put it.
+  EXPECT_NEAR(s.hand.tool_x_mm, 420, 0.5);
+  EXPECT_NEAR(s.hand.tool_y_mm, 120, 0.5);
+  EXPECT_NEAR(s.hand.tool_z_mm, 180, 0.5);
+  EXPECT_NEAR(s.hand.tool_yaw_deg, 35, 0.5);
+  sim::remove_world(cell);
+}
+
+TEST(ArmCell, APrecisionPointTheArmCannotTurnToFailsWithTheProgramsLine) {
+  const auto dir = scratch_dir();
+  const auto flipped = cell_name();
+  write_file(dir, "joints.pos", precision_point("flip", {420, 120, 180, 35}, true));
+  write_one_command_cell(dir, flipped, "SPEED 50\nMOVE flip\n", (dir / "joints.pos").string(), ", model: puma560");
+  auto r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_NE(r.out.find("final marking: recovered"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("prog.prg:2: MOVE: precision point 'flip': "), std::string::npos) << r.out << r.err;
+  sim::remove_world(flipped);
+  // The Cartesian arm has no joints to take them.
+  const auto cartesian = cell_name() + "c";
+  write_one_command_cell(dir, cartesian, "MOVE flip\n", (dir / "joints.pos").string(), "");
+  r = run_cellnet("run cell.yaml --until-idle", dir);
+  EXPECT_NE(r.out.find("final marking: recovered"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("prog.prg:1: MOVE: position 'flip' is given in joint angles, and this arm has no "
+                                 "joints"),
+            std::string::npos)
+      << r.out << r.err;
+  sim::remove_world(cartesian);
 }
 
 }  // namespace

@@ -140,6 +140,47 @@ TEST(PositionData, EveryBadLineIsReported) {
   EXPECT_NE(text.find("s.pos:8:15: after the six numbers only 'in FRAME' may follow"), std::string::npos) << text;
 }
 
+TEST(PositionData, PrecisionPointsAreJointAnglesThatResolveOnlyThroughTheArmsKinematics) {
+  auto parse = parse_positions("ready joints 0 -30 60 0 45 10   # a precision point\nhome 250 0 300 0 0 0\n", "j.pos");
+  ASSERT_TRUE(parse.ok()) << format(parse.problems);
+  const JointPosition* ready = parse.table.joints("ready");
+  ASSERT_NE(ready, nullptr);
+  EXPECT_EQ(ready->angles_deg, (std::vector<double>{0, -30, 60, 0, 45, 10}));
+  EXPECT_EQ(ready->line, 1);
+  EXPECT_EQ(parse.table.joints("home"), nullptr);
+  EXPECT_TRUE(parse.table.has("ready"));
+  EXPECT_EQ(parse.table.taught().count("ready"), 0U);  // the writers of x y z lines leave it alone
+  std::string error;
+  EXPECT_FALSE(parse.table.resolve("ready", error));
+  EXPECT_EQ(error, "position 'ready' is given in joint angles, and this arm has no joints to turn them into a pose "
+                   "(a Cartesian arm)");
+  // With kinematics (here: joint 1 turns a 100 mm arm about z) it is a pose like any other.
+  parse.table.set_joints_to_pose([](const std::vector<double>& q, std::string&) {
+    return std::optional<Eigen::Isometry3d>(pose(0, 0, 0, 0, 0, q[0]) * pose(100, 0, 0, 0, 0, 0));
+  });
+  parse.table.teach_joints({"turned", {90, 0, 0, 0, 0, 0}, 3, 1});
+  const auto turned = parse.table.resolve("turned", error);
+  ASSERT_TRUE(turned) << error;
+  EXPECT_NEAR(turned->translation().y(), 100, 1e-9);
+}
+
+TEST(PositionData, EveryBadPrecisionPointIsReported) {
+  const auto text = format(parse_positions("a joints 1 2 3 4 5\n"
+                                           "b joints 1 2 3 4 5 x\n"
+                                           "c joints 1 2 3 4 5 6 7\n"
+                                           "d 0 0 0 0 0 0\nd joints 0 0 0 0 0 0\n"
+                                           "e joints 0 0 0 0 0 0\nf 1 0 0 0 0 0 in e\n",
+                                           "s.pos")
+                               .problems);
+  EXPECT_NE(text.find("s.pos:1:19: position 'a' in joints needs six joint angles j1 ... j6 (degrees), got 5"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("s.pos:2:20: expected a joint angle in degrees, got 'x'"), std::string::npos) << text;
+  EXPECT_NE(text.find("s.pos:3:22: position 'c' in joints needs six joint angles j1 ... j6 (degrees), got 7"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("s.pos:5:1: position 'd' is taught twice (first on line 4)"), std::string::npos) << text;
+  EXPECT_NE(text.find("s.pos:7:18: frame 'e' is given in joint angles"), std::string::npos) << text;
+}
+
 TEST(PositionData, ThreePointFrameAndProductsAreEvaluated) {
   auto parse = parse_positions("o 10 0 0 0 0 0\nx 20 0 0 0 0 0\ny 10 5 0 0 0 0\n", "s.pos");
   ASSERT_TRUE(parse.ok());

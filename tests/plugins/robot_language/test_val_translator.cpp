@@ -2,6 +2,7 @@
 // Sequence programs to VAL II, and `cellnet translate` as a user runs it.
 #include <gtest/gtest.h>
 
+#include "cellnet/robot_language/position_data.hpp"
 #include "cellnet/robot_language/val_translator.hpp"
 #include "run_command.hpp"
 #include "test_paths.hpp"
@@ -43,6 +44,50 @@ TEST(ValTranslator, CircularMotionIsRefusedWithItsLine) {
   const auto out = to_val(*parse.program, "arc");
   ASSERT_FALSE(out.ok());
   EXPECT_EQ(format(out.problems).substr(0, 39), "arc.prg:2:1: MOVEC has no VAL II equiva");
+}
+
+TEST(ValTranslator, PositionsGivenInJointAnglesBecomePrecisionPointsAndTheOthersStayTransformations) {
+  auto program = parse_program("MOVE ready\nAPPRO over_part 50\nMOVES over_part\nMOVES ready\nDEPART 20\n", "p.prg");
+  ASSERT_TRUE(program.ok()) << format(program.problems);
+  auto positions = parse_positions("ready joints 0 -30.5 60 0 45 10\nover_part 400 0 100 0 0 0\n", "p.pos");
+  ASSERT_TRUE(positions.ok()) << format(positions.problems);
+  const auto out = to_val(*program.program, "p", &positions.table);
+  ASSERT_TRUE(out.ok()) << format(out.problems);
+  // The precision point is defined once, before the first motion, and every motion to it names it with '#'.
+  const auto defined = out.text.find("    POINT #ready = #PPOINT(0, -30.5, 60, 0, 45, 10)\n");
+  ASSERT_NE(defined, std::string::npos) << out.text;
+  EXPECT_EQ(out.text.find("    POINT", defined + 1), std::string::npos) << out.text;
+  EXPECT_LT(defined, out.text.find("    MOVE #ready\n")) << out.text;
+  for (const char* line : {"    APPRO over.part, 50\n", "    MOVES over.part\n", "    MOVES #ready\n", "    DEPART 20\n"}) {
+    EXPECT_NE(out.text.find(line), std::string::npos) << line << " missing from\n" << out.text;
+  }
+  // Without the position data every position is a transformation, as before.
+  EXPECT_NE(to_val(*program.program, "p").text.find("    MOVE ready\n"), std::string::npos);
+}
+
+TEST(ValTranslator, AFrameMadeOfAPrecisionPointIsRefusedWithItsColumn) {
+  auto program = parse_program("FRAME f = table * ready\n", "f.prg");
+  ASSERT_TRUE(program.ok()) << format(program.problems);
+  auto positions = parse_positions("ready joints 0 0 0 0 45 0\ntable 250 -200 0 0 0 0\n", "f.pos");
+  const auto out = to_val(*program.program, "f", &positions.table);
+  ASSERT_FALSE(out.ok());
+  EXPECT_EQ(format(out.problems).substr(0, 59), "f.prg:1:19: 'ready' is given in joint angles (a VAL II prec");
+}
+
+TEST(TranslateCli, AnArticulatedArmsProgramTranslatesWithItsPositionData) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir, "tour.prg", "SPEED 50\nMOVE ready\nMOVES above\nMOVE ready\n");
+  test::write_file(dir, "tour.pos", "# the PUMA's ready pose\nready joints 0 -45 180 0 45 0\nabove 400 0 200 0 0 0\n");
+  auto r = test::run_cellnet("translate tour.prg --to val --positions tour.pos", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("    POINT #ready = #PPOINT(0, -45, 180, 0, 45, 0)\n    SPEED 50\n    MOVE #ready\n"
+                       "    MOVES above\n    MOVE #ready\n"),
+            std::string::npos)
+      << r.out;
+  test::write_file(dir, "bad.pos", "ready joints 0 -45 180\n");
+  r = test::run_cellnet("translate tour.prg --to val --positions bad.pos", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "bad.pos:1:23: error: position 'ready' in joints needs six joint angles j1 ... j6 (degrees), got 3\n");
 }
 
 TEST(TranslateCli, WritesTheValProgramOfANetsProgram) {

@@ -46,7 +46,10 @@ class ArticulatedServo final : public ServoBackend, public JointSpace {
   [[nodiscard]] std::optional<JointVector> joints_at(const AxisVector& pose, std::string& error) const override;
   /// The tool's task axes at `q`.
   [[nodiscard]] AxisVector axes_at(const JointVector& q, double near_yaw) const override { return axes_of(q, near_yaw); }
-  /// "" when `q` is within the travel and on the present branch (the arm does not swing over to another).
+  /// The tool's pose at `q` as a position.
+  [[nodiscard]] Eigen::Isometry3d pose_at(const JointVector& q) const override;
+  /// "" when `q` is within the travel, on the present branch (the arm does not swing over to another) and
+  /// has the tool pointing down (the task axes keep it so).
   [[nodiscard]] std::string check_joints(const JointVector& q) const override;
   /// The model's joints.
   [[nodiscard]] const std::array<DhJoint, joint_count>& joint_limits() const override {

@@ -3,6 +3,7 @@
 /// @file The joint space of an articulated arm as a joint-interpolated motion plans in it: the seam between
 /// the trajectory (which knows time laws) and the arm's servo (which knows its kinematics and branch).
 
+#include <Eigen/Geometry>
 #include <array>
 #include <optional>
 #include <string>
@@ -20,6 +21,8 @@ class JointSpace {
   [[nodiscard]] virtual std::optional<JointVector> joints_at(const AxisVector& pose, std::string& error) const = 0;
   /// The tool's task axes at joints `q`, the yaw taken nearest to `near_yaw`.
   [[nodiscard]] virtual AxisVector axes_at(const JointVector& q, double near_yaw) const = 0;
+  /// The tool's pose at joints `q` as a position (its z axis up, opposite the tool's own).
+  [[nodiscard]] virtual Eigen::Isometry3d pose_at(const JointVector& q) const = 0;
   /// "" when the arm can follow a motion to `q` (within the travel, on the present branch); otherwise why not.
   [[nodiscard]] virtual std::string check_joints(const JointVector& q) const = 0;
   /// Each joint's travel and its drive's velocity and acceleration limits.

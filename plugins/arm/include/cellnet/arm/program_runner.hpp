@@ -67,7 +67,10 @@ class ProgramRunner {
   bool start_motion(const Segment& segment);
   /// MOVE, APPRO, DEPART: joint-interpolated on an articulated arm, each axis on its own law on a Cartesian one.
   bool start_free_motion(const AxisVector& target);
-  bool start_joint_motion(const JointSpace& space, const JointVector& to);
+  bool start_joint_motion(const JointVector& to);
+  /// The joints of a precision point MOVE names on an articulated arm; nullptr otherwise, or when refused
+  /// (then the run has failed).
+  const JointVector* precision_point(const robot::Term& term);
   bool resolve(const robot::Term& term, AxisVector& out);
   bool next_is_motion() const;
   void fail(const std::string& why);
@@ -85,7 +88,8 @@ class ProgramRunner {
   double timer_ = 0;
   double speed_ = 1.0;
   bool continue_ = false;
-  AxisVector reference_{};  // where the last motion was told to end: the next one starts there
+  AxisVector reference_{};
+  JointVector precision_target_{};  // where the last motion was told to end: the next one starts there
 };
 
 }  // namespace cellnet::arm

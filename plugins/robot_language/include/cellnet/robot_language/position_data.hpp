@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file Position data: taught reference positions (`name x y z roll pitch yaw [in FRAME]`, mm and
-/// degrees) and the positions a program computes from them, as Eigen transforms.
+/// degrees; or an articulated arm's joint angles, `name joints j1 ... j6`, VAL II's precision points) and
+/// the positions a program computes from them, as Eigen transforms.
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +31,18 @@ struct TaughtPosition {
   int column = 0;
 };
 
+/// One precision point as written: an articulated arm's joint angles (degrees), VAL II's `#name`.
+struct JointPosition {
+  std::string name;
+  std::vector<double> angles_deg;
+  int line = 0;
+  int column = 0;
+};
+
+/// The tool's pose in the base frame at joint angles (degrees), or nullopt with `error` set: the arm's
+/// forward kinematics, which the robot language does not know.
+using JointsToPose = std::function<std::optional<Eigen::Isometry3d>(const std::vector<double>&, std::string&)>;
+
 /// The positions a program may name: taught ones, on-line ones set by the device, frames defined on the way.
 class PositionTable {
  public:
@@ -36,6 +50,12 @@ class PositionTable {
   void set(const std::string& name, const Eigen::Isometry3d& in_base);
   /// Adds a taught position (resolved lazily, so it may name a frame defined later in the file).
   void teach(TaughtPosition position);
+  /// Adds a precision point (joint angles); it resolves to a pose only through set_joints_to_pose().
+  void teach_joints(JointPosition position);
+  /// The precision point `name`, or nullptr when `name` is not one.
+  [[nodiscard]] const JointPosition* joints(const std::string& name) const;
+  /// How precision points become poses (an articulated arm's forward kinematics); unset, they are refused.
+  void set_joints_to_pose(JointsToPose forward) { joints_to_pose_ = std::move(forward); }
   /// True when `name` is known (taught, on-line or defined).
   [[nodiscard]] bool has(const std::string& name) const;
   /// Every known name (for did-you-mean hints).
@@ -52,7 +72,9 @@ class PositionTable {
  private:
   std::optional<Eigen::Isometry3d> resolve_depth(const std::string& name, int depth, std::string& error) const;
   std::map<std::string, TaughtPosition> taught_;
+  std::map<std::string, JointPosition> joint_positions_;
   std::map<std::string, Eigen::Isometry3d> in_base_;
+  JointsToPose joints_to_pose_;
 };
 
 /// A parse of a position-data file.

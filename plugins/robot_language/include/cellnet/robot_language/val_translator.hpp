@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cellnet/robot_language/position_data.hpp"
 #include "cellnet/robot_language/program.hpp"
 
 namespace cellnet::robot {
@@ -17,7 +18,10 @@ struct ValTranslation {
   [[nodiscard]] bool ok() const { return problems.empty(); }
 };
 
-/// Translates `program` into a VAL II program named `name` (`.PROGRAM name()` ... `.END`).
-ValTranslation to_val(const Program& program, const std::string& name);
+/// Translates `program` into a VAL II program named `name` (`.PROGRAM name()` ... `.END`). With `positions`
+/// (the program's position data), a position given in joint angles becomes the precision point `#name`,
+/// defined at the program's start by `POINT #name = #PPOINT(j1, ..., j6)`; the others stay transformations
+/// taught on the controller under their names.
+ValTranslation to_val(const Program& program, const std::string& name, const PositionTable* positions = nullptr);
 
 }  // namespace cellnet::robot
