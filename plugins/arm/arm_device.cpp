@@ -159,8 +159,16 @@ class ArmDevice final : public cellnet::plugin::Device {
       why = one_line(cellnet::robot::format(missing));
       return nullptr;
     }
-    return std::make_unique<cellnet::arm::ProgramRunner>(*parse.program, std::move(positions), *motion_, *hand_,
-                                                          params_.default_force_n);
+    auto runner = std::make_unique<cellnet::arm::ProgramRunner>(*parse.program, std::move(positions), *motion_,
+                                                                 *hand_, params_.default_force_n);
+    if (const auto wrist = command.params.find("wrist"); wrist != command.params.end()) {
+      if (wrist->second != "down") {
+        why = "param wrist: only 'down' (the wrist keeps the tool pointing down), not '" + wrist->second + "'";
+        return nullptr;
+      }
+      runner->keep_tool_down();
+    }
+    return runner;
   }
 
   // The on-line position `part`: the vision result [x_mm, y_mm, angle_deg, id] relative to the taught table.

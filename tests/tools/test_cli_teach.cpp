@@ -28,7 +28,8 @@ std::string teach_cell_name(const std::string& what) { return "t" + std::to_stri
 
 /// A cell with one arm, idle until the operator signal `visit`: then one place runs visit.prg, which moves
 /// to the three taught positions of taught.pos.
-void write_teach_cell(const std::filesystem::path& dir, const std::string& cell, bool allow_teach) {
+void write_teach_cell(const std::filesystem::path& dir, const std::string& cell, bool allow_teach,
+                      const std::string& arm_params = "") {
   write_file(dir, "visit.prg", "SPEED 50\nMOVE p1\nMOVES p2\nMOVES p3\n");
   write_file(dir, "net.yaml",
              "net: teach\nplaces:\n  - {id: ready, tokens: 1}\n"
@@ -39,7 +40,8 @@ void write_teach_cell(const std::filesystem::path& dir, const std::string& cell,
              "  - {id: failed, in: [visiting], out: [refused], permissive: [\"failed:visiting\"]}\n");
   write_file(dir, "cell.yaml",
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
-                 "/lib]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world}}\nautostart: true\n"
+                 "/lib]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world" + arm_params +
+                 "}}\nautostart: true\n"
                  "world: {time_scale: 5}\n" + (allow_teach ? "allow_teach: true\n" : ""));
   write_file(dir, "taught.pos",
              "# Positions of the teach test (taught with cellnet teach)\n"
@@ -164,6 +166,11 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   const auto far = run_cellnet("teach " + cell + " arm --positions taught.pos --script far.txt", dir);
   EXPECT_EQ(far.exit_code, 3) << far.out << far.err;
   EXPECT_NE(far.out.find("z+: FAILED: "), std::string::npos) << far.out;
+  write_file(dir, "joint.txt", "j1+\n");
+  const auto no_joints = run_cellnet("teach " + cell + " arm --positions taught.pos --script joint.txt", dir);
+  EXPECT_EQ(no_joints.exit_code, 3) << no_joints.out << no_joints.err;
+  EXPECT_NE(no_joints.out.find("j1+: FAILED: device 'arm' reports no joint angles"), std::string::npos)
+      << no_joints.out;
   const auto bad = run_cellnet("teach " + cell + " arm --positions taught.pos --script jog.txt --frame nowhere", dir);
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("taught.pos: no frame 'nowhere' to jog in"), std::string::npos) << bad.err;
@@ -178,6 +185,61 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   EXPECT_NE(held.err.find("the emergency stop of cell '" + cell + "' is on: nothing moves"), std::string::npos)
       << held.err;
   ASSERT_NO_FATAL_FAILURE(expect_stops(again, cell, dir));
+  sim::remove_world(cell);
+}
+
+/// The joint angles a --json line of `cellnet teach` reports.
+std::vector<double> joints_of(const json& line) { return line.at("joints").get<std::vector<double>>(); }
+
+TEST(CliTeach, JointJogsTurnOneJointOfTheArticulatedArmAtATimeWithinItsTravel) {
+  const auto dir = scratch_dir();
+  const std::string cell = teach_cell_name("joints");
+  write_teach_cell(dir, cell, true, ", model: puma560");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_answers(cell, dir)) << run.err();
+  write_file(dir, "joints.txt", "where\nstep 10\nj1+\nj1+\nj3-\nr q1\nstep 400\nj2+\nwhere\nstep 5\nj5+\nq\n");
+  const auto r = run_cellnet("teach " + cell + " arm --script joints.txt --json", dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;  // the jog beyond joint 2's travel failed; the rest went on
+  std::vector<json> lines;
+  std::istringstream out(r.out);
+  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  ASSERT_EQ(lines.size(), 11U) << r.out;
+  const auto start = joints_of(lines[0]);
+  ASSERT_EQ(start.size(), 6U);
+  // Each jog turned its joint by the step and left the other arm joints where they were (within the drives'
+  // settling); the wrist turned along so that the tool still points down.
+  const std::vector<std::pair<int, std::vector<double>>> after = {{2, {10, 0, 0}}, {3, {20, 0, 0}}, {4, {20, 0, -10}}};
+  for (const auto& [at, turned] : after) {
+    ASSERT_TRUE(lines[at]["ok"].get<bool>()) << lines[at].dump();
+    const auto q = joints_of(lines[at]);
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(q[i], start[i] + turned[i], 0.1) << lines[at].dump();
+  }
+  // Joint 1 turns the tool about the vertical with it; joint 3 moves it in its vertical plane, yaw unchanged.
+  const auto before_j3 = lines[3]["pose"].get<std::vector<double>>();
+  const auto after_j3 = lines[4]["pose"].get<std::vector<double>>();
+  EXPECT_NEAR(after_j3[3], before_j3[3], 0.5);
+  EXPECT_GT(std::hypot(after_j3[0] - before_j3[0], after_j3[2] - before_j3[2]), 20.0);
+  // The pose there is recorded like any other, and a jog beyond the joint's travel fails saying so, unmoved.
+  EXPECT_TRUE(lines[5]["ok"].get<bool>()) << lines[5].dump();
+  const auto q1 = taught(dir / "taught.pos", "q1");
+  ASSERT_EQ(q1.size(), 6U);
+  const auto pose = lines[4]["pose"].get<std::vector<double>>();
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(q1[i], pose[i], 1.0);
+  EXPECT_FALSE(lines[7]["ok"].get<bool>());
+  // (joint 2 itself, or the wrist that would have to follow it, leaves its travel)
+  EXPECT_NE(lines[7]["message"].get<std::string>().find("precision point 'jog': "), std::string::npos)
+      << lines[7].dump();
+  EXPECT_NE(lines[7]["message"].get<std::string>().find("travel"), std::string::npos) << lines[7].dump();
+  const auto still = joints_of(lines[8]);
+  const auto at_q1 = joints_of(lines[4]);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(still[i], at_q1[i], 0.1);
+  // Joint 5 alone would tilt the tool: refused, saying why.
+  EXPECT_FALSE(lines[10]["ok"].get<bool>());
+  EXPECT_NE(lines[10]["message"].get<std::string>().find("joint 5 cannot turn on its own while the wrist keeps the "
+                                                         "tool pointing down"),
+            std::string::npos)
+      << lines[10].dump();
+  ASSERT_NO_FATAL_FAILURE(expect_stops(run, cell, dir));
   sim::remove_world(cell);
 }
 

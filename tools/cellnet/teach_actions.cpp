@@ -22,6 +22,12 @@ TeachAction jog(int axis, double sign, std::string text) {
   return a;
 }
 
+TeachAction joint_jog(int joint, double sign) {
+  TeachAction a = jog(joint, sign, "j" + std::to_string(joint + 1) + (sign > 0 ? "+" : "-"));
+  a.op = Op::JOINT_JOG;
+  return a;
+}
+
 TeachAction simple(Op op, std::string text) {
   TeachAction a;
   a.op = op;
@@ -42,6 +48,10 @@ std::optional<TeachAction> jog_word(const std::string& word) {
                                                  {"pageup", 2, 1}, {"pagedown", 2, -1}}};
   for (const auto& j : jogs) {
     if (word == j.word) return jog(j.axis, j.sign, word);
+  }
+  if (word.size() == 3 && word[0] == 'j' && word[1] >= '1' && word[1] < '1' + teach_joint_count &&
+      (word[2] == '+' || word[2] == '-')) {
+    return joint_jog(word[1] - '1', word[2] == '+' ? 1 : -1);
   }
   return std::nullopt;
 }
@@ -99,11 +109,28 @@ std::optional<TeachAction> parse_teach_line(const std::string& line, std::string
     return a;
   }
   error = "unknown teach action '" + word +
-          "' (x+ x- y+ y- z+ z- yaw+ yaw-, step MM, open, close, r NAME, where, q)";
+          "' (x+ x- y+ y- z+ z- yaw+ yaw-, j1+ ... j6-, step MM, open, close, r NAME, where, q)";
   return std::nullopt;
 }
 
-std::optional<TeachAction> teach_key(const std::string& key, double step) {
+std::optional<TeachAction> teach_key(const std::string& key, double step, TeachKeys& keys) {
+  const auto mode = [&] {
+    return simple(Op::MODE, keys.joints ? "joint mode: arrows jog joint " + std::to_string(keys.joint + 1) +
+                                              " (1-6 choose the joint, j back to the tool)"
+                                        : "tool mode: arrows jog x/y, page keys z");
+  };
+  if (key == "j") {
+    keys.joints = !keys.joints;
+    return mode();
+  }
+  if (keys.joints) {
+    if (key.size() == 1 && key[0] >= '1' && key[0] < '1' + teach_joint_count) {
+      keys.joint = key[0] - '1';
+      return mode();
+    }
+    if (key == "\x1b[C" || key == "\x1b[A") return joint_jog(keys.joint, 1);
+    if (key == "\x1b[D" || key == "\x1b[B") return joint_jog(keys.joint, -1);
+  }
   if (key == "\x1b[C") return jog(0, 1, "right (x+)");
   if (key == "\x1b[D") return jog(0, -1, "left (x-)");
   if (key == "\x1b[A") return jog(1, 1, "up (y+)");

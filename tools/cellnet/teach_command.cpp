@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `cellnet teach CELL DEVICE [--positions FILE] [--script FILE] [--frame NAME] [--step MM] [--json]`: teach-in
 // of positions (paper section 4.2, "reference positions set by a separate teaching method"). The tool is
-// jogged through the device's normal command path (a one-statement MOVES to the jogged pose, sent by the
+// jogged through the device's normal command path (a one-statement MOVES to the jogged pose, or a MOVE to the
+// jogged joint angles of an articulated arm, sent by the
 // cell's `teach` verb outside the net: the arm's reach, joint limits and singularity checks, its alarms
 // and the e-stop apply), and `r NAME` writes where the tool is into the position file the net's action
 // places use, keeping its comments and its other positions.
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -80,7 +82,8 @@ class TeachCommand final : public Command {
     auto* sub = app.add_subcommand(
         "teach",
         "Teach-in of positions on a running cell started with `allow_teach: true`: jog DEVICE's tool (arrow keys "
-        "x/y, page keys z, < > yaw, + - the step), o/c open/close the gripper, r NAME records where the tool is "
+        "x/y, page keys z, < > yaw, + - the step; j toggles joint mode, where 1-6 choose a joint of an "
+        "articulated arm and the arrow keys turn it), o/c open/close the gripper, r NAME records where the tool is "
         "into the position file (its comments and other positions kept), q quits. Jogs go through the device's "
         "normal command path, so its limits, alarms and the e-stop apply");
     sub->add_option("CELL", cell_, "the running cell")->required();
@@ -89,8 +92,8 @@ class TeachCommand final : public Command {
                     "the position file to write (created when missing); by default the one the net's action places "
                     "of DEVICE use");
     sub->add_option("--script", script_,
-                    "the same actions as text, one a line: x+ x- y+ y- z+ z- yaw+ yaw-, step MM, open, close, "
-                    "r NAME, where, q (# starts a comment)");
+                    "the same actions as text, one a line: x+ x- y+ y- z+ z- yaw+ yaw-, j1+ ... j6- (one joint by "
+                    "the step in degrees), step MM, open, close, r NAME, where, q (# starts a comment)");
     sub->add_option("--frame", frame_,
                     "jog along the axes of this frame of the position file, and record positions `in` it");
     sub->add_option("--step", step_, "jog step in mm (and degrees for yaw)")->check(CLI::Range(0.1, 1000.0));
@@ -107,7 +110,7 @@ class TeachCommand final : public Command {
       std::cerr << "cellnet teach: device '" << device_ << "' reports no tool pose (the `pose` sample of an arm)\n";
       return REFUSED;
     }
-    pose_ = status["pose"].get<std::vector<double>>();
+    remember(status);
     jog_file_ = std::filesystem::temp_directory_path() / ("cellnet-teach-" + std::to_string(::getpid()) + ".pos");
     const int rc = script_.empty() ? interactive() : scripted();
     std::error_code ignored;
@@ -184,12 +187,12 @@ class TeachCommand final : public Command {
       return USAGE;
     }
     std::cout << "teach " << device_ << " of " << cell_ << ": arrows x/y, page up/down z, < > yaw, + - step ("
-              << step_ << "), o open, c close, r record, w where, q quit\n";
+              << step_ << "), j joint mode (1-6 a joint, arrows turn it), o open, c close, r record, w where, q quit\n";
     RawTerminal terminal;
     for (;;) {
       const std::string key = read_key();
       if (key.empty()) break;
-      auto action = teach_key(key, step_);
+      auto action = teach_key(key, step_, keys_);
       if (!action) continue;
       if (action->op == Op::QUIT) break;
       if (action->op == Op::RECORD) {
@@ -221,13 +224,17 @@ class TeachCommand final : public Command {
         return command(action, action.op == Op::OPEN ? "OPEN" : "CLOSE", {});
       case Op::JOG:
         return jog(action);
+      case Op::JOINT_JOG:
+        return joint_jog(action);
+      case Op::MODE:
+        return say(action, true, "");
       case Op::RECORD:
         return record(action);
       case Op::WHERE:
       case Op::QUIT: {
         json status;
         if (const int rc = ask_cell(cell_, "teach_status", {{"device", device_}}, status); rc != OK) return rc;
-        if (status["pose"].is_array()) pose_ = status["pose"].get<std::vector<double>>();
+        remember(status);
         return say(action, true, "");
       }
     }
@@ -246,22 +253,48 @@ class TeachCommand final : public Command {
     }
     const Eigen::Vector3d position = at.translation() + frame_pose_.linear() * offset;
     const double yaw = pose_[3] + turn;
-    std::ofstream out(jog_file_);
-    out << "# written by cellnet teach: the pose of the jog under way\njog " << position.x() << " " << position.y()
-        << " " << position.z() << " 0 0 " << yaw << "\n";
-    out.close();
-    if (!out) {
-      std::cerr << "cellnet teach: cannot write " << jog_file_.string() << "\n";
-      return REFUSED;
+    std::ostringstream line;
+    line << "jog " << position.x() << " " << position.y() << " " << position.z() << " 0 0 " << yaw;
+    return write_jog(line.str()) ? command(action, "MOVES", {{"target", "jog"}}) : REFUSED;
+  }
+
+  /// One joint by the step (degrees): a one-statement MOVE to the jogged joint angles (a precision point), so
+  /// the joints' travel and the arm's configuration are checked by the device like any program's.
+  int joint_jog(const TeachAction& action) {
+    if (joints_.size() != static_cast<std::size_t>(teach_joint_count)) {
+      return say(action, false, "device '" + device_ + "' reports no joint angles (the `joints` sample of an "
+                                "articulated arm): jog it along x y z yaw");
     }
-    return command(action, "MOVES", {{"target", "jog"}});
+    std::vector<double> q = joints_;
+    q[static_cast<std::size_t>(action.axis)] += action.sign * step_;
+    std::ostringstream line;
+    line.precision(10);
+    line << "jog joints";
+    for (const double angle : q) line << " " << angle;
+    // The arm's task axes keep the tool vertical: the wrist turns along so that it stays pointing down.
+    return write_jog(line.str()) ? command(action, "MOVE", {{"target", "jog"}, {"wrist", "down"}}) : REFUSED;
+  }
+
+  /// The position file of the jog under way: one position `jog` on `line`.
+  bool write_jog(const std::string& line) const {
+    std::ofstream out(jog_file_);
+    out << "# written by cellnet teach: the pose of the jog under way\n" << line << "\n";
+    out.close();
+    if (!out) std::cerr << "cellnet teach: cannot write " << jog_file_.string() << "\n";
+    return static_cast<bool>(out);
+  }
+
+  /// Takes the tool's pose and (an articulated arm) the joint angles from a teach_status answer.
+  void remember(const json& status) {
+    if (status["pose"].is_array()) pose_ = status["pose"].get<std::vector<double>>();
+    if (status["joints"].is_array()) joints_ = status["joints"].get<std::vector<double>>();
   }
 
   /// Sends one command outside the net and waits (bounded) for its end.
   int command(const TeachAction& action, const std::string& name, const json& params) {
     json sent;
     json args{{"device", device_}, {"command", name}, {"params", params}};
-    if (name == "MOVES") args["positions"] = jog_file_.string();
+    if (params.contains("target")) args["positions"] = jog_file_.string();
     if (const int rc = ask_cell(cell_, "teach", args, sent); rc != OK) {
       if (rc == REFUSED) say(action, false, sent.value("message", "refused"));
       return rc;
@@ -278,8 +311,7 @@ class TeachCommand final : public Command {
     if (!status.value("ended", false)) return say(action, false, "no end of " + name + " within 120 s");
     // The pose after the command: the next answer carries the sample the device sent after its status.
     json after;
-    if (ask_cell(cell_, "teach_status", {{"device", device_}}, after) == OK && after["pose"].is_array())
-      pose_ = after["pose"].get<std::vector<double>>();
+    if (ask_cell(cell_, "teach_status", {{"device", device_}}, after) == OK) remember(after);
     const bool done = status["done"].get<bool>();
     say(action, done, done ? "" : status.value("message", ""));
     return done ? OK : RUNTIME_FAULT;
@@ -288,7 +320,7 @@ class TeachCommand final : public Command {
   int record(const TeachAction& action) {
     json status;
     if (const int rc = ask_cell(cell_, "teach_status", {{"device", device_}}, status); rc != OK) return rc;
-    pose_ = status["pose"].get<std::vector<double>>();
+    remember(status);
     const Eigen::Isometry3d at = robot::pose(pose_[0], pose_[1], pose_[2], 0, 0, pose_[3]);
     const std::string error =
         robot::record_position(positions_, action.name, frame_pose_.inverse() * at, frame_);
@@ -301,11 +333,18 @@ class TeachCommand final : public Command {
 
   int say(const TeachAction& action, bool ok, const std::string& message) const {
     if (json_) {
-      std::cout << json{{"action", action.text}, {"ok", ok}, {"pose", pose_}, {"message", message}}.dump() << "\n";
+      json line{{"action", action.text}, {"ok", ok}, {"pose", pose_}, {"message", message}};
+      if (!joints_.empty()) line["joints"] = joints_;
+      std::cout << line.dump() << "\n";
     } else {
       std::cout << action.text << ": " << (ok ? "" : "FAILED: ") << message << (message.empty() ? "" : "; ")
                 << "tool at (" << number(pose_[0]) << ", " << number(pose_[1]) << ", " << number(pose_[2])
-                << ") yaw " << number(pose_[3]) << "\n";
+                << ") yaw " << number(pose_[3]);
+      if (!joints_.empty()) {
+        std::cout << ", joints";
+        for (const double angle : joints_) std::cout << " " << number(angle);
+      }
+      std::cout << "\n";
     }
     std::cout.flush();
     return ok ? OK : RUNTIME_FAULT;
@@ -326,6 +365,8 @@ class TeachCommand final : public Command {
   bool json_ = false;
   Eigen::Isometry3d frame_pose_ = Eigen::Isometry3d::Identity();
   std::vector<double> pose_;
+  std::vector<double> joints_;  // an articulated arm's joint angles (degrees), empty for a Cartesian arm
+  TeachKeys keys_;
   std::filesystem::path jog_file_;
 };
 

@@ -59,6 +59,24 @@ std::optional<JointVector> ArticulatedServo::joints_at(const AxisVector& pose, s
   return kinematics_.nearest(in_base(pose), joints_, error);
 }
 
+std::optional<JointVector> ArticulatedServo::with_tool_down(const JointVector& q, std::string& error) const {
+  // Joints 1-3 put the wrist centre where it is (the wrist is spherical); the tool is to hang straight below it.
+  const Eigen::Isometry3d at = pose_at(q);
+  const double reach = kinematics_.model().joints[5].d_mm + kinematics_.model().tool_mm;
+  const Eigen::Vector3d centre = at.translation() + reach * at.linear().col(2);  // a position's z is the tool's -z
+  const Eigen::Vector3d tool = centre - reach * Eigen::Vector3d::UnitZ();
+  const double yaw = axes_of(q, position_[3])[3];
+  auto solved = kinematics_.nearest(in_base({tool.x(), tool.y(), tool.z(), yaw}), q, error);
+  if (!solved) return solved;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (std::abs((*solved)[i] - q[i]) > 1e-6) {
+      error = "the wrist cannot keep the tool pointing down there";
+      return std::nullopt;
+    }
+  }
+  return solved;
+}
+
 std::string ArticulatedServo::check_joints(const JointVector& q) const {
   if (std::string why = kinematics_.check_limits(q); !why.empty()) return why;
   std::string error;

@@ -108,12 +108,40 @@ const JointVector* ProgramRunner::precision_point(const robot::Term& term) {
   const robot::JointPosition* point = term.literal.empty() && !term.inverse ? positions_.joints(term.name) : nullptr;
   if (space == nullptr || point == nullptr || point->angles_deg.size() != joint_count) return nullptr;
   std::copy(point->angles_deg.begin(), point->angles_deg.end(), precision_target_.begin());
+  if (keep_tool_down_ && !tool_down(*space, term.name)) return nullptr;
   // Joint angles as given: the arm turns to exactly these, so they must be ones it can follow to.
   if (std::string why = space->check_joints(precision_target_); !why.empty()) {
     fail("precision point '" + term.name + "': " + why);
     return nullptr;
   }
   return &precision_target_;
+}
+
+bool ProgramRunner::tool_down(const JointSpace& space, const std::string& name) {
+  std::string error;
+  const auto down = space.with_tool_down(precision_target_, error);
+  const auto present = down ? space.joints_at(reference_, error) : std::nullopt;
+  if (!present) {
+    fail("precision point '" + name + "': " + error);
+    return false;
+  }
+  // The wrist undoing the very turn asked for (joint 4 or 5 alone tilts the tool) moves nothing: say so.
+  std::size_t asked = 0;
+  double change = 0;
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    const double turn = std::abs(precision_target_[i] - (*present)[i]);
+    if (turn > change) {
+      change = turn;
+      asked = i;
+    }
+  }
+  if (change > 1e-3 && std::abs((*down)[asked] - (*present)[asked]) < 1e-3) {
+    fail("precision point '" + name + "': joint " + std::to_string(asked + 1) +
+         " cannot turn on its own while the wrist keeps the tool pointing down");
+    return false;
+  }
+  precision_target_ = *down;
+  return true;
 }
 
 bool ProgramRunner::start_joint_motion(const JointVector& to) {

@@ -46,6 +46,8 @@ class ArticulatedServo final : public ServoBackend, public JointSpace {
   [[nodiscard]] std::optional<JointVector> joints_at(const AxisVector& pose, std::string& error) const override;
   /// The tool's task axes at `q`.
   [[nodiscard]] AxisVector axes_at(const JointVector& q, double near_yaw) const override { return axes_of(q, near_yaw); }
+  /// `q` with the wrist re-solved so that the tool points down.
+  [[nodiscard]] std::optional<JointVector> with_tool_down(const JointVector& q, std::string& error) const override;
   /// The tool's pose at `q` as a position.
   [[nodiscard]] Eigen::Isometry3d pose_at(const JointVector& q) const override;
   /// "" when `q` is within the travel, on the present branch (the arm does not swing over to another) and

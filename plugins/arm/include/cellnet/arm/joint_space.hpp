@@ -23,6 +23,10 @@ class JointSpace {
   [[nodiscard]] virtual AxisVector axes_at(const JointVector& q, double near_yaw) const = 0;
   /// The tool's pose at joints `q` as a position (its z axis up, opposite the tool's own).
   [[nodiscard]] virtual Eigen::Isometry3d pose_at(const JointVector& q) const = 0;
+  /// `q` with joints 1-3 kept and the wrist turned so that the tool points down below the wrist centre, at the
+  /// yaw `q` gives it (a teach-in joint jog on an arm whose task axes keep the tool vertical); nullopt with
+  /// `error` set when the wrist cannot.
+  [[nodiscard]] virtual std::optional<JointVector> with_tool_down(const JointVector& q, std::string& error) const = 0;
   /// "" when the arm can follow a motion to `q` (within the travel, on the present branch); otherwise why not.
   [[nodiscard]] virtual std::string check_joints(const JointVector& q) const = 0;
   /// Each joint's travel and its drive's velocity and acceleration limits.

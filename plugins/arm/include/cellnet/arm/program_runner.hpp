@@ -48,6 +48,9 @@ class ProgramRunner {
   ProgramRunner(robot::Program program, robot::PositionTable positions, MotionController& motion, HandDriver& hand,
                 double default_force_n);
 
+  /// MOVE to a precision point keeps the tool pointing down: its joints 1-3 are taken, the wrist re-solved
+  /// (the arm device's `wrist: down` command param, which teach-in's joint jogs send).
+  void keep_tool_down() { keep_tool_down_ = true; }
   /// Advances by `dt` seconds (one control period is the natural step).
   void step(double dt);
   /// What the run is doing.
@@ -71,6 +74,7 @@ class ProgramRunner {
   /// The joints of a precision point MOVE names on an articulated arm; nullptr otherwise, or when refused
   /// (then the run has failed).
   const JointVector* precision_point(const robot::Term& term);
+  bool tool_down(const JointSpace& space, const std::string& name);
   bool resolve(const robot::Term& term, AxisVector& out);
   bool next_is_motion() const;
   void fail(const std::string& why);
@@ -89,7 +93,8 @@ class ProgramRunner {
   double speed_ = 1.0;
   bool continue_ = false;
   AxisVector reference_{};
-  JointVector precision_target_{};  // where the last motion was told to end: the next one starts there
+  JointVector precision_target_{};
+  bool keep_tool_down_ = false;  // where the last motion was told to end: the next one starts there
 };
 
 }  // namespace cellnet::arm
