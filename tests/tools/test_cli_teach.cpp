@@ -197,9 +197,10 @@ TEST(CliTeach, JointJogsTurnOneJointOfTheArticulatedArmAtATimeWithinItsTravel) {
   write_teach_cell(dir, cell, true, ", model: puma560");
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_answers(cell, dir)) << run.err();
-  // The arm's first pose and joints samples may come after the cell answers (slowly, under the sanitizers).
-  write_file(dir, "where.txt", "where\n");
-  ASSERT_TRUE(eventually([&] { return run_cellnet("teach " + cell + " arm --script where.txt", dir).exit_code == 0; },
+  // The arm may attach and send its first pose and joints after the cell answers (slowly, under the
+  // sanitizers): a command outside the net (opening the gripper) goes through once it has.
+  write_file(dir, "open.txt", "open\n");
+  ASSERT_TRUE(eventually([&] { return run_cellnet("teach " + cell + " arm --script open.txt", dir).exit_code == 0; },
                          std::chrono::seconds(120)));
   write_file(dir, "joints.txt", "where\nstep 10\nj1+\nj1+\nj3-\nr q1\nstep 400\nj2+\nwhere\nstep 5\nj5+\nq\n");
   const auto r = run_cellnet("teach " + cell + " arm --script joints.txt --json", dir);
