@@ -3,7 +3,9 @@
 // the control rate.
 #include "cellnet/arm/program_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace cellnet::arm {
 
@@ -37,6 +39,20 @@ ProgramRunner::ProgramRunner(robot::Program program, robot::PositionTable positi
       default_force_n_(default_force_n),
       reference_(motion.setpoint().position) {
   if (program_.statements.empty()) state_ = RunState::DONE;
+  if (const JointSpace* space = motion_.joint_space()) {
+    // Precision points become poses through the arm's own kinematics, so every statement can name them.
+    positions_.set_joints_to_pose([space](const std::vector<double>& angles, std::string& error) {
+      std::optional<Eigen::Isometry3d> pose;
+      if (angles.size() != joint_count) {
+        error = "the arm has " + std::to_string(joint_count) + " joints, the position " + std::to_string(angles.size());
+        return pose;
+      }
+      JointVector q{};
+      std::copy(angles.begin(), angles.end(), q.begin());
+      pose = space->pose_at(q);
+      return pose;
+    });
+  }
 }
 
 void ProgramRunner::fail(const std::string& why) {
@@ -73,6 +89,72 @@ bool ProgramRunner::start_motion(const Segment& segment) {
   return true;
 }
 
+bool ProgramRunner::start_free_motion(const AxisVector& target) {
+  const JointSpace* space = motion_.joint_space();
+  if (space == nullptr) return start_motion(Segment::point_to_point(reference_, target, motion_.limits(), speed_));
+  std::string error;
+  const auto to = space->joints_at(target, error);
+  if (!to) {
+    std::ostringstream out;
+    out << "target (" << target[0] << ", " << target[1] << ", " << target[2] << ", " << target[3] << ") is " << error;
+    fail(out.str());
+    return false;
+  }
+  return start_joint_motion(*to);
+}
+
+const JointVector* ProgramRunner::precision_point(const robot::Term& term) {
+  const JointSpace* space = motion_.joint_space();
+  const robot::JointPosition* point = term.literal.empty() && !term.inverse ? positions_.joints(term.name) : nullptr;
+  if (space == nullptr || point == nullptr || point->angles_deg.size() != joint_count) return nullptr;
+  std::copy(point->angles_deg.begin(), point->angles_deg.end(), precision_target_.begin());
+  if (keep_tool_down_ && !tool_down(*space, term.name)) return nullptr;
+  // Joint angles as given: the arm turns to exactly these, so they must be ones it can follow to.
+  if (std::string why = space->check_joints(precision_target_); !why.empty()) {
+    fail("precision point '" + term.name + "': " + why);
+    return nullptr;
+  }
+  return &precision_target_;
+}
+
+bool ProgramRunner::tool_down(const JointSpace& space, const std::string& name) {
+  std::string error;
+  const auto down = space.with_tool_down(precision_target_, error);
+  const auto present = down ? space.joints_at(reference_, error) : std::nullopt;
+  if (!present) {
+    fail("precision point '" + name + "': " + error);
+    return false;
+  }
+  // The wrist undoing the very turn asked for (joint 4 or 5 alone tilts the tool) moves nothing: say so.
+  std::size_t asked = 0;
+  double change = 0;
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    const double turn = std::abs(precision_target_[i] - (*present)[i]);
+    if (turn > change) {
+      change = turn;
+      asked = i;
+    }
+  }
+  if (change > 1e-3 && std::abs((*down)[asked] - (*present)[asked]) < 1e-3) {
+    fail("precision point '" + name + "': joint " + std::to_string(asked + 1) +
+         " cannot turn on its own while the wrist keeps the tool pointing down");
+    return false;
+  }
+  precision_target_ = *down;
+  return true;
+}
+
+bool ProgramRunner::start_joint_motion(const JointVector& to) {
+  const JointSpace& space = *motion_.joint_space();
+  std::string error;
+  const auto from = space.joints_at(reference_, error);
+  if (!from) {
+    fail("the arm's joints at the start cannot be found: " + error);
+    return false;
+  }
+  return start_motion(Segment::joint_interpolated(space, *from, to, reference_[3], speed_));
+}
+
 void ProgramRunner::step(double dt) {
   if (state_ != RunState::RUNNING) return;
   // Statements that take no time run back to back within one step.
@@ -100,7 +182,8 @@ bool ProgramRunner::begin(const robot::Statement& s) {
   AxisVector target{};
   switch (s.op) {
     case Op::MOVE:
-      return resolve(s.positions[0], target) && start_motion(Segment::point_to_point(reference_, target, limits, speed_));
+      if (const JointVector* joints = precision_point(s.positions[0])) return start_joint_motion(*joints);
+      return state_ == RunState::RUNNING && resolve(s.positions[0], target) && start_free_motion(target);
     case Op::MOVES:
       return resolve(s.positions[0], target) && start_motion(Segment::straight(reference_, target, limits, speed_));
     case Op::APPRO:
@@ -113,15 +196,15 @@ bool ProgramRunner::begin(const robot::Statement& s) {
       }
       // Above the position along its own z axis (up, for positions taught with the tool pointing down).
       target = to_axes(*pose * Eigen::Translation3d(0, 0, *s.number), reference_[3]);
-      return start_motion(s.op == Op::APPRO ? Segment::point_to_point(reference_, target, limits, speed_)
-                                            : Segment::straight(reference_, target, limits, speed_));
+      return s.op == Op::APPRO ? start_free_motion(target)
+                               : start_motion(Segment::straight(reference_, target, limits, speed_));
     }
     case Op::DEPART:
     case Op::DEPARTS:
       target = reference_;
       target[2] += *s.number;  // back along the tool's axis, which this arm keeps vertical
-      return start_motion(s.op == Op::DEPART ? Segment::point_to_point(reference_, target, limits, speed_)
-                                             : Segment::straight(reference_, target, limits, speed_));
+      return s.op == Op::DEPART ? start_free_motion(target)
+                                : start_motion(Segment::straight(reference_, target, limits, speed_));
     case Op::MOVEC: {
       AxisVector via{};
       if (!resolve(s.positions[0], via) || !resolve(s.positions[1], target)) return false;
