@@ -29,6 +29,9 @@ using cellnet::arm::AxisVector;
 
 /// Longest stretch of cell clock the arm's physics replays after a stall, in seconds (500 Hz ticks: 30,000).
 constexpr double MAX_CATCH_UP_S = 60.0;
+/// Control periods one step() runs at most: a long catch-up is spread over several steps, so that the device's
+/// thread comes back to beat its heartbeat (a step past 500 ms counts as a hung device).
+constexpr int MAX_TICKS_PER_STEP = 250;
 
 /// The arm's hand statements on the simulated hand, in the shared world.
 class WorldHand final : public cellnet::arm::HandDriver {
@@ -110,7 +113,7 @@ class ArmDevice final : public cellnet::plugin::Device {
     // command's timeout ran on, so the physics catches up. Only a pause longer than any command's timeout (a
     // debugger) is dropped rather than replayed.
     if (now - last_ > MAX_CATCH_UP_S) last_ = now - MAX_CATCH_UP_S;
-    for (; last_ + period <= now; last_ += period) tick(period);
+    for (int n = 0; n < MAX_TICKS_PER_STEP && last_ + period <= now; ++n, last_ += period) tick(period);
     report();
     sample_tool(now);
     return CELLNET_OK;
