@@ -46,7 +46,7 @@ places:
   - id: identification
     label: Identification
     controller: arm
-    action: {device: vision, command: IDENTIFY, params: {station: machining}, timeout: 10}
+    action: {device: vision, command: IDENTIFY, params: {station: machining}, timeout: 30}
   - id: grasp
     label: Grasp
     controller: arm
@@ -84,7 +84,7 @@ places:
   - id: reidentify
     label: "The part slipped from the hand: look again"
     controller: arm
-    action: {device: vision, command: IDENTIFY, params: {station: machining}, timeout: 10}
+    action: {device: vision, command: IDENTIFY, params: {station: machining}, timeout: 30}
   - {id: loading_cancelled, label: "No part to load after a loss: mobile robot, go home", controller: arm}
   - {id: mobile_halted, label: "Radio link lost on the way to the depository: halted, waiting for the operator", controller: mobile}
   # Obstacle avoidance with the mobile robot's infrared range sensors.
