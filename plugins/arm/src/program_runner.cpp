@@ -125,7 +125,9 @@ bool ProgramRunner::tool_down(const JointSpace& space, const std::string& name) 
     fail("precision point '" + name + "': " + error);
     return false;
   }
-  // The wrist undoing the very turn asked for (joint 4 or 5 alone tilts the tool) moves nothing: say so.
+  // The wrist undoing the very turn asked for (joint 4 or 5 alone tilts the tool) moves nothing: say so. The
+  // present joints come from the reference pose, which a settling arm is a few thousandths of a degree from,
+  // so "undone" is judged against the size of the turn, not against zero.
   std::size_t asked = 0;
   double change = 0;
   for (std::size_t i = 0; i < joint_count; ++i) {
@@ -135,7 +137,7 @@ bool ProgramRunner::tool_down(const JointSpace& space, const std::string& name) 
       asked = i;
     }
   }
-  if (change > 1e-3 && std::abs((*down)[asked] - (*present)[asked]) < 1e-3) {
+  if (change > 1e-3 && std::abs((*down)[asked] - (*present)[asked]) < 0.1 * change) {
     fail("precision point '" + name + "': joint " + std::to_string(asked + 1) +
          " cannot turn on its own while the wrist keeps the tool pointing down");
     return false;

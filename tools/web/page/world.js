@@ -10,6 +10,7 @@
 const cellnetWorld = (() => {
   const TRAIL_KEPT = 400; // poses of the robot kept for its trail
   const TRACK_KEPT = 2000; // (pose, distance to the path) pairs kept for the tests
+  const MAX_ROUTE_POINTS = 64; // the mobile robot samples at most this many points of a plan (mobile_device.cpp)
   const SVG = 'http://www.w3.org/2000/svg';
   const PART = { length: 40, width: 20 }; // the trace keeps a detection's x, y and angle, not its size
 
@@ -49,6 +50,12 @@ const cellnetWorld = (() => {
     return state.route ? state.route.points.filter(Boolean) : [];
   }
 
+  /// True when every point of the planned path is known. A page that joins while a path is planned learns
+  /// only the latest `route_point` from the snapshot, and a distance to part of a path means nothing.
+  function routeComplete() {
+    return state.route !== null && routeLine().length === Math.min(state.route.count, MAX_ROUTE_POINTS);
+  }
+
   /// One sample event {device, sample, values}: into the world's model.
   function take(e) {
     const v = e.values || [];
@@ -58,7 +65,7 @@ const cellnetWorld = (() => {
         state.trail.push([v[0], v[1]]);
         if (state.trail.length > TRAIL_KEPT) state.trail.splice(0, state.trail.length - TRAIL_KEPT);
         const line = routeLine();
-        if (line.length > 0) {
+        if (line.length > 0 && routeComplete()) {
           state.track.push({ x: v[0], y: v[1], off: distanceToLine([v[0], v[1]], line) });
           if (state.track.length > TRACK_KEPT) state.track.splice(0, state.track.length - TRACK_KEPT);
         }
