@@ -46,17 +46,21 @@ const cellnetWorld = (() => {
     return line.length === 1 ? Math.hypot(p[0] - line[0][0], p[1] - line[0][1]) : best;
   }
 
+  /// The planned path as driven: from where the robot was when it was planned, through its subgoals.
   function routeLine() {
-    return state.route ? state.route.points.filter(Boolean) : [];
+    return state.route ? [state.route.from, ...state.route.points].filter(Boolean) : [];
   }
 
   /// True when every point of the planned path is known. A page that joins while a path is planned learns
-  /// only the latest `route_point` from the snapshot, and a distance to part of a path means nothing.
+  /// only the latest `route` and `route_point` from the snapshot (of whichever device sampled them last), and a
+  /// distance to part of a path, or to another device's, means nothing: only a path seen planned counts.
   function routeComplete() {
-    return state.route !== null && routeLine().length === Math.min(state.route.count, MAX_ROUTE_POINTS);
+    return state.route !== null && state.route.live &&
+      state.route.points.filter(Boolean).length === Math.min(state.route.count, MAX_ROUTE_POINTS);
   }
 
-  /// One sample event {device, sample, values}: into the world's model.
+  /// One sample event {device, sample, values, snapshot}: into the world's model (snapshot: the latest value
+  /// the page was sent on joining, not a sample as it came).
   function take(e) {
     const v = e.values || [];
     switch (e.sample) {
@@ -72,7 +76,9 @@ const cellnetWorld = (() => {
         state.fed.add('floor');
         break;
       }
-      case 'route': state.route = { count: v[0], goal: [v[1], v[2]], points: [] }; state.subgoal = null;
+      case 'route': state.route = { count: v[0], goal: [v[1], v[2]], points: [], live: !e.snapshot,
+        from: state.robot ? [state.robot.x, state.robot.y] : null };
+        state.subgoal = null;
         state.fed.add('floor'); break;
       case 'route_point': if (state.route) state.route.points[v[2]] = [v[0], v[1]]; break;
       case 'subgoal': state.subgoal = { x: v[0], y: v[1], index: v[2] }; state.fed.add('floor'); break;
@@ -99,7 +105,7 @@ const cellnetWorld = (() => {
     const order = (k) => (/\.(route|parts)$/.test(k) ? 0 : 1);
     for (const key of Object.keys(samples || {}).sort((a, b) => order(a) - order(b))) {
       const dot = key.indexOf('.');
-      take({ device: key.slice(0, dot), sample: key.slice(dot + 1), values: samples[key].values });
+      take({ device: key.slice(0, dot), sample: key.slice(dot + 1), values: samples[key].values, snapshot: true });
     }
   }
 
@@ -141,7 +147,8 @@ const cellnetWorld = (() => {
     if (line.length > 1) {
       el('polyline', { class: 'route', points: line.map((p) => p.join(',')).join(' '), 'stroke-width': unit * 0.8 }, g);
     }
-    line.forEach((p, i) => {
+    (state.route ? state.route.points : []).forEach((p, i) => {
+      if (!p) return;
       const current = state.subgoal && state.subgoal.index === i;
       el('circle', { class: 'route-point' + (current ? ' current' : ''), cx: p[0], cy: p[1], r: unit * (current ? 2 : 1.2),
         'data-index': i }, g);
