@@ -16,9 +16,12 @@ if(CELLNET_BUILD_TESTS)
     # default run leaves out and `tools/test.sh --soak` runs.
     set(soak "Soak*")
     if(CELLNET_ENABLE_ASAN)
-      # Under the sanitizers the carrying cell split over several controllers takes 70-85 s a test; the main
-      # tree runs them by default, and the short split tests (two controllers, the same transports) stay here.
+      # Under the sanitizers the carrying cell split over several controllers takes 70-85 s a test, and the
+      # longest whole carrying runs 35-55 s; the main tree runs them by default, and the short split tests (two
+      # controllers, the same transports) and the other carrying runs stay here.
       string(APPEND soak ":CliSplitHosts.CarryingCellOnFourHosts*:CliSplitRun.CarryingTask*:CliSplitDds.CarryingTask*")
+      string(APPEND soak ":CarryingSim.TheMobileRobotDeliversEveryPart*:CarryingSim.EveryDeviceInItsOwnProcess*")
+      string(APPEND soak ":CarryingSim.TheMobileRobotDrivesOnItsEstimate*")
     endif()
     gtest_discover_tests(${name} TEST_FILTER "-${soak}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
     gtest_discover_tests(${name} TEST_FILTER "${soak}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 3600)
