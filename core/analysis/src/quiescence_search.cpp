@@ -235,22 +235,11 @@ QuiescenceSpace QuiescenceSpace::explore(const net::CompiledNet& net, const std:
       enabled_count += enabled[t];
       fire[t] = 0;
     }
-    bool full = quiescent;
-    if (!full) {
-      sets.choose(m.data(), enabled, fire);
-      // The cycle rule: a set that leads to a marking of this breadth-first layer or an earlier one is widened
-      // to everything. Every cycle has such an arc (depths cannot rise all the way round), so every cycle of
-      // the reduced graph holds a fully expanded marking.
-      full = std::count(fire.begin(), fire.end(), 1) == static_cast<std::ptrdiff_t>(enabled_count);
-      for (net::TransitionId t = 0; t < net.transition_count() && !full; ++t) {
-        if (fire[t] == 0) continue;
-        const auto known = find(successor(t));
-        if (known && depth[*known] <= depth[s]) full = true;
-      }
-    }
-    if (full) {
+    if (quiescent) {
       fire = enabled;
       ++space.fully_expanded_;
+    } else {
+      sets.choose(m.data(), enabled, fire);
     }
     for (net::TransitionId t = 0; t < net.transition_count(); ++t) {
       if (fire[t] == 0) continue;
