@@ -40,7 +40,9 @@ net::Net composed(const Decomposition& d, const std::string& name) {
 }
 
 EquivalenceReport equivalence(const net::Net& original, const net::Net& composition) {
-  return check_equivalence(*compile(original), *compile(composition), 1'000'000);
+  EquivalenceOptions options;
+  options.max_states = 1'000'000;
+  return check_equivalence(*compile(original), *compile(composition), options);
 }
 
 const net::Transition* transition(const net::Net& net, const std::string& id) {
@@ -200,8 +202,12 @@ transitions:
 
 /// The reduced and the full search of one composition give the same answer and the same markings.
 void expect_reduced_agrees(const net::Net& original, const net::Net& composition) {
-  const auto full = check_equivalence(*compile(original), *compile(composition), 5'000'000, {}, false);
-  const auto reduced = check_equivalence(*compile(original), *compile(composition), 5'000'000, {}, true);
+  EquivalenceOptions options;
+  options.max_states = 5'000'000;
+  options.reduced = false;
+  const auto full = check_equivalence(*compile(original), *compile(composition), options);
+  options.reduced = true;
+  const auto reduced = check_equivalence(*compile(original), *compile(composition), options);
   ASSERT_TRUE(full.equivalent.has_value());
   ASSERT_TRUE(reduced.equivalent.has_value());
   EXPECT_EQ(*reduced.equivalent, *full.equivalent) << to_text(full) << to_text(reduced);

@@ -163,8 +163,12 @@ std::uint32_t required_question(const std::string& name) {
   return 0;
 }
 
-/// States each side of `--composed`'s equivalence check explores at most when --max-states is not given.
-constexpr std::uint64_t EQUIVALENCE_MAX_STATES = 20'000'000;
+/// The tail of a search's progress line: "N states/s, M MiB in use" (rate over `seconds` of this search).
+std::string pace_text(std::uint64_t states, double seconds) {
+  const auto rate = seconds > 0 ? static_cast<std::uint64_t>(static_cast<double>(states) / seconds) : 0;
+  return std::to_string(rate) + " states/s, " + std::to_string(analysis::resident_bytes() / (1024 * 1024)) +
+         " MiB in use";
+}
 
 const std::vector<std::string> BUILT_IN_REQUIREMENTS = {"deadlock-free", "live", "safe", "contact-free", "equivalent",
                                                          "refinement"};
@@ -344,8 +348,7 @@ class AnalyzeCommand final : public Command {
     if (progress.shown()) {
       options.progress = [&](std::uint64_t states, std::uint64_t edges, std::size_t) {
         progress.tick(std::to_string(states) + " states, " + std::to_string(edges) + " edges, " +
-                      std::to_string(static_cast<std::uint64_t>(static_cast<double>(states) / progress.seconds())) +
-                      " states/s, " + std::to_string(analysis::resident_bytes() / (1024 * 1024)) + " MiB in use");
+                      pace_text(states, progress.seconds()));
       };
     }
     std::optional<analysis::AnalysisReport> report;
@@ -353,19 +356,26 @@ class AnalyzeCommand final : public Command {
     {
       const InterruptScope catching;
       report = analysis::analyze(*compiled, options);
-      if (original && !interrupted.load()) {
-        // The equivalence check has no memory limit of its own yet: it keeps its earlier bound of 20 million
-        // states unless --max-states says otherwise.
+      if (original) {
+        // Bounded like the search above (states, memory, the same deadline, Ctrl-C): a stopped check is partial.
+        analysis::EquivalenceOptions limits;
+        limits.max_states = max_states_;
+        limits.max_memory = max_memory;
+        limits.deadline = options.deadline;
+        limits.interrupt = &interrupted;
+        double phase_start = 0;
         equivalence = analysis::check_equivalence(
-            *net::compile(*original, semantics), *compiled, max_states_ == 0 ? EQUIVALENCE_MAX_STATES : max_states_,
-            [&progress](std::string_view phase, std::uint64_t states) {
+            *net::compile(*original, semantics), *compiled, limits,
+            [&progress, &phase_start](std::string_view phase, std::uint64_t states) {
               if (phase == "comparing") {
                 progress.begin("equivalence: comparing the two state spaces (" + std::to_string(states) +
                                " composed states)");
                 return;
               }
-              const std::string what =
-                  "equivalence: exploring the " + std::string(phase) + " net, " + std::to_string(states) + " states";
+              if (states == 0) phase_start = progress.seconds();
+              const std::string what = "equivalence: exploring the " + std::string(phase) + " net, " +
+                                       std::to_string(states) + " states, " +
+                                       pace_text(states, progress.seconds() - phase_start);
               if (states == 0) {
                 progress.begin(what);
               } else {

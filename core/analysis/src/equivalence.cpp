@@ -10,6 +10,7 @@
 
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/analysis/quiescence_search.hpp"
+#include "cellnet/analysis/report.hpp"
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/equivalence.hpp"
 
@@ -25,8 +26,7 @@ std::string project(const std::vector<std::uint32_t>& m, const std::vector<net::
   return key;
 }
 
-template <typename Space>
-WitnessedMarking witnessed(const net::CompiledNet& net, const Space& space, StateId s) {
+WitnessedMarking witnessed(const net::CompiledNet& net, const StateSpace& space, StateId s) {
   std::vector<std::uint32_t> m;
   space.marking(s, m);
   WitnessedMarking w;
@@ -65,9 +65,8 @@ SharedPlaces shared_places(const net::CompiledNet& original, const net::Compiled
 
 /// Compares the two spaces: the composition's is the full graph or the reduced one of quiescence_search.hpp,
 /// which keep the same quiescent markings and the same answer to whether one cannot finish.
-template <typename Space>
 void compare(const net::CompiledNet& original, const StateSpace& before, const net::CompiledNet& composed,
-             const Space& after, const SharedPlaces& shared, EquivalenceReport& r) {
+             const StateSpace& after, const SharedPlaces& shared, EquivalenceReport& r) {
   const auto& in_original = shared.in_original;
   const auto& in_composed = shared.in_composed;
   const auto& auxiliary = shared.auxiliary;
@@ -143,11 +142,14 @@ void compare(const net::CompiledNet& original, const StateSpace& before, const n
 }  // namespace
 
 EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
-                                    std::uint64_t max_states, const EquivalenceProgress& progress, bool reduced) {
+                                    const EquivalenceOptions& limits, const EquivalenceProgress& progress) {
   EquivalenceReport r;
   const SharedPlaces shared = shared_places(original, composed, r);
   ExploreOptions options;
-  options.max_states = max_states;
+  options.max_states = limits.max_states;
+  options.max_memory = limits.max_memory;
+  options.deadline = limits.deadline;
+  options.interrupt = limits.interrupt;
   options.keep_parents = true;
   // Each phase is announced as it begins (a small net never reaches the explorer's first progress tick).
   const auto phase = [&](std::string_view name) {
@@ -155,22 +157,31 @@ EquivalenceReport check_equivalence(const net::CompiledNet& original, const net:
     progress(name, 0);
     options.progress = [&progress, name](std::uint64_t states, std::uint64_t, std::size_t) { progress(name, states); };
   };
+  const auto stopped = [&r](const StateSpace& space) {
+    if (!space.partial() || r.partial) return;
+    r.partial = true;
+    r.partial_reason = space.unbounded() ? StopReason::UNBOUNDED : space.stop_reason();
+  };
   phase("original");
   const StateSpace before = StateSpace::explore(original, options);
+  stopped(before);
+  r.reduced = limits.reduced;
+  if (before.partial()) {
+    // Nothing to compare against: the composition is not searched.
+    r.original_states = before.state_count();
+    return r;
+  }
   phase("composed");
-  r.reduced = reduced;
-  if (reduced) {
-    const auto after = QuiescenceSpace::explore(composed, shared.auxiliary, max_states, [&progress](std::uint64_t states) {
-      if (progress) progress("composed", states);
-    });
-    if (progress) progress("comparing", after.state_count());
-    compare(original, before, composed, after, shared, r);
+  StateSpace after;
+  if (limits.reduced) {
+    after = explore_toward_quiescence(composed, shared.auxiliary, options);
   } else {
     options.keep_graph = true;
-    const StateSpace after = StateSpace::explore(composed, options);
-    if (progress) progress("comparing", after.state_count());
-    compare(original, before, composed, after, shared, r);
+    after = StateSpace::explore(composed, options);
   }
+  stopped(after);
+  if (progress) progress("comparing", after.state_count());
+  compare(original, before, composed, after, shared, r);
   return r;
 }
 
@@ -195,6 +206,8 @@ Json markings_json(const std::vector<WitnessedMarking>& list) {
 std::string to_json(const EquivalenceReport& r) {
   Json j;
   j["equivalent"] = r.equivalent ? Json(*r.equivalent) : Json(nullptr);
+  j["partial"] = r.partial;
+  j["partial_reason"] = r.partial ? Json(to_string(r.partial_reason)) : Json(nullptr);
   j["original_states"] = r.original_states;
   j["composed_states"] = r.composed_states;
   j["quiescent_states"] = r.quiescent_states;
@@ -221,7 +234,7 @@ std::string to_text(const EquivalenceReport& r) {
     out << "\n";
   }
   if (!r.equivalent) {
-    out << "equivalent: unknown (a search was partial; raise --max-states)\n";
+    out << "equivalent: unknown (partial: " << reason_text(r.partial_reason) << ")\n";
     return out.str();
   }
   out << "equivalent: " << (*r.equivalent ? "yes" : "no") << "\n";

@@ -65,7 +65,8 @@ std::string marking_text(const std::map<std::string, std::uint32_t>& marking) {
   return out + " }";
 }
 
-/// Why a search stopped early, for a person.
+}  // namespace
+
 std::string reason_text(StopReason reason) {
   switch (reason) {
     case StopReason::MAX_STATES:
@@ -87,8 +88,6 @@ std::string reason_text(StopReason reason) {
   }
   return "the search stopped before the whole graph";
 }
-
-}  // namespace
 
 std::string to_json(const AnalysisReport& r) {
   Json j;

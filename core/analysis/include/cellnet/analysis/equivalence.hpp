@@ -2,6 +2,8 @@
 #pragma once
 /// @file Whether a composition of per-controller nets behaves like the original (paper section 3).
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "cellnet/analysis/analysis.hpp"
+#include "cellnet/analysis/state_space.hpp"
 #include "cellnet/net/compiled_net.hpp"
 
 namespace cellnet::analysis {
@@ -21,6 +24,8 @@ namespace cellnet::analysis {
 /// marking of the composition a quiescent one can be reached (no handshake can get stuck).
 struct EquivalenceReport {
   std::optional<bool> equivalent;  ///< null when either search was partial
+  bool partial = false;            ///< a search stopped early (partial_reason says why)
+  StopReason partial_reason = StopReason::NONE;
   std::uint64_t original_states = 0;
   std::uint64_t composed_states = 0;
   std::uint64_t quiescent_states = 0;
@@ -40,12 +45,23 @@ struct EquivalenceReport {
 /// @note Called on the checking thread; it should return quickly.
 using EquivalenceProgress = std::function<void(std::string_view phase, std::uint64_t states)>;
 
-/// Explores both nets (free gates, as analyze does) and compares them; `max_states` bounds each search. With
-/// `reduced` the composition's space is the reduced one of quiescence_search.hpp (same answer, far fewer
-/// states: the handshakes of independent controllers are not interleaved), else its full reachability graph.
+/// What bounds an equivalence check, and how it searches the composition.
+struct EquivalenceOptions {
+  std::uint64_t max_states = 0;  ///< per search; 0: no limit
+  std::size_t max_memory = 0;    ///< stop (partial) when the process's resident memory passes this; 0: none
+  /// Stop (partial) once this time has passed.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Stop (partial) once this becomes true (a signal handler sets it). @note read on the checking thread.
+  const std::atomic<bool>* interrupt = nullptr;
+  /// The composition's space is the reduced one of quiescence_search.hpp (same answer, far fewer states: the
+  /// handshakes of independent controllers are not interleaved), else its full reachability graph.
+  bool reduced = true;
+};
+
+/// Explores both nets (free gates, as analyze does) and compares them; a search stopped by `options` leaves
+/// `equivalent` null, with `partial` and its reason. @note Blocks until done; runs on the calling thread.
 EquivalenceReport check_equivalence(const net::CompiledNet& original, const net::CompiledNet& composed,
-                                    std::uint64_t max_states, const EquivalenceProgress& progress = {},
-                                    bool reduced = true);
+                                    const EquivalenceOptions& options, const EquivalenceProgress& progress = {});
 
 /// The report as one JSON object (keys as the struct's members).
 std::string to_json(const EquivalenceReport& report);

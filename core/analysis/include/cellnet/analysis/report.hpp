@@ -14,4 +14,7 @@ std::string to_json(const AnalysisReport& report);
 /// The report for a person: one line per property.
 std::string to_text(const AnalysisReport& report);
 
+/// Why a search stopped early, for a person ("--time-limit reached", "interrupted", ...).
+std::string reason_text(StopReason reason);
+
 }  // namespace cellnet::analysis
