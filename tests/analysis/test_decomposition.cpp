@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <iostream>
+#include <map>
 #include <set>
 #include <string>
 
@@ -135,7 +138,8 @@ TEST(Decomposition, CarryingNetSplitsIntoItsFourControllers) {
 
 /// The carrying net with the trajectory and tracking controllers inside the mobile robot's part and without
 /// its fault handling (slips, the lost radio link): a composition the full search still covers.
-net::Net carrying_of_two_robots() {
+/// The carrying net without its fault branches, with the controllers named in `into` renamed.
+net::Net carrying_without_faults(const std::map<std::string, std::string>& into) {
   net::Net original = load("nets/carrying.yaml");
   const std::set<std::string> faults = {"reidentify",       "loading_cancelled", "mobile_halted",
                                         "slipped_in_grasp", "part_reidentified", "none_after_loss",
@@ -143,14 +147,15 @@ net::Net carrying_of_two_robots() {
                                         "mobile_resumed"};
   std::erase_if(original.places, [&](const auto& p) { return faults.count(p.id) != 0; });
   std::erase_if(original.transitions, [&](const auto& t) { return faults.count(t.id) != 0; });
-  for (auto& p : original.places) {
-    if (p.controller == "trajectory" || p.controller == "tracking") p.controller = "mobile";
-  }
-  for (auto& t : original.transitions) {
-    if (t.controller == "trajectory" || t.controller == "tracking") t.controller = "mobile";
-  }
+  const auto rename = [&](std::string& controller) {
+    if (const auto it = into.find(controller); it != into.end()) controller = it->second;
+  };
+  for (auto& p : original.places) rename(p.controller);
+  for (auto& t : original.transitions) rename(t.controller);
   return original;
 }
+
+net::Net carrying_of_two_robots() { return carrying_without_faults({{"trajectory", "mobile"}, {"tracking", "mobile"}}); }
 
 TEST(Decomposition, CarryingNetSplitBetweenTheArmAndTheMobileRobotIsEquivalent) {
   const net::Net original = carrying_of_two_robots();
@@ -221,7 +226,10 @@ void expect_reduced_agrees(const net::Net& original, const net::Net& composition
 }
 
 TEST(Decomposition, TheReducedSearchAgreesWithTheFullOne) {
-  for (const auto& original : {load("nets/fig11a_shared_transition.yaml"), carrying_of_two_robots(),
+  // Three controllers (the trajectory and tracking ones as one): 192,456 composed markings in full.
+  net::Net three = carrying_without_faults({{"tracking", "trajectory"}});
+  three.name = "carrying_of_three_controllers";
+  for (const auto& original : {load("nets/fig11a_shared_transition.yaml"), carrying_of_two_robots(), three,
                                test::net_from_text(test::RACY_SHARED_TRANSITION)}) {
     SCOPED_TRACE(original.name);
     expect_reduced_agrees(original, composed(split(original), original.name));
@@ -233,6 +241,70 @@ TEST(Decomposition, TheReducedSearchAgreesWithTheFullOne) {
     if (t.id == "handover/take_mobile") std::erase_if(t.outputs, [](const net::Arc& a) { return a.place == "mobile_carry"; });
   }
   expect_reduced_agrees(fig11a, composed(lossy, "lossy"));
+  // A handshake that can go round for ever (offer, withdraw, offer ...) while a local step `leave` makes it
+  // unable to finish: a search that kept to the handshake's loop would never see the stuck markings.
+  const net::Net local = test::net_from_text(R"(net: local
+places:
+  - {id: here, tokens: 1}
+  - {id: gone}
+transitions:
+  - {id: leave, in: [here], out: [gone]}
+)");
+  const net::Net looping = test::net_from_text(R"(net: looping
+places:
+  - {id: here, tokens: 1}
+  - {id: gone}
+  - {id: offered, tokens: 1}
+  - {id: withdrawn}
+transitions:
+  - {id: leave, in: [here], out: [gone]}
+  - {id: withdraw, in: [offered], out: [withdrawn]}
+  - {id: offer, in: [withdrawn], out: [offered]}
+  - {id: finish, in: [withdrawn], permissive: ["place:here"]}
+)");
+  expect_reduced_agrees(local, looping);
+}
+
+TEST(Decomposition, TheCarryingNetSplitIntoItsFourControllersIsEquivalent) {
+  // Issue 18 item 7: the full space passes 17 million markings; the reduced one is small.
+  const net::Net original = load("nets/carrying.yaml");
+  const Decomposition sut = split(original);
+  EXPECT_EQ(sut.controllers, (std::vector<std::string>{"arm", "mobile", "trajectory", "tracking"}));
+  const auto report = equivalence(original, composed(sut, "carrying"));
+  ASSERT_TRUE(report.equivalent.has_value()) << to_text(report);
+  EXPECT_TRUE(*report.equivalent) << to_text(report);
+  EXPECT_TRUE(report.reduced);
+  EXPECT_FALSE(report.partial);
+  EXPECT_EQ(report.original_states, 282U);
+  EXPECT_EQ(report.quiescent_states, 282U);
+  std::cout << "four controllers: " << report.composed_states << " markings stored\n";
+}
+
+TEST(Decomposition, ACheckStoppedByALimitIsPartialWithItsReasonAndNoAnswer) {
+  const net::Net original = load("nets/fig11a_shared_transition.yaml");
+  const auto composition = compile(composed(split(original), "fig11a"));
+  const auto check = [&](const EquivalenceOptions& options, StopReason reason) {
+    const auto report = check_equivalence(*compile(original), *composition, options);
+    EXPECT_TRUE(report.partial);
+    EXPECT_EQ(report.partial_reason, reason);
+    EXPECT_FALSE(report.equivalent.has_value()) << to_text(report);
+    EXPECT_NE(to_json(report).find(std::string("\"partial_reason\":\"") + to_string(reason) + "\""),
+              std::string::npos)
+        << to_json(report);
+  };
+  EquivalenceOptions options;
+  options.max_states = 10;  // the original has 8 markings: the composition's search is the one stopped
+  check(options, StopReason::MAX_STATES);
+  options = {};
+  options.deadline = std::chrono::steady_clock::now();
+  check(options, StopReason::TIME_LIMIT);
+  options = {};
+  const std::atomic<bool> interrupted{true};
+  options.interrupt = &interrupted;
+  check(options, StopReason::INTERRUPTED);
+  options = {};
+  options.max_memory = 1;
+  check(options, StopReason::MAX_MEMORY);
 }
 
 TEST(Decomposition, ACompositionThatCanGetStuckIsReportedNotEquivalent) {
