@@ -57,6 +57,9 @@ TEST(CliSplit, EquivalenceCheckShowsItsPhasesOnATerminalAndNowhereElse) {
   const std::string shown = on_a_terminal("analyze --composed parts", dir);
   EXPECT_NE(shown.find("analyze: equivalence: exploring the original net, 0 states"), std::string::npos) << shown;
   EXPECT_NE(shown.find("analyze: equivalence: exploring the composed net, 0 states"), std::string::npos) << shown;
+  // Like the plain search's line: the pace and the memory in use.
+  EXPECT_NE(shown.find(" states/s, "), std::string::npos) << shown;
+  EXPECT_NE(shown.find(" MiB in use"), std::string::npos) << shown;
   EXPECT_NE(shown.find("analyze: equivalence: comparing the two state spaces ("), std::string::npos) << shown;
   EXPECT_EQ(on_a_terminal("analyze --composed parts --quiet", dir).find("analyze: "), std::string::npos);
   const auto piped = run_cellnet("analyze --composed parts", dir);
@@ -73,15 +76,27 @@ TEST(CliSplit, CarryingNetSplitsIntoFourPartsThatEachCheck) {
     const auto check = run_cellnet(std::string("check ") + part, dir);
     EXPECT_EQ(check.exit_code, 0) << part << ": " << check.err;
   }
-  // A bounded check of a composition too large for it says so instead of guessing.
-  const auto r = run_cellnet("analyze --composed parts --json --quiet --max-states 20000 --require equivalent", dir);
-  EXPECT_EQ(r.exit_code, 4) << r.err;
+  // Issue 18 item 7: the four-controller split answers `equivalent` (the reduced search stores about a thousand
+  // markings); `--require equivalent` alone runs no search of the composed net's own.
+  const auto r = run_cellnet("analyze --composed parts --json --quiet --require equivalent", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j["composition"]["equivalent"].is_null());
-  // `--require equivalent` alone runs no search of the composed net's own: the check's is the one that stopped.
-  EXPECT_EQ(j["composition"]["composed_states"], 20000);
+  EXPECT_EQ(j["composition"]["equivalent"], true);
+  EXPECT_EQ(j["composition"]["partial"], false);
   EXPECT_EQ(j["composition"]["reduced"], true);
+  EXPECT_EQ(j["composition"]["quiescent_states"], 282);
   EXPECT_EQ(j["states"], 0);
+  // A bounded check says so instead of guessing: partial, with the limit that stopped it.
+  const auto bounded = run_cellnet("analyze --composed parts --json --quiet --max-states 500 --require equivalent", dir);
+  EXPECT_EQ(bounded.exit_code, 4) << bounded.err;
+  const auto b = nlohmann::json::parse(bounded.out);
+  EXPECT_TRUE(b["composition"]["equivalent"].is_null());
+  EXPECT_EQ(b["composition"]["partial"], true);
+  EXPECT_EQ(b["composition"]["partial_reason"], "max-states");
+  EXPECT_EQ(b["composition"]["composed_states"], 500);
+  const auto text = run_cellnet("analyze --composed parts --quiet --max-memory 1M --require equivalent", dir);
+  EXPECT_EQ(text.exit_code, 4) << text.err;
+  EXPECT_NE(text.out.find("equivalent: unknown (partial: --max-memory reached)"), std::string::npos) << text.out;
 }
 
 TEST(CliSplit, ACompositionThatCanGetStuckFailsRequireEquivalentWithExitFour) {
