@@ -5,10 +5,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <cstdlib>
 
+#include "background_cellnet.hpp"
 #include "racy_shared_transition.hpp"
 #include "run_command.hpp"
+#include "switches_net.hpp"
 
 namespace cellnet::test {
 namespace {
@@ -97,6 +100,26 @@ TEST(CliSplit, CarryingNetSplitsIntoFourPartsThatEachCheck) {
   const auto text = run_cellnet("analyze --composed parts --quiet --max-memory 1M --require equivalent", dir);
   EXPECT_EQ(text.exit_code, 4) << text.err;
   EXPECT_NE(text.out.find("equivalent: unknown (partial: --max-memory reached)"), std::string::npos) << text.out;
+}
+
+TEST(CliSplit, AnInterruptedEquivalenceCheckPrintsWhatIsKnownAsPartial) {
+  const auto dir = scratch_dir();
+  write_file(dir, "s.yaml", switches(40, true));  // 2^41 markings: the check runs until it is stopped
+  ASSERT_EQ(run_cellnet("export s.yaml --to yaml --split-by controller -o parts", dir).exit_code, 0);
+  BackgroundCellnet sut({"analyze", "--composed", "parts", "--json", "--require", "equivalent", "--max-memory", "1G",
+                         "--progress"},
+                        dir, "analyze");
+  // The progress line shows the check is running (and the handler is in place).
+  ASSERT_TRUE(eventually([&] { return sut.err().find("states/s") != std::string::npos; }, std::chrono::seconds(120)))
+      << sut.err();
+  sut.signal(SIGINT);
+  ASSERT_EQ(sut.wait(std::chrono::seconds(60)), 4) << sut.err();
+  const auto j = nlohmann::json::parse(sut.out());
+  EXPECT_TRUE(j["composition"]["equivalent"].is_null());
+  EXPECT_EQ(j["composition"]["partial"], true);
+  EXPECT_EQ(j["composition"]["partial_reason"], "interrupted");
+  EXPECT_GT(j["composition"]["original_states"].get<std::uint64_t>(), 0U);
+  EXPECT_NE(sut.err().find("required property 'equivalent' could not be shown"), std::string::npos) << sut.err();
 }
 
 TEST(CliSplit, ACompositionThatCanGetStuckFailsRequireEquivalentWithExitFour) {
