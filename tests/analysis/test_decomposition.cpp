@@ -280,6 +280,30 @@ TEST(Decomposition, TheCarryingNetSplitIntoItsFourControllersIsEquivalent) {
   std::cout << "four controllers: " << report.composed_states << " markings stored\n";
 }
 
+TEST(Decomposition, TheReducedSearchFindsTheDeadlockOfTheFourControllerSplitWithoutTheGatedWithdrawal) {
+  // The split as it was before the gated withdrawal: tracking offers `location_free` to `map_lock` whatever
+  // `track_subgoal` holds and cannot take the offer back when `track_subgoal` goes out. The full search found
+  // that dead marking after 729,550 markings; the reduced one must find it too.
+  const net::Net original = load("nets/carrying.yaml");
+  Decomposition before = split(original);
+  ASSERT_EQ(before.controllers[3], "tracking");
+  net::Net& tracking = before.parts[3];
+  ASSERT_EQ(std::erase_if(tracking.transitions,
+                          [](const net::Transition& t) { return t.id == "to_station/map_lock/withdraw_tracking_1"; }),
+            1U);
+  for (auto& t : tracking.transitions) {
+    if (t.id != "to_station/map_lock/offer_tracking") continue;
+    ASSERT_EQ(std::erase_if(t.permissive, [](const net::GateRef& g) { return g.text == "place:to_station/track_subgoal"; }),
+              1U);
+  }
+  const auto report = equivalence(original, composed(before, "carrying"));
+  ASSERT_TRUE(report.equivalent.has_value()) << to_text(report);
+  EXPECT_FALSE(*report.equivalent);
+  EXPECT_GT(report.stuck_count, 0U);
+  ASSERT_FALSE(report.stuck.empty());
+  EXPECT_EQ(report.stuck[0].marking.count("to_station/map_lock/ready_tracking"), 1U) << to_text(report);
+}
+
 TEST(Decomposition, ACheckStoppedByALimitIsPartialWithItsReasonAndNoAnswer) {
   const net::Net original = load("nets/fig11a_shared_transition.yaml");
   const auto composition = compile(composed(split(original), "fig11a"));
