@@ -11,6 +11,7 @@ cellnet_add_core_library(analysis
     src/contest_formulas.cpp
     src/structural.cpp
     src/structural_reduction.cpp
+    src/implicit_places.cpp
     src/decomposition.cpp
     src/composition.cpp
     src/equivalence.cpp

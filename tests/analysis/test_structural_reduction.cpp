@@ -81,7 +81,13 @@ TEST(StructuralReduction, APlaceWithASecondProducerOrAReaderStays) {
                       "  - {id: flag, tokens: 1}\ntransitions:\n"
                       "  - {id: fromA, in: [a], out: [mid]}\n  - {id: fromB, in: [b], out: [mid]}\n"
                       "  - {id: use, in: [mid], read: [flag], out: [out]}\n");
-  EXPECT_FALSE(analysis::reduce_for_deadlocks(*net).has_value());
+  // Only `flag` goes: it always holds its one token (an implicit place, test_implicit_places.cpp).
+  const auto sut = analysis::reduce_for_deadlocks(*net);
+  ASSERT_TRUE(sut.has_value());
+  EXPECT_TRUE(sut->removed.places.empty());
+  EXPECT_TRUE(sut->removed.dead_transitions.empty());
+  ASSERT_EQ(sut->removed.implicit_places.size(), 1U);
+  EXPECT_EQ(sut->removed.implicit_places[0].place, "flag");
 }
 
 TEST(StructuralReduction, IsOffWhenMoreThanTheDeadlockQuestionIsAsked) {

@@ -38,6 +38,9 @@ target_include_directories(bench_shared_transition PRIVATE ${CMAKE_SOURCE_DIR}/c
 # baseline_search.cpp is the plain search it is measured against (test code, also compiled into test_analysis).
 cellnet_add_benchmark(bench_analysis bench_analysis.cpp baseline_search.cpp)
 target_link_libraries(bench_analysis PRIVATE cellnet::analysis)
+# The contest instances too big to enumerate are generated into the build tree (tests/support/mcc_families.hpp).
+target_include_directories(bench_analysis PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(bench_analysis PRIVATE CELLNET_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # bench_net: PNML load speed on the largest MCC models (issue 17: the XML parser).
 cellnet_add_benchmark(bench_net bench_net.cpp)

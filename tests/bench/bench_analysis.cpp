@@ -8,9 +8,12 @@
 // stubborn sets alone (`--reduce off`), and with the structural reduction before them (the default; issue 18):
 // CPU time to the answer and states stored. BM_Formulas/<model> decides all 48 contest formulas of the model
 // in one search (the upper bounds need every marking, so no reduction applies), total CPU time.
+// BM_Deadlock also runs on three contest instances too big to enumerate (TOO_BIG), generated into the build
+// tree (tests/support/mcc_families.hpp); their `full` variant stops at 2 GiB or 120 s with `partial` 1.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -23,19 +26,30 @@
 #include "cellnet/net/io/mcc_formula_reader.hpp"
 
 #include "baseline_search.hpp"
+#include "mcc_families.hpp"
 
 namespace {
 
 const char* const MODELS[] = {"Dekker-PT-015", "SharedMemory-PT-000010", "Railroad-PT-010", "Peterson-PT-3",
                               "ResAllocation-PT-R020C002"};
 
+/// Contest instances whose full state space does not fit this machine (README, "Contest models too big to
+/// enumerate"): built by the family generator, not read from ../shared/mcc.
+const char* const TOO_BIG[] = {"ResAllocation-PT-R050C002", "ResAllocation-PT-R100C002", "SharedMemory-PT-000100"};
+
 std::string mcc_dir() {
   if (const char* env = std::getenv("CELLNET_MCC_DIR")) return env;
   return std::string(CELLNET_SOURCE_DIR) + "/../shared/mcc";
 }
 
+/// A model of ../shared/mcc, or one of TOO_BIG generated into the build tree.
 std::shared_ptr<const cellnet::net::CompiledNet> load(const std::string& model) {
-  auto loaded = cellnet::net::load_net(mcc_dir() + "/models/" + model + ".pnml");
+  std::string file = mcc_dir() + "/models/" + model + ".pnml";
+  if (std::find(std::begin(TOO_BIG), std::end(TOO_BIG), model) != std::end(TOO_BIG)) {
+    file = cellnet::test::write_mcc_instance(*cellnet::test::parse_mcc_instance(model),
+                                             std::filesystem::path(CELLNET_BINARY_DIR) / "bench" / "mcc_generated");
+  }
+  auto loaded = cellnet::net::load_net(file);
   if (!loaded.ok()) return nullptr;
   return cellnet::net::compile(*loaded.net, cellnet::net::Semantics::PT);
 }
@@ -104,13 +118,18 @@ void deadlock(benchmark::State& state, const std::string& model, bool por, bool 
   options.max_states = 0;
   options.partial_order = por;
   options.structural = reduce;
+  const bool too_big = std::find(std::begin(TOO_BIG), std::end(TOO_BIG), model) != std::end(TOO_BIG);
+  if (too_big) options.max_memory = std::size_t{2} << 30;
   cellnet::analysis::AnalysisReport report;
   for (auto _ : state) {
+    if (too_big) options.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     report = cellnet::analysis::analyze(*net, options);
     benchmark::DoNotOptimize(report.states);
   }
   state.counters["states"] = static_cast<double>(report.states);
   state.counters["deadlock"] = report.deadlock.value_or(false) ? 1 : 0;
+  state.counters["decided"] = report.deadlock.has_value() ? 1 : 0;  // 0: stopped at a limit, partial
+  state.counters["partial"] = report.partial && report.partial_reason != cellnet::analysis::StopReason::ANSWERED ? 1 : 0;
   state.counters["reduced"] = report.reductions.empty() ? 0 : 1;
   state.counters["removed_places"] = report.removed ? static_cast<double>(report.removed->places.size()) : 0;
 }
@@ -153,6 +172,10 @@ void formulas(benchmark::State& state, const std::string& model) {
   state.counters["states"] = static_cast<double>(states);
 }
 
+/// BM_Deadlock's variants: suffix -> (stubborn sets, structural reduction).
+const std::pair<const char*, std::pair<bool, bool>> DEADLOCK_VARIANTS[] = {
+    {"/full", {false, false}}, {"/por", {true, false}}, {"/por_reduce", {true, true}}};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -173,9 +196,7 @@ int main(int argc, char** argv) {
         ->Iterations(1);
   }
   for (const char* model : MODELS) {
-    const std::pair<const char*, std::pair<bool, bool>> variants[] = {
-        {"/full", {false, false}}, {"/por", {true, false}}, {"/por_reduce", {true, true}}};
-    for (const auto& [suffix, por_reduce] : variants) {
+    for (const auto& [suffix, por_reduce] : DEADLOCK_VARIANTS) {
       benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + suffix).c_str(), deadlock,
                                    std::string(model), por_reduce.first, por_reduce.second)
           ->Unit(benchmark::kMillisecond)
@@ -184,6 +205,14 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark((std::string("BM_Formulas/") + model).c_str(), formulas, std::string(model))
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+  }
+  for (const char* model : TOO_BIG) {
+    for (const auto& [suffix, por_reduce] : DEADLOCK_VARIANTS) {
+      benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + suffix).c_str(), deadlock,
+                                   std::string(model), por_reduce.first, por_reduce.second)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
+    }
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

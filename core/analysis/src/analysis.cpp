@@ -4,6 +4,7 @@
 #include "cellnet/analysis/analysis.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <optional>
 #include <span>
@@ -388,8 +389,55 @@ void read_back(const ReducedNet& reduced, const std::string& name, AnalysisRepor
     r.unbounded->prefix = reduced.original_witness(r.unbounded->prefix);
     r.unbounded->pump = reduced.original_witness(r.unbounded->pump);
   }
+  for (auto& d : r.deadlocks) reduced.complete_marking(d.marking);
+  for (auto& p : r.properties) {
+    if (p.witness) reduced.complete_marking(p.witness->marking);
+  }
   r.reductions.insert(r.reductions.begin(), "structural");
   r.removed = reduced.removed;
+}
+
+/// Whether removing implicit places keeps every answer asked: deadlocks and properties or bounds only (the
+/// places they read are kept; safeness, bounds of every place, stable places, conflicts and invariants would
+/// see the missing places), on a net the rules hold for.
+bool implicit_places_keep_answers(const net::CompiledNet& net, const AnalysisOptions& options) {
+  return options.structural && (options.questions & question::PROPERTIES) != 0 &&
+         (options.questions & ~(question::DEADLOCK | question::PROPERTIES)) == 0 &&
+         structural_reduction_applies(net);
+}
+
+/// Per place of `net`: whether a property or bound of `options` reads it.
+std::vector<bool> places_read(const net::CompiledNet& net, const AnalysisOptions& options) {
+  std::vector<bool> read(net.place_count(), false);
+  const auto sum = [&](const net::TokenSum& s) {
+    for (const auto& ref : s.places) read[ref.id] = true;
+  };
+  std::function<void(const net::Condition&)> walk = [&](const net::Condition& c) {
+    sum(c.left);
+    sum(c.right);
+    for (const auto& operand : c.operands) walk(operand);
+  };
+  for (const auto& p : options.properties) walk(p.condition);
+  for (const auto& b : options.bounds) sum(b.places);
+  return read;
+}
+
+/// The properties and bounds of `options` bound again from `from`'s numbers to `to`'s (by id; every place and
+/// transition they name is in both).
+void rebind(AnalysisOptions& options, const net::CompiledNet& from, const net::CompiledNet& to) {
+  const auto sum = [&](net::TokenSum& s) {
+    for (auto& ref : s.places) ref.id = static_cast<std::uint32_t>(to.find_place(from.place_ids[ref.id]));
+  };
+  std::function<void(net::Condition&)> walk = [&](net::Condition& c) {
+    sum(c.left);
+    sum(c.right);
+    for (auto& ref : c.transitions) {
+      ref.id = static_cast<std::uint32_t>(to.find_transition(from.transition_ids[ref.id]));
+    }
+    for (auto& operand : c.operands) walk(operand);
+  };
+  for (auto& p : options.properties) walk(p.condition);
+  for (auto& b : options.bounds) sum(b.places);
 }
 
 }  // namespace
@@ -399,6 +447,16 @@ AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& given
     if (const auto reduced = reduce_for_deadlocks(net)) {
       AnalysisOptions inner = given;
       inner.structural = false;
+      AnalysisReport r = analyze(*reduced->net, inner);
+      read_back(*reduced, net.name, r);
+      return r;
+    }
+  }
+  if (implicit_places_keep_answers(net, given)) {
+    if (const auto reduced = reduce_implicit_places(net, places_read(net, given))) {
+      AnalysisOptions inner = given;
+      inner.structural = false;
+      rebind(inner, net, *reduced->net);
       AnalysisReport r = analyze(*reduced->net, inner);
       read_back(*reduced, net.name, r);
       return r;

@@ -24,6 +24,7 @@ std::vector<std::string> techniques_of(const AnalysisReport& report) {
   std::vector<std::string> techniques = {"EXPLICIT"};
   for (const auto& r : report.reductions) {
     if (r == "stubborn-sets") techniques.push_back("STUBBORN_SETS");
+    if (r == "structural") techniques.push_back("STRUCTURAL_REDUCTION");
   }
   return techniques;
 }

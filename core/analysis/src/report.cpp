@@ -12,6 +12,18 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+/// Each implicit place with the combination that gives its tokens back: {place, terms: {PLACE: c}, constant,
+/// divisor}.
+Json implicit_places_json(const std::vector<ImplicitPlace>& places) {
+  Json out = Json::array();
+  for (const auto& p : places) {
+    Json terms = Json::object();
+    for (const auto& [q, c] : p.terms) terms[q] = c;
+    out.push_back({{"place", p.place}, {"terms", terms}, {"constant", p.constant}, {"divisor", p.divisor}});
+  }
+  return out;
+}
+
 template <typename T>
 Json optional_json(const std::optional<T>& v) {
   return v ? Json(*v) : Json(nullptr);
@@ -100,6 +112,7 @@ std::string to_json(const AnalysisReport& r) {
   if (r.removed) {
     j["removed"] = {{"dead_transitions", r.removed->dead_transitions},
                     {"places", r.removed->places},
+                    {"implicit_places", implicit_places_json(r.removed->implicit_places)},
                     {"transitions_before", r.removed->transitions_before},
                     {"transitions_after", r.removed->transitions_after}};
   } else {
@@ -208,7 +221,7 @@ std::string to_text(const AnalysisReport& r) {
     out << "\n";
     if (r.removed) {
       out << "  structural reduction: " << r.removed->places.size() << " places agglomerated, "
-          << r.removed->dead_transitions.size() << " dead transitions removed (" << r.removed->transitions_before
+          << r.removed->implicit_places.size() << " implicit places removed, " << r.removed->dead_transitions.size() << " dead transitions removed (" << r.removed->transitions_before
           << " -> " << r.removed->transitions_after << " transitions)\n";
     }
   }

@@ -8,7 +8,7 @@
 // the original. Every run of the original to a dead marking can be reordered so that each f fires right after
 // the h whose token it takes: f takes nothing anyone else needs (only p, which only F takes) and under pt
 // firing f earlier only adds tokens sooner, which disables nothing. So the reduced net reaches the same dead
-// markings.
+// markings. Implicit places go first, found on the original net (implicit_places.cpp says why each is exact).
 #include "cellnet/analysis/structural_reduction.hpp"
 
 #include <cassert>
@@ -50,6 +50,18 @@ Incidence incidence_of(const net::CompiledNet& net) {
   in.alive.assign(nt, true);
   in.place_alive.assign(net.place_count(), true);
   return in;
+}
+
+/// Removes the implicit places of `net` that may go from the incidence, and records them.
+void remove_implicit_places(const net::CompiledNet& net, const std::vector<bool>& removable, Incidence& in,
+                            StructuralRemoval& removed) {
+  removed.implicit_places = find_implicit_places(net, removable);
+  for (const auto& implicit : removed.implicit_places) {
+    const auto p = static_cast<net::PlaceId>(net.find_place(implicit.place));
+    in.place_alive[p] = false;
+    for (auto& arcs : in.pre) arcs.erase(p);
+    for (auto& arcs : in.post) arcs.erase(p);
+  }
 }
 
 /// Removes the transitions that can never fire: some place they need is never marked by any firing
@@ -149,6 +161,16 @@ net::Net net_of(const net::CompiledNet& original, const Incidence& in) {
   return out;
 }
 
+/// The reduced net compiled from the incidence, with what each of its transitions stands for.
+ReducedNet finish(const net::CompiledNet& net, const Incidence& in, ReducedNet reduced) {
+  reduced.net = net::compile(net_of(net, in), net::Semantics::PT);
+  for (std::size_t t = 0; t < in.pre.size(); ++t) {
+    if (in.alive[t]) reduced.fires.push_back(in.fires[t]);
+  }
+  reduced.removed.transitions_after = reduced.net->transition_count();
+  return reduced;
+}
+
 }  // namespace
 
 std::vector<std::string> ReducedNet::original_witness(const std::vector<std::string>& witness) const {
@@ -160,6 +182,17 @@ std::vector<std::string> ReducedNet::original_witness(const std::vector<std::str
     out.insert(out.end(), seq.begin(), seq.end());
   }
   return out;
+}
+
+void ReducedNet::complete_marking(std::map<std::string, std::uint32_t>& marking) const {
+  const auto tokens_of = [&](const std::string& place) {
+    const auto it = marking.find(place);
+    return it == marking.end() ? 0U : it->second;
+  };
+  // Terms are kept places only, so the order in which the implicit places are filled in does not matter.
+  for (const auto& implicit : removed.implicit_places) {
+    if (const std::uint32_t k = implicit.tokens(tokens_of); k > 0) marking[implicit.place] = k;
+  }
 }
 
 bool structural_reduction_applies(const net::CompiledNet& net) {
@@ -175,6 +208,7 @@ std::optional<ReducedNet> reduce_for_deadlocks(const net::CompiledNet& net) {
   Incidence in = incidence_of(net);
   ReducedNet reduced;
   reduced.removed.transitions_before = net.transition_count();
+  remove_implicit_places(net, std::vector<bool>(net.place_count(), true), in, reduced.removed);
   remove_dead_transitions(net, in, reduced.removed);
   std::set<std::string> ids(net.transition_ids.begin(), net.transition_ids.end());
   // Each agglomeration removes a place and one transition net (h and F go, |F| fused ones come), so this ends.
@@ -186,13 +220,24 @@ std::optional<ReducedNet> reduce_for_deadlocks(const net::CompiledNet& net) {
       changed = true;
     }
   }
-  if (reduced.removed.places.empty() && reduced.removed.dead_transitions.empty()) return std::nullopt;
-  reduced.net = net::compile(net_of(net, in), net::Semantics::PT);
-  for (std::size_t t = 0; t < in.pre.size(); ++t) {
-    if (in.alive[t]) reduced.fires.push_back(in.fires[t]);
+  if (reduced.removed.places.empty() && reduced.removed.dead_transitions.empty() &&
+      reduced.removed.implicit_places.empty()) {
+    return std::nullopt;
   }
-  reduced.removed.transitions_after = reduced.net->transition_count();
-  return reduced;
+  return finish(net, in, std::move(reduced));
+}
+
+std::optional<ReducedNet> reduce_implicit_places(const net::CompiledNet& net, const std::vector<bool>& kept) {
+  assert(structural_reduction_applies(net));
+  assert(kept.size() == net.place_count());
+  Incidence in = incidence_of(net);
+  ReducedNet reduced;
+  reduced.removed.transitions_before = net.transition_count();
+  std::vector<bool> removable(net.place_count());
+  for (std::size_t p = 0; p < removable.size(); ++p) removable[p] = !kept[p];
+  remove_implicit_places(net, removable, in, reduced.removed);
+  if (reduced.removed.implicit_places.empty()) return std::nullopt;
+  return finish(net, in, std::move(reduced));
 }
 
 }  // namespace cellnet::analysis
