@@ -20,10 +20,6 @@ namespace {
 using analysis::question::DEADLOCK;
 using analysis::question::PROPERTIES;
 
-std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
-  return net::compile(net_from_text(yaml), net::Semantics::PT);
-}
-
 /// Two workers idle -> busy -> idle, each start taking a token of `sem` and each stop giving it back; worker 1
 /// may instead finish into `done` for good (worker 0 cycles for ever, so there is no dead marking).
 std::string workers(int sem_tokens) {

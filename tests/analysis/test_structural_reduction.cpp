@@ -19,10 +19,6 @@ namespace {
 using analysis::question::DEADLOCK;
 using analysis::question::SAFE;
 
-std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
-  return net::compile(net_from_text(yaml), net::Semantics::PT);
-}
-
 /// Three workers idle -> busy -> done, each choosing at `busy` to finish or to fail into a place that only a
 /// missing `repair` token would clear; `finish` needs all of them done.
 const char* const WORKERS =

@@ -176,6 +176,16 @@ void formulas(benchmark::State& state, const std::string& model) {
 const std::pair<const char*, std::pair<bool, bool>> DEADLOCK_VARIANTS[] = {
     {"/full", {false, false}}, {"/por", {true, false}}, {"/por_reduce", {true, true}}};
 
+/// BM_Deadlock/<model>/{full,por,por_reduce}.
+void register_deadlock(const char* model) {
+  for (const auto& [suffix, por_reduce] : DEADLOCK_VARIANTS) {
+    benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + suffix).c_str(), deadlock,
+                                 std::string(model), por_reduce.first, por_reduce.second)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -196,23 +206,13 @@ int main(int argc, char** argv) {
         ->Iterations(1);
   }
   for (const char* model : MODELS) {
-    for (const auto& [suffix, por_reduce] : DEADLOCK_VARIANTS) {
-      benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + suffix).c_str(), deadlock,
-                                   std::string(model), por_reduce.first, por_reduce.second)
-          ->Unit(benchmark::kMillisecond)
-          ->Iterations(1);
-    }
+    register_deadlock(model);
     benchmark::RegisterBenchmark((std::string("BM_Formulas/") + model).c_str(), formulas, std::string(model))
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
   }
   for (const char* model : TOO_BIG) {
-    for (const auto& [suffix, por_reduce] : DEADLOCK_VARIANTS) {
-      benchmark::RegisterBenchmark((std::string("BM_Deadlock/") + model + suffix).c_str(), deadlock,
-                                   std::string(model), por_reduce.first, por_reduce.second)
-          ->Unit(benchmark::kMillisecond)
-          ->Iterations(1);
-    }
+    register_deadlock(model);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

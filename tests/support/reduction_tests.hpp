@@ -10,8 +10,14 @@
 
 #include "cellnet/analysis/analysis.hpp"
 #include "cellnet/net/compiled_net.hpp"
+#include "net_text.hpp"
 
 namespace cellnet::test {
+
+/// A net written inline, compiled under pt.
+inline std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
+  return net::compile(net_from_text(yaml), net::Semantics::PT);
+}
 
 /// `questions` without a state limit, with the stubborn sets when `por` and the structural rules when
 /// `structural`.

@@ -89,6 +89,11 @@ TEST_P(MccFormulas, ReachabilityFormulasWithoutReductionAgreeWithTheContest) {
   expect_formula_answers(GetParam(), {CATEGORIES[0], CATEGORIES[1]}, "--por off");
 }
 
+// The structural reduction (implicit places not read by any formula) off: the same answers on the whole net.
+TEST_P(MccFormulas, EveryFormulaWithoutStructuralReductionAgreesWithTheContest) {
+  expect_formula_answers(GetParam(), {CATEGORIES[0], CATEGORIES[1], CATEGORIES[2]}, "--reduce off");
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, MccFormulas, ::testing::ValuesIn(mcc_correctness_models()), mcc_test_name);
 
 TEST(MccFormulaFiles, EveryCorrectnessModelHasItsFormulas) {
