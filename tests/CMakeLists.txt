@@ -22,6 +22,8 @@ if(CELLNET_BUILD_TESTS)
       string(APPEND soak ":CliSplitHosts.CarryingCellOnFourHosts*:CliSplitRun.CarryingTask*:CliSplitDds.CarryingTask*")
       string(APPEND soak ":CarryingSim.TheMobileRobotDeliversEveryPart*:CarryingSim.EveryDeviceInItsOwnProcess*")
       string(APPEND soak ":CarryingSim.TheMobileRobotDrivesOnItsEstimate*")
+      # The two biggest generated contest models take 60-180 s there; ResAllocation-PT-R050C002 stays.
+      string(APPEND soak ":Models/MccTooBig.*/ResAllocation_PT_R100C002:Models/MccTooBig.*/SharedMemory_PT_000100")
     endif()
     gtest_discover_tests(${name} TEST_FILTER "-${soak}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
     gtest_discover_tests(${name} TEST_FILTER "${soak}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 3600)
