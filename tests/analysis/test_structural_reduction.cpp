@@ -19,10 +19,6 @@ namespace {
 using analysis::question::DEADLOCK;
 using analysis::question::SAFE;
 
-std::shared_ptr<const net::CompiledNet> pt(const std::string& yaml) {
-  return net::compile(net_from_text(yaml), net::Semantics::PT);
-}
-
 /// Three workers idle -> busy -> done, each choosing at `busy` to finish or to fail into a place that only a
 /// missing `repair` token would clear; `finish` needs all of them done.
 const char* const WORKERS =
@@ -81,7 +77,13 @@ TEST(StructuralReduction, APlaceWithASecondProducerOrAReaderStays) {
                       "  - {id: flag, tokens: 1}\ntransitions:\n"
                       "  - {id: fromA, in: [a], out: [mid]}\n  - {id: fromB, in: [b], out: [mid]}\n"
                       "  - {id: use, in: [mid], read: [flag], out: [out]}\n");
-  EXPECT_FALSE(analysis::reduce_for_deadlocks(*net).has_value());
+  // Only `flag` goes: it always holds its one token (an implicit place, test_implicit_places.cpp).
+  const auto sut = analysis::reduce_for_deadlocks(*net);
+  ASSERT_TRUE(sut.has_value());
+  EXPECT_TRUE(sut->removed.places.empty());
+  EXPECT_TRUE(sut->removed.dead_transitions.empty());
+  ASSERT_EQ(sut->removed.implicit_places.size(), 1U);
+  EXPECT_EQ(sut->removed.implicit_places[0].place, "flag");
 }
 
 TEST(StructuralReduction, IsOffWhenMoreThanTheDeadlockQuestionIsAsked) {
