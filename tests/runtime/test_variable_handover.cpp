@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cellnet/ipc/shared_variable.hpp"
+#include "cellnet/net/load.hpp"
 #include "split/variable_handover.hpp"
 
 namespace cellnet::runtime::detail {
@@ -98,6 +99,89 @@ TEST(VariableHandover, AGateUpdateIsNoValueWord) {
   std::vector<VariableHandover::Message> forward;
   EXPECT_FALSE(sut.ends[owner]->take({3, 1}, forward));
   EXPECT_TRUE(forward.empty());
+}
+
+/// Two controllers and a mutex place `m` of `mutex_owner`'s, guarding `pose` and `extra` (none when empty).
+net::Net mutex_net(const std::string& mutex_owner, const std::string& extra) {
+  std::string text = R"(net: mutex
+places:
+  - {id: m, tokens: 1, mutex: true, controller: )" + mutex_owner + R"(}
+  - {id: a_idle, tokens: 1, controller: left}
+  - {id: a_write, controller: left, action: {device: a, command: WORK}}
+  - {id: b_idle, tokens: 1, controller: right}
+  - {id: b_read, controller: right, action: {device: b, command: CHECK}}
+transitions:
+  - {id: a_take, in: [a_idle, m], out: [a_write], controller: left}
+  - {id: a_give, in: [a_write], out: [a_idle, m], controller: left}
+  - {id: b_take, in: [b_idle, m], out: [b_read], controller: right}
+  - {id: b_give, in: [b_read], out: [b_idle, m], controller: right}
+variables:
+  - {name: pose, doubles: 2, mutex: m}
+)";
+  if (!extra.empty()) text += "  - {name: " + extra + ", doubles: 1, mutex: m}\n";
+  auto loaded = net::load_net_text(text, "mutex.yaml");
+  EXPECT_TRUE(loaded.ok());
+  return std::move(*loaded.net);
+}
+
+SplitPlan split_of(const net::Net& net) {
+  CellConfig config;
+  for (const char* name : {"a", "b"}) {
+    DeviceConfig device;
+    device.name = name;
+    config.devices.push_back(device);
+  }
+  auto planned = plan_split(config, net);
+  EXPECT_TRUE(planned.plan.has_value());
+  return *planned.plan;
+}
+
+TEST(VariableHandover, AReloadThatGivesTheMutexPlaceToAnotherControllerSendsTheValueToItsNewOwner) {
+  // left = 0 owns m; the reloaded net gives m to right = 1, keeps pose, drops `old` and brings `grip`.
+  ipc::CellVariables left_table;
+  ipc::CellVariables right_table;
+  for (auto* table : {&left_table, &right_table}) {
+    ASSERT_GE(table->define("pose", 0, 2 * sizeof(double)), 0);
+    ASSERT_GE(table->define("old", 0, sizeof(double)), 0);
+  }
+  const net::Net before = mutex_net("left", "old");
+  const SplitPlan old_plan = split_of(before);
+  ASSERT_EQ(old_plan.find("left"), 0);
+  VariableHandover left(0, 2, left_table, guarded_variables(before, old_plan, left_table));
+  VariableHandover right(1, 2, right_table, guarded_variables(before, old_plan, right_table));
+  const int pose = left_table.find("pose");
+  ASSERT_EQ(left.release(pose).size(), 5U) << "the owner sends the value to every other: its number, four words";
+  ASSERT_EQ(left.release(left_table.find("old")).size(), 3U);
+
+  const net::Net after = mutex_net("right", "grip");
+  const SplitPlan new_plan = split_of(after);
+  for (auto* table : {&left_table, &right_table}) ASSERT_GE(table->define("grip", 0, sizeof(double)), 0);
+  left.rebind(0, 2, guarded_variables(after, new_plan, left_table));
+  right.rebind(1, 2, guarded_variables(after, new_plan, right_table));
+  EXPECT_TRUE(left.release(left_table.find("old")).empty()) << "a variable the new net dropped is not handed over";
+
+  // left writes pose and releases m: the value goes to right, the mutex place's owner now, which stores it.
+  left_table.set_holder(pose, 9);
+  const std::array<double, 2> value{3.5, 4.5};
+  ASSERT_EQ(left_table.write(pose, 9, std::as_bytes(std::span(value))), ipc::VariableWriteStatus::OK);
+  left_table.clear_holder(pose);
+  std::vector<VariableHandover::Message> forward;
+  const auto sent = left.release(pose);
+  ASSERT_EQ(sent.size(), 5U);
+  for (const auto& [to, update] : sent) {
+    EXPECT_EQ(to, 1U);
+    EXPECT_TRUE(right.take(update, forward));
+  }
+  std::array<double, 2> read{};
+  (void)right_table.read(right_table.find("pose"), std::as_writable_bytes(std::span(read)));
+  EXPECT_EQ(read, value);
+  EXPECT_EQ(right_table.handovers(right_table.find("pose")), 2U) << "the kept variable keeps its hand-over count";
+  EXPECT_TRUE(forward.empty()) << "two controllers: the owner has no one else to pass it on to";
+  // The new variable is handed over too, from the new owner, numbered from the start as in a fresh net.
+  const auto grip = right.release(right_table.find("grip"));
+  ASSERT_EQ(grip.size(), 3U);
+  EXPECT_EQ(grip[0].first, 0U);
+  EXPECT_EQ(grip[0].second.value, 1U) << "the new variable's first hand-over";
 }
 
 }  // namespace

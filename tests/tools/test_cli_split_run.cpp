@@ -315,6 +315,114 @@ TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshResumesEveryContro
   sim::remove_world(cell);
 }
 
+TEST(CliSplitRun, AControllerKilledAfterASplitReloadResumesTheReloadedNetInEveryController) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitreres"));
+  write_file(dir, "renamed.yaml", replaced(replaced(read_all(dir / "net.yaml"), "b_done", "b_finished"), "checked",
+                                           "checked_again"));
+  BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--log-commands"}, dir, "launcher");
+  ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << launcher.out() << launcher.err();
+  // (--force: the net ends in a dead marking, which the analysis of a reload refuses otherwise.)
+  const auto reloaded = run_cellnet("reload " + cell + " renamed.yaml --force", dir);
+  ASSERT_EQ(reloaded.exit_code, 0) << reloaded.out << reloaded.err << launcher.out();
+  ASSERT_NE(launcher.out().find("[right] RELOAD generation 1"), std::string::npos) << launcher.out();
+  const pid_t left = pid_of(cell + ".left", dir);
+  ASSERT_GT(left, 0);
+  ::kill(left, SIGKILL);
+  EXPECT_EQ(launcher.wait(std::chrono::seconds(120)), 3) << launcher.out() << launcher.err();
+  const auto resumed =
+      run_cellnet("run cell.yaml --split-by controller --resume --until-idle --log-commands --log-level trace", dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  const std::string renamed = (std::filesystem::absolute(dir) / "renamed.yaml").lexically_normal().string();
+  EXPECT_NE(resumed.out.find("resuming net " + renamed + ", the one the part journals were written for"),
+            std::string::npos)
+      << resumed.out;
+  EXPECT_NE(resumed.out.find("[left] resumed from journal"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("[right] resumed from journal"), std::string::npos) << resumed.out;
+  // The reloaded net runs on: its renamed transition fires and its renamed place ends marked.
+  EXPECT_NE(resumed.out.find("[right] fire checked_again"), std::string::npos) << resumed.out;
+  EXPECT_TRUE(std::regex_search(resumed.out, std::regex("final marking: [^\\n]*b_finished"))) << resumed.out;
+  EXPECT_EQ(resumed.out.find("b_done"), std::string::npos) << resumed.out;
+  const std::string both = launcher.out() + resumed.out;
+  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
+  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
+  EXPECT_NE(resumed.out.find("exit codes: left 0 right 0"), std::string::npos) << resumed.out;
+  sim::remove_world(cell);
+}
+
+/// Fig. 18 with two holders each way: `m` (left's) guards `pose`; a's WORK writes it, b's CHECK expects it and
+/// b's WRITE writes another value, which a's VERIFY expects when a takes m again.
+std::string write_mutex_round_trip_cell(const std::filesystem::path& dir, const std::string& cell) {
+  write_file(dir, "net.yaml", R"(net: mutex_round_trip
+places:
+  - {id: a_idle, tokens: 1, controller: left}
+  - {id: m, tokens: 1, mutex: true, controller: left}
+  - {id: a_work, controller: left, action: {device: a, command: WORK}}
+  - {id: a_done, controller: left}
+  - {id: a_wait, controller: left}
+  - {id: a_verify, controller: left, action: {device: a, command: VERIFY}}
+  - {id: a_end, controller: left}
+  - {id: b_idle, tokens: 1, controller: right}
+  - {id: b_wait, controller: right}
+  - {id: b_check, controller: right, action: {device: b, command: CHECK}}
+  - {id: b_write, controller: right, action: {device: b, command: WRITE}}
+  - {id: b_done, controller: right}
+transitions:
+  - {id: a_take, in: [a_idle, m], out: [a_work], permissive: [start], controller: left}
+  - {id: a_give, in: [a_work], out: [a_done, m], controller: left}
+  - {id: b_go, in: [b_idle], out: [b_wait], permissive: [place:a_done], controller: right}
+  - {id: b_take, in: [b_wait, m], out: [b_check], controller: right}
+  - {id: b_checked, in: [b_check], out: [b_write], controller: right}
+  - {id: b_give, in: [b_write], out: [b_done, m], controller: right}
+  - {id: a_again, in: [a_done], out: [a_wait], permissive: [place:b_done], controller: left}
+  - {id: a_retake, in: [a_wait, m], out: [a_verify], controller: left}
+  - {id: a_finish, in: [a_verify], out: [a_end, m], controller: left}
+variables:
+  - {name: pose, doubles: 2, mutex: m}
+)");
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n"
+                 "  - {name: a, plugin: scripted, params: {duration: 0.2, duration.WORK: 8, write.WORK: \"pose=1.5,2.5\", "
+                 "expect.VERIFY: \"pose=3.5,4.5\"}}\n"
+                 "  - {name: b, plugin: scripted, params: {duration: 0.2, expect.CHECK: \"pose=1.5,2.5\", "
+                 "write.WRITE: \"pose=3.5,4.5\"}}\n"
+                 "autostart: true\n");
+  return cell;
+}
+
+TEST(CliSplitRun, AReloadGivingTheMutexPlaceToTheOtherControllerKeepsTheValueEachNextHolderReads) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_mutex_round_trip_cell(dir, unique_cell("splitmutex"));
+  write_file(dir, "moved.yaml", replaced(read_all(dir / "net.yaml"), "mutex: true, controller: left",
+                                         "mutex: true, controller: right"));
+  BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--until-idle", "--log-commands"}, dir,
+                             "launcher");
+  ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << launcher.out() << launcher.err();
+  // Mid-run, while a holds m and its WORK has written pose: m becomes right's (the controllers keep their order,
+  // which the first place of each gives).
+  const auto reloaded = run_cellnet("reload " + cell + " moved.yaml --force", dir);
+  ASSERT_EQ(reloaded.exit_code, 0) << reloaded.out << reloaded.err << launcher.out();
+  const auto right = wait_for_status(cell + ".right", dir, [](const json&) { return true; });
+  ASSERT_EQ(right["marking"].value("b_check", 0) + right["marking"].value("b_done", 0), 0)
+      << "the reload came after b took m: " << right.dump() << launcher.out();
+  EXPECT_EQ(launcher.wait(std::chrono::seconds(180)), 0) << launcher.out() << launcher.err();
+  const std::string log = launcher.out();
+  EXPECT_NE(log.find("[left] RELOAD generation 1"), std::string::npos) << log;
+  EXPECT_NE(log.find("[right] RELOAD generation 1"), std::string::npos) << log;
+  // Both take m after the swap and each reads what the last holder wrote (a failed expect fails the command).
+  EXPECT_NE(log.find("command 1 to b: CHECK"), std::string::npos) << log;
+  EXPECT_NE(log.find("command 2 to a: VERIFY"), std::string::npos) << log;
+  EXPECT_EQ(log.find("ALARM failed:"), std::string::npos) << log << launcher.err();
+  EXPECT_TRUE(std::regex_search(log, std::regex("final marking: [^\\n]*a_end"))) << log;
+  EXPECT_TRUE(std::regex_search(log, std::regex("final marking: [^\\n]*b_done"))) << log;
+  sim::remove_world(cell);
+}
+
 TEST(CliSplitRun, ResumeOrFreshStartsASplitCellFreshWhenNoPartJournalHoldsRecords) {
   const auto dir = scratch_dir();
   const std::string cell = write_handover_cell(dir, unique_cell("splitfresh"), "");

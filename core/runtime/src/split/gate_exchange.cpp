@@ -12,10 +12,15 @@ GateExchange::GateExchange(const SplitPlan& plan, std::size_t me, const net::Com
                            std::unique_ptr<ipc::GateTransport> transport,
                            std::unique_ptr<VariableHandover> variables)
     : transport_(std::move(transport)), variables_(std::move(variables)) {
-  rebind(plan, me, net);
+  bind_gates(plan, me, net);
 }
 
-void GateExchange::rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) {
+void GateExchange::rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net, const net::Net& whole) {
+  bind_gates(plan, me, net);
+  if (variables_) variables_->rebind(me, plan.parts.size(), guarded_variables(whole, plan, variables_->table()));
+}
+
+void GateExchange::bind_gates(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) {
   controller_ = plan.parts[me].controller;
   controllers_.clear();
   outgoing_.clear();

@@ -48,7 +48,7 @@ class GateExchange final : public GateSeam {
   /// The controller this end belongs to.
   [[nodiscard]] const std::string& label() const override { return controller_; }
   void hold_sends(bool held) override;
-  void rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) override;
+  void rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net, const net::Net& whole) override;
 
  private:
   /// An owned gate some controller reads.
@@ -65,6 +65,8 @@ class GateExchange final : public GateSeam {
     std::int64_t index = -1;
   };
 
+  /// Binds the gates to controller `me` of `plan`, running `net`.
+  void bind_gates(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net);
   /// Sends every gate again: each owned one on the next publish(), each forwarded device signal now.
   void send_all_again();
 

@@ -74,27 +74,11 @@ ipc::Result<std::unique_ptr<ipc::GateTransport>> open_transport(const CellConfig
   return std::unique_ptr<ipc::GateTransport>(std::move(shm).value());
 }
 
-/// The hand-over of the values of the cell's variables under mutex places (none when it has none).
-std::unique_ptr<VariableHandover> variable_handover(const net::Net& whole, const net::CompiledNet& compiled,
-                                                   const SplitPlan& plan, std::size_t me, ipc::CellVariables& table) {
-  std::vector<VariableHandover::Guarded> guarded;
-  for (const auto& v : compiled.variables) {
-    if (v.mutex_place < 0) continue;
-    const std::string& mutex = compiled.place_ids[static_cast<std::size_t>(v.mutex_place)];
-    const auto place = std::find_if(whole.places.begin(), whole.places.end(),
-                                    [&](const net::Place& p) { return p.id == mutex; });
-    const int owner = place == whole.places.end() ? -1 : plan.find(place->controller);
-    const int cell = table.find(v.name);
-    if (owner >= 0 && cell >= 0) guarded.push_back({cell, static_cast<std::size_t>(owner)});
-  }
-  if (guarded.empty()) return nullptr;
-  return std::make_unique<VariableHandover>(me, plan.parts.size(), table, std::move(guarded));
-}
-
 }  // namespace
 
-Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostream& log, std::ostream& err) {
-  auto split = load_split(config, err);
+Outcome run_part(const CellConfig& file_config, const RunOptions& options, std::ostream& log, std::ostream& err) {
+  CellConfig config = file_config;  // a resume after a reload runs the reloaded net
+  auto split = load_split_to_resume(config, options.part, options.resume, log, err);
   if (!split) return Outcome::REFUSED;
   const SplitPlan& plan = split->plan;
   const int found = plan.find(options.part);
@@ -122,8 +106,10 @@ Outcome run_part(const CellConfig& config, const RunOptions& options, std::ostre
           << "\n";
       return nullptr;
     }
-    return std::make_unique<GateExchange>(plan, me, net, std::move(transport).value(),
-                                          variable_handover(split->net, *role.whole, plan, me, *role.variables));
+    // Made also for a cell without a variable under a mutex place: a reload may bring one.
+    auto handover = std::make_unique<VariableHandover>(me, plan.parts.size(), *role.variables,
+                                                       guarded_variables(split->net, plan, *role.variables));
+    return std::make_unique<GateExchange>(plan, me, net, std::move(transport).value(), std::move(handover));
   };
   role.stop_cell = [&config, controller = options.part](const std::string& alarm) {
     // The launcher answers at once and passes it on from its own loop, so no controller waits on another.

@@ -417,7 +417,9 @@ class SplitLauncher {
 Outcome launch_split_cell(const CellConfig& config, const RunOptions& options,
                           const std::vector<std::string>& part_args, const ExitStatusReader& read_exit,
                           std::ostream& log, std::ostream& err) {
-  return SplitLauncher(config, options, part_args, read_exit, log, err).run();
+  CellConfig resumed = config;  // a resume after a reload runs the reloaded net
+  if (!load_split_to_resume(resumed, "", options.resume, log, err)) return Outcome::REFUSED;
+  return SplitLauncher(resumed, options, part_args, read_exit, log, err).run();
 }
 
 }  // namespace cellnet::runtime::detail

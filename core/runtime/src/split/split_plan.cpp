@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <map>
 #include <ostream>
+#include <set>
 
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/net/gate.hpp"
 #include "cellnet/net/load.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
 
 namespace cellnet::runtime {
 namespace {
@@ -36,6 +38,12 @@ std::string signal_device(const std::string& gate, const CellConfig& config) {
   if (dot == std::string::npos) return {};
   const std::string device = gate.substr(0, dot);
   return find_device(config.devices, device) ? device : std::string{};
+}
+
+/// True when `a` and `b` name one file (a journal keeps the absolute path a reload was given).
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return a == b || std::filesystem::equivalent(a, b, ec);
 }
 
 }  // namespace
@@ -72,8 +80,11 @@ SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
     return result;
   }
   SplitPlan plan;
-  for (std::size_t i = 0; i < split.parts.size(); ++i)
+  for (std::size_t i = 0; i < split.parts.size(); ++i) {
     plan.parts.push_back({split.controllers[i], std::move(split.parts[i]), {}});
+    // A part's journal names the net file it came from, so a resume after a reload runs the reloaded net.
+    plan.parts.back().net.file = net.file;
+  }
 
   // A device belongs to the controller whose own action places command it.
   std::map<std::string, std::size_t> host;
@@ -131,6 +142,33 @@ std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& er
     return std::nullopt;
   }
   return LoadedSplit{std::move(*loaded.net), std::move(*planned.plan)};
+}
+
+std::optional<LoadedSplit> load_split_to_resume(CellConfig& config, const std::string& part, bool resume,
+                                                std::ostream& log, std::ostream& err) {
+  auto split = load_split(config, err);
+  if (!split || !resume || config.journal.empty()) return split;
+  // A reload keeps the controllers and their order, so the cell file's split names every part's journal.
+  std::set<std::string> journaled;
+  for (const auto& p : split->plan.parts) {
+    if (!part.empty() && p.controller != part) continue;
+    const std::string file = journal_net_file(part_journal_path(config.journal, p.controller));
+    if (!file.empty()) journaled.insert(file);
+  }
+  if (journaled.size() > 1) {
+    std::string files;
+    for (const auto& f : journaled) files += (files.empty() ? "" : ", ") + f;
+    err << base::format_compiler_style({{config.file}, "the split cell's part journals were written for different "
+                                                       "nets (" + files + "): a reload failed part-way; resume "
+                                                       "each part with --part, or start afresh"})
+        << "\n";
+    return std::nullopt;
+  }
+  if (journaled.empty() || same_file(*journaled.begin(), config.net)) return split;
+  log << "resuming net " << *journaled.begin() << ", the one the part journals were written for (reloaded on-line), "
+      << "not the configuration's " << config.net << "\n";
+  config.net = *journaled.begin();
+  return load_split(config, err);
 }
 
 }  // namespace cellnet::runtime

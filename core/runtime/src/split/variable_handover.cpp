@@ -28,6 +28,28 @@ VariableHandover::VariableHandover(std::size_t me, std::size_t controllers, ipc:
                                    std::vector<Guarded> guarded)
     : me_(me), controllers_(controllers), table_(table), guarded_(std::move(guarded)) {}
 
+void VariableHandover::rebind(std::size_t me, std::size_t controllers, std::vector<Guarded> guarded) {
+  me_ = me;
+  controllers_ = controllers;
+  guarded_ = std::move(guarded);
+  // At rest nothing is half received; what might be is of a variable the new net dropped, or went to the old owner.
+  arriving_.clear();
+}
+
+std::vector<VariableHandover::Guarded> guarded_variables(const net::Net& whole, const SplitPlan& plan,
+                                                         const ipc::CellVariables& table) {
+  std::vector<VariableHandover::Guarded> guarded;
+  for (const auto& v : whole.variables) {
+    if (v.mutex.empty()) continue;
+    const auto place = std::find_if(whole.places.begin(), whole.places.end(),
+                                    [&](const net::Place& p) { return p.id == v.mutex; });
+    const int owner = place == whole.places.end() ? -1 : plan.find(place->controller);
+    const int cell = table.find(v.name);
+    if (owner >= 0 && cell >= 0) guarded.push_back({cell, static_cast<std::size_t>(owner)});
+  }
+  return guarded;
+}
+
 const VariableHandover::Guarded* VariableHandover::guarded(int cell) const {
   const auto it = std::find_if(guarded_.begin(), guarded_.end(), [&](const Guarded& g) { return g.cell == cell; });
   return it == guarded_.end() ? nullptr : &*it;

@@ -12,6 +12,8 @@
 
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/ipc/layout.hpp"
+#include "cellnet/net/net.hpp"
+#include "cellnet/runtime/split_plan.hpp"
 
 namespace cellnet::runtime::detail {
 
@@ -36,6 +38,15 @@ class VariableHandover {
   /// Controller `me` of `controllers`, with `table` (this machine's) and the variables `guarded`.
   VariableHandover(std::size_t me, std::size_t controllers, ipc::CellVariables& table, std::vector<Guarded> guarded);
 
+  /// A split cell's reload bound the gates to a new plan: from now on the variables `guarded` (of the new net)
+  /// are handed over, controller `me` of `controllers`. A variable kept keeps its table cell, so its value,
+  /// hand-over number and holder; one the new net dropped is no longer handed over; a new one starts at
+  /// hand-over 0 as a fresh net's does.
+  /// @note Only while sends are held and nothing is in flight (no value is half received).
+  void rebind(std::size_t me, std::size_t controllers, std::vector<Guarded> guarded);
+  /// The table the values are stored in (this machine's).
+  [[nodiscard]] ipc::CellVariables& table() { return table_; }
+
   /// `cell` was released here (its V transition fired): counts the hand-over and returns the messages that carry
   /// the value (none when the variable has no mutex place or the split one controller).
   std::vector<Message> release(int cell);
@@ -58,5 +69,10 @@ class VariableHandover {
   /// A value being received, per (sender, cell): its hand-over number, then its words.
   std::map<std::pair<std::size_t, int>, std::vector<std::uint32_t>> arriving_;
 };
+
+/// The variables of `whole` under mutex places that `table` holds, each with the controller of `plan` that owns
+/// its mutex place (the part whose own place it is, by name).
+std::vector<VariableHandover::Guarded> guarded_variables(const net::Net& whole, const SplitPlan& plan,
+                                                         const ipc::CellVariables& table);
 
 }  // namespace cellnet::runtime::detail

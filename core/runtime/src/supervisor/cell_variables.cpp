@@ -2,6 +2,8 @@
 // Shared variables of a net, defined in a cell's table (paper Fig. 18).
 #include "supervisor/cell_variables.hpp"
 
+#include <algorithm>
+
 #include "cellnet/base/compiler_style.hpp"
 
 namespace cellnet::runtime::detail {
@@ -39,8 +41,13 @@ std::vector<base::Diagnostic> unknown_writers(const net::CompiledNet& net, const
 bool CellVariables::define(const net::CompiledNet& running, std::string& error) {
   running_ = &running;
   const net::CompiledNet& declared = declared_ ? *declared_ : running;
+  std::vector<int> before = std::move(cells_);
   cells_ = define_net_variables(table_, declared, [this](const std::string& d) { return holder_id(d); }, error);
   if (!error.empty()) return false;
+  // A reload that drops a variable: no device may write it any more (its cell stays, others may map it).
+  for (const int cell : before) {
+    if (std::find(cells_.begin(), cells_.end(), cell) == cells_.end()) table_.clear_holder(cell);
+  }
   // A part fires the whole net's transitions under their own ids: local ones, and the commit of a shared one.
   handovers_.assign(running.transition_count(), {});
   for (net::TransitionId t = 0; t < running.transition_count(); ++t) {

@@ -40,7 +40,8 @@ class CellVariables {
       : table_(table), cell_devices_(std::move(cell_devices)), declared_(std::move(declared)) {}
 
   /// Defines the variables of the net (one already there, of a resumed segment or the old net on a reload, keeps
-  /// its value and holder) and works out whom each transition of `running` hands which variable to. False with
+  /// its value and holder; one the old net had and this one lacks loses its holder) and works out whom each
+  /// transition of `running` hands which variable to. False with
   /// `error` (FILE:LINE:COL) when one does not fit the table.
   bool define(const net::CompiledNet& running, std::string& error);
   /// A split cell's reload: the variables are declared by `declared`, its new whole net, from the next define().

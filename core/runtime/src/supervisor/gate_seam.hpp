@@ -53,9 +53,11 @@ class GateSeam {
   /// goes out), so the gate messages between the controllers come to rest; on release every owned gate and
   /// forwarded device signal is sent again, numbered as the plan bound last.
   virtual void hold_sends(bool held) = 0;
-  /// Binds the gates anew to controller `me` of `plan`, running `net` (the reloaded part). Only while sends
-  /// are held and no update is in flight: an update numbers its gate by the plan it was sent under.
-  virtual void rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net) = 0;
+  /// Binds the gates anew to controller `me` of `plan`, running `net` (the reloaded part) of `whole` (the new
+  /// net), and hands over the shared variables of `whole` under mutex places, each to its mutex place's owner
+  /// in `plan`. Only while sends are held and no update is in flight: an update numbers its gate by the plan
+  /// it was sent under.
+  virtual void rebind(const SplitPlan& plan, std::size_t me, const net::CompiledNet& net, const net::Net& whole) = 0;
 };
 
 /// What running one controller's part of a split cell changes for its supervisor.

@@ -31,6 +31,7 @@ json PartReload::prepare(const json& args) {
   next->plan = *split.plan;
   next->me = static_cast<std::size_t>(me);
   next->whole = compile(request.net);
+  next->net = request.net;
   next->prepared =
       prepare_reload(request, next->plan.parts[next->me].net, cell_.config.cell, cell_.device_names());
   const PreparedReload& prepared = next->prepared;
@@ -83,7 +84,7 @@ json PartReload::commit() {
     throw;
   }
   cell_.whole = next.whole;
-  cell_.gates->rebind(next.plan, next.me, *cell_.net);
+  cell_.gates->rebind(next.plan, next.me, *cell_.net, next.net);
   std::lock_guard lock(mutex_);
   pending_.reset();
   return answer;

@@ -59,6 +59,7 @@ class PartReload {
     SplitPlan plan;
     std::size_t me = 0;
     std::shared_ptr<const net::CompiledNet> whole;
+    net::Net net;  ///< the new whole net, as loaded: its places' controllers own the mutex places
   };
   [[nodiscard]] const Pending& pending() const;
 

@@ -59,6 +59,13 @@ struct LoadedSplit {
 /// Loads the cell's net and splits it (plan_split); nullopt, with every reason written to `err`, when it cannot.
 std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& err);
 
+/// For a resume (`resume` true; else load_split): loads the net the parts' journals were written for, which a
+/// split reload started anew with the new net's file, and sets `config.net` to it (a line on `log` says so);
+/// else the configuration's net. `part` (not empty: `--part`) looks at that part's journal alone, since its
+/// others may run elsewhere. nullopt, with the reason on `err`, when the split's journals name different nets.
+std::optional<LoadedSplit> load_split_to_resume(CellConfig& config, const std::string& part, bool resume,
+                                                std::ostream& log, std::ostream& err);
+
 /// The name of one part's cell, `CELL.CONTROLLER` (its segment is ipc::segment_name(CELL, CONTROLLER)).
 std::string part_cell_name(const std::string& cell, const std::string& controller);
 
