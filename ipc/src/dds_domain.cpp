@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// The process's DDS domains, one per domain id, each made once with its configuration.
+// The process's DDS domains, one per domain id, each made once with its configuration, and participants in them.
 #include "dds_domain.hpp"
 
+#include <cassert>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -36,12 +37,7 @@ ProcessDomains& process_domains() {
   return domains;
 }
 
-}  // namespace
-
-Error dds_error(const std::string& what, dds_return_t rc) {
-  return Error{ErrorCode::SYSTEM, what + ": " + dds_strretcode(rc)};
-}
-
+/// Creates domain `settings.domain` with its configuration unless this process made it; one more user of it.
 Result<bool> join_dds_domain(const DdsSettings& settings) {
   auto text = config_text(settings);
   if (!text) return text.error();
@@ -61,6 +57,7 @@ Result<bool> join_dds_domain(const DdsSettings& settings) {
   return true;
 }
 
+/// One user of `domain` less; the last one deletes it.
 void leave_dds_domain(std::uint32_t domain) {
   ProcessDomains& domains = process_domains();
   std::lock_guard lock(domains.mutex);
@@ -69,6 +66,29 @@ void leave_dds_domain(std::uint32_t domain) {
     dds_delete(shared.entity);
     shared.entity = 0;
   }
+}
+
+}  // namespace
+
+Error dds_error(const std::string& what, dds_return_t rc) {
+  return Error{ErrorCode::SYSTEM, what + ": " + dds_strretcode(rc)};
+}
+
+Result<bool> DdsParticipant::open(const DdsSettings& settings) {
+  assert(!joined_ && "a participant opens once");
+  if (auto domain = join_dds_domain(settings); !domain) return domain.error();
+  joined_ = true;
+  domain_ = settings.domain;
+  participant_ = dds_create_participant(settings.domain, nullptr, nullptr);
+  if (participant_ < 0) return dds_error("DDS participant", participant_);
+  return true;
+}
+
+void DdsParticipant::close() noexcept {
+  if (participant_ > 0) dds_delete(participant_);
+  participant_ = 0;
+  if (joined_) leave_dds_domain(domain_);
+  joined_ = false;
 }
 
 }  // namespace cellnet::ipc::detail

@@ -89,7 +89,7 @@ std::string dds_alive_topic(std::string_view cell, std::string_view controller) 
 }
 
 struct DdsGateTransport::Entities {
-  dds_entity_t participant = 0;
+  detail::DdsParticipant participant;
   dds_entity_t gate_reader = 0;
   std::vector<dds_entity_t> gate_writers;     ///< per controller (0 for this one)
   dds_entity_t presence_writer = 0;
@@ -127,9 +127,8 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
       stale_readers_(controllers_.size()) {}
 
 DdsGateTransport::~DdsGateTransport() {
-  // Deleting the participant deletes every entity under it and waits for listeners that are running.
-  if (dds_->participant > 0) dds_delete(dds_->participant);
-  if (joined_) detail::leave_dds_domain(domain_);
+  // First, while what the listeners use is still there: waits for listeners that are running.
+  dds_->participant.close();
 }
 
 Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_view cell,
@@ -137,17 +136,13 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
                                                                  std::size_t me, const DdsSettings& settings,
                                                                  std::function<void()> wake) {
   assert(me < controllers.size());
-  if (auto domain = detail::join_dds_domain(settings); !domain) return domain.error();
   std::unique_ptr<DdsGateTransport> sut(new DdsGateTransport(std::string(cell), std::move(controllers), me));
-  sut->joined_ = true;
-  sut->domain_ = settings.domain;
   Entities& dds = *sut->dds_;
   dds.wake = std::move(wake);
-  dds.participant = dds_create_participant(settings.domain, nullptr, nullptr);
-  if (dds.participant < 0) return dds_error("DDS participant", dds.participant);
+  if (auto joined = dds.participant.open(settings); !joined) return joined.error();
   const auto& names = sut->controllers_;
   auto topic = [&](const dds_topic_descriptor_t* type, const std::string& name) -> Result<dds_entity_t> {
-    const dds_entity_t t = dds_create_topic(dds.participant, type, name.c_str(), nullptr, nullptr);
+    const dds_entity_t t = dds_create_topic(dds.participant.entity(), type, name.c_str(), nullptr, nullptr);
     if (t < 0) return dds_error("DDS topic " + name, t);
     return t;
   };
@@ -169,20 +164,20 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
       if (c == me) {
         dds_listener_t* on_data = dds_create_listener(cookie(c));
         dds_lset_data_available(on_data, DdsCallbacks::data_available);
-        dds.gate_reader = dds_create_reader(dds.participant, gate_topic.value(), gates, on_data);
+        dds.gate_reader = dds_create_reader(dds.participant.entity(), gate_topic.value(), gates, on_data);
         dds_delete_listener(on_data);
         if (dds.gate_reader < 0) return dds_error("DDS gate reader", dds.gate_reader);
-        dds.presence_writer = dds_create_writer(dds.participant, alive_topic.value(), presence, nullptr);
+        dds.presence_writer = dds_create_writer(dds.participant.entity(), alive_topic.value(), presence, nullptr);
         if (dds.presence_writer < 0) return dds_error("DDS presence writer", dds.presence_writer);
         const cellnet_dds_Presence hello{false};
         if (const auto rc = dds_write(dds.presence_writer, &hello); rc < 0) return dds_error("DDS presence", rc);
         continue;
       }
-      dds.gate_writers[c] = dds_create_writer(dds.participant, gate_topic.value(), gates, nullptr);
+      dds.gate_writers[c] = dds_create_writer(dds.participant.entity(), gate_topic.value(), gates, nullptr);
       if (dds.gate_writers[c] < 0) return dds_error("DDS gate writer to " + names[c], dds.gate_writers[c]);
       dds_listener_t* on_lost = dds_create_listener(cookie(c));
       dds_lset_liveliness_changed(on_lost, DdsCallbacks::liveliness_changed);
-      dds.presence_readers[c] = dds_create_reader(dds.participant, alive_topic.value(), presence, on_lost);
+      dds.presence_readers[c] = dds_create_reader(dds.participant.entity(), alive_topic.value(), presence, on_lost);
       dds_delete_listener(on_lost);
       if (dds.presence_readers[c] < 0) return dds_error("DDS presence reader of " + names[c], dds.presence_readers[c]);
     }

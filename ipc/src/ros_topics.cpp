@@ -90,7 +90,7 @@ std::string ros_firings_topic(std::string_view cell) { return ros_topic_root(cel
 std::string ros_signal_topic(std::string_view cell) { return ros_topic_root(cell) + "/signal"; }
 
 struct RosTopics::Entities {
-  dds_entity_t participant = 0;
+  detail::DdsParticipant participant;
   std::vector<dds_entity_t> marking;  ///< per place
   dds_entity_t alarms = 0;
   dds_entity_t firings = 0;
@@ -106,9 +106,8 @@ struct RosCallbacks {
 RosTopics::RosTopics() : dds_(std::make_unique<Entities>()) {}
 
 RosTopics::~RosTopics() {
-  // Deleting the participant deletes every entity under it and waits for a listener that is running.
-  if (dds_->participant > 0) dds_delete(dds_->participant);
-  if (joined_) detail::leave_dds_domain(domain_);
+  // First, while what the signal listener uses is still there: waits for a listener that is running.
+  dds_->participant.close();
 }
 
 Result<std::unique_ptr<RosTopics>> RosTopics::open(std::string_view cell, const std::vector<std::string>& places,
@@ -122,20 +121,16 @@ Result<std::unique_ptr<RosTopics>> RosTopics::open(std::string_view cell, const 
                                                     " (ROS names allow letters, digits and single '_'): rename one"};
     }
   }
-  if (auto domain = detail::join_dds_domain(settings); !domain) return domain.error();
   std::unique_ptr<RosTopics> sut(new RosTopics());
-  sut->joined_ = true;
-  sut->domain_ = settings.domain;
   Entities& dds = *sut->dds_;
   dds.wake = std::move(wake);
-  dds.participant = dds_create_participant(settings.domain, nullptr, nullptr);
-  if (dds.participant < 0) return dds_error("DDS participant", dds.participant);
+  if (auto joined = dds.participant.open(settings); !joined) return joined.error();
   auto endpoint = [&](bool writer, const dds_topic_descriptor_t& type, const std::string& name, dds_qos_t* qos,
                       dds_listener_t* listener) -> Result<dds_entity_t> {
-    const dds_entity_t topic = dds_create_topic(dds.participant, &type, name.c_str(), nullptr, nullptr);
+    const dds_entity_t topic = dds_create_topic(dds.participant.entity(), &type, name.c_str(), nullptr, nullptr);
     if (topic < 0) return dds_error("DDS topic " + name, topic);
-    const dds_entity_t e = writer ? dds_create_writer(dds.participant, topic, qos, nullptr)
-                                  : dds_create_reader(dds.participant, topic, qos, listener);
+    const dds_entity_t e = writer ? dds_create_writer(dds.participant.entity(), topic, qos, nullptr)
+                                  : dds_create_reader(dds.participant.entity(), topic, qos, listener);
     if (e < 0) return dds_error(std::string(writer ? "DDS writer of " : "DDS reader of ") + name, e);
     return e;
   };

@@ -187,6 +187,16 @@ inline void expect_split_carrying_cell_reloads_while_it_runs(const std::string& 
   expect_same_commands_per_device(whole_log, run.out());
 }
 
+/// Writes `cell.yaml` of cell `cell` over `net.yaml`: the scripted devices `a` and `b` with the parameters
+/// `a_params` and `b_params` (YAML flow-mapping entries), started at once.
+inline void write_two_scripted_devices_cell(const std::filesystem::path& dir, const std::string& cell,
+                                            const std::string& a_params, const std::string& b_params) {
+  write_file(dir, "cell.yaml",
+             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
+                 "/lib]\ndevices:\n  - {name: a, plugin: scripted, params: {" + a_params +
+                 "}}\n  - {name: b, plugin: scripted, params: {" + b_params + "}}\nautostart: true\n");
+}
+
 // Two controllers and a shared transition: `left`'s device writes a shared variable and raises a signal that
 // `right` reads; `right`'s device checks the value. Each part is a cell of its own for `cellnet status`.
 inline std::string write_handover_cell(const std::filesystem::path& dir, const std::string& cell, const std::string& extra) {

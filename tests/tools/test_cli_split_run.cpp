@@ -382,14 +382,10 @@ transitions:
 variables:
   - {name: pose, doubles: 2, mutex: m}
 )");
-  write_file(dir, "cell.yaml",
-             "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
-                 "/lib]\ndevices:\n"
-                 "  - {name: a, plugin: scripted, params: {duration: 0.2, duration.WORK: 8, write.WORK: \"pose=1.5,2.5\", "
-                 "expect.VERIFY: \"pose=3.5,4.5\"}}\n"
-                 "  - {name: b, plugin: scripted, params: {duration: 0.2, expect.CHECK: \"pose=1.5,2.5\", "
-                 "write.WRITE: \"pose=3.5,4.5\"}}\n"
-                 "autostart: true\n");
+  write_two_scripted_devices_cell(dir, cell,
+                                  "duration: 0.2, duration.WORK: 8, write.WORK: \"pose=1.5,2.5\", "
+                                  "expect.VERIFY: \"pose=3.5,4.5\"",
+                                  "duration: 0.2, expect.CHECK: \"pose=1.5,2.5\", write.WRITE: \"pose=3.5,4.5\"");
   return cell;
 }
 

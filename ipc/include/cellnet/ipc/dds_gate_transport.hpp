@@ -103,8 +103,6 @@ class DdsGateTransport final : public GateTransport {
   std::vector<std::vector<std::uint64_t>> stale_readers_;
   std::vector<std::size_t> rejoined_;  ///< ready again after it was lost, not yet taken
   bool announced_ = false;
-  bool joined_ = false;  ///< counted among the users of the process's DDS domain
-  std::uint32_t domain_ = 0;
   std::deque<std::pair<std::size_t, GateUpdate>> waiting_;
   std::uint64_t sent_ = 0;
   std::uint64_t received_ = 0;

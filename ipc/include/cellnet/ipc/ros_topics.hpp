@@ -73,8 +73,6 @@ class RosTopics {
   friend struct RosCallbacks;
 
   std::unique_ptr<Entities> dds_;
-  bool joined_ = false;
-  std::uint32_t domain_ = 0;
   // Filled by the DDS listener thread, emptied by the engine thread.
   std::mutex inbox_mutex_;
   std::deque<std::string> inbox_;
