@@ -320,6 +320,10 @@ TEST(CliSplitRun, AControllerKilledAfterASplitReloadResumesTheReloadedNetInEvery
   const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitreres"));
   write_file(dir, "renamed.yaml", replaced(replaced(read_all(dir / "net.yaml"), "b_done", "b_finished"), "checked",
                                            "checked_again"));
+  // WORK outlasts the reload (seconds under the sanitizers on a loaded machine), so the kill comes while it runs;
+  // the resumed run's WORK is the short one.
+  const std::string config = read_all(dir / "cell.yaml");
+  write_file(dir, "cell.yaml", replaced(config, "duration: 5,", "duration: 120,"));
   BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--log-commands"}, dir, "launcher");
   ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
                          std::chrono::seconds(90)))
@@ -332,6 +336,7 @@ TEST(CliSplitRun, AControllerKilledAfterASplitReloadResumesTheReloadedNetInEvery
   ASSERT_GT(left, 0);
   ::kill(left, SIGKILL);
   EXPECT_EQ(launcher.wait(std::chrono::seconds(120)), 3) << launcher.out() << launcher.err();
+  write_file(dir, "cell.yaml", config);
   const auto resumed =
       run_cellnet("run cell.yaml --split-by controller --resume --until-idle --log-commands --log-level trace", dir);
   EXPECT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
@@ -383,7 +388,7 @@ variables:
   - {name: pose, doubles: 2, mutex: m}
 )");
   write_two_scripted_devices_cell(dir, cell,
-                                  "duration: 0.2, duration.WORK: 8, write.WORK: \"pose=1.5,2.5\", "
+                                  "duration: 0.2, duration.WORK: 30, write.WORK: \"pose=1.5,2.5\", "
                                   "expect.VERIFY: \"pose=3.5,4.5\"",
                                   "duration: 0.2, expect.CHECK: \"pose=1.5,2.5\", write.WRITE: \"pose=3.5,4.5\"");
   return cell;
@@ -399,8 +404,9 @@ TEST(CliSplitRun, AReloadGivingTheMutexPlaceToTheOtherControllerKeepsTheValueEac
   ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
                          std::chrono::seconds(90)))
       << launcher.out() << launcher.err();
-  // Mid-run, while a holds m and its WORK has written pose: m becomes right's (the controllers keep their order,
-  // which the first place of each gives).
+  // Mid-run, while a holds m and its WORK (long enough to outlast the reload under the sanitizers on a loaded
+  // machine) has written pose: m becomes right's (the controllers keep their order, which the first place of each
+  // gives).
   const auto reloaded = run_cellnet("reload " + cell + " moved.yaml --force", dir);
   ASSERT_EQ(reloaded.exit_code, 0) << reloaded.out << reloaded.err << launcher.out();
   const auto right = wait_for_status(cell + ".right", dir, [](const json&) { return true; });
