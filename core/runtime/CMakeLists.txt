@@ -33,6 +33,7 @@ cellnet_add_core_library(runtime
     src/device/child_process.cpp
     src/device/run_objects.cpp
     src/device/device_host.cpp
+    src/device/held_clock.cpp
     src/device/device_main.cpp
     src/split/split_plan.cpp
     src/split/gate_exchange.cpp

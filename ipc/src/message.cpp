@@ -227,6 +227,8 @@ bool known_type(std::uint16_t type) noexcept {
     case MessageType::LAST_COMMAND:
     case MessageType::STOP:
     case MessageType::ASK_LAST_COMMAND:
+    case MessageType::HOLD:
+    case MessageType::CONTINUE:
       return true;
   }
   return false;
@@ -304,6 +306,10 @@ DecodeResult decode(const FrameHeader& header, std::span<const std::byte> payloa
       return decode_empty<Stop>(payload);
     case MessageType::ASK_LAST_COMMAND:
       return decode_empty<AskLastCommand>(payload);
+    case MessageType::HOLD:
+      return decode_empty<Hold>(payload);
+    case MessageType::CONTINUE:
+      return decode_empty<Continue>(payload);
   }
   return refuse(DecodeError::UNKNOWN_TYPE);
 }
@@ -360,6 +366,10 @@ EncodedMessage encode(const Message& message, std::span<std::byte, max_message_p
     EncodedMessage operator()(const Stop&) const noexcept { return {static_cast<std::uint16_t>(MessageType::STOP), 0}; }
     EncodedMessage operator()(const AskLastCommand&) const noexcept {
       return {static_cast<std::uint16_t>(MessageType::ASK_LAST_COMMAND), 0};
+    }
+    EncodedMessage operator()(const Hold&) const noexcept { return {static_cast<std::uint16_t>(MessageType::HOLD), 0}; }
+    EncodedMessage operator()(const Continue&) const noexcept {
+      return {static_cast<std::uint16_t>(MessageType::CONTINUE), 0};
     }
     EncodedMessage operator()(std::monostate) const noexcept { return {}; }
     EncodedMessage operator()(const LastCommand& last) const noexcept {

@@ -125,6 +125,17 @@ TEST_F(MessageRoundTrip, StopAndAskLastCommandDecodeAsTheirOwnTypes) {
   EXPECT_TRUE(std::holds_alternative<AskLastCommand>(ask.message));
 }
 
+TEST_F(MessageRoundTrip, HoldAndContinueDecodeAsTheirOwnTypes) {
+  const auto hold = round_trip(Hold{});
+  ASSERT_TRUE(hold.ok()) << to_string(hold.error);
+  EXPECT_EQ(frame_->header.type, static_cast<std::uint16_t>(MessageType::HOLD));
+  EXPECT_TRUE(std::holds_alternative<Hold>(hold.message));
+  const auto go_on = round_trip(Continue{});
+  ASSERT_TRUE(go_on.ok()) << to_string(go_on.error);
+  EXPECT_EQ(frame_->header.type, static_cast<std::uint16_t>(MessageType::CONTINUE));
+  EXPECT_TRUE(std::holds_alternative<Continue>(go_on.message));
+}
+
 TEST(MessageEncode, NoMessageCannotBeSent) {
   auto ring = std::make_unique<SpscRing<256>>();
   EXPECT_EQ(send(*ring, Message{}), PushStatus::TOO_LARGE);
@@ -232,7 +243,7 @@ TEST(MessageDecoder, WrongSizeIsRefusedForEveryType) {
   const std::byte bytes[15] = {};
   const MessageType types[] = {MessageType::COMMAND,      MessageType::STATUS, MessageType::SIGNAL,
                                MessageType::SAMPLE,       MessageType::LAST_COMMAND, MessageType::STOP,
-                               MessageType::ASK_LAST_COMMAND};
+                               MessageType::ASK_LAST_COMMAND, MessageType::HOLD, MessageType::CONTINUE};
   for (const MessageType type : types) {
     EXPECT_EQ(sut.decode(*frame_of(static_cast<std::uint16_t>(type), message_layout_version, bytes)).error,
               DecodeError::WRONG_SIZE)

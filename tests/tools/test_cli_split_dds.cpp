@@ -76,7 +76,7 @@ TEST(CliSplitDds, AControllerKilledRaisesControllerLostOnTheOtherWhichStopsUntil
   std::cout << "controller_lost detected " << seconds << " s after kill -9 (lease 1 s)\n";
   RecordProperty("detection_s", std::to_string(seconds));
   EXPECT_LT(seconds, 10.0);
-  EXPECT_NE(right.out().find("STOP CELL: every device told to stop"), std::string::npos) << right.out();
+  EXPECT_NE(right.out().find("HOLD CELL: every device told to hold its motion"), std::string::npos) << right.out();
   const auto ack = run_cellnet("ack " + cell + ".right controller_lost.left", dir);
   EXPECT_EQ(ack.exit_code, 0) << ack.out << ack.err;
   right.signal(SIGTERM);

@@ -87,7 +87,7 @@ DeviceHost::DeviceHost(std::string name, std::unique_ptr<plugin::PluginLibrary> 
     std::cerr << ("device " + self(c)->name_ + " [" + LEVELS[std::clamp(level, 0, 3)] + "]: " +
                   (message ? message : "") + "\n");
   };
-  host_.now = [](void* c) { return self(c)->clock_.now(); };
+  host_.now = [](void* c) { return self(c)->time_.now(); };
 }
 
 int DeviceHost::variable_cell(const char* name) const {
@@ -227,6 +227,8 @@ void DeviceHost::reattach() {
   ++attaches_;
   std::cerr << ("device " + name_ + ": re-attached to the cell under generation " + std::to_string(handle_->generation()) +
                 "\n");
+  // The supervisor that held us is gone: the one that took over holds again if it has to.
+  hold_motion(false);
   send_kept();
 }
 
@@ -288,9 +290,13 @@ void DeviceHost::loop() {
         api.stop(device_);
       } else if (std::holds_alternative<ipc::AskLastCommand>(message)) {
         answer_last_command();
+      } else if (std::holds_alternative<ipc::Hold>(message)) {
+        hold_motion(true);
+      } else if (std::holds_alternative<ipc::Continue>(message)) {
+        hold_motion(false);
       }
     }
-    if (api.step(device_, clock_.now()) == CELLNET_ERROR) {
+    if (!time_.held() && api.step(device_, time_.now()) == CELLNET_ERROR) {
       std::cerr << "device " << name_ << ": step() failed\n";
     }
     if (handle_) {
@@ -305,6 +311,13 @@ void DeviceHost::loop() {
   api.deactivate(device_);
   std::lock_guard lock(push_mutex_);
   handle_.reset();
+}
+
+void DeviceHost::hold_motion(bool held) {
+  if (held ? !time_.hold() : !time_.release()) return;
+  std::cerr << ("device " + name_ +
+                (held ? ": holding its motion and its command (the cell's engine holds the cell)\n"
+                      : ": the hold is over: going on with its command\n"));
 }
 
 }  // namespace cellnet::runtime::detail

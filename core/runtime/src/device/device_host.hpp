@@ -15,6 +15,7 @@
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/endpoint.hpp"
 #include "cellnet/plugin_host/plugin_library.hpp"
+#include "device/held_clock.hpp"
 
 namespace cellnet::runtime::detail {
 
@@ -89,6 +90,9 @@ class DeviceHost {
   [[nodiscard]] bool supervisor_silent() const;
   void watch_supervisor();
   void reattach();
+  /// Hold: the plugin's time stands still and it is not stepped, so its motion and its command wait where they
+  /// are; Continue: both go on. (A plugin of a real robot would need a feed hold of its own: see README.)
+  void hold_motion(bool held);
   /// Sends what the host kept for the engine (signal values, last command ends) into fresh rings.
   /// @note With push_mutex_ held.
   void send_kept();
@@ -114,6 +118,7 @@ class DeviceHost {
   ipc::EndpointId holder_id_;      ///< who this device is to variables_: its endpoint, or its id in a split cell
   ipc::EndpointId endpoint_;
   const CellClock& clock_;
+  HeldClock time_{clock_};  ///< the plugin's time: the cell clock, standing still while the engine holds us
   std::chrono::microseconds step_period_;
   cellnet_host host_{};
   void* device_ = nullptr;

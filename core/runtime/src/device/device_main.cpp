@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <ostream>
 
 #include "cellnet/ipc/control_socket.hpp"
@@ -73,6 +74,17 @@ Outcome run_device(const DeviceOptions& options, std::ostream& err) {
   detail::DeviceHost host(
       options.name, std::move(library.library), info["params"].get<std::map<std::string, std::string>>(),
       segment.value(), info["endpoint"].get<ipc::EndpointId>(), clock, info["step_period_s"].get<double>());
+  // A device of a split cell's part reads and writes the whole cell's variables (DeviceHost::use_variables).
+  std::optional<ipc::CellSegment> shared;
+  if (info.contains("variables_cell")) {
+    auto attached = ipc::CellSegment::attach(ipc::segment_name(info["variables_cell"].get<std::string>()));
+    if (!attached) {
+      err << "cellnet device: the split cell's variables: " << attached.error().message << "\n";
+      return Outcome::FAULT;
+    }
+    shared.emplace(std::move(attached.value()));
+    host.use_variables(shared->layout().variables, info["variable_holder"].get<ipc::EndpointId>());
+  }
   if (auto error = host.configure(); !error.empty()) {
     err << error << "\n";
     return Outcome::REFUSED;

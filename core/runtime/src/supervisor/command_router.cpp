@@ -112,6 +112,20 @@ void CommandRouter::stop_all_motion(const std::function<bool(ipc::EndpointId)>& 
   }
 }
 
+void CommandRouter::hold_all_motion(bool held, const std::function<bool(ipc::EndpointId)>& attached) {
+  for (std::size_t i = 0; i < devices_.size(); ++i) {
+    if (attached(static_cast<ipc::EndpointId>(i))) hold_motion(static_cast<ipc::EndpointId>(i), held);
+  }
+}
+
+void CommandRouter::hold_motion(ipc::EndpointId device, bool held) {
+  if (held) {
+    send_to(device, ipc::Hold{});
+  } else {
+    send_to(device, ipc::Continue{});
+  }
+}
+
 void CommandRouter::stop_device_of(net::PlaceId p, const std::function<bool(ipc::EndpointId)>& attached) {
   if (engine_->net().place_action[p] < 0) return;
   const auto device = static_cast<ipc::EndpointId>(device_of_place(p));

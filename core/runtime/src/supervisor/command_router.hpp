@@ -52,6 +52,10 @@ class CommandRouter {
   /// Tells the device of action place `p` to stop its motion: its command failed, and it is brought to rest
   /// before the net's next command reaches it.
   void stop_device_of(net::PlaceId p, const std::function<bool(ipc::EndpointId)>& attached);
+  /// Tells every device `attached` says may be sent to, to hold its motion and its command (`held`), or to go on.
+  void hold_all_motion(bool held, const std::function<bool(ipc::EndpointId)>& attached);
+  /// Tells one (just attached) device to hold its motion and its command, or to go on.
+  void hold_motion(ipc::EndpointId device, bool held);
 
   /// How a command sent outside the net stands.
   struct OutsideResult {

@@ -266,7 +266,7 @@ void ControlVerbs::register_verbs() {
     const CellConfig& config = cell_.config;
     for (const auto& d : cell_.fleet->slots()) {
       if (d.name != name) continue;
-      return json{{"endpoint", d.endpoint},
+      json info{{"endpoint", d.endpoint},
                   {"plugin", d.plugin},
                   {"params", d.params},
                   {"plugin_dirs", config.plugin_dirs},
@@ -275,6 +275,12 @@ void ControlVerbs::register_verbs() {
                   {"step_period_s", config.limits.step_period_s},
                   {"heartbeat_s", config.limits.heartbeat_s},
                   {"config", config.file}};
+      if (cell_.part) {
+        // A part's devices share the split cell's variables, in the whole cell's segment, as their ids there.
+        info["variables_cell"] = cell_.part->cell;
+        info["variable_holder"] = cell_.variables->holder_id(d.name);
+      }
+      return info;
     }
     throw ipc::ControlError("no_such_device", "cell '" + config.cell + "' has no device '" + name + "'");
   });

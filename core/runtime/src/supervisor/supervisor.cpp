@@ -51,7 +51,10 @@ Outcome Supervisor::run() {
 }
 
 bool Supervisor::start() {
-  auto attached = [this](ipc::EndpointId e) { cell_.router->ask_last_command(e); };
+  auto attached = [this](ipc::EndpointId e) {
+    if (engine_time_.held()) cell_.router->hold_motion(e, true);  // before it hears of its last command
+    cell_.router->ask_last_command(e);
+  };
   if (!cell_.fleet->start(attached, [this] { cell_.beat(); })) return false;
   const net::CompiledNet& net = *cell_.net;
   cell_.log.line() << "cell '" << cell_.config.cell << "' up: net " << net.name << " (" << net.place_count()
@@ -217,10 +220,26 @@ void Supervisor::on_controller_lost(const std::string& controller) {
   if (std::find(remote.begin(), remote.end(), alarm) == remote.end()) remote.push_back(alarm);
   ++cell_.alarms;
   cell_.log.line(LogLevel::ERROR) << "ALARM " << alarm << ": controller " << controller
-                                  << " is lost (its DDS liveliness lapsed); STOP CELL: every device told to stop; "
-                                  << "nothing fires until `cellnet ack " << cell_.config.cell << " " << alarm
-                                  << "`\n";
-  stop_all_motion();
+                                  << " is lost (its DDS liveliness lapsed); HOLD CELL: every device told to hold "
+                                  << "its motion and its command; nothing fires until `cellnet ack "
+                                  << cell_.config.cell << " " << alarm << "`\n";
+  update_device_hold();
+}
+
+void Supervisor::update_device_hold() {
+  // Stopping would fail the commands under way, which a net without a branch for it (the carrying cell) could
+  // never finish: a lost controller is a pause of the whole cell, and its commands go on where they were.
+  const bool wanted = std::any_of(cell_.remote_alarms.begin(), cell_.remote_alarms.end(),
+                                  [](const std::string& a) { return a.starts_with("controller_lost."); });
+  if (wanted == engine_time_.held()) return;
+  if (wanted) {
+    engine_time_.hold();
+  } else {
+    engine_time_.release();
+    cell_.log.line() << "CONTINUE: every controller_lost alarm is acknowledged; every device goes on with its "
+                        "command\n";
+  }
+  cell_.router->hold_all_motion(wanted, [this](ipc::EndpointId d) { return cell_.fleet->attached(d); });
 }
 
 bool Supervisor::held_by_alarm() const {
@@ -320,9 +339,10 @@ Outcome Supervisor::loop() {
     read();
     make_room();
     verbs_.run_tasks();
+    update_device_hold();  // (an ack among the verbs ends it)
     engine::Engine& engine = *cell_.engine;
     make_room();
-    engine.advance_time(cell_.clock.now());
+    engine.advance_time(engine_time_.now());
     make_room();
     if (cell_.gates) cell_.gates->apply(engine);
     if (cell_.ros) cell_.ros->apply(engine, *cell_.net, cell_.log);

@@ -11,6 +11,7 @@
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/outcome.hpp"
 #include "cellnet/runtime/run_options.hpp"
+#include "device/held_clock.hpp"
 #include "supervisor/cell_assembly.hpp"
 #include "supervisor/control_verbs.hpp"
 #include "supervisor/gate_seam.hpp"
@@ -44,8 +45,11 @@ class Supervisor {
   void on_alarm(const engine::AlarmEvent& e);
   void hold_for_remote_alarm(const std::string& alarm, const std::string& controller);
   /// Another controller of the split cell is lost (its DDS liveliness lapsed): raises `controller_lost.NAME`,
-  /// which stops every device of this controller until it is acknowledged.
+  /// which holds every device of this controller, its command kept, until it is acknowledged.
   void on_controller_lost(const std::string& controller);
+  /// Holds every device (and the engine's time) while a `controller_lost.*` alarm is unacknowledged, and lets
+  /// them go on once none is: the commands under way neither fail, time out nor go out again.
+  void update_device_hold();
   [[nodiscard]] bool held_by_alarm() const;
   void make_room();
   void check_peers();
@@ -59,6 +63,9 @@ class Supervisor {
   Cell cell_;
   ControlVerbs verbs_;
   ServiceNotifier service_;  ///< systemd's view of a whole cell (a split cell's parts tell it nothing)
+  /// The engine's time: the cell clock, standing still while the devices are held (so no held command times
+  /// out, and the devices' times and the engine's agree).
+  HeldClock engine_time_{cell_.clock};
   std::int64_t autostart_signal_ = -1;  ///< `start` while the autostart's pulse is up
   bool lower_autostart_ = false;
   bool more_to_fire_ = false;  ///< the last pass fired FIRINGS_PER_PASS: go on without waiting

@@ -25,14 +25,16 @@ enum class MessageType : std::uint16_t {
   LAST_COMMAND = 6,      ///< device -> engine: what the device knows of its last command (asked after an attach)
   STOP = 7,              ///< engine -> device: stop all motion now (emergency stop, alarm handling)
   ASK_LAST_COMMAND = 8,  ///< engine -> device: answer with LAST_COMMAND (sent after every attach)
+  HOLD = 9,              ///< engine -> device: hold all motion, keeping the command (a controller is lost)
+  CONTINUE = 10,         ///< engine -> device: go on with the command held (the hold is acknowledged)
 };
 
 /// The payload layout version of every type above; a change to any wire struct below bumps it.
 /// 2: a sample carries its name; a command carries its place, command name and parameters, a device signal its
 /// name (hot reload, issue 7). 3: both of these together. 4: command ids are 64 bits (the engine's command seq,
 /// one id end to end); a status carries the device's message; stop and ask-last-command are types of their own;
-/// a signal and a sample lost their unused ids (issue 12).
-inline constexpr std::uint16_t message_layout_version = 4;
+/// a signal and a sample lost their unused ids (issue 12). 5: hold and continue (issue 15).
+inline constexpr std::uint16_t message_layout_version = 5;
 
 /// Longest program or position file name a command carries.
 inline constexpr std::size_t max_command_path = 2000;
@@ -108,8 +110,16 @@ struct Stop {};
 /// Say what became of your last command (answered with LastCommand); no fields.
 struct AskLastCommand {};
 
+/// Hold all motion where it is and keep the command under way: it neither fails nor moves on until Continue.
+/// No fields.
+struct Hold {};
+
+/// Go on with the command a Hold held; no fields.
+struct Continue {};
+
 /// Any message; monostate is no message (what a refused frame decodes to; it cannot be encoded).
-using Message = std::variant<std::monostate, Command, Status, Signal, Sample, LastCommand, Stop, AskLastCommand>;
+using Message =
+    std::variant<std::monostate, Command, Status, Signal, Sample, LastCommand, Stop, AskLastCommand, Hold, Continue>;
 
 /// Why a frame was refused.
 enum class DecodeError : std::uint8_t {
