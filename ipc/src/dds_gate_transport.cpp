@@ -124,6 +124,7 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
       ready_(controllers_.size(), false),
       was_lost_(controllers_.size(), false),
       presence_writer_(controllers_.size(), 0),
+      presence_stamp_(controllers_.size(), 0),
       stale_readers_(controllers_.size()) {}
 
 DdsGateTransport::~DdsGateTransport() {
@@ -230,6 +231,7 @@ bool DdsGateTransport::ready(std::size_t to) {
     rejoined_.push_back(to);
   }
   presence_writer_[to] = info.publication_handle;
+  presence_stamp_[to] = info.source_timestamp;
   ready_[to] = true;
   return true;
 }
@@ -249,12 +251,13 @@ void DdsGateTransport::forget_lost(std::size_t peer) {
   was_lost_[peer] = true;
   stale_readers_[peer] = matched_readers(peer);
   // Keep-last 1 holds one sample: the lost run's is dropped; a new run's (restarted before its old one's lease
-  // ran out) stays for ready() to find.
+  // ran out) stays for ready() to find, and so does a newer `ready` of the same run (cut off, it noticed us
+  // lost and said ready anew, which reached us after the cut but before our own lease of it ran out).
   cellnet_dds_Presence presence{};
   void* samples[1] = {&presence};
   dds_sample_info_t info{};
   if (dds_read(dds_->presence_readers[peer], samples, &info, 1, 1) > 0 &&
-      info.publication_handle == presence_writer_[peer]) {
+      info.publication_handle == presence_writer_[peer] && info.source_timestamp <= presence_stamp_[peer]) {
     (void)dds_take(dds_->presence_readers[peer], samples, &info, 1, 1);
   }
 }

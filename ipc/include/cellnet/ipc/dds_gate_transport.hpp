@@ -98,6 +98,9 @@ class DdsGateTransport final : public GateTransport {
   std::vector<bool> was_lost_;  ///< per controller: lost, and not ready again since
   /// Per controller: the DDS handle of the presence writer whose `ready` we took last (its run).
   std::vector<std::uint64_t> presence_writer_;
+  /// Per controller: the source time of the `ready` sample taken as its last sign of being up (a newer one from
+  /// the same writer is its `ready` anew after a cut).
+  std::vector<std::int64_t> presence_stamp_;
   /// Per lost controller: the gate readers of it our writer had matched when it was lost (a restarted one's
   /// new reader is none of them).
   std::vector<std::vector<std::uint64_t>> stale_readers_;
