@@ -216,7 +216,13 @@ bool DdsGateTransport::ready(std::size_t to) {
   cellnet_dds_Presence presence{};
   void* samples[1] = {&presence};
   dds_sample_info_t info{};
-  const dds_return_t n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  dds_return_t n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  // A writer gone (its proxy dropped in a cut) leaves a sample without data at the head, which would hide the
+  // `ready` its writer sends when it is back: it is taken away (bounded: a keep-last 1 reader holds few).
+  for (int i = 0; i < 4 && n > 0 && !info.valid_data; ++i) {
+    (void)dds_take(dds_->presence_readers[to], samples, &info, 1, 1);
+    n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  }
   if (n <= 0 || !info.valid_data || !presence.ready) return false;
   if (was_lost_[to]) {
     // A restarted controller (another presence writer) must have its new gate reader matched by our writer, or
@@ -256,8 +262,13 @@ void DdsGateTransport::forget_lost(std::size_t peer) {
   cellnet_dds_Presence presence{};
   void* samples[1] = {&presence};
   dds_sample_info_t info{};
-  if (dds_read(dds_->presence_readers[peer], samples, &info, 1, 1) > 0 &&
-      info.publication_handle == presence_writer_[peer] && info.source_timestamp <= presence_stamp_[peer]) {
+  if (dds_read(dds_->presence_readers[peer], samples, &info, 1, 1) <= 0) return;
+  if (presence_writer_[peer] == 0 && info.valid_data) {
+    // Never written to, so never taken as ready: what it said last is of the run that was lost.
+    presence_writer_[peer] = info.publication_handle;
+    presence_stamp_[peer] = info.source_timestamp;
+  }
+  if (info.publication_handle == presence_writer_[peer] && info.source_timestamp <= presence_stamp_[peer]) {
     (void)dds_take(dds_->presence_readers[peer], samples, &info, 1, 1);
   }
 }
