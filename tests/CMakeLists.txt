@@ -15,10 +15,10 @@ if(CELLNET_BUILD_TESTS)
     # Soak tests (suites named Soak*: a thousand reloads, a hundred kills) carry the label soak, which the
     # default run leaves out and `tools/test.sh --soak` runs.
     set(soak "Soak*")
-    # The carrying cell's four controllers on four hosts under a kill -9 and under a 3 s cut take minutes each
-    # (a whole run to compare with, the split run, the fault): soak in both trees; the two-host kill and cut
-    # tests (CliSplitHosts.AControllerKilled*, AHostCutOff*) are their short versions in the default run.
-    string(APPEND soak ":CliSplitHosts.CarryingCellOnFourHostsResumes*:CliSplitHosts.CarryingCellOnFourHostsCutOff*")
+    # The carrying cell's four controllers on four hosts under a kill -9 takes minutes (a whole run to compare
+    # with, the split run with device processes, the kill and resume): soak in both trees; the two-host kill
+    # test (CliSplitHosts.AControllerKilled*) is its short version in the default run.
+    string(APPEND soak ":CliSplitHosts.CarryingCellOnFourHostsResumes*")
     if(CELLNET_ENABLE_ASAN)
       # Under the sanitizers the carrying cell split over several controllers takes 70-85 s a test, and the
       # longest whole carrying runs 35-55 s; the main tree runs them by default, and the short split tests (two

@@ -39,9 +39,12 @@ std::uint32_t delivered_so_far(const std::string& cell) {
   return world.attached() ? world.snapshot().delivered : 0;
 }
 
-/// The census the launcher takes, through each controller's control socket: every one idle, sent == received.
+/// The census the launcher takes, through each controller's control socket: every one idle, sent == received
+/// (unless not `balanced`: a killed controller's new run counts only what it sent since, the others all they
+/// received).
 std::optional<std::pair<std::uint64_t, std::uint64_t>> idle_census(const std::string& cell,
-                                                                   const std::filesystem::path& dir) {
+                                                                   const std::filesystem::path& dir,
+                                                                   bool balanced = true) {
   std::uint64_t sent = 0;
   std::uint64_t received = 0;
   for (const auto& c : CONTROLLERS) {
@@ -52,7 +55,7 @@ std::optional<std::pair<std::uint64_t, std::uint64_t>> idle_census(const std::st
     sent += split.value("gates_sent", std::uint64_t{0});
     received += split.value("gates_received", std::uint64_t{0});
   }
-  if (sent != received) return std::nullopt;
+  if (balanced && sent != received) return std::nullopt;
   return std::pair{sent, received};
 }
 
@@ -91,18 +94,20 @@ std::string all_logs_of(const std::vector<std::unique_ptr<BackgroundCellnet>>& p
   return text;
 }
 
-/// Waits until every part is delivered and the cell is idle with nothing in flight, then stops the controllers;
+/// Waits until every part is delivered and the cell is idle with nothing in flight (after a kill: idle, the
+/// counts standing still), then stops the controllers;
 /// returns their logs (stdout), one after the other, with `earlier` (the logs of controllers killed on the way)
 /// first.
 std::string finish_carrying_run(std::vector<std::unique_ptr<BackgroundCellnet>>& parts, const std::string& cell,
                                 const std::filesystem::path& dir, const std::string& earlier = {}) {
+  const bool balanced = earlier.empty();
   const bool delivered = eventually([&] { return delivered_so_far(cell) == 3; }, std::chrono::seconds(300));
   EXPECT_TRUE(delivered) << all_logs_of(parts);
   // Idle twice in a row with the same counts, as the launcher decides it.
   std::optional<std::pair<std::uint64_t, std::uint64_t>> last;
   const bool idle = delivered && eventually(
                                      [&] {
-                                       const auto now = idle_census(cell, dir);
+                                       const auto now = idle_census(cell, dir, balanced);
                                        const bool same = now && last && *now == *last;
                                        last = now;
                                        return same;
