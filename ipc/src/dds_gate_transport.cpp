@@ -124,6 +124,7 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
       ready_(controllers_.size(), false),
       was_lost_(controllers_.size(), false),
       presence_writer_(controllers_.size(), 0),
+      presence_stamp_(controllers_.size(), 0),
       stale_readers_(controllers_.size()) {}
 
 DdsGateTransport::~DdsGateTransport() {
@@ -210,7 +211,13 @@ bool DdsGateTransport::ready(std::size_t to) {
   cellnet_dds_Presence presence{};
   void* samples[1] = {&presence};
   dds_sample_info_t info{};
-  const dds_return_t n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  dds_return_t n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  // A writer gone (its proxy dropped in a cut) leaves a sample without data at the head, which would hide the
+  // `ready` its writer sends when it is back: it is taken away (bounded: a keep-last 1 reader holds few).
+  for (int i = 0; i < 4 && n > 0 && !info.valid_data; ++i) {
+    (void)dds_take(dds_->presence_readers[to], samples, &info, 1, 1);
+    n = dds_read(dds_->presence_readers[to], samples, &info, 1, 1);
+  }
   if (n <= 0 || !info.valid_data || !presence.ready) return false;
   if (was_lost_[to]) {
     // A restarted controller (another presence writer) must have its new gate reader matched by our writer, or
@@ -225,6 +232,7 @@ bool DdsGateTransport::ready(std::size_t to) {
     rejoined_.push_back(to);
   }
   presence_writer_[to] = info.publication_handle;
+  presence_stamp_[to] = info.source_timestamp;
   ready_[to] = true;
   return true;
 }
@@ -244,12 +252,18 @@ void DdsGateTransport::forget_lost(std::size_t peer) {
   was_lost_[peer] = true;
   stale_readers_[peer] = matched_readers(peer);
   // Keep-last 1 holds one sample: the lost run's is dropped; a new run's (restarted before its old one's lease
-  // ran out) stays for ready() to find.
+  // ran out) stays for ready() to find, and so does a newer `ready` of the same run (cut off, it noticed us
+  // lost and said ready anew, which reached us after the cut but before our own lease of it ran out).
   cellnet_dds_Presence presence{};
   void* samples[1] = {&presence};
   dds_sample_info_t info{};
-  if (dds_read(dds_->presence_readers[peer], samples, &info, 1, 1) > 0 &&
-      info.publication_handle == presence_writer_[peer]) {
+  if (dds_read(dds_->presence_readers[peer], samples, &info, 1, 1) <= 0) return;
+  if (presence_writer_[peer] == 0 && info.valid_data) {
+    // Never written to, so never taken as ready: what it said last is of the run that was lost.
+    presence_writer_[peer] = info.publication_handle;
+    presence_stamp_[peer] = info.source_timestamp;
+  }
+  if (info.publication_handle == presence_writer_[peer] && info.source_timestamp <= presence_stamp_[peer]) {
     (void)dds_take(dds_->presence_readers[peer], samples, &info, 1, 1);
   }
 }
