@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "cellnet/mobile/map_samples.hpp"
 #include "cellnet/mobile/motion_client.hpp"
 #include "cellnet/mobile/obstacle_mapping.hpp"
 #include "cellnet/mobile/onboard_pose.hpp"
@@ -57,6 +58,9 @@ class MobileDevice final : public cellnet::plugin::Device {
     static const ParamSpec table[] = {
         {.name = "role", .type = ParamType::CHOICE, .default_value = "trajectory",
          .help = "which controller of the robot this endpoint is", .choices = "trajectory|tracking"},
+        {.name = "robot", .type = ParamType::INTEGER, .default_value = "0",
+         .help = "which mobile robot of the cell this endpoint drives (its floor panel on the live page; the "
+                 "simulated world has one: 0)", .min = 0, .max = 0},
         {.name = "map", .type = ParamType::PATH,
          .help = "the occupancy map file (lines `bounds X0 Y0 X1 Y1`, `obstacle X0 Y0 X1 Y1`; default: the built-in floor)"},
         {.name = "map.obstacles", .type = ParamType::STRING, .help = "X0,Y0,X1,Y1;... more obstacles on the map (mm)"},
@@ -84,6 +88,7 @@ class MobileDevice final : public cellnet::plugin::Device {
     const auto values = cellnet::plugin::read_params(parameters(), params, error);
     if (!values) return false;
     tracking_role_ = values->text("role") == "tracking";
+    robot_ = static_cast<double>(values->integer("robot"));
     if (params.count("backend") && params.at("backend") == "real") {
       error = "backend `real`: no radio driver is built in; implement cellnet::mobile::RobotLink "
               "(plugins/mobile/include/cellnet/mobile/robot_link.hpp) for the robot's modem";
@@ -207,6 +212,7 @@ class MobileDevice final : public cellnet::plugin::Device {
       host().signal("link_lost", up ? 0 : 1);
     }
     sample_estimate(now);
+    sample_map(now);
     if (motion_seq_ != 0) follow_motion(outcome, now);
     for (auto it = timed_.begin(); it != timed_.end();) {
       if (now < it->due) {
@@ -265,6 +271,15 @@ class MobileDevice final : public cellnet::plugin::Device {
     next_estimate_sample_ = now + 0.5;
     host().sample("pose_estimate", {r->pose.x, r->pose.y, r->pose.theta});
     host().sample("pose_uncertainty", {r->position_sigma_mm, r->heading_sigma_rad});
+  }
+
+  /// Which robot this endpoint drives (`robot`), once; and for a trajectory controller the map it plans on
+  /// (MapSamples: on change, bounded).
+  void sample_map(double now) {
+    if (!robot_sampled_) host().sample("robot", {robot_});
+    robot_sampled_ = true;
+    if (tracking_role_) return;
+    for (const auto& s : map_samples_.due(*known_, now)) host().sample(s.name, s.values);
   }
 
   /// Puts what the infrared sensors report into the map the trajectory controller plans on.
@@ -547,6 +562,9 @@ class MobileDevice final : public cellnet::plugin::Device {
   }
 
   bool tracking_role_ = false;
+  double robot_ = 0;
+  bool robot_sampled_ = false;
+  MapSamples map_samples_;
   RadioParams radio_;
   double dropout_at_ = 0;
   double link_timeout_s_ = 1.0;

@@ -9,7 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -277,18 +280,23 @@ TEST(CarryingSim, APartThatSlipsFromTheHandIsLostAndTheOthersAreDelivered) {
   sim::remove_world(cell);
 }
 
-TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheStation) {
-  // An obstacle the map does not show, across the middle of the last leg to the station.
+/// The middle of the last leg of the planned path from home to the station on the built-in floor.
+mobile::Point middle_of_last_leg_to_the_station() {
   const auto& floor = mobile::OccupancyMap::default_floor();
   const auto route = mobile::PathPlanner(floor, mobile::PlannerClearance{}).plan({0, 0}, {2400, 800});
-  ASSERT_GE(route.size(), 2U);
+  EXPECT_GE(route.size(), 2U);
+  if (route.size() < 2) return {};
   const mobile::Point a = route[route.size() - 2];
   const mobile::Point b = route.back();
-  const mobile::Point mid{(a.x + b.x) / 2, (a.y + b.y) / 2};
+  return {(a.x + b.x) / 2, (a.y + b.y) / 2};
+}
+
+/// Writes `dir`/blocked.yaml: the carrying cell with an obstacle the map does not show, 300 mm square around
+/// `mid`, on the floor every endpoint of the robot sees.
+void write_blocked_cell(const std::filesystem::path& dir, mobile::Point mid) {
   const std::string block = std::to_string(mid.x - 150) + "," + std::to_string(mid.y - 150) + "," +
                             std::to_string(mid.x + 150) + "," + std::to_string(mid.y + 150);
   std::string config = read_all(source_path("configs/carrying-sim.yaml"));
-  // Every endpoint of the robot sees the obstacle: it is on the floor, not in one controller.
   for (const char* role : {"role: trajectory", "role: tracking"}) {
     ASSERT_NE(config.find(role), std::string::npos);
     for (auto at = config.find(role); at != std::string::npos; at = config.find(role, at + 1)) {
@@ -296,8 +304,13 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
     }
   }
   config.replace(config.find("../nets/"), 8, source_path("nets/"));
-  const auto dir = scratch_dir();
   write_file(dir, "blocked.yaml", config);
+}
+
+TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheStation) {
+  // An obstacle the map does not show, across the middle of the last leg to the station.
+  const auto dir = scratch_dir();
+  write_blocked_cell(dir, middle_of_last_leg_to_the_station());
   const std::string cell = unique_cell("carryblock");
   const auto r =
       run_cellnet("run blocked.yaml --until-idle --set cell=" + cell + " --set world.parts=1", dir);
@@ -314,6 +327,67 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
   auto world = sim::World::attach({{"cell", cell}}, error);
   ASSERT_TRUE(world.attached()) << error;
   EXPECT_EQ(world.snapshot().delivered, 1U);
+  sim::remove_world(cell);
+}
+
+// The map the trajectory controllers plan on goes into the trace for the live page's floor: its bounds, the
+// built-in floor's four obstacles, and the cells the robot's sensors marked where the unmapped obstacle stands,
+// as row runs of five and more values (so the trace keeps a sample's values past its third).
+TEST(CarryingSim, TheTraceCarriesTheMapItsObstaclesAndTheCellsTheRobotSaw) {
+  const auto dir = scratch_dir();
+  const mobile::Point block = middle_of_last_leg_to_the_station();
+  write_blocked_cell(dir, block);
+  const std::string cell = unique_cell("carrymap");
+  BackgroundCellnet run({"run", "blocked.yaml", "--until-idle", "--set", "cell=" + cell, "--set", "world.parts=1"},
+                        dir, "cell");
+  ASSERT_TRUE(eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; },
+                         std::chrono::seconds(60)))
+      << run.err();
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  ASSERT_EQ(run.wait(std::chrono::seconds(300)), 0) << run.out() << run.err();
+  ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
+  const auto& floor = mobile::OccupancyMap::default_floor();
+  std::map<std::string, std::size_t> maps;
+  std::set<std::pair<std::string, std::vector<double>>> obstacles;
+  std::size_t seen_near_block = 0;
+  std::istringstream lines(tracer.out());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    const auto e = nlohmann::json::parse(line);
+    if (e["type"] != "sample") continue;
+    const auto values = e["values"].get<std::vector<double>>();
+    ASSERT_EQ(values.size(), e["count"].get<std::size_t>()) << "every value kept: " << line;
+    const std::string device = e["device"];
+    if (e["sample"] == "robot") {
+      EXPECT_EQ(values, std::vector<double>{0}) << line;
+    }
+    if (e["sample"] == "map") {
+      const auto& b = floor.bounds();
+      EXPECT_EQ(values, (std::vector<double>{b.x0, b.y0, b.x1, b.y1, floor.cell_mm(), 4})) << line;
+      ++maps[device];
+    }
+    if (e["sample"] == "obstacle") obstacles.insert({device, values});
+    if (e["sample"] == "map_row") {
+      ASSERT_EQ(values.size() % 2, 1U) << line;
+      const double y = floor.bounds().y0 + (values[0] + 0.5) * floor.cell_mm();
+      for (std::size_t i = 1; i + 1 < values.size(); i += 2) {
+        for (double c = values[i]; c < values[i] + values[i + 1]; ++c) {
+          const double x = floor.bounds().x0 + (c + 0.5) * floor.cell_mm();
+          if (std::hypot(x - block.x, y - block.y) < 400) ++seen_near_block;
+        }
+      }
+    }
+  }
+  // The trajectory controllers (mobile, mobile_trajectory) send the map; the tracking one plans on none.
+  EXPECT_GE(maps["mobile_trajectory"], 1U) << tracer.out();
+  EXPECT_EQ(maps.count("mobile_tracking"), 0U);
+  const auto& rects = floor.obstacles();
+  ASSERT_EQ(rects.size(), 4U);
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    const std::vector<double> rect{rects[i].x0, rects[i].y0, rects[i].x1, rects[i].y1, static_cast<double>(i)};
+    EXPECT_TRUE(obstacles.contains({"mobile_trajectory", rect})) << "obstacle " << i << "\n" << tracer.out();
+  }
+  EXPECT_GT(seen_near_block, 0U) << "no seen map cell near the unmapped obstacle\n" << tracer.out();
   sim::remove_world(cell);
 }
 

@@ -11,8 +11,8 @@ namespace {
 constexpr int PID = 1;
 constexpr std::int64_t NET_TRACK = 0;  // devices are tracks 1..N in the cell's order, then the signals'
 
-/// A sample's values as counter arguments: `value` for one, `0`, `1`, `2` for the components of more (the trace
-/// keeps the first three), each a series of its own in the viewer.
+/// A sample's values as counter arguments: `value` for one, `0`, `1`, `2`, ... for the components of more, each
+/// a series of its own in the viewer.
 json counter_args(const json& values) {
   json args = json::object();
   if (!values.is_array()) return args;

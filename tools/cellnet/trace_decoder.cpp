@@ -102,6 +102,33 @@ void TraceDecoder::add_status_text(const ipc::TraceEvent& e) {
   status_text_.append(bytes, std::find(bytes, bytes + runtime::STATUS_TEXT_BYTES, '\0'));
 }
 
+void TraceDecoder::add_sample_values(const ipc::TraceEvent& e) {
+  // As a status's text: in order, right before their SAMPLE; a part that does not continue (events lost in
+  // between) starts anew or is dropped, so a sample is never put together from two.
+  if (e.values[0] == runtime::SAMPLE_EVENT_VALUES) {
+    more_sample_ = e.subject;
+    more_values_.clear();
+  } else if (e.subject != more_sample_ || e.values[0] != runtime::SAMPLE_EVENT_VALUES + more_values_.size()) {
+    more_values_.clear();
+    return;
+  }
+  for (std::size_t i = 0; i < runtime::SAMPLE_MORE_VALUES; ++i) more_values_.push_back(std::bit_cast<double>(e.values[1 + i]));
+}
+
+json TraceDecoder::sample_values(const ipc::TraceEvent& e) {
+  const std::uint64_t count = e.values[1];
+  json values = json::array();
+  for (std::uint64_t i = 0; i < std::min<std::uint64_t>(runtime::SAMPLE_EVENT_VALUES, count); ++i) {
+    values.push_back(std::bit_cast<double>(e.values[2 + i]));
+  }
+  const std::uint64_t more = count > runtime::SAMPLE_EVENT_VALUES ? count - runtime::SAMPLE_EVENT_VALUES : 0;
+  if (more > 0 && e.subject == more_sample_ && more_values_.size() >= more) {
+    for (std::uint64_t i = 0; i < more; ++i) values.push_back(more_values_[i]);
+  }
+  more_values_.clear();
+  return values;
+}
+
 std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n) {
   json j = {{"n", n}, {"time_ns", e.time_ns}, {"t", tables_.cell_time(e.time_ns)}};
   std::vector<json> out;
@@ -172,14 +199,13 @@ std::vector<json> TraceDecoder::decode(const ipc::TraceEvent& e, std::uint64_t n
       j["type"] = "sample";
       j["device"] = name_of(tables_.devices, e.values[0]);
       j["sample"] = name_of(tables_.samples, e.subject);
-      json values = json::array();
-      for (std::uint64_t i = 0; i < std::min<std::uint64_t>(3, e.values[1]); ++i) {
-        values.push_back(std::bit_cast<double>(e.values[2 + i]));
-      }
-      j["values"] = values;
-      j["count"] = e.values[1];  // a sample may carry more values than the trace keeps (the first three)
+      j["values"] = sample_values(e);
+      j["count"] = e.values[1];  // more than `values` when the events of its further values were lost
       break;
     }
+    case TraceKind::SAMPLE_VALUES:
+      add_sample_values(e);
+      return out;  // shown with its sample
     case TraceKind::FORCE:
       j["type"] = "force";
       j["signal"] = e.subject < tables_.signals.size() ? tables_.signals[e.subject].name : "#" + std::to_string(e.subject);

@@ -60,11 +60,18 @@ class TraceDecoder {
   [[nodiscard]] std::string name_of(const std::vector<std::string>& names, std::uint64_t index) const;
   /// Takes a STATUS_TEXT event's part of the message of the status that follows it.
   void add_status_text(const ipc::TraceEvent& event);
+  /// Takes a SAMPLE_VALUES event's values of the sample that follows it.
+  void add_sample_values(const ipc::TraceEvent& event);
+  /// A SAMPLE event's values: its own first three and those of the SAMPLE_VALUES events before it, when they
+  /// all came (else only the first three; `count` says how many it had).
+  nlohmann::json sample_values(const ipc::TraceEvent& event);
   const NetTables& tables_;
   std::vector<std::uint32_t> marking_;
   bool marking_known_ = true;
   std::uint64_t status_text_seq_ = 0;  ///< the command whose message status_text_ is, 0 when none
   std::string status_text_;
+  std::uint32_t more_sample_ = 0;  ///< the sample id whose further values more_values_ are
+  std::vector<double> more_values_;  ///< values 3, 4, ... of the sample that follows
 };
 
 /// The readable line of one decoded event (no newline).

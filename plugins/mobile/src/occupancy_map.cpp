@@ -76,7 +76,13 @@ bool OccupancyMap::cell_occupied(int c, int r) const {
   return cells_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c)] != 0;
 }
 
+bool OccupancyMap::cell_seen(int c, int r) const {
+  if (c < 0 || r < 0 || c >= cols_ || r >= rows_) return false;
+  return cells_[at(c, r)] == 2;
+}
+
 void OccupancyMap::add_obstacle(const Rect& rect) {
+  obstacles_.push_back(rect);
   int c0 = 0;
   int r0 = 0;
   int c1 = 0;
@@ -95,7 +101,7 @@ void OccupancyMap::mark(Point p) {
   int r = 0;
   cell_of(p, c, r);
   if (c >= 0 && r >= 0 && c < cols_ && r < rows_) {
-    cells_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c)] = 1;
+    if (cells_[at(c, r)] == 0) cells_[at(c, r)] = 2;
   }
 }
 

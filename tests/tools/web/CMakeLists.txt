@@ -2,6 +2,9 @@
 # `cellnet web`: its parts in gtest (and the Chrome trace writer's, another part of cellnet_cli), and the page in a real browser (Debian's chromium, headless, driven by
 # playwright-core with `node --test`).
 cellnet_add_test_binary(test_web web cellnet_cli cellnet::ipc nlohmann_json::nlohmann_json)
+# test_trace_sample_values.cpp writes samples with the supervisor's own trace writer (core/runtime/src/trace).
+target_link_libraries(test_web PRIVATE cellnet::runtime)
+target_include_directories(test_web PRIVATE ${CMAKE_SOURCE_DIR}/core/runtime/src)
 add_dependencies(test_web cellnet cellnet_web_page cellnet_scripted cellnet_vision cellnet_arm cellnet_mobile)
 
 set(browser_tests ${CMAKE_CURRENT_SOURCE_DIR}/live_page.test.mjs)

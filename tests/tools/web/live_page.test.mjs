@@ -3,80 +3,12 @@
 // browser download). Each test runs real cells (`cellnet run`) and a real `cellnet web` beside them.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, execFileSync } from 'node:child_process';
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
-
-const SOURCE = process.env.CELLNET_SOURCE_DIR;
-const BINARY = process.env.CELLNET_BINARY_DIR;
-const CELLNET = path.join(BINARY, 'bin', 'cellnet');
-const SHOTS = path.join(BINARY, 'web-screenshots');
-const { chromium } = createRequire(path.join(SOURCE, 'tools/web/package.json'))('playwright-core');
-const LIMIT_MS = 120_000; // every wait is bounded, and generous: the machine is busy
-
-const children = [];
-let browser;
-const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'cellnet-web-'));
-fs.mkdirSync(SHOTS, { recursive: true });
-
-function start(args, name, cwd = scratch) {
-  const out = fs.openSync(path.join(cwd, name + '.out'), 'w');
-  const err = fs.openSync(path.join(cwd, name + '.err'), 'w');
-  const child = spawn(CELLNET, args, { cwd, stdio: ['ignore', out, err] });
-  child.logs = { out: path.join(cwd, name + '.out'), err: path.join(cwd, name + '.err') };
-  child.exited = new Promise((resolve) => child.on('exit', (code) => resolve(code)));
-  children.push(child);
-  return child;
-}
-
-function cellnet(...args) {
-  return execFileSync(CELLNET, args, { cwd: scratch, encoding: 'utf8' });
-}
-
-async function until(what, check, limit = LIMIT_MS) {
-  const deadline = Date.now() + limit;
-  let last;
-  while (Date.now() < deadline) {
-    try {
-      last = await check();
-      if (last) return last;
-    } catch (error) {
-      last = error;
-    }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error('timed out waiting for ' + what + ' (last: ' + String(last) + ')');
-}
-
-function status(cell) {
-  return JSON.parse(cellnet('status', cell, '--json'));
-}
-
-/// Starts `cellnet web CELL ARGS` and waits for the URL it prints (CELL may be `--replay=RECORD`).
-async function serve(cell, extra = [], name = 'web') {
-  const web = start(['web', cell, '--port', '0', ...extra], (name + '-' + cell).replace(/[^\w-]/g, '_'));
-  const url = await until('the URL of cellnet web ' + cell, () => {
-    const m = fs.readFileSync(web.logs.out, 'utf8').match(/ at (http:\/\/\S+)/);
-    return m && m[1];
-  });
-  return { web, url, origin: new URL(url).origin };
-}
-
-/// A page that records its errors and every request it makes.
-async function open(url) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  page.errors = [];
-  page.requests = [];
-  page.on('pageerror', (error) => page.errors.push(String(error)));
-  page.on('console', (m) => { if (m.type() === 'error') page.errors.push(m.text()); });
-  page.on('request', (r) => page.requests.push(r.url()));
-  page.on('response', (r) => { if (r.status() >= 400) page.errors.push(r.status() + ' ' + r.url()); });
-  await page.goto(url);
-  return page;
-}
+import { BINARY, SOURCE, SHOTS, LIMIT_MS, scratch, start, cellnet, until, status, serve, open, launchBrowser, closeAll,
+  writeLargeRecord } from './page_driver.mjs';
 
 function onlyTo(page, origin) {
   for (const u of page.requests) {
@@ -174,20 +106,9 @@ function netDrawn(page) {
   return until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length >= 10));
 }
 
-before(async () => {
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    chromiumSandbox: false,
-    // Outside a network namespace these keep the browser itself from any other host too.
-    args: ['--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1', '--no-proxy-server', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--no-first-run'],
-  });
-});
+before(launchBrowser);
 
-after(async () => {
-  if (browser) await browser.close();
-  for (const c of children) if (c.exitCode === null) c.kill('SIGKILL');
-});
+after(closeAll);
 
 test('the carrying cell: the page shows its net and the tokens move as it fires', async () => {
   const cell = 'webc' + process.pid;
@@ -203,6 +124,12 @@ test('the carrying cell: the page shows its net and the tokens move as it fires'
   await until('the station panel', () => page.locator('[data-panel="station"] rect.table').isVisible());
   await until('the parts the camera sees', () => page.locator('[data-panel="station"] rect.part').count());
   await until('the arm\'s tool over the table', () => page.locator('[data-panel="station"] circle.tool').count());
+  // Each part at the size the camera measured: the world makes five parts of 60 x 30 mm (plugins/sim/src/world.cpp).
+  const sizes = await page.locator('[data-panel="station"] rect.part').evaluateAll((parts) =>
+    parts.map((p) => [Number(p.dataset.length), Number(p.dataset.width)]));
+  for (const [length, width] of sizes) {
+    assert.ok(Math.abs(length - 60) < 8 && Math.abs(width - 30) < 6, 'a part measured ' + length + ' x ' + width + ' mm');
+  }
   const first = await page.evaluate(() => JSON.stringify(window.cellnetPage.state.marked));
   await until('tokens to move', async () => (await page.evaluate(() => JSON.stringify(window.cellnetPage.state.marked)))
     !== first);
@@ -226,12 +153,20 @@ test('the carrying cell: the page shows its net and the tokens move as it fires'
     return now && Math.hypot(now[0] - robotStart[0], now[1] - robotStart[1]) > 100;
   });
   await until('the robot to pass a few poses on its path', () => page.evaluate(() =>
-    window.cellnetPage.world().track.length >= 4));
+    window.cellnetPage.world().floors['0'].track.length >= 4));
   // Along the path: every pose taken while a path was planned lies near it (the tracking controller's
   // tolerance, and a blockage's detour before the subgoals are modified).
-  const track = await page.evaluate(() => window.cellnetPage.world().track);
+  const track = await page.evaluate(() => window.cellnetPage.world().floors['0'].track);
   const off = track.map((p) => p.off).sort((a, b) => a - b);
   assert.ok(off[Math.floor(off.length / 2)] < 150, 'the robot keeps near its planned path: ' + JSON.stringify(track));
+  // The map the robot plans on: the floor's bounds and the built-in floor's four obstacles, drawn once though
+  // both trajectory controllers (mobile, mobile_trajectory) send them; one floor panel for the one robot that
+  // all three of its endpoints drive.
+  await until('the map', () => page.locator('[data-panel="floor"] rect.obstacle').count().then((n) => n === 4));
+  assert.equal(await page.locator('[data-panel="floor"] rect.floor-bounds').count(), 1);
+  assert.equal(await page.locator('[data-panel="floor"]').count(), 1);
+  assert.match(await page.locator('[data-panel="floor"] .world-caption').textContent(),
+    /mobile robot 0 \(mobile, mobile_tracking, mobile_trajectory\)/);
   await page.screenshot({ path: path.join(SHOTS, 'carrying-world.png') });
   assert.deepEqual(page.errors, []);
   onlyTo(page, origin);
@@ -612,29 +547,76 @@ test('a record played on the page: the slider, next firing, play and speed step 
   await page.close();
 });
 
-/// A record of a made-up net of `n` places and `n` transitions (a ring with a cross arc every tenth transition)
-/// with one firing, for the layout check.
-function writeLargeRecord(file, n) {
-  const places = [];
-  const transitions = [];
-  for (let i = 0; i < n; ++i) {
-    places.push({ id: 'p' + i, device: -1, command: '', initial: i % 100 === 0 ? 1 : 0 });
-    const out = [[(i + 1) % n, 1]];
-    if (i % 10 === 0) out.push([(i + 37) % n, 1]);
-    transitions.push({ id: 't' + i, in: [[i, 1]], out });
-  }
-  const marking = places.map((p) => p.initial);
-  const net = { cell: 'large', net: { name: 'large', file: 'large.yaml', generation: 0 }, places, transitions,
-    signals: [], devices: [], clock_origin_ns: 0, time_scale: 1, marking };
-  const header = { type: 'header', format: 'cellnet-record', version: 1, cell: 'large', from_start: true, net };
-  const marked = {};
-  places.forEach((p) => { if (p.initial) marked[p.id] = 1; });
-  delete marked.p0;
-  marked.p1 = 1;
-  const lines = [header, { n: 0, t: 1, type: 'fire', transition: 't0', seq: 1 },
-    { n: 0, t: 1, type: 'marking', marked, changed: { p0: 0, p1: 1 } }, { type: 'end', reason: 'cell stopped' }];
+/// A record of two mobile robots' samples (the simulated world has one robot, so no cell makes one): each device
+/// names its robot, plans a route of its own, drives, and sends its map, and `mob_b2` is a second controller of
+/// robot 1.
+function writeTwoRobotRecord(file) {
+  const net = { cell: 'two', net: { name: 'two', file: 'two.yaml', generation: 0 },
+    places: [{ id: 'idle', device: -1, command: '', initial: 1 }, { id: 'done', device: -1, command: '', initial: 0 }],
+    transitions: [{ id: 'go', in: [[0, 1]], out: [[1, 1]] }], signals: [], devices: ['mob_a', 'mob_b', 'mob_b2'],
+    clock_origin_ns: 0, time_scale: 1, marking: [1, 0] };
+  const lines = [{ type: 'header', format: 'cellnet-record', version: 1, cell: 'two', from_start: true, net }];
+  let n = 0;
+  const sample = (t, device, name, values) => lines.push({ n: n++, t, type: 'sample', device, sample: name, values,
+    count: values.length });
+  sample(0.1, 'mob_a', 'robot', [0]);
+  sample(0.1, 'mob_b', 'robot', [1]);
+  sample(0.1, 'mob_b2', 'robot', [1]);
+  sample(0.2, 'mob_a', 'map', [0, 0, 4000, 3000, 50, 1]);
+  sample(0.2, 'mob_a', 'obstacle', [1000, 1000, 1500, 2000, 0]);
+  sample(0.2, 'mob_b', 'map', [0, 0, 4000, 3000, 50, 2]);
+  sample(0.2, 'mob_b', 'obstacle', [1000, 1000, 1500, 2000, 0]);
+  sample(0.2, 'mob_b', 'obstacle', [2500, 0, 3000, 800, 1]);
+  sample(0.3, 'mob_a', 'pose_estimate', [200, 200, 0]);
+  sample(0.3, 'mob_b', 'pose_estimate', [3800, 2800, Math.PI]);
+  sample(0.4, 'mob_a', 'route', [3, 3500, 2500]);
+  for (const [i, p] of [[800, 500], [2000, 2500], [3500, 2500]].entries()) sample(0.4, 'mob_a', 'route_point', [...p, i]);
+  sample(0.4, 'mob_b', 'route', [2, 300, 300]);
+  for (const [i, p] of [[2000, 600], [300, 300]].entries()) sample(0.4, 'mob_b', 'route_point', [...p, i]);
+  sample(1.0, 'mob_a', 'pose_estimate', [700, 480, 0.3]);
+  sample(1.0, 'mob_b', 'pose_estimate', [2600, 1200, -2.8]);
+  sample(1.2, 'mob_a', 'map_row', [30, 40, 3]); // the cells (40..42, 30) robot 0 saw
+  sample(1.2, 'mob_b2', 'map', [0, 0, 4000, 3000, 50, 0]);
+  sample(1.2, 'mob_b2', 'map_row', [10, 5, 2, 60, 1]); // robot 1's other controller: two runs of row 10
+  lines.push({ n: n++, t: 1.5, type: 'fire', transition: 'go', seq: 1 },
+    { n: n++, t: 1.5, type: 'marking', marked: { done: 1 }, changed: { idle: 0, done: 1 } }, { type: 'end', reason: 'cell stopped' });
   fs.writeFileSync(file, lines.map((l) => JSON.stringify(l)).join('\n') + '\n');
 }
+
+test('two mobile robots: a floor panel each, with its own pose, route and map', async () => {
+  const file = path.join(scratch, 'two.rec');
+  writeTwoRobotRecord(file);
+  const { url, origin } = await serve('--replay=' + file, [], 'two');
+  const page = await open(url);
+  await netDrawn(page);
+  await page.focus('#replay-slider');
+  await page.keyboard.press('End');
+  await until('the end of the record', () => page.evaluate(() => window.cellnetPage.state.marked.done === 1));
+  await until('two floor panels', () => page.locator('[data-panel="floor"]').count().then((c) => c === 2));
+  const floor = (robot) => page.locator('[data-panel="floor"][data-robot="' + robot + '"]');
+  const robotAt = (robot) => floor(robot).locator('g.robot').evaluate((r) => [Number(r.dataset.x), Number(r.dataset.y)]);
+  assert.deepEqual(await robotAt('0'), [700, 480]);
+  assert.deepEqual(await robotAt('1'), [2600, 1200]);
+  assert.equal(await floor('0').locator('circle.route-point').count(), 3);
+  assert.equal(await floor('1').locator('circle.route-point').count(), 2);
+  assert.equal(await floor('0').locator('g.robot').count(), 1, 'one robot drawn on each floor');
+  assert.equal(await floor('0').locator('rect.obstacle').count(), 1);
+  assert.equal(await floor('1').locator('rect.obstacle').count(), 2);
+  const seen = (robot) => floor(robot).locator('rect.seen-cell').evaluateAll((cells) =>
+    cells.map((c) => [Number(c.dataset.row), Number(c.dataset.col), Number(c.dataset.cells), Number(c.getAttribute('x')),
+      Number(c.getAttribute('width'))]));
+  assert.deepEqual(await seen('0'), [[30, 40, 3, 2000, 150]]);
+  assert.deepEqual(await seen('1'), [[10, 5, 2, 250, 100], [10, 60, 1, 3000, 50]]);
+  assert.match(await floor('0').locator('.world-caption').textContent(), /^mobile robot 0 \(mob_a\) at 700, 480 mm/);
+  assert.match(await floor('1').locator('.world-caption').textContent(), /^mobile robot 1 \(mob_b, mob_b2\) at 2600, 1200 mm .*3 map cells seen/);
+  await page.screenshot({ path: path.join(SHOTS, 'two-robots.png') });
+  // Back to the start: the floors go with the samples that made them.
+  await page.keyboard.press('Home');
+  await until('no floor panel', () => page.locator('[data-panel="floor"]').count().then((c) => c === 0));
+  assert.deepEqual(page.errors, []);
+  onlyTo(page, origin);
+  await page.close();
+});
 
 test('a net of 2,000 places and 2,000 transitions is laid out and drawn', async (t) => {
   const file = path.join(scratch, 'large.rec');

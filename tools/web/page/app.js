@@ -26,7 +26,10 @@ const state = {
   mode: 'live', // or 'replay'
   replay: null, // {events, initial, t0, t1, applied, t, playing, timer}
   layoutMs: 0, // how long the last layout of the net took
-  drawMs: 0, // and the whole drawing of it (elements, layout, labels, fit)
+  drawMs: 0, // and the whole drawing of it (elements, layout, labels, fit, to the first frame painted)
+  constructMs: 0, // of which: up to the elements added to cytoscape (the layout of a large net included)
+  refreshMs: 0, // the first refresh of tokens and classes
+  fitMs: 0, // up to the view fitted (the rest of drawMs is the browser's first frames)
   collapsed: new Set(), // macro places drawn as one node (their ids, from the net answer's `macros`)
   dragged: 0, // nodes the user moved since the net was drawn (or its layout saved)
 };
@@ -210,9 +213,16 @@ function buildGraph() {
   for (const id of state.collapsed) if (!known.has(id)) state.collapsed.delete(id);
   $('macros-toggle').hidden = known.size === 0;
   $('macros-toggle').textContent = state.collapsed.size > 0 ? 'expand macros' : 'collapse macros';
-  const elements = graphElements(net);
   if (cy) cy.destroy();
   const begun = performance.now();
+  const elements = graphElements(net);
+  const looks = nodeLooks();
+  for (const e of elements) {
+    const look = !e.data.source && looks.get(e.data.id);
+    if (!look) continue;
+    e.data.label = look.label;
+    e.classes = lookClasses(look);
+  }
   state.drawMs = 0;
   state.layoutMs = 0;
   // A large net is placed before the elements are made (no throw-away first layout) and drawn lighter (see
@@ -260,6 +270,7 @@ function buildGraph() {
   refreshGraph();
   state.refreshMs = performance.now() - refreshing;
   cy.fit(undefined, 20);
+  state.fitMs = performance.now() - begun;
   // Drawn is when the browser has painted it: cytoscape renders on the next animation frames.
   requestAnimationFrame(() => requestAnimationFrame(() => { state.drawMs = performance.now() - begun; }));
 }
@@ -315,35 +326,48 @@ function alarmPlaces() {
   return out;
 }
 
-function refreshGraph() {
-  if (!cy || !state.net) return;
+/// What the marking, the running commands and the alarms make of the net's nodes: node id -> {label, classes}
+/// (each class name -> on).
+function nodeLooks() {
   const running = new Set();
   for (const d of (state.status && state.status.devices) || []) if (d.command) running.add(d.command.place);
   // A record has no status answers: what runs is what was commanded and has not ended yet.
   if (state.replay) for (const place of Object.keys(state.commandStart)) running.add(place);
   const alarms = alarmPlaces();
+  const looks = new Map();
+  for (const p of state.net.places) {
+    looks.set(placeNode(p.id), { label: placeLabel(p), classes: { marked: (state.marked[p.id] || 0) > 0,
+      running: running.has(p.id), alarm: alarms.has(p.id) } });
+  }
+  for (const t of state.net.transitions) {
+    looks.set(transitionNode(t.id), { label: transitionLabel(t), classes: { enabled: markingEnabled(t) } });
+  }
+  for (const m of state.net.macros || []) {
+    const members = m.places.map((i) => state.net.places[i].id);
+    const tokens = members.reduce((n, id) => n + (state.marked[id] || 0), 0);
+    looks.set(macroNode(m.id), { label: m.id + ' ▸' + (tokens > 0 ? '\n' + (tokens > 1 ? '● ×' + tokens : '●') : ''),
+      classes: { marked: tokens > 0, running: members.some((id) => running.has(id)),
+        alarm: members.some((id) => alarms.has(id)) } });
+  }
+  return looks;
+}
+
+/// The classes attribute of a look (the elements a graph is made of carry their looks from the start).
+function lookClasses(look) {
+  return Object.keys(look.classes).filter((c) => look.classes[c]).join(' ');
+}
+
+function refreshGraph() {
+  if (!cy || !state.net) return;
+  // Only what changed is set: a label set again costs cytoscape its style and bounding box, 4,000 times over in
+  // a large net.
+  const looks = nodeLooks();
   cy.batch(() => {
-    for (const p of state.net.places) {
-      const node = cy.getElementById(placeNode(p.id));
-      node.data('label', placeLabel(p));
-      node.toggleClass('marked', (state.marked[p.id] || 0) > 0);
-      node.toggleClass('running', running.has(p.id));
-      node.toggleClass('alarm', alarms.has(p.id));
-    }
-    for (const t of state.net.transitions) {
-      const node = cy.getElementById(transitionNode(t.id));
-      node.data('label', transitionLabel(t));
-      node.toggleClass('enabled', markingEnabled(t));
-    }
-    for (const m of state.net.macros || []) {
-      const node = cy.getElementById(macroNode(m.id));
+    for (const [id, look] of looks) {
+      const node = cy.getElementById(id);
       if (node.length === 0) continue;
-      const members = m.places.map((i) => state.net.places[i].id);
-      const tokens = members.reduce((n, id) => n + (state.marked[id] || 0), 0);
-      node.data('label', m.id + ' ▸' + (tokens > 0 ? '\n' + (tokens > 1 ? '● ×' + tokens : '●') : ''));
-      node.toggleClass('marked', tokens > 0);
-      node.toggleClass('running', members.some((id) => running.has(id)));
-      node.toggleClass('alarm', members.some((id) => alarms.has(id)));
+      if (node.data('label') !== look.label) node.data('label', look.label);
+      for (const [c, on] of Object.entries(look.classes)) if (node.hasClass(c) !== on) node.toggleClass(c, on);
     }
   });
   let total = 0;

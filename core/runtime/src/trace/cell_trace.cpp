@@ -25,13 +25,26 @@ void CellTrace::write(TraceKind kind, std::uint32_t subject, std::initializer_li
 
 void CellTrace::sample(std::uint32_t id, std::uint64_t time_ns, std::uint64_t device, std::span<const double> values) noexcept {
   if (ring_ == nullptr) return;
+  for (std::size_t first = SAMPLE_EVENT_VALUES; first < values.size(); first += SAMPLE_MORE_VALUES) {
+    ipc::TraceEvent more;
+    more.time_ns = time_ns;
+    more.kind = static_cast<std::uint32_t>(TraceKind::SAMPLE_VALUES);
+    more.subject = id;
+    more.values[0] = first;
+    for (std::size_t i = 0; i < SAMPLE_MORE_VALUES && first + i < values.size(); ++i) {
+      more.values[1 + i] = std::bit_cast<std::uint64_t>(values[first + i]);
+    }
+    ring_->write(more);
+  }
   ipc::TraceEvent event;
   event.time_ns = time_ns;
   event.kind = static_cast<std::uint32_t>(TraceKind::SAMPLE);
   event.subject = id;
   event.values[0] = device;
   event.values[1] = values.size();
-  for (std::size_t i = 0; i < 3 && i < values.size(); ++i) event.values[2 + i] = std::bit_cast<std::uint64_t>(values[i]);
+  for (std::size_t i = 0; i < SAMPLE_EVENT_VALUES && i < values.size(); ++i) {
+    event.values[2 + i] = std::bit_cast<std::uint64_t>(values[i]);
+  }
   ring_->write(event);
 }
 

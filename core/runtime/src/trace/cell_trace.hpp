@@ -22,7 +22,8 @@ class CellTrace {
   CellTrace(ipc::CellTraceRing* ring, std::string cell) : ring_(ring), cell_(std::move(cell)) {}
   /// One event of `kind` about `subject` with up to five values, stamped now.
   void write(TraceKind kind, std::uint32_t subject, std::initializer_list<std::uint64_t> values) noexcept;
-  /// A device's sample `id` taken at `time_ns` by `device`: its value count and first three values.
+  /// A device's sample `id` taken at `time_ns` by `device`: its value count and values (past the
+  /// first three in SAMPLE_VALUES events before the SAMPLE event, so a tracer puts them together).
   void sample(std::uint32_t id, std::uint64_t time_ns, std::uint64_t device, std::span<const double> values) noexcept;
   /// An event of the engine's outbox, in `net`'s terms (`device_of_action`: each action's device index); a status
   /// event carries what its device said, `status_message`.

@@ -3,6 +3,7 @@
 /// @file The floor as an occupancy grid: rectangular obstacles, inflation by the robot's size, and the
 /// infrared range sensors' ray casting.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,10 +35,15 @@ class OccupancyMap {
   /// Parses `X0,Y0,X1,Y1;X0,Y0,X1,Y1...` (map parameters and faults); false when malformed.
   static bool parse_rects(const std::string& text, std::vector<Rect>& out);
 
-  /// Marks a rectangle occupied.
+  /// Marks a rectangle occupied and keeps it among the obstacles().
   void add_obstacle(const Rect& r);
-  /// Marks the cell holding a point occupied (an obstacle seen by a range sensor).
+  /// Marks the cell holding a point occupied (an obstacle seen by a range sensor); a cell no obstacle covers
+  /// becomes cell_seen().
   void mark(Point p);
+  /// The rectangles given with add_obstacle, in order (the map file's, then any added).
+  [[nodiscard]] const std::vector<Rect>& obstacles() const { return obstacles_; }
+  /// Whether cell (c, r) is occupied only because mark() put an obstacle there (no rectangle covers it).
+  [[nodiscard]] bool cell_seen(int c, int r) const;
   /// True when the point lies in an occupied cell or outside the bounds.
   [[nodiscard]] bool occupied(Point p) const;
   /// This map with every occupied cell grown by `radius_mm` (the robot's footprint as a point).
@@ -57,11 +63,16 @@ class OccupancyMap {
   void cell_of(Point p, int& c, int& r) const;
 
  private:
+  /// The index of cell (c, r) in cells_ (in range).
+  [[nodiscard]] std::size_t at(int c, int r) const {
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c);
+  }
   Rect bounds_;
   double cell_;
   int cols_;
   int rows_;
-  std::vector<std::uint8_t> cells_;
+  std::vector<std::uint8_t> cells_;  ///< 0 free, 1 an obstacle's, 2 seen (marked)
+  std::vector<Rect> obstacles_;
 };
 
 }  // namespace cellnet::mobile
