@@ -588,7 +588,7 @@ test('two mobile robots: a floor panel each, with its own pose, route and map', 
   writeTwoRobotRecord(file);
   const { url, origin } = await serve('--replay=' + file, [], 'two');
   const page = await open(url);
-  await netDrawn(page);
+  await until('the net drawn', () => page.evaluate(() => window.cellnetPage.graph()?.nodes().length === 3));
   await page.focus('#replay-slider');
   await page.keyboard.press('End');
   await until('the end of the record', () => page.evaluate(() => window.cellnetPage.state.marked.done === 1));
