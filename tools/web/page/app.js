@@ -181,17 +181,21 @@ function graphElements(net) {
   return elements;
 }
 
-/// The net's look; a large net's labels are not drawn while they would be too small to read.
+/// The net's look. A large net labels only the nodes in view once they are large enough to read (labelInView):
+/// a label costs cytoscape its measuring, seconds for all of a large net's, before its first frame.
 function graphStyle(large) {
-  const small = large ? { 'min-zoomed-font-size': 8 } : {};
+  const text = { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
+    'text-margin-y': 3 };
+  const look = { 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e' };
   return [
-    { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
-      'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e', ...small } },
+    // A large net's nodes style no text until they are labelled: each property is worked out for every node.
+    { selector: 'node', style: large ? look : { ...text, ...look } },
     { selector: 'node[kind="place"]', style: { shape: 'ellipse', width: 30, height: 30 } },
     { selector: 'node[kind="macro"]', style: { shape: 'round-rectangle', width: 44, height: 30, 'border-width': 4,
       'border-style': 'double' } },
     { selector: 'node[kind="transition"]', style: { shape: 'rectangle', width: 10, height: 34,
       'background-color': '#44505e' } },
+    { selector: 'node.labelled', style: text },
     { selector: 'node.marked', style: { 'background-color': '#1f5fa8', 'border-color': '#0d3566' } },
     { selector: 'node.running', style: { 'border-color': '#e08a00', 'border-width': 4 } },
     { selector: 'node.alarm', style: { 'border-color': '#b03a2e', 'border-width': 5 } },
@@ -205,6 +209,37 @@ function graphStyle(large) {
       : { selector: 'edge', style: { width: 1.5, 'curve-style': 'bezier', 'target-arrow-shape': 'triangle',
         'line-color': '#8a96a3', 'target-arrow-color': '#8a96a3', label: 'data(label)', 'font-size': 9 } },
   ];
+}
+
+/// The view fitted to nodes at `positions` with `padding` px around, as cy.fit does but from the positions alone:
+/// cy.fit asks every element its bounding box, labels measured, which takes seconds in a large net.
+function fitPositions(positions, padding) {
+  const NODE_HALF = 20; // the largest node drawn (a macro, 44 x 30) half across, near enough
+  let x0 = Infinity; let y0 = Infinity; let x1 = -Infinity; let y1 = -Infinity;
+  for (const p of positions) {
+    x0 = Math.min(x0, p.x); y0 = Math.min(y0, p.y); x1 = Math.max(x1, p.x); y1 = Math.max(y1, p.y);
+  }
+  if (!(x1 >= x0)) return;
+  const w = cy.width();
+  const h = cy.height();
+  const zoom = Math.min((w - 2 * padding) / (x1 - x0 + 2 * NODE_HALF), (h - 2 * padding) / (y1 - y0 + 2 * NODE_HALF));
+  cy.viewport({ zoom, pan: { x: w / 2 - zoom * (x0 + x1) / 2, y: h / 2 - zoom * (y0 + y1) / 2 } });
+}
+
+/// Zoom from which a large net's labels are drawn (its 10 px font at 8 px and more).
+const LABEL_ZOOM = 0.8;
+
+/// A large net's nodes in view get their labels (class `labelled`) when the view is near enough to read them;
+/// the others lose them, so only the few hundred at most in view are ever measured.
+function labelInView() {
+  if (!cy) return;
+  const near = cy.zoom() >= LABEL_ZOOM;
+  const box = cy.extent();
+  cy.batch(() => cy.nodes().forEach((n) => {
+    const p = n.position();
+    const show = near && p.x >= box.x1 - 50 && p.x <= box.x2 + 50 && p.y >= box.y1 - 50 && p.y <= box.y2 + 50;
+    if (n.hasClass('labelled') !== show) n.toggleClass('labelled', show);
+  }));
 }
 
 function buildGraph() {
@@ -259,6 +294,10 @@ function buildGraph() {
     // Nodes the file places go where it says; the layout placed the rest around them.
     cy.batch(() => cy.nodes().forEach((n) => { if (given.has(n.id())) n.position(Object.assign({}, given.get(n.id()))); }));
   }
+  if (large) {
+    let pending = null;
+    cy.on('viewport', () => { clearTimeout(pending); pending = setTimeout(labelInView, 80); });
+  }
   state.dragged = 0;
   showLayoutButton();
   cy.on('dragfree', 'node', () => { state.dragged += 1; showLayoutButton(); });
@@ -269,7 +308,7 @@ function buildGraph() {
   const refreshing = performance.now();
   refreshGraph();
   state.refreshMs = performance.now() - refreshing;
-  cy.fit(undefined, 20);
+  if (large) fitPositions(placed.map((e) => e.position), 20); else cy.fit(undefined, 20);
   state.fitMs = performance.now() - begun;
   // Drawn is when the browser has painted it: cytoscape renders on the next animation frames.
   requestAnimationFrame(() => requestAnimationFrame(() => { state.drawMs = performance.now() - begun; }));
