@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cellnet/mobile/path_planner.hpp"
@@ -185,6 +186,22 @@ TEST_P(CarryingSimArticulated, TheArticulatedArmLoadsEveryPartAndTheMobileRobotD
 
 INSTANTIATE_TEST_SUITE_P(Presets, CarryingSimArticulated, ::testing::Values("puma560", "kr6_r900"));
 
+/// What a run of `cellnet ARGS` in `dir` printed (stdout) and what `cellnet trace CELL --json` saw of it; the run
+/// and the tracer must end 0 (a failure of the caller otherwise: check HasFailure()).
+std::pair<std::string, std::string> run_traced(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                                               const std::string& cell) {
+  BackgroundCellnet run(args, dir, "cell");
+  const bool up = eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; }, std::chrono::seconds(60));
+  EXPECT_TRUE(up) << run.err();
+  if (!up) return {};
+  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
+  const int run_rc = run.wait(std::chrono::seconds(300));
+  const int trace_rc = tracer.wait(std::chrono::seconds(60));
+  EXPECT_EQ(run_rc, 0) << run.out() << run.err();
+  EXPECT_EQ(trace_rc, 0) << tracer.err();
+  return {run.out(), tracer.out()};
+}
+
 // The robot steers by its own estimate (paper section 4.3): the trace carries the estimate and its uncertainty,
 // and at the end the estimate the robot keeps is within the bound of where the world has it.
 TEST(CarryingSim, TheMobileRobotDrivesOnItsEstimateAndTracesItAndItsUncertainty) {
@@ -193,17 +210,12 @@ TEST(CarryingSim, TheMobileRobotDrivesOnItsEstimateAndTracesItAndItsUncertainty)
   std::vector<std::string> args{"run", source_path("configs/carrying-sim.yaml"), "--until-idle", "--set",
                                 "cell=" + cell, "--set", "world.seed=3"};
   if (!SLOW_BUILD_SETS.empty()) args.insert(args.end(), {"--set", "world.time_scale=4"});
-  BackgroundCellnet run(args, dir, "cell");
-  ASSERT_TRUE(eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; },
-                         std::chrono::seconds(60)))
-      << run.err();
-  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
-  ASSERT_EQ(run.wait(std::chrono::seconds(300)), 0) << run.out() << run.err();
-  ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
-  EXPECT_NE(run.out().find("summary: 3 parts delivered ("), std::string::npos) << run.out();
+  const auto [run_out, trace_out] = run_traced(args, dir, cell);
+  if (HasFailure()) return;
+  EXPECT_NE(run_out.find("summary: 3 parts delivered ("), std::string::npos) << run_out;
   std::size_t estimates = 0;
   double worst_sigma = 0;
-  std::istringstream lines(tracer.out());
+  std::istringstream lines(trace_out);
   for (std::string line; std::getline(lines, line);) {
     if (line.empty()) continue;
     const auto e = nlohmann::json::parse(line);
@@ -217,7 +229,7 @@ TEST(CarryingSim, TheMobileRobotDrivesOnItsEstimateAndTracesItAndItsUncertainty)
       worst_sigma = std::max(worst_sigma, e["values"][0].get<double>());
     }
   }
-  EXPECT_GT(estimates, 10U) << tracer.out();
+  EXPECT_GT(estimates, 10U) << trace_out;
   EXPECT_GT(worst_sigma, 0.5);
   EXPECT_LT(worst_sigma, 40.0);
   std::string error;
@@ -338,19 +350,14 @@ TEST(CarryingSim, TheTraceCarriesTheMapItsObstaclesAndTheCellsTheRobotSaw) {
   const mobile::Point block = middle_of_last_leg_to_the_station();
   write_blocked_cell(dir, block);
   const std::string cell = unique_cell("carrymap");
-  BackgroundCellnet run({"run", "blocked.yaml", "--until-idle", "--set", "cell=" + cell, "--set", "world.parts=1"},
-                        dir, "cell");
-  ASSERT_TRUE(eventually([&] { return run_cellnet("status " + cell, dir).exit_code == 0; },
-                         std::chrono::seconds(60)))
-      << run.err();
-  BackgroundCellnet tracer({"trace", cell, "--json"}, dir, "tracer");
-  ASSERT_EQ(run.wait(std::chrono::seconds(300)), 0) << run.out() << run.err();
-  ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
+  const auto [run_out, trace_out] =
+      run_traced({"run", "blocked.yaml", "--until-idle", "--set", "cell=" + cell, "--set", "world.parts=1"}, dir, cell);
+  if (HasFailure()) return;
   const auto& floor = mobile::OccupancyMap::default_floor();
   std::map<std::string, std::size_t> maps;
   std::set<std::pair<std::string, std::vector<double>>> obstacles;
   std::size_t seen_near_block = 0;
-  std::istringstream lines(tracer.out());
+  std::istringstream lines(trace_out);
   for (std::string line; std::getline(lines, line);) {
     if (line.empty()) continue;
     const auto e = nlohmann::json::parse(line);
@@ -379,15 +386,15 @@ TEST(CarryingSim, TheTraceCarriesTheMapItsObstaclesAndTheCellsTheRobotSaw) {
     }
   }
   // The trajectory controllers (mobile, mobile_trajectory) send the map; the tracking one plans on none.
-  EXPECT_GE(maps["mobile_trajectory"], 1U) << tracer.out();
+  EXPECT_GE(maps["mobile_trajectory"], 1U) << trace_out;
   EXPECT_EQ(maps.count("mobile_tracking"), 0U);
   const auto& rects = floor.obstacles();
   ASSERT_EQ(rects.size(), 4U);
   for (std::size_t i = 0; i < rects.size(); ++i) {
     const std::vector<double> rect{rects[i].x0, rects[i].y0, rects[i].x1, rects[i].y1, static_cast<double>(i)};
-    EXPECT_TRUE(obstacles.contains({"mobile_trajectory", rect})) << "obstacle " << i << "\n" << tracer.out();
+    EXPECT_TRUE(obstacles.contains({"mobile_trajectory", rect})) << "obstacle " << i << "\n" << trace_out;
   }
-  EXPECT_GT(seen_near_block, 0U) << "no seen map cell near the unmapped obstacle\n" << tracer.out();
+  EXPECT_GT(seen_near_block, 0U) << "no seen map cell near the unmapped obstacle\n" << trace_out;
   sim::remove_world(cell);
 }
 
