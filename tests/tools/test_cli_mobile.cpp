@@ -325,7 +325,7 @@ TEST(CarryingSim, BlockedPathFailsTrackingAndTheModifiedSubgoalsStillReachTheSta
   write_blocked_cell(dir, middle_of_last_leg_to_the_station());
   const std::string cell = unique_cell("carryblock");
   const auto r =
-      run_cellnet("run blocked.yaml --until-idle --set cell=" + cell + " --set world.parts=1", dir);
+      run_cellnet("run blocked.yaml --until-idle --set cell=" + cell + " --set world.parts=1" + SLOW_BUILD_SETS, dir);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("ALARM failed:to_station/track_subgoal"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("subgoals modified after a blockage"), std::string::npos) << r.err;
@@ -350,8 +350,9 @@ TEST(CarryingSim, TheTraceCarriesTheMapItsObstaclesAndTheCellsTheRobotSaw) {
   const mobile::Point block = middle_of_last_leg_to_the_station();
   write_blocked_cell(dir, block);
   const std::string cell = unique_cell("carrymap");
-  const auto [run_out, trace_out] =
-      run_traced({"run", "blocked.yaml", "--until-idle", "--set", "cell=" + cell, "--set", "world.parts=1"}, dir, cell);
+  std::vector<std::string> args{"run", "blocked.yaml", "--until-idle", "--set", "cell=" + cell, "--set", "world.parts=1"};
+  if (!SLOW_BUILD_SETS.empty()) args.insert(args.end(), {"--set", "world.time_scale=4"});
+  const auto [run_out, trace_out] = run_traced(args, dir, cell);
   if (HasFailure()) return;
   const auto& floor = mobile::OccupancyMap::default_floor();
   std::map<std::string, std::size_t> maps;
