@@ -26,7 +26,10 @@ const state = {
   mode: 'live', // or 'replay'
   replay: null, // {events, initial, t0, t1, applied, t, playing, timer}
   layoutMs: 0, // how long the last layout of the net took
-  drawMs: 0, // and the whole drawing of it (elements, layout, labels, fit)
+  drawMs: 0, // and the whole drawing of it (elements, layout, labels, fit, to the first frame painted)
+  constructMs: 0, // of which: up to the elements added to cytoscape (the layout of a large net included)
+  refreshMs: 0, // the first refresh of tokens and classes
+  fitMs: 0, // up to the view fitted (the rest of drawMs is the browser's first frames)
   collapsed: new Set(), // macro places drawn as one node (their ids, from the net answer's `macros`)
   dragged: 0, // nodes the user moved since the net was drawn (or its layout saved)
 };
@@ -178,17 +181,21 @@ function graphElements(net) {
   return elements;
 }
 
-/// The net's look; a large net's labels are not drawn while they would be too small to read.
+/// The net's look. A large net labels only the nodes in view once they are large enough to read (labelInView):
+/// a label costs cytoscape its measuring, seconds for all of a large net's, before its first frame.
 function graphStyle(large) {
-  const small = large ? { 'min-zoomed-font-size': 8 } : {};
+  const text = { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
+    'text-margin-y': 3 };
+  const look = { 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e' };
   return [
-    { selector: 'node', style: { label: 'data(label)', 'text-wrap': 'wrap', 'font-size': 10, 'text-valign': 'bottom',
-      'text-margin-y': 3, 'background-color': '#fff', 'border-width': 2, 'border-color': '#44505e', ...small } },
+    // A large net's nodes style no text until they are labelled: each property is worked out for every node.
+    { selector: 'node', style: large ? look : { ...text, ...look } },
     { selector: 'node[kind="place"]', style: { shape: 'ellipse', width: 30, height: 30 } },
     { selector: 'node[kind="macro"]', style: { shape: 'round-rectangle', width: 44, height: 30, 'border-width': 4,
       'border-style': 'double' } },
     { selector: 'node[kind="transition"]', style: { shape: 'rectangle', width: 10, height: 34,
       'background-color': '#44505e' } },
+    { selector: 'node.labelled', style: text },
     { selector: 'node.marked', style: { 'background-color': '#1f5fa8', 'border-color': '#0d3566' } },
     { selector: 'node.running', style: { 'border-color': '#e08a00', 'border-width': 4 } },
     { selector: 'node.alarm', style: { 'border-color': '#b03a2e', 'border-width': 5 } },
@@ -204,15 +211,53 @@ function graphStyle(large) {
   ];
 }
 
+/// The view fitted to nodes at `positions` with `padding` px around, as cy.fit does but from the positions alone:
+/// cy.fit asks every element its bounding box, labels measured, which takes seconds in a large net.
+function fitPositions(positions, padding) {
+  const NODE_HALF = 20; // the largest node drawn (a macro, 44 x 30) half across, near enough
+  let x0 = Infinity; let y0 = Infinity; let x1 = -Infinity; let y1 = -Infinity;
+  for (const p of positions) {
+    x0 = Math.min(x0, p.x); y0 = Math.min(y0, p.y); x1 = Math.max(x1, p.x); y1 = Math.max(y1, p.y);
+  }
+  if (!(x1 >= x0)) return;
+  const w = cy.width();
+  const h = cy.height();
+  const zoom = Math.min((w - 2 * padding) / (x1 - x0 + 2 * NODE_HALF), (h - 2 * padding) / (y1 - y0 + 2 * NODE_HALF));
+  cy.viewport({ zoom, pan: { x: w / 2 - zoom * (x0 + x1) / 2, y: h / 2 - zoom * (y0 + y1) / 2 } });
+}
+
+/// Zoom from which a large net's labels are drawn (its 10 px font at 8 px and more).
+const LABEL_ZOOM = 0.8;
+
+/// A large net's nodes in view get their labels (class `labelled`) when the view is near enough to read them;
+/// the others lose them, so only the few hundred at most in view are ever measured.
+function labelInView() {
+  if (!cy) return;
+  const near = cy.zoom() >= LABEL_ZOOM;
+  const box = cy.extent();
+  cy.batch(() => cy.nodes().forEach((n) => {
+    const p = n.position();
+    const show = near && p.x >= box.x1 - 50 && p.x <= box.x2 + 50 && p.y >= box.y1 - 50 && p.y <= box.y2 + 50;
+    if (n.hasClass('labelled') !== show) n.toggleClass('labelled', show);
+  }));
+}
+
 function buildGraph() {
   const net = state.net;
   const known = new Set((net.macros || []).map((m) => m.id));
   for (const id of state.collapsed) if (!known.has(id)) state.collapsed.delete(id);
   $('macros-toggle').hidden = known.size === 0;
   $('macros-toggle').textContent = state.collapsed.size > 0 ? 'expand macros' : 'collapse macros';
-  const elements = graphElements(net);
   if (cy) cy.destroy();
   const begun = performance.now();
+  const elements = graphElements(net);
+  const looks = nodeLooks();
+  for (const e of elements) {
+    const look = !e.data.source && looks.get(e.data.id);
+    if (!look) continue;
+    e.data.label = look.label;
+    e.classes = lookClasses(look);
+  }
   state.drawMs = 0;
   state.layoutMs = 0;
   // A large net is placed before the elements are made (no throw-away first layout) and drawn lighter (see
@@ -249,6 +294,10 @@ function buildGraph() {
     // Nodes the file places go where it says; the layout placed the rest around them.
     cy.batch(() => cy.nodes().forEach((n) => { if (given.has(n.id())) n.position(Object.assign({}, given.get(n.id()))); }));
   }
+  if (large) {
+    let pending = null;
+    cy.on('viewport', () => { clearTimeout(pending); pending = setTimeout(labelInView, 80); });
+  }
   state.dragged = 0;
   showLayoutButton();
   cy.on('dragfree', 'node', () => { state.dragged += 1; showLayoutButton(); });
@@ -259,7 +308,8 @@ function buildGraph() {
   const refreshing = performance.now();
   refreshGraph();
   state.refreshMs = performance.now() - refreshing;
-  cy.fit(undefined, 20);
+  if (large) fitPositions(placed.map((e) => e.position), 20); else cy.fit(undefined, 20);
+  state.fitMs = performance.now() - begun;
   // Drawn is when the browser has painted it: cytoscape renders on the next animation frames.
   requestAnimationFrame(() => requestAnimationFrame(() => { state.drawMs = performance.now() - begun; }));
 }
@@ -315,35 +365,48 @@ function alarmPlaces() {
   return out;
 }
 
-function refreshGraph() {
-  if (!cy || !state.net) return;
+/// What the marking, the running commands and the alarms make of the net's nodes: node id -> {label, classes}
+/// (each class name -> on).
+function nodeLooks() {
   const running = new Set();
   for (const d of (state.status && state.status.devices) || []) if (d.command) running.add(d.command.place);
   // A record has no status answers: what runs is what was commanded and has not ended yet.
   if (state.replay) for (const place of Object.keys(state.commandStart)) running.add(place);
   const alarms = alarmPlaces();
+  const looks = new Map();
+  for (const p of state.net.places) {
+    looks.set(placeNode(p.id), { label: placeLabel(p), classes: { marked: (state.marked[p.id] || 0) > 0,
+      running: running.has(p.id), alarm: alarms.has(p.id) } });
+  }
+  for (const t of state.net.transitions) {
+    looks.set(transitionNode(t.id), { label: transitionLabel(t), classes: { enabled: markingEnabled(t) } });
+  }
+  for (const m of state.net.macros || []) {
+    const members = m.places.map((i) => state.net.places[i].id);
+    const tokens = members.reduce((n, id) => n + (state.marked[id] || 0), 0);
+    looks.set(macroNode(m.id), { label: m.id + ' ▸' + (tokens > 0 ? '\n' + (tokens > 1 ? '● ×' + tokens : '●') : ''),
+      classes: { marked: tokens > 0, running: members.some((id) => running.has(id)),
+        alarm: members.some((id) => alarms.has(id)) } });
+  }
+  return looks;
+}
+
+/// The classes attribute of a look (the elements a graph is made of carry their looks from the start).
+function lookClasses(look) {
+  return Object.keys(look.classes).filter((c) => look.classes[c]).join(' ');
+}
+
+function refreshGraph() {
+  if (!cy || !state.net) return;
+  // Only what changed is set: a label set again costs cytoscape its style and bounding box, 4,000 times over in
+  // a large net.
+  const looks = nodeLooks();
   cy.batch(() => {
-    for (const p of state.net.places) {
-      const node = cy.getElementById(placeNode(p.id));
-      node.data('label', placeLabel(p));
-      node.toggleClass('marked', (state.marked[p.id] || 0) > 0);
-      node.toggleClass('running', running.has(p.id));
-      node.toggleClass('alarm', alarms.has(p.id));
-    }
-    for (const t of state.net.transitions) {
-      const node = cy.getElementById(transitionNode(t.id));
-      node.data('label', transitionLabel(t));
-      node.toggleClass('enabled', markingEnabled(t));
-    }
-    for (const m of state.net.macros || []) {
-      const node = cy.getElementById(macroNode(m.id));
+    for (const [id, look] of looks) {
+      const node = cy.getElementById(id);
       if (node.length === 0) continue;
-      const members = m.places.map((i) => state.net.places[i].id);
-      const tokens = members.reduce((n, id) => n + (state.marked[id] || 0), 0);
-      node.data('label', m.id + ' ▸' + (tokens > 0 ? '\n' + (tokens > 1 ? '● ×' + tokens : '●') : ''));
-      node.toggleClass('marked', tokens > 0);
-      node.toggleClass('running', members.some((id) => running.has(id)));
-      node.toggleClass('alarm', members.some((id) => alarms.has(id)));
+      if (node.data('label') !== look.label) node.data('label', look.label);
+      for (const [c, on] of Object.entries(look.classes)) if (node.hasClass(c) !== on) node.toggleClass(c, on);
     }
   });
   let total = 0;
