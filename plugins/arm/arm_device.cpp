@@ -122,7 +122,10 @@ class ArmDevice final : public cellnet::plugin::Device {
   void stop() override {
     servo_->halt();
     if (runner_) runner_->abort("stopped");
-    if (seq_ != 0) failed(std::exchange(seq_, 0), "stopped");
+    if (seq_ != 0) {
+      sample_pose();
+      failed(std::exchange(seq_, 0), "stopped");
+    }
     runner_.reset();
   }
 
@@ -241,6 +244,9 @@ class ArmDevice final : public cellnet::plugin::Device {
       if (runner_) runner_->abort("part " + std::to_string(events.dropped) + " slipped from the hand");
     }
     if (runner_ && runner_->state() != cellnet::arm::RunState::RUNNING) {
+      // Where the command left the arm goes out before its end: whoever reads the pose once it ended (teach-in)
+      // reads this one, not one from before it (a catch-up runs a whole motion within one step).
+      sample_pose();
       if (runner_->state() == cellnet::arm::RunState::DONE) {
         done(std::exchange(seq_, 0));
       } else {
@@ -292,6 +298,12 @@ class ArmDevice final : public cellnet::plugin::Device {
       loaded_sent_ = loaded_;
       host().sample("summary.parts_loaded", {static_cast<double>(loaded_)});
     }
+    sample_pose();
+  }
+
+  /// The tool's pose (x, y, z mm, yaw degrees) and, on an articulated arm, its joint angles (degrees). Every
+  /// step, and ahead of a command's end status (samples and statuses reach the supervisor in the order sent).
+  void sample_pose() {
     const AxisVector q = motion_->pose();
     host().sample("pose", {q[0], q[1], q[2], q[3]});
     if (articulated_) {

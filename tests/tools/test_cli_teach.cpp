@@ -192,12 +192,6 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
 std::vector<double> joints_of(const json& line) { return line.at("joints").get<std::vector<double>>(); }
 
 TEST(CliTeach, JointJogsTurnOneJointOfTheArticulatedArmAtATimeWithinItsTravel) {
-#ifdef CELLNET_SANITIZED
-  // Under the sanitizers the joints `cellnet teach` reports after a jog were those from before it (the
-  // device's sample after the command's end had not reached the supervisor when teach read it): an open
-  // fault of issue 14, in its closing note; the main tree runs this test.
-  GTEST_SKIP() << "joint angles after a jog lag one jog behind under the sanitizers (issue 14's note)";
-#endif
   const auto dir = scratch_dir();
   const std::string cell = teach_cell_name("joints");
   write_teach_cell(dir, cell, true, ", model: puma560");

@@ -309,9 +309,9 @@ class TeachCommand final : public Command {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (!status.value("ended", false)) return say(action, false, "no end of " + name + " within 120 s");
-    // The pose after the command: the next answer carries the sample the device sent after its status.
-    json after;
-    if (ask_cell(cell_, "teach_status", {{"device", device_}}, after) == OK) remember(after);
+    // The pose after the command: the arm samples where it stopped just ahead of its end status, and the
+    // supervisor takes both in that order, so the answer that says it ended already carries that pose.
+    remember(status);
     const bool done = status["done"].get<bool>();
     say(action, done, done ? "" : status.value("message", ""));
     return done ? OK : RUNTIME_FAULT;
