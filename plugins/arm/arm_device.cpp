@@ -230,7 +230,13 @@ class ArmDevice final : public cellnet::plugin::Device {
   }
 
   void tick(double dt) {
-    if (runner_) runner_->step(dt);
+    if (runner_) {
+      const std::size_t statement = runner_->current();
+      runner_->step(dt);
+      // Where each statement of a running program ended, in the trace too: one step of a catch-up can hold a
+      // stop at a position whole, and the samples of the steps alone would miss it.
+      if (runner_->current() != statement && runner_->state() == cellnet::arm::RunState::RUNNING) sample_pose();
+    }
     motion_->step(dt);
     const AxisVector q = motion_->pose();
     cellnet::hand::HandEvents events;

@@ -67,6 +67,14 @@ std::vector<double> taught(const std::filesystem::path& file, const std::string&
   return pose ? robot::pose_numbers(*pose) : std::vector<double>{};
 }
 
+/// The --json lines of a `cellnet teach` run.
+std::vector<json> teach_lines(const std::string& out) {
+  std::vector<json> lines;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) lines.push_back(json::parse(line));
+  return lines;
+}
+
 TEST(CliTeach, ScriptTeachesThreePositionsAndTheNetsProgramTakesTheArmToEach) {
   const auto dir = scratch_dir();
   const std::string cell = teach_cell_name("three");
@@ -83,9 +91,7 @@ TEST(CliTeach, ScriptTeachesThreePositionsAndTheNetsProgramTakesTheArmToEach) {
   // No --positions: the position file the net's action place of the arm names (taught.pos) is the one written.
   const auto r = run_cellnet("teach " + cell + " arm --script teach.txt --json", dir);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  std::vector<json> lines;
-  std::istringstream out(r.out);
-  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  const auto lines = teach_lines(r.out);
   ASSERT_EQ(lines.size(), 15U) << r.out;
   for (const auto& l : lines) EXPECT_TRUE(l["ok"].get<bool>()) << l.dump();
   const auto home = lines[0]["pose"].get<std::vector<double>>();
@@ -188,6 +194,21 @@ TEST(CliTeach, NothingMovesUnlessTheCellAllowsTeachAndAJogBeyondTheLimitsFails) 
   sim::remove_world(cell);
 }
 
+/// "" once the arm takes a command outside the net (opening the gripper), else what teach said last: the arm
+/// may attach and send its first pose and joints after the cell answers (slowly, under the sanitizers).
+std::string arm_takes_commands(const std::string& cell, const std::filesystem::path& dir) {
+  write_file(dir, "open.txt", "open\n");
+  std::string last = "no answer";
+  const bool taken = eventually(
+      [&] {
+        const auto r = run_cellnet("teach " + cell + " arm --script open.txt", dir);
+        last = r.out + r.err;
+        return r.exit_code == 0;
+      },
+      std::chrono::seconds(120));
+  return taken ? "" : last;
+}
+
 /// The joint angles a --json line of `cellnet teach` reports.
 std::vector<double> joints_of(const json& line) { return line.at("joints").get<std::vector<double>>(); }
 
@@ -197,17 +218,11 @@ TEST(CliTeach, JointJogsTurnOneJointOfTheArticulatedArmAtATimeWithinItsTravel) {
   write_teach_cell(dir, cell, true, ", model: puma560");
   BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
   ASSERT_TRUE(cell_answers(cell, dir)) << run.err();
-  // The arm may attach and send its first pose and joints after the cell answers (slowly, under the
-  // sanitizers): a command outside the net (opening the gripper) goes through once it has.
-  write_file(dir, "open.txt", "open\n");
-  ASSERT_TRUE(eventually([&] { return run_cellnet("teach " + cell + " arm --script open.txt", dir).exit_code == 0; },
-                         std::chrono::seconds(120)));
+  ASSERT_EQ(arm_takes_commands(cell, dir), "") << run.err();
   write_file(dir, "joints.txt", "where\nstep 10\nj1+\nj1+\nj3-\nr q1\nstep 400\nj2+\nwhere\nstep 5\nj5+\nq\n");
   const auto r = run_cellnet("teach " + cell + " arm --script joints.txt --json", dir);
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;  // the jog beyond joint 2's travel failed; the rest went on
-  std::vector<json> lines;
-  std::istringstream out(r.out);
-  for (std::string line; std::getline(out, line);) lines.push_back(json::parse(line));
+  const auto lines = teach_lines(r.out);
   ASSERT_EQ(lines.size(), 11U) << r.out;
   const auto start = joints_of(lines[0]);
   ASSERT_EQ(start.size(), 6U);
@@ -245,6 +260,61 @@ TEST(CliTeach, JointJogsTurnOneJointOfTheArticulatedArmAtATimeWithinItsTravel) {
             std::string::npos)
       << lines[10].dump();
   ASSERT_NO_FATAL_FAILURE(expect_stops(run, cell, dir));
+  sim::remove_world(cell);
+}
+
+TEST(CliTeach, JointModeRecordsAPrecisionPointThatTheNetsMoveTurnsTheArmBackTo) {
+  const auto dir = scratch_dir();
+  const std::string cell = teach_cell_name("precision");
+  write_teach_cell(dir, cell, true, ", model: puma560");
+  write_file(dir, "visit.prg", "SPEED 50\nMOVE p1\n");
+  BackgroundCellnet run({"run", "cell.yaml"}, dir, "cell");
+  ASSERT_TRUE(cell_answers(cell, dir)) << run.err();
+  ASSERT_EQ(arm_takes_commands(cell, dir), "") << run.err();
+  // In joint mode `r` records the joint angles; back in tool mode it records the pose, as before.
+  write_file(dir, "record.txt", "joints\nstep 10\nj1+\nj3-\nr p1\nwhere\ntool\nj1+\nr p2\nq\n");
+  const auto r = run_cellnet("teach " + cell + " arm --script record.txt --json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto lines = teach_lines(r.out);
+  ASSERT_EQ(lines.size(), 9U) << r.out;
+  for (const auto& l : lines) EXPECT_TRUE(l["ok"].get<bool>()) << l.dump();
+  EXPECT_NE(lines[4]["message"].get<std::string>().find("taught p1 in joints"), std::string::npos) << lines[4].dump();
+
+  const auto loaded = robot::load_positions((dir / "taught.pos").string());
+  ASSERT_TRUE(loaded.ok()) << robot::format(loaded.problems);
+  const robot::JointPosition* p1 = loaded.table.joints("p1");
+  ASSERT_NE(p1, nullptr) << read_all(dir / "taught.pos");
+  const auto at_p1 = joints_of(lines[5]);
+  ASSERT_EQ(p1->angles_deg.size(), 6U);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(p1->angles_deg[i], at_p1[i], 1e-3);
+  EXPECT_EQ(loaded.table.joints("p2"), nullptr) << "p2 was recorded in tool mode";
+  const auto p2 = taught(dir / "taught.pos", "p2");
+  const auto at_p2 = lines[8]["pose"].get<std::vector<double>>();
+  ASSERT_EQ(p2.size(), 6U);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(p2[i], at_p2[i], 0.01);
+  const std::string file = read_all(dir / "taught.pos");
+  EXPECT_EQ(file.find("# Positions of the teach test (taught with cellnet teach)\ntable 250.0 -200.0 0.0 0.0 0.0 0.0\np2 "),
+            0U)
+      << file;
+  EXPECT_NE(file.find("# an old p2, taught again in place"), std::string::npos) << file;
+
+  // The net's `MOVE p1` turns the arm's joints back to the recorded angles (it stands 10 degrees of joint 1 off).
+  ASSERT_EQ(run_cellnet("signal " + cell + " visit=1", dir).exit_code, 0);
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto status = run_cellnet("status " + cell + " --json", dir);
+        return status.exit_code == 0 && json::parse(status.out)["firings"].get<int>() >= 2;
+      },
+      std::chrono::seconds(120)));
+  write_file(dir, "where.txt", "where\n");
+  const auto where = run_cellnet("teach " + cell + " arm --script where.txt --json", dir);
+  ASSERT_EQ(where.exit_code, 0) << where.out << where.err;
+  const auto there = teach_lines(where.out);
+  ASSERT_EQ(there.size(), 1U) << where.out;
+  const auto q = joints_of(there[0]);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(q[i], p1->angles_deg[i], 0.1) << where.out;
+  ASSERT_NO_FATAL_FAILURE(expect_stops(run, cell, dir));
+  EXPECT_NE(run.out().find("final marking: finished"), std::string::npos) << run.out();
   sim::remove_world(cell);
 }
 

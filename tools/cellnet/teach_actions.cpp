@@ -35,6 +35,12 @@ TeachAction simple(Op op, std::string text) {
   return a;
 }
 
+TeachAction mode(bool joints, std::string text) {
+  TeachAction a = simple(Op::MODE, std::move(text));
+  a.joint_mode = joints;
+  return a;
+}
+
 /// The jogs by their script words.
 std::optional<TeachAction> jog_word(const std::string& word) {
   struct Named {
@@ -87,6 +93,7 @@ std::optional<TeachAction> parse_teach_line(const std::string& line, std::string
   if (word == "open") return no_argument(simple(Op::OPEN, word));
   if (word == "close") return no_argument(simple(Op::CLOSE, word));
   if (word == "where") return no_argument(simple(Op::WHERE, word));
+  if (word == "joints" || word == "tool") return no_argument(mode(word == "joints", word));
   if (word == "q" || word == "quit") return no_argument(simple(Op::QUIT, word));
   if (word == "step") {
     char* end = nullptr;
@@ -109,24 +116,24 @@ std::optional<TeachAction> parse_teach_line(const std::string& line, std::string
     return a;
   }
   error = "unknown teach action '" + word +
-          "' (x+ x- y+ y- z+ z- yaw+ yaw-, j1+ ... j6-, step MM, open, close, r NAME, where, q)";
+          "' (x+ x- y+ y- z+ z- yaw+ yaw-, j1+ ... j6-, joints, tool, step MM, open, close, r NAME, where, q)";
   return std::nullopt;
 }
 
 std::optional<TeachAction> teach_key(const std::string& key, double step, TeachKeys& keys) {
-  const auto mode = [&] {
-    return simple(Op::MODE, keys.joints ? "joint mode: arrows jog joint " + std::to_string(keys.joint + 1) +
-                                              " (1-6 choose the joint, j back to the tool)"
-                                        : "tool mode: arrows jog x/y, page keys z");
+  const auto keys_mode = [&] {
+    return mode(keys.joints, keys.joints ? "joint mode: arrows jog joint " + std::to_string(keys.joint + 1) +
+                                               " (1-6 choose the joint, j back to the tool; r records joint angles)"
+                                         : "tool mode: arrows jog x/y, page keys z");
   };
   if (key == "j") {
     keys.joints = !keys.joints;
-    return mode();
+    return keys_mode();
   }
   if (keys.joints) {
     if (key.size() == 1 && key[0] >= '1' && key[0] < '1' + teach_joint_count) {
       keys.joint = key[0] - '1';
-      return mode();
+      return keys_mode();
     }
     if (key == "\x1b[C" || key == "\x1b[A") return joint_jog(keys.joint, 1);
     if (key == "\x1b[D" || key == "\x1b[B") return joint_jog(keys.joint, -1);

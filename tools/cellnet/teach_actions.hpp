@@ -14,6 +14,7 @@ struct TeachAction {
   int axis = 0;        ///< JOG: 0 x, 1 y, 2 z (mm), 3 yaw (degrees), in the chosen frame; JOINT_JOG: joint 0..5
   double sign = 1;     ///< JOG, JOINT_JOG: +1 or -1
   double value = 0;    ///< STEP: the new step (mm, and degrees for yaw)
+  bool joint_mode = false;  ///< MODE: joint mode (`r NAME` records joint angles) or tool mode (the pose)
   std::string name;    ///< RECORD: the position's name
   std::string text;    ///< how it was written (for the session's log)
 };
@@ -23,13 +24,14 @@ inline constexpr int teach_joint_count = 6;
 
 /// Reads one script line: `x+`, `x-`, `y+`, `y-`, `z+`, `z-`, `yaw+`, `yaw-` (or the keys' names `right`,
 /// `left`, `up`, `down`, `pageup`, `pagedown`), `j1+` ... `j6-` (one joint by the step, in degrees),
-/// `step MM`, `open`, `close`, `r NAME` (or `record NAME`), `where`, `q` (or `quit`). Blank lines and `#` comments give nullopt with `error` empty; anything else
-/// gives nullopt with `error` saying what is wrong.
+/// `joints` / `tool` (joint or tool mode, as the key `j` toggles them), `step MM`, `open`, `close`, `r NAME`
+/// (or `record NAME`), `where`, `q` (or `quit`). Blank lines and `#` comments give nullopt with `error` empty;
+/// anything else gives nullopt with `error` saying what is wrong.
 std::optional<TeachAction> parse_teach_line(const std::string& line, std::string& error);
 
 /// What the keys jog: the tool along the frame's axes, or (after `j`) one joint of an articulated arm.
 struct TeachKeys {
-  bool joints = false;  ///< joint mode: the arrow keys jog joint `joint`
+  bool joints = false;  ///< joint mode: the arrow keys jog joint `joint`, and `r NAME` records joint angles
   int joint = 0;        ///< the joint the arrow keys jog in joint mode (0..5; keys `1` ... `6` choose it)
 };
 

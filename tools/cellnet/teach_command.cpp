@@ -4,8 +4,8 @@
 // jogged through the device's normal command path (a one-statement MOVES to the jogged pose, or a MOVE to the
 // jogged joint angles of an articulated arm, sent by the
 // cell's `teach` verb outside the net: the arm's reach, joint limits and singularity checks, its alarms
-// and the e-stop apply), and `r NAME` writes where the tool is into the position file the net's action
-// places use, keeping its comments and its other positions.
+// and the e-stop apply), and `r NAME` writes where the tool is (in joint mode: the joint angles, a precision
+// point) into the position file the net's action places use, keeping its comments and its other positions.
 #include <termios.h>
 #include <unistd.h>
 
@@ -84,7 +84,8 @@ class TeachCommand final : public Command {
         "Teach-in of positions on a running cell started with `allow_teach: true`: jog DEVICE's tool (arrow keys "
         "x/y, page keys z, < > yaw, + - the step; j toggles joint mode, where 1-6 choose a joint of an "
         "articulated arm and the arrow keys turn it), o/c open/close the gripper, r NAME records where the tool is "
-        "into the position file (its comments and other positions kept), q quits. Jogs go through the device's "
+        "(in joint mode the joint angles, `NAME joints j1 ... j6`) into the position file (its comments and other "
+        "positions kept), q quits. Jogs go through the device's "
         "normal command path, so its limits, alarms and the e-stop apply");
     sub->add_option("CELL", cell_, "the running cell")->required();
     sub->add_option("DEVICE", device_, "the arm to jog")->required();
@@ -93,7 +94,8 @@ class TeachCommand final : public Command {
                     "of DEVICE use");
     sub->add_option("--script", script_,
                     "the same actions as text, one a line: x+ x- y+ y- z+ z- yaw+ yaw-, j1+ ... j6- (one joint by "
-                    "the step in degrees), step MM, open, close, r NAME, where, q (# starts a comment)");
+                    "the step in degrees), joints, tool (joint or tool mode: what r records), step MM, open, close, r NAME, "
+                    "where, q (# starts a comment)");
     sub->add_option("--frame", frame_,
                     "jog along the axes of this frame of the position file, and record positions `in` it");
     sub->add_option("--step", step_, "jog step in mm (and degrees for yaw)")->check(CLI::Range(0.1, 1000.0));
@@ -227,6 +229,7 @@ class TeachCommand final : public Command {
       case Op::JOINT_JOG:
         return joint_jog(action);
       case Op::MODE:
+        keys_.joints = action.joint_mode;
         return say(action, true, "");
       case Op::RECORD:
         return record(action);
@@ -261,10 +264,7 @@ class TeachCommand final : public Command {
   /// One joint by the step (degrees): a one-statement MOVE to the jogged joint angles (a precision point), so
   /// the joints' travel and the arm's configuration are checked by the device like any program's.
   int joint_jog(const TeachAction& action) {
-    if (joints_.size() != static_cast<std::size_t>(teach_joint_count)) {
-      return say(action, false, "device '" + device_ + "' reports no joint angles (the `joints` sample of an "
-                                "articulated arm): jog it along x y z yaw");
-    }
+    if (joints_.size() != static_cast<std::size_t>(teach_joint_count)) return no_joints(action);
     std::vector<double> q = joints_;
     q[static_cast<std::size_t>(action.axis)] += action.sign * step_;
     std::ostringstream line;
@@ -317,18 +317,28 @@ class TeachCommand final : public Command {
     return done ? OK : RUNTIME_FAULT;
   }
 
+  /// Records where the arm is: in joint mode its joint angles (a precision point, which no frame changes),
+  /// else the tool's pose in the chosen frame.
   int record(const TeachAction& action) {
     json status;
     if (const int rc = ask_cell(cell_, "teach_status", {{"device", device_}}, status); rc != OK) return rc;
     remember(status);
+    if (keys_.joints && joints_.size() != static_cast<std::size_t>(teach_joint_count)) return no_joints(action);
     const Eigen::Isometry3d at = robot::pose(pose_[0], pose_[1], pose_[2], 0, 0, pose_[3]);
-    const std::string error =
-        robot::record_position(positions_, action.name, frame_pose_.inverse() * at, frame_);
+    const std::string error = keys_.joints
+                                  ? robot::record_joints(positions_, action.name, joints_)
+                                  : robot::record_position(positions_, action.name, frame_pose_.inverse() * at, frame_);
     if (!error.empty()) {
       say(action, false, error);
       return REFUSED;
     }
-    return say(action, true, "taught " + action.name + (frame_.empty() ? "" : " in " + frame_) + " -> " + positions_);
+    const std::string in = keys_.joints ? " in joints" : frame_.empty() ? "" : " in " + frame_;
+    return say(action, true, "taught " + action.name + in + " -> " + positions_);
+  }
+
+  int no_joints(const TeachAction& action) const {
+    return say(action, false, "device '" + device_ + "' reports no joint angles (the `joints` sample of an "
+                              "articulated arm): jog it along x y z yaw");
   }
 
   int say(const TeachAction& action, bool ok, const std::string& message) const {

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 #include "cellnet/robot_language/position_data.hpp"
 #include "cellnet/robot_language/position_writer.hpp"
@@ -86,6 +88,29 @@ TEST(PositionWriter, RecordPositionCreatesOrUpdatesTheFile) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << "no temporary file is left";
   EXPECT_NE(record_position((dir / "missing" / "x.pos").string(), "a", pose(0, 0, 0, 0, 0, 0), ""), "");
   std::filesystem::remove_all(dir);
+}
+
+TEST(PositionWriter, APrecisionPointIsWrittenInJointAnglesAndReadsBackAsOne) {
+  // Taught again as joint angles where it stood (its comment kept), and a new one appended.
+  const std::vector<double> rest = {0, 45.125, -135.5, 0, -89.375, 90.0015};
+  const std::vector<double> over = {-12.25, 60, -150, 0.5, -80, 77.75};
+  const std::string out = with_joints(with_joints(STATION, "home", rest), "over", over);
+  const auto before = lines_of(STATION);
+  const auto after = lines_of(out);
+  ASSERT_EQ(after.size(), before.size() + 1);
+  for (const std::size_t i : {0u, 1u, 3u, 4u}) EXPECT_EQ(after[i], before[i]);
+  EXPECT_EQ(after[2].rfind("home         joints ", 0), 0u) << after[2];
+  EXPECT_NE(after[2].find("# where the arm rests"), std::string::npos) << after[2];
+  const auto parse = parse_positions(out, "station.pos");
+  ASSERT_TRUE(parse.ok()) << format(parse.problems);
+  EXPECT_EQ(parse.table.taught().count("home"), 0u) << "home is a precision point now, not a pose";
+  for (const auto& [name, angles] : {std::pair{"home", rest}, std::pair{"over", over}}) {
+    const JointPosition* point = parse.table.joints(name);
+    ASSERT_NE(point, nullptr) << name;
+    ASSERT_EQ(point->angles_deg.size(), 6u);
+    for (std::size_t j = 0; j < 6; ++j) EXPECT_NEAR(point->angles_deg[j], angles[j], 5e-4) << name << " j" << j + 1;
+  }
+  expect_pose(parse.table, "hole", pose(250, -200, 0, 0, 0, 0) * pose(200, 150, 40, 0, 0, 0));
 }
 
 }  // namespace
