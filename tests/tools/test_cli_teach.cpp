@@ -24,6 +24,14 @@ namespace {
 
 using nlohmann::json;
 
+#ifdef CELLNET_SANITIZED
+// The sanitizers slow the arm's simulation several times: at five times real time an articulated arm's
+// device on a loaded machine would spend its steps catching up with the cell clock.
+constexpr const char* TEACH_TIME_SCALE = "2";
+#else
+constexpr const char* TEACH_TIME_SCALE = "5";
+#endif
+
 std::string teach_cell_name(const std::string& what) { return "t" + std::to_string(getpid()) + "-teach" + what; }
 
 /// A cell with one arm, idle until the operator signal `visit`: then one place runs visit.prg, which moves
@@ -42,7 +50,7 @@ void write_teach_cell(const std::filesystem::path& dir, const std::string& cell,
              "cell: " + cell + "\nnet: net.yaml\nplugin_dirs: [" + std::string(CELLNET_BINARY_DIR) +
                  "/lib]\ndevices:\n  - {name: arm, plugin: arm, params: {part_pose: world" + arm_params +
                  "}}\nautostart: true\n"
-                 "world: {time_scale: 5}\n" + (allow_teach ? "allow_teach: true\n" : ""));
+                 "world: {time_scale: " + TEACH_TIME_SCALE + "}\n" + (allow_teach ? "allow_teach: true\n" : ""));
   write_file(dir, "taught.pos",
              "# Positions of the teach test (taught with cellnet teach)\n"
              "table 250.0 -200.0 0.0 0.0 0.0 0.0\n"
@@ -57,6 +65,17 @@ bool cell_answers(const std::string& cell, const std::filesystem::path& dir) {
 void expect_stops(BackgroundCellnet& run, const std::string& cell, const std::filesystem::path& dir) {
   ASSERT_EQ(run_cellnet("stop " + cell, dir).exit_code, 0);
   EXPECT_EQ(run.wait(std::chrono::seconds(60)), 0) << run.err();
+}
+
+/// Raises `visit`, so that the net's program visits the taught positions; true once it ended (bounded).
+bool visits(const std::string& cell, const std::filesystem::path& dir) {
+  if (run_cellnet("signal " + cell + " visit=1", dir).exit_code != 0) return false;
+  return eventually(
+      [&] {
+        const auto status = run_cellnet("status " + cell + " --json", dir);
+        return status.exit_code == 0 && json::parse(status.out)["firings"].get<int>() >= 2;
+      },
+      std::chrono::seconds(120));
 }
 
 /// The numbers of taught position `name` of `file` (x y z roll pitch yaw in the base frame).
@@ -120,13 +139,7 @@ TEST(CliTeach, ScriptTeachesThreePositionsAndTheNetsProgramTakesTheArmToEach) {
   EXPECT_LT(file.find("p2 "), file.find("p1 ")) << file;
 
   // The net's program uses them: the arm passes through each.
-  ASSERT_EQ(run_cellnet("signal " + cell + " visit=1", dir).exit_code, 0);
-  ASSERT_TRUE(eventually(
-      [&] {
-        const auto status = run_cellnet("status " + cell + " --json", dir);
-        return status.exit_code == 0 && json::parse(status.out)["firings"].get<int>() >= 2;
-      },
-      std::chrono::seconds(120)));
+  ASSERT_TRUE(visits(cell, dir));
   ASSERT_NO_FATAL_FAILURE(expect_stops(run, cell, dir));
   ASSERT_EQ(tracer.wait(std::chrono::seconds(60)), 0) << tracer.err();
   EXPECT_NE(run.out().find("final marking: finished"), std::string::npos) << run.out();
@@ -299,13 +312,7 @@ TEST(CliTeach, JointModeRecordsAPrecisionPointThatTheNetsMoveTurnsTheArmBackTo) 
   EXPECT_NE(file.find("# an old p2, taught again in place"), std::string::npos) << file;
 
   // The net's `MOVE p1` turns the arm's joints back to the recorded angles (it stands 10 degrees of joint 1 off).
-  ASSERT_EQ(run_cellnet("signal " + cell + " visit=1", dir).exit_code, 0);
-  ASSERT_TRUE(eventually(
-      [&] {
-        const auto status = run_cellnet("status " + cell + " --json", dir);
-        return status.exit_code == 0 && json::parse(status.out)["firings"].get<int>() >= 2;
-      },
-      std::chrono::seconds(120)));
+  ASSERT_TRUE(visits(cell, dir));
   write_file(dir, "where.txt", "where\n");
   const auto where = run_cellnet("teach " + cell + " arm --script where.txt --json", dir);
   ASSERT_EQ(where.exit_code, 0) << where.out << where.err;
