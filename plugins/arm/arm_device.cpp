@@ -5,6 +5,7 @@
 // statement is, and fails (with FILE:LINE and why) on a bad program, a limit, a time-out, or a part that
 // slips. The simulation backend acts on the simulated world: the hand takes parts from the station table
 // and lets go of them only onto the mobile robot's tray.
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -32,6 +33,9 @@ constexpr double MAX_CATCH_UP_S = 60.0;
 /// Control periods one step() runs at most: a long catch-up is spread over several steps, so that the device's
 /// thread comes back to beat its heartbeat (a step past 500 ms counts as a hung device).
 constexpr int MAX_TICKS_PER_STEP = 250;
+/// Wall time one step()'s catch-up runs at most: on a slow build (the sanitizers) on a loaded machine 250 control
+/// periods of an articulated arm took seconds, and the device was lost as hung over and over.
+constexpr auto MAX_STEP_WALL = std::chrono::milliseconds(50);
 
 /// The arm's hand statements on the simulated hand, in the shared world.
 class WorldHand final : public cellnet::arm::HandDriver {
@@ -113,7 +117,14 @@ class ArmDevice final : public cellnet::plugin::Device {
     // command's timeout ran on, so the physics catches up. Only a pause longer than any command's timeout (a
     // debugger) is dropped rather than replayed.
     if (now - last_ > MAX_CATCH_UP_S) last_ = now - MAX_CATCH_UP_S;
-    for (int n = 0; n < MAX_TICKS_PER_STEP && last_ + period <= now; ++n, last_ += period) tick(period);
+    const auto give_back = std::chrono::steady_clock::now() + MAX_STEP_WALL;
+    for (int n = 0; n < MAX_TICKS_PER_STEP && last_ + period <= now; ++n, last_ += period) {
+      tick(period);
+      if (std::chrono::steady_clock::now() >= give_back) {
+        last_ += period;  // this tick is done; the rest of the catch-up is the next step's
+        break;
+      }
+    }
     report();
     sample_tool(now);
     return CELLNET_OK;

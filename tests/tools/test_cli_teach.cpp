@@ -297,7 +297,7 @@ TEST(CliTeach, JointModeRecordsAPrecisionPointThatTheNetsMoveTurnsTheArmBackTo) 
   ASSERT_TRUE(loaded.ok()) << robot::format(loaded.problems);
   const robot::JointPosition* p1 = loaded.table.joints("p1");
   ASSERT_NE(p1, nullptr) << read_all(dir / "taught.pos");
-  const auto at_p1 = joints_of(lines[5]);
+  const auto at_p1 = joints_of(lines[4]);  // the joints it recorded (a later `where` sees the drives settle on)
   ASSERT_EQ(p1->angles_deg.size(), 6U);
   for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(p1->angles_deg[i], at_p1[i], 1e-3);
   EXPECT_EQ(loaded.table.joints("p2"), nullptr) << "p2 was recorded in tool mode";
