@@ -34,8 +34,10 @@ constexpr double MAX_CATCH_UP_S = 60.0;
 /// thread comes back to beat its heartbeat (a step past 500 ms counts as a hung device).
 constexpr int MAX_TICKS_PER_STEP = 250;
 /// Wall time one step()'s catch-up runs at most: on a slow build (the sanitizers) on a loaded machine 250 control
-/// periods of an articulated arm took seconds, and the device was lost as hung over and over.
-constexpr auto MAX_STEP_WALL = std::chrono::milliseconds(50);
+/// periods of an articulated arm took seconds, and the device was lost as hung over and over. Well below the
+/// heartbeat's hung limit, and long against the step period, so a device that needs the whole CPU to keep up
+/// with the cell clock still gets nearly all of it (at 50 ms the sanitizer tree's carrying cell timed out).
+constexpr auto MAX_STEP_WALL = std::chrono::milliseconds(400);
 
 /// The arm's hand statements on the simulated hand, in the shared world.
 class WorldHand final : public cellnet::arm::HandDriver {
