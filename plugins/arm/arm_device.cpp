@@ -5,6 +5,7 @@
 // statement is, and fails (with FILE:LINE and why) on a bad program, a limit, a time-out, or a part that
 // slips. The simulation backend acts on the simulated world: the hand takes parts from the station table
 // and lets go of them only onto the mobile robot's tray.
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -32,6 +33,11 @@ constexpr double MAX_CATCH_UP_S = 60.0;
 /// Control periods one step() runs at most: a long catch-up is spread over several steps, so that the device's
 /// thread comes back to beat its heartbeat (a step past 500 ms counts as a hung device).
 constexpr int MAX_TICKS_PER_STEP = 250;
+/// Wall time one step()'s catch-up runs at most: on a slow build (the sanitizers) on a loaded machine 250 control
+/// periods of an articulated arm took seconds, and the device was lost as hung over and over. Well below the
+/// heartbeat's hung limit, and long against the step period, so a device that needs the whole CPU to keep up
+/// with the cell clock still gets nearly all of it (at 50 ms the sanitizer tree's carrying cell timed out).
+constexpr auto MAX_STEP_WALL = std::chrono::milliseconds(400);
 
 /// The arm's hand statements on the simulated hand, in the shared world.
 class WorldHand final : public cellnet::arm::HandDriver {
@@ -113,7 +119,14 @@ class ArmDevice final : public cellnet::plugin::Device {
     // command's timeout ran on, so the physics catches up. Only a pause longer than any command's timeout (a
     // debugger) is dropped rather than replayed.
     if (now - last_ > MAX_CATCH_UP_S) last_ = now - MAX_CATCH_UP_S;
-    for (int n = 0; n < MAX_TICKS_PER_STEP && last_ + period <= now; ++n, last_ += period) tick(period);
+    const auto give_back = std::chrono::steady_clock::now() + MAX_STEP_WALL;
+    for (int n = 0; n < MAX_TICKS_PER_STEP && last_ + period <= now; ++n, last_ += period) {
+      tick(period);
+      if (std::chrono::steady_clock::now() >= give_back) {
+        last_ += period;  // this tick is done; the rest of the catch-up is the next step's
+        break;
+      }
+    }
     report();
     sample_tool(now);
     return CELLNET_OK;
@@ -122,7 +135,10 @@ class ArmDevice final : public cellnet::plugin::Device {
   void stop() override {
     servo_->halt();
     if (runner_) runner_->abort("stopped");
-    if (seq_ != 0) failed(std::exchange(seq_, 0), "stopped");
+    if (seq_ != 0) {
+      sample_pose();
+      failed(std::exchange(seq_, 0), "stopped");
+    }
     runner_.reset();
   }
 
@@ -227,7 +243,13 @@ class ArmDevice final : public cellnet::plugin::Device {
   }
 
   void tick(double dt) {
-    if (runner_) runner_->step(dt);
+    if (runner_) {
+      const std::size_t statement = runner_->current();
+      runner_->step(dt);
+      // Where each statement of a running program ended, in the trace too: one step of a catch-up can hold a
+      // stop at a position whole, and the samples of the steps alone would miss it.
+      if (runner_->current() != statement && runner_->state() == cellnet::arm::RunState::RUNNING) sample_pose();
+    }
     motion_->step(dt);
     const AxisVector q = motion_->pose();
     cellnet::hand::HandEvents events;
@@ -241,6 +263,9 @@ class ArmDevice final : public cellnet::plugin::Device {
       if (runner_) runner_->abort("part " + std::to_string(events.dropped) + " slipped from the hand");
     }
     if (runner_ && runner_->state() != cellnet::arm::RunState::RUNNING) {
+      // Where the command left the arm goes out before its end: whoever reads the pose once it ended (teach-in)
+      // reads this one, not one from before it (a catch-up runs a whole motion within one step).
+      sample_pose();
       if (runner_->state() == cellnet::arm::RunState::DONE) {
         done(std::exchange(seq_, 0));
       } else {
@@ -292,6 +317,12 @@ class ArmDevice final : public cellnet::plugin::Device {
       loaded_sent_ = loaded_;
       host().sample("summary.parts_loaded", {static_cast<double>(loaded_)});
     }
+    sample_pose();
+  }
+
+  /// The tool's pose (x, y, z mm, yaw degrees) and, on an articulated arm, its joint angles (degrees). Every
+  /// step, and ahead of a command's end status (samples and statuses reach the supervisor in the order sent).
+  void sample_pose() {
     const AxisVector q = motion_->pose();
     host().sample("pose", {q[0], q[1], q[2], q[3]});
     if (articulated_) {
