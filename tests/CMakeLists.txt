@@ -26,6 +26,9 @@ if(CELLNET_BUILD_TESTS)
       string(APPEND soak ":CliSplitHosts.CarryingCellOnFourHosts*:CliSplitRun.CarryingTask*:CliSplitDds.CarryingTask*")
       string(APPEND soak ":CarryingSim.TheMobileRobotDeliversEveryPart*:CarryingSim.EveryDeviceInItsOwnProcess*")
       string(APPEND soak ":CarryingSim.TheMobileRobotDrivesOnItsEstimate*")
+      # The articulated arm's simulation falls behind the cell clock there at load 15 and more
+      # (timeout:grasp); its kinematics and arm-cell tests stay in the default run.
+      string(APPEND soak ":Presets/CarryingSimArticulated.*")
       # The two biggest generated contest models take 60-180 s there; ResAllocation-PT-R050C002 stays.
       string(APPEND soak ":Models/MccTooBig.*/ResAllocation_PT_R100C002:Models/MccTooBig.*/SharedMemory_PT_000100")
     endif()
