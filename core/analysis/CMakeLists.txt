@@ -5,6 +5,8 @@ cellnet_add_core_library(analysis
     src/state_space/store.cpp
     src/state_space/watch.cpp
     src/state_space/explorer.cpp
+    src/state_space/block_filing.cpp
+    src/state_space/crew.cpp
     src/analysis.cpp
     src/report.cpp
     src/stubborn_set.cpp

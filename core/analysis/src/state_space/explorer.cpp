@@ -9,19 +9,18 @@
 // never heap vectors (marking_modes.hpp), and (4) a flat open-addressing table of 32-bit state numbers over
 // packed markings on huge pages, whose lookups are prefetched one state ahead (store.hpp).
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <new>
-#include <condition_variable>
 #include <functional>
-#include <mutex>
+#include <new>
 #include <span>
-#include <thread>
 #include <tuple>
 #include <type_traits>
 
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/net/derived_signal.hpp"
+#include "state_space/batch.hpp"
+#include "state_space/block_filing.hpp"
+#include "state_space/crew.hpp"
 #include "state_space/marking_modes.hpp"
 #include "state_space/store.hpp"
 #include "state_space/watch.hpp"
@@ -29,103 +28,18 @@
 namespace cellnet::analysis {
 namespace {
 
+using state_space::Batch;
 using state_space::BitMode;
+using state_space::BlockFiling;
 using state_space::CHUNK_STATES;
 using state_space::CountMode;
-using state_space::MARKING_SLACK;
+using state_space::Crew;
 using state_space::NONE;
+using state_space::Slice;
 
 /// How a search ended: explored (completely or up to its limit), or given up because a firing put a second token
 /// in a place of a bit-set store (the search must start again with counts).
 enum class Outcome { EXPLORED, NOT_ONE_SAFE };
-
-/// Threads that share the parts of a job: run(parts, job) calls job(i) once for each i in [0, parts), on whichever
-/// thread takes it first (the calling thread too), and returns when every part is done. A thread the system has
-/// not scheduled holds up no one unless it is inside a part: the others take the parts it would have. Idle threads
-/// wait for the next round spinning (yielding the processor) for 100 microseconds, which on an idle machine
-/// covers the calling thread's work between two rounds, and then sleep: on a busy machine a thread that spins
-/// longer only spends the share of processor time it needs when the round comes (measured: with 5 ms of
-/// spinning, the other thread did 3 % of the parts at load 13; sleeping, about 30 %). The destructor stops
-/// and joins the others.
-class Crew {
- public:
-  explicit Crew(unsigned threads) {
-    others_.reserve(threads - 1);
-    for (unsigned w = 1; w < threads; ++w) others_.emplace_back([this] { work(); });
-  }
-  ~Crew() {
-    stop_.store(true);
-    wake_sleepers();
-    for (auto& t : others_) t.join();
-  }
-  Crew(const Crew&) = delete;
-  Crew& operator=(const Crew&) = delete;
-
-  /// Runs job(i) for every i in [0, parts) (fewer than 2^32) on the crew's threads. @note Called from one
-  /// thread only.
-  void run(std::size_t parts, const std::function<void(std::size_t)>& job) {
-    job_.store(&job, std::memory_order_relaxed);
-    parts_.store(parts, std::memory_order_relaxed);
-    done_.store(0, std::memory_order_relaxed);
-    round_ += 1;
-    ticket_.store(round_ << 32);  // publishes the job: a taker reads it after it has seen this round
-    wake_sleepers();
-    take_parts(round_);
-    while (done_.load(std::memory_order_acquire) != parts) std::this_thread::yield();
-  }
-
- private:
-  /// Takes and runs parts of round `round` until none is left (or a later round has begun).
-  void take_parts(std::uint64_t round) {
-    std::uint64_t ticket = ticket_.load(std::memory_order_acquire);
-    while ((ticket >> 32) == round) {
-      const std::size_t part = ticket & 0xFFFFFFFFU;
-      // Read before the claim: a claim that succeeds proves the round was still open, so these were its own.
-      const auto* job = job_.load(std::memory_order_relaxed);
-      const std::size_t parts = parts_.load(std::memory_order_relaxed);
-      if (part >= parts) return;
-      if (!ticket_.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel)) continue;
-      (*job)(part);
-      done_.fetch_add(1, std::memory_order_release);
-      ticket = ticket_.load(std::memory_order_acquire);
-    }
-  }
-  void work() {
-    std::uint64_t seen = 0;
-    while (true) {
-      const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
-      while ((ticket_.load() >> 32) == seen && !stop_.load() && std::chrono::steady_clock::now() < spin_until) {
-        std::this_thread::yield();
-      }
-      if ((ticket_.load() >> 32) == seen && !stop_.load()) {
-        std::unique_lock lock(mutex_);
-        sleepers_.fetch_add(1);
-        wake_.wait(lock, [&] { return (ticket_.load() >> 32) != seen || stop_.load(); });
-        sleepers_.fetch_sub(1);
-      }
-      if (stop_.load()) return;
-      seen = ticket_.load() >> 32;
-      take_parts(seen);
-    }
-  }
-  /// Wakes the threads that sleep (sequentially consistent with their check of the ticket: none is missed).
-  void wake_sleepers() {
-    if (sleepers_.load() == 0) return;
-    const std::lock_guard lock(mutex_);
-    wake_.notify_all();
-  }
-
-  std::atomic<std::uint64_t> ticket_{0};  ///< round << 32 | the next part to take
-  std::atomic<const std::function<void(std::size_t)>*> job_{nullptr};
-  std::atomic<std::size_t> parts_{0};
-  std::atomic<std::size_t> done_{0};
-  std::uint64_t round_ = 0;  ///< the calling thread's
-  std::atomic<bool> stop_{false};
-  std::atomic<unsigned> sleepers_{0};
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::vector<std::thread> others_;
-};
 
 }  // namespace
 
@@ -172,38 +86,6 @@ class Explorer {
   }
 
  private:
-  /// Successor markings packed `stride` apart (with MARKING_SLACK bytes past them), their hashes and the transitions
-  /// fired (a group's first enabled member in `each_enabled`'s order, the parent of a new state; then in `also` its
-  /// other enabled members); the first `count` entries are valid. Grown, never shrunk: the search writes by index.
-  struct Batch {
-    std::vector<std::uint8_t> bytes;
-    std::vector<std::uint64_t> hashes;
-    std::vector<net::TransitionId> fired;
-    std::vector<std::uint32_t> also_end;  // per entry: its members end at also[also_end]
-    std::vector<net::TransitionId> also;
-    std::size_t count = 0;
-    std::size_t also_count = 0;
-    void clear() {
-      count = 0;
-      also_count = 0;
-    }
-    /// The other members that entry k stands for.
-    [[nodiscard]] std::span<const net::TransitionId> also_of(std::size_t k) const {
-      const std::uint32_t first = k == 0 ? 0 : also_end[k - 1];
-      return {also.data() + first, also_end[k] - first};
-    }
-    /// Room for `more` successors and as many other members after those held now.
-    void make_room(std::size_t more, std::size_t stride) {
-      if (also_count + more > also.size()) also.resize(std::max(also_count + more, also.size() * 2));
-      if (count + more <= fired.size()) return;
-      const std::size_t n = std::max<std::size_t>(count + more, fired.size() * 2);
-      bytes.resize(n * stride + MARKING_SLACK);
-      hashes.resize(n);
-      fired.resize(n);
-      also_end.resize(n);
-    }
-  };
-
   Outcome run_serial(std::uint64_t limit, bool parents) {
     StateSpace::Store& store = *out_.store_;
     std::uint64_t next_report = CHUNK_STATES;
@@ -421,26 +303,6 @@ class Explorer {
     return fits;
   }
 
-  /// The successors one worker made for a slice of states, with what it found of them in the store.
-  struct Slice {
-    Batch successors;
-    std::vector<StateId> known;        // UINT32_MAX: not in the store when the block began
-    std::vector<std::uint32_t> begin;  // per state of the slice, into the lists above (plus one end)
-    bool fits = true;                  // false: a successor does not fit the marking mode
-    // For filing in parallel (see file_block):
-    std::vector<std::vector<std::uint32_t>> by_shard;  // the successors not known, per shard of their hash, in order
-    std::vector<std::uint64_t> first;  // per successor not known: where the block first made it (Sighting)
-  };
-
-  /// Where a successor was made in a block: slice << 32 | its index in that slice.
-  using Sighting = std::uint64_t;
-  /// A slot of a shard's table of first sightings: the marking's hash and its sighting + 1 (0: a free slot).
-  struct Seen {
-    std::uint64_t hash;
-    Sighting sighting_1;
-  };
-  static Sighting sighting(std::size_t slice, std::size_t k) { return std::uint64_t{slice} << 32 | k; }
-
   /// Expands states [first, last) into `out` without writing to the store; with `shards`, also sorts the
   /// successors not found by the shard of their hash (for file_block).
   void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out, std::size_t shards) noexcept {
@@ -467,17 +329,8 @@ class Explorer {
       from = to;
     }
     out.begin.push_back(static_cast<std::uint32_t>(batch.count));
-    if (shards == 0) return;
-    out.by_shard.resize(shards);
-    for (auto& list : out.by_shard) list.clear();
-    out.first.resize(batch.count);
-    for (std::size_t k = 0; k < batch.count; ++k) {
-      if (out.known[k] == UINT32_MAX) out.by_shard[shard_of(batch.hashes[k], shards)].push_back(static_cast<std::uint32_t>(k));
-    }
+    if (shards != 0) BlockFiling::sort_by_shard(out, shards);
   }
-
-  /// The shard of a successor's hash when `shards` threads file a block (bits the table's slot does not use).
-  static std::size_t shard_of(std::uint64_t h, std::size_t shards) { return (h >> 40) % shards; }
 
   /// Files what a worker made for states [first, last) in state order, exactly as the serial loop would; false
   /// when the search stops there.
@@ -517,19 +370,13 @@ class Explorer {
     // A reduction decides, state by state in state order, what is filed; a new count marking is checked for
     // unboundedness against its BFS path. Those merge on this thread.
     const bool in_parallel = !options_.reduce && !Mode::NEEDS_PARENTS;
-    std::vector<Slice> slices(parts);
-    std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(parts);
     Crew crew(n);
+    BlockFiling filing(crew, parts, out_, options_.keep_graph);
+    std::vector<Slice>& slices = filing.slices();
+    std::vector<std::pair<std::uint64_t, std::uint64_t>>& ranges = filing.ranges();
     const std::function<void(std::size_t)> expand = [&](std::size_t v) {
       expand_slice(ranges[v].first, ranges[v].second, slices[v], in_parallel ? parts : 0);
     };
-    BlockFiling filing{&crew,
-                       &slices,
-                       &ranges,
-                       std::vector<std::uint64_t>(parts * parts),
-                       std::vector<std::uint64_t>(parts),
-                       std::vector<std::uint64_t>(parts),
-                       std::vector<std::vector<Seen>>(parts)};
     std::uint64_t next_report = CHUNK_STATES;
     for (std::uint64_t s = 0; s < store.size();) {
       // A block no larger than what is already stored, so each slice gets a fair share.
@@ -539,7 +386,7 @@ class Explorer {
       for (const Slice& slice : slices) {
         if (!slice.fits) return Outcome::NOT_ONE_SAFE;
       }
-      if (in_parallel && file_block(filing, limit, parents)) {
+      if (in_parallel && filing.file(limit, parents)) {
         if (!tell_expanded(filing) || must_stop(true)) return Outcome::EXPLORED;
       } else {
         for (std::size_t v = 0; v < parts; ++v) {
@@ -552,68 +399,12 @@ class Explorer {
     return Outcome::EXPLORED;
   }
 
-  /// What the threads share while they file one block: the slices, and per slice (and shard) what is new. There
-  /// are as many shards as slices.
-  struct BlockFiling {
-    Crew* crew;
-    std::vector<Slice>* slices;
-    const std::vector<std::pair<std::uint64_t, std::uint64_t>>* ranges;  // per slice: its states
-    std::vector<std::uint64_t> fresh;     // [shard * n + slice]: the new states of the slice that the shard holds
-    std::vector<std::uint64_t> base;      // per slice: the number its first new state gets
-    std::vector<std::uint64_t> arc_base;  // per slice: the index of its first arc
-    std::vector<std::vector<Seen>> seen;  // per shard: an open-addressing table of first sightings
-  };
-
-  /// Files the successors of a block of expanded slices with every thread, numbered as the serial loop would
-  /// number them: per shard of the hashes, where the block first made each new marking (find_firsts); the new
-  /// states of each slice are counted, so each slice knows its first number; then per slice, its new states are
-  /// stored (place_new) and its arcs recorded (record_arcs). False (and the
-  /// store untouched) when the block would pass the state limit: then the serial merge finds where it stops.
-  bool file_block(BlockFiling& f, std::uint64_t limit, bool parents) {
-    StateSpace::Store& store = *out_.store_;
-    std::vector<Slice>& slices = *f.slices;
-    const auto& ranges = *f.ranges;
-    const std::size_t n = slices.size();
-    f.crew->run(n, [&](std::size_t w) { find_firsts(w, f); });
-    std::uint64_t fresh = 0;
-    std::uint64_t arcs = 0;
-    for (std::size_t v = 0; v < n; ++v) {
-      f.base[v] = store.size() + fresh;
-      for (std::size_t w = 0; w < n; ++w) fresh += f.fresh[w * n + v];
-      f.arc_base[v] = out_.edges_ + arcs;
-      arcs += slices[v].successors.count + slices[v].successors.also_count;
-    }
-    if (store.size() + fresh > limit) return false;
-    const std::uint64_t size = store.size() + fresh;
-    if (const auto [slots, id_bits] = store.shape_for(size); slots != store.slots() || id_bits != store.id_bits()) {
-      store.begin_refile(slots, id_bits);
-      const std::uint64_t stored = store.size();
-      f.crew->run(n, [&](std::size_t w) { store.refile_part(stored * w / n, stored * (w + 1) / n, true); });
-      store.end_refile();
-    }
-    store.reserve(fresh);
-    if (parents) {
-      out_.parent_.resize(size);
-      out_.parent_transition_.resize(size);
-    }
-    f.crew->run(n, [&](std::size_t v) { place_new(v, f, parents); });
-    store.commit(size);
-    if (options_.keep_graph) {
-      out_.edge_begin_.resize(ranges.back().second);
-      out_.edge_target_.resize(out_.edges_ + arcs);
-      out_.edge_transition_.resize(out_.edges_ + arcs);
-      f.crew->run(n, [&](std::size_t v) { record_arcs(v, f); });
-    }
-    out_.edges_ += arcs;
-    return true;
-  }
-
-  /// After file_block: tells on_expanded of each state of the block, in state order; when it answers, cuts the
-  /// search back to where the serial loop stops (what the block filed after that state goes) and returns false.
-  bool tell_expanded(const BlockFiling& f) {
+  /// After BlockFiling::file: tells on_expanded of each state of the block, in state order; when it answers, cuts
+  /// the search back to where the serial loop stops (what the block filed after that state goes) and returns false.
+  bool tell_expanded(BlockFiling& f) {
     if (!options_.on_expanded) return true;
-    const std::vector<Slice>& slices = *f.slices;
-    const auto& ranges = *f.ranges;
+    const std::vector<Slice>& slices = f.slices();
+    const auto& ranges = f.ranges();
     for (std::size_t v = 0; v < slices.size(); ++v) {
       const Slice& slice = slices[v];
       for (std::uint64_t u = ranges[v].first; u < ranges[v].second; ++u) {
@@ -621,134 +412,13 @@ class Explorer {
         const std::uint32_t k1 = slice.begin[i + 1];
         collect_enabled(slice.successors, slice.begin[i], k1);
         if (options_.on_expanded(out_, static_cast<StateId>(u), enabled_)) continue;
-        cut_after(slice, f.base[v], f.arc_base[v], u, k1);
+        f.cut_after(v, u, k1, options_.keep_parents);
         // Answered; unless nothing was left to explore anyway.
         if (u + 1 < out_.store_->size()) out_.stop_ = StopReason::ANSWERED;
         return false;
       }
     }
     return true;
-  }
-
-  /// Drops the states and arcs a block filed after state u, whose successors end at entry k1 of its slice (that
-  /// slice's new states numbered from `base`, its arcs from `arc_base`).
-  void cut_after(const Slice& slice, std::uint64_t base, std::uint64_t arc_base, std::uint64_t u, std::uint32_t k1) {
-    std::uint64_t states = base;
-    for (std::uint32_t k = k1; k-- > 0;) {
-      // The slice numbers its new states in order: the last one before k1 is the last to keep.
-      const StateId id = slice.known[k];
-      if (id != UINT32_MAX && id >= base) {
-        states = std::uint64_t{id} + 1;
-        break;
-      }
-    }
-    out_.store_->truncate(states);
-    out_.edges_ = arc_base + k1 + (k1 == 0 ? 0 : slice.successors.also_end[k1 - 1]);
-    if (options_.keep_graph) {
-      out_.edge_begin_.resize(u + 1);
-      out_.edge_target_.resize(out_.edges_);
-      out_.edge_transition_.resize(out_.edges_);
-    }
-    if (options_.keep_parents) {
-      out_.parent_.resize(states);
-      out_.parent_transition_.resize(states);
-    }
-  }
-
-  /// Successor k of a slice's batch, packed.
-  const std::uint8_t* packed(const Slice& slice, std::size_t k) const {
-    return slice.successors.bytes.data() + k * out_.store_->stride();
-  }
-
-  /// For each successor of shard w not known to the store, in block order (slice, then index): where the block
-  /// first made its marking (itself when that is here); counts the slices' new states of the shard. @note Runs on
-  /// several threads at once, each its own shard: it writes only `first` entries of its shard and its own counts.
-  void find_firsts(std::size_t w, BlockFiling& f) const {
-    const StateSpace::Store& store = *out_.store_;
-    std::vector<Slice>& slices = *f.slices;
-    const std::size_t n = slices.size();
-    std::size_t wanted = 0;
-    for (const Slice& slice : slices) wanted += slice.by_shard[w].size();
-    std::size_t size = 16;
-    while (size < 2 * wanted) size *= 2;
-    std::vector<Seen>& seen = f.seen[w];
-    seen.assign(size, Seen{0, 0});
-    const std::size_t mask = size - 1;
-    for (std::size_t v = 0; v < n; ++v) {
-      Slice& slice = slices[v];
-      std::uint64_t fresh = 0;
-      for (const std::uint32_t k : slice.by_shard[w]) {
-        const std::uint64_t h = slice.successors.hashes[k];
-        const std::uint8_t* bytes = packed(slice, k);
-        for (std::size_t i = h & mask;; i = (i + 1) & mask) {
-          if (seen[i].sighting_1 == 0) {
-            seen[i] = {h, sighting(v, k) + 1};
-            slice.first[k] = sighting(v, k);
-            ++fresh;
-            break;
-          }
-          if (seen[i].hash != h) continue;
-          const Sighting other = seen[i].sighting_1 - 1;
-          if (store.equal(packed(slices[other >> 32], other & 0xFFFFFFFFU), bytes)) {
-            slice.first[k] = other;
-            break;
-          }
-        }
-      }
-      f.fresh[w * n + v] = fresh;
-    }
-  }
-
-  /// Stores the new states slice v first made, numbered from its base in its order, with their parents.
-  /// @note Runs on several threads at once, each its own slice (the store's place() is safe so).
-  void place_new(std::size_t v, BlockFiling& f, bool parents) {
-    StateSpace::Store& store = *out_.store_;
-    Slice& slice = (*f.slices)[v];
-    const std::uint64_t first_state = (*f.ranges)[v].first;
-    std::uint64_t next = f.base[v];
-    const std::size_t count = slice.successors.count;
-    // The table slots are prefetched AHEAD successors before they are claimed (each is a cache miss).
-    constexpr std::size_t AHEAD = 8;
-    for (std::size_t k = 0; k < std::min(AHEAD, count); ++k) store.prefetch(slice.successors.hashes[k]);
-    std::size_t i = 0;  // the state of the slice whose successor k is
-    for (std::uint32_t k = 0; k < count; ++k) {
-      if (k + AHEAD < count) store.prefetch(slice.successors.hashes[k + AHEAD]);
-      while (slice.begin[i + 1] <= k) ++i;
-      if (slice.known[k] != UINT32_MAX || slice.first[k] != sighting(v, k)) continue;
-      const auto id = static_cast<StateId>(next++);
-      store.place(id, packed(slice, k), slice.successors.hashes[k]);
-      slice.known[k] = id;
-      if (parents) {
-        out_.parent_[id] = static_cast<StateId>(first_state + i);
-        out_.parent_transition_[id] = slice.successors.fired[k];
-      }
-    }
-  }
-
-  /// Writes the arcs of slice v's states from its arc base (every new state numbered by now).
-  /// @note Runs on several threads at once, each its own slice.
-  void record_arcs(std::size_t v, const BlockFiling& f) {
-    const std::vector<Slice>& slices = *f.slices;
-    const Slice& slice = slices[v];
-    const Batch& batch = slice.successors;
-    const std::uint64_t first_state = (*f.ranges)[v].first;
-    std::uint64_t e = f.arc_base[v];
-    for (std::size_t i = 0; i + 1 < slice.begin.size(); ++i) {
-      out_.edge_begin_[first_state + i] = e;
-      for (std::uint32_t k = slice.begin[i]; k < slice.begin[i + 1]; ++k) {
-        StateId target = slice.known[k];
-        if (target == UINT32_MAX) {
-          const Sighting first = slice.first[k];
-          target = slices[first >> 32].known[first & 0xFFFFFFFFU];
-        }
-        out_.edge_target_[e] = target;
-        out_.edge_transition_[e++] = batch.fired[k];
-        for (const net::TransitionId u : batch.also_of(k)) {
-          out_.edge_target_[e] = target;
-          out_.edge_transition_[e++] = u;
-        }
-      }
-    }
   }
 
   /// Whether new state `s` strictly covers an ancestor on its BFS path (then the path between them pumps).

@@ -21,6 +21,9 @@ namespace cellnet::analysis {
 using StateId = std::uint32_t;
 
 class StateSpace;
+namespace state_space {
+class BlockFiling;
+}
 
 /// Why a search stopped before it had seen the whole reachability graph (NONE: it did not).
 /// UNBOUNDED is the analysis's own: the explorer reports it through StateSpace::unbounded().
@@ -121,6 +124,7 @@ class StateSpace {
  private:
   template <typename Mode>
   friend class Explorer;
+  friend class state_space::BlockFiling;
 
   std::unique_ptr<Store> store_;
   bool bit_store_ = true;
