@@ -45,15 +45,19 @@ struct Batch {
   }
 };
 
+/// In a slice's `known`: the successor was not stored when the block began (and is not new in it: another
+/// sighting of its marking came first).
+inline constexpr StateId NOT_STORED = UINT32_MAX;
+/// In a slice's `known` while a block is filed in parallel: the first sighting of a new marking in the block.
+inline constexpr StateId NEW_IN_BLOCK = UINT32_MAX - 1;
+
 /// The successors one worker made for a slice of states, with what it found of them in the store.
 struct Slice {
   Batch successors;
-  std::vector<StateId> known;        // UINT32_MAX: not in the store when the block began
+  std::vector<StateId> known;        // per successor: its state, or NOT_STORED (or NEW_IN_BLOCK)
   std::vector<std::uint32_t> begin;  // per state of the slice, into the lists above (plus one end)
   bool fits = true;                  // false: a successor does not fit the marking mode
-  // For filing in parallel (see BlockFiling):
-  std::vector<std::vector<std::uint32_t>> by_shard;  // the successors not known, per shard of their hash, in order
-  std::vector<std::uint64_t> first;  // per successor not known: where the block first made it (a Sighting)
+  std::vector<std::size_t> slot;     // filing in parallel: per successor not stored, its table slot (BlockFiling)
 };
 
 }  // namespace cellnet::analysis::state_space

@@ -14,31 +14,27 @@
 
 namespace cellnet::analysis::state_space {
 
-/// Where a successor was made in a block: slice << 32 | its index in that slice.
-using Sighting = std::uint64_t;
-
-/// The slices of one block and what the threads share while they file it: per slice (and shard) what is new.
-/// There are as many shards as slices. @note file() and cut_after() are called from the crew's calling thread.
+/// The slices of one block and what the threads share while they file it. @note file() and cut_after() are
+/// called from the crew's calling thread.
 class BlockFiling {
  public:
   /// Files blocks of `parts` slices into `out` with `crew`'s threads (`keep_graph`: arcs are recorded too).
   BlockFiling(Crew& crew, std::size_t parts, StateSpace& out, bool keep_graph);
 
-  /// The slices of the block, filled by the explorer before file().
+  /// The slices of the block, expanded by the explorer (without looking their successors up) before file().
   [[nodiscard]] std::vector<Slice>& slices() { return slices_; }
   [[nodiscard]] const std::vector<Slice>& slices() const { return slices_; }
   /// Per slice: its states [first, last).
   [[nodiscard]] std::vector<std::pair<std::uint64_t, std::uint64_t>>& ranges() { return ranges_; }
   [[nodiscard]] const std::vector<std::pair<std::uint64_t, std::uint64_t>>& ranges() const { return ranges_; }
 
-  /// Sorts a slice's successors not known to the store by the shard of their hash (`shards` slices filing).
-  static void sort_by_shard(Slice& slice, std::size_t shards);
-
   /// Files the successors of the block's expanded slices with every thread, numbered as the serial loop would
-  /// number them: per shard of the hashes, where the block first made each new marking (find_firsts); the new
-  /// states of each slice are counted, so each slice knows its first number; then per slice, its new states are
-  /// stored (place_new) and its arcs recorded (record_arcs). False (and the store untouched) when the block would
-  /// pass the state limit: then the serial merge finds where it stops.
+  /// number them: (1) each slice looks its successors up and sights those not stored into the table, where of
+  /// equal markings the one made first in the block keeps the slot (sight_slice); (2) each slice's new states
+  /// are counted, so it knows its first number; (3) each slice stores its new states in their slots (settle)
+  /// and records its arcs (record_arcs); (4) the table grows if it must. False when the block would pass the
+  /// state limit (or 32-bit numbers): then the store is as before, every slice's `known` says what was stored,
+  /// and the serial merge finds where the search stops.
   bool file(std::uint64_t limit, bool parents);
 
   /// After file(): drops the states and arcs the block filed after state u of slice v, whose successors end at
@@ -46,34 +42,32 @@ class BlockFiling {
   void cut_after(std::size_t v, std::uint64_t u, std::uint32_t k1, bool keep_parents);
 
  private:
-  /// A slot of a shard's table of first sightings: the marking's hash and its sighting + 1 (0: a free slot).
-  struct Seen {
-    std::uint64_t hash;
-    Sighting sighting_1;
-  };
-
-  /// For each successor of shard w not known to the store, in block order: where the block first made its
-  /// marking; counts the slices' new states of the shard. @note Runs on several threads at once, each its own
-  /// shard: it writes only `first` entries of its shard and its own counts.
-  void find_firsts(std::size_t w);
-  /// Stores the new states slice v first made, numbered from its base in its order, with their parents.
-  /// @note Runs on several threads at once, each its own slice (the store's place() is safe so).
-  void place_new(std::size_t v, bool parents);
+  /// Looks up and sights the successors of slice v. @note Runs on several threads at once, each its own slice;
+  /// it marks a sighting of another slice that it takes the slot from as not new.
+  void sight_slice(std::size_t v);
+  /// Stores the new states of slice v, numbered from its base in its order, with their parents.
+  /// @note Runs on several threads at once, each its own slice.
+  void settle_slice(std::size_t v, bool parents);
   /// Writes the arcs of slice v's states from its arc base (every new state numbered by now).
   /// @note Runs on several threads at once, each its own slice.
   void record_arcs(std::size_t v);
-  /// Successor k of a slice's batch, packed.
-  [[nodiscard]] const std::uint8_t* packed(const Slice& slice, std::size_t k) const;
+  /// Forgets the sightings (the table filed again from the stored states): every successor not stored is
+  /// unknown again.
+  void forget_sightings();
+  /// Grows the store's table to {slots, id_bits} with every thread.
+  void grow_table(std::pair<std::size_t, std::uint32_t> shape);
+  /// The marking of sighting j of the block.
+  [[nodiscard]] const std::uint8_t* sighting_bytes(std::uint64_t j) const;
 
   Crew& crew_;
   StateSpace& out_;
   bool keep_graph_;
   std::vector<Slice> slices_;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges_;
-  std::vector<std::uint64_t> fresh_;     // [shard * n + slice]: the new states of the slice that the shard holds
+  std::vector<std::uint64_t> offset_;    // per slice (and one past): the block index of its first successor
+  std::vector<std::uint64_t> fresh_;     // per slice: its new states (counted by several threads at once)
   std::vector<std::uint64_t> base_;      // per slice: the number its first new state gets
   std::vector<std::uint64_t> arc_base_;  // per slice: the index of its first arc
-  std::vector<std::vector<Seen>> seen_;  // per shard: an open-addressing table of first sightings
 };
 
 }  // namespace cellnet::analysis::state_space

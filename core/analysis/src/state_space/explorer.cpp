@@ -303,9 +303,9 @@ class Explorer {
     return fits;
   }
 
-  /// Expands states [first, last) into `out` without writing to the store; with `shards`, also sorts the
-  /// successors not found by the shard of their hash (for file_block).
-  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out, std::size_t shards) noexcept {
+  /// Expands states [first, last) into `out` without writing to the store; with `look_up`, also finds which
+  /// successors are stored (else BlockFiling does).
+  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out, bool look_up) noexcept {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     Batch& batch = out.successors;
@@ -321,15 +321,18 @@ class Explorer {
     for (std::uint64_t s = first; s < last && out.fits; ++s) {
       const std::size_t to = batch.count;
       out.begin.push_back(static_cast<std::uint32_t>(from));
-      for (std::size_t k = from; k < to; ++k) store.prefetch_marking(batch.hashes[k]);
+      if (look_up) {
+        for (std::size_t k = from; k < to; ++k) store.prefetch_marking(batch.hashes[k]);
+      }
       if (s + 1 < last) out.fits = successors(static_cast<StateId>(s + 1), cur, next, batch);
-      for (std::size_t k = from; k < to; ++k) {
-        out.known.push_back(store.find(batch.bytes.data() + k * stride, batch.hashes[k]));
+      if (look_up) {
+        for (std::size_t k = from; k < to; ++k) {
+          out.known.push_back(store.find(batch.bytes.data() + k * stride, batch.hashes[k]));
+        }
       }
       from = to;
     }
     out.begin.push_back(static_cast<std::uint32_t>(batch.count));
-    if (shards != 0) BlockFiling::sort_by_shard(out, shards);
   }
 
   /// Files what a worker made for states [first, last) in state order, exactly as the serial loop would; false
@@ -356,7 +359,7 @@ class Explorer {
   }
 
   /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then filed:
-  /// by all threads too where nothing decides state by state what is filed (file_block), else on this thread in
+  /// by all threads too where nothing decides state by state what is filed (BlockFiling::file), else on this thread in
   /// state order (merge_slice). Either way the successors the workers did not find are numbered exactly as the
   /// serial loop would number them, so numbering, arcs and parents do not depend on the thread count.
   Outcome run_parallel(std::uint64_t limit, bool parents) {
@@ -375,7 +378,7 @@ class Explorer {
     std::vector<Slice>& slices = filing.slices();
     std::vector<std::pair<std::uint64_t, std::uint64_t>>& ranges = filing.ranges();
     const std::function<void(std::size_t)> expand = [&](std::size_t v) {
-      expand_slice(ranges[v].first, ranges[v].second, slices[v], in_parallel ? parts : 0);
+      expand_slice(ranges[v].first, ranges[v].second, slices[v], !in_parallel);
     };
     std::uint64_t next_report = CHUNK_STATES;
     for (std::uint64_t s = 0; s < store.size();) {

@@ -210,9 +210,9 @@ class StateSpace::Store {
     return {s, true};
   }
 
-  // Filing many new states at once, from several threads (the parallel search): reserve() then place() for each
-  // new state, then commit(). A reserve() that must grow the table is begun by begin_refile(), done by
-  // refile_part() over every stored state (the parts from several threads at once) and ended by end_refile().
+  // Filing many new states at once, from several threads (the parallel search): sight() each successor, then
+  // reserve() and settle() each new state, then commit(). The table grows by begin_refile(), refile_part() over
+  // every stored state (the parts from several threads at once) and end_refile().
 
   /// The table shape that holds `count` states as find_or_insert would have grown it: {slots, id_bits}, equal to
   /// the present one when no refile is needed (`count` at most MAX_STATES).
@@ -236,13 +236,76 @@ class StateSpace::Store {
   void reserve(std::uint64_t more) {
     while (((size_ + more + state_space::CHUNK_STATES - 1) >> state_space::CHUNK_SHIFT) > chunks_.size()) add_chunk();
   }
-  /// Stores `bytes` (hash `h`, not in the store) as state `s` of the reserved range. @note Several threads may
-  /// place distinct states at once, while nobody reads the table or inserts otherwise.
-  void place(StateId s, const std::uint8_t* bytes, std::uint64_t h) {
-    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
-    claim(table(), mask_, h & mask_, tag_of(h) | (s + 1), true);
+  // Sightings (the parallel search's first step): a marking not in the store is sighted into the slot where it
+  // would be inserted, under a provisional number above every stored state: its index j in the block, in the
+  // order one thread would file the block. Of several sightings of one marking the lowest keeps the slot, so
+  // it is the one to number; settle() then stores it under its state number in that same slot.
+
+  /// What sight() found: the marking stored (state), or the slot its sighting now holds (FIRST, and the
+  /// lower-numbered sighting it took the slot from or NO_SIGHTING) or that a lower sighting of it holds (LATER).
+  struct Sighted {
+    enum Kind { STORED, FIRST, LATER } kind;
+    StateId state;           ///< STORED: the state
+    std::uint64_t displaced;  ///< FIRST: the higher sighting whose slot it took, or NO_SIGHTING
+    std::size_t slot;        ///< FIRST, LATER: the slot of the marking's lowest sighting
+  };
+  static constexpr std::uint64_t NO_SIGHTING = UINT64_MAX;
+  /// The table shape that takes `count` sightings besides the stored states (7/8 full at most): {slots,
+  /// id_bits}, the present one when it does; id_bits 0 when provisional numbers cannot fit in 32 bits.
+  [[nodiscard]] std::pair<std::size_t, std::uint32_t> shape_for_sightings(std::uint64_t count) const {
+    if (size_ + count + 2 > UINT32_MAX) return {slots_, 0};
+    std::size_t slots = slots_;
+    std::uint32_t id_bits = id_bits_;
+    while ((size_ + count) * 8 > slots * 7) slots *= 2;
+    while (id_bits < 32 && size_ + count + 2 > (1ULL << id_bits) - 1) id_bits += 2;
+    return {slots, id_bits};
   }
-  /// Ends a round of place(): the store now holds `size` states. @note Not concurrent with anything.
+  /// Looks the marking up and, when it is not stored, sights it as number j (`bytes_of(i)`: the marking of
+  /// sighting i). @note Several threads may sight at once (slots are claimed by compare-and-swap), while nobody
+  /// inserts; the table must have the shape_for_sightings of the round.
+  template <typename BytesOf>
+  Sighted sight(const std::uint8_t* bytes, std::uint64_t h, std::uint64_t j, const BytesOf& bytes_of) {
+    const std::uint32_t tag = tag_of(h);
+    const std::uint32_t mine = tag | static_cast<std::uint32_t>(size_ + 1 + j);
+    std::uint32_t* slots = table();
+    for (std::size_t slot = h & mask_;; slot = (slot + 1) & mask_) {
+      std::atomic_ref<std::uint32_t> entry(slots[slot]);
+      std::uint32_t v = entry.load(std::memory_order_relaxed);
+      // Acquire and release: the sighting whose slot is taken was marked new by its owner before its own claim.
+      if (v == 0 && entry.compare_exchange_strong(v, mine, std::memory_order_acq_rel)) {
+        return {Sighted::FIRST, 0, NO_SIGHTING, slot};
+      }
+      if ((v & ~id_mask_) != tag) continue;
+      std::uint64_t id = (v & id_mask_) - 1;
+      if (id < size_) {
+        if (equal(at(static_cast<StateId>(id)), bytes)) return {Sighted::STORED, static_cast<StateId>(id), 0, 0};
+        continue;
+      }
+      if (!equal(bytes_of(id - size_), bytes)) continue;
+      // Only a lower sighting of the same marking replaces a sighting: retry until one is lower than j.
+      while (id - size_ > j) {
+        if (entry.compare_exchange_strong(v, mine, std::memory_order_acq_rel)) {
+          return {Sighted::FIRST, 0, id - size_, slot};
+        }
+        id = (v & id_mask_) - 1;
+      }
+      return {Sighted::LATER, 0, 0, slot};
+    }
+  }
+  /// Stores `bytes` (hash `h`, the lowest sighting in `slot`) as state s of the reserved range. @note Several
+  /// threads may settle distinct states at once, while nobody reads the table.
+  void settle(std::size_t slot, StateId s, const std::uint8_t* bytes, std::uint64_t h) {
+    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
+    table()[slot] = tag_of(h) | (s + 1);
+  }
+  /// The state settled in `slot`. @note Safe from several threads while nobody writes.
+  [[nodiscard]] StateId settled(std::size_t slot) const { return (table()[slot] & id_mask_) - 1; }
+  /// Prefetches the marking a slot of hash `h` points at (prefetch_marking, while others sight).
+  void prefetch_marking_sighting(std::uint64_t h) const {
+    const std::uint32_t v = std::atomic_ref<std::uint32_t>(table()[h & mask_]).load(std::memory_order_relaxed);
+    if (v != 0 && (v & ~id_mask_) == tag_of(h) && ((v & id_mask_) - 1) < size_) __builtin_prefetch(at((v & id_mask_) - 1));
+  }
+  /// Ends a round of settle(): the store now holds `size` states. @note Not concurrent with anything.
   void commit(std::uint64_t size) { size_ = size; }
   /// Forgets every state from `size` on (a search cut back to where it stopped). @note Not concurrent with anything.
   void truncate(std::uint64_t size) {
