@@ -89,8 +89,12 @@ void BlockFiling::forget_sightings() {
   }
 }
 
+std::size_t BlockFiling::slice_of(std::uint64_t j) const {
+  return static_cast<std::size_t>(std::upper_bound(offset_.begin(), offset_.end(), j) - offset_.begin() - 1);
+}
+
 const std::uint8_t* BlockFiling::sighting_bytes(std::uint64_t j) const {
-  const auto v = static_cast<std::size_t>(std::upper_bound(offset_.begin(), offset_.end(), j) - offset_.begin() - 1);
+  const std::size_t v = slice_of(j);
   return slices_[v].successors.bytes.data() + (j - offset_[v]) * out_.store_->stride();
 }
 
@@ -127,7 +131,7 @@ void BlockFiling::sight_slice(std::size_t v) {
         ++fresh;
         if (seen.displaced != StateSpace::Store::NO_SIGHTING) {
           const std::uint64_t j = seen.displaced;
-          const auto w = static_cast<std::size_t>(std::upper_bound(offset_.begin(), offset_.end(), j) - offset_.begin() - 1);
+          const std::size_t w = slice_of(j);
           slices_[w].known[j - offset_[w]] = NOT_STORED;
           std::atomic_ref<std::uint64_t>(fresh_[w]).fetch_sub(1, std::memory_order_relaxed);
         }

@@ -56,6 +56,8 @@ class BlockFiling {
   void forget_sightings();
   /// Grows the store's table to {slots, id_bits} with every thread.
   void grow_table(std::pair<std::size_t, std::uint32_t> shape);
+  /// The slice of sighting j of the block.
+  [[nodiscard]] std::size_t slice_of(std::uint64_t j) const;
   /// The marking of sighting j of the block.
   [[nodiscard]] const std::uint8_t* sighting_bytes(std::uint64_t j) const;
 
