@@ -359,9 +359,9 @@ class Explorer {
   }
 
   /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then filed:
-  /// by all threads too where nothing decides state by state what is filed (BlockFiling::file), else on this thread in
-  /// state order (merge_slice). Either way the successors the workers did not find are numbered exactly as the
-  /// serial loop would number them, so numbering, arcs and parents do not depend on the thread count.
+  /// by all threads too where nothing decides state by state what is filed (BlockFiling::file), else on this
+  /// thread in state order (merge_slice). Either way the new successors are numbered exactly as the serial loop
+  /// would number them, so numbering, arcs and parents do not depend on the thread count.
   Outcome run_parallel(std::uint64_t limit, bool parents) {
     const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;

@@ -303,7 +303,8 @@ class StateSpace::Store {
   /// Prefetches the marking a slot of hash `h` points at (prefetch_marking, while others sight).
   void prefetch_marking_sighting(std::uint64_t h) const {
     const std::uint32_t v = std::atomic_ref<std::uint32_t>(table()[h & mask_]).load(std::memory_order_relaxed);
-    if (v != 0 && (v & ~id_mask_) == tag_of(h) && ((v & id_mask_) - 1) < size_) __builtin_prefetch(at((v & id_mask_) - 1));
+    const std::uint32_t id = (v & id_mask_) - 1;  // a sighting's provisional number has no marking to fetch
+    if (v != 0 && (v & ~id_mask_) == tag_of(h) && id < size_) __builtin_prefetch(at(id));
   }
   /// Ends a round of settle(): the store now holds `size` states. @note Not concurrent with anything.
   void commit(std::uint64_t size) { size_ = size; }
