@@ -32,10 +32,22 @@ test('the page draws a net of ' + PLACES + ' places and as many transitions', as
       const { layoutMs, constructMs, refreshMs, fitMs, drawMs } = window.cellnetPage.state;
       return { layoutMs, constructMs, refreshMs, fitMs, drawMs };
     });
-    runs.push({ ...s, load });
+    // Panning: 60 steps of 10 px, one per animation frame, as a drag would; the frames' intervals say how
+    // smoothly the view follows (16.7 ms is 60 frames a second).
+    const frames = await page.evaluate(async () => {
+      const cy = window.cellnetPage.graph();
+      const next = () => new Promise((resolve) => requestAnimationFrame(resolve));
+      const times = [await next()];
+      for (let i = 0; i < 60; ++i) {
+        cy.panBy({ x: 10, y: 4 });
+        times.push(await next());
+      }
+      return times.slice(1).map((t, i) => t - times[i]);
+    });
+    runs.push({ ...s, panMs: median(frames), panWorstMs: Math.max(...frames), load });
     await page.close();
   }
-  const keys = ['layoutMs', 'constructMs', 'refreshMs', 'fitMs', 'drawMs'];
+  const keys = ['layoutMs', 'constructMs', 'refreshMs', 'fitMs', 'drawMs', 'panMs', 'panWorstMs'];
   const lines = [PLACES + ' places + ' + PLACES + ' transitions, ' + RUNS + ' runs, ' + os.cpus().length + ' cores'];
   for (const r of runs) {
     lines.push(keys.map((k) => k + ' ' + r[k].toFixed(0)).join(', ') + ' (load average ' + r.load.toFixed(1) + ')');
