@@ -40,14 +40,16 @@ class Ros2Node {
   /// A std_msgs/msg/String publisher on `topic`.
   void advertise_string(const std::string& topic) { writers_[topic] = endpoint(true, string_type(), topic); }
 
-  /// True once `topic`'s endpoint matched one on the other side.
-  bool matched(const std::string& topic) {
+  /// True once `topic`'s endpoint matched `at_least` endpoints on the other side (a signal that every controller
+  /// of a split cell reads must wait for all of them: a volatile write reaches only the readers matched then).
+  bool matched(const std::string& topic, std::uint32_t at_least = 1) {
     if (auto w = writers_.find(topic); w != writers_.end()) {
       dds_publication_matched_status_t status{};
-      return dds_get_publication_matched_status(w->second, &status) >= 0 && status.current_count > 0;
+      return dds_get_publication_matched_status(w->second, &status) >= 0 && status.current_count >= at_least;
     }
     dds_subscription_matched_status_t status{};
-    return dds_get_subscription_matched_status(readers_.at(topic), &status) >= 0 && status.current_count > 0;
+    return dds_get_subscription_matched_status(readers_.at(topic), &status) >= 0 &&
+           status.current_count >= at_least;
   }
 
   void publish(const std::string& topic, const std::string& text) {

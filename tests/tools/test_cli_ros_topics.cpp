@@ -124,7 +124,9 @@ TEST(CliRosTopics, EachControllerOfASplitCellPublishesItsOwnPlacesAndEventsUnder
   node.subscribe_string(firings);
   node.advertise_string(signal);
   ASSERT_TRUE(eventually([&] {
-    return node.matched(a_idle) && node.matched(b_work) && node.matched(firings) && node.matched(signal) &&
+    // The signal's writer and the firings' reader wait for both controllers: `start` is left's, and a write
+    // made while only right's reader matched would never reach left.
+    return node.matched(a_idle) && node.matched(b_work) && node.matched(firings, 2) && node.matched(signal, 2) &&
            run.out().find("[right] ROS 2 topics under") != std::string::npos &&
            run.out().find("[left] ROS 2 topics under") != std::string::npos;
   }, std::chrono::seconds(60))) << run.out() << run.err();
