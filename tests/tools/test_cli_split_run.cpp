@@ -282,9 +282,16 @@ TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshResumesEveryContro
   const auto dir = scratch_dir();
   const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitrof"));
   BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--log-commands"}, dir, "launcher");
-  ASSERT_TRUE(eventually([&] { return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos; },
-                         std::chrono::seconds(90)))
-      << launcher.out() << launcher.err();
+  // Both controllers up, each with a journal to resume from: on a loaded machine left can be at WORK before
+  // right has started (a part with no journal is refused by --resume, a case this test is not about).
+  const auto journaled = [&](const char* part) {
+    std::error_code ec;
+    return std::filesystem::file_size(dir / ("cell." + std::string(part) + ".journal"), ec) > 0 && !ec;
+  };
+  ASSERT_TRUE(eventually([&] {
+    return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos &&
+           launcher.out().find("[right] cell '") != std::string::npos && journaled("left") && journaled("right");
+  }, std::chrono::seconds(90))) << launcher.out() << launcher.err();
   launcher.signal(SIGKILL);
   EXPECT_EQ(launcher.wait(), 128 + SIGKILL);
   // Its controllers see it gone and stop; a split cell writes only its parts' journals, never cell.journal.
