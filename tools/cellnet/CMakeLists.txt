@@ -33,6 +33,7 @@ add_library(cellnet_cli STATIC
   net_input.cpp
   run_command.cpp
   plugin_dirs.cpp
+  command_library.cpp
   run_outcome.cpp
   live_commands.cpp
   list_command.cpp
@@ -70,7 +71,7 @@ add_library(cellnet_cli STATIC
 )
 target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cellnet_cli PUBLIC cellnet::runtime PRIVATE cellnet::plugin_host cellnet::vision_detector cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
+target_link_libraries(cellnet_cli PUBLIC cellnet::runtime PRIVATE cellnet::plugin_host cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
 
 # `export --to svg` draws with Graphviz's library where it is installed (Debian libgraphviz-dev); without it the
 # command says to use --to dot. Only svg_render.cpp sees the define and the headers (under /usr/include), so the
@@ -89,3 +90,16 @@ endif()
 add_executable(cellnet main.cpp)
 target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)
 install(TARGETS cellnet)
+
+# The body of `cellnet vision detect` (vision_detect_library.h): OpenCV's image codecs pull in about 140 shared
+# libraries (GDAL, poppler, HDF5, ...) that no other command needs, so the binary loads them only when this command
+# runs, from its own tree's plugin directory (build/lib; installed in plugins/CMakeLists.txt's
+# CELLNET_INSTALL_PLUGINDIR, lib/<multiarch>/cellnet, where command_library.cpp looks).
+add_library(cellnet_vision_command MODULE vision_detect_library.cpp)
+target_include_directories(cellnet_vision_command PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cellnet_vision_command PRIVATE cellnet::vision_detector cellnet::base nlohmann_json::nlohmann_json
+                                                     cellnet_warnings)
+set_target_properties(cellnet_vision_command PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+                                                        VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(cellnet cellnet_vision_command)
+install(TARGETS cellnet_vision_command LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet)

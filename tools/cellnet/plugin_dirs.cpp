@@ -9,12 +9,16 @@
 
 namespace cellnet::cli {
 
-std::vector<std::string> plugin_dirs(const std::vector<std::string>& config_dirs) {
-  const char* env = std::getenv(plugin::PLUGIN_PATH_VARIABLE);
+std::string this_program() {
   std::error_code ec;
   const auto program = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : program.string();
+}
+
+std::vector<std::string> plugin_dirs(const std::vector<std::string>& config_dirs) {
+  const char* env = std::getenv(plugin::PLUGIN_PATH_VARIABLE);
   return plugin::plugin_search_path(plugin::split_plugin_path(env != nullptr ? env : ""), config_dirs,
-                                    ec ? std::string() : program.string());
+                                    this_program());
 }
 
 }  // namespace cellnet::cli

@@ -1,17 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // `cellnet vision detect IMAGE... [--json] [--annotate OUT.png]`: the vision device's part detector on image
 // files, so a user can check a camera set-up (lighting, threshold, minimum area) before the cell runs, and see
-// what it found drawn on the image.
-#include <iomanip>
+// what it found drawn on the image. The options are parsed here; the detector runs in
+// libcellnet_vision_command.so (vision_detect_library.h), loaded only by this command.
 #include <iostream>
-#include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "cellnet/base/compiler_style.hpp"
-#include "cellnet/vision/image_file_detection.hpp"
 #include "cli.hpp"
+#include "command_library.hpp"
 #include "commands.hpp"
+#include "plugin_dirs.hpp"
+#include "vision_detect_library.h"
 
 namespace cellnet::cli {
 namespace {
@@ -44,46 +42,28 @@ class VisionCommand final : public Command {
       std::cerr << "cellnet vision detect: --annotate draws on one image; give exactly one IMAGE\n";
       return USAGE;
     }
-    vision::DetectorOptions options;
-    if (threshold_ >= 0) options.threshold = threshold_;
-    options.polarity = polarity_ == "bright" ? vision::Polarity::BRIGHT
-                       : polarity_ == "dark" ? vision::Polarity::DARK
-                                             : vision::Polarity::AUTO;
-    options.min_area_px = min_area_;
-    options.min_contrast = min_contrast_;
-    auto report = nlohmann::json::array();
-    std::ostringstream text;
-    text << std::fixed << std::setprecision(2);
-    int exit_code = OK;
-    for (const auto& image : images_) {
-      std::string error;
-      const auto found = vision::detect_parts_in_file(image, options, error);
-      if (!found) {
-        std::cerr << base::format_compiler_style({{image}, error}) << "\n";
-        exit_code = REFUSED;
-        continue;
-      }
-      auto parts = nlohmann::json::array();
-      text << image << ": " << found->size() << (found->size() == 1 ? " part" : " parts") << "\n";
-      for (const auto& p : *found) {
-        parts.push_back({{"x", p.x_px}, {"y", p.y_px}, {"angle_deg", p.angle_deg}, {"length", p.length_px},
-                         {"width", p.width_px}, {"area", p.area_px}, {"square", p.square}});
-        text << "  x " << p.x_px << "  y " << p.y_px << "  angle " << p.angle_deg << (p.square ? " (square)" : "")
-             << "  size " << p.length_px << " x " << p.width_px << "\n";
-      }
-      report.push_back({{"image", image}, {"parts", parts}});
-      if (!annotate_.empty()) {
-        if (!vision::write_annotated_image(image, *found, annotate_, error)) {
-          std::cerr << base::format_compiler_style({{annotate_}, error}) << "\n";
-          exit_code = REFUSED;
-        } else {
-          text << "  drawn on " << annotate_ << "\n";
-        }
-      }
+    const auto entry = load_command_entry(CELLNET_VISION_COMMAND_LIBRARY, CELLNET_VISION_DETECT_ENTRY_NAME,
+                                          command_library_dirs(this_program()));
+    if (entry.function == nullptr) {
+      std::cerr << "cellnet vision detect: " << entry.error << "\n";
+      return REFUSED;
     }
-    // An unreadable image refuses the whole run (exit 1), but what could be read is still reported.
-    std::cout << (json_ ? report.dump(2) + "\n" : text.str());
-    return exit_code;
+    std::vector<const char*> images;
+    for (const auto& image : images_) images.push_back(image.c_str());
+    cellnet_vision_detect_request request{};
+    request.version = CELLNET_VISION_DETECT_VERSION;
+    request.size = sizeof request;
+    request.images = images.data();
+    request.image_count = images.size();
+    request.json = json_ ? 1 : 0;
+    request.threshold = threshold_;
+    request.polarity = polarity_ == "bright" ? CELLNET_VISION_POLARITY_BRIGHT
+                       : polarity_ == "dark" ? CELLNET_VISION_POLARITY_DARK
+                                             : CELLNET_VISION_POLARITY_AUTO;
+    request.min_area_px = min_area_;
+    request.min_contrast = min_contrast_;
+    request.annotate = annotate_.empty() ? nullptr : annotate_.c_str();
+    return reinterpret_cast<cellnet_vision_detect_fn>(entry.function)(&request);
   }
 
  private:
@@ -92,8 +72,8 @@ class VisionCommand final : public Command {
   bool json_ = false;
   double threshold_ = -1;
   std::string polarity_ = "auto";
-  double min_area_ = vision::DetectorOptions{}.min_area_px;
-  double min_contrast_ = vision::DetectorOptions{}.min_contrast;
+  double min_area_ = -1;      // the detector's default (DetectorOptions), filled in by the library
+  double min_contrast_ = -1;
   std::string annotate_;
 };
 
