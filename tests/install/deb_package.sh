@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The Debian package as a user gets it: made by tools/package.sh from this (built) tree, its dependencies
 # declared, unpacked into a scratch root (dpkg-deb -x), the carrying cell run there with the unpacked binary
-# and plugins only, and the plugin template built against the unpacked CMake package.
+# and plugins only, `vision detect` run there (its detector is a library of its own, libcellnet_vision_command.so),
+# and the plugin template built against the unpacked CMake package.
 # Usage: deb_package.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 build_dir=$1
@@ -25,6 +26,7 @@ dpkg-deb -x "$deb" "$root"
 usr=$root/usr
 libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build_dir/CMakeCache.txt")
 for file in bin/cellnet "$libdir/cellnet/libcellnet_timer.so" "$libdir/cellnet/libcellnet_arm.so" \
+            "$libdir/cellnet/libcellnet_vision_command.so" \
             "$libdir/cmake/cellnet/cellnetConfig.cmake" include/cellnet/plugin/device_abi.h \
             share/cellnet/nets/carrying.yaml share/cellnet/configs/carrying-sim.yaml share/man/man1/cellnet.1 \
             share/man/man1/cellnet-run.1 share/bash-completion/completions/cellnet; do
@@ -38,6 +40,13 @@ cell=deb-$$
 rm -f /dev/shm/cellnet-run."$cell".*  # the simulated world the cell leaves for inspection
 grep -q "final marking" "$work/run.log" || { cat "$work/run.log"; fail "no summary"; }
 "$usr/bin/cellnet" --version | grep -q "^cellnet " || fail "--version of the unpacked binary"
+# One bright 30 x 12 px part on a dark table, as an ASCII PGM.
+awk 'BEGIN { print "P2\n64 48\n255"; for (y = 0; y < 48; y++) { row = "";
+       for (x = 0; x < 64; x++) row = row ((x >= 17 && x < 47 && y >= 18 && y < 30) ? " 220" : " 20"); print row } }' \
+  >"$work/part.pgm"
+(cd "$work" && env -u CELLNET_PLUGIN_PATH "$usr/bin/cellnet" vision detect part.pgm >vision.log 2>&1) ||
+  { cat "$work/vision.log"; fail "vision detect with the unpacked detector library"; }
+grep -q "^part.pgm: 1 part" "$work/vision.log" || { cat "$work/vision.log"; fail "vision detect found no part"; }
 
 "$source_dir/tests/plugins/host/out_of_tree_plugin.sh" "$build_dir" "$source_dir" "$work/plugin" "$usr"
-echo "deb package: $(basename "$deb") unpacked, ran the carrying cell, built the template plugin against it"
+echo "deb package: $(basename "$deb") unpacked, ran the carrying cell and vision detect, built the template plugin against it"

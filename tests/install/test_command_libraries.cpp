@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: Apache-2.0
+// The libraries only one command needs (OpenCV's image codecs for `vision detect`) are loaded by that command
+// alone, from the program's own tree, and a missing one is named with the directories searched.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "run_command.hpp"
+#include "test_paths.hpp"
+
+namespace cellnet::test {
+namespace {
+
+const char* const SMALL_NET = R"(net: pair
+places:
+  - {id: a, tokens: 1}
+  - b
+transitions:
+  - {id: go, in: [a], out: [b]}
+  - {id: back, in: [b], out: [a]}
+)";
+
+/// The dynamic loader's list of the files a command opened (LD_DEBUG=files writes it to stderr).
+std::string files_loaded_by(const std::string& args, const std::filesystem::path& dir) {
+  return run_cellnet(args, dir, "LD_DEBUG=files").err;
+}
+
+TEST(CliVisionLibrary, OnlyTheVisionCommandLoadsOpenCv) {
+  const auto dir = scratch_dir();
+  write_file(dir, "pair.yaml", SMALL_NET);
+  for (const std::string args : {"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"}) {
+    const auto loaded = files_loaded_by(args, dir);
+    EXPECT_NE(loaded.find("file=libc.so.6"), std::string::npos) << args << ": no loader trace\n" << loaded;
+    EXPECT_EQ(loaded.find("opencv"), std::string::npos) << args << "\n" << loaded;
+    EXPECT_EQ(loaded.find("libcellnet_vision_command.so"), std::string::npos) << args << "\n" << loaded;
+  }
+  // The image is missing, so the command exits 1 after loading the detector: the loading is what is checked.
+  const auto loaded = files_loaded_by("vision detect missing.png", dir);
+  EXPECT_NE(loaded.find("libcellnet_vision_command.so"), std::string::npos) << loaded;
+  EXPECT_NE(loaded.find("libopencv_imgcodecs"), std::string::npos) << loaded;
+}
+
+TEST(CliVisionLibrary, AMissingLibraryIsNamedWithTheDirectoriesSearched) {
+  // The binary alone in a tree of its own (a hard link: /proc/self/exe names the link, so the program looks
+  // beside it, where there is no lib/).
+  const auto dir = scratch_dir();
+  std::filesystem::create_directories(dir / "bin");
+  const std::filesystem::path binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
+  std::error_code ec;
+  std::filesystem::create_hard_link(binary, dir / "bin/cellnet", ec);
+  if (ec) std::filesystem::copy_file(binary, dir / "bin/cellnet");
+  write_file(dir, "part.png", "not read: the library is looked for first\n");
+  const auto run = [&dir](const std::string& args) {
+    const auto out = dir / "out.txt";
+    const auto err = dir / "err.txt";
+    const std::string command = "cd '" + dir.string() + "' && bin/cellnet " + args + " >out.txt 2>err.txt";
+    const int status = std::system(command.c_str());
+    return CommandResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(out), read_all(err)};
+  };
+  const auto missing = run("vision detect part.png --json");
+  EXPECT_EQ(missing.exit_code, 1) << missing.out << missing.err;
+  EXPECT_EQ(missing.out, "");
+  const auto lib = (dir / "lib").lexically_normal().string();
+  EXPECT_NE(missing.err.find("cellnet vision detect: libcellnet_vision_command.so is not installed: not found in "),
+            std::string::npos)
+      << missing.err;
+  EXPECT_NE(missing.err.find(lib + "/"), std::string::npos) << missing.err;  // lib/<multiarch>/cellnet
+  EXPECT_NE(missing.err.find(", " + lib + " ("), std::string::npos) << missing.err;  // a build tree's lib/
+  // The command line is checked before the library is looked for: usage errors are still 2, --help still works.
+  EXPECT_EQ(run("vision detect").exit_code, 2);
+  EXPECT_EQ(run("vision detect a.png b.png --annotate out.png").exit_code, 2);
+  const auto help = run("vision detect --help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("--min-contrast"), std::string::npos) << help.out;
+  // Every other command runs as before without it.
+  write_file(dir, "pair.yaml", SMALL_NET);
+  const auto check = run("check pair.yaml");
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+}  // namespace
+}  // namespace cellnet::test
