@@ -32,6 +32,9 @@ for file in bin/cellnet "$libdir/cellnet/libcellnet_timer.so" "$libdir/cellnet/l
             share/man/man1/cellnet-run.1 share/bash-completion/completions/cellnet; do
   [[ -e $usr/$file ]] || fail "the package lacks usr/$file"
 done
+if grep -q '^CELLNET_WITH_LTTNG:BOOL=ON' "$build_dir/CMakeCache.txt"; then
+  [[ -e $usr/$libdir/cellnet/libcellnet_lttng_provider.so ]] || fail "the package lacks the LTTng tracepoint provider"
+fi
 
 # The unpacked tree is on its own: no build directory, no plugin path from the environment.
 cell=deb-$$

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// The libraries only one command needs (OpenCV's image codecs for `vision detect`) are loaded by that command
-// alone, from the program's own tree, and a missing one is named with the directories searched.
+// The libraries only some commands need are loaded by those alone, from the program's own tree: OpenCV's image
+// codecs by `vision detect` (a missing detector library is named with the directories searched), LTTng-UST by a
+// process that runs a cell.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
 
+#include "live_cell.hpp"
 #include "run_command.hpp"
 #include "test_paths.hpp"
 
@@ -77,6 +79,36 @@ TEST(CliVisionLibrary, AMissingLibraryIsNamedWithTheDirectoriesSearched) {
   write_file(dir, "pair.yaml", SMALL_NET);
   const auto check = run("check pair.yaml");
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST(CliLttngProvider, OnlyACellRunLoadsLttngUst) {
+  const std::filesystem::path provider = std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_lttng_provider.so";
+  if (!std::filesystem::exists(provider)) GTEST_SKIP() << "this build has no LTTng-UST tracepoints";
+  const auto dir = scratch_dir();
+  write_file(dir, "pair.yaml", SMALL_NET);
+  for (const std::string args : {"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"}) {
+    const auto loaded = files_loaded_by(args, dir);
+    EXPECT_NE(loaded.find("file=libc.so.6"), std::string::npos) << args << ": no loader trace\n" << loaded;
+    EXPECT_EQ(loaded.find("file=liblttng-ust.so"), std::string::npos) << args << "\n" << loaded;
+    EXPECT_EQ(loaded.find("libcellnet_lttng_provider.so"), std::string::npos) << args << "\n" << loaded;
+  }
+  write_file(dir, "net.yaml", R"(net: tick
+places:
+  - {id: idle, tokens: 1}
+  - id: waiting
+    action: {device: worker, command: wait, params: {interval: 0.05}, timeout: 5}
+  - done
+transitions:
+  - {id: go, in: [idle], out: [waiting]}
+  - {id: finish, in: [waiting], out: [done]}
+)");
+  write_file(dir, "cell.yaml",
+             "cell: " + unique_cell_name() + "\nnet: net.yaml\ndevices:\n  - {name: worker, plugin: timer}\nautostart: true\n");
+  const auto run = run_cellnet("run cell.yaml --until-idle", dir, "LD_DEBUG=files");
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("final marking: done"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find(provider.string()), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("file=liblttng-ust.so"), std::string::npos) << run.err;
 }
 
 }  // namespace
