@@ -32,6 +32,9 @@ for file in bin/cellnet "$libdir/cellnet/libcellnet_timer.so" "$libdir/cellnet/l
             share/man/man1/cellnet-run.1 share/bash-completion/completions/cellnet; do
   [[ -e $usr/$file ]] || fail "the package lacks usr/$file"
 done
+if [[ -e $build_dir/lib/libcellnet_svg_render.so && ! -e $usr/$libdir/cellnet/libcellnet_svg_render.so ]]; then
+  fail "the package lacks export --to svg's Graphviz library"
+fi
 if grep -q '^CELLNET_WITH_LTTNG:BOOL=ON' "$build_dir/CMakeCache.txt"; then
   [[ -e $usr/$libdir/cellnet/libcellnet_lttng_provider.so ]] || fail "the package lacks the LTTng tracepoint provider"
 fi

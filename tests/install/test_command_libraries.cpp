@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // The libraries only some commands need are loaded by those alone, from the program's own tree: OpenCV's image
-// codecs by `vision detect` (a missing detector library is named with the directories searched), LTTng-UST by a
-// process that runs a cell.
+// codecs by `vision detect` (a missing detector library is named with the directories searched), Graphviz by
+// `export --to svg`, LTTng-UST by a process that runs a cell.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "cycle_net.hpp"
 #include "live_cell.hpp"
 #include "run_command.hpp"
 #include "test_paths.hpp"
@@ -14,29 +16,26 @@
 namespace cellnet::test {
 namespace {
 
-const char* const SMALL_NET = R"(net: pair
-places:
-  - {id: a, tokens: 1}
-  - b
-transitions:
-  - {id: go, in: [a], out: [b]}
-  - {id: back, in: [b], out: [a]}
-)";
-
 /// The dynamic loader's list of the files a command opened (LD_DEBUG=files writes it to stderr).
 std::string files_loaded_by(const std::string& args, const std::filesystem::path& dir) {
   return run_cellnet(args, dir, "LD_DEBUG=files").err;
 }
 
-TEST(CliVisionLibrary, OnlyTheVisionCommandLoadsOpenCv) {
-  const auto dir = scratch_dir();
-  write_file(dir, "pair.yaml", SMALL_NET);
-  for (const std::string args : {"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"}) {
+/// Runs each of `commands` in `dir` (which holds pair.yaml) and expects none of `absent` among the files it loaded.
+void expect_none_loaded(const std::vector<std::string>& commands, const std::vector<std::string>& absent,
+                        const std::filesystem::path& dir) {
+  write_file(dir, "pair.yaml", CYCLE_NET);
+  for (const auto& args : commands) {
     const auto loaded = files_loaded_by(args, dir);
     EXPECT_NE(loaded.find("file=libc.so.6"), std::string::npos) << args << ": no loader trace\n" << loaded;
-    EXPECT_EQ(loaded.find("opencv"), std::string::npos) << args << "\n" << loaded;
-    EXPECT_EQ(loaded.find("libcellnet_vision_command.so"), std::string::npos) << args << "\n" << loaded;
+    for (const auto& name : absent) EXPECT_EQ(loaded.find(name), std::string::npos) << args << ": " << name << "\n" << loaded;
   }
+}
+
+TEST(CliVisionLibrary, OnlyTheVisionCommandLoadsOpenCv) {
+  const auto dir = scratch_dir();
+  expect_none_loaded({"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"},
+                     {"opencv", "libcellnet_vision_command.so"}, dir);
   // The image is missing, so the command exits 1 after loading the detector: the loading is what is checked.
   const auto loaded = files_loaded_by("vision detect missing.png", dir);
   EXPECT_NE(loaded.find("libcellnet_vision_command.so"), std::string::npos) << loaded;
@@ -54,11 +53,10 @@ TEST(CliVisionLibrary, AMissingLibraryIsNamedWithTheDirectoriesSearched) {
   if (ec) std::filesystem::copy_file(binary, dir / "bin/cellnet");
   write_file(dir, "part.png", "not read: the library is looked for first\n");
   const auto run = [&dir](const std::string& args) {
-    const auto out = dir / "out.txt";
-    const auto err = dir / "err.txt";
     const std::string command = "cd '" + dir.string() + "' && bin/cellnet " + args + " >out.txt 2>err.txt";
     const int status = std::system(command.c_str());
-    return CommandResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(out), read_all(err)};
+    return CommandResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(dir / "out.txt"),
+                         read_all(dir / "err.txt")};
   };
   const auto missing = run("vision detect part.png --json");
   EXPECT_EQ(missing.exit_code, 1) << missing.out << missing.err;
@@ -76,37 +74,35 @@ TEST(CliVisionLibrary, AMissingLibraryIsNamedWithTheDirectoriesSearched) {
   EXPECT_EQ(help.exit_code, 0) << help.err;
   EXPECT_NE(help.out.find("--min-contrast"), std::string::npos) << help.out;
   // Every other command runs as before without it.
-  write_file(dir, "pair.yaml", SMALL_NET);
+  write_file(dir, "pair.yaml", CYCLE_NET);
   const auto check = run("check pair.yaml");
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST(CliSvgLibrary, OnlyExportToSvgLoadsGraphviz) {
+  if (!std::filesystem::exists(std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_svg_render.so")) {
+    GTEST_SKIP() << "this build has no Graphviz (libgraphviz-dev)";
+  }
+  const auto dir = scratch_dir();
+  expect_none_loaded({"check pair.yaml", "export pair.yaml --to dot"}, {"libgvc", "libcellnet_svg_render.so"}, dir);
+  const auto svg = run_cellnet("export pair.yaml --to svg", dir, "LD_DEBUG=files");
+  EXPECT_EQ(svg.exit_code, 0) << svg.err;
+  EXPECT_NE(svg.out.find("<svg"), std::string::npos) << svg.out;
+  EXPECT_NE(svg.err.find("libcellnet_svg_render.so"), std::string::npos) << svg.err;
+  EXPECT_NE(svg.err.find("libgvc"), std::string::npos) << svg.err;
 }
 
 TEST(CliLttngProvider, OnlyACellRunLoadsLttngUst) {
   const std::filesystem::path provider = std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_lttng_provider.so";
   if (!std::filesystem::exists(provider)) GTEST_SKIP() << "this build has no LTTng-UST tracepoints";
   const auto dir = scratch_dir();
-  write_file(dir, "pair.yaml", SMALL_NET);
-  for (const std::string args : {"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"}) {
-    const auto loaded = files_loaded_by(args, dir);
-    EXPECT_NE(loaded.find("file=libc.so.6"), std::string::npos) << args << ": no loader trace\n" << loaded;
-    EXPECT_EQ(loaded.find("file=liblttng-ust.so"), std::string::npos) << args << "\n" << loaded;
-    EXPECT_EQ(loaded.find("libcellnet_lttng_provider.so"), std::string::npos) << args << "\n" << loaded;
-  }
-  write_file(dir, "net.yaml", R"(net: tick
-places:
-  - {id: idle, tokens: 1}
-  - id: waiting
-    action: {device: worker, command: wait, params: {interval: 0.05}, timeout: 5}
-  - done
-transitions:
-  - {id: go, in: [idle], out: [waiting]}
-  - {id: finish, in: [waiting], out: [done]}
-)");
-  write_file(dir, "cell.yaml",
-             "cell: " + unique_cell_name() + "\nnet: net.yaml\ndevices:\n  - {name: worker, plugin: timer}\nautostart: true\n");
+  expect_none_loaded({"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"},
+                     {"file=liblttng-ust.so", "libcellnet_lttng_provider.so"}, dir);
+  write_file(dir, "once.yaml", "net: once\nplaces: [{id: a, tokens: 1}, b]\ntransitions: [{id: go, in: [a], out: [b]}]\n");
+  write_file(dir, "cell.yaml", "cell: " + unique_cell_name() + "\nnet: once.yaml\ndevices: []\nautostart: true\n");
   const auto run = run_cellnet("run cell.yaml --until-idle", dir, "LD_DEBUG=files");
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
-  EXPECT_NE(run.out.find("final marking: done"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("final marking: b"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find(provider.string()), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("file=liblttng-ust.so"), std::string::npos) << run.err;
 }

@@ -74,15 +74,14 @@ target_include_directories(cellnet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(cellnet_cli PUBLIC cellnet::runtime PRIVATE cellnet::plugin_host cellnet::ipc cellnet::robot_language CLI11::CLI11 nlohmann_json::nlohmann_json cellnet_warnings)
 
 # `export --to svg` draws with Graphviz's library where it is installed (Debian libgraphviz-dev); without it the
-# command says to use --to dot. Only svg_render.cpp sees the define and the headers (under /usr/include), so the
-# other files' compiler-cache entries stay the same either way.
+# command says to use --to dot. Only svg_render.cpp sees the define and only svg_render_library.cpp the headers
+# (under /usr/include), so the other files' compiler-cache entries stay the same either way.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(GRAPHVIZ QUIET libgvc)
 endif()
 if(GRAPHVIZ_FOUND)
   set_source_files_properties(svg_render.cpp PROPERTIES COMPILE_DEFINITIONS CELLNET_WITH_GRAPHVIZ)
-  target_link_libraries(cellnet_cli PRIVATE ${GRAPHVIZ_LINK_LIBRARIES})
 else()
   message(STATUS "cellnet: Graphviz's library (libgraphviz-dev) not found: `export --to svg` will name --to dot")
 endif()
@@ -91,15 +90,25 @@ add_executable(cellnet main.cpp)
 target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)
 install(TARGETS cellnet)
 
-# The body of `cellnet vision detect` (vision_detect_library.h): OpenCV's image codecs pull in about 140 shared
-# libraries (GDAL, poppler, HDF5, ...) that no other command needs, so the binary loads them only when this command
-# runs, from its own tree's plugin directory (build/lib; installed in plugins/CMakeLists.txt's
-# CELLNET_INSTALL_PLUGINDIR, lib/<multiarch>/cellnet, where command_library.cpp looks).
-add_library(cellnet_vision_command MODULE vision_detect_library.cpp)
-target_include_directories(cellnet_vision_command PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cellnet_vision_command PRIVATE cellnet::vision_detector cellnet::base nlohmann_json::nlohmann_json
-                                                     cellnet_warnings)
-set_target_properties(cellnet_vision_command PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
-                                                        VISIBILITY_INLINES_HIDDEN ON)
-add_dependencies(cellnet cellnet_vision_command)
-install(TARGETS cellnet_vision_command LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet)
+# Command libraries: the part of a command that needs a heavy library, which the binary opens (command_library.cpp)
+# only when that command runs, from its own tree's plugin directory (build/lib; installed in plugins/CMakeLists.txt's
+# CELLNET_INSTALL_PLUGINDIR, lib/<multiarch>/cellnet). Built with the binary, so a build of `cellnet` has them.
+function(cellnet_add_command_library name)
+  add_library(${name} MODULE ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE cellnet_warnings)
+  set_target_properties(${name} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  add_dependencies(cellnet ${name})
+  install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet)
+endfunction()
+
+# `vision detect` (vision_detect_library.h): OpenCV's image codecs pull in about 125 shared libraries (GDAL,
+# poppler, HDF5, ...) that no other command needs.
+cellnet_add_command_library(cellnet_vision_command vision_detect_library.cpp)
+target_link_libraries(cellnet_vision_command PRIVATE cellnet::vision_detector cellnet::base nlohmann_json::nlohmann_json)
+
+# `export --to svg` (svg_render_library.h): Graphviz's layout and drawing.
+if(GRAPHVIZ_FOUND)
+  cellnet_add_command_library(cellnet_svg_render svg_render_library.cpp)
+  target_link_libraries(cellnet_svg_render PRIVATE ${GRAPHVIZ_LINK_LIBRARIES})
+endif()

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
+// `export --to svg`: Graphviz's library, loaded from libcellnet_svg_render.so when this build has it.
 #include "svg_render.hpp"
 
 #ifdef CELLNET_WITH_GRAPHVIZ
-#include <graphviz/gvc.h>
+#include <cstdlib>
 
-#include <memory>
+#include "command_library.hpp"
+#include "plugin_dirs.hpp"
+#include "svg_render_library.h"
 #endif
 
 namespace cellnet::cli {
@@ -14,33 +17,26 @@ namespace cellnet::cli {
 bool svg_available() { return true; }
 
 std::optional<std::string> render_svg(const std::string& dot, std::string& error) {
-  // Each owner frees what it holds on every path out.
-  const std::unique_ptr<GVC_t, int (*)(GVC_t*)> context(gvContext(), gvFreeContext);
-  if (!context) {
-    error = "Graphviz could not start (gvContext failed)";
+  // Graphviz is loaded only here (svg_render_library.h): no other command maps it.
+  const auto entry = load_command_entry(CELLNET_SVG_RENDER_LIBRARY, CELLNET_SVG_RENDER_ENTRY_NAME,
+                                        command_library_dirs(this_program()));
+  if (entry.function == nullptr) {
+    error = entry.error;
     return std::nullopt;
   }
-  const std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> graph(agmemread(dot.c_str()), agclose);
-  if (!graph) {
-    error = "Graphviz could not read the net's DOT text";
-    return std::nullopt;
-  }
-  if (gvLayout(context.get(), graph.get(), "dot") != 0) {
-    error = "Graphviz could not lay the net out (its dot layout plugin is missing?)";
-    return std::nullopt;
-  }
-  char* data = nullptr;
-  unsigned int length = 0;
-  const int rendered = gvRenderData(context.get(), graph.get(), "svg", &data, &length);
-  std::optional<std::string> svg;
-  if (rendered == 0 && data != nullptr) {
-    svg.emplace(data, length);
+  char* svg = nullptr;
+  std::size_t length = 0;
+  char* why = nullptr;
+  const int rendered = reinterpret_cast<cellnet_render_svg_fn>(entry.function)(dot.c_str(), &svg, &length, &why);
+  std::optional<std::string> out;
+  if (rendered == 0 && svg != nullptr) {
+    out.emplace(svg, length);
   } else {
-    error = "Graphviz could not draw SVG (its core plugin is missing?)";
+    error = why != nullptr ? why : "Graphviz could not draw SVG";
   }
-  if (data != nullptr) gvFreeRenderData(data);
-  gvFreeLayout(context.get(), graph.get());
-  return svg;
+  std::free(svg);
+  std::free(why);
+  return out;
 }
 
 #else
