@@ -19,6 +19,7 @@ add_library(cellnet_ipc
   src/dds_domain.cpp
   src/dds_gate_transport.cpp
   src/ros_topics.cpp
+  src/dds_control_relay.cpp
 )
 add_library(cellnet::ipc ALIAS cellnet_ipc)
 target_include_directories(cellnet_ipc

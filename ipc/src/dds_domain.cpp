@@ -74,6 +74,21 @@ Error dds_error(const std::string& what, dds_return_t rc) {
   return Error{ErrorCode::SYSTEM, what + ": " + dds_strretcode(rc)};
 }
 
+std::string cell_topic(std::string_view cell, std::string_view kind, std::string_view controller) {
+  return "cellnet/" + dds_topic_name_part(cell) + "/" + std::string(kind) + "/" + dds_topic_name_part(controller);
+}
+
+Result<dds_entity_t> DdsParticipant::endpoint(bool writer, const dds_topic_descriptor_t& type,
+                                              const std::string& name, const dds_qos_t* qos,
+                                              const dds_listener_t* listener) const {
+  const dds_entity_t topic = dds_create_topic(participant_, &type, name.c_str(), nullptr, nullptr);
+  if (topic < 0) return dds_error("DDS topic " + name, topic);
+  const dds_entity_t e = writer ? dds_create_writer(participant_, topic, qos, nullptr)
+                                : dds_create_reader(participant_, topic, qos, listener);
+  if (e < 0) return dds_error(std::string(writer ? "DDS writer of " : "DDS reader of ") + name, e);
+  return e;
+}
+
 Result<bool> DdsParticipant::open(const DdsSettings& settings) {
   assert(!joined_ && "a participant opens once");
   if (auto domain = join_dds_domain(settings); !domain) return domain.error();

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "cellnet/ipc/dds_gate_transport.hpp"
 #include "cellnet/ipc/result.hpp"
@@ -15,6 +16,9 @@ namespace cellnet::ipc::detail {
 
 /// A DDS return code as our error: `what: Cyclone's text`.
 Error dds_error(const std::string& what, dds_return_t rc);
+
+/// The topic of `kind` (gates, alive, control, ...) of `controller` of `cell`: `cellnet/CELL/KIND/CONTROLLER`.
+std::string cell_topic(std::string_view cell, std::string_view kind, std::string_view controller);
 
 /// One participant of this process in a DDS domain. open() joins the domain (made once per process and domain
 /// id, with the first user's configuration: `settings.config_file`, else the loopback-only one) and creates the
@@ -36,6 +40,10 @@ class DdsParticipant {
   void close() noexcept;
   /// The participant (0 before open()).
   [[nodiscard]] dds_entity_t entity() const { return participant_; }
+  /// A writer (or, with `writer` false, a reader with `listener`) of topic `name` of `type` under this
+  /// participant, with `qos`; the error names the topic.
+  Result<dds_entity_t> endpoint(bool writer, const dds_topic_descriptor_t& type, const std::string& name,
+                                const dds_qos_t* qos, const dds_listener_t* listener) const;
 
  private:
   bool joined_ = false;  ///< counted among the users of the process's DDS domain

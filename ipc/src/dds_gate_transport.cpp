@@ -81,11 +81,11 @@ std::string dds_topic_name_part(std::string_view name) {
 }
 
 std::string dds_gate_topic(std::string_view cell, std::string_view controller) {
-  return "cellnet/" + dds_topic_name_part(cell) + "/gates/" + dds_topic_name_part(controller);
+  return detail::cell_topic(cell, "gates", controller);
 }
 
 std::string dds_alive_topic(std::string_view cell, std::string_view controller) {
-  return "cellnet/" + dds_topic_name_part(cell) + "/alive/" + dds_topic_name_part(controller);
+  return detail::cell_topic(cell, "alive", controller);
 }
 
 struct DdsGateTransport::Entities {

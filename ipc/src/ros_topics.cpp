@@ -126,14 +126,7 @@ Result<std::unique_ptr<RosTopics>> RosTopics::open(std::string_view cell, const 
   dds.wake = std::move(wake);
   if (auto joined = dds.participant.open(settings); !joined) return joined.error();
   auto endpoint = [&](bool writer, const dds_topic_descriptor_t& type, const std::string& name, dds_qos_t* qos,
-                      dds_listener_t* listener) -> Result<dds_entity_t> {
-    const dds_entity_t topic = dds_create_topic(dds.participant.entity(), &type, name.c_str(), nullptr, nullptr);
-    if (topic < 0) return dds_error("DDS topic " + name, topic);
-    const dds_entity_t e = writer ? dds_create_writer(dds.participant.entity(), topic, qos, nullptr)
-                                  : dds_create_reader(dds.participant.entity(), topic, qos, listener);
-    if (e < 0) return dds_error(std::string(writer ? "DDS writer of " : "DDS reader of ") + name, e);
-    return e;
-  };
+                      dds_listener_t* listener) { return dds.participant.endpoint(writer, type, name, qos, listener); };
   dds_qos_t* marking = ros_qos(true, 1);
   dds_qos_t* events = ros_qos(false, ros_default_depth);
   dds_listener_t* on_signal = dds_create_listener(sut.get());

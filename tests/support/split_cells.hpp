@@ -374,4 +374,121 @@ inline void expect_killed_part_resumes_and_cell_completes(
   sim::remove_world(cell);
 }
 
+/// Fig. 18 with two holders each way: `m` (left's) guards `pose`; a's WORK writes it, b's CHECK expects it and
+/// b's WRITE writes another value, which a's VERIFY expects when a takes m again.
+inline std::string write_mutex_round_trip_cell(const std::filesystem::path& dir, const std::string& cell) {
+  write_file(dir, "net.yaml", R"(net: mutex_round_trip
+places:
+  - {id: a_idle, tokens: 1, controller: left}
+  - {id: m, tokens: 1, mutex: true, controller: left}
+  - {id: a_work, controller: left, action: {device: a, command: WORK}}
+  - {id: a_done, controller: left}
+  - {id: a_wait, controller: left}
+  - {id: a_verify, controller: left, action: {device: a, command: VERIFY}}
+  - {id: a_end, controller: left}
+  - {id: b_idle, tokens: 1, controller: right}
+  - {id: b_wait, controller: right}
+  - {id: b_check, controller: right, action: {device: b, command: CHECK}}
+  - {id: b_write, controller: right, action: {device: b, command: WRITE}}
+  - {id: b_done, controller: right}
+transitions:
+  - {id: a_take, in: [a_idle, m], out: [a_work], permissive: [start], controller: left}
+  - {id: a_give, in: [a_work], out: [a_done, m], controller: left}
+  - {id: b_go, in: [b_idle], out: [b_wait], permissive: [place:a_done], controller: right}
+  - {id: b_take, in: [b_wait, m], out: [b_check], controller: right}
+  - {id: b_checked, in: [b_check], out: [b_write], controller: right}
+  - {id: b_give, in: [b_write], out: [b_done, m], controller: right}
+  - {id: a_again, in: [a_done], out: [a_wait], permissive: [place:b_done], controller: left}
+  - {id: a_retake, in: [a_wait, m], out: [a_verify], controller: left}
+  - {id: a_finish, in: [a_verify], out: [a_end, m], controller: left}
+variables:
+  - {name: pose, doubles: 2, mutex: m}
+)");
+  write_two_scripted_devices_cell(dir, cell,
+                                  "duration: 0.2, duration.WORK: 30, write.WORK: \"pose=1.5,2.5\", "
+                                  "expect.VERIFY: \"pose=3.5,4.5\"",
+                                  "duration: 0.2, expect.CHECK: \"pose=1.5,2.5\", write.WRITE: \"pose=3.5,4.5\"");
+  return cell;
+}
+
+/// The handover cell (write_handover_cell) journaled, a's WORK long, its two parts started one by one as
+/// `start_part` says (no launcher), reloaded through `left`'s control socket while WORK runs
+/// (`cellnet reload CELL.left NET`): a net renaming right's b_done and checked swaps both parts (right gets the
+/// net's text over DDS and stores it beside its journal, which names that copy); one renaming right's marked
+/// b_idle is refused by right and neither swaps; the task goes on and ends in the renamed place. Then right is
+/// killed with -9: once left raised controller_lost.right, a reload is refused naming it.
+inline void expect_parts_started_one_by_one_reload_together(
+    const std::filesystem::path& dir, const std::string& cell_name,
+    const std::function<PartCommand(const std::string& part)>& start_part) {
+  const std::string cell = write_handover_cell(dir, cell_name, "");
+  std::string config = read_all(dir / "cell.yaml");
+  // WORK outlasts both reloads, also under the sanitizers.
+  config.replace(config.find("duration: 0.2, write.WORK"), std::strlen("duration: 0.2"), "duration: 25");
+  write_file(dir, "cell.yaml", config + "journal: cell.journal\n");
+  const std::string net = read_all(dir / "net.yaml");
+  const std::string renamed = replaced(replaced(net, "b_done", "b_finished"), "id: checked", "id: b_checked");
+  write_file(dir, "renamed.yaml", renamed);
+  write_file(dir, "marked.yaml", replaced(renamed, "b_idle", "b_waiting"));
+  sim::remove_world(cell);
+  std::vector<std::unique_ptr<BackgroundCellnet>> run;
+  for (const std::string part : {"left", "right"}) {
+    PartCommand command = start_part(part);
+    run.push_back(std::make_unique<BackgroundCellnet>(command.args, dir, part, false, command.program));
+  }
+  const auto logs = [&] { return run[0]->out() + run[0]->err() + run[1]->out() + run[1]->err(); };
+  auto generation = [&](const std::string& part) {
+    const auto s = wait_for_status(cell + "." + part, dir, [](const nlohmann::json&) { return true; });
+    return s.is_object() ? s["net"].value("generation", -1) : -1;
+  };
+  ASSERT_TRUE(eventually([&] { return run[0]->out().find("command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << logs();
+  // (--force: this net ends in a dead marking, which the analysis of a reload refuses otherwise.)
+  const auto accepted = run_cellnet("reload " + cell + ".left renamed.yaml --force --json", dir);
+  ASSERT_EQ(accepted.exit_code, 0) << accepted.out << accepted.err << logs();
+  const auto answer = nlohmann::json::parse(accepted.out);
+  EXPECT_EQ(answer["generation"], 1) << answer.dump();
+  ASSERT_EQ(answer["controllers"].size(), 2U) << answer.dump();
+  EXPECT_EQ(answer["controllers"][1]["controller"], "right") << answer.dump();
+  EXPECT_EQ(answer["controllers"][1]["swap"]["generation"], 1) << answer.dump();
+  EXPECT_EQ(generation("left"), 1);
+  EXPECT_EQ(generation("right"), 1);
+  // Right loaded the text it was sent, stored beside its journal, and its journal names that copy.
+  std::string stored;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with("cell.right.journal.") && name.ends_with(".renamed.yaml")) stored = e.path().string();
+  }
+  ASSERT_FALSE(stored.empty()) << "no copy of the net beside right's journal";
+  EXPECT_EQ(read_all(stored), renamed);
+  EXPECT_NE(read_all(dir / "cell.right.journal").find(stored), std::string::npos);
+  // A net renaming the place right's token is on: right refuses it, and neither swaps.
+  const auto refused = run_cellnet("reload " + cell + ".left marked.yaml --force", dir);
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("controller right refused:"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("place 'b_idle' holds 1 token(s)"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("no controller swapped"), std::string::npos) << refused.err;
+  EXPECT_EQ(generation("left"), 1) << "nothing refused swapped";
+  EXPECT_EQ(generation("right"), 1);
+  // The task goes on over the new net: the hand-over, b's check, the renamed transition and place.
+  const auto done = wait_for_status(cell + ".right", dir,
+                                    [](const nlohmann::json& s) { return s["marking"].value("b_finished", 0) == 1; });
+  EXPECT_EQ(done["marking"].value("b_finished", 0), 1) << done.dump() << "\n" << logs();
+  EXPECT_EQ(occurrences(run[0]->out(), "to a: WORK"), 1U) << run[0]->out();
+  EXPECT_EQ(occurrences(run[1]->out(), "to b: CHECK"), 1U) << run[1]->out();
+  // A lost controller is a refusal.
+  run[1]->signal(SIGKILL);
+  run[1]->wait();
+  ASSERT_TRUE(eventually([&] { return run[0]->out().find("ALARM controller_lost.right") != std::string::npos; },
+                         std::chrono::seconds(60)))
+      << logs();
+  const auto lost = run_cellnet("reload " + cell + ".left renamed.yaml --force", dir);
+  EXPECT_EQ(lost.exit_code, 1) << lost.out << lost.err;
+  EXPECT_NE(lost.err.find("controller right is lost"), std::string::npos) << lost.err;
+  EXPECT_EQ(generation("left"), 1);
+  run[0]->signal(SIGTERM);
+  EXPECT_EQ(run[0]->wait(), 0) << logs();
+  sim::remove_world(cell);
+}
+
 }  // namespace cellnet::test

@@ -7,7 +7,9 @@
 
 #include <chrono>
 #include <iostream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "background_cellnet.hpp"
 #include "cellnet/sim/world.hpp"
@@ -33,6 +35,47 @@ TEST(CliSplitDds, CarryingTaskSplitOverDdsReloadsWhileItRunsAndARefusalByOneCont
 
 TEST(CliSplitDds, AReloadOfTheSplitCellOverDdsSwapsEveryControllerOrIsRefusedWithEachReason) {
   expect_split_handover_cell_reloads_while_it_runs("ddssplitreload", dds_sets());
+}
+
+/// How a part of the handover cell starts on its own on this machine (loopback DDS, lease 2 s).
+PartCommand loopback_part(const std::string& part) {
+  return {{"run", "cell.yaml", "--part", part, "--transport", "dds", "--log-commands", "--set",
+           "split.dds.domain=" + dds_domain(), "--set", "split.lease_s=2"},
+          {}};
+}
+
+TEST(CliSplitDds, AReloadOfPartsStartedOneByOneSwapsBothOrNoneAndALostPartIsARefusal) {
+  const auto dir = scratch_dir();
+  expect_parts_started_one_by_one_reload_together(dir, unique_cell("ddslonereload"), loopback_part);
+}
+
+TEST(CliSplitDds, AnUnhandledAlarmOfAPartStartedOnItsOwnStopsTheOtherPartsDevicesUntilAcked) {
+  const auto dir = scratch_dir();
+  // b's CHECK fails, and the net has no branch for it: right stops, and tells left over DDS (no launcher).
+  const std::string cell = write_handover_cell(dir, unique_cell("ddslonestop"), ", fail.CHECK: 1");
+  sim::remove_world(cell);
+  auto part = [&](const std::string& name) { return std::make_unique<BackgroundCellnet>(loopback_part(name).args, dir, name); };
+  auto left = part("left");
+  auto right = part("right");
+  const auto logs = [&] { return left->out() + left->err() + right->out() + right->err(); };
+  ASSERT_TRUE(eventually(
+      [&] {
+        return left->out().find("STOP CELL: controller right raised unhandled alarm failed:b_work") !=
+               std::string::npos;
+      },
+      std::chrono::seconds(90)))
+      << logs();
+  EXPECT_NE(right->out().find("STOP CELL: every device told to stop, in every controller"), std::string::npos)
+      << right->out();
+  const auto ack = run_cellnet("ack " + cell + ".left failed:b_work", dir);
+  EXPECT_EQ(ack.exit_code, 0) << ack.out << ack.err;
+  const auto not_raised = run_cellnet("ack " + cell + ".left failed:b_work", dir);
+  EXPECT_NE(not_raised.exit_code, 0) << "acknowledged once only\n" << not_raised.out << not_raised.err;
+  left->signal(SIGTERM);
+  right->signal(SIGTERM);
+  EXPECT_EQ(left->wait(), 0) << logs();
+  right->wait();
+  sim::remove_world(cell);
 }
 
 TEST(CliSplitDds, SharedTransitionSignalAndVariableCrossOverDdsAndAnOrderlyEndRaisesNoLoss) {
@@ -87,11 +130,7 @@ TEST(CliSplitDds, AControllerKilledRaisesControllerLostOnTheOtherWhichStopsUntil
 
 TEST(CliSplitDds, AControllerKilledMidCommandResumesFromItsOwnJournalRejoinsAndTheCellCompletes) {
   const auto dir = scratch_dir();
-  expect_killed_part_resumes_and_cell_completes(dir, unique_cell("ddsresume"), [](const std::string& part) {
-    return PartCommand{{"run", "cell.yaml", "--part", part, "--transport", "dds", "--log-commands", "--set",
-                        "split.dds.domain=" + dds_domain(), "--set", "split.lease_s=2"},
-                       {}};
-  });
+  expect_killed_part_resumes_and_cell_completes(dir, unique_cell("ddsresume"), loopback_part);
 }
 
 TEST(CliSplitDds, ABadSplitSectionIsRefusedWithItsLineAndTransportNeedsASplit) {

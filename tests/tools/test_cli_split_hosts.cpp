@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -306,19 +307,32 @@ TEST(CliSplitHosts, CarryingCellOnFourHostsCutOffOneHostForThreeSecondsHoldsEver
   EXPECT_EQ(logs.find("ALARM timeout:"), std::string::npos) << "no held command timed out\n" << logs;
 }
 
+/// How a part of the handover cell starts on its host (`left` on the first, `right` on the second), with the
+/// Cyclone configuration `dds_xml`.
+std::function<PartCommand(const std::string&)> part_on_its_host(const NetnsHosts& hosts, const std::string& dds_xml) {
+  return [&hosts, dds_xml](const std::string& part) {
+    const std::size_t host = part == "left" ? 0 : 1;
+    return PartCommand{{"netns", "exec", hosts.host(host), std::string(CELLNET_BINARY_DIR) + "/bin/cellnet", "run",
+                        "cell.yaml", "--part", part, "--transport", "dds", "--log-commands", "--set",
+                        "split.dds.config=" + dds_xml, "--set", "split.lease_s=2"},
+                       "/usr/sbin/ip"};
+  };
+}
+
 TEST(CliSplitHosts, AControllerKilledOnItsHostResumesFromItsJournalAndTheCellCompletes) {
   NetnsHosts hosts(2);
   if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
   const auto dir = scratch_dir();
   const std::string dds_xml = write_file(dir, "dds.xml", hosts.dds_config());
-  const std::vector<std::string> parts{"left", "right"};
-  expect_killed_part_resumes_and_cell_completes(dir, unique_cell("hostresume"), [&](const std::string& part) {
-    const std::size_t host = part == parts[0] ? 0 : 1;
-    return PartCommand{{"netns", "exec", hosts.host(host), std::string(CELLNET_BINARY_DIR) + "/bin/cellnet", "run",
-                        "cell.yaml", "--part", part, "--transport", "dds", "--log-commands", "--set",
-                        "split.dds.config=" + dds_xml, "--set", "split.lease_s=2"},
-                       "/usr/sbin/ip"};
-  });
+  expect_killed_part_resumes_and_cell_completes(dir, unique_cell("hostresume"), part_on_its_host(hosts, dds_xml));
+}
+
+TEST(CliSplitHosts, AReloadOfPartsOnTwoHostsSwapsBothOrNoneAndALostPartIsARefusal) {
+  NetnsHosts hosts(2);
+  if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
+  const auto dir = scratch_dir();
+  const std::string dds_xml = write_file(dir, "dds.xml", hosts.dds_config());
+  expect_parts_started_one_by_one_reload_together(dir, unique_cell("hostreload"), part_on_its_host(hosts, dds_xml));
 }
 
 /// The gate messages `cell` (a part) has received so far, from its status (0 while it is not up).
@@ -427,6 +441,21 @@ variables:
   return cell;
 }
 
+/// Part `part` of the cell in `dir` on host `host`, in a /dev/shm of its own (a tmpfs in the mount namespace
+/// `ip netns exec` makes), as two machines have: the cell's shared variables and control sockets cannot pass
+/// between hosts through shared memory.
+std::unique_ptr<BackgroundCellnet> start_part_with_own_shm(const NetnsHosts& hosts, std::size_t host,
+                                                          const std::string& part, const std::string& dds_xml,
+                                                          const std::filesystem::path& dir) {
+  const std::string command = "mount -t tmpfs cellnet_host /dev/shm && exec " + std::string(CELLNET_BINARY_DIR) +
+                              "/bin/cellnet run cell.yaml --part " + part +
+                              " --transport dds --log-commands --log-level trace --set split.dds.config=" + dds_xml +
+                              " --set split.lease_s=5";
+  return std::make_unique<BackgroundCellnet>(
+      std::vector<std::string>{"netns", "exec", hosts.host(host), "sh", "-c", command}, dir, part, false,
+      "/usr/sbin/ip");
+}
+
 TEST(CliSplitHosts, AVariableWrittenUnderAMutexOnOneHostIsReadByTheNextHolderOnAnotherHost) {
   NetnsHosts hosts(2);
   if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
@@ -435,17 +464,7 @@ TEST(CliSplitHosts, AVariableWrittenUnderAMutexOnOneHostIsReadByTheNextHolderOnA
   const std::string cell = write_mutex_handover_cell(dir, unique_cell("hostmutex"));
   const std::vector<std::string> parts{"left", "right"};
   std::vector<std::unique_ptr<BackgroundCellnet>> run;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    // Each host gets a /dev/shm of its own (a tmpfs in the mount namespace `ip netns exec` makes), as two
-    // machines have: the cell's shared variables cannot pass between them through shared memory.
-    const std::string part = "mount -t tmpfs cellnet_host /dev/shm && exec " + std::string(CELLNET_BINARY_DIR) +
-                             "/bin/cellnet run cell.yaml --part " + parts[i] +
-                             " --transport dds --log-commands --log-level trace --set split.dds.config=" + dds_xml +
-                             " --set split.lease_s=5";
-    run.push_back(std::make_unique<BackgroundCellnet>(
-        std::vector<std::string>{"netns", "exec", hosts.host(i), "sh", "-c", part}, dir, parts[i], false,
-        "/usr/sbin/ip"));
-  }
+  for (std::size_t i = 0; i < parts.size(); ++i) run.push_back(start_part_with_own_shm(hosts, i, parts[i], dds_xml, dir));
   const auto logs = [&] { return run[0]->out() + run[0]->err() + run[1]->out() + run[1]->err(); };
   const bool ended = eventually(
       [&] {
@@ -460,6 +479,48 @@ TEST(CliSplitHosts, AVariableWrittenUnderAMutexOnOneHostIsReadByTheNextHolderOnA
   EXPECT_EQ(run[1]->out().find("ALARM failed:b_read"), std::string::npos)
       << "b read another value than a wrote on the other host\n" << logs();
   EXPECT_NE(run[1]->out().find("fire b_give"), std::string::npos) << "b checked the value and gave m back\n" << logs();
+}
+
+TEST(CliSplitHosts, AReloadGivingTheMutexPlaceToTheOtherHostKeepsTheValueEachNextHolderReads) {
+  NetnsHosts hosts(2);
+  if (!hosts.made()) GTEST_SKIP() << "no network namespaces: " << hosts.why();
+  const auto dir = scratch_dir();
+  const std::string dds_xml = write_file(dir, "dds.xml", hosts.dds_config());
+  const std::string cell = write_mutex_round_trip_cell(dir, unique_cell("hostmutexreload"));
+  write_file(dir, "moved.yaml", replaced(read_all(dir / "net.yaml"), "mutex: true, controller: left",
+                                         "mutex: true, controller: right"));
+  const std::vector<std::string> parts{"left", "right"};
+  std::vector<std::unique_ptr<BackgroundCellnet>> run;
+  for (std::size_t i = 0; i < parts.size(); ++i) run.push_back(start_part_with_own_shm(hosts, i, parts[i], dds_xml, dir));
+  const auto logs = [&] { return run[0]->out() + run[0]->err() + run[1]->out() + run[1]->err(); };
+  ASSERT_TRUE(eventually([&] { return run[0]->out().find("command 1 to a: WORK") != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << logs();
+  // On left's host (its /dev/shm holds its control socket): m becomes right's while a holds it and its WORK
+  // (30 s) has written pose; then the value a wrote must reach b on the other host through m's new owner, and
+  // the value b writes must come back to a.
+  // (`env nsenter ... cellnet ARGS`: with no NAME=VALUE, env runs nsenter, which runs cellnet in left's namespaces.)
+  const std::string on_left = "nsenter -t " + std::to_string(run[0]->pid()) + " -m -n";
+  const auto reloaded = run_cellnet("reload " + cell + ".left moved.yaml --force", dir, on_left);
+  ASSERT_EQ(reloaded.exit_code, 0) << reloaded.out << reloaded.err << logs();
+  EXPECT_EQ(run[1]->out().find("to b: CHECK"), std::string::npos) << "the reload came after b took m\n" << logs();
+  const bool ended = eventually(
+      [&] {
+        const std::string left = run[0]->out();
+        return left.find("fire a_finish") != std::string::npos || left.find("ALARM") != std::string::npos ||
+               run[1]->out().find("ALARM") != std::string::npos;
+      },
+      std::chrono::seconds(180));
+  for (auto& p : run) p->signal(SIGTERM);
+  for (std::size_t i = 0; i < run.size(); ++i) EXPECT_EQ(run[i]->wait(), 0) << parts[i] << "\n" << logs();
+  ASSERT_TRUE(ended) << logs();
+  EXPECT_NE(run[0]->out().find("RELOAD generation 1"), std::string::npos) << run[0]->out();
+  EXPECT_NE(run[1]->out().find("RELOAD generation 1"), std::string::npos) << run[1]->out();
+  // Each holder read what the last one wrote on the other host (a failed expect fails the command).
+  EXPECT_NE(run[1]->out().find("command 1 to b: CHECK"), std::string::npos) << run[1]->out();
+  EXPECT_NE(run[0]->out().find("command 2 to a: VERIFY"), std::string::npos) << run[0]->out();
+  EXPECT_EQ(logs().find("ALARM failed:"), std::string::npos) << logs();
+  EXPECT_NE(run[0]->out().find("fire a_finish"), std::string::npos) << logs();
 }
 
 }  // namespace

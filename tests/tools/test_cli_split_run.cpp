@@ -364,43 +364,6 @@ TEST(CliSplitRun, AControllerKilledAfterASplitReloadResumesTheReloadedNetInEvery
   sim::remove_world(cell);
 }
 
-/// Fig. 18 with two holders each way: `m` (left's) guards `pose`; a's WORK writes it, b's CHECK expects it and
-/// b's WRITE writes another value, which a's VERIFY expects when a takes m again.
-std::string write_mutex_round_trip_cell(const std::filesystem::path& dir, const std::string& cell) {
-  write_file(dir, "net.yaml", R"(net: mutex_round_trip
-places:
-  - {id: a_idle, tokens: 1, controller: left}
-  - {id: m, tokens: 1, mutex: true, controller: left}
-  - {id: a_work, controller: left, action: {device: a, command: WORK}}
-  - {id: a_done, controller: left}
-  - {id: a_wait, controller: left}
-  - {id: a_verify, controller: left, action: {device: a, command: VERIFY}}
-  - {id: a_end, controller: left}
-  - {id: b_idle, tokens: 1, controller: right}
-  - {id: b_wait, controller: right}
-  - {id: b_check, controller: right, action: {device: b, command: CHECK}}
-  - {id: b_write, controller: right, action: {device: b, command: WRITE}}
-  - {id: b_done, controller: right}
-transitions:
-  - {id: a_take, in: [a_idle, m], out: [a_work], permissive: [start], controller: left}
-  - {id: a_give, in: [a_work], out: [a_done, m], controller: left}
-  - {id: b_go, in: [b_idle], out: [b_wait], permissive: [place:a_done], controller: right}
-  - {id: b_take, in: [b_wait, m], out: [b_check], controller: right}
-  - {id: b_checked, in: [b_check], out: [b_write], controller: right}
-  - {id: b_give, in: [b_write], out: [b_done, m], controller: right}
-  - {id: a_again, in: [a_done], out: [a_wait], permissive: [place:b_done], controller: left}
-  - {id: a_retake, in: [a_wait, m], out: [a_verify], controller: left}
-  - {id: a_finish, in: [a_verify], out: [a_end, m], controller: left}
-variables:
-  - {name: pose, doubles: 2, mutex: m}
-)");
-  write_two_scripted_devices_cell(dir, cell,
-                                  "duration: 0.2, duration.WORK: 30, write.WORK: \"pose=1.5,2.5\", "
-                                  "expect.VERIFY: \"pose=3.5,4.5\"",
-                                  "duration: 0.2, expect.CHECK: \"pose=1.5,2.5\", write.WRITE: \"pose=3.5,4.5\"");
-  return cell;
-}
-
 TEST(CliSplitRun, AReloadGivingTheMutexPlaceToTheOtherControllerKeepsTheValueEachNextHolderReads) {
   const auto dir = scratch_dir();
   const std::string cell = write_mutex_round_trip_cell(dir, unique_cell("splitmutex"));

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <optional>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "split/gate_exchange.hpp"
+#include "split/lone_part.hpp"
 #include "split/split_segment.hpp"
 #include "split/variable_handover.hpp"
 #include "supervisor/supervisor.hpp"
@@ -74,6 +76,12 @@ ipc::Result<std::unique_ptr<ipc::GateTransport>> open_transport(const CellConfig
   return std::unique_ptr<ipc::GateTransport>(std::move(shm).value());
 }
 
+/// True when the split launcher started this process (SPLIT_LAUNCHER_ENV names its parent).
+bool started_by_launcher() {
+  const char* launcher = std::getenv(SPLIT_LAUNCHER_ENV);
+  return launcher != nullptr && std::to_string(::getppid()) == launcher;
+}
+
 }  // namespace
 
 Outcome run_part(const CellConfig& file_config, const RunOptions& options, std::ostream& log, std::ostream& err) {
@@ -121,6 +129,20 @@ Outcome run_part(const CellConfig& file_config, const RunOptions& options, std::
   CellConfig mine = config;
   mine.cell = part_cell_name(config.cell, options.part);
   mine.journal = part_journal_path(config.journal, options.part);  // each part journals its own net part
+  // Without a launcher to carry a reload, a part over DDS carries it itself (and takes the others' phases).
+  std::unique_ptr<LonePart> alone;
+  if (config.split.transport == GateTransportKind::DDS && !started_by_launcher()) {
+    alone = std::make_unique<LonePart>(config, *split, me, mine.journal, log);
+    if (auto opened = alone->open(); !opened) {
+      err << base::format_compiler_style({{config.file}, "cell '" + config.cell + "': " + opened.error().message})
+          << "\n";
+      return Outcome::FAULT;
+    }
+    role.reload_alone = [&alone](const nlohmann::json& args, const LonePart::AskSelf& self) {
+      return alone->coordinate(args, self);
+    };
+    role.stop_cell = [&alone](const std::string& alarm) { alone->pass_on_stop(alarm); };
+  }
   mine.devices.clear();
   const auto& hosted = plan.parts[me].devices;
   for (const DeviceConfig& d : config.devices) {

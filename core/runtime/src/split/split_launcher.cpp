@@ -31,6 +31,7 @@
 #include "cellnet/runtime/split_plan.hpp"
 #include "device/child_process.hpp"
 #include "device/run_objects.hpp"
+#include "split/part.hpp"
 #include "split/split_reload.hpp"
 #include "split/split_segment.hpp"
 #include "supervisor/control_access.hpp"
@@ -118,6 +119,7 @@ class SplitLauncher {
            << "\n";
     }
     log_.flush();
+    ::setenv(SPLIT_LAUNCHER_ENV, std::to_string(::getpid()).c_str(), 1);  // its parts know they have a launcher
     for (const auto& p : plan.parts) {
       if (!start_part(p.controller)) {
         stop_parts();

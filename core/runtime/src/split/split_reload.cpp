@@ -36,11 +36,17 @@ struct PhaseAnswer {
   std::string refusal;  ///< empty when it took the phase
 };
 
-PhaseAnswer ask_phase(const std::string& part_cell, const std::string& phase, json args,
+/// Part `part`'s control socket on this machine.
+ipc::Result<json> ask_control_socket(const RunningSplit& running, std::size_t part, const json& request,
+                                     std::chrono::milliseconds limit) {
+  return ipc::control_request(ipc::control_socket_path(ipc::segment_name(running.part_cells[part])), request, limit);
+}
+
+PhaseAnswer ask_phase(const RunningSplit& running, std::size_t part, const std::string& phase, json args,
                       std::chrono::milliseconds limit) {
   args["phase"] = phase;
-  auto answer = ipc::control_request(ipc::control_socket_path(ipc::segment_name(part_cell)),
-                                     {{"verb", "split_reload"}, {"args", args}}, limit);
+  const json request{{"verb", "split_reload"}, {"args", args}};
+  auto answer = running.ask ? running.ask(part, request, limit) : ask_control_socket(running, part, request, limit);
   if (!answer) return {nullptr, answer.error().message};
   if (!answer.value().value("ok", false)) {
     const json error = answer.value().value("error", json::object());
@@ -59,9 +65,9 @@ class SplitReload {
     // Phase 1: every part prepares (loads, splits, checks and analyses) while the cell goes on running.
     // All at once: each analyses the whole net, which takes a while, in a process of its own.
     std::vector<std::future<PhaseAnswer>> prepared;
-    for (const auto& cell : running_.part_cells) {
-      prepared.push_back(std::async(std::launch::async, [&cell, &args] {
-        return ask_phase(cell, "prepare", args, PREPARE_LIMIT);
+    for (std::size_t i = 0; i < parts(); ++i) {
+      prepared.push_back(std::async(std::launch::async, [this, i, &args] {
+        return ask_phase(running_, i, "prepare", args, PREPARE_LIMIT);
       }));
     }
     json answers = json::array();
@@ -79,7 +85,7 @@ class SplitReload {
     for_each_part("hold");
     wait_for_rest();
     for (std::size_t i = 0; i < parts(); ++i) {
-      const PhaseAnswer a = ask_phase(running_.part_cells[i], "check", json::object(), PHASE_LIMIT);
+      const PhaseAnswer a = ask_phase(running_, i, "check", json::object(), PHASE_LIMIT);
       if (!a.refusal.empty()) refusals += "\ncontroller " + controller(i) + " refused:\n" + a.refusal;
     }
     if (!refusals.empty()) refuse(refusals);
@@ -88,7 +94,7 @@ class SplitReload {
     std::string failures;
     json results = json::array();
     for (std::size_t i = 0; i < parts(); ++i) {
-      PhaseAnswer a = ask_phase(running_.part_cells[i], "commit", json::object(), PHASE_LIMIT);
+      PhaseAnswer a = ask_phase(running_, i, "commit", json::object(), PHASE_LIMIT);
       if (!a.refusal.empty()) failures += "\ncontroller " + controller(i) + ": " + a.refusal;
       results.push_back({{"controller", controller(i)}, {"prepared", answers[i]}, {"swap", a.result}});
     }
@@ -140,7 +146,7 @@ class SplitReload {
   /// Every part takes `phase`; one that does not calls the reload off in all of them.
   void for_each_part(const std::string& phase) {
     for (std::size_t i = 0; i < parts(); ++i) {
-      const PhaseAnswer a = ask_phase(running_.part_cells[i], phase, json::object(), PHASE_LIMIT);
+      const PhaseAnswer a = ask_phase(running_, i, phase, json::object(), PHASE_LIMIT);
       if (a.refusal.empty()) continue;
       if (phase == "send" || phase == "release") {
         log_ << "reload: controller " << controller(i) << " did not take '" << phase << "': " << a.refusal << "\n";
@@ -160,8 +166,8 @@ class SplitReload {
       std::uint64_t sent = 0;
       std::uint64_t received = 0;
       bool busy = false;
-      for (const auto& cell : running_.part_cells) {
-        const PhaseAnswer a = ask_phase(cell, "census", json::object(), PHASE_LIMIT);
+      for (std::size_t i = 0; i < parts(); ++i) {
+        const PhaseAnswer a = ask_phase(running_, i, "census", json::object(), PHASE_LIMIT);
         if (!a.refusal.empty()) return false;
         sent += a.result.value("sent", std::uint64_t{0});
         received += a.result.value("received", std::uint64_t{0});
@@ -183,7 +189,7 @@ class SplitReload {
   }
 
   void abort_all() {
-    for (const auto& cell : running_.part_cells) (void)ask_phase(cell, "abort", json::object(), PHASE_LIMIT);
+    for (std::size_t i = 0; i < parts(); ++i) (void)ask_phase(running_, i, "abort", json::object(), PHASE_LIMIT);
   }
 
   [[noreturn]] void refuse(const std::string& refusals) {

@@ -5,15 +5,23 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "cellnet/ipc/result.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/hot_reload.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 
 namespace cellnet::runtime::detail {
+
+/// Sends one control request ({"verb", "args"}) to part `part` (plan order) and gives its answer object
+/// ({"ok", "result"} or {"ok": false, "error"}), or why none came within `limit`.
+using PartAsker = std::function<ipc::Result<nlohmann::json>(std::size_t part, const nlohmann::json& request,
+                                                            std::chrono::milliseconds limit)>;
 
 /// A running split cell as its reload sees it.
 struct RunningSplit {
@@ -21,6 +29,9 @@ struct RunningSplit {
   SplitPlan plan;                      ///< the split of the net it runs
   NetIdentity identity;                ///< of the whole net it runs
   std::vector<std::string> part_cells;  ///< each controller's cell (`CELL.CONTROLLER`), in plan order
+  /// How the parts are asked: empty for their control sockets on this machine (the launcher's way); a part
+  /// started on its own asks the others over DDS (LonePart).
+  PartAsker ask;
 };
 
 /// Reloads every part of `running` with the net of the `reload` request `args`: refused (ipc::ControlError

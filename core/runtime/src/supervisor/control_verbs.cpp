@@ -474,6 +474,31 @@ json ControlVerbs::choose_verb(const std::string& transition) {
 json ControlVerbs::reload_verb(const json& args) {
   // Loading and analysing happen here, on the server's thread, so the engine keeps firing meanwhile; only the
   // swap itself is posted to the engine thread, where it falls between two firings.
+  if (cell_.part && cell_.part->reload_alone) {
+    // No launcher: this part walks every part of the split cell through the phases (the others over DDS). A
+    // controller this one holds as lost could take no phase: refused at once rather than after the timeouts.
+    const json lost = post([this] {
+      json names = json::array();
+      for (const auto& a : cell_.remote_alarms) {
+        if (a.starts_with("controller_lost.")) names.push_back(a);
+      }
+      return names;
+    });
+    if (!lost.empty()) {
+      const std::string alarm = lost[0];
+      throw ipc::ControlError("refused", "split cell '" + cell_.part->cell + "' keeps its net: controller " +
+                                             alarm.substr(std::string("controller_lost.").size()) +
+                                             " is lost (`" + alarm + "` is raised here), and a reload needs every "
+                                             "controller; no controller swapped (ack the alarm once it is back)");
+    }
+    return cell_.part->reload_alone(args, [this](const json& request) {
+      try {
+        return json{{"ok", true}, {"result", split_reload_verb(request.value("args", json::object()))}};
+      } catch (const ipc::ControlError& e) {
+        return ipc::control_error_answer(e.code(), e.what());
+      }
+    });
+  }
   if (cell_.part) {
     throw ipc::ControlError(
         "refused", "cell '" + cell_.config.cell + "' is one controller of split cell '" + cell_.part->cell +

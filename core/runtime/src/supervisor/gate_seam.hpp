@@ -5,6 +5,8 @@
 
 #include <sys/types.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -73,6 +75,11 @@ struct PartRole {
   /// Tells the launcher that this controller raised unhandled alarm `alarm`: it has every other controller stop
   /// its devices and hold until the alarm is acknowledged (paper Fig. 19: every active controller stops).
   std::function<void(const std::string& alarm)> stop_cell;
+  /// Set for a part started on its own over DDS (no launcher): `cellnet reload CELL.CONTROLLER NET` reloads the
+  /// whole split cell from here (LonePart::coordinate), asking this part's own phases of `self`.
+  std::function<nlohmann::json(const nlohmann::json& args,
+                               const std::function<nlohmann::json(const nlohmann::json& request)>& self)>
+      reload_alone;
   /// Connects the gates once the part's net is compiled; nullptr (with the reason written to `err`) on failure.
   std::function<std::unique_ptr<GateSeam>(const net::CompiledNet& net, std::ostream& err)> connect;
 };
