@@ -499,8 +499,9 @@ TEST(CliSplitHosts, AReloadGivingTheMutexPlaceToTheOtherHostKeepsTheValueEachNex
   // On left's host (its /dev/shm holds its control socket): m becomes right's while a holds it and its WORK
   // (30 s) has written pose; then the value a wrote must reach b on the other host through m's new owner, and
   // the value b writes must come back to a.
-  // (`env nsenter ... cellnet ARGS`: with no NAME=VALUE, env runs nsenter, which runs cellnet in left's namespaces.)
-  const std::string on_left = "nsenter -t " + std::to_string(run[0]->pid()) + " -m -n";
+  // (`env nsenter ... cellnet ARGS`: with no NAME=VALUE, env runs nsenter, which runs cellnet in left's namespaces,
+  // in the folder left runs in: entering a mount namespace would start at its root.)
+  const std::string on_left = "nsenter -t " + std::to_string(run[0]->pid()) + " -m -n --wd='" + dir.string() + "'";
   const auto reloaded = run_cellnet("reload " + cell + ".left moved.yaml --force", dir, on_left);
   ASSERT_EQ(reloaded.exit_code, 0) << reloaded.out << reloaded.err << logs();
   EXPECT_EQ(run[1]->out().find("to b: CHECK"), std::string::npos) << "the reload came after b took m\n" << logs();
