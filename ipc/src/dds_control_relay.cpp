@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Control requests between the parts of a split cell over Cyclone DDS's C API: JSON texts in String samples, a
-// request topic and an answer topic per controller, answered on the relay's own thread.
+// Control requests between the parts of a split cell over Cyclone DDS's C API: JSON texts in String samples,
+// a request topic and an answer topic per controller, answered on the relay's own thread.
 #include "cellnet/ipc/dds_control_relay.hpp"
 
 #include <dds/dds.h>
@@ -83,10 +83,10 @@ struct DdsControlRelay::State {
 
   std::mutex mutex;
   std::condition_variable changed;
-  std::deque<json> inbox;             ///< requests to serve
+  std::deque<json> inbox;              ///< requests to serve
   std::map<std::uint64_t, json> done;  ///< answers to requests still waited for
   std::uint64_t next_id = 0;
-  std::set<std::uint64_t> waited;      ///< ids of requests still waited for
+  std::set<std::uint64_t> waited;  ///< ids of requests still waited for
   bool stopping = false;
   std::thread server;
 
@@ -226,8 +226,9 @@ Result<json> DdsControlRelay::request(std::size_t to, const json& request, std::
   const std::string& name = s.controllers[to];
   if (!reader_matched(s.request_writers[to])) {
     return Error{ErrorCode::NO_SUCH_CELL,
-                 "controller " + name + " is not reachable over DDS (no reader of its control topic matched): not "
-                 "up, or lost"};
+                 "controller " + name +
+                     " is not reachable over DDS (no reader of its control topic matched): not "
+                     "up, or lost"};
   }
   std::uint64_t id = 0;
   {
@@ -236,7 +237,8 @@ Result<json> DdsControlRelay::request(std::size_t to, const json& request, std::
     s.waited.insert(id);
   }
   // Written without the lock: a reader in this process may be served by this very thread.
-  const bool written = write_text(s.request_writers[to], {{"id", id}, {"from", s.controllers[s.me]}, {"request", request}});
+  const bool written =
+      write_text(s.request_writers[to], {{"id", id}, {"from", s.controllers[s.me]}, {"request", request}});
   std::unique_lock lock(s.mutex);
   if (!written) {
     s.waited.erase(id);

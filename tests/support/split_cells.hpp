@@ -412,8 +412,8 @@ variables:
 }
 
 /// The handover cell (write_handover_cell) journaled, a's WORK long, its two parts started one by one as
-/// `start_part` says (no launcher), reloaded through `left`'s control socket while WORK runs
-/// (`cellnet reload CELL.left NET`): a net renaming right's b_done and checked swaps both parts (right gets the
+/// `start_part` says (no launcher), reloaded through `left`'s control socket while WORK runs (`cellnet reload
+/// CELL NET`, which finds a part here, then `CELL.left`): a net renaming right's b_done and checked swaps both parts (right gets the
 /// net's text over DDS and stores it beside its journal, which names that copy); one renaming right's marked
 /// b_idle is refused by right and neither swaps; the task goes on and ends in the renamed place. Then right is
 /// killed with -9: once left raised controller_lost.right, a reload is refused naming it.
@@ -443,8 +443,9 @@ inline void expect_parts_started_one_by_one_reload_together(
   ASSERT_TRUE(eventually([&] { return run[0]->out().find("command 1 to a: WORK") != std::string::npos; },
                          std::chrono::seconds(90)))
       << logs();
-  // (--force: this net ends in a dead marking, which the analysis of a reload refuses otherwise.)
-  const auto accepted = run_cellnet("reload " + cell + ".left renamed.yaml --force --json", dir);
+  // The split cell's name reaches a part running here (left's name sorts first). (--force: this net ends in a
+  // dead marking, which the analysis of a reload refuses otherwise.)
+  const auto accepted = run_cellnet("reload " + cell + " renamed.yaml --force --json", dir);
   ASSERT_EQ(accepted.exit_code, 0) << accepted.out << accepted.err << logs();
   const auto answer = nlohmann::json::parse(accepted.out);
   EXPECT_EQ(answer["generation"], 1) << answer.dump();

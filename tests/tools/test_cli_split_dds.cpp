@@ -54,7 +54,9 @@ TEST(CliSplitDds, AnUnhandledAlarmOfAPartStartedOnItsOwnStopsTheOtherPartsDevice
   // b's CHECK fails, and the net has no branch for it: right stops, and tells left over DDS (no launcher).
   const std::string cell = write_handover_cell(dir, unique_cell("ddslonestop"), ", fail.CHECK: 1");
   sim::remove_world(cell);
-  auto part = [&](const std::string& name) { return std::make_unique<BackgroundCellnet>(loopback_part(name).args, dir, name); };
+  auto part = [&](const std::string& name) {
+    return std::make_unique<BackgroundCellnet>(loopback_part(name).args, dir, name);
+  };
   auto left = part("left");
   auto right = part("right");
   const auto logs = [&] { return left->out() + left->err() + right->out() + right->err(); };

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cellnet/base/compiler_style.hpp"
+#include "cellnet/ipc/cell_directory.hpp"
 #include "cell_client.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -16,6 +17,17 @@ using nlohmann::json;
 
 /// The cell analyses the net before it answers; a net near the analysis's state limit takes a while.
 constexpr std::chrono::seconds RELOAD_ANSWER_LIMIT{60};
+
+/// The cell to ask: `cell`; or, when no cell of that name runs here, a controller of split cell `cell` running
+/// here on its own (`--part C` without a launcher), through which the parts carry the reload of every part.
+std::string cell_to_reload(const std::string& cell) {
+  std::string part;
+  for (const auto& found : ipc::find_cells()) {
+    if (found.cell == cell) return cell;
+    if (part.empty() && found.cell.starts_with(cell + ".")) part = found.cell;
+  }
+  return part.empty() ? cell : part;
+}
 
 class ReloadCommand final : public Command {
  public:
@@ -35,7 +47,7 @@ class ReloadCommand final : public Command {
       return REFUSED;
     }
     json answer;
-    const int rc = ask_cell(cell_, "reload", args, answer, RELOAD_ANSWER_LIMIT);
+    const int rc = ask_cell(cell_to_reload(cell_), "reload", args, answer, RELOAD_ANSWER_LIMIT);
     if (json_) return print_json_answer(rc, cell_, answer);
     if (rc != OK) return rc;
     std::cout << cell_ << ": reloaded " << answer["old"]["name"].get<std::string>() << " ("

@@ -17,14 +17,14 @@ namespace {
 
 using nlohmann::json;
 
-/// How long a phase another part sent may take on this part's control socket: a prepare analyses the whole net
-/// (the coordinator waits 30 s for it), a commit waits for the engine thread.
+/// How long a phase another part sent may take on this part's control socket: a prepare analyses the whole
+/// net (the coordinator waits 30 s for it), a commit waits for the engine thread.
 constexpr auto SERVE_LIMIT = std::chrono::seconds(40);
 
 }  // namespace
 
-std::string reloaded_net_path(const std::string& journal, const std::string& part_cell, const std::string& sent_path,
-                              const std::string& text) {
+std::string reloaded_net_path(const std::string& journal, const std::string& part_cell,
+                              const std::string& sent_path, const std::string& text) {
   const std::string name = std::filesystem::path(sent_path).filename().string();
   const std::string stamp = base::to_hex(base::fnv1a64(text));
   if (!journal.empty()) {
@@ -32,11 +32,12 @@ std::string reloaded_net_path(const std::string& journal, const std::string& par
     const auto absolute = std::filesystem::absolute(journal, error);
     return (error ? journal : absolute.lexically_normal().string()) + "." + stamp + "." + name;
   }
-  return (std::filesystem::temp_directory_path() / ("cellnet-" + part_cell + "." + stamp + "." + name)).string();
+  return (std::filesystem::temp_directory_path() / ("cellnet-" + part_cell + "." + stamp + "." + name))
+      .string();
 }
 
 LonePart::LonePart(const CellConfig& whole, const LoadedSplit& split, std::size_t me, std::string journal,
-                               std::ostream& log)
+                   std::ostream& log)
     : whole_(whole), me_(me), journal_(std::move(journal)), log_(log) {
   running_.config = &whole_;
   running_.plan = split.plan;
@@ -96,16 +97,18 @@ void LonePart::pass_on_stop(const std::string& alarm) {
 
 json LonePart::serve(json request) {
   const std::string verb = request.value("verb", std::string());
-  if ((verb != "split_reload" && verb != "stop_devices") || !request.contains("args") || !request["args"].is_object()) {
-    return ipc::control_error_answer("unknown_verb",
-                                     "only a stop passed on and the phases of a split cell's reload come over DDS");
+  if ((verb != "split_reload" && verb != "stop_devices") || !request.contains("args") ||
+      !request["args"].is_object()) {
+    return ipc::control_error_answer(
+        "unknown_verb", "only a stop passed on and the phases of a split cell's reload come over DDS");
   }
   json& args = request["args"];
   const std::string phase = args.value("phase", std::string());
   if (phase == "prepare" && args.contains("text") && args["text"].is_string() && args.contains("path") &&
       args["path"].is_string()) {
     const std::string text = args["text"];
-    const std::string stored = reloaded_net_path(journal_, part_cell_name(whole_.cell, controllers_[me_]), args["path"], text);
+    const std::string stored =
+        reloaded_net_path(journal_, part_cell_name(whole_.cell, controllers_[me_]), args["path"], text);
     std::ofstream out(stored, std::ios::binary | std::ios::trunc);
     out << text;
     out.close();
@@ -115,7 +118,8 @@ json LonePart::serve(json request) {
     prepared_ = args;
   }
   const auto answer = ipc::control_request(
-      ipc::control_socket_path(ipc::segment_name(part_cell_name(whole_.cell, controllers_[me_]))), request, SERVE_LIMIT);
+      ipc::control_socket_path(ipc::segment_name(part_cell_name(whole_.cell, controllers_[me_]))), request,
+      SERVE_LIMIT);
   if (!answer) return ipc::control_error_answer("failed", answer.error().message);
   if (phase == "commit" && answer.value().value("ok", false)) {
     json prepared;
