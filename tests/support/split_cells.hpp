@@ -416,7 +416,8 @@ variables:
 /// CELL NET`, which finds a part here, then `CELL.left`): a net renaming right's b_done and checked swaps both parts (right gets the
 /// net's text over DDS and stores it beside its journal, which names that copy); one renaming right's marked
 /// b_idle is refused by right and neither swaps; the task goes on and ends in the renamed place. Then right is
-/// killed with -9: once left raised controller_lost.right, a reload is refused naming it.
+/// killed with -9: once left raised controller_lost.right, a reload is refused naming it; and right resumed
+/// from its journal runs the reloaded net (the stored copy).
 inline void expect_parts_started_one_by_one_reload_together(
     const std::filesystem::path& dir, const std::string& cell_name,
     const std::function<PartCommand(const std::string& part)>& start_part) {
@@ -487,6 +488,18 @@ inline void expect_parts_started_one_by_one_reload_together(
   EXPECT_EQ(lost.exit_code, 1) << lost.out << lost.err;
   EXPECT_NE(lost.err.find("controller right is lost"), std::string::npos) << lost.err;
   EXPECT_EQ(generation("left"), 1);
+  // Right started again with --resume runs the net its journal names: the copy of the text it was sent.
+  PartCommand again = start_part("right");
+  again.args.emplace_back("--resume");
+  BackgroundCellnet resumed(again.args, dir, "right-resumed", false, again.program);
+  EXPECT_TRUE(eventually([&] { return resumed.out().find("resuming net " + stored) != std::string::npos; },
+                         std::chrono::seconds(90)))
+      << resumed.out() << resumed.err();
+  const auto back = wait_for_status(cell + ".right", dir,
+                                    [](const nlohmann::json& s) { return s["marking"].value("b_finished", 0) == 1; });
+  EXPECT_EQ(back["marking"].value("b_finished", 0), 1) << back.dump() << "\n" << resumed.out() << resumed.err();
+  resumed.signal(SIGTERM);
+  EXPECT_EQ(resumed.wait(), 0) << resumed.out() << resumed.err();
   run[0]->signal(SIGTERM);
   EXPECT_EQ(run[0]->wait(), 0) << logs();
   sim::remove_world(cell);
