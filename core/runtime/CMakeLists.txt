@@ -41,6 +41,7 @@ cellnet_add_core_library(runtime
     src/split/part.cpp
     src/split/split_segment.cpp
     src/split/split_launcher.cpp
+    src/split/fresh_parts.cpp
     src/split/split_reload.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
   PRIVATE cellnet::ipc cellnet::plugin_host yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)

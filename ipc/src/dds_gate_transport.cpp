@@ -9,7 +9,9 @@
 #include <cassert>
 #include <iterator>
 #include <mutex>
+#include <numeric>
 #include <optional>
+#include <random>
 #include <utility>
 
 #include "cellnet/ipc/cell_segment.hpp"
@@ -46,6 +48,14 @@ dds_qos_t* presence_qos(std::chrono::milliseconds lease) {
   dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(lease.count()));
   return qos;
+}
+
+/// A number for this run of a controller, another in each (0 stands for none).
+std::uint64_t draw_run() {
+  std::random_device device;
+  std::uint64_t run = 0;
+  while (run == 0) run = (std::uint64_t{device()} << 32) ^ device();
+  return run;
 }
 
 }  // namespace
@@ -125,7 +135,11 @@ DdsGateTransport::DdsGateTransport(std::string cell, std::vector<std::string> co
       was_lost_(controllers_.size(), false),
       presence_writer_(controllers_.size(), 0),
       presence_stamp_(controllers_.size(), 0),
-      stale_readers_(controllers_.size()) {}
+      stale_readers_(controllers_.size()),
+      run_(draw_run()),
+      peer_run_(controllers_.size(), 0),
+      sent_to_(controllers_.size(), 0),
+      from_(controllers_.size()) {}
 
 DdsGateTransport::~DdsGateTransport() {
   // First, while what the listeners use is still there: waits for listeners that are running.
@@ -170,7 +184,7 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
         if (dds.gate_reader < 0) return dds_error("DDS gate reader", dds.gate_reader);
         dds.presence_writer = dds_create_writer(dds.participant.entity(), alive_topic.value(), presence, nullptr);
         if (dds.presence_writer < 0) return dds_error("DDS presence writer", dds.presence_writer);
-        const cellnet_dds_Presence hello{false};
+        const cellnet_dds_Presence hello{false, sut->run_};
         if (const auto rc = dds_write(dds.presence_writer, &hello); rc < 0) return dds_error("DDS presence", rc);
         continue;
       }
@@ -233,6 +247,11 @@ bool DdsGateTransport::ready(std::size_t to) {
   }
   presence_writer_[to] = info.publication_handle;
   presence_stamp_[to] = info.source_timestamp;
+  if (presence.run != peer_run_[to]) {
+    // Another run of it (restarted): what went to the one before is no more in flight, it died with it.
+    peer_run_[to] = presence.run;
+    sent_to_[to] = 0;
+  }
   ready_[to] = true;
   return true;
 }
@@ -275,15 +294,16 @@ void DdsGateTransport::announce_when_ready() {
   dds_subscription_matched_status_t matched{};
   if (dds_get_subscription_matched_status(dds_->gate_reader, &matched) < 0) return;
   if (matched.current_count + 1 < controllers_.size()) return;
-  const cellnet_dds_Presence presence{true};
+  const cellnet_dds_Presence presence{true, run_};
   announced_ = dds_write(dds_->presence_writer, &presence) >= 0;
 }
 
 bool DdsGateTransport::write(std::size_t to, const GateUpdate& update) {
   if (!ready(to)) return false;
-  const cellnet_dds_GateMessage message{update.link, update.value};
+  const cellnet_dds_GateMessage message{update.link, update.value, static_cast<std::uint32_t>(me_), run_,
+                                        peer_run_[to]};
   if (dds_write(dds_->gate_writers[to], &message) < 0) return false;
-  ++sent_;
+  ++sent_to_[to];
   return true;
 }
 
@@ -316,7 +336,8 @@ void DdsGateTransport::on_data() {
     std::lock_guard lock(inbox_mutex_);
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
-      inbox_.push_back({messages[i].link, messages[i].value});
+      inbox_.push_back({{messages[i].link, messages[i].value}, messages[i].from, messages[i].from_run,
+                        messages[i].to_run});
       any = true;
     }
     inbox_size_.store(inbox_.size(), std::memory_order_release);
@@ -351,13 +372,40 @@ std::vector<std::string> DdsGateTransport::take_lost() {
 std::vector<std::size_t> DdsGateTransport::take_rejoined() { return std::exchange(rejoined_, {}); }
 
 bool DdsGateTransport::receive(GateUpdate& update) {
-  std::lock_guard lock(inbox_mutex_);
-  if (inbox_.empty()) return false;
-  update = inbox_.front();
-  inbox_.pop_front();
-  inbox_size_.store(inbox_.size(), std::memory_order_release);
-  ++received_;
+  Inbound in;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    if (inbox_.empty()) return false;
+    in = inbox_.front();
+    inbox_.pop_front();
+    inbox_size_.store(inbox_.size(), std::memory_order_release);
+  }
+  update = in.update;
+  count_received(in);
   return true;
+}
+
+void DdsGateTransport::count_received(const Inbound& in) {
+  // Written for a run of ours before this one (we were restarted): its sender counts it no more once it has
+  // our new `ready`. It is applied all the same: a gate message carries a value.
+  if (in.to_run != run_ || in.from >= from_.size() || in.from == me_) return;
+  SenderRun& sender = from_[in.from];
+  if (in.from_run != sender.run) {
+    if (std::find(sender.retired.begin(), sender.retired.end(), in.from_run) != sender.retired.end()) return;
+    // Its new run: what its run before sent went with the counts of that run.
+    if (sender.run != 0) sender.retired.push_back(sender.run);
+    sender.run = in.from_run;
+    sender.received = 0;
+  }
+  ++sender.received;
+}
+
+std::uint64_t DdsGateTransport::sent() const { return std::accumulate(sent_to_.begin(), sent_to_.end(), std::uint64_t{0}); }
+
+std::uint64_t DdsGateTransport::received() const {
+  std::uint64_t sum = 0;
+  for (const auto& sender : from_) sum += sender.received;
+  return sum;
 }
 
 bool DdsGateTransport::pending() const { return inbox_size_.load(std::memory_order_acquire) > 0; }

@@ -151,7 +151,7 @@ struct RawDds {
   RawDds& operator=(const RawDds&) = delete;
 
   void write(std::uint32_t value) {
-    const cellnet_dds_GateMessage message{0, value};
+    const cellnet_dds_GateMessage message{0, value, 0, 0, 0};
     while (dds_write(writer, &message) < 0) {
     }
   }

@@ -88,6 +88,100 @@ TEST(DdsGateTransport, AControllerKilledIsReportedLostByTheOthers) {
   EXPECT_EQ(lost, std::vector<std::string>{"left"});
 }
 
+/// Flushes `transport` until `done()` (asked once a pass) or a bounded wait ends; done()'s last answer.
+template <typename Done>
+bool flush_until(GateTransport& transport, Done done, std::chrono::seconds limit = std::chrono::seconds(60)) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  for (;;) {
+    if (done()) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    transport.flush();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+/// Kills and reaps forked children still running when a test ends early (a failed ASSERT).
+struct ChildrenGuard {
+  std::vector<pid_t> pids;
+  ~ChildrenGuard() {
+    for (pid_t p : pids) {
+      if (::kill(p, 0) == 0) {
+        ::kill(p, SIGKILL);
+        wait_child(p);
+      }
+    }
+  }
+};
+
+/// Takes what waits for `transport`, adding it to `taken`.
+void take_all(GateTransport& transport, std::uint64_t& taken) {
+  for (GateUpdate u; transport.receive(u);) ++taken;
+}
+
+TEST(DdsGateTransport, TheCountsBalanceAcrossAControllerKilledAndStartedAgain) {
+  const std::string cell = unique_cell("ddsrerun");
+  const std::vector<std::string> controllers{"left", "right"};
+  const DdsSettings settings = test_settings();
+  constexpr std::uint32_t FIRST = 20;   // left's first run to right
+  constexpr std::uint32_t SECOND = 7;   // left's second run to right
+  constexpr std::uint32_t BACK = 5;     // right to left's second run
+  testing::SharedWords words;  // [0] the second run may start, [1] its sent, [2] its received, [3] it counted, [4] end
+  // Both runs of left are forked before this process touches DDS (each a participant of its own).
+  const pid_t first = fork_child([&] {
+    auto transport = DdsGateTransport::open(cell, controllers, 0, settings, {});
+    if (!transport) return 2;
+    if (!flush_until(*transport.value(), [&] { return transport.value()->ready(1); })) return 3;
+    for (std::uint32_t i = 0; i < FIRST; ++i) transport.value()->send(1, {i, 1});
+    flush_until(*transport.value(), [] { return false; });  // until killed
+    return 0;
+  });
+  const pid_t second = fork_child([&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (words[0].load() == 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    auto transport = DdsGateTransport::open(cell, controllers, 0, settings, {});
+    if (!transport) return 2;
+    GateTransport& t = *transport.value();
+    if (!flush_until(t, [&] { return transport.value()->ready(1); })) return 3;
+    for (std::uint32_t i = 0; i < SECOND; ++i) t.send(1, {i, 0});
+    std::uint64_t taken = 0;
+    if (!flush_until(t, [&] { take_all(t, taken); return taken == BACK; })) return 4;
+    words[1] = t.sent();
+    words[2] = t.received();
+    words[3] = 1;
+    flush_until(t, [&] { return words[4].load() == 1; });  // reliable delivery goes on after a write returns
+    return 0;
+  });
+  ChildrenGuard guard{{first, second}};
+  auto opened = DdsGateTransport::open(cell, controllers, 1, settings, {});
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  DdsGateTransport& right = *opened.value();
+  std::uint64_t taken = 0;
+  ASSERT_TRUE(flush_until(right, [&] { take_all(right, taken); return taken == FIRST; })) << taken;
+  // Written to the first run, which may take them or not: they die with it either way.
+  for (std::uint32_t i = 0; i < 3; ++i) right.send(0, {i, 1});
+  right.flush();
+  EXPECT_EQ(right.received(), FIRST);
+  ::kill(first, SIGKILL);
+  EXPECT_EQ(wait_child(first), 128 + SIGKILL);
+  ASSERT_TRUE(flush_until(right, [&] { return !right.take_lost().empty(); })) << "left's first run lost";
+  words[0] = 1;
+  ASSERT_TRUE(flush_until(right, [&] { return right.ready(0); })) << "left's second run ready";
+  taken = 0;
+  ASSERT_TRUE(flush_until(right, [&] { take_all(right, taken); return taken == SECOND; })) << taken;
+  for (std::uint32_t i = 0; i < BACK; ++i) right.send(0, {i, 1});
+  ASSERT_TRUE(flush_until(right, [&] { return words[3].load() == 1; })) << "left's second run took right's updates";
+  // Each side counts what passed between the runs up now: the sums balance, as the launcher's census asks.
+  EXPECT_EQ(right.sent(), BACK);
+  EXPECT_EQ(right.received(), SECOND);
+  EXPECT_EQ(words[1].load(), SECOND);
+  EXPECT_EQ(words[2].load(), BACK);
+  EXPECT_EQ(right.sent() + words[1].load(), right.received() + words[2].load());
+  words[4] = 1;
+  EXPECT_EQ(wait_child(second), 0);
+}
+
 TEST(DdsGateTransport, TheDefaultConfigurationKeepsTrafficOnLoopbackAndTopicsNameTheCell) {
   const std::string& config = dds_loopback_config();
   EXPECT_NE(config.find(R"(<NetworkInterface name="lo"/>)"), std::string::npos) << config;

@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -32,6 +33,46 @@ inline const std::string SLOW_BUILD_SETS = " --set world.time_scale=4";  // as t
 #else
 inline const std::string SLOW_BUILD_SETS;
 #endif
+
+/// The census the split launcher takes, through each controller's control socket (cell `CELL.CONTROLLER`): the
+/// gate messages they sent and received, once every one answers and is idle (nullopt before).
+inline std::optional<std::pair<std::uint64_t, std::uint64_t>> split_census(const std::string& cell,
+                                                                          const std::vector<std::string>& controllers,
+                                                                          const std::filesystem::path& dir) {
+  std::uint64_t sent = 0;
+  std::uint64_t received = 0;
+  for (const auto& c : controllers) {
+    const auto s = run_cellnet("status " + cell + "." + c + " --json", dir);
+    if (s.exit_code != 0) return std::nullopt;
+    const nlohmann::json split = nlohmann::json::parse(s.out, nullptr, false).value("split", nlohmann::json::object());
+    if (!split.value("idle", false)) return std::nullopt;
+    sent += split.value("gates_sent", std::uint64_t{0});
+    received += split.value("gates_received", std::uint64_t{0});
+  }
+  return std::pair{sent, received};
+}
+
+/// Waits (bounded by `limit`) until the controllers of `cell` are idle with every gate message sent received
+/// (sent == received), the same counts twice in a row, as the launcher decides the split cell idle (also after
+/// a controller killed and resumed: the counts are of the runs up now). The last census seen.
+inline std::optional<std::pair<std::uint64_t, std::uint64_t>> wait_for_balanced_census(
+    const std::string& cell, const std::vector<std::string>& controllers, const std::filesystem::path& dir,
+    std::chrono::seconds limit) {
+  std::optional<std::pair<std::uint64_t, std::uint64_t>> last;
+  std::optional<std::pair<std::uint64_t, std::uint64_t>> seen;
+  const bool balanced = eventually(
+      [&] {
+        const auto now = split_census(cell, controllers, dir);
+        if (now) seen = now;
+        const bool same = now && now->first == now->second && last && *now == *last;
+        last = now;
+        return same;
+      },
+      limit);
+  if (!balanced && seen) ADD_FAILURE() << "last census of " << cell << ": " << seen->first << " sent, " << seen->second << " received";
+  if (!balanced) return std::nullopt;
+  return last;
+}
 
 /// Per device, the commands `--log-commands` logged, in order, as "COMMAND place".
 inline std::map<std::string, std::vector<std::string>> commands_per_device(const std::string& log) {
@@ -355,6 +396,10 @@ inline void expect_killed_part_resumes_and_cell_completes(
   const auto done =
       wait_for_status(cell + ".right", dir, [](const nlohmann::json& s) { return s["marking"]["b_done"] == 1; });
   EXPECT_EQ(done["marking"]["b_done"], 1) << done.dump() << "\n" << right->out() << resumed->out() << resumed->err();
+  // The gate census balances across the kill: the resumed run and the others count what passed between the
+  // runs up now, so the launcher's idle detection sees nothing in flight.
+  EXPECT_TRUE(wait_for_balanced_census(cell, {"left", "right"}, dir, std::chrono::seconds(60)))
+      << right->out() << resumed->out();
   resumed->signal(SIGTERM);
   right->signal(SIGTERM);
   EXPECT_EQ(resumed->wait(), 0) << resumed->out() << resumed->err();

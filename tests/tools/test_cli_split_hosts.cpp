@@ -39,26 +39,6 @@ std::uint32_t delivered_so_far(const std::string& cell) {
   return world.attached() ? world.snapshot().delivered : 0;
 }
 
-/// The census the launcher takes, through each controller's control socket: every one idle, sent == received
-/// (unless not `balanced`: a killed controller's new run counts only what it sent since, the others all they
-/// received).
-std::optional<std::pair<std::uint64_t, std::uint64_t>> idle_census(const std::string& cell,
-                                                                   const std::filesystem::path& dir,
-                                                                   bool balanced = true) {
-  std::uint64_t sent = 0;
-  std::uint64_t received = 0;
-  for (const auto& c : CONTROLLERS) {
-    const auto s = run_cellnet("status " + cell + "." + c + " --json", dir);
-    if (s.exit_code != 0) return std::nullopt;
-    const json split = json::parse(s.out, nullptr, false).value("split", json::object());
-    if (!split.value("idle", false)) return std::nullopt;
-    sent += split.value("gates_sent", std::uint64_t{0});
-    received += split.value("gates_received", std::uint64_t{0});
-  }
-  if (balanced && sent != received) return std::nullopt;
-  return std::pair{sent, received};
-}
-
 /// One controller of the carrying cell on its host: `cellnet run --part CONTROLLER --transport dds` there.
 /// Its log is named `log` in `dir` (which holds `dds.xml`).
 std::unique_ptr<BackgroundCellnet> start_carrying_part(const NetnsHosts& hosts, std::size_t i, const std::string& cell,
@@ -94,25 +74,16 @@ std::string all_logs_of(const std::vector<std::unique_ptr<BackgroundCellnet>>& p
   return text;
 }
 
-/// Waits until every part is delivered and the cell is idle with nothing in flight (after a kill: idle, the
-/// counts standing still), then stops the controllers;
+/// Waits until every part is delivered and the cell is idle with nothing in flight (also after a kill: the
+/// counts are of the runs up now), then stops the controllers;
 /// returns their logs (stdout), one after the other, with `earlier` (the logs of controllers killed on the way)
 /// first.
 std::string finish_carrying_run(std::vector<std::unique_ptr<BackgroundCellnet>>& parts, const std::string& cell,
                                 const std::filesystem::path& dir, const std::string& earlier = {}) {
-  const bool balanced = earlier.empty();
   const bool delivered = eventually([&] { return delivered_so_far(cell) == 3; }, std::chrono::seconds(300));
   EXPECT_TRUE(delivered) << all_logs_of(parts);
-  // Idle twice in a row with the same counts, as the launcher decides it.
-  std::optional<std::pair<std::uint64_t, std::uint64_t>> last;
-  const bool idle = delivered && eventually(
-                                     [&] {
-                                       const auto now = idle_census(cell, dir, balanced);
-                                       const bool same = now && last && *now == *last;
-                                       last = now;
-                                       return same;
-                                     },
-                                     std::chrono::seconds(120));
+  // Idle twice in a row with the same counts, sent == received, as the launcher decides it.
+  const bool idle = delivered && wait_for_balanced_census(cell, CONTROLLERS, dir, std::chrono::seconds(120));
   EXPECT_TRUE(idle) << all_logs_of(parts);
   for (const auto& p : parts) p->signal(SIGTERM);
   std::string logs = earlier;

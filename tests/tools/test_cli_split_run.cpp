@@ -322,6 +322,67 @@ TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshResumesEveryContro
   sim::remove_world(cell);
 }
 
+/// True when the journal of controller `part` of the cell in `dir` (journal: cell.journal) holds records.
+bool part_journaled(const std::filesystem::path& dir, const std::string& part) {
+  std::error_code ec;
+  return std::filesystem::file_size(dir / ("cell." + part + ".journal"), ec) > 0 && !ec;
+}
+
+TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshStartsAControllerWithNoJournalFreshAndResumesTheOther) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitrofnone"));
+  // a's WORK outlasts the first run: right cannot fire before it ends (hand_over waits for a_ready), so all it
+  // did was start; its journal removed below, it is a controller that never started.
+  BackgroundCellnet launcher({"run", "cell.yaml", "--split-by", "controller", "--log-commands", "--set",
+                              "devices.a.params.duration=600"},
+                             dir, "launcher");
+  ASSERT_TRUE(eventually([&] {
+    return launcher.out().find("[left] command 1 to a: WORK") != std::string::npos && part_journaled(dir, "left") &&
+           part_journaled(dir, "right");
+  }, std::chrono::seconds(90))) << launcher.out() << launcher.err();
+  launcher.signal(SIGKILL);
+  EXPECT_EQ(launcher.wait(), 128 + SIGKILL);
+  ASSERT_TRUE(eventually([&] { return !cell_socket_exists(cell + ".left") && !cell_socket_exists(cell + ".right"); }))
+      << launcher.out();
+  std::filesystem::remove(dir / "cell.right.journal");
+  const auto resumed =
+      run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle --log-commands", dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming from their own journals: left; starting fresh (no journal): right"),
+            std::string::npos)
+      << resumed.out;
+  EXPECT_NE(resumed.out.find("[left] resumed from journal"), std::string::npos) << resumed.out;
+  EXPECT_EQ(resumed.out.find("[right] resumed from journal"), std::string::npos) << resumed.out;
+  const std::string both = launcher.out() + resumed.out;
+  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
+  EXPECT_LE(occurrences(both, "command 2 to a: WORK"), 1U) << both;
+  EXPECT_EQ(both.find("command 3 to a"), std::string::npos) << both;
+  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
+  EXPECT_NE(resumed.out.find("final marking: b_done"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("exit codes: left 0 right 0"), std::string::npos) << resumed.out;
+  EXPECT_TRUE(part_journaled(dir, "right"));
+  sim::remove_world(cell);
+}
+
+TEST(CliSplitRun, ResumeOrFreshRefusesAControllerWithNoJournalWhoseGatesTheOthersJournalShows) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("splitroflost"), "");
+  write_file(dir, "cell.yaml", read_all(dir / "cell.yaml") + "journal: cell.journal\n");
+  const auto first = run_cellnet("run cell.yaml --split-by controller --until-idle", dir);
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+  // right ran (the shared transition took its b_idle) and then lost its journal: started fresh it would check
+  // again, so the cell is refused rather than started.
+  std::filesystem::remove(dir / "cell.right.journal");
+  const auto r = run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("cell.yaml: error: controller 'right' has no journal to resume from (cell.right.journal), "
+                       "but left's journal shows its gate '"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("command 1 to b"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
 TEST(CliSplitRun, AControllerKilledAfterASplitReloadResumesTheReloadedNetInEveryController) {
   const auto dir = scratch_dir();
   const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitreres"));

@@ -3,7 +3,6 @@
 // --part CONTROLLER] [--transport shm|dds]`: the supervisor.
 #include <unistd.h>
 
-#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 
 #include "cellnet/base/compiler_style.hpp"
 #include "cellnet/runtime/cell_config.hpp"
+#include "cellnet/runtime/journal_reader.hpp"
 #include "cellnet/runtime/run.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "cli.hpp"
@@ -30,22 +30,16 @@ extern "C" void on_estop_signal(int) {
   runtime::stop_requests().estop.store(true);
 }
 
-/// True when `journal` names a file with something in it: a run before this one left records to resume from.
-bool journal_holds_records(const std::string& journal) {
-  std::error_code ec;
-  return !journal.empty() && std::filesystem::file_size(journal, ec) > 0 && !ec;
-}
-
-/// True when a cell split by controller left records to resume from: any of its parts' journals (a split cell
-/// never writes the cell's own `journal:` file). A cell that cannot be split answers false; the launcher then
-/// refuses it with every reason.
-bool part_journals_hold_records(const runtime::CellConfig& config) {
+/// `--resume-or-fresh` of a cell split by controller (which never writes the cell's own `journal:` file): resume
+/// when any part's journal holds records, the parts whose journals hold none fresh. A cell that cannot be split
+/// starts fresh; the launcher then refuses it with every reason.
+void resume_split_or_fresh(const runtime::CellConfig& config, runtime::RunOptions& options) {
   std::ostringstream ignored;
   const auto split = runtime::load_split(config, ignored);
-  if (!split) return false;
-  return std::any_of(split->plan.parts.begin(), split->plan.parts.end(), [&config](const runtime::SplitPart& p) {
-    return journal_holds_records(runtime::part_journal_path(config.journal, p.controller));
-  });
+  if (!split) return;
+  auto fresh = runtime::parts_without_records(config, split->plan);
+  options.resume = fresh.size() < split->plan.parts.size();
+  if (options.resume) options.fresh_parts = std::move(fresh);
 }
 
 class RunCommand final : public Command {
@@ -66,8 +60,8 @@ class RunCommand final : public Command {
         ->needs("--resume");
     sub->add_flag("--resume-or-fresh", resume_or_fresh_,
                   "resume (as --resume) when the cell's journal holds records (split by controller: any of its "
-                  "parts' journals), else start fresh: what a service manager's restart wants after a crash or a "
-                  "power cut (cellnet@.service)")
+                  "parts' journals; a part whose journal holds none starts fresh), else start fresh: what a service "
+                  "manager's restart wants after a crash or a power cut (cellnet@.service)")
         ->excludes("--resume");
     sub->add_option("--set", overrides_,
                     "override a config value: KEY=VALUE, KEY a dotted path (world.parts=5; a device's parameter: "
@@ -123,11 +117,11 @@ class RunCommand final : public Command {
     config.plugin_dirs = plugin_dirs(config.plugin_dirs);
     if (resume_or_fresh_) {
       if (!options_.part.empty())
-        options_.resume = journal_holds_records(runtime::part_journal_path(config.journal, options_.part));
+        options_.resume = runtime::journal_holds_records(runtime::part_journal_path(config.journal, options_.part));
       else if (!split_by_.empty())
-        options_.resume = part_journals_hold_records(config);
+        resume_split_or_fresh(config, options_);
       else
-        options_.resume = journal_holds_records(config.journal);
+        options_.resume = runtime::journal_holds_records(config.journal);
     }
     std::error_code ec;
     options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
@@ -147,9 +141,6 @@ class RunCommand final : public Command {
       if (options_.log_commands) part_args.emplace_back("--log-commands");
       // A part run until idle ends on an unhandled alarm; without it, it holds for the operator's ack.
       if (options_.until_idle) part_args.emplace_back("--until-idle");
-      // Each part resumes from its own journal (runtime::part_journal_path).
-      if (options_.resume) part_args.emplace_back("--resume");
-      if (options_.resume_intact) part_args.emplace_back("--resume-intact");
       part_args.insert(part_args.end(), {"--log-level", runtime::to_string(options_.log_level)});
       return exit_code(
           runtime::run_split_cell(config, options_, part_args, outcome_of, std::cout, std::cerr));

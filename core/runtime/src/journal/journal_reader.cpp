@@ -2,6 +2,7 @@
 // Reads a journal back: checks every record's checksum and number, and replays the differences into a state.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -59,6 +60,24 @@ std::string hex8(std::uint32_t v) {
 }
 
 }  // namespace
+
+std::vector<json> journal_records(const std::string& path) {
+  std::vector<json> records;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    const CheckedLine checked = check_line(line);
+    if (!checked.ok()) break;
+    json record = json::parse(checked.body, nullptr, false);
+    if (record.is_discarded()) break;
+    records.push_back(std::move(record));
+  }
+  return records;
+}
+
+bool journal_holds_records(const std::string& path) {
+  std::error_code ec;
+  return !path.empty() && std::filesystem::file_size(path, ec) > 0 && !ec;
+}
 
 std::string journal_net_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

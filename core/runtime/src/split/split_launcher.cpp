@@ -31,6 +31,7 @@
 #include "cellnet/runtime/split_plan.hpp"
 #include "device/child_process.hpp"
 #include "device/run_objects.hpp"
+#include "split/fresh_parts.hpp"
 #include "split/split_reload.hpp"
 #include "split/split_segment.hpp"
 #include "supervisor/control_access.hpp"
@@ -96,6 +97,7 @@ class SplitLauncher {
     if (!split) return Outcome::REFUSED;
     if (!refuse_what_a_split_cannot_do()) return Outcome::REFUSED;
     const SplitPlan& plan = split->plan;
+    if (!fresh_parts_fit(plan)) return Outcome::REFUSED;
     running_.config = &config_;
     running_.plan = plan;
     running_.identity = NetIdentity{split->net.name, config_.net, net::content_hash(split->net), 0};
@@ -108,7 +110,7 @@ class SplitLauncher {
                  ? " over DDS (domain " + std::to_string(config_.split.dds_domain) + ")"
                  : std::string())
          << ":\n";
-    if (options_.resume) log_ << "resuming every controller from its own journal\n";
+    log_resume(plan);
     for (const auto& p : plan.parts) {
       std::string devices;
       for (const auto& d : p.devices) devices += (devices.empty() ? "" : ", ") + d;
@@ -153,6 +155,35 @@ class SplitLauncher {
       ok = false;
     }
     return ok;
+  }
+
+  /// With `--resume-or-fresh`, the controllers without a journal start fresh only where the others' journals show
+  /// nothing of them (fresh_part_conflicts).
+  bool fresh_parts_fit(const SplitPlan& plan) {
+    if (!options_.resume || options_.fresh_parts.empty()) return true;
+    const auto conflicts = fresh_part_conflicts(config_, plan, options_.fresh_parts);
+    for (const auto& c : conflicts) err_ << c << "\n";
+    return conflicts.empty();
+  }
+
+  [[nodiscard]] bool starts_fresh(const std::string& controller) const {
+    return std::find(options_.fresh_parts.begin(), options_.fresh_parts.end(), controller) !=
+           options_.fresh_parts.end();
+  }
+
+  void log_resume(const SplitPlan& plan) {
+    if (!options_.resume) return;
+    if (options_.fresh_parts.empty()) {
+      log_ << "resuming every controller from its own journal\n";
+      return;
+    }
+    std::string resumed;
+    std::string fresh;
+    for (const auto& p : plan.parts) {
+      std::string& list = starts_fresh(p.controller) ? fresh : resumed;
+      list += (list.empty() ? "" : ", ") + p.controller;
+    }
+    log_ << "resuming from their own journals: " << resumed << "; starting fresh (no journal): " << fresh << "\n";
   }
 
   /// The cell's own segment (its shared variables, every device's endpoint numbered as in the whole cell),
@@ -305,6 +336,11 @@ class SplitLauncher {
     args.insert(args.begin(), options_.device_program);
     args.push_back("--part");
     args.push_back(controller);
+    // Each part resumes from its own journal (part_journal_path); one with none starts fresh (--resume-or-fresh).
+    if (options_.resume && !starts_fresh(controller)) {
+      args.emplace_back("--resume");
+      if (options_.resume_intact) args.emplace_back("--resume-intact");
+    }
     std::string error;
     const pid_t pid = spawn_child(args, error);
     if (pid < 0) {
@@ -419,6 +455,15 @@ Outcome launch_split_cell(const CellConfig& config, const RunOptions& options,
                           std::ostream& log, std::ostream& err) {
   CellConfig resumed = config;  // a resume after a reload runs the reloaded net
   if (!load_split_to_resume(resumed, "", options.resume, log, err)) return Outcome::REFUSED;
+  if (!options.fresh_parts.empty() && resumed.net != config.net) {
+    // A fresh part loads the configuration's net, not the one the others' journals were reloaded to.
+    err << base::format_compiler_style({{config.file}, "the part journals were written for net " + resumed.net +
+                                                       " (reloaded on-line), which a controller without a journal "
+                                                       "would not run; resume each part with --part, or start "
+                                                       "afresh"})
+        << "\n";
+    return Outcome::REFUSED;
+  }
   return SplitLauncher(resumed, options, part_args, read_exit, log, err).run();
 }
 

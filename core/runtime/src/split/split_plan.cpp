@@ -65,6 +65,14 @@ std::string part_journal_path(const std::string& journal, const std::string& con
   return (path.parent_path() / (path.stem().string() + "." + controller + path.extension().string())).string();
 }
 
+std::vector<std::string> parts_without_records(const CellConfig& config, const SplitPlan& plan) {
+  std::vector<std::string> fresh;
+  for (const auto& p : plan.parts) {
+    if (!journal_holds_records(part_journal_path(config.journal, p.controller))) fresh.push_back(p.controller);
+  }
+  return fresh;
+}
+
 SplitPlanResult plan_split(const CellConfig& config, const net::Net& net) {
   SplitPlanResult result;
   auto decomposed = analysis::decompose(net);

@@ -69,8 +69,11 @@ class DdsGateTransport final : public GateTransport {
   bool flush() override;
   bool receive(GateUpdate& update) override;
   [[nodiscard]] bool pending() const override;
-  [[nodiscard]] std::uint64_t sent() const override { return sent_; }
-  [[nodiscard]] std::uint64_t received() const override { return received_; }
+  /// Updates written to each other controller's present run since we took its `ready` (what its run before
+  /// did not get is lost with it), so that the sums balance across a controller killed and resumed.
+  [[nodiscard]] std::uint64_t sent() const override;
+  /// Updates taken that the present run of their sender wrote for this run.
+  [[nodiscard]] std::uint64_t received() const override;
   /// Also marks each lost controller not ready: nothing more is written to it until it says ready again.
   std::vector<std::string> take_lost() override;
   std::vector<std::size_t> take_rejoined() override;
@@ -88,6 +91,21 @@ class DdsGateTransport final : public GateTransport {
   void announce_when_ready();
   void on_data();
   void on_liveliness(std::size_t peer, std::uint32_t not_alive_change);
+  /// One update taken from the gate topic, with where it came from.
+  struct Inbound {
+    GateUpdate update;
+    std::uint32_t from = 0;
+    std::uint64_t from_run = 0;
+    std::uint64_t to_run = 0;
+  };
+  /// Counts `in` as received when it passed between its sender's present run and ours.
+  void count_received(const Inbound& in);
+  /// What we took from one controller's run: a newer run's first update retires the one before.
+  struct SenderRun {
+    std::uint64_t run = 0;
+    std::uint64_t received = 0;
+    std::vector<std::uint64_t> retired;  ///< its runs before (a late update of one is not counted)
+  };
   friend struct DdsCallbacks;
 
   std::string cell_;
@@ -107,11 +125,13 @@ class DdsGateTransport final : public GateTransport {
   std::vector<std::size_t> rejoined_;  ///< ready again after it was lost, not yet taken
   bool announced_ = false;
   std::deque<std::pair<std::size_t, GateUpdate>> waiting_;
-  std::uint64_t sent_ = 0;
-  std::uint64_t received_ = 0;
+  std::uint64_t run_;                    ///< this process's run, drawn at open
+  std::vector<std::uint64_t> peer_run_;  ///< per controller: the run of its `ready` taken last (0: none yet)
+  std::vector<std::uint64_t> sent_to_;   ///< per controller: written to its run peer_run_
+  std::vector<SenderRun> from_;          ///< per controller
   // Filled by the DDS listener thread, emptied by the engine thread.
   mutable std::mutex inbox_mutex_;
-  std::deque<GateUpdate> inbox_;
+  std::deque<Inbound> inbox_;
   std::atomic<std::size_t> inbox_size_{0};
   std::vector<std::string> lost_;  ///< guarded by inbox_mutex_
 };

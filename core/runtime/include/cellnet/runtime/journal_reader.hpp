@@ -49,6 +49,13 @@ struct JournalReadResult {
 /// `resume_intact`: then the image ends at the last intact record before the damage, and `damage` says what.
 JournalReadResult read_journal(const std::string& path, const net::CompiledNet& net, bool resume_intact);
 
+/// The records of journal `path` in order, each its JSON, up to the first damaged line; empty when the file cannot
+/// be read.
+std::vector<nlohmann::json> journal_records(const std::string& path);
+
+/// True when `path` names a file with something in it: a run before this one left records to resume from.
+bool journal_holds_records(const std::string& path);
+
 /// The net file journal `path` was written for (its first record's), or "" when it cannot be read.
 std::string journal_net_file(const std::string& path);
 

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cellnet::runtime {
 
@@ -39,6 +40,9 @@ struct RunOptions {
   /// Internal: run only this controller's part of the cell split by controller; the split launcher starts one
   /// such supervisor per controller (`cellnet run --split-by controller`).
   std::string part;
+  /// A split cell resumed with `--resume-or-fresh`: the controllers whose journals hold no records, started
+  /// fresh while the others resume (the launcher refuses it where the others' journals show them run).
+  std::vector<std::string> fresh_parts;
 };
 
 /// Asked from a signal handler: stop in order (SIGINT, SIGTERM) or stop every device at once (SIGUSR1).

@@ -66,6 +66,10 @@ std::optional<LoadedSplit> load_split(const CellConfig& config, std::ostream& er
 std::optional<LoadedSplit> load_split_to_resume(CellConfig& config, const std::string& part, bool resume,
                                                 std::ostream& log, std::ostream& err);
 
+/// The controllers of `plan` whose journals (part_journal_path) hold no records, in the plan's order: with
+/// `--resume-or-fresh` they start fresh while the others resume.
+std::vector<std::string> parts_without_records(const CellConfig& config, const SplitPlan& plan);
+
 /// The name of one part's cell, `CELL.CONTROLLER` (its segment is ipc::segment_name(CELL, CONTROLLER)).
 std::string part_cell_name(const std::string& cell, const std::string& controller);
 
