@@ -278,6 +278,27 @@ TEST(CliSplitRun, AControllerKilledEndsTheSplitCellWhichResumesEveryControllerFr
   sim::remove_world(cell);
 }
 
+/// The retrying handover cell's task, killed in a run that logged `first` and resumed in one that logged
+/// `resumed`, ended with every command made once: WORK's command 1 not again (a fresh device cannot say what
+/// became of it: it fails, and the net's branch makes command 2), b's check once.
+void expect_resumed_task_done_with_each_command_once(const std::string& first, const std::string& resumed) {
+  const std::string both = first + resumed;
+  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
+  EXPECT_LE(occurrences(both, "command 2 to a: WORK"), 1U) << both;
+  EXPECT_EQ(both.find("command 3 to a"), std::string::npos) << both;
+  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
+  EXPECT_EQ(both.find("command 2 to b"), std::string::npos) << both;
+  EXPECT_NE(resumed.find("final marking: b_done"), std::string::npos) << resumed;
+  EXPECT_NE(resumed.find("exit codes: left 0 right 0"), std::string::npos) << resumed;
+}
+
+/// The handover cell (write_handover_cell) with `journal: cell.journal`: each part journals in cell.PART.journal.
+std::string write_journaled_handover_cell(const std::filesystem::path& dir, const std::string& tag) {
+  const std::string cell = write_handover_cell(dir, unique_cell(tag), "");
+  write_file(dir, "cell.yaml", read_all(dir / "cell.yaml") + "journal: cell.journal\n");
+  return cell;
+}
+
 TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshResumesEveryControllerFromItsOwnJournal) {
   const auto dir = scratch_dir();
   const std::string cell = write_retrying_handover_cell(dir, unique_cell("splitrof"));
@@ -305,14 +326,7 @@ TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshResumesEveryContro
   EXPECT_NE(resumed.out.find("resuming every controller from its own journal"), std::string::npos) << resumed.out;
   EXPECT_NE(resumed.out.find("[left] resumed from journal"), std::string::npos) << resumed.out;
   EXPECT_NE(resumed.out.find("[right] resumed from journal"), std::string::npos) << resumed.out;
-  const std::string both = launcher.out() + resumed.out;
-  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
-  EXPECT_LE(occurrences(both, "command 2 to a: WORK"), 1U) << both;
-  EXPECT_EQ(both.find("command 3 to a"), std::string::npos) << both;
-  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
-  EXPECT_EQ(both.find("command 2 to b"), std::string::npos) << both;
-  EXPECT_NE(resumed.out.find("final marking: b_done"), std::string::npos) << resumed.out;
-  EXPECT_NE(resumed.out.find("exit codes: left 0 right 0"), std::string::npos) << resumed.out;
+  expect_resumed_task_done_with_each_command_once(launcher.out(), resumed.out);
   // Started again on the finished cell's journals, it resumes (at the end: nothing left to do) rather than
   // starting the task over.
   const auto again = run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle --log-commands", dir);
@@ -353,21 +367,14 @@ TEST(CliSplitRun, AKilledLauncherStartedAgainWithResumeOrFreshStartsAControllerW
       << resumed.out;
   EXPECT_NE(resumed.out.find("[left] resumed from journal"), std::string::npos) << resumed.out;
   EXPECT_EQ(resumed.out.find("[right] resumed from journal"), std::string::npos) << resumed.out;
-  const std::string both = launcher.out() + resumed.out;
-  EXPECT_EQ(occurrences(both, "command 1 to a: WORK"), 1U) << both;
-  EXPECT_LE(occurrences(both, "command 2 to a: WORK"), 1U) << both;
-  EXPECT_EQ(both.find("command 3 to a"), std::string::npos) << both;
-  EXPECT_EQ(occurrences(both, "command 1 to b: CHECK"), 1U) << both;
-  EXPECT_NE(resumed.out.find("final marking: b_done"), std::string::npos) << resumed.out;
-  EXPECT_NE(resumed.out.find("exit codes: left 0 right 0"), std::string::npos) << resumed.out;
+  expect_resumed_task_done_with_each_command_once(launcher.out(), resumed.out);
   EXPECT_TRUE(part_journaled(dir, "right"));
   sim::remove_world(cell);
 }
 
 TEST(CliSplitRun, ResumeOrFreshRefusesAControllerWithNoJournalWhoseGatesTheOthersJournalShows) {
   const auto dir = scratch_dir();
-  const std::string cell = write_handover_cell(dir, unique_cell("splitroflost"), "");
-  write_file(dir, "cell.yaml", read_all(dir / "cell.yaml") + "journal: cell.journal\n");
+  const std::string cell = write_journaled_handover_cell(dir, "splitroflost");
   const auto first = run_cellnet("run cell.yaml --split-by controller --until-idle", dir);
   ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
   // right ran (the shared transition took its b_idle) and then lost its journal: started fresh it would check
@@ -495,8 +502,7 @@ TEST(CliSplitRun, AReloadGivingTheMutexPlaceToTheOtherControllerKeepsTheValueEac
 
 TEST(CliSplitRun, ResumeOrFreshStartsASplitCellFreshWhenNoPartJournalHoldsRecords) {
   const auto dir = scratch_dir();
-  const std::string cell = write_handover_cell(dir, unique_cell("splitfresh"), "");
-  write_file(dir, "cell.yaml", read_all(dir / "cell.yaml") + "journal: cell.journal\n");
+  const std::string cell = write_journaled_handover_cell(dir, "splitfresh");
   const auto r = run_cellnet("run cell.yaml --split-by controller --resume-or-fresh --until-idle", dir);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(r.out.find("resuming every controller"), std::string::npos) << r.out;
@@ -513,21 +519,34 @@ TEST(CliSplitRun, AReloadOfTheSplitCellSwapsEveryControllerOrIsRefusedWithEachRe
   expect_split_handover_cell_reloads_while_it_runs("splitreload", "");
 }
 
+TEST(CliSplitRun, DevicesInTheirOwnProcessesServeTheirControllersAndCrossTheSharedVariableUnderTheLauncher) {
+  const auto dir = scratch_dir();
+  const std::string cell = write_handover_cell(dir, unique_cell("splitprocess"), "");
+  // Both devices in processes of their own: a's writes the shared variable, b's checks the value it reads.
+  std::string config = read_all(dir / "cell.yaml");
+  config = replaced(config, "{name: a, plugin: scripted,", "{name: a, plugin: scripted, mode: process,");
+  config = replaced(config, "{name: b, plugin: scripted,", "{name: b, plugin: scripted, mode: process,");
+  write_file(dir, "cell.yaml", config);
+  const auto r = run_cellnet("run cell.yaml --split-by controller --until-idle --log-commands", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("[left] device a started as process "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[right] device b started as process "), std::string::npos) << r.out;
+  EXPECT_EQ(occurrences(r.out, "command 1 to a: WORK"), 1U) << r.out;
+  EXPECT_EQ(occurrences(r.out, "command 1 to b: CHECK"), 1U) << r.out;
+  EXPECT_EQ(r.out.find("failed:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("final marking: b_done"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("exit codes: left 0 right 0"), std::string::npos) << r.out;
+  sim::remove_world(cell);
+}
+
 TEST(CliSplitRun, WhatASplitCellCannotRunIsRefusedWithItsLine) {
   const auto dir = scratch_dir();
   write_handover_cell(dir, unique_cell("splitrefused"), "");
-  // A device process: its variables would live in its controller's segment, not the cell's.
-  std::string config = read_all(dir / "cell.yaml");
-  config.replace(config.find("{name: b, plugin: scripted,"), 27, "{name: b, plugin: scripted, mode: process,");
-  write_file(dir, "process.yaml", config);
-  auto r = run_cellnet("run process.yaml --until-idle --split-by controller", dir);
-  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("process.yaml:6:5: error: device 'b': a split cell hosts its devices"), std::string::npos) << r.err;
   // One device commanded by two controllers.
   std::string net = read_all(dir / "net.yaml");
   net.replace(net.find("device: b, command: CHECK"), 9, "device: a");
   write_file(dir, "net.yaml", net);
-  r = run_cellnet("run cell.yaml --until-idle --split-by controller", dir);
+  auto r = run_cellnet("run cell.yaml --until-idle --split-by controller", dir);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("net.yaml:8:5: error: device 'a' serves controllers 'left' and 'right'"), std::string::npos) << r.err;
   r = run_cellnet("run cell.yaml --split-by robot", dir);

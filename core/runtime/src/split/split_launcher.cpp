@@ -95,7 +95,6 @@ class SplitLauncher {
   Outcome run() {
     const auto split = load_split(config_, err_);
     if (!split) return Outcome::REFUSED;
-    if (!refuse_what_a_split_cannot_do()) return Outcome::REFUSED;
     const SplitPlan& plan = split->plan;
     if (!fresh_parts_fit(plan)) return Outcome::REFUSED;
     running_.config = &config_;
@@ -143,20 +142,6 @@ class SplitLauncher {
   }
 
  private:
-  bool refuse_what_a_split_cannot_do() {
-    bool ok = true;
-    for (const auto& d : config_.devices) {
-      if (d.mode != DeviceMode::PROCESS) continue;
-      err_ << base::format_compiler_style(
-                  base::Diagnostic{d.where, "device '" + d.name +
-                                                "': a split cell hosts its devices in its controllers' "
-                                                "processes; `mode: process` is not supported there yet"})
-           << "\n";
-      ok = false;
-    }
-    return ok;
-  }
-
   /// With `--resume-or-fresh`, the controllers without a journal start fresh only where the others' journals show
   /// nothing of them (fresh_part_conflicts).
   bool fresh_parts_fit(const SplitPlan& plan) {
