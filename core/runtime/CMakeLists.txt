@@ -42,6 +42,7 @@ cellnet_add_core_library(runtime
     src/split/part.cpp
     src/split/split_segment.cpp
     src/split/split_launcher.cpp
+    src/split/fresh_parts.cpp
     src/split/split_reload.cpp
     src/split/lone_part.cpp
   PUBLIC cellnet::engine cellnet::analysis cellnet::net cellnet::base
