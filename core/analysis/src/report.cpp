@@ -111,6 +111,8 @@ std::string to_json(const AnalysisReport& r) {
   if (r.removed) {
     j["removed"] = {{"dead_transitions", r.removed->dead_transitions},
                     {"places", r.removed->places},
+                    {"pre_agglomerated", r.removed->pre_agglomerated.size()},
+                    {"pre_agglomerated_places", r.removed->pre_agglomerated},
                     {"implicit_places", implicit_places_json(r.removed->implicit_places)},
                     {"transitions_before", r.removed->transitions_before},
                     {"transitions_after", r.removed->transitions_after}};
@@ -220,6 +222,7 @@ std::string to_text(const AnalysisReport& r) {
     out << "\n";
     if (r.removed) {
       out << "  structural reduction: " << r.removed->places.size() << " places agglomerated, "
+          << r.removed->pre_agglomerated.size() << " pre-agglomerated, "
           << r.removed->implicit_places.size() << " implicit places removed, " << r.removed->dead_transitions.size() << " dead transitions removed (" << r.removed->transitions_before
           << " -> " << r.removed->transitions_after << " transitions)\n";
     }

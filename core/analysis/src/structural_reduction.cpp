@@ -2,13 +2,17 @@
 // Structural reduction for the deadlock question. The net is copied into pre/post incidence maps (a read arc is
 // a side loop: the place in both), the rules rewrite the copy, and the copy is compiled again.
 //
-// Why post-agglomeration keeps dead markings (p, h, F as in the header): a marking with a token on p enables
-// every f in F, so no dead marking marks p; in a marking with p empty, h is enabled exactly when some h.f is,
-// and every other transition is unchanged, so a marking is dead in the reduced net exactly when it is dead in
-// the original. Every run of the original to a dead marking can be reordered so that each f fires right after
-// the h whose token it takes: f takes nothing anyone else needs (only p, which only F takes) and under pt
-// firing f earlier only adds tokens sooner, which disables nothing. So the reduced net reaches the same dead
-// markings. Implicit places go first, found on the original net (implicit_places.cpp says why each is exact).
+// Why both agglomerations keep dead markings. Both fuse over an initially empty place p whose producers H each put
+// one token on p and neither take nor read it, and whose consumers F each take only p's one token and put none
+// back; post-agglomeration has |H| = 1, pre-agglomeration |F| = 1. A marking with a token on p enables every f
+// in F, so no dead marking marks p; in a marking with p empty, h is enabled exactly when h.f is (h.f needs
+// what h needs: f's only input is p), and every other transition is unchanged (none touches p), so a marking
+// is dead in the reduced net exactly when it is dead in the original. Every run of the original to a dead
+// marking can be reordered so that each f fires right after the h whose token it takes (p is empty at the
+// end, so each token put on p is taken): f takes nothing anyone else needs (only p, which only F takes) and
+// under pt firing f earlier only adds tokens sooner, which disables nothing. So the reduced net reaches the
+// same dead markings. Implicit places go first, found on the original net (implicit_places.cpp says why each
+// is exact).
 #include "cellnet/analysis/structural_reduction.hpp"
 
 #include <cassert>
@@ -95,43 +99,85 @@ bool takes_only(const Incidence& in, std::size_t f, net::PlaceId p) {
   return pre.size() == 1 && pre.begin()->first == p && pre.begin()->second == 1 && in.post[f].count(p) == 0;
 }
 
-/// Applies post-agglomeration to one place if its rule holds; true when it did.
-bool agglomerate(const net::CompiledNet& net, net::PlaceId p, Incidence& in, std::set<std::string>& ids) {
-  if (!in.place_alive[p] || net.initial[p] != 0) return false;
-  std::size_t producer = SIZE_MAX;
+/// The live transitions that put tokens on p (a read arc counts: it puts its token back) and those that take
+/// or read p.
+struct Neighbours {
+  std::vector<std::size_t> producers;
   std::vector<std::size_t> consumers;
+};
+
+Neighbours neighbours_of(const Incidence& in, net::PlaceId p) {
+  Neighbours n;
   for (std::size_t t = 0; t < in.pre.size(); ++t) {
     if (!in.alive[t]) continue;
-    if (in.post[t].count(p) != 0) {
-      if (producer != SIZE_MAX) return false;  // a second producer (a read arc counts: it puts the token back)
-      producer = t;
-    }
-    if (in.pre[t].count(p) != 0) consumers.push_back(t);
+    if (in.post[t].count(p) != 0) n.producers.push_back(t);
+    if (in.pre[t].count(p) != 0) n.consumers.push_back(t);
   }
-  if (producer == SIZE_MAX || consumers.empty()) return false;
-  const std::size_t h = producer;
-  if (in.pre[h].count(p) != 0 || in.post[h].at(p) != 1) return false;
-  for (const std::size_t f : consumers) {
-    if (!takes_only(in, f, p)) return false;
+  return n;
+}
+
+/// Whether h puts exactly one token on p and neither takes nor reads it.
+bool gives_one(const Incidence& in, std::size_t h, net::PlaceId p) {
+  return in.pre[h].count(p) == 0 && in.post[h].at(p) == 1;
+}
+
+/// Adds the transition h.f: h's inputs, h's outputs but p's token, f's outputs; f takes only p's token.
+void add_fused(Incidence& in, std::size_t h, std::size_t f, net::PlaceId p, std::set<std::string>& ids) {
+  Arcs post = in.post[h];
+  post.erase(p);
+  for (const auto& [q, w] : in.post[f]) post[q] += w;
+  std::string id = in.id[h] + "." + in.id[f];
+  for (int n = 2; ids.count(id) != 0; ++n) id = in.id[h] + "." + in.id[f] + "#" + std::to_string(n);
+  ids.insert(id);
+  std::vector<std::string> fires = in.fires[h];
+  fires.insert(fires.end(), in.fires[f].begin(), in.fires[f].end());
+  in.pre.push_back(in.pre[h]);
+  in.post.push_back(std::move(post));
+  in.id.push_back(std::move(id));
+  in.fires.push_back(std::move(fires));
+  in.alive.push_back(true);
+}
+
+/// Replaces every pair of a producer in H and a consumer in F of p by its fused transition, and p goes.
+void fuse_all(Incidence& in, const Neighbours& n, net::PlaceId p, std::set<std::string>& ids) {
+  for (const std::size_t h : n.producers) {
+    for (const std::size_t f : n.consumers) add_fused(in, h, f, p, ids);
   }
-  for (const std::size_t f : consumers) {
-    Arcs post = in.post[h];
-    post.erase(p);
-    for (const auto& [q, w] : in.post[f]) post[q] += w;
-    std::string id = in.id[h] + "." + in.id[f];
-    for (int n = 2; ids.count(id) != 0; ++n) id = in.id[h] + "." + in.id[f] + "#" + std::to_string(n);
-    ids.insert(id);
-    std::vector<std::string> fires = in.fires[h];
-    fires.insert(fires.end(), in.fires[f].begin(), in.fires[f].end());
-    in.pre.push_back(in.pre[h]);
-    in.post.push_back(std::move(post));
-    in.id.push_back(std::move(id));
-    in.fires.push_back(std::move(fires));
-    in.alive.push_back(true);
-    in.alive[f] = false;
-  }
-  in.alive[h] = false;
+  for (const std::size_t h : n.producers) in.alive[h] = false;
+  for (const std::size_t f : n.consumers) in.alive[f] = false;
   in.place_alive[p] = false;
+}
+
+/// The producers and consumers of p when both agglomeration rules' common conditions hold: p is kept and
+/// initially empty, it has producers, each puts one token on it and neither takes nor reads it, and each
+/// consumer takes only p's one token and puts none back.
+std::optional<Neighbours> agglomerable(const net::CompiledNet& net, net::PlaceId p, const Incidence& in) {
+  if (!in.place_alive[p] || net.initial[p] != 0) return std::nullopt;
+  Neighbours n = neighbours_of(in, p);
+  if (n.producers.empty() || n.consumers.empty()) return std::nullopt;
+  for (const std::size_t h : n.producers) {
+    if (!gives_one(in, h, p)) return std::nullopt;
+  }
+  for (const std::size_t f : n.consumers) {
+    if (!takes_only(in, f, p)) return std::nullopt;
+  }
+  return n;
+}
+
+/// Applies post-agglomeration to one place if its rule holds (one producer, any consumers); true when it did.
+bool post_agglomerate(const net::CompiledNet& net, net::PlaceId p, Incidence& in, std::set<std::string>& ids) {
+  const auto n = agglomerable(net, p, in);
+  if (!n || n->producers.size() != 1) return false;
+  fuse_all(in, *n, p, ids);
+  return true;
+}
+
+/// Applies pre-agglomeration to one place if its rule holds (one consumer f, several producers): f is fused
+/// into each producer. True when it did.
+bool pre_agglomerate(const net::CompiledNet& net, net::PlaceId p, Incidence& in, std::set<std::string>& ids) {
+  const auto n = agglomerable(net, p, in);
+  if (!n || n->consumers.size() != 1) return false;
+  fuse_all(in, *n, p, ids);
   return true;
 }
 
@@ -189,9 +235,18 @@ void ReducedNet::complete_marking(std::map<std::string, std::uint32_t>& marking)
     const auto it = marking.find(place);
     return it == marking.end() ? 0U : it->second;
   };
-  // Terms are kept places only, so the order in which the implicit places are filled in does not matter.
-  for (const auto& implicit : removed.implicit_places) {
-    if (const std::uint32_t k = implicit.tokens(tokens_of); k > 0) marking[implicit.place] = k;
+  // A term may be another removed place (p11 = p13, p13 = p17, ... in Eratosthenes-PT-020), so each pass
+  // recomputes every removed place from the marking so far; the values only grow (non-negative terms), and a
+  // chain of n removed places settles after n passes.
+  for (std::size_t pass = 0; pass <= removed.implicit_places.size(); ++pass) {
+    bool changed = false;
+    for (const auto& implicit : removed.implicit_places) {
+      const std::uint32_t k = implicit.tokens(tokens_of);
+      if (k == tokens_of(implicit.place)) continue;
+      marking[implicit.place] = k;
+      changed = true;
+    }
+    if (!changed) return;
   }
 }
 
@@ -211,17 +266,24 @@ std::optional<ReducedNet> reduce_for_deadlocks(const net::CompiledNet& net) {
   remove_implicit_places(net, std::vector<bool>(net.place_count(), true), in, reduced.removed);
   remove_dead_transitions(net, in, reduced.removed);
   std::set<std::string> ids(net.transition_ids.begin(), net.transition_ids.end());
-  // Each agglomeration removes a place and one transition net (h and F go, |F| fused ones come), so this ends.
+  // Each agglomeration removes a place and one transition net (|H| + |F| go, |H| x |F| fused ones come, one
+  // of the two sets holding a single transition), so this ends. Implicit places and dead transitions do not
+  // come back: agglomeration adds no place, and h.f needs what h needs, so it can fire when h can.
   for (bool changed = true; changed;) {
     changed = false;
     for (net::PlaceId p = 0; p < net.place_count(); ++p) {
-      if (!agglomerate(net, p, in, ids)) continue;
-      reduced.removed.places.push_back(net.place_ids[p]);
+      if (post_agglomerate(net, p, in, ids)) {
+        reduced.removed.places.push_back(net.place_ids[p]);
+      } else if (pre_agglomerate(net, p, in, ids)) {
+        reduced.removed.pre_agglomerated.push_back(net.place_ids[p]);
+      } else {
+        continue;
+      }
       changed = true;
     }
   }
-  if (reduced.removed.places.empty() && reduced.removed.dead_transitions.empty() &&
-      reduced.removed.implicit_places.empty()) {
+  if (reduced.removed.places.empty() && reduced.removed.pre_agglomerated.empty() &&
+      reduced.removed.dead_transitions.empty() && reduced.removed.implicit_places.empty()) {
     return std::nullopt;
   }
   return finish(net, in, std::move(reduced));

@@ -18,7 +18,8 @@ namespace cellnet::analysis {
 /// What the rules removed from the original net.
 struct StructuralRemoval {
   std::vector<std::string> dead_transitions;  ///< can never fire: an input place is never marked
-  std::vector<std::string> places;            ///< agglomerated away (each with the transitions around it)
+  std::vector<std::string> places;            ///< post-agglomerated away (each with the transitions around it)
+  std::vector<std::string> pre_agglomerated;  ///< pre-agglomerated away: its one consumer fused into each producer
   std::vector<ImplicitPlace> implicit_places;  ///< removed as implicit, with what gives their tokens back
   std::size_t transitions_before = 0;
   std::size_t transitions_after = 0;
@@ -41,13 +42,17 @@ struct ReducedNet {
 /// whatever the marking, which the agglomeration rule does not allow for).
 bool structural_reduction_applies(const net::CompiledNet& net);
 
-/// Reduces `net` by three rules that keep its dead markings exactly (the reduced net's reachable dead markings are
+/// Reduces `net` by four rules that keep its dead markings exactly (the reduced net's reachable dead markings are
 /// the original's, with the removed places empty) and map each firing back to a firing sequence of the original:
 ///  - implicit places (implicit_places.hpp) are removed: the same firing sequences, so the same dead markings;
 ///  - dead transitions: one with an input or read place that no firing can ever mark is removed;
 ///  - post-agglomeration (Berthelot): an initially empty place p with one producer h (which neither takes nor
 ///    reads p, and puts one token on it) whose consumers f each take only p's one token and put none back is
-///    removed; h and each f become one transition h.f.
+///    removed; h and each f become one transition h.f;
+///  - pre-agglomeration: an initially empty place p with one consumer f, which takes only p's one token and
+///    puts none back, and producers H that each put one token on p and neither take nor read it, is removed;
+///    f is fused into each h (h.f).
+/// The agglomerations are applied until no place qualifies (after the implicit places and dead transitions).
 /// Only deadlocks are kept: markings in which p holds a token are skipped, so a property over markings may
 /// change. Returns nullopt when no rule applies. @note Pure: allocates the copy, no other effect.
 std::optional<ReducedNet> reduce_for_deadlocks(const net::CompiledNet& net);
