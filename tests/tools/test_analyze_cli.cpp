@@ -56,6 +56,27 @@ TEST(CliAnalyze, RequireHoldsOnALiveCycle) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+TEST(CliAnalyze, TheDeadlockQuestionSaysWhatWasPreAgglomerated) {
+  // `queue` has two producers and one consumer that takes only its token: `use` is fused into each.
+  const auto dir = scratch_dir();
+  write_file(dir, "two.yaml",
+             "net: two\nsemantics: pt\nplaces:\n  - {id: a, tokens: 1}\n  - {id: b, tokens: 1}\n  - queue\n"
+             "  - done\ntransitions:\n  - {id: fromA, in: [a], out: [queue]}\n"
+             "  - {id: fromB, in: [b], out: [queue]}\n  - {id: use, in: [queue], out: [done]}\n");
+  const auto r = run_cellnet("analyze two.yaml --only deadlock --json --quiet --por off", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["removed"]["pre_agglomerated"], 1);
+  EXPECT_EQ(j["removed"]["pre_agglomerated_places"], nlohmann::json::array({"queue"}));
+  EXPECT_EQ(j["removed"]["transitions_after"], 2);
+  EXPECT_EQ(j["deadlocks"][0]["witness"], nlohmann::json::array({"fromA", "use", "fromB", "use"}));
+  const auto text = run_cellnet("analyze two.yaml --only deadlock --quiet", dir);
+  EXPECT_NE(text.out.find("0 places agglomerated, 1 pre-agglomerated, 0 implicit places removed"), std::string::npos)
+      << text.out;
+  EXPECT_EQ(run_cellnet("analyze two.yaml --only deadlock --json --quiet --reduce off", dir).out.find("pre_agglom"),
+            std::string::npos);
+}
+
 TEST(CliAnalyze, GatesFileFixesAGateAndTheDeadlockNamesIt) {
   const auto dir = scratch_dir();
   write_file(dir, "cycle.yaml", CYCLE);

@@ -135,6 +135,9 @@ TEST_P(MccCorrectness, DeadlockWithStructuralReductionAgreesWithTheContest) {
     const auto& reductions = j["reductions"];
     const bool structural = std::find(reductions.begin(), reductions.end(), "structural") != reductions.end();
     EXPECT_EQ(structural, !j["removed"].is_null()) << run.command;
+    if (structural) {
+      EXPECT_EQ(j["removed"]["pre_agglomerated"], j["removed"]["pre_agglomerated_places"].size()) << run.command;
+    }
     if (expected == "true") {
       EXPECT_FALSE(j["deadlocks"].at(0)["witness"].is_null()) << run.command;
     }
