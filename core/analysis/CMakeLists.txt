@@ -14,6 +14,8 @@ cellnet_add_core_library(analysis
     src/structural.cpp
     src/structural_reduction.cpp
     src/implicit_places.cpp
+    src/deadlock_proof.cpp
+    src/clause_search.cpp
     src/decomposition.cpp
     src/composition.cpp
     src/equivalence.cpp

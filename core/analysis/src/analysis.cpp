@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 
+#include "cellnet/analysis/deadlock_proof.hpp"
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/analysis/structural.hpp"
 #include "cellnet/analysis/stubborn_set.hpp"
@@ -381,6 +382,17 @@ bool structural_keeps_answers(const net::CompiledNet& net, const AnalysisOptions
          options.bounds.empty() && structural_reduction_applies(net);
 }
 
+/// The report of a net whose dead markings the structural proof ruled out: no state searched.
+AnalysisReport proved_deadlock_free(const net::CompiledNet& net, const AnalysisOptions& options) {
+  AnalysisReport r;
+  r.net = net.name;
+  r.semantics = net.semantics;
+  r.questions = options.questions;
+  r.deadlock = false;
+  r.reductions = {"deadlock-proof"};
+  return r;
+}
+
 /// The report of the reduced net read on the original: witnesses become firing sequences of the original.
 void read_back(const ReducedNet& reduced, const std::string& name, AnalysisReport& r) {
   r.net = name;
@@ -444,6 +456,7 @@ void rebind(AnalysisOptions& options, const net::CompiledNet& from, const net::C
 
 AnalysisReport analyze(const net::CompiledNet& net, const AnalysisOptions& given) {
   if (structural_keeps_answers(net, given)) {
+    if (deadlock_proof_applies(net) && proves_deadlock_free(net)) return proved_deadlock_free(net, given);
     if (const auto reduced = reduce_for_deadlocks(net)) {
       AnalysisOptions inner = given;
       inner.structural = false;
