@@ -9,7 +9,9 @@
 // CPU time to the answer and states stored. BM_Formulas/<model> decides all 48 contest formulas of the model
 // in one search (the upper bounds need every marking, so no reduction applies), total CPU time.
 // BM_Deadlock also runs on three contest instances too big to enumerate (TOO_BIG), generated into the build
-// tree (tests/support/mcc_families.hpp); their `full` variant stops at 2 GiB or 120 s with `partial` 1.
+// tree (tests/support/mcc_families.hpp); their `full` variant stops at 2 GiB or 120 s with `partial` 1. And on
+// models where the later rules matter (NEW_RULES): TokenRing-PT-015, which only the deadlock proof answers in
+// time (its searches stop at the same limits), and two that pre-agglomeration reduces.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -36,6 +38,9 @@ const char* const MODELS[] = {"Dekker-PT-015", "SharedMemory-PT-000010", "Railro
 /// Contest instances whose full state space does not fit this machine (README, "Contest models too big to
 /// enumerate"): built by the family generator, not read from ../shared/mcc.
 const char* const TOO_BIG[] = {"ResAllocation-PT-R050C002", "ResAllocation-PT-R100C002", "SharedMemory-PT-000100"};
+
+/// Models of ../shared/mcc where pre-agglomeration or the deadlock proof matters.
+const char* const NEW_RULES[] = {"TokenRing-PT-015", "Anderson-PT-04", "EisenbergMcGuire-PT-03"};
 
 std::string mcc_dir() {
   if (const char* env = std::getenv("CELLNET_MCC_DIR")) return env;
@@ -118,7 +123,8 @@ void deadlock(benchmark::State& state, const std::string& model, bool por, bool 
   options.max_states = 0;
   options.partial_order = por;
   options.structural = reduce;
-  const bool too_big = std::find(std::begin(TOO_BIG), std::end(TOO_BIG), model) != std::end(TOO_BIG);
+  const bool too_big = std::find(std::begin(TOO_BIG), std::end(TOO_BIG), model) != std::end(TOO_BIG) ||
+                       model == "TokenRing-PT-015";
   if (too_big) options.max_memory = std::size_t{2} << 30;
   cellnet::analysis::AnalysisReport report;
   for (auto _ : state) {
@@ -132,6 +138,10 @@ void deadlock(benchmark::State& state, const std::string& model, bool por, bool 
   state.counters["partial"] = report.partial && report.partial_reason != cellnet::analysis::StopReason::ANSWERED ? 1 : 0;
   state.counters["reduced"] = report.reductions.empty() ? 0 : 1;
   state.counters["removed_places"] = report.removed ? static_cast<double>(report.removed->places.size()) : 0;
+  state.counters["pre_agglomerated"] =
+      report.removed ? static_cast<double>(report.removed->pre_agglomerated.size()) : 0;
+  const auto& used = report.reductions;
+  state.counters["proved"] = std::find(used.begin(), used.end(), "deadlock-proof") != used.end() ? 1 : 0;
 }
 
 /// All three formula files of a model decided in one search.
@@ -212,6 +222,9 @@ int main(int argc, char** argv) {
         ->Iterations(1);
   }
   for (const char* model : TOO_BIG) {
+    register_deadlock(model);
+  }
+  for (const char* model : NEW_RULES) {
     register_deadlock(model);
   }
   benchmark::Initialize(&argc, argv);

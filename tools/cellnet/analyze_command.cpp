@@ -251,8 +251,9 @@ class AnalyzeCommand final : public Command {
                   "safe, deadlock and live for the expanded net (when every macro is a proper refinement that "
                   "meets the net only at its entry and exit); --require takes deadlock-free, live, safe, refinement");
     sub->add_option("--reduce", reduce_,
-                    "structural reduction where it keeps the answers asked: implicit places, dead transitions and "
-                    "post-agglomeration for deadlocks alone, implicit places no property reads for properties and "
+                    "structural reduction where it keeps the answers asked: a structural proof of deadlock freedom, "
+                    "implicit places, dead transitions, post- and pre-agglomeration for deadlocks alone, implicit "
+                    "places no property reads for properties and "
                     "formulas; on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--gates", gates_file_, "file fixing some gates: one SIGNAL: true|false per line");
