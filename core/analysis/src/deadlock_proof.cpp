@@ -9,6 +9,7 @@
 #include <map>
 #include <numeric>
 
+#include "cellnet/analysis/structural.hpp"
 #include "clause_search.hpp"
 
 namespace cellnet::analysis {
@@ -71,6 +72,20 @@ std::vector<std::vector<std::uint32_t>> marked_conserved_sets(const net::Compile
   return sets;
 }
 
+/// The supports of the semi-positive p-invariants that start with a token (Farkas), on nets small enough for
+/// their dense matrix (the bounds implicit_places.hpp uses: 2 million places x transitions, 400 invariants).
+std::vector<std::vector<std::uint32_t>> marked_invariants(const net::CompiledNet& net) {
+  std::vector<std::vector<std::uint32_t>> sets;
+  if (net.place_count() * net.transition_count() > 2'000'000) return sets;
+  for (const auto& invariant : p_invariants(net, 400).invariants) {
+    if (invariant.tokens <= 0) continue;
+    std::vector<std::uint32_t> support;
+    for (const auto& [id, w] : invariant.weights) support.push_back(static_cast<std::uint32_t>(net.find_place(id)));
+    sets.push_back(std::move(support));
+  }
+  return sets;
+}
+
 }  // namespace
 
 bool deadlock_proof_applies(const net::CompiledNet& net) {
@@ -97,13 +112,17 @@ bool proves_deadlock_free(const net::CompiledNet& net, std::uint64_t max_decisio
     }
     clauses.push_back(std::move(held_back));
   }
-  for (const auto& set : marked_conserved_sets(net)) {
-    std::vector<Literal> keeps_a_token;
-    for (const std::uint32_t p : set) keeps_a_token.push_back(detail::negative(p));
-    clauses.push_back(std::move(keeps_a_token));
-  }
-  return detail::satisfiable(static_cast<std::uint32_t>(net.place_count()), clauses, max_decisions) ==
-         detail::Satisfiable::NO;
+  const auto proved = [&](const std::vector<std::vector<std::uint32_t>>& sets) {
+    for (const auto& set : sets) {
+      std::vector<Literal> keeps_a_token;
+      for (const std::uint32_t p : set) keeps_a_token.push_back(detail::negative(p));
+      clauses.push_back(std::move(keeps_a_token));
+    }
+    return detail::satisfiable(static_cast<std::uint32_t>(net.place_count()), clauses, max_decisions) ==
+           detail::Satisfiable::NO;
+  };
+  // The cheap sets first; the invariants only when they are not enough (TokenRing-PT-015 needs none).
+  return proved(marked_conserved_sets(net)) || proved(marked_invariants(net));
 }
 
 }  // namespace cellnet::analysis

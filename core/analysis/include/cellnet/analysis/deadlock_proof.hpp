@@ -16,9 +16,11 @@ bool deadlock_proof_applies(const net::CompiledNet& net);
 /// True when no reachable marking of `net` can be dead, shown by a bounded search for a set E of empty places
 /// that every dead marking's empty places form and that no reachable marking's can: (1) every transition has an
 /// input or read place in E; (2) every conserved set of places (each transition's token changes on it sum to
-/// zero, so its token count never changes) that starts with a token keeps a place outside E. No such E: no
-/// dead marking. False when E exists (the net may or may not deadlock) or after `max_decisions` decisions of
-/// the search. @pre deadlock_proof_applies(net). @note Pure.
+/// zero, so its token count never changes) that starts with a token keeps a place outside E; tried first
+/// alone, then with (3) the support of every semi-positive p-invariant that starts with a token keeps a place
+/// outside E (Farkas, bounded as for the implicit places). No such E: no dead marking. False when E exists
+/// (the net may or may not deadlock) or after `max_decisions` decisions of a search.
+/// @pre deadlock_proof_applies(net). @note Pure.
 bool proves_deadlock_free(const net::CompiledNet& net, std::uint64_t max_decisions = 100'000);
 
 }  // namespace cellnet::analysis
