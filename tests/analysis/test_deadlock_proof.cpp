@@ -82,6 +82,23 @@ TEST(DeadlockProof, AnalyzeAnswersByItWithoutASearchAndOnlyForTheDeadlockQuestio
   EXPECT_GT(more.states, 0U);
 }
 
+TEST(DeadlockProof, TheInvariantsProveTwoRobotsThatTakeTheResourcesInTheSameOrder) {
+  // Fig. 9 with both robots taking A first: no dead marking. No place set is conserved here (taking A joins
+  // a robot's and A's places and drops a token), so the p-invariants (robot: idle + hasA + hasAB = 1; A: A +
+  // both robots' hasA and hasAB = 1; B) make the proof.
+  const auto net = pt("net: same_order\nsemantics: pt\nplaces:\n  - {id: r1_idle, tokens: 1}\n"
+                      "  - {id: r2_idle, tokens: 1}\n  - {id: A, tokens: 1}\n  - {id: B, tokens: 1}\n"
+                      "  - r1_hasA\n  - r1_hasAB\n  - r2_hasA\n  - r2_hasAB\ntransitions:\n"
+                      "  - {id: r1_takeA, in: [r1_idle, A], out: [r1_hasA]}\n"
+                      "  - {id: r1_takeB, in: [r1_hasA, B], out: [r1_hasAB]}\n"
+                      "  - {id: r1_release, in: [r1_hasAB], out: [r1_idle, A, B]}\n"
+                      "  - {id: r2_takeA, in: [r2_idle, A], out: [r2_hasA]}\n"
+                      "  - {id: r2_takeB, in: [r2_hasA, B], out: [r2_hasAB]}\n"
+                      "  - {id: r2_release, in: [r2_hasAB], out: [r2_idle, A, B]}\n");
+  EXPECT_TRUE(analysis::proves_deadlock_free(*net));
+  EXPECT_EQ(analysis::analyze(*net, asking(DEADLOCK, false, false)).deadlock, false);
+}
+
 TEST(DeadlockProof, AWeightedInputOrAGateTurnsItOff) {
   const auto weighted = pt("net: w\nsemantics: pt\nplaces:\n  - {id: a, tokens: 2}\ntransitions:\n"
                            "  - {id: t, in: [{place: a, weight: 2}], out: [{place: a, weight: 2}]}\n");
