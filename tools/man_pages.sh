@@ -39,6 +39,8 @@ page cellnet CELLNET "a supervisory controller for multi-robot work cells, progr
   "cellnet VERB [OPTIONS] [ARGUMENTS]" "$top" "$see_also"
 while read -r verb summary; do
   help=$(help_of "$verb")
-  usage=$(printf '%s\n' "$help" | grep -m1 '^Usage:' | sed 's/^Usage: *//')
+  # awk reads the whole text: `grep -m1` would close the pipe early, and under pipefail printf's SIGPIPE
+  # failed the build now and then.
+  usage=$(printf '%s\n' "$help" | awk '!found && /^Usage:/ { sub(/^Usage: */, ""); print; found = 1 }')
   page "cellnet-$verb" "CELLNET-${verb^^}" "$summary" "$usage" "$help" "cellnet(1)"
 done <<<"$listing"
