@@ -34,6 +34,8 @@ bool BlockFiling::file(std::uint64_t limit, bool parents) {
     slice.known.resize(count);
     slice.slot.resize(count);
   }
+  sighting_bytes_.resize(offset_[n]);
+  sighting_slice_.resize(offset_[n]);
   const auto room = store.shape_for_sightings(offset_[n]);
   if (room.second == 0) {
     for (Slice& slice : slices_) std::fill(slice.known.begin(), slice.known.end(), NOT_STORED);
@@ -89,15 +91,6 @@ void BlockFiling::forget_sightings() {
   }
 }
 
-std::size_t BlockFiling::slice_of(std::uint64_t j) const {
-  return static_cast<std::size_t>(std::upper_bound(offset_.begin(), offset_.end(), j) - offset_.begin() - 1);
-}
-
-const std::uint8_t* BlockFiling::sighting_bytes(std::uint64_t j) const {
-  const std::size_t v = slice_of(j);
-  return slices_[v].successors.bytes.data() + (j - offset_[v]) * out_.store_->stride();
-}
-
 void BlockFiling::sight_slice(std::size_t v) {
   StateSpace::Store& store = *out_.store_;
   Slice& slice = slices_[v];
@@ -105,7 +98,12 @@ void BlockFiling::sight_slice(std::size_t v) {
   const std::size_t count = batch.count;
   const std::size_t stride = store.stride();
   const std::uint64_t j0 = offset_[v];
-  const auto bytes_of = [this](std::uint64_t j) { return sighting_bytes(j); };
+  // Before any of them is sighted: a thread that meets one in the table (acquire) then reads these.
+  for (std::size_t k = 0; k < count; ++k) {
+    sighting_bytes_[j0 + k] = batch.bytes.data() + k * stride;
+    sighting_slice_[j0 + k] = static_cast<std::uint32_t>(v);
+  }
+  const auto bytes_of = [this](std::uint64_t j) { return sighting_bytes_[j]; };
   // Two stages as in the serial search: a successor's slot is prefetched 2 x AHEAD entries before its lookup,
   // and the marking its slot points at AHEAD entries before (a lookup is short: 8 and 32 measured slower than 16).
   constexpr std::size_t AHEAD = 16;
@@ -131,7 +129,7 @@ void BlockFiling::sight_slice(std::size_t v) {
         ++fresh;
         if (seen.displaced != StateSpace::Store::NO_SIGHTING) {
           const std::uint64_t j = seen.displaced;
-          const std::size_t w = slice_of(j);
+          const std::size_t w = sighting_slice_[j];
           slices_[w].known[j - offset_[w]] = NOT_STORED;
           std::atomic_ref<std::uint64_t>(fresh_[w]).fetch_sub(1, std::memory_order_relaxed);
         }

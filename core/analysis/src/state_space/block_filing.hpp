@@ -56,10 +56,6 @@ class BlockFiling {
   void forget_sightings();
   /// Grows the store's table to {slots, id_bits} with every thread.
   void grow_table(std::pair<std::size_t, std::uint32_t> shape);
-  /// The slice of sighting j of the block.
-  [[nodiscard]] std::size_t slice_of(std::uint64_t j) const;
-  /// The marking of sighting j of the block.
-  [[nodiscard]] const std::uint8_t* sighting_bytes(std::uint64_t j) const;
 
   Crew& crew_;
   StateSpace& out_;
@@ -70,6 +66,10 @@ class BlockFiling {
   std::vector<std::uint64_t> fresh_;     // per slice: its new states (counted by several threads at once)
   std::vector<std::uint64_t> base_;      // per slice: the number its first new state gets
   std::vector<std::uint64_t> arc_base_;  // per slice: the index of its first arc
+  // Per sighting j of the block, written by its slice before it sights (a table lookup that meets sighting j
+  // reads them: no search over the slices on the hot path): its marking, and its slice.
+  std::vector<const std::uint8_t*> sighting_bytes_;
+  std::vector<std::uint32_t> sighting_slice_;
 };
 
 }  // namespace cellnet::analysis::state_space

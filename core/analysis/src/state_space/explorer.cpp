@@ -232,9 +232,10 @@ class Explorer {
     options_.progress(store.size(), out_.edges_, store.bytes());
   }
 
-  /// Appends the successors of state s to `out` (their table slots prefetched); false when one of them does not
-  /// fit the marking mode (a second token in a place of a bit set). @note Only reads the store.
-  bool successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, Batch& out) const {
+  /// Appends the successors of state s to `out` (with `prefetch_slots`, their table slots prefetched); false when
+  /// one of them does not fit the marking mode (a second token in a place of a bit set). @note Only reads the store.
+  bool successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, Batch& out,
+                  bool prefetch_slots = true) const {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     mode_.load(store.at(s), cur);
@@ -280,7 +281,7 @@ class Explorer {
         } else {
           h = store.hash(packed_next);
         }
-        prefetch(h);
+        if (prefetch_slots) prefetch(h);
         hashes[k] = h;
         fired[k] = t;
         ++k;
@@ -315,8 +316,9 @@ class Explorer {
     typename Mode::Marking cur{};
     typename Mode::Marking next{};
     // As in the serial search, the next state's successors are made between a state's prefetches and its
-    // lookups.
-    out.fits = first >= last || successors(static_cast<StateId>(first), cur, next, batch);
+    // lookups. Without them, the slots are not prefetched: the block is looked up only once it is all expanded,
+    // when they are out of the cache again (measured: 10 % of the CPU time on ResAllocation-PT-R020C002).
+    out.fits = first >= last || successors(static_cast<StateId>(first), cur, next, batch, look_up);
     std::size_t from = 0;
     for (std::uint64_t s = first; s < last && out.fits; ++s) {
       const std::size_t to = batch.count;
@@ -324,7 +326,7 @@ class Explorer {
       if (look_up) {
         for (std::size_t k = from; k < to; ++k) store.prefetch_marking(batch.hashes[k]);
       }
-      if (s + 1 < last) out.fits = successors(static_cast<StateId>(s + 1), cur, next, batch);
+      if (s + 1 < last) out.fits = successors(static_cast<StateId>(s + 1), cur, next, batch, look_up);
       if (look_up) {
         for (std::size_t k = from; k < to; ++k) {
           out.known.push_back(store.find(batch.bytes.data() + k * stride, batch.hashes[k]));
@@ -365,7 +367,9 @@ class Explorer {
   Outcome run_parallel(std::uint64_t limit, bool parents) {
     const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;
-    constexpr std::uint64_t PER_THREAD = 1024;
+    // Each block costs three rounds of the crew (expand, sight, settle), each ending when its last part is done:
+    // larger blocks wait less often (4,096 measured no slower per state than 1,024 on one thread).
+    constexpr std::uint64_t PER_THREAD = 4096;
     // Each thread's share of a block is cut into this many slices, taken by whichever thread is free: on a
     // busy machine one thread may get no processor for a while, and the others then expand its slices.
     constexpr std::size_t SLICES_PER_THREAD = 8;
@@ -390,7 +394,8 @@ class Explorer {
         if (!slice.fits) return Outcome::NOT_ONE_SAFE;
       }
       if (in_parallel && filing.file(limit, parents)) {
-        if (!tell_expanded(filing) || must_stop(true)) return Outcome::EXPLORED;
+        // The memory as often as the serial search reads it (every 64 Ki states: it reads /proc).
+        if (!tell_expanded(filing) || must_stop((s >> 16) != ((s + block) >> 16))) return Outcome::EXPLORED;
       } else {
         for (std::size_t v = 0; v < parts; ++v) {
           if (!merge_slice(slices[v], ranges[v].first, ranges[v].second, limit, parents)) return Outcome::EXPLORED;

@@ -270,7 +270,8 @@ class StateSpace::Store {
     std::uint32_t* slots = table();
     for (std::size_t slot = h & mask_;; slot = (slot + 1) & mask_) {
       std::atomic_ref<std::uint32_t> entry(slots[slot]);
-      std::uint32_t v = entry.load(std::memory_order_relaxed);
+      // Acquire: what the owner of a sighting met here wrote before its claim (bytes_of) is visible.
+      std::uint32_t v = entry.load(std::memory_order_acquire);
       // Acquire and release: the sighting whose slot is taken was marked new by its owner before its own claim.
       if (v == 0 && entry.compare_exchange_strong(v, mine, std::memory_order_acq_rel)) {
         return {Sighted::FIRST, 0, NO_SIGHTING, slot};
