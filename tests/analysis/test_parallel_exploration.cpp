@@ -81,6 +81,32 @@ TEST(ParallelExploration, TwoAndThreeThreadsGiveTheGraphOfOneThread) {
   expect_same_graph(one, explore_with(*net, 3, 200'000));
 }
 
+/// `n` switches, each on or off, flipped one at a time: 2^n states, whose breadth-first levels (the states with
+/// k switches on) are up to C(n, n/2) wide, and each new state is reached from k others at once.
+std::shared_ptr<const net::CompiledNet> switches(int n) {
+  std::string yaml = "net: switches\nsemantics: pt\nplaces:\n";
+  for (int i = 0; i < n; ++i) yaml += "  - {id: off" + std::to_string(i) + ", tokens: 1}\n  - on" + std::to_string(i) + "\n";
+  yaml += "transitions:\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i);
+    yaml += "  - {id: up" + k + ", in: [off" + k + "], out: [on" + k + "]}\n";
+    yaml += "  - {id: down" + k + ", in: [on" + k + "], out: [off" + k + "]}\n";
+  }
+  auto loaded = net::parse_net_yaml(yaml, "switches.yaml");
+  EXPECT_TRUE(loaded.ok()) << loaded.diagnostics.to_string();
+  return compile(*loaded.net);
+}
+
+// Levels of 24,310 states: more than a block of two or three threads is stored beyond the block being filed, so
+// the next block is expanded while one is filed (what the carrying net's narrow levels seldom allow).
+TEST(ParallelExploration, AWideSearchExpandsTheNextBlockWhileOneIsFiled) {
+  const auto net = switches(17);
+  const StateSpace one = explore_with(*net, 1);
+  ASSERT_EQ(one.state_count(), 1U << 17);
+  expect_same_graph(one, explore_with(*net, 2));
+  expect_same_graph(one, explore_with(*net, 3));
+}
+
 TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
   const auto net = composed_carrying();
   const StateSpace one = explore_with(*net, 1, 500);

@@ -19,7 +19,7 @@ BlockFiling::BlockFiling(Crew& crew, std::size_t parts, StateSpace& out, bool ke
       base_(parts),
       arc_base_(parts) {}
 
-bool BlockFiling::file(std::uint64_t limit, bool parents) {
+bool BlockFiling::file(std::uint64_t limit, bool parents, const std::function<void(std::size_t)>* beside) {
   StateSpace::Store& store = *out_.store_;
   const std::size_t n = slices_.size();
   std::uint64_t arcs = 0;
@@ -58,7 +58,13 @@ bool BlockFiling::file(std::uint64_t limit, bool parents) {
     out_.parent_.resize(size);
     out_.parent_transition_.resize(size);
   }
-  crew_.run(n, [&](std::size_t v) { settle_slice(v, parents); });
+  crew_.run(beside == nullptr ? n : 2 * n, [&](std::size_t v) {
+    if (v < n) {
+      settle_slice(v, parents);
+    } else {
+      (*beside)(v - n);
+    }
+  });
   store.commit(size);
   if (keep_graph_) {
     out_.edge_begin_.resize(ranges_.back().second);

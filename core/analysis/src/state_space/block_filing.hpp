@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -34,8 +35,9 @@ class BlockFiling {
   /// are counted, so it knows its first number; (3) each slice stores its new states in their slots (settle)
   /// and records its arcs (record_arcs); (4) the table grows if it must. False when the block would pass the
   /// state limit (or 32-bit numbers): then the store is as before, every slice's `known` says what was stored,
-  /// and the serial merge finds where the search stops.
-  bool file(std::uint64_t limit, bool parents);
+  /// and the serial merge finds where the search stops. `beside` (unless null): a job of as many parts as the
+  /// block has slices, run in step (3)'s round when the block is filed (it may only read stored markings).
+  bool file(std::uint64_t limit, bool parents, const std::function<void(std::size_t)>* beside = nullptr);
 
   /// After file(): drops the states and arcs the block filed after state u of slice v, whose successors end at
   /// entry k1 of that slice (`keep_parents`: the parents are cut too).

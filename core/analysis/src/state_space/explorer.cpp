@@ -384,16 +384,39 @@ class Explorer {
     const std::function<void(std::size_t)> expand = [&](std::size_t v) {
       expand_slice(ranges[v].first, ranges[v].second, slices[v], !in_parallel);
     };
+    // The next block, expanded in the last round of this one's filing when the store holds all of it already
+    // (making successors only reads stored markings, which filing does not write): one round less per block.
+    std::vector<Slice> ahead_slices(parts);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> ahead_ranges(parts);
+    const std::function<void(std::size_t)> expand_ahead = [&](std::size_t v) {
+      expand_slice(ahead_ranges[v].first, ahead_ranges[v].second, ahead_slices[v], false);
+    };
+    const auto cut = [parts](std::vector<std::pair<std::uint64_t, std::uint64_t>>& into, std::uint64_t first,
+                             std::uint64_t count) {
+      for (std::size_t v = 0; v < parts; ++v) into[v] = {first + count * v / parts, first + count * (v + 1) / parts};
+    };
+    bool ahead_ready = false;
     std::uint64_t next_report = CHUNK_STATES;
     for (std::uint64_t s = 0; s < store.size();) {
-      // A block no larger than what is already stored, so each slice gets a fair share.
-      const std::uint64_t block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
-      for (std::size_t v = 0; v < parts; ++v) ranges[v] = {s + block * v / parts, s + block * (v + 1) / parts};
-      crew.run(parts, expand);
+      std::uint64_t block = 0;
+      if (ahead_ready) {
+        std::swap(slices, ahead_slices);
+        std::swap(ranges, ahead_ranges);
+        block = ranges.back().second - s;
+        ahead_ready = false;
+      } else {
+        // A block no larger than what is already stored, so each slice gets a fair share.
+        block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
+        cut(ranges, s, block);
+        crew.run(parts, expand);
+      }
       for (const Slice& slice : slices) {
         if (!slice.fits) return Outcome::NOT_ONE_SAFE;
       }
-      if (in_parallel && filing.file(limit, parents)) {
+      const bool ahead = in_parallel && store.size() - (s + block) >= PER_THREAD * n;
+      if (ahead) cut(ahead_ranges, s + block, PER_THREAD * n);
+      if (in_parallel && filing.file(limit, parents, ahead ? &expand_ahead : nullptr)) {
+        ahead_ready = ahead;
         // The memory as often as the serial search reads it (every 64 Ki states: it reads /proc).
         if (!tell_expanded(filing) || must_stop((s >> 16) != ((s + block) >> 16))) return Outcome::EXPLORED;
       } else {
