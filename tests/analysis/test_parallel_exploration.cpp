@@ -85,7 +85,9 @@ TEST(ParallelExploration, TwoAndThreeThreadsGiveTheGraphOfOneThread) {
 /// k switches on) are up to C(n, n/2) wide, and each new state is reached from k others at once.
 std::shared_ptr<const net::CompiledNet> switches(int n) {
   std::string yaml = "net: switches\nsemantics: pt\nplaces:\n";
-  for (int i = 0; i < n; ++i) yaml += "  - {id: off" + std::to_string(i) + ", tokens: 1}\n  - on" + std::to_string(i) + "\n";
+  for (int i = 0; i < n; ++i) {
+    yaml += "  - {id: off" + std::to_string(i) + ", tokens: 1}\n  - on" + std::to_string(i) + "\n";
+  }
   yaml += "transitions:\n";
   for (int i = 0; i < n; ++i) {
     const std::string k = std::to_string(i);

@@ -19,10 +19,10 @@ namespace cellnet::analysis::state_space {
 /// wait for the next round spinning for 200 microseconds, which covers the calling thread's work between two
 /// rounds, and then sleep; the calling thread spins 50 microseconds for the last parts of a round, then yields.
 /// A spin keeps the processor (a pause instruction, not a yield: with one other busy process on the machine, a
-/// yield gave it away for a time slice, and the other thread took 15 % of the parts instead of half). Longer
-/// spins only spend, on a busy machine, the share of processor time a thread needs when the round comes
-/// (measured with yields: with 5 ms of spinning, the other thread did 3 % of the parts at load 13; sleeping,
-/// about 30 %). The destructor stops and joins the others.
+/// yield gives it away for a time slice; at load 2.3 the other thread had 15 % of the process's processor
+/// samples). Longer spins only spend, on a busy machine, the share of processor time a thread needs when the
+/// round comes (measured with yields: with 5 ms of spinning, the other thread did 3 % of the parts at load 13;
+/// sleeping, about 30 %). The destructor stops and joins the others.
 class Crew {
  public:
   /// Starts threads - 1 threads beside the calling one (threads at least 1).

@@ -367,8 +367,9 @@ class Explorer {
   Outcome run_parallel(std::uint64_t limit, bool parents) {
     const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;
-    // Each block costs three rounds of the crew (expand, sight, settle), each ending when its last part is done:
-    // larger blocks wait less often (4,096 measured no slower per state than 1,024 on one thread).
+    // Each block costs two or three rounds of the crew (expand unless done ahead, sight, settle), each ending when
+    // its last part is done: larger blocks wait less often (4,096 measured no slower per state than 1,024 on one
+    // thread).
     constexpr std::uint64_t PER_THREAD = 4096;
     // Each thread's share of a block is cut into this many slices, taken by whichever thread is free: on a
     // busy machine one thread may get no processor for a while, and the others then expand its slices.
