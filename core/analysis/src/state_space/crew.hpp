@@ -16,13 +16,11 @@ namespace cellnet::analysis::state_space {
 /// Threads that share the parts of a job: run(parts, job) calls job(i) once for each i in [0, parts), on whichever
 /// thread takes it first (the calling thread too), and returns when every part is done. A thread the system has
 /// not scheduled holds up no one unless it is inside a part: the others take the parts it would have. Idle threads
-/// wait for the next round spinning for 200 microseconds, which covers the calling thread's work between two
-/// rounds, and then sleep; the calling thread spins 50 microseconds for the last parts of a round, then yields.
-/// A spin keeps the processor (a pause instruction, not a yield: with one other busy process on the machine, a
-/// yield gives it away for a time slice; at load 2.3 the other thread had 15 % of the process's processor
-/// samples). Longer spins only spend, on a busy machine, the share of processor time a thread needs when the
-/// round comes (measured with yields: with 5 ms of spinning, the other thread did 3 % of the parts at load 13;
-/// sleeping, about 30 %). The destructor stops and joins the others.
+/// wait for the next round spinning (yielding the processor) for 100 microseconds, which on an idle machine
+/// covers the calling thread's work between two rounds, and then sleep: on a busy machine a thread that spins
+/// longer only spends the share of processor time it needs when the round comes (measured: with 5 ms of
+/// spinning, the other thread did 3 % of the parts at load 13; sleeping, about 30 %). The destructor stops
+/// and joins the others.
 class Crew {
  public:
   /// Starts threads - 1 threads beside the calling one (threads at least 1).
