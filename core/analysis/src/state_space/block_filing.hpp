@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -34,8 +35,9 @@ class BlockFiling {
   /// are counted, so it knows its first number; (3) each slice stores its new states in their slots (settle)
   /// and records its arcs (record_arcs); (4) the table grows if it must. False when the block would pass the
   /// state limit (or 32-bit numbers): then the store is as before, every slice's `known` says what was stored,
-  /// and the serial merge finds where the search stops.
-  bool file(std::uint64_t limit, bool parents);
+  /// and the serial merge finds where the search stops. `beside` (unless null): a job of as many parts as the
+  /// block has slices, run in step (3)'s round when the block is filed (it may only read stored markings).
+  bool file(std::uint64_t limit, bool parents, const std::function<void(std::size_t)>* beside = nullptr);
 
   /// After file(): drops the states and arcs the block filed after state u of slice v, whose successors end at
   /// entry k1 of that slice (`keep_parents`: the parents are cut too).
@@ -56,10 +58,6 @@ class BlockFiling {
   void forget_sightings();
   /// Grows the store's table to {slots, id_bits} with every thread.
   void grow_table(std::pair<std::size_t, std::uint32_t> shape);
-  /// The slice of sighting j of the block.
-  [[nodiscard]] std::size_t slice_of(std::uint64_t j) const;
-  /// The marking of sighting j of the block.
-  [[nodiscard]] const std::uint8_t* sighting_bytes(std::uint64_t j) const;
 
   Crew& crew_;
   StateSpace& out_;
@@ -70,6 +68,10 @@ class BlockFiling {
   std::vector<std::uint64_t> fresh_;     // per slice: its new states (counted by several threads at once)
   std::vector<std::uint64_t> base_;      // per slice: the number its first new state gets
   std::vector<std::uint64_t> arc_base_;  // per slice: the index of its first arc
+  // Per sighting j of the block, written by its slice before it sights (a table lookup that meets sighting j
+  // reads them: no search over the slices on the hot path): its marking, and its slice.
+  std::vector<const std::uint8_t*> sighting_bytes_;
+  std::vector<std::uint32_t> sighting_slice_;
 };
 
 }  // namespace cellnet::analysis::state_space
