@@ -152,6 +152,7 @@ std::optional<Result<CellSegment>> CellSegment::make_fresh(const SegmentOptions&
     for (EndpointChannel& channel : layout->endpoints) {
       channel.record.generation.store(1, std::memory_order_relaxed);
     }
+    if (options.before_ready) options.before_ready(*layout);
     header.ready.store(1, std::memory_order_release);
     CellSegment segment(std::move(mapping), options.name, true);
     segment.origin_ = origin;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <memory>
 
@@ -96,6 +97,29 @@ TEST(CellSegment, AttachFromAnotherProcessSucceedsForTheSameBuild) {
     return attached.ok() && attached->layout().header.creator_pid.load() == getppid() ? 0 : 1;
   });
   EXPECT_EQ(wait_child(child), 0);
+}
+
+TEST(CellSegment, WhatBeforeReadyPutsInIsThereForAProcessThatAttachesTheMomentItCan) {
+  const std::string name = unique_segment("ready");
+  // A child attaches as soon as the segment exists and is ready (as a split cell's part started on its own
+  // does) and reports whether the variable was already defined then.
+  const pid_t attacher = fork_child([&] {
+    for (int i = 0; i < 5000; ++i) {
+      auto attached = CellSegment::attach(name);
+      if (attached.ok()) return attached->layout().variables.find("pose") >= 0 ? 0 : 3;
+      usleep(1000);
+    }
+    return 2;
+  });
+  SegmentOptions options;
+  options.name = name;
+  options.before_ready = [](SegmentLayout& layout) {
+    usleep(200'000);  // the child tries meanwhile: the segment exists but is not ready
+    (void)layout.variables.define("pose", 0, 2 * sizeof(double));
+  };
+  auto created = CellSegment::create(options);
+  ASSERT_TRUE(created.ok()) << created.error().message;
+  EXPECT_EQ(wait_child(attacher), 0) << "2: never attached, 3: attached before the variable was defined";
 }
 
 TEST(CellSegment, AttachToAMissingSegmentReportsNoSuchCell) {

@@ -18,6 +18,19 @@ std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, con
   const auto mode = static_cast<unsigned>(std::stoul(config.segment_mode, nullptr, 8));
   ipc::SegmentOptions options{ipc::segment_name(config.cell), config.cell, mode, resume};
   options.keep_holders = true;
+  // The variables go in before the segment is ready: a part started on its own attaches the moment it is, and
+  // its devices write at once; defining them after would race those writes (and another part's own defines)
+  // for the table's cells.
+  std::string error;
+  const auto define = [&](ipc::SegmentLayout& layout) {
+    define_net_variables(
+        layout.variables, whole,
+        [&config](const std::string& name) {
+          return static_cast<ipc::EndpointId>(find_device(config.devices, name).value_or(ipc::no_endpoint));
+        },
+        error);
+  };
+  options.before_ready = define;
   auto segment = ipc::CellSegment::create(options);
   if (!segment) {
     if (code_out != nullptr) *code_out = segment.error().code;
@@ -25,13 +38,9 @@ std::optional<ipc::CellSegment> make_split_segment(const CellConfig& config, con
         << "\n";
     return std::nullopt;
   }
-  std::string error;
-  define_net_variables(
-      segment.value().layout().variables, whole,
-      [&config](const std::string& name) {
-        return static_cast<ipc::EndpointId>(find_device(config.devices, name).value_or(ipc::no_endpoint));
-      },
-      error);
+  // A segment taken over (resumed) was ready already: its variables are kept, and one the net adds is defined
+  // now, as before.
+  if (segment.value().origin() == ipc::SegmentOrigin::RESUMED) define(segment.value().layout());
   if (!error.empty()) {
     err << error << "\n";
     return std::nullopt;

@@ -7,6 +7,7 @@
 /// file (byte 0: the creator, byte 1 + i: endpoint i; endpoint.hpp): the kernel drops it when the process
 /// dies, whatever the pid is reused for, and testing it with F_OFD_GETLK does not take it.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,10 @@ struct SegmentOptions {
   /// With resume: the variables' holders stay as they are (a split cell's shared segment, whose other
   /// controllers' devices go on holding what their firings gave them), instead of being cleared.
   bool keep_holders = false;
+  /// Fills a segment made anew (not one taken over) before it is marked ready, so no process that attaches
+  /// sees it half set up: the variables' table of a split cell, whose parts attach the moment it is ready.
+  /// Runs on the creating thread.
+  std::function<void(SegmentLayout&)> before_ready = nullptr;
 };
 
 /// What create() found.
