@@ -30,7 +30,6 @@ cellnet_add_core_library(runtime
     src/supervisor/journal_stream.cpp
     src/supervisor/ros_bridge.cpp
     src/trace/cell_trace.cpp
-    src/trace/lttng_provider.cpp
     src/device/child_process.cpp
     src/device/run_objects.cpp
     src/device/device_host.cpp
@@ -53,10 +52,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 target_link_libraries(cellnet_runtime PRIVATE PkgConfig::LIBSYSTEMD)
 
-# LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The call sites are
-# in the runtime, linked with LTTng's dynamic linkage (only libdl); the probes are libcellnet_lttng_provider.so,
-# which links LTTng-UST and which a process loads when it starts a cell (lttng_provider.cpp) and never unloads.
-# So `cellnet analyze`, `check` and the rest do not start LTTng-UST's threads or its walk of every loaded library.
+# LTTng-UST tracepoints (provider `cellnet`), on by default where liblttng-ust-dev is installed. The provider is
+# compiled into the runtime, so it is never unloaded while a session refers to it.
 pkg_check_modules(LTTNG_UST QUIET IMPORTED_TARGET lttng-ust)
 option(CELLNET_WITH_LTTNG "Emit LTTng-UST tracepoints for firings, commands and statuses" ${LTTNG_UST_FOUND})
 if(CELLNET_WITH_LTTNG)
@@ -67,16 +64,8 @@ if(CELLNET_WITH_LTTNG)
   # are LTTng's code, not ours.
   add_library(cellnet_lttng_probes OBJECT src/trace/lttng/lttng_probes.c)
   target_include_directories(cellnet_lttng_probes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_include_directories(cellnet_lttng_probes PRIVATE ${LTTNG_UST_INCLUDE_DIRS})
+  target_link_libraries(cellnet_lttng_probes PRIVATE PkgConfig::LTTNG_UST)
   target_sources(cellnet_runtime PRIVATE $<TARGET_OBJECTS:cellnet_lttng_probes>)
   target_compile_definitions(cellnet_runtime PRIVATE CELLNET_WITH_LTTNG)
-  target_link_libraries(cellnet_runtime PRIVATE ${CMAKE_DL_LIBS})
-  add_library(cellnet_lttng_provider MODULE src/trace/lttng/lttng_provider.c)
-  target_include_directories(cellnet_lttng_provider PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(cellnet_lttng_provider PRIVATE PkgConfig::LTTNG_UST)
-  set_target_properties(cellnet_lttng_provider PROPERTIES PREFIX "lib")
-  # Built with the runtime, so every program and test that runs a cell finds it in the build tree's lib/.
-  add_dependencies(cellnet_runtime cellnet_lttng_provider)
-  # Beside the plugins (plugins/CMakeLists.txt's CELLNET_INSTALL_PLUGINDIR), where lttng_provider.cpp looks.
-  install(TARGETS cellnet_lttng_provider LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/cellnet)
+  target_link_libraries(cellnet_runtime PRIVATE PkgConfig::LTTNG_UST ${CMAKE_DL_LIBS})
 endif()

@@ -35,9 +35,6 @@ done
 if [[ -e $build_dir/lib/libcellnet_svg_render.so && ! -e $usr/$libdir/cellnet/libcellnet_svg_render.so ]]; then
   fail "the package lacks export --to svg's Graphviz library"
 fi
-if grep -q '^CELLNET_WITH_LTTNG:BOOL=ON' "$build_dir/CMakeCache.txt"; then
-  [[ -e $usr/$libdir/cellnet/libcellnet_lttng_provider.so ]] || fail "the package lacks the LTTng tracepoint provider"
-fi
 
 # The unpacked tree is on its own: no build directory, no plugin path from the environment.
 cell=deb-$$

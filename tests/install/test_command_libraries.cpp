@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The libraries only some commands need are loaded by those alone, from the program's own tree: OpenCV's image
-// codecs by `vision detect` (a missing detector library is named with the directories searched), Graphviz by
-// `export --to svg`, LTTng-UST by a process that runs a cell.
+// codecs by `vision detect` (a missing detector library is named with the directories searched), and Graphviz by
+// `export --to svg`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "cycle_net.hpp"
-#include "live_cell.hpp"
 #include "run_command.hpp"
 #include "test_paths.hpp"
 
@@ -90,21 +89,6 @@ TEST(CliSvgLibrary, OnlyExportToSvgLoadsGraphviz) {
   EXPECT_NE(svg.out.find("<svg"), std::string::npos) << svg.out;
   EXPECT_NE(svg.err.find("libcellnet_svg_render.so"), std::string::npos) << svg.err;
   EXPECT_NE(svg.err.find("libgvc"), std::string::npos) << svg.err;
-}
-
-TEST(CliLttngProvider, OnlyACellRunLoadsLttngUst) {
-  const std::filesystem::path provider = std::string(CELLNET_BINARY_DIR) + "/lib/libcellnet_lttng_provider.so";
-  if (!std::filesystem::exists(provider)) GTEST_SKIP() << "this build has no LTTng-UST tracepoints";
-  const auto dir = scratch_dir();
-  expect_none_loaded({"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free"},
-                     {"file=liblttng-ust.so", "libcellnet_lttng_provider.so"}, dir);
-  write_file(dir, "once.yaml", "net: once\nplaces: [{id: a, tokens: 1}, b]\ntransitions: [{id: go, in: [a], out: [b]}]\n");
-  write_file(dir, "cell.yaml", "cell: " + unique_cell_name() + "\nnet: once.yaml\ndevices: []\nautostart: true\n");
-  const auto run = run_cellnet("run cell.yaml --until-idle", dir, "LD_DEBUG=files");
-  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
-  EXPECT_NE(run.out.find("final marking: b"), std::string::npos) << run.out;
-  EXPECT_NE(run.err.find(provider.string()), std::string::npos) << run.err;
-  EXPECT_NE(run.err.find("file=liblttng-ust.so"), std::string::npos) << run.err;
 }
 
 }  // namespace

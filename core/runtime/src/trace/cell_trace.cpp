@@ -8,14 +8,9 @@
 #include "cellnet/ipc/message.hpp"
 
 #include "cellnet/base/overloaded.hpp"
-#include "trace/lttng_provider.hpp"
 #include "trace/lttng_trace.hpp"
 
 namespace cellnet::runtime::detail {
-
-CellTrace::CellTrace(ipc::CellTraceRing* ring, std::string cell) : ring_(ring), cell_(std::move(cell)) {
-  load_lttng_provider();
-}
 
 void CellTrace::write(TraceKind kind, std::uint32_t subject, std::initializer_list<std::uint64_t> values) noexcept {
   if (ring_ == nullptr) return;

@@ -18,8 +18,8 @@ namespace cellnet::runtime::detail {
 /// @note The engine thread only: it is the trace ring's one writer.
 class CellTrace {
  public:
-  /// Traces into `ring` (nullptr: no ring events) for cell `cell` (LTTng names it); loads the LTTng provider.
-  CellTrace(ipc::CellTraceRing* ring, std::string cell);
+  /// Traces into `ring` (nullptr: no ring events) for cell `cell` (LTTng names it).
+  CellTrace(ipc::CellTraceRing* ring, std::string cell) : ring_(ring), cell_(std::move(cell)) {}
   /// One event of `kind` about `subject` with up to five values, stamped now.
   void write(TraceKind kind, std::uint32_t subject, std::initializer_list<std::uint64_t> values) noexcept;
   /// A device's sample `id` taken at `time_ns` by `device`: its value count and values (past the

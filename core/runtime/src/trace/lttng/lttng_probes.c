@@ -1,10 +1,7 @@
-// SPDX-License-Identifier: Apache-2.0
-/* The `cellnet` tracepoints' call sites, in the runtime. The probes themselves are the provider library
- * libcellnet_lttng_provider.so (lttng_provider.c), which lttng_provider.cpp loads when a cell starts: only a
- * process that runs a cell maps LTTng-UST (its constructor starts two threads and reads every loaded library's
- * ELF headers), and until the provider is loaded every tracepoint here is off. */
+/* Instantiates the `cellnet` tracepoint provider inside the runtime library: linked into every program that
+ * runs a cell, never a plugin, so it is never unloaded while a session may still refer to it. */
+#define LTTNG_UST_TRACEPOINT_CREATE_PROBES
 #define LTTNG_UST_TRACEPOINT_DEFINE
-#define LTTNG_UST_TRACEPOINT_PROBE_DYNAMIC_LINKAGE
 #include "trace/lttng/cellnet_tracepoints.h"
 
 #include "trace/lttng/lttng_calls.h"
