@@ -229,6 +229,14 @@ class MachineDevice final : public plugin::Device {
   /// A new outage fails the running command with the Modbus error; link_lost follows the link.
   void watch_link() {
     const LinkState link = modbus_->link();
+    // The signal goes out before the failed status, so the net sees both when it tests the place's output
+    // transitions; after it, a run to idle could end between the two.
+    const int lost = link.up ? 0 : 1;
+    if (lost != link_lost_) {
+      link_lost_ = lost;
+      host().signal("link_lost", lost);
+      if (lost == 0) host().log(1, "Modbus link to " + modbus_->where() + " is up");
+    }
     if (link.faults != faults_seen_) {
       faults_seen_ = link.faults;
       if (running_ != 0) {
@@ -236,12 +244,6 @@ class MachineDevice final : public plugin::Device {
       } else {
         host().log(2, "the Modbus link is down: " + link.error);
       }
-    }
-    const int lost = link.up ? 0 : 1;
-    if (lost != link_lost_) {
-      link_lost_ = lost;
-      host().signal("link_lost", lost);
-      if (lost == 0) host().log(1, "Modbus link to " + modbus_->where() + " is up");
     }
     for (const auto& [name, value] : modbus_->registers()) {
       const auto it = sampled_.find(name);
