@@ -48,11 +48,7 @@ LonePart::LonePart(const CellConfig& whole, const LoadedSplit& split, std::size_
   }
 }
 
-ipc::Result<bool> LonePart::open() {
-  ipc::DdsSettings settings;
-  settings.domain = whole_.split.dds_domain;
-  settings.config_file = whole_.split.dds_config;
-  settings.lease = std::chrono::milliseconds(static_cast<std::int64_t>(whole_.split.lease_s * 1000));
+ipc::Result<bool> LonePart::open(const ipc::DdsSettings& settings) {
   auto relay = ipc::DdsControlRelay::open(whole_.cell, controllers_, me_, settings,
                                           [this](const json& request) { return serve(request); });
   if (!relay) return relay.error();

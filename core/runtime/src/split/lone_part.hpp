@@ -39,8 +39,9 @@ class LonePart {
   LonePart(const CellConfig& whole, const LoadedSplit& split, std::size_t me, std::string journal,
            std::ostream& log);
 
-  /// Joins the DDS domain of `split.dds` with the relay the others' reloads reach this part through.
-  ipc::Result<bool> open();
+  /// Joins the DDS domain `settings` names (the cell file's `split.dds`) with the relay the others' reloads reach
+  /// this part through.
+  ipc::Result<bool> open(const ipc::DdsSettings& settings);
   /// `cellnet reload CELL.ME NET` on this part: the phases of every part, this one through `self`, the others
   /// over DDS; answers as the launcher's reload of a split cell does (reload_split_cell).
   /// @note This part's control server thread; blocks while the parts answer (bounded).

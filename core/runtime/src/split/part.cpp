@@ -58,16 +58,21 @@ std::optional<ipc::CellSegment> attach_or_make_segment(const CellConfig& config,
   return std::nullopt;
 }
 
+/// The DDS domain, configuration and lease the cell file's `split` section names.
+ipc::DdsSettings dds_settings(const CellConfig& config) {
+  ipc::DdsSettings settings;
+  settings.domain = config.split.dds_domain;
+  settings.config_file = config.split.dds_config;
+  settings.lease = std::chrono::milliseconds(static_cast<std::int64_t>(config.split.lease_s * 1000));
+  return settings;
+}
+
 /// The gate transport the cell file names (`split.transport`), joined as controller `me`.
 ipc::Result<std::unique_ptr<ipc::GateTransport>> open_transport(const CellConfig& config,
                                                                const std::vector<std::string>& controllers,
                                                                std::size_t me) {
   if (config.split.transport == GateTransportKind::DDS) {
-    ipc::DdsSettings settings;
-    settings.domain = config.split.dds_domain;
-    settings.config_file = config.split.dds_config;
-    settings.lease = std::chrono::milliseconds(static_cast<std::int64_t>(config.split.lease_s * 1000));
-    auto dds = ipc::DdsGateTransport::open_for_part(config.cell, controllers, me, settings);
+    auto dds = ipc::DdsGateTransport::open_for_part(config.cell, controllers, me, dds_settings(config));
     if (!dds) return dds.error();
     return std::unique_ptr<ipc::GateTransport>(std::move(dds).value());
   }
@@ -133,7 +138,7 @@ Outcome run_part(const CellConfig& file_config, const RunOptions& options, std::
   std::unique_ptr<LonePart> alone;
   if (config.split.transport == GateTransportKind::DDS && !started_by_launcher()) {
     alone = std::make_unique<LonePart>(config, *split, me, mine.journal, log);
-    if (auto opened = alone->open(); !opened) {
+    if (auto opened = alone->open(dds_settings(config)); !opened) {
       err << base::format_compiler_style({{config.file}, "cell '" + config.cell + "': " + opened.error().message})
           << "\n";
       return Outcome::FAULT;
