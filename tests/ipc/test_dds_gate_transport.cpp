@@ -125,7 +125,8 @@ TEST(DdsGateTransport, TheCountsBalanceAcrossAControllerKilledAndStartedAgain) {
   constexpr std::uint32_t FIRST = 20;   // left's first run to right
   constexpr std::uint32_t SECOND = 7;   // left's second run to right
   constexpr std::uint32_t BACK = 5;     // right to left's second run
-  testing::SharedWords words;  // [0] the second run may start, [1] its sent, [2] its received, [3] it counted, [4] end
+  // [0] the second run may start, [1] its sent, [2] its received, [3] it counted, [4] end, [5] it took, [6] counted
+  testing::SharedWords words;
   // Both runs of left are forked before this process touches DDS (each a participant of its own).
   const pid_t first = fork_child([&] {
     auto transport = DdsGateTransport::open(cell, controllers, 0, settings, {});
@@ -146,7 +147,14 @@ TEST(DdsGateTransport, TheCountsBalanceAcrossAControllerKilledAndStartedAgain) {
     if (!flush_until(t, [&] { return transport.value()->ready(1); })) return 3;
     for (std::uint32_t i = 0; i < SECOND; ++i) t.send(1, {i, 0});
     std::uint64_t taken = 0;
-    if (!flush_until(t, [&] { take_all(t, taken); return taken == BACK; })) return 4;
+    // Counted, not taken: what right wrote to the first run may reach this one too (applied, never counted).
+    const bool counted = flush_until(t, [&] {
+      take_all(t, taken);
+      words[5] = taken;
+      words[6] = t.received();
+      return t.received() == BACK;
+    });
+    if (!counted) return 4;
     words[1] = t.sent();
     words[2] = t.received();
     words[3] = 1;
@@ -159,7 +167,9 @@ TEST(DdsGateTransport, TheCountsBalanceAcrossAControllerKilledAndStartedAgain) {
   DdsGateTransport& right = *opened.value();
   std::uint64_t taken = 0;
   ASSERT_TRUE(flush_until(right, [&] { take_all(right, taken); return taken == FIRST; })) << taken;
-  // Written to the first run, which may take them or not: they die with it either way.
+  // Written to the first run (once right has its `ready`, else they would wait and go to the second run), which
+  // may take them or not: they die with it either way.
+  ASSERT_TRUE(flush_until(right, [&] { return right.ready(0); })) << "left's first run ready";
   for (std::uint32_t i = 0; i < 3; ++i) right.send(0, {i, 1});
   right.flush();
   EXPECT_EQ(right.received(), FIRST);
@@ -171,7 +181,7 @@ TEST(DdsGateTransport, TheCountsBalanceAcrossAControllerKilledAndStartedAgain) {
   taken = 0;
   ASSERT_TRUE(flush_until(right, [&] { take_all(right, taken); return taken == SECOND; })) << taken;
   for (std::uint32_t i = 0; i < BACK; ++i) right.send(0, {i, 1});
-  ASSERT_TRUE(flush_until(right, [&] { return words[3].load() == 1; })) << "left's second run took right's updates";
+  ASSERT_TRUE(flush_until(right, [&] { return words[3].load() == 1; })) << "left's second run took right's updates: taken " << words[5].load() << " counted " << words[6].load();
   // Each side counts what passed between the runs up now: the sums balance, as the launcher's census asks.
   EXPECT_EQ(right.sent(), BACK);
   EXPECT_EQ(right.received(), SECOND);
