@@ -12,13 +12,19 @@
 // tree (tests/support/mcc_families.hpp); their `full` variant stops at 2 GiB or 120 s with `partial` 1. And on
 // models where the later rules matter (NEW_RULES): TokenRing-PT-015, which only the deadlock proof answers in
 // time (its searches stop at the same limits), and two that pre-agglomeration reduces.
+// BM_BlockHandover/{one_thread,two_threads} is what BM_StateSpaceThreads pays to share work: a 512 KiB block
+// (a block's successors) written and then read by one thread, or written by a second thread and read by the
+// first, in turns; counter ns_per_line, per 64-byte line.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
+#include <vector>
 
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/net/load.hpp"
@@ -182,6 +188,52 @@ void formulas(benchmark::State& state, const std::string& model) {
   state.counters["states"] = static_cast<double>(states);
 }
 
+/// BM_BlockHandover: `handed` false, one thread writes the block and reads it back; true, a second thread
+/// writes it and this one reads it, taking turns through one atomic.
+void block_handover(benchmark::State& state, bool handed) {
+  constexpr std::size_t WORDS = 512 * 1024 / sizeof(std::uint64_t);
+  std::vector<std::uint64_t> block(WORDS);
+  std::atomic<std::uint64_t> turn{0};  // odd: the block is written and may be read; even: it may be written
+  std::atomic<bool> stop{false};
+  const auto write = [&block](std::uint64_t round) {
+    for (std::size_t i = 0; i < WORDS; ++i) block[i] = i + round;
+  };
+  std::thread writer;
+  if (handed) {
+    writer = std::thread([&] {
+      for (std::uint64_t round = 0;; ++round) {
+        while (turn.load(std::memory_order_acquire) != 2 * round) {
+          if (stop.load(std::memory_order_relaxed)) return;
+          std::this_thread::yield();
+        }
+        write(round);
+        turn.store(2 * round + 1, std::memory_order_release);
+      }
+    });
+  }
+  std::uint64_t sum = 0;
+  std::uint64_t round = 0;
+  const auto began = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    if (handed) {
+      while (turn.load(std::memory_order_acquire) != 2 * round + 1) std::this_thread::yield();
+    } else {
+      write(round);
+    }
+    for (std::size_t i = 0; i < WORDS; ++i) sum += block[i];
+    ++round;
+    if (handed) turn.store(2 * round, std::memory_order_release);
+  }
+  const std::chrono::duration<double, std::nano> spent = std::chrono::steady_clock::now() - began;
+  benchmark::DoNotOptimize(sum);
+  if (handed) {
+    stop.store(true);
+    writer.join();
+  }
+  const double lines = static_cast<double>(state.iterations()) * WORDS * sizeof(std::uint64_t) / 64;
+  state.counters["ns_per_line"] = spent.count() / lines;
+}
+
 /// BM_Deadlock's variants: suffix -> (stubborn sets, structural reduction).
 const std::pair<const char*, std::pair<bool, bool>> DEADLOCK_VARIANTS[] = {
     {"/full", {false, false}}, {"/por", {true, false}}, {"/por_reduce", {true, true}}};
@@ -227,6 +279,8 @@ int main(int argc, char** argv) {
   for (const char* model : NEW_RULES) {
     register_deadlock(model);
   }
+  benchmark::RegisterBenchmark("BM_BlockHandover/one_thread", block_handover, false)->UseRealTime();
+  benchmark::RegisterBenchmark("BM_BlockHandover/two_threads", block_handover, true)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
