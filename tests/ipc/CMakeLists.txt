@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # One executable per unit; every test case is its own ctest test, so ctest -j runs them side by side
 # (each uses segment names that contain its pid).
-foreach(unit spsc_ring message trace_ring cell_segment peer_liveness shared_variable control_socket doorbell
+foreach(unit spsc_ring message trace_ring cell_segment peer_liveness shared_variable pid_lock control_socket doorbell
              gate_transport dds_gate_transport dds_control_relay cell_directory)
   add_executable(test_ipc_${unit} test_${unit}.cpp)
   target_link_libraries(test_ipc_${unit} PRIVATE cellnet::ipc GTest::gtest_main $<BUILD_INTERFACE:cellnet_warnings>)

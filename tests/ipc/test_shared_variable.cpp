@@ -3,7 +3,9 @@
 
 #include <array>
 #include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cellnet/ipc/cell_segment.hpp"
 #include "cellnet/ipc/shared_variable.hpp"
@@ -139,6 +141,46 @@ TEST(SharedVariable, OnlyTheHolderProcessWritesAndReadersSeeWholeSnapshots) {
   EXPECT_EQ(shared[0].load(), 1000U);
   EXPECT_EQ(variables.refused_writes(cell), 1000U);
   EXPECT_GT(shared[2].load(), 0U);
+}
+
+TEST(SharedVariable, ProcessesDefiningTheSameNamesAtOnceGetOneCellEach) {
+  // The parts of a split cell started (or reloaded) together define their net's variables in one table.
+  constexpr int PROCESSES = 3;
+  constexpr int NAMES = 24;
+  const auto name_of = [](int k) { return "part.variable" + std::to_string(k); };
+  for (int round = 0; round < 60; ++round) {
+    const std::string segment_name = unique_segment("vardef");
+    CellSegment segment = make_segment(segment_name);
+    SharedWords shared;  // [0] go
+    std::vector<pid_t> parts;
+    for (int p = 0; p < PROCESSES; ++p) {
+      parts.push_back(fork_child([&, p] {
+        auto attached = CellSegment::attach(segment_name);
+        if (!attached.ok()) return 2;
+        CellVariables& mine = attached.value().layout().variables;
+        while (shared[0].load() == 0) cpu_relax();
+        std::vector<int> got(NAMES);
+        for (int i = 0; i < NAMES; ++i) {
+          const int k = (p % 2 == 0) ? i : NAMES - 1 - i;  // some from the front, some from the back
+          got[k] = mine.find_or_define(name_of(k), static_cast<std::uint32_t>(k), 8 * (1 + k % 4));
+          if (got[k] < 0) return 3;
+        }
+        for (int k = 0; k < NAMES; ++k) {
+          if (mine.find(name_of(k)) != got[k]) return 4;  // another cell of the same name came first
+        }
+        return 0;
+      }));
+    }
+    shared[0].store(1);
+    for (pid_t p : parts) EXPECT_EQ(wait_child(p), 0) << "round " << round;
+    CellVariables& variables = segment.layout().variables;
+    EXPECT_EQ(variables.defined_count(), static_cast<std::size_t>(NAMES)) << "round " << round;
+    for (int k = 0; k < NAMES; ++k) {
+      const int cell = variables.find(name_of(k));
+      ASSERT_GE(cell, 0) << name_of(k);
+      EXPECT_EQ(variables.size(cell), static_cast<std::size_t>(8 * (1 + k % 4)));
+    }
+  }
 }
 
 }  // namespace

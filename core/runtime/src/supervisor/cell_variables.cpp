@@ -14,8 +14,7 @@ std::vector<int> define_net_variables(ipc::CellVariables& table, const net::Comp
   std::vector<int> cells;
   for (const auto& v : net.variables) {
     const auto mutex = v.mutex_place < 0 ? ipc::no_endpoint : static_cast<std::uint32_t>(v.mutex_place);
-    int cell = table.find(v.name);
-    if (cell < 0) cell = table.define(v.name, mutex, v.doubles * sizeof(double));
+    const int cell = table.find_or_define(v.name, mutex, v.doubles * sizeof(double));
     if (cell < 0 || table.size(cell) != v.doubles * sizeof(double)) {
       error = base::format_compiler_style(base::Diagnostic{v.where, "shared variable '" + v.name + "': the cell's table (" +
                                              std::to_string(ipc::CellVariables::capacity) + " variables) cannot hold it"});

@@ -10,6 +10,7 @@
 #include <span>
 #include <string_view>
 
+#include "cellnet/ipc/pid_lock.hpp"
 #include "cellnet/ipc/spsc_ring.hpp"
 
 namespace cellnet::ipc {
@@ -63,29 +64,19 @@ class SharedVariableTable {
 
   /// Defines a cell; returns its index, or -1 when the table is full, the name too long or taken, or the size
   /// too large.
-  /// @note Setup time only (the creator, before devices attach); not thread-safe.
+  /// @note Any process at once (a PidLock); blocks for as long as another process defines.
   int define(std::string_view name, std::uint32_t mutex_place, std::size_t size) noexcept {
-    if (name.empty() || name.size() > max_variable_name || size == 0 || size > max_variable_size ||
-        find(name) >= 0) {
-      return -1;
-    }
-    for (std::size_t i = 0; i < Cells; ++i) {
-      SharedVariableCell& cell = cells_[i];
-      if (cell.defined.load(std::memory_order_relaxed) == 0) {
-        name.copy(cell.name, name.size());
-        cell.name[name.size()] = '\0';
-        cell.mutex_place = mutex_place;
-        cell.size = static_cast<std::uint32_t>(size);
-        cell.holder.store(no_endpoint, std::memory_order_relaxed);
-        cell.sequence.store(0, std::memory_order_relaxed);
-        for (auto& word : cell.words) {
-          word.store(0, std::memory_order_relaxed);
-        }
-        cell.defined.store(1, std::memory_order_release);
-        return static_cast<int>(i);
-      }
-    }
-    return -1;
+    const PidLock lock(define_lock_);
+    return find(name) >= 0 ? -1 : define_unlocked(name, mutex_place, size);
+  }
+  /// The cell named `name`: the one defined already, else one defined now as define() does; -1 when define()
+  /// refuses. Parts of a split cell that start (or reload) at once define the same names in one table: each
+  /// name gets one cell.
+  /// @note Any process at once (a PidLock).
+  int find_or_define(std::string_view name, std::uint32_t mutex_place, std::size_t size) noexcept {
+    const PidLock lock(define_lock_);
+    const int found = find(name);
+    return found >= 0 ? found : define_unlocked(name, mutex_place, size);
   }
 
   /// How many cells are defined.
@@ -217,6 +208,29 @@ class SharedVariableTable {
     return true;
   }
 
+  /// define() with the lock held.
+  int define_unlocked(std::string_view name, std::uint32_t mutex_place, std::size_t size) noexcept {
+    if (name.empty() || name.size() > max_variable_name || size == 0 || size > max_variable_size) return -1;
+    for (std::size_t i = 0; i < Cells; ++i) {
+      SharedVariableCell& cell = cells_[i];
+      if (cell.defined.load(std::memory_order_relaxed) == 0) {
+        name.copy(cell.name, name.size());
+        cell.name[name.size()] = '\0';
+        cell.mutex_place = mutex_place;
+        cell.size = static_cast<std::uint32_t>(size);
+        cell.holder.store(no_endpoint, std::memory_order_relaxed);
+        cell.sequence.store(0, std::memory_order_relaxed);
+        for (auto& word : cell.words) {
+          word.store(0, std::memory_order_relaxed);
+        }
+        cell.defined.store(1, std::memory_order_release);  // find() reads the name only after this
+        return static_cast<int>(i);
+      }
+    }
+    return -1;
+  }
+
+  alignas(cache_line_size) PidLockWord define_lock_{0};
   SharedVariableCell cells_[Cells];
 };
 
