@@ -8,6 +8,7 @@ cellnet_add_core_library(runtime
     src/journal/journal_writer.cpp
     src/journal/journal_record.cpp
     src/run.cpp
+    src/dds_loader.cpp
     src/run_options.cpp
     src/outcome.cpp
     src/cell_statistics.cpp

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # The host side of the plugin boundary: opening and checking plugin libraries. The supervisor and the
 # command line link it; a plugin never does (it links only cellnet::plugin_sdk).
-add_library(cellnet_plugin_host STATIC src/plugin_library.cpp src/plugin_search_path.cpp)
+add_library(cellnet_plugin_host STATIC src/plugin_library.cpp src/plugin_search_path.cpp src/own_library.cpp)
 add_library(cellnet::plugin_host ALIAS cellnet_plugin_host)
 target_include_directories(cellnet_plugin_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

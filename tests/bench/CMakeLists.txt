@@ -25,12 +25,12 @@ endif()
 
 # bench_gate: BM_GateMessage/{shm,dds,dds_raw}, a split cell's gate message between two processes (issue 15).
 cellnet_add_benchmark(bench_gate bench_gate.cpp)
-target_link_libraries(bench_gate PRIVATE cellnet::ipc CycloneDDS::ddsc)
+target_link_libraries(bench_gate PRIVATE cellnet_dds CycloneDDS::ddsc)
 target_include_directories(bench_gate PRIVATE $<TARGET_PROPERTY:cellnet_dds_idl,INTERFACE_INCLUDE_DIRECTORIES>)
 # bench_shared_transition: BM_SharedTransition/{shm,dds}, a shared transition's handshake between two controllers'
 # engines and gate exchanges (the runtime's private split/gate_exchange.hpp), one process each (issue 15).
 cellnet_add_benchmark(bench_shared_transition bench_shared_transition.cpp)
-target_link_libraries(bench_shared_transition PRIVATE cellnet::runtime cellnet::ipc rt)
+target_link_libraries(bench_shared_transition PRIVATE cellnet::runtime cellnet_dds rt)
 target_include_directories(bench_shared_transition PRIVATE ${CMAKE_SOURCE_DIR}/core/runtime/src)
 
 # bench_analysis: state-space exploration on the MCC performance tier (issue 3); the models are found through

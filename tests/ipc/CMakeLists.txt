@@ -8,3 +8,6 @@ foreach(unit spsc_ring message trace_ring cell_segment peer_liveness shared_vari
   target_include_directories(test_ipc_${unit} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(test_ipc_${unit} TEST_PREFIX "ipc." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endforeach()
+# The DDS classes' own tests link them directly (the program loads them from libcellnet_ipc_dds.so).
+target_link_libraries(test_ipc_dds_gate_transport PRIVATE cellnet_dds)
+target_link_libraries(test_ipc_dds_control_relay PRIVATE cellnet_dds)

@@ -3,8 +3,8 @@
 cellnet_add_test_binary(test_cli cli cellnet::runtime cellnet::ipc nlohmann_json::nlohmann_json)
 target_link_libraries(test_cli PRIVATE cellnet_sim_world cellnet_mobile_control cellnet::robot_language)
 # test_cli_ros_topics.cpp: a stand-in ROS 2 node (tests/support/ros2_node.hpp) on Cyclone's C API, with the
-# std_msgs types cellnet_ipc carries.
-target_link_libraries(test_cli PRIVATE CycloneDDS::ddsc)
+# std_msgs types cellnet_dds carries, and its loopback-only configuration.
+target_link_libraries(test_cli PRIVATE cellnet_dds CycloneDDS::ddsc)
 target_include_directories(test_cli PRIVATE $<TARGET_PROPERTY:cellnet_dds_idl,INTERFACE_INCLUDE_DIRECTORIES>)
 add_dependencies(test_cli cellnet cellnet_man_pages cellnet_timer cellnet_scripted cellnet_mobile cellnet_vision cellnet_arm)
 if(CELLNET_ENABLE_ASAN)

@@ -1,14 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-/// @file The plugin directories a command of this program searches, and this program's own file.
+/// @file The plugin directories a command of this program searches.
 
 #include <string>
 #include <vector>
 
 namespace cellnet::cli {
-
-/// The file this process runs from (/proc/self/exe), or empty when it cannot be read.
-std::string this_program();
 
 /// CELLNET_PLUGIN_PATH's directories, then `config_dirs` (a cell file's `plugin_dirs`), then this program's
 /// own build or install tree's plugin directories.

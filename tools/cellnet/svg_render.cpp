@@ -5,8 +5,7 @@
 #ifdef CELLNET_WITH_GRAPHVIZ
 #include <cstdlib>
 
-#include "command_library.hpp"
-#include "plugin_dirs.hpp"
+#include "cellnet/plugin_host/own_library.hpp"
 #include "svg_render_library.h"
 #endif
 
@@ -18,8 +17,8 @@ bool svg_available() { return true; }
 
 std::optional<std::string> render_svg(const std::string& dot, std::string& error) {
   // Graphviz is loaded only here (svg_render_library.h): no other command maps it.
-  const auto entry = load_command_entry(CELLNET_SVG_RENDER_LIBRARY, CELLNET_SVG_RENDER_ENTRY_NAME,
-                                        command_library_dirs(this_program()));
+  const auto entry = plugin::load_library_entry(CELLNET_SVG_RENDER_LIBRARY, CELLNET_SVG_RENDER_ENTRY_NAME,
+                                                plugin::own_library_dirs(plugin::this_program()));
   if (entry.function == nullptr) {
     error = entry.error;
     return std::nullopt;

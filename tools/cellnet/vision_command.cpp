@@ -5,10 +5,9 @@
 // libcellnet_vision_command.so (vision_detect_library.h), loaded only by this command.
 #include <iostream>
 
+#include "cellnet/plugin_host/own_library.hpp"
 #include "cli.hpp"
-#include "command_library.hpp"
 #include "commands.hpp"
-#include "plugin_dirs.hpp"
 #include "vision_detect_library.h"
 
 namespace cellnet::cli {
@@ -42,8 +41,8 @@ class VisionCommand final : public Command {
       std::cerr << "cellnet vision detect: --annotate draws on one image; give exactly one IMAGE\n";
       return USAGE;
     }
-    const auto entry = load_command_entry(CELLNET_VISION_COMMAND_LIBRARY, CELLNET_VISION_DETECT_ENTRY_NAME,
-                                          command_library_dirs(this_program()));
+    const auto entry = plugin::load_library_entry(CELLNET_VISION_COMMAND_LIBRARY, CELLNET_VISION_DETECT_ENTRY_NAME,
+                                                  plugin::own_library_dirs(plugin::this_program()));
     if (entry.function == nullptr) {
       std::cerr << "cellnet vision detect: " << entry.error << "\n";
       return REFUSED;

@@ -10,6 +10,7 @@
 #include "cellnet/ipc/control_socket.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/net/identity.hpp"
+#include "dds_loader.hpp"
 #include "supervisor/reload.hpp"
 
 namespace cellnet::runtime::detail {
@@ -49,8 +50,10 @@ LonePart::LonePart(const CellConfig& whole, const LoadedSplit& split, std::size_
 }
 
 ipc::Result<bool> LonePart::open(const ipc::DdsSettings& settings) {
-  auto relay = ipc::DdsControlRelay::open(whole_.cell, controllers_, me_, settings,
-                                          [this](const json& request) { return serve(request); });
+  auto dds = dds_library("a part started alone with `split.transport: dds`");
+  if (!dds) return dds.error();
+  auto relay = dds.value()->open_control_relay(whole_.cell, controllers_, me_, settings,
+                                               [this](const json& request) { return serve(request); });
   if (!relay) return relay.error();
   relay_ = std::move(relay).value();
   return true;

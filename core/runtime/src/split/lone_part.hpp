@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A part of a split cell started on its own (`--part C --transport dds`, no launcher, maybe on another
-// machine) does over DDS (ipc::DdsControlRelay) what the launcher does for the parts it starts: the part
+// machine) does over DDS (ipc::ControlRelay) what the launcher does for the parts it starts: the part
 // asked to reload (`cellnet reload CELL.C NET`) walks every part through the launcher's phases (SplitReload),
 // sending the net's text, which each stores beside its journal so that its `--resume` finds the net it
 // swapped to; and a part's unhandled alarm has every other part stop its devices.
@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "cellnet/ipc/dds_control_relay.hpp"
+#include "cellnet/ipc/control_relay.hpp"
+#include "cellnet/ipc/dds_settings.hpp"
+#include "cellnet/ipc/result.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/split_plan.hpp"
 #include "split/split_reload.hpp"
@@ -69,7 +71,7 @@ class LonePart {
   std::mutex mutex_;  ///< running_ and prepared_: used by the control server's thread and the relay's
   RunningSplit running_;
   nlohmann::json prepared_;  ///< the args of the prepare this part last took from another part
-  std::unique_ptr<ipc::DdsControlRelay> relay_;
+  std::unique_ptr<ipc::ControlRelay> relay_;
 };
 
 }  // namespace cellnet::runtime::detail

@@ -13,10 +13,11 @@
 
 #include "cellnet/base/compiler_style.hpp"
 #include "cellnet/ipc/control_socket.hpp"
-#include "cellnet/ipc/dds_gate_transport.hpp"
+#include "cellnet/ipc/dds_settings.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/ipc/names.hpp"
 #include "cellnet/runtime/split_plan.hpp"
+#include "dds_loader.hpp"
 #include "split/gate_exchange.hpp"
 #include "split/lone_part.hpp"
 #include "split/split_segment.hpp"
@@ -72,9 +73,9 @@ ipc::Result<std::unique_ptr<ipc::GateTransport>> open_transport(const CellConfig
                                                                const std::vector<std::string>& controllers,
                                                                std::size_t me) {
   if (config.split.transport == GateTransportKind::DDS) {
-    auto dds = ipc::DdsGateTransport::open_for_part(config.cell, controllers, me, dds_settings(config));
+    auto dds = dds_library("`split.transport: dds`");
     if (!dds) return dds.error();
-    return std::unique_ptr<ipc::GateTransport>(std::move(dds).value());
+    return dds.value()->open_gate_transport(config.cell, controllers, me, dds_settings(config));
   }
   auto shm = ipc::ShmGateTransport::open(config.cell, controllers, me);
   if (!shm) return shm.error();

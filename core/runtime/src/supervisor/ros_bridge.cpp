@@ -10,6 +10,7 @@
 
 #include "cellnet/base/compiler_style.hpp"
 #include "cellnet/base/overloaded.hpp"
+#include "dds_loader.hpp"
 
 namespace cellnet::runtime::detail {
 namespace {
@@ -58,7 +59,9 @@ std::unique_ptr<RosBridge> RosBridge::open(const CellConfig& config, const std::
 
 bool RosBridge::connect(std::shared_ptr<const net::CompiledNet> net, std::ostream& err) {
   topics_.reset();  // a reload's new topics replace the old net's (one participant at a time)
-  auto topics = ipc::RosTopics::open(cell_, net->place_ids, settings_, wake_);
+  auto dds = dds_library("`ros.topics`");
+  auto topics = dds ? dds.value()->open_ros_topics(cell_, net->place_ids, settings_, wake_)
+                    : ipc::Result<std::unique_ptr<ipc::RosTopics>>(dds.error());
   if (!topics) {
     err << base::format_compiler_style({{file_}, "ROS 2 topics of cell '" + cell_ + "': " + topics.error().message})
         << "\n";

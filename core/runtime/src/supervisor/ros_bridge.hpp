@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cellnet/engine/engine.hpp"
+#include "cellnet/ipc/dds_settings.hpp"
 #include "cellnet/ipc/ros_topics.hpp"
 #include "cellnet/net/compiled_net.hpp"
 #include "cellnet/runtime/cell_config.hpp"

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cellnet/ipc/control_relay.hpp"
 #include "cellnet/ipc/dds_gate_transport.hpp"
 #include "cellnet/ipc/result.hpp"
 
@@ -28,11 +29,8 @@ std::string dds_control_reply_topic(std::string_view cell, std::string_view cont
 /// requests, a writer of each to every other controller (all reliable, keep-all, volatile: a request is only
 /// written to a reader already matched, and one lost with its controller is a timeout). Each message is a
 /// JSON text in a `std_msgs::msg::dds_::String_`: {"id", "from", "request"} and {"id", "from", "answer"}.
-class DdsControlRelay {
+class DdsControlRelay final : public ControlRelay {
  public:
-  /// Answers one request (a control socket's {"verb", "args"}) with a control socket's answer object.
-  using Serve = std::function<nlohmann::json(const nlohmann::json& request)>;
-
   /// Joins `settings.domain` as controller `me` of `controllers` of `cell`; requests that come in are
   /// answered by `serve`, one at a time, on a thread of the relay's own (so a slow one holds no DDS thread).
   /// @note Blocks only to create the DDS entities.
@@ -40,7 +38,7 @@ class DdsControlRelay {
                                                        const std::vector<std::string>& controllers,
                                                        std::size_t me, const DdsSettings& settings,
                                                        Serve serve);
-  ~DdsControlRelay();
+  ~DdsControlRelay() override;
   DdsControlRelay(const DdsControlRelay&) = delete;
   DdsControlRelay& operator=(const DdsControlRelay&) = delete;
 
@@ -49,12 +47,12 @@ class DdsControlRelay {
   /// matched: that controller is not up, or lost.
   /// @note Any thread, several at once; blocks up to `limit`.
   Result<nlohmann::json> request(std::size_t to, const nlohmann::json& request,
-                                 std::chrono::milliseconds limit);
+                                 std::chrono::milliseconds limit) override;
 
   /// Sends `request` to controller `to` without waiting for its answer (which is dropped); false when no
   /// reader of `to` is matched or DDS refused the write.
   /// @note Any thread; does not wait for the other side (a write blocks only while DDS's history is full).
-  bool tell(std::size_t to, const nlohmann::json& request);
+  bool tell(std::size_t to, const nlohmann::json& request) override;
 
   struct State;
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file The gate messages of a split cell over Eclipse Cyclone DDS, so its controllers can run on several
-/// machines (issue 15). Cyclone's headers stay inside src/: this header names no DDS type.
+/// machines (issue 15). Cyclone's headers stay inside src/: this header names no DDS type. Its code is in
+/// libcellnet_ipc_dds.so (dds_library.hpp), which the runtime loads only when a cell uses DDS.
 
 #include <atomic>
 #include <chrono>
@@ -14,18 +15,11 @@
 #include <string_view>
 #include <vector>
 
+#include "cellnet/ipc/dds_settings.hpp"
 #include "cellnet/ipc/gate_transport.hpp"
 #include "cellnet/ipc/result.hpp"
 
 namespace cellnet::ipc {
-
-/// Where a split cell's controllers meet: the DDS domain, the Cyclone configuration, the liveliness lease.
-struct DdsSettings {
-  std::uint32_t domain = 0;  ///< DDS domain id (0 to 230)
-  /// A Cyclone configuration file; empty for the project's loopback-only one (dds_loopback_config()).
-  std::string config_file;
-  std::chrono::milliseconds lease{1000};  ///< a controller silent this long is lost (`split.lease_s`)
-};
 
 /// The project's default Cyclone configuration: the loopback interface only, no multicast, unicast discovery
 /// of the participants on this machine, so no DDS packet leaves it.

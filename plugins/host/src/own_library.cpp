@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Finding and opening a command library in this program's own library directories.
-#include "command_library.hpp"
+// Finding and opening one of cellnet's own libraries in this program's own library directories.
+#include "cellnet/plugin_host/own_library.hpp"
 
 #include <dlfcn.h>
 
@@ -8,15 +8,19 @@
 
 #include "cellnet/plugin_host/plugin_search_path.hpp"
 
-namespace cellnet::cli {
+namespace cellnet::plugin {
 
-std::vector<std::string> command_library_dirs(const std::string& program) {
-  return plugin::default_plugin_dirs(program);
+std::string this_program() {
+  std::error_code ec;
+  const auto program = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : program.string();
 }
 
-CommandEntry load_command_entry(const std::string& file_name, const std::string& entry_name,
+std::vector<std::string> own_library_dirs(const std::string& program) { return default_plugin_dirs(program); }
+
+LibraryEntry load_library_entry(const std::string& file_name, const std::string& entry_name,
                                 const std::vector<std::string>& dirs) {
-  CommandEntry entry;
+  LibraryEntry entry;
   std::string searched;
   for (const auto& dir : dirs) {
     const auto path = std::filesystem::path(dir) / file_name;
@@ -43,4 +47,4 @@ CommandEntry load_command_entry(const std::string& file_name, const std::string&
   return entry;
 }
 
-}  // namespace cellnet::cli
+}  // namespace cellnet::plugin
