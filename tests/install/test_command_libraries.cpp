@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
 // The libraries only some commands need are loaded by those alone, from the program's own tree: OpenCV's image
-// codecs by `vision detect` (a missing detector library is named with the directories searched), and Graphviz by
-// `export --to svg`.
+// codecs by `vision detect` (a missing detector library is named with the directories searched), Graphviz by
+// `export --to svg`, and Cyclone DDS by a cell that asks for it (`ros.topics`, `split.transport: dds`).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "cycle_net.hpp"
+#include "live_cell.hpp"
 #include "run_command.hpp"
 #include "test_paths.hpp"
 
@@ -41,22 +44,26 @@ TEST(CliVisionLibrary, OnlyTheVisionCommandLoadsOpenCv) {
   EXPECT_NE(loaded.find("libopencv_imgcodecs"), std::string::npos) << loaded;
 }
 
-TEST(CliVisionLibrary, AMissingLibraryIsNamedWithTheDirectoriesSearched) {
-  // The binary alone in a tree of its own (a hard link: /proc/self/exe names the link, so the program looks
-  // beside it, where there is no lib/).
-  const auto dir = scratch_dir();
+/// The binary alone in a tree of its own, `dir`/bin/cellnet (a hard link: /proc/self/exe names the link, so the
+/// program looks beside it, where there is no lib/), and a way to run it there.
+std::function<CommandResult(const std::string&)> alone_binary(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir / "bin");
   const std::filesystem::path binary = std::string(CELLNET_BINARY_DIR) + "/bin/cellnet";
   std::error_code ec;
   std::filesystem::create_hard_link(binary, dir / "bin/cellnet", ec);
   if (ec) std::filesystem::copy_file(binary, dir / "bin/cellnet");
-  write_file(dir, "part.png", "not read: the library is looked for first\n");
-  const auto run = [&dir](const std::string& args) {
+  return [dir](const std::string& args) {
     const std::string command = "cd '" + dir.string() + "' && bin/cellnet " + args + " >out.txt 2>err.txt";
     const int status = std::system(command.c_str());
     return CommandResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(dir / "out.txt"),
                          read_all(dir / "err.txt")};
   };
+}
+
+TEST(CliVisionLibrary, AMissingLibraryIsNamedWithTheDirectoriesSearched) {
+  const auto dir = scratch_dir();
+  const auto run = alone_binary(dir);
+  write_file(dir, "part.png", "not read: the library is looked for first\n");
   const auto missing = run("vision detect part.png --json");
   EXPECT_EQ(missing.exit_code, 1) << missing.out << missing.err;
   EXPECT_EQ(missing.out, "");
@@ -89,6 +96,70 @@ TEST(CliSvgLibrary, OnlyExportToSvgLoadsGraphviz) {
   EXPECT_NE(svg.out.find("<svg"), std::string::npos) << svg.out;
   EXPECT_NE(svg.err.find("libcellnet_svg_render.so"), std::string::npos) << svg.err;
   EXPECT_NE(svg.err.find("libgvc"), std::string::npos) << svg.err;
+}
+
+/// A cell of one firing and no device that publishes its marking to ROS 2 (Cyclone DDS), in DDS domain of its own.
+void write_ros_cell(const std::filesystem::path& dir) {
+  write_file(dir, "net.yaml",
+             "net: once\nplaces:\n  - {id: idle, tokens: 1}\n  - done\ntransitions:\n  - {id: go, in: [idle], out: "
+             "[done]}\n");
+  write_file(dir, "cell.yaml", "cell: " + unique_cell_name() + "\nnet: net.yaml\nros: {topics: true, domain: " +
+                                   std::to_string(1 + getpid() % 200) + "}\n");
+}
+
+TEST(CliDdsLibrary, OnlyACellThatAsksForDdsLoadsCycloneDds) {
+  const auto dir = scratch_dir();
+  // Cyclone and what it pulls in (libssl, libcrypto, iceoryx): 2.8 MB resident that `analyze` has no use for.
+  expect_none_loaded({"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free", "sim pair.yaml --steps 3"},
+                     {"libcellnet_ipc_dds.so", "libddsc", "libssl", "libcrypto", "iceoryx"}, dir);
+  write_ros_cell(dir);
+  const auto ros = run_cellnet("run cell.yaml --until-idle", dir, "LD_DEBUG=files");
+  EXPECT_EQ(ros.exit_code, 0) << ros.out << ros.err;
+  EXPECT_NE(ros.out.find("ROS 2 topics under rt/cellnet/"), std::string::npos) << ros.out;
+  EXPECT_NE(ros.err.find("/libcellnet_ipc_dds.so"), std::string::npos) << ros.err;
+  EXPECT_NE(ros.err.find("file=libddsc"), std::string::npos) << ros.err;
+}
+
+TEST(CliDdsLibrary, ACellThatAsksForDdsWithoutTheLibraryIsRefusedWithTheReason) {
+  const auto dir = scratch_dir();
+  const auto run = alone_binary(dir);
+  write_ros_cell(dir);
+  const auto missing = run("run cell.yaml --until-idle");
+  EXPECT_EQ(missing.exit_code, 1) << missing.out << missing.err;
+  const auto lib = (dir / "lib").lexically_normal().string();
+  EXPECT_NE(missing.err.find("cell.yaml: error: ROS 2 topics of cell '"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("`ros.topics` needs Cyclone DDS, which cellnet cannot load: libcellnet_ipc_dds.so is "
+                             "not installed: not found in " + lib + "/"),
+            std::string::npos)
+      << missing.err;
+  EXPECT_NE(missing.err.find(", " + lib + " ("), std::string::npos) << missing.err;
+  // A file of that name that is no library (longer than an ELF header): dlopen's own words.
+  write_file(dir / "lib", "libcellnet_ipc_dds.so", std::string(256, '#') + "\n");
+  const auto broken = run("run cell.yaml --until-idle");
+  EXPECT_EQ(broken.exit_code, 1) << broken.out << broken.err;
+  EXPECT_NE(broken.err.find(lib + "/libcellnet_ipc_dds.so: cannot load it: "), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find("invalid ELF header"), std::string::npos) << broken.err;
+  std::filesystem::remove(dir / "lib/libcellnet_ipc_dds.so");
+  // A split cell over DDS is refused at the same boundary, for its gates and for a part started alone.
+  write_file(dir, "split.yaml",
+             "net: twoparts\nplaces:\n  - {id: l0, tokens: 1, controller: left}\n  - {id: l1, controller: left}\n"
+             "  - {id: r0, tokens: 1, controller: right}\n  - {id: r1, controller: right}\ntransitions:\n"
+             "  - {id: lgo, in: [l0], out: [l1], controller: left}\n  - {id: rgo, in: [r0], out: [r1], controller: right}\n");
+  write_file(dir, "split-cell.yaml", "cell: " + unique_cell_name() + "\nnet: split.yaml\n");
+  const auto launched = run("run split-cell.yaml --split-by controller --transport dds --until-idle");
+  EXPECT_EQ(launched.exit_code, 1) << launched.out << launched.err;
+  EXPECT_NE(launched.out.find("controller left (process "), std::string::npos) << launched.out;
+  EXPECT_NE(launched.err.find("`split.transport: dds` needs Cyclone DDS, which cellnet cannot load: "
+                              "libcellnet_ipc_dds.so is not installed"),
+            std::string::npos)
+      << launched.err;
+  const auto alone = run("run split-cell.yaml --part left --transport dds --until-idle");
+  EXPECT_EQ(alone.exit_code, 3) << alone.out << alone.err;
+  EXPECT_NE(alone.err.find("split-cell.yaml: error: cell '"), std::string::npos) << alone.err;
+  EXPECT_NE(alone.err.find("a part started alone with `split.transport: dds` needs Cyclone DDS, which cellnet "
+                           "cannot load: libcellnet_ipc_dds.so is not installed"),
+            std::string::npos)
+      << alone.err;
 }
 
 }  // namespace
