@@ -110,7 +110,8 @@ void write_ros_cell(const std::filesystem::path& dir) {
 TEST(CliDdsLibrary, OnlyACellThatAsksForDdsLoadsCycloneDds) {
   const auto dir = scratch_dir();
   // Cyclone and what it pulls in (libssl, libcrypto, iceoryx): 2.8 MB resident that `analyze` has no use for.
-  expect_none_loaded({"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free", "sim pair.yaml --steps 3"},
+  expect_none_loaded({"--version", "check pair.yaml", "analyze pair.yaml --require deadlock-free",
+                      "sim pair.yaml --steps 3"},
                      {"libcellnet_ipc_dds.so", "libddsc", "libssl", "libcrypto", "iceoryx"}, dir);
   write_ros_cell(dir);
   const auto ros = run_cellnet("run cell.yaml --until-idle", dir, "LD_DEBUG=files");
@@ -144,7 +145,8 @@ TEST(CliDdsLibrary, ACellThatAsksForDdsWithoutTheLibraryIsRefusedWithTheReason) 
   write_file(dir, "split.yaml",
              "net: twoparts\nplaces:\n  - {id: l0, tokens: 1, controller: left}\n  - {id: l1, controller: left}\n"
              "  - {id: r0, tokens: 1, controller: right}\n  - {id: r1, controller: right}\ntransitions:\n"
-             "  - {id: lgo, in: [l0], out: [l1], controller: left}\n  - {id: rgo, in: [r0], out: [r1], controller: right}\n");
+             "  - {id: lgo, in: [l0], out: [l1], controller: left}\n"
+             "  - {id: rgo, in: [r0], out: [r1], controller: right}\n");
   write_file(dir, "split-cell.yaml", "cell: " + unique_cell_name() + "\nnet: split.yaml\n");
   const auto launched = run("run split-cell.yaml --split-by controller --transport dds --until-idle");
   EXPECT_EQ(launched.exit_code, 1) << launched.out << launched.err;

@@ -90,7 +90,7 @@ target_link_libraries(cellnet PRIVATE cellnet_cli cellnet_warnings)
 add_dependencies(cellnet cellnet_ipc_dds)  # loaded by the runtime when a cell uses DDS (ipc/dds_library.hpp)
 install(TARGETS cellnet)
 
-# Command libraries: the part of a command that needs a heavy library, which the binary opens (plugin_host/own_library.hpp)
+# Command libraries: the part of a command that needs a heavy library, which the binary opens (own_library.hpp)
 # only when that command runs, from its own tree's plugin directory (build/lib; installed in plugins/CMakeLists.txt's
 # CELLNET_INSTALL_PLUGINDIR, lib/<multiarch>/cellnet). Built with the binary, so a build of `cellnet` has them.
 function(cellnet_add_command_library name)
