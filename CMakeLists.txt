@@ -36,6 +36,11 @@ if(CMAKE_LIBRARY_ARCHITECTURE AND NOT DEFINED CMAKE_INSTALL_LIBDIR)
 endif()
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The build tree's programs get the install RUNPATH too. Else CMake pads their empty build RUNPATH with ':' to
+# the install one's length, and the loader reads each empty entry as the working directory: `cellnet` run in a
+# folder holding a libexpat.so.1 would load it. No program links a library of the build tree (plugins and
+# cellnet's own on-demand libraries are opened by path).
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
 
 add_library(cellnet_warnings INTERFACE)
 target_compile_options(cellnet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -13,6 +13,12 @@ if(NOT CELLNET_ENABLE_ASAN)
                        TIMEOUT 900)
 endif()
 
+# No built program or library searches the working directory for libraries (its RUNPATH).
+add_test(NAME install.BuiltProgramsDoNotLoadLibrariesFromTheWorkingDirectory
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runpath.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/runpath)
+set_tests_properties(install.BuiltProgramsDoNotLoadLibrariesFromTheWorkingDirectory PROPERTIES LABELS install
+                     TIMEOUT 120)
+
 # The systemd unit template, checked by systemd-analyze verify (skipped where that is not installed).
 add_test(NAME install.SystemdUnitVerifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
