@@ -386,8 +386,10 @@ transitions:
   const auto reload = run_cellnet("reload " + cell + " after.yaml --force", dir);
   ASSERT_EQ(reload.exit_code, 0) << reload.out << reload.err;
   ASSERT_EQ(run_cellnet("signal " + cell + " start=1", dir).exit_code, 0);
+  // Killed once the journal has the command busy's action sent (its record comes after the firing that marks
+  // busy): the resumed supervisor is then to find one command running.
   ASSERT_TRUE(wait_until([&] {
-    return read_all(dir / "cell.journal").find("\"busy\"") != std::string::npos;
+    return read_all(dir / "cell.journal").find("\"kind\":\"command\"") != std::string::npos;
   })) << read_all(dir / "cell.journal");
   EXPECT_TRUE(std::filesystem::exists(dir / "cell.journal.old")) << "the first net's journal is kept";
   kill(supervisor, SIGKILL);
