@@ -156,11 +156,6 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
   dds.wake = std::move(wake);
   if (auto joined = dds.participant.open(settings); !joined) return joined.error();
   const auto& names = sut->controllers_;
-  auto topic = [&](const dds_topic_descriptor_t* type, const std::string& name) -> Result<dds_entity_t> {
-    const dds_entity_t t = dds_create_topic(dds.participant.entity(), type, name.c_str(), nullptr, nullptr);
-    if (t < 0) return dds_error("DDS topic " + name, t);
-    return t;
-  };
   auto cookie = [&](std::size_t peer) {
     dds.cookies.push_back(std::make_unique<Entities::Cookie>(Entities::Cookie{sut.get(), peer}));
     return dds.cookies.back().get();
@@ -172,29 +167,31 @@ Result<std::unique_ptr<DdsGateTransport>> DdsGateTransport::open(std::string_vie
     dds.gate_writers.assign(names.size(), 0);
     dds.presence_readers.assign(names.size(), 0);
     for (std::size_t c = 0; c < names.size(); ++c) {
-      auto gate_topic = topic(&cellnet_dds_GateMessage_desc, dds_gate_topic(sut->cell_, names[c]));
-      if (!gate_topic) return gate_topic.error();
-      auto alive_topic = topic(&cellnet_dds_Presence_desc, dds_alive_topic(sut->cell_, names[c]));
-      if (!alive_topic) return alive_topic.error();
+      const std::string gate_topic = dds_gate_topic(sut->cell_, names[c]);
+      const std::string alive_topic = dds_alive_topic(sut->cell_, names[c]);
       if (c == me) {
         dds_listener_t* on_data = dds_create_listener(cookie(c));
         dds_lset_data_available(on_data, DdsCallbacks::data_available);
-        dds.gate_reader = dds_create_reader(dds.participant.entity(), gate_topic.value(), gates, on_data);
+        auto reader = dds.participant.endpoint(false, cellnet_dds_GateMessage_desc, gate_topic, gates, on_data);
         dds_delete_listener(on_data);
-        if (dds.gate_reader < 0) return dds_error("DDS gate reader", dds.gate_reader);
-        dds.presence_writer = dds_create_writer(dds.participant.entity(), alive_topic.value(), presence, nullptr);
-        if (dds.presence_writer < 0) return dds_error("DDS presence writer", dds.presence_writer);
+        if (!reader) return reader.error();
+        dds.gate_reader = reader.value();
+        auto writer = dds.participant.endpoint(true, cellnet_dds_Presence_desc, alive_topic, presence, nullptr);
+        if (!writer) return writer.error();
+        dds.presence_writer = writer.value();
         const cellnet_dds_Presence hello{false, sut->run_};
         if (const auto rc = dds_write(dds.presence_writer, &hello); rc < 0) return dds_error("DDS presence", rc);
         continue;
       }
-      dds.gate_writers[c] = dds_create_writer(dds.participant.entity(), gate_topic.value(), gates, nullptr);
-      if (dds.gate_writers[c] < 0) return dds_error("DDS gate writer to " + names[c], dds.gate_writers[c]);
+      auto writer = dds.participant.endpoint(true, cellnet_dds_GateMessage_desc, gate_topic, gates, nullptr);
+      if (!writer) return writer.error();
+      dds.gate_writers[c] = writer.value();
       dds_listener_t* on_lost = dds_create_listener(cookie(c));
       dds_lset_liveliness_changed(on_lost, DdsCallbacks::liveliness_changed);
-      dds.presence_readers[c] = dds_create_reader(dds.participant.entity(), alive_topic.value(), presence, on_lost);
+      auto reader = dds.participant.endpoint(false, cellnet_dds_Presence_desc, alive_topic, presence, on_lost);
       dds_delete_listener(on_lost);
-      if (dds.presence_readers[c] < 0) return dds_error("DDS presence reader of " + names[c], dds.presence_readers[c]);
+      if (!reader) return reader.error();
+      dds.presence_readers[c] = reader.value();
     }
     return true;
   }();

@@ -99,25 +99,23 @@ Result<std::unique_ptr<DdsRosTopics>> DdsRosTopics::open(std::string_view cell, 
   Entities& dds = *sut->dds_;
   dds.wake = std::move(wake);
   if (auto joined = dds.participant.open(settings); !joined) return joined.error();
-  auto endpoint = [&](bool writer, const dds_topic_descriptor_t& type, const std::string& name, dds_qos_t* qos,
-                      dds_listener_t* listener) { return dds.participant.endpoint(writer, type, name, qos, listener); };
   dds_qos_t* marking = ros_qos(true, 1);
   dds_qos_t* events = ros_qos(false, ros_default_depth);
   dds_listener_t* on_signal = dds_create_listener(sut.get());
   dds_lset_data_available(on_signal, RosCallbacks::data_available);
   auto made = [&]() -> Result<bool> {
     for (const auto& p : places) {
-      auto w = endpoint(true, ros_bool_descriptor(), ros_marking_topic(cell, p), marking, nullptr);
+      auto w = dds.participant.endpoint(true, ros_bool_descriptor(), ros_marking_topic(cell, p), marking, nullptr);
       if (!w) return w.error();
       dds.marking.push_back(w.value());
     }
-    auto alarms = endpoint(true, ros_string_descriptor(), ros_alarms_topic(cell), events, nullptr);
+    auto alarms = dds.participant.endpoint(true, ros_string_descriptor(), ros_alarms_topic(cell), events, nullptr);
     if (!alarms) return alarms.error();
     dds.alarms = alarms.value();
-    auto firings = endpoint(true, ros_string_descriptor(), ros_firings_topic(cell), events, nullptr);
+    auto firings = dds.participant.endpoint(true, ros_string_descriptor(), ros_firings_topic(cell), events, nullptr);
     if (!firings) return firings.error();
     dds.firings = firings.value();
-    auto signal = endpoint(false, ros_string_descriptor(), ros_signal_topic(cell), events, on_signal);
+    auto signal = dds.participant.endpoint(false, ros_string_descriptor(), ros_signal_topic(cell), events, on_signal);
     if (!signal) return signal.error();
     dds.signal = signal.value();
     return true;
