@@ -6,11 +6,11 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "cellnet/base/compiler_style.hpp"
+#include "cellnet/plugin_host/own_library.hpp"
 #include "cellnet/runtime/cell_config.hpp"
 #include "cellnet/runtime/journal_reader.hpp"
 #include "cellnet/runtime/run.hpp"
@@ -123,8 +123,7 @@ class RunCommand final : public Command {
       else
         options_.resume = runtime::journal_holds_records(config.journal);
     }
-    std::error_code ec;
-    options_.device_program = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    options_.device_program = plugin::this_program();
     struct sigaction action {};
     action.sa_handler = on_stop_signal;
     sigaction(SIGINT, &action, nullptr);

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "cellnet/ipc/names.hpp"
+#include "cellnet/plugin_host/own_library.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "web_live_cell.hpp"
@@ -24,9 +25,8 @@ constexpr auto FRAME_PERIOD = std::chrono::milliseconds(50);
 
 /// The page's folder: share/cellnet/web beside the program's bin/ (the build tree and the install tree alike).
 std::filesystem::path page_folder() {
-  std::error_code error;
-  const auto program = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (error) return {};
+  const std::filesystem::path program = plugin::this_program();
+  if (program.empty()) return {};
   return program.parent_path().parent_path() / "share" / "cellnet" / "web";
 }
 
