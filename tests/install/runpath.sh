@@ -14,14 +14,14 @@ for file in "$build_dir"/bin/* "$build_dir"/lib/*.so; do
   paths=$(readelf -d "$file" | sed -n 's/.*(\(RUNPATH\|RPATH\)).*\[\(.*\)\]/\2/p')
   checked=$((checked + 1))
   [[ -z "$paths" ]] && continue
-  IFS=':' read -r -a entries <<<"$paths:"
   if [[ "$paths" == :* || "$paths" == *: || "$paths" == *::* ]]; then
     echo "$file: RUNPATH [$paths] has an empty entry (the working directory)"
     bad=$((bad + 1))
     continue
   fi
+  IFS=':' read -r -a entries <<<"$paths"
   for entry in "${entries[@]}"; do
-    [[ -z "$entry" || "$entry" == /* || "$entry" == '$ORIGIN'* ]] && continue
+    [[ "$entry" == /* || "$entry" == '$ORIGIN'* ]] && continue
     echo "$file: RUNPATH entry '$entry' is relative to the working directory"
     bad=$((bad + 1))
   done
