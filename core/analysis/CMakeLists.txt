@@ -3,9 +3,10 @@
 cellnet_add_core_library(analysis
   SOURCES
     src/state_space/store.cpp
+    src/state_space/reserved_buffer.cpp
     src/state_space/watch.cpp
     src/state_space/explorer.cpp
-    src/state_space/block_filing.cpp
+    src/state_space/level_search.cpp
     src/state_space/crew.cpp
     src/analysis.cpp
     src/report.cpp

@@ -45,19 +45,12 @@ struct Batch {
   }
 };
 
-/// In a slice's `known`: the successor was not stored when the block began (and is not new in it: another
-/// sighting of its marking came first).
-inline constexpr StateId NOT_STORED = UINT32_MAX;
-/// In a slice's `known` while a block is filed in parallel: the first sighting of a new marking in the block.
-inline constexpr StateId NEW_IN_BLOCK = UINT32_MAX - 1;
-
 /// The successors one worker made for a slice of states, with what it found of them in the store.
 struct Slice {
   Batch successors;
-  std::vector<StateId> known;        // per successor: its state, or NOT_STORED (or NEW_IN_BLOCK)
+  std::vector<StateId> known;        // per successor: its state, or UINT32_MAX when not stored
   std::vector<std::uint32_t> begin;  // per state of the slice, into the lists above (plus one end)
   bool fits = true;                  // false: a successor does not fit the marking mode
-  std::vector<std::size_t> slot;     // filing in parallel: per successor not stored, its table slot (BlockFiling)
 };
 
 }  // namespace cellnet::analysis::state_space

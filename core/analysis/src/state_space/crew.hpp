@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -29,21 +30,35 @@ class Crew {
   Crew(const Crew&) = delete;
   Crew& operator=(const Crew&) = delete;
 
+  /// The threads, the calling one included.
+  [[nodiscard]] std::size_t threads() const { return others_.size() + 1; }
   /// Runs job(i) for every i in [0, parts) (fewer than 2^32) on the crew's threads; blocks until all are done.
   /// @note Called from one thread only.
   void run(std::size_t parts, const std::function<void(std::size_t)>& job);
+  /// Runs job(i) for each thread i (the calling thread is 0), on that thread when it comes in time, else on
+  /// another once that one's own part is done: a part whose data stays in one processor's cache from round to
+  /// round. @note Called from one thread only.
+  void run_each(const std::function<void(std::size_t)>& job);
 
  private:
-  /// Takes and runs parts of round `round` until none is left (or a later round has begun).
-  void take_parts(std::uint64_t round);
-  /// A thread of the crew: waits for each round and takes its parts until stopped.
-  void work();
+  /// In a ticket's low half: the round is run_each's (no part is taken by number).
+  static constexpr std::uint32_t EACH = 0xFFFFFFFFU;
+  /// Publishes a round of `parts` parts whose first ticket is `first` (EACH for run_each) and takes part in it.
+  void start(std::size_t parts, const std::function<void(std::size_t)>& job, std::uint32_t first);
+  /// Takes and runs parts of round `round` until none is left (or a later round has begun); thread `self` first
+  /// takes its own in a round of run_each.
+  void take_parts(std::uint64_t round, std::size_t self);
+  /// Whether this thread takes part p of run_each's round `round` (no other thread has).
+  bool claim(std::size_t p, std::uint64_t round);
+  /// Thread `self` of the crew: waits for each round and takes its parts until stopped.
+  void work(std::size_t self);
   /// Wakes the threads that sleep (sequentially consistent with their check of the ticket: none is missed).
   void wake_sleepers();
 
   std::atomic<std::uint64_t> ticket_{0};  ///< round << 32 | the next part to take
   std::atomic<const std::function<void(std::size_t)>*> job_{nullptr};
   std::atomic<std::size_t> parts_{0};
+  std::unique_ptr<std::atomic<std::uint64_t>[]> claimed_;  ///< per part of run_each: the last round that took it
   std::atomic<std::size_t> done_{0};
   std::uint64_t round_ = 0;  ///< the calling thread's
   std::atomic<bool> stop_{false};

@@ -19,8 +19,8 @@
 #include "cellnet/analysis/state_space.hpp"
 #include "cellnet/net/derived_signal.hpp"
 #include "state_space/batch.hpp"
-#include "state_space/block_filing.hpp"
 #include "state_space/crew.hpp"
+#include "state_space/level_search.hpp"
 #include "state_space/marking_modes.hpp"
 #include "state_space/store.hpp"
 #include "state_space/watch.hpp"
@@ -30,7 +30,6 @@ namespace {
 
 using state_space::Batch;
 using state_space::BitMode;
-using state_space::BlockFiling;
 using state_space::CHUNK_STATES;
 using state_space::CountMode;
 using state_space::Crew;
@@ -182,20 +181,22 @@ class Explorer {
   /// Whether the search must stop now: interrupted or past the deadline, or (when `memory`) past max_memory;
   /// sets the reason.
   bool must_stop(bool memory) {
+    out_.stop_ = stop_now(memory);
+    return out_.stop_ != StopReason::NONE;
+  }
+
+  /// Why the search must stop now (NONE: it goes on); as must_stop, but only reads. @note Safe from several
+  /// threads at once.
+  [[nodiscard]] StopReason stop_now(bool memory) const {
     if (options_.interrupt != nullptr && options_.interrupt->load(std::memory_order_relaxed)) {
-      out_.stop_ = StopReason::INTERRUPTED;
-      return true;
+      return StopReason::INTERRUPTED;
     }
     if (options_.deadline != std::chrono::steady_clock::time_point::max() &&
         std::chrono::steady_clock::now() >= options_.deadline) {
-      out_.stop_ = StopReason::TIME_LIMIT;
-      return true;
+      return StopReason::TIME_LIMIT;
     }
-    if (memory && options_.max_memory != 0 && resident_bytes() > options_.max_memory) {
-      out_.stop_ = StopReason::MAX_MEMORY;
-      return true;
-    }
-    return false;
+    if (memory && options_.max_memory != 0 && resident_bytes() > options_.max_memory) return StopReason::MAX_MEMORY;
+    return StopReason::NONE;
   }
 
   /// The transitions enabled in the state whose successors are entries [k0, k1) of `batch`, into enabled_.
@@ -232,15 +233,20 @@ class Explorer {
     options_.progress(store.size(), out_.edges_, store.bytes());
   }
 
-  /// Appends the successors of state s to `out` (with `prefetch_slots`, their table slots prefetched); false when
-  /// one of them does not fit the marking mode (a second token in a place of a bit set). @note Only reads the store.
-  bool successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, Batch& out,
-                  bool prefetch_slots = true) const {
+  /// Appends the successors of state s to `out` (their table slots prefetched); false when one of them does not
+  /// fit the marking mode (a second token in a place of a bit set). @note Only reads the store.
+  bool successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, Batch& out) const {
+    return successors_of(out_.store_->at(s), cur, next, out, true);
+  }
+
+  /// The same for a marking packed as the store packs it (`prefetch_slots`: of the store's table).
+  bool successors_of(const std::uint8_t* marking, typename Mode::Marking& cur, typename Mode::Marking& next,
+                     Batch& out, bool prefetch_slots) const {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
-    mode_.load(store.at(s), cur);
+    mode_.load(marking, cur);
     std::uint64_t cur_hash = 0;
-    if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(store.at(s));
+    if constexpr (Mode::INCREMENTAL_HASH) cur_hash = store.hash(marking);
     // A state has at most one successor per transition: room for all, then plain pointers (the compiler cannot
     // keep a vector's data pointer in a register across the byte stores).
     out.make_room(net_.transition_count(), stride);
@@ -304,9 +310,8 @@ class Explorer {
     return fits;
   }
 
-  /// Expands states [first, last) into `out` without writing to the store; with `look_up`, also finds which
-  /// successors are stored (else BlockFiling does).
-  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out, bool look_up) noexcept {
+  /// Expands states [first, last) into `out` without writing to the store, and finds which successors are stored.
+  void expand_slice(std::uint64_t first, std::uint64_t last, Slice& out) noexcept {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     Batch& batch = out.successors;
@@ -315,22 +320,16 @@ class Explorer {
     out.begin.clear();
     typename Mode::Marking cur{};
     typename Mode::Marking next{};
-    // As in the serial search, the next state's successors are made between a state's prefetches and its
-    // lookups. Without them, the slots are not prefetched: the block is looked up only once it is all expanded,
-    // when they are out of the cache again (measured: 10 % of the CPU time on ResAllocation-PT-R020C002).
-    out.fits = first >= last || successors(static_cast<StateId>(first), cur, next, batch, look_up);
+    // As in the serial search, the next state's successors are made between a state's prefetches and its lookups.
+    out.fits = first >= last || successors(static_cast<StateId>(first), cur, next, batch);
     std::size_t from = 0;
     for (std::uint64_t s = first; s < last && out.fits; ++s) {
       const std::size_t to = batch.count;
       out.begin.push_back(static_cast<std::uint32_t>(from));
-      if (look_up) {
-        for (std::size_t k = from; k < to; ++k) store.prefetch_marking(batch.hashes[k]);
-      }
-      if (s + 1 < last) out.fits = successors(static_cast<StateId>(s + 1), cur, next, batch, look_up);
-      if (look_up) {
-        for (std::size_t k = from; k < to; ++k) {
-          out.known.push_back(store.find(batch.bytes.data() + k * stride, batch.hashes[k]));
-        }
+      for (std::size_t k = from; k < to; ++k) store.prefetch_marking(batch.hashes[k]);
+      if (s + 1 < last) out.fits = successors(static_cast<StateId>(s + 1), cur, next, batch);
+      for (std::size_t k = from; k < to; ++k) {
+        out.known.push_back(store.find(batch.bytes.data() + k * stride, batch.hashes[k]));
       }
       from = to;
     }
@@ -360,97 +359,61 @@ class Explorer {
     return true;
   }
 
-  /// Blocks of consecutive states are expanded by all threads at once (the store is only read), then filed:
-  /// by all threads too where nothing decides state by state what is filed (BlockFiling::file), else on this
-  /// thread in state order (merge_slice). Either way the new successors are numbered exactly as the serial loop
-  /// would number them, so numbering, arcs and parents do not depend on the thread count.
+  /// Several threads: where nothing decides state by state what is filed, the partitioned level search
+  /// (LevelSearch); else blocks of consecutive states are expanded by all threads at once (the store is only
+  /// read) and filed on this thread in state order (merge_slice). Either way the new successors are numbered
+  /// exactly as the serial loop numbers them, so numbering, arcs and parents do not depend on the thread count.
   Outcome run_parallel(std::uint64_t limit, bool parents) {
-    const StateSpace::Store& store = *out_.store_;
     const unsigned n = options_.threads;
-    // Each block costs two or three rounds of the crew (expand unless done ahead, sight, settle), each ending when
-    // its last part is done: larger blocks wait less often (4,096 measured no slower per state than 1,024 on one
-    // thread).
-    constexpr std::uint64_t PER_THREAD = 4096;
-    // Each thread's share of a block is cut into this many slices, taken by whichever thread is free: on a
-    // busy machine one thread may get no processor for a while, and the others then expand its slices.
-    constexpr std::size_t SLICES_PER_THREAD = 8;
-    const std::size_t parts = std::size_t{n} * SLICES_PER_THREAD;
+    Crew crew(n);
     // A reduction decides, state by state in state order, what is filed; a new count marking is checked for
     // unboundedness against its BFS path. Those merge on this thread.
-    const bool in_parallel = !options_.reduce && !Mode::NEEDS_PARENTS;
-    Crew crew(n);
-    BlockFiling filing(crew, parts, out_, options_.keep_graph);
-    std::vector<Slice>& slices = filing.slices();
-    std::vector<std::pair<std::uint64_t, std::uint64_t>>& ranges = filing.ranges();
+    if (!options_.reduce && !Mode::NEEDS_PARENTS) {
+      state_space::LevelHooks hooks;
+      hooks.expand = [this](const std::uint8_t* marking, Batch& batch) {
+        typename Mode::Marking cur{};
+        typename Mode::Marking next{};
+        return successors_of(marking, cur, next, batch, false);
+      };
+      if (options_.on_expanded) {
+        hooks.told = [this](StateId s, std::span<const net::TransitionId> enabled) {
+          return options_.on_expanded(out_, s, enabled);
+        };
+      }
+      hooks.stop_now = [this](bool memory) { return stop_now(memory); };
+      std::uint64_t next_report = CHUNK_STATES;
+      hooks.progress = [this, &next_report] { report_progress(next_report); };
+      state_space::LevelSearch search(crew, out_, std::move(hooks), options_.keep_graph, parents);
+      return search.run(limit) == state_space::LevelSearch::Result::EXPLORED ? Outcome::EXPLORED
+                                                                           : Outcome::NOT_ONE_SAFE;
+    }
+    const StateSpace::Store& store = *out_.store_;
+    // Blocks of this many states per thread, each cut into slices taken by whichever thread is free: on a busy
+    // machine one thread may get no processor for a while, and the others then expand its slices.
+    constexpr std::uint64_t PER_THREAD = 4096;
+    constexpr std::size_t SLICES_PER_THREAD = 8;
+    const std::size_t parts = std::size_t{n} * SLICES_PER_THREAD;
+    std::vector<Slice> slices(parts);
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges(parts);
     const std::function<void(std::size_t)> expand = [&](std::size_t v) {
-      expand_slice(ranges[v].first, ranges[v].second, slices[v], !in_parallel);
+      expand_slice(ranges[v].first, ranges[v].second, slices[v]);
     };
-    // The next block, expanded in the last round of this one's filing when the store holds all of it already
-    // (making successors only reads stored markings, which filing does not write): one round less per block.
-    std::vector<Slice> ahead_slices(parts);
-    std::vector<std::pair<std::uint64_t, std::uint64_t>> ahead_ranges(parts);
-    const std::function<void(std::size_t)> expand_ahead = [&](std::size_t v) {
-      expand_slice(ahead_ranges[v].first, ahead_ranges[v].second, ahead_slices[v], false);
-    };
-    const auto cut = [parts](std::vector<std::pair<std::uint64_t, std::uint64_t>>& into, std::uint64_t first,
-                             std::uint64_t count) {
-      for (std::size_t v = 0; v < parts; ++v) into[v] = {first + count * v / parts, first + count * (v + 1) / parts};
-    };
-    bool ahead_ready = false;
     std::uint64_t next_report = CHUNK_STATES;
     for (std::uint64_t s = 0; s < store.size();) {
-      std::uint64_t block = 0;
-      if (ahead_ready) {
-        std::swap(slices, ahead_slices);
-        std::swap(ranges, ahead_ranges);
-        block = ranges.back().second - s;
-        ahead_ready = false;
-      } else {
-        // A block no larger than what is already stored, so each slice gets a fair share.
-        block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
-        cut(ranges, s, block);
-        crew.run(parts, expand);
-      }
+      // A block no larger than what is already stored, so each slice gets a fair share.
+      const std::uint64_t block = std::min<std::uint64_t>(store.size() - s, PER_THREAD * n);
+      for (std::size_t v = 0; v < parts; ++v) ranges[v] = {s + block * v / parts, s + block * (v + 1) / parts};
+      crew.run(parts, expand);
       for (const Slice& slice : slices) {
         if (!slice.fits) return Outcome::NOT_ONE_SAFE;
       }
-      const bool ahead = in_parallel && store.size() - (s + block) >= PER_THREAD * n;
-      if (ahead) cut(ahead_ranges, s + block, PER_THREAD * n);
-      if (in_parallel && filing.file(limit, parents, ahead ? &expand_ahead : nullptr)) {
-        ahead_ready = ahead;
-        // The memory as often as the serial search reads it (every 64 Ki states: it reads /proc).
-        if (!tell_expanded(filing) || must_stop((s >> 16) != ((s + block) >> 16))) return Outcome::EXPLORED;
-      } else {
-        for (std::size_t v = 0; v < parts; ++v) {
-          if (!merge_slice(slices[v], ranges[v].first, ranges[v].second, limit, parents)) return Outcome::EXPLORED;
-        }
+      for (std::size_t v = 0; v < parts; ++v) {
+        if (!merge_slice(slices[v], ranges[v].first, ranges[v].second, limit, parents)) return Outcome::EXPLORED;
       }
       s += block;
       report_progress(next_report);
     }
     return Outcome::EXPLORED;
-  }
-
-  /// After BlockFiling::file: tells on_expanded of each state of the block, in state order; when it answers, cuts
-  /// the search back to where the serial loop stops (what the block filed after that state goes) and returns false.
-  bool tell_expanded(BlockFiling& f) {
-    if (!options_.on_expanded) return true;
-    const std::vector<Slice>& slices = f.slices();
-    const auto& ranges = f.ranges();
-    for (std::size_t v = 0; v < slices.size(); ++v) {
-      const Slice& slice = slices[v];
-      for (std::uint64_t u = ranges[v].first; u < ranges[v].second; ++u) {
-        const std::size_t i = u - ranges[v].first;
-        const std::uint32_t k1 = slice.begin[i + 1];
-        collect_enabled(slice.successors, slice.begin[i], k1);
-        if (options_.on_expanded(out_, static_cast<StateId>(u), enabled_)) continue;
-        f.cut_after(v, u, k1, options_.keep_parents);
-        // Answered; unless nothing was left to explore anyway.
-        if (u + 1 < out_.store_->size()) out_.stop_ = StopReason::ANSWERED;
-        return false;
-      }
-    }
-    return true;
   }
 
   /// Whether new state `s` strictly covers an ancestor on its BFS path (then the path between them pumps).

@@ -21,13 +21,6 @@ std::size_t backed_bytes(std::size_t bytes) {
   return (bytes + unit - 1) / unit * unit;
 }
 
-/// The least an arena reserves, and its unit.
-constexpr std::size_t MIN_RESERVE = 64U * HUGE_PAGE;
-
-std::size_t round_up_reserve(std::size_t bytes) {
-  return std::max(MIN_RESERVE, (bytes + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE);
-}
-
 }  // namespace
 
 PageBuffer::PageBuffer(std::size_t bytes) : bytes_(backed_bytes(bytes)) {
@@ -41,40 +34,9 @@ PageBuffer::~PageBuffer() {
   if (data_ != nullptr) munmap(data_, bytes_);
 }
 
-MarkingArena::MarkingArena(std::size_t wanted) {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page = sysconf(_SC_PAGESIZE);
-  if (page > 0) page_ = static_cast<std::size_t>(page);
-  if (pages > 0 && page > 0) {
-    wanted = std::min(wanted, static_cast<std::size_t>(pages) * static_cast<std::size_t>(page));
-  }
-  for (std::size_t bytes = round_up_reserve(wanted); bytes >= MIN_RESERVE; bytes /= 2) {
-    void* p = mmap(nullptr, bytes + HUGE_PAGE, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    if (p == MAP_FAILED) continue;
-    mapping_ = static_cast<std::uint8_t*>(p);
-    mapped_ = bytes + HUGE_PAGE;
-    base_ = mapping_ + (HUGE_PAGE - reinterpret_cast<std::uintptr_t>(mapping_) % HUGE_PAGE) % HUGE_PAGE;
-    capacity_ = bytes;
-    // Not the first huge page: a small net's few states stay on 4 KiB pages.
-    madvise(base_ + HUGE_PAGE, capacity_ - HUGE_PAGE, MADV_HUGEPAGE);
-    return;
-  }
-}
-
-MarkingArena::~MarkingArena() {
-  if (mapping_ != nullptr) munmap(mapping_, mapped_);
-}
-
 std::uint8_t* MarkingArena::take(std::size_t bytes) {
-  if (mapping_ == nullptr || capacity_ - used_ < bytes + MARKING_SLACK) return nullptr;
-  // Past the first huge page, whole huge pages: a fault fills one only when all of it is writable.
-  const std::size_t unit = used_ + bytes + MARKING_SLACK > HUGE_PAGE ? HUGE_PAGE : page_;
-  const std::size_t end = std::min(capacity_, (used_ + bytes + MARKING_SLACK + unit - 1) / unit * unit);
-  if (end > writable_) {
-    if (mprotect(base_ + writable_, end - writable_, PROT_READ | PROT_WRITE) != 0) return nullptr;
-    writable_ = end;
-  }
-  std::uint8_t* p = base_ + used_;
+  if (!buffer_.ensure(used_ + bytes + MARKING_SLACK)) return nullptr;
+  std::uint8_t* p = buffer_.data() + used_;
   used_ += bytes;
   return p;
 }
@@ -97,7 +59,8 @@ std::size_t StateSpace::Store::bytes() const {
   const std::size_t in_arena = chunks_.size() - spare_chunks_.size();
   const std::size_t written = std::min<std::size_t>(size_ * stride_, in_arena * chunk);
   // About what is backed: at most 2 MiB too many when the system gives no huge pages.
-  return state_space::backed_bytes(written) + spare_chunks_.size() * chunk + slots_ * sizeof(std::uint32_t);
+  return state_space::backed_bytes(written) + spare_chunks_.size() * chunk + slots_ * sizeof(std::uint32_t) +
+         unfiled_tables_;
 }
 
 void StateSpace::Store::use_zobrist(std::vector<std::uint64_t> keys) {
@@ -122,21 +85,10 @@ void StateSpace::Store::add_chunk() {
 }
 
 void StateSpace::Store::refile(std::size_t slots, std::uint32_t id_bits) {
-  begin_refile(slots, id_bits);
-  refile_part(0, size_, false);
-  end_refile();
-}
-
-void StateSpace::Store::begin_refile(std::size_t slots, std::uint32_t id_bits) {
-  next_table_ = state_space::PageBuffer(slots * sizeof(std::uint32_t));
-  next_slots_ = slots;
-  next_id_bits_ = id_bits;
-}
-
-void StateSpace::Store::refile_part(std::uint64_t first, std::uint64_t last, bool concurrent) {
-  const std::uint32_t id_mask = next_id_bits_ >= 32 ? UINT32_MAX : (1U << next_id_bits_) - 1;
-  auto* bigger = reinterpret_cast<std::uint32_t*>(next_table_.data());
-  const std::size_t mask = next_slots_ - 1;
+  state_space::PageBuffer bigger_table(slots * sizeof(std::uint32_t));
+  const std::uint32_t id_mask = id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1;
+  auto* bigger = reinterpret_cast<std::uint32_t*>(bigger_table.data());
+  const std::size_t mask = slots - 1;
   // Each state's slot is prefetched AHEAD states before it is placed: the random writes into the new table
   // then overlap instead of waiting one after the other.
   constexpr std::uint64_t AHEAD = 64;
@@ -146,22 +98,19 @@ void StateSpace::Store::refile_part(std::uint64_t first, std::uint64_t last, boo
     __builtin_prefetch(&bigger[h & mask], 1);
     hashes[s % AHEAD] = h;
   };
-  for (std::uint64_t s = first; s < std::min(first + AHEAD, last); ++s) hash_of(s);
-  for (std::uint64_t s = first; s < last; ++s) {
+  for (std::uint64_t s = 0; s < std::min(AHEAD, size_); ++s) hash_of(s);
+  for (std::uint64_t s = 0; s < size_; ++s) {
     const std::uint64_t h = hashes[s % AHEAD];
-    if (s + AHEAD < last) hash_of(s + AHEAD);
-    claim(bigger, mask, h & mask, (static_cast<std::uint32_t>(h >> 32) & ~id_mask) | static_cast<std::uint32_t>(s + 1),
-          concurrent);
+    if (s + AHEAD < size_) hash_of(s + AHEAD);
+    std::size_t slot = h & mask;
+    while (bigger[slot] != 0) slot = (slot + 1) & mask;
+    bigger[slot] = (static_cast<std::uint32_t>(h >> 32) & ~id_mask) | static_cast<std::uint32_t>(s + 1);
   }
-}
-
-void StateSpace::Store::end_refile() {
-  table_ = std::move(next_table_);
-  next_table_ = state_space::PageBuffer();
-  slots_ = next_slots_;
-  mask_ = next_slots_ - 1;
-  id_bits_ = next_id_bits_;
-  id_mask_ = id_bits_ >= 32 ? UINT32_MAX : (1U << id_bits_) - 1;
+  table_ = std::move(bigger_table);
+  slots_ = slots;
+  mask_ = slots - 1;
+  id_bits_ = id_bits;
+  id_mask_ = id_mask;
 }
 
 StateSpace::StateSpace() = default;

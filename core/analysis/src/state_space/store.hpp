@@ -4,7 +4,6 @@
 // open-addressing table of 32-bit state numbers over them, on huge pages where the system gives them. The
 // lookups are inline here: the explorer calls them once per successor.
 
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -12,11 +11,10 @@
 #include <vector>
 
 #include "cellnet/analysis/state_space.hpp"
+#include "state_space/reserved_buffer.hpp"
 
 namespace cellnet::analysis::state_space {
 
-/// A transparent huge page, the unit large buffers are advised onto and made writable in.
-inline constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
 /// A bit-set marking is read and written a word at a time, so buffers of markings stay accessible this many bytes
 /// past the last one.
 inline constexpr std::size_t MARKING_SLACK = 8;
@@ -83,23 +81,15 @@ class PageBuffer {
 class MarkingArena {
  public:
   /// Reserves up to `wanted` bytes (less when the system refuses that much; none at all is possible).
-  explicit MarkingArena(std::size_t wanted);
-  ~MarkingArena();
-  MarkingArena(const MarkingArena&) = delete;
-  MarkingArena& operator=(const MarkingArena&) = delete;
+  explicit MarkingArena(std::size_t wanted) : buffer_(wanted) {}
 
   /// The next `bytes` of the reservation (readable MARKING_SLACK bytes past them), or nullptr when it is used up
   /// or the system refuses to make them writable.
   std::uint8_t* take(std::size_t bytes);
 
  private:
-  std::uint8_t* mapping_ = nullptr;
-  std::size_t mapped_ = 0;
-  std::uint8_t* base_ = nullptr;
-  std::size_t capacity_ = 0;
+  ReservedBuffer buffer_;
   std::size_t used_ = 0;
-  std::size_t writable_ = 0;
-  std::size_t page_ = 4096;  // mprotect's unit
 };
 
 }  // namespace cellnet::analysis::state_space
@@ -157,6 +147,11 @@ class StateSpace::Store {
   }
   /// Switches to Zobrist hashing with one key per place (bit-set stores only; before the first insert).
   void use_zobrist(std::vector<std::uint64_t> keys);
+  /// Hashes as `other` does (before the first insert).
+  void hash_like(const Store& other) {
+    zobrist_ = other.zobrist_;
+    byte_keys_ = other.byte_keys_;
+  }
   /// Prefetches the table slot of hash `h`.
   void prefetch(std::uint64_t h) const { __builtin_prefetch(table() + (h & mask_)); }
   /// The table as it is now, for prefetching many slots in a row (valid until the next insert).
@@ -210,109 +205,31 @@ class StateSpace::Store {
     return {s, true};
   }
 
-  // Filing many new states at once, from several threads (the parallel search): sight() each successor, then
-  // reserve() and settle() each new state, then commit(). The table grows by begin_refile(), refile_part() over
-  // every stored state (the parts from several threads at once) and end_refile().
-
-  /// The table shape that holds `count` states as find_or_insert would have grown it: {slots, id_bits}, equal to
-  /// the present one when no refile is needed (`count` at most MAX_STATES).
-  [[nodiscard]] std::pair<std::size_t, std::uint32_t> shape_for(std::uint64_t count) const {
-    std::size_t slots = slots_;
-    std::uint32_t id_bits = id_bits_;
-    while (count * 4 > slots * 3) slots *= 2;
-    while (id_bits < 32 && count + 2 > (1ULL << id_bits) - 1) id_bits += 2;
-    return {slots, id_bits};
-  }
-  /// Starts filing the stored states into a new table of `slots` slots with `id_bits`-bit numbers (the old one
-  /// stays in use until end_refile). @note Not concurrent with anything.
-  void begin_refile(std::size_t slots, std::uint32_t id_bits);
-  /// Files states [first, last) into the new table. @note Several threads may file disjoint ranges at once
-  /// (`concurrent`: slots are claimed by compare-and-swap), while nobody inserts or ends the refile.
-  void refile_part(std::uint64_t first, std::uint64_t last, bool concurrent);
-  /// Makes the new table the store's. @note Not concurrent with anything.
-  void end_refile();
-  /// Room for states [size(), size() + more): their chunks (the table must already have the shape_for them).
-  /// @note Not concurrent with anything.
+  /// Room for states [size(), size() + more): their chunks. @note Not concurrent with anything.
   void reserve(std::uint64_t more) {
     while (((size_ + more + state_space::CHUNK_STATES - 1) >> state_space::CHUNK_SHIFT) > chunks_.size()) add_chunk();
   }
-  // Sightings (the parallel search's first step): a marking not in the store is sighted into the slot where it
-  // would be inserted, under a provisional number above every stored state: its index j in the block, in the
-  // order one thread would file the block. Of several sightings of one marking the lowest keeps the slot, so
-  // it is the one to number; settle() then stores it under its state number in that same slot.
-
-  /// What sight() found: the marking stored (state), or the slot its sighting now holds (FIRST, and the
-  /// lower-numbered sighting it took the slot from or NO_SIGHTING) or that a lower sighting of it holds (LATER).
-  struct Sighted {
-    enum Kind { STORED, FIRST, LATER } kind;
-    StateId state;           ///< STORED: the state
-    std::uint64_t displaced;  ///< FIRST: the higher sighting whose slot it took, or NO_SIGHTING
-    std::size_t slot;        ///< FIRST, LATER: the slot of the marking's lowest sighting
-  };
-  static constexpr std::uint64_t NO_SIGHTING = UINT64_MAX;
-  /// The table shape that takes `count` sightings besides the stored states (7/8 full at most): {slots,
-  /// id_bits}, the present one when it does; id_bits 0 when provisional numbers cannot fit in 32 bits.
-  [[nodiscard]] std::pair<std::size_t, std::uint32_t> shape_for_sightings(std::uint64_t count) const {
-    if (size_ + count + 2 > UINT32_MAX) return {slots_, 0};
-    std::size_t slots = slots_;
-    std::uint32_t id_bits = id_bits_;
-    while ((size_ + count) * 8 > slots * 7) slots *= 2;
-    while (id_bits < 32 && size_ + count + 2 > (1ULL << id_bits) - 1) id_bits += 2;
-    return {slots, id_bits};
-  }
-  /// Looks the marking up and, when it is not stored, sights it as number j (`bytes_of(i)`: the marking of
-  /// sighting i). @note Several threads may sight at once (slots are claimed by compare-and-swap), while nobody
-  /// inserts; the table must have the shape_for_sightings of the round.
-  template <typename BytesOf>
-  Sighted sight(const std::uint8_t* bytes, std::uint64_t h, std::uint64_t j, const BytesOf& bytes_of) {
-    const std::uint32_t tag = tag_of(h);
-    const std::uint32_t mine = tag | static_cast<std::uint32_t>(size_ + 1 + j);
-    std::uint32_t* slots = table();
-    for (std::size_t slot = h & mask_;; slot = (slot + 1) & mask_) {
-      std::atomic_ref<std::uint32_t> entry(slots[slot]);
-      // Acquire: what the owner of a sighting met here wrote before its claim (bytes_of) is visible.
-      std::uint32_t v = entry.load(std::memory_order_acquire);
-      // Acquire and release: the sighting whose slot is taken was marked new by its owner before its own claim.
-      if (v == 0 && entry.compare_exchange_strong(v, mine, std::memory_order_acq_rel)) {
-        return {Sighted::FIRST, 0, NO_SIGHTING, slot};
-      }
-      if ((v & ~id_mask_) != tag) continue;
-      std::uint64_t id = (v & id_mask_) - 1;
-      if (id < size_) {
-        if (equal(at(static_cast<StateId>(id)), bytes)) return {Sighted::STORED, static_cast<StateId>(id), 0, 0};
-        continue;
-      }
-      if (!equal(bytes_of(id - size_), bytes)) continue;
-      // Only a lower sighting of the same marking replaces a sighting: retry until one is lower than j.
-      while (id - size_ > j) {
-        if (entry.compare_exchange_strong(v, mine, std::memory_order_acq_rel)) {
-          return {Sighted::FIRST, 0, id - size_, slot};
-        }
-        id = (v & id_mask_) - 1;
-      }
-      return {Sighted::LATER, 0, 0, slot};
-    }
-  }
-  /// Stores `bytes` (hash `h`, the lowest sighting in `slot`) as state s of the reserved range. @note Several
-  /// threads may settle distinct states at once, while nobody reads the table.
-  void settle(std::size_t slot, StateId s, const std::uint8_t* bytes, std::uint64_t h) {
-    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
-    table()[slot] = tag_of(h) | (s + 1);
-  }
-  /// The state settled in `slot`. @note Safe from several threads while nobody writes.
-  [[nodiscard]] StateId settled(std::size_t slot) const { return (table()[slot] & id_mask_) - 1; }
-  /// Prefetches the marking a slot of hash `h` points at (prefetch_marking, while others sight).
-  void prefetch_marking_sighting(std::uint64_t h) const {
-    const std::uint32_t v = std::atomic_ref<std::uint32_t>(table()[h & mask_]).load(std::memory_order_relaxed);
-    const std::uint32_t id = (v & id_mask_) - 1;  // a sighting's provisional number has no marking to fetch
-    if (v != 0 && (v & ~id_mask_) == tag_of(h) && id < size_) __builtin_prefetch(at(id));
-  }
-  /// Ends a round of settle(): the store now holds `size` states. @note Not concurrent with anything.
+  /// Ends a round of put_marking(): the store now holds `size` states. @note Not concurrent with
+  /// anything.
   void commit(std::uint64_t size) { size_ = size; }
   /// Forgets every state from `size` on (a search cut back to where it stopped). @note Not concurrent with anything.
   void truncate(std::uint64_t size) {
     size_ = size;
-    refile(slots_, id_bits_);
+    if (filed_) refile(slots_, id_bits_);
+  }
+
+  // The partitioned search (level_search.hpp) keeps only the markings here: tables of its own file them.
+
+  /// Stores the marking of state s of the reserved range, leaving the table alone. @note Several threads may put
+  /// distinct states at once.
+  void put_marking(StateId s, const std::uint8_t* bytes) {
+    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
+  }
+  /// From now on the table files no state (find() and find_or_insert() are not to be called); bytes() counts
+  /// `tables` bytes for the tables that file them instead. @note Not concurrent with anything.
+  void unfile(std::size_t tables) {
+    filed_ = false;
+    unfiled_tables_ = tables;
   }
 
   /// Whether two markings of this store's stride are the same.
@@ -341,23 +258,6 @@ class StateSpace::Store {
   }
 
  private:
-  /// Puts `value` into the first free slot from `slot` on (with compare-and-swap when `concurrent`).
-  static void claim(std::uint32_t* slots, std::size_t mask, std::size_t slot, std::uint32_t value, bool concurrent) {
-    while (true) {
-      if (concurrent) {
-        std::atomic_ref<std::uint32_t> claimed(slots[slot]);
-        std::uint32_t expected = 0;
-        // A slot seen taken needs no locked instruction.
-        if (claimed.load(std::memory_order_relaxed) == 0 && claimed.compare_exchange_strong(expected, value, std::memory_order_relaxed)) {
-          return;
-        }
-      } else if (slots[slot] == 0) {
-        slots[slot] = value;
-        return;
-      }
-      slot = (slot + 1) & mask;
-    }
-  }
   /// The tag bits of hash `h` where a slot keeps them (above the state number; none once numbers are 32 bits).
   [[nodiscard]] std::uint32_t tag_of(std::uint64_t h) const { return static_cast<std::uint32_t>(h >> 32) & ~id_mask_; }
   /// Room for the next CHUNK_STATES markings: from the arena, or a buffer of its own once that is used up.
@@ -374,14 +274,13 @@ class StateSpace::Store {
   std::vector<std::uint8_t*> chunks_;  // the arena's, then (when it is used up) the spare ones
   std::vector<state_space::PageBuffer> spare_chunks_;
   state_space::PageBuffer table_;
-  state_space::PageBuffer next_table_;  ///< being filed between begin_refile and end_refile
-  std::size_t next_slots_ = 0;
-  std::uint32_t next_id_bits_ = 0;
   std::size_t slots_;
   std::size_t mask_;
   std::uint32_t id_bits_;
   std::uint32_t id_mask_;  ///< the state-number bits of a slot
   std::uint64_t size_ = 0;
+  bool filed_ = true;               ///< false: the table files no state (unfile)
+  std::size_t unfiled_tables_ = 0;  ///< bytes of the tables that file them instead
 };
 
 }  // namespace cellnet::analysis

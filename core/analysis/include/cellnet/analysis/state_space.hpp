@@ -22,7 +22,7 @@ using StateId = std::uint32_t;
 
 class StateSpace;
 namespace state_space {
-class BlockFiling;
+class LevelSearch;
 }
 
 /// Why a search stopped before it had seen the whole reachability graph (NONE: it did not).
@@ -124,7 +124,7 @@ class StateSpace {
  private:
   template <typename Mode>
   friend class Explorer;
-  friend class state_space::BlockFiling;
+  friend class state_space::LevelSearch;
 
   std::unique_ptr<Store> store_;
   bool bit_store_ = true;
