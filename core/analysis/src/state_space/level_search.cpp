@@ -74,13 +74,13 @@ struct Outbox {
   }
 };
 
-/// What one thread owns: a store of its share's markings (a store of its own, numbered in the order it met them:
-/// lookups and expansions read only what this thread wrote), its states of the level, and the level's new states
-/// of its share. Aligned so that no two parts share a cache line.
+/// What one thread owns: a store of its share's markings (a part of the search's store, numbered in the order it
+/// met them: lookups and expansions read only what this thread wrote), its states of the level, and the level's
+/// new states of its share. Aligned so that no two parts share a cache line.
 struct alignas(128) LevelSearch::Part {
-  explicit Part(const StateSpace::Store& like) : store(like.stride()) { store.hash_like(like); }
+  explicit Part(StateSpace::Store& part) : store(part) {}
 
-  StateSpace::Store store;
+  StateSpace::Store& store;
   ReservedArray<StateId> number;  ///< per state of `store`: its state number (once the level numbered it)
   std::vector<StateId> frontier;  ///< the level's states to expand (numbers in `store`), in state order
   std::vector<StateId> expanded;  ///< the level last expanded (for its arcs)
@@ -142,10 +142,11 @@ LevelSearch::LevelSearch(Crew& crew, StateSpace& out, LevelHooks hooks, bool kee
       hooks_(std::move(hooks)),
       keep_graph_(keep_graph),
       parents_(keep_parents),
-      record_(keep_graph || hooks_.told) {
+      record_(keep_graph || hooks_.told),
+      initial_(out.store_->at(0), out.store_->at(0) + out.store_->stride()) {
   const std::size_t n = crew.threads();
   for (std::size_t t = 0; t < n; ++t) {
-    parts_.push_back(std::make_unique<Part>(*out_.store_));
+    parts_.push_back(std::make_unique<Part>(out_.store_->add_part()));
     parts_.back()->out = std::make_unique<Outbox[]>(n);
     for (std::size_t u = 0; u < n; ++u) {
       parts_.back()->out[u].with_fired = parents_;
@@ -351,7 +352,7 @@ void LevelSearch::number_part(std::uint64_t first, std::uint64_t last) {
     const std::uint32_t p = part.order[i];
     const auto id = static_cast<StateId>(level_end_ + r);
     part.numbers[i] = id;
-    store.put_marking(id, part.store.at(static_cast<StateId>(part.first_new + p)));
+    store.place(id, best, static_cast<StateId>(part.first_new + p));
     if (parents_) {
       out_.parent_[id] = static_cast<StateId>(best_key >> 32);
       out_.parent_transition_[id] = part.pending_fired[p];
@@ -469,17 +470,17 @@ bool LevelSearch::record_level(std::uint64_t level_begin, std::uint64_t level_en
 LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
   StateSpace::Store& store = *out_.store_;
   const std::size_t n = parts_.size();
-  const auto parts_bytes = [&] {
-    std::size_t bytes = 0;
-    for (const auto& part : parts_) bytes += part->store.bytes();
-    return bytes;
-  };
-  // The store's own table is not used: each part's store files its share.
-  store.unfile(parts_bytes());
   {
-    const std::uint64_t h = store.hash(store.at(0));
-    Part& part = *parts_[owner_of(h, n)];
-    part.store.find_or_insert(store.at(0), h, true);
+    // The initial state, stored before the search began, becomes its owner's first; from here on the store's
+    // markings are its parts'.
+    const std::uint64_t h = store.hash(initial_.data());
+    const std::size_t owner = owner_of(h, n);
+    Part& part = *parts_[owner];
+    part.store.find_or_insert(initial_.data(), h, true);
+    store.commit(0);
+    store.reserve(1);
+    store.place(0, owner, 0);
+    store.commit(1);
     part.number.ensure(1);
     part.number[0] = 0;
     part.frontier.push_back(0);
@@ -535,7 +536,6 @@ LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
     }
     level_begin = level_end_;
     level_end_ += kept;
-    store.unfile(parts_bytes());
     if (hooks_.progress) hooks_.progress();
     // The memory as often as the serial search reads it (every 64 Ki states: it reads /proc).
     if (const StopReason r = hooks_.stop_now((level_begin >> 16) != (level_end_ >> 16)); r != StopReason::NONE) {
@@ -543,7 +543,6 @@ LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
       break;
     }
   }
-  store.unfile(parts_bytes());
   return Result::EXPLORED;
 }
 

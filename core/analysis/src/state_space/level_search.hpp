@@ -98,6 +98,7 @@ class LevelSearch {
   bool keep_graph_;
   bool parents_;
   bool record_;  ///< arcs or on_expanded: the parts log each successor's reference
+  std::vector<std::uint8_t> initial_;  ///< the initial marking (the store's own, before its parts hold them)
   std::vector<std::unique_ptr<Part>> parts_;
   std::uint64_t level_end_ = 0;  ///< the first number of the level's new states
   std::atomic<int> stop_{0};     ///< a StopReason a part met in round 1

@@ -54,13 +54,33 @@ StateSpace::Store::Store(std::uint32_t stride, std::uint32_t id_bits)
       id_bits_(id_bits),
       id_mask_(id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1) {}
 
+StateSpace::Store& StateSpace::Store::add_part() {
+  if (split_ == nullptr) split_ = std::make_unique<Split>();
+  split_->parts.push_back(std::make_unique<Store>(stride_));
+  split_->parts.back()->hash_like(*this);
+  return *split_->parts.back();
+}
+
+void StateSpace::Store::reserve(std::uint64_t more) {
+  if (split_ != nullptr) {
+    split_->part.ensure(size_ + more);
+    split_->local.ensure(size_ + more);
+    return;
+  }
+  while (((size_ + more + CHUNK_STATES - 1) >> state_space::CHUNK_SHIFT) > chunks_.size()) add_chunk();
+}
+
 std::size_t StateSpace::Store::bytes() const {
   const std::size_t chunk = std::size_t{CHUNK_STATES} * stride_;
   const std::size_t in_arena = chunks_.size() - spare_chunks_.size();
   const std::size_t written = std::min<std::size_t>(size_ * stride_, in_arena * chunk);
   // About what is backed: at most 2 MiB too many when the system gives no huge pages.
-  return state_space::backed_bytes(written) + spare_chunks_.size() * chunk + slots_ * sizeof(std::uint32_t) +
-         unfiled_tables_;
+  std::size_t split = 0;
+  if (split_ != nullptr) {
+    split = size_ * (sizeof(std::uint8_t) + sizeof(StateId));
+    for (const auto& part : split_->parts) split += part->bytes();
+  }
+  return state_space::backed_bytes(written) + spare_chunks_.size() * chunk + slots_ * sizeof(std::uint32_t) + split;
 }
 
 void StateSpace::Store::use_zobrist(std::vector<std::uint64_t> keys) {
@@ -94,7 +114,7 @@ void StateSpace::Store::refile(std::size_t slots, std::uint32_t id_bits) {
   constexpr std::uint64_t AHEAD = 64;
   std::uint64_t hashes[AHEAD];
   auto hash_of = [&](std::uint64_t s) {
-    const std::uint64_t h = hash(at(static_cast<StateId>(s)));
+    const std::uint64_t h = hash(own_at(static_cast<StateId>(s)));
     __builtin_prefetch(&bigger[h & mask], 1);
     hashes[s % AHEAD] = h;
   };

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -120,7 +121,8 @@ class StateSpace::Store {
   [[nodiscard]] std::uint32_t stride() const { return stride_; }
   /// State s's marking; the MARKING_SLACK bytes past it are readable (a bit-set marking is loaded a word at a time).
   [[nodiscard]] const std::uint8_t* at(StateId s) const {
-    return chunks_[s >> state_space::CHUNK_SHIFT] + std::size_t{s & (state_space::CHUNK_STATES - 1)} * stride_;
+    if (split_ != nullptr) return split_->parts[split_->part[s]]->own_at(split_->local[s]);
+    return own_at(s);
   }
   /// About the bytes the store has backed (markings and table).
   [[nodiscard]] std::size_t bytes() const;
@@ -164,7 +166,7 @@ class StateSpace::Store {
   /// Second stage: once the slot is cached, prefetch the marking a matching tag points at.
   void prefetch_marking(std::uint64_t h) const {
     const std::uint32_t v = table()[h & mask_];
-    if (v != 0 && (v & ~id_mask_) == tag_of(h)) __builtin_prefetch(at((v & id_mask_) - 1));
+    if (v != 0 && (v & ~id_mask_) == tag_of(h)) __builtin_prefetch(own_at((v & id_mask_) - 1));
   }
 
   /// Finds the marking without changing the store. @note Safe from several threads while nobody inserts.
@@ -175,7 +177,7 @@ class StateSpace::Store {
     while (true) {
       const std::uint32_t v = slots[slot];
       if (v == 0) return UINT32_MAX;
-      if ((v & ~id_mask_) == tag && equal(at((v & id_mask_) - 1), bytes)) return (v & id_mask_) - 1;
+      if ((v & ~id_mask_) == tag && equal(own_at((v & id_mask_) - 1), bytes)) return (v & id_mask_) - 1;
       slot = (slot + 1) & mask_;
     }
   }
@@ -188,13 +190,13 @@ class StateSpace::Store {
     while (true) {
       const std::uint32_t v = slots[slot];
       if (v == 0) break;
-      if ((v & ~id_mask_) == tag && equal(at((v & id_mask_) - 1), bytes)) return {(v & id_mask_) - 1, false};
+      if ((v & ~id_mask_) == tag && equal(own_at((v & id_mask_) - 1), bytes)) return {(v & id_mask_) - 1, false};
       slot = (slot + 1) & mask_;
     }
     if (!may_insert || size_ >= MAX_STATES) return {UINT32_MAX, false};
     const auto s = static_cast<StateId>(size_);
     if ((s >> state_space::CHUNK_SHIFT) >= chunks_.size()) add_chunk();
-    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
+    std::memcpy(const_cast<std::uint8_t*>(own_at(s)), bytes, stride_);
     slots[slot] = tag | (s + 1);
     ++size_;
     if (size_ * 4 > slots_ * 3) {
@@ -205,31 +207,26 @@ class StateSpace::Store {
     return {s, true};
   }
 
-  /// Room for states [size(), size() + more): their chunks. @note Not concurrent with anything.
-  void reserve(std::uint64_t more) {
-    while (((size_ + more + state_space::CHUNK_STATES - 1) >> state_space::CHUNK_SHIFT) > chunks_.size()) add_chunk();
+  // The partitioned search (level_search.hpp) files each share of the markings in a store of its own, a part of
+  // this one, and numbers them here: state s is then a part's state, and this store keeps no marking itself.
+
+  /// A new part: a store hashing as this one does, owned by this one. @note Not concurrent with anything.
+  Store& add_part();
+  /// Makes state s of the reserved range the state `local` of part `part`. @note Several threads may place
+  /// distinct states at once.
+  void place(StateId s, std::size_t part, StateId local) {
+    split_->part[s] = static_cast<std::uint8_t>(part);
+    split_->local[s] = local;
   }
-  /// Ends a round of put_marking(): the store now holds `size` states. @note Not concurrent with
-  /// anything.
+  /// Room for states [size(), size() + more): their chunks, or their places among the parts. @note Not concurrent
+  /// with anything.
+  void reserve(std::uint64_t more);
+  /// Ends a round of place(): the store now holds `size` states. @note Not concurrent with anything.
   void commit(std::uint64_t size) { size_ = size; }
   /// Forgets every state from `size` on (a search cut back to where it stopped). @note Not concurrent with anything.
   void truncate(std::uint64_t size) {
     size_ = size;
-    if (filed_) refile(slots_, id_bits_);
-  }
-
-  // The partitioned search (level_search.hpp) keeps only the markings here: tables of its own file them.
-
-  /// Stores the marking of state s of the reserved range, leaving the table alone. @note Several threads may put
-  /// distinct states at once.
-  void put_marking(StateId s, const std::uint8_t* bytes) {
-    std::memcpy(const_cast<std::uint8_t*>(at(s)), bytes, stride_);
-  }
-  /// From now on the table files no state (find() and find_or_insert() are not to be called); bytes() counts
-  /// `tables` bytes for the tables that file them instead. @note Not concurrent with anything.
-  void unfile(std::size_t tables) {
-    filed_ = false;
-    unfiled_tables_ = tables;
+    if (split_ == nullptr) refile(slots_, id_bits_);
   }
 
   /// Whether two markings of this store's stride are the same.
@@ -258,6 +255,10 @@ class StateSpace::Store {
   }
 
  private:
+  /// State s's marking in this store's own chunks.
+  [[nodiscard]] const std::uint8_t* own_at(StateId s) const {
+    return chunks_[s >> state_space::CHUNK_SHIFT] + std::size_t{s & (state_space::CHUNK_STATES - 1)} * stride_;
+  }
   /// The tag bits of hash `h` where a slot keeps them (above the state number; none once numbers are 32 bits).
   [[nodiscard]] std::uint32_t tag_of(std::uint64_t h) const { return static_cast<std::uint32_t>(h >> 32) & ~id_mask_; }
   /// Room for the next CHUNK_STATES markings: from the arena, or a buffer of its own once that is used up.
@@ -279,8 +280,13 @@ class StateSpace::Store {
   std::uint32_t id_bits_;
   std::uint32_t id_mask_;  ///< the state-number bits of a slot
   std::uint64_t size_ = 0;
-  bool filed_ = true;               ///< false: the table files no state (unfile)
-  std::size_t unfiled_tables_ = 0;  ///< bytes of the tables that file them instead
+  /// The parts that hold the markings, and per state its part and its number there (add_part).
+  struct Split {
+    std::vector<std::unique_ptr<Store>> parts;
+    state_space::ReservedArray<std::uint8_t> part;
+    state_space::ReservedArray<StateId> local;
+  };
+  std::unique_ptr<Split> split_;
 };
 
 }  // namespace cellnet::analysis
