@@ -38,6 +38,16 @@ inline void prefetch_slot(const StateSpace::Store& store, std::uint64_t h) {
   asm volatile("" : : "r"(h));
 }
 
+/// A state of a part's level: its number in the part's store and its state number.
+struct LevelState {
+  StateId local;
+  StateId number;
+};
+
+/// A level's states are expanded in state order, which is not the order their part stored them in: their
+/// markings are prefetched this many states ahead.
+constexpr std::size_t MARKING_AHEAD = 4;
+
 }  // namespace
 
 /// The successors a part sends to another, in the order it made them, and what the other found them to be
@@ -82,8 +92,8 @@ struct alignas(128) LevelSearch::Part {
 
   StateSpace::Store& store;
   ReservedArray<StateId> number;  ///< per state of `store`: its state number (once the level numbered it)
-  std::vector<StateId> frontier;  ///< the level's states to expand (numbers in `store`), in state order
-  std::vector<StateId> expanded;  ///< the level last expanded (for its arcs)
+  std::vector<LevelState> frontier;  ///< the level's states to expand, in state order
+  std::vector<LevelState> expanded;  ///< the level last expanded (for its arcs)
   Batch batches[3];
   // The level's new states: `store`'s states from `first_new` on, with the first firing met so far.
   std::uint64_t first_new = 0;
@@ -194,7 +204,7 @@ void LevelSearch::expand_part(std::size_t t) {
   part.fits = true;
   part.expanded.swap(part.frontier);
   part.frontier.clear();
-  const std::vector<StateId>& states = part.expanded;
+  const std::vector<LevelState>& states = part.expanded;
   const std::size_t count = states.size();
   if (count == 0) {
     part.made_here = 0;
@@ -213,7 +223,8 @@ void LevelSearch::expand_part(std::size_t t) {
   const auto make = [&](std::size_t i, Batch& b) {
     b.clear();
     if (i >= count) return;
-    part.fits = hooks_.expand(own.at(states[i]), b) && part.fits;
+    if (i + MARKING_AHEAD < count) __builtin_prefetch(own.at(states[i + MARKING_AHEAD].local));
+    part.fits = hooks_.expand(own.at(states[i].local), b) && part.fits;
     prefetch_slots(b);
   };
   const auto prefetch_markings = [&](const Batch& b) {
@@ -221,11 +232,12 @@ void LevelSearch::expand_part(std::size_t t) {
       if (owner_of(b.hashes[k], n) == t) own.prefetch_marking(b.hashes[k]);
     }
   };
+  for (std::size_t i = 0; i < std::min(MARKING_AHEAD, count); ++i) __builtin_prefetch(own.at(states[i].local));
   make(0, *now);
   make(1, *next);
   prefetch_markings(*now);
   for (std::size_t i = 0; i < count && part.fits; ++i) {
-    const StateId s = part.number[states[i]];
+    const StateId s = states[i].number;
     make(i + 2, *ahead);
     prefetch_markings(*next);
     for (std::size_t k = 0; k < now->count; ++k) {
@@ -367,7 +379,7 @@ void LevelSearch::settle_part(std::size_t t) {
   for (std::size_t i = 0; i < part.kept; ++i) {
     const auto local = static_cast<StateId>(part.first_new + part.order[i]);
     part.number[local] = part.numbers[i];
-    part.frontier[i] = local;
+    part.frontier[i] = {local, part.numbers[i]};
   }
 }
 
@@ -400,7 +412,7 @@ void LevelSearch::each_part(bool small, const std::function<void(std::size_t)>& 
 std::size_t LevelSearch::part_of(StateId g, std::vector<std::size_t>& at) const {
   for (std::size_t u = 0; u < parts_.size(); ++u) {
     const Part& part = *parts_[u];
-    if (at[u] < part.expanded.size() && part.number[part.expanded[at[u]]] == g) return u;
+    if (at[u] < part.expanded.size() && part.expanded[at[u]].number == g) return u;
   }
   return parts_.size();  // not reached: the parts' levels hold every state of the level
 }
@@ -483,7 +495,7 @@ LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
     store.commit(1);
     part.number.ensure(1);
     part.number[0] = 0;
-    part.frontier.push_back(0);
+    part.frontier.push_back({0, 0});
   }
   const std::function<void(std::size_t)> expand = [this](std::size_t t) { expand_part(t); };
   const std::function<void(std::size_t)> receive = [this](std::size_t t) { receive_part(t); };
