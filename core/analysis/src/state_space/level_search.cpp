@@ -38,6 +38,12 @@ inline void prefetch_slot(const StateSpace::Store& store, std::uint64_t h) {
   asm volatile("" : : "r"(h));
 }
 
+/// Copies a marking a word at a time, up to 7 bytes past its end (both have MARKING_SLACK bytes there): no call to
+/// memcpy for a length known only at run time.
+inline void copy_marking(std::uint8_t* to, const std::uint8_t* from, std::size_t stride) {
+  for (std::size_t i = 0; i < stride; i += 8) std::memcpy(to + i, from + i, 8);
+}
+
 /// A state of a part's level: its number in the part's store and its state number.
 struct LevelState {
   StateId local;
@@ -76,7 +82,7 @@ struct Outbox {
       if (with_fired) fired.ensure(room);
       if (with_reply) reply.ensure(room);
     }
-    std::memcpy(&bytes[count * stride], marking, stride);
+    copy_marking(&bytes[count * stride], marking, stride);
     hashes[count] = h;
     keys[count] = key;
     if (with_fired) fired[count] = t;
