@@ -97,7 +97,7 @@ struct alignas(128) LevelSearch::Part {
   explicit Part(StateSpace::Store& part) : store(part) {}
 
   StateSpace::Store& store;
-  ReservedArray<StateId> number;  ///< per state of `store`: its state number (once the level numbered it)
+  ReservedArray<StateId> number;  ///< per state of `store`: its state number (with_numbers; once numbered)
   std::vector<LevelState> frontier;  ///< the level's states to expand, in state order
   std::vector<LevelState> expanded;  ///< the level last expanded (for its arcs)
   Batch batches[3];
@@ -125,6 +125,8 @@ struct alignas(128) LevelSearch::Part {
   std::vector<std::size_t> log_source_end;  ///< per state expanded: its successors end here
   std::uint64_t arcs = 0;
   bool fits = true;
+  bool with_fired = false;    ///< parents are kept: the first firing's transition too
+  bool with_numbers = false;  ///< arcs are resolved: `number` is kept
 
   /// The level's new states so far.
   [[nodiscard]] std::size_t pending() const { return static_cast<std::size_t>(store.size() - first_new); }
@@ -134,7 +136,7 @@ struct alignas(128) LevelSearch::Part {
     if (p >= pending_room) {
       pending_room = std::max<std::size_t>(4096, 2 * pending_room);
       pending_key.ensure(pending_room);
-      pending_fired.ensure(pending_room);
+      if (with_fired) pending_fired.ensure(pending_room);
       in_later.ensure(pending_room);
       later.ensure(pending_room);
       order.ensure(pending_room);
@@ -142,7 +144,7 @@ struct alignas(128) LevelSearch::Part {
       numbers.ensure(pending_room);
     }
     pending_key[p] = key;
-    pending_fired[p] = t;
+    if (with_fired) pending_fired[p] = t;
     in_later[p] = 0;
   }
   /// Puts new state p into `later`.
@@ -164,6 +166,8 @@ LevelSearch::LevelSearch(Crew& crew, StateSpace& out, LevelHooks hooks, bool kee
   for (std::size_t t = 0; t < n; ++t) {
     parts_.push_back(std::make_unique<Part>(out_.store_->add_part()));
     parts_.back()->out = std::make_unique<Outbox[]>(n);
+    parts_.back()->with_fired = parents_;
+    parts_.back()->with_numbers = record_;
     for (std::size_t u = 0; u < n; ++u) {
       parts_.back()->out[u].with_fired = parents_;
       parts_.back()->out[u].with_reply = record_;
@@ -186,7 +190,7 @@ std::uint64_t LevelSearch::look_up(Part& part, const std::uint8_t* bytes, std::u
     const auto p = static_cast<std::uint32_t>(state - part.first_new);
     if (key < part.pending_key[p]) {
       part.pending_key[p] = key;
-      part.pending_fired[p] = fired;
+      if (part.with_fired) part.pending_fired[p] = fired;
       if (part.in_later[p] == 0) part.put_later(p);
     }
   }
@@ -380,11 +384,11 @@ void LevelSearch::number_part(std::uint64_t first, std::uint64_t last) {
 
 void LevelSearch::settle_part(std::size_t t) {
   Part& part = *parts_[t];
-  part.number.ensure(part.store.size());
+  if (part.with_numbers) part.number.ensure(part.store.size());
   part.frontier.resize(part.kept);
   for (std::size_t i = 0; i < part.kept; ++i) {
     const auto local = static_cast<StateId>(part.first_new + part.order[i]);
-    part.number[local] = part.numbers[i];
+    if (part.with_numbers) part.number[local] = part.numbers[i];
     part.frontier[i] = {local, part.numbers[i]};
   }
 }
@@ -499,8 +503,10 @@ LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
     store.reserve(1);
     store.place(0, owner, 0);
     store.commit(1);
-    part.number.ensure(1);
-    part.number[0] = 0;
+    if (part.with_numbers) {
+      part.number.ensure(1);
+      part.number[0] = 0;
+    }
     part.frontier.push_back({0, 0});
   }
   const std::function<void(std::size_t)> expand = [this](std::size_t t) { expand_part(t); };
