@@ -60,9 +60,9 @@ constexpr std::size_t MARKING_AHEAD = 4;
 /// (its own store's number for each, written by the receiver in round 2). The transitions only for parents, the
 /// replies only for arcs: every byte written here is read by another processor.
 struct Outbox {
-  ReservedArray<std::uint8_t> bytes;
-  ReservedArray<std::uint64_t> hashes;
-  ReservedArray<std::uint64_t> keys;
+  ReservedArray<std::uint8_t> bytes{true};
+  ReservedArray<std::uint64_t> hashes{true};
+  ReservedArray<std::uint64_t> keys{true};
   ReservedArray<net::TransitionId> fired;
   ReservedArray<StateId> reply;
   std::size_t count = 0;

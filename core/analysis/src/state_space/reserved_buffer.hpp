@@ -40,12 +40,13 @@ class ReservedBuffer {
   bool huge_from_start_ = false;
 };
 
-/// An array of trivially copyable T on a reservation of its own, on huge pages from its start: grows without
-/// moving (reads through data() stay valid) and is never shrunk. Throws std::bad_alloc when it cannot grow.
+/// An array of trivially copyable T on a reservation of its own: grows without moving (reads through data() stay
+/// valid) and is never shrunk. Throws std::bad_alloc when it cannot grow.
 template <typename T>
 class ReservedArray {
  public:
-  ReservedArray() : buffer_(std::size_t{1} << 46, true) {}
+  /// `huge_from_start`: on huge pages from its start (for an array that soon holds megabytes).
+  explicit ReservedArray(bool huge_from_start = false) : buffer_(std::size_t{1} << 46, huge_from_start) {}
   /// Room for `count` elements (new ones are zero).
   void ensure(std::size_t count) {
     if (count <= room_) return;

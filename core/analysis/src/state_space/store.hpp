@@ -283,8 +283,8 @@ class StateSpace::Store {
   /// The parts that hold the markings, and per state its part and its number there (add_part).
   struct Split {
     std::vector<std::unique_ptr<Store>> parts;
-    state_space::ReservedArray<std::uint8_t> part;
-    state_space::ReservedArray<StateId> local;
+    state_space::ReservedArray<std::uint8_t> part{true};
+    state_space::ReservedArray<StateId> local{true};
   };
   std::unique_ptr<Split> split_;
 };
