@@ -101,6 +101,7 @@ struct alignas(128) LevelSearch::Part {
   std::vector<LevelState> frontier;  ///< the level's states to expand, in state order
   std::vector<LevelState> expanded;  ///< the level last expanded (for its arcs)
   Batch batches[3];
+  std::vector<std::uint8_t> owners[3];  ///< per batch, per successor: its part
   // The level's new states: `store`'s states from `first_new` on, with the first firing met so far.
   std::uint64_t first_new = 0;
   ReservedArray<std::uint64_t> pending_key;
@@ -220,58 +221,67 @@ void LevelSearch::expand_part(std::size_t t) {
     part.made_here = 0;
     return;
   }
-  const auto prefetch_slots = [&](const Batch& b) {
+  // Each successor's part, found once, and the slots of this part's prefetched.
+  const auto prefetch_slots = [&](const Batch& b, std::vector<std::uint8_t>& owners) {
+    if (owners.size() < b.count) owners.resize(std::max(b.count, 2 * owners.size()));
     for (std::size_t k = 0; k < b.count; ++k) {
-      if (owner_of(b.hashes[k], n) == t) prefetch_slot(own, b.hashes[k]);
+      const std::size_t o = owner_of(b.hashes[k], n);
+      owners[k] = static_cast<std::uint8_t>(o);
+      if (o == t) prefetch_slot(own, b.hashes[k]);
     }
   };
   // Three stages: a state's successors are made and their slots prefetched two states before they are looked
   // up, and the markings the slots point at one state before (with two, the slot was seldom in the cache yet).
-  Batch* now = &part.batches[0];
-  Batch* next = &part.batches[1];
-  Batch* ahead = &part.batches[2];
-  const auto make = [&](std::size_t i, Batch& b) {
+  std::size_t now = 0;
+  std::size_t next = 1;
+  std::size_t ahead = 2;
+  const auto make = [&](std::size_t i, std::size_t stage) {
+    Batch& b = part.batches[stage];
     b.clear();
     if (i >= count) return;
     if (i + MARKING_AHEAD < count) __builtin_prefetch(own.at(states[i + MARKING_AHEAD].local));
     part.fits = hooks_.expand(own.at(states[i].local), b) && part.fits;
-    prefetch_slots(b);
+    prefetch_slots(b, part.owners[stage]);
   };
-  const auto prefetch_markings = [&](const Batch& b) {
+  const auto prefetch_markings = [&](std::size_t stage) {
+    const Batch& b = part.batches[stage];
+    const std::uint8_t* owners = part.owners[stage].data();
     for (std::size_t k = 0; k < b.count; ++k) {
-      if (owner_of(b.hashes[k], n) == t) own.prefetch_marking(b.hashes[k]);
+      if (owners[k] == t) own.prefetch_marking(b.hashes[k]);
     }
   };
   for (std::size_t i = 0; i < std::min(MARKING_AHEAD, count); ++i) __builtin_prefetch(own.at(states[i].local));
-  make(0, *now);
-  make(1, *next);
-  prefetch_markings(*now);
+  make(0, now);
+  make(1, next);
+  prefetch_markings(now);
   for (std::size_t i = 0; i < count && part.fits; ++i) {
     const StateId s = states[i].number;
-    make(i + 2, *ahead);
-    prefetch_markings(*next);
-    for (std::size_t k = 0; k < now->count; ++k) {
-      const std::uint8_t* bytes = now->bytes.data() + k * stride;
-      const std::uint64_t h = now->hashes[k];
-      const std::size_t o = owner_of(h, n);
+    make(i + 2, ahead);
+    prefetch_markings(next);
+    const Batch& b = part.batches[now];
+    const std::uint8_t* owners = part.owners[now].data();
+    for (std::size_t k = 0; k < b.count; ++k) {
+      const std::uint8_t* bytes = b.bytes.data() + k * stride;
+      const std::uint64_t h = b.hashes[k];
+      const std::size_t o = owners[k];
       const std::uint64_t key = key_of(s, k);
       std::uint64_t ref = 0;
       if (o == t) {
-        ref = look_up(part, bytes, h, key, now->fired[k], false);
+        ref = look_up(part, bytes, h, key, b.fired[k], false);
       } else {
-        ref = sent_ref(o, part.out[o].add(bytes, stride, h, key, now->fired[k]));
+        ref = sent_ref(o, part.out[o].add(bytes, stride, h, key, b.fired[k]));
       }
-      const auto also = now->also_of(k);
-      part.arcs += 1 + also.size();
       if (record_) {
-        part.log_fired.push_back(now->fired[k]);
+        const auto also = b.also_of(k);
+        part.log_fired.push_back(b.fired[k]);
         part.log_also.insert(part.log_also.end(), also.begin(), also.end());
         part.log_also_end.push_back(static_cast<std::uint32_t>(part.log_also.size()));
         part.log_ref.push_back(ref);
       }
     }
+    part.arcs += b.count + b.also_count;
     if (record_) part.log_source_end.push_back(part.log_ref.size());
-    Batch* done = now;
+    const std::size_t done = now;
     now = next;
     next = ahead;
     ahead = done;
