@@ -178,7 +178,7 @@ LevelSearch::LevelSearch(Crew& crew, StateSpace& out, LevelHooks hooks, bool kee
 
 LevelSearch::~LevelSearch() = default;
 
-std::uint64_t LevelSearch::look_up(Part& part, const std::uint8_t* bytes, std::uint64_t h, std::uint64_t key,
+[[gnu::always_inline]] inline std::uint64_t LevelSearch::look_up(Part& part, const std::uint8_t* bytes, std::uint64_t h, std::uint64_t key,
                                    net::TransitionId fired, bool later) {
   const auto [state, inserted] = part.store.find_or_insert(bytes, h, true);
   if (state == UINT32_MAX) throw std::bad_alloc{};  // 32-bit numbers in one part's store: no room left
