@@ -2,6 +2,8 @@
 // `--threads N`: several threads expand the states, the numbering, arcs and witnesses stay those of one thread.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "cellnet/analysis/composition.hpp"
 #include "cellnet/analysis/decomposition.hpp"
 #include "cellnet/net/load.hpp"
@@ -28,11 +30,12 @@ std::shared_ptr<const net::CompiledNet> composed_carrying() {
   return compile(*net);
 }
 
-StateSpace explore_with(const net::CompiledNet& net, unsigned threads, std::uint64_t max_states = 0) {
+StateSpace explore_with(const net::CompiledNet& net, unsigned threads, std::uint64_t max_states = 0,
+                        bool keep = true) {
   ExploreOptions options;
   options.threads = threads;
-  options.keep_graph = true;
-  options.keep_parents = true;
+  options.keep_graph = keep;
+  options.keep_parents = keep;
   options.max_states = max_states;
   return StateSpace::explore(net, options);
 }
@@ -99,14 +102,56 @@ std::shared_ptr<const net::CompiledNet> switches(int n) {
   return compile(*loaded.net);
 }
 
-// Levels of 24,310 states: more than a block of two or three threads is stored beyond the block being filed, so
-// the next block is expanded while one is filed (what the carrying net's narrow levels seldom allow).
-TEST(ParallelExploration, AWideSearchExpandsTheNextBlockWhileOneIsFiled) {
+// Levels of up to 24,310 states, each new state reached from up to 17 others of its level: the threads share the
+// markings out by hash, so most new states are made by both (the first firing one thread meets must win, wherever
+// it was made). Four threads: a share is sent successors from three others, in no common order.
+TEST(ParallelExploration, AWideLevelReachedFromEveryShareIsNumberedAsOneThreadNumbersIt) {
   const auto net = switches(17);
   const StateSpace one = explore_with(*net, 1);
   ASSERT_EQ(one.state_count(), 1U << 17);
   expect_same_graph(one, explore_with(*net, 2));
   expect_same_graph(one, explore_with(*net, 3));
+  expect_same_graph(one, explore_with(*net, 4));
+}
+
+// 100,000 falls inside the level of 10 switches on (states 89,846 to 109,293): the threads have made the whole level, and
+// must keep only what one thread stores before it meets the state it may not store, with the arcs found before it.
+TEST(ParallelExploration, TheStateLimitCutsAWideLevelWhereOneThreadStops) {
+  const auto net = switches(17);
+  for (const bool keep : {true, false}) {
+    SCOPED_TRACE(keep ? "with arcs and parents" : "states only");
+    const StateSpace one = explore_with(*net, 1, 100'000, keep);
+    ASSERT_TRUE(one.hit_limit());
+    const StateSpace two = explore_with(*net, 2, 100'000, keep);
+    EXPECT_TRUE(two.hit_limit());
+    if (keep) {
+      expect_same_graph(one, two);
+    } else {
+      expect_same_states(one, two);
+    }
+  }
+}
+
+TEST(ParallelExploration, AnInterruptedSearchOnTwoThreadsStopsWithTheStatesItStored) {
+  const auto net = switches(17);
+  std::atomic<bool> interrupt{true};
+  ExploreOptions options;
+  options.threads = 2;
+  options.interrupt = &interrupt;
+  const StateSpace space = StateSpace::explore(*net, options);
+  EXPECT_EQ(space.stop_reason(), StopReason::INTERRUPTED);
+  EXPECT_TRUE(space.partial());
+  ASSERT_GE(space.state_count(), 1U);
+  EXPECT_LT(space.state_count(), 1U << 17);
+  // What it stored is a prefix of one thread's numbering.
+  const StateSpace one = explore_with(*net, 1, space.state_count(), false);
+  std::vector<std::uint32_t> a;
+  std::vector<std::uint32_t> b;
+  for (StateId s = 0; s < space.state_count(); ++s) {
+    space.marking(s, a);
+    one.marking(s, b);
+    ASSERT_EQ(a, b) << "state " << s;
+  }
 }
 
 TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
@@ -136,8 +181,8 @@ StateSpace explore_until(const net::CompiledNet& net, unsigned threads, StateId 
   return StateSpace::explore(net, options);
 }
 
-// The threads file whole blocks of new states; an answer in the middle of one (state 123,457: not a block's
-// end) must leave the states, arcs and parents one thread has when it stops there.
+// The threads number a whole breadth-first level of new states at once; an answer in the middle of one (state
+// 123,457) must leave the states, arcs and parents one thread has when it stops there.
 TEST(ParallelExploration, AnAnswerStopsTwoThreadsWhereItStopsOne) {
   const auto net = composed_carrying();
   constexpr StateId STOP_AT = 123'457;
