@@ -114,8 +114,9 @@ TEST(ParallelExploration, AWideLevelReachedFromEveryShareIsNumberedAsOneThreadNu
   expect_same_graph(one, explore_with(*net, 4));
 }
 
-// 100,000 falls inside the level of 10 switches on (states 89,846 to 109,293): the threads have made the whole level, and
-// must keep only what one thread stores before it meets the state it may not store, with the arcs found before it.
+// 100,000 falls inside the level of 10 switches on (states 89,846 to 109,293): the threads have made the whole
+// level, and must keep only what one thread stores before it meets the state it may not store, with the arcs
+// found before it.
 TEST(ParallelExploration, TheStateLimitCutsAWideLevelWhereOneThreadStops) {
   const auto net = switches(17);
   for (const bool keep : {true, false}) {

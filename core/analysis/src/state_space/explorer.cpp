@@ -236,12 +236,14 @@ class Explorer {
   /// Appends the successors of state s to `out` (their table slots prefetched); false when one of them does not
   /// fit the marking mode (a second token in a place of a bit set). @note Only reads the store.
   bool successors(StateId s, typename Mode::Marking& cur, typename Mode::Marking& next, Batch& out) const {
-    return successors_of(out_.store_->at(s), cur, next, out, true);
+    return successors_of(out_.store_->at(s), cur, next, out, out_.store_->prefetcher());
   }
 
-  /// The same for a marking packed as the store packs it (`prefetch_slots`: of the store's table).
+  /// The same for a marking packed as the store packs it, with prefetch(h) called for each successor's hash as
+  /// soon as it is made (spread out so, the prefetches seldom wait for a free line fill buffer).
+  template <typename Prefetch>
   bool successors_of(const std::uint8_t* marking, typename Mode::Marking& cur, typename Mode::Marking& next,
-                     Batch& out, bool prefetch_slots) const {
+                     Batch& out, const Prefetch& prefetch_slot) const {
     const StateSpace::Store& store = *out_.store_;
     const std::size_t stride = store.stride();
     mode_.load(marking, cur);
@@ -259,7 +261,8 @@ class Explorer {
     auto a = static_cast<std::uint32_t>(out.also_count);
     bool fits = true;
     const auto kernel = mode_.kernel();
-    const auto prefetch = store.prefetcher();
+    // A copy the compiler keeps in registers: through the reference, every byte stored below could change it.
+    const Prefetch prefetch = prefetch_slot;
     const std::uint32_t* const watch_begin = watch_.begin.data();
     const std::uint32_t* const watch_list = watch_.list.data();
     const std::uint32_t* const member_begin = watch_.member_begin.data();
@@ -287,7 +290,7 @@ class Explorer {
         } else {
           h = store.hash(packed_next);
         }
-        if (prefetch_slots) prefetch(h);
+        prefetch(h);
         hashes[k] = h;
         fired[k] = t;
         ++k;
@@ -370,10 +373,14 @@ class Explorer {
     // unboundedness against its BFS path. Those merge on this thread.
     if (!options_.reduce && !Mode::NEEDS_PARENTS) {
       state_space::LevelHooks hooks;
-      hooks.expand = [this](const std::uint8_t* marking, Batch& batch) {
+      hooks.expand = [this](const std::uint8_t* marking, Batch& batch, const state_space::Share& share) {
         typename Mode::Marking cur{};
         typename Mode::Marking next{};
-        return successors_of(marking, cur, next, batch, false);
+        if (share.own == nullptr) return successors_of(marking, cur, next, batch, [](std::uint64_t) {});
+        return successors_of(marking, cur, next, batch, [own = share.own->prefetcher(), part = share.part,
+                                                          parts = share.parts](std::uint64_t h) {
+          if (state_space::owner_of(h, parts) == part) own(h);
+        });
       };
       if (options_.on_expanded) {
         hooks.told = [this](StateId s, std::span<const net::TransitionId> enabled) {

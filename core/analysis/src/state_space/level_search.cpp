@@ -12,18 +12,19 @@
 namespace cellnet::analysis::state_space {
 namespace {
 
-/// A successor's first firing, the order one thread meets it in: its parent, then its place among the parent's
-/// successors.
-std::uint64_t key_of(StateId parent, std::size_t k) { return (std::uint64_t{parent} << 32) | k; }
+/// A successor's first firing, the order one thread meets it in: its parent, then its place among the
+/// parent's successors.
+std::uint64_t key_of(StateId parent, std::size_t k) {
+  return (std::uint64_t{parent} << 32) | k;
+}
 
 /// In a part's log: a successor sent to part u as entry i of its batch (else the successor's number in the
 /// part's own store).
 constexpr std::uint64_t SENT = 1ULL << 63;
-std::uint64_t sent_ref(std::size_t u, std::size_t i) { return SENT | (std::uint64_t{u} << 48) | i; }
+std::uint64_t sent_ref(std::size_t u, std::size_t i) {
+  return SENT | (std::uint64_t{u} << 48) | i;
+}
 
-/// Which of `parts` threads owns the markings of hash `h`: bits 32 to 39, which neither a store's table slot
-/// (the low bits) nor its tag (the top bits, above 26 bits of state number at least) uses.
-std::size_t owner_of(std::uint64_t h, std::size_t parts) { return (((h >> 32) & 0xFFU) * parts) >> 8; }
 
 /// Levels smaller than this run on the calling thread alone: a round of the crew costs more than they do.
 constexpr std::uint64_t SMALL_LEVEL = 256;
@@ -38,8 +39,8 @@ inline void prefetch_slot(const StateSpace::Store& store, std::uint64_t h) {
   asm volatile("" : : "r"(h));
 }
 
-/// Copies a marking a word at a time, up to 7 bytes past its end (both have MARKING_SLACK bytes there): no call to
-/// memcpy for a length known only at run time.
+/// Copies a marking a word at a time, up to 7 bytes past its end (both have MARKING_SLACK bytes there): no
+/// call to memcpy for a length known only at run time.
 inline void copy_marking(std::uint8_t* to, const std::uint8_t* from, std::size_t stride) {
   for (std::size_t i = 0; i < stride; i += 8) std::memcpy(to + i, from + i, 8);
 }
@@ -57,8 +58,8 @@ constexpr std::size_t MARKING_AHEAD = 4;
 }  // namespace
 
 /// The successors a part sends to another, in the order it made them, and what the other found them to be
-/// (its own store's number for each, written by the receiver in round 2). The transitions only for parents, the
-/// replies only for arcs: every byte written here is read by another processor.
+/// (its own store's number for each, written by the receiver in round 2). The transitions only for parents,
+/// the replies only for arcs: every byte written here is read by another processor.
 struct Outbox {
   ReservedArray<std::uint8_t> bytes{true};
   ReservedArray<std::uint64_t> hashes{true};
@@ -90,14 +91,14 @@ struct Outbox {
   }
 };
 
-/// What one thread owns: a store of its share's markings (a part of the search's store, numbered in the order it
-/// met them: lookups and expansions read only what this thread wrote), its states of the level, and the level's
-/// new states of its share. Aligned so that no two parts share a cache line.
+/// What one thread owns: a store of its share's markings (a part of the search's store, numbered in the order
+/// it met them: lookups and expansions read only what this thread wrote), its states of the level, and the
+/// level's new states of its share. Aligned so that no two parts share a cache line.
 struct alignas(128) LevelSearch::Part {
   explicit Part(StateSpace::Store& part) : store(part) {}
 
   StateSpace::Store& store;
-  ReservedArray<StateId> number;  ///< per state of `store`: its state number (with_numbers; once numbered)
+  ReservedArray<StateId> number;     ///< per state of `store`: its state number (with_numbers; once numbered)
   std::vector<LevelState> frontier;  ///< the level's states to expand, in state order
   std::vector<LevelState> expanded;  ///< the level last expanded (for its arcs)
   Batch batches[3];
@@ -109,14 +110,15 @@ struct alignas(128) LevelSearch::Part {
   ReservedArray<char> in_later;
   std::size_t pending_room = 0;
   std::size_t made_here = 0;  ///< made in round 1 (from its own states: already in first-firing order)
-  // The new states in first-firing order (`later` first holds those made or given an earlier firing in round 2).
+  // The new states in first-firing order (`later` first holds those made or given an earlier firing in round
+  // 2).
   ReservedArray<std::uint32_t> later;
   ReservedArray<std::uint32_t> order;
   ReservedArray<std::uint64_t> sorted_keys;
   ReservedArray<StateId> numbers;  ///< per rank in `order`: its state number
   std::size_t later_count = 0;
-  std::size_t ordered = 0;  ///< new states in `order`
-  std::size_t kept = 0;     ///< new states numbered (fewer when the limit cut the level)
+  std::size_t ordered = 0;        ///< new states in `order`
+  std::size_t kept = 0;           ///< new states numbered (fewer when the limit cut the level)
   std::unique_ptr<Outbox[]> out;  ///< per part (its own unused)
   // With record_: per successor of its states, in order: the transitions and the reference.
   std::vector<net::TransitionId> log_fired;
@@ -178,8 +180,9 @@ LevelSearch::LevelSearch(Crew& crew, StateSpace& out, LevelHooks hooks, bool kee
 
 LevelSearch::~LevelSearch() = default;
 
-[[gnu::always_inline]] inline std::uint64_t LevelSearch::look_up(Part& part, const std::uint8_t* bytes, std::uint64_t h, std::uint64_t key,
-                                   net::TransitionId fired, bool later) {
+[[gnu::always_inline]] inline std::uint64_t LevelSearch::look_up(Part& part, const std::uint8_t* bytes,
+                                                                 std::uint64_t h, std::uint64_t key,
+                                                                 net::TransitionId fired, bool later) {
   const auto [state, inserted] = part.store.find_or_insert(bytes, h, true);
   if (state == UINT32_MAX) throw std::bad_alloc{};  // 32-bit numbers in one part's store: no room left
   if (inserted) {
@@ -222,16 +225,14 @@ void LevelSearch::expand_part(std::size_t t) {
     return;
   }
   // Each successor's part, found once, and the slots of this part's prefetched.
-  const auto prefetch_slots = [&](const Batch& b, std::vector<std::uint8_t>& owners) {
+  const auto find_owners = [&](const Batch& b, std::vector<std::uint8_t>& owners) {
     if (owners.size() < b.count) owners.resize(std::max(b.count, 2 * owners.size()));
-    for (std::size_t k = 0; k < b.count; ++k) {
-      const std::size_t o = owner_of(b.hashes[k], n);
-      owners[k] = static_cast<std::uint8_t>(o);
-      if (o == t) prefetch_slot(own, b.hashes[k]);
-    }
+    for (std::size_t k = 0; k < b.count; ++k) owners[k] = static_cast<std::uint8_t>(owner_of(b.hashes[k], n));
   };
+  const Share share{&own, t, n};
   // Three stages: a state's successors are made and their slots prefetched two states before they are looked
-  // up, and the markings the slots point at one state before (with two, the slot was seldom in the cache yet).
+  // up, and the markings the slots point at one state before (with two, the slot was seldom in the cache
+  // yet).
   std::size_t now = 0;
   std::size_t next = 1;
   std::size_t ahead = 2;
@@ -240,8 +241,8 @@ void LevelSearch::expand_part(std::size_t t) {
     b.clear();
     if (i >= count) return;
     if (i + MARKING_AHEAD < count) __builtin_prefetch(own.at(states[i + MARKING_AHEAD].local));
-    part.fits = hooks_.expand(own.at(states[i].local), b) && part.fits;
-    prefetch_slots(b, part.owners[stage]);
+    part.fits = hooks_.expand(own.at(states[i].local), b, share) && part.fits;
+    find_owners(b, part.owners[stage]);
   };
   const auto prefetch_markings = [&](std::size_t stage) {
     const Batch& b = part.batches[stage];
@@ -250,7 +251,8 @@ void LevelSearch::expand_part(std::size_t t) {
       if (owners[k] == t) own.prefetch_marking(b.hashes[k]);
     }
   };
-  for (std::size_t i = 0; i < std::min(MARKING_AHEAD, count); ++i) __builtin_prefetch(own.at(states[i].local));
+  for (std::size_t i = 0; i < std::min(MARKING_AHEAD, count); ++i)
+    __builtin_prefetch(own.at(states[i].local));
   make(0, now);
   make(1, next);
   prefetch_markings(now);
@@ -310,15 +312,17 @@ void LevelSearch::receive_part(std::size_t t) {
     for (std::size_t k = 0; k < count; ++k) {
       if (k + 2 * AHEAD < count) prefetch_slot(own, box.hashes[k + 2 * AHEAD]);
       if (k + AHEAD < count) own.prefetch_marking(box.hashes[k + AHEAD]);
-      const auto state = static_cast<StateId>(look_up(part, &box.bytes[k * stride], box.hashes[k], box.keys[k],
-                                                      box.with_fired ? box.fired[k] : 0, true));
+      const auto state = static_cast<StateId>(look_up(part, &box.bytes[k * stride], box.hashes[k],
+                                                      box.keys[k], box.with_fired ? box.fired[k] : 0, true));
       if (box.with_reply) box.reply[k] = state;
     }
   }
   // The new states in first-firing order: those made from its own states keep theirs unless one sent was
   // earlier, and are in order; those made or lowered by what was sent are in order when one part sent them
   // (sent in first-firing order), else sorted.
-  const auto by_key = [&](std::uint32_t a, std::uint32_t b) { return part.pending_key[a] < part.pending_key[b]; };
+  const auto by_key = [&](std::uint32_t a, std::uint32_t b) {
+    return part.pending_key[a] < part.pending_key[b];
+  };
   std::uint32_t* const later = part.later.data();
   const std::size_t later_count = part.later_count;
   if (!std::is_sorted(later, later + later_count, by_key)) std::sort(later, later + later_count, by_key);
@@ -326,7 +330,8 @@ void LevelSearch::receive_part(std::size_t t) {
   std::size_t j = 0;
   for (std::uint32_t p = 0; p < part.made_here; ++p) {
     if (part.in_later[p] != 0) continue;
-    while (j < later_count && part.pending_key[later[j]] < part.pending_key[p]) part.order[ordered++] = later[j++];
+    while (j < later_count && part.pending_key[later[j]] < part.pending_key[p])
+      part.order[ordered++] = later[j++];
     part.order[ordered++] = p;
   }
   while (j < later_count) part.order[ordered++] = later[j++];
@@ -413,8 +418,8 @@ StateId LevelSearch::resolve(std::size_t t, std::uint64_t ref) const {
 }
 
 void LevelSearch::each_part(bool small, const std::function<void(std::size_t)>& job) {
-  // A part that runs out of memory stops the search (what is stored so far is still the answer), as the serial
-  // search does; on the crew's threads the exception would end the process.
+  // A part that runs out of memory stops the search (what is stored so far is still the answer), as the
+  // serial search does; on the crew's threads the exception would end the process.
   const std::function<void(std::size_t)> guarded = [&](std::size_t t) {
     try {
       job(t);
@@ -437,12 +442,13 @@ std::size_t LevelSearch::part_of(StateId g, std::vector<std::size_t>& at) const 
   return parts_.size();  // not reached: the parts' levels hold every state of the level
 }
 
-std::uint64_t LevelSearch::arcs_before(std::uint64_t level_begin, std::uint64_t level_end, std::uint64_t cut_key) {
+std::uint64_t LevelSearch::arcs_before(std::uint64_t level_begin, std::uint64_t level_end,
+                                       std::uint64_t cut_key) {
   std::uint64_t arcs = 0;
   Batch& batch = parts_[0]->batches[0];
   for (std::uint64_t g = level_begin; g < level_end; ++g) {
     batch.clear();
-    hooks_.expand(out_.store_->at(static_cast<StateId>(g)), batch);
+    hooks_.expand(out_.store_->at(static_cast<StateId>(g)), batch, Share{nullptr, 0, parts_.size()});
     for (std::size_t k = 0; k < batch.count; ++k) {
       if (key_of(static_cast<StateId>(g), k) >= cut_key) return arcs;
       arcs += 1 + batch.also_of(k).size();
@@ -465,7 +471,8 @@ bool LevelSearch::record_level(std::uint64_t level_begin, std::uint64_t level_en
     enabled_.clear();
     for (std::size_t e = e0; e < e1; ++e) {
       if (key_of(s, e - e0) == cut_key) {
-        out_.stop_ = store.size() >= StateSpace::Store::MAX_STATES ? StopReason::STATE_NUMBERS : StopReason::MAX_STATES;
+        out_.stop_ = store.size() >= StateSpace::Store::MAX_STATES ? StopReason::STATE_NUMBERS
+                                                                   : StopReason::MAX_STATES;
         return false;
       }
       const std::uint32_t a0 = e == 0 ? 0 : part.log_also_end[e - 1];
@@ -484,7 +491,8 @@ bool LevelSearch::record_level(std::uint64_t level_begin, std::uint64_t level_en
       }
     }
     if (hooks_.told && !hooks_.told(s, enabled_)) {
-      // Answered here: the states one thread would have stored by now are those first fired from here or before.
+      // Answered here: the states one thread would have stored by now are those first fired from here or
+      // before.
       const std::uint64_t states =
           std::min<std::uint64_t>(store.size(), level_end_ + ranks_up_to(key_of(s, 0xFFFFFFFFU)));
       store.truncate(states);
@@ -553,7 +561,8 @@ LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
       out_.parent_.resize(level_end_ + kept);
       out_.parent_transition_.resize(level_end_ + kept);
     }
-    each_part(small || kept < SMALL_LEVEL, [&](std::size_t w) { number_part(kept * w / n, kept * (w + 1) / n); });
+    each_part(small || kept < SMALL_LEVEL,
+              [&](std::size_t w) { number_part(kept * w / n, kept * (w + 1) / n); });
     store.commit(level_end_ + kept);
     each_part(small || kept < SMALL_LEVEL, settle);
     if (stopped()) break;
@@ -565,14 +574,16 @@ LevelSearch::Result LevelSearch::run(std::uint64_t limit) {
       for (const auto& part : parts_) out_.edges_ += part->arcs;
     }
     if (kept < fresh) {
-      out_.stop_ = store.size() >= StateSpace::Store::MAX_STATES ? StopReason::STATE_NUMBERS : StopReason::MAX_STATES;
+      out_.stop_ =
+          store.size() >= StateSpace::Store::MAX_STATES ? StopReason::STATE_NUMBERS : StopReason::MAX_STATES;
       break;
     }
     level_begin = level_end_;
     level_end_ += kept;
     if (hooks_.progress) hooks_.progress();
     // The memory as often as the serial search reads it (every 64 Ki states: it reads /proc).
-    if (const StopReason r = hooks_.stop_now((level_begin >> 16) != (level_end_ >> 16)); r != StopReason::NONE) {
+    if (const StopReason r = hooks_.stop_now((level_begin >> 16) != (level_end_ >> 16));
+        r != StopReason::NONE) {
       out_.stop_ = r;
       break;
     }

@@ -2,7 +2,7 @@
 #pragma once
 // The parallel search where nothing decides state by state what is filed (a bit-set store, no reduction): the
 // markings are shared out among the threads by hash, each thread the only one to read and write its share's
-// table, and the search goes a breadth-first level at a time, numbering each level's new states as one thread
+// store, and the search goes a breadth-first level at a time, numbering each level's new states as one thread
 // numbers them.
 
 #include <atomic>
@@ -19,11 +19,23 @@
 
 namespace cellnet::analysis::state_space {
 
+/// Which of `parts` threads owns the markings of hash `h`: bits 32 to 39, which neither a store's table slot
+/// (the low bits) nor its tag (the top bits, above 26 bits of state number at least) uses.
+inline std::size_t owner_of(std::uint64_t h, std::size_t parts) { return (((h >> 32) & 0xFFU) * parts) >> 8; }
+
+/// The share a successor is made for: those whose owner_of is `part` have their table slot prefetched in `own`
+/// (none when null).
+struct Share {
+  const StateSpace::Store* own;
+  std::size_t part;
+  std::size_t parts;
+};
+
 /// What the search asks of the explorer.
 struct LevelHooks {
-  /// Appends the successors of a marking (packed as the store packs it) to the batch; false when one does not fit
-  /// the marking mode. @note Called on several threads at once.
-  std::function<bool(const std::uint8_t*, Batch&)> expand;
+  /// Appends the successors of a marking (packed as the store packs it) to the batch, prefetching the slots of
+  /// those of the share; false when one does not fit the marking mode. @note Called on several threads at once.
+  std::function<bool(const std::uint8_t*, Batch&, const Share&)> expand;
   /// on_expanded (unset: nobody asks), told of each state in state order with its enabled transitions.
   /// @note Called on the crew's calling thread.
   std::function<bool(StateId, std::span<const net::TransitionId>)> told;
@@ -34,15 +46,17 @@ struct LevelHooks {
   std::function<void()> progress;
 };
 
-/// The partitioned level-by-level search. Each level runs in four rounds of the crew, one part per thread:
-/// (1) each part expands its own states of the level, looks the successors of its share up in its own table
-/// (new ones wait there unnumbered, under the first firing that made them: parent and position), and sends the
-/// others' successors to them in a batch; (2) each part looks up what it was sent, in the order it was sent; the
-/// first firing of a new state is then the lowest one, as one thread meets it; (3) the level's new states are
-/// numbered in the order of their first firings, each part a contiguous range of numbers, storing their
-/// markings and parents; (4) each part puts the numbers into its table. Arcs and on_expanded follow in state
-/// order on the calling thread, when asked for. Only a batch of successors and the numbers pass between the
-/// threads: no cache line is written by one thread while another reads it.
+/// The partitioned level-by-level search. Each thread owns the markings whose hash falls in its share, in a
+/// store of its own (a part of the search's store). Each level runs in four rounds of the crew, one part per
+/// thread: (1) each part expands its own states of the level, looks the successors of its share up in its own
+/// store (a new one is stored there at once, under the first firing that made it: parent and position), and
+/// batches the others' successors for them; (2) each part looks up what it was sent, in the order it was sent,
+/// keeping for each new state the lowest first firing, the one a single thread meets first; (3) the level's new
+/// states are numbered in the order of their first firings, each part a contiguous range of numbers: the
+/// search's store records each number's part and its number there, and its parent; (4) each part takes its
+/// numbered states as its next level. Arcs and on_expanded follow in state order on the calling thread, when
+/// asked for. Between the threads pass only the batches and a level's first firings, each read after the round
+/// that wrote it: no thread reads a cache line while another writes it.
 class LevelSearch {
  public:
   enum class Result { EXPLORED, NOT_ONE_SAFE };
@@ -71,9 +85,9 @@ class LevelSearch {
   /// Runs job(t) for every part: on the crew, or on this thread alone when the level is small.
   void each_part(bool small, const std::function<void(std::size_t)>& job);
 
-  /// Looks a successor up in a part's store (`later`: it was sent by another part); stores it as a new state of
-  /// the level when it is not there, lowers a new state's first firing when this one is earlier. Returns its
-  /// number in the part's store.
+  /// Looks a successor up in a part's store (`later`: it was sent by another part); stores it as a new state
+  /// of the level when it is not there, lowers a new state's first firing when this one is earlier. Returns
+  /// its number in the part's store.
   std::uint64_t look_up(Part& part, const std::uint8_t* bytes, std::uint64_t h, std::uint64_t key,
                         net::TransitionId fired, bool later);
   /// The state number a successor reference of part t resolves to (after round 4).
@@ -89,7 +103,8 @@ class LevelSearch {
   /// The arcs of the level's states [level_begin, level_end) before the firing `cut_key`, made again (the
   /// limit cut the level and no arcs were logged). @note Calling thread.
   std::uint64_t arcs_before(std::uint64_t level_begin, std::uint64_t level_end, std::uint64_t cut_key);
-  /// The part whose frontier holds state g, walking the frontiers in state order (`at`: each part's position).
+  /// The part whose frontier holds state g, walking the frontiers in state order (`at`: each part's
+  /// position).
   [[nodiscard]] std::size_t part_of(StateId g, std::vector<std::size_t>& at) const;
 
   Crew& crew_;
@@ -97,7 +112,7 @@ class LevelSearch {
   LevelHooks hooks_;
   bool keep_graph_;
   bool parents_;
-  bool record_;  ///< arcs or on_expanded: the parts log each successor's reference
+  bool record_;                        ///< arcs or on_expanded: the parts log each successor's reference
   std::vector<std::uint8_t> initial_;  ///< the initial marking (the store's own, before its parts hold them)
   std::vector<std::unique_ptr<Part>> parts_;
   std::uint64_t level_end_ = 0;  ///< the first number of the level's new states

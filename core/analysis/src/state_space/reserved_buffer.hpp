@@ -12,14 +12,15 @@ namespace cellnet::analysis::state_space {
 /// A transparent huge page, the unit large buffers are advised onto and made writable in.
 inline constexpr std::size_t HUGE_PAGE = 2U * 1024U * 1024U;
 
-/// A reservation of address space, inaccessible (so it costs no commit charge even under strict overcommit) until
-/// ensure() makes its start writable; pages are backed only as they are written.
+/// A reservation of address space, inaccessible (so it costs no commit charge even under strict overcommit)
+/// until ensure() makes its start writable; pages are backed only as they are written.
 class ReservedBuffer {
  public:
   ReservedBuffer() = default;
-  /// Reserves up to `wanted` bytes, at most the machine's memory (less when the system refuses that much; none at
-  /// all is possible). Huge pages back it beyond its first 2 MiB, or from its start when `huge_from_start`: a
-  /// 4 KiB page fault costs about as much as clearing a whole huge page on a virtual machine.
+  /// Reserves up to `wanted` bytes, at most the machine's memory (less when the system refuses that much;
+  /// none at all is possible). Huge pages back it beyond its first 2 MiB, or from its start when
+  /// `huge_from_start`: a 4 KiB page fault costs about as much as clearing a whole huge page on a virtual
+  /// machine.
   explicit ReservedBuffer(std::size_t wanted, bool huge_from_start = false);
   ~ReservedBuffer();
   ReservedBuffer(const ReservedBuffer&) = delete;
@@ -40,8 +41,8 @@ class ReservedBuffer {
   bool huge_from_start_ = false;
 };
 
-/// An array of trivially copyable T on a reservation of its own: grows without moving (reads through data() stay
-/// valid) and is never shrunk. Throws std::bad_alloc when it cannot grow.
+/// An array of trivially copyable T on a reservation of its own: grows without moving (reads through data()
+/// stay valid) and is never shrunk. Throws std::bad_alloc when it cannot grow.
 template <typename T>
 class ReservedArray {
  public:
