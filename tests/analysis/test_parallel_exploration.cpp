@@ -40,18 +40,23 @@ StateSpace explore_with(const net::CompiledNet& net, unsigned threads, std::uint
   return StateSpace::explore(net, options);
 }
 
+/// States [0, count) of both have the same markings.
+void expect_same_markings(const StateSpace& a, const StateSpace& b, std::uint64_t count) {
+  std::vector<std::uint32_t> ma;
+  std::vector<std::uint32_t> mb;
+  for (StateId s = 0; s < count; ++s) {
+    a.marking(s, ma);
+    b.marking(s, mb);
+    ASSERT_EQ(ma, mb) << "state " << s;
+  }
+}
+
 /// The same states, numbered alike, and as many arcs (searches that kept neither arcs nor parents).
 void expect_same_states(const StateSpace& a, const StateSpace& b) {
   ASSERT_EQ(a.state_count(), b.state_count());
   ASSERT_EQ(a.edge_count(), b.edge_count());
   EXPECT_EQ(a.partial(), b.partial());
-  std::vector<std::uint32_t> ma;
-  std::vector<std::uint32_t> mb;
-  for (StateId s = 0; s < a.state_count(); ++s) {
-    a.marking(s, ma);
-    b.marking(s, mb);
-    ASSERT_EQ(ma, mb) << "state " << s;
-  }
+  expect_same_markings(a, b, a.state_count());
 }
 
 void expect_same_graph(const StateSpace& a, const StateSpace& b) {
@@ -145,14 +150,7 @@ TEST(ParallelExploration, AnInterruptedSearchOnTwoThreadsStopsWithTheStatesItSto
   ASSERT_GE(space.state_count(), 1U);
   EXPECT_LT(space.state_count(), 1U << 17);
   // What it stored is a prefix of one thread's numbering.
-  const StateSpace one = explore_with(*net, 1, space.state_count(), false);
-  std::vector<std::uint32_t> a;
-  std::vector<std::uint32_t> b;
-  for (StateId s = 0; s < space.state_count(); ++s) {
-    space.marking(s, a);
-    one.marking(s, b);
-    ASSERT_EQ(a, b) << "state " << s;
-  }
+  expect_same_markings(space, explore_with(*net, 1, space.state_count(), false), space.state_count());
 }
 
 TEST(ParallelExploration, TheStateLimitCutsAtTheSameState) {
