@@ -25,7 +25,6 @@ std::uint64_t sent_ref(std::size_t u, std::size_t i) {
   return SENT | (std::uint64_t{u} << 48) | i;
 }
 
-
 /// Levels smaller than this run on the calling thread alone: a round of the crew costs more than they do.
 constexpr std::uint64_t SMALL_LEVEL = 256;
 /// Lookups of what was sent are prefetched this many ahead (the slot twice as far, the marking it points at
@@ -110,8 +109,8 @@ struct alignas(128) LevelSearch::Part {
   ReservedArray<char> in_later;
   std::size_t pending_room = 0;
   std::size_t made_here = 0;  ///< made in round 1 (from its own states: already in first-firing order)
-  // The new states in first-firing order (`later` first holds those made or given an earlier firing in round
-  // 2).
+  // The new states in first-firing order; `later` first holds those made, or given an earlier firing, in
+  // round 2.
   ReservedArray<std::uint32_t> later;
   ReservedArray<std::uint32_t> order;
   ReservedArray<std::uint64_t> sorted_keys;

@@ -80,7 +80,7 @@ class LevelSearch {
   void receive_part(std::size_t t);
   /// Round 3: numbers [first, last) of the level's new states (ranks in first-firing order).
   void number_part(std::uint64_t first, std::uint64_t last);
-  /// Round 4 for part t: its first `kept` new states (in rank order) get their numbers in its table.
+  /// Round 4 for part t: its first `kept` new states (in rank order), numbered, become its next level.
   void settle_part(std::size_t t);
   /// Runs job(t) for every part: on the crew, or on this thread alone when the level is small.
   void each_part(bool small, const std::function<void(std::size_t)>& job);
