@@ -223,7 +223,7 @@ void LevelSearch::expand_part(std::size_t t) {
     part.made_here = 0;
     return;
   }
-  // Each successor's part, found once, and the slots of this part's prefetched.
+  // Each successor's part, found once (the slots of this part's successors are prefetched as they are made).
   const auto find_owners = [&](const Batch& b, std::vector<std::uint8_t>& owners) {
     if (owners.size() < b.count) owners.resize(std::max(b.count, 2 * owners.size()));
     for (std::size_t k = 0; k < b.count; ++k) owners[k] = static_cast<std::uint8_t>(owner_of(b.hashes[k], n));

@@ -23,6 +23,8 @@ std::size_t backed_bytes(std::size_t bytes) {
 
 }  // namespace
 
+std::uint32_t id_mask_of(std::uint32_t id_bits) { return id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1; }
+
 PageBuffer::PageBuffer(std::size_t bytes) : bytes_(backed_bytes(bytes)) {
   void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) throw std::bad_alloc{};
@@ -52,7 +54,7 @@ StateSpace::Store::Store(std::uint32_t stride, std::uint32_t id_bits)
       slots_(1024),
       mask_(1023),
       id_bits_(id_bits),
-      id_mask_(id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1) {}
+      id_mask_(state_space::id_mask_of(id_bits)) {}
 
 StateSpace::Store& StateSpace::Store::add_part() {
   if (split_ == nullptr) split_ = std::make_unique<Split>();
@@ -106,7 +108,7 @@ void StateSpace::Store::add_chunk() {
 
 void StateSpace::Store::refile(std::size_t slots, std::uint32_t id_bits) {
   state_space::PageBuffer bigger_table(slots * sizeof(std::uint32_t));
-  const std::uint32_t id_mask = id_bits >= 32 ? UINT32_MAX : (1U << id_bits) - 1;
+  const std::uint32_t id_mask = state_space::id_mask_of(id_bits);
   auto* bigger = reinterpret_cast<std::uint32_t*>(bigger_table.data());
   const std::size_t mask = slots - 1;
   // Each state's slot is prefetched AHEAD states before it is placed: the random writes into the new table

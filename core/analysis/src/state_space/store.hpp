@@ -16,6 +16,8 @@
 
 namespace cellnet::analysis::state_space {
 
+/// The state-number bits of a table slot whose numbers are `id_bits` wide.
+std::uint32_t id_mask_of(std::uint32_t id_bits);
 /// A bit-set marking is read and written a word at a time, so buffers of markings stay accessible this many bytes
 /// past the last one.
 inline constexpr std::size_t MARKING_SLACK = 8;
